@@ -1,0 +1,46 @@
+cmake_minimum_required(VERSION 3.22)
+project(dronegame VERSION 0.1.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE RelWithDebInfo CACHE STRING "Build type" FORCE)
+endif()
+set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+
+option(DRONEGAME_SANITIZE "Build with sanitizers: address, undefined or thread" "")
+option(DRONEGAME_BUILD_BENCH "Build the benchmarks under bench/" ON)
+
+add_library(dronegame_warnings INTERFACE)
+target_compile_options(dronegame_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow -Wconversion
+  -Wno-sign-conversion
+  # GCC 12 false positives inside libstdc++ and yaml-cpp headers (GCC bugs 105329, 106199).
+  -Wno-restrict -Wno-dangling-pointer)
+if(DRONEGAME_SANITIZE)
+  target_compile_options(dronegame_warnings INTERFACE -fsanitize=${DRONEGAME_SANITIZE} -fno-omit-frame-pointer)
+  target_link_options(dronegame_warnings INTERFACE -fsanitize=${DRONEGAME_SANITIZE})
+endif()
+
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(yaml-cpp REQUIRED)
+find_package(Threads REQUIRED)
+
+# Version string for manifests: the git commit the build was configured from.
+execute_process(COMMAND git rev-parse --short=12 HEAD WORKING_DIRECTORY ${CMAKE_SOURCE_DIR}
+  OUTPUT_VARIABLE DRONEGAME_GIT_COMMIT OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
+if(NOT DRONEGAME_GIT_COMMIT)
+  set(DRONEGAME_GIT_COMMIT "unknown")
+endif()
+
+add_subdirectory(core)
+add_subdirectory(io)
+add_subdirectory(app)
+
+include(CTest)
+if(BUILD_TESTING)
+  add_subdirectory(tests)
+endif()
+if(DRONEGAME_BUILD_BENCH)
+  add_subdirectory(bench)
+endif()

@@ -1,0 +1,15 @@
+# The numeric core: standard library and Eigen only.
+add_library(dronegame_core
+  src/cost.cc
+  src/dynamics.cc
+  src/error.cc
+  src/metrics.cc
+  src/obstacles.cc
+  src/params.cc
+  src/scenario.cc
+  src/simulation.cc
+  src/solver.cc
+)
+add_library(dronegame::core ALIAS dronegame_core)
+target_include_directories(dronegame_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(dronegame_core PUBLIC Eigen3::Eigen PRIVATE dronegame_warnings)

@@ -1,0 +1,33 @@
+#pragma once
+// Static obstacles, described by signed distance: d < 0 inside. The obstacle cost is
+// beta1 exp(-d / d1) outside; its gradient with respect to the drone's position is
+// -(beta1 / d1) exp(-d / d1) grad d, i.e. (beta1/d1) exp(-d/d1) n with n pointing towards the
+// obstacle's nearest point, as in method.md section 3. Inside (d < 0) the cost continues linearly,
+// beta1 (1 - d/d1), so it stays finite however deep a predicted trajectory cuts in (cost.cc).
+
+#include <vector>
+
+#include "dronegame/core/types.h"
+
+namespace dronegame {
+
+/// A vertical cylinder of infinite height.
+struct Cylinder {
+  double x_m = 0.0;
+  double y_m = 0.0;
+  double radius_m = 1.0;
+};
+
+struct Obstacles {
+  std::vector<Cylinder> cylinders;
+  bool ground_plane = true;  ///< the plane z = 0
+
+  bool empty() const { return cylinders.empty() && !ground_plane; }
+  /// Smallest signed distance from p to any obstacle surface (+inf when there are none).
+  double MinSignedDistance(const Vec3& p) const;
+};
+
+/// Signed distance from p to the cylinder's surface and its gradient (unit, horizontal).
+double SignedDistance(const Cylinder& c, const Vec3& p, Vec3* grad);
+
+}  // namespace dronegame

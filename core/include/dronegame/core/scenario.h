@@ -1,0 +1,70 @@
+#pragma once
+// The experiments of method.md section 5, generated from a seed.
+
+#include <cstdint>
+#include <random>
+#include <string>
+#include <vector>
+
+#include "dronegame/core/desired_velocity.h"
+#include "dronegame/core/obstacles.h"
+#include "dronegame/core/params.h"
+#include "dronegame/core/types.h"
+
+namespace dronegame {
+
+enum class ScenarioKind { kOneOnOne, kHeadOn, kCrossing, kBottleneck };
+const char* ToString(ScenarioKind k);
+
+struct ScenarioSpec {
+  ScenarioKind kind = ScenarioKind::kHeadOn;
+  /// Number of drones, >= 1 (exactly 2 for one-on-one; split in halves between the groups).
+  int drones = 100;
+  /// Seed of every random draw of the scenario.
+  std::uint64_t seed = 1;
+  /// Smallest distance between two drones drawn in a box [m], >= 0 (reject and redraw).
+  double min_separation_m = 0.0;
+  /// One-on-one: start positions perturbed in x and y uniformly within +-this [m], >= 0.
+  double perturbation_m = 0.05;
+  /// One-on-one: distance between the two starts [m], > 0.
+  double start_distance_m = 10.0;
+  /// Flight level of one-on-one and the boxes' centre height [m], > 0.
+  double altitude_m = 1.0;
+  /// The ground plane z = 0 is an obstacle.
+  bool ground = true;
+  /// Bottleneck: cylinder radius [m] and the width of the passage between them [m], > 0.
+  double cylinder_radius_m = 2.0;
+  double passage_m = 1.0;
+};
+
+/// The plane whose crossing defines passage: axis 0 is x = 0, axis 1 is y = 0.
+struct DroneSetup {
+  DroneState initial;
+  DesiredVelocity desired;
+  int group = 0;
+  int plane_axis = 0;
+};
+
+struct Scenario {
+  std::vector<DroneSetup> drones;
+  Obstacles obstacles;
+};
+
+/// Builds the scenario. Throws InputError when it cannot be built (for instance a box that cannot
+/// hold that many drones at the minimum separation).
+Scenario MakeScenario(const ScenarioSpec& spec, const GameParams& game);
+
+/// The project's portable RNG: std::mt19937_64 (its sequence is fixed by the standard) with our
+/// own mapping to [0, 1), since the standard distributions differ between libraries.
+class Rng {
+ public:
+  explicit Rng(std::uint64_t seed) : engine_(seed) {}
+  /// 53 random bits mapped to [0, 1).
+  double Uniform01() { return static_cast<double>(engine_() >> 11) * 0x1.0p-53; }
+  double Uniform(double lo, double hi) { return lo + (hi - lo) * Uniform01(); }
+
+ private:
+  std::mt19937_64 engine_;
+};
+
+}  // namespace dronegame

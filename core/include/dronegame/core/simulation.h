@@ -1,0 +1,59 @@
+#pragma once
+// The in-process run: every drone's planner and the world in one loop (the centralised reference,
+// the paper's loop). Two-phase tick: all drones are planned from one snapshot of states, then the
+// world integrates all of them exactly over the control period.
+
+#include <atomic>
+#include <span>
+
+#include "dronegame/core/metrics.h"
+#include "dronegame/core/scenario.h"
+#include "dronegame/core/solver.h"
+
+namespace dronegame {
+
+struct ControlOptions {
+  /// Control period dt_c [s], a whole multiple of game.step_s and shorter than the horizon.
+  double period_s = 0.1;
+};
+
+struct SimOptions {
+  /// Simulated duration [s], > 0.
+  double duration_s = 40.0;
+};
+
+/// What an observer sees at each control instant, before the commands are applied.
+struct StepView {
+  int step = 0;
+  double t_s = 0.0;
+  std::span<const DroneState> states;
+  std::span<const Vec3> accel;  ///< first command of each drone's plan for this period
+  const JointSolver* solver = nullptr;
+  const SolveSummary* solve = nullptr;
+};
+
+class StepObserver {
+ public:
+  virtual ~StepObserver() = default;
+  virtual void OnStep(const StepView& view) = 0;
+};
+
+struct RunResult {
+  bool complete = false;  ///< false when stopped before sim.duration_s
+  int steps = 0;
+  double sim_time_s = 0.0;
+  double wall_time_s = 0.0;
+};
+
+/// Runs the scenario; metrics accumulate into *metrics. Stops early (complete = false) when *stop
+/// becomes true.
+RunResult RunInProcess(const Scenario& scenario, const GameParams& game,
+                       const SolverOptions& solver, const ControlOptions& control,
+                       const SimOptions& sim, RunMetrics* metrics, StepObserver* observer,
+                       const std::atomic<bool>* stop);
+
+/// Number of control steps of a run and grid steps per control period.
+int ControlSteps(const ControlOptions& control, const SimOptions& sim);
+int SubstepsPerPeriod(const ControlOptions& control, const GameParams& game);
+
+}  // namespace dronegame

@@ -1,0 +1,153 @@
+#pragma once
+// The iterative solution of method.md section 4, split so that the distributed planner and the
+// in-process reference share it:
+//
+//  - AgentSolver: one drone. Forward() rolls its co-state guess out into a predicted trajectory;
+//    BackwardRelax() runs the backward sweep against given opponent predictions and relaxes the
+//    guess. BestResponse() iterates the two against fixed opponents.
+//  - JointSolver: the paper's Jacobi iteration over all drones, a loop over the same calls.
+//
+// Divergence (residual growth, inf or NaN) is detected and never reaches a plan: the joint solve
+// retries from the warm start with halved relaxation, then falls back to the previous plan
+// shifted. The acceleration bound is enforced inside the forward sweep.
+
+#include <memory>
+#include <span>
+#include <string>
+#include <vector>
+
+#include "dronegame/core/cost.h"
+#include "dronegame/core/desired_velocity.h"
+#include "dronegame/core/dynamics.h"
+#include "dronegame/core/obstacles.h"
+#include "dronegame/core/params.h"
+#include "dronegame/core/types.h"
+
+namespace dronegame {
+
+struct SolverOptions {
+  /// Relaxation a in (0, 1]: Lambda <- (1 - a) Lambda + a lambda. Small is stable and slow;
+  /// the paper's scheme diverges for a >= 0.2 on the one-on-one case.
+  double relaxation = 0.02;
+  /// Converged when max |Lambda - lambda| (any grid point, any component) is below this, > 0.
+  double tolerance = 1e-6;
+  /// Iterations per attempt, >= 1. Bounds the work of one control instant.
+  int max_iterations = 200;
+  /// Start each control instant from the previous solution shifted by the control period.
+  bool warm_start = true;
+  /// Diverged when the residual exceeds this multiple of the smallest residual seen, > 1.
+  double divergence_ratio = 1e4;
+  /// Attempts after a divergence, each with half the relaxation, >= 0.
+  int retries = 2;
+  /// Adaptive relaxation: after an iteration that lowered the residual, a grows by 10% (up to
+  /// max_relaxation); after one that raised it, a halves (down to relaxation / 16). Reaches the
+  /// same fixed point in far fewer iterations when the map is contractive; off reproduces the
+  /// paper's fixed-a scheme exactly.
+  bool adaptive_relaxation = false;
+  /// Upper bound of the adaptive relaxation, in [relaxation, 1] (checked when adaptive).
+  double max_relaxation = 0.5;
+
+  bool IsValid(std::string* why) const;
+};
+
+enum class Termination { kConverged, kMaxIterations, kDiverged };
+const char* ToString(Termination t);
+
+struct SolveSummary {
+  Termination termination = Termination::kMaxIterations;
+  int iterations = 0;          ///< all iterations, over all attempts
+  int attempts = 0;            ///< 1 + retries used
+  double residual = 0.0;       ///< final residual of the last attempt (finite, or +inf if diverged)
+  double relaxation = 0.0;     ///< relaxation of the last attempt
+  bool fallback = false;       ///< the plan is the previous plan shifted, not a new solution
+  double seconds = 0.0;        ///< wall time, reported only
+};
+
+/// The backward sweep alone: the co-states of `traj` (states and controls) against the opponents,
+/// i.e. the exact gradient of the discrete cost J (cost.h): dJ/du_k = h w_k u_k + B^T lambda_k and
+/// dJ/dx_0 = (df/dx)^T lambda_0.
+void BackwardSweep(const RunningCost& cost, const Dynamics& model, const DesiredVelocity& desired,
+                   const Trajectory& traj, std::span<const OpponentView> opponents, Costates* out);
+
+class AgentSolver {
+ public:
+  AgentSolver(const GameParams& game, const Obstacles& obstacles,
+              std::shared_ptr<const Dynamics> model);
+
+  /// Starts a control instant from x0. With warm, the co-states of the last Accept()ed plan are
+  /// shifted by `shift` grid steps (the control period over h); otherwise they start at zero.
+  void Begin(const DroneState& x0, const DesiredVelocity& desired, bool warm, int shift);
+  /// Restores the co-state guess Begin() set (for a retry).
+  void Restart();
+  /// Rolls the current guess out into the predicted trajectory.
+  void Forward();
+  /// Backward sweep along the current trajectory against the opponents' predictions, then
+  /// relaxation. Returns max |Lambda - lambda| before the update (inf if anything is not finite).
+  double BackwardRelax(std::span<const OpponentView> opponents, double relaxation);
+  /// Iterates Forward/BackwardRelax against fixed opponents; ends with Forward() so the trajectory
+  /// matches the co-states. Falls back to the Begin() guess if it diverges.
+  SolveSummary BestResponse(std::span<const OpponentView> opponents, const SolverOptions& options);
+  /// The current guess becomes the warm start of the next control instant.
+  void Accept();
+  /// Reverts to the Begin() guess (the previous plan shifted) and rolls it out.
+  void Fallback();
+
+  bool TrajectoryFinite() const;
+  const Trajectory& trajectory() const { return traj_; }
+  const Costates& costates() const { return guess_; }
+  const DroneState& initial_state() const { return x0_; }
+  const DesiredVelocity& desired() const { return desired_; }
+  const RunningCost& cost() const { return cost_; }
+  int steps() const { return steps_; }
+
+ private:
+  std::shared_ptr<const Dynamics> model_;
+  RunningCost cost_;
+  int steps_;
+  DroneState x0_;
+  DesiredVelocity desired_;
+  Costates guess_;     // Lambda
+  Costates start_;     // Lambda at Begin()
+  Costates accepted_;  // last accepted, for the warm start
+  Costates sweep_;     // lambda of the last backward sweep
+  bool has_accepted_ = false;
+  Trajectory traj_;
+};
+
+/// Axis-aligned box around a predicted trajectory, for neighbour culling.
+struct Box {
+  Vec3 lo, hi;
+  bool Overlaps(const Box& o, double margin) const {
+    return (lo.array() - margin <= o.hi.array()).all() && (o.lo.array() <= hi.array() + margin).all();
+  }
+};
+Box BoundingBox(const std::vector<Vec3>& points);
+
+class JointSolver {
+ public:
+  JointSolver(const GameParams& game, const SolverOptions& options, const Obstacles& obstacles,
+              int num_drones);
+  JointSolver(const JointSolver&) = delete;
+  JointSolver& operator=(const JointSolver&) = delete;
+
+  /// Solves the game for one control instant. `shift` is the warm-start shift in grid steps.
+  SolveSummary Solve(std::span<const DroneState> states, std::span<const DesiredVelocity> desired,
+                     int shift);
+
+  int size() const { return static_cast<int>(agents_.size()); }
+  const AgentSolver& agent(int i) const { return agents_[i]; }
+  /// Opponents that drone i's last backward sweep considered (ids ascending).
+  std::span<const OpponentView> neighbours(int i) const { return neighbours_[i]; }
+
+ private:
+  void FindNeighbours();
+
+  GameParams game_;
+  SolverOptions options_;
+  std::shared_ptr<const Dynamics> model_;
+  std::vector<AgentSolver> agents_;
+  std::vector<Box> boxes_;
+  std::vector<std::vector<OpponentView>> neighbours_;
+};
+
+}  // namespace dronegame

@@ -1,0 +1,27 @@
+#include "dronegame/core/obstacles.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+namespace dronegame {
+
+double SignedDistance(const Cylinder& c, const Vec3& p, Vec3* grad) {
+  const double dx = p.x() - c.x_m;
+  const double dy = p.y() - c.y_m;
+  const double rho = std::hypot(dx, dy);
+  if (grad) {
+    // On the axis the gradient is undefined; any horizontal unit vector is a valid subgradient.
+    *grad = rho > 0.0 ? Vec3(dx / rho, dy / rho, 0.0) : Vec3::UnitX();
+  }
+  return rho - c.radius_m;
+}
+
+double Obstacles::MinSignedDistance(const Vec3& p) const {
+  double d = std::numeric_limits<double>::infinity();
+  if (ground_plane) d = p.z();
+  for (const Cylinder& c : cylinders) d = std::min(d, SignedDistance(c, p, nullptr));
+  return d;
+}
+
+}  // namespace dronegame

@@ -1,0 +1,123 @@
+#include "dronegame/core/scenario.h"
+
+#include <cmath>
+#include <sstream>
+
+#include "dronegame/core/error.h"
+
+namespace dronegame {
+
+const char* ToString(ScenarioKind k) {
+  switch (k) {
+    case ScenarioKind::kOneOnOne: return "oneonone";
+    case ScenarioKind::kHeadOn: return "headon";
+    case ScenarioKind::kCrossing: return "crossing";
+    case ScenarioKind::kBottleneck: return "bottleneck";
+  }
+  return "?";
+}
+
+namespace {
+
+constexpr int kDrawsPerDrone = 10000;
+
+/// Draws `count` positions uniformly in the box centre +- half, at least min_sep from each other
+/// and from those already in *placed.
+void FillBox(const Vec3& centre, const Vec3& half, int count, double min_sep, Rng* rng,
+             std::vector<Vec3>* placed) {
+  const double sep2 = min_sep * min_sep;
+  for (int n = 0; n < count; ++n) {
+    bool ok = false;
+    Vec3 p;
+    for (int draw = 0; draw < kDrawsPerDrone && !ok; ++draw) {
+      for (int a = 0; a < 3; ++a) p[a] = rng->Uniform(centre[a] - half[a], centre[a] + half[a]);
+      ok = true;
+      for (const Vec3& q : *placed) {
+        if ((p - q).squaredNorm() < sep2) {
+          ok = false;
+          break;
+        }
+      }
+    }
+    if (!ok) {
+      std::ostringstream m;
+      m << "scenario.min_separation_m: cannot place " << count << " drones in a "
+        << 2 * half.x() << " x " << 2 * half.y() << " x " << 2 * half.z()
+        << " m box at least " << min_sep << " m apart (drone " << n + 1 << " found no place in "
+        << kDrawsPerDrone << " draws); lower scenario.min_separation_m or scenario.drones";
+      throw InputError(m.str());
+    }
+    placed->push_back(p);
+  }
+}
+
+void AddGroup(const Vec3& centre, const Vec3& half, int count, const Vec3& e0, int group,
+              int plane_axis, double min_sep, Rng* rng, Scenario* s) {
+  std::vector<Vec3> all;
+  all.reserve(s->drones.size() + count);
+  for (const DroneSetup& d : s->drones) all.push_back(d.initial.p_world);
+  const std::size_t first = all.size();
+  FillBox(centre, half, count, min_sep, rng, &all);
+  for (std::size_t k = first; k < all.size(); ++k) {
+    DroneSetup d;
+    d.initial.p_world = all[k];
+    d.initial.v_world = Vec3::Zero();  // method.md: initial speed 0
+    d.desired = DesiredVelocity::Direction(e0);
+    d.group = group;
+    d.plane_axis = plane_axis;
+    s->drones.push_back(d);
+  }
+}
+
+}  // namespace
+
+Scenario MakeScenario(const ScenarioSpec& spec, const GameParams& game) {
+  Scenario s;
+  s.obstacles.ground_plane = spec.ground;
+  Rng rng(spec.seed);
+  const double z = spec.altitude_m;
+  const Vec3 box_half(2.5, 1.0, 0.5);  // 5 x 2 x 1 m
+  const int first_half = spec.drones / 2 + spec.drones % 2;
+  const int second_half = spec.drones / 2;
+  switch (spec.kind) {
+    case ScenarioKind::kOneOnOne: {
+      if (spec.drones != 2) throw InputError("scenario.drones: one-on-one needs exactly 2 drones");
+      const double h = 0.5 * spec.start_distance_m;
+      const double p = spec.perturbation_m;
+      for (int i = 0; i < 2; ++i) {
+        const double sign = i == 0 ? -1.0 : 1.0;
+        DroneSetup d;
+        d.initial.p_world = Vec3(sign * h + rng.Uniform(-p, p), rng.Uniform(-p, p), z);
+        const Vec3 target(-sign * h, 0.0, z);  // the other's (unperturbed) start
+        d.desired = DesiredVelocity::Target(target);
+        d.initial.v_world = game.v0_mps * d.desired.UnitAt(d.initial.p_world);
+        d.group = i;
+        d.plane_axis = 0;
+        s.drones.push_back(d);
+      }
+      break;
+    }
+    case ScenarioKind::kBottleneck: {
+      const double cy = spec.cylinder_radius_m + 0.5 * spec.passage_m;
+      s.obstacles.cylinders.push_back({0.0, -cy, spec.cylinder_radius_m});
+      s.obstacles.cylinders.push_back({0.0, cy, spec.cylinder_radius_m});
+      [[fallthrough]];
+    }
+    case ScenarioKind::kHeadOn:
+      AddGroup(Vec3(-12.5, 0.0, z), box_half, first_half, Vec3::UnitX(), 0, 0,
+               spec.min_separation_m, &rng, &s);
+      AddGroup(Vec3(12.5, 0.0, z), box_half, second_half, -Vec3::UnitX(), 1, 0,
+               spec.min_separation_m, &rng, &s);
+      break;
+    case ScenarioKind::kCrossing:
+      // Group 0 flies along -y (top to bottom) and passes y = 0; group 1 along -x, passing x = 0.
+      AddGroup(Vec3(0.0, 12.5, z), Vec3(1.0, 2.5, 0.5), first_half, -Vec3::UnitY(), 0, 1,
+               spec.min_separation_m, &rng, &s);
+      AddGroup(Vec3(12.5, 0.0, z), box_half, second_half, -Vec3::UnitX(), 1, 0,
+               spec.min_separation_m, &rng, &s);
+      break;
+  }
+  return s;
+}
+
+}  // namespace dronegame

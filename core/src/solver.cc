@@ -1,0 +1,307 @@
+#include "dronegame/core/solver.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <limits>
+
+#include "dronegame/core/error.h"
+
+namespace dronegame {
+
+namespace {
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+void ShiftInto(const Costates& from, int shift, Costates* to) {
+  const int n = from.steps();
+  for (int k = 0; k < n; ++k) {
+    const bool in = k + shift < n;
+    to->lambda_r[k] = in ? from.lambda_r[k + shift] : Vec3::Zero();
+    to->lambda_v[k] = in ? from.lambda_v[k + shift] : Vec3::Zero();
+  }
+}
+
+/// The attempt loop shared by the single-drone and the joint solve. `iterate(a)` performs one
+/// iteration with relaxation a and returns its residual; `restart()` restores the starting guess.
+template <class Iterate, class Restart>
+SolveSummary IterateWithRetries(const SolverOptions& options, Iterate&& iterate,
+                                Restart&& restart) {
+  SolveSummary s;
+  double a = options.relaxation;
+  for (int attempt = 0; attempt <= options.retries; ++attempt, a *= 0.5) {
+    if (attempt > 0) restart();
+    s.attempts = attempt + 1;
+    s.relaxation = a;
+    s.termination = Termination::kMaxIterations;
+    double best = kInf;
+    double prev = kInf;
+    double a_it = a;
+    for (int it = 0; it < options.max_iterations; ++it) {
+      const double r = iterate(a_it);
+      ++s.iterations;
+      s.residual = r;
+      if (options.adaptive_relaxation) {
+        a_it = r < prev ? std::min(a_it * 1.1, std::max(a, options.max_relaxation))
+                        : std::max(a_it * 0.5, a / 16.0);
+        prev = r;
+      }
+      if (!std::isfinite(r) || (std::isfinite(best) && r > options.divergence_ratio * best)) {
+        s.termination = Termination::kDiverged;
+        s.residual = kInf;
+        break;
+      }
+      best = std::min(best, r);
+      if (r < options.tolerance) {
+        s.termination = Termination::kConverged;
+        break;
+      }
+    }
+    if (s.termination != Termination::kDiverged) break;
+  }
+  return s;
+}
+
+}  // namespace
+
+bool SolverOptions::IsValid(std::string* why) const {
+  auto fail = [&](const char* m) {
+    if (why) *why = m;
+    return false;
+  };
+  if (!(relaxation > 0.0 && relaxation <= 1.0)) return fail("relaxation must be in (0, 1]");
+  if (!(tolerance > 0.0)) return fail("tolerance must be > 0");
+  if (max_iterations < 1) return fail("max_iterations must be >= 1");
+  if (!(divergence_ratio > 1.0)) return fail("divergence_ratio must be > 1");
+  if (retries < 0) return fail("retries must be >= 0");
+  if (adaptive_relaxation && !(max_relaxation >= relaxation && max_relaxation <= 1.0))
+    return fail("max_relaxation must be in [relaxation, 1]");
+  return true;
+}
+
+const char* ToString(Termination t) {
+  switch (t) {
+    case Termination::kConverged: return "converged";
+    case Termination::kMaxIterations: return "max_iterations";
+    case Termination::kDiverged: return "diverged";
+  }
+  return "?";
+}
+
+// ---------------------------------------------------------------------------------------------
+// AgentSolver
+
+AgentSolver::AgentSolver(const GameParams& game, const Obstacles& obstacles,
+                         std::shared_ptr<const Dynamics> model)
+    : model_(std::move(model)), cost_(game, obstacles), steps_(game.steps()) {
+  std::string why;
+  DG_CHECK(game.IsValid(&why), why.c_str());
+  DG_CHECK(model_ != nullptr, "no dynamics model");
+  guess_.Resize(steps_);
+  start_.Resize(steps_);
+  accepted_.Resize(steps_);
+  sweep_.Resize(steps_);
+  traj_.Resize(steps_);
+}
+
+void AgentSolver::Begin(const DroneState& x0, const DesiredVelocity& desired, bool warm,
+                        int shift) {
+  x0_ = x0;
+  desired_ = desired;
+  if (warm && has_accepted_) {
+    ShiftInto(accepted_, shift, &start_);
+  } else {
+    start_.Resize(steps_);
+  }
+  guess_ = start_;
+}
+
+void AgentSolver::Restart() { guess_ = start_; }
+
+void AgentSolver::Forward() {
+  const GameParams& g = cost_.game();
+  const double h = g.step_s;
+  DroneState x = x0_;
+  traj_.p_world[0] = x.p_world;
+  traj_.v_world[0] = x.v_world;
+  for (int k = 0; k < steps_; ++k) {
+    const Vec3 u = model_->MinimizingControl(x, h, DiscountWeight(g, k), guess_.lambda_r[k],
+                                             guess_.lambda_v[k], g.accel_max_mps2);
+    x = model_->Step(x, u, h);
+    traj_.a_world[k] = u;
+    traj_.p_world[k + 1] = x.p_world;
+    traj_.v_world[k + 1] = x.v_world;
+  }
+}
+
+void BackwardSweep(const RunningCost& cost, const Dynamics& model, const DesiredVelocity& desired,
+                   const Trajectory& traj, std::span<const OpponentView> opponents, Costates* out) {
+  const GameParams& g = cost.game();
+  const double h = g.step_s;
+  const int steps = traj.steps();
+  Vec3 lr = Vec3::Zero();  // lambda_k, starting from lambda_K = 0
+  Vec3 lv = Vec3::Zero();
+  for (int k = steps; k >= 1; --k) {
+    const DroneState x{traj.p_world[k], traj.v_world[k]};
+    const Vec3 v_des = desired.At(x.p_world, g.v0_mps, g.arrival_radius_m);
+    Vec3 dl_dr, dl_dv;
+    cost.Gradient(x, v_des, opponents, k, &dl_dr, &dl_dv);
+    Vec3 ar, av;
+    const Vec3 u = k < steps ? traj.a_world[k] : Vec3::Zero();
+    model.StateVjp(x, u, h, lr, lv, &ar, &av);
+    const double hw = h * DiscountWeight(g, k);
+    lr = ar + hw * dl_dr;  // lambda_{k-1}
+    lv = av + hw * dl_dv;
+    out->lambda_r[k - 1] = lr;
+    out->lambda_v[k - 1] = lv;
+  }
+}
+
+double AgentSolver::BackwardRelax(std::span<const OpponentView> opponents, double relaxation) {
+  BackwardSweep(cost_, *model_, desired_, traj_, opponents, &sweep_);
+  double residual = 0.0;
+  bool finite = true;
+  for (int k = 0; k < steps_; ++k) {
+    Vec3& gr = guess_.lambda_r[k];
+    Vec3& gv = guess_.lambda_v[k];
+    const Vec3& lr = sweep_.lambda_r[k];
+    const Vec3& lv = sweep_.lambda_v[k];
+    const double diff = std::max((gr - lr).lpNorm<Eigen::Infinity>(),
+                                 (gv - lv).lpNorm<Eigen::Infinity>());
+    if (!std::isfinite(diff)) finite = false;
+    residual = std::max(residual, diff);
+    gr = (1.0 - relaxation) * gr + relaxation * lr;
+    gv = (1.0 - relaxation) * gv + relaxation * lv;
+  }
+  return finite ? residual : kInf;
+}
+
+SolveSummary AgentSolver::BestResponse(std::span<const OpponentView> opponents,
+                                       const SolverOptions& options) {
+  const auto t0 = std::chrono::steady_clock::now();
+  SolveSummary s = IterateWithRetries(
+      options,
+      [&](double a) {
+        Forward();
+        return BackwardRelax(opponents, a);
+      },
+      [&] { Restart(); });
+  if (s.termination == Termination::kDiverged) {
+    Fallback();
+    s.fallback = true;
+  } else {
+    Forward();
+  }
+  s.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return s;
+}
+
+void AgentSolver::Accept() {
+  accepted_ = guess_;
+  has_accepted_ = true;
+}
+
+void AgentSolver::Fallback() {
+  guess_ = start_;
+  Forward();
+}
+
+bool AgentSolver::TrajectoryFinite() const {
+  for (int k = 0; k <= steps_; ++k) {
+    if (!traj_.p_world[k].allFinite() || !traj_.v_world[k].allFinite()) return false;
+  }
+  return true;
+}
+
+// ---------------------------------------------------------------------------------------------
+// JointSolver
+
+Box BoundingBox(const std::vector<Vec3>& points) {
+  Box b{points.front(), points.front()};
+  for (const Vec3& p : points) {
+    b.lo = b.lo.cwiseMin(p);
+    b.hi = b.hi.cwiseMax(p);
+  }
+  return b;
+}
+
+JointSolver::JointSolver(const GameParams& game, const SolverOptions& options,
+                         const Obstacles& obstacles, int num_drones)
+    : game_(game),
+      options_(options),
+      model_(std::make_shared<DoubleIntegrator>(game.prediction)) {
+  std::string why;
+  DG_CHECK(options.IsValid(&why), why.c_str());
+  DG_CHECK(num_drones >= 1, "no drones");
+  agents_.reserve(num_drones);
+  for (int i = 0; i < num_drones; ++i) agents_.emplace_back(game_, obstacles, model_);
+  boxes_.resize(num_drones);
+  neighbours_.resize(num_drones);
+}
+
+void JointSolver::FindNeighbours() {
+  const int n = size();
+  for (int i = 0; i < n; ++i) {
+    boxes_[i] = BoundingBox(agents_[i].trajectory().p_world);
+    neighbours_[i].clear();
+  }
+  // Culling only: a pair outside each other's inflated boxes has every proximity term beyond the
+  // cutoff, so leaving it out changes nothing. Ascending ids keep the sums in a fixed order.
+  const double margin = agents_.front().cost().cutoff_m();
+  for (int i = 0; i < n; ++i) {
+    for (int j = i + 1; j < n; ++j) {
+      if (boxes_[i].Overlaps(boxes_[j], margin)) {
+        neighbours_[i].push_back({j, &agents_[j].trajectory().p_world});
+        neighbours_[j].push_back({i, &agents_[i].trajectory().p_world});
+      }
+    }
+  }
+  for (int i = 0; i < n; ++i) {
+    std::sort(neighbours_[i].begin(), neighbours_[i].end(),
+              [](const OpponentView& a, const OpponentView& b) { return a.id < b.id; });
+  }
+}
+
+SolveSummary JointSolver::Solve(std::span<const DroneState> states,
+                                std::span<const DesiredVelocity> desired, int shift) {
+  DG_CHECK(static_cast<int>(states.size()) == size() && desired.size() == states.size(),
+           "state count does not match the solver");
+  const auto t0 = std::chrono::steady_clock::now();
+  for (int i = 0; i < size(); ++i) agents_[i].Begin(states[i], desired[i], options_.warm_start, shift);
+
+  SolveSummary s = IterateWithRetries(
+      options_,
+      [&](double a) {
+        for (AgentSolver& ag : agents_) ag.Forward();  // phase 1: every prediction from one guess
+        FindNeighbours();
+        double r = 0.0;
+        for (int i = 0; i < size(); ++i) {  // phase 2: every best-response sweep from one snapshot
+          const double ri = agents_[i].BackwardRelax(neighbours_[i], a);
+          r = std::isfinite(ri) ? std::max(r, ri) : kInf;
+          if (!std::isfinite(r)) break;
+        }
+        return r;
+      },
+      [&] {
+        for (AgentSolver& ag : agents_) ag.Restart();
+      });
+
+  if (s.termination == Termination::kDiverged) {
+    for (AgentSolver& ag : agents_) ag.Fallback();
+    s.fallback = true;
+  } else {
+    for (AgentSolver& ag : agents_) ag.Forward();
+    bool finite = true;
+    for (const AgentSolver& ag : agents_) finite = finite && ag.TrajectoryFinite();
+    if (!finite) {  // not expected after a finite residual; never let it reach a plan
+      for (AgentSolver& ag : agents_) ag.Fallback();
+      s.termination = Termination::kDiverged;
+      s.fallback = true;
+    }
+  }
+  for (AgentSolver& ag : agents_) ag.Accept();
+  s.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return s;
+}
+
+}  // namespace dronegame

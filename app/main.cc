@@ -1,0 +1,166 @@
+// dronegame: the user-facing command. See `dronegame --help`.
+
+#include <atomic>
+#include <csignal>
+#include <cstdio>
+#include <cstring>
+#include <exception>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "dronegame/core/error.h"
+#include "dronegame/core/metrics.h"
+#include "dronegame/core/scenario.h"
+#include "dronegame/core/simulation.h"
+#include "dronegame/io/config.h"
+#include "dronegame/io/run_output.h"
+#include "dronegame/io/sweep.h"
+
+namespace dronegame {
+namespace {
+
+constexpr const char* kUsage = R"(usage:
+  dronegame run CONFIG --inprocess [--out DIR] [--set section.key=value ...]
+      Run a scenario with every drone in this process (the centralised reference).
+      Writes DIR/summary.json, trajectories.csv, crossings.csv, config.yaml (DIR: runs/NAME).
+  dronegame sweep SWEEP.yaml [--out DIR] [--jobs N]
+      Run a grid of overrides times seeds in-process, N runs at a time (default: all cores).
+      Writes DIR/table.csv and DIR/runs/NNNN/.
+  dronegame check CONFIG [--set section.key=value ...]
+      Validate a config and print it fully resolved.
+  dronegame --help | --version
+
+Exit codes: 0 success; 1 a run did not complete (interrupted); 2 bad input (config, arguments,
+files); 3 internal error.
+)";
+
+std::atomic<bool> g_stop{false};
+extern "C" void OnSignal(int) { g_stop = true; }
+
+struct Args {
+  std::string command;
+  std::string file;
+  std::string out;
+  std::vector<std::string> sets;
+  bool inprocess = false;
+  int jobs = 0;
+};
+
+Args Parse(int argc, char** argv) {
+  Args a;
+  if (argc < 2) throw InputError("missing command");
+  a.command = argv[1];
+  for (int i = 2; i < argc; ++i) {
+    const std::string s = argv[i];
+    auto value = [&](const char* flag) -> std::string {
+      if (i + 1 >= argc) throw InputError(std::string(flag) + " needs a value");
+      return argv[++i];
+    };
+    if (s == "--out") {
+      a.out = value("--out");
+    } else if (s == "--set") {
+      a.sets.push_back(value("--set"));
+    } else if (s.rfind("--set=", 0) == 0) {
+      a.sets.push_back(s.substr(6));
+    } else if (s == "--inprocess") {
+      a.inprocess = true;
+    } else if (s == "--jobs") {
+      const std::string v = value("--jobs");
+      if (v.empty() || v.find_first_not_of("0123456789") != std::string::npos || std::stoi(v) < 1)
+        throw InputError("--jobs expects a whole number >= 1, got '" + v + "'");
+      a.jobs = std::stoi(v);
+    } else if (!s.empty() && s[0] == '-') {
+      throw InputError("unknown option '" + s + "'");
+    } else if (a.file.empty()) {
+      a.file = s;
+    } else {
+      throw InputError("unexpected argument '" + s + "'");
+    }
+  }
+  if (a.file.empty()) throw InputError(a.command + ": missing the config file");
+  return a;
+}
+
+int Run(const Args& a) {
+  const Config config = LoadConfig(a.file, a.sets);
+  if (!a.inprocess) {
+    throw InputError(
+        "run without --inprocess is the distributed mode (planner, world and monitor processes "
+        "over Fast DDS), which this build does not have yet; use --inprocess");
+  }
+  const Scenario scenario = MakeScenario(config.scenario, config.game);
+  const std::string out = a.out.empty() ? "runs/" + std::string(ToString(config.scenario.kind)) : a.out;
+  RunMetrics metrics(scenario);
+  RunWriter writer(out, config, scenario, true);
+  std::signal(SIGINT, OnSignal);
+  std::signal(SIGTERM, OnSignal);
+  std::fprintf(stderr, "dronegame: %s, %d drones, seed %llu, %.1f s simulated -> %s\n",
+               ToString(config.scenario.kind), config.scenario.drones,
+               static_cast<unsigned long long>(config.scenario.seed), config.sim.duration_s,
+               out.c_str());
+  const RunResult result = RunInProcess(scenario, config.game, config.solver, config.control,
+                                        config.sim, &metrics, &writer, &g_stop);
+  writer.Finish("inprocess", result, metrics);
+  std::printf("%s: %s after %.1f s simulated in %.2f s wall; min distance %.4f m at t = %.1f s; "
+              "avg speed along desired %.3f m/s; solver mean %.1f iterations, %d unconverged, "
+              "%d diverged steps\n",
+              out.c_str(), result.complete ? "complete" : "INCOMPLETE", result.sim_time_s,
+              result.wall_time_s, metrics.min_distance_m(), metrics.min_distance_time_s(),
+              metrics.avg_speed_desired_mps(), metrics.mean_iterations(),
+              metrics.unconverged_steps(), metrics.diverged_steps());
+  return result.complete ? 0 : 1;
+}
+
+int Sweep(const Args& a) {
+  if (!a.sets.empty() || a.inprocess) throw InputError("sweep takes --out and --jobs only");
+  const SweepSpec spec = LoadSweep(a.file);
+  const std::vector<SweepRun> runs = ExpandSweep(spec);
+  const int jobs = a.jobs > 0 ? a.jobs : std::max(1u, std::thread::hardware_concurrency());
+  const std::string out = a.out.empty() ? "runs/sweep" : a.out;
+  std::fprintf(stderr, "dronegame: sweep of %zu runs, %d at a time -> %s\n", runs.size(), jobs,
+               out.c_str());
+  const int incomplete = RunSweep(spec, runs, out, jobs);
+  std::printf("%s/table.csv: %zu runs, %d incomplete\n", out.c_str(), runs.size(), incomplete);
+  return incomplete == 0 ? 0 : 1;
+}
+
+int Check(const Args& a) {
+  const Config config = LoadConfig(a.file, a.sets);
+  (void)MakeScenario(config.scenario, config.game);
+  std::fputs(DumpConfig(config).c_str(), stdout);
+  return 0;
+}
+
+int Main(int argc, char** argv) {
+  if (argc >= 2 && (std::strcmp(argv[1], "--help") == 0 || std::strcmp(argv[1], "-h") == 0)) {
+    std::fputs(kUsage, stdout);
+    return 0;
+  }
+  if (argc >= 2 && std::strcmp(argv[1], "--version") == 0) {
+    std::printf("dronegame %s (%s)\n", DRONEGAME_VERSION, DRONEGAME_GIT_COMMIT);
+    return 0;
+  }
+  try {
+    const Args a = Parse(argc, argv);
+    if (a.command == "run") return Run(a);
+    if (a.command == "sweep") return Sweep(a);
+    if (a.command == "check") return Check(a);
+    throw InputError("unknown command '" + a.command + "'");
+  } catch (const InputError& e) {
+    std::fprintf(stderr, "dronegame: error: %s\n", e.what());
+    if (argc < 2 || std::strstr(e.what(), "command") || std::strstr(e.what(), "option") ||
+        std::strstr(e.what(), "argument")) {
+      std::fputs(kUsage, stderr);
+    }
+    return 2;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "dronegame: internal error: %s\n", e.what());
+    return 3;
+  }
+}
+
+}  // namespace
+}  // namespace dronegame
+
+int main(int argc, char** argv) { return dronegame::Main(argc, argv); }

@@ -1,0 +1,38 @@
+# Bottleneck (method.md section 5): the head-on scenario plus two vertical cylinders of radius 2 m at
+# (x, y) = (0, -2.5) and (0, 2.5), leaving a 1 m passage. Obstacles enter the cost with beta1, d1.
+scenario:
+  name: bottleneck
+  drones: 100
+  seed: 1
+  min_separation_m: 0.2
+  altitude_m: 1
+  ground: true
+  cylinder_radius_m: 2
+  passage_m: 1
+game:
+  horizon_s: 5
+  step_s: 0.1
+  alpha: 1
+  beta0: 10
+  d0_m: 0.1
+  beta1: 1
+  d1_m: 0.1
+  v0_mps: 1
+  discount: 0
+  # The group experiments use the paper's table scaling: with the equation as written the
+  # proximity gradient is 1/d0 = 10x stiffer and the Jacobi iteration does not converge from a
+  # dense start (docs/method-notes.md).
+  proximity_gradient: paper_tables
+  prediction: euler
+  accel_max_mps2: 5
+control:
+  period_s: 0.1
+solver:
+  relaxation: 0.02
+  tolerance: 1.0e-3
+  max_iterations: 150
+  warm_start: true
+  adaptive_relaxation: true
+  max_relaxation: 0.5
+sim:
+  duration_s: 40

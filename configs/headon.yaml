@@ -1,0 +1,36 @@
+# Head-on groups, lane formation (method.md section 5): two 5 x 2 x 1 m boxes centred at
+# (-12.5, 0, 1) and (12.5, 0, 1), half the drones in each, flying along +x and -x from rest.
+scenario:
+  name: headon
+  drones: 100
+  seed: 1
+  min_separation_m: 0.2
+  altitude_m: 1
+  ground: true
+game:
+  horizon_s: 5
+  step_s: 0.1
+  alpha: 1
+  beta0: 10
+  d0_m: 0.1
+  beta1: 1
+  d1_m: 0.1
+  v0_mps: 1
+  discount: 0
+  # The group experiments use the paper's table scaling: with the equation as written the
+  # proximity gradient is 1/d0 = 10x stiffer and the Jacobi iteration does not converge from a
+  # dense start (docs/method-notes.md).
+  proximity_gradient: paper_tables
+  prediction: euler
+  accel_max_mps2: 5
+control:
+  period_s: 0.1
+solver:
+  relaxation: 0.02
+  tolerance: 1.0e-3
+  max_iterations: 150
+  warm_start: true
+  adaptive_relaxation: true
+  max_relaxation: 0.5
+sim:
+  duration_s: 40

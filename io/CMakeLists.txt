@@ -1,0 +1,10 @@
+# Adapters to files: strict YAML configs, JSON and CSV outputs. The only users of yaml-cpp.
+add_library(dronegame_io
+  src/config.cc
+  src/json.cc
+  src/run_output.cc
+  src/sweep.cc
+)
+add_library(dronegame::io ALIAS dronegame_io)
+target_include_directories(dronegame_io PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(dronegame_io PUBLIC dronegame::core PRIVATE yaml-cpp Threads::Threads dronegame_warnings)

@@ -1,0 +1,42 @@
+#pragma once
+// A run's configuration: plain structs of the core, read strictly from YAML (config.cc is the only
+// place that knows YAML). Every key, its unit and valid range: docs/config.md.
+
+#include <string>
+#include <vector>
+
+#include "dronegame/core/params.h"
+#include "dronegame/core/scenario.h"
+#include "dronegame/core/simulation.h"
+#include "dronegame/core/solver.h"
+
+namespace dronegame {
+
+struct Config {
+  ScenarioSpec scenario;
+  GameParams game;
+  ControlOptions control;
+  SolverOptions solver;
+  SimOptions sim;
+};
+
+/// Reads `path` strictly and applies `overrides` ("section.key=value", as from --set) on top.
+/// Throws InputError naming the file, line and key (or the --set) of the first problem: a missing
+/// file, YAML syntax, an unknown section or key, a wrong type, NaN, a value out of range, or
+/// inconsistent values (for instance a horizon that is not a multiple of the step).
+Config LoadConfig(const std::string& path, const std::vector<std::string>& overrides);
+
+/// Same, from YAML text; `source` names it in messages.
+Config ParseConfig(const std::string& yaml_text, const std::string& source,
+                   const std::vector<std::string>& overrides);
+
+/// The fully resolved config as YAML; ParseConfig(DumpConfig(c)) == c.
+std::string DumpConfig(const Config& c);
+
+/// The value of one key of a resolved config as text ("game.horizon_s" -> "5").
+std::string ConfigValue(const Config& c, const std::string& dotted_key);
+
+/// All keys, in file order ("scenario.name", ...).
+std::vector<std::string> ConfigKeys();
+
+}  // namespace dronegame

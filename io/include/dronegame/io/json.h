@@ -1,0 +1,36 @@
+#pragma once
+// A small JSON writer with deterministic formatting (key order as written, fixed precision).
+
+#include <string>
+#include <vector>
+
+namespace dronegame {
+
+class JsonWriter {
+ public:
+  JsonWriter& BeginObject(const char* key = nullptr);
+  JsonWriter& EndObject();
+  JsonWriter& BeginArray(const char* key = nullptr);
+  JsonWriter& EndArray();
+  JsonWriter& Field(const char* key, double v);
+  JsonWriter& Field(const char* key, long long v);
+  JsonWriter& Field(const char* key, int v) { return Field(key, static_cast<long long>(v)); }
+  JsonWriter& Field(const char* key, bool v);
+  JsonWriter& Field(const char* key, const std::string& v);
+  JsonWriter& Field(const char* key, const char* v) { return Field(key, std::string(v)); }
+  JsonWriter& Null(const char* key);
+  JsonWriter& Value(double v) { return Field(nullptr, v); }
+  JsonWriter& Value(long long v) { return Field(nullptr, v); }
+  const std::string& str() const { return out_; }
+
+ private:
+  void Prefix(const char* key);
+  std::string out_;
+  std::vector<bool> first_;
+};
+
+std::string JsonEscape(const std::string& s);
+/// Shortest text that reads back as the same double; non-finite values become null.
+std::string FormatDouble(double v);
+
+}  // namespace dronegame

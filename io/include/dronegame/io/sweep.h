@@ -1,0 +1,41 @@
+#pragma once
+// Parameter sweeps: a base config, a grid of overrides (and/or one axis at a time) times a list of
+// seeds, run in parallel, one row per run in table.csv. Format: docs/sweeps.md.
+
+#include <cstdint>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "dronegame/io/config.h"
+
+namespace dronegame {
+
+struct SweepSpec {
+  std::string source;  ///< the sweep file
+  std::string base;    ///< the base config, resolved relative to the sweep file
+  std::vector<std::uint64_t> seeds;
+  std::vector<std::string> set;  ///< overrides applied to every run
+  /// Axes varied one at a time (the others at the base value).
+  std::vector<std::pair<std::string, std::vector<std::string>>> vary;
+  /// Axes crossed as a full grid (and with the `vary` list).
+  std::vector<std::pair<std::string, std::vector<std::string>>> grid;
+  bool keep_runs = false;  ///< write trajectories.csv and crossings.csv of every run
+};
+
+struct SweepRun {
+  std::vector<std::string> overrides;  ///< set + this run's values, as --set strings
+  std::uint64_t seed = 0;
+  Config config;  ///< resolved (every run is validated before any runs)
+};
+
+/// Reads a sweep file strictly (InputError naming file, line and key).
+SweepSpec LoadSweep(const std::string& path);
+/// Expands and validates every run.
+std::vector<SweepRun> ExpandSweep(const SweepSpec& spec);
+/// Runs every run with `jobs` worker threads and writes out_dir/table.csv and out_dir/runs/NNN/.
+/// Returns the number of runs that did not complete.
+int RunSweep(const SweepSpec& spec, const std::vector<SweepRun>& runs, const std::string& out_dir,
+             int jobs);
+
+}  // namespace dronegame

@@ -1,0 +1,423 @@
+#include "dronegame/io/config.h"
+
+#include <yaml-cpp/yaml.h>
+
+#include <cmath>
+#include <fstream>
+#include <functional>
+#include <limits>
+#include <map>
+#include <set>
+#include <sstream>
+#include <utility>
+
+#include "dronegame/core/error.h"
+#include "dronegame/io/json.h"
+
+namespace dronegame {
+
+namespace {
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+/// A closed or open interval with a human-readable description.
+struct Range {
+  double lo = -kInf, hi = kInf;
+  bool lo_open = false, hi_open = false;
+  bool allow_inf = false;
+  const char* text = "";
+  bool Contains(double v) const {
+    if (std::isinf(v) && !allow_inf) return false;
+    if (lo_open ? !(v > lo) : !(v >= lo)) return false;
+    if (hi_open ? !(v < hi) : !(v <= hi)) return false;
+    return true;
+  }
+};
+const Range kPositive{0.0, kInf, true, false, false, "> 0"};
+const Range kPositiveOrInf{0.0, kInf, true, false, true, "> 0 (.inf: unbounded)"};
+const Range kNonNegative{0.0, kInf, false, false, false, ">= 0"};
+const Range kUnitOpenClosed{0.0, 1.0, true, false, false, "in (0, 1]"};
+const Range kAboveOne{1.0, kInf, true, false, false, "> 1"};
+
+template <class E>
+using Names = std::vector<std::pair<const char*, E>>;
+const Names<ScenarioKind> kScenarioNames = {{"oneonone", ScenarioKind::kOneOnOne},
+                                            {"headon", ScenarioKind::kHeadOn},
+                                            {"crossing", ScenarioKind::kCrossing},
+                                            {"bottleneck", ScenarioKind::kBottleneck}};
+const Names<ProximityGradient> kGradientNames = {{"as_written", ProximityGradient::kAsWritten},
+                                                 {"paper_tables", ProximityGradient::kPaperTables}};
+const Names<PredictionModel> kPredictionNames = {{"euler", PredictionModel::kEuler},
+                                                 {"exact", PredictionModel::kExact}};
+
+/// The one list of every section and key. An archive A provides Section(name, body) and the
+/// typed field calls; readers, the writer and the key lister all walk this list.
+template <class A>
+void Visit(A& a, Config& c) {
+  a.Section("scenario", [&] {
+    a.Enum("name", &c.scenario.kind, kScenarioNames);
+    a.Int("drones", &c.scenario.drones, 1, 100000);
+    a.Seed("seed", &c.scenario.seed);
+    a.Double("min_separation_m", &c.scenario.min_separation_m, kNonNegative);
+    a.Double("perturbation_m", &c.scenario.perturbation_m, kNonNegative);
+    a.Double("start_distance_m", &c.scenario.start_distance_m, kPositive);
+    a.Double("altitude_m", &c.scenario.altitude_m, kPositive);
+    a.Bool("ground", &c.scenario.ground);
+    a.Double("cylinder_radius_m", &c.scenario.cylinder_radius_m, kPositive);
+    a.Double("passage_m", &c.scenario.passage_m, kPositive);
+  });
+  a.Section("game", [&] {
+    a.Double("horizon_s", &c.game.horizon_s, kPositive);
+    a.Double("step_s", &c.game.step_s, kPositive);
+    a.Double("alpha", &c.game.alpha, kNonNegative);
+    a.Double("beta0", &c.game.beta0, kNonNegative);
+    a.Double("d0_m", &c.game.d0_m, kPositive);
+    a.Double("beta1", &c.game.beta1, kNonNegative);
+    a.Double("d1_m", &c.game.d1_m, kPositive);
+    a.Double("v0_mps", &c.game.v0_mps, kNonNegative);
+    a.Double("discount", &c.game.discount, kNonNegative);
+    a.Enum("proximity_gradient", &c.game.proximity_gradient, kGradientNames);
+    a.Enum("prediction", &c.game.prediction, kPredictionNames);
+    a.Double("accel_max_mps2", &c.game.accel_max_mps2, kPositiveOrInf);
+    a.Double("proximity_cutoff_d0", &c.game.proximity_cutoff_d0, kPositive);
+    a.Double("arrival_radius_m", &c.game.arrival_radius_m, kPositive);
+  });
+  a.Section("control", [&] { a.Double("period_s", &c.control.period_s, kPositive); });
+  a.Section("solver", [&] {
+    a.Double("relaxation", &c.solver.relaxation, kUnitOpenClosed);
+    a.Double("tolerance", &c.solver.tolerance, kPositive);
+    a.Int("max_iterations", &c.solver.max_iterations, 1, 1000000);
+    a.Bool("warm_start", &c.solver.warm_start);
+    a.Double("divergence_ratio", &c.solver.divergence_ratio, kAboveOne);
+    a.Int("retries", &c.solver.retries, 0, 20);
+    a.Bool("adaptive_relaxation", &c.solver.adaptive_relaxation);
+    a.Double("max_relaxation", &c.solver.max_relaxation, kUnitOpenClosed);
+  });
+  a.Section("sim", [&] { a.Double("duration_s", &c.sim.duration_s, kPositive); });
+}
+
+std::string Where(const std::string& source, const YAML::Mark& m) {
+  std::ostringstream s;
+  s << source;
+  if (!m.is_null()) s << ":" << m.line + 1 << ":" << m.column + 1;
+  return s.str();
+}
+
+/// Reads a YAML tree strictly into a Config.
+class Reader {
+ public:
+  Reader(YAML::Node root, std::string source, std::map<std::string, std::string> overridden)
+      : root_(std::move(root)), source_(std::move(source)), overridden_(std::move(overridden)) {}
+
+  template <class F>
+  void Section(const char* name, F&& body) {
+    sections_.insert(name);
+    section_ = name;
+    node_ = root_[name];
+    visited_.clear();
+    known_.clear();
+    if (node_ && !node_.IsNull()) {
+      if (!node_.IsMap()) Fail(name, node_, "expected a mapping of keys");
+      body();
+      for (auto it = node_.begin(); it != node_.end(); ++it) {
+        const std::string key = it->first.Scalar();
+        if (!visited_.count(key)) {
+          Fail(key, it->first, "unknown key (" + KnownKeys() + ")");
+        }
+      }
+    }
+  }
+
+  void Double(const char* key, double* v, const Range& r) {
+    YAML::Node n = Get(key);
+    if (!n) return;
+    double x;
+    try {
+      x = n.as<double>();
+    } catch (const YAML::Exception&) {
+      Fail(key, n, "expected a number, got '" + Text(n) + "'");
+    }
+    if (std::isnan(x)) Fail(key, n, "expected a number, got NaN");
+    if (!r.Contains(x)) Fail(key, n, std::string("must be ") + r.text + ", got " + Text(n));
+    *v = x;
+  }
+
+  void Int(const char* key, int* v, int lo, int hi) {
+    YAML::Node n = Get(key);
+    if (!n) return;
+    long long x;
+    try {
+      x = n.as<long long>();
+    } catch (const YAML::Exception&) {
+      Fail(key, n, "expected a whole number, got '" + Text(n) + "'");
+    }
+    if (x < lo || x > hi) {
+      Fail(key, n, "must be in [" + std::to_string(lo) + ", " + std::to_string(hi) + "], got " +
+                       Text(n));
+    }
+    *v = static_cast<int>(x);
+  }
+
+  void Seed(const char* key, std::uint64_t* v) {
+    YAML::Node n = Get(key);
+    if (!n) return;
+    const std::string t = Text(n);
+    if (t.empty() || t.find_first_not_of("0123456789") != std::string::npos || t.size() > 19) {
+      Fail(key, n, "expected a whole number >= 0 (at most 19 digits), got '" + t + "'");
+    }
+    *v = std::stoull(t);
+  }
+
+  void Bool(const char* key, bool* v) {
+    YAML::Node n = Get(key);
+    if (!n) return;
+    try {
+      *v = n.as<bool>();
+    } catch (const YAML::Exception&) {
+      Fail(key, n, "expected true or false, got '" + Text(n) + "'");
+    }
+  }
+
+  template <class E>
+  void Enum(const char* key, E* v, const Names<E>& names) {
+    YAML::Node n = Get(key);
+    if (!n) return;
+    const std::string t = Text(n);
+    for (const auto& [name, value] : names) {
+      if (t == name) {
+        *v = value;
+        return;
+      }
+    }
+    std::string all;
+    for (const auto& nv : names) all += std::string(all.empty() ? "" : ", ") + nv.first;
+    Fail(key, n, "unknown value '" + t + "' (one of: " + all + ")");
+  }
+
+  /// Checks the root holds only known sections; call after Visit().
+  void CheckSections() {
+    for (auto it = root_.begin(); it != root_.end(); ++it) {
+      const std::string name = it->first.Scalar();
+      if (!sections_.count(name)) {
+        std::string all;
+        for (const auto& s : sections_) all += std::string(all.empty() ? "" : ", ") + s;
+        const auto o = FindOverrideInSection(name);
+        throw InputError((o.empty() ? Where(source_, it->first.Mark()) : o) + ": unknown section '" +
+                         name + "' (known: " + all + ")");
+      }
+    }
+  }
+
+  /// Where a key was given, for messages about cross-field checks.
+  std::string Location(const std::string& dotted) const {
+    auto o = overridden_.find(dotted);
+    if (o != overridden_.end()) return o->second;
+    auto l = locations_.find(dotted);
+    return l != locations_.end() ? l->second : source_ + " (default)";
+  }
+
+ private:
+  YAML::Node Get(const char* key) {
+    visited_.insert(key);
+    known_.push_back(key);
+    YAML::Node n = node_[key];
+    if (!n) return n;
+    const std::string dotted = section_ + "." + key;
+    locations_[dotted] = Where(source_, n.Mark());
+    if (!n.IsScalar()) Fail(key, n, "expected a single value");
+    return n;
+  }
+
+  static std::string Text(const YAML::Node& n) { return n.IsScalar() ? n.Scalar() : "?"; }
+
+  std::string KnownKeys() const {
+    std::string all = "known keys in " + section_ + ": ";
+    bool first = true;
+    for (const auto& k : known_) {
+      all += std::string(first ? "" : ", ") + k;
+      first = false;
+    }
+    return all;
+  }
+
+  std::string FindOverrideInSection(const std::string& section) const {
+    for (const auto& [k, v] : overridden_) {
+      if (k.rfind(section + ".", 0) == 0) return v;
+    }
+    return "";
+  }
+
+  [[noreturn]] void Fail(const std::string& key, const YAML::Node& n, const std::string& what) {
+    const std::string dotted = section_ + "." + key;
+    auto o = overridden_.find(dotted);
+    const std::string where = o != overridden_.end() ? o->second : Where(source_, n.Mark());
+    throw InputError(where + ": " + dotted + ": " + what);
+  }
+
+  YAML::Node root_;
+  std::string source_;
+  std::map<std::string, std::string> overridden_;
+  std::set<std::string> sections_;
+  std::string section_;
+  YAML::Node node_;
+  std::set<std::string> visited_;
+  std::vector<std::string> known_;
+  std::map<std::string, std::string> locations_;
+};
+
+/// Lists keys and their values as text.
+class Lister {
+ public:
+  template <class F>
+  void Section(const char* name, F&& body) {
+    section_ = name;
+    body();
+  }
+  void Double(const char* key, double* v, const Range&) {
+    Add(key, std::isinf(*v) ? std::string(*v > 0 ? ".inf" : "-.inf") : FormatDouble(*v));
+  }
+  void Int(const char* key, int* v, int, int) { Add(key, std::to_string(*v)); }
+  void Seed(const char* key, std::uint64_t* v) { Add(key, std::to_string(*v)); }
+  void Bool(const char* key, bool* v) { Add(key, *v ? "true" : "false"); }
+  template <class E>
+  void Enum(const char* key, E* v, const Names<E>& names) {
+    for (const auto& [name, value] : names) {
+      if (*v == value) Add(key, name);
+    }
+  }
+  std::vector<std::pair<std::string, std::string>> entries;  // ("section.key", value)
+
+ private:
+  void Add(const char* key, std::string value) {
+    entries.emplace_back(section_ + "." + key, std::move(value));
+  }
+  std::string section_;
+};
+
+void CheckConsistency(const Config& c, const Reader& r) {
+  std::string why;
+  const GameParams& g = c.game;
+  const double k = g.horizon_s / g.step_s;
+  if (std::fabs(k - std::round(k)) > 1e-9 * std::max(1.0, k) || std::round(k) < 1) {
+    throw InputError(r.Location("game.horizon_s") +
+                     ": game.horizon_s: must be a whole multiple of game.step_s (" +
+                     FormatDouble(g.horizon_s) + " / " + FormatDouble(g.step_s) + ")");
+  }
+  const double m = c.control.period_s / g.step_s;
+  if (std::fabs(m - std::round(m)) > 1e-9 * std::max(1.0, m) || std::round(m) < 1) {
+    throw InputError(r.Location("control.period_s") +
+                     ": control.period_s: must be a whole multiple of game.step_s");
+  }
+  if (c.control.period_s > g.horizon_s + 1e-12) {
+    throw InputError(r.Location("control.period_s") +
+                     ": control.period_s: must not exceed game.horizon_s");
+  }
+  if (c.sim.duration_s < c.control.period_s) {
+    throw InputError(r.Location("sim.duration_s") +
+                     ": sim.duration_s: must be at least one control.period_s");
+  }
+  if (c.scenario.kind == ScenarioKind::kOneOnOne && c.scenario.drones != 2) {
+    throw InputError(r.Location("scenario.drones") +
+                     ": scenario.drones: the oneonone scenario has exactly 2 drones, got " +
+                     std::to_string(c.scenario.drones));
+  }
+  if (c.scenario.kind != ScenarioKind::kOneOnOne && c.scenario.drones < 2) {
+    throw InputError(r.Location("scenario.drones") +
+                     ": scenario.drones: a group scenario needs at least 2 drones");
+  }
+  // Core invariants double-checked, so a config that passes never trips a DG_CHECK.
+  if (!c.game.IsValid(&why)) throw InputError(r.Location("game.horizon_s") + ": game: " + why);
+  if (!c.solver.IsValid(&why)) throw InputError(r.Location("solver.relaxation") + ": solver: " + why);
+}
+
+}  // namespace
+
+Config ParseConfig(const std::string& yaml_text, const std::string& source,
+                   const std::vector<std::string>& overrides) {
+  YAML::Node root;
+  try {
+    root = YAML::Load(yaml_text);
+  } catch (const YAML::Exception& e) {
+    throw InputError(Where(source, e.mark) + ": YAML syntax error: " + e.msg);
+  }
+  if (root.IsNull()) root = YAML::Node(YAML::NodeType::Map);
+  if (!root.IsMap()) throw InputError(source + ": expected a mapping of sections at the top");
+
+  std::map<std::string, std::string> overridden;
+  for (const std::string& o : overrides) {
+    const auto eq = o.find('=');
+    const std::string key = o.substr(0, eq);
+    const auto dot = key.find('.');
+    if (eq == std::string::npos || dot == std::string::npos || dot == 0 ||
+        key.find('.', dot + 1) != std::string::npos || dot + 1 == key.size() ||
+        eq + 1 == o.size()) {
+      throw InputError("--set " + o + ": expected section.key=value");
+    }
+    YAML::Node value;
+    try {
+      value = YAML::Load(o.substr(eq + 1));
+    } catch (const YAML::Exception& e) {
+      throw InputError("--set " + o + ": cannot read the value: " + e.msg);
+    }
+    const std::string section = key.substr(0, dot);
+    if (root[section] && !root[section].IsMap()) {
+      throw InputError("--set " + o + ": section '" + section + "' is not a mapping in " + source);
+    }
+    root[section][key.substr(dot + 1)] = value;
+    overridden[key] = "--set " + o;
+  }
+
+  Config c;
+  Reader r(root, source, overridden);
+  Visit(r, c);
+  r.CheckSections();
+  CheckConsistency(c, r);
+  return c;
+}
+
+Config LoadConfig(const std::string& path, const std::vector<std::string>& overrides) {
+  std::ifstream in(path);
+  if (!in) throw InputError(path + ": cannot open the config file");
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ParseConfig(ss.str(), path, overrides);
+}
+
+std::string DumpConfig(const Config& config) {
+  Config c = config;
+  Lister l;
+  Visit(l, c);
+  std::string out = "# Fully resolved dronegame config: every key, defaults included.\n";
+  std::string section;
+  for (const auto& [key, value] : l.entries) {
+    const auto dot = key.find('.');
+    const std::string s = key.substr(0, dot);
+    if (s != section) {
+      out += s + ":\n";
+      section = s;
+    }
+    out += "  " + key.substr(dot + 1) + ": " + value + "\n";
+  }
+  return out;
+}
+
+std::string ConfigValue(const Config& config, const std::string& dotted_key) {
+  Config c = config;
+  Lister l;
+  Visit(l, c);
+  for (const auto& [key, value] : l.entries) {
+    if (key == dotted_key) return value;
+  }
+  throw InputError("unknown config key '" + dotted_key + "'");
+}
+
+std::vector<std::string> ConfigKeys() {
+  Config c;
+  Lister l;
+  Visit(l, c);
+  std::vector<std::string> keys;
+  for (const auto& e : l.entries) keys.push_back(e.first);
+  return keys;
+}
+
+}  // namespace dronegame

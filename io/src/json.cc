@@ -1,0 +1,107 @@
+#include "dronegame/io/json.h"
+
+#include <charconv>
+#include <cmath>
+#include <cstdio>
+
+namespace dronegame {
+
+std::string FormatDouble(double v) {
+  if (!std::isfinite(v)) return "null";
+  char buf[64];
+  auto r = std::to_chars(buf, buf + sizeof buf, v);
+  return std::string(buf, r.ptr);
+}
+
+std::string JsonEscape(const std::string& s) {
+  std::string o = "\"";
+  for (char ch : s) {
+    switch (ch) {
+      case '"': o += "\\\""; break;
+      case '\\': o += "\\\\"; break;
+      case '\n': o += "\\n"; break;
+      case '\t': o += "\\t"; break;
+      default:
+        if (static_cast<unsigned char>(ch) < 0x20) {
+          char b[8];
+          std::snprintf(b, sizeof b, "\\u%04x", ch);
+          o += b;
+        } else {
+          o += ch;
+        }
+    }
+  }
+  return o + "\"";
+}
+
+void JsonWriter::Prefix(const char* key) {
+  if (!first_.empty()) {
+    if (!first_.back()) out_ += ",";
+    first_.back() = false;
+    out_ += "\n" + std::string(2 * first_.size(), ' ');
+  }
+  if (key) out_ += JsonEscape(key) + ": ";
+}
+
+JsonWriter& JsonWriter::BeginObject(const char* key) {
+  Prefix(key);
+  out_ += "{";
+  first_.push_back(true);
+  return *this;
+}
+
+JsonWriter& JsonWriter::EndObject() {
+  const bool empty = first_.back();
+  first_.pop_back();
+  if (!empty) out_ += "\n" + std::string(2 * first_.size(), ' ');
+  out_ += "}";
+  if (first_.empty()) out_ += "\n";
+  return *this;
+}
+
+JsonWriter& JsonWriter::BeginArray(const char* key) {
+  Prefix(key);
+  out_ += "[";
+  first_.push_back(true);
+  return *this;
+}
+
+JsonWriter& JsonWriter::EndArray() {
+  const bool empty = first_.back();
+  first_.pop_back();
+  if (!empty) out_ += "\n" + std::string(2 * first_.size(), ' ');
+  out_ += "]";
+  return *this;
+}
+
+JsonWriter& JsonWriter::Field(const char* key, double v) {
+  Prefix(key);
+  out_ += FormatDouble(v);
+  return *this;
+}
+
+JsonWriter& JsonWriter::Field(const char* key, long long v) {
+  Prefix(key);
+  out_ += std::to_string(v);
+  return *this;
+}
+
+JsonWriter& JsonWriter::Field(const char* key, bool v) {
+  Prefix(key);
+  out_ += v ? "true" : "false";
+  return *this;
+}
+
+JsonWriter& JsonWriter::Field(const char* key, const std::string& v) {
+  Prefix(key);
+  out_ += JsonEscape(v);
+  return *this;
+}
+
+JsonWriter& JsonWriter::Null(const char* key) {
+  Prefix(key);
+  out_ += "null";
+  return *this;
+}
+
+}  // namespace dronegame

@@ -1,0 +1,220 @@
+#include "dronegame/io/sweep.h"
+
+#include <yaml-cpp/yaml.h>
+
+#include <atomic>
+#include <cstdio>
+#include <filesystem>
+#include <mutex>
+#include <set>
+#include <sstream>
+#include <thread>
+
+#include "dronegame/core/error.h"
+#include "dronegame/core/metrics.h"
+#include "dronegame/core/simulation.h"
+#include "dronegame/io/json.h"
+#include "dronegame/io/run_output.h"
+
+namespace dronegame {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+std::string At(const std::string& file, const YAML::Node& n) {
+  const YAML::Mark m = n.Mark();
+  return m.is_null() ? file : file + ":" + std::to_string(m.line + 1);
+}
+
+std::vector<std::pair<std::string, std::vector<std::string>>> ReadAxes(const YAML::Node& n,
+                                                                      const std::string& file,
+                                                                      const char* what) {
+  std::vector<std::pair<std::string, std::vector<std::string>>> axes;
+  if (!n) return axes;
+  if (!n.IsMap()) throw InputError(At(file, n) + ": " + what + ": expected key: [values]");
+  const auto keys = ConfigKeys();
+  const std::set<std::string> known(keys.begin(), keys.end());
+  for (auto it = n.begin(); it != n.end(); ++it) {
+    const std::string key = it->first.Scalar();
+    if (!known.count(key)) {
+      throw InputError(At(file, it->first) + ": " + what + ": unknown config key '" + key + "'");
+    }
+    if (!it->second.IsSequence() || it->second.size() == 0) {
+      throw InputError(At(file, it->second) + ": " + what + "." + key +
+                       ": expected a non-empty list of values");
+    }
+    std::vector<std::string> values;
+    for (const auto& v : it->second) {
+      if (!v.IsScalar()) throw InputError(At(file, v) + ": " + what + "." + key + ": expected scalars");
+      values.push_back(v.Scalar());
+    }
+    axes.emplace_back(key, values);
+  }
+  return axes;
+}
+
+}  // namespace
+
+SweepSpec LoadSweep(const std::string& path) {
+  if (!fs::exists(path)) throw InputError(path + ": cannot open the sweep file");
+  YAML::Node root;
+  try {
+    root = YAML::LoadFile(path);
+  } catch (const YAML::Exception& e) {
+    throw InputError(path + ":" + std::to_string(e.mark.line + 1) + ": YAML syntax error: " + e.msg);
+  }
+  if (!root.IsMap()) throw InputError(path + ": expected a mapping at the top");
+  const std::set<std::string> top = {"base", "seeds", "set", "vary", "grid", "keep_runs"};
+  for (auto it = root.begin(); it != root.end(); ++it) {
+    if (!top.count(it->first.Scalar())) {
+      throw InputError(At(path, it->first) + ": unknown key '" + it->first.Scalar() +
+                       "' (known: base, seeds, set, vary, grid, keep_runs)");
+    }
+  }
+  SweepSpec s;
+  s.source = path;
+  if (!root["base"] || !root["base"].IsScalar()) throw InputError(path + ": base: required, the base config");
+  s.base = (fs::path(path).parent_path() / root["base"].Scalar()).lexically_normal().string();
+  if (root["seeds"]) {
+    if (!root["seeds"].IsSequence() || root["seeds"].size() == 0) {
+      throw InputError(At(path, root["seeds"]) + ": seeds: expected a non-empty list");
+    }
+    for (const auto& v : root["seeds"]) {
+      const std::string t = v.IsScalar() ? v.Scalar() : "";
+      if (t.empty() || t.find_first_not_of("0123456789") != std::string::npos || t.size() > 19) {
+        throw InputError(At(path, v) + ": seeds: expected whole numbers >= 0, got '" + t + "'");
+      }
+      s.seeds.push_back(std::stoull(t));
+    }
+  }
+  if (root["set"]) {
+    if (!root["set"].IsMap()) throw InputError(At(path, root["set"]) + ": set: expected key: value");
+    for (auto it = root["set"].begin(); it != root["set"].end(); ++it) {
+      s.set.push_back(it->first.Scalar() + "=" + it->second.Scalar());
+    }
+  }
+  s.vary = ReadAxes(root["vary"], path, "vary");
+  s.grid = ReadAxes(root["grid"], path, "grid");
+  if (root["keep_runs"]) {
+    try {
+      s.keep_runs = root["keep_runs"].as<bool>();
+    } catch (const YAML::Exception&) {
+      throw InputError(At(path, root["keep_runs"]) + ": keep_runs: expected true or false");
+    }
+  }
+  return s;
+}
+
+std::vector<SweepRun> ExpandSweep(const SweepSpec& spec) {
+  // The grid's full product...
+  std::vector<std::vector<std::string>> points = {{}};
+  for (const auto& [key, values] : spec.grid) {
+    std::vector<std::vector<std::string>> next;
+    for (const auto& p : points) {
+      for (const auto& v : values) {
+        auto q = p;
+        q.push_back(key + "=" + v);
+        next.push_back(q);
+      }
+    }
+    points = next;
+  }
+  // ... crossed with the one-at-a-time list (or the base alone).
+  std::vector<std::vector<std::string>> singles;
+  for (const auto& [key, values] : spec.vary) {
+    for (const auto& v : values) singles.push_back({key + "=" + v});
+  }
+  if (singles.empty()) singles.push_back({});
+  std::vector<std::uint64_t> seeds = spec.seeds;
+  const bool own_seed = seeds.empty();
+  std::vector<SweepRun> runs;
+  for (const auto& p : points) {
+    for (const auto& one : singles) {
+      for (std::size_t si = 0; si < std::max<std::size_t>(1, seeds.size()); ++si) {
+        SweepRun r;
+        r.overrides = spec.set;
+        r.overrides.insert(r.overrides.end(), p.begin(), p.end());
+        r.overrides.insert(r.overrides.end(), one.begin(), one.end());
+        if (!own_seed) r.overrides.push_back("scenario.seed=" + std::to_string(seeds[si]));
+        try {
+          r.config = LoadConfig(spec.base, r.overrides);
+          (void)MakeScenario(r.config.scenario, r.config.game);  // fails here, not in a worker
+        } catch (const InputError& e) {
+          throw InputError(spec.source + ": run " + std::to_string(runs.size()) + ": " + e.what());
+        }
+        r.seed = r.config.scenario.seed;
+        runs.push_back(std::move(r));
+      }
+    }
+  }
+  return runs;
+}
+
+int RunSweep(const SweepSpec& spec, const std::vector<SweepRun>& runs, const std::string& out_dir,
+             int jobs) {
+  MakeDirectories(out_dir + "/runs");
+  std::vector<std::string> rows(runs.size());
+  std::vector<char> complete(runs.size(), 0);
+  std::atomic<std::size_t> next{0};
+  std::mutex print;
+  std::vector<std::string> axes;
+  for (const auto& [k, v] : spec.grid) axes.push_back(k);
+  for (const auto& [k, v] : spec.vary) axes.push_back(k);
+
+  std::string error;
+  auto worker = [&] {
+    for (std::size_t i = next++; i < runs.size(); i = next++) try {
+      const SweepRun& run = runs[i];
+      char name[32];
+      std::snprintf(name, sizeof name, "%04zu", i);
+      const std::string dir = out_dir + "/runs/" + name;
+      const Scenario scenario = MakeScenario(run.config.scenario, run.config.game);
+      RunMetrics metrics(scenario);
+      RunWriter writer(dir, run.config, scenario, spec.keep_runs);
+      const RunResult result = RunInProcess(scenario, run.config.game, run.config.solver,
+                                            run.config.control, run.config.sim, &metrics,
+                                            &writer, nullptr);
+      writer.Finish("inprocess", result, metrics);
+      std::ostringstream row;
+      row << name;
+      for (const auto& k : axes) row << "," << ConfigValue(run.config, k);
+      row << "," << run.seed << "," << (result.complete ? "true" : "false") << ","
+          << FormatDouble(metrics.min_distance_m()) << ","
+          << FormatDouble(metrics.min_distance_time_s()) << ","
+          << FormatDouble(metrics.avg_speed_desired_mps()) << ","
+          << FormatDouble(metrics.mean_passage_speed_mps()) << "," << metrics.crossings().size()
+          << "," << FormatDouble(metrics.mean_iterations()) << ","
+          << FormatDouble(metrics.max_residual()) << "," << metrics.unconverged_steps() << ","
+          << metrics.diverged_steps() << "," << FormatDouble(result.wall_time_s);
+      rows[i] = row.str();
+      complete[i] = result.complete;
+      std::lock_guard<std::mutex> lock(print);
+      std::printf("sweep: run %s done (%zu/%zu): min_distance_m=%.4g\n", name, i + 1, runs.size(),
+                  metrics.min_distance_m());
+      std::fflush(stdout);
+    } catch (const std::exception& e) {
+      std::lock_guard<std::mutex> lock(print);
+      if (error.empty()) error = e.what();
+      next = runs.size();
+    }
+  };
+  std::vector<std::thread> threads;
+  for (int t = 0; t < std::max(1, jobs); ++t) threads.emplace_back(worker);
+  for (auto& t : threads) t.join();
+  if (!error.empty()) throw InputError(error);
+
+  std::string table = "run";
+  for (const auto& k : axes) table += "," + k;
+  table +=
+      ",seed,complete,min_distance_m,min_distance_time_s,avg_speed_desired_mps,"
+      "mean_passage_speed_mps,crossings,mean_iterations,max_residual,unconverged_steps,"
+      "diverged_steps,wall_time_s\n";
+  for (const auto& r : rows) table += r + "\n";
+  WriteFile(out_dir + "/table.csv", table);
+  int incomplete = 0;
+  for (char c : complete) incomplete += c ? 0 : 1;
+  return incomplete;
+}
+
+}  // namespace dronegame

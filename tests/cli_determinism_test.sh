@@ -1,0 +1,18 @@
+#!/usr/bin/env bash
+# Two runs with the same config and seed write byte-identical trajectories; another seed differs.
+set -eu
+bin=$1; src=$2
+tmp=$(mktemp -d); trap 'rm -rf "$tmp"' EXIT
+args=(--inprocess --set scenario.drones=20 --set sim.duration_s=4)
+"$bin" run "$src/configs/headon.yaml" "${args[@]}" --out "$tmp/a" >/dev/null
+"$bin" run "$src/configs/headon.yaml" "${args[@]}" --out "$tmp/b" >/dev/null
+"$bin" run "$src/configs/headon.yaml" "${args[@]}" --set scenario.seed=2 --out "$tmp/c" >/dev/null
+cmp "$tmp/a/trajectories.csv" "$tmp/b/trajectories.csv"
+cmp "$tmp/a/crossings.csv" "$tmp/b/crossings.csv"
+cmp "$tmp/a/config.yaml" "$tmp/b/config.yaml"
+if cmp -s "$tmp/a/trajectories.csv" "$tmp/c/trajectories.csv"; then
+  echo "FAIL: seed 2 wrote the same trajectories as seed 1"; exit 1
+fi
+rows=$(($(wc -l < "$tmp/a/trajectories.csv") - 1))
+[ "$rows" -eq $((20 * 40)) ] || { echo "FAIL: $rows rows, want 800"; exit 1; }
+echo "ok: identical trajectories for the same seed ($rows rows), different for another"

@@ -1,0 +1,15 @@
+#!/usr/bin/env bash
+# Relaxation 0.5 on the one-on-one scenario diverges: no NaN or inf anywhere in the outputs, and
+# the summary counts the diverged steps.
+set -eu
+bin=$1; src=$2
+tmp=$(mktemp -d); trap 'rm -rf "$tmp"' EXIT
+"$bin" run "$src/configs/oneonone.yaml" --inprocess --out "$tmp/r" \
+  --set solver.relaxation=0.5 --set solver.retries=0 >/dev/null
+if grep -qiE 'nan|inf' "$tmp"/r/*.csv "$tmp"/r/summary.json; then
+  echo "FAIL: non-finite values in the outputs:"; grep -iE -m3 'nan|inf' "$tmp"/r/*.csv "$tmp"/r/summary.json; exit 1
+fi
+diverged=$(sed -n 's/.*"diverged_steps": \([0-9]*\).*/\1/p' "$tmp/r/summary.json")
+[ -n "$diverged" ] && [ "$diverged" -gt 0 ] || { echo "FAIL: diverged_steps=$diverged"; cat "$tmp/r/summary.json"; exit 1; }
+grep -q '"complete": true' "$tmp/r/summary.json"
+echo "ok: $diverged diverged steps counted, outputs finite"

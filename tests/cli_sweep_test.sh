@@ -1,0 +1,27 @@
+#!/usr/bin/env bash
+# A sweep runs every combination, in parallel, and writes one row per run in run order.
+set -eu
+bin=$1; src=$2
+tmp=$(mktemp -d); trap 'rm -rf "$tmp"' EXIT
+cat > "$tmp/sweep.yaml" <<YAML
+base: $src/configs/oneonone.yaml
+seeds: [1, 2]
+set:
+  sim.duration_s: 3
+grid:
+  game.proximity_gradient: [as_written, paper_tables]
+vary:
+  game.horizon_s: [2.5, 5]
+YAML
+"$bin" sweep "$tmp/sweep.yaml" --out "$tmp/s" --jobs 2 >/dev/null
+rows=$(($(wc -l < "$tmp/s/table.csv") - 1))
+[ "$rows" -eq 8 ] || { echo "FAIL: $rows rows, want 2 x 2 x 2 = 8"; cat "$tmp/s/table.csv"; exit 1; }
+head -1 "$tmp/s/table.csv" | grep -q '^run,game.proximity_gradient,game.horizon_s,seed,complete,min_distance_m'
+awk -F, 'NR>1 && $5 != "true" {exit 1}' "$tmp/s/table.csv"
+# Same sweep serially: the same table (but the wall times).
+"$bin" sweep "$tmp/sweep.yaml" --out "$tmp/t" --jobs 1 >/dev/null
+diff <(cut -d, -f1-14 "$tmp/s/table.csv") <(cut -d, -f1-14 "$tmp/t/table.csv")
+printf 'base: %s\nvary:\n  game.nokey: [1]\n' "$src/configs/oneonone.yaml" > "$tmp/bad.yaml"
+set +e; "$bin" sweep "$tmp/bad.yaml" --out "$tmp/u" 2>"$tmp/err"; rc=$?; set -e
+[ "$rc" -eq 2 ] && grep -q "game.nokey" "$tmp/err" || { echo "FAIL: bad sweep exit $rc"; cat "$tmp/err"; exit 1; }
+echo "ok: 8 runs, parallel equals serial, bad key exits 2"

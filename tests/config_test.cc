@@ -1,0 +1,105 @@
+#include "dronegame/io/config.h"
+
+#include <gtest/gtest.h>
+
+#include "dronegame/core/error.h"
+
+namespace dronegame {
+namespace {
+
+std::string ErrorOf(const std::string& yaml, const std::vector<std::string>& sets = {}) {
+  try {
+    ParseConfig(yaml, "test.yaml", sets);
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+TEST(Config, EmptyFileGivesTheDocumentedDefaults) {
+  const Config c = ParseConfig("", "empty.yaml", {});
+  EXPECT_EQ(c.game.horizon_s, 5.0);
+  EXPECT_EQ(c.game.proximity_gradient, ProximityGradient::kAsWritten);
+  EXPECT_EQ(c.scenario.kind, ScenarioKind::kHeadOn);
+}
+
+TEST(Config, UnknownKeyNamesKeyAndLine) {
+  const std::string e = ErrorOf("game:\n  horizon_s: 5\n  horizonn_s: 4\n");
+  EXPECT_NE(e.find("test.yaml:3"), std::string::npos) << e;
+  EXPECT_NE(e.find("game.horizonn_s"), std::string::npos) << e;
+  EXPECT_NE(e.find("unknown key"), std::string::npos) << e;
+}
+
+TEST(Config, UnknownSectionIsAnError) {
+  const std::string e = ErrorOf("gmae:\n  alpha: 1\n");
+  EXPECT_NE(e.find("unknown section 'gmae'"), std::string::npos) << e;
+}
+
+TEST(Config, WrongTypeNamesTheKey) {
+  const std::string e = ErrorOf("game:\n  alpha: fast\n");
+  EXPECT_NE(e.find("test.yaml:2"), std::string::npos) << e;
+  EXPECT_NE(e.find("game.alpha: expected a number"), std::string::npos) << e;
+  EXPECT_NE(ErrorOf("scenario:\n  drones: 2.5\n").find("scenario.drones"), std::string::npos);
+  EXPECT_NE(ErrorOf("solver:\n  warm_start: maybe\n").find("solver.warm_start"), std::string::npos);
+}
+
+TEST(Config, OutOfRangeAndNaNAreErrors) {
+  EXPECT_NE(ErrorOf("game:\n  horizon_s: -1\n").find("game.horizon_s: must be > 0"), std::string::npos);
+  EXPECT_NE(ErrorOf("solver:\n  relaxation: 1.5\n").find("solver.relaxation: must be in (0, 1]"),
+            std::string::npos);
+  EXPECT_NE(ErrorOf("solver:\n  relaxation: 0\n").find("solver.relaxation"), std::string::npos);
+  EXPECT_NE(ErrorOf("scenario:\n  drones: 0\n").find("scenario.drones"), std::string::npos);
+  EXPECT_NE(ErrorOf("game:\n  beta0: .nan\n").find("game.beta0: expected a number, got NaN"),
+            std::string::npos);
+  EXPECT_NE(ErrorOf("game:\n  alpha: .inf\n").find("game.alpha"), std::string::npos);
+  EXPECT_NE(ErrorOf("game:\n  proximity_gradient: sideways\n").find("one of: as_written, paper_tables"),
+            std::string::npos);
+}
+
+TEST(Config, InconsistentValuesAreErrors) {
+  EXPECT_NE(ErrorOf("game:\n  horizon_s: 5.05\n").find("whole multiple of game.step_s"),
+            std::string::npos);
+  EXPECT_NE(ErrorOf("control:\n  period_s: 0.15\n").find("control.period_s"), std::string::npos);
+  EXPECT_NE(ErrorOf("scenario:\n  name: oneonone\n  drones: 3\n").find("exactly 2"), std::string::npos);
+}
+
+TEST(Config, OverridesApplyAndErrorsNameTheSet) {
+  const Config c = ParseConfig("game:\n  beta0: 10\n", "t.yaml", {"game.beta0=100", "sim.duration_s=3"});
+  EXPECT_EQ(c.game.beta0, 100.0);
+  EXPECT_EQ(c.sim.duration_s, 3.0);
+  const std::string e = ErrorOf("", {"game.horizon_s=-2"});
+  EXPECT_NE(e.find("--set game.horizon_s=-2"), std::string::npos) << e;
+  EXPECT_NE(ErrorOf("", {"game.nope=1"}).find("game.nope"), std::string::npos);
+  EXPECT_NE(ErrorOf("", {"nosection.key=1"}).find("unknown section"), std::string::npos);
+  EXPECT_NE(ErrorOf("", {"justakey"}).find("section.key=value"), std::string::npos);
+}
+
+TEST(Config, DumpReadsBackToTheSameConfig) {
+  Config c = ParseConfig("game:\n  accel_max_mps2: .inf\n  step_s: 0.05\nsolver:\n  tolerance: 1.0e-7\n",
+                         "t.yaml", {"scenario.seed=1234567890123456789"});
+  const std::string text = DumpConfig(c);
+  const Config d = ParseConfig(text, "dump.yaml", {});
+  EXPECT_EQ(DumpConfig(d), text);
+  EXPECT_TRUE(std::isinf(d.game.accel_max_mps2));
+  EXPECT_EQ(d.game.step_s, 0.05);
+  EXPECT_EQ(d.scenario.seed, 1234567890123456789ull);
+  EXPECT_EQ(ConfigValue(d, "solver.tolerance"), "1e-07");
+}
+
+TEST(Config, TheKeysScriptsReadExist) {
+  const auto keys = ConfigKeys();
+  for (const char* k : {"scenario.name", "scenario.drones", "scenario.seed", "game.horizon_s",
+                        "game.step_s", "game.alpha", "game.beta0", "game.d0_m", "game.beta1",
+                        "game.d1_m", "game.v0_mps", "game.discount", "game.proximity_gradient",
+                        "control.period_s", "solver.relaxation", "solver.tolerance",
+                        "solver.max_iterations", "solver.warm_start", "sim.duration_s"}) {
+    EXPECT_NE(std::find(keys.begin(), keys.end(), k), keys.end()) << k;
+  }
+}
+
+TEST(Config, MissingFileIsAnInputError) {
+  EXPECT_THROW(LoadConfig("/nonexistent/x.yaml", {}), InputError);
+}
+
+}  // namespace
+}  // namespace dronegame

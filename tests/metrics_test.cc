@@ -1,0 +1,85 @@
+#include "dronegame/core/metrics.h"
+
+#include <gtest/gtest.h>
+
+namespace dronegame {
+namespace {
+
+Scenario TwoDrones() {
+  Scenario s;
+  s.obstacles.ground_plane = false;
+  DroneSetup a;
+  a.initial = {Vec3(-1, 0.5, 1), Vec3(1, 0, 0)};
+  a.desired = DesiredVelocity::Direction(Vec3(1, 0, 0));
+  a.group = 0;
+  DroneSetup b;
+  b.initial = {Vec3(1, -0.5, 1), Vec3(-1, 0, 0)};
+  b.desired = DesiredVelocity::Direction(Vec3(-1, 0, 0));
+  b.group = 1;
+  s.drones = {a, b};
+  return s;
+}
+
+TEST(RunMetrics, StraightPassGivesTheClosedFormClosestApproachAndCrossings) {
+  // Two drones on parallel lines 1 m apart at 1 m/s towards each other: the closest approach is
+  // 1 m at t = 1 s, both cross x = 0 at t = 1 s at speed 1 along their desired direction.
+  const Scenario s = TwoDrones();
+  RunMetrics m(s);
+  const double dt = 0.1;
+  for (int k = 0; k <= 20; ++k) {
+    const double t = k * dt;
+    std::vector<DroneState> x = {{Vec3(-1 + t, 0.5, 1), Vec3(1, 0, 0)},
+                                 {Vec3(1 - t, -0.5, 1), Vec3(-1, 0, 0)}};
+    m.Observe(t, x);
+  }
+  EXPECT_NEAR(m.min_distance_m(), 1.0, 1e-12);
+  EXPECT_NEAR(m.min_distance_time_s(), 1.0, 1e-12);
+  EXPECT_EQ(m.min_distance_pair(), std::make_pair(0, 1));
+  EXPECT_NEAR(m.avg_speed_desired_mps(), 1.0, 1e-12);
+  ASSERT_EQ(m.crossings().size(), 2u);
+  for (const Crossing& c : m.crossings()) {
+    EXPECT_NEAR(c.time_s, 1.0, 1e-9);
+    EXPECT_NEAR(c.p_world.x(), 0.0, 1e-12);
+    EXPECT_NEAR(std::abs(c.p_world.y()), 0.5, 1e-12);
+    EXPECT_NEAR(c.speed_desired_mps, 1.0, 1e-12);
+  }
+  EXPECT_NEAR(m.mean_passage_speed_mps(), 1.0, 1e-12);
+}
+
+TEST(RunMetrics, CrossingIsInterpolatedBetweenSamples) {
+  Scenario s = TwoDrones();
+  s.drones.pop_back();
+  RunMetrics m(s);
+  m.Observe(0.0, std::vector<DroneState>{{Vec3(-0.25, 0, 1), Vec3(0.5, 0, 0)}});
+  m.Observe(1.0, std::vector<DroneState>{{Vec3(0.75, 0, 1), Vec3(1.5, 0, 0)}});
+  ASSERT_EQ(m.crossings().size(), 1u);
+  EXPECT_NEAR(m.crossings()[0].time_s, 0.25, 1e-12);
+  EXPECT_NEAR(m.crossings()[0].speed_desired_mps, 0.75, 1e-12);
+}
+
+TEST(RunMetrics, BackwardMotionIsNotAPassage) {
+  Scenario s = TwoDrones();
+  s.drones.pop_back();
+  RunMetrics m(s);
+  m.Observe(0.0, std::vector<DroneState>{{Vec3(0.5, 0, 1), Vec3(-1, 0, 0)}});
+  m.Observe(1.0, std::vector<DroneState>{{Vec3(-0.5, 0, 1), Vec3(-1, 0, 0)}});
+  EXPECT_TRUE(m.crossings().empty());
+  EXPECT_NEAR(m.avg_speed_desired_mps(), -1.0, 1e-12);
+}
+
+TEST(RunMetrics, SolverCountsSeparateDivergedFromUnconverged) {
+  RunMetrics m(TwoDrones());
+  SolveSummary ok{Termination::kConverged, 10, 1, 1e-7, 0.02, false, 0};
+  SolveSummary slow{Termination::kMaxIterations, 100, 1, 1e-3, 0.02, false, 0};
+  SolveSummary bad{Termination::kDiverged, 7, 3, std::numeric_limits<double>::infinity(), 0.005, true, 0};
+  m.ObserveSolve(ok);
+  m.ObserveSolve(slow);
+  m.ObserveSolve(bad);
+  EXPECT_EQ(m.unconverged_steps(), 1);
+  EXPECT_EQ(m.diverged_steps(), 1);
+  EXPECT_DOUBLE_EQ(m.max_residual(), 1e-3);  // finite: diverged solves are counted, not maxed
+  EXPECT_NEAR(m.mean_iterations(), 39.0, 1e-12);
+}
+
+}  // namespace
+}  // namespace dronegame

@@ -1,0 +1,122 @@
+#include "dronegame/core/scenario.h"
+
+#include <gtest/gtest.h>
+
+#include "dronegame/core/error.h"
+
+namespace dronegame {
+namespace {
+
+TEST(Scenario, HeadOnBoxesAsInTheMethod) {
+  ScenarioSpec s;
+  s.kind = ScenarioKind::kHeadOn;
+  s.drones = 100;
+  const Scenario sc = MakeScenario(s, GameParams{});
+  ASSERT_EQ(sc.drones.size(), 100u);
+  int left = 0;
+  for (const DroneSetup& d : sc.drones) {
+    const Vec3 c = d.group == 0 ? Vec3(-12.5, 0, 1) : Vec3(12.5, 0, 1);
+    EXPECT_LE(std::abs(d.initial.p_world.x() - c.x()), 2.5);
+    EXPECT_LE(std::abs(d.initial.p_world.y() - c.y()), 1.0);
+    EXPECT_LE(std::abs(d.initial.p_world.z() - c.z()), 0.5);
+    EXPECT_EQ(d.initial.v_world, Vec3::Zero());
+    EXPECT_EQ(d.desired.UnitAt(d.initial.p_world), d.group == 0 ? Vec3(1, 0, 0) : Vec3(-1, 0, 0));
+    left += d.group == 0;
+  }
+  EXPECT_EQ(left, 50);
+  EXPECT_TRUE(sc.obstacles.cylinders.empty());
+}
+
+TEST(Scenario, CrossingGroupsFlyAtNinetyDegrees) {
+  ScenarioSpec s;
+  s.kind = ScenarioKind::kCrossing;
+  s.drones = 20;
+  const Scenario sc = MakeScenario(s, GameParams{});
+  for (const DroneSetup& d : sc.drones) {
+    if (d.group == 0) {
+      EXPECT_EQ(d.desired.direction, Vec3(0, -1, 0));
+      EXPECT_EQ(d.plane_axis, 1);
+      EXPECT_GT(d.initial.p_world.y(), 9.9);
+    } else {
+      EXPECT_EQ(d.desired.direction, Vec3(-1, 0, 0));
+      EXPECT_EQ(d.plane_axis, 0);
+      EXPECT_GT(d.initial.p_world.x(), 9.9);
+    }
+  }
+}
+
+TEST(Scenario, BottleneckLeavesAOneMetrePassage) {
+  ScenarioSpec s;
+  s.kind = ScenarioKind::kBottleneck;
+  s.drones = 10;
+  const Scenario sc = MakeScenario(s, GameParams{});
+  ASSERT_EQ(sc.obstacles.cylinders.size(), 2u);
+  const Cylinder& a = sc.obstacles.cylinders[0];
+  const Cylinder& b = sc.obstacles.cylinders[1];
+  EXPECT_DOUBLE_EQ(a.radius_m, 2.0);
+  EXPECT_DOUBLE_EQ(a.y_m, -2.5);
+  EXPECT_DOUBLE_EQ(b.y_m, 2.5);
+  EXPECT_DOUBLE_EQ((b.y_m - b.radius_m) - (a.y_m + a.radius_m), 1.0);
+}
+
+TEST(Scenario, OneOnOneStartsAtSpeedTowardsTheOthersStart) {
+  ScenarioSpec s;
+  s.kind = ScenarioKind::kOneOnOne;
+  s.drones = 2;
+  GameParams g;
+  const Scenario sc = MakeScenario(s, g);
+  EXPECT_NEAR(sc.drones[0].initial.p_world.x(), -5.0, 0.05);
+  EXPECT_NEAR(sc.drones[1].initial.p_world.x(), 5.0, 0.05);
+  EXPECT_NEAR(sc.drones[0].initial.v_world.norm(), g.v0_mps, 1e-12);
+  EXPECT_GT(sc.drones[0].initial.v_world.x(), 0.9);
+  EXPECT_NE(sc.drones[0].initial.p_world.y(), sc.drones[1].initial.p_world.y());  // symmetry broken
+}
+
+TEST(Scenario, MinimumSeparationIsHonoured) {
+  ScenarioSpec s;
+  s.kind = ScenarioKind::kHeadOn;
+  s.drones = 100;
+  s.min_separation_m = 0.3;
+  const Scenario sc = MakeScenario(s, GameParams{});
+  for (std::size_t i = 0; i < sc.drones.size(); ++i)
+    for (std::size_t j = i + 1; j < sc.drones.size(); ++j)
+      EXPECT_GE((sc.drones[i].initial.p_world - sc.drones[j].initial.p_world).norm(), 0.3);
+}
+
+TEST(Scenario, OverfullBoxIsAClearInputError) {
+  ScenarioSpec s;
+  s.kind = ScenarioKind::kHeadOn;
+  s.drones = 400;
+  s.min_separation_m = 1.0;
+  try {
+    MakeScenario(s, GameParams{});
+    FAIL() << "expected InputError";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("scenario.min_separation_m"), std::string::npos);
+  }
+}
+
+TEST(Scenario, SameSeedSameScenarioOtherSeedOther) {
+  ScenarioSpec s;
+  s.drones = 10;
+  const Scenario a = MakeScenario(s, GameParams{});
+  const Scenario b = MakeScenario(s, GameParams{});
+  s.seed = 2;
+  const Scenario c = MakeScenario(s, GameParams{});
+  EXPECT_EQ(a.drones[3].initial.p_world, b.drones[3].initial.p_world);
+  EXPECT_NE(a.drones[3].initial.p_world, c.drones[3].initial.p_world);
+}
+
+TEST(Rng, SequenceIsFixedAcrossPlatforms) {
+  // mt19937_64's 10000th output is fixed by the C++ standard; our mapping takes its top 53 bits.
+  std::mt19937_64 e(5489u);
+  e.discard(9999);
+  EXPECT_EQ(e(), 9981545732273789042ull);
+  Rng r(1);
+  const double u = r.Uniform01();
+  EXPECT_GE(u, 0.0);
+  EXPECT_LT(u, 1.0);
+}
+
+}  // namespace
+}  // namespace dronegame

@@ -1,0 +1,104 @@
+#include "dronegame/core/simulation.h"
+
+#include <gtest/gtest.h>
+
+namespace dronegame {
+namespace {
+
+class Recorder final : public StepObserver {
+ public:
+  void OnStep(const StepView& v) override {
+    states.emplace_back(v.states.begin(), v.states.end());
+  }
+  std::vector<std::vector<DroneState>> states;
+};
+
+struct Fixture {
+  GameParams game;
+  SolverOptions solver;
+  ControlOptions control;
+  SimOptions sim;
+  Fixture() {
+    game.proximity_gradient = ProximityGradient::kPaperTables;
+    game.accel_max_mps2 = 5.0;
+    solver.tolerance = 1e-6;
+    solver.max_iterations = 400;
+    sim.duration_s = 3.0;
+  }
+};
+
+Scenario SmallHeadOn(std::uint64_t seed) {
+  ScenarioSpec s;
+  s.kind = ScenarioKind::kHeadOn;
+  s.drones = 6;
+  s.seed = seed;
+  s.min_separation_m = 0.3;
+  Scenario sc = MakeScenario(s, GameParams{});
+  for (DroneSetup& d : sc.drones) d.initial.p_world.x() *= 0.3;  // close enough to interact
+  return sc;
+}
+
+TEST(RunInProcess, MirroredScenarioGivesTheMirroredResult) {
+  Fixture f;
+  const Scenario a = SmallHeadOn(4);
+  Scenario b = a;
+  for (DroneSetup& d : b.drones) {
+    d.initial.p_world.y() = -d.initial.p_world.y();
+    d.initial.v_world.y() = -d.initial.v_world.y();
+  }
+  Recorder ra, rb;
+  RunMetrics ma(a), mb(b);
+  RunInProcess(a, f.game, f.solver, f.control, f.sim, &ma, &ra, nullptr);
+  RunInProcess(b, f.game, f.solver, f.control, f.sim, &mb, &rb, nullptr);
+  ASSERT_EQ(ra.states.size(), rb.states.size());
+  double moved = 0.0;
+  for (std::size_t s = 0; s < ra.states.size(); ++s) {
+    for (std::size_t i = 0; i < a.drones.size(); ++i) {
+      Vec3 p = rb.states[s][i].p_world;
+      p.y() = -p.y();
+      EXPECT_NEAR((ra.states[s][i].p_world - p).norm(), 0.0, 1e-9);
+      moved = std::max(moved, std::abs(ra.states[s][i].p_world.y() - a.drones[i].initial.p_world.y()));
+    }
+  }
+  EXPECT_GT(moved, 1e-3);  // the drones did swerve: the test compares something non-trivial
+  EXPECT_DOUBLE_EQ(ma.min_distance_m(), mb.min_distance_m());
+}
+
+TEST(RunInProcess, SameInputsSameTrajectoriesBitForBit) {
+  Fixture f;
+  const Scenario a = SmallHeadOn(9);
+  Recorder r1, r2;
+  RunMetrics m1(a), m2(a);
+  RunInProcess(a, f.game, f.solver, f.control, f.sim, &m1, &r1, nullptr);
+  RunInProcess(a, f.game, f.solver, f.control, f.sim, &m2, &r2, nullptr);
+  for (std::size_t s = 0; s < r1.states.size(); ++s)
+    for (std::size_t i = 0; i < a.drones.size(); ++i) {
+      EXPECT_EQ(r1.states[s][i].p_world, r2.states[s][i].p_world);
+      EXPECT_EQ(r1.states[s][i].v_world, r2.states[s][i].v_world);
+    }
+}
+
+TEST(RunInProcess, StopFlagEndsTheRunIncomplete) {
+  Fixture f;
+  const Scenario a = SmallHeadOn(1);
+  std::atomic<bool> stop{true};
+  RunMetrics m(a);
+  const RunResult r = RunInProcess(a, f.game, f.solver, f.control, f.sim, &m, nullptr, &stop);
+  EXPECT_FALSE(r.complete);
+  EXPECT_EQ(r.steps, 0);
+}
+
+TEST(RunInProcess, ControlPeriodOfSeveralGridStepsAppliesThePlanStepByStep) {
+  Fixture f;
+  f.control.period_s = 0.3;
+  const Scenario a = SmallHeadOn(2);
+  Recorder r;
+  RunMetrics m(a);
+  const RunResult res = RunInProcess(a, f.game, f.solver, f.control, f.sim, &m, &r, nullptr);
+  EXPECT_TRUE(res.complete);
+  EXPECT_EQ(res.steps, 10);
+  EXPECT_NEAR(res.sim_time_s, 3.0, 1e-12);
+}
+
+}  // namespace
+}  // namespace dronegame

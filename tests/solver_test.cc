@@ -1,0 +1,193 @@
+#include "dronegame/core/solver.h"
+
+#include <gtest/gtest.h>
+
+#include <Eigen/Dense>
+
+#include "dronegame/core/scenario.h"
+
+namespace dronegame {
+namespace {
+
+Obstacles NoObstacles() {
+  Obstacles o;
+  o.ground_plane = false;
+  return o;
+}
+
+// A lone drone: minimise h alpha/2 sum_{k=1..K} |v0 - v_k|^2 + h/2 sum_{k<K} |u_k|^2 with
+// v_{k+1} = v_k + h u_k. Per axis this is linear least squares in u; its normal equations give
+// the closed-form optimum, which the solver's plan must match.
+TEST(AgentSolver, LoneDroneMatchesTheClosedFormLinearQuadraticOptimum) {
+  GameParams g;
+  g.horizon_s = 3.0;
+  g.alpha = 2.0;
+  const int K = g.steps();
+  const double h = g.step_s;
+  const Vec3 e0(1, 0, 0);
+  const DroneState x0{Vec3::Zero(), Vec3(0.2, 0.3, -0.1)};
+  const Vec3 v0 = g.v0_mps * e0;
+
+  // v_k = v_0 + h * sum_{m<k} u_m  ->  residual rows sqrt(h alpha) (v_k - v0), sqrt(h) u.
+  Eigen::MatrixXd A = Eigen::MatrixXd::Zero(2 * K, K);
+  for (int k = 1; k <= K; ++k)
+    for (int m = 0; m < k; ++m) A(k - 1, m) = std::sqrt(h * g.alpha) * h;
+  for (int m = 0; m < K; ++m) A(K + m, m) = std::sqrt(h);
+  for (int axis = 0; axis < 3; ++axis) {
+    Eigen::VectorXd b = Eigen::VectorXd::Zero(2 * K);
+    for (int k = 1; k <= K; ++k) b(k - 1) = std::sqrt(h * g.alpha) * (v0[axis] - x0.v_world[axis]);
+    const Eigen::VectorXd u_star = (A.transpose() * A).ldlt().solve(A.transpose() * b);
+
+    AgentSolver solver(g, NoObstacles(), std::make_shared<DoubleIntegrator>(PredictionModel::kEuler));
+    solver.Begin(x0, DesiredVelocity::Direction(e0), false, 0);
+    SolverOptions o;
+    o.relaxation = 0.5;
+    o.tolerance = 1e-12;
+    o.max_iterations = 10000;
+    const SolveSummary s = solver.BestResponse({}, o);
+    ASSERT_EQ(s.termination, Termination::kConverged);
+    for (int k = 0; k < K; ++k) {
+      EXPECT_NEAR(solver.trajectory().a_world[k][axis], u_star(k), 1e-9) << "k=" << k;
+    }
+  }
+}
+
+TEST(AgentSolver, AccelerationBoundHoldsOnEveryCommand) {
+  GameParams g;
+  g.accel_max_mps2 = 0.3;
+  AgentSolver solver(g, NoObstacles(), std::make_shared<DoubleIntegrator>(PredictionModel::kEuler));
+  solver.Begin({Vec3::Zero(), Vec3::Zero()}, DesiredVelocity::Direction(Vec3(1, 0, 0)), false, 0);
+  SolverOptions o;
+  o.relaxation = 0.2;
+  o.tolerance = 1e-10;
+  o.max_iterations = 5000;
+  EXPECT_EQ(solver.BestResponse({}, o).termination, Termination::kConverged);
+  for (const Vec3& u : solver.trajectory().a_world) EXPECT_LE(u.norm(), 0.3 + 1e-12);
+  EXPECT_NEAR(solver.trajectory().a_world[0].norm(), 0.3, 1e-9);  // the bound is active at first
+}
+
+// At a converged joint solution no drone lowers its own cost by a small unilateral change.
+// Fixed desired directions: with towards-target velocities the method treats v0(r) as given when
+// differentiating, so the fixed point is not the optimum of the cost with v0 evaluated along the
+// path (method.md section 2).
+TEST(JointSolver, ConvergedSolutionIsANashEquilibrium) {
+  GameParams g;
+  ScenarioSpec spec;
+  spec.kind = ScenarioKind::kOneOnOne;
+  spec.drones = 2;
+  spec.start_distance_m = 4.0;  // they meet inside the horizon
+  Scenario sc = MakeScenario(spec, g);
+  sc.drones[0].desired = DesiredVelocity::Direction(Vec3(1, 0, 0));
+  sc.drones[1].desired = DesiredVelocity::Direction(Vec3(-1, 0, 0));
+  SolverOptions o;
+  o.tolerance = 1e-11;
+  o.max_iterations = 20000;
+  JointSolver js(g, o, sc.obstacles, 2);
+  const std::vector<DroneState> x = {sc.drones[0].initial, sc.drones[1].initial};
+  const std::vector<DesiredVelocity> d = {sc.drones[0].desired, sc.drones[1].desired};
+  ASSERT_EQ(js.Solve(x, d, 1).termination, Termination::kConverged);
+
+  const DoubleIntegrator model(g.prediction);
+  Rng rng(3);
+  for (int i = 0; i < 2; ++i) {
+    const int j = 1 - i;
+    const OpponentView other{j, &js.agent(j).trajectory().p_world};
+    const std::vector<Vec3> u = js.agent(i).trajectory().a_world;
+    const double J0 = EvaluateCost(g, sc.obstacles, model, d[i], x[i], u, std::span(&other, 1));
+    // The converged plan interacts: proximity matters, so this is not the lone-drone plan.
+    EXPECT_GT(js.agent(i).trajectory().a_world[0].norm(), 1e-3);
+    for (int trial = 0; trial < 50; ++trial) {
+      std::vector<Vec3> du = u;
+      const double scale = trial < 25 ? 1e-3 : 1e-2;
+      for (Vec3& v : du) v += scale * Vec3(rng.Uniform(-1, 1), rng.Uniform(-1, 1), rng.Uniform(-1, 1));
+      const double J1 = EvaluateCost(g, sc.obstacles, model, d[i], x[i], du, std::span(&other, 1));
+      EXPECT_GE(J1, J0 - 1e-10) << "drone " << i << " trial " << trial;
+    }
+  }
+}
+
+TEST(JointSolver, LargeRelaxationIsDetectedAsDivergenceAndNeverEmitsNonFinitePlans) {
+  GameParams g;
+  ScenarioSpec spec;
+  spec.kind = ScenarioKind::kOneOnOne;
+  spec.drones = 2;
+  spec.start_distance_m = 3.0;
+  const Scenario sc = MakeScenario(spec, g);
+  SolverOptions o;
+  o.relaxation = 1.0;
+  o.retries = 0;
+  o.max_iterations = 500;
+  o.tolerance = 1e-12;
+  JointSolver js(g, o, sc.obstacles, 2);
+  const std::vector<DroneState> x = {sc.drones[0].initial, sc.drones[1].initial};
+  const std::vector<DesiredVelocity> d = {sc.drones[0].desired, sc.drones[1].desired};
+  const SolveSummary s = js.Solve(x, d, 1);
+  EXPECT_EQ(s.termination, Termination::kDiverged);
+  EXPECT_TRUE(s.fallback);
+  for (int i = 0; i < 2; ++i) EXPECT_TRUE(js.agent(i).TrajectoryFinite());
+}
+
+TEST(JointSolver, RetryWithHalvedRelaxationRecoversFromDivergence) {
+  GameParams g;
+  ScenarioSpec spec;
+  spec.kind = ScenarioKind::kOneOnOne;
+  spec.drones = 2;
+  spec.start_distance_m = 3.0;
+  const Scenario sc = MakeScenario(spec, g);
+  SolverOptions o;
+  o.relaxation = 1.0;
+  o.retries = 6;  // 1 -> 1/64
+  o.max_iterations = 3000;
+  o.tolerance = 1e-8;
+  JointSolver js(g, o, sc.obstacles, 2);
+  const std::vector<DroneState> x = {sc.drones[0].initial, sc.drones[1].initial};
+  const std::vector<DesiredVelocity> d = {sc.drones[0].desired, sc.drones[1].desired};
+  const SolveSummary s = js.Solve(x, d, 1);
+  EXPECT_NE(s.termination, Termination::kDiverged);
+  EXPECT_GT(s.attempts, 1);
+  EXPECT_LT(s.relaxation, 1.0);
+}
+
+TEST(JointSolver, FixedPointDoesNotDependOnTheRelaxation) {
+  GameParams g;
+  ScenarioSpec spec;
+  spec.kind = ScenarioKind::kOneOnOne;
+  spec.drones = 2;
+  spec.start_distance_m = 4.0;
+  const Scenario sc = MakeScenario(spec, g);
+  const std::vector<DroneState> x = {sc.drones[0].initial, sc.drones[1].initial};
+  const std::vector<DesiredVelocity> d = {sc.drones[0].desired, sc.drones[1].desired};
+  std::vector<Vec3> first;
+  for (double a : {0.02, 0.03}) {
+    for (bool adaptive : {false, true}) {
+      SolverOptions o;
+      o.relaxation = a;
+      o.adaptive_relaxation = adaptive;
+      o.tolerance = 1e-11;
+      o.max_iterations = 50000;
+      JointSolver js(g, o, sc.obstacles, 2);
+      const SolveSummary s = js.Solve(x, d, 1);
+      ASSERT_EQ(s.termination, Termination::kConverged)
+          << "a=" << a << " adaptive=" << adaptive << " residual=" << s.residual
+          << " iterations=" << s.iterations;
+      const auto& u = js.agent(0).trajectory().a_world;
+      if (first.empty()) {
+        first = u;
+      } else {
+        for (std::size_t k = 0; k < u.size(); ++k) EXPECT_NEAR((u[k] - first[k]).norm(), 0.0, 1e-8);
+      }
+    }
+  }
+}
+
+TEST(SolverOptions, IsValidRejectsOutOfRange) {
+  SolverOptions o;
+  std::string why;
+  EXPECT_TRUE(o.IsValid(&why));
+  o.relaxation = 0.0;
+  EXPECT_FALSE(o.IsValid(&why));
+  EXPECT_NE(why.find("relaxation"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace dronegame

@@ -32,5 +32,6 @@ solver:
   warm_start: true
   adaptive_relaxation: true
   max_relaxation: 0.5
+  threads: 2           # results do not depend on it
 sim:
   duration_s: 40

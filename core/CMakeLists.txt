@@ -5,6 +5,7 @@ add_library(dronegame_core
   src/error.cc
   src/metrics.cc
   src/obstacles.cc
+  src/parallel.cc
   src/params.cc
   src/scenario.cc
   src/simulation.cc
@@ -12,4 +13,4 @@ add_library(dronegame_core
 )
 add_library(dronegame::core ALIAS dronegame_core)
 target_include_directories(dronegame_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(dronegame_core PUBLIC Eigen3::Eigen PRIVATE dronegame_warnings)
+target_link_libraries(dronegame_core PUBLIC Eigen3::Eigen Threads::Threads PRIVATE dronegame_warnings)

@@ -78,6 +78,22 @@ TEST(RunInProcess, SameInputsSameTrajectoriesBitForBit) {
     }
 }
 
+TEST(RunInProcess, ThreadCountDoesNotChangeTheResult) {
+  Fixture f;
+  const Scenario a = SmallHeadOn(5);
+  Recorder r1, r2;
+  RunMetrics m1(a), m2(a);
+  RunInProcess(a, f.game, f.solver, f.control, f.sim, &m1, &r1, nullptr);
+  f.solver.threads = 3;
+  RunInProcess(a, f.game, f.solver, f.control, f.sim, &m2, &r2, nullptr);
+  ASSERT_EQ(r1.states.size(), r2.states.size());
+  for (std::size_t s = 0; s < r1.states.size(); ++s)
+    for (std::size_t i = 0; i < a.drones.size(); ++i) {
+      EXPECT_EQ(r1.states[s][i].p_world, r2.states[s][i].p_world);
+      EXPECT_EQ(r1.states[s][i].v_world, r2.states[s][i].v_world);
+    }
+}
+
 TEST(RunInProcess, StopFlagEndsTheRunIncomplete) {
   Fixture f;
   const Scenario a = SmallHeadOn(1);

@@ -74,6 +74,7 @@ bool SolverOptions::IsValid(std::string* why) const {
   if (max_iterations < 1) return fail("max_iterations must be >= 1");
   if (!(divergence_ratio > 1.0)) return fail("divergence_ratio must be > 1");
   if (retries < 0) return fail("retries must be >= 0");
+  if (threads < 1) return fail("threads must be >= 1");
   if (adaptive_relaxation && !(max_relaxation >= relaxation && max_relaxation <= 1.0))
     return fail("max_relaxation must be in [relaxation, 1]");
   return true;
@@ -237,6 +238,8 @@ JointSolver::JointSolver(const GameParams& game, const SolverOptions& options,
   for (int i = 0; i < num_drones; ++i) agents_.emplace_back(game_, obstacles, model_);
   boxes_.resize(num_drones);
   neighbours_.resize(num_drones);
+  residuals_.resize(num_drones);
+  pool_ = std::make_unique<ParallelFor>(std::min(options.threads, num_drones));
 }
 
 void JointSolver::FindNeighbours() {
@@ -272,14 +275,12 @@ SolveSummary JointSolver::Solve(std::span<const DroneState> states,
   SolveSummary s = IterateWithRetries(
       options_,
       [&](double a) {
-        for (AgentSolver& ag : agents_) ag.Forward();  // phase 1: every prediction from one guess
+        // Phase 1: every prediction from one guess. Phase 2: every sweep from that one snapshot.
+        pool_->Run(size(), [&](int i) { agents_[i].Forward(); });
         FindNeighbours();
+        pool_->Run(size(), [&](int i) { residuals_[i] = agents_[i].BackwardRelax(neighbours_[i], a); });
         double r = 0.0;
-        for (int i = 0; i < size(); ++i) {  // phase 2: every best-response sweep from one snapshot
-          const double ri = agents_[i].BackwardRelax(neighbours_[i], a);
-          r = std::isfinite(ri) ? std::max(r, ri) : kInf;
-          if (!std::isfinite(r)) break;
-        }
+        for (double ri : residuals_) r = std::isfinite(ri) ? std::max(r, ri) : kInf;
         return r;
       },
       [&] {

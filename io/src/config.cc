@@ -91,6 +91,7 @@ void Visit(A& a, Config& c) {
     a.Double("divergence_ratio", &c.solver.divergence_ratio, kAboveOne);
     a.Int("retries", &c.solver.retries, 0, 20);
     a.Bool("adaptive_relaxation", &c.solver.adaptive_relaxation);
+    a.Int("threads", &c.solver.threads, 1, 256);
     a.Double("max_relaxation", &c.solver.max_relaxation, kUnitOpenClosed);
   });
   a.Section("sim", [&] { a.Double("duration_s", &c.sim.duration_s, kPositive); });

@@ -20,6 +20,7 @@
 #include "dronegame/core/desired_velocity.h"
 #include "dronegame/core/dynamics.h"
 #include "dronegame/core/obstacles.h"
+#include "dronegame/core/parallel.h"
 #include "dronegame/core/params.h"
 #include "dronegame/core/types.h"
 
@@ -44,6 +45,8 @@ struct SolverOptions {
   /// same fixed point in far fewer iterations when the map is contractive; off reproduces the
   /// paper's fixed-a scheme exactly.
   bool adaptive_relaxation = false;
+  /// Threads of the joint solve (drones are split over them; results do not depend on it), >= 1.
+  int threads = 1;
   /// Upper bound of the adaptive relaxation, in [relaxation, 1] (checked when adaptive).
   double max_relaxation = 0.5;
 
@@ -148,6 +151,8 @@ class JointSolver {
   std::vector<AgentSolver> agents_;
   std::vector<Box> boxes_;
   std::vector<std::vector<OpponentView>> neighbours_;
+  std::vector<double> residuals_;
+  std::unique_ptr<ParallelFor> pool_;
 };
 
 }  // namespace dronegame

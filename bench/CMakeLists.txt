@@ -1,1 +1,3 @@
-
+find_package(benchmark REQUIRED)
+add_executable(best_response_bench best_response_bench.cc)
+target_link_libraries(best_response_bench PRIVATE dronegame::core benchmark::benchmark dronegame_warnings)

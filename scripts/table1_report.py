@@ -1,0 +1,47 @@
+#!/usr/bin/env python3
+"""Formats the Table 1 sweep (configs/sweeps/table1.yaml) next to the paper's values, as Markdown.
+
+usage: python3 scripts/table1_report.py runs/table1/table.csv > docs/table1.md
+Standard library only.
+"""
+import csv
+import statistics
+import sys
+
+PAPER = {  # method.md, Table 1: one-on-one minimum distance [m]
+    ("game.horizon_s", "2.5"): 0.21, ("game.horizon_s", "5"): 0.34, ("game.horizon_s", "10"): 0.41,
+    ("game.d0_m", "0.05"): 0.18, ("game.d0_m", "0.1"): 0.34, ("game.d0_m", "0.2"): 0.68,
+    ("game.beta0", "1"): 0.16, ("game.beta0", "10"): 0.34, ("game.beta0", "100"): 0.55,
+}
+DEFAULTS = {"game.horizon_s": "5", "game.d0_m": "0.1", "game.beta0": "10"}
+LABEL = {"game.horizon_s": "T [s]", "game.d0_m": "R = d0 [m]", "game.beta0": "beta0"}
+
+
+def main(path):
+    rows = list(csv.DictReader(open(path)))
+    out = ["| parameter | value | paper | as_written (mean ± sd over seeds) | paper_tables (mean ± sd) | unconverged steps (as_written / paper_tables) |",
+           "| --- | --- | --- | --- | --- | --- |"]
+    for axis in ("game.horizon_s", "game.d0_m", "game.beta0"):
+        for value in sorted({r[axis] for r in rows}, key=float):
+            cells = []
+            unconv = []
+            for grad in ("as_written", "paper_tables"):
+                sel = [r for r in rows if r["game.proximity_gradient"] == grad and r[axis] == value
+                       and all(r[k] == v for k, v in DEFAULTS.items() if k != axis)]
+                d = [float(r["min_distance_m"]) for r in sel]
+                if not d:
+                    cells.append("-")
+                    unconv.append("-")
+                    continue
+                sd = statistics.stdev(d) if len(d) > 1 else 0.0
+                cells.append(f"{statistics.mean(d):.3f} ± {sd:.3f}")
+                unconv.append(str(sum(int(r["unconverged_steps"]) + int(r["diverged_steps"]) for r in sel)))
+            paper = PAPER.get((axis, value))
+            out.append(f"| {LABEL[axis]} | {value} | {paper if paper is not None else '-'} | {cells[0]} | {cells[1]} | {' / '.join(unconv)} |")
+    print("\n".join(out))
+
+
+if __name__ == "__main__":
+    if len(sys.argv) != 2:
+        sys.exit(__doc__)
+    main(sys.argv[1])

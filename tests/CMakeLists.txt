@@ -18,3 +18,5 @@ add_test(NAME cli_sweep COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_sweep_test.
   $<TARGET_FILE:dronegame> ${CMAKE_SOURCE_DIR})
 add_test(NAME cli_configs_run COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_configs_run_test.sh
   $<TARGET_FILE:dronegame> ${CMAKE_SOURCE_DIR})
+add_test(NAME cli_interrupt COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_interrupt_test.sh
+  $<TARGET_FILE:dronegame> ${CMAKE_SOURCE_DIR})

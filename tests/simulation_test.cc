@@ -27,6 +27,15 @@ struct Fixture {
   }
 };
 
+void ExpectSameStates(const Recorder& a, const Recorder& b) {
+  ASSERT_EQ(a.states.size(), b.states.size());
+  for (std::size_t s = 0; s < a.states.size(); ++s)
+    for (std::size_t i = 0; i < a.states[s].size(); ++i) {
+      EXPECT_EQ(a.states[s][i].p_world, b.states[s][i].p_world);
+      EXPECT_EQ(a.states[s][i].v_world, b.states[s][i].v_world);
+    }
+}
+
 Scenario SmallHeadOn(std::uint64_t seed) {
   ScenarioSpec s;
   s.kind = ScenarioKind::kHeadOn;
@@ -71,11 +80,7 @@ TEST(RunInProcess, SameInputsSameTrajectoriesBitForBit) {
   RunMetrics m1(a), m2(a);
   RunInProcess(a, f.game, f.solver, f.control, f.sim, &m1, &r1, nullptr);
   RunInProcess(a, f.game, f.solver, f.control, f.sim, &m2, &r2, nullptr);
-  for (std::size_t s = 0; s < r1.states.size(); ++s)
-    for (std::size_t i = 0; i < a.drones.size(); ++i) {
-      EXPECT_EQ(r1.states[s][i].p_world, r2.states[s][i].p_world);
-      EXPECT_EQ(r1.states[s][i].v_world, r2.states[s][i].v_world);
-    }
+  ExpectSameStates(r1, r2);
 }
 
 TEST(RunInProcess, ThreadCountDoesNotChangeTheResult) {
@@ -86,12 +91,7 @@ TEST(RunInProcess, ThreadCountDoesNotChangeTheResult) {
   RunInProcess(a, f.game, f.solver, f.control, f.sim, &m1, &r1, nullptr);
   f.solver.threads = 3;
   RunInProcess(a, f.game, f.solver, f.control, f.sim, &m2, &r2, nullptr);
-  ASSERT_EQ(r1.states.size(), r2.states.size());
-  for (std::size_t s = 0; s < r1.states.size(); ++s)
-    for (std::size_t i = 0; i < a.drones.size(); ++i) {
-      EXPECT_EQ(r1.states[s][i].p_world, r2.states[s][i].p_world);
-      EXPECT_EQ(r1.states[s][i].v_world, r2.states[s][i].v_world);
-    }
+  ExpectSameStates(r1, r2);
 }
 
 TEST(RunInProcess, StopFlagEndsTheRunIncomplete) {

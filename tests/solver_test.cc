@@ -9,6 +9,28 @@
 namespace dronegame {
 namespace {
 
+/// The one-on-one start at a given distance, as the states and desired velocities a solve takes.
+struct OneOnOne {
+  Scenario scenario;
+  std::vector<DroneState> x;
+  std::vector<DesiredVelocity> d;
+  OneOnOne(const GameParams& g, double distance_m, bool fixed_directions = false) {
+    ScenarioSpec spec;
+    spec.kind = ScenarioKind::kOneOnOne;
+    spec.drones = 2;
+    spec.start_distance_m = distance_m;
+    scenario = MakeScenario(spec, g);
+    if (fixed_directions) {
+      scenario.drones[0].desired = DesiredVelocity::Direction(Vec3(1, 0, 0));
+      scenario.drones[1].desired = DesiredVelocity::Direction(Vec3(-1, 0, 0));
+    }
+    for (const DroneSetup& s : scenario.drones) {
+      x.push_back(s.initial);
+      d.push_back(s.desired);
+    }
+  }
+};
+
 Obstacles NoObstacles() {
   Obstacles o;
   o.ground_plane = false;
@@ -72,19 +94,14 @@ TEST(AgentSolver, AccelerationBoundHoldsOnEveryCommand) {
 // path (method.md section 2).
 TEST(JointSolver, ConvergedSolutionIsANashEquilibrium) {
   GameParams g;
-  ScenarioSpec spec;
-  spec.kind = ScenarioKind::kOneOnOne;
-  spec.drones = 2;
-  spec.start_distance_m = 4.0;  // they meet inside the horizon
-  Scenario sc = MakeScenario(spec, g);
-  sc.drones[0].desired = DesiredVelocity::Direction(Vec3(1, 0, 0));
-  sc.drones[1].desired = DesiredVelocity::Direction(Vec3(-1, 0, 0));
+  const OneOnOne c(g, 4.0, true);  // they meet inside the horizon
+  const Scenario& sc = c.scenario;
+  const auto& x = c.x;
+  const auto& d = c.d;
   SolverOptions o;
   o.tolerance = 1e-11;
   o.max_iterations = 20000;
   JointSolver js(g, o, sc.obstacles, 2);
-  const std::vector<DroneState> x = {sc.drones[0].initial, sc.drones[1].initial};
-  const std::vector<DesiredVelocity> d = {sc.drones[0].desired, sc.drones[1].desired};
   ASSERT_EQ(js.Solve(x, d, 1).termination, Termination::kConverged);
 
   const DoubleIntegrator model(g.prediction);
@@ -108,20 +125,14 @@ TEST(JointSolver, ConvergedSolutionIsANashEquilibrium) {
 
 TEST(JointSolver, LargeRelaxationIsDetectedAsDivergenceAndNeverEmitsNonFinitePlans) {
   GameParams g;
-  ScenarioSpec spec;
-  spec.kind = ScenarioKind::kOneOnOne;
-  spec.drones = 2;
-  spec.start_distance_m = 3.0;
-  const Scenario sc = MakeScenario(spec, g);
+  const OneOnOne c(g, 3.0);
   SolverOptions o;
   o.relaxation = 1.0;
   o.retries = 0;
   o.max_iterations = 500;
   o.tolerance = 1e-12;
-  JointSolver js(g, o, sc.obstacles, 2);
-  const std::vector<DroneState> x = {sc.drones[0].initial, sc.drones[1].initial};
-  const std::vector<DesiredVelocity> d = {sc.drones[0].desired, sc.drones[1].desired};
-  const SolveSummary s = js.Solve(x, d, 1);
+  JointSolver js(g, o, c.scenario.obstacles, 2);
+  const SolveSummary s = js.Solve(c.x, c.d, 1);
   EXPECT_EQ(s.termination, Termination::kDiverged);
   EXPECT_TRUE(s.fallback);
   for (int i = 0; i < 2; ++i) EXPECT_TRUE(js.agent(i).TrajectoryFinite());
@@ -129,20 +140,14 @@ TEST(JointSolver, LargeRelaxationIsDetectedAsDivergenceAndNeverEmitsNonFinitePla
 
 TEST(JointSolver, RetryWithHalvedRelaxationRecoversFromDivergence) {
   GameParams g;
-  ScenarioSpec spec;
-  spec.kind = ScenarioKind::kOneOnOne;
-  spec.drones = 2;
-  spec.start_distance_m = 3.0;
-  const Scenario sc = MakeScenario(spec, g);
+  const OneOnOne c(g, 3.0);
   SolverOptions o;
   o.relaxation = 1.0;
   o.retries = 6;  // 1 -> 1/64
   o.max_iterations = 3000;
   o.tolerance = 1e-8;
-  JointSolver js(g, o, sc.obstacles, 2);
-  const std::vector<DroneState> x = {sc.drones[0].initial, sc.drones[1].initial};
-  const std::vector<DesiredVelocity> d = {sc.drones[0].desired, sc.drones[1].desired};
-  const SolveSummary s = js.Solve(x, d, 1);
+  JointSolver js(g, o, c.scenario.obstacles, 2);
+  const SolveSummary s = js.Solve(c.x, c.d, 1);
   EXPECT_NE(s.termination, Termination::kDiverged);
   EXPECT_GT(s.attempts, 1);
   EXPECT_LT(s.relaxation, 1.0);
@@ -150,13 +155,7 @@ TEST(JointSolver, RetryWithHalvedRelaxationRecoversFromDivergence) {
 
 TEST(JointSolver, FixedPointDoesNotDependOnTheRelaxation) {
   GameParams g;
-  ScenarioSpec spec;
-  spec.kind = ScenarioKind::kOneOnOne;
-  spec.drones = 2;
-  spec.start_distance_m = 4.0;
-  const Scenario sc = MakeScenario(spec, g);
-  const std::vector<DroneState> x = {sc.drones[0].initial, sc.drones[1].initial};
-  const std::vector<DesiredVelocity> d = {sc.drones[0].desired, sc.drones[1].desired};
+  const OneOnOne c(g, 4.0);
   std::vector<Vec3> first;
   for (double a : {0.02, 0.03}) {
     for (bool adaptive : {false, true}) {
@@ -165,8 +164,8 @@ TEST(JointSolver, FixedPointDoesNotDependOnTheRelaxation) {
       o.adaptive_relaxation = adaptive;
       o.tolerance = 1e-11;
       o.max_iterations = 50000;
-      JointSolver js(g, o, sc.obstacles, 2);
-      const SolveSummary s = js.Solve(x, d, 1);
+      JointSolver js(g, o, c.scenario.obstacles, 2);
+      const SolveSummary s = js.Solve(c.x, c.d, 1);
       ASSERT_EQ(s.termination, Termination::kConverged)
           << "a=" << a << " adaptive=" << adaptive << " residual=" << s.residual
           << " iterations=" << s.iterations;

@@ -25,6 +25,8 @@ endif()
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(yaml-cpp REQUIRED)
 find_package(Threads REQUIRED)
+find_package(fastcdr REQUIRED)
+find_package(fastrtps REQUIRED)
 
 # Version string for manifests: the git commit the build was configured from.
 execute_process(COMMAND git rev-parse --short=12 HEAD WORKING_DIRECTORY ${CMAKE_SOURCE_DIR}
@@ -35,6 +37,7 @@ endif()
 
 add_subdirectory(core)
 add_subdirectory(io)
+add_subdirectory(idl)
 add_subdirectory(app)
 
 include(CTest)

@@ -12,3 +12,8 @@ foreach(name bad_config determinism divergence sweep configs_run interrupt)
   add_test(NAME cli_${name} COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_${name}_test.sh
     $<TARGET_FILE:dronegame> ${CMAKE_SOURCE_DIR})
 endforeach()
+
+# Generated DDS type support (serialisation only, no participant).
+add_executable(msgs_test msgs_test.cc)
+target_link_libraries(msgs_test PRIVATE dronegame::msgs GTest::gtest_main)
+gtest_discover_tests(msgs_test DISCOVERY_TIMEOUT 30)

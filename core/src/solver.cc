@@ -259,10 +259,8 @@ void JointSolver::FindNeighbours() {
       }
     }
   }
-  for (int i = 0; i < n; ++i) {
-    std::sort(neighbours_[i].begin(), neighbours_[i].end(),
-              [](const OpponentView& a, const OpponentView& b) { return a.id < b.id; });
-  }
+  // Each list is already in ascending id order: ids below i arrive while the outer loop is below
+  // i, ids above i from i's own pass.
 }
 
 SolveSummary JointSolver::Solve(std::span<const DroneState> states,

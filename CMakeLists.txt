@@ -9,7 +9,7 @@ if(NOT CMAKE_BUILD_TYPE)
 endif()
 set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
 
-option(DRONEGAME_SANITIZE "Build with sanitizers: address, undefined or thread" "")
+set(DRONEGAME_SANITIZE "" CACHE STRING "Sanitizers to build with: address, undefined, address,undefined or thread")
 option(DRONEGAME_BUILD_BENCH "Build the benchmarks under bench/" ON)
 
 add_library(dronegame_warnings INTERFACE)

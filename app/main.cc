@@ -35,6 +35,12 @@ Exit codes: 0 success; 1 a run did not complete (interrupted); 2 bad input (conf
 files); 3 internal error.
 )";
 
+/// Bad command-line words: an InputError after which the usage text is shown.
+class UsageError : public InputError {
+ public:
+  using InputError::InputError;
+};
+
 std::atomic<bool> g_stop{false};
 extern "C" void OnSignal(int) { g_stop = true; }
 
@@ -49,12 +55,12 @@ struct Args {
 
 Args Parse(int argc, char** argv) {
   Args a;
-  if (argc < 2) throw InputError("missing command");
+  if (argc < 2) throw UsageError("missing command");
   a.command = argv[1];
   for (int i = 2; i < argc; ++i) {
     const std::string s = argv[i];
     auto value = [&](const char* flag) -> std::string {
-      if (i + 1 >= argc) throw InputError(std::string(flag) + " needs a value");
+      if (i + 1 >= argc) throw UsageError(std::string(flag) + " needs a value");
       return argv[++i];
     };
     if (s == "--out") {
@@ -68,17 +74,17 @@ Args Parse(int argc, char** argv) {
     } else if (s == "--jobs") {
       const std::string v = value("--jobs");
       if (v.empty() || v.find_first_not_of("0123456789") != std::string::npos || std::stoi(v) < 1)
-        throw InputError("--jobs expects a whole number >= 1, got '" + v + "'");
+        throw UsageError("--jobs expects a whole number >= 1, got '" + v + "'");
       a.jobs = std::stoi(v);
     } else if (!s.empty() && s[0] == '-') {
-      throw InputError("unknown option '" + s + "'");
+      throw UsageError("unknown option '" + s + "'");
     } else if (a.file.empty()) {
       a.file = s;
     } else {
-      throw InputError("unexpected argument '" + s + "'");
+      throw UsageError("unexpected argument '" + s + "'");
     }
   }
-  if (a.file.empty()) throw InputError(a.command + ": missing the config file");
+  if (a.file.empty()) throw UsageError(a.command + ": missing the config file");
   return a;
 }
 
@@ -113,7 +119,7 @@ int Run(const Args& a) {
 }
 
 int Sweep(const Args& a) {
-  if (!a.sets.empty() || a.inprocess) throw InputError("sweep takes --out and --jobs only");
+  if (!a.sets.empty() || a.inprocess) throw UsageError("sweep takes --out and --jobs only");
   const SweepSpec spec = LoadSweep(a.file);
   const std::vector<SweepRun> runs = ExpandSweep(spec);
   const int jobs = a.jobs > 0 ? a.jobs : std::max(1u, std::thread::hardware_concurrency());
@@ -146,13 +152,12 @@ int Main(int argc, char** argv) {
     if (a.command == "run") return Run(a);
     if (a.command == "sweep") return Sweep(a);
     if (a.command == "check") return Check(a);
-    throw InputError("unknown command '" + a.command + "'");
+    throw UsageError("unknown command '" + a.command + "'");
+  } catch (const UsageError& e) {
+    std::fprintf(stderr, "dronegame: error: %s\n%s", e.what(), kUsage);
+    return 2;
   } catch (const InputError& e) {
     std::fprintf(stderr, "dronegame: error: %s\n", e.what());
-    if (argc < 2 || std::strstr(e.what(), "command") || std::strstr(e.what(), "option") ||
-        std::strstr(e.what(), "argument")) {
-      std::fputs(kUsage, stderr);
-    }
     return 2;
   } catch (const std::exception& e) {
     std::fprintf(stderr, "dronegame: internal error: %s\n", e.what());

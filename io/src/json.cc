@@ -43,36 +43,26 @@ void JsonWriter::Prefix(const char* key) {
   if (key) out_ += JsonEscape(key) + ": ";
 }
 
-JsonWriter& JsonWriter::BeginObject(const char* key) {
+JsonWriter& JsonWriter::Open(const char* key, char bracket) {
   Prefix(key);
-  out_ += "{";
+  out_ += bracket;
   first_.push_back(true);
   return *this;
 }
 
-JsonWriter& JsonWriter::EndObject() {
+JsonWriter& JsonWriter::Close(char bracket) {
   const bool empty = first_.back();
   first_.pop_back();
   if (!empty) out_ += "\n" + std::string(2 * first_.size(), ' ');
-  out_ += "}";
+  out_ += bracket;
   if (first_.empty()) out_ += "\n";
   return *this;
 }
 
-JsonWriter& JsonWriter::BeginArray(const char* key) {
-  Prefix(key);
-  out_ += "[";
-  first_.push_back(true);
-  return *this;
-}
-
-JsonWriter& JsonWriter::EndArray() {
-  const bool empty = first_.back();
-  first_.pop_back();
-  if (!empty) out_ += "\n" + std::string(2 * first_.size(), ' ');
-  out_ += "]";
-  return *this;
-}
+JsonWriter& JsonWriter::BeginObject(const char* key) { return Open(key, '{'); }
+JsonWriter& JsonWriter::EndObject() { return Close('}'); }
+JsonWriter& JsonWriter::BeginArray(const char* key) { return Open(key, '['); }
+JsonWriter& JsonWriter::EndArray() { return Close(']'); }
 
 JsonWriter& JsonWriter::Field(const char* key, double v) {
   Prefix(key);

@@ -25,6 +25,8 @@ class JsonWriter {
 
  private:
   void Prefix(const char* key);
+  JsonWriter& Open(const char* key, char bracket);
+  JsonWriter& Close(char bracket);
   std::string out_;
   std::vector<bool> first_;
 };

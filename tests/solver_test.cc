@@ -1,3 +1,4 @@
+#include <limits>
 #include "dronegame/core/solver.h"
 
 #include <gtest/gtest.h>
@@ -176,6 +177,41 @@ TEST(JointSolver, FixedPointDoesNotDependOnTheRelaxation) {
         for (std::size_t k = 0; k < u.size(); ++k) EXPECT_NEAR((u[k] - first[k]).norm(), 0.0, 1e-8);
       }
     }
+  }
+}
+
+// The attempt logic the world process shares with the joint solve, on scripted residuals.
+TEST(IterationControl, ConvergesStopsAtTheIterationBudgetAndRestartsAfterDivergence) {
+  using Action = IterationControl::Action;
+  SolverOptions o;
+  o.tolerance = 1e-3;
+  o.max_iterations = 3;
+  o.retries = 1;
+  o.divergence_ratio = 10.0;
+  {
+    IterationControl c(o);
+    EXPECT_EQ(c.Record(1.0), Action::kContinue);
+    EXPECT_EQ(c.Record(1e-4), Action::kStop);
+    EXPECT_EQ(c.summary().termination, Termination::kConverged);
+    EXPECT_EQ(c.summary().iterations, 2);
+  }
+  {
+    IterationControl c(o);
+    EXPECT_EQ(c.Record(1.0), Action::kContinue);
+    EXPECT_EQ(c.Record(0.9), Action::kContinue);
+    EXPECT_EQ(c.Record(0.8), Action::kStop);
+    EXPECT_EQ(c.summary().termination, Termination::kMaxIterations);
+  }
+  {
+    IterationControl c(o);
+    EXPECT_DOUBLE_EQ(c.relaxation(), o.relaxation);
+    EXPECT_EQ(c.Record(1.0), Action::kContinue);
+    EXPECT_EQ(c.Record(100.0), Action::kRestart);  // > 10 x the best
+    EXPECT_DOUBLE_EQ(c.relaxation(), o.relaxation / 2);
+    EXPECT_EQ(c.summary().attempts, 2);
+    EXPECT_EQ(c.Record(std::numeric_limits<double>::quiet_NaN()), Action::kStop);
+    EXPECT_EQ(c.summary().termination, Termination::kDiverged);
+    EXPECT_EQ(c.summary().iterations, 3);
   }
 }
 

@@ -27,39 +27,13 @@ void ShiftInto(const Costates& from, int shift, Costates* to) {
 template <class Iterate, class Restart>
 SolveSummary IterateWithRetries(const SolverOptions& options, Iterate&& iterate,
                                 Restart&& restart) {
-  SolveSummary s;
-  double a = options.relaxation;
-  for (int attempt = 0; attempt <= options.retries; ++attempt, a *= 0.5) {
-    if (attempt > 0) restart();
-    s.attempts = attempt + 1;
-    s.relaxation = a;
-    s.termination = Termination::kMaxIterations;
-    double best = kInf;
-    double prev = kInf;
-    double a_it = a;
-    for (int it = 0; it < options.max_iterations; ++it) {
-      const double r = iterate(a_it);
-      ++s.iterations;
-      s.residual = r;
-      if (options.adaptive_relaxation) {
-        a_it = r < prev ? std::min(a_it * 1.1, std::max(a, options.max_relaxation))
-                        : std::max(a_it * 0.5, a / 16.0);
-        prev = r;
-      }
-      if (!std::isfinite(r) || (std::isfinite(best) && r > options.divergence_ratio * best)) {
-        s.termination = Termination::kDiverged;
-        s.residual = kInf;
-        break;
-      }
-      best = std::min(best, r);
-      if (r < options.tolerance) {
-        s.termination = Termination::kConverged;
-        break;
-      }
-    }
-    if (s.termination != Termination::kDiverged) break;
+  IterationControl control(options);
+  for (;;) {
+    const IterationControl::Action action = control.Record(iterate(control.relaxation()));
+    if (action == IterationControl::Action::kStop) break;
+    if (action == IterationControl::Action::kRestart) restart();
   }
-  return s;
+  return control.summary();
 }
 
 }  // namespace
@@ -78,6 +52,47 @@ bool SolverOptions::IsValid(std::string* why) const {
   if (adaptive_relaxation && !(max_relaxation >= relaxation && max_relaxation <= 1.0))
     return fail("max_relaxation must be in [relaxation, 1]");
   return true;
+}
+
+IterationControl::IterationControl(const SolverOptions& options) : options_(options) {
+  a_ = options.relaxation;
+  BeginAttempt();
+}
+
+void IterationControl::BeginAttempt() {
+  s_.attempts = attempt_ + 1;
+  s_.relaxation = a_;
+  s_.termination = Termination::kMaxIterations;
+  it_ = 0;
+  a_it_ = a_;
+  best_ = kInf;
+  prev_ = kInf;
+}
+
+IterationControl::Action IterationControl::Record(double r) {
+  ++it_;
+  ++s_.iterations;
+  s_.residual = r;
+  if (options_.adaptive_relaxation) {
+    a_it_ = r < prev_ ? std::min(a_it_ * 1.1, std::max(a_, options_.max_relaxation))
+                      : std::max(a_it_ * 0.5, a_ / 16.0);
+    prev_ = r;
+  }
+  if (!std::isfinite(r) || (std::isfinite(best_) && r > options_.divergence_ratio * best_)) {
+    s_.termination = Termination::kDiverged;
+    s_.residual = kInf;
+    if (attempt_ >= options_.retries) return Action::kStop;
+    ++attempt_;
+    a_ *= 0.5;
+    BeginAttempt();
+    return Action::kRestart;
+  }
+  best_ = std::min(best_, r);
+  if (r < options_.tolerance) {
+    s_.termination = Termination::kConverged;
+    return Action::kStop;
+  }
+  return it_ >= options_.max_iterations ? Action::kStop : Action::kContinue;
 }
 
 const char* ToString(Termination t) {
@@ -207,6 +222,13 @@ void AgentSolver::Fallback() {
   Forward();
 }
 
+bool AgentSolver::FinishOrFallback() {
+  Forward();
+  if (TrajectoryFinite()) return true;
+  Fallback();
+  return false;
+}
+
 bool AgentSolver::TrajectoryFinite() const {
   for (int k = 0; k <= steps_; ++k) {
     if (!traj_.p_world[k].allFinite() || !traj_.v_world[k].allFinite()) return false;
@@ -289,13 +311,13 @@ SolveSummary JointSolver::Solve(std::span<const DroneState> states,
     for (AgentSolver& ag : agents_) ag.Fallback();
     s.fallback = true;
   } else {
-    for (AgentSolver& ag : agents_) ag.Forward();
-    bool finite = true;
-    for (const AgentSolver& ag : agents_) finite = finite && ag.TrajectoryFinite();
-    if (!finite) {  // not expected after a finite residual; never let it reach a plan
-      for (AgentSolver& ag : agents_) ag.Fallback();
-      s.termination = Termination::kDiverged;
-      s.fallback = true;
+    for (AgentSolver& ag : agents_) {
+      // Not expected after a finite residual; never let it reach a plan. Per drone, as a
+      // distributed planner can only decide for its own drone.
+      if (!ag.FinishOrFallback()) {
+        s.termination = Termination::kDiverged;
+        s.fallback = true;
+      }
     }
   }
   for (AgentSolver& ag : agents_) ag.Accept();

@@ -66,6 +66,32 @@ struct SolveSummary {
   double seconds = 0.0;        ///< wall time, reported only
 };
 
+/// The attempt logic of an iterative solve, apart from the iteration itself, so that the joint
+/// solve in one process and the world process coordinating distributed planners (issue 3) make
+/// the very same decisions from the same residuals. Usage:
+///   IterationControl c(options);
+///   for (;;) { r = iterate(c.relaxation()); a = c.Record(r); if stop: break; if restart: ... }
+class IterationControl {
+ public:
+  enum class Action { kContinue, kRestart, kStop };
+  explicit IterationControl(const SolverOptions& options);
+  /// The relaxation the next iteration uses.
+  double relaxation() const { return a_it_; }
+  /// Records one iteration's residual (the max over drones; inf when anything was not finite).
+  /// kRestart: restore the starting guess and begin the next attempt (relaxation halved).
+  /// kStop: summary() is final (converged, max_iterations, or diverged with no retry left).
+  Action Record(double residual);
+  const SolveSummary& summary() const { return s_; }
+
+ private:
+  void BeginAttempt();
+  SolverOptions options_;
+  SolveSummary s_;
+  int attempt_ = 0;
+  int it_ = 0;  // iterations of the current attempt
+  double a_ = 0.0, a_it_ = 0.0, best_ = 0.0, prev_ = 0.0;
+};
+
 /// The backward sweep alone: the co-states of `traj` (states and controls) against the opponents,
 /// i.e. the exact gradient of the discrete cost J (cost.h): dJ/du_k = h w_k u_k + B^T lambda_k and
 /// dJ/dx_0 = (df/dx)^T lambda_0.
@@ -94,6 +120,9 @@ class AgentSolver {
   void Accept();
   /// Reverts to the Begin() guess (the previous plan shifted) and rolls it out.
   void Fallback();
+  /// Ends a control instant's iteration: rolls the guess out; if the trajectory is not finite,
+  /// falls back (returns false).
+  bool FinishOrFallback();
 
   bool TrajectoryFinite() const;
   const Trajectory& trajectory() const { return traj_; }

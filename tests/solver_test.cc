@@ -1,7 +1,8 @@
-#include <limits>
 #include "dronegame/core/solver.h"
 
 #include <gtest/gtest.h>
+
+#include <limits>
 
 #include <Eigen/Dense>
 

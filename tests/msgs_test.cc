@@ -11,10 +11,9 @@ TEST(Msgs, TrajectoryRoundTripsThroughCdr) {
   dronegame::msg::Trajectory t;
   t.drone(7);
   t.seq(42);
-  t.stamp_s(4.2);
   t.round(3);
+  t.has_residual(true);
   t.residual(1e-4);
-  t.step_s(0.1);
   for (int k = 0; k <= 50; ++k) {
     dronegame::msg::Vec3 p;
     p.x(k * 0.1);
@@ -31,7 +30,33 @@ TEST(Msgs, TrajectoryRoundTripsThroughCdr) {
   EXPECT_EQ(back.seq(), 42u);
   ASSERT_EQ(back.p_world().size(), 51u);
   EXPECT_DOUBLE_EQ(back.p_world()[50].x(), 5.0);
+  EXPECT_EQ(back.p_world()[50].x(), 5.0);  // doubles cross bit for bit
+  EXPECT_EQ(back.residual(), 1e-4);
   EXPECT_TRUE(type.m_isGetKeyDefined);  // keyed on the drone id
+}
+
+TEST(Msgs, NegotiationCarriesNeighbourListsAndPredictions) {
+  dronegame::msg::Negotiation r;
+  r.seq(5);
+  r.action(dronegame::msg::kIterate);
+  dronegame::msg::NeighbourList n;
+  n.drone(2);
+  n.ids({1, 3});
+  r.neighbours().push_back(n);
+  dronegame::msg::Prediction p;
+  p.drone(3);
+  p.p_world().resize(51);
+  r.predictions().push_back(p);
+  dronegame::msg::NegotiationPubSubType type;
+  eprosima::fastrtps::rtps::SerializedPayload_t payload(type.getSerializedSizeProvider(&r)());
+  ASSERT_TRUE(type.serialize(&r, &payload));
+  dronegame::msg::Negotiation back;
+  ASSERT_TRUE(type.deserialize(&payload, &back));
+  EXPECT_EQ(back.action(), dronegame::msg::kIterate);
+  ASSERT_EQ(back.neighbours().size(), 1u);
+  EXPECT_EQ(back.neighbours()[0].ids(), (std::vector<int32_t>{1, 3}));
+  EXPECT_EQ(back.predictions()[0].p_world().size(), 51u);
+  EXPECT_FALSE(type.m_isGetKeyDefined);
 }
 
 }  // namespace

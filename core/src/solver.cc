@@ -258,31 +258,43 @@ JointSolver::JointSolver(const GameParams& game, const SolverOptions& options,
   DG_CHECK(num_drones >= 1, "no drones");
   agents_.reserve(num_drones);
   for (int i = 0; i < num_drones; ++i) agents_.emplace_back(game_, obstacles, model_);
-  boxes_.resize(num_drones);
+  positions_.resize(num_drones);
   neighbours_.resize(num_drones);
   residuals_.resize(num_drones);
   pool_ = std::make_unique<ParallelFor>(std::min(options.threads, num_drones));
 }
 
-void JointSolver::FindNeighbours() {
-  const int n = size();
+void FindNeighbourIds(std::span<const std::vector<Vec3>* const> positions, double margin,
+                      std::vector<std::vector<int>>* out) {
+  const int n = static_cast<int>(positions.size());
+  out->resize(n);
+  std::vector<Box> boxes(n);
   for (int i = 0; i < n; ++i) {
-    boxes_[i] = BoundingBox(agents_[i].trajectory().p_world);
-    neighbours_[i].clear();
+    (*out)[i].clear();
+    if (positions[i]) boxes[i] = BoundingBox(*positions[i]);
   }
   // Culling only: a pair outside each other's inflated boxes has every proximity term beyond the
-  // cutoff, so leaving it out changes nothing. Ascending ids keep the sums in a fixed order.
-  const double margin = agents_.front().cost().cutoff_m();
+  // cutoff, so leaving it out changes nothing. Each list comes out in ascending id order: ids
+  // below i arrive while the outer loop is below i, ids above i from i's own pass.
   for (int i = 0; i < n; ++i) {
+    if (!positions[i]) continue;
     for (int j = i + 1; j < n; ++j) {
-      if (boxes_[i].Overlaps(boxes_[j], margin)) {
-        neighbours_[i].push_back({j, &agents_[j].trajectory().p_world});
-        neighbours_[j].push_back({i, &agents_[i].trajectory().p_world});
+      if (positions[j] && boxes[i].Overlaps(boxes[j], margin)) {
+        (*out)[i].push_back(j);
+        (*out)[j].push_back(i);
       }
     }
   }
-  // Each list is already in ascending id order: ids below i arrive while the outer loop is below
-  // i, ids above i from i's own pass.
+}
+
+void JointSolver::FindNeighbours() {
+  const int n = size();
+  for (int i = 0; i < n; ++i) positions_[i] = &agents_[i].trajectory().p_world;
+  FindNeighbourIds(positions_, agents_.front().cost().cutoff_m(), &neighbour_ids_);
+  for (int i = 0; i < n; ++i) {
+    neighbours_[i].clear();
+    for (int j : neighbour_ids_[i]) neighbours_[i].push_back({j, &agents_[j].trajectory().p_world});
+  }
 }
 
 SolveSummary JointSolver::Solve(std::span<const DroneState> states,

@@ -50,6 +50,9 @@ const Names<ProximityGradient> kGradientNames = {{"as_written", ProximityGradien
 const Names<PredictionModel> kPredictionNames = {{"euler", PredictionModel::kEuler},
                                                  {"exact", PredictionModel::kExact}};
 
+const Names<SwarmOptions::LostFallback> kLostFallbackNames = {
+    {"hover", SwarmOptions::LostFallback::kHover}, {"hold", SwarmOptions::LostFallback::kHold}};
+
 /// The one list of every section and key. An archive A provides Section(name, body) and the
 /// typed field calls; readers, the writer and the key lister all walk this list.
 template <class A>
@@ -95,6 +98,25 @@ void Visit(A& a, Config& c) {
     a.Double("max_relaxation", &c.solver.max_relaxation, kUnitOpenClosed);
   });
   a.Section("sim", [&] { a.Double("duration_s", &c.sim.duration_s, kPositive); });
+  a.Section("swarm", [&] {
+    a.IntOrWord("rounds", &c.swarm.rounds, 1, 100000, "exact", 0);
+    a.Int("drones_per_process", &c.swarm.drones_per_process, 1, 100000);
+    a.Double("planner_timeout_s", &c.swarm.planner_timeout_s, kPositive);
+    a.Double("startup_timeout_s", &c.swarm.startup_timeout_s, kPositive);
+    a.Enum("lost_fallback", &c.swarm.lost_fallback, kLostFallbackNames);
+    a.String("dds_profile", &c.swarm.dds_profile);
+    a.IntOrWord("domain", &c.swarm.domain, 0, 200, "auto", -1);
+  });
+}
+
+/// A double-quoted YAML scalar.
+std::string Quoted(const std::string& v) {
+  std::string out = "\"";
+  for (char ch : v) {
+    if (ch == '"' || ch == '\\') out += '\\';
+    out += ch;
+  }
+  return out + "\"";
 }
 
 std::string Where(const std::string& source, const YAML::Mark& m) {
@@ -157,6 +179,35 @@ class Reader {
                        Text(n));
     }
     *v = static_cast<int>(x);
+  }
+
+  /// A whole number in [lo, hi], or `word` standing for `word_value`.
+  void IntOrWord(const char* key, int* v, int lo, int hi, const char* word, int word_value) {
+    YAML::Node n = Get(key);
+    if (!n) return;
+    const std::string t = Text(n);
+    if (t == word) {
+      *v = word_value;
+      return;
+    }
+    long long x;
+    try {
+      x = n.as<long long>();
+    } catch (const YAML::Exception&) {
+      Fail(key, n, std::string("expected ") + word + " or a whole number, got '" + t + "'");
+    }
+    if (x < lo || x > hi) {
+      Fail(key, n, std::string("must be ") + word + " or in [" + std::to_string(lo) + ", " +
+                       std::to_string(hi) + "], got " + t);
+    }
+    *v = static_cast<int>(x);
+  }
+
+  void String(const char* key, std::string* v) {
+    YAML::Node n = Get(key);
+    if (!n) return;
+    if (!n.IsScalar()) Fail(key, n, "expected a string");
+    *v = n.Scalar();
   }
 
   void Seed(const char* key, std::uint64_t* v) {
@@ -278,6 +329,10 @@ class Lister {
     Add(key, std::isinf(*v) ? std::string(*v > 0 ? ".inf" : "-.inf") : FormatDouble(*v));
   }
   void Int(const char* key, int* v, int, int) { Add(key, std::to_string(*v)); }
+  void IntOrWord(const char* key, int* v, int, int, const char* word, int word_value) {
+    Add(key, *v == word_value ? std::string(word) : std::to_string(*v));
+  }
+  void String(const char* key, std::string* v) { Add(key, Quoted(*v)); }
   void Seed(const char* key, std::uint64_t* v) { Add(key, std::to_string(*v)); }
   void Bool(const char* key, bool* v) { Add(key, *v ? "true" : "false"); }
   template <class E>

@@ -76,7 +76,7 @@ void RunWriter::OnStep(const StepView& v) {
 }
 
 std::string SummaryJson(const std::string& mode, const Config& config, const RunResult& result,
-                        const RunMetrics& m) {
+                        const RunMetrics& m, const SummaryExtra& extra) {
   JsonWriter j;
   j.BeginObject();
   j.Field("mode", mode);
@@ -110,11 +110,13 @@ std::string SummaryJson(const std::string& mode, const Config& config, const Run
   j.Field("unconverged_steps", m.unconverged_steps());
   j.Field("diverged_steps", m.diverged_steps());
   j.EndObject();
+  if (extra) extra(j);
   j.EndObject();
   return j.str();
 }
 
-void RunWriter::Finish(const std::string& mode, const RunResult& result, const RunMetrics& m) {
+void RunWriter::Finish(const std::string& mode, const RunResult& result, const RunMetrics& m,
+                       const SummaryExtra& extra) {
   if (traj_) {
     std::fclose(traj_);
     std::fclose(solver_);
@@ -129,7 +131,7 @@ void RunWriter::Finish(const std::string& mode, const RunResult& result, const R
     }
     WriteFile(dir_ + "/crossings.csv", c);
   }
-  WriteFile(dir_ + "/summary.json", SummaryJson(mode, config_, result, m));
+  WriteFile(dir_ + "/summary.json", SummaryJson(mode, config_, result, m, extra));
 }
 
 }  // namespace dronegame

@@ -155,6 +155,13 @@ struct Box {
 };
 Box BoundingBox(const std::vector<Vec3>& points);
 
+/// The neighbour culling of the joint solve, shared with the world process that relays
+/// predictions: for each drone i with positions, the drones j != i whose trajectory bounding
+/// boxes, inflated by `margin` (the proximity cutoff), overlap; ids ascending. A null entry takes
+/// no part (and gets an empty list).
+void FindNeighbourIds(std::span<const std::vector<Vec3>* const> positions, double margin,
+                      std::vector<std::vector<int>>* out);
+
 class JointSolver {
  public:
   JointSolver(const GameParams& game, const SolverOptions& options, const Obstacles& obstacles,
@@ -178,7 +185,8 @@ class JointSolver {
   SolverOptions options_;
   std::shared_ptr<const Dynamics> model_;
   std::vector<AgentSolver> agents_;
-  std::vector<Box> boxes_;
+  std::vector<const std::vector<Vec3>*> positions_;
+  std::vector<std::vector<int>> neighbour_ids_;
   std::vector<std::vector<OpponentView>> neighbours_;
   std::vector<double> residuals_;
   std::unique_ptr<ParallelFor> pool_;

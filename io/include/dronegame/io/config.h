@@ -12,12 +12,34 @@
 
 namespace dronegame {
 
+/// How the distributed simulator runs (issue 3; docs/distributed.md). The in-process run ignores it.
+struct SwarmOptions {
+  enum class LostFallback { kHover, kHold };
+  /// Negotiation rounds per control period: 0 means `exact` (one round per joint solver
+  /// iteration, the in-process solve distributed); n >= 1 means n rounds, each a local best
+  /// response against the predictions of the round before (the practical mode).
+  int rounds = 0;
+  /// Drone planners hosted by one planner process, >= 1.
+  int drones_per_process = 1;
+  /// Wall-clock time the world waits for a planner's answer before declaring its drones lost [s].
+  double planner_timeout_s = 10.0;
+  /// Wall-clock time for every process to start and match before the clock starts [s].
+  double startup_timeout_s = 120.0;
+  /// What a lost planner's drone does: brake to hover, or hold its last command.
+  LostFallback lost_fallback = LostFallback::kHover;
+  /// Fast DDS XML profile file; empty means the project's loopback-only profile.
+  std::string dds_profile;
+  /// DDS domain id, or -1 (`auto`): the launcher takes a free one on this host.
+  int domain = -1;
+};
+
 struct Config {
   ScenarioSpec scenario;
   GameParams game;
   ControlOptions control;
   SolverOptions solver;
   SimOptions sim;
+  SwarmOptions swarm;
 };
 
 /// Reads `path` strictly and applies `overrides` ("section.key=value", as from --set) on top.

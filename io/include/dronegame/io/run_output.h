@@ -3,17 +3,22 @@
 // summary.json. The formats are documented in docs/outputs.md.
 
 #include <cstdio>
+#include <functional>
 #include <memory>
 #include <string>
 
 #include "dronegame/core/metrics.h"
 #include "dronegame/core/simulation.h"
 #include "dronegame/io/config.h"
+#include "dronegame/io/json.h"
 
 namespace dronegame {
 
 /// Creates the directory (and parents); throws InputError when it cannot.
 void MakeDirectories(const std::string& dir);
+
+/// Writes further members into the summary's top-level object (the distributed run's figures).
+using SummaryExtra = std::function<void(JsonWriter&)>;
 
 class RunWriter final : public StepObserver {
  public:
@@ -27,7 +32,8 @@ class RunWriter final : public StepObserver {
 
   void OnStep(const StepView& view) override;
   /// Writes crossings.csv and summary.json.
-  void Finish(const std::string& mode, const RunResult& result, const RunMetrics& metrics);
+  void Finish(const std::string& mode, const RunResult& result, const RunMetrics& metrics,
+              const SummaryExtra& extra = {});
 
  private:
   std::string dir_;
@@ -39,7 +45,7 @@ class RunWriter final : public StepObserver {
 
 /// The summary's JSON text (also used by sweeps).
 std::string SummaryJson(const std::string& mode, const Config& config, const RunResult& result,
-                        const RunMetrics& metrics);
+                        const RunMetrics& metrics, const SummaryExtra& extra = {});
 
 /// Writes text to a file atomically enough for our purposes (write then rename); throws on error.
 void WriteFile(const std::string& path, const std::string& text);

@@ -1,0 +1,9 @@
+# The thin Fast DDS adapter shared by the world, planner, monitor and launcher.
+add_library(dronegame_dds src/node.cc src/protocol.cc)
+add_library(dronegame::dds ALIAS dronegame_dds)
+target_include_directories(dronegame_dds PUBLIC include)
+target_link_libraries(dronegame_dds PUBLIC dronegame::msgs dronegame::core PRIVATE dronegame_warnings)
+
+# The default profile, installed next to the binaries (DefaultProfileFile()).
+configure_file(${CMAKE_SOURCE_DIR}/configs/dds/loopback.xml
+  ${CMAKE_BINARY_DIR}/share/dronegame/dds/loopback.xml COPYONLY)

@@ -1,0 +1,170 @@
+#pragma once
+// The thin Fast DDS adapter every process of the distributed simulator uses: one participant made
+// from the project's XML profile (never the library's defaults), typed writers, and readers whose
+// samples are taken by the middleware thread into an inbox the process's own loop drains with a
+// wall-clock deadline. Nothing here knows the game.
+
+#include <chrono>
+#include <condition_variable>
+#include <deque>
+#include <memory>
+#include <mutex>
+#include <stdexcept>
+#include <string>
+
+#include <fastdds/dds/domain/DomainParticipant.hpp>
+#include <fastdds/dds/publisher/DataWriter.hpp>
+#include <fastdds/dds/publisher/Publisher.hpp>
+#include <fastdds/dds/subscriber/DataReader.hpp>
+#include <fastdds/dds/subscriber/DataReaderListener.hpp>
+#include <fastdds/dds/subscriber/SampleInfo.hpp>
+#include <fastdds/dds/subscriber/Subscriber.hpp>
+#include <fastdds/dds/topic/Topic.hpp>
+#include <fastdds/dds/topic/TypeSupport.hpp>
+
+namespace dronegame::dds {
+
+/// A DDS entity could not be created or used (exit 3: not the user's input).
+struct DdsError : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
+using Clock = std::chrono::steady_clock;
+
+struct NodeOptions {
+  int domain = 0;
+  /// The XML profile file; it must define the profiles this process asks for by name.
+  std::string profile_file;
+  /// Participant name as other processes see it ("planner-3").
+  std::string name;
+};
+
+/// The project's default profile (configs/dds/loopback.xml as installed next to the binaries).
+std::string DefaultProfileFile();
+
+class Node {
+ public:
+  explicit Node(const NodeOptions& options);
+  ~Node();
+  Node(const Node&) = delete;
+  Node& operator=(const Node&) = delete;
+
+  const std::string& name() const { return name_; }
+  eprosima::fastdds::dds::Publisher* publisher() { return publisher_; }
+  eprosima::fastdds::dds::Subscriber* subscriber() { return subscriber_; }
+  /// The topic of that name, created on first use with the type T's support.
+  template <class PubSubType>
+  eprosima::fastdds::dds::Topic* topic(const std::string& topic_name) {
+    return FindOrCreateTopic(topic_name, new PubSubType());
+  }
+
+ private:
+  eprosima::fastdds::dds::Topic* FindOrCreateTopic(const std::string& name,
+                                                   eprosima::fastdds::dds::TopicDataType* type);
+  std::string name_;
+  eprosima::fastdds::dds::DomainParticipant* participant_ = nullptr;
+  eprosima::fastdds::dds::Publisher* publisher_ = nullptr;
+  eprosima::fastdds::dds::Subscriber* subscriber_ = nullptr;
+};
+
+template <class T, class PubSubType>
+class Writer {
+ public:
+  Writer(Node& node, const std::string& topic_name, const std::string& profile) : node_(node) {
+    writer_ = node.publisher()->create_datawriter_with_profile(
+        node.topic<PubSubType>(topic_name), profile);
+    if (!writer_) throw DdsError("cannot create a writer on " + topic_name + " with profile " + profile);
+  }
+  ~Writer() { node_.publisher()->delete_datawriter(writer_); }
+  Writer(const Writer&) = delete;
+  Writer& operator=(const Writer&) = delete;
+
+  void Write(T& sample) {
+    if (!writer_->write(&sample)) {
+      throw DdsError("write on " + writer_->get_topic()->get_name() + " failed");
+    }
+  }
+  /// Waits (up to `seconds`) until every matched reader acknowledged what was written.
+  void Flush(double seconds) {
+    writer_->wait_for_acknowledgments(eprosima::fastrtps::Duration_t(seconds));
+  }
+  int matched() const {
+    eprosima::fastdds::dds::PublicationMatchedStatus s;
+    writer_->get_publication_matched_status(s);
+    return s.current_count;
+  }
+
+ private:
+  Node& node_;
+  eprosima::fastdds::dds::DataWriter* writer_ = nullptr;
+};
+
+/// A received sample, when it arrived, and when the writer wrote it (system clock, seconds since
+/// the epoch; processes on one host share it). For age figures only, never for decisions.
+template <class T>
+struct Received {
+  T data;
+  Clock::time_point arrived;
+  double source_s = 0.0;
+};
+
+/// The system clock as seconds since the epoch (the scale of Received::source_s).
+inline double SystemSeconds() {
+  return std::chrono::duration<double>(std::chrono::system_clock::now().time_since_epoch()).count();
+}
+
+template <class T, class PubSubType>
+class Reader final : public eprosima::fastdds::dds::DataReaderListener {
+ public:
+  Reader(Node& node, const std::string& topic_name, const std::string& profile) : node_(node) {
+    reader_ = node.subscriber()->create_datareader_with_profile(
+        node.topic<PubSubType>(topic_name), profile, this);
+    if (!reader_) throw DdsError("cannot create a reader on " + topic_name + " with profile " + profile);
+  }
+  ~Reader() override {
+    reader_->set_listener(nullptr);
+    node_.subscriber()->delete_datareader(reader_);
+  }
+  Reader(const Reader&) = delete;
+  Reader& operator=(const Reader&) = delete;
+
+  /// Waits until a sample is there or the deadline passes; false on timeout.
+  bool Take(Received<T>* out, Clock::time_point deadline) {
+    std::unique_lock<std::mutex> lock(mutex_);
+    if (!ready_.wait_until(lock, deadline, [&] { return !inbox_.empty(); })) return false;
+    *out = std::move(inbox_.front());
+    inbox_.pop_front();
+    return true;
+  }
+  bool TryTake(Received<T>* out) { return Take(out, Clock::time_point::min()); }
+  int matched() const {
+    eprosima::fastdds::dds::SubscriptionMatchedStatus s;
+    reader_->get_subscription_matched_status(s);
+    return s.current_count;
+  }
+
+  void on_data_available(eprosima::fastdds::dds::DataReader* reader) override {
+    eprosima::fastdds::dds::SampleInfo info;
+    Received<T> r;
+    int taken = 0;
+    while (reader->take_next_sample(&r.data, &info) == ReturnCode_t::RETCODE_OK) {
+      if (!info.valid_data) continue;
+      r.arrived = Clock::now();
+      r.source_s = info.source_timestamp.seconds() + 1e-9 * info.source_timestamp.nanosec();
+      std::lock_guard<std::mutex> lock(mutex_);
+      inbox_.push_back(std::move(r));
+      ++taken;
+    }
+    if (taken) ready_.notify_all();
+  }
+
+ private:
+  using ReturnCode_t = eprosima::fastrtps::types::ReturnCode_t;
+  Node& node_;
+  eprosima::fastdds::dds::DataReader* reader_ = nullptr;
+  std::mutex mutex_;
+  std::condition_variable ready_;
+  std::deque<Received<T>> inbox_;
+};
+
+}  // namespace dronegame::dds

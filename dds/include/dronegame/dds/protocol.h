@@ -1,0 +1,105 @@
+#pragma once
+// What the processes of a distributed run agree on: topic names, profile names, who hosts which
+// drone, conversions between core and message types, and the command line every child takes.
+// The protocol itself (who sends what when) is described in docs/distributed.md.
+
+#include <string>
+#include <vector>
+
+#include "dronegame/core/types.h"
+#include "dronegame/dds/node.h"
+#include "dronegamePubSubTypes.h"
+
+namespace dronegame::dds {
+
+// Topics.
+inline const std::string kTrajectoryTopic = "dronegame/trajectory";  // planner -> world
+inline const std::string kCommandTopic = "dronegame/command";        // planner -> world, monitor
+inline const std::string kFrameTopic = "dronegame/frame";            // world -> monitor
+inline const std::string kProgressTopic = "dronegame/progress";      // world -> launcher
+inline const std::string kStatusTopic = "dronegame/status";          // all -> world, launcher
+/// world -> planner process p: each process has a topic of its own, so a bundle of predictions
+/// is delivered to the one process that needs it.
+inline std::string NegotiationTopic(int process) {
+  return "dronegame/negotiation/" + std::to_string(process);
+}
+
+// Profiles (configs/dds/loopback.xml).
+inline const std::string kControlWriter = "dronegame.control.writer";
+inline const std::string kControlReader = "dronegame.control.reader";
+inline const std::string kFrameWriter = "dronegame.frame.writer";
+inline const std::string kFrameReader = "dronegame.frame.reader";
+inline const std::string kStatusWriter = "dronegame.status.writer";
+inline const std::string kStatusReader = "dronegame.status.reader";
+inline const std::string kProgressWriter = "dronegame.progress.writer";
+inline const std::string kProgressReader = "dronegame.progress.reader";
+
+// Typed endpoints.
+using TrajectoryWriter = Writer<msg::Trajectory, msg::TrajectoryPubSubType>;
+using TrajectoryReader = Reader<msg::Trajectory, msg::TrajectoryPubSubType>;
+using CommandWriter = Writer<msg::Command, msg::CommandPubSubType>;
+using CommandReader = Reader<msg::Command, msg::CommandPubSubType>;
+using NegotiationWriter = Writer<msg::Negotiation, msg::NegotiationPubSubType>;
+using NegotiationReader = Reader<msg::Negotiation, msg::NegotiationPubSubType>;
+using FrameWriter = Writer<msg::Frame, msg::FramePubSubType>;
+using FrameReader = Reader<msg::Frame, msg::FramePubSubType>;
+using ProgressWriter = Writer<msg::Progress, msg::ProgressPubSubType>;
+using ProgressReader = Reader<msg::Progress, msg::ProgressPubSubType>;
+using StatusWriter = Writer<msg::Status, msg::StatusPubSubType>;
+using StatusReader = Reader<msg::Status, msg::StatusPubSubType>;
+
+/// Which drones each planner process hosts: consecutive blocks of drones_per_process.
+struct Layout {
+  int drones = 0;
+  int per_process = 1;
+  int processes() const { return (drones + per_process - 1) / per_process; }
+  int process_of(int drone) const { return drone / per_process; }
+  int first(int process) const { return process * per_process; }
+  int end(int process) const { return std::min(drones, (process + 1) * per_process); }
+};
+
+inline std::string PlannerName(int process) { return "planner-" + std::to_string(process); }
+inline const std::string kWorldName = "world";
+inline const std::string kMonitorName = "monitor";
+inline const std::string kLauncherName = "launcher";
+
+inline msg::Vec3 ToMsg(const Vec3& v) {
+  msg::Vec3 m;
+  m.x(v.x());
+  m.y(v.y());
+  m.z(v.z());
+  return m;
+}
+inline Vec3 FromMsg(const msg::Vec3& m) { return Vec3(m.x(), m.y(), m.z()); }
+inline msg::DroneState ToMsg(int drone, const DroneState& s) {
+  msg::DroneState m;
+  m.drone(drone);
+  m.p_world(ToMsg(s.p_world));
+  m.v_world(ToMsg(s.v_world));
+  return m;
+}
+inline DroneState FromMsg(const msg::DroneState& m) {
+  return DroneState{FromMsg(m.p_world()), FromMsg(m.v_world())};
+}
+
+/// The command line of every child process: --config FILE --domain D --profile XML --out DIR
+/// [--process P]. Throws InputError on anything else.
+struct ChildArgs {
+  std::string config;
+  int domain = -1;
+  std::string profile;
+  std::string out;
+  int process = -1;
+};
+ChildArgs ParseChildArgs(int argc, char** argv, bool needs_process);
+
+/// SIGINT/SIGTERM set a flag the process's loop polls (installed by InstallStopHandlers()).
+void InstallStopHandlers();
+bool StopRequested();
+
+/// Runs a child's main body: prints the error and returns its exit code (2 bad input, 3 DDS or
+/// internal failure).
+int RunChild(const char* role, int (*body)(const ChildArgs&), int argc, char** argv,
+             bool needs_process);
+
+}  // namespace dronegame::dds

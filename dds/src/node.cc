@@ -1,0 +1,67 @@
+#include "dronegame/dds/node.h"
+
+#include <unistd.h>
+
+#include <climits>
+#include <filesystem>
+
+#include <fastdds/dds/domain/DomainParticipantFactory.hpp>
+#include <fastdds/dds/domain/qos/DomainParticipantQos.hpp>
+
+namespace dronegame::dds {
+
+namespace fdds = eprosima::fastdds::dds;
+using eprosima::fastrtps::types::ReturnCode_t;
+
+std::string DefaultProfileFile() {
+  char buf[PATH_MAX];
+  const ssize_t n = ::readlink("/proc/self/exe", buf, sizeof(buf) - 1);
+  if (n <= 0) throw DdsError("cannot find this executable's directory");
+  const std::filesystem::path exe(std::string(buf, static_cast<std::size_t>(n)));
+  return (exe.parent_path().parent_path() / "share/dronegame/dds/loopback.xml").string();
+}
+
+Node::Node(const NodeOptions& options) : name_(options.name) {
+  fdds::DomainParticipantFactory* factory = fdds::DomainParticipantFactory::get_instance();
+  // The trap of ../shared/dds-notes.md: the factory loads XML lazily. Load the environment's
+  // default file first (so it cannot replace ours later), then ours, and create everything from
+  // our profile by name; a library default is never used.
+  factory->load_profiles();
+  if (factory->load_XML_profiles_file(options.profile_file) != ReturnCode_t::RETCODE_OK) {
+    throw DdsError("cannot load the DDS profile file " + options.profile_file);
+  }
+  fdds::DomainParticipantQos qos;
+  if (factory->get_participant_qos_from_profile("dronegame.participant", qos) !=
+      ReturnCode_t::RETCODE_OK) {
+    throw DdsError(options.profile_file + " has no participant profile 'dronegame.participant'");
+  }
+  qos.name(options.name);
+  participant_ = factory->create_participant(static_cast<fdds::DomainId_t>(options.domain), qos);
+  if (!participant_) throw DdsError("cannot create the DDS participant " + options.name);
+  publisher_ = participant_->create_publisher(fdds::PUBLISHER_QOS_DEFAULT);
+  subscriber_ = participant_->create_subscriber(fdds::SUBSCRIBER_QOS_DEFAULT);
+  if (!publisher_ || !subscriber_) throw DdsError("cannot create a publisher or subscriber");
+}
+
+Node::~Node() {
+  // Writers and readers belong to their owners, destroyed before the node.
+  participant_->delete_contained_entities();
+  fdds::DomainParticipantFactory::get_instance()->delete_participant(participant_);
+}
+
+fdds::Topic* Node::FindOrCreateTopic(const std::string& name, fdds::TopicDataType* type) {
+  fdds::TypeSupport support(type);
+  if (fdds::TopicDescription* d = participant_->lookup_topicdescription(name)) {
+    return static_cast<fdds::Topic*>(d);
+  }
+  if (!participant_->find_type(support.get_type_name())) {
+    if (support.register_type(participant_) != ReturnCode_t::RETCODE_OK) {
+      throw DdsError("cannot register type " + support.get_type_name());
+    }
+  }
+  fdds::Topic* t = participant_->create_topic(name, support.get_type_name(), fdds::TOPIC_QOS_DEFAULT);
+  if (!t) throw DdsError("cannot create topic " + name);
+  return t;
+}
+
+}  // namespace dronegame::dds

@@ -1,0 +1,73 @@
+#include "dronegame/dds/protocol.h"
+
+#include <csignal>
+#include <cstdio>
+#include <exception>
+
+#include "dronegame/core/error.h"
+
+namespace dronegame::dds {
+
+namespace {
+volatile std::sig_atomic_t g_stop = 0;
+extern "C" void OnStopSignal(int) { g_stop = 1; }
+
+int ParseInt(const std::string& flag, const std::string& v) {
+  std::size_t used = 0;
+  int x = 0;
+  try {
+    x = std::stoi(v, &used);
+  } catch (const std::exception&) {
+    used = 0;
+  }
+  if (used != v.size() || x < 0) throw InputError(flag + ": expected a whole number >= 0, got '" + v + "'");
+  return x;
+}
+}  // namespace
+
+ChildArgs ParseChildArgs(int argc, char** argv, bool needs_process) {
+  ChildArgs a;
+  for (int i = 1; i < argc; ++i) {
+    const std::string flag = argv[i];
+    if (i + 1 >= argc) throw InputError(flag + ": missing value");
+    const std::string v = argv[++i];
+    if (flag == "--config") a.config = v;
+    else if (flag == "--domain") a.domain = ParseInt(flag, v);
+    else if (flag == "--profile") a.profile = v;
+    else if (flag == "--out") a.out = v;
+    else if (flag == "--process" && needs_process) a.process = ParseInt(flag, v);
+    else throw InputError("unknown option " + flag);
+  }
+  if (a.config.empty() || a.domain < 0 || a.profile.empty() || a.out.empty() ||
+      (needs_process && a.process < 0)) {
+    throw InputError(std::string("usage: --config FILE --domain D --profile XML --out DIR") +
+                     (needs_process ? " --process P" : ""));
+  }
+  return a;
+}
+
+void InstallStopHandlers() {
+  struct sigaction sa {};
+  sa.sa_handler = OnStopSignal;
+  sigemptyset(&sa.sa_mask);
+  sigaction(SIGINT, &sa, nullptr);
+  sigaction(SIGTERM, &sa, nullptr);
+}
+
+bool StopRequested() { return g_stop != 0; }
+
+int RunChild(const char* role, int (*body)(const ChildArgs&), int argc, char** argv,
+             bool needs_process) {
+  InstallStopHandlers();
+  try {
+    return body(ParseChildArgs(argc, argv, needs_process));
+  } catch (const InputError& e) {
+    std::fprintf(stderr, "dronegame-%s: %s\n", role, e.what());
+    return 2;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "dronegame-%s: error: %s\n", role, e.what());
+    return 3;
+  }
+}
+
+}  // namespace dronegame::dds

@@ -1,0 +1,228 @@
+// dronegame-monitor: the headless record of a distributed run (docs/distributed.md). It writes
+// what the in-process run writes (config.yaml, trajectories.csv, solver.csv, crossings.csv,
+// summary.json) from the world's frames, plus the DDS-side figures: deliveries and misses per
+// topic, the planners' relay ages and solve times, and the lost-planner events.
+
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <map>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "dronegame/core/error.h"
+#include "dronegame/core/metrics.h"
+#include "dronegame/core/scenario.h"
+#include "dronegame/core/simulation.h"
+#include "dronegame/dds/protocol.h"
+#include "dronegame/io/config.h"
+#include "dronegame/io/json.h"
+#include "dronegame/io/run_output.h"
+
+namespace dronegame {
+namespace {
+
+using dds::Clock;
+using Seconds = std::chrono::duration<double>;
+
+Clock::time_point After(double seconds) {
+  return Clock::now() + std::chrono::duration_cast<Clock::duration>(Seconds(seconds));
+}
+
+class Monitor {
+ public:
+  Monitor(const Config& config, const dds::ChildArgs& args)
+      : config_(config),
+        scenario_(MakeScenario(config.scenario, config.game)),
+        n_(static_cast<int>(scenario_.drones.size())),
+        layout_{n_, config.swarm.drones_per_process},
+        out_(args.out),
+        node_({args.domain, args.profile, dds::kMonitorName}),
+        frame_in_(node_, dds::kFrameTopic, dds::kFrameReader),
+        command_in_(node_, dds::kCommandTopic, dds::kControlReader),
+        status_out_(node_, dds::kStatusTopic, dds::kStatusWriter),
+        metrics_(scenario_),
+        writer_(out_, config, scenario_, true) {
+    commands_per_drone_.assign(n_, 0);
+    last_seq_.assign(n_, -1);
+  }
+
+  int Run() {
+    const auto t0 = Clock::now();
+    RunResult result;
+    bool ready = AwaitReadiness();
+    // The world may wait out a lost planner (planner_timeout_s) between two frames.
+    const double frame_timeout = std::max(60.0, 4.0 * config_.swarm.planner_timeout_s);
+    bool first = true;
+    std::string failure;
+    while (ready) {
+      dds::Received<msg::Frame> f;
+      const double wait = first ? config_.swarm.startup_timeout_s + frame_timeout : frame_timeout;
+      if (!TakeFrame(&f, wait)) {
+        if (!dds::StopRequested()) {
+          failure = "no frame from the world for " + std::to_string(static_cast<int>(wait)) + " s";
+        }
+        break;
+      }
+      first = false;
+      ++frames_;
+      DrainCommands();
+      const msg::Frame& m = f.data;
+      if (static_cast<long long>(m.seq()) != expected_seq_) {
+        failure = "frame " + std::to_string(m.seq()) + " arrived, expected " + std::to_string(expected_seq_);
+        break;
+      }
+      world_counters_ = m;
+      states_.resize(m.states().size());
+      for (std::size_t i = 0; i < states_.size(); ++i) states_[i] = dds::FromMsg(m.states()[i]);
+      if (m.final_frame()) {
+        metrics_.Observe(m.stamp_s(), states_);
+        result.complete = static_cast<int>(m.seq()) == ControlSteps(config_.control, config_.sim);
+        break;
+      }
+      accel_.resize(m.a_world().size());
+      for (std::size_t i = 0; i < accel_.size(); ++i) accel_[i] = dds::FromMsg(m.a_world()[i]);
+      SolveSummary s;
+      s.termination = static_cast<Termination>(m.termination());
+      s.iterations = static_cast<int>(m.iterations());
+      s.attempts = static_cast<int>(m.attempts());
+      s.residual = m.residual();
+      s.relaxation = m.relaxation();
+      s.fallback = m.fallback();
+      s.seconds = m.solve_s();
+      metrics_.Observe(m.stamp_s(), states_);
+      metrics_.ObserveSolve(s);
+      writer_.OnStep({static_cast<int>(m.seq()), m.stamp_s(), states_, accel_, nullptr, &s});
+      for (const msg::LostEvent& e : m.lost()) lost_.push_back(e);
+      ++expected_seq_;
+      result.steps = static_cast<int>(expected_seq_);
+      result.sim_time_s = m.stamp_s() + config_.control.period_s;
+    }
+    DrainCommands();
+    result.wall_time_s = Seconds(Clock::now() - t0).count();
+    if (!result.complete) result.sim_time_s = result.steps * config_.control.period_s;
+    writer_.Finish("distributed", result, metrics_, [&](JsonWriter& j) { Figures(j, failure); });
+    msg::Status st;
+    st.participant(dds::kMonitorName);
+    st.role("monitor");
+    st.ready(ready);
+    st.done(true);
+    st.message(result.complete ? "complete" : failure.empty() ? "incomplete" : failure);
+    status_out_.Write(st);
+    status_out_.Flush(1.0);
+    std::printf("monitor: %s, %d steps recorded\n", result.complete ? "complete" : "incomplete",
+                result.steps);
+    if (!failure.empty()) std::fprintf(stderr, "monitor: %s\n", failure.c_str());
+    if (!ready) return dds::StopRequested() ? 1 : 3;
+    return result.complete ? 0 : failure.empty() ? 1 : 3;
+  }
+
+ private:
+  bool TakeFrame(dds::Received<msg::Frame>* out, double seconds) {
+    const auto deadline = After(seconds);
+    while (Clock::now() < deadline) {
+      if (frame_in_.Take(out, std::min(deadline, After(0.2)))) return true;
+      // Stopped: keep what is already here, then finish.
+      if (dds::StopRequested()) return frame_in_.TryTake(out);
+    }
+    return false;
+  }
+
+  bool AwaitReadiness() {
+    const auto deadline = After(config_.swarm.startup_timeout_s);
+    while (!(frame_in_.matched() >= 1 && command_in_.matched() >= layout_.processes())) {
+      if (dds::StopRequested() || Clock::now() > deadline) return false;
+      std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    }
+    msg::Status st;
+    st.participant(dds::kMonitorName);
+    st.role("monitor");
+    st.ready(true);
+    status_out_.Write(st);
+    return true;
+  }
+
+  void DrainCommands() {
+    dds::Received<msg::Command> c;
+    while (command_in_.TryTake(&c)) {
+      const msg::Command& m = c.data;
+      const int i = m.drone();
+      if (i < 0 || i >= n_) continue;
+      ++commands_;
+      ++commands_per_drone_[i];
+      // Commands are one per drone and step: a gap in a drone's sequence is a missed one.
+      const long long seq = static_cast<long long>(m.seq());
+      if (last_seq_[i] >= 0 && seq > last_seq_[i] + 1) missed_commands_ += seq - last_seq_[i] - 1;
+      last_seq_[i] = std::max(last_seq_[i], seq);
+      relay_age_sum_ += m.relay_age_s();
+      solve_sum_ += m.solve_s();
+      max_solve_ = std::max(max_solve_, m.solve_s());
+    }
+  }
+
+  void Figures(JsonWriter& j, const std::string& failure) {
+    j.BeginObject("distributed");
+    j.Field("rounds", config_.swarm.rounds == 0 ? std::string("exact") : std::to_string(config_.swarm.rounds));
+    j.Field("planner_processes", layout_.processes());
+    j.Field("drones_per_process", layout_.per_process);
+    j.Field("failure", failure);
+    j.BeginObject("deliveries");
+    j.Field("frames", frames_);
+    j.Field("trajectories_to_world", static_cast<long long>(world_counters_.trajectories_received()));
+    j.Field("commands_to_world", static_cast<long long>(world_counters_.commands_received()));
+    j.Field("commands_to_monitor", commands_);
+    j.Field("commands_missed_by_monitor", missed_commands_);
+    j.Field("negotiation_messages", static_cast<long long>(world_counters_.rounds_sent()));
+    j.Field("predictions_relayed", static_cast<long long>(world_counters_.predictions_relayed()));
+    j.EndObject();
+    j.Field("mean_relay_age_s", commands_ ? relay_age_sum_ / static_cast<double>(commands_) : 0.0);
+    j.Field("mean_planner_solve_s", commands_ ? solve_sum_ / static_cast<double>(commands_) : 0.0);
+    j.Field("max_planner_solve_s", max_solve_);
+    j.BeginArray("lost_planners");
+    for (const msg::LostEvent& e : lost_) {
+      j.BeginObject();
+      j.Field("drone", static_cast<long long>(e.drone()));
+      j.Field("participant", e.participant());
+      j.Field("step", static_cast<long long>(e.seq()));
+      j.Field("time_s", e.stamp_s());
+      j.Field("reason", e.reason());
+      j.EndObject();
+    }
+    j.EndArray();
+    j.EndObject();
+  }
+
+  const Config& config_;
+  Scenario scenario_;
+  int n_;
+  dds::Layout layout_;
+  std::string out_;
+  dds::Node node_;
+  dds::FrameReader frame_in_;
+  dds::CommandReader command_in_;
+  dds::StatusWriter status_out_;
+  RunMetrics metrics_;
+  RunWriter writer_;
+  std::vector<DroneState> states_;
+  std::vector<Vec3> accel_;
+  std::vector<msg::LostEvent> lost_;
+  msg::Frame world_counters_;
+  long long expected_seq_ = 0, frames_ = 0;
+  long long commands_ = 0, missed_commands_ = 0;
+  std::vector<long long> commands_per_drone_, last_seq_;
+  double relay_age_sum_ = 0.0, solve_sum_ = 0.0, max_solve_ = 0.0;
+};
+
+int Main(const dds::ChildArgs& args) {
+  const Config config = LoadConfig(args.config, {});
+  Monitor monitor(config, args);
+  return monitor.Run();
+}
+
+}  // namespace
+}  // namespace dronegame
+
+int main(int argc, char** argv) {
+  return dronegame::dds::RunChild("monitor", dronegame::Main, argc, argv, false);
+}

@@ -1,0 +1,2 @@
+add_executable(dronegame-world world_main.cc)
+target_link_libraries(dronegame-world PRIVATE dronegame::dds dronegame::io dronegame::core dronegame_warnings)

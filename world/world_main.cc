@@ -1,0 +1,536 @@
+// dronegame-world: owns the clock of a distributed run (docs/distributed.md).
+//
+// Lockstep: for each control period it sends every planner process its drones' states, runs the
+// negotiation rounds (relaying to each process exactly the predictions its drones' next sweep
+// needs, and deciding after each round, as the in-process joint solve does), collects the
+// commands, integrates the double integrators exactly, and tells the monitor. A planner that does
+// not answer within swarm.planner_timeout_s of wall time is declared lost: its drones fly the
+// declared fallback and the others see them as predicted under it.
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <limits>
+#include <map>
+#include <memory>
+#include <set>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "dronegame/core/cost.h"
+#include "dronegame/core/dynamics.h"
+#include "dronegame/core/error.h"
+#include "dronegame/core/scenario.h"
+#include "dronegame/core/simulation.h"
+#include "dronegame/core/solver.h"
+#include "dronegame/dds/protocol.h"
+#include "dronegame/io/config.h"
+
+namespace dronegame {
+namespace {
+
+using dds::Clock;
+using Seconds = std::chrono::duration<double>;
+constexpr double kInf = std::numeric_limits<double>::infinity();
+using octet_t = unsigned char;
+
+Clock::time_point After(double seconds) {
+  return Clock::now() + std::chrono::duration_cast<Clock::duration>(Seconds(seconds));
+}
+
+void Log(const char* fmt, auto... args) {
+  std::fprintf(stdout, fmt, args...);
+  std::fputc('\n', stdout);
+  std::fflush(stdout);
+}
+
+/// What a round's reports of one drone said.
+struct Report {
+  bool present = false;
+  bool has_residual = false;
+  double residual = 0.0;
+  int iterations = 0;
+  int termination = 0;
+};
+
+class World {
+ public:
+  World(const Config& config, const dds::ChildArgs& args)
+      : config_(config),
+        scenario_(MakeScenario(config.scenario, config.game)),
+        n_(static_cast<int>(scenario_.drones.size())),
+        layout_{n_, config.swarm.drones_per_process},
+        sub_(SubstepsPerPeriod(config.control, config.game)),
+        steps_(ControlSteps(config.control, config.sim)),
+        margin_(RunningCost(config.game, scenario_.obstacles).cutoff_m()),
+        node_({args.domain, args.profile, dds::kWorldName}),
+        traj_in_(node_, dds::kTrajectoryTopic, dds::kControlReader),
+        command_in_(node_, dds::kCommandTopic, dds::kControlReader),
+        status_in_(node_, dds::kStatusTopic, dds::kStatusReader),
+        status_out_(node_, dds::kStatusTopic, dds::kStatusWriter),
+        frame_out_(node_, dds::kFrameTopic, dds::kFrameWriter),
+        progress_out_(node_, dds::kProgressTopic, dds::kProgressWriter) {
+    for (int p = 0; p < layout_.processes(); ++p) {
+      negotiation_out_.push_back(std::make_unique<dds::NegotiationWriter>(
+          node_, dds::NegotiationTopic(p), dds::kControlWriter));
+    }
+    states_.resize(n_);
+    for (int i = 0; i < n_; ++i) states_[i] = scenario_.drones[i].initial;
+    lost_.assign(n_, false);
+    last_accel_.assign(n_, Vec3::Zero());
+    plans_.resize(n_);
+    predictions_.resize(n_);
+    reports_.resize(n_);
+    initial_side_.resize(n_);
+    for (int i = 0; i < n_; ++i) {
+      const DroneSetup& d = scenario_.drones[i];
+      initial_side_[i] = d.initial.p_world[d.plane_axis] < 0.0 ? -1 : 1;
+    }
+  }
+
+  /// Returns the exit code: 0 complete, 1 stopped by a signal, 3 failure.
+  int Run() {
+    if (!AwaitReadiness()) return 3;
+    PublishStatus(true, false, "running");
+    const auto t0 = Clock::now();
+    int s = 0;
+    for (; s < steps_; ++s) {
+      if (dds::StopRequested()) break;
+      Step(s);
+    }
+    const bool complete = s == steps_;
+    // The state the last period led to closes the monitor's last interval.
+    msg::Frame last;
+    last.seq(static_cast<unsigned long long>(s));
+    last.stamp_s(s * config_.control.period_s);
+    last.final_frame(true);
+    for (int i = 0; i < n_; ++i) last.states().push_back(dds::ToMsg(i, states_[i]));
+    FillCounters(&last);
+    frame_out_.Write(last);
+    PublishProgress(s);
+    msg::Negotiation end;
+    end.seq(static_cast<unsigned long long>(s));
+    end.action(msg::kEnd);
+    for (int p = 0; p < layout_.processes(); ++p) {
+      if (!ProcessLost(p)) negotiation_out_[p]->Write(end);
+    }
+    frame_out_.Flush(10.0);
+    for (auto& w : negotiation_out_) w->Flush(2.0);
+    PublishStatus(true, true, complete ? "complete" : "stopped");
+    status_out_.Flush(2.0);
+    Log("world: %s after %d of %d steps, %.2f s wall", complete ? "complete" : "stopped", s,
+        steps_, Seconds(Clock::now() - t0).count());
+    return complete ? 0 : 1;
+  }
+
+ private:
+  bool ProcessLost(int p) const {
+    for (int i = layout_.first(p); i < layout_.end(p); ++i) {
+      if (!lost_[i]) return false;
+    }
+    return true;
+  }
+
+  void PublishStatus(bool ready, bool done, const std::string& message) {
+    msg::Status st;
+    st.participant(dds::kWorldName);
+    st.role("world");
+    st.ready(ready);
+    st.done(done);
+    st.message(message);
+    status_out_.Write(st);
+  }
+
+  /// The readiness barrier: every planner process and the monitor said ready, and every one of
+  /// our endpoints matched its peers.
+  bool AwaitReadiness() {
+    const int P = layout_.processes();
+    std::set<std::string> expected{dds::kMonitorName};
+    for (int p = 0; p < P; ++p) expected.insert(dds::PlannerName(p));
+    std::set<std::string> ready;
+    const auto deadline = After(config_.swarm.startup_timeout_s);
+    auto last_log = Clock::now();
+    for (;;) {
+      dds::Received<msg::Status> st;
+      while (status_in_.TryTake(&st)) {
+        if (st.data.ready() && expected.count(st.data.participant())) ready.insert(st.data.participant());
+      }
+      int unmatched = 0;
+      for (auto& w : negotiation_out_) unmatched += w->matched() < 1;
+      const bool matched = unmatched == 0 && traj_in_.matched() >= P && command_in_.matched() >= P &&
+                           frame_out_.matched() >= 1;
+      if (ready.size() == expected.size() && matched) {
+        Log("world: all %d participants ready and matched", static_cast<int>(expected.size()));
+        return true;
+      }
+      if (dds::StopRequested()) return false;
+      if (Clock::now() > deadline) {
+        std::string missing;
+        int shown = 0, count = 0;
+        for (const std::string& e : expected) {
+          if (ready.count(e)) continue;
+          ++count;
+          if (shown++ < 20) missing += (missing.empty() ? "" : ", ") + e;
+        }
+        if (count > shown) missing += ", ... (" + std::to_string(count) + " in all)";
+        std::string msg = "readiness barrier timed out after " +
+                          FormatSeconds(config_.swarm.startup_timeout_s) + " s: ";
+        msg += count ? "not ready: " + missing
+                     : "all ready but not all matched (" + std::to_string(unmatched) +
+                           " negotiation topics unmatched, trajectory " +
+                           std::to_string(traj_in_.matched()) + "/" + std::to_string(P) +
+                           ", command " + std::to_string(command_in_.matched()) + "/" +
+                           std::to_string(P) + ", frame " + std::to_string(frame_out_.matched()) + "/1)";
+        std::fprintf(stderr, "world: %s\n", msg.c_str());
+        PublishStatus(false, true, msg);
+        status_out_.Flush(2.0);
+        return false;
+      }
+      if (Clock::now() - last_log > std::chrono::seconds(5)) {
+        Log("world: waiting, %d of %d participants ready", static_cast<int>(ready.size()),
+            static_cast<int>(expected.size()));
+        last_log = Clock::now();
+      }
+      std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    }
+  }
+
+  static std::string FormatSeconds(double s) {
+    char buf[32];
+    std::snprintf(buf, sizeof(buf), "%g", s);
+    return buf;
+  }
+
+  /// The fallback acceleration of a lost drone.
+  Vec3 FallbackAccel(int i, const DroneState& x) const {
+    if (config_.swarm.lost_fallback == SwarmOptions::LostFallback::kHold) return last_accel_[i];
+    // Brake to hover: cancel the velocity within one grid step, within the acceleration bound.
+    return ClampNorm(-x.v_world / config_.game.step_s, config_.game.accel_max_mps2);
+  }
+
+  /// A lost drone's prediction: its fallback rolled out over the horizon.
+  void PredictLost(int i) {
+    std::vector<Vec3>& p = predictions_[i];
+    p.resize(config_.game.steps() + 1);
+    DroneState x = states_[i];
+    p[0] = x.p_world;
+    for (int k = 0; k < config_.game.steps(); ++k) {
+      x = DoubleIntegrator::ExactStep(x, FallbackAccel(i, x), config_.game.step_s);
+      p[k + 1] = x.p_world;
+    }
+  }
+
+  void DeclareLost(int p, int s, const std::string& reason) {
+    for (int i = layout_.first(p); i < layout_.end(p); ++i) {
+      if (lost_[i]) continue;
+      lost_[i] = true;
+      msg::LostEvent e;
+      e.drone(i);
+      e.seq(static_cast<unsigned long long>(s));
+      e.stamp_s(s * config_.control.period_s);
+      e.participant(dds::PlannerName(p));
+      e.reason(reason);
+      lost_now_.push_back(e);
+      Log("world: step %d: drone %d (%s) declared lost: %s", s, i, dds::PlannerName(p).c_str(),
+          reason.c_str());
+    }
+  }
+
+  /// Waits for the trajectories of round `round` of every live drone; a process that misses the
+  /// deadline is declared lost.
+  void CollectTrajectories(int s, int round) {
+    for (auto& r : reports_) r = Report{};
+    int missing = 0;
+    for (int i = 0; i < n_; ++i) missing += !lost_[i];
+    const auto deadline = After(config_.swarm.planner_timeout_s);
+    while (missing > 0) {
+      dds::Received<msg::Trajectory> t;
+      if (!traj_in_.Take(&t, deadline)) {
+        for (int i = 0; i < n_; ++i) {
+          if (!lost_[i] && !reports_[i].present) {
+            DeclareLost(layout_.process_of(i), s,
+                        "no trajectory for round " + std::to_string(round) + " within " +
+                            FormatSeconds(config_.swarm.planner_timeout_s) + " s");
+          }
+        }
+        return;
+      }
+      ++trajectories_received_;
+      const msg::Trajectory& m = t.data;
+      const int i = m.drone();
+      if (i < 0 || i >= n_ || lost_[i] || m.seq() != static_cast<unsigned long long>(s) ||
+          m.round() != static_cast<unsigned>(round) || reports_[i].present) {
+        continue;  // a late sample of a lost planner, or of an earlier round
+      }
+      Report& r = reports_[i];
+      r.present = true;
+      r.has_residual = m.has_residual();
+      r.residual = m.residual();
+      r.iterations = static_cast<int>(m.iterations());
+      r.termination = m.termination();
+      std::vector<Vec3>& p = predictions_[i];
+      p.resize(m.p_world().size());
+      for (std::size_t k = 0; k < p.size(); ++k) p[k] = dds::FromMsg(m.p_world()[k]);
+      --missing;
+    }
+  }
+
+  void Send(int s, int round, octet_t action, double relaxation, Termination termination) {
+    for (int p = 0; p < layout_.processes(); ++p) {
+      if (ProcessLost(p)) continue;
+      msg::Negotiation m;
+      m.seq(static_cast<unsigned long long>(s));
+      m.stamp_s(s * config_.control.period_s);
+      m.round(static_cast<unsigned>(round));
+      m.action(action);
+      m.relaxation(relaxation);
+      m.termination(static_cast<octet_t>(termination));
+      if (action == msg::kBegin) {
+        for (int i = layout_.first(p); i < layout_.end(p); ++i) {
+          if (!lost_[i]) m.states().push_back(dds::ToMsg(i, states_[i]));
+        }
+      }
+      if (action == msg::kIterate) {
+        std::vector<int> needed;
+        for (int i = layout_.first(p); i < layout_.end(p); ++i) {
+          if (lost_[i]) continue;
+          msg::NeighbourList nl;
+          nl.drone(i);
+          nl.ids(std::vector<int32_t>(neighbour_ids_[i].begin(), neighbour_ids_[i].end()));
+          m.neighbours().push_back(nl);
+          needed.insert(needed.end(), neighbour_ids_[i].begin(), neighbour_ids_[i].end());
+        }
+        std::sort(needed.begin(), needed.end());
+        needed.erase(std::unique(needed.begin(), needed.end()), needed.end());
+        for (int j : needed) {
+          msg::Prediction pr;
+          pr.drone(j);
+          pr.p_world().reserve(predictions_[j].size());
+          for (const Vec3& v : predictions_[j]) pr.p_world().push_back(dds::ToMsg(v));
+          m.predictions().push_back(std::move(pr));
+        }
+        predictions_relayed_ += needed.size();
+      }
+      negotiation_out_[p]->Write(m);
+      ++rounds_sent_;
+    }
+  }
+
+  void FindNeighbours() {
+    std::vector<const std::vector<Vec3>*> positions(n_);
+    for (int i = 0; i < n_; ++i) {
+      if (lost_[i]) PredictLost(i);
+      positions[i] = &predictions_[i];
+    }
+    FindNeighbourIds(positions, margin_, &neighbour_ids_);
+    // Lost drones play no more: nobody sends them anything, but the others still avoid them.
+    for (int i = 0; i < n_; ++i) {
+      if (lost_[i]) neighbour_ids_[i].clear();
+    }
+  }
+
+  void Step(int s) {
+    const auto t0 = Clock::now();
+    const bool exact = config_.swarm.rounds == 0;
+    IterationControl control(config_.solver);
+    SolveSummary practical;
+    practical.attempts = 1;
+    practical.relaxation = config_.solver.relaxation;
+    practical.termination = Termination::kConverged;
+    std::vector<int> local_iterations(n_, 0);
+
+    int round = 0;
+    Send(s, round, msg::kBegin, 0.0, Termination::kConverged);
+    Termination termination = Termination::kConverged;
+    for (;;) {
+      CollectTrajectories(s, round);
+      IterationControl::Action action = IterationControl::Action::kContinue;
+      if (exact) {
+        bool any = false;
+        double r = 0.0;
+        for (int i = 0; i < n_; ++i) {
+          if (lost_[i] || !reports_[i].has_residual) continue;
+          any = true;
+          r = std::isfinite(reports_[i].residual) ? std::max(r, reports_[i].residual) : kInf;
+        }
+        if (any) action = control.Record(r);
+        termination = control.summary().termination;
+      } else {
+        bool any = false;
+        double r = 0.0;
+        for (int i = 0; i < n_; ++i) {
+          if (lost_[i] || !reports_[i].has_residual) continue;
+          any = true;
+          local_iterations[i] += reports_[i].iterations;
+          r = std::isfinite(reports_[i].residual) ? std::max(r, reports_[i].residual) : kInf;
+          const auto t = static_cast<Termination>(reports_[i].termination);
+          if (t == Termination::kDiverged) practical.termination = t;
+          if (t == Termination::kMaxIterations && practical.termination == Termination::kConverged)
+            practical.termination = t;
+        }
+        if (any) practical.residual = r;
+        if (round >= config_.swarm.rounds) action = IterationControl::Action::kStop;
+        termination = practical.termination;
+      }
+      int live = 0;
+      for (int i = 0; i < n_; ++i) live += !lost_[i];
+      if (action == IterationControl::Action::kStop || live == 0) break;
+      ++round;
+      if (action == IterationControl::Action::kRestart) {
+        Send(s, round - 1, msg::kRestart, control.relaxation(), termination);
+        continue;
+      }
+      FindNeighbours();
+      Send(s, round - 1, msg::kIterate, exact ? control.relaxation() : 0.0, termination);
+    }
+    Send(s, round, msg::kStop, 0.0, termination);
+    CollectCommands(s);
+
+    SolveSummary summary = exact ? control.summary() : practical;
+    if (!exact) {
+      summary.iterations = 0;
+      for (int i = 0; i < n_; ++i) summary.iterations = std::max(summary.iterations, local_iterations[i]);
+    }
+    summary.fallback = summary.fallback || any_fallback_;
+    summary.seconds = Seconds(Clock::now() - t0).count();
+    PublishFrame(s, summary);
+    Integrate();
+    PublishProgress(s + 1);
+  }
+
+  void CollectCommands(int s) {
+    std::vector<bool> got(n_, false);
+    any_fallback_ = false;
+    int missing = 0;
+    for (int i = 0; i < n_; ++i) missing += !lost_[i];
+    const auto deadline = After(config_.swarm.planner_timeout_s);
+    while (missing > 0) {
+      dds::Received<msg::Command> c;
+      if (!command_in_.Take(&c, deadline)) {
+        for (int i = 0; i < n_; ++i) {
+          if (!lost_[i] && !got[i]) {
+            DeclareLost(layout_.process_of(i), s,
+                        "no command within " + FormatSeconds(config_.swarm.planner_timeout_s) + " s");
+          }
+        }
+        break;
+      }
+      ++commands_received_;
+      const msg::Command& m = c.data;
+      const int i = m.drone();
+      if (i < 0 || i >= n_ || lost_[i] || got[i] || m.seq() != static_cast<unsigned long long>(s)) continue;
+      if (static_cast<int>(m.a_world().size()) != sub_) {
+        throw std::runtime_error("drone " + std::to_string(i) + " sent " +
+                                 std::to_string(m.a_world().size()) + " accelerations, expected " +
+                                 std::to_string(sub_));
+      }
+      plans_[i].resize(sub_);
+      for (int k = 0; k < sub_; ++k) plans_[i][k] = dds::FromMsg(m.a_world()[k]);
+      any_fallback_ = any_fallback_ || m.fallback();
+      got[i] = true;
+      --missing;
+    }
+  }
+
+  void FillCounters(msg::Frame* f) const {
+    f->trajectories_received(trajectories_received_);
+    f->commands_received(commands_received_);
+    f->rounds_sent(rounds_sent_);
+    f->predictions_relayed(predictions_relayed_);
+  }
+
+  void PublishFrame(int s, const SolveSummary& summary) {
+    msg::Frame f;
+    f.seq(static_cast<unsigned long long>(s));
+    f.stamp_s(s * config_.control.period_s);
+    f.final_frame(false);
+    for (int i = 0; i < n_; ++i) {
+      f.states().push_back(dds::ToMsg(i, states_[i]));
+      f.a_world().push_back(dds::ToMsg(lost_[i] ? FallbackAccel(i, states_[i]) : plans_[i][0]));
+    }
+    f.termination(static_cast<octet_t>(summary.termination));
+    f.iterations(static_cast<unsigned>(summary.iterations));
+    f.attempts(static_cast<unsigned>(summary.attempts));
+    f.residual(summary.residual);
+    f.relaxation(summary.relaxation);
+    f.fallback(summary.fallback);
+    f.solve_s(summary.seconds);
+    f.lost(lost_now_);
+    lost_now_.clear();
+    FillCounters(&f);
+    frame_out_.Write(f);
+  }
+
+  void Integrate() {
+    const double h = config_.game.step_s;
+    for (int i = 0; i < n_; ++i) {
+      for (int k = 0; k < sub_; ++k) {
+        const Vec3 a = lost_[i] ? FallbackAccel(i, states_[i]) : plans_[i][k];
+        states_[i] = DoubleIntegrator::ExactStep(states_[i], a, h);
+        last_accel_[i] = a;
+      }
+    }
+  }
+
+  void PublishProgress(int steps_done) {
+    msg::Progress p;
+    p.seq(static_cast<unsigned long long>(steps_done));
+    p.stamp_s(steps_done * config_.control.period_s);
+    p.duration_s(config_.sim.duration_s);
+    p.drones(n_);
+    int passed = 0, lost = 0;
+    for (int i = 0; i < n_; ++i) {
+      const DroneSetup& d = scenario_.drones[i];
+      const int side = states_[i].p_world[d.plane_axis] < 0.0 ? -1 : 1;
+      passed += side != initial_side_[i];
+      lost += lost_[i];
+    }
+    p.passed(passed);
+    p.lost(lost);
+    progress_out_.Write(p);
+  }
+
+  const Config& config_;
+  Scenario scenario_;
+  int n_;
+  dds::Layout layout_;
+  int sub_;
+  int steps_;
+  double margin_;
+  dds::Node node_;
+  dds::TrajectoryReader traj_in_;
+  dds::CommandReader command_in_;
+  dds::StatusReader status_in_;
+  dds::StatusWriter status_out_;
+  dds::FrameWriter frame_out_;
+  dds::ProgressWriter progress_out_;
+  std::vector<std::unique_ptr<dds::NegotiationWriter>> negotiation_out_;
+
+  std::vector<DroneState> states_;
+  std::vector<bool> lost_;
+  std::vector<Vec3> last_accel_;
+  std::vector<std::vector<Vec3>> plans_;
+  std::vector<std::vector<Vec3>> predictions_;
+  std::vector<std::vector<int>> neighbour_ids_;
+  std::vector<Report> reports_;
+  std::vector<int> initial_side_;
+  std::vector<msg::LostEvent> lost_now_;
+  bool any_fallback_ = false;
+  unsigned long long trajectories_received_ = 0, commands_received_ = 0, rounds_sent_ = 0,
+                     predictions_relayed_ = 0;
+};
+
+int Main(const dds::ChildArgs& args) {
+  const Config config = LoadConfig(args.config, {});
+  World world(config, args);
+  return world.Run();
+}
+
+}  // namespace
+}  // namespace dronegame
+
+int main(int argc, char** argv) {
+  return dronegame::dds::RunChild("world", dronegame::Main, argc, argv, false);
+}

@@ -16,14 +16,18 @@
 #include "dronegame/io/config.h"
 #include "dronegame/io/run_output.h"
 #include "dronegame/io/sweep.h"
+#include "launcher.h"
 
 namespace dronegame {
 namespace {
 
 constexpr const char* kUsage = R"(usage:
+  dronegame run CONFIG [--out DIR] [--set section.key=value ...]
+      Run a scenario distributed: a world, a monitor and one planner process per drone
+      (swarm.drones_per_process per process) over Fast DDS on loopback. Writes DIR/summary.json,
+      trajectories.csv, solver.csv, crossings.csv, config.yaml and DIR/logs/ (DIR: runs/NAME).
   dronegame run CONFIG --inprocess [--out DIR] [--set section.key=value ...]
-      Run a scenario with every drone in this process (the centralised reference).
-      Writes DIR/summary.json, trajectories.csv, crossings.csv, config.yaml (DIR: runs/NAME).
+      The same run with every drone in this process (the centralised reference).
   dronegame sweep SWEEP.yaml [--out DIR] [--jobs N]
       Run a grid of overrides times seeds in-process, N runs at a time (default: all cores).
       Writes DIR/table.csv and DIR/runs/NNNN/.
@@ -32,7 +36,8 @@ constexpr const char* kUsage = R"(usage:
   dronegame --help | --version
 
 Exit codes: 0 success; 1 a run did not complete (interrupted); 2 bad input (config, arguments,
-files); 3 internal error.
+files); 3 internal error (distributed: the world or the monitor failed); 4 a distributed run
+completed but a planner process failed (its drones were declared lost).
 )";
 
 /// Bad command-line words: an InputError after which the usage text is shown.
@@ -90,13 +95,13 @@ Args Parse(int argc, char** argv) {
 
 int Run(const Args& a) {
   const Config config = LoadConfig(a.file, a.sets);
+  const std::string out = a.out.empty() ? "runs/" + std::string(ToString(config.scenario.kind)) : a.out;
   if (!a.inprocess) {
-    throw InputError(
-        "run without --inprocess is the distributed mode (planner, world and monitor processes "
-        "over Fast DDS), which this build does not have yet; use --inprocess");
+    std::signal(SIGINT, OnSignal);
+    std::signal(SIGTERM, OnSignal);
+    return RunDistributed(config, LaunchOptions{out, &g_stop});
   }
   const Scenario scenario = MakeScenario(config.scenario, config.game);
-  const std::string out = a.out.empty() ? "runs/" + std::string(ToString(config.scenario.kind)) : a.out;
   RunMetrics metrics(scenario);
   RunWriter writer(out, config, scenario, true);
   std::signal(SIGINT, OnSignal);

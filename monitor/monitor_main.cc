@@ -38,7 +38,7 @@ class Monitor {
         n_(static_cast<int>(scenario_.drones.size())),
         layout_{n_, config.swarm.drones_per_process},
         out_(args.out),
-        node_({args.domain, args.profile, dds::kMonitorName}),
+        node_({args.domain, args.profile, dds::kMonitorName, dds::kMonitorParticipantId}),
         frame_in_(node_, dds::kFrameTopic, dds::kFrameReader),
         command_in_(node_, dds::kCommandTopic, dds::kControlReader),
         status_out_(node_, dds::kStatusTopic, dds::kStatusWriter),
@@ -97,11 +97,10 @@ class Monitor {
       for (const msg::LostEvent& e : m.lost()) lost_.push_back(e);
       ++expected_seq_;
       result.steps = static_cast<int>(expected_seq_);
-      result.sim_time_s = m.stamp_s() + config_.control.period_s;
     }
     DrainCommands();
     result.wall_time_s = Seconds(Clock::now() - t0).count();
-    if (!result.complete) result.sim_time_s = result.steps * config_.control.period_s;
+    result.sim_time_s = result.steps * config_.control.period_s;
     writer_.Finish("distributed", result, metrics_, [&](JsonWriter& j) { Figures(j, failure); });
     msg::Status st;
     st.participant(dds::kMonitorName);

@@ -41,7 +41,7 @@ class Planner {
         process_(args.process),
         name_(dds::PlannerName(args.process)),
         sub_(SubstepsPerPeriod(config.control, config.game)),
-        node_({args.domain, args.profile, name_}),
+        node_({args.domain, args.profile, name_, dds::PlannerParticipantId(args.process)}),
         negotiation_in_(node_, dds::NegotiationTopic(args.process), dds::kControlReader),
         traj_out_(node_, dds::kTrajectoryTopic, dds::kControlWriter),
         command_out_(node_, dds::kCommandTopic, dds::kControlWriter),
@@ -106,6 +106,7 @@ class Planner {
 
   bool AwaitReadiness() {
     const auto deadline = After(config_.swarm.startup_timeout_s);
+    auto next_log = After(5.0);
     while (!(negotiation_in_.matched() >= 1 && traj_out_.matched() >= 1 &&
              command_out_.matched() >= 2)) {
       if (dds::StopRequested()) return false;
@@ -113,6 +114,13 @@ class Planner {
         std::fprintf(stderr, "%s: the world and the monitor were not matched within %.0f s\n",
                      name_.c_str(), config_.swarm.startup_timeout_s);
         return false;
+      }
+      if (Clock::now() > next_log) {
+        std::printf("%s: waiting for matches: negotiation %d/1, trajectory %d/1, command %d/2\n",
+                    name_.c_str(), negotiation_in_.matched(), traj_out_.matched(),
+                    command_out_.matched());
+        std::fflush(stdout);
+        next_log = After(5.0);
       }
       std::this_thread::sleep_for(std::chrono::milliseconds(20));
     }
@@ -122,6 +130,8 @@ class Planner {
     for (const Drone& d : drones_) st.drones().push_back(d.id);
     st.ready(true);
     status_out_.Write(st);
+    std::printf("%s: matched the world and the monitor; ready\n", name_.c_str());
+    std::fflush(stdout);
     return true;
   }
 

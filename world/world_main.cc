@@ -65,7 +65,7 @@ class World {
         sub_(SubstepsPerPeriod(config.control, config.game)),
         steps_(ControlSteps(config.control, config.sim)),
         margin_(RunningCost(config.game, scenario_.obstacles).cutoff_m()),
-        node_({args.domain, args.profile, dds::kWorldName}),
+        node_({args.domain, args.profile, dds::kWorldName, dds::kWorldParticipantId}),
         traj_in_(node_, dds::kTrajectoryTopic, dds::kControlReader),
         command_in_(node_, dds::kCommandTopic, dds::kControlReader),
         status_in_(node_, dds::kStatusTopic, dds::kStatusReader),

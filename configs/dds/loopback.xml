@@ -20,10 +20,11 @@
         <interfaceWhiteList>
           <address>127.0.0.1</address>
         </interfaceWhiteList>
-        <!-- Initial peers are probed at participant ids 0..N-1 of each peer address: room for
-             the world, the monitor, the launcher and up to ~115 planner processes per domain
-             (the RTPS port mapping allows about 120 participants per domain on one host). -->
-        <maxInitialPeersRange>120</maxInitialPeersRange>
+        <!-- Initial peers are probed at participant ids 0..2 of each peer address: the world
+             (0), the monitor (1) and the launcher (2); planner process p is participant 3 + p.
+             Planners thus announce themselves to those three only and never discover each
+             other (they exchange nothing directly): discovery grows with N, not N^2. -->
+        <maxInitialPeersRange>3</maxInitialPeersRange>
         <sendBufferSize>4194304</sendBufferSize>
         <receiveBufferSize>4194304</receiveBufferSize>
       </transport_descriptor>
@@ -71,7 +72,12 @@
       </qos>
       <topic>
         <historyQos><kind>KEEP_LAST</kind><depth>16</depth></historyQos>
+        <!-- Keyed by drone: one instance per drone (the default limit is 10 instances). -->
+        <resourceLimitsQos><max_samples>2000000</max_samples><max_instances>100000</max_instances><max_samples_per_instance>16</max_samples_per_instance><allocated_samples>64</allocated_samples></resourceLimitsQos>
       </topic>
+      <!-- Heartbeats every 50 ms: a lost fragment is repaired, and an end-of-run flush
+           (wait_for_acknowledgments) returns, without waiting the default 3 s. -->
+      <times><heartbeatPeriod><sec>0</sec><nanosec>50000000</nanosec></heartbeatPeriod></times>
       <historyMemoryPolicy>PREALLOCATED_WITH_REALLOC</historyMemoryPolicy>
     </data_writer>
     <data_reader profile_name="dronegame.control.reader">
@@ -82,6 +88,8 @@
       </qos>
       <topic>
         <historyQos><kind>KEEP_LAST</kind><depth>16</depth></historyQos>
+        <!-- Keyed by drone: one instance per drone (the default limit is 10 instances). -->
+        <resourceLimitsQos><max_samples>2000000</max_samples><max_instances>100000</max_instances><max_samples_per_instance>16</max_samples_per_instance><allocated_samples>64</allocated_samples></resourceLimitsQos>
       </topic>
       <historyMemoryPolicy>PREALLOCATED_WITH_REALLOC</historyMemoryPolicy>
     </data_reader>
@@ -98,6 +106,9 @@
         <historyQos><kind>KEEP_ALL</kind></historyQos>
         <resourceLimitsQos><max_samples>256</max_samples><max_instances>1</max_instances><max_samples_per_instance>256</max_samples_per_instance></resourceLimitsQos>
       </topic>
+      <!-- Heartbeats every 50 ms: a lost fragment is repaired, and an end-of-run flush
+           (wait_for_acknowledgments) returns, without waiting the default 3 s. -->
+      <times><heartbeatPeriod><sec>0</sec><nanosec>50000000</nanosec></heartbeatPeriod></times>
       <historyMemoryPolicy>PREALLOCATED_WITH_REALLOC</historyMemoryPolicy>
     </data_writer>
     <data_reader profile_name="dronegame.frame.reader">
@@ -122,7 +133,11 @@
       </qos>
       <topic>
         <historyQos><kind>KEEP_LAST</kind><depth>1</depth></historyQos>
+        <resourceLimitsQos><max_samples>100000</max_samples><max_instances>100000</max_instances><max_samples_per_instance>1</max_samples_per_instance><allocated_samples>16</allocated_samples></resourceLimitsQos>
       </topic>
+      <!-- Heartbeats every 50 ms: a lost fragment is repaired, and an end-of-run flush
+           (wait_for_acknowledgments) returns, without waiting the default 3 s. -->
+      <times><heartbeatPeriod><sec>0</sec><nanosec>50000000</nanosec></heartbeatPeriod></times>
       <historyMemoryPolicy>PREALLOCATED_WITH_REALLOC</historyMemoryPolicy>
     </data_writer>
     <data_reader profile_name="dronegame.status.reader">
@@ -133,6 +148,7 @@
       </qos>
       <topic>
         <historyQos><kind>KEEP_LAST</kind><depth>1</depth></historyQos>
+        <resourceLimitsQos><max_samples>100000</max_samples><max_instances>100000</max_instances><max_samples_per_instance>1</max_samples_per_instance><allocated_samples>16</allocated_samples></resourceLimitsQos>
       </topic>
       <historyMemoryPolicy>PREALLOCATED_WITH_REALLOC</historyMemoryPolicy>
     </data_reader>
@@ -146,7 +162,11 @@
       </qos>
       <topic>
         <historyQos><kind>KEEP_LAST</kind><depth>1</depth></historyQos>
+        <resourceLimitsQos><max_samples>100000</max_samples><max_instances>100000</max_instances><max_samples_per_instance>1</max_samples_per_instance><allocated_samples>16</allocated_samples></resourceLimitsQos>
       </topic>
+      <!-- Heartbeats every 50 ms: a lost fragment is repaired, and an end-of-run flush
+           (wait_for_acknowledgments) returns, without waiting the default 3 s. -->
+      <times><heartbeatPeriod><sec>0</sec><nanosec>50000000</nanosec></heartbeatPeriod></times>
       <historyMemoryPolicy>PREALLOCATED_WITH_REALLOC</historyMemoryPolicy>
     </data_writer>
     <data_reader profile_name="dronegame.progress.reader">
@@ -157,6 +177,7 @@
       </qos>
       <topic>
         <historyQos><kind>KEEP_LAST</kind><depth>1</depth></historyQos>
+        <resourceLimitsQos><max_samples>100000</max_samples><max_instances>100000</max_instances><max_samples_per_instance>1</max_samples_per_instance><allocated_samples>16</allocated_samples></resourceLimitsQos>
       </topic>
       <historyMemoryPolicy>PREALLOCATED_WITH_REALLOC</historyMemoryPolicy>
     </data_reader>

@@ -36,6 +36,7 @@ Node::Node(const NodeOptions& options) : name_(options.name) {
     throw DdsError(options.profile_file + " has no participant profile 'dronegame.participant'");
   }
   qos.name(options.name);
+  if (options.participant_id >= 0) qos.wire_protocol().participant_id = options.participant_id;
   participant_ = factory->create_participant(static_cast<fdds::DomainId_t>(options.domain), qos);
   if (!participant_) throw DdsError("cannot create the DDS participant " + options.name);
   publisher_ = participant_->create_publisher(fdds::PUBLISHER_QOS_DEFAULT);

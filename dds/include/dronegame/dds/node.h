@@ -37,6 +37,8 @@ struct NodeOptions {
   std::string profile_file;
   /// Participant name as other processes see it ("planner-3").
   std::string name;
+  /// RTPS participant id (fixes this process's ports; see configs/dds/loopback.xml), or -1.
+  int participant_id = -1;
 };
 
 /// The project's default profile (configs/dds/loopback.xml as installed next to the binaries).

@@ -59,6 +59,12 @@ struct Layout {
 };
 
 inline std::string PlannerName(int process) { return "planner-" + std::to_string(process); }
+/// RTPS participant ids: the world, the monitor and the launcher are the initial peers every
+/// process announces itself to (configs/dds/loopback.xml); planner process p is 3 + p.
+constexpr int kWorldParticipantId = 0;
+constexpr int kMonitorParticipantId = 1;
+constexpr int kLauncherParticipantId = 2;
+inline int PlannerParticipantId(int process) { return 3 + process; }
 inline const std::string kWorldName = "world";
 inline const std::string kMonitorName = "monitor";
 inline const std::string kLauncherName = "launcher";

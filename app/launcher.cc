@@ -1,0 +1,389 @@
+#include "launcher.h"
+
+#include <fcntl.h>
+#include <spawn.h>
+#include <sys/file.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <climits>
+#include <csignal>
+#include <cstdio>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <set>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "dronegame/core/error.h"
+#include "dronegame/core/scenario.h"
+#include "dronegame/dds/protocol.h"
+#include "dronegame/io/run_output.h"
+
+extern char** environ;
+
+namespace dronegame {
+namespace {
+
+using dds::Clock;
+using Seconds = std::chrono::duration<double>;
+
+/// Fast DDS's port mapping leaves room for about 120 participants per domain on one host.
+constexpr int kMaxParticipantsPerDomain = 115;
+
+struct Child {
+  std::string name;
+  std::string log;
+  pid_t pid = -1;
+  bool running = false;
+  int status = 0;  // waitpid status once ended
+  bool planner = false;
+
+  bool Failed() const { return !running && !(WIFEXITED(status) && WEXITSTATUS(status) == 0); }
+  std::string How() const {
+    if (running) return "running";
+    if (WIFSIGNALED(status)) return std::string("killed by signal ") + std::to_string(WTERMSIG(status));
+    return "exit code " + std::to_string(WEXITSTATUS(status));
+  }
+};
+
+std::string ExeDir() {
+  char buf[PATH_MAX];
+  const ssize_t n = ::readlink("/proc/self/exe", buf, sizeof(buf) - 1);
+  if (n <= 0) throw std::runtime_error("cannot find this executable's directory");
+  return std::filesystem::path(std::string(buf, static_cast<std::size_t>(n))).parent_path().string();
+}
+
+/// Holds an advisory lock on one DDS domain id for as long as the run lasts, so that concurrent
+/// runs on this host (parallel tests, sweeps) never share a domain.
+class DomainLock {
+ public:
+  explicit DomainLock(int requested) {
+    const int lo = requested >= 0 ? requested : 1;
+    const int hi = requested >= 0 ? requested : 200;
+    for (int d = lo; d <= hi; ++d) {
+      const std::string path = "/tmp/dronegame-dds-domain-" + std::to_string(d) + ".lock";
+      const int fd = ::open(path.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0666);
+      if (fd < 0) continue;
+      if (::flock(fd, LOCK_EX | LOCK_NB) == 0) {
+        fd_ = fd;
+        domain_ = d;
+        return;
+      }
+      ::close(fd);
+    }
+    throw InputError(requested >= 0 ? "swarm.domain: DDS domain " + std::to_string(requested) +
+                                          " is in use by another dronegame run on this host"
+                                    : "no free DDS domain in 1..200 on this host");
+  }
+  ~DomainLock() {
+    if (fd_ >= 0) ::close(fd_);
+  }
+  int domain() const { return domain_; }
+
+ private:
+  int fd_ = -1;
+  int domain_ = -1;
+};
+
+pid_t Spawn(const std::string& exe, const std::vector<std::string>& args, const std::string& log) {
+  posix_spawn_file_actions_t fa;
+  posix_spawn_file_actions_init(&fa);
+  posix_spawn_file_actions_addopen(&fa, 1, log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+  posix_spawn_file_actions_adddup2(&fa, 1, 2);
+  posix_spawnattr_t attr;
+  posix_spawnattr_init(&attr);
+  // A process group of its own: a terminal's Ctrl-C reaches only the launcher, which then stops
+  // the children in order (world and planners first, the monitor last, so it records all).
+  posix_spawnattr_setpgroup(&attr, 0);
+  sigset_t def;
+  sigemptyset(&def);
+  sigaddset(&def, SIGINT);
+  sigaddset(&def, SIGTERM);
+  posix_spawnattr_setsigdefault(&attr, &def);
+  posix_spawnattr_setflags(&attr, POSIX_SPAWN_SETPGROUP | POSIX_SPAWN_SETSIGDEF);
+  std::vector<char*> argv;
+  argv.push_back(const_cast<char*>(exe.c_str()));
+  for (const std::string& a : args) argv.push_back(const_cast<char*>(a.c_str()));
+  argv.push_back(nullptr);
+  pid_t pid = -1;
+  const int rc = posix_spawn(&pid, exe.c_str(), &fa, &attr, argv.data(), environ);
+  posix_spawn_file_actions_destroy(&fa);
+  posix_spawnattr_destroy(&attr);
+  if (rc != 0) throw std::runtime_error("cannot start " + exe + ": " + std::strerror(rc));
+  return pid;
+}
+
+std::string Tail(const std::string& path, int lines) {
+  std::ifstream in(path);
+  std::vector<std::string> all;
+  for (std::string l; std::getline(in, l);) all.push_back(l);
+  std::string out;
+  for (std::size_t i = all.size() > static_cast<std::size_t>(lines) ? all.size() - lines : 0;
+       i < all.size(); ++i) {
+    out += "    " + all[i] + "\n";
+  }
+  return out;
+}
+
+class Launcher {
+ public:
+  Launcher(const Config& config, const LaunchOptions& options)
+      : config_(config), options_(options), interactive_(::isatty(STDERR_FILENO) == 1) {}
+  ~Launcher() {
+    // Whatever happened, nothing we started outlives us.
+    for (Child& c : children_) {
+      if (!c.running) continue;
+      ::kill(c.pid, SIGKILL);
+      int st = 0;
+      ::waitpid(c.pid, &st, 0);
+    }
+  }
+  Launcher(const Launcher&) = delete;
+  Launcher& operator=(const Launcher&) = delete;
+
+  int Run() {
+    const Scenario scenario = MakeScenario(config_.scenario, config_.game);  // bad input: exit 2
+    const dds::Layout layout{static_cast<int>(scenario.drones.size()),
+                             config_.swarm.drones_per_process};
+    const int participants = layout.processes() + 3;
+    if (participants > kMaxParticipantsPerDomain) {
+      const int per = (layout.drones + kMaxParticipantsPerDomain - 4) / (kMaxParticipantsPerDomain - 3);
+      throw InputError("swarm.drones_per_process: " + std::to_string(layout.processes()) +
+                       " planner processes are more DDS participants than one domain holds on one "
+                       "host (about " + std::to_string(kMaxParticipantsPerDomain) +
+                       "); set swarm.drones_per_process to " + std::to_string(per) + " or more");
+    }
+    std::string profile = config_.swarm.dds_profile.empty() ? dds::DefaultProfileFile()
+                                                            : config_.swarm.dds_profile;
+    profile = std::filesystem::absolute(profile).string();
+    if (!std::filesystem::is_regular_file(profile)) {
+      throw InputError("swarm.dds_profile: " + profile + ": no such file");
+    }
+    const std::string out = std::filesystem::absolute(options_.out).string();
+    MakeDirectories(out + "/logs");
+    std::filesystem::remove(out + "/summary.json");  // never leave an earlier run's summary
+    WriteFile(out + "/config.yaml", DumpConfig(config_));
+    DomainLock domain(config_.swarm.domain);
+
+    const std::string bin = ExeDir();
+    const std::vector<std::string> common = {"--config", out + "/config.yaml", "--domain",
+                                             std::to_string(domain.domain()), "--profile", profile,
+                                             "--out", out};
+    std::fprintf(stderr,
+                 "dronegame: distributed %s, %d drones in %d planner processes, DDS domain %d -> %s\n",
+                 ToString(config_.scenario.kind), layout.drones, layout.processes(),
+                 domain.domain(), out.c_str());
+    const auto t0 = Clock::now();
+    // The launcher's own participant shows progress; it is made before the children so the
+    // world's first progress samples find it.
+    dds::Node node({domain.domain(), profile, dds::kLauncherName, dds::kLauncherParticipantId});
+    dds::ProgressReader progress(node, dds::kProgressTopic, dds::kProgressReader);
+    dds::StatusReader status(node, dds::kStatusTopic, dds::kStatusReader);
+
+    Start(bin + "/dronegame-monitor", dds::kMonitorName, common, out, false);
+    Start(bin + "/dronegame-world", dds::kWorldName, common, out, false);
+    for (int p = 0; p < layout.processes(); ++p) {
+      std::vector<std::string> args = common;
+      args.push_back("--process");
+      args.push_back(std::to_string(p));
+      Start(bin + "/dronegame-planner", dds::PlannerName(p), args, out, true);
+    }
+
+    const int code = Supervise(progress, status, participants - 1);
+    EndLine();
+    const double wall = Seconds(Clock::now() - t0).count();
+    Report(code, out, wall);
+    return code;
+  }
+
+ private:
+  void Start(const std::string& exe, const std::string& name, const std::vector<std::string>& args,
+             const std::string& out, bool planner) {
+    Child c;
+    c.name = name;
+    c.log = out + "/logs/" + name + ".log";
+    c.planner = planner;
+    c.pid = Spawn(exe, args, c.log);
+    c.running = true;
+    children_.push_back(c);
+  }
+
+  Child& Get(const std::string& name) {
+    for (Child& c : children_) {
+      if (c.name == name) return c;
+    }
+    throw std::logic_error("no child " + name);
+  }
+
+  void Reap() {
+    for (Child& c : children_) {
+      if (!c.running) continue;
+      int st = 0;
+      if (::waitpid(c.pid, &st, WNOHANG) == c.pid) {
+        c.running = false;
+        c.status = st;
+      }
+    }
+  }
+
+  /// Sends `sig` to the named children still running and waits up to `seconds` for them.
+  void StopChildren(bool planners_and_world, double seconds) {
+    auto selected = [&](const Child& c) { return (c.name != dds::kMonitorName) == planners_and_world; };
+    for (Child& c : children_) {
+      if (c.running && selected(c)) ::kill(c.pid, SIGTERM);
+    }
+    const auto deadline = Clock::now() + std::chrono::milliseconds(static_cast<int>(seconds * 1000));
+    for (;;) {
+      Reap();
+      bool any = false;
+      for (const Child& c : children_) any = any || (c.running && selected(c));
+      if (!any) return;
+      if (Clock::now() > deadline) break;
+      std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    }
+    for (Child& c : children_) {
+      if (c.running && selected(c)) {
+        ::kill(c.pid, SIGKILL);
+        int st = 0;
+        ::waitpid(c.pid, &st, 0);
+        c.running = false;
+        c.status = st;
+        killed_.insert(c.name);
+      }
+    }
+  }
+
+  int Supervise(dds::ProgressReader& progress, dds::StatusReader& status, int expected_ready) {
+    std::set<std::string> ready;
+    msg::Progress last;
+    bool have_progress = false;
+    auto last_line = Clock::now();
+    double last_reported = -1.0;
+    for (;;) {
+      Reap();
+      dds::Received<msg::Progress> p;
+      while (progress.TryTake(&p)) {
+        last = p.data;
+        have_progress = true;
+      }
+      dds::Received<msg::Status> s;
+      while (status.TryTake(&s)) {
+        if (s.data.ready()) ready.insert(s.data.participant());
+      }
+      if (options_.stop && options_.stop->load()) {
+        interrupted_ = true;
+        StopChildren(true, 5.0);
+        StopChildren(false, 10.0);
+        return 1;
+      }
+      const Child& world = Get(dds::kWorldName);
+      const Child& monitor = Get(dds::kMonitorName);
+      if (!world.running) {
+        if (world.Failed() && !(WIFEXITED(world.status) && WEXITSTATUS(world.status) == 1)) {
+          failed_ = dds::kWorldName;
+          StopChildren(true, 5.0);
+          StopChildren(false, 10.0);
+          return 3;
+        }
+        // The world ended the run: the monitor writes the summary; planners were told to exit.
+        const auto deadline = Clock::now() + std::chrono::seconds(30);
+        while (Clock::now() < deadline) {
+          Reap();
+          bool any = false;
+          for (const Child& c : children_) any = any || c.running;
+          if (!any) break;
+          std::this_thread::sleep_for(std::chrono::milliseconds(20));
+        }
+        StopChildren(true, 5.0);
+        StopChildren(false, 5.0);
+        if (Get(dds::kMonitorName).Failed() && !(WIFEXITED(monitor.status) && WEXITSTATUS(monitor.status) == 1)) {
+          failed_ = dds::kMonitorName;
+          return 3;
+        }
+        if (WIFEXITED(world.status) && WEXITSTATUS(world.status) == 1) return 1;
+        for (const Child& c : children_) {
+          if (c.planner && c.Failed()) return 4;
+        }
+        return 0;
+      }
+      if (!monitor.running && monitor.Failed()) {
+        failed_ = dds::kMonitorName;
+        StopChildren(true, 5.0);
+        return 3;
+      }
+      // Progress.
+      const auto now = Clock::now();
+      const double wall = Seconds(now - start_).count();
+      char line[256];
+      if (have_progress) {
+        std::snprintf(line, sizeof(line), "t %6.1f / %.1f s simulated | %ld/%ld drones passed | %ld lost | %.1f s wall",
+                      last.stamp_s(), last.duration_s(), static_cast<long>(last.passed()),
+                      static_cast<long>(last.drones()), static_cast<long>(last.lost()), wall);
+      } else {
+        std::snprintf(line, sizeof(line), "starting: %zu of %d processes ready | %.1f s wall",
+                      std::min(ready.size(), static_cast<std::size_t>(expected_ready)), expected_ready, wall);
+      }
+      if (interactive_) {
+        std::fprintf(stderr, "\r%-100s", line);
+        line_open_ = true;
+      } else {
+        // Plain lines: at most one every 10% of the simulated time, or every 10 s.
+        const double frac = have_progress ? last.stamp_s() / last.duration_s() : -0.5;
+        if (frac >= last_reported + 0.1 || now - last_line > std::chrono::seconds(10)) {
+          std::fprintf(stderr, "dronegame: %s\n", line);
+          last_reported = std::max(last_reported, frac);
+          last_line = now;
+        }
+      }
+      std::this_thread::sleep_for(std::chrono::milliseconds(100));
+    }
+  }
+
+  void EndLine() {
+    if (line_open_) std::fputc('\n', stderr);
+    line_open_ = false;
+  }
+
+  void Report(int code, const std::string& out, double wall) {
+    for (const Child& c : children_) {
+      const bool during_teardown = interrupted_ || killed_.count(c.name);
+      if (c.Failed() && !during_teardown) {
+        std::fprintf(stderr, "dronegame: %s (pid %d) failed: %s; its log %s ends:\n%s", c.name.c_str(),
+                     static_cast<int>(c.pid), c.How().c_str(), c.log.c_str(), Tail(c.log, 5).c_str());
+      } else if (killed_.count(c.name) && !interrupted_) {
+        std::fprintf(stderr, "dronegame: %s (pid %d) did not stop and was killed\n", c.name.c_str(),
+                     static_cast<int>(c.pid));
+      }
+    }
+    const char* what = code == 0   ? "complete"
+                       : code == 1 ? "INCOMPLETE (interrupted)"
+                       : code == 4 ? "complete, but planner processes failed (their drones were declared lost)"
+                                   : "FAILED";
+    std::printf("%s: %s in %.2f s wall; summary %s/summary.json, logs %s/logs/\n", out.c_str(), what,
+                wall, out.c_str(), out.c_str());
+    if (code == 3) std::fprintf(stderr, "dronegame: the %s process failed\n", failed_.c_str());
+  }
+
+  const Config& config_;
+  LaunchOptions options_;
+  bool interactive_;
+  bool line_open_ = false;
+  bool interrupted_ = false;
+  std::string failed_;
+  std::set<std::string> killed_;
+  std::vector<Child> children_;
+  Clock::time_point start_ = Clock::now();
+};
+
+}  // namespace
+
+int RunDistributed(const Config& config, const LaunchOptions& options) {
+  Launcher launcher(config, options);
+  return launcher.Run();
+}
+
+}  // namespace dronegame

@@ -1,0 +1,22 @@
+#!/usr/bin/env bash
+# Bad input for the distributed mode exits 2 with a message naming the key, before any process
+# starts.
+set -eu
+bin=$1; src=$2
+. "$src/tests/dist_lib.sh"
+tmp=$(mktemp -d); trap 'rm -rf "$tmp"' EXIT
+expect() {
+  local want=$1; shift
+  set +e; "$bin" run "$src/configs/headon.yaml" --out "$tmp/r" "$@" > "$tmp/log" 2>&1; rc=$?; set -e
+  [ "$rc" -eq 2 ] || { echo "FAIL: $* exited $rc, want 2"; cat "$tmp/log"; exit 1; }
+  grep -q -- "$want" "$tmp/log" || { echo "FAIL: $* did not say '$want'"; cat "$tmp/log"; exit 1; }
+  [ -z "$(ours "$tmp")" ] || { echo "FAIL: processes started"; exit 1; }
+  echo "ok: $* -> exit 2: $(grep -m1 error "$tmp/log")"
+}
+expect "swarm.dds_profile" --set swarm.dds_profile=/nonexistent/profile.xml
+expect "swarm.rounds" --set swarm.rounds=some
+expect "swarm.rounds" --set swarm.rounds=0
+expect "swarm.drones_per_process" --set scenario.drones=200
+expect "swarm.planner_timeout_s" --set swarm.planner_timeout_s=-1
+expect "swarm.lost_fallback" --set swarm.lost_fallback=explode
+expect "swarm.domain" --set swarm.domain=300

@@ -1,0 +1,25 @@
+#!/usr/bin/env bash
+# Exact mode (swarm.rounds: exact, one negotiation round per joint solver iteration) over real
+# processes and Fast DDS writes the in-process run's trajectories to 1e-9: the one-on-one case
+# and a 10-drone head-on group.
+set -eu
+bin=$1; src=$2
+. "$src/tests/dist_lib.sh"
+tmp=$(mktemp -d); trap 'cleanup "$tmp"' EXIT
+shm_list > "$tmp/shm.before"
+check() {
+  local name=$1 config=$2; shift 2
+  "$bin" run "$config" --inprocess --out "$tmp/$name.ref" "$@" > "$tmp/$name.ref.log" 2>&1
+  "$bin" run "$config" --out "$tmp/$name.dist" --set swarm.rounds=exact "$@" > "$tmp/$name.log" 2>&1 ||
+    { echo "FAIL: $name distributed run exited $?"; cat "$tmp/$name.log"; tail -n 5 "$tmp/$name.dist"/logs/*; exit 1; }
+  grep -q '"complete": true' "$tmp/$name.dist/summary.json"
+  grep -q '"mode": "distributed"' "$tmp/$name.dist/summary.json"
+  csv_close "$tmp/$name.ref/trajectories.csv" "$tmp/$name.dist/trajectories.csv" 1e-9
+  # The joint solve made the same decisions: iterations, attempts, residuals per step.
+  csv_close <(cut -d, -f1-8 "$tmp/$name.ref/solver.csv") <(cut -d, -f1-8 "$tmp/$name.dist/solver.csv") 1e-9
+  echo "ok: $name distributed == in-process"
+}
+check oneonone "$src/configs/oneonone.yaml" --set sim.duration_s=4
+check headon10 "$src/configs/headon.yaml" --set scenario.drones=10 --set sim.duration_s=6
+assert_clean "$tmp" "$tmp/shm.before"
+echo "ok: nothing left running, no shared memory left"

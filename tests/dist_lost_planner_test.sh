@@ -1,0 +1,34 @@
+#!/usr/bin/env bash
+# A planner killed with SIGKILL mid-run: the world declares its drone lost after
+# swarm.planner_timeout_s, the run completes with the others, the summary records the event, the
+# launcher exits 4 naming the planner, and nothing of ours is left behind.
+set -eu
+bin=$1; src=$2
+. "$src/tests/dist_lib.sh"
+tmp=$(mktemp -d); trap 'cleanup "$tmp"' EXIT
+shm_list > "$tmp/shm.before"
+"$bin" run "$src/configs/headon.yaml" --out "$tmp/r" --set scenario.drones=10 --set sim.duration_s=8 \
+  --set swarm.rounds=2 --set swarm.planner_timeout_s=1 > "$tmp/log" 2>&1 &
+launcher=$!
+wait_lines "$tmp/r/trajectories.csv" 200 60   # 2 s simulated
+victim=$(pgrep -f -- "--out $tmp/r --process 3\$")
+kill_t=$(tail -n 1 "$tmp/r/trajectories.csv" | cut -d, -f1)
+kill -9 "$victim"
+after_t=$(tail -n 1 "$tmp/r/trajectories.csv" | cut -d, -f1)
+set +e; wait "$launcher"; rc=$?; set -e
+[ "$rc" -eq 4 ] || { echo "FAIL: exit $rc, want 4"; cat "$tmp/log"; exit 1; }
+grep -q "planner-3 (pid $victim) failed: killed by signal 9" "$tmp/log" || { echo "FAIL: launcher did not name planner-3"; cat "$tmp/log"; exit 1; }
+s="$tmp/r/summary.json"
+grep -q '"complete": true' "$s" || { echo "FAIL: run did not complete"; exit 1; }
+grep -A3 '"lost_planners"' "$s" | grep -q '"drone": 3' || { echo "FAIL: no lost event for drone 3"; cat "$s"; exit 1; }
+grep -q '"participant": "planner-3"' "$s"
+lost_t=$(json_number "$s" time_s)
+# Lockstep: simulated time stands still while the world waits for the dead planner, so the loss
+# is declared within a few steps of the simulated time the kill happened at.
+awk -v k="$kill_t" -v a="$after_t" -v l="$lost_t" 'BEGIN { exit !(l >= k && l <= a + 0.3) }' ||
+  { echo "FAIL: killed at t = $kill_t..$after_t s, declared lost at t = $lost_t s"; exit 1; }
+grep -q "drone 3 (planner-3) declared lost" "$tmp/r/logs/world.log"
+rows=$(($(wc -l < "$tmp/r/trajectories.csv") - 1))
+[ "$rows" -eq 800 ] || { echo "FAIL: $rows trajectory rows, want 800"; exit 1; }
+assert_clean "$tmp" "$tmp/shm.before"
+echo "ok: planner-3 killed at t = $kill_t s, declared lost at t = $lost_t s, run completed, nothing left"

@@ -3,6 +3,7 @@
 #include <fcntl.h>
 #include <spawn.h>
 #include <sys/file.h>
+#include <sys/resource.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -41,6 +42,8 @@ struct Child {
   bool running = false;
   int status = 0;  // waitpid status once ended
   bool planner = false;
+  double cpu_s = 0.0;   // user + system CPU once ended
+  long max_rss_kb = 0;
 
   bool Failed() const { return !running && !(WIFEXITED(status) && WEXITSTATUS(status) == 0); }
   std::string How() const {
@@ -219,14 +222,20 @@ class Launcher {
     throw std::logic_error("no child " + name);
   }
 
+  static void Ended(Child& c, int st, const rusage& ru) {
+    c.running = false;
+    c.status = st;
+    c.cpu_s = static_cast<double>(ru.ru_utime.tv_sec + ru.ru_stime.tv_sec) +
+              1e-6 * static_cast<double>(ru.ru_utime.tv_usec + ru.ru_stime.tv_usec);
+    c.max_rss_kb = ru.ru_maxrss;
+  }
+
   void Reap() {
     for (Child& c : children_) {
       if (!c.running) continue;
       int st = 0;
-      if (::waitpid(c.pid, &st, WNOHANG) == c.pid) {
-        c.running = false;
-        c.status = st;
-      }
+      rusage ru{};
+      if (::wait4(c.pid, &st, WNOHANG, &ru) == c.pid) Ended(c, st, ru);
     }
   }
 
@@ -249,9 +258,9 @@ class Launcher {
       if (c.running && selected(c)) {
         ::kill(c.pid, SIGKILL);
         int st = 0;
-        ::waitpid(c.pid, &st, 0);
-        c.running = false;
-        c.status = st;
+        rusage ru{};
+        ::wait4(c.pid, &st, 0, &ru);
+        Ended(c, st, ru);
         killed_.insert(c.name);
       }
     }
@@ -348,7 +357,28 @@ class Launcher {
     line_open_ = false;
   }
 
+  /// DIR/logs/processes.csv: what each process was and cost (the scaling benchmark reads it).
+  void WriteProcessTable(const std::string& out) {
+    std::string t = "name,pid,end,cpu_s,max_rss_kb\n";
+    rusage self{};
+    ::getrusage(RUSAGE_SELF, &self);
+    Child me;
+    me.name = dds::kLauncherName;
+    me.pid = ::getpid();
+    Ended(me, 0, self);
+    std::vector<Child> all = children_;
+    all.push_back(me);
+    for (const Child& c : all) {
+      char line[256];
+      std::snprintf(line, sizeof(line), "%s,%d,%s,%.3f,%ld\n", c.name.c_str(), static_cast<int>(c.pid),
+                    c.name == dds::kLauncherName ? "running" : c.How().c_str(), c.cpu_s, c.max_rss_kb);
+      t += line;
+    }
+    WriteFile(out + "/logs/processes.csv", t);
+  }
+
   void Report(int code, const std::string& out, double wall) {
+    WriteProcessTable(out);
     for (const Child& c : children_) {
       const bool during_teardown = interrupted_ || killed_.count(c.name);
       if (c.Failed() && !during_teardown) {

@@ -37,3 +37,9 @@ solver:
   threads: 2           # results do not depend on it
 sim:
   duration_s: 40
+swarm:
+  # Distributed runs (docs/distributed.md): two negotiation rounds of local best responses per
+  # control period, one planner process per drone. `rounds: exact` reproduces the in-process run
+  # exactly, at one world round trip per joint iteration (~25 per period here).
+  rounds: 2
+  drones_per_process: 1

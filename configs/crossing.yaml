@@ -35,3 +35,9 @@ solver:
   threads: 2           # results do not depend on it
 sim:
   duration_s: 40
+swarm:
+  # Distributed runs (docs/distributed.md): two negotiation rounds of local best responses per
+  # control period; 200 drones as 4 planner processes of 50 (one DDS domain on one host holds
+  # about 115 participants).
+  rounds: 2
+  drones_per_process: 50

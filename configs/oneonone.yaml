@@ -31,3 +31,5 @@ solver:
   warm_start: true
 sim:
   duration_s: 12
+swarm:
+  rounds: exact         # distributed runs reproduce the in-process run exactly

@@ -4,6 +4,7 @@ add_library(dronegame::dds ALIAS dronegame_dds)
 target_include_directories(dronegame_dds PUBLIC include)
 target_link_libraries(dronegame_dds PUBLIC dronegame::msgs dronegame::core PRIVATE dronegame_warnings)
 
-# The default profile, installed next to the binaries (DefaultProfileFile()).
-configure_file(${CMAKE_SOURCE_DIR}/configs/dds/loopback.xml
-  ${CMAKE_BINARY_DIR}/share/dronegame/dds/loopback.xml COPYONLY)
+# The default participant profile and the topics' QoS, next to the binaries (node.cc).
+foreach(xml loopback.xml qos.xml)
+  configure_file(${CMAKE_SOURCE_DIR}/configs/dds/${xml} ${CMAKE_BINARY_DIR}/share/dronegame/dds/${xml} COPYONLY)
+endforeach()

@@ -166,6 +166,7 @@ class Monitor {
     j.Field("planner_processes", layout_.processes());
     j.Field("drones_per_process", layout_.per_process);
     j.Field("failure", failure);
+    j.Field("startup_s", world_counters_.startup_s());
     j.BeginObject("deliveries");
     j.Field("frames", frames_);
     j.Field("trajectories_to_world", static_cast<long long>(world_counters_.trajectories_received()));

@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
-# The main job: install, build, run a scenario and print its summary.
-#   scripts/run.sh                      # the 100-drone head-on scenario, in-process
-#   scripts/run.sh CONFIG [dronegame run options...]
+# The main job: install, build, run a scenario distributed (a world, a monitor and one planner
+# process per drone over Fast DDS on loopback) and print its summary.
+#   scripts/run.sh                      # the 100-drone head-on scenario, 100 planner processes
+#   scripts/run.sh CONFIG [dronegame run options...]   # e.g. --inprocess, --set key=value
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/build.sh >/dev/null
@@ -9,5 +10,5 @@ config=${1:-configs/headon.yaml}
 [ $# -gt 0 ] && shift
 name=$(basename "$config" .yaml)
 out=runs/$name
-build/bin/dronegame run "$config" --inprocess --out "$out" "$@"
+build/bin/dronegame run "$config" --out "$out" "$@"
 cat "$out/summary.json"

@@ -25,3 +25,6 @@ foreach(name equivalence practical determinism lost_planner teardown loopback ba
     $<TARGET_FILE:dronegame> ${CMAKE_SOURCE_DIR})
   set_tests_properties(dist_${name} PROPERTIES TIMEOUT 300 LABELS distributed)
 endforeach()
+
+# docker/: the compose file and its profile, checked without a Docker engine.
+add_test(NAME docker_compose COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/docker_compose_test.py ${CMAKE_SOURCE_DIR})

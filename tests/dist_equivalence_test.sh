@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Exact mode (swarm.rounds: exact, one negotiation round per joint solver iteration) over real
 # processes and Fast DDS writes the in-process run's trajectories to 1e-9: the one-on-one case
-# and a 10-drone head-on group.
+# and a 10-drone head-on group, with one and with three drones per planner process.
 set -eu
 bin=$1; src=$2
 . "$src/tests/dist_lib.sh"
@@ -21,5 +21,8 @@ check() {
 }
 check oneonone "$src/configs/oneonone.yaml" --set sim.duration_s=4
 check headon10 "$src/configs/headon.yaml" --set scenario.drones=10 --set sim.duration_s=6
+# several agents per planner process (4 processes of 3, 3, 3, 1): still each its own agent
+check headon10x3 "$src/configs/headon.yaml" --set scenario.drones=10 --set sim.duration_s=6 \
+  --set swarm.drones_per_process=3
 assert_clean "$tmp" "$tmp/shm.before"
 echo "ok: nothing left running, no shared memory left"

@@ -92,7 +92,9 @@ class World {
 
   /// Returns the exit code: 0 complete, 1 stopped by a signal, 3 failure.
   int Run() {
-    if (!AwaitReadiness()) return 3;
+    const auto started = Clock::now();
+    if (!AwaitReadiness()) return dds::StopRequested() ? 1 : 3;
+    startup_s_ = Seconds(Clock::now() - started).count();
     PublishStatus(true, false, "running");
     const auto t0 = Clock::now();
     int s = 0;
@@ -439,6 +441,7 @@ class World {
     f->commands_received(commands_received_);
     f->rounds_sent(rounds_sent_);
     f->predictions_relayed(predictions_relayed_);
+    f->startup_s(startup_s_);
   }
 
   void PublishFrame(int s, const SolveSummary& summary) {
@@ -518,6 +521,7 @@ class World {
   std::vector<int> initial_side_;
   std::vector<msg::LostEvent> lost_now_;
   bool any_fallback_ = false;
+  double startup_s_ = 0.0;
   unsigned long long trajectories_received_ = 0, commands_received_ = 0, rounds_sent_ = 0,
                      predictions_relayed_ = 0;
 };

@@ -13,22 +13,29 @@ namespace dronegame::dds {
 namespace fdds = eprosima::fastdds::dds;
 using eprosima::fastrtps::types::ReturnCode_t;
 
-std::string DefaultProfileFile() {
+namespace {
+std::string ShareFile(const char* name) {
   char buf[PATH_MAX];
   const ssize_t n = ::readlink("/proc/self/exe", buf, sizeof(buf) - 1);
   if (n <= 0) throw DdsError("cannot find this executable's directory");
   const std::filesystem::path exe(std::string(buf, static_cast<std::size_t>(n)));
-  return (exe.parent_path().parent_path() / "share/dronegame/dds/loopback.xml").string();
+  return (exe.parent_path().parent_path() / "share/dronegame/dds" / name).string();
 }
+}  // namespace
+
+std::string DefaultProfileFile() { return ShareFile("loopback.xml"); }
+std::string QosProfileFile() { return ShareFile("qos.xml"); }
 
 Node::Node(const NodeOptions& options) : name_(options.name) {
   fdds::DomainParticipantFactory* factory = fdds::DomainParticipantFactory::get_instance();
   // The trap of ../shared/dds-notes.md: the factory loads XML lazily. Load the environment's
-  // default file first (so it cannot replace ours later), then ours, and create everything from
-  // our profile by name; a library default is never used.
+  // default file first (so it cannot replace ours later), then our QoS and the participant
+  // profile, and create everything from them by name; a library default is never used.
   factory->load_profiles();
-  if (factory->load_XML_profiles_file(options.profile_file) != ReturnCode_t::RETCODE_OK) {
-    throw DdsError("cannot load the DDS profile file " + options.profile_file);
+  for (const std::string& file : {QosProfileFile(), options.profile_file}) {
+    if (factory->load_XML_profiles_file(file) != ReturnCode_t::RETCODE_OK) {
+      throw DdsError("cannot load the DDS profile file " + file);
+    }
   }
   fdds::DomainParticipantQos qos;
   if (factory->get_participant_qos_from_profile("dronegame.participant", qos) !=

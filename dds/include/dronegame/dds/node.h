@@ -33,7 +33,7 @@ using Clock = std::chrono::steady_clock;
 
 struct NodeOptions {
   int domain = 0;
-  /// The XML profile file; it must define the profiles this process asks for by name.
+  /// The participant profile file: it must define `dronegame.participant`.
   std::string profile_file;
   /// Participant name as other processes see it ("planner-3").
   std::string name;
@@ -41,8 +41,11 @@ struct NodeOptions {
   int participant_id = -1;
 };
 
-/// The project's default profile (configs/dds/loopback.xml as installed next to the binaries).
+/// The project's default participant profile (configs/dds/loopback.xml as installed next to the
+/// binaries, in share/dronegame/dds/).
 std::string DefaultProfileFile();
+/// The QoS of every topic (configs/dds/qos.xml, installed likewise); always loaded.
+std::string QosProfileFile();
 
 class Node {
  public:

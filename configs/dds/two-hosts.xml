@@ -1,0 +1,45 @@
+<?xml version="1.0" encoding="UTF-8"?>
+<!--
+  An example participant profile for a run over two hosts (docs/distributed.md, "Several hosts"):
+  host A (10.0.0.1) runs the launcher with the world and the monitor, host B (10.0.0.2) runs
+  planner processes. Replace the two addresses with yours; use the same file on both hosts with
+  swarm.dds_profile (and the same swarm.domain). Unlike the loopback default it sends on the
+  network interface that holds these addresses: only use it on a network meant for it.
+
+  Planners announce themselves to participant ids 0..2 (world, monitor, launcher) at host A and
+  never discover each other; the topics' QoS comes from configs/dds/qos.xml as always.
+-->
+<dds xmlns="http://www.eprosima.com/XMLSchemas/fastRTPS_Profiles">
+  <profiles>
+    <transport_descriptors>
+      <transport_descriptor>
+        <transport_id>dronegame.udp.hosts</transport_id>
+        <type>UDPv4</type>
+        <interfaceWhiteList>
+          <address>10.0.0.1</address>
+          <address>10.0.0.2</address>
+        </interfaceWhiteList>
+        <maxInitialPeersRange>3</maxInitialPeersRange>
+        <sendBufferSize>4194304</sendBufferSize>
+        <receiveBufferSize>4194304</receiveBufferSize>
+      </transport_descriptor>
+    </transport_descriptors>
+    <participant profile_name="dronegame.participant">
+      <rtps>
+        <userTransports>
+          <transport_id>dronegame.udp.hosts</transport_id>
+        </userTransports>
+        <useBuiltinTransports>false</useBuiltinTransports>
+        <builtin>
+          <initialPeersList>
+            <locator><udpv4><address>10.0.0.1</address></udpv4></locator>
+          </initialPeersList>
+          <discovery_config>
+            <leaseDuration><sec>10</sec></leaseDuration>
+            <leaseAnnouncement><sec>1</sec></leaseAnnouncement>
+          </discovery_config>
+        </builtin>
+      </rtps>
+    </participant>
+  </profiles>
+</dds>

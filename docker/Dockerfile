@@ -1,0 +1,11 @@
+# dronegame on Debian 12, built with the same scripts the README and CI use.
+#   docker build -f docker/Dockerfile -t dronegame .
+#   docker compose -f docker/compose.yaml up     (a distributed run, one container per process)
+FROM debian:12
+ENV DEBIAN_FRONTEND=noninteractive
+WORKDIR /src
+COPY . /src
+# scripts/build.sh runs scripts/install-deps.sh (apt-get) and then CMake: the CI's own path.
+RUN bash scripts/build.sh && rm -rf /var/lib/apt/lists/*
+ENV PATH=/src/build/bin:${PATH}
+CMD ["dronegame", "--help"]

@@ -1,0 +1,78 @@
+# A distributed run with every process in a container of its own: a world, a monitor and four
+# planners (a 4-drone head-on scenario) on DDS domain 0, over the bridge network below with the
+# multi-host profile docker/compose-profile.xml (initial peers: the world and the monitor, at the
+# fixed addresses given here). The resolved config and the outputs live in the volume `run`.
+#   docker compose -f docker/compose.yaml up --build
+#   docker compose -f docker/compose.yaml run --rm setup cat /run/dronegame/summary.json
+# Checked by tests/docker_compose_test.py (no Docker engine runs on the CI machines).
+name: dronegame
+
+x-dronegame: &dronegame
+  image: dronegame:latest
+  volumes:
+    - run:/run/dronegame
+  depends_on:
+    setup:
+      condition: service_completed_successfully
+
+services:
+  setup:
+    build:
+      context: ..
+      dockerfile: docker/Dockerfile
+    image: dronegame:latest
+    volumes:
+      - run:/run/dronegame
+    # The one resolved config every process reads (dronegame check prints it).
+    command: ["sh", "-c", "dronegame check configs/headon.yaml --set scenario.drones=4 --set sim.duration_s=20 --set swarm.drones_per_process=1 > /run/dronegame/config.yaml"]
+    networks: [dds]
+
+  world:
+    <<: *dronegame
+    command: ["dronegame-world", "--config", "/run/dronegame/config.yaml", "--domain", "0",
+              "--profile", "/src/docker/compose-profile.xml", "--out", "/run/dronegame"]
+    networks:
+      dds:
+        ipv4_address: 172.28.0.10
+
+  monitor:
+    <<: *dronegame
+    command: ["dronegame-monitor", "--config", "/run/dronegame/config.yaml", "--domain", "0",
+              "--profile", "/src/docker/compose-profile.xml", "--out", "/run/dronegame"]
+    networks:
+      dds:
+        ipv4_address: 172.28.0.11
+
+  planner-0:
+    <<: *dronegame
+    command: ["dronegame-planner", "--config", "/run/dronegame/config.yaml", "--domain", "0",
+              "--profile", "/src/docker/compose-profile.xml", "--out", "/run/dronegame", "--process", "0"]
+    networks: [dds]
+
+  planner-1:
+    <<: *dronegame
+    command: ["dronegame-planner", "--config", "/run/dronegame/config.yaml", "--domain", "0",
+              "--profile", "/src/docker/compose-profile.xml", "--out", "/run/dronegame", "--process", "1"]
+    networks: [dds]
+
+  planner-2:
+    <<: *dronegame
+    command: ["dronegame-planner", "--config", "/run/dronegame/config.yaml", "--domain", "0",
+              "--profile", "/src/docker/compose-profile.xml", "--out", "/run/dronegame", "--process", "2"]
+    networks: [dds]
+
+  planner-3:
+    <<: *dronegame
+    command: ["dronegame-planner", "--config", "/run/dronegame/config.yaml", "--domain", "0",
+              "--profile", "/src/docker/compose-profile.xml", "--out", "/run/dronegame", "--process", "3"]
+    networks: [dds]
+
+networks:
+  dds:
+    driver: bridge
+    ipam:
+      config:
+        - subnet: 172.28.0.0/24
+
+volumes:
+  run:

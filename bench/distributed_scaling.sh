@@ -2,7 +2,8 @@
 # Cost of the distributed simulator against the in-process run, head-on scenario (T = 5,
 # h = 0.1, control period 0.1), for each drone count given (default 10 25 50 100 200). Prints a
 # Markdown table: startup until all matched, wall and CPU seconds per simulated second, DDS
-# deliveries per control period, distributed / in-process wall time.
+# deliveries per control period, distributed / in-process wall time for the same run (same
+# swarm.rounds in both), and whether the two wrote the same trajectories.
 #   bash bench/distributed_scaling.sh [N ...]
 # Environment: ROUNDS (swarm.rounds, default 2), DURATION (simulated seconds, default 40),
 # PER_PROCESS_ABOVE_100 (drones per planner process beyond 100 drones, default 50), OUT.
@@ -16,20 +17,21 @@ big=${PER_PROCESS_ABOVE_100:-50}
 counts=("$@"); [ ${#counts[@]} -eq 0 ] && counts=(10 25 50 100 200)
 echo "Head-on, swarm.rounds=$rounds, $duration s simulated; machine: $(nproc) cores"
 echo
-echo "| drones | planner processes | startup [s] | wall / sim s | CPU s / sim s | DDS deliveries / period | distributed wall [s] | in-process wall [s] | ratio | min distance dist / inproc [m] | avg speed dist / inproc [m/s] |"
-echo "| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |"
+echo "| drones | planner processes | startup [s] | wall / sim s | CPU s / sim s | DDS deliveries / period | distributed wall [s] | in-process wall [s] | ratio | same trajectories | min distance [m] | avg speed along desired [m/s] |"
+echo "| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |"
 for n in "${counts[@]}"; do
   per=1; [ "$n" -gt 100 ] && per=$big
-  set -- --set scenario.drones="$n" --set sim.duration_s="$duration"
+  set -- --set scenario.drones="$n" --set sim.duration_s="$duration" --set swarm.rounds="$rounds"
   $bin run configs/headon.yaml --inprocess --out "$out/inprocess_$n" "$@" >/dev/null 2>&1
   t0=$(date +%s.%N)
-  $bin run configs/headon.yaml --out "$out/distributed_$n" "$@" --set swarm.rounds="$rounds" \
+  $bin run configs/headon.yaml --out "$out/distributed_$n" "$@" \
     --set swarm.drones_per_process="$per" >/dev/null 2>"$out/distributed_$n.log" || {
     echo "| $n | run failed: see $out/distributed_$n.log |"; continue; }
   t1=$(date +%s.%N)
-  /usr/bin/env python3 - "$out" "$n" "$t0" "$t1" <<'PY'
+  same=no; cmp -s "$out/inprocess_$n/trajectories.csv" "$out/distributed_$n/trajectories.csv" && same=yes
+  /usr/bin/env python3 - "$out" "$n" "$t0" "$t1" "$same" <<'PY'
 import csv, json, sys
-out, n, t0, t1 = sys.argv[1], int(sys.argv[2]), float(sys.argv[3]), float(sys.argv[4])
+out, n, t0, t1, same = sys.argv[1], int(sys.argv[2]), float(sys.argv[3]), float(sys.argv[4]), sys.argv[5]
 d = json.load(open(f"{out}/distributed_{n}/summary.json"))
 r = json.load(open(f"{out}/inprocess_{n}/summary.json"))
 rows = list(csv.DictReader(open(f"{out}/distributed_{n}/logs/processes.csv")))
@@ -41,6 +43,6 @@ deliveries = (dv["trajectories_to_world"] + dv["negotiation_messages"] + dv["com
 startup = dist["startup_s"]
 print(f"| {n} | {dist['planner_processes']} | {startup:.1f} | {(wall - startup) / sim:.3f} | {cpu / sim:.2f} | "
       f"{deliveries:.0f} | {wall:.1f} | {r['wall_time_s']:.1f} | {wall / r['wall_time_s']:.2f} | "
-      f"{d['min_distance_m']:.3f} / {r['min_distance_m']:.3f} | {d['avg_speed_desired_mps']:.4f} / {r['avg_speed_desired_mps']:.4f} |")
+      f"{same} | {d['min_distance_m']:.3f} | {d['avg_speed_desired_mps']:.4f} |")
 PY
 done

@@ -1,5 +1,6 @@
 #!/usr/bin/env bash
-# In-process cost of the head-on scenario (T = 5, h = 0.1, control period 0.1, 40 s simulated)
+# In-process cost of the head-on scenario (T = 5, h = 0.1, control period 0.1, 40 s simulated,
+# the exact joint solve: swarm.rounds=exact)
 # for each drone count given (default 100 200): wall time, simulated seconds per wall second,
 # mean solver iterations per control step, cost per drone-step. Prints a Markdown table.
 #   bash bench/headon_scaling.sh [N ...]
@@ -12,7 +13,7 @@ echo "| drones | wall [s] | sim s / wall s | mean iterations / step | unconverge
 echo "| --- | --- | --- | --- | --- | --- | --- | --- | --- |"
 for n in "${counts[@]}"; do
   $bin run configs/headon.yaml --inprocess --out "$out/headon_$n" --set scenario.drones="$n" \
-    --set sim.duration_s=40 >/dev/null 2>&1
+    --set sim.duration_s=40 --set swarm.rounds=exact >/dev/null 2>&1
   /usr/bin/env python3 - "$out/headon_$n/summary.json" "$n" <<'PY'
 import json, sys
 s = json.load(open(sys.argv[1])); n = int(sys.argv[2])

@@ -162,7 +162,7 @@ class Monitor {
 
   void Figures(JsonWriter& j, const std::string& failure) {
     j.BeginObject("distributed");
-    j.Field("rounds", config_.swarm.rounds == 0 ? std::string("exact") : std::to_string(config_.swarm.rounds));
+    j.Field("rounds", config_.control.rounds == 0 ? std::string("exact") : std::to_string(config_.control.rounds));
     j.Field("planner_processes", layout_.processes());
     j.Field("drones_per_process", layout_.per_process);
     j.Field("failure", failure);

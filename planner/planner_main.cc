@@ -92,6 +92,7 @@ class Planner {
     int id;
     AgentSolver agent;
     bool active = false;      // a state arrived for it this step
+    bool fell_back = false;   // its last best response fell back (practical mode)
     double solve_s = 0.0;     // time spent on it this step
   };
 
@@ -163,6 +164,7 @@ class Planner {
       if (!d) throw std::runtime_error("state of drone " + std::to_string(s.drone()) + " sent to " + name_);
       const auto t0 = Clock::now();
       d->active = true;
+      d->fell_back = false;
       d->agent.Begin(dds::FromMsg(s), scenario_.drones[d->id].desired, config_.solver.warm_start, sub_);
       d->agent.Forward();
       d->solve_s = Seconds(Clock::now() - t0).count();
@@ -188,13 +190,14 @@ class Planner {
         if (it == predictions_.end()) throw std::runtime_error("prediction of drone " + std::to_string(j) + " missing");
         opponents_.push_back({j, &it->second});
       }
-      if (config_.swarm.rounds == 0) {
+      if (config_.control.rounds == 0) {
         const double r = d->agent.BackwardRelax(opponents_, m.relaxation());
         d->agent.Forward();
         d->solve_s += Seconds(Clock::now() - t0).count();
         Publish(*d, m, m.round() + 1, true, r, 1, Termination::kConverged);
       } else {
         const SolveSummary s = d->agent.BestResponse(opponents_, config_.solver);
+        d->fell_back = s.fallback;
         d->solve_s += Seconds(Clock::now() - t0).count();
         Publish(*d, m, m.round() + 1, true, s.residual, s.iterations, s.termination);
       }
@@ -211,14 +214,18 @@ class Planner {
   }
 
   void Stop(const msg::Negotiation& m) {
-    const bool diverged = static_cast<Termination>(m.termination()) == Termination::kDiverged;
+    // Exact mode: a diverged joint iteration sends every drone back to its previous plan, as in
+    // JointSolver::Solve. Practical mode: each best response fell back (or not) by itself, as in
+    // JointSolver::SolveRounds.
+    const bool diverged = config_.control.rounds == 0 &&
+                          static_cast<Termination>(m.termination()) == Termination::kDiverged;
     for (Drone& d : drones_) {
       if (!d.active) continue;
       bool fallback = diverged;
       if (diverged) {
         d.agent.Fallback();
       } else {
-        fallback = !d.agent.FinishOrFallback();
+        fallback = !d.agent.FinishOrFallback() || d.fell_back;
       }
       d.agent.Accept();
       msg::Command c;

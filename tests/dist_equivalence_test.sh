@@ -9,7 +9,7 @@ tmp=$(mktemp -d); trap 'cleanup "$tmp"' EXIT
 shm_list > "$tmp/shm.before"
 check() {
   local name=$1 config=$2; shift 2
-  "$bin" run "$config" --inprocess --out "$tmp/$name.ref" "$@" > "$tmp/$name.ref.log" 2>&1
+  "$bin" run "$config" --inprocess --out "$tmp/$name.ref" --set swarm.rounds=exact "$@" > "$tmp/$name.ref.log" 2>&1
   "$bin" run "$config" --out "$tmp/$name.dist" --set swarm.rounds=exact "$@" > "$tmp/$name.log" 2>&1 ||
     { echo "FAIL: $name distributed run exited $?"; cat "$tmp/$name.log"; tail -n 5 "$tmp/$name.dist"/logs/*; exit 1; }
   grep -q '"complete": true' "$tmp/$name.dist/summary.json"

@@ -94,6 +94,18 @@ TEST(RunInProcess, ThreadCountDoesNotChangeTheResult) {
   ExpectSameStates(r1, r2);
 }
 
+TEST(RunInProcess, PracticalModeDoesNotDependOnTheThreadCountEither) {
+  Fixture f;
+  f.control.rounds = 2;
+  const Scenario a = SmallHeadOn(5);
+  Recorder r1, r2;
+  RunMetrics m1(a), m2(a);
+  RunInProcess(a, f.game, f.solver, f.control, f.sim, &m1, &r1, nullptr);
+  f.solver.threads = 3;
+  RunInProcess(a, f.game, f.solver, f.control, f.sim, &m2, &r2, nullptr);
+  ExpectSameStates(r1, r2);
+}
+
 TEST(RunInProcess, StopFlagEndsTheRunIncomplete) {
   Fixture f;
   const Scenario a = SmallHeadOn(1);

@@ -125,6 +125,38 @@ TEST(JointSolver, ConvergedSolutionIsANashEquilibrium) {
   }
 }
 
+// The practical mode (rounds of whole best responses against the predictions of the round before)
+// is a Jacobi iteration on best responses: where it converges, it reaches the joint solve's Nash
+// equilibrium (linearly: 120 rounds here). One round is not enough.
+TEST(JointSolver, ManyRoundsOfBestResponsesReachTheJointSolution) {
+  GameParams g;
+  const OneOnOne c(g, 4.0, true);
+  SolverOptions o;
+  o.tolerance = 1e-10;
+  o.max_iterations = 20000;
+  JointSolver exact(g, o, c.scenario.obstacles, 2);
+  ASSERT_EQ(exact.Solve(c.x, c.d, 1).termination, Termination::kConverged);
+  auto distance = [&](const JointSolver& js) {
+    double worst = 0.0;
+    for (int i = 0; i < 2; ++i) {
+      for (std::size_t k = 0; k < js.agent(i).trajectory().p_world.size(); ++k) {
+        worst = std::max(worst, (js.agent(i).trajectory().p_world[k] -
+                                 exact.agent(i).trajectory().p_world[k]).norm());
+      }
+    }
+    return worst;
+  };
+  JointSolver one(g, o, c.scenario.obstacles, 2);
+  const SolveSummary s1 = one.SolveRounds(c.x, c.d, 1, 1);
+  EXPECT_EQ(s1.attempts, 1);
+  EXPECT_GT(distance(one), 1e-3);  // one round: each answered the other's warm start only
+  JointSolver many(g, o, c.scenario.obstacles, 2);
+  const SolveSummary sm = many.SolveRounds(c.x, c.d, 1, 120);
+  EXPECT_NE(sm.termination, Termination::kDiverged);
+  EXPECT_LT(distance(many), 1e-6);
+  EXPECT_GT(sm.iterations, s1.iterations);
+}
+
 TEST(JointSolver, LargeRelaxationIsDetectedAsDivergenceAndNeverEmitsNonFinitePlans) {
   GameParams g;
   const OneOnOne c(g, 3.0);

@@ -335,7 +335,7 @@ class World {
 
   void Step(int s) {
     const auto t0 = Clock::now();
-    const bool exact = config_.swarm.rounds == 0;
+    const bool exact = config_.control.rounds == 0;
     IterationControl control(config_.solver);
     SolveSummary practical;
     practical.attempts = 1;
@@ -367,13 +367,11 @@ class World {
           any = true;
           local_iterations[i] += reports_[i].iterations;
           r = std::isfinite(reports_[i].residual) ? std::max(r, reports_[i].residual) : kInf;
-          const auto t = static_cast<Termination>(reports_[i].termination);
-          if (t == Termination::kDiverged) practical.termination = t;
-          if (t == Termination::kMaxIterations && practical.termination == Termination::kConverged)
-            practical.termination = t;
+          practical.termination =
+              Worse(practical.termination, static_cast<Termination>(reports_[i].termination));
         }
         if (any) practical.residual = r;
-        if (round >= config_.swarm.rounds) action = IterationControl::Action::kStop;
+        if (round >= config_.control.rounds) action = IterationControl::Action::kStop;
         termination = practical.termination;
       }
       int live = 0;

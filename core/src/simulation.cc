@@ -41,7 +41,8 @@ RunResult RunInProcess(const Scenario& scenario, const GameParams& game,
   for (; s < steps; ++s) {
     if (stop && stop->load()) break;
     const double t = s * control.period_s;
-    const SolveSummary summary = solver.Solve(states, desired, sub);
+    const SolveSummary summary = control.rounds == 0 ? solver.Solve(states, desired, sub)
+                                                     : solver.SolveRounds(states, desired, sub, control.rounds);
     for (int i = 0; i < n; ++i) accel[i] = solver.agent(i).trajectory().a_world[0];
     metrics->Observe(t, states);
     metrics->ObserveSolve(summary);

@@ -337,4 +337,59 @@ SolveSummary JointSolver::Solve(std::span<const DroneState> states,
   return s;
 }
 
+Termination Worse(Termination a, Termination b) {
+  auto rank = [](Termination t) {
+    return t == Termination::kDiverged ? 2 : t == Termination::kMaxIterations ? 1 : 0;
+  };
+  return rank(a) >= rank(b) ? a : b;
+}
+
+SolveSummary JointSolver::SolveRounds(std::span<const DroneState> states,
+                                      std::span<const DesiredVelocity> desired, int shift,
+                                      int rounds) {
+  DG_CHECK(static_cast<int>(states.size()) == size() && desired.size() == states.size(),
+           "state count does not match the solver");
+  DG_CHECK(rounds >= 1, "rounds must be >= 1");
+  const auto t0 = std::chrono::steady_clock::now();
+  const int n = size();
+  for (int i = 0; i < n; ++i) agents_[i].Begin(states[i], desired[i], options_.warm_start, shift);
+  pool_->Run(n, [&](int i) { agents_[i].Forward(); });
+  snapshot_.resize(n);
+  local_.assign(n, SolveSummary{});
+  std::vector<int> iterations(n, 0);
+  SolveSummary s;
+  s.attempts = 1;
+  s.relaxation = options_.relaxation;
+  s.termination = Termination::kConverged;
+  for (int r = 0; r < rounds; ++r) {
+    // Every drone answers the predictions of the round before, as distributed planners do.
+    for (int i = 0; i < n; ++i) {
+      snapshot_[i] = agents_[i].trajectory().p_world;
+      positions_[i] = &snapshot_[i];
+    }
+    FindNeighbourIds(positions_, agents_.front().cost().cutoff_m(), &neighbour_ids_);
+    for (int i = 0; i < n; ++i) {
+      neighbours_[i].clear();
+      for (int j : neighbour_ids_[i]) neighbours_[i].push_back({j, &snapshot_[j]});
+    }
+    pool_->Run(n, [&](int i) { local_[i] = agents_[i].BestResponse(neighbours_[i], options_); });
+    double residual = 0.0;
+    for (int i = 0; i < n; ++i) {
+      iterations[i] += local_[i].iterations;
+      residual = std::isfinite(local_[i].residual) ? std::max(residual, local_[i].residual) : kInf;
+      s.termination = Worse(s.termination, local_[i].termination);
+    }
+    s.residual = residual;
+  }
+  for (int i = 0; i < n; ++i) {
+    s.iterations = std::max(s.iterations, iterations[i]);
+    // A plan is a fallback when the last best response fell back or the plan is not finite.
+    const bool finite = agents_[i].FinishOrFallback();
+    if (!finite || local_[i].fallback) s.fallback = true;
+    agents_[i].Accept();
+  }
+  s.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return s;
+}
+
 }  // namespace dronegame

@@ -99,7 +99,7 @@ void Visit(A& a, Config& c) {
   });
   a.Section("sim", [&] { a.Double("duration_s", &c.sim.duration_s, kPositive); });
   a.Section("swarm", [&] {
-    a.IntOrWord("rounds", &c.swarm.rounds, 1, 100000, "exact", 0);
+    a.IntOrWord("rounds", &c.control.rounds, 1, 100000, "exact", 0);  // ControlOptions
     a.Int("drones_per_process", &c.swarm.drones_per_process, 1, 100000);
     a.Double("planner_timeout_s", &c.swarm.planner_timeout_s, kPositive);
     a.Double("startup_timeout_s", &c.swarm.startup_timeout_s, kPositive);

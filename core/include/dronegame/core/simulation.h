@@ -15,6 +15,11 @@ namespace dronegame {
 struct ControlOptions {
   /// Control period dt_c [s], a whole multiple of game.step_s and shorter than the horizon.
   double period_s = 0.1;
+  /// Negotiation rounds per control period (YAML key swarm.rounds): 0 (`exact`) runs the joint
+  /// iteration to its tolerance; n >= 1 runs n rounds of local best responses, each against the
+  /// others' predictions of the round before (JointSolver::SolveRounds). Distributed runs do the
+  /// same with one planner process per drone and give the same trajectories.
+  int rounds = 0;
 };
 
 struct SimOptions {

@@ -55,6 +55,8 @@ struct SolverOptions {
 
 enum class Termination { kConverged, kMaxIterations, kDiverged };
 const char* ToString(Termination t);
+/// The worse of two: diverged, then max_iterations, then converged.
+Termination Worse(Termination a, Termination b);
 
 struct SolveSummary {
   Termination termination = Termination::kMaxIterations;
@@ -172,6 +174,12 @@ class JointSolver {
   /// Solves the game for one control instant. `shift` is the warm-start shift in grid steps.
   SolveSummary Solve(std::span<const DroneState> states, std::span<const DesiredVelocity> desired,
                      int shift);
+  /// The practical mode: `rounds` (>= 1) rounds in which every drone plays a whole best response
+  /// (solver options) against the others' predictions of the round before (round 0: the warm
+  /// starts rolled out). Summary: iterations = the largest sum of a drone's local iterations,
+  /// residual = the largest of the last round, the worst termination, attempts = 1.
+  SolveSummary SolveRounds(std::span<const DroneState> states,
+                           std::span<const DesiredVelocity> desired, int shift, int rounds);
 
   int size() const { return static_cast<int>(agents_.size()); }
   const AgentSolver& agent(int i) const { return agents_[i]; }
@@ -186,6 +194,8 @@ class JointSolver {
   std::shared_ptr<const Dynamics> model_;
   std::vector<AgentSolver> agents_;
   std::vector<const std::vector<Vec3>*> positions_;
+  std::vector<std::vector<Vec3>> snapshot_;  // predictions of the round before (SolveRounds)
+  std::vector<SolveSummary> local_;
   std::vector<std::vector<int>> neighbour_ids_;
   std::vector<std::vector<OpponentView>> neighbours_;
   std::vector<double> residuals_;

@@ -15,10 +15,6 @@ namespace dronegame {
 /// How the distributed simulator runs (issue 3; docs/distributed.md). The in-process run ignores it.
 struct SwarmOptions {
   enum class LostFallback { kHover, kHold };
-  /// Negotiation rounds per control period: 0 means `exact` (one round per joint solver
-  /// iteration, the in-process solve distributed); n >= 1 means n rounds, each a local best
-  /// response against the predictions of the round before (the practical mode).
-  int rounds = 0;
   /// Drone planners hosted by one planner process, >= 1.
   int drones_per_process = 1;
   /// Wall-clock time the world waits for a planner's answer before declaring its drones lost [s].

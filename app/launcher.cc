@@ -14,6 +14,7 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <memory>
 #include <set>
 #include <string>
 #include <thread>
@@ -183,7 +184,16 @@ class Launcher {
     const auto t0 = Clock::now();
     // The launcher's own participant shows progress; it is made before the children so the
     // world's first progress samples find it.
-    dds::Node node({domain.domain(), profile, dds::kLauncherName, dds::kLauncherParticipantId});
+    // It also proves the profile loads before any child depends on it.
+    std::unique_ptr<dds::Node> node_ptr;
+    try {
+      node_ptr = std::make_unique<dds::Node>(dds::NodeOptions{
+          domain.domain(), profile, dds::kLauncherName, dds::kLauncherParticipantId});
+    } catch (const dds::DdsError& e) {
+      if (config_.swarm.dds_profile.empty()) throw;
+      throw InputError(std::string("swarm.dds_profile: ") + e.what());
+    }
+    dds::Node& node = *node_ptr;
     dds::ProgressReader progress(node, dds::kProgressTopic, dds::kProgressReader);
     dds::StatusReader status(node, dds::kStatusTopic, dds::kStatusReader);
 
@@ -318,6 +328,18 @@ class Launcher {
           if (c.planner && c.Failed()) return 4;
         }
         return 0;
+      }
+      // A planner that fails before the clock started (a bad profile, a crash at start) would
+      // only be named after startup_timeout_s by the world: name it now.
+      if (!have_progress) {
+        for (const Child& c : children_) {
+          if (c.planner && c.Failed()) {
+            failed_ = c.name;
+            StopChildren(true, 5.0);
+            StopChildren(false, 5.0);
+            return 3;
+          }
+        }
       }
       if (!monitor.running && monitor.Failed()) {
         failed_ = dds::kMonitorName;

@@ -14,6 +14,10 @@ expect() {
   echo "ok: $* -> exit 2: $(grep -m1 error "$tmp/log")"
 }
 expect "swarm.dds_profile" --set swarm.dds_profile=/nonexistent/profile.xml
+printf '<dds><profiles><participant profile_name="other"><rtps><name>x</name></rtps></participant></profiles></dds>\n' > "$tmp/other.xml"
+expect "swarm.dds_profile.*dronegame.participant" --set swarm.dds_profile="$tmp/other.xml"
+echo '<dds><profiles' > "$tmp/broken.xml"
+expect "swarm.dds_profile.*cannot load" --set swarm.dds_profile="$tmp/broken.xml"
 expect "swarm.rounds" --set swarm.rounds=some
 expect "swarm.rounds" --set swarm.rounds=0
 expect "swarm.drones_per_process" --set scenario.drones=200

@@ -266,6 +266,11 @@ class World {
           m.round() != static_cast<unsigned>(round) || reports_[i].present) {
         continue;  // a late sample of a lost planner, or of an earlier round
       }
+      if (static_cast<int>(m.p_world().size()) != config_.game.steps() + 1) {
+        throw std::runtime_error("drone " + std::to_string(i) + " sent a trajectory of " +
+                                 std::to_string(m.p_world().size()) + " points, expected " +
+                                 std::to_string(config_.game.steps() + 1));
+      }
       Report& r = reports_[i];
       r.present = true;
       r.has_residual = m.has_residual();

@@ -24,11 +24,8 @@ namespace dronegame {
 namespace {
 
 using dds::Clock;
-using Seconds = std::chrono::duration<double>;
-
-Clock::time_point After(double seconds) {
-  return Clock::now() + std::chrono::duration_cast<Clock::duration>(Seconds(seconds));
-}
+using dds::After;
+using dds::Seconds;
 
 class Monitor {
  public:
@@ -59,7 +56,8 @@ class Monitor {
     while (ready) {
       dds::Received<msg::Frame> f;
       const double wait = first ? config_.swarm.startup_timeout_s + frame_timeout : frame_timeout;
-      if (!TakeFrame(&f, wait)) {
+      // Stopped: what is already here is kept, then the summary is written.
+      if (!dds::TakeUnlessStopped(frame_in_, &f, wait)) {
         if (!dds::StopRequested()) {
           failure = "no frame from the world for " + std::to_string(static_cast<int>(wait)) + " s";
         }
@@ -118,16 +116,6 @@ class Monitor {
   }
 
  private:
-  bool TakeFrame(dds::Received<msg::Frame>* out, double seconds) {
-    const auto deadline = After(seconds);
-    while (Clock::now() < deadline) {
-      if (frame_in_.Take(out, std::min(deadline, After(0.2)))) return true;
-      // Stopped: keep what is already here, then finish.
-      if (dds::StopRequested()) return frame_in_.TryTake(out);
-    }
-    return false;
-  }
-
   bool AwaitReadiness() {
     const auto deadline = After(config_.swarm.startup_timeout_s);
     while (!(frame_in_.matched() >= 1 && command_in_.matched() >= layout_.processes())) {

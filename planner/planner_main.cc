@@ -26,11 +26,8 @@ namespace dronegame {
 namespace {
 
 using dds::Clock;
-using Seconds = std::chrono::duration<double>;
-
-Clock::time_point After(double seconds) {
-  return Clock::now() + std::chrono::duration_cast<Clock::duration>(Seconds(seconds));
-}
+using dds::After;
+using dds::Seconds;
 
 class Planner {
  public:
@@ -63,7 +60,7 @@ class Planner {
     for (;;) {
       dds::Received<msg::Negotiation> in;
       const double wait = first_ ? config_.swarm.startup_timeout_s + world_timeout_s_ : world_timeout_s_;
-      if (!TakeNegotiation(&in, wait)) {
+      if (!dds::TakeUnlessStopped(negotiation_in_, &in, wait)) {
         if (dds::StopRequested()) return 1;
         std::fprintf(stderr, "%s: no word from the world for %.0f s; giving up\n", name_.c_str(), wait);
         return 3;
@@ -95,15 +92,6 @@ class Planner {
     bool fell_back = false;   // its last best response fell back (practical mode)
     double solve_s = 0.0;     // time spent on it this step
   };
-
-  bool TakeNegotiation(dds::Received<msg::Negotiation>* out, double seconds) {
-    const auto deadline = After(seconds);
-    while (Clock::now() < deadline) {
-      if (negotiation_in_.Take(out, std::min(deadline, After(0.2)))) return true;
-      if (dds::StopRequested()) return false;
-    }
-    return false;
-  }
 
   bool AwaitReadiness() {
     const auto deadline = After(config_.swarm.startup_timeout_s);

@@ -83,27 +83,20 @@ TEST(RunInProcess, SameInputsSameTrajectoriesBitForBit) {
   ExpectSameStates(r1, r2);
 }
 
+// In exact mode (rounds 0) and in the practical mode (2 rounds of best responses).
 TEST(RunInProcess, ThreadCountDoesNotChangeTheResult) {
-  Fixture f;
-  const Scenario a = SmallHeadOn(5);
-  Recorder r1, r2;
-  RunMetrics m1(a), m2(a);
-  RunInProcess(a, f.game, f.solver, f.control, f.sim, &m1, &r1, nullptr);
-  f.solver.threads = 3;
-  RunInProcess(a, f.game, f.solver, f.control, f.sim, &m2, &r2, nullptr);
-  ExpectSameStates(r1, r2);
-}
-
-TEST(RunInProcess, PracticalModeDoesNotDependOnTheThreadCountEither) {
-  Fixture f;
-  f.control.rounds = 2;
-  const Scenario a = SmallHeadOn(5);
-  Recorder r1, r2;
-  RunMetrics m1(a), m2(a);
-  RunInProcess(a, f.game, f.solver, f.control, f.sim, &m1, &r1, nullptr);
-  f.solver.threads = 3;
-  RunInProcess(a, f.game, f.solver, f.control, f.sim, &m2, &r2, nullptr);
-  ExpectSameStates(r1, r2);
+  for (int rounds : {0, 2}) {
+    SCOPED_TRACE(rounds);
+    Fixture f;
+    f.control.rounds = rounds;
+    const Scenario a = SmallHeadOn(5);
+    Recorder r1, r2;
+    RunMetrics m1(a), m2(a);
+    RunInProcess(a, f.game, f.solver, f.control, f.sim, &m1, &r1, nullptr);
+    f.solver.threads = 3;
+    RunInProcess(a, f.game, f.solver, f.control, f.sim, &m2, &r2, nullptr);
+    ExpectSameStates(r1, r2);
+  }
 }
 
 TEST(RunInProcess, StopFlagEndsTheRunIncomplete) {

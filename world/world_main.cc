@@ -32,13 +32,10 @@ namespace dronegame {
 namespace {
 
 using dds::Clock;
-using Seconds = std::chrono::duration<double>;
+using dds::After;
+using dds::Seconds;
 constexpr double kInf = std::numeric_limits<double>::infinity();
 using octet_t = unsigned char;
-
-Clock::time_point After(double seconds) {
-  return Clock::now() + std::chrono::duration_cast<Clock::duration>(Seconds(seconds));
-}
 
 void Log(const char* fmt, auto... args) {
   std::fprintf(stdout, fmt, args...);

@@ -30,6 +30,12 @@ struct DdsError : std::runtime_error {
 };
 
 using Clock = std::chrono::steady_clock;
+using Seconds = std::chrono::duration<double>;
+
+/// The wall-clock deadline `seconds` from now.
+inline Clock::time_point After(double seconds) {
+  return Clock::now() + std::chrono::duration_cast<Clock::duration>(Seconds(seconds));
+}
 
 struct NodeOptions {
   int domain = 0;

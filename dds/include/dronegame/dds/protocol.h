@@ -103,6 +103,18 @@ ChildArgs ParseChildArgs(int argc, char** argv, bool needs_process);
 void InstallStopHandlers();
 bool StopRequested();
 
+/// Waits up to `seconds` for a sample, waking every 0.2 s to see whether the process was asked
+/// to stop; once it was, returns only what is already there.
+template <class T, class PubSubType>
+bool TakeUnlessStopped(Reader<T, PubSubType>& reader, Received<T>* out, double seconds) {
+  const auto deadline = After(seconds);
+  while (Clock::now() < deadline) {
+    if (StopRequested()) return reader.TryTake(out);
+    if (reader.Take(out, std::min(deadline, After(0.2)))) return true;
+  }
+  return false;
+}
+
 /// Runs a child's main body: prints the error and returns its exit code (2 bad input, 3 DDS or
 /// internal failure).
 int RunChild(const char* role, int (*body)(const ChildArgs&), int argc, char** argv,

@@ -111,7 +111,7 @@ int Run(const Args& a) {
                static_cast<unsigned long long>(config.scenario.seed), config.sim.duration_s,
                out.c_str());
   const RunResult result = RunInProcess(scenario, config.game, config.solver, config.control,
-                                        config.sim, &metrics, &writer, &g_stop);
+                                        config.sim, &metrics, &writer, &g_stop, config.comm);
   writer.Finish("inprocess", result, metrics);
   std::printf("%s: %s after %.1f s simulated in %.2f s wall; min distance %.4f m at t = %.1f s; "
               "avg speed along desired %.3f m/s; solver mean %.1f iterations, %d unconverged, "

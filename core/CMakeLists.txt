@@ -1,5 +1,6 @@
 # The numeric core: standard library and Eigen only.
 add_library(dronegame_core
+  src/comm.cc
   src/cost.cc
   src/dynamics.cc
   src/error.cc

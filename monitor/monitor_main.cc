@@ -97,6 +97,22 @@ class Monitor {
       result.steps = static_cast<int>(expected_seq_);
     }
     DrainCommands();
+    const msg::Frame& w = world_counters_;
+    result.comm_active = w.comm_active();
+    result.comm.sent = w.comm_sent();
+    result.comm.delivered = w.comm_delivered();
+    result.comm.dropped = w.comm_dropped();
+    result.comm.out_of_range = w.comm_out_of_range();
+    result.comm.delayed = w.comm_delayed();
+    result.comm.silenced = w.comm_silenced();
+    result.comm.uses_live = w.comm_uses_live();
+    result.comm.uses_shifted = w.comm_uses_shifted();
+    result.comm.uses_state = w.comm_uses_state();
+    result.comm.unknown = w.comm_unknown();
+    result.comm.age_sum_s = w.comm_age_sum_s();
+    for (const msg::LostEvent& e : lost_) {
+      result.lost.push_back({e.drone(), static_cast<int>(e.seq()), e.stamp_s(), e.reason()});
+    }
     result.wall_time_s = Seconds(Clock::now() - t0).count();
     result.sim_time_s = result.steps * config_.control.period_s;
     writer_.Finish("distributed", result, metrics_, [&](JsonWriter& j) { Figures(j, failure); });

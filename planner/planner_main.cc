@@ -161,10 +161,11 @@ class Planner {
   }
 
   void Iterate(const msg::Negotiation& m) {
-    // The relayed predictions, by drone id; the lists name them in ascending id order.
-    predictions_.clear();
-    for (const msg::Prediction& pr : m.predictions()) {
-      std::vector<Vec3>& p = predictions_[pr.drone()];
+    // The relayed predictions; each list names its own by slot, in ascending id order.
+    predictions_.resize(m.predictions().size());
+    for (std::size_t q = 0; q < predictions_.size(); ++q) {
+      const msg::Prediction& pr = m.predictions()[q];
+      std::vector<Vec3>& p = predictions_[q];
       p.resize(pr.p_world().size());
       for (std::size_t k = 0; k < p.size(); ++k) p[k] = dds::FromMsg(pr.p_world()[k]);
     }
@@ -173,10 +174,13 @@ class Planner {
       if (!d || !d->active) throw std::runtime_error("neighbours of a drone " + name_ + " does not fly");
       const auto t0 = Clock::now();
       opponents_.clear();
-      for (int j : nl.ids()) {
-        auto it = predictions_.find(j);
-        if (it == predictions_.end()) throw std::runtime_error("prediction of drone " + std::to_string(j) + " missing");
-        opponents_.push_back({j, &it->second});
+      if (nl.slots().size() != nl.ids().size()) throw std::runtime_error("neighbour list without slots");
+      for (std::size_t q = 0; q < nl.ids().size(); ++q) {
+        const int slot = nl.slots()[q];
+        if (slot < 0 || slot >= static_cast<int>(predictions_.size())) {
+          throw std::runtime_error("prediction slot " + std::to_string(slot) + " missing");
+        }
+        opponents_.push_back({nl.ids()[q], &predictions_[slot]});
       }
       if (config_.control.rounds == 0) {
         const double r = d->agent.BackwardRelax(opponents_, m.relaxation());
@@ -221,6 +225,7 @@ class Planner {
       c.seq(m.seq());
       c.stamp_s(m.stamp_s());
       for (int k = 0; k < sub_; ++k) c.a_world().push_back(dds::ToMsg(d.agent.trajectory().a_world[k]));
+      for (const Vec3& p : d.agent.trajectory().p_world) c.p_world().push_back(dds::ToMsg(p));
       c.fallback(fallback);
       c.solve_s(d.solve_s);
       c.relay_age_s(received_ ? relay_age_sum_ / static_cast<double>(received_) : 0.0);
@@ -245,7 +250,7 @@ class Planner {
   dds::CommandWriter command_out_;
   dds::StatusWriter status_out_;
   std::vector<Drone> drones_;
-  std::map<int, std::vector<Vec3>> predictions_;
+  std::vector<std::vector<Vec3>> predictions_;
   std::vector<OpponentView> opponents_;
 };
 

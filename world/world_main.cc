@@ -19,6 +19,7 @@
 #include <thread>
 #include <vector>
 
+#include "dronegame/core/comm.h"
 #include "dronegame/core/cost.h"
 #include "dronegame/core/dynamics.h"
 #include "dronegame/core/error.h"
@@ -62,6 +63,7 @@ class World {
         sub_(SubstepsPerPeriod(config.control, config.game)),
         steps_(ControlSteps(config.control, config.sim)),
         margin_(RunningCost(config.game, scenario_.obstacles).cutoff_m()),
+        medium_(config.comm, scenario_.seed, scenario_, config.game, config.control.period_s),
         node_({args.domain, args.profile, dds::kWorldName, dds::kWorldParticipantId}),
         traj_in_(node_, dds::kTrajectoryTopic, dds::kControlReader),
         command_in_(node_, dds::kCommandTopic, dds::kControlReader),
@@ -76,9 +78,12 @@ class World {
     states_.resize(n_);
     for (int i = 0; i < n_; ++i) states_[i] = scenario_.drones[i].initial;
     lost_.assign(n_, false);
+    gone_.assign(n_, false);
     last_accel_.assign(n_, Vec3::Zero());
     plans_.resize(n_);
+    committed_.resize(n_);
     predictions_.resize(n_);
+    neighbours_.resize(n_);
     reports_.resize(n_);
     initial_side_.resize(n_);
     for (int i = 0; i < n_; ++i) {
@@ -125,9 +130,11 @@ class World {
   }
 
  private:
+  /// Every drone of process p timed out: the process is gone, nothing is sent to it any more.
+  /// (A drone crashed by the fault model is lost too, but its process still listens.)
   bool ProcessLost(int p) const {
     for (int i = layout_.first(p); i < layout_.end(p); ++i) {
-      if (!lost_[i]) return false;
+      if (!gone_[i]) return false;
     }
     return true;
   }
@@ -204,9 +211,7 @@ class World {
 
   /// The fallback acceleration of a lost drone.
   Vec3 FallbackAccel(int i, const DroneState& x) const {
-    if (config_.swarm.lost_fallback == SwarmOptions::LostFallback::kHold) return last_accel_[i];
-    // Brake to hover: cancel the velocity within one grid step, within the acceleration bound.
-    return ClampNorm(-x.v_world / config_.game.step_s, config_.game.accel_max_mps2);
+    return dronegame::FallbackAccel(config_.control.lost_fallback, x, last_accel_[i], config_.game);
   }
 
   /// A lost drone's prediction: its fallback rolled out over the horizon.
@@ -221,19 +226,25 @@ class World {
     }
   }
 
+  void DeclareDroneLost(int i, int s, const std::string& reason) {
+    if (lost_[i]) return;
+    lost_[i] = true;
+    const std::string who = dds::PlannerName(layout_.process_of(i));
+    msg::LostEvent e;
+    e.drone(i);
+    e.seq(static_cast<unsigned long long>(s));
+    e.stamp_s(s * config_.control.period_s);
+    e.participant(who);
+    e.reason(reason);
+    lost_now_.push_back(e);
+    Log("world: step %d: drone %d (%s) declared lost: %s", s, i, who.c_str(), reason.c_str());
+  }
+
+  /// Process p did not answer in time: all its drones are lost and it is gone.
   void DeclareLost(int p, int s, const std::string& reason) {
     for (int i = layout_.first(p); i < layout_.end(p); ++i) {
-      if (lost_[i]) continue;
-      lost_[i] = true;
-      msg::LostEvent e;
-      e.drone(i);
-      e.seq(static_cast<unsigned long long>(s));
-      e.stamp_s(s * config_.control.period_s);
-      e.participant(dds::PlannerName(p));
-      e.reason(reason);
-      lost_now_.push_back(e);
-      Log("world: step %d: drone %d (%s) declared lost: %s", s, i, dds::PlannerName(p).c_str(),
-          reason.c_str());
+      DeclareDroneLost(i, s, reason);
+      gone_[i] = true;
     }
   }
 
@@ -293,45 +304,68 @@ class World {
       m.termination(static_cast<octet_t>(termination));
       if (action == msg::kBegin) {
         for (int i = layout_.first(p); i < layout_.end(p); ++i) {
-          if (!lost_[i]) m.states().push_back(dds::ToMsg(i, states_[i]));
+          if (!lost_[i]) m.states().push_back(dds::ToMsg(i, medium_.active() ? medium_.ObserveOwn(i, s, states_[i]) : states_[i]));
         }
       }
       if (action == msg::kIterate) {
-        std::vector<int> needed;
+        // Each distinct prediction once; the lists point at it by slot.
+        std::map<const std::vector<Vec3>*, int> slot_of;
         for (int i = layout_.first(p); i < layout_.end(p); ++i) {
           if (lost_[i]) continue;
           msg::NeighbourList nl;
           nl.drone(i);
-          nl.ids(std::vector<int32_t>(neighbour_ids_[i].begin(), neighbour_ids_[i].end()));
-          m.neighbours().push_back(nl);
-          needed.insert(needed.end(), neighbour_ids_[i].begin(), neighbour_ids_[i].end());
+          for (const OpponentView& o : neighbours_[i]) {
+            auto [it, fresh] = slot_of.emplace(o.p_world, static_cast<int>(slot_of.size()));
+            if (fresh) {
+              msg::Prediction pr;
+              pr.drone(o.id);
+              pr.p_world().reserve(o.p_world->size());
+              for (const Vec3& v : *o.p_world) pr.p_world().push_back(dds::ToMsg(v));
+              m.predictions().push_back(std::move(pr));
+            }
+            nl.ids().push_back(o.id);
+            nl.slots().push_back(it->second);
+          }
+          m.neighbours().push_back(std::move(nl));
         }
-        std::sort(needed.begin(), needed.end());
-        needed.erase(std::unique(needed.begin(), needed.end()), needed.end());
-        for (int j : needed) {
-          msg::Prediction pr;
-          pr.drone(j);
-          pr.p_world().reserve(predictions_[j].size());
-          for (const Vec3& v : predictions_[j]) pr.p_world().push_back(dds::ToMsg(v));
-          m.predictions().push_back(std::move(pr));
-        }
-        predictions_relayed_ += needed.size();
+        predictions_relayed_ += m.predictions().size();
       }
       negotiation_out_[p]->Write(m);
       ++rounds_sent_;
     }
   }
 
+  /// The neighbours of every live drone, with the prediction of each it uses: the same culling
+  /// as the in-process joint solve (JointSolver::FindNeighbours).
   void FindNeighbours() {
-    std::vector<const std::vector<Vec3>*> positions(n_);
-    for (int i = 0; i < n_; ++i) {
-      if (lost_[i]) PredictLost(i);
-      positions[i] = &predictions_[i];
+    for (auto& l : neighbours_) l.clear();
+    if (!views_) {
+      std::vector<const std::vector<Vec3>*> positions(n_);
+      for (int i = 0; i < n_; ++i) {
+        // Without the fault model a lost drone is still heard: predicted under its fallback.
+        if (lost_[i]) PredictLost(i);
+        positions[i] = &predictions_[i];
+      }
+      FindNeighbourIds(positions, margin_, &neighbour_ids_);
+      for (int i = 0; i < n_; ++i) {
+        if (lost_[i]) continue;  // lost drones play no more, but the others still avoid them
+        for (int j : neighbour_ids_[i]) neighbours_[i].push_back({j, &predictions_[j]});
+      }
+      return;
     }
-    FindNeighbourIds(positions, margin_, &neighbour_ids_);
-    // Lost drones play no more: nobody sends them anything, but the others still avoid them.
+    // Under the fault model: drone i's box against its own view of each j (comm.h).
+    std::vector<Box> boxes(n_);
     for (int i = 0; i < n_; ++i) {
-      if (lost_[i]) neighbour_ids_[i].clear();
+      if (!lost_[i]) boxes[i] = BoundingBox(predictions_[i]);
+    }
+    for (int i = 0; i < n_; ++i) {
+      if (lost_[i]) continue;
+      for (const LinkView& v : (*views_)[i]) {
+        if (v.live && lost_[v.id]) continue;
+        const std::vector<Vec3>* p = v.live ? &predictions_[v.id] : v.p_world;
+        const Box b = v.live ? boxes[v.id] : BoundingBox(*p);
+        if (boxes[i].Overlaps(b, margin_)) neighbours_[i].push_back({v.id, p});
+      }
     }
   }
 
@@ -345,6 +379,13 @@ class World {
     practical.termination = Termination::kConverged;
     std::vector<int> local_iterations(n_, 0);
 
+    views_ = nullptr;
+    if (medium_.active()) {
+      for (int i = 0; i < n_; ++i) {
+        if (medium_.Crashed(i, s * config_.control.period_s)) DeclareDroneLost(i, s, "crash (comm.crash)");
+      }
+      views_ = &medium_.BeginStep(s, states_, lost_);
+    }
     int round = 0;
     Send(s, round, msg::kBegin, 0.0, Termination::kConverged);
     Termination termination = Termination::kConverged;
@@ -397,6 +438,13 @@ class World {
     }
     summary.fallback = summary.fallback || any_fallback_;
     summary.seconds = Seconds(Clock::now() - t0).count();
+    if (medium_.active()) {
+      std::vector<const std::vector<Vec3>*> plans(n_, nullptr);
+      for (int i = 0; i < n_; ++i) {
+        if (!lost_[i]) plans[i] = &committed_[i];
+      }
+      medium_.EndStep(s, plans);
+    }
     PublishFrame(s, summary);
     Integrate();
     PublishProgress(s + 1);
@@ -430,6 +478,8 @@ class World {
       }
       plans_[i].resize(sub_);
       for (int k = 0; k < sub_; ++k) plans_[i][k] = dds::FromMsg(m.a_world()[k]);
+      committed_[i].resize(m.p_world().size());
+      for (std::size_t k = 0; k < m.p_world().size(); ++k) committed_[i][k] = dds::FromMsg(m.p_world()[k]);
       any_fallback_ = any_fallback_ || m.fallback();
       got[i] = true;
       --missing;
@@ -442,6 +492,19 @@ class World {
     f->rounds_sent(rounds_sent_);
     f->predictions_relayed(predictions_relayed_);
     f->startup_s(startup_s_);
+    const CommStats& c = medium_.stats();
+    f->comm_active(medium_.active());
+    f->comm_sent(c.sent);
+    f->comm_delivered(c.delivered);
+    f->comm_dropped(c.dropped);
+    f->comm_out_of_range(c.out_of_range);
+    f->comm_delayed(c.delayed);
+    f->comm_silenced(c.silenced);
+    f->comm_uses_live(c.uses_live);
+    f->comm_uses_shifted(c.uses_shifted);
+    f->comm_uses_state(c.uses_state);
+    f->comm_unknown(c.unknown);
+    f->comm_age_sum_s(c.age_sum_s);
   }
 
   void PublishFrame(int s, const SolveSummary& summary) {
@@ -502,6 +565,7 @@ class World {
   int sub_;
   int steps_;
   double margin_;
+  CommMedium medium_;
   dds::Node node_;
   dds::TrajectoryReader traj_in_;
   dds::CommandReader command_in_;
@@ -513,10 +577,14 @@ class World {
 
   std::vector<DroneState> states_;
   std::vector<bool> lost_;
+  std::vector<bool> gone_;
   std::vector<Vec3> last_accel_;
   std::vector<std::vector<Vec3>> plans_;
   std::vector<std::vector<Vec3>> predictions_;
   std::vector<std::vector<int>> neighbour_ids_;
+  std::vector<std::vector<OpponentView>> neighbours_;
+  std::vector<std::vector<Vec3>> committed_;  // each drone's committed plan (positions)
+  const LinkViews* views_ = nullptr;
   std::vector<Report> reports_;
   std::vector<int> initial_side_;
   std::vector<msg::LostEvent> lost_now_;

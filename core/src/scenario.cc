@@ -74,6 +74,7 @@ void AddGroup(const Vec3& centre, const Vec3& half, int count, const Vec3& e0, i
 Scenario MakeScenario(const ScenarioSpec& spec, const GameParams& game) {
   Scenario s;
   s.obstacles.ground_plane = spec.ground;
+  s.seed = spec.seed;
   Rng rng(spec.seed);
   const double z = spec.altitude_m;
   const Vec3 box_half(2.5, 1.0, 0.5);  // 5 x 2 x 1 m

@@ -17,10 +17,17 @@ int SubstepsPerPeriod(const ControlOptions& control, const GameParams& game) {
   return static_cast<int>(std::lround(control.period_s / game.step_s));
 }
 
+Vec3 FallbackAccel(LostFallback mode, const DroneState& x, const Vec3& last_accel,
+                   const GameParams& game) {
+  if (mode == LostFallback::kHold) return last_accel;
+  // Brake to hover: cancel the velocity within one grid step, within the acceleration bound.
+  return ClampNorm(-x.v_world / game.step_s, game.accel_max_mps2);
+}
+
 RunResult RunInProcess(const Scenario& scenario, const GameParams& game,
                        const SolverOptions& solver_options, const ControlOptions& control,
                        const SimOptions& sim, RunMetrics* metrics, StepObserver* observer,
-                       const std::atomic<bool>* stop) {
+                       const std::atomic<bool>* stop, const CommOptions& comm) {
   const auto t0 = std::chrono::steady_clock::now();
   const int n = static_cast<int>(scenario.drones.size());
   const int steps = ControlSteps(control, sim);
@@ -37,13 +44,45 @@ RunResult RunInProcess(const Scenario& scenario, const GameParams& game,
   }
 
   RunResult result;
+  // Under communication faults: what each drone knows of the others, crashed planners, and the
+  // states planners observe of themselves (comm.h). Off, none of it runs.
+  CommMedium medium(comm, scenario.seed, scenario, game, control.period_s);
+  result.comm_active = medium.active();
+  std::vector<bool> dead(n, false);
+  std::vector<Vec3> last_accel(n, Vec3::Zero());
+  std::vector<DroneState> observed(n);
+  std::vector<const std::vector<Vec3>*> plans(n);
   int s = 0;
   for (; s < steps; ++s) {
     if (stop && stop->load()) break;
     const double t = s * control.period_s;
-    const SolveSummary summary = control.rounds == 0 ? solver.Solve(states, desired, sub)
-                                                     : solver.SolveRounds(states, desired, sub, control.rounds);
-    for (int i = 0; i < n; ++i) accel[i] = solver.agent(i).trajectory().a_world[0];
+    SolveContext context;
+    std::vector<bool> active(n, true);
+    if (medium.active()) {
+      for (int i = 0; i < n; ++i) {
+        if (!dead[i] && medium.Crashed(i, t)) {
+          dead[i] = true;
+          result.lost.push_back({i, s, t, "crash (comm.crash)"});
+        }
+        active[i] = !dead[i];
+        observed[i] = medium.ObserveOwn(i, s, states[i]);
+      }
+      context.views = &medium.BeginStep(s, states, dead);
+      context.active = &active;
+    }
+    const std::span<const DroneState> planned = medium.active() ? std::span<const DroneState>(observed)
+                                                                : std::span<const DroneState>(states);
+    const SolveSummary summary =
+        control.rounds == 0 ? solver.Solve(planned, desired, sub, context)
+                            : solver.SolveRounds(planned, desired, sub, control.rounds, context);
+    for (int i = 0; i < n; ++i) {
+      accel[i] = dead[i] ? FallbackAccel(control.lost_fallback, states[i], last_accel[i], game)
+                         : solver.agent(i).trajectory().a_world[0];
+    }
+    if (medium.active()) {
+      for (int i = 0; i < n; ++i) plans[i] = dead[i] ? nullptr : &solver.agent(i).trajectory().p_world;
+      medium.EndStep(s, plans);
+    }
     metrics->Observe(t, states);
     metrics->ObserveSolve(summary);
     if (observer) observer->OnStep({s, t, states, accel, &solver, &summary});
@@ -51,10 +90,14 @@ RunResult RunInProcess(const Scenario& scenario, const GameParams& game,
     for (int i = 0; i < n; ++i) {
       const Trajectory& plan = solver.agent(i).trajectory();
       for (int k = 0; k < sub; ++k) {
-        states[i] = DoubleIntegrator::ExactStep(states[i], plan.a_world[k], game.step_s);
+        const Vec3 a = dead[i] ? FallbackAccel(control.lost_fallback, states[i], last_accel[i], game)
+                               : plan.a_world[k];
+        states[i] = DoubleIntegrator::ExactStep(states[i], a, game.step_s);
+        last_accel[i] = a;
       }
     }
   }
+  result.comm = medium.stats();
   // The state the last period led to closes the last interval (crossings, distances).
   metrics->Observe(s * control.period_s, states);
   result.steps = s;

@@ -259,6 +259,7 @@ JointSolver::JointSolver(const GameParams& game, const SolverOptions& options,
   agents_.reserve(num_drones);
   for (int i = 0; i < num_drones; ++i) agents_.emplace_back(game_, obstacles, model_);
   positions_.resize(num_drones);
+  positions_live_.resize(num_drones);
   neighbours_.resize(num_drones);
   residuals_.resize(num_drones);
   pool_ = std::make_unique<ParallelFor>(std::min(options.threads, num_drones));
@@ -287,30 +288,59 @@ void FindNeighbourIds(std::span<const std::vector<Vec3>* const> positions, doubl
   }
 }
 
-void JointSolver::FindNeighbours() {
+void JointSolver::FindNeighbours(const std::vector<const std::vector<Vec3>*>& live,
+                                 const SolveContext& c) {
   const int n = size();
-  for (int i = 0; i < n; ++i) positions_[i] = &agents_[i].trajectory().p_world;
-  FindNeighbourIds(positions_, agents_.front().cost().cutoff_m(), &neighbour_ids_);
+  const double margin = agents_.front().cost().cutoff_m();
+  if (!c.views) {
+    for (int i = 0; i < n; ++i) positions_[i] = Active(c, i) ? live[i] : nullptr;
+    FindNeighbourIds(positions_, margin, &neighbour_ids_);
+    for (int i = 0; i < n; ++i) {
+      neighbours_[i].clear();
+      for (int j : neighbour_ids_[i]) neighbours_[i].push_back({j, live[j]});
+    }
+    return;
+  }
+  // Under faults the culling is per receiver: drone i's box against its own view of each j.
+  live_boxes_.resize(n);
+  for (int i = 0; i < n; ++i) {
+    if (Active(c, i)) live_boxes_[i] = BoundingBox(*live[i]);
+  }
   for (int i = 0; i < n; ++i) {
     neighbours_[i].clear();
-    for (int j : neighbour_ids_[i]) neighbours_[i].push_back({j, &agents_[j].trajectory().p_world});
+    if (!Active(c, i)) continue;
+    for (const LinkView& v : (*c.views)[i]) {
+      if (v.live && !Active(c, v.id)) continue;
+      const std::vector<Vec3>* p = v.live ? live[v.id] : v.p_world;
+      const Box b = v.live ? live_boxes_[v.id] : BoundingBox(*p);
+      if (live_boxes_[i].Overlaps(b, margin)) neighbours_[i].push_back({v.id, p});
+    }
   }
 }
 
 SolveSummary JointSolver::Solve(std::span<const DroneState> states,
-                                std::span<const DesiredVelocity> desired, int shift) {
+                                std::span<const DesiredVelocity> desired, int shift,
+                                const SolveContext& context) {
   DG_CHECK(static_cast<int>(states.size()) == size() && desired.size() == states.size(),
            "state count does not match the solver");
   const auto t0 = std::chrono::steady_clock::now();
-  for (int i = 0; i < size(); ++i) agents_[i].Begin(states[i], desired[i], options_.warm_start, shift);
+  const SolveContext& c = context;
+  for (int i = 0; i < size(); ++i) {
+    if (Active(c, i)) agents_[i].Begin(states[i], desired[i], options_.warm_start, shift);
+  }
+  for (int i = 0; i < size(); ++i) positions_live_[i] = &agents_[i].trajectory().p_world;
 
   SolveSummary s = IterateWithRetries(
       options_,
       [&](double a) {
         // Phase 1: every prediction from one guess. Phase 2: every sweep from that one snapshot.
-        pool_->Run(size(), [&](int i) { agents_[i].Forward(); });
-        FindNeighbours();
-        pool_->Run(size(), [&](int i) { residuals_[i] = agents_[i].BackwardRelax(neighbours_[i], a); });
+        pool_->Run(size(), [&](int i) {
+          if (Active(c, i)) agents_[i].Forward();
+        });
+        FindNeighbours(positions_live_, c);
+        pool_->Run(size(), [&](int i) {
+          residuals_[i] = Active(c, i) ? agents_[i].BackwardRelax(neighbours_[i], a) : 0.0;
+        });
         double r = 0.0;
         for (double ri : residuals_) r = std::isfinite(ri) ? std::max(r, ri) : kInf;
         return r;
@@ -319,20 +349,20 @@ SolveSummary JointSolver::Solve(std::span<const DroneState> states,
         for (AgentSolver& ag : agents_) ag.Restart();
       });
 
-  if (s.termination == Termination::kDiverged) {
-    for (AgentSolver& ag : agents_) ag.Fallback();
-    s.fallback = true;
-  } else {
-    for (AgentSolver& ag : agents_) {
+  for (int i = 0; i < size(); ++i) {
+    if (!Active(c, i)) continue;
+    AgentSolver& ag = agents_[i];
+    if (s.termination == Termination::kDiverged) {
+      ag.Fallback();
+      s.fallback = true;
+    } else if (!ag.FinishOrFallback()) {
       // Not expected after a finite residual; never let it reach a plan. Per drone, as a
       // distributed planner can only decide for its own drone.
-      if (!ag.FinishOrFallback()) {
-        s.termination = Termination::kDiverged;
-        s.fallback = true;
-      }
+      s.termination = Termination::kDiverged;
+      s.fallback = true;
     }
+    ag.Accept();
   }
-  for (AgentSolver& ag : agents_) ag.Accept();
   s.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return s;
 }
@@ -346,14 +376,19 @@ Termination Worse(Termination a, Termination b) {
 
 SolveSummary JointSolver::SolveRounds(std::span<const DroneState> states,
                                       std::span<const DesiredVelocity> desired, int shift,
-                                      int rounds) {
+                                      int rounds, const SolveContext& context) {
   DG_CHECK(static_cast<int>(states.size()) == size() && desired.size() == states.size(),
            "state count does not match the solver");
   DG_CHECK(rounds >= 1, "rounds must be >= 1");
   const auto t0 = std::chrono::steady_clock::now();
   const int n = size();
-  for (int i = 0; i < n; ++i) agents_[i].Begin(states[i], desired[i], options_.warm_start, shift);
-  pool_->Run(n, [&](int i) { agents_[i].Forward(); });
+  const SolveContext& c = context;
+  for (int i = 0; i < n; ++i) {
+    if (Active(c, i)) agents_[i].Begin(states[i], desired[i], options_.warm_start, shift);
+  }
+  pool_->Run(n, [&](int i) {
+    if (Active(c, i)) agents_[i].Forward();
+  });
   snapshot_.resize(n);
   local_.assign(n, SolveSummary{});
   std::vector<int> iterations(n, 0);
@@ -364,17 +399,16 @@ SolveSummary JointSolver::SolveRounds(std::span<const DroneState> states,
   for (int r = 0; r < rounds; ++r) {
     // Every drone answers the predictions of the round before, as distributed planners do.
     for (int i = 0; i < n; ++i) {
-      snapshot_[i] = agents_[i].trajectory().p_world;
-      positions_[i] = &snapshot_[i];
+      if (Active(c, i)) snapshot_[i] = agents_[i].trajectory().p_world;
+      positions_live_[i] = &snapshot_[i];
     }
-    FindNeighbourIds(positions_, agents_.front().cost().cutoff_m(), &neighbour_ids_);
-    for (int i = 0; i < n; ++i) {
-      neighbours_[i].clear();
-      for (int j : neighbour_ids_[i]) neighbours_[i].push_back({j, &snapshot_[j]});
-    }
-    pool_->Run(n, [&](int i) { local_[i] = agents_[i].BestResponse(neighbours_[i], options_); });
+    FindNeighbours(positions_live_, c);
+    pool_->Run(n, [&](int i) {
+      if (Active(c, i)) local_[i] = agents_[i].BestResponse(neighbours_[i], options_);
+    });
     double residual = 0.0;
     for (int i = 0; i < n; ++i) {
+      if (!Active(c, i)) continue;
       iterations[i] += local_[i].iterations;
       residual = std::isfinite(local_[i].residual) ? std::max(residual, local_[i].residual) : kInf;
       s.termination = Worse(s.termination, local_[i].termination);
@@ -382,6 +416,7 @@ SolveSummary JointSolver::SolveRounds(std::span<const DroneState> states,
     s.residual = residual;
   }
   for (int i = 0; i < n; ++i) {
+    if (!Active(c, i)) continue;
     s.iterations = std::max(s.iterations, iterations[i]);
     // A plan is a fallback when the last best response fell back or the plan is not finite.
     const bool finite = agents_[i].FinishOrFallback();

@@ -50,8 +50,12 @@ const Names<ProximityGradient> kGradientNames = {{"as_written", ProximityGradien
 const Names<PredictionModel> kPredictionNames = {{"euler", PredictionModel::kEuler},
                                                  {"exact", PredictionModel::kExact}};
 
-const Names<SwarmOptions::LostFallback> kLostFallbackNames = {
-    {"hover", SwarmOptions::LostFallback::kHover}, {"hold", SwarmOptions::LostFallback::kHold}};
+const Names<LostFallback> kLostFallbackNames = {{"hover", LostFallback::kHover},
+                                               {"hold", LostFallback::kHold}};
+const Names<JitterDistribution> kJitterNames = {{"uniform", JitterDistribution::kUniform},
+                                                {"exponential", JitterDistribution::kExponential},
+                                                {"halfnormal", JitterDistribution::kHalfNormal}};
+const Range kProbability{0.0, 1.0, false, false, false, "in [0, 1]"};
 
 /// The one list of every section and key. An archive A provides Section(name, body) and the
 /// typed field calls; readers, the writer and the key lister all walk this list.
@@ -103,9 +107,29 @@ void Visit(A& a, Config& c) {
     a.Int("drones_per_process", &c.swarm.drones_per_process, 1, 100000);
     a.Double("planner_timeout_s", &c.swarm.planner_timeout_s, kPositive);
     a.Double("startup_timeout_s", &c.swarm.startup_timeout_s, kPositive);
-    a.Enum("lost_fallback", &c.swarm.lost_fallback, kLostFallbackNames);
+    a.Enum("lost_fallback", &c.control.lost_fallback, kLostFallbackNames);  // ControlOptions
     a.String("dds_profile", &c.swarm.dds_profile);
     a.IntOrWord("domain", &c.swarm.domain, 0, 200, "auto", -1);
+  });
+  a.Section("comm", [&] {
+    LinkFaults& f = c.comm.faults;
+    a.Double("delay_s", &f.delay_s, kNonNegative);
+    a.Double("jitter_s", &f.jitter_s, kNonNegative);
+    a.Enum("jitter_distribution", &f.jitter, kJitterNames);
+    a.Double("loss", &f.loss, kProbability);
+    a.Double("burst_enter", &f.burst_enter, kProbability);
+    a.Double("burst_leave", &f.burst_leave, kUnitOpenClosed);
+    a.Double("burst_loss", &f.burst_loss, kProbability);
+    a.Double("range_m", &f.range_m, kPositiveOrInf);
+    a.Double("loss_per_m", &f.loss_per_m, kNonNegative);
+    a.Double("position_noise_m", &c.comm.position_noise_m, kNonNegative);
+    a.Double("velocity_noise_mps", &c.comm.velocity_noise_mps, kNonNegative);
+    a.Double("own_position_noise_m", &c.comm.own_position_noise_m, kNonNegative);
+    a.Double("own_velocity_noise_mps", &c.comm.own_velocity_noise_mps, kNonNegative);
+    a.Double("max_age_s", &c.comm.max_age_s, kNonNegative);
+    a.String("overrides", &c.comm_text.overrides);
+    a.String("silent", &c.comm_text.silent);
+    a.String("crash", &c.comm_text.crash);
   });
 }
 
@@ -350,6 +374,143 @@ class Lister {
   std::string section_;
 };
 
+std::vector<std::string> Split(const std::string& s, char sep) {
+  std::vector<std::string> out;
+  std::string cur;
+  for (char ch : s) {
+    if (ch == sep) {
+      out.push_back(cur);
+      cur.clear();
+    } else {
+      cur += ch;
+    }
+  }
+  out.push_back(cur);
+  return out;
+}
+
+std::string Trim(const std::string& s) {
+  const auto a = s.find_first_not_of(" \t");
+  if (a == std::string::npos) return "";
+  return s.substr(a, s.find_last_not_of(" \t") - a + 1);
+}
+
+/// A number of a comm mini-language entry; `what` names it in the message.
+double Number(const std::string& text, const std::string& what) {
+  std::size_t used = 0;
+  double v = 0.0;
+  try {
+    v = std::stod(text, &used);
+  } catch (const std::exception&) {
+    used = 0;
+  }
+  if (used == 0 || used != text.size() || std::isnan(v)) {
+    throw InputError(what + ": expected a number, got '" + text + "'");
+  }
+  return v;
+}
+
+int DroneId(const std::string& text, const std::string& what, int drones) {
+  const double v = Number(text, what);
+  if (v != std::floor(v) || v < 0 || v >= drones) {
+    throw InputError(what + ": expected a drone id in [0, " + std::to_string(drones - 1) + "], got '" + text + "'");
+  }
+  return static_cast<int>(v);
+}
+
+/// comm.overrides, comm.silent, comm.crash (docs/comm.md), checked against the scenario.
+void ResolveComm(Config& c, const Reader& r) {
+  const int drones = c.scenario.drones;
+  auto where = [&](const char* key) { return r.Location(std::string("comm.") + key) + ": comm." + key; };
+  c.comm.overrides.clear();
+  for (const std::string& raw : Split(c.comm_text.overrides, ';')) {
+    const std::string entry = Trim(raw);
+    if (entry.empty()) continue;
+    const std::string what = where("overrides") + " '" + entry + "'";
+    const auto colon = entry.find(':');
+    if (colon == std::string::npos) throw InputError(what + ": expected 'group=G: key=value, ...' or 'drone=D: ...'");
+    LinkOverride o;
+    o.faults = c.comm.faults;  // what it does not name stays as the section says
+    const std::string sel = Trim(entry.substr(0, colon));
+    if (sel.rfind("group=", 0) == 0) {
+      const double g = Number(Trim(sel.substr(6)), what);
+      if (g != 0 && g != 1) throw InputError(what + ": group must be 0 or 1");
+      o.group = static_cast<int>(g);
+    } else if (sel.rfind("drone=", 0) == 0) {
+      o.drone = DroneId(Trim(sel.substr(6)), what, drones);
+    } else {
+      throw InputError(what + ": expected group=G or drone=D before ':'");
+    }
+    for (const std::string& kv_raw : Split(entry.substr(colon + 1), ',')) {
+      const std::string kv = Trim(kv_raw);
+      if (kv.empty()) continue;
+      const auto eq = kv.find('=');
+      if (eq == std::string::npos) throw InputError(what + ": expected key=value, got '" + kv + "'");
+      const std::string k = Trim(kv.substr(0, eq)), v = Trim(kv.substr(eq + 1));
+      auto prob = [&](double* dst, bool open_zero) {
+        const double x = Number(v, what + " " + k);
+        if (x < 0 || x > 1 || (open_zero && x == 0)) throw InputError(what + ": " + k + " must be in " + (open_zero ? "(0, 1]" : "[0, 1]") + ", got " + v);
+        *dst = x;
+      };
+      auto nonneg = [&](double* dst) {
+        const double x = Number(v, what + " " + k);
+        if (x < 0) throw InputError(what + ": " + k + " must be >= 0, got " + v);
+        *dst = x;
+      };
+      LinkFaults& f = o.faults;
+      if (k == "delay_s") nonneg(&f.delay_s);
+      else if (k == "jitter_s") nonneg(&f.jitter_s);
+      else if (k == "loss") prob(&f.loss, false);
+      else if (k == "burst_enter") prob(&f.burst_enter, false);
+      else if (k == "burst_leave") prob(&f.burst_leave, true);
+      else if (k == "burst_loss") prob(&f.burst_loss, false);
+      else if (k == "loss_per_m") nonneg(&f.loss_per_m);
+      else if (k == "range_m") {
+        const double x = v == ".inf" ? kInf : Number(v, what + " " + k);
+        if (!(x > 0)) throw InputError(what + ": range_m must be > 0, got " + v);
+        f.range_m = x;
+      } else if (k == "jitter_distribution") {
+        bool found = false;
+        for (const auto& [name, value] : kJitterNames) {
+          if (v == name) { f.jitter = value; found = true; }
+        }
+        if (!found) throw InputError(what + ": unknown jitter_distribution '" + v + "' (one of: uniform, exponential, halfnormal)");
+      } else {
+        throw InputError(what + ": unknown key '" + k + "' (delay_s, jitter_s, jitter_distribution, loss, burst_enter, burst_leave, burst_loss, range_m, loss_per_m)");
+      }
+    }
+    c.comm.overrides.push_back(o);
+  }
+  // "drone@from-to, ..." and "drone@at, ..."
+  c.comm.silent.clear();
+  for (const std::string& raw : Split(c.comm_text.silent, ',')) {
+    const std::string e = Trim(raw);
+    if (e.empty()) continue;
+    const std::string what = where("silent") + " '" + e + "'";
+    const auto at = e.find('@'), dash = e.find('-', e.find('@') + 1);
+    if (at == std::string::npos || dash == std::string::npos) throw InputError(what + ": expected drone@from_s-to_s");
+    SilentInterval q;
+    q.drone = DroneId(Trim(e.substr(0, at)), what, drones);
+    q.from_s = Number(Trim(e.substr(at + 1, dash - at - 1)), what);
+    q.to_s = Number(Trim(e.substr(dash + 1)), what);
+    if (!(q.from_s >= 0 && q.to_s > q.from_s)) throw InputError(what + ": expected 0 <= from_s < to_s");
+    c.comm.silent.push_back(q);
+  }
+  c.comm.crash.clear();
+  for (const std::string& raw : Split(c.comm_text.crash, ',')) {
+    const std::string e = Trim(raw);
+    if (e.empty()) continue;
+    const std::string what = where("crash") + " '" + e + "'";
+    const auto at = e.find('@');
+    if (at == std::string::npos) throw InputError(what + ": expected drone@at_s");
+    CrashEvent ce;
+    ce.drone = DroneId(Trim(e.substr(0, at)), what, drones);
+    ce.at_s = Number(Trim(e.substr(at + 1)), what);
+    if (!(ce.at_s >= 0)) throw InputError(what + ": at_s must be >= 0");
+    c.comm.crash.push_back(ce);
+  }
+}
+
 void CheckConsistency(const Config& c, const Reader& r) {
   std::string why;
   const GameParams& g = c.game;
@@ -428,6 +589,7 @@ Config ParseConfig(const std::string& yaml_text, const std::string& source,
   Visit(r, c);
   r.CheckSections();
   CheckConsistency(c, r);
+  ResolveComm(c, r);
   return c;
 }
 

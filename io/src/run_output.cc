@@ -110,6 +110,33 @@ std::string SummaryJson(const std::string& mode, const Config& config, const Run
   j.Field("unconverged_steps", m.unconverged_steps());
   j.Field("diverged_steps", m.diverged_steps());
   j.EndObject();
+  // The communication fault model (docs/comm.md); all zero when it is off.
+  const CommStats& c = result.comm;
+  j.BeginObject("comm");
+  j.Field("active", result.comm_active);
+  j.Field("sent", c.sent);
+  j.Field("delivered", c.delivered);
+  j.Field("dropped", c.dropped);
+  j.Field("dropped_share", c.dropped_share());
+  j.Field("out_of_range", c.out_of_range);
+  j.Field("delayed", c.delayed);
+  j.Field("silenced", c.silenced);
+  j.Field("uses_live", c.uses_live);
+  j.Field("uses_shifted", c.uses_shifted);
+  j.Field("uses_constant_velocity", c.uses_state);
+  j.Field("unknown_pairs", c.unknown);
+  j.Field("mean_prediction_age_s", c.mean_prediction_age_s());
+  j.EndObject();
+  j.BeginArray("lost_drones");
+  for (const LostDrone& l : result.lost) {
+    j.BeginObject();
+    j.Field("drone", l.drone);
+    j.Field("step", l.step);
+    j.Field("time_s", l.t_s);
+    j.Field("reason", l.reason);
+    j.EndObject();
+  }
+  j.EndArray();
   if (extra) extra(j);
   j.EndObject();
   return j.str();

@@ -174,7 +174,7 @@ int RunSweep(const SweepSpec& spec, const std::vector<SweepRun>& runs, const std
       RunWriter writer(dir, run.config, scenario, spec.keep_runs);
       const RunResult result = RunInProcess(scenario, run.config.game, run.config.solver,
                                             run.config.control, run.config.sim, &metrics,
-                                            &writer, nullptr);
+                                            &writer, nullptr, run.config.comm);
       writer.Finish("inprocess", result, metrics);
       std::ostringstream row;
       row << name;
@@ -186,7 +186,9 @@ int RunSweep(const SweepSpec& spec, const std::vector<SweepRun>& runs, const std
           << FormatDouble(metrics.mean_passage_speed_mps()) << "," << metrics.crossings().size()
           << "," << FormatDouble(metrics.mean_iterations()) << ","
           << FormatDouble(metrics.max_residual()) << "," << metrics.unconverged_steps() << ","
-          << metrics.diverged_steps() << "," << FormatDouble(result.wall_time_s);
+          << metrics.diverged_steps() << "," << FormatDouble(result.wall_time_s) << ","
+          << FormatDouble(result.comm.dropped_share()) << ","
+          << FormatDouble(result.comm.mean_prediction_age_s());
       rows[i] = row.str();
       complete[i] = result.complete;
       std::lock_guard<std::mutex> lock(print);
@@ -209,7 +211,7 @@ int RunSweep(const SweepSpec& spec, const std::vector<SweepRun>& runs, const std
   table +=
       ",seed,complete,min_distance_m,min_distance_time_s,avg_speed_desired_mps,"
       "mean_passage_speed_mps,crossings,mean_iterations,max_residual,unconverged_steps,"
-      "diverged_steps,wall_time_s\n";
+      "diverged_steps,wall_time_s,comm_dropped_share,comm_mean_prediction_age_s\n";
   for (const auto& r : rows) table += r + "\n";
   WriteFile(out_dir + "/table.csv", table);
   int incomplete = 0;

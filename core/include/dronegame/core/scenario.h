@@ -48,6 +48,7 @@ struct DroneSetup {
 struct Scenario {
   std::vector<DroneSetup> drones;
   Obstacles obstacles;
+  std::uint64_t seed = 0;  ///< the spec's seed (the fault model draws from it too)
 };
 
 /// Builds the scenario. Throws InputError when it cannot be built (for instance a box that cannot

@@ -5,12 +5,19 @@
 
 #include <atomic>
 #include <span>
+#include <string>
+#include <vector>
 
+#include "dronegame/core/comm.h"
 #include "dronegame/core/metrics.h"
 #include "dronegame/core/scenario.h"
 #include "dronegame/core/solver.h"
 
 namespace dronegame {
+
+/// What a drone does once its planner is gone (lost in a distributed run, or crashed by the
+/// communication fault model): brake to hover, or hold its last acceleration.
+enum class LostFallback { kHover, kHold };
 
 struct ControlOptions {
   /// Control period dt_c [s], a whole multiple of game.step_s and shorter than the horizon.
@@ -20,7 +27,13 @@ struct ControlOptions {
   /// others' predictions of the round before (JointSolver::SolveRounds). Distributed runs do the
   /// same with one planner process per drone and give the same trajectories.
   int rounds = 0;
+  /// YAML key swarm.lost_fallback.
+  LostFallback lost_fallback = LostFallback::kHover;
 };
+
+/// The acceleration a drone without a planner applies over one grid step of length h.
+Vec3 FallbackAccel(LostFallback mode, const DroneState& x, const Vec3& last_accel,
+                   const GameParams& game);
 
 struct SimOptions {
   /// Simulated duration [s], > 0.
@@ -43,11 +56,22 @@ class StepObserver {
   virtual void OnStep(const StepView& view) = 0;
 };
 
+/// A drone whose planner stopped (crash of the fault model, or lost in a distributed run).
+struct LostDrone {
+  int drone = 0;
+  int step = 0;
+  double t_s = 0.0;
+  std::string reason;
+};
+
 struct RunResult {
   bool complete = false;  ///< false when stopped before sim.duration_s
   int steps = 0;
   double sim_time_s = 0.0;
   double wall_time_s = 0.0;
+  bool comm_active = false;  ///< the fault model was on
+  CommStats comm;
+  std::vector<LostDrone> lost;
 };
 
 /// Runs the scenario; metrics accumulate into *metrics. Stops early (complete = false) when *stop
@@ -55,7 +79,7 @@ struct RunResult {
 RunResult RunInProcess(const Scenario& scenario, const GameParams& game,
                        const SolverOptions& solver, const ControlOptions& control,
                        const SimOptions& sim, RunMetrics* metrics, StepObserver* observer,
-                       const std::atomic<bool>* stop);
+                       const std::atomic<bool>* stop, const CommOptions& comm = {});
 
 /// Number of control steps of a run and grid steps per control period.
 int ControlSteps(const ControlOptions& control, const SimOptions& sim);

@@ -16,6 +16,7 @@
 #include <string>
 #include <vector>
 
+#include "dronegame/core/comm.h"
 #include "dronegame/core/cost.h"
 #include "dronegame/core/desired_velocity.h"
 #include "dronegame/core/dynamics.h"
@@ -164,6 +165,15 @@ Box BoundingBox(const std::vector<Vec3>& points);
 void FindNeighbourIds(std::span<const std::vector<Vec3>* const> positions, double margin,
                       std::vector<std::vector<int>>* out);
 
+/// Optional inputs of a joint solve under communication faults (comm.h).
+struct SolveContext {
+  /// What each drone knows of the others; null: every drone sees every other live.
+  const LinkViews* views = nullptr;
+  /// Drones that play; null: all. An inactive drone (a crashed planner) neither plans nor
+  /// counts in the residual, and its agent is left as it was.
+  const std::vector<bool>* active = nullptr;
+};
+
 class JointSolver {
  public:
   JointSolver(const GameParams& game, const SolverOptions& options, const Obstacles& obstacles,
@@ -173,13 +183,14 @@ class JointSolver {
 
   /// Solves the game for one control instant. `shift` is the warm-start shift in grid steps.
   SolveSummary Solve(std::span<const DroneState> states, std::span<const DesiredVelocity> desired,
-                     int shift);
+                     int shift, const SolveContext& context = {});
   /// The practical mode: `rounds` (>= 1) rounds in which every drone plays a whole best response
   /// (solver options) against the others' predictions of the round before (round 0: the warm
   /// starts rolled out). Summary: iterations = the largest sum of a drone's local iterations,
   /// residual = the largest of the last round, the worst termination, attempts = 1.
   SolveSummary SolveRounds(std::span<const DroneState> states,
-                           std::span<const DesiredVelocity> desired, int shift, int rounds);
+                           std::span<const DesiredVelocity> desired, int shift, int rounds,
+                           const SolveContext& context = {});
 
   int size() const { return static_cast<int>(agents_.size()); }
   const AgentSolver& agent(int i) const { return agents_[i]; }
@@ -187,13 +198,18 @@ class JointSolver {
   std::span<const OpponentView> neighbours(int i) const { return neighbours_[i]; }
 
  private:
-  void FindNeighbours();
+  /// Neighbour lists from `live` (each drone's current prediction) and, with views, from what
+  /// each drone knows of the others.
+  void FindNeighbours(const std::vector<const std::vector<Vec3>*>& live, const SolveContext& c);
+  bool Active(const SolveContext& c, int i) const { return !c.active || (*c.active)[i]; }
 
   GameParams game_;
   SolverOptions options_;
   std::shared_ptr<const Dynamics> model_;
   std::vector<AgentSolver> agents_;
   std::vector<const std::vector<Vec3>*> positions_;
+  std::vector<Box> live_boxes_;
+  std::vector<const std::vector<Vec3>*> positions_live_;
   std::vector<std::vector<Vec3>> snapshot_;  // predictions of the round before (SolveRounds)
   std::vector<SolveSummary> local_;
   std::vector<std::vector<int>> neighbour_ids_;

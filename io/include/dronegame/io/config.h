@@ -5,6 +5,7 @@
 #include <string>
 #include <vector>
 
+#include "dronegame/core/comm.h"
 #include "dronegame/core/params.h"
 #include "dronegame/core/scenario.h"
 #include "dronegame/core/simulation.h"
@@ -14,15 +15,12 @@ namespace dronegame {
 
 /// How the distributed simulator runs (issue 3; docs/distributed.md). The in-process run ignores it.
 struct SwarmOptions {
-  enum class LostFallback { kHover, kHold };
   /// Drone planners hosted by one planner process, >= 1.
   int drones_per_process = 1;
   /// Wall-clock time the world waits for a planner's answer before declaring its drones lost [s].
   double planner_timeout_s = 10.0;
   /// Wall-clock time for every process to start and match before the clock starts [s].
   double startup_timeout_s = 120.0;
-  /// What a lost planner's drone does: brake to hover, or hold its last command.
-  LostFallback lost_fallback = LostFallback::kHover;
   /// Fast DDS XML profile file; empty means the project's loopback-only profile.
   std::string dds_profile;
   /// DDS domain id, or -1 (`auto`): the launcher takes a free one on this host.
@@ -36,6 +34,11 @@ struct Config {
   SolverOptions solver;
   SimOptions sim;
   SwarmOptions swarm;
+  CommOptions comm;
+  /// comm.overrides, comm.silent and comm.crash as written (parsed into comm; docs/comm.md).
+  struct CommText {
+    std::string overrides, silent, crash;
+  } comm_text;
 };
 
 /// Reads `path` strictly and applies `overrides` ("section.key=value", as from --set) on top.

@@ -1,0 +1,156 @@
+#pragma once
+// The communication fault model (docs/comm.md): which predicted trajectories reach which drone,
+// when, and what a planner uses instead when nothing fresh arrived. Every decision is a seeded
+// function of (seed, sender, receiver, control step) in simulation time, so the in-process run
+// and the world process of a distributed run (which relays every prediction) make the same ones.
+//
+// A drone's message of control step s is its plan of that step. It reaches drone i:
+//  - live, when it is delivered with no delay: i negotiates against j's current predictions,
+//    round after round, as without faults (loss 0 and delay 0 is exactly the fault-free run);
+//  - late, when delayed: from t_s + delay on, i uses it shifted to the current time while it is
+//    at most max_age_s old;
+//  - never, when lost (independent loss, Gilbert-Elliott bursts, range, loss growing with
+//    distance, a silent or crashed sender). Then i keeps using the newest message it has, and
+//    once that is older than max_age_s predicts j at constant velocity from the state the
+//    message carried, as i observed it (with sensing noise).
+
+#include <cstdint>
+#include <deque>
+#include <limits>
+#include <span>
+#include <string>
+#include <unordered_map>
+#include <vector>
+
+#include "dronegame/core/params.h"
+#include "dronegame/core/scenario.h"
+#include "dronegame/core/types.h"
+
+namespace dronegame {
+
+enum class JitterDistribution { kUniform, kExponential, kHalfNormal };
+
+/// One link class's faults.
+struct LinkFaults {
+  double delay_s = 0.0;    ///< constant delay [s], >= 0
+  double jitter_s = 0.0;   ///< jitter scale [s], >= 0: uniform on [0, j], exponential of mean j, |N(0, j)|
+  JitterDistribution jitter = JitterDistribution::kUniform;
+  double loss = 0.0;          ///< independent loss probability, [0, 1]
+  double burst_enter = 0.0;   ///< Gilbert-Elliott: P(good -> bad) per message, [0, 1]
+  double burst_leave = 1.0;   ///< P(bad -> good) per message, (0, 1]
+  double burst_loss = 1.0;    ///< loss probability in the bad state, [0, 1]
+  double range_m = std::numeric_limits<double>::infinity();  ///< nothing arrives beyond, > 0
+  double loss_per_m = 0.0;    ///< extra loss probability per metre of distance, >= 0
+};
+
+/// Overrides for the links one drone or one group sends or receives on (docs/comm.md).
+struct LinkOverride {
+  int group = -1;  ///< this group's links, or
+  int drone = -1;  ///< this drone's links
+  LinkFaults faults;
+};
+
+struct SilentInterval {
+  int drone = 0;
+  double from_s = 0.0, to_s = 0.0;  ///< publishes nothing in [from, to)
+};
+struct CrashEvent {
+  int drone = 0;
+  double at_s = 0.0;  ///< its planner stops for good at the first control instant >= at_s
+};
+
+struct CommOptions {
+  LinkFaults faults;
+  std::vector<LinkOverride> overrides;  ///< the first that matches the receiver, else the sender
+  double position_noise_m = 0.0;   ///< std dev of the observed position of another drone
+  double velocity_noise_mps = 0.0; ///< std dev of the observed velocity of another drone
+  double own_position_noise_m = 0.0;
+  double own_velocity_noise_mps = 0.0;
+  double max_age_s = 1.0;  ///< older predictions give way to constant velocity from the last state
+  std::vector<SilentInterval> silent;
+  std::vector<CrashEvent> crash;
+
+  /// False when nothing above differs from a perfect network (the fault-free code path runs).
+  bool Active() const;
+};
+
+/// What drone i knows of drone j during one control step's negotiation.
+struct LinkView {
+  int id = -1;
+  bool live = false;                          ///< j's current predictions, round by round
+  const std::vector<Vec3>* p_world = nullptr;  ///< otherwise this fixed prediction
+};
+/// Per receiver, the senders it knows of, ids ascending.
+using LinkViews = std::vector<std::vector<LinkView>>;
+
+struct CommStats {
+  long long sent = 0;          ///< link messages (sender, receiver, step) of live senders
+  long long delivered = 0;
+  long long dropped = 0;       ///< lost (independent, burst, distance, range)
+  long long out_of_range = 0;  ///< of which beyond range_m
+  long long delayed = 0;       ///< delivered with a delay > 0
+  long long silenced = 0;      ///< not sent: silent or crashed sender
+  long long uses_live = 0;     ///< views: live
+  long long uses_shifted = 0;  ///< a late or older message, shifted to the current time
+  long long uses_state = 0;    ///< constant velocity from the last known state
+  long long unknown = 0;       ///< pairs with nothing ever received
+  double age_sum_s = 0.0;      ///< over views, live ones counting 0
+  double dropped_share() const { return sent ? static_cast<double>(dropped) / static_cast<double>(sent) : 0.0; }
+  double mean_prediction_age_s() const {
+    const long long n = uses_live + uses_shifted + uses_state;
+    return n ? age_sum_s / static_cast<double>(n) : 0.0;
+  }
+};
+
+/// The simulated network between the drones' planners.
+class CommMedium {
+ public:
+  CommMedium(const CommOptions& options, std::uint64_t seed, const Scenario& scenario,
+             const GameParams& game, double period_s);
+
+  bool active() const { return active_; }
+  /// Whether drone i's planner has crashed by time t.
+  bool Crashed(int i, double t_s) const;
+  /// Start of control step s: decides every link's message of this step (the true states give
+  /// the distances; `dead[j]`: j sends nothing), delivers what has arrived by t_s, and returns
+  /// the views every drone negotiates with.
+  const LinkViews& BeginStep(int s, std::span<const DroneState> states,
+                             const std::vector<bool>& dead);
+  /// The state drone i's planner observes of itself at step s (own-state noise).
+  DroneState ObserveOwn(int i, int s, const DroneState& truth) const;
+  /// End of step s: the plan (predicted positions) each drone committed to; null for dead ones.
+  void EndStep(int s, std::span<const std::vector<Vec3>* const> plans);
+  const CommStats& stats() const { return stats_; }
+
+ private:
+  struct Link {
+    bool bad = false;       // Gilbert-Elliott state
+    int newest = -1;        // newest stamp arrived
+    std::vector<std::pair<int, double>> pending;  // (stamp, arrival time) in flight
+  };
+  const LinkFaults& FaultsOf(int sender, int receiver) const;
+  double Uniform(std::uint64_t stream, std::uint64_t a, std::uint64_t b, std::uint64_t c) const;
+  double Normal(std::uint64_t stream, std::uint64_t a, std::uint64_t b, std::uint64_t c) const;
+  bool Silent(int j, double t_s) const;
+  const std::vector<Vec3>* StaleView(int i, int j, int stamp, int s);
+
+  CommOptions options_;
+  std::uint64_t seed_;
+  bool active_;
+  int n_;
+  int steps_;     // grid steps K
+  int sub_;       // grid steps per control period
+  double h_, period_s_;
+  std::vector<int> group_;
+  std::vector<Link> links_;                       // [receiver * n + sender]
+  std::vector<std::vector<DroneState>> states_;   // true states per step, [s][j]
+  std::vector<std::vector<std::vector<Vec3>>> plans_;  // ring of plans, [s % ring][j]
+  int ring_ = 1;
+  std::vector<bool> live_;                        // [receiver * n + sender], this step
+  std::deque<std::vector<Vec3>> view_store_;      // this step's stale views (stable addresses)
+  std::unordered_map<long long, int> view_index_;  // shared views: key -> slot
+  LinkViews views_;
+  CommStats stats_;
+};
+
+}  // namespace dronegame

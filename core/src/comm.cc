@@ -1,0 +1,248 @@
+#include "dronegame/core/comm.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "dronegame/core/error.h"
+
+namespace dronegame {
+
+namespace {
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+// Streams of the counter-based generator: one per kind of decision.
+enum Stream : std::uint64_t { kLoss = 1, kBurst, kJitter, kNoise, kOwnNoise, kDistance };
+
+std::uint64_t Mix(std::uint64_t x) {  // splitmix64's finaliser
+  x += 0x9E3779B97F4A7C15ULL;
+  x = (x ^ (x >> 30)) * 0xBF58476D1CE4E5B9ULL;
+  x = (x ^ (x >> 27)) * 0x94D049BB133111EBULL;
+  return x ^ (x >> 31);
+}
+
+bool Differs(const LinkFaults& f) {
+  const LinkFaults none;
+  return f.delay_s != none.delay_s || f.jitter_s != none.jitter_s || f.loss != none.loss ||
+         f.burst_enter != none.burst_enter || std::isfinite(f.range_m) || f.loss_per_m != none.loss_per_m;
+}
+
+}  // namespace
+
+bool CommOptions::Active() const {
+  if (Differs(faults) || !silent.empty() || !crash.empty()) return true;
+  if (position_noise_m > 0 || velocity_noise_mps > 0 || own_position_noise_m > 0 ||
+      own_velocity_noise_mps > 0)
+    return true;
+  for (const LinkOverride& o : overrides) {
+    if (Differs(o.faults)) return true;
+  }
+  return false;
+}
+
+CommMedium::CommMedium(const CommOptions& options, std::uint64_t seed, const Scenario& scenario,
+                       const GameParams& game, double period_s)
+    : options_(options),
+      seed_(Mix(seed ^ 0xC0AA5EEDULL)),
+      active_(options.Active()),
+      n_(static_cast<int>(scenario.drones.size())),
+      steps_(game.steps()),
+      sub_(static_cast<int>(std::lround(period_s / game.step_s))),
+      h_(game.step_s),
+      period_s_(period_s) {
+  for (const DroneSetup& d : scenario.drones) group_.push_back(d.group);
+  links_.resize(static_cast<std::size_t>(n_) * n_);
+  live_.assign(static_cast<std::size_t>(n_) * n_, false);
+  views_.resize(n_);
+  // Plans are kept as long as they may be used shifted: max_age_s, plus the longest delay.
+  double longest = options.faults.delay_s + 10.0 * options.faults.jitter_s;
+  for (const LinkOverride& o : options.overrides) {
+    longest = std::max(longest, o.faults.delay_s + 10.0 * o.faults.jitter_s);
+  }
+  ring_ = static_cast<int>(std::ceil((options.max_age_s + longest) / period_s)) + 2;
+  plans_.assign(ring_, std::vector<std::vector<Vec3>>(n_));
+}
+
+double CommMedium::Uniform(std::uint64_t stream, std::uint64_t a, std::uint64_t b,
+                           std::uint64_t c) const {
+  std::uint64_t x = Mix(seed_ ^ Mix(stream));
+  x = Mix(x ^ a);
+  x = Mix(x ^ (b + 0x100000000ULL));
+  x = Mix(x ^ (c + 0x200000000ULL));
+  return static_cast<double>(x >> 11) * 0x1.0p-53;
+}
+
+double CommMedium::Normal(std::uint64_t stream, std::uint64_t a, std::uint64_t b,
+                          std::uint64_t c) const {
+  // Box-Muller from two draws of the same counter with distinct sub-streams.
+  const double u1 = 1.0 - Uniform(stream, a, b, c);       // (0, 1]
+  const double u2 = Uniform(stream + 1000, a, b, c);
+  return std::sqrt(-2.0 * std::log(u1)) * std::cos(2.0 * M_PI * u2);
+}
+
+const LinkFaults& CommMedium::FaultsOf(int sender, int receiver) const {
+  for (int end : {receiver, sender}) {
+    for (const LinkOverride& o : options_.overrides) {
+      if (o.drone == end || (o.drone < 0 && o.group == group_[end])) return o.faults;
+    }
+  }
+  return options_.faults;
+}
+
+bool CommMedium::Silent(int j, double t_s) const {
+  for (const SilentInterval& q : options_.silent) {
+    if (q.drone == j && t_s >= q.from_s && t_s < q.to_s) return true;
+  }
+  return false;
+}
+
+bool CommMedium::Crashed(int i, double t_s) const {
+  for (const CrashEvent& c : options_.crash) {
+    if (c.drone == i && t_s >= c.at_s - 1e-9) return true;
+  }
+  return false;
+}
+
+DroneState CommMedium::ObserveOwn(int i, int s, const DroneState& truth) const {
+  if (options_.own_position_noise_m <= 0 && options_.own_velocity_noise_mps <= 0) return truth;
+  DroneState x = truth;
+  for (int a = 0; a < 3; ++a) {
+    x.p_world[a] += options_.own_position_noise_m * Normal(kOwnNoise, i, s, a);
+    x.v_world[a] += options_.own_velocity_noise_mps * Normal(kOwnNoise, i, s, 3 + a);
+  }
+  return x;
+}
+
+const std::vector<Vec3>* CommMedium::StaleView(int i, int j, int stamp, int s) {
+  const double age = (s - stamp) * period_s_;
+  const std::vector<Vec3>& plan = plans_[stamp % ring_][j];
+  const bool shifted = age <= options_.max_age_s + 1e-9 && s - stamp < ring_ && !plan.empty();
+  const bool noisy = options_.position_noise_m > 0 || options_.velocity_noise_mps > 0;
+  stats_.age_sum_s += age;
+  ++(shifted ? stats_.uses_shifted : stats_.uses_state);
+  // Shared between receivers when it does not depend on them (no sensing noise involved).
+  const bool per_receiver = noisy && !shifted;
+  const long long key = (static_cast<long long>(j) * 1000003LL + stamp) * (n_ + 1) +
+                        (per_receiver ? i + 1 : 0);
+  if (auto it = view_index_.find(key); it != view_index_.end()) return &view_store_[it->second];
+  std::vector<Vec3> p(steps_ + 1);
+  if (shifted) {
+    // The plan of step `stamp`, advanced to t_s; beyond its end at its last velocity.
+    const int off = (s - stamp) * sub_;
+    const Vec3 v_end = (plan[steps_] - plan[steps_ - 1]) / h_;
+    for (int k = 0; k <= steps_; ++k) {
+      const int q = k + off;
+      p[k] = q <= steps_ ? plan[q] : plan[steps_] + v_end * ((q - steps_) * h_);
+    }
+  } else {
+    // Constant velocity from the state the newest message carried, as drone i observed it.
+    DroneState x = states_[stamp][j];
+    for (int a = 0; a < 3; ++a) {
+      x.p_world[a] += options_.position_noise_m * Normal(kNoise, i, j, static_cast<std::uint64_t>(stamp) * 8 + a);
+      x.v_world[a] += options_.velocity_noise_mps * Normal(kNoise, i, j, static_cast<std::uint64_t>(stamp) * 8 + 3 + a);
+    }
+    for (int k = 0; k <= steps_; ++k) p[k] = x.p_world + x.v_world * (age + k * h_);
+  }
+  view_store_.push_back(std::move(p));
+  view_index_.emplace(key, static_cast<int>(view_store_.size()) - 1);
+  return &view_store_.back();
+}
+
+const LinkViews& CommMedium::BeginStep(int s, std::span<const DroneState> states,
+                                       const std::vector<bool>& dead) {
+  DG_CHECK(static_cast<int>(states.size()) == n_ && static_cast<int>(dead.size()) == n_,
+           "state count does not match the medium");
+  DG_CHECK(s == static_cast<int>(states_.size()), "steps must come in order");
+  states_.emplace_back(states.begin(), states.end());
+  const double t = s * period_s_;
+  view_store_.clear();
+  view_index_.clear();
+  for (int i = 0; i < n_; ++i) {
+    views_[i].clear();
+    for (int j = 0; j < n_; ++j) {
+      if (j == i) continue;
+      Link& link = links_[static_cast<std::size_t>(i) * n_ + j];
+      bool live = false;
+      // This step's message of j to i.
+      if (dead[j] || Silent(j, t)) {
+        ++stats_.silenced;
+      } else {
+        const LinkFaults& f = FaultsOf(j, i);
+        ++stats_.sent;
+        const double d = (states[j].p_world - states[i].p_world).norm();
+        bool lost = false;
+        if (d > f.range_m) {
+          lost = true;
+          ++stats_.out_of_range;
+        }
+        if (f.burst_enter > 0.0) {  // the link's state moves with every message
+          const double u = Uniform(kBurst, j, i, s);
+          link.bad = link.bad ? !(u < f.burst_leave) : u < f.burst_enter;
+          if (link.bad && Uniform(kBurst + 100, j, i, s) < f.burst_loss) lost = true;
+        }
+        if (f.loss > 0.0 && Uniform(kLoss, j, i, s) < f.loss) lost = true;
+        if (f.loss_per_m > 0.0 && Uniform(kDistance, j, i, s) < std::min(1.0, f.loss_per_m * d)) lost = true;
+        if (lost) {
+          ++stats_.dropped;
+        } else {
+          ++stats_.delivered;
+          double delay = f.delay_s;
+          if (f.jitter_s > 0.0) {
+            const double u = Uniform(kJitter, j, i, s);
+            switch (f.jitter) {
+              case JitterDistribution::kUniform: delay += f.jitter_s * u; break;
+              case JitterDistribution::kExponential: delay += -f.jitter_s * std::log(1.0 - u); break;
+              case JitterDistribution::kHalfNormal: delay += f.jitter_s * std::abs(Normal(kJitter + 7, j, i, s)); break;
+            }
+          }
+          if (delay > 0.0) {
+            ++stats_.delayed;
+            link.pending.emplace_back(s, t + delay);
+          } else {
+            live = true;
+          }
+        }
+      }
+      // What has arrived by now.
+      for (std::size_t q = 0; q < link.pending.size();) {
+        if (link.pending[q].second <= t + 1e-9) {
+          link.newest = std::max(link.newest, link.pending[q].first);
+          link.pending[q] = link.pending.back();
+          link.pending.pop_back();
+        } else {
+          ++q;
+        }
+      }
+      live_[static_cast<std::size_t>(i) * n_ + j] = live;
+      if (live) {
+        ++stats_.uses_live;
+        views_[i].push_back({j, true, nullptr});
+      } else if (link.newest >= 0) {
+        views_[i].push_back({j, false, StaleView(i, j, link.newest, s)});
+      } else {
+        ++stats_.unknown;
+      }
+    }
+  }
+  return views_;
+}
+
+void CommMedium::EndStep(int s, std::span<const std::vector<Vec3>* const> plans) {
+  DG_CHECK(static_cast<int>(plans.size()) == n_, "plan count does not match the medium");
+  std::vector<std::vector<Vec3>>& slot = plans_[s % ring_];
+  for (int j = 0; j < n_; ++j) {
+    if (plans[j]) slot[j] = *plans[j];
+    else slot[j].clear();
+  }
+  // A live message of this step is also the newest one its receiver holds from now on.
+  for (int i = 0; i < n_; ++i) {
+    for (int j = 0; j < n_; ++j) {
+      if (live_[static_cast<std::size_t>(i) * n_ + j]) {
+        Link& link = links_[static_cast<std::size_t>(i) * n_ + j];
+        link.newest = std::max(link.newest, s);
+      }
+    }
+  }
+}
+
+}  // namespace dronegame

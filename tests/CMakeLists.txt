@@ -1,7 +1,7 @@
 find_package(GTest REQUIRED)
 
 # Unit tests of the numeric core and the file adapters: no DDS.
-foreach(name dynamics_test cost_test solver_test scenario_test metrics_test simulation_test config_test)
+foreach(name dynamics_test cost_test comm_test solver_test scenario_test metrics_test simulation_test config_test)
   add_executable(${name} ${name}.cc)
   target_link_libraries(${name} PRIVATE dronegame::core dronegame::io GTest::gtest_main dronegame_warnings)
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 30)
@@ -20,7 +20,7 @@ gtest_discover_tests(msgs_test DISCOVERY_TIMEOUT 30)
 
 # The distributed simulator: real processes over real Fast DDS (loopback), started by the
 # launcher. Each test uses its own run directory and the launcher its own DDS domain.
-foreach(name equivalence practical determinism lost_planner teardown loopback bad_input)
+foreach(name equivalence practical determinism lost_planner teardown loopback bad_input comm)
   add_test(NAME dist_${name} COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/dist_${name}_test.sh
     $<TARGET_FILE:dronegame> ${CMAKE_SOURCE_DIR})
   set_tests_properties(dist_${name} PROPERTIES TIMEOUT 300 LABELS distributed)

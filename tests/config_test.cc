@@ -97,6 +97,56 @@ TEST(Config, TheKeysScriptsReadExist) {
   }
 }
 
+// Bad fault configs name the key (and the entry of a comm mini-language string).
+TEST(Config, BadCommConfigsNameTheKey) {
+  const std::vector<std::pair<std::string, std::string>> cases = {
+      {"comm.loss=1.5", "comm.loss: must be in [0, 1]"},
+      {"comm.loss=-0.1", "comm.loss"},
+      {"comm.delay_s=-1", "comm.delay_s: must be >= 0"},
+      {"comm.jitter_distribution=cauchy", "comm.jitter_distribution: unknown value 'cauchy'"},
+      {"comm.burst_leave=0", "comm.burst_leave"},
+      {"comm.range_m=0", "comm.range_m"},
+      {"comm.max_age_s=nan", "comm.max_age_s"},
+      {"comm.overrides=group=3: loss=0.5", "comm.overrides"},
+      {"comm.overrides=drone=1:loss=2", "loss must be in [0, 1]"},
+      {"comm.overrides=drone=1:speed=2", "unknown key 'speed'"},
+      {"comm.overrides=drone=1: loss=0.5", "comm.overrides: expected a single value (quote"},
+      {"comm.overrides=loss=0.5", "expected"},
+      {"comm.silent=3@5", "comm.silent"},
+      {"comm.silent=300@1-2", "drone id"},
+      {"comm.silent=1@4-2", "from_s < to_s"},
+      {"comm.crash=x@4", "comm.crash"},
+      {"comm.nope=1", "comm.nope"},
+  };
+  for (const auto& [set, want] : cases) {
+    const std::string e = ErrorOf("scenario:\n  drones: 10\n", {set});
+    EXPECT_NE(e.find(want), std::string::npos) << set << " -> " << e;
+  }
+}
+
+TEST(Config, CommListsParse) {
+  const Config c = ParseConfig("scenario:\n  drones: 10\ncomm:\n  delay_s: 0.1\n"
+                               "  overrides: \"group=1: loss=0.3, jitter_distribution=exponential; drone=2: range_m=5\"\n"
+                               "  silent: \"3@5-8, 4@1-2\"\n  crash: \"7@6.5\"\n",
+                               "t.yaml", {});
+  ASSERT_EQ(c.comm.overrides.size(), 2u);
+  EXPECT_EQ(c.comm.overrides[0].group, 1);
+  EXPECT_EQ(c.comm.overrides[0].faults.loss, 0.3);
+  EXPECT_EQ(c.comm.overrides[0].faults.delay_s, 0.1);  // inherited from the section
+  EXPECT_EQ(c.comm.overrides[0].faults.jitter, JitterDistribution::kExponential);
+  EXPECT_EQ(c.comm.overrides[1].drone, 2);
+  EXPECT_EQ(c.comm.overrides[1].faults.range_m, 5.0);
+  ASSERT_EQ(c.comm.silent.size(), 2u);
+  EXPECT_EQ(c.comm.silent[0].drone, 3);
+  EXPECT_EQ(c.comm.silent[0].to_s, 8.0);
+  ASSERT_EQ(c.comm.crash.size(), 1u);
+  EXPECT_EQ(c.comm.crash[0].at_s, 6.5);
+  // The resolved config reads back the same.
+  const Config back = ParseConfig(DumpConfig(c), "dump.yaml", {});
+  EXPECT_EQ(back.comm.overrides.size(), 2u);
+  EXPECT_EQ(back.comm_text.silent, c.comm_text.silent);
+}
+
 TEST(Config, MissingFileIsAnInputError) {
   EXPECT_THROW(LoadConfig("/nonexistent/x.yaml", {}), InputError);
 }

@@ -121,5 +121,43 @@ TEST(RunInProcess, ControlPeriodOfSeveralGridStepsAppliesThePlanStepByStep) {
   EXPECT_NEAR(res.sim_time_s, 3.0, 1e-12);
 }
 
+// The fault model's code path (per-receiver views) with a perfect network is the fault-free run,
+// bit for bit, in both modes.
+TEST(RunInProcess, PerfectNetworkThroughTheFaultModelIsTheFaultFreeRun) {
+  for (int rounds : {0, 2}) {
+    SCOPED_TRACE(rounds);
+    Fixture f;
+    f.control.rounds = rounds;
+    const Scenario a = SmallHeadOn(6);
+    CommOptions perfect;
+    perfect.faults.range_m = 1e6;  // activates the model, drops nothing
+    Recorder r1, r2;
+    RunMetrics m1(a), m2(a);
+    RunInProcess(a, f.game, f.solver, f.control, f.sim, &m1, &r1, nullptr);
+    const RunResult res = RunInProcess(a, f.game, f.solver, f.control, f.sim, &m2, &r2, nullptr, perfect);
+    EXPECT_TRUE(res.comm_active);
+    EXPECT_EQ(res.comm.dropped, 0);
+    EXPECT_GT(res.comm.uses_live, 0);
+    ExpectSameStates(r1, r2);
+  }
+}
+
+// A crashed planner's drone brakes to hover; the run records it and goes on.
+TEST(RunInProcess, CrashedPlannerBrakesToHover) {
+  Fixture f;
+  const Scenario a = SmallHeadOn(6);
+  CommOptions crash;
+  crash.crash.push_back({2, 1.0});
+  Recorder r;
+  RunMetrics m(a);
+  const RunResult res = RunInProcess(a, f.game, f.solver, f.control, f.sim, &m, &r, nullptr, crash);
+  EXPECT_TRUE(res.complete);
+  ASSERT_EQ(res.lost.size(), 1u);
+  EXPECT_EQ(res.lost[0].drone, 2);
+  EXPECT_NEAR(res.lost[0].t_s, 1.0, 1e-9);
+  EXPECT_GT(r.states[10][2].v_world.norm(), 0.05);        // flying at 1 s
+  EXPECT_LT(r.states.back()[2].v_world.norm(), 1e-9);     // hovering at the end
+}
+
 }  // namespace
 }  // namespace dronegame

@@ -300,7 +300,7 @@ class Reader {
     if (!n) return n;
     const std::string dotted = section_ + "." + key;
     locations_[dotted] = Where(source_, n.Mark());
-    if (!n.IsScalar()) Fail(key, n, "expected a single value");
+    if (!n.IsScalar()) Fail(key, n, "expected a single value (quote a text that holds ': ')");
     return n;
   }
 

@@ -1,0 +1,197 @@
+// The communication fault model on its own (no DDS, no solver): every decision is a seeded
+// function of (seed, sender, receiver, step), and the statistics follow the configured model.
+#include "dronegame/core/comm.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+namespace dronegame {
+namespace {
+
+/// n drones on a line, 1 m apart, at rest, in two groups (first half group 0).
+Scenario Line(int n) {
+  Scenario sc;
+  for (int i = 0; i < n; ++i) {
+    DroneSetup d;
+    d.initial.p_world = Vec3(i, 0, 1);
+    d.initial.v_world = Vec3(0.5, 0, 0);
+    d.group = i < n / 2 ? 0 : 1;
+    sc.drones.push_back(d);
+  }
+  sc.seed = 7;
+  return sc;
+}
+
+struct Network {
+  GameParams game;
+  Scenario sc;
+  CommMedium medium;
+  std::vector<DroneState> states;
+  std::vector<std::vector<Vec3>> plans;
+  Network(const CommOptions& o, int n, std::uint64_t seed = 7)
+      : sc(Line(n)), medium(o, seed, sc, game, 0.1) {
+    for (const DroneSetup& d : sc.drones) states.push_back(d.initial);
+    plans.resize(n);
+  }
+  /// One step: plan of drone j at step s is a straight line at its velocity, tagged by s in z.
+  const LinkViews& Step(int s, const std::vector<bool>& dead) {
+    const LinkViews& v = medium.BeginStep(s, states, dead);
+    std::vector<const std::vector<Vec3>*> ptr(states.size());
+    for (std::size_t j = 0; j < states.size(); ++j) {
+      plans[j].resize(game.steps() + 1);
+      for (int k = 0; k <= game.steps(); ++k) {
+        plans[j][k] = states[j].p_world + states[j].v_world * (k * game.step_s) + Vec3(0, 0, s);
+      }
+      ptr[j] = dead[j] ? nullptr : &plans[j];
+    }
+    medium.EndStep(s, ptr);
+    return v;
+  }
+};
+
+TEST(Comm, NoFaultsIsInactiveAndAnyFaultActivates) {
+  CommOptions o;
+  EXPECT_FALSE(o.Active());
+  o.faults.range_m = 1e9;
+  EXPECT_TRUE(o.Active());
+  CommOptions p;
+  p.silent.push_back({0, 1.0, 2.0});
+  EXPECT_TRUE(p.Active());
+}
+
+TEST(Comm, SameSeedSameDecisionsOtherSeedOthers) {
+  CommOptions o;
+  o.faults.loss = 0.3;
+  auto pattern = [&](std::uint64_t seed) {
+    Network r(o, 6, seed);
+    std::vector<bool> dead(6, false);
+    std::string bits;
+    for (int s = 0; s < 30; ++s) {
+      for (const auto& list : r.Step(s, dead)) {
+        for (const LinkView& v : list) bits += v.live ? '1' : '0';
+        bits += '|';
+      }
+    }
+    return bits;
+  };
+  EXPECT_EQ(pattern(7), pattern(7));
+  EXPECT_NE(pattern(7), pattern(8));
+}
+
+TEST(Comm, IndependentLossDropsItsShare) {
+  CommOptions o;
+  o.faults.loss = 0.2;
+  Network r(o, 20, 3);
+  std::vector<bool> dead(20, false);
+  for (int s = 0; s < 200; ++s) r.Step(s, dead);
+  const CommStats& st = r.medium.stats();
+  EXPECT_EQ(st.sent, 20LL * 19 * 200);
+  EXPECT_EQ(st.sent, st.delivered + st.dropped);
+  EXPECT_NEAR(st.dropped_share(), 0.2, 0.01);  // 76000 draws: std 0.0015
+  // A dropped link falls back on the message of the step before, one period old.
+  EXPECT_GT(st.uses_shifted, 0);
+  EXPECT_NEAR(st.mean_prediction_age_s(), 0.1 * 0.2 / 0.8, 0.01);  // geometric ages
+}
+
+TEST(Comm, GilbertElliottBurstsHaveTheirSteadyStateLossAndLength) {
+  CommOptions o;
+  o.faults.burst_enter = 0.05;
+  o.faults.burst_leave = 0.25;
+  o.faults.burst_loss = 1.0;
+  Network r(o, 10, 5);
+  std::vector<bool> dead(10, false);
+  std::vector<std::vector<int>> lost(90);
+  for (int s = 0; s < 2000; ++s) {
+    const LinkViews& v = r.Step(s, dead);
+    int q = 0;
+    for (int i = 0; i < 10; ++i) {
+      for (int j = 0; j < 10; ++j) {
+        if (i == j) continue;
+        bool live = false;
+        for (const LinkView& lv : v[i]) live = live || (lv.id == j && lv.live);
+        lost[q++].push_back(live ? 0 : 1);
+      }
+    }
+  }
+  // Steady state P(bad) = enter / (enter + leave) = 1/6; bursts last 1/leave = 4 messages.
+  EXPECT_NEAR(r.medium.stats().dropped_share(), 1.0 / 6.0, 0.02);
+  long long bursts = 0, in_bursts = 0;
+  for (const auto& l : lost) {
+    for (std::size_t s = 0; s < l.size(); ++s) {
+      if (l[s] && (s == 0 || !l[s - 1])) ++bursts;
+      in_bursts += l[s];
+    }
+  }
+  EXPECT_NEAR(static_cast<double>(in_bursts) / static_cast<double>(bursts), 4.0, 0.4);
+}
+
+TEST(Comm, DelayedMessagesArriveLateAndAreUsedShifted) {
+  CommOptions o;
+  o.faults.delay_s = 0.25;  // arrives 2.5 periods later: first usable 3 steps on
+  Network r(o, 2);
+  std::vector<bool> dead(2, false);
+  for (int s = 0; s < 3; ++s) {
+    const LinkViews& v = r.Step(s, dead);
+    EXPECT_TRUE(v[0].empty()) << "nothing has arrived at step " << s;
+  }
+  const LinkViews& v = r.Step(3, dead);
+  ASSERT_EQ(v[0].size(), 1u);
+  EXPECT_FALSE(v[0][0].live);
+  // Drone 1's plan of step 0, advanced by 3 periods (3 grid steps) to t = 0.3 s.
+  const Vec3 expect = r.sc.drones[1].initial.p_world + Vec3(0.5, 0, 0) * 0.3 + Vec3(0, 0, 0);
+  EXPECT_NEAR(((*v[0][0].p_world)[0] - expect).norm(), 0.0, 1e-12);
+  EXPECT_EQ(r.medium.stats().delayed, 2 * 4);
+}
+
+TEST(Comm, OldPredictionsGiveWayToConstantVelocityFromTheLastState) {
+  CommOptions o;
+  o.max_age_s = 0.15;
+  o.silent.push_back({1, 0.1, 10.0});  // drone 1 heard at step 0 only
+  Network r(o, 2);
+  std::vector<bool> dead(2, false);
+  r.Step(0, dead);
+  r.Step(1, dead);                         // age 0.1: the plan, shifted
+  EXPECT_EQ(r.medium.stats().uses_shifted, 1);
+  const LinkViews& v = r.Step(2, dead);    // age 0.2 > 0.15: constant velocity from step 0's state
+  EXPECT_EQ(r.medium.stats().uses_state, 1);
+  ASSERT_EQ(v[0].size(), 1u);
+  const Vec3 expect = r.sc.drones[1].initial.p_world + Vec3(0.5, 0, 0) * 0.2;
+  EXPECT_NEAR(((*v[0][0].p_world)[0] - expect).norm(), 0.0, 1e-12);  // z: the state, not the plan tag
+  EXPECT_EQ(r.medium.stats().silenced, 2);
+}
+
+TEST(Comm, RangeAndGroupOverrides) {
+  CommOptions o;
+  o.faults.range_m = 2.5;
+  LinkOverride bad;
+  bad.group = 1;
+  bad.faults = o.faults;
+  bad.faults.loss = 1.0;
+  o.overrides.push_back(bad);
+  Network r(o, 6);  // group 0: drones 0-2, group 1: 3-5
+  std::vector<bool> dead(6, false);
+  const LinkViews& v = r.Step(0, dead);
+  // Drone 0 hears 1 and 2 (within 2.5 m); 3 is beyond range, and group 1's links lose all.
+  ASSERT_EQ(v[0].size(), 2u);
+  EXPECT_EQ(v[0][0].id, 1);
+  EXPECT_EQ(v[0][1].id, 2);
+  EXPECT_TRUE(v[3].empty());
+  EXPECT_TRUE(v[1].size() == 2u);  // 0 and 2; 3 is in group 1
+  EXPECT_GT(r.medium.stats().out_of_range, 0);
+}
+
+TEST(Comm, OwnStateNoiseIsSeededAndZeroWhenOff) {
+  CommOptions o;
+  Network off(o, 2);
+  const DroneState x = off.states[0];
+  EXPECT_EQ(off.medium.ObserveOwn(0, 3, x).p_world, x.p_world);
+  o.own_position_noise_m = 0.1;
+  Network a(o, 2), b(o, 2);
+  EXPECT_EQ(a.medium.ObserveOwn(0, 3, x).p_world, b.medium.ObserveOwn(0, 3, x).p_world);
+  EXPECT_NE(a.medium.ObserveOwn(0, 3, x).p_world, a.medium.ObserveOwn(0, 4, x).p_world);
+  EXPECT_EQ(a.medium.ObserveOwn(0, 3, x).v_world, x.v_world);
+}
+
+}  // namespace
+}  // namespace dronegame

@@ -38,6 +38,7 @@ class Monitor {
         node_({args.domain, args.profile, dds::kMonitorName, dds::kMonitorParticipantId}),
         frame_in_(node_, dds::kFrameTopic, dds::kFrameReader),
         command_in_(node_, dds::kCommandTopic, dds::kControlReader),
+        plan_in_(node_, dds::kPlanTopic, dds::kFeedReader),
         status_out_(node_, dds::kStatusTopic, dds::kStatusWriter),
         metrics_(scenario_),
         writer_(out_, config, scenario_, true) {
@@ -134,7 +135,8 @@ class Monitor {
  private:
   bool AwaitReadiness() {
     const auto deadline = After(config_.swarm.startup_timeout_s);
-    while (!(frame_in_.matched() >= 1 && command_in_.matched() >= layout_.processes())) {
+    while (!(frame_in_.matched() >= 1 && command_in_.matched() >= layout_.processes() &&
+             plan_in_.matched() >= layout_.processes())) {
       if (dds::StopRequested() || Clock::now() > deadline) return false;
       std::this_thread::sleep_for(std::chrono::milliseconds(20));
     }
@@ -147,6 +149,8 @@ class Monitor {
   }
 
   void DrainCommands() {
+    dds::Received<msg::Trajectory> p;
+    while (plan_in_.TryTake(&p)) ++plans_received_;
     dds::Received<msg::Command> c;
     while (command_in_.TryTake(&c)) {
       const msg::Command& m = c.data;
@@ -179,6 +183,13 @@ class Monitor {
     j.Field("commands_missed_by_monitor", missed_commands_);
     j.Field("negotiation_messages", static_cast<long long>(world_counters_.rounds_sent()));
     j.Field("predictions_relayed", static_cast<long long>(world_counters_.predictions_relayed()));
+    // The best-effort plan feed: one sample per command the world received; what is missing was
+    // lost on the way (a lossy network), nothing repairs it.
+    const long long expected = static_cast<long long>(world_counters_.commands_received());
+    j.Field("plans_received", plans_received_);
+    j.Field("plans_expected", expected);
+    j.Field("plan_loss_share",
+            expected ? 1.0 - static_cast<double>(std::min(plans_received_, expected)) / static_cast<double>(expected) : 0.0);
     j.EndObject();
     j.Field("mean_relay_age_s", commands_ ? relay_age_sum_ / static_cast<double>(commands_) : 0.0);
     j.Field("mean_planner_solve_s", commands_ ? solve_sum_ / static_cast<double>(commands_) : 0.0);
@@ -205,6 +216,7 @@ class Monitor {
   dds::Node node_;
   dds::FrameReader frame_in_;
   dds::CommandReader command_in_;
+  dds::TrajectoryReader plan_in_;
   dds::StatusWriter status_out_;
   RunMetrics metrics_;
   RunWriter writer_;
@@ -213,7 +225,7 @@ class Monitor {
   std::vector<msg::LostEvent> lost_;
   msg::Frame world_counters_;
   long long expected_seq_ = 0, frames_ = 0;
-  long long commands_ = 0, missed_commands_ = 0;
+  long long commands_ = 0, missed_commands_ = 0, plans_received_ = 0;
   std::vector<long long> commands_per_drone_, last_seq_;
   double relay_age_sum_ = 0.0, solve_sum_ = 0.0, max_solve_ = 0.0;
 };

@@ -42,6 +42,7 @@ class Planner {
         negotiation_in_(node_, dds::NegotiationTopic(args.process), dds::kControlReader),
         traj_out_(node_, dds::kTrajectoryTopic, dds::kControlWriter),
         command_out_(node_, dds::kCommandTopic, dds::kControlWriter),
+        plan_out_(node_, dds::kPlanTopic, dds::kFeedWriter),
         status_out_(node_, dds::kStatusTopic, dds::kStatusWriter) {
     if (process_ >= layout_.processes()) {
       throw InputError("--process " + std::to_string(process_) + ": the run has only " +
@@ -97,7 +98,7 @@ class Planner {
     const auto deadline = After(config_.swarm.startup_timeout_s);
     auto next_log = After(5.0);
     while (!(negotiation_in_.matched() >= 1 && traj_out_.matched() >= 1 &&
-             command_out_.matched() >= 2)) {
+             command_out_.matched() >= 2 && plan_out_.matched() >= 1)) {
       if (dds::StopRequested()) return false;
       if (Clock::now() > deadline) {
         std::fprintf(stderr, "%s: the world and the monitor were not matched within %.0f s\n",
@@ -130,7 +131,8 @@ class Planner {
   }
 
   void Publish(const Drone& d, const msg::Negotiation& m, unsigned round, bool has_residual,
-               double residual, int iterations, Termination termination) {
+               double residual, int iterations, Termination termination,
+               dds::TrajectoryWriter* to = nullptr) {
     msg::Trajectory t;
     t.drone(d.id);
     t.seq(m.seq());
@@ -142,7 +144,7 @@ class Planner {
     const std::vector<Vec3>& p = d.agent.trajectory().p_world;
     t.p_world().reserve(p.size());
     for (const Vec3& v : p) t.p_world().push_back(dds::ToMsg(v));
-    traj_out_.Write(t);
+    (to ? *to : traj_out_).Write(t);
   }
 
   void Begin(const msg::Negotiation& m) {
@@ -231,6 +233,7 @@ class Planner {
       c.relay_age_s(received_ ? relay_age_sum_ / static_cast<double>(received_) : 0.0);
       c.rounds_received(received_);
       command_out_.Write(c);
+      Publish(d, m, m.round(), false, 0.0, 0, Termination::kConverged, &plan_out_);
     }
   }
 
@@ -248,6 +251,7 @@ class Planner {
   dds::NegotiationReader negotiation_in_;
   dds::TrajectoryWriter traj_out_;
   dds::CommandWriter command_out_;
+  dds::TrajectoryWriter plan_out_;
   dds::StatusWriter status_out_;
   std::vector<Drone> drones_;
   std::vector<std::vector<Vec3>> predictions_;

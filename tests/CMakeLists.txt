@@ -28,3 +28,8 @@ endforeach()
 
 # docker/: the compose file and its profile, checked without a Docker engine.
 add_test(NAME docker_compose COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/docker_compose_test.py ${CMAKE_SOURCE_DIR})
+
+# A real lossy network path between two network namespaces (needs root; skipped otherwise).
+add_test(NAME netns_loss COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/netns_loss_test.sh
+  $<TARGET_FILE:dronegame> ${CMAKE_SOURCE_DIR})
+set_tests_properties(netns_loss PROPERTIES TIMEOUT 300 SKIP_RETURN_CODE 77 LABELS distributed)

@@ -22,6 +22,7 @@ RunMetrics::RunMetrics(const Scenario& scenario)
     : scenario_(scenario),
       crossed_(scenario.drones.size(), 0),
       min_distance_m_(kInf),
+      min_between_groups_m_(kInf),
       min_obstacle_m_(kInf) {}
 
 void RunMetrics::Observe(double t_s, std::span<const DroneState> states) {
@@ -36,6 +37,10 @@ void RunMetrics::Observe(double t_s, std::span<const DroneState> states) {
         min_distance_m_ = std::sqrt(d2);
         min_distance_time_s_ = t_s;
         min_pair_ = {i, j};
+      }
+      if (scenario_.drones[i].group != scenario_.drones[j].group &&
+          d2 < min_between_groups_m_ * min_between_groups_m_) {
+        min_between_groups_m_ = std::sqrt(d2);
       }
     }
     if (!scenario_.obstacles.empty()) {

@@ -95,6 +95,11 @@ std::string SummaryJson(const std::string& mode, const Config& config, const Run
       .Value(static_cast<long long>(m.min_distance_pair().first))
       .Value(static_cast<long long>(m.min_distance_pair().second))
       .EndArray();
+  if (std::isfinite(m.min_distance_between_groups_m())) {
+    j.Field("min_distance_between_groups_m", m.min_distance_between_groups_m());
+  } else {
+    j.Null("min_distance_between_groups_m");
+  }
   if (std::isfinite(m.min_obstacle_distance_m())) {
     j.Field("min_obstacle_distance_m", m.min_obstacle_distance_m());
   } else {

@@ -182,6 +182,7 @@ int RunSweep(const SweepSpec& spec, const std::vector<SweepRun>& runs, const std
       row << "," << run.seed << "," << (result.complete ? "true" : "false") << ","
           << FormatDouble(metrics.min_distance_m()) << ","
           << FormatDouble(metrics.min_distance_time_s()) << ","
+          << FormatDouble(metrics.min_distance_between_groups_m()) << ","
           << FormatDouble(metrics.avg_speed_desired_mps()) << ","
           << FormatDouble(metrics.mean_passage_speed_mps()) << "," << metrics.crossings().size()
           << "," << FormatDouble(metrics.mean_iterations()) << ","
@@ -209,7 +210,8 @@ int RunSweep(const SweepSpec& spec, const std::vector<SweepRun>& runs, const std
   std::string table = "run";
   for (const auto& k : axes) table += "," + k;
   table +=
-      ",seed,complete,min_distance_m,min_distance_time_s,avg_speed_desired_mps,"
+      ",seed,complete,min_distance_m,min_distance_time_s,min_distance_between_groups_m,"
+      "avg_speed_desired_mps,"
       "mean_passage_speed_mps,crossings,mean_iterations,max_residual,unconverged_steps,"
       "diverged_steps,wall_time_s,comm_dropped_share,comm_mean_prediction_age_s\n";
   for (const auto& r : rows) table += r + "\n";

@@ -31,6 +31,9 @@ class RunMetrics {
   void ObserveSolve(const SolveSummary& s);
 
   double min_distance_m() const { return min_distance_m_; }
+  /// Smallest distance between two drones of different groups: the encounter's separation, which
+  /// the dense start (drawn at scenario.min_separation_m within a group) does not mask.
+  double min_distance_between_groups_m() const { return min_between_groups_m_; }
   double min_distance_time_s() const { return min_distance_time_s_; }
   std::pair<int, int> min_distance_pair() const { return min_pair_; }
   double min_obstacle_distance_m() const { return min_obstacle_m_; }
@@ -56,6 +59,7 @@ class RunMetrics {
   std::vector<Crossing> crossings_;
   std::size_t new_from_ = 0;
   double min_distance_m_;
+  double min_between_groups_m_;
   double min_distance_time_s_ = 0.0;
   std::pair<int, int> min_pair_{-1, -1};
   double min_obstacle_m_;

@@ -18,6 +18,10 @@ inline const std::string kCommandTopic = "dronegame/command";        // planner 
 inline const std::string kFrameTopic = "dronegame/frame";            // world -> monitor
 inline const std::string kProgressTopic = "dronegame/progress";      // world -> launcher
 inline const std::string kStatusTopic = "dronegame/status";          // all -> world, launcher
+/// planner -> anyone (the monitor): each drone's committed plan, once per control period, best
+/// effort: a feed for observers, never used for decisions; its losses are what a lossy network
+/// does to samples (the monitor measures them).
+inline const std::string kPlanTopic = "dronegame/plan";
 /// world -> planner process p: each process has a topic of its own, so a bundle of predictions
 /// is delivered to the one process that needs it.
 inline std::string NegotiationTopic(int process) {
@@ -33,6 +37,8 @@ inline const std::string kStatusWriter = "dronegame.status.writer";
 inline const std::string kStatusReader = "dronegame.status.reader";
 inline const std::string kProgressWriter = "dronegame.progress.writer";
 inline const std::string kProgressReader = "dronegame.progress.reader";
+inline const std::string kFeedWriter = "dronegame.feed.writer";
+inline const std::string kFeedReader = "dronegame.feed.reader";
 
 // Typed endpoints.
 using TrajectoryWriter = Writer<msg::Trajectory, msg::TrajectoryPubSubType>;

@@ -1,0 +1,87 @@
+#!/usr/bin/env bash
+# A real network path: the world and the monitor in one network namespace, the planners in
+# another, joined by a veth pair with addresses this test assigns (used only between the two
+# ends). An nftables rule inside the planners' namespace drops 20% of the UDP packets they send
+# to the other side. The run completes (reliable control traffic is repaired), and the loss the
+# monitor measures on the best-effort plan feed matches the injected share.
+# Needs root, ip and nft; skipped (exit 77) where namespaces cannot be made.
+set -eu
+bin=$1; src=$2
+. "$src/tests/dist_lib.sh"
+bindir=$(dirname "$bin")
+id=$$
+a=dg-a-$id; b=dg-b-$id
+net=10.$((200 + id % 50)).$((id / 50 % 250)).
+tmp=$(mktemp -d)
+pids=()
+teardown() {
+  for p in "${pids[@]}"; do kill -9 "$p" 2>/dev/null || true; done
+  ip netns del "$a" 2>/dev/null || true
+  ip netns del "$b" 2>/dev/null || true
+  rm -rf "$tmp"
+}
+trap teardown EXIT
+if ! ip netns add "$a" 2>/dev/null; then echo "skip: cannot create network namespaces"; exit 77; fi
+ip netns add "$b"
+ip link add "va$id" netns "$a" type veth peer name "vb$id" netns "$b"
+ip -n "$a" addr add "${net}1/24" dev "va$id"; ip -n "$a" link set "va$id" up; ip -n "$a" link set lo up
+ip -n "$b" addr add "${net}2/24" dev "vb$id"; ip -n "$b" link set "vb$id" up; ip -n "$b" link set lo up
+# Fast DDS filters out interfaces that are not settled yet (IPv6 duplicate address detection):
+# wait until neither end is tentative.
+for _ in $(seq 1 50); do
+  ip -n "$a" addr | grep -q tentative || ip -n "$b" addr | grep -q tentative || break
+  sleep 0.1
+done
+ip netns exec "$b" nft -f - <<NFT
+table inet dgloss {
+  chain out {
+    type filter hook output priority 0; policy accept;
+    ip daddr ${net}1 meta l4proto udp numgen random mod 100 < 20 counter drop
+  }
+}
+NFT
+
+# The participant profile: UDP on the veth addresses only, initial peers at the world's side.
+cat > "$tmp/profile.xml" <<XML
+<?xml version="1.0" encoding="UTF-8"?>
+<dds xmlns="http://www.eprosima.com/XMLSchemas/fastRTPS_Profiles"><profiles>
+  <transport_descriptors><transport_descriptor>
+    <transport_id>veth</transport_id><type>UDPv4</type>
+    <interfaceWhiteList><address>${net}1</address><address>${net}2</address></interfaceWhiteList>
+    <maxInitialPeersRange>3</maxInitialPeersRange>
+  </transport_descriptor></transport_descriptors>
+  <participant profile_name="dronegame.participant"><rtps>
+    <userTransports><transport_id>veth</transport_id></userTransports>
+    <useBuiltinTransports>false</useBuiltinTransports>
+    <builtin>
+      <initialPeersList><locator><udpv4><address>${net}1</address></udpv4></locator></initialPeersList>
+      <discovery_config><leaseDuration><sec>10</sec></leaseDuration><leaseAnnouncement><sec>1</sec></leaseAnnouncement></discovery_config>
+    </builtin>
+  </rtps></participant>
+</profiles></dds>
+XML
+mkdir -p "$tmp/run"
+"$bin" check "$src/configs/headon.yaml" --set scenario.drones=8 --set sim.duration_s=12 \
+  --set swarm.rounds=1 --set swarm.planner_timeout_s=30 > "$tmp/run/config.yaml"
+common=(--config "$tmp/run/config.yaml" --domain 0 --profile "$tmp/profile.xml" --out "$tmp/run")
+ip netns exec "$a" "$bindir/dronegame-monitor" "${common[@]}" > "$tmp/monitor.log" 2>&1 & pids+=($!)
+ip netns exec "$a" "$bindir/dronegame-world" "${common[@]}" > "$tmp/world.log" 2>&1 & world=$!; pids+=($world)
+for p in $(seq 0 7); do
+  ip netns exec "$b" "$bindir/dronegame-planner" "${common[@]}" --process "$p" > "$tmp/planner-$p.log" 2>&1 & pids+=($!)
+done
+set +e; wait "$world"; rc=$?; set -e
+for p in "${pids[@]}"; do wait "$p" 2>/dev/null || true; done
+[ "$rc" -eq 0 ] || { echo "FAIL: world exited $rc"; tail -n 5 "$tmp"/*.log; exit 1; }
+s="$tmp/run/summary.json"
+grep -q '"complete": true' "$s" || { echo "FAIL: run incomplete"; cat "$s"; exit 1; }
+dropped=$(ip netns exec "$b" nft list ruleset | sed -n 's/.*counter packets \([0-9]*\).*/\1/p')
+share=$(json_number "$s" plan_loss_share)
+got=$(json_number "$s" plans_received); want=$(json_number "$s" plans_expected)
+# 8 drones x 120 steps = 960 plan samples: sd of the share about 0.013
+awk -v s="$share" 'BEGIN { exit !(s > 0.13 && s < 0.27) }' ||
+  { echo "FAIL: measured plan loss $share ($got of $want), injected 0.2"; exit 1; }
+[ "$dropped" -gt 0 ]
+# Repaired control traffic: the same trajectories as the in-process run of the same config.
+"$bin" run "$tmp/run/config.yaml" --inprocess --out "$tmp/ref" > /dev/null 2>&1
+cmp "$tmp/ref/trajectories.csv" "$tmp/run/trajectories.csv" || { echo "FAIL: trajectories differ from in-process"; exit 1; }
+echo "ok: nftables dropped $dropped packets; monitor measured plan loss $share ($got of $want received), injected 0.2; run complete, trajectories as in-process"

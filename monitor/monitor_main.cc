@@ -111,6 +111,14 @@ class Monitor {
     result.comm.uses_state = w.comm_uses_state();
     result.comm.unknown = w.comm_unknown();
     result.comm.age_sum_s = w.comm_age_sum_s();
+    result.comm.age_histogram.assign(w.comm_age_histogram().begin(), w.comm_age_histogram().end());
+    result.comm.age_histogram.resize(kAgeBins, 0);
+    result.comm.classes.clear();
+    for (std::size_t q = 0; q + 5 < w.comm_classes().size(); q += 6) {
+      const auto& v = w.comm_classes();
+      result.comm.classes.push_back({static_cast<int>(v[q]), static_cast<int>(v[q + 1]), v[q + 2],
+                                     v[q + 3], v[q + 4], v[q + 5]});
+    }
     for (const msg::LostEvent& e : lost_) {
       result.lost.push_back({e.drone(), static_cast<int>(e.seq()), e.stamp_s(), e.reason()});
     }

@@ -181,6 +181,33 @@ TEST(Comm, RangeAndGroupOverrides) {
   EXPECT_GT(r.medium.stats().out_of_range, 0);
 }
 
+TEST(Comm, PerLinkClassCountsAndTheAgeHistogram) {
+  CommOptions o;
+  o.faults.loss = 0.1;
+  LinkOverride bad;
+  bad.group = 1;
+  bad.faults = o.faults;
+  bad.faults.loss = 0.6;
+  o.overrides.push_back(bad);
+  Network r(o, 20, 9);
+  std::vector<bool> dead(20, false);
+  for (int s = 0; s < 100; ++s) r.Step(s, dead);
+  const CommStats& st = r.medium.stats();
+  ASSERT_EQ(st.classes.size(), 4u);  // (0,0), (0,1), (1,0), (1,1)
+  long long sent = 0;
+  for (const LinkClassStats& k : st.classes) {
+    sent += k.sent;
+    const double share = static_cast<double>(k.dropped) / static_cast<double>(k.sent);
+    const bool touches_group_1 = k.from_group == 1 || k.to_group == 1;
+    EXPECT_NEAR(share, touches_group_1 ? 0.6 : 0.1, 0.04) << k.from_group << "->" << k.to_group;
+  }
+  EXPECT_EQ(sent, st.sent);
+  long long uses = 0;
+  for (long long c : st.age_histogram) uses += c;
+  EXPECT_EQ(uses, st.uses_live + st.uses_shifted + st.uses_state);
+  EXPECT_EQ(st.age_histogram[0], st.uses_live);
+}
+
 TEST(Comm, OwnStateNoiseIsSeededAndZeroWhenOff) {
   CommOptions o;
   Network off(o, 2);

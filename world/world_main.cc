@@ -505,6 +505,12 @@ class World {
     f->comm_uses_state(c.uses_state);
     f->comm_unknown(c.unknown);
     f->comm_age_sum_s(c.age_sum_s);
+    f->comm_age_histogram(std::vector<int64_t>(c.age_histogram.begin(), c.age_histogram.end()));
+    std::vector<int64_t> classes;
+    for (const LinkClassStats& k : c.classes) {
+      classes.insert(classes.end(), {k.from_group, k.to_group, k.sent, k.delivered, k.dropped, k.delayed});
+    }
+    f->comm_classes(classes);
   }
 
   void PublishFrame(int s, const SolveSummary& summary) {

@@ -50,7 +50,13 @@ CommMedium::CommMedium(const CommOptions& options, std::uint64_t seed, const Sce
       sub_(static_cast<int>(std::lround(period_s / game.step_s))),
       h_(game.step_s),
       period_s_(period_s) {
-  for (const DroneSetup& d : scenario.drones) group_.push_back(d.group);
+  for (const DroneSetup& d : scenario.drones) {
+    group_.push_back(d.group);
+    groups_ = std::max(groups_, d.group + 1);
+  }
+  for (int a = 0; a < groups_; ++a) {
+    for (int b = 0; b < groups_; ++b) stats_.classes.push_back({a, b, 0, 0, 0, 0});
+  }
   links_.resize(static_cast<std::size_t>(n_) * n_);
   live_.assign(static_cast<std::size_t>(n_) * n_, false);
   views_.resize(n_);
@@ -113,12 +119,19 @@ DroneState CommMedium::ObserveOwn(int i, int s, const DroneState& truth) const {
   return x;
 }
 
+void CommMedium::CountAge(double age) {
+  int bin = 0;
+  while (bin < kAgeBins - 1 && age > kAgeEdges[bin] + 1e-9) ++bin;
+  ++stats_.age_histogram[bin];
+}
+
 const std::vector<Vec3>* CommMedium::StaleView(int i, int j, int stamp, int s) {
   const double age = (s - stamp) * period_s_;
   const std::vector<Vec3>& plan = plans_[stamp % ring_][j];
   const bool shifted = age <= options_.max_age_s + 1e-9 && s - stamp < ring_ && !plan.empty();
   const bool noisy = options_.position_noise_m > 0 || options_.velocity_noise_mps > 0;
   stats_.age_sum_s += age;
+  CountAge(age);
   ++(shifted ? stats_.uses_shifted : stats_.uses_state);
   // Shared between receivers when it does not depend on them (no sensing noise involved).
   const bool per_receiver = noisy && !shifted;
@@ -168,7 +181,9 @@ const LinkViews& CommMedium::BeginStep(int s, std::span<const DroneState> states
         ++stats_.silenced;
       } else {
         const LinkFaults& f = FaultsOf(j, i);
+        LinkClassStats& cls = stats_.classes[static_cast<std::size_t>(group_[j] * groups_ + group_[i])];
         ++stats_.sent;
+        ++cls.sent;
         const double d = (states[j].p_world - states[i].p_world).norm();
         bool lost = false;
         if (d > f.range_m) {
@@ -184,8 +199,10 @@ const LinkViews& CommMedium::BeginStep(int s, std::span<const DroneState> states
         if (f.loss_per_m > 0.0 && Uniform(kDistance, j, i, s) < std::min(1.0, f.loss_per_m * d)) lost = true;
         if (lost) {
           ++stats_.dropped;
+          ++cls.dropped;
         } else {
           ++stats_.delivered;
+          ++cls.delivered;
           double delay = f.delay_s;
           if (f.jitter_s > 0.0) {
             const double u = Uniform(kJitter, j, i, s);
@@ -197,6 +214,7 @@ const LinkViews& CommMedium::BeginStep(int s, std::span<const DroneState> states
           }
           if (delay > 0.0) {
             ++stats_.delayed;
+            ++cls.delayed;
             link.pending.emplace_back(s, t + delay);
           } else {
             live = true;
@@ -216,6 +234,7 @@ const LinkViews& CommMedium::BeginStep(int s, std::span<const DroneState> states
       live_[static_cast<std::size_t>(i) * n_ + j] = live;
       if (live) {
         ++stats_.uses_live;
+        CountAge(0.0);
         views_[i].push_back({j, true, nullptr});
       } else if (link.newest >= 0) {
         views_[i].push_back({j, false, StaleView(i, j, link.newest, s)});

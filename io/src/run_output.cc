@@ -131,6 +131,27 @@ std::string SummaryJson(const std::string& mode, const Config& config, const Run
   j.Field("uses_constant_velocity", c.uses_state);
   j.Field("unknown_pairs", c.unknown);
   j.Field("mean_prediction_age_s", c.mean_prediction_age_s());
+  j.BeginObject("prediction_age_histogram");
+  j.BeginArray("upper_edges_s");
+  for (double e : kAgeEdges) j.Value(e);
+  j.EndArray();
+  j.BeginArray("counts");  // the last bin: above the last edge
+  for (long long n : c.age_histogram) j.Value(n);
+  j.EndArray();
+  j.EndObject();
+  j.BeginArray("by_link_class");
+  for (const LinkClassStats& k : c.classes) {
+    j.BeginObject();
+    j.Field("from_group", k.from_group);
+    j.Field("to_group", k.to_group);
+    j.Field("sent", k.sent);
+    j.Field("delivered", k.delivered);
+    j.Field("dropped", k.dropped);
+    j.Field("dropped_share", k.sent ? static_cast<double>(k.dropped) / static_cast<double>(k.sent) : 0.0);
+    j.Field("delayed", k.delayed);
+    j.EndObject();
+  }
+  j.EndArray();
   j.EndObject();
   j.BeginArray("lost_drones");
   for (const LostDrone& l : result.lost) {

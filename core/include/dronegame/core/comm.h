@@ -83,6 +83,17 @@ struct LinkView {
 /// Per receiver, the senders it knows of, ids ascending.
 using LinkViews = std::vector<std::vector<LinkView>>;
 
+/// Messages of one link class: from drones of one group to drones of another (or the same).
+struct LinkClassStats {
+  int from_group = 0, to_group = 0;
+  long long sent = 0, delivered = 0, dropped = 0, delayed = 0;
+};
+
+/// Upper edges [s] of the prediction-age histogram bins; bin 0 holds the live ones (age 0), the
+/// last everything above the last edge.
+inline constexpr double kAgeEdges[] = {0.0, 0.1, 0.2, 0.5, 1.0, 2.0};
+inline constexpr int kAgeBins = 7;
+
 struct CommStats {
   long long sent = 0;          ///< link messages (sender, receiver, step) of live senders
   long long delivered = 0;
@@ -95,6 +106,8 @@ struct CommStats {
   long long uses_state = 0;    ///< constant velocity from the last known state
   long long unknown = 0;       ///< pairs with nothing ever received
   double age_sum_s = 0.0;      ///< over views, live ones counting 0
+  std::vector<LinkClassStats> classes;  ///< per (sender group, receiver group)
+  std::vector<long long> age_histogram = std::vector<long long>(kAgeBins, 0);  ///< kAgeEdges
   double dropped_share() const { return sent ? static_cast<double>(dropped) / static_cast<double>(sent) : 0.0; }
   double mean_prediction_age_s() const {
     const long long n = uses_live + uses_shifted + uses_state;
@@ -133,6 +146,8 @@ class CommMedium {
   double Normal(std::uint64_t stream, std::uint64_t a, std::uint64_t b, std::uint64_t c) const;
   bool Silent(int j, double t_s) const;
   const std::vector<Vec3>* StaleView(int i, int j, int stamp, int s);
+  void CountAge(double age);
+  int groups_ = 1;
 
   CommOptions options_;
   std::uint64_t seed_;

@@ -50,6 +50,16 @@ struct Network {
   }
 };
 
+/// `o` with the links of group 1 losing `loss` (everything else as `o` says).
+CommOptions WithBadGroupOne(CommOptions o, double loss) {
+  LinkOverride bad;
+  bad.group = 1;
+  bad.faults = o.faults;
+  bad.faults.loss = loss;
+  o.overrides.push_back(bad);
+  return o;
+}
+
 TEST(Comm, NoFaultsIsInactiveAndAnyFaultActivates) {
   CommOptions o;
   EXPECT_FALSE(o.Active());
@@ -162,13 +172,9 @@ TEST(Comm, OldPredictionsGiveWayToConstantVelocityFromTheLastState) {
 }
 
 TEST(Comm, RangeAndGroupOverrides) {
-  CommOptions o;
-  o.faults.range_m = 2.5;
-  LinkOverride bad;
-  bad.group = 1;
-  bad.faults = o.faults;
-  bad.faults.loss = 1.0;
-  o.overrides.push_back(bad);
+  CommOptions base;
+  base.faults.range_m = 2.5;
+  const CommOptions o = WithBadGroupOne(base, 1.0);
   Network r(o, 6);  // group 0: drones 0-2, group 1: 3-5
   std::vector<bool> dead(6, false);
   const LinkViews& v = r.Step(0, dead);
@@ -182,13 +188,9 @@ TEST(Comm, RangeAndGroupOverrides) {
 }
 
 TEST(Comm, PerLinkClassCountsAndTheAgeHistogram) {
-  CommOptions o;
-  o.faults.loss = 0.1;
-  LinkOverride bad;
-  bad.group = 1;
-  bad.faults = o.faults;
-  bad.faults.loss = 0.6;
-  o.overrides.push_back(bad);
+  CommOptions base;
+  base.faults.loss = 0.1;
+  const CommOptions o = WithBadGroupOne(base, 0.6);
   Network r(o, 20, 9);
   std::vector<bool> dead(20, false);
   for (int s = 0; s < 100; ++s) r.Step(s, dead);

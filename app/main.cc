@@ -102,7 +102,7 @@ int Run(const Args& a) {
     return RunDistributed(config, LaunchOptions{out, &g_stop});
   }
   const Scenario scenario = MakeScenario(config.scenario, config.game);
-  RunMetrics metrics(scenario);
+  RunMetrics metrics(scenario, config.monitor.separation_m);
   RunWriter writer(out, config, scenario, true);
   std::signal(SIGINT, OnSignal);
   std::signal(SIGTERM, OnSignal);

@@ -40,7 +40,7 @@ class Monitor {
         command_in_(node_, dds::kCommandTopic, dds::kControlReader),
         plan_in_(node_, dds::kPlanTopic, dds::kFeedReader),
         status_out_(node_, dds::kStatusTopic, dds::kStatusWriter),
-        metrics_(scenario_),
+        metrics_(scenario_, config.monitor.separation_m),
         writer_(out_, config, scenario_, true) {
     commands_per_drone_.assign(n_, 0);
     last_seq_.assign(n_, -1);

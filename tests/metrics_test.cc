@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
+
 namespace dronegame {
 namespace {
 
@@ -79,6 +81,48 @@ TEST(RunMetrics, SolverCountsSeparateDivergedFromUnconverged) {
   EXPECT_EQ(m.diverged_steps(), 1);
   EXPECT_DOUBLE_EQ(m.max_residual(), 1e-3);  // finite: diverged solves are counted, not maxed
   EXPECT_NEAR(m.mean_iterations(), 39.0, 1e-12);
+}
+
+// Two drones on parallel lines b apart, head-on at 1 m/s each: the distance is
+// sqrt((10 - 2t)^2 + b^2), smallest (= b) at t = 5, below s between 5 -+ sqrt(s^2 - b^2) / 2.
+TEST(RunMetrics, ClosedFormClosestApproachAndItsLossOfSeparation) {
+  const double b = 0.3, s = 0.45;
+  Scenario sc;
+  sc.obstacles.ground_plane = false;
+  for (int k = 0; k < 2; ++k) {
+    DroneSetup d;
+    d.group = k;
+    d.desired = DesiredVelocity::Direction(Vec3(k == 0 ? 1 : -1, 0, 0));
+    sc.drones.push_back(d);
+  }
+  RunMetrics m(sc, s);
+  for (int q = 0; q <= 100; ++q) {
+    const double t = 0.1 * q;
+    const std::vector<DroneState> x = {{Vec3(-5 + t, -b / 2, 1), Vec3(1, 0, 0)},
+                                       {Vec3(5 - t, b / 2, 1), Vec3(-1, 0, 0)}};
+    m.Observe(t, x);
+  }
+  EXPECT_NEAR(m.min_distance_m(), b, 1e-12);
+  EXPECT_NEAR(m.min_distance_time_s(), 5.0, 1e-9);
+  ASSERT_EQ(m.separation_events().size(), 1u);
+  const SeparationEvent& e = m.separation_events()[0];
+  const double half = std::sqrt(s * s - b * b) / 2;  // 0.1677: between control instants
+  EXPECT_EQ(e.drone_a, 0);
+  EXPECT_EQ(e.drone_b, 1);
+  EXPECT_NEAR(e.start_s, 5.0 - half, 1e-9);
+  EXPECT_NEAR(e.end_s, 5.0 + half, 1e-9);
+  EXPECT_NEAR(e.min_distance_m, b, 1e-12);
+  EXPECT_NEAR(e.min_time_s, 5.0, 1e-9);
+  EXPECT_FALSE(e.open);
+  // A threshold below the closest approach: no event.
+  RunMetrics none(sc, b - 1e-6);
+  for (int q = 0; q <= 100; ++q) {
+    const double t = 0.1 * q;
+    const std::vector<DroneState> x = {{Vec3(-5 + t, -b / 2, 1), Vec3(1, 0, 0)},
+                                       {Vec3(5 - t, b / 2, 1), Vec3(-1, 0, 0)}};
+    none.Observe(t, x);
+  }
+  EXPECT_TRUE(none.separation_events().empty());
 }
 
 }  // namespace

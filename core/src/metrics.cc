@@ -1,5 +1,6 @@
 #include "dronegame/core/metrics.h"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 
@@ -18,12 +19,71 @@ double PlaneCoordinate(const DroneSetup& d, const Vec3& p) {
 }
 }  // namespace
 
-RunMetrics::RunMetrics(const Scenario& scenario)
+RunMetrics::RunMetrics(const Scenario& scenario, double separation_m)
     : scenario_(scenario),
       crossed_(scenario.drones.size(), 0),
       min_distance_m_(kInf),
       min_between_groups_m_(kInf),
-      min_obstacle_m_(kInf) {}
+      min_obstacle_m_(kInf),
+      separation_m_(separation_m) {}
+
+void RunMetrics::ObserveSeparation(double t_s, std::span<const DroneState> states) {
+  const int n = static_cast<int>(states.size());
+  const double s = separation_m_;
+  auto key = [n](int i, int j) { return static_cast<long long>(i) * n + j; };
+  if (!has_prev_) {  // the first instant: pairs already too close open events at t
+    for (int i = 0; i < n; ++i) {
+      for (int j = i + 1; j < n; ++j) {
+        const double d = (states[j].p_world - states[i].p_world).norm();
+        if (d < s) {
+          open_events_[key(i, j)] = static_cast<int>(events_.size());
+          events_.push_back({i, j, t_s, t_s, d, t_s, true});
+        }
+      }
+    }
+    return;
+  }
+  const double t0 = prev_t_, dt = t_s - prev_t_;
+  for (int i = 0; i < n; ++i) {
+    for (int j = i + 1; j < n; ++j) {
+      const Vec3 r0 = prev_[j].p_world - prev_[i].p_world;
+      const Vec3 r1 = states[j].p_world - states[i].p_world;
+      const Vec3 dr = r1 - r0;
+      const auto it = open_events_.find(key(i, j));
+      const bool was_open = it != open_events_.end();
+      // |r0| - |dr| bounds the distance over the interval from below: most pairs stop here.
+      if (!was_open && r0.norm() - dr.norm() >= s) continue;
+      // d^2(u) = a u^2 + 2 b u + c on u in [0, 1]
+      const double a = dr.squaredNorm(), b = r0.dot(dr), c = r0.squaredNorm();
+      const double u_min = a > 0.0 ? std::clamp(-b / a, 0.0, 1.0) : 0.0;
+      const double d_min = std::sqrt(std::max(0.0, a * u_min * u_min + 2.0 * b * u_min + c));
+      if (!was_open && d_min >= s) continue;
+      // Where d = s: the roots of a u^2 + 2 b u + (c - s^2) = 0.
+      const double disc = b * b - a * (c - s * s);
+      const double root = disc > 0.0 && a > 0.0 ? std::sqrt(disc) : 0.0;
+      const double u_in = a > 0.0 ? (-b - root) / a : 0.0;
+      const double u_out = a > 0.0 ? (-b + root) / a : 1.0;
+      int e = was_open ? it->second : -1;
+      if (e < 0) {
+        e = static_cast<int>(events_.size());
+        events_.push_back({i, j, t0 + dt * std::clamp(u_in, 0.0, 1.0), 0.0, kInf, 0.0, true});
+        open_events_[key(i, j)] = e;
+      }
+      SeparationEvent& ev = events_[e];
+      if (d_min < ev.min_distance_m) {
+        ev.min_distance_m = d_min;
+        ev.min_time_s = t0 + dt * u_min;
+      }
+      if (r1.norm() >= s) {  // out again within this interval
+        ev.end_s = t0 + dt * std::clamp(u_out, 0.0, 1.0);
+        ev.open = false;
+        open_events_.erase(key(i, j));
+      } else {
+        ev.end_s = t_s;
+      }
+    }
+  }
+}
 
 void RunMetrics::Observe(double t_s, std::span<const DroneState> states) {
   const int n = static_cast<int>(states.size());
@@ -50,6 +110,7 @@ void RunMetrics::Observe(double t_s, std::span<const DroneState> states) {
     speed_sum_ += states[i].v_world.dot(d.desired.UnitAt(pi));
     ++speed_count_;
   }
+  if (separation_m_ > 0.0) ObserveSeparation(t_s, states);
   new_from_ = crossings_.size();
   if (has_prev_) {
     for (int i = 0; i < n; ++i) {

@@ -111,6 +111,7 @@ void Visit(A& a, Config& c) {
     a.String("dds_profile", &c.swarm.dds_profile);
     a.IntOrWord("domain", &c.swarm.domain, 0, 200, "auto", -1);
   });
+  a.Section("monitor", [&] { a.Double("separation_m", &c.monitor.separation_m, kNonNegative); });
   a.Section("comm", [&] {
     LinkFaults& f = c.comm.faults;
     a.Double("delay_s", &f.delay_s, kNonNegative);

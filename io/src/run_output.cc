@@ -153,6 +153,30 @@ std::string SummaryJson(const std::string& mode, const Config& config, const Run
   }
   j.EndArray();
   j.EndObject();
+  // Loss of separation (monitor.separation_m; events.csv has every event).
+  const auto& events = m.separation_events();
+  j.BeginObject("separation");
+  j.Field("threshold_m", m.separation_m());
+  j.Field("events", static_cast<long long>(events.size()));
+  double total = 0.0;
+  const SeparationEvent* worst = nullptr;
+  for (const SeparationEvent& e : events) {
+    total += e.end_s - e.start_s;
+    if (!worst || e.min_distance_m < worst->min_distance_m) worst = &e;
+  }
+  j.Field("total_duration_s", total);
+  if (worst) {
+    j.BeginObject("worst");
+    j.BeginArray("pair").Value(static_cast<long long>(worst->drone_a)).Value(static_cast<long long>(worst->drone_b)).EndArray();
+    j.Field("min_distance_m", worst->min_distance_m);
+    j.Field("min_time_s", worst->min_time_s);
+    j.Field("start_s", worst->start_s);
+    j.Field("end_s", worst->end_s);
+    j.EndObject();
+  } else {
+    j.Null("worst");
+  }
+  j.EndObject();
   j.BeginArray("lost_drones");
   for (const LostDrone& l : result.lost) {
     j.BeginObject();
@@ -183,6 +207,15 @@ void RunWriter::Finish(const std::string& mode, const RunResult& result, const R
       c += buf;
     }
     WriteFile(dir_ + "/crossings.csv", c);
+    std::string e =
+        "drone_a,drone_b,group_a,group_b,start_s,end_s,duration_s,min_distance_m,min_time_s,open\n";
+    for (const SeparationEvent& x : m.separation_events()) {
+      std::snprintf(buf, sizeof buf, "%d,%d,%d,%d,%.10g,%.10g,%.10g,%.10g,%.10g,%d\n", x.drone_a,
+                    x.drone_b, groups_[x.drone_a], groups_[x.drone_b], x.start_s, x.end_s,
+                    x.end_s - x.start_s, x.min_distance_m, x.min_time_s, x.open ? 1 : 0);
+      e += buf;
+    }
+    WriteFile(dir_ + "/events.csv", e);
   }
   WriteFile(dir_ + "/summary.json", SummaryJson(mode, config_, result, m, extra));
 }

@@ -170,7 +170,7 @@ int RunSweep(const SweepSpec& spec, const std::vector<SweepRun>& runs, const std
       std::snprintf(name, sizeof name, "%04zu", i);
       const std::string dir = out_dir + "/runs/" + name;
       const Scenario scenario = MakeScenario(run.config.scenario, run.config.game);
-      RunMetrics metrics(scenario);
+      RunMetrics metrics(scenario, run.config.monitor.separation_m);
       RunWriter writer(dir, run.config, scenario, spec.keep_runs);
       const RunResult result = RunInProcess(scenario, run.config.game, run.config.solver,
                                             run.config.control, run.config.sim, &metrics,

@@ -3,6 +3,7 @@
 // section 5). The same accumulator serves the in-process run and the monitor process.
 
 #include <span>
+#include <unordered_map>
 #include <utility>
 #include <vector>
 
@@ -21,9 +22,21 @@ struct Crossing {
   double speed_desired_mps = 0.0;  ///< velocity along the desired direction at the crossing
 };
 
+/// A loss of separation: a pair closer than the threshold, from start to end. Between control
+/// instants the relative motion is taken as linear (exact for constant velocities), so start,
+/// end and the smallest distance are interpolated, not sampled.
+struct SeparationEvent {
+  int drone_a = 0, drone_b = 0;
+  double start_s = 0.0, end_s = 0.0;
+  double min_distance_m = 0.0;  ///< severity: the smallest distance reached
+  double min_time_s = 0.0;
+  bool open = false;            ///< still below the threshold at the last instant observed
+};
+
 class RunMetrics {
  public:
-  explicit RunMetrics(const Scenario& scenario);
+  /// separation_m > 0 records loss-of-separation events below that distance.
+  explicit RunMetrics(const Scenario& scenario, double separation_m = 0.0);
 
   /// The states of all drones at control instant t (called in time order).
   void Observe(double t_s, std::span<const DroneState> states);
@@ -42,6 +55,9 @@ class RunMetrics {
   const std::vector<Crossing>& crossings() const { return crossings_; }
   /// Crossings recorded by the last Observe() call.
   std::span<const Crossing> new_crossings() const;
+
+  double separation_m() const { return separation_m_; }
+  const std::vector<SeparationEvent>& separation_events() const { return events_; }
 
   int solves() const { return solves_; }
   double mean_iterations() const { return solves_ ? double(iterations_) / solves_ : 0.0; }
@@ -63,6 +79,10 @@ class RunMetrics {
   double min_distance_time_s_ = 0.0;
   std::pair<int, int> min_pair_{-1, -1};
   double min_obstacle_m_;
+  double separation_m_;
+  std::vector<SeparationEvent> events_;
+  std::unordered_map<long long, int> open_events_;  // pair key -> index in events_
+  void ObserveSeparation(double t_s, std::span<const DroneState> states);
   double speed_sum_ = 0.0;
   long speed_count_ = 0;
   int samples_ = 0;

@@ -27,6 +27,12 @@ struct SwarmOptions {
   int domain = -1;
 };
 
+/// What the monitor records beyond the figures every run has (docs/outputs.md).
+struct MonitorOptions {
+  /// Loss-of-separation threshold [m]: pairs closer than this are events (events.csv); 0: off.
+  double separation_m = 0.1;
+};
+
 struct Config {
   ScenarioSpec scenario;
   GameParams game;
@@ -35,6 +41,7 @@ struct Config {
   SimOptions sim;
   SwarmOptions swarm;
   CommOptions comm;
+  MonitorOptions monitor;
   /// comm.overrides, comm.silent and comm.crash as written (parsed into comm; docs/comm.md).
   struct CommText {
     std::string overrides, silent, crash;

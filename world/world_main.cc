@@ -353,20 +353,14 @@ class World {
       }
       return;
     }
-    // Under the fault model: drone i's box against its own view of each j (comm.h).
-    std::vector<Box> boxes(n_);
+    // Under the fault model: each drone's box against its own view of each other (comm.h).
+    std::vector<const std::vector<Vec3>*> live(n_);
+    std::vector<bool> plays(n_);
     for (int i = 0; i < n_; ++i) {
-      if (!lost_[i]) boxes[i] = BoundingBox(predictions_[i]);
+      live[i] = &predictions_[i];
+      plays[i] = !lost_[i];
     }
-    for (int i = 0; i < n_; ++i) {
-      if (lost_[i]) continue;
-      for (const LinkView& v : (*views_)[i]) {
-        if (v.live && lost_[v.id]) continue;
-        const std::vector<Vec3>* p = v.live ? &predictions_[v.id] : v.p_world;
-        const Box b = v.live ? boxes[v.id] : BoundingBox(*p);
-        if (boxes[i].Overlaps(b, margin_)) neighbours_[i].push_back({v.id, p});
-      }
-    }
+    CullViews(live, *views_, plays, margin_, &neighbours_);
   }
 
   void Step(int s) {

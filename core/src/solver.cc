@@ -301,19 +301,29 @@ void JointSolver::FindNeighbours(const std::vector<const std::vector<Vec3>*>& li
     }
     return;
   }
-  // Under faults the culling is per receiver: drone i's box against its own view of each j.
-  live_boxes_.resize(n);
+  plays_.assign(n, true);
+  for (int i = 0; i < n; ++i) plays_[i] = Active(c, i);
+  CullViews(live, *c.views, plays_, margin, &neighbours_);
+}
+
+void CullViews(std::span<const std::vector<Vec3>* const> live, const LinkViews& views,
+               const std::vector<bool>& plays, double margin,
+               std::vector<std::vector<OpponentView>>* out) {
+  // Per receiver: drone i's box against its own view of each j.
+  const int n = static_cast<int>(live.size());
+  std::vector<Box> boxes(n);
   for (int i = 0; i < n; ++i) {
-    if (Active(c, i)) live_boxes_[i] = BoundingBox(*live[i]);
+    if (plays[i]) boxes[i] = BoundingBox(*live[i]);
   }
+  out->resize(n);
   for (int i = 0; i < n; ++i) {
-    neighbours_[i].clear();
-    if (!Active(c, i)) continue;
-    for (const LinkView& v : (*c.views)[i]) {
-      if (v.live && !Active(c, v.id)) continue;
+    (*out)[i].clear();
+    if (!plays[i]) continue;
+    for (const LinkView& v : views[i]) {
+      if (v.live && !plays[v.id]) continue;
       const std::vector<Vec3>* p = v.live ? live[v.id] : v.p_world;
-      const Box b = v.live ? live_boxes_[v.id] : BoundingBox(*p);
-      if (live_boxes_[i].Overlaps(b, margin)) neighbours_[i].push_back({v.id, p});
+      const Box b = v.live ? boxes[v.id] : BoundingBox(*p);
+      if (boxes[i].Overlaps(b, margin)) (*out)[i].push_back({v.id, p});
     }
   }
 }

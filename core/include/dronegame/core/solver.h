@@ -165,6 +165,14 @@ Box BoundingBox(const std::vector<Vec3>& points);
 void FindNeighbourIds(std::span<const std::vector<Vec3>* const> positions, double margin,
                       std::vector<std::vector<int>>* out);
 
+/// The culling under the communication fault model, shared with the world process: for each
+/// drone i that plays, its views (live ones resolved to live[j]) whose bounding boxes, inflated
+/// by `margin`, overlap i's own trajectory box; in the views' (ascending id) order. A drone that
+/// does not play gets an empty list and is never seen live.
+void CullViews(std::span<const std::vector<Vec3>* const> live, const LinkViews& views,
+               const std::vector<bool>& plays, double margin,
+               std::vector<std::vector<OpponentView>>* out);
+
 /// Optional inputs of a joint solve under communication faults (comm.h).
 struct SolveContext {
   /// What each drone knows of the others; null: every drone sees every other live.
@@ -208,7 +216,7 @@ class JointSolver {
   std::shared_ptr<const Dynamics> model_;
   std::vector<AgentSolver> agents_;
   std::vector<const std::vector<Vec3>*> positions_;
-  std::vector<Box> live_boxes_;
+  std::vector<bool> plays_;
   std::vector<const std::vector<Vec3>*> positions_live_;
   std::vector<std::vector<Vec3>> snapshot_;  // predictions of the round before (SolveRounds)
   std::vector<SolveSummary> local_;

@@ -31,7 +31,7 @@ namespace dronegame {
 namespace {
 
 using dds::Clock;
-using Seconds = std::chrono::duration<double>;
+using dds::Seconds;
 
 /// Fast DDS's port mapping leaves room for about 120 participants per domain on one host.
 constexpr int kMaxParticipantsPerDomain = 115;
@@ -53,13 +53,6 @@ struct Child {
     return "exit code " + std::to_string(WEXITSTATUS(status));
   }
 };
-
-std::string ExeDir() {
-  char buf[PATH_MAX];
-  const ssize_t n = ::readlink("/proc/self/exe", buf, sizeof(buf) - 1);
-  if (n <= 0) throw std::runtime_error("cannot find this executable's directory");
-  return std::filesystem::path(std::string(buf, static_cast<std::size_t>(n))).parent_path().string();
-}
 
 /// Holds an advisory lock on one DDS domain id for as long as the run lasts, so that concurrent
 /// runs on this host (parallel tests, sweeps) never share a domain.
@@ -173,7 +166,7 @@ class Launcher {
     WriteFile(out + "/config.yaml", DumpConfig(config_));
     DomainLock domain(config_.swarm.domain);
 
-    const std::string bin = ExeDir();
+    const std::string bin = dds::ExecutableDir();
     const std::vector<std::string> common = {"--config", out + "/config.yaml", "--domain",
                                              std::to_string(domain.domain()), "--profile", profile,
                                              "--out", out};

@@ -42,7 +42,6 @@ class Monitor {
         status_out_(node_, dds::kStatusTopic, dds::kStatusWriter),
         metrics_(scenario_, config.monitor.separation_m),
         writer_(out_, config, scenario_, true) {
-    commands_per_drone_.assign(n_, 0);
     last_seq_.assign(n_, -1);
   }
 
@@ -165,7 +164,6 @@ class Monitor {
       const int i = m.drone();
       if (i < 0 || i >= n_) continue;
       ++commands_;
-      ++commands_per_drone_[i];
       // Commands are one per drone and step: a gap in a drone's sequence is a missed one.
       const long long seq = static_cast<long long>(m.seq());
       if (last_seq_[i] >= 0 && seq > last_seq_[i] + 1) missed_commands_ += seq - last_seq_[i] - 1;
@@ -234,7 +232,7 @@ class Monitor {
   msg::Frame world_counters_;
   long long expected_seq_ = 0, frames_ = 0;
   long long commands_ = 0, missed_commands_ = 0, plans_received_ = 0;
-  std::vector<long long> commands_per_drone_, last_seq_;
+  std::vector<long long> last_seq_;
   double relay_age_sum_ = 0.0, solve_sum_ = 0.0, max_solve_ = 0.0;
 };
 

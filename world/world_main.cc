@@ -28,6 +28,7 @@
 #include "dronegame/core/solver.h"
 #include "dronegame/dds/protocol.h"
 #include "dronegame/io/config.h"
+#include "dronegame/io/json.h"
 
 namespace dronegame {
 namespace {
@@ -35,7 +36,6 @@ namespace {
 using dds::Clock;
 using dds::After;
 using dds::Seconds;
-constexpr double kInf = std::numeric_limits<double>::infinity();
 using octet_t = unsigned char;
 
 void Log(const char* fmt, auto... args) {
@@ -182,7 +182,7 @@ class World {
         }
         if (count > shown) missing += ", ... (" + std::to_string(count) + " in all)";
         std::string msg = "readiness barrier timed out after " +
-                          FormatSeconds(config_.swarm.startup_timeout_s) + " s: ";
+                          FormatDouble(config_.swarm.startup_timeout_s) + " s: ";
         msg += count ? "not ready: " + missing
                      : "all ready but not all matched (" + std::to_string(unmatched) +
                            " negotiation topics unmatched, trajectory " +
@@ -203,11 +203,6 @@ class World {
     }
   }
 
-  static std::string FormatSeconds(double s) {
-    char buf[32];
-    std::snprintf(buf, sizeof(buf), "%g", s);
-    return buf;
-  }
 
   /// The fallback acceleration of a lost drone.
   Vec3 FallbackAccel(int i, const DroneState& x) const {
@@ -262,7 +257,7 @@ class World {
           if (!lost_[i] && !reports_[i].present) {
             DeclareLost(layout_.process_of(i), s,
                         "no trajectory for round " + std::to_string(round) + " within " +
-                            FormatSeconds(config_.swarm.planner_timeout_s) + " s");
+                            FormatDouble(config_.swarm.planner_timeout_s) + " s");
           }
         }
         return;
@@ -367,11 +362,7 @@ class World {
     const auto t0 = Clock::now();
     const bool exact = config_.control.rounds == 0;
     IterationControl control(config_.solver);
-    SolveSummary practical;
-    practical.attempts = 1;
-    practical.relaxation = config_.solver.relaxation;
-    practical.termination = Termination::kConverged;
-    std::vector<int> local_iterations(n_, 0);
+    RoundsSummary practical(n_, config_.solver.relaxation);
 
     views_ = nullptr;
     if (medium_.active()) {
@@ -392,24 +383,19 @@ class World {
         for (int i = 0; i < n_; ++i) {
           if (lost_[i] || !reports_[i].has_residual) continue;
           any = true;
-          r = std::isfinite(reports_[i].residual) ? std::max(r, reports_[i].residual) : kInf;
+          r = CombineResidual(r, reports_[i].residual);
         }
         if (any) action = control.Record(r);
         termination = control.summary().termination;
       } else {
-        bool any = false;
-        double r = 0.0;
+        practical.BeginRound();
         for (int i = 0; i < n_; ++i) {
           if (lost_[i] || !reports_[i].has_residual) continue;
-          any = true;
-          local_iterations[i] += reports_[i].iterations;
-          r = std::isfinite(reports_[i].residual) ? std::max(r, reports_[i].residual) : kInf;
-          practical.termination =
-              Worse(practical.termination, static_cast<Termination>(reports_[i].termination));
+          practical.Add(i, reports_[i].iterations, reports_[i].residual,
+                        static_cast<Termination>(reports_[i].termination));
         }
-        if (any) practical.residual = r;
         if (round >= config_.control.rounds) action = IterationControl::Action::kStop;
-        termination = practical.termination;
+        termination = practical.summary().termination;
       }
       int live = 0;
       for (int i = 0; i < n_; ++i) live += !lost_[i];
@@ -425,11 +411,7 @@ class World {
     Send(s, round, msg::kStop, 0.0, termination);
     CollectCommands(s);
 
-    SolveSummary summary = exact ? control.summary() : practical;
-    if (!exact) {
-      summary.iterations = 0;
-      for (int i = 0; i < n_; ++i) summary.iterations = std::max(summary.iterations, local_iterations[i]);
-    }
+    SolveSummary summary = exact ? control.summary() : practical.summary();
     summary.fallback = summary.fallback || any_fallback_;
     summary.seconds = Seconds(Clock::now() - t0).count();
     if (medium_.active()) {
@@ -456,7 +438,7 @@ class World {
         for (int i = 0; i < n_; ++i) {
           if (!lost_[i] && !got[i]) {
             DeclareLost(layout_.process_of(i), s,
-                        "no command within " + FormatSeconds(config_.swarm.planner_timeout_s) + " s");
+                        "no command within " + FormatDouble(config_.swarm.planner_timeout_s) + " s");
           }
         }
         break;

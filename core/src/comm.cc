@@ -135,8 +135,7 @@ const std::vector<Vec3>* CommMedium::StaleView(int i, int j, int stamp, int s) {
   ++(shifted ? stats_.uses_shifted : stats_.uses_state);
   // Shared between receivers when it does not depend on them (no sensing noise involved).
   const bool per_receiver = noisy && !shifted;
-  const long long key = (static_cast<long long>(j) * 1000003LL + stamp) * (n_ + 1) +
-                        (per_receiver ? i + 1 : 0);
+  const std::tuple<int, int, int> key{j, stamp, per_receiver ? i : -1};
   if (auto it = view_index_.find(key); it != view_index_.end()) return &view_store_[it->second];
   std::vector<Vec3> p(steps_ + 1);
   if (shifted) {

@@ -49,10 +49,11 @@ void RunMetrics::ObserveSeparation(double t_s, std::span<const DroneState> state
       const Vec3 r0 = prev_[j].p_world - prev_[i].p_world;
       const Vec3 r1 = states[j].p_world - states[i].p_world;
       const Vec3 dr = r1 - r0;
+      // |r0| - |dr| bounds the distance over the interval from below: most pairs stop here,
+      // before the lookup (an open pair is closer than s at the interval's start, so never).
+      if (r0.norm() - dr.norm() >= s) continue;
       const auto it = open_events_.find(key(i, j));
       const bool was_open = it != open_events_.end();
-      // |r0| - |dr| bounds the distance over the interval from below: most pairs stop here.
-      if (!was_open && r0.norm() - dr.norm() >= s) continue;
       // d^2(u) = a u^2 + 2 b u + c on u in [0, 1]
       const double a = dr.squaredNorm(), b = r0.dot(dr), c = r0.squaredNorm();
       const double u_min = a > 0.0 ? std::clamp(-b / a, 0.0, 1.0) : 0.0;

@@ -352,7 +352,7 @@ SolveSummary JointSolver::Solve(std::span<const DroneState> states,
           residuals_[i] = Active(c, i) ? agents_[i].BackwardRelax(neighbours_[i], a) : 0.0;
         });
         double r = 0.0;
-        for (double ri : residuals_) r = std::isfinite(ri) ? std::max(r, ri) : kInf;
+        for (double ri : residuals_) r = CombineResidual(r, ri);
         return r;
       },
       [&] {
@@ -375,6 +375,20 @@ SolveSummary JointSolver::Solve(std::span<const DroneState> states,
   }
   s.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return s;
+}
+
+RoundsSummary::RoundsSummary(int drones, double relaxation) : iterations_(drones, 0) {
+  s_.attempts = 1;
+  s_.relaxation = relaxation;
+  s_.termination = Termination::kConverged;
+}
+
+void RoundsSummary::Add(int drone, int iterations, double residual, Termination termination) {
+  iterations_[drone] += iterations;
+  s_.iterations = std::max(s_.iterations, iterations_[drone]);
+  s_.residual = CombineResidual(first_in_round_ ? 0.0 : s_.residual, residual);
+  first_in_round_ = false;
+  s_.termination = Worse(s_.termination, termination);
 }
 
 Termination Worse(Termination a, Termination b) {
@@ -401,11 +415,7 @@ SolveSummary JointSolver::SolveRounds(std::span<const DroneState> states,
   });
   snapshot_.resize(n);
   local_.assign(n, SolveSummary{});
-  std::vector<int> iterations(n, 0);
-  SolveSummary s;
-  s.attempts = 1;
-  s.relaxation = options_.relaxation;
-  s.termination = Termination::kConverged;
+  RoundsSummary summary(n, options_.relaxation);
   for (int r = 0; r < rounds; ++r) {
     // Every drone answers the predictions of the round before, as distributed planners do.
     for (int i = 0; i < n; ++i) {
@@ -416,18 +426,14 @@ SolveSummary JointSolver::SolveRounds(std::span<const DroneState> states,
     pool_->Run(n, [&](int i) {
       if (Active(c, i)) local_[i] = agents_[i].BestResponse(neighbours_[i], options_);
     });
-    double residual = 0.0;
+    summary.BeginRound();
     for (int i = 0; i < n; ++i) {
-      if (!Active(c, i)) continue;
-      iterations[i] += local_[i].iterations;
-      residual = std::isfinite(local_[i].residual) ? std::max(residual, local_[i].residual) : kInf;
-      s.termination = Worse(s.termination, local_[i].termination);
+      if (Active(c, i)) summary.Add(i, local_[i].iterations, local_[i].residual, local_[i].termination);
     }
-    s.residual = residual;
   }
+  SolveSummary s = summary.summary();
   for (int i = 0; i < n; ++i) {
     if (!Active(c, i)) continue;
-    s.iterations = std::max(s.iterations, iterations[i]);
     // A plan is a fallback when the last best response fell back or the plan is not finite.
     const bool finite = agents_[i].FinishOrFallback();
     if (!finite || local_[i].fallback) s.fallback = true;

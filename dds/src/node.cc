@@ -13,13 +13,16 @@ namespace dronegame::dds {
 namespace fdds = eprosima::fastdds::dds;
 using eprosima::fastrtps::types::ReturnCode_t;
 
-namespace {
-std::string ShareFile(const char* name) {
+std::string ExecutableDir() {
   char buf[PATH_MAX];
   const ssize_t n = ::readlink("/proc/self/exe", buf, sizeof(buf) - 1);
   if (n <= 0) throw DdsError("cannot find this executable's directory");
-  const std::filesystem::path exe(std::string(buf, static_cast<std::size_t>(n)));
-  return (exe.parent_path().parent_path() / "share/dronegame/dds" / name).string();
+  return std::filesystem::path(std::string(buf, static_cast<std::size_t>(n))).parent_path().string();
+}
+
+namespace {
+std::string ShareFile(const char* name) {
+  return (std::filesystem::path(ExecutableDir()).parent_path() / "share/dronegame/dds" / name).string();
 }
 }  // namespace
 

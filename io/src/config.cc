@@ -57,6 +57,24 @@ const Names<JitterDistribution> kJitterNames = {{"uniform", JitterDistribution::
                                                 {"halfnormal", JitterDistribution::kHalfNormal}};
 const Range kProbability{0.0, 1.0, false, false, false, "in [0, 1]"};
 
+/// The numeric keys of one link class's faults: the comm section reads them, and so does every
+/// entry of comm.overrides (one list, so the two never disagree on names or ranges).
+struct LinkFaultKey {
+  const char* key;
+  double LinkFaults::*member;
+  const Range* range;
+};
+const LinkFaultKey kLinkFaultKeys[] = {
+    {"delay_s", &LinkFaults::delay_s, &kNonNegative},
+    {"jitter_s", &LinkFaults::jitter_s, &kNonNegative},
+    {"loss", &LinkFaults::loss, &kProbability},
+    {"burst_enter", &LinkFaults::burst_enter, &kProbability},
+    {"burst_leave", &LinkFaults::burst_leave, &kUnitOpenClosed},
+    {"burst_loss", &LinkFaults::burst_loss, &kProbability},
+    {"range_m", &LinkFaults::range_m, &kPositiveOrInf},
+    {"loss_per_m", &LinkFaults::loss_per_m, &kNonNegative},
+};
+
 /// The one list of every section and key. An archive A provides Section(name, body) and the
 /// typed field calls; readers, the writer and the key lister all walk this list.
 template <class A>
@@ -114,15 +132,8 @@ void Visit(A& a, Config& c) {
   a.Section("monitor", [&] { a.Double("separation_m", &c.monitor.separation_m, kNonNegative); });
   a.Section("comm", [&] {
     LinkFaults& f = c.comm.faults;
-    a.Double("delay_s", &f.delay_s, kNonNegative);
-    a.Double("jitter_s", &f.jitter_s, kNonNegative);
+    for (const LinkFaultKey& k : kLinkFaultKeys) a.Double(k.key, &(f.*k.member), *k.range);
     a.Enum("jitter_distribution", &f.jitter, kJitterNames);
-    a.Double("loss", &f.loss, kProbability);
-    a.Double("burst_enter", &f.burst_enter, kProbability);
-    a.Double("burst_leave", &f.burst_leave, kUnitOpenClosed);
-    a.Double("burst_loss", &f.burst_loss, kProbability);
-    a.Double("range_m", &f.range_m, kPositiveOrInf);
-    a.Double("loss_per_m", &f.loss_per_m, kNonNegative);
     a.Double("position_noise_m", &c.comm.position_noise_m, kNonNegative);
     a.Double("velocity_noise_mps", &c.comm.velocity_noise_mps, kNonNegative);
     a.Double("own_position_noise_m", &c.comm.own_position_noise_m, kNonNegative);
@@ -448,36 +459,32 @@ void ResolveComm(Config& c, const Reader& r) {
       const auto eq = kv.find('=');
       if (eq == std::string::npos) throw InputError(what + ": expected key=value, got '" + kv + "'");
       const std::string k = Trim(kv.substr(0, eq)), v = Trim(kv.substr(eq + 1));
-      auto prob = [&](double* dst, bool open_zero) {
-        const double x = Number(v, what + " " + k);
-        if (x < 0 || x > 1 || (open_zero && x == 0)) throw InputError(what + ": " + k + " must be in " + (open_zero ? "(0, 1]" : "[0, 1]") + ", got " + v);
-        *dst = x;
-      };
-      auto nonneg = [&](double* dst) {
-        const double x = Number(v, what + " " + k);
-        if (x < 0) throw InputError(what + ": " + k + " must be >= 0, got " + v);
-        *dst = x;
-      };
       LinkFaults& f = o.faults;
-      if (k == "delay_s") nonneg(&f.delay_s);
-      else if (k == "jitter_s") nonneg(&f.jitter_s);
-      else if (k == "loss") prob(&f.loss, false);
-      else if (k == "burst_enter") prob(&f.burst_enter, false);
-      else if (k == "burst_leave") prob(&f.burst_leave, true);
-      else if (k == "burst_loss") prob(&f.burst_loss, false);
-      else if (k == "loss_per_m") nonneg(&f.loss_per_m);
-      else if (k == "range_m") {
+      const LinkFaultKey* key = nullptr;
+      for (const LinkFaultKey& lk : kLinkFaultKeys) {
+        if (k == lk.key) key = &lk;
+      }
+      if (key) {
         const double x = v == ".inf" ? kInf : Number(v, what + " " + k);
-        if (!(x > 0)) throw InputError(what + ": range_m must be > 0, got " + v);
-        f.range_m = x;
+        if (!key->range->Contains(x)) {
+          throw InputError(what + ": " + k + " must be " + key->range->text + ", got " + v);
+        }
+        f.*key->member = x;
       } else if (k == "jitter_distribution") {
         bool found = false;
+        std::string names;
         for (const auto& [name, value] : kJitterNames) {
-          if (v == name) { f.jitter = value; found = true; }
+          names += std::string(names.empty() ? "" : ", ") + name;
+          if (v == name) {
+            f.jitter = value;
+            found = true;
+          }
         }
-        if (!found) throw InputError(what + ": unknown jitter_distribution '" + v + "' (one of: uniform, exponential, halfnormal)");
+        if (!found) throw InputError(what + ": unknown jitter_distribution '" + v + "' (one of: " + names + ")");
       } else {
-        throw InputError(what + ": unknown key '" + k + "' (delay_s, jitter_s, jitter_distribution, loss, burst_enter, burst_leave, burst_loss, range_m, loss_per_m)");
+        std::string names = "jitter_distribution";
+        for (const LinkFaultKey& lk : kLinkFaultKeys) names += std::string(", ") + lk.key;
+        throw InputError(what + ": unknown key '" + k + "' (" + names + ")");
       }
     }
     c.comm.overrides.push_back(o);

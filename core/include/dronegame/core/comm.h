@@ -19,7 +19,8 @@
 #include <limits>
 #include <span>
 #include <string>
-#include <unordered_map>
+#include <map>
+#include <tuple>
 #include <vector>
 
 #include "dronegame/core/params.h"
@@ -163,7 +164,7 @@ class CommMedium {
   int ring_ = 1;
   std::vector<bool> live_;                        // [receiver * n + sender], this step
   std::deque<std::vector<Vec3>> view_store_;      // this step's stale views (stable addresses)
-  std::unordered_map<long long, int> view_index_;  // shared views: key -> slot
+  std::map<std::tuple<int, int, int>, int> view_index_;  // (sender, stamp, receiver or -1) -> slot
   LinkViews views_;
   CommStats stats_;
 };

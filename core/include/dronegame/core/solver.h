@@ -11,6 +11,9 @@
 // retries from the warm start with halved relaxation, then falls back to the previous plan
 // shifted. The acceleration bound is enforced inside the forward sweep.
 
+#include <algorithm>
+#include <cmath>
+#include <limits>
 #include <memory>
 #include <span>
 #include <string>
@@ -93,6 +96,28 @@ class IterationControl {
   int attempt_ = 0;
   int it_ = 0;  // iterations of the current attempt
   double a_ = 0.0, a_it_ = 0.0, best_ = 0.0, prev_ = 0.0;
+};
+
+/// The joint residual of drones' residuals: the largest, or +inf once any is not finite.
+inline double CombineResidual(double acc, double r) {
+  return std::isfinite(r) ? std::max(acc, r) : std::numeric_limits<double>::infinity();
+}
+
+/// The summary of a control period in the practical mode (rounds of local best responses),
+/// shared by JointSolver::SolveRounds and the world process: iterations = the largest sum of a
+/// drone's local iterations, residual = the joint residual of the last round that reported,
+/// termination = the worst over all rounds, attempts = 1. Fallback and time are the caller's.
+class RoundsSummary {
+ public:
+  RoundsSummary(int drones, double relaxation);
+  void BeginRound() { first_in_round_ = true; }
+  void Add(int drone, int iterations, double residual, Termination termination);
+  const SolveSummary& summary() const { return s_; }
+
+ private:
+  std::vector<int> iterations_;
+  SolveSummary s_;
+  bool first_in_round_ = true;
 };
 
 /// The backward sweep alone: the co-states of `traj` (states and controls) against the opponents,

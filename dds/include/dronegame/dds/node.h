@@ -47,6 +47,9 @@ struct NodeOptions {
   int participant_id = -1;
 };
 
+/// The directory of the running executable (the launcher starts the other binaries from it).
+std::string ExecutableDir();
+
 /// The project's default participant profile (configs/dds/loopback.xml as installed next to the
 /// binaries, in share/dronegame/dds/).
 std::string DefaultProfileFile();

@@ -46,7 +46,10 @@ struct Child {
   double cpu_s = 0.0;   // user + system CPU once ended
   long max_rss_kb = 0;
 
-  bool Failed() const { return !running && !(WIFEXITED(status) && WEXITSTATUS(status) == 0); }
+  bool ExitedWith(int code) const { return !running && WIFEXITED(status) && WEXITSTATUS(status) == code; }
+  bool Failed() const { return !running && !ExitedWith(0); }
+  /// Failed, and not merely stopped by a signal we sent (exit 1 is a child's "interrupted").
+  bool Crashed() const { return Failed() && !ExitedWith(1); }
   std::string How() const {
     if (running) return "running";
     if (WIFSIGNALED(status)) return std::string("killed by signal ") + std::to_string(WTERMSIG(status));
@@ -269,12 +272,16 @@ class Launcher {
     }
   }
 
+  /// Stops everything: the world and the planners first, then the monitor, so it records all.
+  void StopAll(double monitor_seconds) {
+    StopChildren(true, 5.0);
+    StopChildren(false, monitor_seconds);
+  }
+
   int Supervise(dds::ProgressReader& progress, dds::StatusReader& status, int expected_ready) {
     std::set<std::string> ready;
     msg::Progress last;
     bool have_progress = false;
-    auto last_line = Clock::now();
-    double last_reported = -1.0;
     for (;;) {
       Reap();
       dds::Received<msg::Progress> p;
@@ -288,82 +295,80 @@ class Launcher {
       }
       if (options_.stop && options_.stop->load()) {
         interrupted_ = true;
-        StopChildren(true, 5.0);
-        StopChildren(false, 10.0);
+        StopAll(10.0);
         return 1;
       }
       const Child& world = Get(dds::kWorldName);
-      const Child& monitor = Get(dds::kMonitorName);
-      if (!world.running) {
-        if (world.Failed() && !(WIFEXITED(world.status) && WEXITSTATUS(world.status) == 1)) {
-          failed_ = dds::kWorldName;
-          StopChildren(true, 5.0);
-          StopChildren(false, 10.0);
-          return 3;
-        }
-        // The world ended the run: the monitor writes the summary; planners were told to exit.
-        const auto deadline = Clock::now() + std::chrono::seconds(30);
-        while (Clock::now() < deadline) {
-          Reap();
-          bool any = false;
-          for (const Child& c : children_) any = any || c.running;
-          if (!any) break;
-          std::this_thread::sleep_for(std::chrono::milliseconds(20));
-        }
-        StopChildren(true, 5.0);
-        StopChildren(false, 5.0);
-        if (Get(dds::kMonitorName).Failed() && !(WIFEXITED(monitor.status) && WEXITSTATUS(monitor.status) == 1)) {
-          failed_ = dds::kMonitorName;
-          return 3;
-        }
-        if (WIFEXITED(world.status) && WEXITSTATUS(world.status) == 1) return 1;
-        for (const Child& c : children_) {
-          if (c.planner && c.Failed()) return 4;
-        }
-        return 0;
-      }
+      if (!world.running) return AfterWorld();
       // A planner that fails before the clock started (a bad profile, a crash at start) would
       // only be named after startup_timeout_s by the world: name it now.
-      if (!have_progress) {
-        for (const Child& c : children_) {
-          if (c.planner && c.Failed()) {
-            failed_ = c.name;
-            StopChildren(true, 5.0);
-            StopChildren(false, 5.0);
-            return 3;
-          }
+      for (const Child& c : children_) {
+        const bool fatal = (c.planner && !have_progress && c.Failed()) ||
+                           (c.name == dds::kMonitorName && c.Failed());
+        if (fatal) {
+          failed_ = c.name;
+          StopAll(5.0);
+          return 3;
         }
       }
-      if (!monitor.running && monitor.Failed()) {
-        failed_ = dds::kMonitorName;
-        StopChildren(true, 5.0);
-        return 3;
-      }
-      // Progress.
-      const auto now = Clock::now();
-      const double wall = Seconds(now - start_).count();
-      char line[256];
-      if (have_progress) {
-        std::snprintf(line, sizeof(line), "t %6.1f / %.1f s simulated | %ld/%ld drones passed | %ld lost | %.1f s wall",
-                      last.stamp_s(), last.duration_s(), static_cast<long>(last.passed()),
-                      static_cast<long>(last.drones()), static_cast<long>(last.lost()), wall);
-      } else {
-        std::snprintf(line, sizeof(line), "starting: %zu of %d processes ready | %.1f s wall",
-                      std::min(ready.size(), static_cast<std::size_t>(expected_ready)), expected_ready, wall);
-      }
-      if (interactive_) {
-        std::fprintf(stderr, "\r%-100s", line);
-        line_open_ = true;
-      } else {
-        // Plain lines: at most one every 10% of the simulated time, or every 10 s.
-        const double frac = have_progress ? last.stamp_s() / last.duration_s() : -0.5;
-        if (frac >= last_reported + 0.1 || now - last_line > std::chrono::seconds(10)) {
-          std::fprintf(stderr, "dronegame: %s\n", line);
-          last_reported = std::max(last_reported, frac);
-          last_line = now;
-        }
-      }
+      ShowProgress(have_progress ? &last : nullptr, ready.size(), expected_ready);
       std::this_thread::sleep_for(std::chrono::milliseconds(100));
+    }
+  }
+
+  /// The world has exited: wait for the others to finish on their own, then decide the code.
+  int AfterWorld() {
+    const Child& world = Get(dds::kWorldName);
+    if (world.Crashed()) {
+      failed_ = dds::kWorldName;
+      StopAll(10.0);
+      return 3;
+    }
+    // The monitor writes the summary; the planners were told to exit.
+    const auto deadline = Clock::now() + std::chrono::seconds(30);
+    while (Clock::now() < deadline) {
+      Reap();
+      bool any = false;
+      for (const Child& c : children_) any = any || c.running;
+      if (!any) break;
+      std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    }
+    StopAll(5.0);
+    if (Get(dds::kMonitorName).Crashed()) {
+      failed_ = dds::kMonitorName;
+      return 3;
+    }
+    if (world.ExitedWith(1)) return 1;
+    for (const Child& c : children_) {
+      if (c.planner && c.Failed()) return 4;
+    }
+    return 0;
+  }
+
+  /// Terminal: one line rewritten in place. Otherwise a plain line every 10% of simulated time
+  /// or every 10 s of wall time.
+  void ShowProgress(const msg::Progress* last, std::size_t ready, int expected_ready) {
+    const auto now = Clock::now();
+    const double wall = Seconds(now - start_).count();
+    char line[256];
+    if (last) {
+      std::snprintf(line, sizeof(line), "t %6.1f / %.1f s simulated | %ld/%ld drones passed | %ld lost | %.1f s wall",
+                    last->stamp_s(), last->duration_s(), static_cast<long>(last->passed()),
+                    static_cast<long>(last->drones()), static_cast<long>(last->lost()), wall);
+    } else {
+      std::snprintf(line, sizeof(line), "starting: %zu of %d processes ready | %.1f s wall",
+                    std::min(ready, static_cast<std::size_t>(expected_ready)), expected_ready, wall);
+    }
+    if (interactive_) {
+      std::fprintf(stderr, "\r%-100s", line);
+      line_open_ = true;
+      return;
+    }
+    const double frac = last ? last->stamp_s() / last->duration_s() : -0.5;
+    if (frac >= last_reported_ + 0.1 || now - last_line_ > std::chrono::seconds(10)) {
+      std::fprintf(stderr, "dronegame: %s\n", line);
+      last_reported_ = std::max(last_reported_, frac);
+      last_line_ = now;
     }
   }
 
@@ -422,6 +427,8 @@ class Launcher {
   std::set<std::string> killed_;
   std::vector<Child> children_;
   Clock::time_point start_ = Clock::now();
+  Clock::time_point last_line_ = Clock::now();
+  double last_reported_ = -1.0;
 };
 
 }  // namespace

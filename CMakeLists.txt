@@ -28,12 +28,15 @@ find_package(Threads REQUIRED)
 find_package(fastcdr REQUIRED)
 find_package(fastrtps REQUIRED)
 
-# Version string for manifests: the git commit the build was configured from.
-execute_process(COMMAND git rev-parse --short=12 HEAD WORKING_DIRECTORY ${CMAKE_SOURCE_DIR}
-  OUTPUT_VARIABLE DRONEGAME_GIT_COMMIT OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
-if(NOT DRONEGAME_GIT_COMMIT)
-  set(DRONEGAME_GIT_COMMIT "unknown")
-endif()
+# The git commit for manifests and --version, regenerated at every build (cmake/version.cmake).
+set(DRONEGAME_VERSION_CC ${CMAKE_BINARY_DIR}/generated/version.cc)
+add_custom_target(dronegame_version
+  COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${CMAKE_SOURCE_DIR} -DOUT=${DRONEGAME_VERSION_CC}
+          -DVERSION=${PROJECT_VERSION} -P ${CMAKE_SOURCE_DIR}/cmake/version.cmake
+  BYPRODUCTS ${DRONEGAME_VERSION_CC}
+  COMMENT "dronegame: git commit")
+execute_process(COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${CMAKE_SOURCE_DIR} -DOUT=${DRONEGAME_VERSION_CC}
+  -DVERSION=${PROJECT_VERSION} -P ${CMAKE_SOURCE_DIR}/cmake/version.cmake)
 
 add_subdirectory(core)
 add_subdirectory(io)

@@ -23,6 +23,7 @@
 #include "dronegame/core/error.h"
 #include "dronegame/core/scenario.h"
 #include "dronegame/dds/protocol.h"
+#include "dronegame/io/manifest.h"
 #include "dronegame/io/run_output.h"
 
 extern char** environ;
@@ -167,6 +168,7 @@ class Launcher {
     MakeDirectories(out + "/logs");
     std::filesystem::remove(out + "/summary.json");  // never leave an earlier run's summary
     WriteFile(out + "/config.yaml", DumpConfig(config_));
+    WriteManifest(out, config_, {"distributed", options_.command});
     DomainLock domain(config_.swarm.domain);
 
     const std::string bin = dds::ExecutableDir();

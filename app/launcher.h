@@ -5,6 +5,7 @@
 
 #include <atomic>
 #include <string>
+#include <vector>
 
 #include "dronegame/io/config.h"
 
@@ -13,6 +14,7 @@ namespace dronegame {
 struct LaunchOptions {
   std::string out;                           ///< run directory (logs in out/logs/)
   const std::atomic<bool>* stop = nullptr;   ///< set by SIGINT/SIGTERM
+  std::vector<std::string> command;          ///< the command line, for manifest.json
 };
 
 /// Exit codes: 0 complete; 1 interrupted or incomplete; 3 the world or the monitor failed;

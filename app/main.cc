@@ -14,8 +14,10 @@
 #include "dronegame/core/scenario.h"
 #include "dronegame/core/simulation.h"
 #include "dronegame/io/config.h"
+#include "dronegame/io/manifest.h"
 #include "dronegame/io/run_output.h"
 #include "dronegame/io/sweep.h"
+#include "dronegame/io/version.h"
 #include "launcher.h"
 
 namespace dronegame {
@@ -56,12 +58,14 @@ struct Args {
   std::vector<std::string> sets;
   bool inprocess = false;
   int jobs = 0;
+  std::vector<std::string> command_line;  ///< argv as given (manifest.json)
 };
 
 Args Parse(int argc, char** argv) {
   Args a;
   if (argc < 2) throw UsageError("missing command");
   a.command = argv[1];
+  a.command_line.assign(argv, argv + argc);
   for (int i = 2; i < argc; ++i) {
     const std::string s = argv[i];
     auto value = [&](const char* flag) -> std::string {
@@ -99,11 +103,12 @@ int Run(const Args& a) {
   if (!a.inprocess) {
     std::signal(SIGINT, OnSignal);
     std::signal(SIGTERM, OnSignal);
-    return RunDistributed(config, LaunchOptions{out, &g_stop});
+    return RunDistributed(config, LaunchOptions{out, &g_stop, a.command_line});
   }
   const Scenario scenario = MakeScenario(config.scenario, config.game);
-  RunMetrics metrics(scenario, config.monitor.separation_m);
-  RunWriter writer(out, config, scenario, true);
+  RunMetrics metrics(scenario, MetricsOptionsOf(config));
+  RunWriter writer(out, config, scenario, metrics, "inprocess", true);
+  WriteManifest(out, config, {"inprocess", a.command_line});
   std::signal(SIGINT, OnSignal);
   std::signal(SIGTERM, OnSignal);
   std::fprintf(stderr, "dronegame: %s, %d drones, seed %llu, %.1f s simulated -> %s\n",
@@ -112,7 +117,7 @@ int Run(const Args& a) {
                out.c_str());
   const RunResult result = RunInProcess(scenario, config.game, config.solver, config.control,
                                         config.sim, &metrics, &writer, &g_stop, config.comm);
-  writer.Finish("inprocess", result, metrics);
+  writer.Finish(result);
   std::printf("%s: %s after %.1f s simulated in %.2f s wall; min distance %.4f m at t = %.1f s; "
               "avg speed along desired %.3f m/s; solver mean %.1f iterations, %d unconverged, "
               "%d diverged steps\n",
@@ -131,7 +136,7 @@ int Sweep(const Args& a) {
   const std::string out = a.out.empty() ? "runs/sweep" : a.out;
   std::fprintf(stderr, "dronegame: sweep of %zu runs, %d at a time -> %s\n", runs.size(), jobs,
                out.c_str());
-  const int incomplete = RunSweep(spec, runs, out, jobs);
+  const int incomplete = RunSweep(spec, runs, out, jobs, a.command_line);
   std::printf("%s/table.csv: %zu runs, %d incomplete\n", out.c_str(), runs.size(), incomplete);
   return incomplete == 0 ? 0 : 1;
 }
@@ -149,7 +154,7 @@ int Main(int argc, char** argv) {
     return 0;
   }
   if (argc >= 2 && std::strcmp(argv[1], "--version") == 0) {
-    std::printf("dronegame %s (%s)\n", DRONEGAME_VERSION, DRONEGAME_GIT_COMMIT);
+    std::printf("dronegame %s (%s)\n", Version(), GitCommit());
     return 0;
   }
   try {

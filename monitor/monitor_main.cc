@@ -40,8 +40,12 @@ class Monitor {
         command_in_(node_, dds::kCommandTopic, dds::kControlReader),
         plan_in_(node_, dds::kPlanTopic, dds::kFeedReader),
         status_out_(node_, dds::kStatusTopic, dds::kStatusWriter),
-        metrics_(scenario_, config.monitor.separation_m),
-        writer_(out_, config, scenario_, true) {
+        metrics_(scenario_, MetricsOptionsOf(config)),
+        writer_(out_, config, scenario_, metrics_, "distributed", true),
+        plan_every_steps_(config.monitor.plans_every_s > 0.0
+                              ? std::max(1, static_cast<int>(std::lround(config.monitor.plans_every_s /
+                                                                         config.control.period_s)))
+                              : 0) {
     last_seq_.assign(n_, -1);
   }
 
@@ -89,41 +93,30 @@ class Monitor {
       s.relaxation = m.relaxation();
       s.fallback = m.fallback();
       s.seconds = m.solve_s();
+      s.unconverged_drones = m.unconverged_drones();
+      s.diverged_drones = m.diverged_drones();
+      s.max_drone_solve_s = m.max_drone_solve_s();
+      s.mean_drone_solve_s = m.mean_drone_solve_s();
       metrics_.Observe(m.stamp_s(), states_);
       metrics_.ObserveSolve(s);
-      writer_.OnStep({static_cast<int>(m.seq()), m.stamp_s(), states_, accel_, nullptr, &s});
+      const CommStats comm = CommStatsOf(m);
+      writer_.OnStep({static_cast<int>(m.seq()), m.stamp_s(), states_, accel_, nullptr, &s, {},
+                      m.comm_active() ? &comm : nullptr});
+      WritePlans(static_cast<long long>(m.seq()), false);
       for (const msg::LostEvent& e : m.lost()) lost_.push_back(e);
       ++expected_seq_;
       result.steps = static_cast<int>(expected_seq_);
     }
     DrainCommands();
-    const msg::Frame& w = world_counters_;
-    result.comm_active = w.comm_active();
-    result.comm.sent = w.comm_sent();
-    result.comm.delivered = w.comm_delivered();
-    result.comm.dropped = w.comm_dropped();
-    result.comm.out_of_range = w.comm_out_of_range();
-    result.comm.delayed = w.comm_delayed();
-    result.comm.silenced = w.comm_silenced();
-    result.comm.uses_live = w.comm_uses_live();
-    result.comm.uses_shifted = w.comm_uses_shifted();
-    result.comm.uses_state = w.comm_uses_state();
-    result.comm.unknown = w.comm_unknown();
-    result.comm.age_sum_s = w.comm_age_sum_s();
-    result.comm.age_histogram.assign(w.comm_age_histogram().begin(), w.comm_age_histogram().end());
-    result.comm.age_histogram.resize(kAgeBins, 0);
-    result.comm.classes.clear();
-    for (std::size_t q = 0; q + 5 < w.comm_classes().size(); q += 6) {
-      const auto& v = w.comm_classes();
-      result.comm.classes.push_back({static_cast<int>(v[q]), static_cast<int>(v[q + 1]), v[q + 2],
-                                     v[q + 3], v[q + 4], v[q + 5]});
-    }
+    WritePlans(expected_seq_, true);
+    result.comm_active = world_counters_.comm_active();
+    result.comm = CommStatsOf(world_counters_);
     for (const msg::LostEvent& e : lost_) {
       result.lost.push_back({e.drone(), static_cast<int>(e.seq()), e.stamp_s(), e.reason()});
     }
     result.wall_time_s = Seconds(Clock::now() - t0).count();
     result.sim_time_s = result.steps * config_.control.period_s;
-    writer_.Finish("distributed", result, metrics_, [&](JsonWriter& j) { Figures(j, failure); });
+    writer_.Finish(result, [&](JsonWriter& j) { Figures(j, failure); });
     msg::Status st;
     st.participant(dds::kMonitorName);
     st.role("monitor");
@@ -169,8 +162,58 @@ class Monitor {
       if (last_seq_[i] >= 0 && seq > last_seq_[i] + 1) missed_commands_ += seq - last_seq_[i] - 1;
       last_seq_[i] = std::max(last_seq_[i], seq);
       relay_age_sum_ += m.relay_age_s();
+      if (plan_every_steps_ > 0 && seq % plan_every_steps_ == 0 && seq >= written_plans_to_) {
+        std::vector<std::vector<Vec3>>& step = plans_[seq];
+        step.resize(n_);
+        step[i].clear();
+        for (const msg::Vec3& q : m.p_world()) step[i].push_back(dds::FromMsg(q));
+      }
       solve_sum_ += m.solve_s();
       max_solve_ = std::max(max_solve_, m.solve_s());
+    }
+  }
+
+  /// The fault model's counters a frame carries (cumulative).
+  static CommStats CommStatsOf(const msg::Frame& w) {
+    CommStats c;
+    c.sent = w.comm_sent();
+    c.delivered = w.comm_delivered();
+    c.dropped = w.comm_dropped();
+    c.out_of_range = w.comm_out_of_range();
+    c.delayed = w.comm_delayed();
+    c.silenced = w.comm_silenced();
+    c.uses_live = w.comm_uses_live();
+    c.uses_shifted = w.comm_uses_shifted();
+    c.uses_state = w.comm_uses_state();
+    c.unknown = w.comm_unknown();
+    c.age_sum_s = w.comm_age_sum_s();
+    c.age_histogram.assign(w.comm_age_histogram().begin(), w.comm_age_histogram().end());
+    c.age_histogram.resize(kAgeBins, 0);
+    const auto& v = w.comm_classes();
+    for (std::size_t q = 0; q + 5 < v.size(); q += 6) {
+      c.classes.push_back({static_cast<int>(v[q]), static_cast<int>(v[q + 1]), v[q + 2], v[q + 3],
+                           v[q + 4], v[q + 5]});
+    }
+    return c;
+  }
+
+  /// plans.csv from the committed plans the commands carry (reliable, as in-process): a plan step
+  /// is written once every live drone's command of it is here, or a few frames later, or at the
+  /// end (`all`), in step order.
+  void WritePlans(long long frame_seq, bool all) {
+    const int live = n_ - static_cast<int>(lost_.size());
+    while (!plans_.empty()) {
+      auto it = plans_.begin();
+      int have = 0;
+      for (const auto& p : it->second) have += p.empty() ? 0 : 1;
+      if (!all && have < live && frame_seq < it->first + 5) break;
+      std::vector<const std::vector<Vec3>*> views(n_, nullptr);
+      for (int i = 0; i < n_; ++i) {
+        if (!it->second[i].empty()) views[i] = &it->second[i];
+      }
+      writer_.WritePlans(static_cast<int>(it->first), static_cast<double>(it->first) * config_.control.period_s, views);
+      written_plans_to_ = it->first + 1;
+      plans_.erase(it);
     }
   }
 
@@ -233,6 +276,9 @@ class Monitor {
   long long expected_seq_ = 0, frames_ = 0;
   long long commands_ = 0, missed_commands_ = 0, plans_received_ = 0;
   std::vector<long long> last_seq_;
+  int plan_every_steps_;
+  std::map<long long, std::vector<std::vector<Vec3>>> plans_;  // plan steps not yet written
+  long long written_plans_to_ = 0;
   double relay_age_sum_ = 0.0, solve_sum_ = 0.0, max_solve_ = 0.0;
 };
 

@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Exact mode (swarm.rounds: exact, one negotiation round per joint solver iteration) over real
-# processes and Fast DDS writes the in-process run's trajectories to 1e-9: the one-on-one case
-# and a 10-drone head-on group, with one and with three drones per planner process.
+# processes and Fast DDS writes the in-process run's trajectories, solver decisions, analytics
+# (time series, flow windows, crossings, events, per-drone figures) and planned trajectories to
+# 1e-9: the one-on-one case and a 10-drone head-on group, with one and three drones per process.
 set -eu
 bin=$1; src=$2
 . "$src/tests/dist_lib.sh"
@@ -17,6 +18,12 @@ check() {
   csv_close "$tmp/$name.ref/trajectories.csv" "$tmp/$name.dist/trajectories.csv" 1e-9
   # The joint solve made the same decisions: iterations, attempts, residuals per step.
   csv_close <(cut -d, -f1-8 "$tmp/$name.ref/solver.csv") <(cut -d, -f1-8 "$tmp/$name.dist/solver.csv") 1e-9
+  csv_close <(cut -d, -f10-11 "$tmp/$name.ref/solver.csv") <(cut -d, -f10-11 "$tmp/$name.dist/solver.csv") 0
+  # The monitor's analytics from the world's frames equal the in-process run's (docs/outputs.md).
+  local f
+  for f in timeseries.csv flow.csv crossings.csv events.csv drones.csv plans.csv; do
+    csv_close "$tmp/$name.ref/$f" "$tmp/$name.dist/$f" 1e-9 > /dev/null || { echo "FAIL: $name $f differs"; exit 1; }
+  done
   echo "ok: $name distributed == in-process"
 }
 check oneonone "$src/configs/oneonone.yaml" --set sim.duration_s=4

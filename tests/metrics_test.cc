@@ -95,7 +95,7 @@ TEST(RunMetrics, ClosedFormClosestApproachAndItsLossOfSeparation) {
     d.desired = DesiredVelocity::Direction(Vec3(k == 0 ? 1 : -1, 0, 0));
     sc.drones.push_back(d);
   }
-  RunMetrics m(sc, s);
+  RunMetrics m(sc, {.separation_m = s});
   for (int q = 0; q <= 100; ++q) {
     const double t = 0.1 * q;
     const std::vector<DroneState> x = {{Vec3(-5 + t, -b / 2, 1), Vec3(1, 0, 0)},
@@ -115,7 +115,7 @@ TEST(RunMetrics, ClosedFormClosestApproachAndItsLossOfSeparation) {
   EXPECT_NEAR(e.min_time_s, 5.0, 1e-9);
   EXPECT_FALSE(e.open);
   // A threshold below the closest approach: no event.
-  RunMetrics none(sc, b - 1e-6);
+  RunMetrics none(sc, {.separation_m = b - 1e-6});
   for (int q = 0; q <= 100; ++q) {
     const double t = 0.1 * q;
     const std::vector<DroneState> x = {{Vec3(-5 + t, -b / 2, 1), Vec3(1, 0, 0)},
@@ -123,6 +123,165 @@ TEST(RunMetrics, ClosedFormClosestApproachAndItsLossOfSeparation) {
     none.Observe(t, x);
   }
   EXPECT_TRUE(none.separation_events().empty());
+}
+
+// The same encounter as a time series: the minimum distance of each instant (timeseries.csv) is
+// the closed form at that instant, the event is reported closed at the first instant after it
+// ended, and each drone's travel time to x = 0 is its free-flight time (no delay).
+TEST(RunMetrics, ClosedFormDistanceSeriesEventClosureAndDelay) {
+  const double b = 0.3, s = 0.45;
+  Scenario sc;
+  sc.obstacles.ground_plane = false;
+  for (int k = 0; k < 2; ++k) {
+    DroneSetup d;
+    d.group = k;
+    d.desired = DesiredVelocity::Direction(Vec3(k == 0 ? 1 : -1, 0, 0));
+    d.initial = {Vec3(k == 0 ? -5 : 5, k == 0 ? -b / 2 : b / 2, 1), Vec3(k == 0 ? 1 : -1, 0, 0)};
+    sc.drones.push_back(d);
+  }
+  RunMetrics m(sc, {.separation_m = s, .v0_mps = 1.0});
+  int closed_at = -1;
+  for (int q = 0; q <= 100; ++q) {
+    const double t = 0.1 * q;
+    const std::vector<DroneState> x = {{Vec3(-5 + t, -b / 2, 1), Vec3(1, 0, 0)},
+                                       {Vec3(5 - t, b / 2, 1), Vec3(-1, 0, 0)}};
+    m.Observe(t, x);
+    const double expected = std::sqrt((10 - 2 * t) * (10 - 2 * t) + b * b);
+    EXPECT_NEAR(m.instant().min_distance_m, expected, 1e-9) << "t = " << t;
+    EXPECT_NEAR(m.instant().min_distance_between_groups_m, expected, 1e-9);
+    EXPECT_TRUE(std::isnan(m.instant().min_obstacle_distance_m));  // no obstacles
+    EXPECT_NEAR(m.instant().mean_speed_mps, 1.0, 1e-12);
+    if (!m.new_closed_events().empty()) {
+      EXPECT_EQ(closed_at, -1);
+      closed_at = q;
+    }
+  }
+  EXPECT_EQ(closed_at, 52);  // the event ends at 5.168 s, between the instants 5.1 and 5.2
+  for (int i = 0; i < 2; ++i) {
+    EXPECT_NEAR(m.drones()[i].free_flight_time_s, 5.0, 1e-12);
+    EXPECT_NEAR(m.travel_time_s(i), 5.0, 1e-9);
+    EXPECT_NEAR(m.delay_s(i), 0.0, 1e-9);
+    EXPECT_NEAR(m.drones()[i].path_length_m, 10.0, 1e-9);
+    EXPECT_NEAR(m.drones()[i].min_distance_m, b, 1e-12);
+  }
+  EXPECT_NEAR(m.mean_delay_s(), 0.0, 1e-9);
+}
+
+TEST(RunMetrics, ObstacleDistanceSeriesIsTheSignedDistanceOfTheClosestDrone) {
+  Scenario sc;
+  sc.obstacles.ground_plane = false;
+  sc.obstacles.cylinders.push_back({3.0, 0.0, 1.0});
+  DroneSetup d;
+  d.desired = DesiredVelocity::Direction(Vec3(1, 0, 0));
+  sc.drones.push_back(d);
+  RunMetrics m(sc);
+  for (int q = 0; q <= 10; ++q) {
+    const double t = 0.1 * q;
+    m.Observe(t, std::vector<DroneState>{{Vec3(t, 0, 1), Vec3(1, 0, 0)}});
+    EXPECT_NEAR(m.instant().min_obstacle_distance_m, 2.0 - t, 1e-12);  // surface at x = 2
+  }
+  EXPECT_NEAR(m.min_obstacle_distance_m(), 1.0, 1e-12);
+  EXPECT_NEAR(m.drones()[0].min_obstacle_distance_m, 1.0, 1e-12);
+}
+
+// A platoon at spacing 0.5 m and 1 m/s through the 2 m region: density 2 /m, flow 2 /s,
+// space-mean speed 1 m/s, 2 crossings per second (Edie's definitions, a steady stream).
+TEST(RunMetrics, EdieFlowWindowsOfASteadyPlatoon) {
+  Scenario sc;
+  sc.obstacles.ground_plane = false;
+  const int n = 60;
+  const double spacing = 0.5, v = 1.0;
+  for (int i = 0; i < n; ++i) {
+    DroneSetup d;
+    d.desired = DesiredVelocity::Direction(Vec3(1, 0, 0));
+    d.initial = {Vec3(-2.05 - spacing * i, 0, 1), Vec3(v, 0, 0)};
+    sc.drones.push_back(d);
+  }
+  DroneSetup other;  // a second group far away: its windows are empty
+  other.group = 1;
+  other.desired = DesiredVelocity::Direction(Vec3(-1, 0, 0));
+  other.initial = {Vec3(100, 50, 1), Vec3(0, 0, 0)};
+  sc.drones.push_back(other);
+  RunMetrics m(sc, {.flow_window_s = 5.0, .flow_region_m = 2.0});
+  const double dt = 0.1;
+  std::vector<DroneState> x(n + 1);
+  for (int q = 0; q <= 270; ++q) {  // 27 s: the end falls inside the sixth window
+    const double t = q * dt;
+    for (int i = 0; i < n; ++i) x[i] = {sc.drones[i].initial.p_world + Vec3(v * t, 0, 0), Vec3(v, 0, 0)};
+    x[n] = {other.initial.p_world, Vec3::Zero()};
+    m.Observe(t, x);
+  }
+  ASSERT_EQ(m.flow_windows().size(), 10u);  // 5 windows x 2 groups
+  // The platoon fills the region from t = 1.05 s to 32 s: windows 2..5 ([5, 25) s) are steady.
+  for (const FlowWindow& w : m.flow_windows()) {
+    if (w.group == 1) {
+      EXPECT_EQ(w.time_in_region_s, 0.0);
+      EXPECT_TRUE(std::isnan(w.space_mean_speed_mps()));
+      continue;
+    }
+    if (w.start_s < 5.0) continue;
+    EXPECT_NEAR(w.density_per_m(), 1.0 / spacing, 0.02) << w.start_s;
+    EXPECT_NEAR(w.flow_per_s(), v / spacing, 0.02) << w.start_s;
+    EXPECT_NEAR(w.space_mean_speed_mps(), v, 1e-12);
+    EXPECT_NEAR(w.throughput_per_s(), v / spacing, 1e-12);
+  }
+  const std::vector<FlowWindow> open = m.open_flow_windows();
+  ASSERT_EQ(open.size(), 2u);
+  EXPECT_TRUE(open[0].partial);
+  EXPECT_DOUBLE_EQ(open[0].start_s, 25.0);
+  EXPECT_NEAR(open[0].end_s, 27.0, 1e-9);
+  const std::vector<double> q = m.throughput_per_group();
+  EXPECT_NEAR(q[0], v / spacing, 1e-9);
+  EXPECT_TRUE(std::isnan(q[1]));
+}
+
+TEST(LaneIndex, LanesOneMixedBelowZeroSingleLabelUndefined) {
+  std::vector<Vec2> points;
+  std::vector<int> lanes, alternating;
+  for (int i = 0; i < 10; ++i) {
+    points.emplace_back(0.1 * i + (i < 5 ? 0.0 : 1.0), 0.0);  // two bands 1 m apart
+    lanes.push_back(i < 5 ? 0 : 1);
+  }
+  // Bands: all 10 nearest neighbours share the label (f = 1) -> 1.
+  EXPECT_NEAR(LaneIndex(points, lanes), 1.0, 1e-12);
+  for (int i = 0; i < 10; ++i) {
+    points[i] = Vec2(0.1 * i + 0.001 * i * i, 0.0);  // no ties: the left neighbour is nearer
+    alternating.push_back(i % 2);                     // every neighbour of the other group
+  }
+  // Alternating: f = 0, f0 = 2 * 5 * 4 / (10 * 9) = 4/9 -> (0 - 4/9) / (5/9) = -0.8.
+  EXPECT_NEAR(LaneIndex(points, alternating), -0.8, 1e-12);
+  EXPECT_TRUE(std::isnan(LaneIndex(points, std::vector<int>(10, 0))));
+}
+
+TEST(RunMetrics, LaneIndexAtTheCrossingsOfTwoBands) {
+  // Group 0 crosses x = 0 at y < 0, group 1 at y > 0: perfect lanes at the crossings.
+  Scenario sc;
+  sc.obstacles.ground_plane = false;
+  for (int i = 0; i < 8; ++i) {
+    DroneSetup d;
+    d.group = i % 2;
+    const double dir = d.group == 0 ? 1.0 : -1.0;
+    d.desired = DesiredVelocity::Direction(Vec3(dir, 0, 0));
+    d.initial = {Vec3(-dir * (1.0 + 0.1 * i), (d.group == 0 ? -1.0 : 1.0) * (0.2 + 0.1 * i), 1),
+                 Vec3(dir, 0, 0)};
+    sc.drones.push_back(d);
+  }
+  RunMetrics m(sc, {.lane_slab_m = 10.0});  // every drone in the slab at every instant
+  std::vector<DroneState> x(8);
+  for (int q = 0; q <= 40; ++q) {
+    const double t = 0.1 * q;
+    for (int i = 0; i < 8; ++i) {
+      const Vec3 v = sc.drones[i].initial.v_world;
+      x[i] = {sc.drones[i].initial.p_world + v * t, v};
+    }
+    m.Observe(t, x);
+    EXPECT_EQ(m.instant().near_plane, 8);
+    // The groups' y bands do not interleave: every nearest neighbour in the plane is of the own
+    // group, whatever the x positions.
+    EXPECT_NEAR(m.instant().lane_index, 1.0, 1e-12) << t;
+  }
+  ASSERT_EQ(m.crossings().size(), 8u);
+  EXPECT_NEAR(m.lane_index_at_crossings(), 1.0, 1e-12);
 }
 
 }  // namespace

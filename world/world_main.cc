@@ -82,6 +82,7 @@ class World {
     last_accel_.assign(n_, Vec3::Zero());
     plans_.resize(n_);
     committed_.resize(n_);
+    drone_solve_s_.assign(n_, 0.0);
     predictions_.resize(n_);
     neighbours_.resize(n_);
     reports_.resize(n_);
@@ -414,6 +415,19 @@ class World {
     SolveSummary summary = exact ? control.summary() : practical.summary();
     summary.fallback = summary.fallback || any_fallback_;
     summary.seconds = Seconds(Clock::now() - t0).count();
+    int live = 0;
+    double solve_sum = 0.0, solve_max = 0.0;
+    for (int i = 0; i < n_; ++i) {
+      if (lost_[i]) continue;
+      ++live;
+      solve_sum += drone_solve_s_[i];
+      solve_max = std::max(solve_max, drone_solve_s_[i]);
+    }
+    if (exact) ShareJointOutcome(live, &summary);
+    if (live > 0) {
+      summary.max_drone_solve_s = solve_max;
+      summary.mean_drone_solve_s = solve_sum / live;
+    }
     if (medium_.active()) {
       std::vector<const std::vector<Vec3>*> plans(n_, nullptr);
       for (int i = 0; i < n_; ++i) {
@@ -457,6 +471,7 @@ class World {
       committed_[i].resize(m.p_world().size());
       for (std::size_t k = 0; k < m.p_world().size(); ++k) committed_[i][k] = dds::FromMsg(m.p_world()[k]);
       any_fallback_ = any_fallback_ || m.fallback();
+      drone_solve_s_[i] = m.solve_s();
       got[i] = true;
       --missing;
     }
@@ -505,6 +520,10 @@ class World {
     f.relaxation(summary.relaxation);
     f.fallback(summary.fallback);
     f.solve_s(summary.seconds);
+    f.unconverged_drones(summary.unconverged_drones);
+    f.diverged_drones(summary.diverged_drones);
+    f.max_drone_solve_s(summary.max_drone_solve_s);
+    f.mean_drone_solve_s(summary.mean_drone_solve_s);
     f.lost(lost_now_);
     lost_now_.clear();
     FillCounters(&f);
@@ -566,6 +585,7 @@ class World {
   std::vector<std::vector<int>> neighbour_ids_;
   std::vector<std::vector<OpponentView>> neighbours_;
   std::vector<std::vector<Vec3>> committed_;  // each drone's committed plan (positions)
+  std::vector<double> drone_solve_s_;  // each drone's reported solve time of the step
   const LinkViews* views_ = nullptr;
   std::vector<Report> reports_;
   std::vector<int> initial_side_;

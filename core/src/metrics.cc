@@ -17,19 +17,79 @@ double PlaneCoordinate(const DroneSetup& d, const Vec3& p) {
   const int a = d.plane_axis;
   return e[a] >= 0.0 ? p[a] : -p[a];
 }
+
+/// The two coordinates of p in a plane of constant coordinate `axis`.
+Vec2 InPlane(const Vec3& p, int axis) { return axis == 0 ? Vec2(p.y(), p.z()) : Vec2(p.x(), p.z()); }
+
+/// Points of the plane axis that holds the most points of at least two labels; LaneIndex of them.
+double LaneIndexByAxis(const std::vector<Vec2> (&points)[2], const std::vector<int> (&labels)[2]) {
+  double best = std::nan("");
+  std::size_t most = 0;
+  for (int a = 0; a < 2; ++a) {
+    const double v = LaneIndex(points[a], labels[a]);
+    if (!std::isnan(v) && points[a].size() > most) {
+      most = points[a].size();
+      best = v;
+    }
+  }
+  return best;
+}
 }  // namespace
 
-RunMetrics::RunMetrics(const Scenario& scenario, double separation_m)
+double LaneIndex(std::span<const Vec2> points, std::span<const int> labels) {
+  DG_CHECK(points.size() == labels.size(), "LaneIndex: one label per point");
+  const std::size_t n = points.size();
+  std::unordered_map<int, long long> count;
+  for (int l : labels) ++count[l];
+  if (count.size() < 2) return std::nan("");
+  long long same_pairs = 0;
+  for (const auto& [label, c] : count) same_pairs += c * (c - 1);
+  const double f0 = static_cast<double>(same_pairs) / (static_cast<double>(n) * static_cast<double>(n - 1));
+  std::size_t same = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    double best = kInf;
+    std::size_t nearest = i;
+    for (std::size_t j = 0; j < n; ++j) {
+      if (j == i) continue;
+      const double d2 = (points[j] - points[i]).squaredNorm();
+      if (d2 < best) {  // ties: the lowest index, so the value does not depend on anything else
+        best = d2;
+        nearest = j;
+      }
+    }
+    if (labels[nearest] == labels[i]) ++same;
+  }
+  const double f = static_cast<double>(same) / static_cast<double>(n);
+  return f0 < 1.0 ? (f - f0) / (1.0 - f0) : std::nan("");
+}
+
+RunMetrics::RunMetrics(const Scenario& scenario, const MetricsOptions& options)
     : scenario_(scenario),
       crossed_(scenario.drones.size(), 0),
       min_distance_m_(kInf),
       min_between_groups_m_(kInf),
       min_obstacle_m_(kInf),
-      separation_m_(separation_m) {}
+      options_(options) {
+  DG_CHECK(options.flow_window_s > 0.0 && options.flow_region_m > 0.0 && options.lane_slab_m > 0.0,
+           "metrics: flow window, flow region and lane slab must be > 0");
+  const std::size_t n = scenario.drones.size();
+  for (const DroneSetup& d : scenario.drones) groups_ = std::max(groups_, d.group + 1);
+  drones_.resize(n);
+  crossing_of_.assign(n, -1);
+  for (std::size_t i = 0; i < n; ++i) {
+    const DroneSetup& d = scenario.drones[i];
+    DroneFigures& f = drones_[i];
+    f.min_distance_m = kInf;
+    f.min_obstacle_distance_m = kInf;
+    const double c0 = PlaneCoordinate(d, d.initial.p_world);
+    const double along = options.v0_mps * std::abs(d.desired.UnitAt(d.initial.p_world)[d.plane_axis]);
+    f.free_flight_time_s = c0 < 0.0 && along > 0.0 ? -c0 / along : std::nan("");
+  }
+}
 
 void RunMetrics::ObserveSeparation(double t_s, std::span<const DroneState> states) {
   const int n = static_cast<int>(states.size());
-  const double s = separation_m_;
+  const double s = options_.separation_m;
   auto key = [n](int i, int j) { return static_cast<long long>(i) * n + j; };
   if (!has_prev_) {  // the first instant: pairs already too close open events at t
     for (int i = 0; i < n; ++i) {
@@ -79,6 +139,7 @@ void RunMetrics::ObserveSeparation(double t_s, std::span<const DroneState> state
         ev.end_s = t0 + dt * std::clamp(u_out, 0.0, 1.0);
         ev.open = false;
         open_events_.erase(key(i, j));
+        closed_now_.push_back(e);
       } else {
         ev.end_s = t_s;
       }
@@ -90,28 +151,60 @@ void RunMetrics::Observe(double t_s, std::span<const DroneState> states) {
   const int n = static_cast<int>(states.size());
   DG_CHECK(n == static_cast<int>(scenario_.drones.size()), "state count mismatch");
   ++samples_;
+  closed_now_.clear();
+  InstantFigures& now = instant_;
+  now = InstantFigures{};
+  now.t_s = t_s;
+  double d2_min = kInf, d2_between = kInf, obstacle_min = kInf;
+  double speed_sum = 0.0, speed_min = kInf, speed_desired_sum = 0.0;
+  std::vector<double> d2_drone(n, kInf);
   for (int i = 0; i < n; ++i) {
     const Vec3& pi = states[i].p_world;
     for (int j = i + 1; j < n; ++j) {
       const double d2 = (states[j].p_world - pi).squaredNorm();
-      if (d2 < min_distance_m_ * min_distance_m_) {
-        min_distance_m_ = std::sqrt(d2);
-        min_distance_time_s_ = t_s;
-        min_pair_ = {i, j};
+      d2_drone[i] = std::min(d2_drone[i], d2);
+      d2_drone[j] = std::min(d2_drone[j], d2);
+      if (d2 < d2_min) {
+        d2_min = d2;
+        if (d2 < min_distance_m_ * min_distance_m_) {
+          min_distance_m_ = std::sqrt(d2);
+          min_distance_time_s_ = t_s;
+          min_pair_ = {i, j};
+        }
       }
-      if (scenario_.drones[i].group != scenario_.drones[j].group &&
-          d2 < min_between_groups_m_ * min_between_groups_m_) {
-        min_between_groups_m_ = std::sqrt(d2);
-      }
+      if (scenario_.drones[i].group != scenario_.drones[j].group) d2_between = std::min(d2_between, d2);
     }
+    DroneFigures& f = drones_[i];
     if (!scenario_.obstacles.empty()) {
-      min_obstacle_m_ = std::min(min_obstacle_m_, scenario_.obstacles.MinSignedDistance(pi));
+      const double o = scenario_.obstacles.MinSignedDistance(pi);
+      obstacle_min = std::min(obstacle_min, o);
+      f.min_obstacle_distance_m = std::min(f.min_obstacle_distance_m, o);
     }
     const DroneSetup& d = scenario_.drones[i];
-    speed_sum_ += states[i].v_world.dot(d.desired.UnitAt(pi));
+    const double along = states[i].v_world.dot(d.desired.UnitAt(pi));
+    speed_sum_ += along;
     ++speed_count_;
+    speed_desired_sum += along;
+    const double speed = states[i].v_world.norm();
+    speed_sum += speed;
+    speed_min = std::min(speed_min, speed);
+    f.speed_desired_sum += along;
+    ++f.samples;
+    if (has_prev_) f.path_length_m += (pi - prev_[i].p_world).norm();
   }
-  if (separation_m_ > 0.0) ObserveSeparation(t_s, states);
+  for (int i = 0; i < n; ++i) drones_[i].min_distance_m = std::min(drones_[i].min_distance_m, std::sqrt(d2_drone[i]));
+  min_between_groups_m_ = std::min(min_between_groups_m_, std::sqrt(d2_between));
+  min_obstacle_m_ = std::min(min_obstacle_m_, obstacle_min);
+  const double nan = std::nan("");
+  now.min_distance_m = n >= 2 ? std::sqrt(d2_min) : nan;
+  now.min_distance_between_groups_m = std::isfinite(d2_between) ? std::sqrt(d2_between) : nan;
+  now.min_obstacle_distance_m = std::isfinite(obstacle_min) ? obstacle_min : nan;
+  now.mean_speed_mps = n ? speed_sum / n : nan;
+  now.min_speed_mps = n ? speed_min : nan;
+  now.mean_speed_desired_mps = n ? speed_desired_sum / n : nan;
+  if (options_.separation_m > 0.0) ObserveSeparation(t_s, states);
+  now.separation_open = static_cast<int>(open_events_.size());
+  ObserveLanes(states);
   new_from_ = crossings_.size();
   if (has_prev_) {
     for (int i = 0; i < n; ++i) {
@@ -130,14 +223,154 @@ void RunMetrics::Observe(double t_s, std::span<const DroneState> states) {
         c.p_world[d.plane_axis] = 0.0;
         const Vec3 v = prev_[i].v_world + f * (states[i].v_world - prev_[i].v_world);
         c.speed_desired_mps = v.dot(d.desired.UnitAt(c.p_world));
+        crossing_of_[i] = static_cast<int>(crossings_.size());
         crossings_.push_back(c);
         crossed_[i] = 1;
       }
     }
+    ObserveFlow(t_s);
   }
   prev_.assign(states.begin(), states.end());
   prev_t_ = t_s;
   has_prev_ = true;
+}
+
+void RunMetrics::ObserveLanes(std::span<const DroneState> states) {
+  std::vector<Vec2> points[2];
+  std::vector<int> labels[2];
+  int near = 0;
+  for (std::size_t i = 0; i < states.size(); ++i) {
+    const DroneSetup& d = scenario_.drones[i];
+    if (std::abs(states[i].p_world[d.plane_axis]) >= 0.5 * options_.lane_slab_m) continue;
+    ++near;
+    points[d.plane_axis].push_back(InPlane(states[i].p_world, d.plane_axis));
+    labels[d.plane_axis].push_back(d.group);
+  }
+  instant_.near_plane = near;
+  instant_.lane_index = LaneIndexByAxis(points, labels);
+}
+
+void RunMetrics::ObserveFlow(double t_s) {
+  // The state at prev_t_ stands for the interval [prev_t_, t_s), split at window boundaries.
+  const double w = options_.flow_window_s;
+  const double half = 0.5 * options_.flow_region_m;
+  auto window_of = [w](double t) { return static_cast<std::size_t>(std::floor(t / w + 1e-9)); };
+  auto slot = [&](std::size_t k) -> std::vector<FlowWindow>& {
+    while (acc_.size() <= k) {
+      const double start = static_cast<double>(acc_.size()) * w;
+      std::vector<FlowWindow> g(groups_);
+      for (int q = 0; q < groups_; ++q) g[q] = {start, start + w, q, options_.flow_region_m, 0.0, 0.0, 0, false};
+      acc_.push_back(std::move(g));
+    }
+    return acc_[k];
+  };
+  for (double a = prev_t_; a < t_s;) {
+    const std::size_t k = window_of(a);
+    const double b = std::min(t_s, (static_cast<double>(k) + 1.0) * w);
+    const double dt = b - a;
+    std::vector<FlowWindow>& g = slot(k);
+    for (std::size_t i = 0; i < prev_.size(); ++i) {
+      const DroneSetup& d = scenario_.drones[i];
+      const Vec3& p = prev_[i].p_world;
+      if (std::abs(p[d.plane_axis]) >= half) continue;
+      g[d.group].time_in_region_s += dt;
+      g[d.group].distance_in_region_m += prev_[i].v_world.dot(d.desired.UnitAt(p)) * dt;
+    }
+    if (b <= a) break;
+    a = b;
+  }
+  for (const Crossing& c : new_crossings()) ++slot(window_of(c.time_s))[c.group].crossings;
+  new_windows_from_ = windows_.size();
+  while (closed_windows_ < acc_.size() && acc_[closed_windows_][0].end_s <= t_s + 1e-9) {
+    for (const FlowWindow& f : acc_[closed_windows_]) windows_.push_back(f);
+    ++closed_windows_;
+  }
+}
+
+std::span<const FlowWindow> RunMetrics::new_flow_windows() const {
+  return std::span<const FlowWindow>(windows_).subspan(new_windows_from_);
+}
+
+std::vector<FlowWindow> RunMetrics::open_flow_windows() const {
+  std::vector<FlowWindow> open;
+  for (std::size_t k = closed_windows_; k < acc_.size(); ++k) {
+    for (FlowWindow f : acc_[k]) {
+      if (f.start_s >= prev_t_ - 1e-9) continue;
+      f.end_s = prev_t_;
+      f.partial = true;
+      open.push_back(f);
+    }
+  }
+  return open;
+}
+
+double RunMetrics::travel_time_s(int drone) const {
+  const int c = crossing_of_.at(drone);
+  return c >= 0 ? crossings_[c].time_s : std::nan("");
+}
+
+double RunMetrics::delay_s(int drone) const {
+  return travel_time_s(drone) - drones_.at(drone).free_flight_time_s;
+}
+
+double RunMetrics::separation_total_s() const {
+  double total = 0.0;
+  for (const SeparationEvent& e : events_) total += e.end_s - e.start_s;
+  return total;
+}
+
+const SeparationEvent* RunMetrics::worst_separation() const {
+  const SeparationEvent* worst = nullptr;
+  for (const SeparationEvent& e : events_) {
+    if (!worst || e.min_distance_m < worst->min_distance_m) worst = &e;
+  }
+  return worst;
+}
+
+double RunMetrics::max_delay_s() const {
+  double max = std::nan("");
+  for (std::size_t i = 0; i < drones_.size(); ++i) {
+    const double d = delay_s(static_cast<int>(i));
+    if (!std::isnan(d) && !(d <= max)) max = d;
+  }
+  return max;
+}
+
+double RunMetrics::mean_delay_s() const {
+  double sum = 0.0;
+  int count = 0;
+  for (std::size_t i = 0; i < drones_.size(); ++i) {
+    const double d = delay_s(static_cast<int>(i));
+    if (std::isnan(d)) continue;
+    sum += d;
+    ++count;
+  }
+  return count ? sum / count : std::nan("");
+}
+
+std::vector<double> RunMetrics::throughput_per_group() const {
+  std::vector<double> first(groups_, kInf), last(groups_, -kInf);
+  std::vector<int> count(groups_, 0);
+  for (const Crossing& c : crossings_) {
+    first[c.group] = std::min(first[c.group], c.time_s);
+    last[c.group] = std::max(last[c.group], c.time_s);
+    ++count[c.group];
+  }
+  std::vector<double> out(groups_, std::nan(""));
+  for (int g = 0; g < groups_; ++g) {
+    if (count[g] >= 2 && last[g] > first[g]) out[g] = (count[g] - 1) / (last[g] - first[g]);
+  }
+  return out;
+}
+
+double RunMetrics::lane_index_at_crossings() const {
+  std::vector<Vec2> points[2];
+  std::vector<int> labels[2];
+  for (const Crossing& c : crossings_) {
+    points[c.plane_axis].push_back(InPlane(c.p_world, c.plane_axis));
+    labels[c.plane_axis].push_back(c.group);
+  }
+  return LaneIndexByAxis(points, labels);
 }
 
 std::span<const Crossing> RunMetrics::new_crossings() const {

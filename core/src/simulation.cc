@@ -79,13 +79,14 @@ RunResult RunInProcess(const Scenario& scenario, const GameParams& game,
       accel[i] = dead[i] ? FallbackAccel(control.lost_fallback, states[i], last_accel[i], game)
                          : solver.agent(i).trajectory().a_world[0];
     }
-    if (medium.active()) {
-      for (int i = 0; i < n; ++i) plans[i] = dead[i] ? nullptr : &solver.agent(i).trajectory().p_world;
-      medium.EndStep(s, plans);
-    }
+    for (int i = 0; i < n; ++i) plans[i] = dead[i] ? nullptr : &solver.agent(i).trajectory().p_world;
+    if (medium.active()) medium.EndStep(s, plans);
     metrics->Observe(t, states);
     metrics->ObserveSolve(summary);
-    if (observer) observer->OnStep({s, t, states, accel, &solver, &summary});
+    if (observer) {
+      observer->OnStep({s, t, states, accel, &solver, &summary, plans,
+                        medium.active() ? &medium.stats() : nullptr});
+    }
     // World: apply each drone's plan over the control period, exactly, sub-step by sub-step.
     for (int i = 0; i < n; ++i) {
       const Trajectory& plan = solver.agent(i).trajectory();

@@ -373,11 +373,16 @@ SolveSummary JointSolver::Solve(std::span<const DroneState> states,
     }
     ag.Accept();
   }
+  // One joint iteration: every active drone shares the joint outcome.
+  int active = 0;
+  for (int i = 0; i < size(); ++i) active += Active(c, i) ? 1 : 0;
+  ShareJointOutcome(active, &s);
   s.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return s;
 }
 
-RoundsSummary::RoundsSummary(int drones, double relaxation) : iterations_(drones, 0) {
+RoundsSummary::RoundsSummary(int drones, double relaxation)
+    : iterations_(drones, 0), last_(drones, -1) {
   s_.attempts = 1;
   s_.relaxation = relaxation;
   s_.termination = Termination::kConverged;
@@ -389,6 +394,14 @@ void RoundsSummary::Add(int drone, int iterations, double residual, Termination 
   s_.residual = CombineResidual(first_in_round_ ? 0.0 : s_.residual, residual);
   first_in_round_ = false;
   s_.termination = Worse(s_.termination, termination);
+  // Per drone, the outcome of its last best response counts.
+  auto tally = [&](int t, int sign) {
+    if (t == static_cast<int>(Termination::kMaxIterations)) s_.unconverged_drones += sign;
+    if (t == static_cast<int>(Termination::kDiverged)) s_.diverged_drones += sign;
+  };
+  tally(last_[drone], -1);
+  last_[drone] = static_cast<int>(termination);
+  tally(last_[drone], +1);
 }
 
 Termination Worse(Termination a, Termination b) {
@@ -396,6 +409,22 @@ Termination Worse(Termination a, Termination b) {
     return t == Termination::kDiverged ? 2 : t == Termination::kMaxIterations ? 1 : 0;
   };
   return rank(a) >= rank(b) ? a : b;
+}
+
+void JointSolver::SummariseDroneTimes(const std::vector<double>& solve_s, const SolveContext& c,
+                                      SolveSummary* s) const {
+  double sum = 0.0, max = 0.0;
+  int active = 0;
+  for (int i = 0; i < size(); ++i) {
+    if (!Active(c, i)) continue;
+    sum += solve_s[i];
+    max = std::max(max, solve_s[i]);
+    ++active;
+  }
+  if (active > 0) {
+    s->max_drone_solve_s = max;
+    s->mean_drone_solve_s = sum / active;
+  }
 }
 
 SolveSummary JointSolver::SolveRounds(std::span<const DroneState> states,
@@ -416,6 +445,7 @@ SolveSummary JointSolver::SolveRounds(std::span<const DroneState> states,
   snapshot_.resize(n);
   local_.assign(n, SolveSummary{});
   RoundsSummary summary(n, options_.relaxation);
+  std::vector<double> solve_s(n, 0.0);
   for (int r = 0; r < rounds; ++r) {
     // Every drone answers the predictions of the round before, as distributed planners do.
     for (int i = 0; i < n; ++i) {
@@ -428,10 +458,13 @@ SolveSummary JointSolver::SolveRounds(std::span<const DroneState> states,
     });
     summary.BeginRound();
     for (int i = 0; i < n; ++i) {
-      if (Active(c, i)) summary.Add(i, local_[i].iterations, local_[i].residual, local_[i].termination);
+      if (!Active(c, i)) continue;
+      summary.Add(i, local_[i].iterations, local_[i].residual, local_[i].termination);
+      solve_s[i] += local_[i].seconds;
     }
   }
   SolveSummary s = summary.summary();
+  SummariseDroneTimes(solve_s, c, &s);
   for (int i = 0; i < n; ++i) {
     if (!Active(c, i)) continue;
     // A plan is a fallback when the last best response fell back or the plan is not finite.

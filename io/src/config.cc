@@ -129,7 +129,14 @@ void Visit(A& a, Config& c) {
     a.String("dds_profile", &c.swarm.dds_profile);
     a.IntOrWord("domain", &c.swarm.domain, 0, 200, "auto", -1);
   });
-  a.Section("monitor", [&] { a.Double("separation_m", &c.monitor.separation_m, kNonNegative); });
+  a.Section("monitor", [&] {
+    a.Double("separation_m", &c.monitor.separation_m, kNonNegative);
+    a.Double("flow_window_s", &c.monitor.flow_window_s, kPositive);
+    a.Double("flow_region_m", &c.monitor.flow_region_m, kPositive);
+    a.Double("lane_slab_m", &c.monitor.lane_slab_m, kPositive);
+    a.Double("plans_every_s", &c.monitor.plans_every_s, kNonNegative);
+    a.Double("checkpoint_every_s", &c.monitor.checkpoint_every_s, kPositive);
+  });
   a.Section("comm", [&] {
     LinkFaults& f = c.comm.faults;
     for (const LinkFaultKey& k : kLinkFaultKeys) a.Double(k.key, &(f.*k.member), *k.range);
@@ -599,6 +606,16 @@ Config ParseConfig(const std::string& yaml_text, const std::string& source,
   CheckConsistency(c, r);
   ResolveComm(c, r);
   return c;
+}
+
+MetricsOptions MetricsOptionsOf(const Config& c) {
+  MetricsOptions m;
+  m.separation_m = c.monitor.separation_m;
+  m.flow_window_s = c.monitor.flow_window_s;
+  m.flow_region_m = c.monitor.flow_region_m;
+  m.lane_slab_m = c.monitor.lane_slab_m;
+  m.v0_mps = c.game.v0_mps;
+  return m;
 }
 
 Config LoadConfig(const std::string& path, const std::vector<std::string>& overrides) {

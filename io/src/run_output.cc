@@ -1,7 +1,13 @@
 #include "dronegame/io/run_output.h"
 
+#include <fcntl.h>
+#include <unistd.h>
+
 #include <cerrno>
+#include <chrono>
 #include <cmath>
+#include <cstdarg>
+#include <cstdio>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
@@ -33,50 +39,265 @@ void WriteFile(const std::string& path, const std::string& text) {
   fs::rename(tmp, path);
 }
 
+CsvFile::~CsvFile() { Close(); }
+
+void CsvFile::Open(const std::string& path, const std::string& header) {
+  Close();
+  fd_ = ::open(path.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
+  if (fd_ < 0) throw InputError(path + ": cannot write (" + std::strerror(errno) + ")");
+  path_ = path;
+  buffer_ = header + "\n";
+  Commit();
+}
+
+void CsvFile::Row(const char* format, ...) {
+  if (fd_ < 0) return;
+  char buf[1024];
+  std::va_list args;
+  va_start(args, format);
+  const int len = std::vsnprintf(buf, sizeof buf, format, args);
+  va_end(args);
+  DG_CHECK(len >= 0 && len < static_cast<int>(sizeof buf), "CSV row too long");
+  buffer_.append(buf, static_cast<std::size_t>(len));
+  buffer_ += '\n';
+}
+
+void CsvFile::Commit() {
+  if (fd_ < 0) return;
+  std::size_t done = 0;
+  while (done < buffer_.size()) {
+    const ssize_t w = ::write(fd_, buffer_.data() + done, buffer_.size() - done);
+    if (w < 0 && errno == EINTR) continue;
+    if (w < 0) throw InputError(path_ + ": write failed (" + std::strerror(errno) + ")");
+    done += static_cast<std::size_t>(w);
+  }
+  buffer_.clear();
+}
+
+void CsvFile::Close() {
+  if (fd_ < 0) return;
+  Commit();
+  ::close(fd_);
+  fd_ = -1;
+}
+
+namespace {
+/// A double for CSV: shortest round-trip text; NaN and infinities as an empty cell.
+std::string Cell(double v) { return std::isfinite(v) ? FormatDouble(v) : std::string(); }
+
+double WallSeconds() {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
+}
+}  // namespace
+
 RunWriter::RunWriter(const std::string& dir, const Config& config, const Scenario& scenario,
-                     bool write_trajectories)
-    : dir_(dir), config_(config) {
+                     const RunMetrics& metrics, const std::string& mode, bool write_trajectories)
+    : dir_(dir), config_(config), metrics_(metrics), mode_(mode), wall_start_s_(WallSeconds()) {
   for (const DroneSetup& d : scenario.drones) groups_.push_back(d.group);
   MakeDirectories(dir);
   WriteFile(dir + "/config.yaml", DumpConfig(config));
   if (write_trajectories) {
-    const std::string path = dir + "/trajectories.csv";
-    traj_ = std::fopen(path.c_str(), "w");
-    if (!traj_) throw InputError(path + ": cannot write (" + std::strerror(errno) + ")");
-    std::fputs("time_s,drone,group,x_m,y_m,z_m,vx_mps,vy_mps,vz_mps,ax_mps2,ay_mps2,az_mps2\n",
-               traj_);
-    const std::string spath = dir + "/solver.csv";
-    solver_ = std::fopen(spath.c_str(), "w");
-    if (!solver_) throw InputError(spath + ": cannot write (" + std::strerror(errno) + ")");
-    std::fputs("step,time_s,termination,iterations,attempts,residual,relaxation,fallback,solve_s\n",
-               solver_);
+    traj_.Open(dir + "/trajectories.csv",
+               "time_s,drone,group,x_m,y_m,z_m,vx_mps,vy_mps,vz_mps,ax_mps2,ay_mps2,az_mps2");
+    if (config.monitor.plans_every_s > 0.0) {
+      plans_.Open(dir + "/plans.csv", "time_s,drone,group,k,t_k_s,x_m,y_m,z_m");
+      plan_every_steps_ = std::max(
+          1, static_cast<int>(std::lround(config.monitor.plans_every_s / config.control.period_s)));
+    }
   }
+  solver_.Open(dir + "/solver.csv",
+               "step,time_s,termination,iterations,attempts,residual,relaxation,fallback,solve_s,"
+               "unconverged_drones,diverged_drones,max_drone_solve_s,mean_drone_solve_s");
+  series_.Open(dir + "/timeseries.csv",
+               "time_s,min_distance_m,min_distance_between_groups_m,min_obstacle_distance_m,"
+               "mean_speed_mps,min_speed_mps,mean_speed_desired_mps,near_plane,lane_index,"
+               "separation_open");
+  crossings_.Open(dir + "/crossings.csv", "drone,group,plane,time_s,x_m,y_m,z_m,speed_desired_mps");
+  events_.Open(dir + "/events.csv",
+               "drone_a,drone_b,group_a,group_b,start_s,end_s,duration_s,min_distance_m,min_time_s,open");
+  flow_.Open(dir + "/flow.csv",
+             "window_start_s,window_end_s,group,region_m,density_per_m,flow_per_s,"
+             "space_mean_speed_mps,crossings,throughput_per_s,partial");
+  // A run killed before its first checkpoint still says it did not complete.
+  RunResult none;
+  WriteFile(dir + "/summary.json", SummaryJson(mode_, config_, none, metrics_, {}, true));
+  WriteDrones({});
+  next_checkpoint_s_ = config.monitor.checkpoint_every_s;
 }
 
-RunWriter::~RunWriter() {
-  if (traj_) std::fclose(traj_);
-  if (solver_) std::fclose(solver_);
+RunWriter::~RunWriter() = default;
+
+void RunWriter::TimeseriesRow() {
+  const InstantFigures& f = metrics_.instant();
+  series_.Row("%.10g,%s,%s,%s,%s,%s,%s,%d,%s,%d", f.t_s, Cell(f.min_distance_m).c_str(),
+              Cell(f.min_distance_between_groups_m).c_str(), Cell(f.min_obstacle_distance_m).c_str(),
+              Cell(f.mean_speed_mps).c_str(), Cell(f.min_speed_mps).c_str(),
+              Cell(f.mean_speed_desired_mps).c_str(), f.near_plane, Cell(f.lane_index).c_str(),
+              f.separation_open);
+}
+
+void RunWriter::FlushObservation() {
+  // What the last Observe() added; once per observation (the monitor's Finish may follow an
+  // OnStep of the same instant).
+  if (metrics_.samples() == flushed_samples_) return;
+  flushed_samples_ = metrics_.samples();
+  TimeseriesRow();
+  for (const Crossing& x : metrics_.new_crossings()) {
+    crossings_.Row("%d,%d,%s,%.10g,%.10g,%.10g,%.10g,%.10g", x.drone, x.group,
+                   x.plane_axis == 0 ? "x=0" : "y=0", x.time_s, x.p_world.x(), x.p_world.y(),
+                   x.p_world.z(), x.speed_desired_mps);
+  }
+  for (int e : metrics_.new_closed_events()) {
+    const SeparationEvent& x = metrics_.separation_events()[e];
+    events_.Row("%d,%d,%d,%d,%.10g,%.10g,%.10g,%.10g,%.10g,0", x.drone_a, x.drone_b,
+                groups_[x.drone_a], groups_[x.drone_b], x.start_s, x.end_s, x.end_s - x.start_s,
+                x.min_distance_m, x.min_time_s);
+  }
+  for (const FlowWindow& w : metrics_.new_flow_windows()) {
+    flow_.Row("%.10g,%.10g,%d,%.10g,%s,%s,%s,%d,%s,0", w.start_s, w.end_s, w.group, w.region_m,
+              Cell(w.density_per_m()).c_str(), Cell(w.flow_per_s()).c_str(),
+              Cell(w.space_mean_speed_mps()).c_str(), w.crossings, Cell(w.throughput_per_s()).c_str());
+  }
+  series_.Commit();
+  crossings_.Commit();
+  events_.Commit();
+  flow_.Commit();
+}
+
+void RunWriter::WritePlans(int step, double t_s, std::span<const std::vector<Vec3>* const> plans) {
+  if (!plans_.is_open() || step % plan_every_steps_ != 0 || plans.empty()) return;
+  const double h = config_.game.step_s;
+  for (std::size_t i = 0; i < plans.size(); ++i) {
+    if (!plans[i]) continue;
+    const std::vector<Vec3>& p = *plans[i];
+    for (std::size_t k = 0; k < p.size(); ++k) {
+      plans_.Row("%.10g,%zu,%d,%zu,%.10g,%.10g,%.10g,%.10g", t_s, i, groups_[i], k,
+                 t_s + static_cast<double>(k) * h, p[k].x(), p[k].y(), p[k].z());
+    }
+  }
+  plans_.Commit();
+}
+
+void RunWriter::WriteCommRow(const StepView& v) {
+  if (!v.comm) return;
+  if (!comm_.is_open()) {
+    comm_.Open(dir_ + "/comm.csv",
+               "step,time_s,sent,delivered,dropped,out_of_range,delayed,silenced,uses_live,"
+               "uses_shifted,uses_constant_velocity,mean_prediction_age_s");
+  }
+  const CommStats& c = *v.comm;
+  const CommStats& b = last_comm_;
+  const long long uses = (c.uses_live - b.uses_live) + (c.uses_shifted - b.uses_shifted) +
+                         (c.uses_state - b.uses_state);
+  comm_.Row("%d,%.10g,%lld,%lld,%lld,%lld,%lld,%lld,%lld,%lld,%lld,%s", v.step, v.t_s,
+            c.sent - b.sent, c.delivered - b.delivered, c.dropped - b.dropped,
+            c.out_of_range - b.out_of_range, c.delayed - b.delayed, c.silenced - b.silenced,
+            c.uses_live - b.uses_live, c.uses_shifted - b.uses_shifted, c.uses_state - b.uses_state,
+            uses ? FormatDouble((c.age_sum_s - b.age_sum_s) / static_cast<double>(uses)).c_str() : "");
+  comm_.Commit();
+  last_comm_ = c;
 }
 
 void RunWriter::OnStep(const StepView& v) {
-  if (!traj_) return;
-  for (std::size_t i = 0; i < v.states.size(); ++i) {
-    const DroneState& x = v.states[i];
-    const Vec3& a = v.accel[i];
-    std::fprintf(traj_, "%.10g,%zu,%d,%.12g,%.12g,%.12g,%.12g,%.12g,%.12g,%.12g,%.12g,%.12g\n",
-                 v.t_s, i, groups_[i], x.p_world.x(), x.p_world.y(), x.p_world.z(),
-                 x.v_world.x(), x.v_world.y(), x.v_world.z(), a.x(), a.y(), a.z());
+  if (traj_.is_open()) {
+    for (std::size_t i = 0; i < v.states.size(); ++i) {
+      const DroneState& x = v.states[i];
+      const Vec3& a = v.accel[i];
+      traj_.Row("%.10g,%zu,%d,%.12g,%.12g,%.12g,%.12g,%.12g,%.12g,%.12g,%.12g,%.12g", v.t_s, i,
+                groups_[i], x.p_world.x(), x.p_world.y(), x.p_world.z(), x.v_world.x(),
+                x.v_world.y(), x.v_world.z(), a.x(), a.y(), a.z());
+    }
+    traj_.Commit();
   }
   const SolveSummary& s = *v.solve;
-  std::fprintf(solver_, "%d,%.10g,%s,%d,%d,%s,%.6g,%d,%.6g\n", v.step, v.t_s, ToString(s.termination),
-               s.iterations, s.attempts, FormatDouble(s.residual).c_str(), s.relaxation,
-               s.fallback ? 1 : 0, s.seconds);
-  std::fflush(traj_);  // a killed run still leaves every completed step on disk
-  std::fflush(solver_);
+  solver_.Row("%d,%.10g,%s,%d,%d,%s,%.6g,%d,%.6g,%d,%d,%s,%s", v.step, v.t_s, ToString(s.termination),
+              s.iterations, s.attempts, FormatDouble(s.residual).c_str(), s.relaxation,
+              s.fallback ? 1 : 0, s.seconds, s.unconverged_drones, s.diverged_drones,
+              Cell(s.max_drone_solve_s).c_str(), Cell(s.mean_drone_solve_s).c_str());
+  solver_.Commit();
+  FlushObservation();
+  WritePlans(v.step, v.t_s, v.plans);
+  WriteCommRow(v);
+  if (v.t_s + 1e-9 >= next_checkpoint_s_) Checkpoint(v);
+}
+
+void RunWriter::Checkpoint(const StepView& v) {
+  RunResult r;
+  r.complete = false;
+  r.steps = v.step + 1;
+  r.sim_time_s = v.t_s;
+  r.wall_time_s = WallSeconds() - wall_start_s_;
+  if (v.comm) {
+    r.comm_active = true;
+    r.comm = *v.comm;
+  }
+  WriteFile(dir_ + "/summary.json", SummaryJson(mode_, config_, r, metrics_, {}, true));
+  WriteDrones({});
+  while (next_checkpoint_s_ <= v.t_s + 1e-9) next_checkpoint_s_ += config_.monitor.checkpoint_every_s;
+}
+
+void RunWriter::WriteDrones(const std::vector<LostDrone>& lost) {
+  std::string t =
+      "drone,group,crossed,travel_time_s,free_flight_time_s,delay_s,passage_speed_mps,"
+      "mean_speed_desired_mps,path_length_m,min_distance_m,min_obstacle_distance_m,lost_at_s\n";
+  std::vector<double> lost_at(groups_.size(), std::nan(""));
+  for (const LostDrone& l : lost) {
+    if (l.drone >= 0 && l.drone < static_cast<int>(lost_at.size())) lost_at[l.drone] = l.t_s;
+  }
+  std::vector<double> passage(groups_.size(), std::nan(""));
+  for (const Crossing& c : metrics_.crossings()) passage[c.drone] = c.speed_desired_mps;
+  char buf[512];
+  for (std::size_t i = 0; i < groups_.size(); ++i) {
+    const DroneFigures& f = metrics_.drones()[i];
+    const int d = static_cast<int>(i);
+    const double travel = metrics_.travel_time_s(d);
+    std::snprintf(buf, sizeof buf, "%zu,%d,%d,%s,%s,%s,%s,%s,%s,%s,%s,%s\n", i, groups_[i],
+                  std::isnan(travel) ? 0 : 1, Cell(travel).c_str(), Cell(f.free_flight_time_s).c_str(),
+                  Cell(metrics_.delay_s(d)).c_str(), Cell(passage[i]).c_str(),
+                  Cell(f.samples ? f.speed_desired_sum / f.samples : std::nan("")).c_str(),
+                  Cell(f.path_length_m).c_str(), Cell(f.min_distance_m).c_str(),
+                  Cell(f.min_obstacle_distance_m).c_str(), Cell(lost_at[i]).c_str());
+    t += buf;
+  }
+  WriteFile(dir_ + "/drones.csv", t);
+}
+
+std::vector<Figure> RunFigures(const RunResult& result, const RunMetrics& m) {
+  const SeparationEvent* worst = m.worst_separation();
+  double throughput = 0.0;
+  bool any = false;
+  for (double q : m.throughput_per_group()) {
+    if (std::isnan(q)) continue;
+    throughput += q;
+    any = true;
+  }
+  return {
+      {"min_distance_m", m.min_distance_m()},
+      {"min_distance_time_s", m.min_distance_time_s()},
+      {"min_distance_between_groups_m", m.min_distance_between_groups_m()},
+      {"min_obstacle_distance_m", m.min_obstacle_distance_m()},
+      {"avg_speed_desired_mps", m.avg_speed_desired_mps()},
+      {"mean_passage_speed_mps", m.mean_passage_speed_mps()},
+      {"crossings", static_cast<double>(m.crossings().size())},
+      {"mean_delay_s", m.mean_delay_s()},
+      {"max_delay_s", m.max_delay_s()},
+      {"throughput_per_s", any ? throughput : std::nan("")},
+      {"lane_index_at_crossings", m.lane_index_at_crossings()},
+      {"separation_events", static_cast<double>(m.separation_events().size())},
+      {"separation_total_s", m.separation_total_s()},
+      {"worst_separation_m", worst ? worst->min_distance_m : std::nan("")},
+      {"mean_iterations", m.mean_iterations()},
+      {"max_residual", m.max_residual()},
+      {"unconverged_steps", static_cast<double>(m.unconverged_steps())},
+      {"diverged_steps", static_cast<double>(m.diverged_steps())},
+      {"wall_time_s", result.wall_time_s},
+      {"comm_dropped_share", result.comm.dropped_share()},
+      {"comm_mean_prediction_age_s", result.comm.mean_prediction_age_s()},
+  };
 }
 
 std::string SummaryJson(const std::string& mode, const Config& config, const RunResult& result,
-                        const RunMetrics& m, const SummaryExtra& extra) {
+                        const RunMetrics& m, const SummaryExtra& extra, bool checkpoint) {
   JsonWriter j;
   j.BeginObject();
   j.Field("mode", mode);
@@ -84,30 +305,33 @@ std::string SummaryJson(const std::string& mode, const Config& config, const Run
   j.Field("drones", config.scenario.drones);
   j.Field("seed", std::to_string(config.scenario.seed));
   j.Field("complete", result.complete);
+  // true while the run goes on (or when it was killed): figures up to sim_time_s only.
+  j.Field("checkpoint", checkpoint);
   j.Field("steps", result.steps);
   j.Field("sim_time_s", result.sim_time_s);
   j.Field("wall_time_s", result.wall_time_s);
   j.Field("sim_seconds_per_wall_second",
           result.wall_time_s > 0 ? result.sim_time_s / result.wall_time_s : 0.0);
-  j.Field("min_distance_m", m.min_distance_m());
-  j.Field("min_distance_time_s", m.min_distance_time_s());
+  // The flat figures (the sweep's table.csv columns), non-finite ones as null; the solver's and
+  // the fault model's are in their sections below.
+  for (const Figure& f : RunFigures(result, m)) {
+    if (f.name == "wall_time_s" || f.name == "mean_iterations" || f.name == "max_residual" ||
+        f.name == "unconverged_steps" || f.name == "diverged_steps" || f.name.rfind("comm_", 0) == 0) {
+      continue;
+    }
+    j.Field(f.name.c_str(), f.value);
+  }
   j.BeginArray("min_distance_pair")
       .Value(static_cast<long long>(m.min_distance_pair().first))
       .Value(static_cast<long long>(m.min_distance_pair().second))
       .EndArray();
-  if (std::isfinite(m.min_distance_between_groups_m())) {
-    j.Field("min_distance_between_groups_m", m.min_distance_between_groups_m());
-  } else {
-    j.Null("min_distance_between_groups_m");
-  }
-  if (std::isfinite(m.min_obstacle_distance_m())) {
-    j.Field("min_obstacle_distance_m", m.min_obstacle_distance_m());
-  } else {
-    j.Null("min_obstacle_distance_m");
-  }
-  j.Field("avg_speed_desired_mps", m.avg_speed_desired_mps());
-  j.Field("mean_passage_speed_mps", m.mean_passage_speed_mps());
-  j.Field("crossings", static_cast<long long>(m.crossings().size()));
+  j.BeginObject("flow");
+  j.Field("window_s", m.options().flow_window_s);
+  j.Field("region_m", m.options().flow_region_m);
+  j.BeginArray("throughput_per_s_by_group");
+  for (double q : m.throughput_per_group()) j.Value(q);
+  j.EndArray();
+  j.EndObject();
   j.BeginObject("solver");
   j.Field("solves", m.solves());
   j.Field("mean_iterations", m.mean_iterations());
@@ -158,13 +382,8 @@ std::string SummaryJson(const std::string& mode, const Config& config, const Run
   j.BeginObject("separation");
   j.Field("threshold_m", m.separation_m());
   j.Field("events", static_cast<long long>(events.size()));
-  double total = 0.0;
-  const SeparationEvent* worst = nullptr;
-  for (const SeparationEvent& e : events) {
-    total += e.end_s - e.start_s;
-    if (!worst || e.min_distance_m < worst->min_distance_m) worst = &e;
-  }
-  j.Field("total_duration_s", total);
+  j.Field("total_duration_s", m.separation_total_s());
+  const SeparationEvent* worst = m.worst_separation();
   if (worst) {
     j.BeginObject("worst");
     j.BeginArray("pair").Value(static_cast<long long>(worst->drone_a)).Value(static_cast<long long>(worst->drone_b)).EndArray();
@@ -192,32 +411,22 @@ std::string SummaryJson(const std::string& mode, const Config& config, const Run
   return j.str();
 }
 
-void RunWriter::Finish(const std::string& mode, const RunResult& result, const RunMetrics& m,
-                       const SummaryExtra& extra) {
-  if (traj_) {
-    std::fclose(traj_);
-    std::fclose(solver_);
-    traj_ = solver_ = nullptr;
-    std::string c = "drone,group,plane,time_s,x_m,y_m,z_m,speed_desired_mps\n";
-    char buf[256];
-    for (const Crossing& x : m.crossings()) {
-      std::snprintf(buf, sizeof buf, "%d,%d,%s,%.10g,%.10g,%.10g,%.10g,%.10g\n", x.drone, x.group,
-                    x.plane_axis == 0 ? "x=0" : "y=0", x.time_s, x.p_world.x(), x.p_world.y(),
-                    x.p_world.z(), x.speed_desired_mps);
-      c += buf;
-    }
-    WriteFile(dir_ + "/crossings.csv", c);
-    std::string e =
-        "drone_a,drone_b,group_a,group_b,start_s,end_s,duration_s,min_distance_m,min_time_s,open\n";
-    for (const SeparationEvent& x : m.separation_events()) {
-      std::snprintf(buf, sizeof buf, "%d,%d,%d,%d,%.10g,%.10g,%.10g,%.10g,%.10g,%d\n", x.drone_a,
-                    x.drone_b, groups_[x.drone_a], groups_[x.drone_b], x.start_s, x.end_s,
-                    x.end_s - x.start_s, x.min_distance_m, x.min_time_s, x.open ? 1 : 0);
-      e += buf;
-    }
-    WriteFile(dir_ + "/events.csv", e);
+void RunWriter::Finish(const RunResult& result, const SummaryExtra& extra) {
+  FlushObservation();  // the state the last period led to
+  for (const SeparationEvent& x : metrics_.separation_events()) {
+    if (!x.open) continue;
+    events_.Row("%d,%d,%d,%d,%.10g,%.10g,%.10g,%.10g,%.10g,1", x.drone_a, x.drone_b,
+                groups_[x.drone_a], groups_[x.drone_b], x.start_s, x.end_s, x.end_s - x.start_s,
+                x.min_distance_m, x.min_time_s);
   }
-  WriteFile(dir_ + "/summary.json", SummaryJson(mode, config_, result, m, extra));
+  for (const FlowWindow& w : metrics_.open_flow_windows()) {
+    flow_.Row("%.10g,%.10g,%d,%.10g,%s,%s,%s,%d,%s,1", w.start_s, w.end_s, w.group, w.region_m,
+              Cell(w.density_per_m()).c_str(), Cell(w.flow_per_s()).c_str(),
+              Cell(w.space_mean_speed_mps()).c_str(), w.crossings, Cell(w.throughput_per_s()).c_str());
+  }
+  for (CsvFile* f : {&traj_, &solver_, &series_, &crossings_, &events_, &flow_, &comm_, &plans_}) f->Close();
+  WriteDrones(result.lost);
+  WriteFile(dir_ + "/summary.json", SummaryJson(mode_, config_, result, metrics_, extra));
 }
 
 }  // namespace dronegame

@@ -3,6 +3,7 @@
 #include <yaml-cpp/yaml.h>
 
 #include <atomic>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <mutex>
@@ -14,6 +15,7 @@
 #include "dronegame/core/metrics.h"
 #include "dronegame/core/simulation.h"
 #include "dronegame/io/json.h"
+#include "dronegame/io/manifest.h"
 #include "dronegame/io/run_output.h"
 
 namespace dronegame {
@@ -152,7 +154,7 @@ std::vector<SweepRun> ExpandSweep(const SweepSpec& spec) {
 }
 
 int RunSweep(const SweepSpec& spec, const std::vector<SweepRun>& runs, const std::string& out_dir,
-             int jobs) {
+             int jobs, const std::vector<std::string>& command) {
   MakeDirectories(out_dir + "/runs");
   std::vector<std::string> rows(runs.size());
   std::vector<char> complete(runs.size(), 0);
@@ -170,26 +172,20 @@ int RunSweep(const SweepSpec& spec, const std::vector<SweepRun>& runs, const std
       std::snprintf(name, sizeof name, "%04zu", i);
       const std::string dir = out_dir + "/runs/" + name;
       const Scenario scenario = MakeScenario(run.config.scenario, run.config.game);
-      RunMetrics metrics(scenario, run.config.monitor.separation_m);
-      RunWriter writer(dir, run.config, scenario, spec.keep_runs);
+      RunMetrics metrics(scenario, MetricsOptionsOf(run.config));
+      RunWriter writer(dir, run.config, scenario, metrics, "inprocess", spec.keep_runs);
+      WriteManifest(dir, run.config, {"sweep", command});
       const RunResult result = RunInProcess(scenario, run.config.game, run.config.solver,
                                             run.config.control, run.config.sim, &metrics,
                                             &writer, nullptr, run.config.comm);
-      writer.Finish("inprocess", result, metrics);
+      writer.Finish(result);
       std::ostringstream row;
       row << name;
       for (const auto& k : axes) row << "," << ConfigValue(run.config, k);
-      row << "," << run.seed << "," << (result.complete ? "true" : "false") << ","
-          << FormatDouble(metrics.min_distance_m()) << ","
-          << FormatDouble(metrics.min_distance_time_s()) << ","
-          << FormatDouble(metrics.min_distance_between_groups_m()) << ","
-          << FormatDouble(metrics.avg_speed_desired_mps()) << ","
-          << FormatDouble(metrics.mean_passage_speed_mps()) << "," << metrics.crossings().size()
-          << "," << FormatDouble(metrics.mean_iterations()) << ","
-          << FormatDouble(metrics.max_residual()) << "," << metrics.unconverged_steps() << ","
-          << metrics.diverged_steps() << "," << FormatDouble(result.wall_time_s) << ","
-          << FormatDouble(result.comm.dropped_share()) << ","
-          << FormatDouble(result.comm.mean_prediction_age_s());
+      row << "," << run.seed << "," << (result.complete ? "true" : "false");
+      for (const Figure& f : RunFigures(result, metrics)) {
+        row << "," << (std::isfinite(f.value) ? FormatDouble(f.value) : std::string());
+      }
       rows[i] = row.str();
       complete[i] = result.complete;
       std::lock_guard<std::mutex> lock(print);
@@ -209,11 +205,10 @@ int RunSweep(const SweepSpec& spec, const std::vector<SweepRun>& runs, const std
 
   std::string table = "run";
   for (const auto& k : axes) table += "," + k;
-  table +=
-      ",seed,complete,min_distance_m,min_distance_time_s,min_distance_between_groups_m,"
-      "avg_speed_desired_mps,"
-      "mean_passage_speed_mps,crossings,mean_iterations,max_residual,unconverged_steps,"
-      "diverged_steps,wall_time_s,comm_dropped_share,comm_mean_prediction_age_s\n";
+  table += ",seed,complete";
+  const Scenario no_drones;
+  for (const Figure& f : RunFigures({}, RunMetrics(no_drones))) table += "," + f.name;
+  table += "\n";
   for (const auto& r : rows) table += r + "\n";
   WriteFile(out_dir + "/table.csv", table);
   int incomplete = 0;

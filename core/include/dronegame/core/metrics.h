@@ -2,6 +2,7 @@
 // Figures of merit over a run, computed from the states at the control instants (method.md
 // section 5). The same accumulator serves the in-process run and the monitor process.
 
+#include <cmath>
 #include <span>
 #include <unordered_map>
 #include <utility>
@@ -33,10 +34,75 @@ struct SeparationEvent {
   bool open = false;            ///< still below the threshold at the last instant observed
 };
 
+/// What the accumulator measures beyond the fixed figures (YAML section monitor, docs/outputs.md).
+struct MetricsOptions {
+  /// Loss-of-separation threshold [m]; 0: no events.
+  double separation_m = 0.0;
+  /// Length of the flow windows [s] (density, flow, space-mean speed, throughput), > 0.
+  double flow_window_s = 5.0;
+  /// Length along the direction of travel of the measurement region centred on each group's
+  /// reference plane [m], > 0 (Edie's definitions over region x window).
+  double flow_region_m = 2.0;
+  /// Thickness of the slab around the reference plane in which the lane index is taken [m], > 0.
+  double lane_slab_m = 1.0;
+  /// Desired speed v0 [m/s]: free flight to the reference plane takes distance / v0.
+  double v0_mps = 1.0;
+};
+
+/// The figures of one control instant (timeseries.csv). Non-applicable values are NaN.
+struct InstantFigures {
+  double t_s = 0.0;
+  double min_distance_m = 0.0;
+  double min_distance_between_groups_m = 0.0;  ///< NaN with one group
+  double min_obstacle_distance_m = 0.0;        ///< NaN without obstacles
+  double mean_speed_mps = 0.0;
+  double min_speed_mps = 0.0;
+  double mean_speed_desired_mps = 0.0;  ///< velocity along the desired direction, averaged
+  int near_plane = 0;                   ///< drones within lane_slab_m / 2 of their plane
+  double lane_index = 0.0;              ///< LaneIndex of those drones; NaN if not applicable
+  int separation_open = 0;              ///< pairs below the separation threshold now
+};
+
+/// Per drone over the run (drones.csv).
+struct DroneFigures {
+  double path_length_m = 0.0;
+  double speed_desired_sum = 0.0;  ///< sum over instants (mean = sum / samples)
+  int samples = 0;
+  double min_distance_m = 0.0;           ///< to any other drone
+  double min_obstacle_distance_m = 0.0;  ///< +inf without obstacles
+  /// Free flight to the reference plane: distance along the plane's axis / (v0 |e_axis|); NaN
+  /// when the drone starts on or past it or does not move towards it.
+  double free_flight_time_s = 0.0;
+};
+
+/// Edie's generalised definitions over one group's measurement region and one time window:
+/// density = drone-seconds in the region / (length x window), flow = drone-metres travelled
+/// (along the desired direction) in it / (length x window), space-mean speed = flow / density.
+struct FlowWindow {
+  double start_s = 0.0, end_s = 0.0;
+  int group = 0;
+  double region_m = 0.0;
+  double time_in_region_s = 0.0;      ///< drone-seconds
+  double distance_in_region_m = 0.0;  ///< drone-metres along the desired direction
+  int crossings = 0;                  ///< reference-plane crossings in the window
+  bool partial = false;               ///< the run ended inside it
+  double density_per_m() const { return time_in_region_s / (region_m * (end_s - start_s)); }
+  double flow_per_s() const { return distance_in_region_m / (region_m * (end_s - start_s)); }
+  double space_mean_speed_mps() const {
+    return time_in_region_s > 0.0 ? distance_in_region_m / time_in_region_s : std::nan("");
+  }
+  double throughput_per_s() const { return crossings / (end_s - start_s); }
+};
+
+/// Segregation of labelled points in a plane: the share of points whose nearest neighbour has the
+/// same label, rescaled so that random labels give 0 and perfect lanes 1:
+///   (f - f0) / (1 - f0),  f0 = sum_g n_g (n_g - 1) / (n (n - 1)).
+/// NaN with fewer than two labels (or fewer than one point of each).
+double LaneIndex(std::span<const Vec2> points, std::span<const int> labels);
+
 class RunMetrics {
  public:
-  /// separation_m > 0 records loss-of-separation events below that distance.
-  explicit RunMetrics(const Scenario& scenario, double separation_m = 0.0);
+  explicit RunMetrics(const Scenario& scenario, const MetricsOptions& options = {});
 
   /// The states of all drones at control instant t (called in time order).
   void Observe(double t_s, std::span<const DroneState> states);
@@ -56,8 +122,35 @@ class RunMetrics {
   /// Crossings recorded by the last Observe() call.
   std::span<const Crossing> new_crossings() const;
 
-  double separation_m() const { return separation_m_; }
+  double separation_m() const { return options_.separation_m; }
+  const MetricsOptions& options() const { return options_; }
   const std::vector<SeparationEvent>& separation_events() const { return events_; }
+  /// Summed duration of all events, and the event with the smallest distance (nullptr if none).
+  double separation_total_s() const;
+  const SeparationEvent* worst_separation() const;
+  /// Events that ended at the last Observe() call (indices into separation_events()).
+  std::span<const int> new_closed_events() const { return closed_now_; }
+
+  /// The figures of the last Observe() call.
+  const InstantFigures& instant() const { return instant_; }
+  const std::vector<DroneFigures>& drones() const { return drones_; }
+  /// Travel time = the drone's crossing time (NaN if it has not crossed); delay = travel time -
+  /// free flight time.
+  double travel_time_s(int drone) const;
+  double delay_s(int drone) const;
+  double mean_delay_s() const;  ///< over the drones that crossed (NaN if none)
+  double max_delay_s() const;   ///< NaN if none crossed
+  /// Flow windows closed by the last Observe() call, and all closed so far.
+  std::span<const FlowWindow> new_flow_windows() const;
+  const std::vector<FlowWindow>& flow_windows() const { return windows_; }
+  /// The windows still open (the run ended inside them), marked partial, ending at the last
+  /// instant observed. Empty when that instant is a window boundary.
+  std::vector<FlowWindow> open_flow_windows() const;
+  /// Crossings per second of each group between its first and its last crossing (NaN with < 2).
+  std::vector<double> throughput_per_group() const;
+  int groups() const { return groups_; }
+  /// LaneIndex over all crossing points at the reference plane (of groups sharing a plane).
+  double lane_index_at_crossings() const;
 
   int solves() const { return solves_; }
   double mean_iterations() const { return solves_ ? double(iterations_) / solves_ : 0.0; }
@@ -79,7 +172,18 @@ class RunMetrics {
   double min_distance_time_s_ = 0.0;
   std::pair<int, int> min_pair_{-1, -1};
   double min_obstacle_m_;
-  double separation_m_;
+  MetricsOptions options_;
+  int groups_ = 0;
+  InstantFigures instant_;
+  std::vector<DroneFigures> drones_;
+  std::vector<int> crossing_of_;  // index into crossings_ or -1
+  std::vector<FlowWindow> windows_;
+  std::vector<std::vector<FlowWindow>> acc_;  // [window][group], closed ones too
+  std::size_t closed_windows_ = 0;
+  std::size_t new_windows_from_ = 0;
+  std::vector<int> closed_now_;
+  void ObserveFlow(double t_s);
+  void ObserveLanes(std::span<const DroneState> states);
   std::vector<SeparationEvent> events_;
   std::unordered_map<long long, int> open_events_;  // pair key -> index in events_
   void ObserveSeparation(double t_s, std::span<const DroneState> states);

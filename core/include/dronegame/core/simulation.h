@@ -48,6 +48,10 @@ struct StepView {
   std::span<const Vec3> accel;  ///< first command of each drone's plan for this period
   const JointSolver* solver = nullptr;
   const SolveSummary* solve = nullptr;
+  /// Each drone's planned positions on the horizon grid from t_s (nullptr: none, e.g. lost).
+  std::span<const std::vector<Vec3>* const> plans;
+  /// The fault model's counters so far (cumulative; nullptr when it is off).
+  const CommStats* comm = nullptr;
 };
 
 class StepObserver {

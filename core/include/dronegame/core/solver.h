@@ -70,6 +70,14 @@ struct SolveSummary {
   double relaxation = 0.0;     ///< relaxation of the last attempt
   bool fallback = false;       ///< the plan is the previous plan shifted, not a new solution
   double seconds = 0.0;        ///< wall time, reported only
+  /// Drones whose last best response of the period hit max_iterations / diverged (practical
+  /// mode); in exact mode all active drones share the joint outcome.
+  int unconverged_drones = 0;
+  int diverged_drones = 0;
+  /// Per-drone solve time of the period [s] (wall time, reported only): the largest and the mean
+  /// over the drones' best responses (practical mode; NaN in exact mode, one joint solve).
+  double max_drone_solve_s = std::nan("");
+  double mean_drone_solve_s = std::nan("");
 };
 
 /// The attempt logic of an iterative solve, apart from the iteration itself, so that the joint
@@ -103,6 +111,12 @@ inline double CombineResidual(double acc, double r) {
   return std::isfinite(r) ? std::max(acc, r) : std::numeric_limits<double>::infinity();
 }
 
+/// Exact mode: the joint outcome is every active drone's (SolveSummary::unconverged_drones).
+inline void ShareJointOutcome(int active, SolveSummary* s) {
+  s->unconverged_drones = s->termination == Termination::kMaxIterations ? active : 0;
+  s->diverged_drones = s->termination == Termination::kDiverged ? active : 0;
+}
+
 /// The summary of a control period in the practical mode (rounds of local best responses),
 /// shared by JointSolver::SolveRounds and the world process: iterations = the largest sum of a
 /// drone's local iterations, residual = the joint residual of the last round that reported,
@@ -116,6 +130,7 @@ class RoundsSummary {
 
  private:
   std::vector<int> iterations_;
+  std::vector<int> last_;  // termination of each drone's last best response, -1 before any
   SolveSummary s_;
   bool first_in_round_ = true;
 };
@@ -243,6 +258,8 @@ class JointSolver {
   std::vector<const std::vector<Vec3>*> positions_;
   std::vector<bool> plays_;
   std::vector<const std::vector<Vec3>*> positions_live_;
+  void SummariseDroneTimes(const std::vector<double>& solve_s, const SolveContext& c,
+                           SolveSummary* s) const;
   std::vector<std::vector<Vec3>> snapshot_;  // predictions of the round before (SolveRounds)
   std::vector<SolveSummary> local_;
   std::vector<std::vector<int>> neighbour_ids_;

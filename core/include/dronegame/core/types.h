@@ -7,6 +7,7 @@
 namespace dronegame {
 
 using Vec3 = Eigen::Vector3d;
+using Vec2 = Eigen::Vector2d;
 
 /// Kinematic state of one drone in the world frame.
 struct DroneState {

@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "dronegame/core/comm.h"
+#include "dronegame/core/metrics.h"
 #include "dronegame/core/params.h"
 #include "dronegame/core/scenario.h"
 #include "dronegame/core/simulation.h"
@@ -31,6 +32,18 @@ struct SwarmOptions {
 struct MonitorOptions {
   /// Loss-of-separation threshold [m]: pairs closer than this are events (events.csv); 0: off.
   double separation_m = 0.1;
+  /// Flow windows [s] and the measurement region's length along the travel direction [m]
+  /// (flow.csv; core/metrics.h MetricsOptions).
+  double flow_window_s = 5.0;
+  double flow_region_m = 2.0;
+  /// Slab around the reference plane in which the lane index is taken [m].
+  double lane_slab_m = 1.0;
+  /// Every this many simulated seconds, each drone's planned trajectory goes to plans.csv (the
+  /// snapshots and the viewer's trails); 0: none.
+  double plans_every_s = 1.0;
+  /// Every this many simulated seconds, summary.json (marked incomplete) and drones.csv are
+  /// rewritten, so a killed run leaves figures up to that moment.
+  double checkpoint_every_s = 5.0;
 };
 
 struct Config {
@@ -52,6 +65,9 @@ struct Config {
 /// Throws InputError naming the file, line and key (or the --set) of the first problem: a missing
 /// file, YAML syntax, an unknown section or key, a wrong type, NaN, a value out of range, or
 /// inconsistent values (for instance a horizon that is not a multiple of the step).
+/// The metrics' options of a config (monitor section, game.v0_mps).
+MetricsOptions MetricsOptionsOf(const Config& c);
+
 Config LoadConfig(const std::string& path, const std::vector<std::string>& overrides);
 
 /// Same, from YAML text; `source` names it in messages.

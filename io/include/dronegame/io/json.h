@@ -21,6 +21,7 @@ class JsonWriter {
   JsonWriter& Null(const char* key);
   JsonWriter& Value(double v) { return Field(nullptr, v); }
   JsonWriter& Value(long long v) { return Field(nullptr, v); }
+  JsonWriter& Value(const std::string& v) { return Field(nullptr, v); }
   const std::string& str() const { return out_; }
 
  private:

@@ -1,11 +1,12 @@
 #pragma once
-// Writes a run directory: config.yaml, trajectories.csv (incrementally), crossings.csv and
-// summary.json. The formats are documented in docs/outputs.md.
+// Writes a run directory (docs/outputs.md): config.yaml and manifest.json at the start; the CSV
+// files row block by row block as the run goes (each block one write(2), so a killed run leaves
+// whole rows only); summary.json at the start, every monitor.checkpoint_every_s simulated seconds
+// (marked incomplete) and at the end.
 
-#include <cstdio>
 #include <functional>
-#include <memory>
 #include <string>
+#include <vector>
 
 #include "dronegame/core/metrics.h"
 #include "dronegame/core/simulation.h"
@@ -17,37 +18,83 @@ namespace dronegame {
 /// Creates the directory (and parents); throws InputError when it cannot.
 void MakeDirectories(const std::string& dir);
 
+/// Writes text to a file atomically enough for our purposes (write then rename); throws on error.
+void WriteFile(const std::string& path, const std::string& text);
+
+/// A CSV file appended to in whole rows: Row() formats into a buffer, Commit() writes the buffer
+/// with one write(2).
+class CsvFile {
+ public:
+  CsvFile() = default;
+  ~CsvFile();
+  CsvFile(const CsvFile&) = delete;
+  CsvFile& operator=(const CsvFile&) = delete;
+  /// Creates (truncates) the file and writes the header line; throws InputError.
+  void Open(const std::string& path, const std::string& header);
+  bool is_open() const { return fd_ >= 0; }
+  /// Appends one row (printf format, no newline) to the buffer.
+  [[gnu::format(printf, 2, 3)]] void Row(const char* format, ...);
+  void Commit();
+  void Close();
+
+ private:
+  int fd_ = -1;
+  std::string path_;
+  std::string buffer_;
+};
+
 /// Writes further members into the summary's top-level object (the distributed run's figures).
 using SummaryExtra = std::function<void(JsonWriter&)>;
 
+/// One flat figure of merit of a run: the sweep's table.csv has a column per figure, and the
+/// summary the same value under the same name (nested ones under their section).
+struct Figure {
+  std::string name;
+  double value = 0.0;
+};
+std::vector<Figure> RunFigures(const RunResult& result, const RunMetrics& metrics);
+
 class RunWriter final : public StepObserver {
  public:
-  /// Opens the run's files in `dir` (created if needed). With write_trajectories false only
-  /// config.yaml and summary.json are written (sweeps).
+  /// Opens the run's files in `dir` (created if needed). With write_trajectories false,
+  /// trajectories.csv and plans.csv are not written (sweeps). `metrics` is the accumulator the
+  /// run feeds (read after each Observe).
   RunWriter(const std::string& dir, const Config& config, const Scenario& scenario,
-            bool write_trajectories);
+            const RunMetrics& metrics, const std::string& mode, bool write_trajectories);
   ~RunWriter() override;
   RunWriter(const RunWriter&) = delete;
   RunWriter& operator=(const RunWriter&) = delete;
 
   void OnStep(const StepView& view) override;
-  /// Writes crossings.csv and summary.json.
-  void Finish(const std::string& mode, const RunResult& result, const RunMetrics& metrics,
-              const SummaryExtra& extra = {});
+  /// plans.csv rows of control step `step` (if it is a plan step): each drone's planned positions
+  /// (nullptr: none). OnStep calls it with the view's plans; the monitor calls it itself.
+  void WritePlans(int step, double t_s, std::span<const std::vector<Vec3>* const> plans);
+  /// Writes what the last observation added, drones.csv and the final summary.json.
+  void Finish(const RunResult& result, const SummaryExtra& extra = {});
 
  private:
+  void FlushObservation();
+  void TimeseriesRow();
+  void WriteCommRow(const StepView& v);
+  void WriteDrones(const std::vector<LostDrone>& lost);
+  void Checkpoint(const StepView& v);
+
   std::string dir_;
   const Config& config_;
-  std::FILE* traj_ = nullptr;
-  std::FILE* solver_ = nullptr;
+  const RunMetrics& metrics_;
+  std::string mode_;
   std::vector<int> groups_;
+  CsvFile traj_, solver_, series_, crossings_, events_, flow_, comm_, plans_;
+  int flushed_samples_ = 0;
+  int plan_every_steps_ = 0;
+  double next_checkpoint_s_ = 0.0;
+  CommStats last_comm_;
+  double wall_start_s_ = 0.0;
 };
 
-/// The summary's JSON text (also used by sweeps).
+/// The summary's JSON text (also used by sweeps). `checkpoint`: written while the run goes on.
 std::string SummaryJson(const std::string& mode, const Config& config, const RunResult& result,
-                        const RunMetrics& metrics, const SummaryExtra& extra = {});
-
-/// Writes text to a file atomically enough for our purposes (write then rename); throws on error.
-void WriteFile(const std::string& path, const std::string& text);
+                        const RunMetrics& metrics, const SummaryExtra& extra = {},
+                        bool checkpoint = false);
 
 }  // namespace dronegame

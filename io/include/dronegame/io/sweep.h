@@ -36,6 +36,7 @@ std::vector<SweepRun> ExpandSweep(const SweepSpec& spec);
 /// Runs every run with `jobs` worker threads and writes out_dir/table.csv and out_dir/runs/NNN/.
 /// Returns the number of runs that did not complete.
 int RunSweep(const SweepSpec& spec, const std::vector<SweepRun>& runs, const std::string& out_dir,
-             int jobs);
+             int jobs,
+             const std::vector<std::string>& command = {});
 
 }  // namespace dronegame

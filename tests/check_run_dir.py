@@ -1,0 +1,58 @@
+#!/usr/bin/python3
+"""Checks a run directory's files parse (docs/outputs.md): every CSV has its header and rows of
+exactly the header's width whose cells are numbers, empty (not applicable) or the documented words;
+summary.json and manifest.json are valid JSON. Prints one line per file; exits 1 on the first fault.
+
+usage: check_run_dir.py DIR [--expect-incomplete]
+"""
+import csv
+import json
+import math
+import os
+import sys
+
+WORDS = {"termination": {"converged", "max_iterations", "diverged"}, "plane": {"x=0", "y=0"}}
+
+
+def check_csv(path):
+    with open(path, newline="") as f:
+        text = f.read()
+    if not text.endswith("\n"):
+        raise ValueError("does not end with a whole line")
+    rows = list(csv.reader(text.splitlines()))
+    if not rows:
+        raise ValueError("no header")
+    header = rows[0]
+    for n, row in enumerate(rows[1:], start=2):
+        if len(row) != len(header):
+            raise ValueError(f"line {n}: {len(row)} cells, header has {len(header)}")
+        for name, cell in zip(header, row):
+            if cell == "" or cell in WORDS.get(name, ()):
+                continue
+            value = float(cell)
+            if math.isnan(value):
+                raise ValueError(f"line {n}: {name} is NaN (non-applicable cells are empty)")
+    return len(rows) - 1
+
+
+def main():
+    d = sys.argv[1]
+    expect_incomplete = "--expect-incomplete" in sys.argv
+    for name in sorted(os.listdir(d)):
+        p = os.path.join(d, name)
+        if name.endswith(".csv"):
+            print(f"{name}: {check_csv(p)} rows")
+    summary = json.load(open(os.path.join(d, "summary.json")))
+    json.load(open(os.path.join(d, "manifest.json")))
+    if expect_incomplete and (summary["complete"] or not summary["checkpoint"]):
+        raise SystemExit("FAIL: summary.json not marked incomplete (complete false, checkpoint true)")
+    print(f"summary.json: complete={summary['complete']} checkpoint={summary['checkpoint']} "
+          f"sim_time_s={summary['sim_time_s']}")
+
+
+if __name__ == "__main__":
+    try:
+        main()
+    except (ValueError, KeyError, json.JSONDecodeError, OSError) as e:
+        print(f"FAIL: {e}")
+        sys.exit(1)

@@ -266,7 +266,8 @@ TEST(RunMetrics, LaneIndexAtTheCrossingsOfTwoBands) {
                  Vec3(dir, 0, 0)};
     sc.drones.push_back(d);
   }
-  RunMetrics m(sc, {.lane_slab_m = 10.0});  // every drone in the slab at every instant
+  RunMetrics m(sc, {.lane_window_s = 100.0});      // every crossing so far
+  RunMetrics recent(sc, {.lane_window_s = 0.25});  // only the last 0.25 s of crossings
   std::vector<DroneState> x(8);
   for (int q = 0; q <= 40; ++q) {
     const double t = 0.1 * q;
@@ -275,10 +276,21 @@ TEST(RunMetrics, LaneIndexAtTheCrossingsOfTwoBands) {
       x[i] = {sc.drones[i].initial.p_world + v * t, v};
     }
     m.Observe(t, x);
-    EXPECT_EQ(m.instant().near_plane, 8);
-    // The groups' y bands do not interleave: every nearest neighbour in the plane is of the own
-    // group, whatever the x positions.
-    EXPECT_NEAR(m.instant().lane_index, 1.0, 1e-12) << t;
+    recent.Observe(t, x);
+    // Drone i crosses at t = 1 + 0.1 i: the crossings so far, and those of the window.
+    int so_far = 0, in_window = 0;
+    for (int i = 0; i < 8; ++i) {
+      const double tc = 1.0 + 0.1 * i;
+      so_far += tc <= t + 1e-9;
+      in_window += tc <= t + 1e-9 && tc > t - 0.25 + 1e-9;
+    }
+    EXPECT_EQ(m.instant().lane_crossings, so_far) << t;
+    EXPECT_EQ(recent.instant().lane_crossings, in_window) << t;
+    // Both groups present: the groups' y bands do not interleave, every nearest neighbour in the
+    // plane is of the own group.
+    if (so_far >= 4) {
+      EXPECT_NEAR(m.instant().lane_index, 1.0, 1e-12) << t;
+    }
   }
   ASSERT_EQ(m.crossings().size(), 8u);
   EXPECT_NEAR(m.lane_index_at_crossings(), 1.0, 1e-12);

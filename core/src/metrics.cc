@@ -44,6 +44,7 @@ double LaneIndex(std::span<const Vec2> points, std::span<const int> labels) {
   if (count.size() < 2) return std::nan("");
   long long same_pairs = 0;
   for (const auto& [label, c] : count) same_pairs += c * (c - 1);
+  if (same_pairs == 0) return std::nan("");  // one point per label: nothing to segregate
   const double f0 = static_cast<double>(same_pairs) / (static_cast<double>(n) * static_cast<double>(n - 1));
   std::size_t same = 0;
   for (std::size_t i = 0; i < n; ++i) {
@@ -70,8 +71,8 @@ RunMetrics::RunMetrics(const Scenario& scenario, const MetricsOptions& options)
       min_between_groups_m_(kInf),
       min_obstacle_m_(kInf),
       options_(options) {
-  DG_CHECK(options.flow_window_s > 0.0 && options.flow_region_m > 0.0 && options.lane_slab_m > 0.0,
-           "metrics: flow window, flow region and lane slab must be > 0");
+  DG_CHECK(options.flow_window_s > 0.0 && options.flow_region_m > 0.0 && options.lane_window_s > 0.0,
+           "metrics: flow window, flow region and lane window must be > 0");
   const std::size_t n = scenario.drones.size();
   for (const DroneSetup& d : scenario.drones) groups_ = std::max(groups_, d.group + 1);
   drones_.resize(n);
@@ -204,7 +205,6 @@ void RunMetrics::Observe(double t_s, std::span<const DroneState> states) {
   now.mean_speed_desired_mps = n ? speed_desired_sum / n : nan;
   if (options_.separation_m > 0.0) ObserveSeparation(t_s, states);
   now.separation_open = static_cast<int>(open_events_.size());
-  ObserveLanes(states);
   new_from_ = crossings_.size();
   if (has_prev_) {
     for (int i = 0; i < n; ++i) {
@@ -230,23 +230,25 @@ void RunMetrics::Observe(double t_s, std::span<const DroneState> states) {
     }
     ObserveFlow(t_s);
   }
+  ObserveLanes(t_s);
   prev_.assign(states.begin(), states.end());
   prev_t_ = t_s;
   has_prev_ = true;
 }
 
-void RunMetrics::ObserveLanes(std::span<const DroneState> states) {
+void RunMetrics::ObserveLanes(double t_s) {
+  // Lanes are a pattern in time: the same group keeps passing through the same part of the plane.
+  // At one instant, drones beside each other in a lane pattern are mostly of the other group.
   std::vector<Vec2> points[2];
   std::vector<int> labels[2];
-  int near = 0;
-  for (std::size_t i = 0; i < states.size(); ++i) {
-    const DroneSetup& d = scenario_.drones[i];
-    if (std::abs(states[i].p_world[d.plane_axis]) >= 0.5 * options_.lane_slab_m) continue;
-    ++near;
-    points[d.plane_axis].push_back(InPlane(states[i].p_world, d.plane_axis));
-    labels[d.plane_axis].push_back(d.group);
+  int count = 0;
+  for (const Crossing& c : crossings_) {
+    if (c.time_s <= t_s - options_.lane_window_s) continue;
+    ++count;
+    points[c.plane_axis].push_back(InPlane(c.p_world, c.plane_axis));
+    labels[c.plane_axis].push_back(c.group);
   }
-  instant_.near_plane = near;
+  instant_.lane_crossings = count;
   instant_.lane_index = LaneIndexByAxis(points, labels);
 }
 

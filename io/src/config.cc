@@ -133,7 +133,7 @@ void Visit(A& a, Config& c) {
     a.Double("separation_m", &c.monitor.separation_m, kNonNegative);
     a.Double("flow_window_s", &c.monitor.flow_window_s, kPositive);
     a.Double("flow_region_m", &c.monitor.flow_region_m, kPositive);
-    a.Double("lane_slab_m", &c.monitor.lane_slab_m, kPositive);
+    a.Double("lane_window_s", &c.monitor.lane_window_s, kPositive);
     a.Double("plans_every_s", &c.monitor.plans_every_s, kNonNegative);
     a.Double("checkpoint_every_s", &c.monitor.checkpoint_every_s, kPositive);
   });
@@ -613,7 +613,7 @@ MetricsOptions MetricsOptionsOf(const Config& c) {
   m.separation_m = c.monitor.separation_m;
   m.flow_window_s = c.monitor.flow_window_s;
   m.flow_region_m = c.monitor.flow_region_m;
-  m.lane_slab_m = c.monitor.lane_slab_m;
+  m.lane_window_s = c.monitor.lane_window_s;
   m.v0_mps = c.game.v0_mps;
   return m;
 }

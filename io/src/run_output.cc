@@ -96,6 +96,12 @@ RunWriter::RunWriter(const std::string& dir, const Config& config, const Scenari
   for (const DroneSetup& d : scenario.drones) groups_.push_back(d.group);
   MakeDirectories(dir);
   WriteFile(dir + "/config.yaml", DumpConfig(config));
+  std::string o = "kind,x_m,y_m,z_m,radius_m\n";
+  if (scenario.obstacles.ground_plane) o += "ground,,,0,\n";
+  for (const Cylinder& c : scenario.obstacles.cylinders) {
+    o += "cylinder," + FormatDouble(c.x_m) + "," + FormatDouble(c.y_m) + ",," + FormatDouble(c.radius_m) + "\n";
+  }
+  WriteFile(dir + "/obstacles.csv", o);
   if (write_trajectories) {
     traj_.Open(dir + "/trajectories.csv",
                "time_s,drone,group,x_m,y_m,z_m,vx_mps,vy_mps,vz_mps,ax_mps2,ay_mps2,az_mps2");
@@ -110,7 +116,7 @@ RunWriter::RunWriter(const std::string& dir, const Config& config, const Scenari
                "unconverged_drones,diverged_drones,max_drone_solve_s,mean_drone_solve_s");
   series_.Open(dir + "/timeseries.csv",
                "time_s,min_distance_m,min_distance_between_groups_m,min_obstacle_distance_m,"
-               "mean_speed_mps,min_speed_mps,mean_speed_desired_mps,near_plane,lane_index,"
+               "mean_speed_mps,min_speed_mps,mean_speed_desired_mps,lane_crossings,lane_index,"
                "separation_open");
   crossings_.Open(dir + "/crossings.csv", "drone,group,plane,time_s,x_m,y_m,z_m,speed_desired_mps");
   events_.Open(dir + "/events.csv",
@@ -132,7 +138,7 @@ void RunWriter::TimeseriesRow() {
   series_.Row("%.10g,%s,%s,%s,%s,%s,%s,%d,%s,%d", f.t_s, Cell(f.min_distance_m).c_str(),
               Cell(f.min_distance_between_groups_m).c_str(), Cell(f.min_obstacle_distance_m).c_str(),
               Cell(f.mean_speed_mps).c_str(), Cell(f.min_speed_mps).c_str(),
-              Cell(f.mean_speed_desired_mps).c_str(), f.near_plane, Cell(f.lane_index).c_str(),
+              Cell(f.mean_speed_desired_mps).c_str(), f.lane_crossings, Cell(f.lane_index).c_str(),
               f.separation_open);
 }
 

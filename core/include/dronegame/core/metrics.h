@@ -43,8 +43,8 @@ struct MetricsOptions {
   /// Length along the direction of travel of the measurement region centred on each group's
   /// reference plane [m], > 0 (Edie's definitions over region x window).
   double flow_region_m = 2.0;
-  /// Thickness of the slab around the reference plane in which the lane index is taken [m], > 0.
-  double lane_slab_m = 1.0;
+  /// The lane index over time is taken over the crossings of the last lane_window_s [s], > 0.
+  double lane_window_s = 5.0;
   /// Desired speed v0 [m/s]: free flight to the reference plane takes distance / v0.
   double v0_mps = 1.0;
 };
@@ -58,8 +58,8 @@ struct InstantFigures {
   double mean_speed_mps = 0.0;
   double min_speed_mps = 0.0;
   double mean_speed_desired_mps = 0.0;  ///< velocity along the desired direction, averaged
-  int near_plane = 0;                   ///< drones within lane_slab_m / 2 of their plane
-  double lane_index = 0.0;              ///< LaneIndex of those drones; NaN if not applicable
+  int lane_crossings = 0;               ///< plane crossings in (t - lane_window_s, t]
+  double lane_index = 0.0;              ///< LaneIndex of those crossings; NaN if not applicable
   int separation_open = 0;              ///< pairs below the separation threshold now
 };
 
@@ -97,7 +97,7 @@ struct FlowWindow {
 /// Segregation of labelled points in a plane: the share of points whose nearest neighbour has the
 /// same label, rescaled so that random labels give 0 and perfect lanes 1:
 ///   (f - f0) / (1 - f0),  f0 = sum_g n_g (n_g - 1) / (n (n - 1)).
-/// NaN with fewer than two labels (or fewer than one point of each).
+/// NaN with fewer than two labels, or with one point per label.
 double LaneIndex(std::span<const Vec2> points, std::span<const int> labels);
 
 class RunMetrics {
@@ -183,7 +183,7 @@ class RunMetrics {
   std::size_t new_windows_from_ = 0;
   std::vector<int> closed_now_;
   void ObserveFlow(double t_s);
-  void ObserveLanes(std::span<const DroneState> states);
+  void ObserveLanes(double t_s);
   std::vector<SeparationEvent> events_;
   std::unordered_map<long long, int> open_events_;  // pair key -> index in events_
   void ObserveSeparation(double t_s, std::span<const DroneState> states);

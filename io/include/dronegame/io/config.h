@@ -36,8 +36,8 @@ struct MonitorOptions {
   /// (flow.csv; core/metrics.h MetricsOptions).
   double flow_window_s = 5.0;
   double flow_region_m = 2.0;
-  /// Slab around the reference plane in which the lane index is taken [m].
-  double lane_slab_m = 1.0;
+  /// The lane index over time is taken over the crossings of the last this many seconds [s].
+  double lane_window_s = 5.0;
   /// Every this many simulated seconds, each drone's planned trajectory goes to plans.csv (the
   /// snapshots and the viewer's trails); 0: none.
   double plans_every_s = 1.0;

@@ -1,6 +1,11 @@
 // dronegame: the user-facing command. See `dronegame --help`.
 
+#include <spawn.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
 #include <atomic>
+#include <cerrno>
 #include <csignal>
 #include <cstdio>
 #include <cstring>
@@ -13,12 +18,15 @@
 #include "dronegame/core/metrics.h"
 #include "dronegame/core/scenario.h"
 #include "dronegame/core/simulation.h"
+#include "dronegame/dds/node.h"
 #include "dronegame/io/config.h"
 #include "dronegame/io/manifest.h"
 #include "dronegame/io/run_output.h"
 #include "dronegame/io/sweep.h"
 #include "dronegame/io/version.h"
 #include "launcher.h"
+
+extern char** environ;
 
 namespace dronegame {
 namespace {
@@ -35,6 +43,11 @@ constexpr const char* kUsage = R"(usage:
       Writes DIR/table.csv and DIR/runs/NNNN/.
   dronegame check CONFIG [--set section.key=value ...]
       Validate a config and print it fully resolved.
+  dronegame plot DIR [--times T1,T2,...]
+      PNG figures of a run or sweep directory into DIR/plots/ (headless; Debian's python3 and
+      matplotlib). --times: the snapshot instants [s] (default: four over the run).
+  dronegame view DIR
+      A self-contained 3-D replay of a run, DIR/view.html (opens without network access).
   dronegame --help | --version
 
 Exit codes: 0 success; 1 a run did not complete (interrupted); 2 bad input (config, arguments,
@@ -58,6 +71,7 @@ struct Args {
   std::vector<std::string> sets;
   bool inprocess = false;
   int jobs = 0;
+  std::string times;                      ///< plot --times
   std::vector<std::string> command_line;  ///< argv as given (manifest.json)
 };
 
@@ -78,6 +92,8 @@ Args Parse(int argc, char** argv) {
       a.sets.push_back(value("--set"));
     } else if (s.rfind("--set=", 0) == 0) {
       a.sets.push_back(s.substr(6));
+    } else if (s == "--times") {
+      a.times = value("--times");
     } else if (s == "--inprocess") {
       a.inprocess = true;
     } else if (s == "--jobs") {
@@ -93,7 +109,9 @@ Args Parse(int argc, char** argv) {
       throw UsageError("unexpected argument '" + s + "'");
     }
   }
-  if (a.file.empty()) throw UsageError(a.command + ": missing the config file");
+  const bool on_dir = a.command == "plot" || a.command == "view";
+  if (a.file.empty()) throw UsageError(a.command + (on_dir ? ": missing the run directory" : ": missing the config file"));
+  if (!a.times.empty() && a.command != "plot") throw UsageError("--times is an option of plot");
   return a;
 }
 
@@ -148,6 +166,49 @@ int Check(const Args& a) {
   return 0;
 }
 
+/// Runs one of the Python helpers installed next to the binaries (share/dronegame/) under
+/// Debian's /usr/bin/python3 and returns its exit code (2: bad input, reported by the helper).
+int RunHelper(const std::string& script, const std::vector<std::string>& args) {
+  constexpr const char* kPython = "/usr/bin/python3";
+  const std::string path = dds::ExecutableDir() + "/../share/dronegame/" + script;
+  if (::access(kPython, X_OK) != 0) {
+    std::fprintf(stderr, "dronegame: error: %s not found; run scripts/install-deps.sh\n", kPython);
+    return 3;
+  }
+  if (::access(path.c_str(), R_OK) != 0) {
+    std::fprintf(stderr, "dronegame: error: %s not found (rebuild: scripts/build.sh)\n", path.c_str());
+    return 3;
+  }
+  std::vector<std::string> words = {kPython, "-I", path};  // -I: no user site, no PYTHON* variables
+  words.insert(words.end(), args.begin(), args.end());
+  std::vector<char*> argv;
+  for (std::string& w : words) argv.push_back(w.data());
+  argv.push_back(nullptr);
+  pid_t pid = -1;
+  if (posix_spawn(&pid, kPython, nullptr, nullptr, argv.data(), environ) != 0) {
+    std::fprintf(stderr, "dronegame: error: cannot start %s: %s\n", kPython, std::strerror(errno));
+    return 3;
+  }
+  int status = 0;
+  while (::waitpid(pid, &status, 0) < 0 && errno == EINTR) {
+  }
+  if (WIFEXITED(status)) return WEXITSTATUS(status);
+  std::fprintf(stderr, "dronegame: error: %s ended by signal %d\n", script.c_str(), WTERMSIG(status));
+  return 3;
+}
+
+int Plot(const Args& a) {
+  if (!a.sets.empty() || a.inprocess || !a.out.empty()) throw UsageError("plot takes DIR and --times only");
+  std::vector<std::string> args = {a.file};
+  if (!a.times.empty()) args.insert(args.end(), {"--times", a.times});
+  return RunHelper("plot.py", args);
+}
+
+int View(const Args& a) {
+  if (!a.sets.empty() || a.inprocess || !a.out.empty()) throw UsageError("view takes DIR only");
+  return RunHelper("view.py", {a.file});
+}
+
 int Main(int argc, char** argv) {
   if (argc >= 2 && (std::strcmp(argv[1], "--help") == 0 || std::strcmp(argv[1], "-h") == 0)) {
     std::fputs(kUsage, stdout);
@@ -162,6 +223,8 @@ int Main(int argc, char** argv) {
     if (a.command == "run") return Run(a);
     if (a.command == "sweep") return Sweep(a);
     if (a.command == "check") return Check(a);
+    if (a.command == "plot") return Plot(a);
+    if (a.command == "view") return View(a);
     throw UsageError("unknown command '" + a.command + "'");
   } catch (const UsageError& e) {
     std::fprintf(stderr, "dronegame: error: %s\n%s", e.what(), kUsage);

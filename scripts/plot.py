@@ -1,0 +1,437 @@
+#!/usr/bin/python3
+"""dronegame plot DIR: PNG figures of a run directory or a sweep directory into DIR/plots/.
+
+Run by `dronegame plot` under Debian's /usr/bin/python3 with python3-matplotlib (headless: Agg).
+The files read are documented in docs/outputs.md.
+
+  run directory (summary.json, timeseries.csv, ...):
+    snapshots_xy.png, snapshots_xz.png  positions and each drone's planned trajectory at chosen
+                                        times (--times, default four plan instants over the run)
+    crossings.png                       crossing points at the reference plane by group (lanes)
+    min_distance.png                    minimum distance over time (pairs, between groups,
+                                        obstacles) with the separation threshold
+    speed.png                           mean, minimum and along-desired speed over time
+    lanes.png                           lane index of the recent crossings over time
+    flow.png                            density, flow per window; flow against density
+    delay.png                           travel-time delay against free flight per drone
+    solver.png                          iterations, residual, unconverged drones per period
+    comm.png                            (with comm.csv) drops and prediction age per period
+  sweep directory (table.csv, runs/NNNN/):
+    sweep_<key>.png                     each figure of merit against the swept key: mean over
+                                        seeds with the min-max spread
+    fundamental_diagram.png             flow against density over every run's windows
+
+Exit codes: 0 done, 2 bad input (no such directory, nothing to plot, missing file, bad --times).
+"""
+import argparse
+import csv
+import json
+import math
+import os
+import sys
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
+
+COLOURS = ["tab:blue", "tab:orange", "tab:green", "tab:red", "tab:purple", "tab:brown"]
+DPI = 110
+
+
+class BadInput(Exception):
+    pass
+
+
+def read_csv(path, required=True):
+    """Columns of a CSV as float arrays (empty cells NaN) and, for text columns, lists."""
+    if not os.path.exists(path):
+        if required:
+            raise BadInput(f"{path}: no such file")
+        return None
+    with open(path, newline="") as f:
+        reader = csv.reader(f)
+        try:
+            header = next(reader)
+        except StopIteration:
+            raise BadInput(f"{path}: empty file (no header)")
+        rows = list(reader)
+    cols = {}
+    for i, name in enumerate(header):
+        cells = [r[i] if i < len(r) else "" for r in rows]
+        try:
+            cols[name] = np.array([float(c) if c != "" else math.nan for c in cells])
+        except ValueError:
+            cols[name] = cells
+    cols["_rows"] = len(rows)
+    return cols
+
+
+def load_numeric(path, columns):
+    """A large numeric CSV (trajectories, plans) as a 2-D array of the named columns."""
+    if not os.path.exists(path):
+        return None
+    with open(path) as f:
+        header = f.readline().strip().split(",")
+    idx = [header.index(c) for c in columns]
+    data = np.loadtxt(path, delimiter=",", skiprows=1, usecols=idx, ndmin=2)
+    return data
+
+
+def save(fig, out, name, made):
+    path = os.path.join(out, name)
+    fig.savefig(path, dpi=DPI, bbox_inches="tight")
+    plt.close(fig)
+    made.append(path)
+
+
+def group_colour(g):
+    return COLOURS[int(g) % len(COLOURS)]
+
+
+def draw_obstacles(ax, obstacles, plane):
+    if obstacles is None:
+        return
+    for kind, x, y, r in zip(obstacles["kind"], obstacles["x_m"], obstacles["y_m"], obstacles["radius_m"]):
+        if kind == "cylinder":
+            if plane == "xy":
+                ax.add_patch(plt.Circle((x, y), r, color="0.75", zorder=0))
+            else:
+                ax.axvspan(x - r, x + r, color="0.85", zorder=0)
+        elif kind == "ground" and plane == "xz":
+            ax.axhline(0.0, color="0.4", lw=1.0)
+
+
+def snapshots(d, out, summary, times, made):
+    traj = load_numeric(os.path.join(d, "trajectories.csv"), ["time_s", "drone", "group", "x_m", "y_m", "z_m"])
+    if traj is None or len(traj) == 0:
+        raise BadInput(f"{d}/trajectories.csv: missing or empty (sweep runs keep it with keep_runs: true)")
+    plans = load_numeric(os.path.join(d, "plans.csv"), ["time_s", "drone", "group", "k", "x_m", "y_m", "z_m"])
+    obstacles = read_csv(os.path.join(d, "obstacles.csv"), required=False)
+    instants = np.unique(traj[:, 0])
+    plan_times = np.unique(plans[:, 0]) if plans is not None and len(plans) else np.array([])
+    if times is None:
+        pool = plan_times if len(plan_times) else instants
+        times = [pool[np.argmin(np.abs(pool - t))] for t in np.linspace(pool[0], pool[-1], 4)]
+        times = sorted(set(times))
+    chosen = []
+    for t in times:
+        t_snap = instants[np.argmin(np.abs(instants - t))]
+        if abs(t_snap - t) > 1e-6 + 0.5 * (instants[1] - instants[0] if len(instants) > 1 else 0):
+            raise BadInput(f"--times: {t} s is outside the run (0 .. {instants[-1]:g} s)")
+        chosen.append(t_snap)
+    for plane, (a, b), labels in (("xy", (3, 4), ("x [m]", "y [m]")), ("xz", (3, 5), ("x [m]", "z [m]"))):
+        # One frame for every panel: the extent of the drones over the whole run.
+        pad = 0.5
+        lim_a = (np.nanmin(traj[:, a]) - pad, np.nanmax(traj[:, a]) + pad)
+        lim_b = (np.nanmin(traj[:, b]) - pad, np.nanmax(traj[:, b]) + pad)
+        fig, axes = plt.subplots(1, len(chosen), figsize=(4.2 * len(chosen), 4.0), squeeze=False)
+        for ax, t in zip(axes[0], chosen):
+            now = traj[np.abs(traj[:, 0] - t) < 1e-9]
+            draw_obstacles(ax, obstacles, plane)
+            if len(plan_times):
+                tp = plan_times[np.argmin(np.abs(plan_times - t))]
+                if abs(tp - t) < 1e-6:
+                    p = plans[np.abs(plans[:, 0] - tp) < 1e-9]
+                    for drone in np.unique(p[:, 1]):
+                        q = p[p[:, 1] == drone]
+                        ax.plot(q[:, a + 1], q[:, b + 1], color=group_colour(q[0, 2]), lw=0.6, alpha=0.6)
+            for g in np.unique(now[:, 2]):
+                s = now[now[:, 2] == g]
+                ax.scatter(s[:, a], s[:, b], s=9, color=group_colour(g), label=f"group {int(g)}", zorder=3)
+            ax.set_title(f"t = {t:g} s")
+            ax.set_xlabel(labels[0])
+            ax.set_ylabel(labels[1])
+            ax.set_xlim(*lim_a)
+            ax.set_ylim(*lim_b)
+        axes[0][0].legend(loc="best", fontsize=8)
+        fig.suptitle(f"{summary['scenario']}, {summary['drones']} drones: positions and planned trajectories ({plane})")
+        save(fig, out, f"snapshots_{plane}.png", made)
+
+
+def crossings_plot(d, out, summary, made):
+    c = read_csv(os.path.join(d, "crossings.csv"))
+    fig, axes = plt.subplots(1, 2, figsize=(10, 4.2), squeeze=False)
+    planes = sorted(set(c["plane"])) if c["_rows"] else []
+    for ax, plane in zip(axes[0], planes or ["x=0"]):
+        sel = [i for i, p in enumerate(c["plane"]) if p == plane] if c["_rows"] else []
+        horizontal = "y_m" if plane == "x=0" else "x_m"
+        for g in sorted(set(c["group"][sel])) if sel else []:
+            idx = [i for i in sel if c["group"][i] == g]
+            ax.scatter(c[horizontal][idx], c["z_m"][idx], s=14, color=group_colour(g), label=f"group {int(g)}")
+        ax.set_xlabel(f"{horizontal[0]} [m]")
+        ax.set_ylabel("z [m]")
+        ax.set_title(f"crossing points at {plane}")
+        ax.set_aspect("equal", adjustable="datalim")
+        if sel:
+            ax.legend(fontsize=8)
+    lane = summary.get("lane_index_at_crossings")
+    for ax in axes[0][len(planes or ["x=0"]):]:
+        ax.axis("off")
+        ax.text(0.0, 0.5, f"{summary.get('crossings', 0):g} crossings\nlane index at the crossings: "
+                f"{lane:.3f}" if lane is not None else "lane index: n/a", fontsize=11)
+    save(fig, out, "crossings.png", made)
+
+
+def min_distance_plot(d, out, ts, summary, made):
+    fig, ax = plt.subplots(figsize=(8, 4))
+    t = ts["time_s"]
+    ax.plot(t, ts["min_distance_m"], label="any two drones")
+    if not np.all(np.isnan(ts["min_distance_between_groups_m"])):
+        ax.plot(t, ts["min_distance_between_groups_m"], label="between groups")
+    if not np.all(np.isnan(ts["min_obstacle_distance_m"])):
+        ax.plot(t, ts["min_obstacle_distance_m"], label="to obstacles (signed)")
+    sep = summary.get("separation", {}).get("threshold_m", 0)
+    if sep:
+        ax.axhline(sep, color="red", ls="--", lw=1, label=f"separation {sep:g} m")
+    ax.set_xlabel("t [s]")
+    ax.set_ylabel("distance [m]")
+    ax.set_yscale("log")
+    ax.set_title(f"minimum distance over time ({summary['separation']['events']} loss-of-separation events)")
+    ax.legend(fontsize=8)
+    save(fig, out, "min_distance.png", made)
+
+
+def speed_plot(out, ts, made):
+    fig, ax = plt.subplots(figsize=(8, 4))
+    ax.plot(ts["time_s"], ts["mean_speed_mps"], label="mean speed")
+    ax.plot(ts["time_s"], ts["mean_speed_desired_mps"], label="mean along the desired direction")
+    ax.plot(ts["time_s"], ts["min_speed_mps"], label="slowest drone", lw=0.8)
+    ax.set_xlabel("t [s]")
+    ax.set_ylabel("speed [m/s]")
+    ax.set_title("speed over time")
+    ax.legend(fontsize=8)
+    save(fig, out, "speed.png", made)
+
+
+def lanes_plot(out, ts, made):
+    fig, ax = plt.subplots(figsize=(8, 3.6))
+    ax.plot(ts["time_s"], ts["lane_index"], color="tab:green")
+    ax.set_ylim(-1.05, 1.05)
+    ax.axhline(0, color="0.6", lw=0.8)
+    ax.set_xlabel("t [s]")
+    ax.set_ylabel("lane index")
+    ax2 = ax.twinx()
+    ax2.fill_between(ts["time_s"], ts["lane_crossings"], color="0.8", alpha=0.5, step="mid")
+    ax2.set_ylabel("crossings in the window")
+    ax.set_zorder(ax2.get_zorder() + 1)
+    ax.patch.set_visible(False)
+    ax.set_title("lane index of the recent crossings (1: lanes, 0: mixed at random)")
+    save(fig, out, "lanes.png", made)
+
+
+def flow_plot(d, out, made):
+    f = read_csv(os.path.join(d, "flow.csv"))
+    fig, axes = plt.subplots(1, 2, figsize=(11, 4))
+    for g in sorted(set(f["group"])) if f["_rows"] else []:
+        sel = f["group"] == g
+        mid = 0.5 * (f["window_start_s"][sel] + f["window_end_s"][sel])
+        axes[0].plot(mid, f["density_per_m"][sel], "o-", color=group_colour(g), label=f"density, group {int(g)}")
+        axes[0].plot(mid, f["flow_per_s"][sel], "s--", color=group_colour(g), label=f"flow, group {int(g)}")
+        axes[1].scatter(f["density_per_m"][sel], f["flow_per_s"][sel], color=group_colour(g), label=f"group {int(g)}")
+    axes[0].set_xlabel("window centre [s]")
+    axes[0].set_ylabel("density [1/m], flow [1/s]")
+    axes[0].set_title("Edie density and flow per window")
+    axes[0].legend(fontsize=7)
+    axes[1].set_xlabel("density [drones/m]")
+    axes[1].set_ylabel("flow [drones/s]")
+    axes[1].set_title("flow against density (one point per window)")
+    save(fig, out, "flow.png", made)
+
+
+def delay_plot(d, out, made):
+    dr = read_csv(os.path.join(d, "drones.csv"))
+    fig, ax = plt.subplots(figsize=(7, 4))
+    for g in sorted(set(dr["group"])) if dr["_rows"] else []:
+        v = dr["delay_s"][(dr["group"] == g) & ~np.isnan(dr["delay_s"])]
+        if len(v):
+            ax.hist(v, bins=20, alpha=0.6, color=group_colour(g), label=f"group {int(g)} (mean {v.mean():.2f} s)")
+    ax.set_xlabel("delay against free flight to the plane [s]")
+    ax.set_ylabel("drones")
+    ax.set_title("travel-time delay per drone")
+    ax.legend(fontsize=8)
+    save(fig, out, "delay.png", made)
+
+
+def solver_plot(d, out, made):
+    s = read_csv(os.path.join(d, "solver.csv"))
+    fig, axes = plt.subplots(3, 1, figsize=(8, 7), sharex=True)
+    axes[0].plot(s["time_s"], s["iterations"], lw=0.8)
+    axes[0].set_ylabel("iterations")
+    axes[1].semilogy(s["time_s"], s["residual"], lw=0.8, color="tab:red")
+    axes[1].set_ylabel("residual")
+    axes[2].plot(s["time_s"], s["unconverged_drones"], lw=0.8, label="unconverged drones")
+    axes[2].plot(s["time_s"], s["diverged_drones"], lw=0.8, label="diverged drones")
+    axes[2].set_ylabel("drones")
+    axes[2].set_xlabel("t [s]")
+    axes[2].legend(fontsize=8)
+    axes[0].set_title("solver convergence per control period")
+    save(fig, out, "solver.png", made)
+
+
+def comm_plot(d, out, made):
+    c = read_csv(os.path.join(d, "comm.csv"), required=False)
+    if c is None:
+        return
+    fig, axes = plt.subplots(2, 1, figsize=(8, 5.5), sharex=True)
+    sent = np.where(c["sent"] > 0, c["sent"], np.nan)
+    axes[0].plot(c["time_s"], c["dropped"] / sent, lw=0.8)
+    axes[0].set_ylabel("dropped share")
+    axes[1].plot(c["time_s"], c["mean_prediction_age_s"], lw=0.8, color="tab:purple")
+    axes[1].set_ylabel("mean prediction age [s]")
+    axes[1].set_xlabel("t [s]")
+    axes[0].set_title("communication per control period (fault model)")
+    save(fig, out, "comm.png", made)
+
+
+def plot_run(d, out, times):
+    try:
+        summary = json.load(open(os.path.join(d, "summary.json")))
+    except json.JSONDecodeError as e:
+        raise BadInput(f"{d}/summary.json: not JSON ({e})")
+    ts = read_csv(os.path.join(d, "timeseries.csv"))
+    if ts["_rows"] == 0:
+        raise BadInput(f"{d}/timeseries.csv: no rows")
+    made = []
+    snapshots(d, out, summary, times, made)
+    crossings_plot(d, out, summary, made)
+    min_distance_plot(d, out, ts, summary, made)
+    speed_plot(out, ts, made)
+    lanes_plot(out, ts, made)
+    flow_plot(d, out, made)
+    delay_plot(d, out, made)
+    solver_plot(d, out, made)
+    comm_plot(d, out, made)
+    return made
+
+
+SWEEP_FIGURES = [
+    ("min_distance_between_groups_m", "min distance between groups [m]"),
+    ("min_distance_m", "min distance [m]"),
+    ("avg_speed_desired_mps", "avg speed along desired [m/s]"),
+    ("mean_passage_speed_mps", "passage speed [m/s]"),
+    ("mean_delay_s", "mean delay [s]"),
+    ("throughput_per_s", "throughput [drones/s]"),
+    ("lane_index_at_crossings", "lane index at crossings"),
+    ("separation_events", "loss-of-separation events"),
+    ("mean_iterations", "mean iterations"),
+    ("unconverged_steps", "unconverged steps"),
+    ("comm_dropped_share", "dropped share"),
+    ("wall_time_s", "wall time [s]"),
+]
+
+
+def plot_sweep(d, out):
+    t = read_csv(os.path.join(d, "table.csv"))
+    header = list(t.keys())
+    if "seed" not in header or header[0] != "run":
+        raise BadInput(f"{d}/table.csv: not a sweep table (no run/seed columns)")
+    axes_keys = header[1:header.index("seed")]
+    made = []
+    n = t["_rows"]
+    if n == 0:
+        raise BadInput(f"{d}/table.csv: no runs")
+
+    def value(key, i):
+        v = t[key][i]
+        return v if isinstance(v, str) else float(v)
+
+    def mode(key):
+        vals = [value(key, i) for i in range(n)]
+        return max(set(vals), key=vals.count)
+
+    for key in axes_keys:
+        others = [k for k in axes_keys if k != key]
+        base = {k: mode(k) for k in others}
+        rows = [i for i in range(n) if all(value(k, i) == base[k] for k in others)]
+        xs = sorted(set(value(key, i) for i in rows), key=lambda v: (isinstance(v, str), v))
+        numeric = all(not isinstance(x, str) for x in xs)
+        figs = [(c, label) for c, label in SWEEP_FIGURES if c in t and not np.all(np.isnan(t[c][rows]))]
+        cols = 3
+        nrows = math.ceil(len(figs) / cols)
+        fig, grid = plt.subplots(nrows, cols, figsize=(4.2 * cols, 3.0 * nrows), squeeze=False)
+        for ax, (c, label) in zip(grid.flat, figs):
+            mean, lo, hi, pos = [], [], [], []
+            for j, x in enumerate(xs):
+                v = np.array([t[c][i] for i in rows if value(key, i) == x], dtype=float)
+                v = v[~np.isnan(v)]
+                if not len(v):
+                    continue
+                pos.append(x if numeric else j)
+                mean.append(v.mean())
+                lo.append(v.mean() - v.min())
+                hi.append(v.max() - v.mean())
+            ax.errorbar(pos, mean, yerr=[lo, hi], fmt="o-", capsize=3)
+            ax.set_ylabel(label, fontsize=8)
+            ax.set_xlabel(key, fontsize=8)
+            if not numeric:
+                ax.set_xticks(range(len(xs)), [str(x) for x in xs])
+        for ax in list(grid.flat)[len(figs):]:
+            ax.axis("off")
+        seeds = len(set(value("seed", i) for i in rows))
+        fig.suptitle(f"{os.path.basename(os.path.abspath(d))}: figures of merit against {key} "
+                     f"(mean over {seeds} seeds, bars: min-max)")
+        fig.tight_layout()
+        save(fig, out, f"sweep_{key.replace('.', '_')}.png", made)
+
+    # The fundamental diagram: every window of every run, coloured by the first swept key.
+    fig, ax = plt.subplots(figsize=(7, 5))
+    key = axes_keys[0] if axes_keys else None
+    points = 0
+    cmap = plt.get_cmap("viridis")
+    keys = sorted(set(value(key, i) for i in range(n)), key=lambda v: (isinstance(v, str), v)) if key else [None]
+    for i in range(n):
+        run = t["run"][i] if isinstance(t["run"], list) else f"{int(t['run'][i]):04d}"
+        f = read_csv(os.path.join(d, "runs", run, "flow.csv"), required=False)
+        if f is None or f["_rows"] == 0:
+            continue
+        full = f["partial"] == 0
+        k = keys.index(value(key, i)) if key else 0
+        colour = cmap(k / max(1, len(keys) - 1))
+        ax.scatter(f["density_per_m"][full], f["flow_per_s"][full], s=10, color=colour,
+                   label=f"{key} = {value(key, i)}" if key and i == min(j for j in range(n) if value(key, j) == value(key, i)) else None)
+        points += int(full.sum())
+    ax.set_xlabel("density [drones/m]")
+    ax.set_ylabel("flow [drones/s]")
+    ax.set_title(f"fundamental diagram: {points} windows of {n} runs")
+    if key:
+        ax.legend(fontsize=7)
+    save(fig, out, "fundamental_diagram.png", made)
+    return made
+
+
+def main():
+    ap = argparse.ArgumentParser(prog="dronegame plot", description=__doc__.split("\n")[0])
+    ap.add_argument("dir")
+    ap.add_argument("--times", help="snapshot times [s], comma-separated (run directories)")
+    a = ap.parse_args()
+    d = a.dir
+    if not os.path.isdir(d):
+        raise BadInput(f"{d}: no such directory")
+    times = None
+    if a.times:
+        try:
+            times = [float(x) for x in a.times.split(",")]
+        except ValueError:
+            raise BadInput(f"--times: expected numbers separated by commas, got '{a.times}'")
+        if any(not math.isfinite(x) for x in times):
+            raise BadInput("--times: not a finite number")
+    out = os.path.join(d, "plots")
+    os.makedirs(out, exist_ok=True)
+    if os.path.exists(os.path.join(d, "table.csv")):
+        made = plot_sweep(d, out)
+    elif os.path.exists(os.path.join(d, "summary.json")):
+        made = plot_run(d, out, times)
+    else:
+        raise BadInput(f"{d}: neither a run directory (summary.json) nor a sweep directory (table.csv)")
+    for p in made:
+        print(p)
+
+
+if __name__ == "__main__":
+    try:
+        main()
+    except BadInput as e:
+        print(f"dronegame plot: error: {e}", file=sys.stderr)
+        sys.exit(2)

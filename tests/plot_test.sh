@@ -1,0 +1,47 @@
+#!/usr/bin/env bash
+# `dronegame plot` on a 100-drone head-on run and on a sweep directory writes every figure it
+# documents (scripts/plot.py), each a non-empty PNG; bad input exits 2 with a message.
+set -eu
+bin=$1; src=$2
+tmp=$(mktemp -d); trap 'rm -rf "$tmp"' EXIT
+"$bin" run "$src/configs/headon.yaml" --inprocess --out "$tmp/run" >/dev/null 2>&1
+"$bin" plot "$tmp/run" > "$tmp/run.list"
+check_pngs() {
+  local dir=$1; shift
+  local f
+  for f in "$@"; do
+    local p="$dir/plots/$f.png"
+    [ -s "$p" ] || { echo "FAIL: $p missing or empty"; exit 1; }
+    [ "$(head -c 8 "$p" | od -An -tx1 | tr -d ' \n')" = "89504e470d0a1a0a" ] || { echo "FAIL: $p is not a PNG"; exit 1; }
+    [ "$(stat -c %s "$p")" -gt 10000 ] || { echo "FAIL: $p is suspiciously small"; exit 1; }
+  done
+}
+check_pngs "$tmp/run" snapshots_xy snapshots_xz crossings min_distance speed lanes flow delay solver
+echo "ok: run directory: $(wc -l < "$tmp/run.list") figures"
+# chosen snapshot times
+"$bin" plot "$tmp/run" --times 10,20 >/dev/null
+# a sweep directory: one key over two values and two seeds
+cat > "$tmp/sweep.yaml" <<YAML
+base: $src/configs/headon.yaml
+set:
+  sim.duration_s: 20
+  monitor.flow_window_s: 2
+seeds: [1, 2]
+vary:
+  scenario.drones: [10, 30]
+YAML
+"$bin" sweep "$tmp/sweep.yaml" --out "$tmp/sweep" --jobs 2 >/dev/null 2>&1
+"$bin" plot "$tmp/sweep" > "$tmp/sweep.list"
+check_pngs "$tmp/sweep" sweep_scenario_drones fundamental_diagram
+echo "ok: sweep directory: $(wc -l < "$tmp/sweep.list") figures"
+# bad input
+expect2() {
+  set +e; "$bin" plot "$@" > "$tmp/out" 2>&1; local rc=$?; set -e
+  [ "$rc" -eq 2 ] || { echo "FAIL: plot $* exited $rc, want 2"; cat "$tmp/out"; exit 1; }
+  grep -q "error" "$tmp/out" || { echo "FAIL: plot $*: no error message"; exit 1; }
+}
+expect2 "$tmp/nothing"
+expect2 "$tmp/run" --times 10,abc
+expect2 "$tmp/run" --times 1000
+mkdir "$tmp/empty"; expect2 "$tmp/empty"
+echo "ok: bad input exits 2"

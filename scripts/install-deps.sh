@@ -1,5 +1,6 @@
 #!/usr/bin/env bash
-# Installs everything dronegame needs to build, test and plot, from Debian 12's packages.
+# Installs everything dronegame needs to build, test, plot and view: Debian 12's packages, and
+# three.js from the npm registry into viewer/node_modules (the version viewer/package-lock.json pins).
 # Safe to run twice: apt-get skips what is already there; nothing else is touched.
 set -euo pipefail
 
@@ -9,7 +10,11 @@ PKGS=(
   libfastrtps-dev libfastcdr-dev fastddsgen fastdds-tools
   python3 python3-matplotlib python3-numpy python3-yaml
   iproute2 nftables procps
+  chromium util-linux
 )
+# Node.js and npm for the viewer's front-end library (three.js from the npm registry): the
+# machine's own when present, Debian's otherwise.
+command -v npm >/dev/null 2>&1 || PKGS+=(nodejs npm)
 
 missing=()
 for p in "${PKGS[@]}"; do
@@ -18,15 +23,21 @@ for p in "${PKGS[@]}"; do
   fi
 done
 
-if [ ${#missing[@]} -eq 0 ]; then
-  echo "install-deps: all ${#PKGS[@]} packages present"
-  exit 0
-fi
-
 SUDO=""
 if [ "$(id -u)" -ne 0 ]; then SUDO="sudo"; fi
-echo "install-deps: installing ${missing[*]}"
-export DEBIAN_FRONTEND=noninteractive
-$SUDO apt-get update -qq
-$SUDO apt-get install -y -qq --no-install-recommends "${missing[@]}"
+if [ ${#missing[@]} -eq 0 ]; then
+  echo "install-deps: all ${#PKGS[@]} packages present"
+else
+  echo "install-deps: installing ${missing[*]}"
+  export DEBIAN_FRONTEND=noninteractive
+  $SUDO apt-get update -qq
+  $SUDO apt-get install -y -qq --no-install-recommends "${missing[@]}"
+fi
+
+# three.js for `dronegame view`, at the version viewer/package-lock.json pins.
+viewer="$(dirname "$0")/../viewer"
+if [ ! -f "$viewer/node_modules/three/build/three.min.js" ]; then
+  echo "install-deps: npm ci in viewer/ (three.js)"
+  (cd "$viewer" && npm ci --no-audit --no-fund --loglevel=error)
+fi
 echo "install-deps: done"

@@ -26,6 +26,13 @@ foreach(name equivalence practical determinism lost_planner teardown loopback ba
   set_tests_properties(dist_${name} PROPERTIES TIMEOUT 300 LABELS distributed)
 endforeach()
 
+# What researchers read: `dronegame plot` (matplotlib PNGs) and `dronegame view` (the run browser,
+# in headless Chromium without network; skipped where no network namespace can be made).
+add_test(NAME plot COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/plot_test.sh $<TARGET_FILE:dronegame> ${CMAKE_SOURCE_DIR})
+set_tests_properties(plot PROPERTIES TIMEOUT 300)
+add_test(NAME viewer COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/viewer_test.py $<TARGET_FILE:dronegame> ${CMAKE_SOURCE_DIR})
+set_tests_properties(viewer PROPERTIES TIMEOUT 300 SKIP_RETURN_CODE 77)
+
 # docker/: the compose file and its profile, checked without a Docker engine.
 add_test(NAME docker_compose COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/docker_compose_test.py ${CMAKE_SOURCE_DIR})
 

@@ -1,0 +1,198 @@
+#!/usr/bin/python3
+"""dronegame view DIR: writes DIR/view.html, a self-contained 3-D replay of a run directory.
+
+The page inlines three.js (npm registry, viewer/package.json), viewer/viewer.js and the run's
+data: positions per control instant (trajectories.csv), the planned trajectories (plans.csv, every
+other horizon point), obstacles (obstacles.csv), the time series (timeseries.csv) and the summary
+figures (summary.json, manifest.json). It opens from disk with no network access.
+
+Exit codes: 0 written, 2 bad input (no such directory, not a run directory, a missing file),
+3 the viewer's assets are not installed (scripts/install-deps.sh, then rebuild).
+"""
+import csv
+import json
+import math
+import os
+import sys
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+
+
+class BadInput(Exception):
+    pass
+
+
+def assets():
+    """template.html, viewer.js and three.min.js: installed next to this script (the build's
+    share/dronegame/viewer/) or in the source tree (viewer/, viewer/node_modules/)."""
+    for base in (os.path.join(HERE, "viewer"), os.path.join(HERE, "..", "viewer")):
+        template = os.path.join(base, "template.html")
+        script = os.path.join(base, "viewer.js")
+        three = next((p for p in (os.path.join(base, "three.min.js"),
+                                  os.path.join(base, "node_modules", "three", "build", "three.min.js"))
+                      if os.path.exists(p)), None)
+        if os.path.exists(template) and os.path.exists(script) and three:
+            return template, script, three
+    print("dronegame view: error: three.js is not installed (scripts/install-deps.sh runs npm ci "
+          "in viewer/; then rebuild)", file=sys.stderr)
+    sys.exit(3)
+
+
+def rows(path, required=True):
+    if not os.path.exists(path):
+        if required:
+            raise BadInput(f"{path}: no such file")
+        return []
+    with open(path, newline="") as f:
+        return list(csv.DictReader(f))
+
+
+def number(cell):
+    return None if cell in ("", None) else float(cell)
+
+
+def fmt(v, digits=4):
+    if v is None:
+        return "n/a"
+    if isinstance(v, bool):
+        return "yes" if v else "no"
+    if isinstance(v, (int, float)):
+        if isinstance(v, float) and not math.isfinite(v):
+            return "n/a"
+        return f"{v:.{digits}g}"
+    return str(v)
+
+
+def main():
+    if len(sys.argv) != 2:
+        raise BadInput("usage: dronegame view DIR")
+    d = sys.argv[1]
+    if not os.path.isdir(d):
+        raise BadInput(f"{d}: no such directory")
+    if not os.path.exists(os.path.join(d, "summary.json")):
+        raise BadInput(f"{d}: not a run directory (no summary.json)")
+    template, script, three = assets()
+    summary = json.load(open(os.path.join(d, "summary.json")))
+    manifest = {}
+    if os.path.exists(os.path.join(d, "manifest.json")):
+        manifest = json.load(open(os.path.join(d, "manifest.json")))
+
+    traj = rows(os.path.join(d, "trajectories.csv"))
+    if not traj:
+        raise BadInput(f"{d}/trajectories.csv: no rows (sweep runs keep it with keep_runs: true)")
+    n = 1 + max(int(r["drone"]) for r in traj)
+    groups = [0] * n
+    times, pos = [], []
+    for r in traj:
+        t = float(r["time_s"])
+        if not times or t != times[-1]:
+            times.append(t)
+            pos.append([0.0] * (3 * n))
+        i = int(r["drone"])
+        groups[i] = int(r["group"])
+        pos[-1][3 * i:3 * i + 3] = [round(float(r["x_m"]), 4), round(float(r["y_m"]), 4), round(float(r["z_m"]), 4)]
+
+    plans = {}
+    for r in rows(os.path.join(d, "plans.csv"), required=False):
+        k = int(r["k"])
+        t = float(r["time_s"])
+        entry = plans.setdefault(t, [None] * n)
+        i = int(r["drone"])
+        if entry[i] is None:
+            entry[i] = []
+        entry[i].append((k, round(float(r["x_m"]), 4), round(float(r["y_m"]), 4), round(float(r["z_m"]), 4)))
+    plan_list = []
+    for t in sorted(plans):
+        paths = []
+        for p in plans[t]:
+            if p is None:
+                paths.append(None)
+                continue
+            last = p[-1][0]
+            keep = [q for q in p if q[0] % 2 == 0 or q[0] == last]  # every other point, and the end
+            paths.append([c for q in keep for c in q[1:]])
+        plan_list.append({"t": t, "paths": paths})
+
+    obstacles = []
+    ground = False
+    for r in rows(os.path.join(d, "obstacles.csv"), required=False):
+        if r["kind"] == "ground":
+            ground = True
+        else:
+            obstacles.append({"kind": r["kind"], "x": float(r["x_m"]), "y": float(r["y_m"]), "r": float(r["radius_m"])})
+
+    series = {k: [] for k in ("time_s", "min_distance_m", "mean_speed_desired_mps", "lane_index")}
+    for r in rows(os.path.join(d, "timeseries.csv")):
+        for k in series:
+            series[k].append(number(r[k]))
+
+    sep = summary.get("separation", {})
+    worst = sep.get("worst") or {}
+    figures = [
+        ("mode", summary.get("mode")),
+        ("scenario", summary.get("scenario")),
+        ("drones", summary.get("drones")),
+        ("seed", summary.get("seed")),
+        ("complete", summary.get("complete")),
+        ("simulated [s]", summary.get("sim_time_s")),
+        ("min distance [m]", summary.get("min_distance_m")),
+        ("min distance between groups [m]", summary.get("min_distance_between_groups_m")),
+        ("min distance to obstacles [m]", summary.get("min_obstacle_distance_m")),
+        (f"loss-of-separation events (< {fmt(sep.get('threshold_m'))} m)", sep.get("events")),
+        ("worst separation [m]", worst.get("min_distance_m")),
+        ("avg speed along desired [m/s]", summary.get("avg_speed_desired_mps")),
+        ("passage speed [m/s]", summary.get("mean_passage_speed_mps")),
+        ("mean delay [s]", summary.get("mean_delay_s")),
+        ("throughput [drones/s]", summary.get("throughput_per_s")),
+        ("lane index at crossings", summary.get("lane_index_at_crossings")),
+        ("solver mean iterations", summary.get("solver", {}).get("mean_iterations")),
+        ("unconverged steps", summary.get("solver", {}).get("unconverged_steps")),
+        ("comm dropped share", summary.get("comm", {}).get("dropped_share")),
+        ("git commit", manifest.get("git_commit")),
+    ]
+    title = f"{summary.get('scenario', '?')}, {summary.get('drones', '?')} drones, seed {summary.get('seed', '?')}"
+    data = {
+        "title": title,
+        "n": n,
+        "groups": groups,
+        "times": times,
+        "pos": pos,
+        "plans": plan_list,
+        "obstacles": obstacles,
+        "ground": ground,
+        "series": series,
+        "separation_m": sep.get("threshold_m", 0),
+        "summary": [[k, fmt(v)] for k, v in figures],
+    }
+    three_text = open(three).read()
+    version = "?"
+    pkg = os.path.join(os.path.dirname(three), "..", "package.json")
+    if os.path.exists(pkg):
+        version = json.load(open(pkg)).get("version", "?")
+    elif os.path.exists(os.path.join(os.path.dirname(three), "three.version")):
+        version = open(os.path.join(os.path.dirname(three), "three.version")).read().strip()
+    # "</" inside inlined text would end the <script> element early.
+    data_text = json.dumps(data, separators=(",", ":"), allow_nan=False).replace("</", "<\\/")
+    html = open(template).read()
+    for key, value in (("@@TITLE@@", title), ("@@THREE_VERSION@@", version)):
+        html = html.replace(key, value)
+    # The large parts last, so that no placeholder inside them is replaced.
+    before, after = html.split("@@VIEWER@@")
+    html = before + open(script).read().replace("</script", "<\\/script") + after
+    before, after = html.split("@@DATA@@")
+    html = before + data_text + after
+    before, after = html.split("@@THREE@@")
+    html = before + three_text.replace("</script", "<\\/script") + after
+    out = os.path.join(d, "view.html")
+    with open(out + ".tmp", "w") as f:
+        f.write(html)
+    os.replace(out + ".tmp", out)
+    print(out)
+
+
+if __name__ == "__main__":
+    try:
+        main()
+    except BadInput as e:
+        print(f"dronegame view: error: {e}", file=sys.stderr)
+        sys.exit(2)

@@ -1,0 +1,105 @@
+#!/usr/bin/python3
+"""`dronegame view` in headless Chromium (Debian's chromium), with no network: the page is
+self-contained (no external script or style), loads without errors, WebGL draws, the time slider
+moves the drones to the recorded positions, and a screenshot shows drones of both groups.
+
+usage: viewer_test.py DRONEGAME SOURCE_DIR
+Chromium runs in a network namespace of its own (unshare --net: loopback only, so nothing can
+leave the machine and nothing can be fetched); exits 77 (skipped) where one cannot be made.
+"""
+import json
+import os
+import re
+import shutil
+import subprocess
+import sys
+import tempfile
+
+import matplotlib.image as mpimg
+import numpy as np
+
+CHROMIUM = "/usr/bin/chromium"
+
+
+def fail(msg):
+    print(f"FAIL: {msg}")
+    sys.exit(1)
+
+
+def chromium(url, profile, *extra):
+    cmd = [CHROMIUM, "--headless", "--no-sandbox", "--use-angle=swiftshader", "--enable-unsafe-swiftshader",
+           "--disable-dev-shm-usage", f"--user-data-dir={profile}", "--hide-scrollbars",
+           "--window-size=1400,800", "--virtual-time-budget=8000", *extra, url]
+    inner = "ip link set lo up && exec " + " ".join(f"'{c}'" for c in cmd)
+    r = subprocess.run(["unshare", "--net", "sh", "-c", inner], capture_output=True, text=True, timeout=120)
+    if r.returncode != 0:
+        fail(f"chromium exited {r.returncode}: {r.stderr[-2000:]}")
+    return r.stdout
+
+
+def main():
+    exe, src = sys.argv[1], sys.argv[2]
+    if not os.path.exists(CHROMIUM):
+        fail(f"{CHROMIUM} not installed (scripts/install-deps.sh installs chromium)")
+    if subprocess.run(["unshare", "--net", "true"], capture_output=True).returncode != 0:
+        print("SKIP: cannot create a network namespace (needs root)")
+        sys.exit(77)
+    tmp = tempfile.mkdtemp()
+    try:
+        run = os.path.join(tmp, "run")
+        subprocess.run([exe, "run", os.path.join(src, "configs/headon.yaml"), "--inprocess", "--out", run,
+                        "--set", "scenario.drones=20", "--set", "sim.duration_s=20"],
+                       check=True, capture_output=True)
+        r = subprocess.run([exe, "view", run], capture_output=True, text=True)
+        if r.returncode != 0:
+            fail(f"dronegame view exited {r.returncode}: {r.stderr}")
+        page = os.path.join(run, "view.html")
+        html = open(page).read()
+        external = re.findall(r'<(?:script|link|img)[^>]+(?:src|href)\s*=\s*"[^"]*"', html)
+        if external:
+            fail(f"the page loads external resources: {external[:3]}")
+        print(f"ok: {page}: {len(html)} bytes, nothing external")
+
+        dom = chromium(f"file://{page}#selftest", os.path.join(tmp, "p1"), "--dump-dom")
+        m = re.search(r'<pre id="selftest"[^>]*>(.*?)</pre>', dom, re.S)
+        if not m or not m.group(1).strip():
+            fail("the page did not run its self-test (script error before it?)")
+        result = json.loads(m.group(1))
+        print(f"self-test: {result}")
+        if result["errors"]:
+            fail(f"errors on the page: {result['errors']}")
+        if not result["webgl"]:
+            fail("no WebGL renderer")
+        if result["drones"] != 20 or result["frames"] != 200:
+            fail(f"expected 20 drones over 200 frames, got {result['drones']} over {result['frames']}")
+        if not (result["moved_m"] > 1.0 and result["matches_data"]):
+            fail("the slider did not move drone 0 to its recorded position")
+
+        shot = os.path.join(tmp, "view.png")
+        chromium(f"file://{page}#t=10", os.path.join(tmp, "p2"), f"--screenshot={shot}")
+        img = mpimg.imread(shot)[:, :, :3]
+        scene = img[:760, :1080]  # the 3-D view: left of the side panel, above the controls
+        counts = {}
+        for name, rgb in (("group 0 (blue)", (0x1f, 0x77, 0xb4)), ("group 1 (orange)", (0xff, 0x7f, 0x0e))):
+            # Lambert shading darkens the colour: match its hue by the channel ratios.
+            c = np.array(rgb, dtype=float) / 255.0
+            norm = scene / np.maximum(scene.sum(axis=2, keepdims=True), 1e-6)
+            close = np.abs(norm - c / c.sum()).sum(axis=2) < 0.08
+            saturated = scene.max(axis=2) - scene.min(axis=2) > 0.25
+            counts[name] = int((close & saturated).sum())
+        print(f"screenshot {shot}: drone pixels {counts}")
+        if min(counts.values()) < 30:
+            fail(f"the screenshot does not show drones of both groups: {counts}")
+        keep = os.environ.get("DRONEGAME_KEEP_SCREENSHOT")
+        if keep:
+            shutil.copy(shot, keep)
+        bad = subprocess.run([exe, "view", os.path.join(tmp, "nothing-here")], capture_output=True, text=True)
+        if bad.returncode != 2 or "no such directory" not in bad.stderr:
+            fail(f"view of a missing directory: exit {bad.returncode}, {bad.stderr!r}")
+        print("ok: loads without errors, the slider moves the drones, the screenshot shows both groups")
+    finally:
+        shutil.rmtree(tmp, ignore_errors=True)
+
+
+if __name__ == "__main__":
+    main()

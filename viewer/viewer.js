@@ -1,0 +1,303 @@
+// dronegame run browser (inlined into view.html by scripts/view.py). Reads DRONEGAME_RUN:
+//   {title, n, groups[n], times[T], pos[T][3n], plans: [{t, paths[n]: [x,y,z,...] | null}],
+//    obstacles: [{kind, x, y, r}], series: {time_s, ...}, summary: [[label, value]...],
+//    separation_m}
+// World frame: z up, metres. #t=SECONDS opens at that time; #selftest checks the page itself and
+// writes the outcome as JSON into <pre id="selftest"> (tests/viewer_test.py reads it).
+(function () {
+  "use strict";
+  const run = DRONEGAME_RUN;
+  const errors = [];
+  window.addEventListener("error", (e) => errors.push(String(e.message || e)));
+  const consoleError = console.error.bind(console);
+  console.error = (...args) => { errors.push(args.map(String).join(" ")); consoleError(...args); };
+  const COLOURS = [0x1f77b4, 0xff7f0e, 0x2ca02c, 0xd62728, 0x9467bd, 0x8c564b];
+  const CSS = ["#1f77b4", "#ff7f0e", "#2ca02c", "#d62728", "#9467bd", "#8c564b"];
+  const colour = (g) => COLOURS[g % COLOURS.length];
+  const $ = (id) => document.getElementById(id);
+  const host = $("scene");
+  const T = run.times.length;
+  const dt = T > 1 ? run.times[1] - run.times[0] : 0.1;
+
+  // --- side panel -------------------------------------------------------------------------
+  const groups = [...new Set(run.groups)].sort((a, b) => a - b);
+  $("legend").innerHTML = groups
+    .map((g) => `<span style="background:${CSS[g % CSS.length]}"></span>group ${g}`)
+    .join("");
+  $("summary").innerHTML = run.summary
+    .map(([k, v]) => `<tr><td>${k}</td><td>${v}</td></tr>`)
+    .join("");
+
+  // --- scene ------------------------------------------------------------------------------
+  let renderer;
+  try {
+    renderer = new THREE.WebGLRenderer({ antialias: true, preserveDrawingBuffer: true });
+  } catch (e) {
+    const box = $("error");
+    box.style.display = "block";
+    box.textContent = "WebGL is not available in this browser: " + e.message;
+    errors.push("WebGL: " + e.message);
+  }
+  const scene = new THREE.Scene();
+  scene.background = new THREE.Color(0xf4f6f8);
+  const camera = new THREE.PerspectiveCamera(45, 1, 0.05, 5000);
+  camera.up.set(0, 0, 1);
+  scene.add(new THREE.AmbientLight(0xffffff, 0.65));
+  const sun = new THREE.DirectionalLight(0xffffff, 0.6);
+  sun.position.set(10, -20, 30);
+  scene.add(sun);
+
+  // Extent of the whole run: the camera's target and distance, the ground's size.
+  const lo = [Infinity, Infinity, Infinity], hi = [-Infinity, -Infinity, -Infinity];
+  for (const frame of run.pos) {
+    for (let i = 0; i < frame.length; i += 3) {
+      for (let a = 0; a < 3; ++a) {
+        lo[a] = Math.min(lo[a], frame[i + a]);
+        hi[a] = Math.max(hi[a], frame[i + a]);
+      }
+    }
+  }
+  const centre = new THREE.Vector3((lo[0] + hi[0]) / 2, (lo[1] + hi[1]) / 2, (lo[2] + hi[2]) / 2);
+  const span = Math.max(hi[0] - lo[0], hi[1] - lo[1], 1);
+
+  if (run.ground) {
+    const size = Math.ceil(span * 1.2);
+    const grid = new THREE.GridHelper(size, Math.min(100, size), 0x999999, 0xdddddd);
+    grid.rotation.x = Math.PI / 2;  // GridHelper lies in x-z; ours is the plane z = 0
+    grid.position.set(centre.x, centre.y, 0);
+    scene.add(grid);
+  }
+  for (const o of run.obstacles) {
+    if (o.kind !== "cylinder") continue;
+    const h = Math.max(hi[2] + 1, 3);
+    const geo = new THREE.CylinderGeometry(o.r, o.r, h, 48);
+    const mesh = new THREE.Mesh(geo, new THREE.MeshLambertMaterial({ color: 0x9aa3ad, transparent: true, opacity: 0.55 }));
+    mesh.rotation.x = Math.PI / 2;  // the cylinder's axis along z
+    mesh.position.set(o.x, o.y, h / 2);
+    scene.add(mesh);
+  }
+
+  const radius = Math.max(0.06, span / 300);
+  const sphere = new THREE.SphereGeometry(radius, 12, 8);
+  const materials = groups.map((g) => new THREE.MeshLambertMaterial({ color: colour(g) }));
+  const drones = [];
+  for (let i = 0; i < run.n; ++i) {
+    const m = new THREE.Mesh(sphere, materials[groups.indexOf(run.groups[i])]);
+    scene.add(m);
+    drones.push(m);
+  }
+
+  // Trails: the last trailSteps positions flown; plans: the latest planned trajectory.
+  const trailSteps = Math.max(2, Math.round(3.0 / dt));
+  const trails = [];
+  const plans = [];
+  for (let i = 0; i < run.n; ++i) {
+    const lineColour = colour(run.groups[i]);
+    const tg = new THREE.BufferGeometry();
+    tg.setAttribute("position", new THREE.BufferAttribute(new Float32Array(trailSteps * 3), 3));
+    const trail = new THREE.Line(tg, new THREE.LineBasicMaterial({ color: lineColour, transparent: true, opacity: 0.35 }));
+    trail.frustumCulled = false;
+    scene.add(trail);
+    trails.push(trail);
+    const pg = new THREE.BufferGeometry();
+    const maxPoints = Math.max(2, ...run.plans.map((p) => (p.paths[i] ? p.paths[i].length / 3 : 0)));
+    pg.setAttribute("position", new THREE.BufferAttribute(new Float32Array(maxPoints * 3), 3));
+    const plan = new THREE.Line(pg, new THREE.LineDashedMaterial({ color: lineColour, dashSize: radius * 3, gapSize: radius * 2 }));
+    plan.frustumCulled = false;
+    scene.add(plan);
+    plans.push(plan);
+  }
+
+  // --- camera: a small orbit control (drag rotates, right-drag pans, wheel zooms) ------------
+  const orbit = { theta: -Math.PI / 2 + 0.5, phi: 0.95, r: span * 0.6, target: centre.clone() };
+  function placeCamera() {
+    const s = Math.sin(orbit.phi);
+    camera.position.set(
+      orbit.target.x + orbit.r * s * Math.cos(orbit.theta),
+      orbit.target.y + orbit.r * s * Math.sin(orbit.theta),
+      orbit.target.z + orbit.r * Math.cos(orbit.phi));
+    camera.lookAt(orbit.target);
+  }
+  let drag = null;
+  host.addEventListener("contextmenu", (e) => e.preventDefault());
+  host.addEventListener("pointerdown", (e) => { drag = { x: e.clientX, y: e.clientY, pan: e.button !== 0 }; });
+  window.addEventListener("pointerup", () => { drag = null; });
+  window.addEventListener("pointermove", (e) => {
+    if (!drag) return;
+    const dx = e.clientX - drag.x, dy = e.clientY - drag.y;
+    drag.x = e.clientX;
+    drag.y = e.clientY;
+    if (drag.pan) {
+      const k = orbit.r / 800;
+      const right = new THREE.Vector3().setFromMatrixColumn(camera.matrix, 0);
+      const up = new THREE.Vector3().setFromMatrixColumn(camera.matrix, 1);
+      orbit.target.addScaledVector(right, -dx * k).addScaledVector(up, dy * k);
+    } else {
+      orbit.theta -= dx * 0.01;
+      orbit.phi = Math.min(Math.PI - 0.05, Math.max(0.05, orbit.phi - dy * 0.01));
+    }
+    placeCamera();
+    draw();
+  });
+  host.addEventListener("wheel", (e) => {
+    e.preventDefault();
+    orbit.r *= Math.exp(e.deltaY * 0.001);
+    placeCamera();
+    draw();
+  }, { passive: false });
+
+  function resize() {
+    const w = host.clientWidth || 800, h = host.clientHeight || 600;
+    if (renderer) renderer.setSize(w, h);
+    camera.aspect = w / h;
+    camera.updateProjectionMatrix();
+  }
+  if (renderer) host.appendChild(renderer.domElement);
+  window.addEventListener("resize", () => { resize(); draw(); });
+
+  // --- time -------------------------------------------------------------------------------
+  const slider = $("slider");
+  slider.max = String(T - 1);
+  let frame = 0;
+
+  function latestPlan(t) {
+    let best = null;
+    for (const p of run.plans) {
+      if (p.t <= t + 1e-9) best = p;
+      else break;
+    }
+    return best;
+  }
+
+  function setFrame(k) {
+    frame = Math.max(0, Math.min(T - 1, k));
+    const p = run.pos[frame];
+    for (let i = 0; i < run.n; ++i) drones[i].position.set(p[3 * i], p[3 * i + 1], p[3 * i + 2]);
+    const showTrails = $("show-trails").checked, showPlans = $("show-plans").checked;
+    const first = Math.max(0, frame - trailSteps + 1);
+    for (let i = 0; i < run.n; ++i) {
+      const a = trails[i].geometry.attributes.position;
+      let c = 0;
+      for (let f = first; f <= frame; ++f, ++c) a.setXYZ(c, run.pos[f][3 * i], run.pos[f][3 * i + 1], run.pos[f][3 * i + 2]);
+      a.needsUpdate = true;
+      trails[i].geometry.setDrawRange(0, c);
+      trails[i].visible = showTrails;
+    }
+    const plan = latestPlan(run.times[frame]);
+    for (let i = 0; i < run.n; ++i) {
+      const path = plan && plan.paths[i];
+      plans[i].visible = showPlans && !!path;
+      if (!path) continue;
+      const a = plans[i].geometry.attributes.position;
+      for (let q = 0; q < path.length / 3; ++q) a.setXYZ(q, path[3 * q], path[3 * q + 1], path[3 * q + 2]);
+      a.needsUpdate = true;
+      plans[i].geometry.setDrawRange(0, path.length / 3);
+      plans[i].computeLineDistances();
+    }
+    slider.value = String(frame);
+    $("clock").textContent = `t = ${run.times[frame].toFixed(1)} s`
+      + (plan ? `  (plan of ${plan.t.toFixed(1)} s)` : "");
+    sparks();
+    draw();
+  }
+
+  function draw() {
+    if (renderer) renderer.render(scene, camera);
+  }
+
+  // --- sparklines ---------------------------------------------------------------------------
+  function spark(id, ys, opts) {
+    const cv = $(id), g = cv.getContext("2d");
+    const w = cv.width, h = cv.height, xs = run.series.time_s;
+    g.clearRect(0, 0, w, h);
+    const vals = ys.filter((v) => v !== null && isFinite(v));
+    if (!vals.length || !xs.length) return;
+    let y0 = opts.min !== undefined ? opts.min : Math.min(...vals), y1 = opts.max !== undefined ? opts.max : Math.max(...vals);
+    if (y1 <= y0) y1 = y0 + 1;
+    const X = (t) => (t - xs[0]) / Math.max(1e-9, xs[xs.length - 1] - xs[0]) * (w - 60) + 50;
+    const Y = (v) => h - 20 - (v - y0) / (y1 - y0) * (h - 30);
+    g.font = "20px sans-serif";
+    g.fillStyle = "#666";
+    g.fillText(y1.toPrecision(3), 0, 20);
+    g.fillText(y0.toPrecision(3), 0, h - 20);
+    if (opts.line !== undefined && opts.line > y0 && opts.line < y1) {
+      g.strokeStyle = "#d62728";
+      g.setLineDash([6, 6]);
+      g.beginPath(); g.moveTo(50, Y(opts.line)); g.lineTo(w - 10, Y(opts.line)); g.stroke();
+      g.setLineDash([]);
+    }
+    g.strokeStyle = opts.colour || "#1f77b4";
+    g.lineWidth = 2;
+    g.beginPath();
+    let pen = false;
+    for (let k = 0; k < xs.length; ++k) {
+      const v = ys[k];
+      if (v === null || !isFinite(v)) { pen = false; continue; }
+      if (pen) g.lineTo(X(xs[k]), Y(v)); else g.moveTo(X(xs[k]), Y(v));
+      pen = true;
+    }
+    g.stroke();
+    const t = run.times[frame];
+    g.strokeStyle = "#000";
+    g.lineWidth = 1;
+    g.beginPath(); g.moveTo(X(t), 0); g.lineTo(X(t), h); g.stroke();
+  }
+  function sparks() {
+    spark("spark-distance", run.series.min_distance_m, { min: 0, line: run.separation_m });
+    spark("spark-speed", run.series.mean_speed_desired_mps, { colour: "#2ca02c" });
+    spark("spark-lanes", run.series.lane_index, { min: -1, max: 1, colour: "#9467bd" });
+  }
+
+  // --- controls -----------------------------------------------------------------------------
+  let playing = false, last = 0, clock = 0;
+  function tick(now) {
+    if (!playing) return;
+    const speed = Number($("speed").value);
+    clock += (now - last) / 1000 * speed;
+    last = now;
+    const k = Math.floor(clock / dt);
+    if (k >= T - 1) { setFrame(T - 1); playing = false; $("play").textContent = "Play"; return; }
+    if (k !== frame) setFrame(k);
+    requestAnimationFrame(tick);
+  }
+  function toggle() {
+    playing = !playing;
+    $("play").textContent = playing ? "Pause" : "Play";
+    if (playing) {
+      if (frame >= T - 1) setFrame(0);
+      clock = frame * dt;
+      last = performance.now();
+      requestAnimationFrame(tick);
+    }
+  }
+  $("play").addEventListener("click", toggle);
+  slider.addEventListener("input", () => setFrame(Number(slider.value)));
+  $("show-trails").addEventListener("change", () => setFrame(frame));
+  $("show-plans").addEventListener("change", () => setFrame(frame));
+  window.addEventListener("keydown", (e) => {
+    if (e.key === " ") { e.preventDefault(); toggle(); }
+    if (e.key === "ArrowRight") setFrame(frame + 1);
+    if (e.key === "ArrowLeft") setFrame(frame - 1);
+  });
+
+  resize();
+  placeCamera();
+  const hash = new URLSearchParams(location.hash.slice(1));
+  const start = hash.has("t") ? Math.round(Number(hash.get("t")) / dt) : 0;
+  setFrame(Number.isFinite(start) ? start : 0);
+
+  // --- self-test: the slider moves the drones to the recorded positions -------------------------
+  if (hash.has("selftest")) {
+    const out = { errors, frames: T, drones: run.n, webgl: !!renderer };
+    const at = (k) => { slider.value = String(k); slider.dispatchEvent(new Event("input")); return drones[0].position.clone(); };
+    const mid = Math.floor((T - 1) / 2);
+    const p0 = at(0), p1 = at(mid);
+    out.moved_m = p0.distanceTo(p1);
+    const want = run.pos[mid];
+    out.matches_data = Math.abs(p1.x - want[0]) < 1e-6 && Math.abs(p1.y - want[1]) < 1e-6 && Math.abs(p1.z - want[2]) < 1e-6;
+    out.clock = $("clock").textContent;
+    out.summary_rows = $("summary").rows.length;
+    at(start);
+    $("selftest").textContent = JSON.stringify(out);
+  }
+})();

@@ -75,6 +75,7 @@ class Monitor {
         failure = "frame " + std::to_string(m.seq()) + " arrived, expected " + std::to_string(expected_seq_);
         break;
       }
+      DdsRow(m);
       world_counters_ = m;
       states_.resize(m.states().size());
       for (std::size_t i = 0; i < states_.size(); ++i) states_[i] = dds::FromMsg(m.states()[i]);
@@ -173,6 +174,28 @@ class Monitor {
     }
   }
 
+  /// dds.csv: the world-side DDS deliveries of each control period (the frames carry them
+  /// cumulatively); wall-clock dependent only through repairs, not in the in-process run.
+  void DdsRow(const msg::Frame& m) {
+    if (m.final_frame()) return;
+    if (!dds_log_.is_open()) {
+      dds_log_.Open(out_ + "/dds.csv",
+                    "step,time_s,trajectories_to_world,commands_to_world,negotiation_messages,"
+                    "predictions_relayed,lost_drones");
+    }
+    const msg::Frame& b = world_counters_;
+    const bool first = m.seq() == 0;
+    auto delta = [first](unsigned long long now, unsigned long long before) {
+      return static_cast<long long>(first ? now : now - before);
+    };
+    dds_log_.Row("%llu,%.10g,%lld,%lld,%lld,%lld,%zu", static_cast<unsigned long long>(m.seq()),
+                 m.stamp_s(), delta(m.trajectories_received(), b.trajectories_received()),
+                 delta(m.commands_received(), b.commands_received()),
+                 delta(m.rounds_sent(), b.rounds_sent()),
+                 delta(m.predictions_relayed(), b.predictions_relayed()), lost_.size() + m.lost().size());
+    dds_log_.Commit();
+  }
+
   /// The fault model's counters a frame carries (cumulative).
   static CommStats CommStatsOf(const msg::Frame& w) {
     CommStats c;
@@ -269,6 +292,7 @@ class Monitor {
   dds::StatusWriter status_out_;
   RunMetrics metrics_;
   RunWriter writer_;
+  CsvFile dds_log_;
   std::vector<DroneState> states_;
   std::vector<Vec3> accel_;
   std::vector<msg::LostEvent> lost_;

@@ -122,10 +122,16 @@ def snapshots(d, out, summary, times, made):
             raise BadInput(f"--times: {t} s is outside the run (0 .. {instants[-1]:g} s)")
         chosen.append(t_snap)
     for plane, (a, b), labels in (("xy", (3, 4), ("x [m]", "y [m]")), ("xz", (3, 5), ("x [m]", "z [m]"))):
-        # One frame for every panel: the extent of the drones over the whole run.
+        # One frame for every panel: the extent of the drones and their plans at the chosen times.
+        shown = np.concatenate([traj[np.abs(traj[:, 0] - t) < 1e-9][:, [a, b]] for t in chosen])
+        if len(plan_times):
+            for t in chosen:
+                p = plans[np.abs(plans[:, 0] - t) < 1e-9]
+                if len(p):
+                    shown = np.concatenate([shown, p[:, [a + 1, b + 1]]])
         pad = 0.5
-        lim_a = (np.nanmin(traj[:, a]) - pad, np.nanmax(traj[:, a]) + pad)
-        lim_b = (np.nanmin(traj[:, b]) - pad, np.nanmax(traj[:, b]) + pad)
+        lim_a = (np.nanmin(shown[:, 0]) - pad, np.nanmax(shown[:, 0]) + pad)
+        lim_b = (np.nanmin(shown[:, 1]) - pad, np.nanmax(shown[:, 1]) + pad)
         fig, axes = plt.subplots(1, len(chosen), figsize=(4.2 * len(chosen), 4.0), squeeze=False)
         for ax, t in zip(axes[0], chosen):
             now = traj[np.abs(traj[:, 0] - t) < 1e-9]

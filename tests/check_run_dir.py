@@ -11,7 +11,8 @@ import math
 import os
 import sys
 
-WORDS = {"termination": {"converged", "max_iterations", "diverged"}, "plane": {"x=0", "y=0"}}
+WORDS = {"termination": {"converged", "max_iterations", "diverged"}, "plane": {"x=0", "y=0"},
+         "kind": {"ground", "cylinder"}}
 
 
 def check_csv(path):

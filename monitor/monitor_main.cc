@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <map>
 #include <string>
@@ -101,15 +102,16 @@ class Monitor {
       metrics_.Observe(m.stamp_s(), states_);
       metrics_.ObserveSolve(s);
       const CommStats comm = CommStatsOf(m);
+      // Plans and per-drone solve times come with the commands: WritePending().
       writer_.OnStep({static_cast<int>(m.seq()), m.stamp_s(), states_, accel_, nullptr, &s, {},
-                      m.comm_active() ? &comm : nullptr});
-      WritePlans(static_cast<long long>(m.seq()), false);
+                      m.comm_active() ? &comm : nullptr, {}});
+      WritePending(static_cast<long long>(m.seq()), false);
       for (const msg::LostEvent& e : m.lost()) lost_.push_back(e);
       ++expected_seq_;
       result.steps = static_cast<int>(expected_seq_);
     }
     DrainCommands();
-    WritePlans(expected_seq_, true);
+    WritePending(expected_seq_, true);
     result.comm_active = world_counters_.comm_active();
     result.comm = CommStatsOf(world_counters_);
     for (const msg::LostEvent& e : lost_) {
@@ -163,11 +165,18 @@ class Monitor {
       if (last_seq_[i] >= 0 && seq > last_seq_[i] + 1) missed_commands_ += seq - last_seq_[i] - 1;
       last_seq_[i] = std::max(last_seq_[i], seq);
       relay_age_sum_ += m.relay_age_s();
-      if (plan_every_steps_ > 0 && seq % plan_every_steps_ == 0 && seq >= written_plans_to_) {
-        std::vector<std::vector<Vec3>>& step = plans_[seq];
-        step.resize(n_);
-        step[i].clear();
-        for (const msg::Vec3& q : m.p_world()) step[i].push_back(dds::FromMsg(q));
+      if (seq >= written_to_) {
+        PendingStep& step = pending_[seq];
+        if (step.solve_s.empty()) {
+          step.solve_s.assign(n_, std::nan(""));
+          step.plans.resize(n_);
+        }
+        if (std::isnan(step.solve_s[i])) ++step.have;
+        step.solve_s[i] = m.solve_s();
+        if (plan_every_steps_ > 0 && seq % plan_every_steps_ == 0) {
+          step.plans[i].clear();
+          for (const msg::Vec3& q : m.p_world()) step.plans[i].push_back(dds::FromMsg(q));
+        }
       }
       solve_sum_ += m.solve_s();
       max_solve_ = std::max(max_solve_, m.solve_s());
@@ -220,23 +229,24 @@ class Monitor {
     return c;
   }
 
-  /// plans.csv from the committed plans the commands carry (reliable, as in-process): a plan step
-  /// is written once every live drone's command of it is here, or a few frames later, or at the
-  /// end (`all`), in step order.
-  void WritePlans(long long frame_seq, bool all) {
+  /// plans.csv and planners.csv from what the commands carry (reliable, as in-process): the
+  /// committed plans and the planners' solve times. A step is written once every live drone's
+  /// command of it is here, or a few frames later, or at the end (`all`), in step order.
+  void WritePending(long long frame_seq, bool all) {
     const int live = n_ - static_cast<int>(lost_.size());
-    while (!plans_.empty()) {
-      auto it = plans_.begin();
-      int have = 0;
-      for (const auto& p : it->second) have += p.empty() ? 0 : 1;
-      if (!all && have < live && frame_seq < it->first + 5) break;
+    while (!pending_.empty()) {
+      auto it = pending_.begin();
+      const PendingStep& step = it->second;
+      if (!all && step.have < live && frame_seq < it->first + 5) break;
       std::vector<const std::vector<Vec3>*> views(n_, nullptr);
       for (int i = 0; i < n_; ++i) {
-        if (!it->second[i].empty()) views[i] = &it->second[i];
+        if (!step.plans[i].empty()) views[i] = &step.plans[i];
       }
-      writer_.WritePlans(static_cast<int>(it->first), static_cast<double>(it->first) * config_.control.period_s, views);
-      written_plans_to_ = it->first + 1;
-      plans_.erase(it);
+      const double t = static_cast<double>(it->first) * config_.control.period_s;
+      writer_.WritePlans(static_cast<int>(it->first), t, views);
+      writer_.WriteDroneSolves(static_cast<int>(it->first), t, step.solve_s);
+      written_to_ = it->first + 1;
+      pending_.erase(it);
     }
   }
 
@@ -301,8 +311,13 @@ class Monitor {
   long long commands_ = 0, missed_commands_ = 0, plans_received_ = 0;
   std::vector<long long> last_seq_;
   int plan_every_steps_;
-  std::map<long long, std::vector<std::vector<Vec3>>> plans_;  // plan steps not yet written
-  long long written_plans_to_ = 0;
+  struct PendingStep {
+    std::vector<std::vector<Vec3>> plans;  // plan steps only
+    std::vector<double> solve_s;           // NaN: no command yet
+    int have = 0;
+  };
+  std::map<long long, PendingStep> pending_;  // steps whose commands are not all written yet
+  long long written_to_ = 0;
   double relay_age_sum_ = 0.0, solve_sum_ = 0.0, max_solve_ = 0.0;
 };
 

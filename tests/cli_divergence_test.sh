@@ -12,4 +12,5 @@ fi
 diverged=$(sed -n 's/.*"diverged_steps": \([0-9]*\).*/\1/p' "$tmp/r/summary.json")
 [ -n "$diverged" ] && [ "$diverged" -gt 0 ] || { echo "FAIL: diverged_steps=$diverged"; cat "$tmp/r/summary.json"; exit 1; }
 grep -q '"complete": true' "$tmp/r/summary.json"
+/usr/bin/python3 "$src/tests/check_run_dir.py" "$tmp/r" > /dev/null  # every file still parses
 echo "ok: $diverged diverged steps counted, outputs finite"

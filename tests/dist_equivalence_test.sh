@@ -20,6 +20,7 @@ check() {
   csv_close <(cut -d, -f1-8 "$tmp/$name.ref/solver.csv") <(cut -d, -f1-8 "$tmp/$name.dist/solver.csv") 1e-9
   csv_close <(cut -d, -f10-11 "$tmp/$name.ref/solver.csv") <(cut -d, -f10-11 "$tmp/$name.dist/solver.csv") 0
   # The monitor's analytics from the world's frames equal the in-process run's (docs/outputs.md).
+  /usr/bin/python3 "$src/tests/check_run_dir.py" "$tmp/$name.dist" > /dev/null
   local f
   for f in timeseries.csv flow.csv crossings.csv events.csv drones.csv plans.csv; do
     csv_close "$tmp/$name.ref/$f" "$tmp/$name.dist/$f" 1e-9 > /dev/null || { echo "FAIL: $name $f differs"; exit 1; }

@@ -85,7 +85,8 @@ RunResult RunInProcess(const Scenario& scenario, const GameParams& game,
     metrics->ObserveSolve(summary);
     if (observer) {
       observer->OnStep({s, t, states, accel, &solver, &summary, plans,
-                        medium.active() ? &medium.stats() : nullptr});
+                        medium.active() ? &medium.stats() : nullptr,
+                        control.rounds == 0 ? std::span<const double>() : solver.drone_seconds()});
     }
     // World: apply each drone's plan over the control period, exactly, sub-step by sub-step.
     for (int i = 0; i < n; ++i) {

@@ -411,8 +411,8 @@ Termination Worse(Termination a, Termination b) {
   return rank(a) >= rank(b) ? a : b;
 }
 
-void JointSolver::SummariseDroneTimes(const std::vector<double>& solve_s, const SolveContext& c,
-                                      SolveSummary* s) const {
+void JointSolver::SummariseDroneTimes(const SolveContext& c, SolveSummary* s) const {
+  const std::vector<double>& solve_s = drone_seconds_;
   double sum = 0.0, max = 0.0;
   int active = 0;
   for (int i = 0; i < size(); ++i) {
@@ -445,7 +445,10 @@ SolveSummary JointSolver::SolveRounds(std::span<const DroneState> states,
   snapshot_.resize(n);
   local_.assign(n, SolveSummary{});
   RoundsSummary summary(n, options_.relaxation);
-  std::vector<double> solve_s(n, 0.0);
+  drone_seconds_.assign(n, 0.0);
+  for (int i = 0; i < n; ++i) {
+    if (!Active(c, i)) drone_seconds_[i] = std::nan("");
+  }
   for (int r = 0; r < rounds; ++r) {
     // Every drone answers the predictions of the round before, as distributed planners do.
     for (int i = 0; i < n; ++i) {
@@ -460,11 +463,11 @@ SolveSummary JointSolver::SolveRounds(std::span<const DroneState> states,
     for (int i = 0; i < n; ++i) {
       if (!Active(c, i)) continue;
       summary.Add(i, local_[i].iterations, local_[i].residual, local_[i].termination);
-      solve_s[i] += local_[i].seconds;
+      drone_seconds_[i] += local_[i].seconds;
     }
   }
   SolveSummary s = summary.summary();
-  SummariseDroneTimes(solve_s, c, &s);
+  SummariseDroneTimes(c, &s);
   for (int i = 0; i < n; ++i) {
     if (!Active(c, i)) continue;
     // A plan is a fallback when the last best response fell back or the plan is not finite.

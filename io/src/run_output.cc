@@ -184,6 +184,15 @@ void RunWriter::WritePlans(int step, double t_s, std::span<const std::vector<Vec
   plans_.Commit();
 }
 
+void RunWriter::WriteDroneSolves(int step, double t_s, std::span<const double> solve_s) {
+  if (solve_s.empty()) return;
+  if (!planners_.is_open()) planners_.Open(dir_ + "/planners.csv", "step,time_s,drone,solve_s");
+  for (std::size_t i = 0; i < solve_s.size(); ++i) {
+    if (!std::isnan(solve_s[i])) planners_.Row("%d,%.10g,%zu,%.6g", step, t_s, i, solve_s[i]);
+  }
+  planners_.Commit();
+}
+
 void RunWriter::WriteCommRow(const StepView& v) {
   if (!v.comm) return;
   if (!comm_.is_open()) {
@@ -217,12 +226,13 @@ void RunWriter::OnStep(const StepView& v) {
   }
   const SolveSummary& s = *v.solve;
   solver_.Row("%d,%.10g,%s,%d,%d,%s,%.6g,%d,%.6g,%d,%d,%s,%s", v.step, v.t_s, ToString(s.termination),
-              s.iterations, s.attempts, FormatDouble(s.residual).c_str(), s.relaxation,
+              s.iterations, s.attempts, Cell(s.residual).c_str(), s.relaxation,
               s.fallback ? 1 : 0, s.seconds, s.unconverged_drones, s.diverged_drones,
               Cell(s.max_drone_solve_s).c_str(), Cell(s.mean_drone_solve_s).c_str());
   solver_.Commit();
   FlushObservation();
   WritePlans(v.step, v.t_s, v.plans);
+  WriteDroneSolves(v.step, v.t_s, v.drone_solve_s);
   WriteCommRow(v);
   if (v.t_s + 1e-9 >= next_checkpoint_s_) Checkpoint(v);
 }
@@ -430,7 +440,9 @@ void RunWriter::Finish(const RunResult& result, const SummaryExtra& extra) {
               Cell(w.density_per_m()).c_str(), Cell(w.flow_per_s()).c_str(),
               Cell(w.space_mean_speed_mps()).c_str(), w.crossings, Cell(w.throughput_per_s()).c_str());
   }
-  for (CsvFile* f : {&traj_, &solver_, &series_, &crossings_, &events_, &flow_, &comm_, &plans_}) f->Close();
+  for (CsvFile* f : {&traj_, &solver_, &series_, &crossings_, &events_, &flow_, &comm_, &plans_, &planners_}) {
+    f->Close();
+  }
   WriteDrones(result.lost);
   WriteFile(dir_ + "/summary.json", SummaryJson(mode_, config_, result, metrics_, extra));
 }

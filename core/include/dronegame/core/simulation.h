@@ -52,6 +52,9 @@ struct StepView {
   std::span<const std::vector<Vec3>* const> plans;
   /// The fault model's counters so far (cumulative; nullptr when it is off).
   const CommStats* comm = nullptr;
+  /// Each drone's solve time of this period [s], NaN for drones not planned (empty: not known,
+  /// the exact joint solve).
+  std::span<const double> drone_solve_s;
 };
 
 class StepObserver {

@@ -239,6 +239,9 @@ class JointSolver {
   SolveSummary SolveRounds(std::span<const DroneState> states,
                            std::span<const DesiredVelocity> desired, int shift, int rounds,
                            const SolveContext& context = {});
+  /// Each drone's best-response time summed over the rounds of the last SolveRounds [s] (wall
+  /// time, reported only), NaN for inactive drones.
+  std::span<const double> drone_seconds() const { return drone_seconds_; }
 
   int size() const { return static_cast<int>(agents_.size()); }
   const AgentSolver& agent(int i) const { return agents_[i]; }
@@ -258,8 +261,8 @@ class JointSolver {
   std::vector<const std::vector<Vec3>*> positions_;
   std::vector<bool> plays_;
   std::vector<const std::vector<Vec3>*> positions_live_;
-  void SummariseDroneTimes(const std::vector<double>& solve_s, const SolveContext& c,
-                           SolveSummary* s) const;
+  void SummariseDroneTimes(const SolveContext& c, SolveSummary* s) const;
+  std::vector<double> drone_seconds_;  // of the last SolveRounds, NaN for inactive drones
   std::vector<std::vector<Vec3>> snapshot_;  // predictions of the round before (SolveRounds)
   std::vector<SolveSummary> local_;
   std::vector<std::vector<int>> neighbour_ids_;

@@ -69,6 +69,9 @@ class RunWriter final : public StepObserver {
   /// plans.csv rows of control step `step` (if it is a plan step): each drone's planned positions
   /// (nullptr: none). OnStep calls it with the view's plans; the monitor calls it itself.
   void WritePlans(int step, double t_s, std::span<const std::vector<Vec3>* const> plans);
+  /// planners.csv rows of control step `step`: each drone's solve time [s] (NaN: none). OnStep
+  /// calls it with the view's times; the monitor calls it itself.
+  void WriteDroneSolves(int step, double t_s, std::span<const double> solve_s);
   /// Writes what the last observation added, drones.csv and the final summary.json.
   void Finish(const RunResult& result, const SummaryExtra& extra = {});
 
@@ -84,7 +87,7 @@ class RunWriter final : public StepObserver {
   const RunMetrics& metrics_;
   std::string mode_;
   std::vector<int> groups_;
-  CsvFile traj_, solver_, series_, crossings_, events_, flow_, comm_, plans_;
+  CsvFile traj_, solver_, series_, crossings_, events_, flow_, comm_, plans_, planners_;
   int flushed_samples_ = 0;
   int plan_every_steps_ = 0;
   double next_checkpoint_s_ = 0.0;

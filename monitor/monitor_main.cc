@@ -43,10 +43,7 @@ class Monitor {
         status_out_(node_, dds::kStatusTopic, dds::kStatusWriter),
         metrics_(scenario_, MetricsOptionsOf(config)),
         writer_(out_, config, scenario_, metrics_, "distributed", true),
-        plan_every_steps_(config.monitor.plans_every_s > 0.0
-                              ? std::max(1, static_cast<int>(std::lround(config.monitor.plans_every_s /
-                                                                         config.control.period_s)))
-                              : 0) {
+        plan_every_steps_(PlanEverySteps(config)) {
     last_seq_.assign(n_, -1);
   }
 

@@ -151,6 +151,9 @@ def snapshots(d, out, summary, times, made):
             ax.set_ylabel(labels[1])
             ax.set_xlim(*lim_a)
             ax.set_ylim(*lim_b)
+            spans = (lim_a[1] - lim_a[0], lim_b[1] - lim_b[0])
+            if max(spans) < 4 * min(spans):  # true shapes (obstacles) unless that flattens it all
+                ax.set_aspect("equal", adjustable="box")
         axes[0][0].legend(loc="best", fontsize=8)
         fig.suptitle(f"{summary['scenario']}, {summary['drones']} drones: positions and planned trajectories ({plane})")
         save(fig, out, f"snapshots_{plane}.png", made)

@@ -83,25 +83,31 @@ TEST(RunMetrics, SolverCountsSeparateDivergedFromUnconverged) {
   EXPECT_NEAR(m.mean_iterations(), 39.0, 1e-12);
 }
 
-// Two drones on parallel lines b apart, head-on at 1 m/s each: the distance is
+// Two drones on parallel lines b apart, head-on at 1 m/s each from x = -+5: the distance is
 // sqrt((10 - 2t)^2 + b^2), smallest (= b) at t = 5, below s between 5 -+ sqrt(s^2 - b^2) / 2.
-TEST(RunMetrics, ClosedFormClosestApproachAndItsLossOfSeparation) {
-  const double b = 0.3, s = 0.45;
+Scenario HeadOnPair(double b) {
   Scenario sc;
   sc.obstacles.ground_plane = false;
   for (int k = 0; k < 2; ++k) {
+    const double dir = k == 0 ? 1.0 : -1.0;
     DroneSetup d;
     d.group = k;
-    d.desired = DesiredVelocity::Direction(Vec3(k == 0 ? 1 : -1, 0, 0));
+    d.desired = DesiredVelocity::Direction(Vec3(dir, 0, 0));
+    d.initial = {Vec3(-5 * dir, -dir * b / 2, 1), Vec3(dir, 0, 0)};
     sc.drones.push_back(d);
   }
+  return sc;
+}
+
+std::vector<DroneState> HeadOnPairAt(double t, double b) {
+  return {{Vec3(-5 + t, -b / 2, 1), Vec3(1, 0, 0)}, {Vec3(5 - t, b / 2, 1), Vec3(-1, 0, 0)}};
+}
+
+TEST(RunMetrics, ClosedFormClosestApproachAndItsLossOfSeparation) {
+  const double b = 0.3, s = 0.45;
+  const Scenario sc = HeadOnPair(b);
   RunMetrics m(sc, {.separation_m = s});
-  for (int q = 0; q <= 100; ++q) {
-    const double t = 0.1 * q;
-    const std::vector<DroneState> x = {{Vec3(-5 + t, -b / 2, 1), Vec3(1, 0, 0)},
-                                       {Vec3(5 - t, b / 2, 1), Vec3(-1, 0, 0)}};
-    m.Observe(t, x);
-  }
+  for (int q = 0; q <= 100; ++q) m.Observe(0.1 * q, HeadOnPairAt(0.1 * q, b));
   EXPECT_NEAR(m.min_distance_m(), b, 1e-12);
   EXPECT_NEAR(m.min_distance_time_s(), 5.0, 1e-9);
   ASSERT_EQ(m.separation_events().size(), 1u);
@@ -116,12 +122,7 @@ TEST(RunMetrics, ClosedFormClosestApproachAndItsLossOfSeparation) {
   EXPECT_FALSE(e.open);
   // A threshold below the closest approach: no event.
   RunMetrics none(sc, {.separation_m = b - 1e-6});
-  for (int q = 0; q <= 100; ++q) {
-    const double t = 0.1 * q;
-    const std::vector<DroneState> x = {{Vec3(-5 + t, -b / 2, 1), Vec3(1, 0, 0)},
-                                       {Vec3(5 - t, b / 2, 1), Vec3(-1, 0, 0)}};
-    none.Observe(t, x);
-  }
+  for (int q = 0; q <= 100; ++q) none.Observe(0.1 * q, HeadOnPairAt(0.1 * q, b));
   EXPECT_TRUE(none.separation_events().empty());
 }
 
@@ -130,22 +131,12 @@ TEST(RunMetrics, ClosedFormClosestApproachAndItsLossOfSeparation) {
 // ended, and each drone's travel time to x = 0 is its free-flight time (no delay).
 TEST(RunMetrics, ClosedFormDistanceSeriesEventClosureAndDelay) {
   const double b = 0.3, s = 0.45;
-  Scenario sc;
-  sc.obstacles.ground_plane = false;
-  for (int k = 0; k < 2; ++k) {
-    DroneSetup d;
-    d.group = k;
-    d.desired = DesiredVelocity::Direction(Vec3(k == 0 ? 1 : -1, 0, 0));
-    d.initial = {Vec3(k == 0 ? -5 : 5, k == 0 ? -b / 2 : b / 2, 1), Vec3(k == 0 ? 1 : -1, 0, 0)};
-    sc.drones.push_back(d);
-  }
+  const Scenario sc = HeadOnPair(b);
   RunMetrics m(sc, {.separation_m = s, .v0_mps = 1.0});
   int closed_at = -1;
   for (int q = 0; q <= 100; ++q) {
     const double t = 0.1 * q;
-    const std::vector<DroneState> x = {{Vec3(-5 + t, -b / 2, 1), Vec3(1, 0, 0)},
-                                       {Vec3(5 - t, b / 2, 1), Vec3(-1, 0, 0)}};
-    m.Observe(t, x);
+    m.Observe(t, HeadOnPairAt(t, b));
     const double expected = std::sqrt((10 - 2 * t) * (10 - 2 * t) + b * b);
     EXPECT_NEAR(m.instant().min_distance_m, expected, 1e-9) << "t = " << t;
     EXPECT_NEAR(m.instant().min_distance_between_groups_m, expected, 1e-9);

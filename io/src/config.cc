@@ -130,10 +130,11 @@ void Visit(A& a, Config& c) {
     a.IntOrWord("domain", &c.swarm.domain, 0, 200, "auto", -1);
   });
   a.Section("monitor", [&] {
-    a.Double("separation_m", &c.monitor.separation_m, kNonNegative);
-    a.Double("flow_window_s", &c.monitor.flow_window_s, kPositive);
-    a.Double("flow_region_m", &c.monitor.flow_region_m, kPositive);
-    a.Double("lane_window_s", &c.monitor.lane_window_s, kPositive);
+    MetricsOptions& m = c.monitor.metrics;
+    a.Double("separation_m", &m.separation_m, kNonNegative);
+    a.Double("flow_window_s", &m.flow_window_s, kPositive);
+    a.Double("flow_region_m", &m.flow_region_m, kPositive);
+    a.Double("lane_window_s", &m.lane_window_s, kPositive);
     a.Double("plans_every_s", &c.monitor.plans_every_s, kNonNegative);
     a.Double("checkpoint_every_s", &c.monitor.checkpoint_every_s, kPositive);
   });
@@ -609,11 +610,7 @@ Config ParseConfig(const std::string& yaml_text, const std::string& source,
 }
 
 MetricsOptions MetricsOptionsOf(const Config& c) {
-  MetricsOptions m;
-  m.separation_m = c.monitor.separation_m;
-  m.flow_window_s = c.monitor.flow_window_s;
-  m.flow_region_m = c.monitor.flow_region_m;
-  m.lane_window_s = c.monitor.lane_window_s;
+  MetricsOptions m = c.monitor.metrics;
   m.v0_mps = c.game.v0_mps;
   return m;
 }

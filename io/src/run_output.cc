@@ -90,6 +90,11 @@ double WallSeconds() {
 }
 }  // namespace
 
+int PlanEverySteps(const Config& config) {
+  if (config.monitor.plans_every_s <= 0.0) return 0;
+  return std::max(1, static_cast<int>(std::lround(config.monitor.plans_every_s / config.control.period_s)));
+}
+
 RunWriter::RunWriter(const std::string& dir, const Config& config, const Scenario& scenario,
                      const RunMetrics& metrics, const std::string& mode, bool write_trajectories)
     : dir_(dir), config_(config), metrics_(metrics), mode_(mode), wall_start_s_(WallSeconds()) {
@@ -105,11 +110,8 @@ RunWriter::RunWriter(const std::string& dir, const Config& config, const Scenari
   if (write_trajectories) {
     traj_.Open(dir + "/trajectories.csv",
                "time_s,drone,group,x_m,y_m,z_m,vx_mps,vy_mps,vz_mps,ax_mps2,ay_mps2,az_mps2");
-    if (config.monitor.plans_every_s > 0.0) {
-      plans_.Open(dir + "/plans.csv", "time_s,drone,group,k,t_k_s,x_m,y_m,z_m");
-      plan_every_steps_ = std::max(
-          1, static_cast<int>(std::lround(config.monitor.plans_every_s / config.control.period_s)));
-    }
+    plan_every_steps_ = PlanEverySteps(config);
+    if (plan_every_steps_ > 0) plans_.Open(dir + "/plans.csv", "time_s,drone,group,k,t_k_s,x_m,y_m,z_m");
   }
   solver_.Open(dir + "/solver.csv",
                "step,time_s,termination,iterations,attempts,residual,relaxation,fallback,solve_s,"
@@ -142,6 +144,19 @@ void RunWriter::TimeseriesRow() {
               f.separation_open);
 }
 
+void RunWriter::EventRow(const SeparationEvent& x) {
+  events_.Row("%d,%d,%d,%d,%.10g,%.10g,%.10g,%.10g,%.10g,%d", x.drone_a, x.drone_b,
+              groups_[x.drone_a], groups_[x.drone_b], x.start_s, x.end_s, x.end_s - x.start_s,
+              x.min_distance_m, x.min_time_s, x.open ? 1 : 0);
+}
+
+void RunWriter::FlowRow(const FlowWindow& w) {
+  flow_.Row("%.10g,%.10g,%d,%.10g,%s,%s,%s,%d,%s,%d", w.start_s, w.end_s, w.group, w.region_m,
+            Cell(w.density_per_m()).c_str(), Cell(w.flow_per_s()).c_str(),
+            Cell(w.space_mean_speed_mps()).c_str(), w.crossings, Cell(w.throughput_per_s()).c_str(),
+            w.partial ? 1 : 0);
+}
+
 void RunWriter::FlushObservation() {
   // What the last Observe() added; once per observation (the monitor's Finish may follow an
   // OnStep of the same instant).
@@ -153,17 +168,8 @@ void RunWriter::FlushObservation() {
                    x.plane_axis == 0 ? "x=0" : "y=0", x.time_s, x.p_world.x(), x.p_world.y(),
                    x.p_world.z(), x.speed_desired_mps);
   }
-  for (int e : metrics_.new_closed_events()) {
-    const SeparationEvent& x = metrics_.separation_events()[e];
-    events_.Row("%d,%d,%d,%d,%.10g,%.10g,%.10g,%.10g,%.10g,0", x.drone_a, x.drone_b,
-                groups_[x.drone_a], groups_[x.drone_b], x.start_s, x.end_s, x.end_s - x.start_s,
-                x.min_distance_m, x.min_time_s);
-  }
-  for (const FlowWindow& w : metrics_.new_flow_windows()) {
-    flow_.Row("%.10g,%.10g,%d,%.10g,%s,%s,%s,%d,%s,0", w.start_s, w.end_s, w.group, w.region_m,
-              Cell(w.density_per_m()).c_str(), Cell(w.flow_per_s()).c_str(),
-              Cell(w.space_mean_speed_mps()).c_str(), w.crossings, Cell(w.throughput_per_s()).c_str());
-  }
+  for (int e : metrics_.new_closed_events()) EventRow(metrics_.separation_events()[e]);
+  for (const FlowWindow& w : metrics_.new_flow_windows()) FlowRow(w);
   series_.Commit();
   crossings_.Commit();
   events_.Commit();
@@ -430,16 +436,9 @@ std::string SummaryJson(const std::string& mode, const Config& config, const Run
 void RunWriter::Finish(const RunResult& result, const SummaryExtra& extra) {
   FlushObservation();  // the state the last period led to
   for (const SeparationEvent& x : metrics_.separation_events()) {
-    if (!x.open) continue;
-    events_.Row("%d,%d,%d,%d,%.10g,%.10g,%.10g,%.10g,%.10g,1", x.drone_a, x.drone_b,
-                groups_[x.drone_a], groups_[x.drone_b], x.start_s, x.end_s, x.end_s - x.start_s,
-                x.min_distance_m, x.min_time_s);
+    if (x.open) EventRow(x);  // still too close at the end: written last
   }
-  for (const FlowWindow& w : metrics_.open_flow_windows()) {
-    flow_.Row("%.10g,%.10g,%d,%.10g,%s,%s,%s,%d,%s,1", w.start_s, w.end_s, w.group, w.region_m,
-              Cell(w.density_per_m()).c_str(), Cell(w.flow_per_s()).c_str(),
-              Cell(w.space_mean_speed_mps()).c_str(), w.crossings, Cell(w.throughput_per_s()).c_str());
-  }
+  for (const FlowWindow& w : metrics_.open_flow_windows()) FlowRow(w);
   for (CsvFile* f : {&traj_, &solver_, &series_, &crossings_, &events_, &flow_, &comm_, &plans_, &planners_}) {
     f->Close();
   }

@@ -30,14 +30,9 @@ struct SwarmOptions {
 
 /// What the monitor records beyond the figures every run has (docs/outputs.md).
 struct MonitorOptions {
-  /// Loss-of-separation threshold [m]: pairs closer than this are events (events.csv); 0: off.
-  double separation_m = 0.1;
-  /// Flow windows [s] and the measurement region's length along the travel direction [m]
-  /// (flow.csv; core/metrics.h MetricsOptions).
-  double flow_window_s = 5.0;
-  double flow_region_m = 2.0;
-  /// The lane index over time is taken over the crossings of the last this many seconds [s].
-  double lane_window_s = 5.0;
+  /// separation_m, flow_window_s, flow_region_m, lane_window_s (core/metrics.h); its v0_mps is
+  /// not a key: MetricsOptionsOf() takes game.v0_mps.
+  MetricsOptions metrics{.separation_m = 0.1};
   /// Every this many simulated seconds, each drone's planned trajectory goes to plans.csv (the
   /// snapshots and the viewer's trails); 0: none.
   double plans_every_s = 1.0;

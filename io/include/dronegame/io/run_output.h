@@ -43,6 +43,9 @@ class CsvFile {
   std::string buffer_;
 };
 
+/// Control steps between two plans.csv snapshots (monitor.plans_every_s), 0 when off.
+int PlanEverySteps(const Config& config);
+
 /// Writes further members into the summary's top-level object (the distributed run's figures).
 using SummaryExtra = std::function<void(JsonWriter&)>;
 
@@ -77,6 +80,8 @@ class RunWriter final : public StepObserver {
 
  private:
   void FlushObservation();
+  void EventRow(const SeparationEvent& e);
+  void FlowRow(const FlowWindow& w);
   void TimeseriesRow();
   void WriteCommRow(const StepView& v);
   void WriteDrones(const std::vector<LostDrone>& lost);

@@ -15,6 +15,18 @@ for f in timeseries.csv flow.csv drones.csv events.csv plans.csv; do cmp "$tmp/a
 if cmp -s "$tmp/a/trajectories.csv" "$tmp/c/trajectories.csv"; then
   echo "FAIL: seed 2 wrote the same trajectories as seed 1"; exit 1
 fi
+# A run directory alone reproduces the run: its config.yaml (every key resolved, the seed
+# included) and manifest.json (commit, command line, the command to rerun it).
+"$bin" run "$tmp/c/config.yaml" --inprocess --out "$tmp/again" >/dev/null 2>&1
+cmp "$tmp/c/trajectories.csv" "$tmp/again/trajectories.csv" || { echo "FAIL: config.yaml of a run does not reproduce it"; exit 1; }
+/usr/bin/python3 - "$tmp/c/manifest.json" <<'PY'
+import json, sys
+m = json.load(open(sys.argv[1]))
+assert m["seed"] == "2" and m["mode"] == "inprocess", m
+assert "--set" in m["command_line"] and "scenario.seed=2" in m["command_line"], m["command_line"]
+assert m["git_commit"] and m["git_commit"] != "unknown", m["git_commit"]
+assert "seed: 2" in m["config"] and m["reproduce"].endswith("--inprocess"), m["reproduce"]
+PY
 rows=$(($(wc -l < "$tmp/a/trajectories.csv") - 1))
 [ "$rows" -eq $((20 * 40)) ] || { echo "FAIL: $rows rows, want 800"; exit 1; }
-echo "ok: identical trajectories for the same seed ($rows rows), different for another"
+echo "ok: identical trajectories and analytics for the same seed ($rows rows), different for another; config.yaml reproduces a run"

@@ -12,14 +12,14 @@ The files read are documented in docs/outputs.md.
                                         obstacles) with the separation threshold
     speed.png                           mean, minimum and along-desired speed over time
     lanes.png                           lane index of the recent crossings over time
-    flow.png                            density, flow per window; flow against density
+    flow.png                            density, flow per window at the plane; flow against density
     delay.png                           travel-time delay against free flight per drone
     solver.png                          iterations, residual, unconverged drones per period
     comm.png                            (with comm.csv) drops and prediction age per period
   sweep directory (table.csv, runs/NNNN/):
     sweep_<key>.png                     each figure of merit against the swept key: mean over
                                         seeds with the min-max spread
-    fundamental_diagram.png             flow against density over every run's windows
+    fundamental_diagram.png             flow against density over every run's occupied windows
 
 Exit codes: 0 done, 2 bad input (no such directory, nothing to plot, missing file, bad --times).
 """
@@ -234,18 +234,20 @@ def flow_plot(d, out, made):
     f = read_csv(os.path.join(d, "flow.csv"))
     fig, axes = plt.subplots(1, 2, figsize=(11, 4))
     for g in sorted(set(f["group"])) if f["_rows"] else []:
-        sel = f["group"] == g
-        mid = 0.5 * (f["window_start_s"][sel] + f["window_end_s"][sel])
-        axes[0].plot(mid, f["density_per_m"][sel], "o-", color=group_colour(g), label=f"density, group {int(g)}")
-        axes[0].plot(mid, f["flow_per_s"][sel], "s--", color=group_colour(g), label=f"flow, group {int(g)}")
-        axes[1].scatter(f["density_per_m"][sel], f["flow_per_s"][sel], color=group_colour(g), label=f"group {int(g)}")
+        group = f["group"] == g
+        plane = group & ~np.isnan(f["crossings"])  # the cell at the reference plane
+        mid = 0.5 * (f["window_start_s"][plane] + f["window_end_s"][plane])
+        axes[0].plot(mid, f["density_per_m"][plane], "o-", color=group_colour(g), label=f"density, group {int(g)}")
+        axes[0].plot(mid, f["flow_per_s"][plane], "s--", color=group_colour(g), label=f"flow, group {int(g)}")
+        axes[1].scatter(f["density_per_m"][group], f["flow_per_s"][group], s=12, color=group_colour(g),
+                        label=f"group {int(g)}")
     axes[0].set_xlabel("window centre [s]")
     axes[0].set_ylabel("density [1/m], flow [1/s]")
-    axes[0].set_title("Edie density and flow per window")
+    axes[0].set_title("Edie density and flow per window, at the plane")
     axes[0].legend(fontsize=7)
     axes[1].set_xlabel("density [drones/m]")
     axes[1].set_ylabel("flow [drones/s]")
-    axes[1].set_title("flow against density (one point per window)")
+    axes[1].set_title("flow against density (one point per window and cell)")
     save(fig, out, "flow.png", made)
 
 
@@ -395,7 +397,7 @@ def plot_sweep(d, out):
         f = read_csv(os.path.join(d, "runs", run, "flow.csv"), required=False)
         if f is None or f["_rows"] == 0:
             continue
-        full = f["partial"] == 0
+        full = (f["partial"] == 0) & (f["density_per_m"] > 0)  # whole windows with someone in them
         k = keys.index(value(key, i)) if key else 0
         colour = cmap(k / max(1, len(keys) - 1))
         ax.scatter(f["density_per_m"][full], f["flow_per_s"][full], s=10, color=colour,
@@ -403,7 +405,7 @@ def plot_sweep(d, out):
         points += int(full.sum())
     ax.set_xlabel("density [drones/m]")
     ax.set_ylabel("flow [drones/s]")
-    ax.set_title(f"fundamental diagram: {points} windows of {n} runs")
+    ax.set_title(f"fundamental diagram: {points} occupied windows of {n} runs")
     if key:
         ax.legend(fontsize=7)
     save(fig, out, "fundamental_diagram.png", made)

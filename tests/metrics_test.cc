@@ -226,6 +226,39 @@ TEST(RunMetrics, EdieFlowWindowsOfASteadyPlatoon) {
   EXPECT_TRUE(std::isnan(q[1]));
 }
 
+// The same platoon over three 2 m cells from x = -3 to 3: every cell sees the steady stream; only
+// the middle one (holding the plane) counts crossings.
+TEST(RunMetrics, FlowCellsAlongTheDirectionOfTravel) {
+  Scenario sc;
+  sc.obstacles.ground_plane = false;
+  for (int i = 0; i < 60; ++i) {
+    DroneSetup d;
+    d.desired = DesiredVelocity::Direction(Vec3(1, 0, 0));
+    d.initial = {Vec3(-2.05 - 0.5 * i, 0, 1), Vec3(1, 0, 0)};
+    sc.drones.push_back(d);
+  }
+  RunMetrics m(sc, {.flow_window_s = 5.0, .flow_region_m = 2.0, .flow_cells = 3});
+  std::vector<DroneState> x(60);
+  for (int q = 0; q <= 250; ++q) {
+    const double t = 0.1 * q;
+    for (int i = 0; i < 60; ++i) x[i] = {sc.drones[i].initial.p_world + Vec3(t, 0, 0), Vec3(1, 0, 0)};
+    m.Observe(t, x);
+  }
+  ASSERT_EQ(m.flow_windows().size(), 15u);  // 5 windows x 1 group x 3 cells
+  for (const FlowWindow& w : m.flow_windows()) {
+    EXPECT_DOUBLE_EQ(w.cell_start_m, -3.0 + 2.0 * w.cell);
+    EXPECT_EQ(w.crossings >= 0, w.cell == 1);
+    if (w.start_s < 5.0) continue;
+    EXPECT_NEAR(w.density_per_m(), 2.0, 0.02) << w.cell << " " << w.start_s;
+    EXPECT_NEAR(w.flow_per_s(), 2.0, 0.02);
+    if (w.cell == 1) {
+      EXPECT_NEAR(w.throughput_per_s(), 2.0, 1e-12);
+    } else {
+      EXPECT_TRUE(std::isnan(w.throughput_per_s()));
+    }
+  }
+}
+
 TEST(LaneIndex, LanesOneMixedBelowZeroSingleLabelUndefined) {
   std::vector<Vec2> points;
   std::vector<int> lanes, alternating;

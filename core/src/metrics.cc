@@ -71,8 +71,9 @@ RunMetrics::RunMetrics(const Scenario& scenario, const MetricsOptions& options)
       min_between_groups_m_(kInf),
       min_obstacle_m_(kInf),
       options_(options) {
-  DG_CHECK(options.flow_window_s > 0.0 && options.flow_region_m > 0.0 && options.lane_window_s > 0.0,
-           "metrics: flow window, flow region and lane window must be > 0");
+  DG_CHECK(options.flow_window_s > 0.0 && options.flow_region_m > 0.0 && options.lane_window_s > 0.0 &&
+               options.flow_cells >= 1,
+           "metrics: flow window, flow region and lane window must be > 0, flow cells >= 1");
   const std::size_t n = scenario.drones.size();
   for (const DroneSetup& d : scenario.drones) groups_ = std::max(groups_, d.group + 1);
   drones_.resize(n);
@@ -255,13 +256,20 @@ void RunMetrics::ObserveLanes(double t_s) {
 void RunMetrics::ObserveFlow(double t_s) {
   // The state at prev_t_ stands for the interval [prev_t_, t_s), split at window boundaries.
   const double w = options_.flow_window_s;
-  const double half = 0.5 * options_.flow_region_m;
+  const double len = options_.flow_region_m;
+  const int cells = options_.flow_cells;
+  const int plane_cell = cells / 2;  // begins at the plane (even) or holds it (odd)
+  const double first_start = -0.5 * cells * len;
   auto window_of = [w](double t) { return static_cast<std::size_t>(std::floor(t / w + 1e-9)); };
   auto slot = [&](std::size_t k) -> std::vector<FlowWindow>& {
     while (acc_.size() <= k) {
       const double start = static_cast<double>(acc_.size()) * w;
-      std::vector<FlowWindow> g(groups_);
-      for (int q = 0; q < groups_; ++q) g[q] = {start, start + w, q, options_.flow_region_m, 0.0, 0.0, 0, false};
+      std::vector<FlowWindow> g;
+      for (int q = 0; q < groups_; ++q) {
+        for (int c = 0; c < cells; ++c) {
+          g.push_back({start, start + w, q, c, first_start + c * len, len, 0.0, 0.0, c == plane_cell ? 0 : -1, false});
+        }
+      }
       acc_.push_back(std::move(g));
     }
     return acc_[k];
@@ -274,14 +282,16 @@ void RunMetrics::ObserveFlow(double t_s) {
     for (std::size_t i = 0; i < prev_.size(); ++i) {
       const DroneSetup& d = scenario_.drones[i];
       const Vec3& p = prev_[i].p_world;
-      if (std::abs(p[d.plane_axis]) >= half) continue;
-      g[d.group].time_in_region_s += dt;
-      g[d.group].distance_in_region_m += prev_[i].v_world.dot(d.desired.UnitAt(p)) * dt;
+      const double c = std::floor((PlaneCoordinate(d, p) - first_start) / len);
+      if (!(c >= 0.0 && c < cells)) continue;
+      FlowWindow& f = g[d.group * cells + static_cast<int>(c)];
+      f.time_in_region_s += dt;
+      f.distance_in_region_m += prev_[i].v_world.dot(d.desired.UnitAt(p)) * dt;
     }
     if (b <= a) break;
     a = b;
   }
-  for (const Crossing& c : new_crossings()) ++slot(window_of(c.time_s))[c.group].crossings;
+  for (const Crossing& c : new_crossings()) ++slot(window_of(c.time_s))[c.group * cells + plane_cell].crossings;
   new_windows_from_ = windows_.size();
   while (closed_windows_ < acc_.size() && acc_[closed_windows_][0].end_s <= t_s + 1e-9) {
     for (const FlowWindow& f : acc_[closed_windows_]) windows_.push_back(f);

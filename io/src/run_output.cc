@@ -124,7 +124,7 @@ RunWriter::RunWriter(const std::string& dir, const Config& config, const Scenari
   events_.Open(dir + "/events.csv",
                "drone_a,drone_b,group_a,group_b,start_s,end_s,duration_s,min_distance_m,min_time_s,open");
   flow_.Open(dir + "/flow.csv",
-             "window_start_s,window_end_s,group,region_m,density_per_m,flow_per_s,"
+             "window_start_s,window_end_s,group,cell,cell_start_m,region_m,density_per_m,flow_per_s,"
              "space_mean_speed_mps,crossings,throughput_per_s,partial");
   // A run killed before its first checkpoint still says it did not complete.
   RunResult none;
@@ -151,10 +151,11 @@ void RunWriter::EventRow(const SeparationEvent& x) {
 }
 
 void RunWriter::FlowRow(const FlowWindow& w) {
-  flow_.Row("%.10g,%.10g,%d,%.10g,%s,%s,%s,%d,%s,%d", w.start_s, w.end_s, w.group, w.region_m,
-            Cell(w.density_per_m()).c_str(), Cell(w.flow_per_s()).c_str(),
-            Cell(w.space_mean_speed_mps()).c_str(), w.crossings, Cell(w.throughput_per_s()).c_str(),
-            w.partial ? 1 : 0);
+  flow_.Row("%.10g,%.10g,%d,%d,%.10g,%.10g,%s,%s,%s,%s,%s,%d", w.start_s, w.end_s, w.group, w.cell,
+            w.cell_start_m, w.region_m, Cell(w.density_per_m()).c_str(), Cell(w.flow_per_s()).c_str(),
+            Cell(w.space_mean_speed_mps()).c_str(),
+            w.crossings >= 0 ? std::to_string(w.crossings).c_str() : "",
+            Cell(w.throughput_per_s()).c_str(), w.partial ? 1 : 0);
 }
 
 void RunWriter::FlushObservation() {
@@ -350,6 +351,7 @@ std::string SummaryJson(const std::string& mode, const Config& config, const Run
   j.BeginObject("flow");
   j.Field("window_s", m.options().flow_window_s);
   j.Field("region_m", m.options().flow_region_m);
+  j.Field("cells", m.options().flow_cells);
   j.BeginArray("throughput_per_s_by_group");
   for (double q : m.throughput_per_group()) j.Value(q);
   j.EndArray();

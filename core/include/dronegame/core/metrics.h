@@ -43,6 +43,9 @@ struct MetricsOptions {
   /// Length along the direction of travel of the measurement region centred on each group's
   /// reference plane [m], > 0 (Edie's definitions over region x window).
   double flow_region_m = 2.0;
+  /// Number of such regions (cells), one after the other along the direction of travel, the
+  /// plane at the middle (between two cells for an even number), >= 1: upstream cells see a queue.
+  int flow_cells = 1;
   /// The lane index over time is taken over the crossings of the last lane_window_s [s], > 0.
   double lane_window_s = 5.0;
   /// Desired speed v0 [m/s]: free flight to the reference plane takes distance / v0.
@@ -75,23 +78,27 @@ struct DroneFigures {
   double free_flight_time_s = 0.0;
 };
 
-/// Edie's generalised definitions over one group's measurement region and one time window:
+/// Edie's generalised definitions over one group's measurement region (cell) and one time window:
 /// density = drone-seconds in the region / (length x window), flow = drone-metres travelled
 /// (along the desired direction) in it / (length x window), space-mean speed = flow / density.
 struct FlowWindow {
   double start_s = 0.0, end_s = 0.0;
   int group = 0;
-  double region_m = 0.0;
+  int cell = 0;               ///< 0 the most upstream
+  double cell_start_m = 0.0;  ///< where the cell begins, along the travel direction from the plane
+  double region_m = 0.0;      ///< the cell's length
   double time_in_region_s = 0.0;      ///< drone-seconds
   double distance_in_region_m = 0.0;  ///< drone-metres along the desired direction
-  int crossings = 0;                  ///< reference-plane crossings in the window
+  /// Reference-plane crossings in the window, counted in the cell that begins at or holds the
+  /// plane; -1 in the others (not applicable).
+  int crossings = 0;
   bool partial = false;               ///< the run ended inside it
   double density_per_m() const { return time_in_region_s / (region_m * (end_s - start_s)); }
   double flow_per_s() const { return distance_in_region_m / (region_m * (end_s - start_s)); }
   double space_mean_speed_mps() const {
     return time_in_region_s > 0.0 ? distance_in_region_m / time_in_region_s : std::nan("");
   }
-  double throughput_per_s() const { return crossings / (end_s - start_s); }
+  double throughput_per_s() const { return crossings >= 0 ? crossings / (end_s - start_s) : std::nan(""); }
 };
 
 /// Segregation of labelled points in a plane: the share of points whose nearest neighbour has the
@@ -178,7 +185,7 @@ class RunMetrics {
   std::vector<DroneFigures> drones_;
   std::vector<int> crossing_of_;  // index into crossings_ or -1
   std::vector<FlowWindow> windows_;
-  std::vector<std::vector<FlowWindow>> acc_;  // [window][group], closed ones too
+  std::vector<std::vector<FlowWindow>> acc_;  // [window][group x cells + cell], closed ones too
   std::size_t closed_windows_ = 0;
   std::size_t new_windows_from_ = 0;
   std::vector<int> closed_now_;

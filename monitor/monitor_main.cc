@@ -112,7 +112,7 @@ class Monitor {
     result.comm_active = world_counters_.comm_active();
     result.comm = CommStatsOf(world_counters_);
     for (const msg::LostEvent& e : lost_) {
-      result.lost.push_back({e.drone(), static_cast<int>(e.seq()), e.stamp_s(), e.reason()});
+      result.lost.push_back({e.drone(), static_cast<int>(e.seq()), e.stamp_s(), e.reason(), e.participant()});
     }
     result.wall_time_s = Seconds(Clock::now() - t0).count();
     result.sim_time_s = result.steps * config_.control.period_s;
@@ -273,17 +273,6 @@ class Monitor {
     j.Field("mean_relay_age_s", commands_ ? relay_age_sum_ / static_cast<double>(commands_) : 0.0);
     j.Field("mean_planner_solve_s", commands_ ? solve_sum_ / static_cast<double>(commands_) : 0.0);
     j.Field("max_planner_solve_s", max_solve_);
-    j.BeginArray("lost_planners");
-    for (const msg::LostEvent& e : lost_) {
-      j.BeginObject();
-      j.Field("drone", static_cast<long long>(e.drone()));
-      j.Field("participant", e.participant());
-      j.Field("step", static_cast<long long>(e.seq()));
-      j.Field("time_s", e.stamp_s());
-      j.Field("reason", e.reason());
-      j.EndObject();
-    }
-    j.EndArray();
     j.EndObject();
   }
 

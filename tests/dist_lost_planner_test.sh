@@ -20,7 +20,8 @@ set +e; wait "$launcher"; rc=$?; set -e
 grep -q "planner-3 (pid $victim) failed: killed by signal 9" "$tmp/log" || { echo "FAIL: launcher did not name planner-3"; cat "$tmp/log"; exit 1; }
 s="$tmp/r/summary.json"
 grep -q '"complete": true' "$s" || { echo "FAIL: run did not complete"; exit 1; }
-grep -A3 '"lost_planners"' "$s" | grep -q '"drone": 3' || { echo "FAIL: no lost event for drone 3"; cat "$s"; exit 1; }
+grep -A3 '"lost_drones"' "$s" | grep -q '"drone": 3' || { echo "FAIL: no lost event for drone 3"; cat "$s"; exit 1; }
+grep -q '"participant": "planner-' "$s" || { echo "FAIL: the lost drone does not name its planner process"; cat "$s"; exit 1; }
 grep -q '"participant": "planner-3"' "$s"
 lost_t=$(json_number "$s" time_s)
 # Lockstep: simulated time stands still while the world waits for the dead planner, so the loss

@@ -62,7 +62,7 @@ RunResult RunInProcess(const Scenario& scenario, const GameParams& game,
       for (int i = 0; i < n; ++i) {
         if (!dead[i] && medium.Crashed(i, t)) {
           dead[i] = true;
-          result.lost.push_back({i, s, t, "crash (comm.crash)"});
+          result.lost.push_back({i, s, t, "crash (comm.crash)", ""});
         }
         active[i] = !dead[i];
         observed[i] = medium.ObserveOwn(i, s, states[i]);

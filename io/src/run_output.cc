@@ -427,6 +427,7 @@ std::string SummaryJson(const std::string& mode, const Config& config, const Run
     j.Field("step", l.step);
     j.Field("time_s", l.t_s);
     j.Field("reason", l.reason);
+    j.Field("participant", l.participant);
     j.EndObject();
   }
   j.EndArray();

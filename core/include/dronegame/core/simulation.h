@@ -69,6 +69,7 @@ struct LostDrone {
   int step = 0;
   double t_s = 0.0;
   std::string reason;
+  std::string participant;  ///< the planner process's DDS participant (distributed); empty in-process
 };
 
 struct RunResult {

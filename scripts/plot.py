@@ -196,8 +196,14 @@ def min_distance_plot(d, out, ts, summary, made):
         ax.axhline(sep, color="red", ls="--", lw=1, label=f"separation {sep:g} m")
     ax.set_xlabel("t [s]")
     ax.set_ylabel("distance [m]")
-    ax.set_yscale("log")
-    ax.set_title(f"minimum distance over time ({summary['separation']['events']} loss-of-separation events)")
+    shown = np.concatenate([ts[k] for k in ("min_distance_m", "min_distance_between_groups_m", "min_obstacle_distance_m")])
+    if np.nanmin(shown) > 0:  # log scale unless a drone is inside an obstacle (negative distance)
+        ax.set_yscale("log")
+    else:
+        ax.axhline(0.0, color="0.3", lw=0.8)
+    obstacle = summary.get("obstacle_events", {}).get("events", 0)
+    ax.set_title(f"minimum distance over time ({summary['separation']['events']} loss-of-separation, "
+                 f"{obstacle} obstacle events)")
     ax.legend(fontsize=8)
     save(fig, out, "min_distance.png", made)
 

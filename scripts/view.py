@@ -140,6 +140,7 @@ def main():
         ("min distance to obstacles [m]", summary.get("min_obstacle_distance_m")),
         (f"loss-of-separation events (< {fmt(sep.get('threshold_m'))} m)", sep.get("events")),
         ("worst separation [m]", worst.get("min_distance_m")),
+        ("obstacle events (inside, or below the clearance)", summary.get("obstacle_events", {}).get("events")),
         ("avg speed along desired [m/s]", summary.get("avg_speed_desired_mps")),
         ("passage speed [m/s]", summary.get("mean_passage_speed_mps")),
         ("mean delay [s]", summary.get("mean_delay_s")),

@@ -9,6 +9,7 @@ import csv
 import json
 import math
 import os
+import re
 import sys
 
 WORDS = {"termination": {"converged", "max_iterations", "diverged"}, "plane": {"x=0", "y=0"},
@@ -29,6 +30,8 @@ def check_csv(path):
             raise ValueError(f"line {n}: {len(row)} cells, header has {len(header)}")
         for name, cell in zip(header, row):
             if cell == "" or cell in WORDS.get(name, ()):
+                continue
+            if name == "obstacle" and (cell == "ground" or re.fullmatch(r"cylinder \d+", cell)):
                 continue
             value = float(cell)
             if math.isnan(value):

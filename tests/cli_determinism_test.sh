@@ -11,7 +11,7 @@ args=(--inprocess --set scenario.drones=20 --set sim.duration_s=4)
 cmp "$tmp/a/trajectories.csv" "$tmp/b/trajectories.csv"
 cmp "$tmp/a/crossings.csv" "$tmp/b/crossings.csv"
 cmp "$tmp/a/config.yaml" "$tmp/b/config.yaml"
-for f in timeseries.csv flow.csv drones.csv events.csv plans.csv; do cmp "$tmp/a/$f" "$tmp/b/$f"; done
+for f in timeseries.csv flow.csv drones.csv events.csv obstacle_events.csv plans.csv; do cmp "$tmp/a/$f" "$tmp/b/$f"; done
 if cmp -s "$tmp/a/trajectories.csv" "$tmp/c/trajectories.csv"; then
   echo "FAIL: seed 2 wrote the same trajectories as seed 1"; exit 1
 fi

@@ -22,7 +22,7 @@ check() {
   # The monitor's analytics from the world's frames equal the in-process run's (docs/outputs.md).
   /usr/bin/python3 "$src/tests/check_run_dir.py" "$tmp/$name.dist" > /dev/null
   local f
-  for f in timeseries.csv flow.csv crossings.csv events.csv drones.csv plans.csv; do
+  for f in timeseries.csv flow.csv crossings.csv events.csv obstacle_events.csv drones.csv plans.csv; do
     csv_close "$tmp/$name.ref/$f" "$tmp/$name.dist/$f" 1e-9 > /dev/null || { echo "FAIL: $name $f differs"; exit 1; }
   done
   echo "ok: $name distributed == in-process"

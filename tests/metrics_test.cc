@@ -175,6 +175,48 @@ TEST(RunMetrics, ObstacleDistanceSeriesIsTheSignedDistanceOfTheClosestDrone) {
   EXPECT_NEAR(m.drones()[0].min_obstacle_distance_m, 1.0, 1e-12);
 }
 
+// A drone along y = 0.5 at 1 m/s through a cylinder of radius 1 at the origin: the signed distance
+// sqrt(x^2 + 0.25) - 1 is negative for |x| < sqrt(0.75), x = -3 + t, deepest (-0.5) at t = 3.
+// The ground, 1 m below, is one event with clearance 1.5 m (the whole run), none with 0.
+TEST(RunMetrics, ObstacleEventsOfAPenetrationAndOfTheClearance) {
+  Scenario sc;
+  sc.obstacles.ground_plane = true;
+  sc.obstacles.cylinders.push_back({0.0, 0.0, 1.0});
+  DroneSetup d;
+  d.desired = DesiredVelocity::Direction(Vec3(1, 0, 0));
+  sc.drones.push_back(d);
+  RunMetrics inside(sc), clearance(sc, {.obstacle_clearance_m = 1.5});
+  int closed_at = -1;
+  for (int q = 0; q <= 60; ++q) {
+    const double t = 0.1 * q;
+    const std::vector<DroneState> x = {{Vec3(-3 + t, 0.5, 1), Vec3(1, 0, 0)}};
+    inside.Observe(t, x);
+    clearance.Observe(t, x);
+    if (!inside.new_closed_obstacle_events().empty()) closed_at = q;
+  }
+  ASSERT_EQ(inside.obstacle_events().size(), 1u);
+  const ObstacleEvent& e = inside.obstacle_events()[0];
+  const double half = std::sqrt(0.75);
+  EXPECT_EQ(sc.obstacles.Name(e.obstacle), "cylinder 0");
+  EXPECT_NEAR(e.start_s, 3.0 - half, 2e-3);  // linear between instants: O(dt^2) off the curve
+  EXPECT_NEAR(e.end_s, 3.0 + half, 2e-3);
+  EXPECT_NEAR(e.min_distance_m, -0.5, 1e-12);
+  EXPECT_NEAR(e.min_time_s, 3.0, 1e-9);
+  EXPECT_FALSE(e.open);
+  EXPECT_EQ(closed_at, 39);  // out again at 3.866 s, seen at the instant 3.9 s
+  // Clearance 1.5: the ground (1 m away all along) is one open event from t = 0; the cylinder one
+  // longer event (|x| < sqrt(2.5^2 - 0.25)).
+  ASSERT_EQ(clearance.obstacle_events().size(), 2u);
+  const ObstacleEvent& g = clearance.obstacle_events()[0];
+  EXPECT_EQ(sc.obstacles.Name(g.obstacle), "ground");
+  EXPECT_DOUBLE_EQ(g.start_s, 0.0);
+  EXPECT_TRUE(g.open);
+  EXPECT_NEAR(g.min_distance_m, 1.0, 1e-12);
+  const ObstacleEvent& c = clearance.obstacle_events()[1];
+  EXPECT_NEAR(c.start_s, 3.0 - std::sqrt(6.0), 2e-3);
+  EXPECT_NEAR(c.end_s, 3.0 + std::sqrt(6.0), 2e-3);
+}
+
 // A platoon at spacing 0.5 m and 1 m/s through the 2 m region: density 2 /m, flow 2 /s,
 // space-mean speed 1 m/s, 2 crossings per second (Edie's definitions, a steady stream).
 TEST(RunMetrics, EdieFlowWindowsOfASteadyPlatoon) {

@@ -205,6 +205,7 @@ void RunMetrics::Observe(double t_s, std::span<const DroneState> states) {
   now.min_speed_mps = n ? speed_min : nan;
   now.mean_speed_desired_mps = n ? speed_desired_sum / n : nan;
   if (options_.separation_m > 0.0) ObserveSeparation(t_s, states);
+  ObserveObstacles(t_s, states);
   now.separation_open = static_cast<int>(open_events_.size());
   new_from_ = crossings_.size();
   if (has_prev_) {
@@ -235,6 +236,50 @@ void RunMetrics::Observe(double t_s, std::span<const DroneState> states) {
   prev_.assign(states.begin(), states.end());
   prev_t_ = t_s;
   has_prev_ = true;
+}
+
+void RunMetrics::ObserveObstacles(double t_s, std::span<const DroneState> states) {
+  obstacle_closed_now_.clear();
+  const int m = scenario_.obstacles.count();
+  if (m == 0) return;
+  const int n = static_cast<int>(states.size());
+  const double clear = options_.obstacle_clearance_m;
+  if (obstacle_d_.empty()) {
+    obstacle_d_.assign(static_cast<std::size_t>(n) * m, kInf);
+    obstacle_open_.assign(static_cast<std::size_t>(n) * m, -1);
+  }
+  // Where the signed distance, linear between the last instant and this one, equals the clearance.
+  auto cross = [&](double d0, double d1) {
+    return has_prev_ && d1 != d0 ? prev_t_ + (clear - d0) / (d1 - d0) * (t_s - prev_t_) : t_s;
+  };
+  for (int i = 0; i < n; ++i) {
+    for (int k = 0; k < m; ++k) {
+      const std::size_t q = static_cast<std::size_t>(i) * m + k;
+      const double d = scenario_.obstacles.SignedDistanceTo(k, states[i].p_world);
+      const double before = obstacle_d_[q];
+      obstacle_d_[q] = d;
+      int& open = obstacle_open_[q];
+      if (open < 0 && d < clear) {
+        open = static_cast<int>(obstacle_events_.size());
+        const double start = std::isfinite(before) ? cross(before, d) : t_s;
+        obstacle_events_.push_back({i, k, start, t_s, d, t_s, true});
+      } else if (open >= 0) {
+        ObstacleEvent& e = obstacle_events_[open];
+        if (d < clear) {
+          e.end_s = t_s;
+          if (d < e.min_distance_m) {
+            e.min_distance_m = d;
+            e.min_time_s = t_s;
+          }
+        } else {
+          e.end_s = cross(before, d);
+          e.open = false;
+          obstacle_closed_now_.push_back(open);
+          open = -1;
+        }
+      }
+    }
+  }
 }
 
 void RunMetrics::ObserveLanes(double t_s) {

@@ -24,4 +24,14 @@ double Obstacles::MinSignedDistance(const Vec3& p) const {
   return d;
 }
 
+double Obstacles::SignedDistanceTo(int k, const Vec3& p) const {
+  if (ground_plane && k == 0) return p.z();
+  return SignedDistance(cylinders.at(k - (ground_plane ? 1 : 0)), p, nullptr);
+}
+
+std::string Obstacles::Name(int k) const {
+  if (ground_plane && k == 0) return "ground";
+  return "cylinder " + std::to_string(k - (ground_plane ? 1 : 0));
+}
+
 }  // namespace dronegame

@@ -136,6 +136,7 @@ void Visit(A& a, Config& c) {
     a.Double("flow_region_m", &m.flow_region_m, kPositive);
     a.Int("flow_cells", &m.flow_cells, 1, 1000);
     a.Double("lane_window_s", &m.lane_window_s, kPositive);
+    a.Double("obstacle_clearance_m", &m.obstacle_clearance_m, kNonNegative);
     a.Double("plans_every_s", &c.monitor.plans_every_s, kNonNegative);
     a.Double("checkpoint_every_s", &c.monitor.checkpoint_every_s, kPositive);
   });

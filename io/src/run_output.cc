@@ -97,7 +97,8 @@ int PlanEverySteps(const Config& config) {
 
 RunWriter::RunWriter(const std::string& dir, const Config& config, const Scenario& scenario,
                      const RunMetrics& metrics, const std::string& mode, bool write_trajectories)
-    : dir_(dir), config_(config), metrics_(metrics), mode_(mode), wall_start_s_(WallSeconds()) {
+    : dir_(dir), config_(config), metrics_(metrics), mode_(mode), scenario_(scenario),
+      wall_start_s_(WallSeconds()) {
   for (const DroneSetup& d : scenario.drones) groups_.push_back(d.group);
   MakeDirectories(dir);
   WriteFile(dir + "/config.yaml", DumpConfig(config));
@@ -123,6 +124,8 @@ RunWriter::RunWriter(const std::string& dir, const Config& config, const Scenari
   crossings_.Open(dir + "/crossings.csv", "drone,group,plane,time_s,x_m,y_m,z_m,speed_desired_mps");
   events_.Open(dir + "/events.csv",
                "drone_a,drone_b,group_a,group_b,start_s,end_s,duration_s,min_distance_m,min_time_s,open");
+  obstacle_events_.Open(dir + "/obstacle_events.csv",
+                        "drone,group,obstacle,start_s,end_s,duration_s,min_distance_m,min_time_s,open");
   flow_.Open(dir + "/flow.csv",
              "window_start_s,window_end_s,group,cell,cell_start_m,region_m,density_per_m,flow_per_s,"
              "space_mean_speed_mps,crossings,throughput_per_s,partial");
@@ -150,6 +153,12 @@ void RunWriter::EventRow(const SeparationEvent& x) {
               x.min_distance_m, x.min_time_s, x.open ? 1 : 0);
 }
 
+void RunWriter::ObstacleEventRow(const ObstacleEvent& x) {
+  obstacle_events_.Row("%d,%d,%s,%.10g,%.10g,%.10g,%.10g,%.10g,%d", x.drone, groups_[x.drone],
+                       scenario_.obstacles.Name(x.obstacle).c_str(), x.start_s, x.end_s,
+                       x.end_s - x.start_s, x.min_distance_m, x.min_time_s, x.open ? 1 : 0);
+}
+
 void RunWriter::FlowRow(const FlowWindow& w) {
   flow_.Row("%.10g,%.10g,%d,%d,%.10g,%.10g,%s,%s,%s,%s,%s,%d", w.start_s, w.end_s, w.group, w.cell,
             w.cell_start_m, w.region_m, Cell(w.density_per_m()).c_str(), Cell(w.flow_per_s()).c_str(),
@@ -170,10 +179,12 @@ void RunWriter::FlushObservation() {
                    x.p_world.z(), x.speed_desired_mps);
   }
   for (int e : metrics_.new_closed_events()) EventRow(metrics_.separation_events()[e]);
+  for (int e : metrics_.new_closed_obstacle_events()) ObstacleEventRow(metrics_.obstacle_events()[e]);
   for (const FlowWindow& w : metrics_.new_flow_windows()) FlowRow(w);
   series_.Commit();
   crossings_.Commit();
   events_.Commit();
+  obstacle_events_.Commit();
   flow_.Commit();
 }
 
@@ -309,6 +320,7 @@ std::vector<Figure> RunFigures(const RunResult& result, const RunMetrics& m) {
       {"separation_events", static_cast<double>(m.separation_events().size())},
       {"separation_total_s", m.separation_total_s()},
       {"worst_separation_m", worst ? worst->min_distance_m : std::nan("")},
+      {"obstacle_events", static_cast<double>(m.obstacle_events().size())},
       {"mean_iterations", m.mean_iterations()},
       {"max_residual", m.max_residual()},
       {"unconverged_steps", static_cast<double>(m.unconverged_steps())},
@@ -420,6 +432,28 @@ std::string SummaryJson(const std::string& mode, const Config& config, const Run
     j.Null("worst");
   }
   j.EndObject();
+  // Drones closer to an obstacle than monitor.obstacle_clearance_m (obstacle_events.csv).
+  j.BeginObject("obstacle_events");
+  j.Field("clearance_m", m.options().obstacle_clearance_m);
+  j.Field("events", static_cast<long long>(m.obstacle_events().size()));
+  double inside = 0.0;
+  const ObstacleEvent* deepest = nullptr;
+  for (const ObstacleEvent& e : m.obstacle_events()) {
+    inside += e.end_s - e.start_s;
+    if (!deepest || e.min_distance_m < deepest->min_distance_m) deepest = &e;
+  }
+  j.Field("total_duration_s", inside);
+  if (deepest) {
+    j.BeginObject("worst");
+    j.Field("drone", deepest->drone);
+    j.Field("obstacle", m.scenario().obstacles.Name(deepest->obstacle));
+    j.Field("min_distance_m", deepest->min_distance_m);
+    j.Field("min_time_s", deepest->min_time_s);
+    j.EndObject();
+  } else {
+    j.Null("worst");
+  }
+  j.EndObject();
   j.BeginArray("lost_drones");
   for (const LostDrone& l : result.lost) {
     j.BeginObject();
@@ -441,8 +475,12 @@ void RunWriter::Finish(const RunResult& result, const SummaryExtra& extra) {
   for (const SeparationEvent& x : metrics_.separation_events()) {
     if (x.open) EventRow(x);  // still too close at the end: written last
   }
+  for (const ObstacleEvent& x : metrics_.obstacle_events()) {
+    if (x.open) ObstacleEventRow(x);
+  }
   for (const FlowWindow& w : metrics_.open_flow_windows()) FlowRow(w);
-  for (CsvFile* f : {&traj_, &solver_, &series_, &crossings_, &events_, &flow_, &comm_, &plans_, &planners_}) {
+  for (CsvFile* f : {&traj_, &solver_, &series_, &crossings_, &events_, &obstacle_events_, &flow_,
+                     &comm_, &plans_, &planners_}) {
     f->Close();
   }
   WriteDrones(result.lost);

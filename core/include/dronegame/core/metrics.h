@@ -46,6 +46,8 @@ struct MetricsOptions {
   /// Number of such regions (cells), one after the other along the direction of travel, the
   /// plane at the middle (between two cells for an even number), >= 1: upstream cells see a queue.
   int flow_cells = 1;
+  /// Obstacle events below this signed distance to a surface [m], >= 0 (0: penetrations).
+  double obstacle_clearance_m = 0.0;
   /// The lane index over time is taken over the crossings of the last lane_window_s [s], > 0.
   double lane_window_s = 5.0;
   /// Desired speed v0 [m/s]: free flight to the reference plane takes distance / v0.
@@ -107,6 +109,18 @@ struct FlowWindow {
 /// NaN with fewer than two labels, or with one point per label.
 double LaneIndex(std::span<const Vec2> points, std::span<const int> labels);
 
+/// A drone closer to an obstacle's surface than the clearance (inside it when the clearance is
+/// 0): the collision the soft obstacle cost does not rule out. The signed distance is taken at the
+/// control instants; start and end are interpolated linearly between them.
+struct ObstacleEvent {
+  int drone = 0;
+  int obstacle = 0;  ///< Obstacles::Name(obstacle)
+  double start_s = 0.0, end_s = 0.0;
+  double min_distance_m = 0.0;  ///< the smallest signed distance reached (negative: depth inside)
+  double min_time_s = 0.0;
+  bool open = false;
+};
+
 class RunMetrics {
  public:
   explicit RunMetrics(const Scenario& scenario, const MetricsOptions& options = {});
@@ -129,12 +143,16 @@ class RunMetrics {
   /// Crossings recorded by the last Observe() call.
   std::span<const Crossing> new_crossings() const;
 
+  const Scenario& scenario() const { return scenario_; }
   double separation_m() const { return options_.separation_m; }
   const MetricsOptions& options() const { return options_; }
   const std::vector<SeparationEvent>& separation_events() const { return events_; }
   /// Summed duration of all events, and the event with the smallest distance (nullptr if none).
   double separation_total_s() const;
   const SeparationEvent* worst_separation() const;
+  const std::vector<ObstacleEvent>& obstacle_events() const { return obstacle_events_; }
+  /// Obstacle events that ended at the last Observe() call (indices into obstacle_events()).
+  std::span<const int> new_closed_obstacle_events() const { return obstacle_closed_now_; }
   /// Events that ended at the last Observe() call (indices into separation_events()).
   std::span<const int> new_closed_events() const { return closed_now_; }
 
@@ -190,6 +208,11 @@ class RunMetrics {
   std::size_t new_windows_from_ = 0;
   std::vector<int> closed_now_;
   void ObserveFlow(double t_s);
+  void ObserveObstacles(double t_s, std::span<const DroneState> states);
+  std::vector<ObstacleEvent> obstacle_events_;
+  std::vector<double> obstacle_d_;   // [drone x obstacle] signed distance at the last instant
+  std::vector<int> obstacle_open_;   // [drone x obstacle] index of the open event, or -1
+  std::vector<int> obstacle_closed_now_;
   void ObserveLanes(double t_s);
   std::vector<SeparationEvent> events_;
   std::unordered_map<long long, int> open_events_;  // pair key -> index in events_

@@ -5,6 +5,7 @@
 // obstacle's nearest point, as in method.md section 3. Inside (d < 0) the cost continues linearly,
 // beta1 (1 - d/d1), so it stays finite however deep a predicted trajectory cuts in (cost.cc).
 
+#include <string>
 #include <vector>
 
 #include "dronegame/core/types.h"
@@ -25,6 +26,11 @@ struct Obstacles {
   bool empty() const { return cylinders.empty() && !ground_plane; }
   /// Smallest signed distance from p to any obstacle surface (+inf when there are none).
   double MinSignedDistance(const Vec3& p) const;
+  /// The obstacles one by one, k = 0 .. count() - 1: the ground (if any) first, then the cylinders.
+  int count() const { return static_cast<int>(cylinders.size()) + (ground_plane ? 1 : 0); }
+  double SignedDistanceTo(int k, const Vec3& p) const;
+  /// "ground" or "cylinder N" (N: index into cylinders).
+  std::string Name(int k) const;
 };
 
 /// Signed distance from p to the cylinder's surface and its gradient (unit, horizontal).

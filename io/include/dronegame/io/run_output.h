@@ -81,6 +81,7 @@ class RunWriter final : public StepObserver {
  private:
   void FlushObservation();
   void EventRow(const SeparationEvent& e);
+  void ObstacleEventRow(const ObstacleEvent& e);
   void FlowRow(const FlowWindow& w);
   void TimeseriesRow();
   void WriteCommRow(const StepView& v);
@@ -92,7 +93,8 @@ class RunWriter final : public StepObserver {
   const RunMetrics& metrics_;
   std::string mode_;
   std::vector<int> groups_;
-  CsvFile traj_, solver_, series_, crossings_, events_, flow_, comm_, plans_, planners_;
+  CsvFile traj_, solver_, series_, crossings_, events_, obstacle_events_, flow_, comm_, plans_, planners_;
+  const Scenario& scenario_;
   int flushed_samples_ = 0;
   int plan_every_steps_ = 0;
   double next_checkpoint_s_ = 0.0;

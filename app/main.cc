@@ -34,8 +34,9 @@ namespace {
 constexpr const char* kUsage = R"(usage:
   dronegame run CONFIG [--out DIR] [--set section.key=value ...]
       Run a scenario distributed: a world, a monitor and one planner process per drone
-      (swarm.drones_per_process per process) over Fast DDS on loopback. Writes DIR/summary.json,
-      trajectories.csv, solver.csv, crossings.csv, config.yaml and DIR/logs/ (DIR: runs/NAME).
+      (swarm.drones_per_process per process) over Fast DDS on loopback. Writes the run directory
+      DIR (default runs/NAME): manifest.json, config.yaml, summary.json, the CSV logs
+      (trajectories, plans, time series, events, flow, solver, ...; docs/outputs.md), DIR/logs/.
   dronegame run CONFIG --inprocess [--out DIR] [--set section.key=value ...]
       The same run with every drone in this process (the centralised reference).
   dronegame sweep SWEEP.yaml [--out DIR] [--jobs N]

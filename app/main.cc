@@ -193,7 +193,12 @@ int RunHelper(const std::string& script, const std::vector<std::string>& args) {
   int status = 0;
   while (::waitpid(pid, &status, 0) < 0 && errno == EINTR) {
   }
-  if (WIFEXITED(status)) return WEXITSTATUS(status);
+  if (WIFEXITED(status)) {
+    const int rc = WEXITSTATUS(status);
+    if (rc == 0 || rc == 2 || rc == 3) return rc;  // done, bad input, not installed
+    std::fprintf(stderr, "dronegame: internal error: %s failed (exit %d)\n", script.c_str(), rc);
+    return 3;
+  }
   std::fprintf(stderr, "dronegame: error: %s ended by signal %d\n", script.c_str(), WTERMSIG(status));
   return 3;
 }

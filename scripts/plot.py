@@ -86,6 +86,11 @@ def save(fig, out, name, made):
     made.append(path)
 
 
+def legend(ax, **kw):
+    if ax.get_legend_handles_labels()[0]:
+        ax.legend(**kw)
+
+
 def group_colour(g):
     return COLOURS[int(g) % len(COLOURS)]
 
@@ -106,7 +111,9 @@ def draw_obstacles(ax, obstacles, plane):
 def snapshots(d, out, summary, times, made):
     traj = load_numeric(os.path.join(d, "trajectories.csv"), ["time_s", "drone", "group", "x_m", "y_m", "z_m"])
     if traj is None or len(traj) == 0:
-        raise BadInput(f"{d}/trajectories.csv: missing or empty (sweep runs keep it with keep_runs: true)")
+        print(f"dronegame plot: {d}: no trajectories.csv (sweep runs keep it with keep_runs: true): "
+              "no snapshots", file=sys.stderr)
+        return
     plans = load_numeric(os.path.join(d, "plans.csv"), ["time_s", "drone", "group", "k", "x_m", "y_m", "z_m"])
     obstacles = read_csv(os.path.join(d, "obstacles.csv"), required=False)
     instants = np.unique(traj[:, 0])
@@ -154,7 +161,7 @@ def snapshots(d, out, summary, times, made):
             spans = (lim_a[1] - lim_a[0], lim_b[1] - lim_b[0])
             if max(spans) < 4 * min(spans):  # true shapes (obstacles) unless that flattens it all
                 ax.set_aspect("equal", adjustable="box")
-        axes[0][0].legend(loc="best", fontsize=8)
+        legend(axes[0][0], loc="best", fontsize=8)
         fig.suptitle(f"{summary['scenario']}, {summary['drones']} drones: positions and planned trajectories ({plane})")
         save(fig, out, f"snapshots_{plane}.png", made)
 
@@ -174,7 +181,7 @@ def crossings_plot(d, out, summary, made):
         ax.set_title(f"crossing points at {plane}")
         ax.set_aspect("equal", adjustable="datalim")
         if sel:
-            ax.legend(fontsize=8)
+            legend(ax, fontsize=8)
     lane = summary.get("lane_index_at_crossings")
     for ax in axes[0][len(planes or ["x=0"]):]:
         ax.axis("off")
@@ -204,7 +211,7 @@ def min_distance_plot(d, out, ts, summary, made):
     obstacle = summary.get("obstacle_events", {}).get("events", 0)
     ax.set_title(f"minimum distance over time ({summary['separation']['events']} loss-of-separation, "
                  f"{obstacle} obstacle events)")
-    ax.legend(fontsize=8)
+    legend(ax, fontsize=8)
     save(fig, out, "min_distance.png", made)
 
 
@@ -216,7 +223,7 @@ def speed_plot(out, ts, made):
     ax.set_xlabel("t [s]")
     ax.set_ylabel("speed [m/s]")
     ax.set_title("speed over time")
-    ax.legend(fontsize=8)
+    legend(ax, fontsize=8)
     save(fig, out, "speed.png", made)
 
 
@@ -250,7 +257,7 @@ def flow_plot(d, out, made):
     axes[0].set_xlabel("window centre [s]")
     axes[0].set_ylabel("density [1/m], flow [1/s]")
     axes[0].set_title("Edie density and flow per window, at the plane")
-    axes[0].legend(fontsize=7)
+    legend(axes[0], fontsize=7)
     axes[1].set_xlabel("density [drones/m]")
     axes[1].set_ylabel("flow [drones/s]")
     axes[1].set_title("flow against density (one point per window and cell)")
@@ -267,7 +274,7 @@ def delay_plot(d, out, made):
     ax.set_xlabel("delay against free flight to the plane [s]")
     ax.set_ylabel("drones")
     ax.set_title("travel-time delay per drone")
-    ax.legend(fontsize=8)
+    legend(ax, fontsize=8)
     save(fig, out, "delay.png", made)
 
 
@@ -282,7 +289,7 @@ def solver_plot(d, out, made):
     axes[2].plot(s["time_s"], s["diverged_drones"], lw=0.8, label="diverged drones")
     axes[2].set_ylabel("drones")
     axes[2].set_xlabel("t [s]")
-    axes[2].legend(fontsize=8)
+    legend(axes[2], fontsize=8)
     axes[0].set_title("solver convergence per control period")
     save(fig, out, "solver.png", made)
 
@@ -413,7 +420,7 @@ def plot_sweep(d, out):
     ax.set_ylabel("flow [drones/s]")
     ax.set_title(f"fundamental diagram: {points} occupied windows of {n} runs")
     if key:
-        ax.legend(fontsize=7)
+        legend(ax, fontsize=7)
     save(fig, out, "fundamental_diagram.png", made)
     return made
 

@@ -20,6 +20,9 @@ import matplotlib.pyplot as plt  # noqa: E402
 FIGS = [("min_distance_between_groups_m", "min distance between groups [m]"),
         ("min_distance_m", "min distance, any pair [m]"),
         ("avg_speed_desired_mps", "avg speed along desired [m/s]")]
+# In the tables only: the loss-of-separation events (monitor.separation_m) and the delay.
+EXTRA = [("separation_events", "loss-of-separation events (mean, max)"),
+         ("mean_delay_s", "mean delay [s] (mean ± sd)")]
 
 
 def load(directory, axis):
@@ -29,8 +32,8 @@ def load(directory, axis):
     for x in levels:
         sel = [r for r in rows if float(r[axis]) == x]
         entry = {"x": x, "runs": len(sel), "complete": all(r["complete"] == "true" for r in sel)}
-        for key, _ in FIGS + [("comm_dropped_share", ""), ("comm_mean_prediction_age_s", "")]:
-            v = [float(r[key]) for r in sel]
+        for key, _ in FIGS + EXTRA + [("comm_dropped_share", ""), ("comm_mean_prediction_age_s", "")]:
+            v = [float(r[key]) for r in sel if r[key] != ""]
             entry[key] = (statistics.mean(v), min(v), max(v), statistics.stdev(v) if len(v) > 1 else 0.0)
         out.append(entry)
     return out
@@ -38,10 +41,13 @@ def load(directory, axis):
 
 def table(name, unit, data):
     lines = [f"| {name} | runs | dropped share | mean prediction age [s] | "
-             + " | ".join(f"{label} (mean ± sd)" for _, label in FIGS) + " |",
-             "| --- | --- | --- | --- | " + " | ".join("---" for _ in FIGS) + " |"]
+             + " | ".join(f"{label} (mean ± sd)" for _, label in FIGS) + " | "
+             + " | ".join(label for _, label in EXTRA) + " |",
+             "| --- | --- | --- | --- | " + " | ".join("---" for _ in FIGS + EXTRA) + " |"]
     for e in data:
         cells = [f"{e[k][0]:.4f} ± {e[k][3]:.4f}" for k, _ in FIGS]
+        cells.append(f"{e['separation_events'][0]:.1f}, {e['separation_events'][2]:g}")
+        cells.append(f"{e['mean_delay_s'][0]:.3f} ± {e['mean_delay_s'][3]:.3f}")
         lines.append(f"| {e['x']:g}{unit} | {e['runs']}{'' if e['complete'] else ' (incomplete!)'} | "
                      f"{e['comm_dropped_share'][0]:.3f} | {e['comm_mean_prediction_age_s'][0]:.3f} | "
                      + " | ".join(cells) + " |")

@@ -125,7 +125,7 @@ int Run(const Args& a) {
     return RunDistributed(config, LaunchOptions{out, &g_stop, a.command_line});
   }
   const Scenario scenario = MakeScenario(config.scenario, config.game);
-  RunMetrics metrics(scenario, MetricsOptionsOf(config));
+  RunMetrics metrics = MakeRunMetrics(config, scenario);
   RunWriter writer(out, config, scenario, metrics, "inprocess", true);
   WriteManifest(out, config, {"inprocess", a.command_line});
   std::signal(SIGINT, OnSignal);

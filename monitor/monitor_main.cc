@@ -41,7 +41,7 @@ class Monitor {
         command_in_(node_, dds::kCommandTopic, dds::kControlReader),
         plan_in_(node_, dds::kPlanTopic, dds::kFeedReader),
         status_out_(node_, dds::kStatusTopic, dds::kStatusWriter),
-        metrics_(scenario_, MetricsOptionsOf(config)),
+        metrics_(MakeRunMetrics(config, scenario_)),
         writer_(out_, config, scenario_, metrics_, "distributed", true),
         plan_every_steps_(PlanEverySteps(config)) {
     last_seq_.assign(n_, -1);

@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
+
 namespace dronegame {
 namespace {
 
@@ -157,6 +159,34 @@ TEST(RunInProcess, CrashedPlannerBrakesToHover) {
   EXPECT_NEAR(res.lost[0].t_s, 1.0, 1e-9);
   EXPECT_GT(r.states[10][2].v_world.norm(), 0.05);        // flying at 1 s
   EXPECT_LT(r.states.back()[2].v_world.norm(), 1e-9);     // hovering at the end
+}
+
+// Free flight: a drone already at v0 along its desired direction keeps it, so alone it needs
+// distance / v0; from rest it needs longer (the start the cost leads to), by the same amount at
+// any distance beyond the acceleration phase; drones past their plane have none.
+TEST(LoneFlight, CruiseIsDistanceOverSpeedAndTheStartFromRestCostsAFixedTime) {
+  Fixture f;
+  Scenario sc;
+  auto add = [&](double x, double vx) {
+    DroneSetup d;
+    d.initial = {Vec3(x, 0, 1), Vec3(vx, 0, 0)};
+    d.desired = DesiredVelocity::Direction(Vec3(1, 0, 0));
+    sc.drones.push_back(d);
+  };
+  add(-5.0, 1.0);   // cruising
+  add(-10.0, 1.0);
+  add(-5.0, 0.0);   // from rest
+  add(-10.0, 0.0);
+  add(2.0, 1.0);    // past the plane already
+  const std::vector<double> t = LoneFlightTimes(sc, f.game, f.solver, f.control, 30.0);
+  ASSERT_EQ(t.size(), 5u);
+  EXPECT_NEAR(t[0], 5.0, 1e-3);
+  EXPECT_NEAR(t[1], 10.0, 1e-3);
+  EXPECT_GT(t[2], 5.2);
+  EXPECT_NEAR(t[3] - t[2], 5.0, 1e-2);  // nearly at cruise after 5 m (v0 is approached asymptotically)
+  EXPECT_TRUE(std::isnan(t[4]));
+  // Not reached within the limit: NaN.
+  EXPECT_TRUE(std::isnan(LoneFlightTimes(sc, f.game, f.solver, f.control, 4.0)[1]));
 }
 
 }  // namespace

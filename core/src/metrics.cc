@@ -85,7 +85,8 @@ RunMetrics::RunMetrics(const Scenario& scenario, const MetricsOptions& options)
     f.min_obstacle_distance_m = kInf;
     const double c0 = PlaneCoordinate(d, d.initial.p_world);
     const double along = options.v0_mps * std::abs(d.desired.UnitAt(d.initial.p_world)[d.plane_axis]);
-    f.free_flight_time_s = c0 < 0.0 && along > 0.0 ? -c0 / along : std::nan("");
+    f.straight_time_s = c0 < 0.0 && along > 0.0 ? -c0 / along : std::nan("");
+    f.free_flight_time_s = f.straight_time_s;
   }
 }
 
@@ -359,6 +360,11 @@ std::vector<FlowWindow> RunMetrics::open_flow_windows() const {
     }
   }
   return open;
+}
+
+void RunMetrics::SetFreeFlightTimes(std::span<const double> times) {
+  DG_CHECK(times.size() == drones_.size(), "one free-flight time per drone");
+  for (std::size_t i = 0; i < times.size(); ++i) drones_[i].free_flight_time_s = times[i];
 }
 
 double RunMetrics::travel_time_s(int drone) const {

@@ -1,7 +1,10 @@
 #include "dronegame/core/simulation.h"
 
+#include <array>
 #include <chrono>
 #include <cmath>
+#include <limits>
+#include <map>
 #include <vector>
 
 #include "dronegame/core/dynamics.h"
@@ -22,6 +25,65 @@ Vec3 FallbackAccel(LostFallback mode, const DroneState& x, const Vec3& last_acce
   if (mode == LostFallback::kHold) return last_accel;
   // Brake to hover: cancel the velocity within one grid step, within the acceleration bound.
   return ClampNorm(-x.v_world / game.step_s, game.accel_max_mps2);
+}
+
+std::vector<double> LoneFlightTimes(const Scenario& scenario, const GameParams& game,
+                                    const SolverOptions& solver_options, const ControlOptions& control,
+                                    double max_time_s) {
+  const int n = static_cast<int>(scenario.drones.size());
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  std::vector<double> out(n, nan);
+  // Who shares a lone flight: same initial velocity, same desired velocity relative to the start
+  // (direction, or target minus start), same plane axis and direction of travel.
+  using Key = std::array<double, 9>;
+  std::map<Key, std::vector<int>> flights;
+  std::vector<double> distance(n, nan), sign(n, 1.0);
+  for (int i = 0; i < n; ++i) {
+    const DroneSetup& d = scenario.drones[i];
+    const Vec3& p0 = d.initial.p_world;
+    const Vec3& v0 = d.initial.v_world;
+    const int a = d.plane_axis;
+    sign[i] = d.desired.UnitAt(p0)[a] >= 0.0 ? 1.0 : -1.0;
+    distance[i] = -sign[i] * p0[a];  // to the plane, along the travel direction
+    if (!(distance[i] > 0.0)) continue;
+    const bool target = d.desired.mode == DesiredVelocity::Mode::kTarget;
+    const Vec3 w = target ? Vec3(d.desired.target_world - p0) : d.desired.direction;
+    flights[{v0.x(), v0.y(), v0.z(), target ? 1.0 : 0.0, w.x(), w.y(), w.z(), double(a), sign[i]}].push_back(i);
+  }
+  const Obstacles none{{}, false};
+  const int sub = SubstepsPerPeriod(control, game);
+  const int steps = static_cast<int>(std::ceil(max_time_s / control.period_s));
+  for (const auto& [key, members] : flights) {
+    const DroneSetup& d = scenario.drones[members.front()];
+    const Vec3 p0 = d.initial.p_world;
+    JointSolver solver(game, solver_options, none, 1);
+    std::vector<DroneState> x = {{Vec3::Zero(), d.initial.v_world}};
+    std::vector<DesiredVelocity> desired = {d.desired};
+    if (d.desired.mode == DesiredVelocity::Mode::kTarget) desired[0].target_world = d.desired.target_world - p0;
+    const int a = d.plane_axis;
+    const double dir = key[8];
+    double farthest = 0.0;
+    for (int i : members) farthest = std::max(farthest, distance[i]);
+    // Progress along the travel direction at the grid steps; each member's time by interpolation.
+    double progress = 0.0, t = 0.0;
+    for (int s = 0; s < steps && progress < farthest; ++s) {
+      solver.Solve(x, desired, sub);
+      const Trajectory& plan = solver.agent(0).trajectory();
+      for (int k = 0; k < sub && progress < farthest; ++k) {
+        const DroneState next = DoubleIntegrator::ExactStep(x[0], plan.a_world[k], game.step_s);
+        const double before = progress;
+        progress = dir * next.p_world[a];
+        for (int i : members) {
+          if (before < distance[i] && progress >= distance[i]) {
+            out[i] = t + game.step_s * (distance[i] - before) / (progress - before);
+          }
+        }
+        x[0] = next;
+        t += game.step_s;
+      }
+    }
+  }
+  return out;
 }
 
 RunResult RunInProcess(const Scenario& scenario, const GameParams& game,

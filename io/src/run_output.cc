@@ -90,6 +90,14 @@ double WallSeconds() {
 }
 }  // namespace
 
+RunMetrics MakeRunMetrics(const Config& config, const Scenario& scenario) {
+  RunMetrics m(scenario, MetricsOptionsOf(config));
+  // Free flight up to the run's end (a later crossing would not be seen anyway), plus margin.
+  m.SetFreeFlightTimes(LoneFlightTimes(scenario, config.game, config.solver, config.control,
+                                       config.sim.duration_s + 10.0));
+  return m;
+}
+
 int PlanEverySteps(const Config& config) {
   if (config.monitor.plans_every_s <= 0.0) return 0;
   return std::max(1, static_cast<int>(std::lround(config.monitor.plans_every_s / config.control.period_s)));
@@ -272,7 +280,7 @@ void RunWriter::Checkpoint(const StepView& v) {
 
 void RunWriter::WriteDrones(const std::vector<LostDrone>& lost) {
   std::string t =
-      "drone,group,crossed,travel_time_s,free_flight_time_s,delay_s,passage_speed_mps,"
+      "drone,group,crossed,travel_time_s,free_flight_time_s,straight_time_s,delay_s,passage_speed_mps,"
       "mean_speed_desired_mps,path_length_m,min_distance_m,min_obstacle_distance_m,lost_at_s\n";
   std::vector<double> lost_at(groups_.size(), std::nan(""));
   for (const LostDrone& l : lost) {
@@ -285,8 +293,9 @@ void RunWriter::WriteDrones(const std::vector<LostDrone>& lost) {
     const DroneFigures& f = metrics_.drones()[i];
     const int d = static_cast<int>(i);
     const double travel = metrics_.travel_time_s(d);
-    std::snprintf(buf, sizeof buf, "%zu,%d,%d,%s,%s,%s,%s,%s,%s,%s,%s,%s\n", i, groups_[i],
+    std::snprintf(buf, sizeof buf, "%zu,%d,%d,%s,%s,%s,%s,%s,%s,%s,%s,%s,%s\n", i, groups_[i],
                   std::isnan(travel) ? 0 : 1, Cell(travel).c_str(), Cell(f.free_flight_time_s).c_str(),
+                  Cell(f.straight_time_s).c_str(),
                   Cell(metrics_.delay_s(d)).c_str(), Cell(passage[i]).c_str(),
                   Cell(f.samples ? f.speed_desired_sum / f.samples : std::nan("")).c_str(),
                   Cell(f.path_length_m).c_str(), Cell(f.min_distance_m).c_str(),

@@ -172,7 +172,7 @@ int RunSweep(const SweepSpec& spec, const std::vector<SweepRun>& runs, const std
       std::snprintf(name, sizeof name, "%04zu", i);
       const std::string dir = out_dir + "/runs/" + name;
       const Scenario scenario = MakeScenario(run.config.scenario, run.config.game);
-      RunMetrics metrics(scenario, MetricsOptionsOf(run.config));
+      RunMetrics metrics = MakeRunMetrics(run.config, scenario);
       RunWriter writer(dir, run.config, scenario, metrics, "inprocess", spec.keep_runs);
       WriteManifest(dir, run.config, {"sweep", command});
       const RunResult result = RunInProcess(scenario, run.config.game, run.config.solver,

@@ -75,8 +75,11 @@ struct DroneFigures {
   int samples = 0;
   double min_distance_m = 0.0;           ///< to any other drone
   double min_obstacle_distance_m = 0.0;  ///< +inf without obstacles
-  /// Free flight to the reference plane: distance along the plane's axis / (v0 |e_axis|); NaN
-  /// when the drone starts on or past it or does not move towards it.
+  /// Straight at v0 to the reference plane from t = 0: distance along the plane's axis /
+  /// (v0 |e_axis|); NaN when the drone starts on or past it or does not move towards it.
+  double straight_time_s = 0.0;
+  /// The reference of the delay: LoneFlightTimes() when given (SetFreeFlightTimes), else
+  /// straight_time_s.
   double free_flight_time_s = 0.0;
 };
 
@@ -159,6 +162,8 @@ class RunMetrics {
   /// The figures of the last Observe() call.
   const InstantFigures& instant() const { return instant_; }
   const std::vector<DroneFigures>& drones() const { return drones_; }
+  /// Each drone's free-flight time (simulation.h LoneFlightTimes), replacing the straight-line one.
+  void SetFreeFlightTimes(std::span<const double> times);
   /// Travel time = the drone's crossing time (NaN if it has not crossed); delay = travel time -
   /// free flight time.
   double travel_time_s(int drone) const;

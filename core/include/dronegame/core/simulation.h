@@ -89,6 +89,15 @@ RunResult RunInProcess(const Scenario& scenario, const GameParams& game,
                        const SimOptions& sim, RunMetrics* metrics, StepObserver* observer,
                        const std::atomic<bool>* stop, const CommOptions& comm = {});
 
+/// Free flight, each drone's reference for delay: the time it takes to reach its reference plane
+/// flying alone (no other drone, no obstacle) from its initial state, with the same planner,
+/// dynamics and control period (the start from rest included). Drones with the same initial
+/// velocity and desired velocity share one lone flight. NaN for a drone that starts on or past
+/// its plane, or does not reach it within max_time_s.
+std::vector<double> LoneFlightTimes(const Scenario& scenario, const GameParams& game,
+                                    const SolverOptions& solver, const ControlOptions& control,
+                                    double max_time_s);
+
 /// Number of control steps of a run and grid steps per control period.
 int ControlSteps(const ControlOptions& control, const SimOptions& sim);
 int SubstepsPerPeriod(const ControlOptions& control, const GameParams& game);

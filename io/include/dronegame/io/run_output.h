@@ -43,6 +43,10 @@ class CsvFile {
   std::string buffer_;
 };
 
+/// The run's metrics accumulator: the config's monitor options, and every drone's free flight
+/// (LoneFlightTimes) as the reference of its delay.
+RunMetrics MakeRunMetrics(const Config& config, const Scenario& scenario);
+
 /// Control steps between two plans.csv snapshots (monitor.plans_every_s), 0 when off.
 int PlanEverySteps(const Config& config);
 

@@ -376,20 +376,6 @@ double RunMetrics::delay_s(int drone) const {
   return travel_time_s(drone) - drones_.at(drone).free_flight_time_s;
 }
 
-double RunMetrics::separation_total_s() const {
-  double total = 0.0;
-  for (const SeparationEvent& e : events_) total += e.end_s - e.start_s;
-  return total;
-}
-
-const SeparationEvent* RunMetrics::worst_separation() const {
-  const SeparationEvent* worst = nullptr;
-  for (const SeparationEvent& e : events_) {
-    if (!worst || e.min_distance_m < worst->min_distance_m) worst = &e;
-  }
-  return worst;
-}
-
 double RunMetrics::max_delay_s() const {
   double max = std::nan("");
   for (std::size_t i = 0; i < drones_.size(); ++i) {

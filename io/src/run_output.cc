@@ -306,7 +306,7 @@ void RunWriter::WriteDrones(const std::vector<LostDrone>& lost) {
 }
 
 std::vector<Figure> RunFigures(const RunResult& result, const RunMetrics& m) {
-  const SeparationEvent* worst = m.worst_separation();
+  const SeparationEvent* worst = Worst(m.separation_events());
   double throughput = 0.0;
   bool any = false;
   for (double q : m.throughput_per_group()) {
@@ -327,7 +327,7 @@ std::vector<Figure> RunFigures(const RunResult& result, const RunMetrics& m) {
       {"throughput_per_s", any ? throughput : std::nan("")},
       {"lane_index_at_crossings", m.lane_index_at_crossings()},
       {"separation_events", static_cast<double>(m.separation_events().size())},
-      {"separation_total_s", m.separation_total_s()},
+      {"separation_total_s", TotalDuration(m.separation_events())},
       {"worst_separation_m", worst ? worst->min_distance_m : std::nan("")},
       {"obstacle_events", static_cast<double>(m.obstacle_events().size())},
       {"mean_iterations", m.mean_iterations()},
@@ -427,8 +427,8 @@ std::string SummaryJson(const std::string& mode, const Config& config, const Run
   j.BeginObject("separation");
   j.Field("threshold_m", m.separation_m());
   j.Field("events", static_cast<long long>(events.size()));
-  j.Field("total_duration_s", m.separation_total_s());
-  const SeparationEvent* worst = m.worst_separation();
+  j.Field("total_duration_s", TotalDuration(events));
+  const SeparationEvent* worst = Worst(events);
   if (worst) {
     j.BeginObject("worst");
     j.BeginArray("pair").Value(static_cast<long long>(worst->drone_a)).Value(static_cast<long long>(worst->drone_b)).EndArray();
@@ -445,13 +445,8 @@ std::string SummaryJson(const std::string& mode, const Config& config, const Run
   j.BeginObject("obstacle_events");
   j.Field("clearance_m", m.options().obstacle_clearance_m);
   j.Field("events", static_cast<long long>(m.obstacle_events().size()));
-  double inside = 0.0;
-  const ObstacleEvent* deepest = nullptr;
-  for (const ObstacleEvent& e : m.obstacle_events()) {
-    inside += e.end_s - e.start_s;
-    if (!deepest || e.min_distance_m < deepest->min_distance_m) deepest = &e;
-  }
-  j.Field("total_duration_s", inside);
+  j.Field("total_duration_s", TotalDuration(m.obstacle_events()));
+  const ObstacleEvent* deepest = Worst(m.obstacle_events());
   if (deepest) {
     j.BeginObject("worst");
     j.Field("drone", deepest->drone);

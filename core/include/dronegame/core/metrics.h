@@ -124,6 +124,23 @@ struct ObstacleEvent {
   bool open = false;
 };
 
+/// Of loss-of-separation or obstacle events: their summed duration, and the one with the
+/// smallest distance (nullptr if none; the first of equals).
+template <class Event>
+double TotalDuration(const std::vector<Event>& events) {
+  double total = 0.0;
+  for (const Event& e : events) total += e.end_s - e.start_s;
+  return total;
+}
+template <class Event>
+const Event* Worst(const std::vector<Event>& events) {
+  const Event* worst = nullptr;
+  for (const Event& e : events) {
+    if (!worst || e.min_distance_m < worst->min_distance_m) worst = &e;
+  }
+  return worst;
+}
+
 class RunMetrics {
  public:
   explicit RunMetrics(const Scenario& scenario, const MetricsOptions& options = {});
@@ -150,9 +167,6 @@ class RunMetrics {
   double separation_m() const { return options_.separation_m; }
   const MetricsOptions& options() const { return options_; }
   const std::vector<SeparationEvent>& separation_events() const { return events_; }
-  /// Summed duration of all events, and the event with the smallest distance (nullptr if none).
-  double separation_total_s() const;
-  const SeparationEvent* worst_separation() const;
   const std::vector<ObstacleEvent>& obstacle_events() const { return obstacle_events_; }
   /// Obstacle events that ended at the last Observe() call (indices into obstacle_events()).
   std::span<const int> new_closed_obstacle_events() const { return obstacle_closed_now_; }

@@ -1,0 +1,44 @@
+#!/usr/bin/python3
+"""Congestion in a sweep's flow windows (docs/outputs.md flow.csv), per run: drones that passed,
+and over the whole, occupied windows denser than --dense drones/m the space-mean speed range and
+the largest density, upstream of the plane (cells ending before it) and in the cell at the plane.
+The README's bottleneck reading is this script's output.
+
+usage: /usr/bin/python3 scripts/flow_report.py SWEEP_DIR [--dense K]
+"""
+import argparse
+import csv
+import json
+import os
+
+
+def main():
+    ap = argparse.ArgumentParser()
+    ap.add_argument("sweep")
+    ap.add_argument("--dense", type=float, default=4.0)
+    a = ap.parse_args()
+    print("| run | drones | seed | passed | upstream: speed [m/s], max density [1/m] | at the plane: speed [m/s], max density [1/m] |")
+    print("| --- | --- | --- | --- | --- | --- |")
+    for row in csv.DictReader(open(os.path.join(a.sweep, "table.csv"))):
+        d = os.path.join(a.sweep, "runs", row["run"])
+        s = json.load(open(os.path.join(d, "summary.json")))
+        up, at = [], []
+        for w in csv.DictReader(open(os.path.join(d, "flow.csv"))):
+            k = float(w["density_per_m"])
+            if w["partial"] != "0" or k <= a.dense:
+                continue
+            v = float(w["space_mean_speed_mps"])
+            if float(w["cell_start_m"]) + float(w["region_m"]) <= 0.0:
+                up.append((v, k))
+            elif w["crossings"] != "":
+                at.append((v, k))
+
+        def cell(p):
+            if not p:
+                return "-"
+            return f"{min(v for v, _ in p):.2f}-{max(v for v, _ in p):.2f}, {max(k for _, k in p):.1f}"
+        print(f"| {row['run']} | {s['drones']} | {s['seed']} | {s['crossings']} | {cell(up)} | {cell(at)} |")
+
+
+if __name__ == "__main__":
+    main()

@@ -42,8 +42,7 @@ class Monitor {
         plan_in_(node_, dds::kPlanTopic, dds::kFeedReader),
         status_out_(node_, dds::kStatusTopic, dds::kStatusWriter),
         metrics_(MakeRunMetrics(config, scenario_)),
-        writer_(out_, config, scenario_, metrics_, "distributed", true),
-        plan_every_steps_(PlanEverySteps(config)) {
+        writer_(out_, config, scenario_, metrics_, "distributed", true) {
     last_seq_.assign(n_, -1);
   }
 
@@ -170,7 +169,7 @@ class Monitor {
         }
         if (std::isnan(step.solve_s[i])) ++step.have;
         step.solve_s[i] = m.solve_s();
-        if (plan_every_steps_ > 0 && seq % plan_every_steps_ == 0) {
+        if (writer_.IsPlanStep(seq)) {
           step.plans[i].clear();
           for (const msg::Vec3& q : m.p_world()) step.plans[i].push_back(dds::FromMsg(q));
         }
@@ -296,7 +295,6 @@ class Monitor {
   long long expected_seq_ = 0, frames_ = 0;
   long long commands_ = 0, missed_commands_ = 0, plans_received_ = 0;
   std::vector<long long> last_seq_;
-  int plan_every_steps_;
   struct PendingStep {
     std::vector<std::vector<Vec3>> plans;  // plan steps only
     std::vector<double> solve_s;           // NaN: no command yet

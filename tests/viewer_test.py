@@ -75,21 +75,33 @@ def main():
         if not (result["moved_m"] > 1.0 and result["matches_data"]):
             fail("the slider did not move drone 0 to its recorded position")
 
+        def drone_pixels(shot):
+            img = mpimg.imread(shot)[:, :, :3]
+            scene = img[:760, :1080]  # the 3-D view: left of the side panel, above the controls
+            counts = {}
+            for name, rgb in (("group 0 (blue)", (0x1f, 0x77, 0xb4)), ("group 1 (orange)", (0xff, 0x7f, 0x0e))):
+                # Lambert shading darkens the colour: match its hue by the channel ratios.
+                c = np.array(rgb, dtype=float) / 255.0
+                norm = scene / np.maximum(scene.sum(axis=2, keepdims=True), 1e-6)
+                close = np.abs(norm - c / c.sum()).sum(axis=2) < 0.08
+                saturated = scene.max(axis=2) - scene.min(axis=2) > 0.25
+                counts[name] = int((close & saturated).sum())
+            return counts
+
+        # Trails and plans hidden: the group colours in the scene can only come from the drones.
         shot = os.path.join(tmp, "view.png")
-        chromium(f"file://{page}#t=10", os.path.join(tmp, "p2"), f"--screenshot={shot}")
-        img = mpimg.imread(shot)[:, :, :3]
-        scene = img[:760, :1080]  # the 3-D view: left of the side panel, above the controls
-        counts = {}
-        for name, rgb in (("group 0 (blue)", (0x1f, 0x77, 0xb4)), ("group 1 (orange)", (0xff, 0x7f, 0x0e))):
-            # Lambert shading darkens the colour: match its hue by the channel ratios.
-            c = np.array(rgb, dtype=float) / 255.0
-            norm = scene / np.maximum(scene.sum(axis=2, keepdims=True), 1e-6)
-            close = np.abs(norm - c / c.sum()).sum(axis=2) < 0.08
-            saturated = scene.max(axis=2) - scene.min(axis=2) > 0.25
-            counts[name] = int((close & saturated).sum())
+        chromium(f"file://{page}#t=10&trails=0&plans=0", os.path.join(tmp, "p2"), f"--screenshot={shot}")
+        counts = drone_pixels(shot)
         print(f"screenshot {shot}: drone pixels {counts}")
         if min(counts.values()) < 30:
             fail(f"the screenshot does not show drones of both groups: {counts}")
+        # The same page with the drones hidden: the check finds none (it can fail).
+        empty = os.path.join(tmp, "empty.png")
+        chromium(f"file://{page}#t=10&trails=0&plans=0&drones=0", os.path.join(tmp, "p3"), f"--screenshot={empty}")
+        none = drone_pixels(empty)
+        if max(none.values()) >= 30:
+            fail(f"the drone-pixel check finds drones where none are drawn: {none}")
+        print(f"control without drones: {none}")
         keep = os.environ.get("DRONEGAME_KEEP_SCREENSHOT")
         if keep:
             shutil.copy(shot, keep)

@@ -2,7 +2,8 @@
 //   {title, n, groups[n], times[T], pos[T][3n], plans: [{t, paths[n]: [x,y,z,...] | null}],
 //    obstacles: [{kind, x, y, r}], series: {time_s, ...}, summary: [[label, value]...],
 //    separation_m}
-// World frame: z up, metres. #t=SECONDS opens at that time; #selftest checks the page itself and
+// World frame: z up, metres. #t=SECONDS opens at that time (&trails=0, &plans=0, &drones=0 hide those);
+// #selftest checks the page itself and
 // writes the outcome as JSON into <pre id="selftest"> (tests/viewer_test.py reads it).
 (function () {
   "use strict";
@@ -283,6 +284,9 @@
   resize();
   placeCamera();
   const hash = new URLSearchParams(location.hash.slice(1));
+  if (hash.get("trails") === "0") $("show-trails").checked = false;
+  if (hash.get("plans") === "0") $("show-plans").checked = false;
+  if (hash.get("drones") === "0") drones.forEach((m) => { m.visible = false; });
   const start = hash.has("t") ? Math.round(Number(hash.get("t")) / dt) : 0;
   setFrame(Number.isFinite(start) ? start : 0);
 

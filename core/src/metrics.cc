@@ -66,7 +66,6 @@ double LaneIndex(std::span<const Vec2> points, std::span<const int> labels) {
 
 RunMetrics::RunMetrics(const Scenario& scenario, const MetricsOptions& options)
     : scenario_(scenario),
-      crossed_(scenario.drones.size(), 0),
       min_distance_m_(kInf),
       min_between_groups_m_(kInf),
       min_obstacle_m_(kInf),
@@ -211,7 +210,7 @@ void RunMetrics::Observe(double t_s, std::span<const DroneState> states) {
   new_from_ = crossings_.size();
   if (has_prev_) {
     for (int i = 0; i < n; ++i) {
-      if (crossed_[i]) continue;
+      if (crossing_of_[i] >= 0) continue;  // the first crossing counts
       const DroneSetup& d = scenario_.drones[i];
       const double c0 = PlaneCoordinate(d, prev_[i].p_world);
       const double c1 = PlaneCoordinate(d, states[i].p_world);
@@ -228,7 +227,6 @@ void RunMetrics::Observe(double t_s, std::span<const DroneState> states) {
         c.speed_desired_mps = v.dot(d.desired.UnitAt(c.p_world));
         crossing_of_[i] = static_cast<int>(crossings_.size());
         crossings_.push_back(c);
-        crossed_[i] = 1;
       }
     }
     ObserveFlow(t_s);

@@ -98,16 +98,10 @@ RunMetrics MakeRunMetrics(const Config& config, const Scenario& scenario) {
   return m;
 }
 
-int PlanEverySteps(const Config& config) {
-  if (config.monitor.plans_every_s <= 0.0) return 0;
-  return std::max(1, static_cast<int>(std::lround(config.monitor.plans_every_s / config.control.period_s)));
-}
-
 RunWriter::RunWriter(const std::string& dir, const Config& config, const Scenario& scenario,
                      const RunMetrics& metrics, const std::string& mode, bool write_trajectories)
     : dir_(dir), config_(config), metrics_(metrics), mode_(mode), scenario_(scenario),
       wall_start_s_(WallSeconds()) {
-  for (const DroneSetup& d : scenario.drones) groups_.push_back(d.group);
   MakeDirectories(dir);
   WriteFile(dir + "/config.yaml", DumpConfig(config));
   std::string o = "kind,x_m,y_m,z_m,radius_m\n";
@@ -119,8 +113,11 @@ RunWriter::RunWriter(const std::string& dir, const Config& config, const Scenari
   if (write_trajectories) {
     traj_.Open(dir + "/trajectories.csv",
                "time_s,drone,group,x_m,y_m,z_m,vx_mps,vy_mps,vz_mps,ax_mps2,ay_mps2,az_mps2");
-    plan_every_steps_ = PlanEverySteps(config);
-    if (plan_every_steps_ > 0) plans_.Open(dir + "/plans.csv", "time_s,drone,group,k,t_k_s,x_m,y_m,z_m");
+    if (config.monitor.plans_every_s > 0.0) {
+      plan_every_steps_ = std::max(
+          1, static_cast<int>(std::lround(config.monitor.plans_every_s / config.control.period_s)));
+      plans_.Open(dir + "/plans.csv", "time_s,drone,group,k,t_k_s,x_m,y_m,z_m");
+    }
   }
   solver_.Open(dir + "/solver.csv",
                "step,time_s,termination,iterations,attempts,residual,relaxation,fallback,solve_s,"
@@ -157,12 +154,12 @@ void RunWriter::TimeseriesRow() {
 
 void RunWriter::EventRow(const SeparationEvent& x) {
   events_.Row("%d,%d,%d,%d,%.10g,%.10g,%.10g,%.10g,%.10g,%d", x.drone_a, x.drone_b,
-              groups_[x.drone_a], groups_[x.drone_b], x.start_s, x.end_s, x.end_s - x.start_s,
+              group(x.drone_a), group(x.drone_b), x.start_s, x.end_s, x.end_s - x.start_s,
               x.min_distance_m, x.min_time_s, x.open ? 1 : 0);
 }
 
 void RunWriter::ObstacleEventRow(const ObstacleEvent& x) {
-  obstacle_events_.Row("%d,%d,%s,%.10g,%.10g,%.10g,%.10g,%.10g,%d", x.drone, groups_[x.drone],
+  obstacle_events_.Row("%d,%d,%s,%.10g,%.10g,%.10g,%.10g,%.10g,%d", x.drone, group(x.drone),
                        scenario_.obstacles.Name(x.obstacle).c_str(), x.start_s, x.end_s,
                        x.end_s - x.start_s, x.min_distance_m, x.min_time_s, x.open ? 1 : 0);
 }
@@ -197,13 +194,13 @@ void RunWriter::FlushObservation() {
 }
 
 void RunWriter::WritePlans(int step, double t_s, std::span<const std::vector<Vec3>* const> plans) {
-  if (!plans_.is_open() || step % plan_every_steps_ != 0 || plans.empty()) return;
+  if (!IsPlanStep(step) || plans.empty()) return;
   const double h = config_.game.step_s;
   for (std::size_t i = 0; i < plans.size(); ++i) {
     if (!plans[i]) continue;
     const std::vector<Vec3>& p = *plans[i];
     for (std::size_t k = 0; k < p.size(); ++k) {
-      plans_.Row("%.10g,%zu,%d,%zu,%.10g,%.10g,%.10g,%.10g", t_s, i, groups_[i], k,
+      plans_.Row("%.10g,%zu,%d,%zu,%.10g,%.10g,%.10g,%.10g", t_s, i, group(i), k,
                  t_s + static_cast<double>(k) * h, p[k].x(), p[k].y(), p[k].z());
     }
   }
@@ -245,7 +242,7 @@ void RunWriter::OnStep(const StepView& v) {
       const DroneState& x = v.states[i];
       const Vec3& a = v.accel[i];
       traj_.Row("%.10g,%zu,%d,%.12g,%.12g,%.12g,%.12g,%.12g,%.12g,%.12g,%.12g,%.12g", v.t_s, i,
-                groups_[i], x.p_world.x(), x.p_world.y(), x.p_world.z(), x.v_world.x(),
+                group(i), x.p_world.x(), x.p_world.y(), x.p_world.z(), x.v_world.x(),
                 x.v_world.y(), x.v_world.z(), a.x(), a.y(), a.z());
     }
     traj_.Commit();
@@ -282,18 +279,18 @@ void RunWriter::WriteDrones(const std::vector<LostDrone>& lost) {
   std::string t =
       "drone,group,crossed,travel_time_s,free_flight_time_s,straight_time_s,delay_s,passage_speed_mps,"
       "mean_speed_desired_mps,path_length_m,min_distance_m,min_obstacle_distance_m,lost_at_s\n";
-  std::vector<double> lost_at(groups_.size(), std::nan(""));
+  std::vector<double> lost_at(scenario_.drones.size(), std::nan(""));
   for (const LostDrone& l : lost) {
     if (l.drone >= 0 && l.drone < static_cast<int>(lost_at.size())) lost_at[l.drone] = l.t_s;
   }
-  std::vector<double> passage(groups_.size(), std::nan(""));
+  std::vector<double> passage(scenario_.drones.size(), std::nan(""));
   for (const Crossing& c : metrics_.crossings()) passage[c.drone] = c.speed_desired_mps;
   char buf[512];
-  for (std::size_t i = 0; i < groups_.size(); ++i) {
+  for (std::size_t i = 0; i < scenario_.drones.size(); ++i) {
     const DroneFigures& f = metrics_.drones()[i];
     const int d = static_cast<int>(i);
     const double travel = metrics_.travel_time_s(d);
-    std::snprintf(buf, sizeof buf, "%zu,%d,%d,%s,%s,%s,%s,%s,%s,%s,%s,%s,%s\n", i, groups_[i],
+    std::snprintf(buf, sizeof buf, "%zu,%d,%d,%s,%s,%s,%s,%s,%s,%s,%s,%s,%s\n", i, group(i),
                   std::isnan(travel) ? 0 : 1, Cell(travel).c_str(), Cell(f.free_flight_time_s).c_str(),
                   Cell(f.straight_time_s).c_str(),
                   Cell(metrics_.delay_s(d)).c_str(), Cell(passage[i]).c_str(),
@@ -330,13 +327,13 @@ std::vector<Figure> RunFigures(const RunResult& result, const RunMetrics& m) {
       {"separation_total_s", TotalDuration(m.separation_events())},
       {"worst_separation_m", worst ? worst->min_distance_m : std::nan("")},
       {"obstacle_events", static_cast<double>(m.obstacle_events().size())},
-      {"mean_iterations", m.mean_iterations()},
-      {"max_residual", m.max_residual()},
-      {"unconverged_steps", static_cast<double>(m.unconverged_steps())},
-      {"diverged_steps", static_cast<double>(m.diverged_steps())},
-      {"wall_time_s", result.wall_time_s},
-      {"comm_dropped_share", result.comm.dropped_share()},
-      {"comm_mean_prediction_age_s", result.comm.mean_prediction_age_s()},
+      {"mean_iterations", m.mean_iterations(), false},
+      {"max_residual", m.max_residual(), false},
+      {"unconverged_steps", static_cast<double>(m.unconverged_steps()), false},
+      {"diverged_steps", static_cast<double>(m.diverged_steps()), false},
+      {"wall_time_s", result.wall_time_s, false},
+      {"comm_dropped_share", result.comm.dropped_share(), false},
+      {"comm_mean_prediction_age_s", result.comm.mean_prediction_age_s(), false},
   };
 }
 
@@ -359,11 +356,7 @@ std::string SummaryJson(const std::string& mode, const Config& config, const Run
   // The flat figures (the sweep's table.csv columns), non-finite ones as null; the solver's and
   // the fault model's are in their sections below.
   for (const Figure& f : RunFigures(result, m)) {
-    if (f.name == "wall_time_s" || f.name == "mean_iterations" || f.name == "max_residual" ||
-        f.name == "unconverged_steps" || f.name == "diverged_steps" || f.name.rfind("comm_", 0) == 0) {
-      continue;
-    }
-    j.Field(f.name.c_str(), f.value);
+    if (f.top_level) j.Field(f.name.c_str(), f.value);
   }
   j.BeginArray("min_distance_pair")
       .Value(static_cast<long long>(m.min_distance_pair().first))

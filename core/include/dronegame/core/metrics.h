@@ -208,7 +208,6 @@ class RunMetrics {
   std::vector<DroneState> prev_;
   double prev_t_ = 0.0;
   bool has_prev_ = false;
-  std::vector<char> crossed_;
   std::vector<Crossing> crossings_;
   std::size_t new_from_ = 0;
   double min_distance_m_;
@@ -220,7 +219,7 @@ class RunMetrics {
   int groups_ = 0;
   InstantFigures instant_;
   std::vector<DroneFigures> drones_;
-  std::vector<int> crossing_of_;  // index into crossings_ or -1
+  std::vector<int> crossing_of_;  // index into crossings_, -1 before the drone's first crossing
   std::vector<FlowWindow> windows_;
   std::vector<std::vector<FlowWindow>> acc_;  // [window][group x cells + cell], closed ones too
   std::size_t closed_windows_ = 0;

@@ -47,9 +47,6 @@ class CsvFile {
 /// (LoneFlightTimes) as the reference of its delay.
 RunMetrics MakeRunMetrics(const Config& config, const Scenario& scenario);
 
-/// Control steps between two plans.csv snapshots (monitor.plans_every_s), 0 when off.
-int PlanEverySteps(const Config& config);
-
 /// Writes further members into the summary's top-level object (the distributed run's figures).
 using SummaryExtra = std::function<void(JsonWriter&)>;
 
@@ -58,6 +55,9 @@ using SummaryExtra = std::function<void(JsonWriter&)>;
 struct Figure {
   std::string name;
   double value = 0.0;
+  /// A top-level member of summary.json; false: it stands in its section there (solver, comm,
+  /// wall_time_s) under its own name.
+  bool top_level = true;
 };
 std::vector<Figure> RunFigures(const RunResult& result, const RunMetrics& metrics);
 
@@ -76,6 +76,10 @@ class RunWriter final : public StepObserver {
   /// plans.csv rows of control step `step` (if it is a plan step): each drone's planned positions
   /// (nullptr: none). OnStep calls it with the view's plans; the monitor calls it itself.
   void WritePlans(int step, double t_s, std::span<const std::vector<Vec3>* const> plans);
+  /// Whether control step `step` goes to plans.csv (monitor.plans_every_s; never without it).
+  bool IsPlanStep(long long step) const {
+    return plans_.is_open() && step % plan_every_steps_ == 0;
+  }
   /// planners.csv rows of control step `step`: each drone's solve time [s] (NaN: none). OnStep
   /// calls it with the view's times; the monitor calls it itself.
   void WriteDroneSolves(int step, double t_s, std::span<const double> solve_s);
@@ -96,9 +100,9 @@ class RunWriter final : public StepObserver {
   const Config& config_;
   const RunMetrics& metrics_;
   std::string mode_;
-  std::vector<int> groups_;
-  CsvFile traj_, solver_, series_, crossings_, events_, obstacle_events_, flow_, comm_, plans_, planners_;
   const Scenario& scenario_;
+  int group(std::size_t drone) const { return scenario_.drones[drone].group; }
+  CsvFile traj_, solver_, series_, crossings_, events_, obstacle_events_, flow_, comm_, plans_, planners_;
   int flushed_samples_ = 0;
   int plan_every_steps_ = 0;
   double next_checkpoint_s_ = 0.0;

@@ -1,5 +1,6 @@
 # The numeric core: standard library and Eigen only.
 add_library(dronegame_core
+  src/best_response.cc
   src/comm.cc
   src/cost.cc
   src/dynamics.cc
@@ -11,6 +12,7 @@ add_library(dronegame_core
   src/scenario.cc
   src/simulation.cc
   src/solver.cc
+  src/sweeps.cc
 )
 add_library(dronegame::core ALIAS dronegame_core)
 target_include_directories(dronegame_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)

@@ -95,6 +95,10 @@ class Monitor {
       s.diverged_drones = m.diverged_drones();
       s.max_drone_solve_s = m.max_drone_solve_s();
       s.mean_drone_solve_s = m.mean_drone_solve_s();
+      s.nash_gap = m.nash_gap();
+      s.gap_unconverged_drones = m.gap_unconverged_drones();
+      s.sweeps = static_cast<int>(m.sweeps());
+      s.colours = static_cast<int>(m.colours());
       metrics_.Observe(m.stamp_s(), states_);
       metrics_.ObserveSolve(s);
       const CommStats comm = CommStatsOf(m);

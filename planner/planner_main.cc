@@ -7,6 +7,7 @@
 // round is a whole local best response against the predictions of the round before.
 
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <map>
 #include <memory>
@@ -38,6 +39,7 @@ class Planner {
         process_(args.process),
         name_(dds::PlannerName(args.process)),
         sub_(SubstepsPerPeriod(config.control, config.game)),
+        paper_exact_(config.solver.method == SolverMethod::kPaper && config.control.rounds == 0),
         node_({args.domain, args.profile, name_, dds::PlannerParticipantId(args.process)}),
         negotiation_in_(node_, dds::NegotiationTopic(args.process), dds::kControlReader),
         traj_out_(node_, dds::kTrajectoryTopic, dds::kControlWriter),
@@ -50,7 +52,8 @@ class Planner {
     }
     auto model = std::make_shared<DoubleIntegrator>(config.game.prediction);
     for (int i = layout_.first(process_); i < layout_.end(process_); ++i) {
-      drones_.push_back(Drone{i, AgentSolver(config.game, scenario_.obstacles, model)});
+      drones_.push_back(
+          Drone{i, AgentSolver(config.game, scenario_.obstacles, model, config.solver.method)});
     }
     // The world may wait planner_timeout_s for another planner before it answers us.
     world_timeout_s_ = std::max(30.0, 3.0 * config.swarm.planner_timeout_s);
@@ -162,8 +165,8 @@ class Planner {
     }
   }
 
-  void Iterate(const msg::Negotiation& m) {
-    // The relayed predictions; each list names its own by slot, in ascending id order.
+  /// The relayed predictions; each list names its own by slot, in ascending id order.
+  void ReadPredictions(const msg::Negotiation& m) {
     predictions_.resize(m.predictions().size());
     for (std::size_t q = 0; q < predictions_.size(); ++q) {
       const msg::Prediction& pr = m.predictions()[q];
@@ -171,20 +174,30 @@ class Planner {
       p.resize(pr.p_world().size());
       for (std::size_t k = 0; k < p.size(); ++k) p[k] = dds::FromMsg(pr.p_world()[k]);
     }
-    for (const msg::NeighbourList& nl : m.neighbours()) {
-      Drone* d = Find(nl.drone());
-      if (!d || !d->active) throw std::runtime_error("neighbours of a drone " + name_ + " does not fly");
-      const auto t0 = Clock::now();
-      opponents_.clear();
-      if (nl.slots().size() != nl.ids().size()) throw std::runtime_error("neighbour list without slots");
-      for (std::size_t q = 0; q < nl.ids().size(); ++q) {
-        const int slot = nl.slots()[q];
-        if (slot < 0 || slot >= static_cast<int>(predictions_.size())) {
-          throw std::runtime_error("prediction slot " + std::to_string(slot) + " missing");
-        }
-        opponents_.push_back({nl.ids()[q], &predictions_[slot]});
+  }
+
+  /// The drone a neighbour list is for, with opponents_ set to its opponents.
+  Drone* Opponents(const msg::NeighbourList& nl) {
+    Drone* d = Find(nl.drone());
+    if (!d || !d->active) throw std::runtime_error("neighbours of a drone " + name_ + " does not fly");
+    opponents_.clear();
+    if (nl.slots().size() != nl.ids().size()) throw std::runtime_error("neighbour list without slots");
+    for (std::size_t q = 0; q < nl.ids().size(); ++q) {
+      const int slot = nl.slots()[q];
+      if (slot < 0 || slot >= static_cast<int>(predictions_.size())) {
+        throw std::runtime_error("prediction slot " + std::to_string(slot) + " missing");
       }
-      if (config_.control.rounds == 0) {
+      opponents_.push_back({nl.ids()[q], &predictions_[slot]});
+    }
+    return d;
+  }
+
+  void Iterate(const msg::Negotiation& m) {
+    ReadPredictions(m);
+    for (const msg::NeighbourList& nl : m.neighbours()) {
+      const auto t0 = Clock::now();
+      Drone* d = Opponents(nl);
+      if (paper_exact_) {
         const double r = d->agent.BackwardRelax(opponents_, m.relaxation());
         d->agent.Forward();
         d->solve_s += Seconds(Clock::now() - t0).count();
@@ -211,8 +224,12 @@ class Planner {
     // Exact mode: a diverged joint iteration sends every drone back to its previous plan, as in
     // JointSolver::Solve. Practical mode: each best response fell back (or not) by itself, as in
     // JointSolver::SolveRounds.
-    const bool diverged = config_.control.rounds == 0 &&
+    const bool diverged = paper_exact_ &&
                           static_cast<Termination>(m.termination()) == Termination::kDiverged;
+    // Each drone's Nash gap is measured against the predictions and lists the stop carries.
+    ReadPredictions(m);
+    std::map<int, const msg::NeighbourList*> lists;
+    for (const msg::NeighbourList& nl : m.neighbours()) lists[nl.drone()] = &nl;
     for (Drone& d : drones_) {
       if (!d.active) continue;
       bool fallback = diverged;
@@ -222,6 +239,11 @@ class Planner {
         fallback = !d.agent.FinishOrFallback() || d.fell_back;
       }
       d.agent.Accept();
+      double gap = std::nan("");
+      if (auto it = lists.find(d.id); it != lists.end()) {
+        Opponents(*it->second);
+        gap = d.agent.NashGap(opponents_, config_.solver);
+      }
       msg::Command c;
       c.drone(d.id);
       c.seq(m.seq());
@@ -230,6 +252,7 @@ class Planner {
       for (const Vec3& p : d.agent.trajectory().p_world) c.p_world().push_back(dds::ToMsg(p));
       c.fallback(fallback);
       c.solve_s(d.solve_s);
+      c.nash_gap(gap);
       c.relay_age_s(received_ ? relay_age_sum_ / static_cast<double>(received_) : 0.0);
       c.rounds_received(received_);
       command_out_.Write(c);
@@ -243,6 +266,7 @@ class Planner {
   int process_;
   std::string name_;
   int sub_;
+  bool paper_exact_;  // one round = one iteration of the paper's joint iteration
   double world_timeout_s_ = 30.0;
   bool first_ = true;
   unsigned long long received_ = 0;

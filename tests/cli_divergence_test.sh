@@ -5,7 +5,7 @@ set -eu
 bin=$1; src=$2
 tmp=$(mktemp -d); trap 'rm -rf "$tmp"' EXIT
 "$bin" run "$src/configs/oneonone.yaml" --inprocess --out "$tmp/r" \
-  --set solver.relaxation=0.5 --set solver.retries=0 >/dev/null
+  --set solver.method=paper --set solver.relaxation=0.5 --set solver.retries=0 >/dev/null
 if grep -qiE 'nan|inf' "$tmp"/r/*.csv "$tmp"/r/summary.json; then
   echo "FAIL: non-finite values in the outputs:"; grep -iE -m3 'nan|inf' "$tmp"/r/*.csv "$tmp"/r/summary.json; exit 1
 fi

@@ -65,6 +65,7 @@ TEST(AgentSolver, LoneDroneMatchesTheClosedFormLinearQuadraticOptimum) {
     AgentSolver solver(g, NoObstacles(), std::make_shared<DoubleIntegrator>(PredictionModel::kEuler));
     solver.Begin(x0, DesiredVelocity::Direction(e0), false, 0);
     SolverOptions o;
+    o.method = SolverMethod::kPaper;  // the paper scheme
     o.relaxation = 0.5;
     o.tolerance = 1e-12;
     o.max_iterations = 10000;
@@ -82,6 +83,7 @@ TEST(AgentSolver, AccelerationBoundHoldsOnEveryCommand) {
   AgentSolver solver(g, NoObstacles(), std::make_shared<DoubleIntegrator>(PredictionModel::kEuler));
   solver.Begin({Vec3::Zero(), Vec3::Zero()}, DesiredVelocity::Direction(Vec3(1, 0, 0)), false, 0);
   SolverOptions o;
+  o.method = SolverMethod::kPaper;  // the paper scheme
   o.relaxation = 0.2;
   o.tolerance = 1e-10;
   o.max_iterations = 5000;
@@ -101,6 +103,7 @@ TEST(JointSolver, ConvergedSolutionIsANashEquilibrium) {
   const auto& x = c.x;
   const auto& d = c.d;
   SolverOptions o;
+  o.method = SolverMethod::kPaper;  // the paper scheme
   o.tolerance = 1e-11;
   o.max_iterations = 20000;
   JointSolver js(g, o, sc.obstacles, 2);
@@ -132,6 +135,7 @@ TEST(JointSolver, ManyRoundsOfBestResponsesReachTheJointSolution) {
   GameParams g;
   const OneOnOne c(g, 4.0, true);
   SolverOptions o;
+  o.method = SolverMethod::kPaper;  // the paper scheme
   o.tolerance = 1e-10;
   o.max_iterations = 20000;
   JointSolver exact(g, o, c.scenario.obstacles, 2);
@@ -161,6 +165,7 @@ TEST(JointSolver, LargeRelaxationIsDetectedAsDivergenceAndNeverEmitsNonFinitePla
   GameParams g;
   const OneOnOne c(g, 3.0);
   SolverOptions o;
+  o.method = SolverMethod::kPaper;  // the paper scheme
   o.relaxation = 1.0;
   o.retries = 0;
   o.max_iterations = 500;
@@ -176,6 +181,7 @@ TEST(JointSolver, RetryWithHalvedRelaxationRecoversFromDivergence) {
   GameParams g;
   const OneOnOne c(g, 3.0);
   SolverOptions o;
+  o.method = SolverMethod::kPaper;  // the paper scheme
   o.relaxation = 1.0;
   o.retries = 6;  // 1 -> 1/64
   o.max_iterations = 3000;
@@ -194,6 +200,7 @@ TEST(JointSolver, FixedPointDoesNotDependOnTheRelaxation) {
   for (double a : {0.02, 0.03}) {
     for (bool adaptive : {false, true}) {
       SolverOptions o;
+      o.method = SolverMethod::kPaper;  // the paper scheme
       o.relaxation = a;
       o.adaptive_relaxation = adaptive;
       o.tolerance = 1e-11;
@@ -217,6 +224,7 @@ TEST(JointSolver, FixedPointDoesNotDependOnTheRelaxation) {
 TEST(IterationControl, ConvergesStopsAtTheIterationBudgetAndRestartsAfterDivergence) {
   using Action = IterationControl::Action;
   SolverOptions o;
+  o.method = SolverMethod::kPaper;  // the paper scheme
   o.tolerance = 1e-3;
   o.max_iterations = 3;
   o.retries = 1;
@@ -250,6 +258,7 @@ TEST(IterationControl, ConvergesStopsAtTheIterationBudgetAndRestartsAfterDiverge
 
 TEST(SolverOptions, IsValidRejectsOutOfRange) {
   SolverOptions o;
+  o.method = SolverMethod::kPaper;  // the paper scheme
   std::string why;
   EXPECT_TRUE(o.IsValid(&why));
   o.relaxation = 0.0;

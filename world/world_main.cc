@@ -26,6 +26,7 @@
 #include "dronegame/core/scenario.h"
 #include "dronegame/core/simulation.h"
 #include "dronegame/core/solver.h"
+#include "dronegame/core/sweeps.h"
 #include "dronegame/dds/protocol.h"
 #include "dronegame/io/config.h"
 #include "dronegame/io/json.h"
@@ -83,6 +84,8 @@ class World {
     plans_.resize(n_);
     committed_.resize(n_);
     drone_solve_s_.assign(n_, 0.0);
+    gaps_.assign(n_, 0.0);
+    plays_.assign(n_, true);
     predictions_.resize(n_);
     neighbours_.resize(n_);
     reports_.resize(n_);
@@ -244,18 +247,18 @@ class World {
     }
   }
 
-  /// Waits for the trajectories of round `round` of every live drone; a process that misses the
-  /// deadline is declared lost.
-  void CollectTrajectories(int s, int round) {
+  /// Waits for the trajectories of round `round` of every live drone (with `only`, of the live
+  /// drones it marks); a process that misses the deadline is declared lost.
+  void CollectTrajectories(int s, int round, const std::vector<char>* only = nullptr) {
     for (auto& r : reports_) r = Report{};
     int missing = 0;
-    for (int i = 0; i < n_; ++i) missing += !lost_[i];
+    for (int i = 0; i < n_; ++i) missing += !lost_[i] && (!only || (*only)[i]);
     const auto deadline = After(config_.swarm.planner_timeout_s);
     while (missing > 0) {
       dds::Received<msg::Trajectory> t;
       if (!traj_in_.Take(&t, deadline)) {
         for (int i = 0; i < n_; ++i) {
-          if (!lost_[i] && !reports_[i].present) {
+          if (!lost_[i] && !reports_[i].present && (!only || (*only)[i])) {
             DeclareLost(layout_.process_of(i), s,
                         "no trajectory for round " + std::to_string(round) + " within " +
                             FormatDouble(config_.swarm.planner_timeout_s) + " s");
@@ -267,7 +270,8 @@ class World {
       const msg::Trajectory& m = t.data;
       const int i = m.drone();
       if (i < 0 || i >= n_ || lost_[i] || m.seq() != static_cast<unsigned long long>(s) ||
-          m.round() != static_cast<unsigned>(round) || reports_[i].present) {
+          m.round() != static_cast<unsigned>(round) || reports_[i].present ||
+          (only && !(*only)[i])) {
         continue;  // a late sample of a lost planner, or of an earlier round
       }
       if (static_cast<int>(m.p_world().size()) != config_.game.steps() + 1) {
@@ -288,9 +292,18 @@ class World {
     }
   }
 
-  void Send(int s, int round, octet_t action, double relaxation, Termination termination) {
+  /// Sends `action` to every process that is not gone; with kIterate and kStop, each live drone
+  /// marked in `lists` (all live drones when null) gets its neighbour list and the predictions it
+  /// names, and a kIterate goes only to processes with a marked drone.
+  void Send(int s, int round, octet_t action, double relaxation, Termination termination,
+            const std::vector<char>* lists = nullptr) {
     for (int p = 0; p < layout_.processes(); ++p) {
       if (ProcessLost(p)) continue;
+      if (action == msg::kIterate && lists) {
+        bool any = false;
+        for (int i = layout_.first(p); i < layout_.end(p); ++i) any = any || (!lost_[i] && (*lists)[i]);
+        if (!any) continue;
+      }
       msg::Negotiation m;
       m.seq(static_cast<unsigned long long>(s));
       m.stamp_s(s * config_.control.period_s);
@@ -303,11 +316,11 @@ class World {
           if (!lost_[i]) m.states().push_back(dds::ToMsg(i, medium_.active() ? medium_.ObserveOwn(i, s, states_[i]) : states_[i]));
         }
       }
-      if (action == msg::kIterate) {
+      if (action == msg::kIterate || action == msg::kStop) {
         // Each distinct prediction once; the lists point at it by slot.
         std::map<const std::vector<Vec3>*, int> slot_of;
         for (int i = layout_.first(p); i < layout_.end(p); ++i) {
-          if (lost_[i]) continue;
+          if (lost_[i] || (lists && !(*lists)[i])) continue;
           msg::NeighbourList nl;
           nl.drone(i);
           for (const OpponentView& o : neighbours_[i]) {
@@ -330,6 +343,57 @@ class World {
       ++rounds_sent_;
     }
   }
+
+  /// What the sweeps and the Nash gap read (sweeps.h): every drone's prediction (a lost drone's
+  /// under its fallback, seen as the in-process run sees it), who plays, the views.
+  SweepInputs Inputs() {
+    live_.resize(n_);
+    plays_.assign(n_, false);
+    for (int i = 0; i < n_; ++i) {
+      if (lost_[i] && !views_) PredictLost(i);
+      live_[i] = &predictions_[i];
+      plays_[i] = !lost_[i];
+    }
+    return SweepInputs{live_, &plays_, views_, margin_};
+  }
+
+  /// The neighbour lists of every live drone for the Nash gap at kStop.
+  void ListsForStop() {
+    const SweepInputs in = Inputs();
+    std::vector<int> members;
+    for (int i = 0; i < n_; ++i) {
+      if (plays_[i]) members.push_back(i);
+    }
+    MemberNeighbours(in, members, &neighbours_);
+  }
+
+  /// newton: the Gauss-Seidel sweeps of the period (sweeps.h), each colour class one round.
+  class RemotePlayers final : public SweepPlayers {
+   public:
+    RemotePlayers(World* w, int s) : w_(w), s_(s) {}
+    void Play(std::span<const int> members, const std::vector<std::vector<OpponentView>>& neighbours,
+              std::vector<ResponseReport>* out) override {
+      World& w = *w_;
+      std::vector<char> marked(w.n_, 0);
+      for (int i : members) marked[i] = 1;
+      w.neighbours_ = neighbours;
+      w.Send(s_, round_, msg::kIterate, 0.0, Termination::kConverged, &marked);
+      ++round_;
+      w.CollectTrajectories(s_, round_, &marked);
+      for (int i : members) {
+        const Report& r = w.reports_[i];
+        if (!r.present) continue;  // lost: it plays no more
+        (*out)[i] = {r.iterations, r.residual, static_cast<Termination>(r.termination)};
+      }
+      for (int i = 0; i < w.n_; ++i) w.plays_[i] = !w.lost_[i];
+    }
+    int round() const { return round_; }
+
+   private:
+    World* w_;
+    int s_;
+    int round_ = 0;
+  };
 
   /// The neighbours of every live drone, with the prediction of each it uses: the same culling
   /// as the in-process joint solve (JointSolver::FindNeighbours).
@@ -375,7 +439,17 @@ class World {
     int round = 0;
     Send(s, round, msg::kBegin, 0.0, Termination::kConverged);
     Termination termination = Termination::kConverged;
-    for (;;) {
+    const bool newton = config_.solver.method == SolverMethod::kNewton;
+    SolveSummary swept;
+    if (newton) {
+      CollectTrajectories(s, round);
+      RemotePlayers players(this, s);
+      const int max_sweeps = exact ? config_.solver.max_sweeps : config_.control.rounds;
+      swept = RunSweeps(config_.solver, max_sweeps, Inputs(), &players);
+      round = players.round();
+      termination = swept.termination;
+    }
+    for (; !newton;) {
       CollectTrajectories(s, round);
       IterationControl::Action action = IterationControl::Action::kContinue;
       if (exact) {
@@ -409,10 +483,11 @@ class World {
       FindNeighbours();
       Send(s, round - 1, msg::kIterate, exact ? control.relaxation() : 0.0, termination);
     }
+    ListsForStop();
     Send(s, round, msg::kStop, 0.0, termination);
     CollectCommands(s);
 
-    SolveSummary summary = exact ? control.summary() : practical.summary();
+    SolveSummary summary = newton ? swept : exact ? control.summary() : practical.summary();
     summary.fallback = summary.fallback || any_fallback_;
     summary.seconds = Seconds(Clock::now() - t0).count();
     int live = 0;
@@ -423,11 +498,13 @@ class World {
       solve_sum += drone_solve_s_[i];
       solve_max = std::max(solve_max, drone_solve_s_[i]);
     }
-    if (exact) ShareJointOutcome(live, &summary);
+    if (exact && !newton) ShareJointOutcome(live, &summary);
     if (live > 0) {
       summary.max_drone_solve_s = solve_max;
       summary.mean_drone_solve_s = solve_sum / live;
     }
+    for (int i = 0; i < n_; ++i) plays_[i] = !lost_[i];
+    RecordNashGap(gaps_, plays_, config_.solver, &summary);
     if (medium_.active()) {
       std::vector<const std::vector<Vec3>*> plans(n_, nullptr);
       for (int i = 0; i < n_; ++i) {
@@ -442,6 +519,7 @@ class World {
 
   void CollectCommands(int s) {
     std::vector<bool> got(n_, false);
+    gaps_.assign(n_, std::nan(""));
     any_fallback_ = false;
     int missing = 0;
     for (int i = 0; i < n_; ++i) missing += !lost_[i];
@@ -472,6 +550,7 @@ class World {
       for (std::size_t k = 0; k < m.p_world().size(); ++k) committed_[i][k] = dds::FromMsg(m.p_world()[k]);
       any_fallback_ = any_fallback_ || m.fallback();
       drone_solve_s_[i] = m.solve_s();
+      gaps_[i] = m.nash_gap();
       got[i] = true;
       --missing;
     }
@@ -524,6 +603,10 @@ class World {
     f.diverged_drones(summary.diverged_drones);
     f.max_drone_solve_s(summary.max_drone_solve_s);
     f.mean_drone_solve_s(summary.mean_drone_solve_s);
+    f.nash_gap(summary.nash_gap);
+    f.gap_unconverged_drones(summary.gap_unconverged_drones);
+    f.sweeps(static_cast<unsigned>(summary.sweeps));
+    f.colours(static_cast<unsigned>(summary.colours));
     f.lost(lost_now_);
     lost_now_.clear();
     FillCounters(&f);
@@ -586,6 +669,9 @@ class World {
   std::vector<std::vector<OpponentView>> neighbours_;
   std::vector<std::vector<Vec3>> committed_;  // each drone's committed plan (positions)
   std::vector<double> drone_solve_s_;  // each drone's reported solve time of the step
+  std::vector<double> gaps_;           // each drone's reported Nash gap of the step
+  std::vector<const std::vector<Vec3>*> live_;  // Inputs()
+  std::vector<bool> plays_;
   const LinkViews* views_ = nullptr;
   std::vector<Report> reports_;
   std::vector<int> initial_side_;

@@ -38,6 +38,16 @@ Vec3 DoubleIntegrator::MinimizingControl(const DroneState&, double h, double w, 
   return ClampNorm(-bt_p / (h * w), u_max);
 }
 
+void DoubleIntegrator::Jacobians(const DroneState&, const Vec3&, double h,
+                                 Eigen::Matrix<double, 6, 6>* a,
+                                 Eigen::Matrix<double, 6, 3>* b) const {
+  a->setIdentity();
+  a->block<3, 3>(0, 3).diagonal().setConstant(h);
+  b->setZero();
+  b->block<3, 3>(3, 0).diagonal().setConstant(h);
+  if (model_ == PredictionModel::kExact) b->block<3, 3>(0, 0).diagonal().setConstant(0.5 * h * h);
+}
+
 DroneState DoubleIntegrator::ExactStep(const DroneState& x, const Vec3& u, double dt) {
   return {x.p_world + dt * x.v_world + (0.5 * dt * dt) * u, x.v_world + dt * u};
 }

@@ -433,6 +433,12 @@ void RunMetrics::ObserveSolve(const SolveSummary& s) {
     if (s.termination == Termination::kMaxIterations) ++unconverged_;
     max_residual_ = std::max(max_residual_, s.residual);
   }
+  if (!std::isnan(s.nash_gap)) {
+    ++gap_steps_;
+    max_gap_ = std::max(max_gap_, s.nash_gap);
+    gap_sum_ += s.nash_gap;
+  }
+  if (s.gap_unconverged_drones > 0) ++gap_unconverged_;
 }
 
 double RunMetrics::avg_speed_desired_mps() const {

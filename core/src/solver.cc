@@ -6,6 +6,7 @@
 #include <limits>
 
 #include "dronegame/core/error.h"
+#include "dronegame/core/sweeps.h"
 
 namespace dronegame {
 
@@ -51,7 +52,16 @@ bool SolverOptions::IsValid(std::string* why) const {
   if (threads < 1) return fail("threads must be >= 1");
   if (adaptive_relaxation && !(max_relaxation >= relaxation && max_relaxation <= 1.0))
     return fail("max_relaxation must be in [relaxation, 1]");
+  if (max_sweeps < 1) return fail("max_sweeps must be >= 1");
   return true;
+}
+
+const char* ToString(SolverMethod m) {
+  switch (m) {
+    case SolverMethod::kNewton: return "newton";
+    case SolverMethod::kPaper: return "paper";
+  }
+  return "?";
 }
 
 IterationControl::IterationControl(const SolverOptions& options) : options_(options) {
@@ -108,8 +118,8 @@ const char* ToString(Termination t) {
 // AgentSolver
 
 AgentSolver::AgentSolver(const GameParams& game, const Obstacles& obstacles,
-                         std::shared_ptr<const Dynamics> model)
-    : model_(std::move(model)), cost_(game, obstacles), steps_(game.steps()) {
+                         std::shared_ptr<const Dynamics> model, SolverMethod method)
+    : model_(std::move(model)), method_(method), cost_(game, obstacles), steps_(game.steps()) {
   std::string why;
   DG_CHECK(game.IsValid(&why), why.c_str());
   DG_CHECK(model_ != nullptr, "no dynamics model");
@@ -118,12 +128,22 @@ AgentSolver::AgentSolver(const GameParams& game, const Obstacles& obstacles,
   accepted_.Resize(steps_);
   sweep_.Resize(steps_);
   traj_.Resize(steps_);
+  for (auto* u : {&u_, &u_start_, &u_accepted_, &u_scratch_}) u->assign(steps_, Vec3::Zero());
+  newton_ = std::make_unique<NewtonBestResponse>(cost_, model_);
 }
 
 void AgentSolver::Begin(const DroneState& x0, const DesiredVelocity& desired, bool warm,
                         int shift) {
   x0_ = x0;
   desired_ = desired;
+  if (method_ == SolverMethod::kNewton) {
+    for (int k = 0; k < steps_; ++k) {
+      u_start_[k] = warm && has_accepted_ && k + shift < steps_ ? u_accepted_[k + shift]
+                                                                : Vec3::Zero();
+    }
+    u_ = u_start_;
+    return;
+  }
   if (warm && has_accepted_) {
     ShiftInto(accepted_, shift, &start_);
   } else {
@@ -132,7 +152,10 @@ void AgentSolver::Begin(const DroneState& x0, const DesiredVelocity& desired, bo
   guess_ = start_;
 }
 
-void AgentSolver::Restart() { guess_ = start_; }
+void AgentSolver::Restart() {
+  guess_ = start_;
+  u_ = u_start_;
+}
 
 void AgentSolver::Forward() {
   const GameParams& g = cost_.game();
@@ -140,9 +163,12 @@ void AgentSolver::Forward() {
   DroneState x = x0_;
   traj_.p_world[0] = x.p_world;
   traj_.v_world[0] = x.v_world;
+  const bool newton = method_ == SolverMethod::kNewton;
   for (int k = 0; k < steps_; ++k) {
-    const Vec3 u = model_->MinimizingControl(x, h, DiscountWeight(g, k), guess_.lambda_r[k],
-                                             guess_.lambda_v[k], g.accel_max_mps2);
+    const Vec3 u = newton ? ClampNorm(u_[k], g.accel_max_mps2)
+                          : model_->MinimizingControl(x, h, DiscountWeight(g, k),
+                                                      guess_.lambda_r[k], guess_.lambda_v[k],
+                                                      g.accel_max_mps2);
     x = model_->Step(x, u, h);
     traj_.a_world[k] = u;
     traj_.p_world[k + 1] = x.p_world;
@@ -174,6 +200,7 @@ void BackwardSweep(const RunningCost& cost, const Dynamics& model, const Desired
 }
 
 double AgentSolver::BackwardRelax(std::span<const OpponentView> opponents, double relaxation) {
+  DG_CHECK(method_ == SolverMethod::kPaper, "BackwardRelax is the paper scheme's");
   BackwardSweep(cost_, *model_, desired_, traj_, opponents, &sweep_);
   double residual = 0.0;
   bool finite = true;
@@ -193,8 +220,27 @@ double AgentSolver::BackwardRelax(std::span<const OpponentView> opponents, doubl
 }
 
 SolveSummary AgentSolver::BestResponse(std::span<const OpponentView> opponents,
-                                       const SolverOptions& options) {
+                                       const SolverOptions& options, std::vector<double>* trace) {
   const auto t0 = std::chrono::steady_clock::now();
+  if (method_ == SolverMethod::kNewton) {
+    NewtonOptions no;
+    no.tolerance = kNewtonToleranceRatio * options.tolerance;
+    no.max_iterations = options.max_iterations;
+    const NewtonResult r = newton_->Solve(x0_, desired_, opponents, no, &u_, &traj_, trace);
+    SolveSummary s;
+    s.attempts = 1;
+    s.iterations = r.iterations;
+    s.termination = r.converged ? Termination::kConverged : Termination::kMaxIterations;
+    s.residual = std::max(0.0, r.cost_start - r.cost_end);
+    if (!r.finite || !std::isfinite(r.cost_end) || !TrajectoryFinite()) {
+      Fallback();
+      s.fallback = true;
+      s.termination = Termination::kDiverged;
+      s.residual = kInf;
+    }
+    s.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    return s;
+  }
   SolveSummary s = IterateWithRetries(
       options,
       [&](double a) {
@@ -212,13 +258,30 @@ SolveSummary AgentSolver::BestResponse(std::span<const OpponentView> opponents,
   return s;
 }
 
+double AgentSolver::Cost(std::span<const OpponentView> opponents) {
+  return newton_->Cost(x0_, desired_, opponents, traj_.a_world);
+}
+
+double AgentSolver::NashGap(std::span<const OpponentView> opponents, const SolverOptions& options) {
+  u_scratch_ = traj_.a_world;
+  NewtonOptions no;
+  no.tolerance = kNewtonToleranceRatio * options.tolerance;
+  no.max_iterations = std::max(options.max_iterations, 50);
+  no.refreeze = false;  // J_i with v0_i at the plan's positions: one fixed function
+  const NewtonResult r = newton_->Solve(x0_, desired_, opponents, no, &u_scratch_, nullptr);
+  if (!r.finite || !std::isfinite(r.cost_end)) return kInf;
+  return std::max(0.0, r.cost_start - r.cost_end);
+}
+
 void AgentSolver::Accept() {
   accepted_ = guess_;
+  u_accepted_ = traj_.a_world;
   has_accepted_ = true;
 }
 
 void AgentSolver::Fallback() {
   guess_ = start_;
+  u_ = u_start_;
   Forward();
 }
 
@@ -257,7 +320,7 @@ JointSolver::JointSolver(const GameParams& game, const SolverOptions& options,
   DG_CHECK(options.IsValid(&why), why.c_str());
   DG_CHECK(num_drones >= 1, "no drones");
   agents_.reserve(num_drones);
-  for (int i = 0; i < num_drones; ++i) agents_.emplace_back(game_, obstacles, model_);
+  for (int i = 0; i < num_drones; ++i) agents_.emplace_back(game_, obstacles, model_, options.method);
   positions_.resize(num_drones);
   positions_live_.resize(num_drones);
   neighbours_.resize(num_drones);
@@ -333,8 +396,12 @@ SolveSummary JointSolver::Solve(std::span<const DroneState> states,
                                 const SolveContext& context) {
   DG_CHECK(static_cast<int>(states.size()) == size() && desired.size() == states.size(),
            "state count does not match the solver");
+  if (options_.method == SolverMethod::kNewton) {
+    return SolveSweeps(states, desired, shift, options_.max_sweeps, context);
+  }
   const auto t0 = std::chrono::steady_clock::now();
   const SolveContext& c = context;
+  drone_seconds_.clear();
   for (int i = 0; i < size(); ++i) {
     if (Active(c, i)) agents_[i].Begin(states[i], desired[i], options_.warm_start, shift);
   }
@@ -359,6 +426,14 @@ SolveSummary JointSolver::Solve(std::span<const DroneState> states,
         for (AgentSolver& ag : agents_) ag.Restart();
       });
 
+  // The final predictions (the guess rolled out), against which the Nash gap is measured.
+  pool_->Run(size(), [&](int i) {
+    if (Active(c, i)) agents_[i].Forward();
+  });
+  snapshot_.resize(size());
+  for (int i = 0; i < size(); ++i) {
+    if (Active(c, i)) snapshot_[i] = agents_[i].trajectory().p_world;
+  }
   for (int i = 0; i < size(); ++i) {
     if (!Active(c, i)) continue;
     AgentSolver& ag = agents_[i];
@@ -377,6 +452,93 @@ SolveSummary JointSolver::Solve(std::span<const DroneState> states,
   int active = 0;
   for (int i = 0; i < size(); ++i) active += Active(c, i) ? 1 : 0;
   ShareJointOutcome(active, &s);
+  EvaluateNashGap(c, &s);
+  s.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return s;
+}
+
+void JointSolver::EvaluateNashGap(const SolveContext& c, SolveSummary* s) {
+  // snapshot_ holds the final predictions of the active drones.
+  const int n = size();
+  plays_.assign(n, false);
+  members_.clear();
+  for (int i = 0; i < n; ++i) {
+    plays_[i] = Active(c, i);
+    positions_live_[i] = plays_[i] ? &snapshot_[i] : nullptr;
+    if (plays_[i]) members_.push_back(i);
+  }
+  const SweepInputs in{positions_live_, &plays_, c.views, agents_.front().cost().cutoff_m()};
+  MemberNeighbours(in, members_, &neighbours_);
+  gaps_.assign(n, 0.0);
+  pool_->Run(static_cast<int>(members_.size()), [&](int q) {
+    const int i = members_[q];
+    gaps_[i] = agents_[i].NashGap(neighbours_[i], options_);
+  });
+  RecordNashGap(gaps_, plays_, options_, s);
+}
+
+namespace {
+/// SweepPlayers over a function.
+template <class F>
+class FunctionPlayers final : public SweepPlayers {
+ public:
+  explicit FunctionPlayers(F f) : f_(std::move(f)) {}
+  void Play(std::span<const int> members, const std::vector<std::vector<OpponentView>>& neighbours,
+            std::vector<ResponseReport>* out) override {
+    f_(members, neighbours, out);
+  }
+
+ private:
+  F f_;
+};
+}  // namespace
+
+SolveSummary JointSolver::SolveSweeps(std::span<const DroneState> states,
+                                      std::span<const DesiredVelocity> desired, int shift,
+                                      int max_sweeps, const SolveContext& c) {
+  DG_CHECK(static_cast<int>(states.size()) == size() && desired.size() == states.size(),
+           "state count does not match the solver");
+  const auto t0 = std::chrono::steady_clock::now();
+  const int n = size();
+  plays_.assign(n, false);
+  drone_seconds_.assign(n, std::nan(""));
+  for (int i = 0; i < n; ++i) {
+    plays_[i] = Active(c, i);
+    if (!plays_[i]) continue;
+    agents_[i].Begin(states[i], desired[i], options_.warm_start, shift);
+    drone_seconds_[i] = 0.0;
+  }
+  pool_->Run(n, [&](int i) {
+    if (plays_[i]) agents_[i].Forward();
+  });
+  for (int i = 0; i < n; ++i) positions_live_[i] = plays_[i] ? &agents_[i].trajectory().p_world : nullptr;
+  local_.assign(n, SolveSummary{});
+  bool fallback = false;
+  FunctionPlayers players([&](std::span<const int> members,
+                              const std::vector<std::vector<OpponentView>>& neighbours,
+                              std::vector<ResponseReport>* out) {
+    pool_->Run(static_cast<int>(members.size()), [&](int q) {
+      const int i = members[q];
+      local_[i] = agents_[i].BestResponse(neighbours[i], options_);
+    });
+    for (int i : members) {
+      (*out)[i] = {local_[i].iterations, local_[i].residual, local_[i].termination};
+      drone_seconds_[i] += local_[i].seconds;
+      fallback = fallback || local_[i].fallback;
+    }
+  });
+  const SweepInputs in{positions_live_, &plays_, c.views, agents_.front().cost().cutoff_m()};
+  SolveSummary s = RunSweeps(options_, max_sweeps, in, &players);
+  SummariseDroneTimes(c, &s);
+  snapshot_.resize(n);
+  for (int i = 0; i < n; ++i) {
+    if (!plays_[i]) continue;
+    if (!agents_[i].FinishOrFallback()) fallback = true;
+    agents_[i].Accept();
+    snapshot_[i] = agents_[i].trajectory().p_world;
+  }
+  s.fallback = fallback;
+  EvaluateNashGap(c, &s);
   s.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return s;
 }
@@ -433,6 +595,9 @@ SolveSummary JointSolver::SolveRounds(std::span<const DroneState> states,
   DG_CHECK(static_cast<int>(states.size()) == size() && desired.size() == states.size(),
            "state count does not match the solver");
   DG_CHECK(rounds >= 1, "rounds must be >= 1");
+  if (options_.method == SolverMethod::kNewton) {
+    return SolveSweeps(states, desired, shift, rounds, context);
+  }
   const auto t0 = std::chrono::steady_clock::now();
   const int n = size();
   const SolveContext& c = context;
@@ -474,7 +639,9 @@ SolveSummary JointSolver::SolveRounds(std::span<const DroneState> states,
     const bool finite = agents_[i].FinishOrFallback();
     if (!finite || local_[i].fallback) s.fallback = true;
     agents_[i].Accept();
+    snapshot_[i] = agents_[i].trajectory().p_world;
   }
+  EvaluateNashGap(c, &s);
   s.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return s;
 }

@@ -50,6 +50,8 @@ const Names<ProximityGradient> kGradientNames = {{"as_written", ProximityGradien
 const Names<PredictionModel> kPredictionNames = {{"euler", PredictionModel::kEuler},
                                                  {"exact", PredictionModel::kExact}};
 
+const Names<SolverMethod> kSolverMethodNames = {{"newton", SolverMethod::kNewton},
+                                                 {"paper", SolverMethod::kPaper}};
 const Names<LostFallback> kLostFallbackNames = {{"hover", LostFallback::kHover},
                                                {"hold", LostFallback::kHold}};
 const Names<JitterDistribution> kJitterNames = {{"uniform", JitterDistribution::kUniform},
@@ -109,6 +111,8 @@ void Visit(A& a, Config& c) {
   });
   a.Section("control", [&] { a.Double("period_s", &c.control.period_s, kPositive); });
   a.Section("solver", [&] {
+    a.Enum("method", &c.solver.method, kSolverMethodNames);
+    a.Int("max_sweeps", &c.solver.max_sweeps, 1, 100000);
     a.Double("relaxation", &c.solver.relaxation, kUnitOpenClosed);
     a.Double("tolerance", &c.solver.tolerance, kPositive);
     a.Int("max_iterations", &c.solver.max_iterations, 1, 1000000);

@@ -121,7 +121,8 @@ RunWriter::RunWriter(const std::string& dir, const Config& config, const Scenari
   }
   solver_.Open(dir + "/solver.csv",
                "step,time_s,termination,iterations,attempts,residual,relaxation,fallback,solve_s,"
-               "unconverged_drones,diverged_drones,max_drone_solve_s,mean_drone_solve_s");
+               "unconverged_drones,diverged_drones,max_drone_solve_s,mean_drone_solve_s,"
+               "nash_gap,gap_unconverged_drones,sweeps,colours");
   series_.Open(dir + "/timeseries.csv",
                "time_s,min_distance_m,min_distance_between_groups_m,min_obstacle_distance_m,"
                "mean_speed_mps,min_speed_mps,mean_speed_desired_mps,lane_crossings,lane_index,"
@@ -248,10 +249,11 @@ void RunWriter::OnStep(const StepView& v) {
     traj_.Commit();
   }
   const SolveSummary& s = *v.solve;
-  solver_.Row("%d,%.10g,%s,%d,%d,%s,%.6g,%d,%.6g,%d,%d,%s,%s", v.step, v.t_s, ToString(s.termination),
-              s.iterations, s.attempts, Cell(s.residual).c_str(), s.relaxation,
-              s.fallback ? 1 : 0, s.seconds, s.unconverged_drones, s.diverged_drones,
-              Cell(s.max_drone_solve_s).c_str(), Cell(s.mean_drone_solve_s).c_str());
+  solver_.Row("%d,%.10g,%s,%d,%d,%s,%.6g,%d,%.6g,%d,%d,%s,%s,%s,%d,%d,%d", v.step, v.t_s,
+              ToString(s.termination), s.iterations, s.attempts, Cell(s.residual).c_str(),
+              s.relaxation, s.fallback ? 1 : 0, s.seconds, s.unconverged_drones, s.diverged_drones,
+              Cell(s.max_drone_solve_s).c_str(), Cell(s.mean_drone_solve_s).c_str(),
+              Cell(s.nash_gap).c_str(), s.gap_unconverged_drones, s.sweeps, s.colours);
   solver_.Commit();
   FlushObservation();
   WritePlans(v.step, v.t_s, v.plans);
@@ -330,6 +332,8 @@ std::vector<Figure> RunFigures(const RunResult& result, const RunMetrics& m) {
       {"mean_iterations", m.mean_iterations(), false},
       {"max_residual", m.max_residual(), false},
       {"unconverged_steps", static_cast<double>(m.unconverged_steps()), false},
+      {"max_nash_gap", m.max_nash_gap(), false},
+      {"gap_unconverged_steps", static_cast<double>(m.gap_unconverged_steps()), false},
       {"diverged_steps", static_cast<double>(m.diverged_steps()), false},
       {"wall_time_s", result.wall_time_s, false},
       {"comm_dropped_share", result.comm.dropped_share(), false},
@@ -376,6 +380,11 @@ std::string SummaryJson(const std::string& mode, const Config& config, const Run
   j.Field("max_residual", m.max_residual());
   j.Field("unconverged_steps", m.unconverged_steps());
   j.Field("diverged_steps", m.diverged_steps());
+  j.Field("method", ToString(config.solver.method));
+  j.Field("max_nash_gap", m.max_nash_gap());
+  j.Field("mean_nash_gap", m.mean_nash_gap());
+  j.Field("gap_unconverged_steps", m.gap_unconverged_steps());
+  j.Field("tolerance", config.solver.tolerance);
   j.EndObject();
   // The communication fault model (docs/comm.md); all zero when it is off.
   const CommStats& c = result.comm;

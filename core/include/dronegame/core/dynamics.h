@@ -6,6 +6,8 @@
 
 #include <memory>
 
+#include <Eigen/Core>
+
 #include "dronegame/core/params.h"
 #include "dronegame/core/types.h"
 
@@ -22,6 +24,10 @@ class Dynamics {
   /// argmin over |u| <= u_max of  h w/2 |u|^2 + p . f(x, u)  (the discrete Hamiltonian).
   virtual Vec3 MinimizingControl(const DroneState& x, double h, double w, const Vec3& p_r,
                                  const Vec3& p_v, double u_max) const = 0;
+  /// The step's Jacobians at (x, u), state ordered (r, v): x_{k+1} ~ A x_k + B u_k. For the
+  /// second-order best response (best_response.h).
+  virtual void Jacobians(const DroneState& x, const Vec3& u, double h,
+                         Eigen::Matrix<double, 6, 6>* a, Eigen::Matrix<double, 6, 3>* b) const = 0;
 };
 
 /// The double integrator dr/dt = v, dv/dt = u, discretised by explicit Euler (the paper's
@@ -35,6 +41,8 @@ class DoubleIntegrator final : public Dynamics {
                 Vec3* out_r, Vec3* out_v) const override;
   Vec3 MinimizingControl(const DroneState& x, double h, double w, const Vec3& p_r, const Vec3& p_v,
                          double u_max) const override;
+  void Jacobians(const DroneState& x, const Vec3& u, double h, Eigen::Matrix<double, 6, 6>* a,
+                 Eigen::Matrix<double, 6, 3>* b) const override;
 
   /// The world's integrator: exact for acceleration u held constant over dt.
   static DroneState ExactStep(const DroneState& x, const Vec3& u, double dt);

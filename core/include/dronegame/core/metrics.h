@@ -199,6 +199,12 @@ class RunMetrics {
   int solves() const { return solves_; }
   double mean_iterations() const { return solves_ ? double(iterations_) / solves_ : 0.0; }
   double max_residual() const { return max_residual_; }
+  /// The Nash gap of the control steps (SolveSummary::nash_gap): largest and mean over the steps
+  /// that have one (NaN if none), and the steps where some drone's gap was above
+  /// solver.tolerance, whatever the method.
+  double max_nash_gap() const { return gap_steps_ ? max_gap_ : std::nan(""); }
+  double mean_nash_gap() const { return gap_steps_ ? gap_sum_ / gap_steps_ : std::nan(""); }
+  int gap_unconverged_steps() const { return gap_unconverged_; }
   int unconverged_steps() const { return unconverged_; }
   int diverged_steps() const { return diverged_; }
   int samples() const { return samples_; }
@@ -242,6 +248,8 @@ class RunMetrics {
   long iterations_ = 0;
   double max_residual_ = 0.0;
   int unconverged_ = 0;
+  int gap_steps_ = 0, gap_unconverged_ = 0;
+  double max_gap_ = 0.0, gap_sum_ = 0.0;
   int diverged_ = 0;
 };
 

@@ -1,15 +1,23 @@
 #pragma once
-// The iterative solution of method.md section 4, split so that the distributed planner and the
-// in-process reference share it:
+// The solvers of the game, split so that the distributed planner and the in-process reference
+// share them:
 //
-//  - AgentSolver: one drone. Forward() rolls its co-state guess out into a predicted trajectory;
-//    BackwardRelax() runs the backward sweep against given opponent predictions and relaxes the
-//    guess. BestResponse() iterates the two against fixed opponents.
-//  - JointSolver: the paper's Jacobi iteration over all drones, a loop over the same calls.
+//  - AgentSolver: one drone. With `solver.method: newton` (the default) its best response is the
+//    second-order method of best_response.h on the drone's controls; with `paper` it is the
+//    paper's relaxed co-state iteration of method.md section 4: Forward() rolls the co-state guess
+//    out into a predicted trajectory, BackwardRelax() runs the backward sweep against given
+//    opponent predictions and relaxes the guess, BestResponse() iterates the two.
+//  - JointSolver: the joint solve of one control instant. newton: Gauss-Seidel sweeps of best
+//    responses over a colouring of the neighbour graph (sweeps.h), which descend the game's
+//    potential; paper: the Jacobi iteration over all drones (exact mode) or rounds of local best
+//    responses (practical mode).
+//  - Every joint solve ends with the Nash gap of the committed plans (NashGap()): the same
+//    convergence measure for every method.
 //
-// Divergence (residual growth, inf or NaN) is detected and never reaches a plan: the joint solve
-// retries from the warm start with halved relaxation, then falls back to the previous plan
-// shifted. The acceleration bound is enforced inside the forward sweep.
+// Divergence of the paper scheme (residual growth, inf or NaN) is detected and never reaches a
+// plan: the joint solve retries from the warm start with halved relaxation, then falls back to the
+// previous plan shifted. The acceleration bound is enforced inside the forward sweep (paper) or
+// exactly by the best response's projection (newton).
 
 #include <algorithm>
 #include <cmath>
@@ -19,6 +27,7 @@
 #include <string>
 #include <vector>
 
+#include "dronegame/core/best_response.h"
 #include "dronegame/core/comm.h"
 #include "dronegame/core/cost.h"
 #include "dronegame/core/desired_velocity.h"
@@ -30,13 +39,31 @@
 
 namespace dronegame {
 
+/// The best response and joint solve (YAML key solver.method).
+enum class SolverMethod {
+  /// Second-order best responses (best_response.h) in Gauss-Seidel sweeps over a colouring of
+  /// the neighbour graph (sweeps.h). The default.
+  kNewton,
+  /// The paper's relaxed co-state iteration (method.md section 4).
+  kPaper,
+};
+const char* ToString(SolverMethod m);
+
 struct SolverOptions {
+  SolverMethod method = SolverMethod::kNewton;
+  /// newton: Gauss-Seidel sweeps per control instant at most in exact mode (swarm.rounds: exact);
+  /// with rounds n, n sweeps at most. >= 1.
+  int max_sweeps = 100;
   /// Relaxation a in (0, 1]: Lambda <- (1 - a) Lambda + a lambda. Small is stable and slow;
   /// the paper's scheme diverges for a >= 0.2 on the one-on-one case.
   double relaxation = 0.02;
-  /// Converged when max |Lambda - lambda| (any grid point, any component) is below this, > 0.
+  /// > 0. The Nash gap tolerance of every method, in units of the cost J_i (cost.h): a control
+  /// instant is converged when its Nash gap is at most this. newton: sweeps stop once no drone's
+  /// best response lowered its J_i by more than this, and each best response runs to a Newton
+  /// decrement of kNewtonToleranceRatio times it. paper: the iteration also stops when
+  /// max |Lambda - lambda| (any grid point, any component) is below this.
   double tolerance = 1e-6;
-  /// Iterations per attempt, >= 1. Bounds the work of one control instant.
+  /// paper: iterations per attempt; newton: Newton iterations per best response. >= 1.
   int max_iterations = 200;
   /// Start each control instant from the previous solution shifted by the control period.
   bool warm_start = true;
@@ -56,6 +83,9 @@ struct SolverOptions {
 
   bool IsValid(std::string* why) const;
 };
+
+/// A newton best response runs to a Newton decrement of this times solver.tolerance.
+inline constexpr double kNewtonToleranceRatio = 1e-2;
 
 enum class Termination { kConverged, kMaxIterations, kDiverged };
 const char* ToString(Termination t);
@@ -78,6 +108,14 @@ struct SolveSummary {
   /// over the drones' best responses (practical mode; NaN in exact mode, one joint solve).
   double max_drone_solve_s = std::nan("");
   double mean_drone_solve_s = std::nan("");
+  /// The Nash gap of the committed plans: the largest over playing drones of J_i(plan) -
+  /// J_i(best response to the others' last negotiated predictions), >= 0, in units of J_i; NaN
+  /// when no drone plays. Drones above solver.tolerance: gap_unconverged_drones.
+  double nash_gap = std::nan("");
+  int gap_unconverged_drones = 0;
+  /// newton: Gauss-Seidel sweeps run and colours of the last sweep's neighbour graph (0: paper).
+  int sweeps = 0;
+  int colours = 0;
 };
 
 /// The attempt logic of an iterative solve, apart from the iteration itself, so that the joint
@@ -144,21 +182,32 @@ void BackwardSweep(const RunningCost& cost, const Dynamics& model, const Desired
 class AgentSolver {
  public:
   AgentSolver(const GameParams& game, const Obstacles& obstacles,
-              std::shared_ptr<const Dynamics> model);
+              std::shared_ptr<const Dynamics> model, SolverMethod method = SolverMethod::kPaper);
 
-  /// Starts a control instant from x0. With warm, the co-states of the last Accept()ed plan are
-  /// shifted by `shift` grid steps (the control period over h); otherwise they start at zero.
+  /// Starts a control instant from x0. With warm, the co-states (paper) or controls (newton) of
+  /// the last Accept()ed plan are shifted by `shift` grid steps (the control period over h) and
+  /// padded with zeros; otherwise they start at zero.
   void Begin(const DroneState& x0, const DesiredVelocity& desired, bool warm, int shift);
   /// Restores the co-state guess Begin() set (for a retry).
   void Restart();
   /// Rolls the current guess out into the predicted trajectory.
   void Forward();
-  /// Backward sweep along the current trajectory against the opponents' predictions, then
-  /// relaxation. Returns max |Lambda - lambda| before the update (inf if anything is not finite).
+  /// paper only: backward sweep along the current trajectory against the opponents' predictions,
+  /// then relaxation. Returns max |Lambda - lambda| before the update (inf if anything is not
+  /// finite).
   double BackwardRelax(std::span<const OpponentView> opponents, double relaxation);
-  /// Iterates Forward/BackwardRelax against fixed opponents; ends with Forward() so the trajectory
-  /// matches the co-states. Falls back to the Begin() guess if it diverges.
-  SolveSummary BestResponse(std::span<const OpponentView> opponents, const SolverOptions& options);
+  /// The best response against fixed opponents. paper: iterates Forward/BackwardRelax and ends
+  /// with Forward() so the trajectory matches the co-states; falls back to the Begin() guess if it
+  /// diverges. newton: the second-order solve from the current controls; residual = the decrease
+  /// of J_i it achieved (>= 0), termination converged when its Newton decrement fell below
+  /// kNewtonToleranceRatio * options.tolerance. `trace` (newton): J_i at every accepted iterate.
+  SolveSummary BestResponse(std::span<const OpponentView> opponents, const SolverOptions& options,
+                            std::vector<double>* trace = nullptr);
+  /// This drone's Nash gap against the opponents: J_i(current plan) - J_i(best response), >= 0.
+  /// The plan is not changed.
+  double NashGap(std::span<const OpponentView> opponents, const SolverOptions& options);
+  /// J_i of the current plan against the opponents (desired velocity at the plan's positions).
+  double Cost(std::span<const OpponentView> opponents);
   /// The current guess becomes the warm start of the next control instant.
   void Accept();
   /// Reverts to the Begin() guess (the previous plan shifted) and rolls it out.
@@ -170,6 +219,7 @@ class AgentSolver {
   bool TrajectoryFinite() const;
   const Trajectory& trajectory() const { return traj_; }
   const Costates& costates() const { return guess_; }
+  SolverMethod method() const { return method_; }
   const DroneState& initial_state() const { return x0_; }
   const DesiredVelocity& desired() const { return desired_; }
   const RunningCost& cost() const { return cost_; }
@@ -177,8 +227,12 @@ class AgentSolver {
 
  private:
   std::shared_ptr<const Dynamics> model_;
+  SolverMethod method_;
   RunningCost cost_;
   int steps_;
+  // newton: the controls, at Begin(), last accepted; scratch for NashGap; the solver.
+  std::vector<Vec3> u_, u_start_, u_accepted_, u_scratch_;
+  std::unique_ptr<NewtonBestResponse> newton_;
   DroneState x0_;
   DesiredVelocity desired_;
   Costates guess_;     // Lambda
@@ -239,8 +293,9 @@ class JointSolver {
   SolveSummary SolveRounds(std::span<const DroneState> states,
                            std::span<const DesiredVelocity> desired, int shift, int rounds,
                            const SolveContext& context = {});
-  /// Each drone's best-response time summed over the rounds of the last SolveRounds [s] (wall
-  /// time, reported only), NaN for inactive drones.
+  /// Each drone's best-response time summed over the rounds (paper) or sweeps (newton) of the
+  /// last solve [s] (wall time, reported only), NaN for inactive drones; empty after the paper's
+  /// exact joint iteration.
   std::span<const double> drone_seconds() const { return drone_seconds_; }
 
   int size() const { return static_cast<int>(agents_.size()); }
@@ -249,6 +304,12 @@ class JointSolver {
   std::span<const OpponentView> neighbours(int i) const { return neighbours_[i]; }
 
  private:
+  /// newton: Gauss-Seidel sweeps of best responses (sweeps.h), at most max_sweeps.
+  SolveSummary SolveSweeps(std::span<const DroneState> states,
+                           std::span<const DesiredVelocity> desired, int shift, int max_sweeps,
+                           const SolveContext& c);
+  /// Every method's last act: the committed plans' Nash gap against the final predictions.
+  void EvaluateNashGap(const SolveContext& c, SolveSummary* s);
   /// Neighbour lists from `live` (each drone's current prediction) and, with views, from what
   /// each drone knows of the others.
   void FindNeighbours(const std::vector<const std::vector<Vec3>*>& live, const SolveContext& c);
@@ -268,6 +329,8 @@ class JointSolver {
   std::vector<std::vector<int>> neighbour_ids_;
   std::vector<std::vector<OpponentView>> neighbours_;
   std::vector<double> residuals_;
+  std::vector<double> gaps_;
+  std::vector<int> members_;
   std::unique_ptr<ParallelFor> pool_;
 };
 

@@ -1,0 +1,121 @@
+#pragma once
+// A second-order best response for one drone (docs/method-notes.md items 2 and 12): minimises the
+// discrete cost J_i of cost.h over the drone's controls u_0 .. u_{K-1}, the others' predictions
+// fixed, by Newton steps that a backward Riccati recursion computes in O(K) (the iLQR / DDP family
+// on a linear model, where the recursion gives the exact Newton step of the quadratic model).
+//
+//  - Globalised: a projected backtracking line search (Armijo along the projection arc) accepts a
+//    step only if it lowers J_i, so J_i decreases at every accepted iteration and the solve cannot
+//    diverge. Where the exact Hessian is indefinite (the proximity and cylinder terms curve
+//    downwards across the line of sight) the step falls back to the Gauss-Newton part of the
+//    Hessian (positive semi-definite), then to a projected gradient step.
+//  - The acceleration bound |u_k| <= u_max is handled exactly: iterates are projected onto the
+//    ball, and a control on the sphere whose gradient pushes outwards is held to the sphere in the
+//    Newton model (its radial component is not a free direction).
+//  - The desired velocity v0_i is treated as given, as method.md says and the paper's scheme
+//    does. With a fixed direction (every group scenario) J_i is one fixed function. With a target,
+//    v0_i(r) is evaluated at the predicted positions and each iteration freezes it at the
+//    iterate's; the step then also includes how v0_i turns with r (a non-symmetric term in the
+//    linearisation), without which re-freezing oscillates and diverges (the far end of the
+//    horizon moves by up to T times a change of v0_i, which turns v0_i back by v0 / distance per
+//    metre: a loop gain below -1). The fixed point is the paper scheme's.
+//
+// No allocation after the first solve of a given horizon.
+
+#include <Eigen/Core>
+#include <memory>
+#include <span>
+#include <vector>
+
+#include "dronegame/core/cost.h"
+#include "dronegame/core/desired_velocity.h"
+#include "dronegame/core/dynamics.h"
+#include "dronegame/core/types.h"
+
+namespace dronegame {
+
+struct NewtonOptions {
+  /// Converged when the Newton decrement (the decrease the quadratic model predicts) is below
+  /// this, in units of J_i; > 0.
+  double tolerance = 1e-9;
+  /// Newton iterations at most, >= 1.
+  int max_iterations = 50;
+  /// Use the exact Hessian first (falling back to its Gauss-Newton part where it is indefinite);
+  /// false: always the Gauss-Newton part.
+  bool exact_hessian = true;
+  /// With a towards-target v0_i: re-freeze it at every iterate (the best response, the paper's
+  /// fixed point); false: frozen at the starting plan's positions throughout (then J_i is one
+  /// fixed function and the decrease is the Nash gap of the starting plan).
+  bool refreeze = true;
+};
+
+struct NewtonResult {
+  int iterations = 0;      ///< Newton iterations performed (steps tried, accepted or not)
+  bool converged = false;  ///< the decrement fell below the tolerance (or no step could lower J_i)
+  bool finite = true;      ///< false only if the starting plan's cost was not finite
+  /// J_i of the starting and of the returned controls, v0_i frozen at the starting plan's
+  /// positions (cost_end <= cost_start unless refreeze moved a towards-target v0_i).
+  double cost_start = 0.0;
+  double cost_end = 0.0;
+};
+
+class NewtonBestResponse {
+ public:
+  NewtonBestResponse(const RunningCost& cost, std::shared_ptr<const Dynamics> model);
+
+  /// Minimises J_i over *u (K controls, projected onto the bound first) from x0 against the
+  /// opponents; *traj gets the rolled-out plan. `trace`, when given, receives J_i before the
+  /// first and after every accepted iteration.
+  NewtonResult Solve(const DroneState& x0, const DesiredVelocity& desired,
+                     std::span<const OpponentView> opponents, const NewtonOptions& options,
+                     std::vector<Vec3>* u, Trajectory* traj, std::vector<double>* trace = nullptr);
+
+  /// J_i of controls u from x0 (desired velocity at the plan's own positions, as EvaluateCost).
+  double Cost(const DroneState& x0, const DesiredVelocity& desired,
+              std::span<const OpponentView> opponents, const std::vector<Vec3>& u);
+
+ private:
+  using Mat6 = Eigen::Matrix<double, 6, 6>;
+  using Mat63 = Eigen::Matrix<double, 6, 3>;
+  using Mat36 = Eigen::Matrix<double, 3, 6>;
+  using Vec6 = Eigen::Matrix<double, 6, 1>;
+
+  void Resize(int steps);
+  /// Rolls u out from x0 into (p, v).
+  void Rollout(const DroneState& x0, const std::vector<Vec3>& u, std::vector<Vec3>* p,
+               std::vector<Vec3>* v) const;
+  /// J_i of the rolled-out controls u (positions p, velocities v), with the desired velocities
+  /// `frozen` (per state index), or (null) evaluated at p.
+  double CostOf(const std::vector<Vec3>& u, const std::vector<Vec3>& p, const std::vector<Vec3>& v,
+                const std::vector<Vec3>* frozen, const DesiredVelocity& desired,
+                std::span<const OpponentView> opponents) const;
+  /// State cost derivatives at grid index k: dl/dp, dl/dv, the position Hessian (exact, or only
+  /// its positive semi-definite Gauss-Newton part) and the position-velocity block.
+  void StateDerivatives(int k, const DesiredVelocity& desired, bool coupled,
+                        std::span<const OpponentView> opponents);
+  /// The Riccati recursion for the step (ff_, gain_); false if a Q_uu is not positive definite
+  /// (uncoupled) or singular (coupled).
+  bool NewtonDirection(bool exact_hessian, bool coupled);
+
+  RunningCost cost_;
+  std::shared_ptr<const Dynamics> model_;
+  int steps_ = -1;
+  double u_max_;
+  // Iterate and trial: positions, velocities, controls; gradient and step.
+  std::vector<Vec3> p_, v_, u_trial_, p_trial_, v_trial_, g_, du_;
+  // Desired velocities per state index: frozen for the iteration, and the starting plan's.
+  std::vector<Vec3> vd_, vd0_;
+  // Per state index 1..K: gradient (lp_, lv_), position Hessians (exact and Gauss-Newton), the
+  // coupling of the velocity gradient to the position (the velocity block is alpha I).
+  std::vector<Vec3> lp_, lv_;
+  std::vector<Eigen::Matrix3d> hpp_exact_, hpp_gn_, hvp_;
+  std::vector<char> active_;
+  // Riccati: feedback gains and feed-forward steps, model Jacobians per step.
+  std::vector<Mat36> gain_;
+  std::vector<Vec3> ff_;
+  std::vector<Mat6> a_;
+  std::vector<Mat63> b_;
+  const std::vector<Vec3>* u_ = nullptr;
+};
+
+}  // namespace dronegame

@@ -1,0 +1,346 @@
+#include "dronegame/core/best_response.h"
+
+#include <Eigen/Cholesky>
+#include <Eigen/LU>
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <utility>
+
+#include "dronegame/core/error.h"
+
+namespace dronegame {
+
+namespace {
+constexpr double kInf = std::numeric_limits<double>::infinity();
+/// Sufficient decrease of the line search (Armijo), and the halvings it tries.
+constexpr double kArmijo = 1e-4;
+constexpr int kLineSearchSteps = 30;
+}  // namespace
+
+NewtonBestResponse::NewtonBestResponse(const RunningCost& cost,
+                                       std::shared_ptr<const Dynamics> model)
+    : cost_(cost), model_(std::move(model)), u_max_(cost.game().accel_max_mps2) {
+  DG_CHECK(model_ != nullptr, "no dynamics model");
+}
+
+void NewtonBestResponse::Resize(int steps) {
+  if (steps == steps_) return;
+  steps_ = steps;
+  const std::size_t n = static_cast<std::size_t>(steps) + 1;
+  for (auto* w : {&p_, &v_, &p_trial_, &v_trial_, &lp_, &lv_, &vd_, &vd0_}) w->assign(n, Vec3::Zero());
+  for (auto* w : {&u_trial_, &g_, &du_, &ff_}) w->assign(steps, Vec3::Zero());
+  hpp_exact_.assign(n, Eigen::Matrix3d::Zero());
+  hpp_gn_.assign(n, Eigen::Matrix3d::Zero());
+  hvp_.assign(n, Eigen::Matrix3d::Zero());
+  active_.assign(steps, 0);
+  gain_.assign(steps, Mat36::Zero());
+  a_.assign(steps, Mat6::Identity());
+  b_.assign(steps, Mat63::Zero());
+}
+
+void NewtonBestResponse::Rollout(const DroneState& x0, const std::vector<Vec3>& u,
+                                 std::vector<Vec3>* p, std::vector<Vec3>* v) const {
+  const double h = cost_.game().step_s;
+  DroneState x = x0;
+  (*p)[0] = x.p_world;
+  (*v)[0] = x.v_world;
+  for (int k = 0; k < steps_; ++k) {
+    x = model_->Step(x, u[k], h);
+    (*p)[k + 1] = x.p_world;
+    (*v)[k + 1] = x.v_world;
+  }
+}
+
+double NewtonBestResponse::CostOf(const std::vector<Vec3>& u, const std::vector<Vec3>& p,
+                                  const std::vector<Vec3>& v, const std::vector<Vec3>* frozen,
+                                  const DesiredVelocity& desired,
+                                  std::span<const OpponentView> opponents) const {
+  const GameParams& g = cost_.game();
+  const double h = g.step_s;
+  double j = 0.0;
+  for (int k = 0; k < steps_; ++k) {
+    j += h * DiscountWeight(g, k) * 0.5 * u[k].squaredNorm();
+    const Vec3 vd = frozen ? (*frozen)[k + 1] : desired.At(p[k + 1], g.v0_mps, g.arrival_radius_m);
+    j += h * DiscountWeight(g, k + 1) * cost_.Value({p[k + 1], v[k + 1]}, vd, opponents, k + 1);
+  }
+  return j;
+}
+
+double NewtonBestResponse::Cost(const DroneState& x0, const DesiredVelocity& desired,
+                                std::span<const OpponentView> opponents,
+                                const std::vector<Vec3>& u) {
+  Resize(static_cast<int>(u.size()));
+  Rollout(x0, u, &p_trial_, &v_trial_);
+  return CostOf(u, p_trial_, v_trial_, nullptr, desired, opponents);
+}
+
+void NewtonBestResponse::StateDerivatives(int k, const DesiredVelocity& desired, bool coupled,
+                                          std::span<const OpponentView> opponents) {
+  const GameParams& g = cost_.game();
+  const Vec3& p = p_[k];
+  const double w = g.proximity_weight();
+  const double d0 = g.d0_m;
+  const double cutoff_sq = cost_.cutoff_m() * cost_.cutoff_m();
+  // Stray: alpha/2 |v0 - v|^2 with v0 given (frozen in vd_): d/dv = -alpha (v0 - v), Hessian
+  // alpha I. With `coupled`, the step also sees how v0(r) turns with the position: the
+  // linearisation of -alpha (v0(r) - v) in r is -alpha D, D = dv0/dr (hvp_; zero otherwise).
+  lv_[k] = -g.alpha * (vd_[k] - v_[k]);
+  hvp_[k].setZero();
+  if (coupled && desired.mode == DesiredVelocity::Mode::kTarget) {
+    const Vec3 d = desired.target_world - p;
+    const double dist = d.norm();
+    Eigen::Matrix3d jd;
+    if (dist > g.arrival_radius_m) {
+      const Vec3 e = d / dist;
+      jd = -(g.v0_mps / dist) * (Eigen::Matrix3d::Identity() - e * e.transpose());
+    } else {
+      jd = -(g.v0_mps / g.arrival_radius_m) * Eigen::Matrix3d::Identity();
+    }
+    hvp_[k] = -g.alpha * jd;
+  }
+  Vec3 gp = Vec3::Zero();
+  Eigen::Matrix3d he = Eigen::Matrix3d::Zero();  // exact position Hessian
+  Eigen::Matrix3d hg = Eigen::Matrix3d::Zero();  // its positive semi-definite (radial) part
+  double tangential = 0.0;                       // sum of the exact Hessian's -c (I - n n^T) terms
+  for (const OpponentView& o : opponents) {
+    const Vec3 rel = (*o.p_world)[k] - p;  // from i towards j
+    const double d2 = rel.squaredNorm();
+    if (!(d2 < cutoff_sq && d2 > 0.0)) continue;
+    const double d = std::sqrt(d2);
+    const double e = w * std::exp(-d / d0);
+    const Vec3 n = rel / d;
+    // f = w e^{-d/d0}: grad_p f = (e/d0) n; Hess_p f = (e/d0^2) n n^T - (e/(d0 d)) (I - n n^T).
+    gp += (e / d0) * n;
+    const double radial = e / (d0 * d0);
+    const double tang = e / (d0 * d);
+    const Eigen::Matrix3d nn = n * n.transpose();
+    hg += radial * nn;
+    he += (radial + tang) * nn;
+    tangential += tang;
+  }
+  he.diagonal().array() -= tangential;
+  const double b1 = g.beta1, d1 = g.d1_m, ocut = cost_.obstacle_cutoff_m();
+  const Obstacles& obs = cost_.obstacles();
+  // Potential phi(d) = e^{-d/d1} outside, 1 - d/d1 inside (cost.cc): phi' and phi''.
+  auto slope = [&](double d) { return -(d >= 0.0 ? std::exp(-d / d1) : 1.0) / d1; };
+  auto curvature = [&](double d) { return d >= 0.0 ? std::exp(-d / d1) / (d1 * d1) : 0.0; };
+  if (obs.ground_plane) {
+    const double d = p.z();
+    if (d < ocut) {
+      gp.z() += b1 * slope(d);
+      he(2, 2) += b1 * curvature(d);
+      hg(2, 2) += b1 * curvature(d);
+    }
+  }
+  for (const Cylinder& c : obs.cylinders) {
+    const double dx = p.x() - c.x_m, dy = p.y() - c.y_m;
+    const double rho = std::hypot(dx, dy);
+    const double d = rho - c.radius_m;
+    if (!(d < ocut)) continue;
+    const Vec3 n = rho > 0.0 ? Vec3(dx / rho, dy / rho, 0.0) : Vec3::UnitX();
+    gp += (b1 * slope(d)) * n;
+    const Eigen::Matrix3d nn = n * n.transpose();
+    he += (b1 * curvature(d)) * nn;
+    hg += (b1 * curvature(d)) * nn;
+    if (rho > 0.0) {
+      // phi' Hess d, Hess d = (I_xy - n n^T) / rho: negative semi-definite (phi' < 0).
+      Eigen::Matrix3d t = -nn;
+      t(0, 0) += 1.0;
+      t(1, 1) += 1.0;
+      he += (b1 * slope(d) / rho) * t;
+    }
+  }
+  lp_[k] = gp;
+  hpp_exact_[k] = he;
+  hpp_gn_[k] = hg;
+}
+
+bool NewtonBestResponse::NewtonDirection(bool exact_hessian, bool coupled) {
+  // The linearised optimality system, solved backwards in O(K) (a Riccati recursion): with the
+  // adjoint lambda_k = c_k l_k(x_k) + A^T lambda_{k+1} and g_k = c_k u_k + B^T lambda_{k+1},
+  // lambda_{k+1} + dlambda_{k+1} = pv + P dx_{k+1}. With L_k = dl_k/dx_k symmetric (uncoupled)
+  // this is the DDP / iLQR recursion and the step is the Newton step of the quadratic model.
+  const GameParams& g = cost_.game();
+  const double h = g.step_s, alpha = g.alpha;
+  const std::vector<Eigen::Matrix3d>& hpp = exact_hessian ? hpp_exact_ : hpp_gn_;
+  const std::vector<Vec3>& u = *u_;
+  auto add_l = [&](int k, double c, Mat6* m, Vec6* v) {
+    m->block<3, 3>(0, 0) += c * hpp[k];
+    if (coupled) m->block<3, 3>(3, 0) += c * hvp_[k];
+    m->block<3, 3>(3, 3).diagonal().array() += c * alpha;
+    v->head<3>() += c * lp_[k];
+    v->tail<3>() += c * lv_[k];
+  };
+  Mat6 P = Mat6::Zero();
+  Vec6 pv = Vec6::Zero();
+  add_l(steps_, h * DiscountWeight(g, steps_), &P, &pv);
+  for (int k = steps_ - 1; k >= 0; --k) {
+    const Mat6& A = a_[k];
+    const Mat63& B = b_[k];
+    const double c = h * DiscountWeight(g, k);
+    const Mat63 pb = P * B;
+    Eigen::Matrix3d quu = B.transpose() * pb;
+    quu.diagonal().array() += c;
+    const Vec3 qu = c * u[k] + B.transpose() * pv;
+    const Mat36 qux = B.transpose() * P * A;
+    if (active_[k]) {
+      // On the sphere with the gradient pushing out: the radial direction is not free.
+      const Vec3 n = u[k].normalized();
+      quu += (1e8 * (c + std::abs(quu.trace()))) * (n * n.transpose());
+    }
+    if (!coupled) {
+      const Eigen::LLT<Eigen::Matrix3d> llt(quu);  // positive definite, or no descent step
+      if (llt.info() != Eigen::Success) return false;
+      ff_[k] = -llt.solve(qu);
+      gain_[k] = -llt.solve(qux);
+    } else {
+      const Eigen::PartialPivLU<Eigen::Matrix3d> lu(quu);
+      if (!(std::abs(lu.determinant()) > 1e-12 * std::pow(std::abs(quu.trace()), 3))) return false;
+      ff_[k] = -lu.solve(qu);
+      gain_[k] = -lu.solve(qux);
+    }
+    if (!ff_[k].allFinite() || !gain_[k].allFinite()) return false;
+    if (k == 0) break;  // x_0 is given: nothing is needed there
+    const Mat6 at = A.transpose();
+    Mat6 pn = at * (P * A + pb * gain_[k]);
+    Vec6 pvn = at * (pv + pb * ff_[k]);
+    add_l(k, c, &pn, &pvn);
+    P = coupled ? pn : Mat6(0.5 * (pn + pn.transpose()));
+    pv = pvn;
+  }
+  return true;
+}
+
+NewtonResult NewtonBestResponse::Solve(const DroneState& x0, const DesiredVelocity& desired,
+                                       std::span<const OpponentView> opponents,
+                                       const NewtonOptions& options, std::vector<Vec3>* u,
+                                       Trajectory* traj, std::vector<double>* trace) {
+  const GameParams& g = cost_.game();
+  const int steps = static_cast<int>(u->size());
+  DG_CHECK(steps == g.steps(), "control count does not match the horizon");
+  Resize(steps);
+  u_ = u;
+  const double h = g.step_s;
+  for (Vec3& uk : *u) uk = ClampNorm(uk, u_max_);
+  Rollout(x0, *u, &p_, &v_);
+
+  NewtonResult r;
+  // The desired velocity is given (method.md): at the plan's positions, frozen for each iteration;
+  // vd0_ keeps the starting plan's, against which the decrease is measured.
+  for (int k = 1; k <= steps_; ++k) vd0_[k] = desired.At(p_[k], g.v0_mps, g.arrival_radius_m);
+  vd_ = vd0_;
+  const bool target = desired.mode == DesiredVelocity::Mode::kTarget;
+  const bool refreeze = options.refreeze && target;
+  r.cost_start = CostOf(*u, p_, v_, &vd0_, desired, opponents);
+  if (!std::isfinite(r.cost_start)) {
+    r.finite = false;
+    r.cost_end = r.cost_start;
+  } else {
+    for (int it = 0; it < options.max_iterations; ++it) {
+      if (refreeze && it > 0) {
+        for (int k = 1; k <= steps_; ++k) vd_[k] = desired.At(p_[k], g.v0_mps, g.arrival_radius_m);
+      }
+      const double j = CostOf(*u, p_, v_, &vd_, desired, opponents);
+      if (trace && it == 0) trace->push_back(j);
+      for (int k = 1; k <= steps_; ++k) StateDerivatives(k, desired, refreeze, opponents);
+      for (int k = 0; k < steps_; ++k) {
+        model_->Jacobians({p_[k], v_[k]}, (*u)[k], h, &a_[k], &b_[k]);
+      }
+      // Gradient by the adjoint sweep: lambda_K = c_K dl/dx_K, lambda_k = c_k dl/dx_k + A^T lambda_{k+1}.
+      {
+        Vec6 lam;
+        double c = h * DiscountWeight(g, steps_);
+        lam.head<3>() = c * lp_[steps_];
+        lam.tail<3>() = c * lv_[steps_];
+        for (int k = steps_ - 1; k >= 0; --k) {
+          c = h * DiscountWeight(g, k);
+          g_[k] = c * (*u)[k] + b_[k].transpose() * lam;
+          if (k == 0) break;
+          Vec6 l;
+          l.head<3>() = c * lp_[k];
+          l.tail<3>() = c * lv_[k];
+          lam = l + a_[k].transpose() * lam;
+        }
+      }
+      for (int k = 0; k < steps_; ++k) {
+        const Vec3& uk = (*u)[k];
+        active_[k] = std::isfinite(u_max_) && uk.norm() >= u_max_ * (1.0 - 1e-9) &&
+                     g_[k].dot(uk) < 0.0;
+      }
+      ++r.iterations;
+      const double tol = std::max(options.tolerance, 1e-14 * std::abs(j));
+      bool stepped = false, small = false;
+      // Directions in order: the coupled step (a towards-target v0 re-frozen), exact Newton,
+      // Gauss-Newton, projected gradient; the first that lowers J_i (v0 frozen) is taken.
+      const int first = refreeze ? 0 : options.exact_hessian ? 1 : 2;
+      for (int attempt = first; attempt < 4 && !stepped && !small; ++attempt) {
+        if (attempt == 1 && !options.exact_hessian) continue;
+        double slope = 0.0;
+        if (attempt < 3) {
+          if (!NewtonDirection(attempt < 2, attempt == 0)) continue;
+          Vec6 dx = Vec6::Zero();
+          for (int k = 0; k < steps_; ++k) {
+            du_[k] = ff_[k] + gain_[k] * dx;
+            dx = a_[k] * dx + b_[k] * du_[k];
+            slope += g_[k].dot(du_[k]);
+          }
+          if (!(slope < 0.0)) continue;  // not a descent direction (indefinite model)
+          // The Newton decrement: the decrease the model predicts (for a symmetric model).
+          if (-0.5 * slope < tol) {
+            small = true;
+            break;
+          }
+        } else {
+          for (int k = 0; k < steps_; ++k) {
+            du_[k] = -g_[k] / (h * DiscountWeight(g, k));
+            if (active_[k]) {
+              const Vec3 n = (*u)[k].normalized();
+              du_[k] -= du_[k].dot(n) * n;
+            }
+            slope += g_[k].dot(du_[k]);
+          }
+          if (-slope < tol) {
+            small = true;
+            break;
+          }
+        }
+        double step = 1.0;
+        for (int ls = 0; ls < kLineSearchSteps; ++ls, step *= 0.5) {
+          double lin = 0.0;
+          for (int k = 0; k < steps_; ++k) {
+            u_trial_[k] = ClampNorm((*u)[k] + step * du_[k], u_max_);
+            lin += g_[k].dot(u_trial_[k] - (*u)[k]);
+          }
+          Rollout(x0, u_trial_, &p_trial_, &v_trial_);
+          const double jt = CostOf(u_trial_, p_trial_, v_trial_, &vd_, desired, opponents);
+          if (std::isfinite(jt) && jt < j && jt <= j + kArmijo * std::min(lin, 0.0)) {
+            std::swap(*u, u_trial_);
+            std::swap(p_, p_trial_);
+            std::swap(v_, v_trial_);
+            if (trace) trace->push_back(jt);
+            stepped = true;
+            break;
+          }
+        }
+      }
+      // Converged: the decrement is below the tolerance, or no direction lowers J_i any more
+      // (stationary to the precision of the arithmetic).
+      if (small || !stepped) {
+        r.converged = true;
+        break;
+      }
+    }
+    r.cost_end = CostOf(*u, p_, v_, &vd0_, desired, opponents);
+  }
+  u_ = nullptr;
+  if (traj) {
+    traj->Resize(steps_);
+    traj->p_world = p_;
+    traj->v_world = v_;
+    traj->a_world = *u;
+  }
+  return r;
+}
+
+}  // namespace dronegame

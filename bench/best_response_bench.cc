@@ -1,5 +1,8 @@
-// One drone's best response against 20 neighbours, K = 50 (T = 5, h = 0.1): the cost of one
-// sweep iteration (forward + backward + relaxation) and of a whole warm/cold solve.
+// One drone's best response against 20 neighbours, K = 50 (T = 5, h = 0.1), both methods side by
+// side in one run: the cost of one paper sweep iteration (forward + backward + relaxation), of a
+// whole cold solve with each method (tolerance 1e-3 as in the group configs: the paper's
+// co-state residual, newton's Nash-gap tolerance), and of a warm newton solve (the plan of the
+// cold solve perturbed, as the next control instant sees it).
 //   build/bin/best_response_bench
 #include <benchmark/benchmark.h>
 
@@ -47,10 +50,12 @@ BENCHMARK(BM_SweepIteration)->Arg(0)->Arg(20)->Arg(50);
 void BM_BestResponseCold(benchmark::State& state) {
   Case c(20);
   SolverOptions o;
+  o.method = SolverMethod::kPaper;
   o.tolerance = 1e-3;
   o.max_iterations = 150;
   o.adaptive_relaxation = true;
-  AgentSolver s(c.game, c.obstacles, std::make_shared<DoubleIntegrator>(c.game.prediction));
+  AgentSolver s(c.game, c.obstacles, std::make_shared<DoubleIntegrator>(c.game.prediction),
+                o.method);
   long iterations = 0, solves = 0;
   for (auto _ : state) {
     s.Begin(c.x0, DesiredVelocity::Direction(Vec3(1, 0, 0)), false, 0);
@@ -60,6 +65,49 @@ void BM_BestResponseCold(benchmark::State& state) {
   state.counters["iterations"] = static_cast<double>(iterations) / static_cast<double>(solves);
 }
 BENCHMARK(BM_BestResponseCold)->Unit(benchmark::kMicrosecond);
+
+void BM_NewtonBestResponseCold(benchmark::State& state) {
+  Case c(static_cast<int>(state.range(0)));
+  SolverOptions o;
+  o.method = SolverMethod::kNewton;
+  o.tolerance = 1e-3;
+  o.max_iterations = 150;
+  AgentSolver s(c.game, c.obstacles, std::make_shared<DoubleIntegrator>(c.game.prediction),
+                o.method);
+  long iterations = 0, solves = 0;
+  for (auto _ : state) {
+    s.Begin(c.x0, DesiredVelocity::Direction(Vec3(1, 0, 0)), false, 0);
+    iterations += s.BestResponse(c.views, o).iterations;
+    ++solves;
+  }
+  state.counters["iterations"] = static_cast<double>(iterations) / static_cast<double>(solves);
+  state.counters["neighbours"] = static_cast<double>(state.range(0));
+}
+BENCHMARK(BM_NewtonBestResponseCold)->Arg(20)->Unit(benchmark::kMicrosecond);
+
+void BM_NewtonBestResponseWarm(benchmark::State& state) {
+  Case c(20);
+  SolverOptions o;
+  o.method = SolverMethod::kNewton;
+  o.tolerance = 1e-3;
+  o.max_iterations = 150;
+  AgentSolver s(c.game, c.obstacles, std::make_shared<DoubleIntegrator>(c.game.prediction),
+                o.method);
+  const DesiredVelocity d = DesiredVelocity::Direction(Vec3(1, 0, 0));
+  s.Begin(c.x0, d, false, 0);
+  s.BestResponse(c.views, o);
+  s.Accept();
+  // The next control instant: one grid step on, the state as the plan predicted it.
+  const DroneState x1{s.trajectory().p_world[1], s.trajectory().v_world[1]};
+  long iterations = 0, solves = 0;
+  for (auto _ : state) {
+    s.Begin(x1, d, true, 1);
+    iterations += s.BestResponse(c.views, o).iterations;
+    ++solves;
+  }
+  state.counters["iterations"] = static_cast<double>(iterations) / static_cast<double>(solves);
+}
+BENCHMARK(BM_NewtonBestResponseWarm)->Unit(benchmark::kMicrosecond);
 
 }  // namespace
 }  // namespace dronegame

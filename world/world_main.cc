@@ -357,14 +357,16 @@ class World {
     return SweepInputs{live_, &plays_, views_, margin_};
   }
 
-  /// The neighbour lists of every live drone for the Nash gap at kStop.
-  void ListsForStop() {
+  /// The neighbour lists for the Nash gap at kStop, of the live drones GapChecks names (all of
+  /// them without a sweep record).
+  void ListsForStop(const SweepRecord* record) {
     const SweepInputs in = Inputs();
     std::vector<int> members;
     for (int i = 0; i < n_; ++i) {
       if (plays_[i]) members.push_back(i);
     }
     MemberNeighbours(in, members, &neighbours_);
+    GapChecks(record, neighbours_, plays_, &gap_check_);
   }
 
   /// newton: the Gauss-Seidel sweeps of the period (sweeps.h), each colour class one round.
@@ -441,11 +443,12 @@ class World {
     Termination termination = Termination::kConverged;
     const bool newton = config_.solver.method == SolverMethod::kNewton;
     SolveSummary swept;
+    SweepRecord record;
     if (newton) {
       CollectTrajectories(s, round);
       RemotePlayers players(this, s);
       const int max_sweeps = exact ? config_.solver.max_sweeps : config_.control.rounds;
-      swept = RunSweeps(config_.solver, max_sweeps, Inputs(), &players);
+      swept = RunSweeps(config_.solver, max_sweeps, Inputs(), &players, &record);
       round = players.round();
       termination = swept.termination;
     }
@@ -483,8 +486,8 @@ class World {
       FindNeighbours();
       Send(s, round - 1, msg::kIterate, exact ? control.relaxation() : 0.0, termination);
     }
-    ListsForStop();
-    Send(s, round, msg::kStop, 0.0, termination);
+    ListsForStop(newton ? &record : nullptr);
+    Send(s, round, msg::kStop, 0.0, termination, &gap_check_);
     CollectCommands(s);
 
     SolveSummary summary = newton ? swept : exact ? control.summary() : practical.summary();
@@ -503,7 +506,10 @@ class World {
       summary.max_drone_solve_s = solve_max;
       summary.mean_drone_solve_s = solve_sum / live;
     }
-    for (int i = 0; i < n_; ++i) plays_[i] = !lost_[i];
+    for (int i = 0; i < n_; ++i) {
+      plays_[i] = !lost_[i];
+      if (!gap_check_[i]) gaps_[i] = 0.0;  // answered the final predictions already (GapChecks)
+    }
     RecordNashGap(gaps_, plays_, config_.solver, &summary);
     if (medium_.active()) {
       std::vector<const std::vector<Vec3>*> plans(n_, nullptr);
@@ -672,6 +678,7 @@ class World {
   std::vector<double> gaps_;           // each drone's reported Nash gap of the step
   std::vector<const std::vector<Vec3>*> live_;  // Inputs()
   std::vector<bool> plays_;
+  std::vector<char> gap_check_;
   const LinkViews* views_ = nullptr;
   std::vector<Report> reports_;
   std::vector<int> initial_side_;

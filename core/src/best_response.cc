@@ -1,6 +1,5 @@
 #include "dronegame/core/best_response.h"
 
-#include <Eigen/Cholesky>
 #include <Eigen/LU>
 #include <algorithm>
 #include <cmath>
@@ -16,6 +15,21 @@ constexpr double kInf = std::numeric_limits<double>::infinity();
 /// Sufficient decrease of the line search (Armijo), and the halvings it tries.
 constexpr double kArmijo = 1e-4;
 constexpr int kLineSearchSteps = 30;
+/// The inverse of a 3x3 matrix; with `definite`, only if it is symmetric positive definite
+/// (Sylvester's criterion on the leading minors), else only if it is far from singular.
+bool Invert3(const Eigen::Matrix3d& m, bool definite, Eigen::Matrix3d* inv) {
+  const double scale = std::abs(m.trace());
+  if (!(scale > 0.0) || !std::isfinite(scale)) return false;
+  const double det = m.determinant();
+  if (definite) {
+    const double m1 = m(0, 0), m2 = m(0, 0) * m(1, 1) - m(0, 1) * m(1, 0);
+    if (!(m1 > 0.0 && m2 > 0.0 && det > 1e-14 * scale * scale * scale)) return false;
+  } else if (!(std::abs(det) > 1e-12 * scale * scale * scale)) {
+    return false;
+  }
+  *inv = m.inverse();
+  return inv->allFinite();
+}
 }  // namespace
 
 NewtonBestResponse::NewtonBestResponse(const RunningCost& cost,
@@ -55,14 +69,32 @@ void NewtonBestResponse::Rollout(const DroneState& x0, const std::vector<Vec3>& 
 double NewtonBestResponse::CostOf(const std::vector<Vec3>& u, const std::vector<Vec3>& p,
                                   const std::vector<Vec3>& v, const std::vector<Vec3>* frozen,
                                   const DesiredVelocity& desired,
-                                  std::span<const OpponentView> opponents) const {
+                                  std::span<const OpponentView> opponents,
+                                  std::vector<double>* exps) const {
   const GameParams& g = cost_.game();
   const double h = g.step_s;
+  const double w = g.proximity_weight(), d0 = g.d0_m;
+  const double cutoff_sq = cost_.cutoff_m() * cost_.cutoff_m();
+  const std::size_t m = opponents.size();
+  if (exps) exps->resize((static_cast<std::size_t>(steps_) + 1) * m);
   double j = 0.0;
   for (int k = 0; k < steps_; ++k) {
     j += h * DiscountWeight(g, k) * 0.5 * u[k].squaredNorm();
-    const Vec3 vd = frozen ? (*frozen)[k + 1] : desired.At(p[k + 1], g.v0_mps, g.arrival_radius_m);
-    j += h * DiscountWeight(g, k + 1) * cost_.Value({p[k + 1], v[k + 1]}, vd, opponents, k + 1);
+    const Vec3& pk = p[k + 1];
+    const Vec3 vd = frozen ? (*frozen)[k + 1] : desired.At(pk, g.v0_mps, g.arrival_radius_m);
+    double l = cost_.OwnValue({pk, v[k + 1]}, vd);
+    // The proximity terms, each e^{-d/d0} kept for the derivatives at this point (-1: culled).
+    double* e = exps ? exps->data() + static_cast<std::size_t>(k + 1) * m : nullptr;
+    for (std::size_t q = 0; q < m; ++q) {
+      const double d2 = ((*opponents[q].p_world)[k + 1] - pk).squaredNorm();
+      double eq = -1.0;
+      if (d2 < cutoff_sq) {
+        eq = std::exp(-std::sqrt(d2) / d0);
+        l += w * eq;
+      }
+      if (e) e[q] = eq;
+    }
+    j += h * DiscountWeight(g, k + 1) * l;
   }
   return j;
 }
@@ -72,11 +104,12 @@ double NewtonBestResponse::Cost(const DroneState& x0, const DesiredVelocity& des
                                 const std::vector<Vec3>& u) {
   Resize(static_cast<int>(u.size()));
   Rollout(x0, u, &p_trial_, &v_trial_);
-  return CostOf(u, p_trial_, v_trial_, nullptr, desired, opponents);
+  return CostOf(u, p_trial_, v_trial_, nullptr, desired, opponents, nullptr);
 }
 
 void NewtonBestResponse::StateDerivatives(int k, const DesiredVelocity& desired, bool coupled,
-                                          std::span<const OpponentView> opponents) {
+                                          std::span<const OpponentView> opponents,
+                                          const double* exps) {
   const GameParams& g = cost_.game();
   const Vec3& p = p_[k];
   const double w = g.proximity_weight();
@@ -103,12 +136,13 @@ void NewtonBestResponse::StateDerivatives(int k, const DesiredVelocity& desired,
   Eigen::Matrix3d he = Eigen::Matrix3d::Zero();  // exact position Hessian
   Eigen::Matrix3d hg = Eigen::Matrix3d::Zero();  // its positive semi-definite (radial) part
   double tangential = 0.0;                       // sum of the exact Hessian's -c (I - n n^T) terms
-  for (const OpponentView& o : opponents) {
-    const Vec3 rel = (*o.p_world)[k] - p;  // from i towards j
+  const std::size_t m = opponents.size();
+  for (std::size_t q = 0; q < m; ++q) {
+    const Vec3 rel = (*opponents[q].p_world)[k] - p;  // from i towards j
     const double d2 = rel.squaredNorm();
     if (!(d2 < cutoff_sq && d2 > 0.0)) continue;
     const double d = std::sqrt(d2);
-    const double e = w * std::exp(-d / d0);
+    const double e = w * (exps ? exps[static_cast<std::size_t>(k) * m + q] : std::exp(-d / d0));
     const Vec3 n = rel / d;
     // f = w e^{-d/d0}: grad_p f = (e/d0) n; Hess_p f = (e/d0^2) n n^T - (e/(d0 d)) (I - n n^T).
     gp += (e / d0) * n;
@@ -175,6 +209,47 @@ bool NewtonBestResponse::NewtonDirection(bool exact_hessian, bool coupled) {
   Mat6 P = Mat6::Zero();
   Vec6 pv = Vec6::Zero();
   add_l(steps_, h * DiscountWeight(g, steps_), &P, &pv);
+  double beta = 0.0;
+  if (model_->IsDoubleIntegrator(h, &beta)) {
+    // The same recursion in 3x3 blocks, A = [[I, hI], [0, I]], B = [[beta I], [h I]].
+    using M3 = Eigen::Matrix3d;
+    for (int k = steps_ - 1; k >= 0; --k) {
+      const double c = h * DiscountWeight(g, k);
+      const M3 p11 = P.block<3, 3>(0, 0), p12 = P.block<3, 3>(0, 3);
+      const M3 p21 = P.block<3, 3>(3, 0), p22 = P.block<3, 3>(3, 3);
+      const M3 x1 = beta * p11 + h * p12, x2 = beta * p21 + h * p22;  // P B
+      M3 quu = beta * x1 + h * x2;
+      quu.diagonal().array() += c;
+      const Vec3 qu = c * u[k] + beta * pv.head<3>() + h * pv.tail<3>();
+      const M3 pa12 = h * p11 + p12, pa22 = h * p21 + p22;  // P A, right column
+      Mat36 qux;
+      qux.leftCols<3>() = beta * p11 + h * p21;
+      qux.rightCols<3>() = beta * pa12 + h * pa22;
+      if (active_[k]) {
+        const Vec3 n = u[k].normalized();
+        quu += (1e8 * (c + std::abs(quu.trace()))) * (n * n.transpose());
+      }
+      M3 inv;
+      if (!Invert3(quu, !coupled, &inv)) return false;
+      ff_[k] = -(inv * qu);
+      gain_[k] = -(inv * qux);
+      if (!ff_[k].allFinite() || !gain_[k].allFinite()) return false;
+      if (k == 0) break;
+      const M3 g1 = gain_[k].leftCols<3>(), g2 = gain_[k].rightCols<3>();
+      const M3 m11 = p11 + x1 * g1, m12 = pa12 + x1 * g2;
+      const M3 m21 = p21 + x2 * g1, m22 = pa22 + x2 * g2;
+      P.block<3, 3>(0, 0) = m11;
+      P.block<3, 3>(0, 3) = m12;
+      P.block<3, 3>(3, 0) = h * m11 + m21;
+      P.block<3, 3>(3, 3) = h * m12 + m22;
+      const Vec3 w1 = pv.head<3>() + x1 * ff_[k], w2 = pv.tail<3>() + x2 * ff_[k];
+      pv.head<3>() = w1;
+      pv.tail<3>() = h * w1 + w2;
+      add_l(k, c, &P, &pv);
+      if (!coupled) P = Mat6(0.5 * (P + P.transpose()));
+    }
+    return true;
+  }
   for (int k = steps_ - 1; k >= 0; --k) {
     const Mat6& A = a_[k];
     const Mat63& B = b_[k];
@@ -189,17 +264,10 @@ bool NewtonBestResponse::NewtonDirection(bool exact_hessian, bool coupled) {
       const Vec3 n = u[k].normalized();
       quu += (1e8 * (c + std::abs(quu.trace()))) * (n * n.transpose());
     }
-    if (!coupled) {
-      const Eigen::LLT<Eigen::Matrix3d> llt(quu);  // positive definite, or no descent step
-      if (llt.info() != Eigen::Success) return false;
-      ff_[k] = -llt.solve(qu);
-      gain_[k] = -llt.solve(qux);
-    } else {
-      const Eigen::PartialPivLU<Eigen::Matrix3d> lu(quu);
-      if (!(std::abs(lu.determinant()) > 1e-12 * std::pow(std::abs(quu.trace()), 3))) return false;
-      ff_[k] = -lu.solve(qu);
-      gain_[k] = -lu.solve(qux);
-    }
+    Eigen::Matrix3d inv;
+    if (!Invert3(quu, !coupled, &inv)) return false;
+    ff_[k] = -(inv * qu);
+    gain_[k] = -(inv * qux);
     if (!ff_[k].allFinite() || !gain_[k].allFinite()) return false;
     if (k == 0) break;  // x_0 is given: nothing is needed there
     const Mat6 at = A.transpose();
@@ -232,18 +300,21 @@ NewtonResult NewtonBestResponse::Solve(const DroneState& x0, const DesiredVeloci
   vd_ = vd0_;
   const bool target = desired.mode == DesiredVelocity::Mode::kTarget;
   const bool refreeze = options.refreeze && target;
-  r.cost_start = CostOf(*u, p_, v_, &vd0_, desired, opponents);
+  r.cost_start = CostOf(*u, p_, v_, &vd0_, desired, opponents, &exps_);
   if (!std::isfinite(r.cost_start)) {
     r.finite = false;
     r.cost_end = r.cost_start;
   } else {
+    double j = r.cost_start;
     for (int it = 0; it < options.max_iterations; ++it) {
       if (refreeze && it > 0) {
         for (int k = 1; k <= steps_; ++k) vd_[k] = desired.At(p_[k], g.v0_mps, g.arrival_radius_m);
       }
-      const double j = CostOf(*u, p_, v_, &vd_, desired, opponents);
+      // J_i of the iterate: known from the step that made it unless v0 was re-frozen.
+      if (it == 0 || refreeze) j = CostOf(*u, p_, v_, &vd_, desired, opponents, nullptr);
       if (trace && it == 0) trace->push_back(j);
-      for (int k = 1; k <= steps_; ++k) StateDerivatives(k, desired, refreeze, opponents);
+      // exps_ holds the iterate's proximity exponentials (from the start or the accepted trial).
+      for (int k = 1; k <= steps_; ++k) StateDerivatives(k, desired, refreeze, opponents, exps_.data());
       for (int k = 0; k < steps_; ++k) {
         model_->Jacobians({p_[k], v_[k]}, (*u)[k], h, &a_[k], &b_[k]);
       }
@@ -270,7 +341,8 @@ NewtonResult NewtonBestResponse::Solve(const DroneState& x0, const DesiredVeloci
       }
       ++r.iterations;
       const double tol = std::max(options.tolerance, 1e-14 * std::abs(j));
-      bool stepped = false, small = false;
+      bool stepped = false, small = false, final_step = false;
+      double j_next = j;
       // Directions in order: the coupled step (a towards-target v0 re-frozen), exact Newton,
       // Gauss-Newton, projected gradient; the first that lowers J_i (v0 frozen) is taken.
       const int first = refreeze ? 0 : options.exact_hessian ? 1 : 2;
@@ -313,25 +385,31 @@ NewtonResult NewtonBestResponse::Solve(const DroneState& x0, const DesiredVeloci
             lin += g_[k].dot(u_trial_[k] - (*u)[k]);
           }
           Rollout(x0, u_trial_, &p_trial_, &v_trial_);
-          const double jt = CostOf(u_trial_, p_trial_, v_trial_, &vd_, desired, opponents);
+          const double jt =
+              CostOf(u_trial_, p_trial_, v_trial_, &vd_, desired, opponents, &exps_trial_);
           if (std::isfinite(jt) && jt < j && jt <= j + kArmijo * std::min(lin, 0.0)) {
             std::swap(*u, u_trial_);
             std::swap(p_, p_trial_);
             std::swap(v_, v_trial_);
+            std::swap(exps_, exps_trial_);
+            j_next = jt;
             if (trace) trace->push_back(jt);
             stepped = true;
+            final_step = ls == 0 && (attempt == 1 || attempt == 2) &&
+                         -0.5 * slope < options.final_step_tolerance;
             break;
           }
         }
       }
       // Converged: the decrement is below the tolerance, or no direction lowers J_i any more
       // (stationary to the precision of the arithmetic).
-      if (small || !stepped) {
+      j = j_next;
+      if (small || !stepped || final_step) {
         r.converged = true;
         break;
       }
     }
-    r.cost_end = CostOf(*u, p_, v_, &vd0_, desired, opponents);
+    r.cost_end = refreeze ? CostOf(*u, p_, v_, &vd0_, desired, opponents, nullptr) : j;
   }
   u_ = nullptr;
   if (traj) {

@@ -40,6 +40,19 @@ double RunningCost::Value(const DroneState& x, const Vec3& v_desired,
   return l;
 }
 
+double RunningCost::OwnValue(const DroneState& x, const Vec3& v_desired) const {
+  double l = 0.5 * game_.alpha * (v_desired - x.v_world).squaredNorm();
+  if (obstacles_.ground_plane) {
+    const double d = x.p_world.z();
+    if (d < obstacle_cutoff_m_) l += game_.beta1 * ObstaclePotential(d, game_.d1_m);
+  }
+  for (const Cylinder& c : obstacles_.cylinders) {
+    const double d = SignedDistance(c, x.p_world, nullptr);
+    if (d < obstacle_cutoff_m_) l += game_.beta1 * ObstaclePotential(d, game_.d1_m);
+  }
+  return l;
+}
+
 void RunningCost::Gradient(const DroneState& x, const Vec3& v_desired,
                            std::span<const OpponentView> opponents, int k, Vec3* dl_dr,
                            Vec3* dl_dv) const {

@@ -225,6 +225,7 @@ SolveSummary AgentSolver::BestResponse(std::span<const OpponentView> opponents,
   if (method_ == SolverMethod::kNewton) {
     NewtonOptions no;
     no.tolerance = kNewtonToleranceRatio * options.tolerance;
+    no.final_step_tolerance = options.tolerance;
     no.max_iterations = options.max_iterations;
     const NewtonResult r = newton_->Solve(x0_, desired_, opponents, no, &u_, &traj_, trace);
     SolveSummary s;
@@ -266,6 +267,7 @@ double AgentSolver::NashGap(std::span<const OpponentView> opponents, const Solve
   u_scratch_ = traj_.a_world;
   NewtonOptions no;
   no.tolerance = kNewtonToleranceRatio * options.tolerance;
+  no.final_step_tolerance = options.tolerance;
   no.max_iterations = std::max(options.max_iterations, 50);
   no.refreeze = false;  // J_i with v0_i at the plan's positions: one fixed function
   const NewtonResult r = newton_->Solve(x0_, desired_, opponents, no, &u_scratch_, nullptr);
@@ -452,12 +454,13 @@ SolveSummary JointSolver::Solve(std::span<const DroneState> states,
   int active = 0;
   for (int i = 0; i < size(); ++i) active += Active(c, i) ? 1 : 0;
   ShareJointOutcome(active, &s);
-  EvaluateNashGap(c, &s);
+  EvaluateNashGap(c, nullptr, &s);
   s.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return s;
 }
 
-void JointSolver::EvaluateNashGap(const SolveContext& c, SolveSummary* s) {
+void JointSolver::EvaluateNashGap(const SolveContext& c, const SweepRecord* record,
+                                  SolveSummary* s) {
   // snapshot_ holds the final predictions of the active drones.
   const int n = size();
   plays_.assign(n, false);
@@ -469,7 +472,12 @@ void JointSolver::EvaluateNashGap(const SolveContext& c, SolveSummary* s) {
   }
   const SweepInputs in{positions_live_, &plays_, c.views, agents_.front().cost().cutoff_m()};
   MemberNeighbours(in, members_, &neighbours_);
+  GapChecks(record, neighbours_, plays_, &check_);
   gaps_.assign(n, 0.0);
+  members_.clear();
+  for (int i = 0; i < n; ++i) {
+    if (check_[i]) members_.push_back(i);
+  }
   pool_->Run(static_cast<int>(members_.size()), [&](int q) {
     const int i = members_[q];
     gaps_[i] = agents_[i].NashGap(neighbours_[i], options_);
@@ -528,7 +536,8 @@ SolveSummary JointSolver::SolveSweeps(std::span<const DroneState> states,
     }
   });
   const SweepInputs in{positions_live_, &plays_, c.views, agents_.front().cost().cutoff_m()};
-  SolveSummary s = RunSweeps(options_, max_sweeps, in, &players);
+  SweepRecord record;
+  SolveSummary s = RunSweeps(options_, max_sweeps, in, &players, &record);
   SummariseDroneTimes(c, &s);
   snapshot_.resize(n);
   for (int i = 0; i < n; ++i) {
@@ -538,7 +547,7 @@ SolveSummary JointSolver::SolveSweeps(std::span<const DroneState> states,
     snapshot_[i] = agents_[i].trajectory().p_world;
   }
   s.fallback = fallback;
-  EvaluateNashGap(c, &s);
+  EvaluateNashGap(c, &record, &s);
   s.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return s;
 }
@@ -641,7 +650,7 @@ SolveSummary JointSolver::SolveRounds(std::span<const DroneState> states,
     agents_[i].Accept();
     snapshot_[i] = agents_[i].trajectory().p_world;
   }
-  EvaluateNashGap(c, &s);
+  EvaluateNashGap(c, nullptr, &s);
   s.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return s;
 }

@@ -28,40 +28,141 @@ int ColourGraph(const std::vector<std::vector<int>>& neighbours, const std::vect
   return colours;
 }
 
+namespace {
+/// Whether two predictions come within `reach` at the same grid instant.
+bool WithinReach(const std::vector<Vec3>& a, const std::vector<Vec3>& b, double reach) {
+  const double r2 = reach * reach;
+  const std::size_t n = std::min(a.size(), b.size());
+  for (std::size_t k = 0; k < n; ++k) {
+    if ((a[k] - b[k]).squaredNorm() < r2) return true;
+  }
+  return false;
+}
+}  // namespace
+
+long long NeighbourIndex::Key(int x, int y, int z) const {
+  // 21 bits per axis: cells of >= 1 m cover +-1000 km.
+  auto b = [](int v) { return static_cast<long long>(v + (1 << 20)) & ((1LL << 21) - 1); };
+  return (b(x) << 42) | (b(y) << 21) | b(z);
+}
+
+void NeighbourIndex::Build(std::span<const std::vector<Vec3>* const> live, double reach) {
+  live_ = live;
+  reach_ = reach;
+  cell_ = std::max(2.0 * reach, 1.0);
+  const int n = static_cast<int>(live.size());
+  boxes_.assign(n, Box{});
+  cells_.clear();
+  oversize_.clear();
+  for (int j = 0; j < n; ++j) {
+    if (!live[j] || live[j]->empty()) continue;
+    boxes_[j] = BoundingBox(*live[j]);
+    const Box& b = boxes_[j];
+    // A prediction that is not finite is nobody's neighbour (its drone falls back).
+    if (!b.lo.allFinite() || !b.hi.allFinite()) continue;
+    const Eigen::Array3d lo_c = (b.lo.array() / cell_).floor(), hi_c = (b.hi.array() / cell_).floor();
+    if (((hi_c - lo_c) > 64.0).any() || (lo_c.abs() > 1e6).any() || (hi_c.abs() > 1e6).any()) {
+      oversize_.push_back(j);  // far out or huge: tested against every query
+      continue;
+    }
+    const Eigen::Vector3i lo = lo_c.cast<int>(), hi = hi_c.cast<int>();
+    for (int x = lo.x(); x <= hi.x(); ++x)
+      for (int y = lo.y(); y <= hi.y(); ++y)
+        for (int z = lo.z(); z <= hi.z(); ++z) cells_.push_back({Key(x, y, z), j});
+  }
+  std::sort(cells_.begin(), cells_.end());
+}
+
+void NeighbourIndex::Query(int i, const std::vector<Vec3>& p, std::vector<int>* out) const {
+  out->clear();
+  if (p.empty()) return;
+  const Box b = BoundingBox(p);
+  if (!b.lo.allFinite() || !b.hi.allFinite()) return;
+  const Eigen::Array3d lo_c = ((b.lo.array() - reach_) / cell_).floor();
+  const Eigen::Array3d hi_c = ((b.hi.array() + reach_) / cell_).floor();
+  scratch_.assign(oversize_.begin(), oversize_.end());
+  if (((hi_c - lo_c) > 64.0).any() || (lo_c.abs() > 1e6).any() || (hi_c.abs() > 1e6).any()) {
+    // A huge query: every indexed prediction is a candidate.
+    for (const auto& c : cells_) scratch_.push_back(c.second);
+  } else {
+  const Eigen::Vector3i lo = lo_c.cast<int>(), hi = hi_c.cast<int>();
+  for (int x = lo.x(); x <= hi.x(); ++x)
+    for (int y = lo.y(); y <= hi.y(); ++y)
+      for (int z = lo.z(); z <= hi.z(); ++z) {
+        const long long key = Key(x, y, z);
+        auto it = std::lower_bound(cells_.begin(), cells_.end(), std::make_pair(key, -1));
+        for (; it != cells_.end() && it->first == key; ++it) scratch_.push_back(it->second);
+      }
+  }
+  std::sort(scratch_.begin(), scratch_.end());
+  scratch_.erase(std::unique(scratch_.begin(), scratch_.end()), scratch_.end());
+  for (int j : scratch_) {
+    if (j != i && b.Overlaps(boxes_[j], reach_) && WithinReach(p, *live_[j], reach_)) {
+      out->push_back(j);
+    }
+  }
+}
+
+void NeighbourGraph(std::span<const std::vector<Vec3>* const> live, const std::vector<bool>& plays,
+                    double reach, std::vector<std::vector<int>>* out) {
+  const int n = static_cast<int>(live.size());
+  std::vector<const std::vector<Vec3>*> seen(n);
+  for (int i = 0; i < n; ++i) seen[i] = plays[i] ? live[i] : nullptr;
+  NeighbourIndex index;
+  index.Build(seen, reach);
+  out->resize(n);
+  for (int i = 0; i < n; ++i) {
+    (*out)[i].clear();
+    if (seen[i]) index.Query(i, *seen[i], &(*out)[i]);
+  }
+}
+
 void MemberNeighbours(const SweepInputs& in, std::span<const int> members,
                       std::vector<std::vector<OpponentView>>* out) {
   const int n = static_cast<int>(in.live.size());
   out->resize(n);
   for (auto& l : *out) l.clear();
-  std::vector<Box> boxes(n);
-  std::vector<char> has_box(n, 0);
-  for (int j = 0; j < n; ++j) {
-    if (in.live[j] && !in.live[j]->empty()) {
-      boxes[j] = BoundingBox(*in.live[j]);
-      has_box[j] = 1;
+  const double reach = kNeighbourReach * in.margin;
+  if (!in.views) {
+    NeighbourIndex index;
+    index.Build(in.live, reach);
+    std::vector<int> ids;
+    for (int i : members) {
+      index.Query(i, *in.live[i], &ids);
+      for (int j : ids) (*out)[i].push_back({j, in.live[j]});
     }
+    return;
   }
   for (int i : members) {
-    std::vector<OpponentView>& list = (*out)[i];
-    if (!in.views) {
-      for (int j = 0; j < n; ++j) {
-        if (j != i && has_box[j] && boxes[i].Overlaps(boxes[j], in.margin)) {
-          list.push_back({j, in.live[j]});
-        }
-      }
-      continue;
-    }
+    const std::vector<Vec3>& own = *in.live[i];
+    const Box box = BoundingBox(own);
     for (const LinkView& v : (*in.views)[i]) {
       if (v.live && !(*in.plays)[v.id]) continue;
       const std::vector<Vec3>* p = v.live ? in.live[v.id] : v.p_world;
-      const Box b = v.live ? boxes[v.id] : BoundingBox(*p);
-      if (boxes[i].Overlaps(b, in.margin)) list.push_back({v.id, p});
+      if (!p || p->empty()) continue;
+      if (box.Overlaps(BoundingBox(*p), reach) && WithinReach(own, *p, reach)) {
+        (*out)[i].push_back({v.id, p});
+      }
     }
   }
 }
 
+void GapChecks(const SweepRecord* record, const std::vector<std::vector<OpponentView>>& lists,
+               const std::vector<bool>& plays, std::vector<char>* check) {
+  const int n = static_cast<int>(plays.size());
+  check->assign(n, 0);
+  for (int i = 0; i < n; ++i) {
+    if (!plays[i]) continue;
+    bool needed = !record || !record->converged[i];
+    for (std::size_t q = 0; !needed && q < lists[i].size(); ++q) {
+      needed = record->changed_at[lists[i][q].id] > record->played_at[i];
+    }
+    (*check)[i] = needed ? 1 : 0;
+  }
+}
+
 SolveSummary RunSweeps(const SolverOptions& options, int max_sweeps, const SweepInputs& in,
-                       SweepPlayers* players) {
+                       SweepPlayers* players, SweepRecord* record) {
   DG_CHECK(max_sweeps >= 1, "max_sweeps must be >= 1");
   const int n = static_cast<int>(in.live.size());
   const std::vector<bool>& plays = *in.plays;
@@ -71,16 +172,21 @@ SolveSummary RunSweeps(const SolverOptions& options, int max_sweeps, const Sweep
   s.termination = Termination::kMaxIterations;
   std::vector<int> iterations(n, 0);
   std::vector<Termination> last(n, Termination::kConverged);
-  std::vector<const std::vector<Vec3>*> seen(n);
   std::vector<std::vector<int>> graph;
   std::vector<int> colour;
   std::vector<std::vector<int>> classes;
   std::vector<std::vector<OpponentView>> neighbours;
   std::vector<ResponseReport> reports(n);
+  SweepRecord own;
+  SweepRecord& rec = record ? *record : own;
+  rec.played_at.assign(n, 0);
+  rec.changed_at.assign(n, 0);
+  rec.converged.assign(n, 0);
+  std::vector<std::vector<Vec3>> before;
+  int order = 0;
   for (int sweep = 0; sweep < max_sweeps; ++sweep) {
     // The graph among the drones that play, from the predictions at the sweep's start.
-    for (int i = 0; i < n; ++i) seen[i] = plays[i] ? in.live[i] : nullptr;
-    FindNeighbourIds(seen, in.margin, &graph);
+    NeighbourGraph(in.live, plays, kNeighbourReach * in.margin, &graph);
     s.colours = ColourGraph(graph, plays, &colour);
     classes.assign(s.colours, {});
     for (int i = 0; i < n; ++i) {
@@ -91,7 +197,16 @@ SolveSummary RunSweeps(const SolverOptions& options, int max_sweeps, const Sweep
     for (const std::vector<int>& members : classes) {
       MemberNeighbours(in, members, &neighbours);
       for (int i : members) reports[i] = ResponseReport{};
+      before.resize(members.size());
+      for (std::size_t q = 0; q < members.size(); ++q) before[q] = *in.live[members[q]];
       players->Play(members, neighbours, &reports);
+      ++order;
+      for (std::size_t q = 0; q < members.size(); ++q) {
+        const int i = members[q];
+        rec.played_at[i] = order;
+        rec.converged[i] = reports[i].termination == Termination::kConverged;
+        if (!in.live[i] || *in.live[i] != before[q]) rec.changed_at[i] = order;
+      }
       for (int i : members) {
         const ResponseReport& r = reports[i];
         iterations[i] += r.iterations;

@@ -40,6 +40,9 @@ struct NewtonOptions {
   double tolerance = 1e-9;
   /// Newton iterations at most, >= 1.
   int max_iterations = 50;
+  /// Also converged right after a full Newton step (step length 1, not coupled) that the model
+  /// predicted to lower J_i by less than this: what remains is of second order in it. 0: off.
+  double final_step_tolerance = 0.0;
   /// Use the exact Hessian first (falling back to its Gauss-Newton part where it is indefinite);
   /// false: always the Gauss-Newton part.
   bool exact_hessian = true;
@@ -88,11 +91,11 @@ class NewtonBestResponse {
   /// `frozen` (per state index), or (null) evaluated at p.
   double CostOf(const std::vector<Vec3>& u, const std::vector<Vec3>& p, const std::vector<Vec3>& v,
                 const std::vector<Vec3>* frozen, const DesiredVelocity& desired,
-                std::span<const OpponentView> opponents) const;
+                std::span<const OpponentView> opponents, std::vector<double>* exps) const;
   /// State cost derivatives at grid index k: dl/dp, dl/dv, the position Hessian (exact, or only
   /// its positive semi-definite Gauss-Newton part) and the position-velocity block.
   void StateDerivatives(int k, const DesiredVelocity& desired, bool coupled,
-                        std::span<const OpponentView> opponents);
+                        std::span<const OpponentView> opponents, const double* exps);
   /// The Riccati recursion for the step (ff_, gain_); false if a Q_uu is not positive definite
   /// (uncoupled) or singular (coupled).
   bool NewtonDirection(bool exact_hessian, bool coupled);
@@ -105,6 +108,8 @@ class NewtonBestResponse {
   std::vector<Vec3> p_, v_, u_trial_, p_trial_, v_trial_, g_, du_;
   // Desired velocities per state index: frozen for the iteration, and the starting plan's.
   std::vector<Vec3> vd_, vd0_;
+  // e^{-d/d0} of each proximity term at the iterate and at the trial, state index x opponent.
+  std::vector<double> exps_, exps_trial_;
   // Per state index 1..K: gradient (lp_, lv_), position Hessians (exact and Gauss-Newton), the
   // coupling of the velocity gradient to the position (the velocity block is alpha I).
   std::vector<Vec3> lp_, lv_;

@@ -31,6 +31,8 @@ class RunningCost {
   /// State part of L at grid index k (opponents' positions at index k).
   double Value(const DroneState& x, const Vec3& v_desired, std::span<const OpponentView> opponents,
                int k) const;
+  /// The drone's own part of L (stray and obstacles; Value() without the proximity terms).
+  double OwnValue(const DroneState& x, const Vec3& v_desired) const;
   /// dL/dr and dL/dv at grid index k (v_desired treated as given).
   void Gradient(const DroneState& x, const Vec3& v_desired, std::span<const OpponentView> opponents,
                 int k, Vec3* dl_dr, Vec3* dl_dv) const;

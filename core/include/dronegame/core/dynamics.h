@@ -28,6 +28,13 @@ class Dynamics {
   /// second-order best response (best_response.h).
   virtual void Jacobians(const DroneState& x, const Vec3& u, double h,
                          Eigen::Matrix<double, 6, 6>* a, Eigen::Matrix<double, 6, 3>* b) const = 0;
+  /// True when the step is the linear double integrator r' = r + h v + beta u, v' = v + h u
+  /// (*beta set), so that a solver may use the structure of its Jacobians; false by default.
+  virtual bool IsDoubleIntegrator(double h, double* beta) const {
+    (void)h;
+    (void)beta;
+    return false;
+  }
 };
 
 /// The double integrator dr/dt = v, dv/dt = u, discretised by explicit Euler (the paper's
@@ -43,6 +50,10 @@ class DoubleIntegrator final : public Dynamics {
                          double u_max) const override;
   void Jacobians(const DroneState& x, const Vec3& u, double h, Eigen::Matrix<double, 6, 6>* a,
                  Eigen::Matrix<double, 6, 3>* b) const override;
+  bool IsDoubleIntegrator(double h, double* beta) const override {
+    *beta = model_ == PredictionModel::kExact ? 0.5 * h * h : 0.0;
+    return true;
+  }
 
   /// The world's integrator: exact for acceleration u held constant over dt.
   static DroneState ExactStep(const DroneState& x, const Vec3& u, double dt);

@@ -276,6 +276,8 @@ struct SolveContext {
   const std::vector<bool>* active = nullptr;
 };
 
+struct SweepRecord;
+
 class JointSolver {
  public:
   JointSolver(const GameParams& game, const SolverOptions& options, const Obstacles& obstacles,
@@ -308,8 +310,9 @@ class JointSolver {
   SolveSummary SolveSweeps(std::span<const DroneState> states,
                            std::span<const DesiredVelocity> desired, int shift, int max_sweeps,
                            const SolveContext& c);
-  /// Every method's last act: the committed plans' Nash gap against the final predictions.
-  void EvaluateNashGap(const SolveContext& c, SolveSummary* s);
+  /// Every method's last act: the committed plans' Nash gap against the final predictions
+  /// (with a sweep record, only for the drones GapChecks names).
+  void EvaluateNashGap(const SolveContext& c, const SweepRecord* record, SolveSummary* s);
   /// Neighbour lists from `live` (each drone's current prediction) and, with views, from what
   /// each drone knows of the others.
   void FindNeighbours(const std::vector<const std::vector<Vec3>*>& live, const SolveContext& c);
@@ -331,6 +334,7 @@ class JointSolver {
   std::vector<double> residuals_;
   std::vector<double> gaps_;
   std::vector<int> members_;
+  std::vector<char> check_;
   std::unique_ptr<ParallelFor> pool_;
 };
 

@@ -62,17 +62,63 @@ struct SweepInputs {
 int ColourGraph(const std::vector<std::vector<int>>& neighbours, const std::vector<bool>& plays,
                 std::vector<int>* colour);
 
-/// The neighbour lists of the drones `members` only (the other lists are cleared), culled as the
-/// joint solve culls (FindNeighbourIds without views, CullViews with them), ids ascending.
+/// Drones are neighbours when their predictions come within kNeighbourReach times the proximity
+/// cutoff of each other at the same grid instant: every pair term beyond the cutoff is skipped
+/// anyway, and the reach leaves room for the plans to move during a best response. Far tighter
+/// than overlapping bounding boxes (a 5 s prediction's box is 5 m long), so the graph has far
+/// fewer edges and colours.
+inline constexpr double kNeighbourReach = 1.5;
+
+/// Candidate pairs by a uniform grid over the predictions' bounding boxes (not quadratic in the
+/// drone count), then the same-instant distance test.
+class NeighbourIndex {
+ public:
+  /// Indexes the predictions `live` (nullptr: not indexed) for reach `reach` [m].
+  void Build(std::span<const std::vector<Vec3>* const> live, double reach);
+  /// Ids j != i of indexed predictions within reach of `p` at some grid instant, ascending.
+  void Query(int i, const std::vector<Vec3>& p, std::vector<int>* out) const;
+
+ private:
+  long long Key(int x, int y, int z) const;
+  std::span<const std::vector<Vec3>* const> live_;
+  double reach_ = 0.0, cell_ = 1.0;
+  std::vector<Box> boxes_;
+  std::vector<std::pair<long long, int>> cells_;  // (cell key, drone), sorted
+  std::vector<int> oversize_;                       // boxes too large or far for the grid
+  mutable std::vector<int> scratch_;
+};
+
+/// The neighbour graph of the drones that play (as NeighbourIndex), ids ascending.
+void NeighbourGraph(std::span<const std::vector<Vec3>* const> live, const std::vector<bool>& plays,
+                    double reach, std::vector<std::vector<int>>* out);
+
+/// The neighbour lists of the drones `members` only (the other lists are cleared), ids ascending:
+/// without views every seen prediction within reach; with views (communication faults) each
+/// view within reach (a live view of a drone that does not play is not seen).
 void MemberNeighbours(const SweepInputs& in, std::span<const int> members,
                       std::vector<std::vector<OpponentView>>* out);
+
+/// When each drone last played and last changed its prediction, in the order of the colour
+/// classes played (1, 2, ...; 0: never), and whether its last best response converged.
+struct SweepRecord {
+  std::vector<int> played_at, changed_at;
+  std::vector<char> converged;
+};
+
+/// Which drones' Nash gaps need computing against the final neighbour lists: those whose last
+/// best response did not converge, or that have a neighbour whose prediction changed after that
+/// best response. The others answered the final predictions already: their gap is at most the
+/// Newton decrement their best response stopped at (below kNewtonToleranceRatio * tolerance) and
+/// counts as 0. Without a record (the paper method), every drone that plays.
+void GapChecks(const SweepRecord* record, const std::vector<std::vector<OpponentView>>& lists,
+               const std::vector<bool>& plays, std::vector<char>* check);
 
 /// Runs the sweeps of one control period. Summary: sweeps, colours (of the last sweep),
 /// iterations (the largest sum of a drone's Newton iterations), residual (the last sweep's
 /// largest decrease), termination (converged when that was at most solver.tolerance, else
 /// max_iterations) and unconverged_drones (drones whose last best response did not converge).
 SolveSummary RunSweeps(const SolverOptions& options, int max_sweeps, const SweepInputs& in,
-                       SweepPlayers* players);
+                       SweepPlayers* players, SweepRecord* record = nullptr);
 
 /// The Nash gap into the summary: nash_gap = the largest of gaps over playing drones,
 /// gap_unconverged_drones = those above tolerance; newton: the step is converged exactly when no

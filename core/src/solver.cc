@@ -56,6 +56,14 @@ bool SolverOptions::IsValid(std::string* why) const {
   return true;
 }
 
+const char* ToString(SweepSchedule s) {
+  switch (s) {
+    case SweepSchedule::kGaussSeidel: return "gauss_seidel";
+    case SweepSchedule::kJacobi: return "jacobi";
+  }
+  return "?";
+}
+
 const char* ToString(SolverMethod m) {
   switch (m) {
     case SolverMethod::kNewton: return "newton";

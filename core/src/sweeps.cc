@@ -155,7 +155,7 @@ void GapChecks(const SweepRecord* record, const std::vector<std::vector<Opponent
     if (!plays[i]) continue;
     bool needed = !record || !record->converged[i];
     for (std::size_t q = 0; !needed && q < lists[i].size(); ++q) {
-      needed = record->changed_at[lists[i][q].id] > record->played_at[i];
+      needed = record->changed_at[lists[i][q].id] >= record->played_at[i];
     }
     (*check)[i] = needed ? 1 : 0;
   }
@@ -182,20 +182,39 @@ SolveSummary RunSweeps(const SolverOptions& options, int max_sweeps, const Sweep
   rec.played_at.assign(n, 0);
   rec.changed_at.assign(n, 0);
   rec.converged.assign(n, 0);
-  std::vector<std::vector<Vec3>> before;
+  std::vector<std::vector<Vec3>> before, snapshot;
+  std::vector<const std::vector<Vec3>*> snapshot_live;
   int order = 0;
   for (int sweep = 0; sweep < max_sweeps; ++sweep) {
     // The graph among the drones that play, from the predictions at the sweep's start.
-    NeighbourGraph(in.live, plays, kNeighbourReach * in.margin, &graph);
-    s.colours = ColourGraph(graph, plays, &colour);
-    classes.assign(s.colours, {});
-    for (int i = 0; i < n; ++i) {
-      if (colour[i] >= 0) classes[colour[i]].push_back(i);
+    const bool jacobi = options.schedule == SweepSchedule::kJacobi;
+    if (jacobi) {
+      // One class of everyone, answering the sweep's starting predictions (a snapshot).
+      classes.assign(1, {});
+      snapshot.resize(n);
+      snapshot_live.assign(n, nullptr);
+      for (int i = 0; i < n; ++i) {
+        if (plays[i]) classes[0].push_back(i);
+        if (in.live[i]) {
+          snapshot[i] = *in.live[i];
+          snapshot_live[i] = &snapshot[i];
+        }
+      }
+      s.colours = 1;
+    } else {
+      NeighbourGraph(in.live, plays, kNeighbourReach * in.margin, &graph);
+      s.colours = ColourGraph(graph, plays, &colour);
+      classes.assign(s.colours, {});
+      for (int i = 0; i < n; ++i) {
+        if (colour[i] >= 0) classes[colour[i]].push_back(i);
+      }
     }
+    const SweepInputs from{jacobi ? std::span<const std::vector<Vec3>* const>(snapshot_live) : in.live,
+                           in.plays, in.views, in.margin};
     double largest = 0.0;
     bool finite = true;
     for (const std::vector<int>& members : classes) {
-      MemberNeighbours(in, members, &neighbours);
+      MemberNeighbours(from, members, &neighbours);
       for (int i : members) reports[i] = ResponseReport{};
       before.resize(members.size());
       for (std::size_t q = 0; q < members.size(); ++q) before[q] = *in.live[members[q]];
@@ -217,7 +236,7 @@ SolveSummary RunSweeps(const SolverOptions& options, int max_sweeps, const Sweep
     }
     s.sweeps = sweep + 1;
     s.residual = finite ? largest : std::numeric_limits<double>::infinity();
-    if (finite && largest <= options.tolerance) {
+    if (finite && largest <= kSweepStopRatio * options.tolerance) {
       s.termination = Termination::kConverged;
       break;
     }

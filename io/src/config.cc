@@ -52,6 +52,8 @@ const Names<PredictionModel> kPredictionNames = {{"euler", PredictionModel::kEul
 
 const Names<SolverMethod> kSolverMethodNames = {{"newton", SolverMethod::kNewton},
                                                  {"paper", SolverMethod::kPaper}};
+const Names<SweepSchedule> kScheduleNames = {{"gauss_seidel", SweepSchedule::kGaussSeidel},
+                                              {"jacobi", SweepSchedule::kJacobi}};
 const Names<LostFallback> kLostFallbackNames = {{"hover", LostFallback::kHover},
                                                {"hold", LostFallback::kHold}};
 const Names<JitterDistribution> kJitterNames = {{"uniform", JitterDistribution::kUniform},
@@ -112,6 +114,7 @@ void Visit(A& a, Config& c) {
   a.Section("control", [&] { a.Double("period_s", &c.control.period_s, kPositive); });
   a.Section("solver", [&] {
     a.Enum("method", &c.solver.method, kSolverMethodNames);
+    a.Enum("schedule", &c.solver.schedule, kScheduleNames);
     a.Int("max_sweeps", &c.solver.max_sweeps, 1, 100000);
     a.Double("relaxation", &c.solver.relaxation, kUnitOpenClosed);
     a.Double("tolerance", &c.solver.tolerance, kPositive);

@@ -49,8 +49,19 @@ enum class SolverMethod {
 };
 const char* ToString(SolverMethod m);
 
+/// newton: the order of the best responses within a sweep (YAML key solver.schedule).
+enum class SweepSchedule {
+  /// Colour class after colour class (Gauss-Seidel): descends the potential. The default.
+  kGaussSeidel,
+  /// Every drone at once against the sweep's starting predictions (Jacobi), as the paper's
+  /// practical mode: one negotiation round per sweep, no descent guarantee.
+  kJacobi,
+};
+const char* ToString(SweepSchedule s);
+
 struct SolverOptions {
   SolverMethod method = SolverMethod::kNewton;
+  SweepSchedule schedule = SweepSchedule::kGaussSeidel;
   /// newton: Gauss-Seidel sweeps per control instant at most in exact mode (swarm.rounds: exact);
   /// with rounds n, n sweeps at most. >= 1.
   int max_sweeps = 100;
@@ -60,7 +71,7 @@ struct SolverOptions {
   /// > 0. The Nash gap tolerance of every method, in units of the cost J_i (cost.h): a control
   /// instant is converged when its Nash gap is at most this. newton: sweeps stop once no drone's
   /// best response lowered its J_i by more than this, and each best response runs to a Newton
-  /// decrement of kNewtonToleranceRatio times it. paper: the iteration also stops when
+  /// decrement of kNewtonToleranceRatio times it (sweeps: kSweepStopRatio). paper: the iteration also stops when
   /// max |Lambda - lambda| (any grid point, any component) is below this.
   double tolerance = 1e-6;
   /// paper: iterations per attempt; newton: Newton iterations per best response. >= 1.
@@ -86,6 +97,10 @@ struct SolverOptions {
 
 /// A newton best response runs to a Newton decrement of this times solver.tolerance.
 inline constexpr double kNewtonToleranceRatio = 1e-2;
+/// newton: the sweeps stop once no best response of a sweep lowered its J_i by more than this
+/// times solver.tolerance (the drones played later in the sweep moved after the earlier ones
+/// answered, so the committed plans' gap can exceed the last sweep's largest decrease).
+inline constexpr double kSweepStopRatio = 0.25;
 
 enum class Termination { kConverged, kMaxIterations, kDiverged };
 const char* ToString(Termination t);

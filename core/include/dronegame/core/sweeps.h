@@ -6,7 +6,8 @@
 //     colour the neighbour graph of the current predictions (greedy, in id order);
 //     for each colour class in turn: its drones play best responses against the others' current
 //       predictions (the classes before it this sweep already moved), in parallel;
-//   until no best response of a sweep lowered its drone's J_i by more than solver.tolerance;
+//   until no best response of a sweep lowered its drone's J_i by more than kSweepStopRatio times
+//   solver.tolerance;
 //   then every drone's Nash gap against the final predictions.
 //
 // Drones of one colour are never neighbours, so their simultaneous best responses are
@@ -107,7 +108,8 @@ struct SweepRecord {
 
 /// Which drones' Nash gaps need computing against the final neighbour lists: those whose last
 /// best response did not converge, or that have a neighbour whose prediction changed after that
-/// best response. The others answered the final predictions already: their gap is at most the
+/// best response (or with it, in one class of a Jacobi sweep). The others answered the final
+/// predictions already: their gap is at most the
 /// Newton decrement their best response stopped at (below kNewtonToleranceRatio * tolerance) and
 /// counts as 0. Without a record (the paper method), every drone that plays.
 void GapChecks(const SweepRecord* record, const std::vector<std::vector<OpponentView>>& lists,
@@ -115,7 +117,8 @@ void GapChecks(const SweepRecord* record, const std::vector<std::vector<Opponent
 
 /// Runs the sweeps of one control period. Summary: sweeps, colours (of the last sweep),
 /// iterations (the largest sum of a drone's Newton iterations), residual (the last sweep's
-/// largest decrease), termination (converged when that was at most solver.tolerance, else
+/// largest decrease), termination (converged when that was at most kSweepStopRatio times
+/// solver.tolerance, else
 /// max_iterations) and unconverged_drones (drones whose last best response did not converge).
 SolveSummary RunSweeps(const SolverOptions& options, int max_sweeps, const SweepInputs& in,
                        SweepPlayers* players, SweepRecord* record = nullptr);

@@ -1,0 +1,458 @@
+// The second-order best response (core/best_response.h) and the newton joint solve
+// (core/sweeps.h): optimality, monotone descent, the bound, agreement with the paper scheme's
+// fixed point, convergence where the paper scheme does not, the potential's descent.
+#include "dronegame/core/best_response.h"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <random>
+
+#include <Eigen/Dense>
+
+#include "dronegame/core/scenario.h"
+#include "dronegame/core/simulation.h"
+#include "dronegame/core/solver.h"
+#include "dronegame/core/sweeps.h"
+
+namespace dronegame {
+namespace {
+
+std::shared_ptr<const Dynamics> Euler() {
+  return std::make_shared<DoubleIntegrator>(PredictionModel::kEuler);
+}
+
+constexpr double kInfinity = std::numeric_limits<double>::infinity();
+
+Obstacles NoObstacles() {
+  Obstacles o;
+  o.ground_plane = false;
+  return o;
+}
+
+/// Straight-line predictions of opponents crossing the drone's path near (0, 0, 1).
+std::vector<std::vector<Vec3>> CrossingOpponents(const GameParams& g, int n, unsigned seed) {
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  std::vector<std::vector<Vec3>> out;
+  for (int j = 0; j < n; ++j) {
+    const Vec3 start(1.5 + u(rng), 0.4 * u(rng), 1.0 + 0.3 * u(rng));
+    const Vec3 v(-0.8 + 0.2 * u(rng), 0.1 * u(rng), 0.0);
+    std::vector<Vec3> p;
+    for (int k = 0; k <= g.steps(); ++k) p.push_back(start + v * (k * g.step_s));
+    out.push_back(p);
+  }
+  return out;
+}
+
+std::vector<OpponentView> Views(const std::vector<std::vector<Vec3>>& paths) {
+  std::vector<OpponentView> v;
+  for (std::size_t j = 0; j < paths.size(); ++j) v.push_back({static_cast<int>(j) + 1, &paths[j]});
+  return v;
+}
+
+// A lone drone is a linear-quadratic problem: one Newton step is its exact optimum, the closed
+// form of the normal equations (as tests/solver_test.cc checks for the paper scheme).
+TEST(NewtonBestResponse, LoneDroneIsSolvedByOneNewtonStep) {
+  GameParams g;
+  g.horizon_s = 3.0;
+  g.alpha = 2.0;
+  const int K = g.steps();
+  const double h = g.step_s;
+  const DroneState x0{Vec3::Zero(), Vec3(0.2, 0.3, -0.1)};
+  Eigen::MatrixXd A = Eigen::MatrixXd::Zero(2 * K, K);
+  for (int k = 1; k <= K; ++k)
+    for (int m = 0; m < k; ++m) A(k - 1, m) = std::sqrt(h * g.alpha) * h;
+  for (int m = 0; m < K; ++m) A(K + m, m) = std::sqrt(h);
+  const RunningCost cost(g, NoObstacles());
+  NewtonBestResponse br(cost, Euler());
+  std::vector<Vec3> u(K, Vec3::Zero());
+  NewtonOptions o;
+  o.tolerance = 1e-14;
+  const NewtonResult r = br.Solve(x0, DesiredVelocity::Direction(Vec3(1, 0, 0)), {}, o, &u, nullptr);
+  EXPECT_TRUE(r.converged);
+  EXPECT_LE(r.iterations, 2);  // the step, then the check that nothing is left
+  for (int axis = 0; axis < 3; ++axis) {
+    Eigen::VectorXd b = Eigen::VectorXd::Zero(2 * K);
+    const double v0 = axis == 0 ? g.v0_mps : 0.0;
+    for (int k = 1; k <= K; ++k) b(k - 1) = std::sqrt(h * g.alpha) * (v0 - x0.v_world[axis]);
+    const Eigen::VectorXd u_star = (A.transpose() * A).ldlt().solve(A.transpose() * b);
+    for (int k = 0; k < K; ++k) EXPECT_NEAR(u[k][axis], u_star(k), 1e-10) << "k=" << k;
+  }
+}
+
+// The cost the solver minimises is the discrete J_i of cost.h, rolled out the same way.
+TEST(NewtonBestResponse, CostIsTheDiscreteCostOfCostH) {
+  GameParams g;
+  g.discount = 0.3;
+  Obstacles obs;
+  obs.cylinders.push_back({0.5, 0.6, 0.4});
+  const auto paths = CrossingOpponents(g, 5, 3);
+  const auto views = Views(paths);
+  std::vector<Vec3> u(g.steps());
+  for (int k = 0; k < g.steps(); ++k) u[k] = Vec3(0.1 * std::sin(k), -0.05, 0.02 * k / 50.0);
+  const DroneState x0{Vec3(-1, 0, 0.3), Vec3(1, 0, 0)};
+  const DesiredVelocity d = DesiredVelocity::Target(Vec3(4, 0.5, 1));
+  const RunningCost cost(g, obs);
+  NewtonBestResponse br(cost, Euler());
+  const DoubleIntegrator model(PredictionModel::kEuler);
+  EXPECT_NEAR(br.Cost(x0, d, views, u), EvaluateCost(g, obs, model, d, x0, u, views), 1e-12);
+}
+
+// J_i decreases at every accepted iterate, and the answer cannot be improved by random feasible
+// perturbations: without obstacles, with a cylinder and the ground, with the bound active.
+struct Setting {
+  const char* name;
+  bool obstacles;
+  double accel_max;
+};
+
+class NewtonOptimality : public ::testing::TestWithParam<Setting> {};
+
+TEST_P(NewtonOptimality, MonotoneDescentAndNoFeasiblePerturbationImproves) {
+  const Setting s = GetParam();
+  GameParams g;
+  g.accel_max_mps2 = s.accel_max;
+  Obstacles obs = NoObstacles();
+  if (s.obstacles) {
+    obs.ground_plane = true;
+    obs.cylinders.push_back({0.8, 0.25, 0.3});
+  }
+  const auto paths = CrossingOpponents(g, 8, 7);
+  const auto views = Views(paths);
+  const RunningCost cost(g, obs);
+  NewtonBestResponse br(cost, Euler());
+  const DroneState x0{Vec3(-1.5, 0.0, 0.25), Vec3(0.3, 0.6, 0.0)};
+  const DesiredVelocity d = DesiredVelocity::Direction(Vec3(1, 0, 0));
+  std::vector<Vec3> u(g.steps(), Vec3::Zero());
+  std::vector<double> trace;
+  NewtonOptions o;
+  o.tolerance = 1e-13;
+  o.max_iterations = 200;
+  const NewtonResult r = br.Solve(x0, d, views, o, &u, nullptr, &trace);
+  ASSERT_TRUE(r.converged) << s.name;
+  ASSERT_GE(trace.size(), 2u);
+  for (std::size_t q = 1; q < trace.size(); ++q) EXPECT_LT(trace[q], trace[q - 1]) << s.name << " iterate " << q;
+  EXPECT_NEAR(r.cost_end, trace.back(), 1e-12);
+  int at_bound = 0;
+  for (const Vec3& uk : u) {
+    EXPECT_LE(uk.norm(), s.accel_max + 1e-12);
+    at_bound += std::isfinite(s.accel_max) && uk.norm() > s.accel_max - 1e-9;
+  }
+  if (std::isfinite(s.accel_max)) {
+    EXPECT_GT(at_bound, 0) << "the bound should be active here";
+  }
+  const double best = br.Cost(x0, d, views, u);
+  std::mt19937 rng(5);
+  std::normal_distribution<double> n01;
+  for (int trial = 0; trial < 300; ++trial) {
+    const double scale = trial < 100 ? 1e-2 : trial < 200 ? 1e-3 : 1e-4;
+    std::vector<Vec3> w = u;
+    for (Vec3& wk : w) wk = ClampNorm(wk + scale * Vec3(n01(rng), n01(rng), n01(rng)), s.accel_max);
+    EXPECT_GE(br.Cost(x0, d, views, w), best - 1e-11) << s.name << " trial " << trial;
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(Settings, NewtonOptimality,
+                         ::testing::Values(Setting{"free", false, kInfinity},
+                                           Setting{"obstacles", true, kInfinity},
+                                           Setting{"bound", false, 0.15},
+                                           Setting{"obstacles_and_bound", true, 0.4}),
+                         [](const ::testing::TestParamInfo<Setting>& p) { return std::string(p.param.name); });
+
+// Stiff settings (beta1 = 100, beta0 = 100, R = 0.2, T = 10) from a start inside the ground and
+// a cylinder: finite plans, lower cost, never NaN.
+TEST(NewtonBestResponse, StiffSettingsStayFinite) {
+  GameParams g;
+  g.horizon_s = 10.0;
+  g.beta0 = 100.0;
+  g.beta1 = 100.0;
+  g.d0_m = 0.2;
+  g.accel_max_mps2 = 5.0;
+  Obstacles obs;
+  obs.cylinders.push_back({0.0, 0.0, 1.0});
+  const auto paths = CrossingOpponents(g, 10, 9);
+  const auto views = Views(paths);
+  const RunningCost cost(g, obs);
+  NewtonBestResponse br(cost, Euler());
+  const DroneState x0{Vec3(0.5, 0.1, -0.05), Vec3(3, 0, 0)};  // inside both
+  std::vector<Vec3> u(g.steps(), Vec3::Zero());
+  Trajectory t;
+  const NewtonResult r =
+      br.Solve(x0, DesiredVelocity::Direction(Vec3(1, 0, 0)), views, NewtonOptions{}, &u, &t);
+  EXPECT_TRUE(std::isfinite(r.cost_end));
+  EXPECT_LT(r.cost_end, r.cost_start);
+  for (const Vec3& p : t.p_world) EXPECT_TRUE(p.allFinite());
+  for (const Vec3& a : t.a_world) EXPECT_LE(a.norm(), 5.0 + 1e-12);
+}
+
+// ---------------------------------------------------------------------------------------------
+// Joint solves
+
+class Trail final : public StepObserver {
+ public:
+  void OnStep(const StepView& v) override {
+    states.emplace_back(v.states.begin(), v.states.end());
+    gaps.push_back(v.solve->nash_gap);
+    converged.push_back(v.solve->termination == Termination::kConverged);
+  }
+  std::vector<std::vector<DroneState>> states;
+  std::vector<double> gaps;
+  std::vector<bool> converged;
+};
+
+Trail Simulate(const Scenario& sc, const GameParams& g, const SolverOptions& o, double duration_s,
+          int rounds = 0) {
+  ControlOptions control;
+  control.rounds = rounds;
+  SimOptions sim;
+  sim.duration_s = duration_s;
+  RunMetrics metrics(sc, MetricsOptions{});
+  Trail trail;
+  RunInProcess(sc, g, o, control, sim, &metrics, &trail, nullptr);
+  return trail;
+}
+
+double MaxDistance(const Trail& a, const Trail& b) {
+  double m = 0.0;
+  EXPECT_EQ(a.states.size(), b.states.size());
+  for (std::size_t s = 0; s < a.states.size() && s < b.states.size(); ++s)
+    for (std::size_t i = 0; i < a.states[s].size(); ++i)
+      m = std::max(m, (a.states[s][i].p_world - b.states[s][i].p_world).norm());
+  return m;
+}
+
+SolverOptions Paper(double tolerance) {
+  SolverOptions o;
+  o.method = SolverMethod::kPaper;
+  o.tolerance = tolerance;
+  o.max_iterations = 200000;
+  o.adaptive_relaxation = true;  // the same fixed point, reached sooner (docs/method-notes.md)
+  o.max_relaxation = 0.5;
+  return o;
+}
+
+SolverOptions Newton(double tolerance) {
+  SolverOptions o;
+  o.method = SolverMethod::kNewton;
+  o.tolerance = tolerance;
+  return o;
+}
+
+Scenario OneOnOne(const GameParams& g) {
+  ScenarioSpec spec;
+  spec.kind = ScenarioKind::kOneOnOne;
+  spec.drones = 2;
+  spec.start_distance_m = 10.0;
+  spec.perturbation_m = 0.05;
+  return MakeScenario(spec, g);
+}
+
+// Where the paper scheme converges (run to 1e-8), the newton solve lands on its fixed point: the
+// one-on-one case at T = 2.5 and 5 (targets, so v0 is given as method.md says) and a 10-drone
+// head-on (both run to convergence at every step).
+TEST(NewtonJointSolve, LandsOnThePaperSchemesFixedPoint) {
+  for (double horizon : {2.5, 5.0}) {
+    GameParams g;
+    g.horizon_s = horizon;
+    const Scenario sc = OneOnOne(g);
+    const Trail paper = Simulate(sc, g, Paper(1e-8), 7.0);
+    const Trail newton = Simulate(sc, g, Newton(1e-10), 7.0);
+    for (bool c : paper.converged) ASSERT_TRUE(c) << "the reference did not converge";
+    EXPECT_LT(MaxDistance(paper, newton), 1e-4) << "T = " << horizon;
+  }
+}
+
+// In a group the closed loop amplifies any difference (two converged solvers' runs part by
+// 1e-6 m within 2 s and by 1e-3 m later, each step an equilibrium to 1e-13), so the fixed points
+// are compared where they are defined: one control instant from the same states, both cold, at
+// the start, while the groups close in and during the encounter of a 10-drone head-on. The first
+// second of the plans is compared: at the far end of a 5 s horizon the equilibrium is nearly
+// flat (during the encounter the two plans' ends part by 3.5e-4 m with both Nash gaps below
+// 1e-13), while the part that is flown agrees to far better than 1e-4.
+TEST(NewtonJointSolve, LandsOnThePaperSchemesFixedPointInAGroup) {
+  GameParams g;
+  g.proximity_gradient = ProximityGradient::kPaperTables;
+  g.accel_max_mps2 = 5.0;
+  ScenarioSpec spec;
+  spec.kind = ScenarioKind::kHeadOn;
+  spec.drones = 10;
+  spec.min_separation_m = 0.2;
+  const Scenario sc = MakeScenario(spec, g);
+  const Trail run = Simulate(sc, g, Paper(1e-6), 14.0);
+  std::vector<DesiredVelocity> desired;
+  for (const DroneSetup& d : sc.drones) desired.push_back(d.desired);
+  for (int step : {0, 60, 125, 135}) {
+    JointSolver paper(g, Paper(1e-9), sc.obstacles, 10);
+    SolverOptions n = Newton(1e-12);
+    JointSolver newton(g, n, sc.obstacles, 10);
+    const SolveSummary sp = paper.Solve(run.states[step], desired, 1);
+    const SolveSummary sn = newton.Solve(run.states[step], desired, 1);
+    ASSERT_EQ(sp.termination, Termination::kConverged) << "step " << step;
+    ASSERT_EQ(sn.termination, Termination::kConverged) << "step " << step;
+    // The first second of the plans (what is flown before the plan is remade ten times over).
+    double d = 0.0;
+    for (int i = 0; i < 10; ++i)
+      for (int k = 0; k <= 10; ++k)
+        d = std::max(d, (paper.agent(i).trajectory().p_world[k] - newton.agent(i).trajectory().p_world[k]).norm());
+    EXPECT_LE(sn.nash_gap, 1e-12);
+    EXPECT_LT(d, 1e-4) << "step " << step;
+  }
+}
+
+// One-on-one at T = 10, where the paper scheme stays at its iteration cap at every step, and
+// every Table 1 case: converged (Nash gap below tolerance) at every control step.
+TEST(NewtonJointSolve, EveryTable1CaseConvergesAtEveryStep) {
+  struct Case {
+    double horizon, d0, beta0;
+  };
+  for (const Case& c : {Case{2.5, 0.1, 10}, Case{5, 0.1, 10}, Case{10, 0.1, 10}, Case{5, 0.05, 10},
+                        Case{5, 0.2, 10}, Case{5, 0.1, 1}, Case{5, 0.1, 100}}) {
+    for (ProximityGradient scaling : {ProximityGradient::kAsWritten, ProximityGradient::kPaperTables}) {
+      GameParams g;
+      g.horizon_s = c.horizon;
+      g.d0_m = c.d0;
+      g.beta0 = c.beta0;
+      g.proximity_gradient = scaling;
+      const Trail t = Simulate(OneOnOne(g), g, Newton(1e-6), 12.0);
+      ASSERT_EQ(t.converged.size(), 120u);
+      for (std::size_t s = 0; s < t.converged.size(); ++s) {
+        ASSERT_TRUE(t.converged[s]) << "T " << c.horizon << " R " << c.d0 << " beta0 " << c.beta0
+                                    << " " << ToString(scaling) << " step " << s;
+        ASSERT_LE(t.gaps[s], 1e-6);
+      }
+    }
+  }
+}
+
+// The potential Phi = sum_i own_i + sum_{i<j} pair_ij (method.md section 4b) of the current
+// plans: own_i is J_i against nobody, pair_ij what j adds to J_i.
+double Potential(std::vector<AgentSolver>& agents) {
+  const int n = static_cast<int>(agents.size());
+  double phi = 0.0;
+  for (int i = 0; i < n; ++i) {
+    AgentSolver& a = agents[i];
+    const double own = a.Cost({});
+    phi += own;
+    for (int j = i + 1; j < n; ++j) {
+      const OpponentView v{j, &agents[j].trajectory().p_world};
+      phi += a.Cost({&v, 1}) - own;
+    }
+  }
+  return phi;
+}
+
+// Gauss-Seidel over the colouring: Phi decreases at every colour class played, hence at every
+// sweep, in a dense 12-drone head-on without faults.
+TEST(NewtonJointSolve, PotentialDecreasesAtEverySweep) {
+  GameParams g;
+  g.proximity_gradient = ProximityGradient::kPaperTables;
+  ScenarioSpec spec;
+  spec.kind = ScenarioKind::kHeadOn;
+  spec.drones = 12;
+  spec.min_separation_m = 0.3;
+  Scenario sc = MakeScenario(spec, g);
+  for (DroneSetup& d : sc.drones) d.initial.p_world.x() *= 0.12;
+  const int n = static_cast<int>(sc.drones.size());
+  const SolverOptions o = Newton(1e-12);
+  std::vector<AgentSolver> agents;
+  auto model = Euler();
+  for (int i = 0; i < n; ++i) agents.emplace_back(g, sc.obstacles, model, SolverMethod::kNewton);
+  std::vector<const std::vector<Vec3>*> live(n);
+  for (int i = 0; i < n; ++i) {
+    agents[i].Begin(sc.drones[i].initial, sc.drones[i].desired, false, 0);
+    agents[i].Forward();
+    live[i] = &agents[i].trajectory().p_world;
+  }
+  std::vector<double> phi{Potential(agents)};
+  class Players final : public SweepPlayers {
+   public:
+    Players(std::vector<AgentSolver>* a, const SolverOptions& o, std::vector<double>* phi)
+        : a_(a), o_(o), phi_(phi) {}
+    void Play(std::span<const int> members, const std::vector<std::vector<OpponentView>>& nb,
+              std::vector<ResponseReport>* out) override {
+      for (int i : members) {
+        const SolveSummary s = (*a_)[i].BestResponse(nb[i], o_);
+        (*out)[i] = {s.iterations, s.residual, s.termination};
+      }
+      phi_->push_back(Potential(*a_));
+    }
+
+   private:
+    std::vector<AgentSolver>* a_;
+    SolverOptions o_;
+    std::vector<double>* phi_;
+  } players(&agents, o, &phi);
+  std::vector<bool> plays(n, true);
+  const SweepInputs in{live, &plays, nullptr, agents.front().cost().cutoff_m()};
+  const SolveSummary s = RunSweeps(o, 30, in, &players);
+  EXPECT_EQ(s.termination, Termination::kConverged);
+  EXPECT_GE(s.colours, 2);
+  ASSERT_GT(phi.size(), static_cast<std::size_t>(s.colours));
+  for (std::size_t q = 1; q < phi.size(); ++q) {
+    EXPECT_LE(phi[q], phi[q - 1] + 1e-12 * std::abs(phi[0])) << "colour class " << q;
+  }
+  EXPECT_LT(phi.back(), phi.front());
+}
+
+TEST(ColourGraph, NeighboursNeverShareAColour) {
+  std::mt19937 rng(1);
+  const int n = 60;
+  std::vector<std::vector<int>> graph(n);
+  for (int i = 0; i < n; ++i)
+    for (int j = i + 1; j < n; ++j)
+      if (rng() % 7 == 0) {
+        graph[i].push_back(j);
+        graph[j].push_back(i);
+      }
+  for (auto& l : graph) std::sort(l.begin(), l.end());
+  std::vector<bool> plays(n, true);
+  plays[3] = false;
+  std::vector<int> colour;
+  const int colours = ColourGraph(graph, plays, &colour);
+  EXPECT_EQ(colour[3], -1);
+  for (int i = 0; i < n; ++i) {
+    if (!plays[i]) continue;
+    EXPECT_GE(colour[i], 0);
+    EXPECT_LT(colour[i], colours);
+    for (int j : graph[i]) {
+      if (plays[j]) {
+        EXPECT_NE(colour[i], colour[j]);
+      }
+    }
+  }
+}
+
+// The grid index finds exactly the pairs within reach at the same instant (brute force).
+TEST(NeighbourIndex, MatchesTheBruteForceSameInstantTest) {
+  std::mt19937 rng(2);
+  std::uniform_real_distribution<double> u(-6.0, 6.0);
+  const int n = 80, K = 20;
+  std::vector<std::vector<Vec3>> paths(n);
+  for (auto& p : paths) {
+    const Vec3 s(u(rng), u(rng), 0.2 * u(rng)), v(0.1 * u(rng), 0.1 * u(rng), 0.0);
+    for (int k = 0; k <= K; ++k) p.push_back(s + v * (0.1 * k));
+  }
+  std::vector<const std::vector<Vec3>*> live(n);
+  for (int i = 0; i < n; ++i) live[i] = &paths[i];
+  NeighbourIndex index;
+  const double reach = 1.3;
+  index.Build(live, reach);
+  std::vector<int> got;
+  for (int i = 0; i < n; ++i) {
+    index.Query(i, paths[i], &got);
+    std::vector<int> want;
+    for (int j = 0; j < n; ++j) {
+      if (j == i) continue;
+      bool near = false;
+      for (int k = 0; k <= K; ++k) near = near || (paths[i][k] - paths[j][k]).norm() < reach;
+      if (near) want.push_back(j);
+    }
+    EXPECT_EQ(got, want) << "drone " << i;
+  }
+}
+
+}  // namespace
+}  // namespace dronegame

@@ -26,9 +26,14 @@ game:
 control:
   period_s: 0.1
 solver:
-  relaxation: 0.02
+  # Second-order best responses in Gauss-Seidel sweeps over a colouring of the neighbour graph
+  # (docs/method-notes.md item 12), to a Nash gap of `tolerance` (units of the cost J_i) at every
+  # control step. `method: paper` selects the paper's relaxed co-state iteration, for which
+  # `tolerance` also bounds its co-state residual and the relaxation keys below apply.
+  method: newton
   tolerance: 1.0e-3
   max_iterations: 150
+  relaxation: 0.02
   warm_start: true
   adaptive_relaxation: true
   max_relaxation: 0.5
@@ -36,8 +41,7 @@ solver:
 sim:
   duration_s: 40
 swarm:
-  # Distributed runs (docs/distributed.md): two negotiation rounds of local best responses per
-  # control period; 200 drones as 4 planner processes of 50 (one DDS domain on one host holds
-  # about 115 participants).
-  rounds: 2
+  # Sweeps until converged (in-process and distributed alike; distributed: one negotiation round
+  # per colour class of a sweep, about 20 per period here). `rounds: n` caps them at n sweeps.
+  rounds: exact
   drones_per_process: 50

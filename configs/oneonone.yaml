@@ -25,9 +25,10 @@ game:
 control:
   period_s: 0.1
 solver:
-  relaxation: 0.02
-  tolerance: 1.0e-6
+  method: newton        # or paper: the paper's relaxed co-state iteration (docs/method-notes.md)
+  tolerance: 1.0e-6     # Nash gap at every control step [units of J_i]; paper: co-state residual too
   max_iterations: 2000
+  relaxation: 0.02      # paper only
   warm_start: true
 sim:
   duration_s: 12

@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
+
 #include "dronegame/core/error.h"
 
 namespace dronegame {
@@ -105,6 +107,43 @@ TEST(Scenario, SameSeedSameScenarioOtherSeedOther) {
   const Scenario c = MakeScenario(s, GameParams{});
   EXPECT_EQ(a.drones[3].initial.p_world, b.drones[3].initial.p_world);
   EXPECT_NE(a.drones[3].initial.p_world, c.drones[3].initial.p_world);
+}
+
+// keep_density: the boxes of 1000 drones hold them as sparsely as 5 x 2 x 1 m boxes hold 100, and
+// the boxes' inner faces stay 10 m from the plane (the gap between the groups is kept).
+TEST(MakeScenario, KeepDensityGrowsTheBoxesAndKeepsTheGap) {
+  for (ScenarioKind kind : {ScenarioKind::kHeadOn, ScenarioKind::kCrossing}) {
+    ScenarioSpec s;
+    s.kind = kind;
+    s.drones = 1000;
+    s.keep_density = true;
+    const Scenario sc = MakeScenario(s, GameParams{});
+    ASSERT_EQ(sc.drones.size(), 1000u);
+    for (int group = 0; group < 2; ++group) {
+      Vec3 lo = Vec3::Constant(1e9), hi = Vec3::Constant(-1e9);
+      for (const DroneSetup& d : sc.drones) {
+        if (d.group != group) continue;
+        lo = lo.cwiseMin(d.initial.p_world);
+        hi = hi.cwiseMax(d.initial.p_world);
+      }
+      const Vec3 extent = hi - lo;
+      const double grow = std::sqrt(10.0);
+      const int along = sc.drones[group == 0 ? 0 : 999].plane_axis;
+      const int across = 1 - along;
+      EXPECT_NEAR(extent[along], 5.0 * grow, 0.2);  // 500 uniform draws fill the box
+      EXPECT_NEAR(extent[across], 2.0 * grow, 0.2);
+      EXPECT_NEAR(extent.z(), 1.0, 0.05);
+      // The face nearest the plane is 10 m from it.
+      EXPECT_NEAR(std::min(std::abs(lo[along]), std::abs(hi[along])), 10.0, 0.1);
+    }
+  }
+  ScenarioSpec small;
+  small.drones = 100;
+  small.keep_density = true;
+  ScenarioSpec plain;
+  plain.drones = 100;
+  EXPECT_EQ(MakeScenario(small, GameParams{}).drones[7].initial.p_world,
+            MakeScenario(plain, GameParams{}).drones[7].initial.p_world);
 }
 
 TEST(Rng, SequenceIsFixedAcrossPlatforms) {

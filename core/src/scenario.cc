@@ -1,5 +1,6 @@
 #include "dronegame/core/scenario.h"
 
+#include <algorithm>
 #include <cmath>
 #include <sstream>
 
@@ -77,7 +78,11 @@ Scenario MakeScenario(const ScenarioSpec& spec, const GameParams& game) {
   s.seed = spec.seed;
   Rng rng(spec.seed);
   const double z = spec.altitude_m;
-  const Vec3 box_half(2.5, 1.0, 0.5);  // 5 x 2 x 1 m
+  // Each group's box: length along travel, width across, height; inner faces 10 m from the plane.
+  const double grow = spec.keep_density ? std::sqrt(std::max(1.0, spec.drones / 100.0)) : 1.0;
+  const double length = spec.box_length_m * grow, width = spec.box_width_m * grow;
+  const Vec3 box_half(0.5 * length, 0.5 * width, 0.5 * spec.box_height_m);  // along x
+  const double centre = 10.0 + 0.5 * length;  // 12.5 for the 5 m boxes of method.md
   const int first_half = spec.drones / 2 + spec.drones % 2;
   const int second_half = spec.drones / 2;
   switch (spec.kind) {
@@ -105,16 +110,16 @@ Scenario MakeScenario(const ScenarioSpec& spec, const GameParams& game) {
       [[fallthrough]];
     }
     case ScenarioKind::kHeadOn:
-      AddGroup(Vec3(-12.5, 0.0, z), box_half, first_half, Vec3::UnitX(), 0, 0,
+      AddGroup(Vec3(-centre, 0.0, z), box_half, first_half, Vec3::UnitX(), 0, 0,
                spec.min_separation_m, &rng, &s);
-      AddGroup(Vec3(12.5, 0.0, z), box_half, second_half, -Vec3::UnitX(), 1, 0,
+      AddGroup(Vec3(centre, 0.0, z), box_half, second_half, -Vec3::UnitX(), 1, 0,
                spec.min_separation_m, &rng, &s);
       break;
     case ScenarioKind::kCrossing:
       // Group 0 flies along -y (top to bottom) and passes y = 0; group 1 along -x, passing x = 0.
-      AddGroup(Vec3(0.0, 12.5, z), Vec3(1.0, 2.5, 0.5), first_half, -Vec3::UnitY(), 0, 1,
-               spec.min_separation_m, &rng, &s);
-      AddGroup(Vec3(12.5, 0.0, z), box_half, second_half, -Vec3::UnitX(), 1, 0,
+      AddGroup(Vec3(0.0, centre, z), Vec3(box_half.y(), box_half.x(), box_half.z()), first_half,
+               -Vec3::UnitY(), 0, 1, spec.min_separation_m, &rng, &s);
+      AddGroup(Vec3(centre, 0.0, z), box_half, second_half, -Vec3::UnitX(), 1, 0,
                spec.min_separation_m, &rng, &s);
       break;
   }

@@ -92,6 +92,10 @@ void Visit(A& a, Config& c) {
     a.Double("start_distance_m", &c.scenario.start_distance_m, kPositive);
     a.Double("altitude_m", &c.scenario.altitude_m, kPositive);
     a.Bool("ground", &c.scenario.ground);
+    a.Double("box_length_m", &c.scenario.box_length_m, kPositive);
+    a.Double("box_width_m", &c.scenario.box_width_m, kPositive);
+    a.Double("box_height_m", &c.scenario.box_height_m, kPositive);
+    a.Bool("keep_density", &c.scenario.keep_density);
     a.Double("cylinder_radius_m", &c.scenario.cylinder_radius_m, kPositive);
     a.Double("passage_m", &c.scenario.passage_m, kPositive);
   });

@@ -32,6 +32,15 @@ struct ScenarioSpec {
   double altitude_m = 1.0;
   /// The ground plane z = 0 is an obstacle.
   bool ground = true;
+  /// Group scenarios: each group's box along its direction of travel, across it (horizontal)
+  /// and in height [m], > 0 (method.md: 5 x 2 x 1). The boxes' inner faces stay 10 m from the
+  /// reference plane, so the gap between the groups does not depend on the box length.
+  double box_length_m = 5.0;
+  double box_width_m = 2.0;
+  double box_height_m = 1.0;
+  /// Group scenarios: grow the boxes' length and width by sqrt(drones / 100) each (never
+  /// shrink), so that any number of drones starts as sparse as 100 do in the given boxes.
+  bool keep_density = false;
   /// Bottleneck: cylinder radius [m] and the width of the passage between them [m], > 0.
   double cylinder_radius_m = 2.0;
   double passage_m = 1.0;

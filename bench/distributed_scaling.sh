@@ -5,23 +5,26 @@
 # deliveries per control period, distributed / in-process wall time for the same run (same
 # swarm.rounds in both), and whether the two wrote the same trajectories.
 #   bash bench/distributed_scaling.sh [N ...]
-# Environment: ROUNDS (swarm.rounds, default 2), DURATION (simulated seconds, default 40),
+# Environment: METHOD (solver.method, default newton), ROUNDS (swarm.rounds, default 2),
+# DURATION (simulated seconds, default 40),
 # PER_PROCESS_ABOVE_100 (drones per planner process beyond 100 drones, default 50), OUT.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bin=build/bin/dronegame
 out=${OUT:-runs/bench_distributed}
 rounds=${ROUNDS:-2}
+method=${METHOD:-newton}
 duration=${DURATION:-40}
 big=${PER_PROCESS_ABOVE_100:-50}
 counts=("$@"); [ ${#counts[@]} -eq 0 ] && counts=(10 25 50 100 200)
-echo "Head-on, swarm.rounds=$rounds, $duration s simulated; machine: $(nproc) cores"
+echo "Head-on, solver.method=$method, swarm.rounds=$rounds, $duration s simulated; machine: $(nproc) cores"
 echo
 echo "| drones | planner processes | startup [s] | wall / sim s | CPU s / sim s | DDS deliveries / period | distributed wall [s] | in-process wall [s] | ratio | same trajectories | min distance [m] | avg speed along desired [m/s] |"
 echo "| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |"
 for n in "${counts[@]}"; do
   per=1; [ "$n" -gt 100 ] && per=$big
-  set -- --set scenario.drones="$n" --set sim.duration_s="$duration" --set swarm.rounds="$rounds"
+  set -- --set scenario.drones="$n" --set sim.duration_s="$duration" --set swarm.rounds="$rounds" \
+    --set solver.method="$method"
   $bin run configs/headon.yaml --inprocess --out "$out/inprocess_$n" "$@" >/dev/null 2>&1
   t0=$(date +%s.%N)
   $bin run configs/headon.yaml --out "$out/distributed_$n" "$@" \

@@ -19,14 +19,19 @@ LABEL = {"game.horizon_s": "T [s]", "game.d0_m": "R = d0 [m]", "game.beta0": "be
 
 def main(path):
     rows = list(csv.DictReader(open(path)))
-    out = ["| parameter | value | paper | as_written (mean ± sd over seeds) | paper_tables (mean ± sd) | unconverged steps (as_written / paper_tables) |",
-           "| --- | --- | --- | --- | --- | --- |"]
+    methods = sorted({r.get("solver.method", "paper") for r in rows}) if rows and "solver.method" in rows[0] else [None]
+    combos = [(g, m) for m in methods for g in ("as_written", "paper_tables")]
+    name = lambda g, m: g if m is None else f"{g}, {m}"
+    out = ["| parameter | value | paper | " + " | ".join(f"{name(g, m)} (mean ± sd over seeds)" for g, m in combos)
+           + " | steps with Nash gap > tolerance (" + " / ".join(name(g, m) for g, m in combos) + ") |",
+           "| --- | --- | --- | " + " | ".join("---" for _ in combos) + " | --- |"]
     for axis in ("game.horizon_s", "game.d0_m", "game.beta0"):
         for value in sorted({r[axis] for r in rows}, key=float):
             cells = []
             unconv = []
-            for grad in ("as_written", "paper_tables"):
+            for grad, method in combos:
                 sel = [r for r in rows if r["game.proximity_gradient"] == grad and r[axis] == value
+                       and (method is None or r["solver.method"] == method)
                        and all(r[k] == v for k, v in DEFAULTS.items() if k != axis)]
                 d = [float(r["min_distance_m"]) for r in sel]
                 if not d:
@@ -35,9 +40,11 @@ def main(path):
                     continue
                 sd = statistics.stdev(d) if len(d) > 1 else 0.0
                 cells.append(f"{statistics.mean(d):.3f} ± {sd:.3f}")
-                unconv.append(str(sum(int(r["unconverged_steps"]) + int(r["diverged_steps"]) for r in sel)))
+                key = "gap_unconverged_steps" if "gap_unconverged_steps" in sel[0] else "unconverged_steps"
+                unconv.append(str(sum(int(float(r[key])) + int(float(r["diverged_steps"])) for r in sel)))
             paper = PAPER.get((axis, value))
-            out.append(f"| {LABEL[axis]} | {value} | {paper if paper is not None else '-'} | {cells[0]} | {cells[1]} | {' / '.join(unconv)} |")
+            out.append(f"| {LABEL[axis]} | {value} | {paper if paper is not None else '-'} | " + " | ".join(cells)
+                       + f" | {' / '.join(unconv)} |")
     print("\n".join(out))
 
 

@@ -384,7 +384,11 @@ class World {
       w.CollectTrajectories(s_, round_, &marked);
       for (int i : members) {
         const Report& r = w.reports_[i];
-        if (!r.present) continue;  // lost: it plays no more
+        if (!r.present) {
+          // Lost this round: it plays no more, and the others see it under its fallback.
+          if (w.lost_[i] && !w.views_) w.PredictLost(i);
+          continue;
+        }
         (*out)[i] = {r.iterations, r.residual, static_cast<Termination>(r.termination)};
       }
       for (int i = 0; i < w.n_; ++i) w.plays_[i] = !w.lost_[i];

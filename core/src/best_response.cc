@@ -30,6 +30,17 @@ bool Invert3(const Eigen::Matrix3d& m, bool definite, Eigen::Matrix3d* inv) {
   *inv = m.inverse();
   return inv->allFinite();
 }
+/// A control on the sphere |u| = u_max whose gradient pushes outwards: its radial direction n is
+/// not free. The model keeps the tangential part (projector I - n n^T) and gives the radial
+/// direction a decoupled unit of curvature with no gradient, so the step has no radial part.
+void HoldRadial(const Vec3& n, Eigen::Matrix3d* quu, Vec3* qu, Eigen::Matrix<double, 3, 6>* qux) {
+  const Eigen::Matrix3d nn = n * n.transpose();
+  const Eigen::Matrix3d t = Eigen::Matrix3d::Identity() - nn;
+  const double scale = std::abs(quu->trace()) / 3.0;
+  *quu = t * (*quu) * t + scale * nn;
+  *qu = t * (*qu);
+  *qux = t * (*qux);
+}
 }  // namespace
 
 NewtonBestResponse::NewtonBestResponse(const RunningCost& cost,
@@ -66,16 +77,35 @@ void NewtonBestResponse::Rollout(const DroneState& x0, const std::vector<Vec3>& 
   }
 }
 
+void NewtonBestResponse::Gather(std::span<const OpponentView> opponents) {
+  // Structure of arrays, [state index][opponent]: the pair kernel reads them contiguously.
+  m_ = opponents.size();
+  const std::size_t n = (static_cast<std::size_t>(steps_) + 1) * m_;
+  ox_.resize(n);
+  oy_.resize(n);
+  oz_.resize(n);
+  for (std::size_t q = 0; q < m_; ++q) {
+    const std::vector<Vec3>& p = *opponents[q].p_world;
+    DG_CHECK(p.size() == static_cast<std::size_t>(steps_) + 1,
+             "an opponent's prediction does not cover the horizon grid");
+    for (int k = 0; k <= steps_; ++k) {
+      const std::size_t at = static_cast<std::size_t>(k) * m_ + q;
+      ox_[at] = p[k].x();
+      oy_[at] = p[k].y();
+      oz_[at] = p[k].z();
+    }
+  }
+  d2_.resize(m_);
+}
+
 double NewtonBestResponse::CostOf(const std::vector<Vec3>& u, const std::vector<Vec3>& p,
                                   const std::vector<Vec3>& v, const std::vector<Vec3>* frozen,
-                                  const DesiredVelocity& desired,
-                                  std::span<const OpponentView> opponents,
-                                  std::vector<double>* exps) const {
+                                  const DesiredVelocity& desired, std::vector<double>* exps) {
   const GameParams& g = cost_.game();
   const double h = g.step_s;
   const double w = g.proximity_weight(), d0 = g.d0_m;
   const double cutoff_sq = cost_.cutoff_m() * cost_.cutoff_m();
-  const std::size_t m = opponents.size();
+  const std::size_t m = m_;
   if (exps) exps->resize((static_cast<std::size_t>(steps_) + 1) * m);
   double j = 0.0;
   for (int k = 0; k < steps_; ++k) {
@@ -84,12 +114,21 @@ double NewtonBestResponse::CostOf(const std::vector<Vec3>& u, const std::vector<
     const Vec3 vd = frozen ? (*frozen)[k + 1] : desired.At(pk, g.v0_mps, g.arrival_radius_m);
     double l = cost_.OwnValue({pk, v[k + 1]}, vd);
     // The proximity terms, each e^{-d/d0} kept for the derivatives at this point (-1: culled).
-    double* e = exps ? exps->data() + static_cast<std::size_t>(k + 1) * m : nullptr;
+    const std::size_t row = static_cast<std::size_t>(k + 1) * m;
+    const double* xs = ox_.data() + row;
+    const double* ys = oy_.data() + row;
+    const double* zs = oz_.data() + row;
+    const double px = pk.x(), py = pk.y(), pz = pk.z();
+    double* d2 = d2_.data();
+    for (std::size_t q = 0; q < m; ++q) {  // vectorisable
+      const double dx = xs[q] - px, dy = ys[q] - py, dz = zs[q] - pz;
+      d2[q] = dx * dx + dy * dy + dz * dz;
+    }
+    double* e = exps ? exps->data() + row : nullptr;
     for (std::size_t q = 0; q < m; ++q) {
-      const double d2 = ((*opponents[q].p_world)[k + 1] - pk).squaredNorm();
       double eq = -1.0;
-      if (d2 < cutoff_sq) {
-        eq = std::exp(-std::sqrt(d2) / d0);
+      if (d2[q] < cutoff_sq) {
+        eq = std::exp(-std::sqrt(d2[q]) / d0);
         l += w * eq;
       }
       if (e) e[q] = eq;
@@ -103,12 +142,12 @@ double NewtonBestResponse::Cost(const DroneState& x0, const DesiredVelocity& des
                                 std::span<const OpponentView> opponents,
                                 const std::vector<Vec3>& u) {
   Resize(static_cast<int>(u.size()));
+  Gather(opponents);
   Rollout(x0, u, &p_trial_, &v_trial_);
-  return CostOf(u, p_trial_, v_trial_, nullptr, desired, opponents, nullptr);
+  return CostOf(u, p_trial_, v_trial_, nullptr, desired, nullptr);
 }
 
 void NewtonBestResponse::StateDerivatives(int k, const DesiredVelocity& desired, bool coupled,
-                                          std::span<const OpponentView> opponents,
                                           const double* exps) {
   const GameParams& g = cost_.game();
   const Vec3& p = p_[k];
@@ -136,13 +175,16 @@ void NewtonBestResponse::StateDerivatives(int k, const DesiredVelocity& desired,
   Eigen::Matrix3d he = Eigen::Matrix3d::Zero();  // exact position Hessian
   Eigen::Matrix3d hg = Eigen::Matrix3d::Zero();  // its positive semi-definite (radial) part
   double tangential = 0.0;                       // sum of the exact Hessian's -c (I - n n^T) terms
-  const std::size_t m = opponents.size();
+  const std::size_t m = m_;
+  const std::size_t row = static_cast<std::size_t>(k) * m;
   for (std::size_t q = 0; q < m; ++q) {
-    const Vec3 rel = (*opponents[q].p_world)[k] - p;  // from i towards j
+    // exps (the iterate's, from CostOf): -1 where the pair is beyond the cutoff.
+    if (exps && exps[row + q] < 0.0) continue;
+    const Vec3 rel(ox_[row + q] - p.x(), oy_[row + q] - p.y(), oz_[row + q] - p.z());  // i to j
     const double d2 = rel.squaredNorm();
     if (!(d2 < cutoff_sq && d2 > 0.0)) continue;
     const double d = std::sqrt(d2);
-    const double e = w * (exps ? exps[static_cast<std::size_t>(k) * m + q] : std::exp(-d / d0));
+    const double e = w * (exps ? exps[row + q] : std::exp(-d / d0));
     const Vec3 n = rel / d;
     // f = w e^{-d/d0}: grad_p f = (e/d0) n; Hess_p f = (e/d0^2) n n^T - (e/(d0 d)) (I - n n^T).
     gp += (e / d0) * n;
@@ -220,15 +262,12 @@ bool NewtonBestResponse::NewtonDirection(bool exact_hessian, bool coupled) {
       const M3 x1 = beta * p11 + h * p12, x2 = beta * p21 + h * p22;  // P B
       M3 quu = beta * x1 + h * x2;
       quu.diagonal().array() += c;
-      const Vec3 qu = c * u[k] + beta * pv.head<3>() + h * pv.tail<3>();
+      Vec3 qu = c * u[k] + beta * pv.head<3>() + h * pv.tail<3>();
       const M3 pa12 = h * p11 + p12, pa22 = h * p21 + p22;  // P A, right column
       Mat36 qux;
       qux.leftCols<3>() = beta * p11 + h * p21;
       qux.rightCols<3>() = beta * pa12 + h * pa22;
-      if (active_[k]) {
-        const Vec3 n = u[k].normalized();
-        quu += (1e8 * (c + std::abs(quu.trace()))) * (n * n.transpose());
-      }
+      if (active_[k]) HoldRadial(u[k].normalized(), &quu, &qu, &qux);
       M3 inv;
       if (!Invert3(quu, !coupled, &inv)) return false;
       ff_[k] = -(inv * qu);
@@ -257,13 +296,9 @@ bool NewtonBestResponse::NewtonDirection(bool exact_hessian, bool coupled) {
     const Mat63 pb = P * B;
     Eigen::Matrix3d quu = B.transpose() * pb;
     quu.diagonal().array() += c;
-    const Vec3 qu = c * u[k] + B.transpose() * pv;
-    const Mat36 qux = B.transpose() * P * A;
-    if (active_[k]) {
-      // On the sphere with the gradient pushing out: the radial direction is not free.
-      const Vec3 n = u[k].normalized();
-      quu += (1e8 * (c + std::abs(quu.trace()))) * (n * n.transpose());
-    }
+    Vec3 qu = c * u[k] + B.transpose() * pv;
+    Mat36 qux = B.transpose() * P * A;
+    if (active_[k]) HoldRadial(u[k].normalized(), &quu, &qu, &qux);
     Eigen::Matrix3d inv;
     if (!Invert3(quu, !coupled, &inv)) return false;
     ff_[k] = -(inv * qu);
@@ -300,7 +335,9 @@ NewtonResult NewtonBestResponse::Solve(const DroneState& x0, const DesiredVeloci
   vd_ = vd0_;
   const bool target = desired.mode == DesiredVelocity::Mode::kTarget;
   const bool refreeze = options.refreeze && target;
-  r.cost_start = CostOf(*u, p_, v_, &vd0_, desired, opponents, &exps_);
+  Gather(opponents);
+  r.cost_start = CostOf(*u, p_, v_, &vd0_, desired, &exps_);
+  if (refreeze) u_start_ = *u;
   if (!std::isfinite(r.cost_start)) {
     r.finite = false;
     r.cost_end = r.cost_start;
@@ -311,10 +348,10 @@ NewtonResult NewtonBestResponse::Solve(const DroneState& x0, const DesiredVeloci
         for (int k = 1; k <= steps_; ++k) vd_[k] = desired.At(p_[k], g.v0_mps, g.arrival_radius_m);
       }
       // J_i of the iterate: known from the step that made it unless v0 was re-frozen.
-      if (it == 0 || refreeze) j = CostOf(*u, p_, v_, &vd_, desired, opponents, nullptr);
+      if (it == 0 || refreeze) j = CostOf(*u, p_, v_, &vd_, desired, nullptr);
       if (trace && it == 0) trace->push_back(j);
       // exps_ holds the iterate's proximity exponentials (from the start or the accepted trial).
-      for (int k = 1; k <= steps_; ++k) StateDerivatives(k, desired, refreeze, opponents, exps_.data());
+      for (int k = 1; k <= steps_; ++k) StateDerivatives(k, desired, refreeze, exps_.data());
       for (int k = 0; k < steps_; ++k) {
         model_->Jacobians({p_[k], v_[k]}, (*u)[k], h, &a_[k], &b_[k]);
       }
@@ -358,6 +395,12 @@ NewtonResult NewtonBestResponse::Solve(const DroneState& x0, const DesiredVeloci
             slope += g_[k].dot(du_[k]);
           }
           if (!(slope < 0.0)) continue;  // not a descent direction (indefinite model)
+          if (it == 0 && attempt == 1 && -0.5 * slope < options.estimate_tolerance) {
+            r.estimated = true;
+            r.decrease = -0.5 * slope;
+            small = true;
+            break;
+          }
           // The Newton decrement: the decrease the model predicts (for a symmetric model).
           if (-0.5 * slope < tol) {
             small = true;
@@ -386,7 +429,7 @@ NewtonResult NewtonBestResponse::Solve(const DroneState& x0, const DesiredVeloci
           }
           Rollout(x0, u_trial_, &p_trial_, &v_trial_);
           const double jt =
-              CostOf(u_trial_, p_trial_, v_trial_, &vd_, desired, opponents, &exps_trial_);
+              CostOf(u_trial_, p_trial_, v_trial_, &vd_, desired, &exps_trial_);
           if (std::isfinite(jt) && jt < j && jt <= j + kArmijo * std::min(lin, 0.0)) {
             std::swap(*u, u_trial_);
             std::swap(p_, p_trial_);
@@ -395,8 +438,8 @@ NewtonResult NewtonBestResponse::Solve(const DroneState& x0, const DesiredVeloci
             j_next = jt;
             if (trace) trace->push_back(jt);
             stepped = true;
-            final_step = ls == 0 && (attempt == 1 || attempt == 2) &&
-                         -0.5 * slope < options.final_step_tolerance;
+            // Only the exact Newton step converges quadratically.
+            final_step = ls == 0 && attempt == 1 && -0.5 * slope < options.final_step_tolerance;
             break;
           }
         }
@@ -409,7 +452,16 @@ NewtonResult NewtonBestResponse::Solve(const DroneState& x0, const DesiredVeloci
         break;
       }
     }
-    r.cost_end = refreeze ? CostOf(*u, p_, v_, &vd0_, desired, opponents, nullptr) : j;
+    r.cost_end = refreeze ? CostOf(*u, p_, v_, &vd0_, desired, nullptr) : j;
+    if (!r.estimated) r.decrease = std::max(0.0, r.cost_start - r.cost_end);
+    if (refreeze) {
+      // The same decrease with v0_i frozen at the end's positions (the start's may hide a move).
+      for (int k = 1; k <= steps_; ++k) vd_[k] = desired.At(p_[k], g.v0_mps, g.arrival_radius_m);
+      const double end = CostOf(*u, p_, v_, &vd_, desired, nullptr);
+      Rollout(x0, u_start_, &p_trial_, &v_trial_);
+      const double start = CostOf(u_start_, p_trial_, v_trial_, &vd_, desired, nullptr);
+      if (std::isfinite(start) && std::isfinite(end)) r.decrease = std::max(r.decrease, start - end);
+    }
   }
   u_ = nullptr;
   if (traj) {

@@ -173,7 +173,9 @@ void AgentSolver::Forward() {
   traj_.v_world[0] = x.v_world;
   const bool newton = method_ == SolverMethod::kNewton;
   for (int k = 0; k < steps_; ++k) {
-    const Vec3 u = newton ? ClampNorm(u_[k], g.accel_max_mps2)
+    // newton: the controls are feasible already (the best response projects them; clamping
+    // again is not idempotent to the last bit).
+    const Vec3 u = newton ? u_[k]
                           : model_->MinimizingControl(x, h, DiscountWeight(g, k),
                                                       guess_.lambda_r[k], guess_.lambda_v[k],
                                                       g.accel_max_mps2);
@@ -240,7 +242,7 @@ SolveSummary AgentSolver::BestResponse(std::span<const OpponentView> opponents,
     s.attempts = 1;
     s.iterations = r.iterations;
     s.termination = r.converged ? Termination::kConverged : Termination::kMaxIterations;
-    s.residual = std::max(0.0, r.cost_start - r.cost_end);
+    s.residual = r.decrease;
     if (!r.finite || !std::isfinite(r.cost_end) || !TrajectoryFinite()) {
       Fallback();
       s.fallback = true;
@@ -278,9 +280,11 @@ double AgentSolver::NashGap(std::span<const OpponentView> opponents, const Solve
   no.final_step_tolerance = options.tolerance;
   no.max_iterations = std::max(options.max_iterations, 50);
   no.refreeze = false;  // J_i with v0_i at the plan's positions: one fixed function
+  // Nearly a best response already: the Newton decrement is the gap's second-order estimate.
+  no.estimate_tolerance = kSweepStopRatio * options.tolerance;
   const NewtonResult r = newton_->Solve(x0_, desired_, opponents, no, &u_scratch_, nullptr);
   if (!r.finite || !std::isfinite(r.cost_end)) return kInf;
-  return std::max(0.0, r.cost_start - r.cost_end);
+  return r.decrease;
 }
 
 void AgentSolver::Accept() {
@@ -540,7 +544,6 @@ SolveSummary JointSolver::SolveSweeps(std::span<const DroneState> states,
     for (int i : members) {
       (*out)[i] = {local_[i].iterations, local_[i].residual, local_[i].termination};
       drone_seconds_[i] += local_[i].seconds;
-      fallback = fallback || local_[i].fallback;
     }
   });
   const SweepInputs in{positions_live_, &plays_, c.views, agents_.front().cost().cutoff_m()};
@@ -550,7 +553,9 @@ SolveSummary JointSolver::SolveSweeps(std::span<const DroneState> states,
   snapshot_.resize(n);
   for (int i = 0; i < n; ++i) {
     if (!plays_[i]) continue;
-    if (!agents_[i].FinishOrFallback()) fallback = true;
+    // As a planner decides for its own drone: its last best response fell back, or its plan is
+    // not finite.
+    if (!agents_[i].FinishOrFallback() || local_[i].fallback) fallback = true;
     agents_[i].Accept();
     snapshot_[i] = agents_[i].trajectory().p_world;
   }

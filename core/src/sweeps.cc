@@ -118,11 +118,21 @@ void NeighbourGraph(std::span<const std::vector<Vec3>* const> live, const std::v
 }
 
 void MemberNeighbours(const SweepInputs& in, std::span<const int> members,
-                      std::vector<std::vector<OpponentView>>* out) {
+                      std::vector<std::vector<OpponentView>>* out,
+                      const std::vector<std::vector<int>>* candidates) {
   const int n = static_cast<int>(in.live.size());
   out->resize(n);
   for (auto& l : *out) l.clear();
   const double reach = kNeighbourReach * in.margin;
+  if (!in.views && candidates) {
+    for (int i : members) {
+      const std::vector<Vec3>& own = *in.live[i];
+      for (int j : (*candidates)[i]) {
+        if (in.live[j] && WithinReach(own, *in.live[j], reach)) (*out)[i].push_back({j, in.live[j]});
+      }
+    }
+    return;
+  }
   if (!in.views) {
     NeighbourIndex index;
     index.Build(in.live, reach);
@@ -154,8 +164,11 @@ void GapChecks(const SweepRecord* record, const std::vector<std::vector<Opponent
   for (int i = 0; i < n; ++i) {
     if (!plays[i]) continue;
     bool needed = !record || !record->converged[i];
+    const std::vector<int>* with = record ? &record->played_with[i] : nullptr;
     for (std::size_t q = 0; !needed && q < lists[i].size(); ++q) {
-      needed = record->changed_at[lists[i][q].id] >= record->played_at[i];
+      const int j = lists[i][q].id;
+      needed = record->changed_at[j] >= record->played_at[i] ||
+               !std::binary_search(with->begin(), with->end(), j);
     }
     (*check)[i] = needed ? 1 : 0;
   }
@@ -172,7 +185,7 @@ SolveSummary RunSweeps(const SolverOptions& options, int max_sweeps, const Sweep
   s.termination = Termination::kMaxIterations;
   std::vector<int> iterations(n, 0);
   std::vector<Termination> last(n, Termination::kConverged);
-  std::vector<std::vector<int>> graph;
+  std::vector<std::vector<int>> graph, candidates;
   std::vector<int> colour;
   std::vector<std::vector<int>> classes;
   std::vector<std::vector<OpponentView>> neighbours;
@@ -182,6 +195,7 @@ SolveSummary RunSweeps(const SolverOptions& options, int max_sweeps, const Sweep
   rec.played_at.assign(n, 0);
   rec.changed_at.assign(n, 0);
   rec.converged.assign(n, 0);
+  rec.played_with.assign(n, {});
   std::vector<std::vector<Vec3>> before, snapshot;
   std::vector<const std::vector<Vec3>*> snapshot_live;
   int order = 0;
@@ -202,7 +216,25 @@ SolveSummary RunSweeps(const SolverOptions& options, int max_sweeps, const Sweep
       }
       s.colours = 1;
     } else {
-      NeighbourGraph(in.live, plays, kNeighbourReach * in.margin, &graph);
+      // Candidates from the sweep's start (every seen drone), the colouring's graph among them.
+      {
+        NeighbourIndex index;
+        index.Build(in.live, kCandidateReach * in.margin);
+        candidates.resize(n);
+        graph.resize(n);
+        for (int i = 0; i < n; ++i) {
+          candidates[i].clear();
+          graph[i].clear();
+          if (!in.live[i]) continue;
+          index.Query(i, *in.live[i], &candidates[i]);
+          if (!plays[i]) continue;
+          for (int j : candidates[i]) {
+            if (plays[j] && WithinReach(*in.live[i], *in.live[j], kNeighbourReach * in.margin)) {
+              graph[i].push_back(j);
+            }
+          }
+        }
+      }
       s.colours = ColourGraph(graph, plays, &colour);
       classes.assign(s.colours, {});
       for (int i = 0; i < n; ++i) {
@@ -214,7 +246,7 @@ SolveSummary RunSweeps(const SolverOptions& options, int max_sweeps, const Sweep
     double largest = 0.0;
     bool finite = true;
     for (const std::vector<int>& members : classes) {
-      MemberNeighbours(from, members, &neighbours);
+      MemberNeighbours(from, members, &neighbours, jacobi ? nullptr : &candidates);
       for (int i : members) reports[i] = ResponseReport{};
       before.resize(members.size());
       for (std::size_t q = 0; q < members.size(); ++q) before[q] = *in.live[members[q]];
@@ -224,6 +256,8 @@ SolveSummary RunSweeps(const SolverOptions& options, int max_sweeps, const Sweep
         const int i = members[q];
         rec.played_at[i] = order;
         rec.converged[i] = reports[i].termination == Termination::kConverged;
+        rec.played_with[i].clear();
+        for (const OpponentView& o : neighbours[i]) rec.played_with[i].push_back(o.id);
         if (!in.live[i] || *in.live[i] != before[q]) rec.changed_at[i] = order;
       }
       for (int i : members) {

@@ -50,6 +50,10 @@ struct NewtonOptions {
   /// fixed point); false: frozen at the starting plan's positions throughout (then J_i is one
   /// fixed function and the decrease is the Nash gap of the starting plan).
   bool refreeze = true;
+  /// If the exact Newton decrement at the starting controls is below this, stop there and report
+  /// it as the decrease (its second-order estimate; no step is taken). 0: off. The Nash gap of a
+  /// plan that is nearly a best response costs one derivative pass instead of a solve.
+  double estimate_tolerance = 0.0;
 };
 
 struct NewtonResult {
@@ -60,6 +64,11 @@ struct NewtonResult {
   /// positions (cost_end <= cost_start unless refreeze moved a towards-target v0_i).
   double cost_start = 0.0;
   double cost_end = 0.0;
+  /// The decrease of J_i the solve achieved, >= 0: cost_start - cost_end, and with a re-frozen
+  /// towards-target v0_i the larger of that and the same with v0_i frozen at the end's positions.
+  double decrease = 0.0;
+  /// The decrease is the Newton decrement at the start (NewtonOptions::estimate_tolerance).
+  bool estimated = false;
 };
 
 class NewtonBestResponse {
@@ -87,15 +96,17 @@ class NewtonBestResponse {
   /// Rolls u out from x0 into (p, v).
   void Rollout(const DroneState& x0, const std::vector<Vec3>& u, std::vector<Vec3>* p,
                std::vector<Vec3>* v) const;
-  /// J_i of the rolled-out controls u (positions p, velocities v), with the desired velocities
-  /// `frozen` (per state index), or (null) evaluated at p.
+  /// The opponents' predictions into ox_, oy_, oz_ (checked to cover the horizon grid).
+  void Gather(std::span<const OpponentView> opponents);
+  /// J_i of the rolled-out controls u (positions p, velocities v) against the gathered
+  /// opponents, with the desired velocities `frozen` (per state index), or (null) evaluated at p;
+  /// *exps (when given) receives each proximity term's e^{-d/d0} (-1 beyond the cutoff).
   double CostOf(const std::vector<Vec3>& u, const std::vector<Vec3>& p, const std::vector<Vec3>& v,
                 const std::vector<Vec3>* frozen, const DesiredVelocity& desired,
-                std::span<const OpponentView> opponents, std::vector<double>* exps) const;
+                std::vector<double>* exps);
   /// State cost derivatives at grid index k: dl/dp, dl/dv, the position Hessian (exact, or only
   /// its positive semi-definite Gauss-Newton part) and the position-velocity block.
-  void StateDerivatives(int k, const DesiredVelocity& desired, bool coupled,
-                        std::span<const OpponentView> opponents, const double* exps);
+  void StateDerivatives(int k, const DesiredVelocity& desired, bool coupled, const double* exps);
   /// The Riccati recursion for the step (ff_, gain_); false if a Q_uu is not positive definite
   /// (uncoupled) or singular (coupled).
   bool NewtonDirection(bool exact_hessian, bool coupled);
@@ -108,8 +119,13 @@ class NewtonBestResponse {
   std::vector<Vec3> p_, v_, u_trial_, p_trial_, v_trial_, g_, du_;
   // Desired velocities per state index: frozen for the iteration, and the starting plan's.
   std::vector<Vec3> vd_, vd0_;
+  // The starting controls (a towards-target v0_i: for the decrease at the end's v0_i).
+  std::vector<Vec3> u_start_;
   // e^{-d/d0} of each proximity term at the iterate and at the trial, state index x opponent.
   std::vector<double> exps_, exps_trial_;
+  // The opponents' positions, [state index][opponent], and a row of squared distances.
+  std::vector<double> ox_, oy_, oz_, d2_;
+  std::size_t m_ = 0;
   // Per state index 1..K: gradient (lp_, lv_), position Hessians (exact and Gauss-Newton), the
   // coupling of the velocity gradient to the position (the velocity block is alpha I).
   std::vector<Vec3> lp_, lv_;

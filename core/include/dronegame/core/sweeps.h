@@ -93,21 +93,31 @@ class NeighbourIndex {
 void NeighbourGraph(std::span<const std::vector<Vec3>* const> live, const std::vector<bool>& plays,
                     double reach, std::vector<std::vector<int>>* out);
 
+/// A sweep's candidates: every seen prediction within kCandidateReach times the cutoff of drone
+/// i's at some instant (ids ascending), from the predictions at the sweep's start. The lists of a
+/// colour class are these candidates within kNeighbourReach at the class's turn: the plans of a
+/// sweep move by centimetres, far less than the difference of the two reaches.
+inline constexpr double kCandidateReach = 2.0;
+
 /// The neighbour lists of the drones `members` only (the other lists are cleared), ids ascending:
 /// without views every seen prediction within reach; with views (communication faults) each
 /// view within reach (a live view of a drone that does not play is not seen).
 void MemberNeighbours(const SweepInputs& in, std::span<const int> members,
-                      std::vector<std::vector<OpponentView>>* out);
+                      std::vector<std::vector<OpponentView>>* out,
+                      const std::vector<std::vector<int>>* candidates = nullptr);
 
 /// When each drone last played and last changed its prediction, in the order of the colour
 /// classes played (1, 2, ...; 0: never), and whether its last best response converged.
 struct SweepRecord {
   std::vector<int> played_at, changed_at;
   std::vector<char> converged;
+  /// The neighbours (ids ascending) each drone's last best response played against.
+  std::vector<std::vector<int>> played_with;
 };
 
 /// Which drones' Nash gaps need computing against the final neighbour lists: those whose last
-/// best response did not converge, or that have a neighbour whose prediction changed after that
+/// best response did not converge, whose final list names a drone that response did not play
+/// against, or that have a neighbour whose prediction changed after that
 /// best response (or with it, in one class of a Jacobi sweep). The others answered the final
 /// predictions already: their gap is at most the
 /// Newton decrement their best response stopped at (below kNewtonToleranceRatio * tolerance) and

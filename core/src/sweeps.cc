@@ -119,19 +119,25 @@ void NeighbourGraph(std::span<const std::vector<Vec3>* const> live, const std::v
 
 void MemberNeighbours(const SweepInputs& in, std::span<const int> members,
                       std::vector<std::vector<OpponentView>>* out,
-                      const std::vector<std::vector<int>>* candidates) {
+                      const Candidates* candidates) {
   const int n = static_cast<int>(in.live.size());
   out->resize(n);
   for (auto& l : *out) l.clear();
   const double reach = kNeighbourReach * in.margin;
+  std::vector<int> exact;  // members whose candidates may have missed someone
   if (!in.views && candidates) {
     for (int i : members) {
+      if (candidates->moved[i] + candidates->most_moved >= candidates->slack) {
+        exact.push_back(i);
+        continue;
+      }
       const std::vector<Vec3>& own = *in.live[i];
-      for (int j : (*candidates)[i]) {
+      for (int j : candidates->lists[i]) {
         if (in.live[j] && WithinReach(own, *in.live[j], reach)) (*out)[i].push_back({j, in.live[j]});
       }
     }
-    return;
+    if (exact.empty()) return;
+    members = exact;
   }
   if (!in.views) {
     NeighbourIndex index;
@@ -185,7 +191,9 @@ SolveSummary RunSweeps(const SolverOptions& options, int max_sweeps, const Sweep
   s.termination = Termination::kMaxIterations;
   std::vector<int> iterations(n, 0);
   std::vector<Termination> last(n, Termination::kConverged);
-  std::vector<std::vector<int>> graph, candidates;
+  std::vector<std::vector<int>> graph;
+  Candidates candidates;
+  std::vector<std::vector<Vec3>> start;
   std::vector<int> colour;
   std::vector<std::vector<int>> classes;
   std::vector<std::vector<OpponentView>> neighbours;
@@ -220,15 +228,20 @@ SolveSummary RunSweeps(const SolverOptions& options, int max_sweeps, const Sweep
       {
         NeighbourIndex index;
         index.Build(in.live, kCandidateReach * in.margin);
-        candidates.resize(n);
+        candidates.lists.resize(n);
+        candidates.moved.assign(n, 0.0);
+        candidates.most_moved = 0.0;
+        candidates.slack = (kCandidateReach - kNeighbourReach) * in.margin;
+        start.resize(n);
         graph.resize(n);
         for (int i = 0; i < n; ++i) {
-          candidates[i].clear();
+          candidates.lists[i].clear();
           graph[i].clear();
           if (!in.live[i]) continue;
-          index.Query(i, *in.live[i], &candidates[i]);
+          start[i] = *in.live[i];
+          index.Query(i, *in.live[i], &candidates.lists[i]);
           if (!plays[i]) continue;
-          for (int j : candidates[i]) {
+          for (int j : candidates.lists[i]) {
             if (plays[j] && WithinReach(*in.live[i], *in.live[j], kNeighbourReach * in.margin)) {
               graph[i].push_back(j);
             }
@@ -258,7 +271,23 @@ SolveSummary RunSweeps(const SolverOptions& options, int max_sweeps, const Sweep
         rec.converged[i] = reports[i].termination == Termination::kConverged;
         rec.played_with[i].clear();
         for (const OpponentView& o : neighbours[i]) rec.played_with[i].push_back(o.id);
-        if (!in.live[i] || *in.live[i] != before[q]) rec.changed_at[i] = order;
+        if (!in.live[i] || *in.live[i] != before[q]) {
+          rec.changed_at[i] = order;
+          if (!jacobi) {
+            // How far its prediction moved since the sweep's start (Candidates).
+            double moved = in.live[i] ? 0.0 : std::numeric_limits<double>::infinity();
+            if (in.live[i] && in.live[i]->size() == start[i].size()) {
+              for (std::size_t k = 0; k < start[i].size(); ++k) {
+                moved = std::max(moved, ((*in.live[i])[k] - start[i][k]).norm());
+              }
+            } else {
+              moved = std::numeric_limits<double>::infinity();
+            }
+            if (!(moved == moved)) moved = std::numeric_limits<double>::infinity();  // NaN
+            candidates.moved[i] = moved;
+            candidates.most_moved = std::max(candidates.most_moved, moved);
+          }
+        }
       }
       for (int i : members) {
         const ResponseReport& r = reports[i];

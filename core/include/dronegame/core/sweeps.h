@@ -94,17 +94,25 @@ void NeighbourGraph(std::span<const std::vector<Vec3>* const> live, const std::v
                     double reach, std::vector<std::vector<int>>* out);
 
 /// A sweep's candidates: every seen prediction within kCandidateReach times the cutoff of drone
-/// i's at some instant (ids ascending), from the predictions at the sweep's start. The lists of a
-/// colour class are these candidates within kNeighbourReach at the class's turn: the plans of a
-/// sweep move by centimetres, far less than the difference of the two reaches.
+/// i's at some instant (ids ascending), from the predictions at the sweep's start, and how far
+/// each prediction has moved since (the largest change of a grid point). A drone j that is no
+/// candidate of i can be within kNeighbourReach of it now only if the two moved by more than the
+/// difference of the reaches together; where that is possible MemberNeighbours asks the index
+/// instead, so the lists are exactly those of the same-instant test.
 inline constexpr double kCandidateReach = 2.0;
+struct Candidates {
+  std::vector<std::vector<int>> lists;
+  std::vector<double> moved;  ///< per drone [m]
+  double most_moved = 0.0;    ///< the largest of moved
+  double slack = 0.0;         ///< (kCandidateReach - kNeighbourReach) x cutoff [m]
+};
 
 /// The neighbour lists of the drones `members` only (the other lists are cleared), ids ascending:
 /// without views every seen prediction within reach; with views (communication faults) each
 /// view within reach (a live view of a drone that does not play is not seen).
 void MemberNeighbours(const SweepInputs& in, std::span<const int> members,
                       std::vector<std::vector<OpponentView>>* out,
-                      const std::vector<std::vector<int>>* candidates = nullptr);
+                      const Candidates* candidates = nullptr);
 
 /// When each drone last played and last changed its prediction, in the order of the colour
 /// classes played (1, 2, ...; 0: never), and whether its last best response converged.

@@ -24,18 +24,10 @@ RunningCost::RunningCost(const GameParams& game, const Obstacles& obstacles)
 
 double RunningCost::Value(const DroneState& x, const Vec3& v_desired,
                           std::span<const OpponentView> opponents, int k) const {
-  double l = 0.5 * game_.alpha * (v_desired - x.v_world).squaredNorm();
+  double l = OwnValue(x, v_desired);
   for (const OpponentView& o : opponents) {
     const double d2 = ((*o.p_world)[k] - x.p_world).squaredNorm();
     if (d2 < cutoff_sq_) l += weight_ * std::exp(-std::sqrt(d2) / game_.d0_m);
-  }
-  if (obstacles_.ground_plane) {
-    const double d = x.p_world.z();
-    if (d < obstacle_cutoff_m_) l += game_.beta1 * ObstaclePotential(d, game_.d1_m);
-  }
-  for (const Cylinder& c : obstacles_.cylinders) {
-    const double d = SignedDistance(c, x.p_world, nullptr);
-    if (d < obstacle_cutoff_m_) l += game_.beta1 * ObstaclePotential(d, game_.d1_m);
   }
   return l;
 }

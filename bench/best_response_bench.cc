@@ -47,13 +47,20 @@ void BM_SweepIteration(benchmark::State& state) {
 }
 BENCHMARK(BM_SweepIteration)->Arg(0)->Arg(20)->Arg(50);
 
-void BM_BestResponseCold(benchmark::State& state) {
-  Case c(20);
+/// The group configs' solver options (tolerance 1e-3, at most 150 iterations) for a method.
+SolverOptions GroupOptions(SolverMethod method) {
   SolverOptions o;
-  o.method = SolverMethod::kPaper;
+  o.method = method;
   o.tolerance = 1e-3;
   o.max_iterations = 150;
-  o.adaptive_relaxation = true;
+  o.adaptive_relaxation = true;  // paper only
+  return o;
+}
+
+/// A cold best response against 20 fixed neighbours with `method`.
+void ColdBestResponse(benchmark::State& state, SolverMethod method) {
+  Case c(20);
+  const SolverOptions o = GroupOptions(method);
   AgentSolver s(c.game, c.obstacles, std::make_shared<DoubleIntegrator>(c.game.prediction),
                 o.method);
   long iterations = 0, solves = 0;
@@ -64,33 +71,18 @@ void BM_BestResponseCold(benchmark::State& state) {
   }
   state.counters["iterations"] = static_cast<double>(iterations) / static_cast<double>(solves);
 }
+
+void BM_BestResponseCold(benchmark::State& state) { ColdBestResponse(state, SolverMethod::kPaper); }
 BENCHMARK(BM_BestResponseCold)->Unit(benchmark::kMicrosecond);
 
 void BM_NewtonBestResponseCold(benchmark::State& state) {
-  Case c(static_cast<int>(state.range(0)));
-  SolverOptions o;
-  o.method = SolverMethod::kNewton;
-  o.tolerance = 1e-3;
-  o.max_iterations = 150;
-  AgentSolver s(c.game, c.obstacles, std::make_shared<DoubleIntegrator>(c.game.prediction),
-                o.method);
-  long iterations = 0, solves = 0;
-  for (auto _ : state) {
-    s.Begin(c.x0, DesiredVelocity::Direction(Vec3(1, 0, 0)), false, 0);
-    iterations += s.BestResponse(c.views, o).iterations;
-    ++solves;
-  }
-  state.counters["iterations"] = static_cast<double>(iterations) / static_cast<double>(solves);
-  state.counters["neighbours"] = static_cast<double>(state.range(0));
+  ColdBestResponse(state, SolverMethod::kNewton);
 }
-BENCHMARK(BM_NewtonBestResponseCold)->Arg(20)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_NewtonBestResponseCold)->Unit(benchmark::kMicrosecond);
 
 void BM_NewtonBestResponseWarm(benchmark::State& state) {
   Case c(20);
-  SolverOptions o;
-  o.method = SolverMethod::kNewton;
-  o.tolerance = 1e-3;
-  o.max_iterations = 150;
+  const SolverOptions o = GroupOptions(SolverMethod::kNewton);
   AgentSolver s(c.game, c.obstacles, std::make_shared<DoubleIntegrator>(c.game.prediction),
                 o.method);
   const DesiredVelocity d = DesiredVelocity::Direction(Vec3(1, 0, 0));

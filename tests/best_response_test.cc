@@ -16,6 +16,7 @@
 #include "dronegame/core/simulation.h"
 #include "dronegame/core/solver.h"
 #include "dronegame/core/sweeps.h"
+#include "lone_drone_optimum.h"
 
 namespace dronegame {
 namespace {
@@ -54,18 +55,14 @@ std::vector<OpponentView> Views(const std::vector<std::vector<Vec3>>& paths) {
 }
 
 // A lone drone is a linear-quadratic problem: one Newton step is its exact optimum, the closed
-// form of the normal equations (as tests/solver_test.cc checks for the paper scheme).
+// form of the normal equations (lone_drone_optimum.h, as tests/solver_test.cc checks for the
+// paper scheme).
 TEST(NewtonBestResponse, LoneDroneIsSolvedByOneNewtonStep) {
   GameParams g;
   g.horizon_s = 3.0;
   g.alpha = 2.0;
   const int K = g.steps();
-  const double h = g.step_s;
   const DroneState x0{Vec3::Zero(), Vec3(0.2, 0.3, -0.1)};
-  Eigen::MatrixXd A = Eigen::MatrixXd::Zero(2 * K, K);
-  for (int k = 1; k <= K; ++k)
-    for (int m = 0; m < k; ++m) A(k - 1, m) = std::sqrt(h * g.alpha) * h;
-  for (int m = 0; m < K; ++m) A(K + m, m) = std::sqrt(h);
   const RunningCost cost(g, NoObstacles());
   NewtonBestResponse br(cost, Euler());
   std::vector<Vec3> u(K, Vec3::Zero());
@@ -75,10 +72,7 @@ TEST(NewtonBestResponse, LoneDroneIsSolvedByOneNewtonStep) {
   EXPECT_TRUE(r.converged);
   EXPECT_LE(r.iterations, 2);  // the step, then the check that nothing is left
   for (int axis = 0; axis < 3; ++axis) {
-    Eigen::VectorXd b = Eigen::VectorXd::Zero(2 * K);
-    const double v0 = axis == 0 ? g.v0_mps : 0.0;
-    for (int k = 1; k <= K; ++k) b(k - 1) = std::sqrt(h * g.alpha) * (v0 - x0.v_world[axis]);
-    const Eigen::VectorXd u_star = (A.transpose() * A).ldlt().solve(A.transpose() * b);
+    const Eigen::VectorXd u_star = LoneDroneOptimum(g, x0, g.v0_mps * Vec3::UnitX(), axis);
     for (int k = 0; k < K; ++k) EXPECT_NEAR(u[k][axis], u_star(k), 1e-10) << "k=" << k;
   }
 }

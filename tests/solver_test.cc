@@ -7,6 +7,7 @@
 #include <Eigen/Dense>
 
 #include "dronegame/core/scenario.h"
+#include "lone_drone_optimum.h"
 
 namespace dronegame {
 namespace {
@@ -39,28 +40,18 @@ Obstacles NoObstacles() {
   return o;
 }
 
-// A lone drone: minimise h alpha/2 sum_{k=1..K} |v0 - v_k|^2 + h/2 sum_{k<K} |u_k|^2 with
-// v_{k+1} = v_k + h u_k. Per axis this is linear least squares in u; its normal equations give
-// the closed-form optimum, which the solver's plan must match.
+// A lone drone is a linear-quadratic problem: the solver's plan must match its closed-form
+// optimum (lone_drone_optimum.h).
 TEST(AgentSolver, LoneDroneMatchesTheClosedFormLinearQuadraticOptimum) {
   GameParams g;
   g.horizon_s = 3.0;
   g.alpha = 2.0;
   const int K = g.steps();
-  const double h = g.step_s;
   const Vec3 e0(1, 0, 0);
   const DroneState x0{Vec3::Zero(), Vec3(0.2, 0.3, -0.1)};
   const Vec3 v0 = g.v0_mps * e0;
-
-  // v_k = v_0 + h * sum_{m<k} u_m  ->  residual rows sqrt(h alpha) (v_k - v0), sqrt(h) u.
-  Eigen::MatrixXd A = Eigen::MatrixXd::Zero(2 * K, K);
-  for (int k = 1; k <= K; ++k)
-    for (int m = 0; m < k; ++m) A(k - 1, m) = std::sqrt(h * g.alpha) * h;
-  for (int m = 0; m < K; ++m) A(K + m, m) = std::sqrt(h);
   for (int axis = 0; axis < 3; ++axis) {
-    Eigen::VectorXd b = Eigen::VectorXd::Zero(2 * K);
-    for (int k = 1; k <= K; ++k) b(k - 1) = std::sqrt(h * g.alpha) * (v0[axis] - x0.v_world[axis]);
-    const Eigen::VectorXd u_star = (A.transpose() * A).ldlt().solve(A.transpose() * b);
+    const Eigen::VectorXd u_star = LoneDroneOptimum(g, x0, v0, axis);
 
     AgentSolver solver(g, NoObstacles(), std::make_shared<DoubleIntegrator>(PredictionModel::kEuler));
     solver.Begin(x0, DesiredVelocity::Direction(e0), false, 0);

@@ -229,15 +229,23 @@ double AgentSolver::BackwardRelax(std::span<const OpponentView> opponents, doubl
   return finite ? residual : kInf;
 }
 
+namespace {
+/// The newton best response's options from the solver's (solver.h: kNewtonToleranceRatio).
+NewtonOptions NewtonOptionsOf(const SolverOptions& options) {
+  NewtonOptions no;
+  no.tolerance = kNewtonToleranceRatio * options.tolerance;
+  no.final_step_tolerance = options.tolerance;
+  no.max_iterations = options.max_iterations;
+  return no;
+}
+}  // namespace
+
 SolveSummary AgentSolver::BestResponse(std::span<const OpponentView> opponents,
-                                       const SolverOptions& options, std::vector<double>* trace) {
+                                       const SolverOptions& options) {
   const auto t0 = std::chrono::steady_clock::now();
   if (method_ == SolverMethod::kNewton) {
-    NewtonOptions no;
-    no.tolerance = kNewtonToleranceRatio * options.tolerance;
-    no.final_step_tolerance = options.tolerance;
-    no.max_iterations = options.max_iterations;
-    const NewtonResult r = newton_->Solve(x0_, desired_, opponents, no, &u_, &traj_, trace);
+    const NewtonResult r =
+        newton_->Solve(x0_, desired_, opponents, NewtonOptionsOf(options), &u_, &traj_);
     SolveSummary s;
     s.attempts = 1;
     s.iterations = r.iterations;
@@ -275,9 +283,7 @@ double AgentSolver::Cost(std::span<const OpponentView> opponents) {
 
 double AgentSolver::NashGap(std::span<const OpponentView> opponents, const SolverOptions& options) {
   u_scratch_ = traj_.a_world;
-  NewtonOptions no;
-  no.tolerance = kNewtonToleranceRatio * options.tolerance;
-  no.final_step_tolerance = options.tolerance;
+  NewtonOptions no = NewtonOptionsOf(options);
   no.max_iterations = std::max(options.max_iterations, 50);
   no.refreeze = false;  // J_i with v0_i at the plan's positions: one fixed function
   // Nearly a best response already: the Newton decrement is the gap's second-order estimate.
@@ -300,7 +306,13 @@ void AgentSolver::Fallback() {
 }
 
 bool AgentSolver::FinishOrFallback() {
-  Forward();
+  // paper: the guess may have moved since the last roll-out. newton: the trajectory is the
+  // roll-out of the controls already (Begin's caller, BestResponse and Fallback keep it so).
+  if (method_ == SolverMethod::kPaper) Forward();
+  return KeepOrFallback();
+}
+
+bool AgentSolver::KeepOrFallback() {
   if (TrajectoryFinite()) return true;
   Fallback();
   return false;
@@ -454,7 +466,7 @@ SolveSummary JointSolver::Solve(std::span<const DroneState> states,
     if (s.termination == Termination::kDiverged) {
       ag.Fallback();
       s.fallback = true;
-    } else if (!ag.FinishOrFallback()) {
+    } else if (!ag.KeepOrFallback()) {  // rolled out just above
       // Not expected after a finite residual; never let it reach a plan. Per drone, as a
       // distributed planner can only decide for its own drone.
       s.termination = Termination::kDiverged;

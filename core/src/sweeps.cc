@@ -103,20 +103,6 @@ void NeighbourIndex::Query(int i, const std::vector<Vec3>& p, std::vector<int>* 
   }
 }
 
-void NeighbourGraph(std::span<const std::vector<Vec3>* const> live, const std::vector<bool>& plays,
-                    double reach, std::vector<std::vector<int>>* out) {
-  const int n = static_cast<int>(live.size());
-  std::vector<const std::vector<Vec3>*> seen(n);
-  for (int i = 0; i < n; ++i) seen[i] = plays[i] ? live[i] : nullptr;
-  NeighbourIndex index;
-  index.Build(seen, reach);
-  out->resize(n);
-  for (int i = 0; i < n; ++i) {
-    (*out)[i].clear();
-    if (seen[i]) index.Query(i, *seen[i], &(*out)[i]);
-  }
-}
-
 void MemberNeighbours(const SweepInputs& in, std::span<const int> members,
                       std::vector<std::vector<OpponentView>>* out,
                       const Candidates* candidates) {

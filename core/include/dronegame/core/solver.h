@@ -215,9 +215,8 @@ class AgentSolver {
   /// with Forward() so the trajectory matches the co-states; falls back to the Begin() guess if it
   /// diverges. newton: the second-order solve from the current controls; residual = the decrease
   /// of J_i it achieved (>= 0), termination converged when its Newton decrement fell below
-  /// kNewtonToleranceRatio * options.tolerance. `trace` (newton): J_i at every accepted iterate.
-  SolveSummary BestResponse(std::span<const OpponentView> opponents, const SolverOptions& options,
-                            std::vector<double>* trace = nullptr);
+  /// kNewtonToleranceRatio * options.tolerance.
+  SolveSummary BestResponse(std::span<const OpponentView> opponents, const SolverOptions& options);
   /// This drone's Nash gap against the opponents: J_i(current plan) - J_i(best response), >= 0.
   /// The plan is not changed.
   double NashGap(std::span<const OpponentView> opponents, const SolverOptions& options);
@@ -230,6 +229,8 @@ class AgentSolver {
   /// Ends a control instant's iteration: rolls the guess out; if the trajectory is not finite,
   /// falls back (returns false).
   bool FinishOrFallback();
+  /// The same without the roll-out, for a trajectory that is the current guess's already.
+  bool KeepOrFallback();
 
   bool TrajectoryFinite() const;
   const Trajectory& trajectory() const { return traj_; }

@@ -89,10 +89,6 @@ class NeighbourIndex {
   mutable std::vector<int> scratch_;
 };
 
-/// The neighbour graph of the drones that play (as NeighbourIndex), ids ascending.
-void NeighbourGraph(std::span<const std::vector<Vec3>* const> live, const std::vector<bool>& plays,
-                    double reach, std::vector<std::vector<int>>* out);
-
 /// A sweep's candidates: every seen prediction within kCandidateReach times the cutoff of drone
 /// i's at some instant (ids ascending), from the predictions at the sweep's start, and how far
 /// each prediction has moved since (the largest change of a grid point). A drone j that is no

@@ -1,4 +1,4 @@
-# Bottleneck (method.md section 5): the head-on scenario plus two vertical cylinders of radius 2 m at
+# Bottleneck (docs/method.md section 5): the head-on scenario plus two vertical cylinders of radius 2 m at
 # (x, y) = (0, -2.5) and (0, 2.5), leaving a 1 m passage. Obstacles enter the cost with beta1, d1.
 scenario:
   name: bottleneck

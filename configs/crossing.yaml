@@ -1,4 +1,4 @@
-# Crossing flows (method.md section 5): group 0 flies along -y from a box centred at (0, 12.5, 1),
+# Crossing flows (docs/method.md section 5): group 0 flies along -y from a box centred at (0, 12.5, 1),
 # group 1 along -x from a box centred at (12.5, 0, 1); they cross at 90 degrees near the origin.
 scenario:
   name: crossing

@@ -1,4 +1,4 @@
-# Head-on groups, lane formation (method.md section 5): two 5 x 2 x 1 m boxes centred at
+# Head-on groups, lane formation (docs/method.md section 5): two 5 x 2 x 1 m boxes centred at
 # (-12.5, 0, 1) and (12.5, 0, 1), half the drones in each, flying along +x and -x from rest.
 scenario:
   name: headon

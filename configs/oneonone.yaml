@@ -1,4 +1,4 @@
-# One-on-one head-on (method.md section 5): two drones 10 m apart at z = 1, flying at v0 towards
+# One-on-one head-on (docs/method.md section 5): two drones 10 m apart at z = 1, flying at v0 towards
 # each other's start, start positions perturbed in x and y so the symmetry breaks.
 # Every key and its meaning, unit and range: docs/config.md.
 scenario:

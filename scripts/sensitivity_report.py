@@ -10,7 +10,7 @@ import csv
 import os
 import sys
 
-# The paper's minimum distances at the defaults (T = 5, R = 0.1, beta0 = 10), as method.md and
+# The paper's minimum distances at the defaults (T = 5, R = 0.1, beta0 = 10), as docs/method.md and
 # issue 11 quote them: head-on 100 drones 0.44, crossing 200 0.43, bottleneck 100 0.35.
 PAPER = {"headon": 0.44, "crossing": 0.43, "bottleneck": 0.35}
 DEFAULTS = {"game.horizon_s": "5", "game.d0_m": "0.1", "game.beta0": "10"}

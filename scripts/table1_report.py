@@ -8,7 +8,7 @@ import csv
 import statistics
 import sys
 
-PAPER = {  # method.md, Table 1: one-on-one minimum distance [m]
+PAPER = {  # docs/method.md, Table 1: one-on-one minimum distance [m]
     ("game.horizon_s", "2.5"): 0.21, ("game.horizon_s", "5"): 0.34, ("game.horizon_s", "10"): 0.41,
     ("game.d0_m", "0.05"): 0.18, ("game.d0_m", "0.1"): 0.34, ("game.d0_m", "0.2"): 0.68,
     ("game.beta0", "1"): 0.16, ("game.beta0", "10"): 0.34, ("game.beta0", "100"): 0.55,

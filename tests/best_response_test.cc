@@ -245,7 +245,7 @@ Scenario OneOnOne(const GameParams& g) {
 }
 
 // Where the paper scheme converges (run to 1e-8), the newton solve lands on its fixed point: the
-// one-on-one case at T = 2.5 and 5 (targets, so v0 is given as method.md says) and a 10-drone
+// one-on-one case at T = 2.5 and 5 (targets, so v0 is given as docs/method.md says) and a 10-drone
 // head-on (both run to convergence at every step).
 TEST(NewtonJointSolve, LandsOnThePaperSchemesFixedPoint) {
   for (double horizon : {2.5, 5.0}) {
@@ -321,7 +321,7 @@ TEST(NewtonJointSolve, EveryTable1CaseConvergesAtEveryStep) {
   }
 }
 
-// The potential Phi = sum_i own_i + sum_{i<j} pair_ij (method.md section 4b) of the current
+// The potential Phi = sum_i own_i + sum_{i<j} pair_ij (docs/method.md section 4b) of the current
 // plans: own_i is J_i against nobody, pair_ij what j adds to J_i.
 double Potential(std::vector<AgentSolver>& agents) {
   const int n = static_cast<int>(agents.size());

@@ -1,5 +1,5 @@
 // Co-states are the gradient of the discrete cost: finite differences of J against lambda, for a
-// drone with neighbours, a cylinder and the ground. This pins the signs of method.md section 3.
+// drone with neighbours, a cylinder and the ground. This pins the signs of docs/method.md section 3.
 #include <gtest/gtest.h>
 
 #include "dronegame/core/cost.h"

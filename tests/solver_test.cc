@@ -86,7 +86,7 @@ TEST(AgentSolver, AccelerationBoundHoldsOnEveryCommand) {
 // At a converged joint solution no drone lowers its own cost by a small unilateral change.
 // Fixed desired directions: with towards-target velocities the method treats v0(r) as given when
 // differentiating, so the fixed point is not the optimum of the cost with v0 evaluated along the
-// path (method.md section 2).
+// path (docs/method.md section 2).
 TEST(JointSolver, ConvergedSolutionIsANashEquilibrium) {
   GameParams g;
   const OneOnOne c(g, 4.0, true);  // they meet inside the horizon

@@ -329,7 +329,7 @@ NewtonResult NewtonBestResponse::Solve(const DroneState& x0, const DesiredVeloci
   Rollout(x0, *u, &p_, &v_);
 
   NewtonResult r;
-  // The desired velocity is given (method.md): at the plan's positions, frozen for each iteration;
+  // The desired velocity is given (docs/method.md): at the plan's positions, frozen for each iteration;
   // vd0_ keeps the starting plan's, against which the decrease is measured.
   for (int k = 1; k <= steps_; ++k) vd0_[k] = desired.At(p_[k], g.v0_mps, g.arrival_radius_m);
   vd_ = vd0_;

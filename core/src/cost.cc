@@ -6,7 +6,7 @@ namespace dronegame {
 
 namespace {
 /// The obstacle potential exp(-d/d1) outside (d >= 0) and its C1 linear continuation 1 - d/d1
-/// inside (d < 0): method.md defines d only outside; inside, an exponential would overflow within
+/// inside (d < 0): docs/method.md defines d only outside; inside, an exponential would overflow within
 /// a few metres and make the fixed point blow up, while the linear part keeps pushing outwards
 /// with the contact gradient.
 double ObstaclePotential(double d, double d1) { return d >= 0.0 ? std::exp(-d / d1) : 1.0 - d / d1; }

@@ -62,7 +62,7 @@ void AddGroup(const Vec3& centre, const Vec3& half, int count, const Vec3& e0, i
   for (std::size_t k = first; k < all.size(); ++k) {
     DroneSetup d;
     d.initial.p_world = all[k];
-    d.initial.v_world = Vec3::Zero();  // method.md: initial speed 0
+    d.initial.v_world = Vec3::Zero();  // docs/method.md: initial speed 0
     d.desired = DesiredVelocity::Direction(e0);
     d.group = group;
     d.plane_axis = plane_axis;
@@ -82,7 +82,7 @@ Scenario MakeScenario(const ScenarioSpec& spec, const GameParams& game) {
   const double grow = spec.keep_density ? std::sqrt(std::max(1.0, spec.drones / 100.0)) : 1.0;
   const double length = spec.box_length_m * grow, width = spec.box_width_m * grow;
   const Vec3 box_half(0.5 * length, 0.5 * width, 0.5 * spec.box_height_m);  // along x
-  const double centre = 10.0 + 0.5 * length;  // 12.5 for the 5 m boxes of method.md
+  const double centre = 10.0 + 0.5 * length;  // 12.5 for the 5 m boxes of docs/method.md
   const int first_half = spec.drones / 2 + spec.drones % 2;
   const int second_half = spec.drones / 2;
   switch (spec.kind) {

@@ -12,7 +12,7 @@
 //  - The acceleration bound |u_k| <= u_max is handled exactly: iterates are projected onto the
 //    ball, and a control on the sphere whose gradient pushes outwards is held to the sphere in the
 //    Newton model (its radial component is not a free direction).
-//  - The desired velocity v0_i is treated as given, as method.md says and the paper's scheme
+//  - The desired velocity v0_i is treated as given, as docs/method.md says and the paper's scheme
 //    does. With a fixed direction (every group scenario) J_i is one fixed function. With a target,
 //    v0_i(r) is evaluated at the predicted positions and each iteration freezes it at the
 //    iterate's; the step then also includes how v0_i turns with r (a non-symmetric term in the

@@ -1,5 +1,5 @@
 #pragma once
-// The running cost L of method.md section 2 and its gradient, and the discrete cost J that the
+// The running cost L of docs/method.md section 2 and its gradient, and the discrete cost J that the
 // solver's sweeps are the exact adjoint of:
 //
 //   J = sum_{k=1..K} h w_k L(x_k) + sum_{k=0..K-1} h w_k 1/2 |u_k|^2,   w_k = exp(-eta k h),

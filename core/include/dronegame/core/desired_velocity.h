@@ -1,6 +1,6 @@
 #pragma once
 // The desired velocity v0_i: speed v0 along a fixed direction, or towards a target evaluated at the
-// (predicted) position. It is treated as given when differentiating the cost (method.md section 2).
+// (predicted) position. It is treated as given when differentiating the cost (docs/method.md section 2).
 
 #include <algorithm>
 

@@ -1,5 +1,5 @@
 #pragma once
-// The error policy (docs/errors.md):
+// The error policy (README.md, section Layout):
 //  - bad user input (configs, scenario parameters, files): throw InputError with a precise message;
 //    main() turns it into exit code 2;
 //  - expected runtime outcomes (no convergence, divergence, a lost peer): values in summaries;

@@ -1,5 +1,5 @@
 #pragma once
-// Figures of merit over a run, computed from the states at the control instants (method.md
+// Figures of merit over a run, computed from the states at the control instants (docs/method.md
 // section 5). The same accumulator serves the in-process run and the monitor process.
 
 #include <cmath>

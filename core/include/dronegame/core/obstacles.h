@@ -2,7 +2,7 @@
 // Static obstacles, described by signed distance: d < 0 inside. The obstacle cost is
 // beta1 exp(-d / d1) outside; its gradient with respect to the drone's position is
 // -(beta1 / d1) exp(-d / d1) grad d, i.e. (beta1/d1) exp(-d/d1) n with n pointing towards the
-// obstacle's nearest point, as in method.md section 3. Inside (d < 0) the cost continues linearly,
+// obstacle's nearest point, as in docs/method.md section 3. Inside (d < 0) the cost continues linearly,
 // beta1 (1 - d/d1), so it stays finite however deep a predicted trajectory cuts in (cost.cc).
 
 #include <string>

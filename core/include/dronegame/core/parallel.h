@@ -1,7 +1,7 @@
 #pragma once
 // A fixed pool of worker threads running one index range at a time. Each index is processed by
 // exactly one thread and the caller combines per-index results in index order, so results do not
-// depend on the thread count (determinism, STYLE.md 11).
+// depend on the thread count (determinism, ../shared/STYLE.md 11).
 
 #include <condition_variable>
 #include <functional>

@@ -1,5 +1,5 @@
 #pragma once
-// Parameters of the differential game each drone plays (method.md sections 2-4).
+// Parameters of the differential game each drone plays (docs/method.md sections 2-4).
 
 #include <cmath>
 #include <limits>
@@ -9,7 +9,7 @@ namespace dronegame {
 
 /// How the proximity term enters the co-state equation.
 enum class ProximityGradient {
-  /// The equation as printed (method.md section 3): (beta0 / d0) exp(-d / d0) n_ij. Default.
+  /// The equation as printed (docs/method.md section 3): (beta0 / d0) exp(-d / d0) n_ij. Default.
   kAsWritten,
   /// The scaling that reproduces the paper's Table 1: the 1/d0 factor dropped, i.e. the proximity
   /// weight is beta0 * d0 in the cost and beta0 in the gradient. Cost and gradient stay consistent.

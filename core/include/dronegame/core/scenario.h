@@ -1,5 +1,5 @@
 #pragma once
-// The experiments of method.md section 5, generated from a seed.
+// The experiments of docs/method.md section 5, generated from a seed.
 
 #include <cstdint>
 #include <random>
@@ -33,7 +33,7 @@ struct ScenarioSpec {
   /// The ground plane z = 0 is an obstacle.
   bool ground = true;
   /// Group scenarios: each group's box along its direction of travel, across it (horizontal)
-  /// and in height [m], > 0 (method.md: 5 x 2 x 1). The boxes' inner faces stay 10 m from the
+  /// and in height [m], > 0 (docs/method.md: 5 x 2 x 1). The boxes' inner faces stay 10 m from the
   /// reference plane, so the gap between the groups does not depend on the box length.
   double box_length_m = 5.0;
   double box_width_m = 2.0;

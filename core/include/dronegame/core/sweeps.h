@@ -11,7 +11,7 @@
 //   then every drone's Nash gap against the final predictions.
 //
 // Drones of one colour are never neighbours, so their simultaneous best responses are
-// Gauss-Seidel steps of the potential game (method.md section 4b): without communication faults
+// Gauss-Seidel steps of the potential game (docs/method.md section 4b): without communication faults
 // every best response lowers the potential Phi, and the sweeps descend it monotonically. Under
 // faults each drone answers what it received (its views), as the paper scheme's drones do.
 //

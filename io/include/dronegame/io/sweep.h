@@ -1,6 +1,6 @@
 #pragma once
 // Parameter sweeps: a base config, a grid of overrides (and/or one axis at a time) times a list of
-// seeds, run in parallel, one row per run in table.csv. Format: docs/sweeps.md.
+// seeds, run in parallel, one row per run in table.csv. Format: docs/config.md, section Sweeps.
 
 #include <cstdint>
 #include <string>

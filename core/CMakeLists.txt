@@ -2,6 +2,7 @@
 add_library(dronegame_core
   src/best_response.cc
   src/comm.cc
+  src/control_loop.cc
   src/cost.cc
   src/dynamics.cc
   src/error.cc
@@ -9,10 +10,15 @@ add_library(dronegame_core
   src/obstacles.cc
   src/parallel.cc
   src/params.cc
+  src/planner.cc
+  src/planners.cc
   src/scenario.cc
   src/simulation.cc
   src/solver.cc
   src/sweeps.cc
+  planners/constant_velocity/constant_velocity_planner.cc
+  planners/game/game_planner.cc
+  planners/game/joint_solver.cc
 )
 add_library(dronegame::core ALIAS dronegame_core)
 target_include_directories(dronegame_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)

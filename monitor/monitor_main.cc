@@ -16,6 +16,7 @@
 #include "dronegame/core/metrics.h"
 #include "dronegame/core/scenario.h"
 #include "dronegame/core/simulation.h"
+#include "dronegame/dds/planner_pool.h"
 #include "dronegame/dds/protocol.h"
 #include "dronegame/io/config.h"
 #include "dronegame/io/json.h"
@@ -27,6 +28,12 @@ namespace {
 using dds::Clock;
 using dds::After;
 using dds::Seconds;
+using dds::FrameData;
+using dds::WorldCounters;
+using dds::kFrameTopic;
+using dds::kCommandTopic;
+using dds::FromCommand;
+using dds::FromFrame;
 
 class Monitor {
  public:
@@ -67,56 +74,40 @@ class Monitor {
       first = false;
       ++frames_;
       DrainCommands();
-      const msg::Frame& m = f.data;
-      if (static_cast<long long>(m.seq()) != expected_seq_) {
-        failure = "frame " + std::to_string(m.seq()) + " arrived, expected " + std::to_string(expected_seq_);
+      FrameData& m = frame_;
+      std::string why;
+      if (!FromFrame(f.data, n_, &m, &why)) {
+        gate_.Drop(kFrameTopic, "the world", why);
+        continue;
+      }
+      if (static_cast<long long>(m.seq) != expected_seq_) {
+        failure = "frame " + std::to_string(m.seq) + " arrived, expected " + std::to_string(expected_seq_);
         break;
       }
       DdsRow(m);
-      world_counters_ = m;
-      states_.resize(m.states().size());
-      for (std::size_t i = 0; i < states_.size(); ++i) states_[i] = dds::FromMsg(m.states()[i]);
-      if (m.final_frame()) {
-        metrics_.Observe(m.stamp_s(), states_);
-        result.complete = static_cast<int>(m.seq()) == ControlSteps(config_.control, config_.sim);
+      world_ = m.counters;
+      comm_active_ = m.comm_active;
+      comm_ = m.comm;
+      if (m.final_frame) {
+        metrics_.Observe(m.t_s, m.states);
+        result.complete = static_cast<int>(m.seq) == ControlSteps(config_.control, config_.sim);
         break;
       }
-      accel_.resize(m.a_world().size());
-      for (std::size_t i = 0; i < accel_.size(); ++i) accel_[i] = dds::FromMsg(m.a_world()[i]);
-      SolveSummary s;
-      s.termination = static_cast<Termination>(m.termination());
-      s.iterations = static_cast<int>(m.iterations());
-      s.attempts = static_cast<int>(m.attempts());
-      s.residual = m.residual();
-      s.relaxation = m.relaxation();
-      s.fallback = m.fallback();
-      s.seconds = m.solve_s();
-      s.unconverged_drones = m.unconverged_drones();
-      s.diverged_drones = m.diverged_drones();
-      s.max_drone_solve_s = m.max_drone_solve_s();
-      s.mean_drone_solve_s = m.mean_drone_solve_s();
-      s.nash_gap = m.nash_gap();
-      s.gap_unconverged_drones = m.gap_unconverged_drones();
-      s.sweeps = static_cast<int>(m.sweeps());
-      s.colours = static_cast<int>(m.colours());
-      metrics_.Observe(m.stamp_s(), states_);
-      metrics_.ObserveSolve(s);
-      const CommStats comm = CommStatsOf(m);
+      metrics_.Observe(m.t_s, m.states);
+      metrics_.ObserveSolve(m.solve);
       // Plans and per-drone solve times come with the commands: WritePending().
-      writer_.OnStep({static_cast<int>(m.seq()), m.stamp_s(), states_, accel_, nullptr, &s, {},
-                      m.comm_active() ? &comm : nullptr, {}});
-      WritePending(static_cast<long long>(m.seq()), false);
-      for (const msg::LostEvent& e : m.lost()) lost_.push_back(e);
+      writer_.OnStep({static_cast<int>(m.seq), m.t_s, m.states, m.accel, &m.solve, {},
+                      m.comm_active ? &m.comm : nullptr, {}, m.lost});
+      WritePending(static_cast<long long>(m.seq), false);
+      for (const LostDrone& e : m.lost) lost_.push_back(e);
       ++expected_seq_;
       result.steps = static_cast<int>(expected_seq_);
     }
     DrainCommands();
     WritePending(expected_seq_, true);
-    result.comm_active = world_counters_.comm_active();
-    result.comm = CommStatsOf(world_counters_);
-    for (const msg::LostEvent& e : lost_) {
-      result.lost.push_back({e.drone(), static_cast<int>(e.seq()), e.stamp_s(), e.reason(), e.participant()});
-    }
+    result.comm_active = comm_active_;
+    result.comm = comm_;
+    result.lost = lost_;
     result.wall_time_s = Seconds(Clock::now() - t0).count();
     result.sim_time_s = result.steps * config_.control.period_s;
     writer_.Finish(result, [&](JsonWriter& j) { Figures(j, failure); });
@@ -155,10 +146,16 @@ class Monitor {
     dds::Received<msg::Trajectory> p;
     while (plan_in_.TryTake(&p)) ++plans_received_;
     dds::Received<msg::Command> c;
+    Commitment checked;
     while (command_in_.TryTake(&c)) {
       const msg::Command& m = c.data;
+      std::string why;
+      if (!FromCommand(m, n_, SubstepsPerPeriod(config_.control, config_.game), config_.game.steps() + 1,
+                       &checked, &why)) {
+        gate_.Drop(kCommandTopic, "drone " + std::to_string(m.drone()), why);
+        continue;
+      }
       const int i = m.drone();
-      if (i < 0 || i >= n_) continue;
       ++commands_;
       // Commands are one per drone and step: a gap in a drone's sequence is a missed one.
       const long long seq = static_cast<long long>(m.seq());
@@ -175,7 +172,7 @@ class Monitor {
         step.solve_s[i] = m.solve_s();
         if (writer_.IsPlanStep(seq)) {
           step.plans[i].clear();
-          for (const msg::Vec3& q : m.p_world()) step.plans[i].push_back(dds::FromMsg(q));
+          step.plans[i] = checked.p_world;
         }
       }
       solve_sum_ += m.solve_s();
@@ -185,48 +182,24 @@ class Monitor {
 
   /// dds.csv: the world-side DDS deliveries of each control period (the frames carry them
   /// cumulatively); wall-clock dependent only through repairs, not in the in-process run.
-  void DdsRow(const msg::Frame& m) {
-    if (m.final_frame()) return;
+  void DdsRow(const FrameData& m) {
+    if (m.final_frame) return;
     if (!dds_log_.is_open()) {
       dds_log_.Open(out_ + "/dds.csv",
                     "step,time_s,trajectories_to_world,commands_to_world,negotiation_messages,"
                     "predictions_relayed,lost_drones");
     }
-    const msg::Frame& b = world_counters_;
-    const bool first = m.seq() == 0;
-    auto delta = [first](unsigned long long now, unsigned long long before) {
+    const WorldCounters& b = world_;
+    const WorldCounters& c = m.counters;
+    const bool first = m.seq == 0;
+    auto delta = [first](std::uint64_t now, std::uint64_t before) {
       return static_cast<long long>(first ? now : now - before);
     };
-    dds_log_.Row("%llu,%.10g,%lld,%lld,%lld,%lld,%zu", static_cast<unsigned long long>(m.seq()),
-                 m.stamp_s(), delta(m.trajectories_received(), b.trajectories_received()),
-                 delta(m.commands_received(), b.commands_received()),
-                 delta(m.rounds_sent(), b.rounds_sent()),
-                 delta(m.predictions_relayed(), b.predictions_relayed()), lost_.size() + m.lost().size());
+    dds_log_.Row("%llu,%.10g,%lld,%lld,%lld,%lld,%zu", static_cast<unsigned long long>(m.seq),
+                 m.t_s, delta(c.trajectories_received, b.trajectories_received),
+                 delta(c.commands_received, b.commands_received), delta(c.rounds_sent, b.rounds_sent),
+                 delta(c.predictions_relayed, b.predictions_relayed), lost_.size() + m.lost.size());
     dds_log_.Commit();
-  }
-
-  /// The fault model's counters a frame carries (cumulative).
-  static CommStats CommStatsOf(const msg::Frame& w) {
-    CommStats c;
-    c.sent = w.comm_sent();
-    c.delivered = w.comm_delivered();
-    c.dropped = w.comm_dropped();
-    c.out_of_range = w.comm_out_of_range();
-    c.delayed = w.comm_delayed();
-    c.silenced = w.comm_silenced();
-    c.uses_live = w.comm_uses_live();
-    c.uses_shifted = w.comm_uses_shifted();
-    c.uses_state = w.comm_uses_state();
-    c.unknown = w.comm_unknown();
-    c.age_sum_s = w.comm_age_sum_s();
-    c.age_histogram.assign(w.comm_age_histogram().begin(), w.comm_age_histogram().end());
-    c.age_histogram.resize(kAgeBins, 0);
-    const auto& v = w.comm_classes();
-    for (std::size_t q = 0; q + 5 < v.size(); q += 6) {
-      c.classes.push_back({static_cast<int>(v[q]), static_cast<int>(v[q + 1]), v[q + 2], v[q + 3],
-                           v[q + 4], v[q + 5]});
-    }
-    return c;
   }
 
   /// plans.csv and planners.csv from what the commands carry (reliable, as in-process): the
@@ -256,18 +229,21 @@ class Monitor {
     j.Field("planner_processes", layout_.processes());
     j.Field("drones_per_process", layout_.per_process);
     j.Field("failure", failure);
-    j.Field("startup_s", world_counters_.startup_s());
+    j.Field("startup_s", world_.startup_s);
     j.BeginObject("deliveries");
     j.Field("frames", frames_);
-    j.Field("trajectories_to_world", static_cast<long long>(world_counters_.trajectories_received()));
-    j.Field("commands_to_world", static_cast<long long>(world_counters_.commands_received()));
+    j.Field("trajectories_to_world", static_cast<long long>(world_.trajectories_received));
+    j.Field("commands_to_world", static_cast<long long>(world_.commands_received));
     j.Field("commands_to_monitor", commands_);
     j.Field("commands_missed_by_monitor", missed_commands_);
-    j.Field("negotiation_messages", static_cast<long long>(world_counters_.rounds_sent()));
-    j.Field("predictions_relayed", static_cast<long long>(world_counters_.predictions_relayed()));
+    j.Field("negotiation_messages", static_cast<long long>(world_.rounds_sent));
+    j.Field("predictions_relayed", static_cast<long long>(world_.predictions_relayed));
+    // Malformed samples refused (convert.h): by the world, and by this monitor.
+    j.Field("samples_dropped_by_world", static_cast<long long>(world_.samples_dropped));
+    j.Field("samples_dropped_by_monitor", static_cast<long long>(gate_.dropped()));
     // The best-effort plan feed: one sample per command the world received; what is missing was
     // lost on the way (a lossy network), nothing repairs it.
-    const long long expected = static_cast<long long>(world_counters_.commands_received());
+    const long long expected = static_cast<long long>(world_.commands_received);
     j.Field("plans_received", plans_received_);
     j.Field("plans_expected", expected);
     j.Field("plan_loss_share",
@@ -292,10 +268,12 @@ class Monitor {
   RunMetrics metrics_;
   RunWriter writer_;
   CsvFile dds_log_;
-  std::vector<DroneState> states_;
-  std::vector<Vec3> accel_;
-  std::vector<msg::LostEvent> lost_;
-  msg::Frame world_counters_;
+  dds::SampleGate gate_{dds::kMonitorName};
+  dds::FrameData frame_;
+  std::vector<LostDrone> lost_;
+  dds::WorldCounters world_;
+  bool comm_active_ = false;
+  CommStats comm_;
   long long expected_seq_ = 0, frames_ = 0;
   long long commands_ = 0, missed_commands_ = 0, plans_received_ = 0;
   std::vector<long long> last_seq_;

@@ -1,7 +1,7 @@
 find_package(GTest REQUIRED)
 
 # Unit tests of the numeric core and the file adapters: no DDS.
-foreach(name dynamics_test cost_test comm_test solver_test best_response_test scenario_test metrics_test simulation_test config_test)
+foreach(name dynamics_test cost_test comm_test solver_test best_response_test scenario_test metrics_test simulation_test control_loop_test config_test)
   add_executable(${name} ${name}.cc)
   target_link_libraries(${name} PRIVATE dronegame::core dronegame::io GTest::gtest_main dronegame_warnings)
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 30)
@@ -17,6 +17,10 @@ endforeach()
 add_executable(msgs_test msgs_test.cc)
 target_link_libraries(msgs_test PRIVATE dronegame::msgs GTest::gtest_main)
 gtest_discover_tests(msgs_test DISCOVERY_TIMEOUT 30)
+# The message conversions and their checks (dds/convert.h): CDR round trips, no participant.
+add_executable(convert_test convert_test.cc)
+target_link_libraries(convert_test PRIVATE dronegame::dds GTest::gtest_main dronegame_warnings)
+gtest_discover_tests(convert_test DISCOVERY_TIMEOUT 30)
 
 # The distributed simulator: real processes over real Fast DDS (loopback), started by the
 # launcher. Each test uses its own run directory and the launcher its own DDS domain.

@@ -32,6 +32,8 @@ expect "scenario.drones" run "$src/configs/headon.yaml" --inprocess --out "$tmp/
 expect "game.beta0: expected a number, got NaN" run "$cfg" --inprocess --out "$tmp/out" --set game.beta0=.nan
 expect "game.nokey" run "$cfg" --inprocess --out "$tmp/out" --set game.nokey=1
 expect "scenario.min_separation_m" run "$src/configs/headon.yaml" --inprocess --out "$tmp/out" --set scenario.min_separation_m=2
+expect "planner.algorithm: unknown algorithm 'orca2' (one of: game, constant_velocity)" run "$cfg" --inprocess --out "$tmp/out" --set planner.algorithm=orca2
+expect "planner.algorithm" run "$cfg" --out "$tmp/out" --set planner.algorithm=orca2
 expect "unknown option" run "$cfg" --inprocess --bogus
 expect "unknown command" fly "$cfg"
 exit $fail

@@ -2,7 +2,8 @@
 # Exact mode (swarm.rounds: exact, one negotiation round per joint solver iteration) over real
 # processes and Fast DDS writes the in-process run's trajectories, solver decisions, analytics
 # (time series, flow windows, crossings, events, per-drone figures) and planned trajectories to
-# 1e-9: the one-on-one case and a 10-drone head-on group, with one and three drones per process.
+# 1e-9: the one-on-one case and a 10-drone head-on group, with one and three drones per process,
+# and the toy second planning algorithm.
 set -eu
 bin=$1; src=$2
 . "$src/tests/dist_lib.sh"
@@ -32,5 +33,9 @@ check headon10 "$src/configs/headon.yaml" --set scenario.drones=10 --set sim.dur
 # several agents per planner process (4 processes of 3, 3, 3, 1): still each its own agent
 check headon10x3 "$src/configs/headon.yaml" --set scenario.drones=10 --set sim.duration_s=6 \
   --set swarm.drones_per_process=3
+# The planner seam: a second algorithm (the toy constant_velocity, core/planners/) runs through the
+# same control loop in-process and over DDS with nothing else changed.
+check toy10x3 "$src/configs/headon.yaml" --set scenario.drones=10 --set sim.duration_s=6 \
+  --set swarm.drones_per_process=3 --set planner.algorithm=constant_velocity
 assert_clean "$tmp" "$tmp/shm.before"
 echo "ok: nothing left running, no shared memory left"

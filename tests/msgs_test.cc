@@ -38,7 +38,7 @@ TEST(Msgs, TrajectoryRoundTripsThroughCdr) {
 TEST(Msgs, NegotiationCarriesNeighbourListsAndPredictions) {
   dronegame::msg::Negotiation r;
   r.seq(5);
-  r.action(dronegame::msg::kIterate);
+  r.action(dronegame::msg::ACTION_ITERATE);
   dronegame::msg::NeighbourList n;
   n.drone(2);
   n.ids({1, 3});
@@ -52,7 +52,7 @@ TEST(Msgs, NegotiationCarriesNeighbourListsAndPredictions) {
   ASSERT_TRUE(type.serialize(&r, &payload));
   dronegame::msg::Negotiation back;
   ASSERT_TRUE(type.deserialize(&payload, &back));
-  EXPECT_EQ(back.action(), dronegame::msg::kIterate);
+  EXPECT_EQ(back.action(), dronegame::msg::ACTION_ITERATE);
   ASSERT_EQ(back.neighbours().size(), 1u);
   EXPECT_EQ(back.neighbours()[0].ids(), (std::vector<int32_t>{1, 3}));
   EXPECT_EQ(back.predictions()[0].p_world().size(), 51u);

@@ -6,7 +6,6 @@
 #include <limits>
 
 #include "dronegame/core/error.h"
-#include "dronegame/core/sweeps.h"
 
 namespace dronegame {
 
@@ -326,7 +325,7 @@ bool AgentSolver::TrajectoryFinite() const {
 }
 
 // ---------------------------------------------------------------------------------------------
-// JointSolver
+// Neighbour culling
 
 Box BoundingBox(const std::vector<Vec3>& points) {
   Box b{points.front(), points.front()};
@@ -335,23 +334,6 @@ Box BoundingBox(const std::vector<Vec3>& points) {
     b.hi = b.hi.cwiseMax(p);
   }
   return b;
-}
-
-JointSolver::JointSolver(const GameParams& game, const SolverOptions& options,
-                         const Obstacles& obstacles, int num_drones)
-    : game_(game),
-      options_(options),
-      model_(std::make_shared<DoubleIntegrator>(game.prediction)) {
-  std::string why;
-  DG_CHECK(options.IsValid(&why), why.c_str());
-  DG_CHECK(num_drones >= 1, "no drones");
-  agents_.reserve(num_drones);
-  for (int i = 0; i < num_drones; ++i) agents_.emplace_back(game_, obstacles, model_, options.method);
-  positions_.resize(num_drones);
-  positions_live_.resize(num_drones);
-  neighbours_.resize(num_drones);
-  residuals_.resize(num_drones);
-  pool_ = std::make_unique<ParallelFor>(std::min(options.threads, num_drones));
 }
 
 void FindNeighbourIds(std::span<const std::vector<Vec3>* const> positions, double margin,
@@ -377,24 +359,6 @@ void FindNeighbourIds(std::span<const std::vector<Vec3>* const> positions, doubl
   }
 }
 
-void JointSolver::FindNeighbours(const std::vector<const std::vector<Vec3>*>& live,
-                                 const SolveContext& c) {
-  const int n = size();
-  const double margin = agents_.front().cost().cutoff_m();
-  if (!c.views) {
-    for (int i = 0; i < n; ++i) positions_[i] = Active(c, i) ? live[i] : nullptr;
-    FindNeighbourIds(positions_, margin, &neighbour_ids_);
-    for (int i = 0; i < n; ++i) {
-      neighbours_[i].clear();
-      for (int j : neighbour_ids_[i]) neighbours_[i].push_back({j, live[j]});
-    }
-    return;
-  }
-  plays_.assign(n, true);
-  for (int i = 0; i < n; ++i) plays_[i] = Active(c, i);
-  CullViews(live, *c.views, plays_, margin, &neighbours_);
-}
-
 void CullViews(std::span<const std::vector<Vec3>* const> live, const LinkViews& views,
                const std::vector<bool>& plays, double margin,
                std::vector<std::vector<OpponentView>>* out) {
@@ -415,166 +379,6 @@ void CullViews(std::span<const std::vector<Vec3>* const> live, const LinkViews& 
       if (boxes[i].Overlaps(b, margin)) (*out)[i].push_back({v.id, p});
     }
   }
-}
-
-SolveSummary JointSolver::Solve(std::span<const DroneState> states,
-                                std::span<const DesiredVelocity> desired, int shift,
-                                const SolveContext& context) {
-  DG_CHECK(static_cast<int>(states.size()) == size() && desired.size() == states.size(),
-           "state count does not match the solver");
-  if (options_.method == SolverMethod::kNewton) {
-    return SolveSweeps(states, desired, shift, options_.max_sweeps, context);
-  }
-  const auto t0 = std::chrono::steady_clock::now();
-  const SolveContext& c = context;
-  drone_seconds_.clear();
-  for (int i = 0; i < size(); ++i) {
-    if (Active(c, i)) agents_[i].Begin(states[i], desired[i], options_.warm_start, shift);
-  }
-  for (int i = 0; i < size(); ++i) positions_live_[i] = &agents_[i].trajectory().p_world;
-
-  SolveSummary s = IterateWithRetries(
-      options_,
-      [&](double a) {
-        // Phase 1: every prediction from one guess. Phase 2: every sweep from that one snapshot.
-        pool_->Run(size(), [&](int i) {
-          if (Active(c, i)) agents_[i].Forward();
-        });
-        FindNeighbours(positions_live_, c);
-        pool_->Run(size(), [&](int i) {
-          residuals_[i] = Active(c, i) ? agents_[i].BackwardRelax(neighbours_[i], a) : 0.0;
-        });
-        double r = 0.0;
-        for (double ri : residuals_) r = CombineResidual(r, ri);
-        return r;
-      },
-      [&] {
-        for (AgentSolver& ag : agents_) ag.Restart();
-      });
-
-  // The final predictions (the guess rolled out), against which the Nash gap is measured.
-  pool_->Run(size(), [&](int i) {
-    if (Active(c, i)) agents_[i].Forward();
-  });
-  snapshot_.resize(size());
-  for (int i = 0; i < size(); ++i) {
-    if (Active(c, i)) snapshot_[i] = agents_[i].trajectory().p_world;
-  }
-  for (int i = 0; i < size(); ++i) {
-    if (!Active(c, i)) continue;
-    AgentSolver& ag = agents_[i];
-    if (s.termination == Termination::kDiverged) {
-      ag.Fallback();
-      s.fallback = true;
-    } else if (!ag.KeepOrFallback()) {  // rolled out just above
-      // Not expected after a finite residual; never let it reach a plan. Per drone, as a
-      // distributed planner can only decide for its own drone.
-      s.termination = Termination::kDiverged;
-      s.fallback = true;
-    }
-    ag.Accept();
-  }
-  // One joint iteration: every active drone shares the joint outcome.
-  int active = 0;
-  for (int i = 0; i < size(); ++i) active += Active(c, i) ? 1 : 0;
-  ShareJointOutcome(active, &s);
-  EvaluateNashGap(c, nullptr, &s);
-  s.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  return s;
-}
-
-void JointSolver::EvaluateNashGap(const SolveContext& c, const SweepRecord* record,
-                                  SolveSummary* s) {
-  // snapshot_ holds the final predictions of the active drones.
-  const int n = size();
-  plays_.assign(n, false);
-  members_.clear();
-  for (int i = 0; i < n; ++i) {
-    plays_[i] = Active(c, i);
-    positions_live_[i] = plays_[i] ? &snapshot_[i] : nullptr;
-    if (plays_[i]) members_.push_back(i);
-  }
-  const SweepInputs in{positions_live_, &plays_, c.views, agents_.front().cost().cutoff_m()};
-  MemberNeighbours(in, members_, &neighbours_);
-  GapChecks(record, neighbours_, plays_, &check_);
-  gaps_.assign(n, 0.0);
-  members_.clear();
-  for (int i = 0; i < n; ++i) {
-    if (check_[i]) members_.push_back(i);
-  }
-  pool_->Run(static_cast<int>(members_.size()), [&](int q) {
-    const int i = members_[q];
-    gaps_[i] = agents_[i].NashGap(neighbours_[i], options_);
-  });
-  RecordNashGap(gaps_, plays_, options_, s);
-}
-
-namespace {
-/// SweepPlayers over a function.
-template <class F>
-class FunctionPlayers final : public SweepPlayers {
- public:
-  explicit FunctionPlayers(F f) : f_(std::move(f)) {}
-  void Play(std::span<const int> members, const std::vector<std::vector<OpponentView>>& neighbours,
-            std::vector<ResponseReport>* out) override {
-    f_(members, neighbours, out);
-  }
-
- private:
-  F f_;
-};
-}  // namespace
-
-SolveSummary JointSolver::SolveSweeps(std::span<const DroneState> states,
-                                      std::span<const DesiredVelocity> desired, int shift,
-                                      int max_sweeps, const SolveContext& c) {
-  DG_CHECK(static_cast<int>(states.size()) == size() && desired.size() == states.size(),
-           "state count does not match the solver");
-  const auto t0 = std::chrono::steady_clock::now();
-  const int n = size();
-  plays_.assign(n, false);
-  drone_seconds_.assign(n, std::nan(""));
-  for (int i = 0; i < n; ++i) {
-    plays_[i] = Active(c, i);
-    if (!plays_[i]) continue;
-    agents_[i].Begin(states[i], desired[i], options_.warm_start, shift);
-    drone_seconds_[i] = 0.0;
-  }
-  pool_->Run(n, [&](int i) {
-    if (plays_[i]) agents_[i].Forward();
-  });
-  for (int i = 0; i < n; ++i) positions_live_[i] = plays_[i] ? &agents_[i].trajectory().p_world : nullptr;
-  local_.assign(n, SolveSummary{});
-  bool fallback = false;
-  FunctionPlayers players([&](std::span<const int> members,
-                              const std::vector<std::vector<OpponentView>>& neighbours,
-                              std::vector<ResponseReport>* out) {
-    pool_->Run(static_cast<int>(members.size()), [&](int q) {
-      const int i = members[q];
-      local_[i] = agents_[i].BestResponse(neighbours[i], options_);
-    });
-    for (int i : members) {
-      (*out)[i] = {local_[i].iterations, local_[i].residual, local_[i].termination};
-      drone_seconds_[i] += local_[i].seconds;
-    }
-  });
-  const SweepInputs in{positions_live_, &plays_, c.views, agents_.front().cost().cutoff_m()};
-  SweepRecord record;
-  SolveSummary s = RunSweeps(options_, max_sweeps, in, &players, &record);
-  SummariseDroneTimes(c, &s);
-  snapshot_.resize(n);
-  for (int i = 0; i < n; ++i) {
-    if (!plays_[i]) continue;
-    // As a planner decides for its own drone: its last best response fell back, or its plan is
-    // not finite.
-    if (!agents_[i].FinishOrFallback() || local_[i].fallback) fallback = true;
-    agents_[i].Accept();
-    snapshot_[i] = agents_[i].trajectory().p_world;
-  }
-  s.fallback = fallback;
-  EvaluateNashGap(c, &record, &s);
-  s.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  return s;
 }
 
 RoundsSummary::RoundsSummary(int drones, double relaxation)
@@ -605,79 +409,6 @@ Termination Worse(Termination a, Termination b) {
     return t == Termination::kDiverged ? 2 : t == Termination::kMaxIterations ? 1 : 0;
   };
   return rank(a) >= rank(b) ? a : b;
-}
-
-void JointSolver::SummariseDroneTimes(const SolveContext& c, SolveSummary* s) const {
-  const std::vector<double>& solve_s = drone_seconds_;
-  double sum = 0.0, max = 0.0;
-  int active = 0;
-  for (int i = 0; i < size(); ++i) {
-    if (!Active(c, i)) continue;
-    sum += solve_s[i];
-    max = std::max(max, solve_s[i]);
-    ++active;
-  }
-  if (active > 0) {
-    s->max_drone_solve_s = max;
-    s->mean_drone_solve_s = sum / active;
-  }
-}
-
-SolveSummary JointSolver::SolveRounds(std::span<const DroneState> states,
-                                      std::span<const DesiredVelocity> desired, int shift,
-                                      int rounds, const SolveContext& context) {
-  DG_CHECK(static_cast<int>(states.size()) == size() && desired.size() == states.size(),
-           "state count does not match the solver");
-  DG_CHECK(rounds >= 1, "rounds must be >= 1");
-  if (options_.method == SolverMethod::kNewton) {
-    return SolveSweeps(states, desired, shift, rounds, context);
-  }
-  const auto t0 = std::chrono::steady_clock::now();
-  const int n = size();
-  const SolveContext& c = context;
-  for (int i = 0; i < n; ++i) {
-    if (Active(c, i)) agents_[i].Begin(states[i], desired[i], options_.warm_start, shift);
-  }
-  pool_->Run(n, [&](int i) {
-    if (Active(c, i)) agents_[i].Forward();
-  });
-  snapshot_.resize(n);
-  local_.assign(n, SolveSummary{});
-  RoundsSummary summary(n, options_.relaxation);
-  drone_seconds_.assign(n, 0.0);
-  for (int i = 0; i < n; ++i) {
-    if (!Active(c, i)) drone_seconds_[i] = std::nan("");
-  }
-  for (int r = 0; r < rounds; ++r) {
-    // Every drone answers the predictions of the round before, as distributed planners do.
-    for (int i = 0; i < n; ++i) {
-      if (Active(c, i)) snapshot_[i] = agents_[i].trajectory().p_world;
-      positions_live_[i] = &snapshot_[i];
-    }
-    FindNeighbours(positions_live_, c);
-    pool_->Run(n, [&](int i) {
-      if (Active(c, i)) local_[i] = agents_[i].BestResponse(neighbours_[i], options_);
-    });
-    summary.BeginRound();
-    for (int i = 0; i < n; ++i) {
-      if (!Active(c, i)) continue;
-      summary.Add(i, local_[i].iterations, local_[i].residual, local_[i].termination);
-      drone_seconds_[i] += local_[i].seconds;
-    }
-  }
-  SolveSummary s = summary.summary();
-  SummariseDroneTimes(c, &s);
-  for (int i = 0; i < n; ++i) {
-    if (!Active(c, i)) continue;
-    // A plan is a fallback when the last best response fell back or the plan is not finite.
-    const bool finite = agents_[i].FinishOrFallback();
-    if (!finite || local_[i].fallback) s.fallback = true;
-    agents_[i].Accept();
-    snapshot_[i] = agents_[i].trajectory().p_world;
-  }
-  EvaluateNashGap(c, nullptr, &s);
-  s.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  return s;
 }
 
 }  // namespace dronegame

@@ -12,6 +12,7 @@
 #include <utility>
 
 #include "dronegame/core/error.h"
+#include "dronegame/core/planners.h"
 #include "dronegame/io/json.h"
 
 namespace dronegame {
@@ -116,6 +117,7 @@ void Visit(A& a, Config& c) {
     a.Double("arrival_radius_m", &c.game.arrival_radius_m, kPositive);
   });
   a.Section("control", [&] { a.Double("period_s", &c.control.period_s, kPositive); });
+  a.Section("planner", [&] { a.String("algorithm", &c.control.algorithm); });  // ControlOptions
   a.Section("solver", [&] {
     a.Enum("method", &c.solver.method, kSolverMethodNames);
     a.Enum("schedule", &c.solver.schedule, kScheduleNames);
@@ -619,6 +621,10 @@ Config ParseConfig(const std::string& yaml_text, const std::string& source,
   r.CheckSections();
   CheckConsistency(c, r);
   ResolveComm(c, r);
+  if (!FindPlannerAlgorithm(c.control.algorithm)) {
+    throw InputError(r.Location("planner.algorithm") + ": planner.algorithm: unknown algorithm '" +
+                     c.control.algorithm + "' (one of: " + PlannerAlgorithmNames() + ")");
+  }
   return c;
 }
 

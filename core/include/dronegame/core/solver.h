@@ -4,7 +4,7 @@
 //
 //  - AgentSolver: one drone. With `solver.method: newton` (the default) its best response is the
 //    second-order method of best_response.h on the drone's controls; with `paper` it is the
-//    paper's relaxed co-state iteration of method.md section 4: Forward() rolls the co-state guess
+//    paper's relaxed co-state iteration of docs/method.md section 4: Forward() rolls the co-state guess
 //    out into a predicted trajectory, BackwardRelax() runs the backward sweep against given
 //    opponent predictions and relaxes the guess, BestResponse() iterates the two.
 //  - JointSolver: the joint solve of one control instant. newton: Gauss-Seidel sweeps of best
@@ -44,7 +44,7 @@ enum class SolverMethod {
   /// Second-order best responses (best_response.h) in Gauss-Seidel sweeps over a colouring of
   /// the neighbour graph (sweeps.h). The default.
   kNewton,
-  /// The paper's relaxed co-state iteration (method.md section 4).
+  /// The paper's relaxed co-state iteration (docs/method.md section 4).
   kPaper,
 };
 const char* ToString(SolverMethod m);
@@ -292,66 +292,39 @@ struct SolveContext {
   const std::vector<bool>* active = nullptr;
 };
 
-struct SweepRecord;
-
+/// The joint solve of one control instant for drones in one process: the game's planners
+/// (planner.algorithm: game) in an InMemoryPool, negotiated by their schedule (planner.h), as the
+/// control loop runs them. For tests, benchmarks and tools; a run uses the control loop.
 class JointSolver {
  public:
   JointSolver(const GameParams& game, const SolverOptions& options, const Obstacles& obstacles,
               int num_drones);
+  ~JointSolver();
   JointSolver(const JointSolver&) = delete;
   JointSolver& operator=(const JointSolver&) = delete;
 
-  /// Solves the game for one control instant. `shift` is the warm-start shift in grid steps.
+  /// Solves the game for one control instant (exact mode: swarm.rounds exact). `shift` is the
+  /// warm-start shift in grid steps; one solver keeps one shift and one mode.
   SolveSummary Solve(std::span<const DroneState> states, std::span<const DesiredVelocity> desired,
                      int shift, const SolveContext& context = {});
-  /// The practical mode: `rounds` (>= 1) rounds in which every drone plays a whole best response
-  /// (solver options) against the others' predictions of the round before (round 0: the warm
-  /// starts rolled out). Summary: iterations = the largest sum of a drone's local iterations,
-  /// residual = the largest of the last round, the worst termination, attempts = 1.
+  /// The practical mode: `rounds` (>= 1) rounds of best responses (paper: each against the
+  /// others' predictions of the round before; newton: at most `rounds` sweeps).
   SolveSummary SolveRounds(std::span<const DroneState> states,
                            std::span<const DesiredVelocity> desired, int shift, int rounds,
                            const SolveContext& context = {});
-  /// Each drone's best-response time summed over the rounds (paper) or sweeps (newton) of the
-  /// last solve [s] (wall time, reported only), NaN for inactive drones; empty after the paper's
-  /// exact joint iteration.
-  std::span<const double> drone_seconds() const { return drone_seconds_; }
 
-  int size() const { return static_cast<int>(agents_.size()); }
-  const AgentSolver& agent(int i) const { return agents_[i]; }
-  /// Opponents that drone i's last backward sweep considered (ids ascending).
-  std::span<const OpponentView> neighbours(int i) const { return neighbours_[i]; }
+  int size() const { return num_drones_; }
+  const AgentSolver& agent(int i) const;
 
  private:
-  /// newton: Gauss-Seidel sweeps of best responses (sweeps.h), at most max_sweeps.
-  SolveSummary SolveSweeps(std::span<const DroneState> states,
-                           std::span<const DesiredVelocity> desired, int shift, int max_sweeps,
-                           const SolveContext& c);
-  /// Every method's last act: the committed plans' Nash gap against the final predictions
-  /// (with a sweep record, only for the drones GapChecks names).
-  void EvaluateNashGap(const SolveContext& c, const SweepRecord* record, SolveSummary* s);
-  /// Neighbour lists from `live` (each drone's current prediction) and, with views, from what
-  /// each drone knows of the others.
-  void FindNeighbours(const std::vector<const std::vector<Vec3>*>& live, const SolveContext& c);
-  bool Active(const SolveContext& c, int i) const { return !c.active || (*c.active)[i]; }
-
+  struct Impl;
+  SolveSummary Run(std::span<const DroneState> states, std::span<const DesiredVelocity> desired,
+                   int shift, int rounds, const SolveContext& context);
   GameParams game_;
   SolverOptions options_;
-  std::shared_ptr<const Dynamics> model_;
-  std::vector<AgentSolver> agents_;
-  std::vector<const std::vector<Vec3>*> positions_;
-  std::vector<bool> plays_;
-  std::vector<const std::vector<Vec3>*> positions_live_;
-  void SummariseDroneTimes(const SolveContext& c, SolveSummary* s) const;
-  std::vector<double> drone_seconds_;  // of the last SolveRounds, NaN for inactive drones
-  std::vector<std::vector<Vec3>> snapshot_;  // predictions of the round before (SolveRounds)
-  std::vector<SolveSummary> local_;
-  std::vector<std::vector<int>> neighbour_ids_;
-  std::vector<std::vector<OpponentView>> neighbours_;
-  std::vector<double> residuals_;
-  std::vector<double> gaps_;
-  std::vector<int> members_;
-  std::vector<char> check_;
-  std::unique_ptr<ParallelFor> pool_;
+  Obstacles obstacles_;
+  int num_drones_;
+  std::unique_ptr<Impl> impl_;
 };
 
 }  // namespace dronegame

@@ -1,12 +1,14 @@
 #pragma once
 // What the processes of a distributed run agree on: topic names, profile names, who hosts which
-// drone, conversions between core and message types, and the command line every child takes.
+// drone and the command line every child takes (conversions between core and message types:
+// convert.h).
 // The protocol itself (who sends what when) is described in docs/distributed.md.
 
 #include <string>
 #include <vector>
 
 #include "dronegame/core/types.h"
+#include "dronegame/dds/convert.h"
 #include "dronegame/dds/node.h"
 #include "dronegamePubSubTypes.h"
 
@@ -74,25 +76,6 @@ inline int PlannerParticipantId(int process) { return 3 + process; }
 inline const std::string kWorldName = "world";
 inline const std::string kMonitorName = "monitor";
 inline const std::string kLauncherName = "launcher";
-
-inline msg::Vec3 ToMsg(const Vec3& v) {
-  msg::Vec3 m;
-  m.x(v.x());
-  m.y(v.y());
-  m.z(v.z());
-  return m;
-}
-inline Vec3 FromMsg(const msg::Vec3& m) { return Vec3(m.x(), m.y(), m.z()); }
-inline msg::DroneState ToMsg(int drone, const DroneState& s) {
-  msg::DroneState m;
-  m.drone(drone);
-  m.p_world(ToMsg(s.p_world));
-  m.v_world(ToMsg(s.v_world));
-  return m;
-}
-inline DroneState FromMsg(const msg::DroneState& m) {
-  return DroneState{FromMsg(m.p_world()), FromMsg(m.v_world())};
-}
 
 /// The command line of every child process: --config FILE --domain D --profile XML --out DIR
 /// [--process P]. Throws InputError on anything else.

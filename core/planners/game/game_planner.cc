@@ -1,0 +1,137 @@
+#include "game_planner.h"
+
+#include <cmath>
+
+namespace dronegame {
+
+GamePlanner::GamePlanner(const PlannerSetup& setup)
+    : agent_(setup.game, setup.obstacles, setup.model, setup.solver.method),
+      options_(setup.solver),
+      shift_(setup.shift),
+      paper_exact_(setup.solver.method == SolverMethod::kPaper && setup.rounds == 0) {}
+
+void GamePlanner::Begin(const DroneState& x0, const DesiredVelocity& desired) {
+  fell_back_ = false;
+  agent_.Begin(x0, desired, options_.warm_start, shift_);
+  agent_.Forward();
+}
+
+RoundReport GamePlanner::Play(std::span<const OpponentView> opponents, const RoundRequest& request) {
+  RoundReport r;
+  r.has_residual = true;
+  if (paper_exact_) {
+    // One iteration of the joint solve: backward sweep, relaxation, roll-out.
+    r.residual = agent_.BackwardRelax(opponents, request.relaxation);
+    agent_.Forward();
+    r.iterations = 1;
+    return r;
+  }
+  const SolveSummary s = agent_.BestResponse(opponents, options_);
+  fell_back_ = s.fallback;
+  r.residual = s.residual;
+  r.iterations = s.iterations;
+  r.termination = s.termination;
+  return r;
+}
+
+void GamePlanner::Restart() {
+  agent_.Restart();
+  agent_.Forward();
+}
+
+bool GamePlanner::Commit(bool joint_failed) {
+  bool fallback = true;
+  if (joint_failed) {
+    agent_.Fallback();  // the paper's joint iteration diverged: every drone's previous plan
+  } else {
+    fallback = !agent_.FinishOrFallback() || fell_back_;
+  }
+  agent_.Accept();
+  return fallback;
+}
+
+double GamePlanner::NashGap(std::span<const OpponentView> opponents) {
+  return agent_.NashGap(opponents, options_);
+}
+
+GameSchedule::GameSchedule(const PlannerSetup& setup)
+    : options_(setup.solver), rounds_(setup.rounds) {}
+
+namespace {
+/// The sweeps' players: each colour class one round of the negotiation.
+class NegotiationPlayers final : public SweepPlayers {
+ public:
+  explicit NegotiationPlayers(Negotiation* n) : n_(n) {}
+  void Play(std::span<const int> members, const std::vector<std::vector<OpponentView>>& neighbours,
+            std::vector<ResponseReport>* out) override {
+    n_->Play(members, neighbours, {});
+    for (int i : members) {
+      const RoundReport& r = n_->pool().report(i);
+      if (r.answered) (*out)[i] = {r.iterations, r.residual, r.termination};
+    }
+  }
+
+ private:
+  Negotiation* n_;
+};
+}  // namespace
+
+SolveSummary GameSchedule::Negotiate(Negotiation* n, SweepRecord* record, bool* joint_failed) {
+  const bool exact = rounds_ == 0;
+  *joint_failed = false;
+  if (options_.method == SolverMethod::kNewton) {
+    NegotiationPlayers players(n);
+    return RunSweeps(options_, exact ? options_.max_sweeps : rounds_, n->Inputs(), &players, record);
+  }
+  IterationControl control(options_);
+  RoundsSummary practical(n->size(), options_.relaxation);
+  Termination termination = Termination::kConverged;
+  for (int round = 0;;) {
+    // What the last round's answers say.
+    const std::vector<bool>& plays = n->plays();
+    IterationControl::Action action = IterationControl::Action::kContinue;
+    if (exact) {
+      bool any = false;
+      double r = 0.0;
+      for (int i = 0; i < n->size(); ++i) {
+        const RoundReport& rep = n->pool().report(i);
+        if (!plays[i] || !rep.answered || !rep.has_residual) continue;
+        any = true;
+        r = CombineResidual(r, rep.residual);
+      }
+      if (any) action = control.Record(r);
+      termination = control.summary().termination;
+    } else {
+      practical.BeginRound();
+      for (int i = 0; i < n->size(); ++i) {
+        const RoundReport& rep = n->pool().report(i);
+        if (!plays[i] || !rep.answered || !rep.has_residual) continue;
+        practical.Add(i, rep.iterations, rep.residual, rep.termination);
+      }
+      if (round >= rounds_) action = IterationControl::Action::kStop;
+      termination = practical.summary().termination;
+    }
+    if (action == IterationControl::Action::kStop || n->playing() == 0) break;
+    ++round;
+    if (action == IterationControl::Action::kRestart) {
+      n->Restart();
+      continue;
+    }
+    // Every playing drone answers the others' predictions of the round before.
+    n->BoxNeighbours(&lists_);
+    members_.clear();
+    for (int i = 0; i < n->size(); ++i) {
+      if (plays[i]) members_.push_back(i);
+    }
+    n->Play(members_, lists_, {exact ? control.relaxation() : 0.0});
+  }
+  *joint_failed = exact && termination == Termination::kDiverged;
+  return exact ? control.summary() : practical.summary();
+}
+
+void GameSchedule::Finish(int playing, SolveSummary* s) const {
+  // The paper's exact mode: one joint iteration, every playing drone shares its outcome.
+  if (options_.method == SolverMethod::kPaper && rounds_ == 0) ShareJointOutcome(playing, s);
+}
+
+}  // namespace dronegame

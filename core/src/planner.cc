@@ -1,0 +1,288 @@
+#include "dronegame/core/planner.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+
+#include "dronegame/core/error.h"
+#include "dronegame/core/parallel.h"
+
+namespace dronegame {
+
+namespace {
+double SecondsSince(std::chrono::steady_clock::time_point t0) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+
+/// Why a commitment cannot be flown ("" when it can).
+std::string Unusable(const Commitment& c, int period_steps, int points) {
+  if (!c.answered) return "committed no plan";
+  if (static_cast<int>(c.a_world.size()) != period_steps || static_cast<int>(c.p_world.size()) != points) {
+    return "committed a plan of the wrong size";
+  }
+  for (const Vec3& a : c.a_world) {
+    if (!a.allFinite()) return "committed accelerations that are not finite";
+  }
+  for (const Vec3& p : c.p_world) {
+    if (!p.allFinite()) return "committed positions that are not finite";
+  }
+  return "";
+}
+}  // namespace
+
+// ---------------------------------------------------------------------------------------------
+// PlannerHost
+
+PlannerHost::PlannerHost(int first, int end, const Factory& make,
+                         std::span<const DesiredVelocity> desired)
+    : first_(first) {
+  DG_CHECK(end > first && static_cast<int>(desired.size()) == end - first,
+           "a host needs one desired velocity per drone");
+  drones_.reserve(end - first);
+  for (int i = first; i < end; ++i) {
+    Hosted h;
+    h.planner = make(i);
+    DG_CHECK(h.planner != nullptr, "the planner factory made no planner");
+    h.desired = desired[i - first];
+    drones_.push_back(std::move(h));
+  }
+}
+
+void PlannerHost::Begin(int drone, const DroneState& x0) {
+  const auto t0 = std::chrono::steady_clock::now();
+  Hosted& h = at(drone);
+  h.active = true;
+  h.planner->Begin(x0, h.desired);
+  h.solve_s = SecondsSince(t0);
+}
+
+RoundReport PlannerHost::Play(int drone, std::span<const OpponentView> opponents,
+                              const RoundRequest& request) {
+  const auto t0 = std::chrono::steady_clock::now();
+  Hosted& h = at(drone);
+  RoundReport r = h.planner->Play(opponents, request);
+  r.answered = true;
+  h.solve_s += SecondsSince(t0);
+  return r;
+}
+
+void PlannerHost::Restart() {
+  for (Hosted& h : drones_) {
+    if (h.active) h.planner->Restart();
+  }
+}
+
+Commitment PlannerHost::Commit(int drone, bool joint_failed, int period_steps,
+                               const std::span<const OpponentView>* gap_opponents) {
+  Hosted& h = at(drone);
+  Commitment c;
+  c.answered = true;
+  c.fallback = h.planner->Commit(joint_failed);
+  const Trajectory& t = h.planner->trajectory();
+  c.a_world.assign(t.a_world.begin(), t.a_world.begin() + period_steps);
+  c.p_world = t.p_world;
+  c.solve_s = h.solve_s;
+  c.nash_gap = gap_opponents ? h.planner->NashGap(*gap_opponents) : std::nan("");
+  h.active = false;
+  return c;
+}
+
+// ---------------------------------------------------------------------------------------------
+// InMemoryPool
+
+InMemoryPool::InMemoryPool(const PlannerHost::Factory& make,
+                           std::span<const DesiredVelocity> desired, int period_steps, int threads)
+    : host_(0, static_cast<int>(desired.size()), make, desired),
+      period_steps_(period_steps),
+      reports_(desired.size()),
+      commitments_(desired.size()),
+      predictions_(desired.size()),
+      pool_(std::make_unique<ParallelFor>(std::max(1, std::min(threads, static_cast<int>(desired.size()))))) {}
+
+InMemoryPool::~InMemoryPool() = default;
+
+void InMemoryPool::Begin(int, std::span<const DroneState> states, const std::vector<bool>& plays) {
+  const int n = static_cast<int>(reports_.size());
+  DG_CHECK(static_cast<int>(states.size()) == n && static_cast<int>(plays.size()) == n,
+           "state count does not match the pool");
+  active_.clear();
+  for (int i = 0; i < n; ++i) {
+    reports_[i] = RoundReport{};
+    commitments_[i].answered = false;
+    if (plays[i]) active_.push_back(i);
+  }
+  pool_->Run(static_cast<int>(active_.size()), [&](int q) {
+    const int i = active_[q];
+    host_.Begin(i, states[i]);
+    reports_[i].answered = true;
+  });
+  Publish(active_);
+}
+
+void InMemoryPool::Publish(std::span<const int> drones) {
+  for (int i : drones) predictions_[i] = host_.planner(i).trajectory().p_world;
+}
+
+void InMemoryPool::Play(std::span<const int> members,
+                        const std::vector<std::vector<OpponentView>>& neighbours,
+                        const RoundRequest& request) {
+  for (RoundReport& r : reports_) r = RoundReport{};
+  pool_->Run(static_cast<int>(members.size()), [&](int q) {
+    const int i = members[q];
+    reports_[i] = host_.Play(i, neighbours[i], request);
+  });
+  Publish(members);
+}
+
+void InMemoryPool::Restart() {
+  host_.Restart();
+  for (int i = 0; i < static_cast<int>(reports_.size()); ++i) {
+    reports_[i] = RoundReport{};
+    reports_[i].answered = host_.active(i);
+  }
+  Publish(active_);
+}
+
+void InMemoryPool::Stop(const StopRequest& request) {
+  pool_->Run(static_cast<int>(active_.size()), [&](int q) {
+    const int i = active_[q];
+    const bool gap = request.gap_check && (*request.gap_check)[i];
+    const std::span<const OpponentView> lists =
+        gap ? std::span<const OpponentView>((*request.gap_lists)[i]) : std::span<const OpponentView>();
+    commitments_[i] = host_.Commit(i, request.joint_failed, period_steps_, gap ? &lists : nullptr);
+  });
+}
+
+// ---------------------------------------------------------------------------------------------
+// Negotiation
+
+Negotiation::Negotiation(PlannerPool* pool, const SolverOptions& options, int drones, double margin,
+                         int period_steps, int points)
+    : pool_(pool),
+      options_(options),
+      n_(drones),
+      margin_(margin),
+      period_steps_(period_steps),
+      points_(points),
+      live_(drones, nullptr) {}
+
+int Negotiation::playing() const {
+  return static_cast<int>(std::count(plays_.begin(), plays_.end(), true));
+}
+
+void Negotiation::Absorb() {
+  for (PoolLoss& l : pool_->TakeLosses()) {
+    if (l.drone < 0 || l.drone >= n_ || !plays_[l.drone]) continue;
+    plays_[l.drone] = false;
+    losses_.push_back(std::move(l));
+  }
+}
+
+SweepInputs Negotiation::Inputs() {
+  for (int i = 0; i < n_; ++i) {
+    if (plays_[i]) {
+      live_[i] = &pool_->prediction(i);
+    } else {
+      // Without the fault model a drone that does not play is still heard (as the caller
+      // predicts it); with it, the views say what each drone knows.
+      live_[i] = views_ ? nullptr : (*unseen_)(i);
+    }
+  }
+  return SweepInputs{live_, &plays_, views_, margin_};
+}
+
+void Negotiation::Play(std::span<const int> members,
+                       const std::vector<std::vector<OpponentView>>& neighbours,
+                       const RoundRequest& request) {
+  pool_->Play(members, neighbours, request);
+  Absorb();
+  Inputs();  // a drone lost this round is seen as the caller predicts it from now on
+}
+
+void Negotiation::Restart() {
+  pool_->Restart();
+  Absorb();
+  Inputs();
+}
+
+void Negotiation::BoxNeighbours(std::vector<std::vector<OpponentView>>* out) {
+  const SweepInputs in = Inputs();
+  if (!views_) {
+    FindNeighbourIds(in.live, margin_, &ids_);
+    out->resize(n_);
+    for (int i = 0; i < n_; ++i) {
+      (*out)[i].clear();
+      if (!plays_[i]) continue;  // it plays no more, but the others still avoid it
+      for (int j : ids_[i]) (*out)[i].push_back({j, in.live[j]});
+    }
+    return;
+  }
+  // Under the fault model: each drone's box against its own view of each other (comm.h).
+  for (int i = 0; i < n_; ++i) live_[i] = plays_[i] ? &pool_->prediction(i) : nullptr;
+  CullViews(live_, *views_, plays_, margin_, out);
+}
+
+SolveSummary Negotiation::Run(Schedule* schedule, int step, std::span<const DroneState> states,
+                              const std::vector<bool>& plays, const LinkViews* views,
+                              const std::function<const std::vector<Vec3>*(int)>& unseen) {
+  DG_CHECK(static_cast<int>(plays.size()) == n_ && static_cast<int>(states.size()) == n_,
+           "drone count does not match the negotiation");
+  plays_ = plays;
+  views_ = views;
+  unseen_ = &unseen;
+  losses_.clear();
+  pool_->Begin(step, states, plays_);
+  Absorb();
+
+  SweepRecord record;
+  bool joint_failed = false;
+  SolveSummary s = schedule->Negotiate(this, &record, &joint_failed);
+
+  // The Nash gap of every playing drone against the final predictions (those the record shows
+  // answered them already count 0: GapChecks).
+  const bool gap = schedule->MeasuresNashGap();
+  check_.assign(n_, 0);
+  if (gap) {
+    members_.clear();
+    for (int i = 0; i < n_; ++i) {
+      if (plays_[i]) members_.push_back(i);
+    }
+    MemberNeighbours(Inputs(), members_, &lists_);
+    GapChecks(schedule->KeepsRecord() ? &record : nullptr, lists_, plays_, &check_);
+  }
+  pool_->Stop({joint_failed, &check_, &lists_});
+  Absorb();
+
+  gaps_.assign(n_, 0.0);
+  bool fallback = false;
+  int live = 0;
+  double solve_sum = 0.0, solve_max = 0.0;
+  // A plan the plant cannot fly (none, wrong size, not finite) is never flown: its drone is lost.
+  for (int i = 0; i < n_; ++i) {
+    if (!plays_[i]) continue;
+    const std::string why = Unusable(pool_->commitment(i), period_steps_, points_);
+    if (!why.empty()) {
+      plays_[i] = false;
+      losses_.push_back({i, why});
+    }
+  }
+  for (int i = 0; i < n_; ++i) {
+    if (!plays_[i]) continue;
+    const Commitment& c = pool_->commitment(i);
+    fallback = fallback || c.fallback;
+    ++live;
+    solve_sum += c.solve_s;
+    solve_max = std::max(solve_max, c.solve_s);
+    if (check_[i]) gaps_[i] = c.nash_gap;
+  }
+  s.fallback = s.fallback || fallback;
+  schedule->Finish(live, &s);
+  if (live > 0) {
+    s.max_drone_solve_s = solve_max;
+    s.mean_drone_solve_s = solve_sum / live;
+  }
+  if (gap) RecordNashGap(gaps_, plays_, options_, &s);
+  return s;
+}
+
+}  // namespace dronegame

@@ -1,0 +1,35 @@
+#include "dronegame/core/planners.h"
+
+#include <memory>
+
+#include "../planners/constant_velocity/constant_velocity_planner.h"
+#include "../planners/game/game_planner.h"
+
+namespace dronegame {
+
+std::span<const PlannerAlgorithm> PlannerAlgorithms() {
+  static const PlannerAlgorithm kAlgorithms[] = {
+      {"game", "the differential game's best responses, negotiated as solver.method says",
+       [](const PlannerSetup& s, int) { return std::make_unique<GamePlanner>(s); },
+       [](const PlannerSetup& s) { return std::make_unique<GameSchedule>(s); }},
+      {"constant_velocity", "toy: steer towards the desired velocity, ignore everyone",
+       [](const PlannerSetup& s, int) { return std::make_unique<ConstantVelocityPlanner>(s); },
+       [](const PlannerSetup&) { return std::make_unique<NoRoundsSchedule>(); }},
+  };
+  return kAlgorithms;
+}
+
+const PlannerAlgorithm* FindPlannerAlgorithm(const std::string& name) {
+  for (const PlannerAlgorithm& a : PlannerAlgorithms()) {
+    if (a.name == name) return &a;
+  }
+  return nullptr;
+}
+
+std::string PlannerAlgorithmNames() {
+  std::string out;
+  for (const PlannerAlgorithm& a : PlannerAlgorithms()) out += (out.empty() ? "" : ", ") + a.name;
+  return out;
+}
+
+}  // namespace dronegame

@@ -1,0 +1,108 @@
+#pragma once
+// Every conversion between the messages (idl/dronegame.idl) and the core's types, in one place,
+// and every check a received sample passes before it is used: ids in range, sizes as expected,
+// values finite, enums valid. A From*() returns false (with the reason) for a sample that fails;
+// the caller drops it, counts it and logs it with its sender (SampleGate).
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "dronegame/core/comm.h"
+#include "dronegame/core/control_loop.h"
+#include "dronegame/core/planner.h"
+#include "dronegame/core/solver.h"
+#include "dronegame/core/types.h"
+#include "dronegamePubSubTypes.h"
+
+namespace dronegame::dds {
+
+msg::Vec3 ToMsg(const Vec3& v);
+Vec3 FromMsg(const msg::Vec3& m);
+msg::DroneState ToMsg(int drone, const DroneState& s);
+DroneState FromMsg(const msg::DroneState& m);
+msg::Termination ToMsg(Termination t);
+/// False for a value outside the enum (a malformed or foreign sample).
+bool FromMsg(msg::Termination m, Termination* out);
+bool ValidAction(msg::Action a);
+
+msg::SolveStats ToMsg(const SolveSummary& s);
+bool FromMsg(const msg::SolveStats& m, SolveSummary* out, std::string* why);
+msg::CommCounts ToMsg(bool active, const CommStats& c);
+bool FromMsg(const msg::CommCounts& m, CommStats* out, std::string* why);
+msg::LostEvent ToMsg(const LostDrone& d);
+LostDrone FromMsg(const msg::LostEvent& m);
+
+/// planner -> world: one drone's prediction after a round.
+msg::Trajectory ToTrajectory(int drone, std::uint64_t seq, unsigned round, const RoundReport& r,
+                             const std::vector<Vec3>& p_world);
+/// Checks the drone id (in [0, drones)), the point count and the termination; positions must be
+/// finite unless the residual says the round diverged (+inf or NaN, as a diverging paper
+/// iteration reports it, and as the joint iteration then sees it).
+bool FromTrajectory(const msg::Trajectory& m, int drones, int points, RoundReport* r,
+                    std::vector<Vec3>* p_world, std::string* why);
+
+/// planner -> world, monitor: a drone's commitment of one period.
+msg::Command ToCommand(int drone, std::uint64_t seq, double stamp_s, const Commitment& c,
+                       double relay_age_s, std::uint64_t rounds_received);
+/// Checks the drone id, the sizes (period_steps accelerations, points positions) and that all
+/// of them and the solve time are finite; the Nash gap is NaN (not asked), +inf or >= 0.
+bool FromCommand(const msg::Command& m, int drones, int period_steps, int points, Commitment* c,
+                 std::string* why);
+
+/// The world's delivery counters a frame carries.
+struct WorldCounters {
+  std::uint64_t trajectories_received = 0, commands_received = 0, rounds_sent = 0,
+                predictions_relayed = 0, samples_dropped = 0;
+  double startup_s = 0.0;
+};
+
+/// world -> monitor: one control period as the loop's observer saw it.
+msg::Frame ToFrame(const StepView& v, bool comm_active, const WorldCounters& counters);
+/// The frame after the last period: the states and counters only.
+msg::Frame ToFinalFrame(int step, double t_s, std::span<const DroneState> states,
+                        bool comm_active, const CommStats& comm, const WorldCounters& counters);
+
+/// What a frame says, as the monitor uses it.
+struct FrameData {
+  std::uint64_t seq = 0;
+  double t_s = 0.0;
+  bool final_frame = false;
+  std::vector<DroneState> states;
+  std::vector<Vec3> accel;
+  SolveSummary solve;
+  std::vector<LostDrone> lost;
+  bool comm_active = false;
+  CommStats comm;
+  WorldCounters counters;
+};
+/// Checks the drone count (states and accelerations), ids, finiteness and enums.
+bool FromFrame(const msg::Frame& m, int drones, FrameData* out, std::string* why);
+
+/// Appends to `m` the neighbour lists of `drones` (a list each, from lists[i]) and each distinct
+/// prediction they name once, by slot. Returns the number of predictions added.
+int AppendLists(std::span<const int> drones, const std::vector<std::vector<OpponentView>>& lists,
+                msg::Negotiation* m);
+
+/// What a negotiation message tells a planner process, checked.
+struct NegotiationData {
+  std::uint64_t seq = 0;
+  double stamp_s = 0.0;
+  unsigned round = 0;
+  msg::Action action = msg::ACTION_END;
+  RoundRequest request;
+  bool joint_failed = false;
+  std::vector<std::pair<int, DroneState>> states;
+  std::vector<std::vector<Vec3>> predictions;
+  /// (drone, its opponents), opponents pointing into predictions.
+  std::vector<std::pair<int, std::vector<OpponentView>>> lists;
+};
+/// Checks the action, that every state and list is for a drone of [first, end) (once each), that
+/// list ids are in [0, drones) and not the drone itself, ascending, that slots name predictions,
+/// that predictions have `points` points and states are finite. Predictions are finite too,
+/// except in the stop of a failed joint iteration (the diverged predictions the Nash gap is then
+/// measured against, as in-process).
+bool FromNegotiation(const msg::Negotiation& m, int drones, int first, int end, int points,
+                     NegotiationData* out, std::string* why);
+
+}  // namespace dronegame::dds

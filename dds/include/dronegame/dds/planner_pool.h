@@ -1,0 +1,84 @@
+#pragma once
+// The planners of a distributed run as the world's control loop sees them (core/planner.h
+// PlannerPool): each call becomes one negotiation message per planner process (on its own topic)
+// and waits, up to swarm.planner_timeout_s of wall time, for its drones' answers. A process that
+// misses the deadline is lost with all its drones: nothing is sent to it any more. Every sample
+// taken is checked (convert.h) and a bad one dropped, counted and logged with its sender.
+
+#include <cstdint>
+#include <memory>
+#include <set>
+#include <string>
+#include <vector>
+
+#include "dronegame/core/planner.h"
+#include "dronegame/dds/protocol.h"
+
+namespace dronegame::dds {
+
+/// Counts and logs (once per reason and sender) the samples a process refuses.
+class SampleGate {
+ public:
+  explicit SampleGate(std::string process) : process_(std::move(process)) {}
+  void Drop(const std::string& topic, const std::string& sender, const std::string& why);
+  std::uint64_t dropped() const { return dropped_; }
+
+ private:
+  std::string process_;
+  std::uint64_t dropped_ = 0;
+  std::set<std::string> logged_;
+};
+
+class DdsPlannerPool final : public PlannerPool {
+ public:
+  /// `drones` drones in `layout`'s processes, K+1 = points per prediction, period_steps
+  /// accelerations per command.
+  DdsPlannerPool(Node& node, const Layout& layout, int points, int period_steps, double period_s,
+                 double timeout_s, SampleGate* gate);
+  void Begin(int step, std::span<const DroneState> states, const std::vector<bool>& plays) override;
+  void Play(std::span<const int> members, const std::vector<std::vector<OpponentView>>& neighbours,
+            const RoundRequest& request) override;
+  void Restart() override;
+  void Stop(const StopRequest& request) override;
+  const RoundReport& report(int i) const override { return reports_[i]; }
+  const Commitment& commitment(int i) const override { return commitments_[i]; }
+  const std::vector<Vec3>& prediction(int i) const override { return predictions_[i]; }
+  std::vector<PoolLoss> TakeLosses() override;
+  std::string participant(int i) const override { return PlannerName(layout_.process_of(i)); }
+
+  /// The run is over: every process still there is told to exit.
+  void End(int step);
+  /// Whether every endpoint matched its peers (the readiness barrier).
+  bool Matched(std::string* missing) const;
+  void Flush(double seconds);
+  const WorldCounters& counters() const { return counters_; }
+  WorldCounters& counters() { return counters_; }
+
+ private:
+  bool ProcessGone(int p) const { return gone_[p]; }
+  msg::Negotiation Message(msg::Action action) const;
+  /// Sends m to process p (not gone).
+  void Send(int p, msg::Negotiation& m);
+  /// Waits for the trajectories of the current round from the drones marked in `expect`.
+  void CollectTrajectories(std::vector<char> expect);
+  void LoseProcess(int p, const std::string& reason);
+
+  Layout layout_;
+  int n_, points_, period_steps_;
+  double period_s_, timeout_s_;
+  SampleGate* gate_;
+  TrajectoryReader traj_in_;
+  CommandReader command_in_;
+  std::vector<std::unique_ptr<NegotiationWriter>> out_;
+  int step_ = 0;
+  unsigned round_ = 0;
+  std::vector<bool> plays_;
+  std::vector<bool> gone_;       // per process: timed out, told nothing more
+  std::vector<RoundReport> reports_;
+  std::vector<Commitment> commitments_;
+  std::vector<std::vector<Vec3>> predictions_;
+  std::vector<PoolLoss> losses_;
+  WorldCounters counters_;
+};
+
+}  // namespace dronegame::dds

@@ -1,0 +1,435 @@
+#include "dronegame/dds/convert.h"
+
+#include <cmath>
+#include <set>
+
+namespace dronegame::dds {
+
+namespace {
+bool Fail(std::string* why, const std::string& m) {
+  if (why) *why = m;
+  return false;
+}
+bool Finite(const msg::Vec3& v) {
+  return std::isfinite(v.x()) && std::isfinite(v.y()) && std::isfinite(v.z());
+}
+bool AllFinite(const std::vector<msg::Vec3>& v) {
+  for (const msg::Vec3& p : v) {
+    if (!Finite(p)) return false;
+  }
+  return true;
+}
+std::string Str(long long v) { return std::to_string(v); }
+}  // namespace
+
+msg::Vec3 ToMsg(const Vec3& v) {
+  msg::Vec3 m;
+  m.x(v.x());
+  m.y(v.y());
+  m.z(v.z());
+  return m;
+}
+
+Vec3 FromMsg(const msg::Vec3& m) { return Vec3(m.x(), m.y(), m.z()); }
+
+msg::DroneState ToMsg(int drone, const DroneState& s) {
+  msg::DroneState m;
+  m.drone(drone);
+  m.p_world(ToMsg(s.p_world));
+  m.v_world(ToMsg(s.v_world));
+  return m;
+}
+
+DroneState FromMsg(const msg::DroneState& m) {
+  return DroneState{FromMsg(m.p_world()), FromMsg(m.v_world())};
+}
+
+msg::Termination ToMsg(Termination t) {
+  switch (t) {
+    case Termination::kConverged: return msg::TERMINATION_CONVERGED;
+    case Termination::kMaxIterations: return msg::TERMINATION_MAX_ITERATIONS;
+    case Termination::kDiverged: return msg::TERMINATION_DIVERGED;
+  }
+  return msg::TERMINATION_DIVERGED;
+}
+
+bool FromMsg(msg::Termination m, Termination* out) {
+  switch (m) {
+    case msg::TERMINATION_CONVERGED: *out = Termination::kConverged; return true;
+    case msg::TERMINATION_MAX_ITERATIONS: *out = Termination::kMaxIterations; return true;
+    case msg::TERMINATION_DIVERGED: *out = Termination::kDiverged; return true;
+  }
+  return false;
+}
+
+bool ValidAction(msg::Action a) {
+  switch (a) {
+    case msg::ACTION_BEGIN:
+    case msg::ACTION_ITERATE:
+    case msg::ACTION_RESTART:
+    case msg::ACTION_STOP:
+    case msg::ACTION_END: return true;
+  }
+  return false;
+}
+
+msg::SolveStats ToMsg(const SolveSummary& s) {
+  msg::SolveStats m;
+  m.termination(ToMsg(s.termination));
+  m.iterations(static_cast<unsigned>(s.iterations));
+  m.attempts(static_cast<unsigned>(s.attempts));
+  m.residual(s.residual);
+  m.relaxation(s.relaxation);
+  m.fallback(s.fallback);
+  m.solve_s(s.seconds);
+  m.unconverged_drones(s.unconverged_drones);
+  m.diverged_drones(s.diverged_drones);
+  m.max_drone_solve_s(s.max_drone_solve_s);
+  m.mean_drone_solve_s(s.mean_drone_solve_s);
+  m.nash_gap(s.nash_gap);
+  m.gap_unconverged_drones(s.gap_unconverged_drones);
+  m.sweeps(static_cast<unsigned>(s.sweeps));
+  m.colours(static_cast<unsigned>(s.colours));
+  return m;
+}
+
+bool FromMsg(const msg::SolveStats& m, SolveSummary* s, std::string* why) {
+  if (!FromMsg(m.termination(), &s->termination)) {
+    return Fail(why, "termination " + Str(static_cast<int>(m.termination())) + " is no termination");
+  }
+  if (m.unconverged_drones() < 0 || m.diverged_drones() < 0 || m.gap_unconverged_drones() < 0) {
+    return Fail(why, "negative drone counts");
+  }
+  // Residual and relaxation are +inf after a divergence; NaN never.
+  if (std::isnan(m.residual()) || std::isnan(m.relaxation()) || !std::isfinite(m.solve_s())) {
+    return Fail(why, "residual, relaxation or solve time not a number");
+  }
+  s->iterations = static_cast<int>(m.iterations());
+  s->attempts = static_cast<int>(m.attempts());
+  s->residual = m.residual();
+  s->relaxation = m.relaxation();
+  s->fallback = m.fallback();
+  s->seconds = m.solve_s();
+  s->unconverged_drones = m.unconverged_drones();
+  s->diverged_drones = m.diverged_drones();
+  s->max_drone_solve_s = m.max_drone_solve_s();
+  s->mean_drone_solve_s = m.mean_drone_solve_s();
+  s->nash_gap = m.nash_gap();
+  s->gap_unconverged_drones = m.gap_unconverged_drones();
+  s->sweeps = static_cast<int>(m.sweeps());
+  s->colours = static_cast<int>(m.colours());
+  return true;
+}
+
+msg::CommCounts ToMsg(bool active, const CommStats& c) {
+  msg::CommCounts m;
+  m.active(active);
+  m.sent(c.sent);
+  m.delivered(c.delivered);
+  m.dropped(c.dropped);
+  m.out_of_range(c.out_of_range);
+  m.delayed(c.delayed);
+  m.silenced(c.silenced);
+  m.uses_live(c.uses_live);
+  m.uses_shifted(c.uses_shifted);
+  m.uses_state(c.uses_state);
+  m.unknown(c.unknown);
+  m.age_sum_s(c.age_sum_s);
+  m.age_histogram(std::vector<int64_t>(c.age_histogram.begin(), c.age_histogram.end()));
+  for (const LinkClassStats& k : c.classes) {
+    msg::LinkClassCounts l;
+    l.from_group(k.from_group);
+    l.to_group(k.to_group);
+    l.sent(k.sent);
+    l.delivered(k.delivered);
+    l.dropped(k.dropped);
+    l.delayed(k.delayed);
+    m.classes().push_back(l);
+  }
+  return m;
+}
+
+bool FromMsg(const msg::CommCounts& m, CommStats* c, std::string* why) {
+  if (m.age_histogram().size() != static_cast<std::size_t>(kAgeBins)) {
+    return Fail(why, "age histogram of " + Str(static_cast<long long>(m.age_histogram().size())) +
+                         " bins, expected " + Str(kAgeBins));
+  }
+  if (!std::isfinite(m.age_sum_s())) return Fail(why, "age sum not finite");
+  c->sent = m.sent();
+  c->delivered = m.delivered();
+  c->dropped = m.dropped();
+  c->out_of_range = m.out_of_range();
+  c->delayed = m.delayed();
+  c->silenced = m.silenced();
+  c->uses_live = m.uses_live();
+  c->uses_shifted = m.uses_shifted();
+  c->uses_state = m.uses_state();
+  c->unknown = m.unknown();
+  c->age_sum_s = m.age_sum_s();
+  c->age_histogram.assign(m.age_histogram().begin(), m.age_histogram().end());
+  c->classes.clear();
+  for (const msg::LinkClassCounts& l : m.classes()) {
+    c->classes.push_back({l.from_group(), l.to_group(), l.sent(), l.delivered(), l.dropped(), l.delayed()});
+  }
+  return true;
+}
+
+msg::LostEvent ToMsg(const LostDrone& d) {
+  msg::LostEvent e;
+  e.drone(d.drone);
+  e.seq(static_cast<unsigned long long>(d.step));
+  e.stamp_s(d.t_s);
+  e.participant(d.participant);
+  e.reason(d.reason);
+  return e;
+}
+
+LostDrone FromMsg(const msg::LostEvent& e) {
+  return {e.drone(), static_cast<int>(e.seq()), e.stamp_s(), e.reason(), e.participant()};
+}
+
+msg::Trajectory ToTrajectory(int drone, std::uint64_t seq, unsigned round, const RoundReport& r,
+                             const std::vector<Vec3>& p_world) {
+  msg::Trajectory t;
+  t.drone(drone);
+  t.seq(seq);
+  t.round(round);
+  t.has_residual(r.has_residual);
+  t.residual(r.residual);
+  t.iterations(static_cast<unsigned>(r.iterations));
+  t.termination(ToMsg(r.termination));
+  t.p_world().reserve(p_world.size());
+  for (const Vec3& v : p_world) t.p_world().push_back(ToMsg(v));
+  return t;
+}
+
+bool FromTrajectory(const msg::Trajectory& m, int drones, int points, RoundReport* r,
+                    std::vector<Vec3>* p_world, std::string* why) {
+  if (m.drone() < 0 || m.drone() >= drones) return Fail(why, "drone " + Str(m.drone()) + " out of range");
+  if (static_cast<int>(m.p_world().size()) != points) {
+    return Fail(why, "trajectory of " + Str(static_cast<long long>(m.p_world().size())) +
+                         " points, expected " + Str(points));
+  }
+  Termination t;
+  if (!FromMsg(m.termination(), &t)) return Fail(why, "termination is no termination");
+  const bool diverging = m.has_residual() && !std::isfinite(m.residual());
+  if (!diverging && !AllFinite(m.p_world())) return Fail(why, "positions not finite");
+  r->has_residual = m.has_residual();
+  r->residual = m.residual();
+  r->iterations = static_cast<int>(m.iterations());
+  r->termination = t;
+  p_world->resize(m.p_world().size());
+  for (std::size_t k = 0; k < p_world->size(); ++k) (*p_world)[k] = FromMsg(m.p_world()[k]);
+  return true;
+}
+
+msg::Command ToCommand(int drone, std::uint64_t seq, double stamp_s, const Commitment& c,
+                       double relay_age_s, std::uint64_t rounds_received) {
+  msg::Command m;
+  m.drone(drone);
+  m.seq(seq);
+  m.stamp_s(stamp_s);
+  m.a_world().reserve(c.a_world.size());
+  for (const Vec3& a : c.a_world) m.a_world().push_back(ToMsg(a));
+  m.p_world().reserve(c.p_world.size());
+  for (const Vec3& p : c.p_world) m.p_world().push_back(ToMsg(p));
+  m.fallback(c.fallback);
+  m.solve_s(c.solve_s);
+  m.nash_gap(c.nash_gap);
+  m.relay_age_s(relay_age_s);
+  m.rounds_received(rounds_received);
+  return m;
+}
+
+bool FromCommand(const msg::Command& m, int drones, int period_steps, int points, Commitment* c,
+                 std::string* why) {
+  if (m.drone() < 0 || m.drone() >= drones) return Fail(why, "drone " + Str(m.drone()) + " out of range");
+  if (static_cast<int>(m.a_world().size()) != period_steps) {
+    return Fail(why, Str(static_cast<long long>(m.a_world().size())) + " accelerations, expected " +
+                         Str(period_steps));
+  }
+  if (static_cast<int>(m.p_world().size()) != points) {
+    return Fail(why, Str(static_cast<long long>(m.p_world().size())) + " plan positions, expected " +
+                         Str(points));
+  }
+  if (!AllFinite(m.a_world()) || !AllFinite(m.p_world())) return Fail(why, "plan not finite");
+  if (!std::isfinite(m.solve_s()) || m.solve_s() < 0) return Fail(why, "solve time not finite");
+  if (!std::isnan(m.nash_gap()) && !(m.nash_gap() >= 0.0)) return Fail(why, "Nash gap negative");
+  c->answered = true;
+  c->a_world.resize(m.a_world().size());
+  for (std::size_t k = 0; k < c->a_world.size(); ++k) c->a_world[k] = FromMsg(m.a_world()[k]);
+  c->p_world.resize(m.p_world().size());
+  for (std::size_t k = 0; k < c->p_world.size(); ++k) c->p_world[k] = FromMsg(m.p_world()[k]);
+  c->fallback = m.fallback();
+  c->solve_s = m.solve_s();
+  c->nash_gap = m.nash_gap();
+  return true;
+}
+
+namespace {
+msg::WorldCounts ToMsg(const WorldCounters& c) {
+  msg::WorldCounts m;
+  m.trajectories_received(c.trajectories_received);
+  m.commands_received(c.commands_received);
+  m.rounds_sent(c.rounds_sent);
+  m.predictions_relayed(c.predictions_relayed);
+  m.samples_dropped(c.samples_dropped);
+  m.startup_s(c.startup_s);
+  return m;
+}
+WorldCounters FromMsg(const msg::WorldCounts& m) {
+  return {m.trajectories_received(), m.commands_received(), m.rounds_sent(),
+          m.predictions_relayed(), m.samples_dropped(), m.startup_s()};
+}
+}  // namespace
+
+msg::Frame ToFrame(const StepView& v, bool comm_active, const WorldCounters& counters) {
+  msg::Frame f;
+  f.seq(static_cast<unsigned long long>(v.step));
+  f.stamp_s(v.t_s);
+  f.final_frame(false);
+  const int n = static_cast<int>(v.states.size());
+  f.states().reserve(n);
+  f.a_world().reserve(n);
+  for (int i = 0; i < n; ++i) {
+    f.states().push_back(ToMsg(i, v.states[i]));
+    f.a_world().push_back(ToMsg(v.accel[i]));
+  }
+  f.solve(ToMsg(*v.solve));
+  for (const LostDrone& d : v.lost_now) f.lost().push_back(ToMsg(d));
+  f.world(ToMsg(counters));
+  f.comm(ToMsg(comm_active, v.comm ? *v.comm : CommStats{}));
+  return f;
+}
+
+msg::Frame ToFinalFrame(int step, double t_s, std::span<const DroneState> states,
+                        bool comm_active, const CommStats& comm, const WorldCounters& counters) {
+  msg::Frame f;
+  f.seq(static_cast<unsigned long long>(step));
+  f.stamp_s(t_s);
+  f.final_frame(true);
+  for (int i = 0; i < static_cast<int>(states.size()); ++i) f.states().push_back(ToMsg(i, states[i]));
+  f.solve(ToMsg(SolveSummary{}));
+  f.world(ToMsg(counters));
+  f.comm(ToMsg(comm_active, comm));
+  return f;
+}
+
+bool FromFrame(const msg::Frame& m, int drones, FrameData* out, std::string* why) {
+  if (static_cast<int>(m.states().size()) != drones) {
+    return Fail(why, Str(static_cast<long long>(m.states().size())) + " states, expected " + Str(drones));
+  }
+  if (!m.final_frame() && static_cast<int>(m.a_world().size()) != drones) {
+    return Fail(why, Str(static_cast<long long>(m.a_world().size())) + " accelerations, expected " +
+                         Str(drones));
+  }
+  if (!std::isfinite(m.stamp_s())) return Fail(why, "time not finite");
+  out->seq = m.seq();
+  out->t_s = m.stamp_s();
+  out->final_frame = m.final_frame();
+  out->states.resize(drones);
+  for (int i = 0; i < drones; ++i) {
+    const msg::DroneState& s = m.states()[i];
+    if (s.drone() != i) return Fail(why, "state " + Str(i) + " is of drone " + Str(s.drone()));
+    if (!Finite(s.p_world()) || !Finite(s.v_world())) return Fail(why, "state of drone " + Str(i) + " not finite");
+    out->states[i] = FromMsg(s);
+  }
+  out->accel.clear();
+  if (!m.final_frame()) {
+    if (!AllFinite(m.a_world())) return Fail(why, "accelerations not finite");
+    for (const msg::Vec3& a : m.a_world()) out->accel.push_back(FromMsg(a));
+    if (!FromMsg(m.solve(), &out->solve, why)) return false;
+  }
+  out->lost.clear();
+  for (const msg::LostEvent& e : m.lost()) {
+    if (e.drone() < 0 || e.drone() >= drones) return Fail(why, "lost drone " + Str(e.drone()) + " out of range");
+    out->lost.push_back(FromMsg(e));
+  }
+  out->comm_active = m.comm().active();
+  if (!FromMsg(m.comm(), &out->comm, why)) return false;
+  out->counters = FromMsg(m.world());
+  return true;
+}
+
+int AppendLists(std::span<const int> drones, const std::vector<std::vector<OpponentView>>& lists,
+                msg::Negotiation* m) {
+  // Each distinct prediction once; the lists point at it by slot.
+  std::map<const std::vector<Vec3>*, int> slot_of;
+  const int before = static_cast<int>(m->predictions().size());
+  for (int i : drones) {
+    msg::NeighbourList nl;
+    nl.drone(i);
+    for (const OpponentView& o : lists[i]) {
+      auto [it, fresh] = slot_of.emplace(o.p_world, static_cast<int>(before + slot_of.size()));
+      if (fresh) {
+        msg::Prediction pr;
+        pr.drone(o.id);
+        pr.p_world().reserve(o.p_world->size());
+        for (const Vec3& v : *o.p_world) pr.p_world().push_back(ToMsg(v));
+        m->predictions().push_back(std::move(pr));
+      }
+      nl.ids().push_back(o.id);
+      nl.slots().push_back(it->second);
+    }
+    m->neighbours().push_back(std::move(nl));
+  }
+  return static_cast<int>(m->predictions().size()) - before;
+}
+
+bool FromNegotiation(const msg::Negotiation& m, int drones, int first, int end, int points,
+                     NegotiationData* out, std::string* why) {
+  if (!ValidAction(m.action())) return Fail(why, "action " + Str(static_cast<int>(m.action())) + " is no action");
+  if (!std::isfinite(m.relaxation()) || !std::isfinite(m.stamp_s())) return Fail(why, "relaxation or time not finite");
+  out->seq = m.seq();
+  out->stamp_s = m.stamp_s();
+  out->round = m.round();
+  out->action = m.action();
+  out->request.relaxation = m.relaxation();
+  out->joint_failed = m.joint_failed();
+  std::set<int> seen;
+  out->states.clear();
+  for (const msg::DroneState& s : m.states()) {
+    const int i = s.drone();
+    if (i < first || i >= end) return Fail(why, "state of drone " + Str(i) + ", not one of ours");
+    if (!seen.insert(i).second) return Fail(why, "two states of drone " + Str(i));
+    if (!Finite(s.p_world()) || !Finite(s.v_world())) return Fail(why, "state of drone " + Str(i) + " not finite");
+    out->states.emplace_back(i, FromMsg(s));
+  }
+  const bool may_diverge = m.action() == msg::ACTION_STOP && m.joint_failed();
+  out->predictions.resize(m.predictions().size());
+  for (std::size_t q = 0; q < m.predictions().size(); ++q) {
+    const msg::Prediction& pr = m.predictions()[q];
+    if (pr.drone() < 0 || pr.drone() >= drones) return Fail(why, "prediction of drone " + Str(pr.drone()) + " out of range");
+    if (static_cast<int>(pr.p_world().size()) != points) {
+      return Fail(why, "prediction of " + Str(static_cast<long long>(pr.p_world().size())) +
+                           " points, expected " + Str(points));
+    }
+    if (!may_diverge && !AllFinite(pr.p_world())) return Fail(why, "prediction of drone " + Str(pr.drone()) + " not finite");
+    std::vector<Vec3>& p = out->predictions[q];
+    p.resize(pr.p_world().size());
+    for (std::size_t k = 0; k < p.size(); ++k) p[k] = FromMsg(pr.p_world()[k]);
+  }
+  seen.clear();
+  out->lists.clear();
+  for (const msg::NeighbourList& nl : m.neighbours()) {
+    const int i = nl.drone();
+    if (i < first || i >= end) return Fail(why, "neighbours of drone " + Str(i) + ", not one of ours");
+    if (!seen.insert(i).second) return Fail(why, "two neighbour lists of drone " + Str(i));
+    if (nl.slots().size() != nl.ids().size()) return Fail(why, "neighbour list without a slot each");
+    std::vector<OpponentView> opponents;
+    int last = -1;
+    for (std::size_t q = 0; q < nl.ids().size(); ++q) {
+      const int j = nl.ids()[q];
+      const int slot = nl.slots()[q];
+      if (j < 0 || j >= drones || j == i || j <= last) return Fail(why, "neighbour " + Str(j) + " of drone " + Str(i) + " out of order or range");
+      if (slot < 0 || slot >= static_cast<int>(out->predictions.size())) return Fail(why, "prediction slot " + Str(slot) + " missing");
+      if (m.predictions()[slot].drone() != j) return Fail(why, "slot " + Str(slot) + " is not drone " + Str(j) + "'s");
+      last = j;
+      opponents.push_back({j, &out->predictions[slot]});
+    }
+    out->lists.emplace_back(i, std::move(opponents));
+  }
+  return true;
+}
+
+}  // namespace dronegame::dds

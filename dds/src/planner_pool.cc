@@ -1,0 +1,239 @@
+#include "dronegame/dds/planner_pool.h"
+
+#include <cstdio>
+
+
+namespace dronegame::dds {
+
+namespace {
+std::string SecondsText(double s) {
+  char b[32];
+  std::snprintf(b, sizeof b, "%g", s);
+  return b;
+}
+}  // namespace
+
+void SampleGate::Drop(const std::string& topic, const std::string& sender, const std::string& why) {
+  ++dropped_;
+  if (logged_.insert(topic + "|" + sender + "|" + why).second) {
+    std::fprintf(stderr, "%s: dropped a sample on %s from %s: %s (logged once)\n", process_.c_str(),
+                 topic.c_str(), sender.c_str(), why.c_str());
+  }
+}
+
+DdsPlannerPool::DdsPlannerPool(Node& node, const Layout& layout, int points, int period_steps,
+                               double period_s, double timeout_s, SampleGate* gate)
+    : layout_(layout),
+      n_(layout.drones),
+      points_(points),
+      period_steps_(period_steps),
+      period_s_(period_s),
+      timeout_s_(timeout_s),
+      gate_(gate),
+      traj_in_(node, kTrajectoryTopic, kControlReader),
+      command_in_(node, kCommandTopic, kControlReader) {
+  for (int p = 0; p < layout_.processes(); ++p) {
+    out_.push_back(std::make_unique<NegotiationWriter>(node, NegotiationTopic(p), kControlWriter));
+  }
+  plays_.assign(n_, false);
+  gone_.assign(layout_.processes(), false);
+  reports_.resize(n_);
+  commitments_.resize(n_);
+  predictions_.resize(n_);
+}
+
+bool DdsPlannerPool::Matched(std::string* missing) const {
+  const int P = layout_.processes();
+  int unmatched = 0;
+  for (const auto& w : out_) unmatched += w->matched() < 1;
+  if (unmatched == 0 && traj_in_.matched() >= P && command_in_.matched() >= P) return true;
+  if (missing) {
+    *missing = std::to_string(unmatched) + " negotiation topics unmatched, trajectory " +
+               std::to_string(traj_in_.matched()) + "/" + std::to_string(P) + ", command " +
+               std::to_string(command_in_.matched()) + "/" + std::to_string(P);
+  }
+  return false;
+}
+
+void DdsPlannerPool::Flush(double seconds) {
+  for (auto& w : out_) w->Flush(seconds);
+}
+
+msg::Negotiation DdsPlannerPool::Message(msg::Action action) const {
+  msg::Negotiation m;
+  m.seq(static_cast<unsigned long long>(step_));
+  m.stamp_s(step_ * period_s_);
+  m.round(round_);
+  m.action(action);
+  m.relaxation(0.0);
+  m.joint_failed(false);
+  return m;
+}
+
+void DdsPlannerPool::Send(int p, msg::Negotiation& m) {
+  out_[p]->Write(m);
+  ++counters_.rounds_sent;
+}
+
+void DdsPlannerPool::LoseProcess(int p, const std::string& reason) {
+  gone_[p] = true;
+  for (int i = layout_.first(p); i < layout_.end(p); ++i) {
+    if (plays_[i]) losses_.push_back({i, reason});
+    plays_[i] = false;
+  }
+}
+
+std::vector<PoolLoss> DdsPlannerPool::TakeLosses() {
+  std::vector<PoolLoss> out;
+  out.swap(losses_);
+  return out;
+}
+
+void DdsPlannerPool::CollectTrajectories(std::vector<char> expect) {
+  for (RoundReport& r : reports_) r = RoundReport{};
+  int missing = 0;
+  for (int i = 0; i < n_; ++i) {
+    expect[i] = expect[i] && plays_[i];
+    missing += expect[i];
+  }
+  const auto deadline = After(timeout_s_);
+  RoundReport r;
+  std::vector<Vec3> p;
+  while (missing > 0) {
+    Received<msg::Trajectory> t;
+    if (!traj_in_.Take(&t, deadline)) {
+      for (int i = 0; i < n_; ++i) {
+        if (expect[i] && !reports_[i].answered && plays_[i]) {
+          LoseProcess(layout_.process_of(i), "no trajectory for round " + std::to_string(round_) +
+                                                 " within " + SecondsText(timeout_s_) + " s");
+        }
+      }
+      return;
+    }
+    ++counters_.trajectories_received;
+    const msg::Trajectory& m = t.data;
+    std::string why;
+    if (!FromTrajectory(m, n_, points_, &r, &p, &why)) {
+      gate_->Drop(kTrajectoryTopic, "drone " + std::to_string(m.drone()), why);
+      continue;
+    }
+    const int i = m.drone();
+    // A late sample of a lost planner, or of an earlier round: not an answer.
+    if (!expect[i] || reports_[i].answered || m.seq() != static_cast<unsigned long long>(step_) ||
+        m.round() != round_) {
+      continue;
+    }
+    reports_[i] = r;
+    reports_[i].answered = true;
+    predictions_[i].swap(p);
+    --missing;
+  }
+}
+
+void DdsPlannerPool::Begin(int step, std::span<const DroneState> states,
+                           const std::vector<bool>& plays) {
+  step_ = step;
+  round_ = 0;
+  for (int i = 0; i < n_; ++i) {
+    plays_[i] = plays[i] && !gone_[layout_.process_of(i)];
+    commitments_[i].answered = false;
+  }
+  for (int p = 0; p < layout_.processes(); ++p) {
+    if (gone_[p]) continue;
+    msg::Negotiation m = Message(msg::ACTION_BEGIN);
+    for (int i = layout_.first(p); i < layout_.end(p); ++i) {
+      if (plays_[i]) m.states().push_back(ToMsg(i, states[i]));
+    }
+    Send(p, m);
+  }
+  CollectTrajectories(std::vector<char>(n_, 1));
+}
+
+void DdsPlannerPool::Play(std::span<const int> members,
+                          const std::vector<std::vector<OpponentView>>& neighbours,
+                          const RoundRequest& request) {
+  std::vector<char> marked(n_, 0);
+  for (int i : members) {
+    if (plays_[i]) marked[i] = 1;
+  }
+  std::vector<int> mine;
+  for (int p = 0; p < layout_.processes(); ++p) {
+    if (gone_[p]) continue;
+    mine.clear();
+    for (int i = layout_.first(p); i < layout_.end(p); ++i) {
+      if (marked[i]) mine.push_back(i);
+    }
+    if (mine.empty()) continue;  // only processes with a drone that plays this round
+    msg::Negotiation m = Message(msg::ACTION_ITERATE);
+    m.relaxation(request.relaxation);
+    counters_.predictions_relayed += AppendLists(mine, neighbours, &m);
+    Send(p, m);
+  }
+  ++round_;
+  CollectTrajectories(marked);
+}
+
+void DdsPlannerPool::Restart() {
+  for (int p = 0; p < layout_.processes(); ++p) {
+    if (gone_[p]) continue;
+    msg::Negotiation m = Message(msg::ACTION_RESTART);
+    Send(p, m);
+  }
+  ++round_;
+  std::vector<char> all(n_, 1);
+  CollectTrajectories(all);
+}
+
+void DdsPlannerPool::Stop(const StopRequest& request) {
+  std::vector<int> mine;
+  for (int p = 0; p < layout_.processes(); ++p) {
+    if (gone_[p]) continue;
+    msg::Negotiation m = Message(msg::ACTION_STOP);
+    m.joint_failed(request.joint_failed);
+    mine.clear();
+    for (int i = layout_.first(p); i < layout_.end(p); ++i) {
+      if (plays_[i] && request.gap_check && (*request.gap_check)[i]) mine.push_back(i);
+    }
+    counters_.predictions_relayed += AppendLists(mine, *request.gap_lists, &m);
+    Send(p, m);
+  }
+  // The commands of every playing drone.
+  int missing = 0;
+  for (int i = 0; i < n_; ++i) missing += plays_[i];
+  const auto deadline = After(timeout_s_);
+  Commitment c;
+  while (missing > 0) {
+    Received<msg::Command> in;
+    if (!command_in_.Take(&in, deadline)) {
+      for (int i = 0; i < n_; ++i) {
+        if (plays_[i] && !commitments_[i].answered) {
+          LoseProcess(layout_.process_of(i), "no command within " + SecondsText(timeout_s_) + " s");
+        }
+      }
+      return;
+    }
+    ++counters_.commands_received;
+    const msg::Command& m = in.data;
+    std::string why;
+    if (!FromCommand(m, n_, period_steps_, points_, &c, &why)) {
+      gate_->Drop(kCommandTopic, "drone " + std::to_string(m.drone()), why);
+      continue;
+    }
+    const int i = m.drone();
+    if (!plays_[i] || commitments_[i].answered || m.seq() != static_cast<unsigned long long>(step_)) continue;
+    commitments_[i] = std::move(c);
+    c = Commitment{};
+    --missing;
+  }
+}
+
+void DdsPlannerPool::End(int step) {
+  step_ = step;
+  for (int p = 0; p < layout_.processes(); ++p) {
+    if (gone_[p]) continue;
+    msg::Negotiation m = Message(msg::ACTION_END);
+    out_[p]->Write(m);
+  }
+}
+
+}  // namespace dronegame::dds

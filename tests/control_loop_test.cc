@@ -1,0 +1,241 @@
+// The control loop (core/control_loop.h) with fake planner pools, no DDS: planners that never
+// answer, answer NaN, answer for a drone that does not play, or crash mid-run; a pool that copies
+// every prediction as the DDS pool does; the toy second algorithm through the seam.
+#include "dronegame/core/control_loop.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <limits>
+
+#include "dronegame/core/error.h"
+#include "dronegame/core/planners.h"
+#include "dronegame/core/simulation.h"
+
+namespace dronegame {
+namespace {
+
+struct LoopCase {
+  GameParams game;
+  SolverOptions solver;
+  ControlOptions control;
+  SimOptions sim;
+  Scenario scenario;
+  LoopCase() {
+    game.accel_max_mps2 = 5.0;
+    sim.duration_s = 2.0;
+    ScenarioSpec s;
+    s.kind = ScenarioKind::kHeadOn;
+    s.drones = 6;
+    s.seed = 3;
+    s.min_separation_m = 0.3;
+    scenario = MakeScenario(s, GameParams{});
+    for (DroneSetup& d : scenario.drones) d.initial.p_world.x() *= 0.3;  // close enough to interact
+  }
+  std::vector<DesiredVelocity> Desired() const {
+    std::vector<DesiredVelocity> d;
+    for (const DroneSetup& x : scenario.drones) d.push_back(x.desired);
+    return d;
+  }
+};
+
+/// The in-memory planners with faults injected, as a pool of remote planners would show them.
+class FaultyPool final : public PlannerPool {
+ public:
+  FaultyPool(const LoopCase& s, const ControlOptions& control)
+      : setup_(MakePlannerSetup(s.game, s.solver, s.scenario.obstacles, control)),
+        inner_(PlannerFactory(AlgorithmOf(control), setup_), s.Desired(),
+               SubstepsPerPeriod(control, s.game), 1),
+        commitments_(s.scenario.drones.size()) {}
+  /// The planner of `drone` stops answering from `step` on (never: step 0).
+  void Silence(int drone, int step) { silent_ = drone, silent_from_ = step; }
+  /// `drone` commits a NaN acceleration from `step` on.
+  void CommitNaN(int drone, int step) { nan_ = drone, nan_from_ = step; }
+  /// A plan for `drone` arrives at every stop, whether it plays or not.
+  void Forge(int drone) { forged_ = drone; }
+
+  void Begin(int step, std::span<const DroneState> states, const std::vector<bool>& plays) override {
+    step_ = step;
+    inner_.Begin(step, states, plays);
+    if (silent_ >= 0 && step >= silent_from_ && plays[silent_] && !reported_) {
+      losses_.push_back({silent_, "never answered"});
+      reported_ = true;
+    }
+  }
+  void Play(std::span<const int> members, const std::vector<std::vector<OpponentView>>& neighbours,
+            const RoundRequest& request) override {
+    inner_.Play(members, neighbours, request);
+  }
+  void Restart() override { inner_.Restart(); }
+  void Stop(const StopRequest& request) override {
+    inner_.Stop(request);
+    for (std::size_t i = 0; i < commitments_.size(); ++i) commitments_[i] = inner_.commitment(static_cast<int>(i));
+    if (nan_ >= 0 && step_ >= nan_from_) commitments_[nan_].a_world[0].x() = std::nan("");
+    if (forged_ >= 0) {
+      Commitment& c = commitments_[forged_];
+      c.answered = true;
+      c.a_world.assign(setup_.shift, Vec3(4.0, 0.0, 0.0));
+      c.p_world.assign(setup_.game.steps() + 1, Vec3::Zero());
+    }
+  }
+  const RoundReport& report(int i) const override { return inner_.report(i); }
+  const Commitment& commitment(int i) const override { return commitments_[i]; }
+  const std::vector<Vec3>& prediction(int i) const override { return inner_.prediction(i); }
+  std::vector<PoolLoss> TakeLosses() override {
+    std::vector<PoolLoss> out;
+    out.swap(losses_);
+    return out;
+  }
+  std::string participant(int i) const override { return "fake-" + std::to_string(i); }
+
+ private:
+  PlannerSetup setup_;
+  InMemoryPool inner_;
+  int silent_ = -1, silent_from_ = 0, nan_ = -1, nan_from_ = 0, forged_ = -1, step_ = 0;
+  bool reported_ = false;
+  std::vector<PoolLoss> losses_;
+  std::vector<Commitment> commitments_;
+};
+
+class Trail final : public StepObserver {
+ public:
+  void OnStep(const StepView& v) override {
+    states.emplace_back(v.states.begin(), v.states.end());
+    for (const LostDrone& d : v.lost_now) lost.push_back(d);
+    nash_gap.push_back(v.solve->nash_gap);
+  }
+  std::vector<std::vector<DroneState>> states;
+  std::vector<LostDrone> lost;
+  std::vector<double> nash_gap;
+};
+
+bool AllFinite(const Trail& t) {
+  for (const auto& step : t.states) {
+    for (const DroneState& x : step) {
+      if (!x.p_world.allFinite() || !x.v_world.allFinite()) return false;
+    }
+  }
+  return true;
+}
+
+Trail Fly(const LoopCase& s, FaultyPool* pool, RunResult* result) {
+  ControlLoop loop(s.scenario, s.game, s.solver, s.control, s.sim, {}, pool);
+  Trail trail;
+  while (!loop.done()) loop.Step(&trail);
+  *result = loop.Result();
+  return trail;
+}
+
+void ExpectSame(const Trail& a, const Trail& b) {
+  ASSERT_EQ(a.states.size(), b.states.size());
+  for (std::size_t k = 0; k < a.states.size(); ++k) {
+    for (std::size_t i = 0; i < a.states[k].size(); ++i) {
+      EXPECT_EQ(a.states[k][i].p_world, b.states[k][i].p_world);
+      EXPECT_EQ(a.states[k][i].v_world, b.states[k][i].v_world);
+    }
+  }
+}
+
+TEST(ControlLoop, FaultFreePoolIsTheInProcessRun) {
+  const LoopCase s;
+  FaultyPool pool(s, s.control);
+  RunResult r;
+  const Trail a = Fly(s, &pool, &r);
+  EXPECT_TRUE(r.complete);
+  EXPECT_TRUE(r.lost.empty());
+  RunMetrics m(s.scenario, MetricsOptions{});
+  Trail b;
+  RunInProcess(s.scenario, s.game, s.solver, s.control, s.sim, &m, &b, nullptr);
+  ExpectSame(a, b);
+}
+
+TEST(ControlLoop, PlannerThatNeverAnswersIsLostAndItsDroneBrakesToHover) {
+  const LoopCase s;
+  FaultyPool pool(s, s.control);
+  pool.Silence(2, 0);
+  RunResult r;
+  const Trail t = Fly(s, &pool, &r);
+  EXPECT_TRUE(r.complete);
+  ASSERT_EQ(r.lost.size(), 1u);
+  EXPECT_EQ(r.lost[0].drone, 2);
+  EXPECT_EQ(r.lost[0].step, 0);
+  EXPECT_EQ(r.lost[0].reason, "never answered");
+  EXPECT_EQ(r.lost[0].participant, "fake-2");
+  ASSERT_EQ(t.lost.size(), 1u);  // the observer hears it once, at its step
+  EXPECT_TRUE(AllFinite(t));
+  EXPECT_LT(t.states.back()[2].v_world.norm(), 1e-9);  // braked to hover, and stays
+}
+
+TEST(ControlLoop, PlanThatIsNotFiniteIsNeverFlown) {
+  const LoopCase s;
+  FaultyPool pool(s, s.control);
+  pool.CommitNaN(4, 3);
+  RunResult r;
+  const Trail t = Fly(s, &pool, &r);
+  EXPECT_TRUE(r.complete);
+  ASSERT_EQ(r.lost.size(), 1u);
+  EXPECT_EQ(r.lost[0].drone, 4);
+  EXPECT_EQ(r.lost[0].step, 3);
+  EXPECT_EQ(r.lost[0].reason, "committed accelerations that are not finite");
+  EXPECT_TRUE(AllFinite(t));
+}
+
+TEST(ControlLoop, CrashMidRunLosesTheDroneFromThatStepOn) {
+  const LoopCase s;
+  FaultyPool pool(s, s.control);
+  pool.Silence(1, 7);
+  RunResult r;
+  const Trail t = Fly(s, &pool, &r);
+  EXPECT_TRUE(r.complete);
+  ASSERT_EQ(r.lost.size(), 1u);
+  EXPECT_EQ(r.lost[0].drone, 1);
+  EXPECT_EQ(r.lost[0].step, 7);
+  EXPECT_TRUE(AllFinite(t));
+  // Up to the crash the run is the fault-free one.
+  FaultyPool clean_pool(s, s.control);
+  RunResult clean;
+  const Trail c = Fly(s, &clean_pool, &clean);
+  for (int k = 0; k <= 7; ++k) EXPECT_EQ(t.states[k][1].p_world, c.states[k][1].p_world);
+  EXPECT_NE(t.states.back()[1].p_world, c.states.back()[1].p_world);
+}
+
+TEST(ControlLoop, AnswerForADroneThatDoesNotPlayChangesNothing) {
+  const LoopCase s;
+  FaultyPool lost_only(s, s.control);
+  lost_only.Silence(5, 0);
+  FaultyPool forged(s, s.control);
+  forged.Silence(5, 0);
+  forged.Forge(5);
+  RunResult ra, rb;
+  const Trail a = Fly(s, &lost_only, &ra);
+  const Trail b = Fly(s, &forged, &rb);
+  ExpectSame(a, b);
+  EXPECT_LT(b.states.back()[5].v_world.norm(), 1e-9);
+}
+
+TEST(ControlLoop, ToyAlgorithmThroughTheSeam) {
+  LoopCase s;
+  s.control.algorithm = "constant_velocity";
+  s.sim.duration_s = 6.0;
+  RunMetrics m(s.scenario, MetricsOptions{});
+  Trail t;
+  const RunResult r = RunInProcess(s.scenario, s.game, s.solver, s.control, s.sim, &m, &t, nullptr);
+  EXPECT_TRUE(r.complete);
+  // It reaches the desired speed along its direction and has no Nash gap.
+  for (std::size_t i = 0; i < s.scenario.drones.size(); ++i) {
+    const DroneSetup& d = s.scenario.drones[i];
+    const Vec3 v_des = d.desired.At(t.states.back()[i].p_world, s.game.v0_mps, s.game.arrival_radius_m);
+    EXPECT_LT((t.states.back()[i].v_world - v_des).norm(), 1e-2) << i;
+  }
+  EXPECT_TRUE(std::isnan(t.nash_gap.back()));
+}
+
+TEST(ControlLoop, UnknownAlgorithmIsBadInput) {
+  ControlOptions c;
+  c.algorithm = "orca2";
+  EXPECT_THROW(AlgorithmOf(c), InputError);
+  EXPECT_NE(PlannerAlgorithmNames().find("constant_velocity"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace dronegame

@@ -1,0 +1,320 @@
+// Every message <-> domain conversion (dds/convert.h) round-trips, through CDR as well, and every
+// class of malformed sample is refused with a reason (no DDS participant involved).
+#include "dronegame/dds/convert.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <limits>
+
+#include <fastrtps/rtps/common/SerializedPayload.h>
+
+namespace dronegame::dds {
+namespace {
+
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+/// Serialises and deserialises a message as DDS does.
+template <class PubSubType, class T>
+T ThroughCdr(T m) {
+  PubSubType type;
+  eprosima::fastrtps::rtps::SerializedPayload_t payload(type.getSerializedSizeProvider(&m)());
+  EXPECT_TRUE(type.serialize(&m, &payload));
+  T back;
+  EXPECT_TRUE(type.deserialize(&payload, &back));
+  return back;
+}
+
+std::vector<Vec3> Line(int points, double y) {
+  std::vector<Vec3> p;
+  for (int k = 0; k < points; ++k) p.emplace_back(0.1 * k, y, 1.0 + 1e-13 * k);
+  return p;
+}
+
+TEST(Convert, TerminationAndActionEnumsAreChecked) {
+  for (Termination t : {Termination::kConverged, Termination::kMaxIterations, Termination::kDiverged}) {
+    Termination back;
+    ASSERT_TRUE(FromMsg(ToMsg(t), &back));
+    EXPECT_EQ(back, t);
+  }
+  Termination out;
+  EXPECT_FALSE(FromMsg(static_cast<msg::Termination>(7), &out));
+  EXPECT_TRUE(ValidAction(msg::ACTION_END));
+  EXPECT_FALSE(ValidAction(static_cast<msg::Action>(9)));
+}
+
+TEST(Convert, TrajectoryRoundTrips) {
+  RoundReport r;
+  r.has_residual = true;
+  r.residual = 3.25e-7;
+  r.iterations = 4;
+  r.termination = Termination::kMaxIterations;
+  const std::vector<Vec3> p = Line(51, -0.5);
+  const msg::Trajectory m = ThroughCdr<msg::TrajectoryPubSubType>(ToTrajectory(7, 42, 3, r, p));
+  RoundReport back;
+  std::vector<Vec3> q;
+  std::string why;
+  ASSERT_TRUE(FromTrajectory(m, 10, 51, &back, &q, &why)) << why;
+  EXPECT_EQ(m.drone(), 7);
+  EXPECT_EQ(m.seq(), 42u);
+  EXPECT_EQ(m.round(), 3u);
+  EXPECT_TRUE(back.has_residual);
+  EXPECT_EQ(back.residual, r.residual);
+  EXPECT_EQ(back.iterations, 4);
+  EXPECT_EQ(back.termination, Termination::kMaxIterations);
+  EXPECT_EQ(q, p);  // bit for bit
+}
+
+TEST(Convert, MalformedTrajectoriesAreRefused) {
+  const std::vector<Vec3> p = Line(51, 0.0);
+  RoundReport r;
+  RoundReport out;
+  std::vector<Vec3> q;
+  std::string why;
+  EXPECT_FALSE(FromTrajectory(ToTrajectory(10, 0, 0, r, p), 10, 51, &out, &q, &why));  // id
+  EXPECT_NE(why.find("out of range"), std::string::npos);
+  EXPECT_FALSE(FromTrajectory(ToTrajectory(-1, 0, 0, r, p), 10, 51, &out, &q, &why));
+  EXPECT_FALSE(FromTrajectory(ToTrajectory(1, 0, 0, r, Line(50, 0.0)), 10, 51, &out, &q, &why));
+  EXPECT_NE(why.find("points"), std::string::npos);
+  std::vector<Vec3> bad = p;
+  bad[20].y() = kNaN;
+  EXPECT_FALSE(FromTrajectory(ToTrajectory(1, 0, 0, r, bad), 10, 51, &out, &q, &why));
+  EXPECT_NE(why.find("finite"), std::string::npos);
+  // A diverging paper iteration says so by its residual: then the positions may be anything.
+  r.has_residual = true;
+  r.residual = kInf;
+  EXPECT_TRUE(FromTrajectory(ToTrajectory(1, 0, 0, r, bad), 10, 51, &out, &q, &why));
+  msg::Trajectory e = ToTrajectory(1, 0, 0, RoundReport{}, p);
+  e.termination(static_cast<msg::Termination>(5));
+  EXPECT_FALSE(FromTrajectory(e, 10, 51, &out, &q, &why));
+}
+
+TEST(Convert, CommandRoundTripsAndMalformedOnesAreRefused) {
+  Commitment c;
+  c.a_world = {Vec3(0.5, -0.25, 0.0), Vec3(0.1, 0.2, 0.3)};
+  c.p_world = Line(51, 2.0);
+  c.fallback = true;
+  c.solve_s = 1.5e-4;
+  c.nash_gap = 2e-9;
+  const msg::Command m = ThroughCdr<msg::CommandPubSubType>(ToCommand(3, 9, 0.9, c, 0.01, 17));
+  Commitment back;
+  std::string why;
+  ASSERT_TRUE(FromCommand(m, 5, 2, 51, &back, &why)) << why;
+  EXPECT_TRUE(back.answered);
+  EXPECT_EQ(back.a_world, c.a_world);
+  EXPECT_EQ(back.p_world, c.p_world);
+  EXPECT_TRUE(back.fallback);
+  EXPECT_EQ(back.solve_s, c.solve_s);
+  EXPECT_EQ(back.nash_gap, c.nash_gap);
+  EXPECT_EQ(m.rounds_received(), 17u);
+  // Not asked for a gap: NaN is fine.
+  c.nash_gap = kNaN;
+  EXPECT_TRUE(FromCommand(ToCommand(3, 9, 0.9, c, 0.0, 0), 5, 2, 51, &back, &why));
+  EXPECT_FALSE(FromCommand(ToCommand(5, 9, 0.9, c, 0.0, 0), 5, 2, 51, &back, &why));  // id
+  EXPECT_FALSE(FromCommand(ToCommand(3, 9, 0.9, c, 0.0, 0), 5, 3, 51, &back, &why));  // size
+  EXPECT_FALSE(FromCommand(ToCommand(3, 9, 0.9, c, 0.0, 0), 5, 2, 50, &back, &why));
+  Commitment nan = c;
+  nan.a_world[1].z() = kNaN;
+  EXPECT_FALSE(FromCommand(ToCommand(3, 9, 0.9, nan, 0.0, 0), 5, 2, 51, &back, &why));
+  EXPECT_NE(why.find("finite"), std::string::npos);
+  Commitment neg = c;
+  neg.nash_gap = -1.0;
+  EXPECT_FALSE(FromCommand(ToCommand(3, 9, 0.9, neg, 0.0, 0), 5, 2, 51, &back, &why));
+  Commitment slow = c;
+  slow.solve_s = kInf;
+  EXPECT_FALSE(FromCommand(ToCommand(3, 9, 0.9, slow, 0.0, 0), 5, 2, 51, &back, &why));
+}
+
+TEST(Convert, FrameRoundTripsEverythingTheMonitorReads) {
+  const std::vector<DroneState> states = {{Vec3(1, 2, 3), Vec3(0.1, 0, 0)}, {Vec3(-1, 0, 1), Vec3(0, 0.2, 0)}};
+  const std::vector<Vec3> accel = {Vec3(0.3, 0, 0), Vec3(0, -0.3, 0)};
+  SolveSummary s;
+  s.termination = Termination::kDiverged;
+  s.iterations = 12;
+  s.attempts = 3;
+  s.residual = kInf;
+  s.relaxation = 0.005;
+  s.fallback = true;
+  s.seconds = 0.25;
+  s.unconverged_drones = 1;
+  s.diverged_drones = 2;
+  s.max_drone_solve_s = 0.1;
+  s.mean_drone_solve_s = 0.05;
+  s.nash_gap = 1e-3;
+  s.gap_unconverged_drones = 1;
+  s.sweeps = 4;
+  s.colours = 3;
+  CommStats c;
+  c.sent = 10;
+  c.delivered = 8;
+  c.dropped = 2;
+  c.age_sum_s = 0.7;
+  c.age_histogram[2] = 5;
+  c.classes.push_back({0, 1, 5, 4, 1, 2});
+  c.classes.push_back({1, 0, 5, 4, 1, 0});
+  const std::vector<LostDrone> lost = {{1, 4, 0.4, "crash (comm.crash)", "planner-1"}};
+  StepView v{4, 0.4, states, accel, &s, {}, &c, {}, lost};
+  WorldCounters w{100, 20, 50, 300, 2, 1.5};
+  const msg::Frame m = ThroughCdr<msg::FramePubSubType>(ToFrame(v, true, w));
+  FrameData f;
+  std::string why;
+  ASSERT_TRUE(FromFrame(m, 2, &f, &why)) << why;
+  EXPECT_EQ(f.seq, 4u);
+  EXPECT_EQ(f.t_s, 0.4);
+  EXPECT_FALSE(f.final_frame);
+  ASSERT_EQ(f.states.size(), 2u);
+  EXPECT_EQ(f.states[1].p_world, states[1].p_world);
+  EXPECT_EQ(f.states[1].v_world, states[1].v_world);
+  EXPECT_EQ(f.accel, accel);
+  EXPECT_EQ(f.solve.termination, s.termination);
+  EXPECT_EQ(f.solve.iterations, 12);
+  EXPECT_EQ(f.solve.attempts, 3);
+  EXPECT_EQ(f.solve.residual, kInf);
+  EXPECT_EQ(f.solve.relaxation, 0.005);
+  EXPECT_TRUE(f.solve.fallback);
+  EXPECT_EQ(f.solve.seconds, 0.25);
+  EXPECT_EQ(f.solve.unconverged_drones, 1);
+  EXPECT_EQ(f.solve.diverged_drones, 2);
+  EXPECT_EQ(f.solve.max_drone_solve_s, 0.1);
+  EXPECT_EQ(f.solve.mean_drone_solve_s, 0.05);
+  EXPECT_EQ(f.solve.nash_gap, 1e-3);
+  EXPECT_EQ(f.solve.gap_unconverged_drones, 1);
+  EXPECT_EQ(f.solve.sweeps, 4);
+  EXPECT_EQ(f.solve.colours, 3);
+  ASSERT_EQ(f.lost.size(), 1u);
+  EXPECT_EQ(f.lost[0].drone, 1);
+  EXPECT_EQ(f.lost[0].step, 4);
+  EXPECT_EQ(f.lost[0].reason, "crash (comm.crash)");
+  EXPECT_EQ(f.lost[0].participant, "planner-1");
+  EXPECT_TRUE(f.comm_active);
+  EXPECT_EQ(f.comm.sent, 10);
+  EXPECT_EQ(f.comm.dropped, 2);
+  EXPECT_EQ(f.comm.age_sum_s, 0.7);
+  EXPECT_EQ(f.comm.age_histogram, c.age_histogram);
+  ASSERT_EQ(f.comm.classes.size(), 2u);
+  EXPECT_EQ(f.comm.classes[0].from_group, 0);
+  EXPECT_EQ(f.comm.classes[0].to_group, 1);
+  EXPECT_EQ(f.comm.classes[0].delayed, 2);
+  EXPECT_EQ(f.comm.classes[1].from_group, 1);
+  EXPECT_EQ(f.counters.trajectories_received, 100u);
+  EXPECT_EQ(f.counters.samples_dropped, 2u);
+  EXPECT_EQ(f.counters.startup_s, 1.5);
+
+  const msg::Frame last = ThroughCdr<msg::FramePubSubType>(ToFinalFrame(5, 0.5, states, true, c, w));
+  ASSERT_TRUE(FromFrame(last, 2, &f, &why)) << why;
+  EXPECT_TRUE(f.final_frame);
+  EXPECT_EQ(f.seq, 5u);
+  EXPECT_EQ(f.comm.sent, 10);
+}
+
+TEST(Convert, MalformedFramesAreRefused) {
+  const std::vector<DroneState> states = {{Vec3(1, 2, 3), Vec3::Zero()}, {Vec3(-1, 0, 1), Vec3::Zero()}};
+  const std::vector<Vec3> accel = {Vec3::Zero(), Vec3::Zero()};
+  SolveSummary s;
+  s.residual = 0.0;
+  StepView v{0, 0.0, states, accel, &s, {}, nullptr, {}, {}};
+  FrameData f;
+  std::string why;
+  ASSERT_TRUE(FromFrame(ToFrame(v, false, {}), 2, &f, &why)) << why;
+  EXPECT_FALSE(FromFrame(ToFrame(v, false, {}), 3, &f, &why));  // drone count
+  msg::Frame m = ToFrame(v, false, {});
+  m.states()[1].drone(0);
+  EXPECT_FALSE(FromFrame(m, 2, &f, &why));  // ids out of order
+  m = ToFrame(v, false, {});
+  m.states()[0].p_world().x(kNaN);
+  EXPECT_FALSE(FromFrame(m, 2, &f, &why));
+  m = ToFrame(v, false, {});
+  m.solve().termination(static_cast<msg::Termination>(3));
+  EXPECT_FALSE(FromFrame(m, 2, &f, &why));
+  m = ToFrame(v, false, {});
+  m.comm().age_histogram().pop_back();
+  EXPECT_FALSE(FromFrame(m, 2, &f, &why));
+  m = ToFrame(v, false, {});
+  msg::LostEvent e;
+  e.drone(9);
+  m.lost().push_back(e);
+  EXPECT_FALSE(FromFrame(m, 2, &f, &why));
+}
+
+TEST(Convert, NegotiationListsRoundTripAndMalformedOnesAreRefused) {
+  // Drone 2 and 3 of a 6-drone run live in this process ([2, 4)); 2 sees 1 and 5, 3 sees 5 (the
+  // same prediction of 5, sent once).
+  const std::vector<Vec3> p1 = Line(11, 1.0), p5 = Line(11, 5.0);
+  std::vector<std::vector<OpponentView>> lists(6);
+  lists[2] = {{1, &p1}, {5, &p5}};
+  lists[3] = {{5, &p5}};
+  msg::Negotiation m;
+  m.seq(3);
+  m.stamp_s(0.3);
+  m.round(2);
+  m.action(msg::ACTION_ITERATE);
+  m.relaxation(0.02);
+  const std::vector<int> ours = {2, 3};
+  EXPECT_EQ(AppendLists(ours, lists, &m), 2);  // two distinct predictions
+  m.states().push_back(ToMsg(3, DroneState{Vec3(1, 1, 1), Vec3(0, 1, 0)}));
+  const msg::Negotiation back = ThroughCdr<msg::NegotiationPubSubType>(m);
+  NegotiationData d;
+  std::string why;
+  ASSERT_TRUE(FromNegotiation(back, 6, 2, 4, 11, &d, &why)) << why;
+  EXPECT_EQ(d.seq, 3u);
+  EXPECT_EQ(d.round, 2u);
+  EXPECT_EQ(d.action, msg::ACTION_ITERATE);
+  EXPECT_EQ(d.request.relaxation, 0.02);
+  ASSERT_EQ(d.states.size(), 1u);
+  EXPECT_EQ(d.states[0].first, 3);
+  EXPECT_EQ(d.states[0].second.v_world, Vec3(0, 1, 0));
+  ASSERT_EQ(d.lists.size(), 2u);
+  EXPECT_EQ(d.lists[0].first, 2);
+  ASSERT_EQ(d.lists[0].second.size(), 2u);
+  EXPECT_EQ(d.lists[0].second[0].id, 1);
+  EXPECT_EQ(*d.lists[0].second[0].p_world, p1);
+  EXPECT_EQ(*d.lists[0].second[1].p_world, p5);
+  EXPECT_EQ(d.lists[1].second[0].p_world, d.lists[0].second[1].p_world);  // one copy of 5's
+
+  auto refused = [&](msg::Negotiation bad, const char* what) {
+    EXPECT_FALSE(FromNegotiation(bad, 6, 2, 4, 11, &d, &why)) << what;
+  };
+  msg::Negotiation bad = back;
+  bad.states()[0].drone(4);
+  refused(bad, "a state of a drone another process hosts");
+  bad = back;
+  bad.neighbours()[0].drone(0);
+  refused(bad, "a list for a drone another process hosts");
+  bad = back;
+  bad.neighbours()[0].slots()[1] = 7;
+  refused(bad, "a slot naming no prediction");
+  bad = back;
+  bad.neighbours()[0].ids()[0] = 2;
+  refused(bad, "a drone its own neighbour");
+  bad = back;
+  bad.neighbours()[0].ids()[0] = 6;
+  refused(bad, "a neighbour out of range");
+  bad = back;
+  bad.neighbours()[0].slots().pop_back();
+  refused(bad, "a list without a slot each");
+  bad = back;
+  bad.predictions()[0].p_world().pop_back();
+  refused(bad, "a prediction of the wrong length");
+  bad = back;
+  bad.predictions()[1].p_world()[3].z(kNaN);
+  refused(bad, "a prediction that is not finite");
+  bad = back;
+  bad.states()[0].v_world().x(kInf);
+  refused(bad, "a state that is not finite");
+  bad = back;
+  bad.action(static_cast<msg::Action>(11));
+  refused(bad, "no action");
+  bad = back;
+  bad.neighbours().push_back(bad.neighbours()[0]);
+  refused(bad, "two lists of one drone");
+  // The stop of a failed joint iteration may carry the diverged predictions.
+  msg::Negotiation stop = back;
+  stop.action(msg::ACTION_STOP);
+  stop.joint_failed(true);
+  stop.predictions()[1].p_world()[3].z(kNaN);
+  EXPECT_TRUE(FromNegotiation(stop, 6, 2, 4, 11, &d, &why)) << why;
+}
+
+}  // namespace
+}  // namespace dronegame::dds

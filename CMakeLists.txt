@@ -47,6 +47,17 @@ add_subdirectory(planner)
 add_subdirectory(monitor)
 add_subdirectory(app)
 
+# `cmake --install build --prefix P`: a relocatable tree. The binaries find their data relative
+# to their own directory (P/bin -> P/share/dronegame: DDS profiles, plot and view helpers, the
+# viewer's assets), so P can be moved or copied anywhere; P/share/dronegame/configs holds the
+# shipped scenarios and sweeps.
+install(TARGETS dronegame dronegame-world dronegame-planner dronegame-monitor RUNTIME DESTINATION bin)
+install(DIRECTORY ${CMAKE_BINARY_DIR}/share/dronegame DESTINATION share)
+install(DIRECTORY ${CMAKE_SOURCE_DIR}/configs/ DESTINATION share/dronegame/configs)
+install(FILES ${CMAKE_SOURCE_DIR}/docs/method.md ${CMAKE_SOURCE_DIR}/docs/config.md
+  ${CMAKE_SOURCE_DIR}/docs/outputs.md ${CMAKE_SOURCE_DIR}/docs/distributed.md
+  ${CMAKE_SOURCE_DIR}/docs/comm.md DESTINATION share/doc/dronegame)
+
 include(CTest)
 if(BUILD_TESTING)
   add_subdirectory(tests)

@@ -40,6 +40,7 @@ constexpr int kMaxParticipantsPerDomain = 115;
 struct Child {
   std::string name;
   std::string log;
+  std::string binary;  // the executable started
   pid_t pid = -1;
   bool running = false;
   int status = 0;  // waitpid status once ended
@@ -217,6 +218,7 @@ class Launcher {
     Child c;
     c.name = name;
     c.log = out + "/logs/" + name + ".log";
+    c.binary = exe;
     c.planner = planner;
     c.pid = Spawn(exe, args, c.log);
     c.running = true;
@@ -381,20 +383,21 @@ class Launcher {
 
   /// DIR/logs/processes.csv: what each process was and cost (the scaling benchmark reads it).
   void WriteProcessTable(const std::string& out) {
-    std::string t = "name,pid,end,cpu_s,max_rss_kb\n";
+    std::string t = "name,pid,end,cpu_s,max_rss_kb,binary\n";
     rusage self{};
     ::getrusage(RUSAGE_SELF, &self);
     Child me;
     me.name = dds::kLauncherName;
     me.pid = ::getpid();
+    me.binary = dds::ExecutableDir() + "/dronegame";
     Ended(me, 0, self);
     std::vector<Child> all = children_;
     all.push_back(me);
     for (const Child& c : all) {
       char line[256];
-      std::snprintf(line, sizeof(line), "%s,%d,%s,%.3f,%ld\n", c.name.c_str(), static_cast<int>(c.pid),
+      std::snprintf(line, sizeof(line), "%s,%d,%s,%.3f,%ld,", c.name.c_str(), static_cast<int>(c.pid),
                     c.name == dds::kLauncherName ? "running" : c.How().c_str(), c.cpu_s, c.max_rss_kb);
-      t += line;
+      t += line + c.binary + "\n";
     }
     WriteFile(out + "/logs/processes.csv", t);
   }

@@ -37,6 +37,10 @@ set_tests_properties(plot PROPERTIES TIMEOUT 300)
 add_test(NAME viewer COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/viewer_test.py $<TARGET_FILE:dronegame> ${CMAKE_SOURCE_DIR})
 set_tests_properties(viewer PROPERTIES TIMEOUT 300 SKIP_RETURN_CODE 77)
 
+# cmake --install gives a relocatable prefix that runs from anywhere.
+add_test(NAME install COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/install_test.sh ${CMAKE_BINARY_DIR} ${CMAKE_SOURCE_DIR})
+set_tests_properties(install PROPERTIES LABELS distributed)
+
 # docker/: the compose file and its profile, checked without a Docker engine.
 add_test(NAME docker_compose COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/docker_compose_test.py ${CMAKE_SOURCE_DIR})
 

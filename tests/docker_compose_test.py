@@ -67,6 +67,9 @@ check(all(a.startswith(subnet.rsplit(".", 1)[0] + ".") for a in addr.values()), 
 docker = open(os.path.join(src, "docker/Dockerfile")).read()
 check(docker.startswith("# ") and "FROM debian:12" in docker, "Dockerfile must build on Debian 12")
 check("bash scripts/build.sh" in docker, "Dockerfile must build with scripts/build.sh")
+check("cmake --install build --prefix /opt/dronegame" in docker and "PATH=/opt/dronegame/bin" in docker,
+      "the image must run the installed prefix")
+check(os.path.isfile(os.path.join(src, "configs", "headon.yaml")), "setup's config is installed from configs/")
 check("install-deps.sh" in open(os.path.join(src, "scripts/build.sh")).read(), "build.sh installs")
 check(services["setup"]["build"]["dockerfile"] == "docker/Dockerfile", "setup builds docker/Dockerfile")
 

@@ -64,58 +64,161 @@ double LaneIndex(std::span<const Vec2> points, std::span<const int> labels) {
   return f0 < 1.0 ? (f - f0) / (1.0 - f0) : std::nan("");
 }
 
-RunMetrics::RunMetrics(const Scenario& scenario, const MetricsOptions& options)
-    : scenario_(scenario),
-      min_distance_m_(kInf),
-      min_between_groups_m_(kInf),
-      min_obstacle_m_(kInf),
-      options_(options) {
-  DG_CHECK(options.flow_window_s > 0.0 && options.flow_region_m > 0.0 && options.lane_window_s > 0.0 &&
-               options.flow_cells >= 1,
-           "metrics: flow window, flow region and lane window must be > 0, flow cells >= 1");
-  const std::size_t n = scenario.drones.size();
-  for (const DroneSetup& d : scenario.drones) groups_ = std::max(groups_, d.group + 1);
-  drones_.resize(n);
-  crossing_of_.assign(n, -1);
-  for (std::size_t i = 0; i < n; ++i) {
-    const DroneSetup& d = scenario.drones[i];
-    DroneFigures& f = drones_[i];
+// ---------------------------------------------------------------------------------------------
+// MotionAccumulator
+
+MotionAccumulator::MotionAccumulator(std::vector<DroneSetup> drones)
+    : setups_(std::move(drones)), min_distance_m_(kInf), min_between_groups_m_(kInf) {
+  drones_.resize(setups_.size());
+  for (DroneFigures& f : drones_) {
     f.min_distance_m = kInf;
     f.min_obstacle_distance_m = kInf;
-    const double c0 = PlaneCoordinate(d, d.initial.p_world);
-    const double along = options.v0_mps * std::abs(d.desired.UnitAt(d.initial.p_world)[d.plane_axis]);
-    f.straight_time_s = c0 < 0.0 && along > 0.0 ? -c0 / along : std::nan("");
-    f.free_flight_time_s = f.straight_time_s;
   }
 }
 
-void RunMetrics::ObserveSeparation(double t_s, std::span<const DroneState> states) {
+void MotionAccumulator::Observe(double t_s, std::span<const DroneState> states,
+                                const std::vector<DroneState>* prev, InstantFigures* now) {
   const int n = static_cast<int>(states.size());
-  const double s = options_.separation_m;
+  double d2_min = kInf, d2_between = kInf;
+  double speed_sum = 0.0, speed_min = kInf, speed_desired_sum = 0.0;
+  d2_drone_.assign(n, kInf);
+  for (int i = 0; i < n; ++i) {
+    const Vec3& pi = states[i].p_world;
+    for (int j = i + 1; j < n; ++j) {
+      const double d2 = (states[j].p_world - pi).squaredNorm();
+      d2_drone_[i] = std::min(d2_drone_[i], d2);
+      d2_drone_[j] = std::min(d2_drone_[j], d2);
+      if (d2 < d2_min) {
+        d2_min = d2;
+        if (d2 < min_distance_m_ * min_distance_m_) {
+          min_distance_m_ = std::sqrt(d2);
+          min_distance_time_s_ = t_s;
+          min_pair_ = {i, j};
+        }
+      }
+      if (setups_[i].group != setups_[j].group) d2_between = std::min(d2_between, d2);
+    }
+    DroneFigures& f = drones_[i];
+    const double along = states[i].v_world.dot(setups_[i].desired.UnitAt(pi));
+    speed_sum_ += along;
+    ++speed_count_;
+    speed_desired_sum += along;
+    const double speed = states[i].v_world.norm();
+    speed_sum += speed;
+    speed_min = std::min(speed_min, speed);
+    f.speed_desired_sum += along;
+    ++f.samples;
+    if (prev) f.path_length_m += (pi - (*prev)[i].p_world).norm();
+  }
+  for (int i = 0; i < n; ++i) drones_[i].min_distance_m = std::min(drones_[i].min_distance_m, std::sqrt(d2_drone_[i]));
+  min_between_groups_m_ = std::min(min_between_groups_m_, std::sqrt(d2_between));
+  const double nan = std::nan("");
+  now->min_distance_m = n >= 2 ? std::sqrt(d2_min) : nan;
+  now->min_distance_between_groups_m = std::isfinite(d2_between) ? std::sqrt(d2_between) : nan;
+  now->mean_speed_mps = n ? speed_sum / n : nan;
+  now->min_speed_mps = n ? speed_min : nan;
+  now->mean_speed_desired_mps = n ? speed_desired_sum / n : nan;
+}
+
+double MotionAccumulator::avg_speed_desired_mps() const {
+  return speed_count_ ? speed_sum_ / static_cast<double>(speed_count_) : 0.0;
+}
+
+// ---------------------------------------------------------------------------------------------
+// ObstacleAccumulator
+
+ObstacleAccumulator::ObstacleAccumulator(Obstacles obstacles, double clearance_m, int drones)
+    : obstacles_(std::move(obstacles)), clearance_m_(clearance_m), min_obstacle_m_(kInf),
+      drone_min_(drones, kInf) {}
+
+void ObstacleAccumulator::Observe(double t_s, std::span<const DroneState> states, bool has_prev,
+                                  double prev_t_s, InstantFigures* now) {
+  closed_now_.clear();
+  const int n = static_cast<int>(states.size());
+  double obstacle_min = kInf;
+  if (!obstacles_.empty()) {
+    for (int i = 0; i < n; ++i) {
+      const double o = obstacles_.MinSignedDistance(states[i].p_world);
+      obstacle_min = std::min(obstacle_min, o);
+      drone_min_[i] = std::min(drone_min_[i], o);
+    }
+  }
+  min_obstacle_m_ = std::min(min_obstacle_m_, obstacle_min);
+  now->min_obstacle_distance_m = std::isfinite(obstacle_min) ? obstacle_min : std::nan("");
+  const int m = obstacles_.count();
+  if (m == 0) return;
+  const double clear = clearance_m_;
+  if (d_.empty()) {
+    d_.assign(static_cast<std::size_t>(n) * m, kInf);
+    open_.assign(static_cast<std::size_t>(n) * m, -1);
+  }
+  // Where the signed distance, linear between the last instant and this one, equals the clearance.
+  auto cross = [&](double d0, double d1) {
+    return has_prev && d1 != d0 ? prev_t_s + (clear - d0) / (d1 - d0) * (t_s - prev_t_s) : t_s;
+  };
+  for (int i = 0; i < n; ++i) {
+    for (int k = 0; k < m; ++k) {
+      const std::size_t q = static_cast<std::size_t>(i) * m + k;
+      const double d = obstacles_.SignedDistanceTo(k, states[i].p_world);
+      const double before = d_[q];
+      d_[q] = d;
+      int& open = open_[q];
+      if (open < 0 && d < clear) {
+        open = static_cast<int>(events_.size());
+        const double start = std::isfinite(before) ? cross(before, d) : t_s;
+        events_.push_back({i, k, start, t_s, d, t_s, true});
+      } else if (open >= 0) {
+        ObstacleEvent& e = events_[open];
+        if (d < clear) {
+          e.end_s = t_s;
+          if (d < e.min_distance_m) {
+            e.min_distance_m = d;
+            e.min_time_s = t_s;
+          }
+        } else {
+          e.end_s = cross(before, d);
+          e.open = false;
+          closed_now_.push_back(open);
+          open = -1;
+        }
+      }
+    }
+  }
+}
+
+// ---------------------------------------------------------------------------------------------
+// SeparationAccumulator
+
+void SeparationAccumulator::Observe(double t_s, std::span<const DroneState> states,
+                                    const std::vector<DroneState>* prev, double prev_t_s) {
+  closed_now_.clear();
+  if (!(s_ > 0.0)) return;
+  const int n = static_cast<int>(states.size());
+  const double s = s_;
   auto key = [n](int i, int j) { return static_cast<long long>(i) * n + j; };
-  if (!has_prev_) {  // the first instant: pairs already too close open events at t
+  if (!prev) {  // the first instant: pairs already too close open events at t
     for (int i = 0; i < n; ++i) {
       for (int j = i + 1; j < n; ++j) {
         const double d = (states[j].p_world - states[i].p_world).norm();
         if (d < s) {
-          open_events_[key(i, j)] = static_cast<int>(events_.size());
+          open_[key(i, j)] = static_cast<int>(events_.size());
           events_.push_back({i, j, t_s, t_s, d, t_s, true});
         }
       }
     }
     return;
   }
-  const double t0 = prev_t_, dt = t_s - prev_t_;
+  const double t0 = prev_t_s, dt = t_s - prev_t_s;
   for (int i = 0; i < n; ++i) {
     for (int j = i + 1; j < n; ++j) {
-      const Vec3 r0 = prev_[j].p_world - prev_[i].p_world;
+      const Vec3 r0 = (*prev)[j].p_world - (*prev)[i].p_world;
       const Vec3 r1 = states[j].p_world - states[i].p_world;
       const Vec3 dr = r1 - r0;
       // |r0| - |dr| bounds the distance over the interval from below: most pairs stop here,
       // before the lookup (an open pair is closer than s at the interval's start, so never).
       if (r0.norm() - dr.norm() >= s) continue;
-      const auto it = open_events_.find(key(i, j));
-      const bool was_open = it != open_events_.end();
+      const auto it = open_.find(key(i, j));
+      const bool was_open = it != open_.end();
       // d^2(u) = a u^2 + 2 b u + c on u in [0, 1]
       const double a = dr.squaredNorm(), b = r0.dot(dr), c = r0.squaredNorm();
       const double u_min = a > 0.0 ? std::clamp(-b / a, 0.0, 1.0) : 0.0;
@@ -130,7 +233,7 @@ void RunMetrics::ObserveSeparation(double t_s, std::span<const DroneState> state
       if (e < 0) {
         e = static_cast<int>(events_.size());
         events_.push_back({i, j, t0 + dt * std::clamp(u_in, 0.0, 1.0), 0.0, kInf, 0.0, true});
-        open_events_[key(i, j)] = e;
+        open_[key(i, j)] = e;
       }
       SeparationEvent& ev = events_[e];
       if (d_min < ev.min_distance_m) {
@@ -140,7 +243,7 @@ void RunMetrics::ObserveSeparation(double t_s, std::span<const DroneState> state
       if (r1.norm() >= s) {  // out again within this interval
         ev.end_s = t0 + dt * std::clamp(u_out, 0.0, 1.0);
         ev.open = false;
-        open_events_.erase(key(i, j));
+        open_.erase(key(i, j));
         closed_now_.push_back(e);
       } else {
         ev.end_s = t_s;
@@ -149,159 +252,64 @@ void RunMetrics::ObserveSeparation(double t_s, std::span<const DroneState> state
   }
 }
 
-void RunMetrics::Observe(double t_s, std::span<const DroneState> states) {
-  const int n = static_cast<int>(states.size());
-  DG_CHECK(n == static_cast<int>(scenario_.drones.size()), "state count mismatch");
-  ++samples_;
-  closed_now_.clear();
-  InstantFigures& now = instant_;
-  now = InstantFigures{};
-  now.t_s = t_s;
-  double d2_min = kInf, d2_between = kInf, obstacle_min = kInf;
-  double speed_sum = 0.0, speed_min = kInf, speed_desired_sum = 0.0;
-  std::vector<double> d2_drone(n, kInf);
-  for (int i = 0; i < n; ++i) {
-    const Vec3& pi = states[i].p_world;
-    for (int j = i + 1; j < n; ++j) {
-      const double d2 = (states[j].p_world - pi).squaredNorm();
-      d2_drone[i] = std::min(d2_drone[i], d2);
-      d2_drone[j] = std::min(d2_drone[j], d2);
-      if (d2 < d2_min) {
-        d2_min = d2;
-        if (d2 < min_distance_m_ * min_distance_m_) {
-          min_distance_m_ = std::sqrt(d2);
-          min_distance_time_s_ = t_s;
-          min_pair_ = {i, j};
-        }
-      }
-      if (scenario_.drones[i].group != scenario_.drones[j].group) d2_between = std::min(d2_between, d2);
-    }
-    DroneFigures& f = drones_[i];
-    if (!scenario_.obstacles.empty()) {
-      const double o = scenario_.obstacles.MinSignedDistance(pi);
-      obstacle_min = std::min(obstacle_min, o);
-      f.min_obstacle_distance_m = std::min(f.min_obstacle_distance_m, o);
-    }
-    const DroneSetup& d = scenario_.drones[i];
-    const double along = states[i].v_world.dot(d.desired.UnitAt(pi));
-    speed_sum_ += along;
-    ++speed_count_;
-    speed_desired_sum += along;
-    const double speed = states[i].v_world.norm();
-    speed_sum += speed;
-    speed_min = std::min(speed_min, speed);
-    f.speed_desired_sum += along;
-    ++f.samples;
-    if (has_prev_) f.path_length_m += (pi - prev_[i].p_world).norm();
-  }
-  for (int i = 0; i < n; ++i) drones_[i].min_distance_m = std::min(drones_[i].min_distance_m, std::sqrt(d2_drone[i]));
-  min_between_groups_m_ = std::min(min_between_groups_m_, std::sqrt(d2_between));
-  min_obstacle_m_ = std::min(min_obstacle_m_, obstacle_min);
-  const double nan = std::nan("");
-  now.min_distance_m = n >= 2 ? std::sqrt(d2_min) : nan;
-  now.min_distance_between_groups_m = std::isfinite(d2_between) ? std::sqrt(d2_between) : nan;
-  now.min_obstacle_distance_m = std::isfinite(obstacle_min) ? obstacle_min : nan;
-  now.mean_speed_mps = n ? speed_sum / n : nan;
-  now.min_speed_mps = n ? speed_min : nan;
-  now.mean_speed_desired_mps = n ? speed_desired_sum / n : nan;
-  if (options_.separation_m > 0.0) ObserveSeparation(t_s, states);
-  ObserveObstacles(t_s, states);
-  now.separation_open = static_cast<int>(open_events_.size());
+// ---------------------------------------------------------------------------------------------
+// CrossingAccumulator
+
+CrossingAccumulator::CrossingAccumulator(std::vector<DroneSetup> drones)
+    : setups_(std::move(drones)), crossing_of_(setups_.size(), -1) {}
+
+void CrossingAccumulator::Observe(double t_s, std::span<const DroneState> states,
+                                  const std::vector<DroneState>* prev, double prev_t_s) {
   new_from_ = crossings_.size();
-  if (has_prev_) {
-    for (int i = 0; i < n; ++i) {
-      if (crossing_of_[i] >= 0) continue;  // the first crossing counts
-      const DroneSetup& d = scenario_.drones[i];
-      const double c0 = PlaneCoordinate(d, prev_[i].p_world);
-      const double c1 = PlaneCoordinate(d, states[i].p_world);
-      if (c0 < 0.0 && c1 >= 0.0) {
-        const double f = -c0 / (c1 - c0);
-        Crossing c;
-        c.drone = i;
-        c.group = d.group;
-        c.plane_axis = d.plane_axis;
-        c.time_s = prev_t_ + f * (t_s - prev_t_);
-        c.p_world = prev_[i].p_world + f * (states[i].p_world - prev_[i].p_world);
-        c.p_world[d.plane_axis] = 0.0;
-        const Vec3 v = prev_[i].v_world + f * (states[i].v_world - prev_[i].v_world);
-        c.speed_desired_mps = v.dot(d.desired.UnitAt(c.p_world));
-        crossing_of_[i] = static_cast<int>(crossings_.size());
-        crossings_.push_back(c);
-      }
-    }
-    ObserveFlow(t_s);
-  }
-  ObserveLanes(t_s);
-  prev_.assign(states.begin(), states.end());
-  prev_t_ = t_s;
-  has_prev_ = true;
-}
-
-void RunMetrics::ObserveObstacles(double t_s, std::span<const DroneState> states) {
-  obstacle_closed_now_.clear();
-  const int m = scenario_.obstacles.count();
-  if (m == 0) return;
-  const int n = static_cast<int>(states.size());
-  const double clear = options_.obstacle_clearance_m;
-  if (obstacle_d_.empty()) {
-    obstacle_d_.assign(static_cast<std::size_t>(n) * m, kInf);
-    obstacle_open_.assign(static_cast<std::size_t>(n) * m, -1);
-  }
-  // Where the signed distance, linear between the last instant and this one, equals the clearance.
-  auto cross = [&](double d0, double d1) {
-    return has_prev_ && d1 != d0 ? prev_t_ + (clear - d0) / (d1 - d0) * (t_s - prev_t_) : t_s;
-  };
-  for (int i = 0; i < n; ++i) {
-    for (int k = 0; k < m; ++k) {
-      const std::size_t q = static_cast<std::size_t>(i) * m + k;
-      const double d = scenario_.obstacles.SignedDistanceTo(k, states[i].p_world);
-      const double before = obstacle_d_[q];
-      obstacle_d_[q] = d;
-      int& open = obstacle_open_[q];
-      if (open < 0 && d < clear) {
-        open = static_cast<int>(obstacle_events_.size());
-        const double start = std::isfinite(before) ? cross(before, d) : t_s;
-        obstacle_events_.push_back({i, k, start, t_s, d, t_s, true});
-      } else if (open >= 0) {
-        ObstacleEvent& e = obstacle_events_[open];
-        if (d < clear) {
-          e.end_s = t_s;
-          if (d < e.min_distance_m) {
-            e.min_distance_m = d;
-            e.min_time_s = t_s;
-          }
-        } else {
-          e.end_s = cross(before, d);
-          e.open = false;
-          obstacle_closed_now_.push_back(open);
-          open = -1;
-        }
-      }
+  if (!prev) return;
+  for (std::size_t i = 0; i < states.size(); ++i) {
+    if (crossing_of_[i] >= 0) continue;  // the first crossing counts
+    const DroneSetup& d = setups_[i];
+    const double c0 = PlaneCoordinate(d, (*prev)[i].p_world);
+    const double c1 = PlaneCoordinate(d, states[i].p_world);
+    if (c0 < 0.0 && c1 >= 0.0) {
+      const double f = -c0 / (c1 - c0);
+      Crossing c;
+      c.drone = static_cast<int>(i);
+      c.group = d.group;
+      c.plane_axis = d.plane_axis;
+      c.time_s = prev_t_s + f * (t_s - prev_t_s);
+      c.p_world = (*prev)[i].p_world + f * (states[i].p_world - (*prev)[i].p_world);
+      c.p_world[d.plane_axis] = 0.0;
+      const Vec3 v = (*prev)[i].v_world + f * (states[i].v_world - (*prev)[i].v_world);
+      c.speed_desired_mps = v.dot(d.desired.UnitAt(c.p_world));
+      crossing_of_[i] = static_cast<int>(crossings_.size());
+      crossings_.push_back(c);
     }
   }
 }
 
-void RunMetrics::ObserveLanes(double t_s) {
-  // Lanes are a pattern in time: the same group keeps passing through the same part of the plane.
-  // At one instant, drones beside each other in a lane pattern are mostly of the other group.
-  std::vector<Vec2> points[2];
-  std::vector<int> labels[2];
-  int count = 0;
-  for (const Crossing& c : crossings_) {
-    if (c.time_s <= t_s - options_.lane_window_s) continue;
-    ++count;
-    points[c.plane_axis].push_back(InPlane(c.p_world, c.plane_axis));
-    labels[c.plane_axis].push_back(c.group);
-  }
-  instant_.lane_crossings = count;
-  instant_.lane_index = LaneIndexByAxis(points, labels);
+std::span<const Crossing> CrossingAccumulator::new_crossings() const {
+  return std::span<const Crossing>(crossings_).subspan(new_from_);
 }
 
-void RunMetrics::ObserveFlow(double t_s) {
-  // The state at prev_t_ stands for the interval [prev_t_, t_s), split at window boundaries.
-  const double w = options_.flow_window_s;
-  const double len = options_.flow_region_m;
-  const int cells = options_.flow_cells;
+double CrossingAccumulator::time_s(int drone) const {
+  const int c = crossing_of_.at(drone);
+  return c >= 0 ? crossings_[c].time_s : std::nan("");
+}
+
+// ---------------------------------------------------------------------------------------------
+// FlowAccumulator
+
+FlowAccumulator::FlowAccumulator(std::vector<DroneSetup> drones, const MetricsOptions& options,
+                                 int groups)
+    : setups_(std::move(drones)),
+      window_s_(options.flow_window_s),
+      region_m_(options.flow_region_m),
+      cells_(options.flow_cells),
+      groups_(groups) {}
+
+void FlowAccumulator::Observe(double prev_t_s, double t_s, const std::vector<DroneState>& prev,
+                              std::span<const Crossing> new_crossings) {
+  // The state at prev_t_s stands for the interval [prev_t_s, t_s), split at window boundaries.
+  const double w = window_s_;
+  const double len = region_m_;
+  const int cells = cells_;
   const int plane_cell = cells / 2;  // begins at the plane (even) or holds it (odd)
   const double first_start = -0.5 * cells * len;
   auto window_of = [w](double t) { return static_cast<std::size_t>(std::floor(t / w + 1e-9)); };
@@ -318,41 +326,41 @@ void RunMetrics::ObserveFlow(double t_s) {
     }
     return acc_[k];
   };
-  for (double a = prev_t_; a < t_s;) {
+  for (double a = prev_t_s; a < t_s;) {
     const std::size_t k = window_of(a);
     const double b = std::min(t_s, (static_cast<double>(k) + 1.0) * w);
     const double dt = b - a;
     std::vector<FlowWindow>& g = slot(k);
-    for (std::size_t i = 0; i < prev_.size(); ++i) {
-      const DroneSetup& d = scenario_.drones[i];
-      const Vec3& p = prev_[i].p_world;
+    for (std::size_t i = 0; i < prev.size(); ++i) {
+      const DroneSetup& d = setups_[i];
+      const Vec3& p = prev[i].p_world;
       const double c = std::floor((PlaneCoordinate(d, p) - first_start) / len);
       if (!(c >= 0.0 && c < cells)) continue;
       FlowWindow& f = g[d.group * cells + static_cast<int>(c)];
       f.time_in_region_s += dt;
-      f.distance_in_region_m += prev_[i].v_world.dot(d.desired.UnitAt(p)) * dt;
+      f.distance_in_region_m += prev[i].v_world.dot(d.desired.UnitAt(p)) * dt;
     }
     if (b <= a) break;
     a = b;
   }
-  for (const Crossing& c : new_crossings()) ++slot(window_of(c.time_s))[c.group * cells + plane_cell].crossings;
-  new_windows_from_ = windows_.size();
-  while (closed_windows_ < acc_.size() && acc_[closed_windows_][0].end_s <= t_s + 1e-9) {
-    for (const FlowWindow& f : acc_[closed_windows_]) windows_.push_back(f);
-    ++closed_windows_;
+  for (const Crossing& c : new_crossings) ++slot(window_of(c.time_s))[c.group * cells + plane_cell].crossings;
+  new_from_ = windows_.size();
+  while (closed_ < acc_.size() && acc_[closed_][0].end_s <= t_s + 1e-9) {
+    for (const FlowWindow& f : acc_[closed_]) windows_.push_back(f);
+    ++closed_;
   }
 }
 
-std::span<const FlowWindow> RunMetrics::new_flow_windows() const {
-  return std::span<const FlowWindow>(windows_).subspan(new_windows_from_);
+std::span<const FlowWindow> FlowAccumulator::new_windows() const {
+  return std::span<const FlowWindow>(windows_).subspan(new_from_);
 }
 
-std::vector<FlowWindow> RunMetrics::open_flow_windows() const {
+std::vector<FlowWindow> FlowAccumulator::open_windows(double last_t_s) const {
   std::vector<FlowWindow> open;
-  for (std::size_t k = closed_windows_; k < acc_.size(); ++k) {
+  for (std::size_t k = closed_; k < acc_.size(); ++k) {
     for (FlowWindow f : acc_[k]) {
-      if (f.start_s >= prev_t_ - 1e-9) continue;
-      f.end_s = prev_t_;
+      if (f.start_s >= last_t_s - 1e-9) continue;
+      f.end_s = last_t_s;
       f.partial = true;
       open.push_back(f);
     }
@@ -360,71 +368,27 @@ std::vector<FlowWindow> RunMetrics::open_flow_windows() const {
   return open;
 }
 
-void RunMetrics::SetFreeFlightTimes(std::span<const double> times) {
-  DG_CHECK(times.size() == drones_.size(), "one free-flight time per drone");
-  for (std::size_t i = 0; i < times.size(); ++i) drones_[i].free_flight_time_s = times[i];
-}
+// ---------------------------------------------------------------------------------------------
+// LaneAccumulator, SolverAccumulator
 
-double RunMetrics::travel_time_s(int drone) const {
-  const int c = crossing_of_.at(drone);
-  return c >= 0 ? crossings_[c].time_s : std::nan("");
-}
-
-double RunMetrics::delay_s(int drone) const {
-  return travel_time_s(drone) - drones_.at(drone).free_flight_time_s;
-}
-
-double RunMetrics::max_delay_s() const {
-  double max = std::nan("");
-  for (std::size_t i = 0; i < drones_.size(); ++i) {
-    const double d = delay_s(static_cast<int>(i));
-    if (!std::isnan(d) && !(d <= max)) max = d;
-  }
-  return max;
-}
-
-double RunMetrics::mean_delay_s() const {
-  double sum = 0.0;
-  int count = 0;
-  for (std::size_t i = 0; i < drones_.size(); ++i) {
-    const double d = delay_s(static_cast<int>(i));
-    if (std::isnan(d)) continue;
-    sum += d;
-    ++count;
-  }
-  return count ? sum / count : std::nan("");
-}
-
-std::vector<double> RunMetrics::throughput_per_group() const {
-  std::vector<double> first(groups_, kInf), last(groups_, -kInf);
-  std::vector<int> count(groups_, 0);
-  for (const Crossing& c : crossings_) {
-    first[c.group] = std::min(first[c.group], c.time_s);
-    last[c.group] = std::max(last[c.group], c.time_s);
-    ++count[c.group];
-  }
-  std::vector<double> out(groups_, std::nan(""));
-  for (int g = 0; g < groups_; ++g) {
-    if (count[g] >= 2 && last[g] > first[g]) out[g] = (count[g] - 1) / (last[g] - first[g]);
-  }
-  return out;
-}
-
-double RunMetrics::lane_index_at_crossings() const {
+void LaneAccumulator::Observe(double t_s, const std::vector<Crossing>& crossings,
+                              InstantFigures* now) const {
+  // Lanes are a pattern in time: the same group keeps passing through the same part of the plane.
+  // At one instant, drones beside each other in a lane pattern are mostly of the other group.
   std::vector<Vec2> points[2];
   std::vector<int> labels[2];
-  for (const Crossing& c : crossings_) {
+  int count = 0;
+  for (const Crossing& c : crossings) {
+    if (c.time_s <= t_s - window_s_) continue;
+    ++count;
     points[c.plane_axis].push_back(InPlane(c.p_world, c.plane_axis));
     labels[c.plane_axis].push_back(c.group);
   }
-  return LaneIndexByAxis(points, labels);
+  now->lane_crossings = count;
+  now->lane_index = LaneIndexByAxis(points, labels);
 }
 
-std::span<const Crossing> RunMetrics::new_crossings() const {
-  return std::span<const Crossing>(crossings_).subspan(new_from_);
-}
-
-void RunMetrics::ObserveSolve(const SolveSummary& s) {
+void SolverAccumulator::Observe(const SolveSummary& s) {
   ++solves_;
   iterations_ += s.iterations;
   if (s.termination == Termination::kDiverged) {
@@ -441,15 +405,126 @@ void RunMetrics::ObserveSolve(const SolveSummary& s) {
   if (s.gap_unconverged_drones > 0) ++gap_unconverged_;
 }
 
-double RunMetrics::avg_speed_desired_mps() const {
-  return speed_count_ ? speed_sum_ / static_cast<double>(speed_count_) : 0.0;
+// ---------------------------------------------------------------------------------------------
+// RunMetrics
+
+namespace {
+int GroupCount(const Scenario& scenario) {
+  int groups = 0;
+  for (const DroneSetup& d : scenario.drones) groups = std::max(groups, d.group + 1);
+  return groups;
+}
+}  // namespace
+
+RunMetrics::RunMetrics(const Scenario& scenario, const MetricsOptions& options)
+    : options_(options),
+      n_(static_cast<int>(scenario.drones.size())),
+      groups_(GroupCount(scenario)),
+      motion_(scenario.drones),
+      obstacles_(scenario.obstacles, options.obstacle_clearance_m, n_),
+      separation_(options.separation_m),
+      crossings_(scenario.drones),
+      flow_(scenario.drones, options, groups_),
+      lanes_(options.lane_window_s) {
+  DG_CHECK(options.flow_window_s > 0.0 && options.flow_region_m > 0.0 && options.lane_window_s > 0.0 &&
+               options.flow_cells >= 1,
+           "metrics: flow window, flow region and lane window must be > 0, flow cells >= 1");
+  for (const DroneSetup& d : scenario.drones) {
+    const double c0 = PlaneCoordinate(d, d.initial.p_world);
+    const double along = options.v0_mps * std::abs(d.desired.UnitAt(d.initial.p_world)[d.plane_axis]);
+    straight_time_s_.push_back(c0 < 0.0 && along > 0.0 ? -c0 / along : std::nan(""));
+  }
+  free_flight_time_s_ = straight_time_s_;
+}
+
+void RunMetrics::Observe(double t_s, std::span<const DroneState> states) {
+  DG_CHECK(static_cast<int>(states.size()) == n_, "state count mismatch");
+  ++samples_;
+  instant_ = InstantFigures{};
+  instant_.t_s = t_s;
+  const std::vector<DroneState>* prev = has_prev_ ? &prev_ : nullptr;
+  motion_.Observe(t_s, states, prev, &instant_);
+  separation_.Observe(t_s, states, prev, prev_t_);
+  obstacles_.Observe(t_s, states, has_prev_, prev_t_, &instant_);
+  instant_.separation_open = separation_.open();
+  crossings_.Observe(t_s, states, prev, prev_t_);
+  if (prev) flow_.Observe(prev_t_, t_s, prev_, crossings_.new_crossings());
+  lanes_.Observe(t_s, crossings_.crossings(), &instant_);
+  prev_.assign(states.begin(), states.end());
+  prev_t_ = t_s;
+  has_prev_ = true;
+}
+
+std::vector<DroneFigures> RunMetrics::drones() const {
+  std::vector<DroneFigures> out = motion_.drones();
+  for (int i = 0; i < n_; ++i) {
+    out[i].min_obstacle_distance_m = obstacles_.drone_min_m()[i];
+    out[i].straight_time_s = straight_time_s_[i];
+    out[i].free_flight_time_s = free_flight_time_s_[i];
+  }
+  return out;
+}
+
+void RunMetrics::SetFreeFlightTimes(std::span<const double> times) {
+  DG_CHECK(static_cast<int>(times.size()) == n_, "one free-flight time per drone");
+  free_flight_time_s_.assign(times.begin(), times.end());
+}
+
+double RunMetrics::delay_s(int drone) const {
+  return travel_time_s(drone) - free_flight_time_s_.at(drone);
+}
+
+double RunMetrics::max_delay_s() const {
+  double max = std::nan("");
+  for (int i = 0; i < n_; ++i) {
+    const double d = delay_s(i);
+    if (!std::isnan(d) && !(d <= max)) max = d;
+  }
+  return max;
+}
+
+double RunMetrics::mean_delay_s() const {
+  double sum = 0.0;
+  int count = 0;
+  for (int i = 0; i < n_; ++i) {
+    const double d = delay_s(i);
+    if (std::isnan(d)) continue;
+    sum += d;
+    ++count;
+  }
+  return count ? sum / count : std::nan("");
+}
+
+std::vector<double> RunMetrics::throughput_per_group() const {
+  std::vector<double> first(groups_, kInf), last(groups_, -kInf);
+  std::vector<int> count(groups_, 0);
+  for (const Crossing& c : crossings()) {
+    first[c.group] = std::min(first[c.group], c.time_s);
+    last[c.group] = std::max(last[c.group], c.time_s);
+    ++count[c.group];
+  }
+  std::vector<double> out(groups_, std::nan(""));
+  for (int g = 0; g < groups_; ++g) {
+    if (count[g] >= 2 && last[g] > first[g]) out[g] = (count[g] - 1) / (last[g] - first[g]);
+  }
+  return out;
+}
+
+double RunMetrics::lane_index_at_crossings() const {
+  std::vector<Vec2> points[2];
+  std::vector<int> labels[2];
+  for (const Crossing& c : crossings()) {
+    points[c.plane_axis].push_back(InPlane(c.p_world, c.plane_axis));
+    labels[c.plane_axis].push_back(c.group);
+  }
+  return LaneIndexByAxis(points, labels);
 }
 
 double RunMetrics::mean_passage_speed_mps() const {
-  if (crossings_.empty()) return 0.0;
+  if (crossings().empty()) return 0.0;
   double s = 0.0;
-  for (const Crossing& c : crossings_) s += c.speed_desired_mps;
-  return s / static_cast<double>(crossings_.size());
+  for (const Crossing& c : crossings()) s += c.speed_desired_mps;
+  return s / static_cast<double>(crossings().size());
 }
 
 }  // namespace dronegame

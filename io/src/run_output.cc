@@ -100,9 +100,9 @@ RunMetrics MakeRunMetrics(const Config& config, const Scenario& scenario) {
 
 RunWriter::RunWriter(const std::string& dir, const Config& config, const Scenario& scenario,
                      const RunMetrics& metrics, const std::string& mode, bool write_trajectories)
-    : dir_(dir), config_(config), metrics_(metrics), mode_(mode), scenario_(scenario),
-      wall_start_s_(WallSeconds()) {
+    : dir_(dir), config_(config), metrics_(metrics), mode_(mode), wall_start_s_(WallSeconds()) {
   MakeDirectories(dir);
+  for (const DroneSetup& d : scenario.drones) groups_.push_back(d.group);
   WriteFile(dir + "/config.yaml", DumpConfig(config));
   std::string o = "kind,x_m,y_m,z_m,radius_m\n";
   if (scenario.obstacles.ground_plane) o += "ground,,,0,\n";
@@ -110,31 +110,7 @@ RunWriter::RunWriter(const std::string& dir, const Config& config, const Scenari
     o += "cylinder," + FormatDouble(c.x_m) + "," + FormatDouble(c.y_m) + ",," + FormatDouble(c.radius_m) + "\n";
   }
   WriteFile(dir + "/obstacles.csv", o);
-  if (write_trajectories) {
-    traj_.Open(dir + "/trajectories.csv",
-               "time_s,drone,group,x_m,y_m,z_m,vx_mps,vy_mps,vz_mps,ax_mps2,ay_mps2,az_mps2");
-    if (config.monitor.plans_every_s > 0.0) {
-      plan_every_steps_ = std::max(
-          1, static_cast<int>(std::lround(config.monitor.plans_every_s / config.control.period_s)));
-      plans_.Open(dir + "/plans.csv", "time_s,drone,group,k,t_k_s,x_m,y_m,z_m");
-    }
-  }
-  solver_.Open(dir + "/solver.csv",
-               "step,time_s,termination,iterations,attempts,residual,relaxation,fallback,solve_s,"
-               "unconverged_drones,diverged_drones,max_drone_solve_s,mean_drone_solve_s,"
-               "nash_gap,gap_unconverged_drones,sweeps,colours");
-  series_.Open(dir + "/timeseries.csv",
-               "time_s,min_distance_m,min_distance_between_groups_m,min_obstacle_distance_m,"
-               "mean_speed_mps,min_speed_mps,mean_speed_desired_mps,lane_crossings,lane_index,"
-               "separation_open");
-  crossings_.Open(dir + "/crossings.csv", "drone,group,plane,time_s,x_m,y_m,z_m,speed_desired_mps");
-  events_.Open(dir + "/events.csv",
-               "drone_a,drone_b,group_a,group_b,start_s,end_s,duration_s,min_distance_m,min_time_s,open");
-  obstacle_events_.Open(dir + "/obstacle_events.csv",
-                        "drone,group,obstacle,start_s,end_s,duration_s,min_distance_m,min_time_s,open");
-  flow_.Open(dir + "/flow.csv",
-             "window_start_s,window_end_s,group,cell,cell_start_m,region_m,density_per_m,flow_per_s,"
-             "space_mean_speed_mps,crossings,throughput_per_s,partial");
+  sinks_ = MakeSinks(MakeSinkSetup(dir, config, scenario, write_trajectories));
   // A run killed before its first checkpoint still says it did not complete.
   RunResult none;
   WriteFile(dir + "/summary.json", SummaryJson(mode_, config_, none, metrics_, {}, true));
@@ -144,121 +120,16 @@ RunWriter::RunWriter(const std::string& dir, const Config& config, const Scenari
 
 RunWriter::~RunWriter() = default;
 
-void RunWriter::TimeseriesRow() {
-  const InstantFigures& f = metrics_.instant();
-  series_.Row("%.10g,%s,%s,%s,%s,%s,%s,%d,%s,%d", f.t_s, Cell(f.min_distance_m).c_str(),
-              Cell(f.min_distance_between_groups_m).c_str(), Cell(f.min_obstacle_distance_m).c_str(),
-              Cell(f.mean_speed_mps).c_str(), Cell(f.min_speed_mps).c_str(),
-              Cell(f.mean_speed_desired_mps).c_str(), f.lane_crossings, Cell(f.lane_index).c_str(),
-              f.separation_open);
-}
-
-void RunWriter::EventRow(const SeparationEvent& x) {
-  events_.Row("%d,%d,%d,%d,%.10g,%.10g,%.10g,%.10g,%.10g,%d", x.drone_a, x.drone_b,
-              group(x.drone_a), group(x.drone_b), x.start_s, x.end_s, x.end_s - x.start_s,
-              x.min_distance_m, x.min_time_s, x.open ? 1 : 0);
-}
-
-void RunWriter::ObstacleEventRow(const ObstacleEvent& x) {
-  obstacle_events_.Row("%d,%d,%s,%.10g,%.10g,%.10g,%.10g,%.10g,%d", x.drone, group(x.drone),
-                       scenario_.obstacles.Name(x.obstacle).c_str(), x.start_s, x.end_s,
-                       x.end_s - x.start_s, x.min_distance_m, x.min_time_s, x.open ? 1 : 0);
-}
-
-void RunWriter::FlowRow(const FlowWindow& w) {
-  flow_.Row("%.10g,%.10g,%d,%d,%.10g,%.10g,%s,%s,%s,%s,%s,%d", w.start_s, w.end_s, w.group, w.cell,
-            w.cell_start_m, w.region_m, Cell(w.density_per_m()).c_str(), Cell(w.flow_per_s()).c_str(),
-            Cell(w.space_mean_speed_mps()).c_str(),
-            w.crossings >= 0 ? std::to_string(w.crossings).c_str() : "",
-            Cell(w.throughput_per_s()).c_str(), w.partial ? 1 : 0);
-}
-
-void RunWriter::FlushObservation() {
-  // What the last Observe() added; once per observation (the monitor's Finish may follow an
-  // OnStep of the same instant).
-  if (metrics_.samples() == flushed_samples_) return;
-  flushed_samples_ = metrics_.samples();
-  TimeseriesRow();
-  for (const Crossing& x : metrics_.new_crossings()) {
-    crossings_.Row("%d,%d,%s,%.10g,%.10g,%.10g,%.10g,%.10g", x.drone, x.group,
-                   x.plane_axis == 0 ? "x=0" : "y=0", x.time_s, x.p_world.x(), x.p_world.y(),
-                   x.p_world.z(), x.speed_desired_mps);
-  }
-  for (int e : metrics_.new_closed_events()) EventRow(metrics_.separation_events()[e]);
-  for (int e : metrics_.new_closed_obstacle_events()) ObstacleEventRow(metrics_.obstacle_events()[e]);
-  for (const FlowWindow& w : metrics_.new_flow_windows()) FlowRow(w);
-  series_.Commit();
-  crossings_.Commit();
-  events_.Commit();
-  obstacle_events_.Commit();
-  flow_.Commit();
-}
-
 void RunWriter::WritePlans(int step, double t_s, std::span<const std::vector<Vec3>* const> plans) {
-  if (!IsPlanStep(step) || plans.empty()) return;
-  const double h = config_.game.step_s;
-  for (std::size_t i = 0; i < plans.size(); ++i) {
-    if (!plans[i]) continue;
-    const std::vector<Vec3>& p = *plans[i];
-    for (std::size_t k = 0; k < p.size(); ++k) {
-      plans_.Row("%.10g,%zu,%d,%zu,%.10g,%.10g,%.10g,%.10g", t_s, i, group(i), k,
-                 t_s + static_cast<double>(k) * h, p[k].x(), p[k].y(), p[k].z());
-    }
-  }
-  plans_.Commit();
+  if (sinks_.plans) sinks_.plans->Write(step, t_s, plans);
 }
 
 void RunWriter::WriteDroneSolves(int step, double t_s, std::span<const double> solve_s) {
-  if (solve_s.empty()) return;
-  if (!planners_.is_open()) planners_.Open(dir_ + "/planners.csv", "step,time_s,drone,solve_s");
-  for (std::size_t i = 0; i < solve_s.size(); ++i) {
-    if (!std::isnan(solve_s[i])) planners_.Row("%d,%.10g,%zu,%.6g", step, t_s, i, solve_s[i]);
-  }
-  planners_.Commit();
-}
-
-void RunWriter::WriteCommRow(const StepView& v) {
-  if (!v.comm) return;
-  if (!comm_.is_open()) {
-    comm_.Open(dir_ + "/comm.csv",
-               "step,time_s,sent,delivered,dropped,out_of_range,delayed,silenced,uses_live,"
-               "uses_shifted,uses_constant_velocity,mean_prediction_age_s");
-  }
-  const CommStats& c = *v.comm;
-  const CommStats& b = last_comm_;
-  const long long uses = (c.uses_live - b.uses_live) + (c.uses_shifted - b.uses_shifted) +
-                         (c.uses_state - b.uses_state);
-  comm_.Row("%d,%.10g,%lld,%lld,%lld,%lld,%lld,%lld,%lld,%lld,%lld,%s", v.step, v.t_s,
-            c.sent - b.sent, c.delivered - b.delivered, c.dropped - b.dropped,
-            c.out_of_range - b.out_of_range, c.delayed - b.delayed, c.silenced - b.silenced,
-            c.uses_live - b.uses_live, c.uses_shifted - b.uses_shifted, c.uses_state - b.uses_state,
-            uses ? FormatDouble((c.age_sum_s - b.age_sum_s) / static_cast<double>(uses)).c_str() : "");
-  comm_.Commit();
-  last_comm_ = c;
+  sinks_.planners->Write(step, t_s, solve_s);
 }
 
 void RunWriter::OnStep(const StepView& v) {
-  if (traj_.is_open()) {
-    for (std::size_t i = 0; i < v.states.size(); ++i) {
-      const DroneState& x = v.states[i];
-      const Vec3& a = v.accel[i];
-      traj_.Row("%.10g,%zu,%d,%.12g,%.12g,%.12g,%.12g,%.12g,%.12g,%.12g,%.12g,%.12g", v.t_s, i,
-                group(i), x.p_world.x(), x.p_world.y(), x.p_world.z(), x.v_world.x(),
-                x.v_world.y(), x.v_world.z(), a.x(), a.y(), a.z());
-    }
-    traj_.Commit();
-  }
-  const SolveSummary& s = *v.solve;
-  solver_.Row("%d,%.10g,%s,%d,%d,%s,%.6g,%d,%.6g,%d,%d,%s,%s,%s,%d,%d,%d", v.step, v.t_s,
-              ToString(s.termination), s.iterations, s.attempts, Cell(s.residual).c_str(),
-              s.relaxation, s.fallback ? 1 : 0, s.seconds, s.unconverged_drones, s.diverged_drones,
-              Cell(s.max_drone_solve_s).c_str(), Cell(s.mean_drone_solve_s).c_str(),
-              Cell(s.nash_gap).c_str(), s.gap_unconverged_drones, s.sweeps, s.colours);
-  solver_.Commit();
-  FlushObservation();
-  WritePlans(v.step, v.t_s, v.plans);
-  WriteDroneSolves(v.step, v.t_s, v.drone_solve_s);
-  WriteCommRow(v);
+  for (const auto& sink : sinks_.all) sink->OnStep(v, metrics_);
   if (v.t_s + 1e-9 >= next_checkpoint_s_) Checkpoint(v);
 }
 
@@ -281,18 +152,19 @@ void RunWriter::WriteDrones(const std::vector<LostDrone>& lost) {
   std::string t =
       "drone,group,crossed,travel_time_s,free_flight_time_s,straight_time_s,delay_s,passage_speed_mps,"
       "mean_speed_desired_mps,path_length_m,min_distance_m,min_obstacle_distance_m,lost_at_s\n";
-  std::vector<double> lost_at(scenario_.drones.size(), std::nan(""));
+  std::vector<double> lost_at(groups_.size(), std::nan(""));
   for (const LostDrone& l : lost) {
     if (l.drone >= 0 && l.drone < static_cast<int>(lost_at.size())) lost_at[l.drone] = l.t_s;
   }
-  std::vector<double> passage(scenario_.drones.size(), std::nan(""));
+  std::vector<double> passage(groups_.size(), std::nan(""));
   for (const Crossing& c : metrics_.crossings()) passage[c.drone] = c.speed_desired_mps;
   char buf[512];
-  for (std::size_t i = 0; i < scenario_.drones.size(); ++i) {
-    const DroneFigures& f = metrics_.drones()[i];
+  const std::vector<DroneFigures> figures = metrics_.drones();
+  for (std::size_t i = 0; i < groups_.size(); ++i) {
+    const DroneFigures& f = figures[i];
     const int d = static_cast<int>(i);
     const double travel = metrics_.travel_time_s(d);
-    std::snprintf(buf, sizeof buf, "%zu,%d,%d,%s,%s,%s,%s,%s,%s,%s,%s,%s,%s\n", i, group(i),
+    std::snprintf(buf, sizeof buf, "%zu,%d,%d,%s,%s,%s,%s,%s,%s,%s,%s,%s,%s\n", i, groups_[i],
                   std::isnan(travel) ? 0 : 1, Cell(travel).c_str(), Cell(f.free_flight_time_s).c_str(),
                   Cell(f.straight_time_s).c_str(),
                   Cell(metrics_.delay_s(d)).c_str(), Cell(passage[i]).c_str(),
@@ -452,7 +324,7 @@ std::string SummaryJson(const std::string& mode, const Config& config, const Run
   if (deepest) {
     j.BeginObject("worst");
     j.Field("drone", deepest->drone);
-    j.Field("obstacle", m.scenario().obstacles.Name(deepest->obstacle));
+    j.Field("obstacle", m.obstacles().Name(deepest->obstacle));
     j.Field("min_distance_m", deepest->min_distance_m);
     j.Field("min_time_s", deepest->min_time_s);
     j.EndObject();
@@ -477,18 +349,8 @@ std::string SummaryJson(const std::string& mode, const Config& config, const Run
 }
 
 void RunWriter::Finish(const RunResult& result, const SummaryExtra& extra) {
-  FlushObservation();  // the state the last period led to
-  for (const SeparationEvent& x : metrics_.separation_events()) {
-    if (x.open) EventRow(x);  // still too close at the end: written last
-  }
-  for (const ObstacleEvent& x : metrics_.obstacle_events()) {
-    if (x.open) ObstacleEventRow(x);
-  }
-  for (const FlowWindow& w : metrics_.open_flow_windows()) FlowRow(w);
-  for (CsvFile* f : {&traj_, &solver_, &series_, &crossings_, &events_, &obstacle_events_, &flow_,
-                     &comm_, &plans_, &planners_}) {
-    f->Close();
-  }
+  // The state the last period led to, what is still open, then every file closed.
+  for (const auto& sink : sinks_.all) sink->OnFinish(metrics_);
   WriteDrones(result.lost);
   WriteFile(dir_ + "/summary.json", SummaryJson(mode_, config_, result, metrics_, extra));
 }

@@ -1,6 +1,6 @@
 #pragma once
 // Figures of merit over a run, computed from the states at the control instants (docs/method.md
-// section 5). The same accumulator serves the in-process run and the monitor process.
+// section 5). The same accumulators serve the in-process run and the monitor process.
 
 #include <cmath>
 #include <span>
@@ -141,6 +141,148 @@ const Event* Worst(const std::vector<Event>& events) {
   return worst;
 }
 
+// The accumulators of a run's figures, each holding by value what it needs. RunMetrics feeds
+// them in order at every instant (an accumulator may read what an earlier one recorded).
+
+/// Distances between drones, speeds and path lengths (and the per-drone parts of drones.csv).
+class MotionAccumulator {
+ public:
+  explicit MotionAccumulator(std::vector<DroneSetup> drones);
+  /// prev: the states of the instant before (null at the first).
+  void Observe(double t_s, std::span<const DroneState> states, const std::vector<DroneState>* prev,
+               InstantFigures* now);
+  double min_distance_m() const { return min_distance_m_; }
+  double min_distance_between_groups_m() const { return min_between_groups_m_; }
+  double min_distance_time_s() const { return min_distance_time_s_; }
+  std::pair<int, int> min_distance_pair() const { return min_pair_; }
+  double avg_speed_desired_mps() const;
+  /// path_length_m, speed_desired_sum, samples and min_distance_m of each drone.
+  const std::vector<DroneFigures>& drones() const { return drones_; }
+
+ private:
+  std::vector<DroneSetup> setups_;
+  std::vector<DroneFigures> drones_;
+  std::vector<double> d2_drone_;
+  double min_distance_m_, min_between_groups_m_, min_distance_time_s_ = 0.0;
+  std::pair<int, int> min_pair_{-1, -1};
+  double speed_sum_ = 0.0;
+  long speed_count_ = 0;
+};
+
+/// Distances to the obstacles' surfaces and the obstacle events.
+class ObstacleAccumulator {
+ public:
+  ObstacleAccumulator(Obstacles obstacles, double clearance_m, int drones);
+  void Observe(double t_s, std::span<const DroneState> states, bool has_prev, double prev_t_s,
+               InstantFigures* now);
+  double min_obstacle_distance_m() const { return min_obstacle_m_; }
+  /// Each drone's smallest signed distance (+inf without obstacles).
+  const std::vector<double>& drone_min_m() const { return drone_min_; }
+  const std::vector<ObstacleEvent>& events() const { return events_; }
+  std::span<const int> closed_now() const { return closed_now_; }
+  const Obstacles& obstacles() const { return obstacles_; }
+
+ private:
+  Obstacles obstacles_;
+  double clearance_m_;
+  double min_obstacle_m_;
+  std::vector<double> drone_min_;
+  std::vector<ObstacleEvent> events_;
+  std::vector<double> d_;   // [drone x obstacle] signed distance at the last instant
+  std::vector<int> open_;   // [drone x obstacle] index of the open event, or -1
+  std::vector<int> closed_now_;
+};
+
+/// Losses of separation between pairs of drones.
+class SeparationAccumulator {
+ public:
+  explicit SeparationAccumulator(double separation_m) : s_(separation_m) {}
+  void Observe(double t_s, std::span<const DroneState> states, const std::vector<DroneState>* prev,
+               double prev_t_s);
+  const std::vector<SeparationEvent>& events() const { return events_; }
+  std::span<const int> closed_now() const { return closed_now_; }
+  int open() const { return static_cast<int>(open_.size()); }
+
+ private:
+  double s_;
+  std::vector<SeparationEvent> events_;
+  std::unordered_map<long long, int> open_;  // pair key -> index in events_
+  std::vector<int> closed_now_;
+};
+
+/// Each drone's first crossing of its reference plane.
+class CrossingAccumulator {
+ public:
+  explicit CrossingAccumulator(std::vector<DroneSetup> drones);
+  void Observe(double t_s, std::span<const DroneState> states, const std::vector<DroneState>* prev,
+               double prev_t_s);
+  const std::vector<Crossing>& crossings() const { return crossings_; }
+  std::span<const Crossing> new_crossings() const;
+  /// The drone's crossing time, NaN before it crossed.
+  double time_s(int drone) const;
+
+ private:
+  std::vector<DroneSetup> setups_;
+  std::vector<Crossing> crossings_;
+  std::vector<int> crossing_of_;  // index into crossings_, -1 before the drone's first crossing
+  std::size_t new_from_ = 0;
+};
+
+/// Edie's flow windows of each group's measurement cells.
+class FlowAccumulator {
+ public:
+  FlowAccumulator(std::vector<DroneSetup> drones, const MetricsOptions& options, int groups);
+  /// The interval [prev_t_s, t_s), in which the drones are taken at `prev`, and the crossings in it.
+  void Observe(double prev_t_s, double t_s, const std::vector<DroneState>& prev,
+               std::span<const Crossing> new_crossings);
+  std::span<const FlowWindow> new_windows() const;
+  const std::vector<FlowWindow>& windows() const { return windows_; }
+  std::vector<FlowWindow> open_windows(double last_t_s) const;
+
+ private:
+  std::vector<DroneSetup> setups_;
+  double window_s_, region_m_;
+  int cells_, groups_;
+  std::vector<FlowWindow> windows_;
+  std::vector<std::vector<FlowWindow>> acc_;  // [window][group x cells + cell], closed ones too
+  std::size_t closed_ = 0;
+  std::size_t new_from_ = 0;
+};
+
+/// The lane index over the crossings of a sliding window.
+class LaneAccumulator {
+ public:
+  explicit LaneAccumulator(double window_s) : window_s_(window_s) {}
+  void Observe(double t_s, const std::vector<Crossing>& crossings, InstantFigures* now) const;
+
+ private:
+  double window_s_;
+};
+
+/// The joint solves' outcomes and Nash gaps.
+class SolverAccumulator {
+ public:
+  void Observe(const SolveSummary& s);
+  int solves() const { return solves_; }
+  double mean_iterations() const { return solves_ ? double(iterations_) / solves_ : 0.0; }
+  double max_residual() const { return max_residual_; }
+  double max_nash_gap() const { return gap_steps_ ? max_gap_ : std::nan(""); }
+  double mean_nash_gap() const { return gap_steps_ ? gap_sum_ / gap_steps_ : std::nan(""); }
+  int gap_unconverged_steps() const { return gap_unconverged_; }
+  int unconverged_steps() const { return unconverged_; }
+  int diverged_steps() const { return diverged_; }
+
+ private:
+  int solves_ = 0;
+  long iterations_ = 0;
+  double max_residual_ = 0.0;
+  int unconverged_ = 0, diverged_ = 0;
+  int gap_steps_ = 0, gap_unconverged_ = 0;
+  double max_gap_ = 0.0, gap_sum_ = 0.0;
+};
+
+/// Every figure of a run: the accumulators above, fed in order, and what combines them (delays,
+/// per-drone figures). Holds everything by value.
 class RunMetrics {
  public:
   explicit RunMetrics(const Scenario& scenario, const MetricsOptions& options = {});
@@ -148,109 +290,85 @@ class RunMetrics {
   /// The states of all drones at control instant t (called in time order).
   void Observe(double t_s, std::span<const DroneState> states);
   /// The joint solve of one control instant.
-  void ObserveSolve(const SolveSummary& s);
+  void ObserveSolve(const SolveSummary& s) { solver_.Observe(s); }
 
-  double min_distance_m() const { return min_distance_m_; }
+  double min_distance_m() const { return motion_.min_distance_m(); }
   /// Smallest distance between two drones of different groups: the encounter's separation, which
   /// the dense start (drawn at scenario.min_separation_m within a group) does not mask.
-  double min_distance_between_groups_m() const { return min_between_groups_m_; }
-  double min_distance_time_s() const { return min_distance_time_s_; }
-  std::pair<int, int> min_distance_pair() const { return min_pair_; }
-  double min_obstacle_distance_m() const { return min_obstacle_m_; }
-  double avg_speed_desired_mps() const;
+  double min_distance_between_groups_m() const { return motion_.min_distance_between_groups_m(); }
+  double min_distance_time_s() const { return motion_.min_distance_time_s(); }
+  std::pair<int, int> min_distance_pair() const { return motion_.min_distance_pair(); }
+  double min_obstacle_distance_m() const { return obstacles_.min_obstacle_distance_m(); }
+  double avg_speed_desired_mps() const { return motion_.avg_speed_desired_mps(); }
   double mean_passage_speed_mps() const;
-  const std::vector<Crossing>& crossings() const { return crossings_; }
+  const std::vector<Crossing>& crossings() const { return crossings_.crossings(); }
   /// Crossings recorded by the last Observe() call.
-  std::span<const Crossing> new_crossings() const;
+  std::span<const Crossing> new_crossings() const { return crossings_.new_crossings(); }
 
-  const Scenario& scenario() const { return scenario_; }
+  const Obstacles& obstacles() const { return obstacles_.obstacles(); }
   double separation_m() const { return options_.separation_m; }
   const MetricsOptions& options() const { return options_; }
-  const std::vector<SeparationEvent>& separation_events() const { return events_; }
-  const std::vector<ObstacleEvent>& obstacle_events() const { return obstacle_events_; }
+  const std::vector<SeparationEvent>& separation_events() const { return separation_.events(); }
+  const std::vector<ObstacleEvent>& obstacle_events() const { return obstacles_.events(); }
   /// Obstacle events that ended at the last Observe() call (indices into obstacle_events()).
-  std::span<const int> new_closed_obstacle_events() const { return obstacle_closed_now_; }
+  std::span<const int> new_closed_obstacle_events() const { return obstacles_.closed_now(); }
   /// Events that ended at the last Observe() call (indices into separation_events()).
-  std::span<const int> new_closed_events() const { return closed_now_; }
+  std::span<const int> new_closed_events() const { return separation_.closed_now(); }
 
   /// The figures of the last Observe() call.
   const InstantFigures& instant() const { return instant_; }
-  const std::vector<DroneFigures>& drones() const { return drones_; }
+  /// Each drone's figures (drones.csv).
+  std::vector<DroneFigures> drones() const;
   /// Each drone's free-flight time (simulation.h LoneFlightTimes), replacing the straight-line one.
   void SetFreeFlightTimes(std::span<const double> times);
   /// Travel time = the drone's crossing time (NaN if it has not crossed); delay = travel time -
   /// free flight time.
-  double travel_time_s(int drone) const;
+  double travel_time_s(int drone) const { return crossings_.time_s(drone); }
   double delay_s(int drone) const;
   double mean_delay_s() const;  ///< over the drones that crossed (NaN if none)
   double max_delay_s() const;   ///< NaN if none crossed
   /// Flow windows closed by the last Observe() call, and all closed so far.
-  std::span<const FlowWindow> new_flow_windows() const;
-  const std::vector<FlowWindow>& flow_windows() const { return windows_; }
+  std::span<const FlowWindow> new_flow_windows() const { return flow_.new_windows(); }
+  const std::vector<FlowWindow>& flow_windows() const { return flow_.windows(); }
   /// The windows still open (the run ended inside them), marked partial, ending at the last
   /// instant observed. Empty when that instant is a window boundary.
-  std::vector<FlowWindow> open_flow_windows() const;
+  std::vector<FlowWindow> open_flow_windows() const { return flow_.open_windows(prev_t_); }
   /// Crossings per second of each group between its first and its last crossing (NaN with < 2).
   std::vector<double> throughput_per_group() const;
   int groups() const { return groups_; }
   /// LaneIndex over all crossing points at the reference plane (of groups sharing a plane).
   double lane_index_at_crossings() const;
 
-  int solves() const { return solves_; }
-  double mean_iterations() const { return solves_ ? double(iterations_) / solves_ : 0.0; }
-  double max_residual() const { return max_residual_; }
+  int solves() const { return solver_.solves(); }
+  double mean_iterations() const { return solver_.mean_iterations(); }
+  double max_residual() const { return solver_.max_residual(); }
   /// The Nash gap of the control steps (SolveSummary::nash_gap): largest and mean over the steps
   /// that have one (NaN if none), and the steps where some drone's gap was above
   /// solver.tolerance, whatever the method.
-  double max_nash_gap() const { return gap_steps_ ? max_gap_ : std::nan(""); }
-  double mean_nash_gap() const { return gap_steps_ ? gap_sum_ / gap_steps_ : std::nan(""); }
-  int gap_unconverged_steps() const { return gap_unconverged_; }
-  int unconverged_steps() const { return unconverged_; }
-  int diverged_steps() const { return diverged_; }
+  double max_nash_gap() const { return solver_.max_nash_gap(); }
+  double mean_nash_gap() const { return solver_.mean_nash_gap(); }
+  int gap_unconverged_steps() const { return solver_.gap_unconverged_steps(); }
+  int unconverged_steps() const { return solver_.unconverged_steps(); }
+  int diverged_steps() const { return solver_.diverged_steps(); }
   int samples() const { return samples_; }
 
  private:
-  const Scenario& scenario_;
+  MetricsOptions options_;
+  int n_ = 0;
+  int groups_ = 0;
+  std::vector<double> straight_time_s_, free_flight_time_s_;
+  MotionAccumulator motion_;
+  ObstacleAccumulator obstacles_;
+  SeparationAccumulator separation_;
+  CrossingAccumulator crossings_;
+  FlowAccumulator flow_;
+  LaneAccumulator lanes_;
+  SolverAccumulator solver_;
+  InstantFigures instant_;
   std::vector<DroneState> prev_;
   double prev_t_ = 0.0;
   bool has_prev_ = false;
-  std::vector<Crossing> crossings_;
-  std::size_t new_from_ = 0;
-  double min_distance_m_;
-  double min_between_groups_m_;
-  double min_distance_time_s_ = 0.0;
-  std::pair<int, int> min_pair_{-1, -1};
-  double min_obstacle_m_;
-  MetricsOptions options_;
-  int groups_ = 0;
-  InstantFigures instant_;
-  std::vector<DroneFigures> drones_;
-  std::vector<int> crossing_of_;  // index into crossings_, -1 before the drone's first crossing
-  std::vector<FlowWindow> windows_;
-  std::vector<std::vector<FlowWindow>> acc_;  // [window][group x cells + cell], closed ones too
-  std::size_t closed_windows_ = 0;
-  std::size_t new_windows_from_ = 0;
-  std::vector<int> closed_now_;
-  void ObserveFlow(double t_s);
-  void ObserveObstacles(double t_s, std::span<const DroneState> states);
-  std::vector<ObstacleEvent> obstacle_events_;
-  std::vector<double> obstacle_d_;   // [drone x obstacle] signed distance at the last instant
-  std::vector<int> obstacle_open_;   // [drone x obstacle] index of the open event, or -1
-  std::vector<int> obstacle_closed_now_;
-  void ObserveLanes(double t_s);
-  std::vector<SeparationEvent> events_;
-  std::unordered_map<long long, int> open_events_;  // pair key -> index in events_
-  void ObserveSeparation(double t_s, std::span<const DroneState> states);
-  double speed_sum_ = 0.0;
-  long speed_count_ = 0;
   int samples_ = 0;
-  int solves_ = 0;
-  long iterations_ = 0;
-  double max_residual_ = 0.0;
-  int unconverged_ = 0;
-  int gap_steps_ = 0, gap_unconverged_ = 0;
-  double max_gap_ = 0.0, gap_sum_ = 0.0;
-  int diverged_ = 0;
 };
 
 }  // namespace dronegame

@@ -12,6 +12,7 @@
 #include "dronegame/core/simulation.h"
 #include "dronegame/io/config.h"
 #include "dronegame/io/json.h"
+#include "dronegame/io/output_sinks.h"
 
 namespace dronegame {
 
@@ -61,6 +62,9 @@ struct Figure {
 };
 std::vector<Figure> RunFigures(const RunResult& result, const RunMetrics& metrics);
 
+/// A run directory: config.yaml, obstacles.csv, the CSV sinks (output_sinks.h) fed every period,
+/// summary.json (at the start, every monitor.checkpoint_every_s simulated seconds, at the end)
+/// and drones.csv.
 class RunWriter final : public StepObserver {
  public:
   /// Opens the run's files in `dir` (created if needed). With write_trajectories false,
@@ -74,39 +78,27 @@ class RunWriter final : public StepObserver {
 
   void OnStep(const StepView& view) override;
   /// plans.csv rows of control step `step` (if it is a plan step): each drone's planned positions
-  /// (nullptr: none). OnStep calls it with the view's plans; the monitor calls it itself.
+  /// (nullptr: none). OnStep writes the view's plans; the monitor calls it itself.
   void WritePlans(int step, double t_s, std::span<const std::vector<Vec3>* const> plans);
   /// Whether control step `step` goes to plans.csv (monitor.plans_every_s; never without it).
-  bool IsPlanStep(long long step) const {
-    return plans_.is_open() && step % plan_every_steps_ == 0;
-  }
+  bool IsPlanStep(long long step) const { return sinks_.plans && sinks_.plans->IsPlanStep(step); }
   /// planners.csv rows of control step `step`: each drone's solve time [s] (NaN: none). OnStep
-  /// calls it with the view's times; the monitor calls it itself.
+  /// writes the view's times; the monitor calls it itself.
   void WriteDroneSolves(int step, double t_s, std::span<const double> solve_s);
   /// Writes what the last observation added, drones.csv and the final summary.json.
   void Finish(const RunResult& result, const SummaryExtra& extra = {});
 
  private:
-  void FlushObservation();
-  void EventRow(const SeparationEvent& e);
-  void ObstacleEventRow(const ObstacleEvent& e);
-  void FlowRow(const FlowWindow& w);
-  void TimeseriesRow();
-  void WriteCommRow(const StepView& v);
   void WriteDrones(const std::vector<LostDrone>& lost);
   void Checkpoint(const StepView& v);
 
   std::string dir_;
-  const Config& config_;
+  Config config_;
   const RunMetrics& metrics_;
   std::string mode_;
-  const Scenario& scenario_;
-  int group(std::size_t drone) const { return scenario_.drones[drone].group; }
-  CsvFile traj_, solver_, series_, crossings_, events_, obstacle_events_, flow_, comm_, plans_, planners_;
-  int flushed_samples_ = 0;
-  int plan_every_steps_ = 0;
+  std::vector<int> groups_;
+  Sinks sinks_;
   double next_checkpoint_s_ = 0.0;
-  CommStats last_comm_;
   double wall_start_s_ = 0.0;
 };
 

@@ -1,0 +1,82 @@
+#pragma once
+// The CSV files of a run directory (docs/outputs.md), one class each: its header and its row are
+// defined together, it holds by value what it needs beyond the step and the metrics, and adding
+// a file is one class here and one line in MakeSinks() (io/src/output_sinks.cc).
+
+#include <memory>
+#include <span>
+#include <string>
+#include <vector>
+
+#include "dronegame/core/control_loop.h"
+#include "dronegame/core/metrics.h"
+#include "dronegame/io/config.h"
+
+namespace dronegame {
+
+class CsvFile;
+
+/// What every sink of a run may need, by value.
+struct SinkSetup {
+  std::string dir;
+  std::vector<int> groups;                  ///< each drone's group
+  std::vector<std::string> obstacle_names;  ///< Obstacles::Name of each obstacle index
+  double step_s = 0.1;                      ///< game.step_s (the horizon grid)
+  double period_s = 0.1;                    ///< control.period_s
+  double plans_every_s = 0.0;               ///< monitor.plans_every_s (0: no plans.csv)
+  bool write_trajectories = true;           ///< trajectories.csv and plans.csv
+};
+SinkSetup MakeSinkSetup(const std::string& dir, const Config& config, const Scenario& scenario,
+                        bool write_trajectories);
+
+class OutputSink {
+ public:
+  virtual ~OutputSink() = default;
+  /// One control period, after the metrics observed its instant.
+  virtual void OnStep(const StepView& v, const RunMetrics& m) = 0;
+  /// The run is over and the metrics observed the final state: the last rows, then close.
+  virtual void OnFinish(const RunMetrics& m) = 0;
+};
+
+/// plans.csv: each drone's committed plan every monitor.plans_every_s. The monitor writes it
+/// from the commands (which arrive after the frame), so it is also written to directly.
+class PlansCsv final : public OutputSink {
+ public:
+  explicit PlansCsv(const SinkSetup& s);
+  ~PlansCsv() override;
+  void OnStep(const StepView& v, const RunMetrics& m) override;
+  void OnFinish(const RunMetrics& m) override;
+  bool IsPlanStep(long long step) const { return every_ > 0 && step % every_ == 0; }
+  void Write(int step, double t_s, std::span<const std::vector<Vec3>* const> plans);
+
+ private:
+  std::unique_ptr<CsvFile> csv_;
+  std::vector<int> groups_;
+  double step_s_;
+  int every_ = 0;
+};
+
+/// planners.csv: each drone's planner's solve time of each period (the monitor writes it from
+/// the commands too).
+class PlannersCsv final : public OutputSink {
+ public:
+  explicit PlannersCsv(const SinkSetup& s);
+  ~PlannersCsv() override;
+  void OnStep(const StepView& v, const RunMetrics& m) override;
+  void OnFinish(const RunMetrics& m) override;
+  void Write(int step, double t_s, std::span<const double> solve_s);
+
+ private:
+  std::unique_ptr<CsvFile> csv_;
+  std::string path_;
+};
+
+/// Every sink of a run directory, in the order of docs/outputs.md.
+struct Sinks {
+  std::vector<std::unique_ptr<OutputSink>> all;
+  PlansCsv* plans = nullptr;  ///< null without plans.csv
+  PlannersCsv* planners = nullptr;
+};
+Sinks MakeSinks(const SinkSetup& setup);
+
+}  // namespace dronegame

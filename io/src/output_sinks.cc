@@ -1,0 +1,308 @@
+#include "dronegame/io/output_sinks.h"
+
+#include <cmath>
+#include <cstdio>
+
+#include "dronegame/io/json.h"
+#include "dronegame/io/run_output.h"
+
+namespace dronegame {
+
+namespace {
+
+/// A double for CSV: shortest round-trip text; NaN and infinities as an empty cell.
+std::string Cell(double v) { return std::isfinite(v) ? FormatDouble(v) : std::string(); }
+
+/// A sink of one CSV file opened at the start with its header.
+class CsvSink : public OutputSink {
+ public:
+  CsvSink(const SinkSetup& s, const char* name, const char* header) : groups_(s.groups) {
+    csv_.Open(s.dir + "/" + name, header);
+  }
+  void OnFinish(const RunMetrics&) override { csv_.Close(); }
+
+ protected:
+  int group(std::size_t drone) const { return groups_[drone]; }
+  CsvFile csv_;
+  std::vector<int> groups_;
+};
+
+/// A sink of what each observation of the metrics added: written once per observation (the
+/// final one included), whatever calls it.
+class ObservationSink : public CsvSink {
+ public:
+  using CsvSink::CsvSink;
+  void OnStep(const StepView&, const RunMetrics& m) override { Flush(m); }
+  void OnFinish(const RunMetrics& m) override {
+    Flush(m);
+    Last(m);
+    csv_.Commit();
+    csv_.Close();
+  }
+
+ protected:
+  /// The rows of the last observation.
+  virtual void Rows(const RunMetrics& m) = 0;
+  /// At the end, after the last observation's rows: what is still open.
+  virtual void Last(const RunMetrics& m) { (void)m; }
+
+ private:
+  void Flush(const RunMetrics& m) {
+    if (m.samples() == flushed_) return;
+    flushed_ = m.samples();
+    Rows(m);
+    csv_.Commit();
+  }
+  int flushed_ = 0;
+};
+
+class TrajectoriesCsv final : public CsvSink {
+ public:
+  explicit TrajectoriesCsv(const SinkSetup& s)
+      : CsvSink(s, "trajectories.csv",
+                "time_s,drone,group,x_m,y_m,z_m,vx_mps,vy_mps,vz_mps,ax_mps2,ay_mps2,az_mps2") {}
+  void OnStep(const StepView& v, const RunMetrics&) override {
+    for (std::size_t i = 0; i < v.states.size(); ++i) {
+      const DroneState& x = v.states[i];
+      const Vec3& a = v.accel[i];
+      csv_.Row("%.10g,%zu,%d,%.12g,%.12g,%.12g,%.12g,%.12g,%.12g,%.12g,%.12g,%.12g", v.t_s, i,
+               group(i), x.p_world.x(), x.p_world.y(), x.p_world.z(), x.v_world.x(),
+               x.v_world.y(), x.v_world.z(), a.x(), a.y(), a.z());
+    }
+    csv_.Commit();
+  }
+};
+
+class SolverCsv final : public CsvSink {
+ public:
+  explicit SolverCsv(const SinkSetup& s)
+      : CsvSink(s, "solver.csv",
+                "step,time_s,termination,iterations,attempts,residual,relaxation,fallback,solve_s,"
+                "unconverged_drones,diverged_drones,max_drone_solve_s,mean_drone_solve_s,"
+                "nash_gap,gap_unconverged_drones,sweeps,colours") {}
+  void OnStep(const StepView& v, const RunMetrics&) override {
+    const SolveSummary& s = *v.solve;
+    csv_.Row("%d,%.10g,%s,%d,%d,%s,%.6g,%d,%.6g,%d,%d,%s,%s,%s,%d,%d,%d", v.step, v.t_s,
+             ToString(s.termination), s.iterations, s.attempts, Cell(s.residual).c_str(),
+             s.relaxation, s.fallback ? 1 : 0, s.seconds, s.unconverged_drones, s.diverged_drones,
+             Cell(s.max_drone_solve_s).c_str(), Cell(s.mean_drone_solve_s).c_str(),
+             Cell(s.nash_gap).c_str(), s.gap_unconverged_drones, s.sweeps, s.colours);
+    csv_.Commit();
+  }
+};
+
+class TimeseriesCsv final : public ObservationSink {
+ public:
+  explicit TimeseriesCsv(const SinkSetup& s)
+      : ObservationSink(s, "timeseries.csv",
+                        "time_s,min_distance_m,min_distance_between_groups_m,min_obstacle_distance_m,"
+                        "mean_speed_mps,min_speed_mps,mean_speed_desired_mps,lane_crossings,lane_index,"
+                        "separation_open") {}
+
+ protected:
+  void Rows(const RunMetrics& m) override {
+    const InstantFigures& f = m.instant();
+    csv_.Row("%.10g,%s,%s,%s,%s,%s,%s,%d,%s,%d", f.t_s, Cell(f.min_distance_m).c_str(),
+             Cell(f.min_distance_between_groups_m).c_str(), Cell(f.min_obstacle_distance_m).c_str(),
+             Cell(f.mean_speed_mps).c_str(), Cell(f.min_speed_mps).c_str(),
+             Cell(f.mean_speed_desired_mps).c_str(), f.lane_crossings, Cell(f.lane_index).c_str(),
+             f.separation_open);
+  }
+};
+
+class CrossingsCsv final : public ObservationSink {
+ public:
+  explicit CrossingsCsv(const SinkSetup& s)
+      : ObservationSink(s, "crossings.csv", "drone,group,plane,time_s,x_m,y_m,z_m,speed_desired_mps") {}
+
+ protected:
+  void Rows(const RunMetrics& m) override {
+    for (const Crossing& x : m.new_crossings()) {
+      csv_.Row("%d,%d,%s,%.10g,%.10g,%.10g,%.10g,%.10g", x.drone, x.group,
+               x.plane_axis == 0 ? "x=0" : "y=0", x.time_s, x.p_world.x(), x.p_world.y(),
+               x.p_world.z(), x.speed_desired_mps);
+    }
+  }
+};
+
+class EventsCsv final : public ObservationSink {
+ public:
+  explicit EventsCsv(const SinkSetup& s)
+      : ObservationSink(s, "events.csv",
+                        "drone_a,drone_b,group_a,group_b,start_s,end_s,duration_s,min_distance_m,"
+                        "min_time_s,open") {}
+
+ protected:
+  void Rows(const RunMetrics& m) override {
+    for (int e : m.new_closed_events()) Row(m.separation_events()[e]);
+  }
+  void Last(const RunMetrics& m) override {
+    for (const SeparationEvent& x : m.separation_events()) {
+      if (x.open) Row(x);  // still too close at the end: written last
+    }
+  }
+
+ private:
+  void Row(const SeparationEvent& x) {
+    csv_.Row("%d,%d,%d,%d,%.10g,%.10g,%.10g,%.10g,%.10g,%d", x.drone_a, x.drone_b,
+             group(x.drone_a), group(x.drone_b), x.start_s, x.end_s, x.end_s - x.start_s,
+             x.min_distance_m, x.min_time_s, x.open ? 1 : 0);
+  }
+};
+
+class ObstacleEventsCsv final : public ObservationSink {
+ public:
+  explicit ObstacleEventsCsv(const SinkSetup& s)
+      : ObservationSink(s, "obstacle_events.csv",
+                        "drone,group,obstacle,start_s,end_s,duration_s,min_distance_m,min_time_s,open"),
+        names_(s.obstacle_names) {}
+
+ protected:
+  void Rows(const RunMetrics& m) override {
+    for (int e : m.new_closed_obstacle_events()) Row(m.obstacle_events()[e]);
+  }
+  void Last(const RunMetrics& m) override {
+    for (const ObstacleEvent& x : m.obstacle_events()) {
+      if (x.open) Row(x);
+    }
+  }
+
+ private:
+  void Row(const ObstacleEvent& x) {
+    csv_.Row("%d,%d,%s,%.10g,%.10g,%.10g,%.10g,%.10g,%d", x.drone, group(x.drone),
+             names_[x.obstacle].c_str(), x.start_s, x.end_s, x.end_s - x.start_s,
+             x.min_distance_m, x.min_time_s, x.open ? 1 : 0);
+  }
+  std::vector<std::string> names_;
+};
+
+class FlowCsv final : public ObservationSink {
+ public:
+  explicit FlowCsv(const SinkSetup& s)
+      : ObservationSink(s, "flow.csv",
+                        "window_start_s,window_end_s,group,cell,cell_start_m,region_m,density_per_m,"
+                        "flow_per_s,space_mean_speed_mps,crossings,throughput_per_s,partial") {}
+
+ protected:
+  void Rows(const RunMetrics& m) override {
+    for (const FlowWindow& w : m.new_flow_windows()) Row(w);
+  }
+  void Last(const RunMetrics& m) override {
+    for (const FlowWindow& w : m.open_flow_windows()) Row(w);
+  }
+
+ private:
+  void Row(const FlowWindow& w) {
+    csv_.Row("%.10g,%.10g,%d,%d,%.10g,%.10g,%s,%s,%s,%s,%s,%d", w.start_s, w.end_s, w.group, w.cell,
+             w.cell_start_m, w.region_m, Cell(w.density_per_m()).c_str(), Cell(w.flow_per_s()).c_str(),
+             Cell(w.space_mean_speed_mps()).c_str(),
+             w.crossings >= 0 ? std::to_string(w.crossings).c_str() : "",
+             Cell(w.throughput_per_s()).c_str(), w.partial ? 1 : 0);
+  }
+};
+
+/// comm.csv: the fault model's counters of each period; written only when the model is on.
+class CommCsv final : public OutputSink {
+ public:
+  explicit CommCsv(const SinkSetup& s) : path_(s.dir + "/comm.csv") {}
+  void OnStep(const StepView& v, const RunMetrics&) override {
+    if (!v.comm) return;
+    if (!csv_.is_open()) {
+      csv_.Open(path_,
+                "step,time_s,sent,delivered,dropped,out_of_range,delayed,silenced,uses_live,"
+                "uses_shifted,uses_constant_velocity,mean_prediction_age_s");
+    }
+    const CommStats& c = *v.comm;
+    const CommStats& b = last_;
+    const long long uses = (c.uses_live - b.uses_live) + (c.uses_shifted - b.uses_shifted) +
+                           (c.uses_state - b.uses_state);
+    csv_.Row("%d,%.10g,%lld,%lld,%lld,%lld,%lld,%lld,%lld,%lld,%lld,%s", v.step, v.t_s,
+             c.sent - b.sent, c.delivered - b.delivered, c.dropped - b.dropped,
+             c.out_of_range - b.out_of_range, c.delayed - b.delayed, c.silenced - b.silenced,
+             c.uses_live - b.uses_live, c.uses_shifted - b.uses_shifted, c.uses_state - b.uses_state,
+             uses ? FormatDouble((c.age_sum_s - b.age_sum_s) / static_cast<double>(uses)).c_str() : "");
+    csv_.Commit();
+    last_ = c;
+  }
+  void OnFinish(const RunMetrics&) override { csv_.Close(); }
+
+ private:
+  std::string path_;
+  CsvFile csv_;
+  CommStats last_;
+};
+
+}  // namespace
+
+SinkSetup MakeSinkSetup(const std::string& dir, const Config& config, const Scenario& scenario,
+                        bool write_trajectories) {
+  SinkSetup s;
+  s.dir = dir;
+  for (const DroneSetup& d : scenario.drones) s.groups.push_back(d.group);
+  for (int k = 0; k < scenario.obstacles.count(); ++k) s.obstacle_names.push_back(scenario.obstacles.Name(k));
+  s.step_s = config.game.step_s;
+  s.period_s = config.control.period_s;
+  s.plans_every_s = config.monitor.plans_every_s;
+  s.write_trajectories = write_trajectories;
+  return s;
+}
+
+PlansCsv::PlansCsv(const SinkSetup& s) : csv_(std::make_unique<CsvFile>()), groups_(s.groups), step_s_(s.step_s) {
+  every_ = std::max(1, static_cast<int>(std::lround(s.plans_every_s / s.period_s)));
+  csv_->Open(s.dir + "/plans.csv", "time_s,drone,group,k,t_k_s,x_m,y_m,z_m");
+}
+PlansCsv::~PlansCsv() = default;
+void PlansCsv::OnStep(const StepView& v, const RunMetrics&) { Write(v.step, v.t_s, v.plans); }
+void PlansCsv::OnFinish(const RunMetrics&) { csv_->Close(); }
+
+void PlansCsv::Write(int step, double t_s, std::span<const std::vector<Vec3>* const> plans) {
+  if (!IsPlanStep(step) || plans.empty()) return;
+  for (std::size_t i = 0; i < plans.size(); ++i) {
+    if (!plans[i]) continue;
+    const std::vector<Vec3>& p = *plans[i];
+    for (std::size_t k = 0; k < p.size(); ++k) {
+      csv_->Row("%.10g,%zu,%d,%zu,%.10g,%.10g,%.10g,%.10g", t_s, i, groups_[i], k,
+                t_s + static_cast<double>(k) * step_s_, p[k].x(), p[k].y(), p[k].z());
+    }
+  }
+  csv_->Commit();
+}
+
+PlannersCsv::PlannersCsv(const SinkSetup& s) : csv_(std::make_unique<CsvFile>()), path_(s.dir + "/planners.csv") {}
+PlannersCsv::~PlannersCsv() = default;
+void PlannersCsv::OnStep(const StepView& v, const RunMetrics&) { Write(v.step, v.t_s, v.drone_solve_s); }
+void PlannersCsv::OnFinish(const RunMetrics&) { csv_->Close(); }
+
+void PlannersCsv::Write(int step, double t_s, std::span<const double> solve_s) {
+  if (solve_s.empty()) return;
+  if (!csv_->is_open()) csv_->Open(path_, "step,time_s,drone,solve_s");
+  for (std::size_t i = 0; i < solve_s.size(); ++i) {
+    if (!std::isnan(solve_s[i])) csv_->Row("%d,%.10g,%zu,%.6g", step, t_s, i, solve_s[i]);
+  }
+  csv_->Commit();
+}
+
+Sinks MakeSinks(const SinkSetup& setup) {
+  Sinks s;
+  if (setup.write_trajectories) {
+    s.all.push_back(std::make_unique<TrajectoriesCsv>(setup));
+    if (setup.plans_every_s > 0.0) {
+      auto plans = std::make_unique<PlansCsv>(setup);
+      s.plans = plans.get();
+      s.all.push_back(std::move(plans));
+    }
+  }
+  s.all.push_back(std::make_unique<SolverCsv>(setup));
+  s.all.push_back(std::make_unique<TimeseriesCsv>(setup));
+  s.all.push_back(std::make_unique<CrossingsCsv>(setup));
+  s.all.push_back(std::make_unique<EventsCsv>(setup));
+  s.all.push_back(std::make_unique<ObstacleEventsCsv>(setup));
+  s.all.push_back(std::make_unique<FlowCsv>(setup));
+  s.all.push_back(std::make_unique<CommCsv>(setup));
+  auto planners = std::make_unique<PlannersCsv>(setup);
+  s.planners = planners.get();
+  s.all.push_back(std::move(planners));
+  return s;
+}
+
+}  // namespace dronegame

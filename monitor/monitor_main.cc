@@ -151,8 +151,12 @@ class Monitor {
       const msg::Command& m = c.data;
       std::string why;
       if (!FromCommand(m, n_, SubstepsPerPeriod(config_.control, config_.game), config_.game.steps() + 1,
-                       &checked, &why)) {
+                       true, &checked, &why)) {
         gate_.Drop(kCommandTopic, "drone " + std::to_string(m.drone()), why);
+        continue;
+      }
+      if (m.seq() >= static_cast<unsigned long long>(ControlSteps(config_.control, config_.sim))) {
+        gate_.Drop(kCommandTopic, "drone " + std::to_string(m.drone()), "step beyond the run");
         continue;
       }
       const int i = m.drone();

@@ -53,6 +53,9 @@ class FaultyPool final : public PlannerPool {
   void CommitNaN(int drone, int step) { nan_ = drone, nan_from_ = step; }
   /// A plan for `drone` arrives at every stop, whether it plays or not.
   void Forge(int drone) { forged_ = drone; }
+  /// The planners of `drones` stop answering in the first round of step `step` (mid-negotiation,
+  /// as a planner process that dies between two colour classes).
+  void LoseInPlay(std::vector<int> drones, int step) { lose_in_play_ = std::move(drones), lose_at_ = step; }
 
   void Begin(int step, std::span<const DroneState> states, const std::vector<bool>& plays) override {
     step_ = step;
@@ -65,6 +68,10 @@ class FaultyPool final : public PlannerPool {
   void Play(std::span<const int> members, const std::vector<std::vector<OpponentView>>& neighbours,
             const RoundRequest& request) override {
     inner_.Play(members, neighbours, request);
+    if (step_ == lose_at_) {
+      for (int i : lose_in_play_) losses_.push_back({i, "died mid-negotiation"});
+      lose_in_play_.clear();
+    }
   }
   void Restart() override { inner_.Restart(); }
   void Stop(const StopRequest& request) override {
@@ -92,6 +99,8 @@ class FaultyPool final : public PlannerPool {
   PlannerSetup setup_;
   InMemoryPool inner_;
   int silent_ = -1, silent_from_ = 0, nan_ = -1, nan_from_ = 0, forged_ = -1, step_ = 0;
+  std::vector<int> lose_in_play_;
+  int lose_at_ = -1;
   bool reported_ = false;
   std::vector<PoolLoss> losses_;
   std::vector<Commitment> commitments_;
@@ -118,8 +127,8 @@ bool AllFinite(const Trail& t) {
   return true;
 }
 
-Trail Fly(const LoopCase& s, FaultyPool* pool, RunResult* result) {
-  ControlLoop loop(s.scenario, s.game, s.solver, s.control, s.sim, {}, pool);
+Trail Fly(const LoopCase& s, FaultyPool* pool, RunResult* result, const CommOptions& comm = {}) {
+  ControlLoop loop(s.scenario, s.game, s.solver, s.control, s.sim, comm, pool);
   Trail trail;
   while (!loop.done()) loop.Step(&trail);
   *result = loop.Result();
@@ -197,6 +206,31 @@ TEST(ControlLoop, CrashMidRunLosesTheDroneFromThatStepOn) {
   const Trail c = Fly(s, &clean_pool, &clean);
   for (int k = 0; k <= 7; ++k) EXPECT_EQ(t.states[k][1].p_world, c.states[k][1].p_world);
   EXPECT_NE(t.states.back()[1].p_world, c.states.back()[1].p_world);
+}
+
+TEST(ControlLoop, PlannersLostMidNegotiationUnderCommunicationFaults) {
+  // Lost between two colour classes of a sweep, with the fault model's views on: the sweep goes
+  // on without them, they fly the fallback from the next period on.
+  for (const bool faults : {false, true}) {
+    const LoopCase s;
+    CommOptions comm;
+    if (faults) {
+      comm.faults.loss = 0.2;
+      comm.faults.delay_s = 0.1;
+    }
+    FaultyPool pool(s, s.control);
+    pool.LoseInPlay({1, 4}, 3);
+    RunResult r;
+    const Trail t = Fly(s, &pool, &r, comm);
+    EXPECT_TRUE(r.complete);
+    ASSERT_EQ(r.lost.size(), 2u) << faults;
+    EXPECT_EQ(r.lost[0].drone, 1);
+    EXPECT_EQ(r.lost[1].drone, 4);
+    EXPECT_EQ(r.lost[0].step, 3);
+    EXPECT_EQ(r.lost[0].reason, "died mid-negotiation");
+    EXPECT_TRUE(AllFinite(t));
+    EXPECT_LT(t.states.back()[4].v_world.norm(), 1e-9);
+  }
 }
 
 TEST(ControlLoop, AnswerForADroneThatDoesNotPlayChangesNothing) {

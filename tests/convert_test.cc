@@ -100,7 +100,7 @@ TEST(Convert, CommandRoundTripsAndMalformedOnesAreRefused) {
   const msg::Command m = ThroughCdr<msg::CommandPubSubType>(ToCommand(3, 9, 0.9, c, 0.01, 17));
   Commitment back;
   std::string why;
-  ASSERT_TRUE(FromCommand(m, 5, 2, 51, &back, &why)) << why;
+  ASSERT_TRUE(FromCommand(m, 5, 2, 51, true, &back, &why)) << why;
   EXPECT_TRUE(back.answered);
   EXPECT_EQ(back.a_world, c.a_world);
   EXPECT_EQ(back.p_world, c.p_world);
@@ -110,20 +110,24 @@ TEST(Convert, CommandRoundTripsAndMalformedOnesAreRefused) {
   EXPECT_EQ(m.rounds_received(), 17u);
   // Not asked for a gap: NaN is fine.
   c.nash_gap = kNaN;
-  EXPECT_TRUE(FromCommand(ToCommand(3, 9, 0.9, c, 0.0, 0), 5, 2, 51, &back, &why));
-  EXPECT_FALSE(FromCommand(ToCommand(5, 9, 0.9, c, 0.0, 0), 5, 2, 51, &back, &why));  // id
-  EXPECT_FALSE(FromCommand(ToCommand(3, 9, 0.9, c, 0.0, 0), 5, 3, 51, &back, &why));  // size
-  EXPECT_FALSE(FromCommand(ToCommand(3, 9, 0.9, c, 0.0, 0), 5, 2, 50, &back, &why));
+  EXPECT_TRUE(FromCommand(ToCommand(3, 9, 0.9, c, 0.0, 0), 5, 2, 51, true, &back, &why));
+  EXPECT_FALSE(FromCommand(ToCommand(5, 9, 0.9, c, 0.0, 0), 5, 2, 51, true, &back, &why));  // id
+  EXPECT_FALSE(FromCommand(ToCommand(3, 9, 0.9, c, 0.0, 0), 5, 3, 51, true, &back, &why));  // size
+  EXPECT_FALSE(FromCommand(ToCommand(3, 9, 0.9, c, 0.0, 0), 5, 2, 50, true, &back, &why));
   Commitment nan = c;
   nan.a_world[1].z() = kNaN;
-  EXPECT_FALSE(FromCommand(ToCommand(3, 9, 0.9, nan, 0.0, 0), 5, 2, 51, &back, &why));
+  EXPECT_FALSE(FromCommand(ToCommand(3, 9, 0.9, nan, 0.0, 0), 5, 2, 51, true, &back, &why));
   EXPECT_NE(why.find("finite"), std::string::npos);
+  // The world passes it on: the control loop loses the drone, as in-process.
+  EXPECT_TRUE(FromCommand(ToCommand(3, 9, 0.9, nan, 0.0, 0), 5, 2, 51, false, &back, &why));
+  EXPECT_TRUE(std::isnan(back.a_world[1].z()));
+  EXPECT_FALSE(FromCommand(ToCommand(3, 9, 0.9, c, std::nan(""), 0), 5, 2, 51, false, &back, &why));
   Commitment neg = c;
   neg.nash_gap = -1.0;
-  EXPECT_FALSE(FromCommand(ToCommand(3, 9, 0.9, neg, 0.0, 0), 5, 2, 51, &back, &why));
+  EXPECT_FALSE(FromCommand(ToCommand(3, 9, 0.9, neg, 0.0, 0), 5, 2, 51, true, &back, &why));
   Commitment slow = c;
   slow.solve_s = kInf;
-  EXPECT_FALSE(FromCommand(ToCommand(3, 9, 0.9, slow, 0.0, 0), 5, 2, 51, &back, &why));
+  EXPECT_FALSE(FromCommand(ToCommand(3, 9, 0.9, slow, 0.0, 0), 5, 2, 51, true, &back, &why));
 }
 
 TEST(Convert, FrameRoundTripsEverythingTheMonitorReads) {

@@ -182,10 +182,15 @@ SweepInputs Negotiation::Inputs() {
   for (int i = 0; i < n_; ++i) {
     if (plays_[i]) {
       live_[i] = &pool_->prediction(i);
+    } else if (views_) {
+      // With the fault model the views say what each drone knows: a drone that does not play is
+      // never seen live. Its last prediction stays readable, for a member of a colour class
+      // that was lost earlier in the sweep (its list is computed, it is not played).
+      live_[i] = &pool_->prediction(i);
     } else {
-      // Without the fault model a drone that does not play is still heard (as the caller
-      // predicts it); with it, the views say what each drone knows.
-      live_[i] = views_ ? nullptr : (*unseen_)(i);
+      // Without the fault model a drone that does not play is still heard, as the caller
+      // predicts it.
+      live_[i] = unseen_ && *unseen_ ? (*unseen_)(i) : nullptr;
     }
   }
   return SweepInputs{live_, &plays_, views_, margin_};
@@ -282,6 +287,8 @@ SolveSummary Negotiation::Run(Schedule* schedule, int step, std::span<const Dron
     s.mean_drone_solve_s = solve_sum / live;
   }
   if (gap) RecordNashGap(gaps_, plays_, options_, &s);
+  views_ = nullptr;  // the caller's, valid during Run() only
+  unseen_ = nullptr;
   return s;
 }
 

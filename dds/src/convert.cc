@@ -241,8 +241,8 @@ msg::Command ToCommand(int drone, std::uint64_t seq, double stamp_s, const Commi
   return m;
 }
 
-bool FromCommand(const msg::Command& m, int drones, int period_steps, int points, Commitment* c,
-                 std::string* why) {
+bool FromCommand(const msg::Command& m, int drones, int period_steps, int points,
+                 bool require_finite, Commitment* c, std::string* why) {
   if (m.drone() < 0 || m.drone() >= drones) return Fail(why, "drone " + Str(m.drone()) + " out of range");
   if (static_cast<int>(m.a_world().size()) != period_steps) {
     return Fail(why, Str(static_cast<long long>(m.a_world().size())) + " accelerations, expected " +
@@ -252,8 +252,11 @@ bool FromCommand(const msg::Command& m, int drones, int period_steps, int points
     return Fail(why, Str(static_cast<long long>(m.p_world().size())) + " plan positions, expected " +
                          Str(points));
   }
-  if (!AllFinite(m.a_world()) || !AllFinite(m.p_world())) return Fail(why, "plan not finite");
+  if (require_finite && (!AllFinite(m.a_world()) || !AllFinite(m.p_world()))) {
+    return Fail(why, "plan not finite");
+  }
   if (!std::isfinite(m.solve_s()) || m.solve_s() < 0) return Fail(why, "solve time not finite");
+  if (!std::isfinite(m.relay_age_s()) || m.relay_age_s() < 0) return Fail(why, "relay age not finite");
   if (!std::isnan(m.nash_gap()) && !(m.nash_gap() >= 0.0)) return Fail(why, "Nash gap negative");
   c->answered = true;
   c->a_world.resize(m.a_world().size());

@@ -215,7 +215,7 @@ void DdsPlannerPool::Stop(const StopRequest& request) {
     ++counters_.commands_received;
     const msg::Command& m = in.data;
     std::string why;
-    if (!FromCommand(m, n_, period_steps_, points_, &c, &why)) {
+    if (!FromCommand(m, n_, period_steps_, points_, false, &c, &why)) {
       gate_->Drop(kCommandTopic, "drone " + std::to_string(m.drone()), why);
       continue;
     }

@@ -16,6 +16,7 @@
 #include "dronegame/core/metrics.h"
 #include "dronegame/core/scenario.h"
 #include "dronegame/core/simulation.h"
+#include "dronegame/dds/members.h"
 #include "dronegame/dds/planner_pool.h"
 #include "dronegame/dds/protocol.h"
 #include "dronegame/io/config.h"
@@ -47,6 +48,7 @@ class Monitor {
         frame_in_(node_, dds::kFrameTopic, dds::kFrameReader),
         command_in_(node_, dds::kCommandTopic, dds::kControlReader),
         plan_in_(node_, dds::kPlanTopic, dds::kFeedReader),
+        status_in_(node_, dds::kStatusTopic, dds::kStatusReader),
         status_out_(node_, dds::kStatusTopic, dds::kStatusWriter),
         metrics_(MakeRunMetrics(config, scenario_)),
         writer_(out_, config, scenario_, metrics_, "distributed", true) {
@@ -76,6 +78,10 @@ class Monitor {
       DrainCommands();
       FrameData& m = frame_;
       std::string why;
+      if (!members_.Is(f.sender, dds::kWorldName)) {
+        gate_.Drop(kFrameTopic, members_.Describe(f.sender), "a frame not from the world");
+        continue;
+      }
       if (!FromFrame(f.data, n_, &m, &why)) {
         gate_.Drop(kFrameTopic, "the world", why);
         continue;
@@ -129,7 +135,21 @@ class Monitor {
  private:
   bool AwaitReadiness() {
     const auto deadline = After(config_.swarm.startup_timeout_s);
-    while (!(frame_in_.matched() >= 1 && command_in_.matched() >= layout_.processes() &&
+    // Matched, and the world and every planner process announced themselves (the participants
+    // frames and commands must come from).
+    auto learn = [&] {
+      dds::Received<msg::Status> st;
+      std::string why;
+      while (status_in_.TryTake(&st)) {
+        if (!members_.Learn(st, &why)) gate_.Drop(dds::kStatusTopic, dds::ToString(st.sender), why);
+      }
+      if (!members_.Knows(dds::kWorldName)) return false;
+      for (int p = 0; p < layout_.processes(); ++p) {
+        if (!members_.Knows(dds::PlannerName(p))) return false;
+      }
+      return true;
+    };
+    while (!(learn() && frame_in_.matched() >= 1 && command_in_.matched() >= layout_.processes() &&
              plan_in_.matched() >= layout_.processes())) {
       if (dds::StopRequested() || Clock::now() > deadline) return false;
       std::this_thread::sleep_for(std::chrono::milliseconds(20));
@@ -144,12 +164,23 @@ class Monitor {
 
   void DrainCommands() {
     dds::Received<msg::Trajectory> p;
-    while (plan_in_.TryTake(&p)) ++plans_received_;
+    while (plan_in_.TryTake(&p)) {
+      if (members_.Hosts(p.sender, p.data.drone())) {
+        ++plans_received_;
+      } else {
+        gate_.Drop(dds::kPlanTopic, members_.Describe(p.sender), "a plan of a drone it does not host");
+      }
+    }
     dds::Received<msg::Command> c;
     Commitment checked;
     while (command_in_.TryTake(&c)) {
       const msg::Command& m = c.data;
       std::string why;
+      if (!members_.Hosts(c.sender, m.drone())) {
+        gate_.Drop(kCommandTopic, members_.Describe(c.sender),
+                   "a command of drone " + std::to_string(m.drone()) + ", which it does not host");
+        continue;
+      }
       if (!FromCommand(m, n_, SubstepsPerPeriod(config_.control, config_.game), config_.game.steps() + 1,
                        true, &checked, &why)) {
         gate_.Drop(kCommandTopic, "drone " + std::to_string(m.drone()), why);
@@ -268,11 +299,13 @@ class Monitor {
   dds::FrameReader frame_in_;
   dds::CommandReader command_in_;
   dds::TrajectoryReader plan_in_;
+  dds::StatusReader status_in_;
   dds::StatusWriter status_out_;
   RunMetrics metrics_;
   RunWriter writer_;
   CsvFile dds_log_;
   dds::SampleGate gate_{dds::kMonitorName};
+  dds::RunMembers members_{layout_};
   dds::FrameData frame_;
   std::vector<LostDrone> lost_;
   dds::WorldCounters world_;

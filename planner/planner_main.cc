@@ -12,6 +12,7 @@
 #include "dronegame/core/control_loop.h"
 #include "dronegame/core/error.h"
 #include "dronegame/core/scenario.h"
+#include "dronegame/dds/members.h"
 #include "dronegame/dds/planner_pool.h"
 #include "dronegame/dds/protocol.h"
 #include "dronegame/io/config.h"
@@ -35,11 +36,13 @@ class PlannerProcess {
         host_(layout_.first(process_), layout_.end(process_),
               PlannerFactory(AlgorithmOf(config.control), setup_), Desired()),
         gate_(name_),
+        members_(layout_),
         node_({args.domain, args.profile, name_, PlannerParticipantId(args.process)}),
         negotiation_in_(node_, NegotiationTopic(args.process), kControlReader),
         traj_out_(node_, kTrajectoryTopic, kControlWriter),
         command_out_(node_, kCommandTopic, kControlWriter),
         plan_out_(node_, kPlanTopic, kFeedWriter),
+        status_in_(node_, kStatusTopic, kStatusReader),
         status_out_(node_, kStatusTopic, kStatusWriter) {
     // The world may wait planner_timeout_s for another planner before it answers us.
     world_timeout_s_ = std::max(30.0, 3.0 * config.swarm.planner_timeout_s);
@@ -60,6 +63,10 @@ class PlannerProcess {
       ++received_;
       relay_age_sum_ += SystemSeconds() - in.source_s;
       std::string why;
+      if (!members_.Is(in.sender, kWorldName)) {
+        gate_.Drop(NegotiationTopic(process_), members_.Describe(in.sender), "a negotiation not from the world");
+        continue;
+      }
       if (!FromNegotiation(in.data, layout_.drones, host_.first(), host_.end(), points_, &m_, &why)) {
         gate_.Drop(NegotiationTopic(process_), "the world", why);
         continue;
@@ -96,7 +103,16 @@ class PlannerProcess {
   bool AwaitReadiness() {
     const auto deadline = After(config_.swarm.startup_timeout_s);
     auto next_log = After(5.0);
-    while (!(negotiation_in_.matched() >= 1 && traj_out_.matched() >= 1 &&
+    // Matched, and the world announced itself (the participant negotiations must come from).
+    auto learn = [&] {
+      Received<msg::Status> st;
+      std::string why;
+      while (status_in_.TryTake(&st)) {
+        if (!members_.Learn(st, &why)) gate_.Drop(kStatusTopic, ToString(st.sender), why);
+      }
+      return members_.Knows(kWorldName);
+    };
+    while (!(learn() && negotiation_in_.matched() >= 1 && traj_out_.matched() >= 1 &&
              command_out_.matched() >= 2 && plan_out_.matched() >= 1)) {
       if (StopRequested()) return false;
       if (Clock::now() > deadline) {
@@ -105,9 +121,9 @@ class PlannerProcess {
         return false;
       }
       if (Clock::now() > next_log) {
-        std::printf("%s: waiting for matches: negotiation %d/1, trajectory %d/1, command %d/2\n",
+        std::printf("%s: waiting for matches: negotiation %d/1, trajectory %d/1, command %d/2, world %s\n",
                     name_.c_str(), negotiation_in_.matched(), traj_out_.matched(),
-                    command_out_.matched());
+                    command_out_.matched(), members_.Knows(kWorldName) ? "known" : "not yet announced");
         std::fflush(stdout);
         next_log = After(5.0);
       }
@@ -178,6 +194,7 @@ class PlannerProcess {
   PlannerSetup setup_;
   PlannerHost host_;
   SampleGate gate_;
+  RunMembers members_;
   double world_timeout_s_ = 30.0;
   unsigned long long received_ = 0;
   double relay_age_sum_ = 0.0;
@@ -186,6 +203,7 @@ class PlannerProcess {
   TrajectoryWriter traj_out_;
   CommandWriter command_out_;
   TrajectoryWriter plan_out_;
+  StatusReader status_in_;
   StatusWriter status_out_;
   NegotiationData m_;
 };

@@ -37,6 +37,13 @@ set_tests_properties(plot PROPERTIES TIMEOUT 300)
 add_test(NAME viewer COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/viewer_test.py $<TARGET_FILE:dronegame> ${CMAKE_SOURCE_DIR})
 set_tests_properties(viewer PROPERTIES TIMEOUT 300 SKIP_RETURN_CODE 77)
 
+# A foreign participant publishing on the run's topics: its samples are dropped and counted.
+add_executable(rogue_participant rogue_participant.cc)
+target_link_libraries(rogue_participant PRIVATE dronegame::dds dronegame_warnings)
+add_test(NAME dist_foreign COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/dist_foreign_test.sh
+  $<TARGET_FILE:dronegame> ${CMAKE_SOURCE_DIR} $<TARGET_FILE:rogue_participant>)
+set_tests_properties(dist_foreign PROPERTIES TIMEOUT 300 LABELS distributed)
+
 # cmake --install gives a relocatable prefix that runs from anywhere.
 add_test(NAME install COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/install_test.sh ${CMAKE_BINARY_DIR} ${CMAKE_SOURCE_DIR})
 set_tests_properties(install PROPERTIES LABELS distributed)

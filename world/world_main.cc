@@ -11,6 +11,7 @@
 
 #include "dronegame/core/control_loop.h"
 #include "dronegame/core/scenario.h"
+#include "dronegame/dds/members.h"
 #include "dronegame/dds/planner_pool.h"
 #include "dronegame/dds/protocol.h"
 #include "dronegame/io/config.h"
@@ -100,7 +101,8 @@ void PublishStatus(StatusWriter& out, bool ready, bool done, const std::string& 
 /// The readiness barrier: every planner process and the monitor said ready, and every endpoint
 /// matched its peers. Returns "" or why not.
 std::string AwaitReadiness(const Config& config, const Layout& layout, StatusReader& status_in,
-                           const DdsPlannerPool& pool, const Announcer& announcer) {
+                           const DdsPlannerPool& pool, const Announcer& announcer,
+                           RunMembers* members, SampleGate* gate) {
   std::set<std::string> expected{kMonitorName};
   for (int p = 0; p < layout.processes(); ++p) expected.insert(PlannerName(p));
   std::set<std::string> ready;
@@ -109,6 +111,11 @@ std::string AwaitReadiness(const Config& config, const Layout& layout, StatusRea
   for (;;) {
     Received<msg::Status> st;
     while (status_in.TryTake(&st)) {
+      std::string why;
+      if (!members->Learn(st, &why)) {
+        gate->Drop(kStatusTopic, ToString(st.sender), why);
+        continue;
+      }
       if (st.data.ready() && expected.count(st.data.participant())) ready.insert(st.data.participant());
     }
     std::string unmatched;
@@ -149,15 +156,17 @@ int Main(const ChildArgs& args) {
   const Layout layout{static_cast<int>(scenario.drones.size()), config.swarm.drones_per_process};
   Node node({args.domain, args.profile, kWorldName, kWorldParticipantId});
   SampleGate gate("world");
+  RunMembers members(layout);
   DdsPlannerPool pool(node, layout, config.game.steps() + 1,
                       SubstepsPerPeriod(config.control, config.game), config.control.period_s,
-                      config.swarm.planner_timeout_s, &gate);
+                      config.swarm.planner_timeout_s, &members, &gate);
   StatusReader status_in(node, kStatusTopic, kStatusReader);
   StatusWriter status_out(node, kStatusTopic, kStatusWriter);
+  PublishStatus(status_out, false, false, "starting");  // who the world is, for the others
   ControlLoop loop(scenario, config.game, config.solver, config.control, config.sim, config.comm, &pool);
   Announcer announcer(node, config, scenario, loop, pool, gate);
 
-  const std::string not_ready = AwaitReadiness(config, layout, status_in, pool, announcer);
+  const std::string not_ready = AwaitReadiness(config, layout, status_in, pool, announcer, &members, &gate);
   if (!not_ready.empty()) {
     if (StopRequested()) return 1;
     std::fprintf(stderr, "world: %s\n", not_ready.c_str());

@@ -26,6 +26,16 @@ std::string ShareFile(const char* name) {
 }
 }  // namespace
 
+std::string ToString(const ParticipantKey& k) {
+  static const char* hex = "0123456789abcdef";
+  std::string out;
+  for (unsigned char b : k) {
+    out += hex[b >> 4];
+    out += hex[b & 15];
+  }
+  return out;
+}
+
 std::string DefaultProfileFile() { return ShareFile("loopback.xml"); }
 std::string QosProfileFile() { return ShareFile("qos.xml"); }
 

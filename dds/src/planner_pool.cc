@@ -22,13 +22,15 @@ void SampleGate::Drop(const std::string& topic, const std::string& sender, const
 }
 
 DdsPlannerPool::DdsPlannerPool(Node& node, const Layout& layout, int points, int period_steps,
-                               double period_s, double timeout_s, SampleGate* gate)
+                               double period_s, double timeout_s, const RunMembers* members,
+                               SampleGate* gate)
     : layout_(layout),
       n_(layout.drones),
       points_(points),
       period_steps_(period_steps),
       period_s_(period_s),
       timeout_s_(timeout_s),
+      members_(members),
       gate_(gate),
       traj_in_(node, kTrajectoryTopic, kControlReader),
       command_in_(node, kCommandTopic, kControlReader) {
@@ -114,7 +116,12 @@ void DdsPlannerPool::CollectTrajectories(std::vector<char> expect) {
     const msg::Trajectory& m = t.data;
     std::string why;
     if (!FromTrajectory(m, n_, points_, &r, &p, &why)) {
-      gate_->Drop(kTrajectoryTopic, "drone " + std::to_string(m.drone()), why);
+      gate_->Drop(kTrajectoryTopic, members_->Describe(t.sender), why);
+      continue;
+    }
+    if (!members_->Hosts(t.sender, m.drone())) {
+      gate_->Drop(kTrajectoryTopic, members_->Describe(t.sender),
+                  "a trajectory of drone " + std::to_string(m.drone()) + ", which it does not host");
       continue;
     }
     const int i = m.drone();
@@ -216,7 +223,12 @@ void DdsPlannerPool::Stop(const StopRequest& request) {
     const msg::Command& m = in.data;
     std::string why;
     if (!FromCommand(m, n_, period_steps_, points_, false, &c, &why)) {
-      gate_->Drop(kCommandTopic, "drone " + std::to_string(m.drone()), why);
+      gate_->Drop(kCommandTopic, members_->Describe(in.sender), why);
+      continue;
+    }
+    if (!members_->Hosts(in.sender, m.drone())) {
+      gate_->Drop(kCommandTopic, members_->Describe(in.sender),
+                  "a command of drone " + std::to_string(m.drone()) + ", which it does not host");
       continue;
     }
     const int i = m.drone();

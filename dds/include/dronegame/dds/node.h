@@ -4,6 +4,8 @@
 // samples are taken by the middleware thread into an inbox the process's own loop drains with a
 // wall-clock deadline. Nothing here knows the game.
 
+#include <algorithm>
+#include <array>
 #include <chrono>
 #include <condition_variable>
 #include <deque>
@@ -113,13 +115,20 @@ class Writer {
   eprosima::fastdds::dds::DataWriter* writer_ = nullptr;
 };
 
-/// A received sample, when it arrived, and when the writer wrote it (system clock, seconds since
-/// the epoch; processes on one host share it). For age figures only, never for decisions.
+/// The DDS participant a sample's writer belongs to (its GUID prefix).
+using ParticipantKey = std::array<unsigned char, 12>;
+/// The key as hex text, for messages.
+std::string ToString(const ParticipantKey& k);
+
+/// A received sample, when it arrived, when the writer wrote it (system clock, seconds since the
+/// epoch; processes on one host share it; for age figures only, never for decisions) and the
+/// participant that wrote it.
 template <class T>
 struct Received {
   T data;
   Clock::time_point arrived;
   double source_s = 0.0;
+  ParticipantKey sender{};
 };
 
 /// The system clock as seconds since the epoch (the scale of Received::source_s).
@@ -165,6 +174,8 @@ class Reader final : public eprosima::fastdds::dds::DataReaderListener {
       if (!info.valid_data) continue;
       r.arrived = Clock::now();
       r.source_s = info.source_timestamp.seconds() + 1e-9 * info.source_timestamp.nanosec();
+      const auto& prefix = info.sample_identity.writer_guid().guidPrefix.value;
+      std::copy(std::begin(prefix), std::end(prefix), r.sender.begin());
       std::lock_guard<std::mutex> lock(mutex_);
       inbox_.push_back(std::move(r));
       ++taken;

@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "dronegame/core/planner.h"
+#include "dronegame/dds/members.h"
 #include "dronegame/dds/protocol.h"
 
 namespace dronegame::dds {
@@ -33,8 +34,9 @@ class DdsPlannerPool final : public PlannerPool {
  public:
   /// `drones` drones in `layout`'s processes, K+1 = points per prediction, period_steps
   /// accelerations per command.
+  /// Samples count only from the planner process that hosts their drone (`members`).
   DdsPlannerPool(Node& node, const Layout& layout, int points, int period_steps, double period_s,
-                 double timeout_s, SampleGate* gate);
+                 double timeout_s, const RunMembers* members, SampleGate* gate);
   void Begin(int step, std::span<const DroneState> states, const std::vector<bool>& plays) override;
   void Play(std::span<const int> members, const std::vector<std::vector<OpponentView>>& neighbours,
             const RoundRequest& request) override;
@@ -66,6 +68,7 @@ class DdsPlannerPool final : public PlannerPool {
   Layout layout_;
   int n_, points_, period_steps_;
   double period_s_, timeout_s_;
+  const RunMembers* members_;
   SampleGate* gate_;
   TrajectoryReader traj_in_;
   CommandReader command_in_;

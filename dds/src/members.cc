@@ -1,0 +1,47 @@
+#include "dronegame/dds/members.h"
+
+namespace dronegame::dds {
+
+bool RunMembers::Learn(const Received<msg::Status>& s, std::string* why) {
+  const std::string& name = s.data.participant();
+  bool member = name == kWorldName || name == kMonitorName;
+  for (int p = 0; !member && p < layout_.processes(); ++p) member = name == PlannerName(p);
+  if (!member) {
+    if (why) *why = "status of '" + name + "', no participant of this run";
+    return false;
+  }
+  const auto it = by_name_.find(name);
+  if (it != by_name_.end()) {
+    if (it->second == s.sender) return true;
+    if (why) *why = "a second participant (" + ToString(s.sender) + ") claims to be " + name;
+    return false;
+  }
+  if (by_key_.count(s.sender)) {
+    if (why) *why = "participant " + ToString(s.sender) + " is " + by_key_[s.sender] + ", not " + name;
+    return false;
+  }
+  by_name_[name] = s.sender;
+  by_key_[s.sender] = name;
+  return true;
+}
+
+std::string RunMembers::NameOf(const ParticipantKey& k) const {
+  const auto it = by_key_.find(k);
+  return it == by_key_.end() ? std::string() : it->second;
+}
+
+bool RunMembers::Is(const ParticipantKey& k, const std::string& name) const {
+  const auto it = by_name_.find(name);
+  return it != by_name_.end() && it->second == k;
+}
+
+bool RunMembers::Hosts(const ParticipantKey& k, int drone) const {
+  return drone >= 0 && drone < layout_.drones && Is(k, PlannerName(layout_.process_of(drone)));
+}
+
+std::string RunMembers::Describe(const ParticipantKey& k) const {
+  const std::string name = NameOf(k);
+  return name.empty() ? "participant " + ToString(k) + " (no member of this run)" : name;
+}
+
+}  // namespace dronegame::dds

@@ -1,0 +1,40 @@
+#!/usr/bin/env bash
+# A foreign participant on the run's domain, publishing well-formed commands, trajectories,
+# negotiations and frames as if it were one of the run's processes (tests/rogue_participant.cc):
+# the run drops and counts every sample (by who sent it: only the world negotiates and frames,
+# only a drone's own planner process commands it), completes, and writes the trajectories it
+# writes alone.
+set -eu
+bin=$1; src=$2; rogue=$3
+. "$src/tests/dist_lib.sh"
+tmp=$(mktemp -d); trap 'cleanup "$tmp"' EXIT
+shm_list > "$tmp/shm.before"
+cfg=$src/configs/headon.yaml
+set_args=(--set scenario.drones=6 --set sim.duration_s=10)
+"$bin" run "$cfg" --inprocess --out "$tmp/ref" "${set_args[@]}" > "$tmp/ref.log" 2>&1
+"$bin" run "$cfg" --out "$tmp/run" "${set_args[@]}" > "$tmp/run.log" 2>&1 &
+run_pid=$!
+domain=
+for i in $(seq 1 100); do
+  domain=$(sed -n 's/.*DDS domain \([0-9]*\) ->.*/\1/p' "$tmp/run.log" | head -1)
+  [ -n "$domain" ] && break
+  sleep 0.1
+done
+[ -n "$domain" ] || { echo "FAIL: no domain in the launcher's output"; cat "$tmp/run.log"; exit 1; }
+# 51 points (5 s horizon, 0.1 s grid), 1 grid step per control period, as configs/headon.yaml.
+"$rogue" "$domain" "$src/configs/dds/loopback.xml" 4 6 51 1 > "$tmp/rogue.log" 2>&1 &
+rogue_pid=$!
+rc=0; wait "$run_pid" || rc=$?
+wait "$rogue_pid" || true
+[ "$rc" -eq 0 ] || { echo "FAIL: the run exited $rc"; cat "$tmp/run.log"; tail -n 5 "$tmp/run/logs/"*; exit 1; }
+cat "$tmp/rogue.log"
+cmp "$tmp/ref/trajectories.csv" "$tmp/run/trajectories.csv"
+world=$(json_number "$tmp/run/summary.json" samples_dropped_by_world)
+monitor=$(json_number "$tmp/run/summary.json" samples_dropped_by_monitor)
+echo "dropped: world $world, monitor $monitor"
+[ "$world" -gt 0 ] && [ "$monitor" -gt 0 ] || { echo "FAIL: the foreign samples were not counted"; exit 1; }
+grep -q "no member of this run" "$tmp/run/logs/world.log" "$tmp/run/logs/planner-0.log" ||
+  { echo "FAIL: the drops were not logged with their sender"; tail -n 5 "$tmp/run/logs/"*; exit 1; }
+/usr/bin/python3 "$src/tests/check_run_dir.py" "$tmp/run" > /dev/null
+echo "ok: a foreign participant's samples were dropped, the run wrote its own trajectories"
+assert_clean "$tmp" "$tmp/shm.before"

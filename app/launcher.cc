@@ -22,6 +22,7 @@
 
 #include "dronegame/core/error.h"
 #include "dronegame/core/scenario.h"
+#include "dronegame/dds/members.h"
 #include "dronegame/dds/protocol.h"
 #include "dronegame/io/manifest.h"
 #include "dronegame/io/run_output.h"
@@ -205,7 +206,8 @@ class Launcher {
       Start(bin + "/dronegame-planner", dds::PlannerName(p), args, out, true);
     }
 
-    const int code = Supervise(progress, status, participants - 1);
+    dds::RunMembers members(layout);
+    const int code = Supervise(progress, status, participants - 1, &members);
     EndLine();
     const double wall = Seconds(Clock::now() - t0).count();
     Report(code, out, wall);
@@ -282,20 +284,24 @@ class Launcher {
     StopChildren(false, monitor_seconds);
   }
 
-  int Supervise(dds::ProgressReader& progress, dds::StatusReader& status, int expected_ready) {
+  int Supervise(dds::ProgressReader& progress, dds::StatusReader& status, int expected_ready,
+                dds::RunMembers* members) {
     std::set<std::string> ready;
-    msg::Progress last;
+    dds::ProgressData last;
     bool have_progress = false;
     for (;;) {
       Reap();
-      dds::Received<msg::Progress> p;
-      while (progress.TryTake(&p)) {
-        last = p.data;
-        have_progress = true;
-      }
+      // Only the run's own members count (dds/members.h); anything else is ignored.
       dds::Received<msg::Status> s;
       while (status.TryTake(&s)) {
-        if (s.data.ready()) ready.insert(s.data.participant());
+        if (members->Learn(s, nullptr) && s.data.ready()) ready.insert(s.data.participant());
+      }
+      dds::Received<msg::Progress> p;
+      dds::ProgressData checked;
+      while (progress.TryTake(&p)) {
+        if (!members->Is(p.sender, dds::kWorldName) || !dds::FromMsg(p.data, members->drones(), &checked, nullptr)) continue;
+        last = checked;
+        have_progress = true;
       }
       if (options_.stop && options_.stop->load()) {
         interrupted_ = true;
@@ -351,14 +357,14 @@ class Launcher {
 
   /// Terminal: one line rewritten in place. Otherwise a plain line every 10% of simulated time
   /// or every 10 s of wall time.
-  void ShowProgress(const msg::Progress* last, std::size_t ready, int expected_ready) {
+  void ShowProgress(const dds::ProgressData* last, std::size_t ready, int expected_ready) {
     const auto now = Clock::now();
     const double wall = Seconds(now - start_).count();
     char line[256];
     if (last) {
       std::snprintf(line, sizeof(line), "t %6.1f / %.1f s simulated | %ld/%ld drones passed | %ld lost | %.1f s wall",
-                    last->stamp_s(), last->duration_s(), static_cast<long>(last->passed()),
-                    static_cast<long>(last->drones()), static_cast<long>(last->lost()), wall);
+                    last->t_s, last->duration_s, static_cast<long>(last->passed),
+                    static_cast<long>(last->drones), static_cast<long>(last->lost), wall);
     } else {
       std::snprintf(line, sizeof(line), "starting: %zu of %d processes ready | %.1f s wall",
                     std::min(ready, static_cast<std::size_t>(expected_ready)), expected_ready, wall);
@@ -368,7 +374,7 @@ class Launcher {
       line_open_ = true;
       return;
     }
-    const double frac = last ? last->stamp_s() / last->duration_s() : -0.5;
+    const double frac = last ? last->t_s / last->duration_s : -0.5;
     if (frac >= last_reported_ + 0.1 || now - last_line_ > std::chrono::seconds(10)) {
       std::fprintf(stderr, "dronegame: %s\n", line);
       last_reported_ = std::max(last_reported_, frac);

@@ -117,12 +117,8 @@ class Monitor {
     result.wall_time_s = Seconds(Clock::now() - t0).count();
     result.sim_time_s = result.steps * config_.control.period_s;
     writer_.Finish(result, [&](JsonWriter& j) { Figures(j, failure); });
-    msg::Status st;
-    st.participant(dds::kMonitorName);
-    st.role("monitor");
-    st.ready(ready);
-    st.done(true);
-    st.message(result.complete ? "complete" : failure.empty() ? "incomplete" : failure);
+    msg::Status st = dds::ToStatus(dds::kMonitorName, "monitor", {}, ready, true,
+                                   result.complete ? "complete" : failure.empty() ? "incomplete" : failure);
     status_out_.Write(st);
     status_out_.Flush(1.0);
     std::printf("monitor: %s, %d steps recorded\n", result.complete ? "complete" : "incomplete",
@@ -154,10 +150,7 @@ class Monitor {
       if (dds::StopRequested() || Clock::now() > deadline) return false;
       std::this_thread::sleep_for(std::chrono::milliseconds(20));
     }
-    msg::Status st;
-    st.participant(dds::kMonitorName);
-    st.role("monitor");
-    st.ready(true);
+    msg::Status st = dds::ToStatus(dds::kMonitorName, "monitor", {}, true, false, "");
     status_out_.Write(st);
     return true;
   }

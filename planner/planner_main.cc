@@ -129,11 +129,9 @@ class PlannerProcess {
       }
       std::this_thread::sleep_for(std::chrono::milliseconds(20));
     }
-    msg::Status st;
-    st.participant(name_);
-    st.role("planner");
-    for (int i = host_.first(); i < host_.end(); ++i) st.drones().push_back(i);
-    st.ready(true);
+    std::vector<int> ids;
+    for (int i = host_.first(); i < host_.end(); ++i) ids.push_back(i);
+    msg::Status st = ToStatus(name_, "planner", ids, true, false, "");
     status_out_.Write(st);
     std::printf("%s: matched the world and the monitor; ready\n", name_.c_str());
     std::fflush(stdout);

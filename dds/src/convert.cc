@@ -354,6 +354,40 @@ bool FromFrame(const msg::Frame& m, int drones, FrameData* out, std::string* why
   return true;
 }
 
+msg::Status ToStatus(const std::string& participant, const std::string& role,
+                     std::span<const int> drones, bool ready, bool done, const std::string& message) {
+  msg::Status st;
+  st.participant(participant);
+  st.role(role);
+  st.drones(std::vector<int32_t>(drones.begin(), drones.end()));
+  st.ready(ready);
+  st.done(done);
+  st.message(message);
+  return st;
+}
+
+msg::Progress ToMsg(const ProgressData& p) {
+  msg::Progress m;
+  m.seq(p.seq);
+  m.stamp_s(p.t_s);
+  m.duration_s(p.duration_s);
+  m.drones(p.drones);
+  m.passed(p.passed);
+  m.lost(p.lost);
+  return m;
+}
+
+bool FromMsg(const msg::Progress& m, int drones, ProgressData* out, std::string* why) {
+  if (!std::isfinite(m.stamp_s()) || m.stamp_s() < 0 || !(m.duration_s() > 0) || !std::isfinite(m.duration_s())) {
+    return Fail(why, "progress times not finite");
+  }
+  if (m.drones() != drones || m.passed() < 0 || m.passed() > drones || m.lost() < 0 || m.lost() > drones) {
+    return Fail(why, "progress counts out of range");
+  }
+  *out = {m.seq(), m.stamp_s(), m.duration_s(), m.drones(), m.passed(), m.lost()};
+  return true;
+}
+
 int AppendLists(std::span<const int> drones, const std::vector<std::vector<OpponentView>>& lists,
                 msg::Negotiation* m) {
   // Each distinct prediction once; the lists point at it by slot.

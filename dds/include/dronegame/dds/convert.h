@@ -82,6 +82,20 @@ struct FrameData {
 /// Checks the drone count (states and accelerations), ids, finiteness and enums.
 bool FromFrame(const msg::Frame& m, int drones, FrameData* out, std::string* why);
 
+/// every process -> world, launcher: who it is, whether it is ready, whether it is done.
+msg::Status ToStatus(const std::string& participant, const std::string& role,
+                     std::span<const int> drones, bool ready, bool done, const std::string& message);
+
+/// world -> launcher: how far the run is.
+struct ProgressData {
+  std::uint64_t seq = 0;
+  double t_s = 0.0, duration_s = 0.0;
+  int drones = 0, passed = 0, lost = 0;
+};
+msg::Progress ToMsg(const ProgressData& p);
+/// Checks the times (finite, >= 0) and the counts (within the run's drones).
+bool FromMsg(const msg::Progress& m, int drones, ProgressData* out, std::string* why);
+
 /// Appends to `m` the neighbour lists of `drones` (a list each, from lists[i]) and each distinct
 /// prediction they name once, by slot. Returns the number of predictions added.
 int AppendLists(std::span<const int> drones, const std::vector<std::vector<OpponentView>>& lists,

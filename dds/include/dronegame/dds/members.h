@@ -21,6 +21,7 @@ class RunMembers {
   /// name already bound to another participant.
   bool Learn(const Received<msg::Status>& s, std::string* why);
   bool Knows(const std::string& name) const { return by_name_.count(name) > 0; }
+  int drones() const { return layout_.drones; }
   /// Whether every planner process, the world and the monitor are bound.
   bool All() const { return static_cast<int>(by_name_.size()) == layout_.processes() + 2; }
   /// "" when the participant is no member.

@@ -1,0 +1,142 @@
+#include "world_shell.h"
+
+#include <chrono>
+#include <cstdio>
+#include <set>
+#include <thread>
+
+#include "dronegame/dds/convert.h"
+#include "dronegame/io/json.h"
+
+namespace dronegame {
+
+using namespace dds;
+
+namespace {
+void Log(const char* fmt, auto... args) {
+  std::fprintf(stdout, fmt, args...);
+  std::fputc('\n', stdout);
+  std::fflush(stdout);
+}
+}  // namespace
+
+WorldShell::WorldShell(Node& node, const Config& config, const Scenario& scenario,
+                       DdsPlannerPool& pool, RunMembers& members, SampleGate& gate)
+    : config_(config),
+      scenario_(scenario),
+      layout_{static_cast<int>(scenario.drones.size()), config.swarm.drones_per_process},
+      pool_(pool),
+      members_(members),
+      gate_(gate),
+      status_in_(node, kStatusTopic, kStatusReader),
+      status_out_(node, kStatusTopic, kStatusWriter),
+      frame_out_(node, kFrameTopic, kFrameWriter),
+      progress_out_(node, kProgressTopic, kProgressWriter),
+      started_(Clock::now()) {
+  for (const DroneSetup& d : scenario.drones) initial_side_.push_back(d.initial.p_world[d.plane_axis] < 0.0);
+  Status(false, false, "starting");  // who the world is, for the others (members.h)
+}
+
+void WorldShell::Status(bool ready, bool done, const std::string& message) {
+  msg::Status st = ToStatus(kWorldName, "world", {}, ready, done, message);
+  status_out_.Write(st);
+}
+
+WorldCounters WorldShell::Counters() const {
+  WorldCounters c = pool_.counters();
+  c.samples_dropped = gate_.dropped();
+  c.startup_s = startup_s_;
+  return c;
+}
+
+std::string WorldShell::AwaitReadiness() {
+  std::set<std::string> expected{kMonitorName};
+  for (int p = 0; p < layout_.processes(); ++p) expected.insert(PlannerName(p));
+  std::set<std::string> ready;
+  const auto deadline = After(config_.swarm.startup_timeout_s);
+  auto last_log = Clock::now();
+  std::string failure;
+  for (;;) {
+    Received<msg::Status> st;
+    while (status_in_.TryTake(&st)) {
+      std::string why;
+      if (!members_.Learn(st, &why)) {
+        gate_.Drop(kStatusTopic, ToString(st.sender), why);
+        continue;
+      }
+      if (st.data.ready() && expected.count(st.data.participant())) ready.insert(st.data.participant());
+    }
+    std::string unmatched;
+    const bool matched = pool_.Matched(&unmatched) && frame_out_.matched() >= 1;
+    if (ready.size() == expected.size() && matched) {
+      Log("world: all %d participants ready and matched", static_cast<int>(expected.size()));
+      startup_s_ = Seconds(Clock::now() - started_).count();
+      Status(true, false, "running");
+      return "";
+    }
+    if (StopRequested()) return "stopped";
+    if (Clock::now() > deadline) {
+      std::string missing;
+      int shown = 0, count = 0;
+      for (const std::string& e : expected) {
+        if (ready.count(e)) continue;
+        ++count;
+        if (shown++ < 20) missing += (missing.empty() ? "" : ", ") + e;
+      }
+      if (count > shown) missing += ", ... (" + std::to_string(count) + " in all)";
+      failure = "readiness barrier timed out after " + FormatDouble(config_.swarm.startup_timeout_s) +
+                " s: " + (count ? "not ready: " + missing
+                                : "all ready but not all matched (" + unmatched + ", frame " +
+                                      std::to_string(frame_out_.matched()) + "/1)");
+      std::fprintf(stderr, "world: %s\n", failure.c_str());
+      Status(false, true, failure);
+      status_out_.Flush(2.0);
+      return failure;
+    }
+    if (Clock::now() - last_log > std::chrono::seconds(5)) {
+      Log("world: waiting, %d of %d participants ready", static_cast<int>(ready.size()),
+          static_cast<int>(expected.size()));
+      last_log = Clock::now();
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+}
+
+void WorldShell::OnStep(const StepView& v) {
+  msg::Frame f = ToFrame(v, loop_->medium().active(), Counters());
+  frame_out_.Write(f);
+  for (const LostDrone& d : v.lost_now) {
+    Log("world: step %d: drone %d (%s) declared lost: %s", v.step, d.drone, d.participant.c_str(),
+        d.reason.c_str());
+  }
+}
+
+void WorldShell::Progress() {
+  ProgressData p;
+  p.seq = static_cast<std::uint64_t>(loop_->step());
+  p.t_s = loop_->time_s();
+  p.duration_s = config_.sim.duration_s;
+  p.drones = static_cast<int>(scenario_.drones.size());
+  for (std::size_t i = 0; i < scenario_.drones.size(); ++i) {
+    const DroneSetup& d = scenario_.drones[i];
+    p.passed += (loop_->states()[i].p_world[d.plane_axis] < 0.0) != initial_side_[i];
+    p.lost += loop_->lost_flags()[i];
+  }
+  msg::Progress m = ToMsg(p);
+  progress_out_.Write(m);
+}
+
+void WorldShell::End(bool complete) {
+  // The state the last period led to closes the monitor's last interval.
+  msg::Frame f = ToFinalFrame(loop_->step(), loop_->time_s(), loop_->states(), loop_->medium().active(),
+                              loop_->medium().stats(), Counters());
+  frame_out_.Write(f);
+  Progress();
+  pool_.End(loop_->step());
+  frame_out_.Flush(10.0);
+  pool_.Flush(2.0);
+  Status(true, true, complete ? "complete" : "stopped");
+  status_out_.Flush(2.0);
+}
+
+}  // namespace dronegame

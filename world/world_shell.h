@@ -1,0 +1,53 @@
+#pragma once
+// The world process's DDS side around core's control loop, apart from the planners (those are
+// dds/planner_pool.h): its Status, the readiness barrier, a Frame to the monitor and the
+// Progress to the launcher after every control period, and the run's end.
+
+#include <string>
+#include <vector>
+
+#include "dronegame/core/control_loop.h"
+#include "dronegame/core/scenario.h"
+#include "dronegame/dds/members.h"
+#include "dronegame/dds/planner_pool.h"
+#include "dronegame/dds/protocol.h"
+#include "dronegame/io/config.h"
+
+namespace dronegame {
+
+class WorldShell final : public StepObserver {
+ public:
+  WorldShell(dds::Node& node, const Config& config, const Scenario& scenario,
+             dds::DdsPlannerPool& pool, dds::RunMembers& members, dds::SampleGate& gate);
+  /// The loop whose periods are announced (set before the first period).
+  void Attach(const ControlLoop* loop) { loop_ = loop; }
+  /// Every planner process and the monitor said ready and every endpoint matched; "" or why not
+  /// (then the failure is announced).
+  std::string AwaitReadiness();
+  void OnStep(const StepView& v) override;
+  /// After a period: the launcher's progress.
+  void Progress();
+  /// The run is over: the final frame, the planners told to exit, flushed, announced.
+  void End(bool complete);
+
+ private:
+  void Status(bool ready, bool done, const std::string& message);
+  dds::WorldCounters Counters() const;
+
+  const Config& config_;
+  const Scenario& scenario_;
+  dds::Layout layout_;
+  dds::DdsPlannerPool& pool_;
+  dds::RunMembers& members_;
+  dds::SampleGate& gate_;
+  const ControlLoop* loop_ = nullptr;
+  dds::StatusReader status_in_;
+  dds::StatusWriter status_out_;
+  dds::FrameWriter frame_out_;
+  dds::ProgressWriter progress_out_;
+  std::vector<bool> initial_side_;
+  dds::Clock::time_point started_;
+  double startup_s_ = 0.0;
+};
+
+}  // namespace dronegame

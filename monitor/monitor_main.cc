@@ -19,6 +19,7 @@
 #include "dronegame/dds/members.h"
 #include "dronegame/dds/planner_pool.h"
 #include "dronegame/dds/protocol.h"
+#include "dronegame/io/command_ledger.h"
 #include "dronegame/io/config.h"
 #include "dronegame/io/json.h"
 #include "dronegame/io/run_output.h"
@@ -51,9 +52,8 @@ class Monitor {
         status_in_(node_, dds::kStatusTopic, dds::kStatusReader),
         status_out_(node_, dds::kStatusTopic, dds::kStatusWriter),
         metrics_(MakeRunMetrics(config, scenario_)),
-        writer_(out_, config, scenario_, metrics_, "distributed", true) {
-    last_seq_.assign(n_, -1);
-  }
+        writer_(out_, config, scenario_, metrics_, "distributed", true),
+        ledger_(n_, config.control.period_s, &writer_) {}
 
   int Run() {
     const auto t0 = Clock::now();
@@ -104,13 +104,13 @@ class Monitor {
       // Plans and per-drone solve times come with the commands: WritePending().
       writer_.OnStep({static_cast<int>(m.seq), m.t_s, m.states, m.accel, &m.solve, {},
                       m.comm_active ? &m.comm : nullptr, {}, m.lost});
-      WritePending(static_cast<long long>(m.seq), false);
+      ledger_.Write(static_cast<long long>(m.seq), n_ - static_cast<int>(lost_.size()), false);
       for (const LostDrone& e : m.lost) lost_.push_back(e);
       ++expected_seq_;
       result.steps = static_cast<int>(expected_seq_);
     }
     DrainCommands();
-    WritePending(expected_seq_, true);
+    ledger_.Write(expected_seq_, n_ - static_cast<int>(lost_.size()), true);
     result.comm_active = comm_active_;
     result.comm = comm_;
     result.lost = lost_;
@@ -183,26 +183,9 @@ class Monitor {
         gate_.Drop(kCommandTopic, "drone " + std::to_string(m.drone()), "step beyond the run");
         continue;
       }
-      const int i = m.drone();
-      ++commands_;
-      // Commands are one per drone and step: a gap in a drone's sequence is a missed one.
-      const long long seq = static_cast<long long>(m.seq());
-      if (last_seq_[i] >= 0 && seq > last_seq_[i] + 1) missed_commands_ += seq - last_seq_[i] - 1;
-      last_seq_[i] = std::max(last_seq_[i], seq);
       relay_age_sum_ += m.relay_age_s();
-      if (seq >= written_to_) {
-        PendingStep& step = pending_[seq];
-        if (step.solve_s.empty()) {
-          step.solve_s.assign(n_, std::nan(""));
-          step.plans.resize(n_);
-        }
-        if (std::isnan(step.solve_s[i])) ++step.have;
-        step.solve_s[i] = m.solve_s();
-        if (writer_.IsPlanStep(seq)) {
-          step.plans[i].clear();
-          step.plans[i] = checked.p_world;
-        }
-      }
+      const long long seq = static_cast<long long>(m.seq());
+      ledger_.Add(seq, m.drone(), m.solve_s(), writer_.IsPlanStep(seq) ? &checked.p_world : nullptr);
       solve_sum_ += m.solve_s();
       max_solve_ = std::max(max_solve_, m.solve_s());
     }
@@ -230,27 +213,6 @@ class Monitor {
     dds_log_.Commit();
   }
 
-  /// plans.csv and planners.csv from what the commands carry (reliable, as in-process): the
-  /// committed plans and the planners' solve times. A step is written once every live drone's
-  /// command of it is here, or a few frames later, or at the end (`all`), in step order.
-  void WritePending(long long frame_seq, bool all) {
-    const int live = n_ - static_cast<int>(lost_.size());
-    while (!pending_.empty()) {
-      auto it = pending_.begin();
-      const PendingStep& step = it->second;
-      if (!all && step.have < live && frame_seq < it->first + 5) break;
-      std::vector<const std::vector<Vec3>*> views(n_, nullptr);
-      for (int i = 0; i < n_; ++i) {
-        if (!step.plans[i].empty()) views[i] = &step.plans[i];
-      }
-      const double t = static_cast<double>(it->first) * config_.control.period_s;
-      writer_.WritePlans(static_cast<int>(it->first), t, views);
-      writer_.WriteDroneSolves(static_cast<int>(it->first), t, step.solve_s);
-      written_to_ = it->first + 1;
-      pending_.erase(it);
-    }
-  }
-
   void Figures(JsonWriter& j, const std::string& failure) {
     j.BeginObject("distributed");
     j.Field("rounds", config_.control.rounds == 0 ? std::string("exact") : std::to_string(config_.control.rounds));
@@ -262,8 +224,8 @@ class Monitor {
     j.Field("frames", frames_);
     j.Field("trajectories_to_world", static_cast<long long>(world_.trajectories_received));
     j.Field("commands_to_world", static_cast<long long>(world_.commands_received));
-    j.Field("commands_to_monitor", commands_);
-    j.Field("commands_missed_by_monitor", missed_commands_);
+    j.Field("commands_to_monitor", ledger_.commands());
+    j.Field("commands_missed_by_monitor", ledger_.missed());
     j.Field("negotiation_messages", static_cast<long long>(world_.rounds_sent));
     j.Field("predictions_relayed", static_cast<long long>(world_.predictions_relayed));
     // Malformed samples refused (convert.h): by the world, and by this monitor.
@@ -277,8 +239,8 @@ class Monitor {
     j.Field("plan_loss_share",
             expected ? 1.0 - static_cast<double>(std::min(plans_received_, expected)) / static_cast<double>(expected) : 0.0);
     j.EndObject();
-    j.Field("mean_relay_age_s", commands_ ? relay_age_sum_ / static_cast<double>(commands_) : 0.0);
-    j.Field("mean_planner_solve_s", commands_ ? solve_sum_ / static_cast<double>(commands_) : 0.0);
+    j.Field("mean_relay_age_s", ledger_.commands() ? relay_age_sum_ / static_cast<double>(ledger_.commands()) : 0.0);
+    j.Field("mean_planner_solve_s", ledger_.commands() ? solve_sum_ / static_cast<double>(ledger_.commands()) : 0.0);
     j.Field("max_planner_solve_s", max_solve_);
     j.EndObject();
   }
@@ -296,6 +258,7 @@ class Monitor {
   dds::StatusWriter status_out_;
   RunMetrics metrics_;
   RunWriter writer_;
+  CommandLedger ledger_;
   CsvFile dds_log_;
   dds::SampleGate gate_{dds::kMonitorName};
   dds::RunMembers members_{layout_};
@@ -305,15 +268,7 @@ class Monitor {
   bool comm_active_ = false;
   CommStats comm_;
   long long expected_seq_ = 0, frames_ = 0;
-  long long commands_ = 0, missed_commands_ = 0, plans_received_ = 0;
-  std::vector<long long> last_seq_;
-  struct PendingStep {
-    std::vector<std::vector<Vec3>> plans;  // plan steps only
-    std::vector<double> solve_s;           // NaN: no command yet
-    int have = 0;
-  };
-  std::map<long long, PendingStep> pending_;  // steps whose commands are not all written yet
-  long long written_to_ = 0;
+  long long plans_received_ = 0;
   double relay_age_sum_ = 0.0, solve_sum_ = 0.0, max_solve_ = 0.0;
 };
 

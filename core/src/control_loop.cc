@@ -33,6 +33,14 @@ const PlannerAlgorithm& AlgorithmOf(const ControlOptions& control) {
   return *a;
 }
 
+std::shared_ptr<const Dynamics> MakePlant() {
+  return std::make_shared<DoubleIntegrator>(PredictionModel::kExact);
+}
+
+std::shared_ptr<const Dynamics> MakePredictionModel(const GameParams& game) {
+  return std::make_shared<DoubleIntegrator>(game.prediction);
+}
+
 PlannerSetup MakePlannerSetup(const GameParams& game, const SolverOptions& solver,
                               const Obstacles& obstacles, const ControlOptions& control) {
   AlgorithmOf(control);
@@ -42,7 +50,7 @@ PlannerSetup MakePlannerSetup(const GameParams& game, const SolverOptions& solve
   s.obstacles = obstacles;
   s.shift = SubstepsPerPeriod(control, game);
   s.rounds = control.rounds;
-  s.model = std::make_shared<DoubleIntegrator>(game.prediction);
+  s.model = MakePredictionModel(game);
   return s;
 }
 
@@ -63,7 +71,7 @@ ControlLoop::ControlLoop(const Scenario& scenario, const GameParams& game,
       setup_(MakePlannerSetup(game, solver, scenario.obstacles, control)),
       schedule_(AlgorithmOf(control).make_schedule(setup_)),
       pool_(pool),
-      plant_(plant ? std::move(plant) : std::make_shared<DoubleIntegrator>(PredictionModel::kExact)),
+      plant_(plant ? std::move(plant) : MakePlant()),
       medium_(comm, scenario.seed, scenario, game, control.period_s),
       negotiation_(pool, solver, n_, RunningCost(game, scenario.obstacles).cutoff_m(), sub_,
                    game.steps() + 1) {

@@ -49,6 +49,7 @@ std::vector<double> LoneFlightTimes(const Scenario& scenario, const GameParams& 
   const double margin = RunningCost(game, none).cutoff_m();
   const std::function<const std::vector<Vec3>*(int)> unseen = [](int) { return nullptr; };
   const std::vector<bool> plays = {true};
+  const std::shared_ptr<const Dynamics> plant = MakePlant();
   for (const auto& [key, members] : flights) {
     const DroneSetup& d = scenario.drones[members.front()];
     const Vec3 p0 = d.initial.p_world;
@@ -68,7 +69,7 @@ std::vector<double> LoneFlightTimes(const Scenario& scenario, const GameParams& 
       negotiation.Run(schedule.get(), s, x, plays, nullptr, unseen);
       const std::vector<Vec3>& plan = pool.commitment(0).a_world;
       for (int k = 0; k < sub && progress < farthest; ++k) {
-        const DroneState next = DoubleIntegrator::ExactStep(x[0], plan[k], game.step_s);
+        const DroneState next = plant->Step(x[0], plan[k], game.step_s);
         const double before = progress;
         progress = dir * next.p_world[a];
         for (int i : members) {

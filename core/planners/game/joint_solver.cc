@@ -58,7 +58,7 @@ SolveSummary JointSolver::Run(std::span<const DroneState> states,
     s.obstacles = obstacles_;
     s.shift = shift;
     s.rounds = rounds;
-    s.model = std::make_shared<DoubleIntegrator>(game_.prediction);
+    s.model = MakePredictionModel(game_);
     impl_ = std::make_unique<Impl>(s, desired, options_.threads, RunningCost(game_, obstacles_).cutoff_m());
   }
   DG_CHECK(impl_->setup.shift == shift && impl_->setup.rounds == rounds,

@@ -96,7 +96,13 @@ struct RunResult {
 int ControlSteps(const ControlOptions& control, const SimOptions& sim);
 int SubstepsPerPeriod(const ControlOptions& control, const GameParams& game);
 
-/// The setup of a run's planners (prediction model game.prediction). Throws InputError when the
+/// The drone models of a run, behind the Dynamics interface (dynamics.h): the plant the loop
+/// integrates (the double integrator, exact for piecewise-constant accelerations) and the model
+/// the planners predict with (game.prediction). The one place that names a concrete model.
+std::shared_ptr<const Dynamics> MakePlant();
+std::shared_ptr<const Dynamics> MakePredictionModel(const GameParams& game);
+
+/// The setup of a run's planners (prediction model: MakePredictionModel). Throws InputError when the
 /// algorithm is not registered.
 PlannerSetup MakePlannerSetup(const GameParams& game, const SolverOptions& solver,
                               const Obstacles& obstacles, const ControlOptions& control);
@@ -107,8 +113,8 @@ PlannerHost::Factory PlannerFactory(const PlannerAlgorithm& algorithm, const Pla
 
 class ControlLoop {
  public:
-  /// The loop of a run whose planners are `pool`'s; `plant` integrates the drones (default: the
-  /// double integrator, exact for piecewise-constant accelerations).
+  /// The loop of a run whose planners are `pool`'s; `plant` integrates the drones (default:
+  /// MakePlant()).
   ControlLoop(const Scenario& scenario, const GameParams& game, const SolverOptions& solver,
               const ControlOptions& control, const SimOptions& sim, const CommOptions& comm,
               PlannerPool* pool, std::shared_ptr<const Dynamics> plant = nullptr);

@@ -74,7 +74,6 @@ class Monitor {
         break;
       }
       first = false;
-      ++frames_;
       DrainCommands();
       FrameData& m = frame_;
       std::string why;
@@ -86,6 +85,7 @@ class Monitor {
         gate_.Drop(kFrameTopic, "the world", why);
         continue;
       }
+      ++frames_;
       if (static_cast<long long>(m.seq) != expected_seq_) {
         failure = "frame " + std::to_string(m.seq) + " arrived, expected " + std::to_string(expected_seq_);
         break;

@@ -4,6 +4,7 @@
 // message asks, exactly as the in-process pool does; this file checks the messages
 // (dds/convert.h), answers them and publishes the commands.
 
+#include <algorithm>
 #include <cstdio>
 #include <string>
 #include <thread>
@@ -59,9 +60,6 @@ class PlannerProcess {
         std::fprintf(stderr, "%s: no word from the world for %.0f s; giving up\n", name_.c_str(), wait);
         return 3;
       }
-      first = false;
-      ++received_;
-      relay_age_sum_ += SystemSeconds() - in.source_s;
       std::string why;
       if (!members_.Is(in.sender, kWorldName)) {
         gate_.Drop(NegotiationTopic(process_), members_.Describe(in.sender), "a negotiation not from the world");
@@ -71,6 +69,10 @@ class PlannerProcess {
         gate_.Drop(NegotiationTopic(process_), "the world", why);
         continue;
       }
+      first = false;
+      ++received_;
+      // A figure only (hosts' clocks may differ): never negative.
+      relay_age_sum_ += std::max(0.0, SystemSeconds() - in.source_s);
       switch (m_.action) {
         case msg::ACTION_BEGIN: Begin(); break;
         case msg::ACTION_ITERATE: Iterate(); break;

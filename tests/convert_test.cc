@@ -1,9 +1,12 @@
 // Every message <-> domain conversion (dds/convert.h) round-trips, through CDR as well, and every
 // class of malformed sample is refused with a reason (no DDS participant involved).
 #include "dronegame/dds/convert.h"
+#include "dronegame/dds/members.h"
+#include "dronegame/dds/planner_pool.h"
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 
@@ -318,6 +321,86 @@ TEST(Convert, NegotiationListsRoundTripAndMalformedOnesAreRefused) {
   stop.joint_failed(true);
   stop.predictions()[1].p_world()[3].z(kNaN);
   EXPECT_TRUE(FromNegotiation(stop, 6, 2, 4, 11, &d, &why)) << why;
+}
+
+}  // namespace
+}  // namespace dronegame::dds
+
+namespace dronegame::dds {
+namespace {
+
+TEST(Convert, StatusAndProgressRoundTrip) {
+  const std::vector<int> ids = {3, 4, 5};
+  const msg::Status st = ThroughCdr<msg::StatusPubSubType>(ToStatus("planner-1", "planner", ids, true, false, "ok"));
+  EXPECT_EQ(st.participant(), "planner-1");
+  EXPECT_EQ(st.role(), "planner");
+  EXPECT_EQ(st.drones(), (std::vector<int32_t>{3, 4, 5}));
+  EXPECT_TRUE(st.ready());
+  EXPECT_FALSE(st.done());
+  EXPECT_EQ(st.message(), "ok");
+  const ProgressData p{12, 1.2, 40.0, 6, 2, 1};
+  ProgressData back;
+  std::string why;
+  ASSERT_TRUE(FromMsg(ThroughCdr<msg::ProgressPubSubType>(ToMsg(p)), 6, &back, &why)) << why;
+  EXPECT_EQ(back.seq, 12u);
+  EXPECT_EQ(back.t_s, 1.2);
+  EXPECT_EQ(back.passed, 2);
+  EXPECT_EQ(back.lost, 1);
+  EXPECT_FALSE(FromMsg(ToMsg(p), 5, &back, &why));  // another run's drone count
+  ProgressData bad = p;
+  bad.passed = 7;
+  EXPECT_FALSE(FromMsg(ToMsg(bad), 6, &back, &why));
+  bad = p;
+  bad.t_s = kNaN;
+  EXPECT_FALSE(FromMsg(ToMsg(bad), 6, &back, &why));
+}
+
+Received<msg::Status> StatusFrom(const std::string& name, unsigned char who) {
+  Received<msg::Status> r;
+  r.data = ToStatus(name, "x", {}, true, false, "");
+  r.sender.fill(0);
+  r.sender[11] = who;
+  return r;
+}
+
+TEST(RunMembers, BindsEachNameToTheFirstParticipantAndChecksWhoHostsADrone) {
+  const Layout layout{6, 3};  // planner-0 hosts 0..2, planner-1 3..5
+  RunMembers m(layout);
+  std::string why;
+  EXPECT_TRUE(m.Learn(StatusFrom("world", 1), &why));
+  EXPECT_TRUE(m.Learn(StatusFrom("planner-0", 2), &why));
+  EXPECT_TRUE(m.Learn(StatusFrom("planner-1", 3), &why));
+  EXPECT_TRUE(m.Learn(StatusFrom("planner-1", 3), &why));  // again: fine
+  EXPECT_FALSE(m.Learn(StatusFrom("planner-1", 9), &why));  // a second participant claims it
+  EXPECT_NE(why.find("claims to be planner-1"), std::string::npos);
+  EXPECT_FALSE(m.Learn(StatusFrom("planner-2", 4), &why));  // no such process in this run
+  EXPECT_FALSE(m.Learn(StatusFrom("monitor", 2), &why));    // planner-0 is not the monitor
+  EXPECT_FALSE(m.All());
+  EXPECT_TRUE(m.Learn(StatusFrom("monitor", 5), &why));
+  EXPECT_TRUE(m.All());
+  const ParticipantKey p0 = StatusFrom("", 2).sender, p1 = StatusFrom("", 3).sender,
+                       stranger = StatusFrom("", 9).sender;
+  EXPECT_TRUE(m.Hosts(p0, 2));
+  EXPECT_FALSE(m.Hosts(p0, 3));  // an answer for a drone another process owns
+  EXPECT_TRUE(m.Hosts(p1, 3));
+  EXPECT_FALSE(m.Hosts(stranger, 3));
+  EXPECT_FALSE(m.Hosts(p1, 6));
+  EXPECT_TRUE(m.Is(StatusFrom("", 1).sender, kWorldName));
+  EXPECT_FALSE(m.Is(p0, kWorldName));
+  EXPECT_EQ(m.Describe(p1), "planner-1");
+  EXPECT_NE(m.Describe(stranger).find("no member of this run"), std::string::npos);
+}
+
+TEST(SampleGate, CountsEveryDropAndLogsEachReasonOnce) {
+  SampleGate gate("test");
+  testing::internal::CaptureStderr();
+  gate.Drop("t", "planner-3", "bad size");
+  gate.Drop("t", "planner-3", "bad size");
+  gate.Drop("t", "planner-4", "bad size");
+  const std::string log = testing::internal::GetCapturedStderr();
+  EXPECT_EQ(gate.dropped(), 3u);
+  EXPECT_EQ(std::count(log.begin(), log.end(), '\n'), 2);
+  EXPECT_NE(log.find("from planner-4: bad size"), std::string::npos);
 }
 
 }  // namespace

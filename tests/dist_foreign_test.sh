@@ -1,17 +1,19 @@
 #!/usr/bin/env bash
-# A foreign participant on the run's domain, publishing well-formed commands, trajectories,
-# negotiations and frames as if it were one of the run's processes (tests/rogue_participant.cc):
-# the run drops and counts every sample (by who sent it: only the world negotiates and frames,
-# only a drone's own planner process commands it), completes, and writes the trajectories it
-# writes alone.
+# A foreign participant joins the run's domain mid-run and publishes well-formed samples on every
+# topic as if it were one of the run's processes (tests/rogue_participant.cc): a Status claiming
+# to be planner-0, commands, trajectories and plans of drone 0, negotiations, frames, progress.
+# The run drops and counts every sample (by who sent it: only the world negotiates and frames,
+# only a drone's own planner process commands it), completes, and writes what it writes alone:
+# the in-process run's files, and a clean distributed run's delivery counts.
 set -eu
 bin=$1; src=$2; rogue=$3
 . "$src/tests/dist_lib.sh"
 tmp=$(mktemp -d); trap 'cleanup "$tmp"' EXIT
 shm_list > "$tmp/shm.before"
 cfg=$src/configs/headon.yaml
-set_args=(--set scenario.drones=6 --set sim.duration_s=10)
+set_args=(--set scenario.drones=6 --set sim.duration_s=20)
 "$bin" run "$cfg" --inprocess --out "$tmp/ref" "${set_args[@]}" > "$tmp/ref.log" 2>&1
+"$bin" run "$cfg" --out "$tmp/clean" "${set_args[@]}" > "$tmp/clean.log" 2>&1
 "$bin" run "$cfg" --out "$tmp/run" "${set_args[@]}" > "$tmp/run.log" 2>&1 &
 run_pid=$!
 domain=
@@ -21,6 +23,7 @@ for i in $(seq 1 100); do
   sleep 0.1
 done
 [ -n "$domain" ] || { echo "FAIL: no domain in the launcher's output"; cat "$tmp/run.log"; exit 1; }
+wait_lines "$tmp/run/trajectories.csv" 13 60  # mid-run: two control steps written
 # 51 points (5 s horizon, 0.1 s grid), 1 grid step per control period, as configs/headon.yaml.
 "$rogue" "$domain" "$src/configs/dds/loopback.xml" 4 6 51 1 > "$tmp/rogue.log" 2>&1 &
 rogue_pid=$!
@@ -28,7 +31,15 @@ rc=0; wait "$run_pid" || rc=$?
 wait "$rogue_pid" || true
 [ "$rc" -eq 0 ] || { echo "FAIL: the run exited $rc"; cat "$tmp/run.log"; tail -n 5 "$tmp/run/logs/"*; exit 1; }
 cat "$tmp/rogue.log"
-cmp "$tmp/ref/trajectories.csv" "$tmp/run/trajectories.csv"
+grep -q "rogue: [1-9]" "$tmp/rogue.log"
+for f in trajectories.csv timeseries.csv crossings.csv events.csv flow.csv drones.csv plans.csv; do
+  cmp "$tmp/ref/$f" "$tmp/run/$f" || { echo "FAIL: $f differs from the in-process run's"; exit 1; }
+done
+cmp "$tmp/clean/dds.csv" "$tmp/run/dds.csv" || { echo "FAIL: the foreign samples changed dds.csv"; exit 1; }
+for k in frames trajectories_to_world commands_to_world commands_to_monitor negotiation_messages; do
+  [ "$(json_number "$tmp/clean/summary.json" $k)" = "$(json_number "$tmp/run/summary.json" $k)" ] ||
+    { echo "FAIL: $k differs from the clean run's"; exit 1; }
+done
 world=$(json_number "$tmp/run/summary.json" samples_dropped_by_world)
 monitor=$(json_number "$tmp/run/summary.json" samples_dropped_by_monitor)
 echo "dropped: world $world, monitor $monitor"

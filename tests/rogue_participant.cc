@@ -1,13 +1,17 @@
 // A foreign participant for tests/dist_foreign_test.sh: joins a run's DDS domain and, for a few
-// seconds, publishes well-formed samples on the run's topics as if it were one of the run's
-// processes (commands and trajectories of drone 0, negotiations to planner process 0, frames to
-// the monitor). A run must drop and count every one of them and write what it writes alone.
+// seconds, publishes well-formed samples on every topic of the run as if it were one of its
+// processes: a Status claiming to be planner-0 (and one of a process the run does not have),
+// commands, trajectories and plans of drone 0, negotiations to every planner process, frames to
+// the monitor, progress to the launcher. A run must drop every one of them and write what it
+// writes alone.
 //   rogue_participant DOMAIN PROFILE_XML SECONDS DRONES POINTS PERIOD_STEPS
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
 #include <string>
+#include <memory>
 #include <thread>
+#include <vector>
 
 #include "dronegame/dds/convert.h"
 #include "dronegame/dds/protocol.h"
@@ -26,8 +30,14 @@ int main(int argc, char** argv) {
   Node node({domain, argv[2], "rogue", -1});
   CommandWriter commands(node, kCommandTopic, kControlWriter);
   TrajectoryWriter trajectories(node, kTrajectoryTopic, kControlWriter);
-  NegotiationWriter negotiation(node, NegotiationTopic(0), kControlWriter);
   FrameWriter frames(node, kFrameTopic, kFrameWriter);
+  TrajectoryWriter plans(node, kPlanTopic, kFeedWriter);
+  ProgressWriter progress(node, kProgressTopic, kProgressWriter);
+  StatusWriter status(node, kStatusTopic, kStatusWriter);
+  std::vector<std::unique_ptr<NegotiationWriter>> to_planners;
+  for (int p = 0; p < drones; ++p) {
+    to_planners.push_back(std::make_unique<NegotiationWriter>(node, NegotiationTopic(p), kControlWriter));
+  }
   const auto end = After(seconds);
   long sent = 0;
   for (unsigned long long seq = 0; Clock::now() < end; ++seq) {
@@ -44,8 +54,16 @@ int main(int argc, char** argv) {
     }
     msg::Negotiation n;
     n.seq(seq);
-    n.action(msg::ACTION_END);  // were it obeyed, planner-0 would quit
-    negotiation.Write(n);
+    n.action(msg::ACTION_END);  // were it obeyed, the planner would quit
+    for (auto& w : to_planners) w->Write(n);
+    msg::Trajectory plan = ToTrajectory(0, seq, 0, RoundReport{}, c.p_world);
+    plans.Write(plan);
+    msg::Progress pr = ToMsg(ProgressData{seq, 1e6, 1.0, drones, drones, drones});
+    progress.Write(pr);
+    for (const char* name : {"planner-0", "planner-99"}) {
+      msg::Status st = ToStatus(name, "planner", {}, true, true, "rogue");
+      status.Write(st);
+    }
     std::vector<DroneState> states(drones, DroneState{Vec3::Zero(), Vec3::Zero()});
     msg::Frame f = ToFinalFrame(static_cast<int>(seq), 0.0, states, false, CommStats{}, WorldCounters{});
     frames.Write(f);

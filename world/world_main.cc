@@ -17,6 +17,7 @@ namespace dronegame {
 namespace {
 
 int Main(const dds::ChildArgs& args) {
+  const auto started = dds::Clock::now();
   const Config config = LoadConfig(args.config, {});
   const Scenario scenario = MakeScenario(config.scenario, config.game);
   const dds::Layout layout{static_cast<int>(scenario.drones.size()), config.swarm.drones_per_process};
@@ -26,7 +27,7 @@ int Main(const dds::ChildArgs& args) {
   dds::DdsPlannerPool pool(node, layout, config.game.steps() + 1,
                            SubstepsPerPeriod(config.control, config.game), config.control.period_s,
                            config.swarm.planner_timeout_s, &members, &gate);
-  WorldShell shell(node, config, scenario, pool, members, gate);
+  WorldShell shell(node, config, scenario, pool, members, gate, started);
   ControlLoop loop(scenario, config.game, config.solver, config.control, config.sim, config.comm, &pool);
   shell.Attach(&loop);
   if (!shell.AwaitReadiness().empty()) return dds::StopRequested() ? 1 : 3;

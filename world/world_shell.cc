@@ -21,7 +21,8 @@ void Log(const char* fmt, auto... args) {
 }  // namespace
 
 WorldShell::WorldShell(Node& node, const Config& config, const Scenario& scenario,
-                       DdsPlannerPool& pool, RunMembers& members, SampleGate& gate)
+                       DdsPlannerPool& pool, RunMembers& members, SampleGate& gate,
+                       Clock::time_point started)
     : config_(config),
       scenario_(scenario),
       layout_{static_cast<int>(scenario.drones.size()), config.swarm.drones_per_process},
@@ -32,7 +33,7 @@ WorldShell::WorldShell(Node& node, const Config& config, const Scenario& scenari
       status_out_(node, kStatusTopic, kStatusWriter),
       frame_out_(node, kFrameTopic, kFrameWriter),
       progress_out_(node, kProgressTopic, kProgressWriter),
-      started_(Clock::now()) {
+      started_(started) {
   for (const DroneSetup& d : scenario.drones) initial_side_.push_back(d.initial.p_world[d.plane_axis] < 0.0);
   Status(false, false, "starting");  // who the world is, for the others (members.h)
 }

@@ -17,8 +17,10 @@ namespace dronegame {
 
 class WorldShell final : public StepObserver {
  public:
+  /// `started`: when the world process started (startup_s counts from it).
   WorldShell(dds::Node& node, const Config& config, const Scenario& scenario,
-             dds::DdsPlannerPool& pool, dds::RunMembers& members, dds::SampleGate& gate);
+             dds::DdsPlannerPool& pool, dds::RunMembers& members, dds::SampleGate& gate,
+             dds::Clock::time_point started);
   /// The loop whose periods are announced (set before the first period).
   void Attach(const ControlLoop* loop) { loop_ = loop; }
   /// Every planner process and the monitor said ready and every endpoint matched; "" or why not

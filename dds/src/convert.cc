@@ -256,7 +256,8 @@ bool FromCommand(const msg::Command& m, int drones, int period_steps, int points
     return Fail(why, "plan not finite");
   }
   if (!std::isfinite(m.solve_s()) || m.solve_s() < 0) return Fail(why, "solve time not finite");
-  if (!std::isfinite(m.relay_age_s()) || m.relay_age_s() < 0) return Fail(why, "relay age not finite");
+  // A wall-clock figure (hosts' clocks may differ, so it may be negative): finite is all it needs.
+  if (!std::isfinite(m.relay_age_s())) return Fail(why, "relay age not finite");
   if (!std::isnan(m.nash_gap()) && !(m.nash_gap() >= 0.0)) return Fail(why, "Nash gap negative");
   c->answered = true;
   c->a_world.resize(m.a_world().size());

@@ -112,7 +112,6 @@ void DdsPlannerPool::CollectTrajectories(std::vector<char> expect) {
       }
       return;
     }
-    ++counters_.trajectories_received;
     const msg::Trajectory& m = t.data;
     std::string why;
     if (!FromTrajectory(m, n_, points_, &r, &p, &why)) {
@@ -124,6 +123,7 @@ void DdsPlannerPool::CollectTrajectories(std::vector<char> expect) {
                   "a trajectory of drone " + std::to_string(m.drone()) + ", which it does not host");
       continue;
     }
+    ++counters_.trajectories_received;  // of the run's own planners only
     const int i = m.drone();
     // A late sample of a lost planner, or of an earlier round: not an answer.
     if (!expect[i] || reports_[i].answered || m.seq() != static_cast<unsigned long long>(step_) ||
@@ -219,7 +219,6 @@ void DdsPlannerPool::Stop(const StopRequest& request) {
       }
       return;
     }
-    ++counters_.commands_received;
     const msg::Command& m = in.data;
     std::string why;
     if (!FromCommand(m, n_, period_steps_, points_, false, &c, &why)) {
@@ -231,6 +230,7 @@ void DdsPlannerPool::Stop(const StopRequest& request) {
                   "a command of drone " + std::to_string(m.drone()) + ", which it does not host");
       continue;
     }
+    ++counters_.commands_received;  // of the run's own planners only
     const int i = m.drone();
     if (!plays_[i] || commitments_[i].answered || m.seq() != static_cast<unsigned long long>(step_)) continue;
     commitments_[i] = std::move(c);

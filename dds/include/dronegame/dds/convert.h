@@ -46,7 +46,7 @@ bool FromTrajectory(const msg::Trajectory& m, int drones, int points, RoundRepor
 msg::Command ToCommand(int drone, std::uint64_t seq, double stamp_s, const Commitment& c,
                        double relay_age_s, std::uint64_t rounds_received);
 /// Checks the drone id, the sizes (period_steps accelerations, points positions), that the
-/// solve time and relay age are finite and >= 0 and the Nash gap is NaN (not asked), +inf or
+/// solve time is finite and >= 0, the relay age finite, and the Nash gap is NaN (not asked), +inf or
 /// >= 0. With require_finite, also that the plan is finite; without (the world), a plan that is
 /// not finite is passed on, so that the control loop decides about it as in-process (its drone
 /// is lost, planner.h Negotiation).

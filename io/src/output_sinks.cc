@@ -19,7 +19,7 @@ class CsvSink : public OutputSink {
   CsvSink(const SinkSetup& s, const char* name, const char* header) : groups_(s.groups) {
     csv_.Open(s.dir + "/" + name, header);
   }
-  void OnFinish(const RunMetrics&) override { csv_.Close(); }
+  void OnFinish(const RunMetrics&, const RunResult&) override { csv_.Close(); }
 
  protected:
   int group(std::size_t drone) const { return groups_[drone]; }
@@ -33,7 +33,7 @@ class ObservationSink : public CsvSink {
  public:
   using CsvSink::CsvSink;
   void OnStep(const StepView&, const RunMetrics& m) override { Flush(m); }
-  void OnFinish(const RunMetrics& m) override {
+  void OnFinish(const RunMetrics& m, const RunResult&) override {
     Flush(m);
     Last(m);
     csv_.Commit();
@@ -224,12 +224,54 @@ class CommCsv final : public OutputSink {
     csv_.Commit();
     last_ = c;
   }
-  void OnFinish(const RunMetrics&) override { csv_.Close(); }
+  void OnFinish(const RunMetrics&, const RunResult&) override { csv_.Close(); }
 
  private:
   std::string path_;
   CsvFile csv_;
   CommStats last_;
+};
+
+/// drones.csv: each drone's figures over the run, rewritten whole at the start, at every
+/// checkpoint and at the end (with when it was lost).
+class DronesCsv final : public OutputSink {
+ public:
+  explicit DronesCsv(const SinkSetup& s, const RunMetrics& m) : path_(s.dir + "/drones.csv"), groups_(s.groups) {
+    Write(m, {});
+  }
+  void OnStep(const StepView&, const RunMetrics&) override {}
+  void OnCheckpoint(const RunMetrics& m) override { Write(m, {}); }
+  void OnFinish(const RunMetrics& m, const RunResult& r) override { Write(m, r.lost); }
+
+ private:
+  void Write(const RunMetrics& m, const std::vector<LostDrone>& lost) const {
+    std::string t =
+        "drone,group,crossed,travel_time_s,free_flight_time_s,straight_time_s,delay_s,passage_speed_mps,"
+        "mean_speed_desired_mps,path_length_m,min_distance_m,min_obstacle_distance_m,lost_at_s\n";
+    std::vector<double> lost_at(groups_.size(), std::nan(""));
+    for (const LostDrone& l : lost) {
+      if (l.drone >= 0 && l.drone < static_cast<int>(lost_at.size())) lost_at[l.drone] = l.t_s;
+    }
+    std::vector<double> passage(groups_.size(), std::nan(""));
+    for (const Crossing& c : m.crossings()) passage[c.drone] = c.speed_desired_mps;
+    char buf[512];
+    const std::vector<DroneFigures> figures = m.drones();
+    for (std::size_t i = 0; i < groups_.size(); ++i) {
+      const DroneFigures& f = figures[i];
+      const int d = static_cast<int>(i);
+      const double travel = m.travel_time_s(d);
+      std::snprintf(buf, sizeof buf, "%zu,%d,%d,%s,%s,%s,%s,%s,%s,%s,%s,%s,%s\n", i, groups_[i],
+                    std::isnan(travel) ? 0 : 1, Cell(travel).c_str(), Cell(f.free_flight_time_s).c_str(),
+                    Cell(f.straight_time_s).c_str(), Cell(m.delay_s(d)).c_str(), Cell(passage[i]).c_str(),
+                    Cell(f.samples ? f.speed_desired_sum / f.samples : std::nan("")).c_str(),
+                    Cell(f.path_length_m).c_str(), Cell(f.min_distance_m).c_str(),
+                    Cell(f.min_obstacle_distance_m).c_str(), Cell(lost_at[i]).c_str());
+      t += buf;
+    }
+    WriteFile(path_, t);
+  }
+  std::string path_;
+  std::vector<int> groups_;
 };
 
 }  // namespace
@@ -253,7 +295,7 @@ PlansCsv::PlansCsv(const SinkSetup& s) : csv_(std::make_unique<CsvFile>()), grou
 }
 PlansCsv::~PlansCsv() = default;
 void PlansCsv::OnStep(const StepView& v, const RunMetrics&) { Write(v.step, v.t_s, v.plans); }
-void PlansCsv::OnFinish(const RunMetrics&) { csv_->Close(); }
+void PlansCsv::OnFinish(const RunMetrics&, const RunResult&) { csv_->Close(); }
 
 void PlansCsv::Write(int step, double t_s, std::span<const std::vector<Vec3>* const> plans) {
   if (!IsPlanStep(step) || plans.empty()) return;
@@ -271,7 +313,7 @@ void PlansCsv::Write(int step, double t_s, std::span<const std::vector<Vec3>* co
 PlannersCsv::PlannersCsv(const SinkSetup& s) : csv_(std::make_unique<CsvFile>()), path_(s.dir + "/planners.csv") {}
 PlannersCsv::~PlannersCsv() = default;
 void PlannersCsv::OnStep(const StepView& v, const RunMetrics&) { Write(v.step, v.t_s, v.drone_solve_s); }
-void PlannersCsv::OnFinish(const RunMetrics&) { csv_->Close(); }
+void PlannersCsv::OnFinish(const RunMetrics&, const RunResult&) { csv_->Close(); }
 
 void PlannersCsv::Write(int step, double t_s, std::span<const double> solve_s) {
   if (solve_s.empty()) return;
@@ -282,7 +324,7 @@ void PlannersCsv::Write(int step, double t_s, std::span<const double> solve_s) {
   csv_->Commit();
 }
 
-Sinks MakeSinks(const SinkSetup& setup) {
+Sinks MakeSinks(const SinkSetup& setup, const RunMetrics& metrics) {
   Sinks s;
   if (setup.write_trajectories) {
     s.all.push_back(std::make_unique<TrajectoriesCsv>(setup));
@@ -302,6 +344,7 @@ Sinks MakeSinks(const SinkSetup& setup) {
   auto planners = std::make_unique<PlannersCsv>(setup);
   s.planners = planners.get();
   s.all.push_back(std::move(planners));
+  s.all.push_back(std::make_unique<DronesCsv>(setup, metrics));
   return s;
 }
 

@@ -82,9 +82,6 @@ void CsvFile::Close() {
 }
 
 namespace {
-/// A double for CSV: shortest round-trip text; NaN and infinities as an empty cell.
-std::string Cell(double v) { return std::isfinite(v) ? FormatDouble(v) : std::string(); }
-
 double WallSeconds() {
   return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
 }
@@ -102,7 +99,6 @@ RunWriter::RunWriter(const std::string& dir, const Config& config, const Scenari
                      const RunMetrics& metrics, const std::string& mode, bool write_trajectories)
     : dir_(dir), config_(config), metrics_(metrics), mode_(mode), wall_start_s_(WallSeconds()) {
   MakeDirectories(dir);
-  for (const DroneSetup& d : scenario.drones) groups_.push_back(d.group);
   WriteFile(dir + "/config.yaml", DumpConfig(config));
   std::string o = "kind,x_m,y_m,z_m,radius_m\n";
   if (scenario.obstacles.ground_plane) o += "ground,,,0,\n";
@@ -110,11 +106,10 @@ RunWriter::RunWriter(const std::string& dir, const Config& config, const Scenari
     o += "cylinder," + FormatDouble(c.x_m) + "," + FormatDouble(c.y_m) + ",," + FormatDouble(c.radius_m) + "\n";
   }
   WriteFile(dir + "/obstacles.csv", o);
-  sinks_ = MakeSinks(MakeSinkSetup(dir, config, scenario, write_trajectories));
+  sinks_ = MakeSinks(MakeSinkSetup(dir, config, scenario, write_trajectories), metrics);
   // A run killed before its first checkpoint still says it did not complete.
   RunResult none;
   WriteFile(dir + "/summary.json", SummaryJson(mode_, config_, none, metrics_, {}, true));
-  WriteDrones({});
   next_checkpoint_s_ = config.monitor.checkpoint_every_s;
 }
 
@@ -144,37 +139,10 @@ void RunWriter::Checkpoint(const StepView& v) {
     r.comm = *v.comm;
   }
   WriteFile(dir_ + "/summary.json", SummaryJson(mode_, config_, r, metrics_, {}, true));
-  WriteDrones({});
+  for (const auto& sink : sinks_.all) sink->OnCheckpoint(metrics_);
   while (next_checkpoint_s_ <= v.t_s + 1e-9) next_checkpoint_s_ += config_.monitor.checkpoint_every_s;
 }
 
-void RunWriter::WriteDrones(const std::vector<LostDrone>& lost) {
-  std::string t =
-      "drone,group,crossed,travel_time_s,free_flight_time_s,straight_time_s,delay_s,passage_speed_mps,"
-      "mean_speed_desired_mps,path_length_m,min_distance_m,min_obstacle_distance_m,lost_at_s\n";
-  std::vector<double> lost_at(groups_.size(), std::nan(""));
-  for (const LostDrone& l : lost) {
-    if (l.drone >= 0 && l.drone < static_cast<int>(lost_at.size())) lost_at[l.drone] = l.t_s;
-  }
-  std::vector<double> passage(groups_.size(), std::nan(""));
-  for (const Crossing& c : metrics_.crossings()) passage[c.drone] = c.speed_desired_mps;
-  char buf[512];
-  const std::vector<DroneFigures> figures = metrics_.drones();
-  for (std::size_t i = 0; i < groups_.size(); ++i) {
-    const DroneFigures& f = figures[i];
-    const int d = static_cast<int>(i);
-    const double travel = metrics_.travel_time_s(d);
-    std::snprintf(buf, sizeof buf, "%zu,%d,%d,%s,%s,%s,%s,%s,%s,%s,%s,%s,%s\n", i, groups_[i],
-                  std::isnan(travel) ? 0 : 1, Cell(travel).c_str(), Cell(f.free_flight_time_s).c_str(),
-                  Cell(f.straight_time_s).c_str(),
-                  Cell(metrics_.delay_s(d)).c_str(), Cell(passage[i]).c_str(),
-                  Cell(f.samples ? f.speed_desired_sum / f.samples : std::nan("")).c_str(),
-                  Cell(f.path_length_m).c_str(), Cell(f.min_distance_m).c_str(),
-                  Cell(f.min_obstacle_distance_m).c_str(), Cell(lost_at[i]).c_str());
-    t += buf;
-  }
-  WriteFile(dir_ + "/drones.csv", t);
-}
 
 std::vector<Figure> RunFigures(const RunResult& result, const RunMetrics& m) {
   const SeparationEvent* worst = Worst(m.separation_events());
@@ -350,8 +318,7 @@ std::string SummaryJson(const std::string& mode, const Config& config, const Run
 
 void RunWriter::Finish(const RunResult& result, const SummaryExtra& extra) {
   // The state the last period led to, what is still open, then every file closed.
-  for (const auto& sink : sinks_.all) sink->OnFinish(metrics_);
-  WriteDrones(result.lost);
+  for (const auto& sink : sinks_.all) sink->OnFinish(metrics_, result);
   WriteFile(dir_ + "/summary.json", SummaryJson(mode_, config_, result, metrics_, extra));
 }
 

@@ -1,7 +1,7 @@
 #pragma once
 // The CSV files of a run directory (docs/outputs.md), one class each: its header and its row are
 // defined together, it holds by value what it needs beyond the step and the metrics, and adding
-// a file is one class here and one line in MakeSinks() (io/src/output_sinks.cc).
+// a file is one class in io/src/output_sinks.cc and one line in its MakeSinks().
 
 #include <memory>
 #include <span>
@@ -35,7 +35,10 @@ class OutputSink {
   /// One control period, after the metrics observed its instant.
   virtual void OnStep(const StepView& v, const RunMetrics& m) = 0;
   /// The run is over and the metrics observed the final state: the last rows, then close.
-  virtual void OnFinish(const RunMetrics& m) = 0;
+  virtual void OnFinish(const RunMetrics& m, const RunResult& r) = 0;
+  /// A checkpoint of a run still going (monitor.checkpoint_every_s): files that are rewritten
+  /// whole (drones.csv) write what they have.
+  virtual void OnCheckpoint(const RunMetrics& m) { (void)m; }
 };
 
 /// plans.csv: each drone's committed plan every monitor.plans_every_s. The monitor writes it
@@ -45,7 +48,7 @@ class PlansCsv final : public OutputSink {
   explicit PlansCsv(const SinkSetup& s);
   ~PlansCsv() override;
   void OnStep(const StepView& v, const RunMetrics& m) override;
-  void OnFinish(const RunMetrics& m) override;
+  void OnFinish(const RunMetrics& m, const RunResult& r) override;
   bool IsPlanStep(long long step) const { return every_ > 0 && step % every_ == 0; }
   void Write(int step, double t_s, std::span<const std::vector<Vec3>* const> plans);
 
@@ -63,7 +66,7 @@ class PlannersCsv final : public OutputSink {
   explicit PlannersCsv(const SinkSetup& s);
   ~PlannersCsv() override;
   void OnStep(const StepView& v, const RunMetrics& m) override;
-  void OnFinish(const RunMetrics& m) override;
+  void OnFinish(const RunMetrics& m, const RunResult& r) override;
   void Write(int step, double t_s, std::span<const double> solve_s);
 
  private:
@@ -71,12 +74,13 @@ class PlannersCsv final : public OutputSink {
   std::string path_;
 };
 
-/// Every sink of a run directory, in the order of docs/outputs.md.
+/// Every sink of a run directory, in the order of docs/outputs.md (drones.csv is written at once,
+/// from `metrics` as they are).
 struct Sinks {
   std::vector<std::unique_ptr<OutputSink>> all;
   PlansCsv* plans = nullptr;  ///< null without plans.csv
   PlannersCsv* planners = nullptr;
 };
-Sinks MakeSinks(const SinkSetup& setup);
+Sinks MakeSinks(const SinkSetup& setup, const RunMetrics& metrics);
 
 }  // namespace dronegame

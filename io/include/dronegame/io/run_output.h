@@ -62,9 +62,9 @@ struct Figure {
 };
 std::vector<Figure> RunFigures(const RunResult& result, const RunMetrics& metrics);
 
-/// A run directory: config.yaml, obstacles.csv, the CSV sinks (output_sinks.h) fed every period,
-/// summary.json (at the start, every monitor.checkpoint_every_s simulated seconds, at the end)
-/// and drones.csv.
+/// A run directory: config.yaml, obstacles.csv, the CSV sinks (output_sinks.h, drones.csv among
+/// them) fed every period, and summary.json (at the start, every monitor.checkpoint_every_s
+/// simulated seconds, at the end).
 class RunWriter final : public StepObserver {
  public:
   /// Opens the run's files in `dir` (created if needed). With write_trajectories false,
@@ -89,14 +89,12 @@ class RunWriter final : public StepObserver {
   void Finish(const RunResult& result, const SummaryExtra& extra = {});
 
  private:
-  void WriteDrones(const std::vector<LostDrone>& lost);
   void Checkpoint(const StepView& v);
 
   std::string dir_;
   Config config_;
   const RunMetrics& metrics_;
   std::string mode_;
-  std::vector<int> groups_;
   Sinks sinks_;
   double next_checkpoint_s_ = 0.0;
   double wall_start_s_ = 0.0;

@@ -99,8 +99,13 @@ Args Parse(int argc, char** argv) {
       a.inprocess = true;
     } else if (s == "--jobs") {
       const std::string v = value("--jobs");
-      if (v.empty() || v.find_first_not_of("0123456789") != std::string::npos || std::stoi(v) < 1)
-        throw UsageError("--jobs expects a whole number >= 1, got '" + v + "'");
+      // At most kMaxJobs parallel runs (each a thread with its own solver).
+      constexpr int kMaxJobs = 256;
+      if (v.empty() || v.size() > 3 || v.find_first_not_of("0123456789") != std::string::npos ||
+          std::stoi(v) < 1 || std::stoi(v) > kMaxJobs) {
+        throw UsageError("--jobs expects a whole number in [1, " + std::to_string(kMaxJobs) + "], got '" +
+                         v.substr(0, 20) + "'");
+      }
       a.jobs = std::stoi(v);
     } else if (!s.empty() && s[0] == '-') {
       throw UsageError("unknown option '" + s + "'");

@@ -34,6 +34,40 @@ expect "game.nokey" run "$cfg" --inprocess --out "$tmp/out" --set game.nokey=1
 expect "scenario.min_separation_m" run "$src/configs/headon.yaml" --inprocess --out "$tmp/out" --set scenario.min_separation_m=2
 expect "planner.algorithm: unknown algorithm 'orca2' (one of: game, constant_velocity)" run "$cfg" --inprocess --out "$tmp/out" --set planner.algorithm=orca2
 expect "planner.algorithm" run "$cfg" --out "$tmp/out" --set planner.algorithm=orca2
+# Inputs that would hang, do nothing or eat the machine: refused at once, with the key and bound.
+quick() {  # quick "fragment" args...: like expect, and within 2 s
+  local t0=$SECONDS
+  expect "$@"
+  [ $((SECONDS - t0)) -le 2 ] || { echo "FAIL (slow): $*"; fail=1; }
+}
+quick "monitor.checkpoint_every_s: must be at least control.period_s" run "$cfg" --inprocess --out "$tmp/out" --set monitor.checkpoint_every_s=1e-300
+quick "monitor.flow_window_s: must be at least control.period_s" run "$cfg" --inprocess --out "$tmp/out" --set monitor.flow_window_s=1e-300
+quick "sim.duration_s: the run is infinity control periods" run "$cfg" --inprocess --out "$tmp/out" --set sim.duration_s=1e308
+quick "game.horizon_s: the horizon is 1e+09 grid steps" run "$cfg" --inprocess --out "$tmp/out" --set game.horizon_s=1e8
+quick "comm.delay_s: at most" run "$cfg" --inprocess --out "$tmp/out" --set comm.delay_s=1e308
+quick "comm.jitter_s: at most" run "$cfg" --inprocess --out "$tmp/out" --set comm.jitter_s=1e308
+quick "game.discount: game.discount x game.horizon_s" run "$cfg" --inprocess --out "$tmp/out" --set game.discount=2147483648
+quick "scenario.drones: drones x horizon points" run "$src/configs/headon.yaml" --inprocess --out "$tmp/out" --set scenario.drones=100000 --set game.horizon_s=100
+mkdir -p "$tmp/adir"
+quick "is a directory, expected a config file" run "$tmp/adir" --inprocess --out "$tmp/out"
+quick "is a directory, expected a sweep file" sweep "$tmp/adir" --out "$tmp/out"
+printf 'solver:\n  max_iterations: 150\n  max_iterations: 3\n' > "$tmp/dupkey.yaml"
+printf 'solver:\n  max_iterations: 150\nsolver:\n  tolerance: 1\n' > "$tmp/dupsection.yaml"
+printf 'solver:\n  max_iterations: 150\n---\nsolver:\n  max_iterations: 3\n' > "$tmp/twodocs.yaml"
+quick "dupkey.yaml:3:3: duplicate key 'max_iterations'" run "$tmp/dupkey.yaml" --inprocess --out "$tmp/out"
+quick "dupsection.yaml:3:1: duplicate key 'solver'" run "$tmp/dupsection.yaml" --inprocess --out "$tmp/out"
+quick "twodocs.yaml:4:1: a second YAML document" run "$tmp/twodocs.yaml" --inprocess --out "$tmp/out"
+printf 'scenario:\n  name: %s\n' "$(head -c 1000000 /dev/zero | tr '\0' a)" > "$tmp/hugename.yaml"
+out=$("$bin" run "$tmp/hugename.yaml" --inprocess --out "$tmp/out" 2>&1); rc=$?
+[ "$rc" -eq 2 ] && [ "${#out}" -lt 400 ] && echo "ok: a 1 MB value gives a short message" ||
+  { echo "FAIL: huge value: exit $rc, ${#out} characters"; fail=1; }
+{ echo "base: $cfg"; echo "grid:"; for k in alpha beta0 beta1 d0_m d1_m v0_mps; do
+  echo "  game.$k: [$(seq -s, 1 20)]"; done; } > "$tmp/hugegrid.yaml"
+quick "the sweep has 6.4e+07 runs" sweep "$tmp/hugegrid.yaml" --out "$tmp/out"
+printf 'base: %s\nseeds: [%s]\n' "$cfg" "$(seq -s, 1 200000)" > "$tmp/seeds.yaml"
+quick "the sweep has 2e+05 runs" sweep "$tmp/seeds.yaml" --out "$tmp/out"
+quick "--jobs expects a whole number in [1, 256], got '99999999999'" sweep "$src/configs/sweeps/table1.yaml" --out "$tmp/out" --jobs 99999999999
+quick "--jobs expects a whole number in [1, 256], got '100000'" sweep "$src/configs/sweeps/table1.yaml" --out "$tmp/out" --jobs 100000
 expect "unknown option" run "$cfg" --inprocess --bogus
 expect "unknown command" fly "$cfg"
 exit $fail

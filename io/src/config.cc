@@ -1,8 +1,11 @@
 #include "dronegame/io/config.h"
 
+#include "yaml_strict.h"
+
 #include <yaml-cpp/yaml.h>
 
 #include <cmath>
+#include <filesystem>
 #include <fstream>
 #include <functional>
 #include <limits>
@@ -79,6 +82,19 @@ const LinkFaultKey kLinkFaultKeys[] = {
     {"range_m", &LinkFaults::range_m, &kPositiveOrInf},
     {"loss_per_m", &LinkFaults::loss_per_m, &kNonNegative},
 };
+
+/// Values quoted in messages are cut to this many characters.
+constexpr std::size_t kQuoted = 80;
+/// A number in a message (infinity as such, not JSON's null).
+std::string Num(double v) {
+  if (std::isnan(v)) return "NaN";
+  if (std::isinf(v)) return v > 0 ? "infinity" : "-infinity";
+  return FormatDouble(v);
+}
+
+std::string Cut(const std::string& v) {
+  return v.size() <= kQuoted ? v : v.substr(0, kQuoted) + "... (" + std::to_string(v.size()) + " characters)";
+}
 
 /// The one list of every section and key. An archive A provides Section(name, body) and the
 /// typed field calls; readers, the writer and the key lister all walk this list.
@@ -339,7 +355,8 @@ class Reader {
     return n;
   }
 
-  static std::string Text(const YAML::Node& n) { return n.IsScalar() ? n.Scalar() : "?"; }
+  /// A value as messages quote it: cut to kQuoted characters (a 10 MB value gives a short line).
+  static std::string Text(const YAML::Node& n) { return n.IsScalar() ? Cut(n.Scalar()) : "?"; }
 
   std::string KnownKeys() const {
     std::string all = "known keys in " + section_ + ": ";
@@ -542,6 +559,64 @@ void ResolveComm(Config& c, const Reader& r) {
   }
 }
 
+/// What a run may imply at most (docs/config.md, "Bounds"): checked before anything runs, so a
+/// config never hangs, never exhausts memory and never overflows a count.
+constexpr double kMaxHorizonSteps = 10000;          // K = horizon_s / step_s
+constexpr double kMaxControlSteps = 1e6;            // sim.duration_s / control.period_s
+constexpr double kMaxHorizonPoints = 5e7;           // drones x (K + 1): the horizon buffers
+constexpr double kMaxDiscountHorizon = 50;          // discount x horizon_s: e^-50 is still a weight
+constexpr double kMaxFlowWindows = 1e7;             // windows x groups x cells over the run
+constexpr double kMaxDelaySteps = 1e5;              // (delay_s + jitter_s) / control.period_s
+
+void CheckBounds(const Config& c, const Reader& r) {
+  auto fail = [&](const char* key, const std::string& what) {
+    throw InputError(r.Location(key) + ": " + key + ": " + what);
+  };
+  const double k = c.game.horizon_s / c.game.step_s;
+  if (k > kMaxHorizonSteps) {
+    fail("game.horizon_s", "the horizon is " + Num(k) + " grid steps (game.horizon_s / game.step_s), at most " +
+                               Num(kMaxHorizonSteps));
+  }
+  const double steps = c.sim.duration_s / c.control.period_s;
+  if (steps > kMaxControlSteps) {
+    fail("sim.duration_s", "the run is " + Num(steps) + " control periods (sim.duration_s / control.period_s), at most " +
+                               Num(kMaxControlSteps));
+  }
+  if (static_cast<double>(c.scenario.drones) * (k + 1) > kMaxHorizonPoints) {
+    fail("scenario.drones", "drones x horizon points = " + Num(c.scenario.drones * (k + 1)) +
+                                ", at most " + Num(kMaxHorizonPoints) + " (the planners' horizon buffers)");
+  }
+  if (c.game.discount * c.game.horizon_s > kMaxDiscountHorizon) {
+    fail("game.discount", "game.discount x game.horizon_s = " + Num(c.game.discount * c.game.horizon_s) +
+                              ", at most " + Num(kMaxDiscountHorizon) + " (the weights underflow beyond)");
+  }
+  if (c.monitor.checkpoint_every_s < c.control.period_s) {
+    fail("monitor.checkpoint_every_s", "must be at least control.period_s (" + Num(c.control.period_s) + ")");
+  }
+  if (c.monitor.metrics.flow_window_s < c.control.period_s) {
+    fail("monitor.flow_window_s", "must be at least control.period_s (" + Num(c.control.period_s) + ")");
+  }
+  if (c.monitor.metrics.lane_window_s < c.control.period_s) {
+    fail("monitor.lane_window_s", "must be at least control.period_s (" + Num(c.control.period_s) + ")");
+  }
+  if (c.monitor.plans_every_s > 0 && c.monitor.plans_every_s < c.control.period_s) {
+    fail("monitor.plans_every_s", "must be 0 (none) or at least control.period_s (" + Num(c.control.period_s) + ")");
+  }
+  const double windows = c.sim.duration_s / c.monitor.metrics.flow_window_s * 2.0 * c.monitor.metrics.flow_cells;
+  if (windows > kMaxFlowWindows) {
+    fail("monitor.flow_window_s", "the run has " + Num(windows) + " flow windows x cells, at most " +
+                                      Num(kMaxFlowWindows));
+  }
+  // A delayed message waits in the relay for delay / period control periods.
+  const double max_delay_s = kMaxDelaySteps * c.control.period_s;
+  auto check_delay = [&](const LinkFaults& f, const char* delay_key, const char* jitter_key) {
+    if (f.delay_s > max_delay_s) fail(delay_key, "at most " + Num(max_delay_s) + " s (" + Num(kMaxDelaySteps) + " control periods)");
+    if (f.jitter_s > max_delay_s) fail(jitter_key, "at most " + Num(max_delay_s) + " s (" + Num(kMaxDelaySteps) + " control periods)");
+  };
+  check_delay(c.comm.faults, "comm.delay_s", "comm.jitter_s");
+  for (const LinkOverride& o : c.comm.overrides) check_delay(o.faults, "comm.overrides", "comm.overrides");
+}
+
 void CheckConsistency(const Config& c, const Reader& r) {
   std::string why;
   const GameParams& g = c.game;
@@ -573,6 +648,7 @@ void CheckConsistency(const Config& c, const Reader& r) {
     throw InputError(r.Location("scenario.drones") +
                      ": scenario.drones: a group scenario needs at least 2 drones");
   }
+  CheckBounds(c, r);
   // Core invariants double-checked, so a config that passes never trips a DG_CHECK.
   if (!c.game.IsValid(&why)) throw InputError(r.Location("game.horizon_s") + ": game: " + why);
   if (!c.solver.IsValid(&why)) throw InputError(r.Location("solver.relaxation") + ": solver: " + why);
@@ -580,14 +656,55 @@ void CheckConsistency(const Config& c, const Reader& r) {
 
 }  // namespace
 
-Config ParseConfig(const std::string& yaml_text, const std::string& source,
-                   const std::vector<std::string>& overrides) {
-  YAML::Node root;
+namespace {
+/// Duplicate keys anywhere in the tree: YAML forbids them, yaml-cpp keeps the first silently.
+void CheckNoDuplicates(const YAML::Node& n, const std::string& source) {
+  if (n.IsMap()) {
+    std::set<std::string> seen;
+    for (auto it = n.begin(); it != n.end(); ++it) {
+      const std::string key = it->first.IsScalar() ? it->first.Scalar() : "?";
+      if (!seen.insert(key).second) {
+        throw InputError(Where(source, it->first.Mark()) + ": duplicate key '" + Cut(key) + "'");
+      }
+      CheckNoDuplicates(it->second, source);
+    }
+  } else if (n.IsSequence()) {
+    for (const YAML::Node& e : n) CheckNoDuplicates(e, source);
+  }
+}
+}  // namespace
+
+/// One YAML document without duplicate keys (io/src/yaml_strict.h).
+YAML::Node LoadStrictYaml(const std::string& text, const std::string& source) {
+  std::vector<YAML::Node> docs;
   try {
-    root = YAML::Load(yaml_text);
+    docs = YAML::LoadAll(text);
   } catch (const YAML::Exception& e) {
     throw InputError(Where(source, e.mark) + ": YAML syntax error: " + e.msg);
   }
+  if (docs.size() > 1) {
+    throw InputError(Where(source, docs[1].Mark()) + ": a second YAML document (one config per file)");
+  }
+  YAML::Node root = docs.empty() ? YAML::Node() : docs[0];
+  CheckNoDuplicates(root, source);
+  return root;
+}
+
+std::string ReadTextFile(const std::string& path, const char* what) {
+  std::error_code ec;
+  if (std::filesystem::is_directory(path, ec)) {
+    throw InputError(path + ": is a directory, expected a " + what);
+  }
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw InputError(path + ": cannot open the " + what);  // "cannot open the config file"
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+Config ParseConfig(const std::string& yaml_text, const std::string& source,
+                   const std::vector<std::string>& overrides) {
+  YAML::Node root = LoadStrictYaml(yaml_text, source);
   if (root.IsNull()) root = YAML::Node(YAML::NodeType::Map);
   if (!root.IsMap()) throw InputError(source + ": expected a mapping of sections at the top");
 
@@ -619,8 +736,8 @@ Config ParseConfig(const std::string& yaml_text, const std::string& source,
   Reader r(root, source, overridden);
   Visit(r, c);
   r.CheckSections();
-  CheckConsistency(c, r);
   ResolveComm(c, r);
+  CheckConsistency(c, r);
   if (!FindPlannerAlgorithm(c.control.algorithm)) {
     throw InputError(r.Location("planner.algorithm") + ": planner.algorithm: unknown algorithm '" +
                      c.control.algorithm + "' (one of: " + PlannerAlgorithmNames() + ")");
@@ -635,11 +752,7 @@ MetricsOptions MetricsOptionsOf(const Config& c) {
 }
 
 Config LoadConfig(const std::string& path, const std::vector<std::string>& overrides) {
-  std::ifstream in(path);
-  if (!in) throw InputError(path + ": cannot open the config file");
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ParseConfig(ss.str(), path, overrides);
+  return ParseConfig(ReadTextFile(path, "config file"), path, overrides);
 }
 
 std::string DumpConfig(const Config& config) {

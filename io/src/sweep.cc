@@ -1,5 +1,7 @@
 #include "dronegame/io/sweep.h"
 
+#include "yaml_strict.h"
+
 #include <yaml-cpp/yaml.h>
 
 #include <atomic>
@@ -59,13 +61,7 @@ std::vector<std::pair<std::string, std::vector<std::string>>> ReadAxes(const YAM
 }  // namespace
 
 SweepSpec LoadSweep(const std::string& path) {
-  if (!fs::exists(path)) throw InputError(path + ": cannot open the sweep file");
-  YAML::Node root;
-  try {
-    root = YAML::LoadFile(path);
-  } catch (const YAML::Exception& e) {
-    throw InputError(path + ":" + std::to_string(e.mark.line + 1) + ": YAML syntax error: " + e.msg);
-  }
+  const YAML::Node root = LoadStrictYaml(ReadTextFile(path, "sweep file"), path);
   if (!root.IsMap()) throw InputError(path + ": expected a mapping at the top");
   const std::set<std::string> top = {"base", "seeds", "set", "vary", "grid", "keep_runs"};
   for (auto it = root.begin(); it != root.end(); ++it) {
@@ -109,6 +105,16 @@ SweepSpec LoadSweep(const std::string& path) {
 }
 
 std::vector<SweepRun> ExpandSweep(const SweepSpec& spec) {
+  // Counted before anything is built: grid product x one-at-a-time values x seeds.
+  double count = 1.0;
+  for (const auto& [key, values] : spec.grid) count *= static_cast<double>(values.size());
+  double singles_count = 0.0;
+  for (const auto& [key, values] : spec.vary) singles_count += static_cast<double>(values.size());
+  count *= std::max(1.0, singles_count) * std::max<double>(1.0, static_cast<double>(spec.seeds.size()));
+  if (count > kMaxSweepRuns) {
+    throw InputError(spec.source + ": the sweep has " + FormatDouble(count) + " runs (grid x vary x seeds), at most " +
+                     FormatDouble(kMaxSweepRuns) + "; split it (docs/config.md, Sweeps)");
+  }
   // The grid's full product...
   std::vector<std::vector<std::string>> points = {{}};
   for (const auto& [key, values] : spec.grid) {

@@ -64,6 +64,8 @@ struct Config {
 MetricsOptions MetricsOptionsOf(const Config& c);
 
 Config LoadConfig(const std::string& path, const std::vector<std::string>& overrides);
+/// A text file's contents; InputError naming `what` for a directory or a file that cannot be read.
+std::string ReadTextFile(const std::string& path, const char* what);
 
 /// Same, from YAML text; `source` names it in messages.
 Config ParseConfig(const std::string& yaml_text, const std::string& source,

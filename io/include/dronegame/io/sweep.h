@@ -11,6 +11,9 @@
 
 namespace dronegame {
 
+/// At most this many runs in one sweep (a bigger comparison is several sweeps).
+inline constexpr double kMaxSweepRuns = 100000;
+
 struct SweepSpec {
   std::string source;  ///< the sweep file
   std::string base;    ///< the base config, resolved relative to the sweep file

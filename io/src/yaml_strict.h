@@ -1,0 +1,15 @@
+#pragma once
+// Strict YAML for every file we read (configs, sweeps): one document, no duplicate keys anywhere
+// (YAML forbids them; yaml-cpp keeps the first silently). Private to io/.
+
+#include <string>
+
+#include <yaml-cpp/yaml.h>
+
+namespace dronegame {
+
+/// Parses `text` (named `source` in messages); InputError on a syntax error, a second document
+/// or a duplicate key, with the line and column.
+YAML::Node LoadStrictYaml(const std::string& text, const std::string& source);
+
+}  // namespace dronegame

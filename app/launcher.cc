@@ -15,6 +15,7 @@
 #include <filesystem>
 #include <fstream>
 #include <memory>
+#include <random>
 #include <set>
 #include <string>
 #include <thread>
@@ -52,7 +53,7 @@ struct Child {
   bool ExitedWith(int code) const { return !running && WIFEXITED(status) && WEXITSTATUS(status) == code; }
   bool Failed() const { return !running && !ExitedWith(0); }
   /// Failed, and not merely stopped by a signal we sent (exit 1 is a child's "interrupted").
-  bool Crashed() const { return Failed() && !ExitedWith(1); }
+  bool Crashed() const { return Failed() && !ExitedWith(1) && !ExitedWith(4); }
   std::string How() const {
     if (running) return "running";
     if (WIFSIGNALED(status)) return std::string("killed by signal ") + std::to_string(WTERMSIG(status));
@@ -69,7 +70,9 @@ class DomainLock {
     const int hi = requested >= 0 ? requested : 200;
     for (int d = lo; d <= hi; ++d) {
       const std::string path = "/tmp/dronegame-dds-domain-" + std::to_string(d) + ".lock";
-      const int fd = ::open(path.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0666);
+      // Not close-on-exec: the children inherit the locked descriptor, so the domain stays taken
+      // until the last process of the run is gone, whatever becomes of the launcher.
+      const int fd = ::open(path.c_str(), O_RDWR | O_CREAT, 0666);
       if (fd < 0) continue;
       if (::flock(fd, LOCK_EX | LOCK_NB) == 0) {
         fd_ = fd;
@@ -173,6 +176,14 @@ class Launcher {
     WriteManifest(out, config_, {"distributed", options_.command});
     DomainLock domain(config_.swarm.domain);
 
+    // The run's identity and the launcher's pid, for every child (dds/protocol.h).
+    std::random_device rd;
+    char id[40];
+    std::snprintf(id, sizeof id, "%d-%08x%08x", static_cast<int>(::getpid()), rd(), rd());
+    run_id_ = id;
+    ::setenv(dds::kRunIdEnv, run_id_.c_str(), 1);
+    ::setenv(dds::kLauncherPidEnv, std::to_string(::getpid()).c_str(), 1);
+
     const std::string bin = dds::ExecutableDir();
     const std::vector<std::string> common = {"--config", out + "/config.yaml", "--domain",
                                              std::to_string(domain.domain()), "--profile", profile,
@@ -206,7 +217,7 @@ class Launcher {
       Start(bin + "/dronegame-planner", dds::PlannerName(p), args, out, true);
     }
 
-    dds::RunMembers members(layout);
+    dds::RunMembers members(layout, run_id_);
     const int code = Supervise(progress, status, participants - 1, &members);
     EndLine();
     const double wall = Seconds(Clock::now() - t0).count();
@@ -314,7 +325,7 @@ class Launcher {
       // only be named after startup_timeout_s by the world: name it now.
       for (const Child& c : children_) {
         const bool fatal = (c.planner && !have_progress && c.Failed()) ||
-                           (c.name == dds::kMonitorName && c.Failed());
+                           (c.name == dds::kMonitorName && c.Crashed());
         if (fatal) {
           failed_ = c.name;
           StopAll(5.0);
@@ -349,6 +360,7 @@ class Launcher {
       return 3;
     }
     if (world.ExitedWith(1)) return 1;
+    if (world.ExitedWith(4)) return 4;  // complete, but planners were lost (the world knows)
     for (const Child& c : children_) {
       if (c.planner && c.Failed()) return 4;
     }
@@ -431,6 +443,7 @@ class Launcher {
 
   const Config& config_;
   LaunchOptions options_;
+  std::string run_id_;  // this run's identity (members.h), in every child's environment
   bool interactive_;
   bool line_open_ = false;
   bool interrupted_ = false;

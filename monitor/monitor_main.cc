@@ -53,7 +53,8 @@ class Monitor {
         status_out_(node_, dds::kStatusTopic, dds::kStatusWriter),
         metrics_(MakeRunMetrics(config, scenario_)),
         writer_(out_, config, scenario_, metrics_, "distributed", true),
-        ledger_(n_, config.control.period_s, &writer_) {}
+        ledger_(n_, config.control.period_s, &writer_),
+        members_(layout_, args.run) {}
 
   int Run() {
     const auto t0 = Clock::now();
@@ -117,7 +118,7 @@ class Monitor {
     result.wall_time_s = Seconds(Clock::now() - t0).count();
     result.sim_time_s = result.steps * config_.control.period_s;
     writer_.Finish(result, [&](JsonWriter& j) { Figures(j, failure); });
-    msg::Status st = dds::ToStatus(dds::kMonitorName, "monitor", {}, ready, true,
+    msg::Status st = dds::ToStatus(members_.run(), dds::kMonitorName, "monitor", {}, ready, true,
                                    result.complete ? "complete" : failure.empty() ? "incomplete" : failure);
     status_out_.Write(st);
     status_out_.Flush(1.0);
@@ -150,7 +151,7 @@ class Monitor {
       if (dds::StopRequested() || Clock::now() > deadline) return false;
       std::this_thread::sleep_for(std::chrono::milliseconds(20));
     }
-    msg::Status st = dds::ToStatus(dds::kMonitorName, "monitor", {}, true, false, "");
+    msg::Status st = dds::ToStatus(members_.run(), dds::kMonitorName, "monitor", {}, true, false, "");
     status_out_.Write(st);
     return true;
   }
@@ -261,7 +262,7 @@ class Monitor {
   CommandLedger ledger_;
   CsvFile dds_log_;
   dds::SampleGate gate_{dds::kMonitorName};
-  dds::RunMembers members_{layout_};
+  dds::RunMembers members_;
   dds::FrameData frame_;
   std::vector<LostDrone> lost_;
   dds::WorldCounters world_;

@@ -37,7 +37,7 @@ class PlannerProcess {
         host_(layout_.first(process_), layout_.end(process_),
               PlannerFactory(AlgorithmOf(config.control), setup_), Desired()),
         gate_(name_),
-        members_(layout_),
+        members_(layout_, args.run),
         node_({args.domain, args.profile, name_, PlannerParticipantId(args.process)}),
         negotiation_in_(node_, NegotiationTopic(args.process), kControlReader),
         traj_out_(node_, kTrajectoryTopic, kControlWriter),
@@ -133,7 +133,7 @@ class PlannerProcess {
     }
     std::vector<int> ids;
     for (int i = host_.first(); i < host_.end(); ++i) ids.push_back(i);
-    msg::Status st = ToStatus(name_, "planner", ids, true, false, "");
+    msg::Status st = ToStatus(members_.run(), name_, "planner", ids, true, false, "");
     status_out_.Write(st);
     std::printf("%s: matched the world and the monitor; ready\n", name_.c_str());
     std::fflush(stdout);

@@ -331,7 +331,8 @@ namespace {
 
 TEST(Convert, StatusAndProgressRoundTrip) {
   const std::vector<int> ids = {3, 4, 5};
-  const msg::Status st = ThroughCdr<msg::StatusPubSubType>(ToStatus("planner-1", "planner", ids, true, false, "ok"));
+  const msg::Status st = ThroughCdr<msg::StatusPubSubType>(ToStatus("run-7", "planner-1", "planner", ids, true, false, "ok"));
+  EXPECT_EQ(st.run(), "run-7");
   EXPECT_EQ(st.participant(), "planner-1");
   EXPECT_EQ(st.role(), "planner");
   EXPECT_EQ(st.drones(), (std::vector<int32_t>{3, 4, 5}));
@@ -355,9 +356,10 @@ TEST(Convert, StatusAndProgressRoundTrip) {
   EXPECT_FALSE(FromMsg(ToMsg(bad), 6, &back, &why));
 }
 
-Received<msg::Status> StatusFrom(const std::string& name, unsigned char who) {
+Received<msg::Status> StatusFrom(const std::string& name, unsigned char who,
+                                 const std::string& run = "run-1") {
   Received<msg::Status> r;
-  r.data = ToStatus(name, "x", {}, true, false, "");
+  r.data = ToStatus(run, name, "x", {}, true, false, "");
   r.sender.fill(0);
   r.sender[11] = who;
   return r;
@@ -365,7 +367,7 @@ Received<msg::Status> StatusFrom(const std::string& name, unsigned char who) {
 
 TEST(RunMembers, BindsEachNameToTheFirstParticipantAndChecksWhoHostsADrone) {
   const Layout layout{6, 3};  // planner-0 hosts 0..2, planner-1 3..5
-  RunMembers m(layout);
+  RunMembers m(layout, "run-1");
   std::string why;
   EXPECT_TRUE(m.Learn(StatusFrom("world", 1), &why));
   EXPECT_TRUE(m.Learn(StatusFrom("planner-0", 2), &why));
@@ -375,6 +377,8 @@ TEST(RunMembers, BindsEachNameToTheFirstParticipantAndChecksWhoHostsADrone) {
   EXPECT_NE(why.find("claims to be planner-1"), std::string::npos);
   EXPECT_FALSE(m.Learn(StatusFrom("planner-2", 4), &why));  // no such process in this run
   EXPECT_FALSE(m.Learn(StatusFrom("monitor", 2), &why));    // planner-0 is not the monitor
+  EXPECT_FALSE(m.Learn(StatusFrom("monitor", 6, "run-2"), &why));  // a process of another run
+  EXPECT_NE(why.find("of another run"), std::string::npos);
   EXPECT_FALSE(m.All());
   EXPECT_TRUE(m.Learn(StatusFrom("monitor", 5), &why));
   EXPECT_TRUE(m.All());

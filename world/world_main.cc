@@ -1,7 +1,7 @@
 // dronegame-world: owns the clock of a distributed run (docs/distributed.md): core's control
 // loop (control_loop.h) with the planner processes behind the DDS pool (dds/planner_pool.h), and
-// the world's own DDS side (world_shell.h). Exit code: 0 complete, 1 stopped by a signal, 3
-// failure (2 bad input, from RunChild).
+// the world's own DDS side (world_shell.h). Exit code: 0 complete, 4 complete but a planner was
+// lost, 1 stopped by a signal, 3 failure (2 bad input, from RunChild).
 
 #include <cstdio>
 
@@ -23,7 +23,7 @@ int Main(const dds::ChildArgs& args) {
   const dds::Layout layout{static_cast<int>(scenario.drones.size()), config.swarm.drones_per_process};
   dds::Node node({args.domain, args.profile, dds::kWorldName, dds::kWorldParticipantId});
   dds::SampleGate gate(dds::kWorldName);
-  dds::RunMembers members(layout);
+  dds::RunMembers members(layout, args.run);
   dds::DdsPlannerPool pool(node, layout, config.game.steps() + 1,
                            SubstepsPerPeriod(config.control, config.game), config.control.period_s,
                            config.swarm.planner_timeout_s, &members, &gate);
@@ -32,14 +32,23 @@ int Main(const dds::ChildArgs& args) {
   shell.Attach(&loop);
   if (!shell.AwaitReadiness().empty()) return dds::StopRequested() ? 1 : 3;
   const auto t0 = dds::Clock::now();
-  while (!loop.done() && !dds::StopRequested()) {
-    loop.Step(&shell);
-    shell.Progress();
+  try {
+    while (!loop.done() && !dds::StopRequested()) {
+      loop.Step(&shell);
+      shell.Progress();
+    }
+  } catch (const dds::Stopped&) {
+    // A signal cut a wait short: the run ends at the last whole period.
   }
   shell.End(loop.done());
   std::printf("world: %s after %d of %d steps, %.2f s wall\n", loop.done() ? "complete" : "stopped",
               loop.step(), loop.steps(), dds::Seconds(dds::Clock::now() - t0).count());
-  return loop.done() ? 0 : 1;
+  if (!loop.done()) return 1;
+  // Complete, but a planner failed on the way (not a crash of the fault model): exit 4.
+  for (const LostDrone& d : loop.lost()) {
+    if (!d.by_fault_model) return 4;
+  }
+  return 0;
 }
 
 }  // namespace

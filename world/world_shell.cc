@@ -39,7 +39,7 @@ WorldShell::WorldShell(Node& node, const Config& config, const Scenario& scenari
 }
 
 void WorldShell::Status(bool ready, bool done, const std::string& message) {
-  msg::Status st = ToStatus(kWorldName, "world", {}, ready, done, message);
+  msg::Status st = ToStatus(members_.run(), kWorldName, "world", {}, ready, done, message);
   status_out_.Write(st);
 }
 

@@ -355,10 +355,11 @@ bool FromFrame(const msg::Frame& m, int drones, FrameData* out, std::string* why
   return true;
 }
 
-msg::Status ToStatus(const std::string& participant, const std::string& role,
+msg::Status ToStatus(const std::string& run, const std::string& participant, const std::string& role,
                      std::span<const int> drones, bool ready, bool done, const std::string& message) {
   msg::Status st;
   st.participant(participant);
+  st.run(run);
   st.role(role);
   st.drones(std::vector<int32_t>(drones.begin(), drones.end()));
   st.ready(ready);

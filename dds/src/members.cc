@@ -4,10 +4,14 @@ namespace dronegame::dds {
 
 bool RunMembers::Learn(const Received<msg::Status>& s, std::string* why) {
   const std::string& name = s.data.participant();
+  if (s.data.run() != run_) {
+    if (why) *why = "status of '" + name.substr(0, 40) + "' of another run (" + s.data.run().substr(0, 40) + ")";
+    return false;
+  }
   bool member = name == kWorldName || name == kMonitorName;
   for (int p = 0; !member && p < layout_.processes(); ++p) member = name == PlannerName(p);
   if (!member) {
-    if (why) *why = "status of '" + name + "', no participant of this run";
+    if (why) *why = "status of '" + name.substr(0, 40) + "', no participant of this run";
     return false;
   }
   const auto it = by_name_.find(name);

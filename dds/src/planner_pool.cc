@@ -11,6 +11,17 @@ std::string SecondsText(double s) {
   std::snprintf(b, sizeof b, "%g", s);
   return b;
 }
+/// Waits for a sample until the deadline, waking every 0.2 s to see whether the world was asked
+/// to stop (then throws Stopped: the run ends where it is).
+template <class T, class P>
+bool TakeOrStop(Reader<T, P>& reader, Received<T>* out, Clock::time_point deadline) {
+  for (;;) {
+    if (StopRequested()) throw Stopped();
+    const auto slice = std::min(deadline, After(0.2));
+    if (reader.Take(out, slice)) return true;
+    if (Clock::now() >= deadline) return false;
+  }
+}
 }  // namespace
 
 void SampleGate::Drop(const std::string& topic, const std::string& sender, const std::string& why) {
@@ -103,7 +114,7 @@ void DdsPlannerPool::CollectTrajectories(std::vector<char> expect) {
   std::vector<Vec3> p;
   while (missing > 0) {
     Received<msg::Trajectory> t;
-    if (!traj_in_.Take(&t, deadline)) {
+    if (!TakeOrStop(traj_in_, &t, deadline)) {
       for (int i = 0; i < n_; ++i) {
         if (expect[i] && !reports_[i].answered && plays_[i]) {
           LoseProcess(layout_.process_of(i), "no trajectory for round " + std::to_string(round_) +
@@ -211,7 +222,7 @@ void DdsPlannerPool::Stop(const StopRequest& request) {
   Commitment c;
   while (missing > 0) {
     Received<msg::Command> in;
-    if (!command_in_.Take(&in, deadline)) {
+    if (!TakeOrStop(command_in_, &in, deadline)) {
       for (int i = 0; i < n_; ++i) {
         if (plays_[i] && !commitments_[i].answered) {
           LoseProcess(layout_.process_of(i), "no command within " + SecondsText(timeout_s_) + " s");

@@ -1,6 +1,10 @@
 #include "dronegame/dds/protocol.h"
 
+#include <sys/prctl.h>
+#include <unistd.h>
+
 #include <csignal>
+#include <cstdlib>
 #include <cstdio>
 #include <exception>
 
@@ -38,6 +42,7 @@ ChildArgs ParseChildArgs(int argc, char** argv, bool needs_process) {
     else if (flag == "--process" && needs_process) a.process = ParseInt(flag, v);
     else throw InputError("unknown option " + flag);
   }
+  if (const char* run = std::getenv(kRunIdEnv)) a.run = run;
   if (a.config.empty() || a.domain < 0 || a.profile.empty() || a.out.empty() ||
       (needs_process && a.process < 0)) {
     throw InputError(std::string("usage: --config FILE --domain D --profile XML --out DIR") +
@@ -59,11 +64,22 @@ bool StopRequested() { return g_stop != 0; }
 int RunChild(const char* role, int (*body)(const ChildArgs&), int argc, char** argv,
              bool needs_process) {
   InstallStopHandlers();
+  // Started by a launcher: die with it (SIGTERM when it goes, whatever ends it), and do not
+  // start at all if it is gone already (then this process was re-parented before prctl).
+  if (const char* launcher = std::getenv(kLauncherPidEnv)) {
+    ::prctl(PR_SET_PDEATHSIG, SIGTERM);
+    if (std::to_string(::getppid()) != launcher) {
+      std::fprintf(stderr, "dronegame-%s: the launcher (pid %s) is gone; not starting\n", role, launcher);
+      return 1;
+    }
+  }
   try {
     return body(ParseChildArgs(argc, argv, needs_process));
   } catch (const InputError& e) {
     std::fprintf(stderr, "dronegame-%s: %s\n", role, e.what());
     return 2;
+  } catch (const Stopped&) {
+    return 1;
   } catch (const std::exception& e) {
     std::fprintf(stderr, "dronegame-%s: error: %s\n", role, e.what());
     return 3;

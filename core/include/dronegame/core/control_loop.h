@@ -57,6 +57,7 @@ struct LostDrone {
   double t_s = 0.0;
   std::string reason;
   std::string participant;  ///< the planner process's DDS participant (distributed); empty in-process
+  bool by_fault_model = false;  ///< a crash of comm.crash, not a planner that failed
 };
 
 /// What an observer sees at each control instant, before the commands are applied.

@@ -1,5 +1,5 @@
 #pragma once
-// Who is in the run: the participants a run has by name (the world, the monitor, planner-0 ..
+// Who is in the run: the participants of this run (its identity, from the launcher) by name (the world, the monitor, planner-0 ..
 // planner-(P-1)), each bound to the DDS participant that announced it first on the Status topic.
 // A sample counts only when its writer's participant is bound to the member that may send it
 // (the world for negotiations and frames, the hosting planner process for a drone's trajectories
@@ -16,7 +16,9 @@ namespace dronegame::dds {
 
 class RunMembers {
  public:
-  explicit RunMembers(const Layout& layout) : layout_(layout) {}
+  /// The members of run `run` (ChildArgs::run; statuses of other runs are refused).
+  RunMembers(const Layout& layout, std::string run) : layout_(layout), run_(std::move(run)) {}
+  const std::string& run() const { return run_; }
   /// Learns from a Status sample. False (with the reason) for a name the run does not have, or a
   /// name already bound to another participant.
   bool Learn(const Received<msg::Status>& s, std::string* why);
@@ -35,6 +37,7 @@ class RunMembers {
 
  private:
   Layout layout_;
+  std::string run_;
   std::map<std::string, ParticipantKey> by_name_;
   std::map<ParticipantKey, std::string> by_key_;
 };

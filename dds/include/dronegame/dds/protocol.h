@@ -80,6 +80,8 @@ inline const std::string kLauncherName = "launcher";
 /// The command line of every child process: --config FILE --domain D --profile XML --out DIR
 /// [--process P]. Throws InputError on anything else.
 struct ChildArgs {
+  /// The run's identity, from the launcher's environment (DRONEGAME_RUN_ID; "" by hand).
+  std::string run;
   std::string config;
   int domain = -1;
   std::string profile;
@@ -87,6 +89,16 @@ struct ChildArgs {
   int process = -1;
 };
 ChildArgs ParseChildArgs(int argc, char** argv, bool needs_process);
+
+/// The environment the launcher gives its children: the run's identity, and its own pid (a child
+/// asks the kernel for SIGTERM when the launcher dies, and exits at once if it is gone already).
+inline constexpr const char* kRunIdEnv = "DRONEGAME_RUN_ID";
+inline constexpr const char* kLauncherPidEnv = "DRONEGAME_LAUNCHER_PID";
+
+/// A wait of the world's was cut short by SIGINT/SIGTERM: the run ends where it is.
+struct Stopped : std::runtime_error {
+  Stopped() : std::runtime_error("stopped") {}
+};
 
 /// SIGINT/SIGTERM set a flag the process's loop polls (installed by InstallStopHandlers()).
 void InstallStopHandlers();

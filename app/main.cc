@@ -20,6 +20,7 @@
 #include "dronegame/core/simulation.h"
 #include "dronegame/dds/node.h"
 #include "dronegame/io/config.h"
+#include "dronegame/io/run_dir.h"
 #include "dronegame/io/manifest.h"
 #include "dronegame/io/run_output.h"
 #include "dronegame/io/sweep.h"
@@ -32,14 +33,16 @@ namespace dronegame {
 namespace {
 
 constexpr const char* kUsage = R"(usage:
-  dronegame run CONFIG [--out DIR] [--set section.key=value ...]
+  dronegame run CONFIG [--out DIR] [--replace] [--set section.key=value ...]
       Run a scenario distributed: a world, a monitor and one planner process per drone
       (swarm.drones_per_process per process) over Fast DDS on loopback. Writes the run directory
       DIR (default runs/NAME): manifest.json, config.yaml, summary.json, the CSV logs
       (trajectories, plans, time series, events, flow, solver, ...; docs/outputs.md), DIR/logs/.
-  dronegame run CONFIG --inprocess [--out DIR] [--set section.key=value ...]
+      DIR must be new or empty; one holding an earlier run is refused unless --replace, which
+      empties it first; one another run is writing into is always refused.
+  dronegame run CONFIG --inprocess [--out DIR] [--replace] [--set section.key=value ...]
       The same run with every drone in this process (the centralised reference).
-  dronegame sweep SWEEP.yaml [--out DIR] [--jobs N]
+  dronegame sweep SWEEP.yaml [--out DIR] [--replace] [--jobs N]
       Run a grid of overrides times seeds in-process, N runs at a time (default: all cores).
       Writes DIR/table.csv and DIR/runs/NNNN/.
   dronegame check CONFIG [--set section.key=value ...]
@@ -71,6 +74,7 @@ struct Args {
   std::string out;
   std::vector<std::string> sets;
   bool inprocess = false;
+  bool replace = false;                   ///< --replace: empty an earlier run's --out first
   int jobs = 0;
   std::string times;                      ///< plot --times
   std::vector<std::string> command_line;  ///< argv as given (manifest.json)
@@ -97,6 +101,8 @@ Args Parse(int argc, char** argv) {
       a.times = value("--times");
     } else if (s == "--inprocess") {
       a.inprocess = true;
+    } else if (s == "--replace") {
+      a.replace = true;
     } else if (s == "--jobs") {
       const std::string v = value("--jobs");
       // At most kMaxJobs parallel runs (each a thread with its own solver).
@@ -124,6 +130,7 @@ Args Parse(int argc, char** argv) {
 int Run(const Args& a) {
   const Config config = LoadConfig(a.file, a.sets);
   const std::string out = a.out.empty() ? "runs/" + std::string(ToString(config.scenario.kind)) : a.out;
+  const RunDirectory claim(out, a.replace);  // held (and inherited by the swarm) to the end
   if (!a.inprocess) {
     std::signal(SIGINT, OnSignal);
     std::signal(SIGTERM, OnSignal);
@@ -153,11 +160,12 @@ int Run(const Args& a) {
 }
 
 int Sweep(const Args& a) {
-  if (!a.sets.empty() || a.inprocess) throw UsageError("sweep takes --out and --jobs only");
+  if (!a.sets.empty() || a.inprocess) throw UsageError("sweep takes --out, --replace and --jobs only");
   const SweepSpec spec = LoadSweep(a.file);
   const std::vector<SweepRun> runs = ExpandSweep(spec);
   const int jobs = a.jobs > 0 ? a.jobs : std::max(1u, std::thread::hardware_concurrency());
   const std::string out = a.out.empty() ? "runs/sweep" : a.out;
+  const RunDirectory claim(out, a.replace);
   std::fprintf(stderr, "dronegame: sweep of %zu runs, %d at a time -> %s\n", runs.size(), jobs,
                out.c_str());
   const int incomplete = RunSweep(spec, runs, out, jobs, a.command_line);

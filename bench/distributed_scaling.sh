@@ -25,9 +25,9 @@ for n in "${counts[@]}"; do
   per=1; [ "$n" -gt 100 ] && per=$big
   set -- --set scenario.drones="$n" --set sim.duration_s="$duration" --set swarm.rounds="$rounds" \
     --set solver.method="$method"
-  $bin run configs/headon.yaml --inprocess --out "$out/inprocess_$n" "$@" >/dev/null 2>&1
+  $bin run configs/headon.yaml --inprocess --out "$out/inprocess_$n" --replace "$@" >/dev/null 2>&1
   t0=$(date +%s.%N)
-  $bin run configs/headon.yaml --out "$out/distributed_$n" "$@" \
+  $bin run configs/headon.yaml --out "$out/distributed_$n" --replace "$@" \
     --set swarm.drones_per_process="$per" >/dev/null 2>"$out/distributed_$n.log" || {
     echo "| $n | run failed: see $out/distributed_$n.log |"; continue; }
   t1=$(date +%s.%N)

@@ -12,7 +12,7 @@ counts=("$@"); [ ${#counts[@]} -eq 0 ] && counts=(100 200)
 echo "| drones | wall [s] | sim s / wall s | mean iterations / step | unconverged steps | ms per step | us per drone-step | min distance [m] | avg speed along desired [m/s] |"
 echo "| --- | --- | --- | --- | --- | --- | --- | --- | --- |"
 for n in "${counts[@]}"; do
-  $bin run configs/headon.yaml --inprocess --out "$out/headon_$n" --set scenario.drones="$n" \
+  $bin run configs/headon.yaml --inprocess --out "$out/headon_$n" --replace --set scenario.drones="$n" \
     --set sim.duration_s=40 --set swarm.rounds=exact >/dev/null 2>&1
   /usr/bin/env python3 - "$out/headon_$n/summary.json" "$n" <<'PY'
 import json, sys

@@ -12,7 +12,7 @@ mkdir -p "$out"
 [ -f "$out/headon100/summary.json" ] ||
   $bin run configs/headon.yaml --inprocess --out "$out/headon100" >/dev/null 2>&1
 [ -f "$out/demand/table.csv" ] ||
-  $bin sweep configs/sweeps/demand.yaml --out "$out/demand" >/dev/null 2>&1
+  $bin sweep configs/sweeps/demand.yaml --out "$out/demand" --replace >/dev/null 2>&1
 seconds() { local t0 t1; t0=$(date +%s.%N); "$@" >/dev/null; t1=$(date +%s.%N); awk -v a="$t0" -v b="$t1" 'BEGIN { print b - a }'; }
 size() { du -sh "$1" | cut -f1; }
 echo "| command | input | wall [s] | output |"

@@ -46,7 +46,7 @@ for row in "${rows_all[@]}"; do
       sets+=(--set swarm.rounds=2)  # how the group configs ran the paper scheme
     fi
     dir="$out/${name}_$method"
-    "$bin" run "$config" --inprocess --out "$dir" "${sets[@]}" >"$out/${name}_$method.log" 2>&1
+    "$bin" run "$config" --inprocess --out "$dir" --replace "${sets[@]}" >"$out/${name}_$method.log" 2>&1
     /usr/bin/python3 - "$dir/summary.json" "$name" "$method" "$n" <<'PY'
 import json, sys
 s = json.load(open(sys.argv[1])); name, method, n = sys.argv[2], sys.argv[3], int(sys.argv[4])

@@ -4,6 +4,7 @@ add_library(dronegame_io
   src/config.cc
   src/json.cc
   src/output_sinks.cc
+  src/run_dir.cc
   src/run_output.cc
   src/sweep.cc
   src/manifest.cc

@@ -10,16 +10,16 @@ cd "$(dirname "$0")/.."
 bin=build/bin/dronegame
 out=runs/readme
 rm -rf "$out"
-$bin run configs/headon.yaml --inprocess --out "$out/headon" >/dev/null
+$bin run configs/headon.yaml --inprocess --out "$out/headon" --replace >/dev/null
 $bin plot "$out/headon" --times 8,12,14,17 >/dev/null
 $bin view "$out/headon" >/dev/null
 page="file://$(pwd)/$out/headon/view.html#t=14"
 unshare --net sh -c "ip link set lo up && exec chromium --headless --no-sandbox --use-angle=swiftshader \
   --enable-unsafe-swiftshader --disable-dev-shm-usage --user-data-dir=$out/chromium --hide-scrollbars \
   --window-size=1400,800 --virtual-time-budget=8000 --screenshot=$out/viewer.png '$page'" 2>/dev/null
-$bin sweep configs/sweeps/demand.yaml --out "$out/demand" >/dev/null
+$bin sweep configs/sweeps/demand.yaml --out "$out/demand" --replace >/dev/null
 $bin plot "$out/demand" >/dev/null
-$bin sweep configs/sweeps/bottleneck_demand.yaml --out "$out/bottleneck_demand" >/dev/null
+$bin sweep configs/sweeps/bottleneck_demand.yaml --out "$out/bottleneck_demand" --replace >/dev/null
 $bin plot "$out/bottleneck_demand" >/dev/null
 mkdir -p docs/img
 for f in snapshots_xy snapshots_xz crossings min_distance lanes; do cp "$out/headon/plots/$f.png" "docs/img/run_$f.png"; done

@@ -12,7 +12,7 @@ config=${1:-configs/headon.yaml}
 name=$(basename "$config" .yaml)
 out=runs/$name
 rc=0
-build/bin/dronegame run "$config" --out "$out" "$@" || rc=$?
+build/bin/dronegame run "$config" --out "$out" --replace "$@" || rc=$?
 [ -f "$out/summary.json" ] && cat "$out/summary.json"
 if [ "$rc" -eq 0 ] || [ "$rc" -eq 4 ]; then  # complete (4: a planner was lost on the way)
   build/bin/dronegame plot "$out" >/dev/null && echo "figures: $out/plots/"

@@ -7,7 +7,7 @@ bin=$1; src=$2
 tmp=$(mktemp -d); trap 'rm -rf "$tmp"' EXIT
 expect() {
   local want=$1; shift
-  set +e; "$bin" run "$src/configs/headon.yaml" --out "$tmp/r" "$@" > "$tmp/log" 2>&1; rc=$?; set -e
+  set +e; "$bin" run "$src/configs/headon.yaml" --out "$tmp/r" --replace "$@" > "$tmp/log" 2>&1; rc=$?; set -e
   [ "$rc" -eq 2 ] || { echo "FAIL: $* exited $rc, want 2"; cat "$tmp/log"; exit 1; }
   grep -q -- "$want" "$tmp/log" || { echo "FAIL: $* did not say '$want'"; cat "$tmp/log"; exit 1; }
   [ -z "$(ours "$tmp")" ] || { echo "FAIL: processes started"; exit 1; }

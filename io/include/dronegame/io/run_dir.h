@@ -1,0 +1,29 @@
+#pragma once
+// Claiming an output directory (--out) for one run or sweep: a directory another run is writing
+// (its lock is held) is refused; one that holds a finished run (or sweep) is refused unless the
+// user asks to replace it (--replace), which empties it first; a directory that is not empty and
+// holds no run is never touched. The lock is DIR/.dronegame.lock (flock), held while the claim
+// lives and, inherited, by every process the run starts.
+
+#include <string>
+
+namespace dronegame {
+
+class RunDirectory {
+ public:
+  /// Creates `dir` if needed and claims it; InputError (exit 2) when it cannot be claimed.
+  RunDirectory(const std::string& dir, bool replace);
+  ~RunDirectory();
+  RunDirectory(const RunDirectory&) = delete;
+  RunDirectory& operator=(const RunDirectory&) = delete;
+  const std::string& path() const { return dir_; }
+
+  /// The name of the lock file in a run directory (check_run_dir.py knows it).
+  static constexpr const char* kLockName = ".dronegame.lock";
+
+ private:
+  std::string dir_;
+  int fd_ = -1;
+};
+
+}  // namespace dronegame

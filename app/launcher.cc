@@ -4,6 +4,7 @@
 #include <spawn.h>
 #include <sys/file.h>
 #include <sys/resource.h>
+#include <sys/statvfs.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -329,7 +330,7 @@ class Launcher {
         if (fatal) {
           failed_ = c.name;
           StopAll(5.0);
-          return 3;
+          return c.ExitedWith(5) ? 5 : 3;
         }
       }
       ShowProgress(have_progress ? &last : nullptr, ready.size(), expected_ready);
@@ -357,7 +358,7 @@ class Launcher {
     StopAll(5.0);
     if (Get(dds::kMonitorName).Crashed()) {
       failed_ = dds::kMonitorName;
-      return 3;
+      return Get(dds::kMonitorName).ExitedWith(5) ? 5 : 3;
     }
     if (world.ExitedWith(1)) return 1;
     if (world.ExitedWith(4)) return 4;  // complete, but planners were lost (the world knows)
@@ -421,7 +422,12 @@ class Launcher {
   }
 
   void Report(int code, const std::string& out, double wall) {
-    WriteProcessTable(out);
+    // The table is a log of the launcher's: on a full disk it is skipped, said, not fatal.
+    try {
+      WriteProcessTable(out);
+    } catch (const OutputError& e) {
+      std::fprintf(stderr, "dronegame: %s\n", e.what());
+    }
     for (const Child& c : children_) {
       const bool during_teardown = interrupted_ || killed_.count(c.name);
       if (c.Failed() && !during_teardown) {
@@ -435,10 +441,18 @@ class Launcher {
     const char* what = code == 0   ? "complete"
                        : code == 1 ? "INCOMPLETE (interrupted)"
                        : code == 4 ? "complete, but planner processes failed (their drones were declared lost)"
+                       : code == 5 ? "INCOMPLETE (an output could not be written)"
                                    : "FAILED";
     std::printf("%s: %s in %.2f s wall; summary %s/summary.json, logs %s/logs/\n", out.c_str(), what,
                 wall, out.c_str(), out.c_str());
     if (code == 3) std::fprintf(stderr, "dronegame: the %s process failed\n", failed_.c_str());
+    if (code == 5) {
+      // Its own log may be on the full disk too: say what is known here.
+      struct statvfs fs {};
+      const bool full = ::statvfs(out.c_str(), &fs) == 0 && fs.f_bavail == 0;
+      std::fprintf(stderr, "dronegame: the monitor could not write the run directory %s%s (exit 5)\n",
+                   out.c_str(), full ? ": no space left on device" : "");
+    }
   }
 
   const Config& config_;

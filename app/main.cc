@@ -56,7 +56,8 @@ constexpr const char* kUsage = R"(usage:
 
 Exit codes: 0 success; 1 a run did not complete (interrupted); 2 bad input (config, arguments,
 files); 3 internal error (distributed: the world or the monitor failed); 4 a distributed run
-completed but a planner process failed (its drones were declared lost).
+completed but a planner process failed (its drones were declared lost); 5 an output could not be
+written (a full disk: the file and the reason are named, the run is incomplete).
 )";
 
 /// Bad command-line words: an InputError after which the usage text is shown.
@@ -251,6 +252,9 @@ int Main(int argc, char** argv) {
   } catch (const InputError& e) {
     std::fprintf(stderr, "dronegame: error: %s\n", e.what());
     return 2;
+  } catch (const OutputError& e) {
+    std::fprintf(stderr, "dronegame: error: %s; the run is incomplete (what was written before stays)\n", e.what());
+    return 5;
   } catch (const std::exception& e) {
     std::fprintf(stderr, "dronegame: internal error: %s\n", e.what());
     return 3;

@@ -80,6 +80,9 @@ int RunChild(const char* role, int (*body)(const ChildArgs&), int argc, char** a
     return 2;
   } catch (const Stopped&) {
     return 1;
+  } catch (const OutputError& e) {
+    std::fprintf(stderr, "dronegame-%s: %s\n", role, e.what());
+    return 5;
   } catch (const std::exception& e) {
     std::fprintf(stderr, "dronegame-%s: error: %s\n", role, e.what());
     return 3;

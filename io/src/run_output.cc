@@ -27,24 +27,58 @@ void MakeDirectories(const std::string& dir) {
   }
 }
 
+namespace {
+/// A write that failed: the disk (or the device) is the cause, not the user's input.
+[[noreturn]] void WriteFailed(const std::string& path, int err) {
+  throw OutputError(path + ": write failed (" + std::strerror(err) + ")");
+}
+}  // namespace
+
 void WriteFile(const std::string& path, const std::string& text) {
+  // Written whole to PATH.tmp, then renamed: a reader (or a full disk) never sees half a file.
   const std::string tmp = path + ".tmp";
-  {
-    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-    if (!out) throw InputError(path + ": cannot write (" + std::strerror(errno) + ")");
-    out << text;
-    out.flush();
-    if (!out) throw InputError(path + ": write failed");
+  const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
+  if (fd < 0) {
+    if (errno == ENOSPC || errno == EDQUOT || errno == EIO) WriteFailed(path, errno);
+    throw InputError(path + ": cannot write (" + std::strerror(errno) + ")");
   }
-  fs::rename(tmp, path);
+  std::size_t done = 0;
+  while (done < text.size()) {
+    const ssize_t w = ::write(fd, text.data() + done, text.size() - done);
+    if (w < 0 && errno == EINTR) continue;
+    if (w < 0) {
+      const int err = errno;
+      ::close(fd);
+      ::unlink(tmp.c_str());
+      WriteFailed(path, err);
+    }
+    done += static_cast<std::size_t>(w);
+  }
+  if (::close(fd) != 0) {
+    const int err = errno;
+    ::unlink(tmp.c_str());
+    WriteFailed(path, err);
+  }
+  if (::rename(tmp.c_str(), path.c_str()) != 0) WriteFailed(path, errno);
 }
 
-CsvFile::~CsvFile() { Close(); }
+CsvFile::~CsvFile() {
+  // Never throws: a run that failed to write is being unwound already.
+  try {
+    Close();
+  } catch (const std::exception&) {
+    if (fd_ >= 0) ::close(fd_);
+    fd_ = -1;
+  }
+}
 
 void CsvFile::Open(const std::string& path, const std::string& header) {
   Close();
   fd_ = ::open(path.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
-  if (fd_ < 0) throw InputError(path + ": cannot write (" + std::strerror(errno) + ")");
+  if (fd_ < 0) {
+    if (errno == ENOSPC || errno == EDQUOT || errno == EIO) WriteFailed(path, errno);
+    throw InputError(path + ": cannot write (" + std::strerror(errno) + ")");
+  }
   path_ = path;
   buffer_ = header + "\n";
   Commit();
@@ -68,7 +102,10 @@ void CsvFile::Commit() {
   while (done < buffer_.size()) {
     const ssize_t w = ::write(fd_, buffer_.data() + done, buffer_.size() - done);
     if (w < 0 && errno == EINTR) continue;
-    if (w < 0) throw InputError(path_ + ": write failed (" + std::strerror(errno) + ")");
+    if (w < 0) {
+      buffer_.clear();  // what could not be written is lost; the run ends incomplete
+      WriteFailed(path_, errno);
+    }
     done += static_cast<std::size_t>(w);
   }
   buffer_.clear();

@@ -50,13 +50,16 @@ def read_csv(path, required=True):
         if required:
             raise BadInput(f"{path}: no such file")
         return None
-    with open(path, newline="") as f:
-        reader = csv.reader(f)
-        try:
-            header = next(reader)
-        except StopIteration:
-            raise BadInput(f"{path}: empty file (no header)")
-        rows = list(reader)
+    try:
+        with open(path, newline="") as f:
+            reader = csv.reader(f)
+            try:
+                header = next(reader)
+            except StopIteration:
+                raise BadInput(f"{path}: empty file (no header)")
+            rows = list(reader)
+    except (UnicodeDecodeError, csv.Error) as e:
+        raise BadInput(f"{path}: not a readable CSV: damaged ({str(e)[:120]})")
     cols = {}
     for i, name in enumerate(header):
         cells = [r[i] if i < len(r) else "" for r in rows]
@@ -72,11 +75,24 @@ def load_numeric(path, columns):
     """A large numeric CSV (trajectories, plans) as a 2-D array of the named columns."""
     if not os.path.exists(path):
         return None
-    with open(path) as f:
-        header = f.readline().strip().split(",")
-    idx = [header.index(c) for c in columns]
-    data = np.loadtxt(path, delimiter=",", skiprows=1, usecols=idx, ndmin=2)
-    return data
+    try:
+        with open(path) as f:
+            header = f.readline().strip().split(",")
+        missing = [c for c in columns if c not in header]
+        if missing:
+            raise BadInput(f"{path}: no column {', '.join(missing)} (not a dronegame file, or damaged)")
+        idx = [header.index(c) for c in columns]
+        return np.loadtxt(path, delimiter=",", skiprows=1, usecols=idx, ndmin=2)
+    except (ValueError, UnicodeDecodeError) as e:
+        raise BadInput(f"{path}: damaged or truncated ({str(e).splitlines()[0][:120]})")
+
+
+def load_json(path):
+    try:
+        with open(path) as f:
+            return json.load(f)
+    except (ValueError, UnicodeDecodeError) as e:
+        raise BadInput(f"{path}: not valid JSON: damaged or truncated ({str(e)[:120]})")
 
 
 def save(fig, out, name, made):
@@ -119,7 +135,10 @@ def snapshots(d, out, summary, times, made):
     instants = np.unique(traj[:, 0])
     plan_times = np.unique(plans[:, 0]) if plans is not None and len(plans) else np.array([])
     if times is None:
-        pool = plan_times if len(plan_times) else instants
+        # Plan times the trajectories reach (a truncated file ends early).
+        pool = plan_times[(plan_times >= instants[0] - 1e-9) & (plan_times <= instants[-1] + 1e-9)]
+        if not len(pool):
+            pool = instants
         times = [pool[np.argmin(np.abs(pool - t))] for t in np.linspace(pool[0], pool[-1], 4)]
         times = sorted(set(times))
     chosen = []
@@ -311,7 +330,7 @@ def comm_plot(d, out, made):
 
 def plot_run(d, out, times):
     try:
-        summary = json.load(open(os.path.join(d, "summary.json")))
+        summary = load_json(os.path.join(d, "summary.json"))
     except json.JSONDecodeError as e:
         raise BadInput(f"{d}/summary.json: not JSON ({e})")
     ts = read_csv(os.path.join(d, "timeseries.csv"))
@@ -458,4 +477,10 @@ if __name__ == "__main__":
         main()
     except BadInput as e:
         print(f"dronegame plot: error: {e}", file=sys.stderr)
+        sys.exit(2)
+    except (ValueError, TypeError, KeyError, IndexError, UnicodeDecodeError) as e:
+        # A file of the directory is damaged or truncated (a killed run, a copy cut short).
+        where = sys.argv[1] if len(sys.argv) > 1 else "the directory"
+        print(f"dronegame plot: error: {where}: a file is damaged or truncated "
+              f"({type(e).__name__}: {str(e)[:120]})", file=sys.stderr)
         sys.exit(2)

@@ -43,8 +43,19 @@ def rows(path, required=True):
         if required:
             raise BadInput(f"{path}: no such file")
         return []
-    with open(path, newline="") as f:
-        return list(csv.DictReader(f))
+    try:
+        with open(path, newline="") as f:
+            return list(csv.DictReader(f))
+    except (UnicodeDecodeError, csv.Error) as e:
+        raise BadInput(f"{path}: not a readable CSV: damaged ({str(e)[:120]})")
+
+
+def load_json(path):
+    try:
+        with open(path) as f:
+            return json.load(f)
+    except (ValueError, UnicodeDecodeError) as e:
+        raise BadInput(f"{path}: not valid JSON: damaged or truncated ({str(e)[:120]})")
 
 
 def number(cell):
@@ -72,10 +83,10 @@ def main():
     if not os.path.exists(os.path.join(d, "summary.json")):
         raise BadInput(f"{d}: not a run directory (no summary.json)")
     template, script, three = assets()
-    summary = json.load(open(os.path.join(d, "summary.json")))
+    summary = load_json(os.path.join(d, "summary.json"))
     manifest = {}
     if os.path.exists(os.path.join(d, "manifest.json")):
-        manifest = json.load(open(os.path.join(d, "manifest.json")))
+        manifest = load_json(os.path.join(d, "manifest.json"))
 
     traj = rows(os.path.join(d, "trajectories.csv"))
     if not traj:
@@ -196,4 +207,10 @@ if __name__ == "__main__":
         main()
     except BadInput as e:
         print(f"dronegame view: error: {e}", file=sys.stderr)
+        sys.exit(2)
+    except (ValueError, TypeError, KeyError, IndexError, UnicodeDecodeError) as e:
+        # A file of the directory is damaged or truncated (a killed run, a copy cut short).
+        where = sys.argv[1] if len(sys.argv) > 1 else "the directory"
+        print(f"dronegame view: error: {where}: a file is damaged or truncated "
+              f"({type(e).__name__}: {str(e)[:120]})", file=sys.stderr)
         sys.exit(2)

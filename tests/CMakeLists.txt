@@ -33,6 +33,7 @@ endforeach()
 
 # What researchers read: `dronegame plot` (matplotlib PNGs) and `dronegame view` (the run browser,
 # in headless Chromium without network; skipped where no network namespace can be made).
+add_test(NAME helpers_damaged COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/helpers_damaged_test.sh $<TARGET_FILE:dronegame> ${CMAKE_SOURCE_DIR})
 add_test(NAME plot COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/plot_test.sh $<TARGET_FILE:dronegame> ${CMAKE_SOURCE_DIR})
 set_tests_properties(plot PROPERTIES TIMEOUT 300)
 add_test(NAME viewer COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/viewer_test.py $<TARGET_FILE:dronegame> ${CMAKE_SOURCE_DIR})

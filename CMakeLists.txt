@@ -11,6 +11,7 @@ set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
 
 set(DRONEGAME_SANITIZE "" CACHE STRING "Sanitizers to build with: address, undefined, address,undefined or thread")
 option(DRONEGAME_BUILD_BENCH "Build the benchmarks under bench/" ON)
+option(DRONEGAME_FUZZ "Build the libFuzzer targets under fuzz/ (clang; bench/fuzz.sh)" OFF)
 
 add_library(dronegame_warnings INTERFACE)
 target_compile_options(dronegame_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow -Wconversion
@@ -64,4 +65,7 @@ if(BUILD_TESTING)
 endif()
 if(DRONEGAME_BUILD_BENCH)
   add_subdirectory(bench)
+endif()
+if(DRONEGAME_FUZZ)
+  add_subdirectory(fuzz)
 endif()

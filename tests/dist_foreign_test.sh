@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
-# A foreign participant joins the run's domain mid-run and publishes well-formed samples on every
-# topic as if it were one of the run's processes (tests/rogue_participant.cc): a Status claiming
-# to be planner-0, commands, trajectories and plans of drone 0, negotiations, frames, progress.
+# A foreign participant joins the run's domain mid-run and publishes samples on every topic as if
+# it were one of the run's processes (tests/rogue_participant.cc): a Status claiming to be
+# planner-0, commands, trajectories and plans of drone 0 (well-formed, NaN, 1e300, wrong sizes),
+# negotiations (end; iterate with a one-point prediction or 50 empty ones), frames, progress.
 # The run drops and counts every sample (by who sent it: only the world negotiates and frames,
 # only a drone's own planner process commands it), completes, and writes what it writes alone:
 # the in-process run's files, and a clean distributed run's delivery counts.

@@ -1,11 +1,13 @@
 // A foreign participant for tests/dist_foreign_test.sh: joins a run's DDS domain and, for a few
-// seconds, publishes well-formed samples on every topic of the run as if it were one of its
-// processes: a Status claiming to be planner-0 (and one of a process the run does not have),
+// seconds, publishes samples on every topic of the run as if it were one of its processes, well-
+// formed and malformed in turn (NaN, 1e300, 7 accelerations, a 3-point plan, a one-point
+// prediction, 50 empty predictions): a Status claiming to be planner-0 (and one of a process the run does not have),
 // commands, trajectories and plans of drone 0, negotiations to every planner process, frames to
 // the monitor, progress to the launcher. A run must drop every one of them and write what it
 // writes alone.
 //   rogue_participant DOMAIN PROFILE_XML SECONDS DRONES POINTS PERIOD_STEPS
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <string>
@@ -41,9 +43,12 @@ int main(int argc, char** argv) {
   const auto end = After(seconds);
   long sent = 0;
   for (unsigned long long seq = 0; Clock::now() < end; ++seq) {
+    // Well-formed samples, then the malformed classes in turn: NaN, 1e300, wrong sizes.
+    const double nan = std::nan("");
+    const int variant = static_cast<int>(seq % 5);
     Commitment c;
-    c.a_world.assign(period, Vec3(3.0, 0.0, 0.0));
-    c.p_world.assign(points, Vec3(0.0, 0.0, 1.0));
+    c.a_world.assign(variant == 3 ? 7 : period, Vec3(variant == 1 ? nan : variant == 2 ? 1e300 : 3.0, 0.0, 3.0));
+    c.p_world.assign(variant == 4 ? 3 : points, Vec3(0.0, 0.0, variant == 1 ? nan : 1.0));
     for (unsigned long long s : {seq % 400, 0ull}) {
       msg::Command m = ToCommand(0, s, 0.0, c, 0.0, 0);
       commands.Write(m);
@@ -56,6 +61,20 @@ int main(int argc, char** argv) {
     n.seq(seq);
     n.action(msg::ACTION_END);  // were it obeyed, the planner would quit
     for (auto& w : to_planners) w->Write(n);
+    // An iterate with a one-point prediction, and one with 50 empty predictions.
+    msg::Negotiation it;
+    it.seq(seq);
+    it.action(msg::ACTION_ITERATE);
+    msg::NeighbourList nl;
+    nl.drone(0);
+    nl.ids({1});
+    nl.slots({0});
+    it.neighbours().push_back(nl);
+    msg::Prediction pr1;
+    pr1.drone(1);
+    pr1.p_world().resize(variant % 2 ? 1 : 0);
+    for (int k = 0; k < (variant % 2 ? 1 : 50); ++k) it.predictions().push_back(pr1);
+    for (auto& w : to_planners) w->Write(it);
     msg::Trajectory plan = ToTrajectory(0, seq, 0, RoundReport{}, c.p_world);
     plans.Write(plan);
     msg::Progress pr = ToMsg(ProgressData{seq, 1e6, 1.0, drones, drones, drones});

@@ -657,8 +657,15 @@ void CheckConsistency(const Config& c, const Reader& r) {
 }  // namespace
 
 namespace {
+/// Deeper than this is no config (and an alias that refers to itself is infinitely deep).
+constexpr int kMaxYamlDepth = 64;
+
 /// Duplicate keys anywhere in the tree: YAML forbids them, yaml-cpp keeps the first silently.
-void CheckNoDuplicates(const YAML::Node& n, const std::string& source) {
+void CheckNoDuplicates(const YAML::Node& n, const std::string& source, int depth = 0) {
+  if (depth > kMaxYamlDepth) {
+    throw InputError(Where(source, n.Mark()) + ": nested deeper than " + std::to_string(kMaxYamlDepth) +
+                     " levels (or an alias that refers to itself)");
+  }
   if (n.IsMap()) {
     std::set<std::string> seen;
     for (auto it = n.begin(); it != n.end(); ++it) {
@@ -666,16 +673,31 @@ void CheckNoDuplicates(const YAML::Node& n, const std::string& source) {
       if (!seen.insert(key).second) {
         throw InputError(Where(source, it->first.Mark()) + ": duplicate key '" + Cut(key) + "'");
       }
-      CheckNoDuplicates(it->second, source);
+      CheckNoDuplicates(it->second, source, depth + 1);
     }
   } else if (n.IsSequence()) {
-    for (const YAML::Node& e : n) CheckNoDuplicates(e, source);
+    for (const YAML::Node& e : n) CheckNoDuplicates(e, source, depth + 1);
   }
 }
 }  // namespace
 
 /// One YAML document without duplicate keys (io/src/yaml_strict.h).
 YAML::Node LoadStrictYaml(const std::string& text, const std::string& source) {
+  // Text only: a control byte (NUL above all) is binary data, and sends yaml-cpp's LoadAll into
+  // an endless loop of documents (found by fuzz/config_fuzzer.cc).
+  constexpr std::size_t kMaxYamlBytes = 64u << 20;
+  if (text.size() > kMaxYamlBytes) {
+    throw InputError(source + ": " + std::to_string(text.size() >> 20) + " MB, more than a config can be (64 MB)");
+  }
+  int line = 1;
+  for (const char ch : text) {
+    const auto b = static_cast<unsigned char>(ch);
+    if (b == '\n') ++line;
+    if ((b < 0x20 && b != '\n' && b != '\r' && b != '\t') || b == 0x7f) {
+      throw InputError(source + ":" + std::to_string(line) + ": not a text file (control byte " +
+                       std::to_string(b) + ")");
+    }
+  }
   std::vector<YAML::Node> docs;
   try {
     docs = YAML::LoadAll(text);
@@ -720,7 +742,7 @@ Config ParseConfig(const std::string& yaml_text, const std::string& source,
     }
     YAML::Node value;
     try {
-      value = YAML::Load(o.substr(eq + 1));
+      value = LoadStrictYaml(o.substr(eq + 1), "--set " + Cut(o));
     } catch (const YAML::Exception& e) {
       throw InputError("--set " + o + ": cannot read the value: " + e.msg);
     }

@@ -1,0 +1,96 @@
+// libFuzzer target: every message a process takes, as CDR bytes from the wire, through the
+// generated deserialiser and then the checks of dds/convert.h. A sample either deserialises and
+// passes or fails the checks; a crash, an over-read (address sanitizer) or undefined behaviour is
+// a bug. Built and run by bench/fuzz.sh.
+#include <cstddef>
+#include <cstdint>
+#include <cstring>
+#include <string>
+
+#include <fastrtps/rtps/common/SerializedPayload.h>
+
+#include "dronegame/dds/convert.h"
+
+namespace {
+using namespace dronegame;
+using namespace dronegame::dds;
+
+template <class PubSubType, class T>
+bool Deserialize(const std::uint8_t* data, std::size_t size, T* out) {
+  eprosima::fastrtps::rtps::SerializedPayload_t payload(static_cast<std::uint32_t>(size + 4));
+  // A CDR little-endian encapsulation header, then the fuzzer's bytes.
+  const std::uint8_t header[4] = {0, 1, 0, 0};
+  std::memcpy(payload.data, header, 4);
+  if (size) std::memcpy(payload.data + 4, data, size);
+  payload.length = static_cast<std::uint32_t>(size + 4);
+  PubSubType type;
+  try {
+    return type.deserialize(&payload, out);
+  } catch (...) {
+    return false;  // Fast CDR refuses it (NotEnoughMemoryException and the like)
+  }
+}
+}  // namespace
+
+extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
+  if (size < 1) return 0;
+  const int which = data[0] % 5;
+  ++data;
+  --size;
+  std::string why;
+  constexpr int kDrones = 8, kPoints = 51, kPeriod = 1;
+  switch (which) {
+    case 0: {
+      msg::Trajectory m;
+      if (Deserialize<msg::TrajectoryPubSubType>(data, size, &m)) {
+        RoundReport r;
+        std::vector<Vec3> p;
+        (void)FromTrajectory(m, kDrones, kPoints, &r, &p, &why);
+      }
+      break;
+    }
+    case 1: {
+      msg::Command m;
+      if (Deserialize<msg::CommandPubSubType>(data, size, &m)) {
+        Commitment c;
+        (void)FromCommand(m, kDrones, kPeriod, kPoints, true, &c, &why);
+        (void)FromCommand(m, kDrones, kPeriod, kPoints, false, &c, &why);
+      }
+      break;
+    }
+    case 2: {
+      msg::Negotiation m;
+      if (Deserialize<msg::NegotiationPubSubType>(data, size, &m)) {
+        NegotiationData d;
+        if (FromNegotiation(m, kDrones, 2, 5, kPoints, &d, &why)) {
+          // What a planner then reads: every opponent's prediction, every point.
+          double sum = 0.0;
+          for (const auto& [drone, opponents] : d.lists) {
+            for (const OpponentView& o : opponents) {
+              for (const Vec3& q : *o.p_world) sum += q.x();
+            }
+          }
+          (void)sum;
+        }
+      }
+      break;
+    }
+    case 3: {
+      msg::Frame m;
+      if (Deserialize<msg::FramePubSubType>(data, size, &m)) {
+        FrameData f;
+        (void)FromFrame(m, kDrones, &f, &why);
+      }
+      break;
+    }
+    default: {
+      msg::Progress m;
+      if (Deserialize<msg::ProgressPubSubType>(data, size, &m)) {
+        ProgressData p;
+        (void)FromMsg(m, kDrones, &p, &why);
+      }
+      break;
+    }
+  }
+  return 0;
+}

@@ -199,7 +199,7 @@ class Monitor {
     if (!dds_log_.is_open()) {
       dds_log_.Open(out_ + "/dds.csv",
                     "step,time_s,trajectories_to_world,commands_to_world,negotiation_messages,"
-                    "predictions_relayed,lost_drones");
+                    "predictions_relayed,lost_drones,samples_dropped_by_world");
     }
     const WorldCounters& b = world_;
     const WorldCounters& c = m.counters;
@@ -207,10 +207,11 @@ class Monitor {
     auto delta = [first](std::uint64_t now, std::uint64_t before) {
       return static_cast<long long>(first ? now : now - before);
     };
-    dds_log_.Row("%llu,%.10g,%lld,%lld,%lld,%lld,%zu", static_cast<unsigned long long>(m.seq),
+    dds_log_.Row("%llu,%.10g,%lld,%lld,%lld,%lld,%zu,%lld", static_cast<unsigned long long>(m.seq),
                  m.t_s, delta(c.trajectories_received, b.trajectories_received),
                  delta(c.commands_received, b.commands_received), delta(c.rounds_sent, b.rounds_sent),
-                 delta(c.predictions_relayed, b.predictions_relayed), lost_.size() + m.lost.size());
+                 delta(c.predictions_relayed, b.predictions_relayed), lost_.size() + m.lost.size(),
+                 delta(c.samples_dropped, b.samples_dropped));
     dds_log_.Commit();
   }
 

@@ -36,14 +36,17 @@ grep -q "rogue: [1-9]" "$tmp/rogue.log"
 for f in trajectories.csv timeseries.csv crossings.csv events.csv flow.csv drones.csv plans.csv; do
   cmp "$tmp/ref/$f" "$tmp/run/$f" || { echo "FAIL: $f differs from the in-process run's"; exit 1; }
 done
-cmp "$tmp/clean/dds.csv" "$tmp/run/dds.csv" || { echo "FAIL: the foreign samples changed dds.csv"; exit 1; }
+cmp <(cut -d, -f1-7 "$tmp/clean/dds.csv") <(cut -d, -f1-7 "$tmp/run/dds.csv") ||
+  { echo "FAIL: the foreign samples changed dds.csv's deliveries"; exit 1; }
+per_period=$(awk -F, 'NR > 1 { s += $8 } END { print s + 0 }' "$tmp/run/dds.csv")
 for k in frames trajectories_to_world commands_to_world commands_to_monitor negotiation_messages; do
   [ "$(json_number "$tmp/clean/summary.json" $k)" = "$(json_number "$tmp/run/summary.json" $k)" ] ||
     { echo "FAIL: $k differs from the clean run's"; exit 1; }
 done
 world=$(json_number "$tmp/run/summary.json" samples_dropped_by_world)
 monitor=$(json_number "$tmp/run/summary.json" samples_dropped_by_monitor)
-echo "dropped: world $world, monitor $monitor"
+echo "dropped: world $world (dds.csv: $per_period over the periods), monitor $monitor"
+[ "$per_period" -gt 0 ] && [ "$per_period" -le "$world" ] || { echo "FAIL: dds.csv does not count the drops"; exit 1; }
 [ "$world" -gt 0 ] && [ "$monitor" -gt 0 ] || { echo "FAIL: the foreign samples were not counted"; exit 1; }
 grep -q "no member of this run" "$tmp/run/logs/world.log" "$tmp/run/logs/planner-0.log" ||
   { echo "FAIL: the drops were not logged with their sender"; tail -n 5 "$tmp/run/logs/"*; exit 1; }

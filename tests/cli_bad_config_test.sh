@@ -56,7 +56,7 @@ printf 'solver:\n  max_iterations: 150\nsolver:\n  tolerance: 1\n' > "$tmp/dupse
 printf 'solver:\n  max_iterations: 150\n---\nsolver:\n  max_iterations: 3\n' > "$tmp/twodocs.yaml"
 quick "dupkey.yaml:3:3: duplicate key 'max_iterations'" run "$tmp/dupkey.yaml" --inprocess --out "$tmp/out"
 quick "dupsection.yaml:3:1: duplicate key 'solver'" run "$tmp/dupsection.yaml" --inprocess --out "$tmp/out"
-quick "twodocs.yaml:4:1: a second YAML document" run "$tmp/twodocs.yaml" --inprocess --out "$tmp/out"
+quick "twodocs.yaml:3:1: a second YAML document" run "$tmp/twodocs.yaml" --inprocess --out "$tmp/out"
 printf 'scenario:\n  name: %s\n' "$(head -c 1000000 /dev/zero | tr '\0' a)" > "$tmp/hugename.yaml"
 out=$("$bin" run "$tmp/hugename.yaml" --inprocess --out "$tmp/out" 2>&1); rc=$?
 [ "$rc" -eq 2 ] && [ "${#out}" -lt 400 ] && echo "ok: a 1 MB value gives a short message" ||

@@ -698,16 +698,36 @@ YAML::Node LoadStrictYaml(const std::string& text, const std::string& source) {
                        std::to_string(b) + ")");
     }
   }
-  std::vector<YAML::Node> docs;
+  // One document: a marker (--- or ...) at the start of a line after content begins another.
+  // (Checked on the text: yaml-cpp's LoadAll loops forever on some inputs, a lone ',' among them.)
+  bool content = false;
+  {
+    int n = 0;
+    std::size_t pos = 0;
+    while (pos <= text.size()) {
+      const std::size_t eol = std::min(text.find('\n', pos), text.size());
+      const std::string l = text.substr(pos, eol - pos);
+      ++n;
+      const bool marker = (l.rfind("---", 0) == 0 || l.rfind("...", 0) == 0) &&
+                          (l.size() == 3 || l[3] == ' ' || l[3] == '\t' || l[3] == '\r');
+      if (marker && content) {
+        throw InputError(source + ":" + std::to_string(n) + ":1: a second YAML document (one config per file)");
+      }
+      const std::size_t first = l.find_first_not_of(" \t\r");
+      if (!marker && first != std::string::npos && l[first] != '#') content = true;
+      pos = eol + 1;
+    }
+  }
+  YAML::Node root;
   try {
-    docs = YAML::LoadAll(text);
+    root = YAML::Load(text);
   } catch (const YAML::Exception& e) {
     throw InputError(Where(source, e.mark) + ": YAML syntax error: " + e.msg);
   }
-  if (docs.size() > 1) {
-    throw InputError(Where(source, docs[1].Mark()) + ": a second YAML document (one config per file)");
+  // yaml-cpp reads some junk (a lone ',') as nothing at all.
+  if (root.IsNull() && content && text.find("null") == std::string::npos && text.find('~') == std::string::npos) {
+    throw InputError(source + ": YAML syntax error: no value could be read from the text");
   }
-  YAML::Node root = docs.empty() ? YAML::Node() : docs[0];
   CheckNoDuplicates(root, source);
   return root;
 }

@@ -19,6 +19,10 @@ add_library(dronegame_core
   planners/constant_velocity/constant_velocity_planner.cc
   planners/game/game_planner.cc
   planners/game/joint_solver.cc
+  planners/orca/orca_lp.cc
+  planners/orca/orca_planner.cc
+  planners/reactive/reactive.cc
+  planners/social_force/social_force_planner.cc
 )
 add_library(dronegame::core ALIAS dronegame_core)
 target_include_directories(dronegame_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)

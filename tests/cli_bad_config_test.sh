@@ -32,7 +32,7 @@ expect "scenario.drones" run "$src/configs/headon.yaml" --inprocess --out "$tmp/
 expect "game.beta0: expected a number, got NaN" run "$cfg" --inprocess --out "$tmp/out" --set game.beta0=.nan
 expect "game.nokey" run "$cfg" --inprocess --out "$tmp/out" --set game.nokey=1
 expect "scenario.min_separation_m" run "$src/configs/headon.yaml" --inprocess --out "$tmp/out" --set scenario.min_separation_m=2
-expect "planner.algorithm: unknown algorithm 'orca2' (one of: game, constant_velocity)" run "$cfg" --inprocess --out "$tmp/out" --set planner.algorithm=orca2
+expect "planner.algorithm: unknown algorithm 'orca2' (one of: game, constant_velocity, orca, social_force)" run "$cfg" --inprocess --out "$tmp/out" --set planner.algorithm=orca2
 expect "planner.algorithm" run "$cfg" --out "$tmp/out" --set planner.algorithm=orca2
 # Inputs that would hang, do nothing or eat the machine: refused at once, with the key and bound.
 quick() {  # quick "fragment" args...: like expect, and within 2 s
@@ -68,6 +68,10 @@ printf 'base: %s\nseeds: [%s]\n' "$cfg" "$(seq -s, 1 200000)" > "$tmp/seeds.yaml
 quick "the sweep has 2e+05 runs" sweep "$tmp/seeds.yaml" --out "$tmp/out"
 quick "--jobs expects a whole number in [1, 256], got '99999999999'" sweep "$src/configs/sweeps/table1.yaml" --out "$tmp/out" --jobs 99999999999
 quick "--jobs expects a whole number in [1, 256], got '100000'" sweep "$src/configs/sweeps/table1.yaml" --out "$tmp/out" --jobs 100000
+expect "orca.radius_m: must be > 0" run "$cfg" --inprocess --out "$tmp/out" --set planner.algorithm=orca --set orca.radius_m=0
+expect "orca.max_neighbors" run "$cfg" --inprocess --out "$tmp/out" --set orca.max_neighbors=0
+expect "social_force.anisotropy" run "$cfg" --inprocess --out "$tmp/out" --set social_force.anisotropy=1.5
+expect "social_force.relaxation_time_s: expected a number, got NaN" run "$cfg" --inprocess --out "$tmp/out" --set social_force.relaxation_time_s=.nan
 expect "unknown option" run "$cfg" --inprocess --bogus
 expect "unknown command" fly "$cfg"
 exit $fail

@@ -37,5 +37,10 @@ check headon10x3 "$src/configs/headon.yaml" --set scenario.drones=10 --set sim.d
 # same control loop in-process and over DDS with nothing else changed.
 check toy10x3 "$src/configs/headon.yaml" --set scenario.drones=10 --set sim.duration_s=6 \
   --set swarm.drones_per_process=3 --set planner.algorithm=constant_velocity
+# The baselines (core/planners/orca, social_force): the same files in-process and distributed.
+check orca10x3 "$src/configs/headon.yaml" --set scenario.drones=10 --set sim.duration_s=6 \
+  --set swarm.drones_per_process=3 --set planner.algorithm=orca
+check sf10 "$src/configs/bottleneck.yaml" --set scenario.drones=10 --set sim.duration_s=6 \
+  --set planner.algorithm=social_force
 assert_clean "$tmp" "$tmp/shm.before"
 echo "ok: nothing left running, no shared memory left"

@@ -51,6 +51,9 @@ PlannerSetup MakePlannerSetup(const GameParams& game, const SolverOptions& solve
   s.shift = SubstepsPerPeriod(control, game);
   s.rounds = control.rounds;
   s.model = MakePredictionModel(game);
+  s.period_steps = s.shift;
+  s.orca = control.orca;
+  s.social_force = control.social_force;
   return s;
 }
 

@@ -390,6 +390,7 @@ void LaneAccumulator::Observe(double t_s, const std::vector<Crossing>& crossings
 
 void SolverAccumulator::Observe(const SolveSummary& s) {
   ++solves_;
+  clipped_ += s.clipped_drones;
   iterations_ += s.iterations;
   if (s.termination == Termination::kDiverged) {
     ++diverged_;

@@ -227,6 +227,29 @@ void Negotiation::BoxNeighbours(std::vector<std::vector<OpponentView>>* out) {
   CullViews(live_, *views_, plays_, margin_, out);
 }
 
+void Negotiation::NeighboursWithin(double reach, std::vector<std::vector<OpponentView>>* out) {
+  const SweepInputs in = Inputs();
+  out->assign(n_, {});
+  const double reach_sq = reach * reach;
+  for (int i = 0; i < n_; ++i) {
+    if (!plays_[i]) continue;
+    const Vec3& p = (*in.live[i])[0];
+    auto consider = [&](int j, const std::vector<Vec3>* q) {
+      if (q && !q->empty() && ((*q)[0] - p).squaredNorm() <= reach_sq) (*out)[i].push_back({j, q});
+    };
+    if (views_) {
+      for (const LinkView& v : (*views_)[i]) {
+        if (v.live && !plays_[v.id]) continue;  // a live view of a drone that plays no more
+        consider(v.id, v.live ? in.live[v.id] : v.p_world);
+      }
+    } else {
+      for (int j = 0; j < n_; ++j) {
+        if (j != i) consider(j, in.live[j]);
+      }
+    }
+  }
+}
+
 SolveSummary Negotiation::Run(Schedule* schedule, int step, std::span<const DroneState> states,
                               const std::vector<bool>& plays, const LinkViews* views,
                               const std::function<const std::vector<Vec3>*(int)>& unseen) {

@@ -4,6 +4,9 @@
 
 #include "../planners/constant_velocity/constant_velocity_planner.h"
 #include "../planners/game/game_planner.h"
+#include "../planners/orca/orca_planner.h"
+#include "../planners/reactive/reactive.h"
+#include "../planners/social_force/social_force_planner.h"
 
 namespace dronegame {
 
@@ -15,6 +18,12 @@ std::span<const PlannerAlgorithm> PlannerAlgorithms() {
       {"constant_velocity", "toy: steer towards the desired velocity, ignore everyone",
        [](const PlannerSetup& s, int) { return std::make_unique<ConstantVelocityPlanner>(s); },
        [](const PlannerSetup&) { return std::make_unique<NoRoundsSchedule>(); }},
+      {"orca", "ORCA in 3-D (van den Berg et al. 2011) on our plant, with the ground and cylinders",
+       [](const PlannerSetup& s, int) { return std::make_unique<OrcaPlanner>(s); },
+       [](const PlannerSetup& s) { return std::make_unique<reactive::OneRoundSchedule>(s.orca.neighbor_dist_m); }},
+      {"social_force", "the social force model (Helbing and Molnar 1995) on our plant",
+       [](const PlannerSetup& s, int) { return std::make_unique<SocialForcePlanner>(s); },
+       [](const PlannerSetup& s) { return std::make_unique<reactive::OneRoundSchedule>(s.social_force.neighbor_dist_m); }},
   };
   return kAlgorithms;
 }

@@ -90,6 +90,7 @@ msg::SolveStats ToMsg(const SolveSummary& s) {
   m.gap_unconverged_drones(s.gap_unconverged_drones);
   m.sweeps(static_cast<unsigned>(s.sweeps));
   m.colours(static_cast<unsigned>(s.colours));
+  m.clipped_drones(s.clipped_drones);
   return m;
 }
 
@@ -97,7 +98,8 @@ bool FromMsg(const msg::SolveStats& m, SolveSummary* s, std::string* why) {
   if (!FromMsg(m.termination(), &s->termination)) {
     return Fail(why, "termination " + Str(static_cast<int>(m.termination())) + " is no termination");
   }
-  if (m.unconverged_drones() < 0 || m.diverged_drones() < 0 || m.gap_unconverged_drones() < 0) {
+  if (m.unconverged_drones() < 0 || m.diverged_drones() < 0 || m.gap_unconverged_drones() < 0 ||
+      m.clipped_drones() < 0) {
     return Fail(why, "negative drone counts");
   }
   // Residual and relaxation are +inf after a divergence; NaN never.
@@ -118,6 +120,7 @@ bool FromMsg(const msg::SolveStats& m, SolveSummary* s, std::string* why) {
   s->gap_unconverged_drones = m.gap_unconverged_drones();
   s->sweeps = static_cast<int>(m.sweeps());
   s->colours = static_cast<int>(m.colours());
+  s->clipped_drones = m.clipped_drones();
   return true;
 }
 
@@ -198,6 +201,7 @@ msg::Trajectory ToTrajectory(int drone, std::uint64_t seq, unsigned round, const
   t.residual(r.residual);
   t.iterations(static_cast<unsigned>(r.iterations));
   t.termination(ToMsg(r.termination));
+  t.clipped(r.clipped);
   t.p_world().reserve(p_world.size());
   for (const Vec3& v : p_world) t.p_world().push_back(ToMsg(v));
   return t;
@@ -218,6 +222,7 @@ bool FromTrajectory(const msg::Trajectory& m, int drones, int points, RoundRepor
   r->residual = m.residual();
   r->iterations = static_cast<int>(m.iterations());
   r->termination = t;
+  r->clipped = m.clipped();
   p_world->resize(m.p_world().size());
   for (std::size_t k = 0; k < p_world->size(); ++k) (*p_world)[k] = FromMsg(m.p_world()[k]);
   return true;

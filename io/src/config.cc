@@ -134,6 +134,26 @@ void Visit(A& a, Config& c) {
   });
   a.Section("control", [&] { a.Double("period_s", &c.control.period_s, kPositive); });
   a.Section("planner", [&] { a.String("algorithm", &c.control.algorithm); });  // ControlOptions
+  a.Section("orca", [&] {  // planner.algorithm: orca (ControlOptions::orca)
+    OrcaOptions& o = c.control.orca;
+    a.Double("radius_m", &o.radius_m, kPositive);
+    a.Double("neighbor_dist_m", &o.neighbor_dist_m, kPositive);
+    a.Int("max_neighbors", &o.max_neighbors, 1, 1000);
+    a.Double("time_horizon_s", &o.time_horizon_s, kPositive);
+    a.Double("time_horizon_obstacles_s", &o.time_horizon_obstacles_s, kPositive);
+    a.Double("max_speed_mps", &o.max_speed_mps, kPositive);
+  });
+  a.Section("social_force", [&] {  // planner.algorithm: social_force (ControlOptions::social_force)
+    SocialForceOptions& o = c.control.social_force;
+    a.Double("relaxation_time_s", &o.relaxation_time_s, kPositive);
+    a.Double("strength_mps2", &o.strength_mps2, kNonNegative);
+    a.Double("range_m", &o.range_m, kPositive);
+    a.Double("radius_m", &o.radius_m, kPositive);
+    a.Double("anisotropy", &o.anisotropy, kProbability);
+    a.Double("obstacle_strength_mps2", &o.obstacle_strength_mps2, kNonNegative);
+    a.Double("obstacle_range_m", &o.obstacle_range_m, kPositive);
+    a.Double("neighbor_dist_m", &o.neighbor_dist_m, kPositive);
+  });
   a.Section("solver", [&] {
     a.Enum("method", &c.solver.method, kSolverMethodNames);
     a.Enum("schedule", &c.solver.schedule, kScheduleNames);

@@ -211,6 +211,7 @@ std::vector<Figure> RunFigures(const RunResult& result, const RunMetrics& m) {
       {"unconverged_steps", static_cast<double>(m.unconverged_steps()), false},
       {"max_nash_gap", m.max_nash_gap(), false},
       {"gap_unconverged_steps", static_cast<double>(m.gap_unconverged_steps()), false},
+      {"clipped_drone_steps", static_cast<double>(m.clipped_drone_steps()), false},
       {"diverged_steps", static_cast<double>(m.diverged_steps()), false},
       {"wall_time_s", result.wall_time_s, false},
       {"comm_dropped_share", result.comm.dropped_share(), false},
@@ -262,6 +263,9 @@ std::string SummaryJson(const std::string& mode, const Config& config, const Run
   j.Field("mean_nash_gap", m.mean_nash_gap());
   j.Field("gap_unconverged_steps", m.gap_unconverged_steps());
   j.Field("tolerance", config.solver.tolerance);
+  j.Field("algorithm", config.control.algorithm);
+  // orca, social_force: drone-steps whose acceleration command the bound clipped.
+  j.Field("clipped_drone_steps", static_cast<long long>(m.clipped_drone_steps()));
   j.EndObject();
   // The communication fault model (docs/comm.md); all zero when it is off.
   const CommStats& c = result.comm;

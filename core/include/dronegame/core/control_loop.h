@@ -37,8 +37,11 @@ struct ControlOptions {
   int rounds = 0;
   /// YAML key swarm.lost_fallback.
   LostFallback lost_fallback = LostFallback::kHover;
-  /// The planning algorithm (YAML key planner.algorithm; planners.h).
+  /// The planning algorithm (YAML key planner.algorithm; planners.h) and the reactive ones'
+  /// parameters (sections orca, social_force).
   std::string algorithm = "game";
+  OrcaOptions orca;
+  SocialForceOptions social_force;
 };
 
 /// The acceleration a drone without a planner applies over one grid step of length h.

@@ -271,8 +271,10 @@ class SolverAccumulator {
   int gap_unconverged_steps() const { return gap_unconverged_; }
   int unconverged_steps() const { return unconverged_; }
   int diverged_steps() const { return diverged_; }
+  long clipped_drone_steps() const { return clipped_; }
 
  private:
+  long clipped_ = 0;
   int solves_ = 0;
   long iterations_ = 0;
   double max_residual_ = 0.0;
@@ -350,6 +352,8 @@ class RunMetrics {
   int gap_unconverged_steps() const { return solver_.gap_unconverged_steps(); }
   int unconverged_steps() const { return solver_.unconverged_steps(); }
   int diverged_steps() const { return solver_.diverged_steps(); }
+  /// orca, social_force: drone-steps whose command the acceleration bound clipped.
+  long clipped_drone_steps() const { return solver_.clipped_drone_steps(); }
   int samples() const { return samples_; }
 
  private:

@@ -35,6 +35,30 @@ namespace dronegame {
 
 class ParallelFor;
 
+/// planner.algorithm: orca (YAML section orca; core/planners/orca/).
+struct OrcaOptions {
+  double radius_m = 0.1;                  ///< each drone's radius: pairs keep 2 r apart
+  double neighbor_dist_m = 3.0;           ///< neighbours farther than this are not considered
+  int max_neighbors = 20;                 ///< the nearest ones at most
+  double time_horizon_s = 5.0;            ///< collision-free for this long against neighbours
+  double time_horizon_obstacles_s = 1.0;  ///< and this long against the ground and cylinders
+  double max_speed_mps = 1.5;             ///< the speed sphere of the linear program
+};
+
+/// planner.algorithm: social_force (YAML section social_force; core/planners/social_force/):
+/// Helbing and Molnar's model, a = (v_des - v) / tau + sum_j A exp((2r - d_ij) / B) w(phi) n_ij
+/// + sum_obstacles A_o exp((r - d_o) / B_o) n_o, w(phi) = lambda + (1 - lambda)(1 + cos phi) / 2.
+struct SocialForceOptions {
+  double relaxation_time_s = 0.5;        ///< tau
+  double strength_mps2 = 2.0;            ///< A
+  double range_m = 0.3;                  ///< B
+  double radius_m = 0.1;                 ///< r
+  double anisotropy = 0.5;               ///< lambda in [0, 1]: 1 isotropic
+  double obstacle_strength_mps2 = 5.0;   ///< A_o
+  double obstacle_range_m = 0.1;         ///< B_o
+  double neighbor_dist_m = 3.0;          ///< farther drones exert nothing
+};
+
 /// Everything a planner of a run is built from (the same in every process of the run).
 struct PlannerSetup {
   GameParams game;
@@ -46,6 +70,10 @@ struct PlannerSetup {
   int rounds = 0;
   /// The prediction model the planners plan with.
   std::shared_ptr<const Dynamics> model;
+  /// Grid steps of one control period (the reactive planners hold an acceleration that long).
+  int period_steps = 1;
+  OrcaOptions orca;
+  SocialForceOptions social_force;
 };
 
 /// What the schedule asks of one round: a parameter of the algorithm's own (the paper's exact
@@ -61,6 +89,7 @@ struct RoundReport {
   double residual = 0.0;     ///< the algorithm's convergence measure of the round
   int iterations = 0;
   Termination termination = Termination::kConverged;
+  bool clipped = false;      ///< reactive planners: the acceleration bound clipped the command
 };
 
 /// The plan a drone's planner commits to at the end of a period.
@@ -232,6 +261,10 @@ class Negotiation {
   int size() const { return n_; }
   const std::vector<bool>& plays() const { return plays_; }
   int playing() const;
+  /// Every playing drone's neighbours whose current position (the prediction's first point) is
+  /// within `reach` [m] of its own: all others seen, or with the fault model its views, ids
+  /// ascending (reactive planners).
+  void NeighboursWithin(double reach, std::vector<std::vector<OpponentView>>* out);
   /// The inputs of the sweeps and the neighbour search, up to date.
   SweepInputs Inputs();
   void Play(std::span<const int> members, const std::vector<std::vector<OpponentView>>& neighbours,

@@ -131,6 +131,8 @@ struct SolveSummary {
   /// newton: Gauss-Seidel sweeps run and colours of the last sweep's neighbour graph (0: paper).
   int sweeps = 0;
   int colours = 0;
+  /// orca, social_force: drones whose command the acceleration bound clipped (0: game).
+  int clipped_drones = 0;
 };
 
 /// The attempt logic of an iterative solve, apart from the iteration itself, so that the joint

@@ -1,0 +1,192 @@
+// ORCA (core/planners/orca/) and the social force model: the linear programs' solutions satisfy
+// every half-space (and, when none can, minimise the largest violation), and on our plant ORCA
+// keeps every pair at least 2 r apart whenever the acceleration bound never clips; both respect
+// the ground and the bottleneck's cylinders.
+#include <gtest/gtest.h>
+
+#include <random>
+
+#include "../core/planners/orca/orca_lp.h"
+#include "../core/planners/orca/orca_planner.h"
+#include "dronegame/core/simulation.h"
+
+namespace dronegame {
+namespace {
+
+using orca::HalfSpace;
+
+double Violation(const std::vector<HalfSpace>& h, const Vec3& v, int from = 0) {
+  double worst = -1e300;
+  for (std::size_t i = from; i < h.size(); ++i) worst = std::max(worst, (h[i].point - v).dot(h[i].normal));
+  return worst;
+}
+
+Vec3 RandomUnit(std::mt19937& rng) {
+  std::normal_distribution<double> g;
+  return Vec3(g(rng), g(rng), g(rng)).normalized();
+}
+
+TEST(OrcaLinearProgram, FeasibleSolutionSatisfiesEveryHalfSpaceAndIsOptimal) {
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  for (int trial = 0; trial < 2000; ++trial) {
+    // Half-spaces that all contain a known point inside the sphere: feasible.
+    const Vec3 inside = 0.5 * Vec3(u(rng), u(rng), u(rng));
+    std::vector<HalfSpace> h;
+    const int m = 1 + trial % 12;
+    for (int i = 0; i < m; ++i) {
+      const Vec3 n = RandomUnit(rng);
+      h.push_back({inside - std::abs(u(rng)) * 0.3 * n, n});
+    }
+    const Vec3 preferred = 2.0 * Vec3(u(rng), u(rng), u(rng));
+    Vec3 v;
+    ASSERT_EQ(orca::Solve(h, 1.5, preferred, false, &v), m) << trial;
+    EXPECT_LE(Violation(h, v), 1e-9) << trial;
+    EXPECT_LE(v.norm(), 1.5 + 1e-9);
+    // No feasible point nearer to the preferred velocity (sampled around the solution).
+    for (int s = 0; s < 50; ++s) {
+      const Vec3 w = v + 0.05 * Vec3(u(rng), u(rng), u(rng));
+      if (w.norm() <= 1.5 && Violation(h, w) <= 0.0) {
+        EXPECT_GE((w - preferred).norm(), (v - preferred).norm() - 1e-9) << trial;
+      }
+    }
+  }
+}
+
+TEST(OrcaLinearProgram, InfeasibleFallbackKeepsTheHardOnesAndMinimisesTheLargestViolation) {
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  int infeasible = 0;
+  for (int trial = 0; trial < 1000; ++trial) {
+    std::vector<HalfSpace> h;
+    // One hard half-space (the ground: v_z >= -0.2), then soft ones that may conflict.
+    h.push_back({Vec3(0, 0, -0.2), Vec3::UnitZ()});
+    for (int i = 0; i < 2 + trial % 8; ++i) {
+      const Vec3 n = RandomUnit(rng);
+      h.push_back({0.8 * n + 0.3 * Vec3(u(rng), u(rng), u(rng)), n});
+    }
+    const Vec3 v = orca::NewVelocity(h, 1, 1.5, Vec3(1, 0, 0));
+    EXPECT_LE(v.norm(), 1.5 + 1e-9);
+    EXPECT_LE(Violation(h, v, 0), std::max(0.0, Violation(h, v, 1)) + 1e-9);
+    EXPECT_LE((h[0].point - v).dot(h[0].normal), 1e-9) << "the hard one holds, " << trial;
+    Vec3 probe;
+    if (orca::Solve(h, 1.5, Vec3(1, 0, 0), false, &probe) < static_cast<int>(h.size())) {
+      ++infeasible;
+      // No velocity within the sphere that keeps the hard one violates the soft ones less.
+      const double best = Violation(h, v, 1);
+      for (int s = 0; s < 400; ++s) {
+        const Vec3 w = 1.5 * Vec3(u(rng), u(rng), u(rng));
+        if (w.norm() > 1.5 || (h[0].point - w).dot(h[0].normal) > 0.0) continue;
+        EXPECT_GE(Violation(h, w, 1), best - 1e-9) << trial;
+      }
+    }
+  }
+  EXPECT_GT(infeasible, 50);  // the fallback was exercised
+}
+
+struct Flight {
+  std::vector<std::vector<DroneState>> states;
+  long clipped = 0;
+};
+class Trail final : public StepObserver {
+ public:
+  explicit Trail(Flight* r) : r_(r) {}
+  void OnStep(const StepView& v) override {
+    r_->states.emplace_back(v.states.begin(), v.states.end());
+    r_->clipped += v.solve->clipped_drones;
+  }
+
+ private:
+  Flight* r_;
+};
+
+Flight Fly(const Scenario& sc, const std::string& algorithm, double duration_s, GameParams game = {}) {
+  SolverOptions solver;
+  ControlOptions control;
+  control.algorithm = algorithm;
+  SimOptions sim;
+  sim.duration_s = duration_s;
+  RunMetrics m(sc, MetricsOptions{});
+  Flight r;
+  Trail t(&r);
+  RunInProcess(sc, game, solver, control, sim, &m, &t, nullptr);
+  return r;
+}
+
+double MinPairDistance(const Flight& r) {
+  double d = 1e300;
+  for (const auto& s : r.states) {
+    for (std::size_t i = 0; i < s.size(); ++i) {
+      for (std::size_t j = i + 1; j < s.size(); ++j) d = std::min(d, (s[i].p_world - s[j].p_world).norm());
+    }
+  }
+  return d;
+}
+
+TEST(Orca, TwoDronesHeadOnStayAtLeastTwoRadiiApart) {
+  ScenarioSpec s;
+  s.kind = ScenarioKind::kOneOnOne;
+  s.drones = 2;
+  GameParams g;
+  g.v0_mps = 0.5;  // low speed: the plant can follow ORCA's velocities
+  const Scenario sc = MakeScenario(s, g);
+  const Flight r = Fly(sc, "orca", 30.0, g);
+  EXPECT_EQ(r.clipped, 0);
+  EXPECT_GE(MinPairDistance(r), 2 * OrcaOptions{}.radius_m - 1e-6);
+  // And they got past each other.
+  EXPECT_LT(r.states.back()[0].p_world.x() * r.states.front()[0].p_world.x(), 0.0);
+}
+
+TEST(Orca, TwentyDronesHeadOnStayAtLeastTwoRadiiApart) {
+  ScenarioSpec s;
+  s.kind = ScenarioKind::kHeadOn;
+  s.drones = 20;
+  s.seed = 3;
+  GameParams g;
+  g.v0_mps = 0.5;
+  g.accel_max_mps2 = 50.0;  // the clip never binds: ORCA's guarantee applies
+  const Scenario sc = MakeScenario(s, g);
+  const Flight r = Fly(sc, "orca", 40.0, g);
+  EXPECT_EQ(r.clipped, 0);
+  // The start is drawn at scenario.min_separation_m, which may be below 2 r: after the first
+  // second every pair keeps 2 r, less a thousandth for the exact plant between instants.
+  Flight after = r;
+  after.states.erase(after.states.begin(), after.states.begin() + 10);
+  EXPECT_GE(MinPairDistance(after), 2 * OrcaOptions{}.radius_m - 1e-3);
+}
+
+TEST(ReactivePlanners, RespectTheGroundAndTheCylindersOfTheBottleneck) {
+  for (const char* algorithm : {"orca", "social_force"}) {
+    ScenarioSpec s;
+    s.kind = ScenarioKind::kBottleneck;
+    s.drones = 40;
+    const Scenario sc = MakeScenario(s, GameParams{});
+    SolverOptions solver;
+    ControlOptions control;
+    control.algorithm = algorithm;
+    SimOptions sim;
+    sim.duration_s = 40.0;
+    RunMetrics m(sc, MetricsOptions{});
+    RunInProcess(sc, GameParams{}, solver, control, sim, &m, nullptr, nullptr);
+    EXPECT_TRUE(m.obstacle_events().empty()) << algorithm << ": " << m.obstacle_events().size();
+    EXPECT_GT(m.min_obstacle_distance_m(), 0.0) << algorithm;
+    EXPECT_GT(m.crossings().size(), 10u) << algorithm << " gets through";
+  }
+}
+
+TEST(ReactivePlanners, SameInputsSameTrajectories) {
+  ScenarioSpec s;
+  s.kind = ScenarioKind::kHeadOn;
+  s.drones = 12;
+  const Scenario sc = MakeScenario(s, GameParams{});
+  for (const char* algorithm : {"orca", "social_force"}) {
+    const Flight a = Fly(sc, algorithm, 10.0), b = Fly(sc, algorithm, 10.0);
+    ASSERT_EQ(a.states.size(), b.states.size());
+    for (std::size_t k = 0; k < a.states.size(); ++k) {
+      for (std::size_t i = 0; i < a.states[k].size(); ++i) EXPECT_EQ(a.states[k][i].p_world, b.states[k][i].p_world);
+    }
+  }
+}
+
+}  // namespace
+}  // namespace dronegame

@@ -42,9 +42,12 @@ constexpr const char* kUsage = R"(usage:
       empties it first; one another run is writing into is always refused.
   dronegame run CONFIG --inprocess [--out DIR] [--replace] [--set section.key=value ...]
       The same run with every drone in this process (the centralised reference).
-  dronegame sweep SWEEP.yaml [--out DIR] [--replace] [--jobs N]
+  dronegame sweep SWEEP.yaml [--out DIR] [--replace] [--jobs N] [--shard K/N]
       Run a grid of overrides times seeds in-process, N runs at a time (default: all cores).
-      Writes DIR/table.csv and DIR/runs/NNNN/.
+      Writes DIR/table.csv and DIR/runs/NNNN/. --shard K/N runs only runs i with i % N = K - 1
+      (the run numbers stay the unsharded ones), for a batch scheduler (docs/config.md, Sweeps).
+  dronegame merge SHARD_DIR... --out DIR
+      Assemble DIR/table.csv from the shards' tables: the unsharded sweep's table, byte for byte.
   dronegame check CONFIG [--set section.key=value ...]
       Validate a config and print it fully resolved.
   dronegame plot DIR [--times T1,T2,...]
@@ -76,6 +79,8 @@ struct Args {
   std::vector<std::string> sets;
   bool inprocess = false;
   bool replace = false;                   ///< --replace: empty an earlier run's --out first
+  std::string shard;                      ///< sweep --shard K/N
+  std::vector<std::string> more;          ///< merge: the shard directories after the first
   int jobs = 0;
   std::string times;                      ///< plot --times
   std::vector<std::string> command_line;  ///< argv as given (manifest.json)
@@ -104,6 +109,8 @@ Args Parse(int argc, char** argv) {
       a.inprocess = true;
     } else if (s == "--replace") {
       a.replace = true;
+    } else if (s == "--shard") {
+      a.shard = value("--shard");
     } else if (s == "--jobs") {
       const std::string v = value("--jobs");
       // At most kMaxJobs parallel runs (each a thread with its own solver).
@@ -118,6 +125,8 @@ Args Parse(int argc, char** argv) {
       throw UsageError("unknown option '" + s + "'");
     } else if (a.file.empty()) {
       a.file = s;
+    } else if (a.command == "merge") {
+      a.more.push_back(s);
     } else {
       throw UsageError("unexpected argument '" + s + "'");
     }
@@ -162,6 +171,7 @@ int Run(const Args& a) {
 
 int Sweep(const Args& a) {
   if (!a.sets.empty() || a.inprocess) throw UsageError("sweep takes --out, --replace and --jobs only");
+  const Shard shard = a.shard.empty() ? Shard{} : ParseShard(a.shard);
   const SweepSpec spec = LoadSweep(a.file);
   const std::vector<SweepRun> runs = ExpandSweep(spec);
   const int jobs = a.jobs > 0 ? a.jobs : std::max(1u, std::thread::hardware_concurrency());
@@ -169,7 +179,7 @@ int Sweep(const Args& a) {
   const RunDirectory claim(out, a.replace);
   std::fprintf(stderr, "dronegame: sweep of %zu runs, %d at a time -> %s\n", runs.size(), jobs,
                out.c_str());
-  const int incomplete = RunSweep(spec, runs, out, jobs, a.command_line);
+  const int incomplete = RunSweep(spec, runs, out, jobs, a.command_line, shard);
   std::printf("%s/table.csv: %zu runs, %d incomplete\n", out.c_str(), runs.size(), incomplete);
   return incomplete == 0 ? 0 : 1;
 }
@@ -224,6 +234,16 @@ int Plot(const Args& a) {
   return RunHelper("plot.py", args);
 }
 
+int Merge(const Args& a) {
+  if (a.out.empty()) throw UsageError("merge needs --out DIR");
+  std::vector<std::string> shards = {a.file};
+  shards.insert(shards.end(), a.more.begin(), a.more.end());
+  const RunDirectory claim(a.out, a.replace);
+  MergeSweepTables(shards, a.out);
+  std::printf("%s/table.csv: merged from %zu shards\n", a.out.c_str(), shards.size());
+  return 0;
+}
+
 int View(const Args& a) {
   if (!a.sets.empty() || a.inprocess || !a.out.empty()) throw UsageError("view takes DIR only");
   return RunHelper("view.py", {a.file});
@@ -245,6 +265,7 @@ int Main(int argc, char** argv) {
     if (a.command == "check") return Check(a);
     if (a.command == "plot") return Plot(a);
     if (a.command == "view") return View(a);
+    if (a.command == "merge") return Merge(a);
     throw UsageError("unknown command '" + a.command + "'");
   } catch (const UsageError& e) {
     std::fprintf(stderr, "dronegame: error: %s\n%s", e.what(), kUsage);

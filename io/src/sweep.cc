@@ -8,6 +8,7 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <map>
 #include <mutex>
 #include <set>
 #include <sstream>
@@ -159,8 +160,53 @@ std::vector<SweepRun> ExpandSweep(const SweepSpec& spec) {
   return runs;
 }
 
+Shard ParseShard(const std::string& text) {
+  const auto slash = text.find('/');
+  auto number = [&](const std::string& t) {
+    if (t.empty() || t.size() > 6 || t.find_first_not_of("0123456789") != std::string::npos) return -1;
+    return std::stoi(t);
+  };
+  const int k = slash == std::string::npos ? -1 : number(text.substr(0, slash));
+  const int n = slash == std::string::npos ? -1 : number(text.substr(slash + 1));
+  if (k < 1 || n < 1 || k > n || n > 100000) {
+    throw InputError("--shard expects K/N with 1 <= K <= N <= 100000, got '" + text.substr(0, 20) + "'");
+  }
+  return {k, n};
+}
+
+void MergeSweepTables(const std::vector<std::string>& shard_dirs, const std::string& out_dir) {
+  if (shard_dirs.empty()) throw InputError("merge: no shard directories");
+  std::string header;
+  std::map<long long, std::string> rows;
+  for (const std::string& d : shard_dirs) {
+    const std::string path = d + "/table.csv";
+    std::istringstream in(ReadTextFile(path, "shard's table.csv"));
+    std::string h;
+    if (!std::getline(in, h)) throw InputError(path + ": empty");
+    if (header.empty()) header = h;
+    if (h != header) throw InputError(path + ": another sweep's header (not a shard of the same sweep)");
+    for (std::string line; std::getline(in, line);) {
+      if (line.empty()) continue;
+      const std::string id = line.substr(0, line.find(','));
+      if (id.empty() || id.find_first_not_of("0123456789") != std::string::npos) {
+        throw InputError(path + ": a row without a run number");
+      }
+      if (!rows.emplace(std::stoll(id), line).second) throw InputError(path + ": run " + id + " is in two shards");
+    }
+  }
+  long long expect = 0;
+  for (const auto& [run, line] : rows) {
+    if (run != expect) throw InputError("merge: run " + std::to_string(expect) + " is in no shard");
+    ++expect;
+  }
+  std::string table = header + "\n";
+  for (const auto& [run, line] : rows) table += line + "\n";
+  MakeDirectories(out_dir);
+  WriteFile(out_dir + "/table.csv", table);
+}
+
 int RunSweep(const SweepSpec& spec, const std::vector<SweepRun>& runs, const std::string& out_dir,
-             int jobs, const std::vector<std::string>& command) {
+             int jobs, const std::vector<std::string>& command, const Shard& shard) {
   MakeDirectories(out_dir + "/runs");
   std::vector<std::string> rows(runs.size());
   std::vector<char> complete(runs.size(), 0);
@@ -171,8 +217,10 @@ int RunSweep(const SweepSpec& spec, const std::vector<SweepRun>& runs, const std
   for (const auto& [k, v] : spec.vary) axes.push_back(k);
 
   std::string error;
+  bool output_failed = false;  // a full disk is exit 5, not bad input
   auto worker = [&] {
     for (std::size_t i = next++; i < runs.size(); i = next++) try {
+      if (!shard.Holds(i)) continue;
       const SweepRun& run = runs[i];
       char name[32];
       std::snprintf(name, sizeof name, "%04zu", i);
@@ -200,14 +248,20 @@ int RunSweep(const SweepSpec& spec, const std::vector<SweepRun>& runs, const std
       std::fflush(stdout);
     } catch (const std::exception& e) {
       std::lock_guard<std::mutex> lock(print);
-      if (error.empty()) error = e.what();
+      if (error.empty()) {
+        error = e.what();
+        output_failed = dynamic_cast<const OutputError*>(&e) != nullptr;
+      }
       next = runs.size();
     }
   };
   std::vector<std::thread> threads;
   for (int t = 0; t < std::max(1, jobs); ++t) threads.emplace_back(worker);
   for (auto& t : threads) t.join();
-  if (!error.empty()) throw InputError(error);
+  if (!error.empty()) {
+    if (output_failed) throw OutputError(error);
+    throw InputError(error);
+  }
 
   std::string table = "run";
   for (const auto& k : axes) table += "," + k;
@@ -215,10 +269,13 @@ int RunSweep(const SweepSpec& spec, const std::vector<SweepRun>& runs, const std
   const Scenario no_drones;
   for (const Figure& f : RunFigures({}, RunMetrics(no_drones))) table += "," + f.name;
   table += "\n";
-  for (const auto& r : rows) table += r + "\n";
-  WriteFile(out_dir + "/table.csv", table);
   int incomplete = 0;
-  for (char c : complete) incomplete += c ? 0 : 1;
+  for (std::size_t i = 0; i < runs.size(); ++i) {
+    if (!shard.Holds(i)) continue;
+    table += rows[i] + "\n";
+    incomplete += complete[i] ? 0 : 1;
+  }
+  WriteFile(out_dir + "/table.csv", table);
   return incomplete;
 }
 

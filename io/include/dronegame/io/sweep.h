@@ -36,10 +36,24 @@ struct SweepRun {
 SweepSpec LoadSweep(const std::string& path);
 /// Expands and validates every run.
 std::vector<SweepRun> ExpandSweep(const SweepSpec& spec);
-/// Runs every run with `jobs` worker threads and writes out_dir/table.csv and out_dir/runs/NNN/.
-/// Returns the number of runs that did not complete.
+/// A share of a sweep's runs (`sweep --shard K/N`): run i belongs to shard i % N + 1, so the
+/// split is stable and the run numbering is the unsharded one.
+struct Shard {
+  int k = 1, n = 1;
+  bool Holds(std::size_t run) const { return static_cast<int>(run % static_cast<std::size_t>(n)) == k - 1; }
+};
+/// Parses "K/N" (1 <= K <= N <= 100000); InputError otherwise.
+Shard ParseShard(const std::string& text);
+
+/// Runs every run of the shard with `jobs` worker threads and writes out_dir/table.csv (its runs'
+/// rows, in run order) and out_dir/runs/NNNN/. Returns the number of runs that did not complete.
 int RunSweep(const SweepSpec& spec, const std::vector<SweepRun>& runs, const std::string& out_dir,
              int jobs,
-             const std::vector<std::string>& command = {});
+             const std::vector<std::string>& command = {}, const Shard& shard = {});
+
+/// Assembles out_dir/table.csv from the tables of shard directories (`dronegame merge`): the
+/// same header everywhere, every run once, in run order; byte-identical to the unsharded sweep's
+/// table. InputError when a header differs, a run appears twice or one is missing.
+void MergeSweepTables(const std::vector<std::string>& shard_dirs, const std::string& out_dir);
 
 }  // namespace dronegame

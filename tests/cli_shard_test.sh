@@ -20,12 +20,12 @@ for k in 1 2 3; do
   "$bin" sweep "$tmp/sweep.yaml" --out "$tmp/s$k" --jobs 2 --shard $k/3 > /dev/null 2>&1 || { echo "FAIL: shard $k"; fail=1; }
 done
 "$bin" merge "$tmp/s1" "$tmp/s2" "$tmp/s3" --out "$tmp/merged" > /dev/null || { echo "FAIL: merge"; fail=1; }
-# Byte for byte, apart from the one wall-clock column (wall_time_s), which differs between any two runs.
+# Byte for byte, apart from the wall-clock columns (wall_*), which differ between any two runs.
 col=$(head -1 "$tmp/all/table.csv" | tr ',' '\n' | grep -nx wall_time_s | cut -d: -f1)
-keep=$(head -1 "$tmp/all/table.csv" | tr ',' '\n' | grep -nvx wall_time_s | cut -d: -f1 | paste -sd,)
+keep=$(head -1 "$tmp/all/table.csv" | tr ',' '\n' | grep -nv '^wall' | cut -d: -f1 | paste -sd,)
 [ -n "$col" ] || { echo "FAIL: no wall_time_s column"; fail=1; }
 cmp <(cut -d, -f"$keep" "$tmp/all/table.csv") <(cut -d, -f"$keep" "$tmp/merged/table.csv") &&
-  echo "ok: 3 shards merged == the unsharded table ($(($(wc -l < "$tmp/all/table.csv") - 1)) runs, all but wall_time_s byte for byte)" || fail=1
+  echo "ok: 3 shards merged == the unsharded table ($(($(wc -l < "$tmp/all/table.csv") - 1)) runs, all but the wall-clock columns byte for byte)" || fail=1
 # Run 0004 (seed 1, orca) lives in shard 2 (4 % 3 = 1), with the unsharded run's files.
 cmp "$tmp/all/runs/0004/timeseries.csv" "$tmp/s2/runs/0004/timeseries.csv" &&
   cmp "$tmp/all/runs/0004/drones.csv" "$tmp/s2/runs/0004/drones.csv" &&

@@ -108,8 +108,14 @@ void MotionAccumulator::Observe(double t_s, std::span<const DroneState> states,
     speed_min = std::min(speed_min, speed);
     f.speed_desired_sum += along;
     ++f.samples;
-    if (prev) f.path_length_m += (pi - (*prev)[i].p_world).norm();
+    if (prev) {
+      f.path_length_m += (pi - (*prev)[i].p_world).norm();
+      if (t_s > prev_t_s_) {
+        peak_accel_mps2_ = std::max(peak_accel_mps2_, (states[i].v_world - (*prev)[i].v_world).norm() / (t_s - prev_t_s_));
+      }
+    }
   }
+  prev_t_s_ = t_s;
   for (int i = 0; i < n; ++i) drones_[i].min_distance_m = std::min(drones_[i].min_distance_m, std::sqrt(d2_drone_[i]));
   min_between_groups_m_ = std::min(min_between_groups_m_, std::sqrt(d2_between));
   const double nan = std::nan("");
@@ -391,6 +397,7 @@ void LaneAccumulator::Observe(double t_s, const std::vector<Crossing>& crossings
 void SolverAccumulator::Observe(const SolveSummary& s) {
   ++solves_;
   clipped_ += s.clipped_drones;
+  seconds_ += s.seconds;
   iterations_ += s.iterations;
   if (s.termination == Termination::kDiverged) {
     ++diverged_;

@@ -212,6 +212,8 @@ std::vector<Figure> RunFigures(const RunResult& result, const RunMetrics& m) {
       {"max_nash_gap", m.max_nash_gap(), false},
       {"gap_unconverged_steps", static_cast<double>(m.gap_unconverged_steps()), false},
       {"clipped_drone_steps", static_cast<double>(m.clipped_drone_steps()), false},
+      {"peak_accel_mps2", m.peak_accel_mps2()},
+      {"wall_us_per_drone_step", m.planning_us_per_drone_step()},
       {"diverged_steps", static_cast<double>(m.diverged_steps()), false},
       {"wall_time_s", result.wall_time_s, false},
       {"comm_dropped_share", result.comm.dropped_share(), false},

@@ -64,11 +64,11 @@ std::vector<std::pair<std::string, std::vector<std::string>>> ReadAxes(const YAM
 SweepSpec LoadSweep(const std::string& path) {
   const YAML::Node root = LoadStrictYaml(ReadTextFile(path, "sweep file"), path);
   if (!root.IsMap()) throw InputError(path + ": expected a mapping at the top");
-  const std::set<std::string> top = {"base", "seeds", "set", "vary", "grid", "keep_runs"};
+  const std::set<std::string> top = {"base", "seeds", "set", "vary", "grid", "cases", "keep_runs"};
   for (auto it = root.begin(); it != root.end(); ++it) {
     if (!top.count(it->first.Scalar())) {
       throw InputError(At(path, it->first) + ": unknown key '" + it->first.Scalar() +
-                       "' (known: base, seeds, set, vary, grid, keep_runs)");
+                       "' (known: base, seeds, set, vary, grid, cases, keep_runs)");
     }
   }
   SweepSpec s;
@@ -94,6 +94,26 @@ SweepSpec LoadSweep(const std::string& path) {
     }
   }
   s.vary = ReadAxes(root["vary"], path, "vary");
+  if (const YAML::Node cases = root["cases"]) {
+    if (!cases.IsMap() || cases.size() == 0) throw InputError(At(path, cases) + ": cases: expected name: {key: value, ...}");
+    const auto keys = ConfigKeys();
+    const std::set<std::string> known(keys.begin(), keys.end());
+    for (auto it = cases.begin(); it != cases.end(); ++it) {
+      const std::string name = it->first.Scalar();
+      if (name.empty() || name.find_first_of(",\n\"") != std::string::npos) {
+        throw InputError(At(path, it->first) + ": cases: a name without commas or quotes, got '" + name.substr(0, 40) + "'");
+      }
+      if (!it->second.IsMap()) throw InputError(At(path, it->second) + ": cases." + name + ": expected key: value");
+      std::vector<std::string> sets;
+      for (auto kv = it->second.begin(); kv != it->second.end(); ++kv) {
+        const std::string key = kv->first.Scalar();
+        if (!known.count(key)) throw InputError(At(path, kv->first) + ": cases." + name + ": unknown config key '" + key + "'");
+        if (!kv->second.IsScalar()) throw InputError(At(path, kv->second) + ": cases." + name + "." + key + ": expected a scalar");
+        sets.push_back(key + "=" + kv->second.Scalar());
+      }
+      s.cases.emplace_back(name, sets);
+    }
+  }
   s.grid = ReadAxes(root["grid"], path, "grid");
   if (root["keep_runs"]) {
     try {
@@ -107,7 +127,7 @@ SweepSpec LoadSweep(const std::string& path) {
 
 std::vector<SweepRun> ExpandSweep(const SweepSpec& spec) {
   // Counted before anything is built: grid product x one-at-a-time values x seeds.
-  double count = 1.0;
+  double count = std::max<double>(1.0, static_cast<double>(spec.cases.size()));
   for (const auto& [key, values] : spec.grid) count *= static_cast<double>(values.size());
   double singles_count = 0.0;
   for (const auto& [key, values] : spec.vary) singles_count += static_cast<double>(values.size());
@@ -137,12 +157,17 @@ std::vector<SweepRun> ExpandSweep(const SweepSpec& spec) {
   if (singles.empty()) singles.push_back({});
   std::vector<std::uint64_t> seeds = spec.seeds;
   const bool own_seed = seeds.empty();
+  std::vector<std::pair<std::string, std::vector<std::string>>> cases = spec.cases;
+  if (cases.empty()) cases.push_back({});
   std::vector<SweepRun> runs;
+  for (const auto& [case_name, case_sets] : cases)
   for (const auto& p : points) {
     for (const auto& one : singles) {
       for (std::size_t si = 0; si < std::max<std::size_t>(1, seeds.size()); ++si) {
         SweepRun r;
+        r.case_name = case_name;
         r.overrides = spec.set;
+        r.overrides.insert(r.overrides.end(), case_sets.begin(), case_sets.end());
         r.overrides.insert(r.overrides.end(), p.begin(), p.end());
         r.overrides.insert(r.overrides.end(), one.begin(), one.end());
         if (!own_seed) r.overrides.push_back("scenario.seed=" + std::to_string(seeds[si]));
@@ -235,6 +260,7 @@ int RunSweep(const SweepSpec& spec, const std::vector<SweepRun>& runs, const std
       writer.Finish(result);
       std::ostringstream row;
       row << name;
+      if (!spec.cases.empty()) row << "," << run.case_name;
       for (const auto& k : axes) row << "," << ConfigValue(run.config, k);
       row << "," << run.seed << "," << (result.complete ? "true" : "false");
       for (const Figure& f : RunFigures(result, metrics)) {
@@ -263,7 +289,7 @@ int RunSweep(const SweepSpec& spec, const std::vector<SweepRun>& runs, const std
     throw InputError(error);
   }
 
-  std::string table = "run";
+  std::string table = spec.cases.empty() ? "run" : "run,case";
   for (const auto& k : axes) table += "," + k;
   table += ",seed,complete";
   const Scenario no_drones;

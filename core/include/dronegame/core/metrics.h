@@ -156,6 +156,8 @@ class MotionAccumulator {
   double min_distance_time_s() const { return min_distance_time_s_; }
   std::pair<int, int> min_distance_pair() const { return min_pair_; }
   double avg_speed_desired_mps() const;
+  /// The largest mean acceleration over a control period, |v(t) - v(t')| / (t - t'), of any drone.
+  double peak_accel_mps2() const { return peak_accel_mps2_; }
   /// path_length_m, speed_desired_sum, samples and min_distance_m of each drone.
   const std::vector<DroneFigures>& drones() const { return drones_; }
 
@@ -167,6 +169,8 @@ class MotionAccumulator {
   std::pair<int, int> min_pair_{-1, -1};
   double speed_sum_ = 0.0;
   long speed_count_ = 0;
+  double prev_t_s_ = 0.0;
+  double peak_accel_mps2_ = 0.0;
 };
 
 /// Distances to the obstacles' surfaces and the obstacle events.
@@ -272,9 +276,12 @@ class SolverAccumulator {
   int unconverged_steps() const { return unconverged_; }
   int diverged_steps() const { return diverged_; }
   long clipped_drone_steps() const { return clipped_; }
+  /// Wall time of the joint solves (negotiations) [s], reported only.
+  double seconds() const { return seconds_; }
 
  private:
   long clipped_ = 0;
+  double seconds_ = 0.0;
   int solves_ = 0;
   long iterations_ = 0;
   double max_residual_ = 0.0;
@@ -354,6 +361,11 @@ class RunMetrics {
   int diverged_steps() const { return solver_.diverged_steps(); }
   /// orca, social_force: drone-steps whose command the acceleration bound clipped.
   long clipped_drone_steps() const { return solver_.clipped_drone_steps(); }
+  double peak_accel_mps2() const { return motion_.peak_accel_mps2(); }
+  /// Planning cost: the negotiations' wall time per drone and control step [us] (wall clock).
+  double planning_us_per_drone_step() const {
+    return solver_.solves() && n_ ? 1e6 * solver_.seconds() / (solver_.solves() * static_cast<double>(n_)) : std::nan("");
+  }
   int samples() const { return samples_; }
 
  private:

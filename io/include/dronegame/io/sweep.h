@@ -23,11 +23,15 @@ struct SweepSpec {
   std::vector<std::pair<std::string, std::vector<std::string>>> vary;
   /// Axes crossed as a full grid (and with the `vary` list).
   std::vector<std::pair<std::string, std::vector<std::string>>> grid;
+  /// Named sets of overrides (`cases: {name: {key: value, ...}}`), each crossed with all the
+  /// rest: setups that differ in several keys at once (a scenario and its drone count).
+  std::vector<std::pair<std::string, std::vector<std::string>>> cases;
   bool keep_runs = false;  ///< write trajectories.csv and crossings.csv of every run
 };
 
 struct SweepRun {
   std::vector<std::string> overrides;  ///< set + this run's values, as --set strings
+  std::string case_name;               ///< its case (empty without cases)
   std::uint64_t seed = 0;
   Config config;  ///< resolved (every run is validated before any runs)
 };

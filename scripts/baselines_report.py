@@ -1,0 +1,97 @@
+"""The baselines sweep side by side (configs/sweeps/baselines.yaml): for each case and fault
+setting, every algorithm's mean and standard deviation over the seeds of separation, losses of
+separation, obstacle events, speed, delay, peak acceleration, lane index and planning cost; a
+Markdown table on stdout and a figure, DIR/plots/baselines.png.
+  /usr/bin/python3 scripts/baselines_report.py runs/baselines"""
+import csv
+import math
+import os
+import sys
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+
+METRICS = [
+    ("min_distance_between_groups_m", "min distance between groups [m]"),
+    ("separation_events", "losses of separation < 0.1 m"),
+    ("obstacle_events", "obstacle events"),
+    ("avg_speed_desired_mps", "avg speed along desired [m/s]"),
+    ("mean_delay_s", "mean delay [s]"),
+    ("peak_accel_mps2", "peak acceleration [m/s^2]"),
+    ("lane_index_at_crossings", "lane index at crossings"),
+    ("wall_us_per_drone_step", "planning [us / drone-step]"),
+]
+ALGORITHMS = ["game", "orca", "social_force"]
+COLOURS = {"game": "tab:blue", "orca": "tab:orange", "social_force": "tab:green"}
+
+
+def num(v):
+    try:
+        x = float(v)
+    except (TypeError, ValueError):
+        return None
+    return x if math.isfinite(x) else None
+
+
+def main():
+    if len(sys.argv) != 2:
+        sys.exit("usage: baselines_report.py SWEEP_DIR")
+    d = sys.argv[1]
+    rows = list(csv.DictReader(open(os.path.join(d, "table.csv"))))
+    if not rows or "case" not in rows[0] or "planner.algorithm" not in rows[0]:
+        sys.exit(f"{d}/table.csv: not a sweep over cases and planner.algorithm")
+    def fault(r):
+        loss, delay = num(r.get("comm.loss")) or 0.0, num(r.get("comm.delay_s")) or 0.0
+        return "fault-free" if loss == 0 and delay == 0 else (f"loss {loss:g}" if loss else f"delay {delay:g} s")
+    groups = {}
+    for r in rows:
+        key = (r["case"], fault(r), r["planner.algorithm"].strip('"'))
+        groups.setdefault(key, []).append(r)
+    settings = sorted({(c, f) for c, f, _ in groups}, key=lambda cf: (cf[0], cf[1] != "fault-free", cf[1]))
+    def stat(rs, m):
+        xs = [num(r[m]) for r in rs if num(r[m]) is not None]
+        if not xs:
+            return None, None
+        mean = sum(xs) / len(xs)
+        sd = math.sqrt(sum((x - mean) ** 2 for x in xs) / (len(xs) - 1)) if len(xs) > 1 else 0.0
+        return mean, sd
+    print("| case | faults | algorithm | runs | " + " | ".join(label for _, label in METRICS) + " |")
+    print("| --- | --- | --- | --- | " + " | ".join("---" for _ in METRICS) + " |")
+    for c, f in settings:
+        for a in ALGORITHMS:
+            rs = groups.get((c, f, a), [])
+            if not rs:
+                continue
+            cells = []
+            for m, _ in METRICS:
+                mean, sd = stat(rs, m)
+                cells.append("n/a" if mean is None else f"{mean:.3g} ± {sd:.2g}")
+            print(f"| {c} | {f} | {a} | {len(rs)} | " + " | ".join(cells) + " |")
+    fig, axes = plt.subplots(len(METRICS), 1, figsize=(max(8, 1.2 * len(settings)), 2.2 * len(METRICS)), sharex=True)
+    width = 0.8 / len(ALGORITHMS)
+    for ax, (m, label) in zip(axes, METRICS):
+        for k, a in enumerate(ALGORITHMS):
+            xs, ys, es = [], [], []
+            for i, (c, f) in enumerate(settings):
+                mean, sd = stat(groups.get((c, f, a), []), m)
+                if mean is not None:
+                    xs.append(i + (k - 1) * width)
+                    ys.append(mean)
+                    es.append(sd)
+            ax.bar(xs, ys, width, yerr=es, color=COLOURS[a], label=a, capsize=2)
+        ax.set_ylabel(label, fontsize=8)
+        ax.grid(axis="y", alpha=0.3)
+    axes[0].legend(ncol=3, fontsize=8)
+    axes[-1].set_xticks(range(len(settings)))
+    axes[-1].set_xticklabels([f"{c}\n{f}" for c, f in settings], fontsize=7)
+    out = os.path.join(d, "plots")
+    os.makedirs(out, exist_ok=True)
+    fig.tight_layout()
+    fig.savefig(os.path.join(out, "baselines.png"), dpi=100)
+    print(f"\nfigure: {os.path.join(out, 'baselines.png')}", file=sys.stderr)
+
+
+if __name__ == "__main__":
+    main()

@@ -27,6 +27,7 @@
 #include "dronegame/dds/members.h"
 #include "dronegame/dds/protocol.h"
 #include "dronegame/io/manifest.h"
+#include "dronegame/io/run_dir.h"
 #include "dronegame/io/run_output.h"
 
 extern char** environ;
@@ -171,11 +172,13 @@ class Launcher {
       throw InputError("swarm.dds_profile: " + profile + ": no such file");
     }
     const std::string out = std::filesystem::absolute(options_.out).string();
+    DomainLock domain(config_.swarm.domain);
+    // Everything checked: only now --out is claimed (and, with --replace, emptied).
+    const RunDirectory claim(out, options_.replace);
     MakeDirectories(out + "/logs");
     std::filesystem::remove(out + "/summary.json");  // never leave an earlier run's summary
     WriteFile(out + "/config.yaml", DumpConfig(config_));
     WriteManifest(out, config_, {"distributed", options_.command});
-    DomainLock domain(config_.swarm.domain);
 
     // The run's identity and the launcher's pid, for every child (dds/protocol.h).
     std::random_device rd;
@@ -361,6 +364,8 @@ class Launcher {
       return Get(dds::kMonitorName).ExitedWith(5) ? 5 : 3;
     }
     if (world.ExitedWith(1)) return 1;
+    // The world completed, but the monitor stopped before it recorded the end: incomplete.
+    if (Get(dds::kMonitorName).ExitedWith(1)) return 1;
     if (world.ExitedWith(4)) return 4;  // complete, but planners were lost (the world knows)
     for (const Child& c : children_) {
       if (c.planner && c.Failed()) return 4;

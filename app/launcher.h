@@ -15,6 +15,7 @@ struct LaunchOptions {
   std::string out;                           ///< run directory (logs in out/logs/)
   const std::atomic<bool>* stop = nullptr;   ///< set by SIGINT/SIGTERM
   std::vector<std::string> command;          ///< the command line, for manifest.json
+  bool replace = false;                      ///< --replace: an earlier run's out may be emptied
 };
 
 /// Exit codes: 0 complete; 1 interrupted or incomplete; 3 the world or the monitor failed;

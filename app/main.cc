@@ -4,11 +4,13 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <atomic>
 #include <cerrno>
 #include <csignal>
 #include <cstdio>
 #include <cstring>
+#include <filesystem>
 #include <exception>
 #include <string>
 #include <thread>
@@ -47,7 +49,8 @@ constexpr const char* kUsage = R"(usage:
       Writes DIR/table.csv and DIR/runs/NNNN/. --shard K/N runs only runs i with i % N = K - 1
       (the run numbers stay the unsharded ones), for a batch scheduler (docs/config.md, Sweeps).
   dronegame merge SHARD_DIR... --out DIR
-      Assemble DIR/table.csv from the shards' tables: the unsharded sweep's table, byte for byte.
+      Assemble DIR/table.csv from the shards' tables: the unsharded sweep's table (the wall-clock
+      columns aside), checked to be every shard of one sweep.
   dronegame check CONFIG [--set section.key=value ...]
       Validate a config and print it fully resolved.
   dronegame plot DIR [--times T1,T2,...]
@@ -140,13 +143,15 @@ Args Parse(int argc, char** argv) {
 int Run(const Args& a) {
   const Config config = LoadConfig(a.file, a.sets);
   const std::string out = a.out.empty() ? "runs/" + std::string(ToString(config.scenario.kind)) : a.out;
-  const RunDirectory claim(out, a.replace);  // held (and inherited by the swarm) to the end
+  if (!a.shard.empty()) throw UsageError("--shard is an option of sweep");
   if (!a.inprocess) {
     std::signal(SIGINT, OnSignal);
     std::signal(SIGTERM, OnSignal);
-    return RunDistributed(config, LaunchOptions{out, &g_stop, a.command_line});
+    // The launcher claims --out once it has checked everything else.
+    return RunDistributed(config, LaunchOptions{out, &g_stop, a.command_line, a.replace});
   }
   const Scenario scenario = MakeScenario(config.scenario, config.game);
+  const RunDirectory claim(out, a.replace);  // after every check: a refusal costs no earlier run
   RunMetrics metrics = MakeRunMetrics(config, scenario);
   RunWriter writer(out, config, scenario, metrics, "inprocess", true);
   WriteManifest(out, config, {"inprocess", a.command_line});
@@ -236,8 +241,19 @@ int Plot(const Args& a) {
 
 int Merge(const Args& a) {
   if (a.out.empty()) throw UsageError("merge needs --out DIR");
+  if (!a.sets.empty() || a.inprocess || a.jobs || !a.shard.empty() || !a.times.empty()) {
+    throw UsageError("merge takes shard directories, --out and --replace only");
+  }
   std::vector<std::string> shards = {a.file};
   shards.insert(shards.end(), a.more.begin(), a.more.end());
+  // --out must be none of the shards, nor hold one (--replace would empty it before it is read).
+  namespace fs = std::filesystem;
+  const fs::path out = fs::weakly_canonical(a.out);
+  for (const std::string& d : shards) {
+    const fs::path p = fs::weakly_canonical(d);
+    const auto [o, q] = std::mismatch(out.begin(), out.end(), p.begin(), p.end());
+    if (o == out.end()) throw UsageError("merge: --out " + a.out + " is or holds the shard " + d);
+  }
   const RunDirectory claim(a.out, a.replace);
   MergeSweepTables(shards, a.out);
   std::printf("%s/table.csv: merged from %zu shards\n", a.out.c_str(), shards.size());

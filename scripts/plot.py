@@ -478,7 +478,7 @@ if __name__ == "__main__":
     except BadInput as e:
         print(f"dronegame plot: error: {e}", file=sys.stderr)
         sys.exit(2)
-    except (ValueError, TypeError, KeyError, IndexError, UnicodeDecodeError) as e:
+    except (ValueError, TypeError, KeyError, IndexError, AttributeError, UnicodeDecodeError, OSError) as e:
         # A file of the directory is damaged or truncated (a killed run, a copy cut short).
         where = sys.argv[1] if len(sys.argv) > 1 else "the directory"
         print(f"dronegame plot: error: {where}: a file is damaged or truncated "

@@ -11,7 +11,11 @@
 #SBATCH --time=02:00:00
 set -euo pipefail
 sweep=$1; out=$2
-k=${SLURM_ARRAY_TASK_ID:?run as an array job (sbatch --array=1-N)}
+# Shard K of N from the task's place in the array (any first id; a step other than 1 is refused).
+id=${SLURM_ARRAY_TASK_ID:?run as an array job (sbatch --array=1-N)}
+min=${SLURM_ARRAY_TASK_MIN:?run as an array job}
 n=${SLURM_ARRAY_TASK_COUNT:?run as an array job}
+[ "$((SLURM_ARRAY_TASK_MAX - min + 1))" -eq "$n" ] || { echo "array ids must be contiguous (--array=A-B)"; exit 2; }
+k=$((id - min + 1))
 bin=${DRONEGAME:-build/bin/dronegame}
 "$bin" sweep "$sweep" --out "$out/shard_$k" --replace --jobs "${SLURM_CPUS_PER_TASK:-1}" --shard "$k/$n"

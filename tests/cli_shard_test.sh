@@ -32,9 +32,16 @@ cmp "$tmp/all/runs/0004/timeseries.csv" "$tmp/s2/runs/0004/timeseries.csv" &&
   echo "ok: run 0004 in shard 2 as unsharded" || { echo "FAIL: run 0004"; fail=1; }
 [ ! -e "$tmp/s1/runs/0004" ] || { echo "FAIL: run 0004 in shard 1 too"; fail=1; }
 out=$("$bin" merge "$tmp/s1" "$tmp/s3" --out "$tmp/m2" 2>&1); rc=$?
-[ "$rc" -eq 2 ] && grep -q "is in no shard" <<<"$out" && echo "ok: a missing shard is refused" || { echo "FAIL: missing shard: $rc $out"; fail=1; }
+[ "$rc" -eq 2 ] && grep -q "2 of the 3 shards" <<<"$out" && echo "ok: a missing shard is refused" || { echo "FAIL: missing shard: $rc $out"; fail=1; }
 out=$("$bin" merge "$tmp/s1" "$tmp/s1" "$tmp/s2" "$tmp/s3" --out "$tmp/m3" 2>&1); rc=$?
-[ "$rc" -eq 2 ] && grep -q "is in two shards" <<<"$out" && echo "ok: a shard twice is refused" || { echo "FAIL: doubled shard: $rc $out"; fail=1; }
+[ "$rc" -eq 2 ] && grep -q "is there twice" <<<"$out" && echo "ok: a shard twice is refused" || { echo "FAIL: doubled shard: $rc $out"; fail=1; }
+# A shard of another sweep (same axes, another base value) is refused; so is --out in a shard.
+sed 's/sim.duration_s: 3/sim.duration_s: 2/' "$tmp/sweep.yaml" > "$tmp/other.yaml"
+"$bin" sweep "$tmp/other.yaml" --out "$tmp/o2" --jobs 2 --shard 2/3 > /dev/null 2>&1
+out=$("$bin" merge "$tmp/s1" "$tmp/o2" "$tmp/s3" --out "$tmp/m4" 2>&1); rc=$?
+[ "$rc" -eq 2 ] && grep -q "a shard of another sweep" <<<"$out" && echo "ok: a shard of another sweep is refused" || { echo "FAIL: other sweep: $rc $out"; fail=1; }
+out=$("$bin" merge "$tmp/s1" "$tmp/s2" "$tmp/s3" --out "$tmp/s1" --replace 2>&1); rc=$?
+[ "$rc" -eq 2 ] && [ -s "$tmp/s1/table.csv" ] && echo "ok: --out in a shard is refused, the shard kept" || { echo "FAIL: out in shard: $rc $out"; fail=1; }
 out=$("$bin" sweep "$tmp/sweep.yaml" --out "$tmp/bad" --shard 4/3 2>&1); rc=$?
 [ "$rc" -eq 2 ] && grep -q -- "--shard expects K/N" <<<"$out" && echo "ok: --shard 4/3 refused" || { echo "FAIL: --shard 4/3: $rc"; fail=1; }
 exit $fail

@@ -57,9 +57,10 @@ CommMedium::CommMedium(const CommOptions& options, std::uint64_t seed, const Sce
   for (int a = 0; a < groups_; ++a) {
     for (int b = 0; b < groups_; ++b) stats_.classes.push_back({a, b, 0, 0, 0, 0});
   }
+  views_.resize(n_);
+  if (!active_) return;  // off: nothing of it runs, nothing is kept
   links_.resize(static_cast<std::size_t>(n_) * n_);
   live_.assign(static_cast<std::size_t>(n_) * n_, false);
-  views_.resize(n_);
   // Plans are kept as long as they may be used shifted: max_age_s, plus the longest delay.
   double longest = options.faults.delay_s + 10.0 * options.faults.jitter_s;
   for (const LinkOverride& o : options.overrides) {

@@ -4,6 +4,8 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -584,9 +586,10 @@ void ResolveComm(Config& c, const Reader& r) {
 constexpr double kMaxHorizonSteps = 10000;          // K = horizon_s / step_s
 constexpr double kMaxControlSteps = 1e6;            // sim.duration_s / control.period_s
 constexpr double kMaxHorizonPoints = 5e7;           // drones x (K + 1): the horizon buffers
-constexpr double kMaxDiscountHorizon = 50;          // discount x horizon_s: e^-50 is still a weight
+constexpr double kMaxDiscountHorizon = 50;          // discount x horizon_s: weights within e^-50
 constexpr double kMaxFlowWindows = 1e7;             // windows x groups x cells over the run
-constexpr double kMaxDelaySteps = 1e5;              // (delay_s + jitter_s) / control.period_s
+constexpr double kMaxDelaySteps = 1e5;              // delay_s, jitter_s, max_age_s in control periods
+constexpr double kMaxLinks = 1e8;                   // drones^2 with the fault model on
 
 void CheckBounds(const Config& c, const Reader& r) {
   auto fail = [&](const char* key, const std::string& what) {
@@ -608,7 +611,8 @@ void CheckBounds(const Config& c, const Reader& r) {
   }
   if (c.game.discount * c.game.horizon_s > kMaxDiscountHorizon) {
     fail("game.discount", "game.discount x game.horizon_s = " + Num(c.game.discount * c.game.horizon_s) +
-                              ", at most " + Num(kMaxDiscountHorizon) + " (the weights underflow beyond)");
+                              ", at most " + Num(kMaxDiscountHorizon) + " (the weights of a horizon would span more than e^" +
+                              Num(kMaxDiscountHorizon) + ": the backward sweep's conditioning)");
   }
   if (c.monitor.checkpoint_every_s < c.control.period_s) {
     fail("monitor.checkpoint_every_s", "must be at least control.period_s (" + Num(c.control.period_s) + ")");
@@ -634,6 +638,22 @@ void CheckBounds(const Config& c, const Reader& r) {
     if (f.jitter_s > max_delay_s) fail(jitter_key, "at most " + Num(max_delay_s) + " s (" + Num(kMaxDelaySteps) + " control periods)");
   };
   check_delay(c.comm.faults, "comm.delay_s", "comm.jitter_s");
+  if (c.comm.max_age_s > max_delay_s) {
+    fail("comm.max_age_s", "at most " + Num(max_delay_s) + " s (" + Num(kMaxDelaySteps) + " control periods)");
+  }
+  // The fault model keeps every link (drones^2) and, per drone, plans over the ring of
+  // max_age_s + delay + 10 jitter.
+  if (c.comm.Active()) {
+    double longest = c.comm.faults.delay_s + 10.0 * c.comm.faults.jitter_s;
+    for (const LinkOverride& o : c.comm.overrides) longest = std::max(longest, o.faults.delay_s + 10.0 * o.faults.jitter_s);
+    const double n = c.scenario.drones;
+    const double ring = (c.comm.max_age_s + longest) / c.control.period_s + 2.0;
+    const double points = ring * n * (k + 1);
+    if (n * n > kMaxLinks) fail("scenario.drones", "with the fault model on, drones^2 = " + Num(n * n) + " links, at most " + Num(kMaxLinks));
+    if (points > kMaxHorizonPoints * 4) {
+      fail("comm.max_age_s", "the fault model would keep " + Num(points) + " plan points (drones x horizon x (max_age_s + delay + 10 jitter) / period), at most " + Num(kMaxHorizonPoints * 4));
+    }
+  }
   for (const LinkOverride& o : c.comm.overrides) check_delay(o.faults, "comm.overrides", "comm.overrides");
 }
 
@@ -680,8 +700,16 @@ namespace {
 /// Deeper than this is no config (and an alias that refers to itself is infinitely deep).
 constexpr int kMaxYamlDepth = 64;
 
+/// Nodes visited at most (aliases are walked at every reference: a few hundred bytes of nested
+/// aliases make billions of nodes).
+constexpr long kMaxYamlNodes = 1000000;
+
 /// Duplicate keys anywhere in the tree: YAML forbids them, yaml-cpp keeps the first silently.
-void CheckNoDuplicates(const YAML::Node& n, const std::string& source, int depth = 0) {
+void CheckNoDuplicates(const YAML::Node& n, const std::string& source, int depth, long* visited) {
+  if (++*visited > kMaxYamlNodes) {
+    throw InputError(Where(source, n.Mark()) + ": more than " + std::to_string(kMaxYamlNodes) +
+                     " YAML nodes (aliases that multiply?)");
+  }
   if (depth > kMaxYamlDepth) {
     throw InputError(Where(source, n.Mark()) + ": nested deeper than " + std::to_string(kMaxYamlDepth) +
                      " levels (or an alias that refers to itself)");
@@ -693,10 +721,10 @@ void CheckNoDuplicates(const YAML::Node& n, const std::string& source, int depth
       if (!seen.insert(key).second) {
         throw InputError(Where(source, it->first.Mark()) + ": duplicate key '" + Cut(key) + "'");
       }
-      CheckNoDuplicates(it->second, source, depth + 1);
+      CheckNoDuplicates(it->second, source, depth + 1, visited);
     }
   } else if (n.IsSequence()) {
-    for (const YAML::Node& e : n) CheckNoDuplicates(e, source, depth + 1);
+    for (const YAML::Node& e : n) CheckNoDuplicates(e, source, depth + 1, visited);
   }
 }
 }  // namespace
@@ -718,23 +746,35 @@ YAML::Node LoadStrictYaml(const std::string& text, const std::string& source) {
                        std::to_string(b) + ")");
     }
   }
-  // One document: a marker (--- or ...) at the start of a line after content begins another.
-  // (Checked on the text: yaml-cpp's LoadAll loops forever on some inputs, a lone ',' among them.)
+  // One document, checked on the text (yaml-cpp's LoadAll loops forever on some inputs, a lone
+  // ',' among them): "---" after content, or anything after "...", begins another. Directives
+  // (%YAML) and comments are no content; a UTF-8 byte-order mark is skipped.
   bool content = false;
+  std::string meaningful;  // the content without comments, for the null check below
   {
+    bool ended = false;
     int n = 0;
-    std::size_t pos = 0;
+    std::size_t pos = text.rfind("\xEF\xBB\xBF", 0) == 0 ? 3 : 0;
     while (pos <= text.size()) {
       const std::size_t eol = std::min(text.find('\n', pos), text.size());
       const std::string l = text.substr(pos, eol - pos);
       ++n;
-      const bool marker = (l.rfind("---", 0) == 0 || l.rfind("...", 0) == 0) &&
-                          (l.size() == 3 || l[3] == ' ' || l[3] == '\t' || l[3] == '\r');
-      if (marker && content) {
-        throw InputError(source + ":" + std::to_string(n) + ":1: a second YAML document (one config per file)");
-      }
+      auto is_marker = [&](const char* m) {
+        return l.rfind(m, 0) == 0 && (l.size() == 3 || l[3] == ' ' || l[3] == '\t' || l[3] == '\r');
+      };
       const std::size_t first = l.find_first_not_of(" \t\r");
-      if (!marker && first != std::string::npos && l[first] != '#') content = true;
+      const bool blank = first == std::string::npos || l[first] == '#';
+      if (is_marker("---")) {
+        if (content || ended) {
+          throw InputError(source + ":" + std::to_string(n) + ":1: a second YAML document (one config per file)");
+        }
+      } else if (is_marker("...")) {
+        ended = true;
+      } else if (!blank && l[0] != '%') {
+        if (ended) throw InputError(source + ":" + std::to_string(n) + ":1: content after the end of the document (...)");
+        content = true;
+        meaningful += l.substr(0, l.find(" #")) + "\n";
+      }
       pos = eol + 1;
     }
   }
@@ -744,11 +784,16 @@ YAML::Node LoadStrictYaml(const std::string& text, const std::string& source) {
   } catch (const YAML::Exception& e) {
     throw InputError(Where(source, e.mark) + ": YAML syntax error: " + e.msg);
   }
-  // yaml-cpp reads some junk (a lone ',') as nothing at all.
-  if (root.IsNull() && content && text.find("null") == std::string::npos && text.find('~') == std::string::npos) {
-    throw InputError(source + ": YAML syntax error: no value could be read from the text");
+  // yaml-cpp reads some junk (a lone ',') as nothing at all: only a null spelled out is null.
+  if (root.IsNull() && content) {
+    std::string t = meaningful;
+    t.erase(std::remove_if(t.begin(), t.end(), [](char ch) { return std::isspace(static_cast<unsigned char>(ch)); }), t.end());
+    if (t != "null" && t != "Null" && t != "NULL" && t != "~") {
+      throw InputError(source + ": YAML syntax error: no value could be read from the text");
+    }
   }
-  CheckNoDuplicates(root, source);
+  long visited = 0;
+  CheckNoDuplicates(root, source, 0, &visited);
   return root;
 }
 
@@ -759,9 +804,13 @@ std::string ReadTextFile(const std::string& path, const char* what) {
   }
   std::ifstream in(path, std::ios::binary);
   if (!in) throw InputError(path + ": cannot open the " + what);  // "cannot open the config file"
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
+  // A regular file only (not /dev/zero, not a FIFO), read up to the 64 MB a config may have.
+  if (!std::filesystem::is_regular_file(path, ec)) throw InputError(path + ": not a regular file, expected a " + what);
+  constexpr std::size_t kMax = (64u << 20) + 1;
+  std::string text(kMax, '\0');
+  in.read(text.data(), static_cast<std::streamsize>(kMax));
+  text.resize(static_cast<std::size_t>(in.gcount()));
+  return text;
 }
 
 Config ParseConfig(const std::string& yaml_text, const std::string& source,

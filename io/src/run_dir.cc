@@ -2,6 +2,7 @@
 
 #include <fcntl.h>
 #include <sys/file.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include <cerrno>
@@ -17,50 +18,71 @@ namespace dronegame {
 namespace fs = std::filesystem;
 
 namespace {
-/// What a finished (or partial) run or sweep leaves: any of these makes a run directory.
+/// A dronegame run or sweep left this: its lock, or a manifest that says dronegame wrote it.
 bool HoldsARun(const std::string& dir) {
-  for (const char* f : {"manifest.json", "summary.json", "table.csv", "config.yaml"}) {
-    if (fs::exists(fs::path(dir) / f)) return true;
+  if (fs::is_regular_file(fs::symlink_status(fs::path(dir) / RunDirectory::kLockName))) return true;
+  std::ifstream m(fs::path(dir) / "manifest.json");
+  std::string head(512, '\0');
+  m.read(head.data(), 512);
+  return head.find("\"dronegame_version\"") != std::string::npos;
+}
+
+/// Opens (creating it) the lock file, never through a symlink, and only a regular file.
+int OpenLock(const std::string& lock) {
+  const int fd = ::open(lock.c_str(), O_RDWR | O_CREAT | O_NOFOLLOW, 0644);
+  if (fd < 0) throw InputError(lock + ": cannot open the directory's lock (" + std::strerror(errno) + ")");
+  struct stat st {};
+  if (::fstat(fd, &st) != 0 || !S_ISREG(st.st_mode)) {
+    ::close(fd);
+    throw InputError(lock + ": not a regular file");
   }
-  return false;
+  return fd;
 }
 }  // namespace
 
 RunDirectory::RunDirectory(const std::string& dir, bool replace) : dir_(dir) {
   std::error_code ec;
-  if (fs::exists(dir, ec) && !fs::is_directory(dir, ec)) {
+  if (fs::exists(fs::symlink_status(dir, ec)) && !fs::is_directory(dir, ec)) {
     throw InputError(dir + ": --out exists and is not a directory");
   }
-  MakeDirectories(dir);
   const std::string lock = (fs::path(dir) / kLockName).string();
-  // Not close-on-exec: a distributed run's processes inherit it and hold the directory too.
-  fd_ = ::open(lock.c_str(), O_RDWR | O_CREAT, 0644);
-  if (fd_ < 0) throw InputError(lock + ": cannot create the directory's lock (" + std::strerror(errno) + ")");
-  if (::flock(fd_, LOCK_EX | LOCK_NB) != 0) {
-    std::string holder;
-    std::ifstream(lock) >> holder;
-    ::close(fd_);
-    fd_ = -1;
-    throw InputError(dir + ": another run is writing into this directory (pid " +
-                     (holder.empty() ? std::string("?") : holder) + "); choose another --out");
-  }
-  // Anything but our lock in it?
-  bool empty = true;
-  for (const auto& e : fs::directory_iterator(dir, ec)) {
-    if (e.path().filename() != kLockName) empty = false;
-  }
-  if (!empty) {
-    if (!HoldsARun(dir)) {
-      throw InputError(dir + ": not empty and holds no dronegame run; choose another --out");
+  if (fs::is_directory(dir, ec)) {
+    // Held by a running run?
+    if (fs::exists(fs::symlink_status(lock, ec))) {
+      fd_ = OpenLock(lock);
+      if (::flock(fd_, LOCK_EX | LOCK_NB) != 0) {
+        std::string holder;
+        std::ifstream(lock) >> holder;
+        ::close(fd_);
+        fd_ = -1;
+        throw InputError(dir + ": another run is writing into this directory (pid " +
+                         (holder.empty() ? std::string("?") : holder) + "); choose another --out");
+      }
     }
-    if (!replace) {
-      throw InputError(dir + ": holds an earlier run; --replace empties it first, or choose another --out");
-    }
+    bool empty = true;
     for (const auto& e : fs::directory_iterator(dir, ec)) {
-      if (e.path().filename() == kLockName) continue;
-      fs::remove_all(e.path(), ec);
-      if (ec) throw InputError(e.path().string() + ": cannot remove (" + ec.message() + ")");
+      if (e.path().filename() != kLockName) empty = false;
     }
+    if (!empty) {
+      // Nothing is created, let alone removed, in a directory that holds no run of ours.
+      if (!HoldsARun(dir)) throw InputError(dir + ": not empty and holds no dronegame run; choose another --out");
+      if (!replace) throw InputError(dir + ": holds an earlier run; --replace empties it first, or choose another --out");
+    }
+  }
+  MakeDirectories(dir);
+  if (fd_ < 0) {
+    fd_ = OpenLock(lock);
+    if (::flock(fd_, LOCK_EX | LOCK_NB) != 0) {
+      ::close(fd_);
+      fd_ = -1;
+      throw InputError(dir + ": another run is writing into this directory; choose another --out");
+    }
+  }
+  // Empty it (an earlier run, --replace): entries are removed as links, never followed.
+  for (const auto& e : fs::directory_iterator(dir, ec)) {
+    if (e.path().filename() == kLockName) continue;
+    fs::remove_all(e.path(), ec);
+    if (ec) throw InputError(e.path().string() + ": cannot remove (" + ec.message() + ")");
   }
   const std::string pid = std::to_string(::getpid()) + "\n";
   if (::ftruncate(fd_, 0) != 0 || ::write(fd_, pid.data(), pid.size()) < 0) {

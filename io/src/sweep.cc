@@ -62,7 +62,8 @@ std::vector<std::pair<std::string, std::vector<std::string>>> ReadAxes(const YAM
 }  // namespace
 
 SweepSpec LoadSweep(const std::string& path) {
-  const YAML::Node root = LoadStrictYaml(ReadTextFile(path, "sweep file"), path);
+  const std::string text = ReadTextFile(path, "sweep file");
+  const YAML::Node root = LoadStrictYaml(text, path);
   if (!root.IsMap()) throw InputError(path + ": expected a mapping at the top");
   const std::set<std::string> top = {"base", "seeds", "set", "vary", "grid", "cases", "keep_runs"};
   for (auto it = root.begin(); it != root.end(); ++it) {
@@ -73,6 +74,14 @@ SweepSpec LoadSweep(const std::string& path) {
   }
   SweepSpec s;
   s.source = path;
+  {
+    // FNV-1a of the text: which sweep a shard belongs to (shard.json).
+    std::uint64_t h = 1469598103934665603ULL;
+    for (const char ch : text) h = (h ^ static_cast<unsigned char>(ch)) * 1099511628211ULL;
+    char buf[17];
+    std::snprintf(buf, sizeof buf, "%016llx", static_cast<unsigned long long>(h));
+    s.hash = buf;
+  }
   if (!root["base"] || !root["base"].IsScalar()) throw InputError(path + ": base: required, the base config");
   s.base = (fs::path(path).parent_path() / root["base"].Scalar()).lexically_normal().string();
   if (root["seeds"]) {
@@ -199,8 +208,51 @@ Shard ParseShard(const std::string& text) {
   return {k, n};
 }
 
+namespace {
+/// shard.json's fields (as RunSweep writes them).
+struct ShardInfo {
+  long long k = 0, n = 0, runs = 0;
+  std::string sweep;
+};
+ShardInfo ReadShardInfo(const std::string& dir) {
+  const std::string path = dir + "/shard.json";
+  const std::string t = ReadTextFile(path, "shard.json");
+  auto field = [&](const char* key) -> std::string {
+    const std::string k = std::string("\"") + key + "\": ";
+    const auto at = t.find(k);
+    if (at == std::string::npos) throw InputError(path + ": no " + key);
+    const auto from = at + k.size();
+    const auto to = t.find_first_of(",}", from);
+    std::string v = t.substr(from, to - from);
+    if (!v.empty() && v.front() == '"') v = v.substr(1, v.size() - 2);
+    return v;
+  };
+  auto number = [&](const char* key) {
+    const std::string v = field(key);
+    if (v.empty() || v.size() > 9 || v.find_first_not_of("0123456789") != std::string::npos) {
+      throw InputError(path + ": " + key + " is no count");
+    }
+    return std::stoll(v);
+  };
+  return {number("k"), number("n"), number("runs"), field("sweep")};
+}
+}  // namespace
+
 void MergeSweepTables(const std::vector<std::string>& shard_dirs, const std::string& out_dir) {
   if (shard_dirs.empty()) throw InputError("merge: no shard directories");
+  // Every shard of one sweep, each once.
+  const ShardInfo first = ReadShardInfo(shard_dirs.front());
+  std::set<long long> ks;
+  for (const std::string& d : shard_dirs) {
+    const ShardInfo s = ReadShardInfo(d);
+    if (s.n != first.n || s.runs != first.runs || s.sweep != first.sweep) {
+      throw InputError(d + ": a shard of another sweep (or of another split)");
+    }
+    if (!ks.insert(s.k).second) throw InputError(d + ": shard " + std::to_string(s.k) + " is there twice");
+  }
+  if (static_cast<long long>(ks.size()) != first.n) {
+    throw InputError("merge: " + std::to_string(ks.size()) + " of the " + std::to_string(first.n) + " shards");
+  }
   std::string header;
   std::map<long long, std::string> rows;
   for (const std::string& d : shard_dirs) {
@@ -213,7 +265,7 @@ void MergeSweepTables(const std::vector<std::string>& shard_dirs, const std::str
     for (std::string line; std::getline(in, line);) {
       if (line.empty()) continue;
       const std::string id = line.substr(0, line.find(','));
-      if (id.empty() || id.find_first_not_of("0123456789") != std::string::npos) {
+      if (id.empty() || id.size() > 9 || id.find_first_not_of("0123456789") != std::string::npos) {
         throw InputError(path + ": a row without a run number");
       }
       if (!rows.emplace(std::stoll(id), line).second) throw InputError(path + ": run " + id + " is in two shards");
@@ -224,6 +276,7 @@ void MergeSweepTables(const std::vector<std::string>& shard_dirs, const std::str
     if (run != expect) throw InputError("merge: run " + std::to_string(expect) + " is in no shard");
     ++expect;
   }
+  if (expect != first.runs) throw InputError("merge: run " + std::to_string(expect) + " is in no shard");
   std::string table = header + "\n";
   for (const auto& [run, line] : rows) table += line + "\n";
   MakeDirectories(out_dir);
@@ -302,6 +355,9 @@ int RunSweep(const SweepSpec& spec, const std::vector<SweepRun>& runs, const std
     incomplete += complete[i] ? 0 : 1;
   }
   WriteFile(out_dir + "/table.csv", table);
+  // Who this shard is, for dronegame merge.
+  WriteFile(out_dir + "/shard.json", "{\"k\": " + std::to_string(shard.k) + ", \"n\": " + std::to_string(shard.n) +
+                                         ", \"runs\": " + std::to_string(runs.size()) + ", \"sweep\": \"" + spec.hash + "\"}\n");
   return incomplete;
 }
 

@@ -69,7 +69,11 @@ void OrcaPlanner::HalfSpaces(const std::vector<reactive::Neighbour>& neighbours,
   }
   *hard = static_cast<int>(out->size());
   for (const reactive::Neighbour& nb : neighbours) {
-    out->push_back(ReciprocalHalfSpace(nb.p - p, v - nb.v, v, 2.0 * o.radius_m, o.time_horizon_s, dt));
+    const orca::HalfSpace h =
+        ReciprocalHalfSpace(nb.p - p, v - nb.v, v, 2.0 * o.radius_m, o.time_horizon_s, dt);
+    // Two drones at one point with one velocity have no direction to part along: skip the pair
+    // this period (a zero normal would be a constraint on nothing).
+    if (h.normal.squaredNorm() > 0.5 && h.point.allFinite()) out->push_back(h);
   }
 }
 

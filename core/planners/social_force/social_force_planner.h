@@ -1,5 +1,6 @@
 #pragma once
-// The social force model (planner.algorithm: social_force), Helbing and Molnar 1995, on our plant
+// The social force model (planner.algorithm: social_force): Helbing and Molnar 1995, in the
+// circular exponential form of Helbing, Farkas and Vicsek 2000 with Helbing's anisotropy, on our plant
 // (planner.h SocialForceOptions): a driving term towards the desired velocity with relaxation
 // time tau, exponential repulsion from each neighbour within reach weighted by the anisotropy
 // w(phi) (phi: between the drone's heading and the neighbour), and from the ground and the

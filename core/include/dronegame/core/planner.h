@@ -45,8 +45,10 @@ struct OrcaOptions {
   double max_speed_mps = 1.5;             ///< the speed sphere of the linear program
 };
 
-/// planner.algorithm: social_force (YAML section social_force; core/planners/social_force/):
-/// Helbing and Molnar's model, a = (v_des - v) / tau + sum_j A exp((2r - d_ij) / B) w(phi) n_ij
+/// planner.algorithm: social_force (YAML section social_force; core/planners/social_force/): the
+/// social force model of Helbing and Molnar 1995 in the circular exponential form of Helbing,
+/// Farkas and Vicsek 2000 with the anisotropy lambda of Helbing's later papers:
+/// a = (v_des - v) / tau + sum_j A exp((2r - d_ij) / B) w(phi) n_ij
 /// + sum_obstacles A_o exp((r - d_o) / B_o) n_o, w(phi) = lambda + (1 - lambda)(1 + cos phi) / 2.
 struct SocialForceOptions {
   double relaxation_time_s = 0.5;        ///< tau

@@ -1,9 +1,11 @@
 #pragma once
 // Claiming an output directory (--out) for one run or sweep: a directory another run is writing
-// (its lock is held) is refused; one that holds a finished run (or sweep) is refused unless the
-// user asks to replace it (--replace), which empties it first; a directory that is not empty and
-// holds no run is never touched. The lock is DIR/.dronegame.lock (flock), held while the claim
-// lives and, inherited, by every process the run starts.
+// into (its lock is held) is refused; one that holds a finished run or sweep (its lock, or a
+// dronegame manifest.json) is refused unless the user asks to replace it (--replace), which
+// empties it first; a directory that is not empty and holds no run is never touched, not even by
+// the lock. The lock is DIR/.dronegame.lock (flock), held while the claim lives and, inherited, by
+// every process the run starts. Claim after every input is checked: a refused input must not cost
+// the earlier run.
 
 #include <string>
 
@@ -18,7 +20,7 @@ class RunDirectory {
   RunDirectory& operator=(const RunDirectory&) = delete;
   const std::string& path() const { return dir_; }
 
-  /// The name of the lock file in a run directory (check_run_dir.py knows it).
+  /// The name of the lock file in a run directory.
   static constexpr const char* kLockName = ".dronegame.lock";
 
  private:

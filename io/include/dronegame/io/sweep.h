@@ -16,6 +16,7 @@ inline constexpr double kMaxSweepRuns = 100000;
 
 struct SweepSpec {
   std::string source;  ///< the sweep file
+  std::string hash;    ///< of the sweep file's text (shard.json)
   std::string base;    ///< the base config, resolved relative to the sweep file
   std::vector<std::uint64_t> seeds;
   std::vector<std::string> set;  ///< overrides applied to every run
@@ -56,8 +57,10 @@ int RunSweep(const SweepSpec& spec, const std::vector<SweepRun>& runs, const std
              const std::vector<std::string>& command = {}, const Shard& shard = {});
 
 /// Assembles out_dir/table.csv from the tables of shard directories (`dronegame merge`): the
-/// same header everywhere, every run once, in run order; byte-identical to the unsharded sweep's
-/// table. InputError when a header differs, a run appears twice or one is missing.
+/// same header everywhere, every run once, in run order: the unsharded sweep's table (but its
+/// wall-clock columns). Each shard's DIR/shard.json (K, N, runs, the sweep file's hash) must say
+/// they are the N shards of one sweep. InputError when not, when a run appears twice or one is
+/// missing.
 void MergeSweepTables(const std::vector<std::string>& shard_dirs, const std::string& out_dir);
 
 }  // namespace dronegame

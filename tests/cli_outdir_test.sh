@@ -31,7 +31,7 @@ want 2 "not empty and holds no dronegame run" run "$cfg" "${small[@]}" --out "$t
 touch "$tmp/afile"
 want 2 "exists and is not a directory" run "$cfg" "${small[@]}" --out "$tmp/afile"
 # Two runs into one directory at once: the second is refused while the first writes.
-"$bin" run "$cfg" --inprocess --set scenario.drones=4 --set sim.duration_s=400 --out "$tmp/b" > "$tmp/b.log" 2>&1 &
+"$bin" run "$cfg" --inprocess --set scenario.drones=16 --set sim.duration_s=20000 --set monitor.checkpoint_every_s=1 --out "$tmp/b" > "$tmp/b.log" 2>&1 &
 first=$!
 for i in $(seq 1 100); do [ -s "$tmp/b/trajectories.csv" ] && break; sleep 0.05; done
 want 2 "another run is writing into this directory (pid $first)" run "$cfg" "${small[@]}" --out "$tmp/b"

@@ -32,7 +32,8 @@ class PlannerProcess {
         process_(CheckedProcess(args.process)),
         name_(PlannerName(args.process)),
         sub_(SubstepsPerPeriod(config.control, config.game)),
-        points_(config.game.steps() + 1),
+        points_(AlgorithmOf(config.control).prediction_points > 0 ? AlgorithmOf(config.control).prediction_points
+                                                                   : config.game.steps() + 1),
         setup_(MakePlannerSetup(config.game, config.solver, scenario_.obstacles, config.control)),
         host_(layout_.first(process_), layout_.end(process_),
               PlannerFactory(AlgorithmOf(config.control), setup_), Desired()),
@@ -65,7 +66,8 @@ class PlannerProcess {
         gate_.Drop(NegotiationTopic(process_), members_.Describe(in.sender), "a negotiation not from the world");
         continue;
       }
-      if (!FromNegotiation(in.data, layout_.drones, host_.first(), host_.end(), points_, &m_, &why)) {
+      if (!FromNegotiation(in.data, layout_.drones, host_.first(), host_.end(), points_, &m_, &why,
+                           config_.game.steps() + 1)) {
         gate_.Drop(NegotiationTopic(process_), "the world", why);
         continue;
       }
@@ -141,7 +143,10 @@ class PlannerProcess {
   }
 
   void Publish(int drone, unsigned round, const RoundReport& r, TrajectoryWriter* to = nullptr) {
-    msg::Trajectory t = ToTrajectory(drone, m_.seq, round, r, host_.planner(drone).trajectory().p_world);
+    // The plan feed (to) carries the committed plan; a round's answer the algorithm's prediction.
+    const DronePlanner& p = host_.planner(drone);
+    msg::Trajectory t = ToTrajectory(drone, m_.seq, round, r,
+                                     to ? std::span<const Vec3>(p.trajectory().p_world) : p.prediction());
     (to ? *to : traj_out_).Write(t);
   }
 

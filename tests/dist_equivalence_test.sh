@@ -40,6 +40,10 @@ check toy10x3 "$src/configs/headon.yaml" --set scenario.drones=10 --set sim.dura
 # The baselines (core/planners/orca, social_force): the same files in-process and distributed.
 check orca10x3 "$src/configs/headon.yaml" --set scenario.drones=10 --set sim.duration_s=6 \
   --set swarm.drones_per_process=3 --set planner.algorithm=orca
+# ... also under communication faults (stale neighbours are relayed as shifted committed plans,
+# live ones as states).
+check orcafaults "$src/configs/headon.yaml" --set scenario.drones=10 --set sim.duration_s=6 \
+  --set swarm.drones_per_process=3 --set planner.algorithm=orca --set comm.loss=0.2 --set comm.delay_s=0.3
 check sf10 "$src/configs/bottleneck.yaml" --set scenario.drones=10 --set sim.duration_s=6 \
   --set planner.algorithm=social_force
 assert_clean "$tmp" "$tmp/shm.before"

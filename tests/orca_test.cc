@@ -100,7 +100,8 @@ class Trail final : public StepObserver {
   Flight* r_;
 };
 
-Flight Fly(const Scenario& sc, const std::string& algorithm, double duration_s, GameParams game = {}) {
+Flight Fly(const Scenario& sc, const std::string& algorithm, double duration_s, GameParams game = {},
+           const CommOptions& comm = {}) {
   SolverOptions solver;
   ControlOptions control;
   control.algorithm = algorithm;
@@ -109,7 +110,7 @@ Flight Fly(const Scenario& sc, const std::string& algorithm, double duration_s, 
   RunMetrics m(sc, MetricsOptions{});
   Flight r;
   Trail t(&r);
-  RunInProcess(sc, game, solver, control, sim, &m, &t, nullptr);
+  RunInProcess(sc, game, solver, control, sim, &m, &t, nullptr, comm);
   return r;
 }
 
@@ -148,11 +149,37 @@ TEST(Orca, TwentyDronesHeadOnStayAtLeastTwoRadiiApart) {
   const Scenario sc = MakeScenario(s, g);
   const Flight r = Fly(sc, "orca", 40.0, g);
   EXPECT_EQ(r.clipped, 0);
-  // The start is drawn at scenario.min_separation_m, which may be below 2 r: after the first
-  // second every pair keeps 2 r, less a thousandth for the exact plant between instants.
+  // After the start (drawn at scenario.min_separation_m = 2 r), at every control instant, every
+  // pair keeps 2 r, less a thousandth: ORCA's velocity is reached over a control period by the
+  // plant, not at once.
   Flight after = r;
-  after.states.erase(after.states.begin(), after.states.begin() + 10);
+  after.states.erase(after.states.begin());
   EXPECT_GE(MinPairDistance(after), 2 * OrcaOptions{}.radius_m - 1e-3);
+}
+
+TEST(ReactivePlanners, AvoidOnlyWhatTheyHearAndUseStaleStatesAsExtrapolated) {
+  // A neighbour never heard of is not seen: two silent drones fly through each other's
+  // 2 r; heard with a 0.5 s delay, each avoids the other's state as the fault model
+  // extrapolates it (the old plan shifted to now), which is less than what it would with fresh
+  // states, but still something.
+  ScenarioSpec s;
+  s.kind = ScenarioKind::kOneOnOne;
+  s.drones = 2;
+  GameParams g;
+  g.v0_mps = 0.5;
+  const Scenario sc = MakeScenario(s, g);
+  for (const char* algorithm : {"orca", "social_force"}) {
+    CommOptions silent;
+    silent.silent = {{0, 0.0, 1e9}, {1, 0.0, 1e9}};
+    const double fresh = MinPairDistance(Fly(sc, algorithm, 30.0, g));
+    const double unheard = MinPairDistance(Fly(sc, algorithm, 30.0, g, silent));
+    CommOptions late;
+    late.faults.delay_s = 0.5;
+    const double stale = MinPairDistance(Fly(sc, algorithm, 30.0, g, late));
+    EXPECT_LT(unheard, 0.5 * fresh) << algorithm << ": unheard drones do not avoid each other";
+    EXPECT_GT(stale, unheard) << algorithm << ": a late state is still avoided";
+    EXPECT_LT(unheard, 2 * OrcaOptions{}.radius_m) << algorithm << ": unheard, they touch";
+  }
 }
 
 TEST(ReactivePlanners, RespectTheGroundAndTheCylindersOfTheBottleneck) {

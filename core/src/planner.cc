@@ -120,7 +120,10 @@ void InMemoryPool::Begin(int, std::span<const DroneState> states, const std::vec
 }
 
 void InMemoryPool::Publish(std::span<const int> drones) {
-  for (int i : drones) predictions_[i] = host_.planner(i).trajectory().p_world;
+  for (int i : drones) {
+    const std::span<const Vec3> p = host_.planner(i).prediction();
+    predictions_[i].assign(p.begin(), p.end());
+  }
 }
 
 void InMemoryPool::Play(std::span<const int> members,

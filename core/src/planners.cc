@@ -12,16 +12,18 @@ namespace dronegame {
 
 std::span<const PlannerAlgorithm> PlannerAlgorithms() {
   static const PlannerAlgorithm kAlgorithms[] = {
-      {"game", "the differential game's best responses, negotiated as solver.method says",
+      {"game", "the differential game's best responses, negotiated as solver.method says", 0,
        [](const PlannerSetup& s, int) { return std::make_unique<GamePlanner>(s); },
        [](const PlannerSetup& s) { return std::make_unique<GameSchedule>(s); }},
-      {"constant_velocity", "toy: steer towards the desired velocity, ignore everyone",
+      {"constant_velocity", "toy: steer towards the desired velocity, ignore everyone", 0,
        [](const PlannerSetup& s, int) { return std::make_unique<ConstantVelocityPlanner>(s); },
        [](const PlannerSetup&) { return std::make_unique<NoRoundsSchedule>(); }},
       {"orca", "ORCA in 3-D (van den Berg et al. 2011) on our plant, with the ground and cylinders",
+       reactive::ReactivePlanner::kPredictionPoints,
        [](const PlannerSetup& s, int) { return std::make_unique<OrcaPlanner>(s); },
        [](const PlannerSetup& s) { return std::make_unique<reactive::OneRoundSchedule>(s.orca.neighbor_dist_m); }},
       {"social_force", "the social force model (Helbing and Molnar 1995) on our plant",
+       reactive::ReactivePlanner::kPredictionPoints,
        [](const PlannerSetup& s, int) { return std::make_unique<SocialForcePlanner>(s); },
        [](const PlannerSetup& s) { return std::make_unique<reactive::OneRoundSchedule>(s.social_force.neighbor_dist_m); }},
   };

@@ -192,7 +192,7 @@ LostDrone FromMsg(const msg::LostEvent& e) {
 }
 
 msg::Trajectory ToTrajectory(int drone, std::uint64_t seq, unsigned round, const RoundReport& r,
-                             const std::vector<Vec3>& p_world) {
+                             std::span<const Vec3> p_world) {
   msg::Trajectory t;
   t.drone(drone);
   t.seq(seq);
@@ -421,7 +421,7 @@ int AppendLists(std::span<const int> drones, const std::vector<std::vector<Oppon
 }
 
 bool FromNegotiation(const msg::Negotiation& m, int drones, int first, int end, int points,
-                     NegotiationData* out, std::string* why) {
+                     NegotiationData* out, std::string* why, int plan_points) {
   if (!ValidAction(m.action())) return Fail(why, "action " + Str(static_cast<int>(m.action())) + " is no action");
   if (!std::isfinite(m.relaxation()) || !std::isfinite(m.stamp_s())) return Fail(why, "relaxation or time not finite");
   out->seq = m.seq();
@@ -444,7 +444,8 @@ bool FromNegotiation(const msg::Negotiation& m, int drones, int first, int end, 
   for (std::size_t q = 0; q < m.predictions().size(); ++q) {
     const msg::Prediction& pr = m.predictions()[q];
     if (pr.drone() < 0 || pr.drone() >= drones) return Fail(why, "prediction of drone " + Str(pr.drone()) + " out of range");
-    if (static_cast<int>(pr.p_world().size()) != points) {
+    const int size = static_cast<int>(pr.p_world().size());
+    if (size != points && !(plan_points > 0 && size == plan_points)) {
       return Fail(why, "prediction of " + Str(static_cast<long long>(pr.p_world().size())) +
                            " points, expected " + Str(points));
     }

@@ -32,12 +32,14 @@ void SampleGate::Drop(const std::string& topic, const std::string& sender, const
   }
 }
 
-DdsPlannerPool::DdsPlannerPool(Node& node, const Layout& layout, int points, int period_steps,
+DdsPlannerPool::DdsPlannerPool(Node& node, const Layout& layout, int points, int prediction_points,
+                               int period_steps,
                                double period_s, double timeout_s, const RunMembers* members,
                                SampleGate* gate)
     : layout_(layout),
       n_(layout.drones),
       points_(points),
+      prediction_points_(prediction_points),
       period_steps_(period_steps),
       period_s_(period_s),
       timeout_s_(timeout_s),
@@ -125,7 +127,7 @@ void DdsPlannerPool::CollectTrajectories(std::vector<char> expect) {
     }
     const msg::Trajectory& m = t.data;
     std::string why;
-    if (!FromTrajectory(m, n_, points_, &r, &p, &why)) {
+    if (!FromTrajectory(m, n_, prediction_points_, &r, &p, &why)) {
       gate_->Drop(kTrajectoryTopic, members_->Describe(t.sender), why);
       continue;
     }

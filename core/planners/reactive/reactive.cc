@@ -57,6 +57,7 @@ void ReactivePlanner::Begin(const DroneState& x0, const DesiredVelocity& desired
   x0_ = x0;
   desired_ = desired;
   ConstantVelocity(x0_, *setup_.model, setup_.game.step_s, &traj_);
+  state_ = {traj_.p_world[0], traj_.p_world[1]};
 }
 
 RoundReport ReactivePlanner::Apply(const Vec3& a_wanted) {

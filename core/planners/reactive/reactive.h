@@ -46,6 +46,10 @@ class ReactivePlanner : public DronePlanner {
   bool Commit(bool joint_failed) override;
   double NashGap(std::span<const OpponentView> opponents) override;
   const Trajectory& trajectory() const override { return traj_; }
+  /// The state only: p_0 and p_1 = p_0 + h v of the constant-velocity roll-out Begin made.
+  std::span<const Vec3> prediction() const override { return state_; }
+  /// Points of a reactive planner's prediction.
+  static constexpr int kPredictionPoints = 2;
 
  protected:
   /// Holds `a` (clipped to the bound) over the period; the report says how much was asked.
@@ -54,6 +58,7 @@ class ReactivePlanner : public DronePlanner {
   DroneState x0_;
   DesiredVelocity desired_;
   Trajectory traj_;
+  std::vector<Vec3> state_ = std::vector<Vec3>(kPredictionPoints);
 };
 
 /// One round: every playing drone answers its neighbours within `reach`. Summary: converged,

@@ -122,6 +122,10 @@ class DronePlanner {
   virtual double NashGap(std::span<const OpponentView> opponents) = 0;
   /// The current prediction and plan (K grid steps from the period's start).
   virtual const Trajectory& trajectory() const = 0;
+  /// What the others are told of the drone in a round: its predicted positions, the horizon's
+  /// K+1 by default (a reactive planner sends its state only: 2 points, PlannerAlgorithm
+  /// prediction_points). The committed plan is always the whole trajectory().
+  virtual std::span<const Vec3> prediction() const { return trajectory().p_world; }
 };
 
 /// The planners of a set of drones, each timed.
@@ -317,6 +321,8 @@ class Schedule {
 struct PlannerAlgorithm {
   std::string name;
   std::string summary;
+  /// Points of the predictions its drones exchange (0: the horizon's K+1).
+  int prediction_points = 0;
   std::function<std::unique_ptr<DronePlanner>(const PlannerSetup&, int drone)> make_planner;
   std::function<std::unique_ptr<Schedule>(const PlannerSetup&)> make_schedule;
 };

@@ -35,7 +35,7 @@ LostDrone FromMsg(const msg::LostEvent& m);
 
 /// planner -> world: one drone's prediction after a round.
 msg::Trajectory ToTrajectory(int drone, std::uint64_t seq, unsigned round, const RoundReport& r,
-                             const std::vector<Vec3>& p_world);
+                             std::span<const Vec3> p_world);
 /// Checks the drone id (in [0, drones)), the point count and the termination; positions must be
 /// finite unless the residual says the round diverged (+inf or NaN, as a diverging paper
 /// iteration reports it, and as the joint iteration then sees it).
@@ -119,7 +119,10 @@ struct NegotiationData {
 /// that predictions have `points` points and states are finite. Predictions are finite too,
 /// except in the stop of a failed joint iteration (the diverged predictions the Nash gap is then
 /// measured against, as in-process).
+/// `plan_points` (when > 0) is a second length a prediction may have: what the fault model
+/// relays of a drone not heard live is a committed plan (K+1 points) even where live predictions
+/// are states (2 points).
 bool FromNegotiation(const msg::Negotiation& m, int drones, int first, int end, int points,
-                     NegotiationData* out, std::string* why);
+                     NegotiationData* out, std::string* why, int plan_points = 0);
 
 }  // namespace dronegame::dds

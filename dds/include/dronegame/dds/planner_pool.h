@@ -34,9 +34,11 @@ class DdsPlannerPool final : public PlannerPool {
  public:
   /// `drones` drones in `layout`'s processes, K+1 = points per prediction, period_steps
   /// accelerations per command.
-  /// Samples count only from the planner process that hosts their drone (`members`).
-  DdsPlannerPool(Node& node, const Layout& layout, int points, int period_steps, double period_s,
-                 double timeout_s, const RunMembers* members, SampleGate* gate);
+  /// Samples count only from the planner process that hosts their drone (`members`). Plans have
+  /// `points` positions (K+1), predictions `prediction_points`.
+  DdsPlannerPool(Node& node, const Layout& layout, int points, int prediction_points,
+                 int period_steps, double period_s, double timeout_s, const RunMembers* members,
+                 SampleGate* gate);
   void Begin(int step, std::span<const DroneState> states, const std::vector<bool>& plays) override;
   void Play(std::span<const int> members, const std::vector<std::vector<OpponentView>>& neighbours,
             const RoundRequest& request) override;
@@ -66,7 +68,7 @@ class DdsPlannerPool final : public PlannerPool {
   void LoseProcess(int p, const std::string& reason);
 
   Layout layout_;
-  int n_, points_, period_steps_;
+  int n_, points_, prediction_points_, period_steps_;
   double period_s_, timeout_s_;
   const RunMembers* members_;
   SampleGate* gate_;

@@ -3,7 +3,7 @@ target_link_libraries(dronegame PRIVATE dronegame::core dronegame::io dronegame:
 # The launcher starts these from its own directory.
 add_dependencies(dronegame dronegame-world dronegame-planner dronegame-monitor)
 # The Python helpers of `dronegame plot` and `dronegame view`, next to the binaries.
-foreach(script plot.py view.py)
+foreach(script plot.py view.py run_files.py)
   configure_file(${CMAKE_SOURCE_DIR}/scripts/${script} ${CMAKE_BINARY_DIR}/share/dronegame/${script} COPYONLY)
 endforeach()
 # The run browser's assets (`dronegame view`): the page template and script, and three.js as

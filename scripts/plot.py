@@ -30,6 +30,9 @@ import math
 import os
 import sys
 
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from run_files import BadInput, load_json, run_main  # noqa: E402
+
 import matplotlib
 
 matplotlib.use("Agg")
@@ -40,8 +43,6 @@ COLOURS = ["tab:blue", "tab:orange", "tab:green", "tab:red", "tab:purple", "tab:
 DPI = 110
 
 
-class BadInput(Exception):
-    pass
 
 
 def read_csv(path, required=True):
@@ -86,13 +87,6 @@ def load_numeric(path, columns):
     except (ValueError, UnicodeDecodeError) as e:
         raise BadInput(f"{path}: damaged or truncated ({str(e).splitlines()[0][:120]})")
 
-
-def load_json(path):
-    try:
-        with open(path) as f:
-            return json.load(f)
-    except (ValueError, UnicodeDecodeError) as e:
-        raise BadInput(f"{path}: not valid JSON: damaged or truncated ({str(e)[:120]})")
 
 
 def save(fig, out, name, made):
@@ -473,14 +467,4 @@ def main():
 
 
 if __name__ == "__main__":
-    try:
-        main()
-    except BadInput as e:
-        print(f"dronegame plot: error: {e}", file=sys.stderr)
-        sys.exit(2)
-    except (ValueError, TypeError, KeyError, IndexError, AttributeError, UnicodeDecodeError, OSError) as e:
-        # A file of the directory is damaged or truncated (a killed run, a copy cut short).
-        where = sys.argv[1] if len(sys.argv) > 1 else "the directory"
-        print(f"dronegame plot: error: {where}: a file is damaged or truncated "
-              f"({type(e).__name__}: {str(e)[:120]})", file=sys.stderr)
-        sys.exit(2)
+    run_main("plot", main)

@@ -15,11 +15,12 @@ import math
 import os
 import sys
 
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from run_files import BadInput, load_json, run_main  # noqa: E402
+
 HERE = os.path.dirname(os.path.abspath(__file__))
 
 
-class BadInput(Exception):
-    pass
 
 
 def assets():
@@ -49,13 +50,6 @@ def rows(path, required=True):
     except (UnicodeDecodeError, csv.Error) as e:
         raise BadInput(f"{path}: not a readable CSV: damaged ({str(e)[:120]})")
 
-
-def load_json(path):
-    try:
-        with open(path) as f:
-            return json.load(f)
-    except (ValueError, UnicodeDecodeError) as e:
-        raise BadInput(f"{path}: not valid JSON: damaged or truncated ({str(e)[:120]})")
 
 
 def number(cell):
@@ -203,14 +197,4 @@ def main():
 
 
 if __name__ == "__main__":
-    try:
-        main()
-    except BadInput as e:
-        print(f"dronegame view: error: {e}", file=sys.stderr)
-        sys.exit(2)
-    except (ValueError, TypeError, KeyError, IndexError, AttributeError, UnicodeDecodeError, OSError) as e:
-        # A file of the directory is damaged or truncated (a killed run, a copy cut short).
-        where = sys.argv[1] if len(sys.argv) > 1 else "the directory"
-        print(f"dronegame view: error: {where}: a file is damaged or truncated "
-              f"({type(e).__name__}: {str(e)[:120]})", file=sys.stderr)
-        sys.exit(2)
+    run_main("view", main)

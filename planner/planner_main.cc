@@ -32,8 +32,7 @@ class PlannerProcess {
         process_(CheckedProcess(args.process)),
         name_(PlannerName(args.process)),
         sub_(SubstepsPerPeriod(config.control, config.game)),
-        points_(AlgorithmOf(config.control).prediction_points > 0 ? AlgorithmOf(config.control).prediction_points
-                                                                   : config.game.steps() + 1),
+        points_(PredictionPoints(config.control, config.game)),
         setup_(MakePlannerSetup(config.game, config.solver, scenario_.obstacles, config.control)),
         host_(layout_.first(process_), layout_.end(process_),
               PlannerFactory(AlgorithmOf(config.control), setup_), Desired()),

@@ -7,7 +7,7 @@ fail=0
 expect() {  # expect "message fragment" args...
   local want=$1; shift
   local out rc
-  out=$("$bin" "$@" 2>&1); rc=$?
+  out=$(timeout 20 "$bin" "$@" 2>&1); rc=$?
   if [ "$rc" -ne 2 ]; then echo "FAIL (exit $rc, want 2): $*"; echo "$out"; fail=1; return; fi
   if ! grep -qF -- "$want" <<<"$out"; then echo "FAIL (no '$want'): $*"; echo "$out"; fail=1; return; fi
   if [ -e "$tmp/out/summary.json" ]; then echo "FAIL (something ran): $*"; fail=1; fi
@@ -51,6 +51,9 @@ quick "scenario.drones: drones x horizon points" run "$src/configs/headon.yaml" 
 mkdir -p "$tmp/adir"
 quick "is a directory, expected a config file" run "$tmp/adir" --inprocess --out "$tmp/out"
 quick "is a directory, expected a sweep file" sweep "$tmp/adir" --out "$tmp/out"
+mkfifo "$tmp/fifo.yaml"
+quick "not a regular file, expected a config file" check "$tmp/fifo.yaml"
+quick "not a regular file, expected a config file" check /dev/zero
 printf 'solver:\n  max_iterations: 150\n  max_iterations: 3\n' > "$tmp/dupkey.yaml"
 printf 'solver:\n  max_iterations: 150\nsolver:\n  tolerance: 1\n' > "$tmp/dupsection.yaml"
 printf 'solver:\n  max_iterations: 150\n---\nsolver:\n  max_iterations: 3\n' > "$tmp/twodocs.yaml"

@@ -24,9 +24,8 @@ int Main(const dds::ChildArgs& args) {
   dds::Node node({args.domain, args.profile, dds::kWorldName, dds::kWorldParticipantId});
   dds::SampleGate gate(dds::kWorldName);
   dds::RunMembers members(layout, args.run);
-  const int prediction = AlgorithmOf(config.control).prediction_points;
   dds::DdsPlannerPool pool(node, layout, config.game.steps() + 1,
-                           prediction > 0 ? prediction : config.game.steps() + 1,
+                           PredictionPoints(config.control, config.game),
                            SubstepsPerPeriod(config.control, config.game), config.control.period_s,
                            config.swarm.planner_timeout_s, &members, &gate);
   WorldShell shell(node, config, scenario, pool, members, gate, started);

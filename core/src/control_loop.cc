@@ -57,6 +57,11 @@ PlannerSetup MakePlannerSetup(const GameParams& game, const SolverOptions& solve
   return s;
 }
 
+int PredictionPoints(const ControlOptions& control, const GameParams& game) {
+  const int p = AlgorithmOf(control).prediction_points;
+  return p > 0 ? p : game.steps() + 1;
+}
+
 PlannerHost::Factory PlannerFactory(const PlannerAlgorithm& algorithm, const PlannerSetup& setup) {
   return [&algorithm, setup](int drone) { return algorithm.make_planner(setup, drone); };
 }
@@ -117,10 +122,11 @@ const std::vector<Vec3>* ControlLoop::Unseen(int i) {
   return &p;
 }
 
-void ControlLoop::DeclareLost(int i, const std::string& reason, const std::string& participant) {
+void ControlLoop::DeclareLost(int i, const std::string& reason, const std::string& participant,
+                              bool by_fault_model) {
   if (lost_[i]) return;
   lost_[i] = true;
-  LostDrone e{i, s_, time_s(), reason, participant};
+  LostDrone e{i, s_, time_s(), reason, participant, by_fault_model};
   lost_events_.push_back(e);
   lost_now_.push_back(std::move(e));
 }
@@ -133,19 +139,16 @@ void ControlLoop::Step(StepObserver* observer) {
   const LinkViews* views = nullptr;
   if (medium_.active()) {
     for (int i = 0; i < n_; ++i) {
-      if (!lost_[i] && medium_.Crashed(i, t)) {
-        DeclareLost(i, "crash (comm.crash)", pool_->participant(i));
-        lost_events_.back().by_fault_model = lost_now_.back().by_fault_model = true;
-      }
+      if (!lost_[i] && medium_.Crashed(i, t)) DeclareLost(i, "crash (comm.crash)", pool_->participant(i), true);
     }
     views = &medium_.BeginStep(s_, states_, lost_);
     for (int i = 0; i < n_; ++i) observed_[i] = lost_[i] ? states_[i] : medium_.ObserveOwn(i, s_, states_[i]);
   } else {
     observed_ = states_;
   }
-  std::vector<bool> plays(n_);
-  for (int i = 0; i < n_; ++i) plays[i] = !lost_[i];
-  SolveSummary summary = negotiation_.Run(schedule_.get(), s_, observed_, plays, views, unseen_);
+  plays_.resize(n_);
+  for (int i = 0; i < n_; ++i) plays_[i] = !lost_[i];
+  SolveSummary summary = negotiation_.Run(schedule_.get(), s_, observed_, plays_, views, unseen_);
   for (const PoolLoss& l : negotiation_.losses()) DeclareLost(l.drone, l.reason, pool_->participant(l.drone));
 
   for (int i = 0; i < n_; ++i) {

@@ -802,10 +802,13 @@ std::string ReadTextFile(const std::string& path, const char* what) {
   if (std::filesystem::is_directory(path, ec)) {
     throw InputError(path + ": is a directory, expected a " + what);
   }
+  // A regular file only (not /dev/zero, not a FIFO, whose open would block), checked before it
+  // is opened; read up to the 64 MB a config may have.
+  if (std::filesystem::exists(path, ec) && !std::filesystem::is_regular_file(path, ec)) {
+    throw InputError(path + ": not a regular file, expected a " + what);
+  }
   std::ifstream in(path, std::ios::binary);
   if (!in) throw InputError(path + ": cannot open the " + what);  // "cannot open the config file"
-  // A regular file only (not /dev/zero, not a FIFO), read up to the 64 MB a config may have.
-  if (!std::filesystem::is_regular_file(path, ec)) throw InputError(path + ": not a regular file, expected a " + what);
   constexpr std::size_t kMax = (64u << 20) + 1;
   std::string text(kMax, '\0');
   in.read(text.data(), static_cast<std::streamsize>(kMax));

@@ -112,6 +112,9 @@ PlannerSetup MakePlannerSetup(const GameParams& game, const SolverOptions& solve
                               const Obstacles& obstacles, const ControlOptions& control);
 /// The registered algorithm of control.algorithm; throws InputError when there is none.
 const PlannerAlgorithm& AlgorithmOf(const ControlOptions& control);
+/// Points of the predictions the drones of this config exchange: the algorithm's, or the
+/// horizon's K+1.
+int PredictionPoints(const ControlOptions& control, const GameParams& game);
 /// The factory of drone planners of an algorithm for a setup.
 PlannerHost::Factory PlannerFactory(const PlannerAlgorithm& algorithm, const PlannerSetup& setup);
 
@@ -139,7 +142,8 @@ class ControlLoop {
   RunResult Result() const;
 
  private:
-  void DeclareLost(int i, const std::string& reason, const std::string& participant);
+  void DeclareLost(int i, const std::string& reason, const std::string& participant,
+                   bool by_fault_model = false);
   const std::vector<Vec3>* Unseen(int i);
   Vec3 Fallback(int i, const DroneState& x) const;
 
@@ -156,7 +160,7 @@ class ControlLoop {
   std::function<const std::vector<Vec3>*(int)> unseen_;
   int s_ = 0;
   std::vector<DroneState> states_, observed_;
-  std::vector<bool> lost_;
+  std::vector<bool> lost_, plays_;
   std::vector<LostDrone> lost_events_, lost_now_;
   std::vector<Vec3> last_accel_, accel_;
   std::vector<std::vector<Vec3>> fallback_predictions_;

@@ -12,6 +12,7 @@
 
 #include <Eigen/Dense>
 
+#include "dronegame/core/parallel.h"
 #include "dronegame/core/scenario.h"
 #include "dronegame/core/simulation.h"
 #include "dronegame/core/solver.h"
@@ -93,6 +94,31 @@ TEST(NewtonBestResponse, CostIsTheDiscreteCostOfCostH) {
   NewtonBestResponse br(cost, Euler());
   const DoubleIntegrator model(PredictionModel::kEuler);
   EXPECT_NEAR(br.Cost(x0, d, views, u), EvaluateCost(g, obs, model, d, x0, u, views), 1e-12);
+}
+
+// The pair kernel visits only each opponent's window around the plan it was built against; a
+// solve that moves the plan by metres (a cold start far from the answer) builds them again. The
+// solve's final J_i is the cost of cost.h evaluated over every opponent and instant.
+TEST(NewtonBestResponse, WindowsFollowAPlanThatMovesFar) {
+  GameParams g;
+  const auto paths = CrossingOpponents(g, 12, 5);
+  const auto views = Views(paths);
+  const RunningCost cost(g, NoObstacles());
+  NewtonBestResponse br(cost, Euler());
+  const DoubleIntegrator model(PredictionModel::kEuler);
+  // Start flying backwards at full speed: the answer is metres away from the starting plan.
+  const DroneState x0{Vec3(-1.0, 0.0, 0.0), Vec3(-1.0, 0.3, 0.0)};
+  const DesiredVelocity d = DesiredVelocity::Direction(Vec3(1, 0, 0));
+  std::vector<Vec3> u(g.steps(), Vec3(-3.0, 0.0, 0.0));
+  std::vector<double> trace;
+  NewtonOptions options;
+  const NewtonResult r = br.Solve(x0, d, views, options, &u, nullptr, &trace);
+  ASSERT_TRUE(r.converged);
+  EXPECT_NEAR(r.cost_end, EvaluateCost(g, NoObstacles(), model, d, x0, u, views),
+              1e-12 * std::max(1.0, std::abs(r.cost_end)));
+  // Every accepted iterate's J_i was the full cost, so the trace descends to it.
+  for (std::size_t t = 1; t < trace.size(); ++t) EXPECT_LT(trace[t], trace[t - 1]);
+  EXPECT_DOUBLE_EQ(trace.back(), r.cost_end);
 }
 
 // J_i decreases at every accepted iterate, and the answer cannot be improved by random feasible
@@ -445,6 +471,14 @@ TEST(NeighbourIndex, MatchesTheBruteForceSameInstantTest) {
       if (near) want.push_back(j);
     }
     EXPECT_EQ(got, want) << "drone " << i;
+  }
+  // The same lists from two threads querying at once (each thread has its own scratch).
+  ParallelFor parallel(2);
+  std::vector<std::vector<int>> lists(n);
+  parallel.Run(n, [&](int i) { index.Query(i, paths[i], &lists[i]); });
+  for (int i = 0; i < n; ++i) {
+    index.Query(i, paths[i], &got);
+    EXPECT_EQ(lists[i], got) << "drone " << i;
   }
 }
 

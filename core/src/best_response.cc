@@ -15,6 +15,9 @@ constexpr double kInf = std::numeric_limits<double>::infinity();
 /// Sufficient decrease of the line search (Armijo), and the halvings it tries.
 constexpr double kArmijo = 1e-4;
 constexpr int kLineSearchSteps = 30;
+/// How far (a fraction of the proximity cutoff) a plan may move from the one the opponents'
+/// windows were built against before they are built again.
+constexpr double kWindowSlack = 0.25;
 /// The inverse of a 3x3 matrix; with `definite`, only if it is symmetric positive definite
 /// (Sylvester's criterion on the leading minors), else only if it is far from singular.
 bool Invert3(const Eigen::Matrix3d& m, bool definite, Eigen::Matrix3d* inv) {
@@ -55,10 +58,13 @@ void NewtonBestResponse::Resize(int steps) {
   const std::size_t n = static_cast<std::size_t>(steps) + 1;
   for (auto* w : {&p_, &v_, &p_trial_, &v_trial_, &lp_, &lv_, &vd_, &vd0_}) w->assign(n, Vec3::Zero());
   for (auto* w : {&u_trial_, &g_, &du_, &ff_}) w->assign(steps, Vec3::Zero());
+  l_.assign(n, 0.0);
+  tangential_.assign(n, 0.0);
   hpp_exact_.assign(n, Eigen::Matrix3d::Zero());
   hpp_gn_.assign(n, Eigen::Matrix3d::Zero());
   hvp_.assign(n, Eigen::Matrix3d::Zero());
   active_.assign(steps, 0);
+  jacobians_fixed_ = false;
   gain_.assign(steps, Mat36::Zero());
   a_.assign(steps, Mat6::Identity());
   b_.assign(steps, Mat63::Zero());
@@ -78,62 +84,83 @@ void NewtonBestResponse::Rollout(const DroneState& x0, const std::vector<Vec3>& 
 }
 
 void NewtonBestResponse::Gather(std::span<const OpponentView> opponents) {
-  // Structure of arrays, [state index][opponent]: the pair kernel reads them contiguously.
-  m_ = opponents.size();
-  const std::size_t n = (static_cast<std::size_t>(steps_) + 1) * m_;
-  ox_.resize(n);
-  oy_.resize(n);
-  oz_.resize(n);
-  for (std::size_t q = 0; q < m_; ++q) {
-    const std::vector<Vec3>& p = *opponents[q].p_world;
-    DG_CHECK(p.size() == static_cast<std::size_t>(steps_) + 1,
+  opponents_.clear();
+  for (const OpponentView& o : opponents) {
+    DG_CHECK(o.p_world->size() == static_cast<std::size_t>(steps_) + 1,
              "an opponent's prediction does not cover the horizon grid");
-    for (int k = 0; k <= steps_; ++k) {
-      const std::size_t at = static_cast<std::size_t>(k) * m_ + q;
-      ox_[at] = p[k].x();
-      oy_[at] = p[k].y();
-      oz_[at] = p[k].z();
-    }
+    opponents_.push_back(o.p_world->data());
   }
-  d2_.resize(m_);
+  built_ = false;  // windows for these opponents at the next CostOf
+}
+
+bool NewtonBestResponse::Covers(const std::vector<Vec3>& p) const {
+  if (!built_) return false;
+  const double s = kWindowSlack * cost_.cutoff_m();
+  const double s2 = s * s;
+  for (int k = 1; k <= steps_; ++k) {
+    if (!((p[k] - window_ref_[k]).squaredNorm() <= s2)) return false;  // NaN: not covered
+  }
+  return true;
+}
+
+void NewtonBestResponse::BuildWindows(const std::vector<Vec3>& p) {
+  const double r = (1.0 + kWindowSlack) * cost_.cutoff_m();
+  const double r2 = r * r;
+  windows_.clear();
+  pairs_ = 0;
+  for (const Vec3* o : opponents_) {
+    int lo = -1, hi = -1;
+    for (int k = 1; k <= steps_; ++k) {
+      if ((o[k] - p[k]).squaredNorm() < r2) {
+        if (lo < 0) lo = k;
+        hi = k;
+      }
+    }
+    if (lo < 0) continue;
+    windows_.push_back({o, lo, hi, pairs_});
+    pairs_ += static_cast<std::size_t>(hi - lo + 1);
+  }
+  window_ref_ = p;
+  built_ = true;
+  ++layout_;
 }
 
 double NewtonBestResponse::CostOf(const std::vector<Vec3>& u, const std::vector<Vec3>& p,
                                   const std::vector<Vec3>& v, const std::vector<Vec3>* frozen,
-                                  const DesiredVelocity& desired, std::vector<double>* exps) {
+                                  const DesiredVelocity& desired, std::vector<double>* exps,
+                                  int* layout) {
   const GameParams& g = cost_.game();
   const double h = g.step_s;
   const double w = g.proximity_weight(), d0 = g.d0_m;
   const double cutoff_sq = cost_.cutoff_m() * cost_.cutoff_m();
-  const std::size_t m = m_;
-  if (exps) exps->resize((static_cast<std::size_t>(steps_) + 1) * m);
+  if (!Covers(p)) BuildWindows(p);
+  for (int k = 1; k <= steps_; ++k) {
+    const Vec3 vd = frozen ? (*frozen)[k] : desired.At(p[k], g.v0_mps, g.arrival_radius_m);
+    l_[k] = cost_.OwnValue({p[k], v[k]}, vd);
+  }
+  // The proximity terms, each e^{-d/d0} kept for the derivatives at this point (-1: culled).
+  if (exps) {
+    exps->resize(pairs_);
+    *layout = layout_;
+  }
+  for (const Window& win : windows_) {
+    double* e = exps ? exps->data() + win.at : nullptr;  // e[k - lo]: instant k
+    for (int k = win.lo; k <= win.hi; ++k) {
+      const double dx = win.p[k].x() - p[k].x(), dy = win.p[k].y() - p[k].y(),
+                   dz = win.p[k].z() - p[k].z();
+      const double d2 = dx * dx + dy * dy + dz * dz;
+      double eq = -1.0;
+      if (d2 < cutoff_sq) {
+        eq = std::exp(-std::sqrt(d2) / d0);
+        l_[k] += w * eq;
+      }
+      if (e) e[k - win.lo] = eq;
+    }
+  }
   double j = 0.0;
   for (int k = 0; k < steps_; ++k) {
     j += h * DiscountWeight(g, k) * 0.5 * u[k].squaredNorm();
-    const Vec3& pk = p[k + 1];
-    const Vec3 vd = frozen ? (*frozen)[k + 1] : desired.At(pk, g.v0_mps, g.arrival_radius_m);
-    double l = cost_.OwnValue({pk, v[k + 1]}, vd);
-    // The proximity terms, each e^{-d/d0} kept for the derivatives at this point (-1: culled).
-    const std::size_t row = static_cast<std::size_t>(k + 1) * m;
-    const double* xs = ox_.data() + row;
-    const double* ys = oy_.data() + row;
-    const double* zs = oz_.data() + row;
-    const double px = pk.x(), py = pk.y(), pz = pk.z();
-    double* d2 = d2_.data();
-    for (std::size_t q = 0; q < m; ++q) {  // vectorisable
-      const double dx = xs[q] - px, dy = ys[q] - py, dz = zs[q] - pz;
-      d2[q] = dx * dx + dy * dy + dz * dz;
-    }
-    double* e = exps ? exps->data() + row : nullptr;
-    for (std::size_t q = 0; q < m; ++q) {
-      double eq = -1.0;
-      if (d2[q] < cutoff_sq) {
-        eq = std::exp(-std::sqrt(d2[q]) / d0);
-        l += w * eq;
-      }
-      if (e) e[q] = eq;
-    }
-    j += h * DiscountWeight(g, k + 1) * l;
+    j += h * DiscountWeight(g, k + 1) * l_[k + 1];
   }
   return j;
 }
@@ -144,16 +171,49 @@ double NewtonBestResponse::Cost(const DroneState& x0, const DesiredVelocity& des
   Resize(static_cast<int>(u.size()));
   Gather(opponents);
   Rollout(x0, u, &p_trial_, &v_trial_);
-  return CostOf(u, p_trial_, v_trial_, nullptr, desired, nullptr);
+  return CostOf(u, p_trial_, v_trial_, nullptr, desired, nullptr, nullptr);
 }
 
-void NewtonBestResponse::StateDerivatives(int k, const DesiredVelocity& desired, bool coupled,
+void NewtonBestResponse::StateDerivatives(const DesiredVelocity& desired, bool coupled,
                                           const double* exps) {
   const GameParams& g = cost_.game();
-  const Vec3& p = p_[k];
   const double w = g.proximity_weight();
   const double d0 = g.d0_m;
   const double cutoff_sq = cost_.cutoff_m() * cost_.cutoff_m();
+  for (int k = 1; k <= steps_; ++k) {
+    lp_[k].setZero();
+    hpp_exact_[k].setZero();  // exact position Hessian
+    hpp_gn_[k].setZero();     // its positive semi-definite (radial) part
+    tangential_[k] = 0.0;     // sum of the exact Hessian's -c (I - n n^T) terms
+  }
+  for (const Window& win : windows_) {
+    const double* ew = exps ? exps + win.at : nullptr;  // ew[k - lo]: instant k
+    for (int k = win.lo; k <= win.hi; ++k) {
+      // exps (the iterate's, from CostOf): -1 where the pair is beyond the cutoff.
+      if (ew && ew[k - win.lo] < 0.0) continue;
+      const Vec3& p = p_[k];
+      const Vec3 rel(win.p[k].x() - p.x(), win.p[k].y() - p.y(), win.p[k].z() - p.z());  // i to j
+      const double d2 = rel.squaredNorm();
+      if (!(d2 < cutoff_sq && d2 > 0.0)) continue;
+      const double d = std::sqrt(d2);
+      const double e = w * (ew ? ew[k - win.lo] : std::exp(-d / d0));
+      const Vec3 n = rel / d;
+      // f = w e^{-d/d0}: grad_p f = (e/d0) n; Hess_p f = (e/d0^2) n n^T - (e/(d0 d)) (I - n n^T).
+      lp_[k] += (e / d0) * n;
+      const double radial = e / (d0 * d0);
+      const double tang = e / (d0 * d);
+      const Eigen::Matrix3d nn = n * n.transpose();
+      hpp_gn_[k] += radial * nn;
+      hpp_exact_[k] += (radial + tang) * nn;
+      tangential_[k] += tang;
+    }
+  }
+  for (int k = 1; k <= steps_; ++k) StateTerms(k, desired, coupled);
+}
+
+void NewtonBestResponse::StateTerms(int k, const DesiredVelocity& desired, bool coupled) {
+  const GameParams& g = cost_.game();
+  const Vec3& p = p_[k];
   // Stray: alpha/2 |v0 - v|^2 with v0 given (frozen in vd_): d/dv = -alpha (v0 - v), Hessian
   // alpha I. With `coupled`, the step also sees how v0(r) turns with the position: the
   // linearisation of -alpha (v0(r) - v) in r is -alpha D, D = dv0/dr (hvp_; zero otherwise).
@@ -171,31 +231,10 @@ void NewtonBestResponse::StateDerivatives(int k, const DesiredVelocity& desired,
     }
     hvp_[k] = -g.alpha * jd;
   }
-  Vec3 gp = Vec3::Zero();
-  Eigen::Matrix3d he = Eigen::Matrix3d::Zero();  // exact position Hessian
-  Eigen::Matrix3d hg = Eigen::Matrix3d::Zero();  // its positive semi-definite (radial) part
-  double tangential = 0.0;                       // sum of the exact Hessian's -c (I - n n^T) terms
-  const std::size_t m = m_;
-  const std::size_t row = static_cast<std::size_t>(k) * m;
-  for (std::size_t q = 0; q < m; ++q) {
-    // exps (the iterate's, from CostOf): -1 where the pair is beyond the cutoff.
-    if (exps && exps[row + q] < 0.0) continue;
-    const Vec3 rel(ox_[row + q] - p.x(), oy_[row + q] - p.y(), oz_[row + q] - p.z());  // i to j
-    const double d2 = rel.squaredNorm();
-    if (!(d2 < cutoff_sq && d2 > 0.0)) continue;
-    const double d = std::sqrt(d2);
-    const double e = w * (exps ? exps[row + q] : std::exp(-d / d0));
-    const Vec3 n = rel / d;
-    // f = w e^{-d/d0}: grad_p f = (e/d0) n; Hess_p f = (e/d0^2) n n^T - (e/(d0 d)) (I - n n^T).
-    gp += (e / d0) * n;
-    const double radial = e / (d0 * d0);
-    const double tang = e / (d0 * d);
-    const Eigen::Matrix3d nn = n * n.transpose();
-    hg += radial * nn;
-    he += (radial + tang) * nn;
-    tangential += tang;
-  }
-  he.diagonal().array() -= tangential;
+  Vec3& gp = lp_[k];
+  Eigen::Matrix3d& he = hpp_exact_[k];
+  Eigen::Matrix3d& hg = hpp_gn_[k];
+  he.diagonal().array() -= tangential_[k];
   const double b1 = g.beta1, d1 = g.d1_m, ocut = cost_.obstacle_cutoff_m();
   const Obstacles& obs = cost_.obstacles();
   // Potential phi(d) = e^{-d/d1} outside, 1 - d/d1 inside (cost.cc): phi' and phi''.
@@ -227,9 +266,6 @@ void NewtonBestResponse::StateDerivatives(int k, const DesiredVelocity& desired,
       he += (b1 * slope(d) / rho) * t;
     }
   }
-  lp_[k] = gp;
-  hpp_exact_[k] = he;
-  hpp_gn_[k] = hg;
 }
 
 bool NewtonBestResponse::NewtonDirection(bool exact_hessian, bool coupled) {
@@ -336,7 +372,7 @@ NewtonResult NewtonBestResponse::Solve(const DroneState& x0, const DesiredVeloci
   const bool target = desired.mode == DesiredVelocity::Mode::kTarget;
   const bool refreeze = options.refreeze && target;
   Gather(opponents);
-  r.cost_start = CostOf(*u, p_, v_, &vd0_, desired, &exps_);
+  r.cost_start = CostOf(*u, p_, v_, &vd0_, desired, &exps_, &exps_layout_);
   if (refreeze) u_start_ = *u;
   if (!std::isfinite(r.cost_start)) {
     r.finite = false;
@@ -347,13 +383,19 @@ NewtonResult NewtonBestResponse::Solve(const DroneState& x0, const DesiredVeloci
       if (refreeze && it > 0) {
         for (int k = 1; k <= steps_; ++k) vd_[k] = desired.At(p_[k], g.v0_mps, g.arrival_radius_m);
       }
-      // J_i of the iterate: known from the step that made it unless v0 was re-frozen.
-      if (it == 0 || refreeze) j = CostOf(*u, p_, v_, &vd_, desired, nullptr);
+      // J_i of the iterate: known from the step that made it unless v0 was re-frozen (the
+      // first iterate's is cost_start: vd_ is vd0_ there).
+      if (refreeze && it > 0) j = CostOf(*u, p_, v_, &vd_, desired, nullptr, nullptr);
       if (trace && it == 0) trace->push_back(j);
       // exps_ holds the iterate's proximity exponentials (from the start or the accepted trial).
-      for (int k = 1; k <= steps_; ++k) StateDerivatives(k, desired, refreeze, exps_.data());
-      for (int k = 0; k < steps_; ++k) {
-        model_->Jacobians({p_[k], v_[k]}, (*u)[k], h, &a_[k], &b_[k]);
+      StateDerivatives(desired, refreeze, exps_layout_ == layout_ ? exps_.data() : nullptr);
+      // The double integrator's Jacobians do not depend on the state: taken once per horizon.
+      double beta = 0.0;
+      if (!jacobians_fixed_ || !model_->IsDoubleIntegrator(h, &beta)) {
+        for (int k = 0; k < steps_; ++k) {
+          model_->Jacobians({p_[k], v_[k]}, (*u)[k], h, &a_[k], &b_[k]);
+        }
+        jacobians_fixed_ = model_->IsDoubleIntegrator(h, &beta);
       }
       // Gradient by the adjoint sweep: lambda_K = c_K dl/dx_K, lambda_k = c_k dl/dx_k + A^T lambda_{k+1}.
       {
@@ -429,12 +471,13 @@ NewtonResult NewtonBestResponse::Solve(const DroneState& x0, const DesiredVeloci
           }
           Rollout(x0, u_trial_, &p_trial_, &v_trial_);
           const double jt =
-              CostOf(u_trial_, p_trial_, v_trial_, &vd_, desired, &exps_trial_);
+              CostOf(u_trial_, p_trial_, v_trial_, &vd_, desired, &exps_trial_, &exps_trial_layout_);
           if (std::isfinite(jt) && jt < j && jt <= j + kArmijo * std::min(lin, 0.0)) {
             std::swap(*u, u_trial_);
             std::swap(p_, p_trial_);
             std::swap(v_, v_trial_);
             std::swap(exps_, exps_trial_);
+            std::swap(exps_layout_, exps_trial_layout_);
             j_next = jt;
             if (trace) trace->push_back(jt);
             stepped = true;
@@ -452,14 +495,14 @@ NewtonResult NewtonBestResponse::Solve(const DroneState& x0, const DesiredVeloci
         break;
       }
     }
-    r.cost_end = refreeze ? CostOf(*u, p_, v_, &vd0_, desired, nullptr) : j;
+    r.cost_end = refreeze ? CostOf(*u, p_, v_, &vd0_, desired, nullptr, nullptr) : j;
     if (!r.estimated) r.decrease = std::max(0.0, r.cost_start - r.cost_end);
     if (refreeze) {
       // The same decrease with v0_i frozen at the end's positions (the start's may hide a move).
       for (int k = 1; k <= steps_; ++k) vd_[k] = desired.At(p_[k], g.v0_mps, g.arrival_radius_m);
-      const double end = CostOf(*u, p_, v_, &vd_, desired, nullptr);
+      const double end = CostOf(*u, p_, v_, &vd_, desired, nullptr, nullptr);
       Rollout(x0, u_start_, &p_trial_, &v_trial_);
-      const double start = CostOf(u_start_, p_trial_, v_trial_, &vd_, desired, nullptr);
+      const double start = CostOf(u_start_, p_trial_, v_trial_, &vd_, desired, nullptr, nullptr);
       if (std::isfinite(start) && std::isfinite(end)) r.decrease = std::max(r.decrease, start - end);
     }
   }

@@ -96,17 +96,28 @@ class NewtonBestResponse {
   /// Rolls u out from x0 into (p, v).
   void Rollout(const DroneState& x0, const std::vector<Vec3>& u, std::vector<Vec3>* p,
                std::vector<Vec3>* v) const;
-  /// The opponents' predictions into ox_, oy_, oz_ (checked to cover the horizon grid).
+  /// Takes the opponents' predictions (checked to cover the horizon grid); their windows are
+  /// built at the next CostOf.
   void Gather(std::span<const OpponentView> opponents);
+  /// Whether the windows hold every pair within the cutoff of plan p: p is within kWindowSlack
+  /// of the plan they were built against at every instant.
+  bool Covers(const std::vector<Vec3>& p) const;
+  /// Each opponent's window against plan p: the instants from the first to the last at which
+  /// it comes within the cutoff plus the slack (opponents that never do are left out).
+  void BuildWindows(const std::vector<Vec3>& p);
   /// J_i of the rolled-out controls u (positions p, velocities v) against the gathered
   /// opponents, with the desired velocities `frozen` (per state index), or (null) evaluated at p;
-  /// *exps (when given) receives each proximity term's e^{-d/d0} (-1 beyond the cutoff).
+  /// *exps (when given) receives each windowed pair's e^{-d/d0} (-1 beyond the cutoff) and
+  /// *layout the windows' layout they belong to.
   double CostOf(const std::vector<Vec3>& u, const std::vector<Vec3>& p, const std::vector<Vec3>& v,
                 const std::vector<Vec3>* frozen, const DesiredVelocity& desired,
-                std::vector<double>* exps);
-  /// State cost derivatives at grid index k: dl/dp, dl/dv, the position Hessian (exact, or only
-  /// its positive semi-definite Gauss-Newton part) and the position-velocity block.
-  void StateDerivatives(int k, const DesiredVelocity& desired, bool coupled, const double* exps);
+                std::vector<double>* exps, int* layout);
+  /// State cost derivatives at every grid index 1..K: dl/dp, dl/dv, the position Hessian (exact,
+  /// and its positive semi-definite Gauss-Newton part) and the position-velocity block. `exps`:
+  /// the iterate's from CostOf in the current layout, or null (then computed here).
+  void StateDerivatives(const DesiredVelocity& desired, bool coupled, const double* exps);
+  /// StateDerivatives' own terms at grid index k (stray, obstacles), after the pairs'.
+  void StateTerms(int k, const DesiredVelocity& desired, bool coupled);
   /// The Riccati recursion for the step (ff_, gain_); false if a Q_uu is not positive definite
   /// (uncoupled) or singular (coupled).
   bool NewtonDirection(bool exact_hessian, bool coupled);
@@ -121,11 +132,27 @@ class NewtonBestResponse {
   std::vector<Vec3> vd_, vd0_;
   // The starting controls (a towards-target v0_i: for the decrease at the end's v0_i).
   std::vector<Vec3> u_start_;
-  // e^{-d/d0} of each proximity term at the iterate and at the trial, state index x opponent.
+  // The opponents' windows: only pairs inside them can come within the cutoff of any plan the
+  // windows cover. Per opponent its prediction, its instants lo..hi and where its e^{-d/d0}
+  // start in the exps arrays; every pair of an instant is visited in opponent order, so the sums
+  // are those of a loop over all opponents at each instant.
+  struct Window {
+    const Vec3* p;
+    int lo, hi;
+    std::size_t at;
+  };
+  std::vector<Window> windows_;
+  std::vector<const Vec3*> opponents_;
+  std::vector<Vec3> window_ref_;  // the plan the windows were built against
+  std::size_t pairs_ = 0;         // instants in all windows
+  int layout_ = 0;                // counts the window builds; -1: none for these opponents
+  bool built_ = false;
+  // e^{-d/d0} of each windowed pair at the iterate and at the trial, and their layouts.
   std::vector<double> exps_, exps_trial_;
-  // The opponents' positions, [state index][opponent], and a row of squared distances.
-  std::vector<double> ox_, oy_, oz_, d2_;
-  std::size_t m_ = 0;
+  int exps_layout_ = -1, exps_trial_layout_ = -1;
+  // Per state index: the running cost's own terms, then with the proximity terms (CostOf), and
+  // the sum of the exact Hessian's tangential terms (StateDerivatives).
+  std::vector<double> l_, tangential_;
   // Per state index 1..K: gradient (lp_, lv_), position Hessians (exact and Gauss-Newton), the
   // coupling of the velocity gradient to the position (the velocity block is alpha I).
   std::vector<Vec3> lp_, lv_;
@@ -136,6 +163,7 @@ class NewtonBestResponse {
   std::vector<Vec3> ff_;
   std::vector<Mat6> a_;
   std::vector<Mat63> b_;
+  bool jacobians_fixed_ = false;  // a_, b_ hold the double integrator's (state-independent)
   const std::vector<Vec3>* u_ = nullptr;
 };
 

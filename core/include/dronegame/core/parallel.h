@@ -1,8 +1,11 @@
 #pragma once
 // A fixed pool of worker threads running one index range at a time. Each index is processed by
-// exactly one thread and the caller combines per-index results in index order, so results do not
-// depend on the thread count (determinism, ../shared/STYLE.md 11).
+// exactly one thread (whichever is free takes the next) and the caller combines per-index
+// results in index order, so results do not depend on the thread count (determinism,
+// ../shared/STYLE.md 11). Between ranges the threads poll for a few tens of microseconds before
+// they sleep: a negotiation runs dozens of short ranges per control period.
 
+#include <atomic>
 #include <condition_variable>
 #include <functional>
 #include <mutex>
@@ -24,15 +27,16 @@ class ParallelFor {
   int threads() const { return static_cast<int>(workers_.size()) + 1; }
 
  private:
-  void Work(int worker);
+  void Work();
 
   std::vector<std::thread> workers_;
   std::mutex mu_;
   std::condition_variable start_, done_;
   const std::function<void(int)>* fn_ = nullptr;
   int n_ = 0;
-  long generation_ = 0;
-  int pending_ = 0;
+  std::atomic<long> generation_{0};  // a new range (or quit): changed under mu_
+  std::atomic<int> pending_{0};      // workers not done with the range
+  std::atomic<int> next_{0};  // the next index to take
   bool quit_ = false;
 };
 

@@ -196,7 +196,7 @@ SweepInputs Negotiation::Inputs() {
       live_[i] = unseen_ && *unseen_ ? (*unseen_)(i) : nullptr;
     }
   }
-  return SweepInputs{live_, &plays_, views_, margin_};
+  return SweepInputs{live_, &plays_, views_, margin_, pool_->parallel()};
 }
 
 void Negotiation::Play(std::span<const int> members,

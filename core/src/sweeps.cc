@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <functional>
 #include <limits>
 
 #include "dronegame/core/error.h"
@@ -29,6 +30,15 @@ int ColourGraph(const std::vector<std::vector<int>>& neighbours, const std::vect
 }
 
 namespace {
+/// fn(q) for q in [0, n): on the pool's threads if there is one.
+void ForEach(ParallelFor* parallel, int n, const std::function<void(int)>& fn) {
+  if (parallel) {
+    parallel->Run(n, fn);
+  } else {
+    for (int q = 0; q < n; ++q) fn(q);
+  }
+}
+
 /// Whether two predictions come within `reach` at the same grid instant.
 bool WithinReach(const std::vector<Vec3>& a, const std::vector<Vec3>& b, double reach) {
   const double r2 = reach * reach;
@@ -78,6 +88,7 @@ void NeighbourIndex::Query(int i, const std::vector<Vec3>& p, std::vector<int>* 
   if (p.empty()) return;
   const Box b = BoundingBox(p);
   if (!b.lo.allFinite() || !b.hi.allFinite()) return;
+  thread_local std::vector<int> scratch_;  // each thread's own: queries may run at once
   const Eigen::Array3d lo_c = ((b.lo.array() - reach_) / cell_).floor();
   const Eigen::Array3d hi_c = ((b.hi.array() + reach_) / cell_).floor();
   scratch_.assign(oversize_.begin(), oversize_.end());
@@ -110,32 +121,36 @@ void MemberNeighbours(const SweepInputs& in, std::span<const int> members,
   out->resize(n);
   for (auto& l : *out) l.clear();
   const double reach = kNeighbourReach * in.margin;
+  const int count = static_cast<int>(members.size());
   std::vector<int> exact;  // members whose candidates may have missed someone
   if (!in.views && candidates) {
     for (int i : members) {
-      if (candidates->moved[i] + candidates->most_moved >= candidates->slack) {
-        exact.push_back(i);
-        continue;
-      }
+      if (candidates->moved[i] + candidates->most_moved >= candidates->slack) exact.push_back(i);
+    }
+    ForEach(in.parallel, count, [&](int q) {
+      const int i = members[q];
+      if (candidates->moved[i] + candidates->most_moved >= candidates->slack) return;
       const std::vector<Vec3>& own = *in.live[i];
       for (int j : candidates->lists[i]) {
         if (in.live[j] && WithinReach(own, *in.live[j], reach)) (*out)[i].push_back({j, in.live[j]});
       }
-    }
+    });
     if (exact.empty()) return;
     members = exact;
   }
   if (!in.views) {
     NeighbourIndex index;
     index.Build(in.live, reach);
-    std::vector<int> ids;
-    for (int i : members) {
+    ForEach(in.parallel, static_cast<int>(members.size()), [&](int q) {
+      const int i = members[q];
+      thread_local std::vector<int> ids;
       index.Query(i, *in.live[i], &ids);
       for (int j : ids) (*out)[i].push_back({j, in.live[j]});
-    }
+    });
     return;
   }
-  for (int i : members) {
+  ForEach(in.parallel, count, [&](int q) {
+    const int i = members[q];
     const std::vector<Vec3>& own = *in.live[i];
     const Box box = BoundingBox(own);
     for (const LinkView& v : (*in.views)[i]) {
@@ -146,7 +161,7 @@ void MemberNeighbours(const SweepInputs& in, std::span<const int> members,
         (*out)[i].push_back({v.id, p});
       }
     }
-  }
+  });
 }
 
 void GapChecks(const SweepRecord* record, const std::vector<std::vector<OpponentView>>& lists,
@@ -220,19 +235,19 @@ SolveSummary RunSweeps(const SolverOptions& options, int max_sweeps, const Sweep
         candidates.slack = (kCandidateReach - kNeighbourReach) * in.margin;
         start.resize(n);
         graph.resize(n);
-        for (int i = 0; i < n; ++i) {
+        ForEach(in.parallel, n, [&](int i) {
           candidates.lists[i].clear();
           graph[i].clear();
-          if (!in.live[i]) continue;
+          if (!in.live[i]) return;
           start[i] = *in.live[i];
           index.Query(i, *in.live[i], &candidates.lists[i]);
-          if (!plays[i]) continue;
+          if (!plays[i]) return;
           for (int j : candidates.lists[i]) {
             if (plays[j] && WithinReach(*in.live[i], *in.live[j], kNeighbourReach * in.margin)) {
               graph[i].push_back(j);
             }
           }
-        }
+        });
       }
       s.colours = ColourGraph(graph, plays, &colour);
       classes.assign(s.colours, {});
@@ -241,7 +256,7 @@ SolveSummary RunSweeps(const SolverOptions& options, int max_sweeps, const Sweep
       }
     }
     const SweepInputs from{jacobi ? std::span<const std::vector<Vec3>* const>(snapshot_live) : in.live,
-                           in.plays, in.views, in.margin};
+                           in.plays, in.views, in.margin, in.parallel};
     double largest = 0.0;
     bool finite = true;
     for (const std::vector<int>& members : classes) {

@@ -203,6 +203,9 @@ class PlannerPool {
   virtual const Commitment& commitment(int i) const = 0;
   virtual const std::vector<Vec3>& prediction(int i) const = 0;
   virtual std::vector<PoolLoss> TakeLosses() = 0;
+  /// Threads the negotiation may use for its own work between rounds (neighbour lists); null:
+  /// none (the planners run elsewhere, or the caller's thread is all there is).
+  virtual ParallelFor* parallel() { return nullptr; }
   /// Who runs drone i's planner (a DDS participant name; empty in this process).
   virtual std::string participant(int i) const {
     (void)i;
@@ -227,6 +230,7 @@ class InMemoryPool final : public PlannerPool {
   const Commitment& commitment(int i) const override { return commitments_[i]; }
   const std::vector<Vec3>& prediction(int i) const override { return predictions_[i]; }
   std::vector<PoolLoss> TakeLosses() override { return {}; }
+  ParallelFor* parallel() override { return pool_.get(); }
   PlannerHost& host() { return host_; }
   const PlannerHost& host() const { return host_; }
 

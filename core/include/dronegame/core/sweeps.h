@@ -23,6 +23,7 @@
 
 #include "dronegame/core/comm.h"
 #include "dronegame/core/cost.h"
+#include "dronegame/core/parallel.h"
 #include "dronegame/core/solver.h"
 #include "dronegame/core/types.h"
 
@@ -55,6 +56,9 @@ struct SweepInputs {
   const LinkViews* views = nullptr;
   /// Culling margin (the proximity cutoff) [m].
   double margin = 0.0;
+  /// Spreads the neighbour queries over its threads (each drone's list is its own, so the
+  /// lists do not depend on it); null: the caller's thread.
+  ParallelFor* parallel = nullptr;
 };
 
 /// Greedy colouring in id order of the graph `neighbours` (ids ascending, symmetric): colour[i]
@@ -77,6 +81,7 @@ class NeighbourIndex {
   /// Indexes the predictions `live` (nullptr: not indexed) for reach `reach` [m].
   void Build(std::span<const std::vector<Vec3>* const> live, double reach);
   /// Ids j != i of indexed predictions within reach of `p` at some grid instant, ascending.
+  /// Safe to call from several threads at once.
   void Query(int i, const std::vector<Vec3>& p, std::vector<int>* out) const;
 
  private:
@@ -86,7 +91,6 @@ class NeighbourIndex {
   std::vector<Box> boxes_;
   std::vector<std::pair<long long, int>> cells_;  // (cell key, drone), sorted
   std::vector<int> oversize_;                       // boxes too large or far for the grid
-  mutable std::vector<int> scratch_;
 };
 
 /// A sweep's candidates: every seen prediction within kCandidateReach times the cutoff of drone

@@ -278,8 +278,10 @@ SolveSummary Negotiation::Run(Schedule* schedule, int step, std::span<const Dron
     for (int i = 0; i < n_; ++i) {
       if (plays_[i]) members_.push_back(i);
     }
-    MemberNeighbours(Inputs(), members_, &lists_);
-    GapChecks(schedule->KeepsRecord() ? &record : nullptr, lists_, plays_, &check_);
+    const bool kept = schedule->KeepsRecord();
+    MemberNeighbours(Inputs(), members_, &lists_,
+                     kept && record.has_candidates ? &record.candidates : nullptr);
+    GapChecks(kept ? &record : nullptr, lists_, plays_, &check_);
   }
   pool_->Stop({joint_failed, &check_, &lists_});
   Absorb();

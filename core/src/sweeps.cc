@@ -193,7 +193,6 @@ SolveSummary RunSweeps(const SolverOptions& options, int max_sweeps, const Sweep
   std::vector<int> iterations(n, 0);
   std::vector<Termination> last(n, Termination::kConverged);
   std::vector<std::vector<int>> graph;
-  Candidates candidates;
   std::vector<std::vector<Vec3>> start;
   std::vector<int> colour;
   std::vector<std::vector<int>> classes;
@@ -205,6 +204,8 @@ SolveSummary RunSweeps(const SolverOptions& options, int max_sweeps, const Sweep
   rec.changed_at.assign(n, 0);
   rec.converged.assign(n, 0);
   rec.played_with.assign(n, {});
+  rec.has_candidates = false;
+  Candidates& candidates = rec.candidates;
   std::vector<std::vector<Vec3>> before, snapshot;
   std::vector<const std::vector<Vec3>*> snapshot_live;
   int order = 0;
@@ -224,7 +225,9 @@ SolveSummary RunSweeps(const SolverOptions& options, int max_sweeps, const Sweep
         }
       }
       s.colours = 1;
+      rec.has_candidates = false;
     } else {
+      rec.has_candidates = true;
       // Candidates from the sweep's start (every seen drone), the colouring's graph among them.
       {
         NeighbourIndex index;

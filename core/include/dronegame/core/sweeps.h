@@ -121,6 +121,10 @@ struct SweepRecord {
   std::vector<char> converged;
   /// The neighbours (ids ascending) each drone's last best response played against.
   std::vector<std::vector<int>> played_with;
+  /// The last sweep's candidates, kept up to date to its end (a Gauss-Seidel sweep only): the
+  /// Nash gap's neighbour lists are taken from them.
+  Candidates candidates;
+  bool has_candidates = false;
 };
 
 /// Which drones' Nash gaps need computing against the final neighbour lists: those whose last

@@ -65,9 +65,14 @@ class TrajectoriesCsv final : public CsvSink {
     for (std::size_t i = 0; i < v.states.size(); ++i) {
       const DroneState& x = v.states[i];
       const Vec3& a = v.accel[i];
-      csv_.Row("%.10g,%zu,%d,%.12g,%.12g,%.12g,%.12g,%.12g,%.12g,%.12g,%.12g,%.12g", v.t_s, i,
-               group(i), x.p_world.x(), x.p_world.y(), x.p_world.z(), x.v_world.x(),
-               x.v_world.y(), x.v_world.z(), a.x(), a.y(), a.z());
+      csv_.Num(v.t_s, 10);
+      csv_.Int(static_cast<long long>(i));
+      csv_.Int(group(i));
+      for (const double c : {x.p_world.x(), x.p_world.y(), x.p_world.z(), x.v_world.x(),
+                             x.v_world.y(), x.v_world.z(), a.x(), a.y(), a.z()}) {
+        csv_.Num(c, 12);
+      }
+      csv_.EndRow();
     }
     csv_.Commit();
   }
@@ -303,8 +308,14 @@ void PlansCsv::Write(int step, double t_s, std::span<const std::vector<Vec3>* co
     if (!plans[i]) continue;
     const std::vector<Vec3>& p = *plans[i];
     for (std::size_t k = 0; k < p.size(); ++k) {
-      csv_->Row("%.10g,%zu,%d,%zu,%.10g,%.10g,%.10g,%.10g", t_s, i, groups_[i], k,
-                t_s + static_cast<double>(k) * step_s_, p[k].x(), p[k].y(), p[k].z());
+      csv_->Num(t_s, 10);
+      csv_->Int(static_cast<long long>(i));
+      csv_->Int(groups_[i]);
+      csv_->Int(static_cast<long long>(k));
+      for (const double c : {t_s + static_cast<double>(k) * step_s_, p[k].x(), p[k].y(), p[k].z()}) {
+        csv_->Num(c, 10);
+      }
+      csv_->EndRow();
     }
   }
   csv_->Commit();

@@ -4,6 +4,7 @@
 #include <unistd.h>
 
 #include <cerrno>
+#include <charconv>
 #include <chrono>
 #include <cmath>
 #include <cstdarg>
@@ -94,6 +95,31 @@ void CsvFile::Row(const char* format, ...) {
   DG_CHECK(len >= 0 && len < static_cast<int>(sizeof buf), "CSV row too long");
   buffer_.append(buf, static_cast<std::size_t>(len));
   buffer_ += '\n';
+}
+
+void CsvFile::Num(double v, int precision) {
+  if (fd_ < 0) return;
+  if (row_started_) buffer_ += ',';
+  row_started_ = true;
+  char buf[64];
+  const auto r = std::to_chars(buf, buf + sizeof buf, v, std::chars_format::general, precision);
+  DG_CHECK(r.ec == std::errc(), "CSV number does not fit");
+  buffer_.append(buf, r.ptr);
+}
+
+void CsvFile::Int(long long v) {
+  if (fd_ < 0) return;
+  if (row_started_) buffer_ += ',';
+  row_started_ = true;
+  char buf[24];
+  const auto r = std::to_chars(buf, buf + sizeof buf, v);
+  buffer_.append(buf, r.ptr);
+}
+
+void CsvFile::EndRow() {
+  if (fd_ < 0) return;
+  buffer_ += '\n';
+  row_started_ = false;
 }
 
 void CsvFile::Commit() {

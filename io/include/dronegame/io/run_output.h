@@ -35,6 +35,11 @@ class CsvFile {
   bool is_open() const { return fd_ >= 0; }
   /// Appends one row (printf format, no newline) to the buffer.
   [[gnu::format(printf, 2, 3)]] void Row(const char* format, ...);
+  /// The same row field by field, for the large files (trajectories, plans): Num(v, n) is
+  /// printf's %.ng (std::to_chars, several times faster), Int(v) its %d; EndRow() ends it.
+  void Num(double v, int precision);
+  void Int(long long v);
+  void EndRow();
   void Commit();
   void Close();
 
@@ -42,6 +47,7 @@ class CsvFile {
   int fd_ = -1;
   std::string path_;
   std::string buffer_;
+  bool row_started_ = false;  // a field of the current row is written (Num, Int)
 };
 
 /// The run's metrics accumulator: the config's monitor options, and every drone's free flight

@@ -1,0 +1,58 @@
+// CsvFile's field-by-field rows are printf's: Num(v, n) is %.ng, Int(v) is %d.
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <limits>
+#include <random>
+#include <sstream>
+#include <string>
+
+#include "dronegame/io/run_output.h"
+
+namespace dronegame {
+namespace {
+
+std::string Slurp(const std::string& path) {
+  std::ifstream in(path);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+TEST(CsvFile, FieldsAreFormattedAsPrintfWould) {
+  const std::string path = ::testing::TempDir() + "/csv_test_" + std::to_string(::getpid()) + ".csv";
+  std::vector<double> values = {0.0, -0.0, 1.0, -1.5, 0.1, 1e-300, 5e-324, 1e300, 123456789012.0,
+                                 0.30000000000000004, std::numeric_limits<double>::infinity(),
+                                 -std::numeric_limits<double>::infinity(),
+                                 std::numeric_limits<double>::quiet_NaN(), 40.0, 39.900000000000006};
+  std::mt19937_64 rng(7);
+  std::uniform_real_distribution<double> mantissa(-1.0, 1.0);
+  std::uniform_int_distribution<int> exponent(-20, 20);
+  for (int q = 0; q < 2000; ++q) values.push_back(std::ldexp(mantissa(rng), exponent(rng)));
+  std::string want = "h\n";
+  {
+    CsvFile csv;
+    csv.Open(path, "h");
+    for (double v : values) {
+      for (int precision : {6, 10, 12, 17}) {
+        char buf[128];
+        std::snprintf(buf, sizeof buf, "%d,%.*g,%d\n", precision, precision, v, -precision);
+        want += buf;
+        csv.Int(precision);
+        csv.Num(v, precision);
+        csv.Int(-precision);
+        csv.EndRow();
+      }
+    }
+    csv.Commit();
+    csv.Close();
+  }
+  EXPECT_EQ(Slurp(path), want);
+  std::remove(path.c_str());
+}
+
+}  // namespace
+}  // namespace dronegame

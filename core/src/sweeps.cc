@@ -131,8 +131,15 @@ void MemberNeighbours(const SweepInputs& in, std::span<const int> members,
       const int i = members[q];
       if (candidates->moved[i] + candidates->most_moved >= candidates->slack) return;
       const std::vector<Vec3>& own = *in.live[i];
-      for (int j : candidates->lists[i]) {
-        if (in.live[j] && WithinReach(own, *in.live[j], reach)) (*out)[i].push_back({j, in.live[j]});
+      const std::vector<int>& list = candidates->lists[i];
+      const std::vector<char>& near = candidates->near[i];
+      for (std::size_t c = 0; c < list.size(); ++c) {
+        const int j = list[c];
+        if (!in.live[j]) continue;
+        const bool within = candidates->changed[i] || candidates->changed[j]
+                                ? WithinReach(own, *in.live[j], reach)
+                                : near[c] != 0;
+        if (within) (*out)[i].push_back({j, in.live[j]});
       }
     });
     if (exact.empty()) return;
@@ -236,19 +243,22 @@ SolveSummary RunSweeps(const SolverOptions& options, int max_sweeps, const Sweep
         candidates.moved.assign(n, 0.0);
         candidates.most_moved = 0.0;
         candidates.slack = (kCandidateReach - kNeighbourReach) * in.margin;
+        candidates.near.resize(n);
+        candidates.changed.assign(n, 0);
         start.resize(n);
         graph.resize(n);
         ForEach(in.parallel, n, [&](int i) {
-          candidates.lists[i].clear();
+          std::vector<int>& list = candidates.lists[i];
+          std::vector<char>& near = candidates.near[i];
+          list.clear();
+          near.clear();
           graph[i].clear();
           if (!in.live[i]) return;
           start[i] = *in.live[i];
-          index.Query(i, *in.live[i], &candidates.lists[i]);
-          if (!plays[i]) return;
-          for (int j : candidates.lists[i]) {
-            if (plays[j] && WithinReach(*in.live[i], *in.live[j], kNeighbourReach * in.margin)) {
-              graph[i].push_back(j);
-            }
+          index.Query(i, *in.live[i], &list);
+          for (int j : list) {
+            near.push_back(WithinReach(*in.live[i], *in.live[j], kNeighbourReach * in.margin));
+            if (near.back() && plays[i] && plays[j]) graph[i].push_back(j);
           }
         });
       }
@@ -289,6 +299,7 @@ SolveSummary RunSweeps(const SolverOptions& options, int max_sweeps, const Sweep
             }
             if (!(moved == moved)) moved = std::numeric_limits<double>::infinity();  // NaN
             candidates.moved[i] = moved;
+            candidates.changed[i] = 1;
             candidates.most_moved = std::max(candidates.most_moved, moved);
           }
         }

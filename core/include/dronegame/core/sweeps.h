@@ -105,6 +105,10 @@ struct Candidates {
   std::vector<double> moved;  ///< per drone [m]
   double most_moved = 0.0;    ///< the largest of moved
   double slack = 0.0;         ///< (kCandidateReach - kNeighbourReach) x cutoff [m]
+  /// near[i][q]: lists[i][q] was within kNeighbourReach of i at the sweep's start; changed[i]:
+  /// i's prediction changed since. A pair neither of which changed needs no new test.
+  std::vector<std::vector<char>> near;
+  std::vector<char> changed;
 };
 
 /// The neighbour lists of the drones `members` only (the other lists are cleared), ids ascending:

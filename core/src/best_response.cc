@@ -131,7 +131,7 @@ double NewtonBestResponse::CostOf(const std::vector<Vec3>& u, const std::vector<
                                   int* layout) {
   const GameParams& g = cost_.game();
   const double h = g.step_s;
-  const double w = g.proximity_weight(), d0 = g.d0_m;
+  const double w = g.proximity_weight(), inv_d0 = 1.0 / g.d0_m;
   const double cutoff_sq = cost_.cutoff_m() * cost_.cutoff_m();
   if (!Covers(p)) BuildWindows(p);
   for (int k = 1; k <= steps_; ++k) {
@@ -151,7 +151,7 @@ double NewtonBestResponse::CostOf(const std::vector<Vec3>& u, const std::vector<
       const double d2 = dx * dx + dy * dy + dz * dz;
       double eq = -1.0;
       if (d2 < cutoff_sq) {
-        eq = std::exp(-std::sqrt(d2) / d0);
+        eq = std::exp(-std::sqrt(d2) * inv_d0);
         l_[k] += w * eq;
       }
       if (e) e[k - win.lo] = eq;
@@ -178,7 +178,7 @@ void NewtonBestResponse::StateDerivatives(const DesiredVelocity& desired, bool c
                                           const double* exps) {
   const GameParams& g = cost_.game();
   const double w = g.proximity_weight();
-  const double d0 = g.d0_m;
+  const double inv_d0 = 1.0 / g.d0_m;
   const double cutoff_sq = cost_.cutoff_m() * cost_.cutoff_m();
   for (int k = 1; k <= steps_; ++k) {
     lp_[k].setZero();
@@ -186,25 +186,43 @@ void NewtonBestResponse::StateDerivatives(const DesiredVelocity& desired, bool c
     hpp_gn_[k].setZero();     // its positive semi-definite (radial) part
     tangential_[k] = 0.0;     // sum of the exact Hessian's -c (I - n n^T) terms
   }
+  // Per pair f = w e^{-d/d0}: grad_p f = (e/d0) n; Hess_p f = (e/d0^2) n n^T - (e/(d0 d)) (I - n n^T)
+  // with n the unit vector from i to j. The Hessians are symmetric: their lower triangles are
+  // summed here (StateTerms completes them), in multiplications by reciprocals (the divisions'
+  // latency was the kernel's cost).
   for (const Window& win : windows_) {
     const double* ew = exps ? exps + win.at : nullptr;  // ew[k - lo]: instant k
     for (int k = win.lo; k <= win.hi; ++k) {
       // exps (the iterate's, from CostOf): -1 where the pair is beyond the cutoff.
       if (ew && ew[k - win.lo] < 0.0) continue;
       const Vec3& p = p_[k];
-      const Vec3 rel(win.p[k].x() - p.x(), win.p[k].y() - p.y(), win.p[k].z() - p.z());  // i to j
-      const double d2 = rel.squaredNorm();
+      const double rx = win.p[k].x() - p.x(), ry = win.p[k].y() - p.y(), rz = win.p[k].z() - p.z();
+      const double d2 = rx * rx + ry * ry + rz * rz;
       if (!(d2 < cutoff_sq && d2 > 0.0)) continue;
       const double d = std::sqrt(d2);
-      const double e = w * (ew ? ew[k - win.lo] : std::exp(-d / d0));
-      const Vec3 n = rel / d;
-      // f = w e^{-d/d0}: grad_p f = (e/d0) n; Hess_p f = (e/d0^2) n n^T - (e/(d0 d)) (I - n n^T).
-      lp_[k] += (e / d0) * n;
-      const double radial = e / (d0 * d0);
-      const double tang = e / (d0 * d);
-      const Eigen::Matrix3d nn = n * n.transpose();
-      hpp_gn_[k] += radial * nn;
-      hpp_exact_[k] += (radial + tang) * nn;
+      const double inv_d = 1.0 / d;
+      const double e = w * (ew ? ew[k - win.lo] : std::exp(-d * inv_d0));
+      const double nx = rx * inv_d, ny = ry * inv_d, nz = rz * inv_d;
+      const double slope = e * inv_d0;       // e / d0
+      const double radial = slope * inv_d0;  // e / d0^2
+      const double tang = slope * inv_d;     // e / (d0 d)
+      const double both = radial + tang;
+      lp_[k] += Vec3(slope * nx, slope * ny, slope * nz);
+      const double xx = nx * nx, yx = ny * nx, zx = nz * nx, yy = ny * ny, zy = nz * ny, zz = nz * nz;
+      Eigen::Matrix3d& hg = hpp_gn_[k];
+      Eigen::Matrix3d& he = hpp_exact_[k];
+      hg(0, 0) += radial * xx;
+      hg(1, 0) += radial * yx;
+      hg(2, 0) += radial * zx;
+      hg(1, 1) += radial * yy;
+      hg(2, 1) += radial * zy;
+      hg(2, 2) += radial * zz;
+      he(0, 0) += both * xx;
+      he(1, 0) += both * yx;
+      he(2, 0) += both * zx;
+      he(1, 1) += both * yy;
+      he(2, 1) += both * zy;
+      he(2, 2) += both * zz;
       tangential_[k] += tang;
     }
   }
@@ -234,6 +252,12 @@ void NewtonBestResponse::StateTerms(int k, const DesiredVelocity& desired, bool 
   Vec3& gp = lp_[k];
   Eigen::Matrix3d& he = hpp_exact_[k];
   Eigen::Matrix3d& hg = hpp_gn_[k];
+  // The pairs' lower triangles (StateDerivatives), mirrored.
+  for (Eigen::Matrix3d* m : {&he, &hg}) {
+    (*m)(0, 1) = (*m)(1, 0);
+    (*m)(0, 2) = (*m)(2, 0);
+    (*m)(1, 2) = (*m)(2, 1);
+  }
   he.diagonal().array() -= tangential_[k];
   const double b1 = g.beta1, d1 = g.d1_m, ocut = cost_.obstacle_cutoff_m();
   const Obstacles& obs = cost_.obstacles();

@@ -171,6 +171,17 @@ void MemberNeighbours(const SweepInputs& in, std::span<const int> members,
   });
 }
 
+bool AnswersAlready(const SweepRecord& record, int i, std::span<const OpponentView> neighbours) {
+  if (!record.converged[i] || record.played_at[i] == 0) return false;
+  const std::vector<int>& with = record.played_with[i];
+  if (with.size() != neighbours.size()) return false;
+  for (std::size_t q = 0; q < neighbours.size(); ++q) {
+    const int j = neighbours[q].id;
+    if (j != with[q] || record.changed_at[j] >= record.played_at[i]) return false;
+  }
+  return true;
+}
+
 void GapChecks(const SweepRecord* record, const std::vector<std::vector<OpponentView>>& lists,
                const std::vector<bool>& plays, std::vector<char>* check) {
   const int n = static_cast<int>(plays.size());
@@ -214,6 +225,7 @@ SolveSummary RunSweeps(const SolverOptions& options, int max_sweeps, const Sweep
   rec.has_candidates = false;
   Candidates& candidates = rec.candidates;
   std::vector<std::vector<Vec3>> before, snapshot;
+  std::vector<int> playing;
   std::vector<const std::vector<Vec3>*> snapshot_live;
   int order = 0;
   for (int sweep = 0; sweep < max_sweeps; ++sweep) {
@@ -272,9 +284,18 @@ SolveSummary RunSweeps(const SolverOptions& options, int max_sweeps, const Sweep
                            in.plays, in.views, in.margin, in.parallel};
     double largest = 0.0;
     bool finite = true;
-    for (const std::vector<int>& members : classes) {
-      MemberNeighbours(from, members, &neighbours, jacobi ? nullptr : &candidates);
-      for (int i : members) reports[i] = ResponseReport{};
+    for (const std::vector<int>& all : classes) {
+      MemberNeighbours(from, all, &neighbours, jacobi ? nullptr : &candidates);
+      // After the first sweep only the drones whose last best response no longer answers what
+      // they see play again (AnswersAlready); the others would start from a converged plan
+      // against the same predictions.
+      playing.clear();
+      for (int i : all) {
+        reports[i] = ResponseReport{};
+        if (sweep == 0 || !AnswersAlready(rec, i, neighbours[i])) playing.push_back(i);
+      }
+      const std::vector<int>& members = playing;
+      if (members.empty()) continue;
       before.resize(members.size());
       for (std::size_t q = 0; q < members.size(); ++q) before[q] = *in.live[members[q]];
       players->Play(members, neighbours, &reports);

@@ -5,7 +5,8 @@
 //   repeat (at most max_sweeps):
 //     colour the neighbour graph of the current predictions (greedy, in id order);
 //     for each colour class in turn: its drones play best responses against the others' current
-//       predictions (the classes before it this sweep already moved), in parallel;
+//       predictions (the classes before it this sweep already moved), in parallel; after the
+//       first sweep only those whose last answer no longer holds (AnswersAlready);
 //   until no best response of a sweep lowered its drone's J_i by more than kSweepStopRatio times
 //   solver.tolerance;
 //   then every drone's Nash gap against the final predictions.
@@ -130,6 +131,12 @@ struct SweepRecord {
   Candidates candidates;
   bool has_candidates = false;
 };
+
+/// Whether drone i's last best response (converged) answered exactly these neighbours (ids
+/// ascending), none of which changed its prediction after (or with) it: playing again would start
+/// from a converged plan against the same predictions. Sweeps after the first play only the
+/// drones for which this is false.
+bool AnswersAlready(const SweepRecord& record, int i, std::span<const OpponentView> neighbours);
 
 /// Which drones' Nash gaps need computing against the final neighbour lists: those whose last
 /// best response did not converge, whose final list names a drone that response did not play

@@ -88,30 +88,39 @@ void NeighbourIndex::Query(int i, const std::vector<Vec3>& p, std::vector<int>* 
   if (p.empty()) return;
   const Box b = BoundingBox(p);
   if (!b.lo.allFinite() || !b.hi.allFinite()) return;
-  thread_local std::vector<int> scratch_;  // each thread's own: queries may run at once
-  const Eigen::Array3d lo_c = ((b.lo.array() - reach_) / cell_).floor();
-  const Eigen::Array3d hi_c = ((b.hi.array() + reach_) / cell_).floor();
-  scratch_.assign(oversize_.begin(), oversize_.end());
-  if (((hi_c - lo_c) > 64.0).any() || (lo_c.abs() > 1e6).any() || (hi_c.abs() > 1e6).any()) {
-    // A huge query: every indexed prediction is a candidate.
-    for (const auto& c : cells_) scratch_.push_back(c.second);
-  } else {
-  const Eigen::Vector3i lo = lo_c.cast<int>(), hi = hi_c.cast<int>();
-  for (int x = lo.x(); x <= hi.x(); ++x)
-    for (int y = lo.y(); y <= hi.y(); ++y)
-      for (int z = lo.z(); z <= hi.z(); ++z) {
-        const long long key = Key(x, y, z);
-        auto it = std::lower_bound(cells_.begin(), cells_.end(), std::make_pair(key, -1));
-        for (; it != cells_.end() && it->first == key; ++it) scratch_.push_back(it->second);
-      }
+  // Each thread's own marks (queries may run at once): seen[j] == query when j was tested by
+  // this query already (a box covers several cells).
+  thread_local std::vector<unsigned> seen;
+  thread_local unsigned query = 0;
+  if (seen.size() < live_.size()) seen.resize(live_.size(), 0);
+  if (++query == 0) {  // wrapped: forget every mark
+    std::fill(seen.begin(), seen.end(), 0);
+    query = 1;
   }
-  std::sort(scratch_.begin(), scratch_.end());
-  scratch_.erase(std::unique(scratch_.begin(), scratch_.end()), scratch_.end());
-  for (int j : scratch_) {
+  auto consider = [&](int j) {
+    if (seen[j] == query) return;
+    seen[j] = query;
     if (j != i && b.Overlaps(boxes_[j], reach_) && WithinReach(p, *live_[j], reach_)) {
       out->push_back(j);
     }
+  };
+  for (int j : oversize_) consider(j);
+  const Eigen::Array3d lo_c = ((b.lo.array() - reach_) / cell_).floor();
+  const Eigen::Array3d hi_c = ((b.hi.array() + reach_) / cell_).floor();
+  if (((hi_c - lo_c) > 64.0).any() || (lo_c.abs() > 1e6).any() || (hi_c.abs() > 1e6).any()) {
+    // A huge query: every indexed prediction is a candidate.
+    for (const auto& c : cells_) consider(c.second);
+  } else {
+    const Eigen::Vector3i lo = lo_c.cast<int>(), hi = hi_c.cast<int>();
+    for (int x = lo.x(); x <= hi.x(); ++x)
+      for (int y = lo.y(); y <= hi.y(); ++y)
+        for (int z = lo.z(); z <= hi.z(); ++z) {
+          const long long key = Key(x, y, z);
+          auto it = std::lower_bound(cells_.begin(), cells_.end(), std::make_pair(key, -1));
+          for (; it != cells_.end() && it->first == key; ++it) consider(it->second);
+        }
   }
+  std::sort(out->begin(), out->end());
 }
 
 void MemberNeighbours(const SweepInputs& in, std::span<const int> members,

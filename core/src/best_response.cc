@@ -109,14 +109,13 @@ void NewtonBestResponse::BuildWindows(const std::vector<Vec3>& p) {
   windows_.clear();
   pairs_ = 0;
   for (const Vec3* o : opponents_) {
-    int lo = -1, hi = -1;
-    for (int k = 1; k <= steps_; ++k) {
-      if ((o[k] - p[k]).squaredNorm() < r2) {
-        if (lo < 0) lo = k;
-        hi = k;
-      }
-    }
-    if (lo < 0) continue;
+    // The first instant from the start and the last from the end (most pairs are near for a
+    // stretch of the horizon: neither scan crosses it).
+    int lo = 1;
+    while (lo <= steps_ && !((o[lo] - p[lo]).squaredNorm() < r2)) ++lo;
+    if (lo > steps_) continue;
+    int hi = steps_;
+    while (hi > lo && !((o[hi] - p[hi]).squaredNorm() < r2)) --hi;
     windows_.push_back({o, lo, hi, pairs_});
     pairs_ += static_cast<std::size_t>(hi - lo + 1);
   }

@@ -235,6 +235,7 @@ SolveSummary RunSweeps(const SolverOptions& options, int max_sweeps, const Sweep
   Candidates& candidates = rec.candidates;
   std::vector<std::vector<Vec3>> before, snapshot;
   std::vector<int> playing;
+  std::vector<const std::vector<Vec3>*> seen_before;  // in.live before a round
   std::vector<const std::vector<Vec3>*> snapshot_live;
   int order = 0;
   for (int sweep = 0; sweep < max_sweeps; ++sweep) {
@@ -307,8 +308,20 @@ SolveSummary RunSweeps(const SolverOptions& options, int max_sweeps, const Sweep
       if (members.empty()) continue;
       before.resize(members.size());
       for (std::size_t q = 0; q < members.size(); ++q) before[q] = *in.live[members[q]];
+      seen_before.assign(in.live.begin(), in.live.end());
       players->Play(members, neighbours, &reports);
       ++order;
+      // A drone lost during the round (a planner process gone, every drone it hosted) is seen
+      // from now on as the caller predicts it: another prediction, whether it played or not.
+      for (int i = 0; i < n; ++i) {
+        if (in.live[i] == seen_before[i]) continue;
+        rec.changed_at[i] = order;
+        if (!jacobi) {
+          candidates.changed[i] = 1;
+          candidates.moved[i] = std::numeric_limits<double>::infinity();
+          candidates.most_moved = std::numeric_limits<double>::infinity();
+        }
+      }
       for (std::size_t q = 0; q < members.size(); ++q) {
         const int i = members[q];
         rec.played_at[i] = order;

@@ -110,15 +110,25 @@ TEST(NewtonBestResponse, WindowsFollowAPlanThatMovesFar) {
   const DroneState x0{Vec3(-1.0, 0.0, 0.0), Vec3(-1.0, 0.3, 0.0)};
   const DesiredVelocity d = DesiredVelocity::Direction(Vec3(1, 0, 0));
   std::vector<Vec3> u(g.steps(), Vec3(-3.0, 0.0, 0.0));
-  std::vector<double> trace;
   NewtonOptions options;
-  const NewtonResult r = br.Solve(x0, d, views, options, &u, nullptr, &trace);
+  const int builds = br.window_builds();
+  const NewtonResult r = br.Solve(x0, d, views, options, &u, nullptr);
   ASSERT_TRUE(r.converged);
+  // The plan left its first windows: they were built again during the solve.
+  EXPECT_GE(br.window_builds() - builds, 2);
   EXPECT_NEAR(r.cost_end, EvaluateCost(g, NoObstacles(), model, d, x0, u, views),
               1e-12 * std::max(1.0, std::abs(r.cost_end)));
-  // Every accepted iterate's J_i was the full cost, so the trace descends to it.
-  for (std::size_t t = 1; t < trace.size(); ++t) EXPECT_LT(trace[t], trace[t - 1]);
-  EXPECT_DOUBLE_EQ(trace.back(), r.cost_end);
+  // The answer meets opponents (so the windows mattered) and is stationary: no feasible
+  // perturbation of the final controls lowers the full cost.
+  const double alone = EvaluateCost(g, NoObstacles(), model, d, x0, u, {});
+  EXPECT_GT(r.cost_end - alone, 1e-6);
+  std::mt19937 rng(3);
+  std::normal_distribution<double> n01(0.0, 1.0);
+  for (int trial = 0; trial < 200; ++trial) {
+    std::vector<Vec3> v = u;
+    for (Vec3& vk : v) vk = ClampNorm(vk + 1e-3 * Vec3(n01(rng), n01(rng), n01(rng)), g.accel_max_mps2);
+    EXPECT_GE(EvaluateCost(g, NoObstacles(), model, d, x0, v, views), r.cost_end - 1e-9);
+  }
 }
 
 // J_i decreases at every accepted iterate, and the answer cannot be improved by random feasible

@@ -83,7 +83,7 @@ void NewtonBestResponse::Rollout(const DroneState& x0, const std::vector<Vec3>& 
   }
 }
 
-void NewtonBestResponse::Gather(std::span<const OpponentView> opponents) {
+void NewtonBestResponse::SetOpponents(std::span<const OpponentView> opponents) {
   opponents_.clear();
   for (const OpponentView& o : opponents) {
     DG_CHECK(o.p_world->size() == static_cast<std::size_t>(steps_) + 1,
@@ -138,6 +138,7 @@ double NewtonBestResponse::CostOf(const std::vector<Vec3>& u, const std::vector<
     l_[k] = cost_.OwnValue({p[k], v[k]}, vd);
   }
   // The proximity terms, each e^{-d/d0} kept for the derivatives at this point (-1: culled).
+  DG_CHECK((exps == nullptr) == (layout == nullptr), "exps and their layout go together");
   if (exps) {
     exps->resize(pairs_);
     *layout = layout_;
@@ -168,9 +169,13 @@ double NewtonBestResponse::Cost(const DroneState& x0, const DesiredVelocity& des
                                 std::span<const OpponentView> opponents,
                                 const std::vector<Vec3>& u) {
   Resize(static_cast<int>(u.size()));
-  Gather(opponents);
+  SetOpponents(opponents);
   Rollout(x0, u, &p_trial_, &v_trial_);
-  return CostOf(u, p_trial_, v_trial_, nullptr, desired, nullptr, nullptr);
+  const double j = CostOf(u, p_trial_, v_trial_, nullptr, desired, nullptr, nullptr);
+  opponents_.clear();  // the caller's predictions: not kept beyond the call
+  windows_.clear();
+  built_ = false;
+  return j;
 }
 
 void NewtonBestResponse::StateDerivatives(const DesiredVelocity& desired, bool coupled,
@@ -179,6 +184,7 @@ void NewtonBestResponse::StateDerivatives(const DesiredVelocity& desired, bool c
   const double w = g.proximity_weight();
   const double inv_d0 = 1.0 / g.d0_m;
   const double cutoff_sq = cost_.cutoff_m() * cost_.cutoff_m();
+  if (!exps && !Covers(p_)) BuildWindows(p_);  // (exps are of the current layout, so of p_)
   for (int k = 1; k <= steps_; ++k) {
     lp_[k].setZero();
     hpp_exact_[k].setZero();  // exact position Hessian
@@ -394,7 +400,7 @@ NewtonResult NewtonBestResponse::Solve(const DroneState& x0, const DesiredVeloci
   vd_ = vd0_;
   const bool target = desired.mode == DesiredVelocity::Mode::kTarget;
   const bool refreeze = options.refreeze && target;
-  Gather(opponents);
+  SetOpponents(opponents);
   r.cost_start = CostOf(*u, p_, v_, &vd0_, desired, &exps_, &exps_layout_);
   if (refreeze) u_start_ = *u;
   if (!std::isfinite(r.cost_start)) {
@@ -530,6 +536,9 @@ NewtonResult NewtonBestResponse::Solve(const DroneState& x0, const DesiredVeloci
     }
   }
   u_ = nullptr;
+  opponents_.clear();  // the caller's predictions: not kept beyond the call
+  windows_.clear();
+  built_ = false;
   if (traj) {
     traj->Resize(steps_);
     traj->p_world = p_;

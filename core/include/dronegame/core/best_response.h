@@ -86,6 +86,10 @@ class NewtonBestResponse {
   double Cost(const DroneState& x0, const DesiredVelocity& desired,
               std::span<const OpponentView> opponents, const std::vector<Vec3>& u);
 
+  /// How many times the opponents' windows have been built (tests: a plan that moves far has
+  /// them built again).
+  int window_builds() const { return layout_; }
+
  private:
   using Mat6 = Eigen::Matrix<double, 6, 6>;
   using Mat63 = Eigen::Matrix<double, 6, 3>;
@@ -96,9 +100,10 @@ class NewtonBestResponse {
   /// Rolls u out from x0 into (p, v).
   void Rollout(const DroneState& x0, const std::vector<Vec3>& u, std::vector<Vec3>* p,
                std::vector<Vec3>* v) const;
-  /// Takes the opponents' predictions (checked to cover the horizon grid); their windows are
-  /// built at the next CostOf.
-  void Gather(std::span<const OpponentView> opponents);
+  /// Points at the opponents' predictions (checked to cover the horizon grid; not copied: they
+  /// must not change until the Solve or Cost that set them returns); their windows are built at
+  /// the next CostOf.
+  void SetOpponents(std::span<const OpponentView> opponents);
   /// Whether the windows hold every pair within the cutoff of plan p: p is within kWindowSlack
   /// of the plan they were built against at every instant.
   bool Covers(const std::vector<Vec3>& p) const;
@@ -112,9 +117,10 @@ class NewtonBestResponse {
   double CostOf(const std::vector<Vec3>& u, const std::vector<Vec3>& p, const std::vector<Vec3>& v,
                 const std::vector<Vec3>* frozen, const DesiredVelocity& desired,
                 std::vector<double>* exps, int* layout);
-  /// State cost derivatives at every grid index 1..K: dl/dp, dl/dv, the position Hessian (exact,
-  /// and its positive semi-definite Gauss-Newton part) and the position-velocity block. `exps`:
-  /// the iterate's from CostOf in the current layout, or null (then computed here).
+  /// State cost derivatives at every grid index 1..K of the iterate p_: dl/dp, dl/dv, the
+  /// position Hessian (exact, and its positive semi-definite Gauss-Newton part) and the
+  /// position-velocity block. `exps`: the iterate's from CostOf in the current layout, or null
+  /// (then computed here, the windows built again first if they do not cover p_).
   void StateDerivatives(const DesiredVelocity& desired, bool coupled, const double* exps);
   /// StateDerivatives' own terms at grid index k (stray, obstacles), after the pairs'.
   void StateTerms(int k, const DesiredVelocity& desired, bool coupled);
@@ -145,7 +151,7 @@ class NewtonBestResponse {
   std::vector<const Vec3*> opponents_;
   std::vector<Vec3> window_ref_;  // the plan the windows were built against
   std::size_t pairs_ = 0;         // instants in all windows
-  int layout_ = 0;                // counts the window builds; -1: none for these opponents
+  int layout_ = 0;                // counts the window builds
   bool built_ = false;
   // e^{-d/d0} of each windowed pair at the iterate and at the trial, and their layouts.
   std::vector<double> exps_, exps_trial_;

@@ -27,7 +27,11 @@ TEST(CsvFile, FieldsAreFormattedAsPrintfWould) {
   std::vector<double> values = {0.0, -0.0, 1.0, -1.5, 0.1, 1e-300, 5e-324, 1e300, 123456789012.0,
                                  0.30000000000000004, std::numeric_limits<double>::infinity(),
                                  -std::numeric_limits<double>::infinity(),
-                                 std::numeric_limits<double>::quiet_NaN(), 40.0, 39.900000000000006};
+                                 std::numeric_limits<double>::quiet_NaN(),
+                                 -std::numeric_limits<double>::quiet_NaN(),
+                                 std::numeric_limits<double>::signaling_NaN(),
+                                 std::numeric_limits<double>::denorm_min(), 40.0,
+                                 39.900000000000006, 9.5, 0.95, 99999.5};
   std::mt19937_64 rng(7);
   std::uniform_real_distribution<double> mantissa(-1.0, 1.0);
   std::uniform_int_distribution<int> exponent(-20, 20);
@@ -37,7 +41,7 @@ TEST(CsvFile, FieldsAreFormattedAsPrintfWould) {
     CsvFile csv;
     csv.Open(path, "h");
     for (double v : values) {
-      for (int precision : {6, 10, 12, 17}) {
+      for (int precision : {1, 6, 10, 12, 17}) {
         char buf[128];
         std::snprintf(buf, sizeof buf, "%d,%.*g,%d\n", precision, precision, v, -precision);
         want += buf;

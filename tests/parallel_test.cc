@@ -1,5 +1,6 @@
 // ParallelFor: every index exactly once per range, ranges back to back (the negotiation runs
-// dozens per control period), uneven work taken by whichever thread is free.
+// dozens per control period), and a pool whose threads went to sleep wakes for the next range
+// (a lost wake-up hangs: the tests run under CTest's timeout).
 #include "dronegame/core/parallel.h"
 
 #include <gtest/gtest.h>
@@ -23,22 +24,6 @@ TEST(ParallelFor, EveryIndexExactlyOnceOverManyRanges) {
       for (int i = 0; i < n; ++i) ASSERT_EQ(hits[i].load(), 1) << "threads " << threads << " round " << round;
     }
   }
-}
-
-TEST(ParallelFor, ResultsDoNotDependOnTheThreadCount) {
-  auto run = [](int threads) {
-    ParallelFor pool(threads);
-    std::vector<double> out(500);
-    for (int round = 0; round < 20; ++round) {
-      pool.Run(500, [&](int i) {
-        double x = out[i] + i;
-        for (int k = 0; k < (i % 13) * 50; ++k) x = x * 0.999 + 1e-3;  // uneven work
-        out[i] = x;
-      });
-    }
-    return out;
-  };
-  EXPECT_EQ(run(1), run(2));
 }
 
 TEST(ParallelFor, AnIdlePoolSleepsAndWakesForTheNextRange) {

@@ -81,12 +81,14 @@ void CsvFile::Open(const std::string& path, const std::string& header) {
     throw InputError(path + ": cannot write (" + std::strerror(errno) + ")");
   }
   path_ = path;
+  row_started_ = false;
   buffer_ = header + "\n";
   Commit();
 }
 
 void CsvFile::Row(const char* format, ...) {
   if (fd_ < 0) return;
+  DG_CHECK(!row_started_, "CSV row started field by field and not ended");
   char buf[1024];
   std::va_list args;
   va_start(args, format);

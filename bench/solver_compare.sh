@@ -11,10 +11,18 @@
 #   BIG=1 bash bench/solver_compare.sh      # also 1000 and 5000 drones head-on, density kept
 #                                           # (newton only: the paper scheme would take hours)
 #   ROWS="headon100 oneonone_T10" bash bench/solver_compare.sh
+#   BEFORE=/path/to/old/dronegame bash bench/solver_compare.sh
+#                                           # also the newton rows with another build (a worktree
+#                                           # of an earlier commit), method "newton (before)",
+#                                           # except the rows in BEFORE_SKIP (default the
+#                                           # 5000-drone row, 25 min with the build of 76ece41)
+#   BIN=/path/to/dronegame ...              # the build measured (default build/bin/dronegame)
+#   METHODS=newton ...                      # only these methods of each row
+# Paths are taken from the repository root.
 # Prints a Markdown table; run directories under $OUT (default runs/bench/solver).
 set -euo pipefail
 cd "$(dirname "$0")/.."
-bin=build/bin/dronegame
+bin=${BIN:-build/bin/dronegame}
 out=${OUT:-runs/bench/solver}
 mkdir -p "$out"
 
@@ -39,14 +47,27 @@ echo "| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | 
 for row in "${rows_all[@]}"; do
   IFS='|' read -r name config n extra methods <<<"$row"
   if [ -n "${ROWS:-}" ] && [[ " $ROWS " != *" $name "* ]]; then continue; fi
-  for method in $methods; do
+  if [ -n "${METHODS:-}" ]; then  # only these of the row's methods
+    keep=""
+    for m in $methods; do [[ " $METHODS " == *" $m "* ]] && keep="$keep $m"; done
+    methods=${keep# }
+  fi
+  if [ -n "${BEFORE:-}" ] && [[ " $methods " == *" newton "* ]] &&
+     [[ " ${BEFORE_SKIP-headon5000_density} " != *" $name "* ]]; then
+    methods="$methods newton_before"
+  fi
+  for label in $methods; do
+    method=${label%_before}
+    run_bin=$bin
+    [ "$label" = newton_before ] && run_bin=$BEFORE
     sets=(--set "scenario.drones=$n" --set "solver.method=$method")
     for kv in $extra; do sets+=(--set "$kv"); done
     if [ "$method" = paper ] && [ "$config" != configs/oneonone.yaml ]; then
       sets+=(--set swarm.rounds=2)  # how the group configs ran the paper scheme
     fi
-    dir="$out/${name}_$method"
-    "$bin" run "$config" --inprocess --out "$dir" --replace "${sets[@]}" >"$out/${name}_$method.log" 2>&1
+    dir="$out/${name}_$label"
+    "$run_bin" run "$config" --inprocess --out "$dir" --replace "${sets[@]}" >"$out/${name}_$label.log" 2>&1
+    [ "$label" = newton_before ] && method="newton (before)"
     /usr/bin/python3 - "$dir/summary.json" "$name" "$method" "$n" <<'PY'
 import json, sys
 s = json.load(open(sys.argv[1])); name, method, n = sys.argv[2], sys.argv[3], int(sys.argv[4])

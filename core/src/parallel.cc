@@ -1,6 +1,7 @@
 #include "dronegame/core/parallel.h"
 
 #include <chrono>
+#include <thread>
 
 namespace dronegame {
 
@@ -10,12 +11,16 @@ namespace {
 /// sleep and wake-up costs more than that.
 constexpr std::chrono::microseconds kSpin{50};
 
+/// Polls `done` for up to kSpin, yielding the core between polls: with more threads than cores
+/// (a sweep's parallel jobs, a distributed run's processes) a poll must not take the core from
+/// the thread it waits for.
 template <class Done>
 bool SpinUntil(const Done& done) {
   const auto until = std::chrono::steady_clock::now() + kSpin;
   for (int i = 0;; ++i) {
     if (done()) return true;
-    if ((i & 63) == 63 && std::chrono::steady_clock::now() >= until) return false;
+    std::this_thread::yield();
+    if ((i & 7) == 7 && std::chrono::steady_clock::now() >= until) return false;
   }
 }
 }  // namespace

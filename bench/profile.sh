@@ -19,12 +19,13 @@ mkdir -p "$out"
 data=$out/perf.data
 perf record -q -F 499 --call-graph dwarf,16384 -o "$data" -- \
   "$bin" run "$config" --inprocess --out "$out/run" --replace --set solver.threads=1 "$@" >"$out/run.log" 2>&1
+perf report -i "$data" --no-children --sort symbol --stdio -g none >"$out/self.txt" 2>/dev/null
+perf report -i "$data" --children --sort symbol --stdio -g none >"$out/children.txt" 2>/dev/null
 echo "## self time (top 20)"
-perf report -i "$data" --no-children --sort symbol --stdio -g none 2>/dev/null |
-  grep '%' | sed 's/  *$//' | cut -c1-140 | head -20
+grep '%' "$out/self.txt" | sed 's/  *$//' | cut -c1-140 | sed -n 1,20p
 echo
 echo "## inclusive time (top 30, our functions)"
-perf report -i "$data" --children --sort symbol --stdio -g none 2>/dev/null |
-  grep '%' | grep 'dronegame::' | grep -v '_Function_handler' | sed 's/  *$//' | cut -c1-140 | head -30
+grep '%' "$out/children.txt" | grep 'dronegame::' | grep -v '_Function_handler' | sed 's/  *$//' |
+  cut -c1-140 | sed -n 1,30p
 echo
 /usr/bin/python3 -c "import json,sys; s=json.load(open(sys.argv[1])); print('run: %.1f s wall (one solver thread, under perf), %.0f us per drone-step' % (s['wall_time_s'], s['wall_us_per_drone_step']))" "$out/run/summary.json"

@@ -214,20 +214,16 @@ void NewtonBestResponse::StateDerivatives(const DesiredVelocity& desired, bool c
       const double both = radial + tang;
       lp_[k] += Vec3(slope * nx, slope * ny, slope * nz);
       const double xx = nx * nx, yx = ny * nx, zx = nz * nx, yy = ny * ny, zy = nz * ny, zz = nz * nz;
-      Eigen::Matrix3d& hg = hpp_gn_[k];
-      Eigen::Matrix3d& he = hpp_exact_[k];
-      hg(0, 0) += radial * xx;
-      hg(1, 0) += radial * yx;
-      hg(2, 0) += radial * zx;
-      hg(1, 1) += radial * yy;
-      hg(2, 1) += radial * zy;
-      hg(2, 2) += radial * zz;
-      he(0, 0) += both * xx;
-      he(1, 0) += both * yx;
-      he(2, 0) += both * zx;
-      he(1, 1) += both * yy;
-      he(2, 1) += both * zy;
-      he(2, 2) += both * zz;
+      auto add_lower = [&](Eigen::Matrix3d& m, double c) {  // m += c n n^T, lower triangle
+        m(0, 0) += c * xx;
+        m(1, 0) += c * yx;
+        m(2, 0) += c * zx;
+        m(1, 1) += c * yy;
+        m(2, 1) += c * zy;
+        m(2, 2) += c * zz;
+      };
+      add_lower(hpp_gn_[k], radial);
+      add_lower(hpp_exact_[k], both);
       tangential_[k] += tang;
     }
   }

@@ -256,9 +256,30 @@ SolveSummary RunSweeps(const SolverOptions& options, int max_sweeps, const Sweep
       s.colours = 1;
       rec.has_candidates = false;
     } else {
+      // The last sweep's candidates still hold every pair within kNeighbourReach while no two
+      // drones have moved by more than their slack together since they were found: the
+      // colouring's graph from them, their reach tests kept where neither drone changed.
+      const bool reuse = sweep > 0 && rec.has_candidates &&
+                         2.0 * candidates.most_moved < candidates.slack;
       rec.has_candidates = true;
-      // Candidates from the sweep's start (every seen drone), the colouring's graph among them.
-      {
+      if (reuse) {
+        graph.resize(n);
+        ForEach(in.parallel, n, [&](int i) {
+          graph[i].clear();
+          if (!in.live[i] || !plays[i]) return;
+          const std::vector<int>& list = candidates.lists[i];
+          for (std::size_t c = 0; c < list.size(); ++c) {
+            const int j = list[c];
+            if (!plays[j] || !in.live[j]) continue;
+            const double reach = kNeighbourReach * in.margin;
+            const bool within = candidates.changed[i] || candidates.changed[j]
+                                    ? WithinReach(*in.live[i], *in.live[j], reach)
+                                    : candidates.near[i][c] != 0;
+            if (within) graph[i].push_back(j);
+          }
+        });
+      } else {
+        // Candidates from the sweep's start (every seen drone), the colouring's graph among them.
         NeighbourIndex index;
         index.Build(in.live, kCandidateReach * in.margin);
         candidates.lists.resize(n);

@@ -93,6 +93,12 @@ void NewtonBestResponse::SetOpponents(std::span<const OpponentView> opponents) {
   built_ = false;  // windows for these opponents at the next CostOf
 }
 
+void NewtonBestResponse::ForgetOpponents() {
+  opponents_.clear();
+  windows_.clear();
+  built_ = false;
+}
+
 bool NewtonBestResponse::Covers(const std::vector<Vec3>& p) const {
   if (!built_) return false;
   const double s = kWindowSlack * cost_.cutoff_m();
@@ -172,9 +178,7 @@ double NewtonBestResponse::Cost(const DroneState& x0, const DesiredVelocity& des
   SetOpponents(opponents);
   Rollout(x0, u, &p_trial_, &v_trial_);
   const double j = CostOf(u, p_trial_, v_trial_, nullptr, desired, nullptr, nullptr);
-  opponents_.clear();  // the caller's predictions: not kept beyond the call
-  windows_.clear();
-  built_ = false;
+  ForgetOpponents();
   return j;
 }
 
@@ -532,9 +536,7 @@ NewtonResult NewtonBestResponse::Solve(const DroneState& x0, const DesiredVeloci
     }
   }
   u_ = nullptr;
-  opponents_.clear();  // the caller's predictions: not kept beyond the call
-  windows_.clear();
-  built_ = false;
+  ForgetOpponents();
   if (traj) {
     traj->Resize(steps_);
     traj->p_world = p_;

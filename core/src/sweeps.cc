@@ -48,6 +48,14 @@ bool WithinReach(const std::vector<Vec3>& a, const std::vector<Vec3>& b, double 
   }
   return false;
 }
+/// Whether candidate c of drone i (a playing drone) is within `reach` of it now: its
+/// start-of-sweep test if neither changed since, else the test of the current predictions.
+bool CandidateWithin(const Candidates& cand, std::span<const std::vector<Vec3>* const> live, int i,
+                     std::size_t c, double reach) {
+  const int j = cand.lists[i][c];
+  if (!cand.changed[i] && !cand.changed[j]) return cand.near[i][c] != 0;
+  return WithinReach(*live[i], *live[j], reach);
+}
 }  // namespace
 
 long long NeighbourIndex::Key(int x, int y, int z) const {
@@ -134,21 +142,17 @@ void MemberNeighbours(const SweepInputs& in, std::span<const int> members,
   std::vector<int> exact;  // members whose candidates may have missed someone
   if (!in.views && candidates) {
     for (int i : members) {
-      if (candidates->moved[i] + candidates->most_moved >= candidates->slack) exact.push_back(i);
+      if (candidates->Stale(i)) exact.push_back(i);
     }
     ForEach(in.parallel, count, [&](int q) {
       const int i = members[q];
-      if (candidates->moved[i] + candidates->most_moved >= candidates->slack) return;
-      const std::vector<Vec3>& own = *in.live[i];
+      if (candidates->Stale(i)) return;
       const std::vector<int>& list = candidates->lists[i];
-      const std::vector<char>& near = candidates->near[i];
       for (std::size_t c = 0; c < list.size(); ++c) {
         const int j = list[c];
-        if (!in.live[j]) continue;
-        const bool within = candidates->changed[i] || candidates->changed[j]
-                                ? WithinReach(own, *in.live[j], reach)
-                                : near[c] != 0;
-        if (within) (*out)[i].push_back({j, in.live[j]});
+        if (in.live[j] && CandidateWithin(*candidates, in.live, i, c, reach)) {
+          (*out)[i].push_back({j, in.live[j]});
+        }
       }
     });
     if (exact.empty()) return;
@@ -257,29 +261,13 @@ SolveSummary RunSweeps(const SolverOptions& options, int max_sweeps, const Sweep
       rec.has_candidates = false;
     } else {
       // The last sweep's candidates still hold every pair within kNeighbourReach while no two
-      // drones have moved by more than their slack together since they were found: the
-      // colouring's graph from them, their reach tests kept where neither drone changed.
+      // drones have moved by more than their slack together since they were found; else new
+      // candidates from the sweep's start (every seen drone).
       const bool reuse = sweep > 0 && rec.has_candidates &&
                          2.0 * candidates.most_moved < candidates.slack;
       rec.has_candidates = true;
-      if (reuse) {
-        graph.resize(n);
-        ForEach(in.parallel, n, [&](int i) {
-          graph[i].clear();
-          if (!in.live[i] || !plays[i]) return;
-          const std::vector<int>& list = candidates.lists[i];
-          for (std::size_t c = 0; c < list.size(); ++c) {
-            const int j = list[c];
-            if (!plays[j] || !in.live[j]) continue;
-            const double reach = kNeighbourReach * in.margin;
-            const bool within = candidates.changed[i] || candidates.changed[j]
-                                    ? WithinReach(*in.live[i], *in.live[j], reach)
-                                    : candidates.near[i][c] != 0;
-            if (within) graph[i].push_back(j);
-          }
-        });
-      } else {
-        // Candidates from the sweep's start (every seen drone), the colouring's graph among them.
+      const double reach = kNeighbourReach * in.margin;
+      if (!reuse) {
         NeighbourIndex index;
         index.Build(in.live, kCandidateReach * in.margin);
         candidates.lists.resize(n);
@@ -289,22 +277,31 @@ SolveSummary RunSweeps(const SolverOptions& options, int max_sweeps, const Sweep
         candidates.near.resize(n);
         candidates.changed.assign(n, 0);
         start.resize(n);
-        graph.resize(n);
         ForEach(in.parallel, n, [&](int i) {
           std::vector<int>& list = candidates.lists[i];
           std::vector<char>& near = candidates.near[i];
           list.clear();
           near.clear();
-          graph[i].clear();
           if (!in.live[i]) return;
           start[i] = *in.live[i];
           index.Query(i, *in.live[i], &list);
-          for (int j : list) {
-            near.push_back(WithinReach(*in.live[i], *in.live[j], kNeighbourReach * in.margin));
-            if (near.back() && plays[i] && plays[j]) graph[i].push_back(j);
-          }
+          if (!plays[i]) return;  // only a member's list is asked for
+          for (int j : list) near.push_back(WithinReach(*in.live[i], *in.live[j], reach));
         });
       }
+      // The colouring's graph among the drones that play.
+      graph.resize(n);
+      ForEach(in.parallel, n, [&](int i) {
+        graph[i].clear();
+        if (!in.live[i] || !plays[i]) return;
+        const std::vector<int>& list = candidates.lists[i];
+        for (std::size_t c = 0; c < list.size(); ++c) {
+          const int j = list[c];
+          if (plays[j] && in.live[j] && CandidateWithin(candidates, in.live, i, c, reach)) {
+            graph[i].push_back(j);
+          }
+        }
+      });
       s.colours = ColourGraph(graph, plays, &colour);
       classes.assign(s.colours, {});
       for (int i = 0; i < n; ++i) {

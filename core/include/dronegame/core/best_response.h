@@ -104,6 +104,8 @@ class NewtonBestResponse {
   /// must not change until the Solve or Cost that set them returns); their windows are built at
   /// the next CostOf.
   void SetOpponents(std::span<const OpponentView> opponents);
+  /// Drops them, and their windows, at the end of the Solve or Cost (the caller's predictions).
+  void ForgetOpponents();
   /// Whether the windows hold every pair within the cutoff of plan p: p is within kWindowSlack
   /// of the plan they were built against at every instant.
   bool Covers(const std::vector<Vec3>& p) const;

@@ -110,6 +110,8 @@ struct Candidates {
   /// i's prediction changed since. A pair neither of which changed needs no new test.
   std::vector<std::vector<char>> near;
   std::vector<char> changed;
+  /// Whether i may now be within kNeighbourReach of a drone its list does not hold.
+  bool Stale(int i) const { return moved[i] + most_moved >= slack; }
 };
 
 /// The neighbour lists of the drones `members` only (the other lists are cleared), ids ascending:

@@ -25,6 +25,7 @@
 #include "dronegame/core/error.h"
 #include "dronegame/core/scenario.h"
 #include "dronegame/dds/members.h"
+#include "dronegame/dds/ports.h"
 #include "dronegame/dds/protocol.h"
 #include "dronegame/io/manifest.h"
 #include "dronegame/io/run_dir.h"
@@ -64,24 +65,36 @@ struct Child {
 };
 
 /// Holds an advisory lock on one DDS domain id for as long as the run lasts, so that concurrent
-/// runs on this host (parallel tests, sweeps) never share a domain.
+/// runs on this host (parallel tests, sweeps) never share a domain, and takes the participant
+/// ids of the run there: ids whose ports no process holds (a DDS tool on the domain may hold
+/// any). `auto` skips domains locked by another run or without enough free ids.
 class DomainLock {
  public:
-  explicit DomainLock(int requested) {
+  DomainLock(int requested, const dds::PortMapping& ports, int participants) {
     const int lo = requested >= 0 ? requested : 1;
     const int hi = requested >= 0 ? requested : 200;
+    // Ids whose two ports stay inside the domain's range.
+    const int limit = (ports.domain_gain - ports.user_unicast_offset - 1) / ports.participant_gain + 1;
     for (int d = lo; d <= hi; ++d) {
       const std::string path = "/tmp/dronegame-dds-domain-" + std::to_string(d) + ".lock";
       // Not close-on-exec: the children inherit the locked descriptor, so the domain stays taken
       // until the last process of the run is gone, whatever becomes of the launcher.
       const int fd = ::open(path.c_str(), O_RDWR | O_CREAT, 0666);
       if (fd < 0) continue;
-      if (::flock(fd, LOCK_EX | LOCK_NB) == 0) {
-        fd_ = fd;
-        domain_ = d;
-        return;
+      if (::flock(fd, LOCK_EX | LOCK_NB) != 0) {
+        ::close(fd);
+        continue;
       }
-      ::close(fd);
+      try {
+        ids_ = dds::FreeParticipantIds(ports, d, participants, limit);
+      } catch (const dds::DdsError& e) {
+        ::close(fd);
+        if (requested >= 0) throw InputError(std::string("swarm.domain: ") + e.what());
+        continue;
+      }
+      fd_ = fd;
+      domain_ = d;
+      return;
     }
     throw InputError(requested >= 0 ? "swarm.domain: DDS domain " + std::to_string(requested) +
                                           " is in use by another dronegame run on this host"
@@ -91,17 +104,26 @@ class DomainLock {
     if (fd_ >= 0) ::close(fd_);
   }
   int domain() const { return domain_; }
+  int fd() const { return fd_; }
+  /// The run's participant ids: the world, the monitor, the launcher, then planner process p
+  /// at 3 + p.
+  const std::vector<int>& ids() const { return ids_; }
 
  private:
   int fd_ = -1;
   int domain_ = -1;
+  std::vector<int> ids_;
 };
 
-pid_t Spawn(const std::string& exe, const std::vector<std::string>& args, const std::string& log) {
+/// Starts `exe` with its output in `log`. The child inherits descriptor `keep` (as 3: the
+/// domain's lock) and no other of ours: none of the launcher's DDS sockets.
+pid_t Spawn(const std::string& exe, const std::vector<std::string>& args, const std::string& log, int keep) {
   posix_spawn_file_actions_t fa;
   posix_spawn_file_actions_init(&fa);
   posix_spawn_file_actions_addopen(&fa, 1, log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
   posix_spawn_file_actions_adddup2(&fa, 1, 2);
+  posix_spawn_file_actions_adddup2(&fa, keep, 3);
+  posix_spawn_file_actions_addclosefrom_np(&fa, 4);
   posix_spawnattr_t attr;
   posix_spawnattr_init(&attr);
   // A process group of its own: a terminal's Ctrl-C reaches only the launcher, which then stops
@@ -172,7 +194,15 @@ class Launcher {
       throw InputError("swarm.dds_profile: " + profile + ": no such file");
     }
     const std::string out = std::filesystem::absolute(options_.out).string();
-    DomainLock domain(config_.swarm.domain);
+    dds::PortMapping ports;
+    try {
+      ports = dds::ProfilePorts(profile);
+    } catch (const dds::DdsError& e) {
+      if (config_.swarm.dds_profile.empty()) throw;
+      throw InputError(std::string("swarm.dds_profile: ") + e.what());
+    }
+    DomainLock domain(config_.swarm.domain, ports, participants);
+    lock_fd_ = domain.fd();
     // Everything checked: only now --out is claimed (and, with --replace, emptied).
     const RunDirectory claim(out, options_.replace);
     MakeDirectories(out + "/logs");
@@ -189,9 +219,18 @@ class Launcher {
     ::setenv(dds::kLauncherPidEnv, std::to_string(::getpid()).c_str(), 1);
 
     const std::string bin = dds::ExecutableDir();
+    const std::vector<int>& ids = domain.ids();
+    const std::vector<int> hubs(ids.begin(), ids.begin() + 3);
+    const std::string hub_list =
+        std::to_string(hubs[0]) + "," + std::to_string(hubs[1]) + "," + std::to_string(hubs[2]);
     const std::vector<std::string> common = {"--config", out + "/config.yaml", "--domain",
                                              std::to_string(domain.domain()), "--profile", profile,
-                                             "--out", out};
+                                             "--out", out, "--hubs", hub_list};
+    auto with_id = [&](std::vector<std::string> args, int participant_id) {
+      args.push_back("--participant-id");
+      args.push_back(std::to_string(participant_id));
+      return args;
+    };
     std::fprintf(stderr,
                  "dronegame: distributed %s, %d drones in %d planner processes, DDS domain %d -> %s\n",
                  ToString(config_.scenario.kind), layout.drones, layout.processes(),
@@ -203,7 +242,7 @@ class Launcher {
     std::unique_ptr<dds::Node> node_ptr;
     try {
       node_ptr = std::make_unique<dds::Node>(dds::NodeOptions{
-          domain.domain(), profile, dds::kLauncherName, dds::kLauncherParticipantId});
+          domain.domain(), profile, dds::kLauncherName, hubs[2], hubs});
     } catch (const dds::DdsError& e) {
       if (config_.swarm.dds_profile.empty()) throw;
       throw InputError(std::string("swarm.dds_profile: ") + e.what());
@@ -212,10 +251,10 @@ class Launcher {
     dds::ProgressReader progress(node, dds::kProgressTopic, dds::kProgressReader);
     dds::StatusReader status(node, dds::kStatusTopic, dds::kStatusReader);
 
-    Start(bin + "/dronegame-monitor", dds::kMonitorName, common, out, false);
-    Start(bin + "/dronegame-world", dds::kWorldName, common, out, false);
+    Start(bin + "/dronegame-monitor", dds::kMonitorName, with_id(common, hubs[1]), out, false);
+    Start(bin + "/dronegame-world", dds::kWorldName, with_id(common, hubs[0]), out, false);
     for (int p = 0; p < layout.processes(); ++p) {
-      std::vector<std::string> args = common;
+      std::vector<std::string> args = with_id(common, ids[3 + p]);
       args.push_back("--process");
       args.push_back(std::to_string(p));
       Start(bin + "/dronegame-planner", dds::PlannerName(p), args, out, true);
@@ -237,7 +276,7 @@ class Launcher {
     c.log = out + "/logs/" + name + ".log";
     c.binary = exe;
     c.planner = planner;
-    c.pid = Spawn(exe, args, c.log);
+    c.pid = Spawn(exe, args, c.log, lock_fd_);
     c.running = true;
     children_.push_back(c);
   }
@@ -463,6 +502,7 @@ class Launcher {
   const Config& config_;
   LaunchOptions options_;
   std::string run_id_;  // this run's identity (members.h), in every child's environment
+  int lock_fd_ = -1;  // the domain lock, inherited by every child
   bool interactive_;
   bool line_open_ = false;
   bool interrupted_ = false;

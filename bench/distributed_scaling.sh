@@ -7,7 +7,9 @@
 #   bash bench/distributed_scaling.sh [N ...]
 # Environment: METHOD (solver.method, default newton), ROUNDS (swarm.rounds, default 2),
 # DURATION (simulated seconds, default 40),
-# PER_PROCESS_ABOVE_100 (drones per planner process beyond 100 drones, default 50), OUT.
+# PER_PROCESS_ABOVE_100 (drones per planner process beyond 100 drones, default 50), OUT,
+# FOREIGN=1: a Cyclone DDS reader of every topic (build/bin/cyclone_peer) on the run's domain,
+# started before each distributed run (the run then takes a fixed free domain from 199 down).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bin=build/bin/dronegame
@@ -16,8 +18,11 @@ rounds=${ROUNDS:-2}
 method=${METHOD:-newton}
 duration=${DURATION:-40}
 big=${PER_PROCESS_ABOVE_100:-50}
+foreign=${FOREIGN:-0}
+peer_pid=
+trap '[ -z "$peer_pid" ] || kill "$peer_pid" 2>/dev/null || true' EXIT
 counts=("$@"); [ ${#counts[@]} -eq 0 ] && counts=(10 25 50 100 200)
-echo "Head-on, solver.method=$method, swarm.rounds=$rounds, $duration s simulated; machine: $(nproc) cores"
+echo "Head-on, solver.method=$method, swarm.rounds=$rounds, $duration s simulated; machine: $(nproc) cores$([ "$foreign" = 1 ] && echo "; a Cyclone DDS reader of every topic on the domain from before the start")"
 echo
 echo "| drones | planner processes | startup [s] | wall / sim s | CPU s / sim s | DDS deliveries / period | distributed wall [s] | in-process wall [s] | ratio | same trajectories | min distance [m] | avg speed along desired [m/s] |"
 echo "| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |"
@@ -26,11 +31,22 @@ for n in "${counts[@]}"; do
   set -- --set scenario.drones="$n" --set sim.duration_s="$duration" --set swarm.rounds="$rounds" \
     --set solver.method="$method"
   $bin run configs/headon.yaml --inprocess --out "$out/inprocess_$n" --replace "$@" >/dev/null 2>&1
+  if [ "$foreign" = 1 ]; then
+    domain=
+    for d in $(seq 199 -1 150); do
+      if flock -n "/tmp/dronegame-dds-domain-$d.lock" true 2>/dev/null; then domain=$d; break; fi
+    done
+    build/bin/cyclone_peer read --domain "$domain" --seconds 3600 > "$out/foreign_$n.log" 2>&1 &
+    peer_pid=$!
+    for i in $(seq 1 100); do grep -q '^ready' "$out/foreign_$n.log" && break; sleep 0.1; done
+    set -- "$@" --set swarm.domain="$domain"
+  fi
   t0=$(date +%s.%N)
   $bin run configs/headon.yaml --out "$out/distributed_$n" --replace "$@" \
     --set swarm.drones_per_process="$per" >/dev/null 2>"$out/distributed_$n.log" || {
     echo "| $n | run failed: see $out/distributed_$n.log |"; continue; }
   t1=$(date +%s.%N)
+  if [ -n "$peer_pid" ]; then kill "$peer_pid"; wait "$peer_pid" || true; peer_pid=; fi
   same=no; cmp -s "$out/inprocess_$n/trajectories.csv" "$out/distributed_$n/trajectories.csv" && same=yes
   /usr/bin/env python3 - "$out" "$n" "$t0" "$t1" "$same" <<'PY'
 import csv, json, sys

@@ -1,5 +1,5 @@
 # The thin Fast DDS adapter shared by the world, planner, monitor and launcher.
-add_library(dronegame_dds src/convert.cc src/members.cc src/node.cc src/planner_pool.cc src/protocol.cc)
+add_library(dronegame_dds src/convert.cc src/members.cc src/node.cc src/planner_pool.cc src/ports.cc src/protocol.cc)
 add_library(dronegame::dds ALIAS dronegame_dds)
 target_include_directories(dronegame_dds PUBLIC include)
 target_link_libraries(dronegame_dds PUBLIC dronegame::msgs dronegame::core PRIVATE dronegame_warnings)

@@ -45,7 +45,7 @@ class Monitor {
         n_(static_cast<int>(scenario_.drones.size())),
         layout_{n_, config.swarm.drones_per_process},
         out_(args.out),
-        node_({args.domain, args.profile, dds::kMonitorName, dds::kMonitorParticipantId}),
+        node_({args.domain, args.profile, dds::kMonitorName, args.ParticipantId(dds::kMonitorParticipantId), args.hubs}),
         frame_in_(node_, dds::kFrameTopic, dds::kFrameReader),
         command_in_(node_, dds::kCommandTopic, dds::kControlReader),
         plan_in_(node_, dds::kPlanTopic, dds::kFeedReader),
@@ -132,6 +132,9 @@ class Monitor {
  private:
   bool AwaitReadiness() {
     const auto deadline = After(config_.swarm.startup_timeout_s);
+    // Who the monitor is, for the planners, which wait to be matched with it (members.h).
+    msg::Status hello = dds::ToStatus(members_.run(), dds::kMonitorName, "monitor", {}, false, false, "starting");
+    status_out_.Write(hello);
     // Matched, and the world and every planner process announced themselves (the participants
     // frames and commands must come from).
     auto learn = [&] {
@@ -146,11 +149,23 @@ class Monitor {
       }
       return true;
     };
-    while (!(learn() && frame_in_.matched() >= 1 && command_in_.matched() >= layout_.processes() &&
-             plan_in_.matched() >= layout_.processes())) {
+    // Matched with the members themselves, not with whoever writes the same topics.
+    std::vector<std::string> planners;
+    for (int p = 0; p < layout_.processes(); ++p) planners.push_back(dds::PlannerName(p));
+    const int P = layout_.processes();
+    auto matched = [&] {
+      return members_.MatchedMembers(frame_in_.matched_participants(), {dds::kWorldName}) == 1 &&
+             members_.MatchedMembers(command_in_.matched_participants(), planners) == P &&
+             members_.MatchedMembers(plan_in_.matched_participants(), planners) == P;
+    };
+    while (!(learn() && matched())) {
       if (dds::StopRequested() || Clock::now() > deadline) return false;
       std::this_thread::sleep_for(std::chrono::milliseconds(20));
     }
+    dds::StrangerLog strangers(dds::kMonitorName);
+    strangers.Note(frame_in_, members_, node_);
+    strangers.Note(command_in_, members_, node_);
+    strangers.Note(plan_in_, members_, node_);
     msg::Status st = dds::ToStatus(members_.run(), dds::kMonitorName, "monitor", {}, true, false, "");
     status_out_.Write(st);
     return true;

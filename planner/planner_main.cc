@@ -38,7 +38,7 @@ class PlannerProcess {
               PlannerFactory(AlgorithmOf(config.control), setup_), Desired()),
         gate_(name_),
         members_(layout_, args.run),
-        node_({args.domain, args.profile, name_, PlannerParticipantId(args.process)}),
+        node_({args.domain, args.profile, name_, args.ParticipantId(PlannerParticipantId(args.process)), args.hubs}),
         negotiation_in_(node_, NegotiationTopic(args.process), kControlReader),
         traj_out_(node_, kTrajectoryTopic, kControlWriter),
         command_out_(node_, kCommandTopic, kControlWriter),
@@ -113,10 +113,17 @@ class PlannerProcess {
       while (status_in_.TryTake(&st)) {
         if (!members_.Learn(st, &why)) gate_.Drop(kStatusTopic, ToString(st.sender), why);
       }
-      return members_.Knows(kWorldName);
+      return members_.Knows(kWorldName) && members_.Knows(kMonitorName);
     };
-    while (!(learn() && negotiation_in_.matched() >= 1 && traj_out_.matched() >= 1 &&
-             command_out_.matched() >= 2 && plan_out_.matched() >= 1)) {
+    // Matched with the members themselves (members.h), not with whoever reads the same topics.
+    const std::vector<std::string> world{kWorldName}, monitor{kMonitorName}, both{kWorldName, kMonitorName};
+    auto matched = [&] {
+      return members_.MatchedMembers(negotiation_in_.matched_participants(), world) == 1 &&
+             members_.MatchedMembers(traj_out_.matched_participants(), world) == 1 &&
+             members_.MatchedMembers(command_out_.matched_participants(), both) == 2 &&
+             members_.MatchedMembers(plan_out_.matched_participants(), monitor) == 1;
+    };
+    while (!(learn() && matched())) {
       if (StopRequested()) return false;
       if (Clock::now() > deadline) {
         std::fprintf(stderr, "%s: the world and the monitor were not matched within %.0f s\n",
@@ -124,14 +131,23 @@ class PlannerProcess {
         return false;
       }
       if (Clock::now() > next_log) {
-        std::printf("%s: waiting for matches: negotiation %d/1, trajectory %d/1, command %d/2, world %s\n",
-                    name_.c_str(), negotiation_in_.matched(), traj_out_.matched(),
-                    command_out_.matched(), members_.Knows(kWorldName) ? "known" : "not yet announced");
+        std::printf("%s: waiting for matches with members: negotiation %d/1, trajectory %d/1, command %d/2, "
+                    "plan %d/1; world %s, monitor %s\n",
+                    name_.c_str(), members_.MatchedMembers(negotiation_in_.matched_participants(), world),
+                    members_.MatchedMembers(traj_out_.matched_participants(), world),
+                    members_.MatchedMembers(command_out_.matched_participants(), both),
+                    members_.MatchedMembers(plan_out_.matched_participants(), monitor),
+                    members_.Knows(kWorldName) ? "known" : "not yet announced",
+                    members_.Knows(kMonitorName) ? "known" : "not yet announced");
         std::fflush(stdout);
         next_log = After(5.0);
       }
       std::this_thread::sleep_for(std::chrono::milliseconds(20));
     }
+    strangers_.Note(negotiation_in_, members_, node_);
+    strangers_.Note(traj_out_, members_, node_);
+    strangers_.Note(command_out_, members_, node_);
+    strangers_.Note(plan_out_, members_, node_);
     std::vector<int> ids;
     for (int i = host_.first(); i < host_.end(); ++i) ids.push_back(i);
     msg::Status st = ToStatus(members_.run(), name_, "planner", ids, true, false, "");
@@ -199,6 +215,7 @@ class PlannerProcess {
   PlannerHost host_;
   SampleGate gate_;
   RunMembers members_;
+  StrangerLog strangers_{name_};
   double world_timeout_s_ = 30.0;
   unsigned long long received_ = 0;
   double relay_age_sum_ = 0.0;

@@ -22,6 +22,10 @@ gtest_discover_tests(msgs_test DISCOVERY_TIMEOUT 30)
 add_executable(convert_test convert_test.cc)
 target_link_libraries(convert_test PRIVATE dronegame::dds GTest::gtest_main dronegame_warnings)
 gtest_discover_tests(convert_test DISCOVERY_TIMEOUT 30)
+# Who holds a UDP port, and the participant ids the launcher takes (dds/ports.h): no participant.
+add_executable(ports_test ports_test.cc)
+target_link_libraries(ports_test PRIVATE dronegame::dds GTest::gtest_main dronegame_warnings)
+gtest_discover_tests(ports_test DISCOVERY_TIMEOUT 30)
 
 # The distributed simulator: real processes over real Fast DDS (loopback), started by the
 # launcher. Each test uses its own run directory and the launcher its own DDS domain.
@@ -60,3 +64,23 @@ add_test(NAME docker_compose COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR
 add_test(NAME netns_loss COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/netns_loss_test.sh
   $<TARGET_FILE:dronegame> ${CMAKE_SOURCE_DIR})
 set_tests_properties(netns_loss PROPERTIES TIMEOUT 300 SKIP_RETURN_CODE 77 LABELS distributed)
+
+# A foreign participant of another vendor (Cyclone DDS 0.10, C API) on a run's domain: `read`
+# counts the samples of every topic it discovers, `write` publishes bogus samples on the run's
+# topics (Debian: cyclonedds-dev, cyclonedds-tools; scripts/install-deps.sh installs them).
+# idlc writes its C type support (dronegame.c, dronegame.h) into this directory of the build
+# tree; only cyclone_peer sees that include directory (the Fast DDS dronegame.h of dronegame::msgs
+# lives in build/idl/generated).
+find_package(CycloneDDS REQUIRED)
+enable_language(C)
+# Final extensibility, stated: what Fast DDS 2.9 (plain CDR) uses, and idlc stays quiet.
+idlc_generate(TARGET cyclone_msgs FILES ${CMAKE_SOURCE_DIR}/idl/dronegame.idl DEFAULT_EXTENSIBILITY final)
+add_executable(cyclone_peer cyclone_peer.c)
+set_target_properties(cyclone_peer PROPERTIES C_STANDARD 11 C_STANDARD_REQUIRED ON)
+target_compile_options(cyclone_peer PRIVATE -Wall -Wextra)
+target_link_libraries(cyclone_peer PRIVATE cyclone_msgs CycloneDDS::ddsc m)
+# Cyclone DDS readers before and during a run, a Cyclone writer on our topics, and two runs
+# started at once on swarm.domain auto.
+add_test(NAME dist_shared_domain COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/dist_shared_domain_test.sh
+  $<TARGET_FILE:dronegame> ${CMAKE_SOURCE_DIR} $<TARGET_FILE:cyclone_peer>)
+set_tests_properties(dist_shared_domain PROPERTIES TIMEOUT 300 LABELS distributed)

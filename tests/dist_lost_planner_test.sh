@@ -11,7 +11,7 @@ shm_list > "$tmp/shm.before"
   --set swarm.rounds=2 --set swarm.planner_timeout_s=1 > "$tmp/log" 2>&1 &
 launcher=$!
 wait_lines "$tmp/r/trajectories.csv" 200 60   # 2 s simulated
-victim=$(pgrep -f -- "--out $tmp/r --process 3\$")
+victim=$(pgrep -f -- "--out $tmp/r .*--process 3$")
 kill_t=$(tail -n 1 "$tmp/r/trajectories.csv" | cut -d, -f1)
 kill -9 "$victim"
 after_t=$(tail -n 1 "$tmp/r/trajectories.csv" | cut -d, -f1)

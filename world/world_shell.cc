@@ -23,7 +23,8 @@ void Log(const char* fmt, auto... args) {
 WorldShell::WorldShell(Node& node, const Config& config, const Scenario& scenario,
                        DdsPlannerPool& pool, RunMembers& members, SampleGate& gate,
                        Clock::time_point started)
-    : config_(config),
+    : node_(node),
+      config_(config),
       scenario_(scenario),
       layout_{static_cast<int>(scenario.drones.size()), config.swarm.drones_per_process},
       pool_(pool),
@@ -68,8 +69,11 @@ std::string WorldShell::AwaitReadiness() {
       if (st.data.ready() && expected.count(st.data.participant())) ready.insert(st.data.participant());
     }
     std::string unmatched;
-    const bool matched = pool_.Matched(&unmatched) && frame_out_.matched() >= 1;
+    const int frame = members_.MatchedMembers(frame_out_.matched_participants(), {kMonitorName});
+    const bool matched = pool_.Matched(&unmatched) && frame == 1;
     if (ready.size() == expected.size() && matched) {
+      pool_.NoteStrangers(&strangers_, node_);
+      strangers_.Note(frame_out_, members_, node_);
       Log("world: all %d participants ready and matched", static_cast<int>(expected.size()));
       startup_s_ = Seconds(Clock::now() - started_).count();
       Status(true, false, "running");
@@ -88,7 +92,7 @@ std::string WorldShell::AwaitReadiness() {
       failure = "readiness barrier timed out after " + FormatDouble(config_.swarm.startup_timeout_s) +
                 " s: " + (count ? "not ready: " + missing
                                 : "all ready but not all matched (" + unmatched + ", frame " +
-                                      std::to_string(frame_out_.matched()) + "/1)");
+                                      std::to_string(frame) + "/1)");
       std::fprintf(stderr, "world: %s\n", failure.c_str());
       Status(false, true, failure);
       status_out_.Flush(2.0);
@@ -128,6 +132,9 @@ void WorldShell::Progress() {
 }
 
 void WorldShell::End(bool complete) {
+  // Foreign endpoints that matched ours during the run (each logged once).
+  pool_.NoteStrangers(&strangers_, node_);
+  strangers_.Note(frame_out_, members_, node_);
   // The state the last period led to closes the monitor's last interval.
   msg::Frame f = ToFinalFrame(loop_->step(), loop_->time_s(), loop_->states(), loop_->medium().active(),
                               loop_->medium().stats(), Counters());

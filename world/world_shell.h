@@ -36,12 +36,14 @@ class WorldShell final : public StepObserver {
   void Status(bool ready, bool done, const std::string& message);
   dds::WorldCounters Counters() const;
 
+  const dds::Node& node_;
   const Config& config_;
   const Scenario& scenario_;
   dds::Layout layout_;
   dds::DdsPlannerPool& pool_;
   dds::RunMembers& members_;
   dds::SampleGate& gate_;
+  dds::StrangerLog strangers_{dds::kWorldName};  // foreign endpoints matched with ours
   const ControlLoop* loop_ = nullptr;
   dds::StatusReader status_in_;
   dds::StatusWriter status_out_;

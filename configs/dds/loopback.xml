@@ -21,10 +21,12 @@
         <interfaceWhiteList>
           <address>127.0.0.1</address>
         </interfaceWhiteList>
-        <!-- Initial peers are probed at participant ids 0..2 of each peer address: the world
-             (0), the monitor (1) and the launcher (2); planner process p is participant 3 + p.
-             Planners thus announce themselves to those three only and never discover each
-             other (they exchange nothing directly): discovery grows with N, not N^2. -->
+        <!-- An initial peer without a port is announced to the three hubs only, the world, the
+             monitor and the launcher (dds/node.cc puts their ports in; the launcher takes free
+             participant ids, by hand they are 0, 1, 2 and planner process p is 3 + p; this
+             range says the same for a program that loads the profile alone). Planners never
+             discover each other (they exchange nothing directly): discovery grows with N,
+             not N^2. -->
         <maxInitialPeersRange>3</maxInitialPeersRange>
         <sendBufferSize>4194304</sendBufferSize>
         <receiveBufferSize>4194304</receiveBufferSize>

@@ -7,7 +7,9 @@
   network interface that holds these addresses: only use it on a network meant for it.
 
   Planners announce themselves to participant ids 0..2 (world, monitor, launcher) at host A and
-  never discover each other; the topics' QoS comes from configs/dds/qos.xml as always.
+  never discover each other (processes started by hand take the conventional ids; the launcher
+  passes its own with hub ids: docs/distributed.md); the topics' QoS comes from
+  configs/dds/qos.xml as always.
 -->
 <dds xmlns="http://www.eprosima.com/XMLSchemas/fastRTPS_Profiles">
   <profiles>

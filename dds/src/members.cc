@@ -1,5 +1,7 @@
 #include "dronegame/dds/members.h"
 
+#include <algorithm>
+
 namespace dronegame::dds {
 
 bool RunMembers::Learn(const Received<msg::Status>& s, std::string* why) {
@@ -46,6 +48,24 @@ bool RunMembers::Hosts(const ParticipantKey& k, int drone) const {
 std::string RunMembers::Describe(const ParticipantKey& k) const {
   const std::string name = NameOf(k);
   return name.empty() ? "participant " + ToString(k) + " (no member of this run)" : name;
+}
+
+int RunMembers::MatchedMembers(const std::vector<ParticipantKey>& matched,
+                               const std::vector<std::string>& names) const {
+  int n = 0;
+  for (const std::string& name : names) {
+    const auto it = by_name_.find(name);
+    if (it != by_name_.end() && std::find(matched.begin(), matched.end(), it->second) != matched.end()) ++n;
+  }
+  return n;
+}
+
+std::vector<ParticipantKey> RunMembers::Strangers(const std::vector<ParticipantKey>& matched) const {
+  std::vector<ParticipantKey> out;
+  for (const ParticipantKey& k : matched) {
+    if (!by_key_.count(k)) out.push_back(k);
+  }
+  return out;
 }
 
 }  // namespace dronegame::dds

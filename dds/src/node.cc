@@ -7,6 +7,9 @@
 
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
 #include <fastdds/dds/domain/qos/DomainParticipantQos.hpp>
+#include <fastdds/rtps/participant/ParticipantDiscoveryInfo.h>
+
+#include "dronegame/dds/ports.h"
 
 namespace dronegame::dds {
 
@@ -39,13 +42,15 @@ std::string ToString(const ParticipantKey& k) {
 std::string DefaultProfileFile() { return ShareFile("loopback.xml"); }
 std::string QosProfileFile() { return ShareFile("qos.xml"); }
 
-Node::Node(const NodeOptions& options) : name_(options.name) {
+namespace {
+
+fdds::DomainParticipantQos LoadParticipantQos(const std::string& profile_file) {
   fdds::DomainParticipantFactory* factory = fdds::DomainParticipantFactory::get_instance();
   // The trap of ../shared/dds-notes.md: the factory loads XML lazily. Load the environment's
   // default file first (so it cannot replace ours later), then our QoS and the participant
   // profile, and create everything from them by name; a library default is never used.
   factory->load_profiles();
-  for (const std::string& file : {QosProfileFile(), options.profile_file}) {
+  for (const std::string& file : {QosProfileFile(), profile_file}) {
     if (factory->load_XML_profiles_file(file) != ReturnCode_t::RETCODE_OK) {
       throw DdsError("cannot load the DDS profile file " + file);
     }
@@ -53,15 +58,116 @@ Node::Node(const NodeOptions& options) : name_(options.name) {
   fdds::DomainParticipantQos qos;
   if (factory->get_participant_qos_from_profile("dronegame.participant", qos) !=
       ReturnCode_t::RETCODE_OK) {
-    throw DdsError(options.profile_file + " has no participant profile 'dronegame.participant'");
+    throw DdsError(profile_file + " has no participant profile 'dronegame.participant'");
   }
+  return qos;
+}
+
+PortMapping MappingOf(const fdds::DomainParticipantQos& qos) {
+  const auto& p = qos.wire_protocol().port;
+  PortMapping m;
+  m.base = p.portBase;
+  m.domain_gain = p.domainIDGain;
+  m.participant_gain = p.participantIDGain;
+  m.metatraffic_unicast_offset = p.offsetd1;
+  m.user_unicast_offset = p.offsetd3;
+  return m;
+}
+
+}  // namespace
+
+PortMapping ProfilePorts(const std::string& profile_file) { return MappingOf(LoadParticipantQos(profile_file)); }
+
+Node::Node(const NodeOptions& options) : name_(options.name) {
+  fdds::DomainParticipantFactory* factory = fdds::DomainParticipantFactory::get_instance();
+  fdds::DomainParticipantQos qos = LoadParticipantQos(options.profile_file);
   qos.name(options.name);
-  if (options.participant_id >= 0) qos.wire_protocol().participant_id = options.participant_id;
-  participant_ = factory->create_participant(static_cast<fdds::DomainId_t>(options.domain), qos);
+  const PortMapping ports = MappingOf(qos);
+  // Initial peers without a port: announced to the hubs' ports only (not to whoever holds
+  // participant ids 0, 1, 2 of the domain).
+  auto& peers = qos.wire_protocol().builtin.initialPeersList;
+  eprosima::fastrtps::rtps::LocatorList_t resolved;
+  for (const auto& peer : peers) {
+    if (peer.port != 0 || options.hub_ids.empty()) {
+      resolved.push_back(peer);
+      continue;
+    }
+    for (int hub : options.hub_ids) {
+      auto l = peer;
+      l.port = static_cast<uint32_t>(ports.metatraffic_port(options.domain, hub));
+      resolved.push_back(l);
+    }
+  }
+  peers = resolved;
+  int meta_port = -1;
+  if (options.participant_id >= 0) {
+    qos.wire_protocol().participant_id = options.participant_id;
+    // A port another process holds would make Fast DDS take the next one silently, where no
+    // peer announces itself: fail instead, naming the holder.
+    meta_port = ports.metatraffic_port(options.domain, options.participant_id);
+    for (int port : {meta_port, ports.user_port(options.domain, options.participant_id)}) {
+      const std::string holder = UdpPortHolder(port);
+      if (!holder.empty()) {
+        throw DdsError("participant id " + std::to_string(options.participant_id) + " of DDS domain " +
+                       std::to_string(options.domain) + ": UDP port " + std::to_string(port) +
+                       " is held by " + holder);
+      }
+    }
+  }
+  participant_ = factory->create_participant(static_cast<fdds::DomainId_t>(options.domain), qos, this,
+                                             fdds::StatusMask::none());
   if (!participant_) throw DdsError("cannot create the DDS participant " + options.name);
+  if (meta_port >= 0 && !UdpPortHeldBySelf(meta_port)) {
+    const std::string holder = UdpPortHolder(meta_port);
+    factory->delete_participant(participant_);
+    throw DdsError("participant id " + std::to_string(options.participant_id) + " of DDS domain " +
+                   std::to_string(options.domain) + ": UDP port " + std::to_string(meta_port) +
+                   " was taken by " + (holder.empty() ? "another process" : holder) +
+                   " as this participant started");
+  }
   publisher_ = participant_->create_publisher(fdds::PUBLISHER_QOS_DEFAULT);
   subscriber_ = participant_->create_subscriber(fdds::SUBSCRIBER_QOS_DEFAULT);
   if (!publisher_ || !subscriber_) throw DdsError("cannot create a publisher or subscriber");
+}
+
+std::string Node::DiscoveredName(const ParticipantKey& k) const {
+  std::lock_guard<std::mutex> lock(names_mutex_);
+  const auto it = names_.find(k);
+  return it == names_.end() ? std::string() : it->second;
+}
+
+void Node::on_participant_discovery(fdds::DomainParticipant*,
+                                    eprosima::fastrtps::rtps::ParticipantDiscoveryInfo&& info) {
+  using Status = eprosima::fastrtps::rtps::ParticipantDiscoveryInfo;
+  if (info.status != Status::DISCOVERED_PARTICIPANT) return;
+  ParticipantKey k;
+  const auto& prefix = info.info.m_guid.guidPrefix.value;
+  std::copy(std::begin(prefix), std::end(prefix), k.begin());
+  std::lock_guard<std::mutex> lock(names_mutex_);
+  names_[k] = info.info.m_participantName.to_string();
+}
+
+void MatchSet::Update(const eprosima::fastrtps::rtps::InstanceHandle_t& handle, int change) {
+  std::array<unsigned char, 16> guid;
+  const auto& value = handle.value;  // const: reading does not mark it set
+  for (std::size_t i = 0; i < guid.size(); ++i) guid[i] = value[i];
+  std::lock_guard<std::mutex> lock(mutex_);
+  if (change > 0) {
+    ParticipantKey k;
+    std::copy(guid.begin(), guid.begin() + 12, k.begin());
+    endpoints_[guid] = k;
+  } else if (change < 0) {
+    endpoints_.erase(guid);
+  }
+}
+
+std::vector<ParticipantKey> MatchSet::participants() const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  std::vector<ParticipantKey> out;
+  for (const auto& [guid, k] : endpoints_) {
+    if (std::find(out.begin(), out.end(), k) == out.end()) out.push_back(k);
+  }
+  return out;
 }
 
 Node::~Node() {

@@ -59,15 +59,27 @@ DdsPlannerPool::DdsPlannerPool(Node& node, const Layout& layout, int points, int
 
 bool DdsPlannerPool::Matched(std::string* missing) const {
   const int P = layout_.processes();
+  std::vector<std::string> planners;
   int unmatched = 0;
-  for (const auto& w : out_) unmatched += w->matched() < 1;
-  if (unmatched == 0 && traj_in_.matched() >= P && command_in_.matched() >= P) return true;
+  for (int p = 0; p < P; ++p) {
+    planners.push_back(PlannerName(p));
+    unmatched += members_->MatchedMembers(out_[p]->matched_participants(), {planners.back()}) < 1;
+  }
+  const int traj = members_->MatchedMembers(traj_in_.matched_participants(), planners);
+  const int command = members_->MatchedMembers(command_in_.matched_participants(), planners);
+  if (unmatched == 0 && traj == P && command == P) return true;
   if (missing) {
     *missing = std::to_string(unmatched) + " negotiation topics unmatched, trajectory " +
-               std::to_string(traj_in_.matched()) + "/" + std::to_string(P) + ", command " +
-               std::to_string(command_in_.matched()) + "/" + std::to_string(P);
+               std::to_string(traj) + "/" + std::to_string(P) + ", command " +
+               std::to_string(command) + "/" + std::to_string(P) + " planner processes";
   }
   return false;
+}
+
+void DdsPlannerPool::NoteStrangers(StrangerLog* log, const Node& node) const {
+  for (const auto& w : out_) log->Note(*w, *members_, node);
+  log->Note(traj_in_, *members_, node);
+  log->Note(command_in_, *members_, node);
 }
 
 void DdsPlannerPool::Flush(double seconds) {

@@ -40,13 +40,25 @@ ChildArgs ParseChildArgs(int argc, char** argv, bool needs_process) {
     else if (flag == "--profile") a.profile = v;
     else if (flag == "--out") a.out = v;
     else if (flag == "--process" && needs_process) a.process = ParseInt(flag, v);
+    else if (flag == "--participant-id") a.participant_id = ParseInt(flag, v);
+    else if (flag == "--hubs") {
+      a.hubs.clear();
+      std::size_t from = 0;
+      for (;;) {
+        const std::size_t comma = v.find(',', from);
+        a.hubs.push_back(ParseInt(flag, v.substr(from, comma - from)));
+        if (comma == std::string::npos) break;
+        from = comma + 1;
+      }
+      if (a.hubs.size() != 3) throw InputError("--hubs: expected three participant ids W,M,L, got '" + v + "'");
+    }
     else throw InputError("unknown option " + flag);
   }
   if (const char* run = std::getenv(kRunIdEnv)) a.run = run;
   if (a.config.empty() || a.domain < 0 || a.profile.empty() || a.out.empty() ||
       (needs_process && a.process < 0)) {
     throw InputError(std::string("usage: --config FILE --domain D --profile XML --out DIR") +
-                     (needs_process ? " --process P" : ""));
+                     (needs_process ? " --process P" : "") + " [--participant-id I] [--hubs W,M,L]");
   }
   return a;
 }

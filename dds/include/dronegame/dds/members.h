@@ -5,9 +5,11 @@
 // (the world for negotiations and frames, the hosting planner process for a drone's trajectories
 // and commands); anything else is a foreign or misdirected sample, dropped and counted.
 
+#include <cstdio>
 #include <map>
 #include <set>
 #include <string>
+#include <vector>
 
 #include "dronegame/dds/node.h"
 #include "dronegame/dds/protocol.h"
@@ -34,12 +36,42 @@ class RunMembers {
   bool Hosts(const ParticipantKey& k, int drone) const;
   /// Who a sender is, for a log line: the member name or the participant's key.
   std::string Describe(const ParticipantKey& k) const;
+  /// How many of the members `names` are among the `matched` participants (an endpoint's
+  /// matched_participants()): readiness counts members, never bare matches.
+  int MatchedMembers(const std::vector<ParticipantKey>& matched, const std::vector<std::string>& names) const;
+  /// The matched participants that are no member of the run.
+  std::vector<ParticipantKey> Strangers(const std::vector<ParticipantKey>& matched) const;
 
  private:
   Layout layout_;
   std::string run_;
   std::map<std::string, ParticipantKey> by_name_;
   std::map<ParticipantKey, std::string> by_key_;
+};
+
+/// Logs, once per participant, the foreign participants an endpoint of ours is matched with:
+/// they are ignored (their samples are dropped by the checks above; they are not waited for).
+class StrangerLog {
+ public:
+  explicit StrangerLog(std::string process) : process_(std::move(process)) {}
+  /// Notes the strangers among `endpoint`'s matches (call once the members are all known, so a
+  /// member whose Status has not arrived yet is never taken for one).
+  template <class Endpoint>
+  void Note(const Endpoint& endpoint, const RunMembers& members, const Node& node) {
+    for (const ParticipantKey& k : members.Strangers(endpoint.matched_participants())) {
+      if (!logged_.insert(k).second) continue;
+      std::string who = ToString(k);
+      const std::string name = node.DiscoveredName(k);
+      if (!name.empty()) who += " ('" + name.substr(0, 60) + "')";
+      std::fprintf(stderr, "%s: ignoring participant %s, matched on %s: no member of this run (logged once)\n",
+                   process_.c_str(), who.c_str(), endpoint.topic_name().c_str());
+    }
+  }
+  std::size_t count() const { return logged_.size(); }
+
+ private:
+  std::string process_;
+  std::set<ParticipantKey> logged_;
 };
 
 }  // namespace dronegame::dds

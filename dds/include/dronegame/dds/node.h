@@ -9,12 +9,16 @@
 #include <chrono>
 #include <condition_variable>
 #include <deque>
+#include <map>
 #include <memory>
 #include <mutex>
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 #include <fastdds/dds/domain/DomainParticipant.hpp>
+#include <fastdds/dds/domain/DomainParticipantListener.hpp>
+#include <fastdds/dds/publisher/DataWriterListener.hpp>
 #include <fastdds/dds/publisher/DataWriter.hpp>
 #include <fastdds/dds/publisher/Publisher.hpp>
 #include <fastdds/dds/subscriber/DataReader.hpp>
@@ -46,8 +50,17 @@ struct NodeOptions {
   /// Participant name as other processes see it ("planner-3").
   std::string name;
   /// RTPS participant id (fixes this process's ports; see configs/dds/loopback.xml), or -1.
+  /// Its two unicast ports must be free: a holder is named in the DdsError, never worked around.
   int participant_id = -1;
+  /// The participant ids of the world, the monitor and the launcher: an initial peer of the
+  /// profile without a port is announced to these ids' ports at its address (the launcher takes
+  /// free ids; by hand they are 0, 1, 2).
+  std::vector<int> hub_ids = {0, 1, 2};
 };
+
+struct PortMapping;
+/// The RTPS port mapping of a participant profile file (the launcher takes free ids with it).
+PortMapping ProfilePorts(const std::string& profile_file);
 
 /// The directory of the running executable (the launcher starts the other binaries from it).
 std::string ExecutableDir();
@@ -58,10 +71,15 @@ std::string DefaultProfileFile();
 /// The QoS of every topic (configs/dds/qos.xml, installed likewise); always loaded.
 std::string QosProfileFile();
 
-class Node {
+/// The DDS participant a sample's writer belongs to (its GUID prefix).
+using ParticipantKey = std::array<unsigned char, 12>;
+/// The key as hex text, for messages.
+std::string ToString(const ParticipantKey& k);
+
+class Node final : public eprosima::fastdds::dds::DomainParticipantListener {
  public:
   explicit Node(const NodeOptions& options);
-  ~Node();
+  ~Node() override;
   Node(const Node&) = delete;
   Node& operator=(const Node&) = delete;
 
@@ -73,6 +91,11 @@ class Node {
   eprosima::fastdds::dds::Topic* topic(const std::string& topic_name) {
     return FindOrCreateTopic(topic_name, new PubSubType());
   }
+  /// The name a participant announced in discovery ("" if none was seen), for log lines.
+  std::string DiscoveredName(const ParticipantKey& k) const;
+
+  void on_participant_discovery(eprosima::fastdds::dds::DomainParticipant* participant,
+                                eprosima::fastrtps::rtps::ParticipantDiscoveryInfo&& info) override;
 
  private:
   eprosima::fastdds::dds::Topic* FindOrCreateTopic(const std::string& name,
@@ -81,17 +104,37 @@ class Node {
   eprosima::fastdds::dds::DomainParticipant* participant_ = nullptr;
   eprosima::fastdds::dds::Publisher* publisher_ = nullptr;
   eprosima::fastdds::dds::Subscriber* subscriber_ = nullptr;
+  mutable std::mutex names_mutex_;
+  std::map<ParticipantKey, std::string> names_;
+};
+
+/// The remote endpoints an endpoint is matched with, by participant: what readiness counts (a
+/// match count alone is no identity: any reader of the same topic and type matches; members.h
+/// says which participants are the run's).
+class MatchSet {
+ public:
+  /// A matched (change > 0) or unmatched remote endpoint, by its instance handle (its GUID).
+  void Update(const eprosima::fastrtps::rtps::InstanceHandle_t& handle, int change);
+  /// The participants with at least one matched endpoint, each once.
+  std::vector<ParticipantKey> participants() const;
+
+ private:
+  mutable std::mutex mutex_;
+  std::map<std::array<unsigned char, 16>, ParticipantKey> endpoints_;
 };
 
 template <class T, class PubSubType>
-class Writer {
+class Writer final : public eprosima::fastdds::dds::DataWriterListener {
  public:
   Writer(Node& node, const std::string& topic_name, const std::string& profile) : node_(node) {
     writer_ = node.publisher()->create_datawriter_with_profile(
-        node.topic<PubSubType>(topic_name), profile);
+        node.topic<PubSubType>(topic_name), profile, this);
     if (!writer_) throw DdsError("cannot create a writer on " + topic_name + " with profile " + profile);
   }
-  ~Writer() { node_.publisher()->delete_datawriter(writer_); }
+  ~Writer() override {
+    writer_->set_listener(nullptr);
+    node_.publisher()->delete_datawriter(writer_);
+  }
   Writer(const Writer&) = delete;
   Writer& operator=(const Writer&) = delete;
 
@@ -109,16 +152,20 @@ class Writer {
     writer_->get_publication_matched_status(s);
     return s.current_count;
   }
+  /// The participants of the readers this writer is matched with.
+  std::vector<ParticipantKey> matched_participants() const { return matches_.participants(); }
+  const std::string& topic_name() const { return writer_->get_topic()->get_name(); }
+
+  void on_publication_matched(eprosima::fastdds::dds::DataWriter*,
+                              const eprosima::fastdds::dds::PublicationMatchedStatus& info) override {
+    matches_.Update(info.last_subscription_handle, info.current_count_change);
+  }
 
  private:
   Node& node_;
   eprosima::fastdds::dds::DataWriter* writer_ = nullptr;
+  MatchSet matches_;
 };
-
-/// The DDS participant a sample's writer belongs to (its GUID prefix).
-using ParticipantKey = std::array<unsigned char, 12>;
-/// The key as hex text, for messages.
-std::string ToString(const ParticipantKey& k);
 
 /// A received sample, when it arrived, when the writer wrote it (system clock, seconds since the
 /// epoch; processes on one host share it; for age figures only, never for decisions) and the
@@ -165,6 +212,14 @@ class Reader final : public eprosima::fastdds::dds::DataReaderListener {
     reader_->get_subscription_matched_status(s);
     return s.current_count;
   }
+  /// The participants of the writers this reader is matched with.
+  std::vector<ParticipantKey> matched_participants() const { return matches_.participants(); }
+  const std::string& topic_name() const { return reader_->get_topicdescription()->get_name(); }
+
+  void on_subscription_matched(eprosima::fastdds::dds::DataReader*,
+                               const eprosima::fastdds::dds::SubscriptionMatchedStatus& info) override {
+    matches_.Update(info.last_publication_handle, info.current_count_change);
+  }
 
   void on_data_available(eprosima::fastdds::dds::DataReader* reader) override {
     eprosima::fastdds::dds::SampleInfo info;
@@ -190,6 +245,7 @@ class Reader final : public eprosima::fastdds::dds::DataReaderListener {
   std::mutex mutex_;
   std::condition_variable ready_;
   std::deque<Received<T>> inbox_;
+  MatchSet matches_;
 };
 
 }  // namespace dronegame::dds

@@ -53,7 +53,10 @@ class DdsPlannerPool final : public PlannerPool {
   /// The run is over: every process still there is told to exit.
   void End(int step);
   /// Whether every endpoint matched its peers (the readiness barrier).
+  /// Whether every planner process's endpoints are matched with ours (by identity: members.h).
   bool Matched(std::string* missing) const;
+  /// Logs the foreign participants matched with the pool's endpoints (once each).
+  void NoteStrangers(StrangerLog* log, const Node& node) const;
   void Flush(double seconds);
   const WorldCounters& counters() const { return counters_; }
   WorldCounters& counters() { return counters_; }

@@ -67,8 +67,9 @@ struct Layout {
 };
 
 inline std::string PlannerName(int process) { return "planner-" + std::to_string(process); }
-/// RTPS participant ids: the world, the monitor and the launcher are the initial peers every
-/// process announces itself to (configs/dds/loopback.xml); planner process p is 3 + p.
+/// RTPS participant ids when processes are started by hand: the world, the monitor and the
+/// launcher are the hubs every process announces itself to (NodeOptions::hub_ids); planner
+/// process p is 3 + p. The launcher takes free ids instead (ports.h) and passes them on.
 constexpr int kWorldParticipantId = 0;
 constexpr int kMonitorParticipantId = 1;
 constexpr int kLauncherParticipantId = 2;
@@ -78,7 +79,7 @@ inline const std::string kMonitorName = "monitor";
 inline const std::string kLauncherName = "launcher";
 
 /// The command line of every child process: --config FILE --domain D --profile XML --out DIR
-/// [--process P]. Throws InputError on anything else.
+/// [--process P] [--participant-id I] [--hubs W,M,L]. Throws InputError on anything else.
 struct ChildArgs {
   /// The run's identity, from the launcher's environment (DRONEGAME_RUN_ID; "" by hand).
   std::string run;
@@ -87,6 +88,12 @@ struct ChildArgs {
   std::string profile;
   std::string out;
   int process = -1;
+  /// This process's RTPS participant id (-1: the conventional one above).
+  int participant_id = -1;
+  /// The participant ids of the world, the monitor and the launcher.
+  std::vector<int> hubs = {kWorldParticipantId, kMonitorParticipantId, kLauncherParticipantId};
+  /// The participant id to take: participant_id, or `conventional` when none was given.
+  int ParticipantId(int conventional) const { return participant_id >= 0 ? participant_id : conventional; }
 };
 ChildArgs ParseChildArgs(int argc, char** argv, bool needs_process);
 

@@ -82,8 +82,15 @@ class PlannerProcess {
         case msg::ACTION_END:
           std::printf("%s: end of run after %llu negotiation messages (%llu dropped)\n", name_.c_str(),
                       received_, static_cast<unsigned long long>(gate_.dropped()));
-          traj_out_.Flush(2.0);
-          command_out_.Flush(2.0);
+          {
+            // What the world waits for before it exits: `end` arrived (the control writers
+            // have no acknowledgements to wait for; everything they sent was answered).
+            std::vector<int> ids;
+            for (int i = host_.first(); i < host_.end(); ++i) ids.push_back(i);
+            msg::Status st = ToStatus(members_.run(), name_, "planner", ids, true, true, "end");
+            status_out_.Write(st);
+            status_out_.Flush(2.0);
+          }
           return 0;
       }
     }

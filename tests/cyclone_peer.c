@@ -10,8 +10,8 @@
  *       then prints (and writes to FILE) `topic <name> samples <n>` per topic and
  *       `total topics <t> samples <n>`.
  *   cyclone_peer write --domain D --seconds S [--drones N]
- *       Publishes at ~20 Hz well-formed but bogus samples on the run's topics: a Command and a
- *       Trajectory of each drone 0..N-1, a Status claiming to be "world", a Negotiation to
+ *       Publishes at ~20 Hz well-formed but bogus samples on the run's topics: a Command, a
+ *       Trajectory and a plan of each drone 0..N-1, a Status claiming to be "world", a Negotiation to
  *       planner process 0. Its writers are RELIABLE (the Status one TRANSIENT_LOCAL too), which
  *       every reader profile of configs/dds/qos.xml accepts. Prints `written <n>` at the end.
  *
@@ -445,7 +445,10 @@ static int run_write(const struct options* o) {
   const dds_entity_t status = make_writer(participant, &dronegame_msg_Status_desc, "dronegame/status", true, 1);
   const dds_entity_t negotiation =
       make_writer(participant, &dronegame_msg_Negotiation_desc, "dronegame/negotiation/0", false, 16);
-  if (commands < 0 || trajectories < 0 || status < 0 || negotiation < 0) {
+  /* The plan feed: its readers are best effort, so they match this writer, while the control
+     topics' readers want writers without positive acknowledgements (configs/dds/qos.xml). */
+  const dds_entity_t plans = make_writer(participant, &dronegame_msg_Trajectory_desc, "dronegame/plan", false, 16);
+  if (commands < 0 || trajectories < 0 || status < 0 || negotiation < 0 || plans < 0) {
     dds_delete(participant);
     return 3;
   }
@@ -514,6 +517,7 @@ static int run_write(const struct options* o) {
           .p_world = {POINTS, POINTS, points, false},
       };
       COUNT_WRITE(dds_write(trajectories, &t));
+      COUNT_WRITE(dds_write(plans, &t));
       states[d] = (dronegame_msg_DroneState){d, {(double)d, 0.0, 1.0}, {0.0, 0.0, 0.0}};
     }
     dronegame_msg_Status s = {

@@ -4,7 +4,9 @@
 #  1. a Cyclone reader of every topic, started on the domain before the run (it takes participant
 #     index 0, which the run then leaves to it);
 #  2. the same reader joining mid-run;
-#  3. a Cyclone writer publishing bogus samples on the run's topics mid-run (dropped, counted);
+#  3. a Cyclone writer publishing bogus samples on the run's topics mid-run: the control topics'
+#     readers do not even match it (they want writers without positive acknowledgements,
+#     configs/dds/qos.xml); the plan feed's do, and those samples are dropped and counted;
 #  4. two runs started at the same instant on swarm.domain auto.
 # Every run completes within its startup budget and writes the in-process run's files, byte for
 # byte; the readers read the run's samples; nothing of ours is left behind.
@@ -85,9 +87,11 @@ kill -TERM "$writer"; wait "$writer" || true
 [ "$rc" -eq 0 ] || { echo "FAIL: the run a writer joined exited $rc"; cat "$tmp/run3.log"; exit 1; }
 grep -q "^written [1-9]" "$tmp/writer.log" || { echo "FAIL: the Cyclone writer wrote nothing"; cat "$tmp/writer.log"; exit 1; }
 same_as_ref "$tmp/run3"
-dropped=$(json_number "$tmp/run3/summary.json" samples_dropped_by_world)
-[ "$dropped" -gt 0 ] || { echo "FAIL: the world counted no foreign sample"; exit 1; }
-echo "ok 3: a Cyclone writer mid-run: $(sed -n 's/^written //p' "$tmp/writer.log") written, the world dropped $dropped, same files"
+dropped=$(json_number "$tmp/run3/summary.json" samples_dropped_by_monitor)
+[ "$dropped" -gt 0 ] || { echo "FAIL: the monitor counted no foreign plan"; exit 1; }
+grep -q "dropped a sample on dronegame/plan from participant .* (no member of this run)" "$tmp/run3/logs/monitor.log" ||
+  { echo "FAIL: the monitor did not log the foreign plans"; cat "$tmp/run3/logs/monitor.log"; exit 1; }
+echo "ok 3: a Cyclone writer mid-run: $(sed -n 's/^written //p' "$tmp/writer.log") written, the monitor dropped $dropped, same files"
 
 # 4. Two runs at the same instant on swarm.domain auto.
 "$bin" run "$cfg" --out "$tmp/a" "${set_args[@]}" --set swarm.domain=auto > "$tmp/a.log" 2>&1 &

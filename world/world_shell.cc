@@ -44,6 +44,26 @@ void WorldShell::Status(bool ready, bool done, const std::string& message) {
   status_out_.Write(st);
 }
 
+void WorldShell::AwaitEnds(double seconds) {
+  // `end` went out without acknowledgements (configs/dds/qos.xml): each planner process that is
+  // still in the run confirms it with its last Status (done). Without it a lost `end` would
+  // leave a planner waiting for a world that is gone.
+  std::set<std::string> waiting;
+  for (int p = 0; p < layout_.processes(); ++p) {
+    if (!pool_.ProcessGone(p)) waiting.insert(PlannerName(p));
+  }
+  const auto deadline = After(seconds);
+  while (!waiting.empty()) {
+    Received<msg::Status> st;
+    if (!status_in_.Take(&st, deadline)) break;
+    if (st.data.done() && members_.Is(st.sender, st.data.participant())) waiting.erase(st.data.participant());
+  }
+  if (!waiting.empty()) {
+    Log("world: %d planner processes did not confirm the end within %g s (first: %s)",
+        static_cast<int>(waiting.size()), seconds, waiting.begin()->c_str());
+  }
+}
+
 WorldCounters WorldShell::Counters() const {
   WorldCounters c = pool_.counters();
   c.samples_dropped = gate_.dropped();
@@ -142,7 +162,7 @@ void WorldShell::End(bool complete) {
   Progress();
   pool_.End(loop_->step());
   frame_out_.Flush(10.0);
-  pool_.Flush(2.0);
+  AwaitEnds(StopRequested() ? 0.5 : 5.0);
   Status(true, true, complete ? "complete" : "stopped");
   status_out_.Flush(2.0);
 }

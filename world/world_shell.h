@@ -34,6 +34,8 @@ class WorldShell final : public StepObserver {
 
  private:
   void Status(bool ready, bool done, const std::string& message);
+  /// Waits (up to `seconds`) until every planner process still in the run confirmed `end`.
+  void AwaitEnds(double seconds);
   dds::WorldCounters Counters() const;
 
   const dds::Node& node_;

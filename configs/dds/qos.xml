@@ -8,12 +8,19 @@
   <profiles>
     <!-- Lockstep control traffic (negotiation rounds, trajectories, commands): every sample
          matters and the sender waits for the answer, so RELIABLE; a reader is never more than
-         one round behind, so a short KEEP_LAST history per instance suffices. -->
+         one round behind, so a short KEEP_LAST history per instance suffices.
+         No positive acknowledgements: a reader answers a heartbeat only with what it misses
+         (a NACK), and a writer keeps every sample 1 s for such repairs (far longer than the
+         50 ms heartbeat that reveals a loss), then counts it delivered. This cut the main job's
+         UDP datagrams by a fifth and its CPU by about a quarter (docs/performance.md). Writer and
+         reader must both say so (Fast DDS refuses to match them otherwise); a foreign reader
+         without it matches only best effort. -->
     <data_writer profile_name="dronegame.control.writer">
       <qos>
         <reliability><kind>RELIABLE</kind></reliability>
         <durability><kind>VOLATILE</kind></durability>
         <data_sharing><kind>OFF</kind></data_sharing>
+        <disablePositiveAcks><enabled>true</enabled><duration><sec>1</sec></duration></disablePositiveAcks>
       </qos>
       <topic>
         <historyQos><kind>KEEP_LAST</kind><depth>16</depth></historyQos>
@@ -30,6 +37,7 @@
         <reliability><kind>RELIABLE</kind></reliability>
         <durability><kind>VOLATILE</kind></durability>
         <data_sharing><kind>OFF</kind></data_sharing>
+        <disablePositiveAcks><enabled>true</enabled><duration><sec>1</sec></duration></disablePositiveAcks>
       </qos>
       <topic>
         <historyQos><kind>KEEP_LAST</kind><depth>16</depth></historyQos>

@@ -82,10 +82,6 @@ void DdsPlannerPool::NoteStrangers(StrangerLog* log, const Node& node) const {
   log->Note(command_in_, *members_, node);
 }
 
-void DdsPlannerPool::Flush(double seconds) {
-  for (auto& w : out_) w->Flush(seconds);
-}
-
 msg::Negotiation DdsPlannerPool::Message(msg::Action action) const {
   msg::Negotiation m;
   m.seq(static_cast<unsigned long long>(step_));

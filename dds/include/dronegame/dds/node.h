@@ -143,8 +143,12 @@ class Writer final : public eprosima::fastdds::dds::DataWriterListener {
       throw DdsError("write on " + writer_->get_topic()->get_name() + " failed");
     }
   }
-  /// Waits (up to `seconds`) until every matched reader acknowledged what was written.
+  /// Waits (up to `seconds`) until every matched reader acknowledged what was written. A writer
+  /// without positive acknowledgements (the control topics, configs/dds/qos.xml) hears of
+  /// losses only, so there is nothing to wait for: it returns at once, and the protocol confirms
+  /// what must arrive (the world's `end`: each planner's last Status, docs/distributed.md).
   void Flush(double seconds) {
+    if (writer_->get_qos().reliable_writer_qos().disable_positive_acks.enabled) return;
     writer_->wait_for_acknowledgments(eprosima::fastrtps::Duration_t(seconds));
   }
   int matched() const {

@@ -50,19 +50,20 @@ class DdsPlannerPool final : public PlannerPool {
   std::vector<PoolLoss> TakeLosses() override;
   std::string participant(int i) const override { return PlannerName(layout_.process_of(i)); }
 
-  /// The run is over: every process still there is told to exit.
+  /// The run is over: every process still there is told to exit (each confirms with a Status:
+  /// WorldShell::AwaitEnds).
   void End(int step);
-  /// Whether every endpoint matched its peers (the readiness barrier).
-  /// Whether every planner process's endpoints are matched with ours (by identity: members.h).
+  /// Whether every planner process's endpoints are matched with ours (the readiness barrier, by
+  /// identity: members.h).
   bool Matched(std::string* missing) const;
   /// Logs the foreign participants matched with the pool's endpoints (once each).
   void NoteStrangers(StrangerLog* log, const Node& node) const;
-  void Flush(double seconds);
   const WorldCounters& counters() const { return counters_; }
   WorldCounters& counters() { return counters_; }
+  /// Whether planner process p was declared lost (it is told nothing more).
+  bool ProcessGone(int p) const { return gone_[p]; }
 
  private:
-  bool ProcessGone(int p) const { return gone_[p]; }
   msg::Negotiation Message(msg::Action action) const;
   /// Sends m to process p (not gone).
   void Send(int p, msg::Negotiation& m);

@@ -8,6 +8,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <cerrno>
 #include <chrono>
 #include <climits>
 #include <csignal>
@@ -26,6 +27,7 @@
 #include "dronegame/core/scenario.h"
 #include "dronegame/dds/members.h"
 #include "dronegame/dds/ports.h"
+#include "dronegame/dds/security.h"
 #include "dronegame/dds/protocol.h"
 #include "dronegame/io/manifest.h"
 #include "dronegame/io/run_dir.h"
@@ -147,6 +149,104 @@ pid_t Spawn(const std::string& exe, const std::vector<std::string>& args, const 
   return pid;
 }
 
+/// Runs a tool from PATH (openssl, bash) to its end, its output in `log`; its exit code (-1 if
+/// it could not start or died by a signal).
+int RunTool(const std::vector<std::string>& args, const std::string& log,
+            const std::vector<std::string>& env_extra = {}) {
+  posix_spawn_file_actions_t fa;
+  posix_spawn_file_actions_init(&fa);
+  posix_spawn_file_actions_addopen(&fa, 1, log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0600);
+  posix_spawn_file_actions_adddup2(&fa, 1, 2);
+  posix_spawn_file_actions_addclosefrom_np(&fa, 3);
+  std::vector<char*> argv;
+  for (const std::string& a : args) argv.push_back(const_cast<char*>(a.c_str()));
+  argv.push_back(nullptr);
+  std::vector<std::string> env_store(env_extra);
+  for (char** e = environ; *e; ++e) env_store.emplace_back(*e);
+  std::vector<char*> envp;
+  for (std::string& e : env_store) envp.push_back(e.data());
+  envp.push_back(nullptr);
+  pid_t pid = -1;
+  const int rc = posix_spawnp(&pid, args[0].c_str(), &fa, nullptr, argv.data(), envp.data());
+  posix_spawn_file_actions_destroy(&fa);
+  if (rc != 0) return -1;
+  int st = 0;
+  while (::waitpid(pid, &st, 0) < 0 && errno == EINTR) {
+  }
+  return WIFEXITED(st) ? WEXITSTATUS(st) : -1;
+}
+
+/// The first line of a file ("" if none).
+std::string FirstLine(const std::string& path) {
+  std::ifstream in(path);
+  std::string line;
+  std::getline(in, line);
+  return line;
+}
+
+/// The names of a run's participants, as the security material has them.
+std::vector<std::string> ParticipantNames(int planner_processes) {
+  std::vector<std::string> names = {dds::kWorldName, dds::kMonitorName, dds::kLauncherName};
+  for (int p = 0; p < planner_processes; ++p) names.push_back(dds::PlannerName(p));
+  return names;
+}
+
+/// Checks security material made beforehand (swarm.security_dir) the way Fast DDS will, which
+/// itself says only "Cannot create participant": every file there, governance and permissions
+/// signed by the material's CA (openssl smime -verify), the governance for this domain.
+void CheckSecurityMaterial(const std::string& dir, int domain, int planner_processes) {
+  const std::string key = "swarm.security_dir: ";
+  if (!std::filesystem::is_directory(dir)) throw InputError(key + dir + ": no such directory");
+  if (domain < 0) {
+    throw InputError(key + "its governance names one domain: set swarm.domain to it (" +
+                     (dds::GovernanceDomain(dir).empty() ? "none found" : dds::GovernanceDomain(dir)) + ")");
+  }
+  if (dds::GovernanceDomain(dir) != std::to_string(domain)) {
+    throw InputError(key + dir + "/governance.xml grants domain '" + dds::GovernanceDomain(dir) +
+                     "', not swarm.domain " + std::to_string(domain));
+  }
+  const std::string log = (std::filesystem::temp_directory_path() /
+                           ("dronegame-verify-" + std::to_string(::getpid()) + ".log")).string();
+  auto verify = [&](const std::string& ca, const std::string& file) {
+    const int rc = RunTool({"openssl", "smime", "-verify", "-text", "-CAfile", ca, "-in", file, "-out", "/dev/null"}, log);
+    const std::string why = FirstLine(log);
+    std::filesystem::remove(log);
+    if (rc == -1) throw InputError(key + "cannot run openssl to check " + file);
+    if (rc != 0) throw InputError(key + file + ": its signature does not check against " + ca + " (openssl: " + why + ")");
+  };
+  bool first = true;
+  for (const std::string& name : ParticipantNames(planner_processes)) {
+    const dds::SecurityFiles f = dds::SecurityFilesOf(dir, name);
+    for (const std::string& file : {f.ca, f.governance, f.certificate, f.private_key, f.permissions}) {
+      if (!std::filesystem::is_regular_file(file)) throw InputError(key + file + ": no such file");
+    }
+    if (first) verify(f.ca, f.governance);
+    first = false;
+    verify(f.ca, f.permissions);
+  }
+}
+
+/// Removes the private keys of the material the launcher made, when the run is over (unless
+/// swarm.keep_keys): the certificates and signed documents stay for the record.
+class KeyRemover {
+ public:
+  KeyRemover() = default;
+  KeyRemover(const KeyRemover&) = delete;
+  KeyRemover& operator=(const KeyRemover&) = delete;
+  void Arm(std::string dir) { dir_ = std::move(dir); }
+  ~KeyRemover() {
+    if (dir_.empty()) return;
+    std::error_code ec;
+    for (std::filesystem::directory_iterator it(dir_, ec), end; !ec && it != end; it.increment(ec)) {
+      std::filesystem::remove(it->path() / "key.pem", ec);
+    }
+    std::filesystem::remove(std::filesystem::path(dir_) / "ca.key", ec);
+  }
+
+ private:
+  std::string dir_;
+};
+
 std::string Tail(const std::string& path, int lines) {
   std::ifstream in(path);
   std::vector<std::string> all;
@@ -201,6 +301,15 @@ class Launcher {
       if (config_.swarm.dds_profile.empty()) throw;
       throw InputError(std::string("swarm.dds_profile: ") + e.what());
     }
+    const SwarmOptions& swarm = config_.swarm;
+    if (!swarm.security && (!swarm.security_dir.empty() || swarm.keep_keys)) {
+      throw InputError(std::string(swarm.keep_keys ? "swarm.keep_keys" : "swarm.security_dir") +
+                       " is set, but swarm.security is off");
+    }
+    if (swarm.security && !swarm.security_dir.empty()) {
+      CheckSecurityMaterial(std::filesystem::absolute(swarm.security_dir).string(), swarm.domain,
+                            layout.processes());
+    }
     DomainLock domain(config_.swarm.domain, ports, participants);
     lock_fd_ = domain.fd();
     // Everything checked: only now --out is claimed (and, with --replace, emptied).
@@ -218,14 +327,35 @@ class Launcher {
     ::setenv(dds::kRunIdEnv, run_id_.c_str(), 1);
     ::setenv(dds::kLauncherPidEnv, std::to_string(::getpid()).c_str(), 1);
 
+    // DDS Security: the run's own material under OUT/security, or the one given.
+    std::string security;
+    if (swarm.security) {
+      security = swarm.security_dir.empty() ? out + "/security" : std::filesystem::absolute(swarm.security_dir).string();
+    }
+    if (swarm.security && swarm.security_dir.empty()) {
+      const auto k0 = Clock::now();
+      if (!swarm.keep_keys) keys_.Arm(security);
+      const std::string log = out + "/logs/security.log";
+      const int rc = RunTool({"bash", dds::SecurityScript(), security, std::to_string(layout.processes()),
+                              std::to_string(domain.domain())},
+                             log, {"RUN_ID=" + run_id_});
+      if (rc != 0) throw std::runtime_error("cannot make the run's DDS Security material (see " + log + ")");
+      std::fprintf(stderr, "dronegame: DDS Security: CA, %d identities and permissions in %s (%.2f s)\n",
+                   layout.processes() + 3, security.c_str(), Seconds(Clock::now() - k0).count());
+    }
+
     const std::string bin = dds::ExecutableDir();
     const std::vector<int>& ids = domain.ids();
     const std::vector<int> hubs(ids.begin(), ids.begin() + 3);
     const std::string hub_list =
         std::to_string(hubs[0]) + "," + std::to_string(hubs[1]) + "," + std::to_string(hubs[2]);
-    const std::vector<std::string> common = {"--config", out + "/config.yaml", "--domain",
+    std::vector<std::string> common = {"--config", out + "/config.yaml", "--domain",
                                              std::to_string(domain.domain()), "--profile", profile,
                                              "--out", out, "--hubs", hub_list};
+    if (!security.empty()) {
+      common.push_back("--security");
+      common.push_back(security);
+    }
     auto with_id = [&](std::vector<std::string> args, int participant_id) {
       args.push_back("--participant-id");
       args.push_back(std::to_string(participant_id));
@@ -242,7 +372,7 @@ class Launcher {
     std::unique_ptr<dds::Node> node_ptr;
     try {
       node_ptr = std::make_unique<dds::Node>(dds::NodeOptions{
-          domain.domain(), profile, dds::kLauncherName, hubs[2], hubs});
+          domain.domain(), profile, dds::kLauncherName, hubs[2], hubs, security});
     } catch (const dds::DdsError& e) {
       if (config_.swarm.dds_profile.empty()) throw;
       throw InputError(std::string("swarm.dds_profile: ") + e.what());
@@ -503,6 +633,7 @@ class Launcher {
   LaunchOptions options_;
   std::string run_id_;  // this run's identity (members.h), in every child's environment
   int lock_fd_ = -1;  // the domain lock, inherited by every child
+  KeyRemover keys_;   // the private keys of the run's own security material, at the end
   bool interactive_;
   bool line_open_ = false;
   bool interrupted_ = false;

@@ -84,3 +84,7 @@ target_link_libraries(cyclone_peer PRIVATE cyclone_msgs CycloneDDS::ddsc m)
 add_test(NAME dist_shared_domain COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/dist_shared_domain_test.sh
   $<TARGET_FILE:dronegame> ${CMAKE_SOURCE_DIR} $<TARGET_FILE:cyclone_peer>)
 set_tests_properties(dist_shared_domain PROPERTIES TIMEOUT 300 LABELS distributed)
+# swarm.security: on, against intruders of both vendors, and tampered material.
+add_test(NAME dist_security COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/dist_security_test.sh
+  $<TARGET_FILE:dronegame> ${CMAKE_SOURCE_DIR} $<TARGET_FILE:cyclone_peer> $<TARGET_FILE:rogue_participant>)
+set_tests_properties(dist_security PROPERTIES TIMEOUT 300 LABELS distributed)

@@ -63,3 +63,29 @@ cleanup() {
   [ -z "$left" ] || kill -9 $left 2>/dev/null || true
   rm -rf "$1"
 }
+
+# fails unless run dir $2 has the files of run dir $1 byte for byte (and is a valid run dir)
+same_run_files() {
+  local f
+  for f in trajectories.csv timeseries.csv crossings.csv events.csv flow.csv drones.csv plans.csv; do
+    cmp "$1/$f" "$2/$f" || { echo "FAIL: $2/$f differs from $1/$f"; return 1; }
+  done
+  /usr/bin/python3 "$src/tests/check_run_dir.py" "$2" > /dev/null
+}
+
+# prints a DDS domain no dronegame run holds now (its launcher lock is free), searched from $1 to
+# $2 (tests that start peers before their run take opposite ends of 150..199)
+free_domain() {
+  local d
+  for d in $(seq "$1" $(($1 < $2 ? 1 : -1)) "$2"); do
+    if flock -n "/tmp/dronegame-dds-domain-$d.lock" true 2>/dev/null; then echo "$d"; return 0; fi
+  done
+  echo "FAIL: no free domain in $1..$2" >&2; return 1
+}
+
+# waits until the log $1 of a tests/cyclone_peer.c process says `ready`
+wait_peer_ready() {
+  local i
+  for i in $(seq 1 100); do grep -q '^ready' "$1" 2>/dev/null && return 0; sleep 0.1; done
+  echo "FAIL: the Cyclone peer did not start"; cat "$1"; return 1
+}

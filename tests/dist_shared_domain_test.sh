@@ -22,32 +22,16 @@ cfg=$src/configs/headon.yaml
 set_args=(--set scenario.drones=6 --set sim.duration_s=120)
 "$bin" run "$cfg" --inprocess --out "$tmp/ref" "${set_args[@]}" > "$tmp/ref.log" 2>&1
 
-same_as_ref() {  # run dir $1
-  local f
-  for f in trajectories.csv timeseries.csv crossings.csv events.csv flow.csv drones.csv plans.csv; do
-    cmp "$tmp/ref/$f" "$1/$f" || { echo "FAIL: $1/$f differs from the in-process run's"; exit 1; }
-  done
-  /usr/bin/python3 "$src/tests/check_run_dir.py" "$1" > /dev/null
-}
-wait_ready() {  # log $1 of a peer
-  local i
-  for i in $(seq 1 100); do grep -q '^ready' "$1" 2>/dev/null && return 0; sleep 0.1; done
-  echo "FAIL: the Cyclone peer did not start"; cat "$1"; exit 1
-}
+same_as_ref() { same_run_files "$tmp/ref" "$1"; }
 samples() {  # topic $2 in a reader's output $1
   awk -v t="$2" '$1 == "topic" && $2 == t { print $4; found = 1 } END { if (!found) print 0 }' "$1"
 }
-# A domain no dronegame run holds now (the lock the launcher takes), from the top of the range.
-domain=
-for d in $(seq 199 -1 150); do
-  if flock -n "/tmp/dronegame-dds-domain-$d.lock" true 2>/dev/null; then domain=$d; break; fi
-done
-[ -n "$domain" ] || { echo "FAIL: no free domain in 150..199"; exit 1; }
+domain=$(free_domain 199 150)
 
 # 1. A reader first.
 "$peer" read --domain "$domain" --seconds 120 --out "$tmp/before.txt" > "$tmp/before.log" 2>&1 &
 peers+=($!); reader=$!
-wait_ready "$tmp/before.log"
+wait_peer_ready "$tmp/before.log"
 "$bin" run "$cfg" --out "$tmp/run1" "${set_args[@]}" --set swarm.domain="$domain" \
   --set swarm.startup_timeout_s=20 > "$tmp/run1.log" 2>&1 ||
   { echo "FAIL: the run with a Cyclone reader started before it failed"; cat "$tmp/run1.log"; tail -n 5 "$tmp/run1/logs/"*; exit 1; }

@@ -10,6 +10,7 @@
 #include <fastdds/rtps/participant/ParticipantDiscoveryInfo.h>
 
 #include "dronegame/dds/ports.h"
+#include "dronegame/dds/security.h"
 
 namespace dronegame::dds {
 
@@ -99,6 +100,11 @@ Node::Node(const NodeOptions& options) : name_(options.name) {
     }
   }
   peers = resolved;
+  if (!options.security_dir.empty()) {
+    for (auto& [key, value] : SecurityProperties(SecurityFilesOf(options.security_dir, options.name))) {
+      qos.properties().properties().emplace_back(key, value);
+    }
+  }
   int meta_port = -1;
   if (options.participant_id >= 0) {
     qos.wire_protocol().participant_id = options.participant_id;
@@ -116,6 +122,14 @@ Node::Node(const NodeOptions& options) : name_(options.name) {
   }
   participant_ = factory->create_participant(static_cast<fdds::DomainId_t>(options.domain), qos, this,
                                              fdds::StatusMask::none());
+  if (!participant_ && !options.security_dir.empty()) {
+    // Fast DDS logs no reason for a governance or permissions file it refuses.
+    const SecurityFiles f = SecurityFilesOf(options.security_dir, options.name);
+    throw DdsError("cannot create the DDS participant " + options.name + " with DDS Security: one of " + f.ca +
+                   ", " + f.certificate + ", " + f.private_key + ", " + f.governance + ", " + f.permissions +
+                   " is missing or refused (check: openssl smime -verify -text -CAfile " + f.ca + " -in " +
+                   f.permissions + " -out /dev/null)");
+  }
   if (!participant_) throw DdsError("cannot create the DDS participant " + options.name);
   if (meta_port >= 0 && !UdpPortHeldBySelf(meta_port)) {
     const std::string holder = UdpPortHolder(meta_port);

@@ -41,6 +41,7 @@ ChildArgs ParseChildArgs(int argc, char** argv, bool needs_process) {
     else if (flag == "--out") a.out = v;
     else if (flag == "--process" && needs_process) a.process = ParseInt(flag, v);
     else if (flag == "--participant-id") a.participant_id = ParseInt(flag, v);
+    else if (flag == "--security") a.security = v;
     else if (flag == "--hubs") {
       a.hubs.clear();
       std::size_t from = 0;
@@ -58,7 +59,7 @@ ChildArgs ParseChildArgs(int argc, char** argv, bool needs_process) {
   if (a.config.empty() || a.domain < 0 || a.profile.empty() || a.out.empty() ||
       (needs_process && a.process < 0)) {
     throw InputError(std::string("usage: --config FILE --domain D --profile XML --out DIR") +
-                     (needs_process ? " --process P" : "") + " [--participant-id I] [--hubs W,M,L]");
+                     (needs_process ? " --process P" : "") + " [--participant-id I] [--hubs W,M,L] [--security DIR]");
   }
   return a;
 }

@@ -179,6 +179,9 @@ void Visit(A& a, Config& c) {
     a.Enum("lost_fallback", &c.control.lost_fallback, kLostFallbackNames);  // ControlOptions
     a.String("dds_profile", &c.swarm.dds_profile);
     a.IntOrWord("domain", &c.swarm.domain, 0, 200, "auto", -1);
+    a.Bool("security", &c.swarm.security);
+    a.String("security_dir", &c.swarm.security_dir);
+    a.Bool("keep_keys", &c.swarm.keep_keys);
   });
   a.Section("monitor", [&] {
     MetricsOptions& m = c.monitor.metrics;

@@ -56,6 +56,8 @@ struct NodeOptions {
   /// profile without a port is announced to these ids' ports at its address (the launcher takes
   /// free ids; by hand they are 0, 1, 2).
   std::vector<int> hub_ids = {0, 1, 2};
+  /// DDS Security material (dds/security.h) for participant `name`, or "" for an open one.
+  std::string security_dir = "";
 };
 
 struct PortMapping;

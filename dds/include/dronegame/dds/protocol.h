@@ -79,7 +79,8 @@ inline const std::string kMonitorName = "monitor";
 inline const std::string kLauncherName = "launcher";
 
 /// The command line of every child process: --config FILE --domain D --profile XML --out DIR
-/// [--process P] [--participant-id I] [--hubs W,M,L]. Throws InputError on anything else.
+/// [--process P] [--participant-id I] [--hubs W,M,L] [--security DIR]. Throws InputError on
+/// anything else.
 struct ChildArgs {
   /// The run's identity, from the launcher's environment (DRONEGAME_RUN_ID; "" by hand).
   std::string run;
@@ -92,6 +93,8 @@ struct ChildArgs {
   int participant_id = -1;
   /// The participant ids of the world, the monitor and the launcher.
   std::vector<int> hubs = {kWorldParticipantId, kMonitorParticipantId, kLauncherParticipantId};
+  /// DDS Security material (dds/security.h), or "" for an open run.
+  std::string security;
   /// The participant id to take: participant_id, or `conventional` when none was given.
   int ParticipantId(int conventional) const { return participant_id >= 0 ? participant_id : conventional; }
 };

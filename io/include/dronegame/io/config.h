@@ -26,6 +26,13 @@ struct SwarmOptions {
   std::string dds_profile;
   /// DDS domain id, or -1 (`auto`): the launcher takes a free one on this host.
   int domain = -1;
+  /// DDS Security (authentication, access control, encryption; docs/distributed.md).
+  bool security = false;
+  /// The security material to use (made by share/dronegame/security/make-run-keys.sh, e.g.
+  /// shared between hosts); empty: the launcher makes the run's own under RUN/security.
+  std::string security_dir;
+  /// Keep the private keys the launcher made after the run (they are removed by default).
+  bool keep_keys = false;
 };
 
 /// What the monitor records beyond the figures every run has (docs/outputs.md).

@@ -1,0 +1,44 @@
+#!/usr/bin/env bash
+# What DDS Security costs: the same distributed run open and with swarm.security on (a run-local
+# CA, authentication, access control, encrypted traffic; docs/distributed.md), alternately, REPEAT
+# times each. Head-on, N drones (default 100) in P planner processes (default 4), 40 s simulated.
+# Prints a Markdown table: wall, startup, CPU seconds, the material's making, and whether the
+# trajectories are the same as the open run's.
+#   bash bench/security_cost.sh [N [P]]
+# Environment: REPEAT (default 2), DURATION (simulated seconds, default 40), ROUNDS (swarm.rounds,
+# default exact), OUT (default runs/bench_security).
+set -euo pipefail
+cd "$(dirname "$0")/.."
+bin=build/bin/dronegame
+n=${1:-100}; procs=${2:-4}
+repeat=${REPEAT:-2}; duration=${DURATION:-40}; rounds=${ROUNDS:-exact}
+out=${OUT:-runs/bench_security}
+mkdir -p "$out"
+per=$(((n + procs - 1) / procs))
+args=(--set scenario.drones="$n" --set swarm.drones_per_process="$per" --set sim.duration_s="$duration"
+      --set swarm.rounds="$rounds")
+echo "Head-on, $n drones in $procs planner processes, swarm.rounds=$rounds, $duration s simulated; machine: $(nproc) cores"
+echo
+echo "| run | security | wall [s] | startup [s] | CPU [s] | material [s] | same trajectories as open |"
+echo "| --- | --- | --- | --- | --- | --- | --- |"
+for i in $(seq 1 "$repeat"); do
+  for mode in off on; do
+    dir=$out/${mode}_$i
+    t0=$(date +%s.%N)
+    $bin run configs/headon.yaml --out "$dir" --replace "${args[@]}" --set swarm.security="$mode" \
+      > /dev/null 2> "$dir.log" || { echo "| $i | $mode | failed: see $dir.log |"; continue; }
+    t1=$(date +%s.%N)
+    material=$(sed -n 's/.*DDS Security: .* (\([0-9.]*\) s)$/\1/p' "$dir.log"); material=${material:--}
+    same=-
+    if [ "$mode" = on ]; then
+      same=no; cmp -s "$out/off_$i/trajectories.csv" "$dir/trajectories.csv" && same=yes
+    fi
+    /usr/bin/env python3 - "$dir" "$i" "$mode" "$t0" "$t1" "$material" "$same" <<'PY'
+import csv, json, sys
+d, i, mode, t0, t1, material, same = sys.argv[1:]
+s = json.load(open(f"{d}/summary.json"))
+cpu = sum(float(r["cpu_s"]) for r in csv.DictReader(open(f"{d}/logs/processes.csv")))
+print(f"| {i} | {mode} | {float(t1) - float(t0):.1f} | {s['distributed']['startup_s']:.2f} | {cpu:.1f} | {material} | {same} |")
+PY
+  done
+done

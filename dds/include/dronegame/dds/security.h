@@ -1,0 +1,30 @@
+#pragma once
+// DDS Security for a run (`swarm.security: on`, docs/distributed.md): the material's layout
+// (dds/security/make-run-keys.sh makes it: a run-local CA, one identity and one signed
+// permissions file per participant, a signed governance), the Fast DDS properties that switch
+// the built-in plugins on, and the checks the launcher makes before any process uses it
+// (Fast DDS itself says only "Cannot create participant" for a bad signature).
+
+#include <string>
+#include <utility>
+#include <vector>
+
+namespace dronegame::dds {
+
+/// The files of participant `name` in material directory `dir`.
+struct SecurityFiles {
+  std::string ca, governance, certificate, private_key, permissions;
+};
+SecurityFiles SecurityFilesOf(const std::string& dir, const std::string& name);
+
+/// The participant properties (name, value) of Fast DDS's built-in plugins: PKI-DH
+/// authentication, Access-Permissions, AES-GCM-GMAC encryption.
+std::vector<std::pair<std::string, std::string>> SecurityProperties(const SecurityFiles& f);
+
+/// The material script next to the binaries (share/dronegame/security/make-run-keys.sh).
+std::string SecurityScript();
+
+/// The domain id governance.xml of `dir` grants ("" if it names none).
+std::string GovernanceDomain(const std::string& dir);
+
+}  // namespace dronegame::dds

@@ -1,0 +1,210 @@
+#!/usr/bin/env bash
+# make-run-keys.sh DIR P DOMAIN  (installed as share/dronegame/security/make-run-keys.sh)
+#
+# DDS Security material of one dronegame run (`swarm.security: on`, docs/distributed.md), for
+# Fast DDS 2.9's built-in plugins (builtin.PKI-DH, builtin.Access-Permissions,
+# builtin.AES-GCM-GMAC). Participants: world, monitor, launcher, planner-0 .. planner-(P-1).
+# DIR must not exist or be empty. The launcher runs it for each secured run (into RUN/security);
+# run it yourself to share one run's material between hosts.
+#
+#   DIR/                              0700 (umask 077: files 0600, directories 0700)
+#     ca.pem                          run-local CA (ECDSA prime256v1, SHA-256), identity CA
+#                                     and permissions CA; its key is deleted at the end
+#     governance.xml governance.p7s   the domain rule for DOMAIN, S/MIME-signed by the CA
+#     <name>/key.pem                  ECDSA prime256v1 private key, unencrypted (0600)
+#     <name>/cert.pem                 subject CN=<name>,O=dronegame-<RUN_ID>, signed by the CA
+#     <name>/permissions.xml .p7s     that participant's grant (default DENY), signed by the CA
+#
+# Environment (all optional):
+#   RUN_ID                 goes into O=dronegame-<RUN_ID> (default UTC time + pid); [A-Za-z0-9._-]
+#   VALID_DAYS             certificates and grants (default 30)
+#   JOBS                   parallel openssl processes (default: nproc)
+#   KEEP_CA_KEY=1          keep DIR/ca.key (default: deleted, nobody can mint identities later)
+#   RTPS_PROTECTION        rtps_protection_kind (default ENCRYPT)
+#   DISCOVERY_PROTECTION   discovery_protection_kind (default NONE; not NONE also sets the
+#                          topics' enable_discovery_protection)
+#   LIVELINESS_PROTECTION  liveliness_protection_kind (default NONE; likewise)
+#   METADATA_PROTECTION    the topics' metadata_protection_kind (default NONE)
+#   DATA_PROTECTION        the topics' data_protection_kind (default ENCRYPT)
+#
+# Fast DDS 2.9.1 facts this relies on (from its sources, and tested on Debian 12):
+#   * certificates must be signed ecdsa-with-SHA256 (or sha256/sha1WithRSAEncryption); e.g.
+#     ecdsa-with-SHA384 fails validate_local_identity with an empty error message;
+#   * governance/permissions are read with SMIME_read_PKCS7 + PKCS7_verify(PKCS7_TEXT): sign
+#     with `openssl smime -sign -text` (or `openssl cms -sign -text`), signer certificate
+#     embedded; without -text the participant cannot be created;
+#   * the XML is parsed strictly in the element order of the OMG XSD;
+#   * topic expressions are fnmatch(pattern, topic, FNM_NOESCAPE): no FNM_PATHNAME, so '*'
+#     matches '/' too ("dronegame/*" covers "dronegame/negotiation/7"); a topic no governance
+#     rule covers cannot have writers or readers at all;
+#   * a grant's subject_name is compared, component by component split at ',', with the
+#     RFC 2253 form of the certificate subject, i.e. in reverse -subj order; no escaping is
+#     understood: keep , + " \ < > ; = out of names;
+#   * validity is read with std::mktime (local time) from %Y-%m-%dT%H:%M:%S: not_before is
+#     written one day back so that no time zone can put it in the future;
+#   * each participant sends its whole permissions document in every authentication
+#     handshake, in one RTPS message of at most 65500 bytes: a document above ~62 KB makes
+#     every handshake fail ("Cannot serialize ParticipantGenericMessage"); one document with
+#     all grants passes that at P ~ 72, hence one document per participant.
+set -euo pipefail
+
+if [ $# -ne 3 ]; then
+  echo "usage: $0 DIR P DOMAIN" >&2
+  exit 2
+fi
+DIR=$1 P=$2 DOMAIN=$3
+case $P in '' | *[!0-9]*) echo "P must be a non-negative integer" >&2; exit 2 ;; esac
+case $DOMAIN in '' | *[!0-9]*) echo "DOMAIN must be a non-negative integer" >&2; exit 2 ;; esac
+RUN_ID=${RUN_ID:-$(date -u +%Y%m%dT%H%M%SZ)-$$}
+case $RUN_ID in *[!A-Za-z0-9._-]*) echo "RUN_ID may contain only [A-Za-z0-9._-]" >&2; exit 2 ;; esac
+VALID_DAYS=${VALID_DAYS:-30}
+JOBS=${JOBS:-$(nproc)}
+ORG="dronegame-$RUN_ID"
+RTPS=${RTPS_PROTECTION:-ENCRYPT}
+DISC=${DISCOVERY_PROTECTION:-NONE}
+LIVE=${LIVELINESS_PROTECTION:-NONE}
+META=${METADATA_PROTECTION:-NONE}
+DATA=${DATA_PROTECTION:-ENCRYPT}
+for k in "$RTPS" "$DISC" "$LIVE" "$META" "$DATA"; do
+  case $k in NONE | SIGN | ENCRYPT | SIGN_WITH_ORIGIN_AUTHENTICATION | ENCRYPT_WITH_ORIGIN_AUTHENTICATION) ;;
+    *) echo "bad protection kind $k" >&2; exit 2 ;; esac
+done
+[ "$DISC" = NONE ] && TDISC=false || TDISC=true
+[ "$LIVE" = NONE ] && TLIVE=false || TLIVE=true
+
+umask 077
+mkdir -p "$DIR"
+if [ -n "$(ls -A "$DIR")" ]; then
+  echo "$DIR is not empty" >&2
+  exit 2
+fi
+chmod 0700 "$DIR"
+cd "$DIR"
+
+# Our own openssl configuration: the system one's [req] section would make every
+# certificate a CA. The CA has digitalSignature too: it signs the S/MIME documents, and
+# PKCS7_verify checks the signer's S/MIME signing purpose.
+cat > openssl.cnf <<'EOF'
+[req]
+distinguished_name = dn
+prompt = no
+[dn]
+[ca_ext]
+basicConstraints = critical, CA:TRUE
+keyUsage = critical, keyCertSign, cRLSign, digitalSignature
+subjectKeyIdentifier = hash
+[id_ext]
+basicConstraints = critical, CA:FALSE
+keyUsage = critical, digitalSignature, keyAgreement
+subjectKeyIdentifier = hash
+authorityKeyIdentifier = keyid
+EOF
+export OPENSSL_CONF="$PWD/openssl.cnf"
+
+openssl req -x509 -new -newkey ec -pkeyopt ec_paramgen_curve:prime256v1 -noenc \
+  -keyout ca.key -out ca.pem -sha256 -days "$VALID_DAYS" -extensions ca_ext \
+  -subj "/O=$ORG/CN=dronegame run CA" 2>/dev/null
+
+names=(world monitor launcher)
+for ((p = 0; p < P; p++)); do names+=("planner-$p"); done
+
+# Governance: one domain rule; one topic rule for every dronegame topic.
+cat > governance.xml <<EOF
+<?xml version="1.0" encoding="UTF-8"?>
+<dds xmlns:xsi="http://www.w3.org/2001/XMLSchema-instance"
+     xsi:noNamespaceSchemaLocation="http://www.omg.org/spec/DDS-Security/20170801/omg_shared_ca_governance.xsd">
+  <domain_access_rules>
+    <domain_rule>
+      <domains><id>$DOMAIN</id></domains>
+      <allow_unauthenticated_participants>false</allow_unauthenticated_participants>
+      <enable_join_access_control>true</enable_join_access_control>
+      <discovery_protection_kind>$DISC</discovery_protection_kind>
+      <liveliness_protection_kind>$LIVE</liveliness_protection_kind>
+      <rtps_protection_kind>$RTPS</rtps_protection_kind>
+      <topic_access_rules>
+        <topic_rule>
+          <topic_expression>dronegame/*</topic_expression>
+          <enable_discovery_protection>$TDISC</enable_discovery_protection>
+          <enable_liveliness_protection>$TLIVE</enable_liveliness_protection>
+          <enable_read_access_control>true</enable_read_access_control>
+          <enable_write_access_control>true</enable_write_access_control>
+          <metadata_protection_kind>$META</metadata_protection_kind>
+          <data_protection_kind>$DATA</data_protection_kind>
+        </topic_rule>
+      </topic_access_rules>
+    </domain_rule>
+  </domain_access_rules>
+</dds>
+EOF
+
+# Permissions.
+not_before=$(date -u -d '-1 day' +%Y-%m-%dT%H:%M:%S)
+not_after=$(date -u -d "+$VALID_DAYS days" +%Y-%m-%dT%H:%M:%S)
+
+topics() {  # topics KIND TOPIC... : a <publish> or <subscribe> element
+  local kind=$1
+  shift
+  printf '        <%s>\n          <topics>\n' "$kind"
+  printf '            <topic>%s</topic>\n' "$@"
+  printf '          </topics>\n        </%s>\n' "$kind"
+}
+
+grant() {  # grant NAME
+  local n=$1
+  printf '    <grant name="%s">\n' "$n"
+  printf '      <subject_name>CN=%s,O=%s</subject_name>\n' "$n" "$ORG"
+  printf '      <validity><not_before>%s</not_before><not_after>%s</not_after></validity>\n' \
+    "$not_before" "$not_after"
+  printf '      <allow_rule>\n        <domains><id>%s</id></domains>\n' "$DOMAIN"
+  case $n in
+    world)
+      topics publish dronegame/frame dronegame/progress dronegame/status 'dronegame/negotiation/*'
+      topics subscribe dronegame/trajectory dronegame/command dronegame/status ;;
+    monitor)
+      topics publish dronegame/status
+      topics subscribe dronegame/command dronegame/frame dronegame/status dronegame/plan ;;
+    launcher)
+      topics subscribe dronegame/progress dronegame/status ;;
+    planner-*)
+      topics publish dronegame/trajectory dronegame/command dronegame/status dronegame/plan
+      topics subscribe dronegame/status "dronegame/negotiation/${n#planner-}" ;;
+  esac
+  printf '      </allow_rule>\n      <default>DENY</default>\n    </grant>\n'
+}
+
+permissions_doc() {  # permissions_doc NAME... : a document with these participants' grants
+  printf '<?xml version="1.0" encoding="UTF-8"?>\n'
+  printf '<dds xmlns:xsi="http://www.w3.org/2001/XMLSchema-instance"\n'
+  printf '     xsi:noNamespaceSchemaLocation="http://www.omg.org/spec/DDS-Security/20170801/omg_shared_ca_permissions.xsd">\n'
+  printf '  <permissions>\n'
+  local n
+  for n in "$@"; do grant "$n"; done
+  printf '  </permissions>\n</dds>\n'
+}
+
+for n in "${names[@]}"; do
+  mkdir "$n"
+  permissions_doc "$n" > "$n/permissions.xml"
+done
+
+# One job per participant: key + certificate in one openssl process (req -CA, OpenSSL >= 3.0),
+# then its signed permissions; JOBS jobs at a time. The governance is one more job.
+job() {
+  if [ "$1" = governance ]; then
+    openssl smime -sign -text -md sha256 -signer ca.pem -inkey ca.key \
+      -in governance.xml -out governance.p7s
+    return
+  fi
+  openssl req -new -newkey ec -pkeyopt ec_paramgen_curve:prime256v1 -noenc \
+    -keyout "$1/key.pem" -out "$1/cert.pem" -CA ca.pem -CAkey ca.key -sha256 \
+    -days "$VALID_DAYS" -extensions id_ext -subj "/O=$ORG/CN=$1" 2>/dev/null
+  openssl smime -sign -text -md sha256 -signer ca.pem -inkey ca.key \
+    -in "$1/permissions.xml" -out "$1/permissions.p7s"
+}
+export -f job
+export VALID_DAYS ORG
+printf '%s\n' governance "${names[@]}" | xargs -P "$JOBS" -n 1 bash -c 'job "$1"' _
+
+[ "${KEEP_CA_KEY:-0}" = 1 ] || rm -f ca.key
+rm -f openssl.cnf
+echo "$DIR: CA, ${#names[@]} identities and permissions, governance (run $RUN_ID, domain $DOMAIN)"

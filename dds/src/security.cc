@@ -1,0 +1,48 @@
+#include "dronegame/dds/security.h"
+
+#include <filesystem>
+#include <fstream>
+#include <regex>
+#include <sstream>
+
+#include "dronegame/dds/node.h"
+
+namespace dronegame::dds {
+
+SecurityFiles SecurityFilesOf(const std::string& dir, const std::string& name) {
+  const std::filesystem::path d = std::filesystem::absolute(dir);
+  return {(d / "ca.pem").string(), (d / "governance.p7s").string(), (d / name / "cert.pem").string(),
+          (d / name / "key.pem").string(), (d / name / "permissions.p7s").string()};
+}
+
+std::vector<std::pair<std::string, std::string>> SecurityProperties(const SecurityFiles& f) {
+  auto uri = [](const std::string& path) { return "file://" + path; };
+  return {
+      {"dds.sec.auth.plugin", "builtin.PKI-DH"},
+      {"dds.sec.auth.builtin.PKI-DH.identity_ca", uri(f.ca)},
+      {"dds.sec.auth.builtin.PKI-DH.identity_certificate", uri(f.certificate)},
+      {"dds.sec.auth.builtin.PKI-DH.private_key", uri(f.private_key)},
+      {"dds.sec.access.plugin", "builtin.Access-Permissions"},
+      {"dds.sec.access.builtin.Access-Permissions.permissions_ca", uri(f.ca)},
+      {"dds.sec.access.builtin.Access-Permissions.governance", uri(f.governance)},
+      {"dds.sec.access.builtin.Access-Permissions.permissions", uri(f.permissions)},
+      {"dds.sec.crypto.plugin", "builtin.AES-GCM-GMAC"},
+  };
+}
+
+std::string SecurityScript() {
+  return (std::filesystem::path(ExecutableDir()).parent_path() / "share/dronegame/security/make-run-keys.sh")
+      .string();
+}
+
+std::string GovernanceDomain(const std::string& dir) {
+  std::ifstream in(std::filesystem::path(dir) / "governance.xml");
+  std::stringstream text;
+  text << in.rdbuf();
+  std::smatch m;
+  const std::string s = text.str();
+  if (std::regex_search(s, m, std::regex("<domains>\\s*<id>\\s*([0-9]+)\\s*</id>"))) return m[1];
+  return "";
+}
+
+}  // namespace dronegame::dds

@@ -1,0 +1,99 @@
+#!/usr/bin/env bash
+# swarm.security: on (DDS Security: a run-local CA, per-participant identities and permissions,
+# signed governance, encrypted traffic; docs/distributed.md):
+#  1. a secured run writes the in-process run's files byte for byte, its key files private while
+#     it runs and removed after it (kept with swarm.keep_keys);
+#  2. participants without the run's certificates learn nothing and deliver nothing: a Cyclone
+#     DDS reader of every topic from before the start reads no sample, and a Fast DDS participant
+#     publishing on every topic mid-run (tests/rogue_participant.cc) has none of its samples
+#     delivered (the run's drop counters stay 0, where an open run drops and counts them);
+#  3. tampered material is refused with a clear message: by the launcher before anything starts
+#     (exit 2), and by a process started by hand on it (exit 3).
+set -eu
+bin=$1; src=$2; peer=$3; rogue=$4
+. "$src/tests/dist_lib.sh"
+tmp=$(mktemp -d)
+peers=()
+trap 'for p in "${peers[@]}"; do kill "$p" 2>/dev/null || true; done; cleanup "$tmp"' EXIT
+shm_list > "$tmp/shm.before"
+cfg=$src/configs/headon.yaml
+# Long enough (a few seconds) for an intruder to join mid-run; 3 planner processes.
+set_args=(--set scenario.drones=6 --set sim.duration_s=120 --set swarm.drones_per_process=2)
+"$bin" run "$cfg" --inprocess --out "$tmp/ref" "${set_args[@]}" > "$tmp/ref.log" 2>&1
+same_as_ref() { same_run_files "$tmp/ref" "$1"; }
+domain=$(free_domain 150 199)
+
+# 1 and 2: a secured run with a Cyclone reader from the start and a Fast DDS intruder mid-run.
+"$peer" read --domain "$domain" --seconds 300 --out "$tmp/intruder.txt" > "$tmp/reader.log" 2>&1 &
+peers+=($!); reader=$!
+wait_peer_ready "$tmp/reader.log"
+"$bin" run "$cfg" --out "$tmp/sec" "${set_args[@]}" --set swarm.domain="$domain" --set swarm.security=on \
+  > "$tmp/sec.log" 2>&1 &
+run_pid=$!
+wait_lines "$tmp/sec/trajectories.csv" 13 60
+[ "$(stat -c %a "$tmp/sec/security")" = 700 ] || { echo "FAIL: the material's directory is not private"; exit 1; }
+modes=$(find "$tmp/sec/security" -name key.pem -printf '%m\n' | sort -u)
+[ "$modes" = 600 ] || { echo "FAIL: key modes '$modes', want 600"; ls -laR "$tmp/sec/security"; exit 1; }
+[ "$(find "$tmp/sec/security" -name key.pem | wc -l)" -eq 6 ] || { echo "FAIL: not 6 keys"; exit 1; }
+# The reader leaves before the writer joins: a Fast DDS writer without positive acknowledgements
+# (the rogue uses our QoS) matched with a Cyclone reader trips an assertion inside Fast DDS 2.9
+# (StatefulWriter.cpp:446), which is the intruders' business, not the run's.
+kill -TERM "$reader"; wait "$reader" || true
+"$rogue" "$domain" "$src/configs/dds/loopback.xml" 4 6 51 1 > "$tmp/rogue.log" 2>&1 &
+rogue_pid=$!
+rc=0; wait "$run_pid" || rc=$?
+wait "$rogue_pid" || true
+[ "$rc" -eq 0 ] || { echo "FAIL: the secured run exited $rc"; cat "$tmp/sec.log"; tail -n 5 "$tmp/sec/logs/"*; exit 1; }
+grep -q "DDS Security: CA, 6 identities" "$tmp/sec.log" || { echo "FAIL: the launcher did not say it secured the run"; cat "$tmp/sec.log"; exit 1; }
+same_as_ref "$tmp/sec"
+[ -z "$(find "$tmp/sec/security" -name '*key*')" ] || { echo "FAIL: private keys left after the run"; exit 1; }
+[ -f "$tmp/sec/security/world/cert.pem" ] || { echo "FAIL: the certificates were removed too"; exit 1; }
+cat "$tmp/rogue.log"
+grep -q "rogue: [1-9][0-9]* samples sent" "$tmp/rogue.log" || { echo "FAIL: the intruder sent nothing"; exit 1; }
+for k in samples_dropped_by_world samples_dropped_by_monitor; do
+  [ "$(json_number "$tmp/sec/summary.json" $k)" = 0 ] || { echo "FAIL: $k: an intruder's sample was delivered"; exit 1; }
+done
+total=$(awk '$1 == "total" { print $5 }' "$tmp/intruder.txt")
+[ "$total" = 0 ] || { echo "FAIL: the intruding reader read $total samples"; cat "$tmp/intruder.txt"; exit 1; }
+echo "ok 1, 2: secured run identical to in-process; intruders: reader 0 samples, writer 0 delivered; keys removed"
+
+# swarm.keep_keys keeps them.
+"$bin" run "$cfg" --out "$tmp/kept" --set scenario.drones=2 --set sim.duration_s=2 --set swarm.security=on \
+  --set swarm.keep_keys=true > "$tmp/kept.log" 2>&1 || { echo "FAIL: keep_keys run"; cat "$tmp/kept.log"; exit 1; }
+[ "$(find "$tmp/kept/security" -name key.pem | wc -l)" -eq 5 ] || { echo "FAIL: swarm.keep_keys did not keep the keys"; exit 1; }
+
+# 3. Tampered material: made beforehand (as for several hosts), one byte of a permissions file changed.
+bash "$src/dds/security/make-run-keys.sh" "$tmp/keys" 3 "$domain" > /dev/null
+p7s=$tmp/keys/monitor/permissions.p7s
+line=$(grep -n "<subscribe>" "$p7s" | head -1 | cut -d: -f1)
+sed -i "${line}s/<subscribe>/<subscribe >/" "$p7s"
+set +e
+"$bin" run "$cfg" --out "$tmp/tampered" "${set_args[@]}" --set swarm.domain="$domain" --set swarm.security=on \
+  --set swarm.security_dir="$tmp/keys" > "$tmp/tampered.log" 2>&1
+rc=$?
+set -e
+cat "$tmp/tampered.log"
+[ "$rc" -eq 2 ] || { echo "FAIL: tampered permissions: exit $rc, want 2"; exit 1; }
+grep -q "monitor/permissions.p7s: its signature does not check against" "$tmp/tampered.log" ||
+  { echo "FAIL: the message does not name the tampered file"; exit 1; }
+[ ! -e "$tmp/tampered/logs" ] || { echo "FAIL: a process started with tampered material"; exit 1; }
+# A process started by hand on it fails at once, saying which files to check.
+"$bin" check "$cfg" --set scenario.drones=6 --set swarm.drones_per_process=2 > "$tmp/cfg.yaml"
+set +e
+timeout 30 "$(dirname "$bin")/dronegame-monitor" --config "$tmp/cfg.yaml" --domain "$domain" \
+  --profile "$src/configs/dds/loopback.xml" --out "$tmp/byhand" --security "$tmp/keys" > "$tmp/byhand.log" 2>&1
+rc=$?
+set -e
+cat "$tmp/byhand.log"
+[ "$rc" -eq 3 ] || { echo "FAIL: the monitor on tampered material exited $rc, want 3"; exit 1; }
+grep -q "with DDS Security: .* is missing or refused (check: openssl smime -verify" "$tmp/byhand.log" ||
+  { echo "FAIL: no clear message from the monitor"; exit 1; }
+# The same material untampered runs (several hosts would share it like this).
+rm -rf "$tmp/keys"
+bash "$src/dds/security/make-run-keys.sh" "$tmp/keys" 3 "$domain" > /dev/null
+"$bin" run "$cfg" --out "$tmp/given" --set scenario.drones=6 --set sim.duration_s=20 --set swarm.drones_per_process=2 \
+  --set swarm.domain="$domain" --set swarm.security=on --set swarm.security_dir="$tmp/keys" > "$tmp/given.log" 2>&1 ||
+  { echo "FAIL: a run on material made beforehand"; cat "$tmp/given.log"; exit 1; }
+[ "$(find "$tmp/keys" -name key.pem | wc -l)" -eq 6 ] || { echo "FAIL: the launcher removed keys it did not make"; exit 1; }
+echo "ok 3: tampered permissions refused (exit 2 before any process, exit 3 by hand); given material runs"
+assert_clean "$tmp" "$tmp/shm.before"

@@ -45,7 +45,7 @@ class Monitor {
         n_(static_cast<int>(scenario_.drones.size())),
         layout_{n_, config.swarm.drones_per_process},
         out_(args.out),
-        node_({args.domain, args.profile, dds::kMonitorName, args.ParticipantId(dds::kMonitorParticipantId), args.hubs}),
+        node_({args.domain, args.profile, dds::kMonitorName, args.ParticipantId(dds::kMonitorParticipantId), args.hubs, args.security}),
         frame_in_(node_, dds::kFrameTopic, dds::kFrameReader),
         command_in_(node_, dds::kCommandTopic, dds::kControlReader),
         plan_in_(node_, dds::kPlanTopic, dds::kFeedReader),

@@ -38,7 +38,7 @@ class PlannerProcess {
               PlannerFactory(AlgorithmOf(config.control), setup_), Desired()),
         gate_(name_),
         members_(layout_, args.run),
-        node_({args.domain, args.profile, name_, args.ParticipantId(PlannerParticipantId(args.process)), args.hubs}),
+        node_({args.domain, args.profile, name_, args.ParticipantId(PlannerParticipantId(args.process)), args.hubs, args.security}),
         negotiation_in_(node_, NegotiationTopic(args.process), kControlReader),
         traj_out_(node_, kTrajectoryTopic, kControlWriter),
         command_out_(node_, kCommandTopic, kControlWriter),

@@ -21,7 +21,7 @@ int Main(const dds::ChildArgs& args) {
   const Config config = LoadConfig(args.config, {});
   const Scenario scenario = MakeScenario(config.scenario, config.game);
   const dds::Layout layout{static_cast<int>(scenario.drones.size()), config.swarm.drones_per_process};
-  dds::Node node({args.domain, args.profile, dds::kWorldName, args.ParticipantId(dds::kWorldParticipantId), args.hubs});
+  dds::Node node({args.domain, args.profile, dds::kWorldName, args.ParticipantId(dds::kWorldParticipantId), args.hubs, args.security});
   dds::SampleGate gate(dds::kWorldName);
   dds::RunMembers members(layout, args.run);
   dds::DdsPlannerPool pool(node, layout, config.game.steps() + 1,

@@ -20,7 +20,9 @@
 #   VALID_DAYS             certificates and grants (default 30)
 #   JOBS                   parallel openssl processes (default: nproc)
 #   KEEP_CA_KEY=1          keep DIR/ca.key (default: deleted, nobody can mint identities later)
-#   RTPS_PROTECTION        rtps_protection_kind (default ENCRYPT)
+#   RTPS_PROTECTION        rtps_protection_kind (default NONE: the payloads are encrypted, the
+#                          RTPS headers, heartbeats and acknowledgements not; ENCRYPT wraps them
+#                          all, discovery included, at ~1.5x the run time of an open run)
 #   DISCOVERY_PROTECTION   discovery_protection_kind (default NONE; not NONE also sets the
 #                          topics' enable_discovery_protection)
 #   LIVELINESS_PROTECTION  liveliness_protection_kind (default NONE; likewise)
@@ -60,7 +62,7 @@ case $RUN_ID in *[!A-Za-z0-9._-]*) echo "RUN_ID may contain only [A-Za-z0-9._-]"
 VALID_DAYS=${VALID_DAYS:-30}
 JOBS=${JOBS:-$(nproc)}
 ORG="dronegame-$RUN_ID"
-RTPS=${RTPS_PROTECTION:-ENCRYPT}
+RTPS=${RTPS_PROTECTION:-NONE}
 DISC=${DISCOVERY_PROTECTION:-NONE}
 LIVE=${LIVELINESS_PROTECTION:-NONE}
 META=${METADATA_PROTECTION:-NONE}

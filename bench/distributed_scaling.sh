@@ -5,14 +5,15 @@
 # deliveries per control period, distributed / in-process wall time for the same run (same
 # swarm.rounds in both), and whether the two wrote the same trajectories.
 #   bash bench/distributed_scaling.sh [N ...]
-# Environment: METHOD (solver.method, default newton), ROUNDS (swarm.rounds, default 2),
+# Environment: BIN (the dronegame binary, default build/bin/dronegame: e.g. an older build to
+# compare), METHOD (solver.method, default newton), ROUNDS (swarm.rounds, default 2),
 # DURATION (simulated seconds, default 40),
 # PER_PROCESS_ABOVE_100 (drones per planner process beyond 100 drones, default 50), OUT,
 # FOREIGN=1: a Cyclone DDS reader of every topic (build/bin/cyclone_peer) on the run's domain,
 # started before each distributed run (the run then takes a fixed free domain from 199 down).
 set -euo pipefail
 cd "$(dirname "$0")/.."
-bin=build/bin/dronegame
+bin=${BIN:-build/bin/dronegame}
 out=${OUT:-runs/bench_distributed}
 rounds=${ROUNDS:-2}
 method=${METHOD:-newton}

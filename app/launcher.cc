@@ -73,14 +73,29 @@ struct Child {
 class DomainLock {
  public:
   DomainLock(int requested, const dds::PortMapping& ports, int participants) {
+    // Domains whose ports lie in the kernel's ephemeral range can lose a port to any socket
+    // bound to port 0 (every DDS participant's sending socket is), after the ids were chosen.
+    int ephemeral_lo = 32768, ephemeral_hi = 60999;
+    std::ifstream("/proc/sys/net/ipv4/ip_local_port_range") >> ephemeral_lo >> ephemeral_hi;
+    auto in_ephemeral = [&](int d) {
+      const int first = ports.base + ports.domain_gain * d, last = first + ports.domain_gain - 1;
+      return last >= ephemeral_lo && first <= ephemeral_hi;
+    };
+    if (requested >= 0 && in_ephemeral(requested)) {
+      std::fprintf(stderr,
+                   "dronegame: warning: DDS domain %d's ports lie in the kernel's ephemeral port range "
+                   "(%d-%d): another socket may take one of them; lower domains do not\n",
+                   requested, ephemeral_lo, ephemeral_hi);
+    }
     const int lo = requested >= 0 ? requested : 1;
-    const int hi = requested >= 0 ? requested : 200;
+    int hi = requested >= 0 ? requested : 200;
+    while (requested < 0 && hi > lo && in_ephemeral(hi)) --hi;
     // Ids whose two ports stay inside the domain's range.
     const int limit = (ports.domain_gain - ports.user_unicast_offset - 1) / ports.participant_gain + 1;
     for (int d = lo; d <= hi; ++d) {
       const std::string path = "/tmp/dronegame-dds-domain-" + std::to_string(d) + ".lock";
-      // Not close-on-exec: the children inherit the locked descriptor, so the domain stays taken
-      // until the last process of the run is gone, whatever becomes of the launcher.
+      // The children inherit the locked descriptor (Spawn), so the domain stays taken until the
+      // last process of the run is gone, whatever becomes of the launcher.
       const int fd = ::open(path.c_str(), O_RDWR | O_CREAT, 0666);
       if (fd < 0) continue;
       if (::flock(fd, LOCK_EX | LOCK_NB) != 0) {
@@ -100,7 +115,7 @@ class DomainLock {
     }
     throw InputError(requested >= 0 ? "swarm.domain: DDS domain " + std::to_string(requested) +
                                           " is in use by another dronegame run on this host"
-                                    : "no free DDS domain in 1..200 on this host");
+                                    : "no free DDS domain in 1.." + std::to_string(hi) + " on this host");
   }
   ~DomainLock() {
     if (fd_ >= 0) ::close(fd_);
@@ -117,15 +132,20 @@ class DomainLock {
   std::vector<int> ids_;
 };
 
-/// Starts `exe` with its output in `log`. The child inherits descriptor `keep` (as 3: the
-/// domain's lock) and no other of ours: none of the launcher's DDS sockets.
-pid_t Spawn(const std::string& exe, const std::vector<std::string>& args, const std::string& log, int keep) {
+/// Starts `exe` with its output in `log`. The child inherits the descriptors `keep` (as 3, 4,
+/// ...: the domain's and the run directory's locks) and no other of ours: none of the
+/// launcher's DDS sockets.
+pid_t Spawn(const std::string& exe, const std::vector<std::string>& args, const std::string& log,
+            const std::vector<int>& keep) {
   posix_spawn_file_actions_t fa;
   posix_spawn_file_actions_init(&fa);
   posix_spawn_file_actions_addopen(&fa, 1, log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
   posix_spawn_file_actions_adddup2(&fa, 1, 2);
-  posix_spawn_file_actions_adddup2(&fa, keep, 3);
-  posix_spawn_file_actions_addclosefrom_np(&fa, 4);
+  // Through high numbers first, so that no dup2 overwrites a descriptor still to be kept.
+  const int high = 200;
+  for (std::size_t i = 0; i < keep.size(); ++i) posix_spawn_file_actions_adddup2(&fa, keep[i], high + static_cast<int>(i));
+  for (std::size_t i = 0; i < keep.size(); ++i) posix_spawn_file_actions_adddup2(&fa, high + static_cast<int>(i), 3 + static_cast<int>(i));
+  posix_spawn_file_actions_addclosefrom_np(&fa, 3 + static_cast<int>(keep.size()));
   posix_spawnattr_t attr;
   posix_spawnattr_init(&attr);
   // A process group of its own: a terminal's Ctrl-C reaches only the launcher, which then stops
@@ -191,28 +211,41 @@ std::vector<std::string> ParticipantNames(int planner_processes) {
   return names;
 }
 
+/// A temporary file of our own (mkstemp), removed with the object.
+class TempFile {
+ public:
+  TempFile() {
+    std::string t = (std::filesystem::temp_directory_path() / "dronegame-XXXXXX").string();
+    const int fd = ::mkstemp(t.data());
+    if (fd < 0) throw std::runtime_error("cannot make a temporary file: " + std::string(std::strerror(errno)));
+    ::close(fd);
+    path_ = t;
+  }
+  ~TempFile() { std::filesystem::remove(path_); }
+  TempFile(const TempFile&) = delete;
+  TempFile& operator=(const TempFile&) = delete;
+  const std::string& path() const { return path_; }
+
+ private:
+  std::string path_;
+};
+
 /// Checks security material made beforehand (swarm.security_dir) the way Fast DDS will, which
-/// itself says only "Cannot create participant": every file there, governance and permissions
-/// signed by the material's CA (openssl smime -verify), the governance for this domain.
+/// itself says only "Cannot create participant": every file there and private, every
+/// certificate issued by the material's CA and valid now (openssl verify), governance and
+/// permissions signed by it (openssl smime -verify), the signed governance for this domain.
 void CheckSecurityMaterial(const std::string& dir, int domain, int planner_processes) {
   const std::string key = "swarm.security_dir: ";
   if (!std::filesystem::is_directory(dir)) throw InputError(key + dir + ": no such directory");
-  if (domain < 0) {
-    throw InputError(key + "its governance names one domain: set swarm.domain to it (" +
-                     (dds::GovernanceDomain(dir).empty() ? "none found" : dds::GovernanceDomain(dir)) + ")");
-  }
-  if (dds::GovernanceDomain(dir) != std::to_string(domain)) {
-    throw InputError(key + dir + "/governance.xml grants domain '" + dds::GovernanceDomain(dir) +
-                     "', not swarm.domain " + std::to_string(domain));
-  }
-  const std::string log = (std::filesystem::temp_directory_path() /
-                           ("dronegame-verify-" + std::to_string(::getpid()) + ".log")).string();
-  auto verify = [&](const std::string& ca, const std::string& file) {
-    const int rc = RunTool({"openssl", "smime", "-verify", "-text", "-CAfile", ca, "-in", file, "-out", "/dev/null"}, log);
-    const std::string why = FirstLine(log);
-    std::filesystem::remove(log);
+  const TempFile log, signed_text;
+  auto run = [&](const std::vector<std::string>& args, const std::string& file, const std::string& what) {
+    const int rc = RunTool(args, log.path());
     if (rc == -1) throw InputError(key + "cannot run openssl to check " + file);
-    if (rc != 0) throw InputError(key + file + ": its signature does not check against " + ca + " (openssl: " + why + ")");
+    if (rc != 0) throw InputError(key + file + ": " + what + " (openssl: " + FirstLine(log.path()) + ")");
+  };
+  auto verify = [&](const std::string& ca, const std::string& file, const std::string& out) {
+    run({"openssl", "smime", "-verify", "-text", "-CAfile", ca, "-in", file, "-out", out}, file,
+        "its signature does not check against " + ca);
   };
   bool first = true;
   for (const std::string& name : ParticipantNames(planner_processes)) {
@@ -220,9 +253,24 @@ void CheckSecurityMaterial(const std::string& dir, int domain, int planner_proce
     for (const std::string& file : {f.ca, f.governance, f.certificate, f.private_key, f.permissions}) {
       if (!std::filesystem::is_regular_file(file)) throw InputError(key + file + ": no such file");
     }
-    if (first) verify(f.ca, f.governance);
+    const auto perms = std::filesystem::status(f.private_key).permissions();
+    using P = std::filesystem::perms;
+    if ((perms & (P::group_all | P::others_all)) != P::none) {
+      throw InputError(key + f.private_key + ": a private key others may read (chmod 600 it)");
+    }
+    if (first) {
+      verify(f.ca, f.governance, signed_text.path());
+      // The domain from the signed text, not from the unsigned copy next to it.
+      const std::string granted = dds::GovernanceDomainOf(signed_text.path());
+      if (domain < 0 || granted != std::to_string(domain)) {
+        throw InputError(key + f.governance + " grants DDS domain '" + granted + "': set swarm.domain to it" +
+                         (domain < 0 ? "" : " (it is " + std::to_string(domain) + ")"));
+      }
+    }
     first = false;
-    verify(f.ca, f.permissions);
+    run({"openssl", "verify", "-CAfile", f.ca, f.certificate}, f.certificate,
+        "not a valid certificate of " + f.ca + " now");
+    verify(f.ca, f.permissions, "/dev/null");
   }
 }
 
@@ -311,9 +359,9 @@ class Launcher {
                             layout.processes());
     }
     DomainLock domain(config_.swarm.domain, ports, participants);
-    lock_fd_ = domain.fd();
     // Everything checked: only now --out is claimed (and, with --replace, emptied).
     const RunDirectory claim(out, options_.replace);
+    inherited_ = {domain.fd(), claim.fd()};
     MakeDirectories(out + "/logs");
     std::filesystem::remove(out + "/summary.json");  // never leave an earlier run's summary
     WriteFile(out + "/config.yaml", DumpConfig(config_));
@@ -338,10 +386,11 @@ class Launcher {
       const std::string log = out + "/logs/security.log";
       const int rc = RunTool({"bash", dds::SecurityScript(), security, std::to_string(layout.processes()),
                               std::to_string(domain.domain())},
-                             log, {"RUN_ID=" + run_id_});
+                             log, {"DRONEGAME_KEYS_RUN_ID=" + run_id_});
       if (rc != 0) throw std::runtime_error("cannot make the run's DDS Security material (see " + log + ")");
-      std::fprintf(stderr, "dronegame: DDS Security: CA, %d identities and permissions in %s (%.2f s)\n",
-                   layout.processes() + 3, security.c_str(), Seconds(Clock::now() - k0).count());
+      std::fprintf(stderr, "dronegame: DDS Security: CA, %d identities and permissions in %s (%.2f s): %s\n",
+                   layout.processes() + 3, security.c_str(), Seconds(Clock::now() - k0).count(),
+                   FirstLine(log).c_str());
     }
 
     const std::string bin = dds::ExecutableDir();
@@ -406,7 +455,7 @@ class Launcher {
     c.log = out + "/logs/" + name + ".log";
     c.binary = exe;
     c.planner = planner;
-    c.pid = Spawn(exe, args, c.log, lock_fd_);
+    c.pid = Spawn(exe, args, c.log, inherited_);
     c.running = true;
     children_.push_back(c);
   }
@@ -632,7 +681,7 @@ class Launcher {
   const Config& config_;
   LaunchOptions options_;
   std::string run_id_;  // this run's identity (members.h), in every child's environment
-  int lock_fd_ = -1;  // the domain lock, inherited by every child
+  std::vector<int> inherited_;  // the domain's and the run directory's locks, for every child
   KeyRemover keys_;   // the private keys of the run's own security material, at the end
   bool interactive_;
   bool line_open_ = false;

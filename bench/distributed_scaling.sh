@@ -10,7 +10,7 @@
 # DURATION (simulated seconds, default 40),
 # PER_PROCESS_ABOVE_100 (drones per planner process beyond 100 drones, default 50), OUT,
 # FOREIGN=1: a Cyclone DDS reader of every topic (build/bin/cyclone_peer) on the run's domain,
-# started before each distributed run (the run then takes a fixed free domain from 199 down).
+# started before each distributed run (the run then takes a fixed free domain from 100 down).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bin=${BIN:-build/bin/dronegame}
@@ -34,7 +34,7 @@ for n in "${counts[@]}"; do
   $bin run configs/headon.yaml --inprocess --out "$out/inprocess_$n" --replace "$@" >/dev/null 2>&1
   if [ "$foreign" = 1 ]; then
     domain=
-    for d in $(seq 199 -1 150); do
+    for d in $(seq 100 -1 80); do
       if flock -n "/tmp/dronegame-dds-domain-$d.lock" true 2>/dev/null; then domain=$d; break; fi
     done
     build/bin/cyclone_peer read --domain "$domain" --seconds 3600 > "$out/foreign_$n.log" 2>&1 &

@@ -28,7 +28,7 @@ for i in $(seq 1 "$repeat"); do
     $bin run configs/headon.yaml --out "$dir" --replace "${args[@]}" --set swarm.security="$mode" \
       > /dev/null 2> "$dir.log" || { echo "| $i | $mode | failed: see $dir.log |"; continue; }
     t1=$(date +%s.%N)
-    material=$(sed -n 's/.*DDS Security: .* (\([0-9.]*\) s)$/\1/p' "$dir.log"); material=${material:--}
+    material=$(sed -n 's/.*DDS Security: .* (\([0-9.]*\) s): .*/\1/p' "$dir.log"); material=${material:--}
     same=-
     if [ "$mode" = on ]; then
       same=no; cmp -s "$out/off_$i/trajectories.csv" "$dir/trajectories.csv" && same=yes

@@ -47,7 +47,7 @@ class Monitor {
         out_(args.out),
         node_({args.domain, args.profile, dds::kMonitorName, args.ParticipantId(dds::kMonitorParticipantId), args.hubs, args.security}),
         frame_in_(node_, dds::kFrameTopic, dds::kFrameReader),
-        command_in_(node_, dds::kCommandTopic, dds::kControlReader),
+        command_in_(node_, dds::kCommandTopic, dds::kCommandReader),
         plan_in_(node_, dds::kPlanTopic, dds::kFeedReader),
         status_in_(node_, dds::kStatusTopic, dds::kStatusReader),
         status_out_(node_, dds::kStatusTopic, dds::kStatusWriter),

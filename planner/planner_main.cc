@@ -41,7 +41,7 @@ class PlannerProcess {
         node_({args.domain, args.profile, name_, args.ParticipantId(PlannerParticipantId(args.process)), args.hubs, args.security}),
         negotiation_in_(node_, NegotiationTopic(args.process), kControlReader),
         traj_out_(node_, kTrajectoryTopic, kControlWriter),
-        command_out_(node_, kCommandTopic, kControlWriter),
+        command_out_(node_, kCommandTopic, kCommandWriter),
         plan_out_(node_, kPlanTopic, kFeedWriter),
         status_in_(node_, kStatusTopic, kStatusReader),
         status_out_(node_, kStatusTopic, kStatusWriter) {
@@ -83,8 +83,10 @@ class PlannerProcess {
           std::printf("%s: end of run after %llu negotiation messages (%llu dropped)\n", name_.c_str(),
                       received_, static_cast<unsigned long long>(gate_.dropped()));
           {
-            // What the world waits for before it exits: `end` arrived (the control writers
-            // have no acknowledgements to wait for; everything they sent was answered).
+            // The last commands reach the monitor (acknowledged; the world has them all).
+            command_out_.Flush(2.0);
+            // What the world waits for before it exits: `end` arrived (the world has answered
+            // every trajectory; the control writers have no acknowledgements to wait for).
             std::vector<int> ids;
             for (int i = host_.first(); i < host_.end(); ++i) ids.push_back(i);
             msg::Status st = ToStatus(members_.run(), name_, "planner", ids, true, true, "end");

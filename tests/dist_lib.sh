@@ -74,7 +74,8 @@ same_run_files() {
 }
 
 # prints a DDS domain no dronegame run holds now (its launcher lock is free), searched from $1 to
-# $2 (tests that start peers before their run take opposite ends of 150..199)
+# $2 (tests that start peers before their run take 60..79 and 100..80: below 101, whose ports
+# would lie in the kernel's ephemeral range)
 free_domain() {
   local d
   for d in $(seq "$1" $(($1 < $2 ? 1 : -1)) "$2"); do

@@ -17,6 +17,17 @@ wait_lines "$tmp/a/trajectories.csv" 30 60
 domain=$(sed -n 's/.*DDS domain \([0-9]*\) ->.*/\1/p' "$tmp/a.log" | head -1)
 kill -KILL "$launcher"
 wait "$launcher" 2>/dev/null || true
+# The orphans still hold the run directory's claim: --replace must not empty it under them.
+if [ -n "$(ours "$tmp/a")" ]; then
+  set +e
+  "$bin" run "$cfg" --out "$tmp/a" --replace --set scenario.drones=2 --set sim.duration_s=1 > "$tmp/a2.log" 2>&1
+  rc_a2=$?
+  set -e
+  if [ -n "$(ours "$tmp/a/config.yaml")" ]; then  # still there after that run tried
+    [ "$rc_a2" -eq 2 ] && grep -q "another run is writing into this directory" "$tmp/a2.log" ||
+      { echo "FAIL: --replace on a directory orphans still write into: exit $rc_a2"; cat "$tmp/a2.log"; exit 1; }
+  fi
+fi
 # At once: a second run on the same domain must not mix with what is left of the first.
 set +e
 "$bin" run "$cfg" --out "$tmp/b" --set scenario.drones=6 --set sim.duration_s=4 --set swarm.domain="$domain" > "$tmp/b.log" 2>&1

@@ -21,7 +21,7 @@ cfg=$src/configs/headon.yaml
 set_args=(--set scenario.drones=6 --set sim.duration_s=120 --set swarm.drones_per_process=2)
 "$bin" run "$cfg" --inprocess --out "$tmp/ref" "${set_args[@]}" > "$tmp/ref.log" 2>&1
 same_as_ref() { same_run_files "$tmp/ref" "$1"; }
-domain=$(free_domain 150 199)
+domain=$(free_domain 60 79)
 
 # 1 and 2: a secured run with a Cyclone reader from the start and a Fast DDS intruder mid-run.
 "$peer" read --domain "$domain" --seconds 300 --out "$tmp/intruder.txt" > "$tmp/reader.log" 2>&1 &

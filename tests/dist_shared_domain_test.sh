@@ -26,12 +26,16 @@ same_as_ref() { same_run_files "$tmp/ref" "$1"; }
 samples() {  # topic $2 in a reader's output $1
   awk -v t="$2" '$1 == "topic" && $2 == t { print $4; found = 1 } END { if (!found) print 0 }' "$1"
 }
-domain=$(free_domain 199 150)
+domain=$(free_domain 100 80)
 
 # 1. A reader first.
 "$peer" read --domain "$domain" --seconds 120 --out "$tmp/before.txt" > "$tmp/before.log" 2>&1 &
 peers+=($!); reader=$!
 wait_peer_ready "$tmp/before.log"
+# It holds participant index 0's discovery port, the one the world took by convention before.
+port=$((7400 + 250 * domain + 10))
+ss -uanp | grep -q ":$port .*cyclone_peer" ||
+  { echo "FAIL: the Cyclone reader does not hold index 0 (port $port)"; ss -uanp | grep ":$port " || true; exit 1; }
 "$bin" run "$cfg" --out "$tmp/run1" "${set_args[@]}" --set swarm.domain="$domain" \
   --set swarm.startup_timeout_s=20 > "$tmp/run1.log" 2>&1 ||
   { echo "FAIL: the run with a Cyclone reader started before it failed"; cat "$tmp/run1.log"; tail -n 5 "$tmp/run1/logs/"*; exit 1; }

@@ -53,10 +53,18 @@ void WorldShell::AwaitEnds(double seconds) {
     if (!pool_.ProcessGone(p)) waiting.insert(PlannerName(p));
   }
   const auto deadline = After(seconds);
-  while (!waiting.empty()) {
+  auto resend = After(0.2);
+  while (!waiting.empty() && Clock::now() < deadline) {
     Received<msg::Status> st;
-    if (!status_in_.Take(&st, deadline)) break;
-    if (st.data.done() && members_.Is(st.sender, st.data.participant())) waiting.erase(st.data.participant());
+    if (status_in_.Take(&st, std::min(deadline, resend))) {
+      if (st.data.done() && members_.Is(st.sender, st.data.participant())) waiting.erase(st.data.participant());
+      continue;
+    }
+    // An `end` lost for good (no acknowledgements to repair it from): say it again.
+    for (int p = 0; p < layout_.processes(); ++p) {
+      if (waiting.count(PlannerName(p))) pool_.EndProcess(p);
+    }
+    resend = After(0.2);
   }
   if (!waiting.empty()) {
     Log("world: %d planner processes did not confirm the end within %g s (first: %s)",

@@ -6,21 +6,21 @@
 -->
 <dds xmlns="http://www.eprosima.com/XMLSchemas/fastRTPS_Profiles">
   <profiles>
-    <!-- Lockstep control traffic (negotiation rounds, trajectories, commands): every sample
-         matters and the sender waits for the answer, so RELIABLE; a reader is never more than
-         one round behind, so a short KEEP_LAST history per instance suffices.
+    <!-- Lockstep control traffic (negotiation rounds, trajectories; commands below): every
+         sample matters and the sender waits for the answer, so RELIABLE; a reader is never more
+         than one round behind, so a short KEEP_LAST history per instance suffices.
          No positive acknowledgements: a reader answers a heartbeat only with what it misses
-         (a NACK), and a writer keeps every sample 1 s for such repairs (far longer than the
-         50 ms heartbeat that reveals a loss), then counts it delivered. This cut the main job's
-         UDP datagrams by a fifth and its CPU by about a quarter (docs/performance.md). Writer and
-         reader must both say so (Fast DDS refuses to match them otherwise); a foreign reader
-         without it matches only best effort. -->
+         (a NACK), and a writer keeps every sample 10 s for such repairs (far longer than the
+         50 ms heartbeat that reveals a loss), then counts it delivered. With commands still so
+         too, this cut the main job's UDP datagrams by a sixth and its CPU by a sixth
+         (docs/performance.md). A writer without positive acknowledgements does not match a
+         reader that sends them (Fast DDS refuses it); the other way round it does. -->
     <data_writer profile_name="dronegame.control.writer">
       <qos>
         <reliability><kind>RELIABLE</kind></reliability>
         <durability><kind>VOLATILE</kind></durability>
         <data_sharing><kind>OFF</kind></data_sharing>
-        <disablePositiveAcks><enabled>true</enabled><duration><sec>1</sec></duration></disablePositiveAcks>
+        <disablePositiveAcks><enabled>true</enabled><duration><sec>10</sec></duration></disablePositiveAcks>
       </qos>
       <topic>
         <historyQos><kind>KEEP_LAST</kind><depth>16</depth></historyQos>
@@ -37,7 +37,40 @@
         <reliability><kind>RELIABLE</kind></reliability>
         <durability><kind>VOLATILE</kind></durability>
         <data_sharing><kind>OFF</kind></data_sharing>
-        <disablePositiveAcks><enabled>true</enabled><duration><sec>1</sec></duration></disablePositiveAcks>
+        <disablePositiveAcks><enabled>true</enabled><duration><sec>10</sec></duration></disablePositiveAcks>
+      </qos>
+      <topic>
+        <historyQos><kind>KEEP_LAST</kind><depth>16</depth></historyQos>
+        <!-- Keyed by drone: one instance per drone (the default limit is 10 instances). -->
+        <resourceLimitsQos><max_samples>2000000</max_samples><max_instances>100000</max_instances><max_samples_per_instance>16</max_samples_per_instance><allocated_samples>64</allocated_samples></resourceLimitsQos>
+      </topic>
+      <historyMemoryPolicy>PREALLOCATED_WITH_REALLOC</historyMemoryPolicy>
+    </data_reader>
+
+    <!-- Commands (planner -> world and monitor): as the control traffic, but acknowledged: a
+         planner's last commands must reach the monitor before the planner exits (it flushes
+         them at the run's end), and nothing of the protocol answers a command to the monitor. -->
+    <data_writer profile_name="dronegame.command.writer">
+      <qos>
+        <reliability><kind>RELIABLE</kind></reliability>
+        <durability><kind>VOLATILE</kind></durability>
+        <data_sharing><kind>OFF</kind></data_sharing>
+      </qos>
+      <topic>
+        <historyQos><kind>KEEP_LAST</kind><depth>16</depth></historyQos>
+        <!-- Keyed by drone: one instance per drone (the default limit is 10 instances). -->
+        <resourceLimitsQos><max_samples>2000000</max_samples><max_instances>100000</max_instances><max_samples_per_instance>16</max_samples_per_instance><allocated_samples>64</allocated_samples></resourceLimitsQos>
+      </topic>
+      <!-- Heartbeats every 50 ms: a lost fragment is repaired, and an end-of-run flush
+           (wait_for_acknowledgments) returns, without waiting the default 3 s. -->
+      <times><heartbeatPeriod><sec>0</sec><nanosec>50000000</nanosec></heartbeatPeriod></times>
+      <historyMemoryPolicy>PREALLOCATED_WITH_REALLOC</historyMemoryPolicy>
+    </data_writer>
+    <data_reader profile_name="dronegame.command.reader">
+      <qos>
+        <reliability><kind>RELIABLE</kind></reliability>
+        <durability><kind>VOLATILE</kind></durability>
+        <data_sharing><kind>OFF</kind></data_sharing>
       </qos>
       <topic>
         <historyQos><kind>KEEP_LAST</kind><depth>16</depth></historyQos>

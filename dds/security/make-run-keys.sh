@@ -16,18 +16,21 @@
 #     <name>/permissions.xml .p7s     that participant's grant (default DENY), signed by the CA
 #
 # Environment (all optional):
-#   RUN_ID                 goes into O=dronegame-<RUN_ID> (default UTC time + pid); [A-Za-z0-9._-]
-#   VALID_DAYS             certificates and grants (default 30)
-#   JOBS                   parallel openssl processes (default: nproc)
-#   KEEP_CA_KEY=1          keep DIR/ca.key (default: deleted, nobody can mint identities later)
-#   RTPS_PROTECTION        rtps_protection_kind (default NONE: the payloads are encrypted, the
+#   DRONEGAME_KEYS_RUN_ID               goes into O=dronegame-<RUN_ID> (default UTC time + pid); [A-Za-z0-9._-]
+#   DRONEGAME_VALID_DAYS           certificates and grants (default 30)
+#   DRONEGAME_KEY_JOBS                 parallel openssl processes (default: nproc)
+#   DRONEGAME_KEEP_CA_KEY=1          keep DIR/ca.key (default: deleted, nobody can mint identities later)
+#   DRONEGAME_RTPS_PROTECTION        rtps_protection_kind (default NONE: the payloads are encrypted, the
 #                          RTPS headers, heartbeats and acknowledgements not; ENCRYPT wraps them
 #                          all, discovery included, at ~1.5x the run time of an open run)
-#   DISCOVERY_PROTECTION   discovery_protection_kind (default NONE; not NONE also sets the
+#   DRONEGAME_DISCOVERY_PROTECTION   discovery_protection_kind (default NONE; not NONE also sets the
 #                          topics' enable_discovery_protection)
-#   LIVELINESS_PROTECTION  liveliness_protection_kind (default NONE; likewise)
-#   METADATA_PROTECTION    the topics' metadata_protection_kind (default NONE)
-#   DATA_PROTECTION        the topics' data_protection_kind (default ENCRYPT)
+#   DRONEGAME_LIVELINESS_PROTECTION  liveliness_protection_kind (default NONE; likewise)
+#   DRONEGAME_METADATA_PROTECTION    the topics' metadata_protection_kind (default NONE: the
+#                          submessages around a payload (heartbeats, gaps) are not authenticated,
+#                          so a host on the network could forge a gap that makes a reader skip a
+#                          control sample; SIGN closes that, at a cost not measured yet)
+#   DRONEGAME_DATA_PROTECTION        the topics' data_protection_kind (default ENCRYPT)
 #
 # Fast DDS 2.9.1 facts this relies on (from its sources, and tested on Debian 12):
 #   * certificates must be signed ecdsa-with-SHA256 (or sha256/sha1WithRSAEncryption); e.g.
@@ -57,16 +60,16 @@ fi
 DIR=$1 P=$2 DOMAIN=$3
 case $P in '' | *[!0-9]*) echo "P must be a non-negative integer" >&2; exit 2 ;; esac
 case $DOMAIN in '' | *[!0-9]*) echo "DOMAIN must be a non-negative integer" >&2; exit 2 ;; esac
-RUN_ID=${RUN_ID:-$(date -u +%Y%m%dT%H%M%SZ)-$$}
+RUN_ID=${DRONEGAME_KEYS_RUN_ID:-$(date -u +%Y%m%dT%H%M%SZ)-$$}
 case $RUN_ID in *[!A-Za-z0-9._-]*) echo "RUN_ID may contain only [A-Za-z0-9._-]" >&2; exit 2 ;; esac
-VALID_DAYS=${VALID_DAYS:-30}
-JOBS=${JOBS:-$(nproc)}
+VALID_DAYS=${DRONEGAME_VALID_DAYS:-30}
+JOBS=${DRONEGAME_KEY_JOBS:-$(nproc)}
 ORG="dronegame-$RUN_ID"
-RTPS=${RTPS_PROTECTION:-NONE}
-DISC=${DISCOVERY_PROTECTION:-NONE}
-LIVE=${LIVELINESS_PROTECTION:-NONE}
-META=${METADATA_PROTECTION:-NONE}
-DATA=${DATA_PROTECTION:-ENCRYPT}
+RTPS=${DRONEGAME_RTPS_PROTECTION:-NONE}
+DISC=${DRONEGAME_DISCOVERY_PROTECTION:-NONE}
+LIVE=${DRONEGAME_LIVELINESS_PROTECTION:-NONE}
+META=${DRONEGAME_METADATA_PROTECTION:-NONE}
+DATA=${DRONEGAME_DATA_PROTECTION:-ENCRYPT}
 for k in "$RTPS" "$DISC" "$LIVE" "$META" "$DATA"; do
   case $k in NONE | SIGN | ENCRYPT | SIGN_WITH_ORIGIN_AUTHENTICATION | ENCRYPT_WITH_ORIGIN_AUTHENTICATION) ;;
     *) echo "bad protection kind $k" >&2; exit 2 ;; esac
@@ -192,6 +195,7 @@ done
 # One job per participant: key + certificate in one openssl process (req -CA, OpenSSL >= 3.0),
 # then its signed permissions; JOBS jobs at a time. The governance is one more job.
 job() {
+  set -euo pipefail
   if [ "$1" = governance ]; then
     openssl smime -sign -text -md sha256 -signer ca.pem -inkey ca.key \
       -in governance.xml -out governance.p7s
@@ -207,6 +211,7 @@ export -f job
 export VALID_DAYS ORG
 printf '%s\n' governance "${names[@]}" | xargs -P "$JOBS" -n 1 bash -c 'job "$1"' _
 
-[ "${KEEP_CA_KEY:-0}" = 1 ] || rm -f ca.key
+[ "${DRONEGAME_KEEP_CA_KEY:-0}" = 1 ] || rm -f ca.key
 rm -f openssl.cnf
-echo "$DIR: CA, ${#names[@]} identities and permissions, governance (run $RUN_ID, domain $DOMAIN)"
+echo "$DIR: CA, ${#names[@]} identities and permissions, governance (run $RUN_ID, domain $DOMAIN;" \
+  "protection: data $DATA, metadata $META, rtps $RTPS, discovery $DISC, liveliness $LIVE)"

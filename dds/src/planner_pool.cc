@@ -46,7 +46,7 @@ DdsPlannerPool::DdsPlannerPool(Node& node, const Layout& layout, int points, int
       members_(members),
       gate_(gate),
       traj_in_(node, kTrajectoryTopic, kControlReader),
-      command_in_(node, kCommandTopic, kControlReader) {
+      command_in_(node, kCommandTopic, kCommandReader) {
   for (int p = 0; p < layout_.processes(); ++p) {
     out_.push_back(std::make_unique<NegotiationWriter>(node, NegotiationTopic(p), kControlWriter));
   }
@@ -263,10 +263,13 @@ void DdsPlannerPool::Stop(const StopRequest& request) {
 void DdsPlannerPool::End(int step) {
   step_ = step;
   for (int p = 0; p < layout_.processes(); ++p) {
-    if (gone_[p]) continue;
-    msg::Negotiation m = Message(msg::ACTION_END);
-    out_[p]->Write(m);
+    if (!gone_[p]) EndProcess(p);
   }
+}
+
+void DdsPlannerPool::EndProcess(int p) {
+  msg::Negotiation m = Message(msg::ACTION_END);
+  out_[p]->Write(m);
 }
 
 }  // namespace dronegame::dds

@@ -35,8 +35,8 @@ std::string SecurityScript() {
       .string();
 }
 
-std::string GovernanceDomain(const std::string& dir) {
-  std::ifstream in(std::filesystem::path(dir) / "governance.xml");
+std::string GovernanceDomainOf(const std::string& file) {
+  std::ifstream in(file);
   std::stringstream text;
   text << in.rdbuf();
   std::smatch m;

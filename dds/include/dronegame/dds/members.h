@@ -67,7 +67,6 @@ class StrangerLog {
                    process_.c_str(), who.c_str(), endpoint.topic_name().c_str());
     }
   }
-  std::size_t count() const { return logged_.size(); }
 
  private:
   std::string process_;

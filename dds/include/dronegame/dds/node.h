@@ -153,11 +153,6 @@ class Writer final : public eprosima::fastdds::dds::DataWriterListener {
     if (writer_->get_qos().reliable_writer_qos().disable_positive_acks.enabled) return;
     writer_->wait_for_acknowledgments(eprosima::fastrtps::Duration_t(seconds));
   }
-  int matched() const {
-    eprosima::fastdds::dds::PublicationMatchedStatus s;
-    writer_->get_publication_matched_status(s);
-    return s.current_count;
-  }
   /// The participants of the readers this writer is matched with.
   std::vector<ParticipantKey> matched_participants() const { return matches_.participants(); }
   const std::string& topic_name() const { return writer_->get_topic()->get_name(); }
@@ -213,11 +208,6 @@ class Reader final : public eprosima::fastdds::dds::DataReaderListener {
     return true;
   }
   bool TryTake(Received<T>* out) { return Take(out, Clock::time_point::min()); }
-  int matched() const {
-    eprosima::fastdds::dds::SubscriptionMatchedStatus s;
-    reader_->get_subscription_matched_status(s);
-    return s.current_count;
-  }
   /// The participants of the writers this reader is matched with.
   std::vector<ParticipantKey> matched_participants() const { return matches_.participants(); }
   const std::string& topic_name() const { return reader_->get_topicdescription()->get_name(); }

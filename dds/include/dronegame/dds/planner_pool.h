@@ -53,6 +53,8 @@ class DdsPlannerPool final : public PlannerPool {
   /// The run is over: every process still there is told to exit (each confirms with a Status:
   /// WorldShell::AwaitEnds).
   void End(int step);
+  /// Tells process p (again) that the run is over (after End; a repeat is harmless).
+  void EndProcess(int p);
   /// Whether every planner process's endpoints are matched with ours (the readiness barrier, by
   /// identity: members.h).
   bool Matched(std::string* missing) const;

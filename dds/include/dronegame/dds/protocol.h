@@ -33,6 +33,8 @@ inline std::string NegotiationTopic(int process) {
 // Profiles (configs/dds/loopback.xml).
 inline const std::string kControlWriter = "dronegame.control.writer";
 inline const std::string kControlReader = "dronegame.control.reader";
+inline const std::string kCommandWriter = "dronegame.command.writer";
+inline const std::string kCommandReader = "dronegame.command.reader";
 inline const std::string kFrameWriter = "dronegame.frame.writer";
 inline const std::string kFrameReader = "dronegame.frame.reader";
 inline const std::string kStatusWriter = "dronegame.status.writer";

@@ -24,7 +24,8 @@ std::vector<std::pair<std::string, std::string>> SecurityProperties(const Securi
 /// The material script next to the binaries (share/dronegame/security/make-run-keys.sh).
 std::string SecurityScript();
 
-/// The domain id governance.xml of `dir` grants ("" if it names none).
-std::string GovernanceDomain(const std::string& dir);
+/// The domain id a governance document (its XML, e.g. the verified text of governance.p7s)
+/// grants ("" if it names none).
+std::string GovernanceDomainOf(const std::string& file);
 
 }  // namespace dronegame::dds

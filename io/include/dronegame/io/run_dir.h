@@ -19,6 +19,8 @@ class RunDirectory {
   RunDirectory(const RunDirectory&) = delete;
   RunDirectory& operator=(const RunDirectory&) = delete;
   const std::string& path() const { return dir_; }
+  /// The locked descriptor (children inherit it, so the claim outlives a killed launcher).
+  int fd() const { return fd_; }
 
   /// The name of the lock file in a run directory.
   static constexpr const char* kLockName = ".dronegame.lock";

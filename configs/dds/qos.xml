@@ -11,10 +11,10 @@
          than one round behind, so a short KEEP_LAST history per instance suffices.
          No positive acknowledgements: a reader answers a heartbeat only with what it misses
          (a NACK), and a writer keeps every sample 10 s for such repairs (far longer than the
-         50 ms heartbeat that reveals a loss), then counts it delivered. With commands still so
-         too, this cut the main job's UDP datagrams by a sixth and its CPU by a sixth
-         (docs/performance.md). A writer without positive acknowledgements does not match a
-         reader that sends them (Fast DDS refuses it); the other way round it does. -->
+         50 ms heartbeat that reveals a loss), then counts it delivered: 12% fewer UDP
+         datagrams in the main job (docs/performance.md). A writer without positive
+         acknowledgements does not match a reader that sends them (Fast DDS refuses it); the
+         other way round it does. -->
     <data_writer profile_name="dronegame.control.writer">
       <qos>
         <reliability><kind>RELIABLE</kind></reliability>

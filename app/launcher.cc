@@ -423,7 +423,8 @@ class Launcher {
       node_ptr = std::make_unique<dds::Node>(dds::NodeOptions{
           domain.domain(), profile, dds::kLauncherName, hubs[2], hubs, security});
     } catch (const dds::DdsError& e) {
-      if (config_.swarm.dds_profile.empty()) throw;
+      // A failure with security material names its files itself (node.cc).
+      if (config_.swarm.dds_profile.empty() || !security.empty()) throw;
       throw InputError(std::string("swarm.dds_profile: ") + e.what());
     }
     dds::Node& node = *node_ptr;

@@ -141,7 +141,11 @@ Node::Node(const NodeOptions& options) : name_(options.name) {
   }
   publisher_ = participant_->create_publisher(fdds::PUBLISHER_QOS_DEFAULT);
   subscriber_ = participant_->create_subscriber(fdds::SUBSCRIBER_QOS_DEFAULT);
-  if (!publisher_ || !subscriber_) throw DdsError("cannot create a publisher or subscriber");
+  if (!publisher_ || !subscriber_) {
+    participant_->delete_contained_entities();
+    factory->delete_participant(participant_);
+    throw DdsError("cannot create a publisher or subscriber");
+  }
 }
 
 std::string Node::DiscoveredName(const ParticipantKey& k) const {

@@ -58,8 +58,8 @@ void WorldShell::AwaitEnds(double seconds) {
     Received<msg::Status> st;
     if (status_in_.Take(&st, std::min(deadline, resend))) {
       if (st.data.done() && members_.Is(st.sender, st.data.participant())) waiting.erase(st.data.participant());
-      continue;
     }
+    if (waiting.empty() || Clock::now() < resend) continue;
     // An `end` lost for good (no acknowledgements to repair it from): say it again.
     for (int p = 0; p < layout_.processes(); ++p) {
       if (waiting.count(PlannerName(p))) pool_.EndProcess(p);

@@ -90,3 +90,12 @@ wait_peer_ready() {
   for i in $(seq 1 100); do grep -q '^ready' "$1" 2>/dev/null && return 0; sleep 0.1; done
   echo "FAIL: the Cyclone peer did not start"; cat "$1"; return 1
 }
+
+# pids of foreign peers (tests/cyclone_peer.c, ...) a test started: the EXIT trap
+# `cleanup_with_peers DIR` stops them, then cleans up as cleanup does
+peers=()
+cleanup_with_peers() {
+  local p
+  for p in "${peers[@]}"; do kill "$p" 2>/dev/null || true; done
+  cleanup "$1"
+}

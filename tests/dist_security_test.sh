@@ -12,9 +12,7 @@
 set -eu
 bin=$1; src=$2; peer=$3; rogue=$4
 . "$src/tests/dist_lib.sh"
-tmp=$(mktemp -d)
-peers=()
-trap 'for p in "${peers[@]}"; do kill "$p" 2>/dev/null || true; done; cleanup "$tmp"' EXIT
+tmp=$(mktemp -d); trap 'cleanup_with_peers "$tmp"' EXIT
 shm_list > "$tmp/shm.before"
 cfg=$src/configs/headon.yaml
 # Long enough (a few seconds) for an intruder to join mid-run; 3 planner processes.

@@ -132,14 +132,15 @@ class DomainLock {
   std::vector<int> ids_;
 };
 
-/// Starts `exe` with its output in `log`. The child inherits the descriptors `keep` (as 3, 4,
-/// ...: the domain's and the run directory's locks) and no other of ours: none of the
-/// launcher's DDS sockets.
-pid_t Spawn(const std::string& exe, const std::vector<std::string>& args, const std::string& log,
-            const std::vector<int>& keep) {
+/// Starts `argv` (argv[0] a path, or a name looked up in PATH) in a process group of its own,
+/// with its output in `log` (mode `log_mode`) and `env_extra` added to the environment. The
+/// child inherits the descriptors `keep` (as 3, 4, ...: the domain's and the run directory's
+/// locks) and no other of ours: none of the launcher's DDS sockets. Throws if it cannot start.
+pid_t Spawn(const std::vector<std::string>& args, const std::string& log, const std::vector<int>& keep,
+            const std::vector<std::string>& env_extra = {}, mode_t log_mode = 0644) {
   posix_spawn_file_actions_t fa;
   posix_spawn_file_actions_init(&fa);
-  posix_spawn_file_actions_addopen(&fa, 1, log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+  posix_spawn_file_actions_addopen(&fa, 1, log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, log_mode);
   posix_spawn_file_actions_adddup2(&fa, 1, 2);
   // Through high numbers first, so that no dup2 overwrites a descriptor still to be kept.
   const int high = 200;
@@ -158,27 +159,6 @@ pid_t Spawn(const std::string& exe, const std::vector<std::string>& args, const 
   posix_spawnattr_setsigdefault(&attr, &def);
   posix_spawnattr_setflags(&attr, POSIX_SPAWN_SETPGROUP | POSIX_SPAWN_SETSIGDEF);
   std::vector<char*> argv;
-  argv.push_back(const_cast<char*>(exe.c_str()));
-  for (const std::string& a : args) argv.push_back(const_cast<char*>(a.c_str()));
-  argv.push_back(nullptr);
-  pid_t pid = -1;
-  const int rc = posix_spawn(&pid, exe.c_str(), &fa, &attr, argv.data(), environ);
-  posix_spawn_file_actions_destroy(&fa);
-  posix_spawnattr_destroy(&attr);
-  if (rc != 0) throw std::runtime_error("cannot start " + exe + ": " + std::strerror(rc));
-  return pid;
-}
-
-/// Runs a tool from PATH (openssl, bash) to its end, its output in `log`; its exit code (-1 if
-/// it could not start or died by a signal).
-int RunTool(const std::vector<std::string>& args, const std::string& log,
-            const std::vector<std::string>& env_extra = {}) {
-  posix_spawn_file_actions_t fa;
-  posix_spawn_file_actions_init(&fa);
-  posix_spawn_file_actions_addopen(&fa, 1, log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0600);
-  posix_spawn_file_actions_adddup2(&fa, 1, 2);
-  posix_spawn_file_actions_addclosefrom_np(&fa, 3);
-  std::vector<char*> argv;
   for (const std::string& a : args) argv.push_back(const_cast<char*>(a.c_str()));
   argv.push_back(nullptr);
   std::vector<std::string> env_store(env_extra);
@@ -187,9 +167,23 @@ int RunTool(const std::vector<std::string>& args, const std::string& log,
   for (std::string& e : env_store) envp.push_back(e.data());
   envp.push_back(nullptr);
   pid_t pid = -1;
-  const int rc = posix_spawnp(&pid, args[0].c_str(), &fa, nullptr, argv.data(), envp.data());
+  const int rc = posix_spawnp(&pid, args[0].c_str(), &fa, &attr, argv.data(), envp.data());
   posix_spawn_file_actions_destroy(&fa);
-  if (rc != 0) return -1;
+  posix_spawnattr_destroy(&attr);
+  if (rc != 0) throw std::runtime_error("cannot start " + args[0] + ": " + std::strerror(rc));
+  return pid;
+}
+
+/// Runs a tool from PATH (openssl, bash) to its end, its output in `log` (private); its exit
+/// code (-1 if it could not start or died by a signal).
+int RunTool(const std::vector<std::string>& args, const std::string& log,
+            const std::vector<std::string>& env_extra = {}) {
+  pid_t pid = -1;
+  try {
+    pid = Spawn(args, log, {}, env_extra, 0600);
+  } catch (const std::runtime_error&) {
+    return -1;
+  }
   int st = 0;
   while (::waitpid(pid, &st, 0) < 0 && errno == EINTR) {
   }
@@ -456,7 +450,9 @@ class Launcher {
     c.log = out + "/logs/" + name + ".log";
     c.binary = exe;
     c.planner = planner;
-    c.pid = Spawn(exe, args, c.log, inherited_);
+    std::vector<std::string> argv{exe};
+    argv.insert(argv.end(), args.begin(), args.end());
+    c.pid = Spawn(argv, c.log, inherited_);
     c.running = true;
     children_.push_back(c);
   }

@@ -33,9 +33,7 @@ wait "$rogue_pid" || true
 [ "$rc" -eq 0 ] || { echo "FAIL: the run exited $rc"; cat "$tmp/run.log"; tail -n 5 "$tmp/run/logs/"*; exit 1; }
 cat "$tmp/rogue.log"
 grep -q "rogue: [1-9]" "$tmp/rogue.log"
-for f in trajectories.csv timeseries.csv crossings.csv events.csv flow.csv drones.csv plans.csv; do
-  cmp "$tmp/ref/$f" "$tmp/run/$f" || { echo "FAIL: $f differs from the in-process run's"; exit 1; }
-done
+same_run_files "$tmp/ref" "$tmp/run"
 cmp <(cut -d, -f1-7 "$tmp/clean/dds.csv") <(cut -d, -f1-7 "$tmp/run/dds.csv") ||
   { echo "FAIL: the foreign samples changed dds.csv's deliveries"; exit 1; }
 per_period=$(awk -F, 'NR > 1 { s += $8 } END { print s + 0 }' "$tmp/run/dds.csv")
@@ -50,6 +48,5 @@ echo "dropped: world $world (dds.csv: $per_period over the periods), monitor $mo
 [ "$world" -gt 0 ] && [ "$monitor" -gt 0 ] || { echo "FAIL: the foreign samples were not counted"; exit 1; }
 grep -q "no member of this run" "$tmp/run/logs/world.log" "$tmp/run/logs/planner-0.log" ||
   { echo "FAIL: the drops were not logged with their sender"; tail -n 5 "$tmp/run/logs/"*; exit 1; }
-/usr/bin/python3 "$src/tests/check_run_dir.py" "$tmp/run" > /dev/null
 echo "ok: a foreign participant's samples were dropped, the run wrote its own trajectories"
 assert_clean "$tmp" "$tmp/shm.before"

@@ -105,6 +105,10 @@ Node::Node(const NodeOptions& options) : name_(options.name) {
       qos.properties().properties().emplace_back(key, value);
     }
   }
+  auto port_error = [&](int port, const std::string& what) {
+    return DdsError("participant id " + std::to_string(options.participant_id) + " of DDS domain " +
+                    std::to_string(options.domain) + ": UDP port " + std::to_string(port) + " " + what);
+  };
   int meta_port = -1;
   if (options.participant_id >= 0) {
     qos.wire_protocol().participant_id = options.participant_id;
@@ -113,11 +117,7 @@ Node::Node(const NodeOptions& options) : name_(options.name) {
     meta_port = ports.metatraffic_port(options.domain, options.participant_id);
     for (int port : {meta_port, ports.user_port(options.domain, options.participant_id)}) {
       const std::string holder = UdpPortHolder(port);
-      if (!holder.empty()) {
-        throw DdsError("participant id " + std::to_string(options.participant_id) + " of DDS domain " +
-                       std::to_string(options.domain) + ": UDP port " + std::to_string(port) +
-                       " is held by " + holder);
-      }
+      if (!holder.empty()) throw port_error(port, "is held by " + holder);
     }
   }
   participant_ = factory->create_participant(static_cast<fdds::DomainId_t>(options.domain), qos, this,
@@ -134,10 +134,8 @@ Node::Node(const NodeOptions& options) : name_(options.name) {
   if (meta_port >= 0 && !UdpPortHeldBySelf(meta_port)) {
     const std::string holder = UdpPortHolder(meta_port);
     factory->delete_participant(participant_);
-    throw DdsError("participant id " + std::to_string(options.participant_id) + " of DDS domain " +
-                   std::to_string(options.domain) + ": UDP port " + std::to_string(meta_port) +
-                   " was taken by " + (holder.empty() ? "another process" : holder) +
-                   " as this participant started");
+    throw port_error(meta_port, "was taken by " + (holder.empty() ? "another process" : holder) +
+                                    " as this participant started");
   }
   publisher_ = participant_->create_publisher(fdds::PUBLISHER_QOS_DEFAULT);
   subscriber_ = participant_->create_subscriber(fdds::SUBSCRIBER_QOS_DEFAULT);

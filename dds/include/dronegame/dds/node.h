@@ -52,10 +52,10 @@ struct NodeOptions {
   /// RTPS participant id (fixes this process's ports; see configs/dds/loopback.xml), or -1.
   /// Its two unicast ports must be free: a holder is named in the DdsError, never worked around.
   int participant_id = -1;
-  /// The participant ids of the world, the monitor and the launcher: an initial peer of the
-  /// profile without a port is announced to these ids' ports at its address (the launcher takes
-  /// free ids; by hand they are 0, 1, 2).
-  std::vector<int> hub_ids = {0, 1, 2};
+  /// The participant ids of the world, the monitor and the launcher (ChildArgs::hubs): an
+  /// initial peer of the profile without a port is announced to these ids' ports at its address.
+  /// Empty: the profile's initial peers as they are (its maxInitialPeersRange).
+  std::vector<int> hub_ids = {};
   /// DDS Security material (dds/security.h) for participant `name`, or "" for an open one.
   std::string security_dir = "";
 };

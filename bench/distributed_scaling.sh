@@ -59,7 +59,7 @@ cpu = sum(float(x["cpu_s"]) for x in rows)
 dist = d["distributed"]; dv = dist["deliveries"]
 sim = d["sim_time_s"]; steps = d["steps"]; wall = t1 - t0
 deliveries = (dv["trajectories_to_world"] + dv["negotiation_messages"] + dv["commands_to_world"]
-              + dv["commands_to_monitor"] + dv["frames"]) / steps
+              + dv.get("commands_to_monitor", 0) + dv["frames"]) / steps  # to the monitor: builds before 2026-12-16
 startup = dist["startup_s"]
 print(f"| {n} | {dist['planner_processes']} | {startup:.1f} | {(wall - startup) / sim:.3f} | {cpu / sim:.2f} | "
       f"{deliveries:.0f} | {wall:.1f} | {r['wall_time_s']:.1f} | {wall / r['wall_time_s']:.2f} | "

@@ -79,7 +79,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
       msg::Frame m;
       if (Deserialize<msg::FramePubSubType>(data, size, &m)) {
         FrameData f;
-        (void)FromFrame(m, kDrones, &f, &why);
+        (void)FromFrame(m, kDrones, kPoints, &f, &why);
       }
       break;
     }

@@ -1,6 +1,5 @@
 # Adapters to files: strict YAML configs, JSON and CSV outputs. The only users of yaml-cpp.
 add_library(dronegame_io
-  src/command_ledger.cc
   src/config.cc
   src/json.cc
   src/output_sinks.cc

@@ -1,7 +1,9 @@
 // dronegame-monitor: the headless record of a distributed run (docs/distributed.md). It writes
 // what the in-process run writes (config.yaml, trajectories.csv, solver.csv, crossings.csv,
-// summary.json) from the world's frames, plus the DDS-side figures: deliveries and misses per
-// topic, the planners' relay ages and solve times, and the lost-planner events.
+// summary.json, plans.csv, planners.csv) from the world's frames, plus the DDS-side figures:
+// deliveries per topic, the planners' relay ages and solve times, and the lost-planner events.
+// The frames carry what the planners' commands say (solve times, plans): the monitor reads no
+// command itself.
 
 #include <algorithm>
 #include <chrono>
@@ -19,7 +21,6 @@
 #include "dronegame/dds/members.h"
 #include "dronegame/dds/planner_pool.h"
 #include "dronegame/dds/protocol.h"
-#include "dronegame/io/command_ledger.h"
 #include "dronegame/io/config.h"
 #include "dronegame/io/json.h"
 #include "dronegame/io/run_output.h"
@@ -33,8 +34,6 @@ using dds::Seconds;
 using dds::FrameData;
 using dds::WorldCounters;
 using dds::kFrameTopic;
-using dds::kCommandTopic;
-using dds::FromCommand;
 using dds::FromFrame;
 
 class Monitor {
@@ -47,13 +46,11 @@ class Monitor {
         out_(args.out),
         node_({args.domain, args.profile, dds::kMonitorName, args.ParticipantId(dds::kMonitorParticipantId), args.hubs, args.security}),
         frame_in_(node_, dds::kFrameTopic, dds::kFrameReader),
-        command_in_(node_, dds::kCommandTopic, dds::kCommandReader),
         plan_in_(node_, dds::kPlanTopic, dds::kFeedReader),
         status_in_(node_, dds::kStatusTopic, dds::kStatusReader),
         status_out_(node_, dds::kStatusTopic, dds::kStatusWriter),
         metrics_(MakeRunMetrics(config, scenario_)),
         writer_(out_, config, scenario_, metrics_, "distributed", true),
-        ledger_(n_, config.control.period_s, &writer_),
         members_(layout_, args.run) {}
 
   int Run() {
@@ -75,14 +72,14 @@ class Monitor {
         break;
       }
       first = false;
-      DrainCommands();
+      DrainPlans();
       FrameData& m = frame_;
       std::string why;
       if (!members_.Is(f.sender, dds::kWorldName)) {
         gate_.Drop(kFrameTopic, members_.Describe(f.sender), "a frame not from the world");
         continue;
       }
-      if (!FromFrame(f.data, n_, &m, &why)) {
+      if (!FromFrame(f.data, n_, config_.game.steps() + 1, &m, &why)) {
         gate_.Drop(kFrameTopic, "the world", why);
         continue;
       }
@@ -102,16 +99,23 @@ class Monitor {
       }
       metrics_.Observe(m.t_s, m.states);
       metrics_.ObserveSolve(m.solve);
-      // Plans and per-drone solve times come with the commands: WritePending().
-      writer_.OnStep({static_cast<int>(m.seq), m.t_s, m.states, m.accel, &m.solve, {},
-                      m.comm_active ? &m.comm : nullptr, {}, m.lost});
-      ledger_.Write(static_cast<long long>(m.seq), n_ - static_cast<int>(lost_.size()), false);
+      plan_views_.assign(n_, nullptr);
+      for (int i = 0; i < n_; ++i) {
+        if (!m.plans[i].empty()) plan_views_[i] = &m.plans[i];
+      }
+      for (const double s : m.solve_s) {
+        if (std::isnan(s)) continue;
+        ++solves_;
+        solve_sum_ += s;
+        max_solve_ = std::max(max_solve_, s);
+      }
+      writer_.OnStep({static_cast<int>(m.seq), m.t_s, m.states, m.accel, &m.solve, plan_views_,
+                      m.comm_active ? &m.comm : nullptr, m.solve_s, m.lost});
       for (const LostDrone& e : m.lost) lost_.push_back(e);
       ++expected_seq_;
       result.steps = static_cast<int>(expected_seq_);
     }
-    DrainCommands();
-    ledger_.Write(expected_seq_, n_ - static_cast<int>(lost_.size()), true);
+    DrainPlans();
     result.comm_active = comm_active_;
     result.comm = comm_;
     result.lost = lost_;
@@ -136,7 +140,7 @@ class Monitor {
     msg::Status hello = dds::ToStatus(members_.run(), dds::kMonitorName, "monitor", {}, false, false, "starting");
     status_out_.Write(hello);
     // Matched, and the world and every planner process announced themselves (the participants
-    // frames and commands must come from).
+    // frames and plans must come from).
     auto learn = [&] {
       dds::Received<msg::Status> st;
       std::string why;
@@ -155,7 +159,6 @@ class Monitor {
     const int P = layout_.processes();
     auto matched = [&] {
       return members_.MatchedMembers(frame_in_.matched_participants(), {dds::kWorldName}) == 1 &&
-             members_.MatchedMembers(command_in_.matched_participants(), planners) == P &&
              members_.MatchedMembers(plan_in_.matched_participants(), planners) == P;
     };
     while (!(learn() && matched())) {
@@ -164,14 +167,14 @@ class Monitor {
     }
     dds::StrangerLog strangers(dds::kMonitorName);
     strangers.Note(frame_in_, members_, node_);
-    strangers.Note(command_in_, members_, node_);
     strangers.Note(plan_in_, members_, node_);
     msg::Status st = dds::ToStatus(members_.run(), dds::kMonitorName, "monitor", {}, true, false, "");
     status_out_.Write(st);
     return true;
   }
 
-  void DrainCommands() {
+  /// The plan feed: counted (its losses are the network's), checked for its sender.
+  void DrainPlans() {
     dds::Received<msg::Trajectory> p;
     while (plan_in_.TryTake(&p)) {
       if (members_.Hosts(p.sender, p.data.drone())) {
@@ -179,31 +182,6 @@ class Monitor {
       } else {
         gate_.Drop(dds::kPlanTopic, members_.Describe(p.sender), "a plan of a drone it does not host");
       }
-    }
-    dds::Received<msg::Command> c;
-    Commitment checked;
-    while (command_in_.TryTake(&c)) {
-      const msg::Command& m = c.data;
-      std::string why;
-      if (!members_.Hosts(c.sender, m.drone())) {
-        gate_.Drop(kCommandTopic, members_.Describe(c.sender),
-                   "a command of drone " + std::to_string(m.drone()) + ", which it does not host");
-        continue;
-      }
-      if (!FromCommand(m, n_, SubstepsPerPeriod(config_.control, config_.game), config_.game.steps() + 1,
-                       true, &checked, &why)) {
-        gate_.Drop(kCommandTopic, "drone " + std::to_string(m.drone()), why);
-        continue;
-      }
-      if (m.seq() >= static_cast<unsigned long long>(ControlSteps(config_.control, config_.sim))) {
-        gate_.Drop(kCommandTopic, "drone " + std::to_string(m.drone()), "step beyond the run");
-        continue;
-      }
-      relay_age_sum_ += m.relay_age_s();
-      const long long seq = static_cast<long long>(m.seq());
-      ledger_.Add(seq, m.drone(), m.solve_s(), writer_.IsPlanStep(seq) ? &checked.p_world : nullptr);
-      solve_sum_ += m.solve_s();
-      max_solve_ = std::max(max_solve_, m.solve_s());
     }
   }
 
@@ -241,8 +219,6 @@ class Monitor {
     j.Field("frames", frames_);
     j.Field("trajectories_to_world", static_cast<long long>(world_.trajectories_received));
     j.Field("commands_to_world", static_cast<long long>(world_.commands_received));
-    j.Field("commands_to_monitor", ledger_.commands());
-    j.Field("commands_missed_by_monitor", ledger_.missed());
     j.Field("negotiation_messages", static_cast<long long>(world_.rounds_sent));
     j.Field("predictions_relayed", static_cast<long long>(world_.predictions_relayed));
     // Malformed samples refused (convert.h): by the world, and by this monitor.
@@ -256,8 +232,8 @@ class Monitor {
     j.Field("plan_loss_share",
             expected ? 1.0 - static_cast<double>(std::min(plans_received_, expected)) / static_cast<double>(expected) : 0.0);
     j.EndObject();
-    j.Field("mean_relay_age_s", ledger_.commands() ? relay_age_sum_ / static_cast<double>(ledger_.commands()) : 0.0);
-    j.Field("mean_planner_solve_s", ledger_.commands() ? solve_sum_ / static_cast<double>(ledger_.commands()) : 0.0);
+    j.Field("mean_relay_age_s", world_.commands_received ? world_.relay_age_sum_s / static_cast<double>(world_.commands_received) : 0.0);
+    j.Field("mean_planner_solve_s", solves_ ? solve_sum_ / static_cast<double>(solves_) : 0.0);
     j.Field("max_planner_solve_s", max_solve_);
     j.EndObject();
   }
@@ -269,24 +245,23 @@ class Monitor {
   std::string out_;
   dds::Node node_;
   dds::FrameReader frame_in_;
-  dds::CommandReader command_in_;
   dds::TrajectoryReader plan_in_;
   dds::StatusReader status_in_;
   dds::StatusWriter status_out_;
   RunMetrics metrics_;
   RunWriter writer_;
-  CommandLedger ledger_;
   CsvFile dds_log_;
   dds::SampleGate gate_{dds::kMonitorName};
   dds::RunMembers members_;
   dds::FrameData frame_;
+  std::vector<const std::vector<Vec3>*> plan_views_;
   std::vector<LostDrone> lost_;
   dds::WorldCounters world_;
   bool comm_active_ = false;
   CommStats comm_;
   long long expected_seq_ = 0, frames_ = 0;
-  long long plans_received_ = 0;
-  double relay_age_sum_ = 0.0, solve_sum_ = 0.0, max_solve_ = 0.0;
+  long long plans_received_ = 0, solves_ = 0;
+  double solve_sum_ = 0.0, max_solve_ = 0.0;
 };
 
 int Main(const dds::ChildArgs& args) {

@@ -41,12 +41,14 @@ class PlannerProcess {
         node_({args.domain, args.profile, name_, args.ParticipantId(PlannerParticipantId(args.process)), args.hubs, args.security}),
         negotiation_in_(node_, NegotiationTopic(args.process), kControlReader),
         traj_out_(node_, kTrajectoryTopic, kControlWriter),
-        command_out_(node_, kCommandTopic, kCommandWriter),
+        command_out_(node_, kCommandTopic, kControlWriter),
         plan_out_(node_, kPlanTopic, kFeedWriter),
         status_in_(node_, kStatusTopic, kStatusReader),
         status_out_(node_, kStatusTopic, kStatusWriter) {
     // The world may wait planner_timeout_s for another planner before it answers us.
     world_timeout_s_ = std::max(30.0, 3.0 * config.swarm.planner_timeout_s);
+    x0_.resize(host_.end() - host_.first());
+    committed_.resize(host_.end() - host_.first());
   }
 
   int Run() {
@@ -83,8 +85,6 @@ class PlannerProcess {
           std::printf("%s: end of run after %llu negotiation messages (%llu dropped)\n", name_.c_str(),
                       received_, static_cast<unsigned long long>(gate_.dropped()));
           {
-            // The last commands reach the monitor (acknowledged; the world has them all).
-            command_out_.Flush(2.0);
             // What the world waits for before it exits: `end` arrived (the world has answered
             // every trajectory; the control writers have no acknowledgements to wait for).
             std::vector<int> ids;
@@ -125,11 +125,11 @@ class PlannerProcess {
       return members_.Knows(kWorldName) && members_.Knows(kMonitorName);
     };
     // Matched with the members themselves (members.h), not with whoever reads the same topics.
-    const std::vector<std::string> world{kWorldName}, monitor{kMonitorName}, both{kWorldName, kMonitorName};
+    const std::vector<std::string> world{kWorldName}, monitor{kMonitorName};
     auto matched = [&] {
       return members_.MatchedMembers(negotiation_in_.matched_participants(), world) == 1 &&
              members_.MatchedMembers(traj_out_.matched_participants(), world) == 1 &&
-             members_.MatchedMembers(command_out_.matched_participants(), both) == 2 &&
+             members_.MatchedMembers(command_out_.matched_participants(), world) == 1 &&
              members_.MatchedMembers(plan_out_.matched_participants(), monitor) == 1;
     };
     while (!(learn() && matched())) {
@@ -140,11 +140,11 @@ class PlannerProcess {
         return false;
       }
       if (Clock::now() > next_log) {
-        std::printf("%s: waiting for matches with members: negotiation %d/1, trajectory %d/1, command %d/2, "
+        std::printf("%s: waiting for matches with members: negotiation %d/1, trajectory %d/1, command %d/1, "
                     "plan %d/1; world %s, monitor %s\n",
                     name_.c_str(), members_.MatchedMembers(negotiation_in_.matched_participants(), world),
                     members_.MatchedMembers(traj_out_.matched_participants(), world),
-                    members_.MatchedMembers(command_out_.matched_participants(), both),
+                    members_.MatchedMembers(command_out_.matched_participants(), world),
                     members_.MatchedMembers(plan_out_.matched_participants(), monitor),
                     members_.Knows(kWorldName) ? "known" : "not yet announced",
                     members_.Knows(kMonitorName) ? "known" : "not yet announced");
@@ -166,18 +166,22 @@ class PlannerProcess {
     return true;
   }
 
-  void Publish(int drone, unsigned round, const RoundReport& r, TrajectoryWriter* to = nullptr) {
+  void Publish(int drone, unsigned round, const RoundReport& r, TrajectoryWriter* to = nullptr,
+               std::uint64_t seq_ahead = 0) {
     // The plan feed (to) carries the committed plan; a round's answer the algorithm's prediction.
     const DronePlanner& p = host_.planner(drone);
-    msg::Trajectory t = ToTrajectory(drone, m_.seq, round, r,
+    msg::Trajectory t = ToTrajectory(drone, m_.seq + seq_ahead, round, r,
                                      to ? std::span<const Vec3>(p.trajectory().p_world) : p.prediction());
     (to ? *to : traj_out_).Write(t);
   }
 
   void Begin() {
+    // Only the drones listed fly (one begun at the last stop may not: then the world says so).
+    for (int i = host_.first(); i < host_.end(); ++i) host_.Deactivate(i);
     for (const auto& [i, x] : m_.states) {
+      x0_[i - host_.first()] = x;
       host_.Begin(i, x);
-      Publish(i, 0, RoundReport{});
+      Publish(i, m_.round, RoundReport{});
     }
   }
 
@@ -203,14 +207,29 @@ class PlannerProcess {
     std::vector<const std::vector<OpponentView>*> gap(host_.end() - host_.first(), nullptr);
     for (const auto& [i, opponents] : m_.lists) gap[i - host_.first()] = &opponents;
     for (int i = host_.first(); i < host_.end(); ++i) {
+      Commitment& c = committed_[i - host_.first()];
+      c = Commitment{};
       if (!host_.active(i)) continue;
       const std::vector<OpponentView>* g = gap[i - host_.first()];
       const std::span<const OpponentView> lists = g ? std::span<const OpponentView>(*g) : std::span<const OpponentView>();
-      const Commitment c = host_.Commit(i, m_.joint_failed, sub_, g ? &lists : nullptr);
+      c = host_.Commit(i, m_.joint_failed, sub_, g ? &lists : nullptr);
       msg::Command cmd = ToCommand(i, m_.seq, m_.stamp_s, c,
                                    received_ ? relay_age_sum_ / static_cast<double>(received_) : 0.0, received_);
       command_out_.Write(cmd);
       Publish(i, m_.round, RoundReport{}, &plan_out_);
+    }
+    if (!m_.begin_next) return;
+    // The next period begins here, from the state these commands lead to (the world's plant,
+    // control_loop.h), without a begin from the world: its roll-out is round 0 of seq + 1. A
+    // drone whose plan cannot be flown is lost to the world (planner.h Negotiation), so it does
+    // not begin.
+    for (int i = host_.first(); i < host_.end(); ++i) {
+      const Commitment& c = committed_[i - host_.first()];
+      if (!Unusable(c, sub_, config_.game.steps() + 1).empty()) continue;
+      DroneState& x = x0_[i - host_.first()];
+      for (int k = 0; k < sub_; ++k) x = plant_->Step(x, c.a_world[k], config_.game.step_s);
+      host_.Begin(i, x);
+      Publish(i, 0, RoundReport{}, nullptr, 1);
     }
   }
 
@@ -228,6 +247,9 @@ class PlannerProcess {
   double world_timeout_s_ = 30.0;
   unsigned long long received_ = 0;
   double relay_age_sum_ = 0.0;
+  std::shared_ptr<const Dynamics> plant_ = MakePlant();
+  std::vector<DroneState> x0_;        // each hosted drone's state at the period's start
+  std::vector<Commitment> committed_; // each hosted drone's commitment of the last stop
   Node node_;
   NegotiationReader negotiation_in_;
   TrajectoryWriter traj_out_;

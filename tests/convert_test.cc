@@ -161,12 +161,26 @@ TEST(Convert, FrameRoundTripsEverythingTheMonitorReads) {
   c.classes.push_back({0, 1, 5, 4, 1, 2});
   c.classes.push_back({1, 0, 5, 4, 1, 0});
   const std::vector<LostDrone> lost = {{1, 4, 0.4, "crash (comm.crash)", "planner-1"}};
-  StepView v{4, 0.4, states, accel, &s, {}, &c, {}, lost};
-  WorldCounters w{100, 20, 50, 300, 2, 1.5};
-  const msg::Frame m = ThroughCdr<msg::FramePubSubType>(ToFrame(v, true, w));
+  const std::vector<Vec3> plan1 = {Vec3(-1, 0, 1), Vec3(-1.5, 0, 1), Vec3(-2, 0, 1)};
+  const std::vector<const std::vector<Vec3>*> plans = {nullptr, &plan1};
+  const std::vector<double> solve_s = {kNaN, 0.125};
+  StepView v{4, 0.4, states, accel, &s, plans, &c, solve_s, lost};
+  WorldCounters w{100, 20, 50, 300, 2, 1.5, 0.75};
+  const msg::Frame m = ThroughCdr<msg::FramePubSubType>(ToFrame(v, true, w, true));
   FrameData f;
   std::string why;
-  ASSERT_TRUE(FromFrame(m, 2, &f, &why)) << why;
+  ASSERT_TRUE(FromFrame(m, 2, 3, &f, &why)) << why;
+  ASSERT_EQ(f.plans.size(), 2u);
+  EXPECT_TRUE(f.plans[0].empty());
+  EXPECT_EQ(f.plans[1], plan1);
+  ASSERT_EQ(f.solve_s.size(), 2u);
+  EXPECT_TRUE(std::isnan(f.solve_s[0]));
+  EXPECT_EQ(f.solve_s[1], 0.125);
+  EXPECT_EQ(f.counters.relay_age_sum_s, 0.75);
+  // Not a plan step: the plans stay with the world.
+  ASSERT_TRUE(FromFrame(ThroughCdr<msg::FramePubSubType>(ToFrame(v, true, w, false)), 2, 3, &f, &why)) << why;
+  EXPECT_TRUE(f.plans[1].empty());
+  ASSERT_TRUE(FromFrame(m, 2, 3, &f, &why)) << why;
   EXPECT_EQ(f.seq, 4u);
   EXPECT_EQ(f.t_s, 0.4);
   EXPECT_FALSE(f.final_frame);
@@ -209,7 +223,7 @@ TEST(Convert, FrameRoundTripsEverythingTheMonitorReads) {
   EXPECT_EQ(f.counters.startup_s, 1.5);
 
   const msg::Frame last = ThroughCdr<msg::FramePubSubType>(ToFinalFrame(5, 0.5, states, true, c, w));
-  ASSERT_TRUE(FromFrame(last, 2, &f, &why)) << why;
+  ASSERT_TRUE(FromFrame(last, 2, 3, &f, &why)) << why;
   EXPECT_TRUE(f.final_frame);
   EXPECT_EQ(f.seq, 5u);
   EXPECT_EQ(f.comm.sent, 10);
@@ -218,30 +232,53 @@ TEST(Convert, FrameRoundTripsEverythingTheMonitorReads) {
 TEST(Convert, MalformedFramesAreRefused) {
   const std::vector<DroneState> states = {{Vec3(1, 2, 3), Vec3::Zero()}, {Vec3(-1, 0, 1), Vec3::Zero()}};
   const std::vector<Vec3> accel = {Vec3::Zero(), Vec3::Zero()};
+  const std::vector<Vec3> plan = {Vec3(1, 2, 3), Vec3(1.5, 2, 3)};
+  const std::vector<const std::vector<Vec3>*> plans = {&plan, &plan};
+  const std::vector<double> solve_s = {0.5, kNaN};
   SolveSummary s;
   s.residual = 0.0;
-  StepView v{0, 0.0, states, accel, &s, {}, nullptr, {}, {}};
+  StepView v{0, 0.0, states, accel, &s, plans, nullptr, solve_s, {}};
+  auto frame = [&] { return ToFrame(v, false, {}, true); };
   FrameData f;
   std::string why;
-  ASSERT_TRUE(FromFrame(ToFrame(v, false, {}), 2, &f, &why)) << why;
-  EXPECT_FALSE(FromFrame(ToFrame(v, false, {}), 3, &f, &why));  // drone count
-  msg::Frame m = ToFrame(v, false, {});
+  ASSERT_TRUE(FromFrame(frame(), 2, 2, &f, &why)) << why;
+  EXPECT_FALSE(FromFrame(frame(), 3, 2, &f, &why));  // drone count
+  EXPECT_FALSE(FromFrame(frame(), 2, 3, &f, &why));  // plan length
+  msg::Frame m = frame();
   m.states()[1].drone(0);
-  EXPECT_FALSE(FromFrame(m, 2, &f, &why));  // ids out of order
-  m = ToFrame(v, false, {});
+  EXPECT_FALSE(FromFrame(m, 2, 2, &f, &why));  // ids out of order
+  m = frame();
   m.states()[0].p_world().x(kNaN);
-  EXPECT_FALSE(FromFrame(m, 2, &f, &why));
-  m = ToFrame(v, false, {});
+  EXPECT_FALSE(FromFrame(m, 2, 2, &f, &why));
+  m = frame();
   m.solve().termination(static_cast<msg::Termination>(3));
-  EXPECT_FALSE(FromFrame(m, 2, &f, &why));
-  m = ToFrame(v, false, {});
+  EXPECT_FALSE(FromFrame(m, 2, 2, &f, &why));
+  m = frame();
   m.comm().age_histogram().pop_back();
-  EXPECT_FALSE(FromFrame(m, 2, &f, &why));
-  m = ToFrame(v, false, {});
+  EXPECT_FALSE(FromFrame(m, 2, 2, &f, &why));
+  m = frame();
   msg::LostEvent e;
   e.drone(9);
   m.lost().push_back(e);
-  EXPECT_FALSE(FromFrame(m, 2, &f, &why));
+  EXPECT_FALSE(FromFrame(m, 2, 2, &f, &why));
+  m = frame();
+  m.solve_s().pop_back();
+  EXPECT_FALSE(FromFrame(m, 2, 2, &f, &why));  // a solve time missing
+  m = frame();
+  m.solve_s()[0] = -1.0;
+  EXPECT_FALSE(FromFrame(m, 2, 2, &f, &why));
+  m = frame();
+  m.solve_s()[0] = kInf;
+  EXPECT_FALSE(FromFrame(m, 2, 2, &f, &why));
+  m = frame();
+  m.plans()[1].drone(0);
+  EXPECT_FALSE(FromFrame(m, 2, 2, &f, &why));  // two plans of one drone
+  m = frame();
+  m.plans()[1].drone(2);
+  EXPECT_FALSE(FromFrame(m, 2, 2, &f, &why));  // out of range
+  m = frame();
+  m.plans()[0].p_world()[1].z(kInf);
+  EXPECT_FALSE(FromFrame(m, 2, 2, &f, &why));
 }
 
 TEST(Convert, NegotiationListsRoundTripAndMalformedOnesAreRefused) {
@@ -405,6 +442,44 @@ TEST(SampleGate, CountsEveryDropAndLogsEachReasonOnce) {
   EXPECT_EQ(gate.dropped(), 3u);
   EXPECT_EQ(std::count(log.begin(), log.end(), '\n'), 2);
   EXPECT_NE(log.find("from planner-4: bad size"), std::string::npos);
+}
+
+TEST(BegunAtStop, HoldsExactlyWhenThePlannersBeganFromTheWorldsStatesWithTheDronesThatFly) {
+  // Drones 0..2 of one process, two grid steps per period; drone 2 did not play.
+  const DoubleIntegrator plant(PredictionModel::kExact);
+  const double h = 0.05;
+  const std::vector<DroneState> began = {{Vec3(0, 0, 1), Vec3(1, 0, 0)}, {Vec3(1, 2, 1), Vec3(0, -1, 0)}, {}};
+  std::vector<Commitment> c(3);
+  for (int i = 0; i < 2; ++i) {
+    c[i].answered = true;
+    c[i].a_world = {Vec3(0.5, 0, 0), Vec3(0.25, 0.125, 0)};
+    c[i].p_world = {Vec3::Zero(), Vec3::Zero(), Vec3::Zero()};
+  }
+  const std::vector<bool> played = {true, true, false};
+  std::vector<DroneState> states(3);
+  for (int i = 0; i < 2; ++i) {
+    states[i] = plant.Step(plant.Step(began[i], c[i].a_world[0], h), c[i].a_world[1], h);
+  }
+  std::vector<bool> plays = {true, true, false};
+  auto holds = [&] { return BegunAtStop(plant, h, 2, 3, 0, 3, began, c, played, states, plays); };
+  EXPECT_TRUE(holds());
+  // The world's state differs in its last bit (an observation of its own, a plant of another).
+  states[1].v_world.y() = std::nextafter(states[1].v_world.y(), 1.0);
+  EXPECT_FALSE(holds());
+  states[1].v_world.y() = std::nextafter(states[1].v_world.y(), -1.0);
+  EXPECT_TRUE(holds());
+  // A drone that flies now but did not play then, or the other way round.
+  plays[2] = true;
+  EXPECT_FALSE(holds());
+  plays[2] = false;
+  plays[0] = false;
+  EXPECT_FALSE(holds());
+  // A plan the plant does not fly: its drone is lost to the world and does not begin.
+  plays[0] = true;
+  c[0].p_world[2].z() = kNaN;
+  EXPECT_FALSE(holds());
+  plays[0] = false;
+  EXPECT_TRUE(holds());
 }
 
 }  // namespace

@@ -30,7 +30,7 @@ int main(int argc, char** argv) {
   const double seconds = std::atof(argv[3]);
   const int drones = std::atoi(argv[4]), points = std::atoi(argv[5]), period = std::atoi(argv[6]);
   Node node({domain, argv[2], "rogue", -1});
-  CommandWriter commands(node, kCommandTopic, kCommandWriter);
+  CommandWriter commands(node, kCommandTopic, kControlWriter);
   TrajectoryWriter trajectories(node, kTrajectoryTopic, kControlWriter);
   FrameWriter frames(node, kFrameTopic, kFrameWriter);
   TrajectoryWriter plans(node, kPlanTopic, kFeedWriter);

@@ -7,6 +7,7 @@
 
 #include "dronegame/dds/convert.h"
 #include "dronegame/io/json.h"
+#include "dronegame/io/output_sinks.h"
 
 namespace dronegame {
 
@@ -136,7 +137,8 @@ std::string WorldShell::AwaitReadiness() {
 }
 
 void WorldShell::OnStep(const StepView& v) {
-  msg::Frame f = ToFrame(v, loop_->medium().active(), Counters());
+  msg::Frame f = ToFrame(v, loop_->medium().active(), Counters(),
+                         IsPlanStep(config_.monitor.plans_every_s, config_.control.period_s, v.step));
   frame_out_.Write(f);
   for (const LostDrone& d : v.lost_now) {
     Log("world: step %d: drone %d (%s) declared lost: %s", v.step, d.drone, d.participant.c_str(),

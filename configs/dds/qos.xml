@@ -6,7 +6,7 @@
 -->
 <dds xmlns="http://www.eprosima.com/XMLSchemas/fastRTPS_Profiles">
   <profiles>
-    <!-- Lockstep control traffic (negotiation rounds, trajectories; commands below): every
+    <!-- Lockstep control traffic (negotiation rounds, trajectories, commands): every
          sample matters and the sender waits for the answer, so RELIABLE; a reader is never more
          than one round behind, so a short KEEP_LAST history per instance suffices.
          No positive acknowledgements: a reader answers a heartbeat only with what it misses
@@ -14,7 +14,10 @@
          50 ms heartbeat that reveals a loss), then counts it delivered: 12% fewer UDP
          datagrams in the main job (docs/performance.md). A writer without positive
          acknowledgements does not match a reader that sends them (Fast DDS refuses it); the
-         other way round it does. -->
+         other way round it does. Every such sample has one reader that waits for it (a planner
+         its negotiation, the world the trajectories and commands of a round), so none is left
+         unrepaired when its writer exits: a planner exits only after `end`, when the world
+         has all its commands (the monitor gets what it records of them in the frames). -->
     <data_writer profile_name="dronegame.control.writer">
       <qos>
         <reliability><kind>RELIABLE</kind></reliability>
@@ -38,39 +41,6 @@
         <durability><kind>VOLATILE</kind></durability>
         <data_sharing><kind>OFF</kind></data_sharing>
         <disablePositiveAcks><enabled>true</enabled><duration><sec>10</sec></duration></disablePositiveAcks>
-      </qos>
-      <topic>
-        <historyQos><kind>KEEP_LAST</kind><depth>16</depth></historyQos>
-        <!-- Keyed by drone: one instance per drone (the default limit is 10 instances). -->
-        <resourceLimitsQos><max_samples>2000000</max_samples><max_instances>100000</max_instances><max_samples_per_instance>16</max_samples_per_instance><allocated_samples>64</allocated_samples></resourceLimitsQos>
-      </topic>
-      <historyMemoryPolicy>PREALLOCATED_WITH_REALLOC</historyMemoryPolicy>
-    </data_reader>
-
-    <!-- Commands (planner -> world and monitor): as the control traffic, but acknowledged: a
-         planner's last commands must reach the monitor before the planner exits (it flushes
-         them at the run's end), and nothing of the protocol answers a command to the monitor. -->
-    <data_writer profile_name="dronegame.command.writer">
-      <qos>
-        <reliability><kind>RELIABLE</kind></reliability>
-        <durability><kind>VOLATILE</kind></durability>
-        <data_sharing><kind>OFF</kind></data_sharing>
-      </qos>
-      <topic>
-        <historyQos><kind>KEEP_LAST</kind><depth>16</depth></historyQos>
-        <!-- Keyed by drone: one instance per drone (the default limit is 10 instances). -->
-        <resourceLimitsQos><max_samples>2000000</max_samples><max_instances>100000</max_instances><max_samples_per_instance>16</max_samples_per_instance><allocated_samples>64</allocated_samples></resourceLimitsQos>
-      </topic>
-      <!-- Heartbeats every 50 ms: a lost fragment is repaired, and an end-of-run flush
-           (wait_for_acknowledgments) returns, without waiting the default 3 s. -->
-      <times><heartbeatPeriod><sec>0</sec><nanosec>50000000</nanosec></heartbeatPeriod></times>
-      <historyMemoryPolicy>PREALLOCATED_WITH_REALLOC</historyMemoryPolicy>
-    </data_writer>
-    <data_reader profile_name="dronegame.command.reader">
-      <qos>
-        <reliability><kind>RELIABLE</kind></reliability>
-        <durability><kind>VOLATILE</kind></durability>
-        <data_sharing><kind>OFF</kind></data_sharing>
       </qos>
       <topic>
         <historyQos><kind>KEEP_LAST</kind><depth>16</depth></historyQos>

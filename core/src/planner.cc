@@ -13,8 +13,8 @@ namespace {
 double SecondsSince(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }
+}  // namespace
 
-/// Why a commitment cannot be flown ("" when it can).
 std::string Unusable(const Commitment& c, int period_steps, int points) {
   if (!c.answered) return "committed no plan";
   if (static_cast<int>(c.a_world.size()) != period_steps || static_cast<int>(c.p_world.size()) != points) {
@@ -28,7 +28,6 @@ std::string Unusable(const Commitment& c, int period_steps, int points) {
   }
   return "";
 }
-}  // namespace
 
 // ---------------------------------------------------------------------------------------------
 // PlannerHost

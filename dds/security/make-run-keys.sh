@@ -167,7 +167,7 @@ grant() {  # grant NAME
       topics subscribe dronegame/trajectory dronegame/command dronegame/status ;;
     monitor)
       topics publish dronegame/status
-      topics subscribe dronegame/command dronegame/frame dronegame/status dronegame/plan ;;
+      topics subscribe dronegame/frame dronegame/status dronegame/plan ;;
     launcher)
       topics subscribe dronegame/progress dronegame/status ;;
     planner-*)

@@ -284,15 +284,16 @@ msg::WorldCounts ToMsg(const WorldCounters& c) {
   m.predictions_relayed(c.predictions_relayed);
   m.samples_dropped(c.samples_dropped);
   m.startup_s(c.startup_s);
+  m.relay_age_sum_s(c.relay_age_sum_s);
   return m;
 }
 WorldCounters FromMsg(const msg::WorldCounts& m) {
   return {m.trajectories_received(), m.commands_received(), m.rounds_sent(),
-          m.predictions_relayed(), m.samples_dropped(), m.startup_s()};
+          m.predictions_relayed(), m.samples_dropped(), m.startup_s(), m.relay_age_sum_s()};
 }
 }  // namespace
 
-msg::Frame ToFrame(const StepView& v, bool comm_active, const WorldCounters& counters) {
+msg::Frame ToFrame(const StepView& v, bool comm_active, const WorldCounters& counters, bool plan_step) {
   msg::Frame f;
   f.seq(static_cast<unsigned long long>(v.step));
   f.stamp_s(v.t_s);
@@ -303,6 +304,17 @@ msg::Frame ToFrame(const StepView& v, bool comm_active, const WorldCounters& cou
   for (int i = 0; i < n; ++i) {
     f.states().push_back(ToMsg(i, v.states[i]));
     f.a_world().push_back(ToMsg(v.accel[i]));
+  }
+  f.solve_s(std::vector<double>(v.drone_solve_s.begin(), v.drone_solve_s.end()));
+  if (plan_step) {
+    for (int i = 0; i < static_cast<int>(v.plans.size()); ++i) {
+      if (!v.plans[i]) continue;
+      msg::Prediction p;
+      p.drone(i);
+      p.p_world().reserve(v.plans[i]->size());
+      for (const Vec3& x : *v.plans[i]) p.p_world().push_back(ToMsg(x));
+      f.plans().push_back(std::move(p));
+    }
   }
   f.solve(ToMsg(*v.solve));
   for (const LostDrone& d : v.lost_now) f.lost().push_back(ToMsg(d));
@@ -324,7 +336,7 @@ msg::Frame ToFinalFrame(int step, double t_s, std::span<const DroneState> states
   return f;
 }
 
-bool FromFrame(const msg::Frame& m, int drones, FrameData* out, std::string* why) {
+bool FromFrame(const msg::Frame& m, int drones, int points, FrameData* out, std::string* why) {
   if (static_cast<int>(m.states().size()) != drones) {
     return Fail(why, Str(static_cast<long long>(m.states().size())) + " states, expected " + Str(drones));
   }
@@ -348,6 +360,24 @@ bool FromFrame(const msg::Frame& m, int drones, FrameData* out, std::string* why
     if (!AllFinite(m.a_world())) return Fail(why, "accelerations not finite");
     for (const msg::Vec3& a : m.a_world()) out->accel.push_back(FromMsg(a));
     if (!FromMsg(m.solve(), &out->solve, why)) return false;
+  }
+  if (!m.final_frame() && static_cast<int>(m.solve_s().size()) != drones) {
+    return Fail(why, Str(static_cast<long long>(m.solve_s().size())) + " solve times, expected " + Str(drones));
+  }
+  out->solve_s.assign(m.solve_s().begin(), m.solve_s().end());
+  for (const double s : out->solve_s) {
+    if (!std::isnan(s) && !(std::isfinite(s) && s >= 0.0)) return Fail(why, "solve time not finite");
+  }
+  out->plans.assign(drones, {});
+  for (const msg::Prediction& p : m.plans()) {
+    if (p.drone() < 0 || p.drone() >= drones) return Fail(why, "plan of drone " + Str(p.drone()) + " out of range");
+    std::vector<Vec3>& plan = out->plans[p.drone()];
+    if (!plan.empty()) return Fail(why, "two plans of drone " + Str(p.drone()));
+    if (static_cast<int>(p.p_world().size()) != points || points < 1) {
+      return Fail(why, Str(static_cast<long long>(p.p_world().size())) + " plan positions, expected " + Str(points));
+    }
+    if (!AllFinite(p.p_world())) return Fail(why, "plan of drone " + Str(p.drone()) + " not finite");
+    for (const msg::Vec3& x : p.p_world()) plan.push_back(FromMsg(x));
   }
   out->lost.clear();
   for (const msg::LostEvent& e : m.lost()) {
@@ -430,6 +460,7 @@ bool FromNegotiation(const msg::Negotiation& m, int drones, int first, int end, 
   out->action = m.action();
   out->request.relaxation = m.relaxation();
   out->joint_failed = m.joint_failed();
+  out->begin_next = m.action() == msg::ACTION_STOP && m.begin_next();
   std::set<int> seen;
   out->states.clear();
   for (const msg::DroneState& s : m.states()) {

@@ -24,6 +24,23 @@ bool TakeOrStop(Reader<T, P>& reader, Received<T>* out, Clock::time_point deadli
 }
 }  // namespace
 
+bool BegunAtStop(const Dynamics& plant, double step_s, int period_steps, int points, int first,
+                 int end, std::span<const DroneState> began, std::span<const Commitment> commitments,
+                 const std::vector<bool>& played, std::span<const DroneState> states,
+                 const std::vector<bool>& plays) {
+  for (int i = first; i < end; ++i) {
+    // What the planner does (planner_main.cc, Stop).
+    const Commitment& c = commitments[i];
+    const bool begun = played[i] && Unusable(c, period_steps, points).empty();
+    if (begun != plays[i]) return false;
+    if (!begun) continue;
+    DroneState x = began[i];
+    for (int k = 0; k < period_steps; ++k) x = plant.Step(x, c.a_world[k], step_s);
+    if (!(x.p_world == states[i].p_world && x.v_world == states[i].v_world)) return false;
+  }
+  return true;
+}
+
 void SampleGate::Drop(const std::string& topic, const std::string& sender, const std::string& why) {
   ++dropped_;
   if (logged_.insert(topic + "|" + sender + "|" + why).second) {
@@ -46,12 +63,14 @@ DdsPlannerPool::DdsPlannerPool(Node& node, const Layout& layout, int points, int
       members_(members),
       gate_(gate),
       traj_in_(node, kTrajectoryTopic, kControlReader),
-      command_in_(node, kCommandTopic, kCommandReader) {
+      command_in_(node, kCommandTopic, kControlReader) {
   for (int p = 0; p < layout_.processes(); ++p) {
     out_.push_back(std::make_unique<NegotiationWriter>(node, NegotiationTopic(p), kControlWriter));
   }
   plays_.assign(n_, false);
   gone_.assign(layout_.processes(), false);
+  chained_.assign(layout_.processes(), false);
+  began_.resize(n_);
   reports_.resize(n_);
   commitments_.resize(n_);
   predictions_.resize(n_);
@@ -158,16 +177,40 @@ void DdsPlannerPool::CollectTrajectories(std::vector<char> expect) {
   }
 }
 
+void DdsPlannerPool::ChainBegins(std::shared_ptr<const Dynamics> plant, double step_s, int steps) {
+  plant_ = std::move(plant);
+  step_s_ = step_s;
+  steps_ = steps;
+}
+
+bool DdsPlannerPool::BegunByPlanners(std::span<const DroneState> states,
+                                     const std::vector<bool>& plays) const {
+  for (int p = 0; p < layout_.processes(); ++p) {
+    if (gone_[p]) continue;
+    if (!chained_[p] || !BegunAtStop(*plant_, step_s_, period_steps_, points_, layout_.first(p),
+                                     layout_.end(p), began_, commitments_, plays_, states, plays)) {
+      return false;
+    }
+  }
+  return true;
+}
+
 void DdsPlannerPool::Begin(int step, std::span<const DroneState> states,
                            const std::vector<bool>& plays) {
+  const bool chained = plant_ && BegunByPlanners(states, plays);
+  bool any_chained = false;
+  for (int p = 0; p < layout_.processes(); ++p) any_chained = any_chained || chained_[p];
   step_ = step;
-  round_ = 0;
+  // Roll-outs the planners sent of round 0 are void when the world begins them itself.
+  round_ = any_chained && !chained ? 1 : 0;
   for (int i = 0; i < n_; ++i) {
     plays_[i] = plays[i] && !gone_[layout_.process_of(i)];
     commitments_[i].answered = false;
+    began_[i] = states[i];
   }
   for (int p = 0; p < layout_.processes(); ++p) {
-    if (gone_[p]) continue;
+    chained_[p] = false;
+    if (gone_[p] || chained) continue;
     msg::Negotiation m = Message(msg::ACTION_BEGIN);
     for (int i = layout_.first(p); i < layout_.end(p); ++i) {
       if (plays_[i]) m.states().push_back(ToMsg(i, states[i]));
@@ -218,6 +261,8 @@ void DdsPlannerPool::Stop(const StopRequest& request) {
     if (gone_[p]) continue;
     msg::Negotiation m = Message(msg::ACTION_STOP);
     m.joint_failed(request.joint_failed);
+    chained_[p] = plant_ && step_ + 1 < steps_;
+    m.begin_next(chained_[p]);
     mine.clear();
     for (int i = layout_.first(p); i < layout_.end(p); ++i) {
       if (plays_[i] && request.gap_check && (*request.gap_check)[i]) mine.push_back(i);
@@ -252,6 +297,7 @@ void DdsPlannerPool::Stop(const StopRequest& request) {
       continue;
     }
     ++counters_.commands_received;  // of the run's own planners only
+    counters_.relay_age_sum_s += m.relay_age_s();
     const int i = m.drone();
     if (!plays_[i] || commitments_[i].answered || m.seq() != static_cast<unsigned long long>(step_)) continue;
     commitments_[i] = std::move(c);

@@ -294,16 +294,24 @@ SinkSetup MakeSinkSetup(const std::string& dir, const Config& config, const Scen
   return s;
 }
 
-PlansCsv::PlansCsv(const SinkSetup& s) : csv_(std::make_unique<CsvFile>()), groups_(s.groups), step_s_(s.step_s) {
-  every_ = std::max(1, static_cast<int>(std::lround(s.plans_every_s / s.period_s)));
+bool IsPlanStep(double plans_every_s, double period_s, long long step) {
+  if (!(plans_every_s > 0.0)) return false;
+  const long long every = std::max(1L, std::lround(plans_every_s / period_s));
+  return step % every == 0;
+}
+
+PlansCsv::PlansCsv(const SinkSetup& s)
+    : csv_(std::make_unique<CsvFile>()), groups_(s.groups), step_s_(s.step_s),
+      plans_every_s_(s.plans_every_s), period_s_(s.period_s) {
   csv_->Open(s.dir + "/plans.csv", "time_s,drone,group,k,t_k_s,x_m,y_m,z_m");
 }
 PlansCsv::~PlansCsv() = default;
-void PlansCsv::OnStep(const StepView& v, const RunMetrics&) { Write(v.step, v.t_s, v.plans); }
 void PlansCsv::OnFinish(const RunMetrics&, const RunResult&) { csv_->Close(); }
 
-void PlansCsv::Write(int step, double t_s, std::span<const std::vector<Vec3>* const> plans) {
-  if (!IsPlanStep(step) || plans.empty()) return;
+void PlansCsv::OnStep(const StepView& v, const RunMetrics&) {
+  const std::span<const std::vector<Vec3>* const> plans = v.plans;
+  const double t_s = v.t_s;
+  if (!IsPlanStep(plans_every_s_, period_s_, v.step) || plans.empty()) return;
   for (std::size_t i = 0; i < plans.size(); ++i) {
     if (!plans[i]) continue;
     const std::vector<Vec3>& p = *plans[i];
@@ -323,10 +331,12 @@ void PlansCsv::Write(int step, double t_s, std::span<const std::vector<Vec3>* co
 
 PlannersCsv::PlannersCsv(const SinkSetup& s) : csv_(std::make_unique<CsvFile>()), path_(s.dir + "/planners.csv") {}
 PlannersCsv::~PlannersCsv() = default;
-void PlannersCsv::OnStep(const StepView& v, const RunMetrics&) { Write(v.step, v.t_s, v.drone_solve_s); }
 void PlannersCsv::OnFinish(const RunMetrics&, const RunResult&) { csv_->Close(); }
 
-void PlannersCsv::Write(int step, double t_s, std::span<const double> solve_s) {
+void PlannersCsv::OnStep(const StepView& v, const RunMetrics&) {
+  const std::span<const double> solve_s = v.drone_solve_s;
+  const int step = v.step;
+  const double t_s = v.t_s;
   if (solve_s.empty()) return;
   if (!csv_->is_open()) csv_->Open(path_, "step,time_s,drone,solve_s");
   for (std::size_t i = 0; i < solve_s.size(); ++i) {
@@ -339,11 +349,7 @@ Sinks MakeSinks(const SinkSetup& setup, const RunMetrics& metrics) {
   Sinks s;
   if (setup.write_trajectories) {
     s.all.push_back(std::make_unique<TrajectoriesCsv>(setup));
-    if (setup.plans_every_s > 0.0) {
-      auto plans = std::make_unique<PlansCsv>(setup);
-      s.plans = plans.get();
-      s.all.push_back(std::move(plans));
-    }
+    if (setup.plans_every_s > 0.0) s.all.push_back(std::make_unique<PlansCsv>(setup));
   }
   s.all.push_back(std::make_unique<SolverCsv>(setup));
   s.all.push_back(std::make_unique<TimeseriesCsv>(setup));
@@ -352,9 +358,7 @@ Sinks MakeSinks(const SinkSetup& setup, const RunMetrics& metrics) {
   s.all.push_back(std::make_unique<ObstacleEventsCsv>(setup));
   s.all.push_back(std::make_unique<FlowCsv>(setup));
   s.all.push_back(std::make_unique<CommCsv>(setup));
-  auto planners = std::make_unique<PlannersCsv>(setup);
-  s.planners = planners.get();
-  s.all.push_back(std::move(planners));
+  s.all.push_back(std::make_unique<PlannersCsv>(setup));
   s.all.push_back(std::make_unique<DronesCsv>(setup, metrics));
   return s;
 }

@@ -180,14 +180,6 @@ RunWriter::RunWriter(const std::string& dir, const Config& config, const Scenari
 
 RunWriter::~RunWriter() = default;
 
-void RunWriter::WritePlans(int step, double t_s, std::span<const std::vector<Vec3>* const> plans) {
-  if (sinks_.plans) sinks_.plans->Write(step, t_s, plans);
-}
-
-void RunWriter::WriteDroneSolves(int step, double t_s, std::span<const double> solve_s) {
-  sinks_.planners->Write(step, t_s, solve_s);
-}
-
 void RunWriter::OnStep(const StepView& v) {
   for (const auto& sink : sinks_.all) sink->OnStep(v, metrics_);
   if (v.t_s + 1e-9 >= next_checkpoint_s_) Checkpoint(v);

@@ -104,6 +104,10 @@ struct Commitment {
   double nash_gap = 0.0;      ///< J_i(plan) - J_i(best response) when asked, else NaN
 };
 
+/// Why the plant cannot fly a commitment ("" when it can): none, not period_steps accelerations
+/// and `points` (K+1) positions, or not finite. Such a plan is never flown: its drone is lost.
+std::string Unusable(const Commitment& c, int period_steps, int points);
+
 /// One drone's planning algorithm.
 class DronePlanner {
  public:
@@ -141,6 +145,8 @@ class PlannerHost {
   bool active(int drone) const { return at(drone).active; }
   void SetDesired(int drone, const DesiredVelocity& desired) { at(drone).desired = desired; }
   void Begin(int drone, const DroneState& x0);
+  /// The drone does not fly this period after all (a Begin() it had is void).
+  void Deactivate(int drone) { at(drone).active = false; }
   RoundReport Play(int drone, std::span<const OpponentView> opponents, const RoundRequest& request);
   /// Every active drone back to its Begin() prediction.
   void Restart();

@@ -42,7 +42,7 @@ msg::Trajectory ToTrajectory(int drone, std::uint64_t seq, unsigned round, const
 bool FromTrajectory(const msg::Trajectory& m, int drones, int points, RoundReport* r,
                     std::vector<Vec3>* p_world, std::string* why);
 
-/// planner -> world, monitor: a drone's commitment of one period.
+/// planner -> world: a drone's commitment of one period.
 msg::Command ToCommand(int drone, std::uint64_t seq, double stamp_s, const Commitment& c,
                        double relay_age_s, std::uint64_t rounds_received);
 /// Checks the drone id, the sizes (period_steps accelerations, points positions), that the
@@ -58,10 +58,12 @@ struct WorldCounters {
   std::uint64_t trajectories_received = 0, commands_received = 0, rounds_sent = 0,
                 predictions_relayed = 0, samples_dropped = 0;
   double startup_s = 0.0;
+  double relay_age_sum_s = 0.0;  ///< sum of the commands' relay ages
 };
 
-/// world -> monitor: one control period as the loop's observer saw it.
-msg::Frame ToFrame(const StepView& v, bool comm_active, const WorldCounters& counters);
+/// world -> monitor: one control period as the loop's observer saw it, with each drone's solve
+/// time and, with plan_step (monitor.plans_every_s), the committed plans.
+msg::Frame ToFrame(const StepView& v, bool comm_active, const WorldCounters& counters, bool plan_step);
 /// The frame after the last period: the states and counters only.
 msg::Frame ToFinalFrame(int step, double t_s, std::span<const DroneState> states,
                         bool comm_active, const CommStats& comm, const WorldCounters& counters);
@@ -73,14 +75,17 @@ struct FrameData {
   bool final_frame = false;
   std::vector<DroneState> states;
   std::vector<Vec3> accel;
+  std::vector<double> solve_s;             ///< per drone (NaN: not planned); empty when final
+  std::vector<std::vector<Vec3>> plans;    ///< per drone, empty: none in this frame
   SolveSummary solve;
   std::vector<LostDrone> lost;
   bool comm_active = false;
   CommStats comm;
   WorldCounters counters;
 };
-/// Checks the drone count (states and accelerations), ids, finiteness and enums.
-bool FromFrame(const msg::Frame& m, int drones, FrameData* out, std::string* why);
+/// Checks the drone count (states, accelerations, solve times), ids, finiteness and enums, and
+/// that each plan is of a distinct drone and has `points` finite positions.
+bool FromFrame(const msg::Frame& m, int drones, int points, FrameData* out, std::string* why);
 
 /// every process -> world, launcher: who it is, whether it is ready, whether it is done.
 msg::Status ToStatus(const std::string& run, const std::string& participant, const std::string& role,
@@ -109,6 +114,7 @@ struct NegotiationData {
   msg::Action action = msg::ACTION_END;
   RoundRequest request;
   bool joint_failed = false;
+  bool begin_next = false;
   std::vector<std::pair<int, DroneState>> states;
   std::vector<std::vector<Vec3>> predictions;
   /// (drone, its opponents), opponents pointing into predictions.

@@ -30,6 +30,16 @@ class SampleGate {
   std::set<std::string> logged_;
 };
 
+/// Whether the planners of drones [first, end) began this period themselves at the last stop
+/// with what the world has now (DdsPlannerPool::ChainBegins): a drone that played then and
+/// committed a plan the plant flies (Unusable) began from its last state `began` driven through
+/// `plant` by its period_steps accelerations, every other one did not begin; that must be
+/// exactly `states` and `plays` (bit for bit: the same code computed both).
+bool BegunAtStop(const Dynamics& plant, double step_s, int period_steps, int points, int first,
+                 int end, std::span<const DroneState> began, std::span<const Commitment> commitments,
+                 const std::vector<bool>& played, std::span<const DroneState> states,
+                 const std::vector<bool>& plays);
+
 class DdsPlannerPool final : public PlannerPool {
  public:
   /// `drones` drones in `layout`'s processes, K+1 = points per prediction, period_steps
@@ -39,6 +49,12 @@ class DdsPlannerPool final : public PlannerPool {
   DdsPlannerPool(Node& node, const Layout& layout, int points, int prediction_points,
                  int period_steps, double period_s, double timeout_s, const RunMembers* members,
                  SampleGate* gate);
+  /// From now on each stop asks the planners to begin the next period themselves, from the
+  /// state their commands lead to through `plant` (grid steps of step_s), unless it is the last
+  /// of `steps` periods; Begin() then sends no begin where the world's states are those (exactly)
+  /// and the same drones fly, and otherwise sends every process a begin (round 1: the roll-outs
+  /// of round 0 are void). For a run without the fault model (whose observed states differ).
+  void ChainBegins(std::shared_ptr<const Dynamics> plant, double step_s, int steps);
   void Begin(int step, std::span<const DroneState> states, const std::vector<bool>& plays) override;
   void Play(std::span<const int> members, const std::vector<std::vector<OpponentView>>& neighbours,
             const RoundRequest& request) override;
@@ -72,6 +88,9 @@ class DdsPlannerPool final : public PlannerPool {
   /// Waits for the trajectories of the current round from the drones marked in `expect`.
   void CollectTrajectories(std::vector<char> expect);
   void LoseProcess(int p, const std::string& reason);
+  /// Whether every live process began this period by itself at the last stop, from `states`
+  /// and with the drones that play (ChainBegins).
+  bool BegunByPlanners(std::span<const DroneState> states, const std::vector<bool>& plays) const;
 
   Layout layout_;
   int n_, points_, prediction_points_, period_steps_;
@@ -90,6 +109,11 @@ class DdsPlannerPool final : public PlannerPool {
   std::vector<std::vector<Vec3>> predictions_;
   std::vector<PoolLoss> losses_;
   WorldCounters counters_;
+  std::shared_ptr<const Dynamics> plant_;  // null: the planners never begin by themselves
+  double step_s_ = 0.0;
+  int steps_ = 0;
+  std::vector<bool> chained_;          // per process: the last stop asked it to begin the next period
+  std::vector<DroneState> began_;      // per drone: the state of this period's begin
 };
 
 }  // namespace dronegame::dds

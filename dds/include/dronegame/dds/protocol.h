@@ -16,7 +16,7 @@ namespace dronegame::dds {
 
 // Topics.
 inline const std::string kTrajectoryTopic = "dronegame/trajectory";  // planner -> world
-inline const std::string kCommandTopic = "dronegame/command";        // planner -> world, monitor
+inline const std::string kCommandTopic = "dronegame/command";        // planner -> world
 inline const std::string kFrameTopic = "dronegame/frame";            // world -> monitor
 inline const std::string kProgressTopic = "dronegame/progress";      // world -> launcher
 inline const std::string kStatusTopic = "dronegame/status";          // all -> world, launcher
@@ -33,8 +33,6 @@ inline std::string NegotiationTopic(int process) {
 // Profiles (configs/dds/loopback.xml).
 inline const std::string kControlWriter = "dronegame.control.writer";
 inline const std::string kControlReader = "dronegame.control.reader";
-inline const std::string kCommandWriter = "dronegame.command.writer";
-inline const std::string kCommandReader = "dronegame.command.reader";
 inline const std::string kFrameWriter = "dronegame.frame.writer";
 inline const std::string kFrameReader = "dronegame.frame.reader";
 inline const std::string kStatusWriter = "dronegame.status.writer";

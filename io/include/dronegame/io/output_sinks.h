@@ -41,33 +41,31 @@ class OutputSink {
   virtual void OnCheckpoint(const RunMetrics& m) { (void)m; }
 };
 
-/// plans.csv: each drone's committed plan every monitor.plans_every_s. The monitor writes it
-/// from the commands (which arrive after the frame), so it is also written to directly.
+/// Whether control step `step` is a plan step: one whose committed plans go to plans.csv every
+/// plans_every_s (monitor.plans_every_s; 0: none). The world sends plans to the monitor at these.
+bool IsPlanStep(double plans_every_s, double period_s, long long step);
+
+/// plans.csv: each drone's committed plan every monitor.plans_every_s.
 class PlansCsv final : public OutputSink {
  public:
   explicit PlansCsv(const SinkSetup& s);
   ~PlansCsv() override;
   void OnStep(const StepView& v, const RunMetrics& m) override;
   void OnFinish(const RunMetrics& m, const RunResult& r) override;
-  bool IsPlanStep(long long step) const { return every_ > 0 && step % every_ == 0; }
-  void Write(int step, double t_s, std::span<const std::vector<Vec3>* const> plans);
 
  private:
   std::unique_ptr<CsvFile> csv_;
   std::vector<int> groups_;
-  double step_s_;
-  int every_ = 0;
+  double step_s_, plans_every_s_, period_s_;
 };
 
-/// planners.csv: each drone's planner's solve time of each period (the monitor writes it from
-/// the commands too).
+/// planners.csv: each drone's planner's solve time of each period.
 class PlannersCsv final : public OutputSink {
  public:
   explicit PlannersCsv(const SinkSetup& s);
   ~PlannersCsv() override;
   void OnStep(const StepView& v, const RunMetrics& m) override;
   void OnFinish(const RunMetrics& m, const RunResult& r) override;
-  void Write(int step, double t_s, std::span<const double> solve_s);
 
  private:
   std::unique_ptr<CsvFile> csv_;
@@ -78,8 +76,6 @@ class PlannersCsv final : public OutputSink {
 /// from `metrics` as they are).
 struct Sinks {
   std::vector<std::unique_ptr<OutputSink>> all;
-  PlansCsv* plans = nullptr;  ///< null without plans.csv
-  PlannersCsv* planners = nullptr;
 };
 Sinks MakeSinks(const SinkSetup& setup, const RunMetrics& metrics);
 

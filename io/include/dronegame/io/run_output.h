@@ -83,14 +83,6 @@ class RunWriter final : public StepObserver {
   RunWriter& operator=(const RunWriter&) = delete;
 
   void OnStep(const StepView& view) override;
-  /// plans.csv rows of control step `step` (if it is a plan step): each drone's planned positions
-  /// (nullptr: none). OnStep writes the view's plans; the monitor calls it itself.
-  void WritePlans(int step, double t_s, std::span<const std::vector<Vec3>* const> plans);
-  /// Whether control step `step` goes to plans.csv (monitor.plans_every_s; never without it).
-  bool IsPlanStep(long long step) const { return sinks_.plans && sinks_.plans->IsPlanStep(step); }
-  /// planners.csv rows of control step `step`: each drone's solve time [s] (NaN: none). OnStep
-  /// writes the view's times; the monitor calls it itself.
-  void WriteDroneSolves(int step, double t_s, std::span<const double> solve_s);
   /// Writes what the last observation added, drones.csv and the final summary.json.
   void Finish(const RunResult& result, const SummaryExtra& extra = {});
 

@@ -812,10 +812,14 @@ std::string ReadTextFile(const std::string& path, const char* what) {
   }
   std::ifstream in(path, std::ios::binary);
   if (!in) throw InputError(path + ": cannot open the " + what);  // "cannot open the config file"
+  // In pieces: a buffer of the whole 64 MB, zeroed, cost every process of a run 20 ms at start.
   constexpr std::size_t kMax = (64u << 20) + 1;
-  std::string text(kMax, '\0');
-  in.read(text.data(), static_cast<std::streamsize>(kMax));
-  text.resize(static_cast<std::size_t>(in.gcount()));
+  std::string text;
+  char piece[1 << 16];
+  while (text.size() < kMax && in) {
+    in.read(piece, static_cast<std::streamsize>(std::min(sizeof piece, kMax - text.size())));
+    text.append(piece, static_cast<std::size_t>(in.gcount()));
+  }
   return text;
 }
 

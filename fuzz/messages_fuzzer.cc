@@ -62,7 +62,11 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
       msg::Negotiation m;
       if (Deserialize<msg::NegotiationPubSubType>(data, size, &m)) {
         NegotiationData d;
-        if (FromNegotiation(m, kDrones, 2, 5, kPoints, &d, &why)) {
+        // As a planner takes it: with a record of what it holds (one message: a reference refers
+        // to what the same input held the first time through).
+        HeldPredictions held;
+        (void)FromNegotiation(m, kDrones, 2, 5, kPoints, &d, &why, 0, &held);
+        if (FromNegotiation(m, kDrones, 2, 5, kPoints, &d, &why, 0, &held)) {
           // What a planner then reads: every opponent's prediction, every point.
           double sum = 0.0;
           for (const auto& [drone, opponents] : d.lists) {

@@ -68,7 +68,7 @@ class PlannerProcess {
         continue;
       }
       if (!FromNegotiation(in.data, layout_.drones, host_.first(), host_.end(), points_, &m_, &why,
-                           config_.game.steps() + 1)) {
+                           config_.game.steps() + 1, &held_)) {
         gate_.Drop(NegotiationTopic(process_), "the world", why);
         continue;
       }
@@ -250,6 +250,7 @@ class PlannerProcess {
   std::shared_ptr<const Dynamics> plant_ = MakePlant();
   std::vector<DroneState> x0_;        // each hosted drone's state at the period's start
   std::vector<Commitment> committed_; // each hosted drone's commitment of the last stop
+  HeldPredictions held_;              // the predictions the world sent this step (convert.h)
   Node node_;
   NegotiationReader negotiation_in_;
   TrajectoryWriter traj_out_;

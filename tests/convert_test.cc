@@ -444,6 +444,47 @@ TEST(SampleGate, CountsEveryDropAndLogsEachReasonOnce) {
   EXPECT_NE(log.find("from planner-4: bad size"), std::string::npos);
 }
 
+TEST(Convert, PredictionsHeldAlreadyAreSentAsReferencesWithinAStep) {
+  // Drone 2 of a 6-drone run ([2, 4) in this process) sees 1 and 5; two rounds of step 3, where
+  // only 5 moved between them, then a round of step 4.
+  std::vector<Vec3> p1 = Line(11, 1.0), p5 = Line(11, 5.0);
+  std::vector<std::vector<OpponentView>> lists(6);
+  lists[2] = {{1, &p1}, {5, &p5}};
+  const std::vector<int> ours = {2};
+  HeldPredictions world, planner;
+  auto round = [&](std::uint64_t seq, int expect_sent) {
+    msg::Negotiation m;
+    m.seq(seq);
+    m.action(msg::ACTION_ITERATE);
+    EXPECT_EQ(AppendLists(ours, lists, &m, &world), expect_sent);
+    const msg::Negotiation back = ThroughCdr<msg::NegotiationPubSubType>(m);
+    NegotiationData d;
+    std::string why;
+    EXPECT_TRUE(FromNegotiation(back, 6, 2, 4, 11, &d, &why, 0, &planner)) << why;
+    EXPECT_EQ(*d.lists.at(0).second.at(0).p_world, p1);
+    EXPECT_EQ(*d.lists.at(0).second.at(1).p_world, p5);
+    return back;
+  };
+  round(3, 2);
+  p5[4].z() += 1e-12;  // 5 moved (by any amount): sent again; 1 is a reference
+  const msg::Negotiation second = round(3, 1);
+  EXPECT_TRUE(second.predictions()[0].p_world().empty());
+  EXPECT_EQ(second.predictions()[1].p_world().size(), 11u);
+  round(3, 0);
+  round(4, 2);  // a new step: nothing held
+  // A reference to a prediction not held (another step's, or never sent) is refused, and what is
+  // held stays as it was.
+  msg::Negotiation bad = second;
+  bad.seq(5);
+  NegotiationData d;
+  std::string why;
+  EXPECT_FALSE(FromNegotiation(bad, 6, 2, 4, 11, &d, &why, 0, &planner));
+  EXPECT_EQ(planner.seq, 4u);
+  HeldPredictions none;
+  EXPECT_FALSE(FromNegotiation(second, 6, 2, 4, 11, &d, &why, 0, &none));
+  EXPECT_FALSE(FromNegotiation(second, 6, 2, 4, 11, &d, &why));  // without a record: no reference
+}
+
 TEST(BegunAtStop, HoldsExactlyWhenThePlannersBeganFromTheWorldsStatesWithTheDronesThatFly) {
   // Drones 0..2 of one process, two grid steps per period; drone 2 did not play.
   const DoubleIntegrator plant(PredictionModel::kExact);

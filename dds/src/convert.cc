@@ -426,10 +426,13 @@ bool FromMsg(const msg::Progress& m, int drones, ProgressData* out, std::string*
 }
 
 int AppendLists(std::span<const int> drones, const std::vector<std::vector<OpponentView>>& lists,
-                msg::Negotiation* m) {
+                msg::Negotiation* m, HeldPredictions* held) {
   // Each distinct prediction once; the lists point at it by slot.
   std::map<const std::vector<Vec3>*, int> slot_of;
   const int before = static_cast<int>(m->predictions().size());
+  const bool fresh_step = held && held->seq != m->seq();
+  std::vector<std::pair<int, const std::vector<Vec3>*>> now_held;  // sent with points, in order
+  int sent = 0;
   for (int i : drones) {
     msg::NeighbourList nl;
     nl.drone(i);
@@ -438,8 +441,17 @@ int AppendLists(std::span<const int> drones, const std::vector<std::vector<Oppon
       if (fresh) {
         msg::Prediction pr;
         pr.drone(o.id);
-        pr.p_world().reserve(o.p_world->size());
-        for (const Vec3& v : *o.p_world) pr.p_world().push_back(ToMsg(v));
+        const std::vector<Vec3>* has = nullptr;
+        if (held && !fresh_step) {
+          const auto h = held->of.find(o.id);
+          if (h != held->of.end()) has = &h->second;
+        }
+        if (!has || *has != *o.p_world) {
+          pr.p_world().reserve(o.p_world->size());
+          for (const Vec3& v : *o.p_world) pr.p_world().push_back(ToMsg(v));
+          now_held.emplace_back(o.id, o.p_world);
+          ++sent;
+        }
         m->predictions().push_back(std::move(pr));
       }
       nl.ids().push_back(o.id);
@@ -447,11 +459,18 @@ int AppendLists(std::span<const int> drones, const std::vector<std::vector<Oppon
     }
     m->neighbours().push_back(std::move(nl));
   }
-  return static_cast<int>(m->predictions().size()) - before;
+  if (held) {
+    if (fresh_step) {
+      held->of.clear();
+      held->seq = m->seq();
+    }
+    for (const auto& [j, p] : now_held) held->of[j] = *p;
+  }
+  return sent;
 }
 
 bool FromNegotiation(const msg::Negotiation& m, int drones, int first, int end, int points,
-                     NegotiationData* out, std::string* why, int plan_points) {
+                     NegotiationData* out, std::string* why, int plan_points, HeldPredictions* held) {
   if (!ValidAction(m.action())) return Fail(why, "action " + Str(static_cast<int>(m.action())) + " is no action");
   if (!std::isfinite(m.relaxation()) || !std::isfinite(m.stamp_s())) return Fail(why, "relaxation or time not finite");
   out->seq = m.seq();
@@ -476,6 +495,13 @@ bool FromNegotiation(const msg::Negotiation& m, int drones, int first, int end, 
     const msg::Prediction& pr = m.predictions()[q];
     if (pr.drone() < 0 || pr.drone() >= drones) return Fail(why, "prediction of drone " + Str(pr.drone()) + " out of range");
     const int size = static_cast<int>(pr.p_world().size());
+    if (size == 0 && held) {
+      // A reference: the prediction of this drone the process holds from this step's messages.
+      const auto h = held->seq == m.seq() ? held->of.find(pr.drone()) : held->of.end();
+      if (h == held->of.end()) return Fail(why, "a prediction of drone " + Str(pr.drone()) + " referred to, none held");
+      out->predictions[q] = h->second;
+      continue;
+    }
     if (size != points && !(plan_points > 0 && size == plan_points)) {
       return Fail(why, "prediction of " + Str(static_cast<long long>(pr.p_world().size())) +
                            " points, expected " + Str(points));
@@ -504,6 +530,15 @@ bool FromNegotiation(const msg::Negotiation& m, int drones, int first, int end, 
       opponents.push_back({j, &out->predictions[slot]});
     }
     out->lists.emplace_back(i, std::move(opponents));
+  }
+  if (held) {
+    if (held->seq != m.seq()) {
+      held->of.clear();
+      held->seq = m.seq();
+    }
+    for (std::size_t q = 0; q < m.predictions().size(); ++q) {
+      if (!m.predictions()[q].p_world().empty()) held->of[m.predictions()[q].drone()] = out->predictions[q];
+    }
   }
   return true;
 }

@@ -70,6 +70,7 @@ DdsPlannerPool::DdsPlannerPool(Node& node, const Layout& layout, int points, int
   plays_.assign(n_, false);
   gone_.assign(layout_.processes(), false);
   chained_.assign(layout_.processes(), false);
+  held_.resize(layout_.processes());
   began_.resize(n_);
   reports_.resize(n_);
   commitments_.resize(n_);
@@ -237,7 +238,7 @@ void DdsPlannerPool::Play(std::span<const int> members,
     if (mine.empty()) continue;  // only processes with a drone that plays this round
     msg::Negotiation m = Message(msg::ACTION_ITERATE);
     m.relaxation(request.relaxation);
-    counters_.predictions_relayed += AppendLists(mine, neighbours, &m);
+    counters_.predictions_relayed += AppendLists(mine, neighbours, &m, &held_[p]);
     Send(p, m);
   }
   ++round_;
@@ -267,7 +268,7 @@ void DdsPlannerPool::Stop(const StopRequest& request) {
     for (int i = layout_.first(p); i < layout_.end(p); ++i) {
       if (plays_[i] && request.gap_check && (*request.gap_check)[i]) mine.push_back(i);
     }
-    counters_.predictions_relayed += AppendLists(mine, *request.gap_lists, &m);
+    counters_.predictions_relayed += AppendLists(mine, *request.gap_lists, &m, &held_[p]);
     Send(p, m);
   }
   // The commands of every playing drone.

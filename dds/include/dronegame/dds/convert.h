@@ -6,6 +6,7 @@
 
 #include <cstdint>
 #include <string>
+#include <unordered_map>
 #include <vector>
 
 #include "dronegame/core/comm.h"
@@ -101,10 +102,23 @@ msg::Progress ToMsg(const ProgressData& p);
 /// Checks the times (finite, >= 0) and the counts (within the run's drones).
 bool FromMsg(const msg::Progress& m, int drones, ProgressData* out, std::string* why);
 
+/// What one planner process holds of each drone's prediction within a control step: the last
+/// one the world sent it of that drone (the world keeps the same record of each process). A
+/// prediction the process holds already is sent as a reference, a Prediction without points, so
+/// that a neighbour that did not move between two rounds is not sent again. Both sides update
+/// the record only with a message that was sent and accepted whole, and clear it when a message
+/// of another control step comes.
+struct HeldPredictions {
+  std::uint64_t seq = ~std::uint64_t{0};
+  std::unordered_map<int, std::vector<Vec3>> of;
+};
+
 /// Appends to `m` the neighbour lists of `drones` (a list each, from lists[i]) and each distinct
-/// prediction they name once, by slot. Returns the number of predictions added.
+/// prediction they name once, by slot; with `held`, one the receiving process holds (exactly) as a
+/// reference, and `held` then records what it holds after the message. Returns the number of
+/// predictions sent with their points.
 int AppendLists(std::span<const int> drones, const std::vector<std::vector<OpponentView>>& lists,
-                msg::Negotiation* m);
+                msg::Negotiation* m, HeldPredictions* held = nullptr);
 
 /// What a negotiation message tells a planner process, checked.
 struct NegotiationData {
@@ -128,7 +142,10 @@ struct NegotiationData {
 /// `plan_points` (when > 0) is a second length a prediction may have: what the fault model
 /// relays of a drone not heard live is a committed plan (K+1 points) even where live predictions
 /// are states (2 points).
+/// With `held`, a prediction without points is the one of its drone held (an error if none is),
+/// and `held` is updated when the message is accepted (AppendLists).
 bool FromNegotiation(const msg::Negotiation& m, int drones, int first, int end, int points,
-                     NegotiationData* out, std::string* why, int plan_points = 0);
+                     NegotiationData* out, std::string* why, int plan_points = 0,
+                     HeldPredictions* held = nullptr);
 
 }  // namespace dronegame::dds

@@ -114,6 +114,7 @@ class DdsPlannerPool final : public PlannerPool {
   int steps_ = 0;
   std::vector<bool> chained_;          // per process: the last stop asked it to begin the next period
   std::vector<DroneState> began_;      // per drone: the state of this period's begin
+  std::vector<HeldPredictions> held_;  // per process: the predictions it holds (convert.h)
 };
 
 }  // namespace dronegame::dds

@@ -55,6 +55,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
         Commitment c;
         (void)FromCommand(m, kDrones, kPeriod, kPoints, true, &c, &why);
         (void)FromCommand(m, kDrones, kPeriod, kPoints, false, &c, &why);
+        std::vector<Vec3> next;
+        (void)FromCommand(m, kDrones, kPeriod, kPoints, false, &c, &why, kPoints, &next);
       }
       break;
     }

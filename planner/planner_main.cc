@@ -48,7 +48,6 @@ class PlannerProcess {
     // The world may wait planner_timeout_s for another planner before it answers us.
     world_timeout_s_ = std::max(30.0, 3.0 * config.swarm.planner_timeout_s);
     x0_.resize(host_.end() - host_.first());
-    committed_.resize(host_.end() - host_.first());
   }
 
   int Run() {
@@ -166,13 +165,10 @@ class PlannerProcess {
     return true;
   }
 
-  void Publish(int drone, unsigned round, const RoundReport& r, TrajectoryWriter* to = nullptr,
-               std::uint64_t seq_ahead = 0) {
-    // The plan feed (to) carries the committed plan; a round's answer the algorithm's prediction.
-    const DronePlanner& p = host_.planner(drone);
-    msg::Trajectory t = ToTrajectory(drone, m_.seq + seq_ahead, round, r,
-                                     to ? std::span<const Vec3>(p.trajectory().p_world) : p.prediction());
-    (to ? *to : traj_out_).Write(t);
+  /// A round's answer: the algorithm's prediction.
+  void Publish(int drone, unsigned round, const RoundReport& r) {
+    msg::Trajectory t = ToTrajectory(drone, m_.seq, round, r, host_.planner(drone).prediction());
+    traj_out_.Write(t);
   }
 
   void Begin() {
@@ -207,29 +203,28 @@ class PlannerProcess {
     std::vector<const std::vector<OpponentView>*> gap(host_.end() - host_.first(), nullptr);
     for (const auto& [i, opponents] : m_.lists) gap[i - host_.first()] = &opponents;
     for (int i = host_.first(); i < host_.end(); ++i) {
-      Commitment& c = committed_[i - host_.first()];
-      c = Commitment{};
       if (!host_.active(i)) continue;
       const std::vector<OpponentView>* g = gap[i - host_.first()];
       const std::span<const OpponentView> lists = g ? std::span<const OpponentView>(*g) : std::span<const OpponentView>();
-      c = host_.Commit(i, m_.joint_failed, sub_, g ? &lists : nullptr);
+      const Commitment c = host_.Commit(i, m_.joint_failed, sub_, g ? &lists : nullptr);
+      // With begin_next the next period begins here, from the state this command leads to
+      // (the world's plant, control_loop.h), without a begin from the world; its roll-out goes
+      // with the command. A drone whose plan cannot be flown is lost to the world (planner.h
+      // Negotiation), so it does not begin.
+      std::span<const Vec3> next;
+      if (m_.begin_next && Unusable(c, sub_, config_.game.steps() + 1).empty()) {
+        DroneState& x = x0_[i - host_.first()];
+        for (int k = 0; k < sub_; ++k) x = plant_->Step(x, c.a_world[k], config_.game.step_s);
+        host_.Begin(i, x);
+        next = host_.planner(i).prediction();
+      }
       msg::Command cmd = ToCommand(i, m_.seq, m_.stamp_s, c,
-                                   received_ ? relay_age_sum_ / static_cast<double>(received_) : 0.0, received_);
+                                   received_ ? relay_age_sum_ / static_cast<double>(received_) : 0.0, received_,
+                                   next);
       command_out_.Write(cmd);
-      Publish(i, m_.round, RoundReport{}, &plan_out_);
-    }
-    if (!m_.begin_next) return;
-    // The next period begins here, from the state these commands lead to (the world's plant,
-    // control_loop.h), without a begin from the world: its roll-out is round 0 of seq + 1. A
-    // drone whose plan cannot be flown is lost to the world (planner.h Negotiation), so it does
-    // not begin.
-    for (int i = host_.first(); i < host_.end(); ++i) {
-      const Commitment& c = committed_[i - host_.first()];
-      if (!Unusable(c, sub_, config_.game.steps() + 1).empty()) continue;
-      DroneState& x = x0_[i - host_.first()];
-      for (int k = 0; k < sub_; ++k) x = plant_->Step(x, c.a_world[k], config_.game.step_s);
-      host_.Begin(i, x);
-      Publish(i, 0, RoundReport{}, nullptr, 1);
+      // The plan feed: the committed plan.
+      msg::Trajectory t = ToTrajectory(i, m_.seq, m_.round, RoundReport{}, c.p_world);
+      plan_out_.Write(t);
     }
   }
 
@@ -249,7 +244,6 @@ class PlannerProcess {
   double relay_age_sum_ = 0.0;
   std::shared_ptr<const Dynamics> plant_ = MakePlant();
   std::vector<DroneState> x0_;        // each hosted drone's state at the period's start
-  std::vector<Commitment> committed_; // each hosted drone's commitment of the last stop
   HeldPredictions held_;              // the predictions the world sent this step (convert.h)
   Node node_;
   NegotiationReader negotiation_in_;

@@ -131,6 +131,20 @@ TEST(Convert, CommandRoundTripsAndMalformedOnesAreRefused) {
   Commitment slow = c;
   slow.solve_s = kInf;
   EXPECT_FALSE(FromCommand(ToCommand(3, 9, 0.9, slow, 0.0, 0), 5, 2, 51, true, &back, &why));
+  // The roll-out the next period begins with (a stop's begin_next): none, or the prediction's
+  // points, finite; refused where none is expected.
+  const std::vector<Vec3> next = Line(51, 3.0);
+  std::vector<Vec3> next_back = {Vec3::Zero()};
+  const msg::Command with = ThroughCdr<msg::CommandPubSubType>(ToCommand(3, 9, 0.9, c, 0.0, 0, next));
+  ASSERT_TRUE(FromCommand(with, 5, 2, 51, false, &back, &why, 51, &next_back)) << why;
+  EXPECT_EQ(next_back, next);
+  ASSERT_TRUE(FromCommand(ToCommand(3, 9, 0.9, c, 0.0, 0), 5, 2, 51, false, &back, &why, 51, &next_back)) << why;
+  EXPECT_TRUE(next_back.empty());
+  EXPECT_FALSE(FromCommand(with, 5, 2, 51, false, &back, &why, 2, &next_back));  // size
+  EXPECT_FALSE(FromCommand(with, 5, 2, 51, false, &back, &why));                 // not expected
+  std::vector<Vec3> bad_next = next;
+  bad_next[7].x() = kInf;
+  EXPECT_FALSE(FromCommand(ToCommand(3, 9, 0.9, c, 0.0, 0, bad_next), 5, 2, 51, false, &back, &why, 51, &next_back));
 }
 
 TEST(Convert, FrameRoundTripsEverythingTheMonitorReads) {

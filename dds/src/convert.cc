@@ -229,7 +229,8 @@ bool FromTrajectory(const msg::Trajectory& m, int drones, int points, RoundRepor
 }
 
 msg::Command ToCommand(int drone, std::uint64_t seq, double stamp_s, const Commitment& c,
-                       double relay_age_s, std::uint64_t rounds_received) {
+                       double relay_age_s, std::uint64_t rounds_received,
+                       std::span<const Vec3> next_prediction) {
   msg::Command m;
   m.drone(drone);
   m.seq(seq);
@@ -243,11 +244,14 @@ msg::Command ToCommand(int drone, std::uint64_t seq, double stamp_s, const Commi
   m.nash_gap(c.nash_gap);
   m.relay_age_s(relay_age_s);
   m.rounds_received(rounds_received);
+  m.next_prediction().reserve(next_prediction.size());
+  for (const Vec3& p : next_prediction) m.next_prediction().push_back(ToMsg(p));
   return m;
 }
 
 bool FromCommand(const msg::Command& m, int drones, int period_steps, int points,
-                 bool require_finite, Commitment* c, std::string* why) {
+                 bool require_finite, Commitment* c, std::string* why, int next_points,
+                 std::vector<Vec3>* next) {
   if (m.drone() < 0 || m.drone() >= drones) return Fail(why, "drone " + Str(m.drone()) + " out of range");
   if (static_cast<int>(m.a_world().size()) != period_steps) {
     return Fail(why, Str(static_cast<long long>(m.a_world().size())) + " accelerations, expected " +
@@ -264,6 +268,17 @@ bool FromCommand(const msg::Command& m, int drones, int period_steps, int points
   // A wall-clock figure (hosts' clocks may differ, so it may be negative): finite is all it needs.
   if (!std::isfinite(m.relay_age_s())) return Fail(why, "relay age not finite");
   if (!std::isnan(m.nash_gap()) && !(m.nash_gap() >= 0.0)) return Fail(why, "Nash gap negative");
+  if (!m.next_prediction().empty()) {
+    if (!next || static_cast<int>(m.next_prediction().size()) != next_points) {
+      return Fail(why, Str(static_cast<long long>(m.next_prediction().size())) +
+                           " positions of the next roll-out, expected " + Str(next ? next_points : 0));
+    }
+    if (!AllFinite(m.next_prediction())) return Fail(why, "next roll-out not finite");
+  }
+  if (next) {
+    next->resize(m.next_prediction().size());
+    for (std::size_t k = 0; k < next->size(); ++k) (*next)[k] = FromMsg(m.next_prediction()[k]);
+  }
   c->answered = true;
   c->a_world.resize(m.a_world().size());
   for (std::size_t k = 0; k < c->a_world.size(); ++k) c->a_world[k] = FromMsg(m.a_world()[k]);

@@ -71,6 +71,7 @@ DdsPlannerPool::DdsPlannerPool(Node& node, const Layout& layout, int points, int
   gone_.assign(layout_.processes(), false);
   chained_.assign(layout_.processes(), false);
   held_.resize(layout_.processes());
+  next_.resize(n_);
   began_.resize(n_);
   reports_.resize(n_);
   commitments_.resize(n_);
@@ -192,6 +193,10 @@ bool DdsPlannerPool::BegunByPlanners(std::span<const DroneState> states,
                                      layout_.end(p), began_, commitments_, plays_, states, plays)) {
       return false;
     }
+    // And each such drone's command brought the roll-out it began with.
+    for (int i = layout_.first(p); i < layout_.end(p); ++i) {
+      if (plays[i] && static_cast<int>(next_[i].size()) != prediction_points_) return false;
+    }
   }
   return true;
 }
@@ -199,19 +204,28 @@ bool DdsPlannerPool::BegunByPlanners(std::span<const DroneState> states,
 void DdsPlannerPool::Begin(int step, std::span<const DroneState> states,
                            const std::vector<bool>& plays) {
   const bool chained = plant_ && BegunByPlanners(states, plays);
-  bool any_chained = false;
-  for (int p = 0; p < layout_.processes(); ++p) any_chained = any_chained || chained_[p];
   step_ = step;
-  // Roll-outs the planners sent of round 0 are void when the world begins them itself.
-  round_ = any_chained && !chained ? 1 : 0;
+  round_ = 0;
   for (int i = 0; i < n_; ++i) {
     plays_[i] = plays[i] && !gone_[layout_.process_of(i)];
     commitments_[i].answered = false;
     began_[i] = states[i];
   }
+  for (int p = 0; p < layout_.processes(); ++p) chained_[p] = false;
+  if (chained) {
+    // Every planner began the period at the last stop: its roll-outs came with the commands.
+    for (int i = 0; i < n_; ++i) {
+      reports_[i] = RoundReport{};
+      reports_[i].answered = plays_[i];
+      if (plays_[i]) predictions_[i].swap(next_[i]);
+      next_[i].clear();
+    }
+    return;
+  }
+  // A begin to each process (one that began by itself begins again, from these states).
+  for (int i = 0; i < n_; ++i) next_[i].clear();
   for (int p = 0; p < layout_.processes(); ++p) {
-    chained_[p] = false;
-    if (gone_[p] || chained) continue;
+    if (gone_[p]) continue;
     msg::Negotiation m = Message(msg::ACTION_BEGIN);
     for (int i = layout_.first(p); i < layout_.end(p); ++i) {
       if (plays_[i]) m.states().push_back(ToMsg(i, states[i]));
@@ -276,6 +290,7 @@ void DdsPlannerPool::Stop(const StopRequest& request) {
   for (int i = 0; i < n_; ++i) missing += plays_[i];
   const auto deadline = After(timeout_s_);
   Commitment c;
+  std::vector<Vec3> next;
   while (missing > 0) {
     Received<msg::Command> in;
     if (!TakeOrStop(command_in_, &in, deadline)) {
@@ -288,7 +303,7 @@ void DdsPlannerPool::Stop(const StopRequest& request) {
     }
     const msg::Command& m = in.data;
     std::string why;
-    if (!FromCommand(m, n_, period_steps_, points_, false, &c, &why)) {
+    if (!FromCommand(m, n_, period_steps_, points_, false, &c, &why, prediction_points_, &next)) {
       gate_->Drop(kCommandTopic, members_->Describe(in.sender), why);
       continue;
     }
@@ -303,6 +318,7 @@ void DdsPlannerPool::Stop(const StopRequest& request) {
     if (!plays_[i] || commitments_[i].answered || m.seq() != static_cast<unsigned long long>(step_)) continue;
     commitments_[i] = std::move(c);
     c = Commitment{};
+    next_[i].swap(next);
     --missing;
   }
 }

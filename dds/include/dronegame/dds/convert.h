@@ -45,14 +45,17 @@ bool FromTrajectory(const msg::Trajectory& m, int drones, int points, RoundRepor
 
 /// planner -> world: a drone's commitment of one period.
 msg::Command ToCommand(int drone, std::uint64_t seq, double stamp_s, const Commitment& c,
-                       double relay_age_s, std::uint64_t rounds_received);
+                       double relay_age_s, std::uint64_t rounds_received,
+                       std::span<const Vec3> next_prediction = {});
 /// Checks the drone id, the sizes (period_steps accelerations, points positions), that the
 /// solve time is finite and >= 0, the relay age finite, and the Nash gap is NaN (not asked), +inf or
 /// >= 0. With require_finite, also that the plan is finite; without (the world), a plan that is
 /// not finite is passed on, so that the control loop decides about it as in-process (its drone
 /// is lost, planner.h Negotiation).
+/// With `next`, the next period's roll-out too: none, or next_points finite positions.
 bool FromCommand(const msg::Command& m, int drones, int period_steps, int points,
-                 bool require_finite, Commitment* c, std::string* why);
+                 bool require_finite, Commitment* c, std::string* why, int next_points = 0,
+                 std::vector<Vec3>* next = nullptr);
 
 /// The world's delivery counters a frame carries.
 struct WorldCounters {

@@ -51,9 +51,10 @@ class DdsPlannerPool final : public PlannerPool {
                  SampleGate* gate);
   /// From now on each stop asks the planners to begin the next period themselves, from the
   /// state their commands lead to through `plant` (grid steps of step_s), unless it is the last
-  /// of `steps` periods; Begin() then sends no begin where the world's states are those (exactly)
-  /// and the same drones fly, and otherwise sends every process a begin (round 1: the roll-outs
-  /// of round 0 are void). For a run without the fault model (whose observed states differ).
+  /// of `steps` periods, and to send the roll-out each drone begins with in its command.
+  /// Begin() then sends no begin where the world's states are those (exactly), the same drones
+  /// fly and every such command brought its roll-out, and otherwise sends every process a begin.
+  /// For a run without the fault model (whose observed states are not the true ones).
   void ChainBegins(std::shared_ptr<const Dynamics> plant, double step_s, int steps);
   void Begin(int step, std::span<const DroneState> states, const std::vector<bool>& plays) override;
   void Play(std::span<const int> members, const std::vector<std::vector<OpponentView>>& neighbours,
@@ -115,6 +116,7 @@ class DdsPlannerPool final : public PlannerPool {
   std::vector<bool> chained_;          // per process: the last stop asked it to begin the next period
   std::vector<DroneState> began_;      // per drone: the state of this period's begin
   std::vector<HeldPredictions> held_;  // per process: the predictions it holds (convert.h)
+  std::vector<std::vector<Vec3>> next_;  // per drone: the roll-out its last command began with
 };
 
 }  // namespace dronegame::dds

@@ -55,8 +55,9 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
         Commitment c;
         (void)FromCommand(m, kDrones, kPeriod, kPoints, true, &c, &why);
         (void)FromCommand(m, kDrones, kPeriod, kPoints, false, &c, &why);
-        std::vector<Vec3> next;
-        (void)FromCommand(m, kDrones, kPeriod, kPoints, false, &c, &why, kPoints, &next);
+        NextBegin next;
+        std::string next_why;
+        (void)FromCommand(m, kDrones, kPeriod, kPoints, false, &c, &why, kPoints, &next, &next_why);
       }
       break;
     }

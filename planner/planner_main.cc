@@ -212,15 +212,15 @@ class PlannerProcess {
       // with the command. A drone whose plan cannot be flown is lost to the world (planner.h
       // Negotiation), so it does not begin.
       std::span<const Vec3> next;
+      DroneState& x = x0_[i - host_.first()];
       if (m_.begin_next && Unusable(c, sub_, config_.game.steps() + 1).empty()) {
-        DroneState& x = x0_[i - host_.first()];
-        for (int k = 0; k < sub_; ++k) x = plant_->Step(x, c.a_world[k], config_.game.step_s);
+        x = FlyPeriod(*plant_, x, c.a_world, config_.game.step_s);
         host_.Begin(i, x);
         next = host_.planner(i).prediction();
       }
       msg::Command cmd = ToCommand(i, m_.seq, m_.stamp_s, c,
                                    received_ ? relay_age_sum_ / static_cast<double>(received_) : 0.0, received_,
-                                   next);
+                                   next, x);
       command_out_.Write(cmd);
       // The plan feed: the committed plan.
       msg::Trajectory t = ToTrajectory(i, m_.seq, m_.round, RoundReport{}, c.p_world);

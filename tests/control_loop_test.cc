@@ -264,6 +264,58 @@ TEST(ControlLoop, ToyAlgorithmThroughTheSeam) {
   EXPECT_TRUE(std::isnan(t.nash_gap.back()));
 }
 
+// A planner process that began the next period at the stop and is then sent a begin by the
+// world (dds/planner_pool.h ChainBegins) begins again: every algorithm's Begin() must start from
+// its warm start alone, whatever Begin() came before, so that it plans as if begun once.
+TEST(DronePlanner, EveryAlgorithmBegunAgainPlansAsIfBegunOnce) {
+  LoopCase s;
+  int cases = 0;
+  for (const PlannerAlgorithm& algorithm : PlannerAlgorithms()) for (SolverMethod method : {SolverMethod::kNewton, SolverMethod::kPaper}) {
+    if (method == SolverMethod::kPaper && algorithm.name != "game") continue;  // the others have none
+    ++cases;
+    ControlOptions control = s.control;
+    control.algorithm = algorithm.name;
+    SolverOptions solver = s.solver;
+    solver.method = method;
+    const PlannerSetup setup = MakePlannerSetup(s.game, solver, s.scenario.obstacles, control);
+    const int points = PredictionPoints(control, s.game);
+    const DroneSetup& d = s.scenario.drones[0];
+    // One opponent coming the other way, 0.3 m aside.
+    std::vector<Vec3> other(points);
+    for (int k = 0; k < points; ++k) {
+      other[k] = d.initial.p_world + Vec3(1.0 - 0.1 * k, 0.3, 0.0);
+    }
+    const std::vector<OpponentView> opponents = {{1, &other}};
+    RoundRequest request;
+    request.relaxation = 0.05;
+    std::unique_ptr<DronePlanner> once = algorithm.make_planner(setup, 0);
+    std::unique_ptr<DronePlanner> twice = algorithm.make_planner(setup, 0);
+    for (DronePlanner* p : {once.get(), twice.get()}) {  // a period before: a warm start
+      p->Begin(d.initial, d.desired);
+      p->Play(opponents, request);
+      p->Commit(false);
+    }
+    DroneState x = d.initial;
+    x.p_world.x() += 0.05;
+    DroneState elsewhere = x;
+    elsewhere.p_world.y() += 0.2;
+    elsewhere.v_world.x() -= 0.3;
+    once->Begin(x, d.desired);
+    twice->Begin(elsewhere, d.desired);
+    twice->Begin(x, d.desired);
+    EXPECT_EQ(twice->trajectory().p_world, once->trajectory().p_world) << algorithm.name;
+    const std::vector<Vec3> a(once->prediction().begin(), once->prediction().end());
+    const std::vector<Vec3> b(twice->prediction().begin(), twice->prediction().end());
+    EXPECT_EQ(b, a) << algorithm.name;
+    once->Play(opponents, request);
+    twice->Play(opponents, request);
+    once->Commit(false);
+    twice->Commit(false);
+    EXPECT_EQ(twice->trajectory().p_world, once->trajectory().p_world) << algorithm.name;
+  }
+  EXPECT_EQ(cases, 5);  // game (newton, paper), constant_velocity, orca, social_force
+}
+
 TEST(ControlLoop, UnknownAlgorithmIsBadInput) {
   ControlOptions c;
   c.algorithm = "orca2";

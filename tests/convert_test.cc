@@ -131,20 +131,40 @@ TEST(Convert, CommandRoundTripsAndMalformedOnesAreRefused) {
   Commitment slow = c;
   slow.solve_s = kInf;
   EXPECT_FALSE(FromCommand(ToCommand(3, 9, 0.9, slow, 0.0, 0), 5, 2, 51, true, &back, &why));
-  // The roll-out the next period begins with (a stop's begin_next): none, or the prediction's
-  // points, finite; refused where none is expected.
+  // The begin of the next period (a stop's begin_next): none, or the prediction's points and
+  // the state, finite; a bad one is said apart and leaves the command as it is.
   const std::vector<Vec3> next = Line(51, 3.0);
-  std::vector<Vec3> next_back = {Vec3::Zero()};
-  const msg::Command with = ThroughCdr<msg::CommandPubSubType>(ToCommand(3, 9, 0.9, c, 0.0, 0, next));
-  ASSERT_TRUE(FromCommand(with, 5, 2, 51, false, &back, &why, 51, &next_back)) << why;
-  EXPECT_EQ(next_back, next);
-  ASSERT_TRUE(FromCommand(ToCommand(3, 9, 0.9, c, 0.0, 0), 5, 2, 51, false, &back, &why, 51, &next_back)) << why;
-  EXPECT_TRUE(next_back.empty());
-  EXPECT_FALSE(FromCommand(with, 5, 2, 51, false, &back, &why, 2, &next_back));  // size
-  EXPECT_FALSE(FromCommand(with, 5, 2, 51, false, &back, &why));                 // not expected
+  const DroneState x{Vec3(1, 2, 3), Vec3(0.5, 0, 0)};
+  NextBegin begun;
+  std::string next_why;
+  const msg::Command with = ThroughCdr<msg::CommandPubSubType>(ToCommand(3, 9, 0.9, c, 0.0, 0, next, x));
+  ASSERT_TRUE(FromCommand(with, 5, 2, 51, false, &back, &why, 51, &begun, &next_why)) << why;
+  EXPECT_EQ(next_why, "");
+  EXPECT_EQ(begun.prediction, next);
+  EXPECT_EQ(begun.state.p_world, x.p_world);
+  EXPECT_EQ(begun.state.v_world, x.v_world);
+  ASSERT_TRUE(FromCommand(ToCommand(3, 9, 0.9, c, 0.0, 0), 5, 2, 51, false, &back, &why, 51, &begun, &next_why));
+  EXPECT_TRUE(begun.prediction.empty());
+  EXPECT_EQ(next_why, "");
+  auto next_refused = [&](const msg::Command& cmd, int points, const char* what) {
+    ASSERT_TRUE(FromCommand(cmd, 5, 2, 51, false, &back, &why, points, &begun, &next_why)) << what;
+    EXPECT_TRUE(begun.prediction.empty()) << what;
+    EXPECT_NE(next_why, "") << what;
+    EXPECT_EQ(back.a_world, c.a_world) << what;
+  };
+  next_refused(with, 2, "the wrong number of points");
   std::vector<Vec3> bad_next = next;
   bad_next[7].x() = kInf;
-  EXPECT_FALSE(FromCommand(ToCommand(3, 9, 0.9, c, 0.0, 0, bad_next), 5, 2, 51, false, &back, &why, 51, &next_back));
+  next_refused(ToCommand(3, 9, 0.9, c, 0.0, 0, bad_next, x), 51, "a roll-out not finite");
+  msg::Command bad_state = with;
+  bad_state.next_state()[0].v_world().y(kNaN);
+  next_refused(bad_state, 51, "a state not finite");
+  bad_state = with;
+  bad_state.next_state()[0].drone(2);
+  next_refused(bad_state, 51, "another drone's state");
+  bad_state = with;
+  bad_state.next_state().clear();
+  next_refused(bad_state, 51, "no state");
 }
 
 TEST(Convert, FrameRoundTripsEverythingTheMonitorReads) {
@@ -500,41 +520,33 @@ TEST(Convert, PredictionsHeldAlreadyAreSentAsReferencesWithinAStep) {
 }
 
 TEST(BegunAtStop, HoldsExactlyWhenThePlannersBeganFromTheWorldsStatesWithTheDronesThatFly) {
-  // Drones 0..2 of one process, two grid steps per period; drone 2 did not play.
-  const DoubleIntegrator plant(PredictionModel::kExact);
-  const double h = 0.05;
-  const std::vector<DroneState> began = {{Vec3(0, 0, 1), Vec3(1, 0, 0)}, {Vec3(1, 2, 1), Vec3(0, -1, 0)}, {}};
-  std::vector<Commitment> c(3);
+  // Drones 0..2 of one process; 0 and 1 began (a roll-out of 3 points each), 2 did not.
+  std::vector<NextBegin> next(3);
+  const std::vector<DroneState> states = {{Vec3(0, 0, 1), Vec3(1, 0, 0)}, {Vec3(1, 2, 1), Vec3(0, -1, 0)}, {}};
   for (int i = 0; i < 2; ++i) {
-    c[i].answered = true;
-    c[i].a_world = {Vec3(0.5, 0, 0), Vec3(0.25, 0.125, 0)};
-    c[i].p_world = {Vec3::Zero(), Vec3::Zero(), Vec3::Zero()};
-  }
-  const std::vector<bool> played = {true, true, false};
-  std::vector<DroneState> states(3);
-  for (int i = 0; i < 2; ++i) {
-    states[i] = plant.Step(plant.Step(began[i], c[i].a_world[0], h), c[i].a_world[1], h);
+    next[i].prediction.assign(3, Vec3::Zero());
+    next[i].state = states[i];
   }
   std::vector<bool> plays = {true, true, false};
-  auto holds = [&] { return BegunAtStop(plant, h, 2, 3, 0, 3, began, c, played, states, plays); };
+  auto holds = [&] { return BegunAtStop(0, 3, next, 3, states, plays); };
   EXPECT_TRUE(holds());
-  // The world's state differs in its last bit (an observation of its own, a plant of another).
-  states[1].v_world.y() = std::nextafter(states[1].v_world.y(), 1.0);
+  // The planner's state differs in its last bit (another plant, another compiler's rounding).
+  next[1].state.v_world.y() = std::nextafter(next[1].state.v_world.y(), 1.0);
   EXPECT_FALSE(holds());
-  states[1].v_world.y() = std::nextafter(states[1].v_world.y(), -1.0);
+  next[1].state.v_world.y() = std::nextafter(next[1].state.v_world.y(), -1.0);
   EXPECT_TRUE(holds());
-  // A drone that flies now but did not play then, or the other way round.
+  next[0].state.p_world.x() = -0.0;  // equal to 0.0 as a number, not as the state computed
+  EXPECT_FALSE(holds());
+  next[0].state.p_world.x() = 0.0;
+  // A drone that flies now but did not begin, or one that began and does not fly (lost).
   plays[2] = true;
   EXPECT_FALSE(holds());
   plays[2] = false;
   plays[0] = false;
   EXPECT_FALSE(holds());
-  // A plan the plant does not fly: its drone is lost to the world and does not begin.
   plays[0] = true;
-  c[0].p_world[2].z() = kNaN;
+  next[0].prediction.assign(2, Vec3::Zero());  // a roll-out of the wrong length is none
   EXPECT_FALSE(holds());
-  plays[0] = false;
-  EXPECT_TRUE(holds());
 }
 
 }  // namespace

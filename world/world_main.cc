@@ -33,7 +33,7 @@ int Main(const dds::ChildArgs& args) {
   shell.Attach(&loop);
   // Without the fault model each planner observes its drones' true states, which it can compute
   // itself from its commands: it begins each next period at the stop (one round trip less).
-  if (!loop.medium().active()) pool.ChainBegins(MakePlant(), config.game.step_s, loop.steps());
+  if (!loop.medium().active()) pool.ChainBegins(loop.steps());
   if (!shell.AwaitReadiness().empty()) return dds::StopRequested() ? 1 : 3;
   const auto t0 = dds::Clock::now();
   try {

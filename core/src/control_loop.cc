@@ -37,6 +37,11 @@ std::shared_ptr<const Dynamics> MakePlant() {
   return std::make_shared<DoubleIntegrator>(PredictionModel::kExact);
 }
 
+DroneState FlyPeriod(const Dynamics& plant, DroneState x, std::span<const Vec3> accels, double h) {
+  for (const Vec3& a : accels) x = plant.Step(x, a, h);
+  return x;
+}
+
 std::shared_ptr<const Dynamics> MakePredictionModel(const GameParams& game) {
   return std::make_shared<DoubleIntegrator>(game.prediction);
 }
@@ -166,8 +171,13 @@ void ControlLoop::Step(StepObserver* observer) {
   // The plant: each drone's plan over the control period, exactly, grid step by grid step.
   for (int i = 0; i < n_; ++i) {
     const Commitment* c = lost_[i] ? nullptr : &pool_->commitment(i);
+    if (c) {
+      states_[i] = FlyPeriod(*plant_, states_[i], std::span<const Vec3>(c->a_world).first(sub_), game_.step_s);
+      last_accel_[i] = c->a_world[sub_ - 1];
+      continue;
+    }
     for (int k = 0; k < sub_; ++k) {
-      const Vec3 a = c ? c->a_world[k] : Fallback(i, states_[i]);
+      const Vec3 a = Fallback(i, states_[i]);
       states_[i] = plant_->Step(states_[i], a, game_.step_s);
       last_accel_[i] = a;
     }

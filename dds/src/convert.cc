@@ -1,9 +1,11 @@
 #include "dronegame/dds/convert.h"
 
 #include <cmath>
+#include <cstring>
 #include <set>
 
 namespace dronegame::dds {
+static_assert(sizeof(Vec3) == 3 * sizeof(double), "predictions are compared as bytes");
 
 namespace {
 bool Fail(std::string* why, const std::string& m) {
@@ -230,7 +232,7 @@ bool FromTrajectory(const msg::Trajectory& m, int drones, int points, RoundRepor
 
 msg::Command ToCommand(int drone, std::uint64_t seq, double stamp_s, const Commitment& c,
                        double relay_age_s, std::uint64_t rounds_received,
-                       std::span<const Vec3> next_prediction) {
+                       std::span<const Vec3> next_prediction, const DroneState& next_state) {
   msg::Command m;
   m.drone(drone);
   m.seq(seq);
@@ -246,12 +248,13 @@ msg::Command ToCommand(int drone, std::uint64_t seq, double stamp_s, const Commi
   m.rounds_received(rounds_received);
   m.next_prediction().reserve(next_prediction.size());
   for (const Vec3& p : next_prediction) m.next_prediction().push_back(ToMsg(p));
+  if (!next_prediction.empty()) m.next_state().push_back(ToMsg(drone, next_state));
   return m;
 }
 
 bool FromCommand(const msg::Command& m, int drones, int period_steps, int points,
                  bool require_finite, Commitment* c, std::string* why, int next_points,
-                 std::vector<Vec3>* next) {
+                 NextBegin* next, std::string* next_why) {
   if (m.drone() < 0 || m.drone() >= drones) return Fail(why, "drone " + Str(m.drone()) + " out of range");
   if (static_cast<int>(m.a_world().size()) != period_steps) {
     return Fail(why, Str(static_cast<long long>(m.a_world().size())) + " accelerations, expected " +
@@ -268,16 +271,28 @@ bool FromCommand(const msg::Command& m, int drones, int period_steps, int points
   // A wall-clock figure (hosts' clocks may differ, so it may be negative): finite is all it needs.
   if (!std::isfinite(m.relay_age_s())) return Fail(why, "relay age not finite");
   if (!std::isnan(m.nash_gap()) && !(m.nash_gap() >= 0.0)) return Fail(why, "Nash gap negative");
-  if (!m.next_prediction().empty()) {
-    if (!next || static_cast<int>(m.next_prediction().size()) != next_points) {
-      return Fail(why, Str(static_cast<long long>(m.next_prediction().size())) +
-                           " positions of the next roll-out, expected " + Str(next ? next_points : 0));
-    }
-    if (!AllFinite(m.next_prediction())) return Fail(why, "next roll-out not finite");
-  }
   if (next) {
-    next->resize(m.next_prediction().size());
-    for (std::size_t k = 0; k < next->size(); ++k) (*next)[k] = FromMsg(m.next_prediction()[k]);
+    // The next begin: checked apart, a bad one costs the world a begin, not the command.
+    next->prediction.clear();
+    std::string bad;
+    const bool none = m.next_prediction().empty() && m.next_state().empty();
+    if (!none) {
+      if (static_cast<int>(m.next_prediction().size()) != next_points) {
+        bad = Str(static_cast<long long>(m.next_prediction().size())) +
+              " positions of the next roll-out, expected " + Str(next_points);
+      } else if (!AllFinite(m.next_prediction())) {
+        bad = "next roll-out not finite";
+      } else if (m.next_state().size() != 1 || m.next_state()[0].drone() != m.drone() ||
+                 !Finite(m.next_state()[0].p_world()) || !Finite(m.next_state()[0].v_world())) {
+        bad = "next state missing, not the drone's or not finite";
+      }
+    }
+    if (!none && bad.empty()) {
+      next->prediction.resize(m.next_prediction().size());
+      for (std::size_t k = 0; k < next->prediction.size(); ++k) next->prediction[k] = FromMsg(m.next_prediction()[k]);
+      next->state = FromMsg(m.next_state()[0]);
+    }
+    if (next_why) *next_why = bad;
   }
   c->answered = true;
   c->a_world.resize(m.a_world().size());
@@ -461,7 +476,10 @@ int AppendLists(std::span<const int> drones, const std::vector<std::vector<Oppon
           const auto h = held->of.find(o.id);
           if (h != held->of.end()) has = &h->second;
         }
-        if (!has || *has != *o.p_world) {
+        // Held means the same bits (-0.0 is not 0.0 here, and a NaN is held as itself).
+        const bool same = has && has->size() == o.p_world->size() &&
+                          std::memcmp(has->data(), o.p_world->data(), has->size() * sizeof(Vec3)) == 0;
+        if (!same) {
           pr.p_world().reserve(o.p_world->size());
           for (const Vec3& v : *o.p_world) pr.p_world().push_back(ToMsg(v));
           now_held.emplace_back(o.id, o.p_world);

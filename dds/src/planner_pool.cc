@@ -1,5 +1,6 @@
 #include "dronegame/dds/planner_pool.h"
 
+#include <bit>
 #include <cstdio>
 
 
@@ -24,19 +25,19 @@ bool TakeOrStop(Reader<T, P>& reader, Received<T>* out, Clock::time_point deadli
 }
 }  // namespace
 
-bool BegunAtStop(const Dynamics& plant, double step_s, int period_steps, int points, int first,
-                 int end, std::span<const DroneState> began, std::span<const Commitment> commitments,
-                 const std::vector<bool>& played, std::span<const DroneState> states,
-                 const std::vector<bool>& plays) {
+bool BegunAtStop(int first, int end, std::span<const NextBegin> next, int prediction_points,
+                 std::span<const DroneState> states, const std::vector<bool>& plays) {
   for (int i = first; i < end; ++i) {
-    // What the planner does (planner_main.cc, Stop).
-    const Commitment& c = commitments[i];
-    const bool begun = played[i] && Unusable(c, period_steps, points).empty();
+    const bool begun = static_cast<int>(next[i].prediction.size()) == prediction_points;
     if (begun != plays[i]) return false;
     if (!begun) continue;
-    DroneState x = began[i];
-    for (int k = 0; k < period_steps; ++k) x = plant.Step(x, c.a_world[k], step_s);
-    if (!(x.p_world == states[i].p_world && x.v_world == states[i].v_world)) return false;
+    const DroneState& x = next[i].state;
+    for (int k = 0; k < 3; ++k) {
+      if (std::bit_cast<std::uint64_t>(x.p_world[k]) != std::bit_cast<std::uint64_t>(states[i].p_world[k]) ||
+          std::bit_cast<std::uint64_t>(x.v_world[k]) != std::bit_cast<std::uint64_t>(states[i].v_world[k])) {
+        return false;
+      }
+    }
   }
   return true;
 }
@@ -72,7 +73,6 @@ DdsPlannerPool::DdsPlannerPool(Node& node, const Layout& layout, int points, int
   chained_.assign(layout_.processes(), false);
   held_.resize(layout_.processes());
   next_.resize(n_);
-  began_.resize(n_);
   reports_.resize(n_);
   commitments_.resize(n_);
   predictions_.resize(n_);
@@ -179,23 +179,14 @@ void DdsPlannerPool::CollectTrajectories(std::vector<char> expect) {
   }
 }
 
-void DdsPlannerPool::ChainBegins(std::shared_ptr<const Dynamics> plant, double step_s, int steps) {
-  plant_ = std::move(plant);
-  step_s_ = step_s;
-  steps_ = steps;
-}
+void DdsPlannerPool::ChainBegins(int steps) { chain_steps_ = steps; }
 
 bool DdsPlannerPool::BegunByPlanners(std::span<const DroneState> states,
                                      const std::vector<bool>& plays) const {
   for (int p = 0; p < layout_.processes(); ++p) {
     if (gone_[p]) continue;
-    if (!chained_[p] || !BegunAtStop(*plant_, step_s_, period_steps_, points_, layout_.first(p),
-                                     layout_.end(p), began_, commitments_, plays_, states, plays)) {
+    if (!chained_[p] || !BegunAtStop(layout_.first(p), layout_.end(p), next_, prediction_points_, states, plays)) {
       return false;
-    }
-    // And each such drone's command brought the roll-out it began with.
-    for (int i = layout_.first(p); i < layout_.end(p); ++i) {
-      if (plays[i] && static_cast<int>(next_[i].size()) != prediction_points_) return false;
     }
   }
   return true;
@@ -203,13 +194,12 @@ bool DdsPlannerPool::BegunByPlanners(std::span<const DroneState> states,
 
 void DdsPlannerPool::Begin(int step, std::span<const DroneState> states,
                            const std::vector<bool>& plays) {
-  const bool chained = plant_ && BegunByPlanners(states, plays);
+  const bool chained = chain_steps_ > 0 && BegunByPlanners(states, plays);
   step_ = step;
   round_ = 0;
   for (int i = 0; i < n_; ++i) {
     plays_[i] = plays[i] && !gone_[layout_.process_of(i)];
     commitments_[i].answered = false;
-    began_[i] = states[i];
   }
   for (int p = 0; p < layout_.processes(); ++p) chained_[p] = false;
   if (chained) {
@@ -217,13 +207,13 @@ void DdsPlannerPool::Begin(int step, std::span<const DroneState> states,
     for (int i = 0; i < n_; ++i) {
       reports_[i] = RoundReport{};
       reports_[i].answered = plays_[i];
-      if (plays_[i]) predictions_[i].swap(next_[i]);
-      next_[i].clear();
+      if (plays_[i]) predictions_[i].swap(next_[i].prediction);
+      next_[i].prediction.clear();
     }
     return;
   }
   // A begin to each process (one that began by itself begins again, from these states).
-  for (int i = 0; i < n_; ++i) next_[i].clear();
+  for (int i = 0; i < n_; ++i) next_[i].prediction.clear();
   for (int p = 0; p < layout_.processes(); ++p) {
     if (gone_[p]) continue;
     msg::Negotiation m = Message(msg::ACTION_BEGIN);
@@ -276,7 +266,7 @@ void DdsPlannerPool::Stop(const StopRequest& request) {
     if (gone_[p]) continue;
     msg::Negotiation m = Message(msg::ACTION_STOP);
     m.joint_failed(request.joint_failed);
-    chained_[p] = plant_ && step_ + 1 < steps_;
+    chained_[p] = step_ + 1 < chain_steps_;
     m.begin_next(chained_[p]);
     mine.clear();
     for (int i = layout_.first(p); i < layout_.end(p); ++i) {
@@ -290,7 +280,8 @@ void DdsPlannerPool::Stop(const StopRequest& request) {
   for (int i = 0; i < n_; ++i) missing += plays_[i];
   const auto deadline = After(timeout_s_);
   Commitment c;
-  std::vector<Vec3> next;
+  NextBegin next;
+  std::string next_why;
   while (missing > 0) {
     Received<msg::Command> in;
     if (!TakeOrStop(command_in_, &in, deadline)) {
@@ -303,7 +294,7 @@ void DdsPlannerPool::Stop(const StopRequest& request) {
     }
     const msg::Command& m = in.data;
     std::string why;
-    if (!FromCommand(m, n_, period_steps_, points_, false, &c, &why, prediction_points_, &next)) {
+    if (!FromCommand(m, n_, period_steps_, points_, false, &c, &why, prediction_points_, &next, &next_why)) {
       gate_->Drop(kCommandTopic, members_->Describe(in.sender), why);
       continue;
     }
@@ -318,7 +309,9 @@ void DdsPlannerPool::Stop(const StopRequest& request) {
     if (!plays_[i] || commitments_[i].answered || m.seq() != static_cast<unsigned long long>(step_)) continue;
     commitments_[i] = std::move(c);
     c = Commitment{};
-    next_[i].swap(next);
+    std::swap(next_[i], next);
+    // A malformed next begin costs a begin from the world (Begin), not the command.
+    if (!next_why.empty()) gate_->Drop(kCommandTopic, members_->Describe(in.sender), "drone " + std::to_string(i) + "'s next begin: " + next_why);
     --missing;
   }
 }

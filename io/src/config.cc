@@ -812,7 +812,7 @@ std::string ReadTextFile(const std::string& path, const char* what) {
   }
   std::ifstream in(path, std::ios::binary);
   if (!in) throw InputError(path + ": cannot open the " + what);  // "cannot open the config file"
-  // In pieces: a buffer of the whole 64 MB, zeroed, cost every process of a run 20 ms at start.
+  // In pieces: a buffer of the whole 64 MB, zeroed, cost every process of a run ~30 ms at start.
   constexpr std::size_t kMax = (64u << 20) + 1;
   std::string text;
   char piece[1 << 16];

@@ -104,6 +104,10 @@ int SubstepsPerPeriod(const ControlOptions& control, const GameParams& game);
 /// integrates (the double integrator, exact for piecewise-constant accelerations) and the model
 /// the planners predict with (game.prediction). The one place that names a concrete model.
 std::shared_ptr<const Dynamics> MakePlant();
+/// The state a plant reaches from x over a control period flown with these accelerations, one per
+/// grid step of h (what the control loop does with a commitment; a planner that begins the next
+/// period itself does the same, dds/planner_pool.h).
+DroneState FlyPeriod(const Dynamics& plant, DroneState x, std::span<const Vec3> accels, double h);
 std::shared_ptr<const Dynamics> MakePredictionModel(const GameParams& game);
 
 /// The setup of a run's planners (prediction model: MakePredictionModel). Throws InputError when the

@@ -44,18 +44,26 @@ bool FromTrajectory(const msg::Trajectory& m, int drones, int points, RoundRepor
                     std::vector<Vec3>* p_world, std::string* why);
 
 /// planner -> world: a drone's commitment of one period.
+/// With next_prediction (not empty), also the state the next period begins from, next_state.
 msg::Command ToCommand(int drone, std::uint64_t seq, double stamp_s, const Commitment& c,
                        double relay_age_s, std::uint64_t rounds_received,
-                       std::span<const Vec3> next_prediction = {});
+                       std::span<const Vec3> next_prediction = {}, const DroneState& next_state = {});
+
+/// The next period as a planner began it at the stop (a command's next_prediction, next_state).
+struct NextBegin {
+  std::vector<Vec3> prediction;  ///< empty: the planner did not begin the drone
+  DroneState state;
+};
 /// Checks the drone id, the sizes (period_steps accelerations, points positions), that the
 /// solve time is finite and >= 0, the relay age finite, and the Nash gap is NaN (not asked), +inf or
 /// >= 0. With require_finite, also that the plan is finite; without (the world), a plan that is
 /// not finite is passed on, so that the control loop decides about it as in-process (its drone
 /// is lost, planner.h Negotiation).
-/// With `next`, the next period's roll-out too: none, or next_points finite positions.
+/// With `next`, the next period's begin too: none, or next_points finite positions and one finite
+/// state. A malformed one does not refuse the command: *next is then empty and *next_why says why.
 bool FromCommand(const msg::Command& m, int drones, int period_steps, int points,
                  bool require_finite, Commitment* c, std::string* why, int next_points = 0,
-                 std::vector<Vec3>* next = nullptr);
+                 NextBegin* next = nullptr, std::string* next_why = nullptr);
 
 /// The world's delivery counters a frame carries.
 struct WorldCounters {

@@ -30,15 +30,12 @@ class SampleGate {
   std::set<std::string> logged_;
 };
 
-/// Whether the planners of drones [first, end) began this period themselves at the last stop
-/// with what the world has now (DdsPlannerPool::ChainBegins): a drone that played then and
-/// committed a plan the plant flies (Unusable) began from its last state `began` driven through
-/// `plant` by its period_steps accelerations, every other one did not begin; that must be
-/// exactly `states` and `plays` (bit for bit: the same code computed both).
-bool BegunAtStop(const Dynamics& plant, double step_s, int period_steps, int points, int first,
-                 int end, std::span<const DroneState> began, std::span<const Commitment> commitments,
-                 const std::vector<bool>& played, std::span<const DroneState> states,
-                 const std::vector<bool>& plays);
+/// Whether the planners of drones [first, end) began this period themselves at the last stop as
+/// the world would have them begin it (DdsPlannerPool::ChainBegins): a drone begun (its command
+/// brought a roll-out of prediction_points positions) if and only if it plays now, and each from
+/// exactly the world's state (bit for bit; the planner computed it with its own plant).
+bool BegunAtStop(int first, int end, std::span<const NextBegin> next, int prediction_points,
+                 std::span<const DroneState> states, const std::vector<bool>& plays);
 
 class DdsPlannerPool final : public PlannerPool {
  public:
@@ -49,13 +46,13 @@ class DdsPlannerPool final : public PlannerPool {
   DdsPlannerPool(Node& node, const Layout& layout, int points, int prediction_points,
                  int period_steps, double period_s, double timeout_s, const RunMembers* members,
                  SampleGate* gate);
-  /// From now on each stop asks the planners to begin the next period themselves, from the
-  /// state their commands lead to through `plant` (grid steps of step_s), unless it is the last
-  /// of `steps` periods, and to send the roll-out each drone begins with in its command.
-  /// Begin() then sends no begin where the world's states are those (exactly), the same drones
-  /// fly and every such command brought its roll-out, and otherwise sends every process a begin.
-  /// For a run without the fault model (whose observed states are not the true ones).
-  void ChainBegins(std::shared_ptr<const Dynamics> plant, double step_s, int steps);
+  /// From now on each stop but the last of `steps` periods asks the planners to begin the next
+  /// period themselves, from the state their commands lead to, and to send that state and the
+  /// roll-out each drone begins with in its command. Begin() then sends no begin where those are
+  /// the world's states (exactly) and the same drones fly (BegunAtStop), and otherwise sends
+  /// every process a begin. For a run without the fault model (whose observed states are not
+  /// the true ones).
+  void ChainBegins(int steps);
   void Begin(int step, std::span<const DroneState> states, const std::vector<bool>& plays) override;
   void Play(std::span<const int> members, const std::vector<std::vector<OpponentView>>& neighbours,
             const RoundRequest& request) override;
@@ -110,13 +107,10 @@ class DdsPlannerPool final : public PlannerPool {
   std::vector<std::vector<Vec3>> predictions_;
   std::vector<PoolLoss> losses_;
   WorldCounters counters_;
-  std::shared_ptr<const Dynamics> plant_;  // null: the planners never begin by themselves
-  double step_s_ = 0.0;
-  int steps_ = 0;
+  int chain_steps_ = 0;                // ChainBegins; 0: the planners never begin by themselves
   std::vector<bool> chained_;          // per process: the last stop asked it to begin the next period
-  std::vector<DroneState> began_;      // per drone: the state of this period's begin
   std::vector<HeldPredictions> held_;  // per process: the predictions it holds (convert.h)
-  std::vector<std::vector<Vec3>> next_;  // per drone: the roll-out its last command began with
+  std::vector<NextBegin> next_;        // per drone: the begin its last command brought
 };
 
 }  // namespace dronegame::dds

@@ -30,9 +30,13 @@
         <!-- Keyed by drone: one instance per drone (the default limit is 10 instances). -->
         <resourceLimitsQos><max_samples>2000000</max_samples><max_instances>100000</max_instances><max_samples_per_instance>16</max_samples_per_instance><allocated_samples>64</allocated_samples></resourceLimitsQos>
       </topic>
-      <!-- Heartbeats every 50 ms: a lost fragment is repaired, and an end-of-run flush
-           (wait_for_acknowledgments) returns, without waiting the default 3 s. -->
-      <times><heartbeatPeriod><sec>0</sec><nanosec>50000000</nanosec></heartbeatPeriod></times>
+      <!-- Heartbeats every 100 ms: what a reader misses is repaired within that (it NACKs only
+           on a heartbeat), without waiting the default 3 s. A writer heartbeats while it keeps
+           samples (10 s, above), i.e. always: every 50 ms made a quarter of the main job's UDP
+           datagrams; 100 ms: 460-470 k against 550-620 k, 38-45 against 44-45 CPU s; 250 ms
+           cut more but made tests/netns_loss_test.sh (20% loss) 120 s against 41 s
+           (docs/performance.md). -->
+      <times><heartbeatPeriod><sec>0</sec><nanosec>100000000</nanosec></heartbeatPeriod></times>
       <historyMemoryPolicy>PREALLOCATED_WITH_REALLOC</historyMemoryPolicy>
     </data_writer>
     <data_reader profile_name="dronegame.control.reader">

@@ -12,6 +12,7 @@
 
 #include "dronegame/core/control_loop.h"
 #include "dronegame/core/error.h"
+#include "dronegame/core/parallel.h"
 #include "dronegame/core/scenario.h"
 #include "dronegame/dds/members.h"
 #include "dronegame/dds/planner_pool.h"
@@ -182,12 +183,22 @@ class PlannerProcess {
   }
 
   void Iterate() {
+    members_of_round_.clear();
     for (const auto& [i, opponents] : m_.lists) {
       if (!host_.active(i)) {
         gate_.Drop(NegotiationTopic(process_), "the world", "neighbours of drone " + std::to_string(i) + ", which does not fly");
         continue;
       }
-      Publish(i, m_.round + 1, host_.Play(i, opponents, m_.request));
+      members_of_round_.push_back({i, &opponents});
+    }
+    // The drones of a round on the process's threads (each its own planner, as in-process),
+    // their answers in list order.
+    reports_.resize(members_of_round_.size());
+    parallel_.Run(static_cast<int>(members_of_round_.size()), [&](int q) {
+      reports_[q] = host_.Play(members_of_round_[q].first, *members_of_round_[q].second, m_.request);
+    });
+    for (std::size_t q = 0; q < members_of_round_.size(); ++q) {
+      Publish(members_of_round_[q].first, m_.round + 1, reports_[q]);
     }
   }
 
@@ -202,25 +213,35 @@ class PlannerProcess {
     // Each drone's Nash gap against the predictions and lists the stop carries.
     std::vector<const std::vector<OpponentView>*> gap(host_.end() - host_.first(), nullptr);
     for (const auto& [i, opponents] : m_.lists) gap[i - host_.first()] = &opponents;
+    active_.clear();
     for (int i = host_.first(); i < host_.end(); ++i) {
-      if (!host_.active(i)) continue;
+      if (host_.active(i)) active_.push_back(i);
+    }
+    commits_.resize(active_.size());
+    begun_.assign(active_.size(), 0);
+    parallel_.Run(static_cast<int>(active_.size()), [&](int q) {
+      const int i = active_[q];
       const std::vector<OpponentView>* g = gap[i - host_.first()];
       const std::span<const OpponentView> lists = g ? std::span<const OpponentView>(*g) : std::span<const OpponentView>();
-      const Commitment c = host_.Commit(i, m_.joint_failed, sub_, g ? &lists : nullptr);
+      commits_[q] = host_.Commit(i, m_.joint_failed, sub_, g ? &lists : nullptr);
       // With begin_next the next period begins here, from the state this command leads to
-      // (the world's plant, control_loop.h), without a begin from the world; its roll-out goes
-      // with the command. A drone whose plan cannot be flown is lost to the world (planner.h
-      // Negotiation), so it does not begin.
-      std::span<const Vec3> next;
-      DroneState& x = x0_[i - host_.first()];
-      if (m_.begin_next && Unusable(c, sub_, config_.game.steps() + 1).empty()) {
-        x = FlyPeriod(*plant_, x, c.a_world, config_.game.step_s);
+      // (FlyPeriod, what the world does), without a begin from the world; that state and its
+      // roll-out go with the command. A drone whose plan cannot be flown is lost to the world
+      // (planner.h Negotiation), so it does not begin.
+      if (m_.begin_next && Unusable(commits_[q], sub_, config_.game.steps() + 1).empty()) {
+        DroneState& x = x0_[i - host_.first()];
+        x = FlyPeriod(*plant_, x, commits_[q].a_world, config_.game.step_s);
         host_.Begin(i, x);
-        next = host_.planner(i).prediction();
+        begun_[q] = 1;
       }
+    });
+    for (std::size_t q = 0; q < active_.size(); ++q) {
+      const int i = active_[q];
+      const Commitment& c = commits_[q];
+      const std::span<const Vec3> next = begun_[q] ? host_.planner(i).prediction() : std::span<const Vec3>();
       msg::Command cmd = ToCommand(i, m_.seq, m_.stamp_s, c,
                                    received_ ? relay_age_sum_ / static_cast<double>(received_) : 0.0, received_,
-                                   next, x);
+                                   next, x0_[i - host_.first()]);
       command_out_.Write(cmd);
       // The plan feed: the committed plan.
       msg::Trajectory t = ToTrajectory(i, m_.seq, m_.round, RoundReport{}, c.p_world);
@@ -245,6 +266,13 @@ class PlannerProcess {
   std::shared_ptr<const Dynamics> plant_ = MakePlant();
   std::vector<DroneState> x0_;        // each hosted drone's state at the period's start
   HeldPredictions held_;              // the predictions the world sent this step (convert.h)
+  // The hosted drones' work of a round or stop on solver.threads threads (one drone: none).
+  ParallelFor parallel_{std::min(config_.solver.threads, host_.end() - host_.first())};
+  std::vector<std::pair<int, const std::vector<OpponentView>*>> members_of_round_;
+  std::vector<RoundReport> reports_;
+  std::vector<int> active_;
+  std::vector<Commitment> commits_;
+  std::vector<char> begun_;
   Node node_;
   NegotiationReader negotiation_in_;
   TrajectoryWriter traj_out_;

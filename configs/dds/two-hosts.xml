@@ -38,7 +38,7 @@
           </initialPeersList>
           <discovery_config>
             <leaseDuration><sec>10</sec></leaseDuration>
-            <leaseAnnouncement><sec>1</sec></leaseAnnouncement>
+            <leaseAnnouncement><sec>3</sec></leaseAnnouncement>
           </discovery_config>
         </builtin>
       </rtps>

@@ -51,8 +51,8 @@
             <!-- A crashed process is forgotten after 10 s; the world's own planner timeout
                  (swarm.planner_timeout_s) is what declares a planner lost. Announced every
                  3 s (three per lease): every 1 s, 100 planners' announcements kept the world's
-                 discovery port behind at startup (3.8-4.2 s against 3.2-3.7 s to all matched,
-                 docs/performance.md). -->
+                 discovery port behind at startup (3.8-4.2 s against 3.2-3.7 s to all matched;
+                 no gain with a foreign reader on the domain; docs/performance.md). -->
             <leaseDuration><sec>10</sec></leaseDuration>
             <leaseAnnouncement><sec>3</sec></leaseAnnouncement>
             <initialAnnouncements>

@@ -5,7 +5,9 @@
 // (dds/convert.h), answers them and publishes the commands.
 
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <string>
 #include <thread>
 #include <vector>
@@ -49,6 +51,7 @@ class PlannerProcess {
     // The world may wait planner_timeout_s for another planner before it answers us.
     world_timeout_s_ = std::max(30.0, 3.0 * config.swarm.planner_timeout_s);
     x0_.resize(host_.end() - host_.first());
+    if (const char* at = std::getenv("DRONEGAME_TEST_SKEW_BEGIN_AT_STEP")) skew_begin_at_ = std::atoll(at);
   }
 
   int Run() {
@@ -231,6 +234,9 @@ class PlannerProcess {
       if (m_.begin_next && Unusable(commits_[q], sub_, config_.game.steps() + 1).empty()) {
         DroneState& x = x0_[i - host_.first()];
         x = FlyPeriod(*plant_, x, commits_[q].a_world, config_.game.step_s);
+        // Tests only: begin as a planner whose plant rounds otherwise would (one ulp off), so
+        // that the world's check fails and it sends a begin (tests/dist_equivalence_test.sh).
+        if (skew_begin_at_ == static_cast<long long>(m_.seq)) x.v_world.x() = std::nextafter(x.v_world.x(), 1e300);
         host_.Begin(i, x);
         begun_[q] = 1;
       }
@@ -266,6 +272,7 @@ class PlannerProcess {
   std::shared_ptr<const Dynamics> plant_ = MakePlant();
   std::vector<DroneState> x0_;        // each hosted drone's state at the period's start
   HeldPredictions held_;              // the predictions the world sent this step (convert.h)
+  long long skew_begin_at_ = -1;      // tests only: DRONEGAME_TEST_SKEW_BEGIN_AT_STEP
   // The hosted drones' work of a round or stop on solver.threads threads (one drone: none).
   ParallelFor parallel_{std::min(config_.solver.threads, host_.end() - host_.first())};
   std::vector<std::pair<int, const std::vector<OpponentView>*>> members_of_round_;

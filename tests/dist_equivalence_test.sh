@@ -33,6 +33,17 @@ check headon10 "$src/configs/headon.yaml" --set scenario.drones=10 --set sim.dur
 # several agents per planner process (4 processes of 3, 3, 3, 1): still each its own agent
 check headon10x3 "$src/configs/headon.yaml" --set scenario.drones=10 --set sim.duration_s=6 \
   --set swarm.drones_per_process=3
+# Each planner process begins the next period at the stop, and the world sends no begin when the
+# states it began from are exactly the world's (dds/planner_pool.h BegunAtStop). One that begins
+# one ulp off at step 20 (a test knob of the planner) gets a begin for step 21, to every process
+# (4 more negotiations, 10 more trajectories), and the files are the same.
+DRONEGAME_TEST_SKEW_BEGIN_AT_STEP=20 check rebegin10x3 "$src/configs/headon.yaml" --set scenario.drones=10 \
+  --set sim.duration_s=6 --set swarm.drones_per_process=3
+awk -F, 'NR == FNR { neg[$1] = $5; traj[$1] = $3; next }
+         FNR > 1 { want_neg = neg[$1] + ($1 == 21 ? 4 : 0); want_traj = traj[$1] + ($1 == 21 ? 10 : 0)
+                   if ($5 != want_neg || $3 != want_traj) { print "FAIL: step " $1 ": " $5 " negotiations, " $3 " trajectories; want " want_neg ", " want_traj; bad = 1 } }
+         END { exit bad }' "$tmp/headon10x3.dist/dds.csv" "$tmp/rebegin10x3.dist/dds.csv"
+echo "ok: a planner that began off the world's state got a begin, same files"
 # The planner seam: a second algorithm (the toy constant_velocity, core/planners/) runs through the
 # same control loop in-process and over DDS with nothing else changed.
 check toy10x3 "$src/configs/headon.yaml" --set scenario.drones=10 --set sim.duration_s=6 \

@@ -2,7 +2,8 @@
 // agent of the algorithm planner.algorithm selects (core/planner.h), driven by the world's
 // negotiation rounds (docs/distributed.md). A thin shell: core's PlannerHost does what each
 // message asks, exactly as the in-process pool does; this file checks the messages
-// (dds/convert.h), answers them and publishes the commands.
+// (dds/convert.h), answers them and publishes the commands, and begins the next period at a
+// stop that asks for it (begin_next, dds/planner_pool.h ChainBegins).
 
 #include <algorithm>
 #include <cmath>

@@ -1,7 +1,8 @@
 #pragma once
 // The planners of a distributed run as the world's control loop sees them (core/planner.h
 // PlannerPool): each call becomes one negotiation message per planner process (on its own topic)
-// and waits, up to swarm.planner_timeout_s of wall time, for its drones' answers. A process that
+// and waits, up to swarm.planner_timeout_s of wall time, for its drones' answers; a begin the
+// planners made themselves at the last stop needs no message (ChainBegins). A process that
 // misses the deadline is lost with all its drones: nothing is sent to it any more. Every sample
 // taken is checked (convert.h) and a bad one dropped, counted and logged with its sender.
 

@@ -34,6 +34,20 @@ msg::Vec3 ToMsg(const Vec3& v) {
 
 Vec3 FromMsg(const msg::Vec3& m) { return Vec3(m.x(), m.y(), m.z()); }
 
+namespace {
+/// Points as a message sequence, and back (out is resized to the message's length).
+std::vector<msg::Vec3> ToMsgs(std::span<const Vec3> points) {
+  std::vector<msg::Vec3> m;
+  m.reserve(points.size());
+  for (const Vec3& p : points) m.push_back(ToMsg(p));
+  return m;
+}
+void FromMsgs(const std::vector<msg::Vec3>& m, std::vector<Vec3>* out) {
+  out->resize(m.size());
+  for (std::size_t k = 0; k < m.size(); ++k) (*out)[k] = FromMsg(m[k]);
+}
+}  // namespace
+
 msg::DroneState ToMsg(int drone, const DroneState& s) {
   msg::DroneState m;
   m.drone(drone);
@@ -204,8 +218,7 @@ msg::Trajectory ToTrajectory(int drone, std::uint64_t seq, unsigned round, const
   t.iterations(static_cast<unsigned>(r.iterations));
   t.termination(ToMsg(r.termination));
   t.clipped(r.clipped);
-  t.p_world().reserve(p_world.size());
-  for (const Vec3& v : p_world) t.p_world().push_back(ToMsg(v));
+  t.p_world(ToMsgs(p_world));
   return t;
 }
 
@@ -225,8 +238,7 @@ bool FromTrajectory(const msg::Trajectory& m, int drones, int points, RoundRepor
   r->iterations = static_cast<int>(m.iterations());
   r->termination = t;
   r->clipped = m.clipped();
-  p_world->resize(m.p_world().size());
-  for (std::size_t k = 0; k < p_world->size(); ++k) (*p_world)[k] = FromMsg(m.p_world()[k]);
+  FromMsgs(m.p_world(), p_world);
   return true;
 }
 
@@ -237,17 +249,14 @@ msg::Command ToCommand(int drone, std::uint64_t seq, double stamp_s, const Commi
   m.drone(drone);
   m.seq(seq);
   m.stamp_s(stamp_s);
-  m.a_world().reserve(c.a_world.size());
-  for (const Vec3& a : c.a_world) m.a_world().push_back(ToMsg(a));
-  m.p_world().reserve(c.p_world.size());
-  for (const Vec3& p : c.p_world) m.p_world().push_back(ToMsg(p));
+  m.a_world(ToMsgs(c.a_world));
+  m.p_world(ToMsgs(c.p_world));
   m.fallback(c.fallback);
   m.solve_s(c.solve_s);
   m.nash_gap(c.nash_gap);
   m.relay_age_s(relay_age_s);
   m.rounds_received(rounds_received);
-  m.next_prediction().reserve(next_prediction.size());
-  for (const Vec3& p : next_prediction) m.next_prediction().push_back(ToMsg(p));
+  m.next_prediction(ToMsgs(next_prediction));
   if (!next_prediction.empty()) m.next_state().push_back(ToMsg(drone, next_state));
   return m;
 }
@@ -288,17 +297,14 @@ bool FromCommand(const msg::Command& m, int drones, int period_steps, int points
       }
     }
     if (!none && bad.empty()) {
-      next->prediction.resize(m.next_prediction().size());
-      for (std::size_t k = 0; k < next->prediction.size(); ++k) next->prediction[k] = FromMsg(m.next_prediction()[k]);
+      FromMsgs(m.next_prediction(), &next->prediction);
       next->state = FromMsg(m.next_state()[0]);
     }
     if (next_why) *next_why = bad;
   }
   c->answered = true;
-  c->a_world.resize(m.a_world().size());
-  for (std::size_t k = 0; k < c->a_world.size(); ++k) c->a_world[k] = FromMsg(m.a_world()[k]);
-  c->p_world.resize(m.p_world().size());
-  for (std::size_t k = 0; k < c->p_world.size(); ++k) c->p_world[k] = FromMsg(m.p_world()[k]);
+  FromMsgs(m.a_world(), &c->a_world);
+  FromMsgs(m.p_world(), &c->p_world);
   c->fallback = m.fallback();
   c->solve_s = m.solve_s();
   c->nash_gap = m.nash_gap();
@@ -341,8 +347,7 @@ msg::Frame ToFrame(const StepView& v, bool comm_active, const WorldCounters& cou
       if (!v.plans[i]) continue;
       msg::Prediction p;
       p.drone(i);
-      p.p_world().reserve(v.plans[i]->size());
-      for (const Vec3& x : *v.plans[i]) p.p_world().push_back(ToMsg(x));
+      p.p_world(ToMsgs(*v.plans[i]));
       f.plans().push_back(std::move(p));
     }
   }
@@ -388,7 +393,7 @@ bool FromFrame(const msg::Frame& m, int drones, int points, FrameData* out, std:
   out->accel.clear();
   if (!m.final_frame()) {
     if (!AllFinite(m.a_world())) return Fail(why, "accelerations not finite");
-    for (const msg::Vec3& a : m.a_world()) out->accel.push_back(FromMsg(a));
+    FromMsgs(m.a_world(), &out->accel);
     if (!FromMsg(m.solve(), &out->solve, why)) return false;
   }
   if (!m.final_frame() && static_cast<int>(m.solve_s().size()) != drones) {
@@ -407,7 +412,7 @@ bool FromFrame(const msg::Frame& m, int drones, int points, FrameData* out, std:
       return Fail(why, Str(static_cast<long long>(p.p_world().size())) + " plan positions, expected " + Str(points));
     }
     if (!AllFinite(p.p_world())) return Fail(why, "plan of drone " + Str(p.drone()) + " not finite");
-    for (const msg::Vec3& x : p.p_world()) plan.push_back(FromMsg(x));
+    FromMsgs(p.p_world(), &plan);
   }
   out->lost.clear();
   for (const msg::LostEvent& e : m.lost()) {
@@ -480,8 +485,7 @@ int AppendLists(std::span<const int> drones, const std::vector<std::vector<Oppon
         const bool same = has && has->size() == o.p_world->size() &&
                           std::memcmp(has->data(), o.p_world->data(), has->size() * sizeof(Vec3)) == 0;
         if (!same) {
-          pr.p_world().reserve(o.p_world->size());
-          for (const Vec3& v : *o.p_world) pr.p_world().push_back(ToMsg(v));
+          pr.p_world(ToMsgs(*o.p_world));
           now_held.emplace_back(o.id, o.p_world);
           ++sent;
         }
@@ -540,9 +544,7 @@ bool FromNegotiation(const msg::Negotiation& m, int drones, int first, int end, 
                            " points, expected " + Str(points));
     }
     if (!may_diverge && !AllFinite(pr.p_world())) return Fail(why, "prediction of drone " + Str(pr.drone()) + " not finite");
-    std::vector<Vec3>& p = out->predictions[q];
-    p.resize(pr.p_world().size());
-    for (std::size_t k = 0; k < p.size(); ++k) p[k] = FromMsg(pr.p_world()[k]);
+    FromMsgs(pr.p_world(), &out->predictions[q]);
   }
   seen.clear();
   out->lists.clear();

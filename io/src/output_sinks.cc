@@ -309,18 +309,16 @@ PlansCsv::~PlansCsv() = default;
 void PlansCsv::OnFinish(const RunMetrics&, const RunResult&) { csv_->Close(); }
 
 void PlansCsv::OnStep(const StepView& v, const RunMetrics&) {
-  const std::span<const std::vector<Vec3>* const> plans = v.plans;
-  const double t_s = v.t_s;
-  if (!IsPlanStep(plans_every_s_, period_s_, v.step) || plans.empty()) return;
-  for (std::size_t i = 0; i < plans.size(); ++i) {
-    if (!plans[i]) continue;
-    const std::vector<Vec3>& p = *plans[i];
+  if (!IsPlanStep(plans_every_s_, period_s_, v.step) || v.plans.empty()) return;
+  for (std::size_t i = 0; i < v.plans.size(); ++i) {
+    if (!v.plans[i]) continue;
+    const std::vector<Vec3>& p = *v.plans[i];
     for (std::size_t k = 0; k < p.size(); ++k) {
-      csv_->Num(t_s, 10);
+      csv_->Num(v.t_s, 10);
       csv_->Int(static_cast<long long>(i));
       csv_->Int(groups_[i]);
       csv_->Int(static_cast<long long>(k));
-      for (const double c : {t_s + static_cast<double>(k) * step_s_, p[k].x(), p[k].y(), p[k].z()}) {
+      for (const double c : {v.t_s + static_cast<double>(k) * step_s_, p[k].x(), p[k].y(), p[k].z()}) {
         csv_->Num(c, 10);
       }
       csv_->EndRow();
@@ -334,13 +332,11 @@ PlannersCsv::~PlannersCsv() = default;
 void PlannersCsv::OnFinish(const RunMetrics&, const RunResult&) { csv_->Close(); }
 
 void PlannersCsv::OnStep(const StepView& v, const RunMetrics&) {
-  const std::span<const double> solve_s = v.drone_solve_s;
-  const int step = v.step;
-  const double t_s = v.t_s;
-  if (solve_s.empty()) return;
+  if (v.drone_solve_s.empty()) return;
   if (!csv_->is_open()) csv_->Open(path_, "step,time_s,drone,solve_s");
-  for (std::size_t i = 0; i < solve_s.size(); ++i) {
-    if (!std::isnan(solve_s[i])) csv_->Row("%d,%.10g,%zu,%.6g", step, t_s, i, solve_s[i]);
+  for (std::size_t i = 0; i < v.drone_solve_s.size(); ++i) {
+    const double solve_s = v.drone_solve_s[i];
+    if (!std::isnan(solve_s)) csv_->Row("%d,%.10g,%zu,%.6g", v.step, v.t_s, i, solve_s);
   }
   csv_->Commit();
 }

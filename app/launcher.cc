@@ -241,10 +241,22 @@ void CheckSecurityMaterial(const std::string& dir, int domain, int planner_proce
     run({"openssl", "smime", "-verify", "-text", "-CAfile", ca, "-in", file, "-out", out}, file,
         "its signature does not check against " + ca);
   };
-  bool first = true;
-  for (const std::string& name : ParticipantNames(planner_processes)) {
+  const std::vector<std::string> names = ParticipantNames(planner_processes);
+  // The CA and the governance are the run's, the same files for every participant.
+  const dds::SecurityFiles run_files = dds::SecurityFilesOf(dir, names.front());
+  for (const std::string& file : {run_files.ca, run_files.governance}) {
+    if (!std::filesystem::is_regular_file(file)) throw InputError(key + file + ": no such file");
+  }
+  verify(run_files.ca, run_files.governance, signed_text.path());
+  // The domain from the signed text, not from the unsigned copy next to it.
+  const std::string granted = dds::GovernanceDomainOf(signed_text.path());
+  if (domain < 0 || granted != std::to_string(domain)) {
+    throw InputError(key + run_files.governance + " grants DDS domain '" + granted + "': set swarm.domain to it" +
+                     (domain < 0 ? "" : " (it is " + std::to_string(domain) + ")"));
+  }
+  for (const std::string& name : names) {
     const dds::SecurityFiles f = dds::SecurityFilesOf(dir, name);
-    for (const std::string& file : {f.ca, f.governance, f.certificate, f.private_key, f.permissions}) {
+    for (const std::string& file : {f.certificate, f.private_key, f.permissions}) {
       if (!std::filesystem::is_regular_file(file)) throw InputError(key + file + ": no such file");
     }
     const auto perms = std::filesystem::status(f.private_key).permissions();
@@ -252,16 +264,6 @@ void CheckSecurityMaterial(const std::string& dir, int domain, int planner_proce
     if ((perms & (P::group_all | P::others_all)) != P::none) {
       throw InputError(key + f.private_key + ": a private key others may read (chmod 600 it)");
     }
-    if (first) {
-      verify(f.ca, f.governance, signed_text.path());
-      // The domain from the signed text, not from the unsigned copy next to it.
-      const std::string granted = dds::GovernanceDomainOf(signed_text.path());
-      if (domain < 0 || granted != std::to_string(domain)) {
-        throw InputError(key + f.governance + " grants DDS domain '" + granted + "': set swarm.domain to it" +
-                         (domain < 0 ? "" : " (it is " + std::to_string(domain) + ")"));
-      }
-    }
-    first = false;
     run({"openssl", "verify", "-CAfile", f.ca, f.certificate}, f.certificate,
         "not a valid certificate of " + f.ca + " now");
     verify(f.ca, f.permissions, "/dev/null");

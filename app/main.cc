@@ -200,7 +200,7 @@ int Check(const Args& a) {
 /// Debian's /usr/bin/python3 and returns its exit code (2: bad input, reported by the helper).
 int RunHelper(const std::string& script, const std::vector<std::string>& args) {
   constexpr const char* kPython = "/usr/bin/python3";
-  const std::string path = dds::ExecutableDir() + "/../share/dronegame/" + script;
+  const std::string path = dds::ShareFile(script);
   if (::access(kPython, X_OK) != 0) {
     std::fprintf(stderr, "dronegame: error: %s not found; run scripts/install-deps.sh\n", kPython);
     return 3;

@@ -13,6 +13,7 @@
 # started before each distributed run (the run then takes a fixed free domain from 100 down).
 set -euo pipefail
 cd "$(dirname "$0")/.."
+. tests/dist_lib.sh  # free_domain, wait_peer_ready
 bin=${BIN:-build/bin/dronegame}
 out=${OUT:-runs/bench_distributed}
 rounds=${ROUNDS:-2}
@@ -33,13 +34,10 @@ for n in "${counts[@]}"; do
     --set solver.method="$method"
   $bin run configs/headon.yaml --inprocess --out "$out/inprocess_$n" --replace "$@" >/dev/null 2>&1
   if [ "$foreign" = 1 ]; then
-    domain=
-    for d in $(seq 100 -1 80); do
-      if flock -n "/tmp/dronegame-dds-domain-$d.lock" true 2>/dev/null; then domain=$d; break; fi
-    done
+    domain=$(free_domain 100 80)
     build/bin/cyclone_peer read --domain "$domain" --seconds 3600 > "$out/foreign_$n.log" 2>&1 &
     peer_pid=$!
-    for i in $(seq 1 100); do grep -q '^ready' "$out/foreign_$n.log" && break; sleep 0.1; done
+    wait_peer_ready "$out/foreign_$n.log" >&2
     set -- "$@" --set swarm.domain="$domain"
   fi
   t0=$(date +%s.%N)

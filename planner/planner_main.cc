@@ -130,13 +130,17 @@ class PlannerProcess {
     };
     // Matched with the members themselves (members.h), not with whoever reads the same topics.
     const std::vector<std::string> world{kWorldName}, monitor{kMonitorName};
+    int counts[4] = {0, 0, 0, 0};  // negotiation, trajectory, command, plan: 1 each when matched
     auto matched = [&] {
-      return members_.MatchedMembers(negotiation_in_.matched_participants(), world) == 1 &&
-             members_.MatchedMembers(traj_out_.matched_participants(), world) == 1 &&
-             members_.MatchedMembers(command_out_.matched_participants(), world) == 1 &&
-             members_.MatchedMembers(plan_out_.matched_participants(), monitor) == 1;
+      counts[0] = members_.MatchedMembers(negotiation_in_.matched_participants(), world);
+      counts[1] = members_.MatchedMembers(traj_out_.matched_participants(), world);
+      counts[2] = members_.MatchedMembers(command_out_.matched_participants(), world);
+      counts[3] = members_.MatchedMembers(plan_out_.matched_participants(), monitor);
+      return counts[0] == 1 && counts[1] == 1 && counts[2] == 1 && counts[3] == 1;
     };
-    while (!(learn() && matched())) {
+    for (;;) {
+      const bool known = learn();
+      if (matched() && known) break;  // both each time: the log below shows the counts
       if (StopRequested()) return false;
       if (Clock::now() > deadline) {
         std::fprintf(stderr, "%s: the world and the monitor were not matched within %.0f s\n",
@@ -146,10 +150,7 @@ class PlannerProcess {
       if (Clock::now() > next_log) {
         std::printf("%s: waiting for matches with members: negotiation %d/1, trajectory %d/1, command %d/1, "
                     "plan %d/1; world %s, monitor %s\n",
-                    name_.c_str(), members_.MatchedMembers(negotiation_in_.matched_participants(), world),
-                    members_.MatchedMembers(traj_out_.matched_participants(), world),
-                    members_.MatchedMembers(command_out_.matched_participants(), world),
-                    members_.MatchedMembers(plan_out_.matched_participants(), monitor),
+                    name_.c_str(), counts[0], counts[1], counts[2], counts[3],
                     members_.Knows(kWorldName) ? "known" : "not yet announced",
                     members_.Knows(kMonitorName) ? "known" : "not yet announced");
         std::fflush(stdout);

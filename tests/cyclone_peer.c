@@ -12,8 +12,9 @@
  *   cyclone_peer write --domain D --seconds S [--drones N]
  *       Publishes at ~20 Hz well-formed but bogus samples on the run's topics: a Command, a
  *       Trajectory and a plan of each drone 0..N-1, a Status claiming to be "world", a Negotiation to
- *       planner process 0. Its writers are RELIABLE (the Status one TRANSIENT_LOCAL too), which
- *       every reader profile of configs/dds/qos.xml accepts. Prints `written <n>` at the end.
+ *       planner process 0. Its writers are RELIABLE (the Status one TRANSIENT_LOCAL too): the
+ *       plan feed's and the status readers match them, the control topics' readers do not (they
+ *       want writers without positive acknowledgements). Prints `written <n>` at the end.
  *
  * Both print `ready` (flushed) once their entities exist. Exit codes: 0 done, 2 bad arguments,
  * 3 a DDS call or the --out file failed.

@@ -65,11 +65,9 @@ bash "$src/dds/security/make-run-keys.sh" "$tmp/keys" 3 "$domain" > /dev/null
 p7s=$tmp/keys/monitor/permissions.p7s
 line=$(grep -n "<subscribe>" "$p7s" | head -1 | cut -d: -f1)
 sed -i "${line}s/<subscribe>/<subscribe >/" "$p7s"
-set +e
+rc=0
 "$bin" run "$cfg" --out "$tmp/tampered" "${set_args[@]}" --set swarm.domain="$domain" --set swarm.security=on \
-  --set swarm.security_dir="$tmp/keys" > "$tmp/tampered.log" 2>&1
-rc=$?
-set -e
+  --set swarm.security_dir="$tmp/keys" > "$tmp/tampered.log" 2>&1 || rc=$?
 cat "$tmp/tampered.log"
 [ "$rc" -eq 2 ] || { echo "FAIL: tampered permissions: exit $rc, want 2"; exit 1; }
 grep -q "monitor/permissions.p7s: its signature does not check against" "$tmp/tampered.log" ||
@@ -77,11 +75,9 @@ grep -q "monitor/permissions.p7s: its signature does not check against" "$tmp/ta
 [ ! -e "$tmp/tampered/logs" ] || { echo "FAIL: a process started with tampered material"; exit 1; }
 # A process started by hand on it fails at once, saying which files to check.
 "$bin" check "$cfg" --set scenario.drones=6 --set swarm.drones_per_process=2 > "$tmp/cfg.yaml"
-set +e
+rc=0
 timeout 30 "$(dirname "$bin")/dronegame-monitor" --config "$tmp/cfg.yaml" --domain "$domain" \
-  --profile "$src/configs/dds/loopback.xml" --out "$tmp/byhand" --security "$tmp/keys" > "$tmp/byhand.log" 2>&1
-rc=$?
-set -e
+  --profile "$src/configs/dds/loopback.xml" --out "$tmp/byhand" --security "$tmp/keys" > "$tmp/byhand.log" 2>&1 || rc=$?
 cat "$tmp/byhand.log"
 [ "$rc" -eq 3 ] || { echo "FAIL: the monitor on tampered material exited $rc, want 3"; exit 1; }
 grep -q "with DDS Security: .* is missing or refused (check: openssl smime -verify" "$tmp/byhand.log" ||

@@ -73,6 +73,11 @@ void WorldShell::AwaitEnds(double seconds) {
   }
 }
 
+void WorldShell::NoteStrangers() {
+  pool_.NoteStrangers(&strangers_, node_);
+  strangers_.Note(frame_out_, members_, node_);
+}
+
 WorldCounters WorldShell::Counters() const {
   WorldCounters c = pool_.counters();
   c.samples_dropped = gate_.dropped();
@@ -101,8 +106,7 @@ std::string WorldShell::AwaitReadiness() {
     const int frame = members_.MatchedMembers(frame_out_.matched_participants(), {kMonitorName});
     const bool matched = pool_.Matched(&unmatched) && frame == 1;
     if (ready.size() == expected.size() && matched) {
-      pool_.NoteStrangers(&strangers_, node_);
-      strangers_.Note(frame_out_, members_, node_);
+      NoteStrangers();
       Log("world: all %d participants ready and matched", static_cast<int>(expected.size()));
       startup_s_ = Seconds(Clock::now() - started_).count();
       Status(true, false, "running");
@@ -162,9 +166,7 @@ void WorldShell::Progress() {
 }
 
 void WorldShell::End(bool complete) {
-  // Foreign endpoints that matched ours during the run (each logged once).
-  pool_.NoteStrangers(&strangers_, node_);
-  strangers_.Note(frame_out_, members_, node_);
+  NoteStrangers();  // those that matched ours during the run
   // The state the last period led to closes the monitor's last interval.
   msg::Frame f = ToFinalFrame(loop_->step(), loop_->time_s(), loop_->states(), loop_->medium().active(),
                               loop_->medium().stats(), Counters());

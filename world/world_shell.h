@@ -37,6 +37,8 @@ class WorldShell final : public StepObserver {
   /// Waits (up to `seconds`) until every planner process still in the run confirmed `end`.
   void AwaitEnds(double seconds);
   dds::WorldCounters Counters() const;
+  /// Logs the foreign endpoints matched with the world's (each once).
+  void NoteStrangers();
 
   const dds::Node& node_;
   const Config& config_;

@@ -22,7 +22,8 @@
 #   DRONEGAME_KEEP_CA_KEY=1          keep DIR/ca.key (default: deleted, nobody can mint identities later)
 #   DRONEGAME_RTPS_PROTECTION        rtps_protection_kind (default NONE: the payloads are encrypted, the
 #                          RTPS headers, heartbeats and acknowledgements not; ENCRYPT wraps them
-#                          all, discovery included, at ~1.5x the run time of an open run)
+#                          all, discovery included: 1.6-1.9x the run time of an open run
+#                          in bench/security_cost.sh, docs/distributed.md)
 #   DRONEGAME_DISCOVERY_PROTECTION   discovery_protection_kind (default NONE; not NONE also sets the
 #                          topics' enable_discovery_protection)
 #   DRONEGAME_LIVELINESS_PROTECTION  liveliness_protection_kind (default NONE; likewise)

@@ -24,11 +24,9 @@ std::string ExecutableDir() {
   return std::filesystem::path(std::string(buf, static_cast<std::size_t>(n))).parent_path().string();
 }
 
-namespace {
-std::string ShareFile(const char* name) {
-  return (std::filesystem::path(ExecutableDir()).parent_path() / "share/dronegame/dds" / name).string();
+std::string ShareFile(const std::string& relative) {
+  return (std::filesystem::path(ExecutableDir()).parent_path() / "share/dronegame" / relative).string();
 }
-}  // namespace
 
 std::string ToString(const ParticipantKey& k) {
   static const char* hex = "0123456789abcdef";
@@ -40,8 +38,8 @@ std::string ToString(const ParticipantKey& k) {
   return out;
 }
 
-std::string DefaultProfileFile() { return ShareFile("loopback.xml"); }
-std::string QosProfileFile() { return ShareFile("qos.xml"); }
+std::string DefaultProfileFile() { return ShareFile("dds/loopback.xml"); }
+std::string QosProfileFile() { return ShareFile("dds/qos.xml"); }
 
 namespace {
 
@@ -115,10 +113,9 @@ Node::Node(const NodeOptions& options) : name_(options.name) {
     // A port another process holds would make Fast DDS take the next one silently, where no
     // peer announces itself: fail instead, naming the holder.
     meta_port = ports.metatraffic_port(options.domain, options.participant_id);
-    for (int port : {meta_port, ports.user_port(options.domain, options.participant_id)}) {
-      const std::string holder = UdpPortHolder(port);
-      if (!holder.empty()) throw port_error(port, "is held by " + holder);
-    }
+    int port = meta_port;
+    const std::string holder = IdPortHolder(ports, options.domain, options.participant_id, &port);
+    if (!holder.empty()) throw port_error(port, "is held by " + holder);
   }
   participant_ = factory->create_participant(static_cast<fdds::DomainId_t>(options.domain), qos, this,
                                              fdds::StatusMask::none());

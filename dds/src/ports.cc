@@ -1,7 +1,5 @@
 #include "dronegame/dds/ports.h"
 
-#include <unistd.h>
-
 #include <filesystem>
 #include <fstream>
 #include <set>
@@ -13,9 +11,9 @@ namespace dronegame::dds {
 
 namespace {
 
-/// The socket inodes bound to local UDP port `port` (/proc/net/udp and udp6).
-std::set<unsigned long> InodesOf(int port) {
-  std::set<unsigned long> inodes;
+/// fn(local port, socket inode) for every UDP socket of this host (/proc/net/udp and udp6).
+template <class Fn>
+void ForEachUdpSocket(Fn fn) {
   for (const char* table : {"/proc/net/udp", "/proc/net/udp6"}) {
     std::ifstream in(table);
     std::string line;
@@ -28,9 +26,17 @@ std::set<unsigned long> InodesOf(int port) {
       if (!(f >> sl >> local >> remote >> st >> queues >> timer >> retr >> uid >> timeout >> inode)) continue;
       const std::size_t colon = local.rfind(':');
       if (colon == std::string::npos) continue;
-      if (std::stoi(local.substr(colon + 1), nullptr, 16) == port) inodes.insert(inode);
+      fn(std::stoi(local.substr(colon + 1), nullptr, 16), inode);
     }
   }
+}
+
+/// The socket inodes bound to local UDP port `port`.
+std::set<unsigned long> InodesOf(int port) {
+  std::set<unsigned long> inodes;
+  ForEachUdpSocket([&](int p, unsigned long inode) {
+    if (p == port) inodes.insert(inode);
+  });
   return inodes;
 }
 
@@ -70,23 +76,34 @@ bool UdpPortHeldBySelf(int port) {
   return !inodes.empty() && HasSocket("/proc/self", inodes);
 }
 
+std::string IdPortHolder(const PortMapping& ports, int domain, int id, int* port) {
+  for (const int p : {ports.metatraffic_port(domain, id), ports.user_port(domain, id)}) {
+    std::string holder = UdpPortHolder(p);
+    if (!holder.empty()) {
+      *port = p;
+      return holder;
+    }
+  }
+  return "";
+}
+
 std::vector<int> FreeParticipantIds(const PortMapping& ports, int domain, int count, int limit) {
+  // The bound ports once (not /proc read again for each id); a holder is looked up by name only
+  // for the few that are reported.
+  std::set<int> bound;
+  ForEachUdpSocket([&](int p, unsigned long) { bound.insert(p); });
   std::vector<int> ids;
   std::string busy;
   int busy_count = 0;
   for (int id = 0; id < limit && static_cast<int>(ids.size()) < count; ++id) {
-    std::string holder;
-    int port = ports.metatraffic_port(domain, id);
-    holder = UdpPortHolder(port);
-    if (holder.empty()) {
-      port = ports.user_port(domain, id);
-      holder = UdpPortHolder(port);
-    }
-    if (holder.empty()) {
+    if (!bound.count(ports.metatraffic_port(domain, id)) && !bound.count(ports.user_port(domain, id))) {
       ids.push_back(id);
       continue;
     }
     if (busy_count++ < 5) {
+      int port = ports.metatraffic_port(domain, id);
+      std::string holder = IdPortHolder(ports, domain, id, &port);
+      if (holder.empty()) holder = "a process gone since";
       busy += (busy.empty() ? "" : "; ") + std::string("participant id ") + std::to_string(id) +
               ": UDP port " + std::to_string(port) + " held by " + holder;
     }

@@ -30,10 +30,7 @@ std::vector<std::pair<std::string, std::string>> SecurityProperties(const Securi
   };
 }
 
-std::string SecurityScript() {
-  return (std::filesystem::path(ExecutableDir()).parent_path() / "share/dronegame/security/make-run-keys.sh")
-      .string();
-}
+std::string SecurityScript() { return ShareFile("security/make-run-keys.sh"); }
 
 std::string GovernanceDomainOf(const std::string& file) {
   std::ifstream in(file);

@@ -66,6 +66,8 @@ PortMapping ProfilePorts(const std::string& profile_file);
 
 /// The directory of the running executable (the launcher starts the other binaries from it).
 std::string ExecutableDir();
+/// A file installed with the binaries: share/dronegame/`relative` next to their directory.
+std::string ShareFile(const std::string& relative);
 
 /// The project's default participant profile (configs/dds/loopback.xml as installed next to the
 /// binaries, in share/dronegame/dds/).

@@ -1,7 +1,7 @@
 #pragma once
 // Who holds a UDP port on this host, from /proc (no DDS): the launcher takes participant ids
 // whose ports are free, and a process names the holder of a port it cannot have. A participant
-// id's ports follow the RTPS mapping (ParticipantPorts); the parameters come from the profile.
+// id's ports follow the RTPS mapping (PortMapping); the parameters come from the profile.
 
 #include <string>
 #include <vector>
@@ -28,6 +28,10 @@ struct PortMapping {
 std::string UdpPortHolder(int port);
 /// Whether this process holds UDP port `port`.
 bool UdpPortHeldBySelf(int port);
+
+/// Who holds one of participant id `id`'s two unicast ports of `domain` ("" when nobody does);
+/// *port is then the one held.
+std::string IdPortHolder(const PortMapping& ports, int domain, int id, int* port);
 
 /// The first `count` participant ids of `domain` (from 0, below `limit`) whose two unicast ports
 /// are both free. Throws DdsError when there are fewer, naming the holders of the busy ones.

@@ -19,7 +19,7 @@ set_args=(--set scenario.drones=6 --set sim.duration_s=20)
 run_pid=$!
 domain=
 for i in $(seq 1 100); do
-  domain=$(sed -n 's/.*DDS domain \([0-9]*\) ->.*/\1/p' "$tmp/run.log" | head -1)
+  domain=$(run_domain "$tmp/run.log")
   [ -n "$domain" ] && break
   sleep 0.1
 done

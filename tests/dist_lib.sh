@@ -84,6 +84,9 @@ free_domain() {
   echo "FAIL: no free domain in $1..$2" >&2; return 1
 }
 
+# the DDS domain a run took, from the launcher's log $1 ("DDS domain D -> DIR")
+run_domain() { sed -n 's/.*DDS domain \([0-9]*\) ->.*/\1/p' "$1" | head -1; }
+
 # waits until the log $1 of a tests/cyclone_peer.c process says `ready`
 wait_peer_ready() {
   local i

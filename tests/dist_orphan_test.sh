@@ -14,7 +14,7 @@ cfg=$src/configs/headon.yaml
 "$bin" run "$cfg" --out "$tmp/a" --set scenario.drones=6 --set sim.duration_s=400 > "$tmp/a.log" 2>&1 &
 launcher=$!
 wait_lines "$tmp/a/trajectories.csv" 30 60
-domain=$(sed -n 's/.*DDS domain \([0-9]*\) ->.*/\1/p' "$tmp/a.log" | head -1)
+domain=$(run_domain "$tmp/a.log")
 kill -KILL "$launcher"
 wait "$launcher" 2>/dev/null || true
 # The orphans still hold the run directory's claim: --replace must not empty it under them.

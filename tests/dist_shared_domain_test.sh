@@ -87,8 +87,8 @@ b=$!
 rc_a=0; wait "$a" || rc_a=$?
 rc_b=0; wait "$b" || rc_b=$?
 [ "$rc_a" -eq 0 ] && [ "$rc_b" -eq 0 ] || { echo "FAIL: simultaneous runs exited $rc_a and $rc_b"; cat "$tmp/a.log" "$tmp/b.log"; exit 1; }
-da=$(sed -n 's/.*DDS domain \([0-9]*\) ->.*/\1/p' "$tmp/a.log")
-db=$(sed -n 's/.*DDS domain \([0-9]*\) ->.*/\1/p' "$tmp/b.log")
+da=$(run_domain "$tmp/a.log")
+db=$(run_domain "$tmp/b.log")
 [ -n "$da" ] && [ "$da" != "$db" ] || { echo "FAIL: the runs took domains '$da' and '$db'"; exit 1; }
 same_as_ref "$tmp/a"
 same_as_ref "$tmp/b"

@@ -12,7 +12,9 @@ bin=$1; src=$2; rogue=$3
 tmp=$(mktemp -d); trap 'cleanup "$tmp"' EXIT
 shm_list > "$tmp/shm.before"
 cfg=$src/configs/headon.yaml
-set_args=(--set scenario.drones=6 --set sim.duration_s=20)
+# 200 s simulated: the distributed run lasts a few seconds, so the rogue joins well before its end
+# (at 20 s it was over in 0.6 s, and a loaded CI machine started the rogue after it).
+set_args=(--set scenario.drones=6 --set sim.duration_s=200)
 "$bin" run "$cfg" --inprocess --out "$tmp/ref" "${set_args[@]}" > "$tmp/ref.log" 2>&1
 "$bin" run "$cfg" --out "$tmp/clean" "${set_args[@]}" > "$tmp/clean.log" 2>&1
 "$bin" run "$cfg" --out "$tmp/run" "${set_args[@]}" > "$tmp/run.log" 2>&1 &
@@ -26,9 +28,10 @@ done
 [ -n "$domain" ] || { echo "FAIL: no domain in the launcher's output"; cat "$tmp/run.log"; exit 1; }
 wait_lines "$tmp/run/trajectories.csv" 13 60  # mid-run: two control steps written
 # 51 points (5 s horizon, 0.1 s grid), 1 grid step per control period, as configs/headon.yaml.
-"$rogue" "$domain" "$src/configs/dds/loopback.xml" 4 6 51 1 > "$tmp/rogue.log" 2>&1 &
+"$rogue" "$domain" "$src/configs/dds/loopback.xml" 60 6 51 1 > "$tmp/rogue.log" 2>&1 &
 rogue_pid=$!
 rc=0; wait "$run_pid" || rc=$?
+kill -TERM "$rogue_pid" 2>/dev/null || true  # it writes until the run is over
 wait "$rogue_pid" || true
 [ "$rc" -eq 0 ] || { echo "FAIL: the run exited $rc"; cat "$tmp/run.log"; tail -n 5 "$tmp/run/logs/"*; exit 1; }
 cat "$tmp/rogue.log"

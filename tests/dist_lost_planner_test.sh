@@ -7,8 +7,8 @@ bin=$1; src=$2
 . "$src/tests/dist_lib.sh"
 tmp=$(mktemp -d); trap 'cleanup "$tmp"' EXIT
 shm_list > "$tmp/shm.before"
-"$bin" run "$src/configs/headon.yaml" --out "$tmp/r" --set scenario.drones=10 --set sim.duration_s=8 \
-  --set swarm.rounds=2 --set swarm.planner_timeout_s=1 > "$tmp/log" 2>&1 &
+"$bin" run "$src/configs/headon.yaml" --out "$tmp/r" --set scenario.drones=10 --set sim.duration_s=30 \
+  --set swarm.rounds=2 --set swarm.planner_timeout_s=1 > "$tmp/log" 2>&1 &  # 30 s: the kill lands mid-run
 launcher=$!
 wait_lines "$tmp/r/trajectories.csv" 200 60   # 2 s simulated
 victim=$(pgrep -f -- "--out $tmp/r .*--process 3$")
@@ -30,6 +30,6 @@ awk -v k="$kill_t" -v a="$after_t" -v l="$lost_t" 'BEGIN { exit !(l >= k && l <=
   { echo "FAIL: killed at t = $kill_t..$after_t s, declared lost at t = $lost_t s"; exit 1; }
 grep -q "drone 3 (planner-3) declared lost" "$tmp/r/logs/world.log"
 rows=$(($(wc -l < "$tmp/r/trajectories.csv") - 1))
-[ "$rows" -eq 800 ] || { echo "FAIL: $rows trajectory rows, want 800"; exit 1; }
+[ "$rows" -eq 3000 ] || { echo "FAIL: $rows trajectory rows, want 3000 (10 drones, 300 steps)"; exit 1; }
 assert_clean "$tmp" "$tmp/shm.before"
 echo "ok: planner-3 killed at t = $kill_t s, declared lost at t = $lost_t s, run completed, nothing left"

@@ -1,5 +1,5 @@
-// A foreign participant for tests/dist_foreign_test.sh: joins a run's DDS domain and, for a few
-// seconds, publishes samples on every topic of the run as if it were one of its processes, well-
+// A foreign participant for tests/dist_foreign_test.sh: joins a run's DDS domain and, for SECONDS
+// or until SIGTERM, publishes samples on every topic of the run as if it were one of its processes, well-
 // formed and malformed in turn (NaN, 1e300, 7 accelerations, a 3-point plan, a one-point
 // prediction, 50 empty predictions): a Status claiming to be planner-0 (and one of a process the run does not have),
 // commands, trajectories and plans of drone 0, negotiations to every planner process, frames to
@@ -8,6 +8,7 @@
 //   rogue_participant DOMAIN PROFILE_XML SECONDS DRONES POINTS PERIOD_STEPS
 #include <chrono>
 #include <cmath>
+#include <csignal>
 #include <cstdio>
 #include <cstdlib>
 #include <string>
@@ -20,6 +21,10 @@
 
 using namespace dronegame;
 using namespace dronegame::dds;
+
+namespace {
+volatile std::sig_atomic_t g_stop = 0;  // SIGTERM: stop writing, report what was sent
+}  // namespace
 
 int main(int argc, char** argv) {
   if (argc != 7) {
@@ -40,9 +45,10 @@ int main(int argc, char** argv) {
   for (int p = 0; p < drones; ++p) {
     to_planners.push_back(std::make_unique<NegotiationWriter>(node, NegotiationTopic(p), kControlWriter));
   }
+  std::signal(SIGTERM, [](int) { g_stop = 1; });
   const auto end = After(seconds);
   long sent = 0;
-  for (unsigned long long seq = 0; Clock::now() < end; ++seq) {
+  for (unsigned long long seq = 0; Clock::now() < end && !g_stop; ++seq) {
     // Well-formed samples, then the malformed classes in turn: NaN, 1e300, wrong sizes.
     const double nan = std::nan("");
     const int variant = static_cast<int>(seq % 5);

@@ -455,6 +455,89 @@ TEST(ColourGraph, NeighboursNeverShareAColour) {
   }
 }
 
+// The chunked same-instant test answers as the instant-by-instant one: curved paths of every
+// length, pairs whose closest instant is anywhere in a chunk at just inside or just outside the
+// reach, far from the origin, and steps that do not bound anything (inf, NaN).
+TEST(SameInstantWithin, AnswersAsTheInstantByInstantTest) {
+  auto plain = [](const std::vector<Vec3>& a, const std::vector<Vec3>& b, double reach) {
+    for (std::size_t k = 0; k < std::min(a.size(), b.size()); ++k) {
+      if ((a[k] - b[k]).squaredNorm() < reach * reach) return true;
+    }
+    return false;
+  };
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  int within = 0, checked = 0;
+  for (int trial = 0; trial < 4000; ++trial) {
+    const int points = 1 + trial % 70;
+    const double origin = trial % 3 == 0 ? 1e5 : 0.0;
+    auto path = [&](const Vec3& start) {
+      std::vector<Vec3> p;
+      Vec3 x = start, v(u(rng), u(rng), 0.3 * u(rng));
+      for (int k = 0; k < points; ++k) {
+        p.push_back(x);
+        v += 0.05 * Vec3(u(rng), u(rng), u(rng));
+        x += 0.1 * v;
+      }
+      return p;
+    };
+    const Vec3 o(origin, -origin, 0.5 * origin);
+    const std::vector<Vec3> a = path(o);
+    std::vector<Vec3> b = path(o + 3.0 * Vec3(u(rng), u(rng), u(rng)));
+    const double reach = 0.5 + std::abs(u(rng));
+    if (trial % 2 == 0 && points > 1) {
+      // Move b so that its closest instant m is at reach (1 -+ 1e-12): one instant decides.
+      int m = 0;
+      for (int k = 1; k < points; ++k) {
+        if ((a[k] - b[k]).norm() < (a[m] - b[m]).norm()) m = k;
+      }
+      const Vec3 off = b[m] - a[m];
+      if (off.norm() > 0.0) {
+        const double want = reach * (trial % 4 == 0 ? 1.0 - 1e-12 : 1.0 + 1e-12);
+        const Vec3 shift = off * (want / off.norm() - 1.0);
+        for (Vec3& q : b) q += shift;
+      }
+    }
+    const double steps = MaxStep(a) + MaxStep(b);
+    const bool want = plain(a, b, reach);
+    EXPECT_EQ(SameInstantWithin(a, b, reach, steps), want) << "trial " << trial;
+    EXPECT_EQ(SameInstantWithin(a, b, reach, std::numeric_limits<double>::infinity()), want);
+    EXPECT_EQ(SameInstantWithin(a, b, reach, std::nan("")), want);
+    within += want ? 1 : 0;
+    ++checked;
+  }
+  // Both answers occur often (the test is not one-sided).
+  EXPECT_GT(within, checked / 5);
+  EXPECT_LT(within, checked * 4 / 5);
+  // The bound is tight: b sits still, a comes straight at it by one step per instant to just
+  // inside (or outside) reach at instant m and leaves the same way, so the distance at a chunk's
+  // centre is exactly half a chunk's steps more, near the origin and far from it.
+  for (const double origin : {0.0, 1e5, -3e6}) {
+    for (int m = 0; m < 51; ++m) {
+      for (const double eps : {1e-12, -1e-12, 1e-7, -1e-7}) {
+        const double reach = 1.2, step = 0.1 + 0.01 * m;
+        const Vec3 at(origin, 2.0 * origin, 0.0);
+        std::vector<Vec3> a, b(51, at);
+        for (int k = 0; k < 51; ++k) {
+          a.push_back(at + Vec3(reach * (1.0 - eps) + step * std::abs(k - m), 0.0, 0.0));
+        }
+        EXPECT_EQ(SameInstantWithin(a, b, reach, MaxStep(a) + MaxStep(b)), plain(a, b, reach))
+            << "origin " << origin << " m " << m << " eps " << eps;
+        ++checked;
+      }
+    }
+  }
+  // A NaN point makes MaxStep NaN (every instant is tested; NaN distances are never within).
+  std::vector<Vec3> a(51, Vec3::Zero()), b(51, Vec3(5.0, 0.0, 0.0));
+  a[20] = Vec3(std::nan(""), 0.0, 0.0);
+  EXPECT_TRUE(std::isnan(MaxStep(a)));
+  EXPECT_FALSE(SameInstantWithin(a, b, 1.0, MaxStep(a) + MaxStep(b)));
+  b[37] = Vec3(0.5, 0.0, 0.0);  // one instant within, mid-chunk
+  EXPECT_TRUE(SameInstantWithin(a, b, 1.0, MaxStep(a) + MaxStep(b)));
+  EXPECT_EQ(MaxStep(std::vector<Vec3>(1, Vec3::Ones())), 0.0);
+  EXPECT_EQ(MaxStep({Vec3::Zero(), Vec3(3.0, 4.0, 0.0), Vec3(3.0, 4.0, 1.0)}), 5.0);
+}
+
 // The grid index finds exactly the pairs within reach at the same instant (brute force).
 TEST(NeighbourIndex, MatchesTheBruteForceSameInstantTest) {
   std::mt19937 rng(2);

@@ -427,7 +427,22 @@ NewtonResult NewtonBestResponse::Solve(const DroneState& x0, const DesiredVeloci
         jacobians_fixed_ = model_->IsDoubleIntegrator(h, &beta);
       }
       // Gradient by the adjoint sweep: lambda_K = c_K dl/dx_K, lambda_k = c_k dl/dx_k + A^T lambda_{k+1}.
-      {
+      // The double integrator's in 3-vectors: A^T lambda = (lambda_r, h lambda_r + lambda_v),
+      // B^T lambda = beta lambda_r + h lambda_v (the products' other terms are exact zeros, so
+      // the sums are the general products' to the bit).
+      const bool structured = model_->IsDoubleIntegrator(h, &beta);
+      if (structured) {
+        double c = h * DiscountWeight(g, steps_);
+        Vec3 lr = c * lp_[steps_], lv = c * lv_[steps_];
+        for (int k = steps_ - 1; k >= 0; --k) {
+          c = h * DiscountWeight(g, k);
+          g_[k] = c * (*u)[k] + (beta * lr + h * lv);
+          if (k == 0) break;
+          const Vec3 av = h * lr + lv;
+          lr = c * lp_[k] + lr;
+          lv = c * lv_[k] + av;
+        }
+      } else {
         Vec6 lam;
         double c = h * DiscountWeight(g, steps_);
         lam.head<3>() = c * lp_[steps_];
@@ -462,7 +477,13 @@ NewtonResult NewtonBestResponse::Solve(const DroneState& x0, const DesiredVeloci
           Vec6 dx = Vec6::Zero();
           for (int k = 0; k < steps_; ++k) {
             du_[k] = ff_[k] + gain_[k] * dx;
-            dx = a_[k] * dx + b_[k] * du_[k];
+            if (structured) {  // A dx + B du = (dx_r + h dx_v + beta du, dx_v + h du)
+              const Vec3 dr = dx.head<3>() + h * dx.tail<3>();
+              dx.head<3>() = dr + beta * du_[k];
+              dx.tail<3>() = dx.tail<3>() + h * du_[k];
+            } else {
+              dx = a_[k] * dx + b_[k] * du_[k];
+            }
             slope += g_[k].dot(du_[k]);
           }
           if (!(slope < 0.0)) continue;  // not a descent direction (indefinite model)

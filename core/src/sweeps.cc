@@ -39,74 +39,24 @@ void ForEach(ParallelFor* parallel, int n, const std::function<void(int)>& fn) {
   }
 }
 
-}  // namespace
-
-// The distance changes by at most `steps` per instant, so the test measures instant 0 and the
-// centre of every kChunk instants first, and looks at a chunk's other instants only if its centre
-// is within reach plus half a chunk's steps: far pairs cost one distance per chunk, each
-// independent of the others. (Skipping ahead by (d - reach) / steps from each instant measured
-// fewer distances, but as a chain of square roots and divisions: a third more wall time at 1000
-// drones.)
-bool SameInstantWithin(const std::vector<Vec3>& a, const std::vector<Vec3>& b, double reach,
-                       double steps) {
-  constexpr std::size_t kChunk = 8, kHalf = kChunk / 2, kMaxChunks = 64;
+/// Whether two predictions come within `reach` at the same grid instant.
+bool WithinReach(const std::vector<Vec3>& a, const std::vector<Vec3>& b, double reach) {
   const double r2 = reach * reach;
   const std::size_t n = std::min(a.size(), b.size());
-  const auto d2 = [&](std::size_t k) { return (a[k] - b[k]).squaredNorm(); };
-  if (n == 0) return false;
-  if (d2(0) < r2) return true;  // most near pairs are near from the start
-  const std::size_t chunks = (n + kChunk - 1) / kChunk;
-  if (!(steps < std::numeric_limits<double>::infinity()) || n < 2 * kChunk || chunks > kMaxChunks) {
-    for (std::size_t k = 1; k < n; ++k) {
-      if (d2(k) < r2) return true;
-    }
-    return false;
-  }
-  // A chunk whose centre is at least `far` away has no instant within reach; `far` has room for
-  // the rounding of the distances at the positions' magnitude.
-  const double scale = a[0].cwiseAbs().maxCoeff() + b[0].cwiseAbs().maxCoeff() +
-                       static_cast<double>(n) * steps;
-  const double far = reach + static_cast<double>(kHalf) * steps + 1e-9 * (1.0 + scale);
-  const double far2 = far * far;
-  bool maybe[kMaxChunks];
-  bool any = false;
-  for (std::size_t c = 0; c < chunks; ++c) {
-    // Every instant of chunk c is at most kHalf instants from this one.
-    const double d = d2(std::min(c * kChunk + kHalf, n - 1));
-    if (d < r2) return true;
-    maybe[c] = d < far2;
-    any = any || maybe[c];
-  }
-  if (!any) return false;
-  for (std::size_t c = 0; c < chunks; ++c) {
-    if (!maybe[c]) continue;
-    for (std::size_t k = c * kChunk, e = std::min(k + kChunk, n); k < e; ++k) {
-      if (d2(k) < r2) return true;
-    }
+  for (std::size_t k = 0; k < n; ++k) {
+    if ((a[k] - b[k]).squaredNorm() < r2) return true;
   }
   return false;
 }
-
-namespace {
 /// Whether candidate c of drone i (a playing drone) is within `reach` of it now: its
 /// start-of-sweep test if neither changed since, else the test of the current predictions.
 bool CandidateWithin(const Candidates& cand, std::span<const std::vector<Vec3>* const> live, int i,
                      std::size_t c, double reach) {
   const int j = cand.lists[i][c];
   if (!cand.changed[i] && !cand.changed[j]) return cand.near[i][c] != 0;
-  return SameInstantWithin(*live[i], *live[j], reach, cand.step[i] + cand.step[j]);
+  return WithinReach(*live[i], *live[j], reach);
 }
 }  // namespace
-
-double MaxStep(const std::vector<Vec3>& p) {
-  double m = 0.0;
-  for (std::size_t k = 1; k < p.size(); ++k) {
-    const double s = (p[k] - p[k - 1]).norm();
-    if (!(s <= m)) m = s;  // a NaN step stays (and tests every instant)
-    if (!(m == m)) break;
-  }
-  return m;
-}
 
 long long NeighbourIndex::Key(int x, int y, int z) const {
   // 21 bits per axis: cells of >= 1 m cover +-1000 km.
@@ -120,13 +70,11 @@ void NeighbourIndex::Build(std::span<const std::vector<Vec3>* const> live, doubl
   cell_ = std::max(2.0 * reach, 1.0);
   const int n = static_cast<int>(live.size());
   boxes_.assign(n, Box{});
-  steps_.assign(n, std::numeric_limits<double>::infinity());
   cells_.clear();
   oversize_.clear();
   for (int j = 0; j < n; ++j) {
     if (!live[j] || live[j]->empty()) continue;
     boxes_[j] = BoundingBox(*live[j]);
-    steps_[j] = MaxStep(*live[j]);
     const Box& b = boxes_[j];
     // A prediction that is not finite is nobody's neighbour (its drone falls back).
     if (!b.lo.allFinite() || !b.hi.allFinite()) continue;
@@ -148,7 +96,6 @@ void NeighbourIndex::Query(int i, const std::vector<Vec3>& p, std::vector<int>* 
   if (p.empty()) return;
   const Box b = BoundingBox(p);
   if (!b.lo.allFinite() || !b.hi.allFinite()) return;
-  const double step = MaxStep(p);
   // Each thread's own marks (queries may run at once): seen[j] == query when j was tested by
   // this query already (a box covers several cells).
   thread_local std::vector<unsigned> seen;
@@ -161,8 +108,7 @@ void NeighbourIndex::Query(int i, const std::vector<Vec3>& p, std::vector<int>* 
   auto consider = [&](int j) {
     if (seen[j] == query) return;
     seen[j] = query;
-    if (j != i && b.Overlaps(boxes_[j], reach_) &&
-        SameInstantWithin(p, *live_[j], reach_, step + steps_[j])) {
+    if (j != i && b.Overlaps(boxes_[j], reach_) && WithinReach(p, *live_[j], reach_)) {
       out->push_back(j);
     }
   };
@@ -231,8 +177,7 @@ void MemberNeighbours(const SweepInputs& in, std::span<const int> members,
       if (v.live && !(*in.plays)[v.id]) continue;
       const std::vector<Vec3>* p = v.live ? in.live[v.id] : v.p_world;
       if (!p || p->empty()) continue;
-      if (box.Overlaps(BoundingBox(*p), reach) &&
-          SameInstantWithin(own, *p, reach, std::numeric_limits<double>::infinity())) {
+      if (box.Overlaps(BoundingBox(*p), reach) && WithinReach(own, *p, reach)) {
         (*out)[i].push_back({v.id, p});
       }
     }
@@ -331,7 +276,6 @@ SolveSummary RunSweeps(const SolverOptions& options, int max_sweeps, const Sweep
         candidates.slack = (kCandidateReach - kNeighbourReach) * in.margin;
         candidates.near.resize(n);
         candidates.changed.assign(n, 0);
-        candidates.step.assign(n, std::numeric_limits<double>::infinity());
         start.resize(n);
         ForEach(in.parallel, n, [&](int i) {
           std::vector<int>& list = candidates.lists[i];
@@ -340,12 +284,9 @@ SolveSummary RunSweeps(const SolverOptions& options, int max_sweeps, const Sweep
           near.clear();
           if (!in.live[i]) return;
           start[i] = *in.live[i];
-          candidates.step[i] = index.Step(i);
           index.Query(i, *in.live[i], &list);
           if (!plays[i]) return;  // only a member's list is asked for
-          for (int j : list) {
-            near.push_back(SameInstantWithin(*in.live[i], *in.live[j], reach, index.Step(i) + index.Step(j)));
-          }
+          for (int j : list) near.push_back(WithinReach(*in.live[i], *in.live[j], reach));
         });
       }
       // The colouring's graph among the drones that play.
@@ -395,7 +336,6 @@ SolveSummary RunSweeps(const SolverOptions& options, int max_sweeps, const Sweep
         rec.changed_at[i] = order;
         if (!jacobi) {
           candidates.changed[i] = 1;
-          candidates.step[i] = std::numeric_limits<double>::infinity();
           candidates.moved[i] = std::numeric_limits<double>::infinity();
           candidates.most_moved = std::numeric_limits<double>::infinity();
         }
@@ -421,7 +361,6 @@ SolveSummary RunSweeps(const SolverOptions& options, int max_sweeps, const Sweep
             if (!(moved == moved)) moved = std::numeric_limits<double>::infinity();  // NaN
             candidates.moved[i] = moved;
             candidates.changed[i] = 1;
-            candidates.step[i] = in.live[i] ? MaxStep(*in.live[i]) : std::numeric_limits<double>::infinity();
             candidates.most_moved = std::max(candidates.most_moved, moved);
           }
         }

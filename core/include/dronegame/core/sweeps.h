@@ -75,18 +75,6 @@ int ColourGraph(const std::vector<std::vector<int>>& neighbours, const std::vect
 /// fewer edges and colours.
 inline constexpr double kNeighbourReach = 1.5;
 
-/// The longest step between consecutive grid points of p [m] (0 for fewer than two; NaN if a
-/// step is not finite): the distance of two predictions changes by at most the sum of theirs from
-/// one instant to the next, which lets the same-instant test skip instants that cannot be near.
-double MaxStep(const std::vector<Vec3>& p);
-
-/// Whether predictions a and b come within `reach` of each other at some common grid instant
-/// (distance strictly below it). `steps` >= MaxStep(a) + MaxStep(b) lets the test skip instants
-/// that cannot be within reach; the answer is the instant-by-instant test's, which inf or NaN
-/// steps run.
-bool SameInstantWithin(const std::vector<Vec3>& a, const std::vector<Vec3>& b, double reach,
-                       double steps);
-
 /// Candidate pairs by a uniform grid over the predictions' bounding boxes (not quadratic in the
 /// drone count), then the same-instant distance test.
 class NeighbourIndex {
@@ -96,15 +84,12 @@ class NeighbourIndex {
   /// Ids j != i of indexed predictions within reach of `p` at some grid instant, ascending.
   /// Safe to call from several threads at once.
   void Query(int i, const std::vector<Vec3>& p, std::vector<int>* out) const;
-  /// MaxStep of indexed prediction j (inf: not indexed).
-  double Step(int j) const { return steps_[j]; }
 
  private:
   long long Key(int x, int y, int z) const;
   std::span<const std::vector<Vec3>* const> live_;
   double reach_ = 0.0, cell_ = 1.0;
   std::vector<Box> boxes_;
-  std::vector<double> steps_;
   std::vector<std::pair<long long, int>> cells_;  // (cell key, drone), sorted
   std::vector<int> oversize_;                       // boxes too large or far for the grid
 };
@@ -125,8 +110,6 @@ struct Candidates {
   /// i's prediction changed since. A pair neither of which changed needs no new test.
   std::vector<std::vector<char>> near;
   std::vector<char> changed;
-  /// MaxStep of each drone's current prediction (inf: unknown), kept up to date with moved.
-  std::vector<double> step;
   /// Whether i may now be within kNeighbourReach of a drone its list does not hold.
   bool Stale(int i) const { return moved[i] + most_moved >= slack; }
 };

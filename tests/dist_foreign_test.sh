@@ -35,7 +35,7 @@ kill -TERM "$rogue_pid" 2>/dev/null || true  # it writes until the run is over
 wait "$rogue_pid" || true
 [ "$rc" -eq 0 ] || { echo "FAIL: the run exited $rc"; cat "$tmp/run.log"; tail -n 5 "$tmp/run/logs/"*; exit 1; }
 cat "$tmp/rogue.log"
-grep -q "rogue: [1-9]" "$tmp/rogue.log"
+grep -q "rogue: [1-9]" "$tmp/rogue.log" || { echo "FAIL: the rogue sent nothing (did it join after the run?)"; exit 1; }
 same_run_files "$tmp/ref" "$tmp/run"
 cmp <(cut -d, -f1-7 "$tmp/clean/dds.csv") <(cut -d, -f1-7 "$tmp/run/dds.csv") ||
   { echo "FAIL: the foreign samples changed dds.csv's deliveries"; exit 1; }

@@ -15,8 +15,8 @@ bin=$1; src=$2; peer=$3; rogue=$4
 tmp=$(mktemp -d); trap 'cleanup_with_peers "$tmp"' EXIT
 shm_list > "$tmp/shm.before"
 cfg=$src/configs/headon.yaml
-# Long enough (a few seconds) for an intruder to join mid-run; 3 planner processes.
-set_args=(--set scenario.drones=6 --set sim.duration_s=120 --set swarm.drones_per_process=2)
+# Long enough (several seconds) for an intruder to join well before the end; 3 planner processes.
+set_args=(--set scenario.drones=6 --set sim.duration_s=240 --set swarm.drones_per_process=2)
 "$bin" run "$cfg" --inprocess --out "$tmp/ref" "${set_args[@]}" > "$tmp/ref.log" 2>&1
 same_as_ref() { same_run_files "$tmp/ref" "$1"; }
 domain=$(free_domain 60 79)
@@ -37,9 +37,10 @@ modes=$(find "$tmp/sec/security" -name key.pem -printf '%m\n' | sort -u)
 # (the rogue uses our QoS) matched with a Cyclone reader trips an assertion inside Fast DDS 2.9
 # (StatefulWriter.cpp:446), which is the intruders' business, not the run's.
 kill -TERM "$reader"; wait "$reader" || true
-"$rogue" "$domain" "$src/configs/dds/loopback.xml" 4 6 51 1 > "$tmp/rogue.log" 2>&1 &
+"$rogue" "$domain" "$src/configs/dds/loopback.xml" 60 6 51 1 > "$tmp/rogue.log" 2>&1 &
 rogue_pid=$!
 rc=0; wait "$run_pid" || rc=$?
+kill -TERM "$rogue_pid" 2>/dev/null || true  # it writes until the run is over
 wait "$rogue_pid" || true
 [ "$rc" -eq 0 ] || { echo "FAIL: the secured run exited $rc"; cat "$tmp/sec.log"; tail -n 5 "$tmp/sec/logs/"*; exit 1; }
 grep -q "DDS Security: CA, 6 identities" "$tmp/sec.log" || { echo "FAIL: the launcher did not say it secured the run"; cat "$tmp/sec.log"; exit 1; }

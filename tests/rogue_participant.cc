@@ -27,6 +27,7 @@ volatile std::sig_atomic_t g_stop = 0;  // SIGTERM: stop writing, report what wa
 }  // namespace
 
 int main(int argc, char** argv) {
+  std::signal(SIGTERM, [](int) { g_stop = 1; });  // first: the test may stop it at any time
   if (argc != 7) {
     std::fprintf(stderr, "usage: rogue_participant DOMAIN PROFILE SECONDS DRONES POINTS PERIOD_STEPS\n");
     return 2;
@@ -45,7 +46,6 @@ int main(int argc, char** argv) {
   for (int p = 0; p < drones; ++p) {
     to_planners.push_back(std::make_unique<NegotiationWriter>(node, NegotiationTopic(p), kControlWriter));
   }
-  std::signal(SIGTERM, [](int) { g_stop = 1; });
   const auto end = After(seconds);
   long sent = 0;
   for (unsigned long long seq = 0; Clock::now() < end && !g_stop; ++seq) {

@@ -64,7 +64,6 @@ void NewtonBestResponse::Resize(int steps) {
   hpp_gn_.assign(n, Eigen::Matrix3d::Zero());
   hvp_.assign(n, Eigen::Matrix3d::Zero());
   active_.assign(steps, 0);
-  jacobians_fixed_ = false;
   gain_.assign(steps, Mat36::Zero());
   a_.assign(steps, Mat6::Identity());
   b_.assign(steps, Mat63::Zero());
@@ -418,19 +417,21 @@ NewtonResult NewtonBestResponse::Solve(const DroneState& x0, const DesiredVeloci
       if (trace && it == 0) trace->push_back(j);
       // exps_ holds the iterate's proximity exponentials (from the start or the accepted trial).
       StateDerivatives(desired, refreeze, exps_layout_ == layout_ ? exps_.data() : nullptr);
-      // The double integrator's Jacobians do not depend on the state: taken once per horizon.
+      // The double integrator's Jacobians are constant, and its structure is used directly
+      // (here and in NewtonDirection); other models' are taken at the iterate.
       double beta = 0.0;
-      if (!jacobians_fixed_ || !model_->IsDoubleIntegrator(h, &beta)) {
+      const bool structured = model_->IsDoubleIntegrator(h, &beta);
+      if (!structured) {
         for (int k = 0; k < steps_; ++k) {
           model_->Jacobians({p_[k], v_[k]}, (*u)[k], h, &a_[k], &b_[k]);
         }
-        jacobians_fixed_ = model_->IsDoubleIntegrator(h, &beta);
       }
       // Gradient by the adjoint sweep: lambda_K = c_K dl/dx_K, lambda_k = c_k dl/dx_k + A^T lambda_{k+1}.
       // The double integrator's in 3-vectors: A^T lambda = (lambda_r, h lambda_r + lambda_v),
-      // B^T lambda = beta lambda_r + h lambda_v (the products' other terms are exact zeros, so
-      // the sums are the general products' to the bit).
-      const bool structured = model_->IsDoubleIntegrator(h, &beta);
+      // B^T lambda = beta lambda_r + h lambda_v. The general products' other terms are exact
+      // zeros and every sum keeps at most two non-zero terms, so for finite values the results
+      // are theirs to the bit (on builds that do not contract a * b + c into an FMA, as the
+      // default x86-64 flags do not).
       if (structured) {
         double c = h * DiscountWeight(g, steps_);
         Vec3 lr = c * lp_[steps_], lv = c * lv_[steps_];

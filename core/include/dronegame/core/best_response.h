@@ -169,9 +169,8 @@ class NewtonBestResponse {
   // Riccati: feedback gains and feed-forward steps, model Jacobians per step.
   std::vector<Mat36> gain_;
   std::vector<Vec3> ff_;
-  std::vector<Mat6> a_;
-  std::vector<Mat63> b_;
-  bool jacobians_fixed_ = false;  // a_, b_ hold the double integrator's (state-independent)
+  std::vector<Mat6> a_;   // the step's Jacobians at the iterate (models other than the double
+  std::vector<Mat63> b_;  // integrator, whose structure the solve uses directly)
   const std::vector<Vec3>* u_ = nullptr;
 };
 

@@ -455,6 +455,102 @@ TEST(ColourGraph, NeighboursNeverShareAColour) {
   }
 }
 
+// Candidates carried from an earlier period give exactly the neighbour lists of new ones, over
+// periods whose predictions shift along their paths and jitter, until the drones have moved too
+// far together and they are found again; a record of other drones, another margin or a drone
+// newly seen carries nothing.
+TEST(CarryCandidates, ListsFromCarriedCandidatesAreTheExactOnes) {
+  class Still final : public SweepPlayers {  // every drone keeps its prediction
+   public:
+    void Play(std::span<const int> members, const std::vector<std::vector<OpponentView>>&,
+              std::vector<ResponseReport>* out) override {
+      for (int i : members) (*out)[i] = ResponseReport{};
+    }
+  };
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  const int n = 60, K = 50;
+  const double margin = 0.4;  // reach 0.6 m, candidates 0.8 m, slack 0.2 m
+  std::vector<Vec3> start(n), vel(n);
+  for (int i = 0; i < n; ++i) {
+    start[i] = Vec3(4.0 * u(rng), 4.0 * u(rng), 0.3 * u(rng));
+    vel[i] = Vec3(u(rng), u(rng), 0.1 * u(rng));
+  }
+  std::vector<std::vector<Vec3>> paths(n, std::vector<Vec3>(K + 1));
+  auto predict = [&](int period, double jitter) {
+    for (int i = 0; i < n; ++i) {
+      for (int k = 0; k <= K; ++k) {
+        paths[i][k] = start[i] + vel[i] * (0.02 * (k + period)) +
+                      jitter * Vec3(u(rng), u(rng), u(rng));
+      }
+    }
+  };
+  std::vector<const std::vector<Vec3>*> live(n);
+  for (int i = 0; i < n; ++i) live[i] = &paths[i];
+  std::vector<bool> plays(n, true);
+  SolverOptions options;
+  options.method = SolverMethod::kNewton;
+  SweepInputs in{live, &plays, nullptr, margin, nullptr};
+  SweepRecord record;
+  Still still;
+  int carried = 0, found = 0;
+  std::vector<int> all(n);
+  for (int i = 0; i < n; ++i) all[i] = i;
+  std::vector<std::vector<OpponentView>> got, want;
+  for (int period = 0; period < 40; ++period) {
+    predict(period, period % 7 == 3 ? 0.05 : 0.002);
+    if (period % 5 == 4) {  // a third of the plans turn late in the horizon (up to 0.3 m)
+      for (int i = 0; i < n; i += 3) {
+        const Vec3 turn(u(rng), u(rng), 0.0);
+        for (int k = 0; k <= K; ++k) paths[i][k] += (0.3 * k / K) * turn.normalized();
+      }
+    }
+    if (period > 0) {
+      CarryCandidates(in, &record);
+      ASSERT_TRUE(record.has_candidates || 2.0 * record.candidates.most_moved >=
+                                               record.candidates.slack);
+      if (record.has_candidates) {
+        ++carried;
+        MemberNeighbours(in, all, &got, &record.candidates);
+        MemberNeighbours(in, all, &want, nullptr);
+        for (int i = 0; i < n; ++i) {
+          ASSERT_EQ(got[i].size(), want[i].size()) << "period " << period << " drone " << i;
+          for (std::size_t q = 0; q < got[i].size(); ++q) EXPECT_EQ(got[i][q].id, want[i][q].id);
+        }
+      } else {
+        ++found;
+      }
+    }
+    RunSweeps(options, 1, in, &still, &record);  // finds candidates again where not carried
+    ASSERT_TRUE(record.has_candidates);
+  }
+  // Both ways were taken, and some lists were not empty.
+  EXPECT_GT(carried, 5);
+  EXPECT_GT(found, 3);
+  std::size_t pairs = 0;
+  for (const auto& l : want) pairs += l.size();
+  EXPECT_GT(pairs, 0u);
+  // Nothing carries to another margin, a drone seen only now, or predictions of another length.
+  SweepRecord other = record;
+  SweepInputs wider = in;
+  wider.margin = 0.5;
+  CarryCandidates(wider, &other);
+  EXPECT_FALSE(other.has_candidates);
+  live[5] = nullptr;  // not seen (and not playing) when the candidates are found
+  plays[5] = false;
+  RunSweeps(options, 1, in, &still, &record);
+  live[5] = &paths[5];
+  plays[5] = true;
+  other = record;
+  CarryCandidates(in, &other);
+  EXPECT_FALSE(other.has_candidates);
+  RunSweeps(options, 1, in, &still, &record);
+  paths[9].pop_back();
+  other = record;
+  CarryCandidates(in, &other);
+  EXPECT_FALSE(other.has_candidates);
+}
+
 // The grid index finds exactly the pairs within reach at the same instant (brute force).
 TEST(NeighbourIndex, MatchesTheBruteForceSameInstantTest) {
   std::mt19937 rng(2);

@@ -264,7 +264,8 @@ SolveSummary Negotiation::Run(Schedule* schedule, int step, std::span<const Dron
   pool_->Begin(step, states, plays_);
   Absorb();
 
-  SweepRecord record;
+  // The record is kept across periods: the sweeps start from its candidates while they hold.
+  SweepRecord& record = record_;
   bool joint_failed = false;
   SolveSummary s = schedule->Negotiate(this, &record, &joint_failed);
 

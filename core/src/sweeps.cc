@@ -212,6 +212,40 @@ void GapChecks(const SweepRecord* record, const std::vector<std::vector<Opponent
   }
 }
 
+void CarryCandidates(const SweepInputs& in, SweepRecord* record) {
+  Candidates& c = record->candidates;
+  const std::size_t n = in.live.size();
+  if (!record->has_candidates || c.lists.size() != n || c.start.size() != n ||
+      c.margin != in.margin) {
+    record->has_candidates = false;
+    return;
+  }
+  // How far each seen prediction is from the one the candidates were found with, instant by
+  // instant (the period's new roll-outs, a shifted horizon: the argument needs only the same
+  // index in both). Every prediction counts as changed, so no start-of-sweep test is reused.
+  constexpr double kInf = std::numeric_limits<double>::infinity();
+  c.most_moved = 0.0;
+  for (std::size_t i = 0; i < n; ++i) {
+    c.changed[i] = 1;
+    // A drone seen then and not now, or now and not then, is in the wrong lists: new ones.
+    double moved = c.start[i].empty() ? 0.0 : kInf;
+    if (in.live[i]) {
+      const std::vector<Vec3>& now = *in.live[i];
+      const std::vector<Vec3>& then = c.start[i];
+      moved = 0.0;
+      if (now.size() != then.size() || now.empty()) {
+        moved = kInf;
+      } else {
+        for (std::size_t k = 0; k < now.size(); ++k) moved = std::max(moved, (now[k] - then[k]).norm());
+        if (!(moved == moved)) moved = kInf;  // NaN
+      }
+    }
+    c.moved[i] = moved;
+    c.most_moved = std::max(c.most_moved, moved);
+  }
+  record->has_candidates = 2.0 * c.most_moved < c.slack;
+}
+
 SolveSummary RunSweeps(const SolverOptions& options, int max_sweeps, const SweepInputs& in,
                        SweepPlayers* players, SweepRecord* record) {
   DG_CHECK(max_sweeps >= 1, "max_sweeps must be >= 1");
@@ -224,7 +258,6 @@ SolveSummary RunSweeps(const SolverOptions& options, int max_sweeps, const Sweep
   std::vector<int> iterations(n, 0);
   std::vector<Termination> last(n, Termination::kConverged);
   std::vector<std::vector<int>> graph;
-  std::vector<std::vector<Vec3>> start;
   std::vector<int> colour;
   std::vector<std::vector<int>> classes;
   std::vector<std::vector<OpponentView>> neighbours;
@@ -235,8 +268,9 @@ SolveSummary RunSweeps(const SolverOptions& options, int max_sweeps, const Sweep
   rec.changed_at.assign(n, 0);
   rec.converged.assign(n, 0);
   rec.played_with.assign(n, {});
-  rec.has_candidates = false;
   Candidates& candidates = rec.candidates;
+  CarryCandidates(in, &rec);
+  std::vector<std::vector<Vec3>>& start = candidates.start;
   std::vector<std::vector<Vec3>> before, snapshot;
   std::vector<int> playing;
   std::vector<const std::vector<Vec3>*> seen_before;  // in.live before a round
@@ -260,11 +294,11 @@ SolveSummary RunSweeps(const SolverOptions& options, int max_sweeps, const Sweep
       s.colours = 1;
       rec.has_candidates = false;
     } else {
-      // The last sweep's candidates still hold every pair within kNeighbourReach while no two
-      // drones have moved by more than their slack together since they were found; else new
-      // candidates from the sweep's start (every seen drone).
-      const bool reuse = sweep > 0 && rec.has_candidates &&
-                         2.0 * candidates.most_moved < candidates.slack;
+      // The candidates found in an earlier sweep (of this period or, CarryCandidates, of one
+      // before) still hold every pair within kNeighbourReach while no two drones have moved by
+      // more than their slack together since; else new candidates from the sweep's start (every
+      // seen drone).
+      const bool reuse = rec.has_candidates && 2.0 * candidates.most_moved < candidates.slack;
       rec.has_candidates = true;
       const double reach = kNeighbourReach * in.margin;
       if (!reuse) {
@@ -274,6 +308,7 @@ SolveSummary RunSweeps(const SolverOptions& options, int max_sweeps, const Sweep
         candidates.moved.assign(n, 0.0);
         candidates.most_moved = 0.0;
         candidates.slack = (kCandidateReach - kNeighbourReach) * in.margin;
+        candidates.margin = in.margin;
         candidates.near.resize(n);
         candidates.changed.assign(n, 0);
         start.resize(n);
@@ -282,6 +317,7 @@ SolveSummary RunSweeps(const SolverOptions& options, int max_sweeps, const Sweep
           std::vector<char>& near = candidates.near[i];
           list.clear();
           near.clear();
+          start[i].clear();  // (a later period compares with it: not seen here, nothing to keep)
           if (!in.live[i]) return;
           start[i] = *in.live[i];
           index.Query(i, *in.live[i], &list);

@@ -306,6 +306,7 @@ class Negotiation {
   std::vector<char> check_;
   std::vector<int> members_;
   std::vector<double> gaps_;
+  SweepRecord record_;  // the schedule's, kept across periods (its candidates: CarryCandidates)
 };
 
 /// The negotiation of one period, the algorithm's own.

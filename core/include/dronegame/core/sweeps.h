@@ -110,6 +110,9 @@ struct Candidates {
   /// i's prediction changed since. A pair neither of which changed needs no new test.
   std::vector<std::vector<char>> near;
   std::vector<char> changed;
+  /// The predictions the lists were found with (empty: not seen then), and the margin.
+  std::vector<std::vector<Vec3>> start;
+  double margin = 0.0;
   /// Whether i may now be within kNeighbourReach of a drone its list does not hold.
   bool Stale(int i) const { return moved[i] + most_moved >= slack; }
 };
@@ -129,10 +132,19 @@ struct SweepRecord {
   /// The neighbours (ids ascending) each drone's last best response played against.
   std::vector<std::vector<int>> played_with;
   /// The last sweep's candidates, kept up to date to its end (a Gauss-Seidel sweep only): the
-  /// Nash gap's neighbour lists are taken from them.
+  /// Nash gap's neighbour lists are taken from them, and the next period starts from them if
+  /// the caller keeps the record (CarryCandidates).
   Candidates candidates;
   bool has_candidates = false;
 };
+
+/// At the start of a period's sweeps: whether the candidates `record` holds from an earlier
+/// period still hold (has_candidates), by how far every seen prediction has moved from the one
+/// they were found with (Candidates::moved; every prediction counts as changed). They do while no
+/// two drones have moved by more than the slack together, the argument that keeps them across
+/// sweeps: the lists are exactly those of new candidates. The record must be the same caller's
+/// (its drones and margin); otherwise, or with no candidates, has_candidates is false.
+void CarryCandidates(const SweepInputs& in, SweepRecord* record);
 
 /// Whether drone i's last best response (converged) answered exactly these neighbours (ids
 /// ascending), none of which changed its prediction after (or with) it: playing again would start

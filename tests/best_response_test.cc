@@ -456,95 +456,122 @@ TEST(ColourGraph, NeighboursNeverShareAColour) {
 }
 
 // Candidates carried from an earlier period give exactly the neighbour lists of new ones, over
-// periods whose predictions shift along their paths and jitter, until the drones have moved too
-// far together and they are found again; a record of other drones, another margin or a drone
-// newly seen carries nothing.
+// periods whose predictions shift along their paths, jitter and turn, with drones that sit out
+// some periods and one whose prediction is not finite for a period: the lists each class plays
+// against are the new ones', a period carries them exactly when no two drones have moved by more
+// than the slack together, and both happen. A record of another margin, a drone seen only now
+// or a prediction of another length carries nothing.
 TEST(CarryCandidates, ListsFromCarriedCandidatesAreTheExactOnes) {
-  class Still final : public SweepPlayers {  // every drone keeps its prediction
-   public:
-    void Play(std::span<const int> members, const std::vector<std::vector<OpponentView>>&,
-              std::vector<ResponseReport>* out) override {
-      for (int i : members) (*out)[i] = ResponseReport{};
-    }
-  };
   std::mt19937 rng(7);
   std::uniform_real_distribution<double> u(-1.0, 1.0);
   const int n = 60, K = 50;
   const double margin = 0.4;  // reach 0.6 m, candidates 0.8 m, slack 0.2 m
-  std::vector<Vec3> start(n), vel(n);
-  for (int i = 0; i < n; ++i) {
-    start[i] = Vec3(4.0 * u(rng), 4.0 * u(rng), 0.3 * u(rng));
-    vel[i] = Vec3(u(rng), u(rng), 0.1 * u(rng));
-  }
+  const double slack = (kCandidateReach - kNeighbourReach) * margin;
   std::vector<std::vector<Vec3>> paths(n, std::vector<Vec3>(K + 1));
-  auto predict = [&](int period, double jitter) {
-    for (int i = 0; i < n; ++i) {
-      for (int k = 0; k <= K; ++k) {
-        paths[i][k] = start[i] + vel[i] * (0.02 * (k + period)) +
-                      jitter * Vec3(u(rng), u(rng), u(rng));
-      }
-    }
-  };
   std::vector<const std::vector<Vec3>*> live(n);
   for (int i = 0; i < n; ++i) live[i] = &paths[i];
   std::vector<bool> plays(n, true);
-  SolverOptions options;
-  options.method = SolverMethod::kNewton;
   SweepInputs in{live, &plays, nullptr, margin, nullptr};
-  SweepRecord record;
-  Still still;
-  int carried = 0, found = 0;
-  std::vector<int> all(n);
-  for (int i = 0; i < n; ++i) all[i] = i;
-  std::vector<std::vector<OpponentView>> got, want;
-  for (int period = 0; period < 40; ++period) {
-    predict(period, period % 7 == 3 ? 0.05 : 0.002);
+  // Each class's lists against new ones; then its even members' predictions move a little.
+  class Checking final : public SweepPlayers {
+   public:
+    Checking(const SweepInputs& in, std::vector<std::vector<Vec3>>* paths, std::mt19937* rng)
+        : in_(in), paths_(paths), rng_(rng) {}
+    void Play(std::span<const int> members, const std::vector<std::vector<OpponentView>>& nb,
+              std::vector<ResponseReport>* out) override {
+      std::vector<std::vector<OpponentView>> fresh;
+      MemberNeighbours(in_, members, &fresh, nullptr);
+      std::uniform_real_distribution<double> u(-0.01, 0.01);
+      for (int i : members) {
+        ASSERT_EQ(nb[i].size(), fresh[i].size()) << "drone " << i;
+        for (std::size_t q = 0; q < nb[i].size(); ++q) EXPECT_EQ(nb[i][q].id, fresh[i][q].id);
+        pairs += nb[i].size();
+        if (i % 2 == 0) {  // (the others keep theirs: unchanged within the period)
+          for (Vec3& p : (*paths_)[i]) p += Vec3(u(*rng_), u(*rng_), 0.0);
+        }
+        (*out)[i] = ResponseReport{};
+      }
+    }
+    std::size_t pairs = 0;
+
+   private:
+    const SweepInputs& in_;
+    std::vector<std::vector<Vec3>>* paths_;
+    std::mt19937* rng_;
+  };
+  std::vector<Vec3> origin(n), vel(n);
+  for (int i = 0; i < n; ++i) {
+    origin[i] = Vec3(4.0 * u(rng), 4.0 * u(rng), 0.3 * u(rng));
+    vel[i] = Vec3(u(rng), u(rng), 0.1 * u(rng));
+  }
+  auto predict = [&](int period) {
+    const double jitter = period % 7 == 3 ? 0.05 : 0.002;
+    for (int i = 0; i < n; ++i) {
+      for (int k = 0; k <= K; ++k) {
+        paths[i][k] = origin[i] + vel[i] * (0.02 * (k + period)) +
+                      jitter * Vec3(u(rng), u(rng), u(rng));
+      }
+    }
     if (period % 5 == 4) {  // a third of the plans turn late in the horizon (up to 0.3 m)
       for (int i = 0; i < n; i += 3) {
-        const Vec3 turn(u(rng), u(rng), 0.0);
-        for (int k = 0; k <= K; ++k) paths[i][k] += (0.3 * k / K) * turn.normalized();
+        const Vec3 turn = Vec3(u(rng), u(rng), 0.0).normalized();
+        for (int k = 0; k <= K; ++k) paths[i][k] += (0.3 * k / K) * turn;
       }
     }
+    if (period == 21) paths[11][20].x() = std::nan("");  // not finite for one period
+    for (int i = 0; i < n; ++i) plays[i] = !(i % 10 == 7 && period >= 12 && period < 15);
+  };
+  SolverOptions options;
+  options.method = SolverMethod::kNewton;
+  SweepRecord record;
+  Checking players(in, &paths, &rng);
+  std::vector<std::vector<Vec3>> found_with;  // the predictions the candidates were found with
+  int carried = 0, found = 0;
+  for (int period = 0; period < 40; ++period) {
+    predict(period);
     if (period > 0) {
-      CarryCandidates(in, &record);
-      ASSERT_TRUE(record.has_candidates || 2.0 * record.candidates.most_moved >=
-                                               record.candidates.slack);
-      if (record.has_candidates) {
-        ++carried;
-        MemberNeighbours(in, all, &got, &record.candidates);
-        MemberNeighbours(in, all, &want, nullptr);
-        for (int i = 0; i < n; ++i) {
-          ASSERT_EQ(got[i].size(), want[i].size()) << "period " << period << " drone " << i;
-          for (std::size_t q = 0; q < got[i].size(); ++q) EXPECT_EQ(got[i][q].id, want[i][q].id);
+      SweepRecord copy = record;
+      CarryCandidates(in, &copy);
+      double most = 0.0;
+      for (int i = 0; i < n; ++i) {
+        for (int k = 0; k <= K; ++k) {
+          const double d = (paths[i][k] - found_with[i][k]).norm();
+          most = std::isnan(d) ? std::numeric_limits<double>::infinity() : std::max(most, d);
+          if (std::isnan(d)) break;
         }
-      } else {
-        ++found;
+        if (most == std::numeric_limits<double>::infinity()) break;
       }
+      EXPECT_EQ(copy.has_candidates, 2.0 * most < slack) << "period " << period;
+      if (period == 21 || period == 22) {
+        EXPECT_FALSE(copy.has_candidates) << "period " << period;
+      }
+      (copy.has_candidates ? carried : found) += 1;
     }
-    RunSweeps(options, 1, in, &still, &record);  // finds candidates again where not carried
-    ASSERT_TRUE(record.has_candidates);
+    RunSweeps(options, 3, in, &players, &record);
+    found_with = record.candidates.start;
   }
-  // Both ways were taken, and some lists were not empty.
   EXPECT_GT(carried, 5);
   EXPECT_GT(found, 3);
-  std::size_t pairs = 0;
-  for (const auto& l : want) pairs += l.size();
-  EXPECT_GT(pairs, 0u);
+  EXPECT_GT(players.pairs, 0u);
   // Nothing carries to another margin, a drone seen only now, or predictions of another length.
   SweepRecord other = record;
   SweepInputs wider = in;
   wider.margin = 0.5;
   CarryCandidates(wider, &other);
   EXPECT_FALSE(other.has_candidates);
+  predict(40);
   live[5] = nullptr;  // not seen (and not playing) when the candidates are found
   plays[5] = false;
-  RunSweeps(options, 1, in, &still, &record);
+  RunSweeps(options, 1, in, &players, &record);
   live[5] = &paths[5];
   plays[5] = true;
   other = record;
   CarryCandidates(in, &other);
   EXPECT_FALSE(other.has_candidates);
-  RunSweeps(options, 1, in, &still, &record);
+  RunSweeps(options, 1, in, &players, &record);
+  other = record;
+  CarryCandidates(in, &other);
+  EXPECT_TRUE(other.has_candidates);  // (the same predictions, nudged)
   paths[9].pop_back();
   other = record;
   CarryCandidates(in, &other);

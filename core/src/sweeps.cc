@@ -48,6 +48,21 @@ bool WithinReach(const std::vector<Vec3>& a, const std::vector<Vec3>& b, double 
   }
   return false;
 }
+/// How far prediction `now` is from `then` (the largest change of a grid point; Candidates::moved):
+/// inf if they differ in length or are empty, or a distance is not a number (a point not finite
+/// then or now, where the same-instant tests said nothing).
+double MovedSince(const std::vector<Vec3>& now, const std::vector<Vec3>& then) {
+  constexpr double kInf = std::numeric_limits<double>::infinity();
+  if (now.size() != then.size() || now.empty()) return kInf;
+  double moved = 0.0;
+  for (std::size_t k = 0; k < now.size(); ++k) {
+    const double d = (now[k] - then[k]).norm();
+    if (std::isnan(d)) return kInf;
+    moved = std::max(moved, d);
+  }
+  return moved;
+}
+
 /// Whether candidate c of drone i (a playing drone) is within `reach` of it now: its
 /// start-of-sweep test if neither changed since, else the test of the current predictions.
 bool CandidateWithin(const Candidates& cand, std::span<const std::vector<Vec3>* const> live, int i,
@@ -228,18 +243,8 @@ void CarryCandidates(const SweepInputs& in, SweepRecord* record) {
   for (std::size_t i = 0; i < n; ++i) {
     c.changed[i] = 1;
     // A drone seen then and not now, or now and not then, is in the wrong lists: new ones.
-    double moved = c.start[i].empty() ? 0.0 : kInf;
-    if (in.live[i]) {
-      const std::vector<Vec3>& now = *in.live[i];
-      const std::vector<Vec3>& then = c.start[i];
-      moved = 0.0;
-      if (now.size() != then.size() || now.empty()) {
-        moved = kInf;
-      } else {
-        for (std::size_t k = 0; k < now.size(); ++k) moved = std::max(moved, (now[k] - then[k]).norm());
-        if (!(moved == moved)) moved = kInf;  // NaN
-      }
-    }
+    const double moved = in.live[i] ? MovedSince(*in.live[i], c.start[i])
+                                    : (c.start[i].empty() ? 0.0 : kInf);
     c.moved[i] = moved;
     c.most_moved = std::max(c.most_moved, moved);
   }
@@ -385,16 +390,9 @@ SolveSummary RunSweeps(const SolverOptions& options, int max_sweeps, const Sweep
         if (!in.live[i] || *in.live[i] != before[q]) {
           rec.changed_at[i] = order;
           if (!jacobi) {
-            // How far its prediction moved since the sweep's start (Candidates).
-            double moved = in.live[i] ? 0.0 : std::numeric_limits<double>::infinity();
-            if (in.live[i] && in.live[i]->size() == start[i].size()) {
-              for (std::size_t k = 0; k < start[i].size(); ++k) {
-                moved = std::max(moved, ((*in.live[i])[k] - start[i][k]).norm());
-              }
-            } else {
-              moved = std::numeric_limits<double>::infinity();
-            }
-            if (!(moved == moved)) moved = std::numeric_limits<double>::infinity();  // NaN
+            // How far its prediction moved since the candidates were found (Candidates).
+            const double moved = in.live[i] ? MovedSince(*in.live[i], start[i])
+                                            : std::numeric_limits<double>::infinity();
             candidates.moved[i] = moved;
             candidates.changed[i] = 1;
             candidates.most_moved = std::max(candidates.most_moved, moved);

@@ -94,9 +94,10 @@ class NeighbourIndex {
   std::vector<int> oversize_;                       // boxes too large or far for the grid
 };
 
-/// A sweep's candidates: every seen prediction within kCandidateReach times the cutoff of drone
-/// i's at some instant (ids ascending), from the predictions at the sweep's start, and how far
-/// each prediction has moved since (the largest change of a grid point). A drone j that is no
+/// The sweeps' candidates: every seen prediction within kCandidateReach times the cutoff of drone
+/// i's at some instant (ids ascending), from the predictions when they were found (`start`: at
+/// the start of a sweep, this period's or an earlier one's), and how far each prediction has
+/// moved since (the largest change of a grid point; inf if a point is not finite). A drone j that is no
 /// candidate of i can be within kNeighbourReach of it now only if the two moved by more than the
 /// difference of the reaches together; where that is possible MemberNeighbours asks the index
 /// instead, so the lists are exactly those of the same-instant test.
@@ -106,8 +107,9 @@ struct Candidates {
   std::vector<double> moved;  ///< per drone [m]
   double most_moved = 0.0;    ///< the largest of moved
   double slack = 0.0;         ///< (kCandidateReach - kNeighbourReach) x cutoff [m]
-  /// near[i][q]: lists[i][q] was within kNeighbourReach of i at the sweep's start; changed[i]:
-  /// i's prediction changed since. A pair neither of which changed needs no new test.
+  /// near[i][q]: lists[i][q] was within kNeighbourReach of i when they were found; changed[i]:
+  /// i's prediction changed since (every one, after a period is carried). A pair neither of
+  /// which changed needs no new test.
   std::vector<std::vector<char>> near;
   std::vector<char> changed;
   /// The predictions the lists were found with (empty: not seen then), and the margin.

@@ -97,10 +97,10 @@ class NeighbourIndex {
 /// The sweeps' candidates: every seen prediction within kCandidateReach times the cutoff of drone
 /// i's at some instant (ids ascending), from the predictions when they were found (`start`: at
 /// the start of a sweep, this period's or an earlier one's), and how far each prediction has
-/// moved since (the largest change of a grid point; inf if a point is not finite). A drone j that is no
-/// candidate of i can be within kNeighbourReach of it now only if the two moved by more than the
-/// difference of the reaches together; where that is possible MemberNeighbours asks the index
-/// instead, so the lists are exactly those of the same-instant test.
+/// moved since (the largest change of a grid point; inf if a point is not finite). A drone j
+/// that is no candidate of i can be within kNeighbourReach of it now only if the two moved by
+/// more than the difference of the reaches together; where that is possible MemberNeighbours
+/// asks the index instead, so the lists are exactly those of the same-instant test.
 inline constexpr double kCandidateReach = 2.0;
 struct Candidates {
   std::vector<std::vector<int>> lists;

@@ -237,11 +237,10 @@ void CarryCandidates(const SweepInputs& in, SweepRecord* record) {
   }
   // How far each seen prediction is from the one the candidates were found with, instant by
   // instant (the period's new roll-outs, a shifted horizon: the argument needs only the same
-  // index in both). Every prediction counts as changed, so no start-of-sweep test is reused.
+  // index in both).
   constexpr double kInf = std::numeric_limits<double>::infinity();
   c.most_moved = 0.0;
   for (std::size_t i = 0; i < n; ++i) {
-    c.changed[i] = 1;
     // A drone seen then and not now, or now and not then, is in the wrong lists: new ones.
     const double moved = in.live[i] ? MovedSince(*in.live[i], c.start[i])
                                     : (c.start[i].empty() ? 0.0 : kInf);
@@ -249,6 +248,17 @@ void CarryCandidates(const SweepInputs& in, SweepRecord* record) {
     c.most_moved = std::max(c.most_moved, moved);
   }
   record->has_candidates = 2.0 * c.most_moved < c.slack;
+  if (!record->has_candidates) return;
+  // The same-instant tests of the players' candidates against the predictions now, as new
+  // candidates have them (every candidate is seen now: a drone seen then and not now carried
+  // nothing); no prediction has changed since.
+  const double reach = kNeighbourReach * in.margin;
+  ForEach(in.parallel, static_cast<int>(n), [&](int i) {
+    c.changed[i] = 0;
+    c.near[i].clear();
+    if (!in.live[i] || !(*in.plays)[i]) return;  // only a member's list is asked for
+    for (int j : c.lists[i]) c.near[i].push_back(WithinReach(*in.live[i], *in.live[j], reach));
+  });
 }
 
 SolveSummary RunSweeps(const SolverOptions& options, int max_sweeps, const SweepInputs& in,

@@ -108,8 +108,8 @@ struct Candidates {
   double most_moved = 0.0;    ///< the largest of moved
   double slack = 0.0;         ///< (kCandidateReach - kNeighbourReach) x cutoff [m]
   /// near[i][q]: lists[i][q] was within kNeighbourReach of i when they were found; changed[i]:
-  /// i's prediction changed since (every one, after a period is carried). A pair neither of
-  /// which changed needs no new test.
+  /// i's prediction changed since (a carried period tests them again at its start). A pair
+  /// neither of which changed needs no new test.
   std::vector<std::vector<char>> near;
   std::vector<char> changed;
   /// The predictions the lists were found with (empty: not seen then), and the margin.
@@ -142,9 +142,9 @@ struct SweepRecord {
 
 /// At the start of a period's sweeps: whether the candidates `record` holds from an earlier
 /// period still hold (has_candidates), by how far every seen prediction has moved from the one
-/// they were found with (Candidates::moved; every prediction counts as changed). They do while no
-/// two drones have moved by more than the slack together, the argument that keeps them across
-/// sweeps: the lists are exactly those of new candidates. The record must be the same caller's
+/// they were found with (Candidates::moved; `near` is then of the predictions now). They do
+/// while no two drones have moved by more than the slack together, the argument that keeps them
+/// across sweeps: the lists are exactly those of new candidates. The record must be the same caller's
 /// (its drones and margin); otherwise, or with no candidates, has_candidates is false.
 void CarryCandidates(const SweepInputs& in, SweepRecord* record);
 

@@ -284,7 +284,11 @@ SolveSummary RunSweeps(const SolverOptions& options, int max_sweeps, const Sweep
   rec.converged.assign(n, 0);
   rec.played_with.assign(n, {});
   Candidates& candidates = rec.candidates;
-  CarryCandidates(in, &rec);
+  if (options.schedule == SweepSchedule::kJacobi) {
+    rec.has_candidates = false;  // a Jacobi sweep keeps none
+  } else {
+    CarryCandidates(in, &rec);
+  }
   std::vector<std::vector<Vec3>>& start = candidates.start;
   std::vector<std::vector<Vec3>> before, snapshot;
   std::vector<int> playing;

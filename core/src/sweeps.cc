@@ -227,6 +227,13 @@ void GapChecks(const SweepRecord* record, const std::vector<std::vector<Opponent
   }
 }
 
+void Candidates::TestNear(const SweepInputs& in, int i) {
+  near[i].clear();
+  if (!in.live[i] || !(*in.plays)[i]) return;  // only a member's list is asked for
+  const double reach = kNeighbourReach * in.margin;
+  for (int j : lists[i]) near[i].push_back(WithinReach(*in.live[i], *in.live[j], reach));
+}
+
 void CarryCandidates(const SweepInputs& in, SweepRecord* record) {
   Candidates& c = record->candidates;
   const std::size_t n = in.live.size();
@@ -249,15 +256,11 @@ void CarryCandidates(const SweepInputs& in, SweepRecord* record) {
   }
   record->has_candidates = 2.0 * c.most_moved < c.slack;
   if (!record->has_candidates) return;
-  // The same-instant tests of the players' candidates against the predictions now, as new
-  // candidates have them (every candidate is seen now: a drone seen then and not now carried
-  // nothing); no prediction has changed since.
-  const double reach = kNeighbourReach * in.margin;
+  // The players' same-instant tests against the predictions now, as new candidates have them
+  // (every candidate is seen now: a drone seen then and not now carried nothing).
   ForEach(in.parallel, static_cast<int>(n), [&](int i) {
     c.changed[i] = 0;
-    c.near[i].clear();
-    if (!in.live[i] || !(*in.plays)[i]) return;  // only a member's list is asked for
-    for (int j : c.lists[i]) c.near[i].push_back(WithinReach(*in.live[i], *in.live[j], reach));
+    c.TestNear(in, i);
   });
 }
 
@@ -333,15 +336,13 @@ SolveSummary RunSweeps(const SolverOptions& options, int max_sweeps, const Sweep
         start.resize(n);
         ForEach(in.parallel, n, [&](int i) {
           std::vector<int>& list = candidates.lists[i];
-          std::vector<char>& near = candidates.near[i];
           list.clear();
-          near.clear();
           start[i].clear();  // (a later period compares with it: not seen here, nothing to keep)
-          if (!in.live[i]) return;
-          start[i] = *in.live[i];
-          index.Query(i, *in.live[i], &list);
-          if (!plays[i]) return;  // only a member's list is asked for
-          for (int j : list) near.push_back(WithinReach(*in.live[i], *in.live[j], reach));
+          if (in.live[i]) {
+            start[i] = *in.live[i];
+            index.Query(i, *in.live[i], &list);
+          }
+          candidates.TestNear(in, i);
         });
       }
       // The colouring's graph among the drones that play.

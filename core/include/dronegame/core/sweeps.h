@@ -117,6 +117,9 @@ struct Candidates {
   double margin = 0.0;
   /// Whether i may now be within kNeighbourReach of a drone its list does not hold.
   bool Stale(int i) const { return moved[i] + most_moved >= slack; }
+  /// near[i] from the predictions now (empty unless i is seen and plays), for new candidates
+  /// and for carried ones.
+  void TestNear(const SweepInputs& in, int i);
 };
 
 /// The neighbour lists of the drones `members` only (the other lists are cleared), ids ascending:
@@ -144,8 +147,8 @@ struct SweepRecord {
 /// period still hold (has_candidates), by how far every seen prediction has moved from the one
 /// they were found with (Candidates::moved; `near` is then of the predictions now). They do
 /// while no two drones have moved by more than the slack together, the argument that keeps them
-/// across sweeps: the lists are exactly those of new candidates. The record must be the same caller's
-/// (its drones and margin); otherwise, or with no candidates, has_candidates is false.
+/// across sweeps: the lists are exactly those of new candidates. The record must be the same
+/// caller's (its drones and margin); otherwise, or with no candidates, has_candidates is false.
 void CarryCandidates(const SweepInputs& in, SweepRecord* record);
 
 /// Whether drone i's last best response (converged) answered exactly these neighbours (ids

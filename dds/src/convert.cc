@@ -7,6 +7,10 @@
 namespace dronegame::dds {
 static_assert(sizeof(Vec3) == 3 * sizeof(double), "predictions are compared as bytes");
 
+bool SameBits(std::span<const Vec3> a, std::span<const Vec3> b) {
+  return a.size() == b.size() && std::memcmp(a.data(), b.data(), a.size() * sizeof(Vec3)) == 0;
+}
+
 namespace {
 bool Fail(std::string* why, const std::string& m) {
   if (why) *why = m;
@@ -15,6 +19,7 @@ bool Fail(std::string* why, const std::string& m) {
 bool Finite(const msg::Vec3& v) {
   return std::isfinite(v.x()) && std::isfinite(v.y()) && std::isfinite(v.z());
 }
+bool FiniteState(const msg::DroneState& s) { return Finite(s.p_world()) && Finite(s.v_world()); }
 bool AllFinite(const std::vector<msg::Vec3>& v) {
   for (const msg::Vec3& p : v) {
     if (!Finite(p)) return false;
@@ -292,7 +297,7 @@ bool FromCommand(const msg::Command& m, int drones, int period_steps, int points
       } else if (!AllFinite(m.next_prediction())) {
         bad = "next roll-out not finite";
       } else if (m.next_state().size() != 1 || m.next_state()[0].drone() != m.drone() ||
-                 !Finite(m.next_state()[0].p_world()) || !Finite(m.next_state()[0].v_world())) {
+                 !FiniteState(m.next_state()[0])) {
         bad = "next state missing, not the drone's or not finite";
       }
     }
@@ -387,7 +392,7 @@ bool FromFrame(const msg::Frame& m, int drones, int points, FrameData* out, std:
   for (int i = 0; i < drones; ++i) {
     const msg::DroneState& s = m.states()[i];
     if (s.drone() != i) return Fail(why, "state " + Str(i) + " is of drone " + Str(s.drone()));
-    if (!Finite(s.p_world()) || !Finite(s.v_world())) return Fail(why, "state of drone " + Str(i) + " not finite");
+    if (!FiniteState(s)) return Fail(why, "state of drone " + Str(i) + " not finite");
     out->states[i] = FromMsg(s);
   }
   out->accel.clear();
@@ -465,7 +470,6 @@ int AppendLists(std::span<const int> drones, const std::vector<std::vector<Oppon
   // Each distinct prediction once; the lists point at it by slot.
   std::map<const std::vector<Vec3>*, int> slot_of;
   const int before = static_cast<int>(m->predictions().size());
-  const bool fresh_step = held && held->seq != m->seq();
   std::vector<std::pair<int, const std::vector<Vec3>*>> now_held;  // sent with points, in order
   int sent = 0;
   for (int i : drones) {
@@ -476,15 +480,9 @@ int AppendLists(std::span<const int> drones, const std::vector<std::vector<Oppon
       if (fresh) {
         msg::Prediction pr;
         pr.drone(o.id);
-        const std::vector<Vec3>* has = nullptr;
-        if (held && !fresh_step) {
-          const auto h = held->of.find(o.id);
-          if (h != held->of.end()) has = &h->second;
-        }
-        // Held means the same bits (-0.0 is not 0.0 here, and a NaN is held as itself).
-        const bool same = has && has->size() == o.p_world->size() &&
-                          std::memcmp(has->data(), o.p_world->data(), has->size() * sizeof(Vec3)) == 0;
-        if (!same) {
+        // Held means the same bits.
+        const std::vector<Vec3>* has = held ? held->Find(m->seq(), o.id) : nullptr;
+        if (!has || !SameBits(*has, *o.p_world)) {
           pr.p_world(ToMsgs(*o.p_world));
           now_held.emplace_back(o.id, o.p_world);
           ++sent;
@@ -497,10 +495,7 @@ int AppendLists(std::span<const int> drones, const std::vector<std::vector<Oppon
     m->neighbours().push_back(std::move(nl));
   }
   if (held) {
-    if (fresh_step) {
-      held->of.clear();
-      held->seq = m->seq();
-    }
+    held->Start(m->seq());
     for (const auto& [j, p] : now_held) held->of[j] = *p;
   }
   return sent;
@@ -523,7 +518,7 @@ bool FromNegotiation(const msg::Negotiation& m, int drones, int first, int end, 
     const int i = s.drone();
     if (i < first || i >= end) return Fail(why, "state of drone " + Str(i) + ", not one of ours");
     if (!seen.insert(i).second) return Fail(why, "two states of drone " + Str(i));
-    if (!Finite(s.p_world()) || !Finite(s.v_world())) return Fail(why, "state of drone " + Str(i) + " not finite");
+    if (!FiniteState(s)) return Fail(why, "state of drone " + Str(i) + " not finite");
     out->states.emplace_back(i, FromMsg(s));
   }
   const bool may_diverge = m.action() == msg::ACTION_STOP && m.joint_failed();
@@ -534,9 +529,9 @@ bool FromNegotiation(const msg::Negotiation& m, int drones, int first, int end, 
     const int size = static_cast<int>(pr.p_world().size());
     if (size == 0 && held) {
       // A reference: the prediction of this drone the process holds from this step's messages.
-      const auto h = held->seq == m.seq() ? held->of.find(pr.drone()) : held->of.end();
-      if (h == held->of.end()) return Fail(why, "a prediction of drone " + Str(pr.drone()) + " referred to, none held");
-      out->predictions[q] = h->second;
+      const std::vector<Vec3>* h = held->Find(m.seq(), pr.drone());
+      if (!h) return Fail(why, "a prediction of drone " + Str(pr.drone()) + " referred to, none held");
+      out->predictions[q] = *h;
       continue;
     }
     if (size != points && !(plan_points > 0 && size == plan_points)) {
@@ -567,10 +562,7 @@ bool FromNegotiation(const msg::Negotiation& m, int drones, int first, int end, 
     out->lists.emplace_back(i, std::move(opponents));
   }
   if (held) {
-    if (held->seq != m.seq()) {
-      held->of.clear();
-      held->seq = m.seq();
-    }
+    held->Start(m.seq());
     for (std::size_t q = 0; q < m.predictions().size(); ++q) {
       if (!m.predictions()[q].p_world().empty()) held->of[m.predictions()[q].drone()] = out->predictions[q];
     }

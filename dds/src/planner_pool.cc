@@ -1,8 +1,6 @@
 #include "dronegame/dds/planner_pool.h"
 
-#include <bit>
 #include <cstdio>
-
 
 namespace dronegame::dds {
 
@@ -32,12 +30,8 @@ bool BegunAtStop(int first, int end, std::span<const NextBegin> next, int predic
     if (begun != plays[i]) return false;
     if (!begun) continue;
     const DroneState& x = next[i].state;
-    for (int k = 0; k < 3; ++k) {
-      if (std::bit_cast<std::uint64_t>(x.p_world[k]) != std::bit_cast<std::uint64_t>(states[i].p_world[k]) ||
-          std::bit_cast<std::uint64_t>(x.v_world[k]) != std::bit_cast<std::uint64_t>(states[i].v_world[k])) {
-        return false;
-      }
-    }
+    const Vec3 begun_from[2] = {x.p_world, x.v_world}, flown[2] = {states[i].p_world, states[i].v_world};
+    if (!SameBits(begun_from, flown)) return false;
   }
   return true;
 }
@@ -70,7 +64,6 @@ DdsPlannerPool::DdsPlannerPool(Node& node, const Layout& layout, int points, int
   }
   plays_.assign(n_, false);
   gone_.assign(layout_.processes(), false);
-  chained_.assign(layout_.processes(), false);
   held_.resize(layout_.processes());
   next_.resize(n_);
   reports_.resize(n_);
@@ -183,9 +176,10 @@ void DdsPlannerPool::ChainBegins(int steps) { chain_steps_ = steps; }
 
 bool DdsPlannerPool::BegunByPlanners(std::span<const DroneState> states,
                                      const std::vector<bool>& plays) const {
+  if (!chained_) return false;
   for (int p = 0; p < layout_.processes(); ++p) {
     if (gone_[p]) continue;
-    if (!chained_[p] || !BegunAtStop(layout_.first(p), layout_.end(p), next_, prediction_points_, states, plays)) {
+    if (!BegunAtStop(layout_.first(p), layout_.end(p), next_, prediction_points_, states, plays)) {
       return false;
     }
   }
@@ -201,19 +195,18 @@ void DdsPlannerPool::Begin(int step, std::span<const DroneState> states,
     plays_[i] = plays[i] && !gone_[layout_.process_of(i)];
     commitments_[i].answered = false;
   }
-  for (int p = 0; p < layout_.processes(); ++p) chained_[p] = false;
+  chained_ = false;
   if (chained) {
     // Every planner began the period at the last stop: its roll-outs came with the commands.
     for (int i = 0; i < n_; ++i) {
       reports_[i] = RoundReport{};
       reports_[i].answered = plays_[i];
       if (plays_[i]) predictions_[i].swap(next_[i].prediction);
-      next_[i].prediction.clear();
     }
-    return;
   }
-  // A begin to each process (one that began by itself begins again, from these states).
   for (int i = 0; i < n_; ++i) next_[i].prediction.clear();
+  if (chained) return;
+  // A begin to each process (one that began by itself begins again, from these states).
   for (int p = 0; p < layout_.processes(); ++p) {
     if (gone_[p]) continue;
     msg::Negotiation m = Message(msg::ACTION_BEGIN);
@@ -262,12 +255,12 @@ void DdsPlannerPool::Restart() {
 
 void DdsPlannerPool::Stop(const StopRequest& request) {
   std::vector<int> mine;
+  chained_ = step_ + 1 < chain_steps_;
   for (int p = 0; p < layout_.processes(); ++p) {
     if (gone_[p]) continue;
     msg::Negotiation m = Message(msg::ACTION_STOP);
     m.joint_failed(request.joint_failed);
-    chained_[p] = step_ + 1 < chain_steps_;
-    m.begin_next(chained_[p]);
+    m.begin_next(chained_);
     mine.clear();
     for (int i = layout_.first(p); i < layout_.end(p); ++i) {
       if (plays_[i] && request.gap_check && (*request.gap_check)[i]) mine.push_back(i);

@@ -5,6 +5,7 @@
 // the caller drops it, counts it and logs it with its sender (SampleGate).
 
 #include <cstdint>
+#include <span>
 #include <string>
 #include <unordered_map>
 #include <vector>
@@ -122,7 +123,23 @@ bool FromMsg(const msg::Progress& m, int drones, ProgressData* out, std::string*
 struct HeldPredictions {
   std::uint64_t seq = ~std::uint64_t{0};
   std::unordered_map<int, std::vector<Vec3>> of;
+  /// The prediction of `drone` held from the messages of step `step`, or null (none, or held
+  /// from another step).
+  const std::vector<Vec3>* Find(std::uint64_t step, int drone) const {
+    if (seq != step) return nullptr;
+    const auto h = of.find(drone);
+    return h == of.end() ? nullptr : &h->second;
+  }
+  /// Before recording what a message of step `step` holds: a new step forgets the last one's.
+  void Start(std::uint64_t step) {
+    if (seq == step) return;
+    of.clear();
+    seq = step;
+  }
 };
+
+/// Whether a and b are the same bits (-0.0 is not 0.0 here, and a NaN equals itself).
+bool SameBits(std::span<const Vec3> a, std::span<const Vec3> b);
 
 /// Appends to `m` the neighbour lists of `drones` (a list each, from lists[i]) and each distinct
 /// prediction they name once, by slot; with `held`, one the receiving process holds (exactly) as a

@@ -109,7 +109,7 @@ class DdsPlannerPool final : public PlannerPool {
   std::vector<PoolLoss> losses_;
   WorldCounters counters_;
   int chain_steps_ = 0;                // ChainBegins; 0: the planners never begin by themselves
-  std::vector<bool> chained_;          // per process: the last stop asked it to begin the next period
+  bool chained_ = false;               // the last stop asked every process to begin the next period
   std::vector<HeldPredictions> held_;  // per process: the predictions it holds (convert.h)
   std::vector<NextBegin> next_;        // per drone: the begin its last command brought
 };

@@ -181,23 +181,12 @@ double NewtonBestResponse::Cost(const DroneState& x0, const DesiredVelocity& des
   return j;
 }
 
-void NewtonBestResponse::StateDerivatives(const DesiredVelocity& desired, bool coupled,
-                                          const double* exps) {
+template <typename PairFn>
+void NewtonBestResponse::ForEachPair(const double* exps, PairFn&& f) const {
   const GameParams& g = cost_.game();
   const double w = g.proximity_weight();
   const double inv_d0 = 1.0 / g.d0_m;
   const double cutoff_sq = cost_.cutoff_m() * cost_.cutoff_m();
-  if (!exps && !Covers(p_)) BuildWindows(p_);  // (exps are of the current layout, so of p_)
-  for (int k = 1; k <= steps_; ++k) {
-    lp_[k].setZero();
-    hpp_exact_[k].setZero();  // exact position Hessian
-    hpp_gn_[k].setZero();     // its positive semi-definite (radial) part
-    tangential_[k] = 0.0;     // sum of the exact Hessian's -c (I - n n^T) terms
-  }
-  // Per pair f = w e^{-d/d0}: grad_p f = (e/d0) n; Hess_p f = (e/d0^2) n n^T - (e/(d0 d)) (I - n n^T)
-  // with n the unit vector from i to j. The Hessians are symmetric: their lower triangles are
-  // summed here (StateTerms completes them), in multiplications by reciprocals (the divisions'
-  // latency was the kernel's cost).
   for (const Window& win : windows_) {
     const double* ew = exps ? exps + win.at : nullptr;  // ew[k - lo]: instant k
     for (int k = win.lo; k <= win.hi; ++k) {
@@ -210,27 +199,94 @@ void NewtonBestResponse::StateDerivatives(const DesiredVelocity& desired, bool c
       const double d = std::sqrt(d2);
       const double inv_d = 1.0 / d;
       const double e = w * (ew ? ew[k - win.lo] : std::exp(-d * inv_d0));
-      const double nx = rx * inv_d, ny = ry * inv_d, nz = rz * inv_d;
-      const double slope = e * inv_d0;       // e / d0
-      const double radial = slope * inv_d0;  // e / d0^2
-      const double tang = slope * inv_d;     // e / (d0 d)
-      const double both = radial + tang;
-      lp_[k] += Vec3(slope * nx, slope * ny, slope * nz);
-      const double xx = nx * nx, yx = ny * nx, zx = nz * nx, yy = ny * ny, zy = nz * ny, zz = nz * nz;
-      auto add_lower = [&](Eigen::Matrix3d& m, double c) {  // m += c n n^T, lower triangle
-        m(0, 0) += c * xx;
-        m(1, 0) += c * yx;
-        m(2, 0) += c * zx;
-        m(1, 1) += c * yy;
-        m(2, 1) += c * zy;
-        m(2, 2) += c * zz;
-      };
-      add_lower(hpp_gn_[k], radial);
-      add_lower(hpp_exact_[k], both);
-      tangential_[k] += tang;
+      f(k, rx * inv_d, ry * inv_d, rz * inv_d, e * inv_d0, inv_d);
     }
   }
+}
+
+namespace {
+/// m += c n n^T, lower triangle (n n^T's products given).
+struct Outer {
+  double xx, yx, zx, yy, zy, zz;
+  Outer(double nx, double ny, double nz)
+      : xx(nx * nx), yx(ny * nx), zx(nz * nx), yy(ny * ny), zy(nz * ny), zz(nz * nz) {}
+  void AddLower(Eigen::Matrix3d& m, double c) const {
+    m(0, 0) += c * xx;
+    m(1, 0) += c * yx;
+    m(2, 0) += c * zx;
+    m(1, 1) += c * yy;
+    m(2, 1) += c * zy;
+    m(2, 2) += c * zz;
+  }
+};
+/// The lower triangle mirrored into the upper.
+void Mirror(Eigen::Matrix3d* m) {
+  (*m)(0, 1) = (*m)(1, 0);
+  (*m)(0, 2) = (*m)(2, 0);
+  (*m)(1, 2) = (*m)(2, 1);
+}
+/// The obstacle potential phi(d) = e^{-d/d1} outside, 1 - d/d1 inside (cost.cc): phi' and phi''.
+double PotentialSlope(double d, double d1) { return -(d >= 0.0 ? std::exp(-d / d1) : 1.0) / d1; }
+double PotentialCurvature(double d, double d1) {
+  return d >= 0.0 ? std::exp(-d / d1) / (d1 * d1) : 0.0;
+}
+}  // namespace
+
+void NewtonBestResponse::StateDerivatives(const DesiredVelocity& desired, bool coupled,
+                                          const double* exps) {
+  if (!exps && !Covers(p_)) BuildWindows(p_);  // (exps are of the current layout, so of p_)
+  for (int k = 1; k <= steps_; ++k) {
+    lp_[k].setZero();
+    hpp_exact_[k].setZero();  // exact position Hessian
+    tangential_[k] = 0.0;     // sum of the exact Hessian's -c (I - n n^T) terms
+  }
+  // Per pair f = w e^{-d/d0}: grad_p f = (e/d0) n; Hess_p f = (e/d0^2) n n^T - (e/(d0 d)) (I - n n^T)
+  // with n the unit vector from i to j. The Hessians are symmetric: their lower triangles are
+  // summed here (StateTerms completes them), in multiplications by reciprocals (the divisions'
+  // latency was the kernel's cost). The Gauss-Newton part (the radial terms) is summed only
+  // when a step asks for it (GaussNewtonHessians).
+  const double inv_d0 = 1.0 / cost_.game().d0_m;
+  ForEachPair(exps, [&](int k, double nx, double ny, double nz, double slope, double inv_d) {
+    const double radial = slope * inv_d0;  // e / d0^2
+    const double tang = slope * inv_d;     // e / (d0 d)
+    lp_[k] += Vec3(slope * nx, slope * ny, slope * nz);
+    Outer(nx, ny, nz).AddLower(hpp_exact_[k], radial + tang);
+    tangential_[k] += tang;
+  });
   for (int k = 1; k <= steps_; ++k) StateTerms(k, desired, coupled);
+  gauss_newton_ = false;
+}
+
+void NewtonBestResponse::GaussNewtonHessians() {
+  if (gauss_newton_) return;
+  // The iterate's exps if the windows are still theirs; else computed (the same values, and
+  // the same sums in any windows that cover p_).
+  const bool reuse = exps_layout_ == layout_;
+  if (!reuse && !Covers(p_)) BuildWindows(p_);
+  for (int k = 1; k <= steps_; ++k) hpp_gn_[k].setZero();
+  const double inv_d0 = 1.0 / cost_.game().d0_m;
+  ForEachPair(reuse ? exps_.data() : nullptr,
+              [&](int k, double nx, double ny, double nz, double slope, double /*inv_d*/) {
+                Outer(nx, ny, nz).AddLower(hpp_gn_[k], slope * inv_d0);
+              });
+  const double b1 = cost_.game().beta1, d1 = cost_.game().d1_m, ocut = cost_.obstacle_cutoff_m();
+  const Obstacles& obs = cost_.obstacles();
+  for (int k = 1; k <= steps_; ++k) {
+    const Vec3& p = p_[k];
+    Eigen::Matrix3d& hg = hpp_gn_[k];
+    Mirror(&hg);
+    if (obs.ground_plane && p.z() < ocut) hg(2, 2) += b1 * PotentialCurvature(p.z(), d1);
+    for (const Cylinder& c : obs.cylinders) {
+      const double dx = p.x() - c.x_m, dy = p.y() - c.y_m;
+      const double rho = std::hypot(dx, dy);
+      const double d = rho - c.radius_m;
+      if (!(d < ocut)) continue;
+      const Vec3 n = rho > 0.0 ? Vec3(dx / rho, dy / rho, 0.0) : Vec3::UnitX();
+      const Eigen::Matrix3d nn = n * n.transpose();
+      hg += (b1 * PotentialCurvature(d, d1)) * nn;
+    }
+  }
+  gauss_newton_ = true;
 }
 
 void NewtonBestResponse::StateTerms(int k, const DesiredVelocity& desired, bool coupled) {
@@ -255,25 +311,16 @@ void NewtonBestResponse::StateTerms(int k, const DesiredVelocity& desired, bool 
   }
   Vec3& gp = lp_[k];
   Eigen::Matrix3d& he = hpp_exact_[k];
-  Eigen::Matrix3d& hg = hpp_gn_[k];
-  // The pairs' lower triangles (StateDerivatives), mirrored.
-  for (Eigen::Matrix3d* m : {&he, &hg}) {
-    (*m)(0, 1) = (*m)(1, 0);
-    (*m)(0, 2) = (*m)(2, 0);
-    (*m)(1, 2) = (*m)(2, 1);
-  }
+  Mirror(&he);  // the pairs' lower triangle (StateDerivatives)
   he.diagonal().array() -= tangential_[k];
+  // The obstacles' terms (their Gauss-Newton part: GaussNewtonHessians).
   const double b1 = g.beta1, d1 = g.d1_m, ocut = cost_.obstacle_cutoff_m();
   const Obstacles& obs = cost_.obstacles();
-  // Potential phi(d) = e^{-d/d1} outside, 1 - d/d1 inside (cost.cc): phi' and phi''.
-  auto slope = [&](double d) { return -(d >= 0.0 ? std::exp(-d / d1) : 1.0) / d1; };
-  auto curvature = [&](double d) { return d >= 0.0 ? std::exp(-d / d1) / (d1 * d1) : 0.0; };
   if (obs.ground_plane) {
     const double d = p.z();
     if (d < ocut) {
-      gp.z() += b1 * slope(d);
-      he(2, 2) += b1 * curvature(d);
-      hg(2, 2) += b1 * curvature(d);
+      gp.z() += b1 * PotentialSlope(d, d1);
+      he(2, 2) += b1 * PotentialCurvature(d, d1);
     }
   }
   for (const Cylinder& c : obs.cylinders) {
@@ -282,16 +329,15 @@ void NewtonBestResponse::StateTerms(int k, const DesiredVelocity& desired, bool 
     const double d = rho - c.radius_m;
     if (!(d < ocut)) continue;
     const Vec3 n = rho > 0.0 ? Vec3(dx / rho, dy / rho, 0.0) : Vec3::UnitX();
-    gp += (b1 * slope(d)) * n;
+    gp += (b1 * PotentialSlope(d, d1)) * n;
     const Eigen::Matrix3d nn = n * n.transpose();
-    he += (b1 * curvature(d)) * nn;
-    hg += (b1 * curvature(d)) * nn;
+    he += (b1 * PotentialCurvature(d, d1)) * nn;
     if (rho > 0.0) {
       // phi' Hess d, Hess d = (I_xy - n n^T) / rho: negative semi-definite (phi' < 0).
       Eigen::Matrix3d t = -nn;
       t(0, 0) += 1.0;
       t(1, 1) += 1.0;
-      he += (b1 * slope(d) / rho) * t;
+      he += (b1 * PotentialSlope(d, d1) / rho) * t;
     }
   }
 }
@@ -474,6 +520,7 @@ NewtonResult NewtonBestResponse::Solve(const DroneState& x0, const DesiredVeloci
         if (attempt == 1 && !options.exact_hessian) continue;
         double slope = 0.0;
         if (attempt < 3) {
+          if (attempt == 2) GaussNewtonHessians();
           if (!NewtonDirection(attempt < 2, attempt == 0)) continue;
           Vec6 dx = Vec6::Zero();
           for (int k = 0; k < steps_; ++k) {

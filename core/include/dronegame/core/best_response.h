@@ -119,11 +119,17 @@ class NewtonBestResponse {
   double CostOf(const std::vector<Vec3>& u, const std::vector<Vec3>& p, const std::vector<Vec3>& v,
                 const std::vector<Vec3>* frozen, const DesiredVelocity& desired,
                 std::vector<double>* exps, int* layout);
-  /// State cost derivatives at every grid index 1..K of the iterate p_: dl/dp, dl/dv, the
-  /// position Hessian (exact, and its positive semi-definite Gauss-Newton part) and the
+  /// State cost derivatives at every grid index 1..K of the iterate p_: dl/dp, dl/dv, the exact
+  /// position Hessian (its positive semi-definite Gauss-Newton part: GaussNewtonHessians) and the
   /// position-velocity block. `exps`: the iterate's from CostOf in the current layout, or null
   /// (then computed here, the windows built again first if they do not cover p_).
   void StateDerivatives(const DesiredVelocity& desired, bool coupled, const double* exps);
+  /// The Gauss-Newton position Hessians (hpp_gn_) at the iterate, once per StateDerivatives.
+  void GaussNewtonHessians();
+  /// f(k, n, e/d0, 1/d) for every pair of p_ within the cutoff, window by window (`exps`: the
+  /// iterate's in the current layout, or null: computed).
+  template <typename PairFn>
+  void ForEachPair(const double* exps, PairFn&& f) const;
   /// StateDerivatives' own terms at grid index k (stray, obstacles), after the pairs'.
   void StateTerms(int k, const DesiredVelocity& desired, bool coupled);
   /// The Riccati recursion for the step (ff_, gain_); false if a Q_uu is not positive definite
@@ -165,6 +171,7 @@ class NewtonBestResponse {
   // coupling of the velocity gradient to the position (the velocity block is alpha I).
   std::vector<Vec3> lp_, lv_;
   std::vector<Eigen::Matrix3d> hpp_exact_, hpp_gn_, hvp_;
+  bool gauss_newton_ = false;  // hpp_gn_ is the iterate's (GaussNewtonHessians)
   std::vector<char> active_;
   // Riccati: feedback gains and feed-forward steps, model Jacobians per step.
   std::vector<Mat36> gain_;

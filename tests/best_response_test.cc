@@ -185,6 +185,42 @@ TEST_P(NewtonOptimality, MonotoneDescentAndNoFeasiblePerturbationImproves) {
   }
 }
 
+// Gauss-Newton steps only (NewtonOptions::exact_hessian false: the model's Hessians are the
+// radial parts, summed only when a step asks for them): the same optimum as exact Newton steps,
+// J_i lowered at every iterate, and in about as few iterations (a Hessian of another iterate, or
+// without its pair, ground or cylinder terms, takes more).
+TEST_P(NewtonOptimality, GaussNewtonStepsReachTheSameOptimum) {
+  const Setting s = GetParam();
+  GameParams g;
+  g.accel_max_mps2 = s.accel_max;
+  Obstacles obs = NoObstacles();
+  if (s.obstacles) {
+    obs.ground_plane = true;
+    obs.cylinders.push_back({0.8, 0.25, 0.3});
+  }
+  const auto paths = CrossingOpponents(g, 8, 7);
+  const auto views = Views(paths);
+  const RunningCost cost(g, obs);
+  NewtonBestResponse br(cost, Euler());
+  const DroneState x0{Vec3(-1.5, 0.0, 0.25), Vec3(0.3, 0.6, 0.0)};
+  const DesiredVelocity d = DesiredVelocity::Direction(Vec3(1, 0, 0));
+  NewtonOptions o;
+  o.tolerance = 1e-13;
+  o.max_iterations = 500;
+  std::vector<Vec3> exact(g.steps(), Vec3::Zero());
+  const NewtonResult re = br.Solve(x0, d, views, o, &exact, nullptr);
+  ASSERT_TRUE(re.converged) << s.name;
+  o.exact_hessian = false;
+  std::vector<Vec3> u(g.steps(), Vec3::Zero());
+  std::vector<double> trace;
+  const NewtonResult r = br.Solve(x0, d, views, o, &u, nullptr, &trace);
+  ASSERT_TRUE(r.converged) << s.name;
+  for (std::size_t q = 1; q < trace.size(); ++q) EXPECT_LT(trace[q], trace[q - 1]) << s.name << " iterate " << q;
+  for (int k = 0; k < g.steps(); ++k) EXPECT_LT((u[k] - exact[k]).norm(), 1e-5) << s.name << " k=" << k;
+  // 6, 13, 53 and 22 against 5, 8, 53 and 22 exact; each of the mutants named above took 15-227.
+  EXPECT_LE(r.iterations, 7 * re.iterations / 4 + 2) << s.name << ": " << re.iterations << " exact";
+}
+
 INSTANTIATE_TEST_SUITE_P(Settings, NewtonOptimality,
                          ::testing::Values(Setting{"free", false, kInfinity},
                                            Setting{"obstacles", true, kInfinity},

@@ -1,9 +1,9 @@
 #!/usr/bin/env bash
 # Two builds' CPU time on the same in-process run, alternated: on this machine wall and CPU times
 # vary by 10-40% from one run to the next (a virtual machine's neighbours), and the minimum of a
-# few alternated runs is the steadiest estimate of a build's cost. One solver thread, so that the
-# CPU time is the work itself. For cuts that change the trajectories, where
-# bench/instructions.sh's count also counts the other path the solve takes.
+# few alternated runs is the steadiest estimate of a build's CPU cost. One solver thread, so that
+# the CPU time is the work itself. Also for cuts that change the trajectories, where
+# bench/instructions.sh's count includes the different path the solve then takes.
 #
 #   BEFORE=/tmp/old/dronegame bash bench/cpu_ab.sh            # 200 drones head-on, 40 s, 6 each
 #   N=4 BEFORE=... bash bench/cpu_ab.sh configs/crossing.yaml --set scenario.drones=100
@@ -12,7 +12,7 @@ set -euo pipefail
 repo=$(cd "$(dirname "$0")/.." && pwd)
 [ -n "${BEFORE:-}" ] || { echo "cpu_ab.sh: set BEFORE to the other build's dronegame" >&2; exit 2; }
 n=${N:-6}
-case $n in '' | *[!0-9]* | 0) echo "cpu_ab.sh: N must be a positive integer" >&2; exit 2 ;; esac
+[[ $n =~ ^[1-9][0-9]*$ ]] || { echo "cpu_ab.sh: N must be a positive integer (got '$n')" >&2; exit 2; }
 if [ $# -eq 0 ]; then
   set -- "$repo/configs/headon.yaml" --set scenario.drones=200
 fi
@@ -25,7 +25,9 @@ mkdir -p "$out"
 declare -a times0 times1
 TIMEFORMAT=%U  # bash's time: the user CPU seconds of the run
 for ((r = 0; r < n; r++)); do
-  for q in 0 1; do
+  order="0 1"
+  [ $((r % 2)) -eq 1 ] && order="1 0"  # ABBA: neither build always runs first
+  for q in $order; do
     rc=0
     { time "${builds[$q]}" run "$config" --inprocess --out "$out/run.$q" --replace \
         --set solver.threads=1 "$@" >"$out/log.$q" 2>&1; } 2>"$out/time" || rc=$?
@@ -42,8 +44,10 @@ report() {
 }
 report "${builds[0]}" "${times0[@]}"
 report "${builds[1]}" "${times1[@]}"
-if cmp -s "$out/run.0/trajectories.csv" "$out/run.1/trajectories.csv"; then
-  echo "trajectories: the same"
-else
-  echo "trajectories: DIFFERENT"
-fi
+rc=0
+cmp -s "$out/run.0/trajectories.csv" "$out/run.1/trajectories.csv" || rc=$?
+case $rc in
+  0) echo "trajectories: the same" ;;
+  1) echo "trajectories: DIFFERENT" ;;
+  *) echo "cpu_ab.sh: a run wrote no trajectories.csv (see $out/log.0, $out/log.1)" >&2; exit 1 ;;
+esac

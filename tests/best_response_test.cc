@@ -9,6 +9,7 @@
 #include <cmath>
 #include <limits>
 #include <random>
+#include <string>
 
 #include <Eigen/Dense>
 
@@ -217,8 +218,13 @@ TEST_P(NewtonOptimality, GaussNewtonStepsReachTheSameOptimum) {
   ASSERT_TRUE(r.converged) << s.name;
   for (std::size_t q = 1; q < trace.size(); ++q) EXPECT_LT(trace[q], trace[q - 1]) << s.name << " iterate " << q;
   for (int k = 0; k < g.steps(); ++k) EXPECT_LT((u[k] - exact[k]).norm(), 1e-5) << s.name << " k=" << k;
-  // 6, 13, 53 and 22 against 5, 8, 53 and 22 exact; each of the mutants named above took 15-227.
-  EXPECT_LE(r.iterations, 7 * re.iterations / 4 + 2) << s.name << ": " << re.iterations << " exact";
+  // Iterations (free, obstacles, bound, obstacles_and_bound): 6, 13, 53, 22 (exact: 5, 8, 53,
+  // 22). Mutants: the first iterate's Hessian kept 15, 180, 53, 227; no pair terms 15, 15, 54,
+  // 22; no ground term 6, 29, 53, 62; no cylinder term 6, 23, 53, 22. Each fails a ceiling below
+  // (with the bound at 0.15 every variant takes 53-54: that setting only checks the optimum).
+  const std::string name = s.name;
+  const int ceiling = name == "free" ? 8 : name == "obstacles" ? 14 : name == "bound" ? 60 : 30;
+  EXPECT_LE(r.iterations, ceiling) << s.name << ": " << re.iterations << " exact";
 }
 
 INSTANTIATE_TEST_SUITE_P(Settings, NewtonOptimality,

@@ -142,27 +142,43 @@ struct Setting {
 
 class NewtonOptimality : public ::testing::TestWithParam<Setting> {};
 
-TEST_P(NewtonOptimality, MonotoneDescentAndNoFeasiblePerturbationImproves) {
-  const Setting s = GetParam();
-  GameParams g;
-  g.accel_max_mps2 = s.accel_max;
-  Obstacles obs = NoObstacles();
-  if (s.obstacles) {
-    obs.ground_plane = true;
-    obs.cylinders.push_back({0.8, 0.25, 0.3});
+/// One drone among 8 crossing opponents, with the setting's obstacles and bound.
+struct OptimalityCase {
+  explicit OptimalityCase(const Setting& s)
+      : g(Params(s)), obs(ObstaclesOf(s)), paths(CrossingOpponents(g, 8, 7)), views(Views(paths)),
+        cost(g, obs), br(cost, Euler()) {}
+  static GameParams Params(const Setting& s) {
+    GameParams p;
+    p.accel_max_mps2 = s.accel_max;
+    return p;
   }
-  const auto paths = CrossingOpponents(g, 8, 7);
-  const auto views = Views(paths);
-  const RunningCost cost(g, obs);
-  NewtonBestResponse br(cost, Euler());
+  static Obstacles ObstaclesOf(const Setting& s) {
+    Obstacles o = NoObstacles();
+    if (s.obstacles) {
+      o.ground_plane = true;
+      o.cylinders.push_back({0.8, 0.25, 0.3});
+    }
+    return o;
+  }
+  const GameParams g;
+  const Obstacles obs;
+  const std::vector<std::vector<Vec3>> paths;
+  const std::vector<OpponentView> views;  // into paths
+  const RunningCost cost;
+  NewtonBestResponse br;
   const DroneState x0{Vec3(-1.5, 0.0, 0.25), Vec3(0.3, 0.6, 0.0)};
   const DesiredVelocity d = DesiredVelocity::Direction(Vec3(1, 0, 0));
-  std::vector<Vec3> u(g.steps(), Vec3::Zero());
+};
+
+TEST_P(NewtonOptimality, MonotoneDescentAndNoFeasiblePerturbationImproves) {
+  const Setting s = GetParam();
+  OptimalityCase c(s);
+  std::vector<Vec3> u(c.g.steps(), Vec3::Zero());
   std::vector<double> trace;
   NewtonOptions o;
   o.tolerance = 1e-13;
   o.max_iterations = 200;
-  const NewtonResult r = br.Solve(x0, d, views, o, &u, nullptr, &trace);
+  const NewtonResult r = c.br.Solve(c.x0, c.d, c.views, o, &u, nullptr, &trace);
   ASSERT_TRUE(r.converged) << s.name;
   ASSERT_GE(trace.size(), 2u);
   for (std::size_t q = 1; q < trace.size(); ++q) EXPECT_LT(trace[q], trace[q - 1]) << s.name << " iterate " << q;
@@ -175,14 +191,14 @@ TEST_P(NewtonOptimality, MonotoneDescentAndNoFeasiblePerturbationImproves) {
   if (std::isfinite(s.accel_max)) {
     EXPECT_GT(at_bound, 0) << "the bound should be active here";
   }
-  const double best = br.Cost(x0, d, views, u);
+  const double best = c.br.Cost(c.x0, c.d, c.views, u);
   std::mt19937 rng(5);
   std::normal_distribution<double> n01;
   for (int trial = 0; trial < 300; ++trial) {
     const double scale = trial < 100 ? 1e-2 : trial < 200 ? 1e-3 : 1e-4;
     std::vector<Vec3> w = u;
     for (Vec3& wk : w) wk = ClampNorm(wk + scale * Vec3(n01(rng), n01(rng), n01(rng)), s.accel_max);
-    EXPECT_GE(br.Cost(x0, d, views, w), best - 1e-11) << s.name << " trial " << trial;
+    EXPECT_GE(c.br.Cost(c.x0, c.d, c.views, w), best - 1e-11) << s.name << " trial " << trial;
   }
 }
 
@@ -192,32 +208,20 @@ TEST_P(NewtonOptimality, MonotoneDescentAndNoFeasiblePerturbationImproves) {
 // without its pair, ground or cylinder terms, takes more).
 TEST_P(NewtonOptimality, GaussNewtonStepsReachTheSameOptimum) {
   const Setting s = GetParam();
-  GameParams g;
-  g.accel_max_mps2 = s.accel_max;
-  Obstacles obs = NoObstacles();
-  if (s.obstacles) {
-    obs.ground_plane = true;
-    obs.cylinders.push_back({0.8, 0.25, 0.3});
-  }
-  const auto paths = CrossingOpponents(g, 8, 7);
-  const auto views = Views(paths);
-  const RunningCost cost(g, obs);
-  NewtonBestResponse br(cost, Euler());
-  const DroneState x0{Vec3(-1.5, 0.0, 0.25), Vec3(0.3, 0.6, 0.0)};
-  const DesiredVelocity d = DesiredVelocity::Direction(Vec3(1, 0, 0));
+  OptimalityCase c(s);
   NewtonOptions o;
   o.tolerance = 1e-13;
   o.max_iterations = 500;
-  std::vector<Vec3> exact(g.steps(), Vec3::Zero());
-  const NewtonResult re = br.Solve(x0, d, views, o, &exact, nullptr);
+  std::vector<Vec3> exact(c.g.steps(), Vec3::Zero());
+  const NewtonResult re = c.br.Solve(c.x0, c.d, c.views, o, &exact, nullptr);
   ASSERT_TRUE(re.converged) << s.name;
   o.exact_hessian = false;
-  std::vector<Vec3> u(g.steps(), Vec3::Zero());
+  std::vector<Vec3> u(c.g.steps(), Vec3::Zero());
   std::vector<double> trace;
-  const NewtonResult r = br.Solve(x0, d, views, o, &u, nullptr, &trace);
+  const NewtonResult r = c.br.Solve(c.x0, c.d, c.views, o, &u, nullptr, &trace);
   ASSERT_TRUE(r.converged) << s.name;
   for (std::size_t q = 1; q < trace.size(); ++q) EXPECT_LT(trace[q], trace[q - 1]) << s.name << " iterate " << q;
-  for (int k = 0; k < g.steps(); ++k) EXPECT_LT((u[k] - exact[k]).norm(), 1e-5) << s.name << " k=" << k;
+  for (int k = 0; k < c.g.steps(); ++k) EXPECT_LT((u[k] - exact[k]).norm(), 1e-5) << s.name << " k=" << k;
   // Iterations (free, obstacles, bound, obstacles_and_bound): 6, 13, 53, 22 (exact: 5, 8, 53,
   // 22). Mutants: the first iterate's Hessian kept 15, 180, 53, 227; no pair terms 15, 15, 54,
   // 22; no ground term 6, 29, 53, 62; no cylinder term 6, 23, 53, 22. Each fails a ceiling below

@@ -225,6 +225,20 @@ void Mirror(Eigen::Matrix3d* m) {
   (*m)(0, 2) = (*m)(2, 0);
   (*m)(1, 2) = (*m)(2, 1);
 }
+/// Point p against a cylinder: its distance d to the surface (horizontal), rho to the axis, and
+/// the outward unit normal n (x on the axis); false when d is not below the cutoff.
+struct CylinderNear {
+  double d, rho;
+  Vec3 n;
+};
+bool Near(const Vec3& p, const Cylinder& c, double cutoff, CylinderNear* out) {
+  const double dx = p.x() - c.x_m, dy = p.y() - c.y_m;
+  out->rho = std::hypot(dx, dy);
+  out->d = out->rho - c.radius_m;
+  if (!(out->d < cutoff)) return false;
+  out->n = out->rho > 0.0 ? Vec3(dx / out->rho, dy / out->rho, 0.0) : Vec3::UnitX();
+  return true;
+}
 /// The obstacle potential phi(d) = e^{-d/d1} outside, 1 - d/d1 inside (cost.cc): phi' and phi''.
 double PotentialSlope(double d, double d1) { return -(d >= 0.0 ? std::exp(-d / d1) : 1.0) / d1; }
 double PotentialCurvature(double d, double d1) {
@@ -277,13 +291,10 @@ void NewtonBestResponse::GaussNewtonHessians() {
     Mirror(&hg);
     if (obs.ground_plane && p.z() < ocut) hg(2, 2) += b1 * PotentialCurvature(p.z(), d1);
     for (const Cylinder& c : obs.cylinders) {
-      const double dx = p.x() - c.x_m, dy = p.y() - c.y_m;
-      const double rho = std::hypot(dx, dy);
-      const double d = rho - c.radius_m;
-      if (!(d < ocut)) continue;
-      const Vec3 n = rho > 0.0 ? Vec3(dx / rho, dy / rho, 0.0) : Vec3::UnitX();
-      const Eigen::Matrix3d nn = n * n.transpose();
-      hg += (b1 * PotentialCurvature(d, d1)) * nn;
+      CylinderNear near;
+      if (!Near(p, c, ocut, &near)) continue;
+      const Eigen::Matrix3d nn = near.n * near.n.transpose();
+      hg += (b1 * PotentialCurvature(near.d, d1)) * nn;
     }
   }
   gauss_newton_ = true;
@@ -324,11 +335,10 @@ void NewtonBestResponse::StateTerms(int k, const DesiredVelocity& desired, bool 
     }
   }
   for (const Cylinder& c : obs.cylinders) {
-    const double dx = p.x() - c.x_m, dy = p.y() - c.y_m;
-    const double rho = std::hypot(dx, dy);
-    const double d = rho - c.radius_m;
-    if (!(d < ocut)) continue;
-    const Vec3 n = rho > 0.0 ? Vec3(dx / rho, dy / rho, 0.0) : Vec3::UnitX();
+    CylinderNear near;
+    if (!Near(p, c, ocut, &near)) continue;
+    const double d = near.d, rho = near.rho;
+    const Vec3& n = near.n;
     gp += (b1 * PotentialSlope(d, d1)) * n;
     const Eigen::Matrix3d nn = n * n.transpose();
     he += (b1 * PotentialCurvature(d, d1)) * nn;

@@ -421,8 +421,10 @@ double Potential(std::vector<AgentSolver>& agents) {
 }
 
 // Gauss-Seidel over the colouring: Phi decreases at every colour class played, hence at every
-// sweep, in a dense 12-drone head-on without faults.
+// sweep, in a dense 12-drone head-on without faults, with either colouring.
 TEST(NewtonJointSolve, PotentialDecreasesAtEverySweep) {
+  for (Colouring colouring : {Colouring::kGreedy, Colouring::kSaturation}) {
+  SCOPED_TRACE(ToString(colouring));
   GameParams g;
   g.proximity_gradient = ProximityGradient::kPaperTables;
   ScenarioSpec spec;
@@ -432,7 +434,8 @@ TEST(NewtonJointSolve, PotentialDecreasesAtEverySweep) {
   Scenario sc = MakeScenario(spec, g);
   for (DroneSetup& d : sc.drones) d.initial.p_world.x() *= 0.12;
   const int n = static_cast<int>(sc.drones.size());
-  const SolverOptions o = Newton(1e-12);
+  SolverOptions o = Newton(1e-12);
+  o.colouring = colouring;
   std::vector<AgentSolver> agents;
   auto model = Euler();
   for (int i = 0; i < n; ++i) agents.emplace_back(g, sc.obstacles, model, SolverMethod::kNewton);
@@ -471,6 +474,7 @@ TEST(NewtonJointSolve, PotentialDecreasesAtEverySweep) {
     EXPECT_LE(phi[q], phi[q - 1] + 1e-12 * std::abs(phi[0])) << "colour class " << q;
   }
   EXPECT_LT(phi.back(), phi.front());
+  }
 }
 
 TEST(ColourGraph, NeighboursNeverShareAColour) {
@@ -486,18 +490,42 @@ TEST(ColourGraph, NeighboursNeverShareAColour) {
   for (auto& l : graph) std::sort(l.begin(), l.end());
   std::vector<bool> plays(n, true);
   plays[3] = false;
-  std::vector<int> colour;
-  const int colours = ColourGraph(graph, plays, &colour);
-  EXPECT_EQ(colour[3], -1);
-  for (int i = 0; i < n; ++i) {
-    if (!plays[i]) continue;
-    EXPECT_GE(colour[i], 0);
-    EXPECT_LT(colour[i], colours);
-    for (int j : graph[i]) {
-      if (plays[j]) {
-        EXPECT_NE(colour[i], colour[j]);
+  for (Colouring order : {Colouring::kGreedy, Colouring::kSaturation}) {
+    SCOPED_TRACE(ToString(order));
+    std::vector<int> colour;
+    const int colours = ColourGraph(graph, plays, &colour, order);
+    EXPECT_EQ(colour[3], -1);
+    for (int i = 0; i < n; ++i) {
+      if (!plays[i]) continue;
+      EXPECT_GE(colour[i], 0);
+      EXPECT_LT(colour[i], colours);
+      for (int j : graph[i]) {
+        if (plays[j]) {
+          EXPECT_NE(colour[i], colour[j]);
+        }
       }
     }
+  }
+}
+
+// A crown graph (a_q, b_q for q < m; a_q ~ b_r for q != r) in the order a_0, b_0, a_1, b_1, ...
+// takes the greedy colouring m colours, one per pair; by saturation, which colours any bipartite
+// graph with two, it takes two. The saturation order is deterministic: colour 0 on every a (a_0
+// is the first of the largest degree and the smallest id), 1 on every b.
+TEST(ColourGraph, SaturationColoursACrownGraphWithTwo) {
+  const int m = 8, n = 2 * m;
+  std::vector<std::vector<int>> graph(n);
+  for (int q = 0; q < m; ++q)
+    for (int r = 0; r < m; ++r)
+      if (q != r) graph[2 * q].push_back(2 * r + 1), graph[2 * r + 1].push_back(2 * q);
+  for (auto& l : graph) std::sort(l.begin(), l.end());
+  const std::vector<bool> plays(n, true);
+  std::vector<int> colour;
+  EXPECT_EQ(ColourGraph(graph, plays, &colour, Colouring::kGreedy), m);
+  EXPECT_EQ(ColourGraph(graph, plays, &colour, Colouring::kSaturation), 2);
+  for (int q = 0; q < m; ++q) {
+    EXPECT_EQ(colour[2 * q], 0) << q;
+    EXPECT_EQ(colour[2 * q + 1], 1) << q;
   }
 }
 

@@ -97,6 +97,14 @@ TEST(Config, TheKeysScriptsReadExist) {
   }
 }
 
+TEST(Config, ColouringIsGreedyOrSaturation) {
+  EXPECT_EQ(ParseConfig("", "empty.yaml", {}).solver.colouring, Colouring::kGreedy);
+  EXPECT_EQ(ParseConfig("", "x.yaml", {"solver.colouring=saturation"}).solver.colouring,
+            Colouring::kSaturation);
+  const std::string e = ErrorOf("", {"solver.colouring=dsatur"});
+  EXPECT_NE(e.find("solver.colouring: unknown value 'dsatur'"), std::string::npos) << e;
+}
+
 // Bad fault configs name the key (and the entry of a comm mini-language string).
 TEST(Config, BadCommConfigsNameTheKey) {
   const std::vector<std::pair<std::string, std::string>> cases = {

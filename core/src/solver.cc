@@ -63,6 +63,14 @@ const char* ToString(SweepSchedule s) {
   return "?";
 }
 
+const char* ToString(Colouring c) {
+  switch (c) {
+    case Colouring::kGreedy: return "greedy";
+    case Colouring::kSaturation: return "saturation";
+  }
+  return "?";
+}
+
 const char* ToString(SolverMethod m) {
   switch (m) {
     case SolverMethod::kNewton: return "newton";

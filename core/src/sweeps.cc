@@ -4,15 +4,57 @@
 #include <cmath>
 #include <functional>
 #include <limits>
+#include <set>
+#include <tuple>
 
 #include "dronegame/core/error.h"
 
 namespace dronegame {
 
+namespace {
+int ColourBySaturation(const std::vector<std::vector<int>>& neighbours,
+                       const std::vector<bool>& plays, std::vector<int>* colour) {
+  const int n = static_cast<int>(neighbours.size());
+  // Per drone: the colours its coloured neighbours have (seen), how many distinct (saturation),
+  // and its playing neighbours (degree). The queue's first entry is the next to colour: the
+  // largest saturation, then the largest degree, then the smallest id.
+  std::vector<std::vector<char>> seen(n);
+  std::vector<int> saturation(n, 0), degree(n, 0);
+  std::set<std::tuple<int, int, int>> queue;
+  for (int i = 0; i < n; ++i) {
+    if (!plays[i]) continue;
+    for (int j : neighbours[i]) degree[i] += plays[j] ? 1 : 0;
+    queue.insert({0, -degree[i], i});
+  }
+  int colours = 0;
+  while (!queue.empty()) {
+    const int i = std::get<2>(*queue.begin());
+    queue.erase(queue.begin());
+    const std::vector<char>& taken = seen[i];
+    int c = 0;
+    while (c < static_cast<int>(taken.size()) && taken[c]) ++c;
+    (*colour)[i] = c;
+    colours = std::max(colours, c + 1);
+    for (int j : neighbours[i]) {
+      if (!plays[j] || (*colour)[j] >= 0) continue;
+      std::vector<char>& s = seen[j];
+      if (static_cast<int>(s.size()) <= c) s.resize(c + 1, 0);
+      if (s[c]) continue;
+      s[c] = 1;
+      queue.erase({-saturation[j], -degree[j], j});
+      ++saturation[j];
+      queue.insert({-saturation[j], -degree[j], j});
+    }
+  }
+  return colours;
+}
+}  // namespace
+
 int ColourGraph(const std::vector<std::vector<int>>& neighbours, const std::vector<bool>& plays,
-                std::vector<int>* colour) {
+                std::vector<int>* colour, Colouring order) {
   const int n = static_cast<int>(neighbours.size());
   colour->assign(n, -1);
+  if (order == Colouring::kSaturation) return ColourBySaturation(neighbours, plays, colour);
   std::vector<char> taken;
   int colours = 0;
   for (int i = 0; i < n; ++i) {
@@ -358,7 +400,7 @@ SolveSummary RunSweeps(const SolverOptions& options, int max_sweeps, const Sweep
           }
         }
       });
-      s.colours = ColourGraph(graph, plays, &colour);
+      s.colours = ColourGraph(graph, plays, &colour, options.colouring);
       classes.assign(s.colours, {});
       for (int i = 0; i < n; ++i) {
         if (colour[i] >= 0) classes[colour[i]].push_back(i);

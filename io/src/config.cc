@@ -60,6 +60,8 @@ const Names<SolverMethod> kSolverMethodNames = {{"newton", SolverMethod::kNewton
                                                  {"paper", SolverMethod::kPaper}};
 const Names<SweepSchedule> kScheduleNames = {{"gauss_seidel", SweepSchedule::kGaussSeidel},
                                               {"jacobi", SweepSchedule::kJacobi}};
+const Names<Colouring> kColouringNames = {{"greedy", Colouring::kGreedy},
+                                           {"saturation", Colouring::kSaturation}};
 const Names<LostFallback> kLostFallbackNames = {{"hover", LostFallback::kHover},
                                                {"hold", LostFallback::kHold}};
 const Names<JitterDistribution> kJitterNames = {{"uniform", JitterDistribution::kUniform},
@@ -159,6 +161,7 @@ void Visit(A& a, Config& c) {
   a.Section("solver", [&] {
     a.Enum("method", &c.solver.method, kSolverMethodNames);
     a.Enum("schedule", &c.solver.schedule, kScheduleNames);
+    a.Enum("colouring", &c.solver.colouring, kColouringNames);
     a.Int("max_sweeps", &c.solver.max_sweeps, 1, 100000);
     a.Double("relaxation", &c.solver.relaxation, kUnitOpenClosed);
     a.Double("tolerance", &c.solver.tolerance, kPositive);

@@ -59,9 +59,22 @@ enum class SweepSchedule {
 };
 const char* ToString(SweepSchedule s);
 
+/// newton, Gauss-Seidel: how the neighbour graph is coloured into the sweep's classes (YAML key
+/// solver.colouring). Every colouring descends the potential; fewer colours are fewer classes
+/// played one after the other (fewer negotiation rounds in a distributed run).
+enum class Colouring {
+  /// Greedy in id order (the smallest colour no neighbour of smaller id has). The default.
+  kGreedy,
+  /// Greedy in the order of saturation (Brelaz's DSATUR): next the drone whose neighbours already
+  /// have the most distinct colours, then the one with most neighbours, then the smallest id.
+  kSaturation,
+};
+const char* ToString(Colouring c);
+
 struct SolverOptions {
   SolverMethod method = SolverMethod::kNewton;
   SweepSchedule schedule = SweepSchedule::kGaussSeidel;
+  Colouring colouring = Colouring::kGreedy;
   /// newton: Gauss-Seidel sweeps per control instant at most in exact mode (swarm.rounds: exact);
   /// with rounds n, n sweeps at most. >= 1.
   int max_sweeps = 100;

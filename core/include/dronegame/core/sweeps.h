@@ -62,11 +62,12 @@ struct SweepInputs {
   ParallelFor* parallel = nullptr;
 };
 
-/// Greedy colouring in id order of the graph `neighbours` (ids ascending, symmetric): colour[i]
-/// is the smallest not taken by a neighbour of smaller id; -1 where plays is false. Returns the
-/// number of colours.
+/// Colours the graph `neighbours` (ids ascending, symmetric) among the drones that play:
+/// colour[i] is the smallest colour none of i's coloured neighbours has, the drones taken in
+/// id order (kGreedy) or by saturation (kSaturation, solver.h); -1 where plays is false. Returns
+/// the number of colours.
 int ColourGraph(const std::vector<std::vector<int>>& neighbours, const std::vector<bool>& plays,
-                std::vector<int>* colour);
+                std::vector<int>* colour, Colouring order = Colouring::kGreedy);
 
 /// Drones are neighbours when their predictions come within kNeighbourReach times the proximity
 /// cutoff of each other at the same grid instant: every pair term beyond the cutoff is skipped

@@ -144,6 +144,8 @@ class NewtonOptimality : public ::testing::TestWithParam<Setting> {};
 
 /// One drone among 8 crossing opponents, with the setting's obstacles and bound.
 struct OptimalityCase {
+  OptimalityCase(const OptimalityCase&) = delete;  // views point into its own paths
+  OptimalityCase& operator=(const OptimalityCase&) = delete;
   explicit OptimalityCase(const Setting& s)
       : g(Params(s)), obs(ObstaclesOf(s)), paths(CrossingOpponents(g, 8, 7)), views(Views(paths)),
         cost(g, obs), br(cost, Euler()) {}
@@ -421,10 +423,9 @@ double Potential(std::vector<AgentSolver>& agents) {
 }
 
 // Gauss-Seidel over the colouring: Phi decreases at every colour class played, hence at every
-// sweep, in a dense 12-drone head-on without faults, with either colouring.
-TEST(NewtonJointSolve, PotentialDecreasesAtEverySweep) {
-  for (Colouring colouring : {Colouring::kGreedy, Colouring::kSaturation}) {
-  SCOPED_TRACE(ToString(colouring));
+// sweep, in a dense 12-drone head-on without faults (with either colouring: on this start both
+// give the same classes). Returns the classes in the order played.
+std::vector<std::vector<int>> PotentialDescends(Colouring colouring) {
   GameParams g;
   g.proximity_gradient = ProximityGradient::kPaperTables;
   ScenarioSpec spec;
@@ -446,12 +447,15 @@ TEST(NewtonJointSolve, PotentialDecreasesAtEverySweep) {
     live[i] = &agents[i].trajectory().p_world;
   }
   std::vector<double> phi{Potential(agents)};
+  std::vector<std::vector<int>> played;  // the members of each class, in the order played
   class Players final : public SweepPlayers {
    public:
-    Players(std::vector<AgentSolver>* a, const SolverOptions& o, std::vector<double>* phi)
-        : a_(a), o_(o), phi_(phi) {}
+    Players(std::vector<AgentSolver>* a, const SolverOptions& o, std::vector<double>* phi,
+            std::vector<std::vector<int>>* played)
+        : a_(a), o_(o), phi_(phi), played_(played) {}
     void Play(std::span<const int> members, const std::vector<std::vector<OpponentView>>& nb,
               std::vector<ResponseReport>* out) override {
+      played_->emplace_back(members.begin(), members.end());
       for (int i : members) {
         const SolveSummary s = (*a_)[i].BestResponse(nb[i], o_);
         (*out)[i] = {s.iterations, s.residual, s.termination};
@@ -463,17 +467,65 @@ TEST(NewtonJointSolve, PotentialDecreasesAtEverySweep) {
     std::vector<AgentSolver>* a_;
     SolverOptions o_;
     std::vector<double>* phi_;
-  } players(&agents, o, &phi);
+    std::vector<std::vector<int>>* played_;
+  } players(&agents, o, &phi, &played);
   std::vector<bool> plays(n, true);
   const SweepInputs in{live, &plays, nullptr, agents.front().cost().cutoff_m()};
   const SolveSummary s = RunSweeps(o, 30, in, &players);
   EXPECT_EQ(s.termination, Termination::kConverged);
   EXPECT_GE(s.colours, 2);
-  ASSERT_GT(phi.size(), static_cast<std::size_t>(s.colours));
+  EXPECT_GT(phi.size(), static_cast<std::size_t>(s.colours));
   for (std::size_t q = 1; q < phi.size(); ++q) {
     EXPECT_LE(phi[q], phi[q - 1] + 1e-12 * std::abs(phi[0])) << "colour class " << q;
   }
   EXPECT_LT(phi.back(), phi.front());
+  return played;
+}
+
+TEST(NewtonJointSolve, PotentialDecreasesAtEverySweep) {
+  for (Colouring colouring : {Colouring::kGreedy, Colouring::kSaturation}) {
+    SCOPED_TRACE(ToString(colouring));
+    PotentialDescends(colouring);
+  }
+}
+
+// The sweeps play the classes of the colouring asked for: a star of four hovering drones whose
+// centre has the largest id (its leaves are not neighbours of each other) plays the leaves
+// first in id order, the centre first by saturation.
+TEST(NewtonJointSolve, SweepsPlayTheColouringAskedFor) {
+  const int K = 10;
+  const std::vector<Vec3> at = {Vec3(1, 0, 1), Vec3(-0.5, 0.87, 1), Vec3(-0.5, -0.87, 1),
+                                Vec3(0, 0, 1)};
+  std::vector<std::vector<Vec3>> paths;
+  for (const Vec3& p : at) paths.emplace_back(K + 1, p);
+  std::vector<const std::vector<Vec3>*> live;
+  for (const auto& p : paths) live.push_back(&p);
+  class Hover final : public SweepPlayers {
+   public:
+    explicit Hover(std::vector<std::vector<int>>* played) : played_(played) {}
+    void Play(std::span<const int> members, const std::vector<std::vector<OpponentView>>&,
+              std::vector<ResponseReport>* out) override {
+      played_->emplace_back(members.begin(), members.end());
+      for (int i : members) (*out)[i] = {1, 0.0, Termination::kConverged};
+    }
+
+   private:
+    std::vector<std::vector<int>>* played_;
+  };
+  const std::vector<bool> plays(4, true);
+  const double margin = 1.0 / kNeighbourReach;  // reach 1 m: the centre 1 m from each leaf
+  for (Colouring colouring : {Colouring::kGreedy, Colouring::kSaturation}) {
+    SolverOptions o = Newton(1e-6);
+    o.colouring = colouring;
+    std::vector<std::vector<int>> played;
+    Hover players(&played);
+    const SweepInputs in{live, &plays, nullptr, margin * 1.01};
+    const SolveSummary s = RunSweeps(o, 5, in, &players);
+    EXPECT_EQ(s.colours, 2) << ToString(colouring);
+    ASSERT_GE(played.size(), 2u) << ToString(colouring);
+    const std::vector<int> leaves{0, 1, 2}, centre{3};
+    EXPECT_EQ(played[0], colouring == Colouring::kGreedy ? leaves : centre) << ToString(colouring);
+    EXPECT_EQ(played[1], colouring == Colouring::kGreedy ? centre : leaves) << ToString(colouring);
   }
 }
 
@@ -527,6 +579,18 @@ TEST(ColourGraph, SaturationColoursACrownGraphWithTwo) {
     EXPECT_EQ(colour[2 * q], 0) << q;
     EXPECT_EQ(colour[2 * q + 1], 1) << q;
   }
+}
+
+// A star whose centre has the largest id: greedy in id order colours the leaves 0 and the centre
+// 1; by saturation the centre goes first (all unsaturated, it has the most neighbours), so 0.
+TEST(ColourGraph, SaturationTakesTheMostNeighboursFirst) {
+  const std::vector<std::vector<int>> graph = {{3}, {3}, {3}, {0, 1, 2}};
+  const std::vector<bool> plays(4, true);
+  std::vector<int> colour;
+  EXPECT_EQ(ColourGraph(graph, plays, &colour, Colouring::kGreedy), 2);
+  EXPECT_EQ(colour, (std::vector<int>{0, 0, 0, 1}));
+  EXPECT_EQ(ColourGraph(graph, plays, &colour, Colouring::kSaturation), 2);
+  EXPECT_EQ(colour, (std::vector<int>{1, 1, 1, 0}));
 }
 
 // Candidates carried from an earlier period give exactly the neighbour lists of new ones, over

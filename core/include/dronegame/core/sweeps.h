@@ -3,7 +3,8 @@
 // in-process joint solve and the world process that drives distributed planners:
 //
 //   repeat (at most max_sweeps):
-//     colour the neighbour graph of the current predictions (greedy, in id order);
+//     colour the neighbour graph of the current predictions (solver.colouring: greedy in id
+//       order, or by saturation);
 //     for each colour class in turn: its drones play best responses against the others' current
 //       predictions (the classes before it this sweep already moved), in parallel; after the
 //       first sweep only those whose last answer no longer holds (AnswersAlready);

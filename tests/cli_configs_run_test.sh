@@ -15,3 +15,11 @@ for cfg in "$src"/configs/*.yaml; do
   done
   echo "ok: $name"
 done
+# The summary names the sweeps' schedule and colouring as the config sets them.
+grep -q '"schedule": "gauss_seidel"' "$tmp/headon/summary.json"
+grep -q '"colouring": "greedy"' "$tmp/headon/summary.json"
+"$bin" run "$src/configs/headon.yaml" --inprocess --out "$tmp/saturation" --set sim.duration_s=1 \
+  --set scenario.drones=10 --set solver.colouring=saturation >/dev/null
+grep -q '"colouring": "saturation"' "$tmp/saturation/summary.json" ||
+  { echo "FAIL: summary.json does not name the colouring"; exit 1; }
+echo "ok: the summary names the colouring"

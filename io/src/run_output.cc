@@ -281,6 +281,8 @@ std::string SummaryJson(const std::string& mode, const Config& config, const Run
   j.Field("unconverged_steps", m.unconverged_steps());
   j.Field("diverged_steps", m.diverged_steps());
   j.Field("method", ToString(config.solver.method));
+  j.Field("schedule", ToString(config.solver.schedule));
+  j.Field("colouring", ToString(config.solver.colouring));
   j.Field("max_nash_gap", m.max_nash_gap());
   j.Field("mean_nash_gap", m.mean_nash_gap());
   j.Field("gap_unconverged_steps", m.gap_unconverged_steps());

@@ -225,25 +225,6 @@ void Mirror(Eigen::Matrix3d* m) {
   (*m)(0, 2) = (*m)(2, 0);
   (*m)(1, 2) = (*m)(2, 1);
 }
-/// Point p against a cylinder: its distance d to the surface (horizontal), rho to the axis, and
-/// the outward unit normal n (x on the axis); false when d is not below the cutoff.
-struct CylinderNear {
-  double d, rho;
-  Vec3 n;
-};
-bool Near(const Vec3& p, const Cylinder& c, double cutoff, CylinderNear* out) {
-  const double dx = p.x() - c.x_m, dy = p.y() - c.y_m;
-  out->rho = std::hypot(dx, dy);
-  out->d = out->rho - c.radius_m;
-  if (!(out->d < cutoff)) return false;
-  out->n = out->rho > 0.0 ? Vec3(dx / out->rho, dy / out->rho, 0.0) : Vec3::UnitX();
-  return true;
-}
-/// The obstacle potential phi(d) = e^{-d/d1} outside, 1 - d/d1 inside (cost.cc): phi' and phi''.
-double PotentialSlope(double d, double d1) { return -(d >= 0.0 ? std::exp(-d / d1) : 1.0) / d1; }
-double PotentialCurvature(double d, double d1) {
-  return d >= 0.0 ? std::exp(-d / d1) / (d1 * d1) : 0.0;
-}
 }  // namespace
 
 void NewtonBestResponse::StateDerivatives(const DesiredVelocity& desired, bool coupled,
@@ -268,11 +249,9 @@ void NewtonBestResponse::StateDerivatives(const DesiredVelocity& desired, bool c
     tangential_[k] += tang;
   });
   for (int k = 1; k <= steps_; ++k) StateTerms(k, desired, coupled);
-  gauss_newton_ = false;
 }
 
 void NewtonBestResponse::GaussNewtonHessians() {
-  if (gauss_newton_) return;
   // The iterate's exps if the windows are still theirs; else computed (the same values, and
   // the same sums in any windows that cover p_).
   const bool reuse = exps_layout_ == layout_;
@@ -289,15 +268,15 @@ void NewtonBestResponse::GaussNewtonHessians() {
     const Vec3& p = p_[k];
     Eigen::Matrix3d& hg = hpp_gn_[k];
     Mirror(&hg);
-    if (obs.ground_plane && p.z() < ocut) hg(2, 2) += b1 * PotentialCurvature(p.z(), d1);
+    if (obs.ground_plane && p.z() < ocut) hg(2, 2) += b1 * ObstacleCurvature(p.z(), d1);
     for (const Cylinder& c : obs.cylinders) {
-      CylinderNear near;
-      if (!Near(p, c, ocut, &near)) continue;
-      const Eigen::Matrix3d nn = near.n * near.n.transpose();
-      hg += (b1 * PotentialCurvature(near.d, d1)) * nn;
+      Vec3 n;
+      const double d = SignedDistance(c, p, &n);
+      if (!(d < ocut)) continue;
+      const Eigen::Matrix3d nn = n * n.transpose();
+      hg += (b1 * ObstacleCurvature(d, d1)) * nn;
     }
   }
-  gauss_newton_ = true;
 }
 
 void NewtonBestResponse::StateTerms(int k, const DesiredVelocity& desired, bool coupled) {
@@ -327,27 +306,28 @@ void NewtonBestResponse::StateTerms(int k, const DesiredVelocity& desired, bool 
   // The obstacles' terms (their Gauss-Newton part: GaussNewtonHessians).
   const double b1 = g.beta1, d1 = g.d1_m, ocut = cost_.obstacle_cutoff_m();
   const Obstacles& obs = cost_.obstacles();
+  // phi' = -ObstacleSlope (cost.h).
   if (obs.ground_plane) {
     const double d = p.z();
     if (d < ocut) {
-      gp.z() += b1 * PotentialSlope(d, d1);
-      he(2, 2) += b1 * PotentialCurvature(d, d1);
+      gp.z() -= b1 * ObstacleSlope(d, d1);
+      he(2, 2) += b1 * ObstacleCurvature(d, d1);
     }
   }
   for (const Cylinder& c : obs.cylinders) {
-    CylinderNear near;
-    if (!Near(p, c, ocut, &near)) continue;
-    const double d = near.d, rho = near.rho;
-    const Vec3& n = near.n;
-    gp += (b1 * PotentialSlope(d, d1)) * n;
+    Vec3 n;
+    double rho;
+    const double d = SignedDistance(c, p, &n, &rho);
+    if (!(d < ocut)) continue;
+    gp -= (b1 * ObstacleSlope(d, d1)) * n;
     const Eigen::Matrix3d nn = n * n.transpose();
-    he += (b1 * PotentialCurvature(d, d1)) * nn;
+    he += (b1 * ObstacleCurvature(d, d1)) * nn;
     if (rho > 0.0) {
       // phi' Hess d, Hess d = (I_xy - n n^T) / rho: negative semi-definite (phi' < 0).
       Eigen::Matrix3d t = -nn;
       t(0, 0) += 1.0;
       t(1, 1) += 1.0;
-      he += (b1 * PotentialSlope(d, d1) / rho) * t;
+      he -= (b1 * ObstacleSlope(d, d1) / rho) * t;
     }
   }
 }

@@ -4,15 +4,11 @@
 
 namespace dronegame {
 
-namespace {
-/// The obstacle potential exp(-d/d1) outside (d >= 0) and its C1 linear continuation 1 - d/d1
-/// inside (d < 0): docs/method.md defines d only outside; inside, an exponential would overflow within
-/// a few metres and make the fixed point blow up, while the linear part keeps pushing outwards
-/// with the contact gradient.
 double ObstaclePotential(double d, double d1) { return d >= 0.0 ? std::exp(-d / d1) : 1.0 - d / d1; }
-/// -d/dd of the potential (its slope towards the obstacle), divided by nothing: e^{-d/d1}/d1 or 1/d1.
 double ObstacleSlope(double d, double d1) { return (d >= 0.0 ? std::exp(-d / d1) : 1.0) / d1; }
-}  // namespace
+double ObstacleCurvature(double d, double d1) {
+  return d >= 0.0 ? std::exp(-d / d1) / (d1 * d1) : 0.0;
+}
 
 RunningCost::RunningCost(const GameParams& game, const Obstacles& obstacles)
     : game_(game),

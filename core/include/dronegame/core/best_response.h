@@ -124,7 +124,8 @@ class NewtonBestResponse {
   /// position-velocity block. `exps`: the iterate's from CostOf in the current layout, or null
   /// (then computed here, the windows built again first if they do not cover p_).
   void StateDerivatives(const DesiredVelocity& desired, bool coupled, const double* exps);
-  /// The Gauss-Newton position Hessians (hpp_gn_) at the iterate, once per StateDerivatives.
+  /// The Gauss-Newton position Hessians (hpp_gn_) at the iterate p_ (the Solve asks once per
+  /// iterate, when the exact step failed).
   void GaussNewtonHessians();
   /// f(k, n, e/d0, 1/d) for every pair of p_ within the cutoff, window by window (`exps`: the
   /// iterate's in the current layout, or null: computed).
@@ -171,7 +172,6 @@ class NewtonBestResponse {
   // coupling of the velocity gradient to the position (the velocity block is alpha I).
   std::vector<Vec3> lp_, lv_;
   std::vector<Eigen::Matrix3d> hpp_exact_, hpp_gn_, hvp_;
-  bool gauss_newton_ = false;  // hpp_gn_ is the iterate's (GaussNewtonHessians)
   std::vector<char> active_;
   // Riccati: feedback gains and feed-forward steps, model Jacobians per step.
   std::vector<Mat36> gain_;

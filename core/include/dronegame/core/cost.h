@@ -18,6 +18,16 @@
 
 namespace dronegame {
 
+/// The obstacle potential phi(d) = exp(-d/d1) outside (d >= 0) and its C1 linear continuation
+/// 1 - d/d1 inside (d < 0): docs/method.md defines d only outside; inside, an exponential would
+/// overflow within a few metres and make the fixed point blow up, while the linear part keeps
+/// pushing outwards with the contact gradient.
+double ObstaclePotential(double d, double d1);
+/// -phi'(d), the potential's slope towards the obstacle: e^{-d/d1}/d1 outside, 1/d1 inside.
+double ObstacleSlope(double d, double d1);
+/// phi''(d): e^{-d/d1}/d1^2 outside, 0 inside.
+double ObstacleCurvature(double d, double d1);
+
 /// A view of another drone's predicted positions on the same horizon grid (K+1 points).
 struct OpponentView {
   int id = -1;

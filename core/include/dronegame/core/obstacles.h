@@ -33,7 +33,8 @@ struct Obstacles {
   std::string Name(int k) const;
 };
 
-/// Signed distance from p to the cylinder's surface and its gradient (unit, horizontal).
-double SignedDistance(const Cylinder& c, const Vec3& p, Vec3* grad);
+/// Signed distance from p to the cylinder's surface, its gradient (unit, horizontal; when grad
+/// is given) and p's distance to the axis (when rho is given).
+double SignedDistance(const Cylinder& c, const Vec3& p, Vec3* grad, double* rho = nullptr);
 
 }  // namespace dronegame

@@ -423,9 +423,9 @@ double Potential(std::vector<AgentSolver>& agents) {
 }
 
 // Gauss-Seidel over the colouring: Phi decreases at every colour class played, hence at every
-// sweep, in a dense 12-drone head-on without faults (with either colouring: on this start both
-// give the same classes). Returns the classes in the order played.
-std::vector<std::vector<int>> PotentialDescends(Colouring colouring) {
+// sweep, in a dense 12-drone head-on without faults (with either colouring; on this start both
+// give the same classes: SweepsPlayTheColouringAskedFor tells them apart).
+void PotentialDescends(Colouring colouring) {
   GameParams g;
   g.proximity_gradient = ProximityGradient::kPaperTables;
   ScenarioSpec spec;
@@ -447,15 +447,12 @@ std::vector<std::vector<int>> PotentialDescends(Colouring colouring) {
     live[i] = &agents[i].trajectory().p_world;
   }
   std::vector<double> phi{Potential(agents)};
-  std::vector<std::vector<int>> played;  // the members of each class, in the order played
   class Players final : public SweepPlayers {
    public:
-    Players(std::vector<AgentSolver>* a, const SolverOptions& o, std::vector<double>* phi,
-            std::vector<std::vector<int>>* played)
-        : a_(a), o_(o), phi_(phi), played_(played) {}
+    Players(std::vector<AgentSolver>* a, const SolverOptions& o, std::vector<double>* phi)
+        : a_(a), o_(o), phi_(phi) {}
     void Play(std::span<const int> members, const std::vector<std::vector<OpponentView>>& nb,
               std::vector<ResponseReport>* out) override {
-      played_->emplace_back(members.begin(), members.end());
       for (int i : members) {
         const SolveSummary s = (*a_)[i].BestResponse(nb[i], o_);
         (*out)[i] = {s.iterations, s.residual, s.termination};
@@ -467,8 +464,7 @@ std::vector<std::vector<int>> PotentialDescends(Colouring colouring) {
     std::vector<AgentSolver>* a_;
     SolverOptions o_;
     std::vector<double>* phi_;
-    std::vector<std::vector<int>>* played_;
-  } players(&agents, o, &phi, &played);
+  } players(&agents, o, &phi);
   std::vector<bool> plays(n, true);
   const SweepInputs in{live, &plays, nullptr, agents.front().cost().cutoff_m()};
   const SolveSummary s = RunSweeps(o, 30, in, &players);
@@ -479,7 +475,6 @@ std::vector<std::vector<int>> PotentialDescends(Colouring colouring) {
     EXPECT_LE(phi[q], phi[q - 1] + 1e-12 * std::abs(phi[0])) << "colour class " << q;
   }
   EXPECT_LT(phi.back(), phi.front());
-  return played;
 }
 
 TEST(NewtonJointSolve, PotentialDecreasesAtEverySweep) {
@@ -617,6 +612,12 @@ TEST(CarryCandidates, ListsFromCarriedCandidatesAreTheExactOnes) {
         : in_(in), paths_(paths), rng_(rng) {}
     void Play(std::span<const int> members, const std::vector<std::vector<OpponentView>>& nb,
               std::vector<ResponseReport>* out) override {
+      // A period that carries plays its first class from the candidates carried (RunSweeps
+      // found none anew).
+      if (carry_from) {
+        EXPECT_TRUE(record->candidates.start == *carry_from) << "the carry was not used";
+        carry_from = nullptr;
+      }
       std::vector<std::vector<OpponentView>> fresh;
       MemberNeighbours(in_, members, &fresh, nullptr);
       std::uniform_real_distribution<double> u(-0.01, 0.01);
@@ -631,6 +632,8 @@ TEST(CarryCandidates, ListsFromCarriedCandidatesAreTheExactOnes) {
       }
     }
     std::size_t pairs = 0;
+    const SweepRecord* record = nullptr;
+    const std::vector<std::vector<Vec3>>* carry_from = nullptr;  // set: the period carries
 
    private:
     const SweepInputs& in_;
@@ -684,8 +687,11 @@ TEST(CarryCandidates, ListsFromCarriedCandidatesAreTheExactOnes) {
         EXPECT_FALSE(copy.has_candidates) << "period " << period;
       }
       (copy.has_candidates ? carried : found) += 1;
+      players.carry_from = copy.has_candidates ? &found_with : nullptr;
     }
+    players.record = &record;
     RunSweeps(options, 3, in, &players, &record);
+    EXPECT_EQ(players.carry_from, nullptr) << "period " << period << ": no class played";
     found_with = record.candidates.start;
   }
   EXPECT_GT(carried, 5);

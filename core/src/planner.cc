@@ -265,9 +265,8 @@ SolveSummary Negotiation::Run(Schedule* schedule, int step, std::span<const Dron
   Absorb();
 
   // The record is kept across periods: the sweeps start from its candidates while they hold.
-  SweepRecord& record = record_;
   bool joint_failed = false;
-  SolveSummary s = schedule->Negotiate(this, &record, &joint_failed);
+  SolveSummary s = schedule->Negotiate(this, &record_, &joint_failed);
 
   // The Nash gap of every playing drone against the final predictions (those the record shows
   // answered them already count 0: GapChecks).
@@ -280,8 +279,8 @@ SolveSummary Negotiation::Run(Schedule* schedule, int step, std::span<const Dron
     }
     const bool kept = schedule->KeepsRecord();
     MemberNeighbours(Inputs(), members_, &lists_,
-                     kept && record.has_candidates ? &record.candidates : nullptr);
-    GapChecks(kept ? &record : nullptr, lists_, plays_, &check_);
+                     kept && record_.has_candidates ? &record_.candidates : nullptr);
+    GapChecks(kept ? &record_ : nullptr, lists_, plays_, &check_);
   }
   pool_->Stop({joint_failed, &check_, &lists_});
   Absorb();

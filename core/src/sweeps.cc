@@ -105,8 +105,9 @@ double MovedSince(const std::vector<Vec3>& now, const std::vector<Vec3>& then) {
   return moved;
 }
 
-/// Whether candidate c of drone i (a playing drone) is within `reach` of it now: its
-/// start-of-sweep test if neither changed since, else the test of the current predictions.
+/// Whether candidate c of drone i (a playing drone) is within `reach` of it now: the test made
+/// when the candidates were found or carried (Candidates::near) if neither changed since, else
+/// the test of the current predictions.
 bool CandidateWithin(const Candidates& cand, std::span<const std::vector<Vec3>* const> live, int i,
                      std::size_t c, double reach) {
   const int j = cand.lists[i][c];
@@ -279,8 +280,8 @@ void Candidates::TestNear(const SweepInputs& in, int i) {
 void CarryCandidates(const SweepInputs& in, SweepRecord* record) {
   Candidates& c = record->candidates;
   const std::size_t n = in.live.size();
-  if (!record->has_candidates || c.lists.size() != n || c.start.size() != n ||
-      c.margin != in.margin) {
+  if (!record->has_candidates || c.start.size() != n ||
+      c.slack != (kCandidateReach - kNeighbourReach) * in.margin) {  // (found at this margin)
     record->has_candidates = false;
     return;
   }
@@ -296,7 +297,7 @@ void CarryCandidates(const SweepInputs& in, SweepRecord* record) {
     c.moved[i] = moved;
     c.most_moved = std::max(c.most_moved, moved);
   }
-  record->has_candidates = 2.0 * c.most_moved < c.slack;
+  record->has_candidates = c.Hold();
   if (!record->has_candidates) return;
   // The players' same-instant tests against the predictions now, as new candidates have them
   // (every candidate is seen now: a drone seen then and not now carried nothing).
@@ -329,11 +330,8 @@ SolveSummary RunSweeps(const SolverOptions& options, int max_sweeps, const Sweep
   rec.converged.assign(n, 0);
   rec.played_with.assign(n, {});
   Candidates& candidates = rec.candidates;
-  if (options.schedule == SweepSchedule::kJacobi) {
-    rec.has_candidates = false;  // a Jacobi sweep keeps none
-  } else {
-    CarryCandidates(in, &rec);
-  }
+  const bool jacobi = options.schedule == SweepSchedule::kJacobi;
+  if (!jacobi) CarryCandidates(in, &rec);  // (a Jacobi sweep keeps none: cleared below)
   std::vector<std::vector<Vec3>>& start = candidates.start;
   std::vector<std::vector<Vec3>> before, snapshot;
   std::vector<int> playing;
@@ -342,7 +340,6 @@ SolveSummary RunSweeps(const SolverOptions& options, int max_sweeps, const Sweep
   int order = 0;
   for (int sweep = 0; sweep < max_sweeps; ++sweep) {
     // The graph among the drones that play, from the predictions at the sweep's start.
-    const bool jacobi = options.schedule == SweepSchedule::kJacobi;
     if (jacobi) {
       // One class of everyone, answering the sweep's starting predictions (a snapshot).
       classes.assign(1, {});
@@ -362,7 +359,7 @@ SolveSummary RunSweeps(const SolverOptions& options, int max_sweeps, const Sweep
       // before) still hold every pair within kNeighbourReach while no two drones have moved by
       // more than their slack together since; else new candidates from the sweep's start (every
       // seen drone).
-      const bool reuse = rec.has_candidates && 2.0 * candidates.most_moved < candidates.slack;
+      const bool reuse = rec.has_candidates && candidates.Hold();
       rec.has_candidates = true;
       const double reach = kNeighbourReach * in.margin;
       if (!reuse) {
@@ -372,7 +369,6 @@ SolveSummary RunSweeps(const SolverOptions& options, int max_sweeps, const Sweep
         candidates.moved.assign(n, 0.0);
         candidates.most_moved = 0.0;
         candidates.slack = (kCandidateReach - kNeighbourReach) * in.margin;
-        candidates.margin = in.margin;
         candidates.near.resize(n);
         candidates.changed.assign(n, 0);
         start.resize(n);

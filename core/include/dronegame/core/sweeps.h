@@ -68,7 +68,7 @@ struct SweepInputs {
 /// id order (kGreedy) or by saturation (kSaturation, solver.h); -1 where plays is false. Returns
 /// the number of colours.
 int ColourGraph(const std::vector<std::vector<int>>& neighbours, const std::vector<bool>& plays,
-                std::vector<int>* colour, Colouring order = Colouring::kGreedy);
+                std::vector<int>* colour, Colouring order);
 
 /// Drones are neighbours when their predictions come within kNeighbourReach times the proximity
 /// cutoff of each other at the same grid instant: every pair term beyond the cutoff is skipped
@@ -114,11 +114,13 @@ struct Candidates {
   /// neither of which changed needs no new test.
   std::vector<std::vector<char>> near;
   std::vector<char> changed;
-  /// The predictions the lists were found with (empty: not seen then), and the margin.
+  /// The predictions the lists were found with (empty: not seen then).
   std::vector<std::vector<Vec3>> start;
-  double margin = 0.0;
   /// Whether i may now be within kNeighbourReach of a drone its list does not hold.
   bool Stale(int i) const { return moved[i] + most_moved >= slack; }
+  /// Whether the lists still hold every pair within kNeighbourReach: no two drones moved by
+  /// more than the slack together.
+  bool Hold() const { return 2.0 * most_moved < slack; }
   /// near[i] from the predictions now (empty unless i is seen and plays), for new candidates
   /// and for carried ones.
   void TestNear(const SweepInputs& in, int i);

@@ -9,7 +9,7 @@
 set -eu
 bin=$1; src=$2; rogue=$3
 . "$src/tests/dist_lib.sh"
-tmp=$(mktemp -d); trap 'cleanup "$tmp"' EXIT
+tmp=$(mktemp -d); trap 'cleanup_with_peers "$tmp"' EXIT
 shm_list > "$tmp/shm.before"
 cfg=$src/configs/headon.yaml
 # 200 s simulated: the distributed run lasts a few seconds, so the rogue joins well before its end
@@ -30,12 +30,15 @@ wait_lines "$tmp/run/trajectories.csv" 13 60  # mid-run: two control steps writt
 # 51 points (5 s horizon, 0.1 s grid), 1 grid step per control period, as configs/headon.yaml.
 "$rogue" "$domain" "$src/configs/dds/loopback.xml" 60 6 51 1 > "$tmp/rogue.log" 2>&1 &
 rogue_pid=$!
+peers+=("$rogue_pid")
+wait_peer_ready "$tmp/rogue.log"
+still_running_with_peer "$run_pid" "$tmp/run/trajectories.csv" 60  # 10 control steps
 rc=0; wait "$run_pid" || rc=$?
 kill -TERM "$rogue_pid" 2>/dev/null || true  # it writes until the run is over
 wait "$rogue_pid" || true
 [ "$rc" -eq 0 ] || { echo "FAIL: the run exited $rc"; cat "$tmp/run.log"; tail -n 5 "$tmp/run/logs/"*; exit 1; }
 cat "$tmp/rogue.log"
-grep -q "rogue: [1-9]" "$tmp/rogue.log" || { echo "FAIL: the rogue sent nothing (did it join after the run?)"; exit 1; }
+grep -q "rogue: [1-9]" "$tmp/rogue.log" || { echo "FAIL: the rogue sent nothing"; exit 1; }
 same_run_files "$tmp/ref" "$tmp/run"
 cmp <(cut -d, -f1-7 "$tmp/clean/dds.csv") <(cut -d, -f1-7 "$tmp/run/dds.csv") ||
   { echo "FAIL: the foreign samples changed dds.csv's deliveries"; exit 1; }

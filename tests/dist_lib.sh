@@ -87,11 +87,20 @@ free_domain() {
 # the DDS domain a run took, from the launcher's log $1 ("DDS domain D -> DIR")
 run_domain() { sed -n 's/.*DDS domain \([0-9]*\) ->.*/\1/p' "$1" | head -1; }
 
-# waits until the log $1 of a tests/cyclone_peer.c process says `ready`
+# waits until the log $1 of a peer (tests/cyclone_peer.c, tests/rogue_participant.cc) says `ready`
 wait_peer_ready() {
   local i
   for i in $(seq 1 100); do grep -q '^ready' "$1" 2>/dev/null && return 0; sleep 0.1; done
-  echo "FAIL: the Cyclone peer did not start"; cat "$1"; return 1
+  echo "FAIL: the peer whose log is $1 did not start"; cat "$1"; return 1
+}
+
+# fails unless run $1 (pid) is still going once a late peer is ready, and its trajectories.csv
+# ($2) then grows by $3 lines: the peer took part while the run ran, not after it
+still_running_with_peer() {
+  local lines
+  lines=$(wc -l < "$2")
+  kill -0 "$1" 2>/dev/null || { echo "FAIL: the run was over before the late peer was ready"; return 1; }
+  wait_lines "$2" $((lines + $3)) 60 || { echo "FAIL: the run made no progress while the peer ran"; return 1; }
 }
 
 # pids of foreign peers (tests/cyclone_peer.c, ...) a test started: the EXIT trap

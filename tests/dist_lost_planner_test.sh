@@ -7,7 +7,8 @@ bin=$1; src=$2
 . "$src/tests/dist_lib.sh"
 tmp=$(mktemp -d); trap 'cleanup "$tmp"' EXIT
 shm_list > "$tmp/shm.before"
-"$bin" run "$src/configs/headon.yaml" --out "$tmp/r" --set scenario.drones=10 --set sim.duration_s=30 \
+drones=10 seconds=30  # headon.yaml's 0.1 s period: 10 rows per drone and simulated second
+"$bin" run "$src/configs/headon.yaml" --out "$tmp/r" --set scenario.drones=$drones --set sim.duration_s=$seconds \
   --set swarm.rounds=2 --set swarm.planner_timeout_s=1 > "$tmp/log" 2>&1 &  # 30 s: the kill lands mid-run
 launcher=$!
 wait_lines "$tmp/r/trajectories.csv" 200 60   # 2 s simulated
@@ -30,6 +31,7 @@ awk -v k="$kill_t" -v a="$after_t" -v l="$lost_t" 'BEGIN { exit !(l >= k && l <=
   { echo "FAIL: killed at t = $kill_t..$after_t s, declared lost at t = $lost_t s"; exit 1; }
 grep -q "drone 3 (planner-3) declared lost" "$tmp/r/logs/world.log"
 rows=$(($(wc -l < "$tmp/r/trajectories.csv") - 1))
-[ "$rows" -eq 3000 ] || { echo "FAIL: $rows trajectory rows, want 3000 (10 drones, 300 steps)"; exit 1; }
+want=$((drones * seconds * 10))
+[ "$rows" -eq "$want" ] || { echo "FAIL: $rows trajectory rows, want $want ($drones drones, $((seconds * 10)) steps)"; exit 1; }
 assert_clean "$tmp" "$tmp/shm.before"
 echo "ok: planner-3 killed at t = $kill_t s, declared lost at t = $lost_t s, run completed, nothing left"

@@ -39,6 +39,9 @@ modes=$(find "$tmp/sec/security" -name key.pem -printf '%m\n' | sort -u)
 kill -TERM "$reader"; wait "$reader" || true
 "$rogue" "$domain" "$src/configs/dds/loopback.xml" 60 6 51 1 > "$tmp/rogue.log" 2>&1 &
 rogue_pid=$!
+peers+=("$rogue_pid")
+wait_peer_ready "$tmp/rogue.log"
+still_running_with_peer "$run_pid" "$tmp/sec/trajectories.csv" 60  # 10 control steps
 rc=0; wait "$run_pid" || rc=$?
 kill -TERM "$rogue_pid" 2>/dev/null || true  # it writes until the run is over
 wait "$rogue_pid" || true

@@ -6,6 +6,7 @@
 // the monitor, progress to the launcher. A run must drop every one of them and write what it
 // writes alone.
 //   rogue_participant DOMAIN PROFILE_XML SECONDS DRONES POINTS PERIOD_STEPS
+#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <csignal>
@@ -23,11 +24,13 @@ using namespace dronegame;
 using namespace dronegame::dds;
 
 namespace {
-volatile std::sig_atomic_t g_stop = 0;  // SIGTERM: stop writing, report what was sent
+// SIGTERM: stop writing, report what was sent (an atomic: the handler may run on any of the
+// process's threads, Fast DDS's included).
+std::atomic<bool> g_stop{false};
 }  // namespace
 
 int main(int argc, char** argv) {
-  std::signal(SIGTERM, [](int) { g_stop = 1; });  // first: the test may stop it at any time
+  std::signal(SIGTERM, [](int) { g_stop = true; });  // first: the test may stop it at any time
   if (argc != 7) {
     std::fprintf(stderr, "usage: rogue_participant DOMAIN PROFILE SECONDS DRONES POINTS PERIOD_STEPS\n");
     return 2;
@@ -46,6 +49,8 @@ int main(int argc, char** argv) {
   for (int p = 0; p < drones; ++p) {
     to_planners.push_back(std::make_unique<NegotiationWriter>(node, NegotiationTopic(p), kControlWriter));
   }
+  std::printf("ready\n");  // its writers exist: the test waits for this line
+  std::fflush(stdout);
   const auto end = After(seconds);
   long sent = 0;
   for (unsigned long long seq = 0; Clock::now() < end && !g_stop; ++seq) {

@@ -188,7 +188,7 @@ bool DdsPlannerPool::BegunByPlanners(std::span<const DroneState> states,
 
 void DdsPlannerPool::Begin(int step, std::span<const DroneState> states,
                            const std::vector<bool>& plays) {
-  const bool chained = chain_steps_ > 0 && BegunByPlanners(states, plays);
+  const bool chained = BegunByPlanners(states, plays);
   step_ = step;
   round_ = 0;
   for (int i = 0; i < n_; ++i) {
@@ -196,15 +196,16 @@ void DdsPlannerPool::Begin(int step, std::span<const DroneState> states,
     commitments_[i].answered = false;
   }
   chained_ = false;
-  if (chained) {
-    // Every planner began the period at the last stop: its roll-outs came with the commands.
-    for (int i = 0; i < n_; ++i) {
+  // Chained: every planner began the period at the last stop, its roll-outs came with the
+  // commands. Either way the next begins are used up.
+  for (int i = 0; i < n_; ++i) {
+    if (chained) {
       reports_[i] = RoundReport{};
       reports_[i].answered = plays_[i];
       if (plays_[i]) predictions_[i].swap(next_[i].prediction);
     }
+    next_[i].prediction.clear();
   }
-  for (int i = 0; i < n_; ++i) next_[i].prediction.clear();
   if (chained) return;
   // A begin to each process (one that began by itself begins again, from these states).
   for (int p = 0; p < layout_.processes(); ++p) {

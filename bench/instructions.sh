@@ -7,6 +7,8 @@
 #   BEFORE=/tmp/old/build/bin/dronegame bash bench/instructions.sh   # and another build, same run
 #   bash bench/instructions.sh configs/crossing.yaml --set scenario.drones=100 --set sim.duration_s=4
 #                                               # a config and its settings (no defaults added)
+#   BEFORE=build/bin/dronegame BEFORE_SET="solver.colouring=saturation" bash bench/instructions.sh
+#                                               # one build, two settings (BIN_SET for the first)
 # Prints each build's total and top functions, and whether the trajectories are the same. Paths
 # (BIN, BEFORE, OUT, the config) are taken from the current directory.
 # Needs valgrind (Debian valgrind). ~1 min per build at the default size.
@@ -14,30 +16,18 @@ set -euo pipefail
 for tool in valgrind callgrind_annotate; do
   command -v "$tool" >/dev/null || { echo "instructions.sh: $tool not found (apt-get install valgrind)" >&2; exit 2; }
 done
-repo=$(cd "$(dirname "$0")/.." && pwd)
-if [ $# -eq 0 ]; then
-  set -- "$repo/configs/headon.yaml" --set scenario.drones=200 --set sim.duration_s=6
-fi
-config=$(realpath -m "$1"); shift
-[ -f "$config" ] || { echo "instructions.sh: no config $config" >&2; exit 2; }
-out=$(realpath -m "${OUT:-$repo/runs/bench/instructions}")
-mkdir -p "$out"
-builds=("$(realpath -m "${BIN:-$repo/build/bin/dronegame}")")
-[ -n "${BEFORE:-}" ] && builds+=("$(realpath -m "$BEFORE")")
-for q in "${!builds[@]}"; do
-  b=${builds[$q]}
-  valgrind --tool=callgrind --callgrind-out-file="$out/callgrind.$q" "$b" run "$config" --inprocess \
-    --out "$out/run.$q" --replace --set solver.threads=1 "$@" >"$out/log.$q" 2>&1 ||
-    { echo "instructions.sh: $b failed, see $out/log.$q" >&2; exit 1; }
-  total=$(sed -n 's/^==[0-9]*== Collected : //p' "$out/log.$q")
-  echo "## $b: $total instructions"
-  { callgrind_annotate "$out/callgrind.$q" | grep -E '^ *[0-9,]+ \(' | sed -n 2,11p |
+ab_repo=$(cd "$(dirname "$0")/.." && pwd)
+source "$ab_repo/bench/ab_lib.sh"
+ab_setup instructions.sh "$ab_repo/runs/bench/instructions" 0 \
+  "$ab_repo/configs/headon.yaml" --set scenario.drones=200 --set sim.duration_s=6 -- "$@"
+for q in "${!ab_builds[@]}"; do
+  ab_command "$q"
+  valgrind --tool=callgrind --callgrind-out-file="$ab_out/callgrind.$q" "${ab_cmd[@]}" \
+    >"$ab_out/log.$q" 2>&1 || { echo "instructions.sh: ${ab_builds[$q]} failed, see $ab_out/log.$q" >&2; exit 1; }
+  total=$(sed -n 's/^==[0-9]*== Collected : //p' "$ab_out/log.$q")
+  echo "## $(ab_label "$q"): $total instructions"
+  { callgrind_annotate "$ab_out/callgrind.$q" | grep -E '^ *[0-9,]+ \(' | sed -n 2,11p |
     sed -E 's/^( *[0-9,]+ \([ 0-9.]+%\)) +[^:]*:([^(]*).*/\1  \2/' | cut -c1-120; } || true
 done
-if [ ${#builds[@]} -eq 2 ]; then
-  if cmp -s "$out/run.0/trajectories.csv" "$out/run.1/trajectories.csv"; then
-    echo "trajectories: the same"
-  else
-    echo "trajectories: DIFFERENT"
-  fi
-fi
+[ ${#ab_builds[@]} -eq 2 ] && ab_compare_trajectories
+exit 0

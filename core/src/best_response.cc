@@ -18,6 +18,15 @@ constexpr int kLineSearchSteps = 30;
 /// How far (a fraction of the proximity cutoff) a plan may move from the one the opponents'
 /// windows were built against before they are built again.
 constexpr double kWindowSlack = 0.25;
+/// Whether every coefficient is finite, as Eigen's allFinite, without branches (x * 0 is NaN
+/// exactly when x is not finite). Kept inline: out of line (the compiler's choice for Eigen's
+/// from one build to the next), the Riccati recursion's checks cost 1% of a run's instructions.
+template <typename M>
+bool Finite(const M& m) {
+  double z = 0.0;
+  for (Eigen::Index q = 0; q < m.size(); ++q) z += m(q) * 0.0;
+  return z == 0.0;
+}
 /// The inverse of a 3x3 matrix; with `definite`, only if it is symmetric positive definite
 /// (Sylvester's criterion on the leading minors), else only if it is far from singular.
 bool Invert3(const Eigen::Matrix3d& m, bool definite, Eigen::Matrix3d* inv) {
@@ -31,7 +40,7 @@ bool Invert3(const Eigen::Matrix3d& m, bool definite, Eigen::Matrix3d* inv) {
     return false;
   }
   *inv = m.inverse();
-  return inv->allFinite();
+  return Finite(*inv);
 }
 /// A control on the sphere |u| = u_max whose gradient pushes outwards: its radial direction n is
 /// not free. The model keeps the tangential part (projector I - n n^T) and gives the radial
@@ -372,7 +381,7 @@ bool NewtonBestResponse::NewtonDirection(bool exact_hessian, bool coupled) {
       if (!Invert3(quu, !coupled, &inv)) return false;
       ff_[k] = -(inv * qu);
       gain_[k] = -(inv * qux);
-      if (!ff_[k].allFinite() || !gain_[k].allFinite()) return false;
+      if (!Finite(ff_[k]) || !Finite(gain_[k])) return false;
       if (k == 0) break;
       const M3 g1 = gain_[k].leftCols<3>(), g2 = gain_[k].rightCols<3>();
       const M3 m11 = p11 + x1 * g1, m12 = pa12 + x1 * g2;
@@ -403,7 +412,7 @@ bool NewtonBestResponse::NewtonDirection(bool exact_hessian, bool coupled) {
     if (!Invert3(quu, !coupled, &inv)) return false;
     ff_[k] = -(inv * qu);
     gain_[k] = -(inv * qux);
-    if (!ff_[k].allFinite() || !gain_[k].allFinite()) return false;
+    if (!Finite(ff_[k]) || !Finite(gain_[k])) return false;
     if (k == 0) break;  // x_0 is given: nothing is needed there
     const Mat6 at = A.transpose();
     Mat6 pn = at * (P * A + pb * gain_[k]);

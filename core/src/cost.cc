@@ -4,12 +4,6 @@
 
 namespace dronegame {
 
-double ObstaclePotential(double d, double d1) { return d >= 0.0 ? std::exp(-d / d1) : 1.0 - d / d1; }
-double ObstacleSlope(double d, double d1) { return (d >= 0.0 ? std::exp(-d / d1) : 1.0) / d1; }
-double ObstacleCurvature(double d, double d1) {
-  return d >= 0.0 ? std::exp(-d / d1) / (d1 * d1) : 0.0;
-}
-
 RunningCost::RunningCost(const GameParams& game, const Obstacles& obstacles)
     : game_(game),
       obstacles_(obstacles),

@@ -7,6 +7,7 @@
 // where L here is the state part (stray + proximity + obstacles). With eta = 0 the backward sweep
 // lambda_{k-1} = lambda_k + h [dL/dx(x_k) + (0, lambda_r,k)] is exactly the paper's scheme.
 
+#include <cmath>
 #include <span>
 #include <vector>
 
@@ -22,11 +23,17 @@ namespace dronegame {
 /// 1 - d/d1 inside (d < 0): docs/method.md defines d only outside; inside, an exponential would
 /// overflow within a few metres and make the fixed point blow up, while the linear part keeps
 /// pushing outwards with the contact gradient.
-double ObstaclePotential(double d, double d1);
+inline double ObstaclePotential(double d, double d1) {
+  return d >= 0.0 ? std::exp(-d / d1) : 1.0 - d / d1;
+}
 /// -phi'(d), the potential's slope towards the obstacle: e^{-d/d1}/d1 outside, 1/d1 inside.
-double ObstacleSlope(double d, double d1);
+inline double ObstacleSlope(double d, double d1) {
+  return (d >= 0.0 ? std::exp(-d / d1) : 1.0) / d1;
+}
 /// phi''(d): e^{-d/d1}/d1^2 outside, 0 inside.
-double ObstacleCurvature(double d, double d1);
+inline double ObstacleCurvature(double d, double d1) {
+  return d >= 0.0 ? std::exp(-d / d1) / (d1 * d1) : 0.0;
+}
 
 /// A view of another drone's predicted positions on the same horizon grid (K+1 points).
 struct OpponentView {

@@ -15,6 +15,7 @@ add_library(dronegame_core
   src/scenario.cc
   src/simulation.cc
   src/solver.cc
+  src/step_pipeline.cc
   src/sweeps.cc
   planners/constant_velocity/constant_velocity_planner.cc
   planners/game/game_planner.cc

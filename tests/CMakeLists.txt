@@ -1,7 +1,7 @@
 find_package(GTest REQUIRED)
 
 # Unit tests of the numeric core and the file adapters: no DDS.
-foreach(name dynamics_test cost_test comm_test solver_test best_response_test scenario_test metrics_test simulation_test control_loop_test config_test orca_test parallel_test csv_test)
+foreach(name dynamics_test cost_test comm_test solver_test best_response_test scenario_test metrics_test simulation_test control_loop_test config_test orca_test parallel_test csv_test step_pipeline_test)
   add_executable(${name} ${name}.cc)
   target_link_libraries(${name} PRIVATE dronegame::core dronegame::io GTest::gtest_main dronegame_warnings)
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 30 PROPERTIES TIMEOUT 300)

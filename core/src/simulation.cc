@@ -13,6 +13,7 @@
 #include "dronegame/core/dynamics.h"
 #include "dronegame/core/planners.h"
 #include "dronegame/core/error.h"
+#include "dronegame/core/step_pipeline.h"
 
 namespace dronegame {
 
@@ -112,10 +113,13 @@ RunResult RunInProcess(const Scenario& scenario, const GameParams& game,
     RunMetrics* m_;
     StepObserver* next_;
   } record(metrics, observer);
+  // The metrics and the caller's observer run one period behind the loop, on their own thread.
+  PipelinedObserver pipeline(&record);
   while (!loop.done()) {
     if (stop && stop->load()) break;
-    loop.Step(&record);
+    loop.Step(&pipeline);
   }
+  pipeline.Drain();
   // The state the last period led to closes the last interval (crossings, distances).
   metrics->Observe(loop.time_s(), loop.states());
   RunResult result = loop.Result();

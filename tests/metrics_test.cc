@@ -3,6 +3,8 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <random>
+#include <set>
 
 namespace dronegame {
 namespace {
@@ -360,6 +362,56 @@ TEST(RunMetrics, LaneIndexAtTheCrossingsOfTwoBands) {
   }
   ASSERT_EQ(m.crossings().size(), 8u);
   EXPECT_NEAR(m.lane_index_at_crossings(), 1.0, 1e-12);
+}
+
+// The separation events' pairs by a grid (NearPairs): every pair that the per-pair test would
+// look at further is in it, in the all-pairs order, each once; drones that move far (a large
+// cell) and clusters of coincident drones included. Where the grid cannot hold the positions
+// (not finite, far out) it says so, and the caller tests every pair.
+TEST(NearPairs, HoldsEveryPairThatCanComeWithinReachInAllPairsOrder) {
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> pos(-6.0, 6.0), unit(-1.0, 1.0);
+  std::vector<std::pair<long long, int>> cells;
+  std::vector<std::pair<int, int>> pairs;
+  int cases_with_pairs = 0;
+  for (int c = 0; c < 60; ++c) {
+    const int n = 50 + c * 5;
+    const double reach = 0.05 + 0.02 * c, step = c % 3 == 0 ? 2.0 : 0.2;
+    std::vector<DroneState> prev(n), now(n);
+    for (int i = 0; i < n; ++i) {
+      prev[i].p_world = Vec3(pos(rng), pos(rng), 0.2 * pos(rng));
+      if (c % 5 == 0 && i % 7 == 0) prev[i].p_world = Vec3(1.0, 1.0, 0.0);  // coincident drones
+      now[i].p_world = prev[i].p_world + step * Vec3(unit(rng), unit(rng), unit(rng));
+    }
+    if (c == 7) now[3].p_world.x() += 40.0;  // one drone that moves far: a large cell
+    ASSERT_TRUE(NearPairs(now, prev, reach, &cells, &pairs));
+    std::set<std::pair<int, int>> got(pairs.begin(), pairs.end());
+    EXPECT_EQ(got.size(), pairs.size()) << "a pair twice";
+    EXPECT_TRUE(std::is_sorted(pairs.begin(), pairs.end()));
+    for (int i = 0; i < n; ++i) {
+      for (int j = i + 1; j < n; ++j) {
+        const Vec3 r0 = prev[j].p_world - prev[i].p_world;
+        const Vec3 dr = (now[j].p_world - now[i].p_world) - r0;
+        if (r0.norm() - dr.norm() >= reach) continue;  // the accumulator's first test
+        EXPECT_TRUE(got.count({i, j})) << "case " << c << " misses " << i << "-" << j;
+      }
+    }
+    for (const auto& [i, j] : pairs) ASSERT_LT(i, j);
+    cases_with_pairs += pairs.empty() ? 0 : 1;
+    // Far fewer pairs than all of them where the moves are short.
+    if (c % 3 != 0 && c != 7 && n >= 200) {
+      EXPECT_LT(pairs.size(), static_cast<std::size_t>(n) * (n - 1) / 2 / 4);
+    }
+  }
+  EXPECT_GT(cases_with_pairs, 50);
+
+  std::vector<DroneState> prev(3), now(3);
+  for (int i = 0; i < 3; ++i) prev[i].p_world = now[i].p_world = Vec3(i, 0.0, 0.0);
+  now[1].p_world.y() = std::nan("");
+  EXPECT_FALSE(NearPairs(now, prev, 0.5, &cells, &pairs));
+  now[1].p_world.y() = 0.0;
+  prev[2].p_world.x() = now[2].p_world.x() = 1e9;  // beyond the grid's index range
+  EXPECT_FALSE(NearPairs(now, prev, 0.5, &cells, &pairs));
 }
 
 }  // namespace

@@ -195,6 +195,53 @@ void ObstacleAccumulator::Observe(double t_s, std::span<const DroneState> states
 // ---------------------------------------------------------------------------------------------
 // SeparationAccumulator
 
+bool NearPairs(std::span<const DroneState> now, std::span<const DroneState> prev, double reach,
+               std::vector<std::pair<long long, int>>* cells, std::vector<std::pair<int, int>>* out) {
+  out->clear();
+  const int n = static_cast<int>(now.size());
+  double most_moved = 0.0;
+  for (int i = 0; i < n; ++i) {
+    if (!prev[i].p_world.allFinite() || !now[i].p_world.allFinite()) return false;
+    most_moved = std::max(most_moved, (now[i].p_world - prev[i].p_world).norm());
+  }
+  // A pair in cells two or more apart is farther than a cell at the start; the distance can fall
+  // by at most the two moves together, so by less than 2 most_moved. The cell is larger than
+  // that by far more than the rounding of the caller's test.
+  const double cell = (reach + 2.0 * most_moved) * (1.0 + 1e-6) + 1e-9;
+  if (!std::isfinite(cell)) return false;
+  constexpr double kMaxIndex = 1 << 19;  // 21 bits per axis with a neighbour either side
+  auto index = [&](double x) { return std::floor(x / cell); };
+  auto key = [](long long x, long long y, long long z) {
+    auto b = [](long long v) { return (v + (1LL << 20)) & ((1LL << 21) - 1); };
+    return (b(x) << 42) | (b(y) << 21) | b(z);
+  };
+  cells->clear();
+  for (int i = 0; i < n; ++i) {
+    const Vec3& p = prev[i].p_world;
+    const double x = index(p.x()), y = index(p.y()), z = index(p.z());
+    if (std::abs(x) > kMaxIndex || std::abs(y) > kMaxIndex || std::abs(z) > kMaxIndex) return false;
+    cells->push_back({key(static_cast<long long>(x), static_cast<long long>(y), static_cast<long long>(z)), i});
+  }
+  std::sort(cells->begin(), cells->end());
+  for (int i = 0; i < n; ++i) {
+    const Vec3& p = prev[i].p_world;
+    const long long x = static_cast<long long>(index(p.x())), y = static_cast<long long>(index(p.y())),
+                    z = static_cast<long long>(index(p.z()));
+    const std::size_t first = out->size();
+    for (long long dx = -1; dx <= 1; ++dx)
+      for (long long dy = -1; dy <= 1; ++dy)
+        for (long long dz = -1; dz <= 1; ++dz) {
+          const long long k = key(x + dx, y + dy, z + dz);
+          auto it = std::lower_bound(cells->begin(), cells->end(), std::make_pair(k, -1));
+          for (; it != cells->end() && it->first == k; ++it) {
+            if (it->second > i) out->push_back({i, it->second});
+          }
+        }
+    std::sort(out->begin() + static_cast<std::ptrdiff_t>(first), out->end());
+  }
+  return true;
+}
+
 void SeparationAccumulator::Observe(double t_s, std::span<const DroneState> states,
                                     const std::vector<DroneState>* prev, double prev_t_s) {
   closed_now_.clear();
@@ -215,46 +262,53 @@ void SeparationAccumulator::Observe(double t_s, std::span<const DroneState> stat
     return;
   }
   const double t0 = prev_t_s, dt = t_s - prev_t_s;
-  for (int i = 0; i < n; ++i) {
-    for (int j = i + 1; j < n; ++j) {
-      const Vec3 r0 = (*prev)[j].p_world - (*prev)[i].p_world;
-      const Vec3 r1 = states[j].p_world - states[i].p_world;
-      const Vec3 dr = r1 - r0;
-      // |r0| - |dr| bounds the distance over the interval from below: most pairs stop here,
-      // before the lookup (an open pair is closer than s at the interval's start, so never).
-      if (r0.norm() - dr.norm() >= s) continue;
-      const auto it = open_.find(key(i, j));
-      const bool was_open = it != open_.end();
-      // d^2(u) = a u^2 + 2 b u + c on u in [0, 1]
-      const double a = dr.squaredNorm(), b = r0.dot(dr), c = r0.squaredNorm();
-      const double u_min = a > 0.0 ? std::clamp(-b / a, 0.0, 1.0) : 0.0;
-      const double d_min = std::sqrt(std::max(0.0, a * u_min * u_min + 2.0 * b * u_min + c));
-      if (!was_open && d_min >= s) continue;
-      // Where d = s: the roots of a u^2 + 2 b u + (c - s^2) = 0.
-      const double disc = b * b - a * (c - s * s);
-      const double root = disc > 0.0 && a > 0.0 ? std::sqrt(disc) : 0.0;
-      const double u_in = a > 0.0 ? (-b - root) / a : 0.0;
-      const double u_out = a > 0.0 ? (-b + root) / a : 1.0;
-      int e = was_open ? it->second : -1;
-      if (e < 0) {
-        e = static_cast<int>(events_.size());
-        events_.push_back({i, j, t0 + dt * std::clamp(u_in, 0.0, 1.0), 0.0, kInf, 0.0, true});
-        open_[key(i, j)] = e;
-      }
-      SeparationEvent& ev = events_[e];
-      if (d_min < ev.min_distance_m) {
-        ev.min_distance_m = d_min;
-        ev.min_time_s = t0 + dt * u_min;
-      }
-      if (r1.norm() >= s) {  // out again within this interval
-        ev.end_s = t0 + dt * std::clamp(u_out, 0.0, 1.0);
-        ev.open = false;
-        open_.erase(key(i, j));
-        closed_now_.push_back(e);
-      } else {
-        ev.end_s = t_s;
-      }
+  auto consider = [&](int i, int j) {
+    const Vec3 r0 = (*prev)[j].p_world - (*prev)[i].p_world;
+    const Vec3 r1 = states[j].p_world - states[i].p_world;
+    const Vec3 dr = r1 - r0;
+    // |r0| - |dr| bounds the distance over the interval from below: most pairs stop here,
+    // before the lookup (an open pair is closer than s at the interval's start, so never).
+    if (r0.norm() - dr.norm() >= s) return;
+    const auto it = open_.find(key(i, j));
+    const bool was_open = it != open_.end();
+    // d^2(u) = a u^2 + 2 b u + c on u in [0, 1]
+    const double a = dr.squaredNorm(), b = r0.dot(dr), c = r0.squaredNorm();
+    const double u_min = a > 0.0 ? std::clamp(-b / a, 0.0, 1.0) : 0.0;
+    const double d_min = std::sqrt(std::max(0.0, a * u_min * u_min + 2.0 * b * u_min + c));
+    if (!was_open && d_min >= s) return;
+    // Where d = s: the roots of a u^2 + 2 b u + (c - s^2) = 0.
+    const double disc = b * b - a * (c - s * s);
+    const double root = disc > 0.0 && a > 0.0 ? std::sqrt(disc) : 0.0;
+    const double u_in = a > 0.0 ? (-b - root) / a : 0.0;
+    const double u_out = a > 0.0 ? (-b + root) / a : 1.0;
+    int e = was_open ? it->second : -1;
+    if (e < 0) {
+      e = static_cast<int>(events_.size());
+      events_.push_back({i, j, t0 + dt * std::clamp(u_in, 0.0, 1.0), 0.0, kInf, 0.0, true});
+      open_[key(i, j)] = e;
     }
+    SeparationEvent& ev = events_[e];
+    if (d_min < ev.min_distance_m) {
+      ev.min_distance_m = d_min;
+      ev.min_time_s = t0 + dt * u_min;
+    }
+    if (r1.norm() >= s) {  // out again within this interval
+      ev.end_s = t0 + dt * std::clamp(u_out, 0.0, 1.0);
+      ev.open = false;
+      open_.erase(key(i, j));
+      closed_now_.push_back(e);
+    } else {
+      ev.end_s = t_s;
+    }
+  };
+  // The pairs in the order of every pair (events are numbered in it); where the grid cannot
+  // be used (a position not finite, a drone far out) every pair.
+  if (NearPairs(states, *prev, s, &cells_, &pairs_)) {
+    for (const auto& [i, j] : pairs_) consider(i, j);
+    return;
+  }
+  for (int i = 0; i < n; ++i) {
+    for (int j = i + 1; j < n; ++j) consider(i, j);
   }
 }
 

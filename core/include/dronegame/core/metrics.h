@@ -212,7 +212,17 @@ class SeparationAccumulator {
   std::vector<SeparationEvent> events_;
   std::unordered_map<long long, int> open_;  // pair key -> index in events_
   std::vector<int> closed_now_;
+  std::vector<std::pair<long long, int>> cells_;  // NearPairs' grid
+  std::vector<std::pair<int, int>> pairs_;        // the pairs of an interval to test
 };
+
+/// The pairs (i < j, in that order) of drones that may come within `reach` of each other on the
+/// straight segments from `prev` to `now` positions: every pair whose start distance is below
+/// reach plus twice the largest move, and some more, by a uniform grid of the start positions
+/// (`cells` is its storage). False when a position is not finite or too far out for the grid: the
+/// caller must test every pair then.
+bool NearPairs(std::span<const DroneState> now, std::span<const DroneState> prev, double reach,
+               std::vector<std::pair<long long, int>>* cells, std::vector<std::pair<int, int>>* out);
 
 /// Each drone's first crossing of its reference plane.
 class CrossingAccumulator {

@@ -759,5 +759,57 @@ TEST(NeighbourIndex, MatchesTheBruteForceSameInstantTest) {
   }
 }
 
+// Stretches whose boxes are apart are skipped by the index's same-instant test (StretchBoxes):
+// paths that cross the same places at other times, meet for one instant, are of other lengths
+// or hold a point that is not a number give the brute-force lists all the same.
+TEST(NeighbourIndex, SkippedStretchesChangeNoList) {
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  const int n = 120, K = 50;
+  std::vector<std::vector<Vec3>> paths(n);
+  for (int i = 0; i < n; ++i) {
+    const Vec3 s(4.0 * u(rng), 4.0 * u(rng), 0.5 * u(rng)), v(u(rng), u(rng), 0.1 * u(rng));
+    const double w = 2.0 + u(rng);
+    const int points = i % 17 == 0 ? K - 9 : K + 1;  // some shorter predictions
+    for (int k = 0; k < points; ++k) {
+      const double t = 0.1 * k;
+      paths[i].push_back(s + v * t + 0.3 * Vec3(std::sin(w * t), std::cos(w * t), 0.0));
+    }
+  }
+  // Two on one line in opposite directions, the same place 2 s apart: their boxes overlap.
+  paths[1].clear();
+  paths[2].clear();
+  for (int k = 0; k <= K; ++k) {
+    paths[1].push_back(Vec3(-2.5 + 0.1 * k, 9.0, 0.0));
+    paths[2].push_back(Vec3(4.5 - 0.1 * k, 9.0, 0.0));
+  }
+  paths[7][23].y() = std::nan("");  // one point not a number: its box may still be finite
+  std::vector<const std::vector<Vec3>*> live(n);
+  for (int i = 0; i < n; ++i) live[i] = &paths[i];
+  const double reach = 0.6;
+  NeighbourIndex index;
+  index.Build(live, reach);
+  std::vector<int> got;
+  int pairs = 0;
+  for (int i = 0; i < n; ++i) {
+    index.Query(i, paths[i], &got);
+    std::vector<int> want;
+    for (int j = 0; j < n; ++j) {
+      if (j == i) continue;
+      bool near = false;
+      const std::size_t m = std::min(paths[i].size(), paths[j].size());
+      for (std::size_t k = 0; k < m; ++k) near = near || (paths[i][k] - paths[j][k]).squaredNorm() < reach * reach;
+      if (near) want.push_back(j);
+    }
+    if (i != 7) {  // (7's own box may not be finite: then it is nobody's neighbour)
+      EXPECT_EQ(got, want) << "drone " << i;
+    }
+    pairs += static_cast<int>(want.size());
+  }
+  EXPECT_GT(pairs, 2 * n);  // the lists are not all empty
+  index.Query(1, paths[1], &got);
+  EXPECT_NE(std::find(got.begin(), got.end(), 2), got.end());  // they meet at k = 35
+}
+
 }  // namespace
 }  // namespace dronegame

@@ -90,6 +90,29 @@ bool WithinReach(const std::vector<Vec3>& a, const std::vector<Vec3>& b, double 
   }
   return false;
 }
+/// Whether the same-instant points of two stretches can be within sqrt(r2): false only if their
+/// boxes are farther apart. The gap of the boxes is at most the distance of any two of their
+/// points axis by axis, and rounding keeps that order up to a few ulps, which the margin covers:
+/// the stretches skipped have no pair within reach.
+bool StretchesMayMeet(const Box& a, const Box& b, double r2) {
+  const Vec3 gap = (b.lo - a.hi).cwiseMax(a.lo - b.hi).cwiseMax(0.0);
+  return !(gap.squaredNorm() >= r2 * (1.0 + 1e-12));
+}
+/// WithinReach, the instants of the stretches whose boxes are apart skipped (the same answer).
+bool WithinReach(const std::vector<Vec3>& a, std::span<const Box> sa, const std::vector<Vec3>& b,
+                 std::span<const Box> sb, double reach) {
+  const double r2 = reach * reach;
+  const std::size_t n = std::min(a.size(), b.size());
+  const std::size_t stretches = std::min(sa.size(), sb.size());
+  for (std::size_t s = 0; s < stretches; ++s) {
+    if (!StretchesMayMeet(sa[s], sb[s], r2)) continue;
+    const std::size_t end = std::min(n, (s + 1) * kStretchPoints);
+    for (std::size_t k = s * kStretchPoints; k < end; ++k) {
+      if ((a[k] - b[k]).squaredNorm() < r2) return true;
+    }
+  }
+  return false;
+}
 /// How far prediction `now` is from `then` (the largest change of a grid point; Candidates::moved):
 /// inf if they differ in length or are empty, or a distance is not a number (a point not finite
 /// then or now, where the same-instant tests said nothing).
@@ -116,6 +139,19 @@ bool CandidateWithin(const Candidates& cand, std::span<const std::vector<Vec3>* 
 }
 }  // namespace
 
+void StretchBoxes(const std::vector<Vec3>& p, std::vector<Box>* out) {
+  out->clear();
+  for (std::size_t first = 0; first < p.size(); first += kStretchPoints) {
+    Box b{p[first], p[first]};
+    const std::size_t end = std::min(p.size(), first + kStretchPoints);
+    for (std::size_t k = first + 1; k < end; ++k) {
+      b.lo = b.lo.cwiseMin(p[k]);
+      b.hi = b.hi.cwiseMax(p[k]);
+    }
+    out->push_back(b);
+  }
+}
+
 long long NeighbourIndex::Key(int x, int y, int z) const {
   // 21 bits per axis: cells of >= 1 m cover +-1000 km.
   auto b = [](int v) { return static_cast<long long>(v + (1 << 20)) & ((1LL << 21) - 1); };
@@ -128,6 +164,7 @@ void NeighbourIndex::Build(std::span<const std::vector<Vec3>* const> live, doubl
   cell_ = std::max(2.0 * reach, 1.0);
   const int n = static_cast<int>(live.size());
   boxes_.assign(n, Box{});
+  stretches_.resize(n);
   cells_.clear();
   oversize_.clear();
   for (int j = 0; j < n; ++j) {
@@ -136,6 +173,7 @@ void NeighbourIndex::Build(std::span<const std::vector<Vec3>* const> live, doubl
     const Box& b = boxes_[j];
     // A prediction that is not finite is nobody's neighbour (its drone falls back).
     if (!b.lo.allFinite() || !b.hi.allFinite()) continue;
+    StretchBoxes(*live[j], &stretches_[j]);
     const Eigen::Array3d lo_c = (b.lo.array() / cell_).floor(), hi_c = (b.hi.array() / cell_).floor();
     if (((hi_c - lo_c) > 64.0).any() || (lo_c.abs() > 1e6).any() || (hi_c.abs() > 1e6).any()) {
       oversize_.push_back(j);  // far out or huge: tested against every query
@@ -158,6 +196,8 @@ void NeighbourIndex::Query(int i, const std::vector<Vec3>& p, std::vector<int>* 
   // this query already (a box covers several cells).
   thread_local std::vector<unsigned> seen;
   thread_local unsigned query = 0;
+  thread_local std::vector<Box> stretches;
+  StretchBoxes(p, &stretches);
   if (seen.size() < live_.size()) seen.resize(live_.size(), 0);
   if (++query == 0) {  // wrapped: forget every mark
     std::fill(seen.begin(), seen.end(), 0);
@@ -166,7 +206,8 @@ void NeighbourIndex::Query(int i, const std::vector<Vec3>& p, std::vector<int>* 
   auto consider = [&](int j) {
     if (seen[j] == query) return;
     seen[j] = query;
-    if (j != i && b.Overlaps(boxes_[j], reach_) && WithinReach(p, *live_[j], reach_)) {
+    if (j != i && b.Overlaps(boxes_[j], reach_) &&
+        WithinReach(p, stretches, *live_[j], stretches_[j], reach_)) {
       out->push_back(j);
     }
   };

@@ -77,6 +77,12 @@ int ColourGraph(const std::vector<std::vector<int>>& neighbours, const std::vect
 /// fewer edges and colours.
 inline constexpr double kNeighbourReach = 1.5;
 
+/// The bounding boxes of a prediction's consecutive stretches of kStretchPoints instants (the
+/// last one shorter): two predictions whose boxes of the same stretch are apart by more than a
+/// reach have no instant of it within that reach, so the same-instant test skips it.
+inline constexpr std::size_t kStretchPoints = 8;
+void StretchBoxes(const std::vector<Vec3>& p, std::vector<Box>* out);
+
 /// Candidate pairs by a uniform grid over the predictions' bounding boxes (not quadratic in the
 /// drone count), then the same-instant distance test.
 class NeighbourIndex {
@@ -92,6 +98,7 @@ class NeighbourIndex {
   std::span<const std::vector<Vec3>* const> live_;
   double reach_ = 0.0, cell_ = 1.0;
   std::vector<Box> boxes_;
+  std::vector<std::vector<Box>> stretches_;       // StretchBoxes of each indexed prediction
   std::vector<std::pair<long long, int>> cells_;  // (cell key, drone), sorted
   std::vector<int> oversize_;                       // boxes too large or far for the grid
 };

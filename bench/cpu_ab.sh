@@ -1,8 +1,8 @@
 #!/usr/bin/env bash
 # Two builds' CPU time on the same in-process run, alternated: on this machine wall and CPU times
 # vary by 10-40% from one run to the next (a virtual machine's neighbours), and the minimum of a
-# few alternated runs is the steadiest estimate of a build's CPU cost. One solver thread, so that
-# the CPU time is the work itself. Also for cuts that change the trajectories, where
+# few alternated runs is the steadiest estimate of a build's CPU cost. One solver thread by
+# default, so that the CPU time is the work itself. Also for cuts that change the trajectories, where
 # bench/instructions.sh's count includes the different path the solve then takes.
 #
 #   BEFORE=/tmp/old/dronegame bash bench/cpu_ab.sh            # 200 drones head-on, 40 s, 6 each
@@ -20,7 +20,8 @@ source "$ab_repo/bench/ab_lib.sh"
 n=${N:-6}
 [[ $n =~ ^[1-9][0-9]*$ ]] || { echo "cpu_ab.sh: N must be a positive integer (got '$n')" >&2; exit 2; }
 ab_threads=${THREADS:-1}
-[[ $ab_threads =~ ^[1-9][0-9]*$ ]] || { echo "cpu_ab.sh: THREADS must be a positive integer (got '$ab_threads')" >&2; exit 2; }
+[[ $ab_threads =~ ^[1-9][0-9]{0,2}$ ]] && [ "$ab_threads" -le 256 ] ||
+  { echo "cpu_ab.sh: THREADS must be 1 .. 256, as solver.threads (got '$ab_threads')" >&2; exit 2; }
 case ${MEASURE:-user} in
   user) TIMEFORMAT=%U; unit="user CPU" ;;  # bash's time: the user CPU seconds of the run
   wall) TIMEFORMAT=%R; unit="wall" ;;

@@ -384,7 +384,13 @@ TEST(NearPairs, HoldsEveryPairThatCanComeWithinReachInAllPairsOrder) {
       now[i].p_world = prev[i].p_world + step * Vec3(unit(rng), unit(rng), unit(rng));
     }
     if (c == 7) now[3].p_world.x() += 40.0;  // one drone that moves far: a large cell
-    ASSERT_TRUE(NearPairs(now, prev, reach, &cells, &pairs));
+    const bool used = NearPairs(now, prev, reach, &cells, &pairs);
+    // Long moves or a wide reach make large cells: the grid may give up there (more than 64
+    // pairs a drone).
+    if (!used) {
+      EXPECT_TRUE(pairs.empty());
+      continue;
+    }
     std::set<std::pair<int, int>> got(pairs.begin(), pairs.end());
     EXPECT_EQ(got.size(), pairs.size()) << "a pair twice";
     EXPECT_TRUE(std::is_sorted(pairs.begin(), pairs.end()));
@@ -403,7 +409,7 @@ TEST(NearPairs, HoldsEveryPairThatCanComeWithinReachInAllPairsOrder) {
       EXPECT_LT(pairs.size(), static_cast<std::size_t>(n) * (n - 1) / 2 / 4);
     }
   }
-  EXPECT_GT(cases_with_pairs, 50);
+  EXPECT_GT(cases_with_pairs, 35);  // most cases use the grid
 
   std::vector<DroneState> prev(3), now(3);
   for (int i = 0; i < 3; ++i) prev[i].p_world = now[i].p_world = Vec3(i, 0.0, 0.0);
@@ -412,6 +418,69 @@ TEST(NearPairs, HoldsEveryPairThatCanComeWithinReachInAllPairsOrder) {
   now[1].p_world.y() = 0.0;
   prev[2].p_world.x() = now[2].p_world.x() = 1e9;  // beyond the grid's index range
   EXPECT_FALSE(NearPairs(now, prev, 0.5, &cells, &pairs));
+  prev[2].p_world.x() = now[2].p_world.x() = 6e5;  // 6e5 cells of about 1 m: still beyond it
+  EXPECT_FALSE(NearPairs(now, prev, 1.0, &cells, &pairs));
+
+  // Near the edges of the index range on both sides (cells of about 1 m, 2^19 = 524288 cells):
+  // two clusters far apart whose keys must not meet, each with its own pairs.
+  std::vector<DroneState> edge(8);
+  for (int i = 0; i < 8; ++i) {
+    const double x = (i < 4 ? 524280.0 : -524280.0) + 0.3 * (i % 4);
+    edge[i].p_world = Vec3(x, -524280.0 + 0.2 * (i % 2), 524280.0);
+  }
+  ASSERT_TRUE(NearPairs(edge, edge, 1.0, &cells, &pairs));
+  const std::vector<std::pair<int, int>> want = {{0, 1}, {0, 2}, {0, 3}, {1, 2}, {1, 3}, {2, 3},
+                                                 {4, 5}, {4, 6}, {4, 7}, {5, 6}, {5, 7}, {6, 7}};
+  EXPECT_EQ(pairs, want);
+
+  // A drone that moves far makes the cells hold everyone: more than 64 pairs a drone, so the
+  // caller tests every pair instead.
+  std::vector<DroneState> crowd_prev(300), crowd_now(300);
+  for (int i = 0; i < 300; ++i) crowd_prev[i].p_world = crowd_now[i].p_world = Vec3(0.1 * i, 0.0, 0.0);
+  crowd_now[5].p_world.x() += 100.0;
+  EXPECT_FALSE(NearPairs(crowd_now, crowd_prev, 0.2, &cells, &pairs));
+  EXPECT_TRUE(pairs.empty());
+}
+
+// The events are the same from the grid's pairs and from every pair: the same swarm with one more
+// drone far out (so that the grid cannot be used; it comes last, so the others' pairs keep their
+// numbers and order) gives the same events, one after the other.
+TEST(SeparationAccumulator, GridEventsAreTheAllPairsEvents) {
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> pos(-3.0, 3.0), step(-0.15, 0.15);
+  const int n = 150;
+  std::vector<DroneState> states(n);
+  for (DroneState& x : states) x.p_world = Vec3(pos(rng), pos(rng), 0.3 * pos(rng));
+  SeparationAccumulator grid(0.4), every(0.4);
+  std::vector<DroneState> prev, with_far, prev_with_far;
+  std::vector<std::pair<long long, int>> cells;
+  std::vector<std::pair<int, int>> pairs;
+  for (int s = 0; s <= 40; ++s) {
+    if (s > 0) {
+      for (DroneState& x : states) x.p_world += Vec3(step(rng), step(rng), step(rng));
+      ASSERT_TRUE(NearPairs(states, prev, 0.4, &cells, &pairs)) << "instant " << s;
+    }
+    with_far = states;
+    with_far.push_back(DroneState{});
+    with_far.back().p_world = Vec3(1e9, 0.0, 0.0);
+    const double t = 0.1 * s;
+    grid.Observe(t, states, s ? &prev : nullptr, t - 0.1);
+    every.Observe(t, with_far, s ? &prev_with_far : nullptr, t - 0.1);
+    prev = states;
+    prev_with_far = with_far;
+  }
+  ASSERT_EQ(grid.events().size(), every.events().size());
+  EXPECT_GT(grid.events().size(), 30u);
+  for (std::size_t e = 0; e < grid.events().size(); ++e) {
+    const SeparationEvent &a = grid.events()[e], &b = every.events()[e];
+    EXPECT_EQ(a.drone_a, b.drone_a) << e;
+    EXPECT_EQ(a.drone_b, b.drone_b) << e;
+    EXPECT_EQ(a.start_s, b.start_s) << e;
+    EXPECT_EQ(a.end_s, b.end_s) << e;
+    EXPECT_EQ(a.min_distance_m, b.min_distance_m) << e;
+    EXPECT_EQ(a.min_time_s, b.min_time_s) << e;
+    EXPECT_EQ(a.open, b.open) << e;
+  }
 }
 
 }  // namespace

@@ -210,6 +210,7 @@ bool NearPairs(std::span<const DroneState> now, std::span<const DroneState> prev
   const double cell = (reach + 2.0 * most_moved) * (1.0 + 1e-6) + 1e-9;
   if (!std::isfinite(cell)) return false;
   constexpr double kMaxIndex = 1 << 19;  // 21 bits per axis with a neighbour either side
+  constexpr std::size_t kMaxPairsPerDrone = 64;
   auto index = [&](double x) { return std::floor(x / cell); };
   auto key = [](long long x, long long y, long long z) {
     auto b = [](long long v) { return (v + (1LL << 20)) & ((1LL << 21) - 1); };
@@ -237,6 +238,12 @@ bool NearPairs(std::span<const DroneState> now, std::span<const DroneState> prev
             if (it->second > i) out->push_back({i, it->second});
           }
         }
+    // Cells that hold most of the swarm (a drone that moved far makes them large): the caller's
+    // loop over every pair is cheaper than the list.
+    if (out->size() > kMaxPairsPerDrone * static_cast<std::size_t>(n)) {
+      out->clear();
+      return false;
+    }
     std::sort(out->begin() + static_cast<std::ptrdiff_t>(first), out->end());
   }
   return true;

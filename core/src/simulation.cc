@@ -115,9 +115,15 @@ RunResult RunInProcess(const Scenario& scenario, const GameParams& game,
   } record(metrics, observer);
   // The metrics and the caller's observer run one period behind the loop, on their own thread.
   PipelinedObserver pipeline(&record);
-  while (!loop.done()) {
-    if (stop && stop->load()) break;
-    loop.Step(&pipeline);
+  try {
+    while (!loop.done()) {
+      if (stop && stop->load()) break;
+      loop.Step(&pipeline);
+    }
+  } catch (...) {
+    // What the observer threw on the period before (a full disk) came first: it is the error.
+    pipeline.Drain();
+    throw;
   }
   pipeline.Drain();
   // The state the last period led to closes the last interval (crossings, distances).

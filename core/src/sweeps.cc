@@ -144,10 +144,14 @@ void StretchBoxes(const std::vector<Vec3>& p, std::vector<Box>* out) {
   for (std::size_t first = 0; first < p.size(); first += kStretchPoints) {
     Box b{p[first], p[first]};
     const std::size_t end = std::min(p.size(), first + kStretchPoints);
+    bool finite = p[first].allFinite();
     for (std::size_t k = first + 1; k < end; ++k) {
       b.lo = b.lo.cwiseMin(p[k]);
       b.hi = b.hi.cwiseMax(p[k]);
+      finite = finite && p[k].allFinite();
     }
+    // A point not finite: a box of NaN, never apart (its instants are tested one by one).
+    if (!finite) b.lo = b.hi = Vec3::Constant(std::numeric_limits<double>::quiet_NaN());
     out->push_back(b);
   }
 }

@@ -219,8 +219,9 @@ class SeparationAccumulator {
 /// The pairs (i < j, in that order) of drones that may come within `reach` of each other on the
 /// straight segments from `prev` to `now` positions: every pair whose start distance is below
 /// reach plus twice the largest move, and some more, by a uniform grid of the start positions
-/// (`cells` is its storage). False when a position is not finite or too far out for the grid: the
-/// caller must test every pair then.
+/// (`cells` is its storage). False when a position is not finite or too far out for the grid, or
+/// when the pairs would be more than 64 per drone (cells made large by a long move): the caller
+/// must test every pair then.
 bool NearPairs(std::span<const DroneState> now, std::span<const DroneState> prev, double reach,
                std::vector<std::pair<long long, int>>* cells, std::vector<std::pair<int, int>>* out);
 

@@ -722,6 +722,19 @@ TEST(CarryCandidates, ListsFromCarriedCandidatesAreTheExactOnes) {
   EXPECT_FALSE(other.has_candidates);
 }
 
+/// Brute force: the drones j != i within reach of i at some instant both predictions have.
+std::vector<int> SameInstantNeighbours(const std::vector<std::vector<Vec3>>& paths, int i, double reach) {
+  std::vector<int> out;
+  for (int j = 0; j < static_cast<int>(paths.size()); ++j) {
+    if (j == i) continue;
+    bool near = false;
+    const std::size_t m = std::min(paths[i].size(), paths[j].size());
+    for (std::size_t k = 0; k < m; ++k) near = near || (paths[i][k] - paths[j][k]).squaredNorm() < reach * reach;
+    if (near) out.push_back(j);
+  }
+  return out;
+}
+
 // The grid index finds exactly the pairs within reach at the same instant (brute force).
 TEST(NeighbourIndex, MatchesTheBruteForceSameInstantTest) {
   std::mt19937 rng(2);
@@ -740,14 +753,7 @@ TEST(NeighbourIndex, MatchesTheBruteForceSameInstantTest) {
   std::vector<int> got;
   for (int i = 0; i < n; ++i) {
     index.Query(i, paths[i], &got);
-    std::vector<int> want;
-    for (int j = 0; j < n; ++j) {
-      if (j == i) continue;
-      bool near = false;
-      for (int k = 0; k <= K; ++k) near = near || (paths[i][k] - paths[j][k]).norm() < reach;
-      if (near) want.push_back(j);
-    }
-    EXPECT_EQ(got, want) << "drone " << i;
+    EXPECT_EQ(got, SameInstantNeighbours(paths, i, reach)) << "drone " << i;
   }
   // The same lists from two threads querying at once (each thread has its own scratch).
   ParallelFor parallel(2);
@@ -793,14 +799,7 @@ TEST(NeighbourIndex, SkippedStretchesChangeNoList) {
   int pairs = 0;
   for (int i = 0; i < n; ++i) {
     index.Query(i, paths[i], &got);
-    std::vector<int> want;
-    for (int j = 0; j < n; ++j) {
-      if (j == i) continue;
-      bool near = false;
-      const std::size_t m = std::min(paths[i].size(), paths[j].size());
-      for (std::size_t k = 0; k < m; ++k) near = near || (paths[i][k] - paths[j][k]).squaredNorm() < reach * reach;
-      if (near) want.push_back(j);
-    }
+    const std::vector<int> want = SameInstantNeighbours(paths, i, reach);
     if (i != 7) {  // (7's own box may not be finite: then it is nobody's neighbour)
       EXPECT_EQ(got, want) << "drone " << i;
     }

@@ -716,6 +716,19 @@ TEST(CarryCandidates, ListsFromCarriedCandidatesAreTheExactOnes) {
   other = record;
   CarryCandidates(in, &other);
   EXPECT_TRUE(other.has_candidates);  // (the same predictions, nudged)
+  // A drone seen with no prediction (a planner that has not answered yet) when the candidates
+  // are found and still now: nobody's neighbour either time, so they carry.
+  predict(41);
+  const std::vector<Vec3> kept9 = paths[9];
+  paths[9].clear();
+  RunSweeps(options, 1, in, &players, &record);
+  other = record;
+  CarryCandidates(in, &other);
+  EXPECT_TRUE(other.has_candidates);
+  paths[9] = kept9;  // a prediction again: its drone may have new neighbours
+  other = record;
+  CarryCandidates(in, &other);
+  EXPECT_FALSE(other.has_candidates);
   paths[9].pop_back();
   other = record;
   CarryCandidates(in, &other);

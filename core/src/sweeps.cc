@@ -4,7 +4,6 @@
 #include <cmath>
 #include <functional>
 #include <limits>
-#include <set>
 #include <tuple>
 
 #include "dronegame/core/error.h"
@@ -15,35 +14,51 @@ namespace {
 int ColourBySaturation(const std::vector<std::vector<int>>& neighbours,
                        const std::vector<bool>& plays, std::vector<int>* colour) {
   const int n = static_cast<int>(neighbours.size());
-  // Per drone: the colours its coloured neighbours have (seen), how many distinct (saturation),
-  // and its playing neighbours (degree). The queue's first entry is the next to colour: the
-  // largest saturation, then the largest degree, then the smallest id.
-  std::vector<std::vector<char>> seen(n);
-  std::vector<int> saturation(n, 0), degree(n, 0);
-  std::set<std::tuple<int, int, int>> queue;
+  // Per drone: the colours its coloured neighbours have (seen, a row of the flat table: no drone
+  // takes a colour above the largest degree), how many distinct (saturation), and its playing
+  // neighbours (degree). The next to colour has the largest saturation, then the largest degree,
+  // then the smallest id: the top of a heap of (-saturation, -degree, id), where an entry whose
+  // drone was coloured or has gained saturation since it was pushed is passed over. The storage
+  // is kept between calls (one per thread): no allocation once it has grown.
+  using Entry = std::tuple<int, int, int>;
+  thread_local std::vector<char> seen;
+  thread_local std::vector<int> saturation, degree;
+  thread_local std::vector<Entry> heap;
+  saturation.assign(n, 0);
+  degree.assign(n, 0);
+  heap.clear();
+  int most = 0;
   for (int i = 0; i < n; ++i) {
     if (!plays[i]) continue;
     for (int j : neighbours[i]) degree[i] += plays[j] ? 1 : 0;
-    queue.insert({0, -degree[i], i});
+    most = std::max(most, degree[i]);
   }
+  const std::size_t row = static_cast<std::size_t>(most) + 1;
+  seen.assign(static_cast<std::size_t>(n) * row, 0);
+  const auto later = [](const Entry& a, const Entry& b) { return a > b; };  // a min-heap of keys
+  for (int i = 0; i < n; ++i) {
+    if (plays[i]) heap.push_back({0, -degree[i], i});
+  }
+  std::make_heap(heap.begin(), heap.end(), later);
   int colours = 0;
-  while (!queue.empty()) {
-    const int i = std::get<2>(*queue.begin());
-    queue.erase(queue.begin());
-    const std::vector<char>& taken = seen[i];
+  while (!heap.empty()) {
+    std::pop_heap(heap.begin(), heap.end(), later);
+    const auto [minus_saturation, minus_degree, i] = heap.back();
+    heap.pop_back();
+    if ((*colour)[i] >= 0 || -minus_saturation != saturation[i]) continue;  // passed over
+    const char* taken = seen.data() + static_cast<std::size_t>(i) * row;
     int c = 0;
-    while (c < static_cast<int>(taken.size()) && taken[c]) ++c;
+    while (taken[c]) ++c;  // at most degree[i] colours are taken: c <= most
     (*colour)[i] = c;
     colours = std::max(colours, c + 1);
     for (int j : neighbours[i]) {
       if (!plays[j] || (*colour)[j] >= 0) continue;
-      std::vector<char>& s = seen[j];
-      if (static_cast<int>(s.size()) <= c) s.resize(c + 1, 0);
-      if (s[c]) continue;
-      s[c] = 1;
-      queue.erase({-saturation[j], -degree[j], j});
+      char& s = seen[static_cast<std::size_t>(j) * row + static_cast<std::size_t>(c)];
+      if (s) continue;
+      s = 1;
       ++saturation[j];
-      queue.insert({-saturation[j], -degree[j], j});
+      heap.push_back({-saturation[j], -degree[j], j});
+      std::push_heap(heap.begin(), heap.end(), later);
     }
   }
   return colours;
@@ -114,11 +129,12 @@ bool WithinReach(const std::vector<Vec3>& a, std::span<const Box> sa, const std:
   return false;
 }
 /// How far prediction `now` is from `then` (the largest change of a grid point; Candidates::moved):
-/// inf if they differ in length or are empty, or a distance is not a number (a point not finite
-/// then or now, where the same-instant tests said nothing).
+/// 0 if both are empty (nobody's neighbour then or now), inf if they differ in length or a
+/// distance is not a number (a point not finite then or now, where the same-instant tests said
+/// nothing).
 double MovedSince(const std::vector<Vec3>& now, const std::vector<Vec3>& then) {
   constexpr double kInf = std::numeric_limits<double>::infinity();
-  if (now.size() != then.size() || now.empty()) return kInf;
+  if (now.size() != then.size()) return kInf;
   double moved = 0.0;
   for (std::size_t k = 0; k < now.size(); ++k) {
     const double d = (now[k] - then[k]).norm();

@@ -815,6 +815,11 @@ TEST(NeighbourIndex, SkippedStretchesChangeNoList) {
     const std::vector<int> want = SameInstantNeighbours(paths, i, reach);
     if (i != 7) {  // (7's own box may not be finite: then it is nobody's neighbour)
       EXPECT_EQ(got, want) << "drone " << i;
+      // A prediction that is not the indexed one (its stretches computed for the query).
+      const std::vector<Vec3> copy = paths[i];
+      std::vector<int> again;
+      index.Query(i, copy, &again);
+      EXPECT_EQ(again, want) << "drone " << i << ", a copy";
     }
     pairs += static_cast<int>(want.size());
   }

@@ -6,11 +6,11 @@
 
 namespace dronegame {
 
-double SignedDistance(const Cylinder& c, const Vec3& p, Vec3* grad, double* axis) {
+double SignedDistance(const Cylinder& c, const Vec3& p, Vec3* grad, double* rho_out) {
   const double dx = p.x() - c.x_m;
   const double dy = p.y() - c.y_m;
   const double rho = std::hypot(dx, dy);
-  if (axis) *axis = rho;
+  if (rho_out) *rho_out = rho;
   if (grad) {
     // On the axis the gradient is undefined; any horizontal unit vector is a valid subgradient.
     *grad = rho > 0.0 ? Vec3(dx / rho, dy / rho, 0.0) : Vec3::UnitX();

@@ -97,13 +97,16 @@ void ForEach(ParallelFor* parallel, int n, const std::function<void(int)>& fn) {
 }
 
 /// Whether two predictions come within `reach` at the same grid instant.
-bool WithinReach(const std::vector<Vec3>& a, const std::vector<Vec3>& b, double reach) {
-  const double r2 = reach * reach;
-  const std::size_t n = std::min(a.size(), b.size());
-  for (std::size_t k = 0; k < n; ++k) {
+/// Whether a[k] and b[k] come within sqrt(r2) for some k in [first, end).
+inline bool AnyWithin(const std::vector<Vec3>& a, const std::vector<Vec3>& b, double r2,
+                      std::size_t first, std::size_t end) {
+  for (std::size_t k = first; k < end; ++k) {
     if ((a[k] - b[k]).squaredNorm() < r2) return true;
   }
   return false;
+}
+bool WithinReach(const std::vector<Vec3>& a, const std::vector<Vec3>& b, double reach) {
+  return AnyWithin(a, b, reach * reach, 0, std::min(a.size(), b.size()));
 }
 /// Whether the same-instant points of two stretches can be within sqrt(r2): false only if their
 /// boxes are farther apart. The gap of the boxes is at most the distance of any two of their
@@ -120,10 +123,9 @@ bool WithinReach(const std::vector<Vec3>& a, std::span<const Box> sa, const std:
   const std::size_t n = std::min(a.size(), b.size());
   const std::size_t stretches = std::min(sa.size(), sb.size());
   for (std::size_t s = 0; s < stretches; ++s) {
-    if (!StretchesMayMeet(sa[s], sb[s], r2)) continue;
-    const std::size_t end = std::min(n, (s + 1) * kStretchPoints);
-    for (std::size_t k = s * kStretchPoints; k < end; ++k) {
-      if ((a[k] - b[k]).squaredNorm() < r2) return true;
+    if (StretchesMayMeet(sa[s], sb[s], r2) &&
+        AnyWithin(a, b, r2, s * kStretchPoints, std::min(n, (s + 1) * kStretchPoints))) {
+      return true;
     }
   }
   return false;
@@ -188,6 +190,7 @@ void NeighbourIndex::Build(std::span<const std::vector<Vec3>* const> live, doubl
   cells_.clear();
   oversize_.clear();
   for (int j = 0; j < n; ++j) {
+    stretches_[j].clear();  // (only an indexed prediction has them)
     if (!live[j] || live[j]->empty()) continue;
     boxes_[j] = BoundingBox(*live[j]);
     const Box& b = boxes_[j];
@@ -216,8 +219,12 @@ void NeighbourIndex::Query(int i, const std::vector<Vec3>& p, std::vector<int>* 
   // this query already (a box covers several cells).
   thread_local std::vector<unsigned> seen;
   thread_local unsigned query = 0;
-  thread_local std::vector<Box> stretches;
-  StretchBoxes(p, &stretches);
+  // The query's stretches: its own from the index when p is the indexed prediction of i.
+  thread_local std::vector<Box> computed;
+  const bool indexed = i >= 0 && i < static_cast<int>(live_.size()) && live_[i] == &p &&
+                       !stretches_[i].empty();
+  if (!indexed) StretchBoxes(p, &computed);
+  const std::vector<Box>& stretches = indexed ? stretches_[i] : computed;
   if (seen.size() < live_.size()) seen.resize(live_.size(), 0);
   if (++query == 0) {  // wrapped: forget every mark
     std::fill(seen.begin(), seen.end(), 0);

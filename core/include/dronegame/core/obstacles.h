@@ -34,7 +34,7 @@ struct Obstacles {
 };
 
 /// Signed distance from p to the cylinder's surface, its gradient (unit, horizontal; when grad
-/// is given) and p's distance to the axis (when rho is given).
-double SignedDistance(const Cylinder& c, const Vec3& p, Vec3* grad, double* rho = nullptr);
+/// is given) and p's distance to the axis (when rho_out is given).
+double SignedDistance(const Cylinder& c, const Vec3& p, Vec3* grad, double* rho_out = nullptr);
 
 }  // namespace dronegame

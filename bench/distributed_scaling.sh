@@ -2,7 +2,7 @@
 # Cost of the distributed simulator against the in-process run, head-on scenario (T = 5,
 # h = 0.1, control period 0.1), for each drone count given (default 10 25 50 100 200). Prints a
 # Markdown table: startup until all matched, wall and CPU seconds per simulated second, DDS
-# deliveries per control period, distributed / in-process wall time for the same run (same
+# deliveries per control period (control samples: trajectories, negotiations, commands, frames), distributed / in-process wall time for the same run (same
 # swarm.rounds in both), and whether the two wrote the same trajectories.
 #   bash bench/distributed_scaling.sh [N ...]
 # Environment: BIN (the dronegame binary, default build/bin/dronegame: e.g. an older build to
@@ -56,8 +56,12 @@ rows = list(csv.DictReader(open(f"{out}/distributed_{n}/logs/processes.csv")))
 cpu = sum(float(x["cpu_s"]) for x in rows)
 dist = d["distributed"]; dv = dist["deliveries"]
 sim = d["sim_time_s"]; steps = d["steps"]; wall = t1 - t0
-deliveries = (dv["trajectories_to_world"] + dv["negotiation_messages"] + dv["commands_to_world"]
-              + dv.get("commands_to_monitor", 0) + dv["frames"]) / steps  # to the monitor: builds before 2026-12-16
+# Samples: a planner process's trajectories and commands come in one sample per message
+# (trajectory_samples, command_samples); builds before 2026-12-17 sent one per drone, and before
+# 2026-12-16 commands to the monitor too.
+deliveries = (dv.get("trajectory_samples", dv["trajectories_to_world"]) + dv["negotiation_messages"]
+              + dv.get("command_samples", dv["commands_to_world"])
+              + dv.get("commands_to_monitor", 0) + dv["frames"]) / steps
 startup = dist["startup_s"]
 print(f"| {n} | {dist['planner_processes']} | {startup:.1f} | {(wall - startup) / sim:.3f} | {cpu / sim:.2f} | "
       f"{deliveries:.0f} | {wall:.1f} | {r['wall_time_s']:.1f} | {wall / r['wall_time_s']:.2f} | "

@@ -41,23 +41,28 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   constexpr int kDrones = 8, kPoints = 51, kPeriod = 1;
   switch (which) {
     case 0: {
-      msg::Trajectory m;
-      if (Deserialize<msg::TrajectoryPubSubType>(data, size, &m)) {
-        RoundReport r;
-        std::vector<Vec3> p;
-        (void)FromTrajectory(m, kDrones, kPoints, &r, &p, &why);
+      // A planner process's trajectories (the world and the monitor take them so), each checked.
+      msg::Trajectories b;
+      if (Deserialize<msg::TrajectoriesPubSubType>(data, size, &b)) {
+        for (const msg::Trajectory& m : b.items()) {
+          RoundReport r;
+          std::vector<Vec3> p;
+          (void)FromTrajectory(m, kDrones, kPoints, &r, &p, &why);
+        }
       }
       break;
     }
     case 1: {
-      msg::Command m;
-      if (Deserialize<msg::CommandPubSubType>(data, size, &m)) {
-        Commitment c;
-        (void)FromCommand(m, kDrones, kPeriod, kPoints, true, &c, &why);
-        (void)FromCommand(m, kDrones, kPeriod, kPoints, false, &c, &why);
-        NextBegin next;
-        std::string next_why;
-        (void)FromCommand(m, kDrones, kPeriod, kPoints, false, &c, &why, kPoints, &next, &next_why);
+      msg::Commands b;
+      if (Deserialize<msg::CommandsPubSubType>(data, size, &b)) {
+        for (const msg::Command& m : b.items()) {
+          Commitment c;
+          (void)FromCommand(m, kDrones, kPeriod, kPoints, true, &c, &why);
+          (void)FromCommand(m, kDrones, kPeriod, kPoints, false, &c, &why);
+          NextBegin next;
+          std::string next_why;
+          (void)FromCommand(m, kDrones, kPeriod, kPoints, false, &c, &why, kPoints, &next, &next_why);
+        }
       }
       break;
     }

@@ -175,12 +175,14 @@ class Monitor {
 
   /// The plan feed: counted (its losses are the network's), checked for its sender.
   void DrainPlans() {
-    dds::Received<msg::Trajectory> p;
+    dds::Received<msg::Trajectories> p;
     while (plan_in_.TryTake(&p)) {
-      if (members_.Hosts(p.sender, p.data.drone())) {
-        ++plans_received_;
-      } else {
-        gate_.Drop(dds::kPlanTopic, members_.Describe(p.sender), "a plan of a drone it does not host");
+      for (const msg::Trajectory& t : p.data.items()) {
+        if (members_.Hosts(p.sender, t.drone())) {
+          ++plans_received_;
+        } else {
+          gate_.Drop(dds::kPlanTopic, members_.Describe(p.sender), "a plan of a drone it does not host");
+        }
       }
     }
   }
@@ -219,13 +221,16 @@ class Monitor {
     j.Field("frames", frames_);
     j.Field("trajectories_to_world", static_cast<long long>(world_.trajectories_received));
     j.Field("commands_to_world", static_cast<long long>(world_.commands_received));
+    // The samples they came in: one per planner process and negotiation message.
+    j.Field("trajectory_samples", static_cast<long long>(world_.trajectory_samples));
+    j.Field("command_samples", static_cast<long long>(world_.command_samples));
     j.Field("negotiation_messages", static_cast<long long>(world_.rounds_sent));
     j.Field("predictions_relayed", static_cast<long long>(world_.predictions_relayed));
     // Malformed samples refused (convert.h): by the world, and by this monitor.
     j.Field("samples_dropped_by_world", static_cast<long long>(world_.samples_dropped));
     j.Field("samples_dropped_by_monitor", static_cast<long long>(gate_.dropped()));
-    // The best-effort plan feed: one sample per command the world received; what is missing was
-    // lost on the way (a lossy network), nothing repairs it.
+    // The best-effort plan feed: one plan per command the world received (one sample per planner
+    // process and stop); what is missing was lost on the way (a lossy network), nothing repairs it.
     const long long expected = static_cast<long long>(world_.commands_received);
     j.Field("plans_received", plans_received_);
     j.Field("plans_expected", expected);
@@ -245,7 +250,7 @@ class Monitor {
   std::string out_;
   dds::Node node_;
   dds::FrameReader frame_in_;
-  dds::TrajectoryReader plan_in_;
+  dds::TrajectoriesReader plan_in_;
   dds::StatusReader status_in_;
   dds::StatusWriter status_out_;
   RunMetrics metrics_;

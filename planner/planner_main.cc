@@ -52,6 +52,9 @@ class PlannerProcess {
     // The world may wait planner_timeout_s for another planner before it answers us.
     world_timeout_s_ = std::max(30.0, 3.0 * config.swarm.planner_timeout_s);
     x0_.resize(host_.end() - host_.first());
+    answers_.process(process_);
+    plans_.process(process_);
+    commands_.process(process_);
     if (const char* at = std::getenv("DRONEGAME_TEST_SKEW_BEGIN_AT_STEP")) skew_begin_at_ = std::atoll(at);
   }
 
@@ -171,10 +174,14 @@ class PlannerProcess {
     return true;
   }
 
-  /// A round's answer: the algorithm's prediction.
+  /// A round's answer: the algorithm's prediction, into the message's answers (SendAnswers).
   void Publish(int drone, unsigned round, const RoundReport& r) {
-    msg::Trajectory t = ToTrajectory(drone, m_.seq, round, r, host_.planner(drone).prediction());
-    traj_out_.Write(t);
+    answers_.items().push_back(ToTrajectory(drone, m_.seq, round, r, host_.planner(drone).prediction()));
+  }
+  /// The answers to one negotiation message, in one sample (none if no drone answered).
+  void SendAnswers() {
+    if (!answers_.items().empty()) traj_out_.Write(answers_);
+    answers_.items().clear();
   }
 
   void Begin() {
@@ -185,6 +192,7 @@ class PlannerProcess {
       host_.Begin(i, x);
       Publish(i, m_.round, RoundReport{});
     }
+    SendAnswers();
   }
 
   void Iterate() {
@@ -205,6 +213,7 @@ class PlannerProcess {
     for (std::size_t q = 0; q < members_of_round_.size(); ++q) {
       Publish(members_of_round_[q].first, m_.round + 1, reports_[q]);
     }
+    SendAnswers();
   }
 
   void Restart() {
@@ -212,6 +221,7 @@ class PlannerProcess {
     for (int i = host_.first(); i < host_.end(); ++i) {
       if (host_.active(i)) Publish(i, m_.round + 1, RoundReport{});
     }
+    SendAnswers();
   }
 
   void Stop() {
@@ -243,17 +253,21 @@ class PlannerProcess {
         begun_[q] = 1;
       }
     });
+    // The commands in one sample, and the plan feed (the committed plans) in another.
+    commands_.items().clear();
+    plans_.items().clear();
     for (std::size_t q = 0; q < active_.size(); ++q) {
       const int i = active_[q];
       const Commitment& c = commits_[q];
       const std::span<const Vec3> next = begun_[q] ? host_.planner(i).prediction() : std::span<const Vec3>();
-      msg::Command cmd = ToCommand(i, m_.seq, m_.stamp_s, c,
-                                   received_ ? relay_age_sum_ / static_cast<double>(received_) : 0.0, received_,
-                                   next, x0_[i - host_.first()]);
-      command_out_.Write(cmd);
-      // The plan feed: the committed plan.
-      msg::Trajectory t = ToTrajectory(i, m_.seq, m_.round, RoundReport{}, c.p_world);
-      plan_out_.Write(t);
+      commands_.items().push_back(ToCommand(i, m_.seq, m_.stamp_s, c,
+                                            received_ ? relay_age_sum_ / static_cast<double>(received_) : 0.0,
+                                            received_, next, x0_[i - host_.first()]));
+      plans_.items().push_back(ToTrajectory(i, m_.seq, m_.round, RoundReport{}, c.p_world));
+    }
+    if (!active_.empty()) {
+      command_out_.Write(commands_);
+      plan_out_.Write(plans_);
     }
   }
 
@@ -284,12 +298,15 @@ class PlannerProcess {
   std::vector<char> begun_;
   Node node_;
   NegotiationReader negotiation_in_;
-  TrajectoryWriter traj_out_;
-  CommandWriter command_out_;
-  TrajectoryWriter plan_out_;
+  TrajectoriesWriter traj_out_;
+  CommandsWriter command_out_;
+  TrajectoriesWriter plan_out_;
   StatusReader status_in_;
   StatusWriter status_out_;
   NegotiationData m_;
+  // The samples this process writes, kept for their storage (one key: this process).
+  msg::Trajectories answers_, plans_;
+  msg::Commands commands_;
 };
 
 int Main(const ChildArgs& args) {

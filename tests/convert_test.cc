@@ -199,7 +199,7 @@ TEST(Convert, FrameRoundTripsEverythingTheMonitorReads) {
   const std::vector<const std::vector<Vec3>*> plans = {nullptr, &plan1};
   const std::vector<double> solve_s = {kNaN, 0.125};
   StepView v{4, 0.4, states, accel, &s, plans, &c, solve_s, lost};
-  WorldCounters w{100, 20, 50, 300, 2, 1.5, 0.75};
+  WorldCounters w{100, 20, 50, 300, 2, 1.5, 0.75, 40, 9};
   const msg::Frame m = ThroughCdr<msg::FramePubSubType>(ToFrame(v, true, w, true));
   FrameData f;
   std::string why;
@@ -255,6 +255,8 @@ TEST(Convert, FrameRoundTripsEverythingTheMonitorReads) {
   EXPECT_EQ(f.counters.trajectories_received, 100u);
   EXPECT_EQ(f.counters.samples_dropped, 2u);
   EXPECT_EQ(f.counters.startup_s, 1.5);
+  EXPECT_EQ(f.counters.trajectory_samples, 40u);
+  EXPECT_EQ(f.counters.command_samples, 9u);
 
   const msg::Frame last = ThroughCdr<msg::FramePubSubType>(ToFinalFrame(5, 0.5, states, true, c, w));
   ASSERT_TRUE(FromFrame(last, 2, 3, &f, &why)) << why;

@@ -11,7 +11,8 @@
  *       `total topics <t> samples <n>`.
  *   cyclone_peer write --domain D --seconds S [--drones N]
  *       Publishes at ~20 Hz well-formed but bogus samples on the run's topics: a Command, a
- *       Trajectory and a plan of each drone 0..N-1, a Status claiming to be "world", a Negotiation to
+ *       Trajectory and a plan of each drone 0..N-1 (each in a sample of its own: Commands,
+ *       Trajectories), a Status claiming to be "world", a Negotiation to
  *       planner process 0. Its writers are RELIABLE (the Status one TRANSIENT_LOCAL too): the
  *       plan feed's and the status readers match them, the control topics' readers do not (they
  *       want writers without positive acknowledgements). Prints `written <n>` at the end.
@@ -228,6 +229,7 @@ static const dds_topic_descriptor_t* const kKnownTypes[] = {
     &dronegame_msg_Vec3_desc,        &dronegame_msg_DroneState_desc,     &dronegame_msg_Prediction_desc,
     &dronegame_msg_NeighbourList_desc, &dronegame_msg_Negotiation_desc,  &dronegame_msg_Trajectory_desc,
     &dronegame_msg_Command_desc,     &dronegame_msg_LostEvent_desc,      &dronegame_msg_SolveStats_desc,
+    &dronegame_msg_Trajectories_desc, &dronegame_msg_Commands_desc,
     &dronegame_msg_LinkClassCounts_desc, &dronegame_msg_CommCounts_desc, &dronegame_msg_WorldCounts_desc,
     &dronegame_msg_Frame_desc,       &dronegame_msg_Progress_desc,       &dronegame_msg_Status_desc,
 };
@@ -440,15 +442,15 @@ static dds_entity_t make_writer(dds_entity_t participant, const dds_topic_descri
 static int run_write(const struct options* o) {
   dds_entity_t participant = create_participant(o->domain);
   if (participant < 0) return 3;
-  const dds_entity_t commands = make_writer(participant, &dronegame_msg_Command_desc, "dronegame/command", false, 16);
+  const dds_entity_t commands = make_writer(participant, &dronegame_msg_Commands_desc, "dronegame/command", false, 16);
   const dds_entity_t trajectories =
-      make_writer(participant, &dronegame_msg_Trajectory_desc, "dronegame/trajectory", false, 16);
+      make_writer(participant, &dronegame_msg_Trajectories_desc, "dronegame/trajectory", false, 16);
   const dds_entity_t status = make_writer(participant, &dronegame_msg_Status_desc, "dronegame/status", true, 1);
   const dds_entity_t negotiation =
       make_writer(participant, &dronegame_msg_Negotiation_desc, "dronegame/negotiation/0", false, 16);
   /* The plan feed: its readers are best effort, so they match this writer, while the control
      topics' readers want writers without positive acknowledgements (configs/dds/qos.xml). */
-  const dds_entity_t plans = make_writer(participant, &dronegame_msg_Trajectory_desc, "dronegame/plan", false, 16);
+  const dds_entity_t plans = make_writer(participant, &dronegame_msg_Trajectories_desc, "dronegame/plan", false, 16);
   if (commands < 0 || trajectories < 0 || status < 0 || negotiation < 0 || plans < 0) {
     dds_delete(participant);
     return 3;
@@ -505,7 +507,9 @@ static int run_write(const struct options* o) {
           .relay_age_s = 0.0,
           .rounds_received = tick,
       };
-      COUNT_WRITE(dds_write(commands, &c));
+      /* One sample per drone, as planner process d of one drone each would send it. */
+      dronegame_msg_Commands cs = {.process = d, .items = {1, 1, &c, false}};
+      COUNT_WRITE(dds_write(commands, &cs));
       dronegame_msg_Trajectory t = {
           .drone = d,
           .seq = tick,
@@ -517,8 +521,9 @@ static int run_write(const struct options* o) {
           .clipped = false,
           .p_world = {POINTS, POINTS, points, false},
       };
-      COUNT_WRITE(dds_write(trajectories, &t));
-      COUNT_WRITE(dds_write(plans, &t));
+      dronegame_msg_Trajectories ts = {.process = d, .items = {1, 1, &t, false}};
+      COUNT_WRITE(dds_write(trajectories, &ts));
+      COUNT_WRITE(dds_write(plans, &ts));
       states[d] = (dronegame_msg_DroneState){d, {(double)d, 0.0, 1.0}, {0.0, 0.0, 0.0}};
     }
     dronegame_msg_Status s = {

@@ -33,6 +33,15 @@ check headon10 "$src/configs/headon.yaml" --set scenario.drones=10 --set sim.dur
 # several agents per planner process (4 processes of 3, 3, 3, 1): still each its own agent
 check headon10x3 "$src/configs/headon.yaml" --set scenario.drones=10 --set sim.duration_s=6 \
   --set swarm.drones_per_process=3
+# ... whose commands come in one sample per process and period, and whose answers in one per
+# process and round (msg::Commands, msg::Trajectories).
+s=$tmp/headon10x3.dist/summary.json
+periods=$(($(json_number "$s" frames) - 1))
+[ "$(json_number "$s" commands_to_world)" -eq $((10 * periods)) ] &&
+  [ "$(json_number "$s" command_samples)" -eq $((4 * periods)) ] &&
+  [ "$(json_number "$s" trajectory_samples)" -gt 0 ] &&
+  [ "$(json_number "$s" trajectory_samples)" -lt "$(json_number "$s" trajectories_to_world)" ] ||
+  { echo "FAIL: not one sample per planner process and message:"; grep -A 12 deliveries "$s"; exit 1; }
 # Each planner process begins the next period at the stop, and the world sends no begin when the
 # states it began from are exactly the world's (dds/planner_pool.h BegunAtStop). One that begins
 # one ulp off at step 20 (a test knob of the planner) gets a begin for step 21, to every process

@@ -43,7 +43,7 @@ same_run_files "$tmp/ref" "$tmp/run"
 cmp <(cut -d, -f1-7 "$tmp/clean/dds.csv") <(cut -d, -f1-7 "$tmp/run/dds.csv") ||
   { echo "FAIL: the foreign samples changed dds.csv's deliveries"; exit 1; }
 per_period=$(awk -F, 'NR > 1 { s += $8 } END { print s + 0 }' "$tmp/run/dds.csv")
-for k in frames trajectories_to_world commands_to_world negotiation_messages; do
+for k in frames trajectories_to_world commands_to_world trajectory_samples command_samples negotiation_messages; do
   [ "$(json_number "$tmp/clean/summary.json" $k)" = "$(json_number "$tmp/run/summary.json" $k)" ] ||
     { echo "FAIL: $k differs from the clean run's"; exit 1; }
 done

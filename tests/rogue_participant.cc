@@ -39,10 +39,10 @@ int main(int argc, char** argv) {
   const double seconds = std::atof(argv[3]);
   const int drones = std::atoi(argv[4]), points = std::atoi(argv[5]), period = std::atoi(argv[6]);
   Node node({domain, argv[2], "rogue", -1});
-  CommandWriter commands(node, kCommandTopic, kControlWriter);
-  TrajectoryWriter trajectories(node, kTrajectoryTopic, kControlWriter);
+  CommandsWriter commands(node, kCommandTopic, kControlWriter);
+  TrajectoriesWriter trajectories(node, kTrajectoryTopic, kControlWriter);
   FrameWriter frames(node, kFrameTopic, kFrameWriter);
-  TrajectoryWriter plans(node, kPlanTopic, kFeedWriter);
+  TrajectoriesWriter plans(node, kPlanTopic, kFeedWriter);
   ProgressWriter progress(node, kProgressTopic, kProgressWriter);
   StatusWriter status(node, kStatusTopic, kStatusWriter);
   std::vector<std::unique_ptr<NegotiationWriter>> to_planners;
@@ -60,11 +60,16 @@ int main(int argc, char** argv) {
     Commitment c;
     c.a_world.assign(variant == 3 ? 7 : period, Vec3(variant == 1 ? nan : variant == 2 ? 1e300 : 3.0, 0.0, 3.0));
     c.p_world.assign(variant == 4 ? 3 : points, Vec3(0.0, 0.0, variant == 1 ? nan : 1.0));
+    // As planner process 0 would send them: drone 0's, in samples of process 0.
     for (unsigned long long s : {seq % 400, 0ull}) {
-      msg::Command m = ToCommand(0, s, 0.0, c, 0.0, 0);
+      msg::Commands m;
+      m.process(0);
+      m.items().push_back(ToCommand(0, s, 0.0, c, 0.0, 0));
       commands.Write(m);
       RoundReport r;
-      msg::Trajectory t = ToTrajectory(0, s, 0, r, c.p_world);
+      msg::Trajectories t;
+      t.process(0);
+      t.items().push_back(ToTrajectory(0, s, 0, r, c.p_world));
       trajectories.Write(t);
       sent += 2;
     }
@@ -86,7 +91,9 @@ int main(int argc, char** argv) {
     pr1.p_world().resize(variant % 2 ? 1 : 0);
     for (int k = 0; k < (variant % 2 ? 1 : 50); ++k) it.predictions().push_back(pr1);
     for (auto& w : to_planners) w->Write(it);
-    msg::Trajectory plan = ToTrajectory(0, seq, 0, RoundReport{}, c.p_world);
+    msg::Trajectories plan;
+    plan.process(0);
+    plan.items().push_back(ToTrajectory(0, seq, 0, RoundReport{}, c.p_world));
     plans.Write(plan);
     msg::Progress pr = ToMsg(ProgressData{seq, 1e6, 1.0, drones, drones, drones});
     progress.Write(pr);

@@ -321,6 +321,8 @@ msg::WorldCounts ToMsg(const WorldCounters& c) {
   msg::WorldCounts m;
   m.trajectories_received(c.trajectories_received);
   m.commands_received(c.commands_received);
+  m.trajectory_samples(c.trajectory_samples);
+  m.command_samples(c.command_samples);
   m.rounds_sent(c.rounds_sent);
   m.predictions_relayed(c.predictions_relayed);
   m.samples_dropped(c.samples_dropped);
@@ -329,8 +331,17 @@ msg::WorldCounts ToMsg(const WorldCounters& c) {
   return m;
 }
 WorldCounters FromMsg(const msg::WorldCounts& m) {
-  return {m.trajectories_received(), m.commands_received(), m.rounds_sent(),
-          m.predictions_relayed(), m.samples_dropped(), m.startup_s(), m.relay_age_sum_s()};
+  WorldCounters c;
+  c.trajectories_received = m.trajectories_received();
+  c.commands_received = m.commands_received();
+  c.trajectory_samples = m.trajectory_samples();
+  c.command_samples = m.command_samples();
+  c.rounds_sent = m.rounds_sent();
+  c.predictions_relayed = m.predictions_relayed();
+  c.samples_dropped = m.samples_dropped();
+  c.startup_s = m.startup_s();
+  c.relay_age_sum_s = m.relay_age_sum_s();
+  return c;
 }
 }  // namespace
 

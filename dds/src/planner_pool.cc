@@ -136,8 +136,8 @@ void DdsPlannerPool::CollectTrajectories(std::vector<char> expect) {
   const auto deadline = After(timeout_s_);
   RoundReport r;
   std::vector<Vec3> p;
+  Received<msg::Trajectories> t;
   while (missing > 0) {
-    Received<msg::Trajectory> t;
     if (!TakeOrStop(traj_in_, &t, deadline)) {
       for (int i = 0; i < n_; ++i) {
         if (expect[i] && !reports_[i].answered && plays_[i]) {
@@ -147,28 +147,33 @@ void DdsPlannerPool::CollectTrajectories(std::vector<char> expect) {
       }
       return;
     }
-    const msg::Trajectory& m = t.data;
-    std::string why;
-    if (!FromTrajectory(m, n_, prediction_points_, &r, &p, &why)) {
-      gate_->Drop(kTrajectoryTopic, members_->Describe(t.sender), why);
-      continue;
+    // Each trajectory of the sample is checked on its own, as if it had come alone.
+    bool own = false;
+    for (const msg::Trajectory& m : t.data.items()) {
+      std::string why;
+      if (!FromTrajectory(m, n_, prediction_points_, &r, &p, &why)) {
+        gate_->Drop(kTrajectoryTopic, members_->Describe(t.sender), why);
+        continue;
+      }
+      if (!members_->Hosts(t.sender, m.drone())) {
+        gate_->Drop(kTrajectoryTopic, members_->Describe(t.sender),
+                    "a trajectory of drone " + std::to_string(m.drone()) + ", which it does not host");
+        continue;
+      }
+      ++counters_.trajectories_received;  // of the run's own planners only
+      own = true;
+      const int i = m.drone();
+      // A late sample of a lost planner, or of an earlier round: not an answer.
+      if (!expect[i] || reports_[i].answered || m.seq() != static_cast<unsigned long long>(step_) ||
+          m.round() != round_) {
+        continue;
+      }
+      reports_[i] = r;
+      reports_[i].answered = true;
+      predictions_[i].swap(p);
+      --missing;
     }
-    if (!members_->Hosts(t.sender, m.drone())) {
-      gate_->Drop(kTrajectoryTopic, members_->Describe(t.sender),
-                  "a trajectory of drone " + std::to_string(m.drone()) + ", which it does not host");
-      continue;
-    }
-    ++counters_.trajectories_received;  // of the run's own planners only
-    const int i = m.drone();
-    // A late sample of a lost planner, or of an earlier round: not an answer.
-    if (!expect[i] || reports_[i].answered || m.seq() != static_cast<unsigned long long>(step_) ||
-        m.round() != round_) {
-      continue;
-    }
-    reports_[i] = r;
-    reports_[i].answered = true;
-    predictions_[i].swap(p);
-    --missing;
+    counters_.trajectory_samples += own;
   }
 }
 
@@ -276,8 +281,8 @@ void DdsPlannerPool::Stop(const StopRequest& request) {
   Commitment c;
   NextBegin next;
   std::string next_why;
+  Received<msg::Commands> in;
   while (missing > 0) {
-    Received<msg::Command> in;
     if (!TakeOrStop(command_in_, &in, deadline)) {
       for (int i = 0; i < n_; ++i) {
         if (plays_[i] && !commitments_[i].answered) {
@@ -286,27 +291,32 @@ void DdsPlannerPool::Stop(const StopRequest& request) {
       }
       return;
     }
-    const msg::Command& m = in.data;
-    std::string why;
-    if (!FromCommand(m, n_, period_steps_, points_, false, &c, &why, prediction_points_, &next, &next_why)) {
-      gate_->Drop(kCommandTopic, members_->Describe(in.sender), why);
-      continue;
+    // Each command of the sample is checked on its own, as if it had come alone.
+    bool own = false;
+    for (const msg::Command& m : in.data.items()) {
+      std::string why;
+      if (!FromCommand(m, n_, period_steps_, points_, false, &c, &why, prediction_points_, &next, &next_why)) {
+        gate_->Drop(kCommandTopic, members_->Describe(in.sender), why);
+        continue;
+      }
+      if (!members_->Hosts(in.sender, m.drone())) {
+        gate_->Drop(kCommandTopic, members_->Describe(in.sender),
+                    "a command of drone " + std::to_string(m.drone()) + ", which it does not host");
+        continue;
+      }
+      ++counters_.commands_received;  // of the run's own planners only
+      own = true;
+      counters_.relay_age_sum_s += m.relay_age_s();
+      const int i = m.drone();
+      if (!plays_[i] || commitments_[i].answered || m.seq() != static_cast<unsigned long long>(step_)) continue;
+      commitments_[i] = std::move(c);
+      c = Commitment{};
+      std::swap(next_[i], next);
+      // A malformed next begin costs a begin from the world (Begin), not the command.
+      if (!next_why.empty()) gate_->Drop(kCommandTopic, members_->Describe(in.sender), "drone " + std::to_string(i) + "'s next begin: " + next_why);
+      --missing;
     }
-    if (!members_->Hosts(in.sender, m.drone())) {
-      gate_->Drop(kCommandTopic, members_->Describe(in.sender),
-                  "a command of drone " + std::to_string(m.drone()) + ", which it does not host");
-      continue;
-    }
-    ++counters_.commands_received;  // of the run's own planners only
-    counters_.relay_age_sum_s += m.relay_age_s();
-    const int i = m.drone();
-    if (!plays_[i] || commitments_[i].answered || m.seq() != static_cast<unsigned long long>(step_)) continue;
-    commitments_[i] = std::move(c);
-    c = Commitment{};
-    std::swap(next_[i], next);
-    // A malformed next begin costs a begin from the world (Begin), not the command.
-    if (!next_why.empty()) gate_->Drop(kCommandTopic, members_->Describe(in.sender), "drone " + std::to_string(i) + "'s next begin: " + next_why);
-    --missing;
+    counters_.command_samples += own;
   }
 }
 

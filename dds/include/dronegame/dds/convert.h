@@ -72,6 +72,9 @@ struct WorldCounters {
                 predictions_relayed = 0, samples_dropped = 0;
   double startup_s = 0.0;
   double relay_age_sum_s = 0.0;  ///< sum of the commands' relay ages
+  /// The samples the run's own trajectories and commands came in (one per planner process and
+  /// negotiation message, msg::Trajectories and msg::Commands).
+  std::uint64_t trajectory_samples = 0, command_samples = 0;
 };
 
 /// world -> monitor: one control period as the loop's observer saw it, with each drone's solve

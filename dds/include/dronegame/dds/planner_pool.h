@@ -96,8 +96,8 @@ class DdsPlannerPool final : public PlannerPool {
   double period_s_, timeout_s_;
   const RunMembers* members_;
   SampleGate* gate_;
-  TrajectoryReader traj_in_;
-  CommandReader command_in_;
+  TrajectoriesReader traj_in_;
+  CommandsReader command_in_;
   std::vector<std::unique_ptr<NegotiationWriter>> out_;
   int step_ = 0;
   unsigned round_ = 0;

@@ -15,13 +15,13 @@
 namespace dronegame::dds {
 
 // Topics.
-inline const std::string kTrajectoryTopic = "dronegame/trajectory";  // planner -> world
-inline const std::string kCommandTopic = "dronegame/command";        // planner -> world
+inline const std::string kTrajectoryTopic = "dronegame/trajectory";  // planner -> world: Trajectories
+inline const std::string kCommandTopic = "dronegame/command";        // planner -> world: Commands
 inline const std::string kFrameTopic = "dronegame/frame";            // world -> monitor
 inline const std::string kProgressTopic = "dronegame/progress";      // world -> launcher
 inline const std::string kStatusTopic = "dronegame/status";          // all -> world, launcher
-/// planner -> anyone (the monitor): each drone's committed plan, once per control period, best
-/// effort: a feed for observers, never used for decisions; its losses are what a lossy network
+/// planner -> anyone (the monitor): each drone's committed plan, once per control period (one
+/// Trajectories sample per planner process), best effort: a feed for observers, never used for decisions; its losses are what a lossy network
 /// does to samples (the monitor measures them).
 inline const std::string kPlanTopic = "dronegame/plan";
 /// world -> planner process p: each process has a topic of its own, so a bundle of predictions
@@ -43,10 +43,12 @@ inline const std::string kFeedWriter = "dronegame.feed.writer";
 inline const std::string kFeedReader = "dronegame.feed.reader";
 
 // Typed endpoints.
-using TrajectoryWriter = Writer<msg::Trajectory, msg::TrajectoryPubSubType>;
-using TrajectoryReader = Reader<msg::Trajectory, msg::TrajectoryPubSubType>;
-using CommandWriter = Writer<msg::Command, msg::CommandPubSubType>;
-using CommandReader = Reader<msg::Command, msg::CommandPubSubType>;
+// A planner process's trajectories (answers, plans) and commands go in one sample per message
+// (msg::Trajectories, msg::Commands), never one per drone.
+using TrajectoriesWriter = Writer<msg::Trajectories, msg::TrajectoriesPubSubType>;
+using TrajectoriesReader = Reader<msg::Trajectories, msg::TrajectoriesPubSubType>;
+using CommandsWriter = Writer<msg::Commands, msg::CommandsPubSubType>;
+using CommandsReader = Reader<msg::Commands, msg::CommandsPubSubType>;
 using NegotiationWriter = Writer<msg::Negotiation, msg::NegotiationPubSubType>;
 using NegotiationReader = Reader<msg::Negotiation, msg::NegotiationPubSubType>;
 using FrameWriter = Writer<msg::Frame, msg::FramePubSubType>;

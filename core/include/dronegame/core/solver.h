@@ -108,8 +108,11 @@ struct SolverOptions {
   bool IsValid(std::string* why) const;
 };
 
-/// A newton best response runs to a Newton decrement of this times solver.tolerance.
-inline constexpr double kNewtonToleranceRatio = 1e-2;
+/// A newton best response runs to a Newton decrement of this times solver.tolerance: its own
+/// gap is then about that (the decrement is the gap's second-order estimate), well below the
+/// tolerance the Nash gap check holds every drone to. 1e-2 until 2026-12-17: 16-24% more CPU
+/// for iterations that only confirmed a plan (docs/performance.md).
+inline constexpr double kNewtonToleranceRatio = 1e-1;
 /// newton: the sweeps stop once no best response of a sweep lowered its J_i by more than this
 /// times solver.tolerance (the drones played later in the sweep moved after the earlier ones
 /// answered, so the committed plans' gap can exceed the last sweep's largest decrease).

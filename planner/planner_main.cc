@@ -304,7 +304,7 @@ class PlannerProcess {
   StatusReader status_in_;
   StatusWriter status_out_;
   NegotiationData m_;
-  // The samples this process writes, kept for their storage (one key: this process).
+  // The samples this process writes (their key: this process).
   msg::Trajectories answers_, plans_;
   msg::Commands commands_;
 };

@@ -60,7 +60,7 @@ kill -TERM "$reader"; wait "$reader" || true
 [ "$rc" -eq 0 ] || { echo "FAIL: the run a reader joined exited $rc"; cat "$tmp/run2.log"; exit 1; }
 same_as_ref "$tmp/run2"
 [ "$(samples "$tmp/during.txt" dronegame/trajectory)" -gt 0 ] || { echo "FAIL: the late reader read nothing"; cat "$tmp/during.txt"; exit 1; }
-echo "ok 2: a Cyclone reader joining mid-run read $(samples "$tmp/during.txt" dronegame/trajectory) trajectories, same files"
+echo "ok 2: a Cyclone reader joining mid-run read $(samples "$tmp/during.txt" dronegame/trajectory) trajectory samples, same files"
 
 # 3. A foreign writer mid-run.
 "$bin" run "$cfg" --out "$tmp/run3" "${set_args[@]}" --set swarm.domain="$domain" > "$tmp/run3.log" 2>&1 &

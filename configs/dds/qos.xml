@@ -11,7 +11,7 @@
          than one round behind, so a short KEEP_LAST history per instance suffices.
          No positive acknowledgements: a reader answers a heartbeat only with what it misses
          (a NACK), and a writer keeps every sample 10 s for such repairs (far longer than the
-         50 ms heartbeat that reveals a loss), then counts it delivered: 12% fewer UDP
+         100 ms heartbeat that reveals a loss), then counts it delivered: 12% fewer UDP
          datagrams in the main job (docs/performance.md). A writer without positive
          acknowledgements does not match a reader that sends them (Fast DDS refuses it); the
          other way round it does. Every such sample has one reader that waits for it (a planner
@@ -27,7 +27,8 @@
       </qos>
       <topic>
         <historyQos><kind>KEEP_LAST</kind><depth>16</depth></historyQos>
-        <!-- Keyed by drone: one instance per drone (the default limit is 10 instances). -->
+        <!-- Keyed: one instance per planner process (Trajectories, Commands) or per drone
+             (the default limit is 10 instances). -->
         <resourceLimitsQos><max_samples>2000000</max_samples><max_instances>100000</max_instances><max_samples_per_instance>16</max_samples_per_instance><allocated_samples>64</allocated_samples></resourceLimitsQos>
       </topic>
       <!-- Heartbeats every 100 ms: what a reader misses is repaired within that (it NACKs only
@@ -48,7 +49,8 @@
       </qos>
       <topic>
         <historyQos><kind>KEEP_LAST</kind><depth>16</depth></historyQos>
-        <!-- Keyed by drone: one instance per drone (the default limit is 10 instances). -->
+        <!-- Keyed: one instance per planner process (Trajectories, Commands) or per drone
+             (the default limit is 10 instances). -->
         <resourceLimitsQos><max_samples>2000000</max_samples><max_instances>100000</max_instances><max_samples_per_instance>16</max_samples_per_instance><allocated_samples>64</allocated_samples></resourceLimitsQos>
       </topic>
       <historyMemoryPolicy>PREALLOCATED_WITH_REALLOC</historyMemoryPolicy>
@@ -141,8 +143,9 @@
       </topic>
       <historyMemoryPolicy>PREALLOCATED_WITH_REALLOC</historyMemoryPolicy>
     </data_reader>
-    <!-- The plan feed (planners -> monitor): best effort, one sample per drone and control
-         period; a lost sample is gone (the monitor counts them: its measured loss). -->
+    <!-- The plan feed (planners -> monitor): best effort, one sample per planner process and
+         control period with its drones' plans; a lost sample is gone (the monitor counts the
+         plans: its measured loss). -->
     <data_writer profile_name="dronegame.feed.writer">
       <qos>
         <reliability><kind>BEST_EFFORT</kind></reliability>

@@ -14,7 +14,7 @@ std::span<const PlannerAlgorithm> PlannerAlgorithms() {
   static const PlannerAlgorithm kAlgorithms[] = {
       {"game", "the differential game's best responses, negotiated as solver.method says", 0,
        [](const PlannerSetup& s, int) { return std::make_unique<GamePlanner>(s); },
-       [](const PlannerSetup& s) { return std::make_unique<GameSchedule>(s); }},
+       [](const PlannerSetup& s) { return std::make_unique<GameSchedule>(s); }, /*pipeline_outputs=*/true},
       {"constant_velocity", "toy: steer towards the desired velocity, ignore everyone", 0,
        [](const PlannerSetup& s, int) { return std::make_unique<ConstantVelocityPlanner>(s); },
        [](const PlannerSetup&) { return std::make_unique<NoRoundsSchedule>(); }},

@@ -7,6 +7,7 @@
 #include <functional>
 #include <map>
 #include <memory>
+#include <optional>
 #include <vector>
 
 #include "dronegame/core/cost.h"
@@ -113,19 +114,22 @@ RunResult RunInProcess(const Scenario& scenario, const GameParams& game,
     RunMetrics* m_;
     StepObserver* next_;
   } record(metrics, observer);
-  // The metrics and the caller's observer run one period behind the loop, on their own thread.
-  PipelinedObserver pipeline(&record);
+  // The metrics and the caller's observer run one period behind the loop, on their own thread,
+  // where the planning dominates (PlannerAlgorithm::pipeline_outputs); otherwise in the loop's.
+  std::optional<PipelinedObserver> pipeline;
+  if (AlgorithmOf(control).pipeline_outputs) pipeline.emplace(&record);
+  StepObserver* const observe = pipeline ? static_cast<StepObserver*>(&*pipeline) : &record;
   try {
     while (!loop.done()) {
       if (stop && stop->load()) break;
-      loop.Step(&pipeline);
+      loop.Step(observe);
     }
   } catch (...) {
     // What the observer threw on the period before (a full disk) came first: it is the error.
-    pipeline.Drain();
+    if (pipeline) pipeline->Drain();
     throw;
   }
-  pipeline.Drain();
+  if (pipeline) pipeline->Drain();
   // The state the last period led to closes the last interval (crossings, distances).
   metrics->Observe(loop.time_s(), loop.states());
   RunResult result = loop.Result();

@@ -336,6 +336,13 @@ struct PlannerAlgorithm {
   int prediction_points = 0;
   std::function<std::unique_ptr<DronePlanner>(const PlannerSetup&, int drone)> make_planner;
   std::function<std::unique_ptr<Schedule>(const PlannerSetup&)> make_schedule;
+  /// Whether a period's planning costs far more than its outputs (the metrics and the run's
+  /// files), so that an in-process run observes each period on a thread of its own while the
+  /// next is planned (core/step_pipeline.h). A reactive planner's period costs about what its
+  /// outputs do: beside it, the observer would only take its share of the cores from the
+  /// planning (2 cores: ORCA at 200 drones 8.4-10.9 against 5.2-6.4 us per drone-step of
+  /// solver.csv's solve_s, the same run time). The outputs are the same either way.
+  bool pipeline_outputs = false;
 };
 
 }  // namespace dronegame

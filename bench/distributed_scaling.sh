@@ -41,9 +41,17 @@ for n in "${counts[@]}"; do
     set -- "$@" --set swarm.domain="$domain"
   fi
   t0=$(date +%s.%N)
+  rc=0
   $bin run configs/headon.yaml --out "$out/distributed_$n" --replace "$@" \
-    --set swarm.drones_per_process="$per" >/dev/null 2>"$out/distributed_$n.log" || {
-    echo "| $n | run failed: see $out/distributed_$n.log |"; continue; }
+    --set swarm.drones_per_process="$per" >"$out/distributed_$n.out" 2>"$out/distributed_$n.log" || rc=$?
+  if [ "$rc" -ne 0 ]; then
+    # Kept apart: the next pass of the same count overwrites the run and its log.
+    kept=$out/failed_${n}_$(date +%Y%m%d-%H%M%S)
+    mkdir -p "$kept" && cp -r "$out/distributed_$n.log" "$out/distributed_$n.out" "$out/distributed_$n/logs" "$kept/" 2>/dev/null || true
+    echo "| $n | run failed (exit $rc): see $kept |"
+    if [ -n "$peer_pid" ]; then kill "$peer_pid"; wait "$peer_pid" || true; peer_pid=; fi
+    continue
+  fi
   t1=$(date +%s.%N)
   if [ -n "$peer_pid" ]; then kill "$peer_pid"; wait "$peer_pid" || true; peer_pid=; fi
   same=no; cmp -s "$out/inprocess_$n/trajectories.csv" "$out/distributed_$n/trajectories.csv" && same=yes

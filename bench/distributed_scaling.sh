@@ -22,7 +22,9 @@ duration=${DURATION:-40}
 big=${PER_PROCESS_ABOVE_100:-50}
 foreign=${FOREIGN:-0}
 peer_pid=
-trap '[ -z "$peer_pid" ] || kill "$peer_pid" 2>/dev/null || true' EXIT
+# The foreign reader of a run, if any: stopped after the run, and on exit.
+stop_peer() { if [ -n "$peer_pid" ]; then kill "$peer_pid" 2>/dev/null || true; wait "$peer_pid" || true; peer_pid=; fi; }
+trap stop_peer EXIT
 counts=("$@"); [ ${#counts[@]} -eq 0 ] && counts=(10 25 50 100 200)
 echo "Head-on, solver.method=$method, swarm.rounds=$rounds, $duration s simulated; machine: $(nproc) cores$([ "$foreign" = 1 ] && echo "; a Cyclone DDS reader of every topic on the domain from before the start")"
 echo
@@ -49,11 +51,11 @@ for n in "${counts[@]}"; do
     kept=$out/failed_${n}_$(date +%Y%m%d-%H%M%S)
     mkdir -p "$kept" && cp -r "$out/distributed_$n.log" "$out/distributed_$n.out" "$out/distributed_$n/logs" "$kept/" 2>/dev/null || true
     echo "| $n | run failed (exit $rc): see $kept |"
-    if [ -n "$peer_pid" ]; then kill "$peer_pid"; wait "$peer_pid" || true; peer_pid=; fi
+    stop_peer
     continue
   fi
   t1=$(date +%s.%N)
-  if [ -n "$peer_pid" ]; then kill "$peer_pid"; wait "$peer_pid" || true; peer_pid=; fi
+  stop_peer
   same=no; cmp -s "$out/inprocess_$n/trajectories.csv" "$out/distributed_$n/trajectories.csv" && same=yes
   /usr/bin/env python3 - "$out" "$n" "$t0" "$t1" "$same" <<'PY'
 import csv, json, sys

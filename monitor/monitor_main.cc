@@ -178,11 +178,7 @@ class Monitor {
     dds::Received<msg::Trajectories> p;
     while (plan_in_.TryTake(&p)) {
       for (const msg::Trajectory& t : p.data.items()) {
-        if (members_.Hosts(p.sender, t.drone())) {
-          ++plans_received_;
-        } else {
-          gate_.Drop(dds::kPlanTopic, members_.Describe(p.sender), "a plan of a drone it does not host");
-        }
+        plans_received_ += dds::HostedBy(members_, &gate_, dds::kPlanTopic, p.sender, t.drone(), "a plan");
       }
     }
   }

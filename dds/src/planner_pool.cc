@@ -36,6 +36,14 @@ bool BegunAtStop(int first, int end, std::span<const NextBegin> next, int predic
   return true;
 }
 
+bool HostedBy(const RunMembers& members, SampleGate* gate, const std::string& topic,
+              const ParticipantKey& sender, int drone, const char* what) {
+  if (members.Hosts(sender, drone)) return true;
+  gate->Drop(topic, members.Describe(sender),
+             std::string(what) + " of drone " + std::to_string(drone) + ", which it does not host");
+  return false;
+}
+
 void SampleGate::Drop(const std::string& topic, const std::string& sender, const std::string& why) {
   ++dropped_;
   if (logged_.insert(topic + "|" + sender + "|" + why).second) {
@@ -155,11 +163,7 @@ void DdsPlannerPool::CollectTrajectories(std::vector<char> expect) {
         gate_->Drop(kTrajectoryTopic, members_->Describe(t.sender), why);
         continue;
       }
-      if (!members_->Hosts(t.sender, m.drone())) {
-        gate_->Drop(kTrajectoryTopic, members_->Describe(t.sender),
-                    "a trajectory of drone " + std::to_string(m.drone()) + ", which it does not host");
-        continue;
-      }
+      if (!HostedBy(*members_, gate_, kTrajectoryTopic, t.sender, m.drone(), "a trajectory")) continue;
       ++counters_.trajectories_received;  // of the run's own planners only
       own = true;
       const int i = m.drone();
@@ -299,11 +303,7 @@ void DdsPlannerPool::Stop(const StopRequest& request) {
         gate_->Drop(kCommandTopic, members_->Describe(in.sender), why);
         continue;
       }
-      if (!members_->Hosts(in.sender, m.drone())) {
-        gate_->Drop(kCommandTopic, members_->Describe(in.sender),
-                    "a command of drone " + std::to_string(m.drone()) + ", which it does not host");
-        continue;
-      }
+      if (!HostedBy(*members_, gate_, kCommandTopic, in.sender, m.drone(), "a command")) continue;
       ++counters_.commands_received;  // of the run's own planners only
       own = true;
       counters_.relay_age_sum_s += m.relay_age_s();

@@ -31,6 +31,11 @@ class SampleGate {
   std::set<std::string> logged_;
 };
 
+/// Whether `sender` is the run's planner process that hosts `drone` (members.h). Otherwise the
+/// item (`what`: "a trajectory", "a command", "a plan") is dropped, counted and logged on `topic`.
+bool HostedBy(const RunMembers& members, SampleGate* gate, const std::string& topic,
+              const ParticipantKey& sender, int drone, const char* what);
+
 /// Whether the planners of drones [first, end) began this period themselves at the last stop as
 /// the world would have them begin it (DdsPlannerPool::ChainBegins): a drone begun (its command
 /// brought a roll-out of prediction_points positions) if and only if it plays now, and each from

@@ -96,7 +96,6 @@ void ForEach(ParallelFor* parallel, int n, const std::function<void(int)>& fn) {
   }
 }
 
-/// Whether two predictions come within `reach` at the same grid instant.
 /// Whether a[k] and b[k] come within sqrt(r2) for some k in [first, end).
 inline bool AnyWithin(const std::vector<Vec3>& a, const std::vector<Vec3>& b, double r2,
                       std::size_t first, std::size_t end) {
@@ -105,6 +104,7 @@ inline bool AnyWithin(const std::vector<Vec3>& a, const std::vector<Vec3>& b, do
   }
   return false;
 }
+/// Whether two predictions come within `reach` at the same grid instant.
 bool WithinReach(const std::vector<Vec3>& a, const std::vector<Vec3>& b, double reach) {
   return AnyWithin(a, b, reach * reach, 0, std::min(a.size(), b.size()));
 }

@@ -90,7 +90,9 @@ class NeighbourIndex {
   /// Indexes the predictions `live` (nullptr: not indexed) for reach `reach` [m].
   void Build(std::span<const std::vector<Vec3>* const> live, double reach);
   /// Ids j != i of indexed predictions within reach of `p` at some grid instant, ascending.
-  /// Safe to call from several threads at once.
+  /// Safe to call from several threads at once. The indexed predictions must be as Build saw
+  /// them (their stretch boxes are taken then; p itself, when it is i's indexed prediction).
+  /// Both callers build an index and query it before anyone plays.
   void Query(int i, const std::vector<Vec3>& p, std::vector<int>* out) const;
 
  private:

@@ -233,6 +233,57 @@ TEST_P(NewtonOptimality, GaussNewtonStepsReachTheSameOptimum) {
   EXPECT_LE(r.iterations, ceiling) << s.name << ": " << re.iterations << " exact";
 }
 
+/// The same double integrator without its structure declared: the solve takes the generic 6x6
+/// recursion with the Jacobians at each step.
+class Unstructured final : public Dynamics {
+ public:
+  explicit Unstructured(std::shared_ptr<const Dynamics> m) : m_(std::move(m)) {}
+  DroneState Step(const DroneState& x, const Vec3& u, double h) const override {
+    return m_->Step(x, u, h);
+  }
+  void StateVjp(const DroneState& x, const Vec3& u, double h, const Vec3& p_r, const Vec3& p_v,
+                Vec3* out_r, Vec3* out_v) const override {
+    m_->StateVjp(x, u, h, p_r, p_v, out_r, out_v);
+  }
+  Vec3 MinimizingControl(const DroneState& x, double h, double w, const Vec3& p_r, const Vec3& p_v,
+                         double u_max) const override {
+    return m_->MinimizingControl(x, h, w, p_r, p_v, u_max);
+  }
+  void Jacobians(const DroneState& x, const Vec3& u, double h, Eigen::Matrix<double, 6, 6>* a,
+                 Eigen::Matrix<double, 6, 3>* b) const override {
+    m_->Jacobians(x, u, h, a, b);
+  }
+
+ private:
+  std::shared_ptr<const Dynamics> m_;
+};
+
+// The double integrator's own recursion (3x3 blocks, P kept symmetric) takes the steps the
+// generic 6x6 recursion takes: the same iterates to rounding, exact and Gauss-Newton, with the
+// bound active and obstacles.
+TEST_P(NewtonOptimality, TheDoubleIntegratorsRecursionIsTheGenericOne) {
+  const Setting s = GetParam();
+  OptimalityCase c(s);
+  NewtonBestResponse generic(c.cost, std::make_shared<Unstructured>(Euler()));
+  for (const bool exact : {true, false}) {
+    NewtonOptions o;
+    o.tolerance = 1e-10;
+    o.max_iterations = 500;
+    o.exact_hessian = exact;
+    std::vector<Vec3> u(c.g.steps(), Vec3::Zero()), w = u;
+    std::vector<double> tu, tw;
+    const NewtonResult ru = c.br.Solve(c.x0, c.d, c.views, o, &u, nullptr, &tu);
+    const NewtonResult rw = generic.Solve(c.x0, c.d, c.views, o, &w, nullptr, &tw);
+    ASSERT_TRUE(ru.converged && rw.converged) << s.name;
+    EXPECT_EQ(ru.iterations, rw.iterations) << s.name << (exact ? " exact" : " Gauss-Newton");
+    ASSERT_EQ(tu.size(), tw.size()) << s.name;
+    for (std::size_t q = 0; q < tu.size(); ++q) {
+      EXPECT_NEAR(tu[q], tw[q], 1e-9 * std::max(1.0, std::abs(tw[q]))) << s.name << " iterate " << q;
+    }
+    for (int k = 0; k < c.g.steps(); ++k) EXPECT_LT((u[k] - w[k]).norm(), 1e-8) << s.name << " k=" << k;
+  }
+}
+
 INSTANTIATE_TEST_SUITE_P(Settings, NewtonOptimality,
                          ::testing::Values(Setting{"free", false, kInfinity},
                                            Setting{"obstacles", true, kInfinity},

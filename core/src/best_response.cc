@@ -42,6 +42,27 @@ bool Invert3(const Eigen::Matrix3d& m, bool definite, Eigen::Matrix3d* inv) {
   *inv = m.inverse();
   return Finite(*inv);
 }
+/// Invert3 of a symmetric matrix (its lower triangle read) with `definite`, from its six
+/// cofactors: -m^-1 into ni (row-major), or false.
+inline bool NegInverseSymmetric3(const Eigen::Matrix3d& m, double ni[3][3]) {
+  const double a = m(0, 0), b = m(1, 0), c = m(2, 0), d = m(1, 1), e = m(2, 1), f = m(2, 2);
+  const double scale = std::abs(a + d + f);
+  if (!(scale > 0.0) || !std::isfinite(scale)) return false;
+  const double ca = d * f - e * e, cb = c * e - b * f, cc = b * e - c * d;
+  const double det = a * ca + b * cb + c * cc;
+  if (!(a > 0.0 && a * d - b * b > 0.0 && det > 1e-14 * scale * scale * scale)) return false;
+  const double s = -1.0 / det;
+  const double cd = a * f - c * c, ce = b * c - a * e, cf = a * d - b * b;
+  ni[0][0] = s * ca;
+  ni[1][0] = ni[0][1] = s * cb;
+  ni[2][0] = ni[0][2] = s * cc;
+  ni[1][1] = s * cd;
+  ni[2][1] = ni[1][2] = s * ce;
+  ni[2][2] = s * cf;
+  double z = 0.0;  // (Finite)
+  for (int r = 0; r < 3; ++r) z += (ni[r][0] + ni[r][1] + ni[r][2]) * 0.0;
+  return z == 0.0;
+}
 /// A control on the sphere |u| = u_max whose gradient pushes outwards: its radial direction n is
 /// not free. The model keeps the tangential part (projector I - n n^T) and gives the radial
 /// direction a decoupled unit of curvature with no gradient, so the step has no radial part.
@@ -364,6 +385,112 @@ bool NewtonBestResponse::NewtonDirection(bool exact_hessian, bool coupled) {
   if (model_->IsDoubleIntegrator(h, &beta)) {
     // The same recursion in 3x3 blocks, A = [[I, hI], [0, I]], B = [[beta I], [h I]].
     using M3 = Eigen::Matrix3d;
+    if (!coupled) {
+      // A symmetric model (L_k = dl_k/dx_k symmetric): P stays symmetric, and each step needs
+      // only its independent blocks, in plain arrays (Eigen's 3x3 temporaries cost twice the
+      // arithmetic here). With PB = [x1; x2] and y = h x1 + x2, Q_ux = B^T P A = [x1^T, y^T],
+      // K = [g1, g2] = -Q_uu^-1 Q_ux, and the next P is A^T P A + Q_ux^T K + L_k: its diagonal
+      // blocks x1 g1 = -x1 Q_uu^-1 x1^T and y g2 are symmetric and summed as lower triangles.
+      // Where the bound is active, K is held to the sphere's tangent plane (T K = K), so
+      // Q_ux^T K = (T Q_ux)^T K: the same symmetric form.
+      double p11[3][3], p21[3][3], p22[3][3], pr[3], pw[3];
+      for (int r = 0; r < 3; ++r) {
+        pr[r] = pv(r);
+        pw[r] = pv(3 + r);
+        for (int q = 0; q < 3; ++q) {
+          p11[r][q] = P(r, q);
+          p21[r][q] = P(3 + r, q);
+          p22[r][q] = P(3 + r, 3 + q);
+        }
+      }
+      const double bb = beta * beta, bh = beta * h, hh = h * h;
+      for (int k = steps_ - 1; k >= 0; --k) {
+        const double c = h * DiscountWeight(g, k);
+        double x1[3][3], x2[3][3], y[3][3];  // P B = [x1; x2], y = h x1 + x2
+        for (int r = 0; r < 3; ++r) {
+          for (int q = 0; q < 3; ++q) {
+            x1[r][q] = beta * p11[r][q] + h * p21[q][r];
+            x2[r][q] = beta * p21[r][q] + h * p22[r][q];
+            y[r][q] = h * x1[r][q] + x2[r][q];
+          }
+        }
+        // Q_uu = B^T P B + c I from P's blocks (symmetric to the bit), Q_u, Q_ux.
+        Eigen::Matrix3d quu;
+        for (int r = 0; r < 3; ++r) {
+          for (int q = 0; q <= r; ++q) {
+            const double v = bb * p11[r][q] + bh * (p21[r][q] + p21[q][r]) + hh * p22[r][q];
+            quu(r, q) = v;
+            quu(q, r) = v;
+          }
+          quu(r, r) += c;
+        }
+        Vec3 qu;
+        for (int r = 0; r < 3; ++r) qu(r) = c * u[k](r) + beta * pr[r] + h * pw[r];
+        Mat36 qux;
+        for (int r = 0; r < 3; ++r) {
+          for (int q = 0; q < 3; ++q) {
+            qux(r, q) = x1[q][r];
+            qux(r, 3 + q) = y[q][r];
+          }
+        }
+        if (active_[k]) HoldRadial(u[k].normalized(), &quu, &qu, &qux);
+        double ni[3][3], ff[3], g1[3][3], g2[3][3];  // -Q_uu^-1, the step's feed-forward and gain
+        if (!NegInverseSymmetric3(quu, ni)) return false;
+        for (int r = 0; r < 3; ++r) {
+          ff[r] = ni[r][0] * qu(0) + ni[r][1] * qu(1) + ni[r][2] * qu(2);
+          for (int q = 0; q < 3; ++q) {
+            g1[r][q] = ni[r][0] * qux(0, q) + ni[r][1] * qux(1, q) + ni[r][2] * qux(2, q);
+            g2[r][q] =
+                ni[r][0] * qux(0, 3 + q) + ni[r][1] * qux(1, 3 + q) + ni[r][2] * qux(2, 3 + q);
+          }
+        }
+        double z = 0.0;  // NaN exactly when some value is not finite (Finite)
+        for (int r = 0; r < 3; ++r) {
+          ff_[k](r) = ff[r];
+          z += ff[r] * 0.0;
+          for (int q = 0; q < 3; ++q) {
+            gain_[k](r, q) = g1[r][q];
+            gain_[k](r, 3 + q) = g2[r][q];
+            z += (g1[r][q] + g2[r][q]) * 0.0;
+          }
+        }
+        if (!(z == 0.0)) return false;
+        if (k == 0) break;
+        const Eigen::Matrix3d& l = hpp[k];
+        double n21[3][3], n22[3][3];
+        for (int r = 0; r < 3; ++r) {
+          for (int q = 0; q < 3; ++q) {
+            const double s21 = y[r][0] * g1[0][q] + y[r][1] * g1[1][q] + y[r][2] * g1[2][q];
+            n21[r][q] = h * p11[r][q] + p21[r][q] + s21;
+          }
+          for (int q = 0; q <= r; ++q) {
+            const double s22 = y[r][0] * g2[0][q] + y[r][1] * g2[1][q] + y[r][2] * g2[2][q];
+            const double v = hh * p11[r][q] + h * (p21[r][q] + p21[q][r]) + p22[r][q] + s22;
+            n22[r][q] = v;
+            n22[q][r] = v;
+          }
+          n22[r][r] += c * alpha;
+        }
+        for (int r = 0; r < 3; ++r) {
+          for (int q = 0; q <= r; ++q) {
+            const double s11 = x1[r][0] * g1[0][q] + x1[r][1] * g1[1][q] + x1[r][2] * g1[2][q];
+            const double v = p11[r][q] + s11 + c * l(r, q);
+            p11[r][q] = v;
+            p11[q][r] = v;
+          }
+        }
+        for (int r = 0; r < 3; ++r) {
+          const double w1 = pr[r] + (x1[r][0] * ff[0] + x1[r][1] * ff[1] + x1[r][2] * ff[2]);
+          const double w2 = pw[r] + (x2[r][0] * ff[0] + x2[r][1] * ff[1] + x2[r][2] * ff[2]);
+          pr[r] = w1 + c * lp_[k](r);
+          pw[r] = h * w1 + w2 + c * lv_[k](r);
+        }
+        std::copy(&n21[0][0], &n21[0][0] + 9, &p21[0][0]);
+        std::copy(&n22[0][0], &n22[0][0] + 9, &p22[0][0]);
+      }
+      return true;
+    }
+    // The coupled model (a towards-target v0_i re-frozen): P is not symmetric.
     for (int k = steps_ - 1; k >= 0; --k) {
       const double c = h * DiscountWeight(g, k);
       const M3 p11 = P.block<3, 3>(0, 0), p12 = P.block<3, 3>(0, 3);
@@ -394,7 +521,6 @@ bool NewtonBestResponse::NewtonDirection(bool exact_hessian, bool coupled) {
       pv.head<3>() = w1;
       pv.tail<3>() = h * w1 + w2;
       add_l(k, c, &P, &pv);
-      if (!coupled) P = Mat6(0.5 * (P + P.transpose()));
     }
     return true;
   }

@@ -96,6 +96,7 @@ InMemoryPool::InMemoryPool(const PlannerHost::Factory& make,
       reports_(desired.size()),
       commitments_(desired.size()),
       predictions_(desired.size()),
+      staged_(desired.size()),
       pool_(std::make_unique<ParallelFor>(std::max(1, std::min(threads, static_cast<int>(desired.size()))))) {}
 
 InMemoryPool::~InMemoryPool() = default;
@@ -114,8 +115,14 @@ void InMemoryPool::Begin(int, std::span<const DroneState> states, const std::vec
     const int i = active_[q];
     host_.Begin(i, states[i]);
     reports_[i].answered = true;
+    Stage(i);
   });
-  Publish(active_);
+  for (int i : active_) predictions_[i].swap(staged_[i]);
+}
+
+void InMemoryPool::Stage(int i) {
+  const std::span<const Vec3> p = host_.planner(i).prediction();
+  staged_[i].assign(p.begin(), p.end());
 }
 
 void InMemoryPool::Publish(std::span<const int> drones) {
@@ -132,8 +139,9 @@ void InMemoryPool::Play(std::span<const int> members,
   pool_->Run(static_cast<int>(members.size()), [&](int q) {
     const int i = members[q];
     reports_[i] = host_.Play(i, neighbours[i], request);
+    Stage(i);
   });
-  Publish(members);
+  for (int i : members) predictions_[i].swap(staged_[i]);
 }
 
 void InMemoryPool::Restart() {

@@ -246,9 +246,13 @@ class InMemoryPool final : public PlannerPool {
   std::vector<RoundReport> reports_;
   std::vector<Commitment> commitments_;
   std::vector<std::vector<Vec3>> predictions_;
+  // A round's new predictions, copied on the pool's threads and swapped in after it (its
+  // members still read the predictions of the round before meanwhile).
+  std::vector<std::vector<Vec3>> staged_;
   std::vector<int> active_;
   std::unique_ptr<ParallelFor> pool_;
   void Publish(std::span<const int> drones);
+  void Stage(int i);
 };
 
 class Schedule;

@@ -338,11 +338,29 @@ void GapChecks(const SweepRecord* record, const std::vector<std::vector<Opponent
   }
 }
 
-void Candidates::TestNear(const SweepInputs& in, int i) {
-  near[i].clear();
-  if (!in.live[i] || !(*in.plays)[i]) return;  // only a member's list is asked for
+void Candidates::TestNearAll(const SweepInputs& in) {
+  const int n = static_cast<int>(lists.size());
   const double reach = kNeighbourReach * in.margin;
-  for (int j : lists[i]) near[i].push_back(WithinReach(*in.live[i], *in.live[j], reach));
+  const auto tested = [&](int i) { return in.live[i] && (*in.plays)[i]; };
+  // The pairs to a candidate of larger id first, then the others from their partner's answer
+  // (lists are ascending; a partner not tested, or whose list misses i, is tested here).
+  ForEach(in.parallel, n, [&](int i) {
+    near[i].clear();
+    if (!tested(i)) return;
+    for (int j : lists[i]) near[i].push_back(j > i && WithinReach(*in.live[i], *in.live[j], reach));
+  });
+  ForEach(in.parallel, n, [&](int i) {
+    if (!tested(i)) return;
+    const std::vector<int>& list = lists[i];
+    for (std::size_t c = 0; c < list.size() && list[c] < i; ++c) {
+      const int j = list[c];
+      const std::vector<int>& other = lists[j];
+      const auto at = std::lower_bound(other.begin(), other.end(), i);
+      near[i][c] = tested(j) && at != other.end() && *at == i
+                       ? near[j][static_cast<std::size_t>(at - other.begin())]
+                       : WithinReach(*in.live[i], *in.live[j], reach);
+    }
+  });
 }
 
 void CarryCandidates(const SweepInputs& in, SweepRecord* record) {
@@ -369,10 +387,8 @@ void CarryCandidates(const SweepInputs& in, SweepRecord* record) {
   if (!record->has_candidates) return;
   // The players' same-instant tests against the predictions now, as new candidates have them
   // (every candidate is seen now: a drone seen then and not now carried nothing).
-  ForEach(in.parallel, static_cast<int>(n), [&](int i) {
-    c.changed[i] = 0;
-    c.TestNear(in, i);
-  });
+  std::fill(c.changed.begin(), c.changed.end(), 0);
+  c.TestNearAll(in);
 }
 
 SolveSummary RunSweeps(const SolverOptions& options, int max_sweeps, const SweepInputs& in,
@@ -448,8 +464,8 @@ SolveSummary RunSweeps(const SolverOptions& options, int max_sweeps, const Sweep
             start[i] = *in.live[i];
             index.Query(i, *in.live[i], &list);
           }
-          candidates.TestNear(in, i);
         });
+        candidates.TestNearAll(in);
       }
       // The colouring's graph among the drones that play.
       graph.resize(n);

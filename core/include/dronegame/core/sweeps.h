@@ -130,9 +130,10 @@ struct Candidates {
   /// Whether the lists still hold every pair within kNeighbourReach: no two drones moved by
   /// more than the slack together.
   bool Hold() const { return 2.0 * most_moved < slack; }
-  /// near[i] from the predictions now (empty unless i is seen and plays), for new candidates
-  /// and for carried ones.
-  void TestNear(const SweepInputs& in, int i);
+  /// near[i] from the predictions now (empty unless i is seen and plays), for every drone, new
+  /// candidates or carried ones. The test is symmetric: a pair of two such drones is tested
+  /// once, from the drone of smaller id (the same answer from either side, to the bit).
+  void TestNearAll(const SweepInputs& in);
 };
 
 /// The neighbour lists of the drones `members` only (the other lists are cleared), ids ascending:

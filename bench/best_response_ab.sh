@@ -1,12 +1,14 @@
 #!/usr/bin/env bash
 # One drone's best response, two builds side by side: the Newton cases of best_response_bench
 # (a cold solve, and a warm one a control step on, against 20 neighbours), each build's fastest
-# of REPS repetitions, the builds alternated ROUNDS times. The fastest repetition is what the
-# other jobs on this shared machine disturb least (the median moves by 20-40% from run to run).
+# of REPS repetitions (CPU time), the builds alternated ABBA for ROUNDS rounds. The fastest
+# repetition is what the other jobs on this shared machine disturb least (the median moves by
+# 20-40% from run to run).
 #
 #   BEFORE=/tmp/old/build/bin bash bench/best_response_ab.sh      # build/bin against another
 #   REPS=20 ROUNDS=3 BEFORE=... bash bench/best_response_ab.sh
-# BIN / BEFORE: directories holding best_response_bench.
+# BIN / BEFORE: bin directories holding best_response_bench (not the dronegame binary, as for
+# bench/cpu_ab.sh and bench/instructions.sh).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bin=$(realpath -m "${BIN:-build/bin}")
@@ -18,13 +20,16 @@ for b in "$bin" "$before"; do
   [ -x "$b/best_response_bench" ] || { echo "best_response_ab.sh: no $b/best_response_bench" >&2; exit 2; }
 done
 table=$(mktemp)
-trap 'rm -f "$table"' EXIT
-echo "| round | build | cold newton best response [us] | warm [us] |"
+errlog=$(mktemp)
+trap 'rm -f "$table" "$errlog"' EXIT
+echo "| round | build | cold newton best response [us CPU] | warm [us CPU] |"
 echo "| --- | --- | --- | --- |"
 for round in $(seq "$rounds"); do
-  for b in "$bin" "$before"; do
+  order=("$bin" "$before")
+  [ $((round % 2)) = 0 ] && order=("$before" "$bin")
+  for b in "${order[@]}"; do
     "$b/best_response_bench" --benchmark_filter='BM_NewtonBestResponse' --benchmark_repetitions="$reps" \
-      --benchmark_min_time=0.05 --benchmark_format=csv 2>/dev/null |
+      --benchmark_min_time=0.05 --benchmark_format=csv 2>>"$errlog" |
       /usr/bin/python3 -c '
 import csv, sys
 best = {}
@@ -33,9 +38,11 @@ for row in csv.reader(sys.stdin):
         continue
     name = row[0][len("BM_NewtonBestResponse"):]
     assert row[4] == "us", row
-    best[name] = min(best.get(name, float("inf")), float(row[2]))
+    best[name] = min(best.get(name, float("inf")), float(row[3]))
+if set(best) != {"Cold", "Warm"}:
+    sys.exit("best_response_ab.sh: %s gave no Cold and Warm Newton cases" % sys.argv[2])
 print("| %s | %s | %.1f | %.1f |" % (sys.argv[1], sys.argv[2], best["Cold"], best["Warm"]))
-' "$round" "$b" | tee -a "$table"
+' "$round" "$b" | tee -a "$table" || { cat "$errlog" >&2; exit 1; }
   done
 done
 echo

@@ -260,27 +260,45 @@ class Unstructured final : public Dynamics {
 
 // The double integrator's own recursion (3x3 blocks, P kept symmetric) takes the steps the
 // generic 6x6 recursion takes: the same iterates to rounding, exact and Gauss-Newton, with the
-// bound active and obstacles.
+// bound active and obstacles, for both discretisations (Euler's B has no h^2/2 u term: the
+// exact one's checks the recursion's beta terms).
 TEST_P(NewtonOptimality, TheDoubleIntegratorsRecursionIsTheGenericOne) {
   const Setting s = GetParam();
   OptimalityCase c(s);
-  NewtonBestResponse generic(c.cost, std::make_shared<Unstructured>(Euler()));
-  for (const bool exact : {true, false}) {
-    NewtonOptions o;
-    o.tolerance = 1e-10;
-    o.max_iterations = 500;
-    o.exact_hessian = exact;
-    std::vector<Vec3> u(c.g.steps(), Vec3::Zero()), w = u;
-    std::vector<double> tu, tw;
-    const NewtonResult ru = c.br.Solve(c.x0, c.d, c.views, o, &u, nullptr, &tu);
-    const NewtonResult rw = generic.Solve(c.x0, c.d, c.views, o, &w, nullptr, &tw);
-    ASSERT_TRUE(ru.converged && rw.converged) << s.name;
-    EXPECT_EQ(ru.iterations, rw.iterations) << s.name << (exact ? " exact" : " Gauss-Newton");
-    ASSERT_EQ(tu.size(), tw.size()) << s.name;
-    for (std::size_t q = 0; q < tu.size(); ++q) {
-      EXPECT_NEAR(tu[q], tw[q], 1e-9 * std::max(1.0, std::abs(tw[q]))) << s.name << " iterate " << q;
+  for (const PredictionModel m : {PredictionModel::kEuler, PredictionModel::kExact}) {
+    const auto model = std::make_shared<DoubleIntegrator>(m);
+    double beta = 0.0;
+    ASSERT_TRUE(model->IsDoubleIntegrator(c.g.step_s, &beta));
+    ASSERT_EQ(beta != 0.0, m == PredictionModel::kExact);
+    NewtonBestResponse structured(c.cost, model);
+    NewtonBestResponse generic(c.cost, std::make_shared<Unstructured>(model));
+    const std::string what = std::string(s.name) + (m == PredictionModel::kExact ? " exact model" : " Euler");
+    for (const bool exact : {true, false}) {
+      NewtonOptions o;
+      o.tolerance = 1e-10;
+      o.max_iterations = 500;
+      o.exact_hessian = exact;
+      std::vector<Vec3> u(c.g.steps(), Vec3::Zero()), w = u;
+      std::vector<double> tu, tw;
+      const NewtonResult ru = structured.Solve(c.x0, c.d, c.views, o, &u, nullptr, &tu);
+      const NewtonResult rw = generic.Solve(c.x0, c.d, c.views, o, &w, nullptr, &tw);
+      const std::string how = what + (exact ? ", exact Hessian" : ", Gauss-Newton");
+      ASSERT_TRUE(ru.converged && rw.converged) << how;
+      EXPECT_EQ(ru.iterations, rw.iterations) << how;
+      ASSERT_EQ(tu.size(), tw.size()) << how;
+      for (std::size_t q = 0; q < tu.size(); ++q) {
+        EXPECT_NEAR(tu[q], tw[q], 1e-9 * std::max(1.0, std::abs(tw[q]))) << how << " iterate " << q;
+      }
+      int at_bound = 0;
+      for (int k = 0; k < c.g.steps(); ++k) {
+        EXPECT_LT((u[k] - w[k]).norm(), 1e-8) << how << " k=" << k;
+        at_bound += std::isfinite(s.accel_max) && u[k].norm() > s.accel_max - 1e-9;
+      }
+      // With a bound, controls on it: the recursion held their radial directions.
+      if (std::isfinite(s.accel_max)) {
+        EXPECT_GT(at_bound, 0) << how;
+      }
     }
-    for (int k = 0; k < c.g.steps(); ++k) EXPECT_LT((u[k] - w[k]).norm(), 1e-8) << s.name << " k=" << k;
   }
 }
 

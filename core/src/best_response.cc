@@ -60,7 +60,7 @@ inline bool NegInverseSymmetric3(const Eigen::Matrix3d& m, double ni[3][3]) {
   ni[2][1] = ni[1][2] = s * ce;
   ni[2][2] = s * cf;
   double z = 0.0;  // (Finite)
-  for (int r = 0; r < 3; ++r) z += (ni[r][0] + ni[r][1] + ni[r][2]) * 0.0;
+  for (int r = 0; r < 3; ++r) z += ni[r][0] * 0.0 + ni[r][1] * 0.0 + ni[r][2] * 0.0;
   return z == 0.0;
 }
 /// A control on the sphere |u| = u_max whose gradient pushes outwards: its radial direction n is
@@ -468,7 +468,7 @@ bool NewtonBestResponse::NewtonDirection(bool exact_hessian, bool coupled) {
           for (int q = 0; q < 3; ++q) {
             gain_[k](r, q) = g1[r][q];
             gain_[k](r, 3 + q) = g2[r][q];
-            z += (g1[r][q] + g2[r][q]) * 0.0;
+            z += g1[r][q] * 0.0 + g2[r][q] * 0.0;
           }
         }
         if (!(z == 0.0)) return false;
@@ -522,7 +522,7 @@ bool NewtonBestResponse::NewtonDirection(bool exact_hessian, bool coupled) {
       qux.rightCols<3>() = beta * pa12 + h * pa22;
       if (active_[k]) HoldRadial(u[k].normalized(), &quu, &qu, &qux);
       M3 inv;
-      if (!Invert3(quu, !coupled, &inv)) return false;
+      if (!Invert3(quu, false, &inv)) return false;
       ff_[k] = -(inv * qu);
       gain_[k] = -(inv * qux);
       if (!Finite(ff_[k]) || !Finite(gain_[k])) return false;

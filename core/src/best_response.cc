@@ -212,24 +212,25 @@ double NewtonBestResponse::Cost(const DroneState& x0, const DesiredVelocity& des
 }
 
 template <typename PairFn>
-void NewtonBestResponse::ForEachPairAt(int k, const double* exps, PairFn&& f) const {
+void NewtonBestResponse::ForEachPair(const double* exps, PairFn&& f) const {
   const GameParams& g = cost_.game();
   const double w = g.proximity_weight();
   const double inv_d0 = 1.0 / g.d0_m;
   const double cutoff_sq = cost_.cutoff_m() * cost_.cutoff_m();
-  const double px = p_[k].x(), py = p_[k].y(), pz = p_[k].z();
   for (const Window& win : windows_) {
-    if (k < win.lo || k > win.hi) continue;
-    // exps (the iterate's, from CostOf): -1 where the pair is beyond the cutoff.
-    const double* ew = exps ? exps + win.at + static_cast<std::size_t>(k - win.lo) : nullptr;
-    if (ew && *ew < 0.0) continue;
-    const double rx = win.p[k].x() - px, ry = win.p[k].y() - py, rz = win.p[k].z() - pz;
-    const double d2 = rx * rx + ry * ry + rz * rz;
-    if (!(d2 < cutoff_sq && d2 > 0.0)) continue;
-    const double d = std::sqrt(d2);
-    const double inv_d = 1.0 / d;
-    const double e = w * (ew ? *ew : std::exp(-d * inv_d0));
-    f(rx * inv_d, ry * inv_d, rz * inv_d, e * inv_d0, inv_d);
+    const double* ew = exps ? exps + win.at : nullptr;  // ew[k - lo]: instant k
+    for (int k = win.lo; k <= win.hi; ++k) {
+      // exps (the iterate's, from CostOf): -1 where the pair is beyond the cutoff.
+      if (ew && ew[k - win.lo] < 0.0) continue;
+      const Vec3& p = p_[k];
+      const double rx = win.p[k].x() - p.x(), ry = win.p[k].y() - p.y(), rz = win.p[k].z() - p.z();
+      const double d2 = rx * rx + ry * ry + rz * rz;
+      if (!(d2 < cutoff_sq && d2 > 0.0)) continue;
+      const double d = std::sqrt(d2);
+      const double inv_d = 1.0 / d;
+      const double e = w * (ew ? ew[k - win.lo] : std::exp(-d * inv_d0));
+      f(k, rx * inv_d, ry * inv_d, rz * inv_d, e * inv_d0, inv_d);
+    }
   }
 }
 
@@ -259,40 +260,24 @@ void Mirror(Eigen::Matrix3d* m) {
 void NewtonBestResponse::StateDerivatives(const DesiredVelocity& desired, bool coupled,
                                           const double* exps) {
   if (!exps && !Covers(p_)) BuildWindows(p_);  // (exps are of the current layout, so of p_)
+  for (int k = 1; k <= steps_; ++k) {
+    lp_[k].setZero();
+    hpp_exact_[k].setZero();  // exact position Hessian
+    tangential_[k] = 0.0;     // sum of the exact Hessian's -c (I - n n^T) terms
+  }
   // Per pair f = w e^{-d/d0}: grad_p f = (e/d0) n; Hess_p f = (e/d0^2) n n^T - (e/(d0 d)) (I - n n^T)
   // with n the unit vector from i to j. The Hessians are symmetric: their lower triangles are
   // summed here (StateTerms completes them), in multiplications by reciprocals (the divisions'
-  // latency was the kernel's cost), each instant's sums in registers. The Gauss-Newton part
-  // (the radial terms) is summed only when a step asks for it (GaussNewtonHessians).
+  // latency was the kernel's cost). The Gauss-Newton part (the radial terms) is summed only
+  // when a step asks for it (GaussNewtonHessians).
   const double inv_d0 = 1.0 / cost_.game().d0_m;
-  for (int k = 1; k <= steps_; ++k) {
-    double gx = 0.0, gy = 0.0, gz = 0.0, tangential = 0.0;
-    double xx = 0.0, yx = 0.0, zx = 0.0, yy = 0.0, zy = 0.0, zz = 0.0;
-    ForEachPairAt(k, exps, [&](double nx, double ny, double nz, double slope, double inv_d) {
-      const double radial = slope * inv_d0;  // e / d0^2
-      const double tang = slope * inv_d;     // e / (d0 d)
-      gx += slope * nx;
-      gy += slope * ny;
-      gz += slope * nz;
-      const double c = radial + tang;
-      xx += c * (nx * nx);
-      yx += c * (ny * nx);
-      zx += c * (nz * nx);
-      yy += c * (ny * ny);
-      zy += c * (nz * ny);
-      zz += c * (nz * nz);
-      tangential += tang;
-    });
-    lp_[k] = Vec3(gx, gy, gz);
-    Eigen::Matrix3d& he = hpp_exact_[k];  // exact position Hessian (lower triangle)
-    he(0, 0) = xx;
-    he(1, 0) = yx;
-    he(2, 0) = zx;
-    he(1, 1) = yy;
-    he(2, 1) = zy;
-    he(2, 2) = zz;
-    tangential_[k] = tangential;  // sum of the exact Hessian's -c (I - n n^T) terms
-  }
+  ForEachPair(exps, [&](int k, double nx, double ny, double nz, double slope, double inv_d) {
+    const double radial = slope * inv_d0;  // e / d0^2
+    const double tang = slope * inv_d;     // e / (d0 d)
+    lp_[k] += Vec3(slope * nx, slope * ny, slope * nz);
+    Outer(nx, ny, nz).AddLower(hpp_exact_[k], radial + tang);
+    tangential_[k] += tang;
+  });
   for (int k = 1; k <= steps_; ++k) StateTerms(k, desired, coupled);
 }
 
@@ -301,14 +286,12 @@ void NewtonBestResponse::GaussNewtonHessians() {
   // the same sums in any windows that cover p_).
   const bool reuse = exps_layout_ == layout_;
   if (!reuse && !Covers(p_)) BuildWindows(p_);
+  for (int k = 1; k <= steps_; ++k) hpp_gn_[k].setZero();
   const double inv_d0 = 1.0 / cost_.game().d0_m;
-  for (int k = 1; k <= steps_; ++k) {
-    hpp_gn_[k].setZero();
-    ForEachPairAt(k, reuse ? exps_.data() : nullptr,
-                  [&](double nx, double ny, double nz, double slope, double /*inv_d*/) {
-                    Outer(nx, ny, nz).AddLower(hpp_gn_[k], slope * inv_d0);
-                  });
-  }
+  ForEachPair(reuse ? exps_.data() : nullptr,
+              [&](int k, double nx, double ny, double nz, double slope, double /*inv_d*/) {
+                Outer(nx, ny, nz).AddLower(hpp_gn_[k], slope * inv_d0);
+              });
   const double b1 = cost_.game().beta1, d1 = cost_.game().d1_m, ocut = cost_.obstacle_cutoff_m();
   const Obstacles& obs = cost_.obstacles();
   for (int k = 1; k <= steps_; ++k) {

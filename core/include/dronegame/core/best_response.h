@@ -127,10 +127,10 @@ class NewtonBestResponse {
   /// The Gauss-Newton position Hessians (hpp_gn_) at the iterate p_ (the Solve asks once per
   /// iterate, when the exact step failed).
   void GaussNewtonHessians();
-  /// f(n, e/d0, 1/d) for every pair of p_ within the cutoff at instant k, in opponent order
-  /// (`exps`: the iterate's in the current layout, or null: computed).
+  /// f(k, n, e/d0, 1/d) for every pair of p_ within the cutoff, window by window (`exps`: the
+  /// iterate's in the current layout, or null: computed).
   template <typename PairFn>
-  void ForEachPairAt(int k, const double* exps, PairFn&& f) const;
+  void ForEachPair(const double* exps, PairFn&& f) const;
   /// StateDerivatives' own terms at grid index k (stray, obstacles), after the pairs'.
   void StateTerms(int k, const DesiredVelocity& desired, bool coupled);
   /// The Riccati recursion for the step (ff_, gain_); false if a Q_uu is not positive definite

@@ -247,7 +247,8 @@ class InMemoryPool final : public PlannerPool {
   std::vector<Commitment> commitments_;
   std::vector<std::vector<Vec3>> predictions_;
   // A round's new predictions, copied on the pool's threads and swapped in after it (its
-  // members still read the predictions of the round before meanwhile).
+  // members still read the predictions of the round before meanwhile). So prediction(i)'s
+  // buffer alternates between two: hold the vector across rounds, never its data().
   std::vector<std::vector<Vec3>> staged_;
   std::vector<int> active_;
   std::unique_ptr<ParallelFor> pool_;

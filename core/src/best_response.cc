@@ -27,23 +27,9 @@ bool Finite(const M& m) {
   for (Eigen::Index q = 0; q < m.size(); ++q) z += m(q) * 0.0;
   return z == 0.0;
 }
-/// The inverse of a 3x3 matrix; with `definite`, only if it is symmetric positive definite
-/// (Sylvester's criterion on the leading minors), else only if it is far from singular.
-bool Invert3(const Eigen::Matrix3d& m, bool definite, Eigen::Matrix3d* inv) {
-  const double scale = std::abs(m.trace());
-  if (!(scale > 0.0) || !std::isfinite(scale)) return false;
-  const double det = m.determinant();
-  if (definite) {
-    const double m1 = m(0, 0), m2 = m(0, 0) * m(1, 1) - m(0, 1) * m(1, 0);
-    if (!(m1 > 0.0 && m2 > 0.0 && det > 1e-14 * scale * scale * scale)) return false;
-  } else if (!(std::abs(det) > 1e-12 * scale * scale * scale)) {
-    return false;
-  }
-  *inv = m.inverse();
-  return Finite(*inv);
-}
-/// Invert3 of a symmetric matrix (its lower triangle read) with `definite`, from its six
-/// cofactors: -m^-1 into ni (row-major), or false.
+/// -m^-1 of a symmetric matrix (its lower triangle read) into ni (row-major), from its six
+/// cofactors, only if it is positive definite (Sylvester's criterion on the leading minors) and
+/// far from singular; else false.
 inline bool NegInverseSymmetric3(const Eigen::Matrix3d& m, double ni[3][3]) {
   const double a = m(0, 0), b = m(1, 0), c = m(2, 0), d = m(1, 1), e = m(2, 1), f = m(2, 2);
   const double scale = std::abs(a + d + f);
@@ -62,6 +48,23 @@ inline bool NegInverseSymmetric3(const Eigen::Matrix3d& m, double ni[3][3]) {
   double z = 0.0;  // (Finite)
   for (int r = 0; r < 3; ++r) z += ni[r][0] * 0.0 + ni[r][1] * 0.0 + ni[r][2] * 0.0;
   return z == 0.0;
+}
+/// The inverse of a 3x3 matrix; with `definite`, of a symmetric one only if it is positive
+/// definite (NegInverseSymmetric3), else only if it is far from singular.
+bool Invert3(const Eigen::Matrix3d& m, bool definite, Eigen::Matrix3d* inv) {
+  if (definite) {
+    double ni[3][3];
+    if (!NegInverseSymmetric3(m, ni)) return false;
+    for (int r = 0; r < 3; ++r) {
+      for (int q = 0; q < 3; ++q) (*inv)(r, q) = -ni[r][q];
+    }
+    return true;
+  }
+  const double scale = std::abs(m.trace());
+  if (!(scale > 0.0) || !std::isfinite(scale)) return false;
+  if (!(std::abs(m.determinant()) > 1e-12 * scale * scale * scale)) return false;
+  *inv = m.inverse();
+  return Finite(*inv);
 }
 /// A control on the sphere |u| = u_max whose gradient pushes outwards: its radial direction n is
 /// not free. The model keeps the tangential part (projector I - n n^T) and gives the radial

@@ -117,7 +117,7 @@ void InMemoryPool::Begin(int, std::span<const DroneState> states, const std::vec
     reports_[i].answered = true;
     Stage(i);
   });
-  for (int i : active_) predictions_[i].swap(staged_[i]);
+  Publish(active_);
 }
 
 void InMemoryPool::Stage(int i) {
@@ -126,10 +126,7 @@ void InMemoryPool::Stage(int i) {
 }
 
 void InMemoryPool::Publish(std::span<const int> drones) {
-  for (int i : drones) {
-    const std::span<const Vec3> p = host_.planner(i).prediction();
-    predictions_[i].assign(p.begin(), p.end());
-  }
+  for (int i : drones) predictions_[i].swap(staged_[i]);
 }
 
 void InMemoryPool::Play(std::span<const int> members,
@@ -141,7 +138,7 @@ void InMemoryPool::Play(std::span<const int> members,
     reports_[i] = host_.Play(i, neighbours[i], request);
     Stage(i);
   });
-  for (int i : members) predictions_[i].swap(staged_[i]);
+  Publish(members);
 }
 
 void InMemoryPool::Restart() {
@@ -150,6 +147,7 @@ void InMemoryPool::Restart() {
     reports_[i] = RoundReport{};
     reports_[i].answered = host_.active(i);
   }
+  for (int i : active_) Stage(i);
   Publish(active_);
 }
 

@@ -252,8 +252,10 @@ class InMemoryPool final : public PlannerPool {
   std::vector<std::vector<Vec3>> staged_;
   std::vector<int> active_;
   std::unique_ptr<ParallelFor> pool_;
-  void Publish(std::span<const int> drones);
+  /// i's prediction into staged_[i] (on the thread that played i).
   void Stage(int i);
+  /// The staged predictions of `drones` swapped in (after the round).
+  void Publish(std::span<const int> drones);
 };
 
 class Schedule;

@@ -85,7 +85,8 @@ class PlannerProcess {
       relay_age_sum_ += std::max(0.0, SystemSeconds() - in.source_s);
       switch (m_.action) {
         case msg::ACTION_BEGIN: Begin(); break;
-        case msg::ACTION_ITERATE: Iterate(); break;
+        case msg::ACTION_ITERATE:
+        case msg::ACTION_CHECK: Iterate(); break;  // (a check's request says so)
         case msg::ACTION_RESTART: Restart(); break;
         case msg::ACTION_STOP: Stop(); break;
         case msg::ACTION_END:

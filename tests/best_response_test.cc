@@ -13,7 +13,10 @@
 
 #include <Eigen/Dense>
 
+#include "dronegame/core/control_loop.h"
+#include "dronegame/core/cost.h"
 #include "dronegame/core/parallel.h"
+#include "dronegame/core/planner.h"
 #include "dronegame/core/scenario.h"
 #include "dronegame/core/simulation.h"
 #include "dronegame/core/solver.h"
@@ -591,6 +594,141 @@ TEST(NewtonJointSolve, SweepsPlayTheColouringAskedFor) {
     EXPECT_EQ(played[0], colouring == Colouring::kGreedy ? leaves : centre) << ToString(colouring);
     EXPECT_EQ(played[1], colouring == Colouring::kGreedy ? centre : leaves) << ToString(colouring);
   }
+}
+
+/// The game's schedule, except that the period's first call plays `first` sweeps and leaves the
+/// rest to the gap check's Resume (the game's own).
+class SweepsFirst final : public Schedule {
+ public:
+  SweepsFirst(Schedule* game, const SolverOptions& options, int first)
+      : game_(game), options_(options), first_(first) {}
+  SolveSummary Negotiate(Negotiation* n, SweepRecord* record, bool* joint_failed) override {
+    *joint_failed = false;
+    NegotiationPlayers players(n);
+    return RunSweeps(options_, first_, n->Inputs(), &players, record);
+  }
+  bool MeasuresNashGap() const override { return game_->MeasuresNashGap(); }
+  bool KeepsRecord() const override { return game_->KeepsRecord(); }
+  bool ChecksBeforeStop(const SweepRecord& record, const SolveSummary& s) const override {
+    return game_->ChecksBeforeStop(record, s);
+  }
+  bool Resume(Negotiation* n, SweepRecord* record, std::span<const double> gaps,
+              SolveSummary* s) override {
+    return game_->Resume(n, record, gaps, s);
+  }
+
+ private:
+  Schedule* game_;
+  SolverOptions options_;
+  int first_;
+};
+
+struct Period {
+  SolveSummary summary;
+  std::vector<Commitment> plans;
+  long best_responses = 0;  // the members of the rounds played (check rounds aside)
+};
+
+/// The in-process pool, counting the best responses played.
+class CountingPool final : public PlannerPool {
+ public:
+  CountingPool(const PlannerHost::Factory& make, std::span<const DesiredVelocity> desired, int sub)
+      : inner_(make, desired, sub, 1) {}
+  void Begin(int step, std::span<const DroneState> states, const std::vector<bool>& plays) override {
+    inner_.Begin(step, states, plays);
+  }
+  void Play(std::span<const int> members, const std::vector<std::vector<OpponentView>>& neighbours,
+            const RoundRequest& request) override {
+    if (!request.check) played += static_cast<long>(members.size());
+    inner_.Play(members, neighbours, request);
+  }
+  void Restart() override { inner_.Restart(); }
+  void Stop(const StopRequest& request) override { inner_.Stop(request); }
+  const RoundReport& report(int i) const override { return inner_.report(i); }
+  const Commitment& commitment(int i) const override { return inner_.commitment(i); }
+  const std::vector<Vec3>& prediction(int i) const override { return inner_.prediction(i); }
+  std::vector<PoolLoss> TakeLosses() override { return inner_.TakeLosses(); }
+  long played = 0;
+
+ private:
+  InMemoryPool inner_;
+};
+
+/// One period of a dense 12-drone head-on from its start, three of its drones far from any
+/// other, negotiated by the game's schedule (first = 0) or by SweepsFirst around it.
+Period NegotiateFirstPeriod(int first, int max_sweeps) {
+  GameParams g;
+  g.accel_max_mps2 = 5.0;
+  ScenarioSpec spec;
+  spec.kind = ScenarioKind::kHeadOn;
+  spec.drones = 12;
+  spec.min_separation_m = 0.3;
+  Scenario sc = MakeScenario(spec, g);
+  for (DroneSetup& d : sc.drones) d.initial.p_world.x() *= 0.15;
+  const int n = static_cast<int>(sc.drones.size());
+  for (int i = 3; i < n; i += 4) sc.drones[i].initial.p_world.y() += 20.0 * i;  // each alone
+  SolverOptions o = Newton(1e-6);
+  o.max_sweeps = max_sweeps;
+  const ControlOptions control;
+  const PlannerSetup setup = MakePlannerSetup(g, o, sc.obstacles, control);
+  const int sub = SubstepsPerPeriod(control, g);
+  std::vector<DesiredVelocity> desired;
+  std::vector<DroneState> states;
+  for (const DroneSetup& d : sc.drones) {
+    desired.push_back(d.desired);
+    states.push_back(d.initial);
+  }
+  CountingPool pool(PlannerFactory(AlgorithmOf(control), setup), desired, sub);
+  Negotiation negotiation(&pool, o, n, RunningCost(g, sc.obstacles).cutoff_m(), sub, g.steps() + 1);
+  const std::unique_ptr<Schedule> game = AlgorithmOf(control).make_schedule(setup);
+  SweepsFirst short_first(game.get(), o, first);
+  Period p;
+  p.summary = negotiation.Run(first > 0 ? &short_first : game.get(), 0, states,
+                              std::vector<bool>(n, true), nullptr, {});
+  for (int i = 0; i < n; ++i) p.plans.push_back(pool.commitment(i));
+  p.best_responses = pool.played;
+  return p;
+}
+
+// The sweeps go on where they stopped while a gap check finds a drone above tolerance: sweeps
+// stopped after the first or the second (the gaps of drones whose neighbours moved after them
+// are then above tolerance) resume from the record and commit the very plans, to the bit, of
+// the sweeps run without a stop, in as many sweeps and best responses (the check leaves every
+// plan as it is, and the drones that answered already, the lone ones, do not play again). Stopped
+// before the last, they resume or their gaps are within tolerance already. With a budget of one
+// sweep nothing resumes, and the step counts as unconverged.
+TEST(NewtonJointSolve, SweepsResumeWhereAGapCheckStoppedThem) {
+  const Period plain = NegotiateFirstPeriod(0, 100);
+  ASSERT_GE(plain.summary.sweeps, 4);
+  EXPECT_EQ(plain.summary.termination, Termination::kConverged);
+  EXPECT_LE(plain.summary.nash_gap, 1e-6);
+  EXPECT_LT(plain.best_responses, 12L * plain.summary.sweeps);  // some answered already
+  for (int first : {1, 2, plain.summary.sweeps - 1}) {
+    SCOPED_TRACE("sweeps first: " + std::to_string(first));
+    const Period resumed = NegotiateFirstPeriod(first, 100);
+    if (first > 2 && resumed.summary.resumes == plain.summary.resumes) {
+      EXPECT_EQ(resumed.summary.sweeps, first);  // every gap within tolerance: no need
+      EXPECT_LE(resumed.summary.nash_gap, 1e-6);
+      continue;
+    }
+    EXPECT_EQ(resumed.summary.resumes, plain.summary.resumes + 1);
+    EXPECT_EQ(resumed.summary.sweeps, plain.summary.sweeps);
+    EXPECT_EQ(resumed.best_responses, plain.best_responses);
+    EXPECT_EQ(resumed.summary.iterations, plain.summary.iterations);
+    EXPECT_EQ(resumed.summary.termination, Termination::kConverged);
+    EXPECT_EQ(resumed.summary.nash_gap, plain.summary.nash_gap);
+    ASSERT_EQ(resumed.plans.size(), plain.plans.size());
+    for (std::size_t i = 0; i < plain.plans.size(); ++i) {
+      EXPECT_TRUE(resumed.plans[i].p_world == plain.plans[i].p_world) << "drone " << i;
+      EXPECT_TRUE(resumed.plans[i].a_world == plain.plans[i].a_world) << "drone " << i;
+    }
+  }
+  const Period budget = NegotiateFirstPeriod(1, 1);
+  EXPECT_EQ(budget.summary.resumes, 0);
+  EXPECT_EQ(budget.summary.sweeps, 1);
+  EXPECT_EQ(budget.summary.termination, Termination::kMaxIterations);
+  EXPECT_GT(budget.summary.nash_gap, 1e-6);
+  EXPECT_GT(budget.summary.gap_unconverged_drones, 0);
 }
 
 TEST(ColourGraph, NeighboursNeverShareAColour) {

@@ -3,7 +3,7 @@
 # processes and Fast DDS writes the in-process run's trajectories, solver decisions, analytics
 # (time series, flow windows, crossings, events, per-drone figures) and planned trajectories to
 # 1e-9: the one-on-one case and a 10-drone head-on group, with one and three drones per process,
-# and the toy second planning algorithm.
+# a 40-drone crossing whose sweeps a gap check resumes, and the toy second planning algorithm.
 set -eu
 bin=$1; src=$2
 . "$src/tests/dist_lib.sh"
@@ -53,6 +53,18 @@ awk -F, 'NR == FNR { neg[$1] = $5; traj[$1] = $3; next }
                    if ($5 != want_neg || $3 != want_traj) { print "FAIL: step " $1 ": " $5 " negotiations, " $3 " trajectories; want " want_neg ", " want_traj; bad = 1 } }
          END { exit bad }' "$tmp/headon10x3.dist/dds.csv" "$tmp/rebegin10x3.dist/dds.csv"
 echo "ok: a planner that began off the world's state got a begin, same files"
+# A gap check above tolerance resumes the sweeps (step 161 of this crossing: one resumed step,
+# the only one) in both modes, with the same files.
+check resume40x10 "$src/configs/crossing.yaml" --set scenario.drones=40 --set game.beta0=100 \
+  --set game.proximity_gradient=as_written --set solver.method=newton --set sim.duration_s=17 \
+  --set swarm.drones_per_process=10
+for d in ref dist; do
+  [ "$(json_number "$tmp/resume40x10.$d/summary.json" resumed_steps)" -ge 1 ] ||
+    { echo "FAIL: no step of resume40x10.$d resumed its sweeps"; exit 1; }
+done
+# (the gaps, sweeps, colours and resumes of every step too)
+csv_close <(cut -d, -f14-19 "$tmp/resume40x10.ref/solver.csv") <(cut -d, -f14-19 "$tmp/resume40x10.dist/solver.csv") 0
+echo "ok: resumed sweeps, distributed == in-process"
 # The planner seam: a second algorithm (the toy constant_velocity, core/planners/) runs through the
 # same control loop in-process and over DDS with nothing else changed.
 check toy10x3 "$src/configs/headon.yaml" --set scenario.drones=10 --set sim.duration_s=6 \

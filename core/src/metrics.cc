@@ -472,6 +472,7 @@ void SolverAccumulator::Observe(const SolveSummary& s) {
     gap_sum_ += s.nash_gap;
   }
   if (s.gap_unconverged_drones > 0) ++gap_unconverged_;
+  if (s.resumes > 0) ++resumed_;
 }
 
 // ---------------------------------------------------------------------------------------------

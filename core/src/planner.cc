@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <limits>
 
 #include "dronegame/core/error.h"
 #include "dronegame/core/parallel.h"
@@ -57,8 +58,15 @@ void PlannerHost::Begin(int drone, const DroneState& x0) {
 
 RoundReport PlannerHost::Play(int drone, std::span<const OpponentView> opponents,
                               const RoundRequest& request) {
-  const auto t0 = std::chrono::steady_clock::now();
   Hosted& h = at(drone);
+  if (request.check) {
+    RoundReport r;
+    r.answered = true;
+    r.has_residual = true;
+    r.residual = h.planner->NashGap(opponents);
+    return r;
+  }
+  const auto t0 = std::chrono::steady_clock::now();
   RoundReport r = h.planner->Play(opponents, request);
   r.answered = true;
   h.solve_s += SecondsSince(t0);
@@ -136,9 +144,9 @@ void InMemoryPool::Play(std::span<const int> members,
   pool_->Run(static_cast<int>(members.size()), [&](int q) {
     const int i = members[q];
     reports_[i] = host_.Play(i, neighbours[i], request);
-    Stage(i);
+    if (!request.check) Stage(i);  // (a check leaves the plan as it is)
   });
-  Publish(members);
+  if (!request.check) Publish(members);
 }
 
 void InMemoryPool::Restart() {
@@ -212,6 +220,16 @@ void Negotiation::Play(std::span<const int> members,
   Inputs();  // a drone lost this round is seen as the caller predicts it from now on
 }
 
+void NegotiationPlayers::Play(std::span<const int> members,
+                              const std::vector<std::vector<OpponentView>>& neighbours,
+                              std::vector<ResponseReport>* out) {
+  n_->Play(members, neighbours, {});
+  for (int i : members) {
+    const RoundReport& r = n_->pool().report(i);
+    if (r.answered) (*out)[i] = {r.iterations, r.residual, r.termination};
+  }
+}
+
 void Negotiation::Restart() {
   pool_->Restart();
   Absorb();
@@ -275,10 +293,13 @@ SolveSummary Negotiation::Run(Schedule* schedule, int step, std::span<const Dron
   SolveSummary s = schedule->Negotiate(this, &record_, &joint_failed);
 
   // The Nash gap of every playing drone against the final predictions (those the record shows
-  // answered them already count 0: GapChecks).
+  // answered them already count 0: GapChecks): in check rounds of their own while the schedule
+  // may resume its rounds on a gap above tolerance, else (paper, or its budget spent) by Stop.
   const bool gap = schedule->MeasuresNashGap();
+  bool before_stop = gap && schedule->ChecksBeforeStop(record_, s);
   check_.assign(n_, 0);
-  if (gap) {
+  gaps_.assign(n_, 0.0);
+  const auto find_checks = [&] {
     members_.clear();
     for (int i = 0; i < n_; ++i) {
       if (plays_[i]) members_.push_back(i);
@@ -287,11 +308,30 @@ SolveSummary Negotiation::Run(Schedule* schedule, int step, std::span<const Dron
     MemberNeighbours(Inputs(), members_, &lists_,
                      kept && record_.has_candidates ? &record_.candidates : nullptr);
     GapChecks(kept ? &record_ : nullptr, lists_, plays_, &check_);
+  };
+  if (gap) find_checks();
+  while (before_stop) {
+    members_.clear();
+    for (int i = 0; i < n_; ++i) {
+      if (check_[i]) members_.push_back(i);
+    }
+    gaps_.assign(n_, 0.0);
+    if (members_.empty()) break;
+    Play(members_, lists_, RoundRequest{0.0, true});
+    for (int i : members_) {
+      const RoundReport& r = pool_->report(i);
+      gaps_[i] = r.answered ? r.residual : std::numeric_limits<double>::infinity();
+    }
+    if (!schedule->Resume(this, &record_, gaps_, &s)) break;
+    ++s.resumes;
+    find_checks();
+    // (the budget spent: Stop measures the gaps)
+    before_stop = schedule->ChecksBeforeStop(record_, s);
   }
-  pool_->Stop({joint_failed, &check_, &lists_});
+  pool_->Stop({joint_failed, before_stop ? nullptr : &check_, &lists_});
   Absorb();
+  if (!before_stop) gaps_.assign(n_, 0.0);  // (Stop's, below)
 
-  gaps_.assign(n_, 0.0);
   bool fallback = false;
   int live = 0;
   double solve_sum = 0.0, solve_max = 0.0;
@@ -311,7 +351,7 @@ SolveSummary Negotiation::Run(Schedule* schedule, int step, std::span<const Dron
     ++live;
     solve_sum += c.solve_s;
     solve_max = std::max(solve_max, c.solve_s);
-    if (check_[i]) gaps_[i] = c.nash_gap;
+    if (check_[i] && !before_stop) gaps_[i] = c.nash_gap;
   }
   s.fallback = s.fallback || fallback;
   schedule->Finish(live, &s);

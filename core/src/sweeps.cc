@@ -392,16 +392,15 @@ void CarryCandidates(const SweepInputs& in, SweepRecord* record) {
 }
 
 SolveSummary RunSweeps(const SolverOptions& options, int max_sweeps, const SweepInputs& in,
-                       SweepPlayers* players, SweepRecord* record) {
+                       SweepPlayers* players, SweepRecord* record, bool resume) {
   DG_CHECK(max_sweeps >= 1, "max_sweeps must be >= 1");
+  DG_CHECK(!resume || record, "only a record's sweeps can resume");
   const int n = static_cast<int>(in.live.size());
   const std::vector<bool>& plays = *in.plays;
   SolveSummary s;
   s.attempts = 1;
   s.relaxation = 0.0;
   s.termination = Termination::kMaxIterations;
-  std::vector<int> iterations(n, 0);
-  std::vector<Termination> last(n, Termination::kConverged);
   std::vector<std::vector<int>> graph;
   std::vector<int> colour;
   std::vector<std::vector<int>> classes;
@@ -409,20 +408,44 @@ SolveSummary RunSweeps(const SolverOptions& options, int max_sweeps, const Sweep
   std::vector<ResponseReport> reports(n);
   SweepRecord own;
   SweepRecord& rec = record ? *record : own;
-  rec.played_at.assign(n, 0);
-  rec.changed_at.assign(n, 0);
-  rec.converged.assign(n, 0);
-  rec.played_with.assign(n, {});
   Candidates& candidates = rec.candidates;
   const bool jacobi = options.schedule == SweepSchedule::kJacobi;
-  if (!jacobi) CarryCandidates(in, &rec);  // (a Jacobi sweep keeps none: cleared below)
+  std::vector<int>& iterations = rec.iterations;
+  std::vector<Termination>& last = rec.last;
+  int& order = rec.order;
+  if (resume) {
+    DG_CHECK(static_cast<int>(rec.seen.size()) == n && static_cast<int>(rec.played_at.size()) == n,
+             "the sweeps resume from another record");
+    // A drone seen differently since the sweeps stopped (lost in the gap check) changed.
+    bool lost = false;
+    for (int i = 0; i < n; ++i) lost = lost || in.live[i] != rec.seen[i];
+    if (lost) ++order;
+    for (int i = 0; lost && i < n; ++i) {
+      if (in.live[i] == rec.seen[i]) continue;
+      rec.changed_at[i] = order;
+      if (!jacobi) {
+        candidates.changed[i] = 1;
+        candidates.moved[i] = std::numeric_limits<double>::infinity();
+        candidates.most_moved = std::numeric_limits<double>::infinity();
+      }
+    }
+  } else {
+    rec.played_at.assign(n, 0);
+    rec.changed_at.assign(n, 0);
+    rec.converged.assign(n, 0);
+    rec.played_with.assign(n, {});
+    iterations.assign(n, 0);
+    last.assign(n, Termination::kConverged);
+    order = 0;
+    rec.sweeps = 0;
+    if (!jacobi) CarryCandidates(in, &rec);  // (a Jacobi sweep keeps none: cleared below)
+  }
   std::vector<std::vector<Vec3>>& start = candidates.start;
   std::vector<std::vector<Vec3>> before, snapshot;
   std::vector<int> playing;
   std::vector<const std::vector<Vec3>*> seen_before;  // in.live before a round
   std::vector<const std::vector<Vec3>*> snapshot_live;
-  int order = 0;
-  for (int sweep = 0; sweep < max_sweeps; ++sweep) {
+  for (int sweep = rec.sweeps; sweep < max_sweeps; ++sweep) {
     // The graph among the drones that play, from the predictions at the sweep's start.
     if (jacobi) {
       // One class of everyone, answering the sweep's starting predictions (a snapshot).
@@ -544,13 +567,15 @@ SolveSummary RunSweeps(const SolverOptions& options, int max_sweeps, const Sweep
         largest = std::max(largest, r.decrease);
       }
     }
-    s.sweeps = sweep + 1;
+    rec.sweeps = sweep + 1;
     s.residual = finite ? largest : std::numeric_limits<double>::infinity();
     if (finite && largest <= kSweepStopRatio * options.tolerance) {
       s.termination = Termination::kConverged;
       break;
     }
   }
+  s.sweeps = rec.sweeps;
+  rec.seen.assign(in.live.begin(), in.live.end());
   for (int i = 0; i < n; ++i) {
     if (!plays[i]) continue;
     s.iterations = std::max(s.iterations, iterations[i]);

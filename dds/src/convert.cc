@@ -89,7 +89,8 @@ bool ValidAction(msg::Action a) {
     case msg::ACTION_ITERATE:
     case msg::ACTION_RESTART:
     case msg::ACTION_STOP:
-    case msg::ACTION_END: return true;
+    case msg::ACTION_END:
+    case msg::ACTION_CHECK: return true;
   }
   return false;
 }
@@ -112,6 +113,7 @@ msg::SolveStats ToMsg(const SolveSummary& s) {
   m.sweeps(static_cast<unsigned>(s.sweeps));
   m.colours(static_cast<unsigned>(s.colours));
   m.clipped_drones(s.clipped_drones);
+  m.resumes(static_cast<unsigned>(s.resumes));
   return m;
 }
 
@@ -142,6 +144,7 @@ bool FromMsg(const msg::SolveStats& m, SolveSummary* s, std::string* why) {
   s->sweeps = static_cast<int>(m.sweeps());
   s->colours = static_cast<int>(m.colours());
   s->clipped_drones = m.clipped_drones();
+  s->resumes = static_cast<int>(m.resumes());
   return true;
 }
 
@@ -521,6 +524,7 @@ bool FromNegotiation(const msg::Negotiation& m, int drones, int first, int end, 
   out->round = m.round();
   out->action = m.action();
   out->request.relaxation = m.relaxation();
+  out->request.check = m.action() == msg::ACTION_CHECK;
   out->joint_failed = m.joint_failed();
   out->begin_next = m.action() == msg::ACTION_STOP && m.begin_next();
   std::set<int> seen;

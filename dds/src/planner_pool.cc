@@ -243,7 +243,7 @@ void DdsPlannerPool::Play(std::span<const int> members,
       if (marked[i]) mine.push_back(i);
     }
     if (mine.empty()) continue;  // only processes with a drone that plays this round
-    msg::Negotiation m = Message(msg::ACTION_ITERATE);
+    msg::Negotiation m = Message(request.check ? msg::ACTION_CHECK : msg::ACTION_ITERATE);
     m.relaxation(request.relaxation);
     counters_.predictions_relayed += AppendLists(mine, neighbours, &m, &held_[p]);
     Send(p, m);

@@ -84,14 +84,15 @@ class SolverCsv final : public CsvSink {
       : CsvSink(s, "solver.csv",
                 "step,time_s,termination,iterations,attempts,residual,relaxation,fallback,solve_s,"
                 "unconverged_drones,diverged_drones,max_drone_solve_s,mean_drone_solve_s,"
-                "nash_gap,gap_unconverged_drones,sweeps,colours,clipped_drones") {}
+                "nash_gap,gap_unconverged_drones,sweeps,colours,clipped_drones,resumes") {}
   void OnStep(const StepView& v, const RunMetrics&) override {
     const SolveSummary& s = *v.solve;
-    csv_.Row("%d,%.10g,%s,%d,%d,%s,%.6g,%d,%.6g,%d,%d,%s,%s,%s,%d,%d,%d,%d", v.step, v.t_s,
+    csv_.Row("%d,%.10g,%s,%d,%d,%s,%.6g,%d,%.6g,%d,%d,%s,%s,%s,%d,%d,%d,%d,%d", v.step, v.t_s,
              ToString(s.termination), s.iterations, s.attempts, Cell(s.residual).c_str(),
              s.relaxation, s.fallback ? 1 : 0, s.seconds, s.unconverged_drones, s.diverged_drones,
              Cell(s.max_drone_solve_s).c_str(), Cell(s.mean_drone_solve_s).c_str(),
-             Cell(s.nash_gap).c_str(), s.gap_unconverged_drones, s.sweeps, s.colours, s.clipped_drones);
+             Cell(s.nash_gap).c_str(), s.gap_unconverged_drones, s.sweeps, s.colours, s.clipped_drones,
+             s.resumes);
     csv_.Commit();
   }
 };

@@ -57,24 +57,28 @@ double GamePlanner::NashGap(std::span<const OpponentView> opponents) {
 GameSchedule::GameSchedule(const PlannerSetup& setup)
     : options_(setup.solver), rounds_(setup.rounds) {}
 
-namespace {
-/// The sweeps' players: each colour class one round of the negotiation.
-class NegotiationPlayers final : public SweepPlayers {
- public:
-  explicit NegotiationPlayers(Negotiation* n) : n_(n) {}
-  void Play(std::span<const int> members, const std::vector<std::vector<OpponentView>>& neighbours,
-            std::vector<ResponseReport>* out) override {
-    n_->Play(members, neighbours, {});
-    for (int i : members) {
-      const RoundReport& r = n_->pool().report(i);
-      if (r.answered) (*out)[i] = {r.iterations, r.residual, r.termination};
-    }
-  }
+int GameSchedule::SweepBudget() const { return rounds_ == 0 ? options_.max_sweeps : rounds_; }
 
- private:
-  Negotiation* n_;
-};
-}  // namespace
+bool GameSchedule::ChecksBeforeStop(const SweepRecord& record, const SolveSummary& s) const {
+  return options_.method == SolverMethod::kNewton && s.termination != Termination::kDiverged &&
+         record.sweeps < SweepBudget();
+}
+
+bool GameSchedule::Resume(Negotiation* n, SweepRecord* record, std::span<const double> gaps,
+                          SolveSummary* s) {
+  const int budget = SweepBudget();
+  if (!ChecksBeforeStop(*record, *s)) return false;
+  bool above = false;
+  for (int i = 0; i < n->size() && !above; ++i) {
+    above = n->plays()[i] && !(gaps[i] <= options_.tolerance);
+  }
+  if (!above) return false;
+  NegotiationPlayers players(n);
+  const int resumes = s->resumes, sweeps = record->sweeps;
+  *s = RunSweeps(options_, budget, n->Inputs(), &players, record, /*resume=*/true);
+  s->resumes = resumes;
+  return record->sweeps > sweeps;  // (a sweep at least: the checks end)
+}
 
 SolveSummary GameSchedule::Negotiate(Negotiation* n, SweepRecord* record, bool* joint_failed) {
   const bool exact = rounds_ == 0;

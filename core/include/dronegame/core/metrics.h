@@ -284,6 +284,7 @@ class SolverAccumulator {
   double max_nash_gap() const { return gap_steps_ ? max_gap_ : std::nan(""); }
   double mean_nash_gap() const { return gap_steps_ ? gap_sum_ / gap_steps_ : std::nan(""); }
   int gap_unconverged_steps() const { return gap_unconverged_; }
+  int resumed_steps() const { return resumed_; }
   int unconverged_steps() const { return unconverged_; }
   int diverged_steps() const { return diverged_; }
   long clipped_drone_steps() const { return clipped_; }
@@ -297,7 +298,7 @@ class SolverAccumulator {
   long iterations_ = 0;
   double max_residual_ = 0.0;
   int unconverged_ = 0, diverged_ = 0;
-  int gap_steps_ = 0, gap_unconverged_ = 0;
+  int gap_steps_ = 0, gap_unconverged_ = 0, resumed_ = 0;
   double max_gap_ = 0.0, gap_sum_ = 0.0;
 };
 
@@ -368,6 +369,7 @@ class RunMetrics {
   double max_nash_gap() const { return solver_.max_nash_gap(); }
   double mean_nash_gap() const { return solver_.mean_nash_gap(); }
   int gap_unconverged_steps() const { return solver_.gap_unconverged_steps(); }
+  int resumed_steps() const { return solver_.resumed_steps(); }
   int unconverged_steps() const { return solver_.unconverged_steps(); }
   int diverged_steps() const { return solver_.diverged_steps(); }
   /// orca, social_force: drone-steps whose command the acceleration bound clipped.

@@ -82,6 +82,9 @@ struct PlannerSetup {
 /// joint iteration: its relaxation; 0 otherwise).
 struct RoundRequest {
   double relaxation = 0.0;
+  /// A gap check: each member's planner measures its Nash gap against its list (NashGap, the
+  /// report's residual) and keeps its plan as it is.
+  bool check = false;
 };
 
 /// What a drone's planner reports after a round.
@@ -122,7 +125,8 @@ class DronePlanner {
   /// joint_failed (the schedule's joint iteration failed), or when the plan is not usable, it is
   /// the previous plan shifted. Returns whether it fell back.
   virtual bool Commit(bool joint_failed) = 0;
-  /// The committed plan's Nash gap against the opponents (J_i units), NaN without a cost.
+  /// The plan's Nash gap against the opponents (J_i units), NaN without a cost; the plan stays
+  /// as it is (a gap check round, or Stop's after the commitment).
   virtual double NashGap(std::span<const OpponentView> opponents) = 0;
   /// The current prediction and plan (K grid steps from the period's start).
   virtual const Trajectory& trajectory() const = 0;
@@ -147,6 +151,8 @@ class PlannerHost {
   void Begin(int drone, const DroneState& x0);
   /// The drone does not fly this period after all (a Begin() it had is void).
   void Deactivate(int drone) { at(drone).active = false; }
+  /// The drone's round; with request.check its Nash gap instead (the residual; not timed, as
+  /// Stop's is not), its plan unchanged.
   RoundReport Play(int drone, std::span<const OpponentView> opponents, const RoundRequest& request);
   /// Every active drone back to its Begin() prediction.
   void Restart();
@@ -316,6 +322,17 @@ class Negotiation {
   SweepRecord record_;  // the schedule's, kept across periods (its candidates: CarryCandidates)
 };
 
+/// The sweeps' players (sweeps.h) of a negotiation: each colour class one round of it.
+class NegotiationPlayers final : public SweepPlayers {
+ public:
+  explicit NegotiationPlayers(Negotiation* n) : n_(n) {}
+  void Play(std::span<const int> members, const std::vector<std::vector<OpponentView>>& neighbours,
+            std::vector<ResponseReport>* out) override;
+
+ private:
+  Negotiation* n_;
+};
+
 /// The negotiation of one period, the algorithm's own.
 class Schedule {
  public:
@@ -328,6 +345,25 @@ class Schedule {
   virtual bool MeasuresNashGap() const = 0;
   /// Whether Negotiate filled the record.
   virtual bool KeepsRecord() const { return false; }
+  /// Whether the Nash gaps are measured in a check round of their own before Stop (else by Stop
+  /// itself, a round less), so that Resume may run more rounds while a gap is above tolerance:
+  /// asked after Negotiate and after each Resume, with the record and the summary so far.
+  virtual bool ChecksBeforeStop(const SweepRecord& record, const SolveSummary& s) const {
+    (void)record;
+    (void)s;
+    return false;
+  }
+  /// After a check round, with `gaps` per drone (0 where no check was needed): runs more rounds
+  /// and updates *s when a playing drone's gap is above tolerance and the algorithm's budget
+  /// allows; returns whether it did (then the gaps are checked again).
+  virtual bool Resume(Negotiation* n, SweepRecord* record, std::span<const double> gaps,
+                      SolveSummary* s) {
+    (void)n;
+    (void)record;
+    (void)gaps;
+    (void)s;
+    return false;
+  }
   /// After Stop: the summary's last word, with the drones still playing.
   virtual void Finish(int playing, SolveSummary* s) const {
     (void)playing;

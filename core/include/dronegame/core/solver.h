@@ -147,6 +147,8 @@ struct SolveSummary {
   /// newton: Gauss-Seidel sweeps run and colours of the last sweep's neighbour graph (0: paper).
   int sweeps = 0;
   int colours = 0;
+  /// newton: how often a gap check found a drone above tolerance and the sweeps went on.
+  int resumes = 0;
   /// orca, social_force: drones whose command the acceleration bound clipped (0: game).
   int clipped_drones = 0;
 };

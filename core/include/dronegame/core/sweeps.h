@@ -10,7 +10,9 @@
 //       first sweep only those whose last answer no longer holds (AnswersAlready);
 //   until no best response of a sweep lowered its drone's J_i by more than kSweepStopRatio times
 //   solver.tolerance;
-//   then every drone's Nash gap against the final predictions.
+//   then every drone's Nash gap against the final predictions, in a round of its own; while a
+//   drone's gap is above solver.tolerance and sweeps are left, the sweeps resume (RunSweeps with
+//   resume) and the gaps are measured again.
 //
 // Drones of one colour are never neighbours, so their simultaneous best responses are
 // Gauss-Seidel steps of the potential game (docs/method.md section 4b): without communication faults
@@ -155,6 +157,15 @@ struct SweepRecord {
   /// the caller keeps the record (CarryCandidates).
   Candidates candidates;
   bool has_candidates = false;
+  /// What a resumed RunSweeps continues from: the sweeps run this period, the order of the last
+  /// class played, each drone's Newton iterations so far and its last best response's
+  /// termination, and the predictions seen at the end (one seen differently since, a drone lost
+  /// meanwhile, counts as changed).
+  int sweeps = 0;
+  int order = 0;
+  std::vector<int> iterations;
+  std::vector<Termination> last;
+  std::vector<const std::vector<Vec3>*> seen;
 };
 
 /// At the start of a period's sweeps: whether the candidates `record` holds from an earlier
@@ -186,8 +197,12 @@ void GapChecks(const SweepRecord* record, const std::vector<std::vector<Opponent
 /// largest decrease), termination (converged when that was at most kSweepStopRatio times
 /// solver.tolerance, else
 /// max_iterations) and unconverged_drones (drones whose last best response did not converge).
+/// resume: the same period's sweeps go on from *record (which must be the one an earlier call
+/// of this period filled, with the same inputs) until max_sweeps sweeps in all; after the first
+/// sweep only the drones whose last answer no longer holds play (AnswersAlready), as in any
+/// later sweep. The summary is of all the period's sweeps.
 SolveSummary RunSweeps(const SolverOptions& options, int max_sweeps, const SweepInputs& in,
-                       SweepPlayers* players, SweepRecord* record = nullptr);
+                       SweepPlayers* players, SweepRecord* record = nullptr, bool resume = false);
 
 /// The Nash gap into the summary: nash_gap = the largest of gaps over playing drones,
 /// gap_unconverged_drones = those above tolerance; newton: the step is converged exactly when no

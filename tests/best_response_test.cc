@@ -627,9 +627,11 @@ struct Period {
   SolveSummary summary;
   std::vector<Commitment> plans;
   long best_responses = 0;  // the members of the rounds played (check rounds aside)
+  std::vector<int> lost;
 };
 
-/// The in-process pool, counting the best responses played.
+/// The in-process pool, counting the best responses played; it can lose a drone in the first
+/// gap check (a planner process that dies then).
 class CountingPool final : public PlannerPool {
  public:
   CountingPool(const PlannerHost::Factory& make, std::span<const DesiredVelocity> desired, int sub)
@@ -641,22 +643,32 @@ class CountingPool final : public PlannerPool {
             const RoundRequest& request) override {
     if (!request.check) played += static_cast<long>(members.size());
     inner_.Play(members, neighbours, request);
+    if (request.check && lose_in_check >= 0) {
+      losses_.push_back({lose_in_check, "died in the gap check"});
+      lose_in_check = -1;
+    }
   }
   void Restart() override { inner_.Restart(); }
   void Stop(const StopRequest& request) override { inner_.Stop(request); }
   const RoundReport& report(int i) const override { return inner_.report(i); }
   const Commitment& commitment(int i) const override { return inner_.commitment(i); }
   const std::vector<Vec3>& prediction(int i) const override { return inner_.prediction(i); }
-  std::vector<PoolLoss> TakeLosses() override { return inner_.TakeLosses(); }
+  std::vector<PoolLoss> TakeLosses() override {
+    std::vector<PoolLoss> out;
+    out.swap(losses_);
+    return out;
+  }
   long played = 0;
+  int lose_in_check = -1;
 
  private:
   InMemoryPool inner_;
+  std::vector<PoolLoss> losses_;
 };
 
 /// One period of a dense 12-drone head-on from its start, three of its drones far from any
 /// other, negotiated by the game's schedule (first = 0) or by SweepsFirst around it.
-Period NegotiateFirstPeriod(int first, int max_sweeps) {
+Period NegotiateFirstPeriod(int first, int max_sweeps, int lose_in_check = -1) {
   GameParams g;
   g.accel_max_mps2 = 5.0;
   ScenarioSpec spec;
@@ -679,14 +691,21 @@ Period NegotiateFirstPeriod(int first, int max_sweeps) {
     states.push_back(d.initial);
   }
   CountingPool pool(PlannerFactory(AlgorithmOf(control), setup), desired, sub);
+  pool.lose_in_check = lose_in_check;
   Negotiation negotiation(&pool, o, n, RunningCost(g, sc.obstacles).cutoff_m(), sub, g.steps() + 1);
   const std::unique_ptr<Schedule> game = AlgorithmOf(control).make_schedule(setup);
   SweepsFirst short_first(game.get(), o, first);
   Period p;
+  // A drone that no longer plays is seen hovering where it started (the control loop's stand-in
+  // is its last plan shifted).
+  std::vector<std::vector<Vec3>> hover(n);
+  for (int i = 0; i < n; ++i) hover[i].assign(g.steps() + 1, states[i].p_world);
   p.summary = negotiation.Run(first > 0 ? &short_first : game.get(), 0, states,
-                              std::vector<bool>(n, true), nullptr, {});
+                              std::vector<bool>(n, true), nullptr,
+                              [&](int i) { return &hover[i]; });
   for (int i = 0; i < n; ++i) p.plans.push_back(pool.commitment(i));
   p.best_responses = pool.played;
+  for (const PoolLoss& l : negotiation.losses()) p.lost.push_back(l.drone);
   return p;
 }
 
@@ -729,7 +748,22 @@ TEST(NewtonJointSolve, SweepsResumeWhereAGapCheckStoppedThem) {
   EXPECT_EQ(budget.summary.termination, Termination::kMaxIterations);
   EXPECT_GT(budget.summary.nash_gap, 1e-6);
   EXPECT_GT(budget.summary.gap_unconverged_drones, 0);
+  EXPECT_TRUE(plain.lost.empty());
 }
+
+// A drone lost in the gap check (its planner gone) is seen from then on as the caller predicts
+// it (here: hovering), another prediction than the one its neighbours answered: the sweeps
+// resume, those neighbours play again against it, and the period converges.
+TEST(NewtonJointSolve, ResumedSweepsGoOnWithoutADroneLostInTheGapCheck) {
+  const Period p = NegotiateFirstPeriod(1, 100, 0);
+  EXPECT_EQ(p.lost, std::vector<int>{0});
+  EXPECT_GE(p.summary.resumes, 1);
+  EXPECT_EQ(p.summary.termination, Termination::kConverged);
+  EXPECT_LE(p.summary.nash_gap, 1e-6);
+  const Period plain = NegotiateFirstPeriod(0, 100);
+  EXPECT_NE(p.plans[1].p_world, plain.plans[1].p_world);  // (drone 1 flew near drone 0)
+}
+
 
 TEST(ColourGraph, NeighboursNeverShareAColour) {
   std::mt19937 rng(1);

@@ -612,9 +612,9 @@ class SweepsFirst final : public Schedule {
   bool ChecksBeforeStop(const SweepRecord& record, const SolveSummary& s) const override {
     return game_->ChecksBeforeStop(record, s);
   }
-  bool Resume(Negotiation* n, SweepRecord* record, std::span<const double> gaps,
+  bool Resume(Negotiation* n, SweepRecord* record, std::span<const double> gaps, bool lost,
               SolveSummary* s) override {
-    return game_->Resume(n, record, gaps, s);
+    return game_->Resume(n, record, gaps, lost, s);
   }
 
  private:
@@ -735,7 +735,9 @@ TEST(NewtonJointSolve, SweepsResumeWhereAGapCheckStoppedThem) {
     EXPECT_EQ(resumed.best_responses, plain.best_responses);
     EXPECT_EQ(resumed.summary.iterations, plain.summary.iterations);
     EXPECT_EQ(resumed.summary.termination, Termination::kConverged);
-    EXPECT_EQ(resumed.summary.nash_gap, plain.summary.nash_gap);
+    // (the drones a check found above tolerance are measured again: more gaps, the same plans)
+    EXPECT_GE(resumed.summary.nash_gap, plain.summary.nash_gap);
+    EXPECT_LE(resumed.summary.nash_gap, 1e-6);
     ASSERT_EQ(resumed.plans.size(), plain.plans.size());
     for (std::size_t i = 0; i < plain.plans.size(); ++i) {
       EXPECT_TRUE(resumed.plans[i].p_world == plain.plans[i].p_world) << "drone " << i;
@@ -753,17 +755,24 @@ TEST(NewtonJointSolve, SweepsResumeWhereAGapCheckStoppedThem) {
 
 // A drone lost in the gap check (its planner gone) is seen from then on as the caller predicts
 // it (here: hovering), another prediction than the one its neighbours answered: the sweeps
-// resume, those neighbours play again against it, and the period converges.
+// resume even where every gap measured was within tolerance (the sweeps had ended where they end
+// without the loss), those neighbours play again against it, and the period converges.
 TEST(NewtonJointSolve, ResumedSweepsGoOnWithoutADroneLostInTheGapCheck) {
-  const Period p = NegotiateFirstPeriod(1, 100, 0);
-  EXPECT_EQ(p.lost, std::vector<int>{0});
-  EXPECT_GE(p.summary.resumes, 1);
-  EXPECT_EQ(p.summary.termination, Termination::kConverged);
-  EXPECT_LE(p.summary.nash_gap, 1e-6);
   const Period plain = NegotiateFirstPeriod(0, 100);
-  EXPECT_NE(p.plans[1].p_world, plain.plans[1].p_world);  // (drone 1 flew near drone 0)
+  for (int first : {1, plain.summary.sweeps}) {
+    SCOPED_TRACE("sweeps first: " + std::to_string(first));
+    const Period p = NegotiateFirstPeriod(first, 100, 0);
+    EXPECT_EQ(p.lost, std::vector<int>{0});
+    EXPECT_GE(p.summary.resumes, 1);
+    EXPECT_EQ(p.summary.termination, Termination::kConverged);
+    EXPECT_LE(p.summary.nash_gap, 1e-6);
+    EXPECT_NE(p.plans[1].p_world, plain.plans[1].p_world);  // (drone 1 flew near drone 0)
+    // Lost where the sweeps had ended: every best response beyond the plain run's answers it.
+    if (first == plain.summary.sweeps) {
+      EXPECT_GT(p.best_responses, plain.best_responses);
+    }
+  }
 }
-
 
 TEST(ColourGraph, NeighboursNeverShareAColour) {
   std::mt19937 rng(1);

@@ -44,6 +44,7 @@ TEST(Convert, TerminationAndActionEnumsAreChecked) {
   Termination out;
   EXPECT_FALSE(FromMsg(static_cast<msg::Termination>(7), &out));
   EXPECT_TRUE(ValidAction(msg::ACTION_END));
+  EXPECT_TRUE(ValidAction(msg::ACTION_CHECK));
   EXPECT_FALSE(ValidAction(static_cast<msg::Action>(9)));
 }
 
@@ -186,6 +187,7 @@ TEST(Convert, FrameRoundTripsEverythingTheMonitorReads) {
   s.gap_unconverged_drones = 1;
   s.sweeps = 4;
   s.colours = 3;
+  s.resumes = 2;
   CommStats c;
   c.sent = 10;
   c.delivered = 8;
@@ -237,6 +239,7 @@ TEST(Convert, FrameRoundTripsEverythingTheMonitorReads) {
   EXPECT_EQ(f.solve.gap_unconverged_drones, 1);
   EXPECT_EQ(f.solve.sweeps, 4);
   EXPECT_EQ(f.solve.colours, 3);
+  EXPECT_EQ(f.solve.resumes, 2);
   ASSERT_EQ(f.lost.size(), 1u);
   EXPECT_EQ(f.lost[0].drone, 1);
   EXPECT_EQ(f.lost[0].step, 4);
@@ -341,6 +344,7 @@ TEST(Convert, NegotiationListsRoundTripAndMalformedOnesAreRefused) {
   EXPECT_EQ(d.round, 2u);
   EXPECT_EQ(d.action, msg::ACTION_ITERATE);
   EXPECT_EQ(d.request.relaxation, 0.02);
+  EXPECT_FALSE(d.request.check);
   ASSERT_EQ(d.states.size(), 1u);
   EXPECT_EQ(d.states[0].first, 3);
   EXPECT_EQ(d.states[0].second.v_world, Vec3(0, 1, 0));
@@ -351,6 +355,13 @@ TEST(Convert, NegotiationListsRoundTripAndMalformedOnesAreRefused) {
   EXPECT_EQ(*d.lists[0].second[0].p_world, p1);
   EXPECT_EQ(*d.lists[0].second[1].p_world, p5);
   EXPECT_EQ(d.lists[1].second[0].p_world, d.lists[0].second[1].p_world);  // one copy of 5's
+  // A gap check is a round whose request says so.
+  msg::Negotiation check = back;
+  check.action(msg::ACTION_CHECK);
+  NegotiationData dc;
+  ASSERT_TRUE(FromNegotiation(check, 6, 2, 4, 11, &dc, &why)) << why;
+  EXPECT_TRUE(dc.request.check);
+  EXPECT_EQ(dc.lists.size(), 2u);
 
   auto refused = [&](msg::Negotiation bad, const char* what) {
     EXPECT_FALSE(FromNegotiation(bad, 6, 2, 4, 11, &d, &why)) << what;

@@ -317,14 +317,20 @@ SolveSummary Negotiation::Run(Schedule* schedule, int step, std::span<const Dron
     }
     gaps_.assign(n_, 0.0);
     if (members_.empty()) break;
+    const int playing_before = playing();
     Play(members_, lists_, RoundRequest{0.0, true});
     for (int i : members_) {
       const RoundReport& r = pool_->report(i);
       gaps_[i] = r.answered ? r.residual : std::numeric_limits<double>::infinity();
     }
-    if (!schedule->Resume(this, &record_, gaps_, &s)) break;
+    if (!schedule->Resume(this, &record_, gaps_, playing() < playing_before, &s)) break;
     ++s.resumes;
     find_checks();
+    // A drone found above tolerance is checked again, whatever the record says of its answer
+    // since (a best response that stopped where it started reports converged).
+    for (int i = 0; i < n_; ++i) {
+      if (plays_[i] && !(gaps_[i] <= options_.tolerance)) check_[i] = 1;
+    }
     // (the budget spent: Stop measures the gaps)
     before_stop = schedule->ChecksBeforeStop(record_, s);
   }

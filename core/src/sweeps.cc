@@ -413,6 +413,16 @@ SolveSummary RunSweeps(const SolverOptions& options, int max_sweeps, const Sweep
   std::vector<int>& iterations = rec.iterations;
   std::vector<Termination>& last = rec.last;
   int& order = rec.order;
+  // Drone i is seen through another prediction than before (its planner was lost, the caller
+  // predicts it now): it changed at `order`, and the candidates no longer know how far it moved.
+  const auto seen_anew = [&](int i) {
+    rec.changed_at[i] = order;
+    if (!jacobi) {
+      candidates.changed[i] = 1;
+      candidates.moved[i] = std::numeric_limits<double>::infinity();
+      candidates.most_moved = std::numeric_limits<double>::infinity();
+    }
+  };
   if (resume) {
     DG_CHECK(static_cast<int>(rec.seen.size()) == n && static_cast<int>(rec.played_at.size()) == n,
              "the sweeps resume from another record");
@@ -421,13 +431,7 @@ SolveSummary RunSweeps(const SolverOptions& options, int max_sweeps, const Sweep
     for (int i = 0; i < n; ++i) lost = lost || in.live[i] != rec.seen[i];
     if (lost) ++order;
     for (int i = 0; lost && i < n; ++i) {
-      if (in.live[i] == rec.seen[i]) continue;
-      rec.changed_at[i] = order;
-      if (!jacobi) {
-        candidates.changed[i] = 1;
-        candidates.moved[i] = std::numeric_limits<double>::infinity();
-        candidates.most_moved = std::numeric_limits<double>::infinity();
-      }
+      if (in.live[i] != rec.seen[i]) seen_anew(i);
     }
   } else {
     rec.played_at.assign(n, 0);
@@ -533,13 +537,7 @@ SolveSummary RunSweeps(const SolverOptions& options, int max_sweeps, const Sweep
       // A drone lost during the round (a planner process gone, every drone it hosted) is seen
       // from now on as the caller predicts it: another prediction, whether it played or not.
       for (int i = 0; i < n; ++i) {
-        if (in.live[i] == seen_before[i]) continue;
-        rec.changed_at[i] = order;
-        if (!jacobi) {
-          candidates.changed[i] = 1;
-          candidates.moved[i] = std::numeric_limits<double>::infinity();
-          candidates.most_moved = std::numeric_limits<double>::infinity();
-        }
+        if (in.live[i] != seen_before[i]) seen_anew(i);
       }
       for (std::size_t q = 0; q < members.size(); ++q) {
         const int i = members[q];

@@ -134,7 +134,7 @@ std::vector<PoolLoss> DdsPlannerPool::TakeLosses() {
   return out;
 }
 
-void DdsPlannerPool::CollectTrajectories(std::vector<char> expect) {
+void DdsPlannerPool::CollectTrajectories(std::vector<char> expect, bool check) {
   for (RoundReport& r : reports_) r = RoundReport{};
   int missing = 0;
   for (int i = 0; i < n_; ++i) {
@@ -174,7 +174,9 @@ void DdsPlannerPool::CollectTrajectories(std::vector<char> expect) {
       }
       reports_[i] = r;
       reports_[i].answered = true;
-      predictions_[i].swap(p);
+      // A check's answer carries the plan it measured, unchanged: the world keeps the one it
+      // holds (what the in-process pool does), whatever the answer says.
+      if (!check) predictions_[i].swap(p);
       --missing;
     }
     counters_.trajectory_samples += own;
@@ -249,7 +251,7 @@ void DdsPlannerPool::Play(std::span<const int> members,
     Send(p, m);
   }
   ++round_;
-  CollectTrajectories(marked);
+  CollectTrajectories(marked, request.check);
 }
 
 void DdsPlannerPool::Restart() {

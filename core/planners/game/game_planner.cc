@@ -60,22 +60,22 @@ GameSchedule::GameSchedule(const PlannerSetup& setup)
 int GameSchedule::SweepBudget() const { return rounds_ == 0 ? options_.max_sweeps : rounds_; }
 
 bool GameSchedule::ChecksBeforeStop(const SweepRecord& record, const SolveSummary& s) const {
-  return options_.method == SolverMethod::kNewton && s.termination != Termination::kDiverged &&
-         record.sweeps < SweepBudget();
+  return options_.method == SolverMethod::kNewton &&
+         options_.schedule == SweepSchedule::kGaussSeidel &&
+         s.termination != Termination::kDiverged && record.sweeps < SweepBudget();
 }
 
 bool GameSchedule::Resume(Negotiation* n, SweepRecord* record, std::span<const double> gaps,
-                          SolveSummary* s) {
-  const int budget = SweepBudget();
+                          bool lost, SolveSummary* s) {
   if (!ChecksBeforeStop(*record, *s)) return false;
-  bool above = false;
+  bool above = lost;
   for (int i = 0; i < n->size() && !above; ++i) {
     above = n->plays()[i] && !(gaps[i] <= options_.tolerance);
   }
   if (!above) return false;
   NegotiationPlayers players(n);
   const int resumes = s->resumes, sweeps = record->sweeps;
-  *s = RunSweeps(options_, budget, n->Inputs(), &players, record, /*resume=*/true);
+  *s = RunSweeps(options_, SweepBudget(), n->Inputs(), &players, record, /*resume=*/true);
   s->resumes = resumes;
   return record->sweeps > sweeps;  // (a sweep at least: the checks end)
 }

@@ -39,10 +39,11 @@ class GameSchedule final : public Schedule {
   SolveSummary Negotiate(Negotiation* n, SweepRecord* record, bool* joint_failed) override;
   bool MeasuresNashGap() const override { return true; }
   bool KeepsRecord() const override { return options_.method == SolverMethod::kNewton; }
-  /// newton: the sweeps go on while a drone's gap is above tolerance, within their budget (with
-  /// the budget spent or a divergence, Stop measures the gaps).
+  /// newton, Gauss-Seidel: the sweeps go on while a drone's gap is above tolerance, within their
+  /// budget (with the budget spent or a divergence, and with the Jacobi schedule, which has no
+  /// descent to go on with, Stop measures the gaps).
   bool ChecksBeforeStop(const SweepRecord& record, const SolveSummary& s) const override;
-  bool Resume(Negotiation* n, SweepRecord* record, std::span<const double> gaps,
+  bool Resume(Negotiation* n, SweepRecord* record, std::span<const double> gaps, bool lost,
               SolveSummary* s) override;
   void Finish(int playing, SolveSummary* s) const override;
   /// The rounds per period (0: exact), for a joint solve that varies them.

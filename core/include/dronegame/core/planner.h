@@ -267,7 +267,8 @@ class InMemoryPool final : public PlannerPool {
 class Schedule;
 
 /// One period's negotiation on a pool, the same in-process and in the world: Begin, the
-/// algorithm's rounds (Schedule), the Nash gap lists, Stop; the summary. Schedules drive the
+/// algorithm's rounds (Schedule), the Nash gap lists, the gap checks and the rounds they resume
+/// (Schedule::ChecksBeforeStop, Resume), Stop; the summary. Schedules drive the
 /// rounds through it, so that who plays and every drone's current prediction stay up to date as
 /// drones answer or are lost.
 class Negotiation {
@@ -353,14 +354,17 @@ class Schedule {
     (void)s;
     return false;
   }
-  /// After a check round, with `gaps` per drone (0 where no check was needed): runs more rounds
-  /// and updates *s when a playing drone's gap is above tolerance and the algorithm's budget
-  /// allows; returns whether it did (then the gaps are checked again).
-  virtual bool Resume(Negotiation* n, SweepRecord* record, std::span<const double> gaps,
+  /// After a check round, with `gaps` per drone (0 where no check was needed) and `lost` (a
+  /// drone was lost in the round: answers to its last prediction no longer hold): runs more
+  /// rounds and updates *s when a playing drone's gap is above tolerance or a drone was lost, and
+  /// the algorithm's budget allows; returns whether it did (then at least one round ran, and the
+  /// gaps are checked again).
+  virtual bool Resume(Negotiation* n, SweepRecord* record, std::span<const double> gaps, bool lost,
                       SolveSummary* s) {
     (void)n;
     (void)record;
     (void)gaps;
+    (void)lost;
     (void)s;
     return false;
   }

@@ -10,9 +10,10 @@
 //       first sweep only those whose last answer no longer holds (AnswersAlready);
 //   until no best response of a sweep lowered its drone's J_i by more than kSweepStopRatio times
 //   solver.tolerance;
-//   then every drone's Nash gap against the final predictions, in a round of its own; while a
-//   drone's gap is above solver.tolerance and sweeps are left, the sweeps resume (RunSweeps with
-//   resume) and the gaps are measured again.
+//   then every drone's Nash gap against the final predictions: while sweeps are left (Gauss-
+//   Seidel), in a round of its own, and while a drone's gap is above solver.tolerance the sweeps
+//   resume (RunSweeps with resume) and the gaps are measured again; else at the stop
+//   (planner.h Negotiation, GameSchedule).
 //
 // Drones of one colour are never neighbours, so their simultaneous best responses are
 // Gauss-Seidel steps of the potential game (docs/method.md section 4b): without communication faults

@@ -89,8 +89,9 @@ class DdsPlannerPool final : public PlannerPool {
   msg::Negotiation Message(msg::Action action) const;
   /// Sends m to process p (not gone).
   void Send(int p, msg::Negotiation& m);
-  /// Waits for the trajectories of the current round from the drones marked in `expect`.
-  void CollectTrajectories(std::vector<char> expect);
+  /// Waits for the trajectories of the current round from the drones marked in `expect`; with
+  /// `check` (a gap check) their reports only, the predictions held staying as they are.
+  void CollectTrajectories(std::vector<char> expect, bool check = false);
   void LoseProcess(int p, const std::string& reason);
   /// Whether every live process began this period by itself at the last stop, from `states`
   /// and with the drones that play (ChainBegins).

@@ -175,9 +175,11 @@ class PlannerProcess {
     return true;
   }
 
-  /// A round's answer: the algorithm's prediction, into the message's answers (SendAnswers).
+  /// A round's answer: the algorithm's prediction (none for a gap check: the plan is as it
+  /// was), into the message's answers (SendAnswers).
   void Publish(int drone, unsigned round, const RoundReport& r) {
-    answers_.items().push_back(ToTrajectory(drone, m_.seq, round, r, host_.planner(drone).prediction()));
+    const std::span<const Vec3> p = m_.request.check ? std::span<const Vec3>() : host_.planner(drone).prediction();
+    answers_.items().push_back(ToTrajectory(drone, m_.seq, round, r, p));
   }
   /// The answers to one negotiation message, in one sample (none if no drone answered).
   void SendAnswers() {

@@ -159,7 +159,8 @@ void DdsPlannerPool::CollectTrajectories(std::vector<char> expect, bool check) {
     bool own = false;
     for (const msg::Trajectory& m : t.data.items()) {
       std::string why;
-      if (!FromTrajectory(m, n_, prediction_points_, &r, &p, &why)) {
+      // (a check's answer carries its gap and no prediction: the plan is as it was)
+      if (!FromTrajectory(m, n_, check ? 0 : prediction_points_, &r, &p, &why)) {
         gate_->Drop(kTrajectoryTopic, members_->Describe(t.sender), why);
         continue;
       }
@@ -174,8 +175,6 @@ void DdsPlannerPool::CollectTrajectories(std::vector<char> expect, bool check) {
       }
       reports_[i] = r;
       reports_[i].answered = true;
-      // A check's answer carries the plan it measured, unchanged: the world keeps the one it
-      // holds (what the in-process pool does), whatever the answer says.
       if (!check) predictions_[i].swap(p);
       --missing;
     }

@@ -1,6 +1,7 @@
 // The observer one period behind the loop (core/step_pipeline.h): every period reaches the
 // observer in order with the data of its view although the loop's buffers change right after
-// OnStep returns; what the observer throws comes back to the loop; nothing handed over is lost.
+// OnStep returns; the plans only where it reads them; what the observer throws comes back to the
+// loop; nothing handed over is lost.
 #include "dronegame/core/step_pipeline.h"
 
 #include <gtest/gtest.h>
@@ -19,6 +20,7 @@ struct Seen {
   double t_s = 0.0;
   double x0 = 0.0, a0 = 0.0, plan_last = 0.0, solve_s = 0.0;
   bool plan1_null = false;
+  int plans = 0;
   long long sent = -1;
   double drone_solve0 = 0.0;
   int lost = 0;
@@ -34,17 +36,22 @@ class Recorder final : public StepObserver {
     s.t_s = v.t_s;
     s.x0 = v.states[0].p_world.x();
     s.a0 = v.accel[0].y();
-    s.plan_last = v.plans[0]->back().z();
-    s.plan1_null = v.plans[1] == nullptr;
+    s.plans = static_cast<int>(v.plans.size());
+    if (!v.plans.empty()) {
+      s.plan_last = v.plans[0]->back().z();
+      s.plan1_null = v.plans[1] == nullptr;
+    }
     s.solve_s = v.solve ? v.solve->seconds : std::nan("");
     s.sent = v.comm ? v.comm->sent : -1;
     s.drone_solve0 = v.drone_solve_s[0];
     s.lost = static_cast<int>(v.lost_now.size());
     seen.push_back(s);
   }
+  bool WantsPlans(int step) const override { return plans_every == 1 || step % plans_every == 0; }
   std::vector<Seen> seen;
   int delay_us = 0;
   int throw_at = -1;
+  int plans_every = 1;  // the steps it reads the plans at
 };
 
 /// The loop's side: buffers it reuses every period, filled with the period's numbers.
@@ -86,6 +93,7 @@ void ExpectPeriod(const Seen& s, int k) {
   EXPECT_DOUBLE_EQ(s.t_s, 0.1 * k);
   EXPECT_DOUBLE_EQ(s.x0, 10.0 * k);
   EXPECT_DOUBLE_EQ(s.a0, 0.5 * k);
+  ASSERT_EQ(s.plans, 2);
   EXPECT_DOUBLE_EQ(s.plan_last, 3.0 * k);
   EXPECT_EQ(s.plan1_null, k % 2 == 1);
   EXPECT_DOUBLE_EQ(s.solve_s, 0.01 * k);
@@ -109,6 +117,37 @@ TEST(PipelinedObserver, EveryPeriodArrivesInOrderWithItsOwnData) {
       ASSERT_EQ(r.seen.size(), 40u) << "delay " << delay;
     }
     for (int k = 0; k < 40; ++k) ExpectPeriod(r.seen[k], k);
+  }
+}
+
+// The plans are copied only for the periods whose plans the observer reads (WantsPlans); the
+// others show none, and the rest of their view is whole.
+TEST(PipelinedObserver, PlansOnlyWhereTheObserverReadsThem) {
+  Recorder r;
+  r.plans_every = 3;
+  r.delay_us = 100;
+  Loop loop;
+  {
+    PipelinedObserver p(&r);
+    EXPECT_TRUE(p.WantsPlans(3));
+    EXPECT_FALSE(p.WantsPlans(4));
+    for (int s = 0; s < 12; ++s) {
+      p.OnStep(loop.Period(s));
+      loop.Scribble();
+    }
+    p.Drain();
+  }
+  ASSERT_EQ(r.seen.size(), 12u);
+  for (int k = 0; k < 12; ++k) {
+    const Seen& s = r.seen[k];
+    if (k % 3 == 0) {
+      ExpectPeriod(s, k);
+      continue;
+    }
+    EXPECT_EQ(s.plans, 0) << "period " << k;
+    EXPECT_DOUBLE_EQ(s.x0, 10.0 * k);
+    EXPECT_DOUBLE_EQ(s.solve_s, 0.01 * k);
+    EXPECT_EQ(s.lost, k % 3);
   }
 }
 

@@ -109,6 +109,7 @@ RunResult RunInProcess(const Scenario& scenario, const GameParams& game,
       m_->ObserveSolve(*v.solve);
       if (next_) next_->OnStep(v);
     }
+    bool WantsPlans(int step) const override { return next_ && next_->WantsPlans(step); }
 
    private:
     RunMetrics* m_;

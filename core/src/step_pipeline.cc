@@ -4,16 +4,17 @@
 
 namespace dronegame {
 
-void PipelinedObserver::Copy::Take(const StepView& v) {
+void PipelinedObserver::Copy::Take(const StepView& v, bool with_plans) {
   step = v.step;
   t_s = v.t_s;
   states.assign(v.states.begin(), v.states.end());
   accel.assign(v.accel.begin(), v.accel.end());
   has_solve = v.solve != nullptr;
   if (has_solve) solve = *v.solve;
-  plans.resize(v.plans.size());
-  plan_views.assign(v.plans.size(), nullptr);
-  for (std::size_t i = 0; i < v.plans.size(); ++i) {
+  const std::size_t shown = with_plans ? v.plans.size() : 0;
+  plans.resize(std::max(plans.size(), shown));  // (kept: their capacity is reused)
+  plan_views.assign(shown, nullptr);
+  for (std::size_t i = 0; i < shown; ++i) {
     if (!v.plans[i]) continue;
     plans[i].assign(v.plans[i]->begin(), v.plans[i]->end());  // (the capacity stays: no allocation)
     plan_views[i] = &plans[i];
@@ -53,7 +54,7 @@ void PipelinedObserver::OnStep(const StepView& view) {
     std::unique_lock<std::mutex> lock(mu_);
     WaitIdle(lock);
     if (error_) std::rethrow_exception(error_);
-    slot_.Take(view);  // the observer is idle: the slot is the loop's
+    slot_.Take(view, next_->WantsPlans(view.step));  // the observer is idle: the slot is the loop's
     pending_ = true;
   }
   cv_.notify_all();

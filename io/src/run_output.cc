@@ -185,6 +185,13 @@ void RunWriter::OnStep(const StepView& v) {
   if (v.t_s + 1e-9 >= next_checkpoint_s_) Checkpoint(v);
 }
 
+bool RunWriter::WantsPlans(int step) const {
+  for (const auto& sink : sinks_.all) {
+    if (sink->WantsPlans(step)) return true;
+  }
+  return false;
+}
+
 void RunWriter::Checkpoint(const StepView& v) {
   RunResult r;
   r.complete = false;

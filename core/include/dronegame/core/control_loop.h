@@ -84,6 +84,12 @@ class StepObserver {
  public:
   virtual ~StepObserver() = default;
   virtual void OnStep(const StepView& view) = 0;
+  /// Whether OnStep reads view.plans at control step `step`: an observer that says no may be
+  /// shown no plans then (an empty span; PipelinedObserver copies them only when asked).
+  virtual bool WantsPlans(int step) const {
+    (void)step;
+    return true;
+  }
 };
 
 struct RunResult {

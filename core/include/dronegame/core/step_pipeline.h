@@ -26,6 +26,7 @@ class PipelinedObserver final : public StepObserver {
   /// Copies the view and returns once the observer has finished the period before: at most one
   /// period is in hand. Rethrows what the observer threw on an earlier period (and from then on).
   void OnStep(const StepView& view) override;
+  bool WantsPlans(int step) const override { return next_->WantsPlans(step); }
   /// Waits until the observer has finished every period handed to it; rethrows as OnStep.
   void Drain();
 
@@ -44,7 +45,8 @@ class PipelinedObserver final : public StepObserver {
     bool has_comm = false;
     std::vector<double> drone_solve_s;
     std::vector<LostDrone> lost_now;
-    void Take(const StepView& v);
+    /// With plans false the copy shows no plans (the observer reads none this period).
+    void Take(const StepView& v, bool plans);
     StepView View() const;
   };
   void Work();

@@ -39,6 +39,12 @@ class OutputSink {
   /// A checkpoint of a run still going (monitor.checkpoint_every_s): files that are rewritten
   /// whole (drones.csv) write what they have.
   virtual void OnCheckpoint(const RunMetrics& m) { (void)m; }
+  /// Whether OnStep reads v.plans at control step `step` (StepObserver::WantsPlans): only a sink
+  /// that does says so.
+  virtual bool WantsPlans(int step) const {
+    (void)step;
+    return false;
+  }
 };
 
 /// Whether control step `step` is a plan step: one whose committed plans go to plans.csv every
@@ -52,6 +58,7 @@ class PlansCsv final : public OutputSink {
   ~PlansCsv() override;
   void OnStep(const StepView& v, const RunMetrics& m) override;
   void OnFinish(const RunMetrics& m, const RunResult& r) override;
+  bool WantsPlans(int step) const override;
 
  private:
   std::unique_ptr<CsvFile> csv_;

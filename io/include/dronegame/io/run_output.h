@@ -83,6 +83,7 @@ class RunWriter final : public StepObserver {
   RunWriter& operator=(const RunWriter&) = delete;
 
   void OnStep(const StepView& view) override;
+  bool WantsPlans(int step) const override;
   /// Writes what the last observation added, drones.csv and the final summary.json.
   void Finish(const RunResult& result, const SummaryExtra& extra = {});
 

@@ -1026,6 +1026,13 @@ TEST(NeighbourIndex, MatchesTheBruteForceSameInstantTest) {
     index.Query(i, paths[i], &got);
     EXPECT_EQ(lists[i], got) << "drone " << i;
   }
+  // An index built on two threads (the boxes in parallel) gives the same lists.
+  NeighbourIndex built_in_parallel;
+  built_in_parallel.Build(live, reach, &parallel);
+  for (int i = 0; i < n; ++i) {
+    built_in_parallel.Query(i, paths[i], &got);
+    EXPECT_EQ(got, SameInstantNeighbours(paths, i, reach)) << "drone " << i;
+  }
 }
 
 // Stretches whose boxes are apart are skipped by the index's same-instant test (StretchBoxes):

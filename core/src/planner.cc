@@ -307,7 +307,7 @@ SolveSummary Negotiation::Run(Schedule* schedule, int step, std::span<const Dron
     const bool kept = schedule->KeepsRecord();
     MemberNeighbours(Inputs(), members_, &lists_,
                      kept && record_.has_candidates ? &record_.candidates : nullptr);
-    GapChecks(kept ? &record_ : nullptr, lists_, plays_, &check_);
+    GapChecks(kept ? &record_ : nullptr, lists_, plays_, &check_, pool_->parallel());
   };
   if (gap) find_checks();
   while (before_stop) {
@@ -342,13 +342,20 @@ SolveSummary Negotiation::Run(Schedule* schedule, int step, std::span<const Dron
   int live = 0;
   double solve_sum = 0.0, solve_max = 0.0;
   // A plan the plant cannot fly (none, wrong size, not finite) is never flown: its drone is lost.
+  unusable_.resize(n_);
+  const auto test = [&](int i) {
+    unusable_[i].clear();
+    if (plays_[i]) unusable_[i] = Unusable(pool_->commitment(i), period_steps_, points_);
+  };
+  if (ParallelFor* parallel = pool_->parallel()) {
+    parallel->Run(n_, test);
+  } else {
+    for (int i = 0; i < n_; ++i) test(i);
+  }
   for (int i = 0; i < n_; ++i) {
-    if (!plays_[i]) continue;
-    const std::string why = Unusable(pool_->commitment(i), period_steps_, points_);
-    if (!why.empty()) {
-      plays_[i] = false;
-      losses_.push_back({i, why});
-    }
+    if (!plays_[i] || unusable_[i].empty()) continue;
+    plays_[i] = false;
+    losses_.push_back({i, unusable_[i]});
   }
   for (int i = 0; i < n_; ++i) {
     if (!plays_[i]) continue;

@@ -180,7 +180,8 @@ long long NeighbourIndex::Key(int x, int y, int z) const {
   return (b(x) << 42) | (b(y) << 21) | b(z);
 }
 
-void NeighbourIndex::Build(std::span<const std::vector<Vec3>* const> live, double reach) {
+void NeighbourIndex::Build(std::span<const std::vector<Vec3>* const> live, double reach,
+                           ParallelFor* parallel) {
   live_ = live;
   reach_ = reach;
   cell_ = std::max(2.0 * reach, 1.0);
@@ -189,14 +190,19 @@ void NeighbourIndex::Build(std::span<const std::vector<Vec3>* const> live, doubl
   stretches_.resize(n);
   cells_.clear();
   oversize_.clear();
-  for (int j = 0; j < n; ++j) {
+  // Each prediction's boxes (its own: in parallel), then the grid cells in id order.
+  const auto finite = [&](int j) { return boxes_[j].lo.allFinite() && boxes_[j].hi.allFinite(); };
+  ForEach(parallel, n, [&](int j) {
     stretches_[j].clear();  // (only an indexed prediction has them)
-    if (!live[j] || live[j]->empty()) continue;
+    if (!live[j] || live[j]->empty()) return;
     boxes_[j] = BoundingBox(*live[j]);
+    if (finite(j)) StretchBoxes(*live[j], &stretches_[j]);
+  });
+  for (int j = 0; j < n; ++j) {
+    if (!live[j] || live[j]->empty()) continue;
     const Box& b = boxes_[j];
     // A prediction that is not finite is nobody's neighbour (its drone falls back).
-    if (!b.lo.allFinite() || !b.hi.allFinite()) continue;
-    StretchBoxes(*live[j], &stretches_[j]);
+    if (!finite(j)) continue;
     const Eigen::Array3d lo_c = (b.lo.array() / cell_).floor(), hi_c = (b.hi.array() / cell_).floor();
     if (((hi_c - lo_c) > 64.0).any() || (lo_c.abs() > 1e6).any() || (hi_c.abs() > 1e6).any()) {
       oversize_.push_back(j);  // far out or huge: tested against every query
@@ -286,7 +292,7 @@ void MemberNeighbours(const SweepInputs& in, std::span<const int> members,
   }
   if (!in.views) {
     NeighbourIndex index;
-    index.Build(in.live, reach);
+    index.Build(in.live, reach, in.parallel);
     ForEach(in.parallel, static_cast<int>(members.size()), [&](int q) {
       const int i = members[q];
       thread_local std::vector<int> ids;
@@ -322,11 +328,11 @@ bool AnswersAlready(const SweepRecord& record, int i, std::span<const OpponentVi
 }
 
 void GapChecks(const SweepRecord* record, const std::vector<std::vector<OpponentView>>& lists,
-               const std::vector<bool>& plays, std::vector<char>* check) {
+               const std::vector<bool>& plays, std::vector<char>* check, ParallelFor* parallel) {
   const int n = static_cast<int>(plays.size());
   check->assign(n, 0);
-  for (int i = 0; i < n; ++i) {
-    if (!plays[i]) continue;
+  ForEach(parallel, n, [&](int i) {
+    if (!plays[i]) return;
     bool needed = !record || !record->converged[i];
     const std::vector<int>* with = record ? &record->played_with[i] : nullptr;
     for (std::size_t q = 0; !needed && q < lists[i].size(); ++q) {
@@ -335,7 +341,7 @@ void GapChecks(const SweepRecord* record, const std::vector<std::vector<Opponent
                !std::binary_search(with->begin(), with->end(), j);
     }
     (*check)[i] = needed ? 1 : 0;
-  }
+  });
 }
 
 void Candidates::TestNearAll(const SweepInputs& in) {
@@ -475,7 +481,7 @@ SolveSummary RunSweeps(const SolverOptions& options, int max_sweeps, const Sweep
       const double reach = kNeighbourReach * in.margin;
       if (!reuse) {
         NeighbourIndex index;
-        index.Build(in.live, kCandidateReach * in.margin);
+        index.Build(in.live, kCandidateReach * in.margin, in.parallel);
         candidates.lists.resize(n);
         candidates.moved.assign(n, 0.0);
         candidates.most_moved = 0.0;

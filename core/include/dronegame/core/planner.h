@@ -320,6 +320,7 @@ class Negotiation {
   std::vector<char> check_;
   std::vector<int> members_;
   std::vector<double> gaps_;
+  std::vector<std::string> unusable_;  // why each drone's commitment cannot be flown ("": it can)
   SweepRecord record_;  // the schedule's, kept across periods (its candidates: CarryCandidates)
 };
 

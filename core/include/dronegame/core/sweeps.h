@@ -90,8 +90,10 @@ void StretchBoxes(const std::vector<Vec3>& p, std::vector<Box>* out);
 /// drone count), then the same-instant distance test.
 class NeighbourIndex {
  public:
-  /// Indexes the predictions `live` (nullptr: not indexed) for reach `reach` [m].
-  void Build(std::span<const std::vector<Vec3>* const> live, double reach);
+  /// Indexes the predictions `live` (nullptr: not indexed) for reach `reach` [m]; `parallel`
+  /// spreads the predictions' boxes over its threads (the index does not depend on it).
+  void Build(std::span<const std::vector<Vec3>* const> live, double reach,
+             ParallelFor* parallel = nullptr);
   /// Ids j != i of indexed predictions within reach of `p` at some grid instant, ascending.
   /// Safe to call from several threads at once. The indexed predictions must be as Build saw
   /// them (their stretch boxes are taken then; p itself, when it is i's indexed prediction).
@@ -190,8 +192,10 @@ bool AnswersAlready(const SweepRecord& record, int i, std::span<const OpponentVi
 /// predictions already: their gap is at most the
 /// Newton decrement their best response stopped at (below kNewtonToleranceRatio * tolerance) and
 /// counts as 0. Without a record (the paper method), every drone that plays.
+/// `parallel`: spreads the drones over its threads (null: the caller's).
 void GapChecks(const SweepRecord* record, const std::vector<std::vector<OpponentView>>& lists,
-               const std::vector<bool>& plays, std::vector<char>* check);
+               const std::vector<bool>& plays, std::vector<char>* check,
+               ParallelFor* parallel = nullptr);
 
 /// Runs the sweeps of one control period. Summary: sweeps, colours (of the last sweep),
 /// iterations (the largest sum of a drone's Newton iterations), residual (the last sweep's

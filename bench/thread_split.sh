@@ -1,8 +1,9 @@
 #!/usr/bin/env bash
 # Where a two-thread in-process run's loop thread spends its samples: inside the parallel loops
 # (ParallelFor::Run) working or waiting for the other thread, or on serial work between them,
-# by function; and how busy the other solver thread is. perf (Debian linux-perf), call graphs
-# by DWARF unwinding. The split in docs/performance.md ("Why 1000 drones gain less") is from it.
+# by function; how busy the other solver thread is; and every thread's samples by the functions
+# on their stacks (inclusive). perf (Debian linux-perf), call graphs by DWARF unwinding. The
+# split in docs/performance.md ("Why 1000 drones gain less") is from it.
 #
 #   bash bench/thread_split.sh          # 1000 drones head-on, density kept, 10 s simulated
 #   bash bench/thread_split.sh configs/headon.yaml --set scenario.drones=200
@@ -59,5 +60,14 @@ for t in worker:
 print("serial work by function (share of the loop thread):")
 for name, c in serial.most_common(12):
     print("  %5.1f%%  %s" % (100.0 * c / n, name[:100]))
+# Where all the CPU goes: samples of every thread with a frame of the function on their stack
+# (each counted once per sample), for the project functions.
+inclusive = collections.Counter()
+for frames_list in per_tid.values():
+    for f in frames_list:
+        inclusive.update(set(x.split("(")[0] for x in f if "dronegame::" in x))
+print("all threads, inclusive (share of all %d samples):" % total)
+for name, c in inclusive.most_common(24):
+    print("  %5.1f%%  %s" % (100.0 * c / total, name[:100]))
 '
 /usr/bin/python3 -c "import json,sys; s=json.load(open(sys.argv[1])); print('run: %.1f s wall (two solver threads, under perf)' % s['wall_time_s'])" "$out/run/summary.json"

@@ -494,18 +494,25 @@ double Potential(std::vector<AgentSolver>& agents) {
   return phi;
 }
 
+/// A 12-drone head-on (0.3 m apart within a group) with the groups' starts pulled towards each
+/// other by `squeeze` (their x times it), so that they interact from the first period.
+Scenario DenseHeadOn(const GameParams& g, double squeeze) {
+  ScenarioSpec spec;
+  spec.kind = ScenarioKind::kHeadOn;
+  spec.drones = 12;
+  spec.min_separation_m = 0.3;
+  Scenario sc = MakeScenario(spec, g);
+  for (DroneSetup& d : sc.drones) d.initial.p_world.x() *= squeeze;
+  return sc;
+}
+
 // Gauss-Seidel over the colouring: Phi decreases at every colour class played, hence at every
 // sweep, in a dense 12-drone head-on without faults (with either colouring; on this start both
 // give the same classes: SweepsPlayTheColouringAskedFor tells them apart).
 void PotentialDescends(Colouring colouring) {
   GameParams g;
   g.proximity_gradient = ProximityGradient::kPaperTables;
-  ScenarioSpec spec;
-  spec.kind = ScenarioKind::kHeadOn;
-  spec.drones = 12;
-  spec.min_separation_m = 0.3;
-  Scenario sc = MakeScenario(spec, g);
-  for (DroneSetup& d : sc.drones) d.initial.p_world.x() *= 0.12;
+  const Scenario sc = DenseHeadOn(g, 0.12);
   const int n = static_cast<int>(sc.drones.size());
   SolverOptions o = Newton(1e-12);
   o.colouring = colouring;
@@ -671,12 +678,7 @@ class CountingPool final : public PlannerPool {
 Period NegotiateFirstPeriod(int first, int max_sweeps, int lose_in_check = -1) {
   GameParams g;
   g.accel_max_mps2 = 5.0;
-  ScenarioSpec spec;
-  spec.kind = ScenarioKind::kHeadOn;
-  spec.drones = 12;
-  spec.min_separation_m = 0.3;
-  Scenario sc = MakeScenario(spec, g);
-  for (DroneSetup& d : sc.drones) d.initial.p_world.x() *= 0.15;
+  Scenario sc = DenseHeadOn(g, 0.15);
   const int n = static_cast<int>(sc.drones.size());
   for (int i = 3; i < n; i += 4) sc.drones[i].initial.p_world.y() += 20.0 * i;  // each alone
   SolverOptions o = Newton(1e-6);

@@ -92,6 +92,14 @@ TEST(Convert, MalformedTrajectoriesAreRefused) {
   msg::Trajectory e = ToTrajectory(1, 0, 0, RoundReport{}, p);
   e.termination(static_cast<msg::Termination>(5));
   EXPECT_FALSE(FromTrajectory(e, 10, 51, &out, &q, &why));
+  // A gap check's answer carries no positions (the world expects none): one with them is refused.
+  RoundReport gap;
+  gap.has_residual = true;
+  gap.residual = 2e-4;
+  EXPECT_TRUE(FromTrajectory(ToTrajectory(1, 0, 0, gap, {}), 10, 0, &out, &q, &why)) << why;
+  EXPECT_EQ(out.residual, 2e-4);
+  EXPECT_FALSE(FromTrajectory(ToTrajectory(1, 0, 0, gap, p), 10, 0, &out, &q, &why));
+  EXPECT_NE(why.find("points"), std::string::npos);
 }
 
 TEST(Convert, CommandRoundTripsAndMalformedOnesAreRefused) {

@@ -47,7 +47,7 @@ class Recorder final : public StepObserver {
     s.lost = static_cast<int>(v.lost_now.size());
     seen.push_back(s);
   }
-  bool WantsPlans(int step) const override { return plans_every == 1 || step % plans_every == 0; }
+  bool WantsPlans(int step) const override { return step % plans_every == 0; }
   std::vector<Seen> seen;
   int delay_us = 0;
   int throw_at = -1;

@@ -298,7 +298,7 @@ SolveSummary Negotiation::Run(Schedule* schedule, int step, std::span<const Dron
   const bool gap = schedule->MeasuresNashGap();
   bool before_stop = gap && schedule->ChecksBeforeStop(record_, s);
   check_.assign(n_, 0);
-  gaps_.assign(n_, 0.0);
+  int resumes = 0;
   const auto find_checks = [&] {
     members_.clear();
     for (int i = 0; i < n_; ++i) {
@@ -323,8 +323,10 @@ SolveSummary Negotiation::Run(Schedule* schedule, int step, std::span<const Dron
       const RoundReport& r = pool_->report(i);
       gaps_[i] = r.answered ? r.residual : std::numeric_limits<double>::infinity();
     }
-    if (!schedule->Resume(this, &record_, gaps_, playing() < playing_before, &s)) break;
-    ++s.resumes;
+    const int sweeps = record_.sweeps;
+    const bool moved = schedule->Resume(this, &record_, gaps_, playing() < playing_before, &s);
+    if (record_.sweeps > sweeps) ++resumes;
+    if (!moved) break;  // (nothing resumed, or nothing moved: the gaps stand)
     find_checks();
     // A drone found above tolerance is checked again, whatever the record says of its answer
     // since (a best response that stopped where it started reports converged).
@@ -334,6 +336,7 @@ SolveSummary Negotiation::Run(Schedule* schedule, int step, std::span<const Dron
     // (the budget spent: Stop measures the gaps)
     before_stop = schedule->ChecksBeforeStop(record_, s);
   }
+  s.resumes = resumes;
   pool_->Stop({joint_failed, before_stop ? nullptr : &check_, &lists_});
   Absorb();
   if (!before_stop) gaps_.assign(n_, 0.0);  // (Stop's, below)
@@ -347,11 +350,7 @@ SolveSummary Negotiation::Run(Schedule* schedule, int step, std::span<const Dron
     unusable_[i].clear();
     if (plays_[i]) unusable_[i] = Unusable(pool_->commitment(i), period_steps_, points_);
   };
-  if (ParallelFor* parallel = pool_->parallel()) {
-    parallel->Run(n_, test);
-  } else {
-    for (int i = 0; i < n_; ++i) test(i);
-  }
+  ForEach(pool_->parallel(), n_, test);
   for (int i = 0; i < n_; ++i) {
     if (!plays_[i] || unusable_[i].empty()) continue;
     plays_[i] = false;

@@ -87,15 +87,6 @@ int ColourGraph(const std::vector<std::vector<int>>& neighbours, const std::vect
 }
 
 namespace {
-/// fn(q) for q in [0, n): on the pool's threads if there is one.
-void ForEach(ParallelFor* parallel, int n, const std::function<void(int)>& fn) {
-  if (parallel) {
-    parallel->Run(n, fn);
-  } else {
-    for (int q = 0; q < n; ++q) fn(q);
-  }
-}
-
 /// Whether a[k] and b[k] come within sqrt(r2) for some k in [first, end).
 inline bool AnyWithin(const std::vector<Vec3>& a, const std::vector<Vec3>& b, double r2,
                       std::size_t first, std::size_t end) {
@@ -432,12 +423,14 @@ SolveSummary RunSweeps(const SolverOptions& options, int max_sweeps, const Sweep
   if (resume) {
     DG_CHECK(static_cast<int>(rec.seen.size()) == n && static_cast<int>(rec.played_at.size()) == n,
              "the sweeps resume from another record");
-    // A drone seen differently since the sweeps stopped (lost in the gap check) changed.
+    // A drone seen differently since the sweeps stopped (lost in the gap check) changed, after
+    // every class played so far.
     bool lost = false;
-    for (int i = 0; i < n; ++i) lost = lost || in.live[i] != rec.seen[i];
-    if (lost) ++order;
-    for (int i = 0; lost && i < n; ++i) {
-      if (in.live[i] != rec.seen[i]) seen_anew(i);
+    for (int i = 0; i < n; ++i) {
+      if (in.live[i] == rec.seen[i]) continue;
+      if (!lost) ++order;
+      lost = true;
+      seen_anew(i);
     }
   } else {
     rec.played_at.assign(n, 0);

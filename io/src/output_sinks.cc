@@ -312,7 +312,7 @@ void PlansCsv::OnFinish(const RunMetrics&, const RunResult&) { csv_->Close(); }
 bool PlansCsv::WantsPlans(int step) const { return IsPlanStep(plans_every_s_, period_s_, step); }
 
 void PlansCsv::OnStep(const StepView& v, const RunMetrics&) {
-  if (!IsPlanStep(plans_every_s_, period_s_, v.step) || v.plans.empty()) return;
+  if (!WantsPlans(v.step) || v.plans.empty()) return;
   for (std::size_t i = 0; i < v.plans.size(); ++i) {
     if (!v.plans[i]) continue;
     const std::vector<Vec3>& p = *v.plans[i];

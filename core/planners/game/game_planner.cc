@@ -69,15 +69,20 @@ bool GameSchedule::Resume(Negotiation* n, SweepRecord* record, std::span<const d
                           bool lost, SolveSummary* s) {
   if (!ChecksBeforeStop(*record, *s)) return false;
   bool above = lost;
-  for (int i = 0; i < n->size() && !above; ++i) {
-    above = n->plays()[i] && !(gaps[i] <= options_.tolerance);
+  for (int i = 0; i < n->size(); ++i) {
+    if (!n->plays()[i] || gaps[i] <= options_.tolerance) continue;
+    above = true;
+    record->converged[i] = 0;  // it plays again, whatever its last best response reported
   }
   if (!above) return false;
   NegotiationPlayers players(n);
-  const int resumes = s->resumes, sweeps = record->sweeps;
+  const int order = record->order;
   *s = RunSweeps(options_, SweepBudget(), n->Inputs(), &players, record, /*resume=*/true);
-  s->resumes = resumes;
-  return record->sweeps > sweeps;  // (a sweep at least: the checks end)
+  // Whether a prediction changed (or a drone was seen anew): else the gaps stand as measured.
+  for (int i = 0; i < n->size(); ++i) {
+    if (record->changed_at[i] > order) return true;
+  }
+  return false;
 }
 
 SolveSummary GameSchedule::Negotiate(Negotiation* n, SweepRecord* record, bool* joint_failed) {
@@ -85,7 +90,7 @@ SolveSummary GameSchedule::Negotiate(Negotiation* n, SweepRecord* record, bool* 
   *joint_failed = false;
   if (options_.method == SolverMethod::kNewton) {
     NegotiationPlayers players(n);
-    return RunSweeps(options_, exact ? options_.max_sweeps : rounds_, n->Inputs(), &players, record);
+    return RunSweeps(options_, SweepBudget(), n->Inputs(), &players, record);
   }
   IterationControl control(options_);
   RoundsSummary practical(n->size(), options_.relaxation);

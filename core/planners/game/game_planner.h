@@ -46,8 +46,6 @@ class GameSchedule final : public Schedule {
   bool Resume(Negotiation* n, SweepRecord* record, std::span<const double> gaps, bool lost,
               SolveSummary* s) override;
   void Finish(int playing, SolveSummary* s) const override;
-  /// The rounds per period (0: exact), for a joint solve that varies them.
-  void set_rounds(int rounds) { rounds_ = rounds; }
 
  private:
   int SweepBudget() const;

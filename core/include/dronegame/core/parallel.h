@@ -40,4 +40,13 @@ class ParallelFor {
   bool quit_ = false;
 };
 
+/// fn(i) for i in [0, n): on the pool's threads if there is one, else on the caller's.
+inline void ForEach(ParallelFor* parallel, int n, const std::function<void(int)>& fn) {
+  if (parallel) {
+    parallel->Run(n, fn);
+  } else {
+    for (int i = 0; i < n; ++i) fn(i);
+  }
+}
+
 }  // namespace dronegame

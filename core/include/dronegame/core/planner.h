@@ -358,8 +358,8 @@ class Schedule {
   /// After a check round, with `gaps` per drone (0 where no check was needed) and `lost` (a
   /// drone was lost in the round: answers to its last prediction no longer hold): runs more
   /// rounds and updates *s when a playing drone's gap is above tolerance or a drone was lost, and
-  /// the algorithm's budget allows; returns whether it did (then at least one round ran, and the
-  /// gaps are checked again).
+  /// the algorithm's budget allows; returns whether a prediction changed in them (then the gaps
+  /// are checked again; else they stand as measured).
   virtual bool Resume(Negotiation* n, SweepRecord* record, std::span<const double> gaps, bool lost,
                       SolveSummary* s) {
     (void)n;

@@ -53,6 +53,8 @@ class Monitor {
         writer_(out_, config, scenario_, metrics_, "distributed", true),
         members_(layout_, args.run) {}
 
+  dds::Node& node() { return node_; }
+
   int Run() {
     const auto t0 = Clock::now();
     RunResult result;
@@ -122,6 +124,7 @@ class Monitor {
     result.wall_time_s = Seconds(Clock::now() - t0).count();
     result.sim_time_s = result.steps * config_.control.period_s;
     writer_.Finish(result, [&](JsonWriter& j) { Figures(j, failure); });
+    dds_log_.Close();
     msg::Status st = dds::ToStatus(members_.run(), dds::kMonitorName, "monitor", {}, ready, true,
                                    result.complete ? "complete" : failure.empty() ? "incomplete" : failure);
     status_out_.Write(st);
@@ -268,7 +271,10 @@ class Monitor {
 int Main(const dds::ChildArgs& args) {
   const Config config = LoadConfig(args.config, {});
   Monitor monitor(config, args);
-  return monitor.Run();
+  const int code = monitor.Run();
+  // Every file written and closed, the last Status acknowledged: no DDS teardown (protocol.h).
+  dds::EndWithoutTeardown(monitor.node(), code);
+  return code;
 }
 
 }  // namespace

@@ -58,6 +58,8 @@ class PlannerProcess {
     if (const char* at = std::getenv("DRONEGAME_TEST_SKEW_BEGIN_AT_STEP")) skew_begin_at_ = std::atoll(at);
   }
 
+  Node& node() { return node_; }
+
   int Run() {
     if (!AwaitReadiness()) return StopRequested() ? 1 : 3;
     bool first = true;
@@ -315,7 +317,11 @@ class PlannerProcess {
 int Main(const ChildArgs& args) {
   const Config config = LoadConfig(args.config, {});
   PlannerProcess planner(config, args);
-  return planner.Run();
+  const int code = planner.Run();
+  // Nothing is left to send or to be repaired (the world has every command; `end` is
+  // confirmed): no DDS teardown (protocol.h).
+  EndWithoutTeardown(planner.node(), code);
+  return code;
 }
 
 }  // namespace

@@ -47,12 +47,19 @@ int Main(const dds::ChildArgs& args) {
   shell.End(loop.done());
   std::printf("world: %s after %d of %d steps, %.2f s wall\n", loop.done() ? "complete" : "stopped",
               loop.step(), loop.steps(), dds::Seconds(dds::Clock::now() - t0).count());
-  if (!loop.done()) return 1;
-  // Complete, but a planner failed on the way (not a crash of the fault model): exit 4.
-  for (const LostDrone& d : loop.lost()) {
-    if (!d.by_fault_model) return 4;
+  int code = 0;
+  if (!loop.done()) {
+    code = 1;
+  } else {
+    // Complete, but a planner failed on the way (not a crash of the fault model): exit 4.
+    for (const LostDrone& d : loop.lost()) {
+      if (!d.by_fault_model) code = 4;
+    }
   }
-  return 0;
+  // The final frame and the last Status acknowledged, every `end` confirmed: no DDS teardown
+  // (protocol.h).
+  dds::EndWithoutTeardown(node, code);
+  return code;
 }
 
 }  // namespace

@@ -8,6 +8,7 @@
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
 #include <fastdds/dds/domain/qos/DomainParticipantQos.hpp>
 #include <fastdds/rtps/participant/ParticipantDiscoveryInfo.h>
+#include <fastdds/rtps/transport/shared_mem/SharedMemTransportDescriptor.h>
 
 #include "dronegame/dds/ports.h"
 #include "dronegame/dds/security.h"
@@ -81,6 +82,10 @@ Node::Node(const NodeOptions& options) : name_(options.name) {
   fdds::DomainParticipantFactory* factory = fdds::DomainParticipantFactory::get_instance();
   fdds::DomainParticipantQos qos = LoadParticipantQos(options.profile_file);
   qos.name(options.name);
+  uses_shared_memory_ = qos.transport().use_builtin_transports;
+  for (const auto& t : qos.transport().user_transports) {
+    if (std::dynamic_pointer_cast<eprosima::fastdds::rtps::SharedMemTransportDescriptor>(t)) uses_shared_memory_ = true;
+  }
   const PortMapping ports = MappingOf(qos);
   // Initial peers without a port: announced to the hubs' ports only (not to whoever holds
   // participant ids 0, 1, 2 of the domain).
@@ -182,6 +187,8 @@ std::vector<ParticipantKey> MatchSet::participants() const {
   }
   return out;
 }
+
+void Node::DeleteReaders() { subscriber_->delete_contained_entities(); }
 
 Node::~Node() {
   // Writers and readers belong to their owners, destroyed before the node.

@@ -74,6 +74,15 @@ void InstallStopHandlers() {
 
 bool StopRequested() { return g_stop != 0; }
 
+void EndWithoutTeardown(Node& node, int code) {
+  if (node.uses_shared_memory()) return;
+  node.DeleteReaders();
+  std::printf("%s: ended without DDS teardown\n", node.name().c_str());
+  std::fflush(stdout);
+  std::fflush(stderr);
+  ::_exit(code);
+}
+
 int RunChild(const char* role, int (*body)(const ChildArgs&), int argc, char** argv,
              bool needs_process) {
   InstallStopHandlers();

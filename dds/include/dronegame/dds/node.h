@@ -88,6 +88,13 @@ class Node final : public eprosima::fastdds::dds::DomainParticipantListener {
   Node& operator=(const Node&) = delete;
 
   const std::string& name() const { return name_; }
+  /// Whether the participant has a shared-memory transport (a profile's built-in transports
+  /// or an SHM descriptor): its segments in /dev/shm go only with the participant's teardown.
+  bool uses_shared_memory() const { return uses_shared_memory_; }
+  /// Deletes every reader of the node (the writers and the participant stay): at the end of a
+  /// process, so that the peers' writers stop waiting for its acknowledgements
+  /// (EndWithoutTeardown). The Reader objects must not be used after it.
+  void DeleteReaders();
   eprosima::fastdds::dds::Publisher* publisher() { return publisher_; }
   eprosima::fastdds::dds::Subscriber* subscriber() { return subscriber_; }
   /// The topic of that name, created on first use with the type T's support.
@@ -105,6 +112,7 @@ class Node final : public eprosima::fastdds::dds::DomainParticipantListener {
   eprosima::fastdds::dds::Topic* FindOrCreateTopic(const std::string& name,
                                                    eprosima::fastdds::dds::TopicDataType* type);
   std::string name_;
+  bool uses_shared_memory_ = false;
   eprosima::fastdds::dds::DomainParticipant* participant_ = nullptr;
   eprosima::fastdds::dds::Publisher* publisher_ = nullptr;
   eprosima::fastdds::dds::Subscriber* subscriber_ = nullptr;

@@ -128,6 +128,17 @@ bool TakeUnlessStopped(Reader<T, PubSubType>& reader, Received<T>* out, double s
   return false;
 }
 
+/// Ends a child whose part of the run is over (its files written and closed, its last Status
+/// acknowledged) without tearing its DDS participant down: its readers deleted (so that no
+/// peer's writer waits for their acknowledgements), a line in its log, stdout and stderr
+/// flushed, then _exit(code); the kernel closes the sockets. Debian's Fast DDS 2.9.1 is not
+/// safe to tear down at the end of a run (docs/distributed.md, "How a process ends"): a
+/// control writer's periodic heartbeat can loop for ever in a writer being deleted, and a
+/// participant's announced removal can race its lease timer in every peer, which then aborts
+/// on an assertion. A participant with shared memory is torn down as usual (this returns):
+/// only its teardown removes its segments.
+void EndWithoutTeardown(Node& node, int code);
+
 /// Runs a child's main body: prints the error and returns its exit code (2 bad input, 3 DDS or
 /// internal failure).
 int RunChild(const char* role, int (*body)(const ChildArgs&), int argc, char** argv,

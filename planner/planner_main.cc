@@ -101,7 +101,9 @@ class PlannerProcess {
             for (int i = host_.first(); i < host_.end(); ++i) ids.push_back(i);
             msg::Status st = ToStatus(members_.run(), name_, "planner", ids, true, true, "end");
             status_out_.Write(st);
-            status_out_.Flush(2.0);
+            if (!status_out_.Flush(2.0)) {
+              std::printf("%s: the end Status was not acknowledged by every reader within 2 s\n", name_.c_str());
+            }
           }
           return 0;
       }

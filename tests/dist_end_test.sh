@@ -4,6 +4,8 @@
 # docs/distributed.md "How a process ends"): each says so in the last line of its log, and
 # nothing of ours is left. With a profile that has shared memory they are torn down as before,
 # since only that removes their segments: their logs do not say it, and no segment is left.
+# (That run's teardown is Fast DDS's as before, with its rare failures: with 3 planner
+# processes for 1 s, far rarer than the main job's.)
 set -eu
 bin=$1; src=$2
 . "$src/tests/dist_lib.sh"
@@ -22,6 +24,10 @@ for c in $children; do
   last=$(tail -n 1 "$tmp/open/logs/$c.log")
   [ "$last" = "$c: ended without DDS teardown" ] || { echo "FAIL: $c's log ends with '$last'"; exit 1; }
 done
+# Nobody waited for a process that had gone: every end confirmed, every last sample acknowledged.
+if grep -h "did not confirm the end\|not acknowledged" "$tmp"/open/logs/*.log; then
+  echo "FAIL: a peer waited at the end"; exit 1
+fi
 assert_clean "$tmp" "$tmp/shm.before"
 
 # The installed default profile with a shared-memory transport added and no explicit user

@@ -173,10 +173,10 @@ void WorldShell::End(bool complete) {
   frame_out_.Write(f);
   Progress();
   pool_.End(loop_->step());
-  frame_out_.Flush(10.0);
+  if (!frame_out_.Flush(10.0)) Log("world: the final frame was not acknowledged within 10 s");
   AwaitEnds(StopRequested() ? 0.5 : 5.0);
   Status(true, true, complete ? "complete" : "stopped");
-  status_out_.Flush(2.0);
+  if (!status_out_.Flush(2.0)) Log("world: the last Status was not acknowledged by every reader within 2 s");
 }
 
 }  // namespace dronegame

@@ -188,7 +188,7 @@ std::vector<ParticipantKey> MatchSet::participants() const {
   return out;
 }
 
-void Node::DeleteReaders() { subscriber_->delete_contained_entities(); }
+bool Node::DeleteReaders() { return subscriber_->delete_contained_entities() == ReturnCode_t::RETCODE_OK; }
 
 Node::~Node() {
   // Writers and readers belong to their owners, destroyed before the node.

@@ -8,6 +8,8 @@
 #include <cstdio>
 #include <exception>
 
+#include <fastdds/dds/log/Log.hpp>
+
 #include "dronegame/core/error.h"
 
 namespace dronegame::dds {
@@ -76,8 +78,10 @@ bool StopRequested() { return g_stop != 0; }
 
 void EndWithoutTeardown(Node& node, int code) {
   if (node.uses_shared_memory()) return;
-  node.DeleteReaders();
-  std::printf("%s: ended without DDS teardown\n", node.name().c_str());
+  const bool deleted = node.DeleteReaders();
+  eprosima::fastdds::dds::Log::Flush();  // Fast DDS's own log lines, queued on its thread
+  std::printf("%s: ended without DDS teardown%s\n", node.name().c_str(),
+              deleted ? "" : " (its readers could not be deleted: peers may wait out their flushes)");
   std::fflush(stdout);
   std::fflush(stderr);
   ::_exit(code);

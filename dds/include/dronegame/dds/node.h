@@ -91,10 +91,6 @@ class Node final : public eprosima::fastdds::dds::DomainParticipantListener {
   /// Whether the participant has a shared-memory transport (a profile's built-in transports
   /// or an SHM descriptor): its segments in /dev/shm go only with the participant's teardown.
   bool uses_shared_memory() const { return uses_shared_memory_; }
-  /// Deletes every reader of the node (the writers and the participant stay): at the end of a
-  /// process, so that the peers' writers stop waiting for its acknowledgements
-  /// (EndWithoutTeardown). The Reader objects must not be used after it.
-  void DeleteReaders();
   eprosima::fastdds::dds::Publisher* publisher() { return publisher_; }
   eprosima::fastdds::dds::Subscriber* subscriber() { return subscriber_; }
   /// The topic of that name, created on first use with the type T's support.
@@ -109,6 +105,12 @@ class Node final : public eprosima::fastdds::dds::DomainParticipantListener {
                                 eprosima::fastrtps::rtps::ParticipantDiscoveryInfo&& info) override;
 
  private:
+  friend void EndWithoutTeardown(Node& node, int code);
+  /// Deletes every reader of the node (the writers and the participant stay), so that the
+  /// peers' writers stop waiting for its acknowledgements; false if some could not be. Only
+  /// EndWithoutTeardown (protocol.h), which exits next: the Reader objects hold their deleted
+  /// readers after it.
+  bool DeleteReaders();
   eprosima::fastdds::dds::Topic* FindOrCreateTopic(const std::string& name,
                                                    eprosima::fastdds::dds::TopicDataType* type);
   std::string name_;
@@ -159,9 +161,11 @@ class Writer final : public eprosima::fastdds::dds::DataWriterListener {
   /// without positive acknowledgements (the control topics, configs/dds/qos.xml) hears of
   /// losses only, so there is nothing to wait for: it returns at once, and the protocol confirms
   /// what must arrive (the world's `end`: each planner's last Status, docs/distributed.md).
-  void Flush(double seconds) {
-    if (writer_->get_qos().reliable_writer_qos().disable_positive_acks.enabled) return;
-    writer_->wait_for_acknowledgments(eprosima::fastrtps::Duration_t(seconds));
+  /// False if some matched reader had not acknowledged everything within `seconds`.
+  bool Flush(double seconds) {
+    if (writer_->get_qos().reliable_writer_qos().disable_positive_acks.enabled) return true;
+    return writer_->wait_for_acknowledgments(eprosima::fastrtps::Duration_t(seconds)) ==
+           eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK;
   }
   /// The participants of the readers this writer is matched with.
   std::vector<ParticipantKey> matched_participants() const { return matches_.participants(); }

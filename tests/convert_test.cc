@@ -324,7 +324,7 @@ TEST(Convert, MalformedFramesAreRefused) {
   m.plans()[1].drone(2);
   EXPECT_FALSE(FromFrame(m, 2, 2, &f, &why));  // out of range
   m = frame();
-  m.plans()[0].p_world()[1].z(kInf);
+  m.plans()[0].p_world()[3 * 1 + 2] = kInf;  // point 1's z
   EXPECT_FALSE(FromFrame(m, 2, 2, &f, &why));
 }
 
@@ -394,9 +394,12 @@ TEST(Convert, NegotiationListsRoundTripAndMalformedOnesAreRefused) {
   refused(bad, "a list without a slot each");
   bad = back;
   bad.predictions()[0].p_world().pop_back();
+  refused(bad, "a prediction that is not whole points");
+  bad = back;
+  bad.predictions()[0].p_world().resize(bad.predictions()[0].p_world().size() - 3);
   refused(bad, "a prediction of the wrong length");
   bad = back;
-  bad.predictions()[1].p_world()[3].z(kNaN);
+  bad.predictions()[1].p_world()[3 * 3 + 2] = kNaN;  // point 3's z
   refused(bad, "a prediction that is not finite");
   bad = back;
   bad.states()[0].v_world().x(kInf);
@@ -411,7 +414,7 @@ TEST(Convert, NegotiationListsRoundTripAndMalformedOnesAreRefused) {
   msg::Negotiation stop = back;
   stop.action(msg::ACTION_STOP);
   stop.joint_failed(true);
-  stop.predictions()[1].p_world()[3].z(kNaN);
+  stop.predictions()[1].p_world()[3 * 3 + 2] = kNaN;
   EXPECT_TRUE(FromNegotiation(stop, 6, 2, 4, 11, &d, &why)) << why;
 }
 
@@ -524,7 +527,7 @@ TEST(Convert, PredictionsHeldAlreadyAreSentAsReferencesWithinAStep) {
   p5[4].z() += 1e-12;  // 5 moved (by any amount): sent again; 1 is a reference
   const msg::Negotiation second = round(3, 1);
   EXPECT_TRUE(second.predictions()[0].p_world().empty());
-  EXPECT_EQ(second.predictions()[1].p_world().size(), 11u);
+  EXPECT_EQ(second.predictions()[1].p_world().size(), 3u * 11u);
   round(3, 0);
   round(4, 2);  // a new step: nothing held
   // A reference to a prediction not held (another step's, or never sent) is refused, and what is

@@ -491,16 +491,25 @@ static int run_write(const struct options* o) {
 
   for (uint64_t tick = 0; !g_stop && dds_time() < end; ++tick) {
     const double stamp = 0.05 * (double)tick;
-    dronegame_msg_Vec3 points[POINTS], accels[ACCELS];
+    /* Points and accelerations as x, y, z of each in turn (idl/dronegame.idl). */
+    double points[3 * POINTS], accels[3 * ACCELS];
     for (int32_t d = 0; d < drones; ++d) {
-      for (int k = 0; k < POINTS; ++k) points[k] = (dronegame_msg_Vec3){(double)d, 0.1 * k, 1.0};
-      for (int k = 0; k < ACCELS; ++k) accels[k] = (dronegame_msg_Vec3){1.0, 0.0, 0.0};
+      for (int k = 0; k < POINTS; ++k) {
+        points[3 * k] = (double)d;
+        points[3 * k + 1] = 0.1 * k;
+        points[3 * k + 2] = 1.0;
+      }
+      for (int k = 0; k < ACCELS; ++k) {
+        accels[3 * k] = 1.0;
+        accels[3 * k + 1] = 0.0;
+        accels[3 * k + 2] = 0.0;
+      }
       dronegame_msg_Command c = {
           .drone = d,
           .seq = tick,
           .stamp_s = stamp,
-          .a_world = {ACCELS, ACCELS, accels, false},
-          .p_world = {POINTS, POINTS, points, false},
+          .a_world = {3 * ACCELS, 3 * ACCELS, accels, false},
+          .p_world = {3 * POINTS, 3 * POINTS, points, false},
           .fallback = false,
           .solve_s = 0.001,
           .nash_gap = 0.0,
@@ -519,7 +528,7 @@ static int run_write(const struct options* o) {
           .iterations = 1,
           .termination = dronegame_msg_TERMINATION_CONVERGED,
           .clipped = false,
-          .p_world = {POINTS, POINTS, points, false},
+          .p_world = {3 * POINTS, 3 * POINTS, points, false},
       };
       dronegame_msg_Trajectories ts = {.process = d, .items = {1, 1, &t, false}};
       COUNT_WRITE(dds_write(trajectories, &ts));

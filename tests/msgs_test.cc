@@ -14,12 +14,10 @@ TEST(Msgs, TrajectoryRoundTripsThroughCdr) {
   t.round(3);
   t.has_residual(true);
   t.residual(1e-4);
-  for (int k = 0; k <= 50; ++k) {
-    dronegame::msg::Vec3 p;
-    p.x(k * 0.1);
-    p.y(-k * 0.01);
-    p.z(1.0);
-    t.p_world().push_back(p);
+  for (int k = 0; k <= 50; ++k) {  // x, y, z of each point in turn
+    t.p_world().push_back(k * 0.1);
+    t.p_world().push_back(-k * 0.01);
+    t.p_world().push_back(1.0);
   }
   dronegame::msg::TrajectoryPubSubType type;
   eprosima::fastrtps::rtps::SerializedPayload_t payload(type.getSerializedSizeProvider(&t)());
@@ -28,9 +26,10 @@ TEST(Msgs, TrajectoryRoundTripsThroughCdr) {
   ASSERT_TRUE(type.deserialize(&payload, &back));
   EXPECT_EQ(back.drone(), 7);
   EXPECT_EQ(back.seq(), 42u);
-  ASSERT_EQ(back.p_world().size(), 51u);
-  EXPECT_DOUBLE_EQ(back.p_world()[50].x(), 5.0);
-  EXPECT_EQ(back.p_world()[50].x(), 5.0);  // doubles cross bit for bit
+  ASSERT_EQ(back.p_world().size(), 3u * 51u);
+  EXPECT_EQ(back.p_world()[3 * 50], 5.0);  // doubles cross bit for bit
+  EXPECT_EQ(back.p_world()[3 * 50 + 1], -50 * 0.01);
+  EXPECT_EQ(back.p_world(), t.p_world());
   EXPECT_EQ(back.residual(), 1e-4);
   EXPECT_TRUE(type.m_isGetKeyDefined);  // keyed on the drone id
 }
@@ -45,7 +44,7 @@ TEST(Msgs, NegotiationCarriesNeighbourListsAndPredictions) {
   r.neighbours().push_back(n);
   dronegame::msg::Prediction p;
   p.drone(3);
-  p.p_world().resize(51);
+  p.p_world().resize(3 * 51);
   r.predictions().push_back(p);
   dronegame::msg::NegotiationPubSubType type;
   eprosima::fastrtps::rtps::SerializedPayload_t payload(type.getSerializedSizeProvider(&r)());
@@ -55,7 +54,7 @@ TEST(Msgs, NegotiationCarriesNeighbourListsAndPredictions) {
   EXPECT_EQ(back.action(), dronegame::msg::ACTION_ITERATE);
   ASSERT_EQ(back.neighbours().size(), 1u);
   EXPECT_EQ(back.neighbours()[0].ids(), (std::vector<int32_t>{1, 3}));
-  EXPECT_EQ(back.predictions()[0].p_world().size(), 51u);
+  EXPECT_EQ(back.predictions()[0].p_world().size(), 3u * 51u);
   EXPECT_FALSE(type.m_isGetKeyDefined);
 }
 

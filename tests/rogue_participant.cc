@@ -88,7 +88,7 @@ int main(int argc, char** argv) {
     it.neighbours().push_back(nl);
     msg::Prediction pr1;
     pr1.drone(1);
-    pr1.p_world().resize(variant % 2 ? 1 : 0);
+    pr1.p_world().resize(variant % 2 ? 3 : 0);  // x, y, z of one point, or none
     for (int k = 0; k < (variant % 2 ? 1 : 50); ++k) it.predictions().push_back(pr1);
     for (auto& w : to_planners) w->Write(it);
     msg::Trajectories plan;

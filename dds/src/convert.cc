@@ -20,13 +20,22 @@ bool Finite(const msg::Vec3& v) {
   return std::isfinite(v.x()) && std::isfinite(v.y()) && std::isfinite(v.z());
 }
 bool FiniteState(const msg::DroneState& s) { return Finite(s.p_world()) && Finite(s.v_world()); }
-bool AllFinite(const std::vector<msg::Vec3>& v) {
-  for (const msg::Vec3& p : v) {
-    if (!Finite(p)) return false;
+bool AllFinite(const std::vector<double>& xyz) {
+  for (const double v : xyz) {
+    if (!std::isfinite(v)) return false;
   }
   return true;
 }
 std::string Str(long long v) { return std::to_string(v); }
+/// The points in a sequence of x, y, z values (idl/dronegame.idl), or -1 if they are not whole.
+long long PointsIn(const std::vector<double>& xyz) {
+  return xyz.size() % 3 ? -1 : static_cast<long long>(xyz.size() / 3);
+}
+/// Their number for a message: "51 points", or "152 values (not whole points)".
+std::string PointsText(const std::vector<double>& xyz, const char* noun) {
+  if (xyz.size() % 3) return Str(static_cast<long long>(xyz.size())) + " values (not whole " + noun + ")";
+  return Str(static_cast<long long>(xyz.size() / 3)) + " " + noun;
+}
 }  // namespace
 
 msg::Vec3 ToMsg(const Vec3& v) {
@@ -40,16 +49,20 @@ msg::Vec3 ToMsg(const Vec3& v) {
 Vec3 FromMsg(const msg::Vec3& m) { return Vec3(m.x(), m.y(), m.z()); }
 
 namespace {
-/// Points as a message sequence, and back (out is resized to the message's length).
-std::vector<msg::Vec3> ToMsgs(std::span<const Vec3> points) {
-  std::vector<msg::Vec3> m;
-  m.reserve(points.size());
-  for (const Vec3& p : points) m.push_back(ToMsg(p));
+/// Points as a message sequence (x, y, z of each in turn), and back (out is resized to the
+/// message's points; the caller has checked that they are whole).
+std::vector<double> ToMsgs(std::span<const Vec3> points) {
+  std::vector<double> m(3 * points.size());
+  for (std::size_t k = 0; k < points.size(); ++k) {
+    m[3 * k] = points[k].x();
+    m[3 * k + 1] = points[k].y();
+    m[3 * k + 2] = points[k].z();
+  }
   return m;
 }
-void FromMsgs(const std::vector<msg::Vec3>& m, std::vector<Vec3>* out) {
-  out->resize(m.size());
-  for (std::size_t k = 0; k < m.size(); ++k) (*out)[k] = FromMsg(m[k]);
+void FromMsgs(const std::vector<double>& m, std::vector<Vec3>* out) {
+  out->resize(m.size() / 3);
+  for (std::size_t k = 0; k < out->size(); ++k) (*out)[k] = Vec3(m[3 * k], m[3 * k + 1], m[3 * k + 2]);
 }
 }  // namespace
 
@@ -233,9 +246,8 @@ msg::Trajectory ToTrajectory(int drone, std::uint64_t seq, unsigned round, const
 bool FromTrajectory(const msg::Trajectory& m, int drones, int points, RoundReport* r,
                     std::vector<Vec3>* p_world, std::string* why) {
   if (m.drone() < 0 || m.drone() >= drones) return Fail(why, "drone " + Str(m.drone()) + " out of range");
-  if (static_cast<int>(m.p_world().size()) != points) {
-    return Fail(why, "trajectory of " + Str(static_cast<long long>(m.p_world().size())) +
-                         " points, expected " + Str(points));
+  if (PointsIn(m.p_world()) != points) {
+    return Fail(why, "trajectory of " + PointsText(m.p_world(), "points") + ", expected " + Str(points));
   }
   Termination t;
   if (!FromMsg(m.termination(), &t)) return Fail(why, "termination is no termination");
@@ -273,13 +285,11 @@ bool FromCommand(const msg::Command& m, int drones, int period_steps, int points
                  bool require_finite, Commitment* c, std::string* why, int next_points,
                  NextBegin* next, std::string* next_why) {
   if (m.drone() < 0 || m.drone() >= drones) return Fail(why, "drone " + Str(m.drone()) + " out of range");
-  if (static_cast<int>(m.a_world().size()) != period_steps) {
-    return Fail(why, Str(static_cast<long long>(m.a_world().size())) + " accelerations, expected " +
-                         Str(period_steps));
+  if (PointsIn(m.a_world()) != period_steps) {
+    return Fail(why, PointsText(m.a_world(), "accelerations") + ", expected " + Str(period_steps));
   }
-  if (static_cast<int>(m.p_world().size()) != points) {
-    return Fail(why, Str(static_cast<long long>(m.p_world().size())) + " plan positions, expected " +
-                         Str(points));
+  if (PointsIn(m.p_world()) != points) {
+    return Fail(why, PointsText(m.p_world(), "plan positions") + ", expected " + Str(points));
   }
   if (require_finite && (!AllFinite(m.a_world()) || !AllFinite(m.p_world()))) {
     return Fail(why, "plan not finite");
@@ -294,9 +304,8 @@ bool FromCommand(const msg::Command& m, int drones, int period_steps, int points
     std::string bad;
     const bool none = m.next_prediction().empty() && m.next_state().empty();
     if (!none) {
-      if (static_cast<int>(m.next_prediction().size()) != next_points) {
-        bad = Str(static_cast<long long>(m.next_prediction().size())) +
-              " positions of the next roll-out, expected " + Str(next_points);
+      if (PointsIn(m.next_prediction()) != next_points) {
+        bad = PointsText(m.next_prediction(), "positions") + " of the next roll-out, expected " + Str(next_points);
       } else if (!AllFinite(m.next_prediction())) {
         bad = "next roll-out not finite";
       } else if (m.next_state().size() != 1 || m.next_state()[0].drone() != m.drone() ||
@@ -355,11 +364,8 @@ msg::Frame ToFrame(const StepView& v, bool comm_active, const WorldCounters& cou
   f.final_frame(false);
   const int n = static_cast<int>(v.states.size());
   f.states().reserve(n);
-  f.a_world().reserve(n);
-  for (int i = 0; i < n; ++i) {
-    f.states().push_back(ToMsg(i, v.states[i]));
-    f.a_world().push_back(ToMsg(v.accel[i]));
-  }
+  for (int i = 0; i < n; ++i) f.states().push_back(ToMsg(i, v.states[i]));
+  f.a_world(ToMsgs(v.accel.first(static_cast<std::size_t>(n))));
   f.solve_s(std::vector<double>(v.drone_solve_s.begin(), v.drone_solve_s.end()));
   if (plan_step) {
     for (int i = 0; i < static_cast<int>(v.plans.size()); ++i) {
@@ -394,9 +400,8 @@ bool FromFrame(const msg::Frame& m, int drones, int points, FrameData* out, std:
   if (static_cast<int>(m.states().size()) != drones) {
     return Fail(why, Str(static_cast<long long>(m.states().size())) + " states, expected " + Str(drones));
   }
-  if (!m.final_frame() && static_cast<int>(m.a_world().size()) != drones) {
-    return Fail(why, Str(static_cast<long long>(m.a_world().size())) + " accelerations, expected " +
-                         Str(drones));
+  if (!m.final_frame() && PointsIn(m.a_world()) != drones) {
+    return Fail(why, PointsText(m.a_world(), "accelerations") + ", expected " + Str(drones));
   }
   if (!std::isfinite(m.stamp_s())) return Fail(why, "time not finite");
   out->seq = m.seq();
@@ -427,8 +432,8 @@ bool FromFrame(const msg::Frame& m, int drones, int points, FrameData* out, std:
     if (p.drone() < 0 || p.drone() >= drones) return Fail(why, "plan of drone " + Str(p.drone()) + " out of range");
     std::vector<Vec3>& plan = out->plans[p.drone()];
     if (!plan.empty()) return Fail(why, "two plans of drone " + Str(p.drone()));
-    if (static_cast<int>(p.p_world().size()) != points || points < 1) {
-      return Fail(why, Str(static_cast<long long>(p.p_world().size())) + " plan positions, expected " + Str(points));
+    if (PointsIn(p.p_world()) != points || points < 1) {
+      return Fail(why, PointsText(p.p_world(), "plan positions") + ", expected " + Str(points));
     }
     if (!AllFinite(p.p_world())) return Fail(why, "plan of drone " + Str(p.drone()) + " not finite");
     FromMsgs(p.p_world(), &plan);
@@ -541,7 +546,7 @@ bool FromNegotiation(const msg::Negotiation& m, int drones, int first, int end, 
   for (std::size_t q = 0; q < m.predictions().size(); ++q) {
     const msg::Prediction& pr = m.predictions()[q];
     if (pr.drone() < 0 || pr.drone() >= drones) return Fail(why, "prediction of drone " + Str(pr.drone()) + " out of range");
-    const int size = static_cast<int>(pr.p_world().size());
+    const long long size = PointsIn(pr.p_world());
     if (size == 0 && held) {
       // A reference: the prediction of this drone the process holds from this step's messages.
       const std::vector<Vec3>* h = held->Find(m.seq(), pr.drone());
@@ -550,8 +555,7 @@ bool FromNegotiation(const msg::Negotiation& m, int drones, int first, int end, 
       continue;
     }
     if (size != points && !(plan_points > 0 && size == plan_points)) {
-      return Fail(why, "prediction of " + Str(static_cast<long long>(pr.p_world().size())) +
-                           " points, expected " + Str(points));
+      return Fail(why, "prediction of " + PointsText(pr.p_world(), "points") + ", expected " + Str(points));
     }
     if (!may_diverge && !AllFinite(pr.p_world())) return Fail(why, "prediction of drone " + Str(pr.drone()) + " not finite");
     FromMsgs(pr.p_world(), &out->predictions[q]);

@@ -276,6 +276,58 @@ TEST(Convert, FrameRoundTripsEverythingTheMonitorReads) {
   EXPECT_EQ(f.comm.sent, 10);
 }
 
+// x, y, z of each point in turn (idl/dronegame.idl): one value more than whole points is refused
+// everywhere (a floor division would have taken it for the right number).
+TEST(Convert, SequencesThatAreNotWholePointsAreRefused) {
+  std::string why;
+  RoundReport r;
+  std::vector<Vec3> q;
+  msg::Trajectory t = ToTrajectory(1, 0, 0, r, Line(51, 0.0));
+  ASSERT_TRUE(FromTrajectory(t, 10, 51, &r, &q, &why)) << why;
+  t.p_world().push_back(0.0);
+  EXPECT_FALSE(FromTrajectory(t, 10, 51, &r, &q, &why));
+  EXPECT_NE(why.find("not a multiple of 3"), std::string::npos) << why;
+
+  Commitment c, back;
+  c.a_world = {Vec3(0.5, -0.25, 0.0), Vec3(0.1, 0.2, 0.3)};
+  c.p_world = Line(51, 2.0);
+  const DroneState x{Vec3(1, 2, 3), Vec3(0.5, 0, 0)};
+  const msg::Command good = ToCommand(3, 9, 0.9, c, 0.0, 0, Line(51, 3.0), x);
+  NextBegin next;
+  std::string next_why;
+  ASSERT_TRUE(FromCommand(good, 5, 2, 51, true, &back, &why, 51, &next, &next_why)) << why;
+  ASSERT_EQ(next_why, "");
+  msg::Command m = good;
+  m.a_world().push_back(0.0);
+  EXPECT_FALSE(FromCommand(m, 5, 2, 51, true, &back, &why, 51, &next, &next_why));
+  EXPECT_NE(why.find("not a multiple of 3"), std::string::npos) << why;
+  m = good;
+  m.p_world().push_back(0.0);
+  EXPECT_FALSE(FromCommand(m, 5, 2, 51, true, &back, &why, 51, &next, &next_why));
+  m = good;
+  m.next_prediction().push_back(0.0);
+  ASSERT_TRUE(FromCommand(m, 5, 2, 51, true, &back, &why, 51, &next, &next_why)) << why;
+  EXPECT_NE(next_why.find("not a multiple of 3"), std::string::npos) << next_why;
+  EXPECT_TRUE(next.prediction.empty());
+
+  const std::vector<DroneState> states = {{Vec3(1, 2, 3), Vec3::Zero()}, {Vec3(-1, 0, 1), Vec3::Zero()}};
+  const std::vector<Vec3> accel = {Vec3::Zero(), Vec3::Zero()};
+  const std::vector<Vec3> plan = {Vec3(1, 2, 3), Vec3(1.5, 2, 3)};
+  const std::vector<const std::vector<Vec3>*> plans = {&plan, &plan};
+  const std::vector<double> solve_s = {0.5, kNaN};
+  SolveSummary s;
+  StepView v{0, 0.0, states, accel, &s, plans, nullptr, solve_s, {}};
+  FrameData f;
+  msg::Frame fr = ToFrame(v, false, {}, true);
+  ASSERT_TRUE(FromFrame(fr, 2, 2, &f, &why)) << why;
+  fr.a_world().push_back(0.0);
+  EXPECT_FALSE(FromFrame(fr, 2, 2, &f, &why));
+  fr = ToFrame(v, false, {}, true);
+  fr.plans()[1].p_world().push_back(0.0);
+  EXPECT_FALSE(FromFrame(fr, 2, 2, &f, &why));
+  EXPECT_NE(why.find("plan of drone 1"), std::string::npos) << why;
+}
+
 TEST(Convert, MalformedFramesAreRefused) {
   const std::vector<DroneState> states = {{Vec3(1, 2, 3), Vec3::Zero()}, {Vec3(-1, 0, 1), Vec3::Zero()}};
   const std::vector<Vec3> accel = {Vec3::Zero(), Vec3::Zero()};
@@ -393,7 +445,7 @@ TEST(Convert, NegotiationListsRoundTripAndMalformedOnesAreRefused) {
   bad.neighbours()[0].slots().pop_back();
   refused(bad, "a list without a slot each");
   bad = back;
-  bad.predictions()[0].p_world().pop_back();
+  bad.predictions()[0].p_world().push_back(0.0);  // 34 values: 11 points and one over
   refused(bad, "a prediction that is not whole points");
   bad = back;
   bad.predictions()[0].p_world().resize(bad.predictions()[0].p_world().size() - 3);

@@ -548,7 +548,7 @@ static int run_write(const struct options* o) {
 
     int32_t nl_ids[1] = {drones > 1 ? 1 : 0}, nl_slots[1] = {0};
     dronegame_msg_NeighbourList nl = {0, {1, 1, nl_ids, false}, {1, 1, nl_slots, false}};
-    dronegame_msg_Prediction pred = {nl_ids[0], {POINTS, POINTS, points, false}};
+    dronegame_msg_Prediction pred = {nl_ids[0], {3 * POINTS, 3 * POINTS, points, false}};
     dronegame_msg_Negotiation n = {
         .seq = tick,
         .stamp_s = stamp,

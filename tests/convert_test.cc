@@ -277,7 +277,7 @@ TEST(Convert, FrameRoundTripsEverythingTheMonitorReads) {
 }
 
 // x, y, z of each point in turn (idl/dronegame.idl): one value more than whole points is refused
-// everywhere (a floor division would have taken it for the right number).
+// (a floor division would have taken it for the right number).
 TEST(Convert, SequencesThatAreNotWholePointsAreRefused) {
   std::string why;
   RoundReport r;
@@ -309,23 +309,7 @@ TEST(Convert, SequencesThatAreNotWholePointsAreRefused) {
   ASSERT_TRUE(FromCommand(m, 5, 2, 51, true, &back, &why, 51, &next, &next_why)) << why;
   EXPECT_NE(next_why.find("not a multiple of 3"), std::string::npos) << next_why;
   EXPECT_TRUE(next.prediction.empty());
-
-  const std::vector<DroneState> states = {{Vec3(1, 2, 3), Vec3::Zero()}, {Vec3(-1, 0, 1), Vec3::Zero()}};
-  const std::vector<Vec3> accel = {Vec3::Zero(), Vec3::Zero()};
-  const std::vector<Vec3> plan = {Vec3(1, 2, 3), Vec3(1.5, 2, 3)};
-  const std::vector<const std::vector<Vec3>*> plans = {&plan, &plan};
-  const std::vector<double> solve_s = {0.5, kNaN};
-  SolveSummary s;
-  StepView v{0, 0.0, states, accel, &s, plans, nullptr, solve_s, {}};
-  FrameData f;
-  msg::Frame fr = ToFrame(v, false, {}, true);
-  ASSERT_TRUE(FromFrame(fr, 2, 2, &f, &why)) << why;
-  fr.a_world().push_back(0.0);
-  EXPECT_FALSE(FromFrame(fr, 2, 2, &f, &why));
-  fr = ToFrame(v, false, {}, true);
-  fr.plans()[1].p_world().push_back(0.0);
-  EXPECT_FALSE(FromFrame(fr, 2, 2, &f, &why));
-  EXPECT_NE(why.find("plan of drone 1"), std::string::npos) << why;
+  // Frames: MalformedFramesAreRefused; negotiations: NegotiationListsRoundTripAndMalformedOnesAreRefused.
 }
 
 TEST(Convert, MalformedFramesAreRefused) {
@@ -343,6 +327,14 @@ TEST(Convert, MalformedFramesAreRefused) {
   ASSERT_TRUE(FromFrame(frame(), 2, 2, &f, &why)) << why;
   EXPECT_FALSE(FromFrame(frame(), 3, 2, &f, &why));  // drone count
   EXPECT_FALSE(FromFrame(frame(), 2, 3, &f, &why));  // plan length
+  msg::Frame ragged = frame();
+  ragged.a_world().push_back(0.0);  // one value over whole accelerations
+  EXPECT_FALSE(FromFrame(ragged, 2, 2, &f, &why));
+  EXPECT_NE(why.find("not a multiple of 3"), std::string::npos) << why;
+  ragged = frame();
+  ragged.plans()[1].p_world().push_back(0.0);
+  EXPECT_FALSE(FromFrame(ragged, 2, 2, &f, &why));
+  EXPECT_NE(why.find("plan of drone 1"), std::string::npos) << why;
   msg::Frame m = frame();
   m.states()[1].drone(0);
   EXPECT_FALSE(FromFrame(m, 2, 2, &f, &why));  // ids out of order

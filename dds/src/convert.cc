@@ -33,7 +33,7 @@ long long PointsIn(const std::vector<double>& xyz) {
 }
 /// Their number for a message: "51 points", or "152 values, not a multiple of 3".
 std::string PointsText(const std::vector<double>& xyz, const char* noun) {
-  if (xyz.size() % 3) return Str(static_cast<long long>(xyz.size())) + " values, not a multiple of 3,";
+  if (xyz.size() % 3) return Str(static_cast<long long>(xyz.size())) + " values, not a multiple of 3";
   return Str(static_cast<long long>(xyz.size() / 3)) + " " + noun;
 }
 }  // namespace
@@ -247,7 +247,7 @@ bool FromTrajectory(const msg::Trajectory& m, int drones, int points, RoundRepor
                     std::vector<Vec3>* p_world, std::string* why) {
   if (m.drone() < 0 || m.drone() >= drones) return Fail(why, "drone " + Str(m.drone()) + " out of range");
   if (PointsIn(m.p_world()) != points) {
-    return Fail(why, "trajectory of " + PointsText(m.p_world(), "points") + " expected " + Str(points) + " points");
+    return Fail(why, "trajectory of " + PointsText(m.p_world(), "points") + ", expected " + Str(points) + " points");
   }
   Termination t;
   if (!FromMsg(m.termination(), &t)) return Fail(why, "termination is no termination");
@@ -286,10 +286,10 @@ bool FromCommand(const msg::Command& m, int drones, int period_steps, int points
                  NextBegin* next, std::string* next_why) {
   if (m.drone() < 0 || m.drone() >= drones) return Fail(why, "drone " + Str(m.drone()) + " out of range");
   if (PointsIn(m.a_world()) != period_steps) {
-    return Fail(why, PointsText(m.a_world(), "accelerations") + " expected " + Str(period_steps) + " accelerations");
+    return Fail(why, PointsText(m.a_world(), "accelerations") + ", expected " + Str(period_steps) + " accelerations");
   }
   if (PointsIn(m.p_world()) != points) {
-    return Fail(why, PointsText(m.p_world(), "plan positions") + " expected " + Str(points) + " plan positions");
+    return Fail(why, PointsText(m.p_world(), "plan positions") + ", expected " + Str(points) + " plan positions");
   }
   if (require_finite && (!AllFinite(m.a_world()) || !AllFinite(m.p_world()))) {
     return Fail(why, "plan not finite");
@@ -305,7 +305,7 @@ bool FromCommand(const msg::Command& m, int drones, int period_steps, int points
     const bool none = m.next_prediction().empty() && m.next_state().empty();
     if (!none) {
       if (PointsIn(m.next_prediction()) != next_points) {
-        bad = "next roll-out of " + PointsText(m.next_prediction(), "positions") + " expected " + Str(next_points) + " positions";
+        bad = "next roll-out of " + PointsText(m.next_prediction(), "positions") + ", expected " + Str(next_points) + " positions";
       } else if (!AllFinite(m.next_prediction())) {
         bad = "next roll-out not finite";
       } else if (m.next_state().size() != 1 || m.next_state()[0].drone() != m.drone() ||
@@ -401,7 +401,7 @@ bool FromFrame(const msg::Frame& m, int drones, int points, FrameData* out, std:
     return Fail(why, Str(static_cast<long long>(m.states().size())) + " states, expected " + Str(drones));
   }
   if (!m.final_frame() && PointsIn(m.a_world()) != drones) {
-    return Fail(why, PointsText(m.a_world(), "accelerations") + " expected " + Str(drones) + " accelerations");
+    return Fail(why, PointsText(m.a_world(), "accelerations") + ", expected " + Str(drones) + " accelerations");
   }
   if (!std::isfinite(m.stamp_s())) return Fail(why, "time not finite");
   out->seq = m.seq();
@@ -433,7 +433,7 @@ bool FromFrame(const msg::Frame& m, int drones, int points, FrameData* out, std:
     std::vector<Vec3>& plan = out->plans[p.drone()];
     if (!plan.empty()) return Fail(why, "two plans of drone " + Str(p.drone()));
     if (PointsIn(p.p_world()) != points || points < 1) {
-      return Fail(why, "plan of drone " + Str(p.drone()) + ": " + PointsText(p.p_world(), "positions") + " expected " + Str(points) + " positions");
+      return Fail(why, "plan of drone " + Str(p.drone()) + ": " + PointsText(p.p_world(), "positions") + ", expected " + Str(points) + " positions");
     }
     if (!AllFinite(p.p_world())) return Fail(why, "plan of drone " + Str(p.drone()) + " not finite");
     FromMsgs(p.p_world(), &plan);
@@ -555,7 +555,7 @@ bool FromNegotiation(const msg::Negotiation& m, int drones, int first, int end, 
       continue;
     }
     if (size != points && !(plan_points > 0 && size == plan_points)) {
-      return Fail(why, "prediction of drone " + Str(pr.drone()) + ": " + PointsText(pr.p_world(), "points") + " expected " + Str(points) + " points");
+      return Fail(why, "prediction of drone " + Str(pr.drone()) + ": " + PointsText(pr.p_world(), "points") + ", expected " + Str(points) + " points");
     }
     if (!may_diverge && !AllFinite(pr.p_world())) return Fail(why, "prediction of drone " + Str(pr.drone()) + " not finite");
     FromMsgs(pr.p_world(), &out->predictions[q]);

@@ -320,8 +320,9 @@ int Main(const ChildArgs& args) {
   const Config config = LoadConfig(args.config, {});
   PlannerProcess planner(config, args);
   const int code = planner.Run();
-  // Nothing is left to send or to be repaired (the world has every command; `end` is
-  // confirmed): no DDS teardown (protocol.h).
+  // Nothing is left to send or to be repaired (after `end` the world has every command and the
+  // end Status is flushed; a stopped or abandoned planner has nothing to deliver): no DDS
+  // teardown (protocol.h).
   EndWithoutTeardown(planner.node(), code);
   return code;
 }

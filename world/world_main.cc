@@ -56,8 +56,8 @@ int Main(const dds::ChildArgs& args) {
       if (!d.by_fault_model) code = 4;
     }
   }
-  // The final frame and the last Status acknowledged, every `end` confirmed: no DDS teardown
-  // (protocol.h).
+  // The final frame and the last Status flushed, every `end` confirmed or waited out (End): no
+  // DDS teardown (protocol.h).
   dds::EndWithoutTeardown(node, code);
   return code;
 }

@@ -491,9 +491,15 @@ int AppendLists(std::span<const int> drones, const std::vector<std::vector<Oppon
   const int before = static_cast<int>(m->predictions().size());
   std::vector<std::pair<int, const std::vector<Vec3>*>> now_held;  // sent with points, in order
   int sent = 0;
+  std::size_t entries = 0;
+  for (int i : drones) entries += lists[i].size();
+  m->predictions().reserve(m->predictions().size() + entries);
+  m->neighbours().reserve(m->neighbours().size() + drones.size());
   for (int i : drones) {
     msg::NeighbourList nl;
     nl.drone(i);
+    nl.ids().reserve(lists[i].size());
+    nl.slots().reserve(lists[i].size());
     for (const OpponentView& o : lists[i]) {
       auto [it, fresh] = slot_of.emplace(o.p_world, static_cast<int>(before + slot_of.size()));
       if (fresh) {
@@ -515,7 +521,7 @@ int AppendLists(std::span<const int> drones, const std::vector<std::vector<Oppon
   }
   if (held) {
     held->Start(m->seq());
-    for (const auto& [j, p] : now_held) held->of[j] = *p;
+    for (const auto& [j, p] : now_held) held->Hold(j, *p);
   }
   return sent;
 }
@@ -583,7 +589,7 @@ bool FromNegotiation(const msg::Negotiation& m, int drones, int first, int end, 
   if (held) {
     held->Start(m.seq());
     for (std::size_t q = 0; q < m.predictions().size(); ++q) {
-      if (!m.predictions()[q].p_world().empty()) held->of[m.predictions()[q].drone()] = out->predictions[q];
+      if (!m.predictions()[q].p_world().empty()) held->Hold(m.predictions()[q].drone(), out->predictions[q]);
     }
   }
   return true;

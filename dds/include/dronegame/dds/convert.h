@@ -7,7 +7,6 @@
 #include <cstdint>
 #include <span>
 #include <string>
-#include <unordered_map>
 #include <vector>
 
 #include "dronegame/core/comm.h"
@@ -121,23 +120,31 @@ bool FromMsg(const msg::Progress& m, int drones, ProgressData* out, std::string*
 /// one the world sent it of that drone (the world keeps the same record of each process). A
 /// prediction the process holds already is sent as a reference, a Prediction without points, so
 /// that a neighbour that did not move between two rounds is not sent again. Both sides update
-/// the record only with a message that was sent and accepted whole, and clear it when a message
-/// of another control step comes.
+/// the record only with a message that was sent and accepted whole; what was held from another
+/// control step counts as not held.
 struct HeldPredictions {
   std::uint64_t seq = ~std::uint64_t{0};
-  std::unordered_map<int, std::vector<Vec3>> of;
+  /// By drone id: the step its prediction was held from, and the prediction. An entry of
+  /// another step counts as none; its storage is kept, so that holding the next step's
+  /// prediction allocates nothing.
+  struct Entry {
+    std::uint64_t step = ~std::uint64_t{0};
+    std::vector<Vec3> p;
+  };
+  std::vector<Entry> of;
   /// The prediction of `drone` held from the messages of step `step`, or null (none, or held
   /// from another step).
   const std::vector<Vec3>* Find(std::uint64_t step, int drone) const {
-    if (seq != step) return nullptr;
-    const auto h = of.find(drone);
-    return h == of.end() ? nullptr : &h->second;
+    if (seq != step || drone < 0 || drone >= static_cast<int>(of.size()) || of[drone].step != step) return nullptr;
+    return &of[drone].p;
   }
   /// Before recording what a message of step `step` holds: a new step forgets the last one's.
-  void Start(std::uint64_t step) {
-    if (seq == step) return;
-    of.clear();
-    seq = step;
+  void Start(std::uint64_t step) { seq = step; }
+  /// Records that `drone`'s prediction `p` is held from the step Start named.
+  void Hold(int drone, std::span<const Vec3> p) {
+    if (drone >= static_cast<int>(of.size())) of.resize(static_cast<std::size_t>(drone) + 1);
+    of[drone].step = seq;
+    of[drone].p.assign(p.begin(), p.end());
   }
 };
 

@@ -139,7 +139,15 @@ struct HeldPredictions {
     return &of[drone].p;
   }
   /// Before recording what a message of step `step` holds: a new step forgets the last one's.
-  void Start(std::uint64_t step) { seq = step; }
+  /// The storage of drones not held in the step that ends is given back (the memory stays that
+  /// of about one step's neighbours, not of every drone ever held).
+  void Start(std::uint64_t step) {
+    if (seq == step) return;
+    for (Entry& e : of) {
+      if (e.step != seq && e.p.capacity() > 0) std::vector<Vec3>().swap(e.p);
+    }
+    seq = step;
+  }
   /// Records that `drone`'s prediction `p` is held from the step Start named.
   void Hold(int drone, std::span<const Vec3> p) {
     if (drone >= static_cast<int>(of.size())) of.resize(static_cast<std::size_t>(drone) + 1);

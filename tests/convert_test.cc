@@ -312,6 +312,27 @@ TEST(Convert, SequencesThatAreNotWholePointsAreRefused) {
   // Frames: MalformedFramesAreRefused; negotiations: NegotiationListsRoundTripAndMalformedOnesAreRefused.
 }
 
+// What a process holds is of the current step only: a new step forgets it, also when an older
+// step comes back.
+TEST(Convert, HeldPredictionsAreOfTheCurrentStepOnly) {
+  HeldPredictions h;
+  const std::vector<Vec3> p = Line(11, 1.0);
+  h.Start(3);
+  h.Hold(2, p);
+  ASSERT_NE(h.Find(3, 2), nullptr);
+  EXPECT_EQ(*h.Find(3, 2), p);
+  EXPECT_EQ(h.Find(3, 1), nullptr);
+  EXPECT_EQ(h.Find(3, 99), nullptr);
+  h.Start(4);
+  EXPECT_EQ(h.Find(4, 2), nullptr);
+  EXPECT_EQ(h.Find(3, 2), nullptr);
+  h.Start(3);  // back to the older step: nothing of it is held any more
+  EXPECT_EQ(h.Find(3, 2), nullptr);
+  h.Hold(5, p);
+  ASSERT_NE(h.Find(3, 5), nullptr);
+  EXPECT_EQ(*h.Find(3, 5), p);
+}
+
 TEST(Convert, MalformedFramesAreRefused) {
   const std::vector<DroneState> states = {{Vec3(1, 2, 3), Vec3::Zero()}, {Vec3(-1, 0, 1), Vec3::Zero()}};
   const std::vector<Vec3> accel = {Vec3::Zero(), Vec3::Zero()};

@@ -138,13 +138,15 @@ struct HeldPredictions {
     if (seq != step || drone < 0 || drone >= static_cast<int>(of.size()) || of[drone].step != step) return nullptr;
     return &of[drone].p;
   }
-  /// Before recording what a message of step `step` holds: a new step forgets the last one's.
-  /// The storage of drones not held in the step that ends is given back (the memory stays that
-  /// of about one step's neighbours, not of every drone ever held).
+  /// Before recording what a message of step `step` holds: a new step forgets every entry
+  /// (none is found again, whichever step comes next). The storage of drones held in the step
+  /// that ends is kept for the next one, the others' is given back (the memory stays that of
+  /// about one step's neighbours, not of every drone ever held).
   void Start(std::uint64_t step) {
     if (seq == step) return;
     for (Entry& e : of) {
       if (e.step != seq && e.p.capacity() > 0) std::vector<Vec3>().swap(e.p);
+      e.step = ~std::uint64_t{0};
     }
     seq = step;
   }

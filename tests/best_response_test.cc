@@ -616,9 +616,7 @@ class SweepsFirst final : public Schedule {
   }
   bool MeasuresNashGap() const override { return game_->MeasuresNashGap(); }
   bool KeepsRecord() const override { return game_->KeepsRecord(); }
-  bool ChecksBeforeStop(const SweepRecord& record, const SolveSummary& s) const override {
-    return game_->ChecksBeforeStop(record, s);
-  }
+  bool ChecksBeforeStop(const SolveSummary& s) const override { return game_->ChecksBeforeStop(s); }
   bool Resume(Negotiation* n, SweepRecord* record, std::span<const double> gaps, bool lost,
               SolveSummary* s) override {
     return game_->Resume(n, record, gaps, lost, s);

@@ -53,8 +53,8 @@ awk -F, 'NR == FNR { neg[$1] = $5; traj[$1] = $3; next }
                    if ($5 != want_neg || $3 != want_traj) { print "FAIL: step " $1 ": " $5 " negotiations, " $3 " trajectories; want " want_neg ", " want_traj; bad = 1 } }
          END { exit bad }' "$tmp/headon10x3.dist/dds.csv" "$tmp/rebegin10x3.dist/dds.csv"
 echo "ok: a planner that began off the world's state got a begin, same files"
-# A gap check above tolerance resumes the sweeps (step 161 of this crossing: one resumed step,
-# the only one) in both modes, with the same files.
+# A gap check above tolerance resumes the sweeps (at least one step does: step 161 of this
+# crossing, the only one with this build) in both modes, with the same files.
 check resume40x10 "$src/configs/crossing.yaml" --set scenario.drones=40 --set game.beta0=100 \
   --set game.proximity_gradient=as_written --set solver.method=newton --set sim.duration_s=17 \
   --set swarm.drones_per_process=10

@@ -296,7 +296,7 @@ SolveSummary Negotiation::Run(Schedule* schedule, int step, std::span<const Dron
   // answered them already count 0: GapChecks): in check rounds of their own while the schedule
   // may resume its rounds on a gap above tolerance, else (paper, or its budget spent) by Stop.
   const bool gap = schedule->MeasuresNashGap();
-  bool before_stop = gap && schedule->ChecksBeforeStop(record_, s);
+  bool before_stop = gap && schedule->ChecksBeforeStop(s);
   check_.assign(n_, 0);
   int resumes = 0;
   const auto find_checks = [&] {
@@ -334,7 +334,7 @@ SolveSummary Negotiation::Run(Schedule* schedule, int step, std::span<const Dron
       if (plays_[i] && !(gaps_[i] <= options_.tolerance)) check_[i] = 1;
     }
     // (the budget spent: Stop measures the gaps)
-    before_stop = schedule->ChecksBeforeStop(record_, s);
+    before_stop = schedule->ChecksBeforeStop(s);
   }
   s.resumes = resumes;
   pool_->Stop({joint_failed, before_stop ? nullptr : &check_, &lists_});

@@ -59,15 +59,15 @@ GameSchedule::GameSchedule(const PlannerSetup& setup)
 
 int GameSchedule::SweepBudget() const { return rounds_ == 0 ? options_.max_sweeps : rounds_; }
 
-bool GameSchedule::ChecksBeforeStop(const SweepRecord& record, const SolveSummary& s) const {
+bool GameSchedule::ChecksBeforeStop(const SolveSummary& s) const {
   return options_.method == SolverMethod::kNewton &&
          options_.schedule == SweepSchedule::kGaussSeidel &&
-         s.termination != Termination::kDiverged && record.sweeps < SweepBudget();
+         s.termination != Termination::kDiverged && s.sweeps < SweepBudget();
 }
 
 bool GameSchedule::Resume(Negotiation* n, SweepRecord* record, std::span<const double> gaps,
                           bool lost, SolveSummary* s) {
-  if (!ChecksBeforeStop(*record, *s)) return false;
+  if (!ChecksBeforeStop(*s)) return false;
   bool above = lost;
   for (int i = 0; i < n->size(); ++i) {
     if (!n->plays()[i] || gaps[i] <= options_.tolerance) continue;

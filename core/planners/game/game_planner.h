@@ -42,7 +42,7 @@ class GameSchedule final : public Schedule {
   /// newton, Gauss-Seidel: the sweeps go on while a drone's gap is above tolerance, within their
   /// budget (with the budget spent or a divergence, and with the Jacobi schedule, which has no
   /// descent to go on with, Stop measures the gaps).
-  bool ChecksBeforeStop(const SweepRecord& record, const SolveSummary& s) const override;
+  bool ChecksBeforeStop(const SolveSummary& s) const override;
   bool Resume(Negotiation* n, SweepRecord* record, std::span<const double> gaps, bool lost,
               SolveSummary* s) override;
   void Finish(int playing, SolveSummary* s) const override;

@@ -349,9 +349,9 @@ class Schedule {
   virtual bool KeepsRecord() const { return false; }
   /// Whether the Nash gaps are measured in a check round of their own before Stop (else by Stop
   /// itself, a round less), so that Resume may run more rounds while a gap is above tolerance:
-  /// asked after Negotiate and after each Resume, with the record and the summary so far.
-  virtual bool ChecksBeforeStop(const SweepRecord& record, const SolveSummary& s) const {
-    (void)record;
+  /// asked after Negotiate and after each Resume, with the summary so far (its sweeps are the
+  /// record's).
+  virtual bool ChecksBeforeStop(const SolveSummary& s) const {
     (void)s;
     return false;
   }

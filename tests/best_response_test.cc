@@ -633,10 +633,12 @@ struct Period {
   std::vector<Commitment> plans;
   long best_responses = 0;  // the members of the rounds played (check rounds aside)
   std::vector<int> lost;
+  long checks_of_misreported = 0;  // check rounds the misreported drone played in
 };
 
 /// The in-process pool, counting the best responses played; it can lose a drone in the first
-/// gap check (a planner process that dies then).
+/// gap check (a planner process that dies then), and misreport one drone's gap in every check
+/// (a planner whose gap estimate stays above tolerance while its best response never moves).
 class CountingPool final : public PlannerPool {
  public:
   CountingPool(const PlannerHost::Factory& make, std::span<const DesiredVelocity> desired, int sub)
@@ -648,6 +650,14 @@ class CountingPool final : public PlannerPool {
             const RoundRequest& request) override {
     if (!request.check) played += static_cast<long>(members.size());
     inner_.Play(members, neighbours, request);
+    misreported_ = false;
+    if (request.check && misreport >= 0 &&
+        std::find(members.begin(), members.end(), misreport) != members.end()) {
+      misreported_ = true;
+      ++checks_of_misreported;
+      wrong_ = inner_.report(misreport);
+      wrong_.residual = 1.0;
+    }
     if (request.check && lose_in_check >= 0) {
       losses_.push_back({lose_in_check, "died in the gap check"});
       lose_in_check = -1;
@@ -655,7 +665,9 @@ class CountingPool final : public PlannerPool {
   }
   void Restart() override { inner_.Restart(); }
   void Stop(const StopRequest& request) override { inner_.Stop(request); }
-  const RoundReport& report(int i) const override { return inner_.report(i); }
+  const RoundReport& report(int i) const override {
+    return misreported_ && i == misreport ? wrong_ : inner_.report(i);
+  }
   const Commitment& commitment(int i) const override { return inner_.commitment(i); }
   const std::vector<Vec3>& prediction(int i) const override { return inner_.prediction(i); }
   std::vector<PoolLoss> TakeLosses() override {
@@ -665,15 +677,19 @@ class CountingPool final : public PlannerPool {
   }
   long played = 0;
   int lose_in_check = -1;
+  int misreport = -1;
+  long checks_of_misreported = 0;
 
  private:
   InMemoryPool inner_;
   std::vector<PoolLoss> losses_;
+  bool misreported_ = false;  // the last round was a check the misreported drone played in
+  RoundReport wrong_;
 };
 
 /// One period of a dense 12-drone head-on from its start, three of its drones far from any
 /// other, negotiated by the game's schedule (first = 0) or by SweepsFirst around it.
-Period NegotiateFirstPeriod(int first, int max_sweeps, int lose_in_check = -1) {
+Period NegotiateFirstPeriod(int first, int max_sweeps, int lose_in_check = -1, int misreport = -1) {
   GameParams g;
   g.accel_max_mps2 = 5.0;
   Scenario sc = DenseHeadOn(g, 0.15);
@@ -692,6 +708,7 @@ Period NegotiateFirstPeriod(int first, int max_sweeps, int lose_in_check = -1) {
   }
   CountingPool pool(PlannerFactory(AlgorithmOf(control), setup), desired, sub);
   pool.lose_in_check = lose_in_check;
+  pool.misreport = misreport;
   Negotiation negotiation(&pool, o, n, RunningCost(g, sc.obstacles).cutoff_m(), sub, g.steps() + 1);
   const std::unique_ptr<Schedule> game = AlgorithmOf(control).make_schedule(setup);
   SweepsFirst short_first(game.get(), o, first);
@@ -705,6 +722,7 @@ Period NegotiateFirstPeriod(int first, int max_sweeps, int lose_in_check = -1) {
                               [&](int i) { return &hover[i]; });
   for (int i = 0; i < n; ++i) p.plans.push_back(pool.commitment(i));
   p.best_responses = pool.played;
+  p.checks_of_misreported = pool.checks_of_misreported;
   for (const PoolLoss& l : negotiation.losses()) p.lost.push_back(l.drone);
   return p;
 }
@@ -772,6 +790,24 @@ TEST(NewtonJointSolve, ResumedSweepsGoOnWithoutADroneLostInTheGapCheck) {
       EXPECT_GT(p.best_responses, plain.best_responses);
     }
   }
+}
+
+// A drone a gap check found above tolerance is checked again after the sweeps resumed, whatever
+// the record says of its answer since (a best response that stops where it started reports
+// converged): its gap is never taken as 0 unmeasured. After one sweep drone 1's gap is checked,
+// and misreported above tolerance in every check (a gap estimate that stays high while the best
+// response never moves); the sweeps resume, drone 1 plays again and none of its neighbours moves
+// after it, so only the rule puts it in the next check round: its gap stands and the step is
+// unconverged. (Without the rule it is checked once, and the step counts as converged.)
+TEST(NewtonJointSolve, ADroneFoundAboveToleranceIsCheckedAgain) {
+  const Period honest = NegotiateFirstPeriod(1, 100);
+  ASSERT_GE(honest.summary.resumes, 1);  // the others' gaps were above tolerance: a second check
+  EXPECT_EQ(honest.summary.termination, Termination::kConverged);
+  const Period p = NegotiateFirstPeriod(1, 100, -1, 1);
+  EXPECT_GE(p.checks_of_misreported, 2);
+  EXPECT_EQ(p.summary.nash_gap, 1.0);
+  EXPECT_EQ(p.summary.gap_unconverged_drones, 1);
+  EXPECT_EQ(p.summary.termination, Termination::kMaxIterations);
 }
 
 TEST(ColourGraph, NeighboursNeverShareAColour) {

@@ -93,6 +93,11 @@ Args Parse(int argc, char** argv) {
   Args a;
   if (argc < 2) throw UsageError("missing command");
   a.command = argv[1];
+  // The command first: a misspelt one is named as such, not as a missing config file.
+  static const char* const kCommands[] = {"run", "sweep", "check", "plot", "view", "merge"};
+  if (std::find(std::begin(kCommands), std::end(kCommands), a.command) == std::end(kCommands)) {
+    throw UsageError("unknown command '" + a.command + "'");
+  }
   a.command_line.assign(argv, argv + argc);
   for (int i = 2; i < argc; ++i) {
     const std::string s = argv[i];
@@ -135,7 +140,11 @@ Args Parse(int argc, char** argv) {
     }
   }
   const bool on_dir = a.command == "plot" || a.command == "view";
-  if (a.file.empty()) throw UsageError(a.command + (on_dir ? ": missing the run directory" : ": missing the config file"));
+  if (a.file.empty()) {
+    throw UsageError(a.command + (a.command == "merge" ? ": missing the shard directories"
+                                  : on_dir             ? ": missing the run directory"
+                                                       : ": missing the config file"));
+  }
   if (!a.times.empty() && a.command != "plot") throw UsageError("--times is an option of plot");
   return a;
 }
@@ -281,8 +290,7 @@ int Main(int argc, char** argv) {
     if (a.command == "check") return Check(a);
     if (a.command == "plot") return Plot(a);
     if (a.command == "view") return View(a);
-    if (a.command == "merge") return Merge(a);
-    throw UsageError("unknown command '" + a.command + "'");
+    return Merge(a);  // (Parse refuses any other command)
   } catch (const UsageError& e) {
     std::fprintf(stderr, "dronegame: error: %s\n%s", e.what(), kUsage);
     return 2;

@@ -77,4 +77,6 @@ expect "social_force.anisotropy" run "$cfg" --inprocess --out "$tmp/out" --set s
 expect "social_force.relaxation_time_s: expected a number, got NaN" run "$cfg" --inprocess --out "$tmp/out" --set social_force.relaxation_time_s=.nan
 expect "unknown option" run "$cfg" --inprocess --bogus
 expect "unknown command" fly "$cfg"
+expect "unknown command 'fly'" fly  # alone: named as a command, not as a missing config file
+expect "merge: missing the shard directories" merge --out "$tmp/out"
 exit $fail

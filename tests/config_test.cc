@@ -35,6 +35,11 @@ TEST(Config, UnknownSectionIsAnError) {
   EXPECT_NE(e.find("unknown section 'gmae'"), std::string::npos) << e;
 }
 
+TEST(Config, ASectionThatIsNoMappingIsNamedAlone) {
+  EXPECT_EQ(ErrorOf("scenario: [1, 2]\n"), "test.yaml:1:11: scenario: expected a mapping of keys");
+  EXPECT_EQ(ErrorOf("game: 3\n"), "test.yaml:1:7: game: expected a mapping of keys");
+}
+
 TEST(Config, WrongTypeNamesTheKey) {
   const std::string e = ErrorOf("game:\n  alpha: fast\n");
   EXPECT_NE(e.find("test.yaml:2"), std::string::npos) << e;

@@ -243,7 +243,9 @@ class Reader {
     visited_.clear();
     known_.clear();
     if (node_ && !node_.IsNull()) {
-      if (!node_.IsMap()) Fail(name, node_, "expected a mapping of keys");
+      if (!node_.IsMap()) {
+        throw InputError(Where(source_, node_.Mark()) + ": " + name + ": expected a mapping of keys");
+      }
       body();
       for (auto it = node_.begin(); it != node_.end(); ++it) {
         const std::string key = it->first.Scalar();

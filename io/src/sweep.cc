@@ -50,8 +50,13 @@ std::vector<std::pair<std::string, std::vector<std::string>>> ReadAxes(const YAM
                        ": expected a non-empty list of values");
     }
     std::vector<std::string> values;
+    std::set<std::string> seen;
     for (const auto& v : it->second) {
       if (!v.IsScalar()) throw InputError(At(file, v) + ": " + what + "." + key + ": expected scalars");
+      if (!seen.insert(v.Scalar()).second) {
+        throw InputError(At(file, v) + ": " + what + "." + key + ": the value '" + v.Scalar().substr(0, 40) +
+                         "' is listed twice (its runs would be the same runs)");
+      }
       values.push_back(v.Scalar());
     }
     axes.emplace_back(key, values);
@@ -88,12 +93,17 @@ SweepSpec LoadSweep(const std::string& path) {
     if (!root["seeds"].IsSequence() || root["seeds"].size() == 0) {
       throw InputError(At(path, root["seeds"]) + ": seeds: expected a non-empty list");
     }
+    std::set<unsigned long long> seen;
     for (const auto& v : root["seeds"]) {
       const std::string t = v.IsScalar() ? v.Scalar() : "";
       if (t.empty() || t.find_first_not_of("0123456789") != std::string::npos || t.size() > 19) {
         throw InputError(At(path, v) + ": seeds: expected whole numbers >= 0, got '" + t + "'");
       }
-      s.seeds.push_back(std::stoull(t));
+      const unsigned long long seed = std::stoull(t);
+      if (!seen.insert(seed).second) {
+        throw InputError(At(path, v) + ": seeds: " + t + " is listed twice (its runs would be the same runs)");
+      }
+      s.seeds.push_back(seed);
     }
   }
   if (root["set"]) {
@@ -124,6 +134,24 @@ SweepSpec LoadSweep(const std::string& path) {
     }
   }
   s.grid = ReadAxes(root["grid"], path, "grid");
+  // A key is given in one place only (set, grid, vary, or the cases, which may all give it):
+  // else one place would silently override the other.
+  {
+    std::map<std::string, std::string> given;  // key -> where
+    const auto give = [&](const std::string& key, const std::string& where) {
+      const auto [at, fresh] = given.emplace(key, where);
+      if (!fresh && !(at->second == "cases" && where == "cases")) {
+        throw InputError(path + ": " + key + " is given in " + at->second + " and in " + where +
+                         " (one would override the other: give it in one place)");
+      }
+    };
+    for (const std::string& kv : s.set) give(kv.substr(0, kv.find('=')), "set");
+    for (const auto& [name, sets] : s.cases) {
+      for (const std::string& kv : sets) give(kv.substr(0, kv.find('=')), "cases");
+    }
+    for (const auto& [key, values] : s.grid) give(key, "grid");
+    for (const auto& [key, values] : s.vary) give(key, "vary");
+  }
   if (root["keep_runs"]) {
     try {
       s.keep_runs = root["keep_runs"].as<bool>();

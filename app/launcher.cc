@@ -487,7 +487,10 @@ class Launcher {
   void StopChildren(bool planners_and_world, double seconds) {
     auto selected = [&](const Child& c) { return (c.name != dds::kMonitorName) == planners_and_world; };
     for (Child& c : children_) {
-      if (c.running && selected(c)) ::kill(c.pid, SIGTERM);
+      if (c.running && selected(c)) {
+        ::kill(c.pid, SIGTERM);
+        stopped_.insert(c.name);
+      }
     }
     const auto deadline = Clock::now() + std::chrono::milliseconds(static_cast<int>(seconds * 1000));
     for (;;) {
@@ -651,7 +654,9 @@ class Launcher {
       std::fprintf(stderr, "dronegame: %s\n", e.what());
     }
     for (const Child& c : children_) {
-      const bool during_teardown = interrupted_ || killed_.count(c.name);
+      // (a child this launcher stopped and that says so, exit 1, did not fail: another did)
+      const bool during_teardown =
+          interrupted_ || killed_.count(c.name) || (stopped_.count(c.name) && c.ExitedWith(1));
       if (c.Failed() && !during_teardown) {
         std::fprintf(stderr, "dronegame: %s (pid %d) failed: %s; its log %s ends:\n%s", c.name.c_str(),
                      static_cast<int>(c.pid), c.How().c_str(), c.log.c_str(), Tail(c.log, 5).c_str());
@@ -687,6 +692,7 @@ class Launcher {
   bool interrupted_ = false;
   std::string failed_;
   std::set<std::string> killed_;
+  std::set<std::string> stopped_;  // sent SIGTERM by StopChildren
   std::vector<Child> children_;
   Clock::time_point start_ = Clock::now();
   Clock::time_point last_line_ = Clock::now();

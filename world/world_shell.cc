@@ -173,10 +173,16 @@ void WorldShell::End(bool complete) {
   frame_out_.Write(f);
   Progress();
   pool_.End(loop_->step());
-  if (!frame_out_.Flush(10.0)) Log("world: the final frame was not acknowledged within 10 s");
-  AwaitEnds(StopRequested() ? 0.5 : 5.0);
+  // Stopped by a signal, the launcher waits 5 s for the world: a peer that is gone (the monitor
+  // killed, whose failure stopped the run) must not keep the world past that in its flushes.
+  const bool stopped = StopRequested();
+  const double frame_s = stopped ? 2.0 : 10.0, status_s = stopped ? 1.0 : 2.0;
+  if (!frame_out_.Flush(frame_s)) Log("world: the final frame was not acknowledged within %g s", frame_s);
+  AwaitEnds(stopped ? 0.5 : 5.0);
   Status(true, true, complete ? "complete" : "stopped");
-  if (!status_out_.Flush(2.0)) Log("world: the last Status was not acknowledged by every reader within 2 s");
+  if (!status_out_.Flush(status_s)) {
+    Log("world: the last Status was not acknowledged by every reader within %g s", status_s);
+  }
 }
 
 }  // namespace dronegame

@@ -1,0 +1,35 @@
+#!/usr/bin/env bash
+# The monitor killed with SIGKILL mid-run: the launcher names it and exits 3, stops the world and
+# the planners, which end by themselves within its grace (none is killed, none is reported as
+# failed: they were stopped), the summary is the monitor's last checkpoint marked incomplete, its
+# trajectories whole periods, and nothing of ours is left behind.
+set -eu
+bin=$1; src=$2
+. "$src/tests/dist_lib.sh"
+tmp=$(mktemp -d); trap 'cleanup "$tmp"' EXIT
+shm_list > "$tmp/shm.before"
+drones=10
+"$bin" run "$src/configs/headon.yaml" --out "$tmp/r" --set scenario.drones=$drones --set sim.duration_s=600 \
+  --set monitor.checkpoint_every_s=1 > "$tmp/log" 2>&1 &  # 600 s simulated: the kill lands mid-run
+launcher=$!
+wait_lines "$tmp/r/trajectories.csv" 200 60   # 2 s simulated, checkpointed
+victim=$(pgrep -f -- "dronegame-monitor.*--out $tmp/r")
+kill -9 "$victim"
+killed_at=$(date +%s.%N)
+set +e; wait "$launcher"; rc=$?; set -e
+took=$(awk -v a="$killed_at" -v b="$(date +%s.%N)" 'BEGIN { printf "%.1f", b - a }')
+[ "$rc" -eq 3 ] || { echo "FAIL: exit $rc, want 3"; cat "$tmp/log"; exit 1; }
+grep -q "monitor (pid $victim) failed: killed by signal 9" "$tmp/log" || { echo "FAIL: the monitor not named"; cat "$tmp/log"; exit 1; }
+grep -q "the monitor process failed" "$tmp/log" || { echo "FAIL: no cause line"; cat "$tmp/log"; exit 1; }
+if grep -q "did not stop and was killed" "$tmp/log"; then echo "FAIL: a child had to be killed"; cat "$tmp/log"; exit 1; fi
+if grep "failed:" "$tmp/log" | grep -vq "^dronegame: monitor "; then
+  echo "FAIL: a child the launcher stopped is reported as failed"; cat "$tmp/log"; exit 1
+fi
+grep -q "world: stopped after" "$tmp/r/logs/world.log" || { echo "FAIL: the world did not end by itself"; tail "$tmp/r/logs/world.log"; exit 1; }
+s="$tmp/r/summary.json"
+grep -q '"complete": false' "$s" || { echo "FAIL: the summary is not marked incomplete"; cat "$s"; exit 1; }
+grep -q '"checkpoint": true' "$s" || { echo "FAIL: the summary is not the monitor's checkpoint"; cat "$s"; exit 1; }
+rows=$(($(wc -l < "$tmp/r/trajectories.csv") - 1))
+[ "$rows" -ge 200 ] && [ $((rows % drones)) -eq 0 ] || { echo "FAIL: $rows trajectory rows, want whole periods of $drones drones"; exit 1; }
+assert_clean "$tmp" "$tmp/shm.before"
+echo "ok: the monitor killed, exit 3 after $took s, the others stopped by themselves, $rows trajectory rows kept, nothing left"

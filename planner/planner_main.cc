@@ -151,7 +151,7 @@ class PlannerProcess {
       if (matched() && known) break;  // both each time: the log below shows the counts
       if (StopRequested()) return false;
       if (Clock::now() > deadline) {
-        std::fprintf(stderr, "%s: the world and the monitor were not matched within %.0f s\n",
+        std::fprintf(stderr, "%s: the world and the monitor were not matched within %g s (swarm.startup_timeout_s)\n",
                      name_.c_str(), config_.swarm.startup_timeout_s);
         return false;
       }

@@ -85,6 +85,7 @@ expect "orca.max_neighbors" run "$cfg" --inprocess --out "$tmp/out" --set orca.m
 expect "social_force.anisotropy" run "$cfg" --inprocess --out "$tmp/out" --set social_force.anisotropy=1.5
 expect "social_force.relaxation_time_s: expected a number, got NaN" run "$cfg" --inprocess --out "$tmp/out" --set social_force.relaxation_time_s=.nan
 expect "unknown option" run "$cfg" --inprocess --bogus
+expect "swarm.startup_timeout_s: must be >= 1, got 0.001" run "$cfg" --out "$tmp/out" --set swarm.startup_timeout_s=0.001
 expect "unknown command" fly "$cfg"
 expect "unknown command 'fly'" fly  # alone: named as a command, not as a missing config file
 expect "merge: missing the shard directories" merge --out "$tmp/out"

@@ -312,6 +312,82 @@ INSTANTIATE_TEST_SUITE_P(Settings, NewtonOptimality,
                                            Setting{"obstacles_and_bound", true, 0.4}),
                          [](const ::testing::TestParamInfo<Setting>& p) { return std::string(p.param.name); });
 
+}  // namespace
+
+/// Drives NewtonBestResponse's private passes one by one.
+class NewtonBestResponseTester {
+ public:
+  explicit NewtonBestResponseTester(NewtonBestResponse* br) : br_(*br) {}
+  /// The iterate of controls u from x0 against the opponents, its cost and exps as a Solve
+  /// computes them at its start.
+  void Iterate(const DroneState& x0, const DesiredVelocity& d, std::span<const OpponentView> o,
+               const std::vector<Vec3>& u) {
+    br_.Resize(static_cast<int>(u.size()));
+    br_.SetOpponents(o);
+    br_.Rollout(x0, u, &br_.p_, &br_.v_);
+    br_.CostOf(u, br_.p_, br_.v_, nullptr, d, &br_.exps_, &br_.exps_layout_);
+  }
+  /// The windows built again against the iterate moved by `shift` at every instant (the
+  /// iterate's exps are then of another layout).
+  void RebuildWindowsAround(const Vec3& shift) {
+    std::vector<Vec3> q = br_.p_;
+    for (Vec3& x : q) x += shift;
+    br_.BuildWindows(q);
+  }
+  bool ExpsAreOfTheLayout() const { return br_.exps_layout_ == br_.layout_; }
+  bool WindowsCoverTheIterate() const { return br_.Covers(br_.p_); }
+  std::vector<Eigen::Matrix3d> GaussNewtonHessians() {
+    br_.GaussNewtonHessians();
+    return br_.hpp_gn_;
+  }
+
+ private:
+  NewtonBestResponse& br_;
+};
+
+namespace {
+
+// The Gauss-Newton Hessians where the windows were built again since the iterate's exponentials
+// (a trial of another direction left them): computed afresh, in other windows that still cover
+// the iterate or after building them again, they are the reused exponentials' to the bit, with
+// obstacles and without. (Reusing the exponentials in the other windows, or not building windows
+// that do not cover the iterate, fails it.)
+TEST_P(NewtonOptimality, GaussNewtonHessiansAfterTheWindowsMovedAreTheReusedOnes) {
+  const Setting s = GetParam();
+  OptimalityCase c(s);
+  std::vector<Vec3> u(c.g.steps());
+  for (int k = 0; k < c.g.steps(); ++k) u[k] = Vec3(0.2 * std::sin(0.3 * k), 0.1, -0.05 * std::cos(0.2 * k));
+  NewtonBestResponseTester t(&c.br);
+  // First, an opponent that closes in on the coasting line and leaves again (nearest at instant
+  // 10): its window's ends move with the plan the windows are built against, and so do the
+  // places of the others' exponentials.
+  const double cutoff = c.cost.cutoff_m();
+  std::vector<Vec3> passing(c.g.steps() + 1);
+  for (int k = 0; k <= c.g.steps(); ++k) {
+    const Vec3 coast = c.x0.p_world + (k * c.g.step_s) * c.x0.v_world;
+    passing[k] = coast + Vec3(0.0, 0.0, 0.3 + 0.1 * cutoff * std::abs(k - 10));
+  }
+  std::vector<OpponentView> views{{99, &passing}};
+  views.insert(views.end(), c.views.begin(), c.views.end());
+  t.Iterate(c.x0, c.d, views, u);
+  ASSERT_TRUE(t.ExpsAreOfTheLayout());
+  const std::vector<Eigen::Matrix3d> reused = t.GaussNewtonHessians();
+  double norm = 0.0;
+  for (const Eigen::Matrix3d& m : reused) norm += m.norm();
+  ASSERT_GT(norm, 0.0) << s.name;  // the pairs (or obstacles) made some curvature
+  for (const double moved : {0.2 * cutoff, 3.0 * cutoff}) {
+    SCOPED_TRACE("windows built " + std::to_string(moved / cutoff) + " cutoffs below");
+    t.RebuildWindowsAround(Vec3(0.0, 0.0, -moved));
+    ASSERT_FALSE(t.ExpsAreOfTheLayout());
+    EXPECT_EQ(t.WindowsCoverTheIterate(), moved < 0.25 * cutoff);
+    const std::vector<Eigen::Matrix3d> fresh = t.GaussNewtonHessians();
+    ASSERT_EQ(fresh.size(), reused.size());
+    for (std::size_t k = 1; k < fresh.size(); ++k) {
+      for (int e = 0; e < 9; ++e) EXPECT_EQ(fresh[k](e), reused[k](e)) << s.name << " k=" << k << " entry " << e;
+    }
+  }
+}
+
 // Stiff settings (beta1 = 100, beta0 = 100, R = 0.2, T = 10) from a start inside the ground and
 // a cylinder: finite plans, lower cost, never NaN.
 TEST(NewtonBestResponse, StiffSettingsStayFinite) {

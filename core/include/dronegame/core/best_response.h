@@ -91,6 +91,7 @@ class NewtonBestResponse {
   int window_builds() const { return layout_; }
 
  private:
+  friend class NewtonBestResponseTester;  // tests/best_response_test.cc: the private passes
   using Mat6 = Eigen::Matrix<double, 6, 6>;
   using Mat63 = Eigen::Matrix<double, 6, 3>;
   using Mat36 = Eigen::Matrix<double, 3, 6>;

@@ -483,13 +483,15 @@ class Launcher {
     }
   }
 
-  /// Sends `sig` to the named children still running and waits up to `seconds` for them.
-  void StopChildren(bool planners_and_world, double seconds) {
+  /// Sends SIGTERM to the named children still running and waits up to `seconds` for them.
+  /// `for_another`: they are stopped because another child failed (their exit 1 then is no
+  /// failure of theirs), not because they did not end by themselves.
+  void StopChildren(bool planners_and_world, double seconds, bool for_another) {
     auto selected = [&](const Child& c) { return (c.name != dds::kMonitorName) == planners_and_world; };
     for (Child& c : children_) {
       if (c.running && selected(c)) {
         ::kill(c.pid, SIGTERM);
-        stopped_.insert(c.name);
+        if (for_another) stopped_.insert(c.name);
       }
     }
     const auto deadline = Clock::now() + std::chrono::milliseconds(static_cast<int>(seconds * 1000));
@@ -514,9 +516,10 @@ class Launcher {
   }
 
   /// Stops everything: the world and the planners first, then the monitor, so it records all.
-  void StopAll(double monitor_seconds) {
-    StopChildren(true, 5.0);
-    StopChildren(false, monitor_seconds);
+  void StopAll(double monitor_seconds, bool for_another) {
+    // (the world, stopped, flushes its final frame and Status for up to 4.5 s: world_shell.cc)
+    StopChildren(true, 8.0, for_another);
+    StopChildren(false, monitor_seconds, for_another);
   }
 
   int Supervise(dds::ProgressReader& progress, dds::StatusReader& status, int expected_ready,
@@ -540,7 +543,7 @@ class Launcher {
       }
       if (options_.stop && options_.stop->load()) {
         interrupted_ = true;
-        StopAll(10.0);
+        StopAll(10.0, true);
         return 1;
       }
       const Child& world = Get(dds::kWorldName);
@@ -552,7 +555,7 @@ class Launcher {
                            (c.name == dds::kMonitorName && c.Crashed());
         if (fatal) {
           failed_ = c.name;
-          StopAll(5.0);
+          StopAll(5.0, true);
           return c.ExitedWith(5) ? 5 : 3;
         }
       }
@@ -566,7 +569,7 @@ class Launcher {
     const Child& world = Get(dds::kWorldName);
     if (world.Crashed()) {
       failed_ = dds::kWorldName;
-      StopAll(10.0);
+      StopAll(10.0, true);
       return 3;
     }
     // The monitor writes the summary; the planners were told to exit.
@@ -578,7 +581,7 @@ class Launcher {
       if (!any) break;
       std::this_thread::sleep_for(std::chrono::milliseconds(20));
     }
-    StopAll(5.0);
+    StopAll(5.0, false);  // (those that did not end by themselves: reported as failed)
     if (Get(dds::kMonitorName).Crashed()) {
       failed_ = dds::kMonitorName;
       return Get(dds::kMonitorName).ExitedWith(5) ? 5 : 3;
@@ -692,7 +695,7 @@ class Launcher {
   bool interrupted_ = false;
   std::string failed_;
   std::set<std::string> killed_;
-  std::set<std::string> stopped_;  // sent SIGTERM by StopChildren
+  std::set<std::string> stopped_;  // stopped because another child failed (StopChildren)
   std::vector<Child> children_;
   Clock::time_point start_ = Clock::now();
   Clock::time_point last_line_ = Clock::now();

@@ -1,5 +1,6 @@
 #include "world_shell.h"
 
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <set>
@@ -18,6 +19,20 @@ void Log(const char* fmt, auto... args) {
   std::fprintf(stdout, fmt, args...);
   std::fputc('\n', stdout);
   std::fflush(stdout);
+}
+/// Flushes `w` for up to `normal_s`, or up to `stopped_s` (from the start) once a stop is
+/// requested, also one that comes during the flush: the launcher gives a stopped world 8 s,
+/// and a peer that is gone (the monitor killed, whose failure stopped the run) never
+/// acknowledges. False if not everything was acknowledged.
+template <class W>
+bool FlushUnlessStopped(W& w, double normal_s, double stopped_s) {
+  const auto t0 = Clock::now();
+  for (;;) {
+    const double elapsed = Seconds(Clock::now() - t0).count();
+    const double limit = StopRequested() ? stopped_s : normal_s;
+    if (elapsed >= limit) return false;
+    if (w.Flush(std::min(0.25, limit - elapsed))) return true;
+  }
 }
 }  // namespace
 
@@ -173,15 +188,14 @@ void WorldShell::End(bool complete) {
   frame_out_.Write(f);
   Progress();
   pool_.End(loop_->step());
-  // Stopped by a signal, the launcher waits 5 s for the world: a peer that is gone (the monitor
-  // killed, whose failure stopped the run) must not keep the world past that in its flushes.
-  const bool stopped = StopRequested();
-  const double frame_s = stopped ? 2.0 : 10.0, status_s = stopped ? 1.0 : 2.0;
-  if (!frame_out_.Flush(frame_s)) Log("world: the final frame was not acknowledged within %g s", frame_s);
-  AwaitEnds(stopped ? 0.5 : 5.0);
+  // Stopped, the world ends within 3 + 0.5 + 1 s of the launcher's 8.
+  if (!FlushUnlessStopped(frame_out_, 10.0, 3.0)) {
+    Log("world: the final frame was not acknowledged within %g s", StopRequested() ? 3.0 : 10.0);
+  }
+  AwaitEnds(StopRequested() ? 0.5 : 5.0);
   Status(true, true, complete ? "complete" : "stopped");
-  if (!status_out_.Flush(status_s)) {
-    Log("world: the last Status was not acknowledged by every reader within %g s", status_s);
+  if (!FlushUnlessStopped(status_out_, 2.0, 1.0)) {
+    Log("world: the last Status was not acknowledged by every reader within %g s", StopRequested() ? 1.0 : 2.0);
   }
 }
 

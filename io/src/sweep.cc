@@ -7,6 +7,7 @@
 #include <atomic>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <map>
 #include <mutex>
@@ -32,6 +33,21 @@ std::string At(const std::string& file, const YAML::Node& n) {
   return m.is_null() ? file : file + ":" + std::to_string(m.line + 1);
 }
 
+/// A value as a sweep compares it: a number (decimal, with or without a fraction or an exponent)
+/// as its double, anything else as its text.
+std::string SameValue(const std::string& text) {
+  const char* b = text.c_str();
+  char* end = nullptr;
+  const double x = std::strtod(b, &end);
+  const bool decimal = text.find_first_of("xXnNiI") == std::string::npos;  // no hex, nan or inf
+  if (decimal && end != b && *end == '\0') {
+    char buf[32];
+    std::snprintf(buf, sizeof buf, "#%.17g", x);
+    return buf;
+  }
+  return text;
+}
+
 std::vector<std::pair<std::string, std::vector<std::string>>> ReadAxes(const YAML::Node& n,
                                                                       const std::string& file,
                                                                       const char* what) {
@@ -50,10 +66,10 @@ std::vector<std::pair<std::string, std::vector<std::string>>> ReadAxes(const YAM
                        ": expected a non-empty list of values");
     }
     std::vector<std::string> values;
-    std::set<std::string> seen;
+    std::set<std::string> seen;  // each value as text, or as a number if it is one (5 and 5.0)
     for (const auto& v : it->second) {
       if (!v.IsScalar()) throw InputError(At(file, v) + ": " + what + "." + key + ": expected scalars");
-      if (!seen.insert(v.Scalar()).second) {
+      if (!seen.insert(SameValue(v.Scalar())).second) {
         throw InputError(At(file, v) + ": " + what + "." + key + ": the value '" + v.Scalar().substr(0, 40) +
                          "' is listed twice (its runs would be the same runs)");
       }
@@ -151,6 +167,7 @@ SweepSpec LoadSweep(const std::string& path) {
     }
     for (const auto& [key, values] : s.grid) give(key, "grid");
     for (const auto& [key, values] : s.vary) give(key, "vary");
+    if (!s.seeds.empty()) give("scenario.seed", "seeds");
   }
   if (root["keep_runs"]) {
     try {

@@ -34,6 +34,10 @@ foreach(name equivalence practical determinism lost_planner lost_monitor teardow
     $<TARGET_FILE:dronegame> ${CMAKE_SOURCE_DIR})
   set_tests_properties(dist_${name} PROPERTIES TIMEOUT 300 LABELS distributed)
 endforeach()
+# dist_end's second run uses shared memory: its segments, while they exist, are new entries in
+# /dev/shm for every other test that checks nothing of its own is left there (assert_clean).
+# It runs alone (its two runs take about a second).
+set_tests_properties(dist_end PROPERTIES RUN_SERIAL TRUE)
 
 # What researchers read: `dronegame plot` (matplotlib PNGs) and `dronegame view` (the run browser,
 # in headless Chromium without network; skipped where no network namespace can be made).

@@ -69,19 +69,18 @@ out=$("$bin" run "$tmp/hugename.yaml" --inprocess --out "$tmp/out" 2>&1); rc=$?
 quick "the sweep has 6.4e+07 runs" sweep "$tmp/hugegrid.yaml" --out "$tmp/out"
 printf 'base: %s\nseeds: [%s]\n' "$cfg" "$(seq -s, 1 200000)" > "$tmp/seeds.yaml"
 quick "the sweep has 2e+05 runs" sweep "$tmp/seeds.yaml" --out "$tmp/out"
-# A sweep whose runs would repeat or override each other silently.
-printf 'base: %s\nseeds: [1, 2, 1]\n' "$cfg" > "$tmp/dupseed.yaml"
-quick "dupseed.yaml:2: seeds: 1 is listed twice" sweep "$tmp/dupseed.yaml" --out "$tmp/out"
-printf 'base: %s\nvary:\n  game.horizon_s: [2.5, 5, 2.5]\n' "$cfg" > "$tmp/dupvalue.yaml"
-quick "vary.game.horizon_s: the value '2.5' is listed twice" sweep "$tmp/dupvalue.yaml" --out "$tmp/out"
-printf 'base: %s\nvary:\n  game.horizon_s: [5, 2.5, 5.0]\n' "$cfg" > "$tmp/dupnumber.yaml"
-quick "vary.game.horizon_s: the value '5.0' is listed twice" sweep "$tmp/dupnumber.yaml" --out "$tmp/out"
-printf 'base: %s\nseeds: [1]\nvary:\n  scenario.seed: [1, 2, 3]\n' "$cfg" > "$tmp/seedvary.yaml"
-quick "scenario.seed is given in vary and in seeds" sweep "$tmp/seedvary.yaml" --out "$tmp/out"
-printf 'base: %s\ngrid:\n  game.horizon_s: [2.5, 5]\nvary:\n  game.horizon_s: [10]\n' "$cfg" > "$tmp/gridvary.yaml"
-quick "game.horizon_s is given in grid and in vary" sweep "$tmp/gridvary.yaml" --out "$tmp/out"
-printf 'base: %s\nset:\n  game.alpha: 2\ncases:\n  a: {game.alpha: 1}\n  b: {game.alpha: 3}\n' "$cfg" > "$tmp/setcases.yaml"
-quick "game.alpha is given in set and in cases" sweep "$tmp/setcases.yaml" --out "$tmp/out"
+# A sweep whose runs would repeat or override each other silently: refused_sweep NAME BODY MESSAGE
+# (BODY: the sweep file after its base line, printf escapes).
+refused_sweep() {
+  printf "base: %s\n$2" "$cfg" > "$tmp/$1.yaml"
+  quick "$3" sweep "$tmp/$1.yaml" --out "$tmp/out"
+}
+refused_sweep dupseed 'seeds: [1, 2, 1]\n' "dupseed.yaml:2: seeds: 1 is listed twice"
+refused_sweep dupvalue 'vary:\n  game.horizon_s: [2.5, 5, 2.5]\n' "vary.game.horizon_s: the value '2.5' is listed twice"
+refused_sweep dupnumber 'vary:\n  game.horizon_s: [5, 2.5, 5.0]\n' "vary.game.horizon_s: the value '5.0' is listed twice"
+refused_sweep seedvary 'seeds: [1]\nvary:\n  scenario.seed: [1, 2, 3]\n' "scenario.seed is given in vary and in seeds"
+refused_sweep gridvary 'grid:\n  game.horizon_s: [2.5, 5]\nvary:\n  game.horizon_s: [10]\n' "game.horizon_s is given in grid and in vary"
+refused_sweep setcases 'set:\n  game.alpha: 2\ncases:\n  a: {game.alpha: 1}\n  b: {game.alpha: 3}\n' "game.alpha is given in set and in cases"
 quick "--jobs expects a whole number in [1, 256], got '99999999999'" sweep "$src/configs/sweeps/table1.yaml" --out "$tmp/out" --jobs 99999999999
 quick "--jobs expects a whole number in [1, 256], got '100000'" sweep "$src/configs/sweeps/table1.yaml" --out "$tmp/out" --jobs 100000
 expect "orca.radius_m: must be > 0" run "$cfg" --inprocess --out "$tmp/out" --set planner.algorithm=orca --set orca.radius_m=0

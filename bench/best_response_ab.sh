@@ -7,16 +7,22 @@
 #
 #   BEFORE=/tmp/old/build/bin bash bench/best_response_ab.sh      # build/bin against another
 #   REPS=20 ROUNDS=3 BEFORE=... bash bench/best_response_ab.sh
+#   BEFORE=none ROUNDS=1 bash bench/best_response_ab.sh          # this build alone (the machine's
+#                                                                 # speed now: solver_compare.sh)
 # BIN / BEFORE: bin directories holding best_response_bench (not the dronegame binary, as for
 # bench/cpu_ab.sh and bench/instructions.sh).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bin=$(realpath -m "${BIN:-build/bin}")
-[ -n "${BEFORE:-}" ] || { echo "best_response_ab.sh: set BEFORE to the other build's bin directory" >&2; exit 2; }
-before=$(realpath -m "$BEFORE")
+[ -n "${BEFORE:-}" ] || { echo "best_response_ab.sh: set BEFORE to the other build's bin directory (or none)" >&2; exit 2; }
+builds=("$bin")
+if [ "$BEFORE" != none ]; then
+  before=$(realpath -m "$BEFORE")
+  builds+=("$before")
+fi
 reps=${REPS:-12}
 rounds=${ROUNDS:-3}
-for b in "$bin" "$before"; do
+for b in "${builds[@]}"; do
   [ -x "$b/best_response_bench" ] || { echo "best_response_ab.sh: no $b/best_response_bench" >&2; exit 2; }
 done
 table=$(mktemp)
@@ -25,8 +31,8 @@ trap 'rm -f "$table" "$errlog"' EXIT
 echo "| round | build | cold newton best response [us CPU] | warm [us CPU] |"
 echo "| --- | --- | --- | --- |"
 for round in $(seq "$rounds"); do
-  order=("$bin" "$before")
-  [ $((round % 2)) = 0 ] && order=("$before" "$bin")
+  order=("${builds[@]}")
+  [ $((round % 2)) = 0 ] && [ ${#builds[@]} -eq 2 ] && order=("$before" "$bin")
   for b in "${order[@]}"; do
     "$b/best_response_bench" --benchmark_filter='BM_NewtonBestResponse' --benchmark_repetitions="$reps" \
       --benchmark_min_time=0.05 --benchmark_format=csv 2>>"$errlog" |
@@ -47,7 +53,7 @@ print("| %s | %s | %.1f | %.1f |" % (sys.argv[1], sys.argv[2], best["Cold"], bes
 done
 echo
 echo "fastest of all rounds:"
-for b in "$bin" "$before"; do
+for b in "${builds[@]}"; do
   awk -F' [|] ' -v b="$b" '$2 == b { c = (c == "" || $3 + 0 < c) ? $3 + 0 : c; w = (w == "" || $4 + 0 < w) ? $4 + 0 : w }
     END { printf "  %s: cold %s us, warm %s us\n", b, c, w }' "$table"
 done

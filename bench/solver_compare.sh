@@ -81,3 +81,8 @@ print(f"| {name} | {method} | {n} | {steps} | {v['gap_unconverged_steps']} | {v[
 PY
   done
 done
+# The machine's speed when the table was made: its wall times move with it by up to 40% from
+# one day to the next (README), so the same build's best response is timed beside them.
+echo
+echo "machine check: one newton best response of this build (bench/best_response_ab.sh, fastest of 12):"
+BIN=$(dirname "$bin") BEFORE=none ROUNDS=1 bash bench/best_response_ab.sh | tail -1

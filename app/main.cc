@@ -5,6 +5,7 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <set>
 #include <atomic>
 #include <cerrno>
 #include <csignal>
@@ -44,10 +45,11 @@ constexpr const char* kUsage = R"(usage:
       empties it first; one another run is writing into is always refused.
   dronegame run CONFIG --inprocess [--out DIR] [--replace] [--set section.key=value ...]
       The same run with every drone in this process (the centralised reference).
-  dronegame sweep SWEEP.yaml [--out DIR] [--replace] [--jobs N] [--shard K/N]
+  dronegame sweep SWEEP.yaml [--out DIR] [--replace] [--jobs N] [--shard K/N] [--check]
       Run a grid of overrides times seeds in-process, N runs at a time (default: all cores).
       Writes DIR/table.csv and DIR/runs/NNNN/. --shard K/N runs only runs i with i % N = K - 1
       (the run numbers stay the unsharded ones), for a batch scheduler (docs/config.md, Sweeps).
+      --check: validate every run and list them (number, case, seed, overrides), run none.
   dronegame merge SHARD_DIR... --out DIR
       Assemble DIR/table.csv from the shards' tables: the unsharded sweep's table (the wall-clock
       columns aside), checked to be every shard of one sweep.
@@ -86,6 +88,7 @@ struct Args {
   std::vector<std::string> more;          ///< merge: the shard directories after the first
   int jobs = 0;
   std::string times;                      ///< plot --times
+  bool check = false;                     ///< sweep --check: list the runs, run none
   std::vector<std::string> command_line;  ///< argv as given (manifest.json)
 };
 
@@ -117,6 +120,8 @@ Args Parse(int argc, char** argv) {
       a.inprocess = true;
     } else if (s == "--replace") {
       a.replace = true;
+    } else if (s == "--check") {
+      a.check = true;
     } else if (s == "--shard") {
       a.shard = value("--shard");
     } else if (s == "--jobs") {
@@ -146,6 +151,7 @@ Args Parse(int argc, char** argv) {
                                                        : ": missing the config file"));
   }
   if (!a.times.empty() && a.command != "plot") throw UsageError("--times is an option of plot");
+  if (a.check && a.command != "sweep") throw UsageError("--check is an option of sweep");
   return a;
 }
 
@@ -188,6 +194,25 @@ int Sweep(const Args& a) {
   const Shard shard = a.shard.empty() ? Shard{} : ParseShard(a.shard);
   const SweepSpec spec = LoadSweep(a.file);
   const std::vector<SweepRun> runs = ExpandSweep(spec);
+  if (a.check) {
+    // Every run validated (ExpandSweep) and listed, none run, no directory claimed.
+    const std::set<std::string> every(spec.set.begin(), spec.set.end());
+    std::string common;
+    for (const std::string& kv : spec.set) common += " " + kv;
+    std::printf("# %s: %zu runs%s; every run:%s\n", a.file.c_str(), runs.size(),
+                a.shard.empty() ? "" : (", shard " + a.shard + " listed").c_str(),
+                common.empty() ? " the base config" : common.c_str());
+    for (std::size_t i = 0; i < runs.size(); ++i) {
+      if (!shard.Holds(i)) continue;
+      std::string own;
+      for (const std::string& kv : runs[i].overrides) {
+        if (!every.count(kv) && kv.rfind("scenario.seed=", 0) != 0) own += " " + kv;  // (seed= above)
+      }
+      std::printf("%04zu%s seed=%llu%s\n", i, runs[i].case_name.empty() ? "" : (" case=" + runs[i].case_name).c_str(),
+                  static_cast<unsigned long long>(runs[i].seed), own.c_str());
+    }
+    return 0;
+  }
   const int jobs = a.jobs > 0 ? a.jobs : std::max(1u, std::thread::hardware_concurrency());
   const std::string out = a.out.empty() ? "runs/sweep" : a.out;
   const RunDirectory claim(out, a.replace);

@@ -24,4 +24,15 @@ diff <(cut -d, -f1-14 "$tmp/s/table.csv") <(cut -d, -f1-14 "$tmp/t/table.csv")
 printf 'base: %s\nvary:\n  game.nokey: [1]\n' "$src/configs/oneonone.yaml" > "$tmp/bad.yaml"
 set +e; "$bin" sweep "$tmp/bad.yaml" --out "$tmp/u" 2>"$tmp/err"; rc=$?; set -e
 [ "$rc" -eq 2 ] && grep -q "game.nokey" "$tmp/err" || { echo "FAIL: bad sweep exit $rc"; cat "$tmp/err"; exit 1; }
-echo "ok: 8 runs, parallel equals serial, bad key exits 2"
+# --check lists the same runs as the table (number, seed, the swept values), runs none and
+# claims no directory; a bad sweep exits 2 there too.
+"$bin" sweep "$tmp/sweep.yaml" --check --out "$tmp/c" > "$tmp/list"
+[ ! -e "$tmp/c" ] || { echo "FAIL: --check made its --out"; exit 1; }
+head -1 "$tmp/list" | grep -q "8 runs; every run: sim.duration_s=3" || { echo "FAIL: --check header"; cat "$tmp/list"; exit 1; }
+listed=$(tail -n +2 "$tmp/list" | awk '{ split($2, s, "="); split($3, g, "="); split($4, h, "=");
+  printf "%s,%s,%s,%s\n", $1, g[2], h[2], s[2] }')
+tabled=$(tail -n +2 "$tmp/s/table.csv" | cut -d, -f1-4)
+[ "$listed" = "$tabled" ] || { echo "FAIL: --check lists other runs than the table"; echo "$listed"; echo "$tabled"; exit 1; }
+set +e; "$bin" sweep "$tmp/bad.yaml" --check 2>"$tmp/err"; rc=$?; set -e
+[ "$rc" -eq 2 ] && grep -q "game.nokey" "$tmp/err" || { echo "FAIL: bad sweep --check exit $rc"; exit 1; }
+echo "ok: 8 runs, parallel equals serial, bad key exits 2, --check lists the table's runs"

@@ -42,7 +42,7 @@ void FillBox(const Vec3& centre, const Vec3& half, int count, double min_sep, Rn
     }
     if (!ok) {
       std::ostringstream m;
-      m << "scenario.min_separation_m: cannot place " << count << " drones in a "
+      m << "scenario.min_separation_m: cannot place " << count << (count == 1 ? " drone" : " drones") << " in a "
         << 2 * half.x() << " x " << 2 * half.y() << " x " << 2 * half.z()
         << " m box at least " << min_sep << " m apart (drone " << n + 1 << " found no place in "
         << kDrawsPerDrone << " draws); lower scenario.min_separation_m or scenario.drones";

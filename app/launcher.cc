@@ -575,6 +575,11 @@ class Launcher {
     // The monitor writes the summary; the planners were told to exit.
     const auto deadline = Clock::now() + std::chrono::seconds(30);
     while (Clock::now() < deadline) {
+      if (options_.stop && options_.stop->load()) {  // Ctrl-C while the others finish
+        interrupted_ = true;
+        StopAll(10.0, true);
+        return 1;
+      }
       Reap();
       bool any = false;
       for (const Child& c : children_) any = any || c.running;

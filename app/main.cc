@@ -190,7 +190,7 @@ int Run(const Args& a) {
 }
 
 int Sweep(const Args& a) {
-  if (!a.sets.empty() || a.inprocess) throw UsageError("sweep takes --out, --replace and --jobs only");
+  if (!a.sets.empty() || a.inprocess) throw UsageError("sweep takes --out, --replace, --jobs, --shard and --check only");
   const Shard shard = a.shard.empty() ? Shard{} : ParseShard(a.shard);
   const SweepSpec spec = LoadSweep(a.file);
   const std::vector<SweepRun> runs = ExpandSweep(spec);

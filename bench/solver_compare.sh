@@ -42,6 +42,20 @@ if [ "${BIG:-0}" = 1 ]; then
   rows_all+=("headon5000_density|configs/headon.yaml|5000|scenario.keep_density=true|newton")
 fi
 
+# The machine's speed when the table is made: its wall times move with it by 40% and more from
+# one session to the next (README), so this build's best response is timed before the table and
+# after it (bench/best_response_ab.sh, fastest of its REPS; skipped without best_response_bench
+# next to the dronegame measured, e.g. an installed tree).
+machine_check() {
+  local dir; dir=$(dirname "$bin")
+  if [ ! -x "$dir/best_response_bench" ]; then
+    echo "machine check ($1 the table): skipped, no $dir/best_response_bench"
+    return
+  fi
+  echo "machine check ($1 the table): one newton best response of this build, $(BIN=$dir BEFORE=none ROUNDS=1 bash bench/best_response_ab.sh | tail -1 | sed 's/^ *//')"
+}
+machine_check before
+echo
 echo "| run | method | drones | steps | unconverged (Nash gap > tol) | unconverged (paper's own count) | diverged | max Nash gap | min distance [m] | between groups [m] | wall [s] | us per drone-step | sim s / wall s |"
 echo "| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |"
 for row in "${rows_all[@]}"; do
@@ -81,8 +95,5 @@ print(f"| {name} | {method} | {n} | {steps} | {v['gap_unconverged_steps']} | {v[
 PY
   done
 done
-# The machine's speed when the table was made: its wall times move with it by up to 40% from
-# one day to the next (README), so the same build's best response is timed beside them.
 echo
-echo "machine check: one newton best response of this build (bench/best_response_ab.sh, fastest of 12):"
-BIN=$(dirname "$bin") BEFORE=none ROUNDS=1 bash bench/best_response_ab.sh | tail -1
+machine_check after

@@ -78,9 +78,19 @@ refused_sweep() {
 refused_sweep dupseed 'seeds: [1, 2, 1]\n' "dupseed.yaml:2: seeds: 1 is listed twice"
 refused_sweep dupvalue 'vary:\n  game.horizon_s: [2.5, 5, 2.5]\n' "vary.game.horizon_s: the value '2.5' is listed twice"
 refused_sweep dupnumber 'vary:\n  game.horizon_s: [5, 2.5, 5.0]\n' "vary.game.horizon_s: the value '5.0' is listed twice"
+refused_sweep dupseedtext 'vary:\n  scenario.seed: [010, 10]\n' "vary.scenario.seed: the value '10' is listed twice (as '010')"
+refused_sweep dupbool 'vary:\n  scenario.keep_density: [true, yes]\n' "vary.scenario.keep_density: the value 'yes' is listed twice (as 'true')"
 refused_sweep seedvary 'seeds: [1]\nvary:\n  scenario.seed: [1, 2, 3]\n' "scenario.seed is given in vary and in seeds"
 refused_sweep gridvary 'grid:\n  game.horizon_s: [2.5, 5]\nvary:\n  game.horizon_s: [10]\n' "game.horizon_s is given in grid and in vary"
 refused_sweep setcases 'set:\n  game.alpha: 2\ncases:\n  a: {game.alpha: 1}\n  b: {game.alpha: 3}\n' "game.alpha is given in set and in cases"
+# Values the config reads differently are no duplicates: 010 is octal 8 for a whole number
+# (yaml-cpp's reading; scenario.seed reads 010 as 10: refused above).
+printf 'base: %s\nvary:\n  solver.max_iterations: [010, 10]\n' "$cfg" > "$tmp/octal.yaml"
+if "$bin" sweep "$tmp/octal.yaml" --check > "$tmp/octal.out" 2>&1 && grep -q "^# .*: 2 runs" "$tmp/octal.out"; then
+  echo "ok: 010 and 10 are two values of solver.max_iterations"
+else
+  echo "FAIL: 010 and 10 refused as one value"; cat "$tmp/octal.out"; fail=1
+fi
 quick "--jobs expects a whole number in [1, 256], got '99999999999'" sweep "$src/configs/sweeps/table1.yaml" --out "$tmp/out" --jobs 99999999999
 quick "--jobs expects a whole number in [1, 256], got '100000'" sweep "$src/configs/sweeps/table1.yaml" --out "$tmp/out" --jobs 100000
 expect "orca.radius_m: must be > 0" run "$cfg" --inprocess --out "$tmp/out" --set planner.algorithm=orca --set orca.radius_m=0

@@ -29,10 +29,17 @@ set +e; "$bin" sweep "$tmp/bad.yaml" --out "$tmp/u" 2>"$tmp/err"; rc=$?; set -e
 "$bin" sweep "$tmp/sweep.yaml" --check --out "$tmp/c" > "$tmp/list"
 [ ! -e "$tmp/c" ] || { echo "FAIL: --check made its --out"; exit 1; }
 head -1 "$tmp/list" | grep -q "8 runs; every run: sim.duration_s=3" || { echo "FAIL: --check header"; cat "$tmp/list"; exit 1; }
-listed=$(tail -n +2 "$tmp/list" | awk '{ split($2, s, "="); split($3, g, "="); split($4, h, "=");
-  printf "%s,%s,%s,%s\n", $1, g[2], h[2], s[2] }')
+# (each line: the number, then key=value fields, found by name; exactly these three)
+fields='{ delete v; for (i = 2; i <= NF; i++) { split($i, kv, "="); v[kv[1]] = kv[2] }
+  if (NF != 4) { print "bad line: " $0; exit 1 }
+  printf "%s,%s,%s,%s\n", $1, v["game.proximity_gradient"], v["game.horizon_s"], v["seed"] }'
+listed=$(tail -n +2 "$tmp/list" | awk "$fields")
 tabled=$(tail -n +2 "$tmp/s/table.csv" | cut -d, -f1-4)
 [ "$listed" = "$tabled" ] || { echo "FAIL: --check lists other runs than the table"; echo "$listed"; echo "$tabled"; exit 1; }
+# With --shard K/N, that shard's runs: run i with i % N = K - 1.
+"$bin" sweep "$tmp/sweep.yaml" --check --shard 2/3 > "$tmp/list2"
+[ "$(tail -n +2 "$tmp/list2" | awk '{ print $1 }' | paste -sd,)" = "0001,0004,0007" ] ||
+  { echo "FAIL: --check --shard 2/3 lists"; cat "$tmp/list2"; exit 1; }
 set +e; "$bin" sweep "$tmp/bad.yaml" --check 2>"$tmp/err"; rc=$?; set -e
 [ "$rc" -eq 2 ] && grep -q "game.nokey" "$tmp/err" || { echo "FAIL: bad sweep --check exit $rc"; exit 1; }
 echo "ok: 8 runs, parallel equals serial, bad key exits 2, --check lists the table's runs"

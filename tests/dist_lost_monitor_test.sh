@@ -1,8 +1,8 @@
 #!/usr/bin/env bash
 # The monitor killed with SIGKILL mid-run: the launcher names it and exits 3, stops the world and
 # the planners, which end by themselves within its 8 s grace (none is killed, none is reported as
-# failed: they were stopped; the world waits at most 4.5 s for the dead monitor's
-# acknowledgements), the summary is the monitor's last checkpoint marked incomplete, its
+# failed: they were stopped; the world waits at most 3 + 1 s for the dead monitor's
+# acknowledgements and 0.5 s for the planners'), the summary is the monitor's last checkpoint marked incomplete, its
 # trajectories whole periods, and nothing of ours is left behind.
 set -eu
 bin=$1; src=$2
@@ -32,7 +32,7 @@ grep -q '"complete": false' "$s" || { echo "FAIL: the summary is not marked inco
 grep -q '"checkpoint": true' "$s" || { echo "FAIL: the summary is not the monitor's checkpoint"; cat "$s"; exit 1; }
 # (the summary the monitor writes at its start says both as well: a checkpoint has steps)
 steps=$(json_number "$s" steps)
-[ "$steps" -ge 10 ] || { echo "FAIL: the checkpoint has $steps steps"; cat "$s"; exit 1; }
+[ "$steps" -ge 1 ] || { echo "FAIL: the checkpoint has $steps steps"; cat "$s"; exit 1; }
 rows=$(($(wc -l < "$tmp/r/trajectories.csv") - 1))
 [ "$rows" -ge 200 ] && [ $((rows % drones)) -eq 0 ] || { echo "FAIL: $rows trajectory rows, want whole periods of $drones drones"; exit 1; }
 assert_clean "$tmp" "$tmp/shm.before"

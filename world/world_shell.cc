@@ -31,7 +31,12 @@ bool FlushUnlessStopped(W& w, double normal_s, double stopped_s) {
     const double elapsed = Seconds(Clock::now() - t0).count();
     const double limit = StopRequested() ? stopped_s : normal_s;
     if (elapsed >= limit) return false;
-    if (w.Flush(std::min(0.25, limit - elapsed))) return true;
+    const double slice = std::min(0.25, limit - elapsed);
+    const auto slice_start = Clock::now();
+    if (w.Flush(slice)) return true;
+    // (a flush that fails at once, not by its timeout, must not spin a core)
+    const double left = slice - Seconds(Clock::now() - slice_start).count();
+    if (left > 0.0) std::this_thread::sleep_for(std::chrono::duration<double>(left));
   }
 }
 }  // namespace
@@ -60,7 +65,7 @@ void WorldShell::Status(bool ready, bool done, const std::string& message) {
   status_out_.Write(st);
 }
 
-void WorldShell::AwaitEnds(double seconds) {
+void WorldShell::AwaitEnds(double normal_s, double stopped_s) {
   // `end` went out without acknowledgements (configs/dds/qos.xml): each planner process that is
   // still in the run confirms it with its last Status (done). Without it a lost `end` would
   // leave a planner waiting for a world that is gone.
@@ -68,11 +73,13 @@ void WorldShell::AwaitEnds(double seconds) {
   for (int p = 0; p < layout_.processes(); ++p) {
     if (!pool_.ProcessGone(p)) waiting.insert(PlannerName(p));
   }
-  const auto deadline = After(seconds);
+  // (stopped_s from the start once a stop is requested, also one that comes while it waits)
+  const auto normal = After(normal_s), stopped = After(stopped_s);
+  const auto deadline = [&] { return StopRequested() ? stopped : normal; };
   auto resend = After(0.2);
-  while (!waiting.empty() && Clock::now() < deadline) {
+  while (!waiting.empty() && Clock::now() < deadline()) {
     Received<msg::Status> st;
-    if (status_in_.Take(&st, std::min(deadline, resend))) {
+    if (status_in_.Take(&st, std::min(deadline(), resend))) {
       if (st.data.done() && members_.Is(st.sender, st.data.participant())) waiting.erase(st.data.participant());
     }
     if (waiting.empty() || Clock::now() < resend) continue;
@@ -84,7 +91,7 @@ void WorldShell::AwaitEnds(double seconds) {
   }
   if (!waiting.empty()) {
     Log("world: %d planner processes did not confirm the end within %g s (first: %s)",
-        static_cast<int>(waiting.size()), seconds, waiting.begin()->c_str());
+        static_cast<int>(waiting.size()), StopRequested() ? stopped_s : normal_s, waiting.begin()->c_str());
   }
 }
 
@@ -188,11 +195,11 @@ void WorldShell::End(bool complete) {
   frame_out_.Write(f);
   Progress();
   pool_.End(loop_->step());
-  // Stopped, the world ends within 3 + 0.5 + 1 s of the launcher's 8.
+  // Stopped (also during these waits), the world ends within 3 + 0.5 + 1 s of the launcher's 8.
   if (!FlushUnlessStopped(frame_out_, 10.0, 3.0)) {
     Log("world: the final frame was not acknowledged within %g s", StopRequested() ? 3.0 : 10.0);
   }
-  AwaitEnds(StopRequested() ? 0.5 : 5.0);
+  AwaitEnds(5.0, 0.5);
   Status(true, true, complete ? "complete" : "stopped");
   if (!FlushUnlessStopped(status_out_, 2.0, 1.0)) {
     Log("world: the last Status was not acknowledged by every reader within %g s", StopRequested() ? 1.0 : 2.0);

@@ -34,8 +34,9 @@ class WorldShell final : public StepObserver {
 
  private:
   void Status(bool ready, bool done, const std::string& message);
-  /// Waits (up to `seconds`) until every planner process still in the run confirmed `end`.
-  void AwaitEnds(double seconds);
+  /// Waits (up to `normal_s`, or `stopped_s` once a stop is requested) until every planner
+  /// process still in the run confirmed `end`.
+  void AwaitEnds(double normal_s, double stopped_s);
   dds::WorldCounters Counters() const;
   /// Logs the foreign endpoints matched with the world's (each once).
   void NoteStrangers();

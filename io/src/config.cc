@@ -178,7 +178,7 @@ void Visit(A& a, Config& c) {
     a.IntOrWord("rounds", &c.control.rounds, 1, 100000, "exact", 0);  // ControlOptions
     a.Int("drones_per_process", &c.swarm.drones_per_process, 1, 100000);
     a.Double("planner_timeout_s", &c.swarm.planner_timeout_s, kPositive);
-    // (sub-second values are refused as mistakes: 100 planner processes match in 4-6 s here)
+    // (sub-second values are refused as mistakes: 100 planner processes match in 4-9 s here)
     a.Double("startup_timeout_s", &c.swarm.startup_timeout_s, Range{1.0, kInf, false, false, false, ">= 1"});
     a.Enum("lost_fallback", &c.control.lost_fallback, kLostFallbackNames);  // ControlOptions
     a.String("dds_profile", &c.swarm.dds_profile);

@@ -33,21 +33,6 @@ std::string At(const std::string& file, const YAML::Node& n) {
   return m.is_null() ? file : file + ":" + std::to_string(m.line + 1);
 }
 
-/// A value as a sweep compares it: a number (decimal, with or without a fraction or an exponent)
-/// as its double, anything else as its text.
-std::string SameValue(const std::string& text) {
-  const char* b = text.c_str();
-  char* end = nullptr;
-  const double x = std::strtod(b, &end);
-  const bool decimal = text.find_first_of("xXnNiI") == std::string::npos;  // no hex, nan or inf
-  if (decimal && end != b && *end == '\0') {
-    char buf[32];
-    std::snprintf(buf, sizeof buf, "#%.17g", x);
-    return buf;
-  }
-  return text;
-}
-
 std::vector<std::pair<std::string, std::vector<std::string>>> ReadAxes(const YAML::Node& n,
                                                                       const std::string& file,
                                                                       const char* what) {
@@ -66,13 +51,8 @@ std::vector<std::pair<std::string, std::vector<std::string>>> ReadAxes(const YAM
                        ": expected a non-empty list of values");
     }
     std::vector<std::string> values;
-    std::set<std::string> seen;  // each value as text, or as a number if it is one (5 and 5.0)
     for (const auto& v : it->second) {
       if (!v.IsScalar()) throw InputError(At(file, v) + ": " + what + "." + key + ": expected scalars");
-      if (!seen.insert(SameValue(v.Scalar())).second) {
-        throw InputError(At(file, v) + ": " + what + "." + key + ": the value '" + v.Scalar().substr(0, 40) +
-                         "' is listed twice (its runs would be the same runs)");
-      }
       values.push_back(v.Scalar());
     }
     axes.emplace_back(key, values);
@@ -168,6 +148,31 @@ SweepSpec LoadSweep(const std::string& path) {
     for (const auto& [key, values] : s.grid) give(key, "grid");
     for (const auto& [key, values] : s.vary) give(key, "vary");
     if (!s.seeds.empty()) give("scenario.seed", "seeds");
+  }
+  // No axis holds one value twice, as the config reads it (5 and 5.0 for a number, yes and true,
+  // 0x10 and 16): each value resolved against the base and `set`; one the config refuses alone
+  // is compared as written (ExpandSweep names its error).
+  for (const auto* axes : {&s.grid, &s.vary}) {
+    const char* what = axes == &s.grid ? "grid" : "vary";
+    for (const auto& [key, values] : *axes) {
+      std::map<std::string, std::string> seen;  // resolved -> as written
+      for (const std::string& v : values) {
+        std::string resolved;
+        try {
+          std::vector<std::string> sets = s.set;
+          sets.push_back(key + "=" + v);
+          resolved = "=" + ConfigValue(LoadConfig(s.base, sets), key);
+        } catch (const InputError&) {
+          resolved = "text " + v;
+        }
+        const auto [at, fresh] = seen.emplace(resolved, v);
+        if (!fresh) {
+          throw InputError(path + ": " + what + "." + key + ": the value '" + v.substr(0, 40) + "' is listed twice" +
+                           (at->second == v ? "" : " (as '" + at->second.substr(0, 40) + "')") +
+                           " (its runs would be the same runs)");
+        }
+      }
+    }
   }
   if (root["keep_runs"]) {
     try {

@@ -205,10 +205,16 @@ int Sweep(const Args& a) {
     for (std::size_t i = 0; i < runs.size(); ++i) {
       if (!shard.Holds(i)) continue;
       std::string own;
+      // Each override as the run's config resolved it, in YAML (`dronegame check`'s form: a
+      // text quoted); the seed is shown first.
       for (const std::string& kv : runs[i].overrides) {
-        if (!every.count(kv) && kv.rfind("scenario.seed=", 0) != 0) own += " " + kv;  // (seed= above)
+        if (every.count(kv) || kv.rfind("scenario.seed=", 0) == 0) continue;
+        const std::string key = kv.substr(0, kv.find('='));
+        own += " " + key + "=" + ConfigValue(runs[i].config, key);
       }
-      std::printf("%04zu%s seed=%llu%s\n", i, runs[i].case_name.empty() ? "" : (" case=" + runs[i].case_name).c_str(),
+      const std::string& c = runs[i].case_name;
+      std::printf("%04zu%s seed=%llu%s\n", i,
+                  c.empty() ? "" : (" case=" + (c.find(' ') == std::string::npos ? c : "\"" + c + "\"")).c_str(),
                   static_cast<unsigned long long>(runs[i].seed), own.c_str());
     }
     return 0;

@@ -86,8 +86,9 @@ refused_sweep setcases 'set:\n  game.alpha: 2\ncases:\n  a: {game.alpha: 1}\n  b
 # Values the config reads differently are no duplicates: 010 is octal 8 for a whole number
 # (yaml-cpp's reading; scenario.seed reads 010 as 10: refused above).
 printf 'base: %s\nvary:\n  solver.max_iterations: [010, 10]\n' "$cfg" > "$tmp/octal.yaml"
-if "$bin" sweep "$tmp/octal.yaml" --check > "$tmp/octal.out" 2>&1 && grep -q "^# .*: 2 runs" "$tmp/octal.out"; then
-  echo "ok: 010 and 10 are two values of solver.max_iterations"
+if "$bin" sweep "$tmp/octal.yaml" --check > "$tmp/octal.out" 2>&1 && grep -q "^# .*: 2 runs" "$tmp/octal.out" &&
+   grep -q "^0000 seed=1 solver.max_iterations=8$" "$tmp/octal.out"; then
+  echo "ok: 010 and 10 are two values of solver.max_iterations (--check lists 010 as 8)"
 else
   echo "FAIL: 010 and 10 refused as one value"; cat "$tmp/octal.out"; fail=1
 fi

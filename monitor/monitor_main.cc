@@ -128,7 +128,7 @@ class Monitor {
     msg::Status st = dds::ToStatus(members_.run(), dds::kMonitorName, "monitor", {}, ready, true,
                                    result.complete ? "complete" : failure.empty() ? "incomplete" : failure);
     status_out_.Write(st);
-    if (!status_out_.Flush(1.0)) std::printf("monitor: the last Status was not acknowledged by every reader within 1 s\n");
+    dds::FlushUnlessStopped(status_out_, 1.0, 1.0, "monitor: the last Status");
     std::printf("monitor: %s, %d steps recorded\n", result.complete ? "complete" : "incomplete",
                 result.steps);
     if (!failure.empty()) std::fprintf(stderr, "monitor: %s\n", failure.c_str());

@@ -101,9 +101,7 @@ class PlannerProcess {
             for (int i = host_.first(); i < host_.end(); ++i) ids.push_back(i);
             msg::Status st = ToStatus(members_.run(), name_, "planner", ids, true, true, "end");
             status_out_.Write(st);
-            if (!status_out_.Flush(2.0)) {
-              std::printf("%s: the end Status was not acknowledged by every reader within 2 s\n", name_.c_str());
-            }
+            FlushUnlessStopped(status_out_, 2.0, 2.0, name_ + ": the end Status");
           }
           return 0;
       }

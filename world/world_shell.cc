@@ -20,25 +20,6 @@ void Log(const char* fmt, auto... args) {
   std::fputc('\n', stdout);
   std::fflush(stdout);
 }
-/// Flushes `w` for up to `normal_s`, or up to `stopped_s` (from the start) once a stop is
-/// requested, also one that comes during the flush: the launcher gives a stopped world 8 s,
-/// and a peer that is gone (the monitor killed, whose failure stopped the run) never
-/// acknowledges. False if not everything was acknowledged.
-template <class W>
-bool FlushUnlessStopped(W& w, double normal_s, double stopped_s) {
-  const auto t0 = Clock::now();
-  for (;;) {
-    const double elapsed = Seconds(Clock::now() - t0).count();
-    const double limit = StopRequested() ? stopped_s : normal_s;
-    if (elapsed >= limit) return false;
-    const double slice = std::min(0.25, limit - elapsed);
-    const auto slice_start = Clock::now();
-    if (w.Flush(slice)) return true;
-    // (a flush that fails at once, not by its timeout, must not spin a core)
-    const double left = slice - Seconds(Clock::now() - slice_start).count();
-    if (left > 0.0) std::this_thread::sleep_for(std::chrono::duration<double>(left));
-  }
-}
 }  // namespace
 
 WorldShell::WorldShell(Node& node, const Config& config, const Scenario& scenario,
@@ -196,14 +177,10 @@ void WorldShell::End(bool complete) {
   Progress();
   pool_.End(loop_->step());
   // Stopped (also during these waits), the world ends within 3 + 0.5 + 1 s of the launcher's 8.
-  if (!FlushUnlessStopped(frame_out_, 10.0, 3.0)) {
-    Log("world: the final frame was not acknowledged within %g s", StopRequested() ? 3.0 : 10.0);
-  }
+  FlushUnlessStopped(frame_out_, 10.0, 3.0, "world: the final frame");
   AwaitEnds(5.0, 0.5);
   Status(true, true, complete ? "complete" : "stopped");
-  if (!FlushUnlessStopped(status_out_, 2.0, 1.0)) {
-    Log("world: the last Status was not acknowledged by every reader within %g s", StopRequested() ? 1.0 : 2.0);
-  }
+  FlushUnlessStopped(status_out_, 2.0, 1.0, "world: the last Status");
 }
 
 }  // namespace dronegame

@@ -4,7 +4,11 @@
 // convert.h).
 // The protocol itself (who sends what when) is described in docs/distributed.md.
 
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include "dronegame/core/types.h"
@@ -125,6 +129,30 @@ bool TakeUnlessStopped(Reader<T, PubSubType>& reader, Received<T>* out, double s
     if (StopRequested()) return reader.TryTake(out);
     if (reader.Take(out, std::min(deadline, After(0.2)))) return true;
   }
+  return false;
+}
+
+/// Flushes `writer` (Writer::Flush) for up to `normal_s`, or `stopped_s` from the start once the
+/// process is asked to stop, also during the flush (a peer that is gone never acknowledges, and
+/// the launcher gives a stopped child 8 s). On a timeout says so on stdout ("WHAT was not
+/// acknowledged by every reader within N s") and returns false.
+template <class W>
+bool FlushUnlessStopped(W& writer, double normal_s, double stopped_s, const std::string& what) {
+  const auto t0 = Clock::now();
+  for (;;) {
+    const double limit = StopRequested() ? stopped_s : normal_s;
+    const double elapsed = Seconds(Clock::now() - t0).count();
+    if (elapsed >= limit) break;
+    const double slice = std::min(0.25, limit - elapsed);
+    const auto slice_start = Clock::now();
+    if (writer.Flush(slice)) return true;
+    // (a flush that fails at once, not by its timeout, must not spin a core)
+    const double left = slice - Seconds(Clock::now() - slice_start).count();
+    if (left > 0.0) std::this_thread::sleep_for(std::chrono::duration<double>(left));
+  }
+  std::printf("%s was not acknowledged by every reader within %g s\n", what.c_str(),
+              StopRequested() ? stopped_s : normal_s);
+  std::fflush(stdout);
   return false;
 }
 

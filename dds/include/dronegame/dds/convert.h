@@ -124,18 +124,17 @@ bool FromMsg(const msg::Progress& m, int drones, ProgressData* out, std::string*
 /// control step counts as not held.
 struct HeldPredictions {
   std::uint64_t seq = ~std::uint64_t{0};
-  /// By drone id: the step its prediction was held from, and the prediction. An entry of
-  /// another step counts as none; its storage is kept, so that holding the next step's
-  /// prediction allocates nothing.
+  /// By drone id: whether its prediction is held in step `seq`, and the prediction. An entry
+  /// not held keeps its storage, so that holding the next step's prediction allocates nothing.
   struct Entry {
-    std::uint64_t step = ~std::uint64_t{0};
+    bool held = false;
     std::vector<Vec3> p;
   };
   std::vector<Entry> of;
   /// The prediction of `drone` held from the messages of step `step`, or null (none, or held
   /// from another step).
   const std::vector<Vec3>* Find(std::uint64_t step, int drone) const {
-    if (seq != step || drone < 0 || drone >= static_cast<int>(of.size()) || of[drone].step != step) return nullptr;
+    if (seq != step || drone < 0 || drone >= static_cast<int>(of.size()) || !of[drone].held) return nullptr;
     return &of[drone].p;
   }
   /// Before recording what a message of step `step` holds: a new step forgets every entry
@@ -145,15 +144,15 @@ struct HeldPredictions {
   void Start(std::uint64_t step) {
     if (seq == step) return;
     for (Entry& e : of) {
-      if (e.step != seq && e.p.capacity() > 0) std::vector<Vec3>().swap(e.p);
-      e.step = ~std::uint64_t{0};
+      if (!e.held && e.p.capacity() > 0) std::vector<Vec3>().swap(e.p);
+      e.held = false;
     }
     seq = step;
   }
   /// Records that `drone`'s prediction `p` is held from the step Start named.
   void Hold(int drone, std::span<const Vec3> p) {
     if (drone >= static_cast<int>(of.size())) of.resize(static_cast<std::size_t>(drone) + 1);
-    of[drone].step = seq;
+    of[drone].held = true;
     of[drone].p.assign(p.begin(), p.end());
   }
 };

@@ -96,11 +96,6 @@ Args Parse(int argc, char** argv) {
   Args a;
   if (argc < 2) throw UsageError("missing command");
   a.command = argv[1];
-  // The command first: a misspelt one is named as such, not as a missing config file.
-  static const char* const kCommands[] = {"run", "sweep", "check", "plot", "view", "merge"};
-  if (std::find(std::begin(kCommands), std::end(kCommands), a.command) == std::end(kCommands)) {
-    throw UsageError("unknown command '" + a.command + "'");
-  }
   a.command_line.assign(argv, argv + argc);
   for (int i = 2; i < argc; ++i) {
     const std::string s = argv[i];
@@ -315,13 +310,14 @@ int Main(int argc, char** argv) {
     return 0;
   }
   try {
+    // The command before its words: a misspelt one is named as such, not as a missing file.
+    static const std::pair<const char*, int (*)(const Args&)> kCommands[] = {
+        {"run", Run}, {"sweep", Sweep}, {"check", Check}, {"plot", Plot}, {"view", View}, {"merge", Merge}};
+    const auto command = std::find_if(std::begin(kCommands), std::end(kCommands),
+                                      [&](const auto& c) { return argc >= 2 && std::strcmp(c.first, argv[1]) == 0; });
+    if (argc >= 2 && command == std::end(kCommands)) throw UsageError(std::string("unknown command '") + argv[1] + "'");
     const Args a = Parse(argc, argv);
-    if (a.command == "run") return Run(a);
-    if (a.command == "sweep") return Sweep(a);
-    if (a.command == "check") return Check(a);
-    if (a.command == "plot") return Plot(a);
-    if (a.command == "view") return View(a);
-    return Merge(a);  // (Parse refuses any other command)
+    return command->second(a);
   } catch (const UsageError& e) {
     std::fprintf(stderr, "dronegame: error: %s\n%s", e.what(), kUsage);
     return 2;

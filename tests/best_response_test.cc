@@ -21,6 +21,7 @@
 #include "dronegame/core/simulation.h"
 #include "dronegame/core/solver.h"
 #include "dronegame/core/sweeps.h"
+#include "forwarding_pool.h"
 #include "lone_drone_optimum.h"
 
 namespace dronegame {
@@ -715,41 +716,29 @@ struct Period {
 /// The in-process pool, counting the best responses played; it can lose a drone in the first
 /// gap check (a planner process that dies then), and misreport one drone's gap in every check
 /// (a planner whose gap estimate stays above tolerance while its best response never moves).
-class CountingPool final : public PlannerPool {
+class CountingPool final : public ForwardingPool {
  public:
   CountingPool(const PlannerHost::Factory& make, std::span<const DesiredVelocity> desired, int sub)
-      : inner_(make, desired, sub, 1) {}
-  void Begin(int step, std::span<const DroneState> states, const std::vector<bool>& plays) override {
-    inner_.Begin(step, states, plays);
-  }
+      : ForwardingPool(make, desired, sub, 1) {}
   void Play(std::span<const int> members, const std::vector<std::vector<OpponentView>>& neighbours,
             const RoundRequest& request) override {
     if (!request.check) played += static_cast<long>(members.size());
-    inner_.Play(members, neighbours, request);
+    ForwardingPool::Play(members, neighbours, request);
     misreported_ = false;
     if (request.check && misreport >= 0 &&
         std::find(members.begin(), members.end(), misreport) != members.end()) {
       misreported_ = true;
       ++checks_of_misreported;
-      wrong_ = inner_.report(misreport);
+      wrong_ = inner().report(misreport);
       wrong_.residual = 1.0;
     }
     if (request.check && lose_in_check >= 0) {
-      losses_.push_back({lose_in_check, "died in the gap check"});
+      AddLoss(lose_in_check, "died in the gap check");
       lose_in_check = -1;
     }
   }
-  void Restart() override { inner_.Restart(); }
-  void Stop(const StopRequest& request) override { inner_.Stop(request); }
   const RoundReport& report(int i) const override {
-    return misreported_ && i == misreport ? wrong_ : inner_.report(i);
-  }
-  const Commitment& commitment(int i) const override { return inner_.commitment(i); }
-  const std::vector<Vec3>& prediction(int i) const override { return inner_.prediction(i); }
-  std::vector<PoolLoss> TakeLosses() override {
-    std::vector<PoolLoss> out;
-    out.swap(losses_);
-    return out;
+    return misreported_ && i == misreport ? wrong_ : ForwardingPool::report(i);
   }
   long played = 0;
   int lose_in_check = -1;
@@ -757,8 +746,6 @@ class CountingPool final : public PlannerPool {
   long checks_of_misreported = 0;
 
  private:
-  InMemoryPool inner_;
-  std::vector<PoolLoss> losses_;
   bool misreported_ = false;  // the last round was a check the misreported drone played in
   RoundReport wrong_;
 };

@@ -11,6 +11,7 @@
 #include "dronegame/core/error.h"
 #include "dronegame/core/planners.h"
 #include "dronegame/core/simulation.h"
+#include "forwarding_pool.h"
 
 namespace dronegame {
 namespace {
@@ -40,13 +41,10 @@ struct LoopCase {
 };
 
 /// The in-memory planners with faults injected, as a pool of remote planners would show them.
-class FaultyPool final : public PlannerPool {
+class FaultyPool final : public ForwardingPool {
  public:
   FaultyPool(const LoopCase& s, const ControlOptions& control)
-      : setup_(MakePlannerSetup(s.game, s.solver, s.scenario.obstacles, control)),
-        inner_(PlannerFactory(AlgorithmOf(control), setup_), s.Desired(),
-               SubstepsPerPeriod(control, s.game), 1),
-        commitments_(s.scenario.drones.size()) {}
+      : FaultyPool(MakePlannerSetup(s.game, s.solver, s.scenario.obstacles, control), s, control) {}
   /// The planner of `drone` stops answering from `step` on (never: step 0).
   void Silence(int drone, int step) { silent_ = drone, silent_from_ = step; }
   /// `drone` commits a NaN acceleration from `step` on.
@@ -59,24 +57,23 @@ class FaultyPool final : public PlannerPool {
 
   void Begin(int step, std::span<const DroneState> states, const std::vector<bool>& plays) override {
     step_ = step;
-    inner_.Begin(step, states, plays);
+    ForwardingPool::Begin(step, states, plays);
     if (silent_ >= 0 && step >= silent_from_ && plays[silent_] && !reported_) {
-      losses_.push_back({silent_, "never answered"});
+      AddLoss(silent_, "never answered");
       reported_ = true;
     }
   }
   void Play(std::span<const int> members, const std::vector<std::vector<OpponentView>>& neighbours,
             const RoundRequest& request) override {
-    inner_.Play(members, neighbours, request);
+    ForwardingPool::Play(members, neighbours, request);
     if (step_ == lose_at_) {
-      for (int i : lose_in_play_) losses_.push_back({i, "died mid-negotiation"});
+      for (int i : lose_in_play_) AddLoss(i, "died mid-negotiation");
       lose_in_play_.clear();
     }
   }
-  void Restart() override { inner_.Restart(); }
   void Stop(const StopRequest& request) override {
-    inner_.Stop(request);
-    for (std::size_t i = 0; i < commitments_.size(); ++i) commitments_[i] = inner_.commitment(static_cast<int>(i));
+    ForwardingPool::Stop(request);
+    for (std::size_t i = 0; i < commitments_.size(); ++i) commitments_[i] = inner().commitment(static_cast<int>(i));
     if (nan_ >= 0 && step_ >= nan_from_) commitments_[nan_].a_world[0].x() = std::nan("");
     if (forged_ >= 0) {
       Commitment& c = commitments_[forged_];
@@ -85,24 +82,20 @@ class FaultyPool final : public PlannerPool {
       c.p_world.assign(setup_.game.steps() + 1, Vec3::Zero());
     }
   }
-  const RoundReport& report(int i) const override { return inner_.report(i); }
   const Commitment& commitment(int i) const override { return commitments_[i]; }
-  const std::vector<Vec3>& prediction(int i) const override { return inner_.prediction(i); }
-  std::vector<PoolLoss> TakeLosses() override {
-    std::vector<PoolLoss> out;
-    out.swap(losses_);
-    return out;
-  }
   std::string participant(int i) const override { return "fake-" + std::to_string(i); }
 
  private:
+  FaultyPool(PlannerSetup setup, const LoopCase& s, const ControlOptions& control)
+      : ForwardingPool(PlannerFactory(AlgorithmOf(control), setup), s.Desired(),
+                       SubstepsPerPeriod(control, s.game), 1),
+        setup_(std::move(setup)),
+        commitments_(s.scenario.drones.size()) {}
   PlannerSetup setup_;
-  InMemoryPool inner_;
   int silent_ = -1, silent_from_ = 0, nan_ = -1, nan_from_ = 0, forged_ = -1, step_ = 0;
   std::vector<int> lose_in_play_;
   int lose_at_ = -1;
   bool reported_ = false;
-  std::vector<PoolLoss> losses_;
   std::vector<Commitment> commitments_;
 };
 

@@ -41,9 +41,6 @@ namespace {
 using dds::Clock;
 using dds::Seconds;
 
-/// Fast DDS's port mapping leaves room for about 120 participants per domain on one host.
-constexpr int kMaxParticipantsPerDomain = 115;
-
 struct Child {
   std::string name;
   std::string log;
@@ -91,7 +88,7 @@ class DomainLock {
     int hi = requested >= 0 ? requested : 200;
     while (requested < 0 && hi > lo && in_ephemeral(hi)) --hi;
     // Ids whose two ports stay inside the domain's range.
-    const int limit = (ports.domain_gain - ports.user_unicast_offset - 1) / ports.participant_gain + 1;
+    const int limit = ports.ids_per_domain();
     for (int d = lo; d <= hi; ++d) {
       const std::string path = "/tmp/dronegame-dds-domain-" + std::to_string(d) + ".lock";
       // The children inherit the locked descriptor (Spawn), so the domain stays taken until the
@@ -324,13 +321,6 @@ class Launcher {
     const dds::Layout layout{static_cast<int>(scenario.drones.size()),
                              config_.swarm.drones_per_process};
     const int participants = layout.processes() + 3;
-    if (participants > kMaxParticipantsPerDomain) {
-      const int per = (layout.drones + kMaxParticipantsPerDomain - 4) / (kMaxParticipantsPerDomain - 3);
-      throw InputError("swarm.drones_per_process: " + std::to_string(layout.processes()) +
-                       " planner processes are more DDS participants than one domain holds on one "
-                       "host (about " + std::to_string(kMaxParticipantsPerDomain) +
-                       "); set swarm.drones_per_process to " + std::to_string(per) + " or more");
-    }
     std::string profile = config_.swarm.dds_profile.empty() ? dds::DefaultProfileFile()
                                                             : config_.swarm.dds_profile;
     profile = std::filesystem::absolute(profile).string();
@@ -344,6 +334,15 @@ class Launcher {
     } catch (const dds::DdsError& e) {
       if (config_.swarm.dds_profile.empty()) throw;
       throw InputError(std::string("swarm.dds_profile: ") + e.what());
+    }
+    // The profile's port mapping leaves room for so many participants per domain on one host.
+    if (const int room = ports.ids_per_domain(); participants > room) {
+      const int per = (layout.drones + room - 4) / (room - 3);
+      throw InputError("swarm.drones_per_process: " + std::to_string(layout.processes()) +
+                       " planner processes are more DDS participants than one domain holds on one "
+                       "host (" + std::to_string(room) + " with the profile's port mapping, 3 of them the world, "
+                       "the monitor and the launcher); set swarm.drones_per_process to " + std::to_string(per) +
+                       " or more");
     }
     const SwarmOptions& swarm = config_.swarm;
     if (!swarm.security && (!swarm.security_dir.empty() || swarm.keep_keys)) {

@@ -100,6 +100,12 @@ expect "social_force.anisotropy" run "$cfg" --inprocess --out "$tmp/out" --set s
 expect "social_force.relaxation_time_s: expected a number, got NaN" run "$cfg" --inprocess --out "$tmp/out" --set social_force.relaxation_time_s=.nan
 expect "unknown option" run "$cfg" --inprocess --bogus
 expect "swarm.startup_timeout_s: must be >= 1, got 0.001" run "$cfg" --out "$tmp/out" --set swarm.startup_timeout_s=0.001
+# More planner processes than a domain's ports leave participant ids for (120 with Fast DDS's
+# port mapping; 45 with a domain gain of 100): refused before anything starts, naming the key.
+expect "118 planner processes are more DDS participants than one domain holds on one host (120 with the profile's port mapping" run "$src/configs/headon.yaml" --out "$tmp/out" --set scenario.drones=118
+expect "set swarm.drones_per_process to 2 or more" run "$src/configs/headon.yaml" --out "$tmp/out" --set scenario.drones=118
+sed 's|<builtin>|<port><domainIDGain>100</domainIDGain></port><builtin>|' "$(dirname "$bin")/../share/dronegame/dds/loopback.xml" > "$tmp/gain100.xml"
+expect "(45 with the profile's port mapping" run "$src/configs/headon.yaml" --out "$tmp/out" --set scenario.drones=43 --set swarm.dds_profile="$tmp/gain100.xml"
 expect "unknown command" fly "$cfg"
 expect "unknown command 'fly'" fly  # alone: named as a command, not as a missing config file
 expect "merge: missing the shard directories" merge --out "$tmp/out"

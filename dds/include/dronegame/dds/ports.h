@@ -21,6 +21,8 @@ struct PortMapping {
   int user_port(int domain, int id) const {
     return base + domain_gain * domain + user_unicast_offset + participant_gain * id;
   }
+  /// How many participant ids have both ports inside their domain's range (120 by default).
+  int ids_per_domain() const { return (domain_gain - user_unicast_offset - 1) / participant_gain + 1; }
 };
 
 /// Who holds UDP port `port` on any local address (IPv4 or IPv6): "" when nobody does, else

@@ -65,6 +65,17 @@ TEST(Config, InconsistentValuesAreErrors) {
   EXPECT_NE(ErrorOf("game:\n  horizon_s: 5.05\n").find("whole multiple of game.step_s"),
             std::string::npos);
   EXPECT_NE(ErrorOf("control:\n  period_s: 0.15\n").find("control.period_s"), std::string::npos);
+  // A run of 1.04 s would run 10 periods of 0.1 s; 1.06 s 11 (it was rounded, silently).
+  for (const char* d : {"1.04", "1.06", "0.25"}) {
+    EXPECT_NE(ErrorOf(std::string("sim:\n  duration_s: ") + d + "\n")
+                  .find("sim.duration_s: must be a whole multiple of control.period_s"),
+              std::string::npos)
+        << d;
+  }
+  EXPECT_EQ(ErrorOf("sim:\n  duration_s: 0.3\n"), "");  // 0.3 / 0.1 is 2.9999999999999996
+  EXPECT_NE(ErrorOf("sim:\n  duration_s: 1.1\ncontrol:\n  period_s: 0.2\n").find("(1.1 / 0.2)"),
+            std::string::npos);
+  EXPECT_EQ(ErrorOf("sim:\n  duration_s: 1.2\ncontrol:\n  period_s: 0.2\n"), "");
   EXPECT_NE(ErrorOf("scenario:\n  name: oneonone\n  drones: 3\n").find("exactly 2"), std::string::npos);
 }
 

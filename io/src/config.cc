@@ -688,6 +688,14 @@ void CheckConsistency(const Config& c, const Reader& r) {
     throw InputError(r.Location("sim.duration_s") +
                      ": sim.duration_s: must be at least one control.period_s");
   }
+  // A run is a whole number of control periods: 1.04 s would run 1.0 s and 1.06 s 1.1 s, with
+  // the value given in the run's config.yaml.
+  const double periods = c.sim.duration_s / c.control.period_s;
+  if (std::fabs(periods - std::round(periods)) > 1e-9 * std::max(1.0, periods)) {
+    throw InputError(r.Location("sim.duration_s") +
+                     ": sim.duration_s: must be a whole multiple of control.period_s (" +
+                     FormatDouble(c.sim.duration_s) + " / " + FormatDouble(c.control.period_s) + ")");
+  }
   if (c.scenario.kind == ScenarioKind::kOneOnOne && c.scenario.drones != 2) {
     throw InputError(r.Location("scenario.drones") +
                      ": scenario.drones: the oneonone scenario has exactly 2 drones, got " +

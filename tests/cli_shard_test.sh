@@ -32,7 +32,27 @@ cmp "$tmp/all/runs/0004/timeseries.csv" "$tmp/s2/runs/0004/timeseries.csv" &&
   echo "ok: run 0004 in shard 2 as unsharded" || { echo "FAIL: run 0004"; fail=1; }
 [ ! -e "$tmp/s1/runs/0004" ] || { echo "FAIL: run 0004 in shard 1 too"; fail=1; }
 out=$("$bin" merge "$tmp/s1" "$tmp/s3" --out "$tmp/m2" 2>&1); rc=$?
-[ "$rc" -eq 2 ] && grep -q "2 of the 3 shards" <<<"$out" && echo "ok: a missing shard is refused" || { echo "FAIL: missing shard: $rc $out"; fail=1; }
+[ "$rc" -eq 2 ] && grep -qF "2 of the 3 shards (missing: 2/3)" <<<"$out" && echo "ok: a missing shard is refused, and named" || { echo "FAIL: missing shard: $rc $out"; fail=1; }
+# A shard's table cut short (a shard killed while writing it, a partial copy): refused, the line
+# named. So is a row of another shard's run, and a shard.json whose K is no shard of N.
+cp -r "$tmp/s2" "$tmp/cut"
+truncate -s -40 "$tmp/cut/table.csv"
+last=$(wc -l < "$tmp/cut/table.csv"); last=$((last + 1))
+out=$("$bin" merge "$tmp/s1" "$tmp/cut" "$tmp/s3" --out "$tmp/m5" 2>&1); rc=$?
+[ "$rc" -eq 2 ] && grep -q "cut/table.csv:$last: .* fields where the header has" <<<"$out" && [ ! -e "$tmp/m5/table.csv" ] &&
+  echo "ok: a table cut short is refused at its line" || { echo "FAIL: cut table: $rc $out"; fail=1; }
+cp -r "$tmp/s2" "$tmp/foreign_row"
+sed -n 2p "$tmp/s1/table.csv" >> "$tmp/foreign_row/table.csv"
+out=$("$bin" merge "$tmp/s1" "$tmp/foreign_row" "$tmp/s3" --out "$tmp/m6" 2>&1); rc=$?
+[ "$rc" -eq 2 ] && grep -q "run 0000 is not one of shard 2/3's runs" <<<"$out" &&
+  echo "ok: a row of another shard's run is refused" || { echo "FAIL: foreign row: $rc $out"; fail=1; }
+for bad in '"k": 0' '"k": 7' '"k": "2"'; do
+  cp -r "$tmp/s2" "$tmp/badk"
+  sed -i "s/\"k\": 2/$bad/" "$tmp/badk/shard.json"
+  out=$("$bin" merge "$tmp/s1" "$tmp/badk" "$tmp/s3" --out "$tmp/m7" 2>&1); rc=$?
+  [ "$rc" -eq 2 ] && grep -q "badk/shard.json: " <<<"$out" && echo "ok: shard.json with $bad refused" || { echo "FAIL: shard.json $bad: $rc $out"; fail=1; }
+  rm -rf "$tmp/badk"
+done
 out=$("$bin" merge "$tmp/s1" "$tmp/s1" "$tmp/s2" "$tmp/s3" --out "$tmp/m3" 2>&1); rc=$?
 [ "$rc" -eq 2 ] && grep -q "is there twice" <<<"$out" && echo "ok: a shard twice is refused" || { echo "FAIL: doubled shard: $rc $out"; fail=1; }
 # A shard of another sweep (same axes, another base value) is refused; so is --out in a shard.

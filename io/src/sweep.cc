@@ -4,6 +4,7 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include <algorithm>
 #include <atomic>
 #include <cmath>
 #include <cstdio>
@@ -278,13 +279,20 @@ ShardInfo ReadShardInfo(const std::string& dir) {
     return v;
   };
   auto number = [&](const char* key) {
+    const std::string k = std::string("\"") + key + "\": ";
     const std::string v = field(key);
-    if (v.empty() || v.size() > 9 || v.find_first_not_of("0123456789") != std::string::npos) {
+    const bool quoted = t.compare(t.find(k) + k.size(), 1, "\"") == 0;  // "2": text, no count
+    if (quoted || v.empty() || v.size() > 9 || v.find_first_not_of("0123456789") != std::string::npos) {
       throw InputError(path + ": " + key + " is no count");
     }
     return std::stoll(v);
   };
-  return {number("k"), number("n"), number("runs"), field("sweep")};
+  const ShardInfo info{number("k"), number("n"), number("runs"), field("sweep")};
+  if (info.n < 1 || info.k < 1 || info.k > info.n) {
+    throw InputError(path + ": shard " + std::to_string(info.k) + " of " + std::to_string(info.n) +
+                     " (K/N with 1 <= K <= N)");
+  }
+  return info;
 }
 }  // namespace
 
@@ -301,24 +309,44 @@ void MergeSweepTables(const std::vector<std::string>& shard_dirs, const std::str
     if (!ks.insert(s.k).second) throw InputError(d + ": shard " + std::to_string(s.k) + " is there twice");
   }
   if (static_cast<long long>(ks.size()) != first.n) {
-    throw InputError("merge: " + std::to_string(ks.size()) + " of the " + std::to_string(first.n) + " shards");
+    std::string missing;
+    for (long long k = 1; k <= first.n && missing.size() < 60; ++k) {
+      if (!ks.count(k)) missing += (missing.empty() ? "" : ", ") + std::to_string(k) + "/" + std::to_string(first.n);
+    }
+    throw InputError("merge: " + std::to_string(ks.size()) + " of the " + std::to_string(first.n) +
+                     " shards (missing: " + missing + ")");
   }
   std::string header;
   std::map<long long, std::string> rows;
   for (const std::string& d : shard_dirs) {
+    const ShardInfo s = ReadShardInfo(d);
     const std::string path = d + "/table.csv";
     std::istringstream in(ReadTextFile(path, "shard's table.csv"));
     std::string h;
     if (!std::getline(in, h)) throw InputError(path + ": empty");
     if (header.empty()) header = h;
     if (h != header) throw InputError(path + ": another sweep's header (not a shard of the same sweep)");
+    const auto fields = std::count(header.begin(), header.end(), ',');
+    int number = 1;
     for (std::string line; std::getline(in, line);) {
+      ++number;
       if (line.empty()) continue;
+      const std::string at = path + ":" + std::to_string(number);
+      // (a table cut short, by a shard killed while writing it or a partial copy)
+      if (std::count(line.begin(), line.end(), ',') != fields) {
+        throw InputError(at + ": " + std::to_string(std::count(line.begin(), line.end(), ',') + 1) +
+                         " fields where the header has " + std::to_string(fields + 1) + " (a table cut short?)");
+      }
       const std::string id = line.substr(0, line.find(','));
       if (id.empty() || id.size() > 9 || id.find_first_not_of("0123456789") != std::string::npos) {
-        throw InputError(path + ": a row without a run number");
+        throw InputError(at + ": a row without a run number");
       }
-      if (!rows.emplace(std::stoll(id), line).second) throw InputError(path + ": run " + id + " is in two shards");
+      const long long run = std::stoll(id);
+      if (run % s.n != s.k - 1) {
+        throw InputError(at + ": run " + id + " is not one of shard " + std::to_string(s.k) + "/" +
+                         std::to_string(s.n) + "'s runs");
+      }
+      if (!rows.emplace(run, line).second) throw InputError(path + ": run " + id + " is in two shards");
     }
   }
   long long expect = 0;

@@ -217,10 +217,16 @@ int Sweep(const Args& a) {
   const int jobs = a.jobs > 0 ? a.jobs : std::max(1u, std::thread::hardware_concurrency());
   const std::string out = a.out.empty() ? "runs/sweep" : a.out;
   const RunDirectory claim(out, a.replace);
-  std::fprintf(stderr, "dronegame: sweep of %zu runs, %d at a time -> %s\n", runs.size(), jobs,
-               out.c_str());
-  const int incomplete = RunSweep(spec, runs, out, jobs, a.command_line, shard);
-  std::printf("%s/table.csv: %zu runs, %d incomplete\n", out.c_str(), runs.size(), incomplete);
+  std::size_t held = 0;
+  for (std::size_t i = 0; i < runs.size(); ++i) held += shard.Holds(i) ? 1 : 0;
+  std::fprintf(stderr, "dronegame: sweep of %zu runs%s, %d at a time -> %s\n", held,
+               a.shard.empty() ? "" : (" (shard " + a.shard + " of " + std::to_string(runs.size()) + ")").c_str(),
+               jobs, out.c_str());
+  std::signal(SIGINT, OnSignal);
+  std::signal(SIGTERM, OnSignal);
+  const int incomplete = RunSweep(spec, runs, out, jobs, a.command_line, shard, &g_stop);
+  std::printf("%s/table.csv: %zu runs, %d incomplete%s\n", out.c_str(), held, incomplete,
+              g_stop && incomplete > 0 ? " (interrupted)" : "");
   return incomplete == 0 ? 0 : 1;
 }
 

@@ -41,3 +41,43 @@ awk -v s="$sim" 'BEGIN { exit !(s >= 3) }' || { echo "FAIL: last checkpoint at $
 rows=$(($(wc -l < "$tmp/kill/trajectories.csv") - 1))
 [ $((rows % 40)) -eq 0 ] || { echo "FAIL: $rows trajectory rows: not whole steps of 40 drones"; exit 1; }
 echo "ok: killed after $((rows / 40)) steps; files parse; summary incomplete at t = $sim s"
+
+# A sweep stopped (SIGINT, SIGTERM): the running runs end at their last whole period, none other
+# begins, and table.csv is written, every run not completed marked so; exit 1.
+cat > "$tmp/sweep.yaml" <<SWEEP
+base: $src/configs/headon.yaml
+set:
+  scenario.drones: 10
+  sim.duration_s: 20000
+  solver.threads: 1
+seeds: [1, 2, 3, 4]
+SWEEP
+for sig in INT TERM; do
+  "$bin" sweep "$tmp/sweep.yaml" --out "$tmp/sw$sig" --jobs 2 >"$tmp/sw$sig.log" 2>&1 &
+  pid=$!
+  for _ in $(seq 1 300); do
+    [ -s "$tmp/sw$sig/runs/0001/timeseries.csv" ] && [ "$(wc -l < "$tmp/sw$sig/runs/0001/timeseries.csv")" -gt 20 ] && break
+    sleep 0.1
+  done
+  sleep 0.5
+  stop "$sig" 1
+  t=$tmp/sw$sig/table.csv
+  [ -s "$t" ] || { echo "FAIL: SIG$sig: no table.csv"; cat "$tmp/sw$sig.log"; exit 1; }
+  [ "$(wc -l < "$t")" -eq 5 ] || { echo "FAIL: SIG$sig: $(wc -l < "$t") lines in table.csv"; exit 1; }
+  fields=$(head -1 "$t" | tr -cd ',' | wc -c)
+  col=$(head -1 "$t" | tr ',' '\n' | grep -nx complete | cut -d: -f1)
+  for r in 0 1 2 3; do
+    row=$(sed -n "$((r + 2))p" "$t")
+    [ "$(tr -cd ',' <<<"$row" | wc -c)" -eq "$fields" ] || { echo "FAIL: SIG$sig: run $r's row: $row"; exit 1; }
+    [ "$(cut -d, -f"$col" <<<"$row")" = false ] || { echo "FAIL: SIG$sig: run $r not marked incomplete"; exit 1; }
+  done
+  for r in 0000 0001; do
+    grep -q '"complete": false' "$tmp/sw$sig/runs/$r/summary.json" || { echo "FAIL: SIG$sig: run $r's summary"; exit 1; }
+    /usr/bin/python3 "$src/tests/check_run_dir.py" "$tmp/sw$sig/runs/$r" > /dev/null || { echo "FAIL: SIG$sig: run $r's files"; exit 1; }
+    grep -q '"checkpoint": false' "$tmp/sw$sig/runs/$r/summary.json" || { echo "FAIL: SIG$sig: run $r's summary is a checkpoint, not its end"; exit 1; }
+  done
+  [ ! -e "$tmp/sw$sig/runs/0002" ] && [ ! -e "$tmp/sw$sig/runs/0003" ] || { echo "FAIL: SIG$sig: a run begun after the signal"; exit 1; }
+  grep -q "run 0000 interrupted after" "$tmp/sw$sig.log" && grep -q "4 runs, 4 incomplete (interrupted)" "$tmp/sw$sig.log" ||
+    { echo "FAIL: SIG$sig: the sweep's messages"; cat "$tmp/sw$sig.log"; exit 1; }
+  echo "ok: sweep stopped by SIG$sig: exit 1, table.csv with the 4 runs marked incomplete, 2 begun and kept"
+done

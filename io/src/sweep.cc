@@ -362,7 +362,8 @@ void MergeSweepTables(const std::vector<std::string>& shard_dirs, const std::str
 }
 
 int RunSweep(const SweepSpec& spec, const std::vector<SweepRun>& runs, const std::string& out_dir,
-             int jobs, const std::vector<std::string>& command, const Shard& shard) {
+             int jobs, const std::vector<std::string>& command, const Shard& shard,
+             const std::atomic<bool>* stop) {
   MakeDirectories(out_dir + "/runs");
   std::vector<std::string> rows(runs.size());
   std::vector<char> complete(runs.size(), 0);
@@ -371,12 +372,27 @@ int RunSweep(const SweepSpec& spec, const std::vector<SweepRun>& runs, const std
   std::vector<std::string> axes;
   for (const auto& [k, v] : spec.grid) axes.push_back(k);
   for (const auto& [k, v] : spec.vary) axes.push_back(k);
+  std::size_t held = 0, done = 0;  // the shard's runs, and those ended so far
+  for (std::size_t i = 0; i < runs.size(); ++i) held += shard.Holds(i) ? 1 : 0;
+  const auto stopped = [stop] { return stop && stop->load(); };
+  // A run's row up to its figures: number, case, axes, seed.
+  const auto row_start = [&](std::size_t i) {
+    char name[32];
+    std::snprintf(name, sizeof name, "%04zu", i);
+    std::ostringstream row;
+    row << name;
+    if (!spec.cases.empty()) row << "," << runs[i].case_name;
+    for (const auto& k : axes) row << "," << ConfigValue(runs[i].config, k);
+    row << "," << runs[i].seed;
+    return row.str();
+  };
 
   std::string error;
   bool output_failed = false;  // a full disk is exit 5, not bad input
   auto worker = [&] {
     for (std::size_t i = next++; i < runs.size(); i = next++) try {
       if (!shard.Holds(i)) continue;
+      if (stopped()) break;  // (a signal: no run is begun after it)
       const SweepRun& run = runs[i];
       char name[32];
       std::snprintf(name, sizeof name, "%04zu", i);
@@ -387,21 +403,24 @@ int RunSweep(const SweepSpec& spec, const std::vector<SweepRun>& runs, const std
       WriteManifest(dir, run.config, {"sweep", command});
       const RunResult result = RunInProcess(scenario, run.config.game, run.config.solver,
                                             run.config.control, run.config.sim, &metrics,
-                                            &writer, nullptr, run.config.comm);
+                                            &writer, stop, run.config.comm);
       writer.Finish(result);
       std::ostringstream row;
-      row << name;
-      if (!spec.cases.empty()) row << "," << run.case_name;
-      for (const auto& k : axes) row << "," << ConfigValue(run.config, k);
-      row << "," << run.seed << "," << (result.complete ? "true" : "false");
+      row << row_start(i) << "," << (result.complete ? "true" : "false");
       for (const Figure& f : RunFigures(result, metrics)) {
         row << "," << (std::isfinite(f.value) ? FormatDouble(f.value) : std::string());
       }
       rows[i] = row.str();
       complete[i] = result.complete;
       std::lock_guard<std::mutex> lock(print);
-      std::printf("sweep: run %s done (%zu/%zu): min_distance_m=%.4g\n", name, i + 1, runs.size(),
-                  metrics.min_distance_m());
+      ++done;
+      if (result.complete) {
+        std::printf("sweep: run %s done (%zu/%zu): min_distance_m=%.4g\n", name, done, held,
+                    metrics.min_distance_m());
+      } else {
+        std::printf("sweep: run %s interrupted after %.1f s simulated (%zu/%zu)\n", name,
+                    result.sim_time_s, done, held);
+      }
       std::fflush(stdout);
     } catch (const std::exception& e) {
       std::lock_guard<std::mutex> lock(print);
@@ -426,9 +445,12 @@ int RunSweep(const SweepSpec& spec, const std::vector<SweepRun>& runs, const std
   const Scenario no_drones;
   for (const Figure& f : RunFigures({}, RunMetrics(no_drones))) table += "," + f.name;
   table += "\n";
+  const std::size_t figures = RunFigures({}, RunMetrics(no_drones)).size();
   int incomplete = 0;
   for (std::size_t i = 0; i < runs.size(); ++i) {
     if (!shard.Holds(i)) continue;
+    // A run a signal kept from starting: its row with complete = false and no figures.
+    if (rows[i].empty()) rows[i] = row_start(i) + ",false" + std::string(figures, ',');
     table += rows[i] + "\n";
     incomplete += complete[i] ? 0 : 1;
   }

@@ -2,6 +2,7 @@
 // Parameter sweeps: a base config, a grid of overrides (and/or one axis at a time) times a list of
 // seeds, run in parallel, one row per run in table.csv. Format: docs/config.md, section Sweeps.
 
+#include <atomic>
 #include <cstdint>
 #include <string>
 #include <utility>
@@ -52,9 +53,13 @@ Shard ParseShard(const std::string& text);
 
 /// Runs every run of the shard with `jobs` worker threads and writes out_dir/table.csv (its runs'
 /// rows, in run order) and out_dir/runs/NNNN/. Returns the number of runs that did not complete.
+/// Once *stop is set (a signal), the running runs end at their last whole period and no other
+/// begins; the table is written all the same, every run not completed marked so (complete =
+/// false; one never begun has no figures).
 int RunSweep(const SweepSpec& spec, const std::vector<SweepRun>& runs, const std::string& out_dir,
              int jobs,
-             const std::vector<std::string>& command = {}, const Shard& shard = {});
+             const std::vector<std::string>& command = {}, const Shard& shard = {},
+             const std::atomic<bool>* stop = nullptr);
 
 /// Assembles out_dir/table.csv from the tables of shard directories (`dronegame merge`): the
 /// same header everywhere, every run once, in run order: the unsharded sweep's table (but its

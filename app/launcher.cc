@@ -543,7 +543,7 @@ class Launcher {
       if (options_.stop && options_.stop->load()) {
         interrupted_ = true;
         StopAll(10.0, true);
-        return 1;
+        return InterruptedCode();
       }
       const Child& world = Get(dds::kWorldName);
       if (!world.running) return AfterWorld();
@@ -563,6 +563,15 @@ class Launcher {
     }
   }
 
+  /// A stop was requested and every child stopped: 1, unless the run had completed by then (the
+  /// world ended the run and the monitor recorded the end: the summary says complete), when the
+  /// code is the completed run's, so that the exit code and summary.json agree.
+  int InterruptedCode() {
+    const Child& world = Get(dds::kWorldName);
+    if (!Get(dds::kMonitorName).ExitedWith(0) || !(world.ExitedWith(0) || world.ExitedWith(4))) return 1;
+    return world.ExitedWith(4) ? 4 : 0;
+  }
+
   /// The world has exited: wait for the others to finish on their own, then decide the code.
   int AfterWorld() {
     const Child& world = Get(dds::kWorldName);
@@ -577,7 +586,7 @@ class Launcher {
       if (options_.stop && options_.stop->load()) {  // Ctrl-C while the others finish
         interrupted_ = true;
         StopAll(10.0, true);
-        return 1;
+        return InterruptedCode();
       }
       Reap();
       bool any = false;

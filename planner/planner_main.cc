@@ -318,6 +318,11 @@ int Main(const ChildArgs& args) {
   const Config config = LoadConfig(args.config, {});
   PlannerProcess planner(config, args);
   const int code = planner.Run();
+  // Tests only (tests/dist_interrupt_test.sh): a planner that ends late, until stopped.
+  if (const char* s = std::getenv("DRONEGAME_TEST_LINGER_S"); s && code == 0) {
+    const auto until = After(std::atof(s));
+    while (!StopRequested() && Clock::now() < until) std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
   // Nothing is left to send or to be repaired (after `end` the world has every command and the
   // end Status is flushed; a stopped or abandoned planner has nothing to deliver): no DDS
   // teardown (protocol.h).

@@ -30,3 +30,24 @@ rows=$(($(wc -l < "$tmp/r/trajectories.csv") - 1))
 [ "$steps" -gt 0 ] && [ "$rows" -eq $((steps * 16)) ] || fail "$rows rows for $steps steps"
 assert_clean "$tmp" "$tmp/shm.before" || fail "something of the run was left"
 echo "ok: interrupted after $steps steps, $rows rows kept, summary incomplete, nothing left"
+
+# A stop that comes once the run has completed (the world ended it and the monitor wrote the
+# summary; here a planner lingers after its end, DRONEGAME_TEST_LINGER_S): the exit code is the
+# completed run's, 0, as summary.json says, not "interrupted".
+DRONEGAME_TEST_LINGER_S=30 "$bin" run "$src/configs/headon.yaml" --out "$tmp/late" --set scenario.drones=4 \
+  --set sim.duration_s=2 > "$tmp/log" 2>&1 &
+launcher=$!
+for _ in $(seq 1 600); do
+  grep -qs '"checkpoint": false' "$tmp/late/summary.json" && grep -qs "world: complete" "$tmp/late/logs/world.log" && break
+  sleep 0.1
+done
+grep -qs "world: complete" "$tmp/late/logs/world.log" || fail "the late-stop run did not complete"
+sleep 0.5
+kill -0 "$launcher" 2>/dev/null || fail "the launcher ended before the stop (no planner lingered)"
+kill -INT "$launcher"
+set +e; wait "$launcher"; rc=$?; set -e
+[ "$rc" -eq 0 ] || fail "a stop after the run completed: exit $rc, want 0"
+grep -q '"complete": true' "$tmp/late/summary.json" || fail "the late-stop run's summary is not complete"
+grep -q "$tmp/late: complete in" "$tmp/log" || fail "the launcher did not say complete"
+assert_clean "$tmp" "$tmp/shm.before" || fail "something of the late-stop run was left"
+echo "ok: a stop after the run completed: exit 0, summary complete, nothing left"

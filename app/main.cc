@@ -97,16 +97,20 @@ Args Parse(int argc, char** argv) {
   if (argc < 2) throw UsageError("missing command");
   a.command = argv[1];
   a.command_line.assign(argv, argv + argc);
+  std::set<std::string> given;  // options that take one value: given once
   for (int i = 2; i < argc; ++i) {
     const std::string s = argv[i];
-    auto value = [&](const char* flag) -> std::string {
+    auto value = [&](const char* flag, bool once = true) -> std::string {
       if (i + 1 >= argc) throw UsageError(std::string(flag) + " needs a value");
-      return argv[++i];
+      if (once && !given.insert(flag).second) throw UsageError(std::string(flag) + " is given twice");
+      const std::string v = argv[++i];
+      if (v.empty()) throw UsageError(std::string(flag) + " needs a value, got ''");
+      return v;
     };
     if (s == "--out") {
       a.out = value("--out");
     } else if (s == "--set") {
-      a.sets.push_back(value("--set"));
+      a.sets.push_back(value("--set", false));
     } else if (s.rfind("--set=", 0) == 0) {
       a.sets.push_back(s.substr(6));
     } else if (s == "--times") {

@@ -34,6 +34,12 @@ expect "game.nokey" run "$cfg" --inprocess --out "$tmp/out" --set game.nokey=1
 expect "scenario.min_separation_m" run "$src/configs/headon.yaml" --inprocess --out "$tmp/out" --set scenario.min_separation_m=2
 expect "planner.algorithm: unknown algorithm 'orca2' (one of: game, constant_velocity, orca, social_force)" run "$cfg" --inprocess --out "$tmp/out" --set planner.algorithm=orca2
 expect "planner.algorithm" run "$cfg" --out "$tmp/out" --set planner.algorithm=orca2
+# An option given twice, or empty, was taken silently (the last one; an empty --out meant
+# runs/NAME, an empty --times the default instants).
+expect "--out is given twice" run "$cfg" --inprocess --out "$tmp/out" --out "$tmp/out2"
+expect "--out needs a value, got ''" run "$cfg" --inprocess --out ""
+expect "--shard is given twice" sweep "$src/configs/sweeps/demand.yaml" --check --shard 1/2 --shard 2/2
+expect "--times needs a value, got ''" plot "$tmp" --times ""
 # Inputs that would hang, do nothing or eat the machine: refused at once, with the key and bound.
 quick() {  # quick "fragment" args...: like expect, and within 2 s
   local t0=$SECONDS

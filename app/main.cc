@@ -76,6 +76,10 @@ class UsageError : public InputError {
 
 std::atomic<bool> g_stop{false};
 extern "C" void OnSignal(int) { g_stop = true; }
+/// Ctrl-C, SIGTERM and a hang-up (the terminal or ssh session gone) stop a run or sweep cleanly.
+void StopOnSignals() {
+  for (int sig : {SIGINT, SIGTERM, SIGHUP}) std::signal(sig, OnSignal);
+}
 
 struct Args {
   std::string command;
@@ -159,8 +163,7 @@ int Run(const Args& a) {
   const std::string out = a.out.empty() ? "runs/" + std::string(ToString(config.scenario.kind)) : a.out;
   if (!a.shard.empty()) throw UsageError("--shard is an option of sweep");
   if (!a.inprocess) {
-    std::signal(SIGINT, OnSignal);
-    std::signal(SIGTERM, OnSignal);
+    StopOnSignals();
     // The launcher claims --out once it has checked everything else.
     return RunDistributed(config, LaunchOptions{out, &g_stop, a.command_line, a.replace});
   }
@@ -169,8 +172,7 @@ int Run(const Args& a) {
   RunMetrics metrics = MakeRunMetrics(config, scenario);
   RunWriter writer(out, config, scenario, metrics, "inprocess", true);
   WriteManifest(out, config, {"inprocess", a.command_line});
-  std::signal(SIGINT, OnSignal);
-  std::signal(SIGTERM, OnSignal);
+  StopOnSignals();
   std::fprintf(stderr, "dronegame: %s, %d drones, seed %llu, %.1f s simulated -> %s\n",
                ToString(config.scenario.kind), config.scenario.drones,
                static_cast<unsigned long long>(config.scenario.seed), config.sim.duration_s,
@@ -226,8 +228,7 @@ int Sweep(const Args& a) {
   std::fprintf(stderr, "dronegame: sweep of %zu runs%s, %d at a time -> %s\n", held,
                a.shard.empty() ? "" : (" (shard " + a.shard + " of " + std::to_string(runs.size()) + ")").c_str(),
                jobs, out.c_str());
-  std::signal(SIGINT, OnSignal);
-  std::signal(SIGTERM, OnSignal);
+  StopOnSignals();
   const int incomplete = RunSweep(spec, runs, out, jobs, a.command_line, shard, &g_stop);
   std::printf("%s/table.csv: %zu runs, %d incomplete%s\n", out.c_str(), held, incomplete,
               g_stop && incomplete > 0 ? " (interrupted)" : "");

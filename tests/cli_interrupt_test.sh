@@ -42,7 +42,7 @@ rows=$(($(wc -l < "$tmp/kill/trajectories.csv") - 1))
 [ $((rows % 40)) -eq 0 ] || { echo "FAIL: $rows trajectory rows: not whole steps of 40 drones"; exit 1; }
 echo "ok: killed after $((rows / 40)) steps; files parse; summary incomplete at t = $sim s"
 
-# A sweep stopped (SIGINT, SIGTERM): the running runs end at their last whole period, none other
+# A sweep stopped (SIGINT, SIGTERM, SIGHUP: a terminal or ssh session gone): the running runs end at their last whole period, none other
 # begins, and table.csv is written, every run not completed marked so; exit 1.
 cat > "$tmp/sweep.yaml" <<SWEEP
 base: $src/configs/headon.yaml
@@ -52,7 +52,7 @@ set:
   solver.threads: 1
 seeds: [1, 2, 3, 4]
 SWEEP
-for sig in INT TERM; do
+for sig in INT TERM HUP; do
   "$bin" sweep "$tmp/sweep.yaml" --out "$tmp/sw$sig" --jobs 2 >"$tmp/sw$sig.log" 2>&1 &
   pid=$!
   for _ in $(seq 1 300); do

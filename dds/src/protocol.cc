@@ -72,6 +72,7 @@ void InstallStopHandlers() {
   sigemptyset(&sa.sa_mask);
   sigaction(SIGINT, &sa, nullptr);
   sigaction(SIGTERM, &sa, nullptr);
+  sigaction(SIGHUP, &sa, nullptr);  // (started by hand over ssh: the session gone)
 }
 
 bool StopRequested() { return g_stop != 0; }

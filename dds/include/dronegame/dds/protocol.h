@@ -111,12 +111,12 @@ ChildArgs ParseChildArgs(int argc, char** argv, bool needs_process);
 inline constexpr const char* kRunIdEnv = "DRONEGAME_RUN_ID";
 inline constexpr const char* kLauncherPidEnv = "DRONEGAME_LAUNCHER_PID";
 
-/// A wait of the world's was cut short by SIGINT/SIGTERM: the run ends where it is.
+/// A wait of the world's was cut short by a stop signal: the run ends where it is.
 struct Stopped : std::runtime_error {
   Stopped() : std::runtime_error("stopped") {}
 };
 
-/// SIGINT/SIGTERM set a flag the process's loop polls (installed by InstallStopHandlers()).
+/// SIGINT, SIGTERM and SIGHUP set a flag the process's loop polls (installed by InstallStopHandlers()).
 void InstallStopHandlers();
 bool StopRequested();
 

@@ -140,6 +140,12 @@ TEST(Config, BadCommConfigsNameTheKey) {
       {"comm.silent=300@1-2", "drone id"},
       {"comm.silent=1@4-2", "from_s < to_s"},
       {"comm.crash=x@4", "comm.crash"},
+      // What could never apply: a second entry of one selector (the first that matches
+      // applies), an entry that sets nothing, a drone crashing twice.
+      {"comm.overrides='group=1: loss=0.3; group=1: loss=0.5'", "group 1 has an entry already"},
+      {"comm.overrides='drone=2: loss=0.3; group=1: loss=0.1; drone=2: delay_s=1'", "drone 2 has an entry already"},
+      {"comm.overrides='group=1:'", "no key=value after ':'"},
+      {"comm.crash='1@1, 1@2'", "drone 1 crashes already"},
       {"comm.nope=1", "comm.nope"},
   };
   for (const auto& [set, want] : cases) {

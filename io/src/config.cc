@@ -524,9 +524,18 @@ void ResolveComm(Config& c, const Reader& r) {
     } else {
       throw InputError(what + ": expected group=G or drone=D before ':'");
     }
+    // (a link takes the first entry that matches: a second one of the same selector never would)
+    for (const LinkOverride& earlier : c.comm.overrides) {
+      if (earlier.group == o.group && earlier.drone == o.drone) {
+        throw InputError(what + ": " + (o.group >= 0 ? "group " + std::to_string(o.group) : "drone " + std::to_string(o.drone)) +
+                         " has an entry already (the first that matches applies; merge the two)");
+      }
+    }
+    int settings = 0;
     for (const std::string& kv_raw : Split(entry.substr(colon + 1), ',')) {
       const std::string kv = Trim(kv_raw);
       if (kv.empty()) continue;
+      ++settings;
       const auto eq = kv.find('=');
       if (eq == std::string::npos) throw InputError(what + ": expected key=value, got '" + kv + "'");
       const std::string k = Trim(kv.substr(0, eq)), v = Trim(kv.substr(eq + 1));
@@ -558,6 +567,7 @@ void ResolveComm(Config& c, const Reader& r) {
         throw InputError(what + ": unknown key '" + k + "' (" + names + ")");
       }
     }
+    if (settings == 0) throw InputError(what + ": no key=value after ':' (the entry would change nothing)");
     c.comm.overrides.push_back(o);
   }
   // "drone@from-to, ..." and "drone@at, ..."
@@ -586,6 +596,11 @@ void ResolveComm(Config& c, const Reader& r) {
     ce.drone = DroneId(Trim(e.substr(0, at)), what, drones);
     ce.at_s = Number(Trim(e.substr(at + 1)), what);
     if (!(ce.at_s >= 0)) throw InputError(what + ": at_s must be >= 0");
+    for (const CrashEvent& earlier : c.comm.crash) {
+      if (earlier.drone == ce.drone) {
+        throw InputError(what + ": drone " + std::to_string(ce.drone) + " crashes already (a planner stops once)");
+      }
+    }
     c.comm.crash.push_back(ce);
   }
 }

@@ -88,6 +88,8 @@ refused_sweep dupseedtext 'vary:\n  scenario.seed: [010, 10]\n' "vary.scenario.s
 refused_sweep dupbool 'vary:\n  scenario.keep_density: [true, yes]\n' "vary.scenario.keep_density: the value 'yes' is listed twice (as 'true')"
 refused_sweep seedvary 'seeds: [1]\nvary:\n  scenario.seed: [1, 2, 3]\n' "scenario.seed is given in vary and in seeds"
 refused_sweep gridvary 'grid:\n  game.horizon_s: [2.5, 5]\nvary:\n  game.horizon_s: [10]\n' "game.horizon_s is given in grid and in vary"
+refused_sweep emptygrid 'grid: {}\n' "emptygrid.yaml:2: grid: no keys"
+refused_sweep emptyvary 'vary: {}\n' "emptyvary.yaml:2: vary: no keys"
 refused_sweep setcases 'set:\n  game.alpha: 2\ncases:\n  a: {game.alpha: 1}\n  b: {game.alpha: 3}\n' "game.alpha is given in set and in cases"
 # Values the config reads differently are no duplicates: 010 is octal 8 for a whole number
 # (yaml-cpp's reading; scenario.seed reads 010 as 10: refused above).

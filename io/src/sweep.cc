@@ -40,6 +40,7 @@ std::vector<std::pair<std::string, std::vector<std::string>>> ReadAxes(const YAM
   std::vector<std::pair<std::string, std::vector<std::string>>> axes;
   if (!n) return axes;
   if (!n.IsMap()) throw InputError(At(file, n) + ": " + what + ": expected key: [values]");
+  if (n.size() == 0) throw InputError(At(file, n) + ": " + what + ": no keys (expected key: [values]; leave it out for none)");
   const auto keys = ConfigKeys();
   const std::set<std::string> known(keys.begin(), keys.end());
   for (auto it = n.begin(); it != n.end(); ++it) {

@@ -326,7 +326,9 @@ class Launcher {
                                                             : config_.swarm.dds_profile;
     profile = std::filesystem::absolute(profile).string();
     if (!std::filesystem::is_regular_file(profile)) {
-      throw InputError("swarm.dds_profile: " + profile + ": no such file");
+      throw InputError("swarm.dds_profile: " + profile +
+                       (std::filesystem::is_directory(profile) ? ": is a directory, expected a Fast DDS XML profile"
+                                                               : ": no such file"));
     }
     const std::string out = std::filesystem::absolute(options_.out).string();
     dds::PortMapping ports;

@@ -34,6 +34,7 @@ expect "game.nokey" run "$cfg" --inprocess --out "$tmp/out" --set game.nokey=1
 expect "scenario.min_separation_m" run "$src/configs/headon.yaml" --inprocess --out "$tmp/out" --set scenario.min_separation_m=2
 expect "planner.algorithm: unknown algorithm 'orca2' (one of: game, constant_velocity, orca, social_force)" run "$cfg" --inprocess --out "$tmp/out" --set planner.algorithm=orca2
 expect "planner.algorithm" run "$cfg" --out "$tmp/out" --set planner.algorithm=orca2
+expect "swarm.dds_profile: $tmp: is a directory" run "$cfg" --out "$tmp/out" --set swarm.dds_profile="$tmp"
 # An option given twice, or empty, was taken silently (the last one; an empty --out meant
 # runs/NAME, an empty --times the default instants).
 expect "--out is given twice" run "$cfg" --inprocess --out "$tmp/out" --out "$tmp/out2"

@@ -27,6 +27,13 @@ assert "--set" in m["command_line"] and "scenario.seed=2" in m["command_line"], 
 assert m["git_commit"] and m["git_commit"] != "unknown", m["git_commit"]
 assert "seed: 2" in m["config"] and m["reproduce"].endswith("--inprocess"), m["reproduce"]
 PY
+# manifest.json's `reproduce` pasted into a shell reruns it, also from a directory whose name has a
+# space and a quote (the command's words are quoted for a POSIX shell).
+odd="$tmp/it's a run"
+"$bin" run "$src/configs/headon.yaml" "${args[@]}" --set scenario.seed=2 --out "$odd" >/dev/null
+again=$(/usr/bin/python3 -c 'import json, sys; print(json.load(open(sys.argv[1]))["reproduce"])' "$odd/manifest.json")
+(PATH="$(dirname "$bin"):$PATH"; eval "$again") >/dev/null 2>&1 || { echo "FAIL: reproduce does not run: $again"; exit 1; }
+cmp "$odd/trajectories.csv" "$odd-again/trajectories.csv" || { echo "FAIL: reproduce ($again) did not reproduce the run"; exit 1; }
 rows=$(($(wc -l < "$tmp/a/trajectories.csv") - 1))
 [ "$rows" -eq $((20 * 40)) ] || { echo "FAIL: $rows rows, want 800"; exit 1; }
 echo "ok: identical trajectories and analytics for the same seed ($rows rows), different for another; config.yaml reproduces a run"

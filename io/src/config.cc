@@ -267,6 +267,7 @@ class Reader {
       Fail(key, n, "expected a number, got '" + Text(n) + "'");
     }
     if (std::isnan(x)) Fail(key, n, "expected a number, got NaN");
+    if (std::isinf(x) && !r.allow_inf) Fail(key, n, std::string("expected a finite number (") + r.text + "), got " + Text(n));
     if (!r.Contains(x)) Fail(key, n, std::string("must be ") + r.text + ", got " + Text(n));
     *v = x;
   }

@@ -18,6 +18,17 @@ std::string UtcNow() {
   std::strftime(buf, sizeof buf, "%Y-%m-%dT%H:%M:%SZ", &tm);
   return buf;
 }
+/// A word for a POSIX shell: as it is when it holds only characters no shell treats specially,
+/// else in single quotes (a quote inside as '\'').
+std::string ShellWord(const std::string& w) {
+  if (!w.empty() && w.find_first_not_of("ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789_-+./:=@%,") ==
+                        std::string::npos) {
+    return w;
+  }
+  std::string q = "'";
+  for (char c : w) q += c == '\'' ? std::string("'\\''") : std::string(1, c);
+  return q + "'";
+}
 }  // namespace
 
 std::string ManifestJson(const std::string& dir, const Config& config, const RunInfo& info) {
@@ -36,8 +47,8 @@ std::string ManifestJson(const std::string& dir, const Config& config, const Run
   j.Field("seed", std::to_string(config.scenario.seed));
   j.Field("config_file", "config.yaml");
   // config.yaml holds every key resolved (overrides and defaults applied): it alone reruns it.
-  const std::string again = std::string("dronegame run ") + dir + "/config.yaml --out " + dir +
-                            "-again" + (info.mode == "distributed" ? "" : " --inprocess");
+  const std::string again = "dronegame run " + ShellWord(dir + "/config.yaml") + " --out " + ShellWord(dir + "-again") +
+                            (info.mode == "distributed" ? "" : " --inprocess");
   j.Field("reproduce", again);
   j.Field("config", DumpConfig(config));
   j.EndObject();

@@ -24,3 +24,21 @@ expect "swarm.drones_per_process" --set scenario.drones=200
 expect "swarm.planner_timeout_s" --set swarm.planner_timeout_s=-1
 expect "swarm.lost_fallback" --set swarm.lost_fallback=explode
 expect "swarm.domain" --set swarm.domain=300
+
+# A child binary started by hand (docs/distributed.md): its bad arguments exit 2 with the flag
+# named, before any DDS entity exists; --help exits 0 with the usage.
+child() {  # child "message" args...
+  local want=$1; shift
+  set +e; "$(dirname "$bin")/dronegame-world" "$@" > "$tmp/child.log" 2>&1; rc=$?; set -e
+  [ "$rc" -eq 2 ] && grep -q -- "$want" "$tmp/child.log" || { echo "FAIL: dronegame-world $*: exit $rc"; cat "$tmp/child.log"; exit 1; }
+  echo "ok: dronegame-world $* -> exit 2: $(head -1 "$tmp/child.log")"
+}
+profile="$(dirname "$bin")/../share/dronegame/dds/loopback.xml"
+common=(--config "$src/configs/headon.yaml" --out "$tmp/child_out")
+child "unknown option --bogus" --bogus x
+child "unknown option --process" --process 1 "${common[@]}" --domain 9 --profile "$profile"
+child "--domain: at most 232" "${common[@]}" --domain 99999 --profile "$profile"
+child "its UDP ports would be above 65535" "${common[@]}" --domain 9 --participant-id 99999 --profile "$profile"
+child "--profile: /nonexistent.xml: no such file" "${common[@]}" --domain 9 --profile /nonexistent.xml
+"$(dirname "$bin")/dronegame-world" --help | grep -q "usage: --config FILE" || { echo "FAIL: dronegame-world --help"; exit 1; }
+echo "ok: dronegame-world --help prints the usage, exit 0"

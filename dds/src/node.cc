@@ -1,5 +1,7 @@
 #include "dronegame/dds/node.h"
 
+#include "dronegame/core/error.h"
+
 #include <unistd.h>
 
 #include <climits>
@@ -113,6 +115,10 @@ Node::Node(const NodeOptions& options) : name_(options.name) {
                     std::to_string(options.domain) + ": UDP port " + std::to_string(port) + " " + what);
   };
   int meta_port = -1;
+  if (ports.user_port(options.domain, std::max(0, options.participant_id)) > 65535) {
+    throw InputError("participant id " + std::to_string(options.participant_id) + " of DDS domain " +
+                     std::to_string(options.domain) + ": its UDP ports would be above 65535 with the profile's port mapping");
+  }
   if (options.participant_id >= 0) {
     qos.wire_protocol().participant_id = options.participant_id;
     // A port another process holds would make Fast DDS take the next one silently, where no

@@ -7,6 +7,9 @@
 #include <cstdlib>
 #include <cstdio>
 #include <exception>
+#include <filesystem>
+#include <set>
+#include <string>
 
 #include <fastdds/dds/log/Log.hpp>
 
@@ -17,6 +20,14 @@ namespace dronegame::dds {
 namespace {
 volatile std::sig_atomic_t g_stop = 0;
 extern "C" void OnStopSignal(int) { g_stop = 1; }
+
+/// The highest domain id whose ports fit below 65536 with Fast DDS's default port mapping.
+constexpr int kMaxDomain = 232;
+
+std::string ChildUsage(bool needs_process) {
+  return std::string("usage: --config FILE --domain D --profile XML --out DIR") + (needs_process ? " --process P" : "") +
+         " [--participant-id I] [--hubs W,M,L] [--security DIR]";
+}
 
 int ParseInt(const std::string& flag, const std::string& v) {
   std::size_t used = 0;
@@ -33,8 +44,11 @@ int ParseInt(const std::string& flag, const std::string& v) {
 
 ChildArgs ParseChildArgs(int argc, char** argv, bool needs_process) {
   ChildArgs a;
+  const std::set<std::string> known = {"--config", "--domain", "--profile", "--out", "--participant-id",
+                                       "--security", "--hubs"};
   for (int i = 1; i < argc; ++i) {
     const std::string flag = argv[i];
+    if (!known.count(flag) && !(flag == "--process" && needs_process)) throw InputError("unknown option " + flag);
     if (i + 1 >= argc) throw InputError(flag + ": missing value");
     const std::string v = argv[++i];
     if (flag == "--config") a.config = v;
@@ -60,8 +74,16 @@ ChildArgs ParseChildArgs(int argc, char** argv, bool needs_process) {
   if (const char* run = std::getenv(kRunIdEnv)) a.run = run;
   if (a.config.empty() || a.domain < 0 || a.profile.empty() || a.out.empty() ||
       (needs_process && a.process < 0)) {
-    throw InputError(std::string("usage: --config FILE --domain D --profile XML --out DIR") +
-                     (needs_process ? " --process P" : "") + " [--participant-id I] [--hubs W,M,L] [--security DIR]");
+    throw InputError(ChildUsage(needs_process));
+  }
+  // (what Fast DDS would refuse later, with another exit code than bad input's)
+  if (!std::filesystem::is_regular_file(a.profile)) {
+    throw InputError("--profile: " + a.profile +
+                     (std::filesystem::is_directory(a.profile) ? ": is a directory" : ": no such file"));
+  }
+  if (a.domain > kMaxDomain) {
+    throw InputError("--domain: at most " + std::to_string(kMaxDomain) + " (the RTPS port mapping's ports end at 65535), got " +
+                     std::to_string(a.domain));
   }
   return a;
 }
@@ -98,6 +120,14 @@ int RunChild(const char* role, int (*body)(const ChildArgs&), int argc, char** a
     if (std::to_string(::getppid()) != launcher) {
       std::fprintf(stderr, "dronegame-%s: the launcher (pid %s) is gone; not starting\n", role, launcher);
       return 1;
+    }
+  }
+  for (int i = 1; i < argc; ++i) {
+    if (std::string(argv[i]) == "--help" || std::string(argv[i]) == "-h") {
+      std::printf("dronegame-%s: one process of a distributed run (the launcher, `dronegame run`, starts it; "
+                  "docs/distributed.md says how to start one by hand)\n%s\n",
+                  role, ChildUsage(needs_process).c_str());
+      return 0;
     }
   }
   try {

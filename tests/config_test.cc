@@ -54,6 +54,11 @@ TEST(Config, OutOfRangeAndNaNAreErrors) {
             std::string::npos);
   EXPECT_NE(ErrorOf("solver:\n  relaxation: 0\n").find("solver.relaxation"), std::string::npos);
   EXPECT_NE(ErrorOf("scenario:\n  drones: 0\n").find("scenario.drones"), std::string::npos);
+  for (const char* empty : {"", " ~", " null"}) {
+    EXPECT_NE(ErrorOf(std::string("scenario:\n  drones:") + empty + "\n").find("scenario.drones: no value"),
+              std::string::npos)
+        << "'" << empty << "'";
+  }
   // An infinity where none is allowed: "must be >= 0, got .inf" read as if .inf were below 0.
   EXPECT_NE(ErrorOf("game:\n  alpha: .inf\n").find("game.alpha: expected a finite number (>= 0), got .inf"),
             std::string::npos);

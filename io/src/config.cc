@@ -383,6 +383,7 @@ class Reader {
     if (!n) return n;
     const std::string dotted = section_ + "." + key;
     locations_[dotted] = Where(source_, n.Mark());
+    if (n.IsNull()) Fail(key, n, "no value (a key left empty, null or ~: give a value or leave the key out)");
     if (!n.IsScalar()) Fail(key, n, "expected a single value (quote a text that holds ': ')");
     return n;
   }

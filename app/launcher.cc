@@ -228,7 +228,9 @@ class TempFile {
 /// permissions signed by it (openssl smime -verify), the signed governance for this domain.
 void CheckSecurityMaterial(const std::string& dir, int domain, int planner_processes) {
   const std::string key = "swarm.security_dir: ";
-  if (!std::filesystem::is_directory(dir)) throw InputError(key + dir + ": no such directory");
+  if (!std::filesystem::is_directory(dir)) {
+    throw InputError(key + dir + (std::filesystem::exists(dir) ? ": not a directory" : ": no such directory"));
+  }
   const TempFile log, signed_text;
   auto run = [&](const std::vector<std::string>& args, const std::string& file, const std::string& what) {
     const int rc = RunTool(args, log.path());

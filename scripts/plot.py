@@ -445,7 +445,8 @@ def main():
     a = ap.parse_args()
     d = a.dir
     if not os.path.isdir(d):
-        raise BadInput(f"{d}: no such directory")
+        raise BadInput(f"{d}: " + ("not a directory (a run or sweep directory is expected)" if os.path.exists(d)
+                                   else "no such directory"))
     times = None
     if a.times:
         try:

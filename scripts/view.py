@@ -73,7 +73,8 @@ def main():
         raise BadInput("usage: dronegame view DIR")
     d = sys.argv[1]
     if not os.path.isdir(d):
-        raise BadInput(f"{d}: no such directory")
+        raise BadInput(f"{d}: " + ("not a directory (a run or sweep directory is expected)" if os.path.exists(d)
+                                   else "no such directory"))
     if not os.path.exists(os.path.join(d, "summary.json")):
         raise BadInput(f"{d}: not a run directory (no summary.json)")
     template, script, three = assets()

@@ -25,7 +25,13 @@ expect "game.alpha" run "$tmp/type.yaml" --inprocess --out "$tmp/out"
 expect "game.d0_m: expected a number, got NaN" run "$tmp/nan.yaml" --inprocess --out "$tmp/out"
 expect "game.horizon_s: must be > 0" run "$tmp/neg.yaml" --inprocess --out "$tmp/out"
 expect "YAML syntax error" run "$tmp/syntax.yaml" --inprocess --out "$tmp/out"
-expect "cannot open the config file" run "$tmp/missing.yaml" --inprocess --out "$tmp/out"
+expect "cannot open the config file (No such file or directory)" run "$tmp/missing.yaml" --inprocess --out "$tmp/out"
+# Unreadable (as another user than root, who reads anything): the reason is given.
+if command -v setpriv > /dev/null && setpriv --reuid=65534 --regid=65534 --clear-groups "$bin" --version > /dev/null 2>&1; then
+  cp "$cfg" "$tmp/private.yaml"; chmod 600 "$tmp/private.yaml"; chmod 755 "$tmp"
+  out=$(setpriv --reuid=65534 --regid=65534 --clear-groups "$bin" check "$tmp/private.yaml" 2>&1); rc=$?
+  [ "$rc" -eq 2 ] && grep -qF "cannot open the config file (Permission denied)" <<<"$out" && echo "ok: an unreadable config names the reason" || { echo "FAIL: unreadable config: $rc $out"; fail=1; }
+fi
 expect "solver.relaxation: must be in (0, 1]" run "$cfg" --inprocess --out "$tmp/out" --set solver.relaxation=1.5
 expect "solver.relaxation" run "$cfg" --inprocess --out "$tmp/out" --set solver.relaxation=0
 expect "scenario.drones" run "$src/configs/headon.yaml" --inprocess --out "$tmp/out" --set scenario.drones=0
@@ -41,6 +47,7 @@ expect "--out is given twice" run "$cfg" --inprocess --out "$tmp/out" --out "$tm
 expect "--out needs a value, got ''" run "$cfg" --inprocess --out ""
 expect "--shard is given twice" sweep "$src/configs/sweeps/demand.yaml" --check --shard 1/2 --shard 2/2
 expect "--times needs a value, got ''" plot "$tmp" --times ""
+expect "not a directory (a run or sweep directory is expected)" plot "$cfg"
 # Inputs that would hang, do nothing or eat the machine: refused at once, with the key and bound.
 quick() {  # quick "fragment" args...: like expect, and within 2 s
   local t0=$SECONDS

@@ -53,6 +53,10 @@ for bad in '"k": 0' '"k": 7' '"k": "2"'; do
   [ "$rc" -eq 2 ] && grep -q "badk/shard.json: " <<<"$out" && echo "ok: shard.json with $bad refused" || { echo "FAIL: shard.json $bad: $rc $out"; fail=1; }
   rm -rf "$tmp/badk"
 done
+out=$("$bin" merge "$tmp/s1" "$tmp/nowhere" "$tmp/s3" --out "$tmp/m8" 2>&1); rc=$?
+[ "$rc" -eq 2 ] && grep -qF "nowhere: no such directory" <<<"$out" && echo "ok: a missing shard directory is named" || { echo "FAIL: missing dir: $rc $out"; fail=1; }
+out=$("$bin" merge "$tmp/s1" "$src/configs" "$tmp/s3" --out "$tmp/m9" 2>&1); rc=$?
+[ "$rc" -eq 2 ] && grep -qF "configs: no shard.json (not the output of dronegame sweep)" <<<"$out" && echo "ok: a directory that is no shard is named" || { echo "FAIL: no shard: $rc $out"; fail=1; }
 out=$("$bin" merge "$tmp/s1" "$tmp/s1" "$tmp/s2" "$tmp/s3" --out "$tmp/m3" 2>&1); rc=$?
 [ "$rc" -eq 2 ] && grep -q "is there twice" <<<"$out" && echo "ok: a shard twice is refused" || { echo "FAIL: doubled shard: $rc $out"; fail=1; }
 # A shard of another sweep (same axes, another base value) is refused; so is --out in a shard.

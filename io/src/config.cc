@@ -6,7 +6,9 @@
 
 #include <algorithm>
 #include <cctype>
+#include <cerrno>
 #include <cmath>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <functional>
@@ -842,7 +844,11 @@ std::string ReadTextFile(const std::string& path, const char* what) {
     throw InputError(path + ": not a regular file, expected a " + what);
   }
   std::ifstream in(path, std::ios::binary);
-  if (!in) throw InputError(path + ": cannot open the " + what);  // "cannot open the config file"
+  if (!in) {
+    // "cannot open the config file (No such file or directory)"
+    const int err = errno;
+    throw InputError(path + ": cannot open the " + what + (err ? std::string(" (") + std::strerror(err) + ")" : ""));
+  }
   // In pieces: a buffer of the whole 64 MB, zeroed, cost every process of a run ~30 ms at start.
   constexpr std::size_t kMax = (64u << 20) + 1;
   std::string text;

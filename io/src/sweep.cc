@@ -267,7 +267,12 @@ struct ShardInfo {
   std::string sweep;
 };
 ShardInfo ReadShardInfo(const std::string& dir) {
+  if (!fs::is_directory(dir)) {
+    throw InputError(dir + (fs::exists(dir) ? ": not a directory" : ": no such directory") +
+                     " (merge expects the directories of a sweep's shards)");
+  }
   const std::string path = dir + "/shard.json";
+  if (!fs::exists(path)) throw InputError(dir + ": no shard.json (not the output of dronegame sweep)");
   const std::string t = ReadTextFile(path, "shard.json");
   auto field = [&](const char* key) -> std::string {
     const std::string k = std::string("\"") + key + "\": ";

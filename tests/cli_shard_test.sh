@@ -66,6 +66,18 @@ out=$("$bin" merge "$tmp/s1" "$tmp/o2" "$tmp/s3" --out "$tmp/m4" 2>&1); rc=$?
 [ "$rc" -eq 2 ] && grep -q "a shard of another sweep" <<<"$out" && echo "ok: a shard of another sweep is refused" || { echo "FAIL: other sweep: $rc $out"; fail=1; }
 out=$("$bin" merge "$tmp/s1" "$tmp/s2" "$tmp/s3" --out "$tmp/s1" --replace 2>&1); rc=$?
 [ "$rc" -eq 2 ] && [ -s "$tmp/s1/table.csv" ] && echo "ok: --out in a shard is refused, the shard kept" || { echo "FAIL: out in shard: $rc $out"; fail=1; }
+# A swept text holding a comma is one quoted field of table.csv: its shards merge.
+cat > "$tmp/comma.yaml" <<SWEEP
+base: $src/configs/headon.yaml
+set:
+  scenario.drones: 4
+  sim.duration_s: 1
+vary:
+  comm.overrides: ["'group=1: loss=0.3, delay_s=0.2'", "'group=0: loss=0.1'"]
+SWEEP
+for k in 1 2; do "$bin" sweep "$tmp/comma.yaml" --out "$tmp/c$k" --shard $k/2 > /dev/null 2>&1 || { echo "FAIL: comma shard $k"; fail=1; }; done
+out=$("$bin" merge "$tmp/c1" "$tmp/c2" --out "$tmp/cm" 2>&1) && grep -q '^0000,"group=1: loss=0.3, delay_s=0.2",' "$tmp/cm/table.csv" &&
+  echo "ok: a swept text with a comma merges as one field" || { echo "FAIL: comma merge: $out"; fail=1; }
 out=$("$bin" sweep "$tmp/sweep.yaml" --out "$tmp/bad" --shard 4/3 2>&1); rc=$?
 [ "$rc" -eq 2 ] && grep -q -- "--shard expects K/N" <<<"$out" && echo "ok: --shard 4/3 refused" || { echo "FAIL: --shard 4/3: $rc"; fail=1; }
 exit $fail

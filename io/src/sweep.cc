@@ -266,6 +266,23 @@ struct ShardInfo {
   long long k = 0, n = 0, runs = 0;
   std::string sweep;
 };
+/// The fields of a table.csv line: commas outside double quotes, + 1 (a swept text value is
+/// quoted as ConfigValue quotes it, \" inside).
+long FieldCount(const std::string& line) {
+  long n = 1;
+  bool quoted = false;
+  for (std::size_t i = 0; i < line.size(); ++i) {
+    if (quoted && line[i] == '\\') {
+      ++i;
+    } else if (line[i] == '"') {
+      quoted = !quoted;
+    } else if (!quoted && line[i] == ',') {
+      ++n;
+    }
+  }
+  return n;
+}
+
 ShardInfo ReadShardInfo(const std::string& dir) {
   if (!fs::is_directory(dir)) {
     throw InputError(dir + (fs::exists(dir) ? ": not a directory" : ": no such directory") +
@@ -332,16 +349,16 @@ void MergeSweepTables(const std::vector<std::string>& shard_dirs, const std::str
     if (!std::getline(in, h)) throw InputError(path + ": empty");
     if (header.empty()) header = h;
     if (h != header) throw InputError(path + ": another sweep's header (not a shard of the same sweep)");
-    const auto fields = std::count(header.begin(), header.end(), ',');
+    const long fields = FieldCount(header);
     int number = 1;
     for (std::string line; std::getline(in, line);) {
       ++number;
       if (line.empty()) continue;
       const std::string at = path + ":" + std::to_string(number);
       // (a table cut short, by a shard killed while writing it or a partial copy)
-      if (std::count(line.begin(), line.end(), ',') != fields) {
-        throw InputError(at + ": " + std::to_string(std::count(line.begin(), line.end(), ',') + 1) +
-                         " fields where the header has " + std::to_string(fields + 1) + " (a table cut short?)");
+      if (FieldCount(line) != fields) {
+        throw InputError(at + ": " + std::to_string(FieldCount(line)) + " fields where the header has " +
+                         std::to_string(fields) + " (a table cut short?)");
       }
       const std::string id = line.substr(0, line.find(','));
       if (id.empty() || id.size() > 9 || id.find_first_not_of("0123456789") != std::string::npos) {
@@ -424,8 +441,8 @@ int RunSweep(const SweepSpec& spec, const std::vector<SweepRun>& runs, const std
         std::printf("sweep: run %s done (%zu/%zu): min_distance_m=%.4g\n", name, done, held,
                     metrics.min_distance_m());
       } else {
-        std::printf("sweep: run %s interrupted after %.1f s simulated (%zu/%zu)\n", name,
-                    result.sim_time_s, done, held);
+        std::printf("sweep: run %s %s after %.1f s simulated (%zu/%zu)\n", name,
+                    stopped() ? "interrupted" : "incomplete", result.sim_time_s, done, held);
       }
       std::fflush(stdout);
     } catch (const std::exception& e) {

@@ -318,7 +318,7 @@ int Main(const ChildArgs& args) {
   const Config config = LoadConfig(args.config, {});
   PlannerProcess planner(config, args);
   const int code = planner.Run();
-  // Tests only (tests/dist_interrupt_test.sh): a planner that ends late, until stopped.
+  // Tests only (tests/dist_teardown_test.sh): a planner that ends late, until stopped.
   if (const char* s = std::getenv("DRONEGAME_TEST_LINGER_S"); s && code == 0) {
     const auto until = After(std::atof(s));
     while (!StopRequested() && Clock::now() < until) std::this_thread::sleep_for(std::chrono::milliseconds(20));

@@ -37,7 +37,7 @@ profile="$(dirname "$bin")/../share/dronegame/dds/loopback.xml"
 common=(--config "$src/configs/headon.yaml" --out "$tmp/child_out")
 child "unknown option --bogus" --bogus x
 child "unknown option --process" --process 1 "${common[@]}" --domain 9 --profile "$profile"
-child "--domain: at most 232" "${common[@]}" --domain 99999 --profile "$profile"
+child "DDS domain 99999: its UDP ports would be above 65535" "${common[@]}" --domain 99999 --profile "$profile"
 child "its UDP ports would be above 65535" "${common[@]}" --domain 9 --participant-id 99999 --profile "$profile"
 child "--profile: /nonexistent.xml: no such file" "${common[@]}" --domain 9 --profile /nonexistent.xml
 "$(dirname "$bin")/dronegame-world" --help | grep -q "usage: --config FILE" || { echo "FAIL: dronegame-world --help"; exit 1; }

@@ -116,8 +116,10 @@ Node::Node(const NodeOptions& options) : name_(options.name) {
   };
   int meta_port = -1;
   if (ports.user_port(options.domain, std::max(0, options.participant_id)) > 65535) {
-    throw InputError("participant id " + std::to_string(options.participant_id) + " of DDS domain " +
-                     std::to_string(options.domain) + ": its UDP ports would be above 65535 with the profile's port mapping");
+    // (the flags of a child started by hand: --domain, --participant-id)
+    throw InputError((options.participant_id >= 0 ? "participant id " + std::to_string(options.participant_id) + " of " : std::string()) +
+                     "DDS domain " + std::to_string(options.domain) +
+                     ": its UDP ports would be above 65535 with the profile's port mapping");
   }
   if (options.participant_id >= 0) {
     qos.wire_protocol().participant_id = options.participant_id;

@@ -21,9 +21,6 @@ namespace {
 volatile std::sig_atomic_t g_stop = 0;
 extern "C" void OnStopSignal(int) { g_stop = 1; }
 
-/// The highest domain id whose ports fit below 65536 with Fast DDS's default port mapping.
-constexpr int kMaxDomain = 232;
-
 std::string ChildUsage(bool needs_process) {
   return std::string("usage: --config FILE --domain D --profile XML --out DIR") + (needs_process ? " --process P" : "") +
          " [--participant-id I] [--hubs W,M,L] [--security DIR]";
@@ -80,10 +77,6 @@ ChildArgs ParseChildArgs(int argc, char** argv, bool needs_process) {
   if (!std::filesystem::is_regular_file(a.profile)) {
     throw InputError("--profile: " + a.profile +
                      (std::filesystem::is_directory(a.profile) ? ": is a directory" : ": no such file"));
-  }
-  if (a.domain > kMaxDomain) {
-    throw InputError("--domain: at most " + std::to_string(kMaxDomain) + " (the RTPS port mapping's ports end at 65535), got " +
-                     std::to_string(a.domain));
   }
   return a;
 }

@@ -195,6 +195,12 @@ int Sweep(const Args& a) {
   const Shard shard = a.shard.empty() ? Shard{} : ParseShard(a.shard);
   const SweepSpec spec = LoadSweep(a.file);
   const std::vector<SweepRun> runs = ExpandSweep(spec);
+  std::size_t held = 0;
+  for (std::size_t i = 0; i < runs.size(); ++i) held += shard.Holds(i) ? 1 : 0;
+  // (not refused: a batch scheduler may split into more shards than a sweep has runs)
+  if (held == 0) {
+    std::fprintf(stderr, "dronegame: note: shard %s holds none of the sweep's %zu runs\n", a.shard.c_str(), runs.size());
+  }
   if (a.check) {
     // Every run validated (ExpandSweep) and listed, none run, no directory claimed.
     const std::set<std::string> every(spec.set.begin(), spec.set.end());
@@ -223,8 +229,6 @@ int Sweep(const Args& a) {
   const int jobs = a.jobs > 0 ? a.jobs : std::max(1u, std::thread::hardware_concurrency());
   const std::string out = a.out.empty() ? "runs/sweep" : a.out;
   const RunDirectory claim(out, a.replace);
-  std::size_t held = 0;
-  for (std::size_t i = 0; i < runs.size(); ++i) held += shard.Holds(i) ? 1 : 0;
   std::fprintf(stderr, "dronegame: sweep of %zu runs%s, %d at a time -> %s\n", held,
                a.shard.empty() ? "" : (" (shard " + a.shard + " of " + std::to_string(runs.size()) + ")").c_str(),
                jobs, out.c_str());

@@ -1,7 +1,7 @@
 #!/usr/bin/python3
 """Checks a run directory's files parse (docs/outputs.md): every CSV has its header and rows of
 exactly the header's width whose cells are numbers, empty (not applicable) or the documented words;
-summary.json and manifest.json are valid JSON. Prints one line per file; exits 1 on the first fault.
+summary.json and manifest.json are valid JSON, no key twice in an object. Prints one line per file; exits 1 on the first fault.
 
 usage: check_run_dir.py DIR [--expect-incomplete]
 """
@@ -39,6 +39,15 @@ def check_csv(path):
     return len(rows) - 1
 
 
+def unique_keys(pairs):
+    """A JSON object whose keys are unique (a key twice: most readers keep the last silently)."""
+    keys = [k for k, _ in pairs]
+    twice = sorted({k for k in keys if keys.count(k) > 1})
+    if twice:
+        raise ValueError(f"a key given twice in one object: {', '.join(twice)}")
+    return dict(pairs)
+
+
 def main():
     d = sys.argv[1]
     expect_incomplete = "--expect-incomplete" in sys.argv
@@ -46,8 +55,8 @@ def main():
         p = os.path.join(d, name)
         if name.endswith(".csv"):
             print(f"{name}: {check_csv(p)} rows")
-    summary = json.load(open(os.path.join(d, "summary.json")))
-    json.load(open(os.path.join(d, "manifest.json")))
+    summary = json.load(open(os.path.join(d, "summary.json")), object_pairs_hook=unique_keys)
+    json.load(open(os.path.join(d, "manifest.json")), object_pairs_hook=unique_keys)
     if expect_incomplete and (summary["complete"] or not summary["checkpoint"]):
         raise SystemExit("FAIL: summary.json not marked incomplete (complete false, checkpoint true)")
     print(f"summary.json: complete={summary['complete']} checkpoint={summary['checkpoint']} "

@@ -50,6 +50,22 @@ TEST(RunMetrics, StraightPassGivesTheClosedFormClosestApproachAndCrossings) {
   EXPECT_NEAR(m.mean_passage_speed_mps(), 1.0, 1e-12);
 }
 
+TEST(RunMetrics, NoCrossingMeansNoPassageSpeed) {
+  // Stopped before x = 0: nobody crossed, so the mean passage speed is not applicable (NaN: an
+  // empty cell, null), not 0 m/s, which would pull a sweep's mean down. So is the mean delay.
+  const Scenario s = TwoDrones();
+  RunMetrics m(s);
+  for (int k = 0; k <= 5; ++k) {
+    const double t = k * 0.1;
+    const std::vector<DroneState> x = {{Vec3(-1 + t, 0.5, 1), Vec3(1, 0, 0)},
+                                       {Vec3(1 - t, -0.5, 1), Vec3(-1, 0, 0)}};
+    m.Observe(t, x);
+  }
+  EXPECT_TRUE(m.crossings().empty());
+  EXPECT_TRUE(std::isnan(m.mean_passage_speed_mps()));
+  EXPECT_TRUE(std::isnan(m.mean_delay_s()));
+}
+
 TEST(RunMetrics, CrossingIsInterpolatedBetweenSamples) {
   Scenario s = TwoDrones();
   s.drones.pop_back();

@@ -591,7 +591,7 @@ double RunMetrics::lane_index_at_crossings() const {
 }
 
 double RunMetrics::mean_passage_speed_mps() const {
-  if (crossings().empty()) return 0.0;
+  if (crossings().empty()) return std::nan("");  // nobody crossed: not applicable, not 0 m/s
   double s = 0.0;
   for (const Crossing& c : crossings()) s += c.speed_desired_mps;
   return s / static_cast<double>(crossings().size());

@@ -232,7 +232,9 @@ std::vector<Figure> RunFigures(const RunResult& result, const RunMetrics& m) {
       {"separation_events", static_cast<double>(m.separation_events().size())},
       {"separation_total_s", TotalDuration(m.separation_events())},
       {"worst_separation_m", worst ? worst->min_distance_m : std::nan("")},
-      {"obstacle_events", static_cast<double>(m.obstacle_events().size())},
+      // (summary.json: the obstacle_events object's `events`; a flat member of that name would
+      // be a second key obstacle_events)
+      {"obstacle_events", static_cast<double>(m.obstacle_events().size()), false},
       {"mean_iterations", m.mean_iterations(), false},
       {"max_residual", m.max_residual(), false},
       {"unconverged_steps", static_cast<double>(m.unconverged_steps()), false},

@@ -321,7 +321,7 @@ class RunMetrics {
   std::pair<int, int> min_distance_pair() const { return motion_.min_distance_pair(); }
   double min_obstacle_distance_m() const { return obstacles_.min_obstacle_distance_m(); }
   double avg_speed_desired_mps() const { return motion_.avg_speed_desired_mps(); }
-  double mean_passage_speed_mps() const;
+  double mean_passage_speed_mps() const;  ///< over the crossings (NaN if none)
   const std::vector<Crossing>& crossings() const { return crossings_.crossings(); }
   /// Crossings recorded by the last Observe() call.
   std::span<const Crossing> new_crossings() const { return crossings_.new_crossings(); }

@@ -350,10 +350,6 @@ class Launcher {
                        " or more");
     }
     const SwarmOptions& swarm = config_.swarm;
-    if (!swarm.security && (!swarm.security_dir.empty() || swarm.keep_keys)) {
-      throw InputError(std::string(swarm.keep_keys ? "swarm.keep_keys" : "swarm.security_dir") +
-                       " is set, but swarm.security is off");
-    }
     if (swarm.security && !swarm.security_dir.empty()) {
       CheckSecurityMaterial(std::filesystem::absolute(swarm.security_dir).string(), swarm.domain,
                             layout.processes());

@@ -316,9 +316,12 @@ int View(const Args& a) {
 }
 
 int Main(int argc, char** argv) {
-  if (argc >= 2 && (std::strcmp(argv[1], "--help") == 0 || std::strcmp(argv[1], "-h") == 0)) {
-    std::fputs(kUsage, stdout);
-    return 0;
+  // (also after a command: `dronegame run --help`)
+  for (int i = 1; i < argc && i <= 2; ++i) {
+    if (std::strcmp(argv[i], "--help") == 0 || std::strcmp(argv[i], "-h") == 0) {
+      std::fputs(kUsage, stdout);
+      return 0;
+    }
   }
   if (argc >= 2 && std::strcmp(argv[1], "--version") == 0) {
     std::printf("dronegame %s (%s)\n", Version(), GitCommit());

@@ -72,6 +72,12 @@ TEST(Config, OutOfRangeAndNaNAreErrors) {
 }
 
 TEST(Config, InconsistentValuesAreErrors) {
+  // Keys of DDS Security without it (found by `dronegame run` alone before; `check` passed them).
+  EXPECT_NE(ErrorOf("swarm:\n  keep_keys: true\n").find("swarm.keep_keys is set, but swarm.security is off"),
+            std::string::npos);
+  EXPECT_NE(ErrorOf("swarm:\n  security_dir: /keys\n").find("swarm.security_dir is set, but swarm.security is off"),
+            std::string::npos);
+  EXPECT_EQ(ErrorOf("swarm:\n  security: on\n  keep_keys: true\n"), "");
   EXPECT_NE(ErrorOf("game:\n  horizon_s: 5.05\n").find("whole multiple of game.step_s"),
             std::string::npos);
   EXPECT_NE(ErrorOf("control:\n  period_s: 0.15\n").find("control.period_s"), std::string::npos);

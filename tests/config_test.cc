@@ -72,6 +72,10 @@ TEST(Config, OutOfRangeAndNaNAreErrors) {
 }
 
 TEST(Config, InconsistentValuesAreErrors) {
+  // Named where it was set (it was blamed on solver.relaxation's line of the file).
+  EXPECT_NE(ErrorOf("solver:\n  relaxation: 0.5\n  adaptive_relaxation: true\n", {"solver.max_relaxation=0.1"})
+                .find("--set solver.max_relaxation=0.1: solver.max_relaxation: must be at least solver.relaxation"),
+            std::string::npos);
   // Keys of DDS Security without it (found by `dronegame run` alone before; `check` passed them).
   EXPECT_NE(ErrorOf("swarm:\n  keep_keys: true\n").find("swarm.keep_keys is set, but swarm.security is off"),
             std::string::npos);

@@ -715,6 +715,10 @@ void CheckConsistency(const Config& c, const Reader& r) {
                      ": sim.duration_s: must be a whole multiple of control.period_s (" +
                      FormatDouble(c.sim.duration_s) + " / " + FormatDouble(c.control.period_s) + ")");
   }
+  if (c.solver.adaptive_relaxation && c.solver.max_relaxation < c.solver.relaxation) {
+    throw InputError(r.Location("solver.max_relaxation") + ": solver.max_relaxation: must be at least solver.relaxation (" +
+                     FormatDouble(c.solver.max_relaxation) + " < " + FormatDouble(c.solver.relaxation) + ")");
+  }
   if (!c.swarm.security && (!c.swarm.security_dir.empty() || c.swarm.keep_keys)) {
     const char* key = c.swarm.keep_keys ? "swarm.keep_keys" : "swarm.security_dir";
     throw InputError(r.Location(key) + ": " + key + " is set, but swarm.security is off");

@@ -49,7 +49,8 @@ constexpr const char* kUsage = R"(usage:
       Run a grid of overrides times seeds in-process, N runs at a time (default: all cores).
       Writes DIR/table.csv and DIR/runs/NNNN/. --shard K/N runs only runs i with i % N = K - 1
       (the run numbers stay the unsharded ones), for a batch scheduler (docs/config.md, Sweeps).
-      --check: validate every run and list them (number, case, seed, overrides), run none.
+      --check: validate every run and list them (number, case, seed, overrides), run none;
+      with --out, also check that DIR could be claimed (nothing is created or emptied).
   dronegame merge SHARD_DIR... --out DIR
       Assemble DIR/table.csv from the shards' tables: the unsharded sweep's table (the wall-clock
       columns aside), checked to be every shard of one sweep.
@@ -206,9 +207,12 @@ int Sweep(const Args& a) {
     const std::set<std::string> every(spec.set.begin(), spec.set.end());
     std::string common;
     for (const std::string& kv : spec.set) common += " " + kv;
+    // With --out: whether the sweep could claim it (checked, nothing created or emptied).
+    const std::string out_state = a.out.empty() ? "" : RunDirectory::Check(a.out, a.replace);
     std::printf("# %s: %zu runs%s; every run:%s\n", a.file.c_str(), runs.size(),
                 a.shard.empty() ? "" : (", shard " + a.shard + " listed").c_str(),
                 common.empty() ? " the base config" : common.c_str());
+    if (!out_state.empty()) std::printf("# --out %s: %s\n", a.out.c_str(), out_state.c_str());
     for (std::size_t i = 0; i < runs.size(); ++i) {
       if (!shard.Holds(i)) continue;
       std::string own;

@@ -33,9 +33,16 @@ head -1 "$tmp/list" | grep -q "8 runs; every run: sim.duration_s=3" || { echo "F
 fields='{ delete v; for (i = 2; i <= NF; i++) { split($i, kv, "="); v[kv[1]] = kv[2] }
   if (NF != 4) { print "bad line: " $0; exit 1 }
   printf "%s,%s,%s,%s\n", $1, v["game.proximity_gradient"], v["game.horizon_s"], v["seed"] }'
-listed=$(tail -n +2 "$tmp/list" | awk "$fields")
+listed=$(grep -v '^#' "$tmp/list" | awk "$fields")
 tabled=$(tail -n +2 "$tmp/s/table.csv" | cut -d, -f1-4)
 [ "$listed" = "$tabled" ] || { echo "FAIL: --check lists other runs than the table"; echo "$listed"; echo "$tabled"; exit 1; }
+# With --out, whether the sweep could claim it, and nothing created or emptied.
+sed -n 2p "$tmp/list" | grep -qx "# --out $tmp/c: new" || { echo "FAIL: --check's --out line"; cat "$tmp/list"; exit 1; }
+set +e; "$bin" sweep "$tmp/sweep.yaml" --check --out "$tmp/s" > /dev/null 2>"$tmp/err"; rc=$?; set -e
+[ "$rc" -eq 2 ] && grep -q "holds an earlier run; --replace empties it first" "$tmp/err" ||
+  { echo "FAIL: --check --out of an earlier sweep: exit $rc"; cat "$tmp/err"; exit 1; }
+"$bin" sweep "$tmp/sweep.yaml" --check --out "$tmp/s" --replace | grep -qx "# --out $tmp/s: holds an earlier run, which --replace empties" &&
+  [ -s "$tmp/s/table.csv" ] || { echo "FAIL: --check --out --replace"; exit 1; }
 # With --shard K/N, that shard's runs: run i with i % N = K - 1.
 "$bin" sweep "$tmp/sweep.yaml" --check --shard 2/3 > "$tmp/list2"
 [ "$(tail -n +2 "$tmp/list2" | awk '{ print $1 }' | paste -sd,)" = "0001,0004,0007" ] ||

@@ -38,37 +38,56 @@ int OpenLock(const std::string& lock) {
   }
   return fd;
 }
-}  // namespace
 
-RunDirectory::RunDirectory(const std::string& dir, bool replace) : dir_(dir) {
+/// The checks of a claim, creating nothing: throws InputError when `dir` cannot be claimed.
+/// Returns whether it holds an earlier run (to be emptied); *fd: the lock, when one existed and
+/// was free (locked now), else -1.
+bool Vet(const std::string& dir, bool replace, int* fd) {
+  *fd = -1;
   std::error_code ec;
   if (fs::exists(fs::symlink_status(dir, ec)) && !fs::is_directory(dir, ec)) {
     throw InputError(dir + ": --out exists and is not a directory");
   }
-  const std::string lock = (fs::path(dir) / kLockName).string();
-  if (fs::is_directory(dir, ec)) {
-    // Held by a running run?
-    if (fs::exists(fs::symlink_status(lock, ec))) {
-      fd_ = OpenLock(lock);
-      if (::flock(fd_, LOCK_EX | LOCK_NB) != 0) {
-        std::string holder;
-        std::ifstream(lock) >> holder;
-        ::close(fd_);
-        fd_ = -1;
-        throw InputError(dir + ": another run is writing into this directory (pid " +
-                         (holder.empty() ? std::string("?") : holder) + "); choose another --out");
-      }
+  const std::string lock = (fs::path(dir) / RunDirectory::kLockName).string();
+  if (!fs::is_directory(dir, ec)) return false;
+  // The lock taken is given back when a check below refuses the directory.
+  struct Release {
+    int* fd;
+    bool keep = false;
+    ~Release() {
+      if (!keep && *fd >= 0) ::close(*fd), *fd = -1;
     }
-    bool empty = true;
-    for (const auto& e : fs::directory_iterator(dir, ec)) {
-      if (e.path().filename() != kLockName) empty = false;
-    }
-    if (!empty) {
-      // Nothing is created, let alone removed, in a directory that holds no run of ours.
-      if (!HoldsARun(dir)) throw InputError(dir + ": not empty and holds no dronegame run; choose another --out");
-      if (!replace) throw InputError(dir + ": holds an earlier run; --replace empties it first, or choose another --out");
+  } release{fd};
+  // Held by a running run?
+  if (fs::exists(fs::symlink_status(lock, ec))) {
+    *fd = OpenLock(lock);
+    if (::flock(*fd, LOCK_EX | LOCK_NB) != 0) {
+      std::string holder;
+      std::ifstream(lock) >> holder;
+      ::close(*fd);
+      *fd = -1;
+      throw InputError(dir + ": another run is writing into this directory (pid " +
+                       (holder.empty() ? std::string("?") : holder) + "); choose another --out");
     }
   }
+  bool empty = true;
+  for (const auto& e : fs::directory_iterator(dir, ec)) {
+    if (e.path().filename() != RunDirectory::kLockName) empty = false;
+  }
+  if (!empty) {
+    // Nothing is created, let alone removed, in a directory that holds no run of ours.
+    if (!HoldsARun(dir)) throw InputError(dir + ": not empty and holds no dronegame run; choose another --out");
+    if (!replace) throw InputError(dir + ": holds an earlier run; --replace empties it first, or choose another --out");
+  }
+  release.keep = true;
+  return !empty;
+}
+}  // namespace
+
+RunDirectory::RunDirectory(const std::string& dir, bool replace) : dir_(dir) {
+  Vet(dir, replace, &fd_);
+  const std::string lock = (fs::path(dir) / kLockName).string();
+  std::error_code ec;
   MakeDirectories(dir);
   if (fd_ < 0) {
     fd_ = OpenLock(lock);
@@ -88,6 +107,15 @@ RunDirectory::RunDirectory(const std::string& dir, bool replace) : dir_(dir) {
   if (::ftruncate(fd_, 0) != 0 || ::write(fd_, pid.data(), pid.size()) < 0) {
     // the pid is for messages only
   }
+}
+
+std::string RunDirectory::Check(const std::string& dir, bool replace) {
+  int fd = -1;
+  const bool earlier = Vet(dir, replace, &fd);
+  if (fd >= 0) ::close(fd);
+  std::error_code ec;
+  if (!fs::exists(fs::symlink_status(dir, ec))) return "new";
+  return earlier ? "holds an earlier run, which --replace empties" : "empty";
 }
 
 RunDirectory::~RunDirectory() {

@@ -19,6 +19,10 @@ class RunDirectory {
   RunDirectory(const RunDirectory&) = delete;
   RunDirectory& operator=(const RunDirectory&) = delete;
   const std::string& path() const { return dir_; }
+  /// Whether `dir` could be claimed now, creating and changing nothing: InputError as the
+  /// constructor's when not, else what it is ("new", "empty", "holds an earlier run, which
+  /// --replace empties"). (A run may claim it between this check and the claim.)
+  static std::string Check(const std::string& dir, bool replace);
   /// The locked descriptor (children inherit it, so the claim outlives a killed launcher).
   int fd() const { return fd_; }
 

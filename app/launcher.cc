@@ -388,6 +388,12 @@ class Launcher {
                    layout.processes() + 3, security.c_str(), Seconds(Clock::now() - k0).count(),
                    FirstLine(log).c_str());
     }
+    if (swarm.security && !swarm.security_dir.empty()) {
+      // (checked above: CheckSecurityMaterial)
+      std::fprintf(stderr, "dronegame: DDS Security: the material given in %s (its CA, governance for DDS domain %d, "
+                           "%d identities and permissions; kept)\n",
+                   security.c_str(), domain.domain(), layout.processes() + 3);
+    }
 
     const std::string bin = dds::ExecutableDir();
     const std::vector<int>& ids = domain.ids();

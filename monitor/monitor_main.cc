@@ -270,6 +270,7 @@ class Monitor {
 
 int Main(const dds::ChildArgs& args) {
   const Config config = LoadConfig(args.config, {});
+  dds::CheckSecurityMatches(config.swarm.security, args, dds::kMonitorName);
   Monitor monitor(config, args);
   const int code = monitor.Run();
   // Every file written and closed, the last Status acknowledged: no DDS teardown (protocol.h).

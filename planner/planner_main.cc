@@ -316,6 +316,7 @@ class PlannerProcess {
 
 int Main(const ChildArgs& args) {
   const Config config = LoadConfig(args.config, {});
+  CheckSecurityMatches(config.swarm.security, args, PlannerName(args.process));
   PlannerProcess planner(config, args);
   const int code = planner.Run();
   // Tests only (tests/dist_teardown_test.sh): a planner that ends late, until stopped.

@@ -42,3 +42,16 @@ child "its UDP ports would be above 65535" "${common[@]}" --domain 9 --participa
 child "--profile: /nonexistent.xml: no such file" "${common[@]}" --domain 9 --profile /nonexistent.xml
 "$(dirname "$bin")/dronegame-world" --help | grep -q "usage: --config FILE" || { echo "FAIL: dronegame-world --help"; exit 1; }
 echo "ok: dronegame-world --help prints the usage, exit 0"
+
+# The config's swarm.security and --security must agree (a process by hand without --security ran
+# open under a config that says secured), and material made for another domain is named as such
+# (Fast DDS said only that a topic had no access rule).
+printf 'swarm:\n  security: on\n' > "$tmp/secured.yaml"
+child "says swarm.security: on, but no --security DIR was given" --config "$tmp/secured.yaml" --out "$tmp/child_out" \
+  --domain 9 --profile "$profile"
+bash "$src/dds/security/make-run-keys.sh" "$tmp/keys" 1 177 > /dev/null
+child "was given, but the config ($src/configs/headon.yaml) says swarm.security: off" "${common[@]}" --domain 177 \
+  --profile "$profile" --security "$tmp/keys"
+child "governance.p7s grants DDS domain 177, and this participant is on domain 178 (--domain)" \
+  --config "$tmp/secured.yaml" --out "$tmp/child_out" --domain 178 --profile "$profile" --security "$tmp/keys"
+[ -z "$(ours "$tmp")" ] || { echo "FAIL: a child was left"; exit 1; }

@@ -78,7 +78,7 @@ grep -q "monitor/permissions.p7s: its signature does not check against" "$tmp/ta
   { echo "FAIL: the message does not name the tampered file"; exit 1; }
 [ ! -e "$tmp/tampered/logs" ] || { echo "FAIL: a process started with tampered material"; exit 1; }
 # A process started by hand on it fails at once, saying which files to check.
-"$bin" check "$cfg" --set scenario.drones=6 --set swarm.drones_per_process=2 > "$tmp/cfg.yaml"
+"$bin" check "$cfg" --set scenario.drones=6 --set swarm.drones_per_process=2 --set swarm.security=on > "$tmp/cfg.yaml"
 rc=0
 timeout 30 "$(dirname "$bin")/dronegame-monitor" --config "$tmp/cfg.yaml" --domain "$domain" \
   --profile "$src/configs/dds/loopback.xml" --out "$tmp/byhand" --security "$tmp/keys" > "$tmp/byhand.log" 2>&1 || rc=$?
@@ -93,5 +93,9 @@ bash "$src/dds/security/make-run-keys.sh" "$tmp/keys" 3 "$domain" > /dev/null
   --set swarm.domain="$domain" --set swarm.security=on --set swarm.security_dir="$tmp/keys" > "$tmp/given.log" 2>&1 ||
   { echo "FAIL: a run on material made beforehand"; cat "$tmp/given.log"; exit 1; }
 [ "$(find "$tmp/keys" -name key.pem | wc -l)" -eq 6 ] || { echo "FAIL: the launcher removed keys it did not make"; exit 1; }
+grep -q "DDS Security: the material given in $tmp/keys (its CA, governance for DDS domain $domain, 6 identities" "$tmp/given.log" ||
+  { echo "FAIL: the launcher did not say the run is secured with the material given"; cat "$tmp/given.log"; exit 1; }
+grep -q "world: DDS Security on, material in $tmp/keys" "$tmp/given/logs/world.log" ||
+  { echo "FAIL: the world's log does not say it is secured"; exit 1; }
 echo "ok 3: tampered permissions refused (exit 2 before any process, exit 3 by hand); given material runs"
 assert_clean "$tmp" "$tmp/shm.before"

@@ -19,6 +19,7 @@ namespace {
 int Main(const dds::ChildArgs& args) {
   const auto started = dds::Clock::now();
   const Config config = LoadConfig(args.config, {});
+  dds::CheckSecurityMatches(config.swarm.security, args, dds::kWorldName);
   const Scenario scenario = MakeScenario(config.scenario, config.game);
   const dds::Layout layout{static_cast<int>(scenario.drones.size()), config.swarm.drones_per_process};
   dds::Node node({args.domain, args.profile, dds::kWorldName, args.ParticipantId(dds::kWorldParticipantId), args.hubs, args.security});

@@ -106,6 +106,15 @@ Node::Node(const NodeOptions& options) : name_(options.name) {
   }
   peers = resolved;
   if (!options.security_dir.empty()) {
+    // Material of another domain makes Fast DDS refuse the first endpoint with a message about a
+    // topic's access rule: name the domain instead (the signed file's clear text; Fast DDS checks
+    // the signature itself).
+    const SecurityFiles files = SecurityFilesOf(options.security_dir, options.name);
+    const std::string granted = GovernanceDomainOf(files.governance);
+    if (!granted.empty() && granted != std::to_string(options.domain)) {
+      throw InputError(files.governance + " grants DDS domain " + granted + ", and this participant is on domain " +
+                       std::to_string(options.domain) + " (--domain): use the material made for this domain");
+    }
     for (auto& [key, value] : SecurityProperties(SecurityFilesOf(options.security_dir, options.name))) {
       qos.properties().properties().emplace_back(key, value);
     }

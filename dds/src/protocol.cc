@@ -81,6 +81,22 @@ ChildArgs ParseChildArgs(int argc, char** argv, bool needs_process) {
   return a;
 }
 
+void CheckSecurityMatches(bool config_security, const ChildArgs& args, const std::string& name) {
+  if (config_security && args.security.empty()) {
+    throw InputError("the config (" + args.config + ") says swarm.security: on, but no --security DIR was given: "
+                     "this process would run open (docs/distributed.md, DDS Security)");
+  }
+  if (!config_security && !args.security.empty()) {
+    throw InputError("--security " + args.security + " was given, but the config (" + args.config +
+                     ") says swarm.security: off: make it with --set swarm.security=on, so that the run's "
+                     "config.yaml says what the run was");
+  }
+  if (config_security) {
+    std::printf("%s: DDS Security on, material in %s\n", name.c_str(), args.security.c_str());
+    std::fflush(stdout);
+  }
+}
+
 void InstallStopHandlers() {
   struct sigaction sa {};
   sa.sa_handler = OnStopSignal;

@@ -105,6 +105,10 @@ struct ChildArgs {
   int ParticipantId(int conventional) const { return participant_id >= 0 ? participant_id : conventional; }
 };
 ChildArgs ParseChildArgs(int argc, char** argv, bool needs_process);
+/// The config's swarm.security and the --security flag agree (InputError when not: a process
+/// started by hand without --security would run open under a config that says secured, and one
+/// with it would leave a config.yaml that says open); says so on stdout when secured.
+void CheckSecurityMatches(bool config_security, const ChildArgs& args, const std::string& name);
 
 /// The environment the launcher gives its children: the run's identity, and its own pid (a child
 /// asks the kernel for SIGTERM when the launcher dies, and exits at once if it is gone already).

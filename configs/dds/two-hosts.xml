@@ -1,10 +1,11 @@
 <?xml version="1.0" encoding="UTF-8"?>
 <!--
   An example participant profile for a run over two hosts (docs/distributed.md, "Several hosts"):
-  host A (10.0.0.1) runs the launcher with the world and the monitor, host B (10.0.0.2) runs
-  planner processes. Replace the two addresses with yours; use the same file on both hosts with
-  swarm.dds_profile (and the same swarm.domain). Unlike the loopback default it sends on the
-  network interface that holds these addresses: only use it on a network meant for it.
+  host A (10.0.0.1) runs the world and the monitor, host B (10.0.0.2) runs planner processes,
+  each started by hand with this file as --profile and the same --domain on both hosts (or, for
+  a `dronegame run` on host A, as swarm.dds_profile). Replace the two addresses with yours. Unlike
+  the loopback default it sends on the network interface that holds these addresses: only use it
+  on a network meant for it.
 
   Planners announce themselves to participant ids 0..2 (world, monitor, launcher) at host A and
   never discover each other (processes started by hand take the conventional ids; the launcher

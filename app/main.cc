@@ -233,9 +233,10 @@ int Sweep(const Args& a) {
   const int jobs = a.jobs > 0 ? a.jobs : std::max(1u, std::thread::hardware_concurrency());
   const std::string out = a.out.empty() ? "runs/sweep" : a.out;
   const RunDirectory claim(out, a.replace);
-  std::fprintf(stderr, "dronegame: sweep of %zu runs%s, %d at a time -> %s\n", held,
-               a.shard.empty() ? "" : (" (shard " + a.shard + " of " + std::to_string(runs.size()) + ")").c_str(),
-               jobs, out.c_str());
+  const std::string of_shard =
+      a.shard.empty() ? "" : ", shard " + a.shard + ": " + std::to_string(held) + (held == 1 ? " run" : " runs");
+  std::fprintf(stderr, "dronegame: sweep of %zu runs%s, %d at a time -> %s\n", runs.size(), of_shard.c_str(), jobs,
+               out.c_str());
   StopOnSignals();
   const int incomplete = RunSweep(spec, runs, out, jobs, a.command_line, shard, &g_stop);
   std::printf("%s/table.csv: %zu runs, %d incomplete%s\n", out.c_str(), held, incomplete,

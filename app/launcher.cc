@@ -152,8 +152,7 @@ pid_t Spawn(const std::vector<std::string>& args, const std::string& log, const 
   sigset_t def;
   sigemptyset(&def);
   sigaddset(&def, SIGINT);
-  sigaddset(&def, SIGTERM);
-  sigaddset(&def, SIGHUP);
+  sigaddset(&def, SIGTERM);  // (SIGHUP as the launcher has it: ignored under nohup)
   posix_spawnattr_setsigdefault(&attr, &def);
   posix_spawnattr_setflags(&attr, POSIX_SPAWN_SETPGROUP | POSIX_SPAWN_SETSIGDEF);
   std::vector<char*> argv;

@@ -77,9 +77,12 @@ class UsageError : public InputError {
 
 std::atomic<bool> g_stop{false};
 extern "C" void OnSignal(int) { g_stop = true; }
-/// Ctrl-C, SIGTERM and a hang-up (the terminal or ssh session gone) stop a run or sweep cleanly.
+/// Ctrl-C, SIGTERM and a hang-up (the terminal or ssh session gone) stop a run or sweep cleanly;
+/// a hang-up ignored from the start (nohup) stays ignored.
 void StopOnSignals() {
-  for (int sig : {SIGINT, SIGTERM, SIGHUP}) std::signal(sig, OnSignal);
+  for (int sig : {SIGINT, SIGTERM, SIGHUP}) {
+    if (std::signal(sig, OnSignal) == SIG_IGN && sig == SIGHUP) std::signal(sig, SIG_IGN);
+  }
 }
 
 struct Args {

@@ -81,3 +81,14 @@ for sig in INT TERM HUP; do
     { echo "FAIL: SIG$sig: the sweep's messages"; cat "$tmp/sw$sig.log"; exit 1; }
   echo "ok: sweep stopped by SIG$sig: exit 1, table.csv with the 4 runs marked incomplete, 2 begun and kept"
 done
+
+# Under nohup a hang-up stays ignored: the run goes on, and Ctrl-C still stops it.
+nohup "$bin" run "$src/configs/headon.yaml" --inprocess --out "$tmp/nohup" --set scenario.drones=6 \
+  --set sim.duration_s=4000 > "$tmp/nohup.log" 2>&1 &
+pid=$!
+sleep 1
+kill -HUP "$pid"
+sleep 0.5
+kill -0 "$pid" 2>/dev/null || { echo "FAIL: a run under nohup ended on SIGHUP"; exit 1; }
+stop INT 1
+echo "ok: under nohup a hang-up is ignored; SIGINT still stops the run (exit 1)"

@@ -313,8 +313,13 @@ int Merge(const Args& a) {
     if (o == out.end()) throw UsageError("merge: --out " + a.out + " is or holds the shard " + d);
   }
   const RunDirectory claim(a.out, a.replace);
-  MergeSweepTables(shards, a.out);
+  const int incomplete = MergeSweepTables(shards, a.out);
   std::printf("%s/table.csv: merged from %zu shards\n", a.out.c_str(), shards.size());
+  if (incomplete > 0) {
+    // (an interrupted shard's runs: its table has them, marked; run that shard again)
+    std::fprintf(stderr, "dronegame: merge: %d runs did not complete (complete = false in the table)\n", incomplete);
+    return 1;
+  }
   return 0;
 }
 

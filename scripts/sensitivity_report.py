@@ -22,6 +22,11 @@ def main(dirs):
            "| --- | --- | --- | --- | --- | --- | --- | --- |"]
     for d in dirs:
         rows = list(csv.DictReader(open(os.path.join(d, "table.csv"))))
+        # An interrupted sweep's table marks its runs (complete = false; a run never begun has no
+        # figures): a report of it would compare unlike runs.
+        partial = [r["run"] for r in rows if r.get("complete") != "true"]
+        if partial:
+            sys.exit(f"{d}/table.csv: {len(partial)} runs did not complete (first: {partial[0]}); run the sweep again")
         scenario = rows[0].get("scenario", os.path.basename(d.rstrip("/")).replace("sensitivity_", ""))
         for axis in ("game.horizon_s", "game.d0_m", "game.beta0"):
             for value in sorted({r[axis] for r in rows}, key=float):

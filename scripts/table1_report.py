@@ -19,6 +19,11 @@ LABEL = {"game.horizon_s": "T [s]", "game.d0_m": "R = d0 [m]", "game.beta0": "be
 
 def main(path):
     rows = list(csv.DictReader(open(path)))
+    # An interrupted sweep's table marks its runs (complete = false; a run never begun has no
+    # figures): a report of it would compare unlike runs.
+    partial = [r["run"] for r in rows if r.get("complete") != "true"]
+    if partial:
+        sys.exit(f"{path}: {len(partial)} runs did not complete (first: {partial[0]}); run the sweep again")
     methods = sorted({r.get("solver.method", "paper") for r in rows}) if rows and "solver.method" in rows[0] else [None]
     combos = [(g, m) for m in methods for g in ("as_written", "paper_tables")]
     name = lambda g, m: g if m is None else f"{g}, {m}"

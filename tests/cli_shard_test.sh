@@ -37,10 +37,21 @@ out=$("$bin" merge "$tmp/s1" "$tmp/s3" --out "$tmp/m2" 2>&1); rc=$?
 # named. So is a row of another shard's run, and a shard.json whose K is no shard of N.
 cp -r "$tmp/s2" "$tmp/cut"
 truncate -s -40 "$tmp/cut/table.csv"
-last=$(wc -l < "$tmp/cut/table.csv"); last=$((last + 1))
 out=$("$bin" merge "$tmp/s1" "$tmp/cut" "$tmp/s3" --out "$tmp/m5" 2>&1); rc=$?
-[ "$rc" -eq 2 ] && grep -q "cut/table.csv:$last: .* fields where the header has" <<<"$out" && [ ! -e "$tmp/m5/table.csv" ] &&
-  echo "ok: a table cut short is refused at its line" || { echo "FAIL: cut table: $rc $out"; fail=1; }
+[ "$rc" -eq 2 ] && grep -q "cut/table.csv: does not end with a newline (a table cut short?)" <<<"$out" && [ ! -e "$tmp/m5/table.csv" ] &&
+  echo "ok: a table cut short is refused" || { echo "FAIL: cut table: $rc $out"; fail=1; }
+cp -r "$tmp/s2" "$tmp/short"
+sed -i '2s/,[^,]*$//' "$tmp/short/table.csv"   # a row without its last field, the newline kept
+out=$("$bin" merge "$tmp/s1" "$tmp/short" "$tmp/s3" --out "$tmp/m5b" 2>&1); rc=$?
+[ "$rc" -eq 2 ] && grep -q "short/table.csv:2: .* fields where the header has" <<<"$out" &&
+  echo "ok: a row short of a field is refused at its line" || { echo "FAIL: short row: $rc $out"; fail=1; }
+# An interrupted shard's table (a run marked complete = false): merged, and said, exit 1.
+cp -r "$tmp/s2" "$tmp/partial"
+col=$(head -1 "$tmp/partial/table.csv" | tr ',' '\n' | grep -nx complete | cut -d: -f1)
+awk -F, -v OFS=, -v c="$col" 'NR == 2 { $c = "false" } { print }' "$tmp/s2/table.csv" > "$tmp/partial/table.csv"
+out=$("$bin" merge "$tmp/s1" "$tmp/partial" "$tmp/s3" --out "$tmp/m5c" 2>&1); rc=$?
+[ "$rc" -eq 1 ] && grep -q "merge: 1 runs did not complete" <<<"$out" && [ -s "$tmp/m5c/table.csv" ] &&
+  echo "ok: a shard's incomplete run is merged and said (exit 1)" || { echo "FAIL: incomplete shard: $rc $out"; fail=1; }
 cp -r "$tmp/s2" "$tmp/foreign_row"
 sed -n 2p "$tmp/s1/table.csv" >> "$tmp/foreign_row/table.csv"
 out=$("$bin" merge "$tmp/s1" "$tmp/foreign_row" "$tmp/s3" --out "$tmp/m6" 2>&1); rc=$?

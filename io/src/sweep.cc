@@ -319,13 +319,16 @@ ShardInfo ReadShardInfo(const std::string& dir) {
 }
 }  // namespace
 
-void MergeSweepTables(const std::vector<std::string>& shard_dirs, const std::string& out_dir) {
+int MergeSweepTables(const std::vector<std::string>& shard_dirs, const std::string& out_dir) {
   if (shard_dirs.empty()) throw InputError("merge: no shard directories");
   // Every shard of one sweep, each once.
-  const ShardInfo first = ReadShardInfo(shard_dirs.front());
+  std::vector<ShardInfo> infos;
+  for (const std::string& d : shard_dirs) infos.push_back(ReadShardInfo(d));
+  const ShardInfo& first = infos.front();
   std::set<long long> ks;
-  for (const std::string& d : shard_dirs) {
-    const ShardInfo s = ReadShardInfo(d);
+  for (std::size_t q = 0; q < shard_dirs.size(); ++q) {
+    const std::string& d = shard_dirs[q];
+    const ShardInfo& s = infos[q];
     if (s.n != first.n || s.runs != first.runs || s.sweep != first.sweep) {
       throw InputError(d + ": a shard of another sweep (or of another split)");
     }
@@ -341,10 +344,15 @@ void MergeSweepTables(const std::vector<std::string>& shard_dirs, const std::str
   }
   std::string header;
   std::map<long long, std::string> rows;
-  for (const std::string& d : shard_dirs) {
-    const ShardInfo s = ReadShardInfo(d);
+  long complete_column = -1;
+  for (std::size_t q = 0; q < shard_dirs.size(); ++q) {
+    const std::string& d = shard_dirs[q];
+    const ShardInfo& s = infos[q];
     const std::string path = d + "/table.csv";
-    std::istringstream in(ReadTextFile(path, "shard's table.csv"));
+    const std::string text = ReadTextFile(path, "shard's table.csv");
+    // (written whole, each line ending in a newline: a table without its last is cut short)
+    if (!text.empty() && text.back() != '\n') throw InputError(path + ": does not end with a newline (a table cut short?)");
+    std::istringstream in(text);
     std::string h;
     if (!std::getline(in, h)) throw InputError(path + ": empty");
     if (header.empty()) header = h;
@@ -369,7 +377,15 @@ void MergeSweepTables(const std::vector<std::string>& shard_dirs, const std::str
         throw InputError(at + ": run " + id + " is not one of shard " + std::to_string(s.k) + "/" +
                          std::to_string(s.n) + "'s runs");
       }
-      if (!rows.emplace(run, line).second) throw InputError(path + ": run " + id + " is in two shards");
+      if (!rows.emplace(run, line).second) throw InputError(at + ": run " + id + " is in two shards");
+    }
+  }
+  {
+    // The header's `complete` column: which runs did not complete (an interrupted shard's).
+    std::istringstream h(header);
+    long c = 0;
+    for (std::string name; std::getline(h, name, ','); ++c) {
+      if (name == "complete") complete_column = c;
     }
   }
   long long expect = 0;
@@ -379,9 +395,30 @@ void MergeSweepTables(const std::vector<std::string>& shard_dirs, const std::str
   }
   if (expect != first.runs) throw InputError("merge: run " + std::to_string(expect) + " is in no shard");
   std::string table = header + "\n";
-  for (const auto& [run, line] : rows) table += line + "\n";
+  int incomplete = 0;
+  for (const auto& [run, line] : rows) {
+    table += line + "\n";
+    // The field after the run's own (the seed and the swept values hold no quoted "false").
+    if (complete_column >= 0) {
+      long c = 0;
+      bool quoted = false;
+      std::size_t from = 0;
+      for (std::size_t i = 0; i <= line.size(); ++i) {
+        if (i < line.size() && line[i] == '\\' && quoted) {
+          ++i;
+        } else if (i < line.size() && line[i] == '"') {
+          quoted = !quoted;
+        } else if (i == line.size() || (!quoted && line[i] == ',')) {
+          if (c == complete_column && line.compare(from, i - from, "false") == 0) ++incomplete;
+          ++c;
+          from = i + 1;
+        }
+      }
+    }
+  }
   MakeDirectories(out_dir);
   WriteFile(out_dir + "/table.csv", table);
+  return incomplete;
 }
 
 int RunSweep(const SweepSpec& spec, const std::vector<SweepRun>& runs, const std::string& out_dir,

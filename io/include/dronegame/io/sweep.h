@@ -65,7 +65,8 @@ int RunSweep(const SweepSpec& spec, const std::vector<SweepRun>& runs, const std
 /// same header everywhere, every run once, in run order: the unsharded sweep's table (but its
 /// wall-clock columns). Each shard's DIR/shard.json (K, N, runs, the sweep file's hash) must say
 /// they are the N shards of one sweep. InputError when not, when a run appears twice or one is
-/// missing.
-void MergeSweepTables(const std::vector<std::string>& shard_dirs, const std::string& out_dir);
+/// missing, or a table is cut short. Returns how many of the runs did not complete (complete =
+/// false: runs of an interrupted shard, which has a row for each of its runs).
+int MergeSweepTables(const std::vector<std::string>& shard_dirs, const std::string& out_dir);
 
 }  // namespace dronegame

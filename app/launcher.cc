@@ -340,7 +340,10 @@ class Launcher {
       throw InputError(std::string("swarm.dds_profile: ") + e.what());
     }
     // The profile's port mapping leaves room for so many participants per domain on one host.
-    if (const int room = ports.ids_per_domain(); participants > room) {
+    if (const int room = ports.ids_per_domain(); room < 4) {
+      throw InputError("swarm.dds_profile: its port mapping leaves room for " + std::to_string(room) +
+                       " participants per domain; a run needs at least 4 (world, monitor, launcher, a planner)");
+    } else if (participants > room) {
       const int per = (layout.drones + room - 4) / (room - 3);
       throw InputError("swarm.drones_per_process: " + std::to_string(layout.processes()) +
                        " planner processes are more DDS participants than one domain holds on one "

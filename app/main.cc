@@ -199,8 +199,7 @@ int Sweep(const Args& a) {
   const Shard shard = a.shard.empty() ? Shard{} : ParseShard(a.shard);
   const SweepSpec spec = LoadSweep(a.file);
   const std::vector<SweepRun> runs = ExpandSweep(spec);
-  std::size_t held = 0;
-  for (std::size_t i = 0; i < runs.size(); ++i) held += shard.Holds(i) ? 1 : 0;
+  const std::size_t held = shard.Count(runs.size());
   // (not refused: a batch scheduler may split into more shards than a sweep has runs)
   if (held == 0) {
     std::fprintf(stderr, "dronegame: note: shard %s holds none of the sweep's %zu runs\n", a.shard.c_str(), runs.size());
@@ -329,9 +328,12 @@ int View(const Args& a) {
 }
 
 int Main(int argc, char** argv) {
-  // (also after a command: `dronegame run --help`)
-  for (int i = 1; i < argc && i <= 2; ++i) {
-    if (std::strcmp(argv[i], "--help") == 0 || std::strcmp(argv[i], "-h") == 0) {
+  // (anywhere but as an option's value: `dronegame run --help`, `dronegame sweep FILE --help`)
+  for (int i = 1; i < argc; ++i) {
+    const std::string s = argv[i];
+    if (s == "--out" || s == "--set" || s == "--times" || s == "--shard" || s == "--jobs") {
+      ++i;
+    } else if (s == "--help" || s == "-h") {
       std::fputs(kUsage, stdout);
       return 0;
     }

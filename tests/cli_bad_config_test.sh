@@ -31,6 +31,8 @@ if command -v setpriv > /dev/null && setpriv --reuid=65534 --regid=65534 --clear
   cp "$cfg" "$tmp/private.yaml"; chmod 600 "$tmp/private.yaml"; chmod 755 "$tmp"
   out=$(setpriv --reuid=65534 --regid=65534 --clear-groups "$bin" check "$tmp/private.yaml" 2>&1); rc=$?
   [ "$rc" -eq 2 ] && grep -qF "cannot open the config file (Permission denied)" <<<"$out" && echo "ok: an unreadable config names the reason" || { echo "FAIL: unreadable config: $rc $out"; fail=1; }
+else
+  echo "skip: an unreadable config (needs setpriv and a binary that user nobody may run)"
 fi
 expect "solver.relaxation: must be in (0, 1]" run "$cfg" --inprocess --out "$tmp/out" --set solver.relaxation=1.5
 expect "solver.relaxation" run "$cfg" --inprocess --out "$tmp/out" --set solver.relaxation=0

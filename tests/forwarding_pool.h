@@ -1,7 +1,8 @@
 #pragma once
 // A pool of in-memory planners that tests wrap to inject what a pool of remote planners would
 // show (a misreported gap, a planner lost mid-round, a forged commitment): ForwardingPool passes
-// every call to the InMemoryPool it owns, and a test's pool overrides only what it changes.
+// the calls of the planners (not parallel(): no threads of its own) to the InMemoryPool it owns,
+// and a test's pool overrides only what it changes.
 // Losses a test injects go through AddLoss and come out of TakeLosses with the inner pool's.
 
 #include <span>

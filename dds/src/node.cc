@@ -115,7 +115,7 @@ Node::Node(const NodeOptions& options) : name_(options.name) {
       throw InputError(files.governance + " grants DDS domain " + granted + ", and this participant is on domain " +
                        std::to_string(options.domain) + " (--domain): use the material made for this domain");
     }
-    for (auto& [key, value] : SecurityProperties(SecurityFilesOf(options.security_dir, options.name))) {
+    for (auto& [key, value] : SecurityProperties(files)) {
       qos.properties().properties().emplace_back(key, value);
     }
   }
@@ -124,7 +124,11 @@ Node::Node(const NodeOptions& options) : name_(options.name) {
                     std::to_string(options.domain) + ": UDP port " + std::to_string(port) + " " + what);
   };
   int meta_port = -1;
-  if (ports.user_port(options.domain, std::max(0, options.participant_id)) > 65535) {
+  // (in 64 bits: a domain or id from the command line may be near INT_MAX)
+  const long long highest = static_cast<long long>(ports.base) + static_cast<long long>(ports.domain_gain) * options.domain +
+                            ports.user_unicast_offset +
+                            static_cast<long long>(ports.participant_gain) * std::max(0, options.participant_id);
+  if (highest > 65535) {
     // (the flags of a child started by hand: --domain, --participant-id)
     throw InputError((options.participant_id >= 0 ? "participant id " + std::to_string(options.participant_id) + " of " : std::string()) +
                      "DDS domain " + std::to_string(options.domain) +

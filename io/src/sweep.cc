@@ -432,15 +432,19 @@ int RunSweep(const SweepSpec& spec, const std::vector<SweepRun>& runs, const std
   std::vector<std::string> axes;
   for (const auto& [k, v] : spec.grid) axes.push_back(k);
   for (const auto& [k, v] : spec.vary) axes.push_back(k);
-  std::size_t held = 0, done = 0;  // the shard's runs, and those ended so far
-  for (std::size_t i = 0; i < runs.size(); ++i) held += shard.Holds(i) ? 1 : 0;
+  const std::size_t held = shard.Count(runs.size());
+  std::size_t done = 0;  // the shard's runs ended so far
   const auto stopped = [stop] { return stop && stop->load(); };
-  // A run's row up to its figures: number, case, axes, seed.
-  const auto row_start = [&](std::size_t i) {
+  // A run's number as its directory and row name it, and its row up to its figures: number,
+  // case, axes, seed.
+  const auto run_name = [](std::size_t i) {
     char name[32];
     std::snprintf(name, sizeof name, "%04zu", i);
+    return std::string(name);
+  };
+  const auto row_start = [&](std::size_t i) {
     std::ostringstream row;
-    row << name;
+    row << run_name(i);
     if (!spec.cases.empty()) row << "," << runs[i].case_name;
     for (const auto& k : axes) row << "," << ConfigValue(runs[i].config, k);
     row << "," << runs[i].seed;
@@ -454,8 +458,7 @@ int RunSweep(const SweepSpec& spec, const std::vector<SweepRun>& runs, const std
       if (!shard.Holds(i)) continue;
       if (stopped()) break;  // (a signal: no run is begun after it)
       const SweepRun& run = runs[i];
-      char name[32];
-      std::snprintf(name, sizeof name, "%04zu", i);
+      const std::string name = run_name(i);
       const std::string dir = out_dir + "/runs/" + name;
       const Scenario scenario = MakeScenario(run.config.scenario, run.config.game);
       RunMetrics metrics = MakeRunMetrics(run.config, scenario);
@@ -475,10 +478,10 @@ int RunSweep(const SweepSpec& spec, const std::vector<SweepRun>& runs, const std
       std::lock_guard<std::mutex> lock(print);
       ++done;
       if (result.complete) {
-        std::printf("sweep: run %s done (%zu/%zu): min_distance_m=%.4g\n", name, done, held,
+        std::printf("sweep: run %s done (%zu/%zu): min_distance_m=%.4g\n", name.c_str(), done, held,
                     metrics.min_distance_m());
       } else {
-        std::printf("sweep: run %s %s after %.1f s simulated (%zu/%zu)\n", name,
+        std::printf("sweep: run %s %s after %.1f s simulated (%zu/%zu)\n", name.c_str(),
                     stopped() ? "interrupted" : "incomplete", result.sim_time_s, done, held);
       }
       std::fflush(stdout);

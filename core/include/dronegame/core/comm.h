@@ -105,7 +105,7 @@ struct CommStats {
   long long uses_live = 0;     ///< views: live
   long long uses_shifted = 0;  ///< a late or older message, shifted to the current time
   long long uses_state = 0;    ///< constant velocity from the last known state
-  long long unknown = 0;       ///< pairs with nothing ever received
+  long long unknown = 0;       ///< pair-steps (receiver, sender, step) with nothing received yet
   double age_sum_s = 0.0;      ///< over views, live ones counting 0
   std::vector<LinkClassStats> classes;  ///< per (sender group, receiver group)
   std::vector<long long> age_histogram = std::vector<long long>(kAgeBins, 0);  ///< kAgeEdges

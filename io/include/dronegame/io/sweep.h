@@ -47,6 +47,12 @@ std::vector<SweepRun> ExpandSweep(const SweepSpec& spec);
 struct Shard {
   int k = 1, n = 1;
   bool Holds(std::size_t run) const { return static_cast<int>(run % static_cast<std::size_t>(n)) == k - 1; }
+  /// How many of a sweep's `runs` this shard holds.
+  std::size_t Count(std::size_t runs) const {
+    std::size_t c = 0;
+    for (std::size_t i = 0; i < runs; ++i) c += Holds(i) ? 1 : 0;
+    return c;
+  }
 };
 /// Parses "K/N" (1 <= K <= N <= 100000); InputError otherwise.
 Shard ParseShard(const std::string& text);

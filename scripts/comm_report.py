@@ -8,6 +8,7 @@ Prints a Markdown table; writes the picture (default docs/img/comm_sweeps.png) w
 (Debian's python3-matplotlib, headless).
 """
 import csv
+import math
 import os
 import statistics
 import sys
@@ -34,7 +35,9 @@ def load(directory, axis):
         entry = {"x": x, "runs": len(sel), "complete": all(r["complete"] == "true" for r in sel)}
         for key, _ in FIGS + EXTRA + [("comm_dropped_share", ""), ("comm_mean_prediction_age_s", "")]:
             v = [float(r[key]) for r in sel if r[key] != ""]
-            entry[key] = (statistics.mean(v), min(v), max(v), statistics.stdev(v) if len(v) > 1 else 0.0)
+            # (no value in any run, e.g. no prediction used or nobody crossed: not applicable)
+            entry[key] = ((statistics.mean(v), min(v), max(v), statistics.stdev(v) if len(v) > 1 else 0.0) if v
+                          else (math.nan,) * 4)
         out.append(entry)
     return out
 

@@ -171,6 +171,40 @@ TEST(Comm, OldPredictionsGiveWayToConstantVelocityFromTheLastState) {
   EXPECT_EQ(r.medium.stats().silenced, 2);
 }
 
+TEST(Comm, AStoppedPlannerIsNoReceiver) {
+  // Drone 1 of 3 is dead from step 2 on (its planner crashed or was lost): from then on neither
+  // its messages to the others nor theirs to it are sent, delivered or used; the others' links
+  // to each other are counted as before.
+  CommOptions o;
+  o.faults.range_m = 1e6;  // (the model on, nothing lost)
+  Network r(o, 3);
+  std::vector<bool> dead(3, false);
+  r.Step(0, dead);
+  r.Step(1, dead);
+  const CommStats before = r.medium.stats();
+  EXPECT_EQ(before.sent, 2 * 6);
+  dead[1] = true;
+  const LinkViews& v = r.Step(2, dead);
+  const CommStats& after = r.medium.stats();
+  EXPECT_TRUE(v[1].empty());
+  EXPECT_EQ(after.sent - before.sent, 2);          // 0 -> 2 and 2 -> 0 only
+  EXPECT_EQ(after.silenced - before.silenced, 2);  // 1 -> 0 and 1 -> 2
+  EXPECT_EQ(after.uses_live - before.uses_live, 2);
+}
+
+TEST(Comm, NoPredictionUsedMeansNoMeanAge) {
+  // Every message lost: no prediction was used, so there is no mean age (NaN: null, an empty
+  // cell), not a perfectly fresh 0; with the model off every counter is 0, the mean age too.
+  CommOptions o;
+  o.faults.loss = 1.0;
+  Network lost(o, 2);
+  std::vector<bool> dead(2, false);
+  for (int s = 0; s < 3; ++s) lost.Step(s, dead);
+  EXPECT_EQ(lost.medium.stats().uses_live + lost.medium.stats().uses_shifted + lost.medium.stats().uses_state, 0);
+  EXPECT_TRUE(std::isnan(lost.medium.stats().mean_prediction_age_s()));
+  EXPECT_EQ(CommStats{}.mean_prediction_age_s(), 0.0);
+}
+
 TEST(Comm, RangeAndGroupOverrides) {
   CommOptions base;
   base.faults.range_m = 2.5;

@@ -172,6 +172,12 @@ const LinkViews& CommMedium::BeginStep(int s, std::span<const DroneState> states
   view_index_.clear();
   for (int i = 0; i < n_; ++i) {
     views_[i].clear();
+    if (dead[i]) {
+      // A stopped planner receives nothing and negotiates with nobody: its links are not counted
+      // (sent, delivered, uses), as a silent or crashed sender's are not sent.
+      for (int j = 0; j < n_; ++j) live_[static_cast<std::size_t>(i) * n_ + j] = false;
+      continue;
+    }
     for (int j = 0; j < n_; ++j) {
       if (j == i) continue;
       Link& link = links_[static_cast<std::size_t>(i) * n_ + j];

@@ -14,6 +14,7 @@
 //    once that is older than max_age_s predicts j at constant velocity from the state the
 //    message carried, as i observed it (with sensing noise).
 
+#include <cmath>
 #include <cstdint>
 #include <deque>
 #include <limits>
@@ -96,7 +97,7 @@ inline constexpr double kAgeEdges[] = {0.0, 0.1, 0.2, 0.5, 1.0, 2.0};
 inline constexpr int kAgeBins = 7;
 
 struct CommStats {
-  long long sent = 0;          ///< link messages (sender, receiver, step) of live senders
+  long long sent = 0;          ///< link messages (sender, receiver, step) between live planners
   long long delivered = 0;
   long long dropped = 0;       ///< lost (independent, burst, distance, range)
   long long out_of_range = 0;  ///< of which beyond range_m
@@ -112,7 +113,9 @@ struct CommStats {
   double dropped_share() const { return sent ? static_cast<double>(dropped) / static_cast<double>(sent) : 0.0; }
   double mean_prediction_age_s() const {
     const long long n = uses_live + uses_shifted + uses_state;
-    return n ? age_sum_s / static_cast<double>(n) : 0.0;
+    // No prediction used (every message lost): not applicable (NaN), unless the model is off
+    // (nothing sent or silenced at all: zero, as every counter).
+    return n ? age_sum_s / static_cast<double>(n) : (sent + silenced > 0 ? std::nan("") : 0.0);
   }
 };
 

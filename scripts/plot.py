@@ -198,8 +198,9 @@ def crossings_plot(d, out, summary, made):
     lane = summary.get("lane_index_at_crossings")
     for ax in axes[0][len(planes or ["x=0"]):]:
         ax.axis("off")
-        ax.text(0.0, 0.5, f"{summary.get('crossings', 0):g} crossings\nlane index at the crossings: "
-                f"{lane:.3f}" if lane is not None else "lane index: n/a", fontsize=11)
+        lane_text = f"{lane:.3f}" if lane is not None else "n/a (one drone per group, or no crossings)"
+        ax.text(0.0, 0.5, f"{summary.get('crossings', 0):g} crossings\nlane index at the crossings: {lane_text}",
+                fontsize=11)
     save(fig, out, "crossings.png", made)
 
 
@@ -258,22 +259,25 @@ def lanes_plot(out, ts, made):
 
 def flow_plot(d, out, made):
     f = read_csv(os.path.join(d, "flow.csv"))
-    fig, axes = plt.subplots(1, 2, figsize=(11, 4))
+    # Density and flow in panels of their own: at about 1 m/s their curves would coincide.
+    fig, axes = plt.subplots(1, 3, figsize=(15, 4))
     for g in sorted(set(f["group"])) if f["_rows"] else []:
         group = f["group"] == g
         plane = group & ~np.isnan(f["crossings"])  # the cell at the reference plane
         mid = 0.5 * (f["window_start_s"][plane] + f["window_end_s"][plane])
-        axes[0].plot(mid, f["density_per_m"][plane], "o-", color=group_colour(g), label=f"density, group {int(g)}")
-        axes[0].plot(mid, f["flow_per_s"][plane], "s--", color=group_colour(g), label=f"flow, group {int(g)}")
-        axes[1].scatter(f["density_per_m"][group], f["flow_per_s"][group], s=12, color=group_colour(g),
+        axes[0].plot(mid, f["density_per_m"][plane], "o-", color=group_colour(g), label=f"group {int(g)}")
+        axes[1].plot(mid, f["flow_per_s"][plane], "s-", color=group_colour(g), label=f"group {int(g)}")
+        axes[2].scatter(f["density_per_m"][group], f["flow_per_s"][group], s=12, color=group_colour(g),
                         label=f"group {int(g)}")
-    axes[0].set_xlabel("window centre [s]")
-    axes[0].set_ylabel("density [1/m], flow [1/s]")
-    axes[0].set_title("Edie density and flow per window, at the plane")
-    legend(axes[0], fontsize=7)
-    axes[1].set_xlabel("density [drones/m]")
-    axes[1].set_ylabel("flow [drones/s]")
-    axes[1].set_title("flow against density (one point per window and cell)")
+    for ax, what in ((axes[0], "density [drones/m]"), (axes[1], "flow [drones/s]")):
+        ax.set_xlabel("window centre [s]")
+        ax.set_ylabel(what)
+        ax.set_title(f"Edie {what.split()[0]} per window, at the plane", fontsize=10)
+        legend(ax, fontsize=7)
+    axes[2].set_xlabel("density [drones/m]")
+    axes[2].set_ylabel("flow [drones/s]")
+    axes[2].set_title("flow against density (one point per window and cell)", fontsize=10)
+    fig.tight_layout()
     save(fig, out, "flow.png", made)
 
 
@@ -291,19 +295,32 @@ def delay_plot(d, out, made):
     save(fig, out, "delay.png", made)
 
 
-def solver_plot(d, out, made):
+def solver_plot(d, out, made, summary):
     s = read_csv(os.path.join(d, "solver.csv"))
-    fig, axes = plt.subplots(3, 1, figsize=(8, 7), sharex=True)
+    tol = (summary.get("solver") or {}).get("tolerance")
+    fig, axes = plt.subplots(4, 1, figsize=(8, 9), sharex=True)
     axes[0].plot(s["time_s"], s["iterations"], lw=0.8)
     axes[0].set_ylabel("iterations")
-    axes[1].semilogy(s["time_s"], s["residual"], lw=0.8, color="tab:red")
-    axes[1].set_ylabel("residual")
-    axes[2].plot(s["time_s"], s["unconverged_drones"], lw=0.8, label="unconverged drones")
-    axes[2].plot(s["time_s"], s["diverged_drones"], lw=0.8, label="diverged drones")
-    axes[2].set_ylabel("drones")
-    axes[2].set_xlabel("t [s]")
-    legend(axes[2], fontsize=8)
+    # The convergence measure of every method: the step's Nash gap against solver.tolerance (a
+    # symmetric-log axis, so that steps with a gap of 0 show at 0 instead of vanishing).
+    linthresh = tol / 100.0 if tol else 1e-9
+    axes[1].plot(s["time_s"], s["nash_gap"], lw=0.8, color="tab:purple", label="Nash gap")
+    if tol:
+        axes[1].axhline(tol, color="black", ls=":", lw=0.8, label=f"solver.tolerance {tol:g}")
+    axes[1].set_yscale("symlog", linthresh=linthresh)
+    axes[1].set_ylabel("Nash gap [J_i]")
+    legend(axes[1], fontsize=8)
+    axes[2].plot(s["time_s"], s["residual"], lw=0.8, color="tab:red")
+    axes[2].set_yscale("symlog", linthresh=linthresh)
+    axes[2].set_ylabel("residual")
+    axes[3].plot(s["time_s"], s["gap_unconverged_drones"], lw=1.2, label="drones above tolerance (Nash gap)")
+    axes[3].plot(s["time_s"], s["unconverged_drones"], lw=0.8, ls="--", label="unconverged drones (solver's count)")
+    axes[3].plot(s["time_s"], s["diverged_drones"], lw=0.8, ls=":", label="diverged drones")
+    axes[3].set_ylabel("drones")
+    axes[3].set_xlabel("t [s]")
+    legend(axes[3], fontsize=8)
     axes[0].set_title("solver convergence per control period")
+    fig.tight_layout()
     save(fig, out, "solver.png", made)
 
 
@@ -338,7 +355,7 @@ def plot_run(d, out, times):
     lanes_plot(out, ts, made)
     flow_plot(d, out, made)
     delay_plot(d, out, made)
-    solver_plot(d, out, made)
+    solver_plot(d, out, made, summary)
     comm_plot(d, out, made)
     return made
 
@@ -347,6 +364,7 @@ SWEEP_FIGURES = [
     ("min_distance_between_groups_m", "min distance between groups [m]"),
     ("min_distance_m", "min distance [m]"),
     ("avg_speed_desired_mps", "avg speed along desired [m/s]"),
+    ("crossings", "drones that crossed"),
     ("mean_passage_speed_mps", "passage speed [m/s]"),
     ("mean_delay_s", "mean delay [s]"),
     ("throughput_per_s", "throughput [drones/s]"),
@@ -375,8 +393,10 @@ def plot_sweep(d, out):
         return v if isinstance(v, str) else float(v)
 
     def mode(key):
+        # The most common value; on a tie the first in sorted order (named in the title).
         vals = [value(key, i) for i in range(n)]
-        return max(set(vals), key=vals.count)
+        order = sorted(set(vals), key=lambda v: (isinstance(v, str), v))
+        return max(order, key=vals.count)
 
     for key in axes_keys:
         others = [k for k in axes_keys if k != key]
@@ -384,11 +404,24 @@ def plot_sweep(d, out):
         rows = [i for i in range(n) if all(value(k, i) == base[k] for k in others)]
         xs = sorted(set(value(key, i) for i in rows), key=lambda v: (isinstance(v, str), v))
         numeric = all(not isinstance(x, str) for x in xs)
-        figs = [(c, label) for c, label in SWEEP_FIGURES if c in t and not np.all(np.isnan(t[c][rows]))]
+        figs = [(c, label) for c, label in SWEEP_FIGURES if c in t]
         cols = 3
         nrows = math.ceil(len(figs) / cols)
         fig, grid = plt.subplots(nrows, cols, figsize=(4.2 * cols, 3.0 * nrows), squeeze=False)
+        # (every comm figure 0 in every run: the fault model was off; a NaN means on, nothing used)
+        comm_cols = [c for c in ("comm_dropped_share", "comm_mean_prediction_age_s") if c in t]
+        fault_model_off = bool(comm_cols) and all(not np.any(t[c][rows]) for c in comm_cols)
         for ax, (c, label) in zip(grid.flat, figs):
+            if np.all(np.isnan(t[c][rows])) or (c.startswith("comm_") and fault_model_off):
+                # Said, not left out: a reader should see that nobody crossed, or that the fault
+                # model was off, rather than miss a panel.
+                why = ("the fault model was off in every run" if c.startswith("comm_") and fault_model_off
+                       else "no value in any run\n(not applicable: e.g. nobody crossed)")
+                ax.text(0.5, 0.5, why, ha="center", va="center", fontsize=8, transform=ax.transAxes)
+                ax.set_xticks([])
+                ax.set_yticks([])
+                ax.set_title(label, fontsize=8)
+                continue
             mean, lo, hi, pos = [], [], [], []
             for j, x in enumerate(xs):
                 v = np.array([t[c][i] for i in rows if value(key, i) == x], dtype=float)
@@ -407,9 +440,11 @@ def plot_sweep(d, out):
         for ax in list(grid.flat)[len(figs):]:
             ax.axis("off")
         seeds = len(set(value("seed", i) for i in rows))
-        fig.suptitle(f"{os.path.basename(os.path.abspath(d))}: figures of merit against {key} "
-                     f"(mean over {seeds} seeds, bars: min-max)")
-        fig.tight_layout()
+        held = ", ".join(f"{k} = {base[k]:g}" if not isinstance(base[k], str) else f"{k} = {base[k]}" for k in others)
+        fig.suptitle(f"{os.path.basename(os.path.abspath(d))}: figures of merit against {key}"
+                     f"{' at ' + held if held else ''} ({len(rows)} of {n} runs; mean over {seeds} seeds, bars: min-max)",
+                     fontsize=9)
+        fig.tight_layout(rect=(0, 0, 1, 0.97))  # (room for the title)
         save(fig, out, f"sweep_{key.replace('.', '_')}.png", made)
 
     # The fundamental diagram: every window of every run, coloured by the first swept key.
@@ -426,13 +461,18 @@ def plot_sweep(d, out):
         full = (f["partial"] == 0) & (f["density_per_m"] > 0)  # whole windows with someone in them
         k = keys.index(value(key, i)) if key else 0
         colour = cmap(k / max(1, len(keys) - 1))
-        ax.scatter(f["density_per_m"][full], f["flow_per_s"][full], s=10, color=colour,
+        ax.scatter(f["density_per_m"][full], f["flow_per_s"][full], s=10, color=colour, alpha=0.6,
                    label=f"{key} = {value(key, i)}" if key and i == min(j for j in range(n) if value(key, j) == value(key, i)) else None)
         points += int(full.sum())
     ax.set_xlabel("density [drones/m]")
     ax.set_ylabel("flow [drones/s]")
     ax.set_title(f"fundamental diagram: {points} occupied windows of {n} runs")
-    if key:
+    if points == 0:
+        ax.text(0.5, 0.5, "no whole window with a drone in the measurement region\n"
+                "(a longer run, or a wider monitor.flow_region_m)", ha="center", va="center", transform=ax.transAxes)
+        ax.set_xlim(0, 1)
+        ax.set_ylim(0, 1)
+    elif key:
         legend(ax, fontsize=7)
     save(fig, out, "fundamental_diagram.png", made)
     return made

@@ -254,6 +254,10 @@ def lanes_plot(out, ts, made):
     ax.set_zorder(ax2.get_zorder() + 1)
     ax.patch.set_visible(False)
     ax.set_title("lane index of the recent crossings (1: lanes, 0: mixed at random)")
+    if np.all(np.isnan(ts["lane_index"])):
+        ax.text(0.5, 0.5, "lane index undefined throughout: it needs crossings of both groups at one plane\n"
+                "(no crossings in any window, the groups cross at planes of their own, or a group has one drone)",
+                ha="center", va="center", fontsize=8, transform=ax.transAxes)
     save(fig, out, "lanes.png", made)
 
 

@@ -154,7 +154,8 @@ def main():
         ("lane index at crossings", summary.get("lane_index_at_crossings")),
         ("solver mean iterations", summary.get("solver", {}).get("mean_iterations")),
         ("unconverged steps", summary.get("solver", {}).get("unconverged_steps")),
-        ("comm dropped share", summary.get("comm", {}).get("dropped_share")),
+        ("comm dropped share", summary.get("comm", {}).get("dropped_share")
+         if summary.get("comm", {}).get("active") else "fault model off"),
         ("git commit", manifest.get("git_commit")),
     ]
     title = f"{summary.get('scenario', '?')}, {summary.get('drones', '?')} drones, seed {summary.get('seed', '?')}"

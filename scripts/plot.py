@@ -12,9 +12,9 @@ The files read are documented in docs/outputs.md.
                                         obstacles) with the separation threshold
     speed.png                           mean, minimum and along-desired speed over time
     lanes.png                           lane index of the recent crossings over time
-    flow.png                            density, flow per window at the plane; flow against density
+    flow.png                            density and flow per window at the plane; flow against density
     delay.png                           travel-time delay against free flight per drone
-    solver.png                          iterations, residual, unconverged drones per period
+    solver.png                          iterations, Nash gap against solver.tolerance, residual, drones above tolerance per period
     comm.png                            (with comm.csv) drops and prediction age per period
   sweep directory (table.csv, runs/NNNN/):
     sweep_<key>.png                     each figure of merit against the swept key: mean over
@@ -412,14 +412,16 @@ def plot_sweep(d, out):
         cols = 3
         nrows = math.ceil(len(figs) / cols)
         fig, grid = plt.subplots(nrows, cols, figsize=(4.2 * cols, 3.0 * nrows), squeeze=False)
-        # (every comm figure 0 in every run: the fault model was off; a NaN means on, nothing used)
+        # (every comm figure 0 in every run: nothing dropped or late, which table.csv cannot tell
+        # from the model off; a NaN means on, nothing used)
         comm_cols = [c for c in ("comm_dropped_share", "comm_mean_prediction_age_s") if c in t]
         fault_model_off = bool(comm_cols) and all(not np.any(t[c][rows]) for c in comm_cols)
         for ax, (c, label) in zip(grid.flat, figs):
             if np.all(np.isnan(t[c][rows])) or (c.startswith("comm_") and fault_model_off):
                 # Said, not left out: a reader should see that nobody crossed, or that the fault
                 # model was off, rather than miss a panel.
-                why = ("the fault model was off in every run" if c.startswith("comm_") and fault_model_off
+                why = ("0 in every run: nothing dropped or late\n(the fault model off, or faults that never bit)"
+                       if c.startswith("comm_") and fault_model_off
                        else "no value in any run\n(not applicable: e.g. nobody crossed)")
                 ax.text(0.5, 0.5, why, ha="center", va="center", fontsize=8, transform=ax.transAxes)
                 ax.set_xticks([])
@@ -472,8 +474,10 @@ def plot_sweep(d, out):
     ax.set_ylabel("flow [drones/s]")
     ax.set_title(f"fundamental diagram: {points} occupied windows of {n} runs")
     if points == 0:
-        ax.text(0.5, 0.5, "no whole window with a drone in the measurement region\n"
-                "(a longer run, or a wider monitor.flow_region_m)", ha="center", va="center", transform=ax.transAxes)
+        why = ("no whole window with a drone in the measurement region\n(a longer run, or a wider monitor.flow_region_m)"
+               if os.path.isdir(os.path.join(d, "runs")) else
+               "the runs' flow.csv are not here\n(a merged table: the runs stay in the shards' directories)")
+        ax.text(0.5, 0.5, why, ha="center", va="center", transform=ax.transAxes)
         ax.set_xlim(0, 1)
         ax.set_ylim(0, 1)
     elif key:

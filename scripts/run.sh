@@ -12,12 +12,13 @@ config=${1:-configs/headon.yaml}
 name=$(basename "$config" .yaml)
 out=runs/$name
 # An --out of the caller's replaces the default (dronegame refuses --out twice).
-args=()
+# (the default directory is replaced run after run; one of the caller's only with its --replace)
+args=(--replace)
 while [ $# -gt 0 ]; do
-  if [ "$1" = --out ] && [ $# -gt 1 ]; then out=$2; shift 2; else args+=("$1"); shift; fi
+  if [ "$1" = --out ] && [ $# -gt 1 ]; then out=$2; args=("${args[@]:1}"); shift 2; else args+=("$1"); shift; fi
 done
 rc=0
-build/bin/dronegame run "$config" --out "$out" --replace "${args[@]}" || rc=$?
+build/bin/dronegame run "$config" --out "$out" "${args[@]}" || rc=$?
 [ -f "$out/summary.json" ] && cat "$out/summary.json"
 if [ "$rc" -eq 0 ] || [ "$rc" -eq 4 ]; then  # complete (4: a planner was lost on the way)
   build/bin/dronegame plot "$out" >/dev/null && echo "figures: $out/plots/"

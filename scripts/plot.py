@@ -89,8 +89,15 @@ def load_numeric(path, columns):
 
 
 
+# Which run a figure is of, written under every figure of a run (plot_run sets it): two runs of
+# one scenario, one with faults, otherwise have the same titles.
+RUN_LABEL = None
+
+
 def save(fig, out, name, made):
     path = os.path.join(out, name)
+    if RUN_LABEL:
+        fig.text(0.01, 0.0, RUN_LABEL, fontsize=7, color="0.35", ha="left", va="top")
     fig.savefig(path, dpi=DPI, bbox_inches="tight")
     plt.close(fig)
     made.append(path)
@@ -153,6 +160,7 @@ def snapshots(d, out, summary, times, made):
         lim_a = (np.nanmin(shown[:, 0]) - pad, np.nanmax(shown[:, 0]) + pad)
         lim_b = (np.nanmin(shown[:, 1]) - pad, np.nanmax(shown[:, 1]) + pad)
         fig, axes = plt.subplots(1, len(chosen), figsize=(4.2 * len(chosen), 4.0), squeeze=False)
+        fig.subplots_adjust(wspace=0.35)  # (each panel's axis label clear of the panel before it)
         for ax, t in zip(axes[0], chosen):
             now = traj[np.abs(traj[:, 0] - t) < 1e-9]
             draw_obstacles(ax, obstacles, plane)
@@ -231,8 +239,9 @@ def min_distance_plot(d, out, ts, summary, made):
 
 def speed_plot(out, ts, made):
     fig, ax = plt.subplots(figsize=(8, 4))
-    ax.plot(ts["time_s"], ts["mean_speed_mps"], label="mean speed")
-    ax.plot(ts["time_s"], ts["mean_speed_desired_mps"], label="mean along the desired direction")
+    # (the two means nearly coincide when drones fly along their desired direction: dashed over solid)
+    ax.plot(ts["time_s"], ts["mean_speed_mps"], label="mean speed", lw=2.5, alpha=0.6)
+    ax.plot(ts["time_s"], ts["mean_speed_desired_mps"], "--", label="mean along the desired direction")
     ax.plot(ts["time_s"], ts["min_speed_mps"], label="slowest drone", lw=0.8)
     ax.set_xlabel("t [s]")
     ax.set_ylabel("speed [m/s]")
@@ -351,6 +360,14 @@ def plot_run(d, out, times):
     ts = read_csv(os.path.join(d, "timeseries.csv"))
     if ts["_rows"] == 0:
         raise BadInput(f"{d}/timeseries.csv: no rows")
+    global RUN_LABEL
+    comm = summary.get("comm") or {}
+    faults = (f"; fault model on: dropped share {comm.get('dropped_share', 0):.3g}, mean prediction age "
+              f"{comm['mean_prediction_age_s']:.3g} s" if comm.get("mean_prediction_age_s") is not None else
+              f"; fault model on: dropped share {comm.get('dropped_share', 0):.3g}") if comm.get("active") else ""
+    RUN_LABEL = (f"{os.path.abspath(d)}: {summary.get('scenario')}, {summary.get('drones')} drones, seed "
+                 f"{summary.get('seed')}, {summary.get('mode')}{faults}"
+                 f"{'' if summary.get('complete') else '; INCOMPLETE run'}")
     made = []
     snapshots(d, out, summary, times, made)
     crossings_plot(d, out, summary, made)

@@ -386,8 +386,8 @@ class Launcher {
                               std::to_string(domain.domain())},
                              log, {"DRONEGAME_KEYS_RUN_ID=" + run_id_});
       if (rc != 0) throw std::runtime_error("cannot make the run's DDS Security material (see " + log + ")");
-      std::fprintf(stderr, "dronegame: DDS Security: CA, %d identities and permissions in %s (%.2f s): %s\n",
-                   layout.processes() + 3, security.c_str(), Seconds(Clock::now() - k0).count(),
+      // (the script's line names the directory, the identities and the protection levels)
+      std::fprintf(stderr, "dronegame: DDS Security, made in %.2f s: %s\n", Seconds(Clock::now() - k0).count(),
                    FirstLine(log).c_str());
     }
     if (swarm.security && !swarm.security_dir.empty()) {

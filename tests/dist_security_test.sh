@@ -46,7 +46,7 @@ rc=0; wait "$run_pid" || rc=$?
 kill -TERM "$rogue_pid" 2>/dev/null || true  # it writes until the run is over
 wait "$rogue_pid" || true
 [ "$rc" -eq 0 ] || { echo "FAIL: the secured run exited $rc"; cat "$tmp/sec.log"; tail -n 5 "$tmp/sec/logs/"*; exit 1; }
-grep -q "DDS Security: CA, 6 identities" "$tmp/sec.log" || { echo "FAIL: the launcher did not say it secured the run"; cat "$tmp/sec.log"; exit 1; }
+grep -q "DDS Security, made in [0-9.]* s: .*/security: CA, 6 identities and permissions, governance (run .*; protection: data ENCRYPT" "$tmp/sec.log" || { echo "FAIL: the launcher did not say it secured the run"; cat "$tmp/sec.log"; exit 1; }
 same_as_ref "$tmp/sec"
 [ -z "$(find "$tmp/sec/security" -name '*key*')" ] || { echo "FAIL: private keys left after the run"; exit 1; }
 [ -f "$tmp/sec/security/world/cert.pem" ] || { echo "FAIL: the certificates were removed too"; exit 1; }

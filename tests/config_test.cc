@@ -72,6 +72,11 @@ TEST(Config, OutOfRangeAndNaNAreErrors) {
 }
 
 TEST(Config, InconsistentValuesAreErrors) {
+  // A monitor key left at its default that a period from the command line made too short: the
+  // message says where the period came from.
+  EXPECT_NE(ErrorOf("", {"control.period_s=5", "game.horizon_s=10"})
+                .find("at least control.period_s (5, --set control.period_s=5)"),
+            std::string::npos);
   // Named where it was set (it was blamed on solver.relaxation's line of the file).
   EXPECT_NE(ErrorOf("solver:\n  relaxation: 0.5\n  adaptive_relaxation: true\n", {"solver.max_relaxation=0.1"})
                 .find("--set solver.max_relaxation=0.1: solver.max_relaxation: must be at least solver.relaxation"),

@@ -642,17 +642,20 @@ void CheckBounds(const Config& c, const Reader& r) {
                               ", at most " + Num(kMaxDiscountHorizon) + " (the weights of a horizon would span more than e^" +
                               Num(kMaxDiscountHorizon) + ": the backward sweep's conditioning)");
   }
+  // The period as given, and where (the monitor's keys may be defaults that a period set on the
+  // command line made too short).
+  const std::string period = Num(c.control.period_s) + ", " + r.Location("control.period_s");
   if (c.monitor.checkpoint_every_s < c.control.period_s) {
-    fail("monitor.checkpoint_every_s", "must be at least control.period_s (" + Num(c.control.period_s) + ")");
+    fail("monitor.checkpoint_every_s", "must be at least control.period_s (" + period + ")");
   }
   if (c.monitor.metrics.flow_window_s < c.control.period_s) {
-    fail("monitor.flow_window_s", "must be at least control.period_s (" + Num(c.control.period_s) + ")");
+    fail("monitor.flow_window_s", "must be at least control.period_s (" + period + ")");
   }
   if (c.monitor.metrics.lane_window_s < c.control.period_s) {
-    fail("monitor.lane_window_s", "must be at least control.period_s (" + Num(c.control.period_s) + ")");
+    fail("monitor.lane_window_s", "must be at least control.period_s (" + period + ")");
   }
   if (c.monitor.plans_every_s > 0 && c.monitor.plans_every_s < c.control.period_s) {
-    fail("monitor.plans_every_s", "must be 0 (none) or at least control.period_s (" + Num(c.control.period_s) + ")");
+    fail("monitor.plans_every_s", "must be 0 (none) or at least control.period_s (" + period + ")");
   }
   const double windows = c.sim.duration_s / c.monitor.metrics.flow_window_s * 2.0 * c.monitor.metrics.flow_cells;
   if (windows > kMaxFlowWindows) {

@@ -115,12 +115,17 @@ def group_colour(g):
 def draw_obstacles(ax, obstacles, plane):
     if obstacles is None:
         return
+    first = True
     for kind, x, y, r in zip(obstacles["kind"], obstacles["x_m"], obstacles["y_m"], obstacles["radius_m"]):
         if kind == "cylinder":
             if plane == "xy":
-                ax.add_patch(plt.Circle((x, y), r, color="0.75", zorder=0))
+                ax.add_patch(plt.Circle((x, y), r, color="0.75", zorder=0, label="obstacles" if first else None))
             else:
-                ax.axvspan(x - r, x + r, color="0.85", zorder=0)
+                # A vertical cylinder seen from the side spans every height: hatched and light, so
+                # that drones passing beside it (the gap is along y) are not read as inside it.
+                ax.axvspan(x - r, x + r, facecolor="0.93", edgecolor="0.7", hatch="//", lw=0, zorder=0,
+                           label="obstacles (side view: beside them in y)" if first else None)
+            first = False
         elif kind == "ground" and plane == "xz":
             ax.axhline(0.0, color="0.4", lw=1.0)
 

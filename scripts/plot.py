@@ -36,7 +36,8 @@ from run_files import BadInput, load_json, run_main  # noqa: E402
 import matplotlib
 
 matplotlib.use("Agg")
-import matplotlib.pyplot as plt  # noqa: E402
+import matplotlib.pyplot as plt
+import matplotlib.ticker  # noqa: E402
 import numpy as np  # noqa: E402
 
 COLOURS = ["tab:blue", "tab:orange", "tab:green", "tab:red", "tab:purple", "tab:brown"]
@@ -302,10 +303,18 @@ def flow_plot(d, out, made):
 def delay_plot(d, out, made):
     dr = read_csv(os.path.join(d, "drones.csv"))
     fig, ax = plt.subplots(figsize=(7, 4))
-    for g in sorted(set(dr["group"])) if dr["_rows"] else []:
-        v = dr["delay_s"][(dr["group"] == g) & ~np.isnan(dr["delay_s"])]
-        if len(v):
-            ax.hist(v, bins=20, alpha=0.6, color=group_colour(g), label=f"group {int(g)} (mean {v.mean():.2f} s)")
+    groups = sorted(set(dr["group"])) if dr["_rows"] else []
+    crossed = ~np.isnan(dr["delay_s"]) if dr["_rows"] else None
+    # One set of bins for every group (bars of one width side by side), counts in whole drones.
+    edges = np.histogram_bin_edges(dr["delay_s"][crossed], bins=20) if dr["_rows"] and crossed.any() else None
+    values = [dr["delay_s"][(dr["group"] == g) & crossed] for g in groups]
+    shown = [(g, v) for g, v in zip(groups, values) if len(v)]
+    if shown:
+        ax.hist([v for _, v in shown], bins=edges, color=[group_colour(g) for g, _ in shown],
+                label=[f"group {int(g)} (mean {v.mean():.2f} s)" for g, v in shown])
+    else:
+        ax.text(0.5, 0.5, "no drone crossed its plane", ha="center", va="center", transform=ax.transAxes)
+    ax.yaxis.set_major_locator(matplotlib.ticker.MaxNLocator(integer=True))
     ax.set_xlabel("delay against free flight to the plane [s]")
     ax.set_ylabel("drones")
     ax.set_title("travel-time delay per drone")

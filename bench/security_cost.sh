@@ -38,7 +38,9 @@ for i in $(seq 1 "$repeat"); do
       ${bins[$b]} run configs/headon.yaml --out "$dir" --replace "${args[@]}" --set swarm.security="$mode" \
         > /dev/null 2> "$dir.log" || { echo "| $i | $b | $mode | failed: see $dir.log |"; continue; }
       t1=$(date +%s.%N)
-      material=$(sed -n 's/.*DDS Security: .* (\([0-9.]*\) s): .*/\1/p' "$dir.log"); material=${material:--}
+      # (the launcher's line since 3b93224, and before it, for a BEFORE build)
+      material=$(sed -n -e 's/.*DDS Security, made in \([0-9.]*\) s: .*/\1/p' \
+        -e 's/.*DDS Security: .* (\([0-9.]*\) s): .*/\1/p' "$dir.log" | head -1); material=${material:--}
       same=-
       if [ "$mode" = on ]; then
         same=no; cmp -s "$out/${b}_off_$i/trajectories.csv" "$dir/trajectories.csv" && same=yes

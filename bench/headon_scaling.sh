@@ -4,6 +4,8 @@
 # for each drone count given (default 100 200): wall time, simulated seconds per wall second,
 # mean solver iterations per control step, cost per drone-step. Prints a Markdown table.
 #   bash bench/headon_scaling.sh [N ...]
+# METHOD: solver.method (default: the config's, newton; METHOD=paper for docs/performance.md's
+# "Before issue 11" table).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bin=build/bin/dronegame
@@ -13,7 +15,7 @@ echo "| drones | wall [s] | sim s / wall s | mean iterations / step | unconverge
 echo "| --- | --- | --- | --- | --- | --- | --- | --- | --- |"
 for n in "${counts[@]}"; do
   $bin run configs/headon.yaml --inprocess --out "$out/headon_$n" --replace --set scenario.drones="$n" \
-    --set sim.duration_s=40 --set swarm.rounds=exact >/dev/null 2>&1
+    --set sim.duration_s=40 --set swarm.rounds=exact ${METHOD:+--set solver.method="$METHOD"} >/dev/null 2>&1
   /usr/bin/env python3 - "$out/headon_$n/summary.json" "$n" <<'PY'
 import json, sys
 s = json.load(open(sys.argv[1])); n = int(sys.argv[2])

@@ -1,7 +1,7 @@
 #!/usr/bin/python3
 """A run's encounter over time (the README's head-on readings are this script's output): the
 minimum distance between the groups at the start and its smallest value, and the lane index of
-the recent crossings (timeseries.csv) at every whole second where it is defined, with the number
+the recent crossings (timeseries.csv) every half second where it is defined, with the number
 of crossings it is taken over.
 
 usage: /usr/bin/python3 scripts/run_report.py RUN_DIR

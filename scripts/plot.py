@@ -231,10 +231,15 @@ def min_distance_plot(d, out, ts, summary, made):
         ax.axhline(sep, color="red", ls="--", lw=1, label=f"separation {sep:g} m")
     ax.set_xlabel("t [s]")
     ax.set_ylabel("distance [m]")
+    clearance = (summary.get("obstacle_events") or {}).get("clearance_m")
+    if clearance and not np.all(np.isnan(ts["min_obstacle_distance_m"])):
+        ax.axhline(clearance, color="tab:brown", ls=":", lw=1, label=f"obstacle clearance {clearance:g} m")
     shown = np.concatenate([ts[k] for k in ("min_distance_m", "min_distance_between_groups_m", "min_obstacle_distance_m")])
-    if np.nanmin(shown) > 0:  # log scale unless a drone is inside an obstacle (negative distance)
+    # A log scale when the distances span more than a decade (and none is negative: inside an
+    # obstacle); within one decade a log axis has a single labelled tick.
+    if np.nanmin(shown) > 0 and np.nanmax(shown) / np.nanmin(shown) > 10:
         ax.set_yscale("log")
-    else:
+    elif np.nanmin(shown) <= 0:
         ax.axhline(0.0, color="0.3", lw=0.8)
     obstacle = summary.get("obstacle_events", {}).get("events", 0)
     ax.set_title(f"minimum distance over time ({summary['separation']['events']} loss-of-separation, "
@@ -357,8 +362,14 @@ def comm_plot(d, out, made):
         return
     fig, axes = plt.subplots(2, 1, figsize=(8, 5.5), sharex=True)
     sent = np.where(c["sent"] > 0, c["sent"], np.nan)
-    axes[0].plot(c["time_s"], c["dropped"] / sent, lw=0.8)
+    axes[0].plot(c["time_s"], c["dropped"] / sent, lw=0.8, label="per period")
+    # The run's share as a reference, on an axis from 0 (an axis from the data's minimum made the
+    # period-to-period noise look large).
+    total = float(np.nansum(c["dropped"])) / max(1.0, float(np.nansum(c["sent"])))
+    axes[0].axhline(total, color="black", ls=":", lw=0.8, label=f"over the run: {total:.3g}")
+    axes[0].set_ylim(0, max(1e-9, np.nanmax(c["dropped"] / sent) if np.any(~np.isnan(sent)) else 1.0) * 1.1)
     axes[0].set_ylabel("dropped share")
+    legend(axes[0], fontsize=8)
     axes[1].plot(c["time_s"], c["mean_prediction_age_s"], lw=0.8, color="tab:purple")
     axes[1].set_ylabel("mean prediction age [s]")
     axes[1].set_xlabel("t [s]")

@@ -212,7 +212,14 @@
     const w = cv.width, h = cv.height, xs = run.series.time_s;
     g.clearRect(0, 0, w, h);
     const vals = ys.filter((v) => v !== null && isFinite(v));
-    if (!vals.length || !xs.length) return;
+    if (!vals.length || !xs.length) {
+      // Said, not a blank box (e.g. the lane index: undefined without crossings of both groups
+      // at one plane).
+      g.font = "20px sans-serif";
+      g.fillStyle = "#666";
+      g.fillText(opts.none || "no value at any instant", 10, h / 2);
+      return;
+    }
     let y0 = opts.min !== undefined ? opts.min : Math.min(...vals), y1 = opts.max !== undefined ? opts.max : Math.max(...vals);
     if (y1 <= y0) y1 = y0 + 1;
     const X = (t) => (t - xs[0]) / Math.max(1e-9, xs[xs.length - 1] - xs[0]) * (w - 60) + 50;
@@ -246,7 +253,8 @@
   function sparks() {
     spark("spark-distance", run.series.min_distance_m, { min: 0, line: run.separation_m });
     spark("spark-speed", run.series.mean_speed_desired_mps, { colour: "#2ca02c" });
-    spark("spark-lanes", run.series.lane_index, { min: -1, max: 1, colour: "#9467bd" });
+    spark("spark-lanes", run.series.lane_index, { min: -1, max: 1, colour: "#9467bd",
+      none: "lane index undefined throughout (no crossings of both groups at one plane)" });
   }
 
   // --- controls -----------------------------------------------------------------------------

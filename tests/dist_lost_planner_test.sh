@@ -35,3 +35,27 @@ want=$((drones * seconds * 10))
 [ "$rows" -eq "$want" ] || { echo "FAIL: $rows trajectory rows, want $want ($drones drones, $((seconds * 10)) steps)"; exit 1; }
 assert_clean "$tmp" "$tmp/shm.before"
 echo "ok: planner-3 killed at t = $kill_t s, declared lost at t = $lost_t s, run completed, nothing left"
+
+# A planner frozen (SIGSTOP) past planner_timeout_s is declared lost; running again, it is told
+# the run has ended with the others and exits at once, instead of waiting out its silence timer
+# (30 s) while the launcher waits for it.
+"$bin" run "$src/configs/headon.yaml" --out "$tmp/f" --set scenario.drones=6 --set sim.duration_s=60 \
+  --set swarm.rounds=2 --set swarm.planner_timeout_s=1 > "$tmp/flog" 2>&1 &
+launcher=$!
+wait_lines "$tmp/f/trajectories.csv" 120 60
+frozen=$(pgrep -f -- "--out $tmp/f .*--process 2$")
+kill -STOP "$frozen"
+for _ in $(seq 1 100); do grep -qs "drone 2 (planner-2) declared lost" "$tmp/f/logs/world.log" && break; sleep 0.1; done
+kill -CONT "$frozen"
+grep -qs "drone 2 (planner-2) declared lost" "$tmp/f/logs/world.log" || { echo "FAIL: the frozen planner was not declared lost"; exit 1; }
+while ! grep -qs "world: complete" "$tmp/f/logs/world.log"; do
+  kill -0 "$launcher" 2>/dev/null || break
+  sleep 0.1
+done
+world_done=$SECONDS
+set +e; wait "$launcher"; rc=$?; set -e
+[ "$rc" -eq 4 ] || { echo "FAIL: frozen planner: exit $rc, want 4"; cat "$tmp/flog"; exit 1; }
+[ $((SECONDS - world_done)) -le 8 ] || { echo "FAIL: the launcher ended $((SECONDS - world_done)) s after the world"; exit 1; }
+grep -q "no word from the world" "$tmp/f/logs/planner-2.log" && { echo "FAIL: the lost planner waited out its silence timer"; exit 1; }
+assert_clean "$tmp" "$tmp/shm.before"
+echo "ok: a frozen planner declared lost exits with the run's end ($((SECONDS - world_done)) s after the world)"

@@ -323,9 +323,10 @@ void DdsPlannerPool::Stop(const StopRequest& request) {
 
 void DdsPlannerPool::End(int step) {
   step_ = step;
-  for (int p = 0; p < layout_.processes(); ++p) {
-    if (!gone_[p]) EndProcess(p);
-  }
+  // Also to processes declared lost: one that still runs (frozen for a while, or slow) learns the
+  // run has ended and exits, instead of waiting out its silence timer (30 s or more) while the
+  // launcher waits for it. (Only those not lost are waited for: WorldShell::AwaitEnds.)
+  for (int p = 0; p < layout_.processes(); ++p) EndProcess(p);
 }
 
 void DdsPlannerPool::EndProcess(int p) {

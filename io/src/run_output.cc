@@ -38,11 +38,11 @@ namespace {
 void WriteFile(const std::string& path, const std::string& text) {
   // Written whole to PATH.tmp, then renamed: a reader (or a full disk) never sees half a file.
   const std::string tmp = path + ".tmp";
+  // (every file is written into a directory claimed before, so a refusal here is the disk's or
+  // the file system's, not the input's: a full disk, a file system remounted read-only, a
+  // directory made immutable under the run)
   const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
-  if (fd < 0) {
-    if (errno == ENOSPC || errno == EDQUOT || errno == EIO) WriteFailed(path, errno);
-    throw InputError(path + ": cannot write (" + std::strerror(errno) + ")");
-  }
+  if (fd < 0) WriteFailed(path, errno);
   std::size_t done = 0;
   while (done < text.size()) {
     const ssize_t w = ::write(fd, text.data() + done, text.size() - done);
@@ -76,10 +76,7 @@ CsvFile::~CsvFile() {
 void CsvFile::Open(const std::string& path, const std::string& header) {
   Close();
   fd_ = ::open(path.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
-  if (fd_ < 0) {
-    if (errno == ENOSPC || errno == EDQUOT || errno == EIO) WriteFailed(path, errno);
-    throw InputError(path + ": cannot write (" + std::strerror(errno) + ")");
-  }
+  if (fd_ < 0) WriteFailed(path, errno);  // (in a claimed directory, as WriteFile's)
   path_ = path;
   row_started_ = false;
   buffer_ = header + "\n";

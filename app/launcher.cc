@@ -19,6 +19,7 @@
 #include <memory>
 #include <random>
 #include <set>
+#include <sstream>
 #include <string>
 #include <thread>
 #include <vector>
@@ -572,6 +573,15 @@ class Launcher {
     }
   }
 
+  /// Whether the monitor wrote the run's final summary.json, complete (not a checkpoint).
+  bool SummaryComplete() const {
+    std::ifstream in(std::filesystem::path(options_.out) / "summary.json");
+    std::stringstream text;
+    text << in.rdbuf();
+    const std::string t = text.str();
+    return t.find("\"complete\": true") != std::string::npos && t.find("\"checkpoint\": false") != std::string::npos;
+  }
+
   /// A stop was requested and every child stopped: 1, unless the run had completed by then (the
   /// world ended the run and the monitor recorded the end: the summary says complete), when the
   /// code is the completed run's, so that the exit code and summary.json agree.
@@ -587,7 +597,9 @@ class Launcher {
     if (world.Crashed()) {
       failed_ = dds::kWorldName;
       StopAll(10.0, true);
-      return 3;
+      // The monitor recorded the end before the world failed (in its teardown): the run is
+      // complete, as summary.json says; a failure after it is exit 4, not 3.
+      return SummaryComplete() ? 4 : 3;
     }
     // The monitor writes the summary; the planners were told to exit.
     const auto deadline = Clock::now() + std::chrono::seconds(30);
@@ -606,7 +618,8 @@ class Launcher {
     StopAll(5.0, false);  // (those that did not end by themselves: reported as failed)
     if (Get(dds::kMonitorName).Crashed()) {
       failed_ = dds::kMonitorName;
-      return Get(dds::kMonitorName).ExitedWith(5) ? 5 : 3;
+      if (Get(dds::kMonitorName).ExitedWith(5)) return 5;
+      return SummaryComplete() ? 4 : 3;  // (failed after writing the complete summary: as above)
     }
     if (world.ExitedWith(1)) return 1;
     // The world completed, but the monitor stopped before it recorded the end: incomplete.
@@ -682,7 +695,9 @@ class Launcher {
       // (a child this launcher stopped and that says so, exit 1, did not fail: another did)
       const bool during_teardown =
           interrupted_ || killed_.count(c.name) || (stopped_.count(c.name) && c.ExitedWith(1));
-      if (c.Failed() && !during_teardown) {
+      // (the world's exit 4 is its documented "complete, planners lost", not a failure of its own)
+      const bool world_lost_planners = c.name == dds::kWorldName && c.ExitedWith(4);
+      if (c.Failed() && !during_teardown && !world_lost_planners) {
         std::fprintf(stderr, "dronegame: %s (pid %d) failed: %s; its log %s ends:\n%s", c.name.c_str(),
                      static_cast<int>(c.pid), c.How().c_str(), c.log.c_str(), Tail(c.log, 5).c_str());
       } else if (killed_.count(c.name) && !interrupted_) {
@@ -690,9 +705,12 @@ class Launcher {
                      static_cast<int>(c.pid));
       }
     }
+    const Child& world = Get(dds::kWorldName);
     const char* what = code == 0   ? "complete"
                        : code == 1 ? "INCOMPLETE (interrupted)"
-                       : code == 4 ? "complete, but planner processes failed (their drones were declared lost)"
+                       : code == 4 && world.ExitedWith(4)
+                           ? "complete, but planner processes were lost (their drones: summary.json's lost_drones)"
+                       : code == 4 ? "complete, but a process failed after the run had completed (no drone was lost)"
                        : code == 5 ? "INCOMPLETE (an output could not be written)"
                                    : "FAILED";
     std::printf("%s: %s in %.2f s wall; summary %s/summary.json, logs %s/logs/\n", out.c_str(), what,

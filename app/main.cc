@@ -64,9 +64,10 @@ constexpr const char* kUsage = R"(usage:
   dronegame --help | --version
 
 Exit codes: 0 success; 1 a run did not complete (interrupted); 2 bad input (config, arguments,
-files); 3 internal error (distributed: the world or the monitor failed); 4 a distributed run
-completed but a planner process failed (its drones were declared lost); 5 an output could not be
-written (a full disk: the file and the reason are named, the run is incomplete).
+files); 3 internal error (distributed: the world or the monitor failed before the run completed);
+4 a distributed run completed (summary.json says so) but a process failed (planners lost: their
+drones in summary.json's lost_drones); 5 an output could not be written (a full disk, a file
+system gone read-only: the file and the reason are named, the run is incomplete).
 )";
 
 /// Bad command-line words: an InputError after which the usage text is shown.

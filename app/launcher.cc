@@ -565,7 +565,9 @@ class Launcher {
         if (fatal) {
           failed_ = c.name;
           StopAll(5.0, true);
-          return c.ExitedWith(5) ? 5 : 3;
+          if (c.ExitedWith(5)) return 5;
+          // (a monitor that failed in its teardown, after the complete summary: as in AfterWorld)
+          return c.name == dds::kMonitorName && SummaryComplete() ? 4 : 3;
         }
       }
       ShowProgress(have_progress ? &last : nullptr, ready.size(), expected_ready);
@@ -573,12 +575,16 @@ class Launcher {
     }
   }
 
-  /// Whether the monitor wrote the run's final summary.json, complete (not a checkpoint).
-  bool SummaryComplete() const {
+  /// The run's summary.json as the monitor left it ("" if none).
+  std::string SummaryText() const {
     std::ifstream in(std::filesystem::path(options_.out) / "summary.json");
     std::stringstream text;
     text << in.rdbuf();
-    const std::string t = text.str();
+    return text.str();
+  }
+  /// Whether the monitor wrote the run's final summary.json, complete (not a checkpoint).
+  bool SummaryComplete() const {
+    const std::string t = SummaryText();
     return t.find("\"complete\": true") != std::string::npos && t.find("\"checkpoint\": false") != std::string::npos;
   }
 
@@ -586,9 +592,10 @@ class Launcher {
   /// world ended the run and the monitor recorded the end: the summary says complete), when the
   /// code is the completed run's, so that the exit code and summary.json agree.
   int InterruptedCode() {
-    const Child& world = Get(dds::kWorldName);
-    if (!Get(dds::kMonitorName).ExitedWith(0) || !(world.ExitedWith(0) || world.ExitedWith(4))) return 1;
-    return world.ExitedWith(4) ? 4 : 0;
+    if (!SummaryComplete()) return 1;
+    // Complete: 4 when planners were lost (the world's own 4) or the monitor failed after the
+    // summary, else 0. (A child this launcher had to kill in the teardown did not fail.)
+    return Get(dds::kWorldName).ExitedWith(4) || Get(dds::kMonitorName).Crashed() ? 4 : 0;
   }
 
   /// The world has exited: wait for the others to finish on their own, then decide the code.
@@ -705,11 +712,11 @@ class Launcher {
                      static_cast<int>(c.pid));
       }
     }
-    const Child& world = Get(dds::kWorldName);
+    // (exit 4's words from the summary: drones lost or not, whatever process failed)
+    const bool lost = SummaryText().find("\"lost_drones\": []") == std::string::npos;
     const char* what = code == 0   ? "complete"
                        : code == 1 ? "INCOMPLETE (interrupted)"
-                       : code == 4 && world.ExitedWith(4)
-                           ? "complete, but planner processes were lost (their drones: summary.json's lost_drones)"
+                       : code == 4 && lost ? "complete, but drones were lost (summary.json's lost_drones)"
                        : code == 4 ? "complete, but a process failed after the run had completed (no drone was lost)"
                        : code == 5 ? "INCOMPLETE (an output could not be written)"
                                    : "FAILED";

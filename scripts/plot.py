@@ -36,7 +36,7 @@ from run_files import BadInput, load_json, run_main  # noqa: E402
 import matplotlib
 
 matplotlib.use("Agg")
-import matplotlib.pyplot as plt
+import matplotlib.pyplot as plt  # noqa: E402
 import matplotlib.ticker  # noqa: E402
 import numpy as np  # noqa: E402
 
@@ -390,7 +390,7 @@ def plot_run(d, out, times):
     faults = (f"; fault model on: dropped share {comm.get('dropped_share', 0):.3g}, mean prediction age "
               f"{comm['mean_prediction_age_s']:.3g} s" if comm.get("mean_prediction_age_s") is not None else
               f"; fault model on: dropped share {comm.get('dropped_share', 0):.3g}") if comm.get("active") else ""
-    RUN_LABEL = (f"{os.path.abspath(d)}: {summary.get('scenario')}, {summary.get('drones')} drones, seed "
+    RUN_LABEL = (f"{os.path.basename(os.path.normpath(d))}: {summary.get('scenario')}, {summary.get('drones')} drones, seed "
                  f"{summary.get('seed')}, {summary.get('mode')}{faults}"
                  f"{'' if summary.get('complete') else '; INCOMPLETE run'}")
     made = []

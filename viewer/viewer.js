@@ -217,7 +217,7 @@
       // at one plane).
       g.font = "20px sans-serif";
       g.fillStyle = "#666";
-      g.fillText(opts.none || "no value at any instant", 10, h / 2);
+      g.fillText(opts.none || "no value at any instant", 10, h / 2, w - 20);  // (squeezed to fit)
       return;
     }
     let y0 = opts.min !== undefined ? opts.min : Math.min(...vals), y1 = opts.max !== undefined ? opts.max : Math.max(...vals);

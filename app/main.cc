@@ -98,6 +98,7 @@ struct Args {
   int jobs = 0;
   std::string times;                      ///< plot --times
   bool check = false;                     ///< sweep --check: list the runs, run none
+  bool help = false;                      ///< --help or -h after the command (not as a value)
   std::vector<std::string> command_line;  ///< argv as given (manifest.json)
 };
 
@@ -130,6 +131,9 @@ Args Parse(int argc, char** argv) {
       a.replace = true;
     } else if (s == "--check") {
       a.check = true;
+    } else if (s == "--help" || s == "-h") {
+      a.help = true;  // (the rest is not checked: the usage is all that is asked for)
+      return a;
     } else if (s == "--shard") {
       a.shard = value("--shard");
     } else if (s == "--jobs") {
@@ -329,15 +333,9 @@ int View(const Args& a) {
 }
 
 int Main(int argc, char** argv) {
-  // (anywhere but as an option's value: `dronegame run --help`, `dronegame sweep FILE --help`)
-  for (int i = 1; i < argc; ++i) {
-    const std::string s = argv[i];
-    if (s == "--out" || s == "--set" || s == "--times" || s == "--shard" || s == "--jobs") {
-      ++i;
-    } else if (s == "--help" || s == "-h") {
-      std::fputs(kUsage, stdout);
-      return 0;
-    }
+  if (argc >= 2 && (std::strcmp(argv[1], "--help") == 0 || std::strcmp(argv[1], "-h") == 0)) {
+    std::fputs(kUsage, stdout);
+    return 0;
   }
   if (argc >= 2 && std::strcmp(argv[1], "--version") == 0) {
     std::printf("dronegame %s (%s)\n", Version(), GitCommit());
@@ -351,6 +349,10 @@ int Main(int argc, char** argv) {
                                       [&](const auto& c) { return argc >= 2 && std::strcmp(c.first, argv[1]) == 0; });
     if (argc >= 2 && command == std::end(kCommands)) throw UsageError(std::string("unknown command '") + argv[1] + "'");
     const Args a = Parse(argc, argv);
+    if (a.help) {  // (after a command: `dronegame run --help`)
+      std::fputs(kUsage, stdout);
+      return 0;
+    }
     return command->second(a);
   } catch (const UsageError& e) {
     std::fprintf(stderr, "dronegame: error: %s\n%s", e.what(), kUsage);

@@ -266,21 +266,22 @@ struct ShardInfo {
   long long k = 0, n = 0, runs = 0;
   std::string sweep;
 };
-/// The fields of a table.csv line: commas outside double quotes, + 1 (a swept text value is
-/// quoted as ConfigValue quotes it, \" inside).
-long FieldCount(const std::string& line) {
-  long n = 1;
+/// The fields of a table.csv line, split at commas outside double quotes (a swept text value is
+/// quoted as ConfigValue quotes it, \" inside), each as written.
+std::vector<std::string> SplitFields(const std::string& line) {
+  std::vector<std::string> fields(1);
   bool quoted = false;
   for (std::size_t i = 0; i < line.size(); ++i) {
-    if (quoted && line[i] == '\\') {
-      ++i;
-    } else if (line[i] == '"') {
-      quoted = !quoted;
+    if (quoted && line[i] == '\\' && i + 1 < line.size()) {
+      fields.back() += line.substr(i++, 2);
     } else if (!quoted && line[i] == ',') {
-      ++n;
+      fields.emplace_back();
+    } else {
+      if (line[i] == '"') quoted = !quoted;
+      fields.back() += line[i];
     }
   }
-  return n;
+  return fields;
 }
 
 ShardInfo ReadShardInfo(const std::string& dir) {
@@ -344,7 +345,6 @@ int MergeSweepTables(const std::vector<std::string>& shard_dirs, const std::stri
   }
   std::string header;
   std::map<long long, std::string> rows;
-  long complete_column = -1;
   for (std::size_t q = 0; q < shard_dirs.size(); ++q) {
     const std::string& d = shard_dirs[q];
     const ShardInfo& s = infos[q];
@@ -357,16 +357,16 @@ int MergeSweepTables(const std::vector<std::string>& shard_dirs, const std::stri
     if (!std::getline(in, h)) throw InputError(path + ": empty");
     if (header.empty()) header = h;
     if (h != header) throw InputError(path + ": another sweep's header (not a shard of the same sweep)");
-    const long fields = FieldCount(header);
+    const std::size_t fields = SplitFields(header).size();
     int number = 1;
     for (std::string line; std::getline(in, line);) {
       ++number;
       if (line.empty()) continue;
       const std::string at = path + ":" + std::to_string(number);
       // (a table cut short, by a shard killed while writing it or a partial copy)
-      if (FieldCount(line) != fields) {
-        throw InputError(at + ": " + std::to_string(FieldCount(line)) + " fields where the header has " +
-                         std::to_string(fields) + " (a table cut short?)");
+      if (const std::size_t n = SplitFields(line).size(); n != fields) {
+        throw InputError(at + ": " + std::to_string(n) + " fields where the header has " + std::to_string(fields) +
+                         " (a table cut short?)");
       }
       const std::string id = line.substr(0, line.find(','));
       if (id.empty() || id.size() > 9 || id.find_first_not_of("0123456789") != std::string::npos) {
@@ -380,14 +380,9 @@ int MergeSweepTables(const std::vector<std::string>& shard_dirs, const std::stri
       if (!rows.emplace(run, line).second) throw InputError(at + ": run " + id + " is in two shards");
     }
   }
-  {
-    // The header's `complete` column: which runs did not complete (an interrupted shard's).
-    std::istringstream h(header);
-    long c = 0;
-    for (std::string name; std::getline(h, name, ','); ++c) {
-      if (name == "complete") complete_column = c;
-    }
-  }
+  // The header's `complete` column: which runs did not complete (an interrupted shard's).
+  const std::vector<std::string> names = SplitFields(header);
+  const auto complete_column = std::find(names.begin(), names.end(), "complete") - names.begin();
   long long expect = 0;
   for (const auto& [run, line] : rows) {
     if (run != expect) throw InputError("merge: run " + std::to_string(expect) + " is in no shard");
@@ -398,23 +393,7 @@ int MergeSweepTables(const std::vector<std::string>& shard_dirs, const std::stri
   int incomplete = 0;
   for (const auto& [run, line] : rows) {
     table += line + "\n";
-    // The field after the run's own (the seed and the swept values hold no quoted "false").
-    if (complete_column >= 0) {
-      long c = 0;
-      bool quoted = false;
-      std::size_t from = 0;
-      for (std::size_t i = 0; i <= line.size(); ++i) {
-        if (i < line.size() && line[i] == '\\' && quoted) {
-          ++i;
-        } else if (i < line.size() && line[i] == '"') {
-          quoted = !quoted;
-        } else if (i == line.size() || (!quoted && line[i] == ',')) {
-          if (c == complete_column && line.compare(from, i - from, "false") == 0) ++incomplete;
-          ++c;
-          from = i + 1;
-        }
-      }
-    }
+    if (complete_column < static_cast<long>(names.size()) && SplitFields(line)[complete_column] == "false") ++incomplete;
   }
   MakeDirectories(out_dir);
   WriteFile(out_dir + "/table.csv", table);
@@ -506,9 +485,10 @@ int RunSweep(const SweepSpec& spec, const std::vector<SweepRun>& runs, const std
   for (const auto& k : axes) table += "," + k;
   table += ",seed,complete";
   const Scenario no_drones;
-  for (const Figure& f : RunFigures({}, RunMetrics(no_drones))) table += "," + f.name;
+  const std::vector<Figure> names = RunFigures({}, RunMetrics(no_drones));
+  for (const Figure& f : names) table += "," + f.name;
   table += "\n";
-  const std::size_t figures = RunFigures({}, RunMetrics(no_drones)).size();
+  const std::size_t figures = names.size();
   int incomplete = 0;
   for (std::size_t i = 0; i < runs.size(); ++i) {
     if (!shard.Holds(i)) continue;

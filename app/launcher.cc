@@ -565,9 +565,7 @@ class Launcher {
         if (fatal) {
           failed_ = c.name;
           StopAll(5.0, true);
-          if (c.ExitedWith(5)) return 5;
-          // (a monitor that failed in its teardown, after the complete summary: as in AfterWorld)
-          return c.name == dds::kMonitorName && SummaryComplete() ? 4 : 3;
+          return FailureCode(c);
         }
       }
       ShowProgress(have_progress ? &last : nullptr, ready.size(), expected_ready);
@@ -588,6 +586,14 @@ class Launcher {
     return t.find("\"complete\": true") != std::string::npos && t.find("\"checkpoint\": false") != std::string::npos;
   }
 
+  /// The code of a run whose world or monitor (or a planner before the clock) failed: 5 when it
+  /// could not write its outputs, 4 when the failure came after the monitor wrote the complete
+  /// summary (the run's results are whole, as summary.json says), else 3.
+  int FailureCode(const Child& failed) const {
+    if (failed.ExitedWith(5)) return 5;
+    return SummaryComplete() ? 4 : 3;
+  }
+
   /// A stop was requested and every child stopped: 1, unless the run had completed by then (the
   /// world ended the run and the monitor recorded the end: the summary says complete), when the
   /// code is the completed run's, so that the exit code and summary.json agree.
@@ -604,9 +610,7 @@ class Launcher {
     if (world.Crashed()) {
       failed_ = dds::kWorldName;
       StopAll(10.0, true);
-      // The monitor recorded the end before the world failed (in its teardown): the run is
-      // complete, as summary.json says; a failure after it is exit 4, not 3.
-      return SummaryComplete() ? 4 : 3;
+      return FailureCode(world);
     }
     // The monitor writes the summary; the planners were told to exit.
     const auto deadline = Clock::now() + std::chrono::seconds(30);
@@ -625,8 +629,7 @@ class Launcher {
     StopAll(5.0, false);  // (those that did not end by themselves: reported as failed)
     if (Get(dds::kMonitorName).Crashed()) {
       failed_ = dds::kMonitorName;
-      if (Get(dds::kMonitorName).ExitedWith(5)) return 5;
-      return SummaryComplete() ? 4 : 3;  // (failed after writing the complete summary: as above)
+      return FailureCode(Get(dds::kMonitorName));
     }
     if (world.ExitedWith(1)) return 1;
     // The world completed, but the monitor stopped before it recorded the end: incomplete.

@@ -25,6 +25,7 @@
 #include <vector>
 
 #include "dronegame/core/error.h"
+#include "dronegame/core/paths.h"
 #include "dronegame/core/scenario.h"
 #include "dronegame/dds/members.h"
 #include "dronegame/dds/ports.h"
@@ -228,9 +229,7 @@ class TempFile {
 /// permissions signed by it (openssl smime -verify), the signed governance for this domain.
 void CheckSecurityMaterial(const std::string& dir, int domain, int planner_processes) {
   const std::string key = "swarm.security_dir: ";
-  if (!std::filesystem::is_directory(dir)) {
-    throw InputError(key + dir + (std::filesystem::exists(dir) ? ": not a directory" : ": no such directory"));
-  }
+  if (const std::string why = NotADirectory(dir); !why.empty()) throw InputError(key + dir + why);
   const TempFile log, signed_text;
   auto run = [&](const std::vector<std::string>& args, const std::string& file, const std::string& what) {
     const int rc = RunTool(args, log.path());
@@ -245,7 +244,7 @@ void CheckSecurityMaterial(const std::string& dir, int domain, int planner_proce
   // The CA and the governance are the run's, the same files for every participant.
   const dds::SecurityFiles run_files = dds::SecurityFilesOf(dir, names.front());
   for (const std::string& file : {run_files.ca, run_files.governance}) {
-    if (!std::filesystem::is_regular_file(file)) throw InputError(key + file + ": no such file");
+    if (const std::string why = NotAFile(file); !why.empty()) throw InputError(key + file + why);
   }
   verify(run_files.ca, run_files.governance, signed_text.path());
   // The domain from the signed text, not from the unsigned copy next to it.
@@ -257,7 +256,7 @@ void CheckSecurityMaterial(const std::string& dir, int domain, int planner_proce
   for (const std::string& name : names) {
     const dds::SecurityFiles f = dds::SecurityFilesOf(dir, name);
     for (const std::string& file : {f.certificate, f.private_key, f.permissions}) {
-      if (!std::filesystem::is_regular_file(file)) throw InputError(key + file + ": no such file");
+      if (const std::string why = NotAFile(file); !why.empty()) throw InputError(key + file + why);
     }
     const auto perms = std::filesystem::status(f.private_key).permissions();
     using P = std::filesystem::perms;
@@ -327,10 +326,8 @@ class Launcher {
     std::string profile = config_.swarm.dds_profile.empty() ? dds::DefaultProfileFile()
                                                             : config_.swarm.dds_profile;
     profile = std::filesystem::absolute(profile).string();
-    if (!std::filesystem::is_regular_file(profile)) {
-      throw InputError("swarm.dds_profile: " + profile +
-                       (std::filesystem::is_directory(profile) ? ": is a directory, expected a Fast DDS XML profile"
-                                                               : ": no such file"));
+    if (const std::string why = NotAFile(profile); !why.empty()) {
+      throw InputError("swarm.dds_profile: " + profile + why + " (expected a Fast DDS XML profile)");
     }
     const std::string out = std::filesystem::absolute(options_.out).string();
     dds::PortMapping ports;

@@ -7,13 +7,13 @@
 #include <cstdlib>
 #include <cstdio>
 #include <exception>
-#include <filesystem>
 #include <set>
 #include <string>
 
 #include <fastdds/dds/log/Log.hpp>
 
 #include "dronegame/core/error.h"
+#include "dronegame/core/paths.h"
 
 namespace dronegame::dds {
 
@@ -74,10 +74,7 @@ ChildArgs ParseChildArgs(int argc, char** argv, bool needs_process) {
     throw InputError(ChildUsage(needs_process));
   }
   // (what Fast DDS would refuse later, with another exit code than bad input's)
-  if (!std::filesystem::is_regular_file(a.profile)) {
-    throw InputError("--profile: " + a.profile +
-                     (std::filesystem::is_directory(a.profile) ? ": is a directory" : ": no such file"));
-  }
+  if (const std::string why = NotAFile(a.profile); !why.empty()) throw InputError("--profile: " + a.profile + why);
   return a;
 }
 

@@ -17,6 +17,7 @@
 #include <thread>
 
 #include "dronegame/core/error.h"
+#include "dronegame/core/paths.h"
 #include "dronegame/core/metrics.h"
 #include "dronegame/core/simulation.h"
 #include "dronegame/io/json.h"
@@ -285,9 +286,8 @@ std::vector<std::string> SplitFields(const std::string& line) {
 }
 
 ShardInfo ReadShardInfo(const std::string& dir) {
-  if (!fs::is_directory(dir)) {
-    throw InputError(dir + (fs::exists(dir) ? ": not a directory" : ": no such directory") +
-                     " (merge expects the directories of a sweep's shards)");
+  if (const std::string why = NotADirectory(dir); !why.empty()) {
+    throw InputError(dir + why + " (merge expects the directories of a sweep's shards)");
   }
   const std::string path = dir + "/shard.json";
   if (!fs::exists(path)) throw InputError(dir + ": no shard.json (not the output of dronegame sweep)");

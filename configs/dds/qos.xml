@@ -36,8 +36,15 @@
            samples (10 s, above), i.e. always: every 50 ms made a quarter of the main job's UDP
            datagrams; 100 ms: 460-470 k against 550-620 k, 38-45 against 44-45 CPU s; 250 ms
            cut more but made tests/netns_loss_test.sh (20% loss) 120 s against 41 s
-           (docs/performance.md). -->
-      <times><heartbeatPeriod><sec>0</sec><nanosec>100000000</nanosec></heartbeatPeriod></times>
+           (docs/performance.md).
+           NACK suppression 50 ms (Fast DDS's default is 0): a reader proxy's timer is then
+           started by the first sample sent to it in 50 ms, not by every sample, and the
+           writer's event thread (which sorts all its timers after each one that fires) wakes
+           once for them. The world's CPU in the main job 8.4 against 10.0 s, all processes
+           35.4 against 37.9 s; the price is a repair: a NACK for a sample sent less than 50 ms
+           before is ignored and the next heartbeat's repeats it, so tests/netns_loss_test.sh
+           (20% loss) took 59 s against 48 s (docs/performance.md). -->
+      <times><heartbeatPeriod><sec>0</sec><nanosec>100000000</nanosec></heartbeatPeriod><nackSupressionDuration><sec>0</sec><nanosec>50000000</nanosec></nackSupressionDuration></times>
       <historyMemoryPolicy>PREALLOCATED_WITH_REALLOC</historyMemoryPolicy>
     </data_writer>
     <data_reader profile_name="dronegame.control.reader">

@@ -31,7 +31,7 @@ print(f"| {name} | {alg} | {f(s.get('min_distance_between_groups_m'))} | {below}
 PY
 }
 if [ -z "${COST_ONLY:-}" ]; then
-  echo "| scenario | algorithm | min distance between groups [m] | losses of separation < 0.1 m | obstacle events | avg speed along desired [m/s] | mean delay [s] | clipped drone-steps | lane index at crossings | us per drone-step |"
+  echo "| scenario | algorithm | min distance between groups [m] | losses of separation < 0.1 m | obstacle events | avg speed along desired [m/s] | mean delay [s] | clipped drone-steps | lane index at crossings | whole run, wall us per drone-step |"
   echo "| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |"
   for sc in "headon100 configs/headon.yaml 100" "headon200 configs/headon.yaml 200" \
             "crossing200 configs/crossing.yaml 200" "bottleneck100 configs/bottleneck.yaml 100"; do

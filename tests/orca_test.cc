@@ -130,6 +130,7 @@ TEST(Orca, TwoDronesHeadOnStayAtLeastTwoRadiiApart) {
   s.drones = 2;
   GameParams g;
   g.v0_mps = 0.5;  // low speed: the plant can follow ORCA's velocities
+  g.accel_max_mps2 = 5.0;  // the shipped bound (GameParams{} has none): it must not clip here
   const Scenario sc = MakeScenario(s, g);
   const Flight r = Fly(sc, "orca", 30.0, g);
   EXPECT_EQ(r.clipped, 0);
@@ -138,11 +139,28 @@ TEST(Orca, TwoDronesHeadOnStayAtLeastTwoRadiiApart) {
   EXPECT_LT(r.states.back()[0].p_world.x() * r.states.front()[0].p_world.x(), 0.0);
 }
 
+TEST(Orca, TwoDronesExactlyHeadOnPassEachOther) {
+  // Unperturbed starts: the relative velocity lies on the velocity obstacle's axis, where the
+  // cone's side was no direction (both braked along the axis, and met at 0.125 m without
+  // passing, 2026-12-17's build). Each now leaves by the side its AxisPerpendicular names.
+  ScenarioSpec s;
+  s.kind = ScenarioKind::kOneOnOne;
+  s.drones = 2;
+  s.perturbation_m = 0.0;
+  GameParams g;
+  g.v0_mps = 0.5;
+  g.accel_max_mps2 = 5.0;
+  const Flight r = Fly(MakeScenario(s, g), "orca", 30.0, g);
+  EXPECT_GE(MinPairDistance(r), 2 * OrcaOptions{}.radius_m - 1e-3);
+  EXPECT_LT(r.states.back()[0].p_world.x() * r.states.front()[0].p_world.x(), 0.0) << "they got past each other";
+}
+
 TEST(Orca, TwentyDronesHeadOnStayAtLeastTwoRadiiApart) {
   ScenarioSpec s;
   s.kind = ScenarioKind::kHeadOn;
   s.drones = 20;
   s.seed = 3;
+  s.min_separation_m = 2 * OrcaOptions{}.radius_m;  // (ScenarioSpec's default is 0)
   GameParams g;
   g.v0_mps = 0.5;
   g.accel_max_mps2 = 50.0;  // the clip never binds: ORCA's guarantee applies
@@ -155,6 +173,92 @@ TEST(Orca, TwentyDronesHeadOnStayAtLeastTwoRadiiApart) {
   Flight after = r;
   after.states.erase(after.states.begin());
   EXPECT_GE(MinPairDistance(after), 2 * OrcaOptions{}.radius_m - 1e-3);
+}
+
+// ReciprocalHalfSpace, one case per branch, worked by hand (RVO2-3D's computeNewVelocity gives
+// the same): the point is v + u / 2, u the smallest change of the relative velocity that leaves
+// the velocity obstacle.
+TEST(OrcaHalfSpace, OverlappingLeavesWithinOneControlPeriod) {
+  // 0.1 m apart, combined radius 0.2, at rest: apart by 0.1 m within dt = 0.1 s, half each.
+  const HalfSpace h = ReciprocalHalfSpace({0.1, 0, 0}, Vec3::Zero(), Vec3::Zero(), 0.2, 2.0, 0.1);
+  EXPECT_NEAR((h.normal - Vec3(-1, 0, 0)).norm(), 0.0, 1e-12);
+  EXPECT_NEAR((h.point - Vec3(-0.5, 0, 0)).norm(), 0.0, 1e-12);
+}
+
+TEST(OrcaHalfSpace, TruncationSphere) {
+  // rel_p (1, 0, 0), tau 1, r 0.5: closing at 0.8 m/s, the sphere of radius 0.5 around (1, 0, 0)
+  // is nearest: close at 0.5 m/s at most; the drone at 0.4 m/s takes half of the 0.3.
+  const HalfSpace h = ReciprocalHalfSpace({1, 0, 0}, {0.8, 0, 0}, {0.4, 0, 0}, 0.5, 1.0, 0.1);
+  EXPECT_NEAR((h.normal - Vec3(-1, 0, 0)).norm(), 0.0, 1e-12);
+  EXPECT_NEAR((h.point - Vec3(0.25, 0, 0)).norm(), 0.0, 1e-12);
+}
+
+TEST(OrcaHalfSpace, ConeSide) {
+  // The cone's half-angle is 30 degrees (r / |rel_p| = 0.5); (2, 0.5, 0) is nearest to its upper
+  // side y = tan(30) x, at distance 2 sin 30 - 0.5 cos 30, along the side's outward normal.
+  const HalfSpace h = ReciprocalHalfSpace({1, 0, 0}, {2, 0.5, 0}, Vec3::Zero(), 0.5, 1.0, 0.1);
+  const Vec3 n(-0.5, std::sqrt(0.75), 0);
+  const double gap = 1.0 - 0.5 * std::sqrt(0.75);
+  EXPECT_NEAR((h.normal - n).norm(), 0.0, 1e-12);
+  EXPECT_NEAR((h.point - 0.5 * gap * n).norm(), 0.0, 1e-12);
+}
+
+TEST(OrcaHalfSpace, OnTheConesAxisLeavesThroughASideReciprocally) {
+  // Head-on on the axis, closing at 2 m/s: every side is 2 sin 30 = 1 m/s away; the normal is
+  // a side's (tilted back 30 degrees against the axis, never towards it), the same with rounding
+  // noise off the axis, and the other drone's is the opposite.
+  const Vec3 p(1, 0, 0);
+  for (const Vec3& noise : {Vec3(0, 0, 0), Vec3(0, 1e-12, 3e-13), Vec3(0, -2e-13, 1e-12)}) {
+    const HalfSpace a = ReciprocalHalfSpace(p, Vec3(2, 0, 0) + noise, Vec3::Zero(), 0.5, 1.0, 0.1);
+    const HalfSpace b = ReciprocalHalfSpace(-p, Vec3(-2, 0, 0) - noise, Vec3::Zero(), 0.5, 1.0, 0.1);
+    EXPECT_NEAR(a.normal.norm(), 1.0, 1e-12);
+    EXPECT_NEAR(a.normal.dot(p), -0.5, 1e-9) << noise.transpose();
+    EXPECT_NEAR(a.point.norm(), 0.5, 1e-9) << "half of the 1 m/s";
+    EXPECT_NEAR((b.normal + a.normal).norm(), 0.0, 1e-9);
+    EXPECT_NEAR((b.point + a.point).norm(), 0.0, 1e-9);
+  }
+  // Vertical axis too (the perpendicular then is not horizontal).
+  const HalfSpace up = ReciprocalHalfSpace({0, 0, 1}, {0, 0, 2}, Vec3::Zero(), 0.5, 1.0, 0.1);
+  EXPECT_NEAR(up.normal.dot(Vec3::UnitZ()), -0.5, 1e-9);
+  EXPECT_TRUE(up.point.allFinite());
+}
+
+TEST(OrcaPlanner, DeepInsideTheGroundClimbsOutAtBoundedSpeed) {
+  // 0.3 m below the ground (0.4 m inside, with the 0.1 m radius): getting out within one
+  // control period would take 4 m/s, more than the 1.5 m/s speed sphere holds. Capped, the
+  // ground's plane stays satisfiable and is kept, and a neighbour's half-space with it.
+  GameParams g;
+  SolverOptions solver;
+  Obstacles obstacles;  // the ground
+  ControlOptions control;
+  control.algorithm = "orca";
+  const PlannerSetup setup = MakePlannerSetup(g, solver, obstacles, control);
+  OrcaPlanner planner(setup);
+  DroneState x0;
+  x0.p_world = Vec3(0, 0, -0.3);
+  x0.v_world = Vec3::Zero();
+  planner.Begin(x0, DesiredVelocity::Direction(Vec3::UnitX()));
+  reactive::Neighbour nb;
+  nb.id = 1;
+  nb.p = Vec3(0.5, 0, -0.3);
+  nb.v = Vec3(-1, 0, 0);
+  nb.distance = 0.5;
+  const Vec3 v = planner.Velocity({nb});
+  ASSERT_TRUE(v.allFinite());
+  EXPECT_GE(v.z(), 0.9 * setup.orca.max_speed_mps - 1e-9) << v.transpose();
+  EXPECT_LE(v.norm(), setup.orca.max_speed_mps + 1e-9);
+}
+
+TEST(ReactivePlanners, NearestSkipsANeighbourThatIsNotFinite) {
+  const std::vector<Vec3> nan_pred = {Vec3(std::nan(""), 0, 0), Vec3(0, 0, 0)};
+  const std::vector<Vec3> far = {Vec3(5, 0, 0), Vec3(5, 0, 0)};
+  const std::vector<Vec3> near = {Vec3(1, 0, 0), Vec3(1.1, 0, 0)};
+  const std::vector<Vec3> bad_v = {Vec3(0.5, 0, 0), Vec3(std::nan(""), 0, 0)};
+  const std::vector<OpponentView> o = {{3, &nan_pred}, {4, &far}, {5, &near}, {6, &bad_v}};
+  const std::vector<reactive::Neighbour> n = reactive::Nearest(Vec3::Zero(), o, 0.1, 2.0, 10);
+  ASSERT_EQ(n.size(), 1u);
+  EXPECT_EQ(n[0].id, 5);
+  EXPECT_NEAR((n[0].v - Vec3(1, 0, 0)).norm(), 0.0, 1e-12);
 }
 
 TEST(ReactivePlanners, AvoidOnlyWhatTheyHearAndUseStaleStatesAsExtrapolated) {
@@ -187,14 +291,16 @@ TEST(ReactivePlanners, RespectTheGroundAndTheCylindersOfTheBottleneck) {
     ScenarioSpec s;
     s.kind = ScenarioKind::kBottleneck;
     s.drones = 40;
-    const Scenario sc = MakeScenario(s, GameParams{});
+    GameParams g;
+    g.accel_max_mps2 = 5.0;  // the shipped plant's bound (GameParams{} has none)
+    const Scenario sc = MakeScenario(s, g);
     SolverOptions solver;
     ControlOptions control;
     control.algorithm = algorithm;
     SimOptions sim;
     sim.duration_s = 40.0;
     RunMetrics m(sc, MetricsOptions{});
-    RunInProcess(sc, GameParams{}, solver, control, sim, &m, nullptr, nullptr);
+    RunInProcess(sc, g, solver, control, sim, &m, nullptr, nullptr);
     EXPECT_TRUE(m.obstacle_events().empty()) << algorithm << ": " << m.obstacle_events().size();
     EXPECT_GT(m.min_obstacle_distance_m(), 0.0) << algorithm;
     EXPECT_GT(m.crossings().size(), 10u) << algorithm << " gets through";

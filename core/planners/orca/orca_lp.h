@@ -1,7 +1,7 @@
 #pragma once
 // The linear programs of optimal reciprocal collision avoidance in 3-D (van den Berg, Guy, Lin and
-// Manocha, "Reciprocal n-body collision avoidance", 2011, sections 5.2-5.3), written from the
-// paper: the new velocity is the one closest to the preferred velocity inside the speed sphere
+// Manocha, "Reciprocal n-body collision avoidance", 2011, sections 5.2-5.3; the algorithm of
+// RVO2-3D's linearProgram1-4, in double precision): the new velocity is the one closest to the preferred velocity inside the speed sphere
 // |v| <= max_speed that satisfies every half-space (v - point) . normal >= 0; when no velocity
 // does, the one that minimises the largest violation of the half-spaces from `hard` on (those
 // before are never relaxed: the ground's and the obstacles').

@@ -6,6 +6,16 @@
 
 namespace dronegame {
 
+Vec3 AxisPerpendicular(const Vec3& axis) {
+  // Horizontal where the axis is not near vertical; odd in the axis, as the pair's reciprocity
+  // needs (-axis gives the opposite vector).
+  const Vec3 h = axis.cross(Vec3::UnitZ());
+  const double h_len = h.norm();
+  if (h_len > 0.1) return h / h_len;
+  const Vec3 x = axis.cross(Vec3::UnitX());
+  return x / x.norm();
+}
+
 orca::HalfSpace ReciprocalHalfSpace(const Vec3& rel_p, const Vec3& rel_v, const Vec3& v, double r,
                                     double tau, double dt) {
   // The velocity obstacle: relative velocities that bring the two within r before tau, a cone
@@ -31,8 +41,20 @@ orca::HalfSpace ReciprocalHalfSpace(const Vec3& rel_p, const Vec3& rel_v, const 
       const double t = (b + std::sqrt(std::max(0.0, b * b - a * c))) / a;
       const Vec3 ww = rel_v - t * rel_p;
       const double ww_len = ww.norm();
-      n = ww_len > 0.0 ? Vec3(ww / ww_len) : Vec3(-rel_p.normalized());
-      u = (r * t - ww_len) * n;
+      if (ww_len > 1e-9 * rel_v.norm()) {
+        n = ww / ww_len;
+        u = (r * t - ww_len) * n;
+      } else {
+        // The relative velocity on the cone's axis (a head-on approach): every side of the cone
+        // is as near, and ww's direction is rounding noise. Leave through the side towards
+        // AxisPerpendicular(rel_p), whose normal there is tilted back against the axis; the
+        // other drone's rel_p is -rel_p, so its choice is the opposite side, reciprocally.
+        const double dist = std::sqrt(dist_sq);
+        const Vec3 axis = rel_p / dist;
+        const double sin_half = r / dist;
+        n = std::sqrt(1.0 - sin_half * sin_half) * AxisPerpendicular(axis) - sin_half * axis;
+        u = (r * t) * n;
+      }
     }
   } else {
     // Overlapping already: leave within one control period.
@@ -64,7 +86,9 @@ void OrcaPlanner::HalfSpaces(const std::vector<reactive::Neighbour>& neighbours,
     if (!ground && gap > o.neighbor_dist_m) continue;  // a far cylinder: no constraint
     // (v - point) . normal >= 0 with point = -(gap / tau_o) normal; inside (gap < 0): get out
     // within one control period.
-    const double speed = gap >= 0.0 ? gap / tau_o : gap / dt;
+    // The exit speed is capped below the speed sphere's radius: deeper inside than max_speed
+    // x dt, out at 0.9 max_speed, so that the never-relaxed planes stay satisfiable.
+    const double speed = gap >= 0.0 ? gap / tau_o : std::max(gap / dt, -0.9 * o.max_speed_mps);
     out->push_back({-speed * normal, normal});
   }
   *hard = static_cast<int>(out->size());

@@ -25,6 +25,10 @@ class OrcaPlanner final : public reactive::ReactivePlanner {
   Vec3 Velocity(const std::vector<reactive::Neighbour>& neighbours) const;
 };
 
+/// A unit vector perpendicular to the unit `axis`, horizontal unless the axis is within about
+/// 6 degrees of vertical, and odd: AxisPerpendicular(-axis) = -AxisPerpendicular(axis).
+Vec3 AxisPerpendicular(const Vec3& axis);
+
 /// The reciprocal half-space of the velocity obstacle of a neighbour at relative position `rel_p`
 /// (neighbour minus own) and relative velocity `rel_v` (own minus neighbour), combined radius
 /// `r`, horizon `tau`, control period `dt` (used when they overlap already), for velocity `v`.

@@ -12,7 +12,7 @@ std::vector<Neighbour> Nearest(const Vec3& p, std::span<const OpponentView> oppo
     if (!o.p_world || o.p_world->size() < 2) continue;
     const std::vector<Vec3>& q = *o.p_world;
     const double d = (q[0] - p).norm();
-    if (d > reach) continue;
+    if (!(d <= reach) || !q[1].allFinite()) continue;  // (a NaN distance is no neighbour)
     out.push_back({o.id, q[0], (q[1] - q[0]) / h, d});
   }
   std::stable_sort(out.begin(), out.end(),

@@ -117,7 +117,7 @@ expect "orca.max_neighbors" run "$cfg" --inprocess --out "$tmp/out" --set orca.m
 expect "social_force.anisotropy" run "$cfg" --inprocess --out "$tmp/out" --set social_force.anisotropy=1.5
 expect "social_force.relaxation_time_s: expected a number, got NaN" run "$cfg" --inprocess --out "$tmp/out" --set social_force.relaxation_time_s=.nan
 expect "unknown option" run "$cfg" --inprocess --bogus
-expect "swarm.startup_timeout_s: must be >= 1, got 0.001" run "$cfg" --out "$tmp/out" --set swarm.startup_timeout_s=0.001
+expect "swarm.startup_timeout_s: must be >= 1, <= 1e6, got 0.001" run "$cfg" --out "$tmp/out" --set swarm.startup_timeout_s=0.001
 # More planner processes than a domain's ports leave participant ids for (120 with Fast DDS's
 # port mapping; 45 with a domain gain of 100): refused before anything starts, naming the key.
 expect "118 planner processes are more DDS participants than one domain holds on one host (120 with the profile's port mapping" run "$src/configs/headon.yaml" --out "$tmp/out" --set scenario.drones=118

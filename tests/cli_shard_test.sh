@@ -84,7 +84,7 @@ set:
   scenario.drones: 4
   sim.duration_s: 1
 vary:
-  comm.overrides: ["'group=1: loss=0.3, delay_s=0.2'", "'group=0: loss=0.1'"]
+  comm.overrides: ["group=1: loss=0.3, delay_s=0.2", 'group=0: loss=0.1']
 SWEEP
 for k in 1 2; do "$bin" sweep "$tmp/comma.yaml" --out "$tmp/c$k" --shard $k/2 > /dev/null 2>&1 || { echo "FAIL: comma shard $k"; fail=1; }; done
 out=$("$bin" merge "$tmp/c1" "$tmp/c2" --out "$tmp/cm" 2>&1) && grep -q '^0000,"group=1: loss=0.3, delay_s=0.2",' "$tmp/cm/table.csv" &&

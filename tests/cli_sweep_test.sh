@@ -24,6 +24,15 @@ diff <(cut -d, -f1-14 "$tmp/s/table.csv") <(cut -d, -f1-14 "$tmp/t/table.csv")
 printf 'base: %s\nvary:\n  game.nokey: [1]\n' "$src/configs/oneonone.yaml" > "$tmp/bad.yaml"
 set +e; "$bin" sweep "$tmp/bad.yaml" --out "$tmp/u" 2>"$tmp/err"; rc=$?; set -e
 [ "$rc" -eq 2 ] && grep -q "game.nokey" "$tmp/err" || { echo "FAIL: bad sweep exit $rc"; cat "$tmp/err"; exit 1; }
+# The set: block is checked as the cases are: a nested section or a list names its line in
+# the sweep file (it became "--set sim=" before).
+printf 'base: %s\nset:\n  sim:\n    duration_s: 12\n' "$src/configs/oneonone.yaml" > "$tmp/bad_set.yaml"
+printf 'base: %s\nset:\n  sim.duration_s: [1, 2]\n' "$src/configs/oneonone.yaml" > "$tmp/bad_set2.yaml"
+for f in bad_set bad_set2; do
+  set +e; "$bin" sweep "$tmp/$f.yaml" --check 2>"$tmp/err" >/dev/null; rc=$?; set -e
+  want="$tmp/$f.yaml:3: set: unknown config key 'sim'"; [ "$f" = bad_set2 ] && want="$tmp/$f.yaml:3: set.sim.duration_s: expected a scalar"
+  [ "$rc" -eq 2 ] && grep -qF "$want" "$tmp/err" || { echo "FAIL: $f: exit $rc"; cat "$tmp/err"; exit 1; }
+done
 # --check lists the same runs as the table (number, seed, the swept values), runs none and
 # claims no directory; a bad sweep exits 2 there too.
 "$bin" sweep "$tmp/sweep.yaml" --check --out "$tmp/c" > "$tmp/list"

@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
+
 #include "dronegame/core/error.h"
 
 namespace dronegame {
@@ -93,13 +95,27 @@ TEST(Config, InconsistentValuesAreErrors) {
   // A run of 1.04 s would run 10 periods of 0.1 s; 1.06 s 11 (it was rounded, silently).
   for (const char* d : {"1.04", "1.06", "0.25"}) {
     EXPECT_NE(ErrorOf(std::string("sim:\n  duration_s: ") + d + "\n")
-                  .find("sim.duration_s: must be a whole multiple of control.period_s"),
+                  .find(std::string("sim.duration_s = ") + d + ": must be a whole multiple of control.period_s = 0.1"),
               std::string::npos)
         << d;
   }
   EXPECT_EQ(ErrorOf("sim:\n  duration_s: 0.3\n"), "");  // 0.3 / 0.1 is 2.9999999999999996
-  EXPECT_NE(ErrorOf("sim:\n  duration_s: 1.1\ncontrol:\n  period_s: 0.2\n").find("(1.1 / 0.2)"),
+  EXPECT_NE(ErrorOf("sim:\n  duration_s: 1.1\ncontrol:\n  period_s: 0.2\n")
+                .find("test.yaml:2:15: sim.duration_s = 1.1: must be a whole multiple of control.period_s = 0.2 (test.yaml:4:13)"),
             std::string::npos);
+  // A --set of one key that clashes with the other names the --set and both values (it was
+  // blamed on control.period_s's line, with no values).
+  EXPECT_NE(ErrorOf("control:\n  period_s: 0.1\n", {"game.step_s=0.2"})
+                .find("test.yaml:2:13: control.period_s = 0.1: must be a whole multiple of game.step_s = 0.2 (--set game.step_s=0.2)"),
+            std::string::npos)
+      << ErrorOf("control:\n  period_s: 0.1\n", {"game.step_s=0.2"});
+  EXPECT_NE(ErrorOf("", {"sim.duration_s=0.05"}).find("--set sim.duration_s=0.05: sim.duration_s = 0.05: must be at least one control.period_s = 0.1 (test.yaml (default))"),
+            std::string::npos)
+      << ErrorOf("", {"sim.duration_s=0.05"});
+  // Material made beforehand names its domain: auto cannot match it (found by `run` alone before).
+  EXPECT_NE(ErrorOf("swarm:\n  security: on\n  security_dir: /keys\n").find("needs a fixed swarm.domain"),
+            std::string::npos);
+  EXPECT_EQ(ErrorOf("swarm:\n  security: on\n  security_dir: /keys\n  domain: 7\n"), "");
   EXPECT_EQ(ErrorOf("sim:\n  duration_s: 1.2\ncontrol:\n  period_s: 0.2\n"), "");
   EXPECT_NE(ErrorOf("scenario:\n  name: oneonone\n  drones: 3\n").find("exactly 2"), std::string::npos);
 }
@@ -171,6 +187,12 @@ TEST(Config, BadCommConfigsNameTheKey) {
       {"comm.overrides='drone=2: loss=0.3; group=1: loss=0.1; drone=2: delay_s=1'", "drone 2 has an entry already"},
       {"comm.overrides='group=1:'", "no key=value after ':'"},
       {"comm.crash='1@1, 1@2'", "drone 1 crashes already"},
+      // Numbers are finite decimals: strtod's infinity (a crash that never comes), NaN and
+      // hexadecimal spellings were taken.
+      {"comm.crash=3@inf", "expected a number, got 'inf'"},
+      {"comm.silent=3@inf-8", "expected a number, got 'inf'"},
+      {"comm.overrides='group=1: loss=0x1p-2'", "expected a number, got '0x1p-2'"},
+      {"comm.overrides='group=1: range_m=nan'", "expected a number, got 'nan'"},
       {"comm.nope=1", "comm.nope"},
   };
   for (const auto& [set, want] : cases) {
@@ -200,6 +222,54 @@ TEST(Config, CommListsParse) {
   const Config back = ParseConfig(DumpConfig(c), "dump.yaml", {});
   EXPECT_EQ(back.comm.overrides.size(), 2u);
   EXPECT_EQ(back.comm_text.silent, c.comm_text.silent);
+}
+
+TEST(Config, CommListsAsYamlBlocksAndInfinity) {
+  // A | or > block keeps its line breaks: they are white space like any other (they were
+  // refused as part of a number or a selector).
+  const Config c = ParseConfig("scenario:\n  drones: 10\ncomm:\n  overrides: |\n    group=1: loss=0.3;\n"
+                               "    drone=5: loss=1, range_m=+.Inf\n  silent: >\n    0@1-2,\n    3@4-.inf\n"
+                               "  crash: |\n    7@6.5\n",
+                               "t.yaml", {});
+  ASSERT_EQ(c.comm.overrides.size(), 2u);
+  EXPECT_EQ(c.comm.overrides[1].drone, 5);
+  EXPECT_TRUE(std::isinf(c.comm.overrides[1].faults.range_m));
+  ASSERT_EQ(c.comm.silent.size(), 2u);
+  EXPECT_EQ(c.comm.silent[0].to_s, 2.0);
+  EXPECT_TRUE(std::isinf(c.comm.silent[1].to_s));  // silent to the end of the run
+  ASSERT_EQ(c.comm.crash.size(), 1u);
+  EXPECT_EQ(c.comm.crash[0].at_s, 6.5);
+  // The dump quotes the line breaks, and reads back to the same lists.
+  const Config back = ParseConfig(DumpConfig(c), "dump.yaml", {});
+  EXPECT_EQ(back.comm_text.overrides, c.comm_text.overrides);
+  EXPECT_EQ(back.comm_text.silent, c.comm_text.silent);
+  EXPECT_EQ(back.comm.overrides.size(), 2u);
+}
+
+TEST(Config, SetIntoASectionWrittenEmpty) {
+  // `comm:` with only comments under it is an empty section, for --set as for the file.
+  const Config c = ParseConfig("comm:\n  # loss: 0.1\nsim:\n  duration_s: 2\n", "t.yaml", {"comm.loss=0.1"});
+  EXPECT_EQ(c.comm.faults.loss, 0.1);
+  EXPECT_NE(ErrorOf("comm: 3\n", {"comm.loss=0.1"}).find("section 'comm' is not a mapping"), std::string::npos);
+}
+
+TEST(Config, TimeoutsAndTheStartBoxes) {
+  // A deadline past ~9.2e9 s overflows the clock's nanoseconds and passes at once.
+  EXPECT_NE(ErrorOf("", {"swarm.planner_timeout_s=1e10"}).find("swarm.planner_timeout_s: must be > 0, <= 1e6"),
+            std::string::npos)
+      << ErrorOf("", {"swarm.planner_timeout_s=1e10"});
+  EXPECT_NE(ErrorOf("", {"swarm.startup_timeout_s=1e7"}).find("swarm.startup_timeout_s: must be >= 1, <= 1e6"),
+            std::string::npos)
+      << ErrorOf("", {"swarm.startup_timeout_s=1e7"});
+  EXPECT_EQ(ErrorOf("", {"swarm.planner_timeout_s=1e6"}), "");
+  // The group boxes are centred at altitude_m: half the box height below it is the ground.
+  const std::string e = ErrorOf("", {"scenario.altitude_m=0.4"});
+  EXPECT_NE(e.find("--set scenario.altitude_m=0.4: scenario.altitude_m = 0.4: with scenario.box_height_m = 1"),
+            std::string::npos)
+      << e;
+  EXPECT_NE(e.find("reach down to z = -0.1"), std::string::npos) << e;
+  EXPECT_EQ(ErrorOf("", {"scenario.altitude_m=0.4", "scenario.ground=false"}), "");
+  EXPECT_EQ(ErrorOf("scenario:\n  name: oneonone\n  drones: 2\n", {"scenario.altitude_m=0.4"}), "");
 }
 
 TEST(Config, MissingFileIsAnInputError) {

@@ -179,9 +179,11 @@ void Visit(A& a, Config& c) {
   a.Section("swarm", [&] {
     a.IntOrWord("rounds", &c.control.rounds, 1, 100000, "exact", 0);  // ControlOptions
     a.Int("drones_per_process", &c.swarm.drones_per_process, 1, 100000);
-    a.Double("planner_timeout_s", &c.swarm.planner_timeout_s, kPositive);
+    // At most 1e6 s (11.6 days): a wall-clock deadline far beyond would overflow the clock's
+    // nanosecond count and pass at once.
+    a.Double("planner_timeout_s", &c.swarm.planner_timeout_s, Range{0.0, 1e6, true, false, false, "> 0, <= 1e6"});
     // (sub-second values are refused as mistakes: 100 planner processes match in 4-9 s here)
-    a.Double("startup_timeout_s", &c.swarm.startup_timeout_s, Range{1.0, kInf, false, false, false, ">= 1"});
+    a.Double("startup_timeout_s", &c.swarm.startup_timeout_s, Range{1.0, 1e6, false, false, false, ">= 1, <= 1e6"});
     a.Enum("lost_fallback", &c.control.lost_fallback, kLostFallbackNames);  // ControlOptions
     a.String("dds_profile", &c.swarm.dds_profile);
     a.IntOrWord("domain", &c.swarm.domain, 0, 200, "auto", -1);
@@ -219,8 +221,18 @@ void Visit(A& a, Config& c) {
 std::string Quoted(const std::string& v) {
   std::string out = "\"";
   for (char ch : v) {
-    if (ch == '"' || ch == '\\') out += '\\';
-    out += ch;
+    if (ch == '"' || ch == '\\') {
+      out += '\\';
+      out += ch;
+    } else if (ch == '\n') {
+      out += "\\n";  // (a line break inside double quotes would be read back as a space)
+    } else if (ch == '\t') {
+      out += "\\t";
+    } else if (ch == '\r') {
+      out += "\\r";
+    } else {
+      out += ch;
+    }
   }
   return out + "\"";
 }
@@ -477,9 +489,17 @@ std::vector<std::string> Split(const std::string& s, char sep) {
 }
 
 std::string Trim(const std::string& s) {
-  const auto a = s.find_first_not_of(" \t");
+  // Any white space: a YAML block scalar (| or >) keeps its line breaks.
+  constexpr const char* kSpace = " \t\n\r\f\v";
+  const auto a = s.find_first_not_of(kSpace);
   if (a == std::string::npos) return "";
-  return s.substr(a, s.find_last_not_of(" \t") - a + 1);
+  return s.substr(a, s.find_last_not_of(kSpace) - a + 1);
+}
+
+/// YAML's spellings of +infinity (what the config's own numbers accept).
+bool IsYamlInfinity(const std::string& text) {
+  return text == ".inf" || text == ".Inf" || text == ".INF" || text == "+.inf" || text == "+.Inf" ||
+         text == "+.INF";
 }
 
 /// A number of a comm mini-language entry; `what` names it in the message.
@@ -491,8 +511,10 @@ double Number(const std::string& text, const std::string& what) {
   } catch (const std::exception&) {
     used = 0;
   }
-  if (used == 0 || used != text.size() || std::isnan(v)) {
-    throw InputError(what + ": expected a number, got '" + text + "'");
+  // A finite decimal number: not strtod's "inf", "nan" or hexadecimal forms.
+  if (used == 0 || used != text.size() || !std::isfinite(v) ||
+      text.find_first_of("xXnN") != std::string::npos) {
+    throw InputError(what + ": expected a number, got '" + Cut(text) + "'");
   }
   return v;
 }
@@ -513,7 +535,7 @@ void ResolveComm(Config& c, const Reader& r) {
   for (const std::string& raw : Split(c.comm_text.overrides, ';')) {
     const std::string entry = Trim(raw);
     if (entry.empty()) continue;
-    const std::string what = where("overrides") + " '" + entry + "'";
+    const std::string what = where("overrides") + " '" + Cut(entry) + "'";
     const auto colon = entry.find(':');
     if (colon == std::string::npos) throw InputError(what + ": expected 'group=G: key=value, ...' or 'drone=D: ...'");
     LinkOverride o;
@@ -549,7 +571,7 @@ void ResolveComm(Config& c, const Reader& r) {
         if (k == lk.key) key = &lk;
       }
       if (key) {
-        const double x = v == ".inf" ? kInf : Number(v, what + " " + k);
+        const double x = IsYamlInfinity(v) ? kInf : Number(v, what + " " + k);
         if (!key->range->Contains(x)) {
           throw InputError(what + ": " + k + " must be " + key->range->text + ", got " + v);
         }
@@ -579,13 +601,14 @@ void ResolveComm(Config& c, const Reader& r) {
   for (const std::string& raw : Split(c.comm_text.silent, ',')) {
     const std::string e = Trim(raw);
     if (e.empty()) continue;
-    const std::string what = where("silent") + " '" + e + "'";
+    const std::string what = where("silent") + " '" + Cut(e) + "'";
     const auto at = e.find('@'), dash = e.find('-', e.find('@') + 1);
     if (at == std::string::npos || dash == std::string::npos) throw InputError(what + ": expected drone@from_s-to_s");
     SilentInterval q;
     q.drone = DroneId(Trim(e.substr(0, at)), what, drones);
     q.from_s = Number(Trim(e.substr(at + 1, dash - at - 1)), what);
-    q.to_s = Number(Trim(e.substr(dash + 1)), what);
+    const std::string to = Trim(e.substr(dash + 1));
+    q.to_s = IsYamlInfinity(to) ? kInf : Number(to, what);  // .inf: to the end of the run
     if (!(q.from_s >= 0 && q.to_s > q.from_s)) throw InputError(what + ": expected 0 <= from_s < to_s");
     c.comm.silent.push_back(q);
   }
@@ -593,7 +616,7 @@ void ResolveComm(Config& c, const Reader& r) {
   for (const std::string& raw : Split(c.comm_text.crash, ',')) {
     const std::string e = Trim(raw);
     if (e.empty()) continue;
-    const std::string what = where("crash") + " '" + e + "'";
+    const std::string what = where("crash") + " '" + Cut(e) + "'";
     const auto at = e.find('@');
     if (at == std::string::npos) throw InputError(what + ": expected drone@at_s");
     CrashEvent ce;
@@ -691,32 +714,31 @@ void CheckBounds(const Config& c, const Reader& r) {
 void CheckConsistency(const Config& c, const Reader& r) {
   std::string why;
   const GameParams& g = c.game;
+  // A check between two keys names both, each with its value and where it came from (either
+  // may be the one to change: a --set of one clashes with the file's other).
+  const auto clash = [&](const char* a, double va, const std::string& rule, const char* b, double vb) {
+    throw InputError(r.Location(a) + ": " + a + " = " + FormatDouble(va) + ": " + rule + " " + b + " = " +
+                     FormatDouble(vb) + " (" + r.Location(b) + ")");
+  };
   const double k = g.horizon_s / g.step_s;
   if (std::fabs(k - std::round(k)) > 1e-9 * std::max(1.0, k) || std::round(k) < 1) {
-    throw InputError(r.Location("game.horizon_s") +
-                     ": game.horizon_s: must be a whole multiple of game.step_s (" +
-                     FormatDouble(g.horizon_s) + " / " + FormatDouble(g.step_s) + ")");
+    clash("game.horizon_s", g.horizon_s, "must be a whole multiple of", "game.step_s", g.step_s);
   }
   const double m = c.control.period_s / g.step_s;
   if (std::fabs(m - std::round(m)) > 1e-9 * std::max(1.0, m) || std::round(m) < 1) {
-    throw InputError(r.Location("control.period_s") +
-                     ": control.period_s: must be a whole multiple of game.step_s");
+    clash("control.period_s", c.control.period_s, "must be a whole multiple of", "game.step_s", g.step_s);
   }
   if (c.control.period_s > g.horizon_s + 1e-12) {
-    throw InputError(r.Location("control.period_s") +
-                     ": control.period_s: must not exceed game.horizon_s");
+    clash("control.period_s", c.control.period_s, "must not exceed", "game.horizon_s", g.horizon_s);
   }
   if (c.sim.duration_s < c.control.period_s) {
-    throw InputError(r.Location("sim.duration_s") +
-                     ": sim.duration_s: must be at least one control.period_s");
+    clash("sim.duration_s", c.sim.duration_s, "must be at least one", "control.period_s", c.control.period_s);
   }
   // A run is a whole number of control periods: 1.04 s would run 1.0 s and 1.06 s 1.1 s, with
   // the value given in the run's config.yaml.
   const double periods = c.sim.duration_s / c.control.period_s;
   if (std::fabs(periods - std::round(periods)) > 1e-9 * std::max(1.0, periods)) {
-    throw InputError(r.Location("sim.duration_s") +
-                     ": sim.duration_s: must be a whole multiple of control.period_s (" +
-                     FormatDouble(c.sim.duration_s) + " / " + FormatDouble(c.control.period_s) + ")");
+    clash("sim.duration_s", c.sim.duration_s, "must be a whole multiple of", "control.period_s", c.control.period_s);
   }
   if (c.solver.adaptive_relaxation && c.solver.max_relaxation < c.solver.relaxation) {
     throw InputError(r.Location("solver.max_relaxation") + ": solver.max_relaxation: must be at least solver.relaxation (" +
@@ -725,6 +747,21 @@ void CheckConsistency(const Config& c, const Reader& r) {
   if (!c.swarm.security && (!c.swarm.security_dir.empty() || c.swarm.keep_keys)) {
     const char* key = c.swarm.keep_keys ? "swarm.keep_keys" : "swarm.security_dir";
     throw InputError(r.Location(key) + ": " + key + " is set, but swarm.security is off");
+  }
+  // Material made elsewhere names the domain its governance allows, so the run needs one.
+  if (c.swarm.security && !c.swarm.security_dir.empty() && c.swarm.domain < 0) {
+    throw InputError(r.Location("swarm.security_dir") +
+                     ": swarm.security_dir: material made beforehand needs a fixed swarm.domain (its governance names "
+                     "one), not auto (" + r.Location("swarm.domain") + ")");
+  }
+  // The group scenarios' boxes are centred at altitude_m: none may reach into the ground.
+  if (c.scenario.ground && c.scenario.kind != ScenarioKind::kOneOnOne &&
+      c.scenario.altitude_m - 0.5 * c.scenario.box_height_m <= 0.0) {
+    throw InputError(r.Location("scenario.altitude_m") + ": scenario.altitude_m = " + FormatDouble(c.scenario.altitude_m) +
+                     ": with scenario.box_height_m = " + FormatDouble(c.scenario.box_height_m) + " (" +
+                     r.Location("scenario.box_height_m") + ") the start boxes reach down to z = " +
+                     FormatDouble(std::round(1e9 * (c.scenario.altitude_m - 0.5 * c.scenario.box_height_m)) / 1e9) +
+                     ", into the ground (scenario.ground is on): raise altitude_m above half the box height");
   }
   if (c.scenario.kind == ScenarioKind::kOneOnOne && c.scenario.drones != 2) {
     throw InputError(r.Location("scenario.drones") +
@@ -742,6 +779,8 @@ void CheckConsistency(const Config& c, const Reader& r) {
 }
 
 }  // namespace
+
+std::string QuotedYaml(const std::string& text) { return Quoted(text); }
 
 namespace {
 /// Deeper than this is no config (and an alias that refers to itself is infinitely deep).
@@ -894,6 +933,8 @@ Config ParseConfig(const std::string& yaml_text, const std::string& source,
       throw InputError("--set " + o + ": cannot read the value: " + e.msg);
     }
     const std::string section = key.substr(0, dot);
+    // A section written with nothing under it (`comm:` and comments) is an empty one.
+    if (root[section] && root[section].IsNull()) root[section] = YAML::Node(YAML::NodeType::Map);
     if (root[section] && !root[section].IsMap()) {
       throw InputError("--set " + o + ": section '" + section + "' is not a mapping in " + source);
     }

@@ -35,6 +35,12 @@ std::string At(const std::string& file, const YAML::Node& n) {
   return m.is_null() ? file : file + ":" + std::to_string(m.line + 1);
 }
 
+/// A scalar of the sweep file as the value of a --set: one written quoted (or as a | or > block)
+/// as a quoted text, so that the run's config reads the text it is (`"group=1: loss=0.3"` bare
+/// would be a mapping, and ` #` would start a comment); a plain one as written, so that a
+/// number stays a number.
+std::string SetValue(const YAML::Node& v) { return v.Tag() == "!" ? QuotedYaml(v.Scalar()) : v.Scalar(); }
+
 std::vector<std::pair<std::string, std::vector<std::string>>> ReadAxes(const YAML::Node& n,
                                                                       const std::string& file,
                                                                       const char* what) {
@@ -56,7 +62,7 @@ std::vector<std::pair<std::string, std::vector<std::string>>> ReadAxes(const YAM
     std::vector<std::string> values;
     for (const auto& v : it->second) {
       if (!v.IsScalar()) throw InputError(At(file, v) + ": " + what + "." + key + ": expected scalars");
-      values.push_back(v.Scalar());
+      values.push_back(SetValue(v));
     }
     axes.emplace_back(key, values);
   }
@@ -107,8 +113,13 @@ SweepSpec LoadSweep(const std::string& path) {
   }
   if (root["set"]) {
     if (!root["set"].IsMap()) throw InputError(At(path, root["set"]) + ": set: expected key: value");
+    const auto keys = ConfigKeys();
+    const std::set<std::string> known(keys.begin(), keys.end());
     for (auto it = root["set"].begin(); it != root["set"].end(); ++it) {
-      s.set.push_back(it->first.Scalar() + "=" + it->second.Scalar());
+      const std::string key = it->first.Scalar();
+      if (!known.count(key)) throw InputError(At(path, it->first) + ": set: unknown config key '" + key + "' (expected section.key)");
+      if (!it->second.IsScalar()) throw InputError(At(path, it->second) + ": set." + key + ": expected a scalar");
+      s.set.push_back(key + "=" + SetValue(it->second));
     }
   }
   s.vary = ReadAxes(root["vary"], path, "vary");
@@ -127,7 +138,7 @@ SweepSpec LoadSweep(const std::string& path) {
         const std::string key = kv->first.Scalar();
         if (!known.count(key)) throw InputError(At(path, kv->first) + ": cases." + name + ": unknown config key '" + key + "'");
         if (!kv->second.IsScalar()) throw InputError(At(path, kv->second) + ": cases." + name + "." + key + ": expected a scalar");
-        sets.push_back(key + "=" + kv->second.Scalar());
+        sets.push_back(key + "=" + SetValue(kv->second));
       }
       s.cases.emplace_back(name, sets);
     }

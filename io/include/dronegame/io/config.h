@@ -71,6 +71,11 @@ struct Config {
 MetricsOptions MetricsOptionsOf(const Config& c);
 
 Config LoadConfig(const std::string& path, const std::vector<std::string>& overrides);
+
+/// `text` as a double-quoted YAML scalar, which a --set value reads back as the same text (a
+/// sweep passes a value that was quoted in its file so, not as the bare text YAML would read
+/// anew: `group=1: loss=0.3` bare is a mapping).
+std::string QuotedYaml(const std::string& text);
 /// A text file's contents; InputError naming `what` for a directory or a file that cannot be read.
 std::string ReadTextFile(const std::string& path, const char* what);
 

@@ -358,7 +358,7 @@ class Launcher {
     // Everything checked: only now --out is claimed (and, with --replace, emptied).
     const RunDirectory claim(out, options_.replace);
     inherited_ = {domain.fd(), claim.fd()};
-    MakeDirectories(out + "/logs");
+    MakeOutputSubdirectory(out + "/logs");
     std::filesystem::remove(out + "/summary.json");  // never leave an earlier run's summary
     WriteFile(out + "/config.yaml", DumpConfig(config_));
     WriteManifest(out, config_, {"distributed", options_.command});

@@ -22,6 +22,16 @@ check() {  # check NAME args...
 }
 check inprocess --inprocess --set scenario.drones=20 --set sim.duration_s=60 --set monitor.plans_every_s=0.1
 check distributed --set scenario.drones=6 --set sim.duration_s=400 --set monitor.plans_every_s=0.1
+# Out of inodes once --out is claimed (its directory and lock file take the last two): the
+# launcher cannot make logs/ there, which is the device's failure, exit 5 (it was "bad input").
+mkdir -p "$tmp/few"
+mount -t tmpfs -o size=2m,nr_inodes=3 tmpfs "$tmp/few" || exit 77
+out=\$("$bin" run "$src/configs/headon.yaml" --out "$tmp/few/x" --set scenario.drones=4 --set sim.duration_s=1 2>&1); rc=\$?
+if [ "\$rc" -eq 5 ] && grep -q "x/logs: cannot create the directory (No space left on device)" <<<"\$out"; then
+  echo "ok: no inode left for logs/: exit 5"
+else
+  echo "FAIL: logs/ on a device out of inodes: exit \$rc, want 5"; echo "\$out" | tail -3; fail=1
+fi
 exit \$fail
 INNER
 mkdir -p "$tmp/full"

@@ -20,11 +20,30 @@ namespace dronegame {
 
 namespace fs = std::filesystem;
 
+namespace {
+/// Whether a failure is the device's (full, out of inodes or quota, read-only, failing) rather
+/// than the path's (a file in the way, no permission).
+bool DeviceFailure(const std::error_code& ec) {
+  return ec == std::errc::no_space_on_device || ec == std::errc::read_only_file_system ||
+         ec == std::errc::io_error || ec.value() == EDQUOT;
+}
+}  // namespace
+
 void MakeDirectories(const std::string& dir) {
   std::error_code ec;
   fs::create_directories(dir, ec);
   if (ec || !fs::is_directory(dir)) {
-    throw InputError(dir + ": cannot create the output directory (" + ec.message() + ")");
+    const std::string why = dir + ": cannot create the output directory (" + ec.message() + ")";
+    if (DeviceFailure(ec)) throw OutputError(why);
+    throw InputError(why);
+  }
+}
+
+void MakeOutputSubdirectory(const std::string& dir) {
+  std::error_code ec;
+  fs::create_directories(dir, ec);
+  if (ec || !fs::is_directory(dir)) {
+    throw OutputError(dir + ": cannot create the directory (" + (ec ? ec.message() : "not a directory") + ")");
   }
 }
 
@@ -160,7 +179,7 @@ RunMetrics MakeRunMetrics(const Config& config, const Scenario& scenario) {
 RunWriter::RunWriter(const std::string& dir, const Config& config, const Scenario& scenario,
                      const RunMetrics& metrics, const std::string& mode, bool write_trajectories)
     : dir_(dir), config_(config), metrics_(metrics), mode_(mode), wall_start_s_(WallSeconds()) {
-  MakeDirectories(dir);
+  MakeOutputSubdirectory(dir);  // (claimed already: a run's --out, or a sweep's runs/NNNN)
   WriteFile(dir + "/config.yaml", DumpConfig(config));
   std::string o = "kind,x_m,y_m,z_m,radius_m\n";
   if (scenario.obstacles.ground_plane) o += "ground,,,0,\n";

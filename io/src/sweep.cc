@@ -414,7 +414,7 @@ int MergeSweepTables(const std::vector<std::string>& shard_dirs, const std::stri
 int RunSweep(const SweepSpec& spec, const std::vector<SweepRun>& runs, const std::string& out_dir,
              int jobs, const std::vector<std::string>& command, const Shard& shard,
              const std::atomic<bool>* stop) {
-  MakeDirectories(out_dir + "/runs");
+  MakeOutputSubdirectory(out_dir + "/runs");
   std::vector<std::string> rows(runs.size());
   std::vector<char> complete(runs.size(), 0);
   std::atomic<std::size_t> next{0};

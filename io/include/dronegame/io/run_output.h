@@ -16,8 +16,12 @@
 
 namespace dronegame {
 
-/// Creates the directory (and parents); throws InputError when it cannot.
+/// Creates the directory (and parents); throws InputError when the path is at fault (a file in
+/// the way, no permission), OutputError when the device is (full, read-only, failing).
 void MakeDirectories(const std::string& dir);
+/// A directory inside an output directory already claimed (a run's logs/, a sweep's runs/):
+/// any failure is the output's (OutputError, exit 5), as a file written there would be.
+void MakeOutputSubdirectory(const std::string& dir);
 
 /// Writes text to a file atomically enough for our purposes (write then rename); throws on error.
 void WriteFile(const std::string& path, const std::string& text);

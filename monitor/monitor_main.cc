@@ -123,8 +123,10 @@ class Monitor {
     result.lost = lost_;
     result.wall_time_s = Seconds(Clock::now() - t0).count();
     result.sim_time_s = result.steps * config_.control.period_s;
-    writer_.Finish(result, [&](JsonWriter& j) { Figures(j, failure); });
+    // dds.csv closed first: a write that fails there (exit 5) must not leave a summary that
+    // says the run's files are complete.
     dds_log_.Close();
+    writer_.Finish(result, [&](JsonWriter& j) { Figures(j, failure); });
     msg::Status st = dds::ToStatus(members_.run(), dds::kMonitorName, "monitor", {}, ready, true,
                                    result.complete ? "complete" : failure.empty() ? "incomplete" : failure);
     status_out_.Write(st);

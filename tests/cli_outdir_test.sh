@@ -34,7 +34,7 @@ want 2 "exists and is not a directory" run "$cfg" "${small[@]}" --out "$tmp/afil
 "$bin" run "$cfg" --inprocess --set scenario.drones=16 --set sim.duration_s=20000 --set monitor.checkpoint_every_s=1 --out "$tmp/b" > "$tmp/b.log" 2>&1 &
 first=$!
 for i in $(seq 1 100); do [ -s "$tmp/b/trajectories.csv" ] && break; sleep 0.05; done
-want 2 "another run is writing into this directory (pid $first)" run "$cfg" "${small[@]}" --out "$tmp/b"
+want 2 "another run is writing into this directory (claimed by pid $first; held by it or by the processes it started)" run "$cfg" "${small[@]}" --out "$tmp/b"
 want 2 "another run is writing into this directory" run "$cfg" "${small[@]}" --out "$tmp/b" --replace
 want 2 "another run is writing into this directory" sweep "$src/configs/sweeps/table1.yaml" --out "$tmp/b" --replace
 kill -INT "$first"; wait "$first"

@@ -66,8 +66,11 @@ bool Vet(const std::string& dir, bool replace, int* fd) {
       std::ifstream(lock) >> holder;
       ::close(*fd);
       *fd = -1;
-      throw InputError(dir + ": another run is writing into this directory (pid " +
-                       (holder.empty() ? std::string("?") : holder) + "); choose another --out");
+      // The lock is inherited by the run's child processes: they may hold it after the pid
+      // that claimed the directory has gone.
+      throw InputError(dir + ": another run is writing into this directory (claimed by pid " +
+                       (holder.empty() ? std::string("?") : holder) +
+                       "; held by it or by the processes it started); choose another --out");
     }
   }
   bool empty = true;

@@ -152,7 +152,12 @@ def snapshots(d, out, summary, times, made):
     for t in times:
         t_snap = instants[np.argmin(np.abs(instants - t))]
         if abs(t_snap - t) > 1e-6 + 0.5 * (instants[1] - instants[0] if len(instants) > 1 else 0):
-            raise BadInput(f"--times: {t} s is outside the run (0 .. {instants[-1]:g} s)")
+            end = summary.get("sim_time_s") if isinstance(summary, dict) else None
+            why = ""
+            if isinstance(end, (int, float)) and instants[-1] < t <= end + 1e-9:
+                # trajectories.csv has a row per control instant that starts a period
+                why = f"; the run's end, {end:g} s, starts no control period and has no row in trajectories.csv"
+            raise BadInput(f"--times: {t:g} s is outside the run's control instants ({instants[0]:g} .. {instants[-1]:g} s{why})")
         chosen.append(t_snap)
     for plane, (a, b), labels in (("xy", (3, 4), ("x [m]", "y [m]")), ("xz", (3, 5), ("x [m]", "z [m]"))):
         # One frame for every panel: the extent of the drones and their plans at the chosen times.

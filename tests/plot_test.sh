@@ -43,5 +43,8 @@ expect2() {
 expect2 "$tmp/nothing"
 expect2 "$tmp/run" --times 10,abc
 expect2 "$tmp/run" --times 1000
+# The run's end (40 s) starts no period, so trajectories.csv has no row there: said so
+expect2 "$tmp/run" --times 40
+grep -q "the run's end, 40 s, starts no control period" "$tmp/out" || { echo "FAIL: --times 40: $(cat "$tmp/out")"; exit 1; }
 mkdir "$tmp/empty"; expect2 "$tmp/empty"
 echo "ok: bad input exits 2"

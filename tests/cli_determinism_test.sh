@@ -34,6 +34,13 @@ odd="$tmp/it's a run"
 again=$(/usr/bin/python3 -c 'import json, sys; print(json.load(open(sys.argv[1]))["reproduce"])' "$odd/manifest.json")
 (PATH="$(dirname "$bin"):$PATH"; eval "$again") >/dev/null 2>&1 || { echo "FAIL: reproduce does not run: $again"; exit 1; }
 cmp "$odd/trajectories.csv" "$odd-again/trajectories.csv" || { echo "FAIL: reproduce ($again) did not reproduce the run"; exit 1; }
+# Made with a relative --out with a trailing slash, it reruns from another directory, beside the
+# run (it named a path relative to where the run was started, and put DIR/-again inside DIR).
+(cd "$tmp" && "$bin" run "$src/configs/headon.yaml" "${args[@]}" --out rel/ >/dev/null)
+again=$(/usr/bin/python3 -c 'import json, sys; print(json.load(open(sys.argv[1]))["reproduce"])' "$tmp/rel/manifest.json")
+(cd / && PATH="$(dirname "$bin"):$PATH" && eval "$again") >/dev/null 2>&1 || { echo "FAIL: reproduce from / does not run: $again"; exit 1; }
+[ -d "$tmp/rel-again" ] && [ ! -e "$tmp/rel/-again" ] || { echo "FAIL: reproduce's --out: $again"; exit 1; }
+cmp "$tmp/rel/trajectories.csv" "$tmp/rel-again/trajectories.csv" || { echo "FAIL: reproduce ($again) from / differs"; exit 1; }
 rows=$(($(wc -l < "$tmp/a/trajectories.csv") - 1))
 [ "$rows" -eq $((20 * 40)) ] || { echo "FAIL: $rows rows, want 800"; exit 1; }
 echo "ok: identical trajectories and analytics for the same seed ($rows rows), different for another; config.yaml reproduces a run"

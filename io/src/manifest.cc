@@ -46,8 +46,14 @@ std::string ManifestJson(const std::string& dir, const Config& config, const Run
   j.Field("scenario", ToString(config.scenario.kind));
   j.Field("seed", std::to_string(config.scenario.seed));
   j.Field("config_file", "config.yaml");
-  // config.yaml holds every key resolved (overrides and defaults applied): it alone reruns it.
-  const std::string again = "dronegame run " + ShellWord(dir + "/config.yaml") + " --out " + ShellWord(dir + "-again") +
+  // config.yaml holds every key resolved (overrides and defaults applied): it alone reruns it,
+  // from any working directory (an absolute path; "DIR/" names DIR, so its rerun goes beside it
+  // as DIR-again, not into it).
+  std::filesystem::path at = std::filesystem::absolute(dir, ec).lexically_normal();
+  if (ec) at = std::filesystem::path(dir).lexically_normal();
+  if (!at.has_filename() && at.has_parent_path()) at = at.parent_path();
+  const std::string here = at.string();
+  const std::string again = "dronegame run " + ShellWord(here + "/config.yaml") + " --out " + ShellWord(here + "-again") +
                             (info.mode == "distributed" ? "" : " --inprocess");
   j.Field("reproduce", again);
   j.Field("config", DumpConfig(config));

@@ -101,6 +101,47 @@ TEST(NewtonBestResponse, CostIsTheDiscreteCostOfCostH) {
   EXPECT_NEAR(br.Cost(x0, d, views, u), EvaluateCost(g, obs, model, d, x0, u, views), 1e-12);
 }
 
+// J_i jumps where a pair term is culled (at proximity_cutoff_d0 d0): a drone at rest just
+// outside the cutoff of a stationary opponent ahead, wanting to fly towards it, cannot lower
+// J_i by any step, however short, though its model predicts a large decrease. That solve
+// stalls: not converged (it was reported converged, and its gap never measured), and the gap
+// check counts what its model still predicts.
+TEST(NewtonBestResponse, AStallAtTheCutoffIsNotConvergence) {
+  GameParams g;
+  g.horizon_s = 2.0;
+  g.beta0 = 1e6;  // the jump at the cutoff, beta0 e^-12 per instant, dwarfs the stray cost
+  const double cutoff = g.proximity_cutoff_d0 * g.d0_m;
+  const DroneState x0{Vec3::Zero(), Vec3::Zero()};
+  std::vector<Vec3> ahead(g.steps() + 1, Vec3(cutoff * (1.0 + 1e-12), 0, 0));
+  const std::vector<OpponentView> views = {{1, &ahead}};
+  const RunningCost cost(g, NoObstacles());
+  NewtonBestResponse br(cost, Euler());
+  std::vector<Vec3> u(g.steps(), Vec3::Zero());
+  NewtonOptions o;
+  o.tolerance = 1e-8;
+  const DesiredVelocity towards = DesiredVelocity::Direction(Vec3::UnitX());
+  const double j0 = br.Cost(x0, towards, views, u);
+  const NewtonResult r = br.Solve(x0, towards, views, o, &u, nullptr);
+  EXPECT_TRUE(r.stalled);
+  EXPECT_FALSE(r.converged);
+  EXPECT_GT(r.stalled_decrement, 1e-3) << "the stray cost's decrease the model sees";
+  EXPECT_EQ(br.Cost(x0, towards, views, u), j0) << "no step was taken";
+  // The same drone's gap through the agent's solver: the predicted decrease, not 0.
+  SolverOptions options;
+  options.method = SolverMethod::kNewton;
+  options.tolerance = 1e-7;
+  AgentSolver agent(g, NoObstacles(), Euler(), SolverMethod::kNewton);
+  agent.Begin(x0, towards, /*warm=*/false, 1);
+  EXPECT_GT(agent.NashGap(views, options), 1e-3);
+  // Away from the cutoff the same drone converges.
+  std::vector<Vec3> far(g.steps() + 1, Vec3(3 * cutoff, 5, 0));
+  const std::vector<OpponentView> far_views = {{1, &far}};
+  std::vector<Vec3> u2(g.steps(), Vec3::Zero());
+  const NewtonResult free = br.Solve(x0, towards, far_views, o, &u2, nullptr);
+  EXPECT_TRUE(free.converged);
+  EXPECT_FALSE(free.stalled);
+}
+
 // The pair kernel visits only each opponent's window around the plan it was built against; a
 // solve that moves the plan by metres (a cold start far from the answer) builds them again. The
 // solve's final J_i is the cost of cost.h evaluated over every opponent and instant.
@@ -493,12 +534,14 @@ TEST(NewtonJointSolve, LandsOnThePaperSchemesFixedPoint) {
 }
 
 // In a group the closed loop amplifies any difference (two converged solvers' runs part by
-// 1e-6 m within 2 s and by 1e-3 m later, each step an equilibrium to 1e-13), so the fixed points
-// are compared where they are defined: one control instant from the same states, both cold, at
-// the start, while the groups close in and during the encounter of a 10-drone head-on. The first
-// second of the plans is compared: at the far end of a 5 s horizon the equilibrium is nearly
-// flat (during the encounter the two plans' ends part by 3.5e-4 m with both Nash gaps below
-// 1e-13), while the part that is flown agrees to far better than 1e-4.
+// 1e-6 m within 2 s and by 1e-3 m later), so the fixed points are compared where they are
+// defined: one control instant from the same states, both cold, at the start, while the groups
+// close in and during the encounter of a 10-drone head-on. The first second of the plans is
+// compared: at the far end of a 5 s horizon the equilibrium is nearly flat (during the
+// encounter the two plans' ends part by 3.5e-4 m), while the part that is flown agrees to far
+// better than 1e-4. The newton tolerance is 1e-7, not lower: J_i jumps by h beta0 d0 e^-12 =
+// 6e-8 where a pair crosses the cutoff, so a smaller gap cannot be certified (at step 125 a best
+// response stalls there with a model decrease of 2.3e-8; at 1e-12 it was taken for converged).
 TEST(NewtonJointSolve, LandsOnThePaperSchemesFixedPointInAGroup) {
   GameParams g;
   g.proximity_gradient = ProximityGradient::kPaperTables;
@@ -513,18 +556,18 @@ TEST(NewtonJointSolve, LandsOnThePaperSchemesFixedPointInAGroup) {
   for (const DroneSetup& d : sc.drones) desired.push_back(d.desired);
   for (int step : {0, 60, 125, 135}) {
     JointSolver paper(g, Paper(1e-9), sc.obstacles, 10);
-    SolverOptions n = Newton(1e-12);
+    SolverOptions n = Newton(1e-7);
     JointSolver newton(g, n, sc.obstacles, 10);
     const SolveSummary sp = paper.Solve(run.states[step], desired, 1);
     const SolveSummary sn = newton.Solve(run.states[step], desired, 1);
     ASSERT_EQ(sp.termination, Termination::kConverged) << "step " << step;
-    ASSERT_EQ(sn.termination, Termination::kConverged) << "step " << step;
+    ASSERT_EQ(sn.termination, Termination::kConverged) << "step " << step << " gap " << sn.nash_gap;
     // The first second of the plans (what is flown before the plan is remade ten times over).
     double d = 0.0;
     for (int i = 0; i < 10; ++i)
       for (int k = 0; k <= 10; ++k)
         d = std::max(d, (paper.agent(i).trajectory().p_world[k] - newton.agent(i).trajectory().p_world[k]).norm());
-    EXPECT_LE(sn.nash_gap, 1e-12);
+    EXPECT_LE(sn.nash_gap, 1e-7);
     EXPECT_LT(d, 1e-4) << "step " << step;
   }
 }

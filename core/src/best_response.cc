@@ -640,6 +640,7 @@ NewtonResult NewtonBestResponse::Solve(const DroneState& x0, const DesiredVeloci
       ++r.iterations;
       const double tol = std::max(options.tolerance, 1e-14 * std::abs(j));
       bool stepped = false, small = false, final_step = false;
+      double predicted = 0.0;  // the largest decrease a Newton direction's model predicted
       double j_next = j;
       // Directions in order: the coupled step (a towards-target v0 re-frozen), exact Newton,
       // Gauss-Newton, projected gradient; the first that lowers J_i (v0 frozen) is taken.
@@ -663,6 +664,7 @@ NewtonResult NewtonBestResponse::Solve(const DroneState& x0, const DesiredVeloci
             slope += g_[k].dot(du_[k]);
           }
           if (!(slope < 0.0)) continue;  // not a descent direction (indefinite model)
+          predicted = std::max(predicted, -0.5 * slope);
           if (it == 0 && attempt == 1 && -0.5 * slope < options.estimate_tolerance) {
             r.estimated = true;
             r.decrease = -0.5 * slope;
@@ -687,6 +689,7 @@ NewtonResult NewtonBestResponse::Solve(const DroneState& x0, const DesiredVeloci
             small = true;
             break;
           }
+          if (predicted == 0.0) predicted = -slope;  // (no Newton direction: the gradient's slope)
         }
         double step = 1.0;
         for (int ls = 0; ls < kLineSearchSteps; ++ls, step *= 0.5) {
@@ -713,10 +716,17 @@ NewtonResult NewtonBestResponse::Solve(const DroneState& x0, const DesiredVeloci
           }
         }
       }
-      // Converged: the decrement is below the tolerance, or no direction lowers J_i any more
-      // (stationary to the precision of the arithmetic).
+      // Converged: the decrement is below the tolerance. Stalled: no direction lowers J_i any
+      // more though a model predicted a decrease above it (J_i is not smooth there: a pair term
+      // culled at the cutoff, e.g. with a stiff beta0): the solve ends, not converged, and the
+      // predicted decrease stays as what may be left of the gap.
       j = j_next;
-      if (small || !stepped || final_step) {
+      if (!small && !stepped && !final_step) {
+        r.stalled = true;
+        r.stalled_decrement = predicted;
+        break;
+      }
+      if (small || final_step) {
         r.converged = true;
         break;
       }

@@ -256,7 +256,9 @@ SolveSummary AgentSolver::BestResponse(std::span<const OpponentView> opponents,
     SolveSummary s;
     s.attempts = 1;
     s.iterations = r.iterations;
-    s.termination = r.converged ? Termination::kConverged : Termination::kMaxIterations;
+    // (a stall within the tolerance: converged to the precision J_i is defined at; NashGap)
+    const bool done = r.converged || (r.stalled && r.stalled_decrement <= options.tolerance);
+    s.termination = done ? Termination::kConverged : Termination::kMaxIterations;
     s.residual = r.decrease;
     if (!r.finite || !std::isfinite(r.cost_end) || !TrajectoryFinite()) {
       Fallback();
@@ -297,7 +299,11 @@ double AgentSolver::NashGap(std::span<const OpponentView> opponents, const Solve
   no.estimate_tolerance = kSweepStopRatio * options.tolerance;
   const NewtonResult r = newton_->Solve(x0_, desired_, opponents, no, &u_scratch_, nullptr);
   if (!r.finite || !std::isfinite(r.cost_end)) return kInf;
-  return r.decrease;
+  // A descent that stalled with its model predicting more than the tolerance found less than
+  // the gap may be: that prediction counts. Below the tolerance a stall is the precision J_i
+  // has where culled pair terms jump (docs/method-notes.md item 8), and the gap is what the
+  // descent found, as for a converged solve.
+  return r.stalled && r.stalled_decrement > options.tolerance ? r.decrease + r.stalled_decrement : r.decrease;
 }
 
 void AgentSolver::Accept() {

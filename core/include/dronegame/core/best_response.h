@@ -58,7 +58,11 @@ struct NewtonOptions {
 
 struct NewtonResult {
   int iterations = 0;      ///< Newton iterations performed (steps tried, accepted or not)
-  bool converged = false;  ///< the decrement fell below the tolerance (or no step could lower J_i)
+  bool converged = false;  ///< the decrement fell below the tolerance (or the final Newton step)
+  /// No direction could lower J_i though its model predicted a decrease above the tolerance
+  /// (not converged; stalled_decrement is that prediction, what may be left of the gap).
+  bool stalled = false;
+  double stalled_decrement = 0.0;
   bool finite = true;      ///< false only if the starting plan's cost was not finite
   /// J_i of the starting and of the returned controls, v0_i frozen at the starting plan's
   /// positions (cost_end <= cost_start unless refreeze moved a towards-target v0_i).

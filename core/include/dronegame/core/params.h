@@ -29,7 +29,7 @@ struct GameParams {
   double step_s = 0.1;
   /// Weight of straying from the desired velocity [1/s^2], >= 0.
   double alpha = 1.0;
-  /// Weight of proximity to other drones [m^2/s^3... as cost rate], >= 0.
+  /// Weight of proximity to other drones [m^2/s^4, the units of |u|^2], >= 0.
   double beta0 = 10.0;
   /// Length scale R of the proximity term [m], > 0. Larger keeps drones further apart.
   double d0_m = 0.1;

@@ -101,15 +101,16 @@ TEST(NewtonBestResponse, CostIsTheDiscreteCostOfCostH) {
   EXPECT_NEAR(br.Cost(x0, d, views, u), EvaluateCost(g, obs, model, d, x0, u, views), 1e-12);
 }
 
-// J_i jumps where a pair term is culled (at proximity_cutoff_d0 d0): a drone at rest just
-// outside the cutoff of a stationary opponent ahead, wanting to fly towards it, cannot lower
-// J_i by any step, however short, though its model predicts a large decrease. That solve
-// stalls: not converged (it was reported converged, and its gap never measured), and the gap
-// check counts what its model still predicts.
+// J_i has a kink where a pair term is culled (at proximity_cutoff_d0 d0: the term falls to 0
+// there, its slope jumps by beta0 / d0 e^-12): a drone at rest just outside the cutoff of a
+// stationary opponent ahead, wanting to fly towards it, with a huge beta0, cannot lower J_i by
+// any step, however short, though its model (which does not see the term yet) predicts a large
+// decrease. That solve stalls: not converged (it was reported converged, its gap never
+// measured), and the gap check counts what its model still predicts.
 TEST(NewtonBestResponse, AStallAtTheCutoffIsNotConvergence) {
   GameParams g;
   g.horizon_s = 2.0;
-  g.beta0 = 1e6;  // the jump at the cutoff, beta0 e^-12 per instant, dwarfs the stray cost
+  g.beta0 = 1e6;  // the kink at the cutoff, beta0 / d0 e^-12 = 61, dwarfs the stray cost's slope
   const double cutoff = g.proximity_cutoff_d0 * g.d0_m;
   const DroneState x0{Vec3::Zero(), Vec3::Zero()};
   std::vector<Vec3> ahead(g.steps() + 1, Vec3(cutoff * (1.0 + 1e-12), 0, 0));
@@ -539,9 +540,9 @@ TEST(NewtonJointSolve, LandsOnThePaperSchemesFixedPoint) {
 // close in and during the encounter of a 10-drone head-on. The first second of the plans is
 // compared: at the far end of a 5 s horizon the equilibrium is nearly flat (during the
 // encounter the two plans' ends part by 3.5e-4 m), while the part that is flown agrees to far
-// better than 1e-4. The newton tolerance is 1e-7, not lower: J_i jumps by h beta0 d0 e^-12 =
-// 6e-8 where a pair crosses the cutoff, so a smaller gap cannot be certified (at step 125 a best
-// response stalls there with a model decrease of 2.3e-8; at 1e-12 it was taken for converged).
+// better than 1e-4. Both Nash gaps below 1e-12: since the proximity term falls to 0 at the
+// cutoff instead of jumping there (by h beta0 d0 e^-12 = 6e-8), no best response stalls on it
+// (at step 125 one did, with a model decrease of 2.3e-8, which was taken for converged).
 TEST(NewtonJointSolve, LandsOnThePaperSchemesFixedPointInAGroup) {
   GameParams g;
   g.proximity_gradient = ProximityGradient::kPaperTables;
@@ -556,7 +557,7 @@ TEST(NewtonJointSolve, LandsOnThePaperSchemesFixedPointInAGroup) {
   for (const DroneSetup& d : sc.drones) desired.push_back(d.desired);
   for (int step : {0, 60, 125, 135}) {
     JointSolver paper(g, Paper(1e-9), sc.obstacles, 10);
-    SolverOptions n = Newton(1e-7);
+    SolverOptions n = Newton(1e-12);
     JointSolver newton(g, n, sc.obstacles, 10);
     const SolveSummary sp = paper.Solve(run.states[step], desired, 1);
     const SolveSummary sn = newton.Solve(run.states[step], desired, 1);
@@ -567,7 +568,7 @@ TEST(NewtonJointSolve, LandsOnThePaperSchemesFixedPointInAGroup) {
     for (int i = 0; i < 10; ++i)
       for (int k = 0; k <= 10; ++k)
         d = std::max(d, (paper.agent(i).trajectory().p_world[k] - newton.agent(i).trajectory().p_world[k]).norm());
-    EXPECT_LE(sn.nash_gap, 1e-7);
+    EXPECT_LE(sn.nash_gap, 1e-12);
     EXPECT_LT(d, 1e-4) << "step " << step;
   }
 }

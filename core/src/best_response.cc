@@ -170,6 +170,7 @@ double NewtonBestResponse::CostOf(const std::vector<Vec3>& u, const std::vector<
   const double h = g.step_s;
   const double w = g.proximity_weight(), inv_d0 = 1.0 / g.d0_m;
   const double cutoff_sq = cost_.cutoff_m() * cost_.cutoff_m();
+  const double at_cutoff = cost_.proximity_at_cutoff();  // (the term falls to 0 at the cutoff)
   if (!Covers(p)) BuildWindows(p);
   for (int k = 1; k <= steps_; ++k) {
     const Vec3 vd = frozen ? (*frozen)[k] : desired.At(p[k], g.v0_mps, g.arrival_radius_m);
@@ -190,7 +191,7 @@ double NewtonBestResponse::CostOf(const std::vector<Vec3>& u, const std::vector<
       double eq = -1.0;
       if (d2 < cutoff_sq) {
         eq = std::exp(-std::sqrt(d2) * inv_d0);
-        l_[k] += w * eq;
+        l_[k] += w * (eq - at_cutoff);
       }
       if (e) e[k - win.lo] = eq;
     }

@@ -10,14 +10,16 @@ RunningCost::RunningCost(const GameParams& game, const Obstacles& obstacles)
       weight_(game.proximity_weight()),
       cutoff_m_(game.proximity_cutoff_d0 * game.d0_m),
       cutoff_sq_(cutoff_m_ * cutoff_m_),
-      obstacle_cutoff_m_(game.proximity_cutoff_d0 * game.d1_m) {}
+      obstacle_cutoff_m_(game.proximity_cutoff_d0 * game.d1_m),
+      proximity_at_cutoff_(std::exp(-cutoff_m_ / game.d0_m)),
+      obstacle_at_cutoff_(ObstaclePotential(obstacle_cutoff_m_, game.d1_m)) {}
 
 double RunningCost::Value(const DroneState& x, const Vec3& v_desired,
                           std::span<const OpponentView> opponents, int k) const {
   double l = OwnValue(x, v_desired);
   for (const OpponentView& o : opponents) {
     const double d2 = ((*o.p_world)[k] - x.p_world).squaredNorm();
-    if (d2 < cutoff_sq_) l += weight_ * std::exp(-std::sqrt(d2) / game_.d0_m);
+    if (d2 < cutoff_sq_) l += weight_ * (std::exp(-std::sqrt(d2) / game_.d0_m) - proximity_at_cutoff_);
   }
   return l;
 }
@@ -26,11 +28,11 @@ double RunningCost::OwnValue(const DroneState& x, const Vec3& v_desired) const {
   double l = 0.5 * game_.alpha * (v_desired - x.v_world).squaredNorm();
   if (obstacles_.ground_plane) {
     const double d = x.p_world.z();
-    if (d < obstacle_cutoff_m_) l += game_.beta1 * ObstaclePotential(d, game_.d1_m);
+    if (d < obstacle_cutoff_m_) l += game_.beta1 * (ObstaclePotential(d, game_.d1_m) - obstacle_at_cutoff_);
   }
   for (const Cylinder& c : obstacles_.cylinders) {
     const double d = SignedDistance(c, x.p_world, nullptr);
-    if (d < obstacle_cutoff_m_) l += game_.beta1 * ObstaclePotential(d, game_.d1_m);
+    if (d < obstacle_cutoff_m_) l += game_.beta1 * (ObstaclePotential(d, game_.d1_m) - obstacle_at_cutoff_);
   }
   return l;
 }

@@ -58,6 +58,10 @@ class RunningCost {
   const Obstacles& obstacles() const { return obstacles_; }
   double cutoff_m() const { return cutoff_m_; }
   double obstacle_cutoff_m() const { return obstacle_cutoff_m_; }
+  /// e^{-cutoff/d0}: a proximity term within the cutoff is weight (e^{-d/d0} - this), so that
+  /// it falls to 0 at the cutoff instead of jumping there (docs/method-notes.md item 8); its
+  /// gradient and Hessian are those of e^{-d/d0}.
+  double proximity_at_cutoff() const { return proximity_at_cutoff_; }
 
  private:
   GameParams game_;
@@ -66,6 +70,8 @@ class RunningCost {
   double cutoff_m_;           // proximity terms beyond this distance are skipped
   double cutoff_sq_;
   double obstacle_cutoff_m_;  // obstacle terms beyond this distance are skipped
+  double proximity_at_cutoff_;
+  double obstacle_at_cutoff_;  // phi(obstacle cutoff): an obstacle term is beta1 (phi(d) - this)
 };
 
 /// Rolls the controls u (K of them) out from x0 with the model and returns the discrete cost J

@@ -48,8 +48,9 @@ struct GameParams {
   double accel_max_mps2 = std::numeric_limits<double>::infinity();
   /// Culling: a proximity term is skipped where d_ij > proximity_cutoff_d0 * d0 (and an obstacle
   /// term where d > cutoff * d1). At 12, a skipped term is below exp(-12) = 6e-6 of its value at
-  /// contact. Larger is slower (the work grows with the cube of the cutoff in a dense group);
-  /// smaller changes the result.
+  /// contact. Within it a term is its value less its value at the cutoff (continuous there;
+  /// docs/method-notes.md item 8). Larger is slower (the work grows with the cube of the cutoff
+  /// in a dense group); smaller changes the result.
   double proximity_cutoff_d0 = 12.0;
   /// Towards-target desired velocity: within this distance of the target [m] the desired speed
   /// falls linearly to zero, so drones stop at their target instead of oscillating. > 0.

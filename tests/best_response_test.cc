@@ -134,6 +134,17 @@ TEST(NewtonBestResponse, AStallAtTheCutoffIsNotConvergence) {
   AgentSolver agent(g, NoObstacles(), Euler(), SolverMethod::kNewton);
   agent.Begin(x0, towards, /*warm=*/false, 1);
   EXPECT_GT(agent.NashGap(views, options), 1e-3);
+  // Its best response: not converged at a tolerance below the model's decrease, converged (a
+  // stall within the tolerance: the precision J_i has there) at one above it.
+  for (const double tolerance : {1e-7, 10.0 * r.stalled_decrement}) {
+    SolverOptions t = options;
+    t.tolerance = tolerance;
+    AgentSolver a(g, NoObstacles(), Euler(), SolverMethod::kNewton);
+    a.Begin(x0, towards, /*warm=*/false, 1);
+    const SolveSummary s = a.BestResponse(views, t);
+    EXPECT_EQ(s.termination, tolerance < r.stalled_decrement ? Termination::kMaxIterations : Termination::kConverged)
+        << "tolerance " << tolerance;
+  }
   // Away from the cutoff the same drone converges.
   std::vector<Vec3> far(g.steps() + 1, Vec3(3 * cutoff, 5, 0));
   const std::vector<OpponentView> far_views = {{1, &far}};
@@ -541,7 +552,7 @@ TEST(NewtonJointSolve, LandsOnThePaperSchemesFixedPoint) {
 // compared: at the far end of a 5 s horizon the equilibrium is nearly flat (during the
 // encounter the two plans' ends part by 3.5e-4 m), while the part that is flown agrees to far
 // better than 1e-4. Both Nash gaps below 1e-12: since the proximity term falls to 0 at the
-// cutoff instead of jumping there (by h beta0 d0 e^-12 = 6e-8), no best response stalls on it
+// cutoff instead of jumping there (by h beta0 d0 e^-12 = 6e-7), no best response stalls on it
 // (at step 125 one did, with a model decrease of 2.3e-8, which was taken for converged).
 TEST(NewtonJointSolve, LandsOnThePaperSchemesFixedPointInAGroup) {
   GameParams g;

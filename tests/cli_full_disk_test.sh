@@ -32,6 +32,15 @@ if [ "\$rc" -eq 5 ] && grep -q "x/logs: cannot create the directory (No space le
 else
   echo "FAIL: logs/ on a device out of inodes: exit \$rc, want 5"; echo "\$out" | tail -3; fail=1
 fi
+# One inode fewer: --out itself is made, its lock cannot be (it was exit 2 too).
+mkdir -p "$tmp/fewer"
+mount -t tmpfs -o size=2m,nr_inodes=2 tmpfs "$tmp/fewer" || exit 77
+out=\$("$bin" run "$src/configs/headon.yaml" --inprocess --out "$tmp/fewer/x" --set scenario.drones=4 --set sim.duration_s=1 2>&1); rc=\$?
+if [ "\$rc" -eq 5 ] && grep -q "cannot open the directory's lock (No space left on device)" <<<"\$out"; then
+  echo "ok: no inode left for the lock: exit 5"
+else
+  echo "FAIL: the lock on a device out of inodes: exit \$rc, want 5"; echo "\$out" | tail -3; fail=1
+fi
 exit \$fail
 INNER
 mkdir -p "$tmp/full"

@@ -237,6 +237,13 @@ TEST(Config, CommListsAsYamlBlocksAndInfinity) {
   ASSERT_EQ(c.comm.silent.size(), 2u);
   EXPECT_EQ(c.comm.silent[0].to_s, 2.0);
   EXPECT_TRUE(std::isinf(c.comm.silent[1].to_s));  // silent to the end of the run
+  // An exponent's minus is no separator (0@1e-3-2 was refused).
+  const Config e = ParseConfig("scenario:\n  drones: 10\ncomm:\n  silent: \"0@1e-3-2, 1@2E-1-5e-1\"\n", "t.yaml", {});
+  ASSERT_EQ(e.comm.silent.size(), 2u);
+  EXPECT_EQ(e.comm.silent[0].from_s, 1e-3);
+  EXPECT_EQ(e.comm.silent[0].to_s, 2.0);
+  EXPECT_EQ(e.comm.silent[1].from_s, 0.2);
+  EXPECT_EQ(e.comm.silent[1].to_s, 0.5);
   ASSERT_EQ(c.comm.crash.size(), 1u);
   EXPECT_EQ(c.comm.crash[0].at_s, 6.5);
   // The dump quotes the line breaks, and reads back to the same lists.

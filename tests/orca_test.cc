@@ -249,6 +249,28 @@ TEST(OrcaPlanner, DeepInsideTheGroundClimbsOutAtBoundedSpeed) {
   EXPECT_LE(v.norm(), setup.orca.max_speed_mps + 1e-9);
 }
 
+TEST(OrcaPlanner, InsideTheGroundAndACylinderAtOnceClimbsOutOfBoth) {
+  // 0.3 m below the ground and 0.3 m inside a cylinder's wall: the exit speeds share the sphere
+  // (0.9 max_speed / sqrt 2 each), so both planes are met (each at 0.9 max_speed was not).
+  GameParams g;
+  SolverOptions solver;
+  Obstacles obstacles;
+  obstacles.cylinders.push_back({0.0, 1.0, 1.0});  // axis at y = 1, radius 1: the wall at y = 0
+  ControlOptions control;
+  control.algorithm = "orca";
+  const PlannerSetup setup = MakePlannerSetup(g, solver, obstacles, control);
+  OrcaPlanner planner(setup);
+  DroneState x0;
+  x0.p_world = Vec3(0, 0.3, -0.3);
+  x0.v_world = Vec3::Zero();
+  planner.Begin(x0, DesiredVelocity::Direction(Vec3::UnitX()));
+  const Vec3 v = planner.Velocity({});
+  const double each = 0.9 * setup.orca.max_speed_mps / std::sqrt(2.0);
+  EXPECT_GE(v.z(), each - 1e-9) << v.transpose();
+  EXPECT_LE(v.y(), -each + 1e-9) << v.transpose() << " (out of the cylinder: towards -y)";
+  EXPECT_LE(v.norm(), setup.orca.max_speed_mps + 1e-9);
+}
+
 TEST(ReactivePlanners, NearestSkipsANeighbourThatIsNotFinite) {
   const std::vector<Vec3> nan_pred = {Vec3(std::nan(""), 0, 0), Vec3(0, 0, 0)};
   const std::vector<Vec3> far = {Vec3(5, 0, 0), Vec3(5, 0, 0)};

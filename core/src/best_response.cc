@@ -641,7 +641,9 @@ NewtonResult NewtonBestResponse::Solve(const DroneState& x0, const DesiredVeloci
       ++r.iterations;
       const double tol = std::max(options.tolerance, 1e-14 * std::abs(j));
       bool stepped = false, small = false, final_step = false;
-      double predicted = 0.0;  // the largest decrease a Newton direction's model predicted
+      // The decrease the symmetric Newton models (exact, Gauss-Newton) predicted, and, when
+      // neither gave one, the coupled model's or the gradient step's -slope / 2.
+      double predicted = 0.0, predicted_other = 0.0;
       double j_next = j;
       // Directions in order: the coupled step (a towards-target v0 re-frozen), exact Newton,
       // Gauss-Newton, projected gradient; the first that lowers J_i (v0 frozen) is taken.
@@ -665,7 +667,11 @@ NewtonResult NewtonBestResponse::Solve(const DroneState& x0, const DesiredVeloci
             slope += g_[k].dot(du_[k]);
           }
           if (!(slope < 0.0)) continue;  // not a descent direction (indefinite model)
-          predicted = std::max(predicted, -0.5 * slope);
+          if (attempt == 0) {
+            predicted_other = std::max(predicted_other, -0.5 * slope);
+          } else {
+            predicted = std::max(predicted, -0.5 * slope);
+          }
           if (it == 0 && attempt == 1 && -0.5 * slope < options.estimate_tolerance) {
             r.estimated = true;
             r.decrease = -0.5 * slope;
@@ -690,7 +696,7 @@ NewtonResult NewtonBestResponse::Solve(const DroneState& x0, const DesiredVeloci
             small = true;
             break;
           }
-          if (predicted == 0.0) predicted = -slope;  // (no Newton direction: the gradient's slope)
+          predicted_other = std::max(predicted_other, -0.5 * slope);
         }
         double step = 1.0;
         for (int ls = 0; ls < kLineSearchSteps; ++ls, step *= 0.5) {
@@ -724,7 +730,7 @@ NewtonResult NewtonBestResponse::Solve(const DroneState& x0, const DesiredVeloci
       j = j_next;
       if (!small && !stepped && !final_step) {
         r.stalled = true;
-        r.stalled_decrement = predicted;
+        r.stalled_decrement = predicted > 0.0 ? predicted : predicted_other;
         break;
       }
       if (small || final_step) {

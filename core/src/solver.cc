@@ -303,7 +303,7 @@ double AgentSolver::NashGap(std::span<const OpponentView> opponents, const Solve
   // the gap may be: that prediction counts. Below the tolerance a stall is the precision J_i
   // has where culled pair terms jump (docs/method-notes.md item 8), and the gap is what the
   // descent found, as for a converged solve.
-  return r.stalled && r.stalled_decrement > options.tolerance ? r.decrease + r.stalled_decrement : r.decrease;
+  return r.stalled && !(r.stalled_decrement <= options.tolerance) ? r.decrease + r.stalled_decrement : r.decrease;
 }
 
 void AgentSolver::Accept() {

@@ -602,7 +602,10 @@ void ResolveComm(Config& c, const Reader& r) {
     const std::string e = Trim(raw);
     if (e.empty()) continue;
     const std::string what = where("silent") + " '" + Cut(e) + "'";
-    const auto at = e.find('@'), dash = e.find('-', e.find('@') + 1);
+    // The '-' between from_s and to_s: the first after '@' that is no exponent's sign (1e-3).
+    const auto at = e.find('@');
+    auto dash = at == std::string::npos ? std::string::npos : e.find('-', at + 2);
+    while (dash != std::string::npos && (e[dash - 1] == 'e' || e[dash - 1] == 'E')) dash = e.find('-', dash + 1);
     if (at == std::string::npos || dash == std::string::npos) throw InputError(what + ": expected drone@from_s-to_s");
     SilentInterval q;
     q.drone = DroneId(Trim(e.substr(0, at)), what, drones);

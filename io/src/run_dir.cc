@@ -12,6 +12,7 @@
 
 #include "dronegame/core/error.h"
 #include "dronegame/io/run_output.h"
+#include "dronegame/io/run_output.h"
 
 namespace dronegame {
 
@@ -30,7 +31,10 @@ bool HoldsARun(const std::string& dir) {
 /// Opens (creating it) the lock file, never through a symlink, and only a regular file.
 int OpenLock(const std::string& lock) {
   const int fd = ::open(lock.c_str(), O_RDWR | O_CREAT | O_NOFOLLOW, 0644);
-  if (fd < 0) throw InputError(lock + ": cannot open the directory's lock (" + std::strerror(errno) + ")");
+  if (fd < 0) {
+    const int err = errno;
+    ThrowFileError(lock + ": cannot open the directory's lock (" + std::strerror(err) + ")", err, false);
+  }
   struct stat st {};
   if (::fstat(fd, &st) != 0 || !S_ISREG(st.st_mode)) {
     ::close(fd);
@@ -97,14 +101,14 @@ RunDirectory::RunDirectory(const std::string& dir, bool replace) : dir_(dir) {
     if (::flock(fd_, LOCK_EX | LOCK_NB) != 0) {
       ::close(fd_);
       fd_ = -1;
-      throw InputError(dir + ": another run is writing into this directory; choose another --out");
+      throw InputError(dir + ": another run is writing into this directory (it claimed it a moment ago); choose another --out");
     }
   }
   // Empty it (an earlier run, --replace): entries are removed as links, never followed.
   for (const auto& e : fs::directory_iterator(dir, ec)) {
     if (e.path().filename() == kLockName) continue;
     fs::remove_all(e.path(), ec);
-    if (ec) throw InputError(e.path().string() + ": cannot remove (" + ec.message() + ")");
+    if (ec) ThrowFileError(e.path().string() + ": cannot remove (" + ec.message() + ")", ec.value(), false);
   }
   const std::string pid = std::to_string(::getpid()) + "\n";
   if (::ftruncate(fd_, 0) != 0 || ::write(fd_, pid.data(), pid.size()) < 0) {

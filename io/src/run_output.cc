@@ -20,32 +20,29 @@ namespace dronegame {
 
 namespace fs = std::filesystem;
 
+bool IsDeviceFailure(int err) {
+  return err == ENOSPC || err == EROFS || err == EIO || err == EDQUOT;
+}
+
+void ThrowFileError(const std::string& what, int err, bool inside_claimed) {
+  if (inside_claimed || IsDeviceFailure(err)) throw OutputError(what);
+  throw InputError(what);
+}
+
 namespace {
-/// Whether a failure is the device's (full, out of inodes or quota, read-only, failing) rather
-/// than the path's (a file in the way, no permission).
-bool DeviceFailure(const std::error_code& ec) {
-  return ec == std::errc::no_space_on_device || ec == std::errc::read_only_file_system ||
-         ec == std::errc::io_error || ec.value() == EDQUOT;
+void Make(const std::string& dir, bool inside_claimed) {
+  std::error_code ec;
+  fs::create_directories(dir, ec);
+  if (ec || !fs::is_directory(dir)) {
+    ThrowFileError(dir + ": cannot create the " + (inside_claimed ? "directory" : "output directory") + " (" +
+                       (ec ? ec.message() : "not a directory") + ")",
+                   ec ? ec.value() : ENOTDIR, inside_claimed);
+  }
 }
 }  // namespace
 
-void MakeDirectories(const std::string& dir) {
-  std::error_code ec;
-  fs::create_directories(dir, ec);
-  if (ec || !fs::is_directory(dir)) {
-    const std::string why = dir + ": cannot create the output directory (" + ec.message() + ")";
-    if (DeviceFailure(ec)) throw OutputError(why);
-    throw InputError(why);
-  }
-}
-
-void MakeOutputSubdirectory(const std::string& dir) {
-  std::error_code ec;
-  fs::create_directories(dir, ec);
-  if (ec || !fs::is_directory(dir)) {
-    throw OutputError(dir + ": cannot create the directory (" + (ec ? ec.message() : "not a directory") + ")");
-  }
-}
+void MakeDirectories(const std::string& dir) { Make(dir, false); }
+void MakeOutputSubdirectory(const std::string& dir) { Make(dir, true); }
 
 namespace {
 /// A write that failed: the disk (or the device) is the cause, not the user's input.

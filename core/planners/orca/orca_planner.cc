@@ -77,6 +77,12 @@ void OrcaPlanner::HalfSpaces(const std::vector<reactive::Neighbour>& neighbours,
   // faster: v_z >= -(z - r) / tau_o. A cylinder likewise along its outward normal.
   const double tau_o = o.time_horizon_obstacles_s;
   const Obstacles& obs = setup_.obstacles;
+  struct Plane {
+    Vec3 normal;
+    double gap;
+  };
+  std::vector<Plane> planes;
+  int inside = 0;
   for (int k = 0; k < obs.count(); ++k) {
     Vec3 normal;
     double gap;
@@ -84,12 +90,18 @@ void OrcaPlanner::HalfSpaces(const std::vector<reactive::Neighbour>& neighbours,
     gap -= o.radius_m;
     const bool ground = obs.ground_plane && k == 0;
     if (!ground && gap > o.neighbor_dist_m) continue;  // a far cylinder: no constraint
-    // (v - point) . normal >= 0 with point = -(gap / tau_o) normal; inside (gap < 0): get out
-    // within one control period.
-    // The exit speed is capped below the speed sphere's radius: deeper inside than max_speed
-    // x dt, out at 0.9 max_speed, so that the never-relaxed planes stay satisfiable.
-    const double speed = gap >= 0.0 ? gap / tau_o : std::max(gap / dt, -0.9 * o.max_speed_mps);
-    out->push_back({-speed * normal, normal});
+    planes.push_back({normal, gap});
+    inside += gap < 0.0;
+  }
+  // (v - point) . normal >= 0 with point = -(gap / tau_o) normal; inside (gap < 0): get out
+  // within one control period, at most at 0.9 max_speed / sqrt(m) for m planes it is inside
+  // of, so that the never-relaxed planes stay satisfiable together within the speed sphere
+  // (inside the ground and a cylinder, normals at right angles: their sum times that speed
+  // meets both at 0.9 max_speed).
+  const double cap = 0.9 * o.max_speed_mps / std::sqrt(std::max(1, inside));
+  for (const Plane& q : planes) {
+    const double speed = q.gap >= 0.0 ? q.gap / tau_o : std::max(q.gap / dt, -cap);
+    out->push_back({-speed * q.normal, q.normal});
   }
   *hard = static_cast<int>(out->size());
   for (const reactive::Neighbour& nb : neighbours) {

@@ -235,10 +235,13 @@ class AgentSolver {
   /// with Forward() so the trajectory matches the co-states; falls back to the Begin() guess if it
   /// diverges. newton: the second-order solve from the current controls; residual = the decrease
   /// of J_i it achieved (>= 0), termination converged when its Newton decrement fell below
-  /// kNewtonToleranceRatio * options.tolerance.
+  /// kNewtonToleranceRatio * options.tolerance (or a final full step), or when it stalled (no
+  /// step lowered J_i) with its model predicting at most options.tolerance; else max_iterations.
   SolveSummary BestResponse(std::span<const OpponentView> opponents, const SolverOptions& options);
-  /// This drone's Nash gap against the opponents: J_i(current plan) - J_i(best response), >= 0.
-  /// The plan is not changed.
+  /// This drone's Nash gap against the opponents: J_i(current plan) - J_i(the best response a
+  /// Newton descent from it finds), >= 0 (a local figure; docs/method-notes.md item 12); a
+  /// descent that stalls with its model predicting more than options.tolerance adds that
+  /// prediction (an estimate, not a bound). The plan is not changed.
   double NashGap(std::span<const OpponentView> opponents, const SolverOptions& options);
   /// J_i of the current plan against the opponents (desired velocity at the plan's positions).
   double Cost(std::span<const OpponentView> opponents);

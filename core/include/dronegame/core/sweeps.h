@@ -189,9 +189,9 @@ bool AnswersAlready(const SweepRecord& record, int i, std::span<const OpponentVi
 /// best response did not converge, whose final list names a drone that response did not play
 /// against, or that have a neighbour whose prediction changed after that
 /// best response (or with it, in one class of a Jacobi sweep). The others answered the final
-/// predictions already: their gap is at most the
-/// Newton decrement their best response stopped at (below kNewtonToleranceRatio * tolerance) and
-/// counts as 0. Without a record (the paper method), every drone that plays.
+/// predictions already: their best response stopped at a Newton decrement below
+/// kNewtonToleranceRatio * tolerance (or a final full step, or a stall its model put within the
+/// tolerance), and their gap counts as 0. Without a record (the paper method), every drone that plays.
 /// `parallel`: spreads the drones over its threads (null: the caller's).
 void GapChecks(const SweepRecord* record, const std::vector<std::vector<OpponentView>>& lists,
                const std::vector<bool>& plays, std::vector<char>* check,

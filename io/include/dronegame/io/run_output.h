@@ -19,6 +19,12 @@ namespace dronegame {
 /// Creates the directory (and parents); throws InputError when the path is at fault (a file in
 /// the way, no permission), OutputError when the device is (full, read-only, failing).
 void MakeDirectories(const std::string& dir);
+/// Whether errno `err` is the device's failure (full, out of inodes or quota, read-only, failing),
+/// not the path's (a file in the way, no permission).
+bool IsDeviceFailure(int err);
+/// Throws OutputError (exit 5) for `what` when the device failed or the file is inside an output
+/// directory already claimed, else InputError (exit 2).
+[[noreturn]] void ThrowFileError(const std::string& what, int err, bool inside_claimed);
 /// A directory inside an output directory already claimed (a run's logs/, a sweep's runs/):
 /// any failure is the output's (OutputError, exit 5), as a file written there would be.
 void MakeOutputSubdirectory(const std::string& dir);

@@ -223,21 +223,26 @@ TEST(OrcaHalfSpace, OnTheConesAxisLeavesThroughASideReciprocally) {
   EXPECT_TRUE(up.point.allFinite());
 }
 
+/// An ORCA planner's setup on the default game among `obstacles`.
+PlannerSetup OrcaSetup(const Obstacles& obstacles) {
+  ControlOptions control;
+  control.algorithm = "orca";
+  return MakePlannerSetup(GameParams{}, SolverOptions{}, obstacles, control);
+}
+
+/// Its planner begun at rest at p, flying towards +x.
+OrcaPlanner AtRest(const PlannerSetup& setup, const Vec3& p) {
+  OrcaPlanner planner(setup);
+  planner.Begin({p, Vec3::Zero()}, DesiredVelocity::Direction(Vec3::UnitX()));
+  return planner;
+}
+
 TEST(OrcaPlanner, DeepInsideTheGroundClimbsOutAtBoundedSpeed) {
   // 0.3 m below the ground (0.4 m inside, with the 0.1 m radius): getting out within one
   // control period would take 4 m/s, more than the 1.5 m/s speed sphere holds. Capped, the
   // ground's plane stays satisfiable and is kept, and a neighbour's half-space with it.
-  GameParams g;
-  SolverOptions solver;
-  Obstacles obstacles;  // the ground
-  ControlOptions control;
-  control.algorithm = "orca";
-  const PlannerSetup setup = MakePlannerSetup(g, solver, obstacles, control);
-  OrcaPlanner planner(setup);
-  DroneState x0;
-  x0.p_world = Vec3(0, 0, -0.3);
-  x0.v_world = Vec3::Zero();
-  planner.Begin(x0, DesiredVelocity::Direction(Vec3::UnitX()));
+  const PlannerSetup setup = OrcaSetup(Obstacles{});  // the ground
+  OrcaPlanner planner = AtRest(setup, Vec3(0, 0, -0.3));
   reactive::Neighbour nb;
   nb.id = 1;
   nb.p = Vec3(0.5, 0, -0.3);
@@ -252,18 +257,10 @@ TEST(OrcaPlanner, DeepInsideTheGroundClimbsOutAtBoundedSpeed) {
 TEST(OrcaPlanner, InsideTheGroundAndACylinderAtOnceClimbsOutOfBoth) {
   // 0.3 m below the ground and 0.3 m inside a cylinder's wall: the exit speeds share the sphere
   // (0.9 max_speed / sqrt 2 each), so both planes are met (each at 0.9 max_speed was not).
-  GameParams g;
-  SolverOptions solver;
   Obstacles obstacles;
   obstacles.cylinders.push_back({0.0, 1.0, 1.0});  // axis at y = 1, radius 1: the wall at y = 0
-  ControlOptions control;
-  control.algorithm = "orca";
-  const PlannerSetup setup = MakePlannerSetup(g, solver, obstacles, control);
-  OrcaPlanner planner(setup);
-  DroneState x0;
-  x0.p_world = Vec3(0, 0.3, -0.3);
-  x0.v_world = Vec3::Zero();
-  planner.Begin(x0, DesiredVelocity::Direction(Vec3::UnitX()));
+  const PlannerSetup setup = OrcaSetup(obstacles);
+  OrcaPlanner planner = AtRest(setup, Vec3(0, 0.3, -0.3));
   const Vec3 v = planner.Velocity({});
   const double each = 0.9 * setup.orca.max_speed_mps / std::sqrt(2.0);
   EXPECT_GE(v.z(), each - 1e-9) << v.transpose();

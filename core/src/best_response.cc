@@ -724,9 +724,9 @@ NewtonResult NewtonBestResponse::Solve(const DroneState& x0, const DesiredVeloci
         }
       }
       // Converged: the decrement is below the tolerance. Stalled: no direction lowers J_i any
-      // more though a model predicted a decrease above it (J_i is not smooth there: a pair term
-      // culled at the cutoff, e.g. with a stiff beta0): the solve ends, not converged, and the
-      // predicted decrease stays as what may be left of the gap.
+      // more though a model predicted a decrease above it (J_i is not smooth there: the kink a
+      // pair term has at the cutoff, with a stiff beta0; docs/method-notes.md item 8): the solve
+      // ends, not converged, and the predicted decrease stays as what may be left of the gap.
       j = j_next;
       if (!small && !stepped && !final_step) {
         r.stalled = true;

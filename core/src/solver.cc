@@ -300,9 +300,9 @@ double AgentSolver::NashGap(std::span<const OpponentView> opponents, const Solve
   const NewtonResult r = newton_->Solve(x0_, desired_, opponents, no, &u_scratch_, nullptr);
   if (!r.finite || !std::isfinite(r.cost_end)) return kInf;
   // A descent that stalled with its model predicting more than the tolerance found less than
-  // the gap may be: that prediction counts. Below the tolerance a stall is the precision J_i
-  // has where culled pair terms jump (docs/method-notes.md item 8), and the gap is what the
-  // descent found, as for a converged solve.
+  // the gap may be: that prediction counts. Within the tolerance a stall is the precision J_i
+  // has at the cutoff's kinks (docs/method-notes.md item 8), and the gap is what the descent
+  // found, as for a converged solve.
   return r.stalled && !(r.stalled_decrement <= options.tolerance) ? r.decrease + r.stalled_decrement : r.decrease;
 }
 

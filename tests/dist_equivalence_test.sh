@@ -53,17 +53,19 @@ awk -F, 'NR == FNR { neg[$1] = $5; traj[$1] = $3; next }
                    if ($5 != want_neg || $3 != want_traj) { print "FAIL: step " $1 ": " $5 " negotiations, " $3 " trajectories; want " want_neg ", " want_traj; bad = 1 } }
          END { exit bad }' "$tmp/headon10x3.dist/dds.csv" "$tmp/rebegin10x3.dist/dds.csv"
 echo "ok: a planner that began off the world's state got a begin, same files"
-# A gap check above tolerance resumes the sweeps (at least one step does: step 161 of this
-# crossing, the only one with this build) in both modes, with the same files.
-check resume40x10 "$src/configs/crossing.yaml" --set scenario.drones=40 --set game.beta0=100 \
-  --set game.proximity_gradient=as_written --set solver.method=newton --set sim.duration_s=17 \
-  --set swarm.drones_per_process=10
+# A gap check above tolerance resumes the sweeps (at least one step does: step 103 of this
+# crossing, the only one with this build; resumes are rare since the cutoff is continuous, and
+# the 40-drone crossing with beta0 = 100 that this test ran before resumes no more) in both
+# modes, with the same files.
+check resume200x20 "$src/configs/crossing.yaml" --set scenario.drones=200 --set game.d0_m=0.05 \
+  --set game.proximity_gradient=as_written --set solver.method=newton --set sim.duration_s=11 \
+  --set swarm.drones_per_process=20
 for d in ref dist; do
-  [ "$(json_number "$tmp/resume40x10.$d/summary.json" resumed_steps)" -ge 1 ] ||
-    { echo "FAIL: no step of resume40x10.$d resumed its sweeps"; exit 1; }
+  [ "$(json_number "$tmp/resume200x20.$d/summary.json" resumed_steps)" -ge 1 ] ||
+    { echo "FAIL: no step of resume200x20.$d resumed its sweeps"; exit 1; }
 done
 # (the gaps, sweeps, colours and resumes of every step too)
-csv_close <(cut -d, -f14-19 "$tmp/resume40x10.ref/solver.csv") <(cut -d, -f14-19 "$tmp/resume40x10.dist/solver.csv") 0
+csv_close <(cut -d, -f14-19 "$tmp/resume200x20.ref/solver.csv") <(cut -d, -f14-19 "$tmp/resume200x20.dist/solver.csv") 0
 echo "ok: resumed sweeps, distributed == in-process"
 # The planner seam: a second algorithm (the toy constant_velocity, core/planners/) runs through the
 # same control loop in-process and over DDS with nothing else changed.

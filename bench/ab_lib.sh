@@ -34,12 +34,17 @@ ab_setup() {
   for kv in "${kvs[@]+"${kvs[@]}"}"; do ab_side1+=(--set "$kv"); done
 }
 
-# ab_command Q: the run of side Q (0: BIN, 1: BEFORE) into $ab_out/run.Q, $ab_threads solver
-# threads (default one), as the array ab_cmd.
+# ab_command Q [distributed]: the run of side Q (0: BIN, 1: BEFORE) into $ab_out/run.Q, as the
+# array ab_cmd: in-process with $ab_threads solver threads (default one), or with `distributed`
+# the distributed run of the config as given.
 ab_command() {
   local q=$1
-  ab_cmd=("${ab_builds[$q]}" run "$ab_config" --inprocess --out "$ab_out/run.$q" --replace
-          --set solver.threads="${ab_threads:-1}" "${ab_args[@]+"${ab_args[@]}"}")
+  if [ "${2:-}" = distributed ]; then
+    ab_cmd=("${ab_builds[$q]}" run "$ab_config" --out "$ab_out/run.$q" --replace "${ab_args[@]+"${ab_args[@]}"}")
+  else
+    ab_cmd=("${ab_builds[$q]}" run "$ab_config" --inprocess --out "$ab_out/run.$q" --replace
+            --set solver.threads="${ab_threads:-1}" "${ab_args[@]+"${ab_args[@]}"}")
+  fi
   if [ "$q" -eq 0 ]; then
     ab_cmd+=("${ab_side0[@]+"${ab_side0[@]}"}")
   else

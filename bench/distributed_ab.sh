@@ -19,13 +19,6 @@ n=${N:-3}
 [[ $n =~ ^[1-9][0-9]*$ ]] || { echo "distributed_ab.sh: N must be a positive integer (got '$n')" >&2; exit 2; }
 ab_setup distributed_ab.sh "$ab_repo/runs/bench/distributed_ab" 1 "$ab_repo/configs/headon.yaml" -- "$@"
 
-# The distributed run of side Q into $ab_out/run.Q.
-dist_command() {
-  local q=$1
-  ab_cmd=("${ab_builds[$q]}" run "$ab_config" --out "$ab_out/run.$q" --replace
-          "${ab_args[@]+"${ab_args[@]}"}")
-  if [ "$q" -eq 0 ]; then ab_cmd+=("${ab_side0[@]+"${ab_side0[@]}"}"); else ab_cmd+=("${ab_side1[@]+"${ab_side1[@]}"}"); fi
-}
 
 echo "side 0: $(ab_label 0)"
 echo "side 1: $(ab_label 1)"
@@ -37,7 +30,7 @@ rows=$ab_out/rows.tsv
 : > "$rows"
 for pass in $(seq 1 "$n"); do
   for q in 0 1; do
-    dist_command "$q"
+    ab_command "$q" distributed
     t0=$(date +%s.%N)
     rc=0
     "${ab_cmd[@]}" > "$ab_out/log.$q" 2>&1 || rc=$?

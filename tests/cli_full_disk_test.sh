@@ -22,25 +22,24 @@ check() {  # check NAME args...
 }
 check inprocess --inprocess --set scenario.drones=20 --set sim.duration_s=60 --set monitor.plans_every_s=0.1
 check distributed --set scenario.drones=6 --set sim.duration_s=400 --set monitor.plans_every_s=0.1
-# Out of inodes once --out is claimed (its directory and lock file take the last two): the
-# launcher cannot make logs/ there, which is the device's failure, exit 5 (it was "bad input").
-mkdir -p "$tmp/few"
-mount -t tmpfs -o size=2m,nr_inodes=3 tmpfs "$tmp/few" || exit 77
-out=\$("$bin" run "$src/configs/headon.yaml" --out "$tmp/few/x" --set scenario.drones=4 --set sim.duration_s=1 2>&1); rc=\$?
-if [ "\$rc" -eq 5 ] && grep -q "x/logs: cannot create the directory (No space left on device)" <<<"\$out"; then
-  echo "ok: no inode left for logs/: exit 5"
-else
-  echo "FAIL: logs/ on a device out of inodes: exit \$rc, want 5"; echo "\$out" | tail -3; fail=1
-fi
-# One inode fewer: --out itself is made, its lock cannot be (it was exit 2 too).
-mkdir -p "$tmp/fewer"
-mount -t tmpfs -o size=2m,nr_inodes=2 tmpfs "$tmp/fewer" || exit 77
-out=\$("$bin" run "$src/configs/headon.yaml" --inprocess --out "$tmp/fewer/x" --set scenario.drones=4 --set sim.duration_s=1 2>&1); rc=\$?
-if [ "\$rc" -eq 5 ] && grep -q "cannot open the directory's lock (No space left on device)" <<<"\$out"; then
-  echo "ok: no inode left for the lock: exit 5"
-else
-  echo "FAIL: the lock on a device out of inodes: exit \$rc, want 5"; echo "\$out" | tail -3; fail=1
-fi
+# A device out of inodes (a tmpfs of INODES, the root taking one): exit 5, the device's failure
+# (it was "bad input", exit 2), and the message names what could not be made.
+inodes() {  # inodes NAME INODES MESSAGE run-args...
+  local name=\$1 n=\$2 want=\$3; shift 3
+  mkdir -p "$tmp/\$name"
+  mount -t tmpfs -o size=2m,nr_inodes=\$n tmpfs "$tmp/\$name" || exit 77
+  local out rc
+  out=\$("$bin" run "$src/configs/headon.yaml" --out "$tmp/\$name/x" --set scenario.drones=4 --set sim.duration_s=1 "\$@" 2>&1); rc=\$?
+  if [ "\$rc" -eq 5 ] && grep -qF "\$want" <<<"\$out"; then
+    echo "ok: \$name: exit 5, \$want"
+  else
+    echo "FAIL: \$name: exit \$rc, want 5 and '\$want'"; echo "\$out" | tail -3; fail=1
+  fi
+}
+# --out's directory and lock take the last two: the launcher cannot make logs/ there.
+inodes few 3 "x/logs: cannot create the directory (No space left on device)"
+# One fewer: --out itself is made, its lock cannot be.
+inodes fewer 2 "cannot open the directory's lock (No space left on device)" --inprocess
 exit \$fail
 INNER
 mkdir -p "$tmp/full"

@@ -201,11 +201,15 @@ TEST(Config, BadCommConfigsNameTheKey) {
   }
 }
 
+/// A 10-drone config with this comm section's body (indented keys).
+Config WithComm(const std::string& comm) {
+  return ParseConfig("scenario:\n  drones: 10\ncomm:\n" + comm, "t.yaml", {});
+}
+
 TEST(Config, CommListsParse) {
-  const Config c = ParseConfig("scenario:\n  drones: 10\ncomm:\n  delay_s: 0.1\n"
-                               "  overrides: \"group=1: loss=0.3, jitter_distribution=exponential; drone=2: range_m=5\"\n"
-                               "  silent: \"3@5-8, 4@1-2\"\n  crash: \"7@6.5\"\n",
-                               "t.yaml", {});
+  const Config c = WithComm("  delay_s: 0.1\n"
+                            "  overrides: \"group=1: loss=0.3, jitter_distribution=exponential; drone=2: range_m=5\"\n"
+                            "  silent: \"3@5-8, 4@1-2\"\n  crash: \"7@6.5\"\n");
   ASSERT_EQ(c.comm.overrides.size(), 2u);
   EXPECT_EQ(c.comm.overrides[0].group, 1);
   EXPECT_EQ(c.comm.overrides[0].faults.loss, 0.3);
@@ -227,10 +231,9 @@ TEST(Config, CommListsParse) {
 TEST(Config, CommListsAsYamlBlocksAndInfinity) {
   // A | or > block keeps its line breaks: they are white space like any other (they were
   // refused as part of a number or a selector).
-  const Config c = ParseConfig("scenario:\n  drones: 10\ncomm:\n  overrides: |\n    group=1: loss=0.3;\n"
-                               "    drone=5: loss=1, range_m=+.Inf\n  silent: >\n    0@1-2,\n    3@4-.inf\n"
-                               "  crash: |\n    7@6.5\n",
-                               "t.yaml", {});
+  const Config c = WithComm("  overrides: |\n    group=1: loss=0.3;\n"
+                            "    drone=5: loss=1, range_m=+.Inf\n  silent: >\n    0@1-2,\n    3@4-.inf\n"
+                            "  crash: |\n    7@6.5\n");
   ASSERT_EQ(c.comm.overrides.size(), 2u);
   EXPECT_EQ(c.comm.overrides[1].drone, 5);
   EXPECT_TRUE(std::isinf(c.comm.overrides[1].faults.range_m));
@@ -238,7 +241,7 @@ TEST(Config, CommListsAsYamlBlocksAndInfinity) {
   EXPECT_EQ(c.comm.silent[0].to_s, 2.0);
   EXPECT_TRUE(std::isinf(c.comm.silent[1].to_s));  // silent to the end of the run
   // An exponent's minus is no separator (0@1e-3-2 was refused).
-  const Config e = ParseConfig("scenario:\n  drones: 10\ncomm:\n  silent: \"0@1e-3-2, 1@2E-1-5e-1\"\n", "t.yaml", {});
+  const Config e = WithComm("  silent: \"0@1e-3-2, 1@2E-1-5e-1\"\n");
   ASSERT_EQ(e.comm.silent.size(), 2u);
   EXPECT_EQ(e.comm.silent[0].from_s, 1e-3);
   EXPECT_EQ(e.comm.silent[0].to_s, 2.0);

@@ -40,10 +40,11 @@
            NACK suppression 50 ms (Fast DDS's default is 0): a reader proxy's timer is then
            started by the first sample sent to it in 50 ms, not by every sample, and the
            writer's event thread (which sorts all its timers after each one that fires) wakes
-           once for them. The world's CPU in the main job 8.4 against 10.0 s, all processes
-           35.4 against 37.9 s; the price is a repair: a NACK for a sample sent less than 50 ms
-           before is ignored and the next heartbeat's repeats it, so tests/netns_loss_test.sh
-           (20% loss) took 59 s against 48 s (docs/performance.md). -->
+           once for them. The world's CPU in the main job 8.2 / 9.5 against 11.3 / 11.2 s
+           (medians of `BEFORE=... N=3 bash bench/distributed_ab.sh`, twice); the price is a
+           repair: a NACK for a sample sent less than 50 ms before is ignored and the next
+           heartbeat's repeats it, so tests/netns_loss_test.sh (20% loss) took 59 s against 48 s
+           (docs/performance.md). -->
       <times><heartbeatPeriod><sec>0</sec><nanosec>100000000</nanosec></heartbeatPeriod><nackSupressionDuration><sec>0</sec><nanosec>50000000</nanosec></nackSupressionDuration></times>
       <historyMemoryPolicy>PREALLOCATED_WITH_REALLOC</historyMemoryPolicy>
     </data_writer>

@@ -257,7 +257,7 @@ SolveSummary AgentSolver::BestResponse(std::span<const OpponentView> opponents,
     s.attempts = 1;
     s.iterations = r.iterations;
     // (a stall within the tolerance: converged to the precision J_i is defined at; NashGap)
-    const bool done = r.converged || (r.stalled && r.stalled_decrement <= options.tolerance);
+    const bool done = r.converged || (r.stalled && !r.StalledAbove(options.tolerance));
     s.termination = done ? Termination::kConverged : Termination::kMaxIterations;
     s.residual = r.decrease;
     if (!r.finite || !std::isfinite(r.cost_end) || !TrajectoryFinite()) {
@@ -303,7 +303,7 @@ double AgentSolver::NashGap(std::span<const OpponentView> opponents, const Solve
   // the gap may be: that prediction counts. Within the tolerance a stall is the precision J_i
   // has at the cutoff's kinks (docs/method-notes.md item 8), and the gap is what the descent
   // found, as for a converged solve.
-  return r.stalled && !(r.stalled_decrement <= options.tolerance) ? r.decrease + r.stalled_decrement : r.decrease;
+  return r.StalledAbove(options.tolerance) ? r.decrease + r.stalled_decrement : r.decrease;
 }
 
 void AgentSolver::Accept() {

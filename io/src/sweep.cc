@@ -41,6 +41,27 @@ std::string At(const std::string& file, const YAML::Node& n) {
 /// number stays a number.
 std::string SetValue(const YAML::Node& v) { return v.Tag() == "!" ? QuotedYaml(v.Scalar()) : v.Scalar(); }
 
+/// Whether `key` is a config key (section.key).
+bool IsConfigKey(const std::string& key) {
+  static const std::set<std::string> known = [] {
+    const auto keys = ConfigKeys();
+    return std::set<std::string>(keys.begin(), keys.end());
+  }();
+  return known.count(key) > 0;
+}
+
+/// A mapping of key: value overrides (`set`, one case) as --set texts; `what` names it.
+std::vector<std::string> ReadSets(const YAML::Node& n, const std::string& file, const std::string& what) {
+  std::vector<std::string> sets;
+  for (auto kv = n.begin(); kv != n.end(); ++kv) {
+    const std::string key = kv->first.Scalar();
+    if (!IsConfigKey(key)) throw InputError(At(file, kv->first) + ": " + what + ": unknown config key '" + key + "'");
+    if (!kv->second.IsScalar()) throw InputError(At(file, kv->second) + ": " + what + "." + key + ": expected a scalar");
+    sets.push_back(key + "=" + SetValue(kv->second));
+  }
+  return sets;
+}
+
 std::vector<std::pair<std::string, std::vector<std::string>>> ReadAxes(const YAML::Node& n,
                                                                       const std::string& file,
                                                                       const char* what) {
@@ -48,11 +69,9 @@ std::vector<std::pair<std::string, std::vector<std::string>>> ReadAxes(const YAM
   if (!n) return axes;
   if (!n.IsMap()) throw InputError(At(file, n) + ": " + what + ": expected key: [values]");
   if (n.size() == 0) throw InputError(At(file, n) + ": " + what + ": no keys (expected key: [values]; leave it out for none)");
-  const auto keys = ConfigKeys();
-  const std::set<std::string> known(keys.begin(), keys.end());
   for (auto it = n.begin(); it != n.end(); ++it) {
     const std::string key = it->first.Scalar();
-    if (!known.count(key)) {
+    if (!IsConfigKey(key)) {
       throw InputError(At(file, it->first) + ": " + what + ": unknown config key '" + key + "'");
     }
     if (!it->second.IsSequence() || it->second.size() == 0) {
@@ -113,34 +132,18 @@ SweepSpec LoadSweep(const std::string& path) {
   }
   if (root["set"]) {
     if (!root["set"].IsMap()) throw InputError(At(path, root["set"]) + ": set: expected key: value");
-    const auto keys = ConfigKeys();
-    const std::set<std::string> known(keys.begin(), keys.end());
-    for (auto it = root["set"].begin(); it != root["set"].end(); ++it) {
-      const std::string key = it->first.Scalar();
-      if (!known.count(key)) throw InputError(At(path, it->first) + ": set: unknown config key '" + key + "' (expected section.key)");
-      if (!it->second.IsScalar()) throw InputError(At(path, it->second) + ": set." + key + ": expected a scalar");
-      s.set.push_back(key + "=" + SetValue(it->second));
-    }
+    s.set = ReadSets(root["set"], path, "set");
   }
   s.vary = ReadAxes(root["vary"], path, "vary");
   if (const YAML::Node cases = root["cases"]) {
     if (!cases.IsMap() || cases.size() == 0) throw InputError(At(path, cases) + ": cases: expected name: {key: value, ...}");
-    const auto keys = ConfigKeys();
-    const std::set<std::string> known(keys.begin(), keys.end());
     for (auto it = cases.begin(); it != cases.end(); ++it) {
       const std::string name = it->first.Scalar();
       if (name.empty() || name.find_first_of(",\n\"") != std::string::npos) {
         throw InputError(At(path, it->first) + ": cases: a name without commas or quotes, got '" + name.substr(0, 40) + "'");
       }
       if (!it->second.IsMap()) throw InputError(At(path, it->second) + ": cases." + name + ": expected key: value");
-      std::vector<std::string> sets;
-      for (auto kv = it->second.begin(); kv != it->second.end(); ++kv) {
-        const std::string key = kv->first.Scalar();
-        if (!known.count(key)) throw InputError(At(path, kv->first) + ": cases." + name + ": unknown config key '" + key + "'");
-        if (!kv->second.IsScalar()) throw InputError(At(path, kv->second) + ": cases." + name + "." + key + ": expected a scalar");
-        sets.push_back(key + "=" + SetValue(kv->second));
-      }
-      s.cases.emplace_back(name, sets);
+      s.cases.emplace_back(name, ReadSets(it->second, path, "cases." + name));
     }
   }
   s.grid = ReadAxes(root["grid"], path, "grid");

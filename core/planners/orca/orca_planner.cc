@@ -77,31 +77,27 @@ void OrcaPlanner::HalfSpaces(const std::vector<reactive::Neighbour>& neighbours,
   // faster: v_z >= -(z - r) / tau_o. A cylinder likewise along its outward normal.
   const double tau_o = o.time_horizon_obstacles_s;
   const Obstacles& obs = setup_.obstacles;
-  struct Plane {
-    Vec3 normal;
-    double gap;
-  };
-  std::vector<Plane> planes;
-  int inside = 0;
-  for (int k = 0; k < obs.count(); ++k) {
-    Vec3 normal;
-    double gap;
-    if (!reactive::Surface(obs, k, p, &gap, &normal)) continue;
-    gap -= o.radius_m;
+  // Obstacle k's outward normal and the drone's gap to it, false where it sets no constraint.
+  const auto plane = [&](int k, Vec3* normal, double* gap) {
+    if (!reactive::Surface(obs, k, p, gap, normal)) return false;
+    *gap -= o.radius_m;
     const bool ground = obs.ground_plane && k == 0;
-    if (!ground && gap > o.neighbor_dist_m) continue;  // a far cylinder: no constraint
-    planes.push_back({normal, gap});
-    inside += gap < 0.0;
-  }
+    return ground || *gap <= o.neighbor_dist_m;  // (a far cylinder: none)
+  };
+  int inside = 0;
+  Vec3 normal;
+  double gap;
+  for (int k = 0; k < obs.count(); ++k) inside += plane(k, &normal, &gap) && gap < 0.0;
   // (v - point) . normal >= 0 with point = -(gap / tau_o) normal; inside (gap < 0): get out
   // within one control period, at most at 0.9 max_speed / sqrt(m) for m planes it is inside
   // of, so that the never-relaxed planes stay satisfiable together within the speed sphere
   // (inside the ground and a cylinder, normals at right angles: their sum times that speed
   // meets both at 0.9 max_speed).
   const double cap = 0.9 * o.max_speed_mps / std::sqrt(std::max(1, inside));
-  for (const Plane& q : planes) {
-    const double speed = q.gap >= 0.0 ? q.gap / tau_o : std::max(q.gap / dt, -cap);
-    out->push_back({-speed * q.normal, q.normal});
+  for (int k = 0; k < obs.count(); ++k) {
+    if (!plane(k, &normal, &gap)) continue;
+    const double speed = gap >= 0.0 ? gap / tau_o : std::max(gap / dt, -cap);
+    out->push_back({-speed * normal, normal});
   }
   *hard = static_cast<int>(out->size());
   for (const reactive::Neighbour& nb : neighbours) {

@@ -63,6 +63,9 @@ struct NewtonResult {
   /// (not converged; stalled_decrement is that prediction, what may be left of the gap).
   bool stalled = false;
   double stalled_decrement = 0.0;
+  /// A stall whose model predicted more than `tolerance` (NaN counts as more): not converged,
+  /// and what may be left of the gap (AgentSolver's BestResponse and NashGap).
+  bool StalledAbove(double tolerance) const { return stalled && !(stalled_decrement <= tolerance); }
   bool finite = true;      ///< false only if the starting plan's cost was not finite
   /// J_i of the starting and of the returned controls, v0_i frozen at the starting plan's
   /// positions (cost_end <= cost_start unless refreeze moved a towards-target v0_i).

@@ -29,8 +29,8 @@ struct Network {
   CommMedium medium;
   std::vector<DroneState> states;
   std::vector<std::vector<Vec3>> plans;
-  Network(const CommOptions& o, int n, std::uint64_t seed = 7)
-      : sc(Line(n)), medium(o, seed, sc, game, 0.1) {
+  Network(const CommOptions& o, int n, std::uint64_t seed = 7, double period_s = 0.1)
+      : sc(Line(n)), medium(o, seed, sc, game, period_s) {
     for (const DroneSetup& d : sc.drones) states.push_back(d.initial);
     plans.resize(n);
   }
@@ -152,6 +152,44 @@ TEST(Comm, DelayedMessagesArriveLateAndAreUsedShifted) {
   const Vec3 expect = r.sc.drones[1].initial.p_world + Vec3(0.5, 0, 0) * 0.3 + Vec3(0, 0, 0);
   EXPECT_NEAR(((*v[0][0].p_world)[0] - expect).norm(), 0.0, 1e-12);
   EXPECT_EQ(r.medium.stats().delayed, 2 * 4);
+}
+
+TEST(Comm, AnyPositiveDelayIsAtLeastOnePeriod) {
+  // A delay below the arrival margin (1e-9 s) once delivered the message in the step it was sent,
+  // before its plan was committed: the receiver read a ring slot of an older step (or nothing)
+  // and counted it age 0.
+  CommOptions o;
+  o.faults.delay_s = 1e-10;
+  Network r(o, 2);
+  std::vector<bool> dead(2, false);
+  EXPECT_TRUE(r.Step(0, dead)[0].empty()) << "nothing has arrived in the step it was sent";
+  for (int s = 1; s < 20; ++s) {
+    const LinkViews& v = r.Step(s, dead);
+    ASSERT_EQ(v[0].size(), 1u);
+    EXPECT_FALSE(v[0][0].live);
+    // Drone 1's plan of step s - 1 (z tag s - 1), advanced by one period.
+    const Vec3 expect = r.sc.drones[1].initial.p_world + Vec3(0.5, 0, 0) * 0.1 + Vec3(0, 0, s - 1);
+    EXPECT_NEAR(((*v[0][0].p_world)[0] - expect).norm(), 0.0, 1e-12) << "step " << s;
+  }
+  EXPECT_EQ(r.medium.stats().uses_shifted, 2 * 19);
+  EXPECT_NEAR(r.medium.stats().age_sum_s, 2 * 19 * 0.1, 1e-9);
+}
+
+TEST(Comm, SilentWindowsHoldAtInstantsWithinRounding) {
+  // At a period of 0.3 s, 3 * 0.3 = 0.8999999999999999 and 6 * 0.3 = 1.7999999999999998: the
+  // window [0.9, 1.8) is the instants 0.9, 1.2 and 1.5 (steps 3-5), as the crash at 0.9 is step 3.
+  CommOptions o;
+  o.silent.push_back({1, 0.9, 1.8});
+  Network r(o, 2, 7, 0.3);
+  std::vector<bool> dead(2, false);
+  for (int s = 0; s < 8; ++s) {
+    const long long before = r.medium.stats().silenced;
+    const LinkViews& v = r.Step(s, dead);
+    const bool silent = s >= 3 && s <= 5;
+    EXPECT_EQ(r.medium.stats().silenced - before, silent ? 1 : 0) << "step " << s;
+    ASSERT_EQ(v[0].size(), 1u);
+    EXPECT_EQ(v[0][0].live, !silent) << "step " << s;
+  }
 }
 
 TEST(Comm, OldPredictionsGiveWayToConstantVelocityFromTheLastState) {

@@ -98,7 +98,9 @@ const LinkFaults& CommMedium::FaultsOf(int sender, int receiver) const {
 
 bool CommMedium::Silent(int j, double t_s) const {
   for (const SilentInterval& q : options_.silent) {
-    if (q.drone == j && t_s >= q.from_s && t_s < q.to_s) return true;
+    // The margin of Crashed: a control instant s * period lands within rounding of the bounds
+    // (3 * 0.3 = 0.8999999999999999), and [from, to) is of instants.
+    if (q.drone == j && t_s >= q.from_s - 1e-9 && t_s < q.to_s - 1e-9) return true;
   }
   return false;
 }
@@ -126,7 +128,8 @@ void CommMedium::CountAge(double age) {
   ++stats_.age_histogram[bin];
 }
 
-const std::vector<Vec3>* CommMedium::StaleView(int i, int j, int stamp, int s) {
+const std::vector<Vec3>* CommMedium::StaleView(int i, int j, const Link& link, int s) {
+  const int stamp = link.newest;
   const double age = (s - stamp) * period_s_;
   const std::vector<Vec3>& plan = plans_[stamp % ring_][j];
   const bool shifted = age <= options_.max_age_s + 1e-9 && s - stamp < ring_ && !plan.empty();
@@ -149,7 +152,7 @@ const std::vector<Vec3>* CommMedium::StaleView(int i, int j, int stamp, int s) {
     }
   } else {
     // Constant velocity from the state the newest message carried, as drone i observed it.
-    DroneState x = states_[stamp][j];
+    DroneState x = link.newest_state;
     for (int a = 0; a < 3; ++a) {
       x.p_world[a] += options_.position_noise_m * Normal(kNoise, i, j, static_cast<std::uint64_t>(stamp) * 8 + a);
       x.v_world[a] += options_.velocity_noise_mps * Normal(kNoise, i, j, static_cast<std::uint64_t>(stamp) * 8 + 3 + a);
@@ -165,8 +168,9 @@ const LinkViews& CommMedium::BeginStep(int s, std::span<const DroneState> states
                                        const std::vector<bool>& dead) {
   DG_CHECK(static_cast<int>(states.size()) == n_ && static_cast<int>(dead.size()) == n_,
            "state count does not match the medium");
-  DG_CHECK(s == static_cast<int>(states_.size()), "steps must come in order");
-  states_.emplace_back(states.begin(), states.end());
+  DG_CHECK(s == next_step_, "steps must come in order");
+  ++next_step_;
+  states_.assign(states.begin(), states.end());
   const double t = s * period_s_;
   view_store_.clear();
   view_index_.clear();
@@ -221,16 +225,22 @@ const LinkViews& CommMedium::BeginStep(int s, std::span<const DroneState> states
           if (delay > 0.0) {
             ++stats_.delayed;
             ++cls.delayed;
-            link.pending.emplace_back(s, t + delay);
+            link.pending.push_back({s, t + delay, states[j]});
           } else {
             live = true;
           }
         }
       }
-      // What has arrived by now.
+      // What has arrived by now. A message sent this step is not among it, however short its
+      // delay: its plan is committed only at the step's end (EndStep), and a positive delay
+      // means at least one control period of age.
       for (std::size_t q = 0; q < link.pending.size();) {
-        if (link.pending[q].second <= t + 1e-9) {
-          link.newest = std::max(link.newest, link.pending[q].first);
+        const Pending& m = link.pending[q];
+        if (m.stamp < s && m.arrival_s <= t + 1e-9) {
+          if (m.stamp > link.newest) {
+            link.newest = m.stamp;
+            link.newest_state = m.state;
+          }
           link.pending[q] = link.pending.back();
           link.pending.pop_back();
         } else {
@@ -243,7 +253,7 @@ const LinkViews& CommMedium::BeginStep(int s, std::span<const DroneState> states
         CountAge(0.0);
         views_[i].push_back({j, true, nullptr});
       } else if (link.newest >= 0) {
-        views_[i].push_back({j, false, StaleView(i, j, link.newest, s)});
+        views_[i].push_back({j, false, StaleView(i, j, link, s)});
       } else {
         ++stats_.unknown;
       }
@@ -254,6 +264,7 @@ const LinkViews& CommMedium::BeginStep(int s, std::span<const DroneState> states
 
 void CommMedium::EndStep(int s, std::span<const std::vector<Vec3>* const> plans) {
   DG_CHECK(static_cast<int>(plans.size()) == n_, "plan count does not match the medium");
+  DG_CHECK(s == next_step_ - 1, "EndStep must close the step BeginStep opened");
   std::vector<std::vector<Vec3>>& slot = plans_[s % ring_];
   for (int j = 0; j < n_; ++j) {
     if (plans[j]) slot[j] = *plans[j];
@@ -264,7 +275,10 @@ void CommMedium::EndStep(int s, std::span<const std::vector<Vec3>* const> plans)
     for (int j = 0; j < n_; ++j) {
       if (live_[static_cast<std::size_t>(i) * n_ + j]) {
         Link& link = links_[static_cast<std::size_t>(i) * n_ + j];
-        link.newest = std::max(link.newest, s);
+        if (s > link.newest) {
+          link.newest = s;
+          link.newest_state = states_[j];
+        }
       }
     }
   }

@@ -140,16 +140,24 @@ class CommMedium {
   const CommStats& stats() const { return stats_; }
 
  private:
+  // A message in flight: the step it was sent at, when it arrives, and the sender's true state
+  // then (what a constant-velocity prediction starts from).
+  struct Pending {
+    int stamp;
+    double arrival_s;
+    DroneState state;
+  };
   struct Link {
-    bool bad = false;       // Gilbert-Elliott state
-    int newest = -1;        // newest stamp arrived
-    std::vector<std::pair<int, double>> pending;  // (stamp, arrival time) in flight
+    bool bad = false;         // Gilbert-Elliott state
+    int newest = -1;          // newest stamp arrived
+    DroneState newest_state;  // the sender's true state at that stamp
+    std::vector<Pending> pending;  // in flight
   };
   const LinkFaults& FaultsOf(int sender, int receiver) const;
   double Uniform(std::uint64_t stream, std::uint64_t a, std::uint64_t b, std::uint64_t c) const;
   double Normal(std::uint64_t stream, std::uint64_t a, std::uint64_t b, std::uint64_t c) const;
   bool Silent(int j, double t_s) const;
-  const std::vector<Vec3>* StaleView(int i, int j, int stamp, int s);
+  const std::vector<Vec3>* StaleView(int i, int j, const Link& link, int s);
   void CountAge(double age);
   int groups_ = 1;
 
@@ -162,7 +170,10 @@ class CommMedium {
   double h_, period_s_;
   std::vector<int> group_;
   std::vector<Link> links_;                       // [receiver * n + sender]
-  std::vector<std::vector<DroneState>> states_;   // true states per step, [s][j]
+  // This step's true states (a live message carries its sender's). Each link keeps the state of
+  // its newest message, so memory does not grow with the run's steps.
+  std::vector<DroneState> states_;
+  int next_step_ = 0;
   std::vector<std::vector<std::vector<Vec3>>> plans_;  // ring of plans, [s % ring][j]
   int ring_ = 1;
   std::vector<bool> live_;                        // [receiver * n + sender], this step

@@ -186,6 +186,7 @@ TEST(Config, BadCommConfigsNameTheKey) {
       {"comm.overrides='group=1: loss=0.3; group=1: loss=0.5'", "group 1 has an entry already"},
       {"comm.overrides='drone=2: loss=0.3; group=1: loss=0.1; drone=2: delay_s=1'", "drone 2 has an entry already"},
       {"comm.overrides='group=1:'", "no key=value after ':'"},
+      {"comm.overrides='group=1: loss=0.1, loss=0.2'", "loss is given twice"},
       {"comm.crash='1@1, 1@2'", "drone 1 crashes already"},
       // Numbers are finite decimals: strtod's infinity (a crash that never comes), NaN and
       // hexadecimal spellings were taken.
@@ -199,6 +200,16 @@ TEST(Config, BadCommConfigsNameTheKey) {
     const std::string e = ErrorOf("scenario:\n  drones: 10\n", {set});
     EXPECT_NE(e.find(want), std::string::npos) << set << " -> " << e;
   }
+}
+
+// An override's delay beyond its bound is named as the override's, not as the ring of plans it
+// would also overflow (whose check names the delay's source as well).
+TEST(Config, AnOverridesDelayIsNamedBeforeTheRingItOverflows) {
+  const std::string e = ErrorOf("scenario:\n  drones: 100\n", {"comm.overrides='group=1: delay_s=20000'"});
+  EXPECT_NE(e.find("comm.overrides: at most"), std::string::npos) << e;
+  const std::string ring = ErrorOf("scenario:\n  drones: 100\n", {"comm.delay_s=1e4"});
+  EXPECT_NE(ring.find("plan points"), std::string::npos) << ring;
+  EXPECT_NE(ring.find("from comm.delay_s (--set comm.delay_s=1e4)"), std::string::npos) << ring;
 }
 
 /// A 10-drone config with this comm section's body (indented keys).
@@ -249,6 +260,12 @@ TEST(Config, CommListsAsYamlBlocksAndInfinity) {
   EXPECT_EQ(e.comm.silent[1].to_s, 0.5);
   ASSERT_EQ(c.comm.crash.size(), 1u);
   EXPECT_EQ(c.comm.crash[0].at_s, 6.5);
+  // A number below the smallest double reads as the section's YAML numbers read it (stod
+  // refused it as no number).
+  const Config tiny = WithComm("  loss: 1e-400\n  overrides: \"group=1: delay_s=1e-400\"\n");
+  EXPECT_EQ(tiny.comm.faults.loss, 0.0);
+  ASSERT_EQ(tiny.comm.overrides.size(), 1u);
+  EXPECT_EQ(tiny.comm.overrides[0].faults.delay_s, 0.0);
   // The dump quotes the line breaks, and reads back to the same lists.
   const Config back = ParseConfig(DumpConfig(c), "dump.yaml", {});
   EXPECT_EQ(back.comm_text.overrides, c.comm_text.overrides);

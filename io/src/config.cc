@@ -8,6 +8,7 @@
 #include <cctype>
 #include <cerrno>
 #include <cmath>
+#include <cstdlib>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
@@ -504,13 +505,12 @@ bool IsYamlInfinity(const std::string& text) {
 
 /// A number of a comm mini-language entry; `what` names it in the message.
 double Number(const std::string& text, const std::string& what) {
-  std::size_t used = 0;
-  double v = 0.0;
-  try {
-    v = std::stod(text, &used);
-  } catch (const std::exception&) {
-    used = 0;
-  }
+  // strtod, not stod: a number below the smallest double reads as 0 (or a subnormal), as the
+  // config's own YAML numbers do, where stod would refuse it; one above the largest reads as inf
+  // and is refused below.
+  char* end = nullptr;
+  const double v = std::strtod(text.c_str(), &end);
+  const std::size_t used = static_cast<std::size_t>(end - text.c_str());
   // A finite decimal number: not strtod's "inf", "nan" or hexadecimal forms.
   if (used == 0 || used != text.size() || !std::isfinite(v) ||
       text.find_first_of("xXnN") != std::string::npos) {
@@ -558,6 +558,7 @@ void ResolveComm(Config& c, const Reader& r) {
       }
     }
     int settings = 0;
+    std::set<std::string> named;
     for (const std::string& kv_raw : Split(entry.substr(colon + 1), ',')) {
       const std::string kv = Trim(kv_raw);
       if (kv.empty()) continue;
@@ -565,6 +566,7 @@ void ResolveComm(Config& c, const Reader& r) {
       const auto eq = kv.find('=');
       if (eq == std::string::npos) throw InputError(what + ": expected key=value, got '" + kv + "'");
       const std::string k = Trim(kv.substr(0, eq)), v = Trim(kv.substr(eq + 1));
+      if (!named.insert(k).second) throw InputError(what + ": " + k + " is given twice (one value per key)");
       LinkFaults& f = o.faults;
       const LinkFaultKey* key = nullptr;
       for (const LinkFaultKey& lk : kLinkFaultKeys) {
@@ -698,20 +700,31 @@ void CheckBounds(const Config& c, const Reader& r) {
   if (c.comm.max_age_s > max_delay_s) {
     fail("comm.max_age_s", "at most " + Num(max_delay_s) + " s (" + Num(kMaxDelaySteps) + " control periods)");
   }
+  // (before the ring's check, which an override's delay may be what overflows)
+  for (const LinkOverride& o : c.comm.overrides) check_delay(o.faults, "comm.overrides", "comm.overrides");
   // The fault model keeps every link (drones^2) and, per drone, plans over the ring of
   // max_age_s + delay + 10 jitter.
   if (c.comm.Active()) {
     double longest = c.comm.faults.delay_s + 10.0 * c.comm.faults.jitter_s;
-    for (const LinkOverride& o : c.comm.overrides) longest = std::max(longest, o.faults.delay_s + 10.0 * o.faults.jitter_s);
+    std::string longest_from = "comm.delay_s (" + r.Location("comm.delay_s") + ") + 10 comm.jitter_s (" +
+                               r.Location("comm.jitter_s") + ")";
+    for (const LinkOverride& o : c.comm.overrides) {
+      const double d = o.faults.delay_s + 10.0 * o.faults.jitter_s;
+      if (d > longest) {
+        longest = d;
+        longest_from = "an entry of comm.overrides (" + r.Location("comm.overrides") + ")";
+      }
+    }
     const double n = c.scenario.drones;
     const double ring = (c.comm.max_age_s + longest) / c.control.period_s + 2.0;
     const double points = ring * n * (k + 1);
     if (n * n > kMaxLinks) fail("scenario.drones", "with the fault model on, drones^2 = " + Num(n * n) + " links, at most " + Num(kMaxLinks));
     if (points > kMaxHorizonPoints * 4) {
-      fail("comm.max_age_s", "the fault model would keep " + Num(points) + " plan points (drones x horizon x (max_age_s + delay + 10 jitter) / period), at most " + Num(kMaxHorizonPoints * 4));
+      fail("comm.max_age_s", "the fault model would keep " + Num(points) + " plan points (drones x horizon x (max_age_s + delay + 10 jitter) / period; max_age_s = " +
+                                 Num(c.comm.max_age_s) + ", the longest delay + 10 jitter " + Num(longest) + " s from " + longest_from +
+                                 "), at most " + Num(kMaxHorizonPoints * 4));
     }
   }
-  for (const LinkOverride& o : c.comm.overrides) check_delay(o.faults, "comm.overrides", "comm.overrides");
 }
 
 void CheckConsistency(const Config& c, const Reader& r) {

@@ -28,6 +28,9 @@
 namespace dronegame {
 namespace {
 
+/// How much longer than swarm.startup_timeout_s the monitor waits for the run's members (AwaitReadiness).
+constexpr double kReadinessGrace_s = 5.0;
+
 using dds::Clock;
 using dds::After;
 using dds::Seconds;
@@ -140,7 +143,10 @@ class Monitor {
 
  private:
   bool AwaitReadiness() {
-    const auto deadline = After(config_.swarm.startup_timeout_s);
+    // Longer than the world's barrier (started just after the monitor, with the same timeout),
+    // so that a run whose members do not all come is ended by the world, which names who is
+    // missing ("not ready: planner-3, ..."), and not by a monitor that cannot.
+    const auto deadline = After(config_.swarm.startup_timeout_s + kReadinessGrace_s);
     // Who the monitor is, for the planners, which wait to be matched with it (members.h).
     msg::Status hello = dds::ToStatus(members_.run(), dds::kMonitorName, "monitor", {}, false, false, "starting");
     status_out_.Write(hello);

@@ -117,18 +117,30 @@ std::string WorldShell::AwaitReadiness() {
     }
     if (StopRequested()) return "stopped";
     if (Clock::now() > deadline) {
-      std::string missing;
-      int shown = 0, count = 0;
+      // Those never heard from first: a member that announced itself and waits for the others
+      // (the monitor waits for every planner) is not the cause.
+      std::string silent, waiting;
+      int silent_count = 0, waiting_count = 0;
+      const auto add = [](std::string* list, int* count, const std::string& e) {
+        if ((*count)++ < 20) *list += (list->empty() ? "" : ", ") + e;
+      };
       for (const std::string& e : expected) {
         if (ready.count(e)) continue;
-        ++count;
-        if (shown++ < 20) missing += (missing.empty() ? "" : ", ") + e;
+        if (members_.Knows(e)) add(&waiting, &waiting_count, e);
+        else add(&silent, &silent_count, e);
       }
-      if (count > shown) missing += ", ... (" + std::to_string(count) + " in all)";
+      const auto all = [](std::string list, int count) {
+        return count > 20 ? list + ", ... (" + std::to_string(count) + " in all)" : list;
+      };
+      std::string missing;
+      if (silent_count) missing = "not ready: " + all(silent, silent_count) + " (never heard from)";
+      if (waiting_count) {
+        missing += (missing.empty() ? "not ready: " : "; announced but not ready: ") + all(waiting, waiting_count);
+      }
       failure = "readiness barrier timed out after " + FormatDouble(config_.swarm.startup_timeout_s) +
-                " s: " + (count ? "not ready: " + missing
-                                : "all ready but not all matched (" + unmatched + ", frame " +
-                                      std::to_string(frame) + "/1)");
+                " s: " + (!missing.empty() ? missing
+                                           : "all ready but not all matched (" + unmatched + ", frame " +
+                                                 std::to_string(frame) + "/1)");
       std::fprintf(stderr, "world: %s\n", failure.c_str());
       Status(false, true, failure);
       status_out_.Flush(2.0);

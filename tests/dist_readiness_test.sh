@@ -1,0 +1,42 @@
+#!/usr/bin/env bash
+# A run whose members do not all come ends at the readiness barrier, and the user is told who is
+# missing: the world's "not ready: planner-1", after swarm.startup_timeout_s, not a monitor
+# failure (the monitor, started first, waits longer than the world for that reason). Planner 1
+# never comes: the launcher runs from a copy of the build whose dronegame-planner sleeps for
+# process 1 and is the real planner for the others. Every process is stopped after.
+set -eu
+bin=$1; src=$2
+. "$src/tests/dist_lib.sh"
+tmp=$(mktemp -d); trap 'cleanup "$tmp"' EXIT
+shm_list > "$tmp/shm.before"
+real=$(cd "$(dirname "$bin")" && pwd)
+mkdir -p "$tmp/inst/bin"
+# Copies, not links: a process finds its children and share/ from /proc/self/exe.
+cp "$real/dronegame" "$real/dronegame-world" "$real/dronegame-monitor" "$tmp/inst/bin/"
+ln -s "$real/../share" "$tmp/inst/share"
+cat > "$tmp/inst/bin/dronegame-planner" <<SCRIPT
+#!/bin/sh
+case "\$*" in
+  *"--process 1") exec sleep 300 ;;
+esac
+exec "$real/dronegame-planner" "\$@"
+SCRIPT
+chmod +x "$tmp/inst/bin/dronegame-planner"
+set +e
+"$tmp/inst/bin/dronegame" run "$src/configs/headon.yaml" --out "$tmp/run" --set scenario.drones=4 \
+  --set swarm.drones_per_process=2 --set swarm.startup_timeout_s=4 > "$tmp/run.log" 2>&1
+rc=$?
+set -e
+[ "$rc" -eq 3 ] || { echo "FAIL: exit $rc, want 3"; cat "$tmp/run.log"; exit 1; }
+grep -q "the world process failed" "$tmp/run.log" ||
+  { echo "FAIL: the launcher did not name the world's failure"; cat "$tmp/run.log"; exit 1; }
+grep -q "not ready: planner-1" "$tmp/run.log" ||
+  { echo "FAIL: the user is not told that planner-1 is missing"; cat "$tmp/run.log"; exit 1; }
+grep -q "not ready: planner-1" "$tmp/run/logs/world.log" ||
+  { echo "FAIL: the world's log does not name planner-1"; cat "$tmp/run/logs/world.log"; exit 1; }
+if grep -q "the monitor process failed" "$tmp/run.log"; then
+  echo "FAIL: the monitor was blamed"; cat "$tmp/run.log"; exit 1
+fi
+grep -q '"complete": false' "$tmp/run/summary.json" || { echo "FAIL: the summary is not marked incomplete"; exit 1; }
+echo "ok: a member that never comes is named by the world ($(grep -o 'not ready: [^;]*' "$tmp/run/logs/world.log" | head -1))"
+assert_clean "$tmp" "$tmp/shm.before"

@@ -1,7 +1,10 @@
 // dronegame-world: owns the clock of a distributed run (docs/distributed.md): core's control
 // loop (control_loop.h) with the planner processes behind the DDS pool (dds/planner_pool.h), and
-// the world's own DDS side (world_shell.h). Exit code: 0 complete, 4 complete but a planner was
-// lost, 1 stopped by a signal, 3 failure (2 bad input, from RunChild).
+// the world's own DDS side (world_shell.h). Exit code: 0 complete; 4 complete, but a drone was
+// lost other than by the fault model (a planner process lost, or a plan that could not be
+// flown); 1 stopped by a signal; 3 failure (the readiness barrier not met, a DDS error such as
+// a frame write blocked for 30 s); from RunChild: 2 bad input, 5 an output could not be
+// written.
 
 #include <cstdio>
 
@@ -52,7 +55,8 @@ int Main(const dds::ChildArgs& args) {
   if (!loop.done()) {
     code = 1;
   } else {
-    // Complete, but a planner failed on the way (not a crash of the fault model): exit 4.
+    // Complete, but a drone was lost on the way (a planner process lost, or a plan that could
+    // not be flown; not a crash of the fault model): exit 4.
     for (const LostDrone& d : loop.lost()) {
       if (!d.by_fault_model) code = 4;
     }

@@ -23,7 +23,7 @@ inline const std::string kTrajectoryTopic = "dronegame/trajectory";  // planner 
 inline const std::string kCommandTopic = "dronegame/command";        // planner -> world: Commands
 inline const std::string kFrameTopic = "dronegame/frame";            // world -> monitor
 inline const std::string kProgressTopic = "dronegame/progress";      // world -> launcher
-inline const std::string kStatusTopic = "dronegame/status";          // all -> world, launcher
+inline const std::string kStatusTopic = "dronegame/status";          // world, monitor, planners -> each other, launcher
 /// planner -> anyone (the monitor): each drone's committed plan, once per control period (one
 /// Trajectories sample per planner process), best effort: a feed for observers, never used for decisions; its losses are what a lossy network
 /// does to samples (the monitor measures them).
@@ -34,7 +34,7 @@ inline std::string NegotiationTopic(int process) {
   return "dronegame/negotiation/" + std::to_string(process);
 }
 
-// Profiles (configs/dds/loopback.xml).
+// QoS profiles of the writers and readers (configs/dds/qos.xml).
 inline const std::string kControlWriter = "dronegame.control.writer";
 inline const std::string kControlReader = "dronegame.control.reader";
 inline const std::string kFrameWriter = "dronegame.frame.writer";
@@ -88,7 +88,8 @@ inline const std::string kLauncherName = "launcher";
 /// [--process P] [--participant-id I] [--hubs W,M,L] [--security DIR]. Throws InputError on
 /// anything else.
 struct ChildArgs {
-  /// The run's identity, from the launcher's environment (DRONEGAME_RUN_ID; "" by hand).
+  /// The run's identity, from the environment (DRONEGAME_RUN_ID: the launcher sets it; "" when
+  /// unset, so processes started by hand need one exported per run).
   std::string run;
   std::string config;
   int domain = -1;
@@ -171,7 +172,8 @@ bool FlushUnlessStopped(W& writer, double normal_s, double stopped_s, const std:
 /// only its teardown removes its segments.
 void EndWithoutTeardown(Node& node, int code);
 
-/// Runs a child's main body: prints the error and returns its exit code (2 bad input, 3 DDS or
+/// Runs a child's main body and returns its exit code. On an exception it prints the error and
+/// returns 1 (stopped), 2 (bad input), 5 (an output could not be written) or 3 (a DDS or
 /// internal failure).
 int RunChild(const char* role, int (*body)(const ChildArgs&), int argc, char** argv,
              bool needs_process);

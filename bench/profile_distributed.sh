@@ -30,7 +30,8 @@ esac
 launcher=$!
 trap 'kill "$launcher" 2>/dev/null || true' EXIT
 sleep "$delay"
-pid=$(pgrep -f -- "$pattern" | head -1 || true)
+# (the run's own child: another run on the machine may have a process of the same name)
+pid=$(pgrep -P "$launcher" -f -- "$pattern" | head -1 || true)
 [ -n "$pid" ] || { echo "profile_distributed.sh: no $role process $delay s into the run" >&2; exit 3; }
 perf record -q -F 499 --call-graph dwarf,16384 -p "$pid" -o "$out/perf.data" -- sleep "$seconds" 2>"$out/perf.log" ||
   { echo "profile_distributed.sh: perf failed sampling the $role (pid $pid; did the run end within $delay + $seconds s? a longer run: --set sim.duration_s=...): $(tail -1 "$out/perf.log")" >&2; exit 3; }

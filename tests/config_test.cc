@@ -212,6 +212,17 @@ TEST(Config, AnOverridesDelayIsNamedBeforeTheRingItOverflows) {
   EXPECT_NE(ring.find("from comm.delay_s (--set comm.delay_s=1e4)"), std::string::npos) << ring;
 }
 
+// An unknown section sharing its node with a known one through an alias is still unknown (the
+// reader's node assignment once wrote through to the aliased node and hid both).
+TEST(Config, AnAliasedUnknownSectionIsRefused) {
+  const std::string e = ErrorOf("base: &b\n  drones: 4\nscenario: *b\nother: *b\n", {});
+  EXPECT_NE(e.find("unknown section"), std::string::npos) << e;
+  EXPECT_NE(e.find("base"), std::string::npos) << e;
+  // The alias itself is fine where the section is known.
+  const Config c = ParseConfig("scenario: &b\n  drones: 4\n", "t.yaml", {});
+  EXPECT_EQ(c.scenario.drones, 4);
+}
+
 /// A 10-drone config with this comm section's body (indented keys).
 Config WithComm(const std::string& comm) {
   return ParseConfig("scenario:\n  drones: 10\ncomm:\n" + comm, "t.yaml", {});

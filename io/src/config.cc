@@ -255,7 +255,10 @@ class Reader {
   void Section(const char* name, F&& body) {
     sections_.insert(name);
     section_ = name;
-    node_ = root_[name];
+    // reset, not =: yaml-cpp's assignment writes through to the node node_ referred to (the
+    // section before), which an alias shares with other keys (`base: &b ...`, `scenario: *b`,
+    // `other: *b` had both unknown sections pass the check).
+    node_.reset(root_[name]);
     visited_.clear();
     known_.clear();
     if (node_ && !node_.IsNull()) {

@@ -62,8 +62,15 @@ TEST(Config, OutOfRangeAndNaNAreErrors) {
         << "'" << empty << "'";
   }
   // An infinity where none is allowed: "must be >= 0, got .inf" read as if .inf were below 0.
-  EXPECT_NE(ErrorOf("game:\n  alpha: .inf\n").find("game.alpha: expected a finite number (>= 0), got .inf"),
+  EXPECT_NE(ErrorOf("game:\n  alpha: .inf\n").find("game.alpha: expected a finite number (>= 0, <= 1e9), got .inf"),
             std::string::npos);
+  // A finite number beyond any sensible magnitude: game.v0_mps = 1e308 ran, every step diverged.
+  for (const char* big : {"game:\n  v0_mps: 1e308\n", "game:\n  alpha: 1e10\n", "scenario:\n  box_length_m: 1e300\n",
+                          "comm:\n  range_m: 1e12\n"}) {
+    EXPECT_NE(ErrorOf(big).find("<= 1e9"), std::string::npos) << big << " -> " << ErrorOf(big);
+  }
+  EXPECT_EQ(ErrorOf("game:\n  accel_max_mps2: .inf\n"), "");  // where .inf is allowed, it stays
+  EXPECT_EQ(ErrorOf("game:\n  alpha: 1e9\n"), "");
   EXPECT_NE(ErrorOf("sim:\n  duration_s: -.inf\n").find("sim.duration_s: expected a finite number"),
             std::string::npos);
   EXPECT_NE(ErrorOf("game:\n  beta0: .nan\n").find("game.beta0: expected a number, got NaN"),
@@ -293,13 +300,16 @@ TEST(Config, SetIntoASectionWrittenEmpty) {
 
 TEST(Config, TimeoutsAndTheStartBoxes) {
   // A deadline past ~9.2e9 s overflows the clock's nanoseconds and passes at once.
-  EXPECT_NE(ErrorOf("", {"swarm.planner_timeout_s=1e10"}).find("swarm.planner_timeout_s: must be > 0, <= 1e6"),
+  EXPECT_NE(ErrorOf("", {"swarm.planner_timeout_s=1e10"}).find("swarm.planner_timeout_s: must be >= 0.1, <= 1e6"),
             std::string::npos)
       << ErrorOf("", {"swarm.planner_timeout_s=1e10"});
   EXPECT_NE(ErrorOf("", {"swarm.startup_timeout_s=1e7"}).find("swarm.startup_timeout_s: must be >= 1, <= 1e6"),
             std::string::npos)
       << ErrorOf("", {"swarm.startup_timeout_s=1e7"});
   EXPECT_EQ(ErrorOf("", {"swarm.planner_timeout_s=1e6"}), "");
+  // A nanosecond's timeout lost every planner in the first period (accepted, exit 4).
+  EXPECT_NE(ErrorOf("", {"swarm.planner_timeout_s=1e-9"}).find("must be >= 0.1"), std::string::npos);
+  EXPECT_EQ(ErrorOf("", {"swarm.planner_timeout_s=0.1"}), "");
   // The group boxes are centred at altitude_m: half the box height below it is the ground.
   const std::string e = ErrorOf("", {"scenario.altitude_m=0.4"});
   EXPECT_NE(e.find("--set scenario.altitude_m=0.4: scenario.altitude_m = 0.4: with scenario.box_height_m = 1"),

@@ -36,17 +36,20 @@ struct Range {
   bool allow_inf = false;
   const char* text = "";
   bool Contains(double v) const {
-    if (std::isinf(v) && !allow_inf) return false;
+    if (std::isinf(v)) return allow_inf && v > 0;  // (.inf where allowed: above any bound)
     if (lo_open ? !(v > lo) : !(v >= lo)) return false;
     if (hi_open ? !(v < hi) : !(v <= hi)) return false;
     return true;
   }
 };
-const Range kPositive{0.0, kInf, true, false, false, "> 0"};
-const Range kPositiveOrInf{0.0, kInf, true, false, true, "> 0 (.inf: unbounded)"};
-const Range kNonNegative{0.0, kInf, false, false, false, ">= 0"};
+// Every finite number of a config is at most 1e9: beyond, a length, speed, time or weight is a
+// mistake (game.v0_mps = 1e308 ran, every step diverged, "complete"), and products of them
+// overflow.
+const Range kPositive{0.0, 1e9, true, false, false, "> 0, <= 1e9"};
+const Range kPositiveOrInf{0.0, 1e9, true, false, true, "> 0, <= 1e9 (.inf: unbounded)"};
+const Range kNonNegative{0.0, 1e9, false, false, false, ">= 0, <= 1e9"};
 const Range kUnitOpenClosed{0.0, 1.0, true, false, false, "in (0, 1]"};
-const Range kAboveOne{1.0, kInf, true, false, false, "> 1"};
+const Range kAboveOne{1.0, 1e9, true, false, false, "> 1, <= 1e9"};
 
 template <class E>
 using Names = std::vector<std::pair<const char*, E>>;
@@ -182,7 +185,7 @@ void Visit(A& a, Config& c) {
     a.Int("drones_per_process", &c.swarm.drones_per_process, 1, 100000);
     // At most 1e6 s (11.6 days): a wall-clock deadline far beyond would overflow the clock's
     // nanosecond count and pass at once.
-    a.Double("planner_timeout_s", &c.swarm.planner_timeout_s, Range{0.0, 1e6, true, false, false, "> 0, <= 1e6"});
+    a.Double("planner_timeout_s", &c.swarm.planner_timeout_s, Range{0.1, 1e6, false, false, false, ">= 0.1, <= 1e6"});
     // (sub-second values are refused as mistakes: 100 planner processes match in 4-9 s here)
     a.Double("startup_timeout_s", &c.swarm.startup_timeout_s, Range{1.0, 1e6, false, false, false, ">= 1, <= 1e6"});
     a.Enum("lost_fallback", &c.control.lost_fallback, kLostFallbackNames);  // ControlOptions

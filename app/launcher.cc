@@ -555,10 +555,14 @@ class Launcher {
       const Child& world = Get(dds::kWorldName);
       if (!world.running) return AfterWorld();
       // A planner that fails before the clock started (a bad profile, a crash at start) would
-      // only be named after startup_timeout_s by the world: name it now.
+      // only be named after startup_timeout_s by the world: name it now. A monitor that ends
+      // while the world runs, however (a crash, or a SIGTERM not from this launcher: its exit 1),
+      // records nothing more: the run cannot complete, and the world is not left computing
+      // periods nobody writes.
       for (const Child& c : children_) {
         const bool fatal = (c.planner && !have_progress && c.Failed()) ||
-                           (c.name == dds::kMonitorName && c.Crashed());
+                           (c.name == dds::kMonitorName && c.Failed());
+        if (fatal && options_.stop && options_.stop->load()) break;  // a Ctrl-C's: the next turn's
         if (fatal) {
           failed_ = c.name;
           StopAll(5.0, true);

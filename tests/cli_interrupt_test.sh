@@ -38,6 +38,11 @@ stop KILL 137
 /usr/bin/python3 "$src/tests/check_run_dir.py" "$tmp/kill" --expect-incomplete
 sim=$(sed -n 's/.*"sim_time_s": \([0-9.]*\).*/\1/p' "$tmp/kill/summary.json" | head -1)
 awk -v s="$sim" 'BEGIN { exit !(s >= 3) }' || { echo "FAIL: last checkpoint at $sim s"; exit 1; }
+# A checkpoint's steps and simulated time agree as the final summary's do (steps x 0.1 s; its
+# time was the last step's start, a period short).
+csteps=$(sed -n 's/.*"steps": \([0-9]*\).*/\1/p' "$tmp/kill/summary.json" | head -1)
+awk -v s="$sim" -v n="$csteps" 'BEGIN { d = s - n * 0.1; exit !(d < 1e-6 && d > -1e-6) }' ||
+  { echo "FAIL: the checkpoint says $csteps steps and $sim s"; exit 1; }
 rows=$(($(wc -l < "$tmp/kill/trajectories.csv") - 1))
 [ $((rows % 40)) -eq 0 ] || { echo "FAIL: $rows trajectory rows: not whole steps of 40 drones"; exit 1; }
 echo "ok: killed after $((rows / 40)) steps; files parse; summary incomplete at t = $sim s"

@@ -209,7 +209,8 @@ void RunWriter::Checkpoint(const StepView& v) {
   RunResult r;
   r.complete = false;
   r.steps = v.step + 1;
-  r.sim_time_s = v.t_s;
+  // (as the final summary's: the steps' periods, steps x period; v.t_s is the last one's start)
+  r.sim_time_s = r.steps * config_.control.period_s;
   r.wall_time_s = WallSeconds() - wall_start_s_;
   if (v.comm) {
     r.comm_active = true;

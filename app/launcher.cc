@@ -554,15 +554,22 @@ class Launcher {
       }
       const Child& world = Get(dds::kWorldName);
       if (!world.running) return AfterWorld();
+      // A monitor stopped from outside while the world runs (a SIGTERM not from this launcher:
+      // its exit 1) records nothing more: the run is interrupted, as when the world is stopped
+      // so, and the world is not left computing periods nobody writes.
+      const Child& monitor = Get(dds::kMonitorName);
+      if (!monitor.running && monitor.ExitedWith(1) && !(options_.stop && options_.stop->load())) {
+        std::fprintf(stderr, "dronegame: the monitor (pid %d) stopped before the run ended (exit 1: a signal not from "
+                     "this launcher); stopping the run\n", static_cast<int>(monitor.pid));
+        interrupted_ = true;
+        StopAll(10.0, true);
+        return InterruptedCode();
+      }
       // A planner that fails before the clock started (a bad profile, a crash at start) would
-      // only be named after startup_timeout_s by the world: name it now. A monitor that ends
-      // while the world runs, however (a crash, or a SIGTERM not from this launcher: its exit 1),
-      // records nothing more: the run cannot complete, and the world is not left computing
-      // periods nobody writes.
+      // only be named after startup_timeout_s by the world: name it now.
       for (const Child& c : children_) {
         const bool fatal = (c.planner && !have_progress && c.Failed()) ||
-                           (c.name == dds::kMonitorName && c.Failed());
-        if (fatal && options_.stop && options_.stop->load()) break;  // a Ctrl-C's: the next turn's
+                           (c.name == dds::kMonitorName && c.Crashed());
         if (fatal) {
           failed_ = c.name;
           StopAll(5.0, true);

@@ -38,9 +38,9 @@ rows=$(($(wc -l < "$tmp/r/trajectories.csv") - 1))
 assert_clean "$tmp" "$tmp/shm.before"
 echo "ok: the monitor killed, exit 3 after $took s, the others stopped by themselves, $rows trajectory rows kept, nothing left"
 
-# SIGTERM to the monitor, not from the launcher: the monitor ends as interrupted (exit 1), and the
-# run fails the same way (it had gone on without a monitor, to the end, and exited 1 as if the
-# user had interrupted it).
+# SIGTERM to the monitor, not from the launcher: the monitor ends as interrupted (exit 1), and so
+# does the run, at once, as when the world is stopped so (it had gone on without a monitor, to
+# the end, unrecorded).
 "$bin" run "$src/configs/headon.yaml" --out "$tmp/t" --set scenario.drones=$drones --set sim.duration_s=600 \
   > "$tmp/tlog" 2>&1 &
 launcher=$!
@@ -50,10 +50,10 @@ kill -TERM "$victim"
 termed_at=$(date +%s.%N)
 set +e; wait "$launcher"; rc=$?; set -e
 took=$(awk -v a="$termed_at" -v b="$(date +%s.%N)" 'BEGIN { printf "%.1f", b - a }')
-[ "$rc" -eq 3 ] || { echo "FAIL: monitor SIGTERMed: exit $rc, want 3"; cat "$tmp/tlog"; exit 1; }
-grep -q "monitor (pid $victim) failed: exit code 1" "$tmp/tlog" || { echo "FAIL: the monitor not named"; cat "$tmp/tlog"; exit 1; }
-grep -q "the monitor process failed" "$tmp/tlog" || { echo "FAIL: no cause line"; cat "$tmp/tlog"; exit 1; }
+[ "$rc" -eq 1 ] || { echo "FAIL: monitor SIGTERMed: exit $rc, want 1"; cat "$tmp/tlog"; exit 1; }
+grep -q "the monitor (pid $victim) stopped before the run ended" "$tmp/tlog" || { echo "FAIL: the monitor not named"; cat "$tmp/tlog"; exit 1; }
+grep -q "INCOMPLETE (interrupted)" "$tmp/tlog" || { echo "FAIL: not reported as interrupted"; cat "$tmp/tlog"; exit 1; }
 grep -q '"complete": false' "$tmp/t/summary.json" || { echo "FAIL: the summary is not marked incomplete"; exit 1; }
 awk -v t="$took" 'BEGIN { exit !(t < 30) }' || { echo "FAIL: the run went on $took s without its monitor"; exit 1; }
 assert_clean "$tmp" "$tmp/shm.before"
-echo "ok: the monitor stopped from outside, exit 3 after $took s"
+echo "ok: the monitor stopped from outside, exit 1 after $took s"

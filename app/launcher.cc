@@ -572,12 +572,31 @@ class Launcher {
                            (c.name == dds::kMonitorName && c.Crashed());
         if (fatal) {
           failed_ = c.name;
+          WriteStopReason(c);
           StopAll(5.0, true);
           return FailureCode(c);
         }
       }
       ShowProgress(have_progress ? &last : nullptr, ready.size(), expected_ready);
       std::this_thread::sleep_for(std::chrono::milliseconds(100));
+    }
+  }
+
+  /// Why the run is stopped, for the monitor's summary (distributed.stop_reason): the failed
+  /// process, how it ended and its log's last line. Written before the others are stopped; a
+  /// log that cannot be written costs only this line.
+  void WriteStopReason(const Child& failed) const {
+    std::ifstream in(failed.log);
+    std::string last, l;
+    while (std::getline(in, l)) {
+      if (l.find_first_not_of(" \t\r") != std::string::npos) last = l;
+    }
+    std::string line = "the " + failed.name + " process failed (" + failed.How() + ")";
+    if (!last.empty()) line += "; its log ends: " + last;
+    try {
+      WriteFile(options_.out + "/logs/stop_reason.txt", line + "\n");
+    } catch (const OutputError& e) {
+      std::fprintf(stderr, "dronegame: %s\n", e.what());
     }
   }
 
@@ -617,6 +636,7 @@ class Launcher {
     const Child& world = Get(dds::kWorldName);
     if (world.Crashed()) {
       failed_ = dds::kWorldName;
+      WriteStopReason(world);
       StopAll(10.0, true);
       return FailureCode(world);
     }

@@ -9,6 +9,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <fstream>
 #include <map>
 #include <string>
 #include <thread>
@@ -217,12 +218,24 @@ class Monitor {
     dds_log_.Commit();
   }
 
+  /// DIR/logs/stop_reason.txt's line when stopped, else "".
+  std::string StopReason() const {
+    if (!dds::StopRequested()) return "";
+    std::ifstream in(out_ + "/logs/stop_reason.txt");
+    std::string line;
+    std::getline(in, line);
+    return line;
+  }
+
   void Figures(JsonWriter& j, const std::string& failure) {
     j.BeginObject("distributed");
     j.Field("rounds", config_.control.rounds == 0 ? std::string("exact") : std::to_string(config_.control.rounds));
     j.Field("planner_processes", layout_.processes());
     j.Field("drones_per_process", layout_.per_process);
     j.Field("failure", failure);
+    // Why the launcher stopped the run, when it did for a process that failed (launcher.cc
+    // WriteStopReason): the monitor, stopped with the others, could not know it.
+    j.Field("stop_reason", StopReason());
     j.Field("startup_s", world_.startup_s);
     j.BeginObject("deliveries");
     j.Field("frames", frames_);

@@ -38,5 +38,8 @@ if grep -q "the monitor process failed" "$tmp/run.log"; then
   echo "FAIL: the monitor was blamed"; cat "$tmp/run.log"; exit 1
 fi
 grep -q '"complete": false' "$tmp/run/summary.json" || { echo "FAIL: the summary is not marked incomplete"; exit 1; }
+# and the summary says why (the monitor, stopped by the launcher, is told)
+grep -q '"stop_reason": "the world process failed (exit code 3); its log ends: .*not ready: planner-1' "$tmp/run/summary.json" ||
+  { echo "FAIL: the summary does not say why the run stopped"; grep stop_reason "$tmp/run/summary.json"; exit 1; }
 echo "ok: a member that never comes is named by the world ($(grep -o 'not ready: [^;]*' "$tmp/run/logs/world.log" | head -1))"
 assert_clean "$tmp" "$tmp/shm.before"

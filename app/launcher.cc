@@ -751,8 +751,11 @@ class Launcher {
                        : code == 4 ? "complete, but a process failed after the run had completed (no drone was lost)"
                        : code == 5 ? "INCOMPLETE (an output could not be written)"
                                    : "FAILED";
-    std::printf("%s: %s in %.2f s wall; summary %s/summary.json, logs %s/logs/\n", out.c_str(), what,
-                wall, out.c_str(), out.c_str());
+    // (a monitor that died before its first summary leaves none: say so, not a path to nothing)
+    const bool has_summary = std::filesystem::exists(std::filesystem::path(out) / "summary.json");
+    std::printf("%s: %s in %.2f s wall; %s%s, logs %s/logs/\n", out.c_str(), what, wall,
+                has_summary ? "summary " : "no summary.json (the monitor wrote none)",
+                has_summary ? (out + "/summary.json").c_str() : "", out.c_str());
     if (code == 3) std::fprintf(stderr, "dronegame: the %s process failed\n", failed_.c_str());
     if (code == 5) {
       // Its own log may be on the full disk too: say what is known here.

@@ -155,10 +155,23 @@ std::string WorldShell::AwaitReadiness() {
   }
 }
 
+void WorldShell::WriteFrame(msg::Frame& f, int step) {
+  try {
+    frame_out_.Write(f);
+  } catch (const DdsError& e) {
+    // The frame writer keeps every frame until the monitor acknowledges it (configs/dds/qos.xml):
+    // a write fails when the monitor stopped taking them, paused or gone past its participant's
+    // lease, or for the writer's 30 s of blocking.
+    throw DdsError(std::string(e.what()) + " at step " + std::to_string(step) +
+                   ": the monitor stopped taking frames (paused or gone: no acknowledgement within the frame "
+                   "writer's 30 s, or its participant's lease expired)");
+  }
+}
+
 void WorldShell::OnStep(const StepView& v) {
   msg::Frame f = ToFrame(v, loop_->medium().active(), Counters(),
                          IsPlanStep(config_.monitor.plans_every_s, config_.control.period_s, v.step));
-  frame_out_.Write(f);
+  WriteFrame(f, v.step);
   for (const LostDrone& d : v.lost_now) {
     Log("world: step %d: drone %d (%s) declared lost: %s", v.step, d.drone, d.participant.c_str(),
         d.reason.c_str());
@@ -185,7 +198,7 @@ void WorldShell::End(bool complete) {
   // The state the last period led to closes the monitor's last interval.
   msg::Frame f = ToFinalFrame(loop_->step(), loop_->time_s(), loop_->states(), loop_->medium().active(),
                               loop_->medium().stats(), Counters());
-  frame_out_.Write(f);
+  WriteFrame(f, loop_->step());
   Progress();
   pool_.End(loop_->step());
   // Stopped (also during these waits), the world ends within 3 + 0.5 + 1 s of the launcher's 8.

@@ -27,6 +27,8 @@ class WorldShell final : public StepObserver {
   /// (then the failure is announced).
   std::string AwaitReadiness();
   void OnStep(const StepView& v) override;
+  /// A frame to the monitor; a failed write says what it means (a monitor no longer taking them).
+  void WriteFrame(msg::Frame& f, int step);
   /// After a period: the launcher's progress.
   void Progress();
   /// The run is over: the final frame, the planners told to exit, flushed, announced.

@@ -31,7 +31,7 @@ import os
 import sys
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from run_files import BadInput, load_json, run_main  # noqa: E402
+from run_files import BadInput, check_ends_whole, check_row_widths, load_json, run_main  # noqa: E402
 
 import matplotlib
 
@@ -62,6 +62,8 @@ def read_csv(path, required=True):
             rows = list(reader)
     except (UnicodeDecodeError, csv.Error) as e:
         raise BadInput(f"{path}: not a readable CSV: damaged ({str(e)[:120]})")
+    check_ends_whole(path)
+    check_row_widths(path, header, rows)
     cols = {}
     for i, name in enumerate(header):
         cells = [r[i] if i < len(r) else "" for r in rows]
@@ -84,6 +86,7 @@ def load_numeric(path, columns):
         if missing:
             raise BadInput(f"{path}: no column {', '.join(missing)} (not a dronegame file, or damaged)")
         idx = [header.index(c) for c in columns]
+        check_ends_whole(path)
         return np.loadtxt(path, delimiter=",", skiprows=1, usecols=idx, ndmin=2)
     except (ValueError, UnicodeDecodeError) as e:
         raise BadInput(f"{path}: damaged or truncated ({str(e).splitlines()[0][:120]})")

@@ -17,6 +17,26 @@ def load_json(path):
         raise BadInput(f"{path}: not valid JSON: damaged or truncated ({str(e)[:120]})")
 
 
+def check_ends_whole(path):
+    """A CSV dronegame wrote ends with a whole line (its rows are written whole, a killed run's
+    too): a file that does not was cut short or damaged since, and its last row may be a torn
+    one that still parses (a number cut in its digits)."""
+    with open(path, "rb") as f:
+        f.seek(0, 2)
+        if f.tell() == 0:
+            return
+        f.seek(-1, 2)
+        if f.read(1) != b"\n":
+            raise BadInput(f"{path}: does not end with a whole line (cut short or damaged)")
+
+
+def check_row_widths(path, header, rows):
+    """Every row has the header's fields."""
+    for n, r in enumerate(rows, start=2):
+        if len(r) != len(header):
+            raise BadInput(f"{path}: line {n} has {len(r)} fields, the header {len(header)} (damaged)")
+
+
 def run_main(name, main):
     """Runs main(); bad or damaged input ends with a one-line error and exit 2, never a traceback."""
     try:

@@ -16,7 +16,7 @@ import os
 import sys
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from run_files import BadInput, load_json, run_main  # noqa: E402
+from run_files import BadInput, check_ends_whole, check_row_widths, load_json, run_main  # noqa: E402
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 
@@ -46,9 +46,14 @@ def rows(path, required=True):
         return []
     try:
         with open(path, newline="") as f:
-            return list(csv.DictReader(f))
+            table = list(csv.reader(f))
     except (UnicodeDecodeError, csv.Error) as e:
         raise BadInput(f"{path}: not a readable CSV: damaged ({str(e)[:120]})")
+    if not table:
+        return []
+    check_ends_whole(path)
+    check_row_widths(path, table[0], table[1:])
+    return [dict(zip(table[0], r)) for r in table[1:]]
 
 
 

@@ -47,4 +47,19 @@ expect2 "$tmp/run" --times 1000
 expect2 "$tmp/run" --times 40
 grep -q "the run's end, 40 s, starts no control period" "$tmp/out" || { echo "FAIL: --times 40: $(cat "$tmp/out")"; exit 1; }
 mkdir "$tmp/empty"; expect2 "$tmp/empty"
+# A file cut short since the run wrote it (its rows are whole, a killed run's too): its torn last
+# row still parsed, padded with NaN or as a number cut in its digits, and plot and view drew it.
+cp -r "$tmp/run" "$tmp/torn"
+head -c -17 "$tmp/run/trajectories.csv" > "$tmp/torn/trajectories.csv"
+expect2 "$tmp/torn"
+grep -q "trajectories.csv: does not end with a whole line" "$tmp/out" || { echo "FAIL: torn trajectories: $(cat "$tmp/out")"; exit 1; }
+set +e; "$bin" view "$tmp/torn" > "$tmp/out" 2>&1; rc=$?; set -e
+[ "$rc" -eq 2 ] && grep -q "does not end with a whole line" "$tmp/out" ||
+  { echo "FAIL: view of a torn run exited $rc, want 2"; cat "$tmp/out"; exit 1; }
+cp "$tmp/run/trajectories.csv" "$tmp/torn/trajectories.csv"
+printf '1,2\n' >> "$tmp/torn/drones.csv"
+expect2 "$tmp/torn"
+grep -q "drones.csv: line .* has 2 fields" "$tmp/out" || { echo "FAIL: short row: $(cat "$tmp/out")"; exit 1; }
+head -c -5 "$tmp/sweep/table.csv" > "$tmp/table.csv" && cp "$tmp/table.csv" "$tmp/sweep/table.csv"
+expect2 "$tmp/sweep"
 echo "ok: bad input exits 2"

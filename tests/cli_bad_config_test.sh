@@ -58,11 +58,13 @@ quick() {  # quick "fragment" args...: like expect, and within 2 s
 }
 quick "monitor.checkpoint_every_s: must be at least control.period_s" run "$cfg" --inprocess --out "$tmp/out" --set monitor.checkpoint_every_s=1e-300
 quick "monitor.flow_window_s: must be at least control.period_s" run "$cfg" --inprocess --out "$tmp/out" --set monitor.flow_window_s=1e-300
-quick "sim.duration_s: the run is infinity control periods" run "$cfg" --inprocess --out "$tmp/out" --set sim.duration_s=1e308
+quick "sim.duration_s: the run is 1e+10 control periods" run "$cfg" --inprocess --out "$tmp/out" --set sim.duration_s=1e9
+# (beyond 1e9 every number is refused as a mistake, before these bounds)
+quick "sim.duration_s: must be > 0, <= 1e9" run "$cfg" --inprocess --out "$tmp/out" --set sim.duration_s=1e308
 quick "game.horizon_s: the horizon is 1e+09 grid steps" run "$cfg" --inprocess --out "$tmp/out" --set game.horizon_s=1e8
-quick "comm.delay_s: at most" run "$cfg" --inprocess --out "$tmp/out" --set comm.delay_s=1e308
-quick "comm.jitter_s: at most" run "$cfg" --inprocess --out "$tmp/out" --set comm.jitter_s=1e308
-quick "game.discount: game.discount x game.horizon_s" run "$cfg" --inprocess --out "$tmp/out" --set game.discount=2147483648
+quick "comm.delay_s: at most" run "$cfg" --inprocess --out "$tmp/out" --set comm.delay_s=1e9
+quick "comm.jitter_s: at most" run "$cfg" --inprocess --out "$tmp/out" --set comm.jitter_s=1e9
+quick "game.discount: game.discount x game.horizon_s" run "$cfg" --inprocess --out "$tmp/out" --set game.discount=1e8
 quick "scenario.drones: drones x horizon points" run "$src/configs/headon.yaml" --inprocess --out "$tmp/out" --set scenario.drones=100000 --set game.horizon_s=100
 mkdir -p "$tmp/adir"
 quick "is a directory, expected a config file" run "$tmp/adir" --inprocess --out "$tmp/out"

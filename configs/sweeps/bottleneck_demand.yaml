@@ -7,10 +7,6 @@
 #   build/bin/dronegame plot runs/bottleneck_demand
 base: ../bottleneck.yaml
 set:
-  # The README's figures of this sweep were made with the paper scheme in practical mode, before
-  # the newton solver became the default (issue 11); drop these two keys to sweep with newton.
-  solver.method: paper
-  swarm.rounds: 2
   scenario.passage_m: 0.3
   monitor.flow_window_s: 2
   monitor.flow_cells: 5

@@ -6,10 +6,6 @@
 #   build/bin/dronegame plot runs/demand
 base: ../headon.yaml
 set:
-  # The README's figures of this sweep were made with the paper scheme in practical mode, before
-  # the newton solver became the default (issue 11); drop these two keys to sweep with newton.
-  solver.method: paper
-  swarm.rounds: 2
   monitor.flow_window_s: 2
 seeds: [1, 2, 3]
 vary:

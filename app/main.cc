@@ -316,8 +316,13 @@ int Merge(const Args& a) {
     const auto [o, q] = std::mismatch(out.begin(), out.end(), p.begin(), p.end());
     if (o == out.end()) throw UsageError("merge: --out " + a.out + " is or holds the shard " + d);
   }
+  // Every check before the claim: a refused merge leaves --out as it was (--replace emptied it
+  // first, and a failed merge lost the table merged before).
+  RunDirectory::Check(a.out, a.replace);
+  const MergedTable merged = MergeSweepTables(shards);
   const RunDirectory claim(a.out, a.replace);
-  const int incomplete = MergeSweepTables(shards, a.out);
+  WriteFile(a.out + "/table.csv", merged.table);
+  const int incomplete = merged.incomplete;
   std::printf("%s/table.csv: merged from %zu shards\n", a.out.c_str(), shards.size());
   if (incomplete > 0) {
     // (an interrupted shard's runs: its table has them, marked; run that shard again)

@@ -75,6 +75,23 @@ sed 's/sim.duration_s: 3/sim.duration_s: 2/' "$tmp/sweep.yaml" > "$tmp/other.yam
 "$bin" sweep "$tmp/other.yaml" --out "$tmp/o2" --jobs 2 --shard 2/3 > /dev/null 2>&1
 out=$("$bin" merge "$tmp/s1" "$tmp/o2" "$tmp/s3" --out "$tmp/m4" 2>&1); rc=$?
 [ "$rc" -eq 2 ] && grep -q "a shard of another sweep" <<<"$out" && echo "ok: a shard of another sweep is refused" || { echo "FAIL: other sweep: $rc $out"; fail=1; }
+[ ! -e "$tmp/m4" ] && echo "ok: a refused merge creates no --out" || { echo "FAIL: a refused merge left $tmp/m4"; fail=1; }
+# The same sweep file whose base config changed between two shards: other runs, refused (the
+# shards named their sweep by the sweep file's text alone, and merged).
+mkdir -p "$tmp/g"
+cp "$src/configs/headon.yaml" "$tmp/g/base.yaml"
+sed "s|base: .*|base: base.yaml|" "$tmp/sweep.yaml" > "$tmp/g/sweep.yaml"
+"$bin" sweep "$tmp/g/sweep.yaml" --out "$tmp/g1" --shard 1/2 > /dev/null 2>&1
+sed -i 's/^  beta0: .*/  beta0: 100/' "$tmp/g/base.yaml"
+grep -q "beta0: 100" "$tmp/g/base.yaml" || { echo "FAIL: the base was not changed"; fail=1; }
+"$bin" sweep "$tmp/g/sweep.yaml" --out "$tmp/g2" --shard 2/2 > /dev/null 2>&1
+out=$("$bin" merge "$tmp/g1" "$tmp/g2" --out "$tmp/gm" 2>&1); rc=$?
+[ "$rc" -eq 2 ] && grep -q "their resolved configs differ" <<<"$out" && echo "ok: shards of a changed base config are refused" ||
+  { echo "FAIL: changed base: $rc $out"; fail=1; }
+# A refused merge --replace keeps the table merged before (it emptied the directory first).
+out=$("$bin" merge "$tmp/s1" "$tmp/o2" "$tmp/s3" --out "$tmp/merged" --replace 2>&1); rc=$?
+[ "$rc" -eq 2 ] && cmp -s <(cut -d, -f"$keep" "$tmp/all/table.csv") <(cut -d, -f"$keep" "$tmp/merged/table.csv") &&
+  echo "ok: a refused merge --replace keeps the earlier table" || { echo "FAIL: refused --replace: $rc $out; $(ls "$tmp/merged")"; fail=1; }
 out=$("$bin" merge "$tmp/s1" "$tmp/s2" "$tmp/s3" --out "$tmp/s1" --replace 2>&1); rc=$?
 [ "$rc" -eq 2 ] && [ -s "$tmp/s1/table.csv" ] && echo "ok: --out in a shard is refused, the shard kept" || { echo "FAIL: out in shard: $rc $out"; fail=1; }
 # A swept text holding a comma is one quoted field of table.csv: its shards merge.

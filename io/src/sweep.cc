@@ -279,7 +279,7 @@ namespace {
 /// shard.json's fields (as RunSweep writes them).
 struct ShardInfo {
   long long k = 0, n = 0, runs = 0;
-  std::string sweep;
+  std::string configs;  // the hash of every run's resolved config (ConfigsHash)
 };
 /// The fields of a table.csv line, split at commas outside double quotes (a swept text value is
 /// quoted as ConfigValue quotes it, \" inside), each as written.
@@ -297,6 +297,18 @@ std::vector<std::string> SplitFields(const std::string& line) {
     }
   }
   return fields;
+}
+
+/// FNV-1a of every run's resolved config (DumpConfig), in run order: the same for every shard of
+/// one sweep, and another as soon as one run would differ.
+std::string ConfigsHash(const std::vector<SweepRun>& runs) {
+  std::uint64_t h = 1469598103934665603ULL;
+  for (const SweepRun& r : runs) {
+    for (const char ch : DumpConfig(r.config) + '\0') h = (h ^ static_cast<unsigned char>(ch)) * 1099511628211ULL;
+  }
+  char buf[17];
+  std::snprintf(buf, sizeof buf, "%016llx", static_cast<unsigned long long>(h));
+  return buf;
 }
 
 ShardInfo ReadShardInfo(const std::string& dir) {
@@ -325,7 +337,11 @@ ShardInfo ReadShardInfo(const std::string& dir) {
     }
     return std::stoll(v);
   };
-  const ShardInfo info{number("k"), number("n"), number("runs"), field("sweep")};
+  if (t.find("\"configs\": ") == std::string::npos) {
+    throw InputError(path + ": no configs hash (a shard of an older dronegame, which named its sweep by the "
+                            "sweep file's text only): run the shard again");
+  }
+  const ShardInfo info{number("k"), number("n"), number("runs"), field("configs")};
   if (info.n < 1 || info.k < 1 || info.k > info.n) {
     throw InputError(path + ": shard " + std::to_string(info.k) + " of " + std::to_string(info.n) +
                      " (K/N with 1 <= K <= N)");
@@ -334,7 +350,7 @@ ShardInfo ReadShardInfo(const std::string& dir) {
 }
 }  // namespace
 
-int MergeSweepTables(const std::vector<std::string>& shard_dirs, const std::string& out_dir) {
+MergedTable MergeSweepTables(const std::vector<std::string>& shard_dirs) {
   if (shard_dirs.empty()) throw InputError("merge: no shard directories");
   // Every shard of one sweep, each once.
   std::vector<ShardInfo> infos;
@@ -344,8 +360,11 @@ int MergeSweepTables(const std::vector<std::string>& shard_dirs, const std::stri
   for (std::size_t q = 0; q < shard_dirs.size(); ++q) {
     const std::string& d = shard_dirs[q];
     const ShardInfo& s = infos[q];
-    if (s.n != first.n || s.runs != first.runs || s.sweep != first.sweep) {
-      throw InputError(d + ": a shard of another sweep (or of another split)");
+    if (s.n != first.n || s.runs != first.runs || s.configs != first.configs) {
+      const std::string why = s.n != first.n       ? "a split in " + std::to_string(s.n) + " shards, not " + std::to_string(first.n)
+                              : s.runs != first.runs ? std::to_string(s.runs) + " runs, not " + std::to_string(first.runs)
+                                                     : "other runs (their resolved configs differ: another sweep file, or its base config changed between the shards)";
+      throw InputError(d + ": a shard of another sweep than " + shard_dirs.front() + ": " + why);
     }
     if (!ks.insert(s.k).second) throw InputError(d + ": shard " + std::to_string(s.k) + " is there twice");
   }
@@ -403,15 +422,13 @@ int MergeSweepTables(const std::vector<std::string>& shard_dirs, const std::stri
     ++expect;
   }
   if (expect != first.runs) throw InputError("merge: run " + std::to_string(expect) + " is in no shard");
-  std::string table = header + "\n";
-  int incomplete = 0;
+  MergedTable m;
+  m.table = header + "\n";
   for (const auto& [run, line] : rows) {
-    table += line + "\n";
-    if (complete_column < static_cast<long>(names.size()) && SplitFields(line)[complete_column] == "false") ++incomplete;
+    m.table += line + "\n";
+    if (complete_column < static_cast<long>(names.size()) && SplitFields(line)[complete_column] == "false") ++m.incomplete;
   }
-  MakeDirectories(out_dir);
-  WriteFile(out_dir + "/table.csv", table);
-  return incomplete;
+  return m;
 }
 
 int RunSweep(const SweepSpec& spec, const std::vector<SweepRun>& runs, const std::string& out_dir,
@@ -513,8 +530,11 @@ int RunSweep(const SweepSpec& spec, const std::vector<SweepRun>& runs, const std
   }
   WriteFile(out_dir + "/table.csv", table);
   // Who this shard is, for dronegame merge.
+  // (configs: which runs, whatever the sweep file's words: a base config changed between two
+  // shards is another sweep, a comment added to the sweep file is not)
   WriteFile(out_dir + "/shard.json", "{\"k\": " + std::to_string(shard.k) + ", \"n\": " + std::to_string(shard.n) +
-                                         ", \"runs\": " + std::to_string(runs.size()) + ", \"sweep\": \"" + spec.hash + "\"}\n");
+                                         ", \"runs\": " + std::to_string(runs.size()) + ", \"sweep\": \"" + spec.hash +
+                                         "\", \"configs\": \"" + ConfigsHash(runs) + "\"}\n");
   return incomplete;
 }
 

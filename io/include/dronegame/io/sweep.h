@@ -28,7 +28,7 @@ struct SweepSpec {
   /// Named sets of overrides (`cases: {name: {key: value, ...}}`), each crossed with all the
   /// rest: setups that differ in several keys at once (a scenario and its drone count).
   std::vector<std::pair<std::string, std::vector<std::string>>> cases;
-  bool keep_runs = false;  ///< write trajectories.csv and crossings.csv of every run
+  bool keep_runs = false;  ///< write trajectories.csv and plans.csv of every run (the others always)
 };
 
 struct SweepRun {
@@ -67,12 +67,17 @@ int RunSweep(const SweepSpec& spec, const std::vector<SweepRun>& runs, const std
              const std::vector<std::string>& command = {}, const Shard& shard = {},
              const std::atomic<bool>* stop = nullptr);
 
-/// Assembles out_dir/table.csv from the tables of shard directories (`dronegame merge`): the
-/// same header everywhere, every run once, in run order: the unsharded sweep's table (but its
-/// wall-clock columns). Each shard's DIR/shard.json (K, N, runs, the sweep file's hash) must say
-/// they are the N shards of one sweep. InputError when not, when a run appears twice or one is
-/// missing, or a table is cut short. Returns how many of the runs did not complete (complete =
-/// false: runs of an interrupted shard, which has a row for each of its runs).
-int MergeSweepTables(const std::vector<std::string>& shard_dirs, const std::string& out_dir);
+/// The table `dronegame merge` assembles from the tables of shard directories: the same header
+/// everywhere, every run once, in run order: the unsharded sweep's table (but its wall-clock
+/// columns). Each shard's DIR/shard.json (K, N, runs, the hash of every run's resolved config)
+/// must say they are the N shards of one sweep. InputError when not, when a run appears twice or
+/// one is missing, or a table is cut short. Reads only: the caller writes `table` once every
+/// shard passed (a refused merge leaves its --out as it was). `incomplete`: how many runs did not
+/// complete (complete = false: runs of an interrupted shard, which has a row for each of its runs).
+struct MergedTable {
+  std::string table;
+  int incomplete = 0;
+};
+MergedTable MergeSweepTables(const std::vector<std::string>& shard_dirs);
 
 }  // namespace dronegame

@@ -446,6 +446,18 @@ def plot_sweep(d, out):
         v = t[key][i]
         return v if isinstance(v, str) else float(v)
 
+    # An interrupted sweep's runs that did not complete (complete = false: stopped part-way, or
+    # never begun) are no results: their figures are left out, and each title says how many.
+    if "complete" in t:
+        done = [str(t["complete"][i]) == "true" for i in range(n)]
+    else:
+        done = [True] * n
+    left_out = n - sum(done)
+    incomplete_note = f"; {left_out} INCOMPLETE left out" if left_out else ""
+    if left_out:
+        print(f"dronegame plot: note: {d}: {left_out} of {n} runs did not complete (complete = false): "
+              "left out of the figures", file=sys.stderr)
+
     def mode(key):
         # The most common value; on a tie the first in sorted order (named in the title).
         vals = [value(key, i) for i in range(n)]
@@ -455,7 +467,11 @@ def plot_sweep(d, out):
     for key in axes_keys:
         others = [k for k in axes_keys if k != key]
         base = {k: mode(k) for k in others}
-        rows = [i for i in range(n) if all(value(k, i) == base[k] for k in others)]
+        same = [i for i in range(n) if all(value(k, i) == base[k] for k in others)]
+        rows = [i for i in same if done[i]]
+        dropped = len(same) - len(rows)
+        if not rows:
+            continue  # (every run of this axis incomplete: nothing to draw)
         xs = sorted(set(value(key, i) for i in rows), key=lambda v: (isinstance(v, str), v))
         numeric = all(not isinstance(x, str) for x in xs)
         figs = [(c, label) for c, label in SWEEP_FIGURES if c in t]
@@ -498,7 +514,8 @@ def plot_sweep(d, out):
         seeds = len(set(value("seed", i) for i in rows))
         held = ", ".join(f"{k} = {base[k]:g}" if not isinstance(base[k], str) else f"{k} = {base[k]}" for k in others)
         fig.suptitle(f"{os.path.basename(os.path.abspath(d))}: figures of merit against {key}"
-                     f"{' at ' + held if held else ''} ({len(rows)} of {n} runs; mean over {seeds} seeds, bars: min-max)",
+                     f"{' at ' + held if held else ''} ({len(rows)} of {n} runs"
+                     f"{f'; {dropped} INCOMPLETE left out' if dropped else ''}; mean over {seeds} seeds, bars: min-max)",
                      fontsize=9)
         fig.tight_layout(rect=(0, 0, 1, 0.97))  # (room for the title)
         save(fig, out, f"sweep_{key.replace('.', '_')}.png", made)
@@ -509,7 +526,10 @@ def plot_sweep(d, out):
     points = 0
     cmap = plt.get_cmap("viridis")
     keys = sorted(set(value(key, i) for i in range(n)), key=lambda v: (isinstance(v, str), v)) if key else [None]
+    labelled = set()
     for i in range(n):
+        if not done[i]:
+            continue
         run = t["run"][i] if isinstance(t["run"], list) else f"{int(t['run'][i]):04d}"
         f = read_csv(os.path.join(d, "runs", run, "flow.csv"), required=False)
         if f is None or f["_rows"] == 0:
@@ -518,11 +538,13 @@ def plot_sweep(d, out):
         k = keys.index(value(key, i)) if key else 0
         colour = cmap(k / max(1, len(keys) - 1))
         ax.scatter(f["density_per_m"][full], f["flow_per_s"][full], s=10, color=colour, alpha=0.6,
-                   label=f"{key} = {value(key, i)}" if key and i == min(j for j in range(n) if value(key, j) == value(key, i)) else None)
+                   label=f"{key} = {value(key, i)}" if key and value(key, i) not in labelled else None)
+        if key:
+            labelled.add(value(key, i))
         points += int(full.sum())
     ax.set_xlabel("density [drones/m]")
     ax.set_ylabel("flow [drones/s]")
-    ax.set_title(f"fundamental diagram: {points} occupied windows of {n} runs")
+    ax.set_title(f"fundamental diagram: {points} occupied windows of {n - left_out} runs{incomplete_note}")
     if points == 0:
         why = ("no whole window with a drone in the measurement region\n(a longer run, or a wider monitor.flow_region_m)"
                if os.path.isdir(os.path.join(d, "runs")) else

@@ -34,6 +34,16 @@ YAML
 "$bin" plot "$tmp/sweep" > "$tmp/sweep.list"
 check_pngs "$tmp/sweep" sweep_scenario_drones fundamental_diagram
 echo "ok: sweep directory: $(wc -l < "$tmp/sweep.list") figures"
+# An interrupted sweep's run (complete = false) is no result: left out, and said (its partial
+# figures were averaged in as if complete).
+cp -r "$tmp/sweep" "$tmp/isweep"
+awk -F, -v OFS=, 'NR == 1 { for (i = 1; i <= NF; i++) if ($i == "complete") c = i } NR == 2 { $c = "false" } { print }' \
+  "$tmp/sweep/table.csv" > "$tmp/isweep/table.csv"
+"$bin" plot "$tmp/isweep" > /dev/null 2> "$tmp/iplot.err" || { echo "FAIL: plot of an interrupted sweep"; cat "$tmp/iplot.err"; exit 1; }
+grep -q "1 of .* runs did not complete (complete = false): left out of the figures" "$tmp/iplot.err" ||
+  { echo "FAIL: the incomplete run is not said: $(cat "$tmp/iplot.err")"; exit 1; }
+check_pngs "$tmp/isweep" sweep_scenario_drones fundamental_diagram
+echo "ok: an incomplete run of a sweep is left out of its figures, and said"
 # bad input
 expect2() {
   set +e; "$bin" plot "$@" > "$tmp/out" 2>&1; local rc=$?; set -e

@@ -3,7 +3,7 @@
 # bottleneck_fundamental_diagram.png, viewer.png) with the commands the README shows beside them: a 100-drone head-on run
 # in-process, its plots and run browser, a screenshot of the browser in headless Chromium (in a
 # network namespace of its own: no network), the demand sweep and the bottleneck demand sweep with
-# their plots (~2.5 min).
+# their plots (~1 min with the newton solver: 44 s on 2026-12-17).
 #   bash scripts/readme_figures.sh
 set -euo pipefail
 cd "$(dirname "$0")/.."

@@ -197,6 +197,25 @@ std::string FirstLine(const std::string& path) {
   return line;
 }
 
+/// What a tool's log says went wrong: its first line that names an error (openssl verify prints
+/// the certificate's subject first, "error 10 at 0 depth lookup: certificate has expired" after),
+/// else its first line.
+std::string ErrorLine(const std::string& path) {
+  std::ifstream in(path);
+  for (std::string line; std::getline(in, line);) {
+    if (line.find("error") != std::string::npos || line.find("Error") != std::string::npos) return line;
+  }
+  return FirstLine(path);
+}
+
+/// A file's text ("" if none).
+std::string FileText(const std::string& path) {
+  std::ifstream in(path);
+  std::stringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
+
 /// The names of a run's participants, as the security material has them.
 std::vector<std::string> ParticipantNames(int planner_processes) {
   std::vector<std::string> names = {dds::kWorldName, dds::kMonitorName, dds::kLauncherName};
@@ -234,7 +253,15 @@ void CheckSecurityMaterial(const std::string& dir, int domain, int planner_proce
   auto run = [&](const std::vector<std::string>& args, const std::string& file, const std::string& what) {
     const int rc = RunTool(args, log.path());
     if (rc == -1) throw InputError(key + "cannot run openssl to check " + file);
-    if (rc != 0) throw InputError(key + file + ": " + what + " (openssl: " + FirstLine(log.path()) + ")");
+    if (rc != 0) throw InputError(key + file + ": " + what + " (openssl: " + ErrorLine(log.path()) + ")");
+  };
+  // A tool's output when it succeeds (in a file of its own), for the comparisons below.
+  const TempFile out_a, out_b;
+  auto output = [&](const std::vector<std::string>& args, const TempFile& to, const std::string& file,
+                    const std::string& what) {
+    const int rc = RunTool(args, to.path());
+    if (rc != 0) throw InputError(key + file + ": " + what + " (openssl: " + ErrorLine(to.path()) + ")");
+    return FileText(to.path());
   };
   auto verify = [&](const std::string& ca, const std::string& file, const std::string& out) {
     run({"openssl", "smime", "-verify", "-text", "-CAfile", ca, "-in", file, "-out", out}, file,
@@ -265,7 +292,34 @@ void CheckSecurityMaterial(const std::string& dir, int domain, int planner_proce
     }
     run({"openssl", "verify", "-CAfile", f.ca, f.certificate}, f.certificate,
         "not a valid certificate of " + f.ca + " now");
-    verify(f.ca, f.permissions, "/dev/null");
+    // The key is the certificate's, the certificate the participant's (CN = its name), and
+    // the grant names that certificate and holds now: Fast DDS would refuse each of these with
+    // "Cannot create participant" or a participant that never matches.
+    const std::string cert_key = output({"openssl", "x509", "-noout", "-pubkey", "-in", f.certificate}, out_a,
+                                        f.certificate, "not a certificate");
+    const std::string key_key = output({"openssl", "pkey", "-pubout", "-in", f.private_key}, out_b, f.private_key,
+                                       "not a private key");
+    if (cert_key != key_key) throw InputError(key + f.private_key + ": not the key of " + f.certificate);
+    std::string subject = output({"openssl", "x509", "-noout", "-subject", "-nameopt", "RFC2253", "-in", f.certificate},
+                                 out_a, f.certificate, "not a certificate");
+    while (!subject.empty() && (subject.back() == '\n' || subject.back() == '\r')) subject.pop_back();
+    if (subject.rfind("subject=", 0) == 0) subject = subject.substr(8);
+    if (subject.rfind("CN=" + name + ",", 0) != 0) {
+      throw InputError(key + f.certificate + ": the certificate of '" + subject + "', not of " + name +
+                       " (CN=" + name + ")");
+    }
+    verify(f.ca, f.permissions, signed_text.path());
+    const dds::PermissionsGrant g = dds::GrantOf(signed_text.path());
+    if (g.subject != subject) {
+      throw InputError(key + f.permissions + ": grants '" + g.subject + "', not the certificate's subject '" +
+                       subject + "' (" + f.certificate + ")");
+    }
+    const long long from = dds::GrantTime(g.not_before), to = dds::GrantTime(g.not_after);
+    const long long now = static_cast<long long>(std::time(nullptr));
+    if (from < 0 || to < 0 || now < from || now > to) {
+      throw InputError(key + f.permissions + ": its grant holds from " + g.not_before + " to " + g.not_after +
+                       " (local time, as Fast DDS reads it), not now");
+    }
   }
 }
 
@@ -378,6 +432,12 @@ class Launcher {
     }
     if (swarm.security && swarm.security_dir.empty()) {
       const auto k0 = Clock::now();
+      // The run directory holds the material: no one else may write to it, whatever the umask
+      // (another user could rename RUN/security away and put material of their own in its place).
+      std::error_code perm_ec;
+      std::filesystem::permissions(out, std::filesystem::perms::group_write | std::filesystem::perms::others_write,
+                                   std::filesystem::perm_options::remove, perm_ec);
+      if (perm_ec) throw OutputError(out + ": cannot make it private to this user for its DDS Security material: " + perm_ec.message());
       if (!swarm.keep_keys) keys_.Arm(security);
       const std::string log = out + "/logs/security.log";
       const int rc = RunTool({"bash", dds::SecurityScript(), security, std::to_string(layout.processes()),
@@ -387,6 +447,13 @@ class Launcher {
       // (the script's line names the directory, the identities and the protection levels)
       std::fprintf(stderr, "dronegame: DDS Security, made in %.2f s: %s\n", Seconds(Clock::now() - k0).count(),
                    FirstLine(log).c_str());
+      // A Ctrl-C while the material was made (the script runs in a process group of its own):
+      // no child is started for it.
+      if (options_.stop && options_.stop->load()) {
+        interrupted_ = true;
+        std::fprintf(stderr, "dronegame: interrupted before the run started\n");
+        return 1;
+      }
     }
     if (swarm.security && !swarm.security_dir.empty()) {
       // (checked above: CheckSecurityMaterial)

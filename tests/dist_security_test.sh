@@ -97,5 +97,27 @@ grep -q "DDS Security: the material given in $tmp/keys (its CA, governance for D
   { echo "FAIL: the launcher did not say the run is secured with the material given"; cat "$tmp/given.log"; exit 1; }
 grep -q "world: DDS Security on, material in $tmp/keys" "$tmp/given/logs/world.log" ||
   { echo "FAIL: the world's log does not say it is secured"; exit 1; }
-echo "ok 3: tampered permissions refused (exit 2 before any process, exit 3 by hand); given material runs"
+# Material whose files are each sound but do not belong together is refused before anything
+# starts too (Fast DDS refused it only in a child, exit 3, or never matched): a key of another
+# participant, two participants' directories swapped, another participant's permissions.
+refused() {  # refused WANT: a run on $tmp/keys exits 2 saying WANT, nothing started
+  local rc=0
+  rm -rf "$tmp/mixed"
+  "$bin" run "$cfg" --out "$tmp/mixed" --set scenario.drones=6 --set sim.duration_s=2 --set swarm.drones_per_process=2 \
+    --set swarm.domain="$domain" --set swarm.security=on --set swarm.security_dir="$tmp/keys" > "$tmp/mixed.log" 2>&1 || rc=$?
+  [ "$rc" -eq 2 ] && grep -q "$1" "$tmp/mixed.log" && [ ! -e "$tmp/mixed/logs" ] ||
+    { echo "FAIL: mixed material ($1): exit $rc"; cat "$tmp/mixed.log"; exit 1; }
+}
+cp "$tmp/keys/world/key.pem" "$tmp/world.key"
+cp "$tmp/keys/monitor/key.pem" "$tmp/keys/world/key.pem"
+refused "world/key.pem: not the key of"
+cp "$tmp/world.key" "$tmp/keys/world/key.pem"
+mv "$tmp/keys/planner-0" "$tmp/keys/p0"; mv "$tmp/keys/planner-1" "$tmp/keys/planner-0"; mv "$tmp/keys/p0" "$tmp/keys/planner-1"
+refused "planner-0/cert.pem: the certificate of 'CN=planner-1"
+mv "$tmp/keys/planner-0" "$tmp/keys/p0"; mv "$tmp/keys/planner-1" "$tmp/keys/planner-0"; mv "$tmp/keys/p0" "$tmp/keys/planner-1"
+cp "$tmp/keys/world/permissions.p7s" "$tmp/world.p7s"
+cp "$tmp/keys/monitor/permissions.p7s" "$tmp/keys/world/permissions.p7s"
+refused "world/permissions.p7s: grants 'CN=monitor"
+cp "$tmp/world.p7s" "$tmp/keys/world/permissions.p7s"
+echo "ok 3: tampered permissions refused (exit 2 before any process, exit 3 by hand); given material runs; mixed material refused"
 assert_clean "$tmp" "$tmp/shm.before"

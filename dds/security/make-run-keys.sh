@@ -46,8 +46,10 @@
 #   * a grant's subject_name is compared, component by component split at ',', with the
 #     RFC 2253 form of the certificate subject, i.e. in reverse -subj order; no escaping is
 #     understood: keep , + " \ < > ; = out of names;
-#   * validity is read with std::mktime (local time) from %Y-%m-%dT%H:%M:%S: not_before is
-#     written one day back so that no time zone can put it in the future;
+#   * validity is read with std::mktime (local time) from %Y-%m-%dT%H:%M:%S: the grants'
+#     times are written in local time, not_before one day back and not_after one day beyond the
+#     certificates' end, so that no time zone of another host puts the first in the future or
+#     ends a grant before its certificate (the certificates, in UTC, bound the validity);
 #   * each participant sends its whole permissions document in every authentication
 #     handshake, in one RTPS message of at most 65500 bytes: a document above ~62 KB makes
 #     every handshake fail ("Cannot serialize ParticipantGenericMessage"); one document with
@@ -64,6 +66,8 @@ case $DOMAIN in '' | *[!0-9]*) echo "DOMAIN must be a non-negative integer" >&2;
 RUN_ID=${DRONEGAME_KEYS_RUN_ID:-$(date -u +%Y%m%dT%H%M%SZ)-$$}
 case $RUN_ID in *[!A-Za-z0-9._-]*) echo "RUN_ID may contain only [A-Za-z0-9._-]" >&2; exit 2 ;; esac
 VALID_DAYS=${DRONEGAME_VALID_DAYS:-30}
+case $VALID_DAYS in '' | *[!0-9]* | 0) echo "DRONEGAME_VALID_DAYS must be a whole number of days >= 1, got '$VALID_DAYS'" >&2; exit 2 ;; esac
+[ "$VALID_DAYS" -le 36500 ] || { echo "DRONEGAME_VALID_DAYS must be at most 36500, got $VALID_DAYS" >&2; exit 2; }
 JOBS=${DRONEGAME_KEY_JOBS:-$(nproc)}
 ORG="dronegame-$RUN_ID"
 RTPS=${DRONEGAME_RTPS_PROTECTION:-NONE}
@@ -79,7 +83,22 @@ done
 [ "$LIVE" = NONE ] && TLIVE=false || TLIVE=true
 
 umask 077
-mkdir -p "$DIR"
+# The directory is this user's own: made here with mode 0700 (mkdir without -p fails if someone
+# made it in the meantime), or, made beforehand, a real directory this user owns that no one
+# else may write to. (With a permissive umask another user could otherwise make it first, own
+# it, and swap the material.)
+if [ -e "$DIR" ] || [ -L "$DIR" ]; then
+  if [ -L "$DIR" ] || [ ! -d "$DIR" ] || [ ! -O "$DIR" ]; then
+    echo "$DIR exists and is not a directory of this user's own (made by someone else?)" >&2
+    exit 2
+  fi
+  case $(stat -c %A "$DIR") in
+    ?????w???? | ????????w?) echo "$DIR may be written by others (chmod 700 it)" >&2; exit 2 ;;
+  esac
+else
+  mkdir -p "$(dirname "$DIR")"
+  mkdir -m 0700 "$DIR"
+fi
 if [ -n "$(ls -A "$DIR")" ]; then
   echo "$DIR is not empty" >&2
   exit 2
@@ -144,8 +163,8 @@ cat > governance.xml <<EOF
 EOF
 
 # Permissions.
-not_before=$(date -u -d '-1 day' +%Y-%m-%dT%H:%M:%S)
-not_after=$(date -u -d "+$VALID_DAYS days" +%Y-%m-%dT%H:%M:%S)
+not_before=$(date -d '-1 day' +%Y-%m-%dT%H:%M:%S)
+not_after=$(date -d "+$((VALID_DAYS + 1)) days" +%Y-%m-%dT%H:%M:%S)
 
 topics() {  # topics KIND TOPIC... : a <publish> or <subscribe> element
   local kind=$1

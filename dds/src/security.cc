@@ -1,7 +1,9 @@
 #include "dronegame/dds/security.h"
 
 #include <filesystem>
+#include <ctime>
 #include <fstream>
+#include <iomanip>
 #include <regex>
 #include <sstream>
 
@@ -40,6 +42,32 @@ std::string GovernanceDomainOf(const std::string& file) {
   const std::string s = text.str();
   if (std::regex_search(s, m, std::regex("<domains>\\s*<id>\\s*([0-9]+)\\s*</id>"))) return m[1];
   return "";
+}
+
+PermissionsGrant GrantOf(const std::string& file) {
+  std::ifstream in(file);
+  std::stringstream text;
+  text << in.rdbuf();
+  const std::string s = text.str();
+  PermissionsGrant g;
+  auto element = [&](const char* name) {
+    std::smatch m;
+    const std::string tag(name);
+    return std::regex_search(s, m, std::regex("<" + tag + ">\\s*([^<]*?)\\s*</" + tag + ">")) ? std::string(m[1]) : std::string();
+  };
+  g.subject = element("subject_name");
+  g.not_before = element("not_before");
+  g.not_after = element("not_after");
+  return g;
+}
+
+long long GrantTime(const std::string& text) {
+  std::tm tm{};
+  std::istringstream in(text);
+  in >> std::get_time(&tm, "%Y-%m-%dT%H:%M:%S");
+  if (in.fail()) return -1;
+  tm.tm_isdst = -1;
+  return static_cast<long long>(std::mktime(&tm));
 }
 
 }  // namespace dronegame::dds

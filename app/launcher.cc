@@ -8,6 +8,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <chrono>
 #include <climits>
@@ -17,6 +18,7 @@
 #include <filesystem>
 #include <fstream>
 #include <memory>
+#include <optional>
 #include <random>
 #include <set>
 #include <sstream>
@@ -139,7 +141,10 @@ pid_t Spawn(const std::vector<std::string>& args, const std::string& log, const 
             const std::vector<std::string>& env_extra = {}, mode_t log_mode = 0644) {
   posix_spawn_file_actions_t fa;
   posix_spawn_file_actions_init(&fa);
-  posix_spawn_file_actions_addopen(&fa, 1, log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, log_mode);
+  // (not through a link someone planted in logs/; stdin /dev/null: in a process group of its
+  // own, a child or tool that read the terminal, openssl asking for a pass phrase, would stop)
+  posix_spawn_file_actions_addopen(&fa, 0, "/dev/null", O_RDONLY, 0);
+  posix_spawn_file_actions_addopen(&fa, 1, log.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_NOFOLLOW, log_mode);
   posix_spawn_file_actions_adddup2(&fa, 1, 2);
   // Through high numbers first, so that no dup2 overwrites a descriptor still to be kept.
   const int high = 200;
@@ -250,19 +255,18 @@ void CheckSecurityMaterial(const std::string& dir, int domain, int planner_proce
   const std::string key = "swarm.security_dir: ";
   if (const std::string why = NotADirectory(dir); !why.empty()) throw InputError(key + dir + why);
   const TempFile log, signed_text;
-  auto run = [&](const std::vector<std::string>& args, const std::string& file, const std::string& what) {
-    const int rc = RunTool(args, log.path());
+  // openssl on `file`, its output into `to`; its text when it succeeds.
+  auto openssl = [&](const std::vector<std::string>& args, const std::string& to, const std::string& file,
+                     const std::string& what) {
+    const int rc = RunTool(args, to);
     if (rc == -1) throw InputError(key + "cannot run openssl to check " + file);
-    if (rc != 0) throw InputError(key + file + ": " + what + " (openssl: " + ErrorLine(log.path()) + ")");
+    if (rc != 0) throw InputError(key + file + ": " + what + " (openssl: " + ErrorLine(to) + ")");
+    return FileText(to);
   };
-  // A tool's output when it succeeds (in a file of its own), for the comparisons below.
-  const TempFile out_a, out_b;
-  auto output = [&](const std::vector<std::string>& args, const TempFile& to, const std::string& file,
-                    const std::string& what) {
-    const int rc = RunTool(args, to.path());
-    if (rc != 0) throw InputError(key + file + ": " + what + " (openssl: " + ErrorLine(to.path()) + ")");
-    return FileText(to.path());
+  auto run = [&](const std::vector<std::string>& args, const std::string& file, const std::string& what) {
+    openssl(args, log.path(), file, what);
   };
+  const TempFile out_a, out_b;  // tools' outputs, for the comparisons below
   auto verify = [&](const std::string& ca, const std::string& file, const std::string& out) {
     run({"openssl", "smime", "-verify", "-text", "-CAfile", ca, "-in", file, "-out", out}, file,
         "its signature does not check against " + ca);
@@ -295,25 +299,33 @@ void CheckSecurityMaterial(const std::string& dir, int domain, int planner_proce
     // The key is the certificate's, the certificate the participant's (CN = its name), and
     // the grant names that certificate and holds now: Fast DDS would refuse each of these with
     // "Cannot create participant" or a participant that never matches.
-    const std::string cert_key = output({"openssl", "x509", "-noout", "-pubkey", "-in", f.certificate}, out_a,
-                                        f.certificate, "not a certificate");
-    const std::string key_key = output({"openssl", "pkey", "-pubout", "-in", f.private_key}, out_b, f.private_key,
-                                       "not a private key");
+    const std::string cert_key = openssl({"openssl", "x509", "-noout", "-pubkey", "-in", f.certificate}, out_a.path(),
+                                         f.certificate, "not a certificate");
+    // (-passin: an encrypted key fails here instead of asking for its pass phrase; Fast DDS
+    // could not read it either)
+    const std::string key_key = openssl({"openssl", "pkey", "-pubout", "-passin", "pass:", "-in", f.private_key},
+                                        out_b.path(), f.private_key, "not a private key without a pass phrase");
     if (cert_key != key_key) throw InputError(key + f.private_key + ": not the key of " + f.certificate);
-    std::string subject = output({"openssl", "x509", "-noout", "-subject", "-nameopt", "RFC2253", "-in", f.certificate},
-                                 out_a, f.certificate, "not a certificate");
+    std::string subject = openssl({"openssl", "x509", "-noout", "-subject", "-nameopt", "RFC2253", "-in", f.certificate},
+                                  out_a.path(), f.certificate, "not a certificate");
     while (!subject.empty() && (subject.back() == '\n' || subject.back() == '\r')) subject.pop_back();
     if (subject.rfind("subject=", 0) == 0) subject = subject.substr(8);
-    if (subject.rfind("CN=" + name + ",", 0) != 0) {
+    if (subject != "CN=" + name && subject.rfind("CN=" + name + ",", 0) != 0) {
       throw InputError(key + f.certificate + ": the certificate of '" + subject + "', not of " + name +
                        " (CN=" + name + ")");
     }
     verify(f.ca, f.permissions, signed_text.path());
-    const dds::PermissionsGrant g = dds::GrantOf(signed_text.path());
-    if (g.subject != subject) {
-      throw InputError(key + f.permissions + ": grants '" + g.subject + "', not the certificate's subject '" +
-                       subject + "' (" + f.certificate + ")");
+    // The grant Fast DDS takes: the one naming the certificate's subject.
+    const std::vector<dds::PermissionsGrant> grants = dds::GrantsOf(signed_text.path());
+    const auto g_it = std::find_if(grants.begin(), grants.end(),
+                                   [&](const dds::PermissionsGrant& g) { return g.subject == subject; });
+    if (g_it == grants.end()) {
+      throw InputError(key + f.permissions + ": grants " +
+                       (grants.empty() ? std::string("nothing") : "'" + grants.front().subject + "'" +
+                                                                    (grants.size() > 1 ? " and others" : "")) +
+                       ", not the certificate's subject '" + subject + "' (" + f.certificate + ")");
     }
+    const dds::PermissionsGrant& g = *g_it;
     const long long from = dds::GrantTime(g.not_before), to = dds::GrantTime(g.not_after);
     const long long now = static_cast<long long>(std::time(nullptr));
     if (from < 0 || to < 0 || now < from || now > to) {
@@ -409,10 +421,26 @@ class Launcher {
                             layout.processes());
     }
     DomainLock domain(config_.swarm.domain, ports, participants);
+    // A Ctrl-C during the checks (openssl runs in a process group of its own): nothing claimed.
+    if (options_.stop && options_.stop->load()) {
+      std::fprintf(stderr, "dronegame: interrupted before the run started\n");
+      return 1;
+    }
     // Everything checked: only now --out is claimed (and, with --replace, emptied).
     const RunDirectory claim(out, options_.replace);
     inherited_ = {domain.fd(), claim.fd()};
+    // A secured run's directory holds its material: no one else may write to it or to its logs,
+    // whatever the umask (another user could rename RUN/security away and put material of their
+    // own in its place, or plant a link among the logs). Before anything is made in it.
+    const auto no_others_write = [&](const std::string& dir) {
+      std::error_code ec;
+      std::filesystem::permissions(dir, std::filesystem::perms::group_write | std::filesystem::perms::others_write,
+                                   std::filesystem::perm_options::remove, ec);
+      if (ec) throw OutputError(dir + ": cannot make it private to this user for DDS Security: " + ec.message());
+    };
+    if (swarm.security) no_others_write(out);
     MakeOutputSubdirectory(out + "/logs");
+    if (swarm.security) no_others_write(out + "/logs");
     std::filesystem::remove(out + "/summary.json");  // never leave an earlier run's summary
     WriteFile(out + "/config.yaml", DumpConfig(config_));
     WriteManifest(out, config_, {"distributed", options_.command});
@@ -432,12 +460,6 @@ class Launcher {
     }
     if (swarm.security && swarm.security_dir.empty()) {
       const auto k0 = Clock::now();
-      // The run directory holds the material: no one else may write to it, whatever the umask
-      // (another user could rename RUN/security away and put material of their own in its place).
-      std::error_code perm_ec;
-      std::filesystem::permissions(out, std::filesystem::perms::group_write | std::filesystem::perms::others_write,
-                                   std::filesystem::perm_options::remove, perm_ec);
-      if (perm_ec) throw OutputError(out + ": cannot make it private to this user for its DDS Security material: " + perm_ec.message());
       if (!swarm.keep_keys) keys_.Arm(security);
       const std::string log = out + "/logs/security.log";
       const int rc = RunTool({"bash", dds::SecurityScript(), security, std::to_string(layout.processes()),
@@ -448,9 +470,8 @@ class Launcher {
       std::fprintf(stderr, "dronegame: DDS Security, made in %.2f s: %s\n", Seconds(Clock::now() - k0).count(),
                    FirstLine(log).c_str());
       // A Ctrl-C while the material was made (the script runs in a process group of its own):
-      // no child is started for it.
+      // no child is started for it (its keys go with keys_).
       if (options_.stop && options_.stop->load()) {
-        interrupted_ = true;
         std::fprintf(stderr, "dronegame: interrupted before the run started\n");
         return 1;
       }
@@ -623,9 +644,14 @@ class Launcher {
       if (!world.running) return AfterWorld();
       // A monitor stopped from outside while the world runs (a SIGTERM not from this launcher:
       // its exit 1) records nothing more: the run is interrupted, as when the world is stopped
-      // so, and the world is not left computing periods nobody writes.
+      // so, and the world is not left computing periods nobody writes. The monitor also ends
+      // with exit 1, by itself, when a world stopped from outside sent its last frame: that
+      // world is then still ending (its flushes, up to 4.5 s), so the world is given 6 s to end
+      // on its own first (then AfterWorld, as for any world that ended).
       const Child& monitor = Get(dds::kMonitorName);
-      if (!monitor.running && monitor.ExitedWith(1) && !(options_.stop && options_.stop->load())) {
+      if (!monitor.running && monitor.ExitedWith(1) && !monitor_ended_) monitor_ended_ = Clock::now();
+      if (monitor_ended_ && Clock::now() - *monitor_ended_ > std::chrono::seconds(6) &&
+          !(options_.stop && options_.stop->load())) {
         std::fprintf(stderr, "dronegame: the monitor (pid %d) stopped before the run ended (exit 1: a signal not from "
                      "this launcher); stopping the run\n", static_cast<int>(monitor.pid));
         interrupted_ = true;
@@ -838,6 +864,7 @@ class Launcher {
   std::string run_id_;  // this run's identity (members.h), in every child's environment
   std::vector<int> inherited_;  // the domain's and the run directory's locks, for every child
   KeyRemover keys_;   // the private keys of the run's own security material, at the end
+  std::optional<Clock::time_point> monitor_ended_;  // when the monitor was seen ended with exit 1
   bool interactive_;
   bool line_open_ = false;
   bool interrupted_ = false;

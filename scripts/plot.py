@@ -459,8 +459,9 @@ def plot_sweep(d, out):
               "left out of the figures", file=sys.stderr)
 
     def mode(key):
-        # The most common value; on a tie the first in sorted order (named in the title).
-        vals = [value(key, i) for i in range(n)]
+        # The most common value among the completed runs; on a tie the first in sorted order
+        # (named in the title).
+        vals = [value(key, i) for i in range(n) if done[i]] or [value(key, i) for i in range(n)]
         order = sorted(set(vals), key=lambda v: (isinstance(v, str), v))
         return max(order, key=vals.count)
 
@@ -471,7 +472,9 @@ def plot_sweep(d, out):
         rows = [i for i in same if done[i]]
         dropped = len(same) - len(rows)
         if not rows:
-            continue  # (every run of this axis incomplete: nothing to draw)
+            print(f"dronegame plot: note: {d}: no completed run against {key}: no sweep_{key.replace('.', '_')}.png",
+                  file=sys.stderr)
+            continue
         xs = sorted(set(value(key, i) for i in rows), key=lambda v: (isinstance(v, str), v))
         numeric = all(not isinstance(x, str) for x in xs)
         figs = [(c, label) for c, label in SWEEP_FIGURES if c in t]

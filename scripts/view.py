@@ -16,7 +16,7 @@ import os
 import sys
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from run_files import BadInput, check_ends_whole, check_row_widths, load_json, run_main  # noqa: E402
+from run_files import BadInput, check_ends_whole, load_json, run_main  # noqa: E402
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 
@@ -44,16 +44,22 @@ def rows(path, required=True):
         if required:
             raise BadInput(f"{path}: no such file")
         return []
+    check_ends_whole(path)
+    out = []
     try:
         with open(path, newline="") as f:
-            table = list(csv.reader(f))
+            reader = csv.reader(f)
+            header = next(reader, None)
+            if header is None:
+                return []
+            # (row by row: the rows as dicts only, the largest file's lists never all at once)
+            for n, r in enumerate(reader, start=2):
+                if len(r) != len(header):
+                    raise BadInput(f"{path}: line {n} has {len(r)} fields, the header {len(header)} (damaged)")
+                out.append(dict(zip(header, r)))
     except (UnicodeDecodeError, csv.Error) as e:
         raise BadInput(f"{path}: not a readable CSV: damaged ({str(e)[:120]})")
-    if not table:
-        return []
-    check_ends_whole(path)
-    check_row_widths(path, table[0], table[1:])
-    return [dict(zip(table[0], r)) for r in table[1:]]
+    return out
 
 
 

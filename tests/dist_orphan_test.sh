@@ -60,5 +60,7 @@ ms=$((($(date +%s%N) - t0) / 1000000))
 set +e; wait "$launcher"; rc=$?; set -e
 [ "$ms" -le 2000 ] || { echo "FAIL: the world took $ms ms to answer SIGTERM"; exit 1; }
 [ "$rc" -eq 1 ] || { echo "FAIL: launcher exit $rc after the world was stopped, want 1"; cat "$tmp/c.log"; exit 1; }
+# (the monitor ends by itself after the stopped world's last frame: not a monitor stopped from outside)
+if grep -q "stopped before the run ended" "$tmp/c.log"; then echo "FAIL: the monitor blamed"; cat "$tmp/c.log"; exit 1; fi
 echo "ok: children gone with their launcher; the world stopped $ms ms after SIGTERM"
 assert_clean "$tmp" "$tmp/shm.before"

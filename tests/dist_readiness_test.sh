@@ -24,22 +24,23 @@ SCRIPT
 chmod +x "$tmp/inst/bin/dronegame-planner"
 set +e
 "$tmp/inst/bin/dronegame" run "$src/configs/headon.yaml" --out "$tmp/run" --set scenario.drones=4 \
-  --set swarm.drones_per_process=2 --set swarm.startup_timeout_s=4 > "$tmp/run.log" 2>&1
+  --set swarm.drones_per_process=2 --set swarm.startup_timeout_s=6 > "$tmp/run.log" 2>&1
 rc=$?
 set -e
 [ "$rc" -eq 3 ] || { echo "FAIL: exit $rc, want 3"; cat "$tmp/run.log"; exit 1; }
 grep -q "the world process failed" "$tmp/run.log" ||
   { echo "FAIL: the launcher did not name the world's failure"; cat "$tmp/run.log"; exit 1; }
-grep -q "not ready: planner-1" "$tmp/run.log" ||
+# (under load planner-0 may not have announced itself within the timeout either)
+grep -q "not ready: \(planner-0, \)\{0,1\}planner-1 (never heard from)" "$tmp/run.log" ||
   { echo "FAIL: the user is not told that planner-1 is missing"; cat "$tmp/run.log"; exit 1; }
-grep -q "not ready: planner-1" "$tmp/run/logs/world.log" ||
+grep -q "not ready: .*planner-1" "$tmp/run/logs/world.log" ||
   { echo "FAIL: the world's log does not name planner-1"; cat "$tmp/run/logs/world.log"; exit 1; }
 if grep -q "the monitor process failed" "$tmp/run.log"; then
   echo "FAIL: the monitor was blamed"; cat "$tmp/run.log"; exit 1
 fi
 grep -q '"complete": false' "$tmp/run/summary.json" || { echo "FAIL: the summary is not marked incomplete"; exit 1; }
 # and the summary says why (the monitor, stopped by the launcher, is told)
-grep -q '"stop_reason": "the world process failed (exit code 3); its log ends: .*not ready: planner-1' "$tmp/run/summary.json" ||
+grep -q '"stop_reason": "the world process failed (exit code 3); its log ends: .*not ready: .*planner-1' "$tmp/run/summary.json" ||
   { echo "FAIL: the summary does not say why the run stopped"; grep stop_reason "$tmp/run/summary.json"; exit 1; }
 echo "ok: a member that never comes is named by the world ($(grep -o 'not ready: [^;]*' "$tmp/run/logs/world.log" | head -1))"
 assert_clean "$tmp" "$tmp/shm.before"

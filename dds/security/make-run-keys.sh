@@ -47,9 +47,10 @@
 #     RFC 2253 form of the certificate subject, i.e. in reverse -subj order; no escaping is
 #     understood: keep , + " \ < > ; = out of names;
 #   * validity is read with std::mktime (local time) from %Y-%m-%dT%H:%M:%S: the grants'
-#     times are written in local time, not_before one day back and not_after one day beyond the
-#     certificates' end, so that no time zone of another host puts the first in the future or
-#     ends a grant before its certificate (the certificates, in UTC, bound the validity);
+#     times are written in local time, not_before two days back and not_after two days beyond
+#     the certificates' end, so that no pair of time zones (at most 26 h apart) puts the first in
+#     the future on another host or ends a grant before its certificate (the certificates, in
+#     UTC, bound the validity);
 #   * each participant sends its whole permissions document in every authentication
 #     handshake, in one RTPS message of at most 65500 bytes: a document above ~62 KB makes
 #     every handshake fail ("Cannot serialize ParticipantGenericMessage"); one document with
@@ -66,7 +67,7 @@ case $DOMAIN in '' | *[!0-9]*) echo "DOMAIN must be a non-negative integer" >&2;
 RUN_ID=${DRONEGAME_KEYS_RUN_ID:-$(date -u +%Y%m%dT%H%M%SZ)-$$}
 case $RUN_ID in *[!A-Za-z0-9._-]*) echo "RUN_ID may contain only [A-Za-z0-9._-]" >&2; exit 2 ;; esac
 VALID_DAYS=${DRONEGAME_VALID_DAYS:-30}
-case $VALID_DAYS in '' | *[!0-9]* | 0) echo "DRONEGAME_VALID_DAYS must be a whole number of days >= 1, got '$VALID_DAYS'" >&2; exit 2 ;; esac
+case $VALID_DAYS in '' | *[!0-9]* | 0*) echo "DRONEGAME_VALID_DAYS must be a whole number of days >= 1 (no leading 0), got '$VALID_DAYS'" >&2; exit 2 ;; esac
 [ "$VALID_DAYS" -le 36500 ] || { echo "DRONEGAME_VALID_DAYS must be at most 36500, got $VALID_DAYS" >&2; exit 2; }
 JOBS=${DRONEGAME_KEY_JOBS:-$(nproc)}
 ORG="dronegame-$RUN_ID"
@@ -163,8 +164,8 @@ cat > governance.xml <<EOF
 EOF
 
 # Permissions.
-not_before=$(date -d '-1 day' +%Y-%m-%dT%H:%M:%S)
-not_after=$(date -d "+$((VALID_DAYS + 1)) days" +%Y-%m-%dT%H:%M:%S)
+not_before=$(date -d '-2 days' +%Y-%m-%dT%H:%M:%S)
+not_after=$(date -d "+$((VALID_DAYS + 2)) days" +%Y-%m-%dT%H:%M:%S)
 
 topics() {  # topics KIND TOPIC... : a <publish> or <subscribe> element
   local kind=$1

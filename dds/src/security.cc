@@ -44,21 +44,24 @@ std::string GovernanceDomainOf(const std::string& file) {
   return "";
 }
 
-PermissionsGrant GrantOf(const std::string& file) {
+std::vector<PermissionsGrant> GrantsOf(const std::string& file) {
   std::ifstream in(file);
   std::stringstream text;
   text << in.rdbuf();
   const std::string s = text.str();
-  PermissionsGrant g;
-  auto element = [&](const char* name) {
+  auto element = [](const std::string& within, const char* name) {
     std::smatch m;
     const std::string tag(name);
-    return std::regex_search(s, m, std::regex("<" + tag + ">\\s*([^<]*?)\\s*</" + tag + ">")) ? std::string(m[1]) : std::string();
+    return std::regex_search(within, m, std::regex("<" + tag + ">\\s*([^<]*?)\\s*</" + tag + ">")) ? std::string(m[1])
+                                                                                                 : std::string();
   };
-  g.subject = element("subject_name");
-  g.not_before = element("not_before");
-  g.not_after = element("not_after");
-  return g;
+  std::vector<PermissionsGrant> grants;
+  const std::regex grant("<grant[\\s>][\\s\\S]*?</grant>");
+  for (auto it = std::sregex_iterator(s.begin(), s.end(), grant); it != std::sregex_iterator(); ++it) {
+    const std::string g = it->str();
+    grants.push_back({element(g, "subject_name"), element(g, "not_before"), element(g, "not_after")});
+  }
+  return grants;
 }
 
 long long GrantTime(const std::string& text) {

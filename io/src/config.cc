@@ -651,7 +651,9 @@ constexpr double kMaxHorizonPoints = 5e7;           // drones x (K + 1): the hor
 constexpr double kMaxDiscountHorizon = 50;          // discount x horizon_s: weights within e^-50
 constexpr double kMaxFlowWindows = 1e7;             // windows x groups x cells over the run
 constexpr double kMaxDelaySteps = 1e5;              // delay_s, jitter_s, max_age_s in control periods
-constexpr double kMaxLinks = 1e8;                   // drones^2 with the fault model on
+// drones^2 with the fault model on: each link keeps its newest message's state and its
+// messages in flight (about 80 B, plus 64 B per message in flight), 8 GB at this bound
+constexpr double kMaxLinks = 1e8;
 
 void CheckBounds(const Config& c, const Reader& r) {
   auto fail = [&](const char* key, const std::string& what) {

@@ -273,7 +273,9 @@ std::string SummaryJson(const std::string& mode, const Config& config, const Run
   j.Field("drones", config.scenario.drones);
   j.Field("seed", std::to_string(config.scenario.seed));
   j.Field("complete", result.complete);
-  // true while the run goes on (or when it was killed): figures up to sim_time_s only.
+  // true while the run goes on (or when it was killed): figures of the states observed so far,
+  // up to the last step's start, a period before sim_time_s (steps x period; the final summary
+  // observes the end state too).
   j.Field("checkpoint", checkpoint);
   j.Field("steps", result.steps);
   j.Field("sim_time_s", result.sim_time_s);

@@ -28,12 +28,12 @@ std::string SecurityScript();
 /// grants ("" if it names none).
 std::string GovernanceDomainOf(const std::string& file);
 
-/// The (first) grant of a permissions document (its XML, e.g. the verified text of
-/// permissions.p7s): its subject name and validity as written ("" for what it lacks).
+/// The grants of a permissions document (its XML, e.g. the verified text of permissions.p7s),
+/// in order: each one's subject name and validity as written ("" for what it lacks).
 struct PermissionsGrant {
   std::string subject, not_before, not_after;
 };
-PermissionsGrant GrantOf(const std::string& file);
+std::vector<PermissionsGrant> GrantsOf(const std::string& file);
 
 /// A grant's time (%Y-%m-%dT%H:%M:%S) as Fast DDS 2.9 reads it, in local time (std::mktime);
 /// -1 if it is not one.

@@ -46,7 +46,7 @@ DPI = 110
 
 
 
-def read_csv(path, required=True):
+def read_csv(path, required=True, backslash_escapes=False):
     """Columns of a CSV as float arrays (empty cells NaN) and, for text columns, lists."""
     if not os.path.exists(path):
         if required:
@@ -54,7 +54,8 @@ def read_csv(path, required=True):
         return None
     try:
         with open(path, newline="") as f:
-            reader = csv.reader(f)
+            # (table.csv quotes a swept text with \" inside, as the sweep writes it)
+            reader = csv.reader(f, escapechar="\\", doublequote=False) if backslash_escapes else csv.reader(f)
             try:
                 header = next(reader)
             except StopIteration:
@@ -432,7 +433,7 @@ SWEEP_FIGURES = [
 
 
 def plot_sweep(d, out):
-    t = read_csv(os.path.join(d, "table.csv"))
+    t = read_csv(os.path.join(d, "table.csv"), backslash_escapes=True)
     header = list(t.keys())
     if "seed" not in header or header[0] != "run":
         raise BadInput(f"{d}/table.csv: not a sweep table (no run/seed columns)")

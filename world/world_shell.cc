@@ -163,8 +163,8 @@ void WorldShell::WriteFrame(msg::Frame& f, int step) {
     // a write fails when the monitor stopped taking them, paused or gone past its participant's
     // lease, or for the writer's 30 s of blocking.
     throw DdsError(std::string(e.what()) + " at step " + std::to_string(step) +
-                   ": the monitor stopped taking frames (paused or gone: no acknowledgement within the frame "
-                   "writer's 30 s, or its participant's lease expired)");
+                   ": most likely the monitor stopped taking frames (paused or gone: no acknowledgement within "
+                   "the frame writer's 30 s, or its participant's lease expired)");
   }
 }
 

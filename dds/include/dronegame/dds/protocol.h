@@ -172,9 +172,9 @@ bool FlushUnlessStopped(W& writer, double normal_s, double stopped_s, const std:
 /// only its teardown removes its segments.
 void EndWithoutTeardown(Node& node, int code);
 
-/// Runs a child's main body and returns its exit code. On an exception it prints the error and
-/// returns 1 (stopped), 2 (bad input), 5 (an output could not be written) or 3 (a DDS or
-/// internal failure).
+/// Runs a child's main body and returns its exit code. On an exception it returns 1 (stopped,
+/// silently: a stop is no error) or prints the error and returns 2 (bad input), 5 (an output
+/// could not be written) or 3 (a DDS or internal failure).
 int RunChild(const char* role, int (*body)(const ChildArgs&), int argc, char** argv,
              bool needs_process);
 

@@ -694,12 +694,7 @@ class Launcher {
   }
 
   /// The run's summary.json as the monitor left it ("" if none).
-  std::string SummaryText() const {
-    std::ifstream in(std::filesystem::path(options_.out) / "summary.json");
-    std::stringstream text;
-    text << in.rdbuf();
-    return text.str();
-  }
+  std::string SummaryText() const { return FileText((std::filesystem::path(options_.out) / "summary.json").string()); }
   /// Whether the monitor wrote the run's final summary.json, complete (not a checkpoint).
   bool SummaryComplete() const {
     const std::string t = SummaryText();

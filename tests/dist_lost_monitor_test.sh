@@ -10,15 +10,21 @@ bin=$1; src=$2
 tmp=$(mktemp -d); trap 'cleanup "$tmp"' EXIT
 shm_list > "$tmp/shm.before"
 drones=10
-"$bin" run "$src/configs/headon.yaml" --out "$tmp/r" --set scenario.drones=$drones --set sim.duration_s=600 \
-  --set monitor.checkpoint_every_s=1 > "$tmp/log" 2>&1 &  # 600 s simulated: the kill lands mid-run
-launcher=$!
-wait_lines "$tmp/r/trajectories.csv" 200 60   # 2 s simulated, checkpointed
-victim=$(pgrep -f -- "dronegame-monitor.*--out $tmp/r")
-kill -9 "$victim"
-killed_at=$(date +%s.%N)
-set +e; wait "$launcher"; rc=$?; set -e
-took=$(awk -v a="$killed_at" -v b="$(date +%s.%N)" 'BEGIN { printf "%.1f", b - a }')
+# signal_monitor DIR LOG SIGNAL: a 600 s run (the signal lands mid-run), its monitor sent SIGNAL
+# once 2 s are simulated (checkpointed); sets victim, rc and took (seconds from the signal to the
+# launcher's exit).
+signal_monitor() {
+  "$bin" run "$src/configs/headon.yaml" --out "$1" --set scenario.drones=$drones --set sim.duration_s=600 \
+    --set monitor.checkpoint_every_s=1 > "$2" 2>&1 &
+  local launcher=$!
+  wait_lines "$1/trajectories.csv" 200 60
+  victim=$(pgrep -f -- "dronegame-monitor.*--out $1")
+  kill "-$3" "$victim"
+  local at; at=$(date +%s.%N)
+  set +e; wait "$launcher"; rc=$?; set -e
+  took=$(awk -v a="$at" -v b="$(date +%s.%N)" 'BEGIN { printf "%.1f", b - a }')
+}
+signal_monitor "$tmp/r" "$tmp/log" KILL
 [ "$rc" -eq 3 ] || { echo "FAIL: exit $rc, want 3"; cat "$tmp/log"; exit 1; }
 grep -q "monitor (pid $victim) failed: killed by signal 9" "$tmp/log" || { echo "FAIL: the monitor not named"; cat "$tmp/log"; exit 1; }
 grep -q "the monitor process failed" "$tmp/log" || { echo "FAIL: no cause line"; cat "$tmp/log"; exit 1; }
@@ -41,15 +47,7 @@ echo "ok: the monitor killed, exit 3 after $took s, the others stopped by themse
 # SIGTERM to the monitor, not from the launcher: the monitor ends as interrupted (exit 1), and so
 # does the run, at once, as when the world is stopped so (it had gone on without a monitor, to
 # the end, unrecorded).
-"$bin" run "$src/configs/headon.yaml" --out "$tmp/t" --set scenario.drones=$drones --set sim.duration_s=600 \
-  > "$tmp/tlog" 2>&1 &
-launcher=$!
-wait_lines "$tmp/t/trajectories.csv" 200 60
-victim=$(pgrep -f -- "dronegame-monitor.*--out $tmp/t")
-kill -TERM "$victim"
-termed_at=$(date +%s.%N)
-set +e; wait "$launcher"; rc=$?; set -e
-took=$(awk -v a="$termed_at" -v b="$(date +%s.%N)" 'BEGIN { printf "%.1f", b - a }')
+signal_monitor "$tmp/t" "$tmp/tlog" TERM
 [ "$rc" -eq 1 ] || { echo "FAIL: monitor SIGTERMed: exit $rc, want 1"; cat "$tmp/tlog"; exit 1; }
 grep -q "the monitor (pid $victim) stopped before the run ended" "$tmp/tlog" || { echo "FAIL: the monitor not named"; cat "$tmp/tlog"; exit 1; }
 grep -q "INCOMPLETE (interrupted)" "$tmp/tlog" || { echo "FAIL: not reported as interrupted"; cat "$tmp/tlog"; exit 1; }

@@ -154,6 +154,28 @@ TEST(NewtonBestResponse, AStallAtTheCutoffIsNotConvergence) {
   EXPECT_FALSE(free.stalled);
 }
 
+// A stall's predicted decrease is capped by what any feasible plan can gain: with a bound of
+// 1e-20 no plan changes J_i by more than about 1e-19, where the unconstrained model's step
+// predicted J_i's whole velocity cost (a gap of 2 at every step of a 10-drone head-on).
+TEST(NewtonBestResponse, AStallPredictsNoMoreThanTheBoundAllows) {
+  GameParams g;
+  g.horizon_s = 2.0;
+  g.accel_max_mps2 = 1e-20;
+  const DroneState x0{Vec3::Zero(), Vec3::Zero()};
+  const DesiredVelocity towards = DesiredVelocity::Direction(Vec3::UnitX());
+  AgentSolver agent(g, NoObstacles(), Euler(), SolverMethod::kNewton);
+  agent.Begin(x0, towards, /*warm=*/false, 1);
+  SolverOptions options;
+  options.method = SolverMethod::kNewton;
+  options.tolerance = 1e-6;
+  const std::vector<OpponentView> none;
+  const double j = agent.Cost(none);
+  ASSERT_GT(j, 0.1) << "a drone at rest, asked to fly at 1 m/s";
+  const double gap = agent.NashGap(none, options);
+  EXPECT_LE(gap, 1e-15) << "J_i = " << j;
+  EXPECT_EQ(agent.BestResponse(none, options).termination, Termination::kConverged);
+}
+
 // The pair kernel visits only each opponent's window around the plan it was built against; a
 // solve that moves the plan by metres (a cold start far from the answer) builds them again. The
 // solve's final J_i is the cost of cost.h evaluated over every opponent and instant.

@@ -2,6 +2,9 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
+#include <limits>
+
 namespace dronegame {
 namespace {
 
@@ -33,6 +36,18 @@ TEST(DoubleIntegrator, MinimizingControlIsMinusLambdaVAndRespectsBound) {
   const Vec3 c = m.MinimizingControl({}, 0.1, 1.0, Vec3::Zero(), 10 * lv, 2.0);
   EXPECT_NEAR(c.norm(), 2.0, 1e-12);
   EXPECT_TRUE(c.normalized().isApprox(-lv.normalized()));
+}
+
+TEST(ClampNorm, AHugeVectorIsClippedToTheBoundNotToZero) {
+  // Its squared norm overflows (|u| above ~1.3e154): it was scaled by u_max / inf, to 0.
+  const Vec3 u(3e200, -4e200, 0.0);
+  const Vec3 c = ClampNorm(u, 5.0);
+  EXPECT_NEAR(c.norm(), 5.0, 1e-12);
+  EXPECT_NEAR(c.x(), 3.0, 1e-12);
+  EXPECT_NEAR(c.y(), -4.0, 1e-12);
+  // A non-finite one stays as it is: its plan is refused as not finite.
+  const Vec3 inf(std::numeric_limits<double>::infinity(), 0.0, 0.0);
+  EXPECT_TRUE(std::isinf(ClampNorm(inf, 5.0).x()));
 }
 
 TEST(ClampNorm, InfinityLeavesTheVectorAlone) {

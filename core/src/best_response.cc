@@ -730,7 +730,17 @@ NewtonResult NewtonBestResponse::Solve(const DroneState& x0, const DesiredVeloci
       j = j_next;
       if (!small && !stepped && !final_step) {
         r.stalled = true;
-        r.stalled_decrement = predicted > 0.0 ? predicted : predicted_other;
+        // The prediction, within what any plan can gain: J_i >= 0 (every term is), and with the
+        // bound, a model without negative curvature gains at most the first-order change over
+        // the feasible set, sum_k |g_k| 2 u_max. Unbounded, a model's step may leave that set:
+        // a bound of 1e-20 was reported as a gap of 2, a tiny d1 as 1e13 (J_i about 2).
+        double cap = j;
+        if (std::isfinite(u_max_)) {
+          double first_order = 0.0;
+          for (int k = 0; k < steps_; ++k) first_order += g_[k].norm();
+          cap = std::min(cap, 2.0 * u_max_ * first_order);
+        }
+        r.stalled_decrement = std::min(predicted > 0.0 ? predicted : predicted_other, cap);
         break;
       }
       if (small || final_step) {

@@ -8,7 +8,14 @@ Vec3 ClampNorm(const Vec3& u, double u_max) {
   if (!std::isfinite(u_max)) return u;
   const double n2 = u.squaredNorm();
   if (n2 <= u_max * u_max) return u;
-  return u * (u_max / std::sqrt(n2));
+  if (std::isfinite(n2)) return u * (u_max / std::sqrt(n2));
+  // |u| above ~1.3e154: its square overflows, and u * (u_max / inf) was 0, no acceleration at
+  // all. Scaled by its largest component first; a non-finite u stays as it is (its plan is
+  // refused as not finite).
+  const double big = u.cwiseAbs().maxCoeff();
+  if (!std::isfinite(big)) return u;
+  const Vec3 d = u / big;
+  return d * (u_max / d.norm());
 }
 
 DroneState DoubleIntegrator::Step(const DroneState& x, const Vec3& u, double h) const {

@@ -310,6 +310,11 @@ TEST(Config, TimeoutsAndTheStartBoxes) {
   // A nanosecond's timeout lost every planner in the first period (accepted, exit 4).
   EXPECT_NE(ErrorOf("", {"swarm.planner_timeout_s=1e-9"}).find("must be >= 0.1"), std::string::npos);
   EXPECT_EQ(ErrorOf("", {"swarm.planner_timeout_s=0.1"}), "");
+  // The social force model's relaxation, held for a period, overshoots without bound below half of it.
+  const std::string sf = ErrorOf("", {"planner.algorithm=social_force", "social_force.relaxation_time_s=0.04"});
+  EXPECT_NE(sf.find("social_force.relaxation_time_s = 0.04: must be at least half of"), std::string::npos) << sf;
+  EXPECT_EQ(ErrorOf("", {"planner.algorithm=social_force", "social_force.relaxation_time_s=0.05"}), "");
+  EXPECT_EQ(ErrorOf("", {"social_force.relaxation_time_s=0.04"}), "") << "another algorithm: the key is unused";
   // The group boxes are centred at altitude_m: half the box height below it is the ground.
   const std::string e = ErrorOf("", {"scenario.altitude_m=0.4"});
   EXPECT_NE(e.find("--set scenario.altitude_m=0.4: scenario.altitude_m = 0.4: with scenario.box_height_m = 1"),

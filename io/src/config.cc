@@ -758,6 +758,14 @@ void CheckConsistency(const Config& c, const Reader& r) {
   if (c.sim.duration_s < c.control.period_s) {
     clash("sim.duration_s", c.sim.duration_s, "must be at least one", "control.period_s", c.control.period_s);
   }
+  // The social force model's acceleration is held for a period: its relaxation (v_des - v) / tau
+  // then changes the velocity by period / tau of the difference, which grows without bound once
+  // that is above 2 (unbounded acceleration: 1e299 m/s within a second, NaN in events.csv).
+  if (c.control.algorithm == "social_force" && c.control.social_force.relaxation_time_s < 0.5 * c.control.period_s) {
+    clash("social_force.relaxation_time_s", c.control.social_force.relaxation_time_s,
+          "must be at least half of (held for a period, a shorter relaxation overshoots without bound)",
+          "control.period_s", c.control.period_s);
+  }
   // A run is a whole number of control periods: 1.04 s would run 1.0 s and 1.06 s 1.1 s, with
   // the value given in the run's config.yaml.
   const double periods = c.sim.duration_s / c.control.period_s;

@@ -99,6 +99,7 @@ TEST(RunMetrics, SolverCountsSeparateDivergedFromUnconverged) {
   EXPECT_EQ(m.diverged_steps(), 1);
   EXPECT_DOUBLE_EQ(m.max_residual(), 1e-3);  // finite: diverged solves are counted, not maxed
   EXPECT_NEAR(m.mean_iterations(), 39.0, 1e-12);
+  EXPECT_EQ(m.fallback_steps(), 1) << "the diverged step fell back";
 }
 
 // Two drones on parallel lines b apart, head-on at 1 m/s each from x = -+5: the distance is

@@ -473,6 +473,7 @@ void SolverAccumulator::Observe(const SolveSummary& s) {
   }
   if (s.gap_unconverged_drones > 0) ++gap_unconverged_;
   if (s.resumes > 0) ++resumed_;
+  if (s.fallback) ++fallback_;
 }
 
 // ---------------------------------------------------------------------------------------------

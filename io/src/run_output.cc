@@ -313,6 +313,7 @@ std::string SummaryJson(const std::string& mode, const Config& config, const Run
   j.Field("gap_unconverged_steps", m.gap_unconverged_steps());
   // newton: control steps whose gap check found a drone above tolerance and resumed the sweeps.
   j.Field("resumed_steps", m.resumed_steps());
+  j.Field("fallback_steps", m.fallback_steps());
   j.Field("tolerance", config.solver.tolerance);
   j.Field("algorithm", config.control.algorithm);
   // orca, social_force: drone-steps whose acceleration command the bound clipped.

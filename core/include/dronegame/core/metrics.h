@@ -285,6 +285,9 @@ class SolverAccumulator {
   double mean_nash_gap() const { return gap_steps_ ? gap_sum_ / gap_steps_ : std::nan(""); }
   int gap_unconverged_steps() const { return gap_unconverged_; }
   int resumed_steps() const { return resumed_; }
+  /// Steps in which a drone flew a fallback plan instead of a new one (a solve that diverged, a
+  /// plan not finite: solver.csv's fallback).
+  int fallback_steps() const { return fallback_; }
   int unconverged_steps() const { return unconverged_; }
   int diverged_steps() const { return diverged_; }
   long clipped_drone_steps() const { return clipped_; }
@@ -293,6 +296,7 @@ class SolverAccumulator {
 
  private:
   long clipped_ = 0;
+  int fallback_ = 0;
   double seconds_ = 0.0;
   int solves_ = 0;
   long iterations_ = 0;
@@ -370,6 +374,7 @@ class RunMetrics {
   double mean_nash_gap() const { return solver_.mean_nash_gap(); }
   int gap_unconverged_steps() const { return solver_.gap_unconverged_steps(); }
   int resumed_steps() const { return solver_.resumed_steps(); }
+  int fallback_steps() const { return solver_.fallback_steps(); }
   int unconverged_steps() const { return solver_.unconverged_steps(); }
   int diverged_steps() const { return solver_.diverged_steps(); }
   /// orca, social_force: drone-steps whose command the acceleration bound clipped.

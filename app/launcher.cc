@@ -299,16 +299,19 @@ void CheckSecurityMaterial(const std::string& dir, int domain, int planner_proce
     // The key is the certificate's, the certificate the participant's (CN = its name), and
     // the grant names that certificate and holds now: Fast DDS would refuse each of these with
     // "Cannot create participant" or a participant that never matches.
-    const std::string cert_key = openssl({"openssl", "x509", "-noout", "-pubkey", "-in", f.certificate}, out_a.path(),
-                                         f.certificate, "not a certificate");
+    // One call for the certificate's subject (its first line) and public key (the rest).
+    const std::string cert = openssl({"openssl", "x509", "-noout", "-subject", "-nameopt", "RFC2253", "-pubkey", "-in",
+                                      f.certificate},
+                                     out_a.path(), f.certificate, "not a certificate");
+    const std::size_t eol = cert.find('\n');
+    std::string subject = cert.substr(0, eol);
+    const std::string cert_key = eol == std::string::npos ? std::string() : cert.substr(eol + 1);
     // (-passin: an encrypted key fails here instead of asking for its pass phrase; Fast DDS
     // could not read it either)
     const std::string key_key = openssl({"openssl", "pkey", "-pubout", "-passin", "pass:", "-in", f.private_key},
                                         out_b.path(), f.private_key, "not a private key without a pass phrase");
     if (cert_key != key_key) throw InputError(key + f.private_key + ": not the key of " + f.certificate);
-    std::string subject = openssl({"openssl", "x509", "-noout", "-subject", "-nameopt", "RFC2253", "-in", f.certificate},
-                                  out_a.path(), f.certificate, "not a certificate");
-    while (!subject.empty() && (subject.back() == '\n' || subject.back() == '\r')) subject.pop_back();
+    if (!subject.empty() && subject.back() == '\r') subject.pop_back();
     if (subject.rfind("subject=", 0) == 0) subject = subject.substr(8);
     if (subject != "CN=" + name && subject.rfind("CN=" + name + ",", 0) != 0) {
       throw InputError(key + f.certificate + ": the certificate of '" + subject + "', not of " + name +

@@ -101,7 +101,7 @@ TEST(Comm, IndependentLossDropsItsShare) {
   EXPECT_NEAR(st.dropped_share(), 0.2, 0.01);  // 76000 draws: std 0.0015
   // A dropped link falls back on the message of the step before, one period old.
   EXPECT_GT(st.uses_shifted, 0);
-  EXPECT_NEAR(st.mean_prediction_age_s(), 0.1 * 0.2 / 0.8, 0.01);  // geometric ages
+  EXPECT_NEAR(st.mean_prediction_age_s(true), 0.1 * 0.2 / 0.8, 0.01);  // geometric ages
 }
 
 TEST(Comm, GilbertElliottBurstsHaveTheirSteadyStateLossAndLength) {
@@ -239,8 +239,11 @@ TEST(Comm, NoPredictionUsedMeansNoMeanAge) {
   std::vector<bool> dead(2, false);
   for (int s = 0; s < 3; ++s) lost.Step(s, dead);
   EXPECT_EQ(lost.medium.stats().uses_live + lost.medium.stats().uses_shifted + lost.medium.stats().uses_state, 0);
-  EXPECT_TRUE(std::isnan(lost.medium.stats().mean_prediction_age_s()));
-  EXPECT_EQ(CommStats{}.mean_prediction_age_s(), 0.0);
+  EXPECT_TRUE(std::isnan(lost.medium.stats().mean_prediction_age_s(true)));
+  EXPECT_EQ(CommStats{}.mean_prediction_age_s(false), 0.0);
+  // Every planner crashed at once: nothing is sent, received or used, the model on: not
+  // applicable either (it read 0, as with the model off).
+  EXPECT_TRUE(std::isnan(CommStats{}.mean_prediction_age_s(true)));
 }
 
 TEST(Comm, RangeAndGroupOverrides) {

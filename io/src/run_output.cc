@@ -260,7 +260,7 @@ std::vector<Figure> RunFigures(const RunResult& result, const RunMetrics& m) {
       {"diverged_steps", static_cast<double>(m.diverged_steps()), false},
       {"wall_time_s", result.wall_time_s, false},
       {"comm_dropped_share", result.comm.dropped_share(), false},
-      {"comm_mean_prediction_age_s", result.comm.mean_prediction_age_s(), false},
+      {"comm_mean_prediction_age_s", result.comm.mean_prediction_age_s(result.comm_active), false},
   };
 }
 
@@ -334,7 +334,7 @@ std::string SummaryJson(const std::string& mode, const Config& config, const Run
   j.Field("uses_shifted", c.uses_shifted);
   j.Field("uses_constant_velocity", c.uses_state);
   j.Field("unknown_pairs", c.unknown);
-  j.Field("mean_prediction_age_s", c.mean_prediction_age_s());
+  j.Field("mean_prediction_age_s", c.mean_prediction_age_s(result.comm_active));
   j.BeginObject("prediction_age_histogram");
   j.BeginArray("upper_edges_s");
   for (double e : kAgeEdges) j.Value(e);

@@ -111,11 +111,12 @@ struct CommStats {
   std::vector<LinkClassStats> classes;  ///< per (sender group, receiver group)
   std::vector<long long> age_histogram = std::vector<long long>(kAgeBins, 0);  ///< kAgeEdges
   double dropped_share() const { return sent ? static_cast<double>(dropped) / static_cast<double>(sent) : 0.0; }
-  double mean_prediction_age_s() const {
+  /// With `model_on` (the fault model was active): no prediction used (every message lost, or
+  /// every planner crashed at once, when nothing is even sent) is not applicable, NaN; with the
+  /// model off, zero, as every counter.
+  double mean_prediction_age_s(bool model_on) const {
     const long long n = uses_live + uses_shifted + uses_state;
-    // No prediction used (every message lost): not applicable (NaN), unless the model is off
-    // (nothing sent or silenced at all: zero, as every counter).
-    return n ? age_sum_s / static_cast<double>(n) : (sent + silenced > 0 ? std::nan("") : 0.0);
+    return n ? age_sum_s / static_cast<double>(n) : (model_on ? std::nan("") : 0.0);
   }
 };
 

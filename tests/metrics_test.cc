@@ -145,6 +145,20 @@ TEST(RunMetrics, ClosedFormClosestApproachAndItsLossOfSeparation) {
   EXPECT_TRUE(none.separation_events().empty());
 }
 
+// A run gone wild (positions 1e200 m apart within a period: an unbounded acceleration): no
+// loss of separation is timed from squares that overflow, and no NaN time is recorded.
+TEST(RunMetrics, AMotionWhoseSquareOverflowsTimesNoEvent) {
+  const double s = 0.45;
+  const Scenario sc = HeadOnPair(0.3);
+  RunMetrics m(sc, {.separation_m = s});
+  m.Observe(0.0, std::vector<DroneState>{{Vec3(0, 0, 1), Vec3::Zero()}, {Vec3(0.1, 0, 1), Vec3::Zero()}});
+  m.Observe(0.1, std::vector<DroneState>{{Vec3(-1e200, 0, 1), Vec3::Zero()}, {Vec3(1e200, 0, 1), Vec3::Zero()}});
+  for (const SeparationEvent& e : m.separation_events()) {
+    EXPECT_TRUE(std::isfinite(e.start_s)) << "start " << e.start_s;
+    EXPECT_TRUE(std::isfinite(e.end_s)) << "end " << e.end_s;
+  }
+}
+
 // The same encounter as a time series: the minimum distance of each instant (timeseries.csv) is
 // the closed form at that instant, the event is reported closed at the first instant after it
 // ended, and each drone's travel time to x = 0 is its free-flight time (no delay).

@@ -280,6 +280,10 @@ void SeparationAccumulator::Observe(double t_s, std::span<const DroneState> stat
     const bool was_open = it != open_.end();
     // d^2(u) = a u^2 + 2 b u + c on u in [0, 1]
     const double a = dr.squaredNorm(), b = r0.dot(dr), c = r0.squaredNorm();
+    // A relative motion or distance whose square overflows (beyond ~1e154 m: a run gone wild,
+    // e.g. an unbounded acceleration) is no loss of separation this model can time: its roots
+    // would be NaN, and NaN times were written to events.csv.
+    if (!std::isfinite(a) || !std::isfinite(b) || !std::isfinite(c)) return;
     const double u_min = a > 0.0 ? std::clamp(-b / a, 0.0, 1.0) : 0.0;
     const double d_min = std::sqrt(std::max(0.0, a * u_min * u_min + 2.0 * b * u_min + c));
     if (!was_open && d_min >= s) return;

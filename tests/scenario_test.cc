@@ -98,6 +98,23 @@ TEST(Scenario, OverfullBoxIsAClearInputError) {
   }
 }
 
+// A start inside a cylinder is refused, as a box reaching into the ground is (it was accepted:
+// a radius of 1e6 m had 5 drones start up to 0.35 m inside).
+TEST(Scenario, AStartInsideACylinderIsAClearInputError) {
+  ScenarioSpec s;
+  s.kind = ScenarioKind::kBottleneck;
+  s.drones = 20;
+  s.cylinder_radius_m = 1e6;
+  try {
+    MakeScenario(s, GameParams{});
+    FAIL() << "expected InputError";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("would start inside the cylinder"), std::string::npos) << e.what();
+  }
+  s.cylinder_radius_m = 2.0;  // the shipped bottleneck's
+  EXPECT_NO_THROW(MakeScenario(s, GameParams{}));
+}
+
 TEST(Scenario, SameSeedSameScenarioOtherSeedOther) {
   ScenarioSpec s;
   s.drones = 10;

@@ -114,6 +114,21 @@ Scenario MakeScenario(const ScenarioSpec& spec, const GameParams& game) {
                spec.min_separation_m, &rng, &s);
       AddGroup(Vec3(centre, 0.0, z), box_half, second_half, -Vec3::UnitX(), 1, 0,
                spec.min_separation_m, &rng, &s);
+      // A start inside a cylinder is refused, as a box reaching into the ground is (the
+      // cylinders grow towards the boxes with cylinder_radius_m).
+      for (std::size_t i = 0; i < s.drones.size(); ++i) {
+        for (const Cylinder& c : s.obstacles.cylinders) {
+          Vec3 grad;
+          if (SignedDistance(c, s.drones[i].initial.p_world, &grad) < 0.0) {
+            std::ostringstream m;
+            const Vec3& p = s.drones[i].initial.p_world;
+            m << "scenario.cylinder_radius_m: drone " << i << " would start inside the cylinder at y = " << c.y_m
+              << " m (x = " << p.x() << ", y = " << p.y() << "; scenario.cylinder_radius_m " << spec.cylinder_radius_m
+              << ", scenario.passage_m " << spec.passage_m << "): lower the radius or widen the passage";
+            throw InputError(m.str());
+          }
+        }
+      }
       break;
     case ScenarioKind::kCrossing:
       // Group 0 flies along -y (top to bottom) and passes y = 0; group 1 along -x, passing x = 0.

@@ -53,11 +53,13 @@ add_subdirectory(app)
 # viewer's assets), so P can be moved or copied anywhere; P/share/dronegame/configs holds the
 # shipped scenarios and sweeps.
 install(TARGETS dronegame dronegame-world dronegame-planner dronegame-monitor RUNTIME DESTINATION bin)
-install(DIRECTORY ${CMAKE_BINARY_DIR}/share/dronegame DESTINATION share)
+install(DIRECTORY ${CMAKE_BINARY_DIR}/share/dronegame DESTINATION share PATTERN __pycache__ EXCLUDE)
 install(DIRECTORY ${CMAKE_SOURCE_DIR}/configs/ DESTINATION share/dronegame/configs)
-install(FILES ${CMAKE_SOURCE_DIR}/docs/method.md ${CMAKE_SOURCE_DIR}/docs/config.md
-  ${CMAKE_SOURCE_DIR}/docs/outputs.md ${CMAKE_SOURCE_DIR}/docs/distributed.md
-  ${CMAKE_SOURCE_DIR}/docs/comm.md DESTINATION share/doc/dronegame)
+# (with the pages they link to: method-notes.md, table1.md, baselines.md, performance.md, history.md)
+install(FILES ${CMAKE_SOURCE_DIR}/docs/method.md ${CMAKE_SOURCE_DIR}/docs/method-notes.md
+  ${CMAKE_SOURCE_DIR}/docs/config.md ${CMAKE_SOURCE_DIR}/docs/outputs.md ${CMAKE_SOURCE_DIR}/docs/distributed.md
+  ${CMAKE_SOURCE_DIR}/docs/comm.md ${CMAKE_SOURCE_DIR}/docs/table1.md ${CMAKE_SOURCE_DIR}/docs/baselines.md
+  ${CMAKE_SOURCE_DIR}/docs/performance.md ${CMAKE_SOURCE_DIR}/docs/history.md DESTINATION share/doc/dronegame)
 
 include(CTest)
 if(BUILD_TESTING)

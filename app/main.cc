@@ -51,9 +51,9 @@ constexpr const char* kUsage = R"(usage:
       (the run numbers stay the unsharded ones), for a batch scheduler (docs/config.md, Sweeps).
       --check: validate every run and list them (number, case, seed, overrides), run none;
       with --out, also check that DIR could be claimed (nothing is created or emptied).
-  dronegame merge SHARD_DIR... --out DIR
+  dronegame merge SHARD_DIR... --out DIR [--replace]
       Assemble DIR/table.csv from the shards' tables: the unsharded sweep's table (the wall-clock
-      columns aside), checked to be every shard of one sweep.
+      columns aside), checked to be every shard of one sweep (a refused merge leaves DIR as it was).
   dronegame check CONFIG [--set section.key=value ...]
       Validate a config and print it fully resolved.
   dronegame plot DIR [--times T1,T2,...]
@@ -64,10 +64,12 @@ constexpr const char* kUsage = R"(usage:
   dronegame --help | --version
 
 Exit codes: 0 success; 1 a run did not complete (interrupted); 2 bad input (config, arguments,
-files); 3 internal error (distributed: the world or the monitor failed before the run completed);
-4 a distributed run completed (summary.json says so) but a process failed (planners lost: their
-drones in summary.json's lost_drones); 5 an output could not be written (a full disk, a file
-system gone read-only: the file and the reason are named, the run is incomplete).
+files); 3 internal error (distributed: the world or the monitor failed before the run completed,
+or a planner process before the first period); 4 a distributed run completed (summary.json says
+so) but a process failed or drones were lost (planners lost, a plan that could not be flown:
+summary.json's lost_drones; or the world or the monitor failed after the complete summary); 5 an
+output could not be written (a full disk, a file system gone read-only: the file and the reason
+are named, the run is incomplete). docs/distributed.md has the details.
 )";
 
 /// Bad command-line words: an InputError after which the usage text is shown.
@@ -115,6 +117,8 @@ Args Parse(int argc, char** argv) {
       if (once && !given.insert(flag).second) throw UsageError(std::string(flag) + " is given twice");
       const std::string v = argv[++i];
       if (v.empty()) throw UsageError(std::string(flag) + " needs a value, got ''");
+      // (`--out --replace` took the option as the directory's name)
+      if (v.rfind("--", 0) == 0) throw UsageError(std::string(flag) + " needs a value, got the option '" + v + "'");
       return v;
     };
     if (s == "--out") {
@@ -164,13 +168,19 @@ Args Parse(int argc, char** argv) {
   }
   if (!a.times.empty() && a.command != "plot") throw UsageError("--times is an option of plot");
   if (a.check && a.command != "sweep") throw UsageError("--check is an option of sweep");
+  // Options a command has no use for are refused, not ignored.
+  const bool run = a.command == "run", sweep = a.command == "sweep", merge = a.command == "merge";
+  if (a.jobs && !sweep) throw UsageError("--jobs is an option of sweep");
+  if (!a.shard.empty() && !sweep) throw UsageError("--shard is an option of sweep");
+  if (a.replace && !(run || sweep || merge)) throw UsageError("--replace is an option of run, sweep and merge");
+  if (!a.out.empty() && !(run || sweep || merge)) throw UsageError("--out is an option of run, sweep and merge");
+  if (a.inprocess && !run) throw UsageError("--inprocess is an option of run");
   return a;
 }
 
 int Run(const Args& a) {
   const Config config = LoadConfig(a.file, a.sets);
   const std::string out = a.out.empty() ? "runs/" + std::string(ToString(config.scenario.kind)) : a.out;
-  if (!a.shard.empty()) throw UsageError("--shard is an option of sweep");
   if (!a.inprocess) {
     StopOnSignals();
     // The launcher claims --out once it has checked everything else.

@@ -49,6 +49,15 @@ expect "--out is given twice" run "$cfg" --inprocess --out "$tmp/out" --out "$tm
 expect "--out needs a value, got ''" run "$cfg" --inprocess --out ""
 expect "--shard is given twice" sweep "$src/configs/sweeps/demand.yaml" --check --shard 1/2 --shard 2/2
 expect "--times needs a value, got ''" plot "$tmp" --times ""
+# An option as another's value (`--out --replace` ran into a directory named --replace), and
+# options a command has no use for, were taken silently.
+expect "--out needs a value, got the option '--replace'" run "$cfg" --inprocess --out --replace
+expect "--out is an option of run, sweep and merge" check "$cfg" --out "$tmp/out"
+expect "--jobs is an option of sweep" plot "$tmp" --jobs 2
+expect "--jobs is an option of sweep" run "$cfg" --inprocess --jobs 2
+expect "--replace is an option of run, sweep and merge" view "$tmp" --replace
+expect "--inprocess is an option of run" check "$cfg" --inprocess
+expect "--shard is an option of sweep" run "$cfg" --inprocess --shard 1/2
 expect "not a directory (a run or sweep directory is expected)" plot "$cfg"
 # Inputs that would hang, do nothing or eat the machine: refused at once, with the key and bound.
 quick() {  # quick "fragment" args...: like expect, and within 2 s

@@ -40,6 +40,9 @@ child "unknown option --process" --process 1 "${common[@]}" --domain 9 --profile
 child "DDS domain 99999: its UDP ports would be above 65535" "${common[@]}" --domain 99999 --profile "$profile"
 child "its UDP ports would be above 65535" "${common[@]}" --domain 9 --participant-id 99999 --profile "$profile"
 child "--profile: /nonexistent.xml: no such file" "${common[@]}" --domain 9 --profile /nonexistent.xml
+# An empty number read as 0, and an option given twice took the last.
+child "--domain: expected a whole number >= 0, got ''" "${common[@]}" --domain '' --profile "$profile"
+child "--profile is given twice" "${common[@]}" --domain 9 --profile "$profile" --profile /nonexistent.xml
 "$(dirname "$bin")/dronegame-world" --help | grep -q "usage: --config FILE" || { echo "FAIL: dronegame-world --help"; exit 1; }
 echo "ok: dronegame-world --help prints the usage, exit 0"
 

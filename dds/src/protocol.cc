@@ -34,7 +34,7 @@ int ParseInt(const std::string& flag, const std::string& v) {
   } catch (const std::exception&) {
     used = 0;
   }
-  if (used != v.size() || x < 0) throw InputError(flag + ": expected a whole number >= 0, got '" + v + "'");
+  if (v.empty() || used != v.size() || x < 0) throw InputError(flag + ": expected a whole number >= 0, got '" + v + "'");
   return x;
 }
 }  // namespace
@@ -43,9 +43,11 @@ ChildArgs ParseChildArgs(int argc, char** argv, bool needs_process) {
   ChildArgs a;
   const std::set<std::string> known = {"--config", "--domain", "--profile", "--out", "--participant-id",
                                        "--security", "--hubs"};
+  std::set<std::string> given;
   for (int i = 1; i < argc; ++i) {
     const std::string flag = argv[i];
     if (!known.count(flag) && !(flag == "--process" && needs_process)) throw InputError("unknown option " + flag);
+    if (!given.insert(flag).second) throw InputError(flag + " is given twice");
     if (i + 1 >= argc) throw InputError(flag + ": missing value");
     const std::string v = argv[++i];
     if (flag == "--config") a.config = v;

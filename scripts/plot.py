@@ -15,6 +15,7 @@ The files read are documented in docs/outputs.md.
     flow.png                            density and flow per window at the plane; flow against density
     delay.png                           travel-time delay against free flight per drone
     solver.png                          iterations, Nash gap against solver.tolerance, residual, drones above tolerance per period
+                                        (a reactive planner: the largest acceleration asked for, the drones clipped)
     comm.png                            (with comm.csv) drops and prediction age per period
   sweep directory (table.csv, runs/NNNN/):
     sweep_<key>.png                     each figure of merit against the swept key: mean over
@@ -280,6 +281,7 @@ def lanes_plot(out, ts, made):
     ax2 = ax.twinx()
     ax2.fill_between(ts["time_s"], ts["lane_crossings"], color="0.8", alpha=0.5, step="mid")
     ax2.set_ylabel("crossings in the window")
+    ax2.yaxis.set_major_locator(matplotlib.ticker.MaxNLocator(integer=True))
     ax.set_zorder(ax2.get_zorder() + 1)
     ax.patch.set_visible(False)
     ax.set_title("lane index of the recent crossings (1: lanes, 0: mixed at random)")
@@ -338,6 +340,10 @@ def delay_plot(d, out, made):
 
 def solver_plot(d, out, made, summary):
     s = read_csv(os.path.join(d, "solver.csv"))
+    algorithm = (summary.get("solver") or {}).get("algorithm", "game")
+    if algorithm != "game":
+        reactive_solver_plot(s, algorithm, out, made)
+        return
     tol = (summary.get("solver") or {}).get("tolerance")
     fig, axes = plt.subplots(4, 1, figsize=(8, 9), sharex=True)
     axes[0].plot(s["time_s"], s["iterations"], lw=0.8)
@@ -361,6 +367,21 @@ def solver_plot(d, out, made, summary):
     axes[3].set_xlabel("t [s]")
     legend(axes[3], fontsize=8)
     axes[0].set_title("solver convergence per control period")
+    fig.tight_layout()
+    save(fig, out, "solver.png", made)
+
+
+def reactive_solver_plot(s, algorithm, out, made):
+    # A reactive planner has no cost, so no Nash gap and no iterations: what solver.csv says of
+    # it is the largest acceleration asked for (its residual) and the drones the bound clipped.
+    fig, axes = plt.subplots(2, 1, figsize=(8, 5.5), sharex=True)
+    axes[0].plot(s["time_s"], s["residual"], lw=0.8, color="tab:red")
+    axes[0].set_ylabel("largest acceleration\nasked for [m/s^2]")
+    axes[1].plot(s["time_s"], s["clipped_drones"], lw=1.0)
+    axes[1].set_ylabel("drones clipped\nby the bound")
+    axes[1].yaxis.set_major_locator(matplotlib.ticker.MaxNLocator(integer=True))
+    axes[1].set_xlabel("t [s]")
+    axes[0].set_title(f"{algorithm}: what it asked for per control period (a reactive planner: no Nash gap)")
     fig.tight_layout()
     save(fig, out, "solver.png", made)
 
@@ -427,7 +448,13 @@ SWEEP_FIGURES = [
     ("separation_events", "loss-of-separation events"),
     ("mean_iterations", "mean iterations"),
     ("unconverged_steps", "unconverged steps"),
+    ("max_nash_gap", "max Nash gap [J_i]"),
+    ("gap_unconverged_steps", "steps with a Nash gap above tolerance"),
+    ("max_delay_s", "worst delay [s]"),
+    ("peak_accel_mps2", "peak acceleration [m/s^2]"),
+    ("obstacle_events", "obstacle events"),
     ("comm_dropped_share", "dropped share"),
+    ("comm_mean_prediction_age_s", "mean prediction age [s]"),
     ("wall_time_s", "wall time [s]"),
 ]
 
@@ -542,7 +569,8 @@ def plot_sweep(d, out):
         k = keys.index(value(key, i)) if key else 0
         colour = cmap(k / max(1, len(keys) - 1))
         ax.scatter(f["density_per_m"][full], f["flow_per_s"][full], s=10, color=colour, alpha=0.6,
-                   label=f"{key} = {value(key, i)}" if key and value(key, i) not in labelled else None)
+                   label=(f"{key} = {value(key, i):g}" if not isinstance(value(key, i), str) else f"{key} = {value(key, i)}")
+                   if key and value(key, i) not in labelled else None)
         if key:
             labelled.add(value(key, i))
         points += int(full.sum())

@@ -94,6 +94,8 @@ def main():
     if os.path.exists(os.path.join(d, "manifest.json")):
         manifest = load_json(os.path.join(d, "manifest.json"))
 
+    if not os.path.exists(os.path.join(d, "trajectories.csv")):
+        raise BadInput(f"{d}/trajectories.csv: no such file (a sweep's runs keep it only with keep_runs: true)")
     traj = rows(os.path.join(d, "trajectories.csv"))
     if not traj:
         raise BadInput(f"{d}/trajectories.csv: no rows (sweep runs keep it with keep_runs: true)")

@@ -607,14 +607,13 @@ def main():
             raise BadInput(f"--times: expected numbers separated by commas, got '{a.times}'")
         if any(not math.isfinite(x) for x in times):
             raise BadInput("--times: not a finite number")
+    sweep = os.path.exists(os.path.join(d, "table.csv"))
+    if not sweep and not os.path.exists(os.path.join(d, "summary.json")):
+        # (before DIR/plots/ is made: a refusal leaves the directory as it was)
+        raise BadInput(f"{d}: neither a run directory (summary.json) nor a sweep directory (table.csv)")
     out = os.path.join(d, "plots")
     os.makedirs(out, exist_ok=True)
-    if os.path.exists(os.path.join(d, "table.csv")):
-        made = plot_sweep(d, out)
-    elif os.path.exists(os.path.join(d, "summary.json")):
-        made = plot_run(d, out, times)
-    else:
-        raise BadInput(f"{d}: neither a run directory (summary.json) nor a sweep directory (table.csv)")
+    made = plot_sweep(d, out) if sweep else plot_run(d, out, times)
     for p in made:
         print(p)
 

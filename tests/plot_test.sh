@@ -57,6 +57,7 @@ expect2 "$tmp/run" --times 1000
 expect2 "$tmp/run" --times 40
 grep -q "the run's end, 40 s, starts no control period" "$tmp/out" || { echo "FAIL: --times 40: $(cat "$tmp/out")"; exit 1; }
 mkdir "$tmp/empty"; expect2 "$tmp/empty"
+[ ! -e "$tmp/empty/plots" ] || { echo "FAIL: a refused plot made $tmp/empty/plots"; exit 1; }
 # A file cut short since the run wrote it (its rows are whole, a killed run's too): its torn last
 # row still parsed, padded with NaN or as a number cut in its digits, and plot and view drew it.
 cp -r "$tmp/run" "$tmp/torn"

@@ -536,6 +536,7 @@ def plot_sweep(d, out):
                 lo.append(v.mean() - v.min())
                 hi.append(v.max() - v.mean())
             ax.errorbar(pos, mean, yerr=[lo, hi], fmt="o-", capsize=3)
+            ax.ticklabel_format(axis="y", useOffset=False)  # (1.0005 as such, not "1e-5+1")
             ax.set_ylabel(label, fontsize=8)
             ax.set_xlabel(key, fontsize=8)
             if not numeric:

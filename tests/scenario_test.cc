@@ -85,17 +85,22 @@ TEST(Scenario, MinimumSeparationIsHonoured) {
       EXPECT_GE((sc.drones[i].initial.p_world - sc.drones[j].initial.p_world).norm(), 0.3);
 }
 
+/// MakeScenario(s) refuses s with an InputError whose message holds `want`.
+void ExpectRefused(const ScenarioSpec& s, const std::string& want) {
+  try {
+    MakeScenario(s, GameParams{});
+    ADD_FAILURE() << "expected InputError with '" << want << "'";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find(want), std::string::npos) << e.what();
+  }
+}
+
 TEST(Scenario, OverfullBoxIsAClearInputError) {
   ScenarioSpec s;
   s.kind = ScenarioKind::kHeadOn;
   s.drones = 400;
   s.min_separation_m = 1.0;
-  try {
-    MakeScenario(s, GameParams{});
-    FAIL() << "expected InputError";
-  } catch (const InputError& e) {
-    EXPECT_NE(std::string(e.what()).find("scenario.min_separation_m"), std::string::npos);
-  }
+  ExpectRefused(s, "scenario.min_separation_m");
 }
 
 // A start inside a cylinder is refused, as a box reaching into the ground is (it was accepted:
@@ -105,12 +110,7 @@ TEST(Scenario, AStartInsideACylinderIsAClearInputError) {
   s.kind = ScenarioKind::kBottleneck;
   s.drones = 20;
   s.cylinder_radius_m = 1e6;
-  try {
-    MakeScenario(s, GameParams{});
-    FAIL() << "expected InputError";
-  } catch (const InputError& e) {
-    EXPECT_NE(std::string(e.what()).find("would start inside the cylinder"), std::string::npos) << e.what();
-  }
+  ExpectRefused(s, "would start inside the cylinder");
   s.cylinder_radius_m = 2.0;  // the shipped bottleneck's
   EXPECT_NO_THROW(MakeScenario(s, GameParams{}));
 }

@@ -30,11 +30,16 @@ def check_ends_whole(path):
             raise BadInput(f"{path}: does not end with a whole line (cut short or damaged)")
 
 
+def check_row_width(path, header, row, line):
+    """A row (file line `line`) has the header's fields."""
+    if len(row) != len(header):
+        raise BadInput(f"{path}: line {line} has {len(row)} fields, the header {len(header)} (damaged)")
+
+
 def check_row_widths(path, header, rows):
     """Every row has the header's fields."""
     for n, r in enumerate(rows, start=2):
-        if len(r) != len(header):
-            raise BadInput(f"{path}: line {n} has {len(r)} fields, the header {len(header)} (damaged)")
+        check_row_width(path, header, r, n)
 
 
 def run_main(name, main):

@@ -16,7 +16,7 @@ import os
 import sys
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from run_files import BadInput, check_ends_whole, load_json, run_main  # noqa: E402
+from run_files import BadInput, check_ends_whole, check_row_width, load_json, run_main  # noqa: E402
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 
@@ -54,8 +54,7 @@ def rows(path, required=True):
                 return []
             # (row by row: the rows as dicts only, the largest file's lists never all at once)
             for n, r in enumerate(reader, start=2):
-                if len(r) != len(header):
-                    raise BadInput(f"{path}: line {n} has {len(r)} fields, the header {len(header)} (damaged)")
+                check_row_width(path, header, r, n)
                 out.append(dict(zip(header, r)))
     except (UnicodeDecodeError, csv.Error) as e:
         raise BadInput(f"{path}: not a readable CSV: damaged ({str(e)[:120]})")

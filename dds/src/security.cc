@@ -34,21 +34,25 @@ std::vector<std::pair<std::string, std::string>> SecurityProperties(const Securi
 
 std::string SecurityScript() { return ShareFile("security/make-run-keys.sh"); }
 
-std::string GovernanceDomainOf(const std::string& file) {
+namespace {
+/// A file's text ("" if it cannot be read: the caller finds nothing in it).
+std::string TextOf(const std::string& file) {
   std::ifstream in(file);
   std::stringstream text;
   text << in.rdbuf();
+  return text.str();
+}
+}  // namespace
+
+std::string GovernanceDomainOf(const std::string& file) {
   std::smatch m;
-  const std::string s = text.str();
+  const std::string s = TextOf(file);
   if (std::regex_search(s, m, std::regex("<domains>\\s*<id>\\s*([0-9]+)\\s*</id>"))) return m[1];
   return "";
 }
 
 std::vector<PermissionsGrant> GrantsOf(const std::string& file) {
-  std::ifstream in(file);
-  std::stringstream text;
-  text << in.rdbuf();
-  const std::string s = text.str();
+  const std::string s = TextOf(file);
   auto element = [](const std::string& within, const char* name) {
     std::smatch m;
     const std::string tag(name);

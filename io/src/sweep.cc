@@ -30,6 +30,22 @@ namespace fs = std::filesystem;
 
 namespace {
 
+/// FNV-1a over the texts added, as 16 hex digits (shard.json's hashes).
+class Fnv1a {
+ public:
+  void Add(const std::string& text) {
+    for (const char ch : text) h_ = (h_ ^ static_cast<unsigned char>(ch)) * 1099511628211ULL;
+  }
+  std::string Hex() const {
+    char buf[17];
+    std::snprintf(buf, sizeof buf, "%016llx", static_cast<unsigned long long>(h_));
+    return buf;
+  }
+
+ private:
+  std::uint64_t h_ = 1469598103934665603ULL;
+};
+
 std::string At(const std::string& file, const YAML::Node& n) {
   const YAML::Mark m = n.Mark();
   return m.is_null() ? file : file + ":" + std::to_string(m.line + 1);
@@ -104,12 +120,10 @@ SweepSpec LoadSweep(const std::string& path) {
   SweepSpec s;
   s.source = path;
   {
-    // FNV-1a of the text: which sweep a shard belongs to (shard.json).
-    std::uint64_t h = 1469598103934665603ULL;
-    for (const char ch : text) h = (h ^ static_cast<unsigned char>(ch)) * 1099511628211ULL;
-    char buf[17];
-    std::snprintf(buf, sizeof buf, "%016llx", static_cast<unsigned long long>(h));
-    s.hash = buf;
+    // The text's hash: which sweep file a shard came from (shard.json).
+    Fnv1a h;
+    h.Add(text);
+    s.hash = h.Hex();
   }
   if (!root["base"] || !root["base"].IsScalar()) throw InputError(path + ": base: required, the base config");
   s.base = (fs::path(path).parent_path() / root["base"].Scalar()).lexically_normal().string();
@@ -302,13 +316,9 @@ std::vector<std::string> SplitFields(const std::string& line) {
 /// FNV-1a of every run's resolved config (DumpConfig), in run order: the same for every shard of
 /// one sweep, and another as soon as one run would differ.
 std::string ConfigsHash(const std::vector<SweepRun>& runs) {
-  std::uint64_t h = 1469598103934665603ULL;
-  for (const SweepRun& r : runs) {
-    for (const char ch : DumpConfig(r.config) + '\0') h = (h ^ static_cast<unsigned char>(ch)) * 1099511628211ULL;
-  }
-  char buf[17];
-  std::snprintf(buf, sizeof buf, "%016llx", static_cast<unsigned long long>(h));
-  return buf;
+  Fnv1a h;
+  for (const SweepRun& r : runs) h.Add(DumpConfig(r.config) + '\0');
+  return h.Hex();
 }
 
 ShardInfo ReadShardInfo(const std::string& dir) {

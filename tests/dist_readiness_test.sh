@@ -2,7 +2,7 @@
 # A run whose members do not all come ends at the readiness barrier, and the user is told who is
 # missing: the world's "not ready: planner-1", after swarm.startup_timeout_s, not a monitor
 # failure (the monitor, started first, waits longer than the world for that reason). Planner 1
-# never comes: the launcher runs from a copy of the build whose dronegame-planner sleeps for
+# never comes (the world makes its endpoints without it after half the timeout): the launcher runs from a copy of the build whose dronegame-planner sleeps for
 # process 1 and is the real planner for the others. Every process is stopped after.
 set -eu
 bin=$1; src=$2
@@ -35,6 +35,11 @@ grep -q "not ready: \(planner-0, \)\{0,1\}planner-1 (never heard from)" "$tmp/ru
   { echo "FAIL: the user is not told that planner-1 is missing"; cat "$tmp/run.log"; exit 1; }
 grep -q "not ready: .*planner-1" "$tmp/run/logs/world.log" ||
   { echo "FAIL: the world's log does not name planner-1"; cat "$tmp/run/logs/world.log"; exit 1; }
+# The world waited half the timeout for planner-1's participant before it made its endpoints
+# (world_main.cc), then made them for the members there.
+grep -q "^world: [12] of 3 members not discovered within 3 s (first: planner-[01]); making the endpoints without them" \
+  "$tmp/run/logs/world.log" ||
+  { echo "FAIL: the world's log does not say whom it made its endpoints without"; cat "$tmp/run/logs/world.log"; exit 1; }
 if grep -q "the monitor process failed" "$tmp/run.log"; then
   echo "FAIL: the monitor was blamed"; cat "$tmp/run.log"; exit 1
 fi

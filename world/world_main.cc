@@ -6,7 +6,10 @@
 // a frame write blocked for 30 s); from RunChild: 2 bad input, 5 an output could not be
 // written.
 
+#include <chrono>
 #include <cstdio>
+#include <string>
+#include <vector>
 
 #include "dronegame/core/control_loop.h"
 #include "dronegame/core/scenario.h"
@@ -28,11 +31,34 @@ int Main(const dds::ChildArgs& args) {
   dds::Node node({args.domain, args.profile, dds::kWorldName, args.ParticipantId(dds::kWorldParticipantId), args.hubs, args.security});
   dds::SampleGate gate(dds::kWorldName);
   dds::RunMembers members(layout, args.run);
+  // The world's endpoints (a negotiation writer per planner process, its readers, Status) are
+  // made once every member's participant is discovered, or half of swarm.startup_timeout_s
+  // after the start, whichever comes first. Each peer then learns them as they are made, not
+  // as a late joiner whose announcements the world repairs reader by reader: Fast DDS 2.9 sends
+  // each repair's heartbeat to every matched reader, and at 100 planner processes their answers
+  // (50-70 k) overflowed the world's discovery socket and took 3-4 s of the startup
+  // (docs/performance.md, "The startup's heartbeat storm").
+  std::vector<std::string> names{dds::kMonitorName};
+  for (int p = 0; p < layout.processes(); ++p) names.push_back(dds::PlannerName(p));
+  const auto readiness_deadline = started + std::chrono::duration_cast<dds::Clock::duration>(
+                                                dds::Seconds(config.swarm.startup_timeout_s));
+  const auto missing = node.AwaitNames(names, started + (readiness_deadline - started) / 2,
+                                       [] { return dds::StopRequested(); });
+  if (dds::StopRequested()) return 1;
+  if (missing.empty()) {
+    std::printf("world: all %d members discovered after %.2f s\n", static_cast<int>(names.size()),
+                dds::Seconds(dds::Clock::now() - started).count());
+  } else {
+    std::printf("world: %d of %d members not discovered within %g s (first: %s); making the endpoints without them\n",
+                static_cast<int>(missing.size()), static_cast<int>(names.size()),
+                0.5 * config.swarm.startup_timeout_s, missing.front().c_str());
+  }
+  std::fflush(stdout);
   dds::DdsPlannerPool pool(node, layout, config.game.steps() + 1,
                            PredictionPoints(config.control, config.game),
                            SubstepsPerPeriod(config.control, config.game), config.control.period_s,
                            config.swarm.planner_timeout_s, &members, &gate);
-  WorldShell shell(node, config, scenario, pool, members, gate, started);
+  WorldShell shell(node, config, scenario, pool, members, gate, started, readiness_deadline);
   ControlLoop loop(scenario, config.game, config.solver, config.control, config.sim, config.comm, &pool);
   shell.Attach(&loop);
   // Without the fault model each planner observes its drones' true states, which it can compute

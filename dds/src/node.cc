@@ -6,6 +6,7 @@
 
 #include <climits>
 #include <filesystem>
+#include <set>
 
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
 #include <fastdds/dds/domain/qos/DomainParticipantQos.hpp>
@@ -175,6 +176,21 @@ std::string Node::DiscoveredName(const ParticipantKey& k) const {
   return it == names_.end() ? std::string() : it->second;
 }
 
+std::vector<std::string> Node::AwaitNames(const std::vector<std::string>& names, Clock::time_point deadline,
+                                          const std::function<bool()>& stop) const {
+  std::unique_lock<std::mutex> lock(names_mutex_);
+  for (;;) {
+    std::set<std::string> seen;
+    for (const auto& entry : names_) seen.insert(entry.second);
+    std::vector<std::string> missing;
+    for (const std::string& n : names) {
+      if (!seen.count(n)) missing.push_back(n);
+    }
+    if (missing.empty() || Clock::now() >= deadline || stop()) return missing;
+    names_changed_.wait_until(lock, std::min(deadline, Clock::now() + std::chrono::milliseconds(50)));
+  }
+}
+
 void Node::on_participant_discovery(fdds::DomainParticipant*,
                                     eprosima::fastrtps::rtps::ParticipantDiscoveryInfo&& info) {
   using Status = eprosima::fastrtps::rtps::ParticipantDiscoveryInfo;
@@ -182,8 +198,11 @@ void Node::on_participant_discovery(fdds::DomainParticipant*,
   ParticipantKey k;
   const auto& prefix = info.info.m_guid.guidPrefix.value;
   std::copy(std::begin(prefix), std::end(prefix), k.begin());
-  std::lock_guard<std::mutex> lock(names_mutex_);
-  names_[k] = info.info.m_participantName.to_string();
+  {
+    std::lock_guard<std::mutex> lock(names_mutex_);
+    names_[k] = info.info.m_participantName.to_string();
+  }
+  names_changed_.notify_all();
 }
 
 void MatchSet::Update(const eprosima::fastrtps::rtps::InstanceHandle_t& handle, int change) {

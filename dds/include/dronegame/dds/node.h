@@ -9,6 +9,7 @@
 #include <chrono>
 #include <condition_variable>
 #include <deque>
+#include <functional>
 #include <map>
 #include <memory>
 #include <mutex>
@@ -100,6 +101,11 @@ class Node final : public eprosima::fastdds::dds::DomainParticipantListener {
   }
   /// The name a participant announced in discovery ("" if none was seen), for log lines.
   std::string DiscoveredName(const ParticipantKey& k) const;
+  /// Waits until a participant announcing each of `names` was discovered, `deadline` passes or
+  /// `stop()` is true (asked every 50 ms); returns the names not discovered. A name in discovery
+  /// is no identity (members.h): this only times when endpoints are made (world_main.cc).
+  std::vector<std::string> AwaitNames(const std::vector<std::string>& names, Clock::time_point deadline,
+                                      const std::function<bool()>& stop) const;
 
   void on_participant_discovery(eprosima::fastdds::dds::DomainParticipant* participant,
                                 eprosima::fastrtps::rtps::ParticipantDiscoveryInfo&& info) override;
@@ -119,6 +125,7 @@ class Node final : public eprosima::fastdds::dds::DomainParticipantListener {
   eprosima::fastdds::dds::Publisher* publisher_ = nullptr;
   eprosima::fastdds::dds::Subscriber* subscriber_ = nullptr;
   mutable std::mutex names_mutex_;
+  mutable std::condition_variable names_changed_;
   std::map<ParticipantKey, std::string> names_;
 };
 

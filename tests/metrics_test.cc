@@ -102,6 +102,19 @@ TEST(RunMetrics, SolverCountsSeparateDivergedFromUnconverged) {
   EXPECT_EQ(m.fallback_steps(), 1) << "the diverged step fell back";
 }
 
+TEST(RunMetrics, MaxResidualIsNullWhenEverySolveDiverged) {
+  // (a probe: with every step diverged, summary.json said max_residual 0, a residual no solve had)
+  RunMetrics m(TwoDrones());
+  EXPECT_TRUE(std::isnan(m.max_residual())) << "no solve yet";
+  SolveSummary bad{Termination::kDiverged, 7, 3, std::numeric_limits<double>::infinity(), 0.005, true, 0};
+  m.ObserveSolve(bad);
+  m.ObserveSolve(bad);
+  EXPECT_TRUE(std::isnan(m.max_residual())) << m.max_residual();
+  SolveSummary ok{Termination::kConverged, 10, 1, 0.0, 0.02, false, 0};
+  m.ObserveSolve(ok);
+  EXPECT_EQ(m.max_residual(), 0.0);
+}
+
 // Two drones on parallel lines b apart, head-on at 1 m/s each from x = -+5: the distance is
 // sqrt((10 - 2t)^2 + b^2), smallest (= b) at t = 5, below s between 5 -+ sqrt(s^2 - b^2) / 2.
 Scenario HeadOnPair(double b) {

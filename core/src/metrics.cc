@@ -468,7 +468,7 @@ void SolverAccumulator::Observe(const SolveSummary& s) {
     ++diverged_;
   } else {
     if (s.termination == Termination::kMaxIterations) ++unconverged_;
-    max_residual_ = std::max(max_residual_, s.residual);
+    max_residual_ = residual_solves_++ ? std::max(max_residual_, s.residual) : s.residual;
   }
   if (!std::isnan(s.nash_gap)) {
     ++gap_steps_;

@@ -280,7 +280,8 @@ class SolverAccumulator {
   void Observe(const SolveSummary& s);
   int solves() const { return solves_; }
   double mean_iterations() const { return solves_ ? double(iterations_) / solves_ : 0.0; }
-  double max_residual() const { return max_residual_; }
+  /// Over the solves that did not diverge; NaN (null) when every solve diverged or none ran.
+  double max_residual() const { return residual_solves_ ? max_residual_ : std::nan(""); }
   double max_nash_gap() const { return gap_steps_ ? max_gap_ : std::nan(""); }
   double mean_nash_gap() const { return gap_steps_ ? gap_sum_ / gap_steps_ : std::nan(""); }
   int gap_unconverged_steps() const { return gap_unconverged_; }
@@ -301,6 +302,7 @@ class SolverAccumulator {
   int solves_ = 0;
   long iterations_ = 0;
   double max_residual_ = 0.0;
+  int residual_solves_ = 0;  // solves that did not diverge
   int unconverged_ = 0, diverged_ = 0;
   int gap_steps_ = 0, gap_unconverged_ = 0, resumed_ = 0;
   double max_gap_ = 0.0, gap_sum_ = 0.0;

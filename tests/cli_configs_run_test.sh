@@ -23,3 +23,14 @@ grep -q '"colouring": "greedy"' "$tmp/headon/summary.json"
 grep -q '"colouring": "saturation"' "$tmp/saturation/summary.json" ||
   { echo "FAIL: summary.json does not name the colouring"; exit 1; }
 echo "ok: the summary names the colouring"
+# and says null where the method has no sweeps (paper) or the sweeps no colouring (jacobi)
+"$bin" run "$src/configs/headon.yaml" --inprocess --out "$tmp/paper" --set sim.duration_s=0.3 \
+  --set scenario.drones=4 --set solver.method=paper >/dev/null
+solver_names() { python3 -c 'import json, sys; s = json.load(open(sys.argv[1]))["solver"]; print(s["method"], s["schedule"], s["colouring"])' "$1"; }
+[ "$(solver_names "$tmp/paper/summary.json")" = "paper None None" ] ||
+  { echo "FAIL: the paper scheme's summary names sweeps it has not: $(solver_names "$tmp/paper/summary.json")"; exit 1; }
+"$bin" run "$src/configs/headon.yaml" --inprocess --out "$tmp/jacobi" --set sim.duration_s=0.3 \
+  --set scenario.drones=4 --set solver.schedule=jacobi >/dev/null
+[ "$(solver_names "$tmp/jacobi/summary.json")" = "newton jacobi None" ] ||
+  { echo "FAIL: the Jacobi sweeps' summary names a colouring: $(solver_names "$tmp/jacobi/summary.json")"; exit 1; }
+echo "ok: null where the method has no sweeps or the sweeps no colouring"

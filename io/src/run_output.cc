@@ -305,16 +305,17 @@ std::string SummaryJson(const std::string& mode, const Config& config, const Run
   j.Field("max_residual", m.max_residual());
   j.Field("unconverged_steps", m.unconverged_steps());
   j.Field("diverged_steps", m.diverged_steps());
-  // (the game's solver; another algorithm uses none of it: null, not the keys' defaults)
-  if (config.control.algorithm == "game") {
-    j.Field("method", ToString(config.solver.method));
-    j.Field("schedule", ToString(config.solver.schedule));
-    j.Field("colouring", ToString(config.solver.colouring));
-  } else {
-    j.Null("method");
-    j.Null("schedule");
-    j.Null("colouring");
-  }
+  // (the game's solver; another algorithm uses none of it, the paper scheme no sweeps, Jacobi
+  // sweeps no colouring: null, not the keys' defaults)
+  const bool game = config.control.algorithm == "game";
+  const bool sweeps = game && config.solver.method == SolverMethod::kNewton;
+  const bool colours = sweeps && config.solver.schedule == SweepSchedule::kGaussSeidel;
+  if (game) j.Field("method", ToString(config.solver.method));
+  else j.Null("method");
+  if (sweeps) j.Field("schedule", ToString(config.solver.schedule));
+  else j.Null("schedule");
+  if (colours) j.Field("colouring", ToString(config.solver.colouring));
+  else j.Null("colouring");
   j.Field("max_nash_gap", m.max_nash_gap());
   j.Field("mean_nash_gap", m.mean_nash_gap());
   j.Field("gap_unconverged_steps", m.gap_unconverged_steps());

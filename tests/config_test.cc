@@ -310,11 +310,23 @@ TEST(Config, TimeoutsAndTheStartBoxes) {
   // A nanosecond's timeout lost every planner in the first period (accepted, exit 4).
   EXPECT_NE(ErrorOf("", {"swarm.planner_timeout_s=1e-9"}).find("must be >= 0.1"), std::string::npos);
   EXPECT_EQ(ErrorOf("", {"swarm.planner_timeout_s=0.1"}), "");
-  // The social force model's relaxation, held for a period, overshoots without bound below half of it.
+  // The social force model's relaxation, held for a period, overshoots without bound below half
+  // of it and without decaying at half (a probe: vx 0, 2, 0, 2 m/s for a whole run).
   const std::string sf = ErrorOf("", {"planner.algorithm=social_force", "social_force.relaxation_time_s=0.04"});
-  EXPECT_NE(sf.find("social_force.relaxation_time_s = 0.04: must be at least half of"), std::string::npos) << sf;
-  EXPECT_EQ(ErrorOf("", {"planner.algorithm=social_force", "social_force.relaxation_time_s=0.05"}), "");
+  EXPECT_NE(sf.find("social_force.relaxation_time_s = 0.04: must be more than half of"), std::string::npos) << sf;
+  EXPECT_NE(ErrorOf("", {"planner.algorithm=social_force", "social_force.relaxation_time_s=0.05"}).find("must be more than half of"),
+            std::string::npos);
+  EXPECT_EQ(ErrorOf("", {"planner.algorithm=social_force", "social_force.relaxation_time_s=0.051"}), "");
   EXPECT_EQ(ErrorOf("", {"social_force.relaxation_time_s=0.04"}), "") << "another algorithm: the key is unused";
+  // ORCA's horizons at least a period: its velocity is held that long (a probe: 1e-160 s overflowed
+  // into the infinite horizon's branch, and 0.01 s lost separation 22 times).
+  for (const char* key : {"orca.time_horizon_s", "orca.time_horizon_obstacles_s"}) {
+    const std::string e = ErrorOf("", {"planner.algorithm=orca", std::string(key) + "=1e-160"});
+    EXPECT_NE(e.find(std::string(key) + " = 1e-160: must be at least (the velocity is held for a period) control.period_s = 0.1"),
+              std::string::npos) << e;
+    EXPECT_EQ(ErrorOf("", {"planner.algorithm=orca", std::string(key) + "=0.1"}), "");
+    EXPECT_EQ(ErrorOf("", {std::string(key) + "=0.01"}), "") << "another algorithm: the key is unused";
+  }
   // The group boxes are centred at altitude_m: half the box height below it is the ground.
   const std::string e = ErrorOf("", {"scenario.altitude_m=0.4"});
   EXPECT_NE(e.find("--set scenario.altitude_m=0.4: scenario.altitude_m = 0.4: with scenario.box_height_m = 1"),

@@ -760,11 +760,23 @@ void CheckConsistency(const Config& c, const Reader& r) {
   }
   // The social force model's acceleration is held for a period: its relaxation (v_des - v) / tau
   // then changes the velocity by period / tau of the difference, which grows without bound once
-  // that is above 2 (unbounded acceleration: 1e299 m/s within a second, NaN in events.csv).
-  if (c.control.algorithm == "social_force" && c.control.social_force.relaxation_time_s < 0.5 * c.control.period_s) {
+  // that is above 2 (unbounded acceleration: 1e299 m/s within a second, NaN in events.csv) and
+  // at 2 flips its sign every period without decaying.
+  if (c.control.algorithm == "social_force" && c.control.social_force.relaxation_time_s <= 0.5 * c.control.period_s) {
     clash("social_force.relaxation_time_s", c.control.social_force.relaxation_time_s,
-          "must be at least half of (held for a period, a shorter relaxation overshoots without bound)",
+          "must be more than half of (held for a period, a relaxation of half or less overshoots without decaying)",
           "control.period_s", c.control.period_s);
+  }
+  // ORCA's velocity is held for a period: a horizon shorter than that leaves the collisions
+  // within the period unguarded (and below ~1e-154 s its squares overflowed into the infinite
+  // horizon's branch).
+  if (c.control.algorithm == "orca") {
+    for (const auto& [key, value] : {std::pair{"orca.time_horizon_s", c.control.orca.time_horizon_s},
+                                     std::pair{"orca.time_horizon_obstacles_s", c.control.orca.time_horizon_obstacles_s}}) {
+      if (value < c.control.period_s) {
+        clash(key, value, "must be at least (the velocity is held for a period)", "control.period_s", c.control.period_s);
+      }
+    }
   }
   // A run is a whole number of control periods: 1.04 s would run 1.0 s and 1.06 s 1.1 s, with
   // the value given in the run's config.yaml.

@@ -8,6 +8,7 @@
 
 #include "../core/planners/orca/orca_lp.h"
 #include "../core/planners/orca/orca_planner.h"
+#include "../core/planners/social_force/social_force_planner.h"
 #include "dronegame/core/simulation.h"
 
 namespace dronegame {
@@ -266,6 +267,34 @@ TEST(OrcaPlanner, InsideTheGroundAndACylinderAtOnceClimbsOutOfBoth) {
   EXPECT_GE(v.z(), each - 1e-9) << v.transpose();
   EXPECT_LE(v.y(), -each + 1e-9) << v.transpose() << " (out of the cylinder: towards -y)";
   EXPECT_LE(v.norm(), setup.orca.max_speed_mps + 1e-9);
+}
+
+TEST(SocialForcePlanner, ANeighbourBehindPushesNoFasterThanTheSpeedCap) {
+  // A drone at 1.2 m/s with a neighbour touching it from behind: the push (A = 25 m/s^2 at
+  // contact) held for the period would reach 3.7 m/s; Helbing and Molnar's cap keeps the
+  // period's end at max_speed_mps, along the same direction (a probe: 1.46-1.56 m/s seen, and a
+  // drone driven 0.7 m under the ground).
+  ControlOptions control;
+  control.algorithm = "social_force";
+  Obstacles none;
+  none.ground_plane = false;
+  const PlannerSetup setup = MakePlannerSetup(GameParams{}, SolverOptions{}, none, control);
+  SocialForcePlanner planner(setup);
+  const Vec3 v(1.2, 0, 0);
+  planner.Begin({Vec3::Zero(), v}, DesiredVelocity::Direction(Vec3::UnitX()));
+  reactive::Neighbour nb;
+  nb.id = 1;
+  nb.p = Vec3(-2 * setup.social_force.radius_m, 0, 0);
+  nb.v = v;
+  nb.distance = 2 * setup.social_force.radius_m;
+  const double period = setup.period_steps * setup.game.step_s;
+  const Vec3 a = planner.Acceleration({nb});
+  const Vec3 v_next = v + period * a;
+  EXPECT_NEAR(v_next.norm(), setup.social_force.max_speed_mps, 1e-12) << a.transpose();
+  EXPECT_NEAR(v_next.normalized().dot(Vec3::UnitX()), 1.0, 1e-12);
+  // Below the cap nothing changes: alone, the drive alone (1 - 1.2) / tau.
+  const Vec3 alone = planner.Acceleration({});
+  EXPECT_NEAR(alone.x(), (1.0 - 1.2) / setup.social_force.relaxation_time_s, 1e-12);
 }
 
 TEST(ReactivePlanners, NearestSkipsANeighbourThatIsNotFinite) {

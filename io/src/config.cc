@@ -163,6 +163,7 @@ void Visit(A& a, Config& c) {
     a.Double("obstacle_strength_mps2", &o.obstacle_strength_mps2, kNonNegative);
     a.Double("obstacle_range_m", &o.obstacle_range_m, kPositive);
     a.Double("neighbor_dist_m", &o.neighbor_dist_m, kPositive);
+    a.Double("max_speed_mps", &o.max_speed_mps, kPositive);
   });
   a.Section("solver", [&] {
     a.Enum("method", &c.solver.method, kSolverMethodNames);

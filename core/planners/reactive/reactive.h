@@ -27,7 +27,7 @@ std::vector<Neighbour> Nearest(const Vec3& p, std::span<const OpponentView> oppo
 
 /// Obstacle k's surface as seen from p (the ground first, then the cylinders, as Obstacles
 /// counts them): the signed distance to it and its outward unit normal; false when the normal is
-/// not defined (on a cylinder's axis).
+/// zero (SignedDistance gives a cylinder's axis the normal +x, so today never).
 bool Surface(const Obstacles& obstacles, int k, const Vec3& p, double* distance, Vec3* normal);
 
 /// The constant-velocity roll-out of state x over the horizon (a = 0).

@@ -30,6 +30,12 @@ Vec3 SocialForcePlanner::Acceleration(const std::vector<reactive::Neighbour>& ne
     if (!reactive::Surface(obs, k, p, &d, &n)) continue;
     a += o.obstacle_strength_mps2 * std::exp((o.radius_m - d) / o.obstacle_range_m) * n;
   }
+  // Helbing and Molnar's speed cap on the velocity the period ends with (the acceleration is
+  // held for the period): the drone may not be pushed faster than v_max.
+  const double period = setup_.period_steps * g.step_s;
+  const Vec3 v_next = v + period * a;
+  const double speed = v_next.norm();
+  if (speed > o.max_speed_mps && std::isfinite(speed)) a = (v_next * (o.max_speed_mps / speed) - v) / period;
   return a;
 }
 

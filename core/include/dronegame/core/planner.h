@@ -49,16 +49,19 @@ struct OrcaOptions {
 /// social force model of Helbing and Molnar 1995 in the circular exponential form of Helbing,
 /// Farkas and Vicsek 2000 with the anisotropy lambda of Helbing's later papers:
 /// a = (v_des - v) / tau + sum_j A exp((2r - d_ij) / B) w(phi) n_ij
-/// + sum_obstacles A_o exp((r - d_o) / B_o) n_o, w(phi) = lambda + (1 - lambda)(1 + cos phi) / 2.
+/// + sum_obstacles A_o exp((r - d_o) / B_o) n_o, w(phi) = lambda + (1 - lambda)(1 + cos phi) / 2;
+/// the velocity it leads to after the period is capped at max_speed_mps (Helbing and Molnar's
+/// v_max, 1.3 times the desired speed there).
 struct SocialForceOptions {
   double relaxation_time_s = 0.5;        ///< tau
-  double strength_mps2 = 2.0;            ///< A
-  double range_m = 0.3;                  ///< B
+  double strength_mps2 = 25.0;           ///< A (Helbing, Farkas and Vicsek 2000: 2000 N / 80 kg)
+  double range_m = 0.08;                 ///< B (ibid.)
   double radius_m = 0.1;                 ///< r
   double anisotropy = 0.5;               ///< lambda in [0, 1]: 1 isotropic
   double obstacle_strength_mps2 = 5.0;   ///< A_o
   double obstacle_range_m = 0.1;         ///< B_o
   double neighbor_dist_m = 3.0;          ///< farther drones exert nothing
+  double max_speed_mps = 1.3;            ///< v_max: the speed the period's acceleration may reach
 };
 
 /// Everything a planner of a run is built from (the same in every process of the run).

@@ -16,6 +16,9 @@ check() {
     { echo "FAIL: $name distributed run exited $?"; cat "$tmp/$name.log"; tail -n 5 "$tmp/$name.dist"/logs/*; exit 1; }
   grep -q '"complete": true' "$tmp/$name.dist/summary.json"
   grep -q '"mode": "distributed"' "$tmp/$name.dist/summary.json"
+  # The world made its endpoints after discovering every member (world_main.cc), not at the bound.
+  grep -q "^world: all [0-9]* members discovered after" "$tmp/$name.dist/logs/world.log" ||
+    { echo "FAIL: $name: the world did not discover every member before making its endpoints"; cat "$tmp/$name.dist/logs/world.log"; exit 1; }
   csv_close "$tmp/$name.ref/trajectories.csv" "$tmp/$name.dist/trajectories.csv" 1e-9
   # The joint solve made the same decisions: iterations, attempts, residuals per step.
   csv_close <(cut -d, -f1-8 "$tmp/$name.ref/solver.csv") <(cut -d, -f1-8 "$tmp/$name.dist/solver.csv") 1e-9

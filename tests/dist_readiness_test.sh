@@ -36,10 +36,14 @@ grep -q "not ready: \(planner-0, \)\{0,1\}planner-1 (never heard from)" "$tmp/ru
 grep -q "not ready: .*planner-1" "$tmp/run/logs/world.log" ||
   { echo "FAIL: the world's log does not name planner-1"; cat "$tmp/run/logs/world.log"; exit 1; }
 # The world waited half the timeout for planner-1's participant before it made its endpoints
-# (world_main.cc), then made them for the members there.
+# (world_main.cc), then made them for the members there; the barrier still gave up
+# startup_timeout_s after the world's start, not that long after the wait.
 grep -q "^world: [12] of 3 members not discovered within 3 s (first: planner-[01]); making the endpoints without them" \
   "$tmp/run/logs/world.log" ||
   { echo "FAIL: the world's log does not say whom it made its endpoints without"; cat "$tmp/run/logs/world.log"; exit 1; }
+gave_up=$(sed -n "s/.*readiness barrier timed out \([0-9.]*\) s after the world's start.*/\1/p" "$tmp/run/logs/world.log" | head -1)
+awk -v t="$gave_up" 'BEGIN { exit !(t >= 6 && t < 7) }' ||
+  { echo "FAIL: the barrier gave up ${gave_up:-never} s after the world's start, want 6 (+ a poll)"; cat "$tmp/run/logs/world.log"; exit 1; }
 if grep -q "the monitor process failed" "$tmp/run.log"; then
   echo "FAIL: the monitor was blamed"; cat "$tmp/run.log"; exit 1
 fi

@@ -48,6 +48,10 @@ wait "$rogue_pid" || true
 [ "$rc" -eq 0 ] || { echo "FAIL: the secured run exited $rc"; cat "$tmp/sec.log"; tail -n 5 "$tmp/sec/logs/"*; exit 1; }
 grep -q "DDS Security, made in [0-9.]* s: .*/security: CA, 6 identities and permissions, governance (run .*; protection: data ENCRYPT" "$tmp/sec.log" || { echo "FAIL: the launcher did not say it secured the run"; cat "$tmp/sec.log"; exit 1; }
 same_as_ref "$tmp/sec"
+# The world made its endpoints once every member was authenticated (a Cyclone reader on the
+# domain counts for nothing), not at its wait's bound.
+grep -q "^world: all [0-9]* members discovered after" "$tmp/sec/logs/world.log" ||
+  { echo "FAIL: the secured world did not see every member authenticated"; cat "$tmp/sec/logs/world.log"; exit 1; }
 [ -z "$(find "$tmp/sec/security" -name '*key*')" ] || { echo "FAIL: private keys left after the run"; exit 1; }
 [ -f "$tmp/sec/security/world/cert.pem" ] || { echo "FAIL: the certificates were removed too"; exit 1; }
 cat "$tmp/rogue.log"

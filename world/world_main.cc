@@ -6,6 +6,7 @@
 // a frame write blocked for 30 s); from RunChild: 2 bad input, 5 an output could not be
 // written.
 
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <string>
@@ -32,26 +33,37 @@ int Main(const dds::ChildArgs& args) {
   dds::SampleGate gate(dds::kWorldName);
   dds::RunMembers members(layout, args.run);
   // The world's endpoints (a negotiation writer per planner process, its readers, Status) are
-  // made once every member's participant is discovered, or half of swarm.startup_timeout_s
-  // after the start, whichever comes first. Each peer then learns them as they are made, not
-  // as a late joiner whose announcements the world repairs reader by reader: Fast DDS 2.9 sends
-  // each repair's heartbeat to every matched reader, and at 100 planner processes their answers
-  // (50-70 k) overflowed the world's discovery socket and took 3-4 s of the startup
-  // (docs/performance.md, "The startup's heartbeat storm").
+  // made once every member's participant is discovered (secured: authenticated), or
+  // min(10 s, half of swarm.startup_timeout_s) after the start, whichever comes first. Each peer
+  // then learns them as they are made, not as a late joiner whose announcements the world
+  // repairs reader by reader: Fast DDS 2.9 sends each repair's heartbeat to every matched
+  // reader, and at 100 planner processes their answers (43-70 k) overflowed the world's
+  // discovery socket and took 3-4 s of the startup (docs/performance.md, "The startup's
+  // heartbeat storm"). The bound keeps a run started by hand, its planners first, working: they
+  // wait startup_timeout_s from their own start for the world's endpoints.
   std::vector<std::string> names{dds::kMonitorName};
   for (int p = 0; p < layout.processes(); ++p) names.push_back(dds::PlannerName(p));
   const auto readiness_deadline = started + std::chrono::duration_cast<dds::Clock::duration>(
                                                 dds::Seconds(config.swarm.startup_timeout_s));
-  const auto missing = node.AwaitNames(names, started + (readiness_deadline - started) / 2,
-                                       [] { return dds::StopRequested(); });
+  const double wait_s = std::min(10.0, 0.5 * config.swarm.startup_timeout_s);
+  const auto wait_until = started + std::chrono::duration_cast<dds::Clock::duration>(dds::Seconds(wait_s));
+  std::vector<std::string> missing;
+  for (;;) {
+    missing = node.AwaitNames(names, std::min(wait_until, dds::After(5.0)), [] { return dds::StopRequested(); });
+    if (missing.empty() || dds::StopRequested() || dds::Clock::now() >= wait_until) break;
+    std::printf("world: %d of %d members discovered after %.1f s (waiting for %s%s)\n",
+                static_cast<int>(names.size() - missing.size()), static_cast<int>(names.size()),
+                dds::Seconds(dds::Clock::now() - started).count(), missing.front().c_str(),
+                missing.size() > 1 ? " and others" : "");
+    std::fflush(stdout);
+  }
   if (dds::StopRequested()) return 1;
   if (missing.empty()) {
     std::printf("world: all %d members discovered after %.2f s\n", static_cast<int>(names.size()),
                 dds::Seconds(dds::Clock::now() - started).count());
   } else {
     std::printf("world: %d of %d members not discovered within %g s (first: %s); making the endpoints without them\n",
-                static_cast<int>(missing.size()), static_cast<int>(names.size()),
-                0.5 * config.swarm.startup_timeout_s, missing.front().c_str());
+                static_cast<int>(missing.size()), static_cast<int>(names.size()), wait_s, missing.front().c_str());
   }
   std::fflush(stdout);
   dds::DdsPlannerPool pool(node, layout, config.game.steps() + 1,

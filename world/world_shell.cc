@@ -138,8 +138,10 @@ std::string WorldShell::AwaitReadiness() {
       if (waiting_count) {
         missing += (missing.empty() ? "not ready: " : "; announced but not ready: ") + all(waiting, waiting_count);
       }
-      failure = "readiness barrier timed out after " + FormatDouble(config_.swarm.startup_timeout_s) +
-                " s: " + (!missing.empty() ? missing
+      char when[96];
+      std::snprintf(when, sizeof when, "%.2f s after the world's start (swarm.startup_timeout_s %s)",
+                    Seconds(Clock::now() - started_).count(), FormatDouble(config_.swarm.startup_timeout_s).c_str());
+      failure = std::string("readiness barrier timed out ") + when + ": " + (!missing.empty() ? missing
                                            : "all ready but not all matched (" + unmatched + ", frame " +
                                                  std::to_string(frame) + "/1)");
       std::fprintf(stderr, "world: %s\n", failure.c_str());

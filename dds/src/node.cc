@@ -106,6 +106,7 @@ Node::Node(const NodeOptions& options) : name_(options.name) {
     }
   }
   peers = resolved;
+  secured_ = !options.security_dir.empty();
   if (!options.security_dir.empty()) {
     // Material of another domain makes Fast DDS refuse the first endpoint with a message about a
     // topic's access rule: name the domain instead (the signed file's clear text; Fast DDS checks
@@ -181,7 +182,9 @@ std::vector<std::string> Node::AwaitNames(const std::vector<std::string>& names,
   std::unique_lock<std::mutex> lock(names_mutex_);
   for (;;) {
     std::set<std::string> seen;
-    for (const auto& entry : names_) seen.insert(entry.second);
+    for (const auto& entry : names_) {
+      if (!secured_ || authorized_.count(entry.first)) seen.insert(entry.second);
+    }
     std::vector<std::string> missing;
     for (const std::string& n : names) {
       if (!seen.count(n)) missing.push_back(n);
@@ -204,6 +207,21 @@ void Node::on_participant_discovery(fdds::DomainParticipant*,
   }
   names_changed_.notify_all();
 }
+
+#if HAVE_SECURITY
+void Node::onParticipantAuthentication(fdds::DomainParticipant*,
+                                       eprosima::fastrtps::rtps::ParticipantAuthenticationInfo&& info) {
+  if (info.status != eprosima::fastrtps::rtps::ParticipantAuthenticationInfo::AUTHORIZED_PARTICIPANT) return;
+  ParticipantKey k;
+  const auto& prefix = info.guid.guidPrefix.value;
+  std::copy(std::begin(prefix), std::end(prefix), k.begin());
+  {
+    std::lock_guard<std::mutex> lock(names_mutex_);
+    authorized_.insert(k);
+  }
+  names_changed_.notify_all();
+}
+#endif
 
 void MatchSet::Update(const eprosima::fastrtps::rtps::InstanceHandle_t& handle, int change) {
   std::array<unsigned char, 16> guid;

@@ -13,6 +13,7 @@
 #include <map>
 #include <memory>
 #include <mutex>
+#include <set>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -101,14 +102,21 @@ class Node final : public eprosima::fastdds::dds::DomainParticipantListener {
   }
   /// The name a participant announced in discovery ("" if none was seen), for log lines.
   std::string DiscoveredName(const ParticipantKey& k) const;
-  /// Waits until a participant announcing each of `names` was discovered, `deadline` passes or
-  /// `stop()` is true (asked every 50 ms); returns the names not discovered. A name in discovery
-  /// is no identity (members.h): this only times when endpoints are made (world_main.cc).
+  /// Waits until a participant announcing each of `names` was discovered (and, with DDS
+  /// Security, authenticated), `deadline` passes or `stop()` is true (asked every 50 ms); returns
+  /// the names not discovered. A name in discovery is no identity (members.h): this only times
+  /// when endpoints are made (world_main.cc).
   std::vector<std::string> AwaitNames(const std::vector<std::string>& names, Clock::time_point deadline,
                                       const std::function<bool()>& stop) const;
 
   void on_participant_discovery(eprosima::fastdds::dds::DomainParticipant* participant,
                                 eprosima::fastrtps::rtps::ParticipantDiscoveryInfo&& info) override;
+#if HAVE_SECURITY
+  /// Fast DDS 2.9 reports a participant discovered when its announcement arrives, before the
+  /// handshake; a secured participant's endpoints are exchanged only once it is authorized.
+  void onParticipantAuthentication(eprosima::fastdds::dds::DomainParticipant* participant,
+                                   eprosima::fastrtps::rtps::ParticipantAuthenticationInfo&& info) override;
+#endif
 
  private:
   friend void EndWithoutTeardown(Node& node, int code);
@@ -127,6 +135,8 @@ class Node final : public eprosima::fastdds::dds::DomainParticipantListener {
   mutable std::mutex names_mutex_;
   mutable std::condition_variable names_changed_;
   std::map<ParticipantKey, std::string> names_;
+  bool secured_ = false;
+  std::set<ParticipantKey> authorized_;  // secured: the participants authenticated
 };
 
 /// The remote endpoints an endpoint is matched with, by participant: what readiness counts (a

@@ -313,16 +313,25 @@ TEST(Config, TimeoutsAndTheStartBoxes) {
   // The social force model's relaxation, held for a period, overshoots without bound below half
   // of it and without decaying at half (a probe: vx 0, 2, 0, 2 m/s for a whole run).
   const std::string sf = ErrorOf("", {"planner.algorithm=social_force", "social_force.relaxation_time_s=0.04"});
-  EXPECT_NE(sf.find("social_force.relaxation_time_s = 0.04: must be more than half of"), std::string::npos) << sf;
-  EXPECT_NE(ErrorOf("", {"planner.algorithm=social_force", "social_force.relaxation_time_s=0.05"}).find("must be more than half of"),
+  EXPECT_NE(sf.find("social_force.relaxation_time_s = 0.04: overshoots without decaying (the acceleration is held for a "
+                    "period) unless more than half of control.period_s = 0.1"),
+            std::string::npos) << sf;
+  EXPECT_NE(ErrorOf("", {"planner.algorithm=social_force", "social_force.relaxation_time_s=0.05"}).find("unless more than half of"),
             std::string::npos);
+  // Its speed cap below the desired speed (a review: the cap is a speed, not a factor of v0).
+  const std::string cap = ErrorOf("", {"planner.algorithm=social_force", "game.v0_mps=2"});
+  EXPECT_NE(cap.find("social_force.max_speed_mps = 1.3: would keep every drone below its desired speed: must be at least "
+                     "game.v0_mps = 2"),
+            std::string::npos) << cap;
+  EXPECT_EQ(ErrorOf("", {"planner.algorithm=social_force", "game.v0_mps=2", "social_force.max_speed_mps=2.6"}), "");
   EXPECT_EQ(ErrorOf("", {"planner.algorithm=social_force", "social_force.relaxation_time_s=0.051"}), "");
   EXPECT_EQ(ErrorOf("", {"social_force.relaxation_time_s=0.04"}), "") << "another algorithm: the key is unused";
   // ORCA's horizons at least a period: its velocity is held that long (a probe: 1e-160 s overflowed
   // into the infinite horizon's branch, and 0.01 s lost separation 22 times).
   for (const char* key : {"orca.time_horizon_s", "orca.time_horizon_obstacles_s"}) {
     const std::string e = ErrorOf("", {"planner.algorithm=orca", std::string(key) + "=1e-160"});
-    EXPECT_NE(e.find(std::string(key) + " = 1e-160: must be at least (the velocity is held for a period) control.period_s = 0.1"),
+    EXPECT_NE(e.find(std::string(key) + " = 1e-160: leaves collisions within a period unguarded (the velocity is held "
+                                        "that long) unless at least control.period_s = 0.1"),
               std::string::npos) << e;
     EXPECT_EQ(ErrorOf("", {"planner.algorithm=orca", std::string(key) + "=0.1"}), "");
     EXPECT_EQ(ErrorOf("", {std::string(key) + "=0.01"}), "") << "another algorithm: the key is unused";

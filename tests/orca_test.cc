@@ -271,7 +271,7 @@ TEST(OrcaPlanner, InsideTheGroundAndACylinderAtOnceClimbsOutOfBoth) {
 
 TEST(SocialForcePlanner, ANeighbourBehindPushesNoFasterThanTheSpeedCap) {
   // A drone at 1.2 m/s with a neighbour touching it from behind: the push (A = 25 m/s^2 at
-  // contact) held for the period would reach 3.7 m/s; Helbing and Molnar's cap keeps the
+  // contact, weighted 0.5 from behind) held for the period would reach 2.4 m/s; Helbing and Molnar's cap keeps the
   // period's end at max_speed_mps, along the same direction (a probe: 1.46-1.56 m/s seen, and a
   // drone driven 0.7 m under the ground).
   ControlOptions control;

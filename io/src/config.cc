@@ -765,8 +765,13 @@ void CheckConsistency(const Config& c, const Reader& r) {
   // at 2 flips its sign every period without decaying.
   if (c.control.algorithm == "social_force" && c.control.social_force.relaxation_time_s <= 0.5 * c.control.period_s) {
     clash("social_force.relaxation_time_s", c.control.social_force.relaxation_time_s,
-          "must be more than half of (held for a period, a relaxation of half or less overshoots without decaying)",
+          "overshoots without decaying (the acceleration is held for a period) unless more than half of",
           "control.period_s", c.control.period_s);
+  }
+  // Its speed cap below the desired speed would brake every drone short of it.
+  if (c.control.algorithm == "social_force" && c.control.social_force.max_speed_mps < g.v0_mps) {
+    clash("social_force.max_speed_mps", c.control.social_force.max_speed_mps,
+          "would keep every drone below its desired speed: must be at least", "game.v0_mps", g.v0_mps);
   }
   // ORCA's velocity is held for a period: a horizon shorter than that leaves the collisions
   // within the period unguarded (and below ~1e-154 s its squares overflowed into the infinite
@@ -775,7 +780,8 @@ void CheckConsistency(const Config& c, const Reader& r) {
     for (const auto& [key, value] : {std::pair{"orca.time_horizon_s", c.control.orca.time_horizon_s},
                                      std::pair{"orca.time_horizon_obstacles_s", c.control.orca.time_horizon_obstacles_s}}) {
       if (value < c.control.period_s) {
-        clash(key, value, "must be at least (the velocity is held for a period)", "control.period_s", c.control.period_s);
+        clash(key, value, "leaves collisions within a period unguarded (the velocity is held that long) unless at least",
+              "control.period_s", c.control.period_s);
       }
     }
   }

@@ -34,7 +34,7 @@ Vec3 SocialForcePlanner::Acceleration(const std::vector<reactive::Neighbour>& ne
   // held for the period): the drone may not be pushed faster than v_max.
   const double period = setup_.period_steps * g.step_s;
   const Vec3 v_next = v + period * a;
-  const double speed = v_next.norm();
+  const double speed = v_next.stableNorm();
   if (speed > o.max_speed_mps && std::isfinite(speed)) a = (v_next * (o.max_speed_mps / speed) - v) / period;
   return a;
 }

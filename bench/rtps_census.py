@@ -77,9 +77,12 @@ def submessages(rtps):
         sid, flags = rtps[p], rtps[p + 1]
         little = bool(flags & 1)
         length = struct.unpack("<H" if little else ">H", rtps[p + 2:p + 4])[0]
-        yield sid, little, rtps[p + 4:p + 4 + length]
-        if length == 0:  # the last submessage may run to the end of the message
+        if length == 0 and sid not in (0x01, 0x09):
+            # the last submessage may run to the end of the message (RTPS 2.x 9.4.5.1.3; a PAD's
+            # or an INFO_TS's length 0 is a real length)
+            yield sid, little, rtps[p + 4:]
             return
+        yield sid, little, rtps[p + 4:p + 4 + length]
         p += 4 + length
 
 
@@ -88,6 +91,13 @@ def entity(body, at):
 
 
 def main():
+    try:
+        census()
+    except struct.error as e:
+        fail("a malformed datagram in the capture (%s): not an RTPS capture of the loopback?" % e)
+
+
+def census():
     if len(sys.argv) != 3:
         fail("usage: rtps_census.py CAPTURE.pcap RUN_DIR")
     capture, run = sys.argv[1:]
@@ -96,8 +106,11 @@ def main():
         fail(capture + ": no such file")
     if not os.path.isfile(table):
         fail(table + ": no such file (RUN_DIR must be a distributed run's directory)")
-    with open(table, newline="") as f:
-        by_pid = {int(row["pid"]) & 0xffff: row["name"] for row in csv.DictReader(f)}
+    try:
+        with open(table, newline="") as f:
+            by_pid = {int(row["pid"]) & 0xffff: row["name"] for row in csv.DictReader(f)}
+    except (KeyError, ValueError, TypeError) as e:
+        fail("%s: not a run's process table (%s: %s)" % (table, type(e).__name__, e))
 
     def name_of(prefix):
         pid = struct.unpack("<H", prefix[4:6])[0]
@@ -132,7 +145,7 @@ def main():
     world_port = next((port for port, (name, kind) in names.items()
                        if name == "world" and kind == "discovery"), None)
     if world_port is None:
-        fail("the world sent nothing in this capture")
+        fail("no datagram of the process named 'world' in %s: is %s the run that was captured?" % (table, run))
 
     def role(name):
         return "planners" if name.startswith("planner-") else name
@@ -141,17 +154,19 @@ def main():
     received = collections.Counter()
     into_world = collections.Counter()
     acknacks = collections.Counter()
-    world_sedp = collections.Counter()
+    world_sedp = collections.Counter()  # the world's SEDP publications writer: submessages
+    world_datagrams = collections.Counter()  # ... and the datagrams holding them
     per_second = collections.defaultdict(collections.Counter)
     for t, dport, rtps in messages:
         sender = name_of(rtps[8:20])
         receiver, kind = names.get(dport, ("port %d" % dport, "?"))
         received[(role(receiver), kind)] += 1
-        directed = False
+        kinds = set()
+        directed = False  # an INFO_DST naming a participant came before, in this datagram
         for sid, little, body in submessages(rtps):
             kind_name = SUBMESSAGES.get(sid, "0x%02x" % sid)
             if sid == 0x0e:
-                directed = True
+                directed = body[:12] != bytes(12)
             writer = entity(body, 8) if sid == 0x15 else entity(body, 4) if sid in (0x06, 0x07, 0x08) else None
             label = kind_name if writer is None else kind_name + " " + BUILTIN.get(writer, "user")
             if dport == world_port:
@@ -162,9 +177,13 @@ def main():
                     acknacks["requesting samples" if bits > 0 else "acknowledging"] += 1
             if sender == "world" and writer == 0x000003c2 and sid in (0x07, 0x15):
                 if sid == 0x15:
-                    world_sedp["DATA"] += 1
-                else:
-                    world_sedp["HEARTBEAT to one reader" if directed else "HEARTBEAT to all readers"] += 1
+                    kind = "DATA"
+                else:  # a built-in writer's readers share one entity id: INFO_DST tells them apart
+                    kind = "HEARTBEAT to one reader" if directed else "HEARTBEAT to all readers"
+                world_sedp[kind] += 1
+                kinds.add(kind)
+        for kind in kinds:
+            world_datagrams[kind] += 1
 
     span = messages[-1][0] - t0
     print("capture: %d RTPS datagrams in %.1f s, DDS domain %d" % (len(messages), span, domain))
@@ -176,9 +195,10 @@ def main():
         print("  %-40s %8d" % (label, n))
     print("  of its SEDP publications ACKNACKs: %s" % ", ".join(
         "%d %s" % (n, k) for k, n in acknacks.most_common()))
-    print("\nthe world's SEDP publications writer sent (datagrams: one per receiver)")
+    print("\nthe world's SEDP publications writer sent (a datagram per receiver; several submessages may share one)")
+    print("  %-40s %8s %10s" % ("", "datagrams", "submessages"))
     for label, n in world_sedp.most_common():
-        print("  %-40s %8d" % (label, n))
+        print("  %-40s %8d %10d" % (label, world_datagrams[label], n))
     print("\nper second into the world's discovery port (the five largest kinds)")
     for second in sorted(per_second):
         top = per_second[second].most_common(5)

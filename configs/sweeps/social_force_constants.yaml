@@ -3,7 +3,7 @@
 # this project used before: Helbing, Farkas and Vicsek 2000 (A = 25 m/s^2, B = 0.08 m: the
 # default), Helbing and Molnar 1995 (about 7 m/s^2 and 0.3 m), and this project's defaults before
 # 2026-12-17 (2 m/s^2, 0.3 m), crossed, on the head-on (100), crossing (200) and bottleneck (100)
-# scenarios, fault-free, seeds 1-3: 3 x 6 x 3 = 54 runs, in-process (about a minute on 2 cores).
+# scenarios, fault-free, seeds 1-3: 3 x 6 x 3 = 54 runs, in-process (about 10 s on 2 cores).
 #   build/bin/dronegame sweep configs/sweeps/social_force_constants.yaml --out runs/sf_constants --jobs 2
 #   /usr/bin/python3 scripts/sweep_report.py runs/sf_constants min_distance_between_groups_m separation_events obstacle_events avg_speed_desired_mps mean_delay_s
 base: ../headon.yaml

@@ -1,7 +1,9 @@
-"""What dronegame's Python helpers (plot.py, view.py) share: the error they stop with on bad or
-damaged input (exit 2, one line), and reading a run directory's JSON files. Installed next to
-them (share/dronegame/)."""
+"""What dronegame's Python helpers (plot.py, view.py, the table reports) share: the error they
+stop with on bad or damaged input (exit 2, one line), and reading a run directory's JSON files
+and a sweep's table. Installed next to them (share/dronegame/). Standard library only."""
+import csv
 import json
+import os
 import sys
 
 
@@ -55,3 +57,53 @@ def run_main(name, main):
         print(f"dronegame {name}: error: {where}: a file is damaged or truncated "
               f"({type(e).__name__}: {str(e)[:120]})", file=sys.stderr)
         sys.exit(2)
+
+
+def read_sweep(path, required, report):
+    """A whole, unsharded sweep's table (path: the sweep's directory or its table.csv) as
+    (rows, summary): rows as dicts with the `required` columns, each distinct run once (a
+    sweep's `vary` axes each run the base point again: the same config and seed, the same
+    figures), and the summary.json of its first run (scenario, drones). `report` names the
+    sweep the caller reads, for the messages. Anything else is BadInput."""
+    if os.path.isdir(path):
+        d, table = path, os.path.join(path, "table.csv")
+    else:
+        d, table = os.path.dirname(path) or ".", path
+    if not os.path.isfile(table):
+        raise BadInput(f"{table}: no such file (give the {report} sweep's directory or its table.csv)")
+    check_ends_whole(table)
+    with open(table, newline="") as f:
+        lines = list(csv.reader(f))
+    if not lines:
+        raise BadInput(f"{table}: empty")
+    header, body = lines[0], lines[1:]
+    check_row_widths(table, header, body)
+    missing = [c for c in required if c not in header]
+    if missing:
+        raise BadInput(f"{table}: no column {missing[0]}: not the {report} sweep's table")
+    if "seed" not in header or "complete" not in header:
+        raise BadInput(f"{table}: no seed or complete column: not a sweep's table")
+    rows = [dict(zip(header, r)) for r in body]
+    if not rows:
+        raise BadInput(f"{table}: no runs")
+    # An interrupted sweep's table marks its runs (complete = false; a run never begun has no
+    # figures): a report of it would compare unlike runs.
+    partial = [r["run"] for r in rows if r["complete"] != "true"]
+    if partial:
+        raise BadInput(f"{table}: {len(partial)} runs did not complete (first: {partial[0]}); run the sweep again")
+    shard_file = os.path.join(d, "shard.json")
+    if os.path.isfile(shard_file):
+        shard = load_json(shard_file)
+        if shard.get("n", 1) != 1:
+            raise BadInput(f"{d}: shard {shard.get('k')} of {shard.get('n')} of a sweep: merge the shards first (dronegame merge)")
+    keys = header[1:header.index("seed") + 1]  # case, the swept keys, the seed
+    seen, distinct = set(), []
+    for r in rows:
+        point = tuple(r[k] for k in keys)
+        if point not in seen:
+            seen.add(point)
+            distinct.append(r)
+    summary_file = os.path.join(d, "runs", rows[0]["run"], "summary.json")
+    if not os.path.isfile(summary_file):
+        raise BadInput(f"{summary_file}: no such file (the sweep's run directories are needed beside its table)")
+    return distinct, load_json(summary_file)

@@ -2,11 +2,17 @@
 """Formats the Table 1 sweep (configs/sweeps/table1.yaml) next to the paper's values, as Markdown.
 
 usage: python3 scripts/table1_report.py runs/table1/table.csv > docs/table1.md
-Standard library only.
+       (the sweep's directory will do too)
+Standard library only. The sweep must be whole (every run complete, every cell of the table,
+each with as many seeds, not a shard): anything else is refused with exit 2. The `vary` axes
+each run the base point (T = 5, R = 0.1, beta0 = 10) again; those copies count once.
 """
-import csv
+import os
 import statistics
 import sys
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from run_files import BadInput, read_sweep, run_main  # noqa: E402
 
 PAPER = {  # docs/method.md, Table 1: one-on-one minimum distance [m]
     ("game.horizon_s", "2.5"): 0.21, ("game.horizon_s", "5"): 0.34, ("game.horizon_s", "10"): 0.41,
@@ -15,38 +21,47 @@ PAPER = {  # docs/method.md, Table 1: one-on-one minimum distance [m]
 }
 DEFAULTS = {"game.horizon_s": "5", "game.d0_m": "0.1", "game.beta0": "10"}
 LABEL = {"game.horizon_s": "T [s]", "game.d0_m": "R = d0 [m]", "game.beta0": "beta0"}
+REQUIRED = ["game.proximity_gradient", "game.horizon_s", "game.d0_m", "game.beta0", "min_distance_m",
+            "gap_unconverged_steps", "diverged_steps"]
 
 
-def main(path):
-    rows = list(csv.DictReader(open(path)))
-    # An interrupted sweep's table marks its runs (complete = false; a run never begun has no
-    # figures): a report of it would compare unlike runs.
-    partial = [r["run"] for r in rows if r.get("complete") != "true"]
-    if partial:
-        sys.exit(f"{path}: {len(partial)} runs did not complete (first: {partial[0]}); run the sweep again")
-    methods = sorted({r.get("solver.method", "paper") for r in rows}) if rows and "solver.method" in rows[0] else [None]
+def main():
+    if len(sys.argv) != 2:
+        raise BadInput("usage: table1_report.py SWEEP_DIR_OR_TABLE_CSV (the Table 1 sweep)")
+    path = sys.argv[1]
+    rows, summary = read_sweep(path, REQUIRED, "Table 1")
+    if summary.get("scenario") != "oneonone":
+        raise BadInput(f"{path}: a sweep of the {summary.get('scenario')} scenario: Table 1 is one-on-one "
+                       "(configs/sweeps/table1.yaml)")
+    methods = sorted({r["solver.method"] for r in rows}) if "solver.method" in rows[0] else [None]
     combos = [(g, m) for m in methods for g in ("as_written", "paper_tables")]
     name = lambda g, m: g if m is None else f"{g}, {m}"
     out = ["| parameter | value | paper | " + " | ".join(f"{name(g, m)} (mean ± sd over seeds)" for g, m in combos)
            + " | steps with Nash gap > tolerance (" + " / ".join(name(g, m) for g, m in combos) + ") |",
            "| --- | --- | --- | " + " | ".join("---" for _ in combos) + " | --- |"]
+    seeds = None
     for axis in ("game.horizon_s", "game.d0_m", "game.beta0"):
-        for value in sorted({r[axis] for r in rows}, key=float):
+        values = sorted({r[axis] for r in rows} | {v for (a, v) in PAPER if a == axis}, key=float)
+        for value in values:
             cells = []
             unconv = []
             for grad, method in combos:
                 sel = [r for r in rows if r["game.proximity_gradient"] == grad and r[axis] == value
                        and (method is None or r["solver.method"] == method)
                        and all(r[k] == v for k, v in DEFAULTS.items() if k != axis)]
+                if not sel:
+                    raise BadInput(f"{path}: no run of {LABEL[axis]} = {value} with {name(grad, method)}: "
+                                   "not the whole Table 1 sweep")
+                if seeds is None:
+                    seeds = len(sel)
+                elif len(sel) != seeds:
+                    raise BadInput(f"{path}: {len(sel)} runs of {LABEL[axis]} = {value} with {name(grad, method)} "
+                                   f"against {seeds} in another cell: not the whole Table 1 sweep")
                 d = [float(r["min_distance_m"]) for r in sel]
-                if not d:
-                    cells.append("-")
-                    unconv.append("-")
-                    continue
                 sd = statistics.stdev(d) if len(d) > 1 else 0.0
                 cells.append(f"{statistics.mean(d):.3f} ± {sd:.3f}")
-                key = "gap_unconverged_steps" if "gap_unconverged_steps" in sel[0] else "unconverged_steps"
-                unconv.append(str(sum(int(float(r[key])) + int(float(r["diverged_steps"])) for r in sel)))
+                unconv.append(str(sum(int(float(r["gap_unconverged_steps"])) + int(float(r["diverged_steps"]))
+                                      for r in sel)))
             paper = PAPER.get((axis, value))
             out.append(f"| {LABEL[axis]} | {value} | {paper if paper is not None else '-'} | " + " | ".join(cells)
                        + f" | {' / '.join(unconv)} |")
@@ -54,6 +69,4 @@ def main(path):
 
 
 if __name__ == "__main__":
-    if len(sys.argv) != 2:
-        sys.exit(__doc__)
-    main(sys.argv[1])
+    run_main("table1_report", main)

@@ -1,0 +1,76 @@
+#!/usr/bin/env bash
+# The Table 1 and sensitivity reports (scripts/table1_report.py, sensitivity_report.py) at a small
+# scale: the base point that each `vary` axis runs again counts once; a shard, another
+# scenario's sweep, an incomplete or missing table are refused with exit 2 and one line; the
+# sensitivity report names the scenario from the runs, not the directory, and prints the
+# paper's value only at the paper's drone count.
+set -u
+bin=$1; src=$(cd "$2" && pwd)
+tmp=$(mktemp -d); trap 'rm -rf "$tmp"' EXIT
+fail=0
+refused() {  # refused WHAT PATTERN COMMAND...: exit 2 and a one-line error matching PATTERN
+  local what=$1 pattern=$2; shift 2
+  local rc=0
+  "$@" > "$tmp/out" 2> "$tmp/err" || rc=$?
+  if [ "$rc" -eq 2 ] && [ "$(wc -l < "$tmp/err")" -eq 1 ] && grep -q "$pattern" "$tmp/err"; then
+    echo "ok: $what refused"
+  else
+    echo "FAIL: $what: exit $rc"; cat "$tmp/err"; fail=1
+  fi
+}
+# Table 1's shape, one-on-one for 1 s with one iteration of the paper scheme: every step's gap
+# is above tolerance, 10 per run, 20 per cell of two seeds.
+cat > "$tmp/t1.yaml" <<SWEEP
+base: $src/configs/oneonone.yaml
+seeds: [1, 2]
+set:
+  sim.duration_s: 1
+  solver.method: paper
+  solver.max_iterations: 1
+  solver.tolerance: 1e-12
+grid:
+  game.proximity_gradient: [as_written, paper_tables]
+vary:
+  game.horizon_s: [2.5, 5, 10]
+  game.d0_m: [0.05, 0.1, 0.2]
+  game.beta0: [1, 10, 100]
+SWEEP
+"$bin" sweep "$tmp/t1.yaml" --out "$tmp/t1" --jobs 2 > /dev/null 2>&1 || { echo "FAIL: the Table 1 sweep"; exit 1; }
+python3 "$src/scripts/table1_report.py" "$tmp/t1/table.csv" > "$tmp/t1.md" 2> "$tmp/t1.err" ||
+  { echo "FAIL: table1_report"; cat "$tmp/t1.err"; exit 1; }
+counts=$(awk -F'|' '/^\| (T|R|beta0)/ { gsub(/ /, "", $7); print $7 }' "$tmp/t1.md" | sort -u)
+[ "$counts" = "20/20" ] && echo "ok: every Table 1 cell, the base point's too, counts 2 seeds x 10 steps" ||
+  { echo "FAIL: the cells' counts: $counts"; cat "$tmp/t1.md"; fail=1; }
+grep -q '^| T \[s\] | 5 | 0.34 |' "$tmp/t1.md" && echo "ok: the paper's value beside the base point" ||
+  { echo "FAIL: no paper value"; fail=1; }
+refused "a missing table" "no such file" python3 "$src/scripts/table1_report.py" "$tmp/none/table.csv"
+"$bin" sweep "$tmp/t1.yaml" --out "$tmp/shard" --shard 1/2 --jobs 2 > /dev/null 2>&1
+refused "a shard" "merge the shards first" python3 "$src/scripts/table1_report.py" "$tmp/shard"
+head -1 "$tmp/t1/table.csv" > "$tmp/empty.csv"
+refused "a table without runs" "no runs" python3 "$src/scripts/table1_report.py" "$tmp/empty.csv"
+# A group sensitivity's shape: head-on, 4 drones, two seeds.
+cat > "$tmp/s.yaml" <<SWEEP
+base: $src/configs/headon.yaml
+seeds: [1, 2]
+set:
+  scenario.drones: 4
+  sim.duration_s: 1
+grid:
+  game.proximity_gradient: [as_written, paper_tables]
+vary:
+  game.horizon_s: [2.5, 5]
+  game.d0_m: [0.1, 0.2]
+  game.beta0: [10, 100]
+SWEEP
+"$bin" sweep "$tmp/s.yaml" --out "$tmp/renamed_sweep" --jobs 2 > /dev/null 2>&1 || { echo "FAIL: the sensitivity sweep"; exit 1; }
+/usr/bin/python3 "$src/scripts/sensitivity_report.py" "$tmp/renamed_sweep" > "$tmp/s.md" 2> "$tmp/s.err" ||
+  { echo "FAIL: sensitivity_report"; cat "$tmp/s.err"; exit 1; }
+[ "$(grep -c '^| headon |' "$tmp/s.md")" -eq 6 ] && echo "ok: the scenario read from the runs" ||
+  { echo "FAIL: the scenario"; cat "$tmp/s.md"; fail=1; }
+grep -q '^| headon | T \[s\] | 5 | - | [0-9.]* ([0-9.]*-[0-9.]*) |' "$tmp/s.md" &&
+  grep -q "4 drones, the paper's headon value is of 100" "$tmp/s.err" &&
+  echo "ok: two seeds as mean (min-max), no paper value at 4 drones" ||
+  { echo "FAIL: the seeds or the paper's value"; cat "$tmp/s.md" "$tmp/s.err"; fail=1; }
+refused "Table 1's sweep as a sensitivity" "the oneonone scenario" /usr/bin/python3 "$src/scripts/sensitivity_report.py" "$tmp/t1"
+refused "a sensitivity as Table 1" "Table 1 is one-on-one" python3 "$src/scripts/table1_report.py" "$tmp/renamed_sweep"
+exit $fail

@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include <array>
+
 #include <cmath>
 
 #include "dronegame/core/error.h"
@@ -127,9 +129,12 @@ TEST(Scenario, SameSeedSameScenarioOtherSeedOther) {
 }
 
 // keep_density: the boxes of 1000 drones hold them as sparsely as 5 x 2 x 1 m boxes hold 100, and
-// the boxes' inner faces stay 10 m from the plane (the gap between the groups is kept).
+// the gap between the groups is kept: head-on, the inner faces stay 10 m from the plane; crossing,
+// they move out by the width's growth / 2, so that the boxes' nearest corners stay sqrt 2 x 9 m
+// apart (a probe: 9.7 m at 1000 drones, overlapping boxes above ~10,000).
 TEST(MakeScenario, KeepDensityGrowsTheBoxesAndKeepsTheGap) {
   for (ScenarioKind kind : {ScenarioKind::kHeadOn, ScenarioKind::kCrossing}) {
+    std::array<Vec3, 2> los, his;
     ScenarioSpec s;
     s.kind = kind;
     s.drones = 1000;
@@ -150,8 +155,16 @@ TEST(MakeScenario, KeepDensityGrowsTheBoxesAndKeepsTheGap) {
       EXPECT_NEAR(extent[along], 5.0 * grow, 0.2);  // 500 uniform draws fill the box
       EXPECT_NEAR(extent[across], 2.0 * grow, 0.2);
       EXPECT_NEAR(extent.z(), 1.0, 0.05);
-      // The face nearest the plane is 10 m from it.
-      EXPECT_NEAR(std::min(std::abs(lo[along]), std::abs(hi[along])), 10.0, 0.1);
+      // The face nearest the plane: 10 m from it, crossing 10 m + the width's growth / 2.
+      const double face = kind == ScenarioKind::kCrossing ? 10.0 + 0.5 * (2.0 * grow - 2.0) : 10.0;
+      EXPECT_NEAR(std::min(std::abs(lo[along]), std::abs(hi[along])), face, 0.1);
+      los[group] = lo;
+      his[group] = hi;
+    }
+    if (kind == ScenarioKind::kCrossing) {
+      // group 0 above (y > 0) flying -y, group 1 right (x > 0) flying -x: the nearest corners
+      const double gap = std::hypot(los[1].x() - his[0].x(), los[0].y() - his[1].y());
+      EXPECT_NEAR(gap, std::sqrt(2.0) * 9.0, 0.3);
     }
   }
   ScenarioSpec small;

@@ -1,8 +1,13 @@
 #include "dronegame/core/scenario.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
+#include <cstdint>
+#include <optional>
 #include <sstream>
+#include <unordered_map>
+#include <vector>
 
 #include "dronegame/core/error.h"
 
@@ -22,23 +27,62 @@ namespace {
 
 constexpr int kDrawsPerDrone = 10000;
 
+/// The drones placed so far, by cell of a grid of min_sep: a new position need only be tested
+/// against the 27 cells around its own (linear in the drone count, where testing every placed
+/// drone made 50,000 drones take minutes). The same decisions as that test, so the same starts.
+class PlacedGrid {
+ public:
+  explicit PlacedGrid(double cell) : cell_(cell) {}
+  void Add(const Vec3& p) { cells_[Key(Cell(p))].push_back(p); }
+  /// Whether some placed position is closer to p than `sep` (sep <= the cell size).
+  bool Near(const Vec3& p, double sep) const {
+    const double sep2 = sep * sep;
+    const std::array<long long, 3> c = Cell(p);
+    for (long long dx = -1; dx <= 1; ++dx) {
+      for (long long dy = -1; dy <= 1; ++dy) {
+        for (long long dz = -1; dz <= 1; ++dz) {
+          const auto it = cells_.find(Key({c[0] + dx, c[1] + dy, c[2] + dz}));
+          if (it == cells_.end()) continue;
+          for (const Vec3& q : it->second) {
+            if ((p - q).squaredNorm() < sep2) return true;
+          }
+        }
+      }
+    }
+    return false;
+  }
+
+ private:
+  std::array<long long, 3> Cell(const Vec3& p) const {
+    return {static_cast<long long>(std::floor(p.x() / cell_)), static_cast<long long>(std::floor(p.y() / cell_)),
+            static_cast<long long>(std::floor(p.z() / cell_))};
+  }
+  static std::uint64_t Key(const std::array<long long, 3>& c) {
+    // 21 bits per axis. Cells that wrap onto one key share a bucket: more distances tested,
+    // never a near position missed (its cell is one of the 27 keys asked for).
+    const auto bits = [](long long v) { return static_cast<std::uint64_t>(v) & ((1ull << 21) - 1); };
+    return bits(c[0]) | (bits(c[1]) << 21) | (bits(c[2]) << 42);
+  }
+  double cell_;
+  std::unordered_map<std::uint64_t, std::vector<Vec3>> cells_;
+};
+
 /// Draws `count` positions uniformly in the box centre +- half, at least min_sep from each other
 /// and from those already in *placed.
 void FillBox(const Vec3& centre, const Vec3& half, int count, double min_sep, Rng* rng,
              std::vector<Vec3>* placed) {
-  const double sep2 = min_sep * min_sep;
+  // (min_sep 0: every position is far enough, as the test p - q < 0 never holds)
+  std::optional<PlacedGrid> grid;
+  if (min_sep > 0.0) {
+    grid.emplace(min_sep);
+    for (const Vec3& q : *placed) grid->Add(q);
+  }
   for (int n = 0; n < count; ++n) {
     bool ok = false;
     Vec3 p;
     for (int draw = 0; draw < kDrawsPerDrone && !ok; ++draw) {
       for (int a = 0; a < 3; ++a) p[a] = rng->Uniform(centre[a] - half[a], centre[a] + half[a]);
-      ok = true;
-      for (const Vec3& q : *placed) {
-        if ((p - q).squaredNorm() < sep2) {
-          ok = false;
-          break;
-        }
-      }
+      ok = !grid || !grid->Near(p, min_sep);
     }
     if (!ok) {
       std::ostringstream m;
@@ -49,6 +93,7 @@ void FillBox(const Vec3& centre, const Vec3& half, int count, double min_sep, Rn
       throw InputError(m.str());
     }
     placed->push_back(p);
+    if (grid) grid->Add(p);
   }
 }
 
@@ -130,13 +175,20 @@ Scenario MakeScenario(const ScenarioSpec& spec, const GameParams& game) {
         }
       }
       break;
-    case ScenarioKind::kCrossing:
+    case ScenarioKind::kCrossing: {
       // Group 0 flies along -y (top to bottom) and passes y = 0; group 1 along -x, passing x = 0.
-      AddGroup(Vec3(0.0, centre, z), Vec3(box_half.y(), box_half.x(), box_half.z()), first_half,
+      // Their boxes' nearest corners, (w/2, face) and (face, w/2), are sqrt 2 (face - w/2) apart:
+      // with keep_density the inner faces move out by the width's growth / 2, so that the gap
+      // between the groups stays as at 100 drones (it shrank, and above ~10,000 drones the boxes
+      // overlapped).
+      const double face = 10.0 + 0.5 * (width - spec.box_width_m);
+      const double crossing_centre = face + 0.5 * length;
+      AddGroup(Vec3(0.0, crossing_centre, z), Vec3(box_half.y(), box_half.x(), box_half.z()), first_half,
                -Vec3::UnitY(), 0, 1, spec.min_separation_m, &rng, &s);
-      AddGroup(Vec3(centre, 0.0, z), box_half, second_half, -Vec3::UnitX(), 1, 0,
+      AddGroup(Vec3(crossing_centre, 0.0, z), box_half, second_half, -Vec3::UnitX(), 1, 0,
                spec.min_separation_m, &rng, &s);
       break;
+    }
   }
   return s;
 }

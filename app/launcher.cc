@@ -486,6 +486,12 @@ class Launcher {
                    security.c_str(), domain.domain(), layout.processes() + 3);
     }
 
+    if (swarm.security && layout.processes() > 50) {
+      std::fprintf(stderr, "dronegame: warning: DDS Security with %d planner processes on one host: 50 took about 11 s "
+                           "to start on a 2-core machine and 100 did not start within 120 s (Fast DDS 2.9's handshakes; "
+                           "docs/distributed.md, \"How many processes\"); swarm.drones_per_process lowers the count\n",
+                   layout.processes());
+    }
     const std::string bin = dds::ExecutableDir();
     const std::vector<int>& ids = domain.ids();
     const std::vector<int> hubs(ids.begin(), ids.begin() + 3);

@@ -11,7 +11,9 @@ each datagram's RTPS header and submessage headers (RTPS 2.x, OMG formal/2019-04
 A process is known by its GUID prefix (Fast DDS puts the pid's low 16 bits in bytes 4-5 and the
 participant id in bytes 8-11, little-endian) and a port by the participant id and the domain of
 the standard port mapping (7400 + 250 d + 10 + 2 id for discovery, + 11 for user data), the
-domain taken from the datagrams that name their destination (INFO_DST). Prints what the world
+domain taken from the datagrams that name their destination (INFO_DST); a secured run's
+participants take their prefixes from their certificates, so this census cannot name them.
+Prints what the world
 receives and sends on its discovery port, by submessage and built-in endpoint, and a timeline
 per second; docs/performance.md ("The startup's heartbeat storm") says what it showed.
 """

@@ -23,6 +23,39 @@
 namespace dronegame {
 namespace {
 
+/// Waits until the participants of every member (the planner processes, the monitor) are
+/// discovered (secured: authenticated), or `wait_s` after `started`, logging the progress every
+/// 5 s and the outcome; the world makes its endpoints after it. Each peer then learns them as
+/// they are made, not as a late joiner whose announcements the world repairs reader by reader:
+/// Fast DDS 2.9 sends each repair's heartbeat to every matched reader, and at 100 planner
+/// processes their answers (43-70 k) overflowed the world's discovery socket and took 3-4 s of
+/// the startup (docs/performance.md, "The startup's heartbeat storm"). The bound, min(10 s, half
+/// of swarm.startup_timeout_s), keeps a run started by hand, its planners first, working: they
+/// wait startup_timeout_s from their own start for the world's endpoints.
+void AwaitMembers(const dds::Node& node, const dds::Layout& layout, dds::Clock::time_point started, double wait_s) {
+  std::vector<std::string> names{dds::kMonitorName};
+  for (int p = 0; p < layout.processes(); ++p) names.push_back(dds::PlannerName(p));
+  const auto wait_until = started + std::chrono::duration_cast<dds::Clock::duration>(dds::Seconds(wait_s));
+  const auto since_start = [&] { return dds::Seconds(dds::Clock::now() - started).count(); };
+  std::vector<std::string> missing;
+  for (;;) {
+    missing = node.AwaitNames(names, std::min(wait_until, dds::After(5.0)), [] { return dds::StopRequested(); });
+    if (missing.empty() || dds::StopRequested() || dds::Clock::now() >= wait_until) break;
+    std::printf("world: %d of %d members discovered after %.1f s (waiting for %s%s)\n",
+                static_cast<int>(names.size() - missing.size()), static_cast<int>(names.size()), since_start(),
+                missing.front().c_str(), missing.size() > 1 ? " and others" : "");
+    std::fflush(stdout);
+  }
+  if (dds::StopRequested()) return;
+  if (missing.empty()) {
+    std::printf("world: all %d members discovered after %.2f s\n", static_cast<int>(names.size()), since_start());
+  } else {
+    std::printf("world: %d of %d members not discovered within %g s (first: %s); making the endpoints without them\n",
+                static_cast<int>(missing.size()), static_cast<int>(names.size()), wait_s, missing.front().c_str());
+  }
+  std::fflush(stdout);
+}
+
 int Main(const dds::ChildArgs& args) {
   const auto started = dds::Clock::now();
   const Config config = LoadConfig(args.config, {});
@@ -32,40 +65,10 @@ int Main(const dds::ChildArgs& args) {
   dds::Node node({args.domain, args.profile, dds::kWorldName, args.ParticipantId(dds::kWorldParticipantId), args.hubs, args.security});
   dds::SampleGate gate(dds::kWorldName);
   dds::RunMembers members(layout, args.run);
-  // The world's endpoints (a negotiation writer per planner process, its readers, Status) are
-  // made once every member's participant is discovered (secured: authenticated), or
-  // min(10 s, half of swarm.startup_timeout_s) after the start, whichever comes first. Each peer
-  // then learns them as they are made, not as a late joiner whose announcements the world
-  // repairs reader by reader: Fast DDS 2.9 sends each repair's heartbeat to every matched
-  // reader, and at 100 planner processes their answers (43-70 k) overflowed the world's
-  // discovery socket and took 3-4 s of the startup (docs/performance.md, "The startup's
-  // heartbeat storm"). The bound keeps a run started by hand, its planners first, working: they
-  // wait startup_timeout_s from their own start for the world's endpoints.
-  std::vector<std::string> names{dds::kMonitorName};
-  for (int p = 0; p < layout.processes(); ++p) names.push_back(dds::PlannerName(p));
   const auto readiness_deadline = started + std::chrono::duration_cast<dds::Clock::duration>(
                                                 dds::Seconds(config.swarm.startup_timeout_s));
-  const double wait_s = std::min(10.0, 0.5 * config.swarm.startup_timeout_s);
-  const auto wait_until = started + std::chrono::duration_cast<dds::Clock::duration>(dds::Seconds(wait_s));
-  std::vector<std::string> missing;
-  for (;;) {
-    missing = node.AwaitNames(names, std::min(wait_until, dds::After(5.0)), [] { return dds::StopRequested(); });
-    if (missing.empty() || dds::StopRequested() || dds::Clock::now() >= wait_until) break;
-    std::printf("world: %d of %d members discovered after %.1f s (waiting for %s%s)\n",
-                static_cast<int>(names.size() - missing.size()), static_cast<int>(names.size()),
-                dds::Seconds(dds::Clock::now() - started).count(), missing.front().c_str(),
-                missing.size() > 1 ? " and others" : "");
-    std::fflush(stdout);
-  }
+  AwaitMembers(node, layout, started, std::min(10.0, 0.5 * config.swarm.startup_timeout_s));
   if (dds::StopRequested()) return 1;
-  if (missing.empty()) {
-    std::printf("world: all %d members discovered after %.2f s\n", static_cast<int>(names.size()),
-                dds::Seconds(dds::Clock::now() - started).count());
-  } else {
-    std::printf("world: %d of %d members not discovered within %g s (first: %s); making the endpoints without them\n",
-                static_cast<int>(missing.size()), static_cast<int>(names.size()), wait_s, missing.front().c_str());
-  }
-  std::fflush(stdout);
   dds::DdsPlannerPool pool(node, layout, config.game.steps() + 1,
                            PredictionPoints(config.control, config.game),
                            SubstepsPerPeriod(config.control, config.game), config.control.period_s,

@@ -53,7 +53,8 @@ constexpr const char* kUsage = R"(usage:
       with --out, also check that DIR could be claimed (nothing is created or emptied).
   dronegame merge SHARD_DIR... --out DIR [--replace]
       Assemble DIR/table.csv from the shards' tables: the unsharded sweep's table (the wall-clock
-      columns aside), checked to be every shard of one sweep (a refused merge leaves DIR as it was).
+      columns aside), checked to be every shard of one sweep (a refused merge leaves DIR as it was),
+      with each run's directory copied to DIR/runs/ as an unsharded sweep has them.
   dronegame check CONFIG [--set section.key=value ...]
       Validate a config and print it fully resolved.
   dronegame plot DIR [--times T1,T2,...]
@@ -332,8 +333,25 @@ int Merge(const Args& a) {
   const MergedTable merged = MergeSweepTables(shards);
   const RunDirectory claim(a.out, a.replace);
   WriteFile(a.out + "/table.csv", merged.table);
+  // The runs' directories beside the table, as an unsharded sweep has them (the reports read
+  // their summaries); a run directory a shard no longer has is said, not invented.
+  int copied = 0, absent = 0;
+  fs::create_directories(out / "runs");
+  for (const std::string& dir : merged.run_dirs) {
+    const fs::path from(dir);
+    if (!fs::is_directory(from)) {
+      if (absent++ == 0) std::fprintf(stderr, "dronegame: merge: %s is gone: not copied\n", dir.c_str());
+      continue;
+    }
+    std::error_code e;
+    fs::copy(from, out / "runs" / from.filename(), fs::copy_options::recursive, e);
+    if (e) throw OutputError("merge: copying " + dir + " to " + (out / "runs").string() + ": " + e.message());
+    ++copied;
+  }
   const int incomplete = merged.incomplete;
-  std::printf("%s/table.csv: merged from %zu shards\n", a.out.c_str(), shards.size());
+  std::printf("%s/table.csv: merged from %zu shards, %d run directories copied to %s/runs/%s\n", a.out.c_str(),
+              shards.size(), copied, a.out.c_str(),
+              absent ? (" (" + std::to_string(absent) + " gone from their shards)").c_str() : "");
   if (incomplete > 0) {
     // (an interrupted shard's runs: its table has them, marked; run that shard again)
     std::fprintf(stderr, "dronegame: merge: %d runs did not complete (complete = false in the table)\n", incomplete);

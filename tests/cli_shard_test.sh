@@ -26,6 +26,12 @@ keep=$(head -1 "$tmp/all/table.csv" | tr ',' '\n' | grep -nv '^wall' | cut -d: -
 [ -n "$col" ] || { echo "FAIL: no wall_time_s column"; fail=1; }
 cmp <(cut -d, -f"$keep" "$tmp/all/table.csv") <(cut -d, -f"$keep" "$tmp/merged/table.csv") &&
   echo "ok: 3 shards merged == the unsharded table ($(($(wc -l < "$tmp/all/table.csv") - 1)) runs, all but the wall-clock columns byte for byte)" || fail=1
+# The merge copies every run's directory beside the table, as the unsharded sweep has them (a
+# probe: the reports, which read the runs' summaries, could not be given a merged sweep).
+[ "$(ls "$tmp/merged/runs" | wc -l)" -eq "$(ls "$tmp/all/runs" | wc -l)" ] &&
+  cmp "$tmp/all/runs/0004/drones.csv" "$tmp/merged/runs/0004/drones.csv" &&
+  [ -s "$tmp/merged/runs/0007/summary.json" ] &&
+  echo "ok: the merge holds every run's directory" || { echo "FAIL: the merged run directories"; ls "$tmp/merged" "$tmp/merged/runs"; fail=1; }
 # Run 0004 (seed 1, orca) lives in shard 2 (4 % 3 = 1), with the unsharded run's files.
 cmp "$tmp/all/runs/0004/timeseries.csv" "$tmp/s2/runs/0004/timeseries.csv" &&
   cmp "$tmp/all/runs/0004/drones.csv" "$tmp/s2/runs/0004/drones.csv" &&

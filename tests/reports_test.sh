@@ -46,6 +46,11 @@ grep -q '^| T \[s\] | 5 | 0.34 |' "$tmp/t1.md" && echo "ok: the paper's value be
 refused "a missing table" "no such file" python3 "$src/scripts/table1_report.py" "$tmp/none/table.csv"
 "$bin" sweep "$tmp/t1.yaml" --out "$tmp/shard" --shard 1/2 --jobs 2 > /dev/null 2>&1
 refused "a shard" "merge the shards first" python3 "$src/scripts/table1_report.py" "$tmp/shard"
+"$bin" sweep "$tmp/t1.yaml" --out "$tmp/shard2" --shard 2/2 --jobs 2 > /dev/null 2>&1
+"$bin" merge "$tmp/shard" "$tmp/shard2" --out "$tmp/merged" > /dev/null 2>&1
+python3 "$src/scripts/table1_report.py" "$tmp/merged" > "$tmp/merged.md" 2> "$tmp/merged.err" &&
+  cmp -s "$tmp/merged.md" "$tmp/t1.md" && echo "ok: the merged shards' report is the unsharded sweep's" ||
+  { echo "FAIL: the merged sweep's report"; cat "$tmp/merged.err"; fail=1; }
 head -1 "$tmp/t1/table.csv" > "$tmp/empty.csv"
 refused "a table without runs" "no runs" python3 "$src/scripts/table1_report.py" "$tmp/empty.csv"
 # A group sensitivity's shape: head-on, 4 drones, two seeds.

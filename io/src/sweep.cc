@@ -388,6 +388,7 @@ MergedTable MergeSweepTables(const std::vector<std::string>& shard_dirs) {
   }
   std::string header;
   std::map<long long, std::string> rows;
+  std::map<long long, std::string> dirs;  // each run's shard directory
   for (std::size_t q = 0; q < shard_dirs.size(); ++q) {
     const std::string& d = shard_dirs[q];
     const ShardInfo& s = infos[q];
@@ -421,6 +422,7 @@ MergedTable MergeSweepTables(const std::vector<std::string>& shard_dirs) {
                          std::to_string(s.n) + "'s runs");
       }
       if (!rows.emplace(run, line).second) throw InputError(at + ": run " + id + " is in two shards");
+      dirs[run] = d + "/runs/" + id;
     }
   }
   // The header's `complete` column: which runs did not complete (an interrupted shard's).
@@ -437,6 +439,7 @@ MergedTable MergeSweepTables(const std::vector<std::string>& shard_dirs) {
   for (const auto& [run, line] : rows) {
     m.table += line + "\n";
     if (complete_column < static_cast<long>(names.size()) && SplitFields(line)[complete_column] == "false") ++m.incomplete;
+    m.run_dirs.push_back(dirs[run]);
   }
   return m;
 }

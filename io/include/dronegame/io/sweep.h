@@ -74,9 +74,12 @@ int RunSweep(const SweepSpec& spec, const std::vector<SweepRun>& runs, const std
 /// one is missing, or a table is cut short. Reads only: the caller writes `table` once every
 /// shard passed (a refused merge leaves its --out as it was). `incomplete`: how many runs did not
 /// complete (complete = false: runs of an interrupted shard, which has a row for each of its runs).
+/// `run_dirs`: each run's directory in its shard (SHARD/runs/NNNN), in run order, for the merge
+/// to copy beside the table (the reports and plots read them, as in an unsharded sweep's).
 struct MergedTable {
   std::string table;
   int incomplete = 0;
+  std::vector<std::string> run_dirs;
 };
 MergedTable MergeSweepTables(const std::vector<std::string>& shard_dirs);
 

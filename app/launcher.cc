@@ -539,7 +539,7 @@ class Launcher {
       Start(bin + "/dronegame-planner", dds::PlannerName(p), args, out, true);
     }
 
-    dds::RunMembers members(layout, run_id_);
+    dds::RunMembers members(layout, run_id_, ConfigHash(config_));
     const int code = Supervise(progress, status, participants - 1, &members);
     EndLine();
     const double wall = Seconds(Clock::now() - t0).count();

@@ -55,7 +55,7 @@ class Monitor {
         status_out_(node_, dds::kStatusTopic, dds::kStatusWriter),
         metrics_(MakeRunMetrics(config, scenario_)),
         writer_(out_, config, scenario_, metrics_, "distributed", true),
-        members_(layout_, args.run) {}
+        members_(layout_, args.run, ConfigHash(config)) {}
 
   dds::Node& node() { return node_; }
 
@@ -131,7 +131,7 @@ class Monitor {
     // says the run's files are complete.
     dds_log_.Close();
     writer_.Finish(result, [&](JsonWriter& j) { Figures(j, failure); });
-    msg::Status st = dds::ToStatus(members_.run(), dds::kMonitorName, "monitor", {}, ready, true,
+    msg::Status st = dds::ToStatus(members_.run(), members_.config(), dds::kMonitorName, "monitor", {}, ready, true,
                                    result.complete ? "complete" : failure.empty() ? "incomplete" : failure);
     status_out_.Write(st);
     dds::FlushUnlessStopped(status_out_, 1.0, 1.0, "monitor: the last Status");
@@ -149,7 +149,7 @@ class Monitor {
     // missing ("not ready: planner-3, ..."), and not by a monitor that cannot.
     const auto deadline = After(config_.swarm.startup_timeout_s + kReadinessGrace_s);
     // Who the monitor is, for the planners, which wait to be matched with it (members.h).
-    msg::Status hello = dds::ToStatus(members_.run(), dds::kMonitorName, "monitor", {}, false, false, "starting");
+    msg::Status hello = dds::ToStatus(members_.run(), members_.config(), dds::kMonitorName, "monitor", {}, false, false, "starting");
     status_out_.Write(hello);
     // Matched, and the world and every planner process announced themselves (the participants
     // frames and plans must come from).
@@ -180,7 +180,7 @@ class Monitor {
     dds::StrangerLog strangers(dds::kMonitorName);
     strangers.Note(frame_in_, members_, node_);
     strangers.Note(plan_in_, members_, node_);
-    msg::Status st = dds::ToStatus(members_.run(), dds::kMonitorName, "monitor", {}, true, false, "");
+    msg::Status st = dds::ToStatus(members_.run(), members_.config(), dds::kMonitorName, "monitor", {}, true, false, "");
     status_out_.Write(st);
     return true;
   }

@@ -41,7 +41,7 @@ class PlannerProcess {
         host_(layout_.first(process_), layout_.end(process_),
               PlannerFactory(AlgorithmOf(config.control), setup_), Desired()),
         gate_(name_),
-        members_(layout_, args.run),
+        members_(layout_, args.run, ConfigHash(config)),
         node_({args.domain, args.profile, name_, args.ParticipantId(PlannerParticipantId(args.process)), args.hubs, args.security}),
         negotiation_in_(node_, NegotiationTopic(args.process), kControlReader),
         traj_out_(node_, kTrajectoryTopic, kControlWriter),
@@ -99,7 +99,7 @@ class PlannerProcess {
             // every trajectory; the control writers have no acknowledgements to wait for).
             std::vector<int> ids;
             for (int i = host_.first(); i < host_.end(); ++i) ids.push_back(i);
-            msg::Status st = ToStatus(members_.run(), name_, "planner", ids, true, true, "end");
+            msg::Status st = ToStatus(members_.run(), members_.config(), name_, "planner", ids, true, true, "end");
             status_out_.Write(st);
             FlushUnlessStopped(status_out_, 2.0, 2.0, name_ + ": the end Status");
           }
@@ -125,6 +125,12 @@ class PlannerProcess {
   bool AwaitReadiness() {
     const auto deadline = After(config_.swarm.startup_timeout_s);
     auto next_log = After(5.0);
+    std::vector<int> ids;
+    for (int i = host_.first(); i < host_.end(); ++i) ids.push_back(i);
+    // Who this process is, before it is ready: a world that refuses it (another run's, another
+    // config's: members.h) then names it and why, not a planner never heard from.
+    msg::Status hello = ToStatus(members_.run(), members_.config(), name_, "planner", ids, false, false, "starting");
+    status_out_.Write(hello);
     // Matched, and the world announced itself (the participant negotiations must come from).
     auto learn = [&] {
       Received<msg::Status> st;
@@ -149,8 +155,11 @@ class PlannerProcess {
       if (matched() && known) break;  // both each time: the log below shows the counts
       if (StopRequested()) return false;
       if (Clock::now() > deadline) {
-        std::fprintf(stderr, "%s: the world and the monitor were not matched within %g s (swarm.startup_timeout_s)\n",
-                     name_.c_str(), config_.swarm.startup_timeout_s);
+        const std::string refused = members_.Refused(kWorldName).empty() ? members_.Refused(kMonitorName)
+                                                                          : members_.Refused(kWorldName);
+        std::fprintf(stderr, "%s: the world and the monitor were not matched within %g s (swarm.startup_timeout_s)%s%s\n",
+                     name_.c_str(), config_.swarm.startup_timeout_s, refused.empty() ? "" : "; refused: ",
+                     refused.c_str());
         return false;
       }
       if (Clock::now() > next_log) {
@@ -168,9 +177,7 @@ class PlannerProcess {
     strangers_.Note(traj_out_, members_, node_);
     strangers_.Note(command_out_, members_, node_);
     strangers_.Note(plan_out_, members_, node_);
-    std::vector<int> ids;
-    for (int i = host_.first(); i < host_.end(); ++i) ids.push_back(i);
-    msg::Status st = ToStatus(members_.run(), name_, "planner", ids, true, false, "");
+    msg::Status st = ToStatus(members_.run(), members_.config(), name_, "planner", ids, true, false, "");
     status_out_.Write(st);
     std::printf("%s: matched the world and the monitor; ready\n", name_.c_str());
     std::fflush(stdout);

@@ -491,8 +491,9 @@ namespace {
 
 TEST(Convert, StatusAndProgressRoundTrip) {
   const std::vector<int> ids = {3, 4, 5};
-  const msg::Status st = ThroughCdr<msg::StatusPubSubType>(ToStatus("run-7", "planner-1", "planner", ids, true, false, "ok"));
+  const msg::Status st = ThroughCdr<msg::StatusPubSubType>(ToStatus("run-7", "0123456789abcdef", "planner-1", "planner", ids, true, false, "ok"));
   EXPECT_EQ(st.run(), "run-7");
+  EXPECT_EQ(st.config(), "0123456789abcdef");
   EXPECT_EQ(st.participant(), "planner-1");
   EXPECT_EQ(st.role(), "planner");
   EXPECT_EQ(st.drones(), (std::vector<int32_t>{3, 4, 5}));
@@ -517,9 +518,9 @@ TEST(Convert, StatusAndProgressRoundTrip) {
 }
 
 Received<msg::Status> StatusFrom(const std::string& name, unsigned char who,
-                                 const std::string& run = "run-1") {
+                                 const std::string& run = "run-1", const std::string& config = "cfg-1") {
   Received<msg::Status> r;
-  r.data = ToStatus(run, name, "x", {}, true, false, "");
+  r.data = ToStatus(run, config, name, "x", {}, true, false, "");
   r.sender.fill(0);
   r.sender[11] = who;
   return r;
@@ -527,7 +528,7 @@ Received<msg::Status> StatusFrom(const std::string& name, unsigned char who,
 
 TEST(RunMembers, BindsEachNameToTheFirstParticipantAndChecksWhoHostsADrone) {
   const Layout layout{6, 3};  // planner-0 hosts 0..2, planner-1 3..5
-  RunMembers m(layout, "run-1");
+  RunMembers m(layout, "run-1", "cfg-1");
   std::string why;
   EXPECT_TRUE(m.Learn(StatusFrom("world", 1), &why));
   EXPECT_TRUE(m.Learn(StatusFrom("planner-0", 2), &why));
@@ -539,6 +540,14 @@ TEST(RunMembers, BindsEachNameToTheFirstParticipantAndChecksWhoHostsADrone) {
   EXPECT_FALSE(m.Learn(StatusFrom("monitor", 2), &why));    // planner-0 is not the monitor
   EXPECT_FALSE(m.Learn(StatusFrom("monitor", 6, "run-2"), &why));  // a process of another run
   EXPECT_NE(why.find("of another run"), std::string::npos);
+  EXPECT_NE(m.Refused("monitor").find("of another run"), std::string::npos) << "kept for the barrier's message";
+  // A member of this run started from another config (a probe: a host with another beta0 ran
+  // to "complete" with other trajectories): refused, and why kept for the barrier's message.
+  EXPECT_FALSE(m.Learn(StatusFrom("monitor", 7, "run-1", "cfg-2"), &why));
+  EXPECT_NE(why.find("'monitor' runs another config (its resolved config's hash cfg-2, this process's cfg-1)"),
+            std::string::npos) << why;
+  EXPECT_EQ(m.Refused("monitor"), why);
+  EXPECT_EQ(m.Refused("world"), "") << "bound: nothing refused";
   EXPECT_FALSE(m.All());
   EXPECT_TRUE(m.Learn(StatusFrom("monitor", 5), &why));
   EXPECT_TRUE(m.All());

@@ -538,6 +538,7 @@ static int run_write(const struct options* o) {
     dronegame_msg_Status s = {
         .participant = participant_name,
         .run = run_id,
+        .config = "",
         .role = role,
         .drones = {(uint32_t)drones, (uint32_t)drones, ids, false},
         .ready = true,

@@ -98,7 +98,7 @@ int main(int argc, char** argv) {
     msg::Progress pr = ToMsg(ProgressData{seq, 1e6, 1.0, drones, drones, drones});
     progress.Write(pr);
     for (const char* name : {"planner-0", "planner-99"}) {
-      msg::Status st = ToStatus("", name, "planner", {}, true, true, "rogue");
+      msg::Status st = ToStatus("", "", name, "planner", {}, true, true, "rogue");
       status.Write(st);
     }
     std::vector<DroneState> states(drones, DroneState{Vec3::Zero(), Vec3::Zero()});

@@ -64,7 +64,7 @@ int Main(const dds::ChildArgs& args) {
   const dds::Layout layout{static_cast<int>(scenario.drones.size()), config.swarm.drones_per_process};
   dds::Node node({args.domain, args.profile, dds::kWorldName, args.ParticipantId(dds::kWorldParticipantId), args.hubs, args.security});
   dds::SampleGate gate(dds::kWorldName);
-  dds::RunMembers members(layout, args.run);
+  dds::RunMembers members(layout, args.run, ConfigHash(config));
   const auto readiness_deadline = started + std::chrono::duration_cast<dds::Clock::duration>(
                                                 dds::Seconds(config.swarm.startup_timeout_s));
   AwaitMembers(node, layout, started, std::min(10.0, 0.5 * config.swarm.startup_timeout_s));

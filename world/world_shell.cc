@@ -43,7 +43,7 @@ WorldShell::WorldShell(Node& node, const Config& config, const Scenario& scenari
 }
 
 void WorldShell::Status(bool ready, bool done, const std::string& message) {
-  msg::Status st = ToStatus(members_.run(), kWorldName, "world", {}, ready, done, message);
+  msg::Status st = ToStatus(members_.run(), members_.config(), kWorldName, "world", {}, ready, done, message);
   status_out_.Write(st);
 }
 
@@ -120,21 +120,25 @@ std::string WorldShell::AwaitReadiness() {
     if (Clock::now() > deadline) {
       // Those never heard from first: a member that announced itself and waits for the others
       // (the monitor waits for every planner) is not the cause.
-      std::string silent, waiting;
-      int silent_count = 0, waiting_count = 0;
+      std::string silent, waiting, refused;
+      int silent_count = 0, waiting_count = 0, refused_count = 0;
       const auto add = [](std::string* list, int* count, const std::string& e) {
         if ((*count)++ < 20) *list += (list->empty() ? "" : ", ") + e;
       };
       for (const std::string& e : expected) {
         if (ready.count(e)) continue;
         if (members_.Knows(e)) add(&waiting, &waiting_count, e);
+        else if (const std::string why = members_.Refused(e); !why.empty()) add(&refused, &refused_count, why);
         else add(&silent, &silent_count, e);
       }
       const auto all = [](std::string list, int count) {
         return count > 20 ? list + ", ... (" + std::to_string(count) + " in all)" : list;
       };
       std::string missing;
-      if (silent_count) missing = "not ready: " + all(silent, silent_count) + " (never heard from)";
+      if (refused_count) missing = "refused: " + all(refused, refused_count);
+      if (silent_count) {
+        missing += (missing.empty() ? "not ready: " : "; not ready: ") + all(silent, silent_count) + " (never heard from)";
+      }
       if (waiting_count) {
         missing += (missing.empty() ? "not ready: " : "; announced but not ready: ") + all(waiting, waiting_count);
       }

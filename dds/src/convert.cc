@@ -449,11 +449,13 @@ bool FromFrame(const msg::Frame& m, int drones, int points, FrameData* out, std:
   return true;
 }
 
-msg::Status ToStatus(const std::string& run, const std::string& participant, const std::string& role,
-                     std::span<const int> drones, bool ready, bool done, const std::string& message) {
+msg::Status ToStatus(const std::string& run, const std::string& config, const std::string& participant,
+                     const std::string& role, std::span<const int> drones, bool ready, bool done,
+                     const std::string& message) {
   msg::Status st;
   st.participant(participant);
   st.run(run);
+  st.config(config);
   st.role(role);
   st.drones(std::vector<int32_t>(drones.begin(), drones.end()));
   st.ready(ready);

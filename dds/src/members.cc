@@ -6,12 +6,22 @@ namespace dronegame::dds {
 
 bool RunMembers::Learn(const Received<msg::Status>& s, std::string* why) {
   const std::string& name = s.data.participant();
-  if (s.data.run() != run_) {
-    if (why) *why = "status of '" + name.substr(0, 40) + "' of another run (" + s.data.run().substr(0, 40) + ")";
-    return false;
-  }
   bool member = name == kWorldName || name == kMonitorName;
   for (int p = 0; !member && p < layout_.processes(); ++p) member = name == PlannerName(p);
+  std::string refused;
+  if (s.data.run() != run_) {
+    refused = "status of '" + name.substr(0, 40) + "' of another run (" + s.data.run().substr(0, 40) + ")";
+  } else if (member && s.data.config() != config_) {
+    // (a host started by hand from another config.yaml, or another build's: its plans would be
+    // another game's, mixed in silently)
+    refused = "'" + name + "' runs another config (its resolved config's hash " + s.data.config().substr(0, 16) +
+              ", this process's " + config_ + "): start every process of the run from the same config.yaml and build";
+  }
+  if (!refused.empty()) {
+    if (member && !by_name_.count(name)) refused_[name] = refused;
+    if (why) *why = refused;
+    return false;
+  }
   if (!member) {
     if (why) *why = "status of '" + name.substr(0, 40) + "', no participant of this run";
     return false;

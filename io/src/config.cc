@@ -1,4 +1,5 @@
 #include "dronegame/io/config.h"
+#include "dronegame/io/fnv1a.h"
 
 #include "yaml_strict.h"
 
@@ -1014,6 +1015,19 @@ MetricsOptions MetricsOptionsOf(const Config& c) {
 
 Config LoadConfig(const std::string& path, const std::vector<std::string>& overrides) {
   return ParseConfig(ReadTextFile(path, "config file"), path, overrides);
+}
+
+std::string ConfigHash(const Config& config) {
+  // (what may differ between the hosts of one run: where their profile and material are, and
+  // the launcher's own keys)
+  Config c = config;
+  c.swarm.dds_profile.clear();
+  c.swarm.security_dir.clear();
+  c.swarm.domain = Config{}.swarm.domain;
+  c.swarm.keep_keys = false;
+  Fnv1a h;
+  h.Add(DumpConfig(c));
+  return h.Hex();
 }
 
 std::string DumpConfig(const Config& config) {

@@ -1,5 +1,7 @@
 #include "dronegame/io/sweep.h"
 
+#include "dronegame/io/fnv1a.h"
+
 #include "yaml_strict.h"
 
 #include <yaml-cpp/yaml.h>
@@ -29,22 +31,6 @@ namespace dronegame {
 namespace fs = std::filesystem;
 
 namespace {
-
-/// FNV-1a over the texts added, as 16 hex digits (shard.json's hashes).
-class Fnv1a {
- public:
-  void Add(const std::string& text) {
-    for (const char ch : text) h_ = (h_ ^ static_cast<unsigned char>(ch)) * 1099511628211ULL;
-  }
-  std::string Hex() const {
-    char buf[17];
-    std::snprintf(buf, sizeof buf, "%016llx", static_cast<unsigned long long>(h_));
-    return buf;
-  }
-
- private:
-  std::uint64_t h_ = 1469598103934665603ULL;
-};
 
 std::string At(const std::string& file, const YAML::Node& n) {
   const YAML::Mark m = n.Mark();

@@ -103,8 +103,9 @@ struct FrameData {
 bool FromFrame(const msg::Frame& m, int drones, int points, FrameData* out, std::string* why);
 
 /// every process -> world, launcher: who it is, whether it is ready, whether it is done.
-msg::Status ToStatus(const std::string& run, const std::string& participant, const std::string& role,
-                     std::span<const int> drones, bool ready, bool done, const std::string& message);
+msg::Status ToStatus(const std::string& run, const std::string& config, const std::string& participant,
+                     const std::string& role, std::span<const int> drones, bool ready, bool done,
+                     const std::string& message);
 
 /// world -> launcher: how far the run is.
 struct ProgressData {

@@ -18,9 +18,18 @@ namespace dronegame::dds {
 
 class RunMembers {
  public:
-  /// The members of run `run` (ChildArgs::run; statuses of other runs are refused).
-  RunMembers(const Layout& layout, std::string run) : layout_(layout), run_(std::move(run)) {}
+  /// The members of run `run` (ChildArgs::run; statuses of other runs are refused), each with the
+  /// config whose ConfigHash is `config` (a member that runs another is refused).
+  RunMembers(const Layout& layout, std::string run, std::string config)
+      : layout_(layout), run_(std::move(run)), config_(std::move(config)) {}
   const std::string& run() const { return run_; }
+  const std::string& config() const { return config_; }
+  /// Why a Status claiming to be member `name` was refused (another run's, another config's), or
+  /// "": the readiness barrier's failure names it for a member it never bound.
+  std::string Refused(const std::string& name) const {
+    const auto it = refused_.find(name);
+    return it == refused_.end() ? std::string() : it->second;
+  }
   /// Learns from a Status sample. False (with the reason) for a name the run does not have, or a
   /// name already bound to another participant.
   bool Learn(const Received<msg::Status>& s, std::string* why);
@@ -44,8 +53,9 @@ class RunMembers {
 
  private:
   Layout layout_;
-  std::string run_;
+  std::string run_, config_;
   std::map<std::string, ParticipantKey> by_name_;
+  std::map<std::string, std::string> refused_;  // a member's name: why its Status was refused
   std::map<ParticipantKey, std::string> by_key_;
 };
 

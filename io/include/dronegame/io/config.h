@@ -85,6 +85,9 @@ Config ParseConfig(const std::string& yaml_text, const std::string& source,
 
 /// The fully resolved config as YAML; ParseConfig(DumpConfig(c)) == c.
 std::string DumpConfig(const Config& c);
+/// FNV-1a of DumpConfig(c), 16 hex digits: the processes of a distributed run compare it
+/// (members.h), so that one started with another config is refused, not silently mixed in.
+std::string ConfigHash(const Config& c);
 
 /// The value of one key of a resolved config as text ("game.horizon_s" -> "5").
 std::string ConfigValue(const Config& c, const std::string& dotted_key);

@@ -354,7 +354,12 @@ int Merge(const Args& a) {
               absent ? (" (" + std::to_string(absent) + " gone from their shards)").c_str() : "");
   if (incomplete > 0) {
     // (an interrupted shard's runs: its table has them, marked; run that shard again)
-    std::fprintf(stderr, "dronegame: merge: %d runs did not complete (complete = false in the table)\n", incomplete);
+    std::string where;
+    for (const std::string& d : merged.incomplete_shards) where += (where.empty() ? "" : ", ") + d;
+    std::fprintf(stderr,
+                 "dronegame: merge: %d runs did not complete (complete = false in the table), in %s: run %s again, "
+                 "then merge again with --replace\n",
+                 incomplete, where.c_str(), merged.incomplete_shards.size() == 1 ? "that shard" : "those shards");
     return 1;
   }
   return 0;

@@ -9,13 +9,20 @@
 #SBATCH --job-name=dronegame-sweep
 #SBATCH --cpus-per-task=2
 #SBATCH --time=02:00:00
+# (out: a directory of its own for each array; shard_* of an earlier array of another size in it
+# would make the merge refuse the mix)
 set -euo pipefail
+[ $# -eq 2 ] || { echo "usage: sbatch --array=1-N scripts/slurm_sweep.sh SWEEP.yaml OUT_DIR" >&2; exit 2; }
 sweep=$1; out=$2
 # Shard K of N from the task's place in the array (any first id; a step other than 1 is refused).
-id=${SLURM_ARRAY_TASK_ID:?run as an array job (sbatch --array=1-N)}
-min=${SLURM_ARRAY_TASK_MIN:?run as an array job}
-n=${SLURM_ARRAY_TASK_COUNT:?run as an array job}
-[ "$((SLURM_ARRAY_TASK_MAX - min + 1))" -eq "$n" ] || { echo "array ids must be contiguous (--array=A-B)"; exit 2; }
+for v in SLURM_ARRAY_TASK_ID SLURM_ARRAY_TASK_MIN SLURM_ARRAY_TASK_MAX SLURM_ARRAY_TASK_COUNT; do
+  [ -n "${!v:-}" ] || { echo "slurm_sweep.sh: $v is not set: run as an array job (sbatch --array=1-N)" >&2; exit 2; }
+done
+id=$SLURM_ARRAY_TASK_ID; min=$SLURM_ARRAY_TASK_MIN; n=$SLURM_ARRAY_TASK_COUNT
+[ "$((SLURM_ARRAY_TASK_MAX - min + 1))" -eq "$n" ] ||
+  { echo "slurm_sweep.sh: array ids must be contiguous (--array=A-B), not $min-$SLURM_ARRAY_TASK_MAX in $n tasks" >&2; exit 2; }
 k=$((id - min + 1))
+[ "$k" -ge 1 ] && [ "$k" -le "$n" ] ||
+  { echo "slurm_sweep.sh: task id $id is outside the array $min-$SLURM_ARRAY_TASK_MAX" >&2; exit 2; }
 bin=${DRONEGAME:-build/bin/dronegame}
 "$bin" sweep "$sweep" --out "$out/shard_$k" --replace --jobs "${SLURM_CPUS_PER_TASK:-1}" --shard "$k/$n"

@@ -374,7 +374,8 @@ MergedTable MergeSweepTables(const std::vector<std::string>& shard_dirs) {
   }
   std::string header;
   std::map<long long, std::string> rows;
-  std::map<long long, std::string> dirs;  // each run's shard directory
+  std::map<long long, std::string> dirs;    // each run's directory in its shard
+  std::map<long long, std::string> shard_of;  // each run's shard directory
   for (std::size_t q = 0; q < shard_dirs.size(); ++q) {
     const std::string& d = shard_dirs[q];
     const ShardInfo& s = infos[q];
@@ -409,6 +410,7 @@ MergedTable MergeSweepTables(const std::vector<std::string>& shard_dirs) {
       }
       if (!rows.emplace(run, line).second) throw InputError(at + ": run " + id + " is in two shards");
       dirs[run] = d + "/runs/" + id;
+      shard_of[run] = d;
     }
   }
   // The header's `complete` column: which runs did not complete (an interrupted shard's).
@@ -424,7 +426,12 @@ MergedTable MergeSweepTables(const std::vector<std::string>& shard_dirs) {
   m.table = header + "\n";
   for (const auto& [run, line] : rows) {
     m.table += line + "\n";
-    if (complete_column < static_cast<long>(names.size()) && SplitFields(line)[complete_column] == "false") ++m.incomplete;
+    if (complete_column < static_cast<long>(names.size()) && SplitFields(line)[complete_column] == "false") {
+      ++m.incomplete;
+      if (std::find(m.incomplete_shards.begin(), m.incomplete_shards.end(), shard_of[run]) == m.incomplete_shards.end()) {
+        m.incomplete_shards.push_back(shard_of[run]);
+      }
+    }
     m.run_dirs.push_back(dirs[run]);
   }
   return m;

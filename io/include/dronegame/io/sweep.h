@@ -79,6 +79,7 @@ int RunSweep(const SweepSpec& spec, const std::vector<SweepRun>& runs, const std
 struct MergedTable {
   std::string table;
   int incomplete = 0;
+  std::vector<std::string> incomplete_shards;  // the shard directories holding them
   std::vector<std::string> run_dirs;
 };
 MergedTable MergeSweepTables(const std::vector<std::string>& shard_dirs);

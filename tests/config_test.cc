@@ -138,6 +138,20 @@ TEST(Config, OverridesApplyAndErrorsNameTheSet) {
   EXPECT_NE(ErrorOf("", {"justakey"}).find("section.key=value"), std::string::npos);
 }
 
+// The hash the members of a distributed run compare (members.h): the same for the launcher's
+// config and the config.yaml its children read, another for any key that changes the game, the
+// same whatever the per-host keys say.
+TEST(Config, ConfigHashTellsGamesApartButNotHosts) {
+  const Config c = ParseConfig("", "t.yaml", {"scenario.drones=20"});
+  EXPECT_EQ(ConfigHash(c).size(), 16u);
+  EXPECT_EQ(ConfigHash(ParseConfig(DumpConfig(c), "dump.yaml", {})), ConfigHash(c));
+  EXPECT_NE(ConfigHash(ParseConfig("", "t.yaml", {"scenario.drones=20", "game.beta0=20"})), ConfigHash(c));
+  EXPECT_NE(ConfigHash(ParseConfig("", "t.yaml", {"scenario.drones=20", "swarm.rounds=3"})), ConfigHash(c));
+  EXPECT_EQ(ConfigHash(ParseConfig("", "t.yaml", {"scenario.drones=20", "swarm.dds_profile=/b/two-hosts.xml",
+                                                 "swarm.domain=7"})),
+            ConfigHash(c));
+}
+
 TEST(Config, DumpReadsBackToTheSameConfig) {
   Config c = ParseConfig("game:\n  accel_max_mps2: .inf\n  step_s: 0.05\nsolver:\n  tolerance: 1.0e-7\n",
                          "t.yaml", {"scenario.seed=1234567890123456789"});

@@ -332,15 +332,16 @@ int Merge(const Args& a) {
   RunDirectory::Check(a.out, a.replace);
   const MergedTable merged = MergeSweepTables(shards);
   const RunDirectory claim(a.out, a.replace);
-  WriteFile(a.out + "/table.csv", merged.table);
   // The runs' directories beside the table, as an unsharded sweep has them (the reports read
-  // their summaries); a run directory a shard no longer has is said, not invented.
+  // their summaries), copied first: the table last, once they are there. A run directory a
+  // shard does not have (deleted, or a run that never began) is said, and the merge exits 1.
   int copied = 0, absent = 0;
+  std::string first_absent;
   fs::create_directories(out / "runs");
   for (const std::string& dir : merged.run_dirs) {
     const fs::path from(dir);
     if (!fs::is_directory(from)) {
-      if (absent++ == 0) std::fprintf(stderr, "dronegame: merge: %s is gone: not copied\n", dir.c_str());
+      if (absent++ == 0) first_absent = dir;
       continue;
     }
     std::error_code e;
@@ -348,10 +349,14 @@ int Merge(const Args& a) {
     if (e) throw OutputError("merge: copying " + dir + " to " + (out / "runs").string() + ": " + e.message());
     ++copied;
   }
+  WriteFile(a.out + "/table.csv", merged.table);
+  std::printf("%s/table.csv: merged from %zu shards, %d run directories copied to %s/runs/\n", a.out.c_str(),
+              shards.size(), copied, a.out.c_str());
+  if (absent > 0) {
+    std::fprintf(stderr, "dronegame: merge: %d run directories are not in their shards (first: %s): the merge has their rows only\n",
+                 absent, first_absent.c_str());
+  }
   const int incomplete = merged.incomplete;
-  std::printf("%s/table.csv: merged from %zu shards, %d run directories copied to %s/runs/%s\n", a.out.c_str(),
-              shards.size(), copied, a.out.c_str(),
-              absent ? (" (" + std::to_string(absent) + " gone from their shards)").c_str() : "");
   if (incomplete > 0) {
     // (an interrupted shard's runs: its table has them, marked; run that shard again)
     std::string where;
@@ -362,7 +367,7 @@ int Merge(const Args& a) {
                  incomplete, where.c_str(), merged.incomplete_shards.size() == 1 ? "that shard" : "those shards");
     return 1;
   }
-  return 0;
+  return absent > 0 ? 1 : 0;
 }
 
 int View(const Args& a) {

@@ -59,12 +59,14 @@ def run_main(name, main):
         sys.exit(2)
 
 
-def read_sweep(path, required, report):
+def read_sweep(path, required, report, swept):
     """A whole, unsharded sweep's table (path: the sweep's directory or its table.csv) as
     (rows, summary): rows as dicts with the `required` columns, each distinct run once (a
     sweep's `vary` axes each run the base point again: the same config and seed, the same
-    figures), and the summary.json of its first run (scenario, drones). `report` names the
-    sweep the caller reads, for the messages. Anything else is BadInput."""
+    figures), and the summary.json of its first run (scenario, drones: the same in every run,
+    as only the keys in `swept` may be swept: another swept key, or cases, would put runs of
+    different configs in one cell as if they were seeds). `report` names the sweep the caller
+    reads, for the messages. Anything else is BadInput."""
     if os.path.isdir(path):
         d, table = path, os.path.join(path, "table.csv")
     else:
@@ -97,6 +99,10 @@ def read_sweep(path, required, report):
         if shard.get("n", 1) != 1:
             raise BadInput(f"{d}: shard {shard.get('k')} of {shard.get('n')} of a sweep: merge the shards first (dronegame merge)")
     keys = header[1:header.index("seed") + 1]  # case, the swept keys, the seed
+    unknown = [k for k in keys[:-1] if k not in swept]
+    if unknown:
+        raise BadInput(f"{table}: swept {unknown[0]}, which the {report} report does not tell apart "
+                       f"(it sweeps only {', '.join(swept)} and seeds)")
     seen, distinct = set(), []
     for r in rows:
         point = tuple(r[k] for k in keys)

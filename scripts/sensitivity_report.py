@@ -38,7 +38,8 @@ def main():
     out = ["| scenario | parameter | value | paper | as_written [m] | paper_tables [m] | steps with Nash gap > tolerance (as_written / paper_tables) | wall [s] (as_written / paper_tables) |",
            "| --- | --- | --- | --- | --- | --- | --- | --- |"]
     for d in sys.argv[1:]:
-        rows, summary = read_sweep(d, REQUIRED, "sensitivity")
+        rows, summary = read_sweep(d, REQUIRED, "sensitivity",
+                                   ["game.proximity_gradient", "game.horizon_s", "game.d0_m", "game.beta0"])
         scenario, drones = summary.get("scenario"), summary.get("drones")
         if scenario not in PAPER:
             raise BadInput(f"{d}: a sweep of the {scenario} scenario: the sensitivities are head-on, crossing "

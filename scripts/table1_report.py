@@ -4,8 +4,10 @@
 usage: python3 scripts/table1_report.py runs/table1/table.csv > docs/table1.md
        (the sweep's directory will do too)
 Standard library only. The sweep must be whole (every run complete, every cell of the table,
-each with as many seeds, not a shard): anything else is refused with exit 2. The `vary` axes
-each run the base point (T = 5, R = 0.1, beta0 = 10) again; those copies count once.
+both proximity scalings at each of the paper's nine values, each with as many seeds, not a
+shard, its run directories beside the table) and sweep nothing but those keys and
+solver.method: anything else is refused with exit 2. The `vary` axes each run the base point
+(T = 5, R = 0.1, beta0 = 10) again; those copies count once.
 """
 import os
 import statistics
@@ -29,7 +31,8 @@ def main():
     if len(sys.argv) != 2:
         raise BadInput("usage: table1_report.py SWEEP_DIR_OR_TABLE_CSV (the Table 1 sweep)")
     path = sys.argv[1]
-    rows, summary = read_sweep(path, REQUIRED, "Table 1")
+    rows, summary = read_sweep(path, REQUIRED, "Table 1",
+                               ["game.proximity_gradient", "solver.method", "game.horizon_s", "game.d0_m", "game.beta0"])
     if summary.get("scenario") != "oneonone":
         raise BadInput(f"{path}: a sweep of the {summary.get('scenario')} scenario: Table 1 is one-on-one "
                        "(configs/sweeps/table1.yaml)")

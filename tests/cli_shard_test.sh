@@ -32,6 +32,12 @@ cmp <(cut -d, -f"$keep" "$tmp/all/table.csv") <(cut -d, -f"$keep" "$tmp/merged/t
   cmp "$tmp/all/runs/0004/drones.csv" "$tmp/merged/runs/0004/drones.csv" &&
   [ -s "$tmp/merged/runs/0007/summary.json" ] &&
   echo "ok: the merge holds every run's directory" || { echo "FAIL: the merged run directories"; ls "$tmp/merged" "$tmp/merged/runs"; fail=1; }
+# A run directory a shard no longer has: the rows merged, the gap said, exit 1.
+cp -r "$tmp/s3" "$tmp/s3_gone" && rm -rf "$tmp/s3_gone/runs/0002"
+out=$("$bin" merge "$tmp/s1" "$tmp/s2" "$tmp/s3_gone" --out "$tmp/m_gone" 2>&1); rc=$?
+[ "$rc" -eq 1 ] && grep -q "1 run directories are not in their shards (first: $tmp/s3_gone/runs/0002)" <<<"$out" &&
+  [ "$(($(wc -l < "$tmp/m_gone/table.csv") - 1))" -eq "$(ls "$tmp/all/runs" | wc -l)" ] &&
+  echo "ok: a run directory gone from its shard is said (exit 1)" || { echo "FAIL: a gone run directory: $rc $out"; fail=1; }
 # Run 0004 (seed 1, orca) lives in shard 2 (4 % 3 = 1), with the unsharded run's files.
 cmp "$tmp/all/runs/0004/timeseries.csv" "$tmp/s2/runs/0004/timeseries.csv" &&
   cmp "$tmp/all/runs/0004/drones.csv" "$tmp/s2/runs/0004/drones.csv" &&

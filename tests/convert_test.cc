@@ -550,6 +550,7 @@ TEST(RunMembers, BindsEachNameToTheFirstParticipantAndChecksWhoHostsADrone) {
   EXPECT_EQ(m.Refused("world"), "") << "bound: nothing refused";
   EXPECT_FALSE(m.All());
   EXPECT_TRUE(m.Learn(StatusFrom("monitor", 5), &why));
+  EXPECT_EQ(m.Refused("monitor"), "") << "bound at last: the impostors' refusals are no longer why it is missing";
   EXPECT_TRUE(m.All());
   const ParticipantKey p0 = StatusFrom("", 2).sender, p1 = StatusFrom("", 3).sender,
                        stranger = StatusFrom("", 9).sender;

@@ -76,6 +76,10 @@ grep -q '^| headon | T \[s\] | 5 | - | [0-9.]* ([0-9.]*-[0-9.]*) |' "$tmp/s.md" 
   grep -q "4 drones, the paper's headon value is of 100" "$tmp/s.err" &&
   echo "ok: two seeds as mean (min-max), no paper value at 4 drones" ||
   { echo "FAIL: the seeds or the paper's value"; cat "$tmp/s.md" "$tmp/s.err"; fail=1; }
+sed 's/^grid:/grid:\n  scenario.box_width_m: [2, 6]/' "$tmp/s.yaml" > "$tmp/s2.yaml"
+"$bin" sweep "$tmp/s2.yaml" --out "$tmp/wide" --jobs 2 > /dev/null 2>&1 || { echo "FAIL: the sweep with another key"; exit 1; }
+refused "a sweep of a key the report does not tell apart" "swept scenario.box_width_m" \
+  /usr/bin/python3 "$src/scripts/sensitivity_report.py" "$tmp/wide"
 refused "Table 1's sweep as a sensitivity" "the oneonone scenario" /usr/bin/python3 "$src/scripts/sensitivity_report.py" "$tmp/t1"
 refused "a sensitivity as Table 1" "Table 1 is one-on-one" python3 "$src/scripts/table1_report.py" "$tmp/renamed_sweep"
 exit $fail

@@ -54,8 +54,12 @@ class PlacedGrid {
 
  private:
   std::array<long long, 3> Cell(const Vec3& p) const {
-    return {static_cast<long long>(std::floor(p.x() / cell_)), static_cast<long long>(std::floor(p.y() / cell_)),
-            static_cast<long long>(std::floor(p.z() / cell_))};
+    // Clamped: with a tiny min_sep a coordinate's cell index would overflow a long long (the
+    // clamped cells gather far positions into one bucket, more distances tested, none missed).
+    const auto index = [&](double v) {
+      return static_cast<long long>(std::clamp(std::floor(v / cell_), -4.0e18, 4.0e18));
+    };
+    return {index(p.x()), index(p.y()), index(p.z())};
   }
   static std::uint64_t Key(const std::array<long long, 3>& c) {
     // 21 bits per axis. Cells that wrap onto one key share a bucket: more distances tested,

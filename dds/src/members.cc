@@ -38,6 +38,7 @@ bool RunMembers::Learn(const Received<msg::Status>& s, std::string* why) {
   }
   by_name_[name] = s.sender;
   by_key_[s.sender] = name;
+  refused_.erase(name);  // (an earlier impostor's refusal is no longer why it is missing)
   return true;
 }
 

@@ -10,12 +10,7 @@ bin=$1; src=$2
 . "$src/tests/dist_lib.sh"
 tmp=$(mktemp -d); trap 'cleanup "$tmp"' EXIT
 shm_list > "$tmp/shm.before"
-real=$(cd "$(dirname "$bin")" && pwd)
-mkdir -p "$tmp/inst/bin"
-cp "$real/dronegame" "$real/dronegame-world" "$real/dronegame-monitor" "$tmp/inst/bin/"
-ln -s "$real/../share" "$tmp/inst/share"
-cat > "$tmp/inst/bin/dronegame-planner" <<SCRIPT
-#!/bin/bash
+wrapped_planner_build "$tmp" "$bin" <<SCRIPT
 args=("\$@")
 case "\$*" in
   *"--process 1")
@@ -26,9 +21,8 @@ case "\$*" in
       fi
     done ;;
 esac
-exec "$real/dronegame-planner" "\${args[@]}"
+exec "\$REAL/dronegame-planner" "\${args[@]}"
 SCRIPT
-chmod +x "$tmp/inst/bin/dronegame-planner"
 set +e
 "$tmp/inst/bin/dronegame" run "$src/configs/headon.yaml" --out "$tmp/run" --set scenario.drones=4 \
   --set swarm.drones_per_process=2 --set swarm.startup_timeout_s=6 > "$tmp/run.log" 2>&1

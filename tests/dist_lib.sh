@@ -111,3 +111,18 @@ cleanup_with_peers() {
   for p in "${peers[@]}"; do kill "$p" 2>/dev/null || true; done
   cleanup "$1"
 }
+
+# A copy of the build in DIR/inst whose dronegame-planner is the wrapper script read from stdin
+# (it may exec "$REAL/dronegame-planner", the real one, REAL exported for it): the launcher runs
+# from DIR/inst/bin/dronegame. Copies, not links: a process finds its children and share/ from
+# /proc/self/exe.
+#   wrapped_planner_build "$tmp" "$bin" <<'SCRIPT' ... SCRIPT
+wrapped_planner_build() {
+  local dir=$1 real
+  real=$(cd "$(dirname "$2")" && pwd)
+  mkdir -p "$dir/inst/bin"
+  cp "$real/dronegame" "$real/dronegame-world" "$real/dronegame-monitor" "$dir/inst/bin/"
+  ln -s "$real/../share" "$dir/inst/share"
+  { echo "#!/bin/bash"; echo "REAL='$real'"; cat; } > "$dir/inst/bin/dronegame-planner"
+  chmod +x "$dir/inst/bin/dronegame-planner"
+}

@@ -9,19 +9,12 @@ bin=$1; src=$2
 . "$src/tests/dist_lib.sh"
 tmp=$(mktemp -d); trap 'cleanup "$tmp"' EXIT
 shm_list > "$tmp/shm.before"
-real=$(cd "$(dirname "$bin")" && pwd)
-mkdir -p "$tmp/inst/bin"
-# Copies, not links: a process finds its children and share/ from /proc/self/exe.
-cp "$real/dronegame" "$real/dronegame-world" "$real/dronegame-monitor" "$tmp/inst/bin/"
-ln -s "$real/../share" "$tmp/inst/share"
-cat > "$tmp/inst/bin/dronegame-planner" <<SCRIPT
-#!/bin/sh
-case "\$*" in
+wrapped_planner_build "$tmp" "$bin" <<'SCRIPT'
+case "$*" in
   *"--process 1") exec sleep 300 ;;
 esac
-exec "$real/dronegame-planner" "\$@"
+exec "$REAL/dronegame-planner" "$@"
 SCRIPT
-chmod +x "$tmp/inst/bin/dronegame-planner"
 set +e
 "$tmp/inst/bin/dronegame" run "$src/configs/headon.yaml" --out "$tmp/run" --set scenario.drones=4 \
   --set swarm.drones_per_process=2 --set swarm.startup_timeout_s=6 > "$tmp/run.log" 2>&1

@@ -155,9 +155,9 @@ class PlannerProcess {
       if (matched() && known) break;  // both each time: the log below shows the counts
       if (StopRequested()) return false;
       if (Clock::now() > deadline) {
-        const std::string refused = !members_.Knows(kWorldName) && !members_.Refused(kWorldName).empty()
-                                        ? members_.Refused(kWorldName)
-                                        : !members_.Knows(kMonitorName) ? members_.Refused(kMonitorName) : "";
+        // (Refused says nothing of a member that is bound: members.h)
+        std::string refused = members_.Refused(kWorldName);
+        if (refused.empty()) refused = members_.Refused(kMonitorName);
         std::fprintf(stderr, "%s: the world and the monitor were not matched within %g s (swarm.startup_timeout_s)%s%s\n",
                      name_.c_str(), config_.swarm.startup_timeout_s, refused.empty() ? "" : "; refused: ",
                      refused.c_str());

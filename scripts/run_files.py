@@ -75,7 +75,8 @@ def read_sweep(path, required, report, swept):
         raise BadInput(f"{table}: no such file (give the {report} sweep's directory or its table.csv)")
     check_ends_whole(table)
     with open(table, newline="") as f:
-        lines = list(csv.reader(f))
+        # (table.csv quotes a swept text with \" inside, as the sweep writes it; plot.py reads it so)
+        lines = list(csv.reader(f, escapechar="\\", doublequote=False))
     if not lines:
         raise BadInput(f"{table}: empty")
     header, body = lines[0], lines[1:]

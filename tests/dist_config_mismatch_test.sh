@@ -23,12 +23,7 @@ case "\$*" in
 esac
 exec "\$REAL/dronegame-planner" "\${args[@]}"
 SCRIPT
-set +e
-"$tmp/inst/bin/dronegame" run "$src/configs/headon.yaml" --out "$tmp/run" --set scenario.drones=4 \
-  --set swarm.drones_per_process=2 --set swarm.startup_timeout_s=6 > "$tmp/run.log" 2>&1
-rc=$?
-set -e
-[ "$rc" -eq 3 ] || { echo "FAIL: exit $rc, want 3"; cat "$tmp/run.log"; exit 1; }
+wrapped_run_fails_readiness "$tmp" "$src"
 grep -q "beta0: 20" "$tmp/other.yaml" || { echo "FAIL: the other config was not made"; exit 1; }
 grep -q "refused: 'planner-1' runs another config (its resolved config's hash [0-9a-f]*, this process's [0-9a-f]*)" \
   "$tmp/run/logs/world.log" ||
@@ -38,7 +33,9 @@ grep -q "runs another config" "$tmp/run.log" ||
 # (planner 1 and the world time out about together: either may be the first the launcher names)
 grep -q '"stop_reason": "the \(world\|planner-1\) process failed (exit code 3)' "$tmp/run/summary.json" ||
   { echo "FAIL: the summary does not say why the run stopped"; grep stop_reason "$tmp/run/summary.json"; exit 1; }
-grep -q "refused: 'world' runs another config" "$tmp/run/logs/planner-1.log" ||
+# (its drop of the world's Status, logged as it came: the launcher may stop it before its own
+# timeout says so again)
+grep -q "dronegame/status from [0-9a-f]*: 'world' runs another config" "$tmp/run/logs/planner-1.log" ||
   { echo "FAIL: planner 1 does not say why it matched nothing"; cat "$tmp/run/logs/planner-1.log"; exit 1; }
 grep -q '"complete": false' "$tmp/run/summary.json" || { echo "FAIL: the summary is not marked incomplete"; exit 1; }
 echo "ok: a planner process with another config is refused by name ($(grep -o "refused: [^(]*" "$tmp/run/logs/world.log" | head -1))"

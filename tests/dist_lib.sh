@@ -126,3 +126,14 @@ wrapped_planner_build() {
   { echo "#!/bin/bash"; echo "REAL='$real'"; cat; } > "$dir/inst/bin/dronegame-planner"
   chmod +x "$dir/inst/bin/dronegame-planner"
 }
+
+# Runs the head-on scenario, 4 drones in 2 planner processes, startup_timeout_s 6, from the build
+# wrapped_planner_build made in DIR, into DIR/run (its output in DIR/run.log): a run whose planner
+# process 1 the wrapper keeps from joining, so the readiness barrier fails, exit 3 (else FAIL).
+#   wrapped_run_fails_readiness "$tmp" "$src"
+wrapped_run_fails_readiness() {
+  local dir=$1 src=$2 rc=0
+  "$dir/inst/bin/dronegame" run "$src/configs/headon.yaml" --out "$dir/run" --set scenario.drones=4 \
+    --set swarm.drones_per_process=2 --set swarm.startup_timeout_s=6 > "$dir/run.log" 2>&1 || rc=$?
+  [ "$rc" -eq 3 ] || { echo "FAIL: exit $rc, want 3"; cat "$dir/run.log"; exit 1; }
+}

@@ -15,12 +15,7 @@ case "$*" in
 esac
 exec "$REAL/dronegame-planner" "$@"
 SCRIPT
-set +e
-"$tmp/inst/bin/dronegame" run "$src/configs/headon.yaml" --out "$tmp/run" --set scenario.drones=4 \
-  --set swarm.drones_per_process=2 --set swarm.startup_timeout_s=6 > "$tmp/run.log" 2>&1
-rc=$?
-set -e
-[ "$rc" -eq 3 ] || { echo "FAIL: exit $rc, want 3"; cat "$tmp/run.log"; exit 1; }
+wrapped_run_fails_readiness "$tmp" "$src"
 grep -q "the world process failed" "$tmp/run.log" ||
   { echo "FAIL: the launcher did not name the world's failure"; cat "$tmp/run.log"; exit 1; }
 # (under load planner-0 may not have announced itself within the timeout either)

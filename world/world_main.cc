@@ -65,15 +65,13 @@ int Main(const dds::ChildArgs& args) {
   dds::Node node({args.domain, args.profile, dds::kWorldName, args.ParticipantId(dds::kWorldParticipantId), args.hubs, args.security});
   dds::SampleGate gate(dds::kWorldName);
   dds::RunMembers members(layout, args.run, ConfigHash(config));
-  const auto readiness_deadline = started + std::chrono::duration_cast<dds::Clock::duration>(
-                                                dds::Seconds(config.swarm.startup_timeout_s));
   AwaitMembers(node, layout, started, std::min(10.0, 0.5 * config.swarm.startup_timeout_s));
   if (dds::StopRequested()) return 1;
   dds::DdsPlannerPool pool(node, layout, config.game.steps() + 1,
                            PredictionPoints(config.control, config.game),
                            SubstepsPerPeriod(config.control, config.game), config.control.period_s,
                            config.swarm.planner_timeout_s, &members, &gate);
-  WorldShell shell(node, config, scenario, pool, members, gate, started, readiness_deadline);
+  WorldShell shell(node, config, scenario, pool, members, gate, started);
   ControlLoop loop(scenario, config.game, config.solver, config.control, config.sim, config.comm, &pool);
   shell.Attach(&loop);
   // Without the fault model each planner observes its drones' true states, which it can compute

@@ -24,7 +24,7 @@ void Log(const char* fmt, auto... args) {
 
 WorldShell::WorldShell(Node& node, const Config& config, const Scenario& scenario,
                        DdsPlannerPool& pool, RunMembers& members, SampleGate& gate,
-                       Clock::time_point started, Clock::time_point readiness_deadline)
+                       Clock::time_point started)
     : node_(node),
       config_(config),
       scenario_(scenario),
@@ -36,8 +36,7 @@ WorldShell::WorldShell(Node& node, const Config& config, const Scenario& scenari
       status_out_(node, kStatusTopic, kStatusWriter),
       frame_out_(node, kFrameTopic, kFrameWriter),
       progress_out_(node, kProgressTopic, kProgressWriter),
-      started_(started),
-      readiness_deadline_(readiness_deadline) {
+      started_(started) {
   for (const DroneSetup& d : scenario.drones) initial_side_.push_back(d.initial.p_world[d.plane_axis] < 0.0);
   Status(false, false, "starting");  // who the world is, for the others (members.h)
 }
@@ -93,7 +92,9 @@ std::string WorldShell::AwaitReadiness() {
   std::set<std::string> expected{kMonitorName};
   for (int p = 0; p < layout_.processes(); ++p) expected.insert(PlannerName(p));
   std::set<std::string> ready;
-  const auto deadline = readiness_deadline_;
+  // (from the world's start, not from here: its wait for the members came first, world_main.cc)
+  const auto deadline =
+      started_ + std::chrono::duration_cast<Clock::duration>(Seconds(config_.swarm.startup_timeout_s));
   auto last_log = Clock::now();
   std::string failure;
   for (;;) {

@@ -17,11 +17,11 @@ namespace dronegame {
 
 class WorldShell final : public StepObserver {
  public:
-  /// `started`: when the world process started (startup_s counts from it); `readiness_deadline`:
-  /// when the readiness barrier gives up (swarm.startup_timeout_s after the start).
+  /// `started`: when the world process started (startup_s and the readiness barrier's
+  /// swarm.startup_timeout_s count from it).
   WorldShell(dds::Node& node, const Config& config, const Scenario& scenario,
              dds::DdsPlannerPool& pool, dds::RunMembers& members, dds::SampleGate& gate,
-             dds::Clock::time_point started, dds::Clock::time_point readiness_deadline);
+             dds::Clock::time_point started);
   /// The loop whose periods are announced (set before the first period).
   void Attach(const ControlLoop* loop) { loop_ = loop; }
   /// Every planner process and the monitor said ready and every endpoint matched; "" or why not
@@ -58,7 +58,7 @@ class WorldShell final : public StepObserver {
   dds::FrameWriter frame_out_;
   dds::ProgressWriter progress_out_;
   std::vector<bool> initial_side_;
-  dds::Clock::time_point started_, readiness_deadline_;
+  dds::Clock::time_point started_;
   double startup_s_ = 0.0;
 };
 

@@ -374,7 +374,6 @@ MergedTable MergeSweepTables(const std::vector<std::string>& shard_dirs) {
   }
   std::string header;
   std::map<long long, std::string> rows;
-  std::map<long long, std::string> dirs;    // each run's directory in its shard
   std::map<long long, std::string> shard_of;  // each run's shard directory
   for (std::size_t q = 0; q < shard_dirs.size(); ++q) {
     const std::string& d = shard_dirs[q];
@@ -409,7 +408,6 @@ MergedTable MergeSweepTables(const std::vector<std::string>& shard_dirs) {
                          std::to_string(s.n) + "'s runs");
       }
       if (!rows.emplace(run, line).second) throw InputError(at + ": run " + id + " is in two shards");
-      dirs[run] = d + "/runs/" + id;
       shard_of[run] = d;
     }
   }
@@ -432,7 +430,7 @@ MergedTable MergeSweepTables(const std::vector<std::string>& shard_dirs) {
         m.incomplete_shards.push_back(shard_of[run]);
       }
     }
-    m.run_dirs.push_back(dirs[run]);
+    m.run_dirs.push_back(shard_of[run] + "/runs/" + line.substr(0, line.find(',')));
   }
   return m;
 }

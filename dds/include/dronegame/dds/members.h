@@ -25,7 +25,8 @@ class RunMembers {
   const std::string& run() const { return run_; }
   const std::string& config() const { return config_; }
   /// Why a Status claiming to be member `name` was refused (another run's, another config's), or
-  /// "": the readiness barrier's failure names it for a member it never bound.
+  /// "" (always once `name` is bound): the readiness barrier's failure names it for a member it
+  /// never bound.
   std::string Refused(const std::string& name) const {
     const auto it = refused_.find(name);
     return it == refused_.end() ? std::string() : it->second;

@@ -45,6 +45,11 @@ namespace {
 using dds::Clock;
 using dds::Seconds;
 
+/// Secured runs: how many planner processes start at once, and how long the launcher waits for
+/// a wave's authentication before it starts the next anyway (Launcher::Run).
+constexpr int kSecuredWave = 25;
+constexpr double kSecuredWaveWait_s = 10.0;
+
 struct Child {
   std::string name;
   std::string log;
@@ -486,12 +491,6 @@ class Launcher {
                    security.c_str(), domain.domain(), layout.processes() + 3);
     }
 
-    if (swarm.security && layout.processes() > 50) {
-      std::fprintf(stderr, "dronegame: warning: DDS Security with %d planner processes on one host: 50 took about 11 s "
-                           "to start on a 2-core machine and 100 did not start within 120 s (Fast DDS 2.9's handshakes; "
-                           "docs/distributed.md, \"How many processes\"); swarm.drones_per_process lowers the count\n",
-                   layout.processes());
-    }
     const std::string bin = dds::ExecutableDir();
     const std::vector<int>& ids = domain.ids();
     const std::vector<int> hubs(ids.begin(), ids.begin() + 3);
@@ -532,11 +531,33 @@ class Launcher {
 
     Start(bin + "/dronegame-monitor", dds::kMonitorName, with_id(common, hubs[1]), out, false);
     Start(bin + "/dronegame-world", dds::kWorldName, with_id(common, hubs[0]), out, false);
-    for (int p = 0; p < layout.processes(); ++p) {
+    // Secured, the planners start in waves (kSecuredWave): Fast DDS 2.9.1 keeps each
+    // handshake in flight in a history of at most 100 changes per participant, and the world,
+    // the monitor and the launcher each shake hands with every planner process. 100 started at
+    // once overflowed it ("WriterHistory cannot add the CacheChange_t"): the overflowed
+    // handshakes waited for the next announcement, the start took a minute or more or timed
+    // out, and once an assertion in its handshake code aborted the launcher
+    // (docs/distributed.md, "How many processes"). Each wave starts once the launcher has
+    // authenticated the one before, or after kSecuredWaveWait_s.
+    const int wave = security.empty() ? layout.processes() : kSecuredWave;
+    if (wave < layout.processes()) {
+      std::fprintf(stderr, "dronegame: DDS Security: starting the %d planner processes %d at a time, each wave once the one "
+                           "before is authenticated (Fast DDS 2.9's handshakes; docs/distributed.md, \"How many "
+                           "processes\")\n",
+                   layout.processes(), wave);
+    }
+    const auto stop = [&] { return options_.stop && options_.stop->load(); };
+    std::vector<std::string> this_wave;
+    for (int p = 0; p < layout.processes() && !stop(); ++p) {
       std::vector<std::string> args = with_id(common, ids[3 + p]);
       args.push_back("--process");
       args.push_back(std::to_string(p));
       Start(bin + "/dronegame-planner", dds::PlannerName(p), args, out, true);
+      this_wave.push_back(dds::PlannerName(p));
+      if (static_cast<int>(this_wave.size()) == wave && p + 1 < layout.processes()) {
+        node.AwaitNames(this_wave, dds::After(kSecuredWaveWait_s), stop);
+        this_wave.clear();
+      }
     }
 
     dds::RunMembers members(layout, run_id_, ConfigHash(config_));

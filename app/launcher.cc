@@ -547,6 +547,14 @@ class Launcher {
                    layout.processes(), wave);
     }
     const auto stop = [&] { return options_.stop && options_.stop->load(); };
+    // (a child that ended already is Supervise's to name, at once, not after the waves' waits)
+    const auto stop_waiting = [&] {
+      Reap();
+      for (const Child& c : children_) {
+        if (!c.running) return true;
+      }
+      return stop();
+    };
     std::vector<std::string> this_wave;
     for (int p = 0; p < layout.processes() && !stop(); ++p) {
       std::vector<std::string> args = with_id(common, ids[3 + p]);
@@ -555,7 +563,7 @@ class Launcher {
       Start(bin + "/dronegame-planner", dds::PlannerName(p), args, out, true);
       this_wave.push_back(dds::PlannerName(p));
       if (static_cast<int>(this_wave.size()) == wave && p + 1 < layout.processes()) {
-        node.AwaitNames(this_wave, dds::After(kSecuredWaveWait_s), stop);
+        node.AwaitNames(this_wave, dds::After(kSecuredWaveWait_s), stop_waiting);
         this_wave.clear();
       }
     }

@@ -21,6 +21,12 @@
         </userTransports>
         <useBuiltinTransports>false</useBuiltinTransports>
         <builtin>
+          <!-- Unicast only (as configs/dds/two-hosts.xml): a locator without an address is
+               every address of the container, and with no multicast list there is no
+               multicast socket and no IGMP join. -->
+          <metatrafficUnicastLocatorList>
+            <locator><udpv4/></locator>
+          </metatrafficUnicastLocatorList>
           <initialPeersList>
             <locator><udpv4><address>172.28.0.10</address></udpv4></locator>
             <locator><udpv4><address>172.28.0.11</address></udpv4></locator>

@@ -9,6 +9,10 @@ name: dronegame
 
 x-dronegame: &dronegame
   image: dronegame:latest
+  # The run's identity every member checks (docs/distributed.md, "Several hosts"): override it
+  # per run, DRONEGAME_RUN_ID=... docker compose ... up, when runs could share a network.
+  environment:
+    DRONEGAME_RUN_ID: ${DRONEGAME_RUN_ID:-compose}
   volumes:
     - run:/run/dronegame
   depends_on:

@@ -1,6 +1,6 @@
 """docker/: no Docker engine runs on the CI machines, so check what can be checked here: the
 compose file parses, names a world, a monitor and one planner per planner process of the config
-it resolves, gives every process the same config, domain and profile, and its profile's initial
+it resolves, gives every process the same config, domain, profile and run identity, and its profile's initial
 peers are the world's and the monitor's addresses; the Dockerfile builds with the scripts CI uses.
 Run with /usr/bin/python3 (python3-yaml): docker_compose_test.py SOURCE_DIR"""
 import os
@@ -30,7 +30,7 @@ check(planners == sorted(f"planner-{p}" for p in range(processes)),
       f"planner services {planners} do not match {processes} planner processes")
 check("world" in services and "monitor" in services, "world and monitor services")
 
-profiles, domains, configs = set(), set(), set()
+profiles, domains, configs, run_ids = set(), set(), set(), set()
 for name in ["world", "monitor"] + planners:
     cmd = services[name]["command"]
     binary = {"world": "dronegame-world", "monitor": "dronegame-monitor"}.get(name, "dronegame-planner")
@@ -43,9 +43,13 @@ for name in ["world", "monitor"] + planners:
         check(args.get("--process") == name.split("-")[1], f"{name} has --process {args.get('--process')}")
     check(services[name]["depends_on"]["setup"]["condition"] == "service_completed_successfully",
           f"{name} does not wait for the config")
+    run_ids.add(str(services[name].get("environment", {}).get("DRONEGAME_RUN_ID")))
 check(len(profiles) == 1 and len(domains) == 1 and len(configs) == 1,
       "every process must share one profile, domain and config")
 check(configs == {setup.split("> ")[-1].strip().rstrip('"')}, f"config {configs} is not what setup writes")
+# (without it every member has the empty run identity: two runs on one network would mix)
+check(len(run_ids) == 1 and "None" not in run_ids and "" not in run_ids,
+      f"every process must have the same DRONEGAME_RUN_ID, got {run_ids}")
 
 # The profile: where the image has it (/src is the repository), defining the participant profile
 # with the world's and the monitor's addresses as initial peers.
@@ -72,6 +76,16 @@ check("cmake --install build --prefix /opt/dronegame" in docker and "PATH=/opt/d
 check(os.path.isfile(os.path.join(src, "configs", "headon.yaml")), "setup's config is installed from configs/")
 check("install-deps.sh" in open(os.path.join(src, "scripts/build.sh")).read(), "build.sh installs")
 check(services["setup"]["build"]["dockerfile"] == "docker/Dockerfile", "setup builds docker/Dockerfile")
+
+# Every shipped profile is well-formed XML (Fast DDS's parser lets "--" inside a comment pass;
+# other tools, and the XML standard, do not).
+for d in ("configs/dds", "docker"):
+    for f in sorted(os.listdir(os.path.join(src, d))):
+        if f.endswith(".xml"):
+            try:
+                ET.parse(os.path.join(src, d, f))
+            except ET.ParseError as e:
+                check(False, f"{d}/{f}: {e}")
 
 if fail:
     print("FAIL:\n  " + "\n  ".join(fail))

@@ -40,26 +40,24 @@ table inet dgloss {
   }
 }
 NFT
+# Whatever either side sends to a multicast group (a DDS announcement, an IGMP join of a
+# multicast socket) is counted: the profile is unicast only, so both counts must stay 0.
+for ns in "$a" "$b"; do
+  ip netns exec "$ns" nft -f - <<NFT
+table ip dgmulticast {
+  chain out {
+    type filter hook output priority 0; policy accept;
+    ip daddr 224.0.0.0/4 counter
+  }
+}
+NFT
+done
 
-# The participant profile: UDP on the veth addresses only, initial peers at the world's side.
-cat > "$tmp/profile.xml" <<XML
-<?xml version="1.0" encoding="UTF-8"?>
-<dds xmlns="http://www.eprosima.com/XMLSchemas/fastRTPS_Profiles"><profiles>
-  <transport_descriptors><transport_descriptor>
-    <transport_id>veth</transport_id><type>UDPv4</type>
-    <interfaceWhiteList><address>${net}1</address><address>${net}2</address></interfaceWhiteList>
-    <maxInitialPeersRange>3</maxInitialPeersRange>
-  </transport_descriptor></transport_descriptors>
-  <participant profile_name="dronegame.participant"><rtps>
-    <userTransports><transport_id>veth</transport_id></userTransports>
-    <useBuiltinTransports>false</useBuiltinTransports>
-    <builtin>
-      <initialPeersList><locator><udpv4><address>${net}1</address></udpv4></locator></initialPeersList>
-      <discovery_config><leaseDuration><sec>10</sec></leaseDuration><leaseAnnouncement><sec>1</sec></leaseAnnouncement></discovery_config>
-    </builtin>
-  </rtps></participant>
-</profiles></dds>
-XML
+# The participant profile: the shipped two-host example (configs/dds/two-hosts.xml) with this
+# test's addresses for its host A (the world, the monitor) and host B (the planners).
+sed -e "s/10\.0\.0\.1/${net}1/g" -e "s/10\.0\.0\.2/${net}2/g" "$src/configs/dds/two-hosts.xml" > "$tmp/profile.xml"
+grep -q "${net}1" "$tmp/profile.xml" && ! grep -q "10\.0\.0\." "$tmp/profile.xml" ||
+  { echo "FAIL: configs/dds/two-hosts.xml no longer has the addresses 10.0.0.1 and 10.0.0.2 to replace"; exit 1; }
 mkdir -p "$tmp/run"
 "$bin" check "$src/configs/headon.yaml" --set scenario.drones=8 --set sim.duration_s=12 \
   --set swarm.rounds=1 --set swarm.planner_timeout_s=30 > "$tmp/run/config.yaml"
@@ -74,7 +72,11 @@ for p in "${pids[@]}"; do wait "$p" 2>/dev/null || true; done
 [ "$rc" -eq 0 ] || { echo "FAIL: world exited $rc"; tail -n 5 "$tmp"/*.log; exit 1; }
 s="$tmp/run/summary.json"
 grep -q '"complete": true' "$s" || { echo "FAIL: run incomplete"; cat "$s"; exit 1; }
-dropped=$(ip netns exec "$b" nft list ruleset | sed -n 's/.*counter packets \([0-9]*\).*/\1/p')
+dropped=$(ip netns exec "$b" nft list table inet dgloss | sed -n 's/.*counter packets \([0-9]*\).*/\1/p')
+for ns in "$a" "$b"; do
+  sent=$(ip netns exec "$ns" nft list table ip dgmulticast | sed -n 's/.*counter packets \([0-9]*\).*/\1/p')
+  [ "$sent" = 0 ] || { echo "FAIL: $sent packets sent to multicast groups from namespace $ns (configs/dds/two-hosts.xml)"; ip -n "$ns" maddr show; exit 1; }
+done
 share=$(json_number "$s" plan_loss_share)
 got=$(json_number "$s" plans_received); want=$(json_number "$s" plans_expected)
 # 8 drones x 120 steps = 960 plan samples: sd of the share about 0.013
@@ -84,4 +86,4 @@ awk -v s="$share" 'BEGIN { exit !(s > 0.13 && s < 0.27) }' ||
 # Repaired control traffic: the same trajectories as the in-process run of the same config.
 "$bin" run "$tmp/run/config.yaml" --inprocess --out "$tmp/ref" > /dev/null 2>&1
 cmp "$tmp/ref/trajectories.csv" "$tmp/run/trajectories.csv" || { echo "FAIL: trajectories differ from in-process"; exit 1; }
-echo "ok: nftables dropped $dropped packets; monitor measured plan loss $share ($got of $want received), injected 0.2; run complete, trajectories as in-process"
+echo "ok: configs/dds/two-hosts.xml: no multicast sent; nftables dropped $dropped packets; monitor measured plan loss $share ($got of $want received), injected 0.2; run complete, trajectories as in-process"

@@ -2,7 +2,7 @@
 <!--
   An example participant profile for a run over two hosts (docs/distributed.md, "Several hosts"):
   host A (10.0.0.1) runs the world and the monitor, host B (10.0.0.2) runs planner processes,
-  each started by hand with this file as --profile and the same --domain on both hosts (or, for
+  each started by hand with this file as the profile and the same domain on both hosts (or, for
   a `dronegame run` on host A, as swarm.dds_profile). Replace the two addresses with yours. Unlike
   the loopback default it sends on the network interface that holds these addresses: only use it
   on a network meant for it.
@@ -34,6 +34,14 @@
         </userTransports>
         <useBuiltinTransports>false</useBuiltinTransports>
         <builtin>
+          <!-- An explicit unicast list (a locator without an address: every whitelisted address
+               of the host, with the ports of the participant's id) and no multicast list: no
+               multicast socket, so no IGMP join of 239.255.0.1 on the network, and announcements
+               go to the initial peers and to the participants they discover, by unicast
+               (tests/netns_loss_test.sh runs this file and counts multicast sent: 0). -->
+          <metatrafficUnicastLocatorList>
+            <locator><udpv4/></locator>
+          </metatrafficUnicastLocatorList>
           <initialPeersList>
             <locator><udpv4><address>10.0.0.1</address></udpv4></locator>
           </initialPeersList>

@@ -97,12 +97,14 @@ class Monitor {
       DdsRow(m);
       world_ = m.counters;
       comm_active_ = m.comm_active;
-      comm_ = m.comm;
       if (m.final_frame) {
+        // (not its comm counters: a world stopped mid-period counted that period's messages
+        // there, and the summary's counts are of the steps recorded, as comm.csv's rows)
         metrics_.Observe(m.t_s, m.states);
         result.complete = static_cast<int>(m.seq) == ControlSteps(config_.control, config_.sim);
         break;
       }
+      comm_ = m.comm;
       metrics_.Observe(m.t_s, m.states);
       metrics_.ObserveSolve(m.solve);
       plan_views_.assign(n_, nullptr);

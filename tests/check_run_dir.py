@@ -48,6 +48,25 @@ def unique_keys(pairs):
     return dict(pairs)
 
 
+COMM_COUNTS = ("sent", "delivered", "dropped", "out_of_range", "delayed", "silenced", "uses_live", "uses_shifted",
+               "uses_constant_velocity")
+
+
+def check_comm(d, summary):
+    """summary.json's comm counts are comm.csv's column sums: the summary counts the steps the
+    run recorded (an interrupted distributed run had counted one period more)."""
+    path = os.path.join(d, "comm.csv")
+    if not os.path.exists(path) or not summary.get("comm", {}).get("active"):
+        return
+    with open(path, newline="") as f:
+        rows = list(csv.DictReader(f))
+    for key in COMM_COUNTS:
+        total = sum(int(r[key]) for r in rows)
+        if summary["comm"][key] != total:
+            raise ValueError(f"summary.json comm.{key} is {summary['comm'][key]}, comm.csv's {len(rows)} rows sum to {total}")
+    print(f"comm: summary counts = comm.csv sums over {len(rows)} steps")
+
+
 def main():
     d = sys.argv[1]
     expect_incomplete = "--expect-incomplete" in sys.argv
@@ -57,6 +76,7 @@ def main():
             print(f"{name}: {check_csv(p)} rows")
     summary = json.load(open(os.path.join(d, "summary.json")), object_pairs_hook=unique_keys)
     json.load(open(os.path.join(d, "manifest.json")), object_pairs_hook=unique_keys)
+    check_comm(d, summary)
     if expect_incomplete and (summary["complete"] or not summary["checkpoint"]):
         raise SystemExit("FAIL: summary.json not marked incomplete (complete false, checkpoint true)")
     print(f"summary.json: complete={summary['complete']} checkpoint={summary['checkpoint']} "

@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # SIGINT to the launcher mid-run stops every child, exits 1, and leaves a summary marked
-# incomplete with every step computed so far; no process and no shared-memory segment of ours
+# incomplete with every step computed so far (its communication counts those of comm.csv's
+# rows); no process and no shared-memory segment of ours
 # is left.
 set -eu
 bin=$1; src=$2
@@ -14,8 +15,10 @@ fail() {
   exit 1
 }
 shm_list > "$tmp/shm.before"
+# (with communication faults: the summary's counts must be of the steps recorded, comm.csv's,
+# not of the period the stopped world had begun; check_run_dir.py compares them)
 "$bin" run "$src/configs/headon.yaml" --out "$tmp/r" --set scenario.drones=16 --set sim.duration_s=400 \
-  --set swarm.rounds=2 > "$tmp/log" 2>&1 &
+  --set swarm.rounds=2 --set comm.loss=0.2 --set comm.delay_s=0.2 > "$tmp/log" 2>&1 &
 launcher=$!
 wait_lines "$tmp/r/trajectories.csv" $((16 * 20)) 60
 n=$(ours "$tmp" | wc -l)
@@ -28,6 +31,7 @@ grep -q '"complete": false' "$s" || fail "summary not marked incomplete"
 steps=$(json_number "$s" steps)
 rows=$(($(wc -l < "$tmp/r/trajectories.csv") - 1))
 [ "$steps" -gt 0 ] && [ "$rows" -eq $((steps * 16)) ] || fail "$rows rows for $steps steps"
+/usr/bin/python3 "$src/tests/check_run_dir.py" "$tmp/r" > "$tmp/check.log" || { cat "$tmp/check.log"; fail "the interrupted run's files"; }
 assert_clean "$tmp" "$tmp/shm.before" || fail "something of the run was left"
 echo "ok: interrupted after $steps steps, $rows rows kept, summary incomplete, nothing left"
 

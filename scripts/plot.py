@@ -486,16 +486,25 @@ def plot_sweep(d, out):
         print(f"dronegame plot: note: {d}: {left_out} of {n} runs did not complete (complete = false): "
               "left out of the figures", file=sys.stderr)
 
-    def mode(key):
-        # The most common value among the completed runs; on a tie the first in sorted order
-        # (named in the title).
-        vals = [value(key, i) for i in range(n) if done[i]] or [value(key, i) for i in range(n)]
-        order = sorted(set(vals), key=lambda v: (isinstance(v, str), v))
-        return max(order, key=vals.count)
+    def sort_key(v):
+        return (isinstance(v, str), v)
+
+    def held_point(key, others):
+        # The other swept keys' values in key's figure: a combination that runs have (each key's
+        # own most common value, combined, may be a point no run has: a sweep's vary axes move
+        # one at a time from the base), the one under which key takes the most values among the
+        # completed runs, then the one with the most runs; on a tie the first in sorted order.
+        combos = {}
+        for i in range(n):
+            if done[i] or not any(done):
+                combos.setdefault(tuple(value(k, i) for k in others), []).append(i)
+        best = min(combos, key=lambda c: (-len({value(key, i) for i in combos[c]}), -len(combos[c]),
+                                          [sort_key(v) for v in c]))
+        return dict(zip(others, best))
 
     for key in axes_keys:
         others = [k for k in axes_keys if k != key]
-        base = {k: mode(k) for k in others}
+        base = held_point(key, others)
         same = [i for i in range(n) if all(value(k, i) == base[k] for k in others)]
         rows = [i for i in same if done[i]]
         dropped = len(same) - len(rows)
@@ -503,7 +512,7 @@ def plot_sweep(d, out):
             print(f"dronegame plot: note: {d}: no completed run against {key}: no sweep_{key.replace('.', '_')}.png",
                   file=sys.stderr)
             continue
-        xs = sorted(set(value(key, i) for i in rows), key=lambda v: (isinstance(v, str), v))
+        xs = sorted(set(value(key, i) for i in rows), key=sort_key)
         numeric = all(not isinstance(x, str) for x in xs)
         figs = [(c, label) for c, label in SWEEP_FIGURES if c in t]
         cols = 3

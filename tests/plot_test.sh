@@ -44,6 +44,27 @@ grep -q "1 of .* runs did not complete (complete = false): left out of the figur
   { echo "FAIL: the incomplete run is not said: $(cat "$tmp/iplot.err")"; exit 1; }
 check_pngs "$tmp/isweep" sweep_scenario_drones fundamental_diagram
 echo "ok: an incomplete run of a sweep is left out of its figures, and said"
+# A grid axis crossed with two vary axes that leave out the base value (loss 0, delay 0): no run
+# holds both at their own most common values, yet the grid axis has its figure, at a point
+# runs have (each key's most common value, combined, had left it out as "no completed run").
+cat > "$tmp/vsweep.yaml" <<YAML
+base: $src/configs/headon.yaml
+set:
+  scenario.drones: 6
+  sim.duration_s: 2
+  monitor.flow_window_s: 1
+seeds: [1]
+grid:
+  comm.burst_enter: [0, 0.2]
+vary:
+  comm.loss: [0.1, 0.3]
+  comm.delay_s: [0.2, 0.4]
+YAML
+"$bin" sweep "$tmp/vsweep.yaml" --out "$tmp/vsweep" --jobs 2 >/dev/null 2>&1
+"$bin" plot "$tmp/vsweep" > /dev/null 2> "$tmp/vplot.err" || { echo "FAIL: plot of the vary sweep"; cat "$tmp/vplot.err"; exit 1; }
+! grep -q "no completed run" "$tmp/vplot.err" || { echo "FAIL: $(cat "$tmp/vplot.err")"; exit 1; }
+check_pngs "$tmp/vsweep" sweep_comm_burst_enter sweep_comm_loss sweep_comm_delay_s
+echo "ok: a grid axis with two vary axes off the base has its figure"
 # bad input
 expect2() {
   set +e; "$bin" plot "$@" > "$tmp/out" 2>&1; local rc=$?; set -e

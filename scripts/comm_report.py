@@ -5,18 +5,23 @@ direction against loss and against delay, mean and spread (min..max) over the se
 
 usage: /usr/bin/python3 scripts/comm_report.py LOSS_SWEEP_DIR DELAY_SWEEP_DIR [PNG]
 Prints a Markdown table; writes the picture (default docs/img/comm_sweeps.png) with matplotlib
-(Debian's python3-matplotlib, headless).
+(Debian's python3-matplotlib, headless). Each sweep must be whole (every run complete, not a
+shard) and sweep its axis alone over seeds; its title says what the runs were (scenario, drones,
+solver, rounds, seeds, from the runs' own files). Bad input: a one-line error, exit 2.
 """
-import csv
 import math
 import os
 import statistics
 import sys
 
 import matplotlib
+import yaml
 
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from run_files import BadInput, read_sweep, run_main  # noqa: E402
 
 FIGS = [("min_distance_between_groups_m", "min distance between groups [m]"),
         ("min_distance_m", "min distance, any pair [m]"),
@@ -27,19 +32,34 @@ EXTRA = [("separation_events", "loss-of-separation events (mean, max)"),
 
 
 def load(directory, axis):
-    rows = list(csv.DictReader(open(os.path.join(directory, "table.csv"))))
+    """The sweep's levels of `axis`, each with its figures' (mean, min, max, sd) over the seeds,
+    and a description of its runs for the title."""
+    keys = [k for k, _ in FIGS + EXTRA] + ["comm_dropped_share", "comm_mean_prediction_age_s"]
+    rows, summary = read_sweep(directory, [axis] + keys, "communication", [axis])
     levels = sorted({float(r[axis]) for r in rows})
     out = []
     for x in levels:
         sel = [r for r in rows if float(r[axis]) == x]
-        entry = {"x": x, "runs": len(sel), "complete": all(r["complete"] == "true" for r in sel)}
-        for key, _ in FIGS + EXTRA + [("comm_dropped_share", ""), ("comm_mean_prediction_age_s", "")]:
+        entry = {"x": x, "runs": len(sel)}
+        for key in keys:
             v = [float(r[key]) for r in sel if r[key] != ""]
             # (no value in any run, e.g. no prediction used or nobody crossed: not applicable)
             entry[key] = ((statistics.mean(v), min(v), max(v), statistics.stdev(v) if len(v) > 1 else 0.0) if v
                           else (math.nan,) * 4)
         out.append(entry)
-    return out
+    config_file = os.path.join(directory, "runs", rows[0]["run"], "config.yaml")
+    with open(config_file) as f:
+        config = yaml.safe_load(f)
+    seeds = len({r["seed"] for r in rows})
+    about = (f"{summary['drones']}-drone {summary['scenario']}, {config['solver']['method']} solver, "
+             f"{config['swarm']['rounds']} rounds per period, {seeds} seed{'s' if seeds != 1 else ''}")
+    return out, about
+
+
+def cell(e, key, fmt):
+    """mean ± sd, or "-" where no run had a value."""
+    m, _, _, sd = e[key]
+    return "-" if math.isnan(m) else f"{fmt.format(m)} ± {fmt.format(sd)}"
 
 
 def table(name, unit, data):
@@ -47,19 +67,27 @@ def table(name, unit, data):
              + " | ".join(f"{label} (mean ± sd)" for _, label in FIGS) + " | "
              + " | ".join(label for _, label in EXTRA) + " |",
              "| --- | --- | --- | --- | " + " | ".join("---" for _ in FIGS + EXTRA) + " |"]
+    def one(e, key, fmt):
+        return "-" if math.isnan(e[key][0]) else fmt.format(e[key][0])
+
     for e in data:
-        cells = [f"{e[k][0]:.4f} ± {e[k][3]:.4f}" for k, _ in FIGS]
-        cells.append(f"{e['separation_events'][0]:.1f}, {e['separation_events'][2]:g}")
-        cells.append(f"{e['mean_delay_s'][0]:.3f} ± {e['mean_delay_s'][3]:.3f}")
-        lines.append(f"| {e['x']:g}{unit} | {e['runs']}{'' if e['complete'] else ' (incomplete!)'} | "
-                     f"{e['comm_dropped_share'][0]:.3f} | {e['comm_mean_prediction_age_s'][0]:.3f} | "
+        cells = [cell(e, k, "{:.4f}") for k, _ in FIGS]
+        cells.append(one(e, "separation_events", "{:.1f}") + ("" if math.isnan(e["separation_events"][2])
+                                                                else f", {e['separation_events'][2]:g}"))
+        cells.append(cell(e, "mean_delay_s", "{:.3f}"))
+        lines.append(f"| {e['x']:g}{unit} | {e['runs']} | "
+                     f"{one(e, 'comm_dropped_share', '{:.3f}')} | {one(e, 'comm_mean_prediction_age_s', '{:.3f}')} | "
                      + " | ".join(cells) + " |")
     return "\n".join(lines)
 
 
-def main(loss_dir, delay_dir, png):
-    loss = load(loss_dir, "comm.loss")
-    delay = load(delay_dir, "comm.delay_s")
+def main():
+    if len(sys.argv) not in (3, 4):
+        raise BadInput("usage: comm_report.py LOSS_SWEEP_DIR DELAY_SWEEP_DIR [PNG]")
+    loss_dir, delay_dir = sys.argv[1], sys.argv[2]
+    png = sys.argv[3] if len(sys.argv) == 4 else "docs/img/comm_sweeps.png"
+    loss, loss_about = load(loss_dir, "comm.loss")
+    delay, delay_about = load(delay_dir, "comm.delay_s")
     fig, axes = plt.subplots(len(FIGS), 2, figsize=(10, 9), sharex="col")
     for col, (data, xlabel) in enumerate([(loss, "comm.loss (probability)"), (delay, "comm.delay_s [s]")]):
         xs = [e["x"] for e in data]
@@ -73,10 +101,12 @@ def main(loss_dir, delay_dir, png):
             ax.grid(True, alpha=0.3)
             if row == len(FIGS) - 1:
                 ax.set_xlabel(xlabel)
-    fig.suptitle("100-drone head-on, 2 rounds per period, 5 seeds (bars: min..max over seeds)")
+    about = loss_about if loss_about == delay_about else f"loss: {loss_about}; delay: {delay_about}"
+    fig.suptitle(f"{about} (bars: min..max over seeds)")
     fig.tight_layout()
     os.makedirs(os.path.dirname(png) or ".", exist_ok=True)
     fig.savefig(png, dpi=90)
+    print(f"Runs: {about}\n")
     print(table("comm.loss", "", loss))
     print()
     print(table("comm.delay_s", " s", delay))
@@ -84,6 +114,4 @@ def main(loss_dir, delay_dir, png):
 
 
 if __name__ == "__main__":
-    if len(sys.argv) not in (3, 4):
-        sys.exit(__doc__)
-    main(sys.argv[1], sys.argv[2], sys.argv[3] if len(sys.argv) == 4 else "docs/img/comm_sweeps.png")
+    run_main("comm_report", main)

@@ -48,6 +48,10 @@ def run_main(name, main):
     """Runs main(); bad or damaged input ends with a one-line error and exit 2, never a traceback."""
     try:
         main()
+    except BrokenPipeError:
+        # (a reader of the output that stopped early, `| head`: no damaged file of ours)
+        os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
+        sys.exit(1)
     except BadInput as e:
         print(f"dronegame {name}: error: {e}", file=sys.stderr)
         sys.exit(2)

@@ -82,4 +82,31 @@ refused "a sweep of a key the report does not tell apart" "swept scenario.box_wi
   /usr/bin/python3 "$src/scripts/sensitivity_report.py" "$tmp/wide"
 refused "Table 1's sweep as a sensitivity" "the oneonone scenario" /usr/bin/python3 "$src/scripts/sensitivity_report.py" "$tmp/t1"
 refused "a sensitivity as Table 1" "Table 1 is one-on-one" python3 "$src/scripts/table1_report.py" "$tmp/renamed_sweep"
+# The communication report (scripts/comm_report.py): its title from the runs (it was the README
+# sweeps' text whatever was given), a level where no run had a value as "-" (it was nan ± nan),
+# an incomplete sweep refused (its partial figures were averaged in).
+for axis in loss delay_s; do
+  cat > "$tmp/c_$axis.yaml" <<SWEEP
+base: $src/configs/headon.yaml
+seeds: [1, 2]
+set:
+  scenario.drones: 4
+  sim.duration_s: 1
+  swarm.rounds: 1
+vary:
+  comm.$axis: [0.1, 0.3]
+SWEEP
+  "$bin" sweep "$tmp/c_$axis.yaml" --out "$tmp/c_$axis" --jobs 2 > /dev/null 2>&1 || { echo "FAIL: the comm.$axis sweep"; exit 1; }
+done
+/usr/bin/python3 "$src/scripts/comm_report.py" "$tmp/c_loss" "$tmp/c_delay_s" "$tmp/c.png" > "$tmp/c.md" 2> "$tmp/c.err" ||
+  { echo "FAIL: comm_report"; cat "$tmp/c.err"; exit 1; }
+[ -s "$tmp/c.png" ] && ! grep -q nan "$tmp/c.md" && grep -q '^| 0.3 | 2 | ' "$tmp/c.md" &&
+  echo "ok: comm_report: every level, two seeds, no nan" || { echo "FAIL: comm_report's table"; cat "$tmp/c.md"; fail=1; }
+grep -q "^Runs: 4-drone headon, newton solver, 1 rounds per period, 2 seeds" "$tmp/c.md" &&
+  echo "ok: comm_report's title from the runs" || { echo "FAIL: comm_report's title"; cat "$tmp/c.md"; fail=1; }
+cp -r "$tmp/c_loss" "$tmp/c_partial"
+awk -F, -v OFS=, 'NR == 1 { for (i = 1; i <= NF; i++) if ($i == "complete") c = i } NR == 2 { $c = "false" } { print }' \
+  "$tmp/c_loss/table.csv" > "$tmp/c_partial/table.csv"
+refused "an incomplete communication sweep" "runs did not complete" \
+  /usr/bin/python3 "$src/scripts/comm_report.py" "$tmp/c_partial" "$tmp/c_delay_s" "$tmp/c2.png"
 exit $fail

@@ -62,11 +62,11 @@ class Monitor {
   int Run() {
     const auto t0 = Clock::now();
     RunResult result;
-    bool ready = AwaitReadiness();
+    std::string failure;
+    bool ready = AwaitReadiness(&failure);
     // The world may wait out a lost planner (planner_timeout_s) between two frames.
     const double frame_timeout = std::max(60.0, 4.0 * config_.swarm.planner_timeout_s);
     bool first = true;
-    std::string failure;
     while (ready) {
       dds::Received<msg::Frame> f;
       const double wait = first ? config_.swarm.startup_timeout_s + frame_timeout : frame_timeout;
@@ -145,7 +145,9 @@ class Monitor {
   }
 
  private:
-  bool AwaitReadiness() {
+  /// False if stopped, or (with `failure` saying who was missing) when the run's members were
+  /// not all announced and matched in time.
+  bool AwaitReadiness(std::string* failure) {
     // Longer than the world's barrier (started just after the monitor, with the same timeout),
     // so that a run whose members do not all come is ended by the world, which names who is
     // missing ("not ready: planner-3, ..."), and not by a monitor that cannot.
@@ -176,7 +178,21 @@ class Monitor {
              members_.MatchedMembers(plan_in_.matched_participants(), planners) == P;
     };
     while (!(learn() && matched())) {
-      if (dds::StopRequested() || Clock::now() > deadline) return false;
+      if (dds::StopRequested()) return false;
+      if (Clock::now() > deadline) {
+        std::vector<std::string> missing;
+        if (!members_.Knows(dds::kWorldName)) missing.push_back(dds::kWorldName + " (not announced)");
+        for (const std::string& p : planners) {
+          if (!members_.Knows(p)) missing.push_back(p + " (not announced)");
+        }
+        if (missing.empty()) missing.push_back("announced, not matched: the frames' or the plans' endpoints");
+        std::string list;
+        for (std::size_t i = 0; i < missing.size() && i < 4; ++i) list += (i ? ", " : "") + missing[i];
+        if (missing.size() > 4) list += " and " + std::to_string(missing.size() - 4) + " more";
+        *failure = "not ready within " + std::to_string(static_cast<int>(config_.swarm.startup_timeout_s + kReadinessGrace_s)) +
+                   " s: " + list;
+        return false;
+      }
       std::this_thread::sleep_for(std::chrono::milliseconds(20));
     }
     dds::StrangerLog strangers(dds::kMonitorName);

@@ -40,4 +40,14 @@ grep -q '"complete": false' "$tmp/run/summary.json" || { echo "FAIL: the summary
 grep -q '"stop_reason": "the world process failed (exit code 3); its log ends: .*not ready: .*planner-1' "$tmp/run/summary.json" ||
   { echo "FAIL: the summary does not say why the run stopped"; grep stop_reason "$tmp/run/summary.json"; exit 1; }
 echo "ok: a member that never comes is named by the world ($(grep -o 'not ready: [^;]*' "$tmp/run/logs/world.log" | head -1))"
+# A monitor started by hand whose members never come (no launcher to stop it): exit 3, and its
+# summary's failure names them (it was "", as for a run that ended normally).
+"$bin" check "$src/configs/headon.yaml" --set scenario.drones=2 --set swarm.startup_timeout_s=2 > "$tmp/alone.yaml"
+rc=0
+"$(dirname "$bin")/dronegame-monitor" --config "$tmp/alone.yaml" --domain "$(free_domain 100 80)" \
+  --profile "$(dirname "$bin")/../share/dronegame/dds/loopback.xml" --out "$tmp/alone" > "$tmp/alone.log" 2>&1 || rc=$?
+[ "$rc" -eq 3 ] || { echo "FAIL: a monitor alone exited $rc, want 3"; cat "$tmp/alone.log"; exit 1; }
+grep -q '"failure": "not ready within 7 s: world (not announced), planner-0 (not announced), planner-1 (not announced)"' \
+  "$tmp/alone/summary.json" || { echo "FAIL: the monitor's summary does not say who never came"; grep failure "$tmp/alone/summary.json"; exit 1; }
+echo "ok: a monitor alone says who never came, in its summary"
 assert_clean "$tmp" "$tmp/shm.before"

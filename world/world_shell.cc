@@ -139,6 +139,12 @@ std::string WorldShell::AwaitReadiness() {
       if (refused_count) missing = "refused: " + all(refused, refused_count);
       if (silent_count) {
         missing += (missing.empty() ? "not ready: " : "; not ready: ") + all(silent, silent_count) + " (never heard from)";
+        // (DDS Security: a member whose material is not of this run's CA, or has expired, is never
+        // authenticated, and Fast DDS 2.9 logs nothing of it)
+        if (config_.swarm.security) {
+          missing += " (secured: a member never authenticated is never heard from: does its host have this run's "
+                     "ca.pem, governance and its own participants' material, made for this domain and not expired?)";
+        }
       }
       if (waiting_count) {
         missing += (missing.empty() ? "not ready: " : "; announced but not ready: ") + all(waiting, waiting_count);

@@ -2,15 +2,15 @@
 <!--
   An example participant profile for a run over two hosts (docs/distributed.md, "Several hosts"):
   host A (10.0.0.1) runs the world and the monitor, host B (10.0.0.2) runs planner processes,
-  each started by hand with this file as the profile and the same domain on both hosts (or, for
-  a `dronegame run` on host A, as swarm.dds_profile). Replace the two addresses with yours. Unlike
-  the loopback default it sends on the network interface that holds these addresses: only use it
-  on a network meant for it.
+  each started by hand with this file as the profile and the same domain on both hosts (not
+  `dronegame run`: the launcher starts every process of a run itself, on its own host). Replace
+  the two addresses with yours (a process on a host that has neither refuses the file, exit 2).
+  Unlike the loopback default it sends on the network interface that holds these addresses: only
+  use it on a network meant for it.
 
   Planners announce themselves to participant ids 0..2 (world, monitor, launcher) at host A and
-  never discover each other (processes started by hand take the conventional ids; the launcher
-  passes its own with hub ids: docs/distributed.md); the topics' QoS comes from
-  configs/dds/qos.xml as always.
+  never discover each other (processes started by hand take the conventional ids);
+  the topics' QoS comes from configs/dds/qos.xml as always.
 -->
 <dds xmlns="http://www.eprosima.com/XMLSchemas/fastRTPS_Profiles">
   <profiles>

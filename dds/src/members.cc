@@ -10,7 +10,12 @@ bool RunMembers::Learn(const Received<msg::Status>& s, std::string* why) {
   for (int p = 0; !member && p < layout_.processes(); ++p) member = name == PlannerName(p);
   std::string refused;
   if (s.data.run() != run_) {
-    refused = "status of '" + name.substr(0, 40) + "' of another run (" + s.data.run().substr(0, 40) + ")";
+    // (an empty identity: a process started by hand without DRONEGAME_RUN_ID, protocol.h)
+    const auto identity = [](const std::string& r) {
+      return r.empty() ? std::string("no DRONEGAME_RUN_ID") : "run " + r.substr(0, 40);
+    };
+    refused = "status of '" + name.substr(0, 40) + "' of another run (" + identity(s.data.run()) + "; this process's: " +
+              identity(run_) + ")";
   } else if (member && s.data.config() != config_) {
     // (a host started by hand from another config.yaml, or another build's: its plans would be
     // another game's, mixed in silently)

@@ -2,6 +2,9 @@
 
 #include "dronegame/core/error.h"
 
+#include <arpa/inet.h>
+#include <ifaddrs.h>
+#include <netinet/in.h>
 #include <unistd.h>
 
 #include <climits>
@@ -11,6 +14,7 @@
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
 #include <fastdds/dds/domain/qos/DomainParticipantQos.hpp>
 #include <fastdds/rtps/participant/ParticipantDiscoveryInfo.h>
+#include <fastdds/rtps/transport/UDPv4TransportDescriptor.h>
 #include <fastdds/rtps/transport/shared_mem/SharedMemTransportDescriptor.h>
 
 #include "dronegame/dds/ports.h"
@@ -20,6 +24,40 @@ namespace dronegame::dds {
 
 namespace fdds = eprosima::fastdds::dds;
 using eprosima::fastrtps::types::ReturnCode_t;
+
+namespace {
+/// A UDPv4 transport whose interfaceWhiteList names no address of this host: Fast DDS filters
+/// every entry out ("All whitelist interfaces were filtered out") and still makes the
+/// participant, which binds nothing and hears nobody (the example two-hosts.xml used as it
+/// is: its port check then blamed "another process"). InputError naming both lists.
+void CheckWhitelist(const fdds::DomainParticipantQos& qos, const std::string& profile_file) {
+  std::set<std::string> local;
+  ifaddrs* list = nullptr;
+  if (::getifaddrs(&list) != 0) return;  // (nothing to compare with: Fast DDS decides)
+  for (ifaddrs* a = list; a; a = a->ifa_next) {
+    if (!a->ifa_addr || a->ifa_addr->sa_family != AF_INET) continue;
+    char text[INET_ADDRSTRLEN];
+    const auto* in = reinterpret_cast<const sockaddr_in*>(a->ifa_addr);
+    if (::inet_ntop(AF_INET, &in->sin_addr, text, sizeof(text))) local.insert(text);
+  }
+  ::freeifaddrs(list);
+  for (const auto& t : qos.transport().user_transports) {
+    const auto udp = std::dynamic_pointer_cast<eprosima::fastdds::rtps::UDPv4TransportDescriptor>(t);
+    if (!udp || udp->interfaceWhiteList.empty()) continue;
+    std::string wanted;
+    for (const std::string& w : udp->interfaceWhiteList) {
+      in_addr parsed{};
+      if (::inet_pton(AF_INET, w.c_str(), &parsed) != 1 || local.count(w)) return;  // (a name, or one is here)
+      wanted += (wanted.empty() ? "" : ", ") + w;
+    }
+    std::string here;
+    for (const std::string& a : local) here += (here.empty() ? "" : ", ") + a;
+    throw InputError(profile_file + ": none of its UDPv4 transport's interfaceWhiteList addresses (" + wanted +
+                     ") is an address of this host (" + here + "): the participant could bind nothing; put this "
+                     "host's own address in the profile (docs/distributed.md, \"Several hosts\")");
+  }
+}
+}  // namespace
 
 std::string ExecutableDir() {
   char buf[PATH_MAX];
@@ -106,6 +144,7 @@ Node::Node(const NodeOptions& options) : name_(options.name) {
     }
   }
   peers = resolved;
+  CheckWhitelist(qos, options.profile_file);
   secured_ = !options.security_dir.empty();
   if (!options.security_dir.empty()) {
     // Material of another domain makes Fast DDS refuse the first endpoint with a message about a

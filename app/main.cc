@@ -45,12 +45,14 @@ constexpr const char* kUsage = R"(usage:
       empties it first; one another run is writing into is always refused.
   dronegame run CONFIG --inprocess [--out DIR] [--replace] [--set section.key=value ...]
       The same run with every drone in this process (the centralised reference).
-  dronegame sweep SWEEP.yaml [--out DIR] [--replace] [--jobs N] [--shard K/N] [--check]
+  dronegame sweep SWEEP.yaml [--out DIR] [--replace | --resume] [--jobs N] [--shard K/N] [--check]
       Run a grid of overrides times seeds in-process, N runs at a time (default: all cores).
       Writes DIR/table.csv and DIR/runs/NNNN/. --shard K/N runs only runs i with i % N = K - 1
       (the run numbers stay the unsharded ones), for a batch scheduler (docs/config.md, Sweeps).
       --check: validate every run and list them (number, case, seed, overrides), run none;
       with --out, also check that DIR could be claimed (nothing is created or emptied).
+      --resume: continue an interrupted or killed sweep in DIR (the same sweep and shard): the
+      runs that completed are kept, the others run anew.
   dronegame merge SHARD_DIR... --out DIR [--replace]
       Assemble DIR/table.csv from the shards' tables: the unsharded sweep's table (the wall-clock
       columns aside), checked to be every shard of one sweep (a refused merge leaves DIR as it was),
@@ -96,6 +98,7 @@ struct Args {
   std::vector<std::string> sets;
   bool inprocess = false;
   bool replace = false;                   ///< --replace: empty an earlier run's --out first
+  bool resume = false;                    ///< sweep --resume: continue the sweep in --out
   std::string shard;                      ///< sweep --shard K/N
   std::vector<std::string> more;          ///< merge: the shard directories after the first
   int jobs = 0;
@@ -134,6 +137,8 @@ Args Parse(int argc, char** argv) {
       a.inprocess = true;
     } else if (s == "--replace") {
       a.replace = true;
+    } else if (s == "--resume") {
+      a.resume = true;
     } else if (s == "--check") {
       a.check = true;
     } else if (s == "--help" || s == "-h") {
@@ -169,6 +174,10 @@ Args Parse(int argc, char** argv) {
   }
   if (!a.times.empty() && a.command != "plot") throw UsageError("--times is an option of plot");
   if (a.check && a.command != "sweep") throw UsageError("--check is an option of sweep");
+  if (a.resume && a.command != "sweep") throw UsageError("--resume is an option of sweep");
+  if (a.resume && a.replace) throw UsageError("--resume keeps what --replace empties: give one of them");
+  if (a.resume && a.check) throw UsageError("--resume runs, --check runs nothing: give one of them");
+  if (a.resume && a.out.empty()) throw UsageError("--resume needs the --out of the sweep to continue");
   // Options a command has no use for are refused, not ignored.
   const bool run = a.command == "run", sweep = a.command == "sweep", merge = a.command == "merge";
   if (a.jobs && !sweep) throw UsageError("--jobs is an option of sweep");
@@ -211,7 +220,7 @@ int Run(const Args& a) {
 }
 
 int Sweep(const Args& a) {
-  if (!a.sets.empty() || a.inprocess) throw UsageError("sweep takes --out, --replace, --jobs, --shard and --check only");
+  if (!a.sets.empty() || a.inprocess) throw UsageError("sweep takes --out, --replace, --resume, --jobs, --shard and --check only");
   const Shard shard = a.shard.empty() ? Shard{} : ParseShard(a.shard);
   const SweepSpec spec = LoadSweep(a.file);
   const std::vector<SweepRun> runs = ExpandSweep(spec);
@@ -250,13 +259,13 @@ int Sweep(const Args& a) {
   }
   const int jobs = a.jobs > 0 ? a.jobs : std::max(1u, std::thread::hardware_concurrency());
   const std::string out = a.out.empty() ? "runs/sweep" : a.out;
-  const RunDirectory claim(out, a.replace);
+  const RunDirectory claim(out, a.replace, a.resume);
   const std::string of_shard =
       a.shard.empty() ? "" : ", shard " + a.shard + ": " + std::to_string(held) + (held == 1 ? " run" : " runs");
   std::fprintf(stderr, "dronegame: sweep of %zu runs%s, %d at a time -> %s\n", runs.size(), of_shard.c_str(), jobs,
                out.c_str());
   StopOnSignals();
-  const int incomplete = RunSweep(spec, runs, out, jobs, a.command_line, shard, &g_stop);
+  const int incomplete = RunSweep(spec, runs, out, jobs, a.command_line, shard, &g_stop, a.resume);
   std::printf("%s/table.csv: %zu runs, %d incomplete%s\n", out.c_str(), held, incomplete,
               g_stop && incomplete > 0 ? " (interrupted)" : "");
   return incomplete == 0 ? 0 : 1;

@@ -25,4 +25,8 @@ k=$((id - min + 1))
 [ "$k" -ge 1 ] && [ "$k" -le "$n" ] ||
   { echo "slurm_sweep.sh: task id $id is outside the array $min-$SLURM_ARRAY_TASK_MAX" >&2; exit 2; }
 bin=${DRONEGAME:-build/bin/dronegame}
-"$bin" sweep "$sweep" --out "$out/shard_$k" --replace --jobs "${SLURM_CPUS_PER_TASK:-1}" --shard "$k/$n"
+# A task run again (requeued after a time limit or a node failure) resumes its shard: the runs
+# it completed are kept (sweep --resume; a shard directory of another sweep is refused, exit 2).
+mode=--replace
+[ -f "$out/shard_$k/shard.json" ] && mode=--resume
+"$bin" sweep "$sweep" --out "$out/shard_$k" "$mode" --jobs "${SLURM_CPUS_PER_TASK:-1}" --shard "$k/$n"

@@ -8,7 +8,7 @@ foreach(name dynamics_test cost_test comm_test solver_test best_response_test sc
 endforeach()
 
 # The executable itself: bad input, determinism, divergence, sweeps, shipped configs, SIGINT.
-foreach(name bad_config determinism divergence sweep configs_run interrupt outdir full_disk shard)
+foreach(name bad_config determinism divergence sweep configs_run interrupt outdir full_disk shard sweep_resume)
   add_test(NAME cli_${name} COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_${name}_test.sh
     $<TARGET_FILE:dronegame> ${CMAKE_SOURCE_DIR})
 endforeach()

@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # scripts/slurm_sweep.sh as Slurm runs it, emulated: two array tasks (the SLURM_ARRAY_* variables
-# set by hand) make two shards that merge into the unsharded sweep's table; no arguments, a
+# set by hand) make two shards that merge into the unsharded sweep's table, and a task run again
+# resumes its shard; no arguments, a
 # missing array variable, a task outside the array and a stepped array are refused with exit 2
 # and one line on stderr.
 set -u
@@ -20,6 +21,10 @@ keep=$(head -1 "$tmp/all/table.csv" | tr ',' '\n' | grep -nv '^wall' | cut -d: -
 cmp <(cut -d, -f"$keep" "$tmp/all/table.csv") <(cut -d, -f"$keep" "$tmp/merged/table.csv") &&
   [ "$(ls "$tmp/merged/runs" | wc -l)" -eq 3 ] && echo "ok: two array tasks (ids 5-6) merge into the unsharded table" ||
   { echo "FAIL: the merged table"; fail=1; }
+# A task run again (requeued) resumes its shard: its completed runs are kept, the table the same.
+task 5 5 6 2 "$tmp/s.yaml" "$tmp/out" > "$tmp/requeued.log" 2>&1 || { echo "FAIL: the requeued task"; cat "$tmp/requeued.log"; fail=1; }
+grep -q "run 0000 kept, it completed before" "$tmp/requeued.log" && ! grep -q " done (" "$tmp/requeued.log" &&
+  echo "ok: a requeued task resumes its shard, its runs kept" || { echo "FAIL: the requeued task ran again"; cat "$tmp/requeued.log"; fail=1; }
 refused() {  # refused WHAT PATTERN COMMAND...
   local what=$1 pattern=$2; shift 2
   local rc=0

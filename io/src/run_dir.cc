@@ -91,8 +91,12 @@ bool Vet(const std::string& dir, bool replace, int* fd) {
 }
 }  // namespace
 
-RunDirectory::RunDirectory(const std::string& dir, bool replace) : dir_(dir) {
-  Vet(dir, replace, &fd_);
+RunDirectory::RunDirectory(const std::string& dir, bool replace, bool keep) : dir_(dir) {
+  const bool earlier = Vet(dir, replace || keep, &fd_);
+  if (keep && !earlier) {
+    if (fd_ >= 0) ::close(fd_), fd_ = -1;
+    throw InputError(dir + ": holds no earlier run of this sweep to resume (new or empty)");
+  }
   const std::string lock = (fs::path(dir) / kLockName).string();
   std::error_code ec;
   MakeDirectories(dir);
@@ -106,6 +110,7 @@ RunDirectory::RunDirectory(const std::string& dir, bool replace) : dir_(dir) {
   }
   // Empty it (an earlier run, --replace): entries are removed as links, never followed.
   for (const auto& e : fs::directory_iterator(dir, ec)) {
+    if (keep) break;
     if (e.path().filename() == kLockName) continue;
     fs::remove_all(e.path(), ec);
     if (ec) ThrowFileError(e.path().string() + ": cannot remove (" + ec.message() + ")", ec.value(), false);

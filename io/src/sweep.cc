@@ -12,6 +12,8 @@
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
+#include <fstream>
+#include <iterator>
 #include <map>
 #include <mutex>
 #include <set>
@@ -344,6 +346,22 @@ ShardInfo ReadShardInfo(const std::string& dir) {
   }
   return info;
 }
+
+/// A resumed sweep's run kept as it is: its row.csv (written once it completed) when that is
+/// the row of this run (`start`: its number, case, axes and seed) and its summary.json says
+/// complete; else "" (it runs again).
+std::string KeptRow(const std::string& dir, const std::string& start) {
+  std::ifstream row(dir + "/row.csv");
+  std::string line, rest;
+  if (!row || !std::getline(row, line) || std::getline(row, rest)) return "";
+  if (line.rfind(start + ",true,", 0) != 0) return "";
+  std::ifstream summary(dir + "/summary.json");
+  const std::string text((std::istreambuf_iterator<char>(summary)), std::istreambuf_iterator<char>());
+  if (text.find("\"complete\": true") == std::string::npos || text.find("\"checkpoint\": false") == std::string::npos) {
+    return "";
+  }
+  return line;
+}
 }  // namespace
 
 MergedTable MergeSweepTables(const std::vector<std::string>& shard_dirs) {
@@ -437,7 +455,31 @@ MergedTable MergeSweepTables(const std::vector<std::string>& shard_dirs) {
 
 int RunSweep(const SweepSpec& spec, const std::vector<SweepRun>& runs, const std::string& out_dir,
              int jobs, const std::vector<std::string>& command, const Shard& shard,
-             const std::atomic<bool>* stop) {
+             const std::atomic<bool>* stop, bool resume) {
+  // Who this shard is, for dronegame merge and for --resume: written first (a sweep killed
+  // before its table can be resumed) and again with the table.
+  // (configs: which runs, whatever the sweep file's words: a base config changed between two
+  // shards is another sweep, a comment added to the sweep file is not)
+  const std::string configs = ConfigsHash(runs);
+  const std::string shard_json = "{\"k\": " + std::to_string(shard.k) + ", \"n\": " + std::to_string(shard.n) +
+                                 ", \"runs\": " + std::to_string(runs.size()) + ", \"sweep\": \"" + spec.hash +
+                                 "\", \"configs\": \"" + configs + "\"}\n";
+  if (resume) {
+    if (!fs::exists(out_dir + "/shard.json")) {
+      throw InputError(out_dir + ": no shard.json: not a sweep's directory, or one made by an older dronegame; "
+                       "nothing to resume (run the sweep with --replace)");
+    }
+    const ShardInfo was = ReadShardInfo(out_dir);
+    if (was.configs != configs || was.runs != static_cast<long long>(runs.size())) {
+      throw InputError(out_dir + ": holds another sweep (its runs' configs differ: a changed sweep file or base "
+                       "config); --resume continues only the same sweep (--replace starts it anew)");
+    }
+    if (was.k != shard.k || was.n != shard.n) {
+      throw InputError(out_dir + ": holds shard " + std::to_string(was.k) + "/" + std::to_string(was.n) +
+                       " of this sweep, not " + std::to_string(shard.k) + "/" + std::to_string(shard.n));
+    }
+  }
+  WriteFile(out_dir + "/shard.json", shard_json);
   MakeOutputSubdirectory(out_dir + "/runs");
   std::vector<std::string> rows(runs.size());
   std::vector<char> complete(runs.size(), 0);
@@ -474,6 +516,22 @@ int RunSweep(const SweepSpec& spec, const std::vector<SweepRun>& runs, const std
       const SweepRun& run = runs[i];
       const std::string name = run_name(i);
       const std::string dir = out_dir + "/runs/" + name;
+      if (resume) {
+        // Kept when it completed: its row (written last, only then) and its summary say so.
+        const std::string kept = KeptRow(dir, row_start(i));
+        if (!kept.empty()) {
+          rows[i] = kept;
+          complete[i] = 1;
+          std::lock_guard<std::mutex> lock(print);
+          ++done;
+          std::printf("sweep: run %s kept, it completed before (%zu/%zu)\n", name.c_str(), done, held);
+          std::fflush(stdout);
+          continue;
+        }
+        std::error_code ec;
+        fs::remove_all(dir, ec);  // (a part-run's files: it runs anew)
+        if (ec) ThrowFileError(dir + ": cannot remove the unfinished run (" + ec.message() + ")", ec.value(), false);
+      }
       const Scenario scenario = MakeScenario(run.config.scenario, run.config.game);
       RunMetrics metrics = MakeRunMetrics(run.config, scenario);
       RunWriter writer(dir, run.config, scenario, metrics, "inprocess", spec.keep_runs);
@@ -489,6 +547,7 @@ int RunSweep(const SweepSpec& spec, const std::vector<SweepRun>& runs, const std
       }
       rows[i] = row.str();
       complete[i] = result.complete;
+      if (result.complete) WriteFile(dir + "/row.csv", rows[i] + "\n");  // (what --resume keeps)
       std::lock_guard<std::mutex> lock(print);
       ++done;
       if (result.complete) {
@@ -533,12 +592,7 @@ int RunSweep(const SweepSpec& spec, const std::vector<SweepRun>& runs, const std
     incomplete += complete[i] ? 0 : 1;
   }
   WriteFile(out_dir + "/table.csv", table);
-  // Who this shard is, for dronegame merge.
-  // (configs: which runs, whatever the sweep file's words: a base config changed between two
-  // shards is another sweep, a comment added to the sweep file is not)
-  WriteFile(out_dir + "/shard.json", "{\"k\": " + std::to_string(shard.k) + ", \"n\": " + std::to_string(shard.n) +
-                                         ", \"runs\": " + std::to_string(runs.size()) + ", \"sweep\": \"" + spec.hash +
-                                         "\", \"configs\": \"" + ConfigsHash(runs) + "\"}\n");
+  WriteFile(out_dir + "/shard.json", shard_json);
   return incomplete;
 }
 

@@ -14,7 +14,9 @@ namespace dronegame {
 class RunDirectory {
  public:
   /// Creates `dir` if needed and claims it; InputError (exit 2) when it cannot be claimed.
-  RunDirectory(const std::string& dir, bool replace);
+  /// `keep`: claims a directory that holds an earlier run as it is, emptying nothing (sweep
+  /// --resume); one that holds none is refused.
+  RunDirectory(const std::string& dir, bool replace, bool keep = false);
   ~RunDirectory();
   RunDirectory(const RunDirectory&) = delete;
   RunDirectory& operator=(const RunDirectory&) = delete;

@@ -61,11 +61,13 @@ Shard ParseShard(const std::string& text);
 /// rows, in run order) and out_dir/runs/NNNN/. Returns the number of runs that did not complete.
 /// Once *stop is set (a signal), the running runs end at their last whole period and no other
 /// begins; the table is written all the same, every run not completed marked so (complete =
-/// false; one never begun has no figures).
+/// false; one never begun has no figures). `resume`: out_dir holds an earlier, unfinished
+/// run of this shard of this sweep (its shard.json says so: InputError otherwise), and a run
+/// whose directory says it completed (its row.csv, written once it did) is kept, not run again.
 int RunSweep(const SweepSpec& spec, const std::vector<SweepRun>& runs, const std::string& out_dir,
              int jobs,
              const std::vector<std::string>& command = {}, const Shard& shard = {},
-             const std::atomic<bool>* stop = nullptr);
+             const std::atomic<bool>* stop = nullptr, bool resume = false);
 
 /// The table `dronegame merge` assembles from the tables of shard directories: the same header
 /// everywhere, every run once, in run order: the unsharded sweep's table (but its wall-clock

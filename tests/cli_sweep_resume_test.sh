@@ -41,6 +41,12 @@ cp "$tmp/all/runs/0000/row.csv" "$tmp/killed/runs/0003/row.csv"
 grep -q "run 0003 done" "$tmp/resume2.log" && same_table "$tmp/killed" && echo "ok: a row not the run's own is run again" ||
   { echo "FAIL: another run's row was kept"; cat "$tmp/resume2.log"; fail=1; }
 
+# A row of another build's columns (a figure fewer) is run again, not mixed into the table.
+sed -i 's/,[^,]*$//' "$tmp/killed/runs/0000/row.csv"
+"$bin" sweep "$tmp/sweep.yaml" --out "$tmp/killed" --jobs 2 --resume > "$tmp/resume3.log" 2>&1 || fail=1
+grep -q "run 0000 done" "$tmp/resume3.log" && same_table "$tmp/killed" && echo "ok: a row of other columns is run again" ||
+  { echo "FAIL: a row of other columns was kept"; cat "$tmp/resume3.log"; fail=1; }
+
 refused() {  # refused WHAT PATTERN ARGS...: exit 2 with PATTERN, the directory as it was
   local what=$1 pattern=$2; shift 2
   local before rc=0

@@ -349,12 +349,13 @@ ShardInfo ReadShardInfo(const std::string& dir) {
 
 /// A resumed sweep's run kept as it is: its row.csv (written once it completed) when that is
 /// the row of this run (`start`: its number, case, axes and seed) and its summary.json says
-/// complete; else "" (it runs again).
-std::string KeptRow(const std::string& dir, const std::string& start) {
+/// complete, with `fields` fields (the table's columns); else "" (it runs again).
+std::string KeptRow(const std::string& dir, const std::string& start, std::size_t fields) {
   std::ifstream row(dir + "/row.csv");
   std::string line, rest;
   if (!row || !std::getline(row, line) || std::getline(row, rest)) return "";
-  if (line.rfind(start + ",true,", 0) != 0) return "";
+  // (this run's, with this build's columns: another build's figures are run again)
+  if (line.rfind(start + ",true,", 0) != 0 || SplitFields(line).size() != fields) return "";
   std::ifstream summary(dir + "/summary.json");
   const std::string text((std::istreambuf_iterator<char>(summary)), std::istreambuf_iterator<char>());
   if (text.find("\"complete\": true") == std::string::npos || text.find("\"checkpoint\": false") == std::string::npos) {
@@ -507,6 +508,9 @@ int RunSweep(const SweepSpec& spec, const std::vector<SweepRun>& runs, const std
     return row.str();
   };
 
+  // A row's fields: number, case, axes, seed, complete, the figures.
+  const std::size_t row_fields = 1 + (spec.cases.empty() ? 0 : 1) + axes.size() + 2 +
+                                 RunFigures({}, RunMetrics(Scenario())).size();
   std::string error;
   bool output_failed = false;  // a full disk is exit 5, not bad input
   auto worker = [&] {
@@ -518,7 +522,7 @@ int RunSweep(const SweepSpec& spec, const std::vector<SweepRun>& runs, const std
       const std::string dir = out_dir + "/runs/" + name;
       if (resume) {
         // Kept when it completed: its row (written last, only then) and its summary say so.
-        const std::string kept = KeptRow(dir, row_start(i));
+        const std::string kept = KeptRow(dir, row_start(i), row_fields);
         if (!kept.empty()) {
           rows[i] = kept;
           complete[i] = 1;

@@ -45,10 +45,6 @@ namespace {
 using dds::Clock;
 using dds::Seconds;
 
-/// Secured runs: how many planner processes start at once, and how long the launcher waits for
-/// a wave's authentication before it starts the next anyway (Launcher::Run).
-constexpr int kSecuredWave = 25;
-constexpr double kSecuredWaveWait_s = 10.0;
 
 struct Child {
   std::string name;
@@ -407,6 +403,8 @@ class Launcher {
     dds::PortMapping ports;
     try {
       ports = dds::ProfilePorts(profile);
+      // (before --out is claimed and any material made: a refusal changes nothing)
+      dds::CheckProfileInterfaces(profile);
     } catch (const dds::DdsError& e) {
       if (config_.swarm.dds_profile.empty()) throw;
       throw InputError(std::string("swarm.dds_profile: ") + e.what());
@@ -538,8 +536,15 @@ class Launcher {
     // handshakes waited for the next announcement, the start took a minute or more or timed
     // out, and once an assertion in its handshake code aborted the launcher
     // (docs/distributed.md, "How many processes"). Each wave starts once the launcher has
-    // authenticated the one before, or after kSecuredWaveWait_s.
-    const int wave = security.empty() ? layout.processes() : kSecuredWave;
+    // authenticated the one before, or after kSecuredWaveWait_s (dds/protocol.h).
+    const int wave = security.empty() ? layout.processes() : dds::kSecuredWave;
+    if (!security.empty() && layout.processes() > 60) {
+      std::fprintf(stderr, "dronegame: warning: DDS Security with %d planner processes on one host: 100 started in "
+                           "23-43 s on a quiet 2-core machine, but 2 of 3 attempts did not start on one loaded with "
+                           "other work (docs/distributed.md, \"How many processes\"); swarm.drones_per_process "
+                           "lowers the count\n",
+                   layout.processes());
+    }
     if (wave < layout.processes()) {
       std::fprintf(stderr, "dronegame: DDS Security: starting the %d planner processes %d at a time, each wave once the one "
                            "before is authenticated (Fast DDS 2.9's handshakes; docs/distributed.md, \"How many "
@@ -556,15 +561,17 @@ class Launcher {
       return stop();
     };
     std::vector<std::string> this_wave;
-    for (int p = 0; p < layout.processes() && !stop(); ++p) {
+    bool ended = false;  // a child ended: Supervise names it, the rest is not started
+    for (int p = 0; p < layout.processes() && !stop() && !ended; ++p) {
       std::vector<std::string> args = with_id(common, ids[3 + p]);
       args.push_back("--process");
       args.push_back(std::to_string(p));
       Start(bin + "/dronegame-planner", dds::PlannerName(p), args, out, true);
       this_wave.push_back(dds::PlannerName(p));
       if (static_cast<int>(this_wave.size()) == wave && p + 1 < layout.processes()) {
-        node.AwaitNames(this_wave, dds::After(kSecuredWaveWait_s), stop_waiting);
+        node.AwaitNames(this_wave, dds::After(dds::kSecuredWaveWait_s), stop_waiting);
         this_wave.clear();
+        ended = stop_waiting() && !stop();
       }
     }
 

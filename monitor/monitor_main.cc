@@ -181,16 +181,20 @@ class Monitor {
       if (dds::StopRequested()) return false;
       if (Clock::now() > deadline) {
         std::vector<std::string> missing;
-        if (!members_.Knows(dds::kWorldName)) missing.push_back(dds::kWorldName + " (not announced)");
+        // (a member whose Status was refused: why, as the world says it)
+        const auto absent = [&](const std::string& name) {
+          const std::string why = members_.Refused(name);
+          missing.push_back(why.empty() ? name + " (not announced)" : "refused: " + why);
+        };
+        if (!members_.Knows(dds::kWorldName)) absent(dds::kWorldName);
         for (const std::string& p : planners) {
-          if (!members_.Knows(p)) missing.push_back(p + " (not announced)");
+          if (!members_.Knows(p)) absent(p);
         }
         if (missing.empty()) missing.push_back("announced, not matched: the frames' or the plans' endpoints");
         std::string list;
         for (std::size_t i = 0; i < missing.size() && i < 4; ++i) list += (i ? ", " : "") + missing[i];
         if (missing.size() > 4) list += " and " + std::to_string(missing.size() - 4) + " more";
-        *failure = "not ready within " + std::to_string(static_cast<int>(config_.swarm.startup_timeout_s + kReadinessGrace_s)) +
-                   " s: " + list;
+        *failure = "not ready within " + FormatDouble(config_.swarm.startup_timeout_s + kReadinessGrace_s) + " s: " + list;
         return false;
       }
       std::this_thread::sleep_for(std::chrono::milliseconds(20));

@@ -47,12 +47,13 @@ def load(directory, axis):
             entry[key] = ((statistics.mean(v), min(v), max(v), statistics.stdev(v) if len(v) > 1 else 0.0) if v
                           else (math.nan,) * 4)
         out.append(entry)
-    config_file = os.path.join(directory, "runs", rows[0]["run"], "config.yaml")
+    d = directory if os.path.isdir(directory) else os.path.dirname(directory) or "."  # (or its table.csv)
+    config_file = os.path.join(d, "runs", rows[0]["run"], "config.yaml")
     with open(config_file) as f:
         config = yaml.safe_load(f)
     seeds = len({r["seed"] for r in rows})
     about = (f"{summary['drones']}-drone {summary['scenario']}, {config['solver']['method']} solver, "
-             f"{config['swarm']['rounds']} rounds per period, {seeds} seed{'s' if seeds != 1 else ''}")
+             f"rounds per period: {config['swarm']['rounds']}, {seeds} seed{'s' if seeds != 1 else ''}")
     return out, about
 
 

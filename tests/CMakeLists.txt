@@ -94,7 +94,7 @@ set_tests_properties(dist_shared_domain PROPERTIES TIMEOUT 300 LABELS distribute
 add_test(NAME dist_security COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/dist_security_test.sh
   $<TARGET_FILE:dronegame> ${CMAKE_SOURCE_DIR} $<TARGET_FILE:cyclone_peer> $<TARGET_FILE:rogue_participant>)
 set_tests_properties(dist_security PROPERTIES TIMEOUT 300 LABELS distributed)
-# 100 secured planner processes start (in waves) and run.
+# 60 secured planner processes start (in waves) and run.
 add_test(NAME dist_security_scale COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/dist_security_scale_test.sh
   $<TARGET_FILE:dronegame> ${CMAKE_SOURCE_DIR})
 set_tests_properties(dist_security_scale PROPERTIES TIMEOUT 300 RUN_SERIAL TRUE LABELS distributed)

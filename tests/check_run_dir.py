@@ -60,6 +60,9 @@ def check_comm(d, summary):
         return
     with open(path, newline="") as f:
         rows = list(csv.DictReader(f))
+    if summary.get("checkpoint"):
+        # (a checkpoint's counts are of its steps; comm.csv went on after it)
+        rows = [r for r in rows if int(r["step"]) < summary["steps"]]
     for key in COMM_COUNTS:
         total = sum(int(r[key]) for r in rows)
         if summary["comm"][key] != total:

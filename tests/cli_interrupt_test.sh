@@ -3,14 +3,16 @@
 # SIGINT: the run stops, exits 1, and leaves a summary marked incomplete with every step computed
 # so far in trajectories.csv.
 # SIGKILL (nothing gets to clean up): every CSV still parses, with whole rows only, and
-# summary.json is the last checkpoint's, marked incomplete (complete false, checkpoint true).
+# summary.json is the last checkpoint's, marked incomplete (complete false, checkpoint true), its
+# communication counts those of comm.csv's rows up to it (the runs lose 10% of the messages).
 set -eu
 bin=$1; src=$2
 tmp=$(mktemp -d); trap 'rm -rf "$tmp"' EXIT
 # starts a long 40-drone run into $tmp/$1 and waits until $1/$2 has more than $3 lines
 start() {
   "$bin" run "$src/configs/headon.yaml" --inprocess --out "$tmp/$1" --set scenario.drones=40 \
-    --set sim.duration_s=400 --set solver.threads=1 --set monitor.checkpoint_every_s=1 >"$tmp/$1.log" 2>&1 &
+    --set sim.duration_s=400 --set solver.threads=1 --set monitor.checkpoint_every_s=1 \
+    --set comm.loss=0.1 >"$tmp/$1.log" 2>&1 &
   pid=$!
   for _ in $(seq 1 300); do
     [ -s "$tmp/$1/$2" ] && [ "$(wc -l < "$tmp/$1/$2")" -gt "$3" ] && return 0

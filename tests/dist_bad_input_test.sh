@@ -20,7 +20,7 @@ expect "swarm.dds_profile.*dronegame.participant" --set swarm.dds_profile="$tmp/
 # them all out and made a participant that bound nothing, and the port check blamed "another
 # process" for a port nobody held.
 sed -e 's/10\.0\.0\.1/198.51.100.1/g' -e 's/10\.0\.0\.2/198.51.100.2/g' "$src/configs/dds/two-hosts.xml" > "$tmp/elsewhere.xml"
-expect "none of its UDPv4 transport's interfaceWhiteList addresses (198.51.100.1, 198.51.100.2) is an address of this host" \
+expect "none of its UDPv4 transport's interfaceWhiteList entries (198.51.100.1, 198.51.100.2) is the address of a running interface of this host" \
   --set swarm.dds_profile="$tmp/elsewhere.xml"
 echo '<dds><profiles' > "$tmp/broken.xml"
 expect "swarm.dds_profile.*cannot load" --set swarm.dds_profile="$tmp/broken.xml"
@@ -46,7 +46,7 @@ child "unknown option --process" --process 1 "${common[@]}" --domain 9 --profile
 child "DDS domain 99999: its UDP ports would be above 65535" "${common[@]}" --domain 99999 --profile "$profile"
 child "its UDP ports would be above 65535" "${common[@]}" --domain 9 --participant-id 99999 --profile "$profile"
 child "--profile: /nonexistent.xml: no such file" "${common[@]}" --domain 9 --profile /nonexistent.xml
-child "interfaceWhiteList addresses (198.51.100.1, 198.51.100.2) is an address of this host" "${common[@]}" --domain 9 --profile "$tmp/elsewhere.xml"
+child "interfaceWhiteList entries (198.51.100.1, 198.51.100.2) is the address of a running interface of this host" "${common[@]}" --domain 9 --profile "$tmp/elsewhere.xml"
 # An empty number read as 0, and an option given twice took the last.
 child "--domain: expected a whole number >= 0, got ''" "${common[@]}" --domain '' --profile "$profile"
 child "--profile is given twice" "${common[@]}" --domain 9 --profile "$profile" --profile /nonexistent.xml

@@ -102,11 +102,14 @@ done
   { echo "FAIL: comm_report"; cat "$tmp/c.err"; exit 1; }
 [ -s "$tmp/c.png" ] && ! grep -q nan "$tmp/c.md" && grep -q '^| 0.3 | 2 | ' "$tmp/c.md" &&
   echo "ok: comm_report: every level, two seeds, no nan" || { echo "FAIL: comm_report's table"; cat "$tmp/c.md"; fail=1; }
-grep -q "^Runs: 4-drone headon, newton solver, 1 rounds per period, 2 seeds" "$tmp/c.md" &&
+grep -q "^Runs: 4-drone headon, newton solver, rounds per period: 1, 2 seeds" "$tmp/c.md" &&
   echo "ok: comm_report's title from the runs" || { echo "FAIL: comm_report's title"; cat "$tmp/c.md"; fail=1; }
 cp -r "$tmp/c_loss" "$tmp/c_partial"
 awk -F, -v OFS=, 'NR == 1 { for (i = 1; i <= NF; i++) if ($i == "complete") c = i } NR == 2 { $c = "false" } { print }' \
   "$tmp/c_loss/table.csv" > "$tmp/c_partial/table.csv"
+/usr/bin/python3 "$src/scripts/comm_report.py" "$tmp/c_loss/table.csv" "$tmp/c_delay_s/table.csv" "$tmp/c3.png" > "$tmp/c3.md" 2>&1 &&
+  cmp -s "$tmp/c.md" <(sed "s|c3.png|c.png|" "$tmp/c3.md") && echo "ok: comm_report takes the sweeps' table.csv paths too" ||
+  { echo "FAIL: comm_report with table.csv paths"; cat "$tmp/c3.md"; fail=1; }
 refused "an incomplete communication sweep" "runs did not complete" \
   /usr/bin/python3 "$src/scripts/comm_report.py" "$tmp/c_partial" "$tmp/c_delay_s" "$tmp/c2.png"
 exit $fail

@@ -31,9 +31,10 @@ namespace {
 /// processes their answers (43-70 k) overflowed the world's discovery socket and took 3-4 s of
 /// the startup (docs/performance.md, "The startup's heartbeat storm"). The bound, min(10 s, half
 /// of swarm.startup_timeout_s), keeps a run started by hand, its planners first, working: they
-/// wait startup_timeout_s from their own start for the world's endpoints. Secured it is
-/// min(40 s, half of it): the launcher starts secured planners in waves (launcher.cc), and
-/// endpoints made before the last wave is authenticated were a storm of key exchanges again.
+/// wait startup_timeout_s from their own start for the world's endpoints. Secured it is as long
+/// as the launcher's waves may take and 20 s more (SecuredDiscoveryWait: 20 s up to 25 planner
+/// processes, 50 s at 100), at most half of startup_timeout_s: endpoints made before the last
+/// wave is authenticated were a storm of key exchanges again.
 void AwaitMembers(const dds::Node& node, const dds::Layout& layout, dds::Clock::time_point started, double wait_s) {
   std::vector<std::string> names{dds::kMonitorName};
   for (int p = 0; p < layout.processes(); ++p) names.push_back(dds::PlannerName(p));
@@ -67,7 +68,9 @@ int Main(const dds::ChildArgs& args) {
   dds::Node node({args.domain, args.profile, dds::kWorldName, args.ParticipantId(dds::kWorldParticipantId), args.hubs, args.security});
   dds::SampleGate gate(dds::kWorldName);
   dds::RunMembers members(layout, args.run, ConfigHash(config));
-  AwaitMembers(node, layout, started, std::min(config.swarm.security ? 40.0 : 10.0, 0.5 * config.swarm.startup_timeout_s));
+  AwaitMembers(node, layout, started,
+               std::min(config.swarm.security ? dds::SecuredDiscoveryWait(layout.processes()) : 10.0,
+                        0.5 * config.swarm.startup_timeout_s));
   if (dds::StopRequested()) return 1;
   dds::DdsPlannerPool pool(node, layout, config.game.steps() + 1,
                            PredictionPoints(config.control, config.game),

@@ -123,6 +123,7 @@ std::string WorldShell::AwaitReadiness() {
       // (the monitor waits for every planner) is not the cause.
       std::string silent, waiting, refused;
       int silent_count = 0, waiting_count = 0, refused_count = 0;
+      int unauthenticated = 0;  // of the silent, those DDS Security never authenticated
       const auto add = [](std::string* list, int* count, const std::string& e) {
         if ((*count)++ < 20) *list += (list->empty() ? "" : ", ") + e;
       };
@@ -130,7 +131,10 @@ std::string WorldShell::AwaitReadiness() {
         if (ready.count(e)) continue;
         if (members_.Knows(e)) add(&waiting, &waiting_count, e);
         else if (const std::string why = members_.Refused(e); !why.empty()) add(&refused, &refused_count, why);
-        else add(&silent, &silent_count, e);
+        else {
+          add(&silent, &silent_count, e);
+          if (!node_.Authenticated(e)) ++unauthenticated;
+        }
       }
       const auto all = [](std::string list, int count) {
         return count > 20 ? list + ", ... (" + std::to_string(count) + " in all)" : list;
@@ -141,9 +145,11 @@ std::string WorldShell::AwaitReadiness() {
         missing += (missing.empty() ? "not ready: " : "; not ready: ") + all(silent, silent_count) + " (never heard from)";
         // (DDS Security: a member whose material is not of this run's CA, or has expired, is never
         // authenticated, and Fast DDS 2.9 logs nothing of it)
-        if (config_.swarm.security) {
-          missing += " (secured: a member never authenticated is never heard from: does its host have this run's "
-                     "ca.pem, governance and its own participants' material, made for this domain and not expired?)";
+        if (unauthenticated > 0) {
+          missing += " (" + std::to_string(unauthenticated) + " of them never authenticated: does its host have this "
+                     "run's ca.pem, governance and its own participants' material, made for this domain and not expired?)";
+        } else if (config_.swarm.security) {
+          missing += " (authenticated, but no Status of theirs arrived)";
         }
       }
       if (waiting_count) {

@@ -4,6 +4,7 @@
 
 #include <arpa/inet.h>
 #include <ifaddrs.h>
+#include <net/if.h>
 #include <netinet/in.h>
 #include <unistd.h>
 
@@ -26,38 +27,51 @@ namespace fdds = eprosima::fastdds::dds;
 using eprosima::fastrtps::types::ReturnCode_t;
 
 namespace {
-/// A UDPv4 transport whose interfaceWhiteList names no address of this host: Fast DDS filters
-/// every entry out ("All whitelist interfaces were filtered out") and still makes the
-/// participant, which binds nothing and hears nobody (the example two-hosts.xml used as it
-/// is: its port check then blamed "another process"). InputError naming both lists.
-void CheckWhitelist(const fdds::DomainParticipantQos& qos, const std::string& profile_file) {
+/// The IPv4 addresses of this host's interfaces that are running, as Fast DDS 2.9.1 lists them
+/// for a whitelist (IPFinder: IFF_RUNNING); empty if getifaddrs fails.
+std::set<std::string> RunningAddresses() {
   std::set<std::string> local;
   ifaddrs* list = nullptr;
-  if (::getifaddrs(&list) != 0) return;  // (nothing to compare with: Fast DDS decides)
+  if (::getifaddrs(&list) != 0) return local;
   for (ifaddrs* a = list; a; a = a->ifa_next) {
-    if (!a->ifa_addr || a->ifa_addr->sa_family != AF_INET) continue;
+    if (!a->ifa_addr || a->ifa_addr->sa_family != AF_INET || !(a->ifa_flags & IFF_RUNNING)) continue;
     char text[INET_ADDRSTRLEN];
     const auto* in = reinterpret_cast<const sockaddr_in*>(a->ifa_addr);
     if (::inet_ntop(AF_INET, &in->sin_addr, text, sizeof(text))) local.insert(text);
   }
   ::freeifaddrs(list);
+  return local;
+}
+
+/// A UDPv4 transport whose interfaceWhiteList holds no address of a running interface of this
+/// host: Fast DDS 2.9.1 filters every entry out ("All whitelist interfaces were filtered out";
+/// it compares the entries with the addresses only: an interface's name never matches) and
+/// still makes the participant, which binds nothing and hears nobody (the example
+/// two-hosts.xml used as it is: the port check then blamed "another process"). InputError
+/// naming both lists.
+void CheckWhitelist(const fdds::DomainParticipantQos& qos, const std::string& profile_file) {
+  const std::set<std::string> local = RunningAddresses();
+  if (local.empty()) return;  // (nothing to compare with: Fast DDS decides)
   for (const auto& t : qos.transport().user_transports) {
     const auto udp = std::dynamic_pointer_cast<eprosima::fastdds::rtps::UDPv4TransportDescriptor>(t);
     if (!udp || udp->interfaceWhiteList.empty()) continue;
+    bool any = false;
     std::string wanted;
     for (const std::string& w : udp->interfaceWhiteList) {
-      in_addr parsed{};
-      if (::inet_pton(AF_INET, w.c_str(), &parsed) != 1 || local.count(w)) return;  // (a name, or one is here)
+      any = any || local.count(w) > 0;
       wanted += (wanted.empty() ? "" : ", ") + w;
     }
+    if (any) continue;
     std::string here;
     for (const std::string& a : local) here += (here.empty() ? "" : ", ") + a;
-    throw InputError(profile_file + ": none of its UDPv4 transport's interfaceWhiteList addresses (" + wanted +
-                     ") is an address of this host (" + here + "): the participant could bind nothing; put this "
-                     "host's own address in the profile (docs/distributed.md, \"Several hosts\")");
+    throw InputError(profile_file + ": none of its UDPv4 transport's interfaceWhiteList entries (" + wanted +
+                     ") is the address of a running interface of this host (" + here +
+                     "; Fast DDS 2.9 takes addresses only, not interface names): the participant could bind "
+                     "nothing; put this host's own address in the profile (docs/distributed.md, \"Several hosts\")");
   }
 }
 }  // namespace
+
 
 std::string ExecutableDir() {
   char buf[PATH_MAX];
@@ -118,6 +132,10 @@ PortMapping MappingOf(const fdds::DomainParticipantQos& qos) {
 }  // namespace
 
 PortMapping ProfilePorts(const std::string& profile_file) { return MappingOf(LoadParticipantQos(profile_file)); }
+
+void CheckProfileInterfaces(const std::string& profile_file) {
+  CheckWhitelist(LoadParticipantQos(profile_file), profile_file);
+}
 
 Node::Node(const NodeOptions& options) : name_(options.name) {
   fdds::DomainParticipantFactory* factory = fdds::DomainParticipantFactory::get_instance();
@@ -198,8 +216,10 @@ Node::Node(const NodeOptions& options) : name_(options.name) {
   if (meta_port >= 0 && !UdpPortHeldBySelf(meta_port)) {
     const std::string holder = UdpPortHolder(meta_port);
     factory->delete_participant(participant_);
-    throw port_error(meta_port, "was taken by " + (holder.empty() ? "another process" : holder) +
-                                    " as this participant started");
+    // (no holder: the participant bound nothing, e.g. a whitelist Fast DDS filtered out)
+    throw port_error(meta_port, holder.empty() ? "is held by no process: the participant bound no socket on it (are the "
+                                                 "profile's interfaceWhiteList addresses this host's, and up?)"
+                                               : "was taken by " + holder + " as this participant started");
   }
   publisher_ = participant_->create_publisher(fdds::PUBLISHER_QOS_DEFAULT);
   subscriber_ = participant_->create_subscriber(fdds::SUBSCRIBER_QOS_DEFAULT);
@@ -214,6 +234,15 @@ std::string Node::DiscoveredName(const ParticipantKey& k) const {
   std::lock_guard<std::mutex> lock(names_mutex_);
   const auto it = names_.find(k);
   return it == names_.end() ? std::string() : it->second;
+}
+
+bool Node::Authenticated(const std::string& name) const {
+  if (!secured_) return true;
+  std::lock_guard<std::mutex> lock(names_mutex_);
+  for (const auto& [k, n] : names_) {
+    if (n == name && authorized_.count(k)) return true;
+  }
+  return false;
 }
 
 std::vector<std::string> Node::AwaitNames(const std::vector<std::string>& names, Clock::time_point deadline,

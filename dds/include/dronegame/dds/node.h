@@ -66,6 +66,10 @@ struct PortMapping;
 /// The RTPS port mapping of a participant profile file (the launcher takes free ids with it).
 PortMapping ProfilePorts(const std::string& profile_file);
 
+/// InputError when the profile's UDPv4 transport has an interfaceWhiteList of which no entry is
+/// the address of a running interface of this host (every Node checks it too; the launcher
+/// before it claims anything).
+void CheckProfileInterfaces(const std::string& profile_file);
 /// The directory of the running executable (the launcher starts the other binaries from it).
 std::string ExecutableDir();
 /// A file installed with the binaries: share/dronegame/`relative` next to their directory.
@@ -102,6 +106,9 @@ class Node final : public eprosima::fastdds::dds::DomainParticipantListener {
   }
   /// The name a participant announced in discovery ("" if none was seen), for log lines.
   std::string DiscoveredName(const ParticipantKey& k) const;
+  /// Whether a participant announcing `name` was authenticated by DDS Security (always true
+  /// for an open participant), for the readiness barrier's failure message.
+  bool Authenticated(const std::string& name) const;
   /// Waits until a participant announcing each of `names` was discovered (and, with DDS
   /// Security, authenticated), `deadline` passes or `stop()` is true (asked every 50 ms); returns
   /// the names not discovered. A name in discovery is no identity (members.h): this only times

@@ -47,8 +47,10 @@ DPI = 110
 
 
 
-def read_csv(path, required=True, backslash_escapes=False):
-    """Columns of a CSV as float arrays (empty cells NaN) and, for text columns, lists."""
+def read_csv(path, required=True, backslash_escapes=False, text=None):
+    """Columns of a CSV as float arrays (empty cells NaN) and, for text columns, lists. `text`:
+    the columns that may hold text, any other cell that is no number is BadInput (a damaged
+    file); None: any column may (a sweep's table, whose swept values may be text)."""
     if not os.path.exists(path):
         if required:
             raise BadInput(f"{path}: no such file")
@@ -72,9 +74,20 @@ def read_csv(path, required=True, backslash_escapes=False):
         try:
             cols[name] = np.array([float(c) if c != "" else math.nan for c in cells])
         except ValueError:
+            if text is not None and name not in text:
+                bad = next(n for n, c in enumerate(cells, start=2) if c != "" and not is_number(c))
+                raise BadInput(f"{path}: line {bad}: {name} is {cells[bad - 2][:20]!r}, not a number: damaged")
             cols[name] = cells
     cols["_rows"] = len(rows)
     return cols
+
+
+def is_number(cell):
+    try:
+        float(cell)
+        return True
+    except ValueError:
+        return False
 
 
 def load_numeric(path, columns):
@@ -143,7 +156,7 @@ def snapshots(d, out, summary, times, made):
               "no snapshots", file=sys.stderr)
         return
     plans = load_numeric(os.path.join(d, "plans.csv"), ["time_s", "drone", "group", "k", "x_m", "y_m", "z_m"])
-    obstacles = read_csv(os.path.join(d, "obstacles.csv"), required=False)
+    obstacles = read_csv(os.path.join(d, "obstacles.csv"), required=False, text={"kind"})
     instants = np.unique(traj[:, 0])
     plan_times = np.unique(plans[:, 0]) if plans is not None and len(plans) else np.array([])
     if times is None:
@@ -204,7 +217,7 @@ def snapshots(d, out, summary, times, made):
 
 
 def crossings_plot(d, out, summary, made):
-    c = read_csv(os.path.join(d, "crossings.csv"))
+    c = read_csv(os.path.join(d, "crossings.csv"), text={"plane"})
     fig, axes = plt.subplots(1, 2, figsize=(10, 4.2), squeeze=False)
     planes = sorted(set(c["plane"])) if c["_rows"] else []
     for ax, plane in zip(axes[0], planes or ["x=0"]):
@@ -293,7 +306,7 @@ def lanes_plot(out, ts, made):
 
 
 def flow_plot(d, out, made):
-    f = read_csv(os.path.join(d, "flow.csv"))
+    f = read_csv(os.path.join(d, "flow.csv"), text=set())
     # Density and flow in panels of their own: at about 1 m/s their curves would coincide.
     fig, axes = plt.subplots(1, 3, figsize=(15, 4))
     for g in sorted(set(f["group"])) if f["_rows"] else []:
@@ -317,7 +330,7 @@ def flow_plot(d, out, made):
 
 
 def delay_plot(d, out, made):
-    dr = read_csv(os.path.join(d, "drones.csv"))
+    dr = read_csv(os.path.join(d, "drones.csv"), text=set())
     fig, ax = plt.subplots(figsize=(7, 4))
     groups = sorted(set(dr["group"])) if dr["_rows"] else []
     crossed = ~np.isnan(dr["delay_s"]) if dr["_rows"] else None
@@ -339,7 +352,7 @@ def delay_plot(d, out, made):
 
 
 def solver_plot(d, out, made, summary):
-    s = read_csv(os.path.join(d, "solver.csv"))
+    s = read_csv(os.path.join(d, "solver.csv"), text={"termination"})
     algorithm = (summary.get("solver") or {}).get("algorithm", "game")
     if algorithm != "game":
         reactive_solver_plot(s, algorithm, out, made)
@@ -387,7 +400,7 @@ def reactive_solver_plot(s, algorithm, out, made):
 
 
 def comm_plot(d, out, made):
-    c = read_csv(os.path.join(d, "comm.csv"), required=False)
+    c = read_csv(os.path.join(d, "comm.csv"), required=False, text=set())
     if c is None:
         return
     fig, axes = plt.subplots(2, 1, figsize=(8, 5.5), sharex=True)
@@ -412,7 +425,7 @@ def plot_run(d, out, times):
         summary = load_json(os.path.join(d, "summary.json"))
     except json.JSONDecodeError as e:
         raise BadInput(f"{d}/summary.json: not JSON ({e})")
-    ts = read_csv(os.path.join(d, "timeseries.csv"))
+    ts = read_csv(os.path.join(d, "timeseries.csv"), text=set())
     if ts["_rows"] == 0:
         raise BadInput(f"{d}/timeseries.csv: no rows")
     global RUN_LABEL
@@ -572,7 +585,7 @@ def plot_sweep(d, out):
         if not done[i]:
             continue
         run = t["run"][i] if isinstance(t["run"], list) else f"{int(t['run'][i]):04d}"
-        f = read_csv(os.path.join(d, "runs", run, "flow.csv"), required=False)
+        f = read_csv(os.path.join(d, "runs", run, "flow.csv"), required=False, text=set())
         if f is None or f["_rows"] == 0:
             continue
         full = (f["partial"] == 0) & (f["density_per_m"] > 0)  # whole windows with someone in them

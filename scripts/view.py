@@ -74,6 +74,9 @@ def fmt(v, digits=4):
     if isinstance(v, (int, float)):
         if isinstance(v, float) and not math.isfinite(v):
             return "n/a"
+        if isinstance(v, int) or (v.is_integer() and abs(v) < 1e15 and abs(v) >= 1):
+            # (a count or a whole time as it is: 12345, not 1.234e+04)
+            return str(int(v))
         return f"{v:.{digits}g}"
     return str(v)
 
@@ -86,6 +89,8 @@ def main():
         raise BadInput(f"{d}: " + ("not a directory (a run or sweep directory is expected)" if os.path.exists(d)
                                    else "no such directory"))
     if not os.path.exists(os.path.join(d, "summary.json")):
+        if os.path.exists(os.path.join(d, "table.csv")):
+            raise BadInput(f"{d}: a sweep's directory: view one of its runs (DIR/runs/NNNN, kept with keep_runs: true)")
         raise BadInput(f"{d}: not a run directory (no summary.json)")
     template, script, three = assets()
     summary = load_json(os.path.join(d, "summary.json"))
@@ -97,18 +102,26 @@ def main():
         raise BadInput(f"{d}/trajectories.csv: no such file (a sweep's runs keep it only with keep_runs: true)")
     traj = rows(os.path.join(d, "trajectories.csv"))
     if not traj:
-        raise BadInput(f"{d}/trajectories.csv: no rows (sweep runs keep it with keep_runs: true)")
+        raise BadInput(f"{d}/trajectories.csv: no rows (the run stopped before its first step, or a sweep's run "
+                       "without keep_runs: true)")
     n = 1 + max(int(r["drone"]) for r in traj)
     groups = [0] * n
-    times, pos = [], []
+    times, pos, seen = [], [], []
     for r in traj:
         t = float(r["time_s"])
         if not times or t != times[-1]:
             times.append(t)
             pos.append([0.0] * (3 * n))
+            seen.append(0)
         i = int(r["drone"])
         groups[i] = int(r["group"])
         pos[-1][3 * i:3 * i + 3] = [round(float(r["x_m"]), 4), round(float(r["y_m"]), 4), round(float(r["z_m"]), 4)]
+        seen[-1] += 1
+    # Every instant has a row of every drone (the run writes whole steps): one without would be
+    # drawn at the origin.
+    for t, k in zip(times, seen):
+        if k != n:
+            raise BadInput(f"{d}/trajectories.csv: the instant t = {t:g} s has {k} rows of {n} drones: damaged")
 
     plans = {}
     for r in rows(os.path.join(d, "plans.csv"), required=False):
@@ -151,8 +164,11 @@ def main():
         ("scenario", summary.get("scenario")),
         ("drones", summary.get("drones")),
         ("seed", summary.get("seed")),
-        ("complete", summary.get("complete")),
+        ("complete", summary.get("complete") if not summary.get("checkpoint")
+         else f"no: the figures below are the last checkpoint's, at {fmt(summary.get('sim_time_s'))} s simulated"
+              + (f" (the replay goes on to {fmt(times[-1])} s)" if times[-1] >= (summary.get("sim_time_s") or 0) else "")),
         ("simulated [s]", summary.get("sim_time_s")),
+        ("lost drones", len(summary.get("lost_drones") or [])),
         ("min distance [m]", summary.get("min_distance_m")),
         ("min distance between groups [m]", summary.get("min_distance_between_groups_m")),
         ("min distance to obstacles [m]", summary.get("min_obstacle_distance_m")),

@@ -92,6 +92,17 @@ cp "$tmp/run/trajectories.csv" "$tmp/torn/trajectories.csv"
 printf '1,2\n' >> "$tmp/torn/drones.csv"
 expect2 "$tmp/torn"
 grep -q "drones.csv: line .* has 2 fields" "$tmp/out" || { echo "FAIL: short row: $(cat "$tmp/out")"; exit 1; }
+# A cell that is no number (plot drew it as a category axis, exit 0) and a drone-instant missing
+# from trajectories.csv (view drew that drone at the origin, exit 0).
+cp -r "$tmp/run" "$tmp/cell"
+sed -i '3s/^[^,]*,/x,/' "$tmp/cell/timeseries.csv"
+expect2 "$tmp/cell"
+grep -q "timeseries.csv: line 3: time_s is 'x', not a number" "$tmp/out" || { echo "FAIL: a bad cell: $(cat "$tmp/out")"; exit 1; }
+cp -r "$tmp/run" "$tmp/gap"
+sed -i '1000d' "$tmp/gap/trajectories.csv"
+set +e; "$bin" view "$tmp/gap" > "$tmp/out" 2>&1; rc=$?; set -e
+[ "$rc" -eq 2 ] && grep -q "has 99 rows of 100 drones: damaged" "$tmp/out" ||
+  { echo "FAIL: view of a run with a drone-instant missing exited $rc, want 2"; cat "$tmp/out"; exit 1; }
 head -c -5 "$tmp/sweep/table.csv" > "$tmp/table.csv" && cp "$tmp/table.csv" "$tmp/sweep/table.csv"
 expect2 "$tmp/sweep"
 echo "ok: bad input exits 2"

@@ -19,6 +19,8 @@
   const host = $("scene");
   const T = run.times.length;
   const dt = T > 1 ? run.times[1] - run.times[0] : 0.1;
+  // The clock's decimals: enough for the period (0.05 s shows as 0.05, not 0.1).
+  const digits = Math.max(1, Math.min(6, Math.ceil(-Math.log10(dt) - 1e-9)));
 
   // --- side panel -------------------------------------------------------------------------
   const groups = [...new Set(run.groups)].sort((a, b) => a - b);
@@ -196,8 +198,8 @@
       plans[i].computeLineDistances();
     }
     slider.value = String(frame);
-    $("clock").textContent = `t = ${run.times[frame].toFixed(1)} s`
-      + (plan ? `  (plan of ${plan.t.toFixed(1)} s)` : "");
+    $("clock").textContent = `t = ${run.times[frame].toFixed(digits)} s`
+      + (plan ? `  (plan of ${plan.t.toFixed(digits)} s)` : "");
     sparks();
     draw();
   }
@@ -220,7 +222,10 @@
       g.fillText(opts.none || "no value at any instant", 10, h / 2, w - 20);  // (squeezed to fit)
       return;
     }
-    let y0 = opts.min !== undefined ? opts.min : Math.min(...vals), y1 = opts.max !== undefined ? opts.max : Math.max(...vals);
+    // (a loop, not Math.min(...vals): a spread of 125 k values overflows the call stack)
+    let lo = Infinity, hi = -Infinity;
+    for (const v of vals) { if (v < lo) lo = v; if (v > hi) hi = v; }
+    let y0 = opts.min !== undefined ? opts.min : lo, y1 = opts.max !== undefined ? opts.max : hi;
     if (y1 <= y0) y1 = y0 + 1;
     const X = (t) => (t - xs[0]) / Math.max(1e-9, xs[xs.length - 1] - xs[0]) * (w - 60) + 50;
     const Y = (v) => h - 20 - (v - y0) / (y1 - y0) * (h - 30);

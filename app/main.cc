@@ -367,12 +367,12 @@ int Merge(const Args& a) {
   }
   const int incomplete = merged.incomplete;
   if (incomplete > 0) {
-    // (an interrupted shard's runs: its table has them, marked; run that shard again)
+    // (an interrupted shard's runs: its table has them, marked; resume that shard)
     std::string where;
     for (const std::string& d : merged.incomplete_shards) where += (where.empty() ? "" : ", ") + d;
     std::fprintf(stderr,
-                 "dronegame: merge: %d runs did not complete (complete = false in the table), in %s: run %s again, "
-                 "then merge again with --replace\n",
+                 "dronegame: merge: %d runs did not complete (complete = false in the table), in %s: resume %s "
+                 "(dronegame sweep SWEEP.yaml --out SHARD_DIR --shard K/N --resume), then merge again with --replace\n",
                  incomplete, where.c_str(), merged.incomplete_shards.size() == 1 ? "that shard" : "those shards");
     return 1;
   }

@@ -25,8 +25,9 @@ k=$((id - min + 1))
 [ "$k" -ge 1 ] && [ "$k" -le "$n" ] ||
   { echo "slurm_sweep.sh: task id $id is outside the array $min-$SLURM_ARRAY_TASK_MAX" >&2; exit 2; }
 bin=${DRONEGAME:-build/bin/dronegame}
-# A task run again (requeued after a time limit or a node failure) resumes its shard: the runs
-# it completed are kept (sweep --resume; a shard directory of another sweep is refused, exit 2).
+# A task run again (requeued after a time limit or a node failure: SLURM_RESTART_COUNT > 0)
+# resumes its shard, the runs it completed kept (sweep --resume; a shard directory of another
+# sweep is refused, exit 2); a new submission starts its shard anew (--replace), as before.
 mode=--replace
-[ -f "$out/shard_$k/shard.json" ] && mode=--resume
+[ "${SLURM_RESTART_COUNT:-0}" -gt 0 ] && [ -f "$out/shard_$k/shard.json" ] && mode=--resume
 "$bin" sweep "$sweep" --out "$out/shard_$k" "$mode" --jobs "${SLURM_CPUS_PER_TASK:-1}" --shard "$k/$n"

@@ -166,7 +166,7 @@ def main():
         ("seed", summary.get("seed")),
         ("complete", summary.get("complete") if not summary.get("checkpoint")
          else f"no: the figures below are the last checkpoint's, at {fmt(summary.get('sim_time_s'))} s simulated"
-              + (f" (the replay goes on to {fmt(times[-1])} s)" if times[-1] >= (summary.get("sim_time_s") or 0) else "")),
+              + (f" (the replay goes on to {fmt(times[-1])} s)" if times[-1] > (summary.get("sim_time_s") or 0) else "")),
         ("simulated [s]", summary.get("sim_time_s")),
         ("lost drones", len(summary.get("lost_drones") or [])),
         ("min distance [m]", summary.get("min_distance_m")),

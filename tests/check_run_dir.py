@@ -75,7 +75,15 @@ def main():
     expect_incomplete = "--expect-incomplete" in sys.argv
     for name in sorted(os.listdir(d)):
         p = os.path.join(d, name)
-        if name.endswith(".csv"):
+        if name == "row.csv":
+            # (a sweep's run: its line of table.csv under the table's header, swept text quoted
+            # with \" as the sweep writes it)
+            with open(p, newline="") as f:
+                lines = list(csv.reader(f, escapechar="\\", doublequote=False))
+            if len(lines) != 2 or len(lines[0]) != len(lines[1]):
+                raise ValueError(f"{name}: not a header and one row of its width")
+            print(f"{name}: 1 row")
+        elif name.endswith(".csv"):
             print(f"{name}: {check_csv(p)} rows")
     summary = json.load(open(os.path.join(d, "summary.json")), object_pairs_hook=unique_keys)
     json.load(open(os.path.join(d, "manifest.json")), object_pairs_hook=unique_keys)

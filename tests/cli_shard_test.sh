@@ -62,7 +62,7 @@ cp -r "$tmp/s2" "$tmp/partial"
 col=$(head -1 "$tmp/partial/table.csv" | tr ',' '\n' | grep -nx complete | cut -d: -f1)
 awk -F, -v OFS=, -v c="$col" 'NR == 2 { $c = "false" } { print }' "$tmp/s2/table.csv" > "$tmp/partial/table.csv"
 out=$("$bin" merge "$tmp/s1" "$tmp/partial" "$tmp/s3" --out "$tmp/m5c" 2>&1); rc=$?
-[ "$rc" -eq 1 ] && grep -q "merge: 1 runs did not complete (complete = false in the table), in $tmp/partial: run that shard again" <<<"$out" && [ -s "$tmp/m5c/table.csv" ] &&
+[ "$rc" -eq 1 ] && grep -q "merge: 1 runs did not complete (complete = false in the table), in $tmp/partial: resume that shard" <<<"$out" && [ -s "$tmp/m5c/table.csv" ] &&
   echo "ok: a shard's incomplete run is merged and said (exit 1)" || { echo "FAIL: incomplete shard: $rc $out"; fail=1; }
 cp -r "$tmp/s2" "$tmp/foreign_row"
 sed -n 2p "$tmp/s1/table.csv" >> "$tmp/foreign_row/table.csv"

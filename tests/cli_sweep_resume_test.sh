@@ -42,10 +42,39 @@ grep -q "run 0003 done" "$tmp/resume2.log" && same_table "$tmp/killed" && echo "
   { echo "FAIL: another run's row was kept"; cat "$tmp/resume2.log"; fail=1; }
 
 # A row of another build's columns (a figure fewer) is run again, not mixed into the table.
-sed -i 's/,[^,]*$//' "$tmp/killed/runs/0000/row.csv"
+sed -i '1s/,[^,]*$//; 2s/,[^,]*$//' "$tmp/killed/runs/0000/row.csv"
 "$bin" sweep "$tmp/sweep.yaml" --out "$tmp/killed" --jobs 2 --resume > "$tmp/resume3.log" 2>&1 || fail=1
 grep -q "run 0000 done" "$tmp/resume3.log" && same_table "$tmp/killed" && echo "ok: a row of other columns is run again" ||
   { echo "FAIL: a row of other columns was kept"; cat "$tmp/resume3.log"; fail=1; }
+
+# A resume stopped in turn (SIGINT while it reruns a long run 0000; a requeued Slurm task that
+# hits its time limit again): the completed run 0001 after it stays complete in the table (it was
+# written as never begun); a resume killed (SIGKILL) leaves no stale table.csv for a merge.
+cat > "$tmp/long.yaml" <<SWEEP
+base: $src/configs/headon.yaml
+set:
+  scenario.drones: 4
+seeds: [1]
+vary:
+  sim.duration_s: [4000, 2]
+SWEEP
+wait_for() {  # wait_for FILE: up to 20 s
+  local _
+  for _ in $(seq 1 200); do [ -e "$1" ] && return 0; sleep 0.1; done
+  echo "FAIL: $1 never came"; return 1
+}
+"$bin" sweep "$tmp/long.yaml" --out "$tmp/long" --jobs 2 > /dev/null 2>&1 &
+pid=$!; wait_for "$tmp/long/runs/0001/row.csv" || fail=1; sleep 0.5
+kill -INT "$pid"; wait "$pid" 2>/dev/null || true
+"$bin" sweep "$tmp/long.yaml" --out "$tmp/long" --jobs 1 --resume > "$tmp/long.log" 2>&1 &
+pid=$!; sleep 1.5; kill -INT "$pid"; wait "$pid" 2>/dev/null || true
+grep -q '^0001,.*,true,' "$tmp/long/table.csv" && grep -q '^0000,.*,false' "$tmp/long/table.csv" &&
+  echo "ok: a resume stopped while it reruns a run keeps the completed runs after it" ||
+  { echo "FAIL: the stopped resume's table"; cat "$tmp/long.log" "$tmp/long/table.csv"; fail=1; }
+"$bin" sweep "$tmp/long.yaml" --out "$tmp/long" --jobs 1 --resume > /dev/null 2>&1 &
+pid=$!; sleep 1.5; kill -KILL "$pid"; wait "$pid" 2>/dev/null || true
+[ ! -e "$tmp/long/table.csv" ] && echo "ok: a killed resume leaves no stale table.csv" ||
+  { echo "FAIL: a killed resume left the earlier table.csv"; fail=1; }
 
 refused() {  # refused WHAT PATTERN ARGS...: exit 2 with PATTERN, the directory as it was
   local what=$1 pattern=$2; shift 2

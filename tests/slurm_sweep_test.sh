@@ -22,7 +22,7 @@ cmp <(cut -d, -f"$keep" "$tmp/all/table.csv") <(cut -d, -f"$keep" "$tmp/merged/t
   [ "$(ls "$tmp/merged/runs" | wc -l)" -eq 3 ] && echo "ok: two array tasks (ids 5-6) merge into the unsharded table" ||
   { echo "FAIL: the merged table"; fail=1; }
 # A task run again (requeued) resumes its shard: its completed runs are kept, the table the same.
-task 5 5 6 2 "$tmp/s.yaml" "$tmp/out" > "$tmp/requeued.log" 2>&1 || { echo "FAIL: the requeued task"; cat "$tmp/requeued.log"; fail=1; }
+SLURM_RESTART_COUNT=1 task 5 5 6 2 "$tmp/s.yaml" "$tmp/out" > "$tmp/requeued.log" 2>&1 || { echo "FAIL: the requeued task"; cat "$tmp/requeued.log"; fail=1; }
 grep -q "run 0000 kept, it completed before" "$tmp/requeued.log" && ! grep -q " done (" "$tmp/requeued.log" &&
   echo "ok: a requeued task resumes its shard, its runs kept" || { echo "FAIL: the requeued task ran again"; cat "$tmp/requeued.log"; fail=1; }
 refused() {  # refused WHAT PATTERN COMMAND...

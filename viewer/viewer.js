@@ -19,8 +19,10 @@
   const host = $("scene");
   const T = run.times.length;
   const dt = T > 1 ? run.times[1] - run.times[0] : 0.1;
-  // The clock's decimals: enough for the period (0.05 s shows as 0.05, not 0.1).
-  const digits = Math.max(1, Math.min(6, Math.ceil(-Math.log10(dt) - 1e-9)));
+  // The clock's decimals: the fewest (at least 1) that write the period exactly (0.05 s as 0.05,
+  // 0.25 s as 0.25, not 0.1 or 0.3).
+  let digits = 1;
+  while (digits < 6 && Math.abs(Math.round(dt * 10 ** digits) - dt * 10 ** digits) > 1e-6) ++digits;
 
   // --- side panel -------------------------------------------------------------------------
   const groups = [...new Set(run.groups)].sort((a, b) => a - b);

@@ -22,6 +22,7 @@ namespace {
 /// A dronegame run or sweep left this: its lock, or a manifest that says dronegame wrote it.
 bool HoldsARun(const std::string& dir) {
   if (fs::is_regular_file(fs::symlink_status(fs::path(dir) / RunDirectory::kLockName))) return true;
+  if (fs::is_regular_file(fs::symlink_status(fs::path(dir) / "shard.json"))) return true;  // a sweep's
   std::ifstream m(fs::path(dir) / "manifest.json");
   std::string head(512, '\0');
   m.read(head.data(), 512);

@@ -349,13 +349,16 @@ ShardInfo ReadShardInfo(const std::string& dir) {
 
 /// A resumed sweep's run kept as it is: its row.csv (written once it completed) when that is
 /// the row of this run (`start`: its number, case, axes and seed) and its summary.json says
-/// complete, with `fields` fields (the table's columns); else "" (it runs again).
-std::string KeptRow(const std::string& dir, const std::string& start, std::size_t fields) {
+/// complete, under `header` (the table's: the same columns by name; a build that changed a
+/// figure's definition under the same name is not told apart); else "" (it runs again).
+std::string KeptRow(const std::string& dir, const std::string& start, const std::string& header) {
   std::ifstream row(dir + "/row.csv");
-  std::string line, rest;
-  if (!row || !std::getline(row, line) || std::getline(row, rest)) return "";
-  // (this run's, with this build's columns: another build's figures are run again)
-  if (line.rfind(start + ",true,", 0) != 0 || SplitFields(line).size() != fields) return "";
+  std::string head, line, rest;
+  if (!row || !std::getline(row, head) || !std::getline(row, line) || std::getline(row, rest)) return "";
+  // (this run's, under this build's columns: another build's figures are run again)
+  if (head != header || line.rfind(start + ",true,", 0) != 0 || SplitFields(line).size() != SplitFields(header).size()) {
+    return "";
+  }
   std::ifstream summary(dir + "/summary.json");
   const std::string text((std::istreambuf_iterator<char>(summary)), std::istreambuf_iterator<char>());
   if (text.find("\"complete\": true") == std::string::npos || text.find("\"checkpoint\": false") == std::string::npos) {
@@ -481,6 +484,12 @@ int RunSweep(const SweepSpec& spec, const std::vector<SweepRun>& runs, const std
     }
   }
   WriteFile(out_dir + "/shard.json", shard_json);
+  if (resume) {
+    // (the earlier attempt's table is stale from here on: merged after a resume killed in turn,
+    // it would pair its rows with run directories that completed since)
+    std::error_code ec;
+    fs::remove(out_dir + "/table.csv", ec);
+  }
   MakeOutputSubdirectory(out_dir + "/runs");
   std::vector<std::string> rows(runs.size());
   std::vector<char> complete(runs.size(), 0);
@@ -508,21 +517,27 @@ int RunSweep(const SweepSpec& spec, const std::vector<SweepRun>& runs, const std
     return row.str();
   };
 
-  // A row's fields: number, case, axes, seed, complete, the figures.
-  const std::size_t row_fields = 1 + (spec.cases.empty() ? 0 : 1) + axes.size() + 2 +
-                                 RunFigures({}, RunMetrics(Scenario())).size();
+  // The table's header: number, case, axes, seed, complete, the figures (a run's row.csv has it
+  // too, and --resume keeps a row only under this build's header).
+  std::string header = spec.cases.empty() ? "run" : "run,case";
+  for (const auto& k : axes) header += "," + k;
+  header += ",seed,complete";
+  const Scenario no_drones;
+  const std::vector<Figure> names = RunFigures({}, RunMetrics(no_drones));
+  for (const Figure& f : names) header += "," + f.name;
   std::string error;
   bool output_failed = false;  // a full disk is exit 5, not bad input
   auto worker = [&] {
     for (std::size_t i = next++; i < runs.size(); i = next++) try {
       if (!shard.Holds(i)) continue;
-      if (stopped()) break;  // (a signal: no run is begun after it)
       const SweepRun& run = runs[i];
       const std::string name = run_name(i);
       const std::string dir = out_dir + "/runs/" + name;
+      // (a completed run is kept also after a signal: only runs are not begun after it)
+      if (stopped() && !resume) break;
       if (resume) {
         // Kept when it completed: its row (written last, only then) and its summary say so.
-        const std::string kept = KeptRow(dir, row_start(i), row_fields);
+        const std::string kept = KeptRow(dir, row_start(i), header);
         if (!kept.empty()) {
           rows[i] = kept;
           complete[i] = 1;
@@ -532,6 +547,7 @@ int RunSweep(const SweepSpec& spec, const std::vector<SweepRun>& runs, const std
           std::fflush(stdout);
           continue;
         }
+        if (stopped()) continue;  // (a signal: no run is begun after it; the kept ones still are)
         std::error_code ec;
         fs::remove_all(dir, ec);  // (a part-run's files: it runs anew)
         if (ec) ThrowFileError(dir + ": cannot remove the unfinished run (" + ec.message() + ")", ec.value(), false);
@@ -551,7 +567,7 @@ int RunSweep(const SweepSpec& spec, const std::vector<SweepRun>& runs, const std
       }
       rows[i] = row.str();
       complete[i] = result.complete;
-      if (result.complete) WriteFile(dir + "/row.csv", rows[i] + "\n");  // (what --resume keeps)
+      if (result.complete) WriteFile(dir + "/row.csv", header + "\n" + rows[i] + "\n");  // (what --resume keeps)
       std::lock_guard<std::mutex> lock(print);
       ++done;
       if (result.complete) {
@@ -579,13 +595,7 @@ int RunSweep(const SweepSpec& spec, const std::vector<SweepRun>& runs, const std
     throw InputError(error);
   }
 
-  std::string table = spec.cases.empty() ? "run" : "run,case";
-  for (const auto& k : axes) table += "," + k;
-  table += ",seed,complete";
-  const Scenario no_drones;
-  const std::vector<Figure> names = RunFigures({}, RunMetrics(no_drones));
-  for (const Figure& f : names) table += "," + f.name;
-  table += "\n";
+  std::string table = header + "\n";
   const std::size_t figures = names.size();
   int incomplete = 0;
   for (std::size_t i = 0; i < runs.size(); ++i) {

@@ -45,7 +45,6 @@ namespace {
 using dds::Clock;
 using dds::Seconds;
 
-
 struct Child {
   std::string name;
   std::string log;

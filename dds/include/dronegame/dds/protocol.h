@@ -83,12 +83,13 @@ inline int PlannerParticipantId(int process) { return 3 + process; }
 /// A secured run's planner processes start in waves of kSecuredWave, each once the launcher
 /// has authenticated the one before or after kSecuredWaveWait_s (launcher.cc; Fast DDS 2.9.1
 /// holds at most 100 handshakes in flight per participant), and the world waits for every
-/// member's authentication as long as the waves may take and 10 s more (SecuredDiscoveryWait).
+/// member's authentication as long as the waves may take (kSecuredWaveWait_s between two) and
+/// 20 s more (SecuredDiscoveryWait: 20 s up to one wave, 50 s at four).
 constexpr int kSecuredWave = 25;
 constexpr double kSecuredWaveWait_s = 10.0;
 inline double SecuredDiscoveryWait(int processes) {
   const int waves = (processes + kSecuredWave - 1) / kSecuredWave;
-  return 10.0 + kSecuredWaveWait_s * std::max(0, waves - 1) + 10.0;
+  return kSecuredWaveWait_s * std::max(0, waves - 1) + 20.0;
 }
 inline const std::string kWorldName = "world";
 inline const std::string kMonitorName = "monitor";

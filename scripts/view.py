@@ -40,26 +40,25 @@ def assets():
 
 
 def rows(path, required=True):
+    """The rows of a CSV as dicts, one at a time (the largest files, trajectories.csv and
+    plans.csv, are never held whole: 1000 drones' took over 1 GB as dicts); the file's whole last
+    line checked first, each row's width as it comes."""
     if not os.path.exists(path):
         if required:
             raise BadInput(f"{path}: no such file")
-        return []
+        return
     check_ends_whole(path)
-    out = []
     try:
         with open(path, newline="") as f:
             reader = csv.reader(f)
             header = next(reader, None)
             if header is None:
-                return []
-            # (row by row: the rows as dicts only, the largest file's lists never all at once)
+                return
             for n, r in enumerate(reader, start=2):
                 check_row_width(path, header, r, n)
-                out.append(dict(zip(header, r)))
+                yield dict(zip(header, r))
     except (UnicodeDecodeError, csv.Error) as e:
         raise BadInput(f"{path}: not a readable CSV: damaged ({str(e)[:120]})")
-    return out
-
 
 
 def number(cell):
@@ -100,28 +99,28 @@ def main():
 
     if not os.path.exists(os.path.join(d, "trajectories.csv")):
         raise BadInput(f"{d}/trajectories.csv: no such file (a sweep's runs keep it only with keep_runs: true)")
-    traj = rows(os.path.join(d, "trajectories.csv"))
-    if not traj:
-        raise BadInput(f"{d}/trajectories.csv: no rows (the run stopped before its first step, or a sweep's run "
-                       "without keep_runs: true)")
-    n = 1 + max(int(r["drone"]) for r in traj)
-    groups = [0] * n
-    times, pos, seen = [], [], []
-    for r in traj:
+    # One instant at a time: its drones' rows (every instant has a row of every drone, the run
+    # writes whole steps: one without would be drawn at the origin).
+    times, frames, groups = [], [], {}
+    for r in rows(os.path.join(d, "trajectories.csv")):
         t = float(r["time_s"])
         if not times or t != times[-1]:
             times.append(t)
-            pos.append([0.0] * (3 * n))
-            seen.append(0)
+            frames.append({})
         i = int(r["drone"])
         groups[i] = int(r["group"])
-        pos[-1][3 * i:3 * i + 3] = [round(float(r["x_m"]), 4), round(float(r["y_m"]), 4), round(float(r["z_m"]), 4)]
-        seen[-1] += 1
-    # Every instant has a row of every drone (the run writes whole steps): one without would be
-    # drawn at the origin.
-    for t, k in zip(times, seen):
-        if k != n:
-            raise BadInput(f"{d}/trajectories.csv: the instant t = {t:g} s has {k} rows of {n} drones: damaged")
+        frames[-1][i] = (round(float(r["x_m"]), 4), round(float(r["y_m"]), 4), round(float(r["z_m"]), 4))
+    if not times:
+        raise BadInput(f"{d}/trajectories.csv: no rows (the run stopped before its first step, or a sweep's run "
+                       "without keep_runs: true)")
+    n = 1 + max(groups)
+    pos = []
+    for t, frame in zip(times, frames):
+        if len(frame) != n:
+            raise BadInput(f"{d}/trajectories.csv: the instant t = {t:g} s has {len(frame)} rows of {n} drones: damaged")
+        pos.append([c for i in range(n) for c in frame[i]])
+    del frames
+    groups = [groups.get(i, 0) for i in range(n)]
 
     plans = {}
     for r in rows(os.path.join(d, "plans.csv"), required=False):

@@ -551,16 +551,16 @@ class Launcher {
                    layout.processes(), wave);
     }
     const auto stop = [&] { return options_.stop && options_.stop->load(); };
-    // (a child that ended already is Supervise's to name, at once, not after the waves' waits)
-    const auto stop_waiting = [&] {
+    // (a child that ended already is Supervise's to name, at once: no more waves or waits)
+    const auto child_ended = [&] {
       Reap();
       for (const Child& c : children_) {
         if (!c.running) return true;
       }
-      return stop();
+      return false;
     };
     std::vector<std::string> this_wave;
-    bool ended = false;  // a child ended: Supervise names it, the rest is not started
+    bool ended = false;
     for (int p = 0; p < layout.processes() && !stop() && !ended; ++p) {
       std::vector<std::string> args = with_id(common, ids[3 + p]);
       args.push_back("--process");
@@ -568,9 +568,9 @@ class Launcher {
       Start(bin + "/dronegame-planner", dds::PlannerName(p), args, out, true);
       this_wave.push_back(dds::PlannerName(p));
       if (static_cast<int>(this_wave.size()) == wave && p + 1 < layout.processes()) {
-        node.AwaitNames(this_wave, dds::After(dds::kSecuredWaveWait_s), stop_waiting);
+        node.AwaitNames(this_wave, dds::After(dds::kSecuredWaveWait_s), [&] { return child_ended() || stop(); });
         this_wave.clear();
-        ended = stop_waiting() && !stop();
+        ended = child_ended();
       }
     }
 

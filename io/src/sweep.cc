@@ -461,7 +461,7 @@ int RunSweep(const SweepSpec& spec, const std::vector<SweepRun>& runs, const std
              int jobs, const std::vector<std::string>& command, const Shard& shard,
              const std::atomic<bool>* stop, bool resume) {
   // Who this shard is, for dronegame merge and for --resume: written first (a sweep killed
-  // before its table can be resumed) and again with the table.
+  // before its table can be resumed).
   // (configs: which runs, whatever the sweep file's words: a base config changed between two
   // shards is another sweep, a comment added to the sweep file is not)
   const std::string configs = ConfigsHash(runs);
@@ -482,14 +482,12 @@ int RunSweep(const SweepSpec& spec, const std::vector<SweepRun>& runs, const std
       throw InputError(out_dir + ": holds shard " + std::to_string(was.k) + "/" + std::to_string(was.n) +
                        " of this sweep, not " + std::to_string(shard.k) + "/" + std::to_string(shard.n));
     }
-  }
-  WriteFile(out_dir + "/shard.json", shard_json);
-  if (resume) {
     // (the earlier attempt's table is stale from here on: merged after a resume killed in turn,
     // it would pair its rows with run directories that completed since)
     std::error_code ec;
     fs::remove(out_dir + "/table.csv", ec);
   }
+  WriteFile(out_dir + "/shard.json", shard_json);
   MakeOutputSubdirectory(out_dir + "/runs");
   std::vector<std::string> rows(runs.size());
   std::vector<char> complete(runs.size(), 0);
@@ -533,8 +531,6 @@ int RunSweep(const SweepSpec& spec, const std::vector<SweepRun>& runs, const std
       const SweepRun& run = runs[i];
       const std::string name = run_name(i);
       const std::string dir = out_dir + "/runs/" + name;
-      // (a completed run is kept also after a signal: only runs are not begun after it)
-      if (stopped() && !resume) break;
       if (resume) {
         // Kept when it completed: its row (written last, only then) and its summary say so.
         const std::string kept = KeptRow(dir, row_start(i), header);
@@ -547,11 +543,11 @@ int RunSweep(const SweepSpec& spec, const std::vector<SweepRun>& runs, const std
           std::fflush(stdout);
           continue;
         }
-        if (stopped()) continue;  // (a signal: no run is begun after it; the kept ones still are)
-        std::error_code ec;
-        fs::remove_all(dir, ec);  // (a part-run's files: it runs anew)
-        if (ec) ThrowFileError(dir + ": cannot remove the unfinished run (" + ec.message() + ")", ec.value(), false);
       }
+      if (stopped()) continue;  // (a signal: no run is begun after it; a completed one is still kept, above)
+      std::error_code ec;
+      fs::remove_all(dir, ec);  // (a resumed sweep's unfinished run: it runs anew; else there is none)
+      if (ec) ThrowFileError(dir + ": cannot remove the unfinished run (" + ec.message() + ")", ec.value(), false);
       const Scenario scenario = MakeScenario(run.config.scenario, run.config.game);
       RunMetrics metrics = MakeRunMetrics(run.config, scenario);
       RunWriter writer(dir, run.config, scenario, metrics, "inprocess", spec.keep_runs);
@@ -606,7 +602,6 @@ int RunSweep(const SweepSpec& spec, const std::vector<SweepRun>& runs, const std
     incomplete += complete[i] ? 0 : 1;
   }
   WriteFile(out_dir + "/table.csv", table);
-  WriteFile(out_dir + "/shard.json", shard_json);
   return incomplete;
 }
 

@@ -267,6 +267,10 @@ class Monitor {
     j.Field("trajectory_samples", static_cast<long long>(world_.trajectory_samples));
     j.Field("command_samples", static_cast<long long>(world_.command_samples));
     j.Field("negotiation_messages", static_cast<long long>(world_.rounds_sent));
+    // The best-effort control topics' repairs (protocol.h kResendAfter_s): messages written
+    // again for want of an answer, and answers that came again. They depend on timing.
+    j.Field("negotiations_resent", static_cast<long long>(world_.rounds_resent));
+    j.Field("answers_repeated", static_cast<long long>(world_.answers_repeated));
     j.Field("predictions_relayed", static_cast<long long>(world_.predictions_relayed));
     // Malformed samples refused (convert.h): by the world, and by this monitor.
     j.Field("samples_dropped_by_world", static_cast<long long>(world_.samples_dropped));

@@ -7,6 +7,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
 #include <cstdlib>
 #include <string>
@@ -56,6 +57,7 @@ class PlannerProcess {
     plans_.process(process_);
     commands_.process(process_);
     if (const char* at = std::getenv("DRONEGAME_TEST_SKEW_BEGIN_AT_STEP")) skew_begin_at_ = std::atoll(at);
+    if (const char* k = std::getenv("DRONEGAME_TEST_LOSE_EVERY")) lose_every_ = std::atoll(k);
   }
 
   Node& node() { return node_; }
@@ -76,6 +78,20 @@ class PlannerProcess {
         gate_.Drop(NegotiationTopic(process_), members_.Describe(in.sender), "a negotiation not from the world");
         continue;
       }
+      // The control topics are best effort and the world writes a message again while its
+      // answer has not come (protocol.h kResendAfter_s): a repeat of the message answered last
+      // gets that answer again (its work is done: the host's plans moved on), an older one
+      // nothing. `end` (number 0) is taken whenever it comes.
+      const std::uint64_t number = in.data.message();
+      if (in.data.action() != msg::ACTION_END && number <= answered_) {
+        if (number == answered_) Repeat();
+        continue;
+      }
+      // Tests only: the first copy of every other lose_every-th message is lost on the way.
+      if (in.data.action() != msg::ACTION_END && Lost(number, 1) && number != ignored_) {
+        ignored_ = number;
+        continue;
+      }
       if (!FromNegotiation(in.data, layout_.drones, host_.first(), host_.end(), points_, &m_, &why,
                            config_.game.steps() + 1, &held_)) {
         gate_.Drop(NegotiationTopic(process_), "the world", why);
@@ -83,6 +99,7 @@ class PlannerProcess {
       }
       first = false;
       ++received_;
+      if (m_.action != msg::ACTION_END) answered_ = number;  // (answered below)
       // A figure only (hosts' clocks may differ): never negative.
       relay_age_sum_ += std::max(0.0, SystemSeconds() - in.source_s);
       switch (m_.action) {
@@ -92,11 +109,11 @@ class PlannerProcess {
         case msg::ACTION_RESTART: Restart(); break;
         case msg::ACTION_STOP: Stop(); break;
         case msg::ACTION_END:
-          std::printf("%s: end of run after %llu negotiation messages (%llu dropped)\n", name_.c_str(),
-                      received_, static_cast<unsigned long long>(gate_.dropped()));
+          std::printf("%s: end of run after %llu negotiation messages (%llu dropped, %llu repeats answered again)\n",
+                      name_.c_str(), received_, static_cast<unsigned long long>(gate_.dropped()), repeats_);
           {
             // What the world waits for before it exits: `end` arrived (the world has answered
-            // every trajectory; the control writers have no acknowledgements to wait for).
+            // every trajectory; the control writers are best effort: nothing to wait for).
             std::vector<int> ids;
             for (int i = host_.first(); i < host_.end(); ++i) ids.push_back(i);
             msg::Status st = ToStatus(members_.run(), members_.config(), name_, "planner", ids, true, true, "end");
@@ -191,13 +208,28 @@ class PlannerProcess {
     const std::span<const Vec3> p = m_.request.check ? std::span<const Vec3>() : host_.planner(drone).prediction();
     answers_.items().push_back(ToTrajectory(drone, m_.seq, round, r, p));
   }
-  /// The answers to one negotiation message, in one sample (none if no drone answered).
+  /// The answers to one negotiation message, in one sample (also when no drone answered: the
+  /// sample says the message arrived). Kept until the next message, for a repeat.
   void SendAnswers() {
-    if (!answers_.items().empty()) traj_out_.Write(answers_);
-    answers_.items().clear();
+    answers_.answers(answered_);
+    last_sent_ = &answers_;
+    if (!Lost(answered_, 0)) traj_out_.Write(answers_);
+  }
+  /// Tests only (DRONEGAME_TEST_LOSE_EVERY=k, tests/dist_equivalence_test.sh): of the messages
+  /// numbered a multiple of k, the odd multiples' first copy is lost on the way (parity 1), the
+  /// even multiples' first answer (parity 0); the repeats repair both.
+  bool Lost(std::uint64_t number, int parity) const {
+    return lose_every_ > 0 && number % lose_every_ == 0 && (number / lose_every_) % 2 == static_cast<std::uint64_t>(parity);
+  }
+  /// The answer to the message answered last, again.
+  void Repeat() {
+    ++repeats_;
+    if (last_sent_ == &answers_) traj_out_.Write(answers_);
+    if (last_sent_ == &commands_) command_out_.Write(commands_);
   }
 
   void Begin() {
+    answers_.items().clear();
     // Only the drones listed fly (one begun at the last stop may not: then the world says so).
     for (int i = host_.first(); i < host_.end(); ++i) host_.Deactivate(i);
     for (const auto& [i, x] : m_.states) {
@@ -209,6 +241,7 @@ class PlannerProcess {
   }
 
   void Iterate() {
+    answers_.items().clear();
     members_of_round_.clear();
     for (const auto& [i, opponents] : m_.lists) {
       if (!host_.active(i)) {
@@ -230,6 +263,7 @@ class PlannerProcess {
   }
 
   void Restart() {
+    answers_.items().clear();
     host_.Restart();
     for (int i = host_.first(); i < host_.end(); ++i) {
       if (host_.active(i)) Publish(i, m_.round + 1, RoundReport{});
@@ -278,8 +312,13 @@ class PlannerProcess {
                                             received_, next, x0_[i - host_.first()]));
       plans_.items().push_back(ToTrajectory(i, m_.seq, m_.round, RoundReport{}, c.p_world));
     }
+    // The commands' sample also when none of the process's drones flies: it says the stop
+    // arrived (Repeat sends it again; the plan feed is not repeated).
+    commands_.answers(answered_);
+    last_sent_ = &commands_;
+    if (!Lost(answered_, 0)) command_out_.Write(commands_);
     if (!active_.empty()) {
-      command_out_.Write(commands_);
+      plans_.answers(answered_);
       plan_out_.Write(plans_);
     }
   }
@@ -297,11 +336,16 @@ class PlannerProcess {
   StrangerLog strangers_{name_};
   double world_timeout_s_ = 30.0;
   unsigned long long received_ = 0;
+  std::uint64_t answered_ = 0;          // the number of the message answered last (Negotiation.message)
+  unsigned long long repeats_ = 0;      // repeats of it answered again
+  const void* last_sent_ = nullptr;     // its answer: &answers_ or &commands_
   double relay_age_sum_ = 0.0;
   std::shared_ptr<const Dynamics> plant_ = MakePlant();
   std::vector<DroneState> x0_;        // each hosted drone's state at the period's start
   HeldPredictions held_;              // the predictions the world sent this step (convert.h)
   long long skew_begin_at_ = -1;      // tests only: DRONEGAME_TEST_SKEW_BEGIN_AT_STEP
+  std::uint64_t lose_every_ = 0;      // tests only: DRONEGAME_TEST_LOSE_EVERY (Lost)
+  std::uint64_t ignored_ = 0;         // tests only: the message whose first copy was lost
   // The hosted drones' work of a round or stop on solver.threads threads (one drone: none).
   ParallelFor parallel_{std::min(config_.solver.threads, host_.end() - host_.first())};
   std::vector<std::pair<int, const std::vector<OpponentView>*>> members_of_round_;

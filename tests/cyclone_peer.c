@@ -13,9 +13,9 @@
  *       Publishes at ~20 Hz well-formed but bogus samples on the run's topics: a Command, a
  *       Trajectory and a plan of each drone 0..N-1 (each in a sample of its own: Commands,
  *       Trajectories), a Status claiming to be "world", a Negotiation to
- *       planner process 0. Its writers are RELIABLE (the Status one TRANSIENT_LOCAL too): the
- *       plan feed's and the status readers match them, the control topics' readers do not (they
- *       want writers without positive acknowledgements). Prints `written <n>` at the end.
+ *       planner process 0. Its writers are RELIABLE (the Status one TRANSIENT_LOCAL too); our
+ *       readers match them (the control topics' and the plan feed's are best effort). Prints
+ *       `written <n>` at the end.
  *
  * Both print `ready` (flushed) once their entities exist. Exit codes: 0 done, 2 bad arguments,
  * 3 a DDS call or the --out file failed.
@@ -448,8 +448,8 @@ static int run_write(const struct options* o) {
   const dds_entity_t status = make_writer(participant, &dronegame_msg_Status_desc, "dronegame/status", true, 1);
   const dds_entity_t negotiation =
       make_writer(participant, &dronegame_msg_Negotiation_desc, "dronegame/negotiation/0", false, 16);
-  /* The plan feed: its readers are best effort, so they match this writer, while the control
-     topics' readers want writers without positive acknowledgements (configs/dds/qos.xml). */
+  /* The plan feed. Its readers and the control topics' are best effort (configs/dds/qos.xml), so
+     all match these reliable writers. */
   const dds_entity_t plans = make_writer(participant, &dronegame_msg_Trajectories_desc, "dronegame/plan", false, 16);
   if (commands < 0 || trajectories < 0 || status < 0 || negotiation < 0 || plans < 0) {
     dds_delete(participant);

@@ -45,6 +45,23 @@ periods=$(($(json_number "$s" frames) - 1))
   [ "$(json_number "$s" trajectory_samples)" -gt 0 ] &&
   [ "$(json_number "$s" trajectory_samples)" -lt "$(json_number "$s" trajectories_to_world)" ] ||
   { echo "FAIL: not one sample per planner process and message:"; grep -A 12 deliveries "$s"; exit 1; }
+# The control topics are best effort and the protocol repairs them (docs/distributed.md
+# "Repairs"): with a planner knob that loses the first copy of every 20th message and the first
+# answer of every 20th other one (DRONEGAME_TEST_LOSE_EVERY=10), the world writes those messages
+# again, the planners answer, and the files are the same, the delivery counts of dds.csv too
+# (repeats are counted apart).
+DRONEGAME_TEST_LOSE_EVERY=10 check lossy10x3 "$src/configs/headon.yaml" --set scenario.drones=10 \
+  --set sim.duration_s=6 --set swarm.drones_per_process=3
+cmp "$tmp/headon10x3.dist/dds.csv" "$tmp/lossy10x3.dist/dds.csv" ||
+  { echo "FAIL: repaired losses changed the delivery counts"; exit 1; }
+s=$tmp/lossy10x3.dist/summary.json
+resent=$(json_number "$s" negotiations_resent)
+repeated=$(cat "$tmp"/lossy10x3.dist/logs/planner-*.log | sed -n 's/.*dropped, \([0-9]*\) repeats answered again.*/\1/p' | awk '{ n += $1 } END { print n + 0 }')
+messages=$(json_number "$s" negotiation_messages)
+# (each process loses about one in twenty of its messages each way; each loss takes a repeat)
+[ "$resent" -ge $((messages / 20)) ] && [ "$repeated" -ge $((messages / 40)) ] ||
+  { echo "FAIL: $messages messages, $resent written again, $repeated answered again"; exit 1; }
+echo "ok: lost messages and answers repaired ($resent of $messages messages written again, $repeated answered again), same files"
 # Each planner process begins the next period at the stop, and the world sends no begin when the
 # states it began from are exactly the world's (dds/planner_pool.h BegunAtStop). One that begins
 # one ulp off at step 20 (a test knob of the planner) gets a begin for step 21, to every process

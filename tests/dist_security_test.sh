@@ -34,8 +34,9 @@ modes=$(find "$tmp/sec/security" -name key.pem -printf '%m\n' | sort -u)
 [ "$modes" = 600 ] || { echo "FAIL: key modes '$modes', want 600"; ls -laR "$tmp/sec/security"; exit 1; }
 [ "$(find "$tmp/sec/security" -name key.pem | wc -l)" -eq 6 ] || { echo "FAIL: not 6 keys"; exit 1; }
 # The reader leaves before the writer joins: a Fast DDS writer without positive acknowledgements
-# (the rogue uses our QoS) matched with a Cyclone reader trips an assertion inside Fast DDS 2.9
-# (StatefulWriter.cpp:446), which is the intruders' business, not the run's.
+# (the rogue used our QoS when the control topics were reliable) matched with a Cyclone reader
+# tripped an assertion inside Fast DDS 2.9 (StatefulWriter.cpp:446), which is the intruders'
+# business, not the run's.
 kill -TERM "$reader"; wait "$reader" || true
 "$rogue" "$domain" "$src/configs/dds/loopback.xml" 60 6 51 1 > "$tmp/rogue.log" 2>&1 &
 rogue_pid=$!

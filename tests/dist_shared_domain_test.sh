@@ -4,9 +4,9 @@
 #  1. a Cyclone reader of every topic, started on the domain before the run (it takes participant
 #     index 0, which the run then leaves to it);
 #  2. the same reader joining mid-run;
-#  3. a Cyclone writer publishing bogus samples on the run's topics mid-run: the control topics'
-#     readers do not even match it (they want writers without positive acknowledgements,
-#     configs/dds/qos.xml); the plan feed's do, and those samples are dropped and counted;
+#  3. a Cyclone writer publishing bogus samples on the run's topics mid-run (reliable writers,
+#     which our best-effort readers match): the world, planner process 0 and the monitor drop
+#     them, count them and log them;
 #  4. two runs started at the same instant on swarm.domain auto.
 # Every run completes within its startup budget and writes the in-process run's files, byte for
 # byte; the readers read the run's samples; nothing of ours is left behind.
@@ -77,7 +77,13 @@ dropped=$(json_number "$tmp/run3/summary.json" samples_dropped_by_monitor)
 [ "$dropped" -gt 0 ] || { echo "FAIL: the monitor counted no foreign plan"; exit 1; }
 grep -q "dropped a sample on dronegame/plan from participant .* (no member of this run)" "$tmp/run3/logs/monitor.log" ||
   { echo "FAIL: the monitor did not log the foreign plans"; cat "$tmp/run3/logs/monitor.log"; exit 1; }
-echo "ok 3: a Cyclone writer mid-run: $(sed -n 's/^written //p' "$tmp/writer.log") written, the monitor dropped $dropped, same files"
+by_world=$(json_number "$tmp/run3/summary.json" samples_dropped_by_world)
+[ "$by_world" -gt 0 ] || { echo "FAIL: the world counted no foreign trajectory or command"; exit 1; }
+grep -q "dropped a sample on dronegame/\(command\|trajectory\) from participant .* (no member of this run)" "$tmp/run3/logs/world.log" ||
+  { echo "FAIL: the world did not log the foreign answers"; cat "$tmp/run3/logs/world.log"; exit 1; }
+grep -q "dropped a sample on dronegame/negotiation/0 from participant .*: a negotiation not from the world" "$tmp/run3/logs/planner-0.log" ||
+  { echo "FAIL: planner 0 did not log the foreign negotiations"; cat "$tmp/run3/logs/planner-0.log"; exit 1; }
+echo "ok 3: a Cyclone writer mid-run: $(sed -n 's/^written //p' "$tmp/writer.log") written, the world dropped $by_world, the monitor $dropped, same files"
 
 # 4. Two runs at the same instant on swarm.domain auto.
 "$bin" run "$cfg" --out "$tmp/a" "${set_args[@]}" --set swarm.domain=auto > "$tmp/a.log" 2>&1 &

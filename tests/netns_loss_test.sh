@@ -2,7 +2,8 @@
 # A real network path: the world and the monitor in one network namespace, the planners in
 # another, joined by a veth pair with addresses this test assigns (used only between the two
 # ends). An nftables rule inside the planners' namespace drops 20% of the UDP packets they send
-# to the other side. The run completes (reliable control traffic is repaired), and the loss the
+# to the other side. The run completes (the protocol repairs the best-effort control traffic:
+# the world writes a message again while its answer has not come), and the loss the
 # monitor measures on the best-effort plan feed matches the injected share.
 # Needs root, ip and nft; skipped (exit 77) where namespaces cannot be made.
 set -eu
@@ -83,7 +84,10 @@ got=$(json_number "$s" plans_received); want=$(json_number "$s" plans_expected)
 awk -v s="$share" 'BEGIN { exit !(s > 0.13 && s < 0.27) }' ||
   { echo "FAIL: measured plan loss $share ($got of $want), injected 0.2"; exit 1; }
 [ "$dropped" -gt 0 ]
-# Repaired control traffic: the same trajectories as the in-process run of the same config.
+# Repaired control traffic: lost answers made the world write messages again (docs/distributed.md
+# "Repairs"), and the trajectories are the in-process run's of the same config.
+resent=$(json_number "$s" negotiations_resent)
+[ "$resent" -gt 0 ] || { echo "FAIL: 20% of the planners' packets lost, and no negotiation written again"; exit 1; }
 "$bin" run "$tmp/run/config.yaml" --inprocess --out "$tmp/ref" > /dev/null 2>&1
 cmp "$tmp/ref/trajectories.csv" "$tmp/run/trajectories.csv" || { echo "FAIL: trajectories differ from in-process"; exit 1; }
-echo "ok: configs/dds/two-hosts.xml: no multicast sent; nftables dropped $dropped packets; monitor measured plan loss $share ($got of $want received), injected 0.2; run complete, trajectories as in-process"
+echo "ok: configs/dds/two-hosts.xml: no multicast sent; nftables dropped $dropped packets; $resent negotiations written again; monitor measured plan loss $share ($got of $want received), injected 0.2; run complete, trajectories as in-process"

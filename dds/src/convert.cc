@@ -336,6 +336,8 @@ msg::WorldCounts ToMsg(const WorldCounters& c) {
   m.trajectory_samples(c.trajectory_samples);
   m.command_samples(c.command_samples);
   m.rounds_sent(c.rounds_sent);
+  m.rounds_resent(c.rounds_resent);
+  m.answers_repeated(c.answers_repeated);
   m.predictions_relayed(c.predictions_relayed);
   m.samples_dropped(c.samples_dropped);
   m.startup_s(c.startup_s);
@@ -349,6 +351,8 @@ WorldCounters FromMsg(const msg::WorldCounts& m) {
   c.trajectory_samples = m.trajectory_samples();
   c.command_samples = m.command_samples();
   c.rounds_sent = m.rounds_sent();
+  c.rounds_resent = m.rounds_resent();
+  c.answers_repeated = m.answers_repeated();
   c.predictions_relayed = m.predictions_relayed();
   c.samples_dropped = m.samples_dropped();
   c.startup_s = m.startup_s();

@@ -1,5 +1,6 @@
 #include "dronegame/dds/planner_pool.h"
 
+#include <algorithm>
 #include <cstdio>
 
 namespace dronegame::dds {
@@ -9,17 +10,6 @@ std::string SecondsText(double s) {
   char b[32];
   std::snprintf(b, sizeof b, "%g", s);
   return b;
-}
-/// Waits for a sample until the deadline, waking every 0.2 s to see whether the world was asked
-/// to stop (then throws Stopped: the run ends where it is).
-template <class T, class P>
-bool TakeOrStop(Reader<T, P>& reader, Received<T>* out, Clock::time_point deadline) {
-  for (;;) {
-    if (StopRequested()) throw Stopped();
-    const auto slice = std::min(deadline, After(0.2));
-    if (reader.Take(out, slice)) return true;
-    if (Clock::now() >= deadline) return false;
-  }
 }
 }  // namespace
 
@@ -72,6 +62,9 @@ DdsPlannerPool::DdsPlannerPool(Node& node, const Layout& layout, int points, int
   }
   plays_.assign(n_, false);
   gone_.assign(layout_.processes(), false);
+  serial_.assign(layout_.processes(), 0);
+  answered_.assign(layout_.processes(), 1);
+  last_.resize(layout_.processes());
   held_.resize(layout_.processes());
   next_.resize(n_);
   reports_.resize(n_);
@@ -106,6 +99,7 @@ void DdsPlannerPool::NoteStrangers(StrangerLog* log, const Node& node) const {
 
 msg::Negotiation DdsPlannerPool::Message(msg::Action action) const {
   msg::Negotiation m;
+  m.message(0);  // (Send numbers it; `end` keeps 0)
   m.seq(static_cast<unsigned long long>(step_));
   m.stamp_s(step_ * period_s_);
   m.round(round_);
@@ -116,8 +110,61 @@ msg::Negotiation DdsPlannerPool::Message(msg::Action action) const {
 }
 
 void DdsPlannerPool::Send(int p, msg::Negotiation& m) {
+  m.message(++serial_[p]);
   out_[p]->Write(m);
   ++counters_.rounds_sent;
+  answered_[p] = 0;
+  last_[p] = std::move(m);  // for a repeat (AwaitAnswers)
+}
+
+template <class T, class P, class Take>
+bool DdsPlannerPool::AwaitAnswers(Reader<T, P>& reader, const int& missing, Take take) {
+  const auto deadline = After(timeout_s_);
+  double wait = kResendAfter_s;
+  auto resend = After(wait);
+  const int processes = layout_.processes();
+  Received<T> in;
+  for (;;) {
+    int unanswered = 0;
+    for (int p = 0; p < processes; ++p) unanswered += !gone_[p] && !answered_[p];
+    if (unanswered == 0 && missing <= 0) return true;
+    if (StopRequested()) throw Stopped();
+    const auto now = Clock::now();
+    if (now >= deadline) return false;
+    if (now >= resend) {
+      // Best effort (protocol.h kResendAfter_s): the message or its answer may have been lost.
+      for (int p = 0; p < processes; ++p) {
+        if (gone_[p] || answered_[p]) continue;
+        out_[p]->Write(last_[p]);
+        ++counters_.rounds_resent;
+      }
+      wait = std::min(2.0 * wait, kResendMost_s);
+      resend = After(wait);
+    }
+    // (every 0.2 s at least, to see whether the world was asked to stop)
+    if (!reader.Take(&in, std::min({deadline, resend, After(0.2)}))) continue;
+    // A member's answer to another message than the one sent last (a repeat's answer, or one
+    // that came late), or its answer again: nothing new. A sample not from the member it names
+    // is not an answer; its items are refused one by one (take).
+    const int p = in.data.process();
+    const bool member = p >= 0 && p < processes && members_->Is(in.sender, PlannerName(p));
+    if (member) {
+      if (in.data.answers() != serial_[p] || answered_[p]) {
+        ++counters_.answers_repeated;
+        continue;
+      }
+      answered_[p] = 1;
+    }
+    take(in);
+  }
+}
+
+void DdsPlannerPool::LoseUnanswered() {
+  for (int p = 0; p < layout_.processes(); ++p) {
+    if (gone_[p] || answered_[p]) continue;
+    LoseProcess(p, "no answer to negotiation message " + std::to_string(serial_[p]) + " within " +
+                       SecondsText(timeout_s_) + " s");
+  }
 }
 
 void DdsPlannerPool::LoseProcess(int p, const std::string& reason) {
@@ -141,20 +188,9 @@ void DdsPlannerPool::CollectTrajectories(std::vector<char> expect, bool check) {
     expect[i] = expect[i] && plays_[i];
     missing += expect[i];
   }
-  const auto deadline = After(timeout_s_);
   RoundReport r;
   std::vector<Vec3> p;
-  Received<msg::Trajectories> t;
-  while (missing > 0) {
-    if (!TakeOrStop(traj_in_, &t, deadline)) {
-      for (int i = 0; i < n_; ++i) {
-        if (expect[i] && !reports_[i].answered && plays_[i]) {
-          LoseProcess(layout_.process_of(i), "no trajectory for round " + std::to_string(round_) +
-                                                 " within " + SecondsText(timeout_s_) + " s");
-        }
-      }
-      return;
-    }
+  const bool answered = AwaitAnswers(traj_in_, missing, [&](const Received<msg::Trajectories>& t) {
     // Each trajectory of the sample is checked on its own, as if it had come alone.
     bool own = false;
     for (const msg::Trajectory& m : t.data.items()) {
@@ -179,7 +215,15 @@ void DdsPlannerPool::CollectTrajectories(std::vector<char> expect, bool check) {
       --missing;
     }
     counters_.trajectory_samples += own;
+  });
+  if (answered) return;
+  for (int i = 0; i < n_; ++i) {
+    if (expect[i] && !reports_[i].answered && plays_[i]) {
+      LoseProcess(layout_.process_of(i), "no trajectory for round " + std::to_string(round_) +
+                                             " within " + SecondsText(timeout_s_) + " s");
+    }
   }
+  LoseUnanswered();
 }
 
 void DdsPlannerPool::ChainBegins(int steps) { chain_steps_ = steps; }
@@ -282,20 +326,10 @@ void DdsPlannerPool::Stop(const StopRequest& request) {
   // The commands of every playing drone.
   int missing = 0;
   for (int i = 0; i < n_; ++i) missing += plays_[i];
-  const auto deadline = After(timeout_s_);
   Commitment c;
   NextBegin next;
   std::string next_why;
-  Received<msg::Commands> in;
-  while (missing > 0) {
-    if (!TakeOrStop(command_in_, &in, deadline)) {
-      for (int i = 0; i < n_; ++i) {
-        if (plays_[i] && !commitments_[i].answered) {
-          LoseProcess(layout_.process_of(i), "no command within " + SecondsText(timeout_s_) + " s");
-        }
-      }
-      return;
-    }
+  const bool answered = AwaitAnswers(command_in_, missing, [&](const Received<msg::Commands>& in) {
     // Each command of the sample is checked on its own, as if it had come alone.
     bool own = false;
     for (const msg::Command& m : in.data.items()) {
@@ -318,7 +352,14 @@ void DdsPlannerPool::Stop(const StopRequest& request) {
       --missing;
     }
     counters_.command_samples += own;
+  });
+  if (answered) return;
+  for (int i = 0; i < n_; ++i) {
+    if (plays_[i] && !commitments_[i].answered) {
+      LoseProcess(layout_.process_of(i), "no command within " + SecondsText(timeout_s_) + " s");
+    }
   }
+  LoseUnanswered();
 }
 
 void DdsPlannerPool::End(int step) {

@@ -74,6 +74,9 @@ struct WorldCounters {
   /// The samples the run's own trajectories and commands came in (one per planner process and
   /// negotiation message, msg::Trajectories and msg::Commands).
   std::uint64_t trajectory_samples = 0, command_samples = 0;
+  /// Negotiation messages written again for want of an answer, and answer samples that came
+  /// again (planner_pool.h): what the best-effort control topics' repairs cost.
+  std::uint64_t rounds_resent = 0, answers_repeated = 0;
 };
 
 /// world -> monitor: one control period as the loop's observer saw it, with each drone's solve

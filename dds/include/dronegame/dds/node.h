@@ -181,13 +181,18 @@ class Writer final : public eprosima::fastdds::dds::DataWriterListener {
       throw DdsError("write on " + writer_->get_topic()->get_name() + " failed");
     }
   }
-  /// Waits (up to `seconds`) until every matched reader acknowledged what was written. A writer
-  /// without positive acknowledgements (the control topics, configs/dds/qos.xml) hears of
-  /// losses only, so there is nothing to wait for: it returns at once, and the protocol confirms
-  /// what must arrive (the world's `end`: each planner's last Status, docs/distributed.md).
-  /// False if some matched reader had not acknowledged everything within `seconds`.
+  /// Waits (up to `seconds`) until every matched reader acknowledged what was written. A
+  /// best-effort writer (the control topics, configs/dds/qos.xml) or one without positive
+  /// acknowledgements hears nothing back, so there is nothing to wait for: it returns at once,
+  /// and the protocol confirms what must arrive (docs/distributed.md "Repairs"; the world's
+  /// `end`: each planner's last Status). False if some matched reader had not acknowledged
+  /// everything within `seconds`.
   bool Flush(double seconds) {
-    if (writer_->get_qos().reliable_writer_qos().disable_positive_acks.enabled) return true;
+    const auto& qos = writer_->get_qos();
+    if (qos.reliability().kind != eprosima::fastdds::dds::RELIABLE_RELIABILITY_QOS ||
+        qos.reliable_writer_qos().disable_positive_acks.enabled) {
+      return true;
+    }
     return writer_->wait_for_acknowledgments(eprosima::fastrtps::Duration_t(seconds)) ==
            eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK;
   }

@@ -1,7 +1,9 @@
 #pragma once
 // The planners of a distributed run as the world's control loop sees them (core/planner.h
 // PlannerPool): each call becomes one negotiation message per planner process (on its own topic)
-// and waits, up to swarm.planner_timeout_s of wall time, for its drones' answers; a begin the
+// and waits, up to swarm.planner_timeout_s of wall time, for its drones' answers (one sample per
+// process and message, which it writes again while the answer has not come: the control topics
+// are best effort, protocol.h kResendAfter_s); a begin the
 // planners made themselves at the last stop needs no message (ChainBegins). A process that
 // misses the deadline is lost with all its drones: nothing is sent to it any more. Every sample
 // taken is checked (convert.h) and a bad one dropped, counted and logged with its sender.
@@ -87,8 +89,17 @@ class DdsPlannerPool final : public PlannerPool {
 
  private:
   msg::Negotiation Message(msg::Action action) const;
-  /// Sends m to process p (not gone).
+  /// Sends m to process p (not gone) as its next message (Negotiation.message), kept for repeats.
   void Send(int p, msg::Negotiation& m);
+  /// Waits until every process sent a message answered it (one sample carrying its number) and
+  /// `missing` (the drones whose answers are still due, counted down by `take`) is 0, each
+  /// process's first answer to its last message passed to `take`; writes a message again to each
+  /// process whose answer has not come after kResendAfter_s, then after twice that, and so on
+  /// (protocol.h). False when swarm.planner_timeout_s passed first.
+  template <class T, class P, class Take>
+  bool AwaitAnswers(Reader<T, P>& reader, const int& missing, Take take);
+  /// Declares lost every process that did not answer its last message (after AwaitAnswers).
+  void LoseUnanswered();
   /// Waits for the trajectories of the current round from the drones marked in `expect`; with
   /// `check` (a gap check) their reports only, the predictions held staying as they are.
   void CollectTrajectories(std::vector<char> expect, bool check = false);
@@ -109,6 +120,9 @@ class DdsPlannerPool final : public PlannerPool {
   unsigned round_ = 0;
   std::vector<bool> plays_;
   std::vector<bool> gone_;       // per process: timed out, told nothing more
+  std::vector<std::uint64_t> serial_;  // per process: the number of the message sent last
+  std::vector<char> answered_;         // per process: that message's answer came
+  std::vector<msg::Negotiation> last_; // per process: that message (for repeats)
   std::vector<RoundReport> reports_;
   std::vector<Commitment> commitments_;
   std::vector<std::vector<Vec3>> predictions_;

@@ -34,6 +34,16 @@ inline std::string NegotiationTopic(int process) {
   return "dronegame/negotiation/" + std::to_string(process);
 }
 
+/// The control topics (negotiation, trajectory, command) are best effort (configs/dds/qos.xml):
+/// the lockstep protocol repairs them itself. The world writes a negotiation message again to a
+/// process whose answer has not come within kResendAfter_s, then after twice that, and so on up
+/// to kResendMost_s between repeats; a planner process answers a repeat of the message it
+/// answered last with the same sample, and ignores an older one (planner_pool.h,
+/// docs/distributed.md "Delivery scheme"). The first wait is the 100 ms heartbeat period that
+/// revealed a loss to Fast DDS's reliable writers before.
+inline constexpr double kResendAfter_s = 0.1;
+inline constexpr double kResendMost_s = 1.6;
+
 // QoS profiles of the writers and readers (configs/dds/qos.xml).
 inline const std::string kControlWriter = "dronegame.control.writer";
 inline const std::string kControlReader = "dronegame.control.reader";

@@ -80,11 +80,13 @@ class PlannerProcess {
       }
       // The control topics are best effort and the world writes a message again while its
       // answer has not come (protocol.h kResendAfter_s): a repeat of the message answered last
-      // gets that answer again (its work is done: the host's plans moved on), an older one
-      // nothing. `end` (number 0) is taken whenever it comes.
+      // that came after the answer went out gets that answer again (its work is done: the
+      // host's plans moved on); one that came before it was written before the answer could
+      // arrive, and is answered by it. An older message gets nothing. `end` (number 0) is taken
+      // whenever it comes.
       const std::uint64_t number = in.data.message();
       if (in.data.action() != msg::ACTION_END && number <= answered_) {
-        if (number == answered_) Repeat();
+        if (number == answered_ && in.arrived > answer_sent_at_) Repeat();
         continue;
       }
       // Tests only: the first copy of every other lose_every-th message is lost on the way.
@@ -99,6 +101,7 @@ class PlannerProcess {
       }
       first = false;
       ++received_;
+      arrived_ = in.arrived;
       if (m_.action != msg::ACTION_END) answered_ = number;  // (answered below)
       // A figure only (hosts' clocks may differ): never negative.
       relay_age_sum_ += std::max(0.0, SystemSeconds() - in.source_s);
@@ -212,8 +215,10 @@ class PlannerProcess {
   /// sample says the message arrived). Kept until the next message, for a repeat.
   void SendAnswers() {
     answers_.answers(answered_);
+    answers_.answer_s(std::chrono::duration<double>(Clock::now() - arrived_).count());
     last_sent_ = &answers_;
     if (!Lost(answered_, 0)) traj_out_.Write(answers_);
+    answer_sent_at_ = Clock::now();
   }
   /// Tests only (DRONEGAME_TEST_LOSE_EVERY=k, tests/dist_equivalence_test.sh): of the messages
   /// numbered a multiple of k, the odd multiples' first copy is lost on the way (parity 1), the
@@ -226,6 +231,7 @@ class PlannerProcess {
     ++repeats_;
     if (last_sent_ == &answers_) traj_out_.Write(answers_);
     if (last_sent_ == &commands_) command_out_.Write(commands_);
+    answer_sent_at_ = Clock::now();
   }
 
   void Begin() {
@@ -315,8 +321,10 @@ class PlannerProcess {
     // The commands' sample also when none of the process's drones flies: it says the stop
     // arrived (Repeat sends it again; the plan feed is not repeated).
     commands_.answers(answered_);
+    commands_.answer_s(std::chrono::duration<double>(Clock::now() - arrived_).count());
     last_sent_ = &commands_;
     if (!Lost(answered_, 0)) command_out_.Write(commands_);
+    answer_sent_at_ = Clock::now();
     if (!active_.empty()) {
       plans_.answers(answered_);
       plan_out_.Write(plans_);
@@ -339,6 +347,8 @@ class PlannerProcess {
   std::uint64_t answered_ = 0;          // the number of the message answered last (Negotiation.message)
   unsigned long long repeats_ = 0;      // repeats of it answered again
   const void* last_sent_ = nullptr;     // its answer: &answers_ or &commands_
+  Clock::time_point answer_sent_at_{};  // when it was written (Repeat)
+  Clock::time_point arrived_{};         // when that message arrived (its answer's answer_s)
   double relay_age_sum_ = 0.0;
   std::shared_ptr<const Dynamics> plant_ = MakePlant();
   std::vector<DroneState> x0_;        // each hosted drone's state at the period's start

@@ -86,8 +86,12 @@ awk -v s="$share" 'BEGIN { exit !(s > 0.13 && s < 0.27) }' ||
 [ "$dropped" -gt 0 ]
 # Repaired control traffic: lost answers made the world write messages again (docs/distributed.md
 # "Repairs"), and the trajectories are the in-process run's of the same config.
+# The loss is on the planners' side: their answers are lost, and each planner answers the repeat
+# of a message it answered before (a repeat that came after its answer went out).
 resent=$(json_number "$s" negotiations_resent)
-[ "$resent" -gt 0 ] || { echo "FAIL: 20% of the planners' packets lost, and no negotiation written again"; exit 1; }
+again=$(cat "$tmp"/planner-*.log | sed -n 's/.*dropped, \([0-9]*\) repeats answered again.*/\1/p' | awk '{ n += $1 } END { print n + 0 }')
+[ "$resent" -gt 0 ] && [ "$again" -gt 0 ] ||
+  { echo "FAIL: 20% of the planners' packets lost, $resent negotiations written again, $again answered again"; exit 1; }
 "$bin" run "$tmp/run/config.yaml" --inprocess --out "$tmp/ref" > /dev/null 2>&1
 cmp "$tmp/ref/trajectories.csv" "$tmp/run/trajectories.csv" || { echo "FAIL: trajectories differ from in-process"; exit 1; }
-echo "ok: configs/dds/two-hosts.xml: no multicast sent; nftables dropped $dropped packets; $resent negotiations written again; monitor measured plan loss $share ($got of $want received), injected 0.2; run complete, trajectories as in-process"
+echo "ok: configs/dds/two-hosts.xml: no multicast sent; nftables dropped $dropped packets; $resent negotiations written again, $again answers repeated; monitor measured plan loss $share ($got of $want received), injected 0.2; run complete, trajectories as in-process"

@@ -47,26 +47,34 @@ void WorldShell::Status(bool ready, bool done, const std::string& message) {
 }
 
 void WorldShell::AwaitEnds(double normal_s, double stopped_s) {
-  // `end` went out without acknowledgements (configs/dds/qos.xml): each planner process that is
-  // still in the run confirms it with its last Status (done). Without it a lost `end` would
-  // leave a planner waiting for a world that is gone.
-  std::set<std::string> waiting;
+  // `end` went out best effort (configs/dds/qos.xml): each planner process that is still in the
+  // run confirms it with its last Status (done). Without it a lost `end` would leave a planner
+  // waiting for a world that is gone. A process declared lost may still run (frozen for a
+  // while, or slow): it is told again too, for at most kLostEnd_s, but not waited for.
+  constexpr double kLostEnd_s = 1.0;
+  std::set<std::string> waiting, lost;
   for (int p = 0; p < layout_.processes(); ++p) {
-    if (!pool_.ProcessGone(p)) waiting.insert(PlannerName(p));
+    (pool_.ProcessGone(p) ? lost : waiting).insert(PlannerName(p));
   }
   // (stopped_s from the start once a stop is requested, also one that comes while it waits)
-  const auto normal = After(normal_s), stopped = After(stopped_s);
+  const auto normal = After(normal_s), stopped = After(stopped_s), lost_until = After(kLostEnd_s);
   const auto deadline = [&] { return StopRequested() ? stopped : normal; };
+  const auto more = [&] {
+    return !waiting.empty() || (!lost.empty() && !StopRequested() && Clock::now() < lost_until);
+  };
   auto resend = After(0.2);
-  while (!waiting.empty() && Clock::now() < deadline()) {
+  while (more() && Clock::now() < deadline()) {
     Received<msg::Status> st;
-    if (status_in_.Take(&st, std::min(deadline(), resend))) {
-      if (st.data.done() && members_.Is(st.sender, st.data.participant())) waiting.erase(st.data.participant());
+    if (status_in_.Take(&st, std::min({deadline(), resend, lost.empty() ? resend : lost_until}))) {
+      if (st.data.done() && members_.Is(st.sender, st.data.participant())) {
+        waiting.erase(st.data.participant());
+        lost.erase(st.data.participant());
+      }
     }
-    if (waiting.empty() || Clock::now() < resend) continue;
-    // An `end` lost for good (no acknowledgements to repair it from): say it again.
+    if (!more() || Clock::now() < resend) continue;
+    // An `end` lost for good (nothing repairs a best-effort sample): say it again.
     for (int p = 0; p < layout_.processes(); ++p) {
-      if (waiting.count(PlannerName(p))) pool_.EndProcess(p);
+      if (waiting.count(PlannerName(p)) || lost.count(PlannerName(p))) pool_.EndProcess(p);
     }
     resend = After(0.2);
   }

@@ -11,8 +11,8 @@
          answered by one sample, so the world writes a message again to a process whose answer
          has not come within 100 ms, then 200 ms, and so on up to 1.6 s between repeats, and a
          planner process answers a repeat of its last message with its last answer again
-         (dds/include/dronegame/dds/protocol.h kResendAfter_s, docs/distributed.md "Delivery
-         scheme"). Fast DDS's reliable writers cost more than the work of a period: the main
+         (dds/include/dronegame/dds/protocol.h kResendAfter_s, docs/distributed.md
+         "Repairs"). Fast DDS's reliable writers cost more than the work of a period: the main
          job (100 planner processes) took 31.6 s wall and 55.9 CPU s with them, 23.1 s and 38.8
          CPU s best effort with the repairs (medians of three, the same hour), the same
          trajectories (docs/performance.md, "Best-effort control topics"). A reader is never more

@@ -120,29 +120,41 @@ void DdsPlannerPool::Send(int p, msg::Negotiation& m) {
 template <class T, class P, class Take>
 bool DdsPlannerPool::AwaitAnswers(Reader<T, P>& reader, const int& missing, Take take) {
   const auto deadline = After(timeout_s_);
-  double wait = kResendAfter_s;
+  double slowest = 0.0;  // the longest answer_s of this round's answers
+  // The first repeat after kResendAfter_s, or twice as long as the processes took lately to
+  // answer (answer_s: a round that only takes long is no loss, its repeats would be written for
+  // nothing), at most a quarter of the timeout (protocol.h); the next ones twice as far apart
+  // each, up to kResendMost_s or that.
+  double wait = std::min(std::max(kResendAfter_s, 2.0 * slow_s_), 0.25 * timeout_s_);
+  const double most = std::max(kResendMost_s, wait);
   auto resend = After(wait);
   const int processes = layout_.processes();
   Received<T> in;
   for (;;) {
     int unanswered = 0;
     for (int p = 0; p < processes; ++p) unanswered += !gone_[p] && !answered_[p];
-    if (unanswered == 0 && missing <= 0) return true;
-    if (StopRequested()) throw Stopped();
-    const auto now = Clock::now();
-    if (now >= deadline) return false;
-    if (now >= resend) {
-      // Best effort (protocol.h kResendAfter_s): the message or its answer may have been lost.
-      for (int p = 0; p < processes; ++p) {
-        if (gone_[p] || answered_[p]) continue;
-        out_[p]->Write(last_[p]);
-        ++counters_.rounds_resent;
-      }
-      wait = std::min(2.0 * wait, kResendMost_s);
-      resend = After(wait);
+    if (unanswered == 0 && missing <= 0) {
+      slow_s_ = std::max(slowest, 0.5 * slow_s_);
+      return true;
     }
-    // (every 0.2 s at least, to see whether the world was asked to stop)
-    if (!reader.Take(&in, std::min({deadline, resend, After(0.2)}))) continue;
+    if (StopRequested()) throw Stopped();
+    // What has come first: an answer there is neither late nor in need of a repeat.
+    if (!reader.TryTake(&in)) {
+      const auto now = Clock::now();
+      if (now >= deadline) return false;
+      if (now >= resend) {
+        // Best effort (protocol.h kResendAfter_s): the message or its answer may have been lost.
+        for (int p = 0; p < processes; ++p) {
+          if (gone_[p] || answered_[p]) continue;
+          out_[p]->Write(last_[p]);
+          ++counters_.rounds_resent;
+        }
+        wait = std::min(2.0 * wait, most);
+        resend = After(wait);
+      }
+      // (every 0.2 s at least, to see whether the world was asked to stop)
+      if (!reader.Take(&in, std::min({deadline, resend, After(0.2)}))) continue;
+    }
     // A member's answer to another message than the one sent last (a repeat's answer, or one
     // that came late), or its answer again: nothing new. A sample not from the member it names
     // is not an answer; its items are refused one by one (take).
@@ -154,6 +166,9 @@ bool DdsPlannerPool::AwaitAnswers(Reader<T, P>& reader, const int& missing, Take
         continue;
       }
       answered_[p] = 1;
+      // (a figure of the member's clock; a value that is no time is no hint)
+      const double a = in.data.answer_s();
+      if (a >= 0.0 && a <= timeout_s_) slowest = std::max(slowest, a);
     }
     take(in);
   }
@@ -162,8 +177,14 @@ bool DdsPlannerPool::AwaitAnswers(Reader<T, P>& reader, const int& missing, Take
 void DdsPlannerPool::LoseUnanswered() {
   for (int p = 0; p < layout_.processes(); ++p) {
     if (gone_[p] || answered_[p]) continue;
-    LoseProcess(p, "no answer to negotiation message " + std::to_string(serial_[p]) + " within " +
-                       SecondsText(timeout_s_) + " s");
+    bool flies = false;
+    for (int i = layout_.first(p); i < layout_.end(p); ++i) flies = flies || plays_[i];
+    const std::string why = "no answer to negotiation message " + std::to_string(serial_[p]) +
+                            " within " + SecondsText(timeout_s_) + " s";
+    // (a lost drone is reported with its reason by the control loop; a process none of whose
+    // drones flies now has none to report it)
+    if (!flies) std::fprintf(stderr, "world: %s lost: %s (none of its drones flies now)\n", PlannerName(p).c_str(), why.c_str());
+    LoseProcess(p, why);
   }
 }
 

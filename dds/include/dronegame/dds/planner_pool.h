@@ -123,6 +123,7 @@ class DdsPlannerPool final : public PlannerPool {
   std::vector<std::uint64_t> serial_;  // per process: the number of the message sent last
   std::vector<char> answered_;         // per process: that message's answer came
   std::vector<msg::Negotiation> last_; // per process: that message (for repeats)
+  double slow_s_ = 0.0;                // how long processes took lately to answer (answer_s, halved per round)
   std::vector<RoundReport> reports_;
   std::vector<Commitment> commitments_;
   std::vector<std::vector<Vec3>> predictions_;

@@ -36,11 +36,13 @@ inline std::string NegotiationTopic(int process) {
 
 /// The control topics (negotiation, trajectory, command) are best effort (configs/dds/qos.xml):
 /// the lockstep protocol repairs them itself. The world writes a negotiation message again to a
-/// process whose answer has not come within kResendAfter_s, then after twice that, and so on up
-/// to kResendMost_s between repeats; a planner process answers a repeat of the message it
-/// answered last with the same sample, and ignores an older one (planner_pool.h,
-/// docs/distributed.md "Delivery scheme"). The first wait is the 100 ms heartbeat period that
-/// revealed a loss to Fast DDS's reliable writers before.
+/// process whose answer has not come within kResendAfter_s (or twice as long as processes took
+/// lately to answer, Trajectories.answer_s, or a quarter of swarm.planner_timeout_s if that is
+/// less), then after twice that,
+/// and so on up to kResendMost_s (or that first wait) between repeats; a planner process answers a repeat of the
+/// message it answered last, if it came after that answer went out, with the same sample, and
+/// ignores an older one (planner_pool.h, docs/distributed.md "Repairs"). The first wait is the
+/// 100 ms heartbeat period that revealed a loss to Fast DDS's reliable writers before.
 inline constexpr double kResendAfter_s = 0.1;
 inline constexpr double kResendMost_s = 1.6;
 
@@ -187,7 +189,7 @@ bool FlushUnlessStopped(W& writer, double normal_s, double stopped_s, const std:
 /// peer's writer waits for their acknowledgements), a line in its log, stdout and stderr
 /// flushed, then _exit(code); the kernel closes the sockets. Debian's Fast DDS 2.9.1 is not
 /// safe to tear down at the end of a run (docs/distributed.md, "How a process ends"): a
-/// control writer's periodic heartbeat can loop for ever in a writer being deleted, and a
+/// reliable writer's periodic heartbeat can loop for ever in a writer being deleted, and a
 /// participant's announced removal can race its lease timer in every peer, which then aborts
 /// on an assertion. A participant with shared memory is torn down as usual (this returns):
 /// only its teardown removes its segments.

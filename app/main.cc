@@ -35,6 +35,15 @@ extern char** environ;
 namespace dronegame {
 namespace {
 
+/// The console's note of the steps in which a drone flew a fallback instead of a new plan (a
+/// diverged solve, a plan or a reactive command not finite): a run completes even when every
+/// step did, and the other counts may then say nothing.
+std::string FallbackNote(const RunMetrics& m) {
+  if (m.fallback_steps() == 0) return "";
+  return "; " + std::to_string(m.fallback_steps()) +
+         " steps with a drone flying a fallback (summary.json solver.fallback_steps)";
+}
+
 constexpr const char* kUsage = R"(usage:
   dronegame run CONFIG [--out DIR] [--replace] [--set section.key=value ...]
       Run a scenario distributed: a world, a monitor and one planner process per drone
@@ -211,11 +220,11 @@ int Run(const Args& a) {
   writer.Finish(result);
   std::printf("%s: %s after %.1f s simulated in %.2f s wall; min distance %.4f m at t = %.1f s; "
               "avg speed along desired %.3f m/s; solver mean %.1f iterations, %d unconverged, "
-              "%d diverged steps\n",
+              "%d diverged steps%s\n",
               out.c_str(), result.complete ? "complete" : "INCOMPLETE", result.sim_time_s,
               result.wall_time_s, metrics.min_distance_m(), metrics.min_distance_time_s(),
               metrics.avg_speed_desired_mps(), metrics.mean_iterations(),
-              metrics.unconverged_steps(), metrics.diverged_steps());
+              metrics.unconverged_steps(), metrics.diverged_steps(), FallbackNote(metrics).c_str());
   return result.complete ? 0 : 1;
 }
 

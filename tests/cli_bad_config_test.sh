@@ -19,12 +19,21 @@ printf 'game:\n  alpha: [1, 2]\n' > "$tmp/type.yaml"
 printf 'game:\n  d0_m: .nan\n' > "$tmp/nan.yaml"
 printf 'game:\n  horizon_s: -5\n' > "$tmp/neg.yaml"
 printf 'game: {alpha: 1\n' > "$tmp/syntax.yaml"
+# A closing quote missing (yaml-cpp read the rest of the file into the value: sim.duration_s was
+# left at its default, and the run exited 0)
+printf 'scenario:\n  name: oneonone\n  drones: 2\nswarm:\n  dds_profile: "configs/dds/loopback.xml\nsim:\n  duration_s: 3\n' > "$tmp/quote.yaml"
 expect "game.bogus_key" run "$tmp/unknown.yaml" --inprocess --out "$tmp/out"
 expect "unknown.yaml:3" run "$tmp/unknown.yaml" --inprocess --out "$tmp/out"
 expect "game.alpha" run "$tmp/type.yaml" --inprocess --out "$tmp/out"
 expect "game.d0_m: expected a number, got NaN" run "$tmp/nan.yaml" --inprocess --out "$tmp/out"
 expect "game.horizon_s: must be > 0" run "$tmp/neg.yaml" --inprocess --out "$tmp/out"
 expect "YAML syntax error" run "$tmp/syntax.yaml" --inprocess --out "$tmp/out"
+expect "quote.yaml:5:16: a quoted value that does not end on its line" run "$tmp/quote.yaml" --inprocess --out "$tmp/out"
+# Whole numbers in decimal (yaml-cpp read 010 as octal 8, 0x10 as 16)
+expect "scenario.drones: expected a whole number (in decimal), got '010'" run "$src/configs/headon.yaml" --inprocess --out "$tmp/out" --set scenario.drones=010
+expect "orca.max_neighbors: expected a whole number (in decimal), got '0x10'" run "$src/configs/headon.yaml" --inprocess --out "$tmp/out" --set orca.max_neighbors=0x10
+# Plans are written at control instants only (0.25 s wrote every 0.3 s)
+expect "monitor.plans_every_s: must be a whole multiple of control.period_s" run "$cfg" --inprocess --out "$tmp/out" --set monitor.plans_every_s=0.25
 expect "cannot open the config file (No such file or directory)" run "$tmp/missing.yaml" --inprocess --out "$tmp/out"
 # Unreadable (as another user than root, who reads anything): the reason is given.
 if command -v setpriv > /dev/null && setpriv --reuid=65534 --regid=65534 --clear-groups "$bin" --version > /dev/null 2>&1; then
@@ -112,15 +121,10 @@ refused_sweep gridvary 'grid:\n  game.horizon_s: [2.5, 5]\nvary:\n  game.horizon
 refused_sweep emptygrid 'grid: {}\n' "emptygrid.yaml:2: grid: no keys"
 refused_sweep emptyvary 'vary: {}\n' "emptyvary.yaml:2: vary: no keys"
 refused_sweep setcases 'set:\n  game.alpha: 2\ncases:\n  a: {game.alpha: 1}\n  b: {game.alpha: 3}\n' "game.alpha is given in set and in cases"
-# Values the config reads differently are no duplicates: 010 is octal 8 for a whole number
-# (yaml-cpp's reading; scenario.seed reads 010 as 10: refused above).
+# A whole number not in decimal is refused in a sweep's run too (010 was read as octal 8, and
+# [010, 10] made two runs; scenario.seed reads 010 as 10: refused above as a repeat).
 printf 'base: %s\nvary:\n  solver.max_iterations: [010, 10]\n' "$cfg" > "$tmp/octal.yaml"
-if "$bin" sweep "$tmp/octal.yaml" --check > "$tmp/octal.out" 2>&1 && grep -q "^# .*: 2 runs" "$tmp/octal.out" &&
-   grep -q "^0000 seed=1 solver.max_iterations=8$" "$tmp/octal.out"; then
-  echo "ok: 010 and 10 are two values of solver.max_iterations (--check lists 010 as 8)"
-else
-  echo "FAIL: 010 and 10 refused as one value"; cat "$tmp/octal.out"; fail=1
-fi
+expect "solver.max_iterations: expected a whole number (in decimal), got '010'" sweep "$tmp/octal.yaml" --check
 quick "--jobs expects a whole number in [1, 256], got '99999999999'" sweep "$src/configs/sweeps/table1.yaml" --out "$tmp/out" --jobs 99999999999
 quick "--jobs expects a whole number in [1, 256], got '100000'" sweep "$src/configs/sweeps/table1.yaml" --out "$tmp/out" --jobs 100000
 expect "orca.radius_m: must be > 0" run "$cfg" --inprocess --out "$tmp/out" --set planner.algorithm=orca --set orca.radius_m=0

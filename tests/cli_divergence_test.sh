@@ -14,3 +14,10 @@ diverged=$(sed -n 's/.*"diverged_steps": \([0-9]*\).*/\1/p' "$tmp/r/summary.json
 grep -q '"complete": true' "$tmp/r/summary.json"
 /usr/bin/python3 "$src/tests/check_run_dir.py" "$tmp/r" > /dev/null  # every file still parses
 echo "ok: $diverged diverged steps counted, outputs finite"
+# A reactive planner whose every command is not finite (a social-force range of 1e9 m) flies
+# constant velocity at every step: the run completes, and its console line says so.
+line=$("$bin" run "$src/configs/oneonone.yaml" --inprocess --out "$tmp/sf" --set planner.algorithm=social_force \
+  --set social_force.radius_m=1e9 --set sim.duration_s=2 2>/dev/null | tail -n 1)
+grep -q "; 20 steps with a drone flying a fallback" <<<"$line" || { echo "FAIL: no fallback note: $line"; exit 1; }
+grep -q '"fallback_steps": 20' "$tmp/sf/summary.json"
+echo "ok: a run of fallbacks says so on the console"

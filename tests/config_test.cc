@@ -86,9 +86,13 @@ TEST(Config, InconsistentValuesAreErrors) {
   EXPECT_NE(ErrorOf("", {"control.period_s=5", "game.horizon_s=10"})
                 .find("at least control.period_s (5, --set control.period_s=5)"),
             std::string::npos);
-  // Named where it was set (it was blamed on solver.relaxation's line of the file).
+  // Named where it was set (it was blamed on solver.relaxation's line of the file), and the
+  // other key with where it came from (a --set of relaxation was blamed on max_relaxation alone).
   EXPECT_NE(ErrorOf("solver:\n  relaxation: 0.5\n  adaptive_relaxation: true\n", {"solver.max_relaxation=0.1"})
-                .find("--set solver.max_relaxation=0.1: solver.max_relaxation: must be at least solver.relaxation"),
+                .find("--set solver.max_relaxation=0.1: solver.max_relaxation = 0.1: must be at least solver.relaxation = 0.5 (test.yaml:2:15)"),
+            std::string::npos);
+  EXPECT_NE(ErrorOf("solver:\n  max_relaxation: 0.5\n  adaptive_relaxation: true\n", {"solver.relaxation=0.6"})
+                .find("solver.max_relaxation = 0.5: must be at least solver.relaxation = 0.6 (--set solver.relaxation=0.6)"),
             std::string::npos);
   // Keys of DDS Security without it (found by `dronegame run` alone before; `check` passed them).
   EXPECT_NE(ErrorOf("swarm:\n  keep_keys: true\n").find("swarm.keep_keys is set, but swarm.security is off"),

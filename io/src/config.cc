@@ -300,9 +300,10 @@ class Reader {
     if (!n) return;
     long long x;
     try {
+      if (!Decimal(n.Scalar())) throw YAML::Exception(n.Mark(), "");
       x = n.as<long long>();
     } catch (const YAML::Exception&) {
-      Fail(key, n, "expected a whole number, got '" + Text(n) + "'");
+      Fail(key, n, "expected a whole number (in decimal), got '" + Text(n) + "'");
     }
     if (x < lo || x > hi) {
       Fail(key, n, "must be in [" + std::to_string(lo) + ", " + std::to_string(hi) + "], got " +
@@ -322,9 +323,10 @@ class Reader {
     }
     long long x;
     try {
+      if (!Decimal(n.Scalar())) throw YAML::Exception(n.Mark(), "");
       x = n.as<long long>();
     } catch (const YAML::Exception&) {
-      Fail(key, n, std::string("expected ") + word + " or a whole number, got '" + t + "'");
+      Fail(key, n, std::string("expected ") + word + " or a whole number (in decimal), got '" + t + "'");
     }
     if (x < lo || x > hi) {
       Fail(key, n, std::string("must be ") + word + " or in [" + std::to_string(lo) + ", " +
@@ -409,6 +411,14 @@ class Reader {
     if (n.IsNull()) Fail(key, n, "no value (a key left empty, null or ~: give a value or leave the key out)");
     if (!n.IsScalar()) Fail(key, n, "expected a single value (quote a text that holds ': ')");
     return n;
+  }
+
+  /// Whether `t` is a whole number written in decimal, an optional sign and no leading zero:
+  /// yaml-cpp reads 010 as octal 8 and 0x10 as 16, which no config means.
+  static bool Decimal(const std::string& t) {
+    std::size_t i = (!t.empty() && (t[0] == '+' || t[0] == '-')) ? 1 : 0;
+    if (i >= t.size() || t.find_first_not_of("0123456789", i) != std::string::npos) return false;
+    return t[i] != '0' || t.size() == i + 1;
   }
 
   /// A value as messages quote it: cut to kQuoted characters (a 10 MB value gives a short line).
@@ -695,6 +705,13 @@ void CheckBounds(const Config& c, const Reader& r) {
   if (c.monitor.plans_every_s > 0 && c.monitor.plans_every_s < c.control.period_s) {
     fail("monitor.plans_every_s", "must be 0 (none) or at least control.period_s (" + period + ")");
   }
+  // Plans are written at control instants: 0.25 s with a period of 0.1 s would write every 0.3 s.
+  if (c.monitor.plans_every_s > 0) {
+    const double every = c.monitor.plans_every_s / c.control.period_s;
+    if (std::fabs(every - std::round(every)) > 1e-9 * std::max(1.0, every)) {
+      fail("monitor.plans_every_s", "must be a whole multiple of control.period_s (" + period + ")");
+    }
+  }
   const double windows = c.sim.duration_s / c.monitor.metrics.flow_window_s * 2.0 * c.monitor.metrics.flow_cells;
   if (windows > kMaxFlowWindows) {
     fail("monitor.flow_window_s", "the run has " + Num(windows) + " flow windows x cells, at most " +
@@ -793,8 +810,8 @@ void CheckConsistency(const Config& c, const Reader& r) {
     clash("sim.duration_s", c.sim.duration_s, "must be a whole multiple of", "control.period_s", c.control.period_s);
   }
   if (c.solver.adaptive_relaxation && c.solver.max_relaxation < c.solver.relaxation) {
-    throw InputError(r.Location("solver.max_relaxation") + ": solver.max_relaxation: must be at least solver.relaxation (" +
-                     FormatDouble(c.solver.max_relaxation) + " < " + FormatDouble(c.solver.relaxation) + ")");
+    // (both named with where each came from: a --set of either may be the cause)
+    clash("solver.max_relaxation", c.solver.max_relaxation, "must be at least", "solver.relaxation", c.solver.relaxation);
   }
   if (!c.swarm.security && (!c.swarm.security_dir.empty() || c.swarm.keep_keys)) {
     const char* key = c.swarm.keep_keys ? "swarm.keep_keys" : "swarm.security_dir";
@@ -843,7 +860,34 @@ constexpr int kMaxYamlDepth = 64;
 constexpr long kMaxYamlNodes = 1000000;
 
 /// Duplicate keys anywhere in the tree: YAML forbids them, yaml-cpp keeps the first silently.
-void CheckNoDuplicates(const YAML::Node& n, const std::string& source, int depth, long* visited) {
+/// A quoted scalar must end on the line it begins: yaml-cpp reads a quote that is never closed
+/// to the end of the file, folding the lines into the value, so one missing closing quote
+/// swallowed every key after it (they were left at their defaults). No value of ours spans lines.
+void CheckQuoteEnds(const YAML::Node& n, const std::string& text, std::size_t offset, const std::string& source) {
+  const YAML::Mark m = n.Mark();
+  if (m.pos < 0) return;
+  const std::size_t at = static_cast<std::size_t>(m.pos) + offset;
+  if (at >= text.size() || (text[at] != '"' && text[at] != '\'')) return;
+  const char q = text[at];
+  for (std::size_t i = at + 1; i < text.size() && text[i] != '\n'; ++i) {
+    if (q == '"' && text[i] == '\\') {
+      ++i;  // an escape ("\\" at the end of a line continues it: refused too)
+      continue;
+    }
+    if (text[i] != q) continue;
+    if (q == '\'' && i + 1 < text.size() && text[i + 1] == '\'') {
+      ++i;  // '' inside single quotes
+      continue;
+    }
+    return;
+  }
+  throw InputError(Where(source, m) + ": a quoted value that does not end on its line (a closing " +
+                   std::string(1, q) + " missing?)");
+}
+
+void CheckNoDuplicates(const YAML::Node& n, const std::string& source, int depth, long* visited,
+                       const std::string& text, std::size_t offset) {
+  if (n.IsScalar()) CheckQuoteEnds(n, text, offset, source);
   if (++*visited > kMaxYamlNodes) {
     throw InputError(Where(source, n.Mark()) + ": more than " + std::to_string(kMaxYamlNodes) +
                      " YAML nodes (aliases that multiply?)");
@@ -859,10 +903,11 @@ void CheckNoDuplicates(const YAML::Node& n, const std::string& source, int depth
       if (!seen.insert(key).second) {
         throw InputError(Where(source, it->first.Mark()) + ": duplicate key '" + Cut(key) + "'");
       }
-      CheckNoDuplicates(it->second, source, depth + 1, visited);
+      if (it->first.IsScalar()) CheckQuoteEnds(it->first, text, offset, source);
+      CheckNoDuplicates(it->second, source, depth + 1, visited, text, offset);
     }
   } else if (n.IsSequence()) {
-    for (const YAML::Node& e : n) CheckNoDuplicates(e, source, depth + 1, visited);
+    for (const YAML::Node& e : n) CheckNoDuplicates(e, source, depth + 1, visited, text, offset);
   }
 }
 }  // namespace
@@ -931,7 +976,8 @@ YAML::Node LoadStrictYaml(const std::string& text, const std::string& source) {
     }
   }
   long visited = 0;
-  CheckNoDuplicates(root, source, 0, &visited);
+  // (yaml-cpp's positions count from after a byte-order mark)
+  CheckNoDuplicates(root, source, 0, &visited, text, text.rfind("\xEF\xBB\xBF", 0) == 0 ? 3 : 0);
   return root;
 }
 

@@ -36,10 +36,11 @@ want=$((drones * seconds * 10))
 assert_clean "$tmp" "$tmp/shm.before"
 echo "ok: planner-3 killed at t = $kill_t s, declared lost at t = $lost_t s, run completed, nothing left"
 
-# A planner frozen (SIGSTOP) past planner_timeout_s is declared lost; running again, it is told
-# the run has ended with the others and exits at once, instead of waiting out its silence timer
-# (30 s) while the launcher waits for it.
-"$bin" run "$src/configs/headon.yaml" --out "$tmp/f" --set scenario.drones=6 --set sim.duration_s=60 \
+# A planner frozen (SIGSTOP) past planner_timeout_s is declared lost; running again, it reads the
+# `end` the world sent it as it declared it lost and exits 0 while the run goes on, instead of
+# waiting out its silence timer (30 s: a run that went on longer had it exit 3, a failure) while
+# the launcher waits for it.
+"$bin" run "$src/configs/headon.yaml" --out "$tmp/f" --set scenario.drones=6 --set sim.duration_s=120 \
   --set swarm.rounds=2 --set swarm.planner_timeout_s=1 > "$tmp/flog" 2>&1 &
 launcher=$!
 wait_lines "$tmp/f/trajectories.csv" 120 60
@@ -48,6 +49,10 @@ kill -STOP "$frozen"
 for _ in $(seq 1 100); do grep -qs "drone 2 (planner-2) declared lost" "$tmp/f/logs/world.log" && break; sleep 0.1; done
 kill -CONT "$frozen"
 grep -qs "drone 2 (planner-2) declared lost" "$tmp/f/logs/world.log" || { echo "FAIL: the frozen planner was not declared lost"; exit 1; }
+for _ in $(seq 1 50); do grep -qs "planner-2: end of run after" "$tmp/f/logs/planner-2.log" && break; sleep 0.1; done
+grep -qs "world: complete" "$tmp/f/logs/world.log" && { echo "FAIL: the run ended before the test could see the lost planner end"; exit 1; }
+grep -qs "planner-2: end of run after" "$tmp/f/logs/planner-2.log" ||
+  { echo "FAIL: the lost planner did not end within 5 s of running again, mid-run"; tail -n 3 "$tmp/f/logs/planner-2.log"; exit 1; }
 while ! grep -qs "world: complete" "$tmp/f/logs/world.log"; do
   kill -0 "$launcher" 2>/dev/null || break
   sleep 0.1
@@ -58,4 +63,4 @@ set +e; wait "$launcher"; rc=$?; set -e
 [ $((SECONDS - world_done)) -le 8 ] || { echo "FAIL: the launcher ended $((SECONDS - world_done)) s after the world"; exit 1; }
 grep -q "no word from the world" "$tmp/f/logs/planner-2.log" && { echo "FAIL: the lost planner waited out its silence timer"; exit 1; }
 assert_clean "$tmp" "$tmp/shm.before"
-echo "ok: a frozen planner declared lost exits with the run's end ($((SECONDS - world_done)) s after the world)"
+echo "ok: a frozen planner declared lost exits 0 mid-run, on the end sent as it was lost; the launcher ended $((SECONDS - world_done)) s after the world"

@@ -190,6 +190,10 @@ void DdsPlannerPool::LoseUnanswered() {
 
 void DdsPlannerPool::LoseProcess(int p, const std::string& reason) {
   gone_[p] = true;
+  // It is told nothing more: a process that was only slow (frozen for a while) would wait for
+  // the world until its silence timer gave up (exit 3, a failure). `end` now lets it exit 0
+  // (best effort: WorldShell::AwaitEnds says it again at the end of the run).
+  EndProcess(p);
   for (int i = layout_.first(p); i < layout_.end(p); ++i) {
     if (plays_[i]) losses_.push_back({i, reason});
     plays_[i] = false;

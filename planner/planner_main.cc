@@ -216,7 +216,7 @@ class PlannerProcess {
   void SendAnswers() {
     answers_.answers(answered_);
     answers_.answer_s(std::chrono::duration<double>(Clock::now() - arrived_).count());
-    last_sent_ = &answers_;
+    last_sent_ = Answer::kTrajectories;
     if (!Lost(answered_, 0)) traj_out_.Write(answers_);
     answer_sent_at_ = Clock::now();
   }
@@ -229,8 +229,8 @@ class PlannerProcess {
   /// The answer to the message answered last, again.
   void Repeat() {
     ++repeats_;
-    if (last_sent_ == &answers_) traj_out_.Write(answers_);
-    if (last_sent_ == &commands_) command_out_.Write(commands_);
+    if (last_sent_ == Answer::kTrajectories) traj_out_.Write(answers_);
+    if (last_sent_ == Answer::kCommands) command_out_.Write(commands_);
     answer_sent_at_ = Clock::now();
   }
 
@@ -322,7 +322,7 @@ class PlannerProcess {
     // arrived (Repeat sends it again; the plan feed is not repeated).
     commands_.answers(answered_);
     commands_.answer_s(std::chrono::duration<double>(Clock::now() - arrived_).count());
-    last_sent_ = &commands_;
+    last_sent_ = Answer::kCommands;
     if (!Lost(answered_, 0)) command_out_.Write(commands_);
     answer_sent_at_ = Clock::now();
     if (!active_.empty()) {
@@ -346,7 +346,8 @@ class PlannerProcess {
   unsigned long long received_ = 0;
   std::uint64_t answered_ = 0;          // the number of the message answered last (Negotiation.message)
   unsigned long long repeats_ = 0;      // repeats of it answered again
-  const void* last_sent_ = nullptr;     // its answer: &answers_ or &commands_
+  enum class Answer { kNone, kTrajectories, kCommands };
+  Answer last_sent_ = Answer::kNone;    // its answer: answers_ or commands_
   Clock::time_point answer_sent_at_{};  // when it was written (Repeat)
   Clock::time_point arrived_{};         // when that message arrived (its answer's answer_s)
   double relay_age_sum_ = 0.0;

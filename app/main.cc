@@ -218,13 +218,21 @@ int Run(const Args& a) {
   const RunResult result = RunInProcess(scenario, config.game, config.solver, config.control,
                                         config.sim, &metrics, &writer, &g_stop, config.comm);
   writer.Finish(result);
+  // The solver's counts for the game; a reactive planner has no solver, only its clipped commands.
+  char planning[160];
+  if (config.control.algorithm == "game") {
+    std::snprintf(planning, sizeof planning, "solver mean %.1f iterations, %d unconverged, %d diverged steps",
+                  metrics.mean_iterations(), metrics.unconverged_steps(), metrics.diverged_steps());
+  } else {
+    std::snprintf(planning, sizeof planning, "%s: %ld drone-steps clipped by the acceleration bound",
+                  config.control.algorithm.c_str(), metrics.clipped_drone_steps());
+  }
   std::printf("%s: %s after %.1f s simulated in %.2f s wall; min distance %.4f m at t = %.1f s; "
-              "avg speed along desired %.3f m/s; solver mean %.1f iterations, %d unconverged, "
-              "%d diverged steps%s\n",
+              "avg speed along desired %.3f m/s; %zu of %d drones crossed their plane; %s%s\n",
               out.c_str(), result.complete ? "complete" : "INCOMPLETE", result.sim_time_s,
               result.wall_time_s, metrics.min_distance_m(), metrics.min_distance_time_s(),
-              metrics.avg_speed_desired_mps(), metrics.mean_iterations(),
-              metrics.unconverged_steps(), metrics.diverged_steps(), FallbackNote(metrics).c_str());
+              metrics.avg_speed_desired_mps(), metrics.crossings().size(),
+              static_cast<int>(scenario.drones.size()), planning, FallbackNote(metrics).c_str());
   return result.complete ? 0 : 1;
 }
 

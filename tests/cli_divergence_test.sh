@@ -19,5 +19,8 @@ echo "ok: $diverged diverged steps counted, outputs finite"
 line=$("$bin" run "$src/configs/oneonone.yaml" --inprocess --out "$tmp/sf" --set planner.algorithm=social_force \
   --set social_force.radius_m=1e9 --set sim.duration_s=2 2>/dev/null | tail -n 1)
 grep -q "; 20 steps with a drone flying a fallback" <<<"$line" || { echo "FAIL: no fallback note: $line"; exit 1; }
+# (and says how many drones crossed, and a reactive planner's clipped commands, not solver counts)
+grep -qE "; [0-9]+ of 2 drones crossed their plane; social_force: [0-9]+ drone-steps clipped" <<<"$line" ||
+  { echo "FAIL: no crossings or clipped counts: $line"; exit 1; }
 grep -q '"fallback_steps": 20' "$tmp/sf/summary.json"
 echo "ok: a run of fallbacks says so on the console"

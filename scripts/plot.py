@@ -339,8 +339,11 @@ def delay_plot(d, out, made):
     values = [dr["delay_s"][(dr["group"] == g) & crossed] for g in groups]
     shown = [(g, v) for g, v in zip(groups, values) if len(v)]
     if shown:
+        # How many of the group have a delay (crossed, and a free flight to compare with): the
+        # mean is of those only, and a group most of which never crossed must not look quick.
         ax.hist([v for _, v in shown], bins=edges, color=[group_colour(g) for g, _ in shown],
-                label=[f"group {int(g)} (mean {v.mean():.2f} s)" for g, v in shown])
+                label=[f"group {int(g)} (mean {v.mean():.2f} s, {len(v)} of {int(np.sum(dr['group'] == g))} drones)"
+                       for g, v in shown])
     else:
         ax.text(0.5, 0.5, "no drone crossed its plane", ha="center", va="center", transform=ax.transAxes)
     ax.yaxis.set_major_locator(matplotlib.ticker.MaxNLocator(integer=True))

@@ -10,11 +10,12 @@ bin=$1; src=$2
 tmp=$(mktemp -d); trap 'cleanup "$tmp"' EXIT
 shm_list > "$tmp/shm.before"
 drones=10
-# signal_monitor DIR LOG SIGNAL: a 600 s run (the signal lands mid-run), its monitor sent SIGNAL
+# signal_monitor DIR LOG SIGNAL: a 2400 s run (the signal lands mid-run: 600 s took about 6 s
+# with the best-effort control topics, less than the SIGTERM case's 6-7 s to stop), its monitor sent SIGNAL
 # once 2 s are simulated (checkpointed); sets victim, rc and took (seconds from the signal to the
 # launcher's exit).
 signal_monitor() {
-  "$bin" run "$src/configs/headon.yaml" --out "$1" --set scenario.drones=$drones --set sim.duration_s=600 \
+  "$bin" run "$src/configs/headon.yaml" --out "$1" --set scenario.drones=$drones --set sim.duration_s=2400 \
     --set monitor.checkpoint_every_s=1 > "$2" 2>&1 &
   local launcher=$!
   wait_lines "$1/trajectories.csv" 200 60

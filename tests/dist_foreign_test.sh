@@ -12,9 +12,10 @@ bin=$1; src=$2; rogue=$3
 tmp=$(mktemp -d); trap 'cleanup_with_peers "$tmp"' EXIT
 shm_list > "$tmp/shm.before"
 cfg=$src/configs/headon.yaml
-# 200 s simulated: the distributed run lasts a few seconds, so the rogue joins well before its end
-# (at 20 s it was over in 0.6 s, and a loaded CI machine started the rogue after it).
-set_args=(--set scenario.drones=6 --set sim.duration_s=200)
+# 600 s simulated: the distributed run lasts several seconds, so the rogue joins well before its
+# end (at 20 s it was over in 0.6 s, and a loaded CI machine started the rogue after it; 200 s
+# took about 2-3 s once the control topics were best effort).
+set_args=(--set scenario.drones=6 --set sim.duration_s=600)
 "$bin" run "$cfg" --inprocess --out "$tmp/ref" "${set_args[@]}" > "$tmp/ref.log" 2>&1
 "$bin" run "$cfg" --out "$tmp/clean" "${set_args[@]}" > "$tmp/clean.log" 2>&1
 "$bin" run "$cfg" --out "$tmp/run" "${set_args[@]}" > "$tmp/run.log" 2>&1 &

@@ -16,7 +16,8 @@ tmp=$(mktemp -d); trap 'cleanup_with_peers "$tmp"' EXIT
 shm_list > "$tmp/shm.before"
 cfg=$src/configs/headon.yaml
 # Long enough (several seconds) for an intruder to join well before the end; 3 planner processes.
-set_args=(--set scenario.drones=6 --set sim.duration_s=240 --set swarm.drones_per_process=2)
+# (480 s: 240 s took about 3-4 s once the control topics were best effort.)
+set_args=(--set scenario.drones=6 --set sim.duration_s=480 --set swarm.drones_per_process=2)
 "$bin" run "$cfg" --inprocess --out "$tmp/ref" "${set_args[@]}" > "$tmp/ref.log" 2>&1
 same_as_ref() { same_run_files "$tmp/ref" "$1"; }
 domain=$(free_domain 60 79)

@@ -299,12 +299,7 @@ class Reader {
     YAML::Node n = Get(key);
     if (!n) return;
     long long x;
-    try {
-      if (!Decimal(n.Scalar())) throw YAML::Exception(n.Mark(), "");
-      x = n.as<long long>();
-    } catch (const YAML::Exception&) {
-      Fail(key, n, "expected a whole number (in decimal), got '" + Text(n) + "'");
-    }
+    if (!WholeNumber(n, &x)) Fail(key, n, "expected a whole number (in decimal), got '" + Text(n) + "'");
     if (x < lo || x > hi) {
       Fail(key, n, "must be in [" + std::to_string(lo) + ", " + std::to_string(hi) + "], got " +
                        Text(n));
@@ -322,10 +317,7 @@ class Reader {
       return;
     }
     long long x;
-    try {
-      if (!Decimal(n.Scalar())) throw YAML::Exception(n.Mark(), "");
-      x = n.as<long long>();
-    } catch (const YAML::Exception&) {
+    if (!WholeNumber(n, &x)) {
       Fail(key, n, std::string("expected ") + word + " or a whole number (in decimal), got '" + t + "'");
     }
     if (x < lo || x > hi) {
@@ -413,12 +405,19 @@ class Reader {
     return n;
   }
 
-  /// Whether `t` is a whole number written in decimal, an optional sign and no leading zero:
-  /// yaml-cpp reads 010 as octal 8 and 0x10 as 16, which no config means.
-  static bool Decimal(const std::string& t) {
-    std::size_t i = (!t.empty() && (t[0] == '+' || t[0] == '-')) ? 1 : 0;
+  /// A whole number written in decimal, an optional sign and no leading zero (yaml-cpp reads 010
+  /// as octal 8 and 0x10 as 16, which no config means), that fits a long long; false otherwise.
+  static bool WholeNumber(const YAML::Node& n, long long* x) {
+    const std::string& t = n.Scalar();
+    const std::size_t i = (!t.empty() && (t[0] == '+' || t[0] == '-')) ? 1 : 0;
     if (i >= t.size() || t.find_first_not_of("0123456789", i) != std::string::npos) return false;
-    return t[i] != '0' || t.size() == i + 1;
+    if (t[i] == '0' && t.size() > i + 1) return false;
+    try {
+      *x = n.as<long long>();
+    } catch (const YAML::Exception&) {
+      return false;  // (out of range)
+    }
+    return true;
   }
 
   /// A value as messages quote it: cut to kQuoted characters (a 10 MB value gives a short line).
@@ -667,6 +666,14 @@ constexpr double kMaxDelaySteps = 1e5;              // delay_s, jitter_s, max_ag
 // messages in flight (about 80 B, plus 64 B per message in flight), 8 GB at this bound
 constexpr double kMaxLinks = 1e8;
 
+/// Whether `a` is a whole multiple of `b` (> 0), up to rounding (0 is one): horizons, periods,
+/// runs and plan snapshots are counted in grid steps or control periods, so 1.04 s with a period
+/// of 0.1 s would mean 1.0 s.
+bool WholeMultiple(double a, double b) {
+  const double k = a / b;
+  return std::fabs(k - std::round(k)) <= 1e-9 * std::max(1.0, k);
+}
+
 void CheckBounds(const Config& c, const Reader& r) {
   auto fail = [&](const char* key, const std::string& what) {
     throw InputError(r.Location(key) + ": " + key + ": " + what);
@@ -706,11 +713,8 @@ void CheckBounds(const Config& c, const Reader& r) {
     fail("monitor.plans_every_s", "must be 0 (none) or at least control.period_s (" + period + ")");
   }
   // Plans are written at control instants: 0.25 s with a period of 0.1 s would write every 0.3 s.
-  if (c.monitor.plans_every_s > 0) {
-    const double every = c.monitor.plans_every_s / c.control.period_s;
-    if (std::fabs(every - std::round(every)) > 1e-9 * std::max(1.0, every)) {
-      fail("monitor.plans_every_s", "must be a whole multiple of control.period_s (" + period + ")");
-    }
+  if (c.monitor.plans_every_s > 0 && !WholeMultiple(c.monitor.plans_every_s, c.control.period_s)) {
+    fail("monitor.plans_every_s", "must be a whole multiple of control.period_s (" + period + ")");
   }
   const double windows = c.sim.duration_s / c.monitor.metrics.flow_window_s * 2.0 * c.monitor.metrics.flow_cells;
   if (windows > kMaxFlowWindows) {
@@ -763,12 +767,10 @@ void CheckConsistency(const Config& c, const Reader& r) {
     throw InputError(r.Location(a) + ": " + a + " = " + FormatDouble(va) + ": " + rule + " " + b + " = " +
                      FormatDouble(vb) + " (" + r.Location(b) + ")");
   };
-  const double k = g.horizon_s / g.step_s;
-  if (std::fabs(k - std::round(k)) > 1e-9 * std::max(1.0, k) || std::round(k) < 1) {
+  if (!WholeMultiple(g.horizon_s, g.step_s) || std::round(g.horizon_s / g.step_s) < 1) {
     clash("game.horizon_s", g.horizon_s, "must be a whole multiple of", "game.step_s", g.step_s);
   }
-  const double m = c.control.period_s / g.step_s;
-  if (std::fabs(m - std::round(m)) > 1e-9 * std::max(1.0, m) || std::round(m) < 1) {
+  if (!WholeMultiple(c.control.period_s, g.step_s) || std::round(c.control.period_s / g.step_s) < 1) {
     clash("control.period_s", c.control.period_s, "must be a whole multiple of", "game.step_s", g.step_s);
   }
   if (c.control.period_s > g.horizon_s + 1e-12) {
@@ -805,8 +807,7 @@ void CheckConsistency(const Config& c, const Reader& r) {
   }
   // A run is a whole number of control periods: 1.04 s would run 1.0 s and 1.06 s 1.1 s, with
   // the value given in the run's config.yaml.
-  const double periods = c.sim.duration_s / c.control.period_s;
-  if (std::fabs(periods - std::round(periods)) > 1e-9 * std::max(1.0, periods)) {
+  if (!WholeMultiple(c.sim.duration_s, c.control.period_s)) {
     clash("sim.duration_s", c.sim.duration_s, "must be a whole multiple of", "control.period_s", c.control.period_s);
   }
   if (c.solver.adaptive_relaxation && c.solver.max_relaxation < c.solver.relaxation) {
@@ -859,7 +860,6 @@ constexpr int kMaxYamlDepth = 64;
 /// aliases make billions of nodes).
 constexpr long kMaxYamlNodes = 1000000;
 
-/// Duplicate keys anywhere in the tree: YAML forbids them, yaml-cpp keeps the first silently.
 /// A quoted scalar must end on the line it begins: yaml-cpp reads a quote that is never closed
 /// to the end of the file, folding the lines into the value, so one missing closing quote
 /// swallowed every key after it (they were left at their defaults). No value of ours spans lines.
@@ -885,8 +885,11 @@ void CheckQuoteEnds(const YAML::Node& n, const std::string& text, std::size_t of
                    std::string(1, q) + " missing?)");
 }
 
-void CheckNoDuplicates(const YAML::Node& n, const std::string& source, int depth, long* visited,
-                       const std::string& text, std::size_t offset) {
+/// Every node of the tree (`text` is its source, yaml-cpp's positions `offset` bytes into it):
+/// no duplicate keys (YAML forbids them, yaml-cpp keeps the first silently), no quoted scalar
+/// that does not end on its line (CheckQuoteEnds), within the size and depth bounds.
+void CheckNodes(const YAML::Node& n, const std::string& source, int depth, long* visited,
+                const std::string& text, std::size_t offset) {
   if (n.IsScalar()) CheckQuoteEnds(n, text, offset, source);
   if (++*visited > kMaxYamlNodes) {
     throw InputError(Where(source, n.Mark()) + ": more than " + std::to_string(kMaxYamlNodes) +
@@ -904,10 +907,10 @@ void CheckNoDuplicates(const YAML::Node& n, const std::string& source, int depth
         throw InputError(Where(source, it->first.Mark()) + ": duplicate key '" + Cut(key) + "'");
       }
       if (it->first.IsScalar()) CheckQuoteEnds(it->first, text, offset, source);
-      CheckNoDuplicates(it->second, source, depth + 1, visited, text, offset);
+      CheckNodes(it->second, source, depth + 1, visited, text, offset);
     }
   } else if (n.IsSequence()) {
-    for (const YAML::Node& e : n) CheckNoDuplicates(e, source, depth + 1, visited, text, offset);
+    for (const YAML::Node& e : n) CheckNodes(e, source, depth + 1, visited, text, offset);
   }
 }
 }  // namespace
@@ -977,7 +980,7 @@ YAML::Node LoadStrictYaml(const std::string& text, const std::string& source) {
   }
   long visited = 0;
   // (yaml-cpp's positions count from after a byte-order mark)
-  CheckNoDuplicates(root, source, 0, &visited, text, text.rfind("\xEF\xBB\xBF", 0) == 0 ? 3 : 0);
+  CheckNodes(root, source, 0, &visited, text, text.rfind("\xEF\xBB\xBF", 0) == 0 ? 3 : 0);
   return root;
 }
 

@@ -182,17 +182,12 @@ class Writer final : public eprosima::fastdds::dds::DataWriterListener {
     }
   }
   /// Waits (up to `seconds`) until every matched reader acknowledged what was written. A
-  /// best-effort writer (the control topics, configs/dds/qos.xml) or one without positive
-  /// acknowledgements hears nothing back, so there is nothing to wait for: it returns at once,
-  /// and the protocol confirms what must arrive (docs/distributed.md "Repairs"; the world's
-  /// `end`: each planner's last Status). False if some matched reader had not acknowledged
-  /// everything within `seconds`.
+  /// best-effort writer (the control topics, configs/dds/qos.xml) hears nothing back, so there
+  /// is nothing to wait for: it returns at once, and the protocol confirms what must arrive
+  /// (docs/distributed.md "Repairs"; the world's `end`: each planner's last Status). False if
+  /// some matched reader had not acknowledged everything within `seconds`.
   bool Flush(double seconds) {
-    const auto& qos = writer_->get_qos();
-    if (qos.reliability().kind != eprosima::fastdds::dds::RELIABLE_RELIABILITY_QOS ||
-        qos.reliable_writer_qos().disable_positive_acks.enabled) {
-      return true;
-    }
+    if (writer_->get_qos().reliability().kind != eprosima::fastdds::dds::RELIABLE_RELIABILITY_QOS) return true;
     return writer_->wait_for_acknowledgments(eprosima::fastrtps::Duration_t(seconds)) ==
            eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK;
   }

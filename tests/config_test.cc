@@ -129,6 +129,30 @@ TEST(Config, InconsistentValuesAreErrors) {
   EXPECT_EQ(ErrorOf("swarm:\n  security: on\n  security_dir: /keys\n  domain: 7\n"), "");
   EXPECT_EQ(ErrorOf("sim:\n  duration_s: 1.2\ncontrol:\n  period_s: 0.2\n"), "");
   EXPECT_NE(ErrorOf("scenario:\n  name: oneonone\n  drones: 3\n").find("exactly 2"), std::string::npos);
+  // ORCA's speed sphere below v0, as the social force model's cap (RVO2 allowed it: every drone
+  // flew below its desired speed).
+  EXPECT_NE(ErrorOf("planner:\n  algorithm: orca\norca:\n  max_speed_mps: 0.9\n")
+                .find("test.yaml:4:18: orca.max_speed_mps = 0.9: would keep every drone below its desired speed: must be at least game.v0_mps = 1"),
+            std::string::npos)
+      << ErrorOf("planner:\n  algorithm: orca\norca:\n  max_speed_mps: 0.9\n");
+  EXPECT_EQ(ErrorOf("orca:\n  max_speed_mps: 0.9\n"), "");  // (the default algorithm does not use it)
+}
+
+// A number or a truth value in quotes is a text in YAML: refused, in a file and in a --set (it
+// was read as the number it spells). Texts and names may be quoted.
+TEST(Config, QuotedNumbersAndTruthValuesAreRefused) {
+  EXPECT_EQ(ErrorOf("scenario:\n  drones: \"10\"\n"),
+            "test.yaml:2:11: scenario.drones: expected a whole number, got the quoted text \"10\" (write it without quotes)");
+  EXPECT_NE(ErrorOf("game:\n  v0_mps: '1.5'\n").find("game.v0_mps: expected a number, got the quoted text \"1.5\""),
+            std::string::npos);
+  EXPECT_NE(ErrorOf("scenario:\n  ground: \"true\"\n").find("scenario.ground: expected true or false, got the quoted text"),
+            std::string::npos);
+  EXPECT_NE(ErrorOf("scenario:\n  seed: '3'\n").find("scenario.seed: expected a whole number, got the quoted text"),
+            std::string::npos);
+  EXPECT_NE(ErrorOf("", {"swarm.drones_per_process='5'"}).find("--set swarm.drones_per_process='5': swarm.drones_per_process: expected"),
+            std::string::npos);
+  EXPECT_EQ(ErrorOf("scenario:\n  name: \"headon\"\nsolver:\n  method: 'newton'\n"), "");
+  EXPECT_EQ(ErrorOf("scenario:\n  drones: 10\n  ground: true\n"), "");
 }
 
 TEST(Config, OverridesApplyAndErrorsNameTheSet) {
@@ -213,6 +237,8 @@ TEST(Config, BadCommConfigsNameTheKey) {
       {"comm.overrides='group=1:'", "no key=value after ':'"},
       {"comm.overrides='group=1: loss=0.1, loss=0.2'", "loss is given twice"},
       {"comm.crash='1@1, 1@2'", "drone 1 crashes already"},
+      {"comm.silent='1@1-5, 2@1-5, 1@4-6'", "comm.silent '1@4-6': drone 1 is silent already from 1 s to 5 s"},
+      {"comm.silent='1@3-.inf, 1@1-4'", "drone 1 is silent already from 3 s to the end of the run"},
       // Numbers are finite decimals: strtod's infinity (a crash that never comes), NaN and
       // hexadecimal spellings were taken.
       {"comm.crash=3@inf", "expected a number, got 'inf'"},
@@ -231,7 +257,11 @@ TEST(Config, BadCommConfigsNameTheKey) {
 // would also overflow (whose check names the delay's source as well).
 TEST(Config, AnOverridesDelayIsNamedBeforeTheRingItOverflows) {
   const std::string e = ErrorOf("scenario:\n  drones: 100\n", {"comm.overrides='group=1: delay_s=20000'"});
-  EXPECT_NE(e.find("comm.overrides: at most"), std::string::npos) << e;
+  EXPECT_NE(e.find("comm.overrides, the entry for group 1: delay_s: at most"), std::string::npos) << e;
+  const std::string jitter = ErrorOf("scenario:\n  drones: 100\n", {"comm.overrides='drone=3: jitter_s=20000'"});
+  EXPECT_NE(jitter.find("--set comm.overrides='drone=3: jitter_s=20000': comm.overrides, the entry for drone 3: jitter_s: at most"),
+            std::string::npos)
+      << jitter;
   const std::string ring = ErrorOf("scenario:\n  drones: 100\n", {"comm.delay_s=1e4"});
   EXPECT_NE(ring.find("plan points"), std::string::npos) << ring;
   EXPECT_NE(ring.find("from comm.delay_s (--set comm.delay_s=1e4)"), std::string::npos) << ring;

@@ -283,6 +283,7 @@ class Reader {
   void Double(const char* key, double* v, const Range& r) {
     YAML::Node n = Get(key);
     if (!n) return;
+    Unquoted(key, n, "a number");
     double x;
     try {
       x = n.as<double>();
@@ -298,6 +299,7 @@ class Reader {
   void Int(const char* key, int* v, int lo, int hi) {
     YAML::Node n = Get(key);
     if (!n) return;
+    Unquoted(key, n, "a whole number");
     long long x;
     if (!WholeNumber(n, &x)) Fail(key, n, "expected a whole number (in decimal), got '" + Text(n) + "'");
     if (x < lo || x > hi) {
@@ -316,6 +318,7 @@ class Reader {
       *v = word_value;
       return;
     }
+    Unquoted(key, n, "a whole number");
     long long x;
     if (!WholeNumber(n, &x)) {
       Fail(key, n, std::string("expected ") + word + " or a whole number (in decimal), got '" + t + "'");
@@ -337,6 +340,7 @@ class Reader {
   void Seed(const char* key, std::uint64_t* v) {
     YAML::Node n = Get(key);
     if (!n) return;
+    Unquoted(key, n, "a whole number");
     const std::string t = Text(n);
     if (t.empty() || t.find_first_not_of("0123456789") != std::string::npos || t.size() > 19) {
       Fail(key, n, "expected a whole number >= 0 (at most 19 digits), got '" + t + "'");
@@ -347,6 +351,7 @@ class Reader {
   void Bool(const char* key, bool* v) {
     YAML::Node n = Get(key);
     if (!n) return;
+    Unquoted(key, n, "true or false");
     try {
       *v = n.as<bool>();
     } catch (const YAML::Exception&) {
@@ -403,6 +408,15 @@ class Reader {
     if (n.IsNull()) Fail(key, n, "no value (a key left empty, null or ~: give a value or leave the key out)");
     if (!n.IsScalar()) Fail(key, n, "expected a single value (quote a text that holds ': ')");
     return n;
+  }
+
+  /// A number or a truth value must be written plain: "10" or 'true' is a text in YAML, and one
+  /// read as the number it spells would hide a value meant as something else.
+  void Unquoted(const char* key, const YAML::Node& n, const char* what) {
+    if (n.Tag() == "!") {
+      Fail(key, n, std::string("expected ") + what + ", got the quoted text " + Quoted(Text(n)) +
+                       " (write it without quotes)");
+    }
   }
 
   /// A whole number written in decimal, an optional sign and no leading zero (yaml-cpp reads 010
@@ -632,6 +646,14 @@ void ResolveComm(Config& c, const Reader& r) {
     const std::string to = Trim(e.substr(dash + 1));
     q.to_s = IsYamlInfinity(to) ? kInf : Number(to, what);  // .inf: to the end of the run
     if (!(q.from_s >= 0 && q.to_s > q.from_s)) throw InputError(what + ": expected 0 <= from_s < to_s");
+    for (const SilentInterval& earlier : c.comm.silent) {
+      if (earlier.drone == q.drone && q.from_s < earlier.to_s && earlier.from_s < q.to_s) {
+        throw InputError(what + ": drone " + std::to_string(q.drone) + " is silent already from " +
+                         FormatDouble(earlier.from_s) + " s " +
+                         (std::isinf(earlier.to_s) ? std::string("to the end of the run") : "to " + FormatDouble(earlier.to_s) + " s") +
+                         " (intervals of one drone must not overlap: merge the two)");
+      }
+    }
     c.comm.silent.push_back(q);
   }
   c.comm.crash.clear();
@@ -723,16 +745,22 @@ void CheckBounds(const Config& c, const Reader& r) {
   }
   // A delayed message waits in the relay for delay / period control periods.
   const double max_delay_s = kMaxDelaySteps * c.control.period_s;
-  auto check_delay = [&](const LinkFaults& f, const char* delay_key, const char* jitter_key) {
-    if (f.delay_s > max_delay_s) fail(delay_key, "at most " + Num(max_delay_s) + " s (" + Num(kMaxDelaySteps) + " control periods)");
-    if (f.jitter_s > max_delay_s) fail(jitter_key, "at most " + Num(max_delay_s) + " s (" + Num(kMaxDelaySteps) + " control periods)");
+  // (key: where the value was given; label: what the message names)
+  auto check_delay = [&](const LinkFaults& f, const char* delay_key, const char* jitter_key, const std::string& label) {
+    const std::string most = "at most " + Num(max_delay_s) + " s (" + Num(kMaxDelaySteps) + " control periods)";
+    if (f.delay_s > max_delay_s) throw InputError(r.Location(delay_key) + ": " + label + (label.empty() ? delay_key : "delay_s") + ": " + most);
+    if (f.jitter_s > max_delay_s) throw InputError(r.Location(jitter_key) + ": " + label + (label.empty() ? jitter_key : "jitter_s") + ": " + most);
   };
-  check_delay(c.comm.faults, "comm.delay_s", "comm.jitter_s");
+  check_delay(c.comm.faults, "comm.delay_s", "comm.jitter_s", "");
   if (c.comm.max_age_s > max_delay_s) {
     fail("comm.max_age_s", "at most " + Num(max_delay_s) + " s (" + Num(kMaxDelaySteps) + " control periods)");
   }
   // (before the ring's check, which an override's delay may be what overflows)
-  for (const LinkOverride& o : c.comm.overrides) check_delay(o.faults, "comm.overrides", "comm.overrides");
+  for (const LinkOverride& o : c.comm.overrides) {
+    check_delay(o.faults, "comm.overrides", "comm.overrides",
+                std::string("comm.overrides, the entry for ") +
+                    (o.group >= 0 ? "group " + std::to_string(o.group) : "drone " + std::to_string(o.drone)) + ": ");
+  }
   // The fault model keeps every link (drones^2) and, per drone, plans over the ring of
   // max_age_s + delay + 10 jitter.
   if (c.comm.Active()) {
@@ -791,6 +819,11 @@ void CheckConsistency(const Config& c, const Reader& r) {
   // Its speed cap below the desired speed would brake every drone short of it.
   if (c.control.algorithm == "social_force" && c.control.social_force.max_speed_mps < g.v0_mps) {
     clash("social_force.max_speed_mps", c.control.social_force.max_speed_mps,
+          "would keep every drone below its desired speed: must be at least", "game.v0_mps", g.v0_mps);
+  }
+  // Its speed sphere below the desired speed likewise (RVO2 allows it; no drone would fly v0).
+  if (c.control.algorithm == "orca" && c.control.orca.max_speed_mps < g.v0_mps) {
+    clash("orca.max_speed_mps", c.control.orca.max_speed_mps,
           "would keep every drone below its desired speed: must be at least", "game.v0_mps", g.v0_mps);
   }
   // ORCA's velocity is held for a period: a horizon shorter than that leaves the collisions

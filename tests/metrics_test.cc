@@ -158,6 +158,39 @@ TEST(RunMetrics, ClosedFormClosestApproachAndItsLossOfSeparation) {
   EXPECT_TRUE(none.separation_events().empty());
 }
 
+// Between control instants a drone flies a parabola (the plant holds each grid step's
+// acceleration), and the events follow it, not the straight chord between the instants. A
+// drone passes a hovering one on y(t) = 0.15 + (t - 0.75)^2 at 2 m/s along x, observed every
+// 0.5 s: the chord between the instants 0.5 and 1.0 passes 0.2125 m from it, above a 0.2 m
+// threshold (no event, as before this test); the path comes to 0.15 m at t = 0.75, and is
+// below 0.2 m for |t - 0.75| < tau with tau^2 = q, q^2 + 4.3 q - 0.0175 = 0.
+TEST(SeparationAccumulator, EventsFollowTheParabolaFlownBetweenInstants) {
+  auto at = [](double t) {
+    const double u = t - 0.75;
+    return std::vector<DroneState>{{Vec3(-1.5 + 2.0 * t, 0.15 + u * u, 1.0), Vec3(2.0, 2.0 * u, 0.0)},
+                                   {Vec3(0.0, 0.0, 1.0), Vec3::Zero()}};
+  };
+  const double s = 0.2;
+  const std::vector<DroneState> a = at(0.5), b = at(1.0);
+  const Vec3 mid = 0.5 * (a[0].p_world + b[0].p_world) - a[1].p_world;
+  ASSERT_GT(mid.norm(), s);  // the chord's closest point misses the threshold
+  SeparationAccumulator acc(s);
+  std::vector<DroneState> prev;
+  for (int q = 0; q <= 3; ++q) {
+    const std::vector<DroneState> x = at(0.5 * q);
+    acc.Observe(0.5 * q, x, q ? &prev : nullptr, 0.5 * (q - 1));
+    prev = x;
+  }
+  ASSERT_EQ(acc.events().size(), 1u);
+  const SeparationEvent& e = acc.events()[0];
+  const double qq = (-4.3 + std::sqrt(4.3 * 4.3 + 4 * 0.0175)) / 2, tau = std::sqrt(qq);
+  EXPECT_NEAR(e.min_distance_m, 0.15, 1e-12);
+  EXPECT_NEAR(e.min_time_s, 0.75, 1e-9);
+  EXPECT_NEAR(e.start_s, 0.75 - tau, 1e-12);
+  EXPECT_NEAR(e.end_s, 0.75 + tau, 1e-12);
+  EXPECT_FALSE(e.open);
+}
+
 // A run gone wild (positions 1e200 m apart within a period: an unbounded acceleration): no
 // loss of separation is timed from squares that overflow, and no NaN time is recorded.
 TEST(RunMetrics, AMotionWhoseSquareOverflowsTimesNoEvent) {
@@ -347,6 +380,35 @@ TEST(RunMetrics, FlowCellsAlongTheDirectionOfTravel) {
   }
 }
 
+// A drone that leaves the region at an instant on a window's boundary leaves nothing in the next
+// window: instants are step x period (150 x 0.1 is 15.000000000000002, 171 x 0.1 is
+// 17.1 where 57 x 0.3 is 17.099999999999998), and the boundary's rounding put 2e-15 s of the
+// state before it into the next window, an empty one then read as occupied (density 5.9e-15).
+TEST(RunMetrics, AnEmptyWindowAfterABoundaryInstantHoldsNothing) {
+  for (const auto& [window_s, leave_q] : {std::pair{5.0, 150}, std::pair{0.3, 171}, std::pair{0.7, 7 * 23}}) {
+    Scenario sc;
+    sc.obstacles.ground_plane = false;
+    DroneSetup d;
+    d.desired = DesiredVelocity::Direction(Vec3(1, 0, 0));
+    d.initial = {Vec3(0.5, 0, 1), Vec3::Zero()};
+    sc.drones.push_back(d);
+    RunMetrics m(sc, {.flow_window_s = window_s, .flow_region_m = 2.0});
+    std::vector<DroneState> x(1);
+    for (int q = 0; q <= leave_q + 20; ++q) {
+      x[0] = {q < leave_q ? d.initial.p_world : Vec3(50, 0, 1), Vec3::Zero()};
+      m.Observe(q * 0.1, x);
+    }
+    double total = 0.0;
+    for (const FlowWindow& f : m.flow_windows()) {
+      total += f.time_in_region_s;
+      if (f.start_s >= leave_q * 0.1 - 1e-9) {
+        EXPECT_EQ(f.time_in_region_s, 0.0) << window_s << " " << f.start_s;
+      }
+    }
+    EXPECT_NEAR(total, leave_q * 0.1, 1e-9) << window_s;
+  }
+}
+
 TEST(LaneIndex, LanesOneMixedBelowZeroSingleLabelUndefined) {
   std::vector<Vec2> points;
   std::vector<int> lanes, alternating;
@@ -426,9 +488,14 @@ TEST(NearPairs, HoldsEveryPairThatCanComeWithinReachInAllPairsOrder) {
       prev[i].p_world = Vec3(pos(rng), pos(rng), 0.2 * pos(rng));
       if (c % 5 == 0 && i % 7 == 0) prev[i].p_world = Vec3(1.0, 1.0, 0.0);  // coincident drones
       now[i].p_world = prev[i].p_world + step * Vec3(unit(rng), unit(rng), unit(rng));
+      if (c % 2 == 1) {  // velocities that bend the paths away from the chords
+        prev[i].v_world = 3.0 * step * Vec3(unit(rng), unit(rng), unit(rng));
+        now[i].v_world = 3.0 * step * Vec3(unit(rng), unit(rng), unit(rng));
+      }
     }
     if (c == 7) now[3].p_world.x() += 40.0;  // one drone that moves far: a large cell
-    const bool used = NearPairs(now, prev, reach, &cells, &pairs);
+    const double dt = 0.1 * (1 + c % 4);
+    const bool used = NearPairs(now, prev, dt, reach, &cells, &pairs);
     // Long moves or a wide reach make large cells: the grid may give up there (more than 64
     // pairs a drone).
     if (!used) {
@@ -442,7 +509,8 @@ TEST(NearPairs, HoldsEveryPairThatCanComeWithinReachInAllPairsOrder) {
       for (int j = i + 1; j < n; ++j) {
         const Vec3 r0 = prev[j].p_world - prev[i].p_world;
         const Vec3 dr = (now[j].p_world - now[i].p_world) - r0;
-        if (r0.norm() - dr.norm() >= reach) continue;  // the accumulator's first test
+        const Vec3 w0 = prev[j].v_world - prev[i].v_world, w1 = now[j].v_world - now[i].v_world;
+        if (r0.norm() - HermiteReach(dr, w0, w1, dt) >= reach) continue;  // the accumulator's first test
         EXPECT_TRUE(got.count({i, j})) << "case " << c << " misses " << i << "-" << j;
       }
     }
@@ -458,12 +526,12 @@ TEST(NearPairs, HoldsEveryPairThatCanComeWithinReachInAllPairsOrder) {
   std::vector<DroneState> prev(3), now(3);
   for (int i = 0; i < 3; ++i) prev[i].p_world = now[i].p_world = Vec3(i, 0.0, 0.0);
   now[1].p_world.y() = std::nan("");
-  EXPECT_FALSE(NearPairs(now, prev, 0.5, &cells, &pairs));
+  EXPECT_FALSE(NearPairs(now, prev, 0.1, 0.5, &cells, &pairs));
   now[1].p_world.y() = 0.0;
   prev[2].p_world.x() = now[2].p_world.x() = 1e9;  // beyond the grid's index range
-  EXPECT_FALSE(NearPairs(now, prev, 0.5, &cells, &pairs));
+  EXPECT_FALSE(NearPairs(now, prev, 0.1, 0.5, &cells, &pairs));
   prev[2].p_world.x() = now[2].p_world.x() = 6e5;  // 6e5 cells of about 1 m: still beyond it
-  EXPECT_FALSE(NearPairs(now, prev, 1.0, &cells, &pairs));
+  EXPECT_FALSE(NearPairs(now, prev, 0.1, 1.0, &cells, &pairs));
 
   // Near the edges of the index range on both sides (cells of about 1 m, 2^19 = 524288 cells):
   // two clusters far apart whose keys must not meet, each with its own pairs.
@@ -472,7 +540,7 @@ TEST(NearPairs, HoldsEveryPairThatCanComeWithinReachInAllPairsOrder) {
     const double x = (i < 4 ? 524280.0 : -524280.0) + 0.3 * (i % 4);
     edge[i].p_world = Vec3(x, -524280.0 + 0.2 * (i % 2), 524280.0);
   }
-  ASSERT_TRUE(NearPairs(edge, edge, 1.0, &cells, &pairs));
+  ASSERT_TRUE(NearPairs(edge, edge, 0.1, 1.0, &cells, &pairs));
   const std::vector<std::pair<int, int>> want = {{0, 1}, {0, 2}, {0, 3}, {1, 2}, {1, 3}, {2, 3},
                                                  {4, 5}, {4, 6}, {4, 7}, {5, 6}, {5, 7}, {6, 7}};
   EXPECT_EQ(pairs, want);
@@ -482,7 +550,7 @@ TEST(NearPairs, HoldsEveryPairThatCanComeWithinReachInAllPairsOrder) {
   std::vector<DroneState> crowd_prev(300), crowd_now(300);
   for (int i = 0; i < 300; ++i) crowd_prev[i].p_world = crowd_now[i].p_world = Vec3(0.1 * i, 0.0, 0.0);
   crowd_now[5].p_world.x() += 100.0;
-  EXPECT_FALSE(NearPairs(crowd_now, crowd_prev, 0.2, &cells, &pairs));
+  EXPECT_FALSE(NearPairs(crowd_now, crowd_prev, 0.1, 0.2, &cells, &pairs));
   EXPECT_TRUE(pairs.empty());
 }
 
@@ -502,7 +570,7 @@ TEST(SeparationAccumulator, GridEventsAreTheAllPairsEvents) {
   for (int s = 0; s <= 40; ++s) {
     if (s > 0) {
       for (DroneState& x : states) x.p_world += Vec3(step(rng), step(rng), step(rng));
-      ASSERT_TRUE(NearPairs(states, prev, 0.4, &cells, &pairs)) << "instant " << s;
+      ASSERT_TRUE(NearPairs(states, prev, 0.1, 0.4, &cells, &pairs)) << "instant " << s;
     }
     with_far = states;
     with_far.push_back(DroneState{});

@@ -195,18 +195,28 @@ void ObstacleAccumulator::Observe(double t_s, std::span<const DroneState> states
 // ---------------------------------------------------------------------------------------------
 // SeparationAccumulator
 
-bool NearPairs(std::span<const DroneState> now, std::span<const DroneState> prev, double reach,
+double HermiteReach(const Vec3& dp, const Vec3& v0, const Vec3& v1, double dt) {
+  // p(u) - p(0) = h01(u) dp + h10(u) dt v0 + h11(u) dt v1 with 0 <= h01 <= 1 and |h10|, |h11| <= 4/27
+  // on [0, 1] (the cubic Hermite basis); a little more for the rounding of the callers' tests.
+  return (dp.norm() + (4.0 / 27.0) * dt * (v0.norm() + v1.norm())) * (1.0 + 1e-9);
+}
+
+bool NearPairs(std::span<const DroneState> now, std::span<const DroneState> prev, double dt, double reach,
                std::vector<std::pair<long long, int>>* cells, std::vector<std::pair<int, int>>* out) {
   out->clear();
   const int n = static_cast<int>(now.size());
   double most_moved = 0.0;
   for (int i = 0; i < n; ++i) {
-    if (!prev[i].p_world.allFinite() || !now[i].p_world.allFinite()) return false;
-    most_moved = std::max(most_moved, (now[i].p_world - prev[i].p_world).norm());
+    if (!prev[i].p_world.allFinite() || !now[i].p_world.allFinite() || !prev[i].v_world.allFinite() ||
+        !now[i].v_world.allFinite()) {
+      return false;
+    }
+    most_moved = std::max(most_moved, HermiteReach(now[i].p_world - prev[i].p_world, prev[i].v_world, now[i].v_world, dt));
   }
   // A pair in cells two or more apart is farther than a cell at the start; the distance can fall
-  // by at most the two moves together, so by less than 2 most_moved. The cell is larger than
-  // that by far more than the rounding of the caller's test.
+  // by at most the two moves together (each drone's path between the instants stays within its
+  // HermiteReach of its start), so by less than 2 most_moved. The cell is larger than that by
+  // far more than the rounding of the caller's test.
   const double cell = (reach + 2.0 * most_moved) * (1.0 + 1e-6) + 1e-9;
   if (!std::isfinite(cell)) return false;
   constexpr double kMaxIndex = 1 << 19;  // 21 bits per axis with a neighbour either side
@@ -272,30 +282,80 @@ void SeparationAccumulator::Observe(double t_s, std::span<const DroneState> stat
   auto consider = [&](int i, int j) {
     const Vec3 r0 = (*prev)[j].p_world - (*prev)[i].p_world;
     const Vec3 r1 = states[j].p_world - states[i].p_world;
+    const Vec3 w0 = (*prev)[j].v_world - (*prev)[i].v_world;
+    const Vec3 w1 = states[j].v_world - states[i].v_world;
     const Vec3 dr = r1 - r0;
-    // |r0| - |dr| bounds the distance over the interval from below: most pairs stop here,
-    // before the lookup (an open pair is closer than s at the interval's start, so never).
-    if (r0.norm() - dr.norm() >= s) return;
+    // |r0| less the most the relative position can move bounds the distance over the interval
+    // from below (HermiteReach): most pairs stop here, before the lookup (an open pair is closer
+    // than s at the interval's start, so never).
+    if (r0.norm() - HermiteReach(dr, w0, w1, dt) >= s) return;
     const auto it = open_.find(key(i, j));
     const bool was_open = it != open_.end();
-    // d^2(u) = a u^2 + 2 b u + c on u in [0, 1]
-    const double a = dr.squaredNorm(), b = r0.dot(dr), c = r0.squaredNorm();
+    // The relative position between the instants: the cubic Hermite curve through both ends'
+    // positions and velocities, r(u) = r0 + c1 u + c2 u^2 + c3 u^3 on u in [0, 1]. The plant
+    // holds each grid step's acceleration, so with a period of one grid step this is the path
+    // flown (a parabola: c3 = 0); a straight chord was up to 1.1 cm off it for the social force
+    // model, which missed losses of separation.
+    const Vec3 c1 = dt * w0, c2 = 3.0 * dr - dt * (2.0 * w0 + w1), c3 = dt * (w0 + w1) - 2.0 * dr;
+    auto at = [&](double u) -> Vec3 { return r0 + u * (c1 + u * (c2 + u * c3)); };
+    auto d2 = [&](double u) { return at(u).squaredNorm(); };
+    auto slope = [&](double u) { return at(u).dot(c1 + u * (2.0 * c2 + 3.0 * u * c3)); };  // (d2)'/2
     // A relative motion or distance whose square overflows (beyond ~1e154 m: a run gone wild,
     // e.g. an unbounded acceleration) is no loss of separation this model can time: its roots
     // would be NaN, and NaN times were written to events.csv.
-    if (!std::isfinite(a) || !std::isfinite(b) || !std::isfinite(c)) return;
-    const double u_min = a > 0.0 ? std::clamp(-b / a, 0.0, 1.0) : 0.0;
-    const double d_min = std::sqrt(std::max(0.0, a * u_min * u_min + 2.0 * b * u_min + c));
+    constexpr int kSamples = 16;
+    double f[kSamples + 1];
+    int k_min = 0;
+    for (int k = 0; k <= kSamples; ++k) {
+      f[k] = d2(static_cast<double>(k) / kSamples);
+      if (!std::isfinite(f[k]) || !std::isfinite(slope(static_cast<double>(k) / kSamples))) return;
+      if (f[k] < f[k_min]) k_min = k;
+    }
+    // The smallest distance: the sampled one refined where the slope changes sign around it.
+    double u_min = static_cast<double>(k_min) / kSamples, f_min = f[k_min];
+    for (const int side : {-1, 1}) {
+      const int k = k_min + side;
+      if (k < 0 || k > kSamples) continue;
+      double lo = std::min(k, k_min) / static_cast<double>(kSamples), hi = std::max(k, k_min) / static_cast<double>(kSamples);
+      if (!(slope(lo) < 0.0 && slope(hi) > 0.0)) continue;
+      for (int q = 0; q < 60 && hi - lo > 1e-16; ++q) {
+        const double mid = 0.5 * (lo + hi);
+        (slope(mid) < 0.0 ? lo : hi) = mid;
+      }
+      const double u = 0.5 * (lo + hi);
+      if (d2(u) < f_min) {
+        u_min = u;
+        f_min = d2(u);
+      }
+    }
+    const double d_min = std::sqrt(std::max(0.0, f_min));
     if (!was_open && d_min >= s) return;
-    // Where d = s: the roots of a u^2 + 2 b u + (c - s^2) = 0.
-    const double disc = b * b - a * (c - s * s);
-    const double root = disc > 0.0 && a > 0.0 ? std::sqrt(disc) : 0.0;
-    const double u_in = a > 0.0 ? (-b - root) / a : 0.0;
-    const double u_out = a > 0.0 ? (-b + root) / a : 1.0;
+    // Where d = s, between a point at or above it and one below (or the other way round).
+    auto root = [&](double above, double below) {
+      for (int q = 0; q < 60 && std::fabs(above - below) > 1e-16; ++q) {
+        const double mid = 0.5 * (above + below);
+        (d2(mid) >= s * s ? above : below) = mid;
+      }
+      return 0.5 * (above + below);
+    };
+    // (from here on the minimum is below s: an open pair began the interval below it)
+    const double s2 = s * s;
     int e = was_open ? it->second : -1;
     if (e < 0) {
+      // The entry: the first point below s of the samples before the minimum, then the minimum,
+      // after the last one at or above it.
+      double u_in = -1.0, before = -1.0;
+      for (int k = 0; k <= kSamples && static_cast<double>(k) / kSamples < u_min; ++k) {
+        const double u = static_cast<double>(k) / kSamples;
+        if (f[k] < s2) {
+          u_in = before < 0.0 ? u : root(before, u);
+          break;
+        }
+        before = u;
+      }
+      if (u_in < 0.0) u_in = before < 0.0 ? u_min : root(before, u_min);
       e = static_cast<int>(events_.size());
-      events_.push_back({i, j, t0 + dt * std::clamp(u_in, 0.0, 1.0), 0.0, kInf, 0.0, true});
+      events_.push_back({i, j, t0 + dt * u_in, 0.0, kInf, 0.0, true});
       open_[key(i, j)] = e;
     }
     SeparationEvent& ev = events_[e];
@@ -303,8 +363,23 @@ void SeparationAccumulator::Observe(double t_s, std::span<const DroneState> stat
       ev.min_distance_m = d_min;
       ev.min_time_s = t0 + dt * u_min;
     }
-    if (r1.norm() >= s) {  // out again within this interval
-      ev.end_s = t0 + dt * std::clamp(u_out, 0.0, 1.0);
+    if (f[kSamples] >= s2) {
+      // Out again within this interval: between the last point below s (the minimum or a
+      // sample after it) and the next point at or above it.
+      double below = u_min, above = 1.0;
+      bool seeking = true;
+      for (int k = 0; k <= kSamples; ++k) {
+        const double u = static_cast<double>(k) / kSamples;
+        if (u <= u_min) continue;
+        if (f[k] < s2) {
+          below = u;
+          seeking = true;
+        } else if (seeking) {
+          above = u;
+          seeking = false;
+        }
+      }
+      ev.end_s = t0 + dt * root(above, below);
       ev.open = false;
       open_.erase(key(i, j));
       closed_now_.push_back(e);
@@ -314,7 +389,7 @@ void SeparationAccumulator::Observe(double t_s, std::span<const DroneState> stat
   };
   // The pairs in the order of every pair (events are numbered in it); where the grid cannot
   // be used (a position not finite, a drone far out) every pair.
-  if (NearPairs(states, *prev, s, &cells_, &pairs_)) {
+  if (NearPairs(states, *prev, dt, s, &cells_, &pairs_)) {
     for (const auto& [i, j] : pairs_) consider(i, j);
     return;
   }
@@ -399,7 +474,11 @@ void FlowAccumulator::Observe(double prev_t_s, double t_s, const std::vector<Dro
   };
   for (double a = prev_t_s; a < t_s;) {
     const std::size_t k = window_of(a);
-    const double b = std::min(t_s, (static_cast<double>(k) + 1.0) * w);
+    // An instant within rounding of the window's end is that end (150 x 0.1 s is
+    // 15.000000000000002 and 57 x 0.3 s 17.099999999999998: a boundary 2e-15 s before the
+    // instant put that much of the state before it into the next window, an empty one).
+    double b = (static_cast<double>(k) + 1.0) * w;
+    if (b >= t_s - 1e-9 * w) b = t_s;
     const double dt = b - a;
     std::vector<FlowWindow>& g = slot(k);
     for (std::size_t i = 0; i < prev.size(); ++i) {

@@ -24,8 +24,9 @@ struct Crossing {
 };
 
 /// A loss of separation: a pair closer than the threshold, from start to end. Between control
-/// instants the relative motion is taken as linear (exact for constant velocities), so start,
-/// end and the smallest distance are interpolated, not sampled.
+/// instants the relative motion is the cubic Hermite curve through both instants' positions and
+/// velocities (the path flown when a period is one grid step: the plant holds each step's
+/// acceleration), so start, end and the smallest distance are interpolated, not sampled.
 struct SeparationEvent {
   int drone_a = 0, drone_b = 0;
   double start_s = 0.0, end_s = 0.0;
@@ -216,13 +217,18 @@ class SeparationAccumulator {
   std::vector<std::pair<int, int>> pairs_;        // the pairs of an interval to test
 };
 
+/// The most a point moving on the cubic Hermite curve from (p, v0) to (p + dp, v1) over dt
+/// can be from its start (the separation events' path between control instants), and more.
+double HermiteReach(const Vec3& dp, const Vec3& v0, const Vec3& v1, double dt);
+
 /// The pairs (i < j, in that order) of drones that may come within `reach` of each other on the
-/// straight segments from `prev` to `now` positions: every pair whose start distance is below
-/// reach plus twice the largest move, and some more, by a uniform grid of the start positions
+/// paths from `prev` to `now` states over dt (cubic Hermite curves: HermiteReach): every pair
+/// whose start distance is below reach plus twice the largest such reach, and some more, by a
+/// uniform grid of the start positions
 /// (`cells` is its storage). False when a position is not finite or too far out for the grid, or
 /// when the pairs would be more than 64 per drone (cells made large by a long move): the caller
 /// must test every pair then.
-bool NearPairs(std::span<const DroneState> now, std::span<const DroneState> prev, double reach,
+bool NearPairs(std::span<const DroneState> now, std::span<const DroneState> prev, double dt, double reach,
                std::vector<std::pair<long long, int>>* cells, std::vector<std::pair<int, int>>* out);
 
 /// Each drone's first crossing of its reference plane.

@@ -3,7 +3,6 @@ setting, every algorithm's mean and standard deviation over the seeds of separat
 separation, obstacle events, speed, delay, peak acceleration, lane index and planning cost; a
 Markdown table on stdout and a figure, DIR/plots/baselines.png.
   /usr/bin/python3 scripts/baselines_report.py runs/baselines"""
-import csv
 import math
 import os
 import sys
@@ -12,6 +11,9 @@ import matplotlib
 
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from run_files import BadInput, distinct_runs, read_table, run_main  # noqa: E402
 
 METRICS = [
     ("min_distance_between_groups_m", "min distance between groups [m]"),
@@ -37,11 +39,10 @@ def num(v):
 
 def main():
     if len(sys.argv) != 2:
-        sys.exit("usage: baselines_report.py SWEEP_DIR")
+        raise BadInput("usage: baselines_report.py SWEEP_DIR")
     d = sys.argv[1]
-    rows = list(csv.DictReader(open(os.path.join(d, "table.csv"))))
-    if not rows or "case" not in rows[0] or "planner.algorithm" not in rows[0]:
-        sys.exit(f"{d}/table.csv: not a sweep over cases and planner.algorithm")
+    d, header, rows = read_table(d, ["case", "planner.algorithm"] + [m for m, _ in METRICS], "baselines")
+    rows = distinct_runs(header, rows)
     def fault(r):
         loss, delay = num(r.get("comm.loss")) or 0.0, num(r.get("comm.delay_s")) or 0.0
         return "fault-free" if loss == 0 and delay == 0 else (f"loss {loss:g}" if loss else f"delay {delay:g} s")
@@ -94,4 +95,4 @@ def main():
 
 
 if __name__ == "__main__":
-    main()
+    run_main("baselines_report", main)

@@ -8,8 +8,11 @@ usage: /usr/bin/python3 scripts/flow_report.py SWEEP_DIR [--dense K]
 """
 import argparse
 import csv
-import json
 import os
+import sys
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from run_files import BadInput, check_ends_whole, load_json, read_table, run_main  # noqa: E402
 
 
 def main():
@@ -17,12 +20,17 @@ def main():
     ap.add_argument("sweep")
     ap.add_argument("--dense", type=float, default=4.0)
     a = ap.parse_args()
+    _, _, rows = read_table(a.sweep, [], "flow")
     print("| run | drones | seed | passed | upstream: speed [m/s], max density [1/m] | at the plane: speed [m/s], max density [1/m] |")
     print("| --- | --- | --- | --- | --- | --- |")
-    for row in csv.DictReader(open(os.path.join(a.sweep, "table.csv"))):
+    for row in rows:
         d = os.path.join(a.sweep, "runs", row["run"])
-        s = json.load(open(os.path.join(d, "summary.json")))
+        for f in ("summary.json", "flow.csv"):
+            if not os.path.isfile(os.path.join(d, f)):
+                raise BadInput(f"{os.path.join(d, f)}: no such file (the sweep's run directories are needed beside its table)")
+        s = load_json(os.path.join(d, "summary.json"))
         up, at = [], []
+        check_ends_whole(os.path.join(d, "flow.csv"))
         for w in csv.DictReader(open(os.path.join(d, "flow.csv"))):
             k = float(w["density_per_m"])
             if w["partial"] != "0" or k <= a.dense:
@@ -41,4 +49,4 @@ def main():
 
 
 if __name__ == "__main__":
-    main()
+    run_main("flow_report", main)

@@ -63,14 +63,14 @@ def run_main(name, main):
         sys.exit(2)
 
 
-def read_sweep(path, required, report, swept):
+def read_table(path, required, report):
     """A whole, unsharded sweep's table (path: the sweep's directory or its table.csv) as
-    (rows, summary): rows as dicts with the `required` columns, each distinct run once (a
-    sweep's `vary` axes each run the base point again: the same config and seed, the same
-    figures), and the summary.json of its first run (scenario, drones: the same in every run,
-    as only the keys in `swept` may be swept: another swept key, or cases, would put runs of
-    different configs in one cell as if they were seeds). `report` names the sweep the caller
-    reads, for the messages. Anything else is BadInput."""
+    (directory, header, rows): rows as dicts, every run complete, the `required` columns there.
+    `report` names the caller's report, for the messages. Anything else is BadInput: a report of
+    an interrupted sweep, or of one shard, would read part of a sweep as the whole (a run stopped
+    before the encounter, or never begun, averaged with the others)."""
+    if not os.path.exists(path):
+        raise BadInput(f"{path}: no such file or directory (give the {report} sweep's directory or its table.csv)")
     if os.path.isdir(path):
         d, table = path, os.path.join(path, "table.csv")
     else:
@@ -88,8 +88,8 @@ def read_sweep(path, required, report, swept):
     missing = [c for c in required if c not in header]
     if missing:
         raise BadInput(f"{table}: no column {missing[0]}: not the {report} sweep's table")
-    if "seed" not in header or "complete" not in header:
-        raise BadInput(f"{table}: no seed or complete column: not a sweep's table")
+    if "run" not in header or "seed" not in header or "complete" not in header:
+        raise BadInput(f"{table}: no run, seed or complete column: not a sweep's table")
     rows = [dict(zip(header, r)) for r in body]
     if not rows:
         raise BadInput(f"{table}: no runs")
@@ -97,23 +97,41 @@ def read_sweep(path, required, report, swept):
     # figures): a report of it would compare unlike runs.
     partial = [r["run"] for r in rows if r["complete"] != "true"]
     if partial:
-        raise BadInput(f"{table}: {len(partial)} runs did not complete (first: {partial[0]}); run the sweep again")
+        raise BadInput(f"{table}: {len(partial)} runs did not complete (first: {partial[0]}); "
+                       "resume the sweep (dronegame sweep ... --resume)")
     shard_file = os.path.join(d, "shard.json")
     if os.path.isfile(shard_file):
         shard = load_json(shard_file)
         if shard.get("n", 1) != 1:
             raise BadInput(f"{d}: shard {shard.get('k')} of {shard.get('n')} of a sweep: merge the shards first (dronegame merge)")
+    return d, header, rows
+
+
+def distinct_runs(header, rows):
+    """Each distinct run once: a sweep's `vary` axes each run the base point again (the same
+    case, swept values and seed: the same figures), which would count as more seeds."""
     keys = header[1:header.index("seed") + 1]  # case, the swept keys, the seed
-    unknown = [k for k in keys[:-1] if k not in swept]
-    if unknown:
-        raise BadInput(f"{table}: swept {unknown[0]}, which the {report} report does not tell apart "
-                       f"(it sweeps only {', '.join(swept)} and seeds)")
     seen, distinct = set(), []
     for r in rows:
         point = tuple(r[k] for k in keys)
         if point not in seen:
             seen.add(point)
             distinct.append(r)
+    return distinct
+
+
+def read_sweep(path, required, report, swept):
+    """read_table's rows, each distinct run once (distinct_runs), and the summary.json of its
+    first run (scenario, drones: the same in every run, as only the keys in `swept` may be swept:
+    another swept key, or cases, would put runs of different configs in one cell as if they were
+    seeds). Anything else is BadInput."""
+    d, header, rows = read_table(path, required, report)
+    keys = header[1:header.index("seed")]  # case, the swept keys
+    unknown = [k for k in keys if k not in swept]
+    if unknown:
+        raise BadInput(f"{d}/table.csv: swept {unknown[0]}, which the {report} report does not tell apart "
+                       f"(it sweeps only {', '.join(swept)} and seeds)")
+    distinct = distinct_runs(header, rows)
     summary_file = os.path.join(d, "runs", rows[0]["run"], "summary.json")
     if not os.path.isfile(summary_file):
         raise BadInput(f"{summary_file}: no such file (the sweep's run directories are needed beside its table)")

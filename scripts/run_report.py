@@ -7,21 +7,36 @@ of crossings it is taken over.
 usage: /usr/bin/python3 scripts/run_report.py RUN_DIR
 """
 import csv
-import json
 import os
 import sys
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from run_files import BadInput, check_ends_whole, load_json, run_main  # noqa: E402
+
+
+def fig(v, fmt):
+    """A summary figure, or what its null means (no crossing: no lane index, no delay)."""
+    return "none" if v is None else fmt.format(v)
 
 
 def main():
     if len(sys.argv) != 2:
-        sys.exit(__doc__)
+        raise BadInput("usage: run_report.py RUN_DIR")
     d = sys.argv[1]
-    s = json.load(open(os.path.join(d, "summary.json")))
+    for f in ("summary.json", "timeseries.csv"):
+        if not os.path.isfile(os.path.join(d, f)):
+            raise BadInput(f"{os.path.join(d, f)}: no such file (not a run directory)")
+    s = load_json(os.path.join(d, "summary.json"))
+    check_ends_whole(os.path.join(d, "timeseries.csv"))
     ts = list(csv.DictReader(open(os.path.join(d, "timeseries.csv"))))
+    if not ts:
+        raise BadInput(f"{d}/timeseries.csv: no instants")
+    note = "" if s.get("complete", True) else " (an incomplete run: figures up to its last checkpoint)"
     print(f"min distance between groups: {float(ts[0]['min_distance_between_groups_m']):.2f} m at t = 0, "
-          f"smallest {s['min_distance_between_groups_m']:.3f} m; lane index at the crossings "
-          f"{s['lane_index_at_crossings']:.3f}; loss-of-separation events {s['separation_events']}; "
-          f"mean delay {s['mean_delay_s']:.3f} s, worst {s['max_delay_s']:.3f} s")
+          f"smallest {fig(s['min_distance_between_groups_m'], '{:.3f}')} m; lane index at the crossings "
+          f"{fig(s['lane_index_at_crossings'], '{:.3f}')}; loss-of-separation events {s['separation_events']}; "
+          + ("no delay (no drone crossed)" if s["mean_delay_s"] is None else
+             f"mean delay {s['mean_delay_s']:.3f} s, worst {s['max_delay_s']:.3f} s") + note)
     print("| t [s] | crossings in the window | lane index |")
     print("| --- | --- | --- |")
     for r in ts:
@@ -31,4 +46,4 @@ def main():
 
 
 if __name__ == "__main__":
-    main()
+    run_main("run_report", main)

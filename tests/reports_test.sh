@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# The Table 1 and sensitivity reports (scripts/table1_report.py, sensitivity_report.py) at a small
+# The report scripts (table1, sensitivity, comm, sweep, flow, baselines, run) at a small
 # scale: the base point that each `vary` axis runs again counts once; a shard, another
 # scenario's sweep, an incomplete or missing table are refused with exit 2 and one line; the
 # sensitivity report names the scenario from the runs, not the directory, and prints the
@@ -112,4 +112,65 @@ awk -F, -v OFS=, 'NR == 1 { for (i = 1; i <= NF; i++) if ($i == "complete") c = 
   { echo "FAIL: comm_report with table.csv paths"; cat "$tmp/c3.md"; fail=1; }
 refused "an incomplete communication sweep" "runs did not complete" \
   /usr/bin/python3 "$src/scripts/comm_report.py" "$tmp/c_partial" "$tmp/c_delay_s" "$tmp/c2.png"
+# The sweep, flow, baselines and run reports (sweep_report.py, flow_report.py,
+# baselines_report.py, run_report.py): an incomplete sweep or a shard refused (they averaged a
+# run stopped before its encounter, or never begun, with the others), a swept value in
+# scientific notation ordered by value (sorting 1e-05 against texts raised TypeError), the base
+# point of several vary axes counted once, a run where no drone crossed reported (null delays
+# raised TypeError).
+cat > "$tmp/g.yaml" <<SWEEP
+base: $src/configs/headon.yaml
+seeds: [1, 2]
+set:
+  scenario.drones: 4
+  sim.duration_s: 1
+vary:
+  solver.tolerance: [0.00001, 0.001]
+  game.beta0: [10, 100]
+SWEEP
+"$bin" sweep "$tmp/g.yaml" --out "$tmp/g" --jobs 2 > /dev/null 2>&1 || { echo "FAIL: the tolerance sweep"; exit 1; }
+/usr/bin/python3 "$src/scripts/sweep_report.py" "$tmp/g" min_distance_m > "$tmp/g.md" 2> "$tmp/g.err" ||
+  { echo "FAIL: sweep_report"; cat "$tmp/g.err"; exit 1; }
+# (rows: beta0 10 / 100 at the base tolerance, then the tolerances at the base beta0; numbers by value)
+[ "$(awk -F'|' 'NR > 2 { gsub(/ /, ""); print $2 "/" $3 "/" $4 }' "$tmp/g.md" | tr '\n' ' ')" = "1e-05/10/2 0.001/10/2 0.001/100/2 " ] &&
+  echo "ok: sweep_report: scientific notation by value, the base point's two seeds once" ||
+  { echo "FAIL: sweep_report's rows"; cat "$tmp/g.md"; fail=1; }
+cp -r "$tmp/g" "$tmp/g_partial"
+awk -F, -v OFS=, 'NR == 1 { for (i = 1; i <= NF; i++) if ($i == "complete") c = i } NR == 3 { $c = "false" } { print }' \
+  "$tmp/g/table.csv" > "$tmp/g_partial/table.csv"
+for script in "sweep_report.py" "flow_report.py"; do
+  extra=; [ "$script" = sweep_report.py ] && extra=min_distance_m
+  refused "an incomplete sweep by $script" "runs did not complete" /usr/bin/python3 "$src/scripts/$script" "$tmp/g_partial" $extra
+  refused "a shard by $script" "merge the shards first" /usr/bin/python3 "$src/scripts/$script" "$tmp/shard" $extra
+  refused "a missing sweep by $script" "no such file or directory" /usr/bin/python3 "$src/scripts/$script" "$tmp/nowhere" $extra
+done
+/usr/bin/python3 "$src/scripts/flow_report.py" "$tmp/g" > "$tmp/flow.md" 2> "$tmp/flow.err" && [ "$(grep -c '^| 000' "$tmp/flow.md")" -eq 8 ] &&
+  echo "ok: flow_report: a row per run" || { echo "FAIL: flow_report"; cat "$tmp/flow.md" "$tmp/flow.err"; fail=1; }
+cat > "$tmp/b.yaml" <<SWEEP
+base: $src/configs/headon.yaml
+seeds: [1]
+set:
+  scenario.drones: 4
+  sim.duration_s: 1
+cases:
+  h4: {scenario.name: headon}
+  c4: {scenario.name: crossing}
+grid:
+  planner.algorithm: [game, orca]
+vary:
+  comm.loss: [0, 0.2]
+SWEEP
+"$bin" sweep "$tmp/b.yaml" --out "$tmp/b" --jobs 2 > /dev/null 2>&1 || { echo "FAIL: the cases sweep"; exit 1; }
+cp -r "$tmp/b" "$tmp/b_partial"
+awk -F, -v OFS=, 'NR == 1 { for (i = 1; i <= NF; i++) if ($i == "complete") c = i } NR == 2 { $c = "false" } { print }' \
+  "$tmp/b/table.csv" > "$tmp/b_partial/table.csv"
+refused "an incomplete baselines sweep" "runs did not complete" /usr/bin/python3 "$src/scripts/baselines_report.py" "$tmp/b_partial"
+refused "a sweep without cases as baselines" "no column case" /usr/bin/python3 "$src/scripts/baselines_report.py" "$tmp/g"
+/usr/bin/python3 "$src/scripts/baselines_report.py" "$tmp/b" > "$tmp/b.md" 2> "$tmp/b.err" && grep -q '^| h4 | fault-free | orca | 1 |' "$tmp/b.md" && grep -q '^| c4 | loss 0.2 | game | 1 |' "$tmp/b.md" &&
+  echo "ok: baselines_report on a whole sweep" || { echo "FAIL: baselines_report"; cat "$tmp/b.md" "$tmp/b.err"; fail=1; }
+# 1 s of a 4-drone head-on: nobody crosses, so the delays and the lane index are null.
+/usr/bin/python3 "$src/scripts/run_report.py" "$tmp/g/runs/0000" > "$tmp/r.md" 2> "$tmp/r.err" &&
+  grep -q "lane index at the crossings none; .*no delay (no drone crossed)" "$tmp/r.md" &&
+  echo "ok: run_report on a run where no drone crossed" || { echo "FAIL: run_report"; cat "$tmp/r.md" "$tmp/r.err"; fail=1; }
+refused "run_report of no run" "not a run directory" /usr/bin/python3 "$src/scripts/run_report.py" "$tmp/g"
 exit $fail

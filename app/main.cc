@@ -345,13 +345,16 @@ int Merge(const Args& a) {
   }
   std::vector<std::string> shards = {a.file};
   shards.insert(shards.end(), a.more.begin(), a.more.end());
-  // --out must be none of the shards, nor hold one (--replace would empty it before it is read).
+  // --out must be none of the shards, nor hold one (--replace would empty it before it is read),
+  // nor be inside one (--replace emptied a shard's run directory, and the copy of the shard's
+  // runs into itself went on until a name was too long).
   namespace fs = std::filesystem;
   const fs::path out = fs::weakly_canonical(a.out);
   for (const std::string& d : shards) {
     const fs::path p = fs::weakly_canonical(d);
     const auto [o, q] = std::mismatch(out.begin(), out.end(), p.begin(), p.end());
     if (o == out.end()) throw UsageError("merge: --out " + a.out + " is or holds the shard " + d);
+    if (q == p.end()) throw UsageError("merge: --out " + a.out + " is inside the shard " + d);
   }
   // Every check before the claim: a refused merge leaves --out as it was (--replace emptied it
   // first, and a failed merge lost the table merged before).

@@ -98,7 +98,7 @@ sed -i 's/^  beta0: .*/  beta0: 100/' "$tmp/g/base.yaml"
 grep -q "beta0: 100" "$tmp/g/base.yaml" || { echo "FAIL: the base was not changed"; fail=1; }
 "$bin" sweep "$tmp/g/sweep.yaml" --out "$tmp/g2" --shard 2/2 > /dev/null 2>&1
 out=$("$bin" merge "$tmp/g1" "$tmp/g2" --out "$tmp/gm" 2>&1); rc=$?
-[ "$rc" -eq 2 ] && grep -q "their resolved configs differ" <<<"$out" && echo "ok: shards of a changed base config are refused" ||
+[ "$rc" -eq 2 ] && grep -q "their resolved configs, case names or keep_runs differ" <<<"$out" && echo "ok: shards of a changed base config are refused" ||
   { echo "FAIL: changed base: $rc $out"; fail=1; }
 # A refused merge --replace keeps the table merged before (it emptied the directory first).
 out=$("$bin" merge "$tmp/s1" "$tmp/o2" "$tmp/s3" --out "$tmp/merged" --replace 2>&1); rc=$?
@@ -106,6 +106,35 @@ out=$("$bin" merge "$tmp/s1" "$tmp/o2" "$tmp/s3" --out "$tmp/merged" --replace 2
   echo "ok: a refused merge --replace keeps the earlier table" || { echo "FAIL: refused --replace: $rc $out; $(ls "$tmp/merged")"; fail=1; }
 out=$("$bin" merge "$tmp/s1" "$tmp/s2" "$tmp/s3" --out "$tmp/s1" --replace 2>&1); rc=$?
 [ "$rc" -eq 2 ] && [ -s "$tmp/s1/table.csv" ] && echo "ok: --out in a shard is refused, the shard kept" || { echo "FAIL: out in shard: $rc $out"; fail=1; }
+# --out inside a shard: --replace emptied the shard's run 0003, then the copy of the shard into
+# itself went on until a name was too long (exit 5).
+before=$(find "$tmp/s1" -type f | sort | xargs md5sum | md5sum)
+out=$("$bin" merge "$tmp/s1" "$tmp/s2" "$tmp/s3" --out "$tmp/s1/runs/0003" --replace 2>&1); rc=$?
+out2=$("$bin" merge "$tmp/s1" "$tmp/s2" "$tmp/s3" --out "$tmp/s2/sub" 2>&1); rc2=$?
+[ "$rc" -eq 2 ] && grep -q "is inside the shard $tmp/s1" <<<"$out" && [ "$rc2" -eq 2 ] && [ ! -e "$tmp/s2/sub" ] &&
+  [ "$before" = "$(find "$tmp/s1" -type f | sort | xargs md5sum | md5sum)" ] &&
+  echo "ok: --out inside a shard is refused, the shard unchanged" || { echo "FAIL: out inside a shard: $rc $out / $rc2 $out2"; fail=1; }
+# Shards whose runs are the same but a case renamed (the merged case column held both names),
+# or keep_runs changed (half the runs without trajectories): other sweeps.
+cat > "$tmp/cases.yaml" <<SWEEP
+base: $src/configs/headon.yaml
+set:
+  scenario.drones: 4
+  sim.duration_s: 1
+cases:
+  small: {game.beta0: 10}
+  large: {game.beta0: 100}
+SWEEP
+sed 's/  small:/  tiny:/' "$tmp/cases.yaml" > "$tmp/cases_renamed.yaml"
+printf 'keep_runs: true\n' | cat "$tmp/cases.yaml" - > "$tmp/cases_kept.yaml"
+"$bin" sweep "$tmp/cases.yaml" --out "$tmp/k1" --shard 1/2 > /dev/null 2>&1
+"$bin" sweep "$tmp/cases_renamed.yaml" --out "$tmp/k2r" --shard 2/2 > /dev/null 2>&1
+"$bin" sweep "$tmp/cases_kept.yaml" --out "$tmp/k2k" --shard 2/2 > /dev/null 2>&1
+for other in k2r k2k; do
+  out=$("$bin" merge "$tmp/k1" "$tmp/$other" --out "$tmp/km_$other" 2>&1); rc=$?
+  [ "$rc" -eq 2 ] && grep -q "a shard of another sweep" <<<"$out" && [ ! -e "$tmp/km_$other" ] &&
+    echo "ok: a shard with $other refused" || { echo "FAIL: $other merged: $rc $out"; fail=1; }
+done
 # A swept text holding a comma is one quoted field of table.csv: its shards merge.
 cat > "$tmp/comma.yaml" <<SWEEP
 base: $src/configs/headon.yaml

@@ -90,6 +90,9 @@ refused() {  # refused WHAT PATTERN ARGS...: exit 2 with PATTERN, the directory 
 }
 sed 's/comm.loss: \[0.1, 0.3\]/comm.loss: [0.1, 0.4]/' "$tmp/sweep.yaml" > "$tmp/other.yaml"
 refused "another sweep" "holds another sweep" "$tmp/other.yaml" --out "$tmp/all" --resume
+# keep_runs changed: the runs kept would lack the trajectories the others have (it was resumed).
+printf 'keep_runs: true\n' | cat "$tmp/sweep.yaml" - > "$tmp/kept.yaml"
+refused "keep_runs changed" "holds another sweep" "$tmp/kept.yaml" --out "$tmp/all" --resume
 refused "another shard" "holds shard 1/1 of this sweep, not 1/2" "$tmp/sweep.yaml" --out "$tmp/all" --resume --shard 1/2
 refused "--resume with --replace" "give one of them" "$tmp/sweep.yaml" --out "$tmp/all" --resume --replace
 mkdir "$tmp/empty"

@@ -301,11 +301,15 @@ std::vector<std::string> SplitFields(const std::string& line) {
   return fields;
 }
 
-/// FNV-1a of every run's resolved config (DumpConfig), in run order: the same for every shard of
-/// one sweep, and another as soon as one run would differ.
-std::string ConfigsHash(const std::vector<SweepRun>& runs) {
+/// FNV-1a of what a sweep's directory holds for each run: its case name and resolved config
+/// (DumpConfig), in run order, and whether the runs keep their trajectories (keep_runs): the
+/// same for every shard of one sweep, and another as soon as one run's row or files would
+/// differ (a renamed case merged two names for one case; keep_runs changed on a resume left
+/// half the runs without trajectories).
+std::string ConfigsHash(const std::vector<SweepRun>& runs, bool keep_runs) {
   Fnv1a h;
-  for (const SweepRun& r : runs) h.Add(DumpConfig(r.config) + '\0');
+  h.Add(keep_runs ? std::string("keep_runs\0") : std::string("no keep_runs\0"));
+  for (const SweepRun& r : runs) h.Add(r.case_name + '\0' + DumpConfig(r.config) + '\0');
   return h.Hex();
 }
 
@@ -381,7 +385,7 @@ MergedTable MergeSweepTables(const std::vector<std::string>& shard_dirs) {
     if (s.n != first.n || s.runs != first.runs || s.configs != first.configs) {
       const std::string why = s.n != first.n       ? "a split in " + std::to_string(s.n) + " shards, not " + std::to_string(first.n)
                               : s.runs != first.runs ? std::to_string(s.runs) + " runs, not " + std::to_string(first.runs)
-                                                     : "other runs (their resolved configs differ: another sweep file, or its base config changed between the shards)";
+                                                     : "other runs (their resolved configs, case names or keep_runs differ: another sweep file, or its base config changed between the shards)";
       throw InputError(d + ": a shard of another sweep than " + shard_dirs.front() + ": " + why);
     }
     if (!ks.insert(s.k).second) throw InputError(d + ": shard " + std::to_string(s.k) + " is there twice");
@@ -464,7 +468,7 @@ int RunSweep(const SweepSpec& spec, const std::vector<SweepRun>& runs, const std
   // before its table can be resumed).
   // (configs: which runs, whatever the sweep file's words: a base config changed between two
   // shards is another sweep, a comment added to the sweep file is not)
-  const std::string configs = ConfigsHash(runs);
+  const std::string configs = ConfigsHash(runs, spec.keep_runs);
   const std::string shard_json = "{\"k\": " + std::to_string(shard.k) + ", \"n\": " + std::to_string(shard.n) +
                                  ", \"runs\": " + std::to_string(runs.size()) + ", \"sweep\": \"" + spec.hash +
                                  "\", \"configs\": \"" + configs + "\"}\n";
@@ -475,8 +479,8 @@ int RunSweep(const SweepSpec& spec, const std::vector<SweepRun>& runs, const std
     }
     const ShardInfo was = ReadShardInfo(out_dir);
     if (was.configs != configs || was.runs != static_cast<long long>(runs.size())) {
-      throw InputError(out_dir + ": holds another sweep (its runs' configs differ: a changed sweep file or base "
-                       "config); --resume continues only the same sweep (--replace starts it anew)");
+      throw InputError(out_dir + ": holds another sweep (its runs' configs, case names or keep_runs differ: a changed "
+                       "sweep file or base config); --resume continues only the same sweep (--replace starts it anew)");
     }
     if (was.k != shard.k || was.n != shard.n) {
       throw InputError(out_dir + ": holds shard " + std::to_string(was.k) + "/" + std::to_string(was.n) +

@@ -34,3 +34,13 @@ solver_names() { python3 -c 'import json, sys; s = json.load(open(sys.argv[1]))[
 [ "$(solver_names "$tmp/jacobi/summary.json")" = "newton jacobi None" ] ||
   { echo "FAIL: the Jacobi sweeps' summary names a colouring: $(solver_names "$tmp/jacobi/summary.json")"; exit 1; }
 echo "ok: null where the method has no sweeps or the sweeps no colouring"
+# Separation monitoring off (monitor.separation_m: 0): no events are looked for, so the counts
+# are null and timeseries.csv's separation_open empty (they said 0: no loss of separation).
+"$bin" run "$src/configs/headon.yaml" --inprocess --out "$tmp/sep0" --set sim.duration_s=0.3 \
+  --set scenario.drones=4 --set monitor.separation_m=0 >/dev/null
+sep() { python3 -c 'import json, sys; s = json.load(open(sys.argv[1])); print(s["separation_events"], s["separation_total_s"], s["separation"]["events"], s["separation"]["total_duration_s"])' "$1"; }
+[ "$(sep "$tmp/sep0/summary.json")" = "None None None None" ] && [ "$(sep "$tmp/jacobi/summary.json")" = "0 0 0 0" ] &&
+  [ "$(tail -1 "$tmp/sep0/timeseries.csv" | awk -F, '{ print $NF }')" = "" ] &&
+  [ "$(tail -1 "$tmp/jacobi/timeseries.csv" | awk -F, '{ print $NF }')" = "0" ] ||
+  { echo "FAIL: separation off: $(sep "$tmp/sep0/summary.json"), $(tail -1 "$tmp/sep0/timeseries.csv")"; exit 1; }
+echo "ok: separation monitoring off is null, not 0"

@@ -108,11 +108,12 @@ class TimeseriesCsv final : public ObservationSink {
  protected:
   void Rows(const RunMetrics& m) override {
     const InstantFigures& f = m.instant();
-    csv_.Row("%.10g,%s,%s,%s,%s,%s,%s,%d,%s,%d", f.t_s, Cell(f.min_distance_m).c_str(),
+    // (separation_open empty with monitor.separation_m = 0: off)
+    csv_.Row("%.10g,%s,%s,%s,%s,%s,%s,%d,%s,%s", f.t_s, Cell(f.min_distance_m).c_str(),
              Cell(f.min_distance_between_groups_m).c_str(), Cell(f.min_obstacle_distance_m).c_str(),
              Cell(f.mean_speed_mps).c_str(), Cell(f.min_speed_mps).c_str(),
              Cell(f.mean_speed_desired_mps).c_str(), f.lane_crossings, Cell(f.lane_index).c_str(),
-             f.separation_open);
+             m.separation_m() > 0.0 ? std::to_string(f.separation_open).c_str() : "");
   }
 };
 

@@ -243,8 +243,9 @@ std::vector<Figure> RunFigures(const RunResult& result, const RunMetrics& m) {
       {"max_delay_s", m.max_delay_s()},
       {"throughput_per_s", any ? throughput : std::nan("")},
       {"lane_index_at_crossings", m.lane_index_at_crossings()},
-      {"separation_events", static_cast<double>(m.separation_events().size())},
-      {"separation_total_s", TotalDuration(m.separation_events())},
+      // (null with monitor.separation_m = 0: no events are looked for, so none is no figure)
+      {"separation_events", m.separation_m() > 0.0 ? static_cast<double>(m.separation_events().size()) : std::nan("")},
+      {"separation_total_s", m.separation_m() > 0.0 ? TotalDuration(m.separation_events()) : std::nan("")},
       {"worst_separation_m", worst ? worst->min_distance_m : std::nan("")},
       // (summary.json: the obstacle_events object's `events`; a flat member of that name would
       // be a second key obstacle_events)
@@ -369,8 +370,13 @@ std::string SummaryJson(const std::string& mode, const Config& config, const Run
   const auto& events = m.separation_events();
   j.BeginObject("separation");
   j.Field("threshold_m", m.separation_m());
-  j.Field("events", static_cast<long long>(events.size()));
-  j.Field("total_duration_s", TotalDuration(events));
+  if (m.separation_m() > 0.0) {
+    j.Field("events", static_cast<long long>(events.size()));
+    j.Field("total_duration_s", TotalDuration(events));
+  } else {  // (monitor.separation_m = 0: off)
+    j.Null("events");
+    j.Null("total_duration_s");
+  }
   const SeparationEvent* worst = Worst(events);
   if (worst) {
     j.BeginObject("worst");

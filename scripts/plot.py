@@ -114,6 +114,7 @@ RUN_LABEL = None
 
 
 def save(fig, out, name, made):
+    os.makedirs(out, exist_ok=True)  # (at the first figure: a refusal leaves DIR as it was)
     path = os.path.join(out, name)
     if RUN_LABEL:
         fig.text(0.01, 0.0, RUN_LABEL, fontsize=7, color="0.35", ha="left", va="top")
@@ -497,7 +498,16 @@ def plot_sweep(d, out):
     else:
         done = [True] * n
     left_out = n - sum(done)
+    if left_out == n:
+        raise BadInput(f"{d}: none of its {n} runs completed (complete = false): nothing to plot "
+                       "(resume the sweep: dronegame sweep ... --resume)")
     incomplete_note = f"; {left_out} INCOMPLETE left out" if left_out else ""
+    # One shard of a sweep: its figures are of its runs only, and say so.
+    shard = load_json(os.path.join(d, "shard.json")) if os.path.isfile(os.path.join(d, "shard.json")) else {}
+    shard_note = f"; shard {shard.get('k')} of {shard.get('n')} only" if shard.get("n", 1) != 1 else ""
+    if shard_note:
+        print(f"dronegame plot: note: {d}: shard {shard.get('k')} of {shard.get('n')} of a sweep: its runs only "
+              "(merge the shards for the whole sweep: dronegame merge)", file=sys.stderr)
     if left_out:
         print(f"dronegame plot: note: {d}: {left_out} of {n} runs did not complete (complete = false): "
               "left out of the figures", file=sys.stderr)
@@ -568,11 +578,13 @@ def plot_sweep(d, out):
                 ax.set_xticks(range(len(xs)), [str(x) for x in xs])
         for ax in list(grid.flat)[len(figs):]:
             ax.axis("off")
-        seeds = len(set(value("seed", i) for i in rows))
+        # (seeds per point: an interrupted sweep's points may have fewer than the others)
+        per_point = [len({value("seed", i) for i in rows if value(key, i) == x}) for x in xs]
+        seeds = f"{min(per_point)}" if min(per_point) == max(per_point) else f"{min(per_point)}-{max(per_point)}"
         held = ", ".join(f"{k} = {base[k]:g}" if not isinstance(base[k], str) else f"{k} = {base[k]}" for k in others)
         fig.suptitle(f"{os.path.basename(os.path.abspath(d))}: figures of merit against {key}"
                      f"{' at ' + held if held else ''} ({len(rows)} of {n} runs"
-                     f"{f'; {dropped} INCOMPLETE left out' if dropped else ''}; mean over {seeds} seeds, bars: min-max)",
+                     f"{f'; {dropped} INCOMPLETE left out' if dropped else ''}{shard_note}; mean over {seeds} seeds, bars: min-max)",
                      fontsize=9)
         fig.tight_layout(rect=(0, 0, 1, 0.97))  # (room for the title)
         save(fig, out, f"sweep_{key.replace('.', '_')}.png", made)
@@ -602,7 +614,7 @@ def plot_sweep(d, out):
         points += int(full.sum())
     ax.set_xlabel("density [drones/m]")
     ax.set_ylabel("flow [drones/s]")
-    ax.set_title(f"fundamental diagram: {points} occupied windows of {n - left_out} runs{incomplete_note}")
+    ax.set_title(f"fundamental diagram: {points} occupied windows of {n - left_out} runs{incomplete_note}{shard_note}")
     if points == 0:
         why = ("no whole window with a drone in the measurement region\n(a longer run, or a wider monitor.flow_region_m)"
                if os.path.isdir(os.path.join(d, "runs")) else
@@ -636,9 +648,13 @@ def main():
     sweep = os.path.exists(os.path.join(d, "table.csv"))
     if not sweep and not os.path.exists(os.path.join(d, "summary.json")):
         # (before DIR/plots/ is made: a refusal leaves the directory as it was)
+        if os.path.exists(os.path.join(d, "shard.json")):
+            raise BadInput(f"{d}: a sweep with no table.csv yet: still running, or killed (resume it: "
+                           "dronegame sweep ... --resume); plot it once its table is written")
         raise BadInput(f"{d}: neither a run directory (summary.json) nor a sweep directory (table.csv)")
+    if sweep and times is not None:
+        raise BadInput(f"--times: for a run directory's snapshots; {d} is a sweep directory (plot one of its runs: {d}/runs/NNNN)")
     out = os.path.join(d, "plots")
-    os.makedirs(out, exist_ok=True)
     made = plot_sweep(d, out) if sweep else plot_run(d, out, times)
     for p in made:
         print(p)

@@ -103,6 +103,23 @@ sed -i '1000d' "$tmp/gap/trajectories.csv"
 set +e; "$bin" view "$tmp/gap" > "$tmp/out" 2>&1; rc=$?; set -e
 [ "$rc" -eq 2 ] && grep -q "has 99 rows of 100 drones: damaged" "$tmp/out" ||
   { echo "FAIL: view of a run with a drone-instant missing exited $rc, want 2"; cat "$tmp/out"; exit 1; }
+# A sweep where no run completed: nothing to plot (exit 0 with an empty fundamental diagram
+# before); --times on a sweep (ignored before); a sweep with no table yet (running, or killed).
+cp -r "$tmp/sweep" "$tmp/nosweep" && rm -rf "$tmp/nosweep/plots"
+awk -F, -v OFS=, 'NR == 1 { for (i = 1; i <= NF; i++) if ($i == "complete") c = i } NR > 1 { $c = "false" } { print }' \
+  "$tmp/sweep/table.csv" > "$tmp/nosweep/table.csv"
+expect2 "$tmp/nosweep"
+grep -q "none of its 4 runs completed" "$tmp/out" && [ ! -e "$tmp/nosweep/plots" ] || { echo "FAIL: no run completed: $(cat "$tmp/out")"; exit 1; }
+expect2 "$tmp/sweep" --times 5
+grep -q "is a sweep directory" "$tmp/out" || { echo "FAIL: --times on a sweep: $(cat "$tmp/out")"; exit 1; }
+mkdir "$tmp/running" && cp "$tmp/sweep/shard.json" "$tmp/running/"
+expect2 "$tmp/running"
+grep -q "a sweep with no table.csv yet" "$tmp/out" || { echo "FAIL: a sweep with no table: $(cat "$tmp/out")"; exit 1; }
+# One shard of a sweep: plotted, and said to be one shard.
+"$bin" sweep "$tmp/sweep.yaml" --out "$tmp/shard" --shard 1/2 --jobs 2 >/dev/null 2>&1
+"$bin" plot "$tmp/shard" > /dev/null 2> "$tmp/splot.err" && grep -q "shard 1 of 2 of a sweep: its runs only" "$tmp/splot.err" ||
+  { echo "FAIL: plot of a shard: $(cat "$tmp/splot.err")"; exit 1; }
+echo "ok: a sweep with no completed run, --times on a sweep, a sweep with no table refused; a shard said"
 head -c -5 "$tmp/sweep/table.csv" > "$tmp/table.csv" && cp "$tmp/table.csv" "$tmp/sweep/table.csv"
 expect2 "$tmp/sweep"
 echo "ok: bad input exits 2"

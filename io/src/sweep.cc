@@ -405,6 +405,12 @@ MergedTable MergeSweepTables(const std::vector<std::string>& shard_dirs) {
     const std::string& d = shard_dirs[q];
     const ShardInfo& s = infos[q];
     const std::string path = d + "/table.csv";
+    // (shard.json is written as a shard starts, its table as it ends: a shard without one is
+    // still running, or was killed)
+    if (!fs::exists(path)) {
+      throw InputError(d + ": no table.csv: the shard is still running, or was killed (SIGKILL, a node lost): "
+                       "resume it (dronegame sweep ... --shard K/N --resume), then merge");
+    }
     const std::string text = ReadTextFile(path, "shard's table.csv");
     // (written whole, each line ending in a newline: a table without its last is cut short)
     if (!text.empty() && text.back() != '\n') throw InputError(path + ": does not end with a newline (a table cut short?)");

@@ -33,6 +33,12 @@ for f in bad_set bad_set2; do
   want="$tmp/$f.yaml:3: set: unknown config key 'sim'"; [ "$f" = bad_set2 ] && want="$tmp/$f.yaml:3: set.sim.duration_s: expected a scalar"
   [ "$rc" -eq 2 ] && grep -qF "$want" "$tmp/err" || { echo "FAIL: $f: exit $rc"; cat "$tmp/err"; exit 1; }
 done
+# A value the run's config refuses is named where the sweep file writes it (file:line), not
+# only as the --set it became.
+printf 'base: %s\nvary:\n  game.beta0: [10,\n    .nan]\n' "$src/configs/oneonone.yaml" > "$tmp/bad_value.yaml"
+set +e; "$bin" sweep "$tmp/bad_value.yaml" --check 2>"$tmp/err" >/dev/null; rc=$?; set -e
+[ "$rc" -eq 2 ] && grep -qF "$tmp/bad_value.yaml: run 1: $tmp/bad_value.yaml:4 (game.beta0=.nan): game.beta0: expected a number, got NaN" "$tmp/err" ||
+  { echo "FAIL: a bad value's line: exit $rc"; cat "$tmp/err"; exit 1; }
 # --check lists the same runs as the table (number, seed, the swept values), runs none and
 # claims no directory; a bad sweep exits 2 there too.
 "$bin" sweep "$tmp/sweep.yaml" --check --out "$tmp/c" > "$tmp/list"

@@ -55,20 +55,23 @@ bool IsConfigKey(const std::string& key) {
 }
 
 /// A mapping of key: value overrides (`set`, one case) as --set texts; `what` names it.
-std::vector<std::string> ReadSets(const YAML::Node& n, const std::string& file, const std::string& what) {
+std::vector<std::string> ReadSets(const YAML::Node& n, const std::string& file, const std::string& what,
+                                  std::map<std::string, std::string>* written_at) {
   std::vector<std::string> sets;
   for (auto kv = n.begin(); kv != n.end(); ++kv) {
     const std::string key = kv->first.Scalar();
     if (!IsConfigKey(key)) throw InputError(At(file, kv->first) + ": " + what + ": unknown config key '" + key + "'");
     if (!kv->second.IsScalar()) throw InputError(At(file, kv->second) + ": " + what + "." + key + ": expected a scalar");
     sets.push_back(key + "=" + SetValue(kv->second));
+    written_at->emplace(sets.back(), At(file, kv->second));
   }
   return sets;
 }
 
 std::vector<std::pair<std::string, std::vector<std::string>>> ReadAxes(const YAML::Node& n,
                                                                       const std::string& file,
-                                                                      const char* what) {
+                                                                      const char* what,
+                                                                      std::map<std::string, std::string>* written_at) {
   std::vector<std::pair<std::string, std::vector<std::string>>> axes;
   if (!n) return axes;
   if (!n.IsMap()) throw InputError(At(file, n) + ": " + what + ": expected key: [values]");
@@ -86,6 +89,7 @@ std::vector<std::pair<std::string, std::vector<std::string>>> ReadAxes(const YAM
     for (const auto& v : it->second) {
       if (!v.IsScalar()) throw InputError(At(file, v) + ": " + what + "." + key + ": expected scalars");
       values.push_back(SetValue(v));
+      written_at->emplace(key + "=" + values.back(), At(file, v));
     }
     axes.emplace_back(key, values);
   }
@@ -134,9 +138,9 @@ SweepSpec LoadSweep(const std::string& path) {
   }
   if (root["set"]) {
     if (!root["set"].IsMap()) throw InputError(At(path, root["set"]) + ": set: expected key: value");
-    s.set = ReadSets(root["set"], path, "set");
+    s.set = ReadSets(root["set"], path, "set", &s.written_at);
   }
-  s.vary = ReadAxes(root["vary"], path, "vary");
+  s.vary = ReadAxes(root["vary"], path, "vary", &s.written_at);
   if (const YAML::Node cases = root["cases"]) {
     if (!cases.IsMap() || cases.size() == 0) throw InputError(At(path, cases) + ": cases: expected name: {key: value, ...}");
     for (auto it = cases.begin(); it != cases.end(); ++it) {
@@ -145,10 +149,10 @@ SweepSpec LoadSweep(const std::string& path) {
         throw InputError(At(path, it->first) + ": cases: a name without commas or quotes, got '" + name.substr(0, 40) + "'");
       }
       if (!it->second.IsMap()) throw InputError(At(path, it->second) + ": cases." + name + ": expected key: value");
-      s.cases.emplace_back(name, ReadSets(it->second, path, "cases." + name));
+      s.cases.emplace_back(name, ReadSets(it->second, path, "cases." + name, &s.written_at));
     }
   }
-  s.grid = ReadAxes(root["grid"], path, "grid");
+  s.grid = ReadAxes(root["grid"], path, "grid", &s.written_at);
   // A key is given in one place only (set, grid, vary, or the cases, which may all give it):
   // else one place would silently override the other.
   {
@@ -253,7 +257,20 @@ std::vector<SweepRun> ExpandSweep(const SweepSpec& spec) {
           r.config = LoadConfig(spec.base, r.overrides);
           (void)MakeScenario(r.config.scenario, r.config.game);  // fails here, not in a worker
         } catch (const InputError& e) {
-          throw InputError(spec.source + ": run " + std::to_string(runs.size()) + ": " + e.what());
+          // A value's --set named where the sweep file writes it (file:line:col).
+          std::string why = e.what();
+          for (const std::string& o : r.overrides) {
+            const auto at = spec.written_at.find(o);
+            if (at == spec.written_at.end()) continue;
+            const std::string set = "--set " + o;
+            for (std::size_t i = why.find(set); i != std::string::npos; i = why.find(set, i + 1)) {
+              const std::size_t end = i + set.size();
+              if (end < why.size() && why[end] != ':' && why[end] != ')' && why[end] != ' ' && why[end] != ',') continue;
+              why.replace(i, set.size(), at->second + " (" + o + ")");
+              i += at->second.size();
+            }
+          }
+          throw InputError(spec.source + ": run " + std::to_string(runs.size()) + ": " + why);
         }
         r.seed = r.config.scenario.seed;
         runs.push_back(std::move(r));

@@ -4,6 +4,7 @@
 
 #include <atomic>
 #include <cstdint>
+#include <map>
 #include <string>
 #include <utility>
 #include <vector>
@@ -29,6 +30,9 @@ struct SweepSpec {
   /// rest: setups that differ in several keys at once (a scenario and its drone count).
   std::vector<std::pair<std::string, std::vector<std::string>>> cases;
   bool keep_runs = false;  ///< write trajectories.csv and plans.csv of every run (the others always)
+  /// Where each override ("key=value") is written in the sweep file (file:line:col), for the
+  /// messages about a run's config (the first place, if several give the same text).
+  std::map<std::string, std::string> written_at;
 };
 
 struct SweepRun {

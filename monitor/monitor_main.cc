@@ -11,6 +11,7 @@
 #include <cstdio>
 #include <fstream>
 #include <map>
+#include <optional>
 #include <string>
 #include <thread>
 #include <vector>
@@ -50,12 +51,13 @@ class Monitor {
         out_(args.out),
         node_({args.domain, args.profile, dds::kMonitorName, args.ParticipantId(dds::kMonitorParticipantId), args.hubs, args.security}),
         frame_in_(node_, dds::kFrameTopic, dds::kFrameReader),
-        plan_in_(node_, dds::kPlanTopic, dds::kFeedReader),
         status_in_(node_, dds::kStatusTopic, dds::kStatusReader),
         status_out_(node_, dds::kStatusTopic, dds::kStatusWriter),
         metrics_(MakeRunMetrics(config, scenario_)),
         writer_(out_, config, scenario_, metrics_, "distributed", true),
-        members_(layout_, args.run, ConfigHash(config)) {}
+        members_(layout_, args.run, ConfigHash(config)) {
+    if (config.swarm.plan_feed) plan_in_.emplace(node_, dds::kPlanTopic, dds::kFeedReader);
+  }
 
   dds::Node& node() { return node_; }
 
@@ -175,7 +177,7 @@ class Monitor {
     const int P = layout_.processes();
     auto matched = [&] {
       return members_.MatchedMembers(frame_in_.matched_participants(), {dds::kWorldName}) == 1 &&
-             members_.MatchedMembers(plan_in_.matched_participants(), planners) == P;
+             (!plan_in_ || members_.MatchedMembers(plan_in_->matched_participants(), planners) == P);
     };
     while (!(learn() && matched())) {
       if (dds::StopRequested()) return false;
@@ -201,7 +203,7 @@ class Monitor {
     }
     dds::StrangerLog strangers(dds::kMonitorName);
     strangers.Note(frame_in_, members_, node_);
-    strangers.Note(plan_in_, members_, node_);
+    if (plan_in_) strangers.Note(*plan_in_, members_, node_);
     msg::Status st = dds::ToStatus(members_.run(), members_.config(), dds::kMonitorName, "monitor", {}, true, false, "");
     status_out_.Write(st);
     return true;
@@ -209,8 +211,9 @@ class Monitor {
 
   /// The plan feed: counted (its losses are the network's), checked for its sender.
   void DrainPlans() {
+    if (!plan_in_) return;
     dds::Received<msg::Trajectories> p;
-    while (plan_in_.TryTake(&p)) {
+    while (plan_in_->TryTake(&p)) {
       for (const msg::Trajectory& t : p.data.items()) {
         plans_received_ += dds::HostedBy(members_, &gate_, dds::kPlanTopic, p.sender, t.drone(), "a plan");
       }
@@ -277,11 +280,18 @@ class Monitor {
     j.Field("samples_dropped_by_monitor", static_cast<long long>(gate_.dropped()));
     // The best-effort plan feed: one plan per command the world received (one sample per planner
     // process and stop); what is missing was lost on the way (a lossy network), nothing repairs it.
+    // Null with swarm.plan_feed off (no feed: nothing to count).
     const long long expected = static_cast<long long>(world_.commands_received);
-    j.Field("plans_received", plans_received_);
-    j.Field("plans_expected", expected);
-    j.Field("plan_loss_share",
-            expected ? 1.0 - static_cast<double>(std::min(plans_received_, expected)) / static_cast<double>(expected) : 0.0);
+    if (plan_in_) {
+      j.Field("plans_received", plans_received_);
+      j.Field("plans_expected", expected);
+      j.Field("plan_loss_share",
+              expected ? 1.0 - static_cast<double>(std::min(plans_received_, expected)) / static_cast<double>(expected) : 0.0);
+    } else {
+      j.Null("plans_received");
+      j.Null("plans_expected");
+      j.Null("plan_loss_share");
+    }
     j.EndObject();
     j.Field("mean_relay_age_s", world_.commands_received ? world_.relay_age_sum_s / static_cast<double>(world_.commands_received) : 0.0);
     j.Field("mean_planner_solve_s", solves_ ? solve_sum_ / static_cast<double>(solves_) : 0.0);
@@ -296,7 +306,7 @@ class Monitor {
   std::string out_;
   dds::Node node_;
   dds::FrameReader frame_in_;
-  dds::TrajectoriesReader plan_in_;
+  std::optional<dds::TrajectoriesReader> plan_in_;  // swarm.plan_feed
   dds::StatusReader status_in_;
   dds::StatusWriter status_out_;
   RunMetrics metrics_;

@@ -10,6 +10,7 @@
 #include <cstdint>
 #include <cstdio>
 #include <cstdlib>
+#include <optional>
 #include <string>
 #include <thread>
 #include <vector>
@@ -47,11 +48,11 @@ class PlannerProcess {
         negotiation_in_(node_, NegotiationTopic(args.process), kControlReader),
         traj_out_(node_, kTrajectoryTopic, kControlWriter),
         command_out_(node_, kCommandTopic, kControlWriter),
-        plan_out_(node_, kPlanTopic, kFeedWriter),
         status_in_(node_, kStatusTopic, kStatusReader),
         status_out_(node_, kStatusTopic, kStatusWriter) {
     // The world may wait planner_timeout_s for another planner before it answers us.
     world_timeout_s_ = std::max(30.0, 3.0 * config.swarm.planner_timeout_s);
+    if (config.swarm.plan_feed) plan_out_.emplace(node_, kPlanTopic, kFeedWriter);
     x0_.resize(host_.end() - host_.first());
     answers_.process(process_);
     plans_.process(process_);
@@ -167,7 +168,7 @@ class PlannerProcess {
       counts[0] = members_.MatchedMembers(negotiation_in_.matched_participants(), world);
       counts[1] = members_.MatchedMembers(traj_out_.matched_participants(), world);
       counts[2] = members_.MatchedMembers(command_out_.matched_participants(), world);
-      counts[3] = members_.MatchedMembers(plan_out_.matched_participants(), monitor);
+      counts[3] = plan_out_ ? members_.MatchedMembers(plan_out_->matched_participants(), monitor) : 1;
       return counts[0] == 1 && counts[1] == 1 && counts[2] == 1 && counts[3] == 1;
     };
     for (;;) {
@@ -185,8 +186,9 @@ class PlannerProcess {
       }
       if (Clock::now() > next_log) {
         std::printf("%s: waiting for matches with members: negotiation %d/1, trajectory %d/1, command %d/1, "
-                    "plan %d/1; world %s, monitor %s\n",
-                    name_.c_str(), counts[0], counts[1], counts[2], counts[3],
+                    "plan %s; world %s, monitor %s\n",
+                    name_.c_str(), counts[0], counts[1], counts[2],
+                    plan_out_ ? (counts[3] ? "1/1" : "0/1") : "off (swarm.plan_feed)",
                     members_.Knows(kWorldName) ? "known" : "not yet announced",
                     members_.Knows(kMonitorName) ? "known" : "not yet announced");
         std::fflush(stdout);
@@ -197,7 +199,7 @@ class PlannerProcess {
     strangers_.Note(negotiation_in_, members_, node_);
     strangers_.Note(traj_out_, members_, node_);
     strangers_.Note(command_out_, members_, node_);
-    strangers_.Note(plan_out_, members_, node_);
+    if (plan_out_) strangers_.Note(*plan_out_, members_, node_);
     msg::Status st = ToStatus(members_.run(), members_.config(), name_, "planner", ids, true, false, "");
     status_out_.Write(st);
     std::printf("%s: matched the world and the monitor; ready\n", name_.c_str());
@@ -316,7 +318,7 @@ class PlannerProcess {
       commands_.items().push_back(ToCommand(i, m_.seq, m_.stamp_s, c,
                                             received_ ? relay_age_sum_ / static_cast<double>(received_) : 0.0,
                                             received_, next, x0_[i - host_.first()]));
-      plans_.items().push_back(ToTrajectory(i, m_.seq, m_.round, RoundReport{}, c.p_world));
+      if (plan_out_) plans_.items().push_back(ToTrajectory(i, m_.seq, m_.round, RoundReport{}, c.p_world));
     }
     // The commands' sample also when none of the process's drones flies: it says the stop
     // arrived (Repeat sends it again; the plan feed is not repeated).
@@ -325,9 +327,9 @@ class PlannerProcess {
     last_sent_ = Answer::kCommands;
     if (!Lost(answered_, 0)) command_out_.Write(commands_);
     answer_sent_at_ = Clock::now();
-    if (!active_.empty()) {
+    if (plan_out_ && !active_.empty()) {
       plans_.answers(answered_);
-      plan_out_.Write(plans_);
+      plan_out_->Write(plans_);
     }
   }
 
@@ -368,7 +370,7 @@ class PlannerProcess {
   NegotiationReader negotiation_in_;
   TrajectoriesWriter traj_out_;
   CommandsWriter command_out_;
-  TrajectoriesWriter plan_out_;
+  std::optional<TrajectoriesWriter> plan_out_;  // swarm.plan_feed
   StatusReader status_in_;
   StatusWriter status_out_;
   NegotiationData m_;

@@ -17,7 +17,8 @@ tmp=$(mktemp -d); trap 'cleanup_with_peers "$tmp"' EXIT
 shm_list > "$tmp/shm.before"
 cfg=$src/configs/headon.yaml
 # Long enough (several seconds: 120 s simulated took 2.5 s) for a peer to join well before the end.
-set_args=(--set scenario.drones=6 --set sim.duration_s=240)
+# (the plan feed on: a foreign reader reads it, a foreign writer writes on it)
+set_args=(--set scenario.drones=6 --set sim.duration_s=240 --set swarm.plan_feed=true)
 "$bin" run "$cfg" --inprocess --out "$tmp/ref" "${set_args[@]}" > "$tmp/ref.log" 2>&1
 
 same_as_ref() { same_run_files "$tmp/ref" "$1"; }

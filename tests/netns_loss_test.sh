@@ -4,7 +4,7 @@
 # ends). An nftables rule inside the planners' namespace drops 20% of the UDP packets they send
 # to the other side. The run completes (the protocol repairs the best-effort control traffic:
 # the world writes a message again while its answer has not come), and the loss the
-# monitor measures on the best-effort plan feed matches the injected share.
+# monitor measures on the best-effort plan feed (swarm.plan_feed on) matches the injected share.
 # Needs root, ip and nft; skipped (exit 77) where namespaces cannot be made.
 set -eu
 bin=$1; src=$2
@@ -61,7 +61,7 @@ grep -q "${net}1" "$tmp/profile.xml" && ! grep -q "10\.0\.0\." "$tmp/profile.xml
   { echo "FAIL: configs/dds/two-hosts.xml no longer has the addresses 10.0.0.1 and 10.0.0.2 to replace"; exit 1; }
 mkdir -p "$tmp/run"
 "$bin" check "$src/configs/headon.yaml" --set scenario.drones=8 --set sim.duration_s=12 \
-  --set swarm.rounds=1 --set swarm.planner_timeout_s=30 > "$tmp/run/config.yaml"
+  --set swarm.rounds=1 --set swarm.planner_timeout_s=30 --set swarm.plan_feed=true > "$tmp/run/config.yaml"
 common=(--config "$tmp/run/config.yaml" --domain 0 --profile "$tmp/profile.xml" --out "$tmp/run")
 ip netns exec "$a" "$bindir/dronegame-monitor" "${common[@]}" > "$tmp/monitor.log" 2>&1 & pids+=($!)
 ip netns exec "$a" "$bindir/dronegame-world" "${common[@]}" > "$tmp/world.log" 2>&1 & world=$!; pids+=($world)

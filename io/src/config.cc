@@ -196,6 +196,7 @@ void Visit(A& a, Config& c) {
     a.Bool("security", &c.swarm.security);
     a.String("security_dir", &c.swarm.security_dir);
     a.Bool("keep_keys", &c.swarm.keep_keys);
+    a.Bool("plan_feed", &c.swarm.plan_feed);
   });
   a.Section("monitor", [&] {
     MetricsOptions& m = c.monitor.metrics;

@@ -33,6 +33,10 @@ struct SwarmOptions {
   std::string security_dir;
   /// Keep the private keys the launcher made after the run (they are removed by default).
   bool keep_keys = false;
+  /// The plan feed (dronegame/plan): each planner process writes its drones' committed plans
+  /// once a period for observers, and the monitor counts what arrives (plan_loss_share). Nothing
+  /// in the run uses it; off, a sample less per planner process and period.
+  bool plan_feed = false;
 };
 
 /// What the monitor records beyond the figures every run has (docs/outputs.md).

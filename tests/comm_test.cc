@@ -262,6 +262,42 @@ TEST(Comm, RangeAndGroupOverrides) {
   EXPECT_GT(r.medium.stats().out_of_range, 0);
 }
 
+// A drone's entry comes before its group's, whatever their order in comm.overrides: drone 1
+// (group 0) losing everything loses its links to group 1 too, which has an entry of its own
+// (with the first entry matching the receiver, group 1's kept those links; a drone of group 1
+// had its own entry ignored).
+TEST(Comm, ADronesOverrideComesBeforeAGroups) {
+  LinkOverride group1;
+  group1.group = 1;  // group 1: drones 3-5, no faults
+  LinkOverride drone1;
+  drone1.drone = 1;
+  drone1.faults.loss = 1.0;
+  LinkOverride drone4 = drone1;
+  drone4.drone = 4;
+  for (const bool group_first : {true, false}) {
+    CommOptions o;
+    o.overrides = group_first ? std::vector<LinkOverride>{group1, drone1, drone4}
+                              : std::vector<LinkOverride>{drone1, drone4, group1};
+    Network r(o, 6);
+    std::vector<bool> dead(6, false);
+    r.Step(0, dead);
+    const LinkViews& v = r.Step(1, dead);
+    auto hears = [&](int i, int j) {
+      for (const auto& view : v[i]) {
+        if (view.id == j) return true;
+      }
+      return false;
+    };
+    for (int i = 0; i < 6; ++i) {
+      for (int j = 0; j < 6; ++j) {
+        if (i == j) continue;
+        const bool cut = i == 1 || j == 1 || i == 4 || j == 4;
+        EXPECT_EQ(hears(i, j), !cut) << i << " hears " << j << (group_first ? ", group entry first" : ", drone entries first");
+      }
+    }
+  }
+}
+
 TEST(Comm, PerLinkClassCountsAndTheAgeHistogram) {
   CommOptions base;
   base.faults.loss = 0.1;

@@ -88,9 +88,18 @@ double CommMedium::Normal(std::uint64_t stream, std::uint64_t a, std::uint64_t b
 }
 
 const LinkFaults& CommMedium::FaultsOf(int sender, int receiver) const {
+  // The most specific entry: the receiver's drone, the sender's drone, the receiver's group,
+  // the sender's group. (The first entry matching the receiver, else the sender, let a group
+  // entry shadow a drone's: with `group=1: ...; drone=5: loss=1`, drone 5's links to group 1
+  // kept group 1's faults, and a drone of group 1 had its entry ignored altogether.)
   for (int end : {receiver, sender}) {
     for (const LinkOverride& o : options_.overrides) {
-      if (o.drone == end || (o.drone < 0 && o.group == group_[end])) return o.faults;
+      if (o.drone == end) return o.faults;
+    }
+  }
+  for (int end : {receiver, sender}) {
+    for (const LinkOverride& o : options_.overrides) {
+      if (o.drone < 0 && o.group == group_[end]) return o.faults;
     }
   }
   return options_.faults;

@@ -582,11 +582,12 @@ void ResolveComm(Config& c, const Reader& r) {
     } else {
       throw InputError(what + ": expected group=G or drone=D before ':'");
     }
-    // (a link takes the first entry that matches: a second one of the same selector never would)
+    // (a link takes its drones' entries, else their groups' (CommMedium::FaultsOf): a second
+    // entry of the same selector would never apply)
     for (const LinkOverride& earlier : c.comm.overrides) {
       if (earlier.group == o.group && earlier.drone == o.drone) {
         throw InputError(what + ": " + (o.group >= 0 ? "group " + std::to_string(o.group) : "drone " + std::to_string(o.drone)) +
-                         " has an entry already (the first that matches applies; merge the two)");
+                         " has an entry already (only the first would apply; merge the two)");
       }
     }
     int settings = 0;

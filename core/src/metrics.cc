@@ -303,14 +303,21 @@ void SeparationAccumulator::Observe(double t_s, std::span<const DroneState> stat
     // A relative motion or distance whose square overflows (beyond ~1e154 m: a run gone wild,
     // e.g. an unbounded acceleration) is no loss of separation this model can time: its roots
     // would be NaN, and NaN times were written to events.csv.
+    if (!r0.allFinite() || !c1.allFinite() || !c2.allFinite() || !c3.allFinite()) return;
     constexpr int kSamples = 16;
     double f[kSamples + 1];
     int k_min = 0;
     for (int k = 0; k <= kSamples; ++k) {
       f[k] = d2(static_cast<double>(k) / kSamples);
-      if (!std::isfinite(f[k]) || !std::isfinite(slope(static_cast<double>(k) / kSamples))) return;
+      if (!std::isfinite(f[k])) return;
       if (f[k] < f[k_min]) k_min = k;
     }
+    // |r'(u)| <= |c1| + 2 |c2| + 3 |c3| on [0, 1], and every u is within 1/32 of a sample: a
+    // pair whose sampled distance stays that much above s never comes within it (most of the
+    // pairs near enough to be looked at, so they skip the refinement below).
+    const double speed = c1.norm() + 2.0 * c2.norm() + 3.0 * c3.norm();
+    if (!std::isfinite(speed)) return;
+    if (!was_open && std::sqrt(f[k_min]) - speed / (2.0 * kSamples) >= s) return;
     // The smallest distance: the sampled one refined where the slope changes sign around it.
     double u_min = static_cast<double>(k_min) / kSamples, f_min = f[k_min];
     for (const int side : {-1, 1}) {

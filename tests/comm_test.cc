@@ -172,7 +172,9 @@ TEST(Comm, AnyPositiveDelayIsAtLeastOnePeriod) {
     EXPECT_NEAR(((*v[0][0].p_world)[0] - expect).norm(), 0.0, 1e-12) << "step " << s;
   }
   EXPECT_EQ(r.medium.stats().uses_shifted, 2 * 19);
-  EXPECT_NEAR(r.medium.stats().age_sum_s, 2 * 19 * 0.1, 1e-9);
+  EXPECT_EQ(r.medium.stats().age_periods, 2 * 19);
+  // Ages are whole periods, so their mean is exact: 0.1 s, not 0.1 plus rounding.
+  EXPECT_EQ(r.medium.stats().mean_prediction_age_s(true), 0.1);
 }
 
 TEST(Comm, SilentWindowsHoldAtInstantsWithinRounding) {

@@ -200,7 +200,8 @@ TEST(Convert, FrameRoundTripsEverythingTheMonitorReads) {
   c.sent = 10;
   c.delivered = 8;
   c.dropped = 2;
-  c.age_sum_s = 0.7;
+  c.age_periods = 7;
+  c.period_s = 0.1;
   c.age_histogram[2] = 5;
   c.classes.push_back({0, 1, 5, 4, 1, 2});
   c.classes.push_back({1, 0, 5, 4, 1, 0});
@@ -256,7 +257,8 @@ TEST(Convert, FrameRoundTripsEverythingTheMonitorReads) {
   EXPECT_TRUE(f.comm_active);
   EXPECT_EQ(f.comm.sent, 10);
   EXPECT_EQ(f.comm.dropped, 2);
-  EXPECT_EQ(f.comm.age_sum_s, 0.7);
+  EXPECT_EQ(f.comm.age_periods, 7);
+  EXPECT_EQ(f.comm.period_s, 0.1);
   EXPECT_EQ(f.comm.age_histogram, c.age_histogram);
   ASSERT_EQ(f.comm.classes.size(), 2u);
   EXPECT_EQ(f.comm.classes[0].from_group, 0);

@@ -50,6 +50,7 @@ CommMedium::CommMedium(const CommOptions& options, std::uint64_t seed, const Sce
       sub_(static_cast<int>(std::lround(period_s / game.step_s))),
       h_(game.step_s),
       period_s_(period_s) {
+  stats_.period_s = period_s;
   for (const DroneSetup& d : scenario.drones) {
     group_.push_back(d.group);
     groups_ = std::max(groups_, d.group + 1);
@@ -143,7 +144,7 @@ const std::vector<Vec3>* CommMedium::StaleView(int i, int j, const Link& link, i
   const std::vector<Vec3>& plan = plans_[stamp % ring_][j];
   const bool shifted = age <= options_.max_age_s + 1e-9 && s - stamp < ring_ && !plan.empty();
   const bool noisy = options_.position_noise_m > 0 || options_.velocity_noise_mps > 0;
-  stats_.age_sum_s += age;
+  stats_.age_periods += s - stamp;
   CountAge(age);
   ++(shifted ? stats_.uses_shifted : stats_.uses_state);
   // Shared between receivers when it does not depend on them (no sensing noise involved).

@@ -174,7 +174,8 @@ msg::CommCounts ToMsg(bool active, const CommStats& c) {
   m.uses_shifted(c.uses_shifted);
   m.uses_state(c.uses_state);
   m.unknown(c.unknown);
-  m.age_sum_s(c.age_sum_s);
+  m.age_periods(c.age_periods);
+  m.period_s(c.period_s);
   m.age_histogram(std::vector<int64_t>(c.age_histogram.begin(), c.age_histogram.end()));
   for (const LinkClassStats& k : c.classes) {
     msg::LinkClassCounts l;
@@ -194,7 +195,8 @@ bool FromMsg(const msg::CommCounts& m, CommStats* c, std::string* why) {
     return Fail(why, "age histogram of " + Str(static_cast<long long>(m.age_histogram().size())) +
                          " bins, expected " + Str(kAgeBins));
   }
-  if (!std::isfinite(m.age_sum_s())) return Fail(why, "age sum not finite");
+  if (m.age_periods() < 0) return Fail(why, "age sum negative");
+  if (!std::isfinite(m.period_s()) || m.period_s() < 0) return Fail(why, "period not finite and >= 0");
   c->sent = m.sent();
   c->delivered = m.delivered();
   c->dropped = m.dropped();
@@ -205,7 +207,8 @@ bool FromMsg(const msg::CommCounts& m, CommStats* c, std::string* why) {
   c->uses_shifted = m.uses_shifted();
   c->uses_state = m.uses_state();
   c->unknown = m.unknown();
-  c->age_sum_s = m.age_sum_s();
+  c->age_periods = m.age_periods();
+  c->period_s = m.period_s();
   c->age_histogram.assign(m.age_histogram().begin(), m.age_histogram().end());
   c->classes.clear();
   for (const msg::LinkClassCounts& l : m.classes()) {

@@ -107,7 +107,10 @@ struct CommStats {
   long long uses_shifted = 0;  ///< a late or older message, shifted to the current time
   long long uses_state = 0;    ///< constant velocity from the last known state
   long long unknown = 0;       ///< pair-steps (receiver, sender, step) with nothing received yet
-  double age_sum_s = 0.0;      ///< over views, live ones counting 0
+  /// The views' ages summed in control periods (live ones count 0): whole numbers, so the mean
+  /// is exact (a sum of 0.1 s ages in seconds read 0.1000000000003638 where every age was 0.1).
+  long long age_periods = 0;
+  double period_s = 0.0;       ///< control.period_s (set by CommMedium)
   std::vector<LinkClassStats> classes;  ///< per (sender group, receiver group)
   std::vector<long long> age_histogram = std::vector<long long>(kAgeBins, 0);  ///< kAgeEdges
   double dropped_share() const { return sent ? static_cast<double>(dropped) / static_cast<double>(sent) : 0.0; }
@@ -116,7 +119,7 @@ struct CommStats {
   /// model off, zero, as every counter.
   double mean_prediction_age_s(bool model_on) const {
     const long long n = uses_live + uses_shifted + uses_state;
-    return n ? age_sum_s / static_cast<double>(n) : (model_on ? std::nan("") : 0.0);
+    return n ? static_cast<double>(age_periods) / static_cast<double>(n) * period_s : (model_on ? std::nan("") : 0.0);
   }
 };
 

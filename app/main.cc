@@ -9,6 +9,7 @@
 #include <atomic>
 #include <cerrno>
 #include <csignal>
+#include <cmath>
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
@@ -227,10 +228,16 @@ int Run(const Args& a) {
     std::snprintf(planning, sizeof planning, "%s: %ld drone-steps clipped by the acceleration bound",
                   config.control.algorithm.c_str(), metrics.clipped_drone_steps());
   }
-  std::printf("%s: %s after %.1f s simulated in %.2f s wall; min distance %.4f m at t = %.1f s; "
+  // The group scenarios' start spacing (scenario.min_separation_m) is often the smallest
+  // distance of all; between the groups is the encounter's (the paper's tables' figure).
+  char between[64] = "";
+  if (const double g = metrics.min_distance_between_groups_m(); std::isfinite(g)) {
+    std::snprintf(between, sizeof between, " (between groups %.4f m)", g);
+  }
+  std::printf("%s: %s after %.1f s simulated in %.2f s wall; min distance %.4f m at t = %.1f s%s; "
               "avg speed along desired %.3f m/s; %zu of %d drones crossed their plane; %s%s\n",
               out.c_str(), result.complete ? "complete" : "INCOMPLETE", result.sim_time_s,
-              result.wall_time_s, metrics.min_distance_m(), metrics.min_distance_time_s(),
+              result.wall_time_s, metrics.min_distance_m(), metrics.min_distance_time_s(), between,
               metrics.avg_speed_desired_mps(), metrics.crossings().size(),
               static_cast<int>(scenario.drones.size()), planning, FallbackNote(metrics).c_str());
   return result.complete ? 0 : 1;

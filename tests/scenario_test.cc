@@ -117,6 +117,21 @@ TEST(Scenario, AStartInsideACylinderIsAClearInputError) {
   EXPECT_NO_THROW(MakeScenario(s, GameParams{}));
 }
 
+// Crossing boxes 20 m wide or more would meet (the inner faces are 10 m from the planes): the
+// two groups started mixed, accepted (a probe, 30 m: 31 drones of both groups where x, y > 10).
+TEST(Scenario, CrossingBoxesThatWouldMeetAreAClearInputError) {
+  ScenarioSpec s;
+  s.kind = ScenarioKind::kCrossing;
+  s.drones = 20;
+  for (const bool keep : {false, true}) {
+    s.keep_density = keep;
+    s.box_width_m = 20.0;
+    ExpectRefused(s, "the crossing groups' boxes would meet");
+    s.box_width_m = 19.0;
+    EXPECT_NO_THROW(MakeScenario(s, GameParams{}));
+  }
+}
+
 TEST(Scenario, SameSeedSameScenarioOtherSeedOther) {
   ScenarioSpec s;
   s.drones = 10;
@@ -167,6 +182,15 @@ TEST(MakeScenario, KeepDensityGrowsTheBoxesAndKeepsTheGap) {
       EXPECT_NEAR(gap, std::sqrt(2.0) * 9.0, 0.3);
     }
   }
+  // The boxes as built, which summary.json reports (config.yaml holds the keys as given).
+  ScenarioSpec big;
+  big.drones = 1000;
+  big.keep_density = true;
+  EXPECT_NEAR(StartBoxSize(big).x(), 5.0 * std::sqrt(10.0), 1e-12);
+  EXPECT_NEAR(StartBoxSize(big).y(), 2.0 * std::sqrt(10.0), 1e-12);
+  EXPECT_EQ(StartBoxSize(big).z(), 1.0);
+  big.keep_density = false;
+  EXPECT_EQ(StartBoxSize(big), Vec3(5.0, 2.0, 1.0));
   ScenarioSpec small;
   small.drones = 100;
   small.keep_density = true;

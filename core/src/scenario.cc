@@ -121,6 +121,11 @@ void AddGroup(const Vec3& centre, const Vec3& half, int count, const Vec3& e0, i
 
 }  // namespace
 
+Vec3 StartBoxSize(const ScenarioSpec& spec) {
+  const double grow = spec.keep_density ? std::sqrt(std::max(1.0, spec.drones / 100.0)) : 1.0;
+  return Vec3(spec.box_length_m * grow, spec.box_width_m * grow, spec.box_height_m);
+}
+
 Scenario MakeScenario(const ScenarioSpec& spec, const GameParams& game) {
   Scenario s;
   s.obstacles.ground_plane = spec.ground;
@@ -128,8 +133,8 @@ Scenario MakeScenario(const ScenarioSpec& spec, const GameParams& game) {
   Rng rng(spec.seed);
   const double z = spec.altitude_m;
   // Each group's box: length along travel, width across, height; inner faces 10 m from the plane.
-  const double grow = spec.keep_density ? std::sqrt(std::max(1.0, spec.drones / 100.0)) : 1.0;
-  const double length = spec.box_length_m * grow, width = spec.box_width_m * grow;
+  const Vec3 box = StartBoxSize(spec);
+  const double length = box.x(), width = box.y();
   const Vec3 box_half(0.5 * length, 0.5 * width, 0.5 * spec.box_height_m);  // along x
   const double centre = 10.0 + 0.5 * length;  // 12.5 for the 5 m boxes of docs/method.md
   const int first_half = spec.drones / 2 + spec.drones % 2;
@@ -186,6 +191,15 @@ Scenario MakeScenario(const ScenarioSpec& spec, const GameParams& game) {
       // between the groups stays as at 100 drones (it shrank, and above ~10,000 drones the boxes
       // overlapped).
       const double face = 10.0 + 0.5 * (width - spec.box_width_m);
+      // (face - w/2 = 10 - box_width_m / 2: boxes 20 m wide or more would meet or overlap, the
+      // groups starting mixed)
+      if (spec.box_width_m >= 20.0) {
+        std::ostringstream m;
+        m << "scenario.box_width_m: " << spec.box_width_m << " m: the crossing groups' boxes would meet (their inner "
+          << "faces are 10 m from the planes, so their nearest corners sqrt 2 (10 - box_width_m / 2) apart): at most "
+          << "just under 20 m";
+        throw InputError(m.str());
+      }
       const double crossing_centre = face + 0.5 * length;
       AddGroup(Vec3(0.0, crossing_centre, z), Vec3(box_half.y(), box_half.x(), box_half.z()), first_half,
                -Vec3::UnitY(), 0, 1, spec.min_separation_m, &rng, &s);

@@ -273,6 +273,18 @@ std::string SummaryJson(const std::string& mode, const Config& config, const Run
   j.Field("scenario", ToString(config.scenario.kind));
   j.Field("drones", config.scenario.drones);
   j.Field("seed", std::to_string(config.scenario.seed));
+  // The group scenarios' start boxes as built (keep_density grows them; config.yaml holds the
+  // keys as given).
+  if (config.scenario.kind == ScenarioKind::kOneOnOne) {
+    j.Null("start_box_m");
+  } else {
+    const Vec3 box = StartBoxSize(config.scenario);
+    j.BeginObject("start_box_m");
+    j.Field("length", box.x());
+    j.Field("width", box.y());
+    j.Field("height", box.z());
+    j.EndObject();
+  }
   j.Field("complete", result.complete);
   // true while the run goes on (or when it was killed): figures of the states observed so far,
   // up to the last step's start, a period before sim_time_s (steps x period; the final summary

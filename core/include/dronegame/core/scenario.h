@@ -64,6 +64,11 @@ struct Scenario {
 /// hold that many drones at the minimum separation).
 Scenario MakeScenario(const ScenarioSpec& spec, const GameParams& game);
 
+/// A group scenario's start box as built: length along travel, width across, height [m]
+/// (box_length_m and box_width_m grown by sqrt(drones / 100) with keep_density; summary.json
+/// `start_box_m`, since the config holds the keys as given).
+Vec3 StartBoxSize(const ScenarioSpec& spec);
+
 /// The project's portable RNG: std::mt19937_64 (its sequence is fixed by the standard) with our
 /// own mapping to [0, 1), since the standard distributions differ between libraries.
 class Rng {

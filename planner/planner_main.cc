@@ -113,8 +113,9 @@ class PlannerProcess {
         case msg::ACTION_RESTART: Restart(); break;
         case msg::ACTION_STOP: Stop(); break;
         case msg::ACTION_END:
-          std::printf("%s: end of run after %llu negotiation messages (%llu dropped, %llu repeats answered again)\n",
-                      name_.c_str(), received_, static_cast<unsigned long long>(gate_.dropped()), repeats_);
+          std::printf("%s: end of run after %llu negotiation messages (%llu dropped, %llu repeats answered again); "
+                      "%llu plan feed samples written\n",
+                      name_.c_str(), received_, static_cast<unsigned long long>(gate_.dropped()), repeats_, feed_written_);
           {
             // What the world waits for before it exits: `end` arrived (the world has answered
             // every trajectory; the control writers are best effort: nothing to wait for).
@@ -330,6 +331,7 @@ class PlannerProcess {
     if (plan_out_ && !active_.empty()) {
       plans_.answers(answered_);
       plan_out_->Write(plans_);
+      ++feed_written_;
     }
   }
 
@@ -348,6 +350,7 @@ class PlannerProcess {
   unsigned long long received_ = 0;
   std::uint64_t answered_ = 0;          // the number of the message answered last (Negotiation.message)
   unsigned long long repeats_ = 0;      // repeats of it answered again
+  unsigned long long feed_written_ = 0;  // plan feed samples (swarm.plan_feed)
   enum class Answer { kNone, kTrajectories, kCommands };
   Answer last_sent_ = Answer::kNone;    // its answer: answers_ or commands_
   Clock::time_point answer_sent_at_{};  // when it was written (Repeat)

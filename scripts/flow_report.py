@@ -20,11 +20,11 @@ def main():
     ap.add_argument("sweep")
     ap.add_argument("--dense", type=float, default=4.0)
     a = ap.parse_args()
-    _, _, rows = read_table(a.sweep, [], "flow")
+    sweep, _, rows = read_table(a.sweep, [], "flow")  # (the directory, also given its table.csv)
     print("| run | drones | seed | passed | upstream: speed [m/s], max density [1/m] | at the plane: speed [m/s], max density [1/m] |")
     print("| --- | --- | --- | --- | --- | --- |")
     for row in rows:
-        d = os.path.join(a.sweep, "runs", row["run"])
+        d = os.path.join(sweep, "runs", row["run"])
         for f in ("summary.json", "flow.csv"):
             if not os.path.isfile(os.path.join(d, f)):
                 raise BadInput(f"{os.path.join(d, f)}: no such file (the sweep's run directories are needed beside its table)")

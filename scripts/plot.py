@@ -266,8 +266,9 @@ def min_distance_plot(d, out, ts, summary, made):
     elif np.nanmin(shown) <= 0:
         ax.axhline(0.0, color="0.3", lw=0.8)
     obstacle = summary.get("obstacle_events", {}).get("events", 0)
-    ax.set_title(f"minimum distance over time ({summary['separation']['events']} loss-of-separation, "
-                 f"{obstacle} obstacle events)")
+    losses = summary["separation"]["events"]  # (null: monitor.separation_m 0, not looked for)
+    ax.set_title(f"minimum distance over time ({'no' if losses is None else losses} loss-of-separation"
+                 f"{' monitoring' if losses is None else ''}, {obstacle} obstacle events)")
     legend(ax, fontsize=8)
     save(fig, out, "min_distance.png", made)
 

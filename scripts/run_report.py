@@ -34,7 +34,8 @@ def main():
     note = "" if s.get("complete", True) else " (an incomplete run: figures up to its last checkpoint)"
     print(f"min distance between groups: {float(ts[0]['min_distance_between_groups_m']):.2f} m at t = 0, "
           f"smallest {fig(s['min_distance_between_groups_m'], '{:.3f}')} m; lane index at the crossings "
-          f"{fig(s['lane_index_at_crossings'], '{:.3f}')}; loss-of-separation events {s['separation_events']}; "
+          f"{fig(s['lane_index_at_crossings'], '{:.3f}')}; loss-of-separation events "
+          f"{'not looked for (monitor.separation_m 0)' if s['separation_events'] is None else s['separation_events']}; "
           + ("no delay (no drone crossed)" if s["mean_delay_s"] is None else
              f"mean delay {s['mean_delay_s']:.3f} s, worst {s['max_delay_s']:.3f} s") + note)
     print("| t [s] | crossings in the window | lane index |")

@@ -45,10 +45,13 @@ periods=$(($(json_number "$s" frames) - 1))
   [ "$(json_number "$s" trajectory_samples)" -gt 0 ] &&
   [ "$(json_number "$s" trajectory_samples)" -lt "$(json_number "$s" trajectories_to_world)" ] ||
   { echo "FAIL: not one sample per planner process and message:"; grep -A 12 deliveries "$s"; exit 1; }
-# The plan feed is off by default (swarm.plan_feed): no feed figures, and no plan writer in any
-# process (the monitor's log names the topics it matched).
+# The plan feed is off by default (swarm.plan_feed): no feed figures, and no feed sample written
+# by any planner process (each says how many at its end).
 grep -q '"plans_received": null' "$s" && grep -q '"plan_loss_share": null' "$s" ||
   { echo "FAIL: the plan feed's figures with the feed off:"; grep -A 20 deliveries "$s"; exit 1; }
+feeds=$(cat "$tmp"/headon10x3.dist/logs/planner-*.log | sed -n 's/.*; \([0-9]*\) plan feed samples written.*/\1/p')
+[ "$(echo "$feeds" | wc -l)" -eq 4 ] && [ "$(echo "$feeds" | sort -u)" = "0" ] ||
+  { echo "FAIL: plan feed samples written with the feed off: $feeds"; exit 1; }
 # The control topics are best effort and the protocol repairs them (docs/distributed.md
 # "Repairs"): with a planner knob that loses the first copy of every 20th message and the first
 # answer of every 20th other one (DRONEGAME_TEST_LOSE_EVERY=10), the world writes those messages

@@ -15,7 +15,8 @@ cfg=$src/configs/headon.yaml
 # 600 s simulated: the distributed run lasts several seconds, so the rogue joins well before its
 # end (at 20 s it was over in 0.6 s, and a loaded CI machine started the rogue after it; 200 s
 # took about 2-3 s once the control topics were best effort).
-set_args=(--set scenario.drones=6 --set sim.duration_s=600)
+# (the plan feed on: the rogue writes malformed plans on it, which the monitor drops and counts)
+set_args=(--set scenario.drones=6 --set sim.duration_s=600 --set swarm.plan_feed=true)
 "$bin" run "$cfg" --inprocess --out "$tmp/ref" "${set_args[@]}" > "$tmp/ref.log" 2>&1
 "$bin" run "$cfg" --out "$tmp/clean" "${set_args[@]}" > "$tmp/clean.log" 2>&1
 "$bin" run "$cfg" --out "$tmp/run" "${set_args[@]}" > "$tmp/run.log" 2>&1 &
@@ -55,5 +56,7 @@ echo "dropped: world $world (dds.csv: $per_period over the periods), monitor $mo
 [ "$world" -gt 0 ] && [ "$monitor" -gt 0 ] || { echo "FAIL: the foreign samples were not counted"; exit 1; }
 grep -q "no member of this run" "$tmp/run/logs/world.log" "$tmp/run/logs/planner-0.log" ||
   { echo "FAIL: the drops were not logged with their sender"; tail -n 5 "$tmp/run/logs/"*; exit 1; }
+grep -q "dropped a sample on dronegame/plan" "$tmp/run/logs/monitor.log" ||
+  { echo "FAIL: the monitor did not drop the rogue's plans"; tail -n 5 "$tmp/run/logs/monitor.log"; exit 1; }
 echo "ok: a foreign participant's samples were dropped, the run wrote its own trajectories"
 assert_clean "$tmp" "$tmp/shm.before"

@@ -191,6 +191,34 @@ TEST(SeparationAccumulator, EventsFollowTheParabolaFlownBetweenInstants) {
   EXPECT_FALSE(e.open);
 }
 
+// Two dips below the threshold in one interval (a period of several grid steps, whose path is
+// no parabola): the one away from the lowest sample is found too (only the lowest sample's
+// neighbourhood was refined, and this pair's loss of separation was missed; a review's case).
+// The smallest distance is the curve's, brute-forced on 200,000 points.
+TEST(SeparationAccumulator, TheDipAwayFromTheLowestSampleIsFound) {
+  const double dt = 0.1, s = 0.2;
+  const Vec3 r0(0.102, -0.160, -0.069), dr(-0.448, 1.636, 0.240), w0(8.37, -9.29, -0.33), w1(-10.09, 0.12, -1.50);
+  const std::vector<DroneState> a = {{Vec3(0, 0, 1), Vec3::Zero()}, {Vec3(0, 0, 1) + r0, w0}};
+  const std::vector<DroneState> b = {{Vec3(0, 0, 1), Vec3::Zero()}, {Vec3(0, 0, 1) + r0 + dr, w1}};
+  const Vec3 c1 = dt * w0, c2 = 3.0 * dr - dt * (2.0 * w0 + w1), c3 = dt * (w0 + w1) - 2.0 * dr;
+  double brute = 1e9;
+  for (int q = 0; q <= 200000; ++q) {
+    const double u = q / 200000.0;
+    brute = std::min(brute, (r0 + u * (c1 + u * (c2 + u * c3))).norm());
+  }
+  ASSERT_LT(brute, s);
+  ASSERT_GT(r0.norm(), s);
+  ASSERT_GT((r0 + dr).norm(), s);
+  SeparationAccumulator acc(s);
+  acc.Observe(0.0, a, nullptr, 0.0);
+  acc.Observe(dt, b, &a, 0.0);
+  ASSERT_EQ(acc.events().size(), 1u);
+  EXPECT_NEAR(acc.events()[0].min_distance_m, brute, 1e-9);
+  EXPECT_FALSE(acc.events()[0].open);
+  EXPECT_LT(acc.events()[0].start_s, acc.events()[0].min_time_s);
+  EXPECT_LT(acc.events()[0].min_time_s, acc.events()[0].end_s);
+}
+
 // A run gone wild (positions 1e200 m apart within a period: an unbounded acceleration): no
 // loss of separation is timed from squares that overflow, and no NaN time is recorded.
 TEST(RunMetrics, AMotionWhoseSquareOverflowsTimesNoEvent) {

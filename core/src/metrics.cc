@@ -306,37 +306,51 @@ void SeparationAccumulator::Observe(double t_s, std::span<const DroneState> stat
     if (!r0.allFinite() || !c1.allFinite() || !c2.allFinite() || !c3.allFinite()) return;
     constexpr int kSamples = 16;
     double f[kSamples + 1];
-    int k_min = 0;
     for (int k = 0; k <= kSamples; ++k) {
-      f[k] = d2(static_cast<double>(k) / kSamples);
+      // (the ends as the states give them, not as the curve rounds them: an open pair closes
+      // where the next interval's start finds it, at or above s)
+      f[k] = k == 0 ? r0.squaredNorm() : k == kSamples ? r1.squaredNorm() : d2(static_cast<double>(k) / kSamples);
       if (!std::isfinite(f[k])) return;
-      if (f[k] < f[k_min]) k_min = k;
     }
-    // |r'(u)| <= |c1| + 2 |c2| + 3 |c3| on [0, 1], and every u is within 1/32 of a sample: a
-    // pair whose sampled distance stays that much above s never comes within it (most of the
-    // pairs near enough to be looked at, so they skip the refinement below).
+    // |r'(u)| <= |c1| + 2 |c2| + 3 |c3| on [0, 1], and every u of a sample interval is within
+    // 1/32 of one of its ends: an interval whose ends' distances both stay that much above s
+    // never comes within it (most of the pairs near enough to be looked at have none other).
     const double speed = c1.norm() + 2.0 * c2.norm() + 3.0 * c3.norm();
     if (!std::isfinite(speed)) return;
-    if (!was_open && std::sqrt(f[k_min]) - speed / (2.0 * kSamples) >= s) return;
-    // The smallest distance: the sampled one refined where the slope changes sign around it.
-    double u_min = static_cast<double>(k_min) / kSamples, f_min = f[k_min];
-    for (const int side : {-1, 1}) {
-      const int k = k_min + side;
-      if (k < 0 || k > kSamples) continue;
-      double lo = std::min(k, k_min) / static_cast<double>(kSamples), hi = std::max(k, k_min) / static_cast<double>(kSamples);
-      if (!(slope(lo) < 0.0 && slope(hi) > 0.0)) continue;
+    const double slack = speed / (2.0 * kSamples);
+    // The path's points in order: the samples, and after each sample the smallest distance of
+    // the interval it begins where that interval may come within s (a local minimum found where
+    // the slope changes sign; two dips in one period each have theirs).
+    constexpr int kMost = 2 * kSamples + 1;
+    double pu[kMost], pf[kMost];
+    int points = 0;
+    double u_min = 0.0, f_min = f[0];
+    for (int k = 0; k <= kSamples; ++k) {
+      const double a = static_cast<double>(k) / kSamples;
+      pu[points] = a;
+      pf[points++] = f[k];
+      if (f[k] < f_min) {
+        u_min = a;
+        f_min = f[k];
+      }
+      if (k == kSamples || std::sqrt(std::min(f[k], f[k + 1])) - slack >= s) continue;
+      double lo = a, hi = static_cast<double>(k + 1) / kSamples;
+      if (!(slope(lo) < 0.0 && slope(hi) > 0.0)) continue;  // (its smallest at an end)
       for (int q = 0; q < 60 && hi - lo > 1e-16; ++q) {
         const double mid = 0.5 * (lo + hi);
         (slope(mid) < 0.0 ? lo : hi) = mid;
       }
-      const double u = 0.5 * (lo + hi);
-      if (d2(u) < f_min) {
+      const double u = 0.5 * (lo + hi), fu = d2(u);
+      pu[points] = u;
+      pf[points++] = fu;
+      if (fu < f_min) {
         u_min = u;
-        f_min = d2(u);
+        f_min = fu;
       }
     }
+    const double s2 = s * s;
+    if (!was_open && f_min >= s2) return;
     const double d_min = std::sqrt(std::max(0.0, f_min));
-    if (!was_open && d_min >= s) return;
     // Where d = s, between a point at or above it and one below (or the other way round).
     auto root = [&](double above, double below) {
       for (int q = 0; q < 60 && std::fabs(above - below) > 1e-16; ++q) {
@@ -345,22 +359,24 @@ void SeparationAccumulator::Observe(double t_s, std::span<const DroneState> stat
       }
       return 0.5 * (above + below);
     };
-    // (from here on the minimum is below s: an open pair began the interval below it)
-    const double s2 = s * s;
     int e = was_open ? it->second : -1;
+    if (f_min >= s2) {
+      // An open pair whose distance is at or above s all along (it closed at the instant, within
+      // rounding of s): the event ends there.
+      SeparationEvent& ev = events_[e];
+      ev.end_s = t0;
+      ev.open = false;
+      open_.erase(it);
+      closed_now_.push_back(e);
+      return;
+    }
+    // (from here on the minimum is below s)
     if (e < 0) {
-      // The entry: the first point below s of the samples before the minimum, then the minimum,
-      // after the last one at or above it.
-      double u_in = -1.0, before = -1.0;
-      for (int k = 0; k <= kSamples && static_cast<double>(k) / kSamples < u_min; ++k) {
-        const double u = static_cast<double>(k) / kSamples;
-        if (f[k] < s2) {
-          u_in = before < 0.0 ? u : root(before, u);
-          break;
-        }
-        before = u;
-      }
-      if (u_in < 0.0) u_in = before < 0.0 ? u_min : root(before, u_min);
+      // The entry: the first point below s, after the last one at or above it (the start, at
+      // or above s, as the pair was not open).
+      int first = 0;
+      while (pf[first] >= s2) ++first;  // (the minimum is below s)
+      const double u_in = first == 0 ? 0.0 : root(pu[first - 1], pu[first]);
       e = static_cast<int>(events_.size());
       events_.push_back({i, j, t0 + dt * u_in, 0.0, kInf, 0.0, true});
       open_[key(i, j)] = e;
@@ -371,22 +387,11 @@ void SeparationAccumulator::Observe(double t_s, std::span<const DroneState> stat
       ev.min_time_s = t0 + dt * u_min;
     }
     if (f[kSamples] >= s2) {
-      // Out again within this interval: between the last point below s (the minimum or a
-      // sample after it) and the next point at or above it.
-      double below = u_min, above = 1.0;
-      bool seeking = true;
-      for (int k = 0; k <= kSamples; ++k) {
-        const double u = static_cast<double>(k) / kSamples;
-        if (u <= u_min) continue;
-        if (f[k] < s2) {
-          below = u;
-          seeking = true;
-        } else if (seeking) {
-          above = u;
-          seeking = false;
-        }
-      }
-      ev.end_s = t0 + dt * root(above, below);
+      // Out again within this interval: between the last point below s and the next one, at or
+      // above it. (Out and in again within one period: one event.)
+      int last = points - 1;
+      while (pf[last] >= s2) --last;  // (the minimum, or the start of an open pair, is below s)
+      ev.end_s = t0 + dt * root(pu[last + 1], pu[last]);
       ev.open = false;
       open_.erase(key(i, j));
       closed_now_.push_back(e);

@@ -54,16 +54,20 @@ bool IsConfigKey(const std::string& key) {
   return known.count(key) > 0;
 }
 
-/// A mapping of key: value overrides (`set`, one case) as --set texts; `what` names it.
+/// How a case's overrides are told apart in SweepSpec::written_at (a case name holds no NUL).
+std::string CaseKey(const std::string& name) { return name.empty() ? std::string() : name + '\0'; }
+
+/// A mapping of key: value overrides (`set`, one case) as --set texts; `what` names it;
+/// written_at gets where each is written, under written_as + the text.
 std::vector<std::string> ReadSets(const YAML::Node& n, const std::string& file, const std::string& what,
-                                  std::map<std::string, std::string>* written_at) {
+                                  std::map<std::string, std::string>* written_at, const std::string& written_as = "") {
   std::vector<std::string> sets;
   for (auto kv = n.begin(); kv != n.end(); ++kv) {
     const std::string key = kv->first.Scalar();
     if (!IsConfigKey(key)) throw InputError(At(file, kv->first) + ": " + what + ": unknown config key '" + key + "'");
     if (!kv->second.IsScalar()) throw InputError(At(file, kv->second) + ": " + what + "." + key + ": expected a scalar");
     sets.push_back(key + "=" + SetValue(kv->second));
-    written_at->emplace(sets.back(), At(file, kv->second));
+    written_at->emplace(written_as + sets.back(), At(file, kv->second));
   }
   return sets;
 }
@@ -149,7 +153,8 @@ SweepSpec LoadSweep(const std::string& path) {
         throw InputError(At(path, it->first) + ": cases: a name without commas or quotes, got '" + name.substr(0, 40) + "'");
       }
       if (!it->second.IsMap()) throw InputError(At(path, it->second) + ": cases." + name + ": expected key: value");
-      s.cases.emplace_back(name, ReadSets(it->second, path, "cases." + name, &s.written_at));
+      // (keyed by the case too: the cases may all give the same key=value, each on its line)
+      s.cases.emplace_back(name, ReadSets(it->second, path, "cases." + name, &s.written_at, CaseKey(name)));
     }
   }
   s.grid = ReadAxes(root["grid"], path, "grid", &s.written_at);
@@ -257,10 +262,11 @@ std::vector<SweepRun> ExpandSweep(const SweepSpec& spec) {
           r.config = LoadConfig(spec.base, r.overrides);
           (void)MakeScenario(r.config.scenario, r.config.game);  // fails here, not in a worker
         } catch (const InputError& e) {
-          // A value's --set named where the sweep file writes it (file:line:col).
+          // A value's --set named where the sweep file writes it (file:line).
           std::string why = e.what();
           for (const std::string& o : r.overrides) {
-            const auto at = spec.written_at.find(o);
+            auto at = spec.written_at.find(CaseKey(r.case_name) + o);
+            if (at == spec.written_at.end()) at = spec.written_at.find(o);
             if (at == spec.written_at.end()) continue;
             const std::string set = "--set " + o;
             for (std::size_t i = why.find(set); i != std::string::npos; i = why.find(set, i + 1)) {
@@ -325,7 +331,7 @@ std::vector<std::string> SplitFields(const std::string& line) {
 /// half the runs without trajectories).
 std::string ConfigsHash(const std::vector<SweepRun>& runs, bool keep_runs) {
   Fnv1a h;
-  h.Add(keep_runs ? std::string("keep_runs\0") : std::string("no keep_runs\0"));
+  h.Add(keep_runs ? std::string("keep_runs\n") : std::string("no keep_runs\n"));
   for (const SweepRun& r : runs) h.Add(r.case_name + '\0' + DumpConfig(r.config) + '\0');
   return h.Hex();
 }

@@ -63,7 +63,7 @@ struct CrashEvent {
 
 struct CommOptions {
   LinkFaults faults;
-  std::vector<LinkOverride> overrides;  ///< the first that matches the receiver, else the sender
+  std::vector<LinkOverride> overrides;  ///< the most specific applies (CommMedium::FaultsOf)
   double position_noise_m = 0.0;   ///< std dev of the observed position of another drone
   double velocity_noise_mps = 0.0; ///< std dev of the observed velocity of another drone
   double own_position_noise_m = 0.0;

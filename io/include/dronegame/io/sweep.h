@@ -30,8 +30,9 @@ struct SweepSpec {
   /// rest: setups that differ in several keys at once (a scenario and its drone count).
   std::vector<std::pair<std::string, std::vector<std::string>>> cases;
   bool keep_runs = false;  ///< write trajectories.csv and plans.csv of every run (the others always)
-  /// Where each override ("key=value") is written in the sweep file (file:line:col), for the
-  /// messages about a run's config (the first place, if several give the same text).
+  /// Where each override ("key=value") is written in the sweep file (file:line), for the
+  /// messages about a run's config (a case's own under its name and a NUL first; else the first
+  /// place that gives the text).
   std::map<std::string, std::string> written_at;
 };
 

@@ -204,7 +204,9 @@ def snapshots(d, out, summary, times, made):
             for g in np.unique(now[:, 2]):
                 s = now[now[:, 2] == g]
                 ax.scatter(s[:, a], s[:, b], s=9, color=group_colour(g), label=f"group {int(g)}", zorder=3)
-            ax.set_title(f"t = {t:g} s")
+            has_plan = len(plan_times) and abs(plan_times[np.argmin(np.abs(plan_times - t))] - t) < 1e-6
+            ax.set_title(f"t = {t:g} s" + ("" if has_plan else "\n(no plans at this instant: monitor.plans_every_s)"),
+                         fontsize=10 if has_plan else 8)
             ax.set_xlabel(labels[0])
             ax.set_ylabel(labels[1])
             ax.set_xlim(*lim_a)
@@ -258,13 +260,27 @@ def min_distance_plot(d, out, ts, summary, made):
     clearance = (summary.get("obstacle_events") or {}).get("clearance_m")
     if clearance and not np.all(np.isnan(ts["min_obstacle_distance_m"])):
         ax.axhline(clearance, color="tab:brown", ls=":", lw=1, label=f"obstacle clearance {clearance:g} m")
-    shown = np.concatenate([ts[k] for k in ("min_distance_m", "min_distance_between_groups_m", "min_obstacle_distance_m")])
+    # The losses of separation, found on the path between the instants (events.csv): marked at
+    # their smallest distance, which the curves, taken at the instants, may not reach.
+    events = read_csv(os.path.join(d, "events.csv"), required=False, text=set())
+    if events is not None and events["_rows"]:
+        ax.scatter(events["min_time_s"], events["min_distance_m"], marker="v", s=22, color="red", zorder=3,
+                   label="loss of separation: closest (between instants)")
+    shown = np.concatenate([ts[k] for k in ("min_distance_m", "min_distance_between_groups_m", "min_obstacle_distance_m")] +
+                           ([events["min_distance_m"]] if events is not None and events["_rows"] else []))
     # A log scale when the distances span more than a decade (and none is negative: inside an
-    # obstacle); within one decade a log axis has a single labelled tick.
+    # obstacle); within one decade a log axis has a single labelled tick. With a drone inside an
+    # obstacle, a symmetric log scale, linear within 0.1 m of 0: a linear axis up to the groups'
+    # 24 m had pressed the penetration, the threshold and the closest approach into a sliver.
     if np.nanmin(shown) > 0 and np.nanmax(shown) / np.nanmin(shown) > 10:
         ax.set_yscale("log")
+        ax.yaxis.set_minor_formatter(matplotlib.ticker.FormatStrFormatter("%g"))  # (0.2, 0.3, ... read off)
+        ax.tick_params(axis="y", which="minor", labelsize=6)
     elif np.nanmin(shown) <= 0:
         ax.axhline(0.0, color="0.3", lw=0.8)
+        if np.nanmax(shown) > 1.0:
+            ax.set_yscale("symlog", linthresh=0.1, linscale=1.5)
+            ax.set_ylim(bottom=1.3 * np.nanmin(shown))  # (not down to -1 m: the depth is cm)
     obstacle = summary.get("obstacle_events", {}).get("events", 0)
     losses = summary["separation"]["events"]  # (null: monitor.separation_m 0, not looked for)
     ax.set_title(f"minimum distance over time ({'no' if losses is None else losses} loss-of-separation"
@@ -360,7 +376,7 @@ def solver_plot(d, out, made, summary):
     s = read_csv(os.path.join(d, "solver.csv"), text={"termination"})
     algorithm = (summary.get("solver") or {}).get("algorithm", "game")
     if algorithm != "game":
-        reactive_solver_plot(s, algorithm, out, made)
+        reactive_solver_plot(s, algorithm, out, made, accel_bound(d))
         return
     tol = (summary.get("solver") or {}).get("tolerance")
     fig, axes = plt.subplots(4, 1, figsize=(8, 9), sharex=True)
@@ -389,12 +405,31 @@ def solver_plot(d, out, made, summary):
     save(fig, out, "solver.png", made)
 
 
-def reactive_solver_plot(s, algorithm, out, made):
+def accel_bound(d):
+    """game.accel_max_mps2 from the run's config.yaml (as dronegame wrote it), or None."""
+    try:
+        with open(os.path.join(d, "config.yaml")) as f:
+            section = None
+            for line in f:
+                if line and not line[0].isspace() and line.rstrip().endswith(":"):
+                    section = line.strip()[:-1]
+                elif section == "game" and line.strip().startswith("accel_max_mps2:"):
+                    v = float(line.split(":", 1)[1].split("#")[0].strip().replace(".inf", "inf"))
+                    return v if math.isfinite(v) else None
+    except (OSError, ValueError):
+        pass
+    return None
+
+
+def reactive_solver_plot(s, algorithm, out, made, bound=None):
     # A reactive planner has no cost, so no Nash gap and no iterations: what solver.csv says of
     # it is the largest acceleration asked for (its residual) and the drones the bound clipped.
     fig, axes = plt.subplots(2, 1, figsize=(8, 5.5), sharex=True)
     axes[0].plot(s["time_s"], s["residual"], lw=0.8, color="tab:red")
     axes[0].set_ylabel("largest acceleration\nasked for [m/s^2]")
+    if bound is not None:  # (what is asked for above it is clipped to it)
+        axes[0].axhline(bound, color="0.3", ls="--", lw=1, label=f"game.accel_max_mps2 = {bound:g}")
+        legend(axes[0], fontsize=8)
     axes[1].plot(s["time_s"], s["clipped_drones"], lw=1.0)
     axes[1].set_ylabel("drones clipped\nby the bound")
     axes[1].yaxis.set_major_locator(matplotlib.ticker.MaxNLocator(integer=True))
@@ -438,8 +473,12 @@ def plot_run(d, out, times):
     faults = (f"; fault model on: dropped share {comm.get('dropped_share', 0):.3g}, mean prediction age "
               f"{comm['mean_prediction_age_s']:.3g} s" if comm.get("mean_prediction_age_s") is not None else
               f"; fault model on: dropped share {comm.get('dropped_share', 0):.3g}") if comm.get("active") else ""
+    solver = summary.get("solver") or {}
+    planner = solver.get("algorithm") or "?"
+    if solver.get("method"):
+        planner += f" ({solver['method']})"
     RUN_LABEL = (f"{os.path.basename(os.path.normpath(d))}: {summary.get('scenario')}, {summary.get('drones')} drones, seed "
-                 f"{summary.get('seed')}, {summary.get('mode')}{faults}"
+                 f"{summary.get('seed')}, planner {planner}, {summary.get('mode')}{faults}"
                  f"{'' if summary.get('complete') else '; INCOMPLETE run'}")
     made = []
     snapshots(d, out, summary, times, made)
@@ -516,6 +555,26 @@ def plot_sweep(d, out):
     def sort_key(v):
         return (isinstance(v, str), v)
 
+    # Each run's planner (its summary.json): a reactive planner has no solver, so its runs'
+    # solver figures (1 iteration, 0 steps unconverged: table.csv's placeholders) are no results
+    # and are left out of those panels (they read as if ORCA had converged).
+    def run_name(i):
+        return t["run"][i] if isinstance(t["run"], list) else f"{int(t['run'][i]):04d}"
+
+    def algorithm_of(i):
+        f = os.path.join(d, "runs", run_name(i), "summary.json")
+        if os.path.isfile(f):
+            return (load_json(f).get("solver") or {}).get("algorithm") or "game"
+        if "planner.algorithm" in t:
+            return str(t["planner.algorithm"][i]).strip('"')
+        return "game"
+    solver_figures = {"mean_iterations", "unconverged_steps", "max_nash_gap", "gap_unconverged_steps"}
+    if any(c in t for c in solver_figures):
+        reactive = np.array([algorithm_of(i) != "game" for i in range(n)])
+        if reactive.any():
+            for c in solver_figures & set(t.keys()):
+                t[c] = np.where(reactive, np.nan, np.asarray(t[c], dtype=float))
+
     def held_point(key, others):
         # The other swept keys' values in key's figure: a combination that runs have (each key's
         # own most common value, combined, may be a point no run has: a sweep's vary axes move
@@ -555,7 +614,7 @@ def plot_sweep(d, out):
                 # model was off, rather than miss a panel.
                 why = ("0 in every run: nothing dropped or late\n(the fault model off, or faults that never bit)"
                        if c.startswith("comm_") and fault_model_off
-                       else "no value in any run\n(not applicable: e.g. nobody crossed)")
+                       else "no value in any run\n(not applicable: e.g. nobody crossed,\nor a reactive planner's solver figures)")
                 ax.text(0.5, 0.5, why, ha="center", va="center", fontsize=8, transform=ax.transAxes)
                 ax.set_xticks([])
                 ax.set_yticks([])

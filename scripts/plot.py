@@ -333,7 +333,16 @@ def flow_plot(d, out, made):
         mid = 0.5 * (f["window_start_s"][plane] + f["window_end_s"][plane])
         axes[0].plot(mid, f["density_per_m"][plane], "o-", color=group_colour(g), label=f"group {int(g)}")
         axes[1].plot(mid, f["flow_per_s"][plane], "s-", color=group_colour(g), label=f"group {int(g)}")
-        axes[2].scatter(f["density_per_m"][group], f["flow_per_s"][group], s=12, color=group_colour(g),
+        # (the last window of a run that ended inside it is partial: hollow, and out of the
+        # flow-density panel, as the sweep's fundamental diagram leaves it out)
+        part = plane & (f["partial"] != 0)
+        if part.any():
+            pm = 0.5 * (f["window_start_s"][part] + f["window_end_s"][part])
+            for ax, col in ((axes[0], "density_per_m"), (axes[1], "flow_per_s")):
+                ax.scatter(pm, f[col][part], s=60, facecolors="white", edgecolors=group_colour(g), zorder=3,
+                           label=f"group {int(g)}: partial window")
+        whole = group & (f["partial"] == 0)
+        axes[2].scatter(f["density_per_m"][whole], f["flow_per_s"][whole], s=12, color=group_colour(g),
                         label=f"group {int(g)}")
     for ax, what in ((axes[0], "density [drones/m]"), (axes[1], "flow [drones/s]")):
         ax.set_xlabel("window centre [s]")
@@ -342,7 +351,7 @@ def flow_plot(d, out, made):
         legend(ax, fontsize=7)
     axes[2].set_xlabel("density [drones/m]")
     axes[2].set_ylabel("flow [drones/s]")
-    axes[2].set_title("flow against density (one point per window and cell)", fontsize=10)
+    axes[2].set_title("flow against density (one point per whole window and cell)", fontsize=10)
     fig.tight_layout()
     save(fig, out, "flow.png", made)
 
@@ -453,7 +462,17 @@ def comm_plot(d, out, made):
     axes[0].set_ylim(0, max(1e-9, np.nanmax(c["dropped"] / sent) if np.any(~np.isnan(sent)) else 1.0) * 1.1)
     axes[0].set_ylabel("dropped share")
     legend(axes[0], fontsize=8)
-    axes[1].plot(c["time_s"], c["mean_prediction_age_s"], lw=0.8, color="tab:purple")
+    age = c["mean_prediction_age_s"]
+    if np.all(np.isnan(age)):
+        # (empty in every row: no prediction was used, e.g. every message lost)
+        axes[1].text(0.5, 0.5, "no prediction used in any period\n(every message lost, or no live sender)",
+                     ha="center", va="center", fontsize=8, transform=axes[1].transAxes)
+        axes[1].set_yticks([])
+    else:
+        axes[1].plot(c["time_s"], age, lw=0.8, color="tab:purple")
+        # From 0, as the dropped share (an axis from the data's minimum made noise look like a
+        # rise); empty periods (nothing used yet: the first delay_s) are gaps.
+        axes[1].set_ylim(0, max(1e-9, float(np.nanmax(age))) * 1.1)
     axes[1].set_ylabel("mean prediction age [s]")
     axes[1].set_xlabel("t [s]")
     axes[0].set_title("communication per control period (fault model)")

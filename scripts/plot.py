@@ -40,6 +40,7 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import matplotlib.ticker  # noqa: E402
 import numpy as np  # noqa: E402
+import yaml  # noqa: E402
 
 COLOURS = ["tab:blue", "tab:orange", "tab:green", "tab:red", "tab:purple", "tab:brown"]
 DPI = 110
@@ -415,19 +416,13 @@ def solver_plot(d, out, made, summary):
 
 
 def accel_bound(d):
-    """game.accel_max_mps2 from the run's config.yaml (as dronegame wrote it), or None."""
+    """game.accel_max_mps2 from the run's config.yaml (the resolved config), or None (unbounded)."""
     try:
         with open(os.path.join(d, "config.yaml")) as f:
-            section = None
-            for line in f:
-                if line and not line[0].isspace() and line.rstrip().endswith(":"):
-                    section = line.strip()[:-1]
-                elif section == "game" and line.strip().startswith("accel_max_mps2:"):
-                    v = float(line.split(":", 1)[1].split("#")[0].strip().replace(".inf", "inf"))
-                    return v if math.isfinite(v) else None
-    except (OSError, ValueError):
-        pass
-    return None
+            v = float((yaml.safe_load(f) or {}).get("game", {}).get("accel_max_mps2"))
+    except (OSError, TypeError, ValueError, AttributeError, yaml.YAMLError):
+        return None
+    return v if math.isfinite(v) else None
 
 
 def reactive_solver_plot(s, algorithm, out, made, bound=None):

@@ -140,6 +140,24 @@ TEST(Config, InconsistentValuesAreErrors) {
 
 // A number or a truth value in quotes is a text in YAML: refused, in a file and in a --set (it
 // was read as the number it spells). Texts and names may be quoted.
+// An override's label (a sweep file's line) names it in messages instead of its --set, in
+// a key's own check and in a clash that names it as the other key.
+TEST(Config, AnOverridesLabelNamesItInMessages) {
+  auto error = [](const std::vector<std::string>& sets, const std::vector<std::string>& where) {
+    try {
+      ParseConfig("", "test.yaml", sets, where);
+    } catch (const InputError& e) {
+      return std::string(e.what());
+    }
+    return std::string();
+  };
+  EXPECT_EQ(error({"game.beta0=.nan"}, {"s.yaml:4 (game.beta0=.nan)"}), "s.yaml:4 (game.beta0=.nan): game.beta0: expected a number, got NaN");
+  EXPECT_EQ(error({"game.beta0=.nan"}, {}), "--set game.beta0=.nan: game.beta0: expected a number, got NaN");
+  EXPECT_NE(error({"solver.adaptive_relaxation=true", "solver.relaxation=0.6"}, {"", "s.yaml:3 (solver.relaxation=0.6)"})
+                .find("must be at least solver.relaxation = 0.6 (s.yaml:3 (solver.relaxation=0.6))"),
+            std::string::npos);
+}
+
 TEST(Config, QuotedNumbersAndTruthValuesAreRefused) {
   EXPECT_EQ(ErrorOf("scenario:\n  drones: \"10\"\n"),
             "test.yaml:2:11: scenario.drones: expected a whole number, got the quoted text \"10\" (write it without quotes)");

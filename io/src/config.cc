@@ -1047,35 +1047,38 @@ std::string ReadTextFile(const std::string& path, const char* what) {
 }
 
 Config ParseConfig(const std::string& yaml_text, const std::string& source,
-                   const std::vector<std::string>& overrides) {
+                   const std::vector<std::string>& overrides, const std::vector<std::string>& where) {
   YAML::Node root = LoadStrictYaml(yaml_text, source);
   if (root.IsNull()) root = YAML::Node(YAML::NodeType::Map);
   if (!root.IsMap()) throw InputError(source + ": expected a mapping of sections at the top");
 
   std::map<std::string, std::string> overridden;
-  for (const std::string& o : overrides) {
+  for (std::size_t i = 0; i < overrides.size(); ++i) {
+    const std::string& o = overrides[i];
+    // How messages name it: where it was written (a sweep file's line), else the --set itself.
+    const std::string label = i < where.size() && !where[i].empty() ? where[i] : "--set " + o;
     const auto eq = o.find('=');
     const std::string key = o.substr(0, eq);
     const auto dot = key.find('.');
     if (eq == std::string::npos || dot == std::string::npos || dot == 0 ||
         key.find('.', dot + 1) != std::string::npos || dot + 1 == key.size() ||
         eq + 1 == o.size()) {
-      throw InputError("--set " + o + ": expected section.key=value");
+      throw InputError(label + ": expected section.key=value");
     }
     YAML::Node value;
     try {
-      value = LoadStrictYaml(o.substr(eq + 1), "--set " + Cut(o));
+      value = LoadStrictYaml(o.substr(eq + 1), i < where.size() && !where[i].empty() ? where[i] : "--set " + Cut(o));
     } catch (const YAML::Exception& e) {
-      throw InputError("--set " + o + ": cannot read the value: " + e.msg);
+      throw InputError(label + ": cannot read the value: " + e.msg);
     }
     const std::string section = key.substr(0, dot);
     // A section written with nothing under it (`comm:` and comments) is an empty one.
     if (root[section] && root[section].IsNull()) root[section] = YAML::Node(YAML::NodeType::Map);
     if (root[section] && !root[section].IsMap()) {
-      throw InputError("--set " + o + ": section '" + section + "' is not a mapping in " + source);
+      throw InputError(label + ": section '" + section + "' is not a mapping in " + source);
     }
     root[section][key.substr(dot + 1)] = value;
-    overridden[key] = "--set " + o;
+    overridden[key] = label;
   }
 
   Config c;
@@ -1097,8 +1100,9 @@ MetricsOptions MetricsOptionsOf(const Config& c) {
   return m;
 }
 
-Config LoadConfig(const std::string& path, const std::vector<std::string>& overrides) {
-  return ParseConfig(ReadTextFile(path, "config file"), path, overrides);
+Config LoadConfig(const std::string& path, const std::vector<std::string>& overrides,
+                  const std::vector<std::string>& where) {
+  return ParseConfig(ReadTextFile(path, "config file"), path, overrides, where);
 }
 
 std::string ConfigHash(const Config& config) {

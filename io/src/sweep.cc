@@ -258,25 +258,19 @@ std::vector<SweepRun> ExpandSweep(const SweepSpec& spec) {
         r.overrides.insert(r.overrides.end(), p.begin(), p.end());
         r.overrides.insert(r.overrides.end(), one.begin(), one.end());
         if (!own_seed) r.overrides.push_back("scenario.seed=" + std::to_string(seeds[si]));
+        // Each value named in messages where the sweep file writes it (file:line and the
+        // key=value; a case's under its own line), not as the --set it becomes.
+        std::vector<std::string> where;
+        for (const std::string& o : r.overrides) {
+          auto at = spec.written_at.find(CaseKey(r.case_name) + o);
+          if (at == spec.written_at.end()) at = spec.written_at.find(o);
+          where.push_back(at == spec.written_at.end() ? std::string() : at->second + " (" + o + ")");
+        }
         try {
-          r.config = LoadConfig(spec.base, r.overrides);
+          r.config = LoadConfig(spec.base, r.overrides, where);
           (void)MakeScenario(r.config.scenario, r.config.game);  // fails here, not in a worker
         } catch (const InputError& e) {
-          // A value's --set named where the sweep file writes it (file:line).
-          std::string why = e.what();
-          for (const std::string& o : r.overrides) {
-            auto at = spec.written_at.find(CaseKey(r.case_name) + o);
-            if (at == spec.written_at.end()) at = spec.written_at.find(o);
-            if (at == spec.written_at.end()) continue;
-            const std::string set = "--set " + o;
-            for (std::size_t i = why.find(set); i != std::string::npos; i = why.find(set, i + 1)) {
-              const std::size_t end = i + set.size();
-              if (end < why.size() && why[end] != ':' && why[end] != ')' && why[end] != ' ' && why[end] != ',') continue;
-              why.replace(i, set.size(), at->second + " (" + o + ")");
-              i += at->second.size();
-            }
-          }
-          throw InputError(spec.source + ": run " + std::to_string(runs.size()) + ": " + why);
+          throw InputError(spec.source + ": run " + std::to_string(runs.size()) + ": " + e.what());
         }
         r.seed = r.config.scenario.seed;
         runs.push_back(std::move(r));

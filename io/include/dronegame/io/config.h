@@ -74,7 +74,9 @@ struct Config {
 /// The metrics' options of a config (monitor section, game.v0_mps).
 MetricsOptions MetricsOptionsOf(const Config& c);
 
-Config LoadConfig(const std::string& path, const std::vector<std::string>& overrides);
+/// `where[i]`, if given, names overrides[i] in messages (a sweep file's line); else "--set ...".
+Config LoadConfig(const std::string& path, const std::vector<std::string>& overrides,
+                  const std::vector<std::string>& where = {});
 
 /// `text` as a double-quoted YAML scalar, which a --set value reads back as the same text (a
 /// sweep passes a value that was quoted in its file so, not as the bare text YAML would read
@@ -85,7 +87,7 @@ std::string ReadTextFile(const std::string& path, const char* what);
 
 /// Same, from YAML text; `source` names it in messages.
 Config ParseConfig(const std::string& yaml_text, const std::string& source,
-                   const std::vector<std::string>& overrides);
+                   const std::vector<std::string>& overrides, const std::vector<std::string>& where = {});
 
 /// The fully resolved config as YAML; ParseConfig(DumpConfig(c)) == c.
 std::string DumpConfig(const Config& c);

@@ -309,6 +309,76 @@ TEST(DronePlanner, EveryAlgorithmBegunAgainPlansAsIfBegunOnce) {
   EXPECT_EQ(cases, 5);  // game (newton, paper), constant_velocity, orca, social_force
 }
 
+// A planner process answers each round with the commitment the stop would bring, made on a copy
+// of the drone's planner (PlannerHost::CommitAhead), and adopts that copy when the next period's
+// first message comes instead of a stop (docs/distributed.md "Stops folded into answers"): for
+// every algorithm, the copy committed and begun plans exactly as the planner committed at the
+// stop and begun then, and making the copy leaves the planner as it was.
+TEST(PlannerHost, EveryAlgorithmCommittedAheadPlansAsIfCommittedAtTheStop) {
+  LoopCase s;
+  int cases = 0;
+  for (const PlannerAlgorithm& algorithm : PlannerAlgorithms()) for (SolverMethod method : {SolverMethod::kNewton, SolverMethod::kPaper}) {
+    if (method == SolverMethod::kPaper && algorithm.name != "game") continue;  // the others have none
+    ++cases;
+    ControlOptions control = s.control;
+    control.algorithm = algorithm.name;
+    SolverOptions solver = s.solver;
+    solver.method = method;
+    const PlannerSetup setup = MakePlannerSetup(s.game, solver, s.scenario.obstacles, control);
+    const int points = PredictionPoints(control, s.game);
+    const DroneSetup& d = s.scenario.drones[0];
+    std::vector<Vec3> other(points), closer(points);
+    for (int k = 0; k < points; ++k) {
+      other[k] = d.initial.p_world + Vec3(1.0 - 0.1 * k, 0.3, 0.0);
+      closer[k] = d.initial.p_world + Vec3(0.8 - 0.1 * k, 0.2, 0.0);
+    }
+    const std::vector<OpponentView> first = {{1, &other}}, second = {{1, &closer}};
+    RoundRequest request;
+    request.relaxation = 0.05;
+    const std::vector<DesiredVelocity> desired = {d.desired};
+    const PlannerHost::Factory make = PlannerFactory(algorithm, setup);
+    PlannerHost ahead(0, 1, make, desired), stop(0, 1, make, desired);
+    const int period = setup.period_steps;
+    for (PlannerHost* h : {&ahead, &stop}) {  // a period before: a warm start
+      h->Begin(0, d.initial);
+      h->Play(0, first, request);
+      h->Commit(0, false, period, nullptr);
+      h->Begin(0, d.initial);
+      h->Play(0, first, request);
+    }
+    // A commitment made ahead after the first round, then a second round: the copy changed
+    // nothing of the planner's.
+    PlannerHost::Ahead early = ahead.CommitAhead(0, period);
+    EXPECT_EQ(early.commitment.a_world.size(), static_cast<std::size_t>(period)) << algorithm.name;
+    for (PlannerHost* h : {&ahead, &stop}) h->Play(0, second, request);
+    EXPECT_EQ(ahead.planner(0).trajectory().p_world, stop.planner(0).trajectory().p_world) << algorithm.name;
+    // The stop: made ahead and adopted, or at the stop.
+    PlannerHost::Ahead a = ahead.CommitAhead(0, period);
+    const Commitment c = stop.Commit(0, false, period, nullptr);
+    EXPECT_EQ(a.commitment.a_world, c.a_world) << algorithm.name;
+    EXPECT_EQ(a.commitment.p_world, c.p_world) << algorithm.name;
+    EXPECT_EQ(a.commitment.fallback, c.fallback) << algorithm.name;
+    EXPECT_TRUE(std::isnan(a.commitment.nash_gap)) << algorithm.name;
+    const DroneState x = FlyPeriod(*MakePlant(), d.initial, c.a_world, s.game.step_s);
+    ahead.BeginAhead(0, x, &a);
+    ahead.Adopt(0, std::move(a));
+    stop.Begin(0, x);
+    EXPECT_TRUE(ahead.active(0)) << algorithm.name;
+    const std::vector<Vec3> pa(ahead.planner(0).prediction().begin(), ahead.planner(0).prediction().end());
+    const std::vector<Vec3> pb(stop.planner(0).prediction().begin(), stop.planner(0).prediction().end());
+    EXPECT_EQ(pa, pb) << algorithm.name;
+    // And the next period plays the same (the adopted copy took the planner's scratch space).
+    for (PlannerHost* h : {&ahead, &stop}) h->Play(0, first, request);
+    EXPECT_EQ(ahead.Commit(0, false, period, nullptr).p_world, stop.Commit(0, false, period, nullptr).p_world)
+        << algorithm.name;
+    // A commitment made ahead that did not begin leaves its drone inactive, as Commit does.
+    ahead.Begin(0, x);
+    ahead.Adopt(0, ahead.CommitAhead(0, period));
+    EXPECT_FALSE(ahead.active(0)) << algorithm.name;
+  }
+  EXPECT_EQ(cases, 5);  // game (newton, paper), constant_velocity, orca, social_force
+}
+
 TEST(ControlLoop, UnknownAlgorithmIsBadInput) {
   ControlOptions c;
   c.algorithm = "orca2";

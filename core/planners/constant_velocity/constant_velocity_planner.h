@@ -20,6 +20,9 @@ class ConstantVelocityPlanner final : public DronePlanner {
   bool Commit(bool joint_failed) override;
   double NashGap(std::span<const OpponentView> opponents) override;
   const Trajectory& trajectory() const override { return traj_; }
+  std::unique_ptr<DronePlanner> Clone() const override {
+    return std::make_unique<ConstantVelocityPlanner>(*this);
+  }
 
  private:
   GameParams game_;

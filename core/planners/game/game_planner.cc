@@ -2,6 +2,8 @@
 
 #include <cmath>
 
+#include "dronegame/core/error.h"
+
 namespace dronegame {
 
 GamePlanner::GamePlanner(const PlannerSetup& setup)
@@ -48,6 +50,12 @@ bool GamePlanner::Commit(bool joint_failed) {
   }
   agent_.Accept();
   return fallback;
+}
+
+void GamePlanner::TakeScratch(DronePlanner& original) {
+  auto* o = dynamic_cast<GamePlanner*>(&original);
+  DG_CHECK(o != nullptr, "a game planner replaces another algorithm's");
+  agent_.TakeWorkspace(o->agent_);
 }
 
 double GamePlanner::NashGap(std::span<const OpponentView> opponents) {

@@ -24,6 +24,8 @@ class GamePlanner final : public DronePlanner {
   double NashGap(std::span<const OpponentView> opponents) override;
   const Trajectory& trajectory() const override { return agent_.trajectory(); }
   const AgentSolver& agent() const { return agent_; }
+  std::unique_ptr<DronePlanner> Clone() const override { return std::make_unique<GamePlanner>(*this); }
+  void TakeScratch(DronePlanner& original) override;
 
  private:
   AgentSolver agent_;
@@ -39,6 +41,10 @@ class GameSchedule final : public Schedule {
   SolveSummary Negotiate(Negotiation* n, SweepRecord* record, bool* joint_failed) override;
   bool MeasuresNashGap() const override { return true; }
   bool KeepsRecord() const override { return options_.method == SolverMethod::kNewton; }
+  /// newton, Gauss-Seidel: the gaps are measured in check rounds unless the budget is spent.
+  bool StopUsuallyBare() const override {
+    return options_.method == SolverMethod::kNewton && options_.schedule == SweepSchedule::kGaussSeidel;
+  }
   /// newton, Gauss-Seidel: the sweeps go on while a drone's gap is above tolerance, within their
   /// budget (with the budget spent or a divergence, and with the Jacobi schedule, which has no
   /// descent to go on with, Stop measures the gaps).

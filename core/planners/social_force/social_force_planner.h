@@ -14,6 +14,7 @@ class SocialForcePlanner final : public reactive::ReactivePlanner {
  public:
   explicit SocialForcePlanner(const PlannerSetup& setup) : ReactivePlanner(setup) {}
   RoundReport Play(std::span<const OpponentView> opponents, const RoundRequest& request) override;
+  std::unique_ptr<DronePlanner> Clone() const override { return std::make_unique<SocialForcePlanner>(*this); }
   /// The acceleration the model asks for against these neighbours (before the clip).
   Vec3 Acceleration(const std::vector<reactive::Neighbour>& neighbours) const;
 };

@@ -148,6 +148,7 @@ class ControlLoop {
   const std::vector<LostDrone>& lost() const { return lost_events_; }
   const CommMedium& medium() const { return medium_; }
   const PlannerSetup& setup() const { return setup_; }
+  const Schedule& schedule() const { return *schedule_; }
   /// The result so far (complete once every step ran); wall time is the caller's.
   RunResult Result() const;
 

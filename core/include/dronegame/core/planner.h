@@ -137,6 +137,11 @@ class DronePlanner {
   /// K+1 by default (a reactive planner sends its state only: 2 points, PlannerAlgorithm
   /// prediction_points). The committed plan is always the whole trajectory().
   virtual std::span<const Vec3> prediction() const { return trajectory().p_world; }
+  /// A copy in the same state, for a commitment made ahead of the stop (PlannerHost::
+  /// CommitAhead). Its scratch space (none that a result depends on) may be empty.
+  virtual std::unique_ptr<DronePlanner> Clone() const = 0;
+  /// This copy (Clone's) replaces `original`, whose scratch space it takes over.
+  virtual void TakeScratch(DronePlanner& original) { (void)original; }
 };
 
 /// The planners of a set of drones, each timed.
@@ -164,6 +169,24 @@ class PlannerHost {
   /// Begin().
   Commitment Commit(int drone, bool joint_failed, int period_steps,
                     const std::span<const OpponentView>* gap_opponents);
+  /// A commitment made ahead of the stop, for a stop that asks for nothing but the plan (no
+  /// failed joint iteration, no Nash gap): the planner process answers each round with it, so
+  /// that the world needs no stop message (docs/distributed.md "Stops folded into answers").
+  struct Ahead {
+    std::unique_ptr<DronePlanner> planner;  ///< a copy that committed (and began, with begun)
+    Commitment commitment;                  ///< what Commit(drone, false, ..., null) gives now
+    bool begun = false;
+    DroneState x0;         ///< with begun: the state the next period begins from
+    double begin_s = 0.0;  ///< with begun: the begin's time (the next period's solve time so far)
+  };
+  /// Commit(drone, false, period_steps, nullptr) made on a copy of the drone's planner: the
+  /// drone's own is not changed (it may play again, or the stop may come after all).
+  Ahead CommitAhead(int drone, int period_steps) const;
+  /// The copy begins the next period from x0 (as Begin would).
+  void BeginAhead(int drone, const DroneState& x0, Ahead* ahead) const;
+  /// The stop came as CommitAhead foresaw it: the drone's planner is now the copy, active when it
+  /// began, exactly as after Commit(drone, false, ...) and, with begun, Begin(drone, x0).
+  void Adopt(int drone, Ahead&& ahead);
   const DronePlanner& planner(int drone) const { return *at(drone).planner; }
   DronePlanner& planner(int drone) { return *at(drone).planner; }
 
@@ -350,6 +373,10 @@ class Schedule {
   virtual bool MeasuresNashGap() const = 0;
   /// Whether Negotiate filled the record.
   virtual bool KeepsRecord() const { return false; }
+  /// Whether a period's stop usually asks for nothing but the plans (no Nash gap measured by
+  /// the stop, no failed joint iteration), so that planners elsewhere may commit ahead of it
+  /// (dds/planner_pool.h ChainBegins). Asking wrongly costs work, never a result.
+  virtual bool StopUsuallyBare() const { return !MeasuresNashGap(); }
   /// Whether the Nash gaps are measured in a check round of their own before Stop (else by Stop
   /// itself, a round less), so that Resume may run more rounds while a gap is above tolerance:
   /// asked after Negotiate and after each Resume, with the summary so far (its sweeps are the

@@ -25,6 +25,7 @@
 #include <memory>
 #include <span>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "dronegame/core/best_response.h"
@@ -218,6 +219,12 @@ class AgentSolver {
  public:
   AgentSolver(const GameParams& game, const Obstacles& obstacles,
               std::shared_ptr<const Dynamics> model, SolverMethod method = SolverMethod::kPaper);
+  /// A copy in the same state (plan, warm start, co-states), with a workspace of its own that
+  /// holds nothing yet: a copy that replaces its original takes the original's (TakeWorkspace).
+  AgentSolver(const AgentSolver& other);
+  AgentSolver& operator=(const AgentSolver&) = delete;
+  /// Swaps the newton workspace with `other`'s (scratch only: no state a result depends on).
+  void TakeWorkspace(AgentSolver& other) { std::swap(newton_, other.newton_); }
 
   /// Starts a control instant from x0. With warm, the co-states (paper) or controls (newton) of
   /// the last Accept()ed plan are shifted by `shift` grid steps (the control period over h) and

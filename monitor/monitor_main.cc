@@ -269,6 +269,9 @@ class Monitor {
     // The samples they came in: one per planner process and negotiation message.
     j.Field("trajectory_samples", static_cast<long long>(world_.trajectory_samples));
     j.Field("command_samples", static_cast<long long>(world_.command_samples));
+    // Stops of a planner process that needed no message: its commands came ahead, with its last
+    // answers (docs/distributed.md "Stops folded into answers").
+    j.Field("stops_folded", static_cast<long long>(world_.stops_folded));
     j.Field("negotiation_messages", static_cast<long long>(world_.rounds_sent));
     // The best-effort control topics' repairs (protocol.h kResendAfter_s): messages written
     // again for want of an answer, and answers that came again. They depend on timing.

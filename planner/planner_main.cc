@@ -3,7 +3,9 @@
 // negotiation rounds (docs/distributed.md). A thin shell: core's PlannerHost does what each
 // message asks, exactly as the in-process pool does; this file checks the messages
 // (dds/convert.h), answers them and publishes the commands, and begins the next period at a
-// stop that asks for it (begin_next, dds/planner_pool.h ChainBegins).
+// stop that asks for it (begin_next, dds/planner_pool.h ChainBegins), or makes each command and
+// that begin ahead of the stop, with its answers (commit_ahead), and adopts them when the next
+// period's first message comes instead of a stop.
 
 #include <algorithm>
 #include <cmath>
@@ -54,6 +56,7 @@ class PlannerProcess {
     world_timeout_s_ = std::max(30.0, 3.0 * config.swarm.planner_timeout_s);
     if (config.swarm.plan_feed) plan_out_.emplace(node_, kPlanTopic, kFeedWriter);
     x0_.resize(host_.end() - host_.first());
+    ahead_.resize(host_.end() - host_.first());
     answers_.process(process_);
     plans_.process(process_);
     commands_.process(process_);
@@ -106,6 +109,9 @@ class PlannerProcess {
       if (m_.action != msg::ACTION_END) answered_ = number;  // (answered below)
       // A figure only (hosts' clocks may differ): never negative.
       relay_age_sum_ += std::max(0.0, SystemSeconds() - in.source_s);
+      // A message of the next period, with commands made ahead and no stop: the period ended
+      // with the answers that brought them.
+      if (ahead_pending_ && m_.seq != ahead_seq_ && m_.action != msg::ACTION_END) Adopt();
       switch (m_.action) {
         case msg::ACTION_BEGIN: Begin(); break;
         case msg::ACTION_ITERATE:
@@ -239,6 +245,8 @@ class PlannerProcess {
 
   void Begin() {
     answers_.items().clear();
+    answers_.commands().clear();
+    DropAhead();
     // Only the drones listed fly (one begun at the last stop may not: then the world says so).
     for (int i = host_.first(); i < host_.end(); ++i) host_.Deactivate(i);
     for (const auto& [i, x] : m_.states) {
@@ -251,6 +259,7 @@ class PlannerProcess {
 
   void Iterate() {
     answers_.items().clear();
+    answers_.commands().clear();
     members_of_round_.clear();
     for (const auto& [i, opponents] : m_.lists) {
       if (!host_.active(i)) {
@@ -262,17 +271,83 @@ class PlannerProcess {
     // The drones of a round on the process's threads (each its own planner, as in-process),
     // their answers in list order.
     reports_.resize(members_of_round_.size());
+    const bool ahead = m_.commit_ahead && !m_.request.check;
     parallel_.Run(static_cast<int>(members_of_round_.size()), [&](int q) {
-      reports_[q] = host_.Play(members_of_round_[q].first, *members_of_round_[q].second, m_.request);
+      const int i = members_of_round_[q].first;
+      reports_[q] = host_.Play(i, *members_of_round_[q].second, m_.request);
+      if (!ahead) return;
+      // The command the stop would bring now, and the next period begun from it, on a copy of
+      // the drone's planner (which stays as it is: it may play again, or the stop come after all).
+      PlannerHost::Ahead& a = ahead_[i - host_.first()];
+      a = host_.CommitAhead(i, sub_);
+      DroneState x;
+      if (BeginsNext(i, a.commitment, &x)) host_.BeginAhead(i, x, &a);
     });
     for (std::size_t q = 0; q < members_of_round_.size(); ++q) {
-      Publish(members_of_round_[q].first, m_.round + 1, reports_[q]);
+      const int i = members_of_round_[q].first;
+      Publish(i, m_.round + 1, reports_[q]);
+      if (!ahead) continue;
+      const PlannerHost::Ahead& a = ahead_[i - host_.first()];
+      const std::span<const Vec3> next = a.begun ? a.planner->prediction() : std::span<const Vec3>();
+      answers_.commands().push_back(ToCommand(i, m_.seq, m_.stamp_s, a.commitment, RelayAge(), received_, next, a.x0));
+    }
+    if (ahead && !members_of_round_.empty()) {
+      ahead_pending_ = true;
+      ahead_seq_ = m_.seq;
     }
     SendAnswers();
   }
 
+  /// The mean relay age so far (Command.relay_age_s).
+  double RelayAge() const { return received_ ? relay_age_sum_ / static_cast<double>(received_) : 0.0; }
+
+  /// Whether drone i begins the next period at this stop, and from which state (*x): with a plan
+  /// that can be flown, from the state it leads to (FlyPeriod, what the world does). A drone
+  /// whose plan cannot be flown is lost to the world (planner.h Negotiation): it does not begin.
+  bool BeginsNext(int i, const Commitment& c, DroneState* x) const {
+    if (!Unusable(c, sub_, config_.game.steps() + 1).empty()) return false;
+    *x = FlyPeriod(*plant_, x0_[i - host_.first()], c.a_world, config_.game.step_s);
+    // Tests only: begin as a planner whose plant rounds otherwise would (one ulp off), so that
+    // the world's check fails and it sends a begin (tests/dist_equivalence_test.sh).
+    if (skew_begin_at_ == static_cast<long long>(m_.seq)) x->v_world.x() = std::nextafter(x->v_world.x(), 1e300);
+    return true;
+  }
+
+  /// The period ended with the commands made ahead (no stop came): each drone's planner is the
+  /// copy that committed and began the next period (or, not begun, inactive), as after a stop
+  /// with begin_next. The plan feed's sample of that stop goes now.
+  void Adopt() {
+    plans_.items().clear();
+    for (int i = host_.first(); i < host_.end(); ++i) {
+      PlannerHost::Ahead& a = ahead_[i - host_.first()];
+      if (!a.planner) {
+        // (the world folds a stop only where every playing drone made its command ahead)
+        host_.Deactivate(i);
+        continue;
+      }
+      if (plan_out_) plans_.items().push_back(ToTrajectory(i, ahead_seq_, 0, RoundReport{}, a.commitment.p_world));
+      if (a.begun) x0_[i - host_.first()] = a.x0;
+      host_.Adopt(i, std::move(a));
+      a = PlannerHost::Ahead{};
+    }
+    ahead_pending_ = false;
+    if (plan_out_ && !plans_.items().empty()) {
+      plans_.answers(answered_);
+      plan_out_->Write(plans_);
+      ++feed_written_;
+    }
+  }
+
+  /// The commands made ahead are void (a stop came, or the period begins again).
+  void DropAhead() {
+    for (PlannerHost::Ahead& a : ahead_) a = PlannerHost::Ahead{};
+    ahead_pending_ = false;
+  }
+
   void Restart() {
     answers_.items().clear();
+    answers_.commands().clear();
+    DropAhead();
     host_.Restart();
     for (int i = host_.first(); i < host_.end(); ++i) {
       if (host_.active(i)) Publish(i, m_.round + 1, RoundReport{});
@@ -281,6 +356,7 @@ class PlannerProcess {
   }
 
   void Stop() {
+    DropAhead();
     // Each drone's Nash gap against the predictions and lists the stop carries.
     std::vector<const std::vector<OpponentView>*> gap(host_.end() - host_.first(), nullptr);
     for (const auto& [i, opponents] : m_.lists) gap[i - host_.first()] = &opponents;
@@ -295,16 +371,11 @@ class PlannerProcess {
       const std::vector<OpponentView>* g = gap[i - host_.first()];
       const std::span<const OpponentView> lists = g ? std::span<const OpponentView>(*g) : std::span<const OpponentView>();
       commits_[q] = host_.Commit(i, m_.joint_failed, sub_, g ? &lists : nullptr);
-      // With begin_next the next period begins here, from the state this command leads to
-      // (FlyPeriod, what the world does), without a begin from the world; that state and its
-      // roll-out go with the command. A drone whose plan cannot be flown is lost to the world
-      // (planner.h Negotiation), so it does not begin.
-      if (m_.begin_next && Unusable(commits_[q], sub_, config_.game.steps() + 1).empty()) {
-        DroneState& x = x0_[i - host_.first()];
-        x = FlyPeriod(*plant_, x, commits_[q].a_world, config_.game.step_s);
-        // Tests only: begin as a planner whose plant rounds otherwise would (one ulp off), so
-        // that the world's check fails and it sends a begin (tests/dist_equivalence_test.sh).
-        if (skew_begin_at_ == static_cast<long long>(m_.seq)) x.v_world.x() = std::nextafter(x.v_world.x(), 1e300);
+      // With begin_next the next period begins here, without a begin from the world; that
+      // state and its roll-out go with the command.
+      DroneState x;
+      if (m_.begin_next && BeginsNext(i, commits_[q], &x)) {
+        x0_[i - host_.first()] = x;
         host_.Begin(i, x);
         begun_[q] = 1;
       }
@@ -316,9 +387,8 @@ class PlannerProcess {
       const int i = active_[q];
       const Commitment& c = commits_[q];
       const std::span<const Vec3> next = begun_[q] ? host_.planner(i).prediction() : std::span<const Vec3>();
-      commands_.items().push_back(ToCommand(i, m_.seq, m_.stamp_s, c,
-                                            received_ ? relay_age_sum_ / static_cast<double>(received_) : 0.0,
-                                            received_, next, x0_[i - host_.first()]));
+      commands_.items().push_back(ToCommand(i, m_.seq, m_.stamp_s, c, RelayAge(), received_, next,
+                                            x0_[i - host_.first()]));
       if (plan_out_) plans_.items().push_back(ToTrajectory(i, m_.seq, m_.round, RoundReport{}, c.p_world));
     }
     // The commands' sample also when none of the process's drones flies: it says the stop
@@ -358,6 +428,11 @@ class PlannerProcess {
   double relay_age_sum_ = 0.0;
   std::shared_ptr<const Dynamics> plant_ = MakePlant();
   std::vector<DroneState> x0_;        // each hosted drone's state at the period's start
+  // Each hosted drone's command made ahead of the stop with its last answer (commit_ahead), and
+  // whether any is pending for step ahead_seq_.
+  std::vector<PlannerHost::Ahead> ahead_;
+  bool ahead_pending_ = false;
+  std::uint64_t ahead_seq_ = 0;
   HeldPredictions held_;              // the predictions the world sent this step (convert.h)
   long long skew_begin_at_ = -1;      // tests only: DRONEGAME_TEST_SKEW_BEGIN_AT_STEP
   std::uint64_t lose_every_ = 0;      // tests only: DRONEGAME_TEST_LOSE_EVERY (Lost)

@@ -211,6 +211,7 @@ TEST(Convert, FrameRoundTripsEverythingTheMonitorReads) {
   const std::vector<double> solve_s = {kNaN, 0.125};
   StepView v{4, 0.4, states, accel, &s, plans, &c, solve_s, lost};
   WorldCounters w{100, 20, 50, 300, 2, 1.5, 0.75, 40, 9};
+  w.stops_folded = 11;
   const msg::Frame m = ThroughCdr<msg::FramePubSubType>(ToFrame(v, true, w, true));
   FrameData f;
   std::string why;
@@ -270,6 +271,7 @@ TEST(Convert, FrameRoundTripsEverythingTheMonitorReads) {
   EXPECT_EQ(f.counters.startup_s, 1.5);
   EXPECT_EQ(f.counters.trajectory_samples, 40u);
   EXPECT_EQ(f.counters.command_samples, 9u);
+  EXPECT_EQ(f.counters.stops_folded, 11u);
 
   const msg::Frame last = ThroughCdr<msg::FramePubSubType>(ToFinalFrame(5, 0.5, states, true, c, w));
   ASSERT_TRUE(FromFrame(last, 2, 3, &f, &why)) << why;
@@ -437,6 +439,17 @@ TEST(Convert, NegotiationListsRoundTripAndMalformedOnesAreRefused) {
   ASSERT_TRUE(FromNegotiation(check, 6, 2, 4, 11, &dc, &why)) << why;
   EXPECT_TRUE(dc.request.check);
   EXPECT_EQ(dc.lists.size(), 2u);
+  // Commands made ahead of the stop are asked for by a round played only (not a check: the plans
+  // stay as they are).
+  EXPECT_FALSE(d.commit_ahead);
+  msg::Negotiation ahead = back;
+  ahead.commit_ahead(true);
+  NegotiationData da;
+  ASSERT_TRUE(FromNegotiation(ThroughCdr<msg::NegotiationPubSubType>(ahead), 6, 2, 4, 11, &da, &why)) << why;
+  EXPECT_TRUE(da.commit_ahead);
+  ahead.action(msg::ACTION_CHECK);
+  ASSERT_TRUE(FromNegotiation(ahead, 6, 2, 4, 11, &da, &why)) << why;
+  EXPECT_FALSE(da.commit_ahead);
 
   auto refused = [&](msg::Negotiation bad, const char* what) {
     EXPECT_FALSE(FromNegotiation(bad, 6, 2, 4, 11, &d, &why)) << what;

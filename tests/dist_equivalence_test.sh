@@ -36,15 +36,29 @@ check headon10 "$src/configs/headon.yaml" --set scenario.drones=10 --set sim.dur
 # several agents per planner process (4 processes of 3, 3, 3, 1): still each its own agent
 check headon10x3 "$src/configs/headon.yaml" --set scenario.drones=10 --set sim.duration_s=6 \
   --set swarm.drones_per_process=3
-# ... whose commands come in one sample per process and period, and whose answers in one per
-# process and round (msg::Commands, msg::Trajectories).
+# ... whose answers come in one sample per process and round (msg::Trajectories), with the
+# commands the stop would bring made ahead (Negotiation.commit_ahead): every stop but the last
+# period's needs no message (stops_folded), and the last one's commands come in one sample per
+# process (msg::Commands).
 s=$tmp/headon10x3.dist/summary.json
 periods=$(($(json_number "$s" frames) - 1))
 [ "$(json_number "$s" commands_to_world)" -eq $((10 * periods)) ] &&
-  [ "$(json_number "$s" command_samples)" -eq $((4 * periods)) ] &&
+  [ "$(json_number "$s" command_samples)" -eq 4 ] &&
+  [ "$(json_number "$s" stops_folded)" -eq $((4 * (periods - 1))) ] &&
   [ "$(json_number "$s" trajectory_samples)" -gt 0 ] &&
   [ "$(json_number "$s" trajectory_samples)" -lt "$(json_number "$s" trajectories_to_world)" ] ||
-  { echo "FAIL: not one sample per planner process and message:"; grep -A 12 deliveries "$s"; exit 1; }
+  { echo "FAIL: not one sample per planner process and message, or stops not folded:"; grep -A 14 deliveries "$s"; exit 1; }
+# With the sweeps' budget spent in some periods, their stops measure the Nash gaps (the lists go
+# with the stop): those are sent, the commands made ahead in them dropped, and the files are the
+# same.
+check budget10x3 "$src/configs/headon.yaml" --set scenario.drones=10 --set sim.duration_s=6 \
+  --set swarm.drones_per_process=3 --set solver.max_sweeps=2
+s=$tmp/budget10x3.dist/summary.json
+folded=$(json_number "$s" stops_folded)
+[ "$folded" -gt 0 ] && [ "$folded" -lt $((4 * (periods - 1))) ] &&
+  [ "$(json_number "$s" command_samples)" -gt 4 ] ||
+  { echo "FAIL: with the budget spent in some periods, $folded stops folded:"; grep -A 14 deliveries "$s"; exit 1; }
+echo "ok: stops folded into the answers where they ask for nothing more ($folded of $((4 * periods)) with the budget spent in some periods)"
 # The plan feed is off by default (swarm.plan_feed): no feed figures, and no feed sample written
 # by any planner process (each says how many at its end).
 grep -q '"plans_received": null' "$s" && grep -q '"plan_loss_share": null' "$s" ||

@@ -80,8 +80,10 @@ int Main(const dds::ChildArgs& args) {
   ControlLoop loop(scenario, config.game, config.solver, config.control, config.sim, config.comm, &pool);
   shell.Attach(&loop);
   // Without the fault model each planner observes its drones' true states, which it can compute
-  // itself from its commands: it begins each next period at the stop (one round trip less).
-  if (!loop.medium().active()) pool.ChainBegins(loop.steps());
+  // itself from its commands: it begins each next period at the stop (one round trip less), and
+  // where the stop usually asks for nothing but the plans, the planners make them ahead with
+  // their answers and the stop needs no message (another round trip less).
+  if (!loop.medium().active()) pool.ChainBegins(loop.steps(), loop.schedule().StopUsuallyBare());
   if (!shell.AwaitReadiness().empty()) return dds::StopRequested() ? 1 : 3;
   const auto t0 = dds::Clock::now();
   try {

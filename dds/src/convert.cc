@@ -338,6 +338,7 @@ msg::WorldCounts ToMsg(const WorldCounters& c) {
   m.commands_received(c.commands_received);
   m.trajectory_samples(c.trajectory_samples);
   m.command_samples(c.command_samples);
+  m.stops_folded(c.stops_folded);
   m.rounds_sent(c.rounds_sent);
   m.rounds_resent(c.rounds_resent);
   m.answers_repeated(c.answers_repeated);
@@ -353,6 +354,7 @@ WorldCounters FromMsg(const msg::WorldCounts& m) {
   c.commands_received = m.commands_received();
   c.trajectory_samples = m.trajectory_samples();
   c.command_samples = m.command_samples();
+  c.stops_folded = m.stops_folded();
   c.rounds_sent = m.rounds_sent();
   c.rounds_resent = m.rounds_resent();
   c.answers_repeated = m.answers_repeated();
@@ -547,6 +549,7 @@ bool FromNegotiation(const msg::Negotiation& m, int drones, int first, int end, 
   out->request.check = m.action() == msg::ACTION_CHECK;
   out->joint_failed = m.joint_failed();
   out->begin_next = m.action() == msg::ACTION_STOP && m.begin_next();
+  out->commit_ahead = m.action() == msg::ACTION_ITERATE && m.commit_ahead();
   std::set<int> seen;
   out->states.clear();
   for (const msg::DroneState& s : m.states()) {

@@ -67,6 +67,10 @@ DdsPlannerPool::DdsPlannerPool(Node& node, const Layout& layout, int points, int
   last_.resize(layout_.processes());
   held_.resize(layout_.processes());
   next_.resize(n_);
+  ahead_ok_.assign(n_, 0);
+  ahead_.resize(n_);
+  ahead_age_.assign(n_, 0.0);
+  ahead_next_.resize(n_);
   reports_.resize(n_);
   commitments_.resize(n_);
   predictions_.resize(n_);
@@ -206,18 +210,25 @@ std::vector<PoolLoss> DdsPlannerPool::TakeLosses() {
   return out;
 }
 
-void DdsPlannerPool::CollectTrajectories(std::vector<char> expect, bool check) {
+void DdsPlannerPool::CollectTrajectories(std::vector<char> expect, bool check, bool ahead) {
   for (RoundReport& r : reports_) r = RoundReport{};
   int missing = 0;
   for (int i = 0; i < n_; ++i) {
     expect[i] = expect[i] && plays_[i];
     missing += expect[i];
+    // A drone that plays again: the command it made ahead before is void.
+    if (expect[i] && !check) ahead_ok_[i] = 0;
   }
   RoundReport r;
   std::vector<Vec3> p;
+  Commitment c;
+  NextBegin next;
+  std::string next_why;
+  std::vector<int> now;  // the drones whose answers this sample brought
   const bool answered = AwaitAnswers(traj_in_, missing, [&](const Received<msg::Trajectories>& t) {
     // Each trajectory of the sample is checked on its own, as if it had come alone.
     bool own = false;
+    now.clear();
     for (const msg::Trajectory& m : t.data.items()) {
       std::string why;
       // (a check's answer carries its gap and no prediction: the plan is as it was)
@@ -238,8 +249,36 @@ void DdsPlannerPool::CollectTrajectories(std::vector<char> expect, bool check) {
       reports_[i].answered = true;
       if (!check) predictions_[i].swap(p);
       --missing;
+      now.push_back(i);
     }
     counters_.trajectory_samples += own;
+    // The commands made ahead of the stop: each checked on its own, and taken only from a drone
+    // whose answer came in this sample (the stop would have brought it now).
+    for (const msg::Command& m : t.data.commands()) {
+      std::string why;
+      if (!ahead) {
+        gate_->Drop(kTrajectoryTopic, members_->Describe(t.sender), "a command made ahead, not asked for");
+        continue;
+      }
+      if (!FromCommand(m, n_, period_steps_, points_, false, &c, &why, prediction_points_, &next, &next_why)) {
+        gate_->Drop(kTrajectoryTopic, members_->Describe(t.sender), "a command made ahead: " + why);
+        continue;
+      }
+      if (!HostedBy(*members_, gate_, kTrajectoryTopic, t.sender, m.drone(), "a command")) continue;
+      const int i = m.drone();
+      if (std::find(now.begin(), now.end(), i) == now.end() || ahead_ok_[i] ||
+          m.seq() != static_cast<unsigned long long>(step_)) {
+        gate_->Drop(kTrajectoryTopic, members_->Describe(t.sender),
+                    "a command made ahead for drone " + std::to_string(i) + ", whose answer it does not go with");
+        continue;
+      }
+      ahead_[i] = std::move(c);
+      c = Commitment{};
+      ahead_age_[i] = m.relay_age_s();
+      std::swap(ahead_next_[i], next);
+      if (!next_why.empty()) gate_->Drop(kTrajectoryTopic, members_->Describe(t.sender), "drone " + std::to_string(i) + "'s next begin: " + next_why);
+      ahead_ok_[i] = 1;
+    }
   });
   if (answered) return;
   for (int i = 0; i < n_; ++i) {
@@ -251,7 +290,10 @@ void DdsPlannerPool::CollectTrajectories(std::vector<char> expect, bool check) {
   LoseUnanswered();
 }
 
-void DdsPlannerPool::ChainBegins(int steps) { chain_steps_ = steps; }
+void DdsPlannerPool::ChainBegins(int steps, bool commit_ahead) {
+  chain_steps_ = steps;
+  commit_ahead_ = commit_ahead;
+}
 
 bool DdsPlannerPool::BegunByPlanners(std::span<const DroneState> states,
                                      const std::vector<bool>& plays) const {
@@ -275,6 +317,7 @@ void DdsPlannerPool::Begin(int step, std::span<const DroneState> states,
     commitments_[i].answered = false;
   }
   chained_ = false;
+  ahead_ok_.assign(n_, 0);
   // Chained: every planner began the period at the last stop, its roll-outs came with the
   // commands. Either way the next begins are used up.
   for (int i = 0; i < n_; ++i) {
@@ -306,6 +349,8 @@ void DdsPlannerPool::Play(std::span<const int> members,
     if (plays_[i]) marked[i] = 1;
   }
   std::vector<int> mine;
+  // (a check leaves the plans as they are: the commands made ahead hold)
+  const bool ahead = commit_ahead_ && !request.check && step_ + 1 < chain_steps_;
   for (int p = 0; p < layout_.processes(); ++p) {
     if (gone_[p]) continue;
     mine.clear();
@@ -315,11 +360,12 @@ void DdsPlannerPool::Play(std::span<const int> members,
     if (mine.empty()) continue;  // only processes with a drone that plays this round
     msg::Negotiation m = Message(request.check ? msg::ACTION_CHECK : msg::ACTION_ITERATE);
     m.relaxation(request.relaxation);
+    m.commit_ahead(ahead);
     counters_.predictions_relayed += AppendLists(mine, neighbours, &m, &held_[p]);
     Send(p, m);
   }
   ++round_;
-  CollectTrajectories(marked, request.check);
+  CollectTrajectories(marked, request.check, ahead);
 }
 
 void DdsPlannerPool::Restart() {
@@ -329,6 +375,7 @@ void DdsPlannerPool::Restart() {
     Send(p, m);
   }
   ++round_;
+  ahead_ok_.assign(n_, 0);  // (back to the begin: no plan made ahead holds)
   std::vector<char> all(n_, 1);
   CollectTrajectories(all);
 }
@@ -336,8 +383,33 @@ void DdsPlannerPool::Restart() {
 void DdsPlannerPool::Stop(const StopRequest& request) {
   std::vector<int> mine;
   chained_ = step_ + 1 < chain_steps_;
+  std::vector<char> folded(layout_.processes(), 0);
   for (int p = 0; p < layout_.processes(); ++p) {
     if (gone_[p]) continue;
+    // A stop that asks for nothing but the plans, to a process whose playing drones all made
+    // their commands ahead with their last answers: no message (the next period's first one
+    // tells it the period ended). A process none of whose drones plays gets its stop, as its
+    // answer says it is there.
+    bool fold = commit_ahead_ && chained_ && !request.joint_failed;
+    int playing = 0;
+    for (int i = layout_.first(p); fold && i < layout_.end(p); ++i) {
+      if (!plays_[i]) continue;
+      ++playing;
+      fold = ahead_ok_[i] && !(request.gap_check && (*request.gap_check)[i]);
+    }
+    if (fold && playing > 0) {
+      folded[p] = 1;
+      ++counters_.stops_folded;
+      for (int i = layout_.first(p); i < layout_.end(p); ++i) {
+        if (!plays_[i]) continue;
+        commitments_[i] = std::move(ahead_[i]);
+        ahead_[i] = Commitment{};
+        std::swap(next_[i], ahead_next_[i]);
+        ++counters_.commands_received;
+        counters_.relay_age_sum_s += ahead_age_[i];
+      }
+      continue;
+    }
     msg::Negotiation m = Message(msg::ACTION_STOP);
     m.joint_failed(request.joint_failed);
     m.begin_next(chained_);
@@ -348,9 +420,10 @@ void DdsPlannerPool::Stop(const StopRequest& request) {
     counters_.predictions_relayed += AppendLists(mine, *request.gap_lists, &m, &held_[p]);
     Send(p, m);
   }
-  // The commands of every playing drone.
+  ahead_ok_.assign(n_, 0);
+  // The commands of every playing drone not taken already.
   int missing = 0;
-  for (int i = 0; i < n_; ++i) missing += plays_[i];
+  for (int i = 0; i < n_; ++i) missing += plays_[i] && !folded[layout_.process_of(i)];
   Commitment c;
   NextBegin next;
   std::string next_why;

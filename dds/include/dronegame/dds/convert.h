@@ -74,6 +74,9 @@ struct WorldCounters {
   /// The samples the run's own trajectories and commands came in (one per planner process and
   /// negotiation message, msg::Trajectories and msg::Commands).
   std::uint64_t trajectory_samples = 0, command_samples = 0;
+  /// Stops of a planner process for which no message was sent: its commands came with its last
+  /// answers (made ahead of the stop, Negotiation.commit_ahead).
+  std::uint64_t stops_folded = 0;
   /// Negotiation messages written again for want of an answer, and answer samples that came
   /// again (planner_pool.h): what the best-effort control topics' repairs cost.
   std::uint64_t rounds_resent = 0, answers_repeated = 0;
@@ -180,6 +183,7 @@ struct NegotiationData {
   RoundRequest request;
   bool joint_failed = false;
   bool begin_next = false;
+  bool commit_ahead = false;  ///< ACTION_ITERATE: answer each player's command too (Negotiation)
   std::vector<std::pair<int, DroneState>> states;
   std::vector<std::vector<Vec3>> predictions;
   /// (drone, its opponents), opponents pointing into predictions.

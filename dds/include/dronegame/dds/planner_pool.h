@@ -59,8 +59,12 @@ class DdsPlannerPool final : public PlannerPool {
   /// roll-out each drone begins with in its command. Begin() then sends no begin where those are
   /// the world's states (exactly) and the same drones fly (BegunAtStop), and otherwise sends
   /// every process a begin. For a run without the fault model (whose observed states are not
-  /// the true ones).
-  void ChainBegins(int steps);
+  /// the true ones). With commit_ahead, every round played (not a check) asks its players to
+  /// answer their commands too, as the stop would bring them (Negotiation.commit_ahead); a stop
+  /// that asks for nothing more (no failed joint iteration, no Nash gap) then sends no message to
+  /// a process all of whose playing drones answered so: the next period's first message tells it
+  /// the period ended (docs/distributed.md "Stops folded into answers").
+  void ChainBegins(int steps, bool commit_ahead = false);
   void Begin(int step, std::span<const DroneState> states, const std::vector<bool>& plays) override;
   void Play(std::span<const int> members, const std::vector<std::vector<OpponentView>>& neighbours,
             const RoundRequest& request) override;
@@ -102,7 +106,8 @@ class DdsPlannerPool final : public PlannerPool {
   void LoseUnanswered();
   /// Waits for the trajectories of the current round from the drones marked in `expect`; with
   /// `check` (a gap check) their reports only, the predictions held staying as they are.
-  void CollectTrajectories(std::vector<char> expect, bool check = false);
+  /// With `ahead` (the round asked for commit_ahead), each answer's command too.
+  void CollectTrajectories(std::vector<char> expect, bool check = false, bool ahead = false);
   void LoseProcess(int p, const std::string& reason);
   /// Whether every live process began this period by itself at the last stop, from `states`
   /// and with the drones that play (ChainBegins).
@@ -133,6 +138,13 @@ class DdsPlannerPool final : public PlannerPool {
   bool chained_ = false;               // the last stop asked every process to begin the next period
   std::vector<HeldPredictions> held_;  // per process: the predictions it holds (convert.h)
   std::vector<NextBegin> next_;        // per drone: the begin its last command brought
+  bool commit_ahead_ = false;          // ChainBegins
+  // Per drone: a command made ahead of the stop came with its last answer this period (and
+  // nothing it played since), that command, its relay age and the begin it brought.
+  std::vector<char> ahead_ok_;
+  std::vector<Commitment> ahead_;
+  std::vector<double> ahead_age_;
+  std::vector<NextBegin> ahead_next_;
 };
 
 }  // namespace dronegame::dds

@@ -57,6 +57,8 @@ class PlannerProcess {
     if (config.swarm.plan_feed) plan_out_.emplace(node_, kPlanTopic, kFeedWriter);
     x0_.resize(host_.end() - host_.first());
     ahead_.resize(host_.end() - host_.first());
+    ahead_round_.assign(host_.end() - host_.first(), 0);
+    adopted_plans_.process(process_);
     answers_.process(process_);
     plans_.process(process_);
     commands_.process(process_);
@@ -133,6 +135,9 @@ class PlannerProcess {
           }
           return 0;
       }
+      // The plan feed's sample of a stop folded into the answers, after this message's answer
+      // (off the round trip).
+      if (feed_due_) WriteAdoptedFeed();
     }
   }
 
@@ -279,7 +284,7 @@ class PlannerProcess {
       // The command the stop would bring now, and the next period begun from it, on a copy of
       // the drone's planner (which stays as it is: it may play again, or the stop come after all).
       PlannerHost::Ahead& a = ahead_[i - host_.first()];
-      a = host_.CommitAhead(i, sub_);
+      host_.CommitAhead(i, sub_, &a);
       DroneState x;
       if (BeginsNext(i, a.commitment, &x)) host_.BeginAhead(i, x, &a);
     });
@@ -289,11 +294,16 @@ class PlannerProcess {
       if (!ahead) continue;
       const PlannerHost::Ahead& a = ahead_[i - host_.first()];
       const std::span<const Vec3> next = a.begun ? a.planner->prediction() : std::span<const Vec3>();
-      answers_.commands().push_back(ToCommand(i, m_.seq, m_.stamp_s, a.commitment, RelayAge(), received_, next, a.x0));
+      // A plan that is the prediction just answered goes without its positions (the world takes
+      // them from the answer).
+      const bool same = SameBits(host_.planner(i).prediction(), a.commitment.p_world);
+      answers_.commands().push_back(ToCommand(i, m_.seq, m_.stamp_s, a.commitment, RelayAge(), received_, next, a.x0, !same));
     }
     if (ahead && !members_of_round_.empty()) {
       ahead_pending_ = true;
       ahead_seq_ = m_.seq;
+      ahead_answer_ = answered_;
+      for (const auto& [i, lists] : members_of_round_) ahead_round_[i - host_.first()] = m_.round + 1;
     }
     SendAnswers();
   }
@@ -317,30 +327,36 @@ class PlannerProcess {
   /// copy that committed and began the next period (or, not begun, inactive), as after a stop
   /// with begin_next. The plan feed's sample of that stop goes now.
   void Adopt() {
-    plans_.items().clear();
+    adopted_plans_.items().clear();
     for (int i = host_.first(); i < host_.end(); ++i) {
       PlannerHost::Ahead& a = ahead_[i - host_.first()];
-      if (!a.planner) {
+      if (!a.made) {
         // (the world folds a stop only where every playing drone made its command ahead)
         host_.Deactivate(i);
         continue;
       }
-      if (plan_out_) plans_.items().push_back(ToTrajectory(i, ahead_seq_, 0, RoundReport{}, a.commitment.p_world));
+      if (plan_out_) {
+        adopted_plans_.items().push_back(ToTrajectory(i, ahead_seq_, ahead_round_[i - host_.first()], RoundReport{}, a.commitment.p_world));
+      }
       if (a.begun) x0_[i - host_.first()] = a.x0;
-      host_.Adopt(i, std::move(a));
-      a = PlannerHost::Ahead{};
+      host_.Adopt(i, &a);  // (a keeps the planner replaced, for the next copy)
     }
     ahead_pending_ = false;
-    if (plan_out_ && !plans_.items().empty()) {
-      plans_.answers(answered_);
-      plan_out_->Write(plans_);
-      ++feed_written_;
-    }
+    feed_due_ = plan_out_ && !adopted_plans_.items().empty();
+    adopted_plans_.answers(ahead_answer_);
   }
 
-  /// The commands made ahead are void (a stop came, or the period begins again).
+  /// The plan feed's sample of the stop folded last (Adopt).
+  void WriteAdoptedFeed() {
+    feed_due_ = false;
+    plan_out_->Write(adopted_plans_);
+    ++feed_written_;
+  }
+
+  /// The commands made ahead are void (a stop came, or the period begins again); their copies
+  /// are kept for the next ones.
   void DropAhead() {
-    for (PlannerHost::Ahead& a : ahead_) a = PlannerHost::Ahead{};
+    for (PlannerHost::Ahead& a : ahead_) a.made = false;
     ahead_pending_ = false;
   }
 
@@ -431,8 +447,11 @@ class PlannerProcess {
   // Each hosted drone's command made ahead of the stop with its last answer (commit_ahead), and
   // whether any is pending for step ahead_seq_.
   std::vector<PlannerHost::Ahead> ahead_;
+  std::vector<unsigned> ahead_round_;  // the round of each one's answer
   bool ahead_pending_ = false;
   std::uint64_t ahead_seq_ = 0;
+  std::uint64_t ahead_answer_ = 0;     // the message answered last with commands made ahead
+  bool feed_due_ = false;              // adopted_plans_ is yet to be written (WriteAdoptedFeed)
   HeldPredictions held_;              // the predictions the world sent this step (convert.h)
   long long skew_begin_at_ = -1;      // tests only: DRONEGAME_TEST_SKEW_BEGIN_AT_STEP
   std::uint64_t lose_every_ = 0;      // tests only: DRONEGAME_TEST_LOSE_EVERY (Lost)
@@ -453,7 +472,7 @@ class PlannerProcess {
   StatusWriter status_out_;
   NegotiationData m_;
   // The samples this process writes (their key: this process).
-  msg::Trajectories answers_, plans_;
+  msg::Trajectories answers_, plans_, adopted_plans_;
   msg::Commands commands_;
 };
 

@@ -346,34 +346,53 @@ TEST(PlannerHost, EveryAlgorithmCommittedAheadPlansAsIfCommittedAtTheStop) {
       h->Begin(0, d.initial);
       h->Play(0, first, request);
     }
-    // A commitment made ahead after the first round, then a second round: the copy changed
-    // nothing of the planner's.
-    PlannerHost::Ahead early = ahead.CommitAhead(0, period);
-    EXPECT_EQ(early.commitment.a_world.size(), static_cast<std::size_t>(period)) << algorithm.name;
+    // A commitment made ahead after the first round (a copy made), then a second round: the
+    // copy changed nothing of the planner's.
+    PlannerHost::Ahead a;
+    ahead.CommitAhead(0, period, &a);
+    EXPECT_EQ(a.commitment.a_world.size(), static_cast<std::size_t>(period)) << algorithm.name;
     for (PlannerHost* h : {&ahead, &stop}) h->Play(0, second, request);
     EXPECT_EQ(ahead.planner(0).trajectory().p_world, stop.planner(0).trajectory().p_world) << algorithm.name;
-    // The stop: made ahead and adopted, or at the stop.
-    PlannerHost::Ahead a = ahead.CommitAhead(0, period);
-    const Commitment c = stop.Commit(0, false, period, nullptr);
-    EXPECT_EQ(a.commitment.a_world, c.a_world) << algorithm.name;
-    EXPECT_EQ(a.commitment.p_world, c.p_world) << algorithm.name;
-    EXPECT_EQ(a.commitment.fallback, c.fallback) << algorithm.name;
-    EXPECT_TRUE(std::isnan(a.commitment.nash_gap)) << algorithm.name;
-    const DroneState x = FlyPeriod(*MakePlant(), d.initial, c.a_world, s.game.step_s);
-    ahead.BeginAhead(0, x, &a);
-    ahead.Adopt(0, std::move(a));
-    stop.Begin(0, x);
-    EXPECT_TRUE(ahead.active(0)) << algorithm.name;
-    const std::vector<Vec3> pa(ahead.planner(0).prediction().begin(), ahead.planner(0).prediction().end());
-    const std::vector<Vec3> pb(stop.planner(0).prediction().begin(), stop.planner(0).prediction().end());
-    EXPECT_EQ(pa, pb) << algorithm.name;
-    // And the next period plays the same (the adopted copy took the planner's scratch space).
-    for (PlannerHost* h : {&ahead, &stop}) h->Play(0, first, request);
+    // Two periods' stops: made ahead (the copy made again in place, then in the planner it
+    // replaced) and adopted, or at the stop.
+    DroneState x = d.initial;
+    RoundRequest check;
+    check.check = true;
+    for (int period_index = 0; period_index < 2; ++period_index) {
+      ahead.CommitAhead(0, period, &a);
+      // The second time with a gap check between the round and the stop (the commitment made
+      // ahead holds: a check leaves the plan as it is).
+      if (period_index == 1) {
+        const RoundReport ra = ahead.Play(0, second, check), rb = stop.Play(0, second, check);
+        EXPECT_EQ(std::isnan(ra.residual), std::isnan(rb.residual)) << algorithm.name;
+        if (!std::isnan(ra.residual)) {
+          EXPECT_EQ(ra.residual, rb.residual) << algorithm.name;
+        }
+      }
+      const Commitment c = stop.Commit(0, false, period, nullptr);
+      EXPECT_EQ(a.commitment.a_world, c.a_world) << algorithm.name;
+      EXPECT_EQ(a.commitment.p_world, c.p_world) << algorithm.name;
+      EXPECT_EQ(a.commitment.fallback, c.fallback) << algorithm.name;
+      EXPECT_TRUE(std::isnan(a.commitment.nash_gap)) << algorithm.name;
+      x = FlyPeriod(*MakePlant(), x, c.a_world, s.game.step_s);
+      ahead.BeginAhead(0, x, &a);
+      ahead.Adopt(0, &a);
+      stop.Begin(0, x);
+      EXPECT_TRUE(ahead.active(0)) << algorithm.name;
+      EXPECT_FALSE(a.made) << algorithm.name;
+      const std::vector<Vec3> pa(ahead.planner(0).prediction().begin(), ahead.planner(0).prediction().end());
+      const std::vector<Vec3> pb(stop.planner(0).prediction().begin(), stop.planner(0).prediction().end());
+      EXPECT_EQ(pa, pb) << algorithm.name;
+      // And the next period plays the same (the adopted copy took the planner's scratch space).
+      for (PlannerHost* h : {&ahead, &stop}) h->Play(0, period_index ? first : second, request);
+      EXPECT_EQ(ahead.planner(0).trajectory().p_world, stop.planner(0).trajectory().p_world) << algorithm.name;
+    }
     EXPECT_EQ(ahead.Commit(0, false, period, nullptr).p_world, stop.Commit(0, false, period, nullptr).p_world)
         << algorithm.name;
     // A commitment made ahead that did not begin leaves its drone inactive, as Commit does.
     ahead.Begin(0, x);
-    ahead.Adopt(0, ahead.CommitAhead(0, period));
+    ahead.CommitAhead(0, period, &a);
+    ahead.Adopt(0, &a);
     EXPECT_FALSE(ahead.active(0)) << algorithm.name;
   }
   EXPECT_EQ(cases, 5);  // game (newton, paper), constant_velocity, orca, social_force

@@ -48,6 +48,18 @@ periods=$(($(json_number "$s" frames) - 1))
   [ "$(json_number "$s" trajectory_samples)" -gt 0 ] &&
   [ "$(json_number "$s" trajectory_samples)" -lt "$(json_number "$s" trajectories_to_world)" ] ||
   { echo "FAIL: not one sample per planner process and message, or stops not folded:"; grep -A 14 deliveries "$s"; exit 1; }
+# (These counts hold while every period of this run ends within its sweeps' budget, as it does.)
+# With the plan feed on, each planner process writes its plans of every period, those of a stop
+# folded into its answers when it adopts them (at the next period's first message).
+check feed10x3 "$src/configs/headon.yaml" --set scenario.drones=10 --set sim.duration_s=6 \
+  --set swarm.drones_per_process=3 --set swarm.plan_feed=true
+s=$tmp/feed10x3.dist/summary.json
+feeds=$(cat "$tmp"/feed10x3.dist/logs/planner-*.log | sed -n 's/.*; \([0-9]*\) plan feed samples written.*/\1/p' | awk '{ n += $1 } END { print n + 0 }')
+received=$(json_number "$s" plans_received)
+expected=$(json_number "$s" plans_expected)
+[ "$feeds" -eq $((4 * periods)) ] && [ "$expected" -eq $((10 * periods)) ] && [ $((10 * received)) -ge $((9 * expected)) ] ||
+  { echo "FAIL: plan feed with stops folded: $feeds samples written, $received of $expected plans received"; exit 1; }
+echo "ok: the plan feed with stops folded ($feeds samples written, $received of $expected plans received)"
 # With the sweeps' budget spent in some periods, their stops measure the Nash gaps (the lists go
 # with the stop): those are sent, the commands made ahead in them dropped, and the files are the
 # same.

@@ -81,35 +81,38 @@ void PlannerHost::Restart() {
 
 namespace {
 // What `planner` commits to (Commit), with the time spent on its drone this period; no gap.
-Commitment CommitOn(DronePlanner& planner, bool joint_failed, int period_steps, double solve_s) {
-  Commitment c;
-  c.answered = true;
-  c.fallback = planner.Commit(joint_failed);
+void CommitOn(DronePlanner& planner, bool joint_failed, int period_steps, double solve_s, Commitment* c) {
+  c->answered = true;
+  c->fallback = planner.Commit(joint_failed);
   const Trajectory& t = planner.trajectory();
-  c.a_world.assign(t.a_world.begin(), t.a_world.begin() + period_steps);
-  c.p_world = t.p_world;
-  c.solve_s = solve_s;
-  c.nash_gap = std::nan("");
-  return c;
+  c->a_world.assign(t.a_world.begin(), t.a_world.begin() + period_steps);
+  c->p_world = t.p_world;
+  c->solve_s = solve_s;
+  c->nash_gap = std::nan("");
 }
 }  // namespace
 
 Commitment PlannerHost::Commit(int drone, bool joint_failed, int period_steps,
                                const std::span<const OpponentView>* gap_opponents) {
   Hosted& h = at(drone);
-  Commitment c = CommitOn(*h.planner, joint_failed, period_steps, h.solve_s);
+  Commitment c;
+  CommitOn(*h.planner, joint_failed, period_steps, h.solve_s, &c);
   if (gap_opponents) c.nash_gap = h.planner->NashGap(*gap_opponents);
   h.active = false;
   return c;
 }
 
-PlannerHost::Ahead PlannerHost::CommitAhead(int drone, int period_steps) const {
+void PlannerHost::CommitAhead(int drone, int period_steps, Ahead* a) const {
   const Hosted& h = at(drone);
-  Ahead a;
-  a.planner = h.planner->Clone();
-  DG_CHECK(a.planner != nullptr, "a planner made no copy of itself");
-  a.commitment = CommitOn(*a.planner, false, period_steps, h.solve_s);
-  return a;
+  if (a->planner) {
+    a->planner->CopyStateFrom(*h.planner);
+  } else {
+    a->planner = h.planner->Clone();
+    DG_CHECK(a->planner != nullptr, "a planner made no copy of itself");
+  }
+  CommitOn(*a->planner, false, period_steps, h.solve_s, &a->commitment);
+  a->begun = false;
+  a->made = true;
 }
 
 void PlannerHost::BeginAhead(int drone, const DroneState& x0, Ahead* ahead) const {
@@ -121,13 +124,14 @@ void PlannerHost::BeginAhead(int drone, const DroneState& x0, Ahead* ahead) cons
   ahead->begun = true;
 }
 
-void PlannerHost::Adopt(int drone, Ahead&& ahead) {
+void PlannerHost::Adopt(int drone, Ahead* ahead) {
   Hosted& h = at(drone);
-  DG_CHECK(ahead.planner != nullptr, "no commitment made ahead to adopt");
-  ahead.planner->TakeScratch(*h.planner);
-  h.planner = std::move(ahead.planner);
-  h.active = ahead.begun;
-  h.solve_s = ahead.begun ? ahead.begin_s : 0.0;
+  DG_CHECK(ahead->made && ahead->planner != nullptr, "no commitment made ahead to adopt");
+  ahead->planner->TakeScratch(*h.planner);
+  std::swap(h.planner, ahead->planner);
+  h.active = ahead->begun;
+  h.solve_s = ahead->begun ? ahead->begin_s : 0.0;
+  ahead->made = false;
 }
 
 // ---------------------------------------------------------------------------------------------

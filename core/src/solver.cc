@@ -152,19 +152,26 @@ AgentSolver::AgentSolver(const AgentSolver& o)
       method_(o.method_),
       cost_(o.cost_),
       steps_(o.steps_),
-      u_(o.u_),
-      u_start_(o.u_start_),
-      u_accepted_(o.u_accepted_),
       u_scratch_(o.u_scratch_),
-      newton_(std::make_unique<NewtonBestResponse>(cost_, model_)),
-      x0_(o.x0_),
-      desired_(o.desired_),
-      guess_(o.guess_),
-      start_(o.start_),
-      accepted_(o.accepted_),
-      sweep_(o.sweep_),
-      has_accepted_(o.has_accepted_),
-      traj_(o.traj_) {}
+      newton_(std::make_unique<NewtonBestResponse>(cost_, model_)) {
+  CopyStateFrom(o);
+}
+
+void AgentSolver::CopyStateFrom(const AgentSolver& o) {
+  DG_CHECK(o.steps_ == steps_ && o.method_ == method_, "a copy of another drone's kind of solver");
+  // (assignments: buffers of the same sizes are reused, nothing is allocated)
+  u_ = o.u_;
+  u_start_ = o.u_start_;
+  u_accepted_ = o.u_accepted_;
+  x0_ = o.x0_;
+  desired_ = o.desired_;
+  guess_ = o.guess_;
+  start_ = o.start_;
+  accepted_ = o.accepted_;
+  sweep_ = o.sweep_;
+  has_accepted_ = o.has_accepted_;
+  traj_ = o.traj_;
+}
 
 void AgentSolver::Begin(const DroneState& x0, const DesiredVelocity& desired, bool warm,
                         int shift) {

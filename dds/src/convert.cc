@@ -267,13 +267,14 @@ bool FromTrajectory(const msg::Trajectory& m, int drones, int points, RoundRepor
 
 msg::Command ToCommand(int drone, std::uint64_t seq, double stamp_s, const Commitment& c,
                        double relay_age_s, std::uint64_t rounds_received,
-                       std::span<const Vec3> next_prediction, const DroneState& next_state) {
+                       std::span<const Vec3> next_prediction, const DroneState& next_state,
+                       bool with_plan) {
   msg::Command m;
   m.drone(drone);
   m.seq(seq);
   m.stamp_s(stamp_s);
   m.a_world(ToMsgs(c.a_world));
-  m.p_world(ToMsgs(c.p_world));
+  if (with_plan) m.p_world(ToMsgs(c.p_world));
   m.fallback(c.fallback);
   m.solve_s(c.solve_s);
   m.nash_gap(c.nash_gap);
@@ -286,16 +287,22 @@ msg::Command ToCommand(int drone, std::uint64_t seq, double stamp_s, const Commi
 
 bool FromCommand(const msg::Command& m, int drones, int period_steps, int points,
                  bool require_finite, Commitment* c, std::string* why, int next_points,
-                 NextBegin* next, std::string* next_why) {
+                 NextBegin* next, std::string* next_why, const std::vector<Vec3>* plan) {
   if (m.drone() < 0 || m.drone() >= drones) return Fail(why, "drone " + Str(m.drone()) + " out of range");
   if (PointsIn(m.a_world()) != period_steps) {
     return Fail(why, PointsText(m.a_world(), "accelerations") + ", expected " + Str(period_steps) + " accelerations");
   }
-  if (PointsIn(m.p_world()) != points) {
+  const bool planned = plan && m.p_world().empty() && static_cast<int>(plan->size()) == points;
+  if (!planned && PointsIn(m.p_world()) != points) {
     return Fail(why, PointsText(m.p_world(), "plan positions") + ", expected " + Str(points) + " plan positions");
   }
   if (require_finite && (!AllFinite(m.a_world()) || !AllFinite(m.p_world()))) {
     return Fail(why, "plan not finite");
+  }
+  if (require_finite && planned) {
+    for (const Vec3& p : *plan) {
+      if (!p.allFinite()) return Fail(why, "plan not finite");
+    }
   }
   if (!std::isfinite(m.solve_s()) || m.solve_s() < 0) return Fail(why, "solve time not finite");
   // A wall-clock figure (hosts' clocks may differ, so it may be negative): finite is all it needs.
@@ -324,7 +331,11 @@ bool FromCommand(const msg::Command& m, int drones, int period_steps, int points
   }
   c->answered = true;
   FromMsgs(m.a_world(), &c->a_world);
-  FromMsgs(m.p_world(), &c->p_world);
+  if (planned) {
+    c->p_world = *plan;
+  } else {
+    FromMsgs(m.p_world(), &c->p_world);
+  }
   c->fallback = m.fallback();
   c->solve_s = m.solve_s();
   c->nash_gap = m.nash_gap();

@@ -260,20 +260,22 @@ void DdsPlannerPool::CollectTrajectories(std::vector<char> expect, bool check, b
         gate_->Drop(kTrajectoryTopic, members_->Describe(t.sender), "a command made ahead, not asked for");
         continue;
       }
-      if (!FromCommand(m, n_, period_steps_, points_, false, &c, &why, prediction_points_, &next, &next_why)) {
+      // (without plan positions: the prediction this answer brought, where predictions are plans)
+      const int d = m.drone();
+      const bool answered_now = std::find(now.begin(), now.end(), d) != now.end();
+      const std::vector<Vec3>* plan = answered_now && prediction_points_ == points_ ? &predictions_[d] : nullptr;
+      if (!FromCommand(m, n_, period_steps_, points_, false, &c, &why, prediction_points_, &next, &next_why, plan)) {
         gate_->Drop(kTrajectoryTopic, members_->Describe(t.sender), "a command made ahead: " + why);
         continue;
       }
       if (!HostedBy(*members_, gate_, kTrajectoryTopic, t.sender, m.drone(), "a command")) continue;
       const int i = m.drone();
-      if (std::find(now.begin(), now.end(), i) == now.end() || ahead_ok_[i] ||
-          m.seq() != static_cast<unsigned long long>(step_)) {
+      if (!answered_now || ahead_ok_[i] || m.seq() != static_cast<unsigned long long>(step_)) {
         gate_->Drop(kTrajectoryTopic, members_->Describe(t.sender),
                     "a command made ahead for drone " + std::to_string(i) + ", whose answer it does not go with");
         continue;
       }
-      ahead_[i] = std::move(c);
-      c = Commitment{};
+      std::swap(ahead_[i], c);  // (c's buffers are reused by the next one)
       ahead_age_[i] = m.relay_age_s();
       std::swap(ahead_next_[i], next);
       if (!next_why.empty()) gate_->Drop(kTrajectoryTopic, members_->Describe(t.sender), "drone " + std::to_string(i) + "'s next begin: " + next_why);
@@ -402,8 +404,7 @@ void DdsPlannerPool::Stop(const StopRequest& request) {
       ++counters_.stops_folded;
       for (int i = layout_.first(p); i < layout_.end(p); ++i) {
         if (!plays_[i]) continue;
-        commitments_[i] = std::move(ahead_[i]);
-        ahead_[i] = Commitment{};
+        std::swap(commitments_[i], ahead_[i]);
         std::swap(next_[i], ahead_next_[i]);
         ++counters_.commands_received;
         counters_.relay_age_sum_s += ahead_age_[i];

@@ -23,6 +23,9 @@ class ConstantVelocityPlanner final : public DronePlanner {
   std::unique_ptr<DronePlanner> Clone() const override {
     return std::make_unique<ConstantVelocityPlanner>(*this);
   }
+  void CopyStateFrom(const DronePlanner& other) override {
+    *this = dynamic_cast<const ConstantVelocityPlanner&>(other);
+  }
 
  private:
   GameParams game_;

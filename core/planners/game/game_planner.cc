@@ -52,6 +52,16 @@ bool GamePlanner::Commit(bool joint_failed) {
   return fallback;
 }
 
+void GamePlanner::CopyStateFrom(const DronePlanner& other) {
+  const auto* o = dynamic_cast<const GamePlanner*>(&other);
+  DG_CHECK(o != nullptr, "a game planner copies another algorithm's");
+  agent_.CopyStateFrom(o->agent_);
+  options_ = o->options_;
+  shift_ = o->shift_;
+  paper_exact_ = o->paper_exact_;
+  fell_back_ = o->fell_back_;
+}
+
 void GamePlanner::TakeScratch(DronePlanner& original) {
   auto* o = dynamic_cast<GamePlanner*>(&original);
   DG_CHECK(o != nullptr, "a game planner replaces another algorithm's");

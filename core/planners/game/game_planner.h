@@ -25,6 +25,7 @@ class GamePlanner final : public DronePlanner {
   const Trajectory& trajectory() const override { return agent_.trajectory(); }
   const AgentSolver& agent() const { return agent_; }
   std::unique_ptr<DronePlanner> Clone() const override { return std::make_unique<GamePlanner>(*this); }
+  void CopyStateFrom(const DronePlanner& other) override;
   void TakeScratch(DronePlanner& original) override;
 
  private:
@@ -41,9 +42,11 @@ class GameSchedule final : public Schedule {
   SolveSummary Negotiate(Negotiation* n, SweepRecord* record, bool* joint_failed) override;
   bool MeasuresNashGap() const override { return true; }
   bool KeepsRecord() const override { return options_.method == SolverMethod::kNewton; }
-  /// newton, Gauss-Seidel: the gaps are measured in check rounds unless the budget is spent.
+  /// newton, Gauss-Seidel: the gaps are measured in check rounds unless the budget is spent
+  /// (always, with a budget of one sweep: swarm.rounds 1, solver.max_sweeps 1).
   bool StopUsuallyBare() const override {
-    return options_.method == SolverMethod::kNewton && options_.schedule == SweepSchedule::kGaussSeidel;
+    return options_.method == SolverMethod::kNewton && options_.schedule == SweepSchedule::kGaussSeidel &&
+           SweepBudget() > 1;
   }
   /// newton, Gauss-Seidel: the sweeps go on while a drone's gap is above tolerance, within their
   /// budget (with the budget spent or a divergence, and with the Jacobi schedule, which has no

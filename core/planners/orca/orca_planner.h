@@ -19,6 +19,7 @@ class OrcaPlanner final : public reactive::ReactivePlanner {
   explicit OrcaPlanner(const PlannerSetup& setup) : ReactivePlanner(setup) {}
   RoundReport Play(std::span<const OpponentView> opponents, const RoundRequest& request) override;
   std::unique_ptr<DronePlanner> Clone() const override { return std::make_unique<OrcaPlanner>(*this); }
+  void CopyStateFrom(const DronePlanner& other) override { *this = dynamic_cast<const OrcaPlanner&>(other); }
   /// The half-spaces of the new velocity: obstacles first (`*hard` of them), then neighbours.
   void HalfSpaces(const std::vector<reactive::Neighbour>& neighbours, std::vector<orca::HalfSpace>* out,
                   int* hard) const;

@@ -15,6 +15,7 @@ class SocialForcePlanner final : public reactive::ReactivePlanner {
   explicit SocialForcePlanner(const PlannerSetup& setup) : ReactivePlanner(setup) {}
   RoundReport Play(std::span<const OpponentView> opponents, const RoundRequest& request) override;
   std::unique_ptr<DronePlanner> Clone() const override { return std::make_unique<SocialForcePlanner>(*this); }
+  void CopyStateFrom(const DronePlanner& other) override { *this = dynamic_cast<const SocialForcePlanner&>(other); }
   /// The acceleration the model asks for against these neighbours (before the clip).
   Vec3 Acceleration(const std::vector<reactive::Neighbour>& neighbours) const;
 };

@@ -140,7 +140,11 @@ class DronePlanner {
   /// A copy in the same state, for a commitment made ahead of the stop (PlannerHost::
   /// CommitAhead). Its scratch space (none that a result depends on) may be empty.
   virtual std::unique_ptr<DronePlanner> Clone() const = 0;
-  /// This copy (Clone's) replaces `original`, whose scratch space it takes over.
+  /// Takes the state of `other`, a planner of the same algorithm and setup (a copy made again),
+  /// keeping its own scratch space.
+  virtual void CopyStateFrom(const DronePlanner& other) = 0;
+  /// This copy replaces `original`: the two swap their scratch spaces, so that the drone's
+  /// planner goes on with the one it had.
   virtual void TakeScratch(DronePlanner& original) { (void)original; }
 };
 
@@ -172,21 +176,25 @@ class PlannerHost {
   /// A commitment made ahead of the stop, for a stop that asks for nothing but the plan (no
   /// failed joint iteration, no Nash gap): the planner process answers each round with it, so
   /// that the world needs no stop message (docs/distributed.md "Stops folded into answers").
+  /// Kept from one period to the next: its planner and buffers are reused.
   struct Ahead {
+    bool made = false;                      ///< a commitment was made (CommitAhead) and holds
     std::unique_ptr<DronePlanner> planner;  ///< a copy that committed (and began, with begun)
     Commitment commitment;                  ///< what Commit(drone, false, ..., null) gives now
     bool begun = false;
     DroneState x0;         ///< with begun: the state the next period begins from
     double begin_s = 0.0;  ///< with begun: the begin's time (the next period's solve time so far)
   };
-  /// Commit(drone, false, period_steps, nullptr) made on a copy of the drone's planner: the
-  /// drone's own is not changed (it may play again, or the stop may come after all).
-  Ahead CommitAhead(int drone, int period_steps) const;
+  /// Commit(drone, false, period_steps, nullptr) made on a copy of the drone's planner (into
+  /// ahead's, reused: CopyStateFrom): the drone's own is not changed (it may play again, or the
+  /// stop may come after all).
+  void CommitAhead(int drone, int period_steps, Ahead* ahead) const;
   /// The copy begins the next period from x0 (as Begin would).
   void BeginAhead(int drone, const DroneState& x0, Ahead* ahead) const;
   /// The stop came as CommitAhead foresaw it: the drone's planner is now the copy, active when it
-  /// began, exactly as after Commit(drone, false, ...) and, with begun, Begin(drone, x0).
-  void Adopt(int drone, Ahead&& ahead);
+  /// began, exactly as after Commit(drone, false, ...) and, with begun, Begin(drone, x0); ahead
+  /// keeps the planner it replaced (for the next copy) and is made no more.
+  void Adopt(int drone, Ahead* ahead);
   const DronePlanner& planner(int drone) const { return *at(drone).planner; }
   DronePlanner& planner(int drone) { return *at(drone).planner; }
 

@@ -222,7 +222,11 @@ class AgentSolver {
   /// A copy in the same state (plan, warm start, co-states), with a workspace of its own that
   /// holds nothing yet: a copy that replaces its original takes the original's (TakeWorkspace).
   AgentSolver(const AgentSolver& other);
+  AgentSolver(AgentSolver&&) = default;
   AgentSolver& operator=(const AgentSolver&) = delete;
+  /// Takes other's state (as the copy constructor; `other` is of the same method and horizon),
+  /// keeping this one's workspace; allocates nothing once this one has held a state.
+  void CopyStateFrom(const AgentSolver& other);
   /// Swaps the newton workspace with `other`'s (scratch only: no state a result depends on).
   void TakeWorkspace(AgentSolver& other) { std::swap(newton_, other.newton_); }
 

@@ -45,9 +45,12 @@ bool FromTrajectory(const msg::Trajectory& m, int drones, int points, RoundRepor
 
 /// planner -> world: a drone's commitment of one period.
 /// With next_prediction (not empty), also the state the next period begins from, next_state.
+/// Without with_plan, no plan positions: a command made ahead whose plan is the prediction its
+/// answer brings (FromCommand's `plan`).
 msg::Command ToCommand(int drone, std::uint64_t seq, double stamp_s, const Commitment& c,
                        double relay_age_s, std::uint64_t rounds_received,
-                       std::span<const Vec3> next_prediction = {}, const DroneState& next_state = {});
+                       std::span<const Vec3> next_prediction = {}, const DroneState& next_state = {},
+                       bool with_plan = true);
 
 /// The next period as a planner began it at the stop (a command's next_prediction, next_state).
 struct NextBegin {
@@ -61,9 +64,11 @@ struct NextBegin {
 /// is lost, planner.h Negotiation).
 /// With `next`, the next period's begin too: none, or next_points finite positions and one finite
 /// state. A malformed one does not refuse the command: *next is then empty and *next_why says why.
+/// With `plan` (points positions), a command without plan positions has these.
 bool FromCommand(const msg::Command& m, int drones, int period_steps, int points,
                  bool require_finite, Commitment* c, std::string* why, int next_points = 0,
-                 NextBegin* next = nullptr, std::string* next_why = nullptr);
+                 NextBegin* next = nullptr, std::string* next_why = nullptr,
+                 const std::vector<Vec3>* plan = nullptr);
 
 /// The world's delivery counters a frame carries.
 struct WorldCounters {

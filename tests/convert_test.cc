@@ -174,6 +174,23 @@ TEST(Convert, CommandRoundTripsAndMalformedOnesAreRefused) {
   bad_state = with;
   bad_state.next_state().clear();
   next_refused(bad_state, 51, "no state");
+  // A command made ahead whose plan is the prediction its answer brings goes without positions:
+  // the world gives it those (of the plan's length only); without them it is refused.
+  const msg::Command bare = ThroughCdr<msg::CommandPubSubType>(ToCommand(3, 9, 0.9, c, 0.0, 0, next, x, false));
+  EXPECT_TRUE(bare.p_world().empty());
+  EXPECT_FALSE(FromCommand(bare, 5, 2, 51, false, &back, &why));
+  const std::vector<Vec3> answered = Line(51, 4.0);
+  ASSERT_TRUE(FromCommand(bare, 5, 2, 51, false, &back, &why, 51, &begun, &next_why, &answered)) << why;
+  EXPECT_EQ(back.p_world, answered);
+  EXPECT_EQ(back.a_world, c.a_world);
+  const std::vector<Vec3> state_only = Line(2, 4.0);
+  EXPECT_FALSE(FromCommand(bare, 5, 2, 51, false, &back, &why, 51, &begun, &next_why, &state_only));
+  // ... and a command with its positions keeps them.
+  ASSERT_TRUE(FromCommand(with, 5, 2, 51, false, &back, &why, 51, &begun, &next_why, &answered)) << why;
+  EXPECT_EQ(back.p_world, c.p_world);
+  std::vector<Vec3> bad_plan = answered;
+  bad_plan[3].z() = kNaN;
+  EXPECT_FALSE(FromCommand(bare, 5, 2, 51, true, &back, &why, 51, &begun, &next_why, &bad_plan));
 }
 
 TEST(Convert, FrameRoundTripsEverythingTheMonitorReads) {

@@ -59,7 +59,8 @@ class DdsPlannerPool final : public PlannerPool {
   /// roll-out each drone begins with in its command. Begin() then sends no begin where those are
   /// the world's states (exactly) and the same drones fly (BegunAtStop), and otherwise sends
   /// every process a begin. For a run without the fault model (whose observed states are not
-  /// the true ones). With commit_ahead, every round played (not a check) asks its players to
+  /// the true ones). With commit_ahead, every round played (not a check) but in the run's last
+  /// period asks its players to
   /// answer their commands too, as the stop would bring them (Negotiation.commit_ahead); a stop
   /// that asks for nothing more (no failed joint iteration, no Nash gap) then sends no message to
   /// a process all of whose playing drones answered so: the next period's first message tells it

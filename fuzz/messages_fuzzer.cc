@@ -44,10 +44,18 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
       // A planner process's trajectories (the world and the monitor take them so), each checked.
       msg::Trajectories b;
       if (Deserialize<msg::TrajectoriesPubSubType>(data, size, &b)) {
+        std::vector<Vec3> p;
         for (const msg::Trajectory& m : b.items()) {
           RoundReport r;
-          std::vector<Vec3> p;
           (void)FromTrajectory(m, kDrones, kPoints, &r, &p, &why);
+        }
+        // The commands made ahead that come with them (the world's take: without plan positions,
+        // the prediction of the answer, when it is a plan's length).
+        for (const msg::Command& m : b.commands()) {
+          Commitment c;
+          NextBegin next;
+          std::string next_why;
+          (void)FromCommand(m, kDrones, kPeriod, kPoints, false, &c, &why, kPoints, &next, &next_why, &p);
         }
       }
       break;

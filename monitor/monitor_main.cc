@@ -69,8 +69,8 @@ class Monitor {
     // The world may wait out a lost planner (planner_timeout_s) between two frames.
     const double frame_timeout = std::max(60.0, 4.0 * config_.swarm.planner_timeout_s);
     bool first = true;
+    dds::Received<msg::Frame> f;  // (taken into again and again: its buffers are reused)
     while (ready) {
-      dds::Received<msg::Frame> f;
       const double wait = first ? config_.swarm.startup_timeout_s + frame_timeout : frame_timeout;
       // Stopped: what is already here is kept, then the summary is written.
       if (!dds::TakeUnlessStopped(frame_in_, &f, wait)) {

@@ -71,8 +71,8 @@ class PlannerProcess {
   int Run() {
     if (!AwaitReadiness()) return StopRequested() ? 1 : 3;
     bool first = true;
+    Received<msg::Negotiation> in;  // (taken into again and again: its buffers are reused)
     for (;;) {
-      Received<msg::Negotiation> in;
       const double wait = first ? config_.swarm.startup_timeout_s + world_timeout_s_ : world_timeout_s_;
       if (!TakeUnlessStopped(negotiation_in_, &in, wait)) {
         if (StopRequested()) return 1;
@@ -223,7 +223,7 @@ class PlannerProcess {
   /// was), into the message's answers (SendAnswers).
   void Publish(int drone, unsigned round, const RoundReport& r) {
     const std::span<const Vec3> p = m_.request.check ? std::span<const Vec3>() : host_.planner(drone).prediction();
-    answers_.items().push_back(ToTrajectory(drone, m_.seq, round, r, p));
+    FillTrajectory(trajectories_.Append(&answers_.items()), drone, m_.seq, round, r, p);
   }
   /// The answers to one negotiation message, in one sample (also when no drone answered: the
   /// sample says the message arrived). Kept until the next message, for a repeat.
@@ -249,8 +249,8 @@ class PlannerProcess {
   }
 
   void Begin() {
-    answers_.items().clear();
-    answers_.commands().clear();
+    trajectories_.Recycle(&answers_.items());
+    commands_made_.Recycle(&answers_.commands());
     DropAhead();
     // Only the drones listed fly (one begun at the last stop may not: then the world says so).
     for (int i = host_.first(); i < host_.end(); ++i) host_.Deactivate(i);
@@ -263,8 +263,8 @@ class PlannerProcess {
   }
 
   void Iterate() {
-    answers_.items().clear();
-    answers_.commands().clear();
+    trajectories_.Recycle(&answers_.items());
+    commands_made_.Recycle(&answers_.commands());
     members_of_round_.clear();
     for (const auto& [i, opponents] : m_.lists) {
       if (!host_.active(i)) {
@@ -297,7 +297,8 @@ class PlannerProcess {
       // A plan that is the prediction just answered goes without its positions (the world takes
       // them from the answer).
       const bool same = SameBits(host_.planner(i).prediction(), a.commitment.p_world);
-      answers_.commands().push_back(ToCommand(i, m_.seq, m_.stamp_s, a.commitment, RelayAge(), received_, next, a.x0, !same));
+      FillCommand(commands_made_.Append(&answers_.commands()), i, m_.seq, m_.stamp_s, a.commitment, RelayAge(),
+                  received_, next, a.x0, !same);
     }
     if (ahead && !members_of_round_.empty()) {
       ahead_pending_ = true;
@@ -327,7 +328,7 @@ class PlannerProcess {
   /// copy that committed and began the next period (or, not begun, inactive), as after a stop
   /// with begin_next. The plan feed's sample of that stop goes now.
   void Adopt() {
-    adopted_plans_.items().clear();
+    trajectories_.Recycle(&adopted_plans_.items());
     for (int i = host_.first(); i < host_.end(); ++i) {
       PlannerHost::Ahead& a = ahead_[i - host_.first()];
       if (!a.made) {
@@ -336,7 +337,8 @@ class PlannerProcess {
         continue;
       }
       if (plan_out_) {
-        adopted_plans_.items().push_back(ToTrajectory(i, ahead_seq_, ahead_round_[i - host_.first()], RoundReport{}, a.commitment.p_world));
+        FillTrajectory(trajectories_.Append(&adopted_plans_.items()), i, ahead_seq_, ahead_round_[i - host_.first()],
+                       RoundReport{}, a.commitment.p_world);
       }
       if (a.begun) x0_[i - host_.first()] = a.x0;
       host_.Adopt(i, &a);  // (a keeps the planner replaced, for the next copy)
@@ -361,8 +363,8 @@ class PlannerProcess {
   }
 
   void Restart() {
-    answers_.items().clear();
-    answers_.commands().clear();
+    trajectories_.Recycle(&answers_.items());
+    commands_made_.Recycle(&answers_.commands());
     DropAhead();
     host_.Restart();
     for (int i = host_.first(); i < host_.end(); ++i) {
@@ -397,15 +399,15 @@ class PlannerProcess {
       }
     });
     // The commands in one sample, and the plan feed (the committed plans) in another.
-    commands_.items().clear();
-    plans_.items().clear();
+    commands_made_.Recycle(&commands_.items());
+    trajectories_.Recycle(&plans_.items());
     for (std::size_t q = 0; q < active_.size(); ++q) {
       const int i = active_[q];
       const Commitment& c = commits_[q];
       const std::span<const Vec3> next = begun_[q] ? host_.planner(i).prediction() : std::span<const Vec3>();
-      commands_.items().push_back(ToCommand(i, m_.seq, m_.stamp_s, c, RelayAge(), received_, next,
-                                            x0_[i - host_.first()]));
-      if (plan_out_) plans_.items().push_back(ToTrajectory(i, m_.seq, m_.round, RoundReport{}, c.p_world));
+      FillCommand(commands_made_.Append(&commands_.items()), i, m_.seq, m_.stamp_s, c, RelayAge(), received_, next,
+                  x0_[i - host_.first()], true);
+      if (plan_out_) FillTrajectory(trajectories_.Append(&plans_.items()), i, m_.seq, m_.round, RoundReport{}, c.p_world);
     }
     // The commands' sample also when none of the process's drones flies: it says the stop
     // arrived (Repeat sends it again; the plan feed is not repeated).
@@ -473,6 +475,8 @@ class PlannerProcess {
   NegotiationData m_;
   // The samples this process writes (their key: this process).
   msg::Trajectories answers_, plans_, adopted_plans_;
+  Recycler<msg::Trajectory> trajectories_;  // their items' buffers, reused
+  Recycler<msg::Command> commands_made_;
   msg::Commands commands_;
 };
 

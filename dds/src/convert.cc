@@ -51,13 +51,17 @@ Vec3 FromMsg(const msg::Vec3& m) { return Vec3(m.x(), m.y(), m.z()); }
 namespace {
 /// Points as a message sequence (x, y, z of each in turn), and back (out is resized to the
 /// message's points; the caller has checked that they are whole).
-std::vector<double> ToMsgs(std::span<const Vec3> points) {
-  std::vector<double> m(3 * points.size());
+void ToMsgs(std::span<const Vec3> points, std::vector<double>* m) {
+  m->resize(3 * points.size());
   for (std::size_t k = 0; k < points.size(); ++k) {
-    m[3 * k] = points[k].x();
-    m[3 * k + 1] = points[k].y();
-    m[3 * k + 2] = points[k].z();
+    (*m)[3 * k] = points[k].x();
+    (*m)[3 * k + 1] = points[k].y();
+    (*m)[3 * k + 2] = points[k].z();
   }
+}
+std::vector<double> ToMsgs(std::span<const Vec3> points) {
+  std::vector<double> m;
+  ToMsgs(points, &m);
   return m;
 }
 void FromMsgs(const std::vector<double>& m, std::vector<Vec3>* out) {
@@ -231,18 +235,23 @@ LostDrone FromMsg(const msg::LostEvent& e) {
   return {e.drone(), static_cast<int>(e.seq()), e.stamp_s(), e.reason(), e.participant()};
 }
 
+void FillTrajectory(msg::Trajectory* t, int drone, std::uint64_t seq, unsigned round, const RoundReport& r,
+                    std::span<const Vec3> p_world) {
+  t->drone(drone);
+  t->seq(seq);
+  t->round(round);
+  t->has_residual(r.has_residual);
+  t->residual(r.residual);
+  t->iterations(static_cast<unsigned>(r.iterations));
+  t->termination(ToMsg(r.termination));
+  t->clipped(r.clipped);
+  ToMsgs(p_world, &t->p_world());
+}
+
 msg::Trajectory ToTrajectory(int drone, std::uint64_t seq, unsigned round, const RoundReport& r,
                              std::span<const Vec3> p_world) {
   msg::Trajectory t;
-  t.drone(drone);
-  t.seq(seq);
-  t.round(round);
-  t.has_residual(r.has_residual);
-  t.residual(r.residual);
-  t.iterations(static_cast<unsigned>(r.iterations));
-  t.termination(ToMsg(r.termination));
-  t.clipped(r.clipped);
-  t.p_world(ToMsgs(p_world));
+  FillTrajectory(&t, drone, seq, round, r, p_world);
   return t;
 }
 
@@ -265,23 +274,30 @@ bool FromTrajectory(const msg::Trajectory& m, int drones, int points, RoundRepor
   return true;
 }
 
+void FillCommand(msg::Command* m, int drone, std::uint64_t seq, double stamp_s, const Commitment& c,
+                 double relay_age_s, std::uint64_t rounds_received,
+                 std::span<const Vec3> next_prediction, const DroneState& next_state, bool with_plan) {
+  m->drone(drone);
+  m->seq(seq);
+  m->stamp_s(stamp_s);
+  ToMsgs(c.a_world, &m->a_world());
+  ToMsgs(with_plan ? std::span<const Vec3>(c.p_world) : std::span<const Vec3>(), &m->p_world());
+  m->fallback(c.fallback);
+  m->solve_s(c.solve_s);
+  m->nash_gap(c.nash_gap);
+  m->relay_age_s(relay_age_s);
+  m->rounds_received(rounds_received);
+  ToMsgs(next_prediction, &m->next_prediction());
+  m->next_state().clear();
+  if (!next_prediction.empty()) m->next_state().push_back(ToMsg(drone, next_state));
+}
+
 msg::Command ToCommand(int drone, std::uint64_t seq, double stamp_s, const Commitment& c,
                        double relay_age_s, std::uint64_t rounds_received,
                        std::span<const Vec3> next_prediction, const DroneState& next_state,
                        bool with_plan) {
   msg::Command m;
-  m.drone(drone);
-  m.seq(seq);
-  m.stamp_s(stamp_s);
-  m.a_world(ToMsgs(c.a_world));
-  if (with_plan) m.p_world(ToMsgs(c.p_world));
-  m.fallback(c.fallback);
-  m.solve_s(c.solve_s);
-  m.nash_gap(c.nash_gap);
-  m.relay_age_s(relay_age_s);
-  m.rounds_received(rounds_received);
-  m.next_prediction(ToMsgs(next_prediction));
-  if (!next_prediction.empty()) m.next_state().push_back(ToMsg(drone, next_state));
+  FillCommand(&m, drone, seq, stamp_s, c, relay_age_s, rounds_received, next_prediction, next_state, with_plan);
   return m;
 }
 

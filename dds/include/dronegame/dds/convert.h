@@ -37,6 +37,9 @@ LostDrone FromMsg(const msg::LostEvent& m);
 /// planner -> world: one drone's prediction after a round.
 msg::Trajectory ToTrajectory(int drone, std::uint64_t seq, unsigned round, const RoundReport& r,
                              std::span<const Vec3> p_world);
+/// The same into *t, its buffers reused.
+void FillTrajectory(msg::Trajectory* t, int drone, std::uint64_t seq, unsigned round, const RoundReport& r,
+                    std::span<const Vec3> p_world);
 /// Checks the drone id (in [0, drones)), the point count and the termination; positions must be
 /// finite unless the residual says the round diverged (+inf or NaN, as a diverging paper
 /// iteration reports it, and as the joint iteration then sees it).
@@ -51,6 +54,31 @@ msg::Command ToCommand(int drone, std::uint64_t seq, double stamp_s, const Commi
                        double relay_age_s, std::uint64_t rounds_received,
                        std::span<const Vec3> next_prediction = {}, const DroneState& next_state = {},
                        bool with_plan = true);
+/// The same into *m, its buffers reused.
+void FillCommand(msg::Command* m, int drone, std::uint64_t seq, double stamp_s, const Commitment& c,
+                 double relay_age_s, std::uint64_t rounds_received,
+                 std::span<const Vec3> next_prediction, const DroneState& next_state, bool with_plan);
+
+/// Messages of a sample's sequence kept with their buffers when the sequence is cleared
+/// (Recycle), for the next ones (Append): a process that writes samples of the same shapes
+/// again and again allocates nothing for them.
+template <class M>
+class Recycler {
+ public:
+  void Recycle(std::vector<M>* v) {
+    for (M& m : *v) spare_.push_back(std::move(m));
+    v->clear();
+  }
+  M* Append(std::vector<M>* v) {
+    if (spare_.empty()) return &v->emplace_back();
+    v->push_back(std::move(spare_.back()));
+    spare_.pop_back();
+    return &v->back();
+  }
+
+ private:
+  std::vector<M> spare_;
+};
 
 /// The next period as a planner began it at the stop (a command's next_prediction, next_state).
 struct NextBegin {

@@ -237,11 +237,14 @@ class Reader final : public eprosima::fastdds::dds::DataReaderListener {
   Reader(const Reader&) = delete;
   Reader& operator=(const Reader&) = delete;
 
-  /// Waits until a sample is there or the deadline passes; false on timeout.
+  /// Waits until a sample is there or the deadline passes; false on timeout. What *out held
+  /// before is kept for a later sample to be read into (its buffers reused: a caller that takes
+  /// into the same object each time allocates nothing for samples of the sizes it has seen).
   bool Take(Received<T>* out, Clock::time_point deadline) {
     std::unique_lock<std::mutex> lock(mutex_);
     if (!ready_.wait_until(lock, deadline, [&] { return !inbox_.empty(); })) return false;
-    *out = std::move(inbox_.front());
+    std::swap(*out, inbox_.front());
+    if (spare_.size() < kSpares) spare_.push_back(std::move(inbox_.front()));
     inbox_.pop_front();
     return true;
   }
@@ -259,15 +262,26 @@ class Reader final : public eprosima::fastdds::dds::DataReaderListener {
     eprosima::fastdds::dds::SampleInfo info;
     Received<T> r;
     int taken = 0;
+    // (each sample is read into an object a Take gave back, when there is one: no allocations)
+    const auto reuse = [&] {
+      std::lock_guard<std::mutex> lock(mutex_);
+      if (spare_.empty()) return;
+      r = std::move(spare_.back());
+      spare_.pop_back();
+    };
+    reuse();
     while (reader->take_next_sample(&r.data, &info) == ReturnCode_t::RETCODE_OK) {
       if (!info.valid_data) continue;
       r.arrived = Clock::now();
       r.source_s = info.source_timestamp.seconds() + 1e-9 * info.source_timestamp.nanosec();
       const auto& prefix = info.sample_identity.writer_guid().guidPrefix.value;
       std::copy(std::begin(prefix), std::end(prefix), r.sender.begin());
-      std::lock_guard<std::mutex> lock(mutex_);
-      inbox_.push_back(std::move(r));
+      {
+        std::lock_guard<std::mutex> lock(mutex_);
+        inbox_.push_back(std::move(r));
+      }
       ++taken;
+      reuse();
     }
     if (taken) ready_.notify_all();
   }
@@ -279,6 +293,8 @@ class Reader final : public eprosima::fastdds::dds::DataReaderListener {
   std::mutex mutex_;
   std::condition_variable ready_;
   std::deque<Received<T>> inbox_;
+  static constexpr std::size_t kSpares = 4;
+  std::vector<Received<T>> spare_;  // objects taken samples were read into, for the next ones
   MatchSet matches_;
 };
 

@@ -3,8 +3,9 @@
 
 The page inlines three.js (npm registry, viewer/package.json), viewer/viewer.js and the run's
 data: positions per control instant (trajectories.csv), the planned trajectories (plans.csv, every
-other horizon point), obstacles (obstacles.csv), the time series (timeseries.csv) and the summary
-figures (summary.json, manifest.json). It opens from disk with no network access.
+other horizon point), obstacles (obstacles.csv), the time series (timeseries.csv), the losses of
+separation and obstacle events (events.csv, obstacle_events.csv), the drones lost and the summary
+figures (summary.json, manifest.json, config.yaml). It opens from disk with no network access.
 
 Exit codes: 0 written, 2 bad input (no such directory, not a run directory, a missing file),
 3 the viewer's assets are not installed (scripts/install-deps.sh, then rebuild).
@@ -61,8 +62,46 @@ def rows(path, required=True):
         raise BadInput(f"{path}: not a readable CSV: damaged ({str(e)[:120]})")
 
 
-def number(cell):
-    return None if cell in ("", None) else float(cell)
+def number(cell, where=""):
+    """A CSV cell's number (None for an empty cell); a cell that is no finite number is bad input,
+    named by `where` (file and line)."""
+    if cell in ("", None):
+        return None
+    try:
+        v = float(cell)
+    except ValueError:
+        raise BadInput(f"{where}: {cell[:40]!r} is no number: damaged")
+    if not math.isfinite(v):
+        raise BadInput(f"{where}: {cell[:40]!r} is not finite: damaged")
+    return v
+
+
+def numbered(path, required=True):
+    """rows() with each row's place (path:line) for error messages."""
+    for n, r in enumerate(rows(path, required), start=2):
+        yield f"{path}:{n}", r
+
+
+def drone_id(cell, n, where):
+    """A drone id of [0, n)."""
+    try:
+        i = int(cell)
+    except ValueError:
+        raise BadInput(f"{where}: drone {cell[:40]!r} is no drone id: damaged")
+    if not 0 <= i < n:
+        raise BadInput(f"{where}: drone {i} is not one of the run's {n}: damaged")
+    return i
+
+
+def planned_duration(d):
+    """sim.duration_s of the run's config.yaml (None where it cannot be read)."""
+    try:
+        import yaml
+        with open(os.path.join(d, "config.yaml")) as f:
+            v = (yaml.safe_load(f) or {}).get("sim", {}).get("duration_s")
+        return float(v) if v is not None else None
+    except Exception:  # (a figure for the title only: the config is the run's own business)
+        return None
 
 
 def fmt(v, digits=4):
@@ -102,14 +141,14 @@ def main():
     # One instant at a time: its drones' rows (every instant has a row of every drone, the run
     # writes whole steps: one without would be drawn at the origin).
     times, frames, groups = [], [], {}
-    for r in rows(os.path.join(d, "trajectories.csv")):
-        t = float(r["time_s"])
+    for where, r in numbered(os.path.join(d, "trajectories.csv")):
+        t = number(r["time_s"], where)
         if not times or t != times[-1]:
             times.append(t)
             frames.append({})
-        i = int(r["drone"])
-        groups[i] = int(r["group"])
-        frames[-1][i] = (round(float(r["x_m"]), 4), round(float(r["y_m"]), 4), round(float(r["z_m"]), 4))
+        i = drone_id(r["drone"], 1 << 30, where)
+        groups[i] = int(number(r["group"], where))
+        frames[-1][i] = tuple(round(number(r[c], where), 4) for c in ("x_m", "y_m", "z_m"))
     if not times:
         raise BadInput(f"{d}/trajectories.csv: no rows (the run stopped before its first step, or a sweep's run "
                        "without keep_runs: true)")
@@ -122,56 +161,115 @@ def main():
     del frames
     groups = [groups.get(i, 0) for i in range(n)]
 
+    # The plans, reduced instant by instant as the file goes (it is written in time order): every
+    # other horizon point and the end of each. An instant's points are held only until the next.
     plans = {}
-    for r in rows(os.path.join(d, "plans.csv"), required=False):
-        k = int(r["k"])
-        t = float(r["time_s"])
-        entry = plans.setdefault(t, [None] * n)
-        i = int(r["drone"])
-        if entry[i] is None:
-            entry[i] = []
-        entry[i].append((k, round(float(r["x_m"]), 4), round(float(r["y_m"]), 4), round(float(r["z_m"]), 4)))
-    plan_list = []
-    for t in sorted(plans):
+    plan_points = 0
+
+    def reduce_plans(t, entry):
         paths = []
-        for p in plans[t]:
+        for p in entry:
             if p is None:
                 paths.append(None)
                 continue
             last = p[-1][0]
             keep = [q for q in p if q[0] % 2 == 0 or q[0] == last]  # every other point, and the end
             paths.append([c for q in keep for c in q[1:]])
-        plan_list.append({"t": t, "paths": paths})
+        plans[t] = paths
+
+    current_t, entry = None, None
+    for where, r in numbered(os.path.join(d, "plans.csv"), required=False):
+        t = number(r["time_s"], where)
+        if t != current_t:
+            if entry is not None:
+                reduce_plans(current_t, entry)
+            current_t = t
+            entry = [None] * n
+            if t in plans:
+                raise BadInput(f"{where}: the plans of t = {t:g} s come again after another instant's: damaged")
+        i = drone_id(r["drone"], n, where)
+        if entry[i] is None:
+            entry[i] = []
+        entry[i].append((int(number(r["k"], where)),) + tuple(round(number(r[c], where), 4) for c in ("x_m", "y_m", "z_m")))
+        plan_points += 1
+    if entry is not None:
+        reduce_plans(current_t, entry)
+    plan_list = [{"t": t, "paths": plans[t]} for t in sorted(plans)]
+    del plans
 
     obstacles = []
     ground = False
-    for r in rows(os.path.join(d, "obstacles.csv"), required=False):
+    for where, r in numbered(os.path.join(d, "obstacles.csv"), required=False):
         if r["kind"] == "ground":
             ground = True
         else:
-            obstacles.append({"kind": r["kind"], "x": float(r["x_m"]), "y": float(r["y_m"]), "r": float(r["radius_m"])})
+            obstacles.append({"kind": r["kind"], "x": number(r["x_m"], where), "y": number(r["y_m"], where),
+                              "r": number(r["radius_m"], where)})
 
     series = {k: [] for k in ("time_s", "min_distance_m", "mean_speed_desired_mps", "lane_index")}
-    for r in rows(os.path.join(d, "timeseries.csv")):
+    for where, r in numbered(os.path.join(d, "timeseries.csv")):
         for k in series:
-            series[k].append(number(r[k]))
+            series[k].append(number(r[k], where))
+
+    # Losses of separation and obstacle events: who, when, how close (the page marks and lists
+    # them; events.csv is written as events end, the open ones last).
+    events = []
+    for where, r in numbered(os.path.join(d, "events.csv"), required=False):
+        events.append({"a": drone_id(r["drone_a"], n, where), "b": drone_id(r["drone_b"], n, where),
+                       "start": number(r["start_s"], where), "end": number(r["end_s"], where),
+                       "min": number(r["min_distance_m"], where), "at": number(r["min_time_s"], where),
+                       "open": r.get("open") == "1"})
+    obstacle_events = []
+    for where, r in numbered(os.path.join(d, "obstacle_events.csv"), required=False):
+        obstacle_events.append({"drone": drone_id(r["drone"], n, where), "obstacle": r["obstacle"],
+                                "start": number(r["start_s"], where), "end": number(r["end_s"], where),
+                                "min": number(r["min_distance_m"], where), "at": number(r["min_time_s"], where)})
+    for e in events + obstacle_events:
+        if e["at"] is None:
+            e["at"] = e["start"]
+    events.sort(key=lambda e: (e["at"], e.get("a", 0)))
+    obstacle_events.sort(key=lambda e: (e["at"], e["drone"]))
+    lost = [{"drone": drone_id(str(x.get("drone")), n, f"{d}/summary.json lost_drones"),
+             "t": float(x.get("time_s") or 0.0), "reason": str(x.get("reason", ""))}
+            for x in (summary.get("lost_drones") or [])]
 
     sep = summary.get("separation", {})
     worst = sep.get("worst") or {}
+    solver = summary.get("solver", {})
+    algorithm = solver.get("algorithm") or "game"
+    reactive = algorithm not in ("game",)
+    planner = algorithm + (f", {solver.get('method')}" if algorithm == "game" and solver.get("method") else "")
+    duration = planned_duration(d)
+    complete = summary.get("complete")
+    of = f" of {fmt(duration)} s" if duration is not None else ""
+    if summary.get("checkpoint"):
+        complete_text = (f"no: the figures below are the last checkpoint's, at {fmt(summary.get('sim_time_s'))} s "
+                         f"simulated{of}"
+                         + (f" (the replay goes on to {fmt(times[-1])} s)" if times[-1] > (summary.get("sim_time_s") or 0) else ""))
+    elif complete is False:
+        complete_text = f"no: stopped at {fmt(summary.get('sim_time_s'))} s simulated{of}"
+    else:
+        complete_text = complete
+    na = "n/a (reactive planner)"
+    lost_text = len(lost)
+    if lost:
+        lost_text = f"{len(lost)}: " + "; ".join(f"drone {x['drone']} at {fmt(x['t'])} s ({x['reason']})" for x in lost[:5]) \
+            + (f"; {len(lost) - 5} more" if len(lost) > 5 else "")
+    threshold = sep.get("threshold_m")
     figures = [
         ("mode", summary.get("mode")),
         ("scenario", summary.get("scenario")),
+        ("planner", planner),
         ("drones", summary.get("drones")),
         ("seed", summary.get("seed")),
-        ("complete", summary.get("complete") if not summary.get("checkpoint")
-         else f"no: the figures below are the last checkpoint's, at {fmt(summary.get('sim_time_s'))} s simulated"
-              + (f" (the replay goes on to {fmt(times[-1])} s)" if times[-1] > (summary.get("sim_time_s") or 0) else "")),
+        ("complete", complete_text),
         ("simulated [s]", summary.get("sim_time_s")),
-        ("lost drones", len(summary.get("lost_drones") or [])),
+        ("lost drones", lost_text),
         ("min distance [m]", summary.get("min_distance_m")),
         ("min distance between groups [m]", summary.get("min_distance_between_groups_m")),
         ("min distance to obstacles [m]", summary.get("min_obstacle_distance_m")),
-        (f"loss-of-separation events (< {fmt(sep.get('threshold_m'))} m)", sep.get("events")),
+        (f"loss-of-separation events (< {fmt(threshold)} m)" if threshold else "loss-of-separation events",
+         sep.get("events") if threshold else "off (monitor.separation_m: 0)"),
         ("worst separation [m]", worst.get("min_distance_m")),
         ("obstacle events (inside, or below the clearance)", summary.get("obstacle_events", {}).get("events")),
         ("avg speed along desired [m/s]", summary.get("avg_speed_desired_mps")),
@@ -179,13 +277,18 @@ def main():
         ("mean delay [s]", summary.get("mean_delay_s")),
         ("throughput [drones/s]", summary.get("throughput_per_s")),
         ("lane index at crossings", summary.get("lane_index_at_crossings")),
-        ("solver mean iterations", summary.get("solver", {}).get("mean_iterations")),
-        ("unconverged steps", summary.get("solver", {}).get("unconverged_steps")),
+        ("solver mean iterations", na if reactive else solver.get("mean_iterations")),
+        ("max Nash gap", na if reactive else solver.get("max_nash_gap")),
+        (f"steps with a Nash gap above tolerance ({fmt(solver.get('tolerance'))})", na if reactive else solver.get("gap_unconverged_steps")),
+        ("steps at the iteration cap (the solver's own count)", na if reactive else solver.get("unconverged_steps")),
+        ("diverged / fallback steps", na if reactive else f"{fmt(solver.get('diverged_steps'))} / {fmt(solver.get('fallback_steps'))}"),
+        ("drone-steps with the acceleration clipped", solver.get("clipped_drone_steps") if reactive else na.replace("reactive planner", "the game's bound is exact")),
         ("comm dropped share", summary.get("comm", {}).get("dropped_share")
          if summary.get("comm", {}).get("active") else "fault model off"),
         ("git commit", manifest.get("git_commit")),
     ]
-    title = f"{summary.get('scenario', '?')}, {summary.get('drones', '?')} drones, seed {summary.get('seed', '?')}"
+    title = (("INCOMPLETE: " if complete is not True else "")
+             + f"{summary.get('scenario', '?')}, {summary.get('drones', '?')} drones, {planner}, seed {summary.get('seed', '?')}")
     data = {
         "title": title,
         "n": n,
@@ -197,6 +300,9 @@ def main():
         "ground": ground,
         "series": series,
         "separation_m": sep.get("threshold_m", 0),
+        "events": events,
+        "obstacle_events": obstacle_events,
+        "lost": lost,
         "summary": [[k, fmt(v)] for k, v in figures],
     }
     three_text = open(three).read()
@@ -219,10 +325,19 @@ def main():
     before, after = html.split("@@THREE@@")
     html = before + three_text.replace("</script", "<\\/script") + after
     out = os.path.join(d, "view.html")
-    with open(out + ".tmp", "w") as f:
-        f.write(html)
-    os.replace(out + ".tmp", out)
-    print(out)
+    try:
+        with open(out + ".tmp", "w") as f:
+            f.write(html)
+        os.replace(out + ".tmp", out)
+    except OSError as e:
+        try:
+            os.remove(out + ".tmp")
+        except OSError:
+            pass
+        raise BadInput(f"{out}: cannot be written: {e.strerror}")
+    # (the page's size says what a large run costs; plans.csv thinned to every other point)
+    print(f"{out} ({len(html) / 1e6:.1f} MB: {len(times)} instants of {n} drones, {len(plan_list)} plan "
+          f"instants from {plan_points} plan points)")
 
 
 if __name__ == "__main__":

@@ -105,6 +105,36 @@ def main():
         keep = os.environ.get("DRONEGAME_KEEP_SCREENSHOT")
         if keep:
             shutil.copy(shot, keep)
+        # A run with drones lost and losses of separation: the page lists them, greys the lost
+        # drones from their loss on, joins a pair while it is too close, and a seek while
+        # playing stays where it went.
+        lossy = os.path.join(tmp, "lossy")
+        subprocess.run([exe, "run", os.path.join(src, "configs/crossing.yaml"), "--inprocess", "--out", lossy,
+                        "--set", "scenario.drones=20", "--set", "sim.duration_s=15", "--set", "comm.loss=0.2",
+                        "--set", "comm.delay_s=0.3", "--set", "comm.crash=3@2,5@2.5", "--set", "monitor.separation_m=0.5"],
+                       check=True, capture_output=True)
+        r = subprocess.run([exe, "view", lossy], capture_output=True, text=True)
+        if r.returncode != 0:
+            fail(f"dronegame view exited {r.returncode}: {r.stderr}")
+        dom = chromium(f"file://{lossy}/view.html#selftest", os.path.join(tmp, "p4"), "--dump-dom")
+        m = re.search(r'<pre id="selftest"[^>]*>(.*?)</pre>', dom, re.S)
+        if not m or not m.group(1).strip():
+            fail("the lossy run's page did not run its self-test")
+        res = json.loads(m.group(1))
+        print(f"self-test (lost drones, events): {res}")
+        if res["errors"]:
+            fail(f"errors on the lossy run's page: {res['errors']}")
+        if not (res["events"] > 0 and res["events_listed"] == min(res["events"], 500)):
+            fail(f"the events are not listed: {res['events_listed']} of {res['events']}")
+        if not (res.get("lost_grey_at_end") and res.get("lost_coloured_at_start")):
+            fail("a lost drone is not grey from its loss on (and coloured before)")
+        if not res.get("pair_segments", 0) >= 1:
+            fail("no pair joined at an event's closest approach")
+        if res["seek_while_playing"] != res["seek_target"]:
+            fail(f"a seek while playing was undone: frame {res['seek_while_playing']}, sought {res['seek_target']}")
+        for word in ("drone 3 at 2", "drone 5 at 2.5", "planner"):
+            if word not in dom:
+                fail(f"the lossy run's page does not say {word!r}")
         bad = subprocess.run([exe, "view", os.path.join(tmp, "nothing-here")], capture_output=True, text=True)
         if bad.returncode != 2 or "no such directory" not in bad.stderr:
             fail(f"view of a missing directory: exit {bad.returncode}, {bad.stderr!r}")

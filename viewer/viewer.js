@@ -1,7 +1,8 @@
 // dronegame run browser (inlined into view.html by scripts/view.py). Reads DRONEGAME_RUN:
 //   {title, n, groups[n], times[T], pos[T][3n], plans: [{t, paths[n]: [x,y,z,...] | null}],
 //    obstacles: [{kind, x, y, r}], series: {time_s, ...}, summary: [[label, value]...],
-//    separation_m}
+//    separation_m, events: [{a, b, start, end, min, at, open}],
+//    obstacle_events: [{drone, obstacle, start, end, min, at}], lost: [{drone, t, reason}]}
 // World frame: z up, metres. #t=SECONDS opens at that time (&trails=0, &plans=0, &drones=0 hide those);
 // #selftest checks the page itself and
 // writes the outcome as JSON into <pre id="selftest"> (tests/viewer_test.py reads it).
@@ -32,6 +33,37 @@
   $("summary").innerHTML = run.summary
     .map(([k, v]) => `<tr><td>${k}</td><td>${v}</td></tr>`)
     .join("");
+  // The events, each a link to its closest approach (at most kListed listed: the count says how
+  // many there are).
+  const kListed = 500;
+  const fmt = (v, d) => (v === null || v === undefined ? "n/a" : Number(v).toFixed(d));
+  function list(id, items, text, none) {
+    const box = $(id);
+    if (!items.length) { box.textContent = none; return []; }
+    const ol = document.createElement("ol");
+    ol.className = "events";
+    const out = [];
+    items.slice(0, kListed).forEach((e) => {
+      const li = document.createElement("li");
+      const a = document.createElement("a");
+      a.textContent = text(e);
+      a.addEventListener("click", () => setFrame(Math.round((e.at - run.times[0]) / dt)));
+      li.appendChild(a);
+      ol.appendChild(li);
+      out.push(li);
+    });
+    box.appendChild(ol);
+    if (items.length > kListed) box.appendChild(document.createTextNode(`(the first ${kListed} of ${items.length})`));
+    return out;
+  }
+  const eventItems = list("events", run.events || [],
+    (e) => `drones ${e.a}-${e.b}: ${fmt(e.min, 3)} m at ${fmt(e.at, 2)} s (${fmt(e.start, 2)}-${e.open ? "end" : fmt(e.end, 2)} s)`,
+    run.separation_m ? "none" : "not monitored (monitor.separation_m: 0)");
+  const obstacleItems = list("obstacle-events", run.obstacle_events || [],
+    (e) => `drone ${e.drone}, ${e.obstacle}: ${fmt(e.min, 3)} m at ${fmt(e.at, 2)} s`, "none");
+  $("lost").textContent = (run.lost || []).length
+    ? run.lost.map((x) => `drone ${x.drone} at ${fmt(x.t, 2)} s: ${x.reason}`).join("; ")
+    : "none";
 
   // --- scene ------------------------------------------------------------------------------
   let renderer;
@@ -85,12 +117,26 @@
   const radius = Math.max(0.06, span / 300);
   const sphere = new THREE.SphereGeometry(radius, 12, 8);
   const materials = groups.map((g) => new THREE.MeshLambertMaterial({ color: colour(g) }));
+  const lostMaterial = new THREE.MeshLambertMaterial({ color: 0x8a8a8a });
   const drones = [];
   for (let i = 0; i < run.n; ++i) {
     const m = new THREE.Mesh(sphere, materials[groups.indexOf(run.groups[i])]);
+    m.userData.drone = i;
     scene.add(m);
     drones.push(m);
   }
+  // When each drone was lost (Infinity: never), and why.
+  const lostAt = new Array(run.n).fill(Infinity), lostWhy = new Array(run.n).fill("");
+  for (const x of run.lost || []) {
+    if (x.t < lostAt[x.drone]) { lostAt[x.drone] = x.t; lostWhy[x.drone] = x.reason; }
+  }
+  // The pairs too close now: a red segment each.
+  const events = run.events || [], obstacleEvents = run.obstacle_events || [];
+  const pairGeometry = new THREE.BufferGeometry();
+  pairGeometry.setAttribute("position", new THREE.BufferAttribute(new Float32Array(Math.max(1, events.length) * 6), 3));
+  const pairLines = new THREE.LineSegments(pairGeometry, new THREE.LineBasicMaterial({ color: 0xd62728 }));
+  pairLines.frustumCulled = false;
+  scene.add(pairLines);
 
   // Trails: the last trailSteps positions flown; plans: the latest planned trajectory.
   const trailSteps = Math.max(2, Math.round(3.0 / dt));
@@ -127,6 +173,23 @@
   host.addEventListener("contextmenu", (e) => e.preventDefault());
   host.addEventListener("pointerdown", (e) => { drag = { x: e.clientX, y: e.clientY, pan: e.button !== 0 }; });
   window.addEventListener("pointerup", () => { drag = null; });
+  // Hover: the drone under the pointer.
+  const ray = new THREE.Raycaster(), pointer = new THREE.Vector2(), tip = $("tip");
+  host.addEventListener("pointermove", (e) => {
+    if (drag) return;
+    const box = host.getBoundingClientRect();
+    pointer.set(((e.clientX - box.left) / box.width) * 2 - 1, -((e.clientY - box.top) / box.height) * 2 + 1);
+    ray.setFromCamera(pointer, camera);
+    const hit = ray.intersectObjects(drones, false).find((h) => h.object.visible);
+    if (!hit) { tip.style.display = "none"; return; }
+    const i = hit.object.userData.drone;
+    const now = run.times[frame];
+    tip.textContent = `drone ${i}, group ${run.groups[i]}` + (now + 1e-9 >= lostAt[i] ? `, lost at ${fmt(lostAt[i], 2)} s (${lostWhy[i]})` : "");
+    tip.style.left = `${e.clientX - box.left + 12}px`;
+    tip.style.top = `${e.clientY - box.top + 12}px`;
+    tip.style.display = "block";
+  });
+  host.addEventListener("pointerleave", () => { tip.style.display = "none"; });
   window.addEventListener("pointermove", (e) => {
     if (!drag) return;
     const dx = e.clientX - drag.x, dy = e.clientY - drag.y;
@@ -174,10 +237,32 @@
     return best;
   }
 
-  function setFrame(k) {
+  function setFrame(k, fromClock) {
     frame = Math.max(0, Math.min(T - 1, k));
+    // A seek while playing (slider, keys, an event's link): playback goes on from there.
+    if (playing && !fromClock) { clock = frame * dt; last = performance.now(); }
     const p = run.pos[frame];
-    for (let i = 0; i < run.n; ++i) drones[i].position.set(p[3 * i], p[3 * i + 1], p[3 * i + 2]);
+    const now = run.times[frame];
+    for (let i = 0; i < run.n; ++i) {
+      drones[i].position.set(p[3 * i], p[3 * i + 1], p[3 * i + 2]);
+      drones[i].material = now + 1e-9 >= lostAt[i] ? lostMaterial : materials[groups.indexOf(run.groups[i])];
+    }
+    // (an event is on between its start and end; the instants are the control instants)
+    const seg = pairGeometry.attributes.position;
+    let segs = 0;
+    events.forEach((e, q) => {
+      const on = e.start <= now + 1e-9 && now - 1e-9 <= e.end;
+      if (eventItems[q]) eventItems[q].className = on ? "now" : "";
+      if (!on) return;
+      seg.setXYZ(2 * segs, p[3 * e.a], p[3 * e.a + 1], p[3 * e.a + 2]);
+      seg.setXYZ(2 * segs + 1, p[3 * e.b], p[3 * e.b + 1], p[3 * e.b + 2]);
+      ++segs;
+    });
+    seg.needsUpdate = true;
+    pairGeometry.setDrawRange(0, 2 * segs);
+    obstacleEvents.forEach((e, q) => {
+      if (obstacleItems[q]) obstacleItems[q].className = e.start <= now + 1e-9 && now - 1e-9 <= e.end ? "now" : "";
+    });
     const showTrails = $("show-trails").checked, showPlans = $("show-plans").checked;
     const first = Math.max(0, frame - trailSteps + 1);
     for (let i = 0; i < run.n; ++i) {
@@ -201,7 +286,7 @@
     }
     slider.value = String(frame);
     $("clock").textContent = `t = ${run.times[frame].toFixed(digits)} s`
-      + (plan ? `  (plan of ${plan.t.toFixed(digits)} s)` : "");
+      + (plan && showPlans ? `  (plan of ${plan.t.toFixed(digits)} s)` : "");
     sparks();
     draw();
   }
@@ -235,6 +320,9 @@
     g.fillStyle = "#666";
     g.fillText(y1.toPrecision(3), 0, 20);
     g.fillText(y0.toPrecision(3), 0, h - 20);
+    if (opts.line !== undefined && opts.line > y0 && opts.line >= y1 && opts.max === undefined) {
+      y1 = opts.line * 1.1;  // (the threshold above every value: still drawn)
+    }
     if (opts.line !== undefined && opts.line > y0 && opts.line < y1) {
       g.strokeStyle = "#d62728";
       g.setLineDash([6, 6]);
@@ -252,13 +340,20 @@
       pen = true;
     }
     g.stroke();
+    // Marks: each event's closest approach (found between the instants, where the curve of the
+    // instants may not reach).
+    for (const m of opts.marks || []) {
+      if (m.at === null || m.min === null) continue;
+      g.fillStyle = "#d62728";
+      g.fillRect(X(m.at) - 3, Math.max(0, Math.min(h - 6, Y(m.min) - 3)), 6, 6);
+    }
     const t = run.times[frame];
     g.strokeStyle = "#000";
     g.lineWidth = 1;
     g.beginPath(); g.moveTo(X(t), 0); g.lineTo(X(t), h); g.stroke();
   }
   function sparks() {
-    spark("spark-distance", run.series.min_distance_m, { min: 0, line: run.separation_m });
+    spark("spark-distance", run.series.min_distance_m, { min: 0, line: run.separation_m, marks: events });
     spark("spark-speed", run.series.mean_speed_desired_mps, { colour: "#2ca02c" });
     spark("spark-lanes", run.series.lane_index, { min: -1, max: 1, colour: "#9467bd",
       none: "lane index undefined throughout (no crossings of both groups at one plane)" });
@@ -272,8 +367,8 @@
     clock += (now - last) / 1000 * speed;
     last = now;
     const k = Math.floor(clock / dt);
-    if (k >= T - 1) { setFrame(T - 1); playing = false; $("play").textContent = "Play"; return; }
-    if (k !== frame) setFrame(k);
+    if (k >= T - 1) { playing = false; setFrame(T - 1); $("play").textContent = "Play"; return; }
+    if (k !== frame) setFrame(k, true);
     requestAnimationFrame(tick);
   }
   function toggle() {
@@ -292,8 +387,9 @@
   $("show-plans").addEventListener("change", () => setFrame(frame));
   window.addEventListener("keydown", (e) => {
     if (e.key === " ") { e.preventDefault(); toggle(); }
-    if (e.key === "ArrowRight") setFrame(frame + 1);
-    if (e.key === "ArrowLeft") setFrame(frame - 1);
+    // (also when the slider has the focus: its own step would come on top of this one)
+    if (e.key === "ArrowRight") { e.preventDefault(); setFrame(frame + 1); }
+    if (e.key === "ArrowLeft") { e.preventDefault(); setFrame(frame - 1); }
   });
 
   resize();
@@ -316,6 +412,28 @@
     out.matches_data = Math.abs(p1.x - want[0]) < 1e-6 && Math.abs(p1.y - want[1]) < 1e-6 && Math.abs(p1.z - want[2]) < 1e-6;
     out.clock = $("clock").textContent;
     out.summary_rows = $("summary").rows.length;
+    out.events_listed = eventItems.length;
+    out.events = events.length;
+    // A lost drone is grey from its loss on, and in its colour before.
+    const firstLost = (run.lost || [])[0];
+    if (firstLost) {
+      at(T - 1);
+      out.lost_grey_at_end = drones[firstLost.drone].material === lostMaterial;
+      at(0);
+      out.lost_coloured_at_start = drones[firstLost.drone].material !== lostMaterial;
+    }
+    // An event's closest approach is joined while on.
+    if (events.length) {
+      at(Math.round((events[0].at - run.times[0]) / dt));
+      out.pair_segments = pairGeometry.drawRange.count / 2;
+    }
+    // A seek while playing stays: playback goes on from the frame sought.
+    toggle();
+    at(Math.floor(T / 2));
+    tick(last + 1);
+    out.seek_while_playing = frame;
+    out.seek_target = Math.floor(T / 2);
+    toggle();
     at(start);
     $("selftest").textContent = JSON.stringify(out);
   }

@@ -94,11 +94,14 @@ class UsageError : public InputError {
 std::atomic<bool> g_stop{false};
 extern "C" void OnSignal(int) { g_stop = true; }
 /// Ctrl-C, SIGTERM and a hang-up (the terminal or ssh session gone) stop a run or sweep cleanly;
-/// a hang-up ignored from the start (nohup) stays ignored.
+/// a hang-up ignored from the start (nohup) stays ignored. A reader of the progress lines that
+/// goes away (`| head`, a `| tee` whose session dropped) stops nothing: SIGPIPE is ignored, the
+/// lines that cannot be written are lost and the run goes on to its files.
 void StopOnSignals() {
   for (int sig : {SIGINT, SIGTERM, SIGHUP}) {
     if (std::signal(sig, OnSignal) == SIG_IGN && sig == SIGHUP) std::signal(sig, SIG_IGN);
   }
+  std::signal(SIGPIPE, SIG_IGN);
 }
 
 struct Args {
@@ -451,4 +454,8 @@ int Main(int argc, char** argv) {
 }  // namespace
 }  // namespace dronegame
 
-int main(int argc, char** argv) { return dronegame::Main(argc, argv); }
+int main(int argc, char** argv) {
+  // (from the start: an error message to a reader that went away is no reason to die of SIGPIPE)
+  std::signal(SIGPIPE, SIG_IGN);
+  return dronegame::Main(argc, argv);
+}

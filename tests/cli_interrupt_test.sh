@@ -99,3 +99,24 @@ sleep 0.5
 kill -0 "$pid" 2>/dev/null || { echo "FAIL: a run under nohup ended on SIGHUP"; exit 1; }
 stop INT 1
 echo "ok: under nohup a hang-up is ignored; SIGINT still stops the run (exit 1)"
+# A reader of the output that goes away (`| head`, `| true`) stops nothing: no death by SIGPIPE
+# (exit 141), the run completes with its files, in-process and distributed, and a sweep writes its
+# table.
+rc=$( ( "$bin" run "$src/configs/oneonone.yaml" --inprocess --out "$tmp/pipe_in" --set sim.duration_s=4 2>&1; echo $? >"$tmp/pipe_in.rc" ) | true; cat "$tmp/pipe_in.rc")
+[ "$rc" -eq 0 ] && grep -q '"complete": true' "$tmp/pipe_in/summary.json" ||
+  { echo "FAIL: an in-process run whose output reader went away: exit $rc"; exit 1; }
+rc=$( ( "$bin" run "$src/configs/headon.yaml" --out "$tmp/pipe_dist" --set scenario.drones=4 --set sim.duration_s=4 2>&1; echo $? >"$tmp/pipe_dist.rc" ) | head -1 >/dev/null; while [ ! -s "$tmp/pipe_dist.rc" ]; do sleep 0.2; done; cat "$tmp/pipe_dist.rc")
+[ "$rc" -eq 0 ] && grep -q '"complete": true' "$tmp/pipe_dist/summary.json" ||
+  { echo "FAIL: a distributed run whose output reader went away: exit $rc"; exit 1; }
+cat > "$tmp/pipe_sweep.yaml" <<YAML
+base: $src/configs/oneonone.yaml
+set:
+  sim.duration_s: 2
+seeds: [1, 2]
+vary:
+  game.beta0: [10]
+YAML
+rc=$( ( "$bin" sweep "$tmp/pipe_sweep.yaml" --out "$tmp/pipe_sweep" --jobs 1 2>&1; echo $? >"$tmp/pipe_sweep.rc" ) | true; cat "$tmp/pipe_sweep.rc")
+[ "$rc" -eq 0 ] && [ -s "$tmp/pipe_sweep/table.csv" ] ||
+  { echo "FAIL: a sweep whose output reader went away: exit $rc"; exit 1; }
+echo "ok: a reader of the output that goes away stops nothing (in-process, distributed, sweep: exit 0, files whole)"

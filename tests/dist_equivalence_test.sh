@@ -33,6 +33,12 @@ check() {
 }
 check oneonone "$src/configs/oneonone.yaml" --set sim.duration_s=4
 check headon10 "$src/configs/headon.yaml" --set scenario.drones=10 --set sim.duration_s=6
+# The summary's fault-model counters are the same too, also with the model off (zero, a link
+# class per ordered pair of groups).
+/usr/bin/python3 -c 'import json, sys
+a, b = (json.load(open(p))["comm"] for p in sys.argv[1:])
+sys.exit(0 if a == b and len(a["by_link_class"]) == 4 else 1)' "$tmp/headon10.ref/summary.json" "$tmp/headon10.dist/summary.json" ||
+  { echo "FAIL: summary.json comm differs in-process and distributed"; exit 1; }
 # several agents per planner process (4 processes of 3, 3, 3, 1): still each its own agent
 check headon10x3 "$src/configs/headon.yaml" --set scenario.drones=10 --set sim.duration_s=6 \
   --set swarm.drones_per_process=3

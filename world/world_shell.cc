@@ -197,7 +197,11 @@ void WorldShell::WriteFrame(msg::Frame& f, int step) {
 }
 
 void WorldShell::OnStep(const StepView& v) {
-  msg::Frame f = ToFrame(v, loop_->medium().active(), Counters(),
+  // The fault model's counters also when it is off (all zero, a link class per ordered pair of
+  // groups), as the in-process run's summary has them.
+  StepView with_comm = v;
+  if (!with_comm.comm) with_comm.comm = &loop_->medium().stats();
+  msg::Frame f = ToFrame(with_comm, loop_->medium().active(), Counters(),
                          IsPlanStep(config_.monitor.plans_every_s, config_.control.period_s, v.step));
   WriteFrame(f, v.step);
   for (const LostDrone& d : v.lost_now) {

@@ -173,6 +173,17 @@ TEST(Config, QuotedNumbersAndTruthValuesAreRefused) {
   EXPECT_EQ(ErrorOf("scenario:\n  drones: 10\n  ground: true\n"), "");
 }
 
+// An explicit YAML tag would be dropped and the value read as spelled (!!str 10 as the number 10,
+// !!int 1.5 as 1.5): refused, in a file and in --set.
+TEST(Config, ExplicitYamlTagsAreRefused) {
+  EXPECT_EQ(ErrorOf("scenario:\n  drones: !!str 10\n"),
+            "test.yaml:2:11: a YAML tag (!!str) is not read: write the value without it");
+  EXPECT_NE(ErrorOf("game:\n  v0_mps: !!int 1.5\n").find("a YAML tag (!!int)"), std::string::npos);
+  EXPECT_NE(ErrorOf("game: !!map\n  v0_mps: 1\n").find("a YAML tag (!!map)"), std::string::npos);
+  EXPECT_NE(ErrorOf("scenario:\n  ground: !custom true\n").find("a YAML tag (!custom)"), std::string::npos);
+  EXPECT_NE(ErrorOf("", {"scenario.drones=!!str 10"}).find("a YAML tag (!!str)"), std::string::npos);
+}
+
 TEST(Config, OverridesApplyAndErrorsNameTheSet) {
   const Config c = ParseConfig("game:\n  beta0: 10\n", "t.yaml", {"game.beta0=100", "sim.duration_s=3"});
   EXPECT_EQ(c.game.beta0, 100.0);

@@ -926,6 +926,14 @@ void CheckQuoteEnds(const YAML::Node& n, const std::string& text, std::size_t of
 void CheckNodes(const YAML::Node& n, const std::string& source, int depth, long* visited,
                 const std::string& text, std::size_t offset) {
   if (n.IsScalar()) CheckQuoteEnds(n, text, offset, source);
+  // An explicit tag (!!str 10, !!int 1.5, !custom) would be dropped silently and the value read
+  // as it is spelled: refused ("?": a plain value, "!": a quoted one, "": none).
+  if (const std::string& tag = n.Tag(); !tag.empty() && tag != "?" && tag != "!") {
+    std::string shown = tag;
+    if (shown.rfind("tag:yaml.org,2002:", 0) == 0) shown = "!!" + shown.substr(18);
+    throw InputError(Where(source, n.Mark()) + ": a YAML tag (" + Cut(shown) +
+                     ") is not read: write the value without it");
+  }
   if (++*visited > kMaxYamlNodes) {
     throw InputError(Where(source, n.Mark()) + ": more than " + std::to_string(kMaxYamlNodes) +
                      " YAML nodes (aliases that multiply?)");

@@ -49,7 +49,8 @@ constexpr const char* kUsage = R"(usage:
   dronegame run CONFIG [--out DIR] [--replace] [--set section.key=value ...]
       Run a scenario distributed: a world, a monitor and one planner process per drone
       (swarm.drones_per_process per process) over Fast DDS on loopback. Writes the run directory
-      DIR (default runs/NAME): manifest.json, config.yaml, summary.json, the CSV logs
+      DIR (default runs/KIND, KIND the scenario's kind: oneonone, headon, crossing, bottleneck,
+      whatever the file is called): manifest.json, config.yaml, summary.json, the CSV logs
       (trajectories, plans, time series, events, flow, solver, ...; docs/outputs.md), DIR/logs/.
       DIR must be new or empty; one holding an earlier run is refused unless --replace, which
       empties it first; one another run is writing into is always refused.
@@ -57,7 +58,7 @@ constexpr const char* kUsage = R"(usage:
       The same run with every drone in this process (the centralised reference).
   dronegame sweep SWEEP.yaml [--out DIR] [--replace | --resume] [--jobs N] [--shard K/N] [--check]
       Run a grid of overrides times seeds in-process, N runs at a time (default: all cores).
-      Writes DIR/table.csv and DIR/runs/NNNN/. --shard K/N runs only runs i with i % N = K - 1
+      Writes DIR (default runs/sweep)/table.csv and DIR/runs/NNNN/. --shard K/N runs only runs i with i % N = K - 1
       (the run numbers stay the unsharded ones), for a batch scheduler (docs/config.md, Sweeps).
       --check: validate every run and list them (number, case, seed, overrides), run none;
       with --out, also check that DIR could be claimed (nothing is created or emptied).

@@ -17,9 +17,10 @@ game:
   d1_m: 0.1
   v0_mps: 1
   discount: 0
-  # The group experiments use the paper's table scaling: with the equation as written the
-  # proximity gradient is 1/d0 = 10x stiffer and the Jacobi iteration does not converge from a
-  # dense start (docs/method-notes.md).
+  # The group experiments use the paper's table scaling, the one that matches its Table 1, so
+  # that the one-on-one and group figures share one scaling (with the equation as written the
+  # proximity gradient is 1/d0 = 10x stiffer; newton converges with either: README "Group
+  # sensitivities", docs/method-notes.md).
   proximity_gradient: paper_tables
   prediction: euler
   accel_max_mps2: 5

@@ -142,4 +142,9 @@ expect "(45 with the profile's port mapping" run "$src/configs/headon.yaml" --ou
 expect "unknown command" fly "$cfg"
 expect "unknown command 'fly'" fly  # alone: named as a command, not as a missing config file
 expect "merge: missing the shard directories" merge --out "$tmp/out"
+# A sweep file given as a run's config, and a run's config given as a sweep: said so.
+expect "this looks like a sweep file: dronegame sweep" check "$src/configs/sweeps/table1.yaml"
+expect "this looks like a run's config: dronegame run" sweep "$cfg" --out "$tmp/out"
+printf 'scenario:\n  drones: !!str 10\n' > "$tmp/tag.yaml"
+expect "tag.yaml:2:11: a YAML tag (!!str) is not read" run "$tmp/tag.yaml" --inprocess --out "$tmp/out"
 exit $fail

@@ -384,8 +384,12 @@ class Reader {
         std::string all;
         for (const auto& s : sections_) all += std::string(all.empty() ? "" : ", ") + s;
         const auto o = FindOverrideInSection(name);
+        // (a sweep file given where a run's config belongs says so)
+        const bool sweep = o.empty() && (name == "base" || name == "vary" || name == "grid" || name == "cases" ||
+                                         name == "seeds" || name == "keep_runs");
         throw InputError((o.empty() ? Where(source_, it->first.Mark()) : o) + ": unknown section '" +
-                         name + "' (known: " + all + ")");
+                         name + "' (known: " + all + ")" +
+                         (sweep ? "; this looks like a sweep file: dronegame sweep " + source_ : ""));
       }
     }
   }

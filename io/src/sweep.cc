@@ -109,8 +109,13 @@ SweepSpec LoadSweep(const std::string& path) {
   const std::set<std::string> top = {"base", "seeds", "set", "vary", "grid", "cases", "keep_runs"};
   for (auto it = root.begin(); it != root.end(); ++it) {
     if (!top.count(it->first.Scalar())) {
-      throw InputError(At(path, it->first) + ": unknown key '" + it->first.Scalar() +
-                       "' (known: base, seeds, set, vary, grid, cases, keep_runs)");
+      const std::string& k = it->first.Scalar();
+      const bool config = k == "scenario" || k == "game" || k == "solver" || k == "sim" || k == "planner" || k == "control" ||
+                          k == "monitor" || k == "comm" || k == "swarm" || k == "orca" || k == "social_force";
+      throw InputError(At(path, it->first) + ": unknown key '" + k +
+                       "' (known: base, seeds, set, vary, grid, cases, keep_runs)" +
+                       (config ? "; this looks like a run's config: dronegame run " + path +
+                                     " (a sweep names it as its base)" : ""));
     }
   }
   SweepSpec s;

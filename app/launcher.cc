@@ -389,7 +389,7 @@ class Launcher {
   Launcher& operator=(const Launcher&) = delete;
 
   int Run() {
-    const Scenario scenario = MakeScenario(config_.scenario, config_.game);  // bad input: exit 2
+    const Scenario scenario = MakeScenarioOf(config_);  // bad input: exit 2
     const dds::Layout layout{static_cast<int>(scenario.drones.size()),
                              config_.swarm.drones_per_process};
     const int participants = layout.processes() + 3;

@@ -210,7 +210,7 @@ int Run(const Args& a) {
     // The launcher claims --out once it has checked everything else.
     return RunDistributed(config, LaunchOptions{out, &g_stop, a.command_line, a.replace});
   }
-  const Scenario scenario = MakeScenario(config.scenario, config.game);
+  const Scenario scenario = MakeScenarioOf(config);
   const RunDirectory claim(out, a.replace);  // after every check: a refusal costs no earlier run
   RunMetrics metrics = MakeRunMetrics(config, scenario);
   RunWriter writer(out, config, scenario, metrics, "inprocess", true);
@@ -301,7 +301,7 @@ int Sweep(const Args& a) {
 
 int Check(const Args& a) {
   const Config config = LoadConfig(a.file, a.sets);
-  (void)MakeScenario(config.scenario, config.game);
+  (void)MakeScenarioOf(config);
   std::fputs(DumpConfig(config).c_str(), stdout);
   return 0;
 }

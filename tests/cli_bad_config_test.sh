@@ -145,6 +145,10 @@ expect "merge: missing the shard directories" merge --out "$tmp/out"
 # A sweep file given as a run's config, and a run's config given as a sweep: said so.
 expect "this looks like a sweep file: dronegame sweep" check "$src/configs/sweeps/table1.yaml"
 expect "this looks like a run's config: dronegame run" sweep "$cfg" --out "$tmp/out"
+# A scenario the config's values cannot make is named where its key was given.
+printf 'scenario:\n  name: crossing\n  box_width_m: 20\n' > "$tmp/cw.yaml"
+expect "cw.yaml:3:16: scenario.box_width_m: 20 m: the crossing groups' boxes would meet" check "$tmp/cw.yaml"
+expect "--set scenario.box_width_m=21: scenario.box_width_m" run "$src/configs/crossing.yaml" --inprocess --out "$tmp/out" --set scenario.box_width_m=21
 printf 'scenario:\n  drones: !!str 10\n' > "$tmp/tag.yaml"
 expect "tag.yaml:2:11: a YAML tag (!!str) is not read" run "$tmp/tag.yaml" --inprocess --out "$tmp/out"
 exit $fail

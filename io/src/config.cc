@@ -394,6 +394,13 @@ class Reader {
     }
   }
 
+  /// Where each key given was given (the --set or sweep line over the file's).
+  std::map<std::string, std::string> Given() const {
+    std::map<std::string, std::string> all = locations_;
+    for (const auto& [k, v] : overridden_) all[k] = v;
+    return all;
+  }
+
   /// Where a key was given, for messages about cross-field checks.
   std::string Location(const std::string& dotted) const {
     auto o = overridden_.find(dotted);
@@ -1103,7 +1110,23 @@ Config ParseConfig(const std::string& yaml_text, const std::string& source,
     throw InputError(r.Location("planner.algorithm") + ": planner.algorithm: unknown algorithm '" +
                      c.control.algorithm + "' (one of: " + PlannerAlgorithmNames() + ")");
   }
+  c.where = r.Given();
+  c.source = source;
   return c;
+}
+
+Scenario MakeScenarioOf(const Config& c) {
+  try {
+    return MakeScenario(c.scenario, c.game);
+  } catch (const InputError& e) {
+    const std::string what = e.what();
+    const std::size_t colon = what.find(':');
+    const std::string key = what.rfind("scenario.", 0) == 0 && colon != std::string::npos ? what.substr(0, colon) : "";
+    const auto it = c.where.find(key);
+    if (it != c.where.end()) throw InputError(it->second + ": " + what);
+    throw InputError((c.source.empty() ? std::string("the config") : c.source) +
+                     (key.empty() ? ": " : " (" + key + " at its default): ") + what);
+  }
 }
 
 MetricsOptions MetricsOptionsOf(const Config& c) {

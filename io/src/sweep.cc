@@ -273,7 +273,7 @@ std::vector<SweepRun> ExpandSweep(const SweepSpec& spec) {
         }
         try {
           r.config = LoadConfig(spec.base, r.overrides, where);
-          (void)MakeScenario(r.config.scenario, r.config.game);  // fails here, not in a worker
+          (void)MakeScenarioOf(r.config);  // fails here, not in a worker
         } catch (const InputError& e) {
           throw InputError(spec.source + ": run " + std::to_string(runs.size()) + ": " + e.what());
         }

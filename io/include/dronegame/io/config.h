@@ -2,6 +2,7 @@
 // A run's configuration: plain structs of the core, read strictly from YAML (config.cc is the only
 // place that knows YAML). Every key, its unit and valid range: docs/config.md.
 
+#include <map>
 #include <string>
 #include <vector>
 
@@ -65,7 +66,16 @@ struct Config {
   struct CommText {
     std::string overrides, silent, crash;
   } comm_text;
+  /// Where each key given was given (file:line, or the --set or sweep line that set it), and the
+  /// file: for messages about the config found after it was read (MakeScenarioOf).
+  std::map<std::string, std::string> where;
+  std::string source;
 };
+
+/// MakeScenario(c.scenario, c.game), a refusal of it (an InputError naming a scenario key: a box
+/// too small, crossing boxes that would meet, a start inside a cylinder) named by where that key
+/// was given, or by the file when it was not.
+Scenario MakeScenarioOf(const Config& c);
 
 /// Reads `path` strictly and applies `overrides` ("section.key=value", as from --set) on top.
 /// Throws InputError naming the file, line and key (or the --set) of the first problem: a missing

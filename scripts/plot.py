@@ -164,7 +164,9 @@ def snapshots(d, out, summary, times, made):
     if times is None:
         # Plan times the trajectories reach (a truncated file ends early).
         pool = plan_times[(plan_times >= instants[0] - 1e-9) & (plan_times <= instants[-1] + 1e-9)]
-        if not len(pool):
+        if len(pool) < 4:
+            # (plans sparser than four over the run, monitor.plans_every_s: the control instants,
+            # so that the snapshots still cover the run)
             pool = instants
         times = [pool[np.argmin(np.abs(pool - t))] for t in np.linspace(pool[0], pool[-1], 4)]
         times = sorted(set(times))
@@ -178,6 +180,9 @@ def snapshots(d, out, summary, times, made):
                 # trajectories.csv has a row per control instant that starts a period
                 why = f"; the run's end, {end:g} s, starts no control period and has no row in trajectories.csv"
             raise BadInput(f"--times: {t:g} s is outside the run's control instants ({instants[0]:g} .. {instants[-1]:g} s{why})")
+        if abs(t_snap - t) > 1e-6:
+            print(f"dronegame plot: --times: {t:g} s is no control instant: drawn at {t_snap:g} s, the nearest",
+                  file=sys.stderr)
         chosen.append(t_snap)
     for plane, (a, b), labels in (("xy", (3, 4), ("x [m]", "y [m]")), ("xz", (3, 5), ("x [m]", "z [m]"))):
         # One frame for every panel: the extent of the drones and their plans at the chosen times.
@@ -216,7 +221,9 @@ def snapshots(d, out, summary, times, made):
             if max(spans) < 4 * min(spans):  # true shapes (obstacles) unless that flattens it all
                 ax.set_aspect("equal", adjustable="box")
         legend(axes[0][0], loc="best", fontsize=8)
-        fig.suptitle(f"{summary['scenario']}, {summary['drones']} drones: positions and planned trajectories ({plane})")
+        # (above the panels' titles, which take two lines where an instant has no plans)
+        fig.suptitle(f"{summary['scenario']}, {summary['drones']} drones: positions and planned trajectories ({plane})",
+                     y=1.04 if any(not (len(plan_times) and np.min(np.abs(plan_times - t)) < 1e-6) for t in chosen) else 0.98)
         save(fig, out, f"snapshots_{plane}.png", made)
 
 

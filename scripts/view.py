@@ -264,6 +264,9 @@ def main():
         ("seed", summary.get("seed")),
         ("complete", complete_text),
         ("simulated [s]", summary.get("sim_time_s")),
+        # (trajectories.csv has a row per control instant that starts a period: the state the
+        # last period leads to is not among them)
+        ("replay [s]", f"{fmt(times[0])} to {fmt(times[-1])}, the control instants"),
         ("lost drones", lost_text),
         ("min distance [m]", summary.get("min_distance_m")),
         ("min distance between groups [m]", summary.get("min_distance_between_groups_m")),

@@ -48,10 +48,12 @@ def run_main(name, main):
     """Runs main(); bad or damaged input ends with a one-line error and exit 2, never a traceback."""
     try:
         main()
+        sys.stdout.flush()  # (here, where a reader gone is caught, not at the interpreter's exit)
     except BrokenPipeError:
-        # (a reader of the output that stopped early, `| head`: no damaged file of ours)
+        # A reader of the output that stopped early (`| head`, `| true`): the files are written
+        # whole, only the lines printed about them are lost.
         os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
-        sys.exit(1)
+        sys.exit(0)
     except BadInput as e:
         print(f"dronegame {name}: error: {e}", file=sys.stderr)
         sys.exit(2)

@@ -11,6 +11,7 @@ Exit codes: 0 written, 2 bad input (no such directory, not a run directory, a mi
 3 the viewer's assets are not installed (scripts/install-deps.sh, then rebuild).
 """
 import csv
+import html as htmltext
 import json
 import math
 import os
@@ -237,7 +238,7 @@ def main():
     worst = sep.get("worst") or {}
     solver = summary.get("solver", {})
     algorithm = solver.get("algorithm") or "game"
-    reactive = algorithm not in ("game",)
+    reactive = algorithm not in ("game",)  # (no solver: the reactive planners and constant_velocity)
     planner = algorithm + (f", {solver.get('method')}" if algorithm == "game" and solver.get("method") else "")
     duration = planned_duration(d)
     complete = summary.get("complete")
@@ -250,7 +251,7 @@ def main():
         complete_text = f"no: stopped at {fmt(summary.get('sim_time_s'))} s simulated{of}"
     else:
         complete_text = complete
-    na = "n/a (reactive planner)"
+    na = "n/a (reactive planner)" if algorithm in ("orca", "social_force") else "n/a (no solver)"
     lost_text = len(lost)
     if lost:
         lost_text = f"{len(lost)}: " + "; ".join(f"drone {x['drone']} at {fmt(x['t'])} s ({x['reason']})" for x in lost[:5]) \
@@ -290,7 +291,7 @@ def main():
          if summary.get("comm", {}).get("active") else "fault model off"),
         ("git commit", manifest.get("git_commit")),
     ]
-    title = (("INCOMPLETE: " if complete is not True else "")
+    title = (("INCOMPLETE: " if complete is False or summary.get("checkpoint") else "")
              + f"{summary.get('scenario', '?')}, {summary.get('drones', '?')} drones, {planner}, seed {summary.get('seed', '?')}")
     data = {
         "title": title,
@@ -306,7 +307,8 @@ def main():
         "events": events,
         "obstacle_events": obstacle_events,
         "lost": lost,
-        "summary": [[k, fmt(v)] for k, v in figures],
+        # (escaped: the page puts them in as HTML; a reason or a name is the run's text)
+        "summary": [[htmltext.escape(k), htmltext.escape(fmt(v))] for k, v in figures],
     }
     three_text = open(three).read()
     version = "?"
@@ -318,7 +320,7 @@ def main():
     # "</" inside inlined text would end the <script> element early.
     data_text = json.dumps(data, separators=(",", ":"), allow_nan=False).replace("</", "<\\/")
     html = open(template).read()
-    for key, value in (("@@TITLE@@", title), ("@@THREE_VERSION@@", version)):
+    for key, value in (("@@TITLE@@", htmltext.escape(title)), ("@@THREE_VERSION@@", htmltext.escape(version))):
         html = html.replace(key, value)
     # The large parts last, so that no placeholder inside them is replaced.
     before, after = html.split("@@VIEWER@@")

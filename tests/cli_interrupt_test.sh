@@ -105,7 +105,11 @@ echo "ok: under nohup a hang-up is ignored; SIGINT still stops the run (exit 1)"
 rc=$( ( "$bin" run "$src/configs/oneonone.yaml" --inprocess --out "$tmp/pipe_in" --set sim.duration_s=4 2>&1; echo $? >"$tmp/pipe_in.rc" ) | true; cat "$tmp/pipe_in.rc")
 [ "$rc" -eq 0 ] && grep -q '"complete": true' "$tmp/pipe_in/summary.json" ||
   { echo "FAIL: an in-process run whose output reader went away: exit $rc"; exit 1; }
-rc=$( ( "$bin" run "$src/configs/headon.yaml" --out "$tmp/pipe_dist" --set scenario.drones=4 --set sim.duration_s=4 2>&1; echo $? >"$tmp/pipe_dist.rc" ) | head -1 >/dev/null; while [ ! -s "$tmp/pipe_dist.rc" ]; do sleep 0.2; done; cat "$tmp/pipe_dist.rc")
+for helper in view plot; do
+  rc=$( ( "$bin" "$helper" "$tmp/pipe_in" 2>&1; echo $? >"$tmp/pipe_$helper.rc" ) | true; cat "$tmp/pipe_$helper.rc")
+  [ "$rc" -eq 0 ] || { echo "FAIL: dronegame $helper whose output reader went away: exit $rc"; exit 1; }
+done
+rc=$( ( "$bin" run "$src/configs/headon.yaml" --out "$tmp/pipe_dist" --set scenario.drones=4 --set sim.duration_s=4 2>&1; echo $? >"$tmp/pipe_dist.rc" ) | head -1 >/dev/null; for _ in $(seq 1 300); do [ -s "$tmp/pipe_dist.rc" ] && break; sleep 0.2; done; cat "$tmp/pipe_dist.rc" 2>/dev/null || echo timeout)
 [ "$rc" -eq 0 ] && grep -q '"complete": true' "$tmp/pipe_dist/summary.json" ||
   { echo "FAIL: a distributed run whose output reader went away: exit $rc"; exit 1; }
 cat > "$tmp/pipe_sweep.yaml" <<YAML

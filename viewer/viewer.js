@@ -241,6 +241,7 @@
     frame = Math.max(0, Math.min(T - 1, k));
     // A seek while playing (slider, keys, an event's link): playback goes on from there.
     if (playing && !fromClock) { clock = frame * dt; last = performance.now(); }
+    // (the clock's frame is floor(clock / dt + 1e-6): k dt / dt may round to just under k)
     const p = run.pos[frame];
     const now = run.times[frame];
     for (let i = 0; i < run.n; ++i) {
@@ -251,7 +252,8 @@
     const seg = pairGeometry.attributes.position;
     let segs = 0;
     events.forEach((e, q) => {
-      const on = e.start <= now + 1e-9 && now - 1e-9 <= e.end;
+      // (also at the instant nearest its closest approach: an event may begin and end between two)
+      const on = (e.start <= now + 1e-9 && now - 1e-9 <= e.end) || Math.round((e.at - run.times[0]) / dt) === frame;
       if (eventItems[q]) eventItems[q].className = on ? "now" : "";
       if (!on) return;
       seg.setXYZ(2 * segs, p[3 * e.a], p[3 * e.a + 1], p[3 * e.a + 2]);
@@ -313,6 +315,9 @@
     let lo = Infinity, hi = -Infinity;
     for (const v of vals) { if (v < lo) lo = v; if (v > hi) hi = v; }
     let y0 = opts.min !== undefined ? opts.min : lo, y1 = opts.max !== undefined ? opts.max : hi;
+    if (opts.line !== undefined && opts.line > y0 && opts.line >= y1 && opts.max === undefined) {
+      y1 = opts.line * 1.1;  // (the threshold above every value: still drawn)
+    }
     if (y1 <= y0) y1 = y0 + 1;
     const X = (t) => (t - xs[0]) / Math.max(1e-9, xs[xs.length - 1] - xs[0]) * (w - 60) + 50;
     const Y = (v) => h - 20 - (v - y0) / (y1 - y0) * (h - 30);
@@ -320,9 +325,6 @@
     g.fillStyle = "#666";
     g.fillText(y1.toPrecision(3), 0, 20);
     g.fillText(y0.toPrecision(3), 0, h - 20);
-    if (opts.line !== undefined && opts.line > y0 && opts.line >= y1 && opts.max === undefined) {
-      y1 = opts.line * 1.1;  // (the threshold above every value: still drawn)
-    }
     if (opts.line !== undefined && opts.line > y0 && opts.line < y1) {
       g.strokeStyle = "#d62728";
       g.setLineDash([6, 6]);
@@ -364,9 +366,10 @@
   function tick(now) {
     if (!playing) return;
     const speed = Number($("speed").value);
-    clock += (now - last) / 1000 * speed;
-    last = now;
-    const k = Math.floor(clock / dt);
+    // (a frame's timestamp may precede a seek's performance.now(): no step back)
+    clock += Math.max(0, now - last) / 1000 * speed;
+    last = Math.max(last, now);
+    const k = Math.floor(clock / dt + 1e-6);
     if (k >= T - 1) { playing = false; setFrame(T - 1); $("play").textContent = "Play"; return; }
     if (k !== frame) setFrame(k, true);
     requestAnimationFrame(tick);
@@ -386,6 +389,7 @@
   $("show-trails").addEventListener("change", () => setFrame(frame));
   $("show-plans").addEventListener("change", () => setFrame(frame));
   window.addEventListener("keydown", (e) => {
+    if (e.target && (e.target.tagName === "SELECT" || (e.target.tagName === "INPUT" && e.target !== slider))) return;
     if (e.key === " ") { e.preventDefault(); toggle(); }
     // (also when the slider has the focus: its own step would come on top of this one)
     if (e.key === "ArrowRight") { e.preventDefault(); setFrame(frame + 1); }
@@ -398,7 +402,7 @@
   if (hash.get("trails") === "0") $("show-trails").checked = false;
   if (hash.get("plans") === "0") $("show-plans").checked = false;
   if (hash.get("drones") === "0") drones.forEach((m) => { m.visible = false; });
-  const start = hash.has("t") ? Math.round(Number(hash.get("t")) / dt) : 0;
+  const start = hash.has("t") ? Math.round((Number(hash.get("t")) - run.times[0]) / dt) : 0;
   setFrame(Number.isFinite(start) ? start : 0);
 
   // --- self-test: the slider moves the drones to the recorded positions -------------------------

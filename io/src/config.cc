@@ -386,7 +386,7 @@ class Reader {
         const auto o = FindOverrideInSection(name);
         // (a sweep file given where a run's config belongs says so)
         const bool sweep = o.empty() && (name == "base" || name == "vary" || name == "grid" || name == "cases" ||
-                                         name == "seeds" || name == "keep_runs");
+                                         name == "seeds" || name == "keep_runs" || name == "set");
         throw InputError((o.empty() ? Where(source_, it->first.Mark()) : o) + ": unknown section '" +
                          name + "' (known: " + all + ")" +
                          (sweep ? "; this looks like a sweep file: dronegame sweep " + source_ : ""));
@@ -961,6 +961,9 @@ void CheckNodes(const YAML::Node& n, const std::string& source, int depth, long*
         throw InputError(Where(source, it->first.Mark()) + ": duplicate key '" + Cut(key) + "'");
       }
       if (it->first.IsScalar()) CheckQuoteEnds(it->first, text, offset, source);
+      if (const std::string& tag = it->first.Tag(); !tag.empty() && tag != "?" && tag != "!") {
+        throw InputError(Where(source, it->first.Mark()) + ": a YAML tag on a key is not read: write the key without it");
+      }
       CheckNodes(it->second, source, depth + 1, visited, text, offset);
     }
   } else if (n.IsSequence()) {

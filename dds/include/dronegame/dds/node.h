@@ -283,6 +283,11 @@ class Reader final : public eprosima::fastdds::dds::DataReaderListener {
       ++taken;
       reuse();
     }
+    {
+      // (the object last made ready took no sample: kept for the next callback)
+      std::lock_guard<std::mutex> lock(mutex_);
+      if (spare_.size() < kSpares) spare_.push_back(std::move(r));
+    }
     if (taken) ready_.notify_all();
   }
 

@@ -3,6 +3,7 @@
 // every prediction as the DDS pool does; the toy second algorithm through the seam.
 #include "dronegame/core/control_loop.h"
 
+#include <functional>
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -257,11 +258,10 @@ TEST(ControlLoop, ToyAlgorithmThroughTheSeam) {
   EXPECT_TRUE(std::isnan(t.nash_gap.back()));
 }
 
-// A planner process that began the next period at the stop and is then sent a begin by the
-// world (dds/planner_pool.h ChainBegins) begins again: every algorithm's Begin() must start from
-// its warm start alone, whatever Begin() came before, so that it plans as if begun once.
-TEST(DronePlanner, EveryAlgorithmBegunAgainPlansAsIfBegunOnce) {
-  LoopCase s;
+// Every algorithm (and the game's two methods) on drone 0 of a LoopCase: its setup and the
+// points of its predictions; returns how many were visited.
+int ForEachPlannerSetup(const LoopCase& s,
+                        const std::function<void(const PlannerAlgorithm&, const PlannerSetup&, int points)>& f) {
   int cases = 0;
   for (const PlannerAlgorithm& algorithm : PlannerAlgorithms()) for (SolverMethod method : {SolverMethod::kNewton, SolverMethod::kPaper}) {
     if (method == SolverMethod::kPaper && algorithm.name != "game") continue;  // the others have none
@@ -270,8 +270,17 @@ TEST(DronePlanner, EveryAlgorithmBegunAgainPlansAsIfBegunOnce) {
     control.algorithm = algorithm.name;
     SolverOptions solver = s.solver;
     solver.method = method;
-    const PlannerSetup setup = MakePlannerSetup(s.game, solver, s.scenario.obstacles, control);
-    const int points = PredictionPoints(control, s.game);
+    f(algorithm, MakePlannerSetup(s.game, solver, s.scenario.obstacles, control), PredictionPoints(control, s.game));
+  }
+  return cases;
+}
+
+// A planner process that began the next period at the stop and is then sent a begin by the
+// world (dds/planner_pool.h ChainBegins) begins again: every algorithm's Begin() must start from
+// its warm start alone, whatever Begin() came before, so that it plans as if begun once.
+TEST(DronePlanner, EveryAlgorithmBegunAgainPlansAsIfBegunOnce) {
+  LoopCase s;
+  const int cases = ForEachPlannerSetup(s, [&](const PlannerAlgorithm& algorithm, const PlannerSetup& setup, int points) {
     const DroneSetup& d = s.scenario.drones[0];
     // One opponent coming the other way, 0.3 m aside.
     std::vector<Vec3> other(points);
@@ -305,7 +314,7 @@ TEST(DronePlanner, EveryAlgorithmBegunAgainPlansAsIfBegunOnce) {
     once->Commit(false);
     twice->Commit(false);
     EXPECT_EQ(twice->trajectory().p_world, once->trajectory().p_world) << algorithm.name;
-  }
+  });
   EXPECT_EQ(cases, 5);  // game (newton, paper), constant_velocity, orca, social_force
 }
 
@@ -316,16 +325,7 @@ TEST(DronePlanner, EveryAlgorithmBegunAgainPlansAsIfBegunOnce) {
 // stop and begun then, and making the copy leaves the planner as it was.
 TEST(PlannerHost, EveryAlgorithmCommittedAheadPlansAsIfCommittedAtTheStop) {
   LoopCase s;
-  int cases = 0;
-  for (const PlannerAlgorithm& algorithm : PlannerAlgorithms()) for (SolverMethod method : {SolverMethod::kNewton, SolverMethod::kPaper}) {
-    if (method == SolverMethod::kPaper && algorithm.name != "game") continue;  // the others have none
-    ++cases;
-    ControlOptions control = s.control;
-    control.algorithm = algorithm.name;
-    SolverOptions solver = s.solver;
-    solver.method = method;
-    const PlannerSetup setup = MakePlannerSetup(s.game, solver, s.scenario.obstacles, control);
-    const int points = PredictionPoints(control, s.game);
+  const int cases = ForEachPlannerSetup(s, [&](const PlannerAlgorithm& algorithm, const PlannerSetup& setup, int points) {
     const DroneSetup& d = s.scenario.drones[0];
     std::vector<Vec3> other(points), closer(points);
     for (int k = 0; k < points; ++k) {
@@ -394,7 +394,7 @@ TEST(PlannerHost, EveryAlgorithmCommittedAheadPlansAsIfCommittedAtTheStop) {
     ahead.CommitAhead(0, period, &a);
     ahead.Adopt(0, &a);
     EXPECT_FALSE(ahead.active(0)) << algorithm.name;
-  }
+  });
   EXPECT_EQ(cases, 5);  // game (newton, paper), constant_velocity, orca, social_force
 }
 

@@ -37,6 +37,19 @@ def chromium(url, profile, *extra):
     return r.stdout
 
 
+def selftest(page, profile, what):
+    """The page's #selftest result (viewer.js), after it ran without errors."""
+    dom = chromium(f"file://{page}#selftest", profile, "--dump-dom")
+    m = re.search(r'<pre id="selftest"[^>]*>(.*?)</pre>', dom, re.S)
+    if not m or not m.group(1).strip():
+        fail(f"{what}: the page did not run its self-test (script error before it?)")
+    result = json.loads(m.group(1))
+    print(f"self-test ({what}): {result}")
+    if result["errors"]:
+        fail(f"{what}: errors on the page: {result['errors']}")
+    return result, dom
+
+
 def main():
     exe, src = sys.argv[1], sys.argv[2]
     if not os.path.exists(CHROMIUM):
@@ -60,14 +73,7 @@ def main():
             fail(f"the page loads external resources: {external[:3]}")
         print(f"ok: {page}: {len(html)} bytes, nothing external")
 
-        dom = chromium(f"file://{page}#selftest", os.path.join(tmp, "p1"), "--dump-dom")
-        m = re.search(r'<pre id="selftest"[^>]*>(.*?)</pre>', dom, re.S)
-        if not m or not m.group(1).strip():
-            fail("the page did not run its self-test (script error before it?)")
-        result = json.loads(m.group(1))
-        print(f"self-test: {result}")
-        if result["errors"]:
-            fail(f"errors on the page: {result['errors']}")
+        result, _ = selftest(page, os.path.join(tmp, "p1"), "head-on")
         if not result["webgl"]:
             fail("no WebGL renderer")
         if result["drones"] != 20 or result["frames"] != 200:
@@ -116,14 +122,7 @@ def main():
         r = subprocess.run([exe, "view", lossy], capture_output=True, text=True)
         if r.returncode != 0:
             fail(f"dronegame view exited {r.returncode}: {r.stderr}")
-        dom = chromium(f"file://{lossy}/view.html#selftest", os.path.join(tmp, "p4"), "--dump-dom")
-        m = re.search(r'<pre id="selftest"[^>]*>(.*?)</pre>', dom, re.S)
-        if not m or not m.group(1).strip():
-            fail("the lossy run's page did not run its self-test")
-        res = json.loads(m.group(1))
-        print(f"self-test (lost drones, events): {res}")
-        if res["errors"]:
-            fail(f"errors on the lossy run's page: {res['errors']}")
+        res, dom = selftest(os.path.join(lossy, "view.html"), os.path.join(tmp, "p4"), "lost drones, events")
         if not (res["events"] > 0 and res["events_listed"] == min(res["events"], 500)):
             fail(f"the events are not listed: {res['events_listed']} of {res['events']}")
         if not (res.get("lost_grey_at_end") and res.get("lost_coloured_at_start")):

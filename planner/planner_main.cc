@@ -326,7 +326,8 @@ class PlannerProcess {
 
   /// The period ended with the commands made ahead (no stop came): each drone's planner is the
   /// copy that committed and began the next period (or, not begun, inactive), as after a stop
-  /// with begin_next. The plan feed's sample of that stop goes now.
+  /// with begin_next. The plan feed's sample of that stop is made now and written after this
+  /// message's answer (WriteAdoptedFeed).
   void Adopt() {
     trajectories_.Recycle(&adopted_plans_.items());
     for (int i = host_.first(); i < host_.end(); ++i) {

@@ -1125,10 +1125,11 @@ Scenario MakeScenarioOf(const Config& c) {
     const std::string what = e.what();
     const std::size_t colon = what.find(':');
     const std::string key = what.rfind("scenario.", 0) == 0 && colon != std::string::npos ? what.substr(0, colon) : "";
-    const auto it = c.where.find(key);
+    auto it = c.where.find(key);
+    // (a key at its default: the drone count, where it was given, is what the scenario grew by)
+    if (it == c.where.end()) it = c.where.find("scenario.drones");
     if (it != c.where.end()) throw InputError(it->second + ": " + what);
-    throw InputError((c.source.empty() ? std::string("the config") : c.source) +
-                     (key.empty() ? ": " : " (" + key + " at its default): ") + what);
+    throw InputError((c.source.empty() ? std::string("the config") : c.source) + ": " + what);
   }
 }
 

@@ -392,6 +392,16 @@ def delay_plot(d, out, made):
 def solver_plot(d, out, made, summary):
     s = read_csv(os.path.join(d, "solver.csv"), text={"termination"})
     algorithm = (summary.get("solver") or {}).get("algorithm", "game")
+    if algorithm == "constant_velocity":
+        # (no round, no cost: solver.csv's residual is 0 by definition, which a curve would show
+        # as an acceleration of 0 asked for)
+        fig, ax = plt.subplots(figsize=(8, 2.5))
+        ax.axis("off")
+        ax.text(0.5, 0.5, "constant_velocity plays no negotiation round: no solver figures\n"
+                "(its acceleration towards the desired velocity: summary.json peak_accel_mps2)",
+                ha="center", va="center", fontsize=10)
+        save(fig, out, "solver.png", made)
+        return
     if algorithm != "game":
         reactive_solver_plot(s, algorithm, out, made, accel_bound(d))
         return

@@ -77,10 +77,26 @@ def number(cell, where=""):
     return v
 
 
+def present(cell, where, what):
+    """number() of a cell that may not be empty."""
+    v = number(cell, where)
+    if v is None:
+        raise BadInput(f"{where}: no {what}: damaged")
+    return v
+
+
 def numbered(path, required=True):
     """rows() with each row's place (path:line) for error messages."""
     for n, r in enumerate(rows(path, required), start=2):
         yield f"{path}:{n}", r
+
+
+def whole(cell, where, what):
+    """A whole number of [0, 10^6) (a group, a horizon index), else bad input."""
+    v = number(cell, where)
+    if v is None or v != int(v) or not 0 <= v < 1e6:
+        raise BadInput(f"{where}: {what} {cell[:40]!r} is no whole number of [0, 10^6): damaged")
+    return int(v)
 
 
 def drone_id(cell, n, where):
@@ -148,8 +164,8 @@ def main():
             times.append(t)
             frames.append({})
         i = drone_id(r["drone"], 1 << 30, where)
-        groups[i] = int(number(r["group"], where))
-        frames[-1][i] = tuple(round(number(r[c], where), 4) for c in ("x_m", "y_m", "z_m"))
+        groups[i] = whole(r["group"], where, "group")
+        frames[-1][i] = tuple(round(present(r[c], where, c), 4) for c in ("x_m", "y_m", "z_m"))
     if not times:
         raise BadInput(f"{d}/trajectories.csv: no rows (the run stopped before its first step, or a sweep's run "
                        "without keep_runs: true)")
@@ -191,7 +207,7 @@ def main():
         i = drone_id(r["drone"], n, where)
         if entry[i] is None:
             entry[i] = []
-        entry[i].append((int(number(r["k"], where)),) + tuple(round(number(r[c], where), 4) for c in ("x_m", "y_m", "z_m")))
+        entry[i].append((whole(r["k"], where, "k"),) + tuple(round(present(r[c], where, c), 4) for c in ("x_m", "y_m", "z_m")))
         plan_points += 1
     if entry is not None:
         reduce_plans(current_t, entry)

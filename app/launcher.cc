@@ -160,7 +160,7 @@ pid_t Spawn(const std::vector<std::string>& args, const std::string& log, const 
   sigemptyset(&def);
   sigaddset(&def, SIGINT);
   sigaddset(&def, SIGTERM);  // (SIGHUP as the launcher has it: ignored under nohup)
-  sigaddset(&def, SIGPIPE);  // (the launcher ignores it: main.cc StopOnSignals)
+  sigaddset(&def, SIGPIPE);  // (the launcher ignores it: main.cc main)
   posix_spawnattr_setsigdefault(&attr, &def);
   posix_spawnattr_setflags(&attr, POSIX_SPAWN_SETPGROUP | POSIX_SPAWN_SETSIGDEF);
   std::vector<char*> argv;

@@ -95,14 +95,12 @@ class UsageError : public InputError {
 std::atomic<bool> g_stop{false};
 extern "C" void OnSignal(int) { g_stop = true; }
 /// Ctrl-C, SIGTERM and a hang-up (the terminal or ssh session gone) stop a run or sweep cleanly;
-/// a hang-up ignored from the start (nohup) stays ignored. A reader of the progress lines that
-/// goes away (`| head`, a `| tee` whose session dropped) stops nothing: SIGPIPE is ignored, the
-/// lines that cannot be written are lost and the run goes on to its files.
+/// a hang-up ignored from the start (nohup) stays ignored. (SIGPIPE is ignored from the start:
+/// main.)
 void StopOnSignals() {
   for (int sig : {SIGINT, SIGTERM, SIGHUP}) {
     if (std::signal(sig, OnSignal) == SIG_IGN && sig == SIGHUP) std::signal(sig, SIG_IGN);
   }
-  std::signal(SIGPIPE, SIG_IGN);
 }
 
 struct Args {
@@ -456,7 +454,9 @@ int Main(int argc, char** argv) {
 }  // namespace dronegame
 
 int main(int argc, char** argv) {
-  // (from the start: an error message to a reader that went away is no reason to die of SIGPIPE)
+  // A reader of the output that goes away (`| head`, a `| tee` whose session dropped) stops
+  // nothing: the lines that cannot be written are lost and the command goes on to its files (and
+  // an error message to such a reader is no reason to die of SIGPIPE either).
   std::signal(SIGPIPE, SIG_IGN);
   return dronegame::Main(argc, argv);
 }

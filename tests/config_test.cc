@@ -173,6 +173,19 @@ TEST(Config, QuotedNumbersAndTruthValuesAreRefused) {
   EXPECT_EQ(ErrorOf("scenario:\n  drones: 10\n  ground: true\n"), "");
 }
 
+// The sections a config has, as the loader knows them (the sweep loader's hint that a run's
+// config was given as a sweep uses this list, not a copy).
+TEST(Config, ConfigSectionsAreTheLoadersOwn) {
+  const std::vector<std::string> s = ConfigSections();
+  for (const char* name : {"scenario", "game", "control", "planner", "solver", "sim", "swarm", "monitor", "comm",
+                           "orca", "social_force"}) {
+    EXPECT_EQ(std::count(s.begin(), s.end(), name), 1) << name;
+  }
+  EXPECT_EQ(s.size(), 11u);
+  // ... and a sweep file's keys are not among them.
+  for (const std::string& k : kSweepFileKeys) EXPECT_EQ(std::count(s.begin(), s.end(), k), 0) << k;
+}
+
 // An explicit YAML tag would be dropped and the value read as spelled (!!str 10 as the number 10,
 // !!int 1.5 as 1.5): refused, in a file and in --set.
 TEST(Config, ExplicitYamlTagsAreRefused) {

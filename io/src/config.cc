@@ -385,14 +385,15 @@ class Reader {
         for (const auto& s : sections_) all += std::string(all.empty() ? "" : ", ") + s;
         const auto o = FindOverrideInSection(name);
         // (a sweep file given where a run's config belongs says so)
-        const bool sweep = o.empty() && (name == "base" || name == "vary" || name == "grid" || name == "cases" ||
-                                         name == "seeds" || name == "keep_runs" || name == "set");
+        const bool sweep = o.empty() && std::count(kSweepFileKeys.begin(), kSweepFileKeys.end(), name) > 0;
         throw InputError((o.empty() ? Where(source_, it->first.Mark()) : o) + ": unknown section '" +
                          name + "' (known: " + all + ")" +
                          (sweep ? "; this looks like a sweep file: dronegame sweep " + source_ : ""));
       }
     }
   }
+
+  const std::set<std::string>& sections() const { return sections_; }
 
   /// Where each key given was given (the --set or sweep line over the file's).
   std::map<std::string, std::string> Given() const {
@@ -1116,6 +1117,14 @@ Config ParseConfig(const std::string& yaml_text, const std::string& source,
   c.where = r.Given();
   c.source = source;
   return c;
+}
+
+std::vector<std::string> ConfigSections() {
+  // (the sections an empty config visits: the loader's own list, not a copy of it)
+  Config c;
+  Reader r(YAML::Node(YAML::NodeType::Map), "", {});
+  Visit(r, c);
+  return {r.sections().begin(), r.sections().end()};
 }
 
 Scenario MakeScenarioOf(const Config& c) {

@@ -106,14 +106,15 @@ SweepSpec LoadSweep(const std::string& path) {
   const std::string text = ReadTextFile(path, "sweep file");
   const YAML::Node root = LoadStrictYaml(text, path);
   if (!root.IsMap()) throw InputError(path + ": expected a mapping at the top");
-  const std::set<std::string> top = {"base", "seeds", "set", "vary", "grid", "cases", "keep_runs"};
+  const std::set<std::string> top(kSweepFileKeys.begin(), kSweepFileKeys.end());
   for (auto it = root.begin(); it != root.end(); ++it) {
     if (!top.count(it->first.Scalar())) {
       const std::string& k = it->first.Scalar();
-      const bool config = k == "scenario" || k == "game" || k == "solver" || k == "sim" || k == "planner" || k == "control" ||
-                          k == "monitor" || k == "comm" || k == "swarm" || k == "orca" || k == "social_force";
-      throw InputError(At(path, it->first) + ": unknown key '" + k +
-                       "' (known: base, seeds, set, vary, grid, cases, keep_runs)" +
+      const std::vector<std::string> sections = ConfigSections();
+      const bool config = std::count(sections.begin(), sections.end(), k) > 0;
+      std::string known;
+      for (const std::string& t : kSweepFileKeys) known += (known.empty() ? "" : ", ") + t;
+      throw InputError(At(path, it->first) + ": unknown key '" + k + "' (known: " + known + ")" +
                        (config ? "; this looks like a run's config: dronegame run " + path +
                                      " (a sweep names it as its base)" : ""));
     }

@@ -72,6 +72,12 @@ struct Config {
   std::string source;
 };
 
+/// The sections a run's config has (scenario, game, ...), as the loader knows them.
+std::vector<std::string> ConfigSections();
+/// The top-level keys of a sweep file (io/sweep.h LoadSweep): named here too, so that a sweep
+/// file given as a run's config is said to be one.
+inline const std::vector<std::string> kSweepFileKeys = {"base", "seeds", "set", "vary", "grid", "cases", "keep_runs"};
+
 /// MakeScenario(c.scenario, c.game), a refusal of it (an InputError naming a scenario key: a box
 /// too small, crossing boxes that would meet, a start inside a cylinder) named by where that key
 /// was given, or by the file when it was not.

@@ -362,8 +362,9 @@ int Merge(const Args& a) {
   for (const std::string& d : shards) {
     const fs::path p = fs::weakly_canonical(d);
     const auto [o, q] = std::mismatch(out.begin(), out.end(), p.begin(), p.end());
-    if (o == out.end()) throw UsageError("merge: --out " + a.out + " is or holds the shard " + d);
-    if (q == p.end()) throw UsageError("merge: --out " + a.out + " is inside the shard " + d);
+    // (the command line is well formed: a one-line refusal, as every other merge refusal)
+    if (o == out.end()) throw InputError("merge: --out " + a.out + " is or holds the shard " + d);
+    if (q == p.end()) throw InputError("merge: --out " + a.out + " is inside the shard " + d);
   }
   // Every check before the claim: a refused merge leaves --out as it was (--replace emptied it
   // first, and a failed merge lost the table merged before).

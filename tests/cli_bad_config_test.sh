@@ -115,6 +115,8 @@ refused_sweep dupseed 'seeds: [1, 2, 1]\n' "dupseed.yaml:2: seeds: 1 is listed t
 refused_sweep dupvalue 'vary:\n  game.horizon_s: [2.5, 5, 2.5]\n' "vary.game.horizon_s: the value '2.5' is listed twice"
 refused_sweep dupnumber 'vary:\n  game.horizon_s: [5, 2.5, 5.0]\n' "vary.game.horizon_s: the value '5.0' is listed twice"
 refused_sweep dupseedtext 'vary:\n  scenario.seed: [010, 10]\n' "vary.scenario.seed: the value '10' is listed twice (as '010')"
+refused_sweep dupzero 'grid:\n  game.beta0: [0, 1, -0.0]\n' "grid.game.beta0: the value '-0.0' is listed twice (as '0')"
+refused_sweep quotedseed 'seeds: [1, "2"]\n' "quotedseed.yaml:2: seeds: expected whole numbers >= 0, got the quoted text \"2\""
 refused_sweep dupbool 'vary:\n  scenario.keep_density: [true, yes]\n' "vary.scenario.keep_density: the value 'yes' is listed twice (as 'true')"
 refused_sweep seedvary 'seeds: [1]\nvary:\n  scenario.seed: [1, 2, 3]\n' "scenario.seed is given in vary and in seeds"
 refused_sweep gridvary 'grid:\n  game.horizon_s: [2.5, 5]\nvary:\n  game.horizon_s: [10]\n' "game.horizon_s is given in grid and in vary"

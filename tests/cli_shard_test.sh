@@ -111,13 +111,14 @@ out=$("$bin" merge "$tmp/s1" "$tmp/s2" "$tmp/s3" --out "$tmp/s1" --replace 2>&1)
 before=$(find "$tmp/s1" -type f | sort | xargs md5sum | md5sum)
 out=$("$bin" merge "$tmp/s1" "$tmp/s2" "$tmp/s3" --out "$tmp/s1/runs/0003" --replace 2>&1); rc=$?
 out2=$("$bin" merge "$tmp/s1" "$tmp/s2" "$tmp/s3" --out "$tmp/s2/sub" 2>&1); rc2=$?
-[ "$rc" -eq 2 ] && grep -q "is inside the shard $tmp/s1" <<<"$out" && [ "$rc2" -eq 2 ] && [ ! -e "$tmp/s2/sub" ] &&
+[ "$rc" -eq 2 ] && grep -q "is inside the shard $tmp/s1" <<<"$out" && [ "$(wc -l <<<"$out")" -eq 1 ] &&
+  [ "$rc2" -eq 2 ] && [ ! -e "$tmp/s2/sub" ] &&
   [ "$before" = "$(find "$tmp/s1" -type f | sort | xargs md5sum | md5sum)" ] &&
   echo "ok: --out inside a shard is refused, the shard unchanged" || { echo "FAIL: out inside a shard: $rc $out / $rc2 $out2"; fail=1; }
 # A shard with no table.csv (still running, or killed with SIGKILL): named as such.
 cp -r "$tmp/s2" "$tmp/s2_killed" && rm "$tmp/s2_killed/table.csv"
 out=$("$bin" merge "$tmp/s1" "$tmp/s2_killed" "$tmp/s3" --out "$tmp/m_killed" 2>&1); rc=$?
-[ "$rc" -eq 2 ] && grep -q "no table.csv: the shard is still running, or was killed" <<<"$out" && [ ! -e "$tmp/m_killed" ] &&
+[ "$rc" -eq 2 ] && grep -q "no table.csv: the shard is still running, or was killed (SIGKILL, a node lost): resume it (dronegame sweep ... --shard 2/3 --resume)" <<<"$out" && [ ! -e "$tmp/m_killed" ] &&
   echo "ok: a shard with no table is named running or killed" || { echo "FAIL: a shard with no table: $rc $out"; fail=1; }
 # Shards whose runs are the same but a case renamed (the merged case column held both names),
 # or keep_runs changed (half the runs without trajectories): other sweeps.

@@ -54,7 +54,7 @@ tabled=$(tail -n +2 "$tmp/s/table.csv" | cut -d, -f1-4)
 # With --out, whether the sweep could claim it, and nothing created or emptied.
 sed -n 2p "$tmp/list" | grep -qx "# --out $tmp/c: new" || { echo "FAIL: --check's --out line"; cat "$tmp/list"; exit 1; }
 set +e; "$bin" sweep "$tmp/sweep.yaml" --check --out "$tmp/s" > /dev/null 2>"$tmp/err"; rc=$?; set -e
-[ "$rc" -eq 2 ] && grep -q "holds an earlier run; --replace empties it first" "$tmp/err" ||
+[ "$rc" -eq 2 ] && grep -q "holds an earlier sweep; \`dronegame sweep --resume\` continues it (the same sweep file and shard), --replace empties it first" "$tmp/err" ||
   { echo "FAIL: --check --out of an earlier sweep: exit $rc"; cat "$tmp/err"; exit 1; }
 "$bin" sweep "$tmp/sweep.yaml" --check --out "$tmp/s" --replace | grep -qx "# --out $tmp/s: holds an earlier run, which --replace empties" &&
   [ -s "$tmp/s/table.csv" ] || { echo "FAIL: --check --out --replace"; exit 1; }

@@ -287,6 +287,11 @@ TEST(Config, BadCommConfigsNameTheKey) {
       {"comm.silent=3@inf-8", "expected a number, got 'inf'"},
       {"comm.overrides='group=1: loss=0x1p-2'", "expected a number, got '0x1p-2'"},
       {"comm.overrides='group=1: range_m=nan'", "expected a number, got 'nan'"},
+      // At most 1e9, as every number of a config (a crash at 1e300 s was taken).
+      {"comm.crash=3@1e300", "at_s must be >= 0, <= 1e9"},
+      {"comm.crash=3@1e10", "at_s must be >= 0, <= 1e9"},
+      {"comm.silent=3@1-1e300", "times must be <= 1e9 s"},
+      {"comm.silent=3@2e9-.inf", "times must be <= 1e9 s"},
       {"comm.nope=1", "comm.nope"},
   };
   for (const auto& [set, want] : cases) {

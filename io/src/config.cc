@@ -294,7 +294,8 @@ class Reader {
     if (std::isnan(x)) Fail(key, n, "expected a number, got NaN");
     if (std::isinf(x) && !r.allow_inf) Fail(key, n, std::string("expected a finite number (") + r.text + "), got " + Text(n));
     if (!r.Contains(x)) Fail(key, n, std::string("must be ") + r.text + ", got " + Text(n));
-    *v = x;
+    // (-0 reads as 0: the same value, so the same config, manifest and sweep point)
+    *v = x == 0.0 ? 0.0 : x;
   }
 
   void Int(const char* key, int* v, int lo, int hi) {
@@ -660,6 +661,10 @@ void ResolveComm(Config& c, const Reader& r) {
     const std::string to = Trim(e.substr(dash + 1));
     q.to_s = IsYamlInfinity(to) ? kInf : Number(to, what);  // .inf: to the end of the run
     if (!(q.from_s >= 0 && q.to_s > q.from_s)) throw InputError(what + ": expected 0 <= from_s < to_s");
+    // (as every number of a config: docs/config.md, "Bounds"; .inf is the end of the run)
+    if (q.from_s > 1e9 || (std::isfinite(q.to_s) && q.to_s > 1e9)) {
+      throw InputError(what + ": times must be <= 1e9 s (.inf: to the end of the run)");
+    }
     for (const SilentInterval& earlier : c.comm.silent) {
       if (earlier.drone == q.drone && q.from_s < earlier.to_s && earlier.from_s < q.to_s) {
         throw InputError(what + ": drone " + std::to_string(q.drone) + " is silent already from " +
@@ -680,7 +685,7 @@ void ResolveComm(Config& c, const Reader& r) {
     CrashEvent ce;
     ce.drone = DroneId(Trim(e.substr(0, at)), what, drones);
     ce.at_s = Number(Trim(e.substr(at + 1)), what);
-    if (!(ce.at_s >= 0)) throw InputError(what + ": at_s must be >= 0");
+    if (!(ce.at_s >= 0 && ce.at_s <= 1e9)) throw InputError(what + ": at_s must be >= 0, <= 1e9");
     for (const CrashEvent& earlier : c.comm.crash) {
       if (earlier.drone == ce.drone) {
         throw InputError(what + ": drone " + std::to_string(ce.drone) + " crashes already (a planner stops once)");

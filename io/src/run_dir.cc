@@ -85,7 +85,14 @@ bool Vet(const std::string& dir, bool replace, int* fd) {
   if (!empty) {
     // Nothing is created, let alone removed, in a directory that holds no run of ours.
     if (!HoldsARun(dir)) throw InputError(dir + ": not empty and holds no dronegame run; choose another --out");
-    if (!replace) throw InputError(dir + ": holds an earlier run; --replace empties it first, or choose another --out");
+    if (!replace) {
+      // (an interrupted sweep is continued, not emptied: --replace would lose its runs)
+      if (fs::is_regular_file(fs::symlink_status(fs::path(dir) / "shard.json", ec))) {
+        throw InputError(dir + ": holds an earlier sweep; `dronegame sweep --resume` continues it (the same sweep file and "
+                         "shard), --replace empties it first, or choose another --out");
+      }
+      throw InputError(dir + ": holds an earlier run; --replace empties it first, or choose another --out");
+    }
   }
   release.keep = true;
   return !empty;

@@ -136,6 +136,10 @@ SweepSpec LoadSweep(const std::string& path) {
     std::set<unsigned long long> seen;
     for (const auto& v : root["seeds"]) {
       const std::string t = v.IsScalar() ? v.Scalar() : "";
+      if (v.IsScalar() && v.Tag() == "!") {
+        // (as scenario.seed refuses it: a quoted number is text)
+        throw InputError(At(path, v) + ": seeds: expected whole numbers >= 0, got the quoted text \"" + t.substr(0, 40) + "\"");
+      }
       if (t.empty() || t.find_first_not_of("0123456789") != std::string::npos || t.size() > 19) {
         throw InputError(At(path, v) + ": seeds: expected whole numbers >= 0, got '" + t + "'");
       }
@@ -431,8 +435,10 @@ MergedTable MergeSweepTables(const std::vector<std::string>& shard_dirs) {
     // (shard.json is written as a shard starts, its table as it ends: a shard without one is
     // still running, or was killed)
     if (!fs::exists(path)) {
-      throw InputError(d + ": no table.csv: the shard is still running, or was killed (SIGKILL, a node lost): "
-                       "resume it (dronegame sweep ... --shard K/N --resume), then merge");
+      throw InputError(d + ": no table.csv: the " + (s.n > 1 ? "shard" : "sweep") +
+                       " is still running, or was killed (SIGKILL, a node lost): resume it (dronegame sweep ... " +
+                       (s.n > 1 ? "--shard " + std::to_string(s.k) + "/" + std::to_string(s.n) + " " : "") +
+                       "--resume), then merge");
     }
     const std::string text = ReadTextFile(path, "shard's table.csv");
     // (written whole, each line ending in a newline: a table without its last is cut short)

@@ -583,6 +583,16 @@ def plot_sweep(d, out):
         print(f"dronegame plot: note: {d}: {left_out} of {n} runs did not complete (complete = false): "
               "left out of the figures", file=sys.stderr)
 
+    # A sweep's `vary` axes each run the base point again (the same case, swept values and seed:
+    # the same figures): each such copy after the first is left out, as sweep_report.py leaves it
+    # out, so that it counts neither as a seed nor in the bars.
+    firsts, copy = set(), [False] * n
+    for i in range(n):
+        point = tuple(value(k, i) for k in axes_keys) + (value("seed", i),)
+        copy[i] = point in firsts
+        firsts.add(point)
+    distinct = n - sum(copy)
+
     def sort_key(v):
         return (isinstance(v, str), v)
 
@@ -623,8 +633,8 @@ def plot_sweep(d, out):
         others = [k for k in axes_keys if k != key]
         base = held_point(key, others)
         same = [i for i in range(n) if all(value(k, i) == base[k] for k in others)]
-        rows = [i for i in same if done[i]]
-        dropped = len(same) - len(rows)
+        rows = [i for i in same if done[i] and not copy[i]]
+        dropped = len([i for i in same if not done[i] and not copy[i]])
         if not rows:
             print(f"dronegame plot: note: {d}: no completed run against {key}: no sweep_{key.replace('.', '_')}.png",
                   file=sys.stderr)
@@ -666,7 +676,7 @@ def plot_sweep(d, out):
             ax.set_ylabel(label, fontsize=8)
             ax.set_xlabel(key, fontsize=8)
             if not numeric:
-                ax.set_xticks(range(len(xs)), [str(x) for x in xs])
+                ax.set_xticks(range(len(xs)), [str(x) if str(x) else '""' for x in xs])  # (an empty text shown as such)
         for ax in list(grid.flat)[len(figs):]:
             ax.axis("off")
         # (seeds per point: an interrupted sweep's points may have fewer than the others)
@@ -674,7 +684,7 @@ def plot_sweep(d, out):
         seeds = f"{min(per_point)}" if min(per_point) == max(per_point) else f"{min(per_point)}-{max(per_point)}"
         held = ", ".join(f"{k} = {base[k]:g}" if not isinstance(base[k], str) else f"{k} = {base[k]}" for k in others)
         fig.suptitle(f"{os.path.basename(os.path.abspath(d))}: figures of merit against {key}"
-                     f"{' at ' + held if held else ''} ({len(rows)} of {n} runs"
+                     f"{' at ' + held if held else ''} ({len(rows)} of {distinct} runs"
                      f"{f'; {dropped} INCOMPLETE left out' if dropped else ''}{shard_note}; mean over {seeds} seeds, bars: min-max)",
                      fontsize=9)
         fig.tight_layout(rect=(0, 0, 1, 0.97))  # (room for the title)
@@ -688,7 +698,7 @@ def plot_sweep(d, out):
     keys = sorted(set(value(key, i) for i in range(n)), key=lambda v: (isinstance(v, str), v)) if key else [None]
     labelled = set()
     for i in range(n):
-        if not done[i]:
+        if not done[i] or copy[i]:
             continue
         run = t["run"][i] if isinstance(t["run"], list) else f"{int(t['run'][i]):04d}"
         f = read_csv(os.path.join(d, "runs", run, "flow.csv"), required=False, text=set())
@@ -705,7 +715,7 @@ def plot_sweep(d, out):
         points += int(full.sum())
     ax.set_xlabel("density [drones/m]")
     ax.set_ylabel("flow [drones/s]")
-    ax.set_title(f"fundamental diagram: {points} occupied windows of {n - left_out} runs{incomplete_note}{shard_note}")
+    ax.set_title(f"fundamental diagram: {points} occupied windows of {sum(1 for i in range(n) if done[i] and not copy[i])} runs{incomplete_note}{shard_note}")
     if points == 0:
         why = ("no whole window with a drone in the measurement region\n(a longer run, or a wider monitor.flow_region_m)"
                if os.path.isdir(os.path.join(d, "runs")) else

@@ -2,6 +2,7 @@
 stop with on bad or damaged input (exit 2, one line), and reading a run directory's JSON files
 and a sweep's table. Installed next to them (share/dronegame/). Standard library only."""
 import csv
+import io
 import json
 import os
 import sys
@@ -45,10 +46,18 @@ def check_row_widths(path, header, rows):
 
 
 def run_main(name, main):
-    """Runs main(); bad or damaged input ends with a one-line error and exit 2, never a traceback."""
+    """Runs main(); bad or damaged input ends with a one-line error and exit 2, never a traceback.
+    What main() prints goes out once it returned: a report refused halfway (a column that is no
+    number, a damaged file) prints nothing but its error, never half a table."""
+    out, buffered = sys.stdout, io.StringIO()
     try:
-        main()
-        sys.stdout.flush()  # (here, where a reader gone is caught, not at the interpreter's exit)
+        sys.stdout = buffered
+        try:
+            main()
+        finally:
+            sys.stdout = out
+        out.write(buffered.getvalue())
+        out.flush()  # (here, where a reader gone is caught, not at the interpreter's exit)
     except BrokenPipeError:
         # A reader of the output that stopped early (`| head`, `| true`): the files are written
         # whole, only the lines printed about them are lost.

@@ -8,11 +8,11 @@ set -u
 bin=$1; src=$(cd "$2" && pwd)
 tmp=$(mktemp -d); trap 'rm -rf "$tmp"' EXIT
 fail=0
-refused() {  # refused WHAT PATTERN COMMAND...: exit 2 and a one-line error matching PATTERN
+refused() {  # refused WHAT PATTERN COMMAND...: exit 2, a one-line error matching PATTERN, no output
   local what=$1 pattern=$2; shift 2
   local rc=0
   "$@" > "$tmp/out" 2> "$tmp/err" || rc=$?
-  if [ "$rc" -eq 2 ] && [ "$(wc -l < "$tmp/err")" -eq 1 ] && grep -q "$pattern" "$tmp/err"; then
+  if [ "$rc" -eq 2 ] && [ "$(wc -l < "$tmp/err")" -eq 1 ] && grep -q "$pattern" "$tmp/err" && [ ! -s "$tmp/out" ]; then
     echo "ok: $what refused"
   else
     echo "FAIL: $what: exit $rc"; cat "$tmp/err"; fail=1
@@ -135,6 +135,9 @@ SWEEP
 [ "$(awk -F'|' 'NR > 2 { gsub(/ /, ""); print $2 "/" $3 "/" $4 }' "$tmp/g.md" | tr '\n' ' ')" = "1e-05/10/2 0.001/10/2 0.001/100/2 " ] &&
   echo "ok: sweep_report: scientific notation by value, the base point's two seeds once" ||
   { echo "FAIL: sweep_report's rows"; cat "$tmp/g.md"; fail=1; }
+# (a figure that is no number is refused before any row: never half a table on stdout)
+refused "a column of text by sweep_report.py" "column complete holds 'true', not numbers" \
+  /usr/bin/python3 "$src/scripts/sweep_report.py" "$tmp/g" min_distance_m complete
 cp -r "$tmp/g" "$tmp/g_partial"
 awk -F, -v OFS=, 'NR == 1 { for (i = 1; i <= NF; i++) if ($i == "complete") c = i } NR == 3 { $c = "false" } { print }' \
   "$tmp/g/table.csv" > "$tmp/g_partial/table.csv"

@@ -55,6 +55,11 @@ add_subdirectory(app)
 install(TARGETS dronegame dronegame-world dronegame-planner dronegame-monitor RUNTIME DESTINATION bin)
 install(DIRECTORY ${CMAKE_BINARY_DIR}/share/dronegame DESTINATION share PATTERN __pycache__ EXCLUDE)
 install(DIRECTORY ${CMAKE_SOURCE_DIR}/configs/ DESTINATION share/dronegame/configs)
+# The report helpers the sweep files name (scripts/*_report.py, with the run_files.py they import):
+# P/share/dronegame/scripts/table1_report.py and so on.
+file(GLOB DRONEGAME_REPORTS ${CMAKE_SOURCE_DIR}/scripts/*_report.py)
+install(FILES ${DRONEGAME_REPORTS} ${CMAKE_SOURCE_DIR}/scripts/run_files.py DESTINATION share/dronegame/scripts)
+install(DIRECTORY ${CMAKE_SOURCE_DIR}/docs/img DESTINATION share/doc/dronegame)
 # (with the pages they link to: method-notes.md, table1.md, baselines.md, performance.md, history.md)
 install(FILES ${CMAKE_SOURCE_DIR}/docs/method.md ${CMAKE_SOURCE_DIR}/docs/method-notes.md
   ${CMAKE_SOURCE_DIR}/docs/config.md ${CMAKE_SOURCE_DIR}/docs/outputs.md ${CMAKE_SOURCE_DIR}/docs/distributed.md

@@ -9,6 +9,8 @@ name: dronegame
 
 x-dronegame: &dronegame
   image: dronegame:latest
+  # (the image the setup service builds: never pulled from a registry, where no such image is ours)
+  pull_policy: never
   # The run's identity every member checks (docs/distributed.md, "Several hosts"): override it
   # per run, DRONEGAME_RUN_ID=... docker compose ... up, when runs could share a network.
   environment:

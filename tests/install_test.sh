@@ -13,7 +13,9 @@ p=$tmp/prefix
 for f in bin/dronegame bin/dronegame-world bin/dronegame-planner bin/dronegame-monitor \
          share/dronegame/dds/loopback.xml share/dronegame/dds/qos.xml share/dronegame/plot.py \
          share/dronegame/view.py share/dronegame/configs/headon.yaml \
-         share/dronegame/configs/sweeps/table1.yaml share/doc/dronegame/method.md; do
+         share/dronegame/configs/sweeps/table1.yaml share/doc/dronegame/method.md \
+         share/dronegame/scripts/table1_report.py share/dronegame/scripts/run_files.py \
+         share/doc/dronegame/img/baselines.png; do
   [ -e "$p/$f" ] || { echo "FAIL: $f not installed"; exit 1; }
 done
 mkdir "$tmp/elsewhere"; cd "$tmp/elsewhere"
@@ -29,5 +31,8 @@ grep -q "$p/bin/dronegame-world" dist/logs/processes.csv ||
 cmp inproc/trajectories.csv dist/trajectories.csv
 "$p/bin/dronegame" plot dist > plot.log 2>&1 || { echo "FAIL: installed plot"; cat plot.log; exit 1; }
 ls dist/plots/*.png > /dev/null
+# The installed report helpers run (they import run_files.py from beside them).
+/usr/bin/python3 "$p/share/dronegame/scripts/run_report.py" dist > report.log 2>&1 ||
+  { echo "FAIL: installed run_report.py"; cat report.log; exit 1; }
 echo "ok: installed prefix runs from $tmp/elsewhere, in-process == distributed"
 cd /; assert_clean "$tmp" "$tmp/shm.before"

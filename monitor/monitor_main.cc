@@ -57,6 +57,8 @@ class Monitor {
         writer_(out_, config, scenario_, metrics_, "distributed", true),
         members_(layout_, args.run, ConfigHash(config)) {
     if (config.swarm.plan_feed) plan_in_.emplace(node_, dds::kPlanTopic, dds::kFeedReader);
+    // (a checkpoint has the section too: a killed monitor's last one is the run's summary)
+    writer_.SetCheckpointExtra([this](JsonWriter& j) { Figures(j, ""); });
   }
 
   dds::Node& node() { return node_; }

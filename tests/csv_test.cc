@@ -2,14 +2,17 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <fstream>
 #include <limits>
 #include <random>
 #include <sstream>
 #include <string>
 
+#include "dronegame/io/json.h"
 #include "dronegame/io/run_output.h"
 
 namespace dronegame {
@@ -56,6 +59,31 @@ TEST(CsvFile, FieldsAreFormattedAsPrintfWould) {
   }
   EXPECT_EQ(Slurp(path), want);
   std::remove(path.c_str());
+}
+
+}  // namespace
+}  // namespace dronegame
+
+namespace dronegame {
+namespace {
+
+// A summary's instants are the logs' (trajectories.csv writes time_s as %.10g): a drone lost at
+// step 61 of 0.1 s is at 6.1 in both, so that they join exactly.
+TEST(AsLoggedTime, IsTheInstantTheCsvLogsWrite) {
+  EXPECT_EQ(AsLoggedTime(61 * 0.1), 6.1);
+  EXPECT_NE(61 * 0.1, 6.1);  // (what it mends)
+  EXPECT_EQ(AsLoggedTime(117 * 0.1), 11.7);
+  EXPECT_EQ(AsLoggedTime(0.0), 0.0);
+  EXPECT_TRUE(std::isnan(AsLoggedTime(std::nan(""))));
+  for (int step = 0; step < 5000; ++step) {
+    for (const double period : {0.1, 0.05, 0.3, 0.25}) {
+      const double t = step * period;
+      char logged[64];
+      std::snprintf(logged, sizeof logged, "%.10g", t);
+      EXPECT_EQ(AsLoggedTime(t), std::strtod(logged, nullptr)) << step << " x " << period;
+      EXPECT_NEAR(AsLoggedTime(t), t, 1e-9 * std::max(1.0, t));
+    }
+  }
 }
 
 }  // namespace

@@ -37,6 +37,9 @@ grep -q "world: stopped after" "$tmp/r/logs/world.log" || { echo "FAIL: the worl
 s="$tmp/r/summary.json"
 grep -q '"complete": false' "$s" || { echo "FAIL: the summary is not marked incomplete"; cat "$s"; exit 1; }
 grep -q '"checkpoint": true' "$s" || { echo "FAIL: the summary is not the monitor's checkpoint"; cat "$s"; exit 1; }
+# (with the distributed section a distributed run's summary has: the deliveries up to then)
+/usr/bin/python3 -c "import json, sys; d = json.load(open(sys.argv[1]))['distributed']; assert d['planner_processes'] == $drones and d['deliveries']['frames'] > 0" "$s" ||
+  { echo "FAIL: the checkpoint has no distributed section"; cat "$s"; exit 1; }
 # (the summary the monitor writes at its start says both as well: a checkpoint has steps)
 steps=$(json_number "$s" steps)
 [ "$steps" -ge 1 ] || { echo "FAIL: the checkpoint has $steps steps"; cat "$s"; exit 1; }
@@ -53,6 +56,11 @@ signal_monitor "$tmp/t" "$tmp/tlog" TERM
 grep -q "the monitor (pid $victim) stopped before the run ended" "$tmp/tlog" || { echo "FAIL: the monitor not named"; cat "$tmp/tlog"; exit 1; }
 grep -q "INCOMPLETE (interrupted)" "$tmp/tlog" || { echo "FAIL: not reported as interrupted"; cat "$tmp/tlog"; exit 1; }
 grep -q '"complete": false' "$tmp/t/summary.json" || { echo "FAIL: the summary is not marked incomplete"; exit 1; }
-awk -v t="$took" 'BEGIN { exit !(t < 30) }' || { echo "FAIL: the run went on $took s without its monitor"; exit 1; }
+# (at once: the world's progress shows it computing on, so it is stopped without the 6 s kept
+# for a world that ends by itself; a run with less than that to go completed unrecorded, its
+# monitor called failed)
+awk -v t="$took" 'BEGIN { exit !(t < 4) }' || { echo "FAIL: the run went on $took s without its monitor"; cat "$tmp/tlog"; exit 1; }
+grep -q "world: stopped after" "$tmp/t/logs/world.log" || { echo "FAIL: the world was not stopped"; tail "$tmp/t/logs/world.log"; exit 1; }
+if grep -q "failed:" "$tmp/tlog"; then echo "FAIL: a process reported as failed"; cat "$tmp/tlog"; exit 1; fi
 assert_clean "$tmp" "$tmp/shm.before"
 echo "ok: the monitor stopped from outside, exit 1 after $took s"

@@ -3,6 +3,7 @@
 #include <charconv>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 
 namespace dronegame {
 
@@ -11,6 +12,13 @@ std::string FormatDouble(double v) {
   char buf[64];
   auto r = std::to_chars(buf, buf + sizeof buf, v);
   return std::string(buf, r.ptr);
+}
+
+double AsLoggedTime(double t_s) {
+  if (!std::isfinite(t_s)) return t_s;
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%.10g", t_s);
+  return std::strtod(buf, nullptr);
 }
 
 std::string JsonEscape(const std::string& s) {

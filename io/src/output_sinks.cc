@@ -257,7 +257,7 @@ class DronesCsv final : public OutputSink {
         "mean_speed_desired_mps,path_length_m,min_distance_m,min_obstacle_distance_m,lost_at_s\n";
     std::vector<double> lost_at(groups_.size(), std::nan(""));
     for (const LostDrone& l : lost) {
-      if (l.drone >= 0 && l.drone < static_cast<int>(lost_at.size())) lost_at[l.drone] = l.t_s;
+      if (l.drone >= 0 && l.drone < static_cast<int>(lost_at.size())) lost_at[l.drone] = AsLoggedTime(l.t_s);
     }
     std::vector<double> passage(groups_.size(), std::nan(""));
     for (const Crossing& c : m.crossings()) passage[c.drone] = c.speed_desired_mps;

@@ -216,7 +216,7 @@ void RunWriter::Checkpoint(const StepView& v) {
     r.comm_active = true;
     r.comm = *v.comm;
   }
-  WriteFile(dir_ + "/summary.json", SummaryJson(mode_, config_, r, metrics_, {}, true));
+  WriteFile(dir_ + "/summary.json", SummaryJson(mode_, config_, r, metrics_, checkpoint_extra_, true));
   for (const auto& sink : sinks_.all) sink->OnCheckpoint(metrics_);
   while (next_checkpoint_s_ <= v.t_s + 1e-9) next_checkpoint_s_ += config_.monitor.checkpoint_every_s;
 }
@@ -233,7 +233,7 @@ std::vector<Figure> RunFigures(const RunResult& result, const RunMetrics& m) {
   }
   return {
       {"min_distance_m", m.min_distance_m()},
-      {"min_distance_time_s", m.min_distance_time_s()},
+      {"min_distance_time_s", AsLoggedTime(m.min_distance_time_s())},
       {"min_distance_between_groups_m", m.min_distance_between_groups_m()},
       {"min_obstacle_distance_m", m.min_obstacle_distance_m()},
       {"avg_speed_desired_mps", m.avg_speed_desired_mps()},
@@ -291,7 +291,7 @@ std::string SummaryJson(const std::string& mode, const Config& config, const Run
   // observes the end state too).
   j.Field("checkpoint", checkpoint);
   j.Field("steps", result.steps);
-  j.Field("sim_time_s", result.sim_time_s);
+  j.Field("sim_time_s", AsLoggedTime(result.sim_time_s));
   j.Field("wall_time_s", result.wall_time_s);
   j.Field("sim_seconds_per_wall_second",
           result.wall_time_s > 0 ? result.sim_time_s / result.wall_time_s : 0.0);
@@ -424,7 +424,7 @@ std::string SummaryJson(const std::string& mode, const Config& config, const Run
     j.BeginObject();
     j.Field("drone", l.drone);
     j.Field("step", l.step);
-    j.Field("time_s", l.t_s);
+    j.Field("time_s", AsLoggedTime(l.t_s));
     j.Field("reason", l.reason);
     j.Field("participant", l.participant);
     j.EndObject();

@@ -35,5 +35,9 @@ class JsonWriter {
 std::string JsonEscape(const std::string& s);
 /// Shortest text that reads back as the same double; non-finite values become null.
 std::string FormatDouble(double v);
+/// A simulated instant as the CSV logs write it (10 significant digits, "%.10g"): a time the
+/// summary or drones.csv gives (a drone lost at step 61 of 0.1 s: 6.1, not 61 x 0.1 =
+/// 6.1000000000000005) then joins exactly with trajectories.csv's time_s. Non-finite as it is.
+double AsLoggedTime(double t_s);
 
 }  // namespace dronegame

@@ -96,6 +96,9 @@ class RunWriter final : public StepObserver {
   bool WantsPlans(int step) const override;
   /// Writes what the last observation added, drones.csv and the final summary.json.
   void Finish(const RunResult& result, const SummaryExtra& extra = {});
+  /// What each checkpoint's summary.json adds (the monitor's `distributed` section, as the
+  /// final summary has it): a run whose monitor was killed keeps it in its last checkpoint.
+  void SetCheckpointExtra(SummaryExtra extra) { checkpoint_extra_ = std::move(extra); }
 
  private:
   void Checkpoint(const StepView& v);
@@ -107,6 +110,7 @@ class RunWriter final : public StepObserver {
   Sinks sinks_;
   double next_checkpoint_s_ = 0.0;
   double wall_start_s_ = 0.0;
+  SummaryExtra checkpoint_extra_;
 };
 
 /// The summary's JSON text (also used by sweeps). `checkpoint`: written while the run goes on.

@@ -693,15 +693,14 @@ class Launcher {
       // with exit 1, by itself, when a world stopped from outside sent its last frame: that
       // world is then still ending (its flushes, up to 4.5 s), so the world is given 6 s to end
       // on its own first (then AfterWorld, as for any world that ended), unless its progress
-      // shows it computing on: two more periods than when the monitor was seen ended (it
-      // writes one each period; a world that ends sends one more, its last). Before, a run with
-      // less than those 6 s to go completed unrecorded and the monitor was called failed.
+      // shows it computing on: two more periods than at the first progress seen once the
+      // monitor was seen ended (it writes one each period; a world that ends repeats its last
+      // step's). Before, a run with less than those 6 s to go completed unrecorded and the
+      // monitor was called failed.
       const Child& monitor = Get(dds::kMonitorName);
-      if (!monitor.running && monitor.ExitedWith(1) && !monitor_ended_) {
-        monitor_ended_ = Clock::now();
-        monitor_ended_seq_ = have_progress ? last.seq : 0;
-      }
-      const bool world_goes_on = monitor_ended_ && have_progress && last.seq >= monitor_ended_seq_ + 2;
+      if (!monitor.running && monitor.ExitedWith(1) && !monitor_ended_) monitor_ended_ = Clock::now();
+      if (monitor_ended_ && have_progress && !monitor_ended_seq_) monitor_ended_seq_ = last.seq;
+      const bool world_goes_on = monitor_ended_seq_ && last.seq >= *monitor_ended_seq_ + 2;
       if (monitor_ended_ && (world_goes_on || Clock::now() - *monitor_ended_ > std::chrono::seconds(6)) &&
           !(options_.stop && options_.stop->load())) {
         std::fprintf(stderr, "dronegame: the monitor (pid %d) stopped before the run ended (exit 1: a signal not from "
@@ -875,10 +874,16 @@ class Launcher {
           interrupted_ || killed_.count(c.name) || (stopped_.count(c.name) && c.ExitedWith(1));
       // (the world's exit 4 is its documented "complete, planners lost", not a failure of its own)
       const bool world_lost_planners = c.name == dds::kWorldName && c.ExitedWith(4);
-      if (c.Failed() && !during_teardown && !world_lost_planners && c.ExitedWith(1)) {
-        // (exit 1 is a process's "stopped by a signal", here one not from this launcher)
-        std::fprintf(stderr, "dronegame: %s (pid %d) was stopped from outside (exit code 1: a signal not from this launcher)\n",
-                     c.name.c_str(), static_cast<int>(c.pid));
+      // Exit 1 of the world or the monitor is its "stopped": by a signal not from this launcher,
+      // or, the monitor's, by itself once a world stopped so sent its last frame (the world
+      // is named then, the monitor not). A planner's exit 1 is reported as any failure.
+      const bool world_stopped_first = c.name == dds::kMonitorName && Get(dds::kWorldName).ExitedWith(1);
+      const bool stopped_from_outside = (c.name == dds::kWorldName || c.name == dds::kMonitorName) && c.ExitedWith(1);
+      if (c.Failed() && !during_teardown && stopped_from_outside) {
+        if (!world_stopped_first) {
+          std::fprintf(stderr, "dronegame: %s (pid %d) was stopped from outside (exit code 1: a signal not from this launcher)\n",
+                       c.name.c_str(), static_cast<int>(c.pid));
+        }
       } else if (c.Failed() && !during_teardown && !world_lost_planners) {
         std::fprintf(stderr, "dronegame: %s (pid %d) failed: %s; its log %s ends:\n%s", c.name.c_str(),
                      static_cast<int>(c.pid), c.How().c_str(), c.log.c_str(), Tail(c.log, 5).c_str());
@@ -916,7 +921,7 @@ class Launcher {
   std::vector<int> inherited_;  // the domain's and the run directory's locks, for every child
   KeyRemover keys_;   // the private keys of the run's own security material, at the end
   std::optional<Clock::time_point> monitor_ended_;  // when the monitor was seen ended with exit 1
-  std::uint64_t monitor_ended_seq_ = 0;             // the world's last progress then
+  std::optional<std::uint64_t> monitor_ended_seq_;  // the world's progress first seen after that
   bool interactive_;
   bool line_open_ = false;
   bool interrupted_ = false;

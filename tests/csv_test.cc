@@ -75,15 +75,32 @@ TEST(AsLoggedTime, IsTheInstantTheCsvLogsWrite) {
   EXPECT_EQ(AsLoggedTime(117 * 0.1), 11.7);
   EXPECT_EQ(AsLoggedTime(0.0), 0.0);
   EXPECT_TRUE(std::isnan(AsLoggedTime(std::nan(""))));
+  // Against what trajectories.csv's writer writes (CsvFile::Num(t, 10), output_sinks.cc), read
+  // back as a reader of the CSV reads it.
+  const std::string path = ::testing::TempDir() + "/csv_test_times_" + std::to_string(::getpid()) + ".csv";
+  std::vector<double> times;
   for (int step = 0; step < 5000; ++step) {
-    for (const double period : {0.1, 0.05, 0.3, 0.25}) {
-      const double t = step * period;
-      char logged[64];
-      std::snprintf(logged, sizeof logged, "%.10g", t);
-      EXPECT_EQ(AsLoggedTime(t), std::strtod(logged, nullptr)) << step << " x " << period;
-      EXPECT_NEAR(AsLoggedTime(t), t, 1e-9 * std::max(1.0, t));
-    }
+    for (const double period : {0.1, 0.05, 0.3, 0.25}) times.push_back(step * period);
   }
+  {
+    CsvFile csv;
+    csv.Open(path, "time_s");
+    for (const double t : times) {
+      csv.Num(t, 10);
+      csv.EndRow();
+    }
+    csv.Commit();
+    csv.Close();
+  }
+  std::istringstream lines(Slurp(path));
+  std::string line;
+  std::getline(lines, line);  // (the header)
+  for (const double t : times) {
+    ASSERT_TRUE(std::getline(lines, line));
+    EXPECT_EQ(AsLoggedTime(t), std::strtod(line.c_str(), nullptr)) << t << " logged as " << line;
+    EXPECT_NEAR(AsLoggedTime(t), t, 1e-9 * std::max(1.0, t));
+  }
+  std::remove(path.c_str());
 }
 
 }  // namespace

@@ -61,6 +61,9 @@ set +e; wait "$launcher"; rc=$?; set -e
 [ "$ms" -le 2000 ] || { echo "FAIL: the world took $ms ms to answer SIGTERM"; exit 1; }
 [ "$rc" -eq 1 ] || { echo "FAIL: launcher exit $rc after the world was stopped, want 1"; cat "$tmp/c.log"; exit 1; }
 # (the monitor ends by itself after the stopped world's last frame: not a monitor stopped from outside)
-if grep -q "stopped before the run ended" "$tmp/c.log"; then echo "FAIL: the monitor blamed"; cat "$tmp/c.log"; exit 1; fi
+if grep -q "stopped before the run ended\|monitor.*stopped from outside\|monitor.*failed" "$tmp/c.log"; then echo "FAIL: the monitor blamed"; cat "$tmp/c.log"; exit 1; fi
+# (the world is named as stopped from outside, not as failed)
+grep -q "dronegame: world (pid $world) was stopped from outside" "$tmp/c.log" && ! grep -q "world.*failed" "$tmp/c.log" ||
+  { echo "FAIL: the world stopped from outside not named so"; cat "$tmp/c.log"; exit 1; }
 echo "ok: children gone with their launcher; the world stopped $ms ms after SIGTERM"
 assert_clean "$tmp" "$tmp/shm.before"

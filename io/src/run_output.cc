@@ -193,6 +193,13 @@ RunWriter::RunWriter(const std::string& dir, const Config& config, const Scenari
 
 RunWriter::~RunWriter() = default;
 
+void RunWriter::SetCheckpointExtra(SummaryExtra extra) {
+  checkpoint_extra_ = std::move(extra);
+  if (!checkpointed_) {
+    WriteFile(dir_ + "/summary.json", SummaryJson(mode_, config_, RunResult{}, metrics_, checkpoint_extra_, true));
+  }
+}
+
 void RunWriter::OnStep(const StepView& v) {
   for (const auto& sink : sinks_.all) sink->OnStep(v, metrics_);
   if (v.t_s + 1e-9 >= next_checkpoint_s_) Checkpoint(v);
@@ -217,6 +224,7 @@ void RunWriter::Checkpoint(const StepView& v) {
     r.comm = *v.comm;
   }
   WriteFile(dir_ + "/summary.json", SummaryJson(mode_, config_, r, metrics_, checkpoint_extra_, true));
+  checkpointed_ = true;
   for (const auto& sink : sinks_.all) sink->OnCheckpoint(metrics_);
   while (next_checkpoint_s_ <= v.t_s + 1e-9) next_checkpoint_s_ += config_.monitor.checkpoint_every_s;
 }

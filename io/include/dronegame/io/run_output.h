@@ -98,7 +98,9 @@ class RunWriter final : public StepObserver {
   void Finish(const RunResult& result, const SummaryExtra& extra = {});
   /// What each checkpoint's summary.json adds (the monitor's `distributed` section, as the
   /// final summary has it): a run whose monitor was killed keeps it in its last checkpoint.
-  void SetCheckpointExtra(SummaryExtra extra) { checkpoint_extra_ = std::move(extra); }
+  /// The summary written at the start (a run killed before its first checkpoint) is written
+  /// again with it.
+  void SetCheckpointExtra(SummaryExtra extra);
 
  private:
   void Checkpoint(const StepView& v);
@@ -111,6 +113,7 @@ class RunWriter final : public StepObserver {
   double next_checkpoint_s_ = 0.0;
   double wall_start_s_ = 0.0;
   SummaryExtra checkpoint_extra_;
+  bool checkpointed_ = false;  // a checkpoint's summary.json replaced the one of the start
 };
 
 /// The summary's JSON text (also used by sweeps). `checkpoint`: written while the run goes on.

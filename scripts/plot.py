@@ -586,8 +586,10 @@ def plot_sweep(d, out):
     # A sweep's `vary` axes each run the base point again (the same case, swept values and seed:
     # the same figures): each such copy after the first is left out, as sweep_report.py leaves it
     # out, so that it counts neither as a seed nor in the bars.
+    # (the copy kept is a completed one where there is one: an interrupted sweep may have
+    # stopped the first and completed a later one)
     firsts, copy = set(), [False] * n
-    for i in range(n):
+    for i in sorted(range(n), key=lambda i: not done[i]):
         point = tuple(value(k, i) for k in axes_keys) + (value("seed", i),)
         copy[i] = point in firsts
         firsts.add(point)

@@ -54,6 +54,11 @@ def run_main(name, main):
         sys.stdout = buffered
         try:
             main()
+        except (SystemExit, KeyboardInterrupt):
+            # (--help, or Ctrl-C: what was printed goes out, as it did unbuffered)
+            sys.stdout = out
+            out.write(buffered.getvalue())
+            raise
         finally:
             sys.stdout = out
         out.write(buffered.getvalue())

@@ -135,6 +135,9 @@ SWEEP
 [ "$(awk -F'|' 'NR > 2 { gsub(/ /, ""); print $2 "/" $3 "/" $4 }' "$tmp/g.md" | tr '\n' ' ')" = "1e-05/10/2 0.001/10/2 0.001/100/2 " ] &&
   echo "ok: sweep_report: scientific notation by value, the base point's two seeds once" ||
   { echo "FAIL: sweep_report's rows"; cat "$tmp/g.md"; fail=1; }
+# (--help still prints: the output is held back only until the report returns or exits)
+/usr/bin/python3 "$src/scripts/flow_report.py" --help | grep -q "^usage: flow_report.py" &&
+  echo "ok: a report's --help prints" || { echo "FAIL: flow_report.py --help printed nothing"; fail=1; }
 # (a figure that is no number is refused before any row: never half a table on stdout)
 refused "a column of text by sweep_report.py" "column complete holds 'true', not numbers" \
   /usr/bin/python3 "$src/scripts/sweep_report.py" "$tmp/g" min_distance_m complete

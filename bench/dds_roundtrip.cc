@@ -11,6 +11,7 @@
 //   dds_roundtrip answer DOMAIN PROFILE INDEX WARMUP POINTS
 #include <sys/resource.h>
 
+#include <algorithm>
 #include <cstdio>
 #include <cstdlib>
 #include <memory>
@@ -91,20 +92,36 @@ int Hub(int domain, const std::string& profile, int processes, long rounds, long
   Received<msg::Trajectories> in;
   double cpu0 = 0.0;
   auto t0 = Clock::now();
+  long resent = 0;
+  std::vector<char> answered(static_cast<std::size_t>(processes));
   for (long r = 0; r < warmup + rounds; ++r) {
     if (r == warmup) {
       cpu0 = CpuSeconds();
       t0 = Clock::now();
+      resent = 0;
     }
     m.seq(static_cast<unsigned long long>(r));
     m.message(static_cast<unsigned long long>(r + 1));
     for (auto& w : out) w->Write(m);
+    std::fill(answered.begin(), answered.end(), 0);
+    // Best effort, as the run's control topics: a request or answer lost is written again after
+    // 0.1 s (the world's first repeat, protocol.h), and counted.
+    int tries = 0;
     for (int got = 0; got < processes;) {
-      if (!answers.Take(&in, After(5.0))) {
-        std::fprintf(stderr, "dds_roundtrip: no answer to round %ld within 5 s (best effort: a loss)\n", r);
-        return 1;
+      if (!answers.Take(&in, After(0.1))) {
+        if (++tries > 50) {
+          std::fprintf(stderr, "dds_roundtrip: round %ld: %d of %d answers after 50 repeats\n", r, got, processes);
+          return 1;
+        }
+        for (int p = 0; p < processes; ++p) {
+          if (!answered[p]) out[p]->Write(m), ++resent;
+        }
+        continue;
       }
-      if (in.data.answers() == static_cast<unsigned long long>(r + 1)) ++got;
+      const int p = in.data.process();
+      if (in.data.answers() != static_cast<unsigned long long>(r + 1) || p < 0 || p >= processes || answered[p]) continue;
+      answered[p] = 1;
+      ++got;
     }
   }
   const double wall = std::chrono::duration<double>(Clock::now() - t0).count();
@@ -114,7 +131,7 @@ int Hub(int domain, const std::string& profile, int processes, long rounds, long
     for (auto& w : out) w->Write(m);
     std::this_thread::sleep_for(std::chrono::milliseconds(100));
   }
-  std::printf("hub rounds %ld processes %d wall_s %.6f cpu_s %.6f\n", rounds, processes, wall, cpu);
+  std::printf("hub rounds %ld processes %d wall_s %.6f cpu_s %.6f resent %ld\n", rounds, processes, wall, cpu, resent);
   return 0;
 }
 

@@ -27,13 +27,19 @@ mkdir -p "$out"
 pids=()
 stop_all() { for p in "${pids[@]}"; do kill "$p" 2>/dev/null || true; done; for p in "${pids[@]}"; do wait "$p" 2>/dev/null || true; done; pids=(); }
 trap stop_all EXIT
-domain=$(free_domain 140 120)
+# (a domain below the kernel's ephemeral ports, as the launcher's `auto` takes them, under the
+# same locks: never one a run or test holds)
+domain=$(free_domain 100 1)
+for n in "${counts[@]}"; do
+  # (answering process i is participant id 3 + i; a domain's ports hold ids up to 119)
+  [ "$n" -ge 1 ] && [ "$n" -le 110 ] || { echo "dds_roundtrip.sh: 1 to 110 answering processes, not $n" >&2; exit 2; }
+done
 exec 9>"/tmp/dronegame-dds-domain-$domain.lock"
 flock -n 9 || { echo "dds_roundtrip.sh: domain $domain taken meanwhile" >&2; exit 1; }
 echo "Fast DDS $(dpkg-query -W -f='${Version}' libfastrtps2.9 2>/dev/null || echo '?'), loopback, the control topics' QoS; $(nproc) cores; $rounds rounds after $warmup; $points-point predictions"
 echo
-echo "| answering processes | predictions per request | round [us] | CPU per round trip, all processes [us] | of which the hub [us] | same per sample [us] |"
-echo "| --- | --- | --- | --- | --- | --- |"
+echo "| answering processes | predictions per request | round [us] | CPU per round trip, all processes [us] | of which the hub [us] | same per sample [us] | requests written again |"
+echo "| --- | --- | --- | --- | --- | --- | --- |"
 for preds in ${PREDICTIONS:-1 20}; do
   for n in "${counts[@]}"; do
     log=$out/n${n}_p${preds}
@@ -46,9 +52,11 @@ for preds in ${PREDICTIONS:-1 20}; do
       pids+=("$!")
     done
     rc=0; wait "$hub" || rc=$?
+    # (a hub that failed sent no end: its answering processes are stopped, not waited for)
+    if [ "$rc" -ne 0 ]; then stop_all; echo "| $n | $preds | failed: see $log.* |"; continue; fi
     for p in "${pids[@]:1}"; do wait "$p" 2>/dev/null || rc=1; done
     pids=()
-    if [ "$rc" -ne 0 ]; then echo "| $n | $preds | failed: see $log.* |"; continue; fi
+    if [ "$rc" -ne 0 ]; then echo "| $n | $preds | an answering process failed: see $log.* |"; continue; fi
     cat "$log".answer[0-9]* > "$log.answers"
     /usr/bin/env python3 - "$log.hub" "$log.answers" "$n" "$preds" <<'PY'
 import sys
@@ -59,7 +67,11 @@ wall, hub_cpu = float(f["wall_s"]), float(f["cpu_s"])
 answers = [l.split() for l in open(sys.argv[2]) if l.startswith("answer ")]
 cpu = hub_cpu + sum(float(a[a.index("cpu_s") + 1]) for a in answers)
 trips = rounds * n
-print(f"| {n} | {preds} | {1e6 * wall / rounds:.0f} | {1e6 * cpu / trips:.0f} | {1e6 * hub_cpu / trips:.0f} | {1e6 * cpu / trips / 2:.0f} |")
+answered = sum(int(a[a.index("answered") + 1]) for a in answers)
+if len(answers) != n or answered < trips:
+    sys.exit(f"dds_roundtrip.sh: {len(answers)} of {n} answering processes reported, {answered} of {trips} answers")
+print(f"| {n} | {preds} | {1e6 * wall / rounds:.0f} | {1e6 * cpu / trips:.0f} | {1e6 * hub_cpu / trips:.0f} | "
+      f"{1e6 * cpu / trips / 2:.0f} | {f['resent']} |")
 PY
   done
 done

@@ -3,6 +3,16 @@
   dronegame's QoS per topic (docs/distributed.md): every writer and reader of every process is
   created from one of these profiles by name. Always loaded (from share/dronegame/dds/ next to the
   binaries), whatever participant profile swarm.dds_profile names.
+
+  Every history's payloads are DYNAMIC_REUSABLE: allocated as samples come, at their size, and
+  reused. PREALLOCATED_WITH_REALLOC allocated each endpoint's allocated_samples payloads at once,
+  each of the type's largest size (every sequence at its 100-element default bound: 168 kB for a
+  Negotiation, 894 kB for a Trajectories): blocks glibc maps one by one, mostly never touched,
+  that every process mapped at its start and unmapped at its end (on this host a page-table
+  change is a hypervisor call: libc's sysmalloc_mmap and the kernel's pvm_* calls were most of a
+  short run's planner samples). The main job: 29.9 / 28.1 / 36.1 against 31.7 / 33.2 / 39.7 CPU s, startup
+  5.8 / 5.3 / 7.4 against 6.4 / 6.5 / 8.8 s (one of three A/B passes; the same trajectories;
+  docs/performance.md, "What Fast DDS's round trips cost alone").
 -->
 <dds xmlns="http://www.eprosima.com/XMLSchemas/fastRTPS_Profiles">
   <profiles>
@@ -29,7 +39,7 @@
              (the default limit is 10 instances). -->
         <resourceLimitsQos><max_samples>2000000</max_samples><max_instances>100000</max_instances><max_samples_per_instance>16</max_samples_per_instance><allocated_samples>64</allocated_samples></resourceLimitsQos>
       </topic>
-      <historyMemoryPolicy>PREALLOCATED_WITH_REALLOC</historyMemoryPolicy>
+      <historyMemoryPolicy>DYNAMIC_REUSABLE</historyMemoryPolicy>
     </data_writer>
     <data_reader profile_name="dronegame.control.reader">
       <qos>
@@ -43,7 +53,7 @@
              (the default limit is 10 instances). -->
         <resourceLimitsQos><max_samples>2000000</max_samples><max_instances>100000</max_instances><max_samples_per_instance>16</max_samples_per_instance><allocated_samples>64</allocated_samples></resourceLimitsQos>
       </topic>
-      <historyMemoryPolicy>PREALLOCATED_WITH_REALLOC</historyMemoryPolicy>
+      <historyMemoryPolicy>DYNAMIC_REUSABLE</historyMemoryPolicy>
     </data_reader>
 
     <!-- Frames (world -> monitor): the monitor's record of the run must not miss one, so
@@ -61,7 +71,7 @@
       <!-- Heartbeats every 50 ms: a lost fragment is repaired, and an end-of-run flush
            (wait_for_acknowledgments) returns, without waiting the default 3 s. -->
       <times><heartbeatPeriod><sec>0</sec><nanosec>50000000</nanosec></heartbeatPeriod></times>
-      <historyMemoryPolicy>PREALLOCATED_WITH_REALLOC</historyMemoryPolicy>
+      <historyMemoryPolicy>DYNAMIC_REUSABLE</historyMemoryPolicy>
     </data_writer>
     <data_reader profile_name="dronegame.frame.reader">
       <qos>
@@ -73,7 +83,7 @@
         <historyQos><kind>KEEP_ALL</kind></historyQos>
         <resourceLimitsQos><max_samples>256</max_samples><max_instances>1</max_instances><max_samples_per_instance>256</max_samples_per_instance></resourceLimitsQos>
       </topic>
-      <historyMemoryPolicy>PREALLOCATED_WITH_REALLOC</historyMemoryPolicy>
+      <historyMemoryPolicy>DYNAMIC_REUSABLE</historyMemoryPolicy>
     </data_reader>
 
     <!-- Status (readiness, end of run): the latest per participant, also for late joiners. -->
@@ -90,7 +100,7 @@
       <!-- Heartbeats every 50 ms: a lost fragment is repaired, and an end-of-run flush
            (wait_for_acknowledgments) returns, without waiting the default 3 s. -->
       <times><heartbeatPeriod><sec>0</sec><nanosec>50000000</nanosec></heartbeatPeriod></times>
-      <historyMemoryPolicy>PREALLOCATED_WITH_REALLOC</historyMemoryPolicy>
+      <historyMemoryPolicy>DYNAMIC_REUSABLE</historyMemoryPolicy>
     </data_writer>
     <data_reader profile_name="dronegame.status.reader">
       <qos>
@@ -102,7 +112,7 @@
         <historyQos><kind>KEEP_LAST</kind><depth>1</depth></historyQos>
         <resourceLimitsQos><max_samples>100000</max_samples><max_instances>100000</max_instances><max_samples_per_instance>1</max_samples_per_instance><allocated_samples>16</allocated_samples></resourceLimitsQos>
       </topic>
-      <historyMemoryPolicy>PREALLOCATED_WITH_REALLOC</historyMemoryPolicy>
+      <historyMemoryPolicy>DYNAMIC_REUSABLE</historyMemoryPolicy>
     </data_reader>
 
     <!-- Progress (world -> launcher): a latest value; a missed one is replaced by the next. -->
@@ -119,7 +129,7 @@
       <!-- Heartbeats every 50 ms: a lost fragment is repaired, and an end-of-run flush
            (wait_for_acknowledgments) returns, without waiting the default 3 s. -->
       <times><heartbeatPeriod><sec>0</sec><nanosec>50000000</nanosec></heartbeatPeriod></times>
-      <historyMemoryPolicy>PREALLOCATED_WITH_REALLOC</historyMemoryPolicy>
+      <historyMemoryPolicy>DYNAMIC_REUSABLE</historyMemoryPolicy>
     </data_writer>
     <data_reader profile_name="dronegame.progress.reader">
       <qos>
@@ -131,7 +141,7 @@
         <historyQos><kind>KEEP_LAST</kind><depth>1</depth></historyQos>
         <resourceLimitsQos><max_samples>100000</max_samples><max_instances>100000</max_instances><max_samples_per_instance>1</max_samples_per_instance><allocated_samples>16</allocated_samples></resourceLimitsQos>
       </topic>
-      <historyMemoryPolicy>PREALLOCATED_WITH_REALLOC</historyMemoryPolicy>
+      <historyMemoryPolicy>DYNAMIC_REUSABLE</historyMemoryPolicy>
     </data_reader>
     <!-- The plan feed (planners -> monitor): best effort, one sample per planner process and
          control period with its drones' plans; a lost sample is gone (the monitor counts the
@@ -146,7 +156,7 @@
         <historyQos><kind>KEEP_LAST</kind><depth>4</depth></historyQos>
         <resourceLimitsQos><max_samples>400000</max_samples><max_instances>100000</max_instances><max_samples_per_instance>4</max_samples_per_instance><allocated_samples>64</allocated_samples></resourceLimitsQos>
       </topic>
-      <historyMemoryPolicy>PREALLOCATED_WITH_REALLOC</historyMemoryPolicy>
+      <historyMemoryPolicy>DYNAMIC_REUSABLE</historyMemoryPolicy>
     </data_writer>
     <data_reader profile_name="dronegame.feed.reader">
       <qos>
@@ -158,7 +168,7 @@
         <historyQos><kind>KEEP_LAST</kind><depth>4</depth></historyQos>
         <resourceLimitsQos><max_samples>400000</max_samples><max_instances>100000</max_instances><max_samples_per_instance>4</max_samples_per_instance><allocated_samples>64</allocated_samples></resourceLimitsQos>
       </topic>
-      <historyMemoryPolicy>PREALLOCATED_WITH_REALLOC</historyMemoryPolicy>
+      <historyMemoryPolicy>DYNAMIC_REUSABLE</historyMemoryPolicy>
     </data_reader>
   </profiles>
 </dds>

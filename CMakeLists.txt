@@ -57,7 +57,7 @@ install(DIRECTORY ${CMAKE_BINARY_DIR}/share/dronegame DESTINATION share PATTERN 
 install(DIRECTORY ${CMAKE_SOURCE_DIR}/configs/ DESTINATION share/dronegame/configs)
 # The report helpers the sweep files name (scripts/*_report.py, with the run_files.py they import):
 # P/share/dronegame/scripts/table1_report.py and so on.
-file(GLOB DRONEGAME_REPORTS ${CMAKE_SOURCE_DIR}/scripts/*_report.py)
+file(GLOB DRONEGAME_REPORTS CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/scripts/*_report.py)
 install(FILES ${DRONEGAME_REPORTS} ${CMAKE_SOURCE_DIR}/scripts/run_files.py DESTINATION share/dronegame/scripts)
 install(DIRECTORY ${CMAKE_SOURCE_DIR}/docs/img DESTINATION share/doc/dronegame)
 # (with the pages they link to: method-notes.md, table1.md, baselines.md, performance.md, history.md)

@@ -105,10 +105,10 @@ int Hub(int domain, const std::string& profile, int processes, long rounds, long
     for (auto& w : out) w->Write(m);
     std::fill(answered.begin(), answered.end(), 0);
     // Best effort, as the run's control topics: a request or answer lost is written again after
-    // 0.1 s (the world's first repeat, protocol.h), and counted.
+    // kResendAfter_s (the world's first repeat, protocol.h), and counted.
     int tries = 0;
     for (int got = 0; got < processes;) {
-      if (!answers.Take(&in, After(0.1))) {
+      if (!answers.Take(&in, After(kResendAfter_s))) {
         if (++tries > 50) {
           std::fprintf(stderr, "dds_roundtrip: round %ld: %d of %d answers after 50 repeats\n", r, got, processes);
           return 1;

@@ -290,8 +290,8 @@ TEST(Config, BadCommConfigsNameTheKey) {
       // At most 1e9, as every number of a config (a crash at 1e300 s was taken).
       {"comm.crash=3@1e300", "at_s must be >= 0, <= 1e9"},
       {"comm.crash=3@1e10", "at_s must be >= 0, <= 1e9"},
-      {"comm.silent=3@1-1e300", "times must be <= 1e9 s"},
-      {"comm.silent=3@2e9-.inf", "times must be <= 1e9 s"},
+      {"comm.silent=3@1-1e300", "times must be >= 0, <= 1e9 s"},
+      {"comm.silent=3@2e9-.inf", "times must be >= 0, <= 1e9 s"},
       {"comm.nope=1", "comm.nope"},
   };
   for (const auto& [set, want] : cases) {

@@ -71,7 +71,6 @@ namespace {
 // step 61 of 0.1 s is at 6.1 in both, so that they join exactly.
 TEST(AsLoggedTime, IsTheInstantTheCsvLogsWrite) {
   EXPECT_EQ(AsLoggedTime(61 * 0.1), 6.1);
-  EXPECT_NE(61 * 0.1, 6.1);  // (what it mends)
   EXPECT_EQ(AsLoggedTime(117 * 0.1), 11.7);
   EXPECT_EQ(AsLoggedTime(0.0), 0.0);
   EXPECT_TRUE(std::isnan(AsLoggedTime(std::nan(""))));

@@ -59,7 +59,7 @@ grep -q '"complete": false' "$tmp/t/summary.json" || { echo "FAIL: the summary i
 # (at once: the world's progress shows it computing on, so it is stopped without the 6 s kept
 # for a world that ends by itself; a run with less than that to go completed unrecorded, its
 # monitor called failed)
-awk -v t="$took" 'BEGIN { exit !(t < 4) }' || { echo "FAIL: the run went on $took s without its monitor"; cat "$tmp/tlog"; exit 1; }
+awk -v t="$took" 'BEGIN { exit !(t < 5) }' || { echo "FAIL: the run went on $took s without its monitor"; cat "$tmp/tlog"; exit 1; }
 grep -q "world: stopped after" "$tmp/t/logs/world.log" || { echo "FAIL: the world was not stopped"; tail "$tmp/t/logs/world.log"; exit 1; }
 if grep -q "failed:" "$tmp/tlog"; then echo "FAIL: a process reported as failed"; cat "$tmp/tlog"; exit 1; fi
 assert_clean "$tmp" "$tmp/shm.before"

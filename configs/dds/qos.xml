@@ -10,8 +10,8 @@
   Negotiation, 894 kB for a Trajectories): blocks glibc maps one by one, mostly never touched,
   that every process mapped at its start and unmapped at its end (on this host a page-table
   change is a hypervisor call: libc's sysmalloc_mmap and the kernel's pvm_* calls were most of a
-  short run's planner samples). The main job: 29.9 / 28.1 / 36.1 against 31.7 / 33.2 / 39.7 CPU s, startup
-  5.8 / 5.3 / 7.4 against 6.4 / 6.5 / 8.8 s (one of three A/B passes; the same trajectories;
+  short run's planner samples). The main job: 29.9-32.7 against 31.6-34.5 CPU s, startup
+  5.8-6.6 against 6.5-7.3 s (medians of three A/B passes of three pairs; the same trajectories;
   docs/performance.md, "What Fast DDS's round trips cost alone").
 -->
 <dds xmlns="http://www.eprosima.com/XMLSchemas/fastRTPS_Profiles">

@@ -662,8 +662,8 @@ void ResolveComm(Config& c, const Reader& r) {
     q.to_s = IsYamlInfinity(to) ? kInf : Number(to, what);  // .inf: to the end of the run
     if (!(q.from_s >= 0 && q.to_s > q.from_s)) throw InputError(what + ": expected 0 <= from_s < to_s");
     // (as every number of a config: docs/config.md, "Bounds"; .inf is the end of the run)
-    if (q.from_s > 1e9 || (std::isfinite(q.to_s) && q.to_s > 1e9)) {
-      throw InputError(what + ": times must be <= 1e9 s (.inf: to the end of the run)");
+    if (!kNonNegative.Contains(q.from_s) || (std::isfinite(q.to_s) && !kNonNegative.Contains(q.to_s))) {
+      throw InputError(what + ": times must be " + kNonNegative.text + " s (.inf: to the end of the run)");
     }
     for (const SilentInterval& earlier : c.comm.silent) {
       if (earlier.drone == q.drone && q.from_s < earlier.to_s && earlier.from_s < q.to_s) {
@@ -685,7 +685,7 @@ void ResolveComm(Config& c, const Reader& r) {
     CrashEvent ce;
     ce.drone = DroneId(Trim(e.substr(0, at)), what, drones);
     ce.at_s = Number(Trim(e.substr(at + 1)), what);
-    if (!(ce.at_s >= 0 && ce.at_s <= 1e9)) throw InputError(what + ": at_s must be >= 0, <= 1e9");
+    if (!kNonNegative.Contains(ce.at_s)) throw InputError(what + ": at_s must be " + kNonNegative.text);
     for (const CrashEvent& earlier : c.comm.crash) {
       if (earlier.drone == ce.drone) {
         throw InputError(what + ": drone " + std::to_string(ce.drone) + " crashes already (a planner stops once)");

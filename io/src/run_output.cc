@@ -402,9 +402,9 @@ std::string SummaryJson(const std::string& mode, const Config& config, const Run
     j.BeginObject("worst");
     j.BeginArray("pair").Value(static_cast<long long>(worst->drone_a)).Value(static_cast<long long>(worst->drone_b)).EndArray();
     j.Field("min_distance_m", worst->min_distance_m);
-    j.Field("min_time_s", worst->min_time_s);
-    j.Field("start_s", worst->start_s);
-    j.Field("end_s", worst->end_s);
+    j.Field("min_time_s", AsLoggedTime(worst->min_time_s));
+    j.Field("start_s", AsLoggedTime(worst->start_s));
+    j.Field("end_s", AsLoggedTime(worst->end_s));
     j.EndObject();
   } else {
     j.Null("worst");
@@ -421,7 +421,7 @@ std::string SummaryJson(const std::string& mode, const Config& config, const Run
     j.Field("drone", deepest->drone);
     j.Field("obstacle", m.obstacles().Name(deepest->obstacle));
     j.Field("min_distance_m", deepest->min_distance_m);
-    j.Field("min_time_s", deepest->min_time_s);
+    j.Field("min_time_s", AsLoggedTime(deepest->min_time_s));
     j.EndObject();
   } else {
     j.Null("worst");

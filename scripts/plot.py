@@ -32,7 +32,7 @@ import os
 import sys
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from run_files import BadInput, check_ends_whole, check_row_widths, load_json, run_main  # noqa: E402
+from run_files import BadInput, check_ends_whole, check_row_widths, first_copies, load_json, run_main  # noqa: E402
 
 import matplotlib
 
@@ -583,17 +583,12 @@ def plot_sweep(d, out):
         print(f"dronegame plot: note: {d}: {left_out} of {n} runs did not complete (complete = false): "
               "left out of the figures", file=sys.stderr)
 
-    # A sweep's `vary` axes each run the base point again (the same case, swept values and seed:
-    # the same figures): each such copy after the first is left out, as sweep_report.py leaves it
-    # out, so that it counts neither as a seed nor in the bars.
-    # (the copy kept is a completed one where there is one: an interrupted sweep may have
-    # stopped the first and completed a later one)
-    firsts, copy = set(), [False] * n
-    for i in sorted(range(n), key=lambda i: not done[i]):
-        point = tuple(value(k, i) for k in axes_keys) + (value("seed", i),)
-        copy[i] = point in firsts
-        firsts.add(point)
-    distinct = n - sum(copy)
+    # A sweep's `vary` axes each run the base point again: each copy but one is left out, as
+    # sweep_report.py leaves it out (run_files.first_copies), so that it counts neither as a seed
+    # nor in the bars.
+    kept = first_copies([tuple(value(k, i) for k in axes_keys) + (value("seed", i),) for i in range(n)], done)
+    copy = [not k for k in kept]
+    distinct = sum(kept)
 
     def sort_key(v):
         return (isinstance(v, str), v)

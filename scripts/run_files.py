@@ -123,17 +123,25 @@ def read_table(path, required, report):
     return d, header, rows
 
 
+def first_copies(points, done=None):
+    """Which runs of a sweep count, by index: the first run of each point (case, swept values,
+    seed; a sweep's `vary` axes each run the base point again, the same figures, which would
+    count as more seeds), a completed one where there is one (`done`: each run's complete flag;
+    an interrupted sweep may have stopped the first copy and completed a later one)."""
+    done = done if done is not None else [True] * len(points)
+    kept, seen = [False] * len(points), set()
+    for i in sorted(range(len(points)), key=lambda i: not done[i]):
+        if points[i] not in seen:
+            seen.add(points[i])
+            kept[i] = True
+    return kept
+
+
 def distinct_runs(header, rows):
-    """Each distinct run once: a sweep's `vary` axes each run the base point again (the same
-    case, swept values and seed: the same figures), which would count as more seeds."""
+    """Each distinct run once (first_copies)."""
     keys = header[1:header.index("seed") + 1]  # case, the swept keys, the seed
-    seen, distinct = set(), []
-    for r in rows:
-        point = tuple(r[k] for k in keys)
-        if point not in seen:
-            seen.add(point)
-            distinct.append(r)
-    return distinct
+    kept = first_copies([tuple(r[k] for k in keys) for r in rows])
+    return [r for r, k in zip(rows, kept) if k]
 
 
 def read_sweep(path, required, report, swept):

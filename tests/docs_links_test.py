@@ -15,8 +15,12 @@ files = [os.path.join(src, "README.md")] + sorted(glob.glob(os.path.join(src, "d
 
 def anchors(path):
     out = set()
+    fenced = False
     for line in open(path, encoding="utf-8"):
-        m = re.match(r"#+\s+(.*)", line)
+        if line.startswith("```"):
+            fenced = not fenced  # (a `#` line in a code block is no heading)
+            continue
+        m = None if fenced else re.match(r"#+\s+(.*)", line)
         if m:
             a = re.sub(r"[^\w\- ]", "", m.group(1).strip().lower()).replace(" ", "-")
             out.add(a)

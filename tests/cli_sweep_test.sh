@@ -39,6 +39,13 @@ printf 'base: %s\nvary:\n  game.beta0: [10,\n    .nan]\n' "$src/configs/oneonone
 set +e; "$bin" sweep "$tmp/bad_value.yaml" --check 2>"$tmp/err" >/dev/null; rc=$?; set -e
 [ "$rc" -eq 2 ] && grep -qF "$tmp/bad_value.yaml: run 1: $tmp/bad_value.yaml:4 (game.beta0=.nan): game.beta0: expected a number, got NaN" "$tmp/err" ||
   { echo "FAIL: a bad value's line: exit $rc"; cat "$tmp/err"; exit 1; }
+# keep_runs takes a truth value as a config does: a quoted one (or y/n) is refused, not read.
+for v in '"true"' 'y'; do
+  printf 'base: %s\nkeep_runs: %s\n' "$src/configs/oneonone.yaml" "$v" > "$tmp/bad_keep.yaml"
+  set +e; "$bin" sweep "$tmp/bad_keep.yaml" --check 2>"$tmp/err" >/dev/null; rc=$?; set -e
+  [ "$rc" -eq 2 ] && grep -qF "$tmp/bad_keep.yaml:2: keep_runs: expected true or false, unquoted" "$tmp/err" ||
+    { echo "FAIL: keep_runs: $v: exit $rc"; cat "$tmp/err"; exit 1; }
+done
 # --check lists the same runs as the table (number, seed, the swept values), runs none and
 # claims no directory; a bad sweep exits 2 there too.
 "$bin" sweep "$tmp/sweep.yaml" --check --out "$tmp/c" > "$tmp/list"

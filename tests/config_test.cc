@@ -325,6 +325,32 @@ TEST(Config, AnAliasedUnknownSectionIsRefused) {
   EXPECT_EQ(c.scenario.drones, 4);
 }
 
+// An override changes the key it names only, where the file shares the value or the section
+// with others through an alias (yaml-cpp's node assignment wrote through to every alias: a
+// --set of game.d0_m set game.d1_m too, and one of orca.radius_m social_force's).
+TEST(Config, AnOverrideChangesOnlyItsKeyThroughAliases) {
+  // A value shared by two keys, and one shared across sections.
+  const std::string shared = "game:\n  d0_m: &x 0.3\n  d1_m: *x\nscenario: {drones: &n 10}\n"
+                             "orca:\n  radius_m: 0.2\n  max_neighbors: *n\n";
+  Config c = ParseConfig(shared, "t.yaml", {"game.d0_m=0.5", "scenario.drones=12"});
+  EXPECT_EQ(c.game.d0_m, 0.5);
+  EXPECT_EQ(c.game.d1_m, 0.3);
+  EXPECT_EQ(c.scenario.drones, 12);
+  EXPECT_EQ(c.control.orca.max_neighbors, 10);
+  c = ParseConfig(shared, "t.yaml", {"game.d1_m=0.05"});
+  EXPECT_EQ(c.game.d0_m, 0.3);
+  EXPECT_EQ(c.game.d1_m, 0.05);
+  // A whole section shared by two: orca's override leaves social_force's radius as written.
+  const std::string two = "orca: &o\n  radius_m: 0.25\n  max_speed_mps: 2\nsocial_force: *o\n";
+  c = ParseConfig(two, "t.yaml", {"orca.radius_m=0.5"});
+  EXPECT_EQ(c.control.orca.radius_m, 0.5);
+  EXPECT_EQ(c.control.social_force.radius_m, 0.25);
+  EXPECT_EQ(c.control.social_force.max_speed_mps, 2.0);
+  // A bad override is still named as the --set it came from.
+  const std::string e = ErrorOf(two, {"orca.radius_m=-1"});
+  EXPECT_NE(e.find("--set orca.radius_m=-1"), std::string::npos) << e;
+}
+
 /// A 10-drone config with this comm section's body (indented keys).
 Config WithComm(const std::string& comm) {
   return ParseConfig("scenario:\n  drones: 10\ncomm:\n" + comm, "t.yaml", {});

@@ -354,11 +354,7 @@ class Reader {
     YAML::Node n = Get(key);
     if (!n) return;
     Unquoted(key, n, "true or false");
-    try {
-      *v = n.as<bool>();
-    } catch (const YAML::Exception&) {
-      Fail(key, n, "expected true or false, got '" + Text(n) + "'");
-    }
+    if (!PlainTruth(n, v)) Fail(key, n, "expected true or false (or on/off, yes/no), got '" + Text(n) + "'");
   }
 
   template <class E>
@@ -978,6 +974,19 @@ void CheckNodes(const YAML::Node& n, const std::string& source, int depth, long*
 }
 }  // namespace
 
+bool PlainTruth(const YAML::Node& n, bool* v) {
+  if (!n.IsScalar() || n.Tag() == "!") return false;
+  static const char* const kTrue[] = {"true", "True", "TRUE", "on", "On", "ON", "yes", "Yes", "YES"};
+  static const char* const kFalse[] = {"false", "False", "FALSE", "off", "Off", "OFF", "no", "No", "NO"};
+  for (const char* t : kTrue) {
+    if (n.Scalar() == t) return *v = true, true;
+  }
+  for (const char* f : kFalse) {
+    if (n.Scalar() == f) return *v = false, true;
+  }
+  return false;
+}
+
 /// One YAML document without duplicate keys (io/src/yaml_strict.h).
 YAML::Node LoadStrictYaml(const std::string& text, const std::string& source) {
   // Text only: a control byte (NUL above all) is binary data, and sends yaml-cpp's LoadAll into
@@ -1105,7 +1114,19 @@ Config ParseConfig(const std::string& yaml_text, const std::string& source,
     if (root[section] && !root[section].IsMap()) {
       throw InputError(label + ": section '" + section + "' is not a mapping in " + source);
     }
-    root[section][key.substr(dot + 1)] = value;
+    // The override changes the key it names, nothing else. yaml-cpp's assignment writes through
+    // to the node, which an alias shares (`d0_m: &x 0.1` with `d1_m: *x`; `social_force: *o`
+    // with `orca: &o ...`): the section is made a map of its own (the same key and value nodes,
+    // their positions kept for messages) and the key's entry replaced, not assigned to.
+    YAML::Node own(YAML::NodeType::Map);
+    if (root[section]) {
+      for (auto it = root[section].begin(); it != root[section].end(); ++it) own.force_insert(it->first, it->second);
+    }
+    root.remove(section);
+    const std::string name = key.substr(dot + 1);
+    own.remove(name);
+    own[name] = value;
+    root[section] = own;
     overridden[key] = label;
   }
 

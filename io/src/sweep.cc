@@ -212,12 +212,8 @@ SweepSpec LoadSweep(const std::string& path) {
       }
     }
   }
-  if (root["keep_runs"]) {
-    try {
-      s.keep_runs = root["keep_runs"].as<bool>();
-    } catch (const YAML::Exception&) {
-      throw InputError(At(path, root["keep_runs"]) + ": keep_runs: expected true or false");
-    }
+  if (root["keep_runs"] && !PlainTruth(root["keep_runs"], &s.keep_runs)) {
+    throw InputError(At(path, root["keep_runs"]) + ": keep_runs: expected true or false, unquoted");
   }
   return s;
 }

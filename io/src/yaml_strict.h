@@ -12,4 +12,9 @@ namespace dronegame {
 /// or a duplicate key, with the line and column.
 YAML::Node LoadStrictYaml(const std::string& text, const std::string& source);
 
+/// A truth value written plainly: true or false, on or off, yes or no (each also Capitalised or
+/// in capitals), not quoted. yaml-cpp's as<bool> also takes y and n, which a slip of a key or
+/// a value makes too easily. False when `n` is no such value (*v untouched).
+bool PlainTruth(const YAML::Node& n, bool* v);
+
 }  // namespace dronegame

@@ -158,7 +158,7 @@ def snapshots(d, out, summary, times, made):
               "no snapshots", file=sys.stderr)
         return
     plans = load_numeric(os.path.join(d, "plans.csv"), ["time_s", "drone", "group", "k", "x_m", "y_m", "z_m"])
-    obstacles = read_csv(os.path.join(d, "obstacles.csv"), required=False, text={"kind"})
+    obstacles = read_csv(os.path.join(d, "obstacles.csv"), text={"kind"})  # (written at the start)
     instants = np.unique(traj[:, 0])
     plan_times = np.unique(plans[:, 0]) if plans is not None and len(plans) else np.array([])
     if times is None:
@@ -270,7 +270,7 @@ def min_distance_plot(d, out, ts, summary, made):
         ax.axhline(clearance, color="tab:brown", ls=":", lw=1, label=f"obstacle clearance {clearance:g} m")
     # The losses of separation, found on the path between the instants (events.csv): marked at
     # their smallest distance, which the curves, taken at the instants, may not reach.
-    events = read_csv(os.path.join(d, "events.csv"), required=False, text=set())
+    events = read_csv(os.path.join(d, "events.csv"), text=set())  # (its header written at the start)
     if events is not None and events["_rows"]:
         ax.scatter(events["min_time_s"], events["min_distance_m"], marker="v", s=22, color="red", zorder=3,
                    label="loss of separation: closest (between instants)")
@@ -364,8 +364,12 @@ def flow_plot(d, out, made):
     save(fig, out, "flow.png", made)
 
 
-def delay_plot(d, out, made):
+def delay_plot(d, out, summary, made):
     dr = read_csv(os.path.join(d, "drones.csv"), text=set())
+    # One row per drone, at every checkpoint: fewer is a damaged file, not fewer drones.
+    if isinstance(summary.get("drones"), int) and dr["_rows"] != summary["drones"]:
+        raise BadInput(f"{os.path.join(d, 'drones.csv')}: {dr['_rows']} rows for the summary's "
+                       f"{summary['drones']} drones: damaged")
     fig, ax = plt.subplots(figsize=(7, 4))
     groups = sorted(set(dr["group"])) if dr["_rows"] else []
     crossed = ~np.isnan(dr["delay_s"]) if dr["_rows"] else None
@@ -460,8 +464,10 @@ def reactive_solver_plot(s, algorithm, out, made, bound=None):
     save(fig, out, "solver.png", made)
 
 
-def comm_plot(d, out, made):
-    c = read_csv(os.path.join(d, "comm.csv"), required=False, text=set())
+def comm_plot(d, out, summary, made):
+    # Written when the fault model is on (summary.json comm.active), and only then.
+    active = bool((summary.get("comm") or {}).get("active"))
+    c = read_csv(os.path.join(d, "comm.csv"), required=active, text=set())
     if c is None:
         return
     fig, axes = plt.subplots(2, 1, figsize=(8, 5.5), sharex=True)
@@ -518,9 +524,9 @@ def plot_run(d, out, times):
     speed_plot(out, ts, made)
     lanes_plot(out, ts, made)
     flow_plot(d, out, made)
-    delay_plot(d, out, made)
+    delay_plot(d, out, summary, made)
     solver_plot(d, out, made, summary)
-    comm_plot(d, out, made)
+    comm_plot(d, out, summary, made)
     return made
 
 

@@ -55,7 +55,7 @@ def rows(path, required=True):
             reader = csv.reader(f)
             header = next(reader, None)
             if header is None:
-                return
+                raise BadInput(f"{path}: empty file (no header)")
             for n, r in enumerate(reader, start=2):
                 check_row_width(path, header, r, n)
                 yield dict(zip(header, r))
@@ -216,7 +216,7 @@ def main():
 
     obstacles = []
     ground = False
-    for where, r in numbered(os.path.join(d, "obstacles.csv"), required=False):
+    for where, r in numbered(os.path.join(d, "obstacles.csv")):
         if r["kind"] == "ground":
             ground = True
         else:
@@ -231,13 +231,13 @@ def main():
     # Losses of separation and obstacle events: who, when, how close (the page marks and lists
     # them; events.csv is written as events end, the open ones last).
     events = []
-    for where, r in numbered(os.path.join(d, "events.csv"), required=False):
+    for where, r in numbered(os.path.join(d, "events.csv")):
         events.append({"a": drone_id(r["drone_a"], n, where), "b": drone_id(r["drone_b"], n, where),
                        "start": number(r["start_s"], where), "end": number(r["end_s"], where),
                        "min": number(r["min_distance_m"], where), "at": number(r["min_time_s"], where),
                        "open": r.get("open") == "1"})
     obstacle_events = []
-    for where, r in numbered(os.path.join(d, "obstacle_events.csv"), required=False):
+    for where, r in numbered(os.path.join(d, "obstacle_events.csv")):
         obstacle_events.append({"drone": drone_id(r["drone"], n, where), "obstacle": r["obstacle"],
                                 "start": number(r["start_s"], where), "end": number(r["end_s"], where),
                                 "min": number(r["min_distance_m"], where), "at": number(r["min_time_s"], where)})

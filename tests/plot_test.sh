@@ -103,6 +103,34 @@ sed -i '1000d' "$tmp/gap/trajectories.csv"
 set +e; "$bin" view "$tmp/gap" > "$tmp/out" 2>&1; rc=$?; set -e
 [ "$rc" -eq 2 ] && grep -q "has 99 rows of 100 drones: damaged" "$tmp/out" ||
   { echo "FAIL: view of a run with a drone-instant missing exited $rc, want 2"; cat "$tmp/out"; exit 1; }
+# Files every run writes at its start, gone or emptied since: plot and view drew the run without
+# them (no obstacles, no events) and exited 0; view read an empty CSV as one without rows.
+expect2_both() {  # DIR PATTERN: plot and view exit 2 and say PATTERN
+  local tool rc
+  for tool in plot view; do
+    set +e; "$bin" "$tool" "$1" > "$tmp/out" 2>&1; rc=$?; set -e
+    [ "$rc" -eq 2 ] && grep -q "$2" "$tmp/out" ||
+      { echo "FAIL: $tool of $1 exited $rc, want 2 and '$2'"; cat "$tmp/out"; exit 1; }
+  done
+}
+cp -r "$tmp/run" "$tmp/noevents" && rm "$tmp/noevents/events.csv"
+expect2_both "$tmp/noevents" "events.csv: no such file"
+cp -r "$tmp/run" "$tmp/noobst" && : > "$tmp/noobst/obstacles.csv"
+expect2_both "$tmp/noobst" "obstacles.csv: empty file (no header)"
+cp -r "$tmp/run" "$tmp/noobstev" && rm "$tmp/noobstev/obstacle_events.csv"
+set +e; "$bin" view "$tmp/noobstev" > "$tmp/out" 2>&1; rc=$?; set -e
+[ "$rc" -eq 2 ] && grep -q "obstacle_events.csv: no such file" "$tmp/out" ||
+  { echo "FAIL: view without obstacle_events.csv exited $rc"; cat "$tmp/out"; exit 1; }
+# drones.csv cut at a line boundary (the delay figure left the missing drones out), and a run
+# whose fault model was on without its comm.csv (no comm figure, no word).
+cp -r "$tmp/run" "$tmp/fewdrones" && sed -i '$d' "$tmp/fewdrones/drones.csv"
+expect2 "$tmp/fewdrones"
+grep -q "drones.csv: 99 rows for the summary's 100 drones: damaged" "$tmp/out" || { echo "FAIL: drones.csv cut: $(cat "$tmp/out")"; exit 1; }
+cp -r "$tmp/run" "$tmp/nocomm"
+/usr/bin/python3 -c 'import json, sys; p = sys.argv[1]; s = json.load(open(p)); s["comm"]["active"] = True; json.dump(s, open(p, "w"))' "$tmp/nocomm/summary.json"
+expect2 "$tmp/nocomm"
+grep -q "comm.csv: no such file" "$tmp/out" || { echo "FAIL: comm.csv missing: $(cat "$tmp/out")"; exit 1; }
+echo "ok: files a run writes at its start, missing or emptied, and a cut drones.csv refused by plot and view"
 # A sweep where no run completed: nothing to plot (exit 0 with an empty fundamental diagram
 # before); --times on a sweep (ignored before); a sweep with no table yet (running, or killed).
 cp -r "$tmp/sweep" "$tmp/nosweep" && rm -rf "$tmp/nosweep/plots"

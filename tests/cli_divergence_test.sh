@@ -24,3 +24,16 @@ grep -qE "; [0-9]+ of 2 drones crossed their plane; social_force: [0-9]+ drone-s
   { echo "FAIL: no crossings or clipped counts: $line"; exit 1; }
 grep -q '"fallback_steps": 20' "$tmp/sf/summary.json"
 echo "ok: a run of fallbacks says so on the console"
+# An in-process run says how far it is, and the first control step that does not converge is
+# named at once, not only in the summary at the end (v0 = 5 m/s makes the towards-target best
+# response cycle; a few iterations keep it quick). A converged run notes nothing.
+"$bin" run "$src/configs/oneonone.yaml" --inprocess --out "$tmp/cyc" --set sim.duration_s=0.2 \
+  --set game.v0_mps=5 --set solver.max_iterations=5 --set solver.max_sweeps=2 2> "$tmp/cyc.err" >/dev/null
+grep -q "^dronegame: note: control step 0 (t = 0.0 s) did not converge (Nash gap [0-9.e+]*), above solver.tolerance 1e-06" "$tmp/cyc.err" &&
+  [ "$(grep -c "did not converge" "$tmp/cyc.err")" -eq 1 ] &&
+  grep -q "^dronegame: t    0.2 / 0.2 s simulated | unconverged steps: 2 | " "$tmp/cyc.err" ||
+  { echo "FAIL: the unconverged steps are not said as the run goes:"; cat "$tmp/cyc.err"; exit 1; }
+"$bin" run "$src/configs/oneonone.yaml" --inprocess --out "$tmp/conv" --set sim.duration_s=1 2> "$tmp/conv.err" >/dev/null
+! grep -q "did not converge" "$tmp/conv.err" && grep -q "^dronegame: t    1.0 / 1.0 s simulated | unconverged steps: 0 | " "$tmp/conv.err" ||
+  { echo "FAIL: a converged run's progress:"; cat "$tmp/conv.err"; exit 1; }
+echo "ok: an in-process run's progress names its unconverged steps as they come"

@@ -744,6 +744,9 @@ def main():
     times = None
     if a.times:
         try:
+            # (Python's float() also reads 1_0 as 10, which the config loader refuses)
+            if "_" in a.times:
+                raise ValueError
             times = [float(x) for x in a.times.split(",")]
         except ValueError:
             raise BadInput(f"--times: expected numbers separated by commas, got '{a.times}'")

@@ -73,6 +73,7 @@ expect2() {
 }
 expect2 "$tmp/nothing"
 expect2 "$tmp/run" --times 10,abc
+expect2 "$tmp/run" --times 1_0
 expect2 "$tmp/run" --times 1000
 # The run's end (40 s) starts no period, so trajectories.csv has no row there: said so
 expect2 "$tmp/run" --times 40

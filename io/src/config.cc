@@ -993,7 +993,7 @@ YAML::Node LoadStrictYaml(const std::string& text, const std::string& source) {
   // an endless loop of documents (found by fuzz/config_fuzzer.cc).
   constexpr std::size_t kMaxYamlBytes = 64u << 20;
   if (text.size() > kMaxYamlBytes) {
-    throw InputError(source + ": " + std::to_string(text.size() >> 20) + " MB, more than a config can be (64 MB)");
+    throw InputError(source + ": more than 64 MB, more than a config can be");
   }
   int line = 1;
   for (const char ch : text) {

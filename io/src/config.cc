@@ -1040,7 +1040,9 @@ YAML::Node LoadStrictYaml(const std::string& text, const std::string& source) {
   try {
     root = YAML::Load(text);
   } catch (const YAML::Exception& e) {
-    throw InputError(Where(source, e.mark) + ": YAML syntax error: " + e.msg);
+    // ("bad file" is what yaml-cpp 0.7 says of brackets or blocks nested some 500 deep)
+    throw InputError(Where(source, e.mark) + ": YAML syntax error: " + e.msg +
+                     (e.msg == "bad file" ? " (nested deeper than yaml-cpp reads?)" : ""));
   }
   // yaml-cpp reads some junk (a lone ',') as nothing at all: only a null spelled out is null.
   if (root.IsNull() && content) {

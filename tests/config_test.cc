@@ -325,6 +325,13 @@ TEST(Config, AnAliasedUnknownSectionIsRefused) {
   EXPECT_EQ(c.scenario.drones, 4);
 }
 
+// Brackets nested deeper than yaml-cpp reads: its "bad file" is said to be that (it was all the
+// message said).
+TEST(Config, NestingTooDeepForYamlCppIsSaidSo) {
+  const std::string e = ErrorOf("game: " + std::string(600, '[') + std::string(600, ']') + "\n");
+  EXPECT_NE(e.find("YAML syntax error: bad file (nested deeper than yaml-cpp reads?)"), std::string::npos) << e;
+}
+
 // An override changes the key it names only, where the file shares the value or the section
 // with others through an alias (yaml-cpp's node assignment wrote through to every alias: a
 // --set of game.d0_m set game.d1_m too, and one of orca.radius_m social_force's).

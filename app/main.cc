@@ -211,6 +211,9 @@ class Progress final : public StepObserver {
   Progress(StepObserver* next, const RunMetrics& metrics, const Config& config)
       : next_(next), metrics_(metrics), config_(config), interactive_(::isatty(STDERR_FILENO) == 1),
         start_(std::chrono::steady_clock::now()), last_line_(start_) {}
+  ~Progress() override { EndLine(); }  // (also when the run ends by an exception)
+  Progress(const Progress&) = delete;
+  Progress& operator=(const Progress&) = delete;
   void OnStep(const StepView& v) override {
     next_->OnStep(v);
     const bool game = config_.control.algorithm == "game";
@@ -287,7 +290,7 @@ int Run(const Args& a) {
   Progress progress(&writer, metrics, config);
   const RunResult result = RunInProcess(scenario, config.game, config.solver, config.control,
                                         config.sim, &metrics, &progress, &g_stop, config.comm);
-  progress.EndLine();
+  progress.EndLine();  // (before the summary line)
   writer.Finish(result);
   // The solver's counts for the game; a reactive planner has no solver, only its clipped commands.
   char planning[160];

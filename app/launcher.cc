@@ -36,6 +36,7 @@
 #include "dronegame/io/manifest.h"
 #include "dronegame/io/run_dir.h"
 #include "dronegame/io/run_output.h"
+#include "progress_line.h"
 
 extern char** environ;
 
@@ -375,7 +376,7 @@ std::string Tail(const std::string& path, int lines) {
 class Launcher {
  public:
   Launcher(const Config& config, const LaunchOptions& options)
-      : config_(config), options_(options), interactive_(::isatty(STDERR_FILENO) == 1) {}
+      : config_(config), options_(options) {}
   ~Launcher() {
     // Whatever happened, nothing we started outlives us.
     for (Child& c : children_) {
@@ -808,11 +809,10 @@ class Launcher {
     return 0;
   }
 
-  /// Terminal: one line rewritten in place. Otherwise a plain line every 10% of simulated time
-  /// or every 10 s of wall time.
+  /// The progress line (progress_line.h): the simulated time once the world reports it, the
+  /// processes ready before.
   void ShowProgress(const dds::ProgressData* last, std::size_t ready, int expected_ready) {
-    const auto now = Clock::now();
-    const double wall = Seconds(now - start_).count();
+    const double wall = line_.WallSeconds();
     char line[256];
     if (last) {
       std::snprintf(line, sizeof(line), "t %6.1f / %.1f s simulated | %ld/%ld drones passed | %ld lost | %.1f s wall",
@@ -822,23 +822,10 @@ class Launcher {
       std::snprintf(line, sizeof(line), "starting: %zu of %d processes ready | %.1f s wall",
                     std::min(ready, static_cast<std::size_t>(expected_ready)), expected_ready, wall);
     }
-    if (interactive_) {
-      std::fprintf(stderr, "\r%-100s", line);
-      line_open_ = true;
-      return;
-    }
-    const double frac = last ? last->t_s / last->duration_s : -0.5;
-    if (frac >= last_reported_ + 0.1 || now - last_line_ > std::chrono::seconds(10)) {
-      std::fprintf(stderr, "dronegame: %s\n", line);
-      last_reported_ = std::max(last_reported_, frac);
-      last_line_ = now;
-    }
+    line_.Show(line, last ? last->t_s / last->duration_s : -0.5);
   }
 
-  void EndLine() {
-    if (line_open_) std::fputc('\n', stderr);
-    line_open_ = false;
-  }
+  void EndLine() { line_.End(); }
 
   /// DIR/logs/processes.csv: what each process was and cost (the scaling benchmark reads it).
   void WriteProcessTable(const std::string& out) {
@@ -922,16 +909,12 @@ class Launcher {
   KeyRemover keys_;   // the private keys of the run's own security material, at the end
   std::optional<Clock::time_point> monitor_ended_;  // when the monitor was seen ended with exit 1
   std::optional<std::uint64_t> monitor_ended_seq_;  // the world's progress first seen after that
-  bool interactive_;
-  bool line_open_ = false;
   bool interrupted_ = false;
   std::string failed_;
   std::set<std::string> killed_;
   std::set<std::string> stopped_;  // stopped because another child failed (StopChildren)
   std::vector<Child> children_;
-  Clock::time_point start_ = Clock::now();
-  Clock::time_point last_line_ = Clock::now();
-  double last_reported_ = -1.0;
+  ProgressLine line_;
 };
 
 }  // namespace

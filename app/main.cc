@@ -5,7 +5,6 @@
 #include <unistd.h>
 
 #include <algorithm>
-#include <chrono>
 #include <set>
 #include <atomic>
 #include <cerrno>
@@ -31,6 +30,7 @@
 #include "dronegame/io/sweep.h"
 #include "dronegame/io/version.h"
 #include "launcher.h"
+#include "progress_line.h"
 
 extern char** environ;
 
@@ -201,72 +201,63 @@ Args Parse(int argc, char** argv) {
   return a;
 }
 
-/// An in-process run's progress on stderr, as the distributed launcher shows its own: on a
-/// terminal one line rewritten in place, otherwise a plain line every 10% of the simulated time
-/// or 10 s of wall time; with the game, the control steps that did not converge so far, and a
-/// note at the first of them (a run of such steps is slow, and its plans are no equilibria).
-/// Reads the metrics after they saw the step (simulation.cc's Record calls it after them).
+/// An in-process run's progress on stderr (progress_line.h, as the launcher shows its own): with
+/// the game, the control steps that did not converge so far, and a note at the first of them (a
+/// run of such steps is slow, and its plans are no equilibria). Reads the metrics after they saw
+/// the step (simulation.cc's Record calls it after them).
 class Progress final : public StepObserver {
  public:
   Progress(StepObserver* next, const RunMetrics& metrics, const Config& config)
-      : next_(next), metrics_(metrics), config_(config), interactive_(::isatty(STDERR_FILENO) == 1),
-        start_(std::chrono::steady_clock::now()), last_line_(start_) {}
-  ~Progress() override { EndLine(); }  // (also when the run ends by an exception)
-  Progress(const Progress&) = delete;
-  Progress& operator=(const Progress&) = delete;
+      : next_(next), metrics_(metrics), config_(config) {}
   void OnStep(const StepView& v) override {
     next_->OnStep(v);
     const bool game = config_.control.algorithm == "game";
-    if (game && !noted_ && metrics_.unconverged_steps() > 0 && v.solve) {
-      const SolveSummary& s = *v.solve;
-      char gap[48] = "";
-      if (std::isfinite(s.nash_gap)) std::snprintf(gap, sizeof gap, " (Nash gap %.3g)", s.nash_gap);
-      EndLine();
-      std::fprintf(stderr,
-                   "dronegame: note: control step %d (t = %.1f s) did not converge%s, above "
-                   "solver.tolerance %.3g after %.2f s: its plans are no equilibrium, and a run of such "
-                   "steps is slow (docs/config.md: solver.tolerance, game.arrival_radius_m)\n",
-                   v.step, v.t_s, gap, config_.solver.tolerance, s.seconds);
-      noted_ = true;
-    }
-    const auto now = std::chrono::steady_clock::now();
-    const double wall = std::chrono::duration<double>(now - start_).count();
-    const double t = v.t_s + config_.control.period_s;  // (this step's period flown)
+    const int failed = metrics_.unconverged_steps() + metrics_.diverged_steps();
+    if (game && !noted_ && failed > 0 && v.solve) Note(v);
+    const double t = std::min(v.t_s + config_.control.period_s, config_.sim.duration_s);  // (flown)
     char line[200];
     char unconverged[48] = "";
     if (game) std::snprintf(unconverged, sizeof unconverged, " | unconverged steps: %d", metrics_.unconverged_steps());
-    std::snprintf(line, sizeof line, "t %6.1f / %.1f s simulated%s | %.1f s wall", std::min(t, config_.sim.duration_s),
-                  config_.sim.duration_s, unconverged, wall);
-    if (interactive_) {
-      // At most ten redraws a second (a small run's steps take microseconds).
-      if (now - last_line_ < std::chrono::milliseconds(100)) return;
-      std::fprintf(stderr, "\r%-100s", line);
-      open_ = true;
-      last_line_ = now;
-      return;
-    }
-    const double frac = t / config_.sim.duration_s;
-    if (frac >= reported_ + 0.1 - 1e-9 || now - last_line_ > std::chrono::seconds(10)) {
-      std::fprintf(stderr, "dronegame: %s\n", line);
-      reported_ = std::max(reported_, std::floor(frac * 10.0 + 1e-6) / 10.0);
-      last_line_ = now;
-    }
+    std::snprintf(line, sizeof line, "t %6.1f / %.1f s simulated%s | %.1f s wall", t, config_.sim.duration_s,
+                  unconverged, line_.WallSeconds());
+    line_.Show(line, t / config_.sim.duration_s);
   }
   bool WantsPlans(int step) const override { return next_->WantsPlans(step); }
-  /// Ends a line rewritten in place (before anything else is printed).
-  void EndLine() {
-    if (open_) std::fputc('\n', stderr);
-    open_ = false;
-  }
+  /// Ends the progress line (before the summary line).
+  void End() { line_.End(); }
 
  private:
+  /// The first step that did not converge (or diverged), as it comes.
+  void Note(const StepView& v) {
+    const SolveSummary& s = *v.solve;
+    std::string what;
+    char buf[160];
+    if (s.termination == Termination::kDiverged) {
+      what = "diverged";
+    } else if (std::isfinite(s.nash_gap) && s.nash_gap > config_.solver.tolerance) {
+      std::snprintf(buf, sizeof buf, "did not converge (Nash gap %.3g, above solver.tolerance %.3g)", s.nash_gap,
+                    config_.solver.tolerance);
+      what = buf;
+    } else {
+      // (the paper scheme: its co-state residual, not the gap, stopped above the tolerance)
+      std::snprintf(buf, sizeof buf, "did not converge within its iteration budget (solver.tolerance %.3g)",
+                    config_.solver.tolerance);
+      what = buf;
+    }
+    line_.End();
+    std::fprintf(stderr,
+                 "dronegame: note: control step %d (t = %.1f s) %s after %.2f s: its plans are no "
+                 "equilibrium, and a run of such steps is slow (docs/config.md: solver.tolerance, "
+                 "game.arrival_radius_m)\n",
+                 v.step, v.t_s, what.c_str(), s.seconds);
+    noted_ = true;
+  }
+
   StepObserver* next_;
   const RunMetrics& metrics_;
   const Config& config_;
-  bool interactive_;
-  std::chrono::steady_clock::time_point start_, last_line_;
-  double reported_ = 0.0;
-  bool open_ = false, noted_ = false;
+  ProgressLine line_;
+  bool noted_ = false;
 };
 
 int Run(const Args& a) {
@@ -290,7 +281,7 @@ int Run(const Args& a) {
   Progress progress(&writer, metrics, config);
   const RunResult result = RunInProcess(scenario, config.game, config.solver, config.control,
                                         config.sim, &metrics, &progress, &g_stop, config.comm);
-  progress.EndLine();  // (before the summary line)
+  progress.End();  // (before the summary line)
   writer.Finish(result);
   // The solver's counts for the game; a reactive planner has no solver, only its clipped commands.
   char planning[160];

@@ -134,8 +134,6 @@ def group_colour(g):
 
 
 def draw_obstacles(ax, obstacles, plane):
-    if obstacles is None:
-        return
     first = True
     for kind, x, y, r in zip(obstacles["kind"], obstacles["x_m"], obstacles["y_m"], obstacles["radius_m"]):
         if kind == "cylinder":
@@ -271,11 +269,11 @@ def min_distance_plot(d, out, ts, summary, made):
     # The losses of separation, found on the path between the instants (events.csv): marked at
     # their smallest distance, which the curves, taken at the instants, may not reach.
     events = read_csv(os.path.join(d, "events.csv"), text=set())  # (its header written at the start)
-    if events is not None and events["_rows"]:
+    if events["_rows"]:
         ax.scatter(events["min_time_s"], events["min_distance_m"], marker="v", s=22, color="red", zorder=3,
                    label="loss of separation: closest (between instants)")
     shown = np.concatenate([ts[k] for k in ("min_distance_m", "min_distance_between_groups_m", "min_obstacle_distance_m")] +
-                           ([events["min_distance_m"]] if events is not None and events["_rows"] else []))
+                           ([events["min_distance_m"]] if events["_rows"] else []))
     # A log scale when the distances span more than a decade (and none is negative: inside an
     # obstacle); within one decade a log axis has a single labelled tick. With a drone inside an
     # obstacle, a symmetric log scale, linear within 0.1 m of 0: a linear axis up to the groups'

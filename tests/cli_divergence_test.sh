@@ -29,11 +29,17 @@ echo "ok: a run of fallbacks says so on the console"
 # response cycle; a few iterations keep it quick). A converged run notes nothing.
 "$bin" run "$src/configs/oneonone.yaml" --inprocess --out "$tmp/cyc" --set sim.duration_s=0.2 \
   --set game.v0_mps=5 --set solver.max_iterations=5 --set solver.max_sweeps=2 2> "$tmp/cyc.err" >/dev/null
-grep -q "^dronegame: note: control step 0 (t = 0.0 s) did not converge (Nash gap [0-9.e+]*), above solver.tolerance 1e-06" "$tmp/cyc.err" &&
+grep -q "^dronegame: note: control step 0 (t = 0.0 s) did not converge (Nash gap [0-9.e+]*, above solver.tolerance 1e-06) after " "$tmp/cyc.err" &&
   [ "$(grep -c "did not converge" "$tmp/cyc.err")" -eq 1 ] &&
   grep -q "^dronegame: t    0.2 / 0.2 s simulated | unconverged steps: 2 | " "$tmp/cyc.err" ||
   { echo "FAIL: the unconverged steps are not said as the run goes:"; cat "$tmp/cyc.err"; exit 1; }
 "$bin" run "$src/configs/oneonone.yaml" --inprocess --out "$tmp/conv" --set sim.duration_s=1 2> "$tmp/conv.err" >/dev/null
 ! grep -q "did not converge" "$tmp/conv.err" && grep -q "^dronegame: t    1.0 / 1.0 s simulated | unconverged steps: 0 | " "$tmp/conv.err" ||
   { echo "FAIL: a converged run's progress:"; cat "$tmp/conv.err"; exit 1; }
+# The paper scheme's budget ends on its co-state residual, its gap below the tolerance: not said
+# to be above it.
+"$bin" run "$src/configs/oneonone.yaml" --inprocess --out "$tmp/pap" --set sim.duration_s=0.2 \
+  --set solver.method=paper --set solver.max_iterations=150 --set solver.tolerance=1e-3 2> "$tmp/pap.err" >/dev/null
+grep -q "^dronegame: note: control step 0 (t = 0.0 s) did not converge within its iteration budget (solver.tolerance 0.001)" "$tmp/pap.err" ||
+  { echo "FAIL: the paper scheme's unconverged step:"; cat "$tmp/pap.err"; exit 1; }
 echo "ok: an in-process run's progress names its unconverged steps as they come"

@@ -43,7 +43,8 @@ set +e; "$bin" sweep "$tmp/bad_value.yaml" --check 2>"$tmp/err" >/dev/null; rc=$
 for v in '"true"' 'y'; do
   printf 'base: %s\nkeep_runs: %s\n' "$src/configs/oneonone.yaml" "$v" > "$tmp/bad_keep.yaml"
   set +e; "$bin" sweep "$tmp/bad_keep.yaml" --check 2>"$tmp/err" >/dev/null; rc=$?; set -e
-  [ "$rc" -eq 2 ] && grep -qF "$tmp/bad_keep.yaml:2: keep_runs: expected true or false, unquoted" "$tmp/err" ||
+  want="got 'y'"; [ "$v" = 'y' ] || want="got the quoted text 'true' (write it without quotes)"
+  [ "$rc" -eq 2 ] && grep -qF "$tmp/bad_keep.yaml:2: keep_runs: expected true or false (or on/off, yes/no), $want" "$tmp/err" ||
     { echo "FAIL: keep_runs: $v: exit $rc"; cat "$tmp/err"; exit 1; }
 done
 # --check lists the same runs as the table (number, seed, the swept values), runs none and

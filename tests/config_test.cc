@@ -356,6 +356,13 @@ TEST(Config, AnOverrideChangesOnlyItsKeyThroughAliases) {
   // A bad override is still named as the --set it came from.
   const std::string e = ErrorOf(two, {"orca.radius_m=-1"});
   EXPECT_NE(e.find("--set orca.radius_m=-1"), std::string::npos) << e;
+  // The key keeps its place: of two unknown keys the one the --set names is reported, first in
+  // the file (it went to the end of its section, and the other was named).
+  const std::string order = ErrorOf("scenario:\n  zz1: 1\n  zz2: 2\n", {"scenario.zz1=3"});
+  EXPECT_NE(order.find("--set scenario.zz1=3: scenario.zz1: unknown key"), std::string::npos) << order;
+  // A null section that an alias shares stays null for the other key (it became a map).
+  const std::string null = ErrorOf("solver: {threads: &z}\ncomm: *z\n", {"comm.delay_s=0.1"});
+  EXPECT_NE(null.find("test.yaml:1:19: solver.threads: no value"), std::string::npos) << null;
 }
 
 /// A 10-drone config with this comm section's body (indented keys).

@@ -1111,24 +1111,36 @@ Config ParseConfig(const std::string& yaml_text, const std::string& source,
       throw InputError(label + ": cannot read the value: " + e.msg);
     }
     const std::string section = key.substr(0, dot);
-    // A section written with nothing under it (`comm:` and comments) is an empty one.
-    if (root[section] && root[section].IsNull()) root[section] = YAML::Node(YAML::NodeType::Map);
-    if (root[section] && !root[section].IsMap()) {
-      throw InputError(label + ": section '" + section + "' is not a mapping in " + source);
-    }
+    const std::string name = key.substr(dot + 1);
     // The override changes the key it names, nothing else. yaml-cpp's assignment writes through
     // to the node, which an alias shares (`d0_m: &x 0.1` with `d1_m: *x`; `social_force: *o`
-    // with `orca: &o ...`): the section is made a map of its own (the same key and value nodes,
-    // their positions kept for messages) and the key's entry replaced, not assigned to.
-    YAML::Node own(YAML::NodeType::Map);
-    if (root[section]) {
-      for (auto it = root[section].begin(); it != root[section].end(); ++it) own.force_insert(it->first, it->second);
+    // with `orca: &o ...`): the section is made a map of its own, and the root too, each from
+    // the same key and value nodes in their order (their positions kept for messages) with the
+    // overridden entry's value replaced (appended if it was not there). A section written with
+    // nothing under it (`comm:` and comments) is an empty one.
+    const YAML::Node old = static_cast<const YAML::Node&>(root)[section];  // (const: adds nothing)
+    if (old && !old.IsNull() && !old.IsMap()) {
+      throw InputError(label + ": section '" + section + "' is not a mapping in " + source);
     }
-    root.remove(section);
-    const std::string name = key.substr(dot + 1);
-    own.remove(name);
-    own[name] = value;
-    root[section] = own;
+    YAML::Node own(YAML::NodeType::Map);
+    bool replaced = false;
+    if (old && old.IsMap()) {
+      for (auto it = old.begin(); it != old.end(); ++it) {
+        const bool here = it->first.Scalar() == name;
+        own.force_insert(it->first, here ? value : it->second);
+        replaced = replaced || here;
+      }
+    }
+    if (!replaced) own.force_insert(name, value);
+    YAML::Node rebuilt(YAML::NodeType::Map);
+    bool placed = false;
+    for (auto it = root.begin(); it != root.end(); ++it) {
+      const bool here = it->first.Scalar() == section;
+      rebuilt.force_insert(it->first, here ? own : it->second);
+      placed = placed || here;
+    }
+    if (!placed) rebuilt.force_insert(section, own);
+    root.reset(rebuilt);
     overridden[key] = label;
   }
 

@@ -213,7 +213,10 @@ SweepSpec LoadSweep(const std::string& path) {
     }
   }
   if (root["keep_runs"] && !PlainTruth(root["keep_runs"], &s.keep_runs)) {
-    throw InputError(At(path, root["keep_runs"]) + ": keep_runs: expected true or false, unquoted");
+    const YAML::Node& k = root["keep_runs"];
+    throw InputError(At(path, k) + ": keep_runs: expected true or false (or on/off, yes/no), got " +
+                     (k.Tag() == "!" ? "the quoted text '" + k.Scalar() + "' (write it without quotes)"
+                                     : "'" + (k.IsScalar() ? k.Scalar() : std::string("a structure")) + "'"));
   }
   return s;
 }

@@ -208,16 +208,15 @@ Args Parse(int argc, char** argv) {
 class Progress final : public StepObserver {
  public:
   Progress(StepObserver* next, const RunMetrics& metrics, const Config& config)
-      : next_(next), metrics_(metrics), config_(config) {}
+      : next_(next), metrics_(metrics), config_(config), game_(config.control.algorithm == "game") {}
   void OnStep(const StepView& v) override {
     next_->OnStep(v);
-    const bool game = config_.control.algorithm == "game";
     const int failed = metrics_.unconverged_steps() + metrics_.diverged_steps();
-    if (game && !noted_ && failed > 0 && v.solve) Note(v);
+    if (game_ && !noted_ && failed > 0 && v.solve) Note(v);
     const double t = std::min(v.t_s + config_.control.period_s, config_.sim.duration_s);  // (flown)
     char line[200];
     char unconverged[48] = "";
-    if (game) std::snprintf(unconverged, sizeof unconverged, " | unconverged steps: %d", metrics_.unconverged_steps());
+    if (game_) std::snprintf(unconverged, sizeof unconverged, " | unconverged steps: %d", metrics_.unconverged_steps());
     std::snprintf(line, sizeof line, "t %6.1f / %.1f s simulated%s | %.1f s wall", t, config_.sim.duration_s,
                   unconverged, line_.WallSeconds());
     line_.Show(line, t / config_.sim.duration_s);
@@ -256,6 +255,7 @@ class Progress final : public StepObserver {
   StepObserver* next_;
   const RunMetrics& metrics_;
   const Config& config_;
+  const bool game_;  // (the game has a solver whose steps may not converge)
   ProgressLine line_;
   bool noted_ = false;
 };

@@ -34,7 +34,7 @@ grep -q "^dronegame: note: control step 0 (t = 0.0 s) did not converge (Nash gap
   grep -q "^dronegame: t    0.2 / 0.2 s simulated | unconverged steps: 2 | " "$tmp/cyc.err" ||
   { echo "FAIL: the unconverged steps are not said as the run goes:"; cat "$tmp/cyc.err"; exit 1; }
 "$bin" run "$src/configs/oneonone.yaml" --inprocess --out "$tmp/conv" --set sim.duration_s=1 2> "$tmp/conv.err" >/dev/null
-! grep -q "did not converge" "$tmp/conv.err" && grep -q "^dronegame: t    1.0 / 1.0 s simulated | unconverged steps: 0 | " "$tmp/conv.err" ||
+! grep -q "did not converge" "$tmp/conv.err" && ! grep -q "dronegame: note:" "$tmp/conv.err" && grep -q "^dronegame: t    1.0 / 1.0 s simulated | unconverged steps: 0 | " "$tmp/conv.err" ||
   { echo "FAIL: a converged run's progress:"; cat "$tmp/conv.err"; exit 1; }
 # The paper scheme's budget ends on its co-state residual, its gap below the tolerance: not said
 # to be above it.

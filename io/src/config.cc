@@ -354,7 +354,7 @@ class Reader {
     YAML::Node n = Get(key);
     if (!n) return;
     Unquoted(key, n, "true or false");
-    if (!PlainTruth(n, v)) Fail(key, n, "expected true or false (or on/off, yes/no), got '" + Text(n) + "'");
+    if (!PlainTruth(n, v)) Fail(key, n, std::string("expected ") + kPlainTruths + ", got '" + Text(n) + "'");
   }
 
   template <class E>
@@ -1085,6 +1085,23 @@ std::string ReadTextFile(const std::string& path, const char* what) {
   return text;
 }
 
+namespace {
+/// A new map of `map`'s key and value nodes in their order (their positions kept for messages),
+/// with `key`'s value `value` (appended if `map` has no such key). Nothing is assigned to: an
+/// alias may share any of `map`'s nodes, and yaml-cpp's assignment writes through to them.
+YAML::Node WithEntry(const YAML::Node& map, const std::string& key, const YAML::Node& value) {
+  YAML::Node out(YAML::NodeType::Map);
+  bool found = false;
+  for (auto it = map.begin(); it != map.end(); ++it) {
+    const bool here = it->first.Scalar() == key;
+    out.force_insert(it->first, here ? value : it->second);
+    found = found || here;
+  }
+  if (!found) out.force_insert(key, value);
+  return out;
+}
+}  // namespace
+
 Config ParseConfig(const std::string& yaml_text, const std::string& source,
                    const std::vector<std::string>& overrides, const std::vector<std::string>& where) {
   YAML::Node root = LoadStrictYaml(yaml_text, source);
@@ -1112,35 +1129,16 @@ Config ParseConfig(const std::string& yaml_text, const std::string& source,
     }
     const std::string section = key.substr(0, dot);
     const std::string name = key.substr(dot + 1);
-    // The override changes the key it names, nothing else. yaml-cpp's assignment writes through
-    // to the node, which an alias shares (`d0_m: &x 0.1` with `d1_m: *x`; `social_force: *o`
-    // with `orca: &o ...`): the section is made a map of its own, and the root too, each from
-    // the same key and value nodes in their order (their positions kept for messages) with the
-    // overridden entry's value replaced (appended if it was not there). A section written with
-    // nothing under it (`comm:` and comments) is an empty one.
+    // The override changes the key it names, nothing else, also where an alias shares the value
+    // or the section (`d0_m: &x 0.1` with `d1_m: *x`; `social_force: *o` with `orca: &o ...`):
+    // the section and the root are made anew (WithEntry). A section written with nothing under
+    // it (`comm:` and comments) is an empty one.
     const YAML::Node old = static_cast<const YAML::Node&>(root)[section];  // (const: adds nothing)
     if (old && !old.IsNull() && !old.IsMap()) {
       throw InputError(label + ": section '" + section + "' is not a mapping in " + source);
     }
-    YAML::Node own(YAML::NodeType::Map);
-    bool replaced = false;
-    if (old && old.IsMap()) {
-      for (auto it = old.begin(); it != old.end(); ++it) {
-        const bool here = it->first.Scalar() == name;
-        own.force_insert(it->first, here ? value : it->second);
-        replaced = replaced || here;
-      }
-    }
-    if (!replaced) own.force_insert(name, value);
-    YAML::Node rebuilt(YAML::NodeType::Map);
-    bool placed = false;
-    for (auto it = root.begin(); it != root.end(); ++it) {
-      const bool here = it->first.Scalar() == section;
-      rebuilt.force_insert(it->first, here ? own : it->second);
-      placed = placed || here;
-    }
-    if (!placed) rebuilt.force_insert(section, own);
-    root.reset(rebuilt);
+    const YAML::Node keys = old && old.IsMap() ? old : YAML::Node(YAML::NodeType::Map);
+    root.reset(WithEntry(root, section, WithEntry(keys, name, value)));
     overridden[key] = label;
   }
 

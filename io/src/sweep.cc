@@ -214,7 +214,7 @@ SweepSpec LoadSweep(const std::string& path) {
   }
   if (root["keep_runs"] && !PlainTruth(root["keep_runs"], &s.keep_runs)) {
     const YAML::Node& k = root["keep_runs"];
-    throw InputError(At(path, k) + ": keep_runs: expected true or false (or on/off, yes/no), got " +
+    throw InputError(At(path, k) + ": keep_runs: expected " + kPlainTruths + ", got " +
                      (k.Tag() == "!" ? "the quoted text '" + k.Scalar() + "' (write it without quotes)"
                                      : "'" + (k.IsScalar() ? k.Scalar() : std::string("a structure")) + "'"));
   }

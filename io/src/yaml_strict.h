@@ -16,5 +16,7 @@ YAML::Node LoadStrictYaml(const std::string& text, const std::string& source);
 /// in capitals), not quoted. yaml-cpp's as<bool> also takes y and n, which a slip of a key or
 /// a value makes too easily. False when `n` is no such value (*v untouched).
 bool PlainTruth(const YAML::Node& n, bool* v);
+/// What PlainTruth takes, for messages.
+inline constexpr const char* kPlainTruths = "true or false (or on/off, yes/no)";
 
 }  // namespace dronegame

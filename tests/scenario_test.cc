@@ -2,8 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <array>
-
 #include <cmath>
 
 #include "dronegame/core/error.h"
@@ -85,6 +85,48 @@ TEST(Scenario, MinimumSeparationIsHonoured) {
   for (std::size_t i = 0; i < sc.drones.size(); ++i)
     for (std::size_t j = i + 1; j < sc.drones.size(); ++j)
       EXPECT_GE((sc.drones[i].initial.p_world - sc.drones[j].initial.p_world).norm(), 0.3);
+}
+
+/// The smallest distance between two starts, every pair tested.
+double SmallestGapBruteForce(const Scenario& sc) {
+  double best = INFINITY;
+  for (std::size_t i = 0; i < sc.drones.size(); ++i)
+    for (std::size_t j = i + 1; j < sc.drones.size(); ++j)
+      best = std::min(best, (sc.drones[i].initial.p_world - sc.drones[j].initial.p_world).norm());
+  return best;
+}
+
+// The placement's grid against every pair: boxes crowded enough that most draws are refused
+// (a near position the grid missed would be a start closer than min_separation_m), in every
+// group scenario, the density kept or not.
+TEST(Scenario, TheGridMissesNoNearStartOfACrowdedBox) {
+  for (const ScenarioKind kind : {ScenarioKind::kHeadOn, ScenarioKind::kCrossing, ScenarioKind::kBottleneck}) {
+    for (const bool keep : {false, true}) {
+      ScenarioSpec s;
+      s.kind = kind;
+      s.drones = 600;
+      s.keep_density = keep;
+      s.min_separation_m = 0.27;  // (0.3 cannot place 600 head-on drones in 10,000 draws each)
+      const Scenario sc = MakeScenario(s, GameParams{});
+      ASSERT_EQ(sc.drones.size(), 600u);
+      EXPECT_GE(SmallestGapBruteForce(sc), 0.27) << ToString(kind) << (keep ? ", density kept" : "");
+    }
+  }
+}
+
+// A tiny min_separation_m refuses no draw, so it places the drones where 0 does (and, with the
+// grid's cells kept at 1 um or more, in linear time: 1e-300 put every start into one cell).
+TEST(Scenario, ATinyMinimumSeparationPlacesAsZeroDoes) {
+  ScenarioSpec s;
+  s.kind = ScenarioKind::kHeadOn;
+  s.drones = 20000;
+  s.min_separation_m = 0.0;
+  const Scenario zero = MakeScenario(s, GameParams{});
+  s.min_separation_m = 1e-300;
+  const Scenario tiny = MakeScenario(s, GameParams{});
+  ASSERT_EQ(zero.drones.size(), tiny.drones.size());
+  for (std::size_t i = 0; i < zero.drones.size(); ++i)
+    ASSERT_EQ(zero.drones[i].initial.p_world, tiny.drones[i].initial.p_world) << "drone " << i;
 }
 
 /// MakeScenario(s) refuses s with an InputError whose message holds `want`.

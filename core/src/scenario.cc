@@ -26,8 +26,9 @@ const char* ToString(ScenarioKind k) {
 namespace {
 
 constexpr int kDrawsPerDrone = 10000;
+constexpr double kMinCell_m = 1e-6;
 
-/// The drones placed so far, by cell of a grid of min_sep: a new position need only be tested
+/// The drones placed so far, by cell of a grid of min_sep (or more): a new position need only be tested
 /// against the 27 cells around its own (linear in the drone count, where testing every placed
 /// drone made 50,000 drones take minutes). The same decisions as that test, so the same starts.
 class PlacedGrid {
@@ -78,7 +79,10 @@ void FillBox(const Vec3& centre, const Vec3& half, int count, double min_sep, Rn
   // (min_sep 0: every position is far enough, as the test p - q < 0 never holds)
   std::optional<PlacedGrid> grid;
   if (min_sep > 0.0) {
-    grid.emplace(min_sep);
+    // Cells of at least 1 um: a cell only has to be as large as min_sep, and cells of a tiny
+    // min_sep (1e-300) put every position into the one clamped cell, tested against all the
+    // others (6.5 s to place 100,000 drones).
+    grid.emplace(std::max(min_sep, kMinCell_m));
     for (const Vec3& q : *placed) grid->Add(q);
   }
   for (int n = 0; n < count; ++n) {

@@ -37,18 +37,14 @@ t0=$(date +%s.%N)
 t1=$(date +%s.%N)
 "$bin" run "$config" --out "$out/short" --replace "$@" --set sim.duration_s=0.1 >/dev/null 2>"$out/short.log"
 same=no; cmp -s "$out/inprocess/trajectories.csv" "$out/distributed/trajectories.csv" && same=yes
-/usr/bin/env python3 - "$out" "$cores" "$goal" "$same" "$config $*" "$t0" "$t1" <<'PY'
-import csv, json, sys
+PYTHONPATH="$PWD/bench" /usr/bin/env python3 - "$out" "$cores" "$goal" "$same" "$config $*" "$t0" "$t1" <<'PY'
+import json, sys
+from process_cpu import process_cpu
 out, cores, goal, same, args = sys.argv[1], int(sys.argv[2]), float(sys.argv[3]), sys.argv[4], sys.argv[5]
 wall_d = float(sys.argv[7]) - float(sys.argv[6])
 
 def cpu_of(d):
-    rows = list(csv.DictReader(open(f"{out}/{d}/logs/processes.csv")))
-    by = {}
-    for r in rows:
-        kind = "planners" if r["name"].startswith("planner-") else r["name"]
-        by[kind] = by.get(kind, 0.0) + float(r["cpu_s"])
-    return sum(by.values()), by
+    return process_cpu(f"{out}/{d}")
 
 i = json.load(open(f"{out}/inprocess/summary.json"))
 d = json.load(open(f"{out}/distributed/summary.json"))

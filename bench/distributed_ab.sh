@@ -35,19 +35,14 @@ for pass in $(seq 1 "$n"); do
     rc=0
     "${ab_cmd[@]}" > "$ab_out/log.$q" 2>&1 || rc=$?
     t1=$(date +%s.%N)
-    /usr/bin/env python3 - "$ab_out/run.$q" "$q" "$pass" "$rc" "$t0" "$t1" "$rows" <<'PY'
-import csv, json, sys
+    PYTHONPATH="$ab_repo/bench" /usr/bin/env python3 - "$ab_out/run.$q" "$q" "$pass" "$rc" "$t0" "$t1" "$rows" <<'PY'
+import json, sys
+from process_cpu import process_cpu
 run, q, p, rc, t0, t1, rows = sys.argv[1:]
 wall = float(t1) - float(t0)
-cpu = {"all": 0.0, "world": 0.0, "planners": 0.0, "monitor": 0.0}
 try:
-    with open(run + "/logs/processes.csv", newline="") as f:
-        for r in csv.DictReader(f):
-            s = float(r["cpu_s"])
-            cpu["all"] += s
-            if r["name"] == "world": cpu["world"] += s
-            elif r["name"] == "monitor": cpu["monitor"] += s
-            elif r["name"].startswith("planner"): cpu["planners"] += s
+    total, cpu = process_cpu(run)
+    cpu["all"] = total
 except (OSError, KeyError, ValueError):
     cpu = None
 startup = None

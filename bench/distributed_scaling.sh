@@ -57,13 +57,13 @@ for n in "${counts[@]}"; do
   t1=$(date +%s.%N)
   stop_peer
   same=no; cmp -s "$out/inprocess_$n/trajectories.csv" "$out/distributed_$n/trajectories.csv" && same=yes
-  /usr/bin/env python3 - "$out" "$n" "$t0" "$t1" "$same" <<'PY'
-import csv, json, sys
+  PYTHONPATH="$PWD/bench" /usr/bin/env python3 - "$out" "$n" "$t0" "$t1" "$same" <<'PY'
+import json, sys
+from process_cpu import process_cpu
 out, n, t0, t1, same = sys.argv[1], int(sys.argv[2]), float(sys.argv[3]), float(sys.argv[4]), sys.argv[5]
 d = json.load(open(f"{out}/distributed_{n}/summary.json"))
 r = json.load(open(f"{out}/inprocess_{n}/summary.json"))
-rows = list(csv.DictReader(open(f"{out}/distributed_{n}/logs/processes.csv")))
-cpu = sum(float(x["cpu_s"]) for x in rows)
+cpu, _ = process_cpu(f"{out}/distributed_{n}")
 dist = d["distributed"]; dv = dist["deliveries"]
 sim = d["sim_time_s"]; steps = d["steps"]; wall = t1 - t0
 # Samples: a planner process's trajectories and commands come in one sample per message

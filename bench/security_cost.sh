@@ -47,11 +47,12 @@ for i in $(seq 1 "$repeat"); do
       fi
       wall=$(/usr/bin/env python3 -c "import sys; print(float(sys.argv[2]) - float(sys.argv[1]))" "$t0" "$t1")
       [ "$mode" = off ] && open_wall=$wall
-      /usr/bin/env python3 - "$dir" "$i" "$b" "$mode" "$wall" "${open_wall:-nan}" "$material" "$same" <<'PY'
-import csv, json, sys
+      PYTHONPATH="$PWD/bench" /usr/bin/env python3 - "$dir" "$i" "$b" "$mode" "$wall" "${open_wall:-nan}" "$material" "$same" <<'PY'
+import json, sys
+from process_cpu import process_cpu
 d, i, b, mode, wall, open_wall, material, same = sys.argv[1:]
 s = json.load(open(f"{d}/summary.json"))
-cpu = sum(float(r["cpu_s"]) for r in csv.DictReader(open(f"{d}/logs/processes.csv")))
+cpu, _ = process_cpu(d)
 ratio = "-" if mode == "off" else f"{float(wall) / float(open_wall):.2f}"
 print(f"| {i} | {b} | {mode} | {float(wall):.1f} | {ratio} | {s['distributed']['startup_s']:.2f} | {cpu:.1f} | {material} | {same} |")
 PY

@@ -20,6 +20,7 @@
 #include <memory>
 #include <optional>
 #include <random>
+#include <regex>
 #include <set>
 #include <sstream>
 #include <string>
@@ -204,6 +205,16 @@ std::string FirstLine(const std::string& path) {
   return line;
 }
 
+/// The last line of a file that is not empty ("" if none).
+std::string LastLine(const std::string& path) {
+  std::ifstream in(path);
+  std::string last;
+  for (std::string line; std::getline(in, line);) {
+    if (!line.empty()) last = line;
+  }
+  return last;
+}
+
 /// What a tool's log says went wrong: its first line that names an error (openssl verify prints
 /// the certificate's subject first, "error 10 at 0 depth lookup: certificate has expired" after),
 /// else its first line.
@@ -301,13 +312,34 @@ void CheckSecurityMaterial(const std::string& dir, int domain, int planner_proce
     // The key is the certificate's, the certificate the participant's (CN = its name), and
     // the grant names that certificate and holds now: Fast DDS would refuse each of these with
     // "Cannot create participant" or a participant that never matches.
-    // One call for the certificate's subject (its first line) and public key (the rest).
-    const std::string cert = openssl({"openssl", "x509", "-noout", "-subject", "-nameopt", "RFC2253", "-pubkey", "-in",
-                                      f.certificate},
+    // One call for the certificate's subject (its first line), public key (the PEM block) and
+    // signature algorithm (the -text line after it, nothing else of the text).
+    const std::string cert = openssl({"openssl", "x509", "-noout", "-subject", "-nameopt", "RFC2253", "-pubkey", "-text",
+                                      "-certopt",
+                                      "no_header,no_version,no_serial,no_validity,no_subject,no_issuer,no_pubkey,"
+                                      "no_extensions,no_aux,no_sigdump",
+                                      "-in", f.certificate},
                                      out_a.path(), f.certificate, "not a certificate");
     const std::size_t eol = cert.find('\n');
     std::string subject = cert.substr(0, eol);
-    const std::string cert_key = eol == std::string::npos ? std::string() : cert.substr(eol + 1);
+    const std::string end_key = "-----END PUBLIC KEY-----\n";
+    const std::size_t key_end = cert.find(end_key);
+    const std::string cert_key =
+        eol == std::string::npos || key_end == std::string::npos ? std::string()
+                                                                 : cert.substr(eol + 1, key_end + end_key.size() - eol - 1);
+    // Fast DDS 2.9 validates only certificates signed ecdsa-with-SHA256, sha256WithRSAEncryption
+    // or sha1WithRSAEncryption; another (ecdsa-with-SHA384) fails its participant's creation.
+    std::smatch sig;
+    const std::string cert_rest = key_end == std::string::npos ? std::string() : cert.substr(key_end);
+    const std::string algorithm = std::regex_search(cert_rest, sig, std::regex("Signature Algorithm: *([^\\s]+)"))
+                                      ? std::string(sig[1])
+                                      : std::string();
+    if (algorithm != "ecdsa-with-SHA256" && algorithm != "sha256WithRSAEncryption" &&
+        algorithm != "sha1WithRSAEncryption") {
+      throw InputError(key + f.certificate + ": signed " + (algorithm.empty() ? std::string("how, openssl does not say") : algorithm) +
+                       ", which Fast DDS 2.9 does not accept (ecdsa-with-SHA256, sha256WithRSAEncryption or "
+                       "sha1WithRSAEncryption; openssl's -sha256)");
+    }
     // (-passin: an encrypted key fails here instead of asking for its pass phrase; Fast DDS
     // could not read it either)
     const std::string key_key = openssl({"openssl", "pkey", "-pubout", "-passin", "pass:", "-in", f.private_key},
@@ -336,6 +368,11 @@ void CheckSecurityMaterial(const std::string& dir, int domain, int planner_proce
     if (from < 0 || to < 0 || now < from || now > to) {
       throw InputError(key + f.permissions + ": its grant holds from " + g.not_before + " to " + g.not_after +
                        " (local time, as Fast DDS reads it), not now");
+    }
+    if (!g.Allows(domain)) {
+      throw InputError(key + f.permissions + ": its grant's allow rules name no DDS domain " + std::to_string(domain) +
+                       " (swarm.domain): the other participants would refuse " + name +
+                       " (Fast DDS: \"Not found a rule allowing to use the domain_id\")");
     }
   }
 }
@@ -427,6 +464,17 @@ class Launcher {
       CheckSecurityMaterial(std::filesystem::absolute(swarm.security_dir).string(), swarm.domain,
                             layout.processes());
     }
+    if (swarm.security && swarm.security_dir.empty()) {
+      // The script's settings (DRONEGAME_* in the environment) and openssl, before anything is
+      // claimed: a refusal there is bad input, and leaves no half-made run directory.
+      const TempFile log;
+      const int rc = RunTool({"bash", dds::SecurityScript(), "--check"}, log.path());
+      if (rc == 2) throw InputError("swarm.security: " + LastLine(log.path()));
+      if (rc != 0) {
+        throw std::runtime_error("cannot check the DDS Security script " + dds::SecurityScript() + ": " +
+                                 (rc == -1 ? std::string("bash did not run it") : LastLine(log.path())));
+      }
+    }
     DomainLock domain(config_.swarm.domain, ports, participants);
     // A Ctrl-C during the checks (openssl runs in a process group of its own): nothing claimed.
     if (options_.stop && options_.stop->load()) {
@@ -472,7 +520,9 @@ class Launcher {
       const int rc = RunTool({"bash", dds::SecurityScript(), security, std::to_string(layout.processes()),
                               std::to_string(domain.domain())},
                              log, {"DRONEGAME_KEYS_RUN_ID=" + run_id_});
-      if (rc != 0) throw std::runtime_error("cannot make the run's DDS Security material (see " + log + ")");
+      if (rc != 0) {
+        throw std::runtime_error("cannot make the run's DDS Security material: " + LastLine(log) + " (" + log + ")");
+      }
       // (the script's line names the directory, the identities and the protection levels)
       std::fprintf(stderr, "dronegame: DDS Security, made in %.2f s: %s\n", Seconds(Clock::now() - k0).count(),
                    FirstLine(log).c_str());

@@ -100,6 +100,10 @@ TEST(Config, InconsistentValuesAreErrors) {
   EXPECT_NE(ErrorOf("swarm:\n  security_dir: /keys\n").find("swarm.security_dir is set, but swarm.security is off"),
             std::string::npos);
   EXPECT_EQ(ErrorOf("swarm:\n  security: on\n  keep_keys: true\n"), "");
+  // keep_keys with material made beforehand, whose keys are never touched, would do nothing.
+  EXPECT_NE(ErrorOf("swarm:\n  security: on\n  domain: 7\n  security_dir: /keys\n  keep_keys: true\n")
+                .find("test.yaml:5:14: swarm.keep_keys: the keys of swarm.security_dir are never removed"),
+            std::string::npos);
   EXPECT_NE(ErrorOf("game:\n  horizon_s: 5.05\n").find("whole multiple of game.step_s"),
             std::string::npos);
   EXPECT_NE(ErrorOf("control:\n  period_s: 0.15\n").find("control.period_s"), std::string::npos);

@@ -8,7 +8,10 @@
 #     publishing on every topic mid-run (tests/rogue_participant.cc) has none of its samples
 #     delivered (the run's drop counters stay 0, where an open run drops and counts them);
 #  3. tampered material is refused with a clear message: by the launcher before anything starts
-#     (exit 2), and by a process started by hand on it (exit 3).
+#     (exit 2), and by a process started by hand on it (exit 3); so is material signed by the
+#     run's CA that Fast DDS would still not take (a grant for another domain, a SHA-384
+#     certificate), and keep_keys with material made beforehand;
+#  4. the material script's settings and openssl's version are checked before --out is claimed.
 set -eu
 bin=$1; src=$2; peer=$3; rogue=$4
 . "$src/tests/dist_lib.sh"
@@ -90,11 +93,12 @@ timeout 30 "$(dirname "$bin")/dronegame-monitor" --config "$tmp/cfg.yaml" --doma
   --profile "$src/configs/dds/loopback.xml" --out "$tmp/byhand" --security "$tmp/keys" > "$tmp/byhand.log" 2>&1 || rc=$?
 cat "$tmp/byhand.log"
 [ "$rc" -eq 3 ] || { echo "FAIL: the monitor on tampered material exited $rc, want 3"; exit 1; }
-grep -q "with DDS Security: .* is missing or refused (check: openssl smime -verify" "$tmp/byhand.log" ||
+grep -q "with DDS Security: .* is missing or refused (check: openssl verify .*; openssl smime -verify" "$tmp/byhand.log" ||
   { echo "FAIL: no clear message from the monitor"; exit 1; }
-# The same material untampered runs (several hosts would share it like this).
+# The same material untampered runs (several hosts would share it like this). (Its CA key kept
+# for the re-signed documents below; the launcher's check does not mind it.)
 rm -rf "$tmp/keys"
-bash "$src/dds/security/make-run-keys.sh" "$tmp/keys" 3 "$domain" > /dev/null
+DRONEGAME_KEEP_CA_KEY=1 bash "$src/dds/security/make-run-keys.sh" "$tmp/keys" 3 "$domain" > /dev/null
 "$bin" run "$cfg" --out "$tmp/given" --set scenario.drones=6 --set sim.duration_s=20 --set swarm.drones_per_process=2 \
   --set swarm.domain="$domain" --set swarm.security=on --set swarm.security_dir="$tmp/keys" > "$tmp/given.log" 2>&1 ||
   { echo "FAIL: a run on material made beforehand"; cat "$tmp/given.log"; exit 1; }
@@ -106,13 +110,14 @@ grep -q "world: DDS Security on, material in $tmp/keys" "$tmp/given/logs/world.l
 # Material whose files are each sound but do not belong together is refused before anything
 # starts too (Fast DDS refused it only in a child, exit 3, or never matched): a key of another
 # participant, two participants' directories swapped, another participant's permissions.
-refused() {  # refused WANT: a run on $tmp/keys exits 2 saying WANT, nothing started
-  local rc=0
+refused() {  # refused WANT [ARG...]: a run on $tmp/keys (with ARG) exits 2 saying WANT, nothing started
+  local rc=0 want=$1
+  shift
   rm -rf "$tmp/mixed"
   "$bin" run "$cfg" --out "$tmp/mixed" --set scenario.drones=6 --set sim.duration_s=2 --set swarm.drones_per_process=2 \
-    --set swarm.domain="$domain" --set swarm.security=on --set swarm.security_dir="$tmp/keys" > "$tmp/mixed.log" 2>&1 || rc=$?
-  [ "$rc" -eq 2 ] && grep -q "$1" "$tmp/mixed.log" && [ ! -e "$tmp/mixed/logs" ] ||
-    { echo "FAIL: mixed material ($1): exit $rc"; cat "$tmp/mixed.log"; exit 1; }
+    --set swarm.domain="$domain" --set swarm.security=on --set swarm.security_dir="$tmp/keys" "$@" > "$tmp/mixed.log" 2>&1 || rc=$?
+  [ "$rc" -eq 2 ] && grep -q "$want" "$tmp/mixed.log" && [ ! -e "$tmp/mixed/logs" ] ||
+    { echo "FAIL: mixed material ($want): exit $rc"; cat "$tmp/mixed.log"; exit 1; }
 }
 cp "$tmp/keys/world/key.pem" "$tmp/world.key"
 cp "$tmp/keys/monitor/key.pem" "$tmp/keys/world/key.pem"
@@ -125,5 +130,45 @@ cp "$tmp/keys/world/permissions.p7s" "$tmp/world.p7s"
 cp "$tmp/keys/monitor/permissions.p7s" "$tmp/keys/world/permissions.p7s"
 refused "world/permissions.p7s: grants 'CN=monitor"
 cp "$tmp/world.p7s" "$tmp/keys/world/permissions.p7s"
-echo "ok 3: tampered permissions refused (exit 2 before any process, exit 3 by hand); given material runs; mixed material refused"
+# Signed by the run's CA and still not what Fast DDS takes (a probe: the first stalled the run
+# until swarm.startup_timeout_s, the second failed in the child, exit 3): a grant for another
+# domain, and a certificate signed ecdsa-with-SHA384.
+cp "$tmp/keys/planner-0/permissions.p7s" "$tmp/p0.p7s"
+sed "s|<domains><id>$domain</id></domains>|<domains><id>$((domain + 1))</id></domains>|" \
+  "$tmp/keys/planner-0/permissions.xml" > "$tmp/p0.xml"
+! cmp -s "$tmp/p0.xml" "$tmp/keys/planner-0/permissions.xml" || { echo "FAIL: the test's grant edit changed nothing"; exit 1; }
+openssl smime -sign -text -md sha256 -signer "$tmp/keys/ca.pem" -inkey "$tmp/keys/ca.key" -in "$tmp/p0.xml" \
+  -out "$tmp/keys/planner-0/permissions.p7s"
+refused "planner-0/permissions.p7s: its grant's allow rules name no DDS domain $domain (swarm.domain)"
+cp "$tmp/p0.p7s" "$tmp/keys/planner-0/permissions.p7s"
+cp "$tmp/keys/planner-1/cert.pem" "$tmp/p1.pem"
+org=$(openssl x509 -in "$tmp/p1.pem" -noout -subject -nameopt RFC2253 | sed 's/.*,O=//')
+openssl req -new -key "$tmp/keys/planner-1/key.pem" -subj "/O=$org/CN=planner-1" 2>/dev/null |
+  openssl x509 -req -CA "$tmp/keys/ca.pem" -CAkey "$tmp/keys/ca.key" -sha384 -days 30 \
+    -out "$tmp/keys/planner-1/cert.pem" 2>/dev/null
+refused "planner-1/cert.pem: signed ecdsa-with-SHA384, which Fast DDS 2.9 does not accept"
+cp "$tmp/p1.pem" "$tmp/keys/planner-1/cert.pem"
+# keep_keys does nothing for material made beforehand: refused.
+refused "swarm.keep_keys: the keys of swarm.security_dir are never removed" --set swarm.keep_keys=true
+echo "ok 3: tampered permissions refused (exit 2 before any process, exit 3 by hand); given material runs; mixed material, a grant for another domain, a SHA-384 certificate refused"
+
+# 4. The material script's settings and openssl are checked before --out is claimed: a bad
+# setting or an openssl older than 3.0 (1.1.1 has no -noenc) is bad input, exit 2, nothing made.
+launcher_refuses() {  # launcher_refuses WANT ENV...: a secured run with ENV exits 2 saying WANT, --out untouched
+  local want=$1 rc=0
+  shift
+  rm -rf "$tmp/nokeys"
+  env "$@" "$bin" run "$cfg" --out "$tmp/nokeys" --set scenario.drones=2 --set sim.duration_s=1 --set swarm.security=on \
+    > "$tmp/nokeys.log" 2>&1 || rc=$?
+  [ "$rc" -eq 2 ] && grep -q "$want" "$tmp/nokeys.log" && [ ! -e "$tmp/nokeys" ] ||
+    { echo "FAIL: $* ($want): exit $rc"; cat "$tmp/nokeys.log"; ls -la "$tmp/nokeys" 2>&1; exit 1; }
+}
+launcher_refuses "swarm.security: DRONEGAME_VALID_DAYS must be a whole number of days >= 1" DRONEGAME_VALID_DAYS=0
+launcher_refuses "swarm.security: DRONEGAME_KEY_JOBS must be a whole number >= 1" DRONEGAME_KEY_JOBS=x
+mkdir -p "$tmp/oldssl"
+printf '#!/bin/sh\necho "OpenSSL 1.1.1w  11 Sep 2023"\n' > "$tmp/oldssl/openssl"
+chmod +x "$tmp/oldssl/openssl"
+launcher_refuses "swarm.security: DDS Security material needs OpenSSL 3.0 or later .* says: OpenSSL 1.1.1w" \
+  PATH="$tmp/oldssl:$PATH"
+echo "ok 4: the material script's settings and openssl checked before anything is claimed"
 assert_clean "$tmp" "$tmp/shm.before"

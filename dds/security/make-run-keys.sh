@@ -1,5 +1,8 @@
 #!/usr/bin/env bash
 # make-run-keys.sh DIR P DOMAIN  (installed as share/dronegame/security/make-run-keys.sh)
+# make-run-keys.sh --check        only check the environment below and openssl (>= 3.0); exit 2
+#                                 with a message if either would fail (the launcher runs it
+#                                 before it claims the run directory)
 #
 # DDS Security material of one dronegame run (`swarm.security: on`, docs/distributed.md), for
 # Fast DDS 2.9's built-in plugins (builtin.PKI-DH, builtin.Access-Permissions,
@@ -57,13 +60,25 @@
 #     all grants passes that at P ~ 72, hence one document per participant.
 set -euo pipefail
 
-if [ $# -ne 3 ]; then
-  echo "usage: $0 DIR P DOMAIN" >&2
+CHECK_ONLY=0
+if [ $# -eq 1 ] && [ "$1" = --check ]; then
+  CHECK_ONLY=1
+elif [ $# -ne 3 ]; then
+  echo "usage: $0 DIR P DOMAIN, or $0 --check" >&2
   exit 2
+else
+  DIR=$1 P=$2 DOMAIN=$3
+  case $P in '' | *[!0-9]*) echo "P must be a non-negative integer" >&2; exit 2 ;; esac
+  case $DOMAIN in '' | *[!0-9]*) echo "DOMAIN must be a non-negative integer" >&2; exit 2 ;; esac
 fi
-DIR=$1 P=$2 DOMAIN=$3
-case $P in '' | *[!0-9]*) echo "P must be a non-negative integer" >&2; exit 2 ;; esac
-case $DOMAIN in '' | *[!0-9]*) echo "DOMAIN must be a non-negative integer" >&2; exit 2 ;; esac
+# OpenSSL 3.0 or later: req -CA and -noenc (1.1.1 says "Unrecognized flag noenc").
+OPENSSL_VERSION=$(openssl version 2>/dev/null) || OPENSSL_VERSION=
+case $OPENSSL_VERSION in
+  "OpenSSL "[3-9].* | "OpenSSL "[1-9][0-9].*) ;;
+  *) echo "DDS Security material needs OpenSSL 3.0 or later (openssl req -CA, -noenc); 'openssl version' says:" \
+       "${OPENSSL_VERSION:-nothing (is openssl installed? Debian: apt-get install openssl)}" >&2
+     exit 2 ;;
+esac
 RUN_ID=${DRONEGAME_KEYS_RUN_ID:-$(date -u +%Y%m%dT%H%M%SZ)-$$}
 case $RUN_ID in *[!A-Za-z0-9._-]*) echo "RUN_ID may contain only [A-Za-z0-9._-]" >&2; exit 2 ;; esac
 VALID_DAYS=${DRONEGAME_VALID_DAYS:-30}
@@ -82,6 +97,8 @@ for k in "$RTPS" "$DISC" "$LIVE" "$META" "$DATA"; do
 done
 [ "$DISC" = NONE ] && TDISC=false || TDISC=true
 [ "$LIVE" = NONE ] && TLIVE=false || TLIVE=true
+[ "$JOBS" -ge 1 ] 2>/dev/null || { echo "DRONEGAME_KEY_JOBS must be a whole number >= 1, got '$JOBS'" >&2; exit 2; }
+[ "$CHECK_ONLY" = 0 ] || exit 0
 
 umask 077
 # The directory is this user's own: made here with mode 0700 (mkdir without -p fails if someone
@@ -106,6 +123,7 @@ if [ -n "$(ls -A "$DIR")" ]; then
 fi
 chmod 0700 "$DIR"
 cd "$DIR"
+trap 'rm -f openssl.cnf req.err' EXIT  # (also when a step fails)
 
 # Our own openssl configuration: the system one's [req] section would make every
 # certificate a CA. The CA has digitalSignature too: it signs the S/MIME documents, and
@@ -127,9 +145,11 @@ authorityKeyIdentifier = keyid
 EOF
 export OPENSSL_CONF="$PWD/openssl.cnf"
 
+# (openssl req writes its key generation's progress on stderr: kept, and shown only if it fails)
 openssl req -x509 -new -newkey ec -pkeyopt ec_paramgen_curve:prime256v1 -noenc \
   -keyout ca.key -out ca.pem -sha256 -days "$VALID_DAYS" -extensions ca_ext \
-  -subj "/O=$ORG/CN=dronegame run CA" 2>/dev/null
+  -subj "/O=$ORG/CN=dronegame run CA" 2>req.err || { cat req.err >&2; rm -f req.err; exit 1; }
+rm -f req.err
 
 names=(world monitor launcher)
 for ((p = 0; p < P; p++)); do names+=("planner-$p"); done
@@ -224,7 +244,9 @@ job() {
   fi
   openssl req -new -newkey ec -pkeyopt ec_paramgen_curve:prime256v1 -noenc \
     -keyout "$1/key.pem" -out "$1/cert.pem" -CA ca.pem -CAkey ca.key -sha256 \
-    -days "$VALID_DAYS" -extensions id_ext -subj "/O=$ORG/CN=$1" 2>/dev/null
+    -days "$VALID_DAYS" -extensions id_ext -subj "/O=$ORG/CN=$1" 2>"$1/req.err" ||
+    { cat "$1/req.err" >&2; rm -f "$1/req.err"; return 1; }
+  rm -f "$1/req.err"
   openssl smime -sign -text -md sha256 -signer ca.pem -inkey ca.key \
     -in "$1/permissions.xml" -out "$1/permissions.p7s"
 }

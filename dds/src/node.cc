@@ -209,8 +209,9 @@ Node::Node(const NodeOptions& options) : name_(options.name) {
     const SecurityFiles f = SecurityFilesOf(options.security_dir, options.name);
     throw DdsError("cannot create the DDS participant " + options.name + " with DDS Security: one of " + f.ca +
                    ", " + f.certificate + ", " + f.private_key + ", " + f.governance + ", " + f.permissions +
-                   " is missing or refused (check: openssl smime -verify -text -CAfile " + f.ca + " -in " +
-                   f.permissions + " -out /dev/null)");
+                   " is missing or refused (check: openssl verify -CAfile " + f.ca + " " + f.certificate +
+                   "; openssl smime -verify -text -CAfile " + f.ca + " -in " + f.permissions +
+                   " -out /dev/null; the certificate signed ecdsa-with-SHA256 or sha256WithRSAEncryption)");
   }
   if (!participant_) throw DdsError("cannot create the DDS participant " + options.name);
   if (meta_port >= 0 && !UdpPortHeldBySelf(meta_port)) {

@@ -4,6 +4,7 @@
 #include <ctime>
 #include <fstream>
 #include <iomanip>
+#include <limits>
 #include <regex>
 #include <sstream>
 
@@ -60,12 +61,45 @@ std::vector<PermissionsGrant> GrantsOf(const std::string& file) {
                                                                                                  : std::string();
   };
   std::vector<PermissionsGrant> grants;
-  const std::regex grant("<grant[\\s>][\\s\\S]*?</grant>");
-  for (auto it = std::sregex_iterator(s.begin(), s.end(), grant); it != std::sregex_iterator(); ++it) {
+  const std::regex grant_element("<grant[\\s>][\\s\\S]*?</grant>");
+  for (auto it = std::sregex_iterator(s.begin(), s.end(), grant_element); it != std::sregex_iterator(); ++it) {
     const std::string g = it->str();
-    grants.push_back({element(g, "subject_name"), element(g, "not_before"), element(g, "not_after")});
+    PermissionsGrant grant{element(g, "subject_name"), element(g, "not_before"), element(g, "not_after"), {}};
+    // The allow rules' <domains>: <id>N</id>, <id_range><min>A</min><max>B</max></id_range>
+    // (either bound may be left out: Fast DDS's XSD reading takes 0 and no end).
+    const std::regex allow("<allow_rule[\\s>][\\s\\S]*?</allow_rule>");
+    const std::regex domains("<domains>([\\s\\S]*?)</domains>");
+    const std::regex id("<id>\\s*([0-9]{1,12})\\s*</id>");
+    const std::regex range("<id_range>([\\s\\S]*?)</id_range>");
+    for (auto a = std::sregex_iterator(g.begin(), g.end(), allow); a != std::sregex_iterator(); ++a) {
+      const std::string rule = a->str();
+      std::smatch d;
+      if (!std::regex_search(rule, d, domains)) continue;
+      const std::string in = d[1];
+      for (auto i = std::sregex_iterator(in.begin(), in.end(), id); i != std::sregex_iterator(); ++i) {
+        const long long n = std::stoll((*i)[1]);
+        grant.allowed_domains.emplace_back(n, n);
+      }
+      for (auto r = std::sregex_iterator(in.begin(), in.end(), range); r != std::sregex_iterator(); ++r) {
+        const std::string within = (*r)[1];
+        const std::string lo = element(within, "min"), hi = element(within, "max");
+        const auto number = [](const std::string& t, long long none) {
+          return !t.empty() && t.size() <= 12 && t.find_first_not_of("0123456789") == std::string::npos ? std::stoll(t)
+                                                                                                       : none;
+        };
+        grant.allowed_domains.emplace_back(number(lo, 0), number(hi, std::numeric_limits<long long>::max()));
+      }
+    }
+    grants.push_back(std::move(grant));
   }
   return grants;
+}
+
+bool PermissionsGrant::Allows(long long domain) const {
+  for (const auto& [first, last] : allowed_domains) {
+    if (first <= domain && domain <= last) return true;
+  }
+  return false;
 }
 
 long long GrantTime(const std::string& text) {

@@ -866,6 +866,12 @@ void CheckConsistency(const Config& c, const Reader& r) {
     const char* key = c.swarm.keep_keys ? "swarm.keep_keys" : "swarm.security_dir";
     throw InputError(r.Location(key) + ": " + key + " is set, but swarm.security is off");
   }
+  // The launcher never touches material made beforehand: keep_keys would do nothing there.
+  if (c.swarm.security && !c.swarm.security_dir.empty() && c.swarm.keep_keys) {
+    throw InputError(r.Location("swarm.keep_keys") +
+                     ": swarm.keep_keys: the keys of swarm.security_dir are never removed (only the material the "
+                     "launcher makes is): leave keep_keys out (" + r.Location("swarm.security_dir") + ")");
+  }
   // Material made elsewhere names the domain its governance allows, so the run needs one.
   if (c.swarm.security && !c.swarm.security_dir.empty() && c.swarm.domain < 0) {
     throw InputError(r.Location("swarm.security_dir") +

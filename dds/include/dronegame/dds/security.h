@@ -29,9 +29,15 @@ std::string SecurityScript();
 std::string GovernanceDomainOf(const std::string& file);
 
 /// The grants of a permissions document (its XML, e.g. the verified text of permissions.p7s),
-/// in order: each one's subject name and validity as written ("" for what it lacks).
+/// in order: each one's subject name and validity as written ("" for what it lacks), and the
+/// DDS domains its allow rules name (each an id or an id range, as [first, last]).
 struct PermissionsGrant {
   std::string subject, not_before, not_after;
+  std::vector<std::pair<long long, long long>> allowed_domains;
+  /// Whether an allow rule names `domain`: Fast DDS 2.9 refuses a remote participant whose
+  /// grant has none (check_remote_participant: "Not found a rule allowing to use the
+  /// domain_id"), while its own participant is created: it would never be matched.
+  bool Allows(long long domain) const;
 };
 std::vector<PermissionsGrant> GrantsOf(const std::string& file);
 

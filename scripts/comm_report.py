@@ -35,7 +35,7 @@ def load(directory, axis):
     """The sweep's levels of `axis`, each with its figures' (mean, min, max, sd) over the seeds,
     and a description of its runs for the title."""
     keys = [k for k, _ in FIGS + EXTRA] + ["comm_dropped_share", "comm_mean_prediction_age_s"]
-    rows, summary = read_sweep(directory, [axis] + keys, "communication", [axis])
+    rows, summary = read_sweep(directory, [axis] + keys, "communication", [axis], [axis] + keys)
     levels = sorted({float(r[axis]) for r in rows})
     out = []
     for x in levels:
@@ -49,11 +49,16 @@ def load(directory, axis):
         out.append(entry)
     d = directory if os.path.isdir(directory) else os.path.dirname(directory) or "."  # (or its table.csv)
     config_file = os.path.join(d, "runs", rows[0]["run"], "config.yaml")
-    with open(config_file) as f:
-        config = yaml.safe_load(f)
+    try:
+        with open(config_file) as f:
+            config = yaml.safe_load(f)
+        method, rounds = config["solver"]["method"], config["swarm"]["rounds"]
+    except (yaml.YAMLError, TypeError, KeyError) as e:
+        why = " ".join(str(e).split())  # (yaml's messages run over several lines)
+        raise BadInput(f"{config_file}: damaged: not a run's config ({type(e).__name__}: {why[:120]})")
     seeds = len({r["seed"] for r in rows})
-    about = (f"{summary['drones']}-drone {summary['scenario']}, {config['solver']['method']} solver, "
-             f"rounds per period: {config['swarm']['rounds']}, {seeds} seed{'s' if seeds != 1 else ''}")
+    about = (f"{summary['drones']}-drone {summary['scenario']}, {method} solver, "
+             f"rounds per period: {rounds}, {seeds} seed{'s' if seeds != 1 else ''}")
     return out, about
 
 

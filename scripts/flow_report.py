@@ -7,18 +7,29 @@ The README's bottleneck reading is this script's output.
 usage: /usr/bin/python3 scripts/flow_report.py SWEEP_DIR [--dense K]
 """
 import argparse
-import csv
+import math
 import os
 import sys
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from run_files import BadInput, check_ends_whole, load_json, read_table, run_main  # noqa: E402
+from run_files import BadInput, load_json, read_csv_dicts, read_table, run_main  # noqa: E402
+
+
+def density(text):
+    """--dense: a finite number >= 0 (nan compared false with every density: every window kept)."""
+    try:
+        v = float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"expected a number, got '{text}'")
+    if not math.isfinite(v) or v < 0:
+        raise argparse.ArgumentTypeError(f"expected a finite number >= 0, got '{text}'")
+    return v
 
 
 def main():
     ap = argparse.ArgumentParser()
     ap.add_argument("sweep")
-    ap.add_argument("--dense", type=float, default=4.0)
+    ap.add_argument("--dense", type=density, default=4.0)
     a = ap.parse_args()
     sweep, _, rows = read_table(a.sweep, [], "flow")  # (the directory, also given its table.csv)
     print("| run | drones | seed | passed | upstream: speed [m/s], max density [1/m] | at the plane: speed [m/s], max density [1/m] |")
@@ -30,8 +41,9 @@ def main():
                 raise BadInput(f"{os.path.join(d, f)}: no such file (the sweep's run directories are needed beside its table)")
         s = load_json(os.path.join(d, "summary.json"))
         up, at = [], []
-        check_ends_whole(os.path.join(d, "flow.csv"))
-        for w in csv.DictReader(open(os.path.join(d, "flow.csv"))):
+        flow = read_csv_dicts(os.path.join(d, "flow.csv"),
+                              ["density_per_m", "space_mean_speed_mps", "cell_start_m", "region_m"])
+        for w in flow:
             k = float(w["density_per_m"])
             if w["partial"] != "0" or k <= a.dense:
                 continue

@@ -45,6 +45,48 @@ def check_row_widths(path, header, rows):
         check_row_width(path, header, r, n)
 
 
+def check_numbers(path, header, rows, numeric, first_line=2):
+    """The `numeric` columns (those in the header) hold numbers or nothing in every row: a value
+    that is not one is damage, named with its file and line (a report would otherwise fail on it
+    later, when it no longer knows which file the row came from)."""
+    cols = [(i, c) for i, c in enumerate(header) if c in set(numeric)]
+    for n, r in enumerate(rows, start=first_line):
+        for i, c in cols:
+            v = r[i]
+            if v == "":
+                continue
+            try:
+                float(v)
+            except ValueError:
+                raise BadInput(f"{path}: line {n}: {c} = {v[:40]!r}, not a number (damaged)")
+
+
+def read_csv_rows(path, numeric=(), backslash_escapes=False):
+    """A CSV dronegame wrote, whole (check_ends_whole), as (header, rows): rows as lists, each
+    the header's width (check_row_widths), the `numeric` columns numbers or empty
+    (check_numbers). Damage that the csv module itself stops at (a field of megabytes of zero
+    bytes, what a power loss can leave) is BadInput naming the file too."""
+    check_ends_whole(path)
+    try:
+        with open(path, newline="") as f:
+            reader = csv.reader(f, escapechar="\\", doublequote=False) if backslash_escapes else csv.reader(f)
+            lines = list(reader)
+    except (csv.Error, UnicodeDecodeError) as e:
+        raise BadInput(f"{path}: damaged ({type(e).__name__}: {str(e)[:120]})")
+    if not lines:
+        raise BadInput(f"{path}: empty file (no header)")
+    header, body = lines[0], lines[1:]
+    check_row_widths(path, header, body)
+    check_numbers(path, header, body, numeric)
+    return header, body
+
+
+def read_csv_dicts(path, numeric=()):
+    """read_csv_rows' rows as dicts of the header's names."""
+    header, body = read_csv_rows(path, numeric)
+    return [dict(zip(header, r)) for r in body]
+
+
 def run_main(name, main):
     """Runs main(); bad or damaged input ends with a one-line error and exit 2, never a traceback.
     What main() prints goes out once it returned: a report refused halfway (a column that is no
@@ -71,7 +113,14 @@ def run_main(name, main):
     except BadInput as e:
         print(f"dronegame {name}: error: {e}", file=sys.stderr)
         sys.exit(2)
-    except (ValueError, TypeError, KeyError, IndexError, AttributeError, UnicodeDecodeError, OSError) as e:
+    except OSError as e:
+        if e.filename is None:
+            raise
+        # A file that cannot be read or written (a picture's directory that does not exist): the
+        # file and the reason, not "damaged".
+        print(f"dronegame {name}: error: {e.filename}: {e.strerror}", file=sys.stderr)
+        sys.exit(2)
+    except (csv.Error, ValueError, TypeError, KeyError, IndexError, AttributeError, UnicodeDecodeError, OSError) as e:
         # A file of the directory is damaged or truncated (a killed run, a copy cut short).
         where = sys.argv[1] if len(sys.argv) > 1 else "the directory"
         print(f"dronegame {name}: error: {where}: a file is damaged or truncated "
@@ -79,9 +128,10 @@ def run_main(name, main):
         sys.exit(2)
 
 
-def read_table(path, required, report):
+def read_table(path, required, report, numeric=()):
     """A whole, unsharded sweep's table (path: the sweep's directory or its table.csv) as
-    (directory, header, rows): rows as dicts, every run complete, the `required` columns there.
+    (directory, header, rows): rows as dicts, every run complete, the `required` columns there,
+    the `numeric` ones numbers or empty.
     `report` names the caller's report, for the messages. Anything else is BadInput: a report of
     an interrupted sweep, or of one shard, would read part of a sweep as the whole (a run stopped
     before the encounter, or never begun, averaged with the others)."""
@@ -93,14 +143,8 @@ def read_table(path, required, report):
         d, table = os.path.dirname(path) or ".", path
     if not os.path.isfile(table):
         raise BadInput(f"{table}: no such file (give the {report} sweep's directory or its table.csv)")
-    check_ends_whole(table)
-    with open(table, newline="") as f:
-        # (table.csv quotes a swept text with \" inside, as the sweep writes it; plot.py reads it so)
-        lines = list(csv.reader(f, escapechar="\\", doublequote=False))
-    if not lines:
-        raise BadInput(f"{table}: empty")
-    header, body = lines[0], lines[1:]
-    check_row_widths(table, header, body)
+    # (table.csv quotes a swept text with \" inside, as the sweep writes it; plot.py reads it so)
+    header, body = read_csv_rows(table, numeric, backslash_escapes=True)
     missing = [c for c in required if c not in header]
     if missing:
         raise BadInput(f"{table}: no column {missing[0]}: not the {report} sweep's table")
@@ -121,6 +165,16 @@ def read_table(path, required, report):
         if shard.get("n", 1) != 1:
             raise BadInput(f"{d}: shard {shard.get('k')} of {shard.get('n')} of a sweep: merge the shards first (dronegame merge)")
     return d, header, rows
+
+
+def steps_above(rows):
+    """A cell's count of control steps whose Nash gap is above the tolerance (gap_unconverged_steps,
+    summed over its runs), with its diverged steps beside it when there are any: a diverged step is
+    counted in gap_unconverged_steps too when its gap is above the tolerance, so the two are not
+    added (a sum counted such steps twice: 200 of 100 steps)."""
+    above = sum(int(float(r["gap_unconverged_steps"])) for r in rows)
+    diverged = sum(int(float(r["diverged_steps"])) for r in rows)
+    return f"{above}" + (f" ({diverged} diverged)" if diverged else "")
 
 
 def first_copies(points, done=None):
@@ -144,12 +198,12 @@ def distinct_runs(header, rows):
     return [r for r, k in zip(rows, kept) if k]
 
 
-def read_sweep(path, required, report, swept):
+def read_sweep(path, required, report, swept, numeric=()):
     """read_table's rows, each distinct run once (distinct_runs), and the summary.json of its
     first run (scenario, drones: the same in every run, as only the keys in `swept` may be swept:
     another swept key, or cases, would put runs of different configs in one cell as if they were
     seeds). Anything else is BadInput."""
-    d, header, rows = read_table(path, required, report)
+    d, header, rows = read_table(path, required, report, numeric)
     keys = header[1:header.index("seed")]  # case, the swept keys
     unknown = [k for k in keys if k not in swept]
     if unknown:

@@ -6,12 +6,11 @@ of crossings it is taken over.
 
 usage: /usr/bin/python3 scripts/run_report.py RUN_DIR
 """
-import csv
 import os
 import sys
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from run_files import BadInput, check_ends_whole, load_json, run_main  # noqa: E402
+from run_files import BadInput, load_json, read_csv_dicts, run_main  # noqa: E402
 
 
 def fig(v, fmt):
@@ -27,8 +26,8 @@ def main():
         if not os.path.isfile(os.path.join(d, f)):
             raise BadInput(f"{os.path.join(d, f)}: no such file (not a run directory)")
     s = load_json(os.path.join(d, "summary.json"))
-    check_ends_whole(os.path.join(d, "timeseries.csv"))
-    ts = list(csv.DictReader(open(os.path.join(d, "timeseries.csv"))))
+    ts = read_csv_dicts(os.path.join(d, "timeseries.csv"),
+                        ["time_s", "min_distance_between_groups_m", "lane_index"])
     if not ts:
         raise BadInput(f"{d}/timeseries.csv: no instants")
     note = "" if s.get("complete", True) else " (an incomplete run: figures up to its last checkpoint)"

@@ -14,7 +14,7 @@ import statistics
 import sys
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from run_files import BadInput, read_sweep, run_main  # noqa: E402
+from run_files import BadInput, read_sweep, run_main, steps_above  # noqa: E402
 
 # The paper's minimum distances at the defaults (T = 5, R = 0.1, beta0 = 10) and its drone counts,
 # as docs/method.md and issue 11 quote them: head-on 100 drones 0.44, crossing 200 0.43,
@@ -39,7 +39,7 @@ def main():
            "| --- | --- | --- | --- | --- | --- | --- | --- |"]
     for d in sys.argv[1:]:
         rows, summary = read_sweep(d, REQUIRED, "sensitivity",
-                                   ["game.proximity_gradient", "game.horizon_s", "game.d0_m", "game.beta0"])
+                                   ["game.proximity_gradient", "game.horizon_s", "game.d0_m", "game.beta0"], REQUIRED[1:])
         scenario, drones = summary.get("scenario"), summary.get("drones")
         if scenario not in PAPER:
             raise BadInput(f"{d}: a sweep of the {scenario} scenario: the sensitivities are head-on, crossing "
@@ -63,8 +63,7 @@ def main():
                         raise BadInput(f"{d}: {len(sel)} runs of {LABEL[axis]} = {value} with {grad} against "
                                        f"{seeds} in another cell: not the whole sweep")
                     cells.append(figure([float(r["min_distance_between_groups_m"]) for r in sel], "{:.3f}"))
-                    unconv.append(str(sum(int(float(r["gap_unconverged_steps"])) + int(float(r["diverged_steps"]))
-                                          for r in sel)))
+                    unconv.append(steps_above(sel))
                     wall.append(figure([float(r["wall_time_s"]) for r in sel], "{:.1f}"))
                 paper = paper_value if value == DEFAULTS[axis] and drones == paper_drones else None
                 out.append(f"| {scenario} | {LABEL[axis]} | {value} | {paper if paper is not None else '-'} | "

@@ -30,7 +30,8 @@ def main():
     _, header, rows = read_table(d, figures, "reported")
     keys = header[1:header.index("seed")]
     rows = distinct_runs(header, rows)
-    print("| " + " | ".join(keys) + " | runs | " + " | ".join(f"{f} mean (min-max)" for f in figures) + " |")
+    # (a sweep of seeds alone has no key columns: the table starts with its runs)
+    print("| " + " | ".join(keys + ["runs"] + [f"{f} mean (min-max)" for f in figures]) + " |")
     print("| " + " | ".join("---" for _ in keys + ["runs"] + figures) + " |")
     groups = {}
     for r in rows:
@@ -44,7 +45,7 @@ def main():
             except ValueError:
                 raise BadInput(f"{d}/table.csv: column {f} holds '{next(r[f] for r in sel if r[f] != '')}', not numbers")
             cells.append(f"{sum(v) / len(v):.4g} ({min(v):.4g}-{max(v):.4g})" if v else "-")
-        print("| " + " | ".join(point) + f" | {len(sel)} | " + " | ".join(cells) + " |")
+        print("| " + " | ".join(list(point) + [str(len(sel))] + cells) + " |")
 
 
 if __name__ == "__main__":

@@ -14,7 +14,7 @@ import statistics
 import sys
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from run_files import BadInput, read_sweep, run_main  # noqa: E402
+from run_files import BadInput, read_sweep, run_main, steps_above  # noqa: E402
 
 PAPER = {  # docs/method.md, Table 1: one-on-one minimum distance [m]
     ("game.horizon_s", "2.5"): 0.21, ("game.horizon_s", "5"): 0.34, ("game.horizon_s", "10"): 0.41,
@@ -25,6 +25,7 @@ DEFAULTS = {"game.horizon_s": "5", "game.d0_m": "0.1", "game.beta0": "10"}
 LABEL = {"game.horizon_s": "T [s]", "game.d0_m": "R = d0 [m]", "game.beta0": "beta0"}
 REQUIRED = ["game.proximity_gradient", "game.horizon_s", "game.d0_m", "game.beta0", "min_distance_m",
             "gap_unconverged_steps", "diverged_steps"]
+NUMERIC = REQUIRED[1:]
 
 
 def main():
@@ -32,7 +33,8 @@ def main():
         raise BadInput("usage: table1_report.py SWEEP_DIR_OR_TABLE_CSV (the Table 1 sweep)")
     path = sys.argv[1]
     rows, summary = read_sweep(path, REQUIRED, "Table 1",
-                               ["game.proximity_gradient", "solver.method", "game.horizon_s", "game.d0_m", "game.beta0"])
+                               ["game.proximity_gradient", "solver.method", "game.horizon_s", "game.d0_m", "game.beta0"],
+                               NUMERIC)
     if summary.get("scenario") != "oneonone":
         raise BadInput(f"{path}: a sweep of the {summary.get('scenario')} scenario: Table 1 is one-on-one "
                        "(configs/sweeps/table1.yaml)")
@@ -63,8 +65,7 @@ def main():
                 d = [float(r["min_distance_m"]) for r in sel]
                 sd = statistics.stdev(d) if len(d) > 1 else 0.0
                 cells.append(f"{statistics.mean(d):.3f} ± {sd:.3f}")
-                unconv.append(str(sum(int(float(r["gap_unconverged_steps"])) + int(float(r["diverged_steps"]))
-                                      for r in sel)))
+                unconv.append(steps_above(sel))
             paper = PAPER.get((axis, value))
             out.append(f"| {LABEL[axis]} | {value} | {paper if paper is not None else '-'} | " + " | ".join(cells)
                        + f" | {' / '.join(unconv)} |")

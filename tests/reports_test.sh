@@ -51,6 +51,18 @@ refused "a shard" "merge the shards first" python3 "$src/scripts/table1_report.p
 python3 "$src/scripts/table1_report.py" "$tmp/merged" > "$tmp/merged.md" 2> "$tmp/merged.err" &&
   cmp -s "$tmp/merged.md" "$tmp/t1.md" && echo "ok: the merged shards' report is the unsharded sweep's" ||
   { echo "FAIL: the merged sweep's report"; cat "$tmp/merged.err"; fail=1; }
+# Steps that diverge (the paper scheme undamped, no retries: every step of these runs) are
+# counted in gap_unconverged_steps too: a cell counts each step once, its diverged steps beside
+# (the report added the two: 40 of a cell's 20 steps).
+sed -e 's/  solver.max_iterations: 1/  solver.relaxation: 1/' -e 's/  solver.tolerance: 1e-12/  solver.retries: 0/' \
+  "$tmp/t1.yaml" > "$tmp/dv.yaml"
+"$bin" sweep "$tmp/dv.yaml" --out "$tmp/dv" --jobs 2 > /dev/null 2>&1 || { echo "FAIL: the diverging sweep"; exit 1; }
+python3 "$src/scripts/table1_report.py" "$tmp/dv" > "$tmp/dv.md" 2> "$tmp/dv.err" ||
+  { echo "FAIL: table1_report of the diverging sweep"; cat "$tmp/dv.err"; exit 1; }
+over=$(awk -F'|' '/^\| (T|R|beta0)/ { n = split($7, c, "/"); for (i = 1; i <= n; i++) if (c[i] + 0 > 20) print c[i] }' "$tmp/dv.md")
+[ -z "$over" ] && grep -q '^| T \[s\] | 5 | .* 20 (20 diverged) ' "$tmp/dv.md" &&
+  echo "ok: a diverged step counts once, its cell saying how many diverged" ||
+  { echo "FAIL: the diverged steps' counts (${over:-none over 20})"; cat "$tmp/dv.md"; fail=1; }
 head -1 "$tmp/t1/table.csv" > "$tmp/empty.csv"
 refused "a table without runs" "no runs" python3 "$src/scripts/table1_report.py" "$tmp/empty.csv"
 # A group sensitivity's shape: head-on, 4 drones, two seeds.
@@ -179,4 +191,37 @@ refused "a sweep without cases as baselines" "no column case" /usr/bin/python3 "
   grep -q "lane index at the crossings none; .*no delay (no drone crossed)" "$tmp/r.md" &&
   echo "ok: run_report on a run where no drone crossed" || { echo "FAIL: run_report"; cat "$tmp/r.md" "$tmp/r.err"; fail=1; }
 refused "run_report of no run" "not a run directory" /usr/bin/python3 "$src/scripts/run_report.py" "$tmp/g"
+# Damage the csv module itself stops at (a power loss's block of zero bytes inside a file that
+# still ends whole) and damage inside one of two inputs: one line naming the damaged file, exit 2
+# (a traceback, exit 1; or the other input named).
+zeroed() {  # zeroed FILE: 200 kB of zero bytes after its header, its other lines kept
+  { head -1 "$1"; head -c 200000 /dev/zero; echo; tail -n +2 "$1"; } > "$1.new" && mv "$1.new" "$1"
+}
+cp -r "$tmp/g/runs/0000" "$tmp/r_zero"; zeroed "$tmp/r_zero/timeseries.csv"
+refused "run_report of a zeroed timeseries.csv" "r_zero/timeseries.csv: damaged" \
+  /usr/bin/python3 "$src/scripts/run_report.py" "$tmp/r_zero"
+cp -r "$tmp/g" "$tmp/g_zero"; zeroed "$tmp/g_zero/runs/0001/flow.csv"
+refused "flow_report of a zeroed flow.csv" "g_zero/runs/0001/flow.csv: damaged" \
+  /usr/bin/python3 "$src/scripts/flow_report.py" "$tmp/g_zero"
+cp -r "$tmp/c_delay_s" "$tmp/c_bad"
+awk -F, -v OFS=, 'NR == 1 { for (i = 1; i <= NF; i++) if ($i == "min_distance_m") c = i } NR == 3 { $c = $c "x" } { print }' \
+  "$tmp/c_delay_s/table.csv" > "$tmp/c_bad/table.csv"
+refused "comm_report with the second sweep damaged" "c_bad/table.csv: line 3: min_distance_m = '.*x', not a number" \
+  /usr/bin/python3 "$src/scripts/comm_report.py" "$tmp/c_loss" "$tmp/c_bad" "$tmp/c4.png"
+cp -r "$tmp/c_loss" "$tmp/c_cfg"; printf 'solver: [\n' > "$tmp/c_cfg/runs/0000/config.yaml"
+refused "comm_report with a damaged config.yaml" "c_cfg/runs/0000/config.yaml: damaged" \
+  /usr/bin/python3 "$src/scripts/comm_report.py" "$tmp/c_cfg" "$tmp/c_delay_s" "$tmp/c5.png"
+# (a picture whose directory cannot be made: a file is in its way)
+refused "comm_report to a directory that cannot be made" "$tmp/c.png: File exists" \
+  /usr/bin/python3 "$src/scripts/comm_report.py" "$tmp/c_loss" "$tmp/c_delay_s" "$tmp/c.png/c.png"
+rc=0; /usr/bin/python3 "$src/scripts/flow_report.py" "$tmp/g" --dense nan > /dev/null 2> "$tmp/dense.err" || rc=$?
+[ "$rc" -eq 2 ] && grep -q "expected a finite number >= 0, got 'nan'" "$tmp/dense.err" && echo "ok: flow_report --dense nan refused" ||
+  { echo "FAIL: flow_report --dense nan: exit $rc"; cat "$tmp/dense.err"; fail=1; }
+# A sweep of seeds alone: its table's header and separator have as many cells.
+printf 'base: %s\nseeds: [1, 2]\nset:\n  scenario.drones: 4\n  sim.duration_s: 1\n' "$src/configs/headon.yaml" > "$tmp/seeds.yaml"
+"$bin" sweep "$tmp/seeds.yaml" --out "$tmp/seeds" --jobs 2 > /dev/null 2>&1 || { echo "FAIL: the seeds sweep"; exit 1; }
+/usr/bin/python3 "$src/scripts/sweep_report.py" "$tmp/seeds" min_distance_m > "$tmp/seeds.md" 2>&1 &&
+  [ "$(head -1 "$tmp/seeds.md" | tr -cd '|' | wc -c)" -eq "$(sed -n 2p "$tmp/seeds.md" | tr -cd '|' | wc -c)" ] &&
+  grep -q '^| 2 | ' "$tmp/seeds.md" && echo "ok: sweep_report of a sweep of seeds alone" ||
+  { echo "FAIL: sweep_report of seeds alone"; cat "$tmp/seeds.md"; fail=1; }
 exit $fail

@@ -297,10 +297,19 @@ TEST(Config, BadCommConfigsNameTheKey) {
       {"comm.silent=3@1-1e300", "times must be >= 0, <= 1e9 s"},
       {"comm.silent=3@2e9-.inf", "times must be >= 0, <= 1e9 s"},
       {"comm.nope=1", "comm.nope"},
+      // A fault no control instant reaches (0 to 39.9 s every 0.1 s): it would change nothing.
+      {"comm.crash=1@39.95", "comm.crash '1@39.95': after the last control instant (the run's control instants are 0 to 39.9 s"},
+      {"comm.silent=1@40-50", "comm.silent '1@40-50': holds no control instant"},
+      {"comm.silent='1@0.51-0.59'", "holds no control instant"},
+      {"comm.silent='1@0.41-0.5'", "holds no control instant"},
   };
   for (const auto& [set, want] : cases) {
     const std::string e = ErrorOf("scenario:\n  drones: 10\n", {set});
     EXPECT_NE(e.find(want), std::string::npos) << set << " -> " << e;
+  }
+  // ... and the last instant, or an interval that holds one, is reached.
+  for (const char* set : {"comm.crash=1@39.9", "comm.silent='1@39.9-40'", "comm.silent='1@0.41-0.51'"}) {
+    EXPECT_EQ(ErrorOf("scenario:\n  drones: 10\n", {set}), "") << set;
   }
 }
 

@@ -640,6 +640,20 @@ void ResolveComm(Config& c, const Reader& r) {
     if (settings == 0) throw InputError(what + ": no key=value after ':' (the entry would change nothing)");
     c.comm.overrides.push_back(o);
   }
+  // The control instants are s x control.period_s, s = 0 .. steps - 1 (ControlLoop::time_s), and
+  // the fault model compares them with a 1e-9 s tolerance (comm.cc): a silent interval or a crash
+  // that no instant reaches would change nothing, so it is refused as any entry that sets nothing.
+  const double period = c.control.period_s;
+  const double last_s = static_cast<double>(std::llround(c.sim.duration_s / period) - 1) * period;
+  const std::string instants = "the run's control instants are 0 to " + FormatDouble(std::round(last_s * 1e9) / 1e9) + " s, every " +
+                               FormatDouble(period) + " s (sim.duration_s, control.period_s)";
+  // The first instant at or after t (t - 1e-9 <= last_s).
+  auto first_instant = [&](double t) {
+    double s = std::max(0.0, std::ceil((t - 1e-9) / period));
+    if (s > 0 && (s - 1) * period >= t - 1e-9) s -= 1;
+    if (s * period < t - 1e-9) s += 1;
+    return s * period;
+  };
   // "drone@from-to, ..." and "drone@at, ..."
   c.comm.silent.clear();
   for (const std::string& raw : Split(c.comm_text.silent, ',')) {
@@ -669,6 +683,9 @@ void ResolveComm(Config& c, const Reader& r) {
                          " (intervals of one drone must not overlap: merge the two)");
       }
     }
+    if (q.from_s - 1e-9 > last_s || !(first_instant(q.from_s) < q.to_s - 1e-9)) {
+      throw InputError(what + ": holds no control instant (" + instants + "): it would silence nothing");
+    }
     c.comm.silent.push_back(q);
   }
   c.comm.crash.clear();
@@ -686,6 +703,9 @@ void ResolveComm(Config& c, const Reader& r) {
       if (earlier.drone == ce.drone) {
         throw InputError(what + ": drone " + std::to_string(ce.drone) + " crashes already (a planner stops once)");
       }
+    }
+    if (ce.at_s - 1e-9 > last_s) {
+      throw InputError(what + ": after the last control instant (" + instants + "): the planner would never stop");
     }
     c.comm.crash.push_back(ce);
   }

@@ -16,8 +16,9 @@ def load_json(path):
     try:
         with open(path) as f:
             return json.load(f)
-    except (ValueError, UnicodeDecodeError) as e:
-        raise BadInput(f"{path}: not valid JSON: damaged or truncated ({str(e)[:120]})")
+    except (ValueError, UnicodeDecodeError, RecursionError) as e:
+        # (RecursionError: brackets nested some thousand deep, which no file of ours holds)
+        raise BadInput(f"{path}: not valid JSON: damaged or truncated ({type(e).__name__}: {str(e)[:120]})")
 
 
 def check_ends_whole(path):
@@ -120,7 +121,8 @@ def run_main(name, main):
         # file and the reason, not "damaged".
         print(f"dronegame {name}: error: {e.filename}: {e.strerror}", file=sys.stderr)
         sys.exit(2)
-    except (csv.Error, ValueError, TypeError, KeyError, IndexError, AttributeError, UnicodeDecodeError, OSError) as e:
+    except (csv.Error, ArithmeticError, RecursionError, ValueError, TypeError, KeyError, IndexError,
+            AttributeError, UnicodeDecodeError, OSError) as e:
         # A file of the directory is damaged or truncated (a killed run, a copy cut short).
         where = sys.argv[1] if len(sys.argv) > 1 else "the directory"
         print(f"dronegame {name}: error: {where}: a file is damaged or truncated "

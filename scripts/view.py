@@ -219,9 +219,12 @@ def main():
     for where, r in numbered(os.path.join(d, "obstacles.csv")):
         if r["kind"] == "ground":
             ground = True
+        elif r["kind"] == "cylinder":
+            # (a cylinder's cells may not be empty: one of no radius was drawn at the origin)
+            obstacles.append({"kind": "cylinder", "x": present(r["x_m"], where, "x_m"), "y": present(r["y_m"], where, "y_m"),
+                              "r": present(r["radius_m"], where, "radius_m")})
         else:
-            obstacles.append({"kind": r["kind"], "x": number(r["x_m"], where), "y": number(r["y_m"], where),
-                              "r": number(r["radius_m"], where)})
+            raise BadInput(f"{where}: obstacle kind {r['kind'][:40]!r} (ground or cylinder): damaged")
 
     series = {k: [] for k in ("time_s", "min_distance_m", "mean_speed_desired_mps", "lane_index")}
     for where, r in numbered(os.path.join(d, "timeseries.csv")):
@@ -247,7 +250,8 @@ def main():
     events.sort(key=lambda e: (e["at"], e.get("a", 0)))
     obstacle_events.sort(key=lambda e: (e["at"], e["drone"]))
     lost = [{"drone": drone_id(str(x.get("drone")), n, f"{d}/summary.json lost_drones"),
-             "t": float(x.get("time_s") or 0.0), "reason": str(x.get("reason", ""))}
+             "t": present(str(x.get("time_s") or 0.0), f"{d}/summary.json lost_drones", "time_s"),
+             "reason": str(x.get("reason", ""))}
             for x in (summary.get("lost_drones") or [])]
 
     sep = summary.get("separation", {})
@@ -268,6 +272,8 @@ def main():
     else:
         complete_text = complete
     na = "n/a (reactive planner)" if algorithm in ("orca", "social_force") else "n/a (no solver)"
+    # (the clipped count is a reactive planner's figure: the game handles its bound exactly)
+    clipped = solver.get("clipped_drone_steps") if reactive else "n/a (the game's bound is exact)"
     lost_text = len(lost)
     if lost:
         lost_text = f"{len(lost)}: " + "; ".join(f"drone {x['drone']} at {fmt(x['t'])} s ({x['reason']})" for x in lost[:5]) \
@@ -302,7 +308,7 @@ def main():
         (f"steps with a Nash gap above tolerance ({fmt(solver.get('tolerance'))})", na if reactive else solver.get("gap_unconverged_steps")),
         ("steps at the iteration cap (the solver's own count)", na if reactive else solver.get("unconverged_steps")),
         ("diverged / fallback steps", na if reactive else f"{fmt(solver.get('diverged_steps'))} / {fmt(solver.get('fallback_steps'))}"),
-        ("drone-steps with the acceleration clipped", solver.get("clipped_drone_steps") if reactive else na.replace("reactive planner", "the game's bound is exact")),
+        ("drone-steps with the acceleration clipped", clipped),
         ("comm dropped share", summary.get("comm", {}).get("dropped_share")
          if summary.get("comm", {}).get("active") else "fault model off"),
         ("git commit", manifest.get("git_commit")),

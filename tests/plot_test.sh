@@ -132,6 +132,23 @@ cp -r "$tmp/run" "$tmp/nocomm"
 expect2 "$tmp/nocomm"
 grep -q "comm.csv: no such file" "$tmp/out" || { echo "FAIL: comm.csv missing: $(cat "$tmp/out")"; exit 1; }
 echo "ok: files a run writes at its start, missing or emptied, and a cut drones.csv refused by plot and view"
+# view of damage that was drawn or raised (a probe): a cylinder row of empty cells (drawn at the
+# origin with no radius), brackets nested 100,000 deep in summary.json (RecursionError), and a
+# lost drone's time of 401 digits (OverflowError): one line, exit 2.
+expect2_view() {  # DIR PATTERN
+  local rc
+  set +e; "$bin" view "$1" > "$tmp/out" 2>&1; rc=$?; set -e
+  [ "$rc" -eq 2 ] && grep -q "$2" "$tmp/out" && ! grep -q Traceback "$tmp/out" ||
+    { echo "FAIL: view of $1 exited $rc, want 2 and '$2'"; cat "$tmp/out"; exit 1; }
+}
+cp -r "$tmp/run" "$tmp/cyl" && echo "cylinder,,,," >> "$tmp/cyl/obstacles.csv"
+expect2_view "$tmp/cyl" "obstacles.csv:3: no x_m: damaged"
+cp -r "$tmp/run" "$tmp/deep" && /usr/bin/python3 -c 'import sys; open(sys.argv[1], "w").write("[" * 100000 + "]" * 100000)' "$tmp/deep/summary.json"
+expect2_view "$tmp/deep" "summary.json: not valid JSON: damaged or truncated (RecursionError"
+cp -r "$tmp/run" "$tmp/bigtime"
+/usr/bin/python3 -c 'import json, sys; p = sys.argv[1]; s = json.load(open(p)); s["lost_drones"] = [{"drone": 1, "time_s": 10 ** 400, "reason": "x"}]; json.dump(s, open(p, "w"))' "$tmp/bigtime/summary.json"
+expect2_view "$tmp/bigtime" "lost_drones: .* is not finite: damaged"
+echo "ok: view refuses a cylinder of empty cells, JSON nested too deep, a time beyond any float"
 # A sweep where no run completed: nothing to plot (exit 0 with an empty fundamental diagram
 # before); --times on a sweep (ignored before); a sweep with no table yet (running, or killed).
 cp -r "$tmp/sweep" "$tmp/nosweep" && rm -rf "$tmp/nosweep/plots"

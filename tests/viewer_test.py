@@ -73,9 +73,14 @@ def main():
             fail(f"the page loads external resources: {external[:3]}")
         print(f"ok: {page}: {len(html)} bytes, nothing external")
 
-        result, _ = selftest(page, os.path.join(tmp, "p1"), "head-on")
+        result, dom = selftest(page, os.path.join(tmp, "p1"), "head-on")
         if not result["webgl"]:
             fail("no WebGL renderer")
+        # (the starting camera left 10% of the head-on's positions, half of the crossing's, out)
+        if result["in_view"] != 1:
+            fail(f"the first view shows {100 * result['in_view']:.1f}% of the run's positions, not all")
+        if "n/a (the game's bound is exact)" not in dom:
+            fail("the game run's clipped row does not say the bound is exact (it said 'no solver')")
         if result["drones"] != 20 or result["frames"] != 200:
             fail(f"expected 20 drones over 200 frames, got {result['drones']} over {result['frames']}")
         if not (result["moved_m"] > 1.0 and result["matches_data"]):
@@ -123,6 +128,8 @@ def main():
         if r.returncode != 0:
             fail(f"dronegame view exited {r.returncode}: {r.stderr}")
         res, dom = selftest(os.path.join(lossy, "view.html"), os.path.join(tmp, "p4"), "lost drones, events")
+        if res["in_view"] != 1:
+            fail(f"the crossing's first view shows {100 * res['in_view']:.1f}% of its positions, not all")
         if not (res["events"] > 0 and res["events_listed"] == min(res["events"], 500)):
             fail(f"the events are not listed: {res['events_listed']} of {res['events']}")
         if not (res.get("lost_grey_at_end") and res.get("lost_coloured_at_start")):

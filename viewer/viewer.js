@@ -151,7 +151,9 @@
     scene.add(trail);
     trails.push(trail);
     const pg = new THREE.BufferGeometry();
-    const maxPoints = Math.max(2, ...run.plans.map((p) => (p.paths[i] ? p.paths[i].length / 3 : 0)));
+    // (a loop, not Math.max(...spread): a spread of ~125k plan instants overflows the stack)
+    let maxPoints = 2;
+    for (const p of run.plans) if (p.paths[i]) maxPoints = Math.max(maxPoints, p.paths[i].length / 3);
     pg.setAttribute("position", new THREE.BufferAttribute(new Float32Array(maxPoints * 3), 3));
     const plan = new THREE.Line(pg, new THREE.LineDashedMaterial({ color: lineColour, dashSize: radius * 3, gapSize: radius * 2 }));
     plan.frustumCulled = false;
@@ -160,7 +162,17 @@
   }
 
   // --- camera: a small orbit control (drag rotates, right-drag pans, wheel zooms) ------------
-  const orbit = { theta: -Math.PI / 2 + 0.5, phi: 0.95, r: span * 0.6, target: centre.clone() };
+  // The first view holds the whole run: the distance at which the sphere around its extent fits
+  // the narrower of the two fields of view (at span * 0.6 the ends of a one-on-one or of the
+  // crossing groups were out of the picture), fitted again on a resize until the user zooms.
+  const extent = 0.5 * Math.max(Math.hypot(hi[0] - lo[0], hi[1] - lo[1], hi[2] - lo[2]), 1);
+  function fittedDistance() {
+    const half = (camera.fov * Math.PI) / 360;
+    const narrower = Math.min(half, Math.atan(Math.tan(half) * camera.aspect));
+    return (1.05 * extent) / Math.sin(narrower);
+  }
+  let zoomed = false;
+  const orbit = { theta: -Math.PI / 2 + 0.5, phi: 0.95, r: fittedDistance(), target: centre.clone() };
   function placeCamera() {
     const s = Math.sin(orbit.phi);
     camera.position.set(
@@ -210,6 +222,7 @@
   host.addEventListener("wheel", (e) => {
     e.preventDefault();
     orbit.r *= Math.exp(e.deltaY * 0.001);
+    zoomed = true;
     placeCamera();
     draw();
   }, { passive: false });
@@ -219,6 +232,10 @@
     if (renderer) renderer.setSize(w, h);
     camera.aspect = w / h;
     camera.updateProjectionMatrix();
+    if (!zoomed) {
+      orbit.r = fittedDistance();
+      placeCamera();
+    }
   }
   if (renderer) host.appendChild(renderer.domElement);
   window.addEventListener("resize", () => { resize(); draw(); });
@@ -408,6 +425,19 @@
   // --- self-test: the slider moves the drones to the recorded positions -------------------------
   if (hash.has("selftest")) {
     const out = { errors, frames: T, drones: run.n, webgl: !!renderer };
+    // The first view holds the whole run: the share of every recorded position that projects
+    // into the picture from the starting camera.
+    camera.updateMatrixWorld();
+    let inside = 0, all = 0;
+    const q = new THREE.Vector3();
+    for (const f of run.pos) {
+      for (let i = 0; i < f.length; i += 3) {
+        q.set(f[i], f[i + 1], f[i + 2]).project(camera);
+        ++all;
+        if (Math.abs(q.x) <= 1 && Math.abs(q.y) <= 1 && q.z < 1) ++inside;
+      }
+    }
+    out.in_view = all ? inside / all : 1;
     const at = (k) => { slider.value = String(k); slider.dispatchEvent(new Event("input")); return drones[0].position.clone(); };
     const mid = Math.floor((T - 1) / 2);
     const p0 = at(0), p1 = at(mid);

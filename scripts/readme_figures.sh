@@ -13,7 +13,7 @@ rm -rf "$out"
 $bin run configs/headon.yaml --inprocess --out "$out/headon" --replace >/dev/null
 $bin plot "$out/headon" --times 8,12,14,17 >/dev/null
 $bin view "$out/headon" >/dev/null
-page="file://$(pwd)/$out/headon/view.html#t=14"
+page="file://$(pwd)/$out/headon/view.html#t=14&zoom=2.5"
 unshare --net sh -c "ip link set lo up && exec chromium --headless --no-sandbox --use-angle=swiftshader \
   --enable-unsafe-swiftshader --disable-dev-shm-usage --user-data-dir=$out/chromium --hide-scrollbars \
   --window-size=1400,800 --virtual-time-budget=8000 --screenshot=$out/viewer.png '$page'" 2>/dev/null

@@ -419,6 +419,14 @@
   if (hash.get("trails") === "0") $("show-trails").checked = false;
   if (hash.get("plans") === "0") $("show-plans").checked = false;
   if (hash.get("drones") === "0") drones.forEach((m) => { m.visible = false; });
+  // #zoom=Z: Z times closer than the first view, which holds the whole run (a figure of a
+  // moment, where the drones fill a small part of the run's extent).
+  const zoom = Number(hash.get("zoom"));
+  if (hash.has("zoom") && Number.isFinite(zoom) && zoom > 0) {
+    orbit.r /= zoom;
+    zoomed = true;
+    placeCamera();
+  }
   const start = hash.has("t") ? Math.round((Number(hash.get("t")) - run.times[0]) / dt) : 0;
   setFrame(Number.isFinite(start) ? start : 0);
 

@@ -44,3 +44,14 @@ sep() { python3 -c 'import json, sys; s = json.load(open(sys.argv[1])); print(s[
   [ "$(tail -1 "$tmp/jacobi/timeseries.csv" | awk -F, '{ print $NF }')" = "0" ] ||
   { echo "FAIL: separation off: $(sep "$tmp/sep0/summary.json"), $(tail -1 "$tmp/sep0/timeseries.csv")"; exit 1; }
 echo "ok: separation monitoring off is null, not 0"
+# A run of 1 ms simulated at a control period of 1 us: its lone flights (the delays' reference)
+# covered 10 s more than the run, 10^7 periods flown before the run began, without a word (a
+# probe stopped it after 120 s); they cover twice the run when it is shorter than 10 s.
+rc=0
+timeout 60 "$bin" run "$src/configs/oneonone.yaml" --inprocess --out "$tmp/tiny_period" --set game.step_s=1e-6 \
+  --set game.horizon_s=1e-4 --set control.period_s=1e-6 --set sim.duration_s=1e-3 --set monitor.plans_every_s=0 \
+  --set monitor.checkpoint_every_s=1e-3 --set monitor.flow_window_s=1e-3 --set monitor.lane_window_s=1e-3 \
+  --set comm.max_age_s=0.01 > /dev/null 2>&1 || rc=$?
+[ "$rc" -eq 0 ] && grep -q '"complete": true' "$tmp/tiny_period/summary.json" ||
+  { echo "FAIL: a run of 1 ms at a 1 us period: exit $rc (124: the 60 s timeout)"; exit 1; }
+echo "ok: a run of 1 ms at a 1 us period completes"

@@ -313,6 +313,18 @@ TEST(Config, BadCommConfigsNameTheKey) {
   }
 }
 
+// max_age_s is the fault model's: with the model off a period's bound on it does not apply (a
+// config of a 1 us period was refused for the default max_age_s); with it on, the bound names
+// the period and where that was given (the message named neither).
+TEST(Config, TheAgeBoundIsTheFaultModelsAndNamesThePeriod) {
+  const std::string base = "control:\n  period_s: 0.01\ngame:\n  step_s: 0.01\ncomm:\n  max_age_s: 2000\n";
+  EXPECT_EQ(ErrorOf(base), "");
+  const std::string e = ErrorOf(base + "  loss: 0.1\n");
+  EXPECT_NE(e.find("comm.max_age_s: at most 1000 s (1e+05 control periods of control.period_s = 0.01, test.yaml:2:13)"),
+            std::string::npos)
+      << e;
+}
+
 // An override's delay beyond its bound is named as the override's, not as the ring of plans it
 // would also overflow (whose check names the delay's source as well).
 TEST(Config, AnOverridesDelayIsNamedBeforeTheRingItOverflows) {

@@ -46,6 +46,11 @@ child "unknown option --process" --process 1 "${common[@]}" --domain 9 --profile
 child "DDS domain 99999: its UDP ports would be above 65535" "${common[@]}" --domain 99999 --profile "$profile"
 child "its UDP ports would be above 65535" "${common[@]}" --domain 9 --participant-id 99999 --profile "$profile"
 child "--profile: /nonexistent.xml: no such file" "${common[@]}" --domain 9 --profile /nonexistent.xml
+# A file that is no profile (a config given as the profile), as the launcher says of it (exit 3
+# when the participant was made).
+child "--profile: cannot load the DDS profile file $src/configs/headon.yaml" "${common[@]}" --domain 9 \
+  --profile "$src/configs/headon.yaml"
+child "--profile: cannot load the DDS profile file $tmp/broken.xml" "${common[@]}" --domain 9 --profile "$tmp/broken.xml"
 child "interfaceWhiteList entries (198.51.100.1, 198.51.100.2) is the address of a running interface of this host" "${common[@]}" --domain 9 --profile "$tmp/elsewhere.xml"
 # An empty number read as 0, and an option given twice took the last.
 child "--domain: expected a whole number >= 0, got ''" "${common[@]}" --domain '' --profile "$profile"

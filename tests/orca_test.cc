@@ -297,6 +297,38 @@ TEST(SocialForcePlanner, ANeighbourBehindPushesNoFasterThanTheSpeedCap) {
   EXPECT_NEAR(alone.x(), (1.0 - 1.2) / setup.social_force.relaxation_time_s, 1e-12);
 }
 
+TEST(SocialForcePlanner, AStiffRepulsionPushesAwayAtTheSpeedCapNotNaN) {
+  // obstacle_range_m 1e-4 and a drone 1 cm inside the ground's clearance: e^100 is finite, but
+  // with range_m 1e-9 for a neighbour as close, e^(1e7) overflowed to inf and inf x 0 (the
+  // components of n that are 0) made the acceleration NaN: the drone fell back to constant
+  // velocity, into the obstacle (a probe: 1.6 m inside a cylinder). Now: away, at the cap.
+  ControlOptions control;
+  control.algorithm = "social_force";
+  control.social_force.obstacle_range_m = 1e-9;
+  control.social_force.range_m = 1e-9;
+  control.social_force.strength_mps2 = 1e9;
+  Obstacles ground;  // the ground plane alone
+  const PlannerSetup setup = MakePlannerSetup(GameParams{}, SolverOptions{}, ground, control);
+  SocialForcePlanner planner(setup);
+  const Vec3 p(0, 0, setup.social_force.radius_m - 0.01);
+  planner.Begin({p, Vec3::Zero()}, DesiredVelocity::Direction(Vec3::UnitX()));
+  const double period = setup.period_steps * setup.game.step_s;
+  Vec3 a = planner.Acceleration({});
+  ASSERT_TRUE(a.allFinite()) << a.transpose();
+  EXPECT_NEAR((period * a).norm(), setup.social_force.max_speed_mps, 1e-9);
+  EXPECT_GT(a.z(), 0.99 * a.norm()) << "up, out of the ground: " << a.transpose();
+  // A neighbour 1 cm inside the contact distance, along +y: pushed along -y.
+  reactive::Neighbour nb;
+  nb.id = 1;
+  nb.p = p + Vec3(0, 2 * setup.social_force.radius_m - 0.01, 0);
+  nb.v = Vec3::Zero();
+  nb.distance = (nb.p - p).norm();
+  a = planner.Acceleration({nb});
+  ASSERT_TRUE(a.allFinite()) << a.transpose();
+  EXPECT_NEAR((period * a).norm(), setup.social_force.max_speed_mps, 1e-9);
+  EXPECT_LT(a.y(), 0.0) << a.transpose();
+}
+
 TEST(ReactivePlanners, NearestSkipsANeighbourThatIsNotFinite) {
   const std::vector<Vec3> nan_pred = {Vec3(std::nan(""), 0, 0), Vec3(0, 0, 0)};
   const std::vector<Vec3> far = {Vec3(5, 0, 0), Vec3(5, 0, 0)};

@@ -14,6 +14,8 @@
 
 #include "dronegame/core/error.h"
 #include "dronegame/core/paths.h"
+#include "dronegame/dds/node.h"
+#include "dronegame/dds/ports.h"
 
 namespace dronegame::dds {
 
@@ -77,6 +79,13 @@ ChildArgs ParseChildArgs(int argc, char** argv, bool needs_process) {
   }
   // (what Fast DDS would refuse later, with another exit code than bad input's)
   if (const std::string why = NotAFile(a.profile); !why.empty()) throw InputError("--profile: " + a.profile + why);
+  // A file Fast DDS cannot read as a profile (another XML, a YAML file) is bad input too, as the
+  // launcher says of it (exit 2; it was exit 3 when the participant was made).
+  try {
+    ProfilePorts(a.profile);
+  } catch (const DdsError& e) {
+    throw InputError(std::string("--profile: ") + e.what());
+  }
   return a;
 }
 

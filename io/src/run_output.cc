@@ -167,9 +167,12 @@ double WallSeconds() {
 
 RunMetrics MakeRunMetrics(const Config& config, const Scenario& scenario) {
   RunMetrics m(scenario, MetricsOptionsOf(config));
-  // Free flight up to the run's end (a later crossing would not be seen anyway), plus margin.
+  // Free flight up to the run's end (a later crossing would not be seen anyway), plus a margin
+  // for a drone pushed ahead of its lone flight: 10 s, or the run's duration if shorter. (The
+  // lone flights run before anything else, without a word: with 10 s always, a run of 1 ms
+  // simulated at a period of 1e-6 s flew 10^7 periods first and seemed to hang.)
   m.SetFreeFlightTimes(LoneFlightTimes(scenario, config.game, config.solver, config.control,
-                                       config.sim.duration_s + 10.0));
+                                       config.sim.duration_s + std::min(10.0, config.sim.duration_s)));
   return m;
 }
 

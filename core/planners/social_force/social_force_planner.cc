@@ -1,8 +1,21 @@
 #include "social_force_planner.h"
 
+#include <algorithm>
 #include <cmath>
 
 namespace dronegame {
+
+namespace {
+/// A repulsion's magnitude, strength e^x, capped far above any the speed cap lets through: a
+/// stiff setting (obstacle_range_m 1e-4, a drone 0.1 mm inside the clearance) overflowed e^x to
+/// inf, inf x 0 made the acceleration NaN, and the drone fell back to constant velocity where
+/// the repulsion is strongest, into the cylinder. Capped, it is a finite push that the speed
+/// cap turns into max_speed_mps away. (Below 1e150 m/s^2 nothing changes.)
+double Repulsion(double strength, double exponent) {
+  constexpr double kMaxTerm = 1e150;
+  return std::min(strength * std::exp(std::min(exponent, 700.0)), kMaxTerm);
+}
+}  // namespace
 
 Vec3 SocialForcePlanner::Acceleration(const std::vector<reactive::Neighbour>& neighbours) const {
   const SocialForceOptions& o = setup_.social_force;
@@ -21,14 +34,14 @@ Vec3 SocialForcePlanner::Acceleration(const std::vector<reactive::Neighbour>& ne
     const Vec3 n = away / d;  // from the neighbour to the drone
     const double cos_phi = heading.dot(-n);
     const double w = o.anisotropy + (1.0 - o.anisotropy) * 0.5 * (1.0 + cos_phi);
-    a += o.strength_mps2 * std::exp((2.0 * o.radius_m - d) / o.range_m) * w * n;
+    a += Repulsion(o.strength_mps2, (2.0 * o.radius_m - d) / o.range_m) * w * n;
   }
   const Obstacles& obs = setup_.obstacles;
   for (int k = 0; k < obs.count(); ++k) {
     Vec3 n;
     double d;
     if (!reactive::Surface(obs, k, p, &d, &n)) continue;
-    a += o.obstacle_strength_mps2 * std::exp((o.radius_m - d) / o.obstacle_range_m) * n;
+    a += Repulsion(o.obstacle_strength_mps2, (o.radius_m - d) / o.obstacle_range_m) * n;
   }
   // Helbing and Molnar's speed cap on the velocity the period ends with (the acceleration is
   // held for the period): the drone may not be pushed faster than v_max.

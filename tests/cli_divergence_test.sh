@@ -4,8 +4,8 @@
 set -eu
 bin=$1; src=$2
 tmp=$(mktemp -d); trap 'rm -rf "$tmp"' EXIT
-"$bin" run "$src/configs/oneonone.yaml" --inprocess --out "$tmp/r" \
-  --set solver.method=paper --set solver.relaxation=0.5 --set solver.retries=0 >/dev/null
+line=$("$bin" run "$src/configs/oneonone.yaml" --inprocess --out "$tmp/r" \
+  --set solver.method=paper --set solver.relaxation=0.5 --set solver.retries=0 2>/dev/null | tail -n 1)
 if grep -qiE 'nan|inf' "$tmp"/r/*.csv "$tmp"/r/summary.json; then
   echo "FAIL: non-finite values in the outputs:"; grep -iE -m3 'nan|inf' "$tmp"/r/*.csv "$tmp"/r/summary.json; exit 1
 fi
@@ -14,16 +14,24 @@ diverged=$(sed -n 's/.*"diverged_steps": \([0-9]*\).*/\1/p' "$tmp/r/summary.json
 grep -q '"complete": true' "$tmp/r/summary.json"
 /usr/bin/python3 "$src/tests/check_run_dir.py" "$tmp/r" > /dev/null  # every file still parses
 echo "ok: $diverged diverged steps counted, outputs finite"
-# A reactive planner whose every command is not finite (a social-force range of 1e9 m) flies
-# constant velocity at every step: the run completes, and its console line says so.
+# Its drones fly fallbacks where their plans diverged, and the console line says so.
+fallbacks=$(sed -n 's/.*"fallback_steps": \([0-9]*\).*/\1/p' "$tmp/r/summary.json")
+[ -n "$fallbacks" ] && [ "$fallbacks" -gt 0 ] && grep -q "; $fallbacks steps with a drone flying a fallback" <<<"$line" ||
+  { echo "FAIL: no fallback note for $fallbacks fallback steps: $line"; exit 1; }
+echo "ok: a run of fallbacks says so on the console"
+# A social-force radius of 1e9 m: every repulsion's e^x overflowed, inf x 0 made each command NaN
+# and the drones flew constant velocity at every step; capped, the repulsion is a push at the
+# speed cap, no step falls back, the outputs stay finite, and the console line names a reactive
+# planner's clipped commands and the crossings, not solver counts.
 line=$("$bin" run "$src/configs/oneonone.yaml" --inprocess --out "$tmp/sf" --set planner.algorithm=social_force \
   --set social_force.radius_m=1e9 --set sim.duration_s=2 2>/dev/null | tail -n 1)
-grep -q "; 20 steps with a drone flying a fallback" <<<"$line" || { echo "FAIL: no fallback note: $line"; exit 1; }
-# (and says how many drones crossed, and a reactive planner's clipped commands, not solver counts)
-grep -qE "; [0-9]+ of 2 drones crossed their plane; social_force: [0-9]+ drone-steps clipped" <<<"$line" ||
-  { echo "FAIL: no crossings or clipped counts: $line"; exit 1; }
-grep -q '"fallback_steps": 20' "$tmp/sf/summary.json"
-echo "ok: a run of fallbacks says so on the console"
+grep -qE "; [0-9]+ of 2 drones crossed their plane; social_force: [0-9]+ drone-steps clipped" <<<"$line" &&
+  ! grep -q "fallback" <<<"$line" || { echo "FAIL: the social force's console line: $line"; exit 1; }
+grep -q '"fallback_steps": 0' "$tmp/sf/summary.json" || { echo "FAIL: the social force fell back"; exit 1; }
+if grep -qiE 'nan|inf' "$tmp"/sf/*.csv "$tmp"/sf/summary.json; then
+  echo "FAIL: non-finite values in the social force's outputs"; exit 1
+fi
+echo "ok: a stiff social force pushes, finite, with no fallback"
 # An in-process run says how far it is, and the first control step that does not converge is
 # named at once, not only in the summary at the end (v0 = 5 m/s makes the towards-target best
 # response cycle; a few iterations keep it quick). A converged run notes nothing.

@@ -284,15 +284,36 @@ void CheckSecurityMaterial(const std::string& dir, int domain, int planner_proce
     run({"openssl", "smime", "-verify", "-text", "-CAfile", ca, "-in", file, "-out", out}, file,
         "its signature does not check against " + ca);
   };
+  // Fast DDS 2.9 takes only certificates signed ecdsa-with-SHA256, sha256WithRSAEncryption or
+  // sha1WithRSAEncryption, the CA's too (get_signature_algorithm, in load_ca and in the
+  // identity's validation); another (ecdsa-with-SHA384) fails the participant's creation.
+  // `text`: openssl x509 -text's lines about the file, its signature algorithm among them.
+  const auto check_signature = [&](const std::string& file, const std::string& text) {
+    std::smatch sig;
+    const std::string algorithm =
+        std::regex_search(text, sig, std::regex("Signature Algorithm: *([^\\s]+)")) ? std::string(sig[1]) : std::string();
+    if (algorithm != "ecdsa-with-SHA256" && algorithm != "sha256WithRSAEncryption" &&
+        algorithm != "sha1WithRSAEncryption") {
+      throw InputError(key + file + ": signed " + (algorithm.empty() ? std::string("how, openssl does not say") : algorithm) +
+                       ", which Fast DDS 2.9 does not accept (ecdsa-with-SHA256, sha256WithRSAEncryption or "
+                       "sha1WithRSAEncryption; openssl's -sha256)");
+    }
+  };
+  // (-text without all it would print but the signature algorithm)
+  const std::string only_signature =
+      "no_header,no_version,no_serial,no_validity,no_subject,no_issuer,no_pubkey,no_extensions,no_aux,no_sigdump";
   const std::vector<std::string> names = ParticipantNames(planner_processes);
   // The CA and the governance are the run's, the same files for every participant.
   const dds::SecurityFiles run_files = dds::SecurityFilesOf(dir, names.front());
   for (const std::string& file : {run_files.ca, run_files.governance}) {
     if (const std::string why = NotAFile(file); !why.empty()) throw InputError(key + file + why);
   }
+  check_signature(run_files.ca, openssl({"openssl", "x509", "-noout", "-text", "-certopt", only_signature, "-in", run_files.ca},
+                                        out_a.path(), run_files.ca, "not a certificate"));
   verify(run_files.ca, run_files.governance, signed_text.path());
   // The domain from the signed text, not from the unsigned copy next to it.
   const std::string granted = dds::GovernanceDomainOf(signed_text.path());
+  const bool join_controlled = dds::GovernanceControlsJoin(signed_text.path());
   if (domain < 0 || granted != std::to_string(domain)) {
     throw InputError(key + run_files.governance + " grants DDS domain '" + granted + "': set swarm.domain to it" +
                      (domain < 0 ? "" : " (it is " + std::to_string(domain) + ")"));
@@ -315,10 +336,7 @@ void CheckSecurityMaterial(const std::string& dir, int domain, int planner_proce
     // One call for the certificate's subject (its first line), public key (the PEM block) and
     // signature algorithm (the -text line after it, nothing else of the text).
     const std::string cert = openssl({"openssl", "x509", "-noout", "-subject", "-nameopt", "RFC2253", "-pubkey", "-text",
-                                      "-certopt",
-                                      "no_header,no_version,no_serial,no_validity,no_subject,no_issuer,no_pubkey,"
-                                      "no_extensions,no_aux,no_sigdump",
-                                      "-in", f.certificate},
+                                      "-certopt", only_signature, "-in", f.certificate},
                                      out_a.path(), f.certificate, "not a certificate");
     const std::size_t eol = cert.find('\n');
     std::string subject = cert.substr(0, eol);
@@ -327,19 +345,7 @@ void CheckSecurityMaterial(const std::string& dir, int domain, int planner_proce
     const std::string cert_key =
         eol == std::string::npos || key_end == std::string::npos ? std::string()
                                                                  : cert.substr(eol + 1, key_end + end_key.size() - eol - 1);
-    // Fast DDS 2.9 validates only certificates signed ecdsa-with-SHA256, sha256WithRSAEncryption
-    // or sha1WithRSAEncryption; another (ecdsa-with-SHA384) fails its participant's creation.
-    std::smatch sig;
-    const std::string cert_rest = key_end == std::string::npos ? std::string() : cert.substr(key_end);
-    const std::string algorithm = std::regex_search(cert_rest, sig, std::regex("Signature Algorithm: *([^\\s]+)"))
-                                      ? std::string(sig[1])
-                                      : std::string();
-    if (algorithm != "ecdsa-with-SHA256" && algorithm != "sha256WithRSAEncryption" &&
-        algorithm != "sha1WithRSAEncryption") {
-      throw InputError(key + f.certificate + ": signed " + (algorithm.empty() ? std::string("how, openssl does not say") : algorithm) +
-                       ", which Fast DDS 2.9 does not accept (ecdsa-with-SHA256, sha256WithRSAEncryption or "
-                       "sha1WithRSAEncryption; openssl's -sha256)");
-    }
+    check_signature(f.certificate, key_end == std::string::npos ? std::string() : cert.substr(key_end));
     // (-passin: an encrypted key fails here instead of asking for its pass phrase; Fast DDS
     // could not read it either)
     const std::string key_key = openssl({"openssl", "pkey", "-pubout", "-passin", "pass:", "-in", f.private_key},
@@ -369,7 +375,7 @@ void CheckSecurityMaterial(const std::string& dir, int domain, int planner_proce
       throw InputError(key + f.permissions + ": its grant holds from " + g.not_before + " to " + g.not_after +
                        " (local time, as Fast DDS reads it), not now");
     }
-    if (!g.Allows(domain)) {
+    if (join_controlled && !g.Allows(domain)) {
       throw InputError(key + f.permissions + ": its grant's allow rules name no DDS domain " + std::to_string(domain) +
                        " (swarm.domain): the other participants would refuse " + name +
                        " (Fast DDS: \"Not found a rule allowing to use the domain_id\")");

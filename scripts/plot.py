@@ -25,14 +25,13 @@ The files read are documented in docs/outputs.md.
 Exit codes: 0 done, 2 bad input (no such directory, nothing to plot, missing file, bad --times).
 """
 import argparse
-import csv
 import json
 import math
 import os
 import sys
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from run_files import BadInput, check_ends_whole, check_row_widths, first_copies, load_json, run_main  # noqa: E402
+from run_files import BadInput, check_ends_whole, csv_records, first_copies, load_json, run_main  # noqa: E402
 
 import matplotlib
 
@@ -56,19 +55,9 @@ def read_csv(path, required=True, backslash_escapes=False, text=None):
         if required:
             raise BadInput(f"{path}: no such file")
         return None
-    try:
-        with open(path, newline="") as f:
-            # (table.csv quotes a swept text with \" inside, as the sweep writes it)
-            reader = csv.reader(f, escapechar="\\", doublequote=False) if backslash_escapes else csv.reader(f)
-            try:
-                header = next(reader)
-            except StopIteration:
-                raise BadInput(f"{path}: empty file (no header)")
-            rows = list(reader)
-    except (UnicodeDecodeError, csv.Error) as e:
-        raise BadInput(f"{path}: not a readable CSV: damaged ({str(e)[:120]})")
-    check_ends_whole(path)
-    check_row_widths(path, header, rows)
+    records = csv_records(path, backslash_escapes)
+    header = next(records)
+    rows = [r for _, r in records]
     cols = {}
     for i, name in enumerate(header):
         cells = [r[i] if i < len(r) else "" for r in rows]

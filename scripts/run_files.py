@@ -62,22 +62,34 @@ def check_numbers(path, header, rows, numeric, first_line=2):
                 raise BadInput(f"{path}: line {n}: {c} = {v[:40]!r}, not a number (damaged)")
 
 
-def read_csv_rows(path, numeric=(), backslash_escapes=False):
-    """A CSV dronegame wrote, whole (check_ends_whole), as (header, rows): rows as lists, each
-    the header's width (check_row_widths), the `numeric` columns numbers or empty
-    (check_numbers). Damage that the csv module itself stops at (a field of megabytes of zero
-    bytes, what a power loss can leave) is BadInput naming the file too."""
+def csv_records(path, backslash_escapes=False):
+    """A CSV dronegame wrote, read as it goes: yields its header, then (line, row) for each row
+    (a list of the header's width: check_row_width as it comes), the file's whole last line
+    checked first (check_ends_whole). An empty file, and damage the csv module itself stops at
+    (a field of megabytes of zero bytes, what a power loss can leave; bytes that are no UTF-8),
+    are BadInput naming the file. `backslash_escapes`: table.csv's quoting (a swept text with \"
+    inside, as the sweep writes it). plot.py, view.py and the reports read every CSV through it."""
     check_ends_whole(path)
     try:
         with open(path, newline="") as f:
             reader = csv.reader(f, escapechar="\\", doublequote=False) if backslash_escapes else csv.reader(f)
-            lines = list(reader)
-    except (csv.Error, UnicodeDecodeError) as e:
-        raise BadInput(f"{path}: damaged ({type(e).__name__}: {str(e)[:120]})")
-    if not lines:
-        raise BadInput(f"{path}: empty file (no header)")
-    header, body = lines[0], lines[1:]
-    check_row_widths(path, header, body)
+            header = next(reader, None)
+            if header is None:
+                raise BadInput(f"{path}: empty file (no header)")
+            yield header
+            for n, r in enumerate(reader, start=2):
+                check_row_width(path, header, r, n)
+                yield n, r
+    except (UnicodeDecodeError, csv.Error) as e:
+        raise BadInput(f"{path}: not a readable CSV: damaged ({type(e).__name__}: {str(e)[:120]})")
+
+
+def read_csv_rows(path, numeric=(), backslash_escapes=False):
+    """A CSV dronegame wrote (csv_records), whole, as (header, rows): rows as lists, the
+    `numeric` columns numbers or empty (check_numbers)."""
+    records = csv_records(path, backslash_escapes)
+    header = next(records)
+    body = [r for _, r in records]
     check_numbers(path, header, body, numeric)
     return header, body
 
@@ -114,15 +126,13 @@ def run_main(name, main):
     except BadInput as e:
         print(f"dronegame {name}: error: {e}", file=sys.stderr)
         sys.exit(2)
-    except OSError as e:
-        if e.filename is None:
-            raise
-        # A file that cannot be read or written (a picture's directory that does not exist): the
-        # file and the reason, not "damaged".
-        print(f"dronegame {name}: error: {e.filename}: {e.strerror}", file=sys.stderr)
-        sys.exit(2)
     except (csv.Error, ArithmeticError, RecursionError, ValueError, TypeError, KeyError, IndexError,
             AttributeError, UnicodeDecodeError, OSError) as e:
+        if isinstance(e, OSError) and e.filename is not None:
+            # A file that cannot be read or written (a picture's directory that cannot be made):
+            # the file and the reason, not "damaged".
+            print(f"dronegame {name}: error: {e.filename}: {e.strerror}", file=sys.stderr)
+            sys.exit(2)
         # A file of the directory is damaged or truncated (a killed run, a copy cut short).
         where = sys.argv[1] if len(sys.argv) > 1 else "the directory"
         print(f"dronegame {name}: error: {where}: a file is damaged or truncated "

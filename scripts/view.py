@@ -10,7 +10,6 @@ figures (summary.json, manifest.json, config.yaml). It opens from disk with no n
 Exit codes: 0 written, 2 bad input (no such directory, not a run directory, a missing file),
 3 the viewer's assets are not installed (scripts/install-deps.sh, then rebuild).
 """
-import csv
 import html as htmltext
 import json
 import math
@@ -18,7 +17,7 @@ import os
 import sys
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from run_files import BadInput, check_ends_whole, check_row_width, load_json, run_main  # noqa: E402
+from run_files import BadInput, csv_records, load_json, run_main  # noqa: E402
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 
@@ -49,18 +48,10 @@ def rows(path, required=True):
         if required:
             raise BadInput(f"{path}: no such file")
         return
-    check_ends_whole(path)
-    try:
-        with open(path, newline="") as f:
-            reader = csv.reader(f)
-            header = next(reader, None)
-            if header is None:
-                raise BadInput(f"{path}: empty file (no header)")
-            for n, r in enumerate(reader, start=2):
-                check_row_width(path, header, r, n)
-                yield dict(zip(header, r))
-    except (UnicodeDecodeError, csv.Error) as e:
-        raise BadInput(f"{path}: not a readable CSV: damaged ({str(e)[:120]})")
+    records = csv_records(path)
+    header = next(records)
+    for _, r in records:
+        yield dict(zip(header, r))
 
 
 def number(cell, where=""):

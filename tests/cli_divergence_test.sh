@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Relaxation 0.5 on the one-on-one scenario diverges: no NaN or inf anywhere in the outputs, and
 # the summary counts the diverged steps.
-set -eu
+set -eu -o pipefail  # (a run's exit code through `| tail`)
 bin=$1; src=$2
 tmp=$(mktemp -d); trap 'rm -rf "$tmp"' EXIT
 line=$("$bin" run "$src/configs/oneonone.yaml" --inprocess --out "$tmp/r" \

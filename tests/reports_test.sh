@@ -198,10 +198,10 @@ zeroed() {  # zeroed FILE: 200 kB of zero bytes after its header, its other line
   { head -1 "$1"; head -c 200000 /dev/zero; echo; tail -n +2 "$1"; } > "$1.new" && mv "$1.new" "$1"
 }
 cp -r "$tmp/g/runs/0000" "$tmp/r_zero"; zeroed "$tmp/r_zero/timeseries.csv"
-refused "run_report of a zeroed timeseries.csv" "r_zero/timeseries.csv: damaged" \
+refused "run_report of a zeroed timeseries.csv" "r_zero/timeseries.csv: not a readable CSV: damaged" \
   /usr/bin/python3 "$src/scripts/run_report.py" "$tmp/r_zero"
 cp -r "$tmp/g" "$tmp/g_zero"; zeroed "$tmp/g_zero/runs/0001/flow.csv"
-refused "flow_report of a zeroed flow.csv" "g_zero/runs/0001/flow.csv: damaged" \
+refused "flow_report of a zeroed flow.csv" "g_zero/runs/0001/flow.csv: not a readable CSV: damaged" \
   /usr/bin/python3 "$src/scripts/flow_report.py" "$tmp/g_zero"
 cp -r "$tmp/c_delay_s" "$tmp/c_bad"
 awk -F, -v OFS=, 'NR == 1 { for (i = 1; i <= NF; i++) if ($i == "min_distance_m") c = i } NR == 3 { $c = $c "x" } { print }' \

@@ -114,8 +114,10 @@ TEST(Scenario, TheGridMissesNoNearStartOfACrowdedBox) {
   }
 }
 
-// A tiny min_separation_m refuses no draw, so it places the drones where 0 does (and, with the
-// grid's cells kept at 1 um or more, in linear time: 1e-300 put every start into one cell).
+// A tiny min_separation_m refuses no draw, so it places the drones where 0 does: the grid's cells
+// of at least 1 um (1e-300 had put every start into one cell, a quadratic search: `dronegame
+// check` of 100,000 drones 4.8 s, 0.33 s since) change no decision. (This checks the decisions,
+// not the time, which no unit test here measures.)
 TEST(Scenario, ATinyMinimumSeparationPlacesAsZeroDoes) {
   ScenarioSpec s;
   s.kind = ScenarioKind::kHeadOn;

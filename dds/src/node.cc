@@ -211,7 +211,7 @@ Node::Node(const NodeOptions& options) : name_(options.name) {
                    ", " + f.certificate + ", " + f.private_key + ", " + f.governance + ", " + f.permissions +
                    " is missing or refused (check: openssl verify -CAfile " + f.ca + " " + f.certificate +
                    "; openssl smime -verify -text -CAfile " + f.ca + " -in " + f.permissions +
-                   " -out /dev/null; the certificate signed ecdsa-with-SHA256 or sha256WithRSAEncryption)");
+                   " -out /dev/null; the certificates signed ecdsa-with-SHA256, sha256WithRSAEncryption or sha1WithRSAEncryption)");
   }
   if (!participant_) throw DdsError("cannot create the DDS participant " + options.name);
   if (meta_port >= 0 && !UdpPortHeldBySelf(meta_port)) {

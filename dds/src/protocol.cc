@@ -80,10 +80,12 @@ ChildArgs ParseChildArgs(int argc, char** argv, bool needs_process) {
   // (what Fast DDS would refuse later, with another exit code than bad input's)
   if (const std::string why = NotAFile(a.profile); !why.empty()) throw InputError("--profile: " + a.profile + why);
   // A file Fast DDS cannot read as a profile (another XML, a YAML file) is bad input too, as the
-  // launcher says of it (exit 2; it was exit 3 when the participant was made).
+  // launcher says of it (exit 2; it was exit 3 when the participant was made). The installed QoS
+  // file, loaded first, is not the user's input: its failure stays the installation's (exit 3).
   try {
     ProfilePorts(a.profile);
   } catch (const DdsError& e) {
+    if (std::string(e.what()).find(QosProfileFile()) != std::string::npos) throw;
     throw InputError(std::string("--profile: ") + e.what());
   }
   return a;

@@ -4,7 +4,6 @@
 #include <ctime>
 #include <fstream>
 #include <iomanip>
-#include <limits>
 #include <regex>
 #include <sstream>
 
@@ -65,8 +64,9 @@ std::vector<PermissionsGrant> GrantsOf(const std::string& file) {
   for (auto it = std::sregex_iterator(s.begin(), s.end(), grant_element); it != std::sregex_iterator(); ++it) {
     const std::string g = it->str();
     PermissionsGrant grant{element(g, "subject_name"), element(g, "not_before"), element(g, "not_after"), {}};
-    // The allow rules' <domains>: <id>N</id>, <id_range><min>A</min><max>B</max></id_range>
-    // (either bound may be left out: Fast DDS's XSD reading takes 0 and no end).
+    // The allow rules' <domains>: <id>N</id> and <id_range><min>A</min><max>B</max></id_range>,
+    // kept as Fast DDS 2.9 keeps them (parse_domain_id_set): an id as (N, 0), a range as (A, B)
+    // with a bound left out as 0; and (first, 0) means first alone (Allows).
     const std::regex allow("<allow_rule[\\s>][\\s\\S]*?</allow_rule>");
     const std::regex domains("<domains>([\\s\\S]*?)</domains>");
     const std::regex id("<id>\\s*([0-9]{1,12})\\s*</id>");
@@ -77,17 +77,16 @@ std::vector<PermissionsGrant> GrantsOf(const std::string& file) {
       if (!std::regex_search(rule, d, domains)) continue;
       const std::string in = d[1];
       for (auto i = std::sregex_iterator(in.begin(), in.end(), id); i != std::sregex_iterator(); ++i) {
-        const long long n = std::stoll((*i)[1]);
-        grant.allowed_domains.emplace_back(n, n);
+        grant.allowed_domains.emplace_back(std::stoll((*i)[1]), 0);
       }
       for (auto r = std::sregex_iterator(in.begin(), in.end(), range); r != std::sregex_iterator(); ++r) {
         const std::string within = (*r)[1];
         const std::string lo = element(within, "min"), hi = element(within, "max");
-        const auto number = [](const std::string& t, long long none) {
+        const auto number = [](const std::string& t) {
           return !t.empty() && t.size() <= 12 && t.find_first_not_of("0123456789") == std::string::npos ? std::stoll(t)
-                                                                                                       : none;
+                                                                                                       : 0LL;
         };
-        grant.allowed_domains.emplace_back(number(lo, 0), number(hi, std::numeric_limits<long long>::max()));
+        grant.allowed_domains.emplace_back(number(lo), number(hi));
       }
     }
     grants.push_back(std::move(grant));
@@ -96,10 +95,20 @@ std::vector<PermissionsGrant> GrantsOf(const std::string& file) {
 }
 
 bool PermissionsGrant::Allows(long long domain) const {
-  for (const auto& [first, last] : allowed_domains) {
-    if (first <= domain && domain <= last) return true;
+  for (const auto& [first, second] : allowed_domains) {
+    if (second == 0 ? domain == first : first <= domain && domain <= second) return true;
   }
   return false;
+}
+
+bool GovernanceControlsJoin(const std::string& file) {
+  std::smatch m;
+  const std::string s = TextOf(file);
+  if (!std::regex_search(s, m, std::regex("<enable_join_access_control>\\s*([^<\\s]*)\\s*</enable_join_access_control>"))) {
+    return true;  // (not said: taken as controlled, the stricter reading)
+  }
+  const std::string v = m[1];
+  return !(v == "false" || v == "FALSE" || v == "0");
 }
 
 long long GrantTime(const std::string& text) {

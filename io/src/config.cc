@@ -640,20 +640,6 @@ void ResolveComm(Config& c, const Reader& r) {
     if (settings == 0) throw InputError(what + ": no key=value after ':' (the entry would change nothing)");
     c.comm.overrides.push_back(o);
   }
-  // The control instants are s x control.period_s, s = 0 .. steps - 1 (ControlLoop::time_s), and
-  // the fault model compares them with a 1e-9 s tolerance (comm.cc): a silent interval or a crash
-  // that no instant reaches would change nothing, so it is refused as any entry that sets nothing.
-  const double period = c.control.period_s;
-  const double last_s = static_cast<double>(std::llround(c.sim.duration_s / period) - 1) * period;
-  const std::string instants = "the run's control instants are 0 to " + FormatDouble(std::round(last_s * 1e9) / 1e9) + " s, every " +
-                               FormatDouble(period) + " s (sim.duration_s, control.period_s)";
-  // The first instant at or after t (t - 1e-9 <= last_s).
-  auto first_instant = [&](double t) {
-    double s = std::max(0.0, std::ceil((t - 1e-9) / period));
-    if (s > 0 && (s - 1) * period >= t - 1e-9) s -= 1;
-    if (s * period < t - 1e-9) s += 1;
-    return s * period;
-  };
   // "drone@from-to, ..." and "drone@at, ..."
   c.comm.silent.clear();
   for (const std::string& raw : Split(c.comm_text.silent, ',')) {
@@ -683,9 +669,6 @@ void ResolveComm(Config& c, const Reader& r) {
                          " (intervals of one drone must not overlap: merge the two)");
       }
     }
-    if (q.from_s - 1e-9 > last_s || !(first_instant(q.from_s) < q.to_s - 1e-9)) {
-      throw InputError(what + ": holds no control instant (" + instants + "): it would silence nothing");
-    }
     c.comm.silent.push_back(q);
   }
   c.comm.crash.clear();
@@ -703,9 +686,6 @@ void ResolveComm(Config& c, const Reader& r) {
       if (earlier.drone == ce.drone) {
         throw InputError(what + ": drone " + std::to_string(ce.drone) + " crashes already (a planner stops once)");
       }
-    }
-    if (ce.at_s - 1e-9 > last_s) {
-      throw InputError(what + ": after the last control instant (" + instants + "): the planner would never stop");
     }
     c.comm.crash.push_back(ce);
   }
@@ -819,6 +799,38 @@ void CheckBounds(const Config& c, const Reader& r) {
       fail("comm.max_age_s", "the fault model would keep " + Num(points) + " plan points (drones x horizon x (max_age_s + delay + 10 jitter) / period; max_age_s = " +
                                  Num(c.comm.max_age_s) + ", the longest delay + 10 jitter " + Num(longest) + " s from " + longest_from +
                                  "), at most " + Num(kMaxHorizonPoints * 4));
+    }
+  }
+}
+
+/// A silent interval or a crash that no control instant reaches would change nothing: refused as
+/// any entry that sets nothing. The instants are s x control.period_s, s = 0 .. steps - 1
+/// (ControlLoop::time_s, ControlSteps), and the fault model compares them with a 1e-9 s tolerance
+/// (CommMedium: from - 1e-9 <= t < to - 1e-9 silent, t >= at - 1e-9 crashed). After
+/// CheckConsistency: the duration is a whole number of periods, and within the bounds, there.
+void CheckCommInstants(const Config& c, const Reader& r) {
+  const double period = c.control.period_s;
+  const double last_s = static_cast<double>(ControlSteps(c.control, c.sim) - 1) * period;
+  const std::string instants = "the run's control instants are 0 to " + FormatDouble(std::round(last_s * 1e9) / 1e9) +
+                               " s, every " + FormatDouble(period) + " s (sim.duration_s, control.period_s)";
+  // The first instant at or after t, for t - 1e-9 <= last_s.
+  const auto first_instant = [&](double t) {
+    double s = std::max(0.0, std::ceil((t - 1e-9) / period));
+    if (s > 0 && (s - 1) * period >= t - 1e-9) s -= 1;
+    if (s * period < t - 1e-9) s += 1;
+    return s * period;
+  };
+  const auto time = [](double t) { return std::isinf(t) ? std::string(".inf") : FormatDouble(t); };
+  for (const SilentInterval& q : c.comm.silent) {
+    if (q.from_s - 1e-9 > last_s || !(first_instant(q.from_s) < q.to_s - 1e-9)) {
+      throw InputError(r.Location("comm.silent") + ": comm.silent '" + std::to_string(q.drone) + "@" + time(q.from_s) +
+                       "-" + time(q.to_s) + "': holds no control instant (" + instants + "): it would silence nothing");
+    }
+  }
+  for (const CrashEvent& ce : c.comm.crash) {
+    if (ce.at_s - 1e-9 > last_s) {
+      throw InputError(r.Location("comm.crash") + ": comm.crash '" + std::to_string(ce.drone) + "@" + time(ce.at_s) +
+                       "': after the last control instant (" + instants + "): the planner would never stop");
     }
   }
 }
@@ -1176,6 +1188,7 @@ Config ParseConfig(const std::string& yaml_text, const std::string& source,
   r.CheckSections();
   ResolveComm(c, r);
   CheckConsistency(c, r);
+  CheckCommInstants(c, r);
   if (!FindPlannerAlgorithm(c.control.algorithm)) {
     throw InputError(r.Location("planner.algorithm") + ": planner.algorithm: unknown algorithm '" +
                      c.control.algorithm + "' (one of: " + PlannerAlgorithmNames() + ")");

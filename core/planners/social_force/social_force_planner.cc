@@ -6,14 +6,16 @@
 namespace dronegame {
 
 namespace {
-/// A repulsion's magnitude, strength e^x, capped far above any the speed cap lets through: a
-/// stiff setting (obstacle_range_m 1e-4, a drone 0.1 mm inside the clearance) overflowed e^x to
-/// inf, inf x 0 made the acceleration NaN, and the drone fell back to constant velocity where
-/// the repulsion is strongest, into the cylinder. Capped, it is a finite push that the speed
-/// cap turns into max_speed_mps away. (Below 1e150 m/s^2 nothing changes.)
+/// A repulsion's magnitude, strength e^x, capped at 1e150 m/s^2, far above any the speed cap
+/// lets through: a stiff setting (obstacle_range_m 1e-4, a drone 0.1 mm inside the clearance)
+/// overflowed e^x to inf, inf x 0 made the acceleration NaN, and the drone fell back to constant
+/// velocity where the repulsion is strongest, into the cylinder. Capped, it is a finite push that
+/// the speed cap turns into max_speed_mps away. Below the cap the value is strength * e^x to the
+/// bit; beyond e^700 it is taken in logarithms (a tiny strength times a huge e^x stays exact).
 double Repulsion(double strength, double exponent) {
   constexpr double kMaxTerm = 1e150;
-  return std::min(strength * std::exp(std::min(exponent, 700.0)), kMaxTerm);
+  if (exponent <= 700.0) return std::min(strength * std::exp(exponent), kMaxTerm);
+  return strength > 0.0 ? std::exp(std::min(std::log(strength) + exponent, std::log(kMaxTerm))) : 0.0;
 }
 }  // namespace
 

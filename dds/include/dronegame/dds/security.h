@@ -30,15 +30,22 @@ std::string GovernanceDomainOf(const std::string& file);
 
 /// The grants of a permissions document (its XML, e.g. the verified text of permissions.p7s),
 /// in order: each one's subject name and validity as written ("" for what it lacks), and the
-/// DDS domains its allow rules name (each an id or an id range, as [first, last]).
+/// DDS domains its allow rules name, as Fast DDS 2.9 keeps them: an id N as (N, 0), an id range
+/// as (min, max), a bound left out as 0.
 struct PermissionsGrant {
   std::string subject, not_before, not_after;
   std::vector<std::pair<long long, long long>> allowed_domains;
-  /// Whether an allow rule names `domain`: Fast DDS 2.9 refuses a remote participant whose
-  /// grant has none (check_remote_participant: "Not found a rule allowing to use the
-  /// domain_id"), while its own participant is created: it would never be matched.
+  /// Whether an allow rule names `domain`, read as Fast DDS 2.9 reads the pairs ((first, 0):
+  /// first alone; else first to second). Where the governance controls joining, Fast DDS
+  /// refuses a remote participant whose grant has none (check_remote_participant: "Not found a
+  /// rule allowing to use the domain_id"), while its own participant is created: it would
+  /// never be matched.
   bool Allows(long long domain) const;
 };
+
+/// Whether a governance document (its XML) controls joining (enable_join_access_control; true
+/// when it does not say): only then does a remote participant's grant have to name the domain.
+bool GovernanceControlsJoin(const std::string& file);
 std::vector<PermissionsGrant> GrantsOf(const std::string& file);
 
 /// A grant's time (%Y-%m-%dT%H:%M:%S) as Fast DDS 2.9 reads it, in local time (std::mktime);

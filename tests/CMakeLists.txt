@@ -26,6 +26,9 @@ gtest_discover_tests(convert_test DISCOVERY_TIMEOUT 30)
 add_executable(ports_test ports_test.cc)
 target_link_libraries(ports_test PRIVATE dronegame::dds GTest::gtest_main dronegame_warnings)
 gtest_discover_tests(ports_test DISCOVERY_TIMEOUT 30)
+add_executable(security_test security_test.cc)
+target_link_libraries(security_test PRIVATE dronegame::dds GTest::gtest_main dronegame_warnings)
+gtest_discover_tests(security_test DISCOVERY_TIMEOUT 30)
 
 # The distributed simulator: real processes over real Fast DDS (loopback), started by the
 # launcher. Each test uses its own run directory and the launcher its own DDS domain.

@@ -40,18 +40,14 @@ def check_row_width(path, header, row, line):
         raise BadInput(f"{path}: line {line} has {len(row)} fields, the header {len(header)} (damaged)")
 
 
-def check_row_widths(path, header, rows):
-    """Every row has the header's fields."""
+def check_numbers(path, header, rows, numeric):
+    """The `numeric` columns (those in the header) hold numbers or nothing in every row (the
+    rows after the header, from line 2): a value that is not one is damage, named with its file
+    and line (a report would otherwise fail on it later, when it no longer knows which file the
+    row came from)."""
+    wanted = set(numeric)
+    cols = [(i, c) for i, c in enumerate(header) if c in wanted]
     for n, r in enumerate(rows, start=2):
-        check_row_width(path, header, r, n)
-
-
-def check_numbers(path, header, rows, numeric, first_line=2):
-    """The `numeric` columns (those in the header) hold numbers or nothing in every row: a value
-    that is not one is damage, named with its file and line (a report would otherwise fail on it
-    later, when it no longer knows which file the row came from)."""
-    cols = [(i, c) for i, c in enumerate(header) if c in set(numeric)]
-    for n, r in enumerate(rows, start=first_line):
         for i, c in cols:
             v = r[i]
             if v == "":

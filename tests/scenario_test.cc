@@ -76,17 +76,6 @@ TEST(Scenario, OneOnOneStartsAtSpeedTowardsTheOthersStart) {
   EXPECT_NE(sc.drones[0].initial.p_world.y(), sc.drones[1].initial.p_world.y());  // symmetry broken
 }
 
-TEST(Scenario, MinimumSeparationIsHonoured) {
-  ScenarioSpec s;
-  s.kind = ScenarioKind::kHeadOn;
-  s.drones = 100;
-  s.min_separation_m = 0.3;
-  const Scenario sc = MakeScenario(s, GameParams{});
-  for (std::size_t i = 0; i < sc.drones.size(); ++i)
-    for (std::size_t j = i + 1; j < sc.drones.size(); ++j)
-      EXPECT_GE((sc.drones[i].initial.p_world - sc.drones[j].initial.p_world).norm(), 0.3);
-}
-
 /// The smallest distance between two starts, every pair tested.
 double SmallestGapBruteForce(const Scenario& sc) {
   double best = INFINITY;
@@ -94,6 +83,14 @@ double SmallestGapBruteForce(const Scenario& sc) {
     for (std::size_t j = i + 1; j < sc.drones.size(); ++j)
       best = std::min(best, (sc.drones[i].initial.p_world - sc.drones[j].initial.p_world).norm());
   return best;
+}
+
+TEST(Scenario, MinimumSeparationIsHonoured) {
+  ScenarioSpec s;
+  s.kind = ScenarioKind::kHeadOn;
+  s.drones = 100;
+  s.min_separation_m = 0.3;
+  EXPECT_GE(SmallestGapBruteForce(MakeScenario(s, GameParams{})), 0.3);
 }
 
 // The placement's grid against every pair: boxes crowded enough that most draws are refused

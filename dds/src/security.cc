@@ -61,16 +61,19 @@ std::vector<PermissionsGrant> GrantsOf(const std::string& file) {
   };
   std::vector<PermissionsGrant> grants;
   const std::regex grant_element("<grant[\\s>][\\s\\S]*?</grant>");
+  // The allow rules' <domains>: <id>N</id> and <id_range><min>A</min><max>B</max></id_range>,
+  // kept as Fast DDS 2.9 keeps them (parse_domain_id_set): an id as (N, 0), a range as (A, B)
+  // with a bound left out as 0; and (first, 0) means first alone (Allows).
+  const std::regex allow("<allow_rule[\\s>][\\s\\S]*?</allow_rule>");
+  const std::regex domains("<domains>([\\s\\S]*?)</domains>");
+  const std::regex id("<id>\\s*([0-9]{1,12})\\s*</id>");
+  const std::regex range("<id_range>([\\s\\S]*?)</id_range>");
+  const auto number = [](const std::string& t) {
+    return !t.empty() && t.size() <= 12 && t.find_first_not_of("0123456789") == std::string::npos ? std::stoll(t) : 0LL;
+  };
   for (auto it = std::sregex_iterator(s.begin(), s.end(), grant_element); it != std::sregex_iterator(); ++it) {
     const std::string g = it->str();
     PermissionsGrant grant{element(g, "subject_name"), element(g, "not_before"), element(g, "not_after"), {}};
-    // The allow rules' <domains>: <id>N</id> and <id_range><min>A</min><max>B</max></id_range>,
-    // kept as Fast DDS 2.9 keeps them (parse_domain_id_set): an id as (N, 0), a range as (A, B)
-    // with a bound left out as 0; and (first, 0) means first alone (Allows).
-    const std::regex allow("<allow_rule[\\s>][\\s\\S]*?</allow_rule>");
-    const std::regex domains("<domains>([\\s\\S]*?)</domains>");
-    const std::regex id("<id>\\s*([0-9]{1,12})\\s*</id>");
-    const std::regex range("<id_range>([\\s\\S]*?)</id_range>");
     for (auto a = std::sregex_iterator(g.begin(), g.end(), allow); a != std::sregex_iterator(); ++a) {
       const std::string rule = a->str();
       std::smatch d;
@@ -82,10 +85,6 @@ std::vector<PermissionsGrant> GrantsOf(const std::string& file) {
       for (auto r = std::sregex_iterator(in.begin(), in.end(), range); r != std::sregex_iterator(); ++r) {
         const std::string within = (*r)[1];
         const std::string lo = element(within, "min"), hi = element(within, "max");
-        const auto number = [](const std::string& t) {
-          return !t.empty() && t.size() <= 12 && t.find_first_not_of("0123456789") == std::string::npos ? std::stoll(t)
-                                                                                                       : 0LL;
-        };
         grant.allowed_domains.emplace_back(number(lo), number(hi));
       }
     }

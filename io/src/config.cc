@@ -760,11 +760,11 @@ void CheckBounds(const Config& c, const Reader& r) {
   }
   // A delayed message waits in the relay for delay / period control periods.
   const double max_delay_s = kMaxDelaySteps * c.control.period_s;
-  // (key: where the value was given; label: what the message names)
   // (the bound named with the period it comes from, and where that was given: a period set on
   // the command line may be what made a file's value too long)
   const std::string most = "at most " + Num(std::round(max_delay_s * 1e9) / 1e9) + " s (" + Num(kMaxDelaySteps) +
                            " control periods of control.period_s = " + period + ")";
+  // (key: where the value was given; label: what the message names)
   auto check_delay = [&](const LinkFaults& f, const char* delay_key, const char* jitter_key, const std::string& label) {
     if (f.delay_s > max_delay_s) throw InputError(r.Location(delay_key) + ": " + label + (label.empty() ? delay_key : "delay_s") + ": " + most);
     if (f.jitter_s > max_delay_s) throw InputError(r.Location(jitter_key) + ": " + label + (label.empty() ? jitter_key : "jitter_s") + ": " + most);

@@ -28,6 +28,10 @@ std::string SecurityScript();
 /// grants ("" if it names none).
 std::string GovernanceDomainOf(const std::string& file);
 
+/// Whether a governance document (its XML) controls joining (enable_join_access_control; true
+/// when it does not say): only then does a remote participant's grant have to name the domain.
+bool GovernanceControlsJoin(const std::string& file);
+
 /// The grants of a permissions document (its XML, e.g. the verified text of permissions.p7s),
 /// in order: each one's subject name and validity as written ("" for what it lacks), and the
 /// DDS domains its allow rules name, as Fast DDS 2.9 keeps them: an id N as (N, 0), an id range
@@ -42,10 +46,6 @@ struct PermissionsGrant {
   /// never be matched.
   bool Allows(long long domain) const;
 };
-
-/// Whether a governance document (its XML) controls joining (enable_join_access_control; true
-/// when it does not say): only then does a remote participant's grant have to name the domain.
-bool GovernanceControlsJoin(const std::string& file);
 std::vector<PermissionsGrant> GrantsOf(const std::string& file);
 
 /// A grant's time (%Y-%m-%dT%H:%M:%S) as Fast DDS 2.9 reads it, in local time (std::mktime);

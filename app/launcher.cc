@@ -168,8 +168,17 @@ pid_t Spawn(const std::vector<std::string>& args, const std::string& log, const 
   std::vector<char*> argv;
   for (const std::string& a : args) argv.push_back(const_cast<char*>(a.c_str()));
   argv.push_back(nullptr);
+  // env_extra's entries replace the environment's of the same names (appended both, bash took the
+  // environment's: a DRONEGAME_KEYS_RUN_ID of the user's named the run's certificates, not the
+  // launcher's run identity).
   std::vector<std::string> env_store(env_extra);
-  for (char** e = environ; *e; ++e) env_store.emplace_back(*e);
+  const auto named = [](const std::string& entry) { return entry.substr(0, entry.find('=') + 1); };
+  for (char** e = environ; *e; ++e) {
+    const std::string entry = *e;
+    const bool replaced = std::any_of(env_extra.begin(), env_extra.end(),
+                                      [&](const std::string& x) { return named(x) == named(entry); });
+    if (!replaced) env_store.push_back(entry);
+  }
   std::vector<char*> envp;
   for (std::string& e : env_store) envp.push_back(e.data());
   envp.push_back(nullptr);

@@ -68,10 +68,14 @@ total=$(awk '$1 == "total" { print $5 }' "$tmp/intruder.txt")
 [ "$total" = 0 ] || { echo "FAIL: the intruding reader read $total samples"; cat "$tmp/intruder.txt"; exit 1; }
 echo "ok 1, 2: secured run identical to in-process; intruders: reader 0 samples, writer 0 delivered; keys removed"
 
-# swarm.keep_keys keeps them.
-"$bin" run "$cfg" --out "$tmp/kept" --set scenario.drones=2 --set sim.duration_s=2 --set swarm.security=on \
-  --set swarm.keep_keys=true > "$tmp/kept.log" 2>&1 || { echo "FAIL: keep_keys run"; cat "$tmp/kept.log"; exit 1; }
+# swarm.keep_keys keeps them. (A DRONEGAME_KEYS_RUN_ID in the user's environment does not name
+# the run's certificates: the launcher's run identity does; the user's had won.)
+DRONEGAME_KEYS_RUN_ID=users-own "$bin" run "$cfg" --out "$tmp/kept" --set scenario.drones=2 --set sim.duration_s=2 \
+  --set swarm.security=on --set swarm.keep_keys=true > "$tmp/kept.log" 2>&1 ||
+  { echo "FAIL: keep_keys run"; cat "$tmp/kept.log"; exit 1; }
 [ "$(find "$tmp/kept/security" -name key.pem | wc -l)" -eq 5 ] || { echo "FAIL: swarm.keep_keys did not keep the keys"; exit 1; }
+subject=$(openssl x509 -in "$tmp/kept/security/world/cert.pem" -noout -subject)
+case $subject in *users-own*) echo "FAIL: the certificates named the user's DRONEGAME_KEYS_RUN_ID: $subject"; exit 1 ;; esac
 
 # 3. Tampered material: made beforehand (as for several hosts), one byte of a permissions file changed.
 bash "$src/dds/security/make-run-keys.sh" "$tmp/keys" 3 "$domain" > /dev/null

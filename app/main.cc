@@ -298,10 +298,17 @@ int Run(const Args& a) {
   if (const double g = metrics.min_distance_between_groups_m(); std::isfinite(g)) {
     std::snprintf(between, sizeof between, " (between groups %.4f m)", g);
   }
-  std::printf("%s: %s after %.1f s simulated in %.2f s wall; min distance %.4f m at t = %.1f s%s; "
+  // Simulated times to a tenth of a second, and a run shorter than that as it is (1 ms had read
+  // "after 0.0 s simulated").
+  const auto sim_time = [](double t) {
+    char s[32];
+    std::snprintf(s, sizeof s, t > 0.0 && t < 0.1 ? "%g" : "%.1f", t);
+    return std::string(s);
+  };
+  std::printf("%s: %s after %s s simulated in %.2f s wall; min distance %.4f m at t = %s s%s; "
               "avg speed along desired %.3f m/s; %zu of %d drones crossed their plane; %s%s\n",
-              out.c_str(), result.complete ? "complete" : "INCOMPLETE", result.sim_time_s,
-              result.wall_time_s, metrics.min_distance_m(), metrics.min_distance_time_s(), between,
+              out.c_str(), result.complete ? "complete" : "INCOMPLETE", sim_time(result.sim_time_s).c_str(),
+              result.wall_time_s, metrics.min_distance_m(), sim_time(metrics.min_distance_time_s()).c_str(), between,
               metrics.avg_speed_desired_mps(), metrics.crossings().size(),
               static_cast<int>(scenario.drones.size()), planning, FallbackNote(metrics).c_str());
   return result.complete ? 0 : 1;

@@ -54,4 +54,10 @@ timeout 60 "$bin" run "$src/configs/oneonone.yaml" --inprocess --out "$tmp/tiny_
   --set comm.max_age_s=0.01 > /dev/null 2>&1 || rc=$?
 [ "$rc" -eq 0 ] && grep -q '"complete": true' "$tmp/tiny_period/summary.json" ||
   { echo "FAIL: a run of 1 ms at a 1 us period: exit $rc (124: the 60 s timeout)"; exit 1; }
+# (its line says how long it ran: "after 0.0 s simulated" before)
+"$bin" run "$src/configs/oneonone.yaml" --inprocess --out "$tmp/tiny_period" --replace --set game.step_s=1e-6 \
+  --set game.horizon_s=1e-4 --set control.period_s=1e-6 --set sim.duration_s=1e-3 --set monitor.plans_every_s=0 \
+  --set monitor.checkpoint_every_s=1e-3 --set monitor.flow_window_s=1e-3 --set monitor.lane_window_s=1e-3 \
+  --set comm.max_age_s=0.01 2>/dev/null | grep -q "complete after 0.001 s simulated" ||
+  { echo "FAIL: the 1 ms run's line does not say 0.001 s"; exit 1; }
 echo "ok: a run of 1 ms at a 1 us period completes"

@@ -49,6 +49,10 @@ case ${RESUME:-0} in
   1) [ -f "$out/shard_$k/shard.json" ] && mode=--resume ;;
   *) echo "slurm_sweep.sh: RESUME must be 0 or 1, not '$RESUME'" >&2; exit 2 ;;
 esac
-[ "${SLURM_RESTART_COUNT:-0}" -gt 0 ] && [ -f "$out/shard_$k/shard.json" ] && mode=--resume
+restarts=${SLURM_RESTART_COUNT:-0}
+case $restarts in
+  '' | *[!0-9]*) echo "slurm_sweep.sh: SLURM_RESTART_COUNT must be a whole number, not '$restarts'" >&2; exit 2 ;;
+esac
+[ "$restarts" -gt 0 ] && [ -f "$out/shard_$k/shard.json" ] && mode=--resume
 # (exec: a signal to the task's shell reaches the sweep, which marks what it had not finished)
 exec "$bin" sweep "$sweep" --out "$out/shard_$k" "$mode" --jobs "${SLURM_CPUS_PER_TASK:-1}" --shard "$k/$n"

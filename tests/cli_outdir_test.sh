@@ -40,4 +40,13 @@ want 2 "another run is writing into this directory" sweep "$src/configs/sweeps/t
 kill -INT "$first"; wait "$first"
 /usr/bin/python3 "$src/tests/check_run_dir.py" "$tmp/b" > /dev/null || { echo "FAIL: check_run_dir on the interrupted run"; fail=1; }
 grep -q '"complete": false' "$tmp/b/summary.json" && echo "ok: the first run's directory is its own, marked incomplete" || fail=1
+# Inside a sweep's directory (a probe: `sweep --out SWEEP/runs/0000 --replace` emptied that run and
+# wrote a sweep there): refused for a run and a sweep, the sweep's run left as it was.
+printf 'base: %s\nseeds: [1, 2]\nset:\n  scenario.drones: 4\n  sim.duration_s: 1\n' "$cfg" > "$tmp/seeds.yaml"
+want 0 "2 runs" sweep "$tmp/seeds.yaml" --out "$tmp/sw" --jobs 1
+want 2 "inside the sweep directory $tmp/sw" run "$cfg" "${small[@]}" --out "$tmp/sw/runs/0000" --replace
+want 2 "inside the sweep directory $tmp/sw" sweep "$tmp/seeds.yaml" --out "$tmp/sw/runs/0000" --replace
+want 2 "inside the sweep directory $tmp/sw" run "$cfg" "${small[@]}" --out "$tmp/sw/runs/0000/../new"
+[ -s "$tmp/sw/runs/0000/summary.json" ] && [ ! -e "$tmp/sw/runs/0000/table.csv" ] &&
+  echo "ok: the sweep's run is left as it was" || { echo "FAIL: the sweep's run 0000 was touched"; fail=1; }
 exit $fail

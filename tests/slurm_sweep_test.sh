@@ -47,5 +47,6 @@ refused "no array" "SLURM_ARRAY_TASK_ID is not set" env -u SLURM_ARRAY_TASK_ID b
 refused "a task outside the array" "task id 9 is outside the array 1-2" task 9 1 2 2 "$tmp/s.yaml" "$tmp/x"
 refused "a stepped array" "must be contiguous" task 1 1 5 3 "$tmp/s.yaml" "$tmp/x"
 refused "RESUME=yes" "RESUME must be 0 or 1" env RESUME=yes bash -c 'SLURM_ARRAY_TASK_ID=1 SLURM_ARRAY_TASK_MIN=1 SLURM_ARRAY_TASK_MAX=1 SLURM_ARRAY_TASK_COUNT=1 DRONEGAME=$0 bash "$1" "$2" "$3"' "$bin" "$src/scripts/slurm_sweep.sh" "$tmp/s.yaml" "$tmp/x"
+refused "SLURM_RESTART_COUNT=x" "SLURM_RESTART_COUNT must be a whole number" env SLURM_RESTART_COUNT=x bash -c 'SLURM_ARRAY_TASK_ID=1 SLURM_ARRAY_TASK_MIN=1 SLURM_ARRAY_TASK_MAX=1 SLURM_ARRAY_TASK_COUNT=1 DRONEGAME=$0 bash "$1" "$2" "$3"' "$bin" "$src/scripts/slurm_sweep.sh" "$tmp/s.yaml" "$tmp/x"
 refused "no binary" "no build/bin/dronegame under" env -C "$tmp" PATH=/usr/bin:/bin SLURM_ARRAY_TASK_ID=1 SLURM_ARRAY_TASK_MIN=1 SLURM_ARRAY_TASK_MAX=1 SLURM_ARRAY_TASK_COUNT=1 bash "$src/scripts/slurm_sweep.sh" "$tmp/s.yaml" "$tmp/x"
 exit $fail

@@ -50,6 +50,16 @@ int OpenLock(const std::string& lock) {
 bool Vet(const std::string& dir, bool replace, int* fd) {
   *fd = -1;
   std::error_code ec;
+  // Not inside a sweep's directory: its runs/NNNN are the sweep's own (a run or a sweep written
+  // into one with --replace emptied that run, and the sweep's table.csv named a run no longer
+  // there; `merge` refused its shards' insides already, `run` and `sweep` did not).
+  const fs::path full = fs::absolute(dir, ec).lexically_normal();
+  for (fs::path p = full.parent_path(); !p.empty() && p != p.root_path(); p = p.parent_path()) {
+    if (fs::is_regular_file(fs::symlink_status(p / "shard.json", ec))) {
+      throw InputError(dir + ": inside the sweep directory " + p.string() + " (its runs are the sweep's own); choose "
+                       "another --out");
+    }
+  }
   if (fs::exists(fs::symlink_status(dir, ec)) && !fs::is_directory(dir, ec)) {
     throw InputError(dir + ": --out exists and is not a directory");
   }

@@ -47,6 +47,8 @@ want 0 "2 runs" sweep "$tmp/seeds.yaml" --out "$tmp/sw" --jobs 1
 want 2 "inside the sweep directory $tmp/sw" run "$cfg" "${small[@]}" --out "$tmp/sw/runs/0000" --replace
 want 2 "inside the sweep directory $tmp/sw" sweep "$tmp/seeds.yaml" --out "$tmp/sw/runs/0000" --replace
 want 2 "inside the sweep directory $tmp/sw" run "$cfg" "${small[@]}" --out "$tmp/sw/runs/0000/../new"
+# (the sweep itself, named with a trailing slash, is not inside itself)
+want 0 "2 runs" sweep "$tmp/seeds.yaml" --out "$tmp/sw/" --resume
 [ -s "$tmp/sw/runs/0000/summary.json" ] && [ ! -e "$tmp/sw/runs/0000/table.csv" ] &&
   echo "ok: the sweep's run is left as it was" || { echo "FAIL: the sweep's run 0000 was touched"; fail=1; }
 exit $fail

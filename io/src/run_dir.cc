@@ -53,7 +53,8 @@ bool Vet(const std::string& dir, bool replace, int* fd) {
   // Not inside a sweep's directory: its runs/NNNN are the sweep's own (a run or a sweep written
   // into one with --replace emptied that run, and the sweep's table.csv named a run no longer
   // there; `merge` refused its shards' insides already, `run` and `sweep` did not).
-  const fs::path full = fs::absolute(dir, ec).lexically_normal();
+  fs::path full = fs::absolute(dir, ec).lexically_normal();
+  if (full.filename().empty()) full = full.parent_path();  // ("SWEEP/": the sweep itself, resumed)
   for (fs::path p = full.parent_path(); !p.empty() && p != p.root_path(); p = p.parent_path()) {
     if (fs::is_regular_file(fs::symlink_status(p / "shard.json", ec))) {
       throw InputError(dir + ": inside the sweep directory " + p.string() + " (its runs are the sweep's own); choose "

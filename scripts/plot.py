@@ -31,7 +31,7 @@ import os
 import sys
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from run_files import BadInput, check_ends_whole, csv_records, first_copies, load_json, run_main  # noqa: E402
+from run_files import BadInput, check_ends_whole, check_numbers, csv_records, first_copies, load_json, run_main  # noqa: E402
 
 import matplotlib
 
@@ -57,27 +57,19 @@ def read_csv(path, required=True, backslash_escapes=False, text=None):
         return None
     records = csv_records(path, backslash_escapes)
     header = next(records)
-    rows = [r for _, r in records]
+    numbered = list(records)
+    if text is not None:
+        check_numbers(path, header, numbered, [c for c in header if c not in text])
+    rows = [r for _, r in numbered]
     cols = {}
     for i, name in enumerate(header):
-        cells = [r[i] if i < len(r) else "" for r in rows]
+        cells = [r[i] for r in rows]  # (every row the header's width: csv_records)
         try:
             cols[name] = np.array([float(c) if c != "" else math.nan for c in cells])
         except ValueError:
-            if text is not None and name not in text:
-                bad = next(n for n, c in enumerate(cells, start=2) if c != "" and not is_number(c))
-                raise BadInput(f"{path}: line {bad}: {name} is {cells[bad - 2][:20]!r}, not a number: damaged")
             cols[name] = cells
     cols["_rows"] = len(rows)
     return cols
-
-
-def is_number(cell):
-    try:
-        float(cell)
-        return True
-    except ValueError:
-        return False
 
 
 def load_numeric(path, columns):

@@ -40,14 +40,14 @@ def check_row_width(path, header, row, line):
         raise BadInput(f"{path}: line {line} has {len(row)} fields, the header {len(header)} (damaged)")
 
 
-def check_numbers(path, header, rows, numeric):
-    """The `numeric` columns (those in the header) hold numbers or nothing in every row (the
-    rows after the header, from line 2): a value that is not one is damage, named with its file
-    and line (a report would otherwise fail on it later, when it no longer knows which file the
-    row came from)."""
+def check_numbers(path, header, records, numeric):
+    """The `numeric` columns (those in the header) hold numbers or nothing in every record
+    ((line, row), as csv_records yields them): a value that is not one is damage, named with its
+    file and line (a report would otherwise fail on it later, when it no longer knows which file
+    the row came from)."""
     wanted = set(numeric)
     cols = [(i, c) for i, c in enumerate(header) if c in wanted]
-    for n, r in enumerate(rows, start=2):
+    for n, r in records:
         for i, c in cols:
             v = r[i]
             if v == "":
@@ -55,7 +55,7 @@ def check_numbers(path, header, rows, numeric):
             try:
                 float(v)
             except ValueError:
-                raise BadInput(f"{path}: line {n}: {c} = {v[:40]!r}, not a number (damaged)")
+                raise BadInput(f"{path}: line {n}: {c} is {v[:40]!r}, not a number: damaged")
 
 
 def csv_records(path, backslash_escapes=False):
@@ -73,9 +73,10 @@ def csv_records(path, backslash_escapes=False):
             if header is None:
                 raise BadInput(f"{path}: empty file (no header)")
             yield header
-            for n, r in enumerate(reader, start=2):
-                check_row_width(path, header, r, n)
-                yield n, r
+            for r in reader:
+                # (the line the record ends on: a quoted field may hold a line break)
+                check_row_width(path, header, r, reader.line_num)
+                yield reader.line_num, r
     except (UnicodeDecodeError, csv.Error) as e:
         raise BadInput(f"{path}: not a readable CSV: damaged ({type(e).__name__}: {str(e)[:120]})")
 
@@ -85,9 +86,9 @@ def read_csv_rows(path, numeric=(), backslash_escapes=False):
     `numeric` columns numbers or empty (check_numbers)."""
     records = csv_records(path, backslash_escapes)
     header = next(records)
-    body = [r for _, r in records]
-    check_numbers(path, header, body, numeric)
-    return header, body
+    numbered = list(records)
+    check_numbers(path, header, numbered, numeric)
+    return header, [r for _, r in numbered]
 
 
 def read_csv_dicts(path, numeric=()):

@@ -40,18 +40,19 @@ def assets():
     sys.exit(3)
 
 
-def rows(path, required=True):
-    """The rows of a CSV as dicts, one at a time (the largest files, trajectories.csv and
-    plans.csv, are never held whole: 1000 drones' took over 1 GB as dicts); the file's whole last
-    line checked first, each row's width as it comes."""
+def numbered(path, required=True):
+    """The rows of a CSV as dicts, one at a time, each with its place (path:line) for error
+    messages (the largest files, trajectories.csv and plans.csv, are never held whole: 1000
+    drones' took over 1 GB as dicts); csv_records' checks: the file's whole last line first,
+    each row's width as it comes."""
     if not os.path.exists(path):
         if required:
             raise BadInput(f"{path}: no such file")
         return
     records = csv_records(path)
     header = next(records)
-    for _, r in records:
-        yield dict(zip(header, r))
+    for n, r in records:
+        yield f"{path}:{n}", dict(zip(header, r))
 
 
 def number(cell, where=""):
@@ -74,12 +75,6 @@ def present(cell, where, what):
     if v is None:
         raise BadInput(f"{where}: no {what}: damaged")
     return v
-
-
-def numbered(path, required=True):
-    """rows() with each row's place (path:line) for error messages."""
-    for n, r in enumerate(rows(path, required), start=2):
-        yield f"{path}:{n}", r
 
 
 def whole(cell, where, what):

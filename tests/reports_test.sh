@@ -206,7 +206,7 @@ refused "flow_report of a zeroed flow.csv" "g_zero/runs/0001/flow.csv: not a rea
 cp -r "$tmp/c_delay_s" "$tmp/c_bad"
 awk -F, -v OFS=, 'NR == 1 { for (i = 1; i <= NF; i++) if ($i == "min_distance_m") c = i } NR == 3 { $c = $c "x" } { print }' \
   "$tmp/c_delay_s/table.csv" > "$tmp/c_bad/table.csv"
-refused "comm_report with the second sweep damaged" "c_bad/table.csv: line 3: min_distance_m = '.*x', not a number" \
+refused "comm_report with the second sweep damaged" "c_bad/table.csv: line 3: min_distance_m is '.*x', not a number" \
   /usr/bin/python3 "$src/scripts/comm_report.py" "$tmp/c_loss" "$tmp/c_bad" "$tmp/c4.png"
 cp -r "$tmp/c_loss" "$tmp/c_cfg"; printf 'solver: [\n' > "$tmp/c_cfg/runs/0000/config.yaml"
 refused "comm_report with a damaged config.yaml" "c_cfg/runs/0000/config.yaml: damaged" \

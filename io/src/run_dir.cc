@@ -12,7 +12,6 @@
 
 #include "dronegame/core/error.h"
 #include "dronegame/io/run_output.h"
-#include "dronegame/io/run_output.h"
 
 namespace dronegame {
 

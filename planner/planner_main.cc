@@ -184,6 +184,7 @@ class PlannerProcess {
       return counts[0] == 1 && counts[1] == 1 && counts[2] == 1 && counts[3] == 1;
     };
     for (;;) {
+      const std::uint64_t seen = node_.events();  // (before the checks: an event during them ends the wait below)
       const bool known = learn();
       if (matched() && known) break;  // both each time: the log below shows the counts
       if (StopRequested()) return false;
@@ -206,7 +207,10 @@ class PlannerProcess {
         std::fflush(stdout);
         next_log = After(5.0);
       }
-      std::this_thread::sleep_for(std::chrono::milliseconds(20));
+      // Until a match, a Status or a discovery (Node::AwaitEvent), not a poll: 100 planner
+      // processes polling every 20 ms spent ~5% of the startup's CPU waking (docs/performance.md).
+      // At most 0.2 s, for a stop request and the log line.
+      node_.AwaitEvent(seen, std::min({deadline, next_log, After(0.2)}));
     }
     strangers_.Note(negotiation_in_, members_, node_);
     strangers_.Note(traj_out_, members_, node_);

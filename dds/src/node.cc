@@ -263,6 +263,24 @@ std::vector<std::string> Node::AwaitNames(const std::vector<std::string>& names,
   }
 }
 
+std::uint64_t Node::events() const {
+  std::lock_guard<std::mutex> lock(events_mutex_);
+  return events_;
+}
+
+void Node::AwaitEvent(std::uint64_t seen, Clock::time_point until) const {
+  std::unique_lock<std::mutex> lock(events_mutex_);
+  events_changed_.wait_until(lock, until, [&] { return events_ != seen; });
+}
+
+void Node::Notify() {
+  {
+    std::lock_guard<std::mutex> lock(events_mutex_);
+    ++events_;
+  }
+  events_changed_.notify_all();
+}
+
 void Node::on_participant_discovery(fdds::DomainParticipant*,
                                     eprosima::fastrtps::rtps::ParticipantDiscoveryInfo&& info) {
   using Status = eprosima::fastrtps::rtps::ParticipantDiscoveryInfo;
@@ -275,6 +293,7 @@ void Node::on_participant_discovery(fdds::DomainParticipant*,
     names_[k] = info.info.m_participantName.to_string();
   }
   names_changed_.notify_all();
+  Notify();
 }
 
 #if HAVE_SECURITY
@@ -289,6 +308,7 @@ void Node::onParticipantAuthentication(fdds::DomainParticipant*,
     authorized_.insert(k);
   }
   names_changed_.notify_all();
+  Notify();
 }
 #endif
 

@@ -8,6 +8,7 @@
 #include <array>
 #include <chrono>
 #include <condition_variable>
+#include <cstdint>
 #include <deque>
 #include <functional>
 #include <map>
@@ -115,6 +116,15 @@ class Node final : public eprosima::fastdds::dds::DomainParticipantListener {
   /// when endpoints are made (world_main.cc).
   std::vector<std::string> AwaitNames(const std::vector<std::string>& names, Clock::time_point deadline,
                                       const std::function<bool()>& stop) const;
+  /// The count of the node's events so far: a match or unmatch of one of its endpoints, a
+  /// sample arrived at one of its readers, a participant discovered (or, secured, authorized).
+  std::uint64_t events() const;
+  /// Waits until the count of events passes `seen` (events()) or `until` passes: a loop that
+  /// waits for matches and Status samples sleeps until one comes instead of polling (at 100
+  /// planner processes, 50 wake-ups a second each at startup were ~5% of its CPU).
+  void AwaitEvent(std::uint64_t seen, Clock::time_point until) const;
+  /// Counts an event and wakes AwaitEvent (the endpoints' listeners call it).
+  void Notify();
 
   void on_participant_discovery(eprosima::fastdds::dds::DomainParticipant* participant,
                                 eprosima::fastrtps::rtps::ParticipantDiscoveryInfo&& info) override;
@@ -144,6 +154,9 @@ class Node final : public eprosima::fastdds::dds::DomainParticipantListener {
   std::map<ParticipantKey, std::string> names_;
   bool secured_ = false;
   std::set<ParticipantKey> authorized_;  // secured: the participants authenticated
+  mutable std::mutex events_mutex_;
+  mutable std::condition_variable events_changed_;
+  std::uint64_t events_ = 0;
 };
 
 /// The remote endpoints an endpoint is matched with, by participant: what readiness counts (a
@@ -198,6 +211,7 @@ class Writer final : public eprosima::fastdds::dds::DataWriterListener {
   void on_publication_matched(eprosima::fastdds::dds::DataWriter*,
                               const eprosima::fastdds::dds::PublicationMatchedStatus& info) override {
     matches_.Update(info.last_subscription_handle, info.current_count_change);
+    node_.Notify();
   }
 
  private:
@@ -256,6 +270,7 @@ class Reader final : public eprosima::fastdds::dds::DataReaderListener {
   void on_subscription_matched(eprosima::fastdds::dds::DataReader*,
                                const eprosima::fastdds::dds::SubscriptionMatchedStatus& info) override {
     matches_.Update(info.last_publication_handle, info.current_count_change);
+    node_.Notify();
   }
 
   void on_data_available(eprosima::fastdds::dds::DataReader* reader) override {
@@ -288,7 +303,10 @@ class Reader final : public eprosima::fastdds::dds::DataReaderListener {
       std::lock_guard<std::mutex> lock(mutex_);
       if (spare_.size() < kSpares) spare_.push_back(std::move(r));
     }
-    if (taken) ready_.notify_all();
+    if (taken) {
+      ready_.notify_all();
+      node_.Notify();
+    }
   }
 
  private:

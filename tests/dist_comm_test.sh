@@ -20,7 +20,7 @@ run ref --inprocess "${faults[@]}"
 run d1 "${faults[@]}"
 run d2 "${faults[@]}"
 cmp "$tmp/d1/trajectories.csv" "$tmp/d2/trajectories.csv" || { echo "FAIL: two distributed runs differ"; exit 1; }
-csv_close "$tmp/ref/trajectories.csv" "$tmp/d1/trajectories.csv" 1e-9
+same_bytes "$tmp/ref/trajectories.csv" "$tmp/d1/trajectories.csv" "trajectories.csv"
 # The per-period fault-model log is the same from the in-process loop and from the world's frames.
 cmp "$tmp/ref/comm.csv" "$tmp/d1/comm.csv" || { echo "FAIL: comm.csv differs between in-process and distributed"; exit 1; }
 echo "ok: same faults, same seed: distributed runs identical, and equal to in-process"

@@ -1,8 +1,8 @@
 #!/usr/bin/env bash
 # Exact mode (swarm.rounds: exact, one negotiation round per joint solver iteration) over real
 # processes and Fast DDS writes the in-process run's trajectories, solver decisions, analytics
-# (time series, flow windows, crossings, events, per-drone figures) and planned trajectories to
-# 1e-9: the one-on-one case and a 10-drone head-on group, with one and three drones per process,
+# (time series, flow windows, crossings, events, per-drone figures) and planned trajectories byte
+# for byte: the one-on-one case and a 10-drone head-on group, with one and three drones per process,
 # a 40-drone crossing whose sweeps a gap check resumes, and the toy second planning algorithm.
 set -eu
 bin=$1; src=$2
@@ -19,15 +19,15 @@ check() {
   # The world made its endpoints after discovering every member (world_main.cc), not at the bound.
   grep -q "^world: all [0-9]* members discovered after" "$tmp/$name.dist/logs/world.log" ||
     { echo "FAIL: $name: the world did not discover every member before making its endpoints"; cat "$tmp/$name.dist/logs/world.log"; exit 1; }
-  csv_close "$tmp/$name.ref/trajectories.csv" "$tmp/$name.dist/trajectories.csv" 1e-9
-  # The joint solve made the same decisions: iterations, attempts, residuals per step.
-  csv_close <(cut -d, -f1-8 "$tmp/$name.ref/solver.csv") <(cut -d, -f1-8 "$tmp/$name.dist/solver.csv") 1e-9
-  csv_close <(cut -d, -f10-11 "$tmp/$name.ref/solver.csv") <(cut -d, -f10-11 "$tmp/$name.dist/solver.csv") 0
+  same_bytes "$tmp/$name.ref/trajectories.csv" "$tmp/$name.dist/trajectories.csv" "$name trajectories.csv"
+  # The joint solve made the same decisions: iterations, attempts, residuals, gaps per step (every
+  # column but the wall-clock ones: solve_s, max_drone_solve_s, mean_drone_solve_s).
+  same_bytes <(cut -d, -f1-8,10-11,14- "$tmp/$name.ref/solver.csv") <(cut -d, -f1-8,10-11,14- "$tmp/$name.dist/solver.csv") "$name solver.csv"
   # The monitor's analytics from the world's frames equal the in-process run's (docs/outputs.md).
   /usr/bin/python3 "$src/tests/check_run_dir.py" "$tmp/$name.dist" > /dev/null
   local f
   for f in timeseries.csv flow.csv crossings.csv events.csv obstacle_events.csv drones.csv plans.csv; do
-    csv_close "$tmp/$name.ref/$f" "$tmp/$name.dist/$f" 1e-9 > /dev/null || { echo "FAIL: $name $f differs"; exit 1; }
+    same_bytes "$tmp/$name.ref/$f" "$tmp/$name.dist/$f" "$name $f"
   done
   echo "ok: $name distributed == in-process"
 }
@@ -124,7 +124,7 @@ for d in ref dist; do
     { echo "FAIL: no step of resume200x20.$d resumed its sweeps"; exit 1; }
 done
 # (the gaps, sweeps, colours and resumes of every step too)
-csv_close <(cut -d, -f14-19 "$tmp/resume200x20.ref/solver.csv") <(cut -d, -f14-19 "$tmp/resume200x20.dist/solver.csv") 0
+same_bytes <(cut -d, -f14-19 "$tmp/resume200x20.ref/solver.csv") <(cut -d, -f14-19 "$tmp/resume200x20.dist/solver.csv") "resume200x20 solver.csv"
 echo "ok: resumed sweeps, distributed == in-process"
 # The planner seam: a second algorithm (the toy constant_velocity, core/planners/) runs through the
 # same control loop in-process and over DDS with nothing else changed.

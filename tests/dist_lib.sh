@@ -20,27 +20,23 @@ assert_clean() {
   if [ -n "$new" ]; then echo "FAIL: shared-memory segments left: $new"; return 1; fi
 }
 
-# compares two CSV files field by field: numbers within tolerance $3, everything else equal
-csv_close() {
-  awk -F, -v tol="$3" '
-    NR == FNR { a[FNR] = $0; n = FNR; next }
-    {
-      if (!(FNR in a)) { print "extra line " FNR; bad = 1; exit }
-      split(a[FNR], x, ","); m = split($0, y, ",")
-      for (i = 1; i <= m; i++) {
-        if (x[i] == y[i]) continue
-        if (x[i] ~ /^-?[0-9.eE+-]+$/ && y[i] ~ /^-?[0-9.eE+-]+$/) {
-          d = x[i] - y[i]; if (d < 0) d = -d
-          if (d > worst) worst = d
-          if (d <= tol) continue
-        }
-        print "line " FNR " field " i ": " x[i] " vs " y[i]; bad = 1; exit
-      }
-      lines = FNR
-    }
-    END { if (!bad && lines != n) { print "line count " n " vs " lines; bad = 1 }
-          if (!bad) printf "csv_close: %d lines, largest difference %g\n", lines, worst
-          exit bad }' "$1" "$2"
+# fails unless files $1 and $2 are byte for byte the same (the README's promise for a run in-process
+# and distributed), naming the first lines that differ; label $3 for the message. A tolerance
+# would pass a difference in the last bits, "1.0" against "1" or a dropped column.
+# (Either may be a process substitution: both are read once, into files.)
+same_bytes() {
+  local a b rc=0
+  a=$(mktemp); b=$(mktemp)
+  cat "$1" > "$a"; cat "$2" > "$b"
+  if cmp -s "$a" "$b"; then
+    echo "same bytes: ${3:-$1}"
+  else
+    echo "FAIL: ${3:-$1} differs in-process and distributed; first differing lines:"
+    diff "$a" "$b" | head -n 6
+    rc=1
+  fi
+  rm -f "$a" "$b"
+  return $rc
 }
 
 # the number in "key": value of a summary.json

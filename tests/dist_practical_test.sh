@@ -22,6 +22,6 @@ for key in min_distance_m avg_speed_desired_mps; do
 done
 rows=$(($(wc -l < "$tmp/dist/trajectories.csv") - 1))
 [ "$rows" -eq $((160 * 20)) ] || { echo "FAIL: $rows trajectory rows"; exit 1; }
-csv_close "$tmp/ref3/trajectories.csv" "$tmp/dist/trajectories.csv" 1e-9
-csv_close <(cut -d, -f1-8 "$tmp/ref3/solver.csv") <(cut -d, -f1-8 "$tmp/dist/solver.csv") 1e-9
+same_bytes "$tmp/ref3/trajectories.csv" "$tmp/dist/trajectories.csv" "trajectories.csv"
+same_bytes <(cut -d, -f1-8,10-11,14- "$tmp/ref3/solver.csv") <(cut -d, -f1-8,10-11,14- "$tmp/dist/solver.csv") "solver.csv"
 echo "ok: practical mode within 10% of the exact in-process run, equal to the in-process practical mode"

@@ -4,7 +4,8 @@ distance between the groups, overall minimum distance and average speed along th
 direction against loss and against delay, mean and spread (min..max) over the seeds.
 
 usage: /usr/bin/python3 scripts/comm_report.py LOSS_SWEEP_DIR DELAY_SWEEP_DIR [PNG]
-Prints a Markdown table; writes the picture (default docs/img/comm_sweeps.png) with matplotlib
+Prints a Markdown table; writes the picture (default LOSS_SWEEP_DIR/comm_sweeps.png; the README's
+is docs/img/comm_sweeps.png, named as the third argument) with matplotlib
 (Debian's python3-matplotlib, headless). Each sweep must be whole (every run complete, not a
 shard) and sweep its axis alone over seeds; its title says what the runs were (scenario, drones,
 solver, rounds, seeds, from the runs' own files). Bad input: a one-line error, exit 2.
@@ -91,7 +92,7 @@ def main():
     if len(sys.argv) not in (3, 4):
         raise BadInput("usage: comm_report.py LOSS_SWEEP_DIR DELAY_SWEEP_DIR [PNG]")
     loss_dir, delay_dir = sys.argv[1], sys.argv[2]
-    png = sys.argv[3] if len(sys.argv) == 4 else "docs/img/comm_sweeps.png"
+    png = sys.argv[3] if len(sys.argv) == 4 else os.path.join(loss_dir, "comm_sweeps.png")
     loss, loss_about = load(loss_dir, "comm.loss")
     delay, delay_about = load(delay_dir, "comm.delay_s")
     fig, axes = plt.subplots(len(FIGS), 2, figsize=(10, 9), sharex="col")

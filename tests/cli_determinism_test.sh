@@ -41,6 +41,18 @@ again=$(/usr/bin/python3 -c 'import json, sys; print(json.load(open(sys.argv[1])
 (cd / && PATH="$(dirname "$bin"):$PATH" && eval "$again") >/dev/null 2>&1 || { echo "FAIL: reproduce from / does not run: $again"; exit 1; }
 [ -d "$tmp/rel-again" ] && [ ! -e "$tmp/rel/-again" ] || { echo "FAIL: reproduce's --out: $again"; exit 1; }
 cmp "$tmp/rel/trajectories.csv" "$tmp/rel-again/trajectories.csv" || { echo "FAIL: reproduce ($again) from / differs"; exit 1; }
+# A sweep's run is reproduced too: its `reproduce` goes beside the sweep (SWEEP-NNNN-again), since
+# an --out inside a sweep's directory is refused.
+printf 'base: %s\nkeep_runs: true\nseeds: [1, 2]\nset:\n  scenario.drones: 4\n  sim.duration_s: 1\n' "$src/configs/headon.yaml" > "$tmp/sw.yaml"
+"$bin" sweep "$tmp/sw.yaml" --out "$tmp/sw" --jobs 1 >/dev/null 2>&1 || { echo "FAIL: the sweep did not run"; exit 1; }
+again=$(/usr/bin/python3 -c 'import json, sys; print(json.load(open(sys.argv[1]))["reproduce"])' "$tmp/sw/runs/0001/manifest.json")
+(cd / && PATH="$(dirname "$bin"):$PATH" && eval "$again") >/dev/null 2>&1 || { echo "FAIL: a sweep run's reproduce does not run: $again"; exit 1; }
+cmp "$tmp/sw/runs/0001/trajectories.csv" "$tmp/sw-0001-again/trajectories.csv" || { echo "FAIL: $again did not reproduce the sweep's run"; exit 1; }
+# A relative path in the config (swarm.dds_profile, swarm.security_dir) is the working
+# directory's, held absolute: config.yaml reruns the run from anywhere.
+(cd "$src" && "$bin" check configs/oneonone.yaml --set swarm.dds_profile=configs/dds/./loopback.xml) |
+  grep -qx "  dds_profile: \"$(cd "$src" && pwd -P)/configs/dds/loopback.xml\"" ||
+  { echo "FAIL: a relative swarm.dds_profile is not resolved against the working directory"; exit 1; }
 rows=$(($(wc -l < "$tmp/a/trajectories.csv") - 1))
 [ "$rows" -eq $((20 * 40)) ] || { echo "FAIL: $rows rows, want 800"; exit 1; }
 echo "ok: identical trajectories and analytics for the same seed ($rows rows), different for another; config.yaml reproduces a run"

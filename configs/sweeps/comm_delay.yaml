@@ -2,7 +2,7 @@
 # 0 .. 1 s on the predicted trajectories (a late prediction is used shifted to the current time;
 # comm.max_age_s = 1 s), 5 seeds each, in-process.
 #   build/bin/dronegame sweep configs/sweeps/comm_delay.yaml --out runs/comm_delay
-#   /usr/bin/python3 scripts/comm_report.py runs/comm_loss runs/comm_delay   (docs/comm.md)
+#   /usr/bin/python3 scripts/comm_report.py runs/comm_loss runs/comm_delay docs/img/comm_sweeps.png   (docs/comm.md)
 base: ../headon.yaml
 set:
   # The README's figures of this sweep were made with the paper scheme in practical mode, before

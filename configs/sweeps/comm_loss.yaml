@@ -2,7 +2,7 @@
 # negotiation rounds per period, configs/headon.yaml) with independent loss 0 .. 0.5 on the
 # predicted trajectories, 5 seeds each, in-process (distributed runs give the same trajectories).
 #   build/bin/dronegame sweep configs/sweeps/comm_loss.yaml --out runs/comm_loss
-#   /usr/bin/python3 scripts/comm_report.py runs/comm_loss runs/comm_delay   (docs/comm.md)
+#   /usr/bin/python3 scripts/comm_report.py runs/comm_loss runs/comm_delay docs/img/comm_sweeps.png   (docs/comm.md)
 base: ../headon.yaml
 set:
   # The README's figures of this sweep were made with the paper scheme in practical mode, before

@@ -3,7 +3,8 @@
 # over three seeds of the start perturbation, with both solvers: newton (the default) and the
 # paper's relaxed co-state iteration.
 #   build/bin/dronegame sweep configs/sweeps/table1.yaml --out runs/table1
-#   /usr/bin/python3 scripts/table1_report.py runs/table1/table.csv > docs/table1.md
+#   /usr/bin/python3 scripts/table1_report.py runs/table1/table.csv   (the tables of docs/table1.md,
+#   which adds the settings and the reading around them)
 base: ../oneonone.yaml
 seeds: [1, 2, 3]
 set:

@@ -198,6 +198,15 @@ void Visit(A& a, Config& c) {
     a.Bool("keep_keys", &c.swarm.keep_keys);
     a.Bool("plan_feed", &c.swarm.plan_feed);
   });
+  // A relative path is the working directory's (docs/config.md): held absolute from here on, so
+  // that the run's config.yaml, written with it, reruns the run from any working directory
+  // (manifest.json's `reproduce`).
+  for (std::string* path : {&c.swarm.dds_profile, &c.swarm.security_dir}) {
+    if (path->empty() || std::filesystem::path(*path).is_absolute()) continue;
+    std::error_code ec;
+    const std::filesystem::path at = std::filesystem::absolute(*path, ec);
+    if (!ec) *path = at.lexically_normal().string();
+  }
   a.Section("monitor", [&] {
     MetricsOptions& m = c.monitor.metrics;
     a.Double("separation_m", &m.separation_m, kNonNegative);

@@ -53,7 +53,13 @@ std::string ManifestJson(const std::string& dir, const Config& config, const Run
   if (ec) at = std::filesystem::path(dir).lexically_normal();
   if (!at.has_filename() && at.has_parent_path()) at = at.parent_path();
   const std::string here = at.string();
-  const std::string again = "dronegame run " + ShellWord(here + "/config.yaml") + " --out " + ShellWord(here + "-again") +
+  // A sweep's run (SWEEP/runs/NNNN): beside the sweep, SWEEP-NNNN-again, since an --out inside a
+  // sweep's directory is refused (its runs are the sweep's own).
+  std::string rerun = here + "-again";
+  if (info.mode == "sweep" && at.parent_path().filename() == "runs" && at.parent_path().has_parent_path()) {
+    rerun = at.parent_path().parent_path().string() + "-" + at.filename().string() + "-again";
+  }
+  const std::string again = "dronegame run " + ShellWord(here + "/config.yaml") + " --out " + ShellWord(rerun) +
                             (info.mode == "distributed" ? "" : " --inprocess");
   j.Field("reproduce", again);
   j.Field("config", DumpConfig(config));

@@ -18,6 +18,7 @@
 #include <filesystem>
 #include <fstream>
 #include <memory>
+#include <map>
 #include <optional>
 #include <random>
 #include <regex>
@@ -55,10 +56,12 @@ struct Child {
   bool running = false;
   int status = 0;  // waitpid status once ended
   bool planner = false;
+  std::optional<std::chrono::steady_clock::time_point> frozen_since;  // when stopped (SIGSTOP, SIGTSTP) from outside
   double cpu_s = 0.0;   // user + system CPU once ended
   long max_rss_kb = 0;
 
   bool ExitedWith(int code) const { return !running && WIFEXITED(status) && WEXITSTATUS(status) == code; }
+  bool KilledBy(int signal) const { return !running && WIFSIGNALED(status) && WTERMSIG(status) == signal; }
   bool Failed() const { return !running && !ExitedWith(0); }
   /// Failed, and not merely stopped by a signal we sent (exit 1 is a child's "interrupted").
   bool Crashed() const { return Failed() && !ExitedWith(1) && !ExitedWith(4); }
@@ -413,10 +416,18 @@ class KeyRemover {
   std::string dir_;
 };
 
+/// Whether a log line is a child's last words that say nothing of why it ended (protocol.cc
+/// EndWithoutTeardown's "NAME: ended without DDS teardown").
+bool ClosingLine(const std::string& line) {
+  return line.find(": ended without DDS teardown") != std::string::npos;
+}
+
 std::string Tail(const std::string& path, int lines) {
   std::ifstream in(path);
   std::vector<std::string> all;
-  for (std::string l; std::getline(in, l);) all.push_back(l);
+  for (std::string l; std::getline(in, l);) {
+    if (!ClosingLine(l)) all.push_back(l);
+  }
   std::string out;
   for (std::size_t i = all.size() > static_cast<std::size_t>(lines) ? all.size() - lines : 0;
        i < all.size(); ++i) {
@@ -684,7 +695,17 @@ class Launcher {
       if (!c.running) continue;
       int st = 0;
       rusage ru{};
-      if (::wait4(c.pid, &st, WNOHANG, &ru) == c.pid) Ended(c, st, ru);
+      // (WUNTRACED, WCONTINUED: a child stopped from outside is noted, not taken for ended)
+      while (::wait4(c.pid, &st, WNOHANG | WUNTRACED | WCONTINUED, &ru) == c.pid) {
+        if (WIFSTOPPED(st)) {
+          if (!c.frozen_since) c.frozen_since = Clock::now();
+        } else if (WIFCONTINUED(st)) {
+          c.frozen_since.reset();
+        } else {
+          Ended(c, st, ru);
+          break;
+        }
+      }
     }
   }
 
@@ -695,7 +716,18 @@ class Launcher {
     auto selected = [&](const Child& c) { return (c.name != dds::kMonitorName) == planners_and_world; };
     for (Child& c : children_) {
       if (c.running && selected(c)) {
+        // (a child stopped from outside is the likely cause of a failure named after another
+        // process that waited for it: Report says so)
+        if (c.frozen_since && !frozen_notes_.count(c.name)) {
+          char note[160];
+          std::snprintf(note, sizeof note, "%s (pid %d) had been stopped from outside (SIGSTOP) for %.0f s", c.name.c_str(),
+                        static_cast<int>(c.pid), Seconds(Clock::now() - *c.frozen_since).count());
+          frozen_notes_[c.name] = note;
+        }
         ::kill(c.pid, SIGTERM);
+        // (a child stopped from outside, SIGSTOP, acts on SIGTERM only once continued: its files
+        // are then finished instead of it being killed after the wait)
+        ::kill(c.pid, SIGCONT);
         if (for_another) stopped_.insert(c.name);
       }
     }
@@ -787,6 +819,25 @@ class Launcher {
           return FailureCode(c);
         }
       }
+      // The world or the monitor stopped from outside (SIGSTOP) longer than the others wait for
+      // it (the monitor's frame timeout, 10 s more): nobody else would end the run (with both
+      // stopped the launcher waited for ever), so it is failed here, named.
+      const double frozen_limit = std::max(60.0, 4.0 * config_.swarm.planner_timeout_s) + 10.0;
+      for (const Child* hub : {&world, &monitor}) {
+        if (hub->running && hub->frozen_since && Seconds(Clock::now() - *hub->frozen_since).count() > frozen_limit) {
+          failed_ = hub->name;
+          const std::string line = "the " + hub->name + " process was stopped from outside (SIGSTOP) for more than " +
+                                   FormatDouble(frozen_limit) + " s";
+          std::fprintf(stderr, "dronegame: %s (pid %d); stopping the run\n", line.c_str(), static_cast<int>(hub->pid));
+          try {
+            WriteFile(options_.out + "/logs/stop_reason.txt", line + "\n");
+          } catch (const OutputError& e) {
+            std::fprintf(stderr, "dronegame: %s\n", e.what());
+          }
+          StopAll(10.0, true);
+          return SummaryComplete() ? 4 : 3;
+        }
+      }
       ShowProgress(have_progress ? &last : nullptr, ready.size(), expected_ready);
       std::this_thread::sleep_for(std::chrono::milliseconds(100));
     }
@@ -799,7 +850,7 @@ class Launcher {
     std::ifstream in(failed.log);
     std::string last, l;
     while (std::getline(in, l)) {
-      if (l.find_first_not_of(" \t\r") != std::string::npos) last = l;
+      if (l.find_first_not_of(" \t\r") != std::string::npos && !ClosingLine(l)) last = l;
     }
     std::string line = "the " + failed.name + " process failed (" + failed.How() + ")";
     if (!last.empty()) line += "; its log ends: " + last;
@@ -922,8 +973,11 @@ class Launcher {
     }
     for (const Child& c : children_) {
       // (a child this launcher stopped and that says so, exit 1, did not fail: another did)
+      // (or one that this launcher's SIGTERM reached before its handlers were installed: a
+      // planner just started when another process failed)
       const bool during_teardown =
-          interrupted_ || killed_.count(c.name) || (stopped_.count(c.name) && c.ExitedWith(1));
+          interrupted_ || killed_.count(c.name) ||
+          (stopped_.count(c.name) && (c.ExitedWith(1) || c.KilledBy(SIGTERM)));
       // (the world's exit 4 is its documented "complete, planners lost", not a failure of its own)
       const bool world_lost_planners = c.name == dds::kWorldName && c.ExitedWith(4);
       // Exit 1 of the world or the monitor is its "stopped": by a signal not from this launcher,
@@ -958,6 +1012,9 @@ class Launcher {
                 has_summary ? "summary " : "no summary.json (the monitor wrote none)",
                 has_summary ? (out + "/summary.json").c_str() : "", out.c_str());
     if (code == 3) std::fprintf(stderr, "dronegame: the %s process failed\n", failed_.c_str());
+    if (code != 0) {
+      for (const auto& [name, note] : frozen_notes_) std::fprintf(stderr, "dronegame: note: %s\n", note.c_str());
+    }
     if (code == 5) {
       // Its own log may be on the full disk too: say what is known here.
       struct statvfs fs {};
@@ -978,6 +1035,7 @@ class Launcher {
   std::string failed_;
   std::set<std::string> killed_;
   std::set<std::string> stopped_;  // stopped because another child failed (StopChildren)
+  std::map<std::string, std::string> frozen_notes_;  // children found stopped from outside at the teardown
   std::vector<Child> children_;
   ProgressLine line_;
 };

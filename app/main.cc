@@ -1,5 +1,6 @@
 // dronegame: the user-facing command. See `dronegame --help`.
 
+#include <fcntl.h>
 #include <spawn.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -528,5 +529,15 @@ int main(int argc, char** argv) {
   // nothing: the lines that cannot be written are lost and the command goes on to its files (and
   // an error message to such a reader is no reason to die of SIGPIPE either).
   std::signal(SIGPIPE, SIG_IGN);
+  // Started with stdin, stdout or stderr closed (`>&-`, `<&-`), the next file opened would take
+  // that descriptor: the domain's or the directory's lock, which the children inherit, would then
+  // be replaced by their /dev/null or log when they are started (app/launcher.cc Spawn), and a
+  // run's lock freed while its processes live. /dev/null holds each closed one instead.
+  for (int fd = 0; fd <= 2; ++fd) {
+    if (::fcntl(fd, F_GETFD) == -1 && errno == EBADF) {
+      const int opened = ::open("/dev/null", fd == 0 ? O_RDONLY : O_WRONLY);
+      if (opened != fd && opened >= 0) ::close(opened);  // (lowest free descriptor: it is fd)
+    }
+  }
   return dronegame::Main(argc, argv);
 }

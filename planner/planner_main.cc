@@ -29,6 +29,11 @@
 namespace dronegame {
 namespace {
 
+/// How much longer than swarm.startup_timeout_s a planner waits for the world and the monitor
+/// (AwaitReadiness): twice the monitor's own grace (monitor_main.cc), so that the world, then the
+/// monitor, end a run whose members do not all come, and name who is missing.
+constexpr double kReadinessGrace_s = 10.0;
+
 using namespace dds;
 
 class PlannerProcess {
@@ -156,7 +161,10 @@ class PlannerProcess {
   }
 
   bool AwaitReadiness() {
-    const auto deadline = After(config_.swarm.startup_timeout_s);
+    // Longer than the world's barrier (startup_timeout_s) and the monitor's (5 s more): a run
+    // whose members do not all come is ended by the world, or by the monitor if the world itself
+    // is missing, which name who; a planner that gave up first was named as the failed process.
+    const auto deadline = After(config_.swarm.startup_timeout_s + kReadinessGrace_s);
     auto next_log = After(5.0);
     std::vector<int> ids;
     for (int i = host_.first(); i < host_.end(); ++i) ids.push_back(i);
@@ -192,9 +200,23 @@ class PlannerProcess {
         // (Refused says nothing of a member that is bound: members.h)
         std::string refused = members_.Refused(kWorldName);
         if (refused.empty()) refused = members_.Refused(kMonitorName);
-        std::fprintf(stderr, "%s: the world and the monitor were not matched within %g s (swarm.startup_timeout_s)%s%s\n",
-                     name_.c_str(), config_.swarm.startup_timeout_s, refused.empty() ? "" : "; refused: ",
-                     refused.c_str());
+        // Who is missing: not announced, or announced and not matched (the counts).
+        std::string missing;
+        const auto add = [&](const std::string& what) { missing += (missing.empty() ? "" : "; ") + what; };
+        if (!members_.Knows(kWorldName)) {
+          add("the world not announced");
+        } else if (!(counts[0] == 1 && counts[1] == 1 && counts[2] == 1)) {
+          add("the world announced, not matched (negotiation " + std::to_string(counts[0]) + "/1, trajectory " +
+              std::to_string(counts[1]) + "/1, command " + std::to_string(counts[2]) + "/1)");
+        }
+        if (!members_.Knows(kMonitorName)) {
+          add("the monitor not announced");
+        } else if (counts[3] != 1) {
+          add("the monitor announced, not matched (plan 0/1)");
+        }
+        std::fprintf(stderr, "%s: not ready within %g s (swarm.startup_timeout_s + %g): %s%s%s\n", name_.c_str(),
+                     config_.swarm.startup_timeout_s + kReadinessGrace_s, kReadinessGrace_s, missing.c_str(),
+                     refused.empty() ? "" : "; refused: ", refused.c_str());
         return false;
       }
       if (Clock::now() > next_log) {

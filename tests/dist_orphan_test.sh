@@ -66,4 +66,19 @@ if grep -q "stopped before the run ended\|monitor.*stopped from outside\|monitor
 grep -q "dronegame: world (pid $world) was stopped from outside" "$tmp/c.log" && ! grep -q "world.*failed" "$tmp/c.log" ||
   { echo "FAIL: the world stopped from outside not named so"; cat "$tmp/c.log"; exit 1; }
 echo "ok: children gone with their launcher; the world stopped $ms ms after SIGTERM"
+# Started with stdin and stdout closed (`<&- >&-`), the launcher's locks still pass to the children:
+# they had taken descriptors 0 and 1, which the children's /dev/null and log replaced, and the
+# domain's lock was free while the run's processes lived.
+( exec <&- >&-; exec "$bin" run "$cfg" --out "$tmp/d" --set scenario.drones=2 --set sim.duration_s=400 ) 2> "$tmp/d.log" &
+launcher=$!
+wait_lines "$tmp/d/trajectories.csv" 10 60
+domain=$(run_domain "$tmp/d.log")
+planner=$(pgrep -f -- "dronegame-planner.*$tmp/d" | head -1)
+held=$(ls -l "/proc/$planner/fd" 2>/dev/null)
+echo "$held" | grep -q "/tmp/dronegame-dds-domain-$domain.lock" && echo "$held" | grep -q "$tmp/d/.dronegame.lock" ||
+  { echo "FAIL: with stdin and stdout closed, planner $planner holds not both locks:"; echo "$held"; kill -TERM "$launcher"; exit 1; }
+kill -TERM "$launcher"
+set +e; wait "$launcher"; rc=$?; set -e
+[ "$rc" -eq 1 ] || { echo "FAIL: launcher exit $rc after SIGTERM, want 1"; cat "$tmp/d.log"; exit 1; }
+echo "ok: with stdin and stdout closed the children hold the domain's and the directory's locks"
 assert_clean "$tmp" "$tmp/shm.before"

@@ -50,4 +50,30 @@ rc=0
 grep -q '"failure": "not ready within 7 s: world (not announced), planner-0 (not announced), planner-1 (not announced)"' \
   "$tmp/alone/summary.json" || { echo "FAIL: the monitor's summary does not say who never came"; grep failure "$tmp/alone/summary.json"; exit 1; }
 echo "ok: a monitor alone says who never came, in its summary"
+# The world or the monitor stopped from outside (SIGSTOP) before it is ready: the run is ended
+# by the one that waits for it and can name it (the world names the monitor; the monitor, the
+# world), never by a planner (they wait 10 s longer than the world), and the launcher says
+# which process was stopped. A planner had been named as the failed process.
+frozen_at_start() {
+  local role=$1 other=$2 dir=$tmp/frozen_$1 real rc=0
+  real=$(cd "$(dirname "$bin")" && pwd)
+  mkdir -p "$dir/inst/bin"
+  for b in dronegame dronegame-world dronegame-monitor dronegame-planner; do
+    [ "$b" = "dronegame-$role" ] || cp "$real/$b" "$dir/inst/bin/"
+  done
+  ln -s "$real/../share" "$dir/inst/share"
+  printf '#!/bin/bash\nkill -STOP $$\nexec "%s/dronegame-%s" "$@"\n' "$real" "$role" > "$dir/inst/bin/dronegame-$role"
+  chmod +x "$dir/inst/bin/dronegame-$role"
+  "$dir/inst/bin/dronegame" run "$src/configs/headon.yaml" --out "$dir/run" --set scenario.drones=4 \
+    --set swarm.drones_per_process=2 --set swarm.startup_timeout_s=6 > "$dir/run.log" 2>&1 || rc=$?
+  [ "$rc" -eq 3 ] || { echo "FAIL: $role stopped at start: exit $rc, want 3"; cat "$dir/run.log"; exit 1; }
+  grep -q "the $other process failed" "$dir/run.log" && ! grep -q "the planner-[0-9]* process failed" "$dir/run.log" ||
+    { echo "FAIL: $role stopped at start: the $other is not the one named"; cat "$dir/run.log"; exit 1; }
+  grep -q "dronegame: note: $role (pid [0-9]*) had been stopped from outside (SIGSTOP)" "$dir/run.log" ||
+    { echo "FAIL: $role stopped at start: the launcher does not say it was stopped"; cat "$dir/run.log"; exit 1; }
+  [ -z "$(ours "$dir")" ] || { echo "FAIL: $role stopped at start: processes left"; ps -o pid,stat,args -p $(ours "$dir"); exit 1; }
+  echo "ok: the $role stopped at start: the $other named it ($(grep -o "not ready[^;]*" "$dir/run.log" | head -1))"
+}
+frozen_at_start monitor world
+frozen_at_start world monitor
 assert_clean "$tmp" "$tmp/shm.before"

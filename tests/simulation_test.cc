@@ -1,5 +1,7 @@
 #include "dronegame/core/simulation.h"
 
+#include "lone_drone_optimum.h"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -187,6 +189,43 @@ TEST(LoneFlight, CruiseIsDistanceOverSpeedAndTheStartFromRestCostsAFixedTime) {
   EXPECT_TRUE(std::isnan(t[4]));
   // Not reached within the limit: NaN.
   EXPECT_TRUE(std::isnan(LoneFlightTimes(sc, f.game, f.solver, f.control, 4.0)[1]));
+}
+
+// The game's lone flight is the lone drone's optimum, whatever the run's solver budget: the
+// receding horizon of the closed-form optimum (lone_drone_optimum.h) reaches the plane at the same
+// instant to 1e-5 s with the shipped group tolerance 1e-3 and with the paper scheme. With the
+// run's 1e-3 the warm-started lone drone had cruised at 0.9976 m/s and arrived 0.01-0.02 s late.
+TEST(LoneFlight, IsTheLoneOptimumWhateverTheRunsSolverBudget) {
+  Fixture f;
+  Scenario sc;
+  DroneSetup d;
+  d.initial = {Vec3(-12.0, 0, 1), Vec3(0, 0, 0)};
+  d.desired = DesiredVelocity::Direction(Vec3(1, 0, 0));
+  sc.drones.push_back(d);
+  // The receding horizon of the closed-form optimum: each period, its first controls.
+  const int sub = SubstepsPerPeriod(f.control, f.game);
+  const double h = f.game.step_s;
+  DroneState x = d.initial;
+  double t = 0.0, exact = std::nan("");
+  while (std::isnan(exact) && t < 40.0) {
+    const Eigen::VectorXd u = LoneDroneOptimum(f.game, x, Vec3(f.game.v0_mps, 0, 0), 0);
+    for (int k = 0; k < sub && std::isnan(exact); ++k) {
+      const double before = x.p_world.x();
+      x.p_world.x() += x.v_world.x() * h + 0.5 * u(k) * h * h;
+      x.v_world.x() += u(k) * h;
+      if (before < 0.0 && x.p_world.x() >= 0.0) exact = t + h * (0.0 - before) / (x.p_world.x() - before);
+      t += h;
+    }
+  }
+  ASSERT_FALSE(std::isnan(exact));
+  SolverOptions loose = f.solver;
+  loose.tolerance = 1e-3;  // the shipped group configs'
+  SolverOptions paper = loose;
+  paper.method = SolverMethod::kPaper;
+  for (const SolverOptions& o : {f.solver, loose, paper}) {
+    EXPECT_NEAR(LoneFlightTimes(sc, f.game, o, f.control, 40.0)[0], exact, 1e-5)
+        << "method " << ToString(o.method) << ", tolerance " << o.tolerance;
+  }
 }
 
 }  // namespace

@@ -1,5 +1,6 @@
 #include "dronegame/core/simulation.h"
 
+#include <algorithm>
 #include <array>
 #include <chrono>
 #include <cmath>
@@ -46,7 +47,19 @@ std::vector<double> LoneFlightTimes(const Scenario& scenario, const GameParams& 
   const int steps = static_cast<int>(std::ceil(max_time_s / control.period_s));
   ControlOptions lone = control;
   lone.rounds = 0;  // alone, the exact mode
-  const PlannerSetup setup = MakePlannerSetup(game, solver_options, none, lone);
+  // The game's lone flight solved to its optimum, whatever the run's solver.method and tolerance
+  // (the reference must not carry the run's convergence budget): with the shipped tolerance 1e-3
+  // a warm-started lone drone accepted a plan within it and cruised at 0.9976 m/s, 0.010-0.022 s
+  // slower to the plane than flying at its optimum, while the drones of a group, solved again
+  // whenever a neighbour moves, reach v0; every game delay read that much low (a probe's finding,
+  // checked against an exact linear-quadratic solve). newton at 1e-10 gives that optimum to 1e-6
+  // s; the paper scheme's fixed point is the same best response (tests/solver_test.cc). The
+  // reactive planners use no solver.
+  SolverOptions exact = solver_options;
+  exact.method = SolverMethod::kNewton;
+  exact.tolerance = std::min(solver_options.tolerance, kLoneFlightTolerance);
+  exact.max_iterations = std::max(solver_options.max_iterations, 200);
+  const PlannerSetup setup = MakePlannerSetup(game, exact, none, lone);
   const PlannerAlgorithm& algorithm = AlgorithmOf(lone);
   const double margin = RunningCost(game, none).cutoff_m();
   const std::function<const std::vector<Vec3>*(int)> unseen = [](int) { return nullptr; };
@@ -60,7 +73,7 @@ std::vector<double> LoneFlightTimes(const Scenario& scenario, const GameParams& 
     if (d.desired.mode == DesiredVelocity::Mode::kTarget) desired[0].target_world = d.desired.target_world - p0;
     InMemoryPool pool(PlannerFactory(algorithm, setup), desired, sub, 1);
     const std::unique_ptr<Schedule> schedule = algorithm.make_schedule(setup);
-    Negotiation negotiation(&pool, solver_options, 1, margin, sub, game.steps() + 1);
+    Negotiation negotiation(&pool, exact, 1, margin, sub, game.steps() + 1);
     const int a = d.plane_axis;
     const double dir = key[8];
     double farthest = 0.0;

@@ -24,9 +24,14 @@ RunResult RunInProcess(const Scenario& scenario, const GameParams& game,
                        const SimOptions& sim, RunMetrics* metrics, StepObserver* observer,
                        const std::atomic<bool>* stop, const CommOptions& comm = {});
 
+/// The Nash gap tolerance of the game's lone flights (LoneFlightTimes): their optimum, not the
+/// run's convergence budget.
+inline constexpr double kLoneFlightTolerance = 1e-10;
+
 /// Free flight, each drone's reference for delay: the time it takes to reach its reference plane
 /// flying alone (no other drone, no obstacle) from its initial state, with the same planning
-/// algorithm (its exact mode), dynamics and control period (the start from rest included).
+/// algorithm (its exact mode), dynamics and control period (the start from rest included); the
+/// game's solved by newton to kLoneFlightTolerance, whatever the run's solver.method and tolerance.
 /// Drones with the same initial velocity and desired velocity share one lone flight. NaN for a
 /// drone that starts on or past its plane, or does not reach it within max_time_s.
 std::vector<double> LoneFlightTimes(const Scenario& scenario, const GameParams& game,

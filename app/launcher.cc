@@ -822,7 +822,7 @@ class Launcher {
       // The world or the monitor stopped from outside (SIGSTOP) longer than the others wait for
       // it (the monitor's frame timeout, 10 s more): nobody else would end the run (with both
       // stopped the launcher waited for ever), so it is failed here, named.
-      const double frozen_limit = std::max(60.0, 4.0 * config_.swarm.planner_timeout_s) + 10.0;
+      const double frozen_limit = dds::FrameTimeout(config_.swarm.planner_timeout_s) + 10.0;
       for (const Child* hub : {&world, &monitor}) {
         if (hub->running && hub->frozen_since && Seconds(Clock::now() - *hub->frozen_since).count() > frozen_limit) {
           failed_ = hub->name;

@@ -30,9 +30,6 @@
 namespace dronegame {
 namespace {
 
-/// How much longer than swarm.startup_timeout_s the monitor waits for the run's members (AwaitReadiness).
-constexpr double kReadinessGrace_s = 5.0;
-
 using dds::Clock;
 using dds::After;
 using dds::Seconds;
@@ -69,7 +66,7 @@ class Monitor {
     std::string failure;
     bool ready = AwaitReadiness(&failure);
     // The world may wait out a lost planner (planner_timeout_s) between two frames.
-    const double frame_timeout = std::max(60.0, 4.0 * config_.swarm.planner_timeout_s);
+    const double frame_timeout = dds::FrameTimeout(config_.swarm.planner_timeout_s);
     bool first = true;
     dds::Received<msg::Frame> f;  // (taken into again and again: its buffers are reused)
     while (ready) {
@@ -155,7 +152,7 @@ class Monitor {
     // Longer than the world's barrier (started just after the monitor, with the same timeout),
     // so that a run whose members do not all come is ended by the world, which names who is
     // missing ("not ready: planner-3, ..."), and not by a monitor that cannot.
-    const auto deadline = After(config_.swarm.startup_timeout_s + kReadinessGrace_s);
+    const auto deadline = After(config_.swarm.startup_timeout_s + dds::kMonitorReadinessGrace_s);
     // Who the monitor is, for the planners, which wait to be matched with it (members.h).
     msg::Status hello = dds::ToStatus(members_.run(), members_.config(), dds::kMonitorName, "monitor", {}, false, false, "starting");
     status_out_.Write(hello);
@@ -198,7 +195,7 @@ class Monitor {
         std::string list;
         for (std::size_t i = 0; i < missing.size() && i < 4; ++i) list += (i ? ", " : "") + missing[i];
         if (missing.size() > 4) list += " and " + std::to_string(missing.size() - 4) + " more";
-        *failure = "not ready within " + FormatDouble(config_.swarm.startup_timeout_s + kReadinessGrace_s) + " s: " + list;
+        *failure = "not ready within " + FormatDouble(config_.swarm.startup_timeout_s + dds::kMonitorReadinessGrace_s) + " s: " + list;
         return false;
       }
       std::this_thread::sleep_for(std::chrono::milliseconds(20));

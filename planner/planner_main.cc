@@ -29,11 +29,6 @@
 namespace dronegame {
 namespace {
 
-/// How much longer than swarm.startup_timeout_s a planner waits for the world and the monitor
-/// (AwaitReadiness): twice the monitor's own grace (monitor_main.cc), so that the world, then the
-/// monitor, end a run whose members do not all come, and name who is missing.
-constexpr double kReadinessGrace_s = 10.0;
-
 using namespace dds;
 
 class PlannerProcess {
@@ -164,7 +159,7 @@ class PlannerProcess {
     // Longer than the world's barrier (startup_timeout_s) and the monitor's (5 s more): a run
     // whose members do not all come is ended by the world, or by the monitor if the world itself
     // is missing, which name who; a planner that gave up first was named as the failed process.
-    const auto deadline = After(config_.swarm.startup_timeout_s + kReadinessGrace_s);
+    const auto deadline = After(config_.swarm.startup_timeout_s + kPlannerReadinessGrace_s);
     auto next_log = After(5.0);
     std::vector<int> ids;
     for (int i = host_.first(); i < host_.end(); ++i) ids.push_back(i);
@@ -184,6 +179,12 @@ class PlannerProcess {
     // Matched with the members themselves (members.h), not with whoever reads the same topics.
     const std::vector<std::string> world{kWorldName}, monitor{kMonitorName};
     int counts[4] = {0, 0, 0, 0};  // negotiation, trajectory, command, plan: 1 each when matched
+    // (counted from before the first check on, until readiness ends, however it ends)
+    node_.WatchEvents(true);
+    struct Unwatch {
+      Node& node;
+      ~Unwatch() { node.WatchEvents(false); }
+    } unwatch{node_};
     auto matched = [&] {
       counts[0] = members_.MatchedMembers(negotiation_in_.matched_participants(), world);
       counts[1] = members_.MatchedMembers(traj_out_.matched_participants(), world);
@@ -215,7 +216,7 @@ class PlannerProcess {
           add("the monitor announced, not matched (plan 0/1)");
         }
         std::fprintf(stderr, "%s: not ready within %g s (swarm.startup_timeout_s + %g): %s%s%s\n", name_.c_str(),
-                     config_.swarm.startup_timeout_s + kReadinessGrace_s, kReadinessGrace_s, missing.c_str(),
+                     config_.swarm.startup_timeout_s + kPlannerReadinessGrace_s, kPlannerReadinessGrace_s, missing.c_str(),
                      refused.empty() ? "" : "; refused: ", refused.c_str());
         return false;
       }
@@ -229,9 +230,9 @@ class PlannerProcess {
         std::fflush(stdout);
         next_log = After(5.0);
       }
-      // Until a match, a Status or a discovery (Node::AwaitEvent), not a poll: 100 planner
-      // processes polling every 20 ms spent ~5% of the startup's CPU waking (docs/performance.md).
-      // At most 0.2 s, for a stop request and the log line.
+      // Until a match, a Status or a discovery (Node::AwaitEvent), not a poll every 20 ms (at 100
+      // planner processes 42 k wake-ups in a startup: docs/performance.md). At most 0.2 s, for a
+      // stop request and the log line.
       node_.AwaitEvent(seen, std::min({deadline, next_log, After(0.2)}));
     }
     strangers_.Note(negotiation_in_, members_, node_);

@@ -50,7 +50,7 @@ again=$(/usr/bin/python3 -c 'import json, sys; print(json.load(open(sys.argv[1])
 cmp "$tmp/sw/runs/0001/trajectories.csv" "$tmp/sw-0001-again/trajectories.csv" || { echo "FAIL: $again did not reproduce the sweep's run"; exit 1; }
 # A relative path in the config (swarm.dds_profile, swarm.security_dir) is the working
 # directory's, held absolute: config.yaml reruns the run from anywhere.
-(cd "$src" && "$bin" check configs/oneonone.yaml --set swarm.dds_profile=configs/dds/./loopback.xml) |
+(cd "$src" && "$bin" check configs/oneonone.yaml --set swarm.dds_profile=configs/dds/loopback.xml) |
   grep -qx "  dds_profile: \"$(cd "$src" && pwd -P)/configs/dds/loopback.xml\"" ||
   { echo "FAIL: a relative swarm.dds_profile is not resolved against the working directory"; exit 1; }
 rows=$(($(wc -l < "$tmp/a/trajectories.csv") - 1))

@@ -153,6 +153,17 @@ SWEEP
 for k in 1 2; do "$bin" sweep "$tmp/comma.yaml" --out "$tmp/c$k" --shard $k/2 > /dev/null 2>&1 || { echo "FAIL: comma shard $k"; fail=1; }; done
 out=$("$bin" merge "$tmp/c1" "$tmp/c2" --out "$tmp/cm" 2>&1) && grep -q '^0000,"group=1: loss=0.3, delay_s=0.2",' "$tmp/cm/table.csv" &&
   echo "ok: a swept text with a comma merges as one field" || { echo "FAIL: comma merge: $out"; fail=1; }
+# Shards run from two checkouts (here: two working directories) with a relative
+# swarm.dds_profile, which each holds absolute: its path is the host's, not the sweep's, and the
+# shards merge (they had been refused as shards of different sweeps).
+mkdir -p "$tmp/co1" "$tmp/co2"
+ln -s "$src/configs" "$tmp/co1/configs"; ln -s "$src/configs" "$tmp/co2/configs"
+printf 'base: %s/configs/headon.yaml\nset:\n  scenario.drones: 4\n  sim.duration_s: 1\n  swarm.dds_profile: configs/dds/loopback.xml\nseeds: [1, 2]\n' "$src" > "$tmp/hosts.yaml"
+(cd "$tmp/co1" && "$bin" sweep "$tmp/hosts.yaml" --out "$tmp/h1" --shard 1/2 > /dev/null 2>&1) &&
+  (cd "$tmp/co2" && "$bin" sweep "$tmp/hosts.yaml" --out "$tmp/h2" --shard 2/2 > /dev/null 2>&1) &&
+  out=$("$bin" merge "$tmp/h1" "$tmp/h2" --out "$tmp/hm" 2>&1) &&
+  echo "ok: shards from two working directories with a relative dds_profile merge" ||
+  { echo "FAIL: shards from two working directories: ${out:-a shard failed}"; fail=1; }
 out=$("$bin" sweep "$tmp/sweep.yaml" --out "$tmp/bad" --shard 4/3 2>&1); rc=$?
 [ "$rc" -eq 2 ] && grep -q -- "--shard expects K/N" <<<"$out" && echo "ok: --shard 4/3 refused" || { echo "FAIL: --shard 4/3: $rc"; fail=1; }
 exit $fail

@@ -27,8 +27,11 @@ assert_clean() {
 same_bytes() {
   local a b rc=0
   a=$(mktemp); b=$(mktemp)
-  cat "$1" > "$a"; cat "$2" > "$b"
-  if cmp -s "$a" "$b"; then
+  if ! cat "$1" > "$a" || ! cat "$2" > "$b" || [ ! -s "$a" ]; then
+    # (an empty input, a missing file or too few columns: nothing compared is no sameness)
+    echo "FAIL: ${3:-$1}: a side could not be read or is empty"
+    rc=1
+  elif cmp -s "$a" "$b"; then
     echo "same bytes: ${3:-$1}"
   else
     echo "FAIL: ${3:-$1} differs in-process and distributed; first differing lines:"

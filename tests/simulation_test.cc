@@ -222,9 +222,13 @@ TEST(LoneFlight, IsTheLoneOptimumWhateverTheRunsSolverBudget) {
   loose.tolerance = 1e-3;  // the shipped group configs'
   SolverOptions paper = loose;
   paper.method = SolverMethod::kPaper;
-  for (const SolverOptions& o : {f.solver, loose, paper}) {
+  SolverOptions cold = loose;  // (what the lone flight keeps of the run's options)
+  cold.warm_start = false;
+  cold.max_sweeps = 1;
+  cold.schedule = SweepSchedule::kJacobi;
+  for (const SolverOptions& o : {f.solver, loose, paper, cold}) {
     EXPECT_NEAR(LoneFlightTimes(sc, f.game, o, f.control, 40.0)[0], exact, 1e-5)
-        << "method " << ToString(o.method) << ", tolerance " << o.tolerance;
+        << "method " << ToString(o.method) << ", tolerance " << o.tolerance << ", warm start " << o.warm_start;
   }
 }
 

@@ -274,6 +274,7 @@ void Node::AwaitEvent(std::uint64_t seen, Clock::time_point until) const {
 }
 
 void Node::Notify() {
+  if (!watching_.load(std::memory_order_acquire)) return;
   {
     std::lock_guard<std::mutex> lock(events_mutex_);
     ++events_;

@@ -198,15 +198,7 @@ void Visit(A& a, Config& c) {
     a.Bool("keep_keys", &c.swarm.keep_keys);
     a.Bool("plan_feed", &c.swarm.plan_feed);
   });
-  // A relative path is the working directory's (docs/config.md): held absolute from here on, so
-  // that the run's config.yaml, written with it, reruns the run from any working directory
-  // (manifest.json's `reproduce`).
-  for (std::string* path : {&c.swarm.dds_profile, &c.swarm.security_dir}) {
-    if (path->empty() || std::filesystem::path(*path).is_absolute()) continue;
-    std::error_code ec;
-    const std::filesystem::path at = std::filesystem::absolute(*path, ec);
-    if (!ec) *path = at.lexically_normal().string();
-  }
+
   a.Section("monitor", [&] {
     MetricsOptions& m = c.monitor.metrics;
     a.Double("separation_m", &m.separation_m, kNonNegative);
@@ -1195,6 +1187,15 @@ Config ParseConfig(const std::string& yaml_text, const std::string& source,
   Reader r(root, source, overridden);
   Visit(r, c);
   r.CheckSections();
+  // A relative path is the working directory's (docs/config.md): held absolute from here on, so
+  // that the run's config.yaml, written with it, reruns the run from any working directory
+  // (manifest.json's `reproduce`). (Not normalised: "link/.." is the kernel's to resolve.)
+  for (std::string* path : {&c.swarm.dds_profile, &c.swarm.security_dir}) {
+    if (path->empty() || std::filesystem::path(*path).is_absolute()) continue;
+    std::error_code ec;
+    const std::filesystem::path at = std::filesystem::absolute(*path, ec);
+    if (!ec) *path = at.string();
+  }
   ResolveComm(c, r);
   CheckConsistency(c, r);
   CheckCommInstants(c, r);
@@ -1241,12 +1242,17 @@ Config LoadConfig(const std::string& path, const std::vector<std::string>& overr
   return ParseConfig(ReadTextFile(path, "config file"), path, overrides, where);
 }
 
-std::string ConfigHash(const Config& config) {
-  // (what may differ between the hosts of one run: where their profile and material are, and
-  // the launcher's own keys)
+Config WithoutHostPaths(const Config& config) {
   Config c = config;
   c.swarm.dds_profile.clear();
   c.swarm.security_dir.clear();
+  return c;
+}
+
+std::string ConfigHash(const Config& config) {
+  // (what may differ between the hosts of one run: where their profile and material are, and
+  // the launcher's own keys)
+  Config c = WithoutHostPaths(config);
   c.swarm.domain = Config{}.swarm.domain;
   c.swarm.keep_keys = false;
   Fnv1a h;

@@ -335,7 +335,9 @@ std::vector<std::string> SplitFields(const std::string& line) {
 std::string ConfigsHash(const std::vector<SweepRun>& runs, bool keep_runs) {
   Fnv1a h;
   h.Add(keep_runs ? std::string("keep_runs\n") : std::string("no keep_runs\n"));
-  for (const SweepRun& r : runs) h.Add(r.case_name + '\0' + DumpConfig(r.config) + '\0');
+  // (a run's profile and security material are where its host has them: shards of one sweep run
+  // from other checkouts or hosts, and a resume from another working directory, still agree)
+  for (const SweepRun& r : runs) h.Add(r.case_name + '\0' + DumpConfig(WithoutHostPaths(r.config)) + '\0');
   return h.Hex();
 }
 

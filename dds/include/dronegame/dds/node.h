@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <array>
+#include <atomic>
 #include <chrono>
 #include <condition_variable>
 #include <cstdint>
@@ -116,14 +117,17 @@ class Node final : public eprosima::fastdds::dds::DomainParticipantListener {
   /// when endpoints are made (world_main.cc).
   std::vector<std::string> AwaitNames(const std::vector<std::string>& names, Clock::time_point deadline,
                                       const std::function<bool()>& stop) const;
-  /// The count of the node's events so far: a match or unmatch of one of its endpoints, a
-  /// sample arrived at one of its readers, a participant discovered (or, secured, authorized).
+  /// Counts the node's events from now on (true) or no more (false): a match or unmatch of one
+  /// of its endpoints, a sample arrived at one of its readers, a participant discovered (or,
+  /// secured, authorized). Off, Notify costs one atomic load: the run's samples are not counted.
+  void WatchEvents(bool on) { watching_.store(on, std::memory_order_release); }
+  /// The count of events while watched.
   std::uint64_t events() const;
   /// Waits until the count of events passes `seen` (events()) or `until` passes: a loop that
-  /// waits for matches and Status samples sleeps until one comes instead of polling (at 100
-  /// planner processes, 50 wake-ups a second each at startup were ~5% of its CPU).
+  /// waits for matches and Status samples (a planner's readiness) sleeps until one comes instead
+  /// of polling every 20 ms (docs/performance.md, "A sixteenth session's measurements").
   void AwaitEvent(std::uint64_t seen, Clock::time_point until) const;
-  /// Counts an event and wakes AwaitEvent (the endpoints' listeners call it).
+  /// Counts an event and wakes AwaitEvent, while watched (the endpoints' listeners call it).
   void Notify();
 
   void on_participant_discovery(eprosima::fastdds::dds::DomainParticipant* participant,
@@ -154,6 +158,7 @@ class Node final : public eprosima::fastdds::dds::DomainParticipantListener {
   std::map<ParticipantKey, std::string> names_;
   bool secured_ = false;
   std::set<ParticipantKey> authorized_;  // secured: the participants authenticated
+  std::atomic<bool> watching_{false};
   mutable std::mutex events_mutex_;
   mutable std::condition_variable events_changed_;
   std::uint64_t events_ = 0;

@@ -46,6 +46,21 @@ inline std::string NegotiationTopic(int process) {
 inline constexpr double kResendAfter_s = 0.1;
 inline constexpr double kResendMost_s = 1.6;
 
+/// How much longer than swarm.startup_timeout_s the monitor and a planner process wait for the
+/// members they need (their readiness): longer than the world's barrier, the monitor's shorter
+/// than a planner's, so that the world names a member that never came, or, when the world itself
+/// never came, the monitor does; never a planner that could name nobody.
+inline constexpr double kMonitorReadinessGrace_s = 5.0;
+inline constexpr double kPlannerReadinessGrace_s = 10.0;
+static_assert(0.0 < kMonitorReadinessGrace_s && kMonitorReadinessGrace_s < kPlannerReadinessGrace_s,
+              "the world ends a failed startup first, then the monitor, then a planner");
+
+/// How long the monitor waits for the world's next frame before it fails the run (the world may
+/// wait out a lost planner, swarm.planner_timeout_s, between two frames); the first frame may take
+/// swarm.startup_timeout_s longer. The launcher fails a world or monitor stopped from outside
+/// (SIGSTOP) 10 s beyond it.
+inline double FrameTimeout(double planner_timeout_s) { return std::max(60.0, 4.0 * planner_timeout_s); }
+
 // QoS profiles of the writers and readers (configs/dds/qos.xml).
 inline const std::string kControlWriter = "dronegame.control.writer";
 inline const std::string kControlReader = "dronegame.control.reader";

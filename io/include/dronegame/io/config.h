@@ -110,6 +110,10 @@ std::string DumpConfig(const Config& c);
 /// FNV-1a of DumpConfig(c), 16 hex digits: the processes of a distributed run compare it
 /// (members.h), so that one started with another config is refused, not silently mixed in.
 std::string ConfigHash(const Config& c);
+/// The config with the keys that name this host's files cleared (swarm.dds_profile,
+/// swarm.security_dir: absolute paths of the working directory they were given in), for hashes
+/// that must agree between hosts and checkouts (ConfigHash, a sweep's shard.json).
+Config WithoutHostPaths(const Config& c);
 
 /// The value of one key of a resolved config as text ("game.horizon_s" -> "5").
 std::string ConfigValue(const Config& c, const std::string& dotted_key);

@@ -829,13 +829,9 @@ class Launcher {
           const std::string line = "the " + hub->name + " process was stopped from outside (SIGSTOP) for more than " +
                                    FormatDouble(frozen_limit) + " s";
           std::fprintf(stderr, "dronegame: %s (pid %d); stopping the run\n", line.c_str(), static_cast<int>(hub->pid));
-          try {
-            WriteFile(options_.out + "/logs/stop_reason.txt", line + "\n");
-          } catch (const OutputError& e) {
-            std::fprintf(stderr, "dronegame: %s\n", e.what());
-          }
+          WriteStopLine(line);
           StopAll(10.0, true);
-          return SummaryComplete() ? 4 : 3;
+          return FailureCode(*hub);
         }
       }
       ShowProgress(have_progress ? &last : nullptr, ready.size(), expected_ready);
@@ -854,6 +850,11 @@ class Launcher {
     }
     std::string line = "the " + failed.name + " process failed (" + failed.How() + ")";
     if (!last.empty()) line += "; its log ends: " + last;
+    WriteStopLine(line);
+  }
+  /// logs/stop_reason.txt, the monitor's distributed.stop_reason (a log that cannot be written
+  /// costs only this line).
+  void WriteStopLine(const std::string& line) const {
     try {
       WriteFile(options_.out + "/logs/stop_reason.txt", line + "\n");
     } catch (const OutputError& e) {

@@ -10,7 +10,7 @@ bin=$1; src=$2
 . "$src/tests/dist_lib.sh"
 tmp=$(mktemp -d); trap 'cleanup "$tmp"' EXIT
 shm_list > "$tmp/shm.before"
-wrapped_planner_build "$tmp" "$bin" <<SCRIPT
+wrapped_build "$tmp" "$bin" <<SCRIPT
 args=("\$@")
 case "\$*" in
   *"--process 1")

@@ -111,23 +111,25 @@ cleanup_with_peers() {
   cleanup "$1"
 }
 
-# A copy of the build in DIR/inst whose dronegame-planner is the wrapper script read from stdin
-# (it may exec "$REAL/dronegame-planner", the real one, REAL exported for it): the launcher runs
-# from DIR/inst/bin/dronegame. Copies, not links: a process finds its children and share/ from
-# /proc/self/exe.
-#   wrapped_planner_build "$tmp" "$bin" <<'SCRIPT' ... SCRIPT
-wrapped_planner_build() {
-  local dir=$1 real
+# A copy of the build in DIR/inst whose dronegame-ROLE (planner, world or monitor; default
+# planner) is the wrapper script read from stdin (it may exec "$REAL/dronegame-ROLE", the real
+# one, REAL set for it): the launcher runs from DIR/inst/bin/dronegame. Copies, not links: a
+# process finds its children and share/ from /proc/self/exe.
+#   wrapped_build "$tmp" "$bin" [ROLE] <<'SCRIPT' ... SCRIPT
+wrapped_build() {
+  local dir=$1 real role=${3:-planner} b
   real=$(cd "$(dirname "$2")" && pwd)
   mkdir -p "$dir/inst/bin"
-  cp "$real/dronegame" "$real/dronegame-world" "$real/dronegame-monitor" "$dir/inst/bin/"
+  for b in dronegame dronegame-world dronegame-monitor dronegame-planner; do
+    [ "$b" = "dronegame-$role" ] || cp "$real/$b" "$dir/inst/bin/"
+  done
   ln -s "$real/../share" "$dir/inst/share"
-  { echo "#!/bin/bash"; echo "REAL='$real'"; cat; } > "$dir/inst/bin/dronegame-planner"
-  chmod +x "$dir/inst/bin/dronegame-planner"
+  { echo "#!/bin/bash"; echo "REAL='$real'"; cat; } > "$dir/inst/bin/dronegame-$role"
+  chmod +x "$dir/inst/bin/dronegame-$role"
 }
 
 # Runs the head-on scenario, 4 drones in 2 planner processes, startup_timeout_s 6, from the build
-# wrapped_planner_build made in DIR, into DIR/run (its output in DIR/run.log): a run whose planner
+# wrapped_build made in DIR, into DIR/run (its output in DIR/run.log): a run whose planner
 # process 1 the wrapper keeps from joining, so the readiness barrier fails, exit 3 (else FAIL).
 #   wrapped_run_fails_readiness "$tmp" "$src"
 wrapped_run_fails_readiness() {

@@ -9,7 +9,7 @@ bin=$1; src=$2
 . "$src/tests/dist_lib.sh"
 tmp=$(mktemp -d); trap 'cleanup "$tmp"' EXIT
 shm_list > "$tmp/shm.before"
-wrapped_planner_build "$tmp" "$bin" <<'SCRIPT'
+wrapped_build "$tmp" "$bin" <<'SCRIPT'
 case "$*" in
   *"--process 1") exec sleep 300 ;;
 esac
@@ -55,15 +55,11 @@ echo "ok: a monitor alone says who never came, in its summary"
 # world), never by a planner (they wait 10 s longer than the world), and the launcher says
 # which process was stopped. A planner had been named as the failed process.
 frozen_at_start() {
-  local role=$1 other=$2 dir=$tmp/frozen_$1 real rc=0
-  real=$(cd "$(dirname "$bin")" && pwd)
-  mkdir -p "$dir/inst/bin"
-  for b in dronegame dronegame-world dronegame-monitor dronegame-planner; do
-    [ "$b" = "dronegame-$role" ] || cp "$real/$b" "$dir/inst/bin/"
-  done
-  ln -s "$real/../share" "$dir/inst/share"
-  printf '#!/bin/bash\nkill -STOP $$\nexec "%s/dronegame-%s" "$@"\n' "$real" "$role" > "$dir/inst/bin/dronegame-$role"
-  chmod +x "$dir/inst/bin/dronegame-$role"
+  local role=$1 other=$2 dir=$tmp/frozen_$1 rc=0
+  wrapped_build "$dir" "$bin" "$role" <<'SCRIPT'
+kill -STOP $$
+exec "$REAL/$(basename "$0")" "$@"
+SCRIPT
   "$dir/inst/bin/dronegame" run "$src/configs/headon.yaml" --out "$dir/run" --set scenario.drones=4 \
     --set swarm.drones_per_process=2 --set swarm.startup_timeout_s=6 > "$dir/run.log" 2>&1 || rc=$?
   [ "$rc" -eq 3 ] || { echo "FAIL: $role stopped at start: exit $rc, want 3"; cat "$dir/run.log"; exit 1; }

@@ -53,8 +53,8 @@ std::vector<double> LoneFlightTimes(const Scenario& scenario, const GameParams& 
   // slower to the plane than flying at its optimum, while the drones of a group, solved again
   // whenever a neighbour moves, reach v0; every game delay read that much low (a probe's finding,
   // checked against an exact linear-quadratic solve). newton at 1e-10 gives that optimum to about
-  // 1e-6 s (tests/simulation_test.cc holds it to 1e-5); the paper scheme's fixed point is the same best response (tests/solver_test.cc). The
-  // reactive planners use no solver.
+  // 1e-6 s (tests/simulation_test.cc holds it to 1e-5); the paper scheme's fixed point is the same
+  // best response (tests/solver_test.cc). The reactive planners use no solver.
   SolverOptions exact = solver_options;
   exact.method = SolverMethod::kNewton;
   exact.tolerance = std::min(solver_options.tolerance, kLoneFlightTolerance);

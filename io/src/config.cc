@@ -198,7 +198,6 @@ void Visit(A& a, Config& c) {
     a.Bool("keep_keys", &c.swarm.keep_keys);
     a.Bool("plan_feed", &c.swarm.plan_feed);
   });
-
   a.Section("monitor", [&] {
     MetricsOptions& m = c.monitor.metrics;
     a.Double("separation_m", &m.separation_m, kNonNegative);

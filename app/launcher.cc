@@ -637,9 +637,21 @@ class Launcher {
       }
       return false;
     };
+    // (a child that ended is looked for at each planner started without reaping it, one
+    // system call: a world or monitor that failed at once is not followed by every planner)
+    const auto any_child_ended = [] {
+      siginfo_t si{};
+      return ::waitid(P_ALL, 0, &si, WEXITED | WNOHANG | WNOWAIT) == 0 && si.si_pid != 0;
+    };
     std::vector<std::string> this_wave;
     bool ended = false;
+    int started = 0;
     for (int p = 0; p < layout.processes() && !stop() && !ended; ++p) {
+      if (any_child_ended() && child_ended()) {
+        ended = true;
+        break;
+      }
+      ++started;
       std::vector<std::string> args = with_id(common, ids[3 + p]);
       args.push_back("--process");
       args.push_back(std::to_string(p));
@@ -652,6 +664,11 @@ class Launcher {
       }
     }
 
+    if (started < layout.processes() && !stop()) {
+      std::fprintf(stderr, "dronegame: a process ended while the planner processes were being started: %d of %d not "
+                           "started\n",
+                   layout.processes() - started, layout.processes());
+    }
     dds::RunMembers members(layout, run_id_, ConfigHash(config_));
     const int code = Supervise(progress, status, participants - 1, &members);
     EndLine();
@@ -784,7 +801,7 @@ class Launcher {
         return InterruptedCode();
       }
       const Child& world = Get(dds::kWorldName);
-      if (!world.running) return AfterWorld();
+      if (!world.running) return AfterWorld(have_progress);
       // A monitor stopped from outside while the world runs (a SIGTERM not from this launcher:
       // its exit 1) records nothing more: the run is interrupted, as when the world is stopped
       // so, and the world is not left computing periods nobody writes. The monitor also ends
@@ -889,13 +906,23 @@ class Launcher {
   }
 
   /// The world has exited: wait for the others to finish on their own, then decide the code.
-  int AfterWorld() {
+  /// `began`: the world's progress was seen (its clock started).
+  int AfterWorld(bool began) {
     const Child& world = Get(dds::kWorldName);
     if (world.Crashed()) {
       failed_ = dds::kWorldName;
       WriteStopReason(world);
       StopAll(10.0, true);
       return FailureCode(world);
+    }
+    // Stopped from outside before its clock started, the world told nobody to end (it sends
+    // `end` from its run's end): the planners would wait for it, the launcher 30 s for them,
+    // and then call them failed. The run is interrupted: the others are stopped now.
+    if (world.ExitedWith(1) && !began) {
+      WriteStopLine("the world process was stopped from outside (exit code 1: a signal not from this launcher) "
+                    "before the run began");
+      StopAll(10.0, true);  // (the world is named in the report: not interrupted_)
+      return InterruptedCode();
     }
     // The monitor writes the summary; the planners were told to exit.
     const auto deadline = Clock::now() + std::chrono::seconds(30);

@@ -72,4 +72,45 @@ SCRIPT
 }
 frozen_at_start monitor world
 frozen_at_start world monitor
+# A world that fails at once: the launcher stops starting planner processes (it started all 100
+# before, each then waiting for a world that was gone) and names the world.
+wrapped_build "$tmp/dead" "$bin" world <<'SCRIPT'
+echo "world: cannot start (this test's wrapper)"
+exit 3
+SCRIPT
+rc=0
+"$tmp/dead/inst/bin/dronegame" run "$src/configs/headon.yaml" --out "$tmp/dead/run" --set scenario.drones=100 \
+  > "$tmp/dead/run.log" 2>&1 || rc=$?
+[ "$rc" -eq 3 ] && grep -q "the world process failed" "$tmp/dead/run.log" ||
+  { echo "FAIL: a world that failed at once: exit $rc, want 3 and the world named"; cat "$tmp/dead/run.log"; exit 1; }
+not_started=$(sed -n 's/.*planner processes were being started: \([0-9]*\) of 100 not started/\1/p' "$tmp/dead/run.log")
+[ "${not_started:-0}" -ge 50 ] ||
+  { echo "FAIL: a world that failed at once: ${not_started:-no} planner processes left unstarted, want >= 50"; cat "$tmp/dead/run.log"; exit 1; }
+[ -z "$(ours "$tmp/dead")" ] || { echo "FAIL: processes left"; exit 1; }
+echo "ok: a world that failed at once: $not_started of 100 planner processes not started"
+# The world stopped from outside (SIGTERM) before the run began (planner-1 of the wrapped build
+# never comes): it tells nobody to end, so the launcher stops the others at once (it waited 30 s
+# for them and then called every planner failed) and says why, in the summary too.
+rc=0
+start=$(date +%s)
+"$tmp/inst/bin/dronegame" run "$src/configs/headon.yaml" --out "$tmp/term" --set scenario.drones=4 \
+  --set swarm.drones_per_process=2 --set swarm.startup_timeout_s=30 > "$tmp/term.log" 2>&1 &
+launcher=$!
+world=""
+for _ in $(seq 100); do
+  world=$(pgrep -f -- "dronegame-world .*$tmp/term" || true)
+  [ -n "$world" ] && grep -q "^world: " "$tmp/term/logs/world.log" 2>/dev/null && break
+  sleep 0.1
+done
+[ -n "$world" ] || { echo "FAIL: no world started"; kill "$launcher"; exit 1; }
+kill -TERM "$world"
+wait "$launcher" || rc=$?
+took=$(( $(date +%s) - start ))
+[ "$rc" -eq 1 ] && [ "$took" -lt 20 ] ||
+  { echo "FAIL: the world stopped before the run began: exit $rc after $took s, want 1 within 20 s"; cat "$tmp/term.log"; exit 1; }
+grep -q "dronegame: world (pid $world) was stopped from outside" "$tmp/term.log" && ! grep -q "planner-[0-9]* (pid [0-9]*) failed" "$tmp/term.log" ||
+  { echo "FAIL: the world stopped before the run began: not named, or a planner called failed"; cat "$tmp/term.log"; exit 1; }
+grep -q '"stop_reason": "the world process was stopped from outside .* before the run began"' "$tmp/term/summary.json" ||
+  { echo "FAIL: the summary does not say why"; grep stop_reason "$tmp/term/summary.json"; exit 1; }
+echo "ok: the world stopped before the run began: the run ended in $took s, the world named"
 assert_clean "$tmp" "$tmp/shm.before"

@@ -12,7 +12,7 @@ import os
 import sys
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from run_files import BadInput, load_json, read_csv_dicts, read_table, run_main  # noqa: E402
+from run_files import BadInput, load_summary, read_csv_dicts, read_table, run_main  # noqa: E402
 
 
 def density(text):
@@ -39,7 +39,7 @@ def main():
         for f in ("summary.json", "flow.csv"):
             if not os.path.isfile(os.path.join(d, f)):
                 raise BadInput(f"{os.path.join(d, f)}: no such file (the sweep's run directories are needed beside its table)")
-        s = load_json(os.path.join(d, "summary.json"))
+        s = load_summary(os.path.join(d, "summary.json"), ["seed", "crossings"])
         up, at = [], []
         flow = read_csv_dicts(os.path.join(d, "flow.csv"),
                               ["density_per_m", "space_mean_speed_mps", "cell_start_m", "region_m"])

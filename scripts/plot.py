@@ -25,13 +25,16 @@ The files read are documented in docs/outputs.md.
 Exit codes: 0 done, 2 bad input (no such directory, nothing to plot, missing file, bad --times).
 """
 import argparse
-import json
 import math
 import os
+import shutil
 import sys
+import tempfile
+import warnings
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from run_files import BadInput, check_ends_whole, check_numbers, csv_records, first_copies, load_json, run_main  # noqa: E402
+from run_files import (BadInput, check_ends_whole, check_numbers, csv_records, first_copies, load_json,  # noqa: E402
+                       load_summary, run_main)
 
 import matplotlib
 
@@ -68,6 +71,12 @@ def read_csv(path, required=True, backslash_escapes=False, text=None):
             cols[name] = np.array([float(c) if c != "" else math.nan for c in cells])
         except ValueError:
             cols[name] = cells
+            continue
+        # (a column of numbers holds no NaN or inf: dronegame writes an empty cell for a value
+        # that is not applicable, docs/outputs.md; a sweep's swept values are no such text)
+        for (n, _), c in zip(numbered, cells):
+            if c != "" and not math.isfinite(float(c)):
+                raise BadInput(f"{path}: line {n}: {name} is {c[:40]!r}, not a finite number: damaged")
     cols["_rows"] = len(rows)
     return cols
 
@@ -84,9 +93,17 @@ def load_numeric(path, columns):
             raise BadInput(f"{path}: no column {', '.join(missing)} (not a dronegame file, or damaged)")
         idx = [header.index(c) for c in columns]
         check_ends_whole(path)
-        return np.loadtxt(path, delimiter=",", skiprows=1, usecols=idx, ndmin=2)
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore", UserWarning)  # (a file of its header only: no rows, said by the caller)
+            a = np.loadtxt(path, delimiter=",", skiprows=1, usecols=idx, ndmin=2)
     except (ValueError, UnicodeDecodeError) as e:
         raise BadInput(f"{path}: damaged or truncated ({str(e).splitlines()[0][:120]})")
+    # (dronegame writes no NaN or inf: docs/outputs.md)
+    bad = np.argwhere(~np.isfinite(a))
+    if len(bad):
+        row, col = bad[0]
+        raise BadInput(f"{path}: line {row + 2}: {columns[col]} is {a[row, col]!r}, not a finite number: damaged")
+    return a
 
 
 
@@ -96,8 +113,7 @@ RUN_LABEL = None
 
 
 def save(fig, out, name, made):
-    os.makedirs(out, exist_ok=True)  # (at the first figure: a refusal leaves DIR as it was)
-    path = os.path.join(out, name)
+    path = os.path.join(out, name)  # (out: a temporary directory, main() moves the figures into DIR/plots/)
     if RUN_LABEL:
         fig.text(0.01, 0.0, RUN_LABEL, fontsize=7, color="0.35", ha="left", va="top")
     fig.savefig(path, dpi=DPI, bbox_inches="tight")
@@ -477,10 +493,7 @@ def comm_plot(d, out, summary, made):
 
 
 def plot_run(d, out, times):
-    try:
-        summary = load_json(os.path.join(d, "summary.json"))
-    except json.JSONDecodeError as e:
-        raise BadInput(f"{d}/summary.json: not JSON ({e})")
+    summary = load_summary(os.path.join(d, "summary.json"))
     ts = read_csv(os.path.join(d, "timeseries.csv"), text=set())
     if ts["_rows"] == 0:
         raise BadInput(f"{d}/timeseries.csv: no rows")
@@ -679,12 +692,17 @@ def plot_sweep(d, out):
     cmap = plt.get_cmap("viridis")
     keys = sorted(set(value(key, i) for i in range(n)), key=lambda v: (isinstance(v, str), v)) if key else [None]
     labelled = set()
+    read, absent = 0, []
     for i in range(n):
         if not done[i] or copy[i]:
             continue
         run = t["run"][i] if isinstance(t["run"], list) else f"{int(t['run'][i]):04d}"
         f = read_csv(os.path.join(d, "runs", run, "flow.csv"), required=False, text=set())
-        if f is None or f["_rows"] == 0:
+        if f is None:
+            absent.append(run)
+            continue
+        read += 1
+        if f["_rows"] == 0:
             continue
         full = (f["partial"] == 0) & (f["density_per_m"] > 0)  # whole windows with someone in them
         k = keys.index(value(key, i)) if key else 0
@@ -697,11 +715,16 @@ def plot_sweep(d, out):
         points += int(full.sum())
     ax.set_xlabel("density [drones/m]")
     ax.set_ylabel("flow [drones/s]")
-    ax.set_title(f"fundamental diagram: {points} occupied windows of {sum(1 for i in range(n) if done[i] and not copy[i])} runs{incomplete_note}{shard_note}")
+    # (a run whose directory is not here, e.g. one a merge could not copy, is said, not counted)
+    absent_note = f"; {len(absent)} runs' flow.csv not here, left out" if absent else ""
+    if absent:
+        print(f"dronegame plot: note: {d}: {len(absent)} completed runs have no runs/NNNN/flow.csv here (first: "
+              f"{absent[0]}): left out of the fundamental diagram", file=sys.stderr)
+    ax.set_title(f"fundamental diagram: {points} occupied windows of {read} runs{absent_note}{incomplete_note}{shard_note}",
+                 fontsize=9)
     if points == 0:
         why = ("no whole window with a drone in the measurement region\n(a longer run, or a wider monitor.flow_region_m)"
-               if os.path.isdir(os.path.join(d, "runs")) else
-               "the runs' flow.csv are not here\n(a merged table: the runs stay in the shards' directories)")
+               if read else "the runs' flow.csv are not here (no runs/NNNN/flow.csv)")
         ax.text(0.5, 0.5, why, ha="center", va="center", transform=ax.transAxes)
         ax.set_xlim(0, 1)
         ax.set_ylim(0, 1)
@@ -740,10 +763,22 @@ def main():
         raise BadInput(f"{d}: neither a run directory (summary.json) nor a sweep directory (table.csv)")
     if sweep and times is not None:
         raise BadInput(f"--times: for a run directory's snapshots; {d} is a sweep directory (plot one of its runs: {d}/runs/NNNN)")
+    # The figures are made in a directory of their own and moved into DIR/plots/ once all are
+    # made: a refusal half-way (a damaged file read for a later figure) leaves DIR/plots/ as it
+    # was, not some figures new and the others of an earlier state.
     out = os.path.join(d, "plots")
-    made = plot_sweep(d, out) if sweep else plot_run(d, out, times)
-    for p in made:
-        print(p)
+    try:
+        work = tempfile.mkdtemp(prefix=".plots-", dir=d)
+    except OSError as e:
+        raise OSError(e.errno, e.strerror, out)
+    try:
+        made = plot_sweep(d, work) if sweep else plot_run(d, work, times)
+        os.makedirs(out, exist_ok=True)
+        for p in made:
+            os.replace(p, os.path.join(out, os.path.basename(p)))
+            print(os.path.join(out, os.path.basename(p)))
+    finally:
+        shutil.rmtree(work, ignore_errors=True)
 
 
 if __name__ == "__main__":

@@ -4,6 +4,7 @@ and a sweep's table. Installed next to them (share/dronegame/). Standard library
 import csv
 import io
 import json
+import math
 import os
 import sys
 
@@ -19,6 +20,56 @@ def load_json(path):
     except (ValueError, UnicodeDecodeError, RecursionError) as e:
         # (RecursionError: brackets nested some thousand deep, which no file of ours holds)
         raise BadInput(f"{path}: not valid JSON: damaged or truncated ({type(e).__name__}: {str(e)[:120]})")
+
+
+# What the helpers read of a run's summary.json (docs/outputs.md), by shape: a file whose fields
+# have other shapes (a hand edit, another program's JSON) is refused naming the file and field,
+# not met later as a KeyError with no file named.
+SUMMARY_OBJECTS = ("separation", "obstacle_events", "solver", "comm", "flow")
+SUMMARY_NUMBERS = ("sim_time_s", "wall_time_s", "min_distance_m", "min_distance_time_s", "min_distance_between_groups_m",
+                   "min_obstacle_distance_m", "avg_speed_desired_mps", "mean_passage_speed_mps", "crossings",
+                   "mean_delay_s", "max_delay_s", "throughput_per_s", "lane_index_at_crossings", "peak_accel_mps2",
+                   "separation_events", "separation_total_s", "worst_separation_m")
+
+
+def is_number(v):
+    return isinstance(v, (int, float)) and not isinstance(v, bool)
+
+
+def load_summary(path, required=()):
+    """A run's summary.json (load_json), its shape checked for what the helpers read: an object
+    with `drones` (a count), `scenario` (a text), `complete` (true or false), `separation` (an
+    object with `events`, a count or null), the other objects named in SUMMARY_OBJECTS objects
+    where present and the figures in SUMMARY_NUMBERS numbers or null; the fields in `required`
+    (the caller's) there. Anything else is BadInput."""
+    s = load_json(path)
+    if not isinstance(s, dict):
+        raise BadInput(f"{path}: not a run's summary (a JSON object is expected): damaged")
+
+    def bad(field, value, what):
+        raise BadInput(f"{path}: {field} is {json.dumps(value)[:40]}, {what}: damaged")
+    checks = (("drones", lambda v: is_number(v) and isinstance(v, int) and v >= 0, "not a count"),
+              ("scenario", lambda v: isinstance(v, str), "not a text"),
+              ("complete", lambda v: isinstance(v, bool), "not true or false"),
+              ("separation", lambda v: isinstance(v, dict), "not an object"))
+    for key in required:
+        if key not in s:
+            raise BadInput(f"{path}: no field {key}: not a run's summary, or damaged")
+    for key, ok, what in checks:
+        if key not in s:
+            raise BadInput(f"{path}: no field {key}: not a run's summary, or damaged")
+        if not ok(s[key]):
+            bad(key, s[key], what)
+    for key in SUMMARY_OBJECTS:
+        if key in s and not isinstance(s[key], dict):
+            bad(key, s[key], "not an object")
+    for key in SUMMARY_NUMBERS:
+        if key in s and s[key] is not None and not (is_number(s[key]) and math.isfinite(s[key])):
+            bad(key, s[key], "not a finite number")
+    events = s["separation"].get("events")
+    if events is not None and not (is_number(events) and isinstance(events, int) and events >= 0):
+        bad("separation.events", events, "not a count")
+    return s
 
 
 def check_ends_whole(path):
@@ -53,9 +104,13 @@ def check_numbers(path, header, records, numeric):
             if v == "":
                 continue
             try:
-                float(v)
+                x = float(v)
             except ValueError:
                 raise BadInput(f"{path}: line {n}: {c} is {v[:40]!r}, not a number: damaged")
+            # (dronegame writes a value that is not applicable as an empty cell, never NaN or
+            # inf: docs/outputs.md)
+            if not math.isfinite(x):
+                raise BadInput(f"{path}: line {n}: {c} is {v[:40]!r}, not a finite number: damaged")
 
 
 def csv_records(path, backslash_escapes=False):
@@ -222,4 +277,4 @@ def read_sweep(path, required, report, swept, numeric=()):
     summary_file = os.path.join(d, "runs", rows[0]["run"], "summary.json")
     if not os.path.isfile(summary_file):
         raise BadInput(f"{summary_file}: no such file (the sweep's run directories are needed beside its table)")
-    return distinct, load_json(summary_file)
+    return distinct, load_summary(summary_file)

@@ -10,7 +10,7 @@ import os
 import sys
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from run_files import BadInput, load_json, read_csv_dicts, run_main  # noqa: E402
+from run_files import BadInput, load_summary, read_csv_dicts, run_main  # noqa: E402
 
 
 def fig(v, fmt):
@@ -25,16 +25,22 @@ def main():
     for f in ("summary.json", "timeseries.csv"):
         if not os.path.isfile(os.path.join(d, f)):
             raise BadInput(f"{os.path.join(d, f)}: no such file (not a run directory)")
-    s = load_json(os.path.join(d, "summary.json"))
+    s = load_summary(os.path.join(d, "summary.json"),
+                     ["min_distance_between_groups_m", "lane_index_at_crossings", "separation_events", "mean_delay_s",
+                      "max_delay_s"])
     ts = read_csv_dicts(os.path.join(d, "timeseries.csv"),
                         ["time_s", "min_distance_between_groups_m", "lane_index"])
     if not ts:
         raise BadInput(f"{d}/timeseries.csv: no instants")
-    note = "" if s.get("complete", True) else " (an incomplete run: figures up to its last checkpoint)"
+    # (a run stopped by a signal wrote its summary at the stop; a killed one left its last checkpoint)
+    note = ("" if s["complete"] else " (an incomplete run: figures up to its last checkpoint)" if s.get("checkpoint")
+            else " (an incomplete run: figures up to where it stopped)")
+    obstacles = s.get("obstacle_events") or {}
     print(f"min distance between groups: {float(ts[0]['min_distance_between_groups_m']):.2f} m at t = 0, "
           f"smallest {fig(s['min_distance_between_groups_m'], '{:.3f}')} m; lane index at the crossings "
           f"{fig(s['lane_index_at_crossings'], '{:.3f}')}; loss-of-separation events "
           f"{'not looked for (monitor.separation_m 0)' if s['separation_events'] is None else s['separation_events']}; "
+          + (f"obstacle events {obstacles['events']}; " if obstacles.get("events") is not None else "")
           + ("no delay (no drone crossed)" if s["mean_delay_s"] is None else
              f"mean delay {s['mean_delay_s']:.3f} s, worst {s['max_delay_s']:.3f} s") + note)
     print("| t [s] | crossings in the window | lane index |")

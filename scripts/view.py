@@ -17,7 +17,7 @@ import os
 import sys
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from run_files import BadInput, csv_records, load_json, run_main  # noqa: E402
+from run_files import BadInput, csv_records, load_json, load_summary, run_main  # noqa: E402
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 
@@ -134,7 +134,7 @@ def main():
             raise BadInput(f"{d}: a sweep's directory: view one of its runs (DIR/runs/NNNN, kept with keep_runs: true)")
         raise BadInput(f"{d}: not a run directory (no summary.json)")
     template, script, three = assets()
-    summary = load_json(os.path.join(d, "summary.json"))
+    summary = load_summary(os.path.join(d, "summary.json"))
     manifest = {}
     if os.path.exists(os.path.join(d, "manifest.json")):
         manifest = load_json(os.path.join(d, "manifest.json"))

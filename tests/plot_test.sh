@@ -44,6 +44,13 @@ grep -q "1 of .* runs did not complete (complete = false): left out of the figur
   { echo "FAIL: the incomplete run is not said: $(cat "$tmp/iplot.err")"; exit 1; }
 check_pngs "$tmp/isweep" sweep_scenario_drones fundamental_diagram
 echo "ok: an incomplete run of a sweep is left out of its figures, and said"
+# A completed run whose directory is not here (a merge that could not copy it): its windows were
+# left out of the fundamental diagram with no word, the title counting it.
+cp -r "$tmp/sweep" "$tmp/msweep" && rm -r "$tmp/msweep/runs/0001"
+"$bin" plot "$tmp/msweep" > /dev/null 2> "$tmp/mplot.err" || { echo "FAIL: plot of a sweep without a run"; cat "$tmp/mplot.err"; exit 1; }
+grep -q "1 completed runs have no runs/NNNN/flow.csv here (first: 0001): left out of the fundamental diagram" "$tmp/mplot.err" ||
+  { echo "FAIL: the missing run is not said: $(cat "$tmp/mplot.err")"; exit 1; }
+echo "ok: a sweep's run that is not here is said, not counted"
 # A grid axis crossed with two vary axes that leave out the base value (loss 0, delay 0): no run
 # holds both at their own most common values, yet the grid axis has its figure, at a point
 # runs have (each key's most common value, combined, had left it out as "no completed run").
@@ -132,6 +139,30 @@ cp -r "$tmp/run" "$tmp/nocomm"
 expect2 "$tmp/nocomm"
 grep -q "comm.csv: no such file" "$tmp/out" || { echo "FAIL: comm.csv missing: $(cat "$tmp/out")"; exit 1; }
 echo "ok: files a run writes at its start, missing or emptied, and a cut drones.csv refused by plot and view"
+# NaN and inf cells (dronegame writes neither: an empty cell is "not applicable") were numbers to
+# plot (exit 0, a NaN window counted, a delay histogram of 9 of 10 drones), in the tables read
+# whole and in the large ones alike; and a refusal half-way left some figures written over the
+# run's earlier plots/ (they are now made aside and moved in once all are made).
+cp -r "$tmp/run" "$tmp/nan"
+sed -i '30s/^\([^,]*\),[^,]*/\1,nan/' "$tmp/nan/timeseries.csv"
+expect2_both "$tmp/nan" "timeseries.csv.*30.*'nan'.*finite"
+cp -r "$tmp/run" "$tmp/inf"
+sed -i '500s/^\([^,]*,[^,]*,[^,]*\),[^,]*/\1,inf/' "$tmp/inf/trajectories.csv"
+expect2 "$tmp/inf"
+grep -q "trajectories.csv: line 500: .* is inf, not a finite number" "$tmp/out" || { echo "FAIL: inf in trajectories: $(cat "$tmp/out")"; exit 1; }
+before=$(cd "$tmp/run/plots" && ls -l --time-style=+%s.%N | md5sum)
+cp "$tmp/run/solver.csv" "$tmp/solver.keep" && rm "$tmp/run/solver.csv"
+expect2 "$tmp/run"
+grep -q "solver.csv: no such file" "$tmp/out" || { echo "FAIL: no solver.csv: $(cat "$tmp/out")"; exit 1; }
+[ "$(cd "$tmp/run/plots" && ls -l --time-style=+%s.%N | md5sum)" = "$before" ] && [ -z "$(ls -A "$tmp/run" | grep '^\.plots-')" ] ||
+  { echo "FAIL: a plot refused half-way changed plots/ or left its work directory"; ls -la "$tmp/run" "$tmp/run/plots"; exit 1; }
+mv "$tmp/solver.keep" "$tmp/run/solver.csv"
+# A summary.json of another shape (separation null): the file and the field named (it was "a
+# file is damaged or truncated (AttributeError ...)").
+cp -r "$tmp/run" "$tmp/nosep"
+/usr/bin/python3 -c 'import json, sys; p = sys.argv[1]; s = json.load(open(p)); s["separation"] = None; json.dump(s, open(p, "w"))' "$tmp/nosep/summary.json"
+expect2_both "$tmp/nosep" "nosep/summary.json: separation is null, not an object"
+echo "ok: NaN and inf cells, a summary of another shape refused naming file and field; a refused plot leaves plots/ as it was"
 # view of damage that was drawn or raised (a probe): a cylinder row of empty cells (drawn at the
 # origin with no radius), brackets nested 100,000 deep in summary.json (RecursionError), and a
 # lost drone's time of 401 digits (OverflowError): one line, exit 2.

@@ -1,4 +1,4 @@
-#!/usr/bin/env python3
+#!/usr/bin/python3
 """Curves of the communication sweeps (configs/sweeps/comm_loss.yaml, comm_delay.yaml): minimum
 distance between the groups, overall minimum distance and average speed along the desired
 direction against loss and against delay, mean and spread (min..max) over the seeds.

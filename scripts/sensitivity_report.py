@@ -1,4 +1,4 @@
-#!/usr/bin/env python3
+#!/usr/bin/python3
 """The group sensitivities (configs/sweeps/sensitivity_*.yaml) as one Markdown table: the minimum
 distance between the groups against T, R and beta0, both proximity scalings, with the steps whose
 Nash gap is above tolerance, and the paper's value at the defaults where it gives one.

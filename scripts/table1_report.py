@@ -1,4 +1,4 @@
-#!/usr/bin/env python3
+#!/usr/bin/python3
 """Formats the Table 1 sweep (configs/sweeps/table1.yaml) next to the paper's values, as Markdown.
 
 usage: python3 scripts/table1_report.py runs/table1/table.csv > docs/table1.md

@@ -238,6 +238,44 @@ TEST(Config, DumpReadsBackToTheSameConfig) {
   EXPECT_EQ(ConfigValue(d, "solver.tolerance"), "1e-07");
 }
 
+// Control bytes in a text (a YAML escape) are written escaped: the run's own config.yaml was
+// refused when read back ("not a text file (control byte 1)"), and with it manifest.json's
+// reproduce line.
+TEST(Config, DumpEscapesControlBytes) {
+  const Config c = ParseConfig("", "t.yaml", {"swarm.dds_profile=\"/tmp/x\\x01\\x7f\""});
+  const std::string text = DumpConfig(c);
+  EXPECT_NE(text.find("\\x01\\x7F"), std::string::npos) << text;
+  EXPECT_EQ(text.find('\x01'), std::string::npos);
+  EXPECT_EQ(DumpConfig(ParseConfig(text, "dump.yaml", {})), text);
+}
+
+// Times below a microsecond are refused (instants are compared to 1e-9 s): a step of 1e-300 s
+// passed and the run's checkpoint loop never ended; a period of five steps of 1e-13 s passed a
+// horizon of one (an absolute tolerance) and the run aborted.
+TEST(Config, TimesBelowAMicrosecondAreRefused) {
+  EXPECT_NE(ErrorOf("", {"game.step_s=1e-13", "game.horizon_s=1e-13", "control.period_s=5e-13"})
+                .find("game.step_s: must be >= 1e-6"),
+            std::string::npos);
+  EXPECT_NE(ErrorOf("", {"game.step_s=1e-300"}).find("game.step_s: must be >= 1e-6"), std::string::npos);
+  EXPECT_NE(ErrorOf("", {"game.step_s=1e-6", "game.horizon_s=1e-6", "control.period_s=2e-6", "sim.duration_s=2e-6"})
+                .find("control.period_s = 2e-06: must not exceed game.horizon_s"),
+            std::string::npos);
+  EXPECT_EQ(ErrorOf("", {"game.step_s=1e-6", "game.horizon_s=1e-4", "control.period_s=1e-6", "sim.duration_s=1e-3",
+                         "monitor.checkpoint_every_s=1e-3", "monitor.flow_window_s=1e-3", "monitor.lane_window_s=1e-3",
+                         "monitor.plans_every_s=0", "comm.max_age_s=0.01"}),
+            "");
+}
+
+// Values quoted in messages are cut to 80 characters, names too (1 MB messages on stderr).
+TEST(Config, LongNamesInMessagesAreCut) {
+  const std::string big(100000, 'a');
+  for (const std::string& e : {ErrorOf("planner:\n  algorithm: " + big + "\n"), ErrorOf("game:\n  ? " + big + "\n  : 1\n"),
+                               ErrorOf("? " + big + "\n: {x: 1}\n")}) {
+    EXPECT_LT(e.size(), 2000u) << e.substr(0, 200);
+    EXPECT_NE(e.find(" characters)"), std::string::npos) << e.substr(0, 200);
+  }
+}
+
 TEST(Config, TheKeysScriptsReadExist) {
   const auto keys = ConfigKeys();
   for (const char* k : {"scenario.name", "scenario.drones", "scenario.seed", "game.horizon_s",

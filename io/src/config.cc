@@ -48,6 +48,11 @@ struct Range {
 // overflow.
 const Range kPositive{0.0, 1e9, true, false, false, "> 0, <= 1e9"};
 const Range kPositiveOrInf{0.0, 1e9, true, false, true, "> 0, <= 1e9 (.inf: unbounded)"};
+// The grid step, and with it every time of a run (a period, horizon or duration is a whole
+// multiple of it, the monitor's windows at least a period): instants are compared with a 1e-9 s
+// tolerance (ControlSteps, the fault model, the checkpoints), so below a microsecond they are
+// not told apart (a step of 1e-300 s passed, and the run's checkpoint loop never ended).
+const Range kTimeStep{1e-6, 1e9, false, false, false, ">= 1e-6, <= 1e9"};
 const Range kNonNegative{0.0, 1e9, false, false, false, ">= 0, <= 1e9"};
 const Range kUnitOpenClosed{0.0, 1.0, true, false, false, "in (0, 1]"};
 const Range kAboveOne{1.0, 1e9, true, false, false, "> 1, <= 1e9"};
@@ -129,7 +134,7 @@ void Visit(A& a, Config& c) {
   });
   a.Section("game", [&] {
     a.Double("horizon_s", &c.game.horizon_s, kPositive);
-    a.Double("step_s", &c.game.step_s, kPositive);
+    a.Double("step_s", &c.game.step_s, kTimeStep);
     a.Double("alpha", &c.game.alpha, kNonNegative);
     a.Double("beta0", &c.game.beta0, kNonNegative);
     a.Double("d0_m", &c.game.d0_m, kPositive);
@@ -237,6 +242,12 @@ std::string Quoted(const std::string& v) {
       out += "\\t";
     } else if (ch == '\r') {
       out += "\\r";
+    } else if (static_cast<unsigned char>(ch) < 0x20 || ch == 0x7f) {
+      // (any other control byte escaped too: written raw, the run's own config.yaml was refused
+      // when read back, "not a text file")
+      char hex[8];
+      std::snprintf(hex, sizeof hex, "\\x%02X", static_cast<unsigned>(static_cast<unsigned char>(ch)));
+      out += hex;
     } else {
       out += ch;
     }
@@ -384,7 +395,7 @@ class Reader {
         // (a sweep file given where a run's config belongs says so)
         const bool sweep = o.empty() && std::count(kSweepFileKeys.begin(), kSweepFileKeys.end(), name) > 0;
         throw InputError((o.empty() ? Where(source_, it->first.Mark()) : o) + ": unknown section '" +
-                         name + "' (known: " + all + ")" +
+                         Cut(name) + "' (known: " + all + ")" +
                          (sweep ? "; this looks like a sweep file: dronegame sweep " + source_ : ""));
       }
     }
@@ -468,7 +479,7 @@ class Reader {
     const std::string dotted = section_ + "." + key;
     auto o = overridden_.find(dotted);
     const std::string where = o != overridden_.end() ? o->second : Where(source_, n.Mark());
-    throw InputError(where + ": " + dotted + ": " + what);
+    throw InputError(where + ": " + Cut(dotted) + ": " + what);
   }
 
   YAML::Node root_;
@@ -630,11 +641,11 @@ void ResolveComm(Config& c, const Reader& r) {
             found = true;
           }
         }
-        if (!found) throw InputError(what + ": unknown jitter_distribution '" + v + "' (one of: " + names + ")");
+        if (!found) throw InputError(what + ": unknown jitter_distribution '" + Cut(v) + "' (one of: " + names + ")");
       } else {
         std::string names = "jitter_distribution";
         for (const LinkFaultKey& lk : kLinkFaultKeys) names += std::string(", ") + lk.key;
-        throw InputError(what + ": unknown key '" + k + "' (" + names + ")");
+        throw InputError(what + ": unknown key '" + Cut(k) + "' (" + names + ")");
       }
     }
     if (settings == 0) throw InputError(what + ": no key=value after ':' (the entry would change nothing)");
@@ -850,7 +861,9 @@ void CheckConsistency(const Config& c, const Reader& r) {
   if (!WholeMultiple(c.control.period_s, g.step_s) || std::round(c.control.period_s / g.step_s) < 1) {
     clash("control.period_s", c.control.period_s, "must be a whole multiple of", "game.step_s", g.step_s);
   }
-  if (c.control.period_s > g.horizon_s + 1e-12) {
+  // (in grid steps, as the loop counts them: an absolute tolerance let a period of five steps of
+  // 1e-13 s past a horizon of one, and the run aborted)
+  if (std::lround(c.control.period_s / g.step_s) > std::lround(g.horizon_s / g.step_s)) {
     clash("control.period_s", c.control.period_s, "must not exceed", "game.horizon_s", g.horizon_s);
   }
   if (c.sim.duration_s < c.control.period_s) {
@@ -1200,7 +1213,7 @@ Config ParseConfig(const std::string& yaml_text, const std::string& source,
   CheckCommInstants(c, r);
   if (!FindPlannerAlgorithm(c.control.algorithm)) {
     throw InputError(r.Location("planner.algorithm") + ": planner.algorithm: unknown algorithm '" +
-                     c.control.algorithm + "' (one of: " + PlannerAlgorithmNames() + ")");
+                     Cut(c.control.algorithm) + "' (one of: " + PlannerAlgorithmNames() + ")");
   }
   c.where = r.Given();
   c.source = source;

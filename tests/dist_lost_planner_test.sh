@@ -64,3 +64,26 @@ set +e; wait "$launcher"; rc=$?; set -e
 grep -q "no word from the world" "$tmp/f/logs/planner-2.log" && { echo "FAIL: the lost planner waited out its silence timer"; exit 1; }
 assert_clean "$tmp" "$tmp/shm.before"
 echo "ok: a frozen planner declared lost exits 0 mid-run, on the end sent as it was lost; the launcher ended $((SECONDS - world_done)) s after the world"
+
+# Every planner process killed at once (a host lost): each was waited for the timeout in its own
+# colour class's round, one after another (6 x 10 s in one period), so the monitor's frame
+# timeout (60 s) failed the run first; a round whose unanswered processes DDS gave up as silent
+# for the timeout (their leases, 10 s) now ends at once, and the run completes without them.
+# (Thousands of periods after such a loss, Fast DDS once refused a frame at once, a timeout
+# before its blocking time: the world failed; it writes it again, WriteWithin.)
+"$bin" run "$src/configs/headon.yaml" --out "$tmp/all" --set scenario.drones=20 --set sim.duration_s=300 \
+  > "$tmp/alllog" 2>&1 &
+launcher=$!
+wait_lines "$tmp/all/trajectories.csv" 400 60   # 2 s simulated
+kill -9 $(pgrep -f -- "--out $tmp/all .*--process [0-9]*$")
+killed_at=$SECONDS
+set +e; wait "$launcher"; rc=$?; set -e
+took=$((SECONDS - killed_at))
+[ "$rc" -eq 4 ] && grep -q '"complete": true' "$tmp/all/summary.json" ||
+  { echo "FAIL: every planner killed: exit $rc, want 4 and a complete summary"; tail -5 "$tmp/alllog"; exit 1; }
+[ "$(grep -c '"drone": ' "$tmp/all/summary.json")" -ge 20 ] && [ "$took" -lt 40 ] ||
+  { echo "FAIL: every planner killed: the run ended $took s after the kill (want < 40), lost $(grep -c '"drone": ' "$tmp/all/summary.json")"; exit 1; }
+grep -q "its participant silent for over 10 s (given up by DDS)" "$tmp/all/logs/world.log" ||
+  { echo "FAIL: no process lost as given up by DDS"; grep "declared lost" "$tmp/all/logs/world.log" | head -3; exit 1; }
+assert_clean "$tmp" "$tmp/shm.before"
+echo "ok: every planner process killed at once: all 20 drones lost, the run completed $took s after the kill"

@@ -15,6 +15,10 @@ namespace dronegame {
 using namespace dds;
 
 namespace {
+// The frame writer's own blocking (configs/dds/qos.xml max_blocking_time), kept by WriteWithin
+// when Fast DDS refuses a write early.
+constexpr double kFrameWriteWithin_s = 30.0;
+
 void Log(const char* fmt, auto... args) {
   std::fprintf(stdout, fmt, args...);
   std::fputc('\n', stdout);
@@ -185,7 +189,11 @@ std::string WorldShell::AwaitReadiness() {
 
 void WorldShell::WriteFrame(msg::Frame& f, int step) {
   try {
-    frame_out_.Write(f);
+    if (frame_out_.WriteWithin(f, kFrameWriteWithin_s) && !frame_rewritten_) {
+      frame_rewritten_ = true;
+      Log("world: a frame write was refused at once (Fast DDS, its writer momentarily without matched readers) and made "
+          "again at step %d (said once)", step);
+    }
   } catch (const DdsError& e) {
     // The frame writer keeps every frame until the monitor acknowledges it (configs/dds/qos.xml):
     // a write fails when the monitor stopped taking them, paused or gone past its participant's

@@ -44,6 +44,7 @@ class WorldShell final : public StepObserver {
   /// Logs the foreign endpoints matched with the world's (each once).
   void NoteStrangers();
 
+  bool frame_rewritten_ = false;  // (a frame write made again: said once)
   const dds::Node& node_;
   const Config& config_;
   const Scenario& scenario_;

@@ -1,6 +1,7 @@
 #include "dronegame/dds/node.h"
 
 #include "dronegame/core/error.h"
+#include "dronegame/dds/protocol.h"
 
 #include <arpa/inet.h>
 #include <ifaddrs.h>
@@ -231,6 +232,13 @@ Node::Node(const NodeOptions& options) : name_(options.name) {
   }
 }
 
+std::optional<Clock::time_point> Node::SilentSince(const ParticipantKey& k) const {
+  std::lock_guard<std::mutex> lock(names_mutex_);
+  const auto it = silent_since_.find(k);
+  if (it == silent_since_.end()) return std::nullopt;
+  return it->second;
+}
+
 std::string Node::DiscoveredName(const ParticipantKey& k) const {
   std::lock_guard<std::mutex> lock(names_mutex_);
   const auto it = names_.find(k);
@@ -285,13 +293,35 @@ void Node::Notify() {
 void Node::on_participant_discovery(fdds::DomainParticipant*,
                                     eprosima::fastrtps::rtps::ParticipantDiscoveryInfo&& info) {
   using Status = eprosima::fastrtps::rtps::ParticipantDiscoveryInfo;
-  if (info.status != Status::DISCOVERED_PARTICIPANT) return;
   ParticipantKey k;
   const auto& prefix = info.info.m_guid.guidPrefix.value;
   std::copy(std::begin(prefix), std::end(prefix), k.begin());
+  if (info.status == Status::DROPPED_PARTICIPANT || info.status == Status::REMOVED_PARTICIPANT) {
+    // (dropped: nothing heard for its lease; removed: it said goodbye)
+    const auto silent = info.status == Status::DROPPED_PARTICIPANT
+                            ? Clock::now() - std::chrono::nanoseconds(std::max<std::int64_t>(0, info.info.m_leaseDuration.to_ns()))
+                            : Clock::now();
+    std::string who;
+    {
+      std::lock_guard<std::mutex> lock(names_mutex_);
+      silent_since_[k] = silent;
+      const auto it = names_.find(k);
+      who = it != names_.end() ? it->second : info.info.m_participantName.to_string();
+    }
+    // (a participant given up is worth a line in the process's log; one that left, as every
+    // process does at a run's end, is not; the launcher's terminal names failed children itself)
+    if (info.status == Status::DROPPED_PARTICIPANT && name_ != kLauncherName) {
+      std::fprintf(stderr, "%s: DDS gave up participant %s (%s): nothing heard for its lease\n", name_.c_str(),
+                   who.empty() ? "?" : who.c_str(), ToString(k).c_str());
+    }
+    Notify();
+    return;
+  }
+  if (info.status != Status::DISCOVERED_PARTICIPANT) return;
   {
     std::lock_guard<std::mutex> lock(names_mutex_);
     names_[k] = info.info.m_participantName.to_string();
+    silent_since_.erase(k);
   }
   names_changed_.notify_all();
   Notify();

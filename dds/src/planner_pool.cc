@@ -42,6 +42,12 @@ void SampleGate::Drop(const std::string& topic, const std::string& sender, const
   }
 }
 
+namespace {
+// How often a round that waits looks for processes DDS gave up (AllSilent): a round that is
+// answered within it pays nothing.
+constexpr double kSilentLook_s = 0.2;
+}  // namespace
+
 DdsPlannerPool::DdsPlannerPool(Node& node, const Layout& layout, int points, int prediction_points,
                                int period_steps,
                                double period_s, double timeout_s, const RunMembers* members,
@@ -53,6 +59,7 @@ DdsPlannerPool::DdsPlannerPool(Node& node, const Layout& layout, int points, int
       period_steps_(period_steps),
       period_s_(period_s),
       timeout_s_(timeout_s),
+      node_(&node),
       members_(members),
       gate_(gate),
       traj_in_(node, kTrajectoryTopic, kControlReader),
@@ -132,6 +139,8 @@ bool DdsPlannerPool::AwaitAnswers(Reader<T, P>& reader, const int& missing, Take
   double wait = std::min(std::max(kResendAfter_s, 2.0 * slow_s_), 0.25 * timeout_s_);
   const double most = std::max(kResendMost_s, wait);
   auto resend = After(wait);
+  auto look = After(kSilentLook_s);  // (AllSilent)
+  ended_silent_ = false;
   const int processes = layout_.processes();
   Received<T> in;
   for (;;) {
@@ -146,6 +155,17 @@ bool DdsPlannerPool::AwaitAnswers(Reader<T, P>& reader, const int& missing, Take
     if (!reader.TryTake(&in)) {
       const auto now = Clock::now();
       if (now >= deadline) return false;
+      // Processes that died together (a host lost) were each waited for the timeout in its
+      // own round, one colour class after another: 6 x 10 s in a period, and the monitor's
+      // frame timeout ended the run first. A round whose every unanswered process DDS gave up
+      // as silent for the timeout ends now, as at its deadline.
+      if (now >= look) {
+        if (AllSilent(now)) {
+          ended_silent_ = true;
+          return false;
+        }
+        look = After(kSilentLook_s);
+      }
       if (now >= resend) {
         // Best effort (protocol.h kResendAfter_s): the message or its answer may have been lost.
         for (int p = 0; p < processes; ++p) {
@@ -178,13 +198,29 @@ bool DdsPlannerPool::AwaitAnswers(Reader<T, P>& reader, const int& missing, Take
   }
 }
 
+std::string DdsPlannerPool::NoAnswer(const std::string& what) const {
+  return what + (ended_silent_ ? ", its participant silent for over " + SecondsText(timeout_s_) + " s (given up by DDS)"
+                               : " within " + SecondsText(timeout_s_) + " s");
+}
+
+bool DdsPlannerPool::AllSilent(Clock::time_point now) const {
+  int unanswered = 0;
+  for (int p = 0; p < layout_.processes(); ++p) {
+    if (gone_[p] || answered_[p]) continue;
+    ++unanswered;
+    const auto key = members_->KeyOf(PlannerName(p));
+    const auto since = key ? node_->SilentSince(*key) : std::nullopt;
+    if (!since || now - *since < std::chrono::duration_cast<Clock::duration>(Seconds(timeout_s_))) return false;
+  }
+  return unanswered > 0;
+}
+
 void DdsPlannerPool::LoseUnanswered() {
   for (int p = 0; p < layout_.processes(); ++p) {
     if (gone_[p] || answered_[p]) continue;
     bool flies = false;
     for (int i = layout_.first(p); i < layout_.end(p); ++i) flies = flies || plays_[i];
-    const std::string why = "no answer to negotiation message " + std::to_string(serial_[p]) +
-                            " within " + SecondsText(timeout_s_) + " s";
+    const std::string why = NoAnswer("no answer to negotiation message " + std::to_string(serial_[p]));
     // (a lost drone is reported with its reason by the control loop; a process none of whose
     // drones flies now has none to report it)
     if (!flies) std::fprintf(stderr, "world: %s lost: %s (none of its drones flies now)\n", PlannerName(p).c_str(), why.c_str());
@@ -285,8 +321,7 @@ void DdsPlannerPool::CollectTrajectories(std::vector<char> expect, bool check, b
   if (answered) return;
   for (int i = 0; i < n_; ++i) {
     if (expect[i] && !reports_[i].answered && plays_[i]) {
-      LoseProcess(layout_.process_of(i), "no trajectory for round " + std::to_string(round_) +
-                                             " within " + SecondsText(timeout_s_) + " s");
+      LoseProcess(layout_.process_of(i), NoAnswer("no trajectory for round " + std::to_string(round_)));
     }
   }
   LoseUnanswered();
@@ -455,7 +490,7 @@ void DdsPlannerPool::Stop(const StopRequest& request) {
   if (answered) return;
   for (int i = 0; i < n_; ++i) {
     if (plays_[i] && !commitments_[i].answered) {
-      LoseProcess(layout_.process_of(i), "no command within " + SecondsText(timeout_s_) + " s");
+      LoseProcess(layout_.process_of(i), NoAnswer("no command"));
     }
   }
   LoseUnanswered();

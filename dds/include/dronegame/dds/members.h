@@ -7,6 +7,7 @@
 
 #include <cstdio>
 #include <map>
+#include <optional>
 #include <set>
 #include <string>
 #include <vector>
@@ -49,6 +50,12 @@ class RunMembers {
   /// How many of the members `names` are among the `matched` participants (an endpoint's
   /// matched_participants()): readiness counts members, never bare matches.
   int MatchedMembers(const std::vector<ParticipantKey>& matched, const std::vector<std::string>& names) const;
+  /// The participant bound to member `name`, if one is.
+  std::optional<ParticipantKey> KeyOf(const std::string& name) const {
+    const auto it = by_name_.find(name);
+    if (it == by_name_.end()) return std::nullopt;
+    return it->second;
+  }
   /// The matched participants that are no member of the run.
   std::vector<ParticipantKey> Strangers(const std::vector<ParticipantKey>& matched) const;
 

@@ -15,9 +15,11 @@
 #include <map>
 #include <memory>
 #include <mutex>
+#include <optional>
 #include <set>
 #include <stdexcept>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include <fastdds/dds/domain/DomainParticipant.hpp>
@@ -108,6 +110,9 @@ class Node final : public eprosima::fastdds::dds::DomainParticipantListener {
   }
   /// The name a participant announced in discovery ("" if none was seen), for log lines.
   std::string DiscoveredName(const ParticipantKey& k) const;
+  /// Since when participant `k` has been silent, if DDS gave it up (its lease expired: that
+  /// long before the drop; or it left: the drop's time), until it is discovered again.
+  std::optional<Clock::time_point> SilentSince(const ParticipantKey& k) const;
   /// Whether a participant announcing `name` was authenticated by DDS Security (always true
   /// for an open participant), for the readiness barrier's failure message.
   bool Authenticated(const std::string& name) const;
@@ -158,6 +163,7 @@ class Node final : public eprosima::fastdds::dds::DomainParticipantListener {
   std::map<ParticipantKey, std::string> names_;
   bool secured_ = false;
   std::set<ParticipantKey> authorized_;  // secured: the participants authenticated
+  std::map<ParticipantKey, Clock::time_point> silent_since_;  // (SilentSince)
   std::atomic<bool> watching_{false};
   mutable std::mutex events_mutex_;
   mutable std::condition_variable events_changed_;
@@ -197,6 +203,24 @@ class Writer final : public eprosima::fastdds::dds::DataWriterListener {
   void Write(T& sample) {
     if (!writer_->write(&sample)) {
       throw DdsError("write on " + writer_->get_topic()->get_name() + " failed");
+    }
+  }
+  /// Write, for a reliable writer whose history keeps every sample until it is acknowledged:
+  /// a write refused with a timeout before `seconds` passed is made again, until they have.
+  /// Fast DDS 2.9.1 refused a frame at once with RETCODE_TIMEOUT (not after the writer's
+  /// max_blocking_time), its writer momentarily without matched readers, thousands of periods
+  /// after a planner process's participant had been dropped; the next write went through.
+  /// Returns whether a write had to be made again.
+  bool WriteWithin(T& sample, double seconds) {
+    using eprosima::fastrtps::types::ReturnCode_t;
+    const auto deadline = Clock::now() + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(seconds));
+    for (bool again = false;; again = true) {
+      const ReturnCode_t rc = writer_->write(&sample, eprosima::fastrtps::rtps::c_InstanceHandle_Unknown);
+      if (rc == ReturnCode_t::RETCODE_OK) return again;
+      if (rc != ReturnCode_t::RETCODE_TIMEOUT || Clock::now() >= deadline) {
+        throw DdsError("write on " + writer_->get_topic()->get_name() + " failed");
+      }
+      std::this_thread::sleep_for(std::chrono::milliseconds(20));
     }
   }
   /// Waits (up to `seconds`) until every matched reader acknowledged what was written. A

@@ -105,6 +105,12 @@ class DdsPlannerPool final : public PlannerPool {
   bool AwaitAnswers(Reader<T, P>& reader, const int& missing, Take take);
   /// Declares lost every process that did not answer its last message (after AwaitAnswers).
   void LoseUnanswered();
+  /// Whether every process of the round that has not answered is one DDS gave up as silent for
+  /// the timeout (Node::SilentSince): dead or unreachable, as the timeout would find it.
+  bool AllSilent(Clock::time_point now) const;
+  /// The reason a process is lost: `what`, and whether the timeout passed or AllSilent ended the wait.
+  std::string NoAnswer(const std::string& what) const;
+  bool ended_silent_ = false;  // (the last AwaitAnswers ended by AllSilent)
   /// Waits for the trajectories of the current round from the drones marked in `expect`; with
   /// `check` (a gap check) their reports only, the predictions held staying as they are.
   /// With `ahead` (the round asked for commit_ahead), each answer's command too.
@@ -117,6 +123,7 @@ class DdsPlannerPool final : public PlannerPool {
   Layout layout_;
   int n_, points_, prediction_points_, period_steps_;
   double period_s_, timeout_s_;
+  const Node* node_;  // (whose discovery says which participants DDS gave up: AllSilent)
   const RunMembers* members_;
   SampleGate* gate_;
   TrajectoriesReader traj_in_;

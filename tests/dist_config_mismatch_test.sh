@@ -39,4 +39,14 @@ grep -q "dronegame/status from [0-9a-f]*: 'world' runs another config" "$tmp/run
   { echo "FAIL: planner 1 does not say why it matched nothing"; cat "$tmp/run/logs/planner-1.log"; exit 1; }
 grep -q '"complete": false' "$tmp/run/summary.json" || { echo "FAIL: the summary is not marked incomplete"; exit 1; }
 echo "ok: a planner process with another config is refused by name ($(grep -o "refused: [^(]*" "$tmp/run/logs/world.log" | head -1))"
+# A member refused for another config: the barrier gives up 5 s later, not at startup_timeout_s
+# (it waited all of it, 120 s by default, though the member was refused by name within 0.2 s).
+rc=0
+start=$SECONDS
+"$tmp/inst/bin/dronegame" run "$src/configs/headon.yaml" --out "$tmp/long" --set scenario.drones=4 \
+  --set swarm.drones_per_process=2 --set swarm.startup_timeout_s=60 > "$tmp/long.log" 2>&1 || rc=$?
+[ "$rc" -eq 3 ] && [ $((SECONDS - start)) -lt 25 ] &&
+  grep -q "readiness barrier given up (a member refused for another config for 5 s)" "$tmp/long/logs/world.log" ||
+  { echo "FAIL: a refused member: exit $rc after $((SECONDS - start)) s, want 3 well before the 60 s timeout"; cat "$tmp/long/logs/world.log"; exit 1; }
+echo "ok: the barrier gives up $((SECONDS - start)) s after the start when a member runs another config"
 assert_clean "$tmp" "$tmp/shm.before"

@@ -50,6 +50,28 @@ rc=0
 grep -q '"failure": "not ready within 7 s: world (not announced), planner-0 (not announced), planner-1 (not announced)"' \
   "$tmp/alone/summary.json" || { echo "FAIL: the monitor's summary does not say who never came"; grep failure "$tmp/alone/summary.json"; exit 1; }
 echo "ok: a monitor alone says who never came, in its summary"
+# Started by hand, a planner process that is ready when the barrier fails (its peer planner-1
+# never came) is sent `end` and exits 0 at once: it waited startup_timeout_s + 30 s for the
+# world's first message, holding its ports (a host's planners could not be started again).
+"$bin" check "$src/configs/headon.yaml" --set scenario.drones=4 --set swarm.drones_per_process=2 \
+  --set swarm.startup_timeout_s=4 > "$tmp/hand.yaml"
+d=$(free_domain 100 80); prof="$(dirname "$bin")/../share/dronegame/dds/loopback.xml"
+for role in monitor world; do
+  "$(dirname "$bin")/dronegame-$role" --config "$tmp/hand.yaml" --domain "$d" --profile "$prof" --out "$tmp/hand" \
+    > "$tmp/hand_$role.log" 2>&1 &
+  eval "${role}_pid=\$!"
+done
+"$(dirname "$bin")/dronegame-planner" --config "$tmp/hand.yaml" --domain "$d" --profile "$prof" --out "$tmp/hand" \
+  --process 0 > "$tmp/hand_planner.log" 2>&1 &
+planner_pid=$!
+rc=0; wait "$world_pid" || rc=$?
+world_end=$SECONDS
+prc=0; wait "$planner_pid" || prc=$?
+after=$((SECONDS - world_end))
+wait "$monitor_pid" || true
+[ "$rc" -eq 3 ] && [ "$prc" -eq 0 ] && [ "$after" -le 3 ] ||
+  { echo "FAIL: by hand, the barrier failed (world exit $rc): the ready planner exited $prc, $after s after the world"; cat "$tmp/hand_planner.log"; exit 1; }
+echo "ok: by hand, a ready planner process ends with the failed barrier (sent end)"
 # The world or the monitor stopped from outside (SIGSTOP) before it is ready: the run is ended
 # by the one that waits for it and can name it (the world names the monitor; the monitor, the
 # world), never by a planner (they wait 10 s longer than the world), and the launcher says

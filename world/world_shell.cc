@@ -18,6 +18,9 @@ namespace {
 // The frame writer's own blocking (configs/dds/qos.xml max_blocking_time), kept by WriteWithin
 // when Fast DDS refuses a write early.
 constexpr double kFrameWriteWithin_s = 30.0;
+// How long a member refused for another config is waited for before the barrier gives up (it
+// may be started again from the right one meanwhile).
+constexpr double kRefusedFor_s = 5.0;
 
 void Log(const char* fmt, auto... args) {
   std::fprintf(stdout, fmt, args...);
@@ -109,6 +112,12 @@ std::string WorldShell::AwaitReadiness() {
       started_ + std::chrono::duration_cast<Clock::duration>(Seconds(config_.swarm.startup_timeout_s));
   auto last_log = Clock::now();
   std::string failure;
+  // Since when a member of this run has been refused for another config (Misconfigured): it
+  // cannot become ready, so the barrier gives up kRefusedFor_s later instead of at
+  // startup_timeout_s (120 s by default; a host started from another config was refused by
+  // name within 0.2 s).
+  constexpr Clock::time_point kNever = Clock::time_point::max();
+  Clock::time_point refused_since = kNever;
   for (;;) {
     Received<msg::Status> st;
     while (status_in_.TryTake(&st)) {
@@ -130,7 +139,13 @@ std::string WorldShell::AwaitReadiness() {
       return "";
     }
     if (StopRequested()) return "stopped";
-    if (Clock::now() > deadline) {
+    bool misconfigured = false;
+    for (const std::string& e : expected) misconfigured = misconfigured || members_.Misconfigured(e);
+    if (!misconfigured) refused_since = kNever;
+    else if (refused_since == kNever) refused_since = Clock::now();
+    const bool refused_out = refused_since != kNever && Clock::now() - refused_since >
+                                                            std::chrono::duration_cast<Clock::duration>(Seconds(kRefusedFor_s));
+    if (Clock::now() > deadline || refused_out) {
       // Those never heard from first: a member that announced itself and waits for the others
       // (the monitor waits for every planner) is not the cause.
       std::string silent, waiting, refused;
@@ -170,10 +185,17 @@ std::string WorldShell::AwaitReadiness() {
       char when[96];
       std::snprintf(when, sizeof when, "%.2f s after the world's start (swarm.startup_timeout_s %s)",
                     Seconds(Clock::now() - started_).count(), FormatDouble(config_.swarm.startup_timeout_s).c_str());
-      failure = std::string("readiness barrier timed out ") + when + ": " + (!missing.empty() ? missing
+      failure = std::string(refused_out ? "readiness barrier given up (a member refused for another config for " +
+                                              FormatDouble(kRefusedFor_s) + " s) "
+                                        : "readiness barrier timed out ") +
+                when + ": " + (!missing.empty() ? missing
                                            : "all ready but not all matched (" + unmatched + ", frame " +
                                                  std::to_string(frame) + "/1)");
       std::fprintf(stderr, "world: %s\n", failure.c_str());
+      // The planner processes that are ready wait for the world's first message: `end` lets
+      // them exit now (they waited startup_timeout_s and more, holding their ports, so that a
+      // host's planners could not be started again meanwhile).
+      pool_.End(0);
       Status(false, true, failure);
       status_out_.Flush(2.0);
       return failure;

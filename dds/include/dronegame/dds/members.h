@@ -36,6 +36,9 @@ class RunMembers {
   /// name already bound to another participant.
   bool Learn(const Received<msg::Status>& s, std::string* why);
   bool Knows(const std::string& name) const { return by_name_.count(name) > 0; }
+  /// Whether a Status of this run named `name` was refused for another config (and none was
+  /// taken for it since): that member cannot become ready (the readiness barrier gives up).
+  bool Misconfigured(const std::string& name) const { return !Knows(name) && misconfigured_.count(name) > 0; }
   int drones() const { return layout_.drones; }
   /// Whether every planner process, the world and the monitor are bound.
   bool All() const { return static_cast<int>(by_name_.size()) == layout_.processes() + 2; }
@@ -63,6 +66,7 @@ class RunMembers {
   Layout layout_;
   std::string run_, config_;
   std::map<std::string, ParticipantKey> by_name_;
+  std::set<std::string> misconfigured_;  // (Misconfigured)
   std::map<std::string, std::string> refused_;  // a member's name: why its Status was refused
   std::map<ParticipantKey, std::string> by_key_;
 };

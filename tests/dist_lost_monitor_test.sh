@@ -64,3 +64,27 @@ grep -q "world: stopped after" "$tmp/t/logs/world.log" || { echo "FAIL: the worl
 if grep -q "failed:" "$tmp/tlog"; then echo "FAIL: a process reported as failed"; cat "$tmp/tlog"; exit 1; fi
 assert_clean "$tmp" "$tmp/shm.before"
 echo "ok: the monitor stopped from outside, exit 1 after $took s"
+
+# Started by hand (no launcher to notice), the monitor killed mid-run: the world stops once DDS
+# gives up the monitor's participant (its lease, 10 s), tells the planners the run ended and
+# exits 3 naming it; it computed every period on with nobody recording them and exited 0
+# (20000 s simulated: about a minute without the monitor to write).
+"$bin" check "$src/configs/headon.yaml" --set scenario.drones=4 --set swarm.drones_per_process=2 \
+  --set sim.duration_s=20000 > "$tmp/hand.yaml"
+d=$(free_domain 100 80); prof="$(dirname "$bin")/../share/dronegame/dds/loopback.xml"
+child() { exec "$(dirname "$bin")/dronegame-$1" --config "$tmp/hand.yaml" --domain "$d" --profile "$prof" --out "$tmp/hand" "${@:2}"; }
+child monitor > "$tmp/hand_monitor.log" 2>&1 & monitor_pid=$!
+child world > "$tmp/hand_world.log" 2>&1 & world_pid=$!
+child planner --process 0 > "$tmp/hand_p0.log" 2>&1 & p0=$!
+child planner --process 1 > "$tmp/hand_p1.log" 2>&1 & p1=$!
+wait_lines "$tmp/hand/trajectories.csv" 80 60
+kill -9 "$monitor_pid"; wait "$monitor_pid" 2>/dev/null || true
+killed_at=$SECONDS
+rc=0; wait "$world_pid" || rc=$?
+took=$((SECONDS - killed_at))
+prc=0; wait "$p0" || prc=$?; wait "$p1" || prc=$((prc + $?))
+[ "$rc" -eq 3 ] && [ "$prc" -eq 0 ] && [ "$took" -lt 30 ] &&
+  grep -q "world: the monitor is gone at step [0-9]* (DDS gave up its participant" "$tmp/hand_world.log" ||
+  { echo "FAIL: by hand, the monitor killed: world exit $rc after $took s (want 3 within 30 s), planners $prc"; tail -3 "$tmp/hand_world.log"; exit 1; }
+assert_clean "$tmp" "$tmp/shm.before"
+echo "ok: by hand, the monitor killed: the world stopped $took s after, exit 3, the planners told"

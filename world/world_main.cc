@@ -86,19 +86,26 @@ int Main(const dds::ChildArgs& args) {
   if (!loop.medium().active()) pool.ChainBegins(loop.steps(), loop.schedule().StopUsuallyBare());
   if (!shell.AwaitReadiness().empty()) return dds::StopRequested() ? 1 : 3;
   const auto t0 = dds::Clock::now();
+  std::string monitor_gone;
   try {
-    while (!loop.done() && !dds::StopRequested()) {
+    while (!loop.done() && !dds::StopRequested() && monitor_gone.empty()) {
       loop.Step(&shell);
       shell.Progress();
+      monitor_gone = shell.MonitorGone();
     }
   } catch (const dds::Stopped&) {
     // A signal cut a wait short: the run ends at the last whole period.
   }
-  shell.End(loop.done());
-  std::printf("world: %s after %d of %d steps, %.2f s wall\n", loop.done() ? "complete" : "stopped",
+  // (the planners are told the run ended, End, also when the monitor is gone: nothing would
+  // record the periods computed on; started by hand, the world went on and exited 0)
+  shell.End(loop.done() && monitor_gone.empty());
+  std::printf("world: %s after %d of %d steps, %.2f s wall\n", loop.done() && monitor_gone.empty() ? "complete" : "stopped",
               loop.step(), loop.steps(), dds::Seconds(dds::Clock::now() - t0).count());
   int code = 0;
-  if (!loop.done()) {
+  if (!monitor_gone.empty()) {
+    std::fprintf(stderr, "world: %s\n", monitor_gone.c_str());
+    code = 3;
+  } else if (!loop.done()) {
     code = 1;
   } else {
     // Complete, but a drone was lost on the way (a planner process lost, or a plan that could

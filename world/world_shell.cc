@@ -255,6 +255,13 @@ void WorldShell::Progress() {
   progress_out_.Write(m);
 }
 
+std::string WorldShell::MonitorGone() const {
+  const auto key = members_.KeyOf(kMonitorName);
+  if (!key || !node_.SilentSince(*key)) return "";
+  return "the monitor is gone at step " + std::to_string(loop_->step()) +
+         " (DDS gave up its participant: nothing heard from it for its lease): nothing records the run; stopped";
+}
+
 void WorldShell::End(bool complete) {
   NoteStrangers();  // those that matched ours during the run
   // The state the last period led to closes the monitor's last interval.

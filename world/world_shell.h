@@ -32,6 +32,9 @@ class WorldShell final : public StepObserver {
   void WriteFrame(msg::Frame& f, int step);
   /// After a period: the launcher's progress.
   void Progress();
+  /// Why the run cannot be recorded any more ("" while it can): the monitor's participant given
+  /// up by DDS (nothing heard from it for its lease: killed, frozen or unreachable).
+  std::string MonitorGone() const;
   /// The run is over: the final frame, the planners told to exit, flushed, announced.
   void End(bool complete);
 

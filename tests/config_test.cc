@@ -266,6 +266,16 @@ TEST(Config, TimesBelowAMicrosecondAreRefused) {
             "");
 }
 
+// A bound on a product or ratio of keys names each with where it came from: a --set of the
+// step was not named when the file's horizon was blamed.
+TEST(Config, ABoundOfTwoKeysNamesBoth) {
+  const std::string e = ErrorOf("game:\n  horizon_s: 5\n", {"game.step_s=0.0001"});
+  EXPECT_NE(e.find("game.horizon_s = 5 (test.yaml:2:14) / game.step_s = 1e-04 (--set game.step_s=0.0001)"), std::string::npos)
+      << e;
+  const std::string d = ErrorOf("sim:\n  duration_s: 100000\n", {"control.period_s=0.05", "game.step_s=0.05"});
+  EXPECT_NE(d.find("control.period_s = 0.05 (--set control.period_s=0.05)"), std::string::npos) << d;
+}
+
 // Values quoted in messages are cut to 80 characters, names too (1 MB messages on stderr).
 TEST(Config, LongNamesInMessagesAreCut) {
   const std::string big(100000, 'a');

@@ -726,24 +726,31 @@ void CheckBounds(const Config& c, const Reader& r) {
   auto fail = [&](const char* key, const std::string& what) {
     throw InputError(r.Location(key) + ": " + key + ": " + what);
   };
+  // A bound on a product or ratio of keys names each with its value and where it came from
+  // (the key blamed may be the file's, the cause a --set of the other).
+  const auto given = [&](const char* key, double v) { return std::string(key) + " = " + Num(v) + " (" + r.Location(key) + ")"; };
   const double k = c.game.horizon_s / c.game.step_s;
   if (k > kMaxHorizonSteps) {
-    fail("game.horizon_s", "the horizon is " + Num(k) + " grid steps (game.horizon_s / game.step_s), at most " +
-                               Num(kMaxHorizonSteps));
+    fail("game.horizon_s", "the horizon is " + Num(k) + " grid steps (" + given("game.horizon_s", c.game.horizon_s) + " / " +
+                               given("game.step_s", c.game.step_s) + "), at most " + Num(kMaxHorizonSteps));
   }
   const double steps = c.sim.duration_s / c.control.period_s;
   if (steps > kMaxControlSteps) {
-    fail("sim.duration_s", "the run is " + Num(steps) + " control periods (sim.duration_s / control.period_s), at most " +
-                               Num(kMaxControlSteps));
+    fail("sim.duration_s", "the run is " + Num(steps) + " control periods (" + given("sim.duration_s", c.sim.duration_s) +
+                               " / " + given("control.period_s", c.control.period_s) + "), at most " + Num(kMaxControlSteps));
   }
   if (static_cast<double>(c.scenario.drones) * (k + 1) > kMaxHorizonPoints) {
-    fail("scenario.drones", "drones x horizon points = " + Num(c.scenario.drones * (k + 1)) +
-                                ", at most " + Num(kMaxHorizonPoints) + " (the planners' horizon buffers)");
+    fail("scenario.drones", "drones x horizon points = " + Num(c.scenario.drones * (k + 1)) + " (" +
+                                "scenario.drones = " + std::to_string(c.scenario.drones) + " (" + r.Location("scenario.drones") +
+                                "), " + Num(k + 1) + " points: " +
+                                given("game.horizon_s", c.game.horizon_s) + " / " + given("game.step_s", c.game.step_s) +
+                                " + 1), at most " + Num(kMaxHorizonPoints) + " (the planners' horizon buffers)");
   }
   if (c.game.discount * c.game.horizon_s > kMaxDiscountHorizon) {
-    fail("game.discount", "game.discount x game.horizon_s = " + Num(c.game.discount * c.game.horizon_s) +
-                              ", at most " + Num(kMaxDiscountHorizon) + " (the weights of a horizon would span more than e^" +
-                              Num(kMaxDiscountHorizon) + ": the backward sweep's conditioning)");
+    fail("game.discount", "game.discount x game.horizon_s = " + Num(c.game.discount * c.game.horizon_s) + " (" +
+                              given("game.horizon_s", c.game.horizon_s) + "), at most " + Num(kMaxDiscountHorizon) +
+                              " (the weights of a horizon would span more than e^" + Num(kMaxDiscountHorizon) +
+                              ": the backward sweep's conditioning)");
   }
   // The period as given, and where (the monitor's keys may be defaults that a period set on the
   // command line made too short).
@@ -766,7 +773,10 @@ void CheckBounds(const Config& c, const Reader& r) {
   }
   const double windows = c.sim.duration_s / c.monitor.metrics.flow_window_s * 2.0 * c.monitor.metrics.flow_cells;
   if (windows > kMaxFlowWindows) {
-    fail("monitor.flow_window_s", "the run has " + Num(windows) + " flow windows x cells, at most " +
+    fail("monitor.flow_window_s", "the run has " + Num(windows) + " flow windows x cells (" +
+                                      given("sim.duration_s", c.sim.duration_s) + ", " +
+                                      "monitor.flow_cells = " + std::to_string(c.monitor.metrics.flow_cells) + " (" +
+                                      r.Location("monitor.flow_cells") + ")), at most " +
                                       Num(kMaxFlowWindows));
   }
   // A delayed message waits in the relay for delay / period control periods.

@@ -73,3 +73,12 @@ set +e; "$bin" sweep "$tmp/sweep.yaml" --check --out "$tmp/s" > /dev/null 2>"$tm
 set +e; "$bin" sweep "$tmp/bad.yaml" --check 2>"$tmp/err"; rc=$?; set -e
 [ "$rc" -eq 2 ] && grep -q "game.nokey" "$tmp/err" || { echo "FAIL: bad sweep --check exit $rc"; exit 1; }
 echo "ok: 8 runs, parallel equals serial, bad key exits 2, --check lists the table's runs"
+# A sweep above 10^5 runs is refused before its axes' values are each checked against the base
+# (a vary axis of 120,000 values took 52 s to be refused).
+{ echo "base: $src/configs/headon.yaml"; echo "vary:"; printf '  game.v0_mps: ['
+  seq -f '1.%06g' 1 120000 | paste -sd, | tr -d '\n'; echo ']'; } > "$tmp/huge.yaml"
+start=$SECONDS
+set +e; "$bin" sweep "$tmp/huge.yaml" --check 2>"$tmp/err" >/dev/null; rc=$?; set -e
+[ "$rc" -eq 2 ] && grep -q "the sweep has 120000 runs" "$tmp/err" && [ $((SECONDS - start)) -lt 15 ] ||
+  { echo "FAIL: a sweep of 120000 runs: exit $rc after $((SECONDS - start)) s: $(cat "$tmp/err")"; exit 1; }
+echo "ok: a sweep above 10^5 runs refused in $((SECONDS - start)) s"

@@ -100,6 +100,20 @@ std::vector<std::pair<std::string, std::vector<std::string>>> ReadAxes(const YAM
   return axes;
 }
 
+/// Counted before anything is built (grid product x one-at-a-time values x seeds): more than
+/// kMaxSweepRuns is refused.
+void CheckSweepSize(const SweepSpec& spec) {
+  double count = std::max<double>(1.0, static_cast<double>(spec.cases.size()));
+  for (const auto& [key, values] : spec.grid) count *= static_cast<double>(values.size());
+  double singles_count = 0.0;
+  for (const auto& [key, values] : spec.vary) singles_count += static_cast<double>(values.size());
+  count *= std::max(1.0, singles_count) * std::max<double>(1.0, static_cast<double>(spec.seeds.size()));
+  if (count > kMaxSweepRuns) {
+    throw InputError(spec.source + ": the sweep has " + FormatDouble(count) + " runs (grid x vary x seeds), at most " +
+                     FormatDouble(kMaxSweepRuns) + "; split it (docs/config.md, Sweeps)");
+  }
+}
+
 }  // namespace
 
 SweepSpec LoadSweep(const std::string& path) {
@@ -187,6 +201,9 @@ SweepSpec LoadSweep(const std::string& path) {
     for (const auto& [key, values] : s.vary) give(key, "vary");
     if (!s.seeds.empty()) give("scenario.seed", "seeds");
   }
+  // (its size first: the check below loads the base config once per axis value, 52 s for a
+  // vary axis of 120,000 values before the refusal)
+  CheckSweepSize(s);
   // No axis holds one value twice, as the config reads it (5 and 5.0 for a number, yes and true,
   // 0x10 and 16): each value resolved against the base and `set`; one the config refuses alone
   // is compared as written (ExpandSweep names its error).
@@ -222,16 +239,7 @@ SweepSpec LoadSweep(const std::string& path) {
 }
 
 std::vector<SweepRun> ExpandSweep(const SweepSpec& spec) {
-  // Counted before anything is built: grid product x one-at-a-time values x seeds.
-  double count = std::max<double>(1.0, static_cast<double>(spec.cases.size()));
-  for (const auto& [key, values] : spec.grid) count *= static_cast<double>(values.size());
-  double singles_count = 0.0;
-  for (const auto& [key, values] : spec.vary) singles_count += static_cast<double>(values.size());
-  count *= std::max(1.0, singles_count) * std::max<double>(1.0, static_cast<double>(spec.seeds.size()));
-  if (count > kMaxSweepRuns) {
-    throw InputError(spec.source + ": the sweep has " + FormatDouble(count) + " runs (grid x vary x seeds), at most " +
-                     FormatDouble(kMaxSweepRuns) + "; split it (docs/config.md, Sweeps)");
-  }
+  CheckSweepSize(spec);
   // The grid's full product...
   std::vector<std::vector<std::string>> points = {{}};
   for (const auto& [key, values] : spec.grid) {

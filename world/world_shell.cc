@@ -257,7 +257,9 @@ void WorldShell::Progress() {
 
 std::string WorldShell::MonitorGone() const {
   const auto key = members_.KeyOf(kMonitorName);
-  if (!key || !node_.SilentSince(*key)) return "";
+  // (given up for its lease only: a monitor that ended, its outputs failed or stopped by a
+  // signal, is the launcher's to name, with its own exit code; started by hand, it said why)
+  if (!key || !node_.Dropped(*key)) return "";
   return "the monitor is gone at step " + std::to_string(loop_->step()) +
          " (DDS gave up its participant: nothing heard from it for its lease): nothing records the run; stopped";
 }

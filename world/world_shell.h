@@ -33,7 +33,8 @@ class WorldShell final : public StepObserver {
   /// After a period: the launcher's progress.
   void Progress();
   /// Why the run cannot be recorded any more ("" while it can): the monitor's participant given
-  /// up by DDS (nothing heard from it for its lease: killed, frozen or unreachable).
+  /// up by DDS (nothing heard from it for its lease: killed, frozen or unreachable; one that
+  /// left, having ended, is not).
   std::string MonitorGone() const;
   /// The run is over: the final frame, the planners told to exit, flushed, announced.
   void End(bool complete);

@@ -232,6 +232,11 @@ Node::Node(const NodeOptions& options) : name_(options.name) {
   }
 }
 
+bool Node::Dropped(const ParticipantKey& k) const {
+  std::lock_guard<std::mutex> lock(names_mutex_);
+  return dropped_.count(k) > 0;
+}
+
 std::optional<Clock::time_point> Node::SilentSince(const ParticipantKey& k) const {
   std::lock_guard<std::mutex> lock(names_mutex_);
   const auto it = silent_since_.find(k);
@@ -305,6 +310,7 @@ void Node::on_participant_discovery(fdds::DomainParticipant*,
     {
       std::lock_guard<std::mutex> lock(names_mutex_);
       silent_since_[k] = silent;
+      if (info.status == Status::DROPPED_PARTICIPANT) dropped_.insert(k);
       const auto it = names_.find(k);
       who = it != names_.end() ? it->second : info.info.m_participantName.to_string();
     }
@@ -322,6 +328,7 @@ void Node::on_participant_discovery(fdds::DomainParticipant*,
     std::lock_guard<std::mutex> lock(names_mutex_);
     names_[k] = info.info.m_participantName.to_string();
     silent_since_.erase(k);
+    dropped_.erase(k);
   }
   names_changed_.notify_all();
   Notify();

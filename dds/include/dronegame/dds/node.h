@@ -113,6 +113,8 @@ class Node final : public eprosima::fastdds::dds::DomainParticipantListener {
   /// Since when participant `k` has been silent, if DDS gave it up (its lease expired: that
   /// long before the drop; or it left: the drop's time), until it is discovered again.
   std::optional<Clock::time_point> SilentSince(const ParticipantKey& k) const;
+  /// Whether DDS gave participant `k` up for its lease (not: it left), until it is discovered again.
+  bool Dropped(const ParticipantKey& k) const;
   /// Whether a participant announcing `name` was authenticated by DDS Security (always true
   /// for an open participant), for the readiness barrier's failure message.
   bool Authenticated(const std::string& name) const;
@@ -164,6 +166,7 @@ class Node final : public eprosima::fastdds::dds::DomainParticipantListener {
   bool secured_ = false;
   std::set<ParticipantKey> authorized_;  // secured: the participants authenticated
   std::map<ParticipantKey, Clock::time_point> silent_since_;  // (SilentSince)
+  std::set<ParticipantKey> dropped_;                           // (Dropped)
   std::atomic<bool> watching_{false};
   mutable std::mutex events_mutex_;
   mutable std::condition_variable events_changed_;

@@ -801,7 +801,8 @@ class Launcher {
         return InterruptedCode();
       }
       const Child& world = Get(dds::kWorldName);
-      if (!world.running) return AfterWorld(have_progress);
+      // (begun: the world said it is running, once its barrier passed, or its progress came)
+      if (!world.running) return AfterWorld(have_progress || ready.count(dds::kWorldName) > 0);
       // A monitor stopped from outside while the world runs (a SIGTERM not from this launcher:
       // its exit 1) records nothing more: the run is interrupted, as when the world is stopped
       // so, and the world is not left computing periods nobody writes. The monitor also ends

@@ -56,9 +56,13 @@ def main():
     colours = dict(COLOURS)
     for k, a in enumerate(sorted(present - set(ALGORITHMS))):
         colours[a] = OTHER_COLOURS[k % len(OTHER_COLOURS)]
-    # (the runs' threshold, where their directories are here: monitor.separation_m is not swept)
-    first = os.path.join(d, "runs", rows[0]["run"], "summary.json")
-    threshold = load_summary(first)["separation"].get("threshold_m") if os.path.isfile(first) else None
+    # (the runs' threshold, where their directories are here: one for all, or none named; a
+    # case may set monitor.separation_m)
+    thresholds = set()
+    for r in rows:
+        f = os.path.join(d, "runs", r["run"], "summary.json")
+        thresholds.add(load_summary(f)["separation"].get("threshold_m") if os.path.isfile(f) else None)
+    threshold = thresholds.pop() if len(thresholds) == 1 else None
     metrics = [(m, f"{label} < {threshold:g} m" if m == "separation_events" and threshold else label) for m, label in METRICS]
     def fault(r):
         loss, delay = num(r.get("comm.loss")) or 0.0, num(r.get("comm.delay_s")) or 0.0

@@ -28,6 +28,7 @@ import argparse
 import math
 import os
 import shutil
+import signal
 import sys
 import tempfile
 import warnings
@@ -64,6 +65,8 @@ def read_csv(path, required=True, backslash_escapes=False, text=None):
     if text is not None:
         check_numbers(path, header, numbered, [c for c in header if c not in text])
     rows = [r for _, r in numbered]
+    # (a sweep's table: its case and swept columns may hold any text, "inf" a case's name)
+    swept = set(header[:header.index("seed")]) if text is None and "seed" in header else set()
     cols = {}
     for i, name in enumerate(header):
         cells = [r[i] for r in rows]  # (every row the header's width: csv_records)
@@ -73,9 +76,13 @@ def read_csv(path, required=True, backslash_escapes=False, text=None):
             cols[name] = cells
             continue
         # (a column of numbers holds no NaN or inf: dronegame writes an empty cell for a value
-        # that is not applicable, docs/outputs.md; a sweep's swept values are no such text)
-        for (n, _), c in zip(numbered, cells):
-            if c != "" and not math.isfinite(float(c)):
+        # that is not applicable, docs/outputs.md; check_numbers looked already where `text` is
+        # given)
+        if text is None and name not in swept:
+            written = np.array([c != "" for c in cells], dtype=bool)
+            bad = written & ~np.isfinite(cols[name])
+            if bad.any():
+                n, c = next((n, c) for ((n, _), c, b) in zip(numbered, cells, bad) if b)
                 raise BadInput(f"{path}: line {n}: {name} is {c[:40]!r}, not a finite number: damaged")
     cols["_rows"] = len(rows)
     return cols
@@ -769,8 +776,15 @@ def main():
     out = os.path.join(d, "plots")
     try:
         work = tempfile.mkdtemp(prefix=".plots-", dir=d)
-    except OSError as e:
-        raise OSError(e.errno, e.strerror, out)
+    except OSError:
+        # (DIR itself read-only, its plots/ writable: made there instead)
+        try:
+            os.makedirs(out, exist_ok=True)
+            work = tempfile.mkdtemp(prefix=".plots-", dir=out)
+        except OSError as e:
+            raise OSError(e.errno, e.strerror, out)
+    # (a SIGTERM ends like Ctrl-C: the work directory is removed, plots/ left as it was)
+    signal.signal(signal.SIGTERM, lambda *_: sys.exit(143))
     try:
         made = plot_sweep(d, work) if sweep else plot_run(d, work, times)
         os.makedirs(out, exist_ok=True)

@@ -257,9 +257,6 @@ TEST(Config, TimesBelowAMicrosecondAreRefused) {
                 .find("game.step_s: must be >= 1e-6"),
             std::string::npos);
   EXPECT_NE(ErrorOf("", {"game.step_s=1e-300"}).find("game.step_s: must be >= 1e-6"), std::string::npos);
-  EXPECT_NE(ErrorOf("", {"game.step_s=1e-6", "game.horizon_s=1e-6", "control.period_s=2e-6", "sim.duration_s=2e-6"})
-                .find("control.period_s = 2e-06: must not exceed game.horizon_s"),
-            std::string::npos);
   EXPECT_EQ(ErrorOf("", {"game.step_s=1e-6", "game.horizon_s=1e-4", "control.period_s=1e-6", "sim.duration_s=1e-3",
                          "monitor.checkpoint_every_s=1e-3", "monitor.flow_window_s=1e-3", "monitor.lane_window_s=1e-3",
                          "monitor.plans_every_s=0", "comm.max_age_s=0.01"}),

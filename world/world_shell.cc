@@ -195,7 +195,11 @@ std::string WorldShell::AwaitReadiness() {
       // The planner processes that are ready wait for the world's first message: `end` lets
       // them exit now (they waited startup_timeout_s and more, holding their ports, so that a
       // host's planners could not be started again meanwhile).
-      pool_.End(0);
+      // (best effort, as the run's own end: said again for half a second)
+      for (int i = 0; i < 5; ++i) {
+        pool_.End(0);
+        std::this_thread::sleep_for(std::chrono::milliseconds(100));
+      }
       Status(false, true, failure);
       status_out_.Flush(2.0);
       return failure;

@@ -314,9 +314,10 @@ void Node::on_participant_discovery(fdds::DomainParticipant*,
       const auto it = names_.find(k);
       who = it != names_.end() ? it->second : info.info.m_participantName.to_string();
     }
-    // (a participant given up is worth a line in the process's log; one that left, as every
-    // process does at a run's end, is not; the launcher's terminal names failed children itself)
-    if (info.status == Status::DROPPED_PARTICIPANT && name_ != kLauncherName) {
+    // (a participant given up is worth a line in the world's log, which acts on it: a planner
+    // process lost, the monitor gone; one that left, as every process does at a run's end, is
+    // not; the others outlive their peers by seconds and would log a line per peer)
+    if (info.status == Status::DROPPED_PARTICIPANT && name_ == kWorldName) {
       std::fprintf(stderr, "%s: DDS gave up participant %s (%s): nothing heard for its lease\n", name_.c_str(),
                    who.empty() ? "?" : who.c_str(), ToString(k).c_str());
     }

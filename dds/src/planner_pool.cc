@@ -198,9 +198,9 @@ bool DdsPlannerPool::AwaitAnswers(Reader<T, P>& reader, const int& missing, Take
   }
 }
 
-std::string DdsPlannerPool::NoAnswer(const std::string& what) const {
-  return what + (ended_silent_ ? ", its participant silent for over " + SecondsText(timeout_s_) + " s (given up by DDS)"
-                               : " within " + SecondsText(timeout_s_) + " s");
+std::string DdsPlannerPool::NoAnswer(const std::string& what, int p) const {
+  return what + (ended_silent_ && !answered_[p] ? ", its participant silent for over " + SecondsText(timeout_s_) + " s (given up by DDS)"
+                                                : " within " + SecondsText(timeout_s_) + " s");
 }
 
 bool DdsPlannerPool::AllSilent(Clock::time_point now) const {
@@ -220,7 +220,7 @@ void DdsPlannerPool::LoseUnanswered() {
     if (gone_[p] || answered_[p]) continue;
     bool flies = false;
     for (int i = layout_.first(p); i < layout_.end(p); ++i) flies = flies || plays_[i];
-    const std::string why = NoAnswer("no answer to negotiation message " + std::to_string(serial_[p]));
+    const std::string why = NoAnswer("no answer to negotiation message " + std::to_string(serial_[p]), p);
     // (a lost drone is reported with its reason by the control loop; a process none of whose
     // drones flies now has none to report it)
     if (!flies) std::fprintf(stderr, "world: %s lost: %s (none of its drones flies now)\n", PlannerName(p).c_str(), why.c_str());
@@ -321,7 +321,7 @@ void DdsPlannerPool::CollectTrajectories(std::vector<char> expect, bool check, b
   if (answered) return;
   for (int i = 0; i < n_; ++i) {
     if (expect[i] && !reports_[i].answered && plays_[i]) {
-      LoseProcess(layout_.process_of(i), NoAnswer("no trajectory for round " + std::to_string(round_)));
+      LoseProcess(layout_.process_of(i), NoAnswer("no trajectory for round " + std::to_string(round_), layout_.process_of(i)));
     }
   }
   LoseUnanswered();
@@ -490,7 +490,7 @@ void DdsPlannerPool::Stop(const StopRequest& request) {
   if (answered) return;
   for (int i = 0; i < n_; ++i) {
     if (plays_[i] && !commitments_[i].answered) {
-      LoseProcess(layout_.process_of(i), NoAnswer("no command"));
+      LoseProcess(layout_.process_of(i), NoAnswer("no command", layout_.process_of(i)));
     }
   }
   LoseUnanswered();

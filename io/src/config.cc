@@ -871,8 +871,8 @@ void CheckConsistency(const Config& c, const Reader& r) {
   if (!WholeMultiple(c.control.period_s, g.step_s) || std::round(c.control.period_s / g.step_s) < 1) {
     clash("control.period_s", c.control.period_s, "must be a whole multiple of", "game.step_s", g.step_s);
   }
-  // (in grid steps, as the loop counts them: an absolute tolerance let a period of five steps of
-  // 1e-13 s past a horizon of one, and the run aborted)
+  // (in grid steps, as the loop counts them; an absolute tolerance, before game.step_s had its
+  // lower bound, let a period of five steps of 1e-13 s past a horizon of one: the run aborted)
   if (std::lround(c.control.period_s / g.step_s) > std::lround(g.horizon_s / g.step_s)) {
     clash("control.period_s", c.control.period_s, "must not exceed", "game.horizon_s", g.horizon_s);
   }

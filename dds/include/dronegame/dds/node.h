@@ -218,9 +218,12 @@ class Writer final : public eprosima::fastdds::dds::DataWriterListener {
     using eprosima::fastrtps::types::ReturnCode_t;
     const auto deadline = Clock::now() + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(seconds));
     for (bool again = false;; again = true) {
+      const auto at = Clock::now();
       const ReturnCode_t rc = writer_->write(&sample, eprosima::fastrtps::rtps::c_InstanceHandle_Unknown);
       if (rc == ReturnCode_t::RETCODE_OK) return again;
-      if (rc != ReturnCode_t::RETCODE_TIMEOUT || Clock::now() >= deadline) {
+      // (a write that waited out its blocking time is a real timeout: not made again)
+      const bool early = Clock::now() - at < std::chrono::seconds(1);
+      if (rc != ReturnCode_t::RETCODE_TIMEOUT || !early || Clock::now() >= deadline) {
         throw DdsError("write on " + writer_->get_topic()->get_name() + " failed");
       }
       std::this_thread::sleep_for(std::chrono::milliseconds(20));

@@ -108,8 +108,9 @@ class DdsPlannerPool final : public PlannerPool {
   /// Whether every process of the round that has not answered is one DDS gave up as silent for
   /// the timeout (Node::SilentSince): dead or unreachable, as the timeout would find it.
   bool AllSilent(Clock::time_point now) const;
-  /// The reason a process is lost: `what`, and whether the timeout passed or AllSilent ended the wait.
-  std::string NoAnswer(const std::string& what) const;
+  /// The reason process `p` is lost: `what`, and whether the timeout passed or AllSilent ended
+  /// the wait (for a process that had not answered).
+  std::string NoAnswer(const std::string& what, int p) const;
   bool ended_silent_ = false;  // (the last AwaitAnswers ended by AllSilent)
   /// Waits for the trajectories of the current round from the drones marked in `expect`; with
   /// `check` (a gap check) their reports only, the predictions held staying as they are.

@@ -209,7 +209,8 @@ class Writer final : public eprosima::fastdds::dds::DataWriterListener {
     }
   }
   /// Write, for a reliable writer whose history keeps every sample until it is acknowledged:
-  /// a write refused with a timeout before `seconds` passed is made again, until they have.
+  /// a write refused with a timeout before its max_blocking_time passed is made again, until
+  /// `seconds` have.
   /// Fast DDS 2.9.1 refused a frame at once with RETCODE_TIMEOUT (not after the writer's
   /// max_blocking_time), its writer momentarily without matched readers, thousands of periods
   /// after a planner process's participant had been dropped; the next write went through.
@@ -221,8 +222,10 @@ class Writer final : public eprosima::fastdds::dds::DataWriterListener {
       const auto at = Clock::now();
       const ReturnCode_t rc = writer_->write(&sample, eprosima::fastrtps::rtps::c_InstanceHandle_Unknown);
       if (rc == ReturnCode_t::RETCODE_OK) return again;
-      // (a write that waited out its blocking time is a real timeout: not made again)
-      const bool early = Clock::now() - at < std::chrono::seconds(1);
+      // (a write that waited out its blocking time is a real timeout: not made again; one that
+      // returned before, as when the reader it waited for was given up, is)
+      const auto& block = writer_->get_qos().reliability().max_blocking_time;
+      const bool early = Clock::now() - at < std::chrono::duration<double>(0.9 * (block.seconds + 1e-9 * block.nanosec));
       if (rc != ReturnCode_t::RETCODE_TIMEOUT || !early || Clock::now() >= deadline) {
         throw DdsError("write on " + writer_->get_topic()->get_name() + " failed");
       }

@@ -907,7 +907,7 @@ class Launcher {
   }
 
   /// The world has exited: wait for the others to finish on their own, then decide the code.
-  /// `began`: the world's progress was seen (its clock started).
+  /// `began`: the world said it is running (its barrier passed) or its progress was seen.
   int AfterWorld(bool began) {
     const Child& world = Get(dds::kWorldName);
     if (world.Crashed()) {

@@ -111,7 +111,6 @@ class DdsPlannerPool final : public PlannerPool {
   /// The reason process `p` is lost: `what`, and whether the timeout passed or AllSilent ended
   /// the wait (for a process that had not answered).
   std::string NoAnswer(const std::string& what, int p) const;
-  bool ended_silent_ = false;  // (the last AwaitAnswers ended by AllSilent)
   /// Waits for the trajectories of the current round from the drones marked in `expect`; with
   /// `check` (a gap check) their reports only, the predictions held staying as they are.
   /// With `ahead` (the round asked for commit_ahead), each answer's command too.
@@ -125,6 +124,7 @@ class DdsPlannerPool final : public PlannerPool {
   int n_, points_, prediction_points_, period_steps_;
   double period_s_, timeout_s_;
   const Node* node_;  // (whose discovery says which participants DDS gave up: AllSilent)
+  bool ended_silent_ = false;  // (the last AwaitAnswers ended by AllSilent)
   const RunMembers* members_;
   SampleGate* gate_;
   TrajectoriesReader traj_in_;

@@ -215,18 +215,19 @@ class PlannerProcess {
         } else if (counts[3] != 1) {
           add("the monitor announced, not matched (plan 0/1)");
         }
-        std::fprintf(stderr, "%s: not ready within %g s (swarm.startup_timeout_s + %g): %s%s%s\n", name_.c_str(),
+        std::fprintf(stderr, "%s: not ready within %g s (swarm.startup_timeout_s + %g): %s%s%s%s\n", name_.c_str(),
                      config_.swarm.startup_timeout_s + kPlannerReadinessGrace_s, kPlannerReadinessGrace_s, missing.c_str(),
-                     refused.empty() ? "" : "; refused: ", refused.c_str());
+                     refused.empty() ? "" : "; refused: ", refused.c_str(), node_.discovered() == 0 ? kNobodyDiscovered : "");
         return false;
       }
       if (Clock::now() > next_log) {
         std::printf("%s: waiting for matches with members: negotiation %d/1, trajectory %d/1, command %d/1, "
-                    "plan %s; world %s, monitor %s\n",
+                    "plan %s; world %s, monitor %s%s\n",
                     name_.c_str(), counts[0], counts[1], counts[2],
                     plan_out_ ? (counts[3] ? "1/1" : "0/1") : "off (swarm.plan_feed)",
                     members_.Knows(kWorldName) ? "known" : "not yet announced",
-                    members_.Knows(kMonitorName) ? "known" : "not yet announced");
+                    members_.Knows(kMonitorName) ? "known" : "not yet announced",
+                    node_.discovered() == 0 ? kNobodyDiscovered : "");
         std::fflush(stdout);
         next_log = After(5.0);
       }

@@ -50,6 +50,14 @@ rc=0
 grep -q '"failure": "not ready within 7 s: world (not announced), planner-0 (not announced), planner-1 (not announced)"' \
   "$tmp/alone/summary.json" || { echo "FAIL: the monitor's summary does not say who never came"; grep failure "$tmp/alone/summary.json"; exit 1; }
 echo "ok: a monitor alone says who never came, in its summary"
+# A world alone (by hand: no launcher either) discovers nobody at all, the sign of a profile that
+# does not reach the other hosts: its failure says so (it said only "never heard from").
+rc=0
+"$(dirname "$bin")/dronegame-world" --config "$tmp/alone.yaml" --domain "$(free_domain 100 80)" \
+  --profile "$(dirname "$bin")/../share/dronegame/dds/loopback.xml" --out "$tmp/alone_world" > "$tmp/alone_world.log" 2>&1 || rc=$?
+[ "$rc" -eq 3 ] && grep -q "never heard from) (no other participant discovered at all: across hosts, --profile must be" "$tmp/alone_world.log" ||
+  { echo "FAIL: a world alone: exit $rc, no hint at the profile"; cat "$tmp/alone_world.log"; exit 1; }
+echo "ok: a world that discovered nobody points at the profile"
 # Started by hand, a planner process that is ready when the barrier fails (its peer planner-1
 # never came) is sent `end` and exits 0 at once: it waited startup_timeout_s + 30 s for the
 # world's first message, holding its ports (a host's planners could not be started again).

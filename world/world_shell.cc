@@ -170,6 +170,7 @@ std::string WorldShell::AwaitReadiness() {
       if (refused_count) missing = "refused: " + all(refused, refused_count);
       if (silent_count) {
         missing += (missing.empty() ? "not ready: " : "; not ready: ") + all(silent, silent_count) + " (never heard from)";
+        if (node_.discovered() == 0) missing += kNobodyDiscovered;
         // (DDS Security: a member whose material is not of this run's CA, or has expired, is never
         // authenticated, and Fast DDS 2.9 logs nothing of it)
         if (unauthenticated > 0) {

@@ -244,6 +244,11 @@ std::optional<Clock::time_point> Node::SilentSince(const ParticipantKey& k) cons
   return it->second;
 }
 
+std::size_t Node::discovered() const {
+  std::lock_guard<std::mutex> lock(names_mutex_);
+  return names_.size();
+}
+
 std::string Node::DiscoveredName(const ParticipantKey& k) const {
   std::lock_guard<std::mutex> lock(names_mutex_);
   const auto it = names_.find(k);

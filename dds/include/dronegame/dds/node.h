@@ -110,6 +110,8 @@ class Node final : public eprosima::fastdds::dds::DomainParticipantListener {
   }
   /// The name a participant announced in discovery ("" if none was seen), for log lines.
   std::string DiscoveredName(const ParticipantKey& k) const;
+  /// How many other participants were discovered so far (any: members, the launcher, strangers).
+  std::size_t discovered() const;
   /// Since when participant `k` has been silent, if DDS gave it up (its lease expired: that
   /// long before the drop; or it left: the drop's time), until it is discovered again.
   std::optional<Clock::time_point> SilentSince(const ParticipantKey& k) const;

@@ -61,6 +61,12 @@ static_assert(0.0 < kMonitorReadinessGrace_s && kMonitorReadinessGrace_s < kPlan
 /// (SIGSTOP) 10 s beyond it.
 inline double FrameTimeout(double planner_timeout_s) { return std::max(60.0, 4.0 * planner_timeout_s); }
 
+/// What a readiness failure adds when a process discovered no other participant at all: most
+/// often a profile that does not reach the others (the default one is loopback only).
+inline const char* kNobodyDiscovered =
+    " (no other participant discovered at all: across hosts, --profile must be one for that network, as "
+    "configs/dds/two-hosts.xml; the default profile reaches this host only)";
+
 // QoS profiles of the writers and readers (configs/dds/qos.xml).
 inline const std::string kControlWriter = "dronegame.control.writer";
 inline const std::string kControlReader = "dronegame.control.reader";

@@ -140,7 +140,12 @@ std::string WorldShell::AwaitReadiness() {
     }
     if (StopRequested()) return "stopped";
     bool misconfigured = false;
-    for (const std::string& e : expected) misconfigured = misconfigured || members_.Misconfigured(e);
+    for (const std::string& e : expected) {
+      // (a refused participant no longer heard from, an earlier process's, is not held against
+      // the member, which may still come)
+      const auto by = members_.Misconfigured(e);
+      misconfigured = misconfigured || (by && !node_.SilentSince(*by));
+    }
     if (!misconfigured) refused_since = kNever;
     else if (refused_since == kNever) refused_since = Clock::now();
     const bool refused_out = refused_since != kNever && Clock::now() - refused_since >

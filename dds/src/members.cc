@@ -24,7 +24,7 @@ bool RunMembers::Learn(const Received<msg::Status>& s, std::string* why) {
   }
   if (!refused.empty()) {
     if (member && !by_name_.count(name)) refused_[name] = refused;
-    if (member && !by_name_.count(name) && s.data.run() == run_) misconfigured_.insert(name);
+    if (member && !by_name_.count(name) && s.data.run() == run_) misconfigured_[name] = s.sender;
     if (why) *why = refused;
     return false;
   }

@@ -36,9 +36,14 @@ class RunMembers {
   /// name already bound to another participant.
   bool Learn(const Received<msg::Status>& s, std::string* why);
   bool Knows(const std::string& name) const { return by_name_.count(name) > 0; }
-  /// Whether a Status of this run named `name` was refused for another config (and none was
-  /// taken for it since): that member cannot become ready (the readiness barrier gives up).
-  bool Misconfigured(const std::string& name) const { return !Knows(name) && misconfigured_.count(name) > 0; }
+  /// The participant whose Status of this run named `name` was refused for another config (none
+  /// taken for it since): while it is heard from, that member cannot become ready (the
+  /// readiness barrier gives up).
+  std::optional<ParticipantKey> Misconfigured(const std::string& name) const {
+    const auto it = misconfigured_.find(name);
+    if (Knows(name) || it == misconfigured_.end()) return std::nullopt;
+    return it->second;
+  }
   int drones() const { return layout_.drones; }
   /// Whether every planner process, the world and the monitor are bound.
   bool All() const { return static_cast<int>(by_name_.size()) == layout_.processes() + 2; }
@@ -66,7 +71,7 @@ class RunMembers {
   Layout layout_;
   std::string run_, config_;
   std::map<std::string, ParticipantKey> by_name_;
-  std::set<std::string> misconfigured_;  // (Misconfigured)
+  std::map<std::string, ParticipantKey> misconfigured_;  // (Misconfigured)
   std::map<std::string, std::string> refused_;  // a member's name: why its Status was refused
   std::map<ParticipantKey, std::string> by_key_;
 };

@@ -124,3 +124,20 @@ rc=$( ( "$bin" sweep "$tmp/pipe_sweep.yaml" --out "$tmp/pipe_sweep" --jobs 1 2>&
 [ "$rc" -eq 0 ] && [ -s "$tmp/pipe_sweep/table.csv" ] ||
   { echo "FAIL: a sweep whose output reader went away: exit $rc"; exit 1; }
 echo "ok: a reader of the output that goes away stops nothing (in-process, distributed, sweep: exit 0, files whole)"
+# Killed before its first checkpoint: the summary of the start says the fault model is on, with a
+# class for every ordered pair of groups and no traffic (it said off, no classes, mean age 0).
+"$bin" run "$src/configs/headon.yaml" --inprocess --out "$tmp/early" --set scenario.drones=40 \
+  --set sim.duration_s=400 --set solver.threads=1 --set monitor.checkpoint_every_s=400 \
+  --set comm.loss=0.1 > "$tmp/early.log" 2>&1 &
+pid=$!
+for _ in $(seq 1 300); do [ -s "$tmp/early/trajectories.csv" ] && break; sleep 0.05; done
+stop KILL 137
+/usr/bin/python3 - "$tmp/early/summary.json" <<'PY' || { echo "FAIL: the start's summary"; cat "$tmp/early/summary.json"; exit 1; }
+import json, sys
+s = json.load(open(sys.argv[1]))
+c = s["comm"]
+assert s["complete"] is False and s["checkpoint"] is True, (s["complete"], s["checkpoint"])
+assert c["active"] is True and c["sent"] == 0 and c["mean_prediction_age_s"] is None, c
+assert sorted((k["from_group"], k["to_group"]) for k in c["by_link_class"]) == [(0, 0), (0, 1), (1, 0), (1, 1)], c["by_link_class"]
+PY
+echo "ok: killed before its first checkpoint, the summary says the fault model is on"

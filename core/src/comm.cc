@@ -40,6 +40,17 @@ bool CommOptions::Active() const {
   return false;
 }
 
+CommStats NoTrafficYet(const Scenario& scenario, double period_s) {
+  CommStats stats;
+  stats.period_s = period_s;
+  int groups = 0;
+  for (const DroneSetup& d : scenario.drones) groups = std::max(groups, d.group + 1);
+  for (int a = 0; a < groups; ++a) {
+    for (int b = 0; b < groups; ++b) stats.classes.push_back({a, b, 0, 0, 0, 0});
+  }
+  return stats;
+}
+
 CommMedium::CommMedium(const CommOptions& options, std::uint64_t seed, const Scenario& scenario,
                        const GameParams& game, double period_s)
     : options_(options),
@@ -50,13 +61,10 @@ CommMedium::CommMedium(const CommOptions& options, std::uint64_t seed, const Sce
       sub_(static_cast<int>(std::lround(period_s / game.step_s))),
       h_(game.step_s),
       period_s_(period_s) {
-  stats_.period_s = period_s;
+  stats_ = NoTrafficYet(scenario, period_s);
   for (const DroneSetup& d : scenario.drones) {
     group_.push_back(d.group);
     groups_ = std::max(groups_, d.group + 1);
-  }
-  for (int a = 0; a < groups_; ++a) {
-    for (int b = 0; b < groups_; ++b) stats_.classes.push_back({a, b, 0, 0, 0, 0});
   }
   views_.resize(n_);
   if (!active_) return;  // off: nothing of it runs, nothing is kept

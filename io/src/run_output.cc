@@ -188,9 +188,11 @@ RunWriter::RunWriter(const std::string& dir, const Config& config, const Scenari
   }
   WriteFile(dir + "/obstacles.csv", o);
   sinks_ = MakeSinks(MakeSinkSetup(dir, config, scenario, write_trajectories), metrics);
-  // A run killed before its first checkpoint still says it did not complete.
-  RunResult none;
-  WriteFile(dir + "/summary.json", SummaryJson(mode_, config_, none, metrics_, {}, true));
+  // A run killed before its first checkpoint still says it did not complete, and whether its
+  // fault model is on (it said off, every link class missing, until the first checkpoint).
+  start_.comm_active = config.comm.Active();
+  start_.comm = NoTrafficYet(scenario, config.control.period_s);
+  WriteFile(dir + "/summary.json", SummaryJson(mode_, config_, start_, metrics_, {}, true));
   next_checkpoint_s_ = config.monitor.checkpoint_every_s;
 }
 
@@ -199,7 +201,7 @@ RunWriter::~RunWriter() = default;
 void RunWriter::SetCheckpointExtra(SummaryExtra extra) {
   checkpoint_extra_ = std::move(extra);
   if (!checkpointed_) {
-    WriteFile(dir_ + "/summary.json", SummaryJson(mode_, config_, RunResult{}, metrics_, checkpoint_extra_, true));
+    WriteFile(dir_ + "/summary.json", SummaryJson(mode_, config_, start_, metrics_, checkpoint_extra_, true));
   }
 }
 

@@ -123,6 +123,10 @@ struct CommStats {
   }
 };
 
+/// A run's statistics before its first message: every ordered pair of the scenario's groups,
+/// nothing sent (the summary written at a run's start).
+CommStats NoTrafficYet(const Scenario& scenario, double period_s);
+
 /// The simulated network between the drones' planners.
 class CommMedium {
  public:

@@ -113,6 +113,7 @@ class RunWriter final : public StepObserver {
   double next_checkpoint_s_ = 0.0;
   double wall_start_s_ = 0.0;
   SummaryExtra checkpoint_extra_;
+  RunResult start_;  // what the summary of the start says (the fault model's state, no traffic)
   bool checkpointed_ = false;  // a checkpoint's summary.json replaced the one of the start
 };
 

@@ -73,13 +73,26 @@ same_run_files() {
 }
 
 # prints a DDS domain no dronegame run holds now (its launcher lock is free), searched from $1 to
-# $2 (tests that start peers before their run take 60..79 and 100..80: below 101, whose ports
-# would lie in the kernel's ephemeral range)
+# $2 (tests that start peers before their run take 60..79 and 100..80, processes started by hand
+# 59..50 with hold_domain: below 101, whose ports would lie in the kernel's ephemeral range)
 free_domain() {
   local d
   for d in $(seq "$1" $(($1 < $2 ? 1 : -1)) "$2"); do
     if flock -n "/tmp/dronegame-dds-domain-$d.lock" true 2>/dev/null; then echo "$d"; return 0; fi
   done
+  echo "FAIL: no free domain in $1..$2" >&2; return 1
+}
+
+# takes a DDS domain free in $1..$2 for processes started by hand, which take no lock (two tests
+# running at once had chosen the same one and mixed), and holds its lock on fd 8 until the test's
+# shell ends or it is called again; sets held_domain. (Not in $(...): the lock would go with it.)
+hold_domain() {
+  local d
+  for d in $(seq "$1" $(($1 < $2 ? 1 : -1)) "$2"); do
+    exec 8>"/tmp/dronegame-dds-domain-$d.lock"
+    if flock -n 8; then held_domain=$d; return 0; fi
+  done
+  exec 8>&-
   echo "FAIL: no free domain in $1..$2" >&2; return 1
 }
 

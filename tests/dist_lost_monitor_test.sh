@@ -71,7 +71,7 @@ echo "ok: the monitor stopped from outside, exit 1 after $took s"
 # (20000 s simulated: about a minute without the monitor to write).
 "$bin" check "$src/configs/headon.yaml" --set scenario.drones=4 --set swarm.drones_per_process=2 \
   --set sim.duration_s=20000 > "$tmp/hand.yaml"
-d=$(free_domain 100 80); prof="$(dirname "$bin")/../share/dronegame/dds/loopback.xml"
+hold_domain 59 50; d=$held_domain; prof="$(dirname "$bin")/../share/dronegame/dds/loopback.xml"
 child() { exec "$(dirname "$bin")/dronegame-$1" --config "$tmp/hand.yaml" --domain "$d" --profile "$prof" --out "$tmp/hand" "${@:2}"; }
 child monitor > "$tmp/hand_monitor.log" 2>&1 & monitor_pid=$!
 child world > "$tmp/hand_world.log" 2>&1 & world_pid=$!

@@ -44,7 +44,8 @@ echo "ok: a member that never comes is named by the world ($(grep -o 'not ready:
 # summary's failure names them (it was "", as for a run that ended normally).
 "$bin" check "$src/configs/headon.yaml" --set scenario.drones=2 --set swarm.startup_timeout_s=2 > "$tmp/alone.yaml"
 rc=0
-"$(dirname "$bin")/dronegame-monitor" --config "$tmp/alone.yaml" --domain "$(free_domain 100 80)" \
+hold_domain 59 50
+"$(dirname "$bin")/dronegame-monitor" --config "$tmp/alone.yaml" --domain "$held_domain" \
   --profile "$(dirname "$bin")/../share/dronegame/dds/loopback.xml" --out "$tmp/alone" > "$tmp/alone.log" 2>&1 || rc=$?
 [ "$rc" -eq 3 ] || { echo "FAIL: a monitor alone exited $rc, want 3"; cat "$tmp/alone.log"; exit 1; }
 grep -q '"failure": "not ready within 7 s: world (not announced), planner-0 (not announced), planner-1 (not announced)"' \
@@ -53,7 +54,8 @@ echo "ok: a monitor alone says who never came, in its summary"
 # A world alone (by hand: no launcher either) discovers nobody at all, the sign of a profile that
 # does not reach the other hosts: its failure says so (it said only "never heard from").
 rc=0
-"$(dirname "$bin")/dronegame-world" --config "$tmp/alone.yaml" --domain "$(free_domain 100 80)" \
+hold_domain 59 50
+"$(dirname "$bin")/dronegame-world" --config "$tmp/alone.yaml" --domain "$held_domain" \
   --profile "$(dirname "$bin")/../share/dronegame/dds/loopback.xml" --out "$tmp/alone_world" > "$tmp/alone_world.log" 2>&1 || rc=$?
 [ "$rc" -eq 3 ] && grep -q "never heard from) (no other participant discovered at all: across hosts, --profile must be" "$tmp/alone_world.log" ||
   { echo "FAIL: a world alone: exit $rc, no hint at the profile"; cat "$tmp/alone_world.log"; exit 1; }
@@ -63,7 +65,7 @@ echo "ok: a world that discovered nobody points at the profile"
 # world's first message, holding its ports (a host's planners could not be started again).
 "$bin" check "$src/configs/headon.yaml" --set scenario.drones=4 --set swarm.drones_per_process=2 \
   --set swarm.startup_timeout_s=4 > "$tmp/hand.yaml"
-d=$(free_domain 100 80); prof="$(dirname "$bin")/../share/dronegame/dds/loopback.xml"
+hold_domain 59 50; d=$held_domain; prof="$(dirname "$bin")/../share/dronegame/dds/loopback.xml"
 for role in monitor world; do
   "$(dirname "$bin")/dronegame-$role" --config "$tmp/hand.yaml" --domain "$d" --profile "$prof" --out "$tmp/hand" \
     > "$tmp/hand_$role.log" 2>&1 &

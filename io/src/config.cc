@@ -728,7 +728,8 @@ void CheckBounds(const Config& c, const Reader& r) {
   };
   // A bound on a product or ratio of keys names each with its value and where it came from
   // (the key blamed may be the file's, the cause a --set of the other).
-  const auto given = [&](const char* key, double v) { return std::string(key) + " = " + Num(v) + " (" + r.Location(key) + ")"; };
+  const auto given_text = [&](const char* key, const std::string& v) { return std::string(key) + " = " + v + " (" + r.Location(key) + ")"; };
+  const auto given = [&](const char* key, double v) { return given_text(key, Num(v)); };
   const double k = c.game.horizon_s / c.game.step_s;
   if (k > kMaxHorizonSteps) {
     fail("game.horizon_s", "the horizon is " + Num(k) + " grid steps (" + given("game.horizon_s", c.game.horizon_s) + " / " +
@@ -741,8 +742,7 @@ void CheckBounds(const Config& c, const Reader& r) {
   }
   if (static_cast<double>(c.scenario.drones) * (k + 1) > kMaxHorizonPoints) {
     fail("scenario.drones", "drones x horizon points = " + Num(c.scenario.drones * (k + 1)) + " (" +
-                                "scenario.drones = " + std::to_string(c.scenario.drones) + " (" + r.Location("scenario.drones") +
-                                "), " + Num(k + 1) + " points: " +
+                                given_text("scenario.drones", std::to_string(c.scenario.drones)) + ", " + Num(k + 1) + " points: " +
                                 given("game.horizon_s", c.game.horizon_s) + " / " + given("game.step_s", c.game.step_s) +
                                 " + 1), at most " + Num(kMaxHorizonPoints) + " (the planners' horizon buffers)");
   }
@@ -775,8 +775,7 @@ void CheckBounds(const Config& c, const Reader& r) {
   if (windows > kMaxFlowWindows) {
     fail("monitor.flow_window_s", "the run has " + Num(windows) + " flow windows x cells (" +
                                       given("sim.duration_s", c.sim.duration_s) + ", " +
-                                      "monitor.flow_cells = " + std::to_string(c.monitor.metrics.flow_cells) + " (" +
-                                      r.Location("monitor.flow_cells") + ")), at most " +
+                                      given_text("monitor.flow_cells", std::to_string(c.monitor.metrics.flow_cells)) + "), at most " +
                                       Num(kMaxFlowWindows));
   }
   // A delayed message waits in the relay for delay / period control periods.

@@ -63,7 +63,7 @@ inline double FrameTimeout(double planner_timeout_s) { return std::max(60.0, 4.0
 
 /// What a readiness failure adds when a process discovered no other participant at all: most
 /// often a profile that does not reach the others (the default one is loopback only).
-inline const char* kNobodyDiscovered =
+inline constexpr const char kNobodyDiscovered[] =
     " (no other participant discovered at all: across hosts, --profile must be one for that network, as "
     "configs/dds/two-hosts.xml; the default profile reaches this host only)";
 

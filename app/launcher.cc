@@ -573,7 +573,7 @@ class Launcher {
         std::to_string(hubs[0]) + "," + std::to_string(hubs[1]) + "," + std::to_string(hubs[2]);
     std::vector<std::string> common = {"--config", out + "/config.yaml", "--domain",
                                              std::to_string(domain.domain()), "--profile", profile,
-                                             "--out", out, "--hubs", hub_list};
+                                             "--hubs", hub_list};
     if (!security.empty()) {
       common.push_back("--security");
       common.push_back(security);
@@ -604,7 +604,10 @@ class Launcher {
     dds::ProgressReader progress(node, dds::kProgressTopic, dds::kProgressReader);
     dds::StatusReader status(node, dds::kStatusTopic, dds::kStatusReader);
 
-    Start(bin + "/dronegame-monitor", dds::kMonitorName, with_id(common, hubs[1]), out, false);
+    std::vector<std::string> monitor_args = with_id(common, hubs[1]);
+    monitor_args.push_back("--out");
+    monitor_args.push_back(out);
+    Start(bin + "/dronegame-monitor", dds::kMonitorName, monitor_args, out, false);
     Start(bin + "/dronegame-world", dds::kWorldName, with_id(common, hubs[0]), out, false);
     // Secured, the planners start in waves (kSecuredWave): Fast DDS 2.9.1 keeps each
     // handshake in flight in a history of at most 100 changes per participant, and the world,

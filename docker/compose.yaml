@@ -36,7 +36,7 @@ services:
   world:
     <<: *dronegame
     command: ["dronegame-world", "--config", "/run/dronegame/config.yaml", "--domain", "0",
-              "--profile", "/src/docker/compose-profile.xml", "--out", "/run/dronegame"]
+              "--profile", "/src/docker/compose-profile.xml"]
     networks:
       dds:
         ipv4_address: 172.28.0.10
@@ -52,25 +52,25 @@ services:
   planner-0:
     <<: *dronegame
     command: ["dronegame-planner", "--config", "/run/dronegame/config.yaml", "--domain", "0",
-              "--profile", "/src/docker/compose-profile.xml", "--out", "/run/dronegame", "--process", "0"]
+              "--profile", "/src/docker/compose-profile.xml", "--process", "0"]
     networks: [dds]
 
   planner-1:
     <<: *dronegame
     command: ["dronegame-planner", "--config", "/run/dronegame/config.yaml", "--domain", "0",
-              "--profile", "/src/docker/compose-profile.xml", "--out", "/run/dronegame", "--process", "1"]
+              "--profile", "/src/docker/compose-profile.xml", "--process", "1"]
     networks: [dds]
 
   planner-2:
     <<: *dronegame
     command: ["dronegame-planner", "--config", "/run/dronegame/config.yaml", "--domain", "0",
-              "--profile", "/src/docker/compose-profile.xml", "--out", "/run/dronegame", "--process", "2"]
+              "--profile", "/src/docker/compose-profile.xml", "--process", "2"]
     networks: [dds]
 
   planner-3:
     <<: *dronegame
     command: ["dronegame-planner", "--config", "/run/dronegame/config.yaml", "--domain", "0",
-              "--profile", "/src/docker/compose-profile.xml", "--out", "/run/dronegame", "--process", "3"]
+              "--profile", "/src/docker/compose-profile.xml", "--process", "3"]
     networks: [dds]
 
 networks:

@@ -530,5 +530,5 @@ int Main(const ChildArgs& args) {
 }  // namespace dronegame
 
 int main(int argc, char** argv) {
-  return dronegame::dds::RunChild("planner", dronegame::Main, argc, argv, true);
+  return dronegame::dds::RunChild("planner", dronegame::Main, argc, argv, dronegame::dds::ChildRole::kPlanner);
 }

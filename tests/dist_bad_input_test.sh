@@ -40,7 +40,7 @@ child() {  # child "message" args...
   echo "ok: dronegame-world $* -> exit 2: $(head -1 "$tmp/child.log")"
 }
 profile="$(dirname "$bin")/../share/dronegame/dds/loopback.xml"
-common=(--config "$src/configs/headon.yaml" --out "$tmp/child_out")
+common=(--config "$src/configs/headon.yaml")
 child "unknown option --bogus" --bogus x
 child "unknown option --process" --process 1 "${common[@]}" --domain 9 --profile "$profile"
 child "DDS domain 99999: its UDP ports would be above 65535" "${common[@]}" --domain 99999 --profile "$profile"
@@ -55,6 +55,9 @@ child "interfaceWhiteList entries (198.51.100.1, 198.51.100.2) is the address of
 # An empty number read as 0, and an option given twice took the last.
 child "--domain: expected a whole number >= 0, got ''" "${common[@]}" --domain '' --profile "$profile"
 child "--profile is given twice" "${common[@]}" --domain 9 --profile "$profile" --profile /nonexistent.xml
+# The world writes no files: an --out given it was required, and ignored.
+child "--out: only the monitor writes a run's files; this process takes no --out" "${common[@]}" --domain 9 \
+  --profile "$profile" --out "$tmp/child_out"
 "$(dirname "$bin")/dronegame-world" --help | grep -q "usage: --config FILE" || { echo "FAIL: dronegame-world --help"; exit 1; }
 echo "ok: dronegame-world --help prints the usage, exit 0"
 
@@ -62,11 +65,11 @@ echo "ok: dronegame-world --help prints the usage, exit 0"
 # open under a config that says secured), and material made for another domain is named as such
 # (Fast DDS said only that a topic had no access rule).
 printf 'swarm:\n  security: on\n' > "$tmp/secured.yaml"
-child "says swarm.security: on, but no --security DIR was given" --config "$tmp/secured.yaml" --out "$tmp/child_out" \
+child "says swarm.security: on, but no --security DIR was given" --config "$tmp/secured.yaml" \
   --domain 9 --profile "$profile"
 bash "$src/dds/security/make-run-keys.sh" "$tmp/keys" 1 177 > /dev/null
 child "was given, but the config ($src/configs/headon.yaml) says swarm.security: off" "${common[@]}" --domain 177 \
   --profile "$profile" --security "$tmp/keys"
 child "governance.p7s grants DDS domain 177, and this participant is on domain 178 (--domain)" \
-  --config "$tmp/secured.yaml" --out "$tmp/child_out" --domain 178 --profile "$profile" --security "$tmp/keys"
+  --config "$tmp/secured.yaml" --domain 178 --profile "$profile" --security "$tmp/keys"
 [ -z "$(ours "$tmp")" ] || { echo "FAIL: a child was left"; exit 1; }

@@ -72,8 +72,8 @@ echo "ok: the monitor stopped from outside, exit 1 after $took s"
 "$bin" check "$src/configs/headon.yaml" --set scenario.drones=4 --set swarm.drones_per_process=2 \
   --set sim.duration_s=20000 > "$tmp/hand.yaml"
 hold_domain 59 50; d=$held_domain; prof="$(dirname "$bin")/../share/dronegame/dds/loopback.xml"
-child() { exec "$(dirname "$bin")/dronegame-$1" --config "$tmp/hand.yaml" --domain "$d" --profile "$prof" --out "$tmp/hand" "${@:2}"; }
-child monitor > "$tmp/hand_monitor.log" 2>&1 & monitor_pid=$!
+child() { exec "$(dirname "$bin")/dronegame-$1" --config "$tmp/hand.yaml" --domain "$d" --profile "$prof" "${@:2}"; }
+child monitor --out "$tmp/hand" > "$tmp/hand_monitor.log" 2>&1 & monitor_pid=$!
 child world > "$tmp/hand_world.log" 2>&1 & world_pid=$!
 child planner --process 0 > "$tmp/hand_p0.log" 2>&1 & p0=$!
 child planner --process 1 > "$tmp/hand_p1.log" 2>&1 & p1=$!

@@ -56,7 +56,7 @@ echo "ok: a monitor alone says who never came, in its summary"
 rc=0
 hold_domain 59 50
 "$(dirname "$bin")/dronegame-world" --config "$tmp/alone.yaml" --domain "$held_domain" \
-  --profile "$(dirname "$bin")/../share/dronegame/dds/loopback.xml" --out "$tmp/alone_world" > "$tmp/alone_world.log" 2>&1 || rc=$?
+  --profile "$(dirname "$bin")/../share/dronegame/dds/loopback.xml" > "$tmp/alone_world.log" 2>&1 || rc=$?
 [ "$rc" -eq 3 ] && grep -q "never heard from) (no other participant discovered at all: across hosts, --profile must be" "$tmp/alone_world.log" ||
   { echo "FAIL: a world alone: exit $rc, no hint at the profile"; cat "$tmp/alone_world.log"; exit 1; }
 echo "ok: a world that discovered nobody points at the profile"
@@ -66,12 +66,12 @@ echo "ok: a world that discovered nobody points at the profile"
 "$bin" check "$src/configs/headon.yaml" --set scenario.drones=4 --set swarm.drones_per_process=2 \
   --set swarm.startup_timeout_s=4 > "$tmp/hand.yaml"
 hold_domain 59 50; d=$held_domain; prof="$(dirname "$bin")/../share/dronegame/dds/loopback.xml"
-for role in monitor world; do
-  "$(dirname "$bin")/dronegame-$role" --config "$tmp/hand.yaml" --domain "$d" --profile "$prof" --out "$tmp/hand" \
-    > "$tmp/hand_$role.log" 2>&1 &
-  eval "${role}_pid=\$!"
-done
-"$(dirname "$bin")/dronegame-planner" --config "$tmp/hand.yaml" --domain "$d" --profile "$prof" --out "$tmp/hand" \
+"$(dirname "$bin")/dronegame-monitor" --config "$tmp/hand.yaml" --domain "$d" --profile "$prof" --out "$tmp/hand" \
+  > "$tmp/hand_monitor.log" 2>&1 &
+monitor_pid=$!
+"$(dirname "$bin")/dronegame-world" --config "$tmp/hand.yaml" --domain "$d" --profile "$prof" > "$tmp/hand_world.log" 2>&1 &
+world_pid=$!
+"$(dirname "$bin")/dronegame-planner" --config "$tmp/hand.yaml" --domain "$d" --profile "$prof" \
   --process 0 > "$tmp/hand_planner.log" 2>&1 &
 planner_pid=$!
 rc=0; wait "$world_pid" || rc=$?

@@ -62,8 +62,8 @@ grep -q "${net}1" "$tmp/profile.xml" && ! grep -q "10\.0\.0\." "$tmp/profile.xml
 mkdir -p "$tmp/run"
 "$bin" check "$src/configs/headon.yaml" --set scenario.drones=8 --set sim.duration_s=12 \
   --set swarm.rounds=1 --set swarm.planner_timeout_s=30 --set swarm.plan_feed=true > "$tmp/run/config.yaml"
-common=(--config "$tmp/run/config.yaml" --domain 0 --profile "$tmp/profile.xml" --out "$tmp/run")
-ip netns exec "$a" "$bindir/dronegame-monitor" "${common[@]}" > "$tmp/monitor.log" 2>&1 & pids+=($!)
+common=(--config "$tmp/run/config.yaml" --domain 0 --profile "$tmp/profile.xml")
+ip netns exec "$a" "$bindir/dronegame-monitor" "${common[@]}" --out "$tmp/run" > "$tmp/monitor.log" 2>&1 & pids+=($!)
 ip netns exec "$a" "$bindir/dronegame-world" "${common[@]}" > "$tmp/world.log" 2>&1 & world=$!; pids+=($world)
 for p in $(seq 0 7); do
   ip netns exec "$b" "$bindir/dronegame-planner" "${common[@]}" --process "$p" > "$tmp/planner-$p.log" 2>&1 & pids+=($!)

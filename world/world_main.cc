@@ -124,5 +124,5 @@ int Main(const dds::ChildArgs& args) {
 }  // namespace dronegame
 
 int main(int argc, char** argv) {
-  return dronegame::dds::RunChild("world", dronegame::Main, argc, argv, false);
+  return dronegame::dds::RunChild("world", dronegame::Main, argc, argv, dronegame::dds::ChildRole::kWorld);
 }

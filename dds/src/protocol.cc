@@ -23,8 +23,9 @@ namespace {
 volatile std::sig_atomic_t g_stop = 0;
 extern "C" void OnStopSignal(int) { g_stop = 1; }
 
-std::string ChildUsage(bool needs_process) {
-  return std::string("usage: --config FILE --domain D --profile XML --out DIR") + (needs_process ? " --process P" : "") +
+std::string ChildUsage(ChildRole role) {
+  return std::string("usage: --config FILE --domain D --profile XML") +
+         (role == ChildRole::kMonitor ? " --out DIR" : "") + (role == ChildRole::kPlanner ? " --process P" : "") +
          " [--participant-id I] [--hubs W,M,L] [--security DIR]";
 }
 
@@ -41,7 +42,9 @@ int ParseInt(const std::string& flag, const std::string& v) {
 }
 }  // namespace
 
-ChildArgs ParseChildArgs(int argc, char** argv, bool needs_process) {
+ChildArgs ParseChildArgs(int argc, char** argv, ChildRole role) {
+  const bool needs_process = role == ChildRole::kPlanner;
+  const bool writes_out = role == ChildRole::kMonitor;
   ChildArgs a;
   const std::set<std::string> known = {"--config", "--domain", "--profile", "--out", "--participant-id",
                                        "--security", "--hubs"};
@@ -49,6 +52,10 @@ ChildArgs ParseChildArgs(int argc, char** argv, bool needs_process) {
   for (int i = 1; i < argc; ++i) {
     const std::string flag = argv[i];
     if (!known.count(flag) && !(flag == "--process" && needs_process)) throw InputError("unknown option " + flag);
+    // (the world and the planners write no files: an --out given them would be ignored)
+    if (flag == "--out" && !writes_out) {
+      throw InputError("--out: only the monitor writes a run's files; this process takes no --out");
+    }
     if (!given.insert(flag).second) throw InputError(flag + " is given twice");
     if (i + 1 >= argc) throw InputError(flag + ": missing value");
     const std::string v = argv[++i];
@@ -73,9 +80,9 @@ ChildArgs ParseChildArgs(int argc, char** argv, bool needs_process) {
     else throw InputError("unknown option " + flag);
   }
   if (const char* run = std::getenv(kRunIdEnv)) a.run = run;
-  if (a.config.empty() || a.domain < 0 || a.profile.empty() || a.out.empty() ||
+  if (a.config.empty() || a.domain < 0 || a.profile.empty() || (writes_out && a.out.empty()) ||
       (needs_process && a.process < 0)) {
-    throw InputError(ChildUsage(needs_process));
+    throw InputError(ChildUsage(role));
   }
   // (what Fast DDS would refuse later, with another exit code than bad input's)
   if (const std::string why = NotAFile(a.profile); !why.empty()) throw InputError("--profile: " + a.profile + why);
@@ -131,8 +138,7 @@ void EndWithoutTeardown(Node& node, int code) {
   ::_exit(code);
 }
 
-int RunChild(const char* role, int (*body)(const ChildArgs&), int argc, char** argv,
-             bool needs_process) {
+int RunChild(const char* role, int (*body)(const ChildArgs&), int argc, char** argv, ChildRole kind) {
   InstallStopHandlers();
   // Started by a launcher: die with it (SIGTERM when it goes, whatever ends it), and do not
   // start at all if it is gone already (then this process was re-parented before prctl).
@@ -147,12 +153,12 @@ int RunChild(const char* role, int (*body)(const ChildArgs&), int argc, char** a
     if (std::string(argv[i]) == "--help" || std::string(argv[i]) == "-h") {
       std::printf("dronegame-%s: one process of a distributed run (the launcher, `dronegame run`, starts it; "
                   "docs/distributed.md says how to start one by hand)\n%s\n",
-                  role, ChildUsage(needs_process).c_str());
+                  role, ChildUsage(kind).c_str());
       return 0;
     }
   }
   try {
-    return body(ParseChildArgs(argc, argv, needs_process));
+    return body(ParseChildArgs(argc, argv, kind));
   } catch (const InputError& e) {
     std::fprintf(stderr, "dronegame-%s: %s\n", role, e.what());
     return 2;

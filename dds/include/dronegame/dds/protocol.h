@@ -128,9 +128,14 @@ inline const std::string kWorldName = "world";
 inline const std::string kMonitorName = "monitor";
 inline const std::string kLauncherName = "launcher";
 
-/// The command line of every child process: --config FILE --domain D --profile XML --out DIR
-/// [--process P] [--participant-id I] [--hubs W,M,L] [--security DIR]. Throws InputError on
-/// anything else.
+/// Which child process a command line is for: the monitor alone writes files (--out DIR), a
+/// planner process alone hosts drones (--process P).
+enum class ChildRole { kWorld, kMonitor, kPlanner };
+
+/// The command line of every child process: --config FILE --domain D --profile XML, the
+/// monitor's --out DIR, a planner's --process P, [--participant-id I] [--hubs W,M,L]
+/// [--security DIR]. Throws InputError on anything else (an --out given the world or a planner
+/// too: they would ignore it).
 struct ChildArgs {
   /// The run's identity, from the environment (DRONEGAME_RUN_ID: the launcher sets it; "" when
   /// unset, so processes started by hand need one exported per run).
@@ -138,6 +143,7 @@ struct ChildArgs {
   std::string config;
   int domain = -1;
   std::string profile;
+  /// The run directory (the monitor's; "" for the others).
   std::string out;
   int process = -1;
   /// This process's RTPS participant id (-1: the conventional one above).
@@ -149,7 +155,7 @@ struct ChildArgs {
   /// The participant id to take: participant_id, or `conventional` when none was given.
   int ParticipantId(int conventional) const { return participant_id >= 0 ? participant_id : conventional; }
 };
-ChildArgs ParseChildArgs(int argc, char** argv, bool needs_process);
+ChildArgs ParseChildArgs(int argc, char** argv, ChildRole role);
 /// The config's swarm.security and the --security flag agree (InputError when not: a process
 /// started by hand without --security would run open under a config that says secured, and one
 /// with it would leave a config.yaml that says open); says so on stdout when secured.
@@ -219,7 +225,6 @@ void EndWithoutTeardown(Node& node, int code);
 /// Runs a child's main body and returns its exit code. On an exception it returns 1 (stopped,
 /// silently: a stop is no error) or prints the error and returns 2 (bad input), 5 (an output
 /// could not be written) or 3 (a DDS or internal failure).
-int RunChild(const char* role, int (*body)(const ChildArgs&), int argc, char** argv,
-             bool needs_process);
+int RunChild(const char* role, int (*body)(const ChildArgs&), int argc, char** argv, ChildRole kind);
 
 }  // namespace dronegame::dds

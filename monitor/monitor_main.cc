@@ -54,6 +54,11 @@ class Monitor {
         writer_(out_, config, scenario_, metrics_, "distributed", true),
         members_(layout_, args.run, ConfigHash(config)) {
     if (config.swarm.plan_feed) plan_in_.emplace(node_, dds::kPlanTopic, dds::kFeedReader);
+    // (at once, as the run's other files: a run that ended before its first frame has it, with
+    // its header alone; it had none)
+    dds_log_.Open(out_ + "/dds.csv",
+                  "step,time_s,trajectories_to_world,commands_to_world,negotiation_messages,"
+                  "predictions_relayed,lost_drones,samples_dropped_by_world");
     // (a checkpoint has the section too: a killed monitor's last one is the run's summary)
     writer_.SetCheckpointExtra([this](JsonWriter& j) { Figures(j, ""); });
   }
@@ -223,11 +228,6 @@ class Monitor {
   /// cumulatively); wall-clock dependent only through repairs, not in the in-process run.
   void DdsRow(const FrameData& m) {
     if (m.final_frame) return;
-    if (!dds_log_.is_open()) {
-      dds_log_.Open(out_ + "/dds.csv",
-                    "step,time_s,trajectories_to_world,commands_to_world,negotiation_messages,"
-                    "predictions_relayed,lost_drones,samples_dropped_by_world");
-    }
     const WorldCounters& b = world_;
     const WorldCounters& c = m.counters;
     const bool first = m.seq == 0;

@@ -55,3 +55,27 @@ grep -q '"complete": true' "$tmp/late/summary.json" || fail "the late-stop run's
 grep -q "$tmp/late: complete in" "$tmp/log" || fail "the launcher did not say complete"
 assert_clean "$tmp" "$tmp/shm.before" || fail "something of the late-stop run was left"
 echo "ok: a stop after the run completed: exit 0, summary complete, nothing left"
+
+# Stopped while starting, before the first step: every file the run would have is there, with
+# its header (planners.csv, dds.csv and comm.csv were made at the first step's rows: a script
+# reading an interrupted run found them missing).
+"$bin" run "$src/configs/headon.yaml" --out "$tmp/early" --set scenario.drones=10 --set comm.loss=0.2 \
+  > "$tmp/log" 2>&1 &
+launcher=$!
+for _ in $(seq 1 300); do [ -s "$tmp/early/summary.json" ] && break; sleep 0.02; done
+kill -INT "$launcher"
+set +e; wait "$launcher"; rc=$?; set -e
+[ "$rc" -eq 1 ] || fail "stopped while starting: exit $rc, want 1"
+if [ "$(json_number "$tmp/early/summary.json" steps)" -eq 0 ]; then
+  for f in planners dds comm trajectories solver; do
+    [ "$(head -c 5 "$tmp/early/$f.csv" 2>/dev/null)" = "$(head -c 5 "$tmp/r/$f.csv")" ] ||
+      fail "stopped before its first step: $f.csv missing or without its header"
+  done
+  grep -q '"complete": false' "$tmp/early/summary.json" || fail "stopped while starting: summary not marked incomplete"
+  /usr/bin/python3 "$src/tests/check_run_dir.py" "$tmp/early" > "$tmp/check.log" ||
+    { cat "$tmp/check.log"; fail "the files of a run stopped while starting"; }
+  echo "ok: stopped before its first step, every file is there with its header"
+else
+  echo "note: the run had recorded steps when stopped; the case before the first step not exercised"
+fi
+assert_clean "$tmp" "$tmp/shm.before" || fail "something of the run stopped while starting was left"

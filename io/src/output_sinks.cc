@@ -208,17 +208,19 @@ class FlowCsv final : public ObservationSink {
   }
 };
 
-/// comm.csv: the fault model's counters of each period; written only when the model is on.
+/// comm.csv: the fault model's counters of each period; written only when the model is on
+/// (opened at once then, as the other files: a run that ended before its first step had none).
 class CommCsv final : public OutputSink {
  public:
-  explicit CommCsv(const SinkSetup& s) : path_(s.dir + "/comm.csv") {}
-  void OnStep(const StepView& v, const RunMetrics&) override {
-    if (!v.comm) return;
-    if (!csv_.is_open()) {
-      csv_.Open(path_,
+  explicit CommCsv(const SinkSetup& s) {
+    if (s.comm_active) {
+      csv_.Open(s.dir + "/comm.csv",
                 "step,time_s,sent,delivered,dropped,out_of_range,delayed,silenced,uses_live,"
                 "uses_shifted,uses_constant_velocity,mean_prediction_age_s");
     }
+  }
+  void OnStep(const StepView& v, const RunMetrics&) override {
+    if (!v.comm || !csv_.is_open()) return;
     const CommStats& c = *v.comm;
     const CommStats& b = last_;
     const long long uses = (c.uses_live - b.uses_live) + (c.uses_shifted - b.uses_shifted) +
@@ -234,7 +236,6 @@ class CommCsv final : public OutputSink {
   void OnFinish(const RunMetrics&, const RunResult&) override { csv_.Close(); }
 
  private:
-  std::string path_;
   CsvFile csv_;
   CommStats last_;
 };
@@ -293,6 +294,7 @@ SinkSetup MakeSinkSetup(const std::string& dir, const Config& config, const Scen
   s.period_s = config.control.period_s;
   s.plans_every_s = config.monitor.plans_every_s;
   s.write_trajectories = write_trajectories;
+  s.comm_active = config.comm.Active();
   return s;
 }
 
@@ -331,13 +333,15 @@ void PlansCsv::OnStep(const StepView& v, const RunMetrics&) {
   csv_->Commit();
 }
 
-PlannersCsv::PlannersCsv(const SinkSetup& s) : csv_(std::make_unique<CsvFile>()), path_(s.dir + "/planners.csv") {}
+// (opened at once, as the other files: a run that ended before its first step had none)
+PlannersCsv::PlannersCsv(const SinkSetup& s) : csv_(std::make_unique<CsvFile>()) {
+  csv_->Open(s.dir + "/planners.csv", "step,time_s,drone,solve_s");
+}
 PlannersCsv::~PlannersCsv() = default;
 void PlannersCsv::OnFinish(const RunMetrics&, const RunResult&) { csv_->Close(); }
 
 void PlannersCsv::OnStep(const StepView& v, const RunMetrics&) {
   if (v.drone_solve_s.empty()) return;
-  if (!csv_->is_open()) csv_->Open(path_, "step,time_s,drone,solve_s");
   for (std::size_t i = 0; i < v.drone_solve_s.size(); ++i) {
     const double solve_s = v.drone_solve_s[i];
     if (!std::isnan(solve_s)) csv_->Row("%d,%.10g,%zu,%.6g", v.step, v.t_s, i, solve_s);

@@ -25,6 +25,7 @@ struct SinkSetup {
   double period_s = 0.1;                    ///< control.period_s
   double plans_every_s = 0.0;               ///< monitor.plans_every_s (0: no plans.csv)
   bool write_trajectories = true;           ///< trajectories.csv and plans.csv
+  bool comm_active = false;                 ///< the fault model is on (comm.csv)
 };
 SinkSetup MakeSinkSetup(const std::string& dir, const Config& config, const Scenario& scenario,
                         bool write_trajectories);
@@ -76,7 +77,6 @@ class PlannersCsv final : public OutputSink {
 
  private:
   std::unique_ptr<CsvFile> csv_;
-  std::string path_;
 };
 
 /// Every sink of a run directory, in the order of docs/outputs.md (drones.csv is written at once,

@@ -356,6 +356,7 @@ int Sweep(const Args& a) {
   const int jobs = a.jobs > 0 ? a.jobs : std::max(1u, std::thread::hardware_concurrency());
   const std::string out = a.out.empty() ? "runs/sweep" : a.out;
   const RunDirectory claim(out, a.replace, a.resume);
+  if (a.resume) CheckSweepResume(spec, runs, out, shard);  // (refused before the start is announced)
   const std::string of_shard =
       a.shard.empty() ? "" : ", shard " + a.shard + ": " + std::to_string(held) + (held == 1 ? " run" : " runs");
   std::fprintf(stderr, "dronegame: sweep of %zu runs%s, %d at a time -> %s\n", runs.size(), of_shard.c_str(), jobs,
@@ -458,6 +459,7 @@ int Merge(const Args& a) {
     if (e) throw OutputError("merge: copying " + dir + " to " + (out / "runs").string() + ": " + e.message());
     ++copied;
   }
+  WriteFile(a.out + "/shard.json", merged.shard_json);
   WriteFile(a.out + "/table.csv", merged.table);
   std::printf("%s/table.csv: merged from %zu shards, %d run directories copied to %s/runs/\n", a.out.c_str(),
               shards.size(), copied, a.out.c_str());

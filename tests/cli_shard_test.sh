@@ -159,11 +159,41 @@ out=$("$bin" merge "$tmp/c1" "$tmp/c2" --out "$tmp/cm" 2>&1) && grep -q '^0000,"
 mkdir -p "$tmp/co1" "$tmp/co2"
 ln -s "$src/configs" "$tmp/co1/configs"; ln -s "$src/configs" "$tmp/co2/configs"
 printf 'base: %s/configs/headon.yaml\nset:\n  scenario.drones: 4\n  sim.duration_s: 1\n  swarm.dds_profile: configs/dds/loopback.xml\nseeds: [1, 2]\n' "$src" > "$tmp/hosts.yaml"
-(cd "$tmp/co1" && "$bin" sweep "$tmp/hosts.yaml" --out "$tmp/h1" --shard 1/2 > /dev/null 2>&1) &&
-  (cd "$tmp/co2" && "$bin" sweep "$tmp/hosts.yaml" --out "$tmp/h2" --shard 2/2 > /dev/null 2>&1) &&
+(cd "$tmp/co1" && "$bin" sweep "$tmp/hosts.yaml" --out "$tmp/h1" --shard 1/2 > "$tmp/h1.log" 2>&1) &&
+  (cd "$tmp/co2" && "$bin" sweep "$tmp/hosts.yaml" --out "$tmp/h2" --shard 2/2 > "$tmp/h2.log" 2>&1) &&
   out=$("$bin" merge "$tmp/h1" "$tmp/h2" --out "$tmp/hm" 2>&1) &&
   echo "ok: shards from two working directories with a relative dds_profile merge" ||
-  { echo "FAIL: shards from two working directories: ${out:-a shard failed}"; fail=1; }
+  { echo "FAIL: shards from two working directories: $out"; cat "$tmp"/h[12].log; fail=1; }
+# The merged directory is a sweep of one shard (shard.json 1/1): a run or a sweep with --replace
+# into one of its runs is refused, as into any sweep's (it replaced the run, and table.csv no
+# longer described runs/), and `sweep --resume` without --shard continues it.
+grep -q '"k": 1, "n": 1, "runs": 8, .*"merged_from": 3' "$tmp/merged/shard.json" || { echo "FAIL: the merged shard.json"; cat "$tmp/merged/shard.json"; fail=1; }
+cp -r "$tmp/merged" "$tmp/mcopy"
+out=$("$bin" run "$src/configs/oneonone.yaml" --inprocess --out "$tmp/mcopy/runs/0000" --replace 2>&1); rc=$?
+out2=$("$bin" sweep "$tmp/sweep.yaml" --out "$tmp/mcopy/runs/0001" --replace 2>&1); rc2=$?
+[ "$rc" -eq 2 ] && [ "$rc2" -eq 2 ] && grep -q "inside the sweep directory $tmp/mcopy" <<<"$out" &&
+  cmp -s "$tmp/merged/runs/0000/summary.json" "$tmp/mcopy/runs/0000/summary.json" &&
+  echo "ok: a run or sweep into a merged sweep's run is refused" || { echo "FAIL: into a merged run: $rc $out / $rc2 $out2"; fail=1; }
+out=$("$bin" sweep "$tmp/sweep.yaml" --out "$tmp/mcopy" --resume 2>&1); rc=$?
+[ "$rc" -eq 0 ] && [ "$(grep -c 'kept, it completed before' <<<"$out")" -eq 8 ] &&
+  cmp -s <(cut -d, -f"$keep" "$tmp/all/table.csv") <(cut -d, -f"$keep" "$tmp/mcopy/table.csv") &&
+  echo "ok: a merged sweep resumes as the unsharded sweep, every run kept" || { echo "FAIL: resume a merged sweep: $rc $out"; fail=1; }
+# Shards of two builds (shard.json names the build): not merged into one table, nor resumed by
+# another build (they were, and a table held two builds' figures under the same names).
+cp -r "$tmp/s2" "$tmp/s2_other_build"
+sed -i 's/"build": "[^"]*"/"build": "0.0.9 0123456789ab"/' "$tmp/s2_other_build/shard.json"
+out=$("$bin" merge "$tmp/s1" "$tmp/s2_other_build" "$tmp/s3" --out "$tmp/m_builds" 2>&1); rc=$?
+[ "$rc" -eq 2 ] && grep -q "s2_other_build: made by dronegame 0.0.9 0123456789ab, $tmp/s1 by dronegame .*: a merged table holds one build's runs" <<<"$out" &&
+  [ ! -e "$tmp/m_builds" ] && echo "ok: shards of two builds are not merged" || { echo "FAIL: two builds merged: $rc $out"; fail=1; }
+out=$("$bin" sweep "$tmp/sweep.yaml" --out "$tmp/s2_other_build" --shard 2/3 --resume 2>&1); rc=$?
+[ "$rc" -eq 2 ] && grep -q "its runs were made by dronegame 0.0.9 0123456789ab, this is dronegame .*resume it with that build" <<<"$out" &&
+  ! grep -q "dronegame: sweep of" <<<"$out" && echo "ok: another build's shard is not resumed, and nothing is announced first" ||
+  { echo "FAIL: another build resumed: $rc $out"; fail=1; }
+# The same sweep split otherwise is named as such (it was "a shard of another sweep").
+"$bin" sweep "$tmp/sweep.yaml" --out "$tmp/t1" --shard 1/2 > /dev/null 2>&1
+out=$("$bin" merge "$tmp/s1" "$tmp/t1" --out "$tmp/m_split" 2>&1); rc=$?
+[ "$rc" -eq 2 ] && grep -q "t1: shard 1/2 of the sweep $tmp/s1 is shard 1/3 of: the same sweep split otherwise" <<<"$out" &&
+  echo "ok: shards of two splits are named so" || { echo "FAIL: two splits: $rc $out"; fail=1; }
 out=$("$bin" sweep "$tmp/sweep.yaml" --out "$tmp/bad" --shard 4/3 2>&1); rc=$?
 [ "$rc" -eq 2 ] && grep -q -- "--shard expects K/N" <<<"$out" && echo "ok: --shard 4/3 refused" || { echo "FAIL: --shard 4/3: $rc"; fail=1; }
 exit $fail

@@ -27,6 +27,7 @@
 #include "dronegame/io/json.h"
 #include "dronegame/io/manifest.h"
 #include "dronegame/io/run_output.h"
+#include "dronegame/io/version.h"
 
 namespace dronegame {
 
@@ -315,8 +316,24 @@ namespace {
 /// shard.json's fields (as RunSweep writes them).
 struct ShardInfo {
   long long k = 0, n = 0, runs = 0;
+  std::string sweep;    // the hash of the sweep file's text
   std::string configs;  // the hash of every run's resolved config (ConfigsHash)
+  std::string build;    // the build that ran it (ThisBuild; "" in a shard of an older dronegame)
 };
+
+/// This binary's identity in shard.json: its version and git commit.
+std::string ThisBuild() { return std::string(Version()) + " " + GitCommit(); }
+
+std::string ShardJson(const ShardInfo& s, const std::string& extra = "") {
+  return "{\"k\": " + std::to_string(s.k) + ", \"n\": " + std::to_string(s.n) + ", \"runs\": " +
+         std::to_string(s.runs) + ", \"sweep\": \"" + s.sweep + "\", \"configs\": \"" + s.configs +
+         "\", \"build\": \"" + s.build + "\"" + extra + "}\n";
+}
+
+/// A build named in a message: "" (not recorded) said so.
+std::string BuildName(const std::string& build) {
+  return build.empty() ? "a dronegame that did not record its build" : "dronegame " + build;
+}
 /// The fields of a table.csv line, split at commas outside double quotes (a swept text value is
 /// quoted as ConfigValue quotes it, \" inside), each as written.
 std::vector<std::string> SplitFields(const std::string& line) {
@@ -356,10 +373,13 @@ ShardInfo ReadShardInfo(const std::string& dir) {
   const std::string path = dir + "/shard.json";
   if (!fs::exists(path)) throw InputError(dir + ": no shard.json (not the output of dronegame sweep)");
   const std::string t = ReadTextFile(path, "shard.json");
-  auto field = [&](const char* key) -> std::string {
+  auto field = [&](const char* key, bool required = true) -> std::string {
     const std::string k = std::string("\"") + key + "\": ";
     const auto at = t.find(k);
-    if (at == std::string::npos) throw InputError(path + ": no " + key);
+    if (at == std::string::npos) {
+      if (!required) return "";
+      throw InputError(path + ": no " + key);
+    }
     const auto from = at + k.size();
     const auto to = t.find_first_of(",}", from);
     std::string v = t.substr(from, to - from);
@@ -379,7 +399,8 @@ ShardInfo ReadShardInfo(const std::string& dir) {
     throw InputError(path + ": no configs hash (a shard of an older dronegame, which named its sweep by the "
                             "sweep file's text only): run the shard again");
   }
-  const ShardInfo info{number("k"), number("n"), number("runs"), field("configs")};
+  const ShardInfo info{number("k"), number("n"), number("runs"), field("sweep", false), field("configs"),
+                       field("build", false)};
   if (info.n < 1 || info.k < 1 || info.k > info.n) {
     throw InputError(path + ": shard " + std::to_string(info.k) + " of " + std::to_string(info.n) +
                      " (K/N with 1 <= K <= N)");
@@ -418,11 +439,22 @@ MergedTable MergeSweepTables(const std::vector<std::string>& shard_dirs) {
   for (std::size_t q = 0; q < shard_dirs.size(); ++q) {
     const std::string& d = shard_dirs[q];
     const ShardInfo& s = infos[q];
-    if (s.n != first.n || s.runs != first.runs || s.configs != first.configs) {
-      const std::string why = s.n != first.n       ? "a split in " + std::to_string(s.n) + " shards, not " + std::to_string(first.n)
-                              : s.runs != first.runs ? std::to_string(s.runs) + " runs, not " + std::to_string(first.runs)
-                                                     : "other runs (their resolved configs, case names or keep_runs differ: another sweep file, or its base config changed between the shards)";
+    if (s.runs != first.runs || s.configs != first.configs) {
+      const std::string why = s.runs != first.runs ? std::to_string(s.runs) + " runs, not " + std::to_string(first.runs)
+                                                   : "other runs (their resolved configs, case names or keep_runs differ: another sweep file, or its base config changed between the shards)";
       throw InputError(d + ": a shard of another sweep than " + shard_dirs.front() + ": " + why);
+    }
+    if (s.n != first.n) {
+      throw InputError(d + ": shard " + std::to_string(s.k) + "/" + std::to_string(s.n) + " of the sweep " +
+                       shard_dirs.front() + " is shard " + std::to_string(first.k) + "/" + std::to_string(first.n) +
+                       " of: the same sweep split otherwise (merge the N shards of one split)");
+    }
+    // (one table, one build's figures: a build that changed a figure's definition under the same
+    // name, or fixed a solver, would be merged unseen beside the other's rows)
+    if (s.build != first.build) {
+      throw InputError(d + ": made by " + BuildName(s.build) + ", " + shard_dirs.front() + " by " +
+                       BuildName(first.build) + ": a merged table holds one build's runs (run the shards of "
+                       "one build again with it)");
     }
     if (!ks.insert(s.k).second) throw InputError(d + ": shard " + std::to_string(s.k) + " is there twice");
   }
@@ -491,6 +523,10 @@ MergedTable MergeSweepTables(const std::vector<std::string>& shard_dirs) {
   }
   if (expect != first.runs) throw InputError("merge: run " + std::to_string(expect) + " is in no shard");
   MergedTable m;
+  // (the merged directory is a sweep of one shard: a run or sweep into it is refused as into any
+  // sweep's, and `sweep --resume` without --shard continues it)
+  m.shard_json = ShardJson({1, 1, first.runs, first.sweep, first.configs, first.build},
+                           ", \"merged_from\": " + std::to_string(shard_dirs.size()));
   m.table = header + "\n";
   for (const auto& [run, line] : rows) {
     m.table += line + "\n";
@@ -505,6 +541,29 @@ MergedTable MergeSweepTables(const std::vector<std::string>& shard_dirs) {
   return m;
 }
 
+void CheckSweepResume(const SweepSpec& spec, const std::vector<SweepRun>& runs, const std::string& out_dir,
+                      const Shard& shard) {
+  if (!fs::exists(out_dir + "/shard.json")) {
+    throw InputError(out_dir + ": no shard.json: not a sweep's directory, or one made by an older dronegame; "
+                     "nothing to resume (run the sweep with --replace)");
+  }
+  const ShardInfo was = ReadShardInfo(out_dir);
+  if (was.configs != ConfigsHash(runs, spec.keep_runs) || was.runs != static_cast<long long>(runs.size())) {
+    throw InputError(out_dir + ": holds another sweep (its runs' configs, case names or keep_runs differ: a changed "
+                     "sweep file or base config); --resume continues only the same sweep (--replace starts it anew)");
+  }
+  if (was.k != shard.k || was.n != shard.n) {
+    throw InputError(out_dir + ": holds shard " + std::to_string(was.k) + "/" + std::to_string(was.n) +
+                     " of this sweep, not " + std::to_string(shard.k) + "/" + std::to_string(shard.n));
+  }
+  // (the runs kept and the runs made anew would be two builds' in one table)
+  if (was.build != ThisBuild()) {
+    throw InputError(out_dir + ": its runs were made by " + BuildName(was.build) + ", this is dronegame " +
+                     ThisBuild() + ": a resumed sweep's table would hold two builds' runs (resume it with that "
+                     "build, or --replace starts it anew)");
+  }
+}
+
 int RunSweep(const SweepSpec& spec, const std::vector<SweepRun>& runs, const std::string& out_dir,
              int jobs, const std::vector<std::string>& command, const Shard& shard,
              const std::atomic<bool>* stop, bool resume) {
@@ -512,24 +571,10 @@ int RunSweep(const SweepSpec& spec, const std::vector<SweepRun>& runs, const std
   // before its table can be resumed).
   // (configs: which runs, whatever the sweep file's words: a base config changed between two
   // shards is another sweep, a comment added to the sweep file is not)
-  const std::string configs = ConfigsHash(runs, spec.keep_runs);
-  const std::string shard_json = "{\"k\": " + std::to_string(shard.k) + ", \"n\": " + std::to_string(shard.n) +
-                                 ", \"runs\": " + std::to_string(runs.size()) + ", \"sweep\": \"" + spec.hash +
-                                 "\", \"configs\": \"" + configs + "\"}\n";
+  const std::string shard_json = ShardJson({shard.k, shard.n, static_cast<long long>(runs.size()), spec.hash,
+                                            ConfigsHash(runs, spec.keep_runs), ThisBuild()});
   if (resume) {
-    if (!fs::exists(out_dir + "/shard.json")) {
-      throw InputError(out_dir + ": no shard.json: not a sweep's directory, or one made by an older dronegame; "
-                       "nothing to resume (run the sweep with --replace)");
-    }
-    const ShardInfo was = ReadShardInfo(out_dir);
-    if (was.configs != configs || was.runs != static_cast<long long>(runs.size())) {
-      throw InputError(out_dir + ": holds another sweep (its runs' configs, case names or keep_runs differ: a changed "
-                       "sweep file or base config); --resume continues only the same sweep (--replace starts it anew)");
-    }
-    if (was.k != shard.k || was.n != shard.n) {
-      throw InputError(out_dir + ": holds shard " + std::to_string(was.k) + "/" + std::to_string(was.n) +
-                       " of this sweep, not " + std::to_string(shard.k) + "/" + std::to_string(shard.n));
-    }
+    CheckSweepResume(spec, runs, out_dir, shard);
     // (the earlier attempt's table is stale from here on: merged after a resume killed in turn,
     // it would pair its rows with run directories that completed since)
     std::error_code ec;

@@ -62,6 +62,12 @@ struct Shard {
 /// Parses "K/N" (1 <= K <= N <= 100000); InputError otherwise.
 Shard ParseShard(const std::string& text);
 
+/// Whether `out_dir` can be resumed as this shard of this sweep (RunSweep's `resume`): its
+/// shard.json names the same runs (configs, case names, keep_runs), the same shard, and this
+/// build (a table holds one build's runs). InputError, saying which differs, when not.
+void CheckSweepResume(const SweepSpec& spec, const std::vector<SweepRun>& runs, const std::string& out_dir,
+                      const Shard& shard);
+
 /// Runs every run of the shard with `jobs` worker threads and writes out_dir/table.csv (its runs'
 /// rows, in run order) and out_dir/runs/NNNN/. Returns the number of runs that did not complete.
 /// Once *stop is set (a signal), the running runs end at their last whole period and no other
@@ -77,7 +83,7 @@ int RunSweep(const SweepSpec& spec, const std::vector<SweepRun>& runs, const std
 /// The table `dronegame merge` assembles from the tables of shard directories: the same header
 /// everywhere, every run once, in run order: the unsharded sweep's table (but its wall-clock
 /// columns). Each shard's DIR/shard.json (K, N, runs, the hash of every run's resolved config)
-/// must say they are the N shards of one sweep. InputError when not, when a run appears twice or
+/// must say they are the N shards of one split of one sweep, made by one build. InputError when not, when a run appears twice or
 /// one is missing, or a table is cut short. Reads only: the caller writes `table` once every
 /// shard passed (a refused merge leaves its --out as it was). `incomplete`: how many runs did not
 /// complete (complete = false: runs of an interrupted shard, which has a row for each of its runs).
@@ -85,6 +91,9 @@ int RunSweep(const SweepSpec& spec, const std::vector<SweepRun>& runs, const std
 /// to copy beside the table (the reports and plots read them, as in an unsharded sweep's).
 struct MergedTable {
   std::string table;
+  /// The merged directory's shard.json: shard 1/1 of the sweep (a sweep's directory: resumable,
+  /// and no run or sweep goes inside it).
+  std::string shard_json;
   int incomplete = 0;
   std::vector<std::string> incomplete_shards;  // the shard directories holding them
   std::vector<std::string> run_dirs;

@@ -59,6 +59,9 @@ install(DIRECTORY ${CMAKE_SOURCE_DIR}/configs/ DESTINATION share/dronegame/confi
 # P/share/dronegame/scripts/table1_report.py and so on.
 file(GLOB DRONEGAME_REPORTS CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/scripts/*_report.py)
 install(FILES ${DRONEGAME_REPORTS} ${CMAKE_SOURCE_DIR}/scripts/run_files.py DESTINATION share/dronegame/scripts)
+# (and the Slurm array job docs/config.md describes: under Slurm it finds an installed tree's
+# dronegame on PATH, or DRONEGAME)
+install(PROGRAMS ${CMAKE_SOURCE_DIR}/scripts/slurm_sweep.sh DESTINATION share/dronegame/scripts)
 install(DIRECTORY ${CMAKE_SOURCE_DIR}/docs/img DESTINATION share/doc/dronegame)
 # (with the pages they link to: method-notes.md, table1.md, baselines.md, performance.md, history.md)
 install(FILES ${CMAKE_SOURCE_DIR}/docs/method.md ${CMAKE_SOURCE_DIR}/docs/method-notes.md

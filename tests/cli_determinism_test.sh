@@ -32,13 +32,13 @@ PY
 odd="$tmp/it's a run"
 "$bin" run "$src/configs/headon.yaml" "${args[@]}" --set scenario.seed=2 --out "$odd" >/dev/null
 again=$(/usr/bin/python3 -c 'import json, sys; print(json.load(open(sys.argv[1]))["reproduce"])' "$odd/manifest.json")
-(PATH="$(dirname "$bin"):$PATH"; eval "$again") >/dev/null 2>&1 || { echo "FAIL: reproduce does not run: $again"; exit 1; }
+(PATH=/usr/bin:/bin; eval "$again") >/dev/null 2>&1 || { echo "FAIL: reproduce does not run: $again"; exit 1; }
 cmp "$odd/trajectories.csv" "$odd-again/trajectories.csv" || { echo "FAIL: reproduce ($again) did not reproduce the run"; exit 1; }
 # Made with a relative --out with a trailing slash, it reruns from another directory, beside the
 # run (it named a path relative to where the run was started, and put DIR/-again inside DIR).
 (cd "$tmp" && "$bin" run "$src/configs/headon.yaml" "${args[@]}" --out rel/ >/dev/null)
 again=$(/usr/bin/python3 -c 'import json, sys; print(json.load(open(sys.argv[1]))["reproduce"])' "$tmp/rel/manifest.json")
-(cd / && PATH="$(dirname "$bin"):$PATH" && eval "$again") >/dev/null 2>&1 || { echo "FAIL: reproduce from / does not run: $again"; exit 1; }
+(cd / && PATH=/usr/bin:/bin && eval "$again") >/dev/null 2>&1 || { echo "FAIL: reproduce from / does not run: $again"; exit 1; }
 [ -d "$tmp/rel-again" ] && [ ! -e "$tmp/rel/-again" ] || { echo "FAIL: reproduce's --out: $again"; exit 1; }
 cmp "$tmp/rel/trajectories.csv" "$tmp/rel-again/trajectories.csv" || { echo "FAIL: reproduce ($again) from / differs"; exit 1; }
 # A sweep's run is reproduced too: its `reproduce` goes beside the sweep (SWEEP-NNNN-again), since
@@ -46,7 +46,7 @@ cmp "$tmp/rel/trajectories.csv" "$tmp/rel-again/trajectories.csv" || { echo "FAI
 printf 'base: %s\nkeep_runs: true\nseeds: [1, 2]\nset:\n  scenario.drones: 4\n  sim.duration_s: 1\n' "$src/configs/headon.yaml" > "$tmp/sw.yaml"
 "$bin" sweep "$tmp/sw.yaml" --out "$tmp/sw" --jobs 1 >/dev/null 2>&1 || { echo "FAIL: the sweep did not run"; exit 1; }
 again=$(/usr/bin/python3 -c 'import json, sys; print(json.load(open(sys.argv[1]))["reproduce"])' "$tmp/sw/runs/0001/manifest.json")
-(cd / && PATH="$(dirname "$bin"):$PATH" && eval "$again") >/dev/null 2>&1 || { echo "FAIL: a sweep run's reproduce does not run: $again"; exit 1; }
+(cd / && PATH=/usr/bin:/bin && eval "$again") >/dev/null 2>&1 || { echo "FAIL: a sweep run's reproduce does not run: $again"; exit 1; }
 cmp "$tmp/sw/runs/0001/trajectories.csv" "$tmp/sw-0001-again/trajectories.csv" || { echo "FAIL: $again did not reproduce the sweep's run"; exit 1; }
 # A relative path in the config (swarm.dds_profile, swarm.security_dir) is the working
 # directory's, held absolute: config.yaml reruns the run from anywhere.

@@ -15,6 +15,7 @@ for f in bin/dronegame bin/dronegame-world bin/dronegame-planner bin/dronegame-m
          share/dronegame/view.py share/dronegame/configs/headon.yaml \
          share/dronegame/configs/sweeps/table1.yaml share/doc/dronegame/method.md \
          share/dronegame/scripts/table1_report.py share/dronegame/scripts/run_files.py \
+         share/dronegame/scripts/slurm_sweep.sh \
          share/doc/dronegame/img/baselines.png; do
   [ -e "$p/$f" ] || { echo "FAIL: $f not installed"; exit 1; }
 done
@@ -31,6 +32,7 @@ grep -q "$p/bin/dronegame-world" dist/logs/processes.csv ||
 cmp inproc/trajectories.csv dist/trajectories.csv
 "$p/bin/dronegame" plot dist > plot.log 2>&1 || { echo "FAIL: installed plot"; cat plot.log; exit 1; }
 ls dist/plots/*.png > /dev/null
+"$p/bin/dronegame" view dist > view.log 2>&1 && [ -s dist/view.html ] || { echo "FAIL: installed view"; cat view.log; exit 1; }
 # The installed report helpers run (they import run_files.py from beside them).
 /usr/bin/python3 "$p/share/dronegame/scripts/run_report.py" dist > report.log 2>&1 ||
   { echo "FAIL: installed run_report.py"; cat report.log; exit 1; }

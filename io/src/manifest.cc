@@ -29,6 +29,13 @@ std::string ShellWord(const std::string& w) {
   for (char c : w) q += c == '\'' ? std::string("'\\''") : std::string(1, c);
   return q + "'";
 }
+/// This binary's absolute path (`reproduce` names it: a source build's is on no PATH), or
+/// "dronegame" when the kernel does not say.
+std::string ThisExecutable() {
+  std::error_code ec;
+  const std::filesystem::path exe = std::filesystem::read_symlink("/proc/self/exe", ec);
+  return ec || exe.empty() ? std::string("dronegame") : exe.string();
+}
 }  // namespace
 
 std::string ManifestJson(const std::string& dir, const Config& config, const RunInfo& info) {
@@ -59,7 +66,7 @@ std::string ManifestJson(const std::string& dir, const Config& config, const Run
   if (info.mode == "sweep" && at.parent_path().filename() == "runs" && at.parent_path().has_parent_path()) {
     rerun = at.parent_path().parent_path().string() + "-" + at.filename().string() + "-again";
   }
-  const std::string again = "dronegame run " + ShellWord(here + "/config.yaml") + " --out " + ShellWord(rerun) +
+  const std::string again = ShellWord(ThisExecutable()) + " run " + ShellWord(here + "/config.yaml") + " --out " + ShellWord(rerun) +
                             (info.mode == "distributed" ? "" : " --inprocess");
   j.Field("reproduce", again);
   j.Field("config", DumpConfig(config));

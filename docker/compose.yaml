@@ -4,6 +4,9 @@
 # fixed addresses given here). The resolved config and the outputs live in the volume `run`.
 #   docker compose -f docker/compose.yaml up --build
 #   docker compose -f docker/compose.yaml run --rm setup cat /run/dronegame/summary.json
+#   docker compose -f docker/compose.yaml ps -a --format '{{.Service}} {{.ExitCode}}'   # up exits 0 whatever the run did
+#   docker compose -f docker/compose.yaml down -v   # removes the volume: the next up may run again
+# A volume that holds an earlier run is refused by setup (the run would write over it in place).
 # Checked by tests/docker_compose_test.py (no Docker engine runs on the CI machines).
 name: dronegame
 
@@ -27,10 +30,14 @@ services:
       context: ..
       dockerfile: docker/Dockerfile
     image: dronegame:latest
+    # (built here, never pulled: without it Compose pulls a missing image before it builds)
+    pull_policy: build
     volumes:
       - run:/run/dronegame
     # The one resolved config every process reads (dronegame check prints it).
-    command: ["sh", "-c", "dronegame check configs/headon.yaml --set scenario.drones=4 --set sim.duration_s=20 --set swarm.drones_per_process=1 > /run/dronegame/config.yaml"]
+    # A volume holding an earlier run is refused: the monitor would write over its files in place
+    # and leave those only it wrote (copy them out, then `down -v`).
+    command: ["sh", "-c", "if [ -e /run/dronegame/summary.json ]; then echo 'setup: the volume run holds an earlier run (/run/dronegame/summary.json): copy it out, then docker compose -f docker/compose.yaml down -v' >&2; exit 2; fi; dronegame check configs/headon.yaml --set scenario.drones=4 --set sim.duration_s=20 --set swarm.drones_per_process=1 > /run/dronegame/config.yaml"]
     networks: [dds]
 
   world:
@@ -79,6 +86,9 @@ networks:
     ipam:
       config:
         - subnet: 172.28.0.0/24
+          # (addresses given to the other containers: the world's .10 and the monitor's .11 are
+          # kept out of them)
+          ip_range: 172.28.0.128/25
 
 volumes:
   run:

@@ -76,6 +76,19 @@ check("cmake --install build --prefix /opt/dronegame" in docker and "PATH=/opt/d
 check(os.path.isfile(os.path.join(src, "configs", "headon.yaml")), "setup's config is installed from configs/")
 check("install-deps.sh" in open(os.path.join(src, "scripts/build.sh")).read(), "build.sh installs")
 check(services["setup"]["build"]["dockerfile"] == "docker/Dockerfile", "setup builds docker/Dockerfile")
+# Built, never pulled (Compose pulls a missing image first unless told otherwise), and the fixed
+# addresses outside the range Docker gives the other containers.
+check(services["setup"].get("pull_policy") == "build", "setup must have pull_policy: build")
+ipam = compose["networks"]["dds"]["ipam"]["config"][0]
+check("ip_range" in ipam, "the network must keep the fixed addresses out of its ip_range")
+if "ip_range" in ipam:
+    base, bits = ipam["ip_range"].split("/")
+    first = int(base.rsplit(".", 1)[1])
+    size = 2 ** (32 - int(bits))
+    check(all(not (first <= int(a.rsplit(".", 1)[1]) < first + size) for a in addr.values()),
+          f"fixed addresses {addr} inside ip_range {ipam['ip_range']}")
+# A volume holding an earlier run is refused, not written over in place.
+check("summary.json" in setup and "exit 2" in setup, "setup must refuse a volume holding an earlier run")
 
 # Every shipped profile is well-formed XML (Fast DDS's parser lets "--" inside a comment pass;
 # other tools, and the XML standard, do not).

@@ -48,6 +48,8 @@ set_tests_properties(dist_end PROPERTIES RUN_SERIAL TRUE)
 add_test(NAME fuzz_config COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/fuzz_config_test.py $<TARGET_FILE:dronegame> ${CMAKE_SOURCE_DIR} 400)
 add_test(NAME baselines_report COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/baselines_report_test.sh $<TARGET_FILE:dronegame> ${CMAKE_SOURCE_DIR})
 add_test(NAME docs_links COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/docs_links_test.py ${CMAKE_SOURCE_DIR})
+# Every config key in the reference (docs/config.md, docs/comm.md), with the default the code has.
+add_test(NAME docs_config COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/docs_config_test.py $<TARGET_FILE:dronegame> ${CMAKE_SOURCE_DIR})
 add_test(NAME slurm_sweep COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/slurm_sweep_test.sh $<TARGET_FILE:dronegame> ${CMAKE_SOURCE_DIR})
 add_test(NAME reports COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/reports_test.sh $<TARGET_FILE:dronegame> ${CMAKE_SOURCE_DIR})
 add_test(NAME helpers_damaged COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/helpers_damaged_test.sh $<TARGET_FILE:dronegame> ${CMAKE_SOURCE_DIR})

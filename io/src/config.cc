@@ -275,7 +275,11 @@ class Reader {
     // reset, not =: yaml-cpp's assignment writes through to the node node_ referred to (the
     // section before), which an alias shares with other keys (`base: &b ...`, `scenario: *b`,
     // `other: *b` had both unknown sections pass the check).
-    node_.reset(root_[name]);
+    // (read through const: a non-const [] of a key not there adds it, and a ConfigFile's parsed
+    // nodes are shared by every resolution)
+    // (an invalid node, which reset refuses, when the section is not there: then an empty one)
+    const YAML::Node section = static_cast<const YAML::Node&>(root_)[name];
+    node_.reset(section ? section : YAML::Node());
     visited_.clear();
     known_.clear();
     if (node_ && !node_.IsNull()) {
@@ -422,7 +426,7 @@ class Reader {
   YAML::Node Get(const char* key) {
     visited_.insert(key);
     known_.push_back(key);
-    YAML::Node n = node_[key];
+    YAML::Node n = static_cast<const YAML::Node&>(node_)[key];
     if (!n) return n;
     const std::string dotted = section_ + "." + key;
     locations_[dotted] = Where(source_, n.Mark());
@@ -1164,12 +1168,17 @@ YAML::Node WithEntry(const YAML::Node& map, const std::string& key, const YAML::
 }
 }  // namespace
 
-Config ParseConfig(const std::string& yaml_text, const std::string& source,
-                   const std::vector<std::string>& overrides, const std::vector<std::string>& where) {
+namespace {
+/// A config's parsed top: a mapping (an empty document is an empty one).
+YAML::Node ParsedTop(const std::string& yaml_text, const std::string& source) {
   YAML::Node root = LoadStrictYaml(yaml_text, source);
   if (root.IsNull()) root = YAML::Node(YAML::NodeType::Map);
   if (!root.IsMap()) throw InputError(source + ": expected a mapping of sections at the top");
+  return root;
+}
 
+Config ResolveConfig(YAML::Node root, const std::string& source, const std::vector<std::string>& overrides,
+                     const std::vector<std::string>& where) {
   std::map<std::string, std::string> overridden;
   for (std::size_t i = 0; i < overrides.size(); ++i) {
     const std::string& o = overrides[i];
@@ -1227,6 +1236,29 @@ Config ParseConfig(const std::string& yaml_text, const std::string& source,
   c.where = r.Given();
   c.source = source;
   return c;
+}
+}  // namespace
+
+Config ParseConfig(const std::string& yaml_text, const std::string& source,
+                   const std::vector<std::string>& overrides, const std::vector<std::string>& where) {
+  return ResolveConfig(ParsedTop(yaml_text, source), source, overrides, where);
+}
+
+struct ConfigFile::Source {
+  std::string path;
+  std::string text;
+};
+
+ConfigFile::ConfigFile(const std::string& path) : source_(std::make_shared<const Source>(Source{path, ReadTextFile(path, "config file")})) {
+  (void)ParsedTop(source_->text, path);  // (a file that is no config fails here, once)
+}
+ConfigFile::~ConfigFile() = default;
+
+Config ConfigFile::Resolve(const std::vector<std::string>& overrides, const std::vector<std::string>& where) const {
+  // (parsed anew each time, not shared: nodes of one document put into another's merge their
+  // memories, so every resolution grew the first's, quadratically; and YAML::Clone drops the
+  // marks, the lines messages name)
+  return ResolveConfig(ParsedTop(source_->text, source_->path), source_->path, overrides, where);
 }
 
 std::vector<std::string> ConfigSections() {

@@ -265,6 +265,10 @@ std::vector<SweepRun> ExpandSweep(const SweepSpec& spec) {
   std::vector<std::pair<std::string, std::vector<std::string>>> cases = spec.cases;
   if (cases.empty()) cases.push_back({});
   std::vector<SweepRun> runs;
+  const ConfigFile base(spec.base);
+  // Runs whose scenario overrides (and game.v0_mps's, the one game key MakeScenario reads) are
+  // the same make the same scenario: checked once.
+  std::set<std::vector<std::string>> scenarios_made;
   for (const auto& [case_name, case_sets] : cases)
   for (const auto& p : points) {
     for (const auto& one : singles) {
@@ -285,8 +289,15 @@ std::vector<SweepRun> ExpandSweep(const SweepSpec& spec) {
           where.push_back(at == spec.written_at.end() ? std::string() : at->second + " (" + o + ")");
         }
         try {
-          r.config = LoadConfig(spec.base, r.overrides, where);
-          (void)MakeScenarioOf(r.config);  // fails here, not in a worker
+          r.config = base.Resolve(r.overrides, where);
+          std::vector<std::string> shaping;  // (the overrides of what MakeScenario reads)
+          for (const std::string& o : r.overrides) {
+            if (o.rfind("scenario.", 0) == 0 || o.rfind("game.v0_mps=", 0) == 0) shaping.push_back(o);
+          }
+          if (!scenarios_made.count(shaping)) {
+            (void)MakeScenarioOf(r.config);  // fails here, not in a worker
+            scenarios_made.insert(std::move(shaping));
+          }
         } catch (const InputError& e) {
           throw InputError(spec.source + ": run " + std::to_string(runs.size()) + ": " + e.what());
         }

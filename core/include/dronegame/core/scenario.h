@@ -61,7 +61,8 @@ struct Scenario {
 };
 
 /// Builds the scenario. Throws InputError when it cannot be built (for instance a box that cannot
-/// hold that many drones at the minimum separation).
+/// hold that many drones at the minimum separation). Of `game` it reads v0_mps alone (a sweep
+/// checks each scenario once on that ground: ExpandSweep, io/src/sweep.cc).
 Scenario MakeScenario(const ScenarioSpec& spec, const GameParams& game);
 
 /// A group scenario's start box as built: length along travel, width across, height [m]

@@ -3,6 +3,7 @@
 // place that knows YAML). Every key, its unit and valid range: docs/config.md.
 
 #include <map>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -104,6 +105,19 @@ std::string ReadTextFile(const std::string& path, const char* what);
 /// Same, from YAML text; `source` names it in messages.
 Config ParseConfig(const std::string& yaml_text, const std::string& source,
                    const std::vector<std::string>& overrides, const std::vector<std::string>& where = {});
+
+/// A config file read once, resolved against many sets of overrides (a sweep's runs): Resolve(o,
+/// w) is LoadConfig(path, o, w) without reading the file again.
+class ConfigFile {
+ public:
+  explicit ConfigFile(const std::string& path);
+  ~ConfigFile();
+  Config Resolve(const std::vector<std::string>& overrides, const std::vector<std::string>& where = {}) const;
+
+ private:
+  struct Source;
+  std::shared_ptr<const Source> source_;
+};
 
 /// The fully resolved config as YAML; ParseConfig(DumpConfig(c)) == c.
 std::string DumpConfig(const Config& c);

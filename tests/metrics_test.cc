@@ -305,8 +305,8 @@ TEST(RunMetrics, ObstacleEventsOfAPenetrationAndOfTheClearance) {
   const ObstacleEvent& e = inside.obstacle_events()[0];
   const double half = std::sqrt(0.75);
   EXPECT_EQ(sc.obstacles.Name(e.obstacle), "cylinder 0");
-  EXPECT_NEAR(e.start_s, 3.0 - half, 2e-3);  // linear between instants: O(dt^2) off the curve
-  EXPECT_NEAR(e.end_s, 3.0 + half, 2e-3);
+  EXPECT_NEAR(e.start_s, 3.0 - half, 1e-9);  // on the path (it was linear between instants, 2e-3 off)
+  EXPECT_NEAR(e.end_s, 3.0 + half, 1e-9);
   EXPECT_NEAR(e.min_distance_m, -0.5, 1e-12);
   EXPECT_NEAR(e.min_time_s, 3.0, 1e-9);
   EXPECT_FALSE(e.open);
@@ -320,8 +320,38 @@ TEST(RunMetrics, ObstacleEventsOfAPenetrationAndOfTheClearance) {
   EXPECT_TRUE(g.open);
   EXPECT_NEAR(g.min_distance_m, 1.0, 1e-12);
   const ObstacleEvent& c = clearance.obstacle_events()[1];
-  EXPECT_NEAR(c.start_s, 3.0 - std::sqrt(6.0), 2e-3);
-  EXPECT_NEAR(c.end_s, 3.0 + std::sqrt(6.0), 2e-3);
+  EXPECT_NEAR(c.start_s, 3.0 - std::sqrt(6.0), 1e-9);
+  EXPECT_NEAR(c.end_s, 3.0 + std::sqrt(6.0), 1e-9);
+}
+
+// A dip into the ground between two instants, out at both: z = 0.01 m at t = 0 and 0.1 s,
+// vz = -0.5 and +0.5 m/s. The path flown (the plant holds the period's acceleration, 10 m/s^2) is
+// z(t) = 0.01 - 0.5 t + 5 t^2, 2.5 mm deep at t = 0.05 s, below 0 for |t - 0.05| < sqrt(0.0005):
+// one event, seen (the instants alone had none). A cylinder grazed the same way likewise.
+TEST(RunMetrics, ObstacleEventsOnThePathBetweenInstants) {
+  Scenario sc;
+  sc.obstacles.ground_plane = true;
+  sc.obstacles.cylinders.push_back({0.0, 5.0, 1.0});
+  DroneSetup d;
+  d.desired = DesiredVelocity::Direction(Vec3(1, 0, 0));
+  sc.drones.push_back(d);
+  d.desired = DesiredVelocity::Direction(Vec3(0, 1, 0));
+  sc.drones.push_back(d);
+  RunMetrics m(sc);
+  // Drone 1 grazes the cylinder's surface (y = 4 at x = 0) the same way: y = 3.99 at both instants.
+  m.Observe(0.0, std::vector<DroneState>{{Vec3(0, 0, 0.01), Vec3(1, 0, -0.5)}, {Vec3(0, 3.99, 1), Vec3(0, 0.5, 0)}});
+  m.Observe(0.1, std::vector<DroneState>{{Vec3(0.1, 0, 0.01), Vec3(1, 0, 0.5)}, {Vec3(0, 3.99, 1), Vec3(0, -0.5, 0)}});
+  EXPECT_GT(m.min_obstacle_distance_m(), 0.0);  // (the instants' figure: out at both)
+  ASSERT_EQ(m.obstacle_events().size(), 2u);
+  const double half = std::sqrt(0.0005);
+  for (const ObstacleEvent& e : m.obstacle_events()) {
+    EXPECT_EQ(sc.obstacles.Name(e.obstacle), e.drone == 0 ? "ground" : "cylinder 0");
+    EXPECT_NEAR(e.min_distance_m, -0.0025, 1e-12);
+    EXPECT_NEAR(e.min_time_s, 0.05, 1e-9);
+    EXPECT_NEAR(e.start_s, 0.05 - half, 1e-9);
+    EXPECT_NEAR(e.end_s, 0.05 + half, 1e-9);
+    EXPECT_FALSE(e.open);
+  }
 }
 
 // A platoon at spacing 0.5 m and 1 m/s through the 2 m region: density 2 /m, flow 2 /s,

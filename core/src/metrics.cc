@@ -131,13 +131,145 @@ double MotionAccumulator::avg_speed_desired_mps() const {
 }
 
 // ---------------------------------------------------------------------------------------------
+// Events on the flown path (pairs and obstacles alike)
+
+namespace {
+/// Samples of a distance along one control interval, u in [0, 1] of the cubic Hermite curve
+/// through both instants' positions and velocities. The plant holds each grid step's
+/// acceleration, so with a period of one grid step that curve is the path flown (a parabola); a
+/// straight chord was up to 1.1 cm off it for the social force model, which missed losses of
+/// separation, and the instants alone missed dips into an obstacle (7% of a narrow bottleneck's).
+constexpr int kPathSamples = 16;
+struct PathScan {
+  static constexpr int kMost = 2 * kPathSamples + 1;
+  /// The path's points in order: the samples, and after each sample the smallest value of the
+  /// interval it begins where that interval may come below the level (a local minimum found where
+  /// the slope changes sign; two dips in one period each have theirs).
+  double pu[kMost], pf[kMost];
+  int points = 0;
+  double u_min = 0.0, f_min = 0.0;
+};
+
+/// value(u): a quantity that grows with the distance (the pairs' squared distance, an
+/// obstacle's signed distance), its ends f0 and f1 as the states give them, not as the curve
+/// rounds them (an open event closes where the next interval's start finds it); slope(u): its
+/// derivative, or a positive multiple; dist(f): the distance a value stands for; slack: the
+/// most the distance moves within 1/32 of the interval (its speed bound / 32): an interval whose
+/// ends' distances both stay that much above `level` never comes below it. False when a value is
+/// not finite (a run gone wild: no event this model can time).
+template <class Value, class Slope, class Dist>
+bool ScanPath(const Value& value, const Slope& slope, const Dist& dist, double f0, double f1, double level,
+              double slack, PathScan* p) {
+  double f[kPathSamples + 1];
+  for (int k = 0; k <= kPathSamples; ++k) {
+    f[k] = k == 0 ? f0 : k == kPathSamples ? f1 : value(static_cast<double>(k) / kPathSamples);
+    if (!std::isfinite(f[k])) return false;
+  }
+  p->points = 0;
+  p->u_min = 0.0;
+  p->f_min = f[0];
+  for (int k = 0; k <= kPathSamples; ++k) {
+    const double a = static_cast<double>(k) / kPathSamples;
+    p->pu[p->points] = a;
+    p->pf[p->points++] = f[k];
+    if (f[k] < p->f_min) {
+      p->u_min = a;
+      p->f_min = f[k];
+    }
+    if (k == kPathSamples || dist(std::min(f[k], f[k + 1])) - slack >= level) continue;
+    double lo = a, hi = static_cast<double>(k + 1) / kPathSamples;
+    if (!(slope(lo) < 0.0 && slope(hi) > 0.0)) continue;  // (its smallest at an end)
+    for (int q = 0; q < 60 && hi - lo > 1e-16; ++q) {
+      const double mid = 0.5 * (lo + hi);
+      (slope(mid) < 0.0 ? lo : hi) = mid;
+    }
+    const double u = 0.5 * (lo + hi), fu = value(u);
+    p->pu[p->points] = u;
+    p->pf[p->points++] = fu;
+    if (fu < p->f_min) {
+      p->u_min = u;
+      p->f_min = fu;
+    }
+  }
+  return true;
+}
+
+/// What one interval's path [t0, t0 + dt] does to an event below `level_f` (in value's terms):
+/// *open is the event open at its start (-1: none); a new one is make(start) pushed to *events;
+/// one that ends within (or, open, is at or above the level all along: it closed at the instant,
+/// within rounding) is closed, listed in *closed_now, and *open becomes -1. d_min: the distance
+/// of the scan's smallest value. Out and in again within one period is one event.
+template <class Event, class Value, class Make>
+void PathEvent(const PathScan& p, const Value& value, double level_f, double f1, double d_min, double t0, double dt,
+               double t_s, const Make& make, int* open, std::vector<Event>* events, std::vector<int>* closed_now) {
+  if (*open < 0 && p.f_min >= level_f) return;
+  // Where value = level, between a point at or above it and one below (or the other way round).
+  auto root = [&](double above, double below) {
+    for (int q = 0; q < 60 && std::fabs(above - below) > 1e-16; ++q) {
+      const double mid = 0.5 * (above + below);
+      (value(mid) >= level_f ? above : below) = mid;
+    }
+    return 0.5 * (above + below);
+  };
+  auto close = [&](Event& ev) {
+    ev.open = false;
+    closed_now->push_back(*open);
+    *open = -1;
+  };
+  if (p.f_min >= level_f) {
+    Event& ev = (*events)[*open];
+    ev.end_s = t0;
+    close(ev);
+    return;
+  }
+  // (from here on the minimum is below the level)
+  if (*open < 0) {
+    // The entry: the first point below, after the last one at or above it (the start, at or
+    // above, as no event was open).
+    int first = 0;
+    while (p.pf[first] >= level_f) ++first;
+    const double u_in = first == 0 ? 0.0 : root(p.pu[first - 1], p.pu[first]);
+    *open = static_cast<int>(events->size());
+    events->push_back(make(t0 + dt * u_in));
+  }
+  Event& ev = (*events)[*open];
+  if (d_min < ev.min_distance_m) {
+    ev.min_distance_m = d_min;
+    ev.min_time_s = t0 + dt * p.u_min;
+  }
+  if (f1 >= level_f) {
+    // Out again within this interval: between the last point below and the next one, at or above.
+    int last = p.points - 1;
+    while (p.pf[last] >= level_f) --last;
+    ev.end_s = t0 + dt * root(p.pu[last + 1], p.pu[last]);
+    close(ev);
+  } else {
+    ev.end_s = t_s;
+  }
+}
+
+/// The cubic Hermite curve's coefficients, x(u) = x0 + c1 u + c2 u^2 + c3 u^3 on [0, 1], through
+/// x0 and x1 with velocities w0 and w1 over dt.
+struct Hermite {
+  Vec3 c1, c2, c3;
+  Hermite(const Vec3& dx, const Vec3& w0, const Vec3& w1, double dt)
+      : c1(dt * w0), c2(3.0 * dx - dt * (2.0 * w0 + w1)), c3(dt * (w0 + w1) - 2.0 * dx) {}
+  Vec3 At(const Vec3& x0, double u) const { return x0 + u * (c1 + u * (c2 + u * c3)); }
+  Vec3 Rate(double u) const { return c1 + u * (2.0 * c2 + 3.0 * u * c3); }
+  bool Finite() const { return c1.allFinite() && c2.allFinite() && c3.allFinite(); }
+  /// |x'(u)| <= |c1| + 2 |c2| + 3 |c3| on [0, 1].
+  double SpeedBound() const { return c1.norm() + 2.0 * c2.norm() + 3.0 * c3.norm(); }
+};
+}  // namespace
+
+// ---------------------------------------------------------------------------------------------
 // ObstacleAccumulator
 
 ObstacleAccumulator::ObstacleAccumulator(Obstacles obstacles, double clearance_m, int drones)
     : obstacles_(std::move(obstacles)), clearance_m_(clearance_m), min_obstacle_m_(kInf),
       drone_min_(drones, kInf) {}
 
-void ObstacleAccumulator::Observe(double t_s, std::span<const DroneState> states, bool has_prev,
+void ObstacleAccumulator::Observe(double t_s, std::span<const DroneState> states, const std::vector<DroneState>* prev,
                                   double prev_t_s, InstantFigures* now) {
   closed_now_.clear();
   const int n = static_cast<int>(states.size());
@@ -154,40 +286,53 @@ void ObstacleAccumulator::Observe(double t_s, std::span<const DroneState> states
   const int m = obstacles_.count();
   if (m == 0) return;
   const double clear = clearance_m_;
-  if (d_.empty()) {
-    d_.assign(static_cast<std::size_t>(n) * m, kInf);
-    open_.assign(static_cast<std::size_t>(n) * m, -1);
-  }
-  // Where the signed distance, linear between the last instant and this one, equals the clearance.
-  auto cross = [&](double d0, double d1) {
-    return has_prev && d1 != d0 ? prev_t_s + (clear - d0) / (d1 - d0) * (t_s - prev_t_s) : t_s;
-  };
-  for (int i = 0; i < n; ++i) {
-    for (int k = 0; k < m; ++k) {
-      const std::size_t q = static_cast<std::size_t>(i) * m + k;
-      const double d = obstacles_.SignedDistanceTo(k, states[i].p_world);
-      const double before = d_[q];
-      d_[q] = d;
-      int& open = open_[q];
-      if (open < 0 && d < clear) {
-        open = static_cast<int>(events_.size());
-        const double start = std::isfinite(before) ? cross(before, d) : t_s;
-        events_.push_back({i, k, start, t_s, d, t_s, true});
-      } else if (open >= 0) {
-        ObstacleEvent& e = events_[open];
+  if (open_.empty()) open_.assign(static_cast<std::size_t>(n) * m, -1);
+  if (!prev) {  // the first instant: drones already too close open events at t
+    for (int i = 0; i < n; ++i) {
+      for (int k = 0; k < m; ++k) {
+        const double d = obstacles_.SignedDistanceTo(k, states[i].p_world);
         if (d < clear) {
-          e.end_s = t_s;
-          if (d < e.min_distance_m) {
-            e.min_distance_m = d;
-            e.min_time_s = t_s;
-          }
-        } else {
-          e.end_s = cross(before, d);
-          e.open = false;
-          closed_now_.push_back(open);
-          open = -1;
+          open_[static_cast<std::size_t>(i) * m + k] = static_cast<int>(events_.size());
+          events_.push_back({i, k, t_s, t_s, d, t_s, true});
         }
       }
+    }
+    return;
+  }
+  const double t0 = prev_t_s, dt = t_s - prev_t_s;
+  for (int i = 0; i < n; ++i) {
+    const Vec3& p0 = (*prev)[i].p_world;
+    const Vec3& p1 = states[i].p_world;
+    const Vec3 dp = p1 - p0;
+    const Hermite path(dp, (*prev)[i].v_world, states[i].v_world, dt);
+    if (!p0.allFinite() || !path.Finite()) continue;  // (a run gone wild: no event this model can time)
+    const double reach = HermiteReach(dp, (*prev)[i].v_world, states[i].v_world, dt);
+    const double speed = path.SpeedBound();
+    if (!std::isfinite(reach) || !std::isfinite(speed)) continue;
+    for (int k = 0; k < m; ++k) {
+      int* open = &open_[static_cast<std::size_t>(i) * m + k];
+      const double d0 = obstacles_.SignedDistanceTo(k, p0);
+      // A signed distance moves no more than the drone does: most drones stop here (one with an
+      // open event is below the clearance at the interval's start, so never).
+      if (d0 - reach >= clear) continue;
+      auto d = [&](double u) { return obstacles_.SignedDistanceTo(k, path.At(p0, u)); };
+      // (the signed distance's gradient along the path: the ground's z, a cylinder's outward
+      // horizontal normal)
+      auto slope = [&](double u) {
+        const Vec3 q = path.At(p0, u), rate = path.Rate(u);
+        if (obstacles_.ground_plane && k == 0) return rate.z();
+        Vec3 grad;
+        (void)SignedDistance(obstacles_.cylinders[static_cast<std::size_t>(k - (obstacles_.ground_plane ? 1 : 0))], q,
+                             &grad);
+        return grad.dot(rate);
+      };
+      auto dist = [](double f) { return f; };
+      const double d1 = obstacles_.SignedDistanceTo(k, p1);
+      PathScan scan;
+      if (!ScanPath(d, slope, dist, d0, d1, clear, speed / (2.0 * kPathSamples), &scan)) continue;
+      PathEvent(scan, d, clear, d1, scan.f_min, t0, dt, t_s,
+                [&](double start) { return ObstacleEvent{i, k, start, 0.0, kInf, 0.0, true}; }, open, &events_,
+                &closed_now_);
     }
   }
 }
@@ -291,113 +436,25 @@ void SeparationAccumulator::Observe(double t_s, std::span<const DroneState> stat
     if (r0.norm() - HermiteReach(dr, w0, w1, dt) >= s) return;
     const auto it = open_.find(key(i, j));
     const bool was_open = it != open_.end();
-    // The relative position between the instants: the cubic Hermite curve through both ends'
-    // positions and velocities, r(u) = r0 + c1 u + c2 u^2 + c3 u^3 on u in [0, 1]. The plant
-    // holds each grid step's acceleration, so with a period of one grid step this is the path
-    // flown (a parabola: c3 = 0); a straight chord was up to 1.1 cm off it for the social force
-    // model, which missed losses of separation.
-    const Vec3 c1 = dt * w0, c2 = 3.0 * dr - dt * (2.0 * w0 + w1), c3 = dt * (w0 + w1) - 2.0 * dr;
-    auto at = [&](double u) -> Vec3 { return r0 + u * (c1 + u * (c2 + u * c3)); };
-    auto d2 = [&](double u) { return at(u).squaredNorm(); };
-    auto slope = [&](double u) { return at(u).dot(c1 + u * (2.0 * c2 + 3.0 * u * c3)); };  // (d2)'/2
+    // The relative position between the instants on the flown path (PathScan).
+    const Hermite r(dr, w0, w1, dt);
     // A relative motion or distance whose square overflows (beyond ~1e154 m: a run gone wild,
     // e.g. an unbounded acceleration) is no loss of separation this model can time: its roots
     // would be NaN, and NaN times were written to events.csv.
-    if (!r0.allFinite() || !c1.allFinite() || !c2.allFinite() || !c3.allFinite()) return;
-    constexpr int kSamples = 16;
-    double f[kSamples + 1];
-    for (int k = 0; k <= kSamples; ++k) {
-      // (the ends as the states give them, not as the curve rounds them: an open pair closes
-      // where the next interval's start finds it, at or above s)
-      f[k] = k == 0 ? r0.squaredNorm() : k == kSamples ? r1.squaredNorm() : d2(static_cast<double>(k) / kSamples);
-      if (!std::isfinite(f[k])) return;
-    }
-    // |r'(u)| <= |c1| + 2 |c2| + 3 |c3| on [0, 1], and every u of a sample interval is within
-    // 1/32 of one of its ends: an interval whose ends' distances both stay that much above s
-    // never comes within it (most of the pairs near enough to be looked at have none other).
-    const double speed = c1.norm() + 2.0 * c2.norm() + 3.0 * c3.norm();
+    if (!r0.allFinite() || !r.Finite()) return;
+    auto d2 = [&](double u) { return r.At(r0, u).squaredNorm(); };
+    auto slope = [&](double u) { return r.At(r0, u).dot(r.Rate(u)); };  // (d2)'/2
+    auto dist = [](double f) { return std::sqrt(std::max(0.0, f)); };
+    const double speed = r.SpeedBound();
     if (!std::isfinite(speed)) return;
-    const double slack = speed / (2.0 * kSamples);
-    // The path's points in order: the samples, and after each sample the smallest distance of
-    // the interval it begins where that interval may come within s (a local minimum found where
-    // the slope changes sign; two dips in one period each have theirs).
-    constexpr int kMost = 2 * kSamples + 1;
-    double pu[kMost], pf[kMost];
-    int points = 0;
-    double u_min = 0.0, f_min = f[0];
-    for (int k = 0; k <= kSamples; ++k) {
-      const double a = static_cast<double>(k) / kSamples;
-      pu[points] = a;
-      pf[points++] = f[k];
-      if (f[k] < f_min) {
-        u_min = a;
-        f_min = f[k];
-      }
-      if (k == kSamples || std::sqrt(std::min(f[k], f[k + 1])) - slack >= s) continue;
-      double lo = a, hi = static_cast<double>(k + 1) / kSamples;
-      if (!(slope(lo) < 0.0 && slope(hi) > 0.0)) continue;  // (its smallest at an end)
-      for (int q = 0; q < 60 && hi - lo > 1e-16; ++q) {
-        const double mid = 0.5 * (lo + hi);
-        (slope(mid) < 0.0 ? lo : hi) = mid;
-      }
-      const double u = 0.5 * (lo + hi), fu = d2(u);
-      pu[points] = u;
-      pf[points++] = fu;
-      if (fu < f_min) {
-        u_min = u;
-        f_min = fu;
-      }
-    }
-    const double s2 = s * s;
-    if (!was_open && f_min >= s2) return;
-    const double d_min = std::sqrt(std::max(0.0, f_min));
-    // Where d = s, between a point at or above it and one below (or the other way round).
-    auto root = [&](double above, double below) {
-      for (int q = 0; q < 60 && std::fabs(above - below) > 1e-16; ++q) {
-        const double mid = 0.5 * (above + below);
-        (d2(mid) >= s * s ? above : below) = mid;
-      }
-      return 0.5 * (above + below);
-    };
+    PathScan scan;
+    if (!ScanPath(d2, slope, dist, r0.squaredNorm(), r1.squaredNorm(), s, speed / (2.0 * kPathSamples), &scan)) return;
     int e = was_open ? it->second : -1;
-    if (f_min >= s2) {
-      // An open pair whose distance is at or above s all along (it closed at the instant, within
-      // rounding of s): the event ends there.
-      SeparationEvent& ev = events_[e];
-      ev.end_s = t0;
-      ev.open = false;
-      open_.erase(it);
-      closed_now_.push_back(e);
-      return;
-    }
-    // (from here on the minimum is below s)
-    if (e < 0) {
-      // The entry: the first point below s, after the last one at or above it (the start, at
-      // or above s, as the pair was not open).
-      int first = 0;
-      while (pf[first] >= s2) ++first;  // (the minimum is below s)
-      const double u_in = first == 0 ? 0.0 : root(pu[first - 1], pu[first]);
-      e = static_cast<int>(events_.size());
-      events_.push_back({i, j, t0 + dt * u_in, 0.0, kInf, 0.0, true});
-      open_[key(i, j)] = e;
-    }
-    SeparationEvent& ev = events_[e];
-    if (d_min < ev.min_distance_m) {
-      ev.min_distance_m = d_min;
-      ev.min_time_s = t0 + dt * u_min;
-    }
-    if (f[kSamples] >= s2) {
-      // Out again within this interval: between the last point below s and the next one, at or
-      // above it. (Out and in again within one period: one event.)
-      int last = points - 1;
-      while (pf[last] >= s2) --last;  // (the minimum, or the start of an open pair, is below s)
-      ev.end_s = t0 + dt * root(pu[last + 1], pu[last]);
-      ev.open = false;
-      open_.erase(key(i, j));
-      closed_now_.push_back(e);
-    } else {
-      ev.end_s = t_s;
-    }
+    PathEvent(scan, d2, s * s, r1.squaredNorm(), dist(scan.f_min), t0, dt, t_s,
+              [&](double start) { return SeparationEvent{i, j, start, 0.0, kInf, 0.0, true}; }, &e, &events_,
+              &closed_now_);
+    if (was_open && e < 0) open_.erase(it);
+    if (!was_open && e >= 0) open_[key(i, j)] = e;
   };
   // The pairs in the order of every pair (events are numbered in it); where the grid cannot
   // be used (a position not finite, a drone far out) every pair.
@@ -611,7 +668,7 @@ void RunMetrics::Observe(double t_s, std::span<const DroneState> states) {
   const std::vector<DroneState>* prev = has_prev_ ? &prev_ : nullptr;
   motion_.Observe(t_s, states, prev, &instant_);
   separation_.Observe(t_s, states, prev, prev_t_);
-  obstacles_.Observe(t_s, states, has_prev_, prev_t_, &instant_);
+  obstacles_.Observe(t_s, states, prev, prev_t_, &instant_);
   instant_.separation_open = separation_.open();
   crossings_.Observe(t_s, states, prev, prev_t_);
   if (prev) flow_.Observe(prev_t_, t_s, prev_, crossings_.new_crossings());

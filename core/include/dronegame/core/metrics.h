@@ -114,8 +114,9 @@ struct FlowWindow {
 double LaneIndex(std::span<const Vec2> points, std::span<const int> labels);
 
 /// A drone closer to an obstacle's surface than the clearance (inside it when the clearance is
-/// 0): the collision the soft obstacle cost does not rule out. The signed distance is taken at the
-/// control instants; start and end are interpolated linearly between them.
+/// 0): the collision the soft obstacle cost does not rule out. The signed distance is followed on
+/// the flown path between two instants (as the pairs' distance: a dip into an obstacle between
+/// instants is seen), start, end and the deepest point where they are on it.
 struct ObstacleEvent {
   int drone = 0;
   int obstacle = 0;  ///< Obstacles::Name(obstacle)
@@ -178,8 +179,8 @@ class MotionAccumulator {
 class ObstacleAccumulator {
  public:
   ObstacleAccumulator(Obstacles obstacles, double clearance_m, int drones);
-  void Observe(double t_s, std::span<const DroneState> states, bool has_prev, double prev_t_s,
-               InstantFigures* now);
+  void Observe(double t_s, std::span<const DroneState> states, const std::vector<DroneState>* prev,
+               double prev_t_s, InstantFigures* now);
   double min_obstacle_distance_m() const { return min_obstacle_m_; }
   /// Each drone's smallest signed distance (+inf without obstacles).
   const std::vector<double>& drone_min_m() const { return drone_min_; }
@@ -193,7 +194,6 @@ class ObstacleAccumulator {
   double min_obstacle_m_;
   std::vector<double> drone_min_;
   std::vector<ObstacleEvent> events_;
-  std::vector<double> d_;   // [drone x obstacle] signed distance at the last instant
   std::vector<int> open_;   // [drone x obstacle] index of the open event, or -1
   std::vector<int> closed_now_;
 };

@@ -12,7 +12,7 @@ drones=10 seconds=30  # headon.yaml's 0.1 s period: 10 rows per drone and simula
   --set swarm.rounds=2 --set swarm.planner_timeout_s=1 > "$tmp/log" 2>&1 &  # 30 s: the kill lands mid-run
 launcher=$!
 wait_lines "$tmp/r/trajectories.csv" 200 60   # 2 s simulated
-victim=$(pgrep -f -- "--out $tmp/r .*--process 3$")
+victim=$(pgrep -f -- "dronegame-planner --config $tmp/r/config.yaml .*--process 3$")
 kill_t=$(tail -n 1 "$tmp/r/trajectories.csv" | cut -d, -f1)
 kill -9 "$victim"
 after_t=$(tail -n 1 "$tmp/r/trajectories.csv" | cut -d, -f1)
@@ -44,7 +44,7 @@ echo "ok: planner-3 killed at t = $kill_t s, declared lost at t = $lost_t s, run
   --set swarm.rounds=2 --set swarm.planner_timeout_s=1 > "$tmp/flog" 2>&1 &
 launcher=$!
 wait_lines "$tmp/f/trajectories.csv" 120 60
-frozen=$(pgrep -f -- "--out $tmp/f .*--process 2$")
+frozen=$(pgrep -f -- "dronegame-planner --config $tmp/f/config.yaml .*--process 2$")
 kill -STOP "$frozen"
 for _ in $(seq 1 100); do grep -qs "drone 2 (planner-2) declared lost" "$tmp/f/logs/world.log" && break; sleep 0.1; done
 kill -CONT "$frozen"
@@ -75,7 +75,7 @@ echo "ok: a frozen planner declared lost exits 0 mid-run, on the end sent as it 
   > "$tmp/alllog" 2>&1 &
 launcher=$!
 wait_lines "$tmp/all/trajectories.csv" 400 60   # 2 s simulated
-kill -9 $(pgrep -f -- "--out $tmp/all .*--process [0-9]*$")
+kill -9 $(pgrep -f -- "dronegame-planner --config $tmp/all/config.yaml .*--process [0-9]*$")
 killed_at=$SECONDS
 set +e; wait "$launcher"; rc=$?; set -e
 took=$((SECONDS - killed_at))

@@ -324,10 +324,11 @@ TEST(RunMetrics, ObstacleEventsOfAPenetrationAndOfTheClearance) {
   EXPECT_NEAR(c.end_s, 3.0 + std::sqrt(6.0), 1e-9);
 }
 
-// A dip into the ground between two instants, out at both: z = 0.01 m at t = 0 and 0.1 s,
-// vz = -0.5 and +0.5 m/s. The path flown (the plant holds the period's acceleration, 10 m/s^2) is
-// z(t) = 0.01 - 0.5 t + 5 t^2, 2.5 mm deep at t = 0.05 s, below 0 for |t - 0.05| < sqrt(0.0005):
-// one event, seen (the instants alone had none). A cylinder grazed the same way likewise.
+// A dip into the ground between two instants, out at both: z = 0.012 m at t = 0 with vz = -0.6
+// m/s and the plant's 10 m/s^2 held over the period, z(t) = 0.012 - 0.6 t + 5 t^2: 2 mm up at
+// 0.1 s, 6 mm deep at t = 0.06 s (between two of the path's samples, found by its slope), below 0
+// for t in (0.06 -+ sqrt(0.0012)): one event, seen (the instants alone had none). A cylinder is
+// grazed the same way (its signed distance 4 - y along x = 0).
 TEST(RunMetrics, ObstacleEventsOnThePathBetweenInstants) {
   Scenario sc;
   sc.obstacles.ground_plane = true;
@@ -338,18 +339,17 @@ TEST(RunMetrics, ObstacleEventsOnThePathBetweenInstants) {
   d.desired = DesiredVelocity::Direction(Vec3(0, 1, 0));
   sc.drones.push_back(d);
   RunMetrics m(sc);
-  // Drone 1 grazes the cylinder's surface (y = 4 at x = 0) the same way: y = 3.99 at both instants.
-  m.Observe(0.0, std::vector<DroneState>{{Vec3(0, 0, 0.01), Vec3(1, 0, -0.5)}, {Vec3(0, 3.99, 1), Vec3(0, 0.5, 0)}});
-  m.Observe(0.1, std::vector<DroneState>{{Vec3(0.1, 0, 0.01), Vec3(1, 0, 0.5)}, {Vec3(0, 3.99, 1), Vec3(0, -0.5, 0)}});
+  m.Observe(0.0, std::vector<DroneState>{{Vec3(0, 0, 0.012), Vec3(1, 0, -0.6)}, {Vec3(0, 3.988, 1), Vec3(0, 0.6, 0)}});
+  m.Observe(0.1, std::vector<DroneState>{{Vec3(0.1, 0, 0.002), Vec3(1, 0, 0.4)}, {Vec3(0, 3.998, 1), Vec3(0, -0.4, 0)}});
   EXPECT_GT(m.min_obstacle_distance_m(), 0.0);  // (the instants' figure: out at both)
   ASSERT_EQ(m.obstacle_events().size(), 2u);
-  const double half = std::sqrt(0.0005);
+  const double half = std::sqrt(0.0012);
   for (const ObstacleEvent& e : m.obstacle_events()) {
     EXPECT_EQ(sc.obstacles.Name(e.obstacle), e.drone == 0 ? "ground" : "cylinder 0");
-    EXPECT_NEAR(e.min_distance_m, -0.0025, 1e-12);
-    EXPECT_NEAR(e.min_time_s, 0.05, 1e-9);
-    EXPECT_NEAR(e.start_s, 0.05 - half, 1e-9);
-    EXPECT_NEAR(e.end_s, 0.05 + half, 1e-9);
+    EXPECT_NEAR(e.min_distance_m, -0.006, 1e-12);
+    EXPECT_NEAR(e.min_time_s, 0.06, 1e-9);
+    EXPECT_NEAR(e.start_s, 0.06 - half, 1e-9);
+    EXPECT_NEAR(e.end_s, 0.06 + half, 1e-9);
     EXPECT_FALSE(e.open);
   }
 }

@@ -275,8 +275,7 @@ class Reader {
     // reset, not =: yaml-cpp's assignment writes through to the node node_ referred to (the
     // section before), which an alias shares with other keys (`base: &b ...`, `scenario: *b`,
     // `other: *b` had both unknown sections pass the check).
-    // (read through const: a non-const [] of a key not there adds it, and a ConfigFile's parsed
-    // nodes are shared by every resolution)
+    // (read through const: a non-const [] of a key not there adds it to the document)
     // (an invalid node, which reset refuses, when the section is not there: then an empty one)
     const YAML::Node section = static_cast<const YAML::Node&>(root_)[name];
     node_.reset(section ? section : YAML::Node());

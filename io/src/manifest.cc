@@ -33,8 +33,13 @@ std::string ShellWord(const std::string& w) {
 /// "dronegame" when the kernel does not say.
 std::string ThisExecutable() {
   std::error_code ec;
-  const std::filesystem::path exe = std::filesystem::read_symlink("/proc/self/exe", ec);
-  return ec || exe.empty() ? std::string("dronegame") : exe.string();
+  std::string exe = std::filesystem::read_symlink("/proc/self/exe", ec).string();
+  // (a binary replaced while it runs, by a rebuild during a sweep: the kernel adds this)
+  const std::string deleted = " (deleted)";
+  if (exe.size() > deleted.size() && exe.compare(exe.size() - deleted.size(), deleted.size(), deleted) == 0) {
+    exe.resize(exe.size() - deleted.size());
+  }
+  return ec || exe.empty() ? std::string("dronegame") : exe;
 }
 }  // namespace
 

@@ -265,7 +265,13 @@ std::vector<SweepRun> ExpandSweep(const SweepSpec& spec) {
   std::vector<std::pair<std::string, std::vector<std::string>>> cases = spec.cases;
   if (cases.empty()) cases.push_back({});
   std::vector<SweepRun> runs;
-  const ConfigFile base(spec.base);
+  const ConfigFile base = [&] {
+    try {
+      return ConfigFile(spec.base);
+    } catch (const InputError& e) {
+      throw InputError(spec.source + ": base: " + e.what());
+    }
+  }();
   // Runs whose scenario overrides (and game.v0_mps's, the one game key MakeScenario reads) are
   // the same make the same scenario: checked once.
   std::set<std::vector<std::string>> scenarios_made;

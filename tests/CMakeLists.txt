@@ -32,7 +32,7 @@ gtest_discover_tests(security_test DISCOVERY_TIMEOUT 30)
 
 # The distributed simulator: real processes over real Fast DDS (loopback), started by the
 # launcher. Each test uses its own run directory and the launcher its own DDS domain.
-foreach(name equivalence practical determinism lost_planner lost_monitor teardown end loopback bad_input comm orphan readiness config_mismatch)
+foreach(name equivalence practical determinism lost_planner lost_monitor teardown end loopback bad_input comm orphan readiness config_mismatch frozen_hubs)
   add_test(NAME dist_${name} COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/dist_${name}_test.sh
     $<TARGET_FILE:dronegame> ${CMAKE_SOURCE_DIR})
   set_tests_properties(dist_${name} PROPERTIES TIMEOUT 300 LABELS distributed)

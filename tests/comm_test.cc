@@ -35,7 +35,8 @@ struct Network {
     plans.resize(n);
   }
   /// One step: plan of drone j at step s is a straight line at its velocity, tagged by s in z.
-  const LinkViews& Step(int s, const std::vector<bool>& dead) {
+  /// `lost_during`: the drones alive at the step's start that commit no plan at its end.
+  const LinkViews& Step(int s, const std::vector<bool>& dead, const std::vector<bool>& lost_during = {}) {
     const LinkViews& v = medium.BeginStep(s, states, dead);
     std::vector<const std::vector<Vec3>*> ptr(states.size());
     for (std::size_t j = 0; j < states.size(); ++j) {
@@ -43,7 +44,7 @@ struct Network {
       for (int k = 0; k <= game.steps(); ++k) {
         plans[j][k] = states[j].p_world + states[j].v_world * (k * game.step_s) + Vec3(0, 0, s);
       }
-      ptr[j] = dead[j] ? nullptr : &plans[j];
+      ptr[j] = dead[j] || (j < lost_during.size() && lost_during[j]) ? nullptr : &plans[j];
     }
     medium.EndStep(s, ptr);
     return v;
@@ -230,6 +231,63 @@ TEST(Comm, AStoppedPlannerIsNoReceiver) {
   EXPECT_EQ(after.sent - before.sent, 2);          // 0 -> 2 and 2 -> 0 only
   EXPECT_EQ(after.silenced - before.silenced, 2);  // 1 -> 0 and 1 -> 2
   EXPECT_EQ(after.uses_live - before.uses_live, 2);
+}
+
+// A planner lost during step 2 (distributed: its process given up mid-negotiation, so it was
+// alive when the step's messages were decided and committed no plan) sent nothing at step 2:
+// from then on its receivers see what they see after a crash at step 2, its newest message with
+// a plan, shifted, and the counts are the crash's (the step's uses aside: the negotiation had it
+// live). Before, its empty step-2 message was taken for its newest, and constant velocity came a
+// period after the loss.
+TEST(Comm, APlannerLostDuringAStepSentNothingThen) {
+  CommOptions o;
+  o.faults.loss = 0.3;
+  o.faults.delay_s = 0.1;
+  Network lost(o, 4), crashed(o, 4);
+  std::vector<bool> alive(4, false), dead1(4, false);
+  dead1[1] = true;
+  for (int s = 0; s < 2; ++s) {
+    lost.Step(s, alive);
+    crashed.Step(s, alive);
+  }
+  // Step 2: `lost` decides drone 1's messages as alive, then it commits no plan.
+  lost.Step(2, alive, dead1);
+  crashed.Step(2, dead1);
+  auto same_counts = [](const CommStats& a, const CommStats& b) {
+    EXPECT_EQ(a.sent, b.sent);
+    EXPECT_EQ(a.delivered, b.delivered);
+    EXPECT_EQ(a.dropped, b.dropped);
+    EXPECT_EQ(a.delayed, b.delayed);
+    EXPECT_EQ(a.out_of_range, b.out_of_range);
+    EXPECT_EQ(a.silenced, b.silenced);
+    ASSERT_EQ(a.classes.size(), b.classes.size());
+    for (std::size_t c = 0; c < a.classes.size(); ++c) {
+      EXPECT_EQ(a.classes[c].sent, b.classes[c].sent);
+      EXPECT_EQ(a.classes[c].delivered, b.classes[c].delivered);
+      EXPECT_EQ(a.classes[c].dropped, b.classes[c].dropped);
+      EXPECT_EQ(a.classes[c].delayed, b.classes[c].delayed);
+    }
+  };
+  same_counts(lost.medium.stats(), crashed.medium.stats());
+  EXPECT_GT(lost.medium.stats().silenced, 0);
+  for (int s = 3; s < 8; ++s) {
+    const CommStats lb = lost.medium.stats(), cb = crashed.medium.stats();
+    const LinkViews& lv = lost.Step(s, dead1);
+    const LinkViews& cv = crashed.Step(s, dead1);
+    for (int i = 0; i < 4; ++i) {
+      ASSERT_EQ(lv[i].size(), cv[i].size()) << "step " << s << " receiver " << i;
+      for (std::size_t k = 0; k < lv[i].size(); ++k) {
+        EXPECT_EQ(lv[i][k].id, cv[i][k].id);
+        EXPECT_EQ(lv[i][k].live, cv[i][k].live);
+        if (!lv[i][k].live) {
+          EXPECT_EQ(*lv[i][k].p_world, *cv[i][k].p_world) << "step " << s << " " << i;
+        }
+      }
+    }
+    same_counts(lost.medium.stats(), crashed.medium.stats());
+    EXPECT_EQ(lost.medium.stats().uses_shifted - lb.uses_shifted, crashed.medium.stats().uses_shifted - cb.uses_shifted);
+    EXPECT_EQ(lost.medium.stats().uses_state - lb.uses_state, crashed.medium.stats().uses_state - cb.uses_state);
+  }
 }
 
 TEST(Comm, NoPredictionUsedMeansNoMeanAge) {

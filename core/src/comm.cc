@@ -197,13 +197,17 @@ const LinkViews& CommMedium::BeginStep(int s, std::span<const DroneState> states
     if (dead[i]) {
       // A stopped planner receives nothing and negotiates with nobody: its links are not counted
       // (sent, delivered, uses), as a silent or crashed sender's are not sent.
-      for (int j = 0; j < n_; ++j) live_[static_cast<std::size_t>(i) * n_ + j] = false;
+      for (int j = 0; j < n_; ++j) {
+        live_[static_cast<std::size_t>(i) * n_ + j] = false;
+        links_[static_cast<std::size_t>(i) * n_ + j].now = kNotSent;
+      }
       continue;
     }
     for (int j = 0; j < n_; ++j) {
       if (j == i) continue;
       Link& link = links_[static_cast<std::size_t>(i) * n_ + j];
       bool live = false;
+      link.now = kNotSent;
       // This step's message of j to i.
       if (dead[j] || Silent(j, t)) {
         ++stats_.silenced;
@@ -212,11 +216,13 @@ const LinkViews& CommMedium::BeginStep(int s, std::span<const DroneState> states
         LinkClassStats& cls = stats_.classes[static_cast<std::size_t>(group_[j] * groups_ + group_[i])];
         ++stats_.sent;
         ++cls.sent;
+        link.now = kSent;
         const double d = (states[j].p_world - states[i].p_world).norm();
         bool lost = false;
         if (d > f.range_m) {
           lost = true;
           ++stats_.out_of_range;
+          link.now |= kOutOfRange;
         }
         if (f.burst_enter > 0.0) {  // the link's state moves with every message
           const double u = Uniform(kBurst, j, i, s);
@@ -228,9 +234,11 @@ const LinkViews& CommMedium::BeginStep(int s, std::span<const DroneState> states
         if (lost) {
           ++stats_.dropped;
           ++cls.dropped;
+          link.now |= kDropped;
         } else {
           ++stats_.delivered;
           ++cls.delivered;
+          link.now |= kDelivered;
           double delay = f.delay_s;
           if (f.jitter_s > 0.0) {
             const double u = Uniform(kJitter, j, i, s);
@@ -243,6 +251,7 @@ const LinkViews& CommMedium::BeginStep(int s, std::span<const DroneState> states
           if (delay > 0.0) {
             ++stats_.delayed;
             ++cls.delayed;
+            link.now |= kDelayed;
             link.pending.push_back({s, t + delay, states[j]});
           } else {
             live = true;
@@ -287,6 +296,39 @@ void CommMedium::EndStep(int s, std::span<const std::vector<Vec3>* const> plans)
   for (int j = 0; j < n_; ++j) {
     if (plans[j]) slot[j] = *plans[j];
     else slot[j].clear();
+  }
+  // A planner that committed no plan sent nothing this step and was sent nothing, as a crashed
+  // one (what BeginStep decided of those messages is undone; the uses of this step's
+  // negotiation stay as they were): without this, its receivers took a message without a plan
+  // for its newest and fell to constant velocity a period after the loss, not max_age_s after
+  // its last plan.
+  for (std::size_t q = 0; q < links_.size(); ++q) {
+    const int i = static_cast<int>(q / static_cast<std::size_t>(n_)), j = static_cast<int>(q % static_cast<std::size_t>(n_));
+    {
+      if (i == j || (plans[j] && plans[i])) continue;
+      Link& link = links_[q];
+      if (!(link.now & kSent)) continue;
+      LinkClassStats& cls = stats_.classes[static_cast<std::size_t>(group_[j] * groups_ + group_[i])];
+      --stats_.sent;
+      --cls.sent;
+      if (plans[i]) ++stats_.silenced;  // (a message to a stopped planner is not counted at all)
+      if (link.now & kOutOfRange) --stats_.out_of_range;
+      if (link.now & kDropped) {
+        --stats_.dropped;
+        --cls.dropped;
+      }
+      if (link.now & kDelivered) {
+        --stats_.delivered;
+        --cls.delivered;
+      }
+      if (link.now & kDelayed) {
+        --stats_.delayed;
+        --cls.delayed;
+        std::erase_if(link.pending, [s](const Pending& m) { return m.stamp == s; });
+      }
+      link.now = kNotSent;
+      live_[q] = false;
+    }
   }
   // A live message of this step is also the newest one its receiver holds from now on.
   for (int i = 0; i < n_; ++i) {

@@ -144,6 +144,9 @@ class CommMedium {
   /// The state drone i's planner observes of itself at step s (own-state noise).
   DroneState ObserveOwn(int i, int s, const DroneState& truth) const;
   /// End of step s: the plan (predicted positions) each drone committed to; null for dead ones.
+  /// A drone alive at BeginStep that committed none (its planner lost during the step: a
+  /// distributed planner process given up) sent nothing this step: its message is taken back,
+  /// counted as silenced, so that its receivers keep its newest message with a plan (comm.md).
   void EndStep(int s, std::span<const std::vector<Vec3>* const> plans);
   const CommStats& stats() const { return stats_; }
 
@@ -155,8 +158,12 @@ class CommMedium {
     double arrival_s;
     DroneState state;
   };
+  // What became of a link's message of the current step (EndStep takes it back when its sender
+  // commits no plan).
+  enum Outcome : std::uint8_t { kNotSent = 0, kSent = 1, kOutOfRange = 2, kDropped = 4, kDelivered = 8, kDelayed = 16 };
   struct Link {
     bool bad = false;         // Gilbert-Elliott state
+    std::uint8_t now = kNotSent;  // this step's message: Outcome flags
     int newest = -1;          // newest stamp arrived
     DroneState newest_state;  // the sender's true state at that stamp
     std::vector<Pending> pending;  // in flight

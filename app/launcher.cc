@@ -44,6 +44,20 @@ extern char** environ;
 
 namespace dronegame {
 namespace {
+/// Whether summary.json's `lost_drones` (its text) holds a drone lost other than by the fault
+/// model's crash (reason "crash (comm.crash)").
+bool LostBeyondTheFaultModel(const std::string& summary) {
+  const std::string head = "\"lost_drones\": [";
+  const std::size_t from = summary.find(head);
+  if (from == std::string::npos) return false;
+  const std::size_t to = summary.find(']', from);
+  const std::string list = summary.substr(from, to == std::string::npos ? std::string::npos : to - from);
+  const std::string reason = "\"reason\": \"", crash = "crash (comm.crash)\"";
+  for (std::size_t at = list.find(reason); at != std::string::npos; at = list.find(reason, at + 1)) {
+    if (list.compare(at + reason.size(), crash.size(), crash) != 0) return true;
+  }
+  return false;
+}
 
 using dds::Clock;
 using dds::Seconds;
@@ -1030,12 +1044,13 @@ class Launcher {
                      static_cast<int>(c.pid));
       }
     }
-    // (exit 4's words from the summary: drones lost or not, whatever process failed)
-    const bool lost = SummaryText().find("\"lost_drones\": []") == std::string::npos;
+    // (exit 4's words from the summary: drones lost or not, whatever process failed; the fault
+    // model's crashes, comm.crash, are the experiment's and do not count)
+    const bool lost = LostBeyondTheFaultModel(SummaryText());
     const char* what = code == 0   ? "complete"
                        : code == 1 ? "INCOMPLETE (interrupted)"
                        : code == 4 && lost ? "complete, but drones were lost (summary.json's lost_drones)"
-                       : code == 4 ? "complete, but a process failed after the run had completed (no drone was lost)"
+                       : code == 4 ? "complete, but a process failed (no drone was lost by it)"
                        : code == 5 ? "INCOMPLETE (an output could not be written)"
                                    : "FAILED";
     // (a monitor that died before its first summary leaves none: say so, not a path to nothing)

@@ -87,3 +87,18 @@ grep -q "its participant silent for over 10 s (given up by DDS)" "$tmp/all/logs/
   { echo "FAIL: no process lost as given up by DDS"; grep "declared lost" "$tmp/all/logs/world.log" | head -3; exit 1; }
 assert_clean "$tmp" "$tmp/shm.before"
 echo "ok: every planner process killed at once: all 20 drones lost, the run completed $took s after the kill"
+
+# A planner process killed after the fault model crashed its drone (comm.crash): exit 4, but the
+# launcher's line says no drone was lost by it (it said "drones were lost": the fault model's
+# crash, the experiment's, is in lost_drones).
+"$bin" run "$src/configs/headon.yaml" --out "$tmp/cr" --set scenario.drones=6 --set sim.duration_s=30 \
+  --set swarm.planner_timeout_s=1 --set comm.crash=3@0.5 > "$tmp/crlog" 2>&1 &
+launcher=$!
+wait_lines "$tmp/cr/trajectories.csv" 60 60   # 1 s simulated: drone 3 crashed at 0.5 s
+kill -9 $(pgrep -f -- "dronegame-planner --config $tmp/cr/config.yaml .*--process 3$")
+set +e; wait "$launcher"; rc=$?; set -e
+[ "$rc" -eq 4 ] && grep -q "complete, but a process failed (no drone was lost by it)" "$tmp/crlog" &&
+  ! grep -q "drones were lost" "$tmp/crlog" ||
+  { echo "FAIL: a crashed drone's planner killed: exit $rc, the launcher's line:"; tail -3 "$tmp/crlog"; exit 1; }
+assert_clean "$tmp" "$tmp/shm.before"
+echo "ok: the planner of a drone the fault model crashed killed: exit 4, no drone lost by it"

@@ -536,9 +536,11 @@ class Launcher {
     if (swarm.security) no_others_write(out);
     MakeOutputSubdirectory(out + "/logs");
     if (swarm.security) no_others_write(out + "/logs");
-    std::filesystem::remove(out + "/summary.json");  // never leave an earlier run's summary
     WriteFile(out + "/config.yaml", DumpConfig(config_));
     WriteManifest(out, config_, {"distributed", options_.command});
+    // Never an earlier run's summary, nor none: one that says the run has not begun, until the
+    // monitor writes its own (a run stopped while its security material was made had none).
+    WriteStartSummary(out, "distributed", config_, scenario);
 
     // The run's identity and the launcher's pid, for every child (dds/protocol.h).
     std::random_device rd;

@@ -79,3 +79,28 @@ else
   echo "note: the run had recorded steps when stopped; the case before the first step not exercised"
 fi
 assert_clean "$tmp" "$tmp/shm.before" || fail "something of the run stopped while starting was left"
+
+# Stopped while its DDS Security material is being made (a copy of the build whose key script
+# takes 5 s): the run directory has a summary that says the run did not complete (it had none,
+# and `plot` and `view` called it no run), and no private key.
+wrapped_build "$tmp/slow" "$bin" planner <<'SCRIPT'
+exec "$REAL/dronegame-planner" "$@"
+SCRIPT
+rm "$tmp/slow/inst/share"
+cp -r "$(dirname "$bin")/../share" "$tmp/slow/inst/share"
+keys=$tmp/slow/inst/share/dronegame/security/make-run-keys.sh
+sed -i '1a [ "${1:-}" = --check ] || sleep 5' "$keys"
+"$tmp/slow/inst/bin/dronegame" run "$src/configs/headon.yaml" --out "$tmp/sec" --set scenario.drones=4 \
+  --set swarm.security=on > "$tmp/seclog" 2>&1 &
+launcher=$!
+for _ in $(seq 1 100); do [ -s "$tmp/sec/manifest.json" ] && break; sleep 0.05; done
+sleep 0.5
+kill -INT "$launcher"
+set +e; wait "$launcher"; rc=$?; set -e
+[ "$rc" -eq 1 ] && grep -q "interrupted before the run started" "$tmp/seclog" ||
+  fail "stopped while the security material was made: exit $rc"
+grep -q '"complete": false' "$tmp/sec/summary.json" ||
+  fail "stopped while the security material was made: no summary marked incomplete"
+left=$(find "$tmp/sec" \( -name key.pem -o -name ca.key \) 2>/dev/null)
+[ -z "$left" ] || fail "a private key was left: $left"
+echo "ok: stopped while its security material was made: a summary marked incomplete, no private key"

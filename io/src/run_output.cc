@@ -190,13 +190,25 @@ RunWriter::RunWriter(const std::string& dir, const Config& config, const Scenari
   sinks_ = MakeSinks(MakeSinkSetup(dir, config, scenario, write_trajectories), metrics);
   // A run killed before its first checkpoint still says it did not complete, and whether its
   // fault model is on (it said off, every link class missing, until the first checkpoint).
-  start_.comm_active = config.comm.Active();
-  start_.comm = NoTrafficYet(scenario, config.control.period_s);
+  start_ = StartResult(config, scenario);
   WriteFile(dir + "/summary.json", SummaryJson(mode_, config_, start_, metrics_, {}, true));
   next_checkpoint_s_ = config.monitor.checkpoint_every_s;
 }
 
 RunWriter::~RunWriter() = default;
+
+RunResult StartResult(const Config& config, const Scenario& scenario) {
+  RunResult r;
+  r.comm_active = config.comm.Active();
+  r.comm = NoTrafficYet(scenario, config.control.period_s);
+  return r;
+}
+
+void WriteStartSummary(const std::string& dir, const std::string& mode, const Config& config, const Scenario& scenario) {
+  // (no lone flights solved: a run not begun has no delays to refer to them)
+  const RunMetrics metrics(scenario, MetricsOptionsOf(config));
+  WriteFile(dir + "/summary.json", SummaryJson(mode, config, StartResult(config, scenario), metrics, {}, true));
+}
 
 void RunWriter::SetCheckpointExtra(SummaryExtra extra) {
   checkpoint_extra_ = std::move(extra);

@@ -117,6 +117,13 @@ class RunWriter final : public StepObserver {
   bool checkpointed_ = false;  // a checkpoint's summary.json replaced the one of the start
 };
 
+/// What a run's summary says before its first step: not complete, no steps, the fault model
+/// on or off with every link class and no traffic (RunWriter's first summary).
+RunResult StartResult(const Config& config, const Scenario& scenario);
+/// summary.json of a run not begun, marked incomplete: the launcher's, until its monitor writes
+/// its own (a distributed run stopped while it was being set up had none).
+void WriteStartSummary(const std::string& dir, const std::string& mode, const Config& config, const Scenario& scenario);
+
 /// The summary's JSON text (also used by sweeps). `checkpoint`: written while the run goes on.
 std::string SummaryJson(const std::string& mode, const Config& config, const RunResult& result,
                         const RunMetrics& metrics, const SummaryExtra& extra = {},

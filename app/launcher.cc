@@ -1055,11 +1055,9 @@ class Launcher {
                        : code == 4 ? "complete, but a process failed (no drone was lost by it)"
                        : code == 5 ? "INCOMPLETE (an output could not be written)"
                                    : "FAILED";
-    // (a monitor that died before its first summary leaves none: say so, not a path to nothing)
-    const bool has_summary = std::filesystem::exists(std::filesystem::path(out) / "summary.json");
-    std::printf("%s: %s in %.2f s wall; %s%s, logs %s/logs/\n", out.c_str(), what, wall,
-                has_summary ? "summary " : "no summary.json (the monitor wrote none)",
-                has_summary ? (out + "/summary.json").c_str() : "", out.c_str());
+    // (there is one from the claim on, the launcher's start summary until the monitor wrote its own)
+    std::printf("%s: %s in %.2f s wall; summary %s/summary.json, logs %s/logs/\n", out.c_str(), what, wall, out.c_str(),
+                out.c_str());
     if (code == 3) std::fprintf(stderr, "dronegame: the %s process failed\n", failed_.c_str());
     if (code != 0) {
       for (const auto& [name, note] : frozen_notes_) std::fprintf(stderr, "dronegame: note: %s\n", note.c_str());

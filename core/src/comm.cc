@@ -189,6 +189,7 @@ const LinkViews& CommMedium::BeginStep(int s, std::span<const DroneState> states
   DG_CHECK(s == next_step_, "steps must come in order");
   ++next_step_;
   states_.assign(states.begin(), states.end());
+  dead_at_begin_ = dead;
   const double t = s * period_s_;
   view_store_.clear();
   view_index_.clear();
@@ -289,6 +290,32 @@ const LinkViews& CommMedium::BeginStep(int s, std::span<const DroneState> states
   return views_;
 }
 
+void CommMedium::TakeBack(std::size_t q, int s, bool counted_silenced) {
+  Link& link = links_[q];
+  if (!(link.now & kSent)) return;  // (not sent, or taken back already: both drones lost)
+  const int i = static_cast<int>(q / static_cast<std::size_t>(n_)), j = static_cast<int>(q % static_cast<std::size_t>(n_));
+  LinkClassStats& cls = stats_.classes[static_cast<std::size_t>(group_[j] * groups_ + group_[i])];
+  --stats_.sent;
+  --cls.sent;
+  if (counted_silenced) ++stats_.silenced;  // (a message to a stopped planner is not counted at all)
+  if (link.now & kOutOfRange) --stats_.out_of_range;
+  if (link.now & kDropped) {
+    --stats_.dropped;
+    --cls.dropped;
+  }
+  if (link.now & kDelivered) {
+    --stats_.delivered;
+    --cls.delivered;
+  }
+  if (link.now & kDelayed) {
+    --stats_.delayed;
+    --cls.delayed;
+    std::erase_if(link.pending, [s](const Pending& m) { return m.stamp == s; });
+  }
+  link.now = kNotSent;
+  live_[q] = false;
+}
+
 void CommMedium::EndStep(int s, std::span<const std::vector<Vec3>* const> plans) {
   DG_CHECK(static_cast<int>(plans.size()) == n_, "plan count does not match the medium");
   DG_CHECK(s == next_step_ - 1, "EndStep must close the step BeginStep opened");
@@ -297,37 +324,16 @@ void CommMedium::EndStep(int s, std::span<const std::vector<Vec3>* const> plans)
     if (plans[j]) slot[j] = *plans[j];
     else slot[j].clear();
   }
-  // A planner that committed no plan sent nothing this step and was sent nothing, as a crashed
-  // one (what BeginStep decided of those messages is undone; the uses of this step's
-  // negotiation stay as they were): without this, its receivers took a message without a plan
-  // for its newest and fell to constant velocity a period after the loss, not max_age_s after
-  // its last plan.
-  for (std::size_t q = 0; q < links_.size(); ++q) {
-    const int i = static_cast<int>(q / static_cast<std::size_t>(n_)), j = static_cast<int>(q % static_cast<std::size_t>(n_));
-    {
-      if (i == j || (plans[j] && plans[i])) continue;
-      Link& link = links_[q];
-      if (!(link.now & kSent)) continue;
-      LinkClassStats& cls = stats_.classes[static_cast<std::size_t>(group_[j] * groups_ + group_[i])];
-      --stats_.sent;
-      --cls.sent;
-      if (plans[i]) ++stats_.silenced;  // (a message to a stopped planner is not counted at all)
-      if (link.now & kOutOfRange) --stats_.out_of_range;
-      if (link.now & kDropped) {
-        --stats_.dropped;
-        --cls.dropped;
-      }
-      if (link.now & kDelivered) {
-        --stats_.delivered;
-        --cls.delivered;
-      }
-      if (link.now & kDelayed) {
-        --stats_.delayed;
-        --cls.delayed;
-        std::erase_if(link.pending, [s](const Pending& m) { return m.stamp == s; });
-      }
-      link.now = kNotSent;
-      live_[q] = false;
+  // A planner alive at the step's start that committed no plan sent nothing this step and was
+  // sent nothing, as a crashed one (the uses of this step's negotiation stay as they were):
+  // without this, its receivers took a message without a plan for its newest and fell to
+  // constant velocity a period after the loss, not max_age_s after its last plan.
+  for (int j = 0; j < n_; ++j) {
+    if (plans[j] || dead_at_begin_[j]) continue;
+    for (int i = 0; i < n_; ++i) {
+      if (i == j) continue;
+      TakeBack(static_cast<std::size_t>(i) * n_ + j, s, plans[i] != nullptr);  // its messages
+      TakeBack(static_cast<std::size_t>(j) * n_ + i, s, false);                // and those to it
     }
   }
   // A live message of this step is also the newest one its receiver holds from now on.

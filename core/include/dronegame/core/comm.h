@@ -145,8 +145,9 @@ class CommMedium {
   DroneState ObserveOwn(int i, int s, const DroneState& truth) const;
   /// End of step s: the plan (predicted positions) each drone committed to; null for dead ones.
   /// A drone alive at BeginStep that committed none (its planner lost during the step: a
-  /// distributed planner process given up) sent nothing this step: its message is taken back,
-  /// counted as silenced, so that its receivers keep its newest message with a plan (comm.md).
+  /// distributed planner process given up) sent nothing this step and was sent nothing, as one
+  /// crashed at its start: those messages are taken back (its own counted as silenced), so that
+  /// its receivers keep its newest message with a plan (comm.md).
   void EndStep(int s, std::span<const std::vector<Vec3>* const> plans);
   const CommStats& stats() const { return stats_; }
 
@@ -159,7 +160,7 @@ class CommMedium {
     DroneState state;
   };
   // What became of a link's message of the current step (EndStep takes it back when its sender
-  // commits no plan).
+  // or its receiver commits no plan).
   enum Outcome : std::uint8_t { kNotSent = 0, kSent = 1, kOutOfRange = 2, kDropped = 4, kDelivered = 8, kDelayed = 16 };
   struct Link {
     bool bad = false;         // Gilbert-Elliott state
@@ -173,6 +174,8 @@ class CommMedium {
   double Normal(std::uint64_t stream, std::uint64_t a, std::uint64_t b, std::uint64_t c) const;
   bool Silent(int j, double t_s) const;
   const std::vector<Vec3>* StaleView(int i, int j, const Link& link, int s);
+  /// Undoes what BeginStep decided of link q's message of step s (EndStep, a planner lost in it).
+  void TakeBack(std::size_t q, int s, bool counted_silenced);
   void CountAge(double age);
   int groups_ = 1;
 
@@ -192,6 +195,7 @@ class CommMedium {
   std::vector<std::vector<std::vector<Vec3>>> plans_;  // ring of plans, [s % ring][j]
   int ring_ = 1;
   std::vector<bool> live_;                        // [receiver * n + sender], this step
+  std::vector<bool> dead_at_begin_;               // this step's `dead` (EndStep: who was lost in it)
   std::deque<std::vector<Vec3>> view_store_;      // this step's stale views (stable addresses)
   std::map<std::tuple<int, int, int>, int> view_index_;  // (sender, stamp, receiver or -1) -> slot
   LinkViews views_;

@@ -316,15 +316,12 @@ void ObstacleAccumulator::Observe(double t_s, std::span<const DroneState> states
       // open event is below the clearance at the interval's start, so never).
       if (d0 - reach >= clear) continue;
       auto d = [&](double u) { return obstacles_.SignedDistanceTo(k, path.At(p0, u)); };
-      // (the signed distance's gradient along the path: the ground's z, a cylinder's outward
-      // horizontal normal)
+      // (the signed distance's rate along the path: its gradient, the ground's z or a cylinder's
+      // outward horizontal normal, dotted with the path's)
       auto slope = [&](double u) {
-        const Vec3 q = path.At(p0, u), rate = path.Rate(u);
-        if (obstacles_.ground_plane && k == 0) return rate.z();
         Vec3 grad;
-        (void)SignedDistance(obstacles_.cylinders[static_cast<std::size_t>(k - (obstacles_.ground_plane ? 1 : 0))], q,
-                             &grad);
-        return grad.dot(rate);
+        (void)obstacles_.SignedDistanceTo(k, path.At(p0, u), &grad);
+        return grad.dot(path.Rate(u));
       };
       auto dist = [](double f) { return f; };
       const double d1 = obstacles_.SignedDistanceTo(k, p1);

@@ -25,9 +25,12 @@ double Obstacles::MinSignedDistance(const Vec3& p) const {
   return d;
 }
 
-double Obstacles::SignedDistanceTo(int k, const Vec3& p) const {
-  if (ground_plane && k == 0) return p.z();
-  return SignedDistance(cylinders.at(k - (ground_plane ? 1 : 0)), p, nullptr);
+double Obstacles::SignedDistanceTo(int k, const Vec3& p, Vec3* grad) const {
+  if (ground_plane && k == 0) {
+    if (grad) *grad = Vec3::UnitZ();
+    return p.z();
+  }
+  return SignedDistance(cylinders.at(k - (ground_plane ? 1 : 0)), p, grad);
 }
 
 std::string Obstacles::Name(int k) const {

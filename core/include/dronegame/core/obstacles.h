@@ -28,7 +28,8 @@ struct Obstacles {
   double MinSignedDistance(const Vec3& p) const;
   /// The obstacles one by one, k = 0 .. count() - 1: the ground (if any) first, then the cylinders.
   int count() const { return static_cast<int>(cylinders.size()) + (ground_plane ? 1 : 0); }
-  double SignedDistanceTo(int k, const Vec3& p) const;
+  /// Signed distance from p to obstacle k, and its gradient (unit) when `grad` is given.
+  double SignedDistanceTo(int k, const Vec3& p, Vec3* grad = nullptr) const;
   /// "ground" or "cylinder N" (N: index into cylinders).
   std::string Name(int k) const;
 };

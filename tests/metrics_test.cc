@@ -265,13 +265,21 @@ TEST(RunMetrics, ClosedFormDistanceSeriesEventClosureAndDelay) {
   EXPECT_NEAR(m.mean_delay_s(), 0.0, 1e-9);
 }
 
-TEST(RunMetrics, ObstacleDistanceSeriesIsTheSignedDistanceOfTheClosestDrone) {
+/// One cylinder (and the ground or not), a drone for each desired direction given.
+Scenario CylinderScenario(bool ground, Cylinder c, std::vector<Vec3> directions) {
   Scenario sc;
-  sc.obstacles.ground_plane = false;
-  sc.obstacles.cylinders.push_back({3.0, 0.0, 1.0});
-  DroneSetup d;
-  d.desired = DesiredVelocity::Direction(Vec3(1, 0, 0));
-  sc.drones.push_back(d);
+  sc.obstacles.ground_plane = ground;
+  sc.obstacles.cylinders.push_back(c);
+  for (const Vec3& u : directions) {
+    DroneSetup d;
+    d.desired = DesiredVelocity::Direction(u);
+    sc.drones.push_back(d);
+  }
+  return sc;
+}
+
+TEST(RunMetrics, ObstacleDistanceSeriesIsTheSignedDistanceOfTheClosestDrone) {
+  const Scenario sc = CylinderScenario(false, {3.0, 0.0, 1.0}, {Vec3(1, 0, 0)});
   RunMetrics m(sc);
   for (int q = 0; q <= 10; ++q) {
     const double t = 0.1 * q;
@@ -286,12 +294,7 @@ TEST(RunMetrics, ObstacleDistanceSeriesIsTheSignedDistanceOfTheClosestDrone) {
 // sqrt(x^2 + 0.25) - 1 is negative for |x| < sqrt(0.75), x = -3 + t, deepest (-0.5) at t = 3.
 // The ground, 1 m below, is one event with clearance 1.5 m (the whole run), none with 0.
 TEST(RunMetrics, ObstacleEventsOfAPenetrationAndOfTheClearance) {
-  Scenario sc;
-  sc.obstacles.ground_plane = true;
-  sc.obstacles.cylinders.push_back({0.0, 0.0, 1.0});
-  DroneSetup d;
-  d.desired = DesiredVelocity::Direction(Vec3(1, 0, 0));
-  sc.drones.push_back(d);
+  const Scenario sc = CylinderScenario(true, {0.0, 0.0, 1.0}, {Vec3(1, 0, 0)});
   RunMetrics inside(sc), clearance(sc, {.obstacle_clearance_m = 1.5});
   int closed_at = -1;
   for (int q = 0; q <= 60; ++q) {
@@ -330,14 +333,7 @@ TEST(RunMetrics, ObstacleEventsOfAPenetrationAndOfTheClearance) {
 // for t in (0.06 -+ sqrt(0.0012)): one event, seen (the instants alone had none). A cylinder is
 // grazed the same way (its signed distance 4 - y along x = 0).
 TEST(RunMetrics, ObstacleEventsOnThePathBetweenInstants) {
-  Scenario sc;
-  sc.obstacles.ground_plane = true;
-  sc.obstacles.cylinders.push_back({0.0, 5.0, 1.0});
-  DroneSetup d;
-  d.desired = DesiredVelocity::Direction(Vec3(1, 0, 0));
-  sc.drones.push_back(d);
-  d.desired = DesiredVelocity::Direction(Vec3(0, 1, 0));
-  sc.drones.push_back(d);
+  const Scenario sc = CylinderScenario(true, {0.0, 5.0, 1.0}, {Vec3(1, 0, 0), Vec3(0, 1, 0)});
   RunMetrics m(sc);
   m.Observe(0.0, std::vector<DroneState>{{Vec3(0, 0, 0.012), Vec3(1, 0, -0.6)}, {Vec3(0, 3.988, 1), Vec3(0, 0.6, 0)}});
   m.Observe(0.1, std::vector<DroneState>{{Vec3(0.1, 0, 0.002), Vec3(1, 0, 0.4)}, {Vec3(0, 3.998, 1), Vec3(0, -0.4, 0)}});

@@ -558,14 +558,15 @@ MergedTable MergeSweepTables(const std::vector<std::string>& shard_dirs) {
   return m;
 }
 
-void CheckSweepResume(const SweepSpec& spec, const std::vector<SweepRun>& runs, const std::string& out_dir,
-                      const Shard& shard) {
+namespace {
+/// CheckSweepResume with the runs' ConfigsHash given (RunSweep has it for its own shard.json).
+void CheckResume(const std::string& configs, std::size_t runs, const std::string& out_dir, const Shard& shard) {
   if (!fs::exists(out_dir + "/shard.json")) {
     throw InputError(out_dir + ": no shard.json: not a sweep's directory, or one made by an older dronegame; "
                      "nothing to resume (run the sweep with --replace)");
   }
   const ShardInfo was = ReadShardInfo(out_dir);
-  if (was.configs != ConfigsHash(runs, spec.keep_runs) || was.runs != static_cast<long long>(runs.size())) {
+  if (was.configs != configs || was.runs != static_cast<long long>(runs)) {
     throw InputError(out_dir + ": holds another sweep (its runs' configs, case names or keep_runs differ: a changed "
                      "sweep file or base config); --resume continues only the same sweep (--replace starts it anew)");
   }
@@ -580,6 +581,12 @@ void CheckSweepResume(const SweepSpec& spec, const std::vector<SweepRun>& runs, 
                      "build, or --replace starts it anew)");
   }
 }
+}  // namespace
+
+void CheckSweepResume(const SweepSpec& spec, const std::vector<SweepRun>& runs, const std::string& out_dir,
+                      const Shard& shard) {
+  CheckResume(ConfigsHash(runs, spec.keep_runs), runs.size(), out_dir, shard);
+}
 
 int RunSweep(const SweepSpec& spec, const std::vector<SweepRun>& runs, const std::string& out_dir,
              int jobs, const std::vector<std::string>& command, const Shard& shard,
@@ -588,10 +595,11 @@ int RunSweep(const SweepSpec& spec, const std::vector<SweepRun>& runs, const std
   // before its table can be resumed).
   // (configs: which runs, whatever the sweep file's words: a base config changed between two
   // shards is another sweep, a comment added to the sweep file is not)
-  const std::string shard_json = ShardJson({shard.k, shard.n, static_cast<long long>(runs.size()), spec.hash,
-                                            ConfigsHash(runs, spec.keep_runs), ThisBuild()});
+  const std::string configs = ConfigsHash(runs, spec.keep_runs);  // (a DumpConfig a run: once)
+  const std::string shard_json =
+      ShardJson({shard.k, shard.n, static_cast<long long>(runs.size()), spec.hash, configs, ThisBuild()});
   if (resume) {
-    CheckSweepResume(spec, runs, out_dir, shard);
+    CheckResume(configs, runs.size(), out_dir, shard);
     // (the earlier attempt's table is stale from here on: merged after a resume killed in turn,
     // it would pair its rows with run directories that completed since)
     std::error_code ec;

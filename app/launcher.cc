@@ -417,17 +417,29 @@ class KeyRemover {
   KeyRemover(const KeyRemover&) = delete;
   KeyRemover& operator=(const KeyRemover&) = delete;
   void Arm(std::string dir) { dir_ = std::move(dir); }
+  /// Where the removal is recorded (the run's logs/security.log): a run whose launcher was
+  /// killed has no such line, and its keys are still there.
+  void RecordIn(std::string log) { log_ = std::move(log); }
   ~KeyRemover() {
     if (dir_.empty()) return;
     std::error_code ec;
+    int removed = 0;
     for (std::filesystem::directory_iterator it(dir_, ec), end; !ec && it != end; it.increment(ec)) {
-      std::filesystem::remove(it->path() / "key.pem", ec);
+      std::error_code e;
+      removed += std::filesystem::remove(it->path() / "key.pem", e) ? 1 : 0;
     }
-    std::filesystem::remove(std::filesystem::path(dir_) / "ca.key", ec);
+    removed += std::filesystem::remove(std::filesystem::path(dir_) / "ca.key", ec) ? 1 : 0;
+    if (!log_.empty()) {
+      if (std::FILE* f = std::fopen(log_.c_str(), "a")) {
+        std::fprintf(f, "dronegame: the run is over: %d private keys removed from %s (the certificates and signed "
+                        "documents kept)\n", removed, dir_.c_str());
+        std::fclose(f);
+      }
+    }
   }
 
  private:
-  std::string dir_;
+  std::string dir_, log_;
 };
 
 /// Whether a log line is a child's last words that say nothing of why it ended (protocol.cc
@@ -500,6 +512,17 @@ class Launcher {
                        " or more");
     }
     const SwarmOptions& swarm = config_.swarm;
+    // What the children read once --out is claimed must not lie in it: --replace empties it first
+    // (material given in an earlier run's RUN/security was deleted, and the launcher's
+    // participant then failed on a missing ca.pem).
+    const auto outside_out = [&](const char* key, const std::string& path) {
+      if (PathWithin(path, out)) {
+        throw InputError(std::string(key) + ": " + path + " lies inside --out " + out +
+                         ", which the run claims (--replace empties it first): keep it outside the run directory");
+      }
+    };
+    if (!swarm.dds_profile.empty()) outside_out("swarm.dds_profile", profile);
+    if (!swarm.security_dir.empty()) outside_out("swarm.security_dir", std::filesystem::absolute(swarm.security_dir).string());
     if (swarm.security && !swarm.security_dir.empty()) {
       CheckSecurityMaterial(std::filesystem::absolute(swarm.security_dir).string(), swarm.domain,
                             layout.processes());
@@ -559,6 +582,7 @@ class Launcher {
       const auto k0 = Clock::now();
       if (!swarm.keep_keys) keys_.Arm(security);
       const std::string log = out + "/logs/security.log";
+      keys_.RecordIn(log);
       const int rc = RunTool({"bash", dds::SecurityScript(), security, std::to_string(layout.processes()),
                               std::to_string(domain.domain())},
                              log, {"DRONEGAME_KEYS_RUN_ID=" + run_id_});
@@ -566,8 +590,10 @@ class Launcher {
         throw std::runtime_error("cannot make the run's DDS Security material: " + LastLine(log) + " (" + log + ")");
       }
       // (the script's line names the directory, the identities and the protection levels)
-      std::fprintf(stderr, "dronegame: DDS Security, made in %.2f s: %s\n", Seconds(Clock::now() - k0).count(),
-                   FirstLine(log).c_str());
+      std::fprintf(stderr, "dronegame: DDS Security, made in %.2f s: %s; %s\n", Seconds(Clock::now() - k0).count(),
+                   FirstLine(log).c_str(),
+                   swarm.keep_keys ? "the private keys are kept after the run (swarm.keep_keys)"
+                                   : "the private keys are removed when the run ends (logs/security.log says so)");
       // A Ctrl-C while the material was made (the script runs in a process group of its own):
       // no child is started for it (its keys go with keys_).
       if (options_.stop && options_.stop->load()) {

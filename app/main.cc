@@ -432,11 +432,9 @@ int Merge(const Args& a) {
   namespace fs = std::filesystem;
   const fs::path out = fs::weakly_canonical(a.out);
   for (const std::string& d : shards) {
-    const fs::path p = fs::weakly_canonical(d);
-    const auto [o, q] = std::mismatch(out.begin(), out.end(), p.begin(), p.end());
     // (the command line is well formed: a one-line refusal, as every other merge refusal)
-    if (o == out.end()) throw InputError("merge: --out " + a.out + " is or holds the shard " + d);
-    if (q == p.end()) throw InputError("merge: --out " + a.out + " is inside the shard " + d);
+    if (PathWithin(d, a.out)) throw InputError("merge: --out " + a.out + " is or holds the shard " + d);
+    if (PathWithin(a.out, d)) throw InputError("merge: --out " + a.out + " is inside the shard " + d);
   }
   // Every check before the claim: a refused merge leaves --out as it was (--replace emptied it
   // first, and a failed merge lost the table merged before).

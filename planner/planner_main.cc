@@ -215,6 +215,14 @@ class PlannerProcess {
         } else if (counts[3] != 1) {
           add("the monitor announced, not matched (plan 0/1)");
         }
+        // (DDS Security: a hub this process never authenticated with, its material or the hub's
+        // not of this run, is silent to it, and Fast DDS 2.9 logs nothing of it)
+        if (config_.swarm.security && node_.discovered() > 0 &&
+            ((!members_.Knows(kWorldName) && !node_.Authenticated(kWorldName)) ||
+             (!members_.Knows(kMonitorName) && !node_.Authenticated(kMonitorName)))) {
+          missing += " (never authenticated: is this host's material, ca.pem, governance.p7s and " + name_ +
+                     "/, the run's, made for this domain and not expired?)";
+        }
         std::fprintf(stderr, "%s: not ready within %g s (swarm.startup_timeout_s + %g): %s%s%s%s\n", name_.c_str(),
                      config_.swarm.startup_timeout_s + kPlannerReadinessGrace_s, kPlannerReadinessGrace_s, missing.c_str(),
                      refused.empty() ? "" : "; refused: ", refused.c_str(), node_.discovered() == 0 ? kNobodyDiscovered : "");

@@ -30,6 +30,32 @@ expect "swarm.drones_per_process" --set scenario.drones=200
 expect "swarm.planner_timeout_s" --set swarm.planner_timeout_s=-1
 expect "swarm.lost_fallback" --set swarm.lost_fallback=explode
 expect "swarm.domain" --set swarm.domain=300
+# Input the children read inside --out, which --replace empties first: the material given in an
+# earlier run's directory was deleted, and the run failed on a missing ca.pem (exit 3). Refused,
+# and the material and the earlier run left as they were.
+mkdir -p "$tmp/r"; : > "$tmp/r/.dronegame.lock"  # (an earlier run's, for --replace)
+bash "$src/dds/security/make-run-keys.sh" "$tmp/r/keys" 2 176 > /dev/null
+expect "swarm.security_dir: $tmp/r/keys lies inside --out $tmp/r" --set swarm.security=on --set swarm.domain=176 \
+  --set scenario.drones=2 --set swarm.security_dir="$tmp/r/keys"
+[ -f "$tmp/r/keys/ca.pem" ] && [ -f "$tmp/r/keys/planner-0/key.pem" ] || { echo "FAIL: the given material was touched"; exit 1; }
+cp "$(dirname "$bin")/../share/dronegame/dds/loopback.xml" "$tmp/r/profile.xml"
+expect "swarm.dds_profile: $tmp/r/profile.xml lies inside --out $tmp/r" --set swarm.dds_profile="$tmp/r/profile.xml"
+[ -f "$tmp/r/profile.xml" ] || { echo "FAIL: the profile was removed"; exit 1; }
+rm -rf "$tmp/r"
+# make-run-keys.sh takes the DOMAIN swarm.domain can name (0..200, as written: a governance for
+# '041' was made, and the launcher then asked for swarm.domain 041, which it refuses) and names
+# the certificates after DRONEGAME_RUN_ID when made by hand (docs/distributed.md, several hosts).
+for d in 041 201; do
+  if bash "$src/dds/security/make-run-keys.sh" "$tmp/k$d" 1 $d 2> "$tmp/keys.log"; then
+    echo "FAIL: make-run-keys.sh took DOMAIN $d"; exit 1
+  fi
+  grep -q "DOMAIN must be a DDS domain 0..200" "$tmp/keys.log" || { echo "FAIL: DOMAIN $d: $(cat "$tmp/keys.log")"; exit 1; }
+done
+DRONEGAME_RUN_ID=by-hand-7 bash "$src/dds/security/make-run-keys.sh" "$tmp/named/keys" 1 7 > /dev/null
+openssl x509 -in "$tmp/named/keys/world/cert.pem" -noout -subject | grep -q "dronegame-by-hand-7" ||
+  { echo "FAIL: the certificates do not name DRONEGAME_RUN_ID"; exit 1; }
+[ "$(stat -c %a "$tmp/named")" != 700 ] || [ "$(umask)" = 0077 ] || { echo "FAIL: the script made DIR's parent 0700"; exit 1; }
+echo "ok: make-run-keys.sh: DOMAIN 041 and 201 refused; the run id from DRONEGAME_RUN_ID; DIR's parent as the umask makes it"
 
 # A child binary started by hand (docs/distributed.md): its bad arguments exit 2 with the flag
 # named, before any DDS entity exists; --help exits 0 with the usage.

@@ -59,6 +59,9 @@ grep -q "^world: all [0-9]* members discovered after" "$tmp/sec/logs/world.log" 
   { echo "FAIL: the secured world did not see every member authenticated"; cat "$tmp/sec/logs/world.log"; exit 1; }
 [ -z "$(find "$tmp/sec/security" -name '*key*')" ] || { echo "FAIL: private keys left after the run"; exit 1; }
 [ -f "$tmp/sec/security/world/cert.pem" ] || { echo "FAIL: the certificates were removed too"; exit 1; }
+grep -q "private keys are removed when the run ends" "$tmp/sec.log" &&
+  grep -q "^dronegame: the run is over: 6 private keys removed from $tmp/sec/security" "$tmp/sec/logs/security.log" ||
+  { echo "FAIL: the removal of the keys is not said"; cat "$tmp/sec/logs/security.log"; exit 1; }
 cat "$tmp/rogue.log"
 grep -q "rogue: [1-9][0-9]* samples sent" "$tmp/rogue.log" || { echo "FAIL: the intruder sent nothing"; exit 1; }
 for k in samples_dropped_by_world samples_dropped_by_monitor; do
@@ -74,6 +77,8 @@ DRONEGAME_KEYS_RUN_ID=users-own "$bin" run "$cfg" --out "$tmp/kept" --set scenar
   --set swarm.security=on --set swarm.keep_keys=true > "$tmp/kept.log" 2>&1 ||
   { echo "FAIL: keep_keys run"; cat "$tmp/kept.log"; exit 1; }
 [ "$(find "$tmp/kept/security" -name key.pem | wc -l)" -eq 5 ] || { echo "FAIL: swarm.keep_keys did not keep the keys"; exit 1; }
+grep -q "the private keys are kept after the run (swarm.keep_keys)" "$tmp/kept.log" &&
+  ! grep -q "private keys removed" "$tmp/kept/logs/security.log" || { echo "FAIL: kept keys said wrongly"; exit 1; }
 subject=$(openssl x509 -in "$tmp/kept/security/world/cert.pem" -noout -subject)
 case $subject in *users-own*) echo "FAIL: the certificates named the user's DRONEGAME_KEYS_RUN_ID: $subject"; exit 1 ;; esac
 

@@ -19,7 +19,8 @@
 #     <name>/permissions.xml .p7s     that participant's grant (default DENY), signed by the CA
 #
 # Environment (all optional):
-#   DRONEGAME_KEYS_RUN_ID               goes into O=dronegame-<RUN_ID> (default UTC time + pid); [A-Za-z0-9._-]
+#   DRONEGAME_KEYS_RUN_ID          goes into O=dronegame-<RUN_ID> (default: DRONEGAME_RUN_ID, else UTC
+#                                  time + pid); [A-Za-z0-9._-]
 #   DRONEGAME_VALID_DAYS           certificates and grants (default 30)
 #   DRONEGAME_KEY_JOBS                 parallel openssl processes (default: nproc)
 #   DRONEGAME_KEEP_CA_KEY=1          keep DIR/ca.key (default: deleted, nobody can mint identities later)
@@ -68,8 +69,11 @@ elif [ $# -ne 3 ]; then
   exit 2
 else
   DIR=$1 P=$2 DOMAIN=$3
-  case $P in '' | *[!0-9]*) echo "P must be a non-negative integer" >&2; exit 2 ;; esac
-  case $DOMAIN in '' | *[!0-9]*) echo "DOMAIN must be a non-negative integer" >&2; exit 2 ;; esac
+  # (decimal, no leading 0: the governance's <id> is compared with swarm.domain as written, and
+  # swarm.domain takes a DDS domain of 0..200)
+  case $P in '' | *[!0-9]* | 0*) echo "P (planner processes) must be a whole number >= 1 (no leading 0), got '$P'" >&2; exit 2 ;; esac
+  case $DOMAIN in '' | *[!0-9]* | 0?*) echo "DOMAIN must be a DDS domain 0..200 (decimal, no leading 0), got '$DOMAIN'" >&2; exit 2 ;; esac
+  [ "${#DOMAIN}" -le 3 ] && [ "$DOMAIN" -le 200 ] || { echo "DOMAIN must be a DDS domain 0..200, got $DOMAIN" >&2; exit 2; }
 fi
 # OpenSSL 3.0 or later: req -CA and -noenc (1.1.1 says "Unrecognized flag noenc").
 OPENSSL_VERSION=$(openssl version 2>/dev/null) || OPENSSL_VERSION=
@@ -79,8 +83,12 @@ case $OPENSSL_VERSION in
        "${OPENSSL_VERSION:-nothing (is openssl installed? Debian: apt-get install openssl)}" >&2
      exit 2 ;;
 esac
-RUN_ID=${DRONEGAME_KEYS_RUN_ID:-$(date -u +%Y%m%dT%H%M%SZ)-$$}
-case $RUN_ID in *[!A-Za-z0-9._-]*) echo "RUN_ID may contain only [A-Za-z0-9._-]" >&2; exit 2 ;; esac
+# (by hand, the run's DRONEGAME_RUN_ID, as docs/distributed.md's several hosts export it; the
+# launcher passes DRONEGAME_KEYS_RUN_ID)
+RUN_ID=${DRONEGAME_KEYS_RUN_ID:-${DRONEGAME_RUN_ID:-$(date -u +%Y%m%dT%H%M%SZ)-$$}}
+case $RUN_ID in *[!A-Za-z0-9._-]*)
+  echo "the run id ('$RUN_ID', from DRONEGAME_KEYS_RUN_ID or DRONEGAME_RUN_ID) may contain only [A-Za-z0-9._-]" >&2
+  exit 2 ;; esac
 VALID_DAYS=${DRONEGAME_VALID_DAYS:-30}
 case $VALID_DAYS in '' | *[!0-9]* | 0*) echo "DRONEGAME_VALID_DAYS must be a whole number of days >= 1 (no leading 0), got '$VALID_DAYS'" >&2; exit 2 ;; esac
 [ "$VALID_DAYS" -le 36500 ] || { echo "DRONEGAME_VALID_DAYS must be at most 36500, got $VALID_DAYS" >&2; exit 2; }
@@ -100,6 +108,7 @@ done
 [ "$JOBS" -ge 1 ] 2>/dev/null || { echo "DRONEGAME_KEY_JOBS must be a whole number >= 1, got '$JOBS'" >&2; exit 2; }
 [ "$CHECK_ONLY" = 0 ] || exit 0
 
+user_umask=$(umask)
 umask 077
 # The directory is this user's own: made here with mode 0700 (mkdir without -p fails if someone
 # made it in the meantime), or, made beforehand, a real directory this user owns that no one
@@ -114,7 +123,7 @@ if [ -e "$DIR" ] || [ -L "$DIR" ]; then
     ?????w???? | ????????w?) echo "$DIR may be written by others (chmod 700 it)" >&2; exit 2 ;;
   esac
 else
-  mkdir -p "$(dirname "$DIR")"
+  (umask "$user_umask" && mkdir -p "$(dirname "$DIR")")  # (its parents as the user's umask makes them)
   mkdir -m 0700 "$DIR"
 fi
 if [ -n "$(ls -A "$DIR")" ]; then

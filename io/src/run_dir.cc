@@ -5,6 +5,7 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <cstring>
 #include <filesystem>
@@ -150,6 +151,18 @@ std::string RunDirectory::Check(const std::string& dir, bool replace) {
 
 RunDirectory::~RunDirectory() {
   if (fd_ >= 0) ::close(fd_);
+}
+
+bool PathWithin(const std::string& path, const std::string& dir) {
+  const auto resolved = [](const std::string& s) {
+    std::error_code ec;
+    fs::path p = fs::weakly_canonical(fs::absolute(s), ec);
+    if (ec) p = fs::absolute(s).lexically_normal();
+    if (p.filename().empty()) p = p.parent_path();  // ("DIR/")
+    return p;
+  };
+  const fs::path p = resolved(path), d = resolved(dir);
+  return std::mismatch(d.begin(), d.end(), p.begin(), p.end()).first == d.end();
 }
 
 }  // namespace dronegame

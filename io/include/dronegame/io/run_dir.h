@@ -36,4 +36,9 @@ class RunDirectory {
   int fd_ = -1;
 };
 
+/// Whether `path` is `dir` or lies inside it, both made absolute and resolved as far as they
+/// exist (links followed): an input the run reads after its --out is claimed must not be in it
+/// (--replace empties it first).
+bool PathWithin(const std::string& path, const std::string& dir);
+
 }  // namespace dronegame

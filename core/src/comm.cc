@@ -146,7 +146,7 @@ void CommMedium::CountAge(double age) {
   ++stats_.age_histogram[bin];
 }
 
-const std::vector<Vec3>* CommMedium::StaleView(int i, int j, const Link& link, int s) {
+LinkView CommMedium::StaleView(int i, int j, const Link& link, int s) {
   const int stamp = link.newest;
   const double age = (s - stamp) * period_s_;
   const std::vector<Vec3>& plan = plans_[stamp % ring_][j];
@@ -158,7 +158,7 @@ const std::vector<Vec3>* CommMedium::StaleView(int i, int j, const Link& link, i
   // Shared between receivers when it does not depend on them (no sensing noise involved).
   const bool per_receiver = noisy && !shifted;
   const std::tuple<int, int, int> key{j, stamp, per_receiver ? i : -1};
-  if (auto it = view_index_.find(key); it != view_index_.end()) return &view_store_[it->second];
+  if (auto it = view_index_.find(key); it != view_index_.end()) return it->second;
   std::vector<Vec3> p(steps_ + 1);
   if (shifted) {
     // The plan of step `stamp`, advanced to t_s; beyond its end at its last velocity.
@@ -177,9 +177,11 @@ const std::vector<Vec3>* CommMedium::StaleView(int i, int j, const Link& link, i
     }
     for (int k = 0; k <= steps_; ++k) p[k] = x.p_world + x.v_world * (age + k * h_);
   }
+  view_boxes_.push_back(BoundingBox(p));
   view_store_.push_back(std::move(p));
-  view_index_.emplace(key, static_cast<int>(view_store_.size()) - 1);
-  return &view_store_.back();
+  const LinkView view{j, false, &view_store_.back(), &view_boxes_.back()};
+  view_index_.emplace(key, view);
+  return view;
 }
 
 const LinkViews& CommMedium::BeginStep(int s, std::span<const DroneState> states,
@@ -192,6 +194,7 @@ const LinkViews& CommMedium::BeginStep(int s, std::span<const DroneState> states
   dead_at_begin_ = dead;
   const double t = s * period_s_;
   view_store_.clear();
+  view_boxes_.clear();
   view_index_.clear();
   for (int i = 0; i < n_; ++i) {
     views_[i].clear();
@@ -281,7 +284,7 @@ const LinkViews& CommMedium::BeginStep(int s, std::span<const DroneState> states
         CountAge(0.0);
         views_[i].push_back({j, true, nullptr});
       } else if (link.newest >= 0) {
-        views_[i].push_back({j, false, StaleView(i, j, link, s)});
+        views_[i].push_back(StaleView(i, j, link, s));
       } else {
         ++stats_.unknown;
       }

@@ -367,15 +367,6 @@ bool AgentSolver::TrajectoryFinite() const {
 // ---------------------------------------------------------------------------------------------
 // Neighbour culling
 
-Box BoundingBox(const std::vector<Vec3>& points) {
-  Box b{points.front(), points.front()};
-  for (const Vec3& p : points) {
-    b.lo = b.lo.cwiseMin(p);
-    b.hi = b.hi.cwiseMax(p);
-  }
-  return b;
-}
-
 void FindNeighbourIds(std::span<const std::vector<Vec3>* const> positions, double margin,
                       std::vector<std::vector<int>>* out) {
   const int n = static_cast<int>(positions.size());
@@ -415,7 +406,7 @@ void CullViews(std::span<const std::vector<Vec3>* const> live, const LinkViews& 
     for (const LinkView& v : views[i]) {
       if (v.live && !plays[v.id]) continue;
       const std::vector<Vec3>* p = v.live ? live[v.id] : v.p_world;
-      const Box b = v.live ? boxes[v.id] : BoundingBox(*p);
+      const Box& b = v.live ? boxes[v.id] : *v.box;
       if (boxes[i].Overlaps(b, margin)) (*out)[i].push_back({v.id, p});
     }
   }

@@ -292,15 +292,22 @@ void MemberNeighbours(const SweepInputs& in, std::span<const int> members,
     });
     return;
   }
+  // Every receiver's view lists nearly every drone (the fault model's messages are all to all):
+  // each live prediction's box once, not once per receiver (at 1000 drones, 65% of a run's CPU
+  // went to the boxes); a fixed view brings its own (CommMedium, shared by its receivers).
+  std::vector<Box> live_boxes(n);
+  ForEach(in.parallel, n, [&](int j) {
+    if (in.live[j] && !in.live[j]->empty()) live_boxes[j] = BoundingBox(*in.live[j]);
+  });
   ForEach(in.parallel, count, [&](int q) {
     const int i = members[q];
     const std::vector<Vec3>& own = *in.live[i];
-    const Box box = BoundingBox(own);
+    const Box& box = live_boxes[i];
     for (const LinkView& v : (*in.views)[i]) {
       if (v.live && !(*in.plays)[v.id]) continue;
       const std::vector<Vec3>* p = v.live ? in.live[v.id] : v.p_world;
       if (!p || p->empty()) continue;
-      if (box.Overlaps(BoundingBox(*p), reach) && WithinReach(own, *p, reach)) {
+      if (box.Overlaps(v.live ? live_boxes[v.id] : *v.box, reach) && WithinReach(own, *p, reach)) {
         (*out)[i].push_back({v.id, p});
       }
     }

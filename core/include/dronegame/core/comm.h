@@ -81,6 +81,7 @@ struct LinkView {
   int id = -1;
   bool live = false;                          ///< j's current predictions, round by round
   const std::vector<Vec3>* p_world = nullptr;  ///< otherwise this fixed prediction
+  const Box* box = nullptr;                    ///< and its bounding box (receivers share both)
 };
 /// Per receiver, the senders it knows of, ids ascending.
 using LinkViews = std::vector<std::vector<LinkView>>;
@@ -173,7 +174,7 @@ class CommMedium {
   double Uniform(std::uint64_t stream, std::uint64_t a, std::uint64_t b, std::uint64_t c) const;
   double Normal(std::uint64_t stream, std::uint64_t a, std::uint64_t b, std::uint64_t c) const;
   bool Silent(int j, double t_s) const;
-  const std::vector<Vec3>* StaleView(int i, int j, const Link& link, int s);
+  LinkView StaleView(int i, int j, const Link& link, int s);
   /// Undoes what BeginStep decided of link q's message of step s (EndStep, a planner lost in it).
   void TakeBack(std::size_t q, int s, bool counted_silenced);
   void CountAge(double age);
@@ -197,7 +198,8 @@ class CommMedium {
   std::vector<bool> live_;                        // [receiver * n + sender], this step
   std::vector<bool> dead_at_begin_;               // this step's `dead` (EndStep: who was lost in it)
   std::deque<std::vector<Vec3>> view_store_;      // this step's stale views (stable addresses)
-  std::map<std::tuple<int, int, int>, int> view_index_;  // (sender, stamp, receiver or -1) -> slot
+  std::deque<Box> view_boxes_;                    // and their boxes (the neighbour culling's)
+  std::map<std::tuple<int, int, int>, LinkView> view_index_;  // (sender, stamp, receiver or -1) -> view
   LinkViews views_;
   CommStats stats_;
 };

@@ -293,14 +293,6 @@ class AgentSolver {
   Trajectory traj_;
 };
 
-/// Axis-aligned box around a predicted trajectory, for neighbour culling.
-struct Box {
-  Vec3 lo, hi;
-  bool Overlaps(const Box& o, double margin) const {
-    return (lo.array() - margin <= o.hi.array()).all() && (o.lo.array() <= hi.array() + margin).all();
-  }
-};
-Box BoundingBox(const std::vector<Vec3>& points);
 
 /// The neighbour culling of the joint solve, shared with the world process that relays
 /// predictions: for each drone i with positions, the drones j != i whose trajectory bounding

@@ -9,6 +9,23 @@ namespace dronegame {
 using Vec3 = Eigen::Vector3d;
 using Vec2 = Eigen::Vector2d;
 
+/// Axis-aligned box around a predicted trajectory, for neighbour culling.
+struct Box {
+  Vec3 lo, hi;
+  bool Overlaps(const Box& o, double margin) const {
+    return (lo.array() - margin <= o.hi.array()).all() && (o.lo.array() <= hi.array() + margin).all();
+  }
+};
+/// The box of `points` (not empty).
+inline Box BoundingBox(const std::vector<Vec3>& points) {
+  Box b{points.front(), points.front()};
+  for (const Vec3& p : points) {
+    b.lo = b.lo.cwiseMin(p);
+    b.hi = b.hi.cwiseMax(p);
+  }
+  return b;
+}
+
 /// Kinematic state of one drone in the world frame.
 struct DroneState {
   Vec3 p_world = Vec3::Zero();  ///< position [m]

@@ -709,13 +709,18 @@ void ResolveComm(Config& c, const Reader& r) {
 /// config never hangs, never exhausts memory and never overflows a count.
 constexpr double kMaxHorizonSteps = 10000;          // K = horizon_s / step_s
 constexpr double kMaxControlSteps = 1e6;            // sim.duration_s / control.period_s
-constexpr double kMaxHorizonPoints = 5e7;           // drones x (K + 1): the horizon buffers
+// drones x (K + 1): the horizon buffers, about 2.2 KB each (a 1000-drone run took 131 MB at
+// K + 1 = 51 and 445 MB at 201; 10,000 drones 1.26 GB at 51): about 11 GB at this bound
+constexpr double kMaxHorizonPoints = 5e6;
+// the fault model's plans kept, drones x (K + 1) x ring slots, 24 B each: 4.8 GB at this bound
+constexpr double kMaxPlanPoints = 2e8;
 constexpr double kMaxDiscountHorizon = 50;          // discount x horizon_s: weights within e^-50
 constexpr double kMaxFlowWindows = 1e7;             // windows x groups x cells over the run
 constexpr double kMaxDelaySteps = 1e5;              // delay_s, jitter_s, max_age_s in control periods
 // drones^2 with the fault model on: each link keeps its newest message's state and its
-// messages in flight (about 80 B, plus 64 B per message in flight), 8 GB at this bound
-constexpr double kMaxLinks = 1e8;
+// messages in flight (about 80 B, plus 64 B per message in flight), and each receiver a view of
+// each sender (32 B): 2.8 GB at this bound (5000 drones), the three bounds 19 GB together
+constexpr double kMaxLinks = 2.5e7;
 
 /// Whether `a` is a whole multiple of `b` (> 0), up to rounding (0 is one): horizons, periods,
 /// runs and plan snapshots are counted in grid steps or control periods, so 1.04 s with a period
@@ -747,7 +752,8 @@ void CheckBounds(const Config& c, const Reader& r) {
     fail("scenario.drones", "drones x horizon points = " + Num(c.scenario.drones * (k + 1)) + " (" +
                                 given_text("scenario.drones", std::to_string(c.scenario.drones)) + ", " + Num(k + 1) + " points: " +
                                 given("game.horizon_s", c.game.horizon_s) + " / " + given("game.step_s", c.game.step_s) +
-                                " + 1), at most " + Num(kMaxHorizonPoints) + " (the planners' horizon buffers)");
+                                " + 1), at most " + Num(kMaxHorizonPoints) + " (the planners' horizon buffers, about 2.2 KB "
+                                "of memory each)");
   }
   if (c.game.discount * c.game.horizon_s > kMaxDiscountHorizon) {
     fail("game.discount", "game.discount x game.horizon_s = " + Num(c.game.discount * c.game.horizon_s) + " (" +
@@ -817,11 +823,14 @@ void CheckBounds(const Config& c, const Reader& r) {
     const double n = c.scenario.drones;
     const double ring = (c.comm.max_age_s + longest) / c.control.period_s + 2.0;
     const double points = ring * n * (k + 1);
-    if (n * n > kMaxLinks) fail("scenario.drones", "with the fault model on, drones^2 = " + Num(n * n) + " links, at most " + Num(kMaxLinks));
-    if (points > kMaxHorizonPoints * 4) {
+    if (n * n > kMaxLinks) {
+      fail("scenario.drones", "with the fault model on, drones^2 = " + Num(n * n) + " links, at most " + Num(kMaxLinks) +
+                                  " (its messages are all to all: about 110 B of memory a link)");
+    }
+    if (points > kMaxPlanPoints) {
       fail("comm.max_age_s", "the fault model would keep " + Num(points) + " plan points (drones x horizon x (max_age_s + delay + 10 jitter) / period; max_age_s = " +
                                  Num(c.comm.max_age_s) + ", the longest delay + 10 jitter " + Num(longest) + " s from " + longest_from +
-                                 "), at most " + Num(kMaxHorizonPoints * 4));
+                                 "), at most " + Num(kMaxPlanPoints));
     }
   }
 }

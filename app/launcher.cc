@@ -1008,9 +1008,13 @@ class Launcher {
       std::snprintf(line, sizeof(line), "t %6.1f / %.1f s simulated | %ld/%ld drones passed | %ld lost | %.1f s wall",
                     last->t_s, last->duration_s, static_cast<long>(last->passed),
                     static_cast<long>(last->drones), static_cast<long>(last->lost), wall);
+    } else if (ready < static_cast<std::size_t>(expected_ready)) {
+      std::snprintf(line, sizeof(line), "starting: %zu of %d processes ready | %.1f s wall", ready, expected_ready,
+                    wall);
     } else {
-      std::snprintf(line, sizeof(line), "starting: %zu of %d processes ready | %.1f s wall",
-                    std::min(ready, static_cast<std::size_t>(expected_ready)), expected_ready, wall);
+      // (a large run's first period may take many seconds: it had read as a startup that hung)
+      std::snprintf(line, sizeof(line), "all %d processes ready; the first control period under way | %.1f s wall",
+                    expected_ready, wall);
     }
     line_.Show(line, last ? last->t_s / last->duration_s : -0.5);
   }

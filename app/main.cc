@@ -210,6 +210,14 @@ class Progress final : public StepObserver {
  public:
   Progress(StepObserver* next, const RunMetrics& metrics, const Config& config)
       : next_(next), metrics_(metrics), config_(config), game_(config.control.algorithm == "game") {}
+  /// Before the first period: a large run's first one may take many seconds, which had shown
+  /// nothing at all.
+  void Begin() {
+    char line[200];
+    std::snprintf(line, sizeof line, "t %6.1f / %.1f s simulated | the first control period under way", 0.0,
+                  config_.sim.duration_s);
+    line_.Show(line, -0.5);
+  }
   void OnStep(const StepView& v) override {
     next_->OnStep(v);
     const int failed = metrics_.unconverged_steps() + metrics_.diverged_steps();
@@ -280,6 +288,7 @@ int Run(const Args& a) {
                static_cast<unsigned long long>(config.scenario.seed), config.sim.duration_s,
                out.c_str());
   Progress progress(&writer, metrics, config);
+  progress.Begin();
   const RunResult result = RunInProcess(scenario, config.game, config.solver, config.control,
                                         config.sim, &metrics, &progress, &g_stop, config.comm);
   progress.End();  // (before the summary line)

@@ -61,3 +61,24 @@ timeout 60 "$bin" run "$src/configs/oneonone.yaml" --inprocess --out "$tmp/tiny_
   --set comm.max_age_s=0.01 2>/dev/null | grep -q "complete after 0.001 s simulated" ||
   { echo "FAIL: the 1 ms run's line does not say 0.001 s"; exit 1; }
 echo "ok: a run of 1 ms at a 1 us period completes"
+# monitor.trajectories_every_s thins trajectories.csv to the instants of every 1 s, and nothing
+# else: every other file, and summary.json but its wall-clock figures, as the full run's.
+for every in 0 1; do
+  "$bin" run "$src/configs/headon.yaml" --inprocess --out "$tmp/every$every" --set scenario.drones=6 \
+    --set sim.duration_s=3 --set monitor.trajectories_every_s=$every > /dev/null 2>&1
+done
+awk -F, 'NR == 1 || $1 == int($1)' "$tmp/every0/trajectories.csv" | cmp - "$tmp/every1/trajectories.csv" ||
+  { echo "FAIL: the thinned trajectories.csv is not the full one's rows at 0, 1, 2 s"; exit 1; }
+[ "$(wc -l < "$tmp/every1/trajectories.csv")" -eq 19 ] || { echo "FAIL: not 3 instants of 6 drones"; exit 1; }
+for f in timeseries events drones plans flow crossings solver; do
+  cmp -s <(cut -d, -f1-8 "$tmp/every0/$f.csv") <(cut -d, -f1-8 "$tmp/every1/$f.csv") ||
+    { echo "FAIL: $f.csv changed with monitor.trajectories_every_s"; exit 1; }
+done
+same_summary() { python3 -c 'import json, sys
+s = [json.load(open(f)) for f in sys.argv[1:]]
+for d in s:
+  for k in ("wall_time_s", "sim_seconds_per_wall_second", "wall_us_per_drone_step"): d.pop(k, None)
+  d["solver"] = {k: v for k, v in d.get("solver", {}).items() if "_s" not in k}
+sys.exit(0 if s[0] == s[1] else 1)' "$@"; }
+same_summary "$tmp/every0/summary.json" "$tmp/every1/summary.json" || { echo "FAIL: summary.json changed"; exit 1; }
+echo "ok: monitor.trajectories_every_s thins trajectories.csv alone"

@@ -212,6 +212,7 @@ void Visit(A& a, Config& c) {
     a.Double("lane_window_s", &m.lane_window_s, kPositive);
     a.Double("obstacle_clearance_m", &m.obstacle_clearance_m, kNonNegative);
     a.Double("plans_every_s", &c.monitor.plans_every_s, kNonNegative);
+    a.Double("trajectories_every_s", &c.monitor.trajectories_every_s, kNonNegative);
     a.Double("checkpoint_every_s", &c.monitor.checkpoint_every_s, kPositive);
   });
   a.Section("comm", [&] {
@@ -779,6 +780,12 @@ void CheckBounds(const Config& c, const Reader& r) {
   // Plans are written at control instants: 0.25 s with a period of 0.1 s would write every 0.3 s.
   if (c.monitor.plans_every_s > 0 && !WholeMultiple(c.monitor.plans_every_s, c.control.period_s)) {
     fail("monitor.plans_every_s", "must be a whole multiple of control.period_s (" + period + ")");
+  }
+  // So are the states (0: every control instant).
+  if (c.monitor.trajectories_every_s > 0 && (c.monitor.trajectories_every_s < c.control.period_s ||
+                                             !WholeMultiple(c.monitor.trajectories_every_s, c.control.period_s))) {
+    fail("monitor.trajectories_every_s",
+         "must be 0 (every control instant) or a whole multiple of control.period_s (" + period + ")");
   }
   const double windows = c.sim.duration_s / c.monitor.metrics.flow_window_s * 2.0 * c.monitor.metrics.flow_cells;
   if (windows > kMaxFlowWindows) {

@@ -60,8 +60,10 @@ class TrajectoriesCsv final : public CsvSink {
  public:
   explicit TrajectoriesCsv(const SinkSetup& s)
       : CsvSink(s, "trajectories.csv",
-                "time_s,drone,group,x_m,y_m,z_m,vx_mps,vy_mps,vz_mps,ax_mps2,ay_mps2,az_mps2") {}
+                "time_s,drone,group,x_m,y_m,z_m,vx_mps,vy_mps,vz_mps,ax_mps2,ay_mps2,az_mps2"),
+        every_s_(s.trajectories_every_s), period_s_(s.period_s) {}
   void OnStep(const StepView& v, const RunMetrics&) override {
+    if (!IsTrajectoryStep(every_s_, period_s_, v.step)) return;
     for (std::size_t i = 0; i < v.states.size(); ++i) {
       const DroneState& x = v.states[i];
       const Vec3& a = v.accel[i];
@@ -76,6 +78,9 @@ class TrajectoriesCsv final : public CsvSink {
     }
     csv_.Commit();
   }
+
+ private:
+  double every_s_, period_s_;
 };
 
 class SolverCsv final : public CsvSink {
@@ -293,6 +298,7 @@ SinkSetup MakeSinkSetup(const std::string& dir, const Config& config, const Scen
   s.step_s = config.game.step_s;
   s.period_s = config.control.period_s;
   s.plans_every_s = config.monitor.plans_every_s;
+  s.trajectories_every_s = config.monitor.trajectories_every_s;
   s.write_trajectories = write_trajectories;
   s.comm_active = config.comm.Active();
   return s;
@@ -301,6 +307,12 @@ SinkSetup MakeSinkSetup(const std::string& dir, const Config& config, const Scen
 bool IsPlanStep(double plans_every_s, double period_s, long long step) {
   if (!(plans_every_s > 0.0)) return false;
   const long long every = std::max(1L, std::lround(plans_every_s / period_s));
+  return step % every == 0;
+}
+
+bool IsTrajectoryStep(double trajectories_every_s, double period_s, long long step) {
+  if (!(trajectories_every_s > 0.0)) return true;
+  const long long every = std::max(1L, std::lround(trajectories_every_s / period_s));
   return step % every == 0;
 }
 

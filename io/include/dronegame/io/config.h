@@ -49,6 +49,10 @@ struct MonitorOptions {
   /// Every this many simulated seconds, each drone's planned trajectory goes to plans.csv (the
   /// snapshots and the viewer's trails); 0: none.
   double plans_every_s = 1.0;
+  /// Every this many simulated seconds, each drone's state goes to trajectories.csv; 0: at every
+  /// control instant (long or large runs thin the largest file with it; the metrics observe every
+  /// instant whatever it is).
+  double trajectories_every_s = 0.0;
   /// Every this many simulated seconds, summary.json (marked incomplete) and drones.csv are
   /// rewritten, so a killed run leaves figures up to that moment.
   double checkpoint_every_s = 5.0;

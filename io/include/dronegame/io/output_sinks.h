@@ -24,6 +24,7 @@ struct SinkSetup {
   double step_s = 0.1;                      ///< game.step_s (the horizon grid)
   double period_s = 0.1;                    ///< control.period_s
   double plans_every_s = 0.0;               ///< monitor.plans_every_s (0: no plans.csv)
+  double trajectories_every_s = 0.0;        ///< monitor.trajectories_every_s (0: every instant)
   bool write_trajectories = true;           ///< trajectories.csv and plans.csv
   bool comm_active = false;                 ///< the fault model is on (comm.csv)
 };
@@ -51,6 +52,10 @@ class OutputSink {
 /// Whether control step `step` is a plan step: one whose committed plans go to plans.csv every
 /// plans_every_s (monitor.plans_every_s; 0: none). The world sends plans to the monitor at these.
 bool IsPlanStep(double plans_every_s, double period_s, long long step);
+
+/// Whether control step `step`'s states go to trajectories.csv: every step with
+/// trajectories_every_s 0 (monitor.trajectories_every_s), else every that many seconds.
+bool IsTrajectoryStep(double trajectories_every_s, double period_s, long long step);
 
 /// plans.csv: each drone's committed plan every monitor.plans_every_s.
 class PlansCsv final : public OutputSink {

@@ -75,8 +75,10 @@ constexpr const char* kUsage = R"(usage:
   dronegame plot DIR [--times T1,T2,...]
       PNG figures of a run or sweep directory into DIR/plots/ (headless; Debian's python3 and
       matplotlib). --times: the snapshot instants [s] (default: four over the run).
-  dronegame view DIR
+  dronegame view DIR [--every S]
       A self-contained 3-D replay of a run, DIR/view.html (opens without network access).
+      --every: only the instants of every S simulated seconds (a long or large run's page is
+      about 85 bytes per drone and instant).
   dronegame --help | --version
 
 Exit codes: 0 success; 1 a run did not complete (interrupted); 2 bad input (config, arguments,
@@ -117,6 +119,7 @@ struct Args {
   std::vector<std::string> more;          ///< merge: the shard directories after the first
   int jobs = 0;
   std::string times;                      ///< plot --times
+  std::string every;                      ///< view --every
   bool check = false;                     ///< sweep --check: list the runs, run none
   bool help = false;                      ///< --help or -h after the command (not as a value)
   std::vector<std::string> command_line;  ///< argv as given (manifest.json)
@@ -147,6 +150,8 @@ Args Parse(int argc, char** argv) {
       a.sets.push_back(s.substr(6));
     } else if (s == "--times") {
       a.times = value("--times");
+    } else if (s == "--every") {
+      a.every = value("--every");
     } else if (s == "--inprocess") {
       a.inprocess = true;
     } else if (s == "--replace") {
@@ -187,6 +192,7 @@ Args Parse(int argc, char** argv) {
                                                        : ": missing the config file"));
   }
   if (!a.times.empty() && a.command != "plot") throw UsageError("--times is an option of plot");
+  if (!a.every.empty() && a.command != "view") throw UsageError("--every is an option of view");
   if (a.check && a.command != "sweep") throw UsageError("--check is an option of sweep");
   if (a.resume && a.command != "sweep") throw UsageError("--resume is an option of sweep");
   if (a.resume && a.replace) throw UsageError("--resume keeps what --replace empties: give one of them");
@@ -490,8 +496,10 @@ int Merge(const Args& a) {
 }
 
 int View(const Args& a) {
-  if (!a.sets.empty() || a.inprocess || !a.out.empty()) throw UsageError("view takes DIR only");
-  return RunHelper("view.py", {a.file});
+  if (!a.sets.empty() || a.inprocess || !a.out.empty()) throw UsageError("view takes DIR and --every only");
+  std::vector<std::string> args = {a.file};
+  if (!a.every.empty()) args.insert(args.end(), {"--every", a.every});
+  return RunHelper("view.py", args);
 }
 
 int Main(int argc, char** argv) {

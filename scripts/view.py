@@ -123,9 +123,19 @@ def fmt(v, digits=4):
 
 
 def main():
-    if len(sys.argv) != 2:
-        raise BadInput("usage: dronegame view DIR")
-    d = sys.argv[1]
+    args = sys.argv[1:]
+    every = None
+    if len(args) == 3 and args[1] == "--every":
+        try:
+            every = float(args[2])
+        except ValueError:
+            every = None
+        if every is None or not math.isfinite(every) or every <= 0:
+            raise BadInput(f"--every: expected a positive number of simulated seconds, got '{args[2]}'")
+        args = args[:1]
+    if len(args) != 1:
+        raise BadInput("usage: dronegame view DIR [--every S]")
+    d = args[0]
     if not os.path.isdir(d):
         raise BadInput(f"{d}: " + ("not a directory (a run or sweep directory is expected)" if os.path.exists(d)
                                    else "no such directory"))
@@ -144,14 +154,23 @@ def main():
     # One instant at a time: its drones' rows (every instant has a row of every drone, the run
     # writes whole steps: one without would be drawn at the origin).
     times, frames, groups = [], [], {}
+
+    def kept(t):  # (--every: the instants at whole multiples of it, to rounding)
+        return every is None or abs(t / every - round(t / every)) <= 1e-6
+
     for where, r in numbered(os.path.join(d, "trajectories.csv")):
         t = number(r["time_s"], where)
+        if not kept(t):
+            groups.setdefault(drone_id(r["drone"], 1 << 30, where), whole(r["group"], where, "group"))
+            continue
         if not times or t != times[-1]:
             times.append(t)
             frames.append({})
         i = drone_id(r["drone"], 1 << 30, where)
         groups[i] = whole(r["group"], where, "group")
         frames[-1][i] = tuple(round(present(r[c], where, c), 4) for c in ("x_m", "y_m", "z_m"))
+    if not times and every is not None and groups:
+        raise BadInput(f"--every {every:g}: no instant of {d}/trajectories.csv is a whole multiple of it")
     if not times:
         raise BadInput(f"{d}/trajectories.csv: no rows (the run stopped before its first step, or a sweep's run "
                        "without keep_runs: true)")
@@ -183,6 +202,8 @@ def main():
     current_t, entry = None, None
     for where, r in numbered(os.path.join(d, "plans.csv"), required=False):
         t = number(r["time_s"], where)
+        if not kept(t):
+            continue
         if t != current_t:
             if entry is not None:
                 reduce_plans(current_t, entry)

@@ -85,6 +85,17 @@ def main():
             fail(f"expected 20 drones over 200 frames, got {result['drones']} over {result['frames']}")
         if not (result["moved_m"] > 1.0 and result["matches_data"]):
             fail("the slider did not move drone 0 to its recorded position")
+        # --every 1: the instants of whole seconds only (a long run's page), still a working replay.
+        thin = os.path.join(tmp, "thin")
+        shutil.copytree(run, thin)
+        r = subprocess.run([exe, "view", thin, "--every", "1"], capture_output=True, text=True)
+        if r.returncode != 0 or "20 instants of 20 drones" not in r.stdout + r.stderr:
+            fail(f"dronegame view --every 1: exit {r.returncode}: {r.stdout} {r.stderr}")
+        thin_result, _ = selftest(os.path.join(thin, "view.html"), os.path.join(tmp, "p1t"), "head-on")
+        if thin_result["drones"] != 20 or thin_result["frames"] != 20 or not thin_result["matches_data"]:
+            fail(f"view --every 1: expected 20 drones over 20 frames, got {thin_result['drones']} over "
+                 f"{thin_result['frames']} (matches the data: {thin_result['matches_data']})")
+        print("ok: view --every 1 keeps the 20 whole-second instants, and replays them")
 
         def drone_pixels(shot):
             img = mpimg.imread(shot)[:, :, :3]

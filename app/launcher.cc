@@ -522,7 +522,7 @@ class Launcher {
       }
     };
     if (!swarm.dds_profile.empty()) outside_out("swarm.dds_profile", profile);
-    if (!swarm.security_dir.empty()) outside_out("swarm.security_dir", std::filesystem::absolute(swarm.security_dir).string());
+    if (!swarm.security_dir.empty()) outside_out("swarm.security_dir", swarm.security_dir);  // (absolute: config.cc)
     if (swarm.security && !swarm.security_dir.empty()) {
       CheckSecurityMaterial(std::filesystem::absolute(swarm.security_dir).string(), swarm.domain,
                             layout.processes());

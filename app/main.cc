@@ -445,12 +445,12 @@ int Merge(const Args& a) {
   // nor be inside one (--replace emptied a shard's run directory, and the copy of the shard's
   // runs into itself went on until a name was too long).
   namespace fs = std::filesystem;
-  const fs::path out = fs::weakly_canonical(a.out);
   for (const std::string& d : shards) {
     // (the command line is well formed: a one-line refusal, as every other merge refusal)
     if (PathWithin(d, a.out)) throw InputError("merge: --out " + a.out + " is or holds the shard " + d);
     if (PathWithin(a.out, d)) throw InputError("merge: --out " + a.out + " is inside the shard " + d);
   }
+  const fs::path out = fs::weakly_canonical(a.out);
   // Every check before the claim: a refused merge leaves --out as it was (--replace emptied it
   // first, and a failed merge lost the table merged before).
   RunDirectory::Check(a.out, a.replace);

@@ -130,8 +130,9 @@ def main():
             every = float(args[2])
         except ValueError:
             every = None
-        if every is None or not math.isfinite(every) or every <= 0:
-            raise BadInput(f"--every: expected a positive number of simulated seconds, got '{args[2]}'")
+        if every is None or not math.isfinite(every) or every < 1e-6:
+            raise BadInput(f"--every: expected a number of simulated seconds of at least 1e-6 (game.step_s's "
+                           f"least), got '{args[2]}'")
         args = args[:1]
     if len(args) != 1:
         raise BadInput("usage: dronegame view DIR [--every S]")
@@ -154,12 +155,15 @@ def main():
     # One instant at a time: its drones' rows (every instant has a row of every drone, the run
     # writes whole steps: one without would be drawn at the origin).
     times, frames, groups = [], [], {}
+    file_times = []  # (the file's first two instants: its spacing, for --every)
 
     def kept(t):  # (--every: the instants at whole multiples of it, to rounding)
         return every is None or abs(t / every - round(t / every)) <= 1e-6
 
     for where, r in numbered(os.path.join(d, "trajectories.csv")):
         t = number(r["time_s"], where)
+        if len(file_times) < 2 and (not file_times or t != file_times[-1]):
+            file_times.append(t)
         if not kept(t):
             groups.setdefault(drone_id(r["drone"], 1 << 30, where), whole(r["group"], where, "group"))
             continue
@@ -169,8 +173,13 @@ def main():
         i = drone_id(r["drone"], 1 << 30, where)
         groups[i] = whole(r["group"], where, "group")
         frames[-1][i] = tuple(round(present(r[c], where, c), 4) for c in ("x_m", "y_m", "z_m"))
-    if not times and every is not None and groups:
-        raise BadInput(f"--every {every:g}: no instant of {d}/trajectories.csv is a whole multiple of it")
+    if every is not None and len(file_times) == 2:
+        spacing = file_times[1] - file_times[0]
+        if len(times) < 2 or abs(every / spacing - round(every / spacing)) > 1e-6:
+            # (t = 0 is always kept: an S beyond the run, or not a multiple of the file's spacing,
+            # keeps fewer or other instants than asked)
+            print(f"dronegame view: warning: --every {every:g} s: the file's instants are {spacing:g} s apart, "
+                  f"so {len(times)} instant(s) are whole multiples of it and kept", file=sys.stderr)
     if not times:
         raise BadInput(f"{d}/trajectories.csv: no rows (the run stopped before its first step, or a sweep's run "
                        "without keep_runs: true)")

@@ -84,6 +84,11 @@ quick "comm.delay_s: at most" run "$cfg" --inprocess --out "$tmp/out" --set comm
 quick "comm.jitter_s: at most" run "$cfg" --inprocess --out "$tmp/out" --set comm.jitter_s=1e9
 quick "game.discount: game.discount x game.horizon_s" run "$cfg" --inprocess --out "$tmp/out" --set game.discount=1e8
 quick "scenario.drones: drones x horizon points" run "$src/configs/headon.yaml" --inprocess --out "$tmp/out" --set scenario.drones=100000 --set game.horizon_s=100
+# (about 100 GB and 4 GB of links: both passed the bounds before they were sized by memory)
+quick "scenario.drones: drones x horizon points = 49599000" check "$src/configs/headon.yaml" --set scenario.drones=99000 --set game.horizon_s=50
+quick "with the fault model on, drones^2 = 3.6e+07 links" check "$src/configs/headon.yaml" --set scenario.drones=6000 --set comm.loss=0.1
+quick "and with comm.position_noise_m or velocity_noise_mps drones^2 x horizon" check "$src/configs/headon.yaml" \
+  --set scenario.drones=2500 --set scenario.keep_density=true --set comm.loss=0.1 --set comm.position_noise_m=0.01
 mkdir -p "$tmp/adir"
 quick "is a directory, expected a config file" run "$tmp/adir" --inprocess --out "$tmp/out"
 quick "is a directory, expected a sweep file" sweep "$tmp/adir" --out "$tmp/out"

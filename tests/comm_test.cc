@@ -393,5 +393,37 @@ TEST(Comm, OwnStateNoiseIsSeededAndZeroWhenOff) {
   EXPECT_EQ(a.medium.ObserveOwn(0, 3, x).v_world, x.v_world);
 }
 
+// A fixed view carries its prediction's bounding box (the neighbour culling's, computed once for
+// every receiver that shares the view): the box of its points, whether the view is shared (no
+// sensing noise) or each receiver's own (noise).
+TEST(Comm, FixedViewsCarryTheirPredictionsBoxes) {
+  for (const double noise : {0.0, 0.05}) {
+    CommOptions o;
+    o.faults.loss = 0.5;
+    o.max_age_s = 0.15;  // shifted plans, then constant velocity
+    o.position_noise_m = noise;
+    Network r(o, 6);
+    std::vector<bool> dead(6, false);
+    int fixed = 0;
+    for (int s = 0; s < 12; ++s) {
+      const LinkViews& v = r.Step(s, dead);
+      for (const auto& list : v) {
+        for (const LinkView& lv : list) {
+          if (lv.live) {
+            EXPECT_EQ(lv.box, nullptr);
+            continue;
+          }
+          ++fixed;
+          ASSERT_NE(lv.box, nullptr);
+          const Box b = BoundingBox(*lv.p_world);
+          EXPECT_EQ(lv.box->lo, b.lo) << "noise " << noise << ", step " << s;
+          EXPECT_EQ(lv.box->hi, b.hi) << "noise " << noise << ", step " << s;
+        }
+      }
+    }
+    EXPECT_GT(fixed, 20) << "noise " << noise;
+  }
+}
+
 }  // namespace
 }  // namespace dronegame

@@ -51,10 +51,11 @@ for d in 041 201; do
   fi
   grep -q "DOMAIN must be a DDS domain 0..200" "$tmp/keys.log" || { echo "FAIL: DOMAIN $d: $(cat "$tmp/keys.log")"; exit 1; }
 done
-DRONEGAME_RUN_ID=by-hand-7 bash "$src/dds/security/make-run-keys.sh" "$tmp/named/keys" 1 7 > /dev/null
+(umask 022 && DRONEGAME_RUN_ID=by-hand-7 bash "$src/dds/security/make-run-keys.sh" "$tmp/named/keys" 1 7 > /dev/null)
 openssl x509 -in "$tmp/named/keys/world/cert.pem" -noout -subject | grep -q "dronegame-by-hand-7" ||
   { echo "FAIL: the certificates do not name DRONEGAME_RUN_ID"; exit 1; }
-[ "$(stat -c %a "$tmp/named")" != 700 ] || [ "$(umask)" = 0077 ] || { echo "FAIL: the script made DIR's parent 0700"; exit 1; }
+[ "$(stat -c %a "$tmp/named")" = 755 ] && [ "$(stat -c %a "$tmp/named/keys")" = 700 ] ||
+  { echo "FAIL: modes $(stat -c %a "$tmp/named") / $(stat -c %a "$tmp/named/keys"), want 755 (the umask's) / 700"; exit 1; }
 echo "ok: make-run-keys.sh: DOMAIN 041 and 201 refused; the run id from DRONEGAME_RUN_ID; DIR's parent as the umask makes it"
 
 # A child binary started by hand (docs/distributed.md): its bad arguments exit 2 with the flag

@@ -720,7 +720,9 @@ constexpr double kMaxFlowWindows = 1e7;             // windows x groups x cells 
 constexpr double kMaxDelaySteps = 1e5;              // delay_s, jitter_s, max_age_s in control periods
 // drones^2 with the fault model on: each link keeps its newest message's state and its
 // messages in flight (about 80 B, plus 64 B per message in flight), and each receiver a view of
-// each sender (32 B): 2.8 GB at this bound (5000 drones), the three bounds 19 GB together
+// each sender (24 B, and vector slack): 2.8 GB at this bound (5000 drones), the three bounds 19 GB
+// together. (With sensing noise each receiver's fallback view of a sender is its own: the plan
+// points' bound counts drones^2 x (K + 1) of them then.)
 constexpr double kMaxLinks = 2.5e7;
 
 /// Whether `a` is a whole multiple of `b` (> 0), up to rounding (0 is one): horizons, periods,
@@ -829,14 +831,18 @@ void CheckBounds(const Config& c, const Reader& r) {
     }
     const double n = c.scenario.drones;
     const double ring = (c.comm.max_age_s + longest) / c.control.period_s + 2.0;
-    const double points = ring * n * (k + 1);
+    // With sensing noise a constant-velocity view is the receiver's own (CommMedium::StaleView):
+    // at worst one per link, K + 1 points each.
+    const bool noisy = c.comm.position_noise_m > 0 || c.comm.velocity_noise_mps > 0;
+    const double points = ring * n * (k + 1) + (noisy ? n * n * (k + 1) : 0.0);
     if (n * n > kMaxLinks) {
       fail("scenario.drones", "with the fault model on, drones^2 = " + Num(n * n) + " links, at most " + Num(kMaxLinks) +
                                   " (its messages are all to all: about 110 B of memory a link)");
     }
     if (points > kMaxPlanPoints) {
-      fail("comm.max_age_s", "the fault model would keep " + Num(points) + " plan points (drones x horizon x (max_age_s + delay + 10 jitter) / period; max_age_s = " +
-                                 Num(c.comm.max_age_s) + ", the longest delay + 10 jitter " + Num(longest) + " s from " + longest_from +
+      fail("comm.max_age_s", "the fault model would keep " + Num(points) + " plan points (drones x horizon x (max_age_s + delay + 10 jitter) / period" +
+                                 std::string(noisy ? ", and with comm.position_noise_m or velocity_noise_mps drones^2 x horizon: each receiver's own views" : "") +
+                                 "; max_age_s = " + Num(c.comm.max_age_s) + ", the longest delay + 10 jitter " + Num(longest) + " s from " + longest_from +
                                  "), at most " + Num(kMaxPlanPoints));
     }
   }

@@ -293,7 +293,6 @@ class AgentSolver {
   Trajectory traj_;
 };
 
-
 /// The neighbour culling of the joint solve, shared with the world process that relays
 /// predictions: for each drone i with positions, the drones j != i whose trajectory bounding
 /// boxes, inflated by `margin` (the proximity cutoff), overlap; ids ascending. A null entry takes

@@ -82,3 +82,20 @@ for d in s:
 sys.exit(0 if s[0] == s[1] else 1)' "$@"; }
 same_summary "$tmp/every0/summary.json" "$tmp/every1/summary.json" || { echo "FAIL: summary.json changed"; exit 1; }
 echo "ok: monitor.trajectories_every_s thins trajectories.csv alone"
+# summary.json's separation.between_groups: events.csv's events of pairs of two groups (the start
+# formation's own pairs left out), recounted here.
+"$bin" run "$src/configs/headon.yaml" --inprocess --out "$tmp/between" --set scenario.drones=20 \
+  --set sim.duration_s=20 --set monitor.separation_m=0.5 > /dev/null 2>&1
+python3 - "$tmp/between" <<'PY' || { echo "FAIL: separation.between_groups is not events.csv's between-group events"; exit 1; }
+import csv, json, sys
+d = sys.argv[1]
+s = json.load(open(d + "/summary.json"))["separation"]
+ev = list(csv.DictReader(open(d + "/events.csv")))
+b = [e for e in ev if e["group_a"] != e["group_b"]]
+w = s["between_groups"]
+assert len(b) > 0 and len(b) < len(ev), (len(b), len(ev))
+assert w["events"] == len(b), (w, len(b))
+assert abs(w["total_duration_s"] - sum(float(e["duration_s"]) for e in b)) < 1e-6, w
+assert abs(w["worst_min_distance_m"] - min(float(e["min_distance_m"]) for e in b)) < 1e-9, w
+PY
+echo "ok: separation.between_groups counts the pairs of two groups alone"

@@ -650,6 +650,7 @@ RunMetrics::RunMetrics(const Scenario& scenario, const MetricsOptions& options)
                options.flow_cells >= 1,
            "metrics: flow window, flow region and lane window must be > 0, flow cells >= 1");
   for (const DroneSetup& d : scenario.drones) {
+    group_of_.push_back(d.group);
     const double c0 = PlaneCoordinate(d, d.initial.p_world);
     const double along = options.v0_mps * std::abs(d.desired.UnitAt(d.initial.p_world)[d.plane_axis]);
     straight_time_s_.push_back(c0 < 0.0 && along > 0.0 ? -c0 / along : std::nan(""));

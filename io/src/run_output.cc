@@ -414,6 +414,25 @@ std::string SummaryJson(const std::string& mode, const Config& config, const Run
     j.Null("events");
     j.Null("total_duration_s");
   }
+  // Between the groups only: the encounter's, without the start formation's own pairs (drawn
+  // scenario.min_separation_m apart, which a threshold above that counts from t = 0).
+  std::vector<SeparationEvent> between;
+  for (const SeparationEvent& e : events) {
+    if (m.group_of(e.drone_a) != m.group_of(e.drone_b)) between.push_back(e);
+  }
+  j.BeginObject("between_groups");
+  if (m.separation_m() > 0.0 && m.groups() > 1) {
+    j.Field("events", static_cast<long long>(between.size()));
+    j.Field("total_duration_s", TotalDuration(between));
+    const SeparationEvent* w = Worst(between);
+    if (w) j.Field("worst_min_distance_m", w->min_distance_m);
+    else j.Null("worst_min_distance_m");
+  } else {  // (off, or one group)
+    j.Null("events");
+    j.Null("total_duration_s");
+    j.Null("worst_min_distance_m");
+  }
+  j.EndObject();
   const SeparationEvent* worst = Worst(events);
   if (worst) {
     j.BeginObject("worst");

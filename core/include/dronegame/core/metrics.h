@@ -342,6 +342,8 @@ class RunMetrics {
   double separation_m() const { return options_.separation_m; }
   const MetricsOptions& options() const { return options_; }
   const std::vector<SeparationEvent>& separation_events() const { return separation_.events(); }
+  /// Each drone's group (scenario order).
+  int group_of(int drone) const { return group_of_[static_cast<std::size_t>(drone)]; }
   const std::vector<ObstacleEvent>& obstacle_events() const { return obstacles_.events(); }
   /// Obstacle events that ended at the last Observe() call (indices into obstacle_events()).
   std::span<const int> new_closed_obstacle_events() const { return obstacles_.closed_now(); }
@@ -398,6 +400,7 @@ class RunMetrics {
   MetricsOptions options_;
   int n_ = 0;
   int groups_ = 0;
+  std::vector<int> group_of_;
   std::vector<double> straight_time_s_, free_flight_time_s_;
   MotionAccumulator motion_;
   ObstacleAccumulator obstacles_;

@@ -710,8 +710,8 @@ void ResolveComm(Config& c, const Reader& r) {
 /// config never hangs, never exhausts memory and never overflows a count.
 constexpr double kMaxHorizonSteps = 10000;          // K = horizon_s / step_s
 constexpr double kMaxControlSteps = 1e6;            // sim.duration_s / control.period_s
-// drones x (K + 1): the horizon buffers, about 2.2 KB each (a 1000-drone run took 131 MB at
-// K + 1 = 51 and 445 MB at 201; 10,000 drones 1.26 GB at 51): about 11 GB at this bound
+// drones x (K + 1): the horizon buffers, about 2.2 KB each (docs/config.md, Bounds: a 1000-drone
+// run took 136 MB at K + 1 = 51 and 467 MB at 201): about 11 GB at this bound
 constexpr double kMaxHorizonPoints = 5e6;
 // the fault model's plans kept, drones x (K + 1) x ring slots, 24 B each: 4.8 GB at this bound
 constexpr double kMaxPlanPoints = 2e8;

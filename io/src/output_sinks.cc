@@ -304,16 +304,21 @@ SinkSetup MakeSinkSetup(const std::string& dir, const Config& config, const Scen
   return s;
 }
 
-bool IsPlanStep(double plans_every_s, double period_s, long long step) {
-  if (!(plans_every_s > 0.0)) return false;
-  const long long every = std::max(1L, std::lround(plans_every_s / period_s));
+namespace {
+/// Whether control step `step` is one of every `every_s` (> 0, a whole multiple of the period:
+/// config.cc) simulated seconds.
+bool EveryStep(double every_s, double period_s, long long step) {
+  const long long every = std::max(1L, std::lround(every_s / period_s));
   return step % every == 0;
+}
+}  // namespace
+
+bool IsPlanStep(double plans_every_s, double period_s, long long step) {
+  return plans_every_s > 0.0 && EveryStep(plans_every_s, period_s, step);
 }
 
 bool IsTrajectoryStep(double trajectories_every_s, double period_s, long long step) {
-  if (!(trajectories_every_s > 0.0)) return true;
-  const long long every = std::max(1L, std::lround(trajectories_every_s / period_s));
-  return step % every == 0;
+  return !(trajectories_every_s > 0.0) || EveryStep(trajectories_every_s, period_s, step);
 }
 
 PlansCsv::PlansCsv(const SinkSetup& s)

@@ -393,6 +393,16 @@ TEST(Comm, OwnStateNoiseIsSeededAndZeroWhenOff) {
   EXPECT_EQ(a.medium.ObserveOwn(0, 3, x).v_world, x.v_world);
 }
 
+// Mean ages read as the periods they are: 3 periods of 0.1 s are 0.3 s (comm.csv had
+// 0.30000000000000004, the product 3 x 0.1), 1.5 periods 0.15 s.
+TEST(Comm, MeanAgesAreWholePeriodsAsTheyRead) {
+  EXPECT_EQ(MeanAgeSeconds(213, 71, 0.1), 0.3);
+  EXPECT_EQ(MeanAgeSeconds(3, 2, 0.1), 0.15);
+  EXPECT_EQ(MeanAgeSeconds(7, 1, 0.1), 0.7);
+  EXPECT_EQ(MeanAgeSeconds(3, 1, 0.05), 0.15);
+  EXPECT_NEAR(MeanAgeSeconds(2, 3, 0.3), 0.2, 1e-15);
+}
+
 // A fixed view carries its prediction's bounding box (the neighbour culling's, computed once for
 // every receiver that shares the view): the box of its points, whether the view is shared (no
 // sensing noise) or each receiver's own (noise).

@@ -234,7 +234,7 @@ class CommCsv final : public OutputSink {
              c.sent - b.sent, c.delivered - b.delivered, c.dropped - b.dropped,
              c.out_of_range - b.out_of_range, c.delayed - b.delayed, c.silenced - b.silenced,
              c.uses_live - b.uses_live, c.uses_shifted - b.uses_shifted, c.uses_state - b.uses_state,
-             uses ? FormatDouble(static_cast<double>(c.age_periods - b.age_periods) / static_cast<double>(uses) * c.period_s).c_str() : "");
+             uses ? FormatDouble(MeanAgeSeconds(c.age_periods - b.age_periods, uses, c.period_s)).c_str() : "");
     csv_.Commit();
     last_ = c;
   }

@@ -97,6 +97,13 @@ struct LinkClassStats {
 inline constexpr double kAgeEdges[] = {0.0, 0.1, 0.2, 0.5, 1.0, 2.0};
 inline constexpr int kAgeBins = 7;
 
+/// A mean age of `uses` views whose ages sum to `age_periods` control periods, in seconds: the
+/// mean in periods over the control frequency, so that whole and half periods come out as they
+/// read (3 periods of 0.1 s: 0.3 s, where 3 x 0.1 is 0.30000000000000004).
+inline double MeanAgeSeconds(long long age_periods, long long uses, double period_s) {
+  return static_cast<double>(age_periods) / static_cast<double>(uses) / (1.0 / period_s);
+}
+
 struct CommStats {
   long long sent = 0;          ///< link messages (sender, receiver, step) between live planners
   long long delivered = 0;
@@ -120,7 +127,7 @@ struct CommStats {
   /// model off, zero, as every counter.
   double mean_prediction_age_s(bool model_on) const {
     const long long n = uses_live + uses_shifted + uses_state;
-    return n ? static_cast<double>(age_periods) / static_cast<double>(n) * period_s : (model_on ? std::nan("") : 0.0);
+    return n ? MeanAgeSeconds(age_periods, n, period_s) : (model_on ? std::nan("") : 0.0);
   }
 };
 

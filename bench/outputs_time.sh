@@ -2,7 +2,7 @@
 # Wall time of what researchers run after a simulation: `dronegame plot` on a 100-drone head-on
 # run (configs/headon.yaml as shipped, 40 s simulated) and on a sweep directory (the demand sweep,
 # configs/sweeps/demand.yaml: 15 runs), and `dronegame view` on the run. The issue asks for
-# plot < 1 min. Runs what is missing first (the sweep ~65 s). Prints a Markdown table.
+# plot < 1 min. Runs what is missing first (the sweep 20-65 s, with the hour). Prints a Markdown table.
 #   bash bench/outputs_time.sh
 set -euo pipefail
 cd "$(dirname "$0")/.."

@@ -28,6 +28,7 @@
 #include <thread>
 #include <vector>
 
+#include "dronegame/core/control_loop.h"
 #include "dronegame/core/error.h"
 #include "dronegame/core/paths.h"
 #include "dronegame/core/scenario.h"
@@ -45,14 +46,14 @@ extern char** environ;
 namespace dronegame {
 namespace {
 /// Whether summary.json's `lost_drones` (its text) holds a drone lost other than by the fault
-/// model's crash (reason "crash (comm.crash)").
+/// model's crash (reason kCrashReason).
 bool LostBeyondTheFaultModel(const std::string& summary) {
   const std::string head = "\"lost_drones\": [";
   const std::size_t from = summary.find(head);
   if (from == std::string::npos) return false;
   const std::size_t to = summary.find(']', from);
   const std::string list = summary.substr(from, to == std::string::npos ? std::string::npos : to - from);
-  const std::string reason = "\"reason\": \"", crash = "crash (comm.crash)\"";
+  const std::string reason = "\"reason\": \"", crash = std::string(kCrashReason) + "\"";
   for (std::size_t at = list.find(reason); at != std::string::npos; at = list.find(reason, at + 1)) {
     if (list.compare(at + reason.size(), crash.size(), crash) != 0) return true;
   }

@@ -371,14 +371,15 @@ int Sweep(const Args& a) {
   const int jobs = a.jobs > 0 ? a.jobs : std::max(1u, std::thread::hardware_concurrency());
   const std::string out = a.out.empty() ? "runs/sweep" : a.out;
   const RunDirectory claim(out, a.replace, a.resume);
-  // (refused before the start is announced; RunSweep checks again, as its contract says)
-  if (a.resume) CheckSweepResume(spec, runs, out, shard);
+  // (refused before the start is announced; RunSweep checks again, as its contract says, with
+  // the runs' configs hash made here)
+  const std::string configs_hash = a.resume ? CheckSweepResume(spec, runs, out, shard) : "";
   const std::string of_shard =
       a.shard.empty() ? "" : ", shard " + a.shard + ": " + std::to_string(held) + (held == 1 ? " run" : " runs");
   std::fprintf(stderr, "dronegame: sweep of %zu runs%s, %d at a time -> %s\n", runs.size(), of_shard.c_str(), jobs,
                out.c_str());
   StopOnSignals();
-  const int incomplete = RunSweep(spec, runs, out, jobs, a.command_line, shard, &g_stop, a.resume);
+  const int incomplete = RunSweep(spec, runs, out, jobs, a.command_line, shard, &g_stop, a.resume, configs_hash);
   std::printf("%s/table.csv: %zu runs, %d incomplete%s\n", out.c_str(), held, incomplete,
               g_stop && incomplete > 0 ? " (interrupted)" : "");
   return incomplete == 0 ? 0 : 1;

@@ -166,8 +166,7 @@ def snapshots(d, out, summary, times, made):
     if times is None:
         # Plan times the trajectories reach (a truncated file ends early) and hold (with
         # monitor.trajectories_every_s, not every plan time is an instant of the file).
-        pool = plan_times[(plan_times >= instants[0] - 1e-9) & (plan_times <= instants[-1] + 1e-9)]
-        pool = np.array([t for t in pool if np.min(np.abs(instants - t)) < 1e-6])
+        pool = np.array([t for t in plan_times if np.min(np.abs(instants - t)) < 1e-6])
         if len(pool) < 4:
             # (plans sparser than four over the run, monitor.plans_every_s: the control instants,
             # so that the snapshots still cover the run)

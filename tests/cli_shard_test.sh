@@ -172,7 +172,9 @@ cp -r "$tmp/merged" "$tmp/mcopy"
 out=$("$bin" run "$src/configs/oneonone.yaml" --inprocess --out "$tmp/mcopy/runs/0000" --replace 2>&1); rc=$?
 out2=$("$bin" sweep "$tmp/sweep.yaml" --out "$tmp/mcopy/runs/0001" --replace 2>&1); rc2=$?
 [ "$rc" -eq 2 ] && [ "$rc2" -eq 2 ] && grep -q "inside the sweep directory $tmp/mcopy" <<<"$out" &&
+  grep -q "inside the sweep directory $tmp/mcopy" <<<"$out2" &&
   cmp -s "$tmp/merged/runs/0000/summary.json" "$tmp/mcopy/runs/0000/summary.json" &&
+  cmp -s "$tmp/merged/runs/0001/summary.json" "$tmp/mcopy/runs/0001/summary.json" &&
   echo "ok: a run or sweep into a merged sweep's run is refused" || { echo "FAIL: into a merged run: $rc $out / $rc2 $out2"; fail=1; }
 out=$("$bin" sweep "$tmp/sweep.yaml" --out "$tmp/mcopy" --resume 2>&1); rc=$?
 [ "$rc" -eq 0 ] && [ "$(grep -c 'kept, it completed before' <<<"$out")" -eq 8 ] &&

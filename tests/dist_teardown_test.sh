@@ -62,7 +62,8 @@ echo "ok: a stop after the run completed: exit 0, summary complete, nothing left
 "$bin" run "$src/configs/headon.yaml" --out "$tmp/early" --set scenario.drones=10 --set comm.loss=0.2 \
   > "$tmp/log" 2>&1 &
 launcher=$!
-for _ in $(seq 1 300); do [ -s "$tmp/early/summary.json" ] && break; sleep 0.02; done
+# (dds.csv: the monitor's, opened at its start; summary.json is there from the launcher's claim on)
+for _ in $(seq 1 300); do [ -s "$tmp/early/dds.csv" ] && break; sleep 0.02; done
 kill -INT "$launcher"
 set +e; wait "$launcher"; rc=$?; set -e
 [ "$rc" -eq 1 ] || fail "stopped while starting: exit $rc, want 1"
@@ -76,7 +77,7 @@ if [ "$(json_number "$tmp/early/summary.json" steps)" -eq 0 ]; then
     { cat "$tmp/check.log"; fail "the files of a run stopped while starting"; }
   echo "ok: stopped before its first step, every file is there with its header"
 else
-  echo "note: the run had recorded steps when stopped; the case before the first step not exercised"
+  fail "the run had recorded steps when stopped (the monitor had just started): the case before the first step not exercised"
 fi
 assert_clean "$tmp" "$tmp/shm.before" || fail "something of the run stopped while starting was left"
 

@@ -58,6 +58,9 @@ def same(value, written):
 
 
 fail = []
+# (a check that printed no keys would pass every comparison below)
+if len(code) < 50:
+    fail.append(f"dronegame check gave {len(code)} config keys, expected the ninety-odd of the reference")
 for key in sorted(set(code) - set(documented)):
     fail.append(f"{key} (default {code[key]!r}) is in no reference table")
 for key in sorted(set(documented) - set(code)):

@@ -144,7 +144,7 @@ void ControlLoop::Step(StepObserver* observer) {
   const LinkViews* views = nullptr;
   if (medium_.active()) {
     for (int i = 0; i < n_; ++i) {
-      if (!lost_[i] && medium_.Crashed(i, t)) DeclareLost(i, "crash (comm.crash)", pool_->participant(i), true);
+      if (!lost_[i] && medium_.Crashed(i, t)) DeclareLost(i, kCrashReason, pool_->participant(i), true);
     }
     views = &medium_.BeginStep(s_, states_, lost_);
     for (int i = 0; i < n_; ++i) observed_[i] = lost_[i] ? states_[i] : medium_.ObserveOwn(i, s_, states_[i]);

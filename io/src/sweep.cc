@@ -583,19 +583,22 @@ void CheckResume(const std::string& configs, std::size_t runs, const std::string
 }
 }  // namespace
 
-void CheckSweepResume(const SweepSpec& spec, const std::vector<SweepRun>& runs, const std::string& out_dir,
-                      const Shard& shard) {
-  CheckResume(ConfigsHash(runs, spec.keep_runs), runs.size(), out_dir, shard);
+std::string CheckSweepResume(const SweepSpec& spec, const std::vector<SweepRun>& runs, const std::string& out_dir,
+                             const Shard& shard) {
+  std::string configs = ConfigsHash(runs, spec.keep_runs);
+  CheckResume(configs, runs.size(), out_dir, shard);
+  return configs;
 }
 
 int RunSweep(const SweepSpec& spec, const std::vector<SweepRun>& runs, const std::string& out_dir,
              int jobs, const std::vector<std::string>& command, const Shard& shard,
-             const std::atomic<bool>* stop, bool resume) {
+             const std::atomic<bool>* stop, bool resume, const std::string& configs_hash) {
   // Who this shard is, for dronegame merge and for --resume: written first (a sweep killed
   // before its table can be resumed).
   // (configs: which runs, whatever the sweep file's words: a base config changed between two
   // shards is another sweep, a comment added to the sweep file is not)
-  const std::string configs = ConfigsHash(runs, spec.keep_runs);  // (a DumpConfig a run: once)
+  // (a DumpConfig a run: once, here or in the caller's CheckSweepResume)
+  const std::string configs = configs_hash.empty() ? ConfigsHash(runs, spec.keep_runs) : configs_hash;
   const std::string shard_json =
       ShardJson({shard.k, shard.n, static_cast<long long>(runs.size()), spec.hash, configs, ThisBuild()});
   if (resume) {

@@ -23,6 +23,10 @@
 
 namespace dronegame {
 
+/// The lost-drone reason of the fault model's crashes (comm.crash): summary.json's lost_drones
+/// entry, which the launcher tells apart from a planner lost beyond the fault model (exit 4).
+inline constexpr const char kCrashReason[] = "crash (comm.crash)";
+
 /// What a drone does once its planner is gone (lost in a distributed run, or crashed by the
 /// communication fault model): brake to hover, or hold its last acceleration.
 enum class LostFallback { kHover, kHold };

@@ -64,9 +64,10 @@ Shard ParseShard(const std::string& text);
 
 /// Whether `out_dir` can be resumed as this shard of this sweep (RunSweep's `resume`): its
 /// shard.json names the same runs (configs, case names, keep_runs), the same shard, and this
-/// build (a table holds one build's runs). InputError, saying which differs, when not.
-void CheckSweepResume(const SweepSpec& spec, const std::vector<SweepRun>& runs, const std::string& out_dir,
-                      const Shard& shard);
+/// build (a table holds one build's runs). InputError, saying which differs, when not. Returns
+/// the runs' configs hash (a DumpConfig a run), for RunSweep's `configs_hash`.
+std::string CheckSweepResume(const SweepSpec& spec, const std::vector<SweepRun>& runs, const std::string& out_dir,
+                             const Shard& shard);
 
 /// Runs every run of the shard with `jobs` worker threads and writes out_dir/table.csv (its runs'
 /// rows, in run order) and out_dir/runs/NNNN/. Returns the number of runs that did not complete.
@@ -75,10 +76,11 @@ void CheckSweepResume(const SweepSpec& spec, const std::vector<SweepRun>& runs, 
 /// false; one never begun has no figures). `resume`: out_dir holds an earlier, unfinished
 /// run of this shard of this sweep (its shard.json says so: InputError otherwise), and a run
 /// whose directory says it completed (its row.csv, written once it did) is kept, not run again.
+/// `configs_hash`: the runs' configs hash when the caller has it (CheckSweepResume's), else "".
 int RunSweep(const SweepSpec& spec, const std::vector<SweepRun>& runs, const std::string& out_dir,
              int jobs,
              const std::vector<std::string>& command = {}, const Shard& shard = {},
-             const std::atomic<bool>* stop = nullptr, bool resume = false);
+             const std::atomic<bool>* stop = nullptr, bool resume = false, const std::string& configs_hash = "");
 
 /// The table `dronegame merge` assembles from the tables of shard directories: the same header
 /// everywhere, every run once, in run order: the unsharded sweep's table (but its wall-clock
